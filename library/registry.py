@@ -1,0 +1,58 @@
+"""The registry of library skills, keyed by their dotted names.
+
+Skill modules register their classes with `@register`; `load()` imports every skill module
+of the library in a fixed order so the registry's content never depends on import history.
+
+>>> from ib2c.library import registry
+>>> "behaviour.turn_to_bearing" in registry.names()
+True
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from ib2c.library.signature import Signature
+
+_SKILL_MODULES: tuple[str, ...] = (
+    "ib2c.library.behaviours",
+)
+
+_skills: dict[str, type] = {}
+_loaded = False
+
+
+def register(cls: type) -> type:
+    """Class decorator adding a skill class (with a `signature` attribute) to the registry."""
+    signature: Signature = cls.signature  # type: ignore[attr-defined]
+    if signature.name in _skills and _skills[signature.name] is not cls:
+        raise ValueError(f"skill {signature.name!r} registered twice")
+    _skills[signature.name] = cls
+    return cls
+
+
+def load() -> None:
+    """Import every skill module of the library (idempotent)."""
+    global _loaded
+    if not _loaded:
+        for module in _SKILL_MODULES:
+            importlib.import_module(module)
+        _loaded = True
+
+
+def names() -> list[str]:
+    """All registered skill names, sorted."""
+    load()
+    return sorted(_skills)
+
+
+def lookup(name: str) -> type | None:
+    """The class of skill `name`, or None."""
+    load()
+    return _skills.get(name)
+
+
+def signature(name: str) -> Signature | None:
+    """The signature of skill `name`, or None."""
+    cls = lookup(name)
+    return None if cls is None else cls.signature  # type: ignore[attr-defined]
