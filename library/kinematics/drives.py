@@ -13,8 +13,15 @@ from __future__ import annotations
 import inspect
 import math
 
+from ib2c.library.kinematics.car_drives import AckermannDrive, DoubleAckermannDrive, TricycleDrive
 from ib2c.library.kinematics.differential import DifferentialDrive
 from ib2c.library.kinematics.drive_base import DriveKinematics
+from ib2c.library.kinematics.mecanum import MecanumDrive
+from ib2c.library.kinematics.steered_drives import (
+    OmniSteeredDrive,
+    OmniTwoSteeredDrive,
+    SynchroDrive,
+)
 
 __all__ = ["DRIVE_KINDS", "DriveKinematics", "drive_class", "make_drive"]
 
@@ -22,6 +29,13 @@ _DRIVES: dict[str, type[DriveKinematics]] = {
     cls.kind: cls
     for cls in (
         DifferentialDrive,
+        TricycleDrive,
+        AckermannDrive,
+        DoubleAckermannDrive,
+        SynchroDrive,
+        OmniSteeredDrive,
+        MecanumDrive,
+        OmniTwoSteeredDrive,
     )
 }
 
@@ -56,6 +70,8 @@ def make_drive(kind: str, **params: float) -> DriveKinematics:
 
     >>> make_drive("differential", track_width=0.5, wheel_radius=0.1).kind
     'differential'
+    >>> DRIVE_KINDS[-1]
+    'omni_two_steered'
     >>> make_drive("differential", track=0.5, wheel_radius=0.1)
     Traceback (most recent call last):
     ...
