@@ -1,0 +1,200 @@
+// Scalar functions of the iB2C expression language, C++ counterpart of ib2c.library.mathfn.
+//
+// Every function repeats the Python module's formula in the same evaluation order, so that an
+// expression evaluated by the Python interpreter and the same expression in generated C++
+// agree to the last bit for T = double. They are templated on the scalar type so that
+// generated code also compiles for float (then with float rounding, of course).
+//
+// Bit agreement needs plain IEEE-754 evaluation: compile with -ffp-contract=off on targets
+// with fused multiply-add (aarch64, -march=native on x86-64), and never with -ffast-math.
+#ifndef IB2C_MATH_HPP
+#define IB2C_MATH_HPP
+
+#include <cmath>
+#include <limits>
+
+namespace ib2c {
+namespace math {
+
+namespace detail {
+
+// Exact power of two as T; constexpr so the hypot scale factors cost nothing per call.
+template <class T>
+constexpr T pow2(int exponent) noexcept {
+  T result = T(1);
+  for (; exponent > 0; --exponent) result *= T(2);
+  for (; exponent < 0; ++exponent) result /= T(2);
+  return result;
+}
+
+// Scale thresholds for hypot: 2^500 and 2^600 for double, proportionally less for float.
+template <class T>
+constexpr int hypot_threshold_exponent() noexcept {
+  return std::numeric_limits<T>::max_exponent * 500 / 1024;
+}
+
+template <class T>
+constexpr int hypot_scale_exponent() noexcept {
+  return std::numeric_limits<T>::max_exponent * 600 / 1024;
+}
+
+}  // namespace detail
+
+/// pi rounded to T.
+template <class T>
+constexpr T pi() noexcept {
+  return static_cast<T>(3.141592653589793);
+}
+
+/// IEEE-754 division: nonzero / +-0 is +-inf, 0/0 is NaN.
+template <class T>
+T div(T a, T b) noexcept {
+  return a / b;
+}
+
+/// C pow: negative base with non-integer exponent is NaN, +-0 to a negative power is +-inf.
+template <class T>
+T power(T a, T b) noexcept {
+  return std::pow(a, b);
+}
+
+/// Square root; NaN for negative arguments.
+template <class T>
+T sqrt(T x) noexcept {
+  return std::sqrt(x);
+}
+
+/// Exponential; +inf on overflow.
+template <class T>
+T exp(T x) noexcept {
+  return std::exp(x);
+}
+
+/// Natural logarithm; -inf at +-0, NaN below 0.
+template <class T>
+T log(T x) noexcept {
+  return std::log(x);
+}
+
+/// Sine [rad]; NaN for +-inf.
+template <class T>
+T sin(T x) noexcept {
+  return std::sin(x);
+}
+
+/// Cosine [rad]; NaN for +-inf.
+template <class T>
+T cos(T x) noexcept {
+  return std::cos(x);
+}
+
+/// Tangent [rad]; NaN for +-inf.
+template <class T>
+T tan(T x) noexcept {
+  return std::tan(x);
+}
+
+/// Angle of (x, y) in (-pi, pi] [rad].
+template <class T>
+T atan2(T y, T x) noexcept {
+  return std::atan2(y, x);
+}
+
+/// sqrt(x^2 + y^2) with power-of-two scaling; the fixed order of ib2c.library.mathfn.hypot
+/// (not libm's hypot, whose rounding differs between implementations).
+template <class T>
+T hypot(T x, T y) noexcept {
+  constexpr T infinity = std::numeric_limits<T>::infinity();
+  constexpr T big_threshold = detail::pow2<T>(detail::hypot_threshold_exponent<T>());
+  constexpr T small_threshold = detail::pow2<T>(-detail::hypot_threshold_exponent<T>());
+  constexpr T scale_down = detail::pow2<T>(-detail::hypot_scale_exponent<T>());
+  constexpr T scale_up = detail::pow2<T>(detail::hypot_scale_exponent<T>());
+  T a = std::fabs(x);
+  T b = std::fabs(y);
+  if (a == infinity || b == infinity) return infinity;
+  if (a != a || b != b) return std::numeric_limits<T>::quiet_NaN();
+  const T big = a > b ? a : b;
+  if (big > big_threshold) {
+    a = a * scale_down;
+    b = b * scale_down;
+    return std::sqrt(a * a + b * b) * scale_up;
+  }
+  if (big < small_threshold) {
+    a = a * scale_up;
+    b = b * scale_up;
+    return std::sqrt(a * a + b * b) * scale_down;
+  }
+  return std::sqrt(a * a + b * b);
+}
+
+/// Largest integral value not above x.
+template <class T>
+T floor(T x) noexcept {
+  return std::floor(x);
+}
+
+/// Smallest integral value not below x.
+template <class T>
+T ceil(T x) noexcept {
+  return std::ceil(x);
+}
+
+/// Smaller of two values; NaN if either is NaN (unlike fmin), -0 below +0.
+template <class T>
+T minimum(T a, T b) noexcept {
+  if (a < b) return a;
+  if (b < a) return b;
+  if (a == b) return std::signbit(a) ? a : b;
+  return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// Larger of two values; NaN if either is NaN (unlike fmax), +0 above -0.
+template <class T>
+T maximum(T a, T b) noexcept {
+  if (a > b) return a;
+  if (b > a) return b;
+  if (a == b) return std::signbit(a) ? b : a;
+  return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// Magnitude.
+template <class T>
+T absolute(T x) noexcept {
+  return std::fabs(x);
+}
+
+/// minimum(maximum(x, lo), hi); NaN in any argument gives NaN, lo > hi gives hi.
+template <class T>
+T clamp(T x, T lo, T hi) noexcept {
+  return minimum(maximum(x, lo), hi);
+}
+
+/// clamp((x - x0) / (x1 - x0), 0, 1); a step (0 below x0, 1 from x0 on) when x0 == x1.
+template <class T>
+T ramp(T x, T x0, T x1) noexcept {
+  if (x0 == x1) {
+    if (x != x) return std::numeric_limits<T>::quiet_NaN();
+    return x < x0 ? T(0) : T(1);
+  }
+  return clamp(div(x - x0, x1 - x0), T(0), T(1));
+}
+
+/// 0.5 - 0.5 cos(pi ramp(x, x0, x1)): the smooth ramp.
+template <class T>
+T sigmoid(T x, T x0, T x1) noexcept {
+  return T(0.5) - T(0.5) * std::cos(pi<T>() * ramp(x, x0, x1));
+}
+
+/// Angle wrapped into (-pi, pi] [rad]; both +-pi map to pi, +-inf and NaN give NaN.
+template <class T>
+T wrap_angle(T x) noexcept {
+  const T two_pi = T(2) * pi<T>();
+  T r = std::fmod(x + pi<T>(), two_pi);
+  if (r <= T(0)) r = r + two_pi;
+  return r - pi<T>();
+}
+
+}  // namespace math
+}  // namespace ib2c
+
+#endif  // IB2C_MATH_HPP
