@@ -1,4 +1,4 @@
-"""IMU calibration: the linear model x = K·(a + x̃) fitted in closed form ( §4.2.2, eqs. 4.30–4.31).
+"""IMU calibration: the linear model x = K·(a + x̃) fitted in closed form (§4.2.2).
 
 x̃ is the raw triad reading, K a 3×3 scale and cross-axis matrix, a an offset vector: 12
 unknowns per triad. The book fits them by random-perturbation hill climbing; writing
