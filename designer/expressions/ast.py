@@ -1,0 +1,148 @@
+"""Typed syntax tree of the expression language: immutable nodes with source offsets.
+
+Offsets (`start`, `end`) take no part in equality or hashing, so two trees compare equal when
+they mean the same expression, wherever it was written; this makes trees usable as cache keys.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+from typing import Union
+
+
+class Type(enum.Enum):
+    """The two value types of the language."""
+
+    REAL = "real"
+    BOOL = "bool"
+
+
+SYMBOL_KINDS = frozenset({"input", "param", "state", "iota", "rating", "activity", "dt"})
+
+
+@dataclass(frozen=True)
+class Symbol:
+    """What a name in an expression refers to, as decided by the caller's lookup.
+
+    Attributes:
+        kind: one of "input", "param", "state", "iota", "rating", "activity", "dt".
+        key: unique qualified identifier chosen by the caller, e.g. "turn_to_target.beta".
+
+    Examples:
+        >>> Symbol("param", "stop.d_stop")
+        Symbol(kind='param', key='stop.d_stop')
+    """
+
+    kind: str
+    key: str
+
+    def __post_init__(self) -> None:
+        if self.kind not in SYMBOL_KINDS:
+            raise ValueError(f"unknown symbol kind {self.kind!r}")
+
+
+@dataclass(frozen=True)
+class Node:
+    """Common part of all nodes: where in the source text the node was written."""
+
+    start: int = field(default=0, compare=False, repr=False, kw_only=True)
+    end: int = field(default=0, compare=False, repr=False, kw_only=True)
+
+
+@dataclass(frozen=True)
+class Number(Node):
+    """A finite float literal; `pi` parses to Number(math.pi).
+
+    Examples:
+        >>> Number(0.5) == Number(0.5, start=3, end=6)
+        True
+    """
+
+    value: float
+
+    def __post_init__(self) -> None:
+        if not math.isfinite(self.value):
+            raise ValueError(f"a literal must be finite, not {self.value!r}")
+
+
+@dataclass(frozen=True)
+class Name(Node):
+    """A name; `symbol` is None until `resolve` has looked it up."""
+
+    id: str
+    symbol: Symbol | None = None
+
+
+@dataclass(frozen=True)
+class Unary(Node):
+    """Prefix operator: "-", "+" (on reals) or "not" (on bools)."""
+
+    op: str
+    operand: Expr
+
+
+@dataclass(frozen=True)
+class Binary(Node):
+    """Arithmetic: "+", "-", "*", "/", "**"."""
+
+    op: str
+    left: Expr
+    right: Expr
+
+
+@dataclass(frozen=True)
+class Compare(Node):
+    """Comparison of two reals giving a bool: "<", "<=", ">", ">=", "==", "!="."""
+
+    op: str
+    left: Expr
+    right: Expr
+
+
+@dataclass(frozen=True)
+class Logic(Node):
+    """Conjunction or disjunction of two bools: "and", "or"."""
+
+    op: str
+    left: Expr
+    right: Expr
+
+
+@dataclass(frozen=True)
+class Call(Node):
+    """Call of a catalogue function; `select(c, a, b)` is Call("select", (c, a, b))."""
+
+    func: str
+    args: tuple[Expr, ...]
+
+
+Expr = Union[Number, Name, Unary, Binary, Compare, Logic, Call]  # noqa: UP007
+
+UNARY_OPERATORS = ("-", "+", "not")
+ARITHMETIC_OPERATORS = ("+", "-", "*", "/", "**")
+COMPARISON_OPERATORS = ("<", "<=", ">", ">=", "==", "!=")
+LOGIC_OPERATORS = ("and", "or")
+
+
+def children(expr: Expr) -> tuple[Expr, ...]:
+    """The direct sub-expressions of a node, left to right.
+
+    Args:
+        expr: any node.
+
+    Returns:
+        Its operands or arguments (empty for leaves).
+
+    Examples:
+        >>> children(Binary("+", Number(1.0), Name("x")))
+        (Number(value=1.0), Name(id='x', symbol=None))
+    """
+    if isinstance(expr, Unary):
+        return (expr.operand,)
+    if isinstance(expr, Binary | Compare | Logic):
+        return (expr.left, expr.right)
+    if isinstance(expr, Call):
+        return expr.args
+    return ()

@@ -1,0 +1,119 @@
+"""Compile an expression tree into nested closures for the interpreter (no eval, no exec).
+
+The closures call the `ib2c.library.mathfn` functions in exactly the order the source from
+`to_python` does, so interpreted and generated Python controllers agree bit for bit.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Callable
+
+from ib2c.designer.expressions import (
+    FUNCTIONS,
+    Binary,
+    Call,
+    Compare,
+    Expr,
+    Logic,
+    Name,
+    Number,
+    Symbol,
+    Unary,
+)
+from ib2c.library import mathfn
+
+Evaluator = Callable[[list[float]], float]
+
+_ARITHMETIC = {"+": operator.add, "-": operator.sub, "*": operator.mul,
+               "/": mathfn.div, "**": mathfn.power}
+_COMPARISON = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
+               "==": operator.eq, "!=": operator.ne}
+
+
+def compile_expression(expr: Expr, slot_of: Callable[[Symbol], int]) -> Evaluator:
+    """Build a function of the value list that evaluates a resolved, well-typed tree.
+
+    Args:
+        expr: resolved tree (every Name has a symbol).
+        slot_of: the index in the value list where a symbol's current value is.
+
+    Returns:
+        A callable taking the flat value list and returning a float (a bool for a condition).
+
+    Raises:
+        ValueError: if a name is unresolved.
+
+    Examples:
+        >>> from ib2c.designer.expressions import parse, resolve
+        >>> slots = {"d": 0, "d_stop": 1}
+        >>> tree, _ = resolve(parse("ramp(d, 1, d_stop) / 0"), lambda n: Symbol("input", n))
+        >>> evaluate = compile_expression(tree, lambda symbol: slots[symbol.key])
+        >>> evaluate([0.65, 0.3]), evaluate([2.0, 0.3])
+        (inf, nan)
+    """
+    if isinstance(expr, Number):
+        return _constant(float(expr.value))
+    if isinstance(expr, Name):
+        if expr.symbol is None:
+            raise ValueError(f"name '{expr.id}' is unresolved; call resolve() first")
+        return _slot(slot_of(expr.symbol))
+    if isinstance(expr, Unary):
+        operand = compile_expression(expr.operand, slot_of)
+        if expr.op == "+":
+            return operand
+        if expr.op == "-":
+            return lambda values: -operand(values)
+        return lambda values: not operand(values)
+    if isinstance(expr, Binary):
+        return _binary(_ARITHMETIC[expr.op], compile_expression(expr.left, slot_of),
+                       compile_expression(expr.right, slot_of))
+    if isinstance(expr, Compare):
+        return _binary(_COMPARISON[expr.op], compile_expression(expr.left, slot_of),
+                       compile_expression(expr.right, slot_of))
+    if isinstance(expr, Logic):
+        return _logic(expr.op, compile_expression(expr.left, slot_of),
+                      compile_expression(expr.right, slot_of))
+    if isinstance(expr, Call):
+        return _call(expr, [compile_expression(arg, slot_of) for arg in expr.args])
+    raise TypeError(f"not an expression node: {expr!r}")
+
+
+def _constant(value: float) -> Evaluator:
+    return lambda values: value
+
+
+def _slot(index: int) -> Evaluator:
+    return lambda values: values[index]
+
+
+def _binary(function: Callable[[float, float], float], left: Evaluator, right: Evaluator
+            ) -> Evaluator:
+    return lambda values: function(left(values), right(values))
+
+
+def _logic(op: str, left: Evaluator, right: Evaluator) -> Evaluator:
+    if op == "and":
+        return lambda values: left(values) and right(values)
+    return lambda values: left(values) or right(values)
+
+
+def _call(expr: Call, args: list[Evaluator]) -> Evaluator:
+    if expr.func == "select":
+        condition, chosen, otherwise = args
+        return lambda values: chosen(values) if condition(values) else otherwise(values)
+    spec = FUNCTIONS[expr.func]
+    function = getattr(mathfn, spec.python_name or "")
+    if spec.variadic:
+        # min and max fold left, as the rendered source does.
+        result = _binary(function, args[0], args[1])
+        for arg in args[2:]:
+            result = _binary(function, result, arg)
+        return result
+    if len(args) == 1:
+        (only,) = args
+        return lambda values: function(only(values))
+    if len(args) == 2:
+        return _binary(function, args[0], args[1])
+    first, second, third = args
+    return lambda values: function(first(values), second(values), third(values))
