@@ -1,0 +1,280 @@
+"""The YAML language as pydantic models (spec §3): what a network file may say.
+
+The models check shape and local validity only; references are resolved later, by
+`ib2c.designer.resolve`. `ib2c schema` exports `NetworkSpec`'s JSON Schema so editors can
+autocomplete network files.
+
+>>> spec = NetworkSpec.model_validate({"ib2c": 1, "network": "n", "behaviours": {
+...     "b": {"stimulation": 1, "outputs": {"v": 0}, "rating": 0, "activity": "iota"}}})
+>>> spec.behaviours["b"].form, spec.behaviours["b"].stimulation.constant
+('expression', 1.0)
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    field_validator,
+    model_validator,
+)
+
+FORMAT_VERSION = 1
+IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
+REFERENCE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
+
+Identifier = Annotated[str, StringConstraints(pattern=IDENTIFIER, max_length=128)]
+
+
+class Strict(BaseModel):
+    """Base: unknown keys are errors, values are not coerced between kinds."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
+
+
+def _expression_text(value: Any) -> Any:
+    if isinstance(value, bool):
+        raise ValueError("expected an expression, got a boolean")
+    if isinstance(value, int | float):
+        if not math.isfinite(value):
+            raise ValueError("a literal must be finite")
+        return repr(float(value)) if isinstance(value, float) else str(value)
+    return value
+
+
+ExpressionText = Annotated[
+    str, BeforeValidator(_expression_text), StringConstraints(min_length=1, max_length=4096)
+]
+
+
+def _finite(value: float) -> float:
+    if not math.isfinite(value):
+        raise ValueError("must be a finite number")
+    return value
+
+
+def _number(value: Any) -> Any:
+    if isinstance(value, bool):
+        raise ValueError("expected a number, got a boolean")
+    return value
+
+
+Number = Annotated[float, BeforeValidator(_number)]
+
+
+class Range(Strict):
+    """A closed interval `[lo, hi]` with lo ≤ hi."""
+
+    lo: float
+    hi: float
+
+
+def _range(value: Any) -> Any:
+    if isinstance(value, list | tuple):
+        if len(value) != 2:
+            raise ValueError("a range is a list of two numbers, [lo, hi]")
+        lo, hi = value
+        for v in (lo, hi):
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise ValueError("a range is a list of two numbers, [lo, hi]")
+        if math.isnan(lo) or math.isnan(hi):
+            raise ValueError("a range bound must not be NaN")
+        if lo > hi:
+            raise ValueError(f"empty range: lower bound {lo} exceeds upper bound {hi}")
+        return (float(lo), float(hi))
+    raise ValueError("a range is a list of two numbers, [lo, hi]")
+
+
+RangeValue = Annotated[tuple[float, float], BeforeValidator(_range)]
+
+
+class RefSpec(Strict):
+    """A reference, optionally delayed: `{from: REF, delay: 1, init: 0}`; or a constant."""
+
+    source: str | None = Field(default=None, alias="from", max_length=512)
+    delay: Literal[0, 1] = 0
+    init: float = 0.0
+    constant: float | None = None
+
+    @model_validator(mode="after")
+    def _one_source(self) -> RefSpec:
+        if self.constant is None and self.source is None:
+            raise ValueError("a reference needs `from`")
+        if self.source is not None and not REFERENCE.match(self.source):
+            raise ValueError(f"`{self.source}` is not a reference (NAME or NAME.PORT)")
+        return self
+
+
+def _ref(value: Any) -> Any:
+    if isinstance(value, bool):
+        raise ValueError("expected a reference or a number, got a boolean")
+    if isinstance(value, int | float):
+        if not math.isfinite(value):
+            raise ValueError("a constant must be finite")
+        return {"constant": float(value)}
+    if isinstance(value, str):
+        return {"from": value.strip()}
+    return value
+
+
+RefLike = Annotated[RefSpec, BeforeValidator(_ref)]
+
+
+class ParamSpec(Strict):
+    """A param: a number, or `{value: V, range: [lo, hi], unit: U, doc: D}`."""
+
+    value: Number
+    range: RangeValue | None = None
+    unit: str | None = None
+    doc: str = ""
+
+    @model_validator(mode="after")
+    def _inside(self) -> ParamSpec:
+        _finite(self.value)
+        if self.range is not None and not self.range[0] <= self.value <= self.range[1]:
+            raise ValueError(f"value {self.value} lies outside its range {list(self.range)}")
+        return self
+
+
+def _param(value: Any) -> Any:
+    if isinstance(value, bool):
+        raise ValueError("expected a number, got a boolean")
+    if isinstance(value, int | float):
+        return {"value": value}
+    return value
+
+
+ParamLike = Annotated[ParamSpec, BeforeValidator(_param)]
+
+
+class InputSpec(Strict):
+    """A network input: `{unit: m, range: [0, 4]}` or `{kind: activity}`."""
+
+    kind: Literal["value", "activity"] = "value"
+    unit: str | None = None
+    range: RangeValue | None = None
+    doc: str = ""
+
+
+class OutputSpec(Strict):
+    """A network output: `{from: REF, unit: U}` or just `REF`."""
+
+    source: RefLike = Field(alias="from")
+    unit: str | None = None
+    doc: str = ""
+
+
+def _output(value: Any) -> Any:
+    return {"from": value} if isinstance(value, str) else value
+
+
+OutputLike = Annotated[OutputSpec, BeforeValidator(_output)]
+
+
+class StateSpec(Strict):
+    """Internal state of an expression behaviour: `{init: 0, next: EXPR, range: [lo, hi]}`."""
+
+    init: Number = 0.0
+    next: ExpressionText
+    range: RangeValue | None = None
+    doc: str = ""
+
+
+class ModuleSpec(Strict):
+    """A processing module in `sensing:` or `actuation:`."""
+
+    skill: str
+    inputs: dict[Identifier, RefLike] = {}
+    params: dict[Identifier, ParamLike] = {}
+    every: Annotated[int, Field(ge=1, le=100000)] = 1
+    doc: str = ""
+
+
+FORMS = ("expression", "skill", "group", "fusion")
+
+# Keys each behaviour form accepts besides the common ones.
+FORM_KEYS: dict[str, frozenset[str]] = {
+    "expression": frozenset({"inputs", "params", "outputs", "rating", "activity", "derived",
+                             "state"}),
+    "skill": frozenset({"skill", "inputs", "params"}),
+    "group": frozenset({"group", "inputs", "params"}),
+    "fusion": frozenset({"fusion", "channels", "fuse"}),
+}
+COMMON_KEYS = frozenset({"doc", "stimulation", "inhibition"})
+
+
+class BehaviourSpec(Strict):
+    """A behaviour: an expression behaviour, a library skill, a group or a fusion behaviour."""
+
+    doc: str = ""
+    stimulation: RefLike
+    inhibition: list[RefLike] = []
+    inputs: dict[Identifier, RefLike] = {}
+    params: dict[Identifier, ParamLike] = {}
+    outputs: dict[Identifier, ExpressionText] | None = None
+    rating: ExpressionText | None = None
+    activity: ExpressionText | None = None
+    derived: dict[Identifier, ExpressionText] = {}
+    state: dict[Identifier, StateSpec] = {}
+    skill: str | None = None
+    group: str | None = None
+    fusion: Literal["maximum", "weighted_average", "weighted_sum"] | None = None
+    channels: list[RefLike] | None = None
+    fuse: list[Identifier] | None = None
+
+    @property
+    def form(self) -> str:
+        """Which of the four forms this behaviour has."""
+        if self.fusion is not None or self.channels is not None or self.fuse is not None:
+            return "fusion"
+        if self.skill is not None:
+            return "skill"
+        if self.group is not None:
+            return "group"
+        return "expression"
+
+
+class InterfaceSpec(Strict):
+    """What a network offers when used as a group: its characteristic member."""
+
+    characteristic: Identifier
+
+
+class NetworkSpec(Strict):
+    """A network file (spec §3)."""
+
+    ib2c: int = Field(description="format version; must be 1")
+    network: Identifier
+    doc: str = ""
+    dt: Annotated[float, Field(gt=0.0, le=3600.0)] = 0.02
+    robot: str | None = None
+    inputs: dict[Identifier, InputSpec] = {}
+    params: dict[Identifier, ParamLike] = {}
+    sensing: dict[Identifier, ModuleSpec] = {}
+    behaviours: dict[Identifier, BehaviourSpec] = {}
+    actuation: dict[Identifier, ModuleSpec] = {}
+    outputs: dict[Identifier, OutputLike] = {}
+    interface: InterfaceSpec | None = None
+
+    @field_validator("ib2c")
+    @classmethod
+    def _version(cls, value: int) -> int:
+        if value != FORMAT_VERSION:
+            raise ValueError(f"format version {value} is not supported; this ib2c reads "
+                             f"version {FORMAT_VERSION}")
+        return value
+
+
+def json_schema() -> dict:
+    """The JSON Schema of a network file, for editors."""
+    schema = NetworkSpec.model_json_schema(by_alias=True)
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "ib2c network"
+    return schema

@@ -1,0 +1,232 @@
+"""Load a network file: YAML with positions → validated `NetworkSpec`, errors at file:line:column.
+
+>>> from ib2c.designer.yaml_source import parse_text
+>>> doc = parse_text("ib2c: 1\\nnetwork: n\\nbehaviours: {b: {stimulaton: 1}}\\n", "n.yaml")
+>>> try:
+...     validate(doc)
+... except DiagnosticError as exc:
+...     [(d.code, d.line, d.column, d.hint) for d in exc.diagnostics]
+[('E104', 3, 14, None), ('E102', 3, 18, 'did you mean `stimulation`?')]
+"""
+
+from __future__ import annotations
+
+import difflib
+import types
+import typing
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePosition
+from ib2c.designer.language import COMMON_KEYS, FORM_KEYS, BehaviourSpec, NetworkSpec
+from ib2c.designer.yaml_source import YamlDocument, YMap, YNode, YSeq, read_file
+
+_WRONG_TYPE = {
+    "string_type", "float_type", "float_parsing", "int_type", "int_parsing", "dict_type",
+    "list_type", "tuple_type", "model_type", "bool_type", "model_attributes_type",
+    "int_from_float", "string_sub_type",
+}
+
+
+def load(path: Path | str, shown: str | None = None) -> tuple[NetworkSpec, YamlDocument]:
+    """Read and validate the network file at `path`; raise DiagnosticError with every problem."""
+    document = read_file(Path(path), shown if shown is not None else str(path))
+    return validate(document), document
+
+
+def validate(document: YamlDocument) -> NetworkSpec:
+    """Validate a parsed document against the language."""
+    root = document.root
+    if not isinstance(root, YMap):
+        raise DiagnosticError([root.position.diagnostic(
+            "E103", "a network file is a mapping of keys (`ib2c:`, `network:`, …)")])
+    if root.get("ib2c") is None:
+        raise DiagnosticError([root.position.diagnostic(
+            "E104", "missing format version", hint="start the file with `ib2c: 1`")])
+    try:
+        spec = NetworkSpec.model_validate(root.plain())
+    except ValidationError as exc:
+        raise DiagnosticError(_diagnostics(exc, root, document.file)) from None
+    problems = _form_problems(spec, root)
+    if problems:
+        raise DiagnosticError(problems)
+    return spec
+
+
+def locate(root: YNode, loc: tuple, *, key: bool = False) -> SourcePosition:
+    """The position of the node at pydantic location `loc` (the key's when `key`)."""
+    node = root
+    position = root.position
+    items = list(loc)
+    while items:
+        element = items.pop(0)
+        if isinstance(node, YMap) and isinstance(element, str) and element in node.entries:
+            key_pos = node.key_position(element)
+            child = node.get(element)
+            if (key and not items) or (items and items[0] == "[key]"):
+                return key_pos or position
+            node, position = child, child.position  # type: ignore[union-attr]
+        elif isinstance(node, YSeq) and isinstance(element, int) and 0 <= element < len(node.items):
+            node = node.items[element]
+            position = node.position
+    return position
+
+
+def _diagnostics(exc: ValidationError, root: YNode, file: str) -> list[Diagnostic]:
+    seen: set[tuple] = set()
+    result: list[Diagnostic] = []
+    for error in exc.errors():
+        loc = tuple(error["loc"])
+        kind = error["type"]
+        path = ".".join(str(p) for p in loc if p != "[key]")
+        if kind == "extra_forbidden":
+            pos = locate(root, loc, key=True)
+            name = str(loc[-1])
+            allowed = _allowed_keys(loc[:-1])
+            close = difflib.get_close_matches(name, sorted(allowed), n=1, cutoff=0.6)
+            hint = f"did you mean `{close[0]}`?" if close else (
+                "allowed here: " + ", ".join(f"`{k}`" for k in sorted(allowed)) if allowed else None)
+            diag = pos.diagnostic("E102", f"unknown key `{name}`", hint=hint)
+        elif kind == "missing":
+            pos = locate(root, loc[:-1], key=True)
+            where = ".".join(str(p) for p in loc[:-1]) or "the file"
+            diag = pos.diagnostic("E104", f"missing key `{loc[-1]}` in {where}")
+        elif loc and loc[0] == "ib2c" and len(loc) == 1:
+            pos = locate(root, loc)
+            diag = pos.diagnostic("E105", _message(error), hint="write `ib2c: 1`")
+        elif kind in _WRONG_TYPE:
+            pos = locate(root, loc)
+            diag = pos.diagnostic("E103", f"wrong type for `{path}`: {_message(error)}")
+        else:
+            pos = locate(root, loc)
+            subject = f"name `{loc[-2]}`" if loc and loc[-1] == "[key]" else f"`{path}`"
+            diag = pos.diagnostic("E106", f"invalid {subject}: {_message(error)}",
+                                  hint=_hint(kind))
+        if (diag.line, diag.column, diag.code) not in seen:
+            seen.add((diag.line, diag.column, diag.code))
+            result.append(diag)
+    return sorted(result, key=Diagnostic.sort_key)
+
+
+def _message(error: dict) -> str:
+    msg = str(error["msg"])
+    for prefix in ("Value error, ", "Assertion failed, "):
+        if msg.startswith(prefix):
+            msg = msg[len(prefix):]
+    if error["type"] == "string_pattern_mismatch":
+        return "must be an identifier (letters, digits, underscore; not starting with a digit)"
+    return msg[0].lower() + msg[1:] if msg else msg
+
+
+def _hint(kind: str) -> str | None:
+    if kind == "literal_error":
+        return None
+    return None
+
+
+def _allowed_keys(loc: tuple) -> set[str]:
+    """Keys the model at `loc` accepts (field names and aliases)."""
+    current: Any = NetworkSpec
+    for element in loc:
+        current = _step(current, element)
+        if current is None:
+            return set()
+    model = _model_of(current)
+    if model is None:
+        return set()
+    keys = set()
+    for name, info in model.model_fields.items():
+        keys.add(info.alias or name)
+    return keys
+
+
+def _unwrap(annotation: Any) -> Any:
+    while True:
+        origin = typing.get_origin(annotation)
+        if origin is typing.Annotated:
+            annotation = typing.get_args(annotation)[0]
+        elif origin in (typing.Union, types.UnionType):
+            options = [a for a in typing.get_args(annotation) if a is not type(None)]
+            annotation = options[0]
+        else:
+            return annotation
+
+
+def _model_of(annotation: Any) -> type[BaseModel] | None:
+    annotation = _unwrap(annotation)
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    return None
+
+
+def _step(annotation: Any, element: Any) -> Any:
+    annotation = _unwrap(annotation)
+    model = _model_of(annotation)
+    if model is not None:
+        for name, info in model.model_fields.items():
+            if element in (name, info.alias):
+                return info.annotation
+        return None
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin is dict and isinstance(element, str):
+        return args[1]
+    if origin in (list, tuple) and isinstance(element, int):
+        return args[0]
+    return None
+
+
+def _form_problems(spec: NetworkSpec, root: YMap) -> list[Diagnostic]:
+    """Keys that exist in the language but do not belong to the behaviour's form."""
+    problems: list[Diagnostic] = []
+    behaviours = root.get("behaviours")
+    if not isinstance(behaviours, YMap):
+        return problems
+    for name, behaviour in spec.behaviours.items():
+        node = behaviours.get(name)
+        if not isinstance(node, YMap):
+            continue
+        form = behaviour.form
+        allowed = COMMON_KEYS | FORM_KEYS[form]
+        forms_present = [f for f in ("skill", "group", "fusion") if f in node.entries]
+        if len(forms_present) > 1:
+            pos = node.key_position(forms_present[1]) or node.position
+            problems.append(pos.diagnostic(
+                "E106", f"behaviour `{name}` cannot be both a {forms_present[0]} and a "
+                        f"{forms_present[1]}"))
+            continue
+        for key in node.entries:
+            if key not in allowed:
+                pos = node.key_position(key) or node.position
+                problems.append(pos.diagnostic(
+                    "E102", f"key `{key}` does not belong in a {form} behaviour",
+                    hint=_form_hint(form, key)))
+        required = {"expression": ("outputs", "rating", "activity"),
+                    "fusion": ("fusion", "channels", "fuse")}.get(form, ())
+        for key in required:
+            if getattr(behaviour, key) is None:
+                pos = behaviours.key_position(name) or node.position
+                problems.append(pos.diagnostic(
+                    "E104", f"missing key `{key}` in {form} behaviour `{name}`",
+                    hint=_required_hint(form)))
+    return problems
+
+
+def _form_hint(form: str, key: str) -> str:
+    owners = [f for f, keys in FORM_KEYS.items() if key in keys]
+    if form == "fusion" and key in ("rating", "activity", "outputs"):
+        return "a fusion behaviour's outputs, activity and rating follow from its channels"
+    if owners:
+        return f"`{key}` belongs to {' or '.join(owners)} behaviours"
+    return "allowed here: " + ", ".join(f"`{k}`" for k in sorted(COMMON_KEYS | FORM_KEYS[form]))
+
+
+def _required_hint(form: str) -> str:
+    if form == "expression":
+        return "an expression behaviour has `outputs`, `rating` and `activity`"
+    return "a fusion behaviour has `fusion: MODE`, `channels: [...]` and `fuse: [...]`"
+
+
+__all__ = ["load", "validate", "locate", "BehaviourSpec", "Severity"]

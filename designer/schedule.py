@@ -1,0 +1,114 @@
+"""The evaluation schedule: data and meta dependencies, algebraic loops, topological generations.
+
+A node depends on every node whose value it reads through a reference without `delay: 1`.
+A cycle of such dependencies is an algebraic loop (`E301`), never broken silently; otherwise
+the schedule is networkx's topological generations, each in declaration order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+
+import networkx as nx
+
+from ib2c.designer.diagnostics import Diagnostic
+from ib2c.designer.ir import (
+    BehaviourBase,
+    ExpressionBehaviour,
+    FusionBehaviour,
+    GroupNode,
+    ModuleIR,
+    Node,
+    Ref,
+    SkillBehaviour,
+)
+
+
+def node_refs(node: Node) -> Iterator[Ref]:
+    """Every reference a node reads, delayed or not."""
+    if isinstance(node, BehaviourBase):
+        yield node.stimulation
+        yield from node.inhibition
+    if isinstance(node, ExpressionBehaviour):
+        yield from (local.ref for local in node.inputs)
+    elif isinstance(node, SkillBehaviour | ModuleIR):
+        yield from (ref for _, ref in node.inputs)
+    elif isinstance(node, FusionBehaviour):
+        for channel in node.channels:
+            yield channel.activity
+            yield channel.rating
+            yield from channel.values
+    elif isinstance(node, GroupNode):
+        yield from (ref for _, ref in node.outputs)
+
+
+def dependency_graph(nodes: Sequence[Node]) -> nx.DiGraph:
+    """Edges source → consumer for every non-delayed reference; edge attribute `refs`."""
+    graph = nx.DiGraph()
+    graph.add_nodes_from(n.name for n in nodes)
+    for node in nodes:
+        sources = [(ref.node, ref) for ref in node_refs(node) if ref.node and not ref.delay]
+        if isinstance(node, GroupNode):
+            sources.append((node.characteristic, None))
+        for source, ref in sources:
+            if source not in graph:
+                continue
+            if graph.has_edge(source, node.name):
+                if ref is not None:
+                    graph.edges[source, node.name]["refs"].append(ref)
+            else:
+                graph.add_edge(source, node.name, refs=[ref] if ref is not None else [])
+    return graph
+
+
+def algebraic_loops(nodes: Sequence[Node], graph: nx.DiGraph) -> list[Diagnostic]:
+    """One `E301` per strongly connected set of nodes that feed each other in the same cycle."""
+    order = {n.name: i for i, n in enumerate(nodes)}
+    diagnostics = []
+    components = [c for c in nx.strongly_connected_components(graph)
+                  if len(c) > 1 or graph.has_edge(next(iter(c)), next(iter(c)))]
+    for component in sorted(components, key=lambda c: min(order[n] for n in c)):
+        start = min(component, key=order.__getitem__)
+        cycle = _cycle_through(graph.subgraph(component), start)
+        edges = list(zip(cycle, cycle[1:], strict=False))
+        refs = [next((r for r in graph.edges[u, v]["refs"]), None) for u, v in edges]
+        first = next((r for r in refs if r is not None), None)
+        path = " → ".join(cycle)
+        reads = ", ".join(f"{v} reads {r.text}" for (u, v), r in zip(edges, refs, strict=True)
+                          if r is not None)
+        if first is None:
+            continue
+        # Report at the reference the earliest-declared consumer reads.
+        consumer_refs = sorted(((order[v], r) for (u, v), r in zip(edges, refs, strict=True)
+                                if r is not None), key=lambda t: t[0])
+        at = consumer_refs[0][1]
+        related = tuple((r.pos.file, r.pos.line, r.pos.column, f"{v} reads {r.text}")
+                        for (u, v), r in zip(edges, refs, strict=True) if r is not None)
+        diagnostics.append(at.pos.diagnostic(
+            "E301", f"algebraic loop: {path} ({reads})",
+            hint=f"break it with a delayed edge, e.g. `{{from: {at.text}, delay: 1}}`",
+            related=related))
+    return diagnostics
+
+
+def _cycle_through(graph: nx.DiGraph, start: str) -> list[str]:
+    """A simple cycle through `start` as a node list that ends where it begins."""
+    if graph.has_edge(start, start):
+        return [start, start]
+    # Shortest path from each successor back to start closes the shortest cycle through start.
+    best: list[str] | None = None
+    for successor in sorted(graph.successors(start)):
+        try:
+            path = nx.shortest_path(graph, successor, start)
+        except nx.NetworkXNoPath:
+            continue
+        if best is None or len(path) < len(best) - 1:
+            best = [start, *path]
+    return best if best is not None else [start, start]
+
+
+def generations(nodes: Sequence[Node], graph: nx.DiGraph) -> tuple[tuple[str, ...], ...]:
+    """Topological generations, each sorted by declaration order."""
+    order = {n.name: i for i, n in enumerate(nodes)}
+    return tuple(tuple(sorted(g, key=order.__getitem__))
+                 for g in nx.topological_generations(graph))

@@ -1,0 +1,157 @@
+"""What a network file declares, so references inside it can be resolved (one scope per file use).
+
+A scope knows the file's inputs (bound to the enclosing network's values when the file is used
+as a group), its params with their final values, its modules and behaviours with their output
+ports and derived activities, and the qualified-name prefix of the group use.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+
+from ib2c.designer.diagnostics import Diagnostic, SourcePosition
+from ib2c.designer.ir import RESERVED_PORTS, ParamIR, Ref, SignalKind
+from ib2c.designer.language import RefSpec
+
+
+@dataclass
+class Declared:
+    """A behaviour or module of the file: its kind, outputs with known units, derived names."""
+
+    name: str
+    kind: str  # "behaviour", "group", "sensing", "actuation"
+    outputs: dict[str, str | None]
+    derived: tuple[str, ...] = ()
+
+
+@dataclass
+class Scope:
+    """Names visible inside one use of a network file."""
+
+    file: str
+    prefix: str  # "" at the root, "safety." inside the group use `safety`
+    inputs: dict[str, Ref] = field(default_factory=dict)  # input name → what it reads
+    input_units: dict[str, str | None] = field(default_factory=dict)
+    params: dict[str, ParamIR] = field(default_factory=dict)
+    declared: dict[str, Declared] = field(default_factory=dict)
+    group_stimulation: Ref | None = None
+    group_inhibition: tuple[Ref, ...] = ()
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+    def qualified(self, name: str) -> str:
+        """The qualified node name of a behaviour or module declared here."""
+        return self.prefix + name
+
+    def error(self, pos: SourcePosition, code: str, message: str, hint: str | None = None) -> None:
+        """Record an error."""
+        self.diagnostics.append(pos.diagnostic(code, message, hint=hint))
+
+    def unit_of(self, ref: Ref) -> str | None:
+        """The unit of the referenced value when it is known."""
+        if ref.kind in (SignalKind.ACTIVITY, SignalKind.DERIVED, SignalKind.TARGET_RATING,
+                        SignalKind.ACTIVATION, SignalKind.ACTIVITY_INPUT):
+            return "1"
+        if ref.node is None or ref.kind is SignalKind.CONSTANT:
+            return self.input_units.get(ref.port)
+        local = ref.node[len(self.prefix):] if ref.node.startswith(self.prefix) else None
+        declared = self.declared.get(local) if local is not None else None
+        return declared.outputs.get(ref.port) if declared else None
+
+    def resolve(self, spec: RefSpec, pos: SourcePosition, *, allow_group: bool = False,
+                units: dict[str, str | None] | None = None) -> Ref | None:
+        """Resolve a written reference; record a diagnostic and return None when it fails."""
+        if spec.constant is not None:
+            return Ref(None, "", SignalKind.CONSTANT, pos, repr(spec.constant),
+                       constant=spec.constant)
+        text = spec.source or ""
+        ref = self._resolve_text(text, pos, allow_group)
+        if ref is None:
+            return None
+        if spec.delay:
+            ref = Ref(ref.node, ref.port, ref.kind, pos, text, 1, spec.init, ref.constant)
+        return ref
+
+    def _resolve_text(self, text: str, pos: SourcePosition, allow_group: bool) -> Ref | None:
+        parts = text.split(".")
+        head = parts[0]
+        if text == "group":
+            if not allow_group:
+                self.error(pos, "E212", "`group` names the group's stimulation and may only be "
+                           "used as `stimulation: group`")
+                return None
+            if self.group_stimulation is None:
+                self.error(pos, "E212", "`stimulation: group` outside a group")
+                return None
+            source = self.group_stimulation
+            return Ref(source.node, source.port, source.kind, pos, text, source.delay,
+                       source.init, source.constant)
+        if len(parts) == 1:
+            if head in self.inputs:
+                bound = self.inputs[head]
+                return Ref(bound.node, bound.port, bound.kind, pos, text, bound.delay,
+                           bound.init, bound.constant)
+            declared = self.declared.get(head)
+            if declared is not None and declared.kind in ("behaviour", "group"):
+                return Ref(self.qualified(head), "activity", SignalKind.ACTIVITY, pos, text)
+            if declared is not None:
+                self.error(pos, "E212", f"module `{head}` has no activity; it is a {declared.kind}"
+                           " module", hint=f"read one of its outputs, e.g. `{head}."
+                           f"{next(iter(declared.outputs), 'OUTPUT')}`")
+                return None
+            if head in self.params:
+                self.error(pos, "E212", f"`{head}` is a param; a reference names an input, a "
+                           "behaviour or a behaviour's port")
+                return None
+            known = list(self.inputs) + [n for n, d in self.declared.items()
+                                          if d.kind in ("behaviour", "group")]
+            self.error(pos, "E201", f"unknown input or behaviour `{head}`",
+                       hint=_suggest(head, known))
+            return None
+        declared = self.declared.get(head)
+        if declared is None:
+            known = [n for n in self.declared] + list(self.inputs)
+            self.error(pos, "E201", f"unknown behaviour or module `{head}`",
+                       hint=_suggest(head, known))
+            return None
+        node = self.qualified(head)
+        if declared.kind in ("sensing", "actuation"):
+            port = ".".join(parts[1:])
+            if port not in declared.outputs:
+                self.error(pos, "E203", f"module `{head}` has no output `{port}`",
+                           hint=_suggest(port, list(declared.outputs)))
+                return None
+            kind = SignalKind.SENSOR if declared.kind == "sensing" else SignalKind.ACTUATION
+            return Ref(node, port, kind, pos, text)
+        if parts[1] == "derived":
+            if len(parts) != 3 or parts[2] not in declared.derived:
+                name = parts[2] if len(parts) > 2 else ""
+                self.error(pos, "E211", f"behaviour `{head}` has no derived activity `{name}`",
+                           hint=_suggest(name, list(declared.derived)) or (
+                               None if declared.derived else f"`{head}` declares no `derived:`"))
+                return None
+            return Ref(node, f"derived.{parts[2]}", SignalKind.DERIVED, pos, text)
+        if len(parts) != 2:
+            self.error(pos, "E203", f"`{text}` names no port of `{head}`",
+                       hint="write B, B.OUTPUT, B.activity, B.target_rating or B.derived.NAME")
+            return None
+        port = parts[1]
+        meta = {"activity": SignalKind.ACTIVITY, "target_rating": SignalKind.TARGET_RATING,
+                "iota": SignalKind.ACTIVATION}
+        if port in meta:
+            return Ref(node, port, meta[port], pos, text)
+        if port in declared.outputs:
+            return Ref(node, port, SignalKind.CONTROL, pos, text)
+        self.error(pos, "E203", f"behaviour `{head}` has no output `{port}`",
+                   hint=_suggest(port, list(declared.outputs) + sorted(meta)))
+        return None
+
+
+def _suggest(name: str, known: list[str]) -> str | None:
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
+    return f"did you mean `{close[0]}`?" if close else None
+
+
+def reserved_output(name: str) -> bool:
+    """Tell whether an output name collides with a meta port name."""
+    return name in RESERVED_PORTS

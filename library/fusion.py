@@ -1,0 +1,178 @@
+"""Fusion of competing behaviours by their activities (spec §2.1, pinned to Finroc's numbers).
+
+Channels c = 0..p−1 in declared order with activity a_c, target rating r_c and output vector
+u_c of n values. Buffers are flat and preallocated: `values[c * n + j]` is u_c[j], and the
+result is written to `out`: `out[0]` the fused activity, `out[1]` the fused target rating,
+`out[2 + j]` the fused u[j]. ι, the fusion behaviour's own activation, scales only the
+activity. Nothing is allocated per call.
+
+>>> out = [0.0] * 3
+>>> fuse_maximum([0.2, 0.8, 0.8], [0.1, 0.5, 0.9], [10.0, 20.0, 30.0], 1, 1.0, out); out
+[0.8, 0.5, 20.0]
+>>> fuse_weighted_average([0.2, 0.8], [0.1, 0.5], [10.0, 20.0], 1, 1.0, out)
+>>> [round(v, 12) for v in out]
+[0.68, 0.42, 18.0]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, MutableSequence, Sequence
+
+FusionFunction = Callable[
+    [Sequence[float], Sequence[float], Sequence[float], int, float, MutableSequence[float]], None
+]
+
+
+def meta_value(value: float) -> float:
+    """A meta signal as the framework uses it: NaN or a value outside [0, 1] becomes 0.
+
+    >>> meta_value(0.5), meta_value(float("nan")), meta_value(1.5)
+    (0.5, 0.0, 0.0)
+    """
+    return value if 0.0 <= value <= 1.0 else 0.0
+
+
+def strongest(activities: Sequence[float]) -> int:
+    """The first index with the largest activity (ties → lowest index; all zero → 0).
+
+    >>> strongest([0.2, 0.8, 0.8]), strongest([0.0, 0.0])
+    (1, 0)
+    """
+    k = 0
+    best = activities[0]
+    for c in range(1, len(activities)):
+        if activities[c] > best:
+            k = c
+            best = activities[c]
+    return k
+
+
+def fuse_maximum(activities: Sequence[float], ratings: Sequence[float], values: Sequence[float],
+                 n: int, iota: float, out: MutableSequence[float]) -> None:
+    """Winner takes all: u = u_k, a = ι·a_k, r = r_k for the strongest channel k.
+
+    Args:
+        activities: channel activities a_c, each in [0, 1].
+        ratings: channel target ratings r_c.
+        values: channel outputs, channel-major (`values[c * n + j]`).
+        n: number of fused outputs.
+        iota: the fusion behaviour's activation ι.
+        out: receives activity, rating, then the n fused outputs.
+
+    >>> out = [0.0] * 3
+    >>> fuse_maximum([0.0, 0.0], [0.3, 0.7], [1.0, 2.0], 1, 1.0, out); out
+    [0.0, 0.3, 1.0]
+    """
+    k = strongest(activities)
+    out[0] = iota * activities[k]
+    out[1] = ratings[k]
+    base = k * n
+    for j in range(n):
+        out[2 + j] = values[base + j]
+
+
+def fuse_weighted_average(activities: Sequence[float], ratings: Sequence[float],
+                          values: Sequence[float], n: int, iota: float,
+                          out: MutableSequence[float]) -> None:
+    """u = Σa_c·u_c / Σa_c, a = ι·Σa_c² / Σa_c, r = Σa_c·r_c / Σa_c; equal weights if all a_c = 0.
+
+    Args:
+        activities: channel activities a_c, each in [0, 1].
+        ratings: channel target ratings r_c.
+        values: channel outputs, channel-major (`values[c * n + j]`).
+        n: number of fused outputs.
+        iota: the fusion behaviour's activation ι.
+        out: receives activity, rating, then the n fused outputs.
+
+    >>> out = [0.0] * 3
+    >>> fuse_weighted_average([0.0, 0.0], [0.2, 0.6], [1.0, 2.0], 1, 1.0, out); out
+    [0.0, 0.4, 1.5]
+    """
+    p = len(activities)
+    total = 0.0
+    squares = 0.0
+    for c in range(p):
+        a = activities[c]
+        total += a
+        squares += a * a
+    if total == 0.0:
+        rating = 0.0
+        for c in range(p):
+            rating += ratings[c]
+        out[0] = iota * 0.0
+        out[1] = rating / p
+        for j in range(n):
+            u = 0.0
+            for c in range(p):
+                u += values[c * n + j]
+            out[2 + j] = u / p
+        return
+    rating = 0.0
+    for c in range(p):
+        rating += activities[c] * ratings[c]
+    out[0] = iota * (squares / total)
+    out[1] = rating / total
+    for j in range(n):
+        u = 0.0
+        for c in range(p):
+            u += activities[c] * values[c * n + j]
+        out[2 + j] = u / total
+
+
+def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
+                      values: Sequence[float], n: int, iota: float,
+                      out: MutableSequence[float]) -> None:
+    """u = Σa_c·u_c / max a_c (not clipped), a = ι·min(1, Σa_c² / max a_c), r = Σa_c·r_c / Σa_c.
+
+    When every a_c is 0: u = 0, r = the plain mean of r_c, a = 0.
+
+    Args:
+        activities: channel activities a_c, each in [0, 1].
+        ratings: channel target ratings r_c.
+        values: channel outputs, channel-major (`values[c * n + j]`).
+        n: number of fused outputs.
+        iota: the fusion behaviour's activation ι.
+        out: receives activity, rating, then the n fused outputs.
+
+    >>> out = [0.0] * 3
+    >>> fuse_weighted_sum([0.5, 0.5], [0.2, 0.6], [1.0, 2.0], 1, 1.0, out); out
+    [1.0, 0.4, 3.0]
+    """
+    p = len(activities)
+    total = 0.0
+    squares = 0.0
+    largest = 0.0
+    for c in range(p):
+        a = activities[c]
+        total += a
+        squares += a * a
+        if a > largest:
+            largest = a
+    if largest == 0.0:
+        rating = 0.0
+        for c in range(p):
+            rating += ratings[c]
+        out[0] = iota * 0.0
+        out[1] = rating / p
+        for j in range(n):
+            out[2 + j] = 0.0
+        return
+    rating = 0.0
+    for c in range(p):
+        rating += activities[c] * ratings[c]
+    ratio = squares / largest
+    out[0] = iota * (ratio if ratio < 1.0 else 1.0)
+    out[1] = rating / total
+    for j in range(n):
+        u = 0.0
+        for c in range(p):
+            u += activities[c] * values[c * n + j]
+        out[2 + j] = u / largest
+
+
+FUSION_MODES: dict[str, FusionFunction] = {
+    "maximum": fuse_maximum,
+    "weighted_average": fuse_weighted_average,
+    "weighted_sum": fuse_weighted_sum,
+}
+"""The built-in fusion modes by their YAML names."""

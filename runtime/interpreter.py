@@ -1,0 +1,140 @@
+"""The reference interpreter: runs a `NetworkIR` cycle by cycle with the semantics of spec §2.
+
+It is the semantic oracle for generated code. Each cycle: write the network inputs (activity
+inputs guarded to [0, 1]), run every node once in schedule order, refresh the delayed values,
+read the outputs.
+
+>>> from ib2c.designer.resolve import build
+>>> net = Interpreter(build("tests/fixtures/turn_and_stop.yaml").ir)
+>>> out = net.step({"bearing": 0.4, "distance": 4.0, "go": 1.0})
+>>> out["v"], out["rot"]
+(0.4, 0.5)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+from ib2c.designer.ir import NetworkIR
+from ib2c.runtime.monitors import Monitor
+from ib2c.runtime.nodes import ModuleNode, executable
+from ib2c.runtime.slots import Slots
+
+
+class Interpreter:
+    """Executes a network; `step` maps input values to output values.
+
+    Args:
+        ir: the resolved network.
+        monitor: receives principle and range violations; None switches the checks off
+            (meta values are still guarded).
+    """
+
+    def __init__(self, ir: NetworkIR, monitor: Monitor | None = None) -> None:
+        self.ir = ir
+        self.monitor = monitor
+        slots = Slots()
+        slots.slot("dt", ir.dt)
+        for param in ir.params:
+            slots.slot(f"param:{param.key}", param.value)
+        self.input_names = tuple(i.name for i in ir.inputs)
+        self.input_slots = tuple(slots.slot(name) for name in self.input_names)
+        self.activity_inputs = tuple(k for k, i in enumerate(ir.inputs) if i.kind == "activity")
+        self.steps = [executable(ir.node(name), slots, monitor) for name in ir.order]
+        self.output_names = tuple(o.name for o in ir.outputs)
+        self.output_slots = tuple(slots.of(o.ref) for o in ir.outputs)
+        self.columns = ir.trace_columns()[1:]
+        self.column_slots = tuple(
+            self.output_slots[self.output_names.index(c)] if c in self.output_names
+            else slots.slot(c) for c in self.columns)
+        self.slots = slots
+        self.values: list[float] = []
+        self.cycle = 0
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the state before the first cycle (params keep their current values)."""
+        params = {k: self.values[i] for k, i in self.slots.index.items()
+                  if k.startswith("param:")} if self.values else {}
+        self.values = list(self.slots.initial)
+        for key, value in params.items():
+            self.values[self.slots.index[key]] = value
+        for target in self._skills():
+            target.reset()
+        if self.monitor is not None:
+            self.monitor.reset()
+        self.cycle = 0
+
+    @property
+    def params(self) -> dict[str, float]:
+        """Current values of every param by qualified key (live-tunable with `set_param`)."""
+        return {p.key: self.values[self.slots.index[f"param:{p.key}"]] for p in self.ir.params}
+
+    def set_param(self, key: str, value: float) -> None:
+        """Change a param between cycles; KeyError if there is none called `key`."""
+        param = self.ir.param(key)
+        self.values[self.slots.index[f"param:{key}"]] = float(value)
+        for step in self.steps:
+            target = _skill_of(step)
+            if target is not None and key == f"{step.name}.{param.name}":
+                target.params[param.name] = float(value)
+
+    def _skills(self) -> list:
+        return [t for t in (_skill_of(step) for step in self.steps) if t is not None]
+
+    def step_values(self, inputs: Sequence[float]) -> None:
+        """Run one cycle with inputs in `input_names` order (the fast path)."""
+        values = self.values
+        cycle = self.cycle
+        for slot, value in zip(self.input_slots, inputs, strict=True):
+            values[slot] = value
+        for k in self.activity_inputs:
+            slot = self.input_slots[k]
+            v = values[slot]
+            if not 0.0 <= v <= 1.0:
+                if self.monitor is not None:
+                    self.monitor.meta(cycle, self.input_names[k], "activity input", v)
+                values[slot] = 0.0
+        for step in self.steps:
+            step.run(values, cycle)
+        for source, delayed in self.slots.delays:
+            values[delayed] = values[source]
+        self.cycle = cycle + 1
+
+    def step(self, inputs: Mapping[str, float]) -> dict[str, float]:
+        """Run one cycle; KeyError names a missing input."""
+        self.step_values([float(inputs[name]) for name in self.input_names])
+        return self.outputs
+
+    @property
+    def outputs(self) -> dict[str, float]:
+        """The network outputs of the last cycle."""
+        return {n: self.values[s] for n, s in zip(self.output_names, self.output_slots,
+                                                  strict=True)}
+
+    def signal(self, key: str) -> float:
+        """Any signal of the last cycle by key, e.g. `stop.activity`."""
+        return self.values[self.slots.index[key]]
+
+    @property
+    def signals(self) -> dict[str, dict[str, float]]:
+        """ι, a, r and derived activities of every behaviour after the last cycle."""
+        result: dict[str, dict[str, float]] = {}
+        for b in self.ir.behaviours:
+            entry = {m: self.signal(f"{b.name}.{m}") for m in ("iota", "activity",
+                                                                "target_rating")}
+            for d in b.derived_names:
+                entry[f"derived.{d}"] = self.signal(f"{b.name}.derived.{d}")
+            result[b.name] = entry
+        return result
+
+    def row(self) -> list[float]:
+        """The last cycle's trace row (spec §5.1) without the cycle column."""
+        values = self.values
+        return [values[s] for s in self.column_slots]
+
+
+def _skill_of(step):
+    if isinstance(step, ModuleNode):
+        return step.module
+    return getattr(step, "skill", None)

@@ -1,0 +1,240 @@
+"""Executable forms of the IR's nodes: each reads and writes slots of the value list.
+
+One class per node kind; the interpreter calls `run(values, cycle)` in schedule order. The
+formulas and their order are those of spec §2 and are shared with generated code through
+`ib2c.library.mathfn` and `ib2c.library.fusion`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from ib2c.designer.ir import (
+    BehaviourBase,
+    ExpressionBehaviour,
+    FusionBehaviour,
+    GroupNode,
+    ModuleIR,
+    SkillBehaviour,
+)
+from ib2c.library import registry
+from ib2c.library.fusion import FUSION_MODES, meta_value
+from ib2c.runtime.expression import compile_expression
+from ib2c.runtime.monitors import Monitor
+from ib2c.runtime.slots import Slots
+
+Evaluator = Callable[[list[float]], float]
+
+
+class _Meta:
+    """Activation and meta-signal bookkeeping every behaviour shares."""
+
+    def __init__(self, node: BehaviourBase, slots: Slots, monitor: Monitor | None) -> None:
+        self.name = node.name
+        self.monitor = monitor
+        self.stimulation = slots.of(node.stimulation)
+        self.inhibition = tuple(slots.of(r) for r in node.inhibition)
+        self.iota = slots.slot(f"{node.name}.iota")
+        self.activity_slot = slots.slot(f"{node.name}.activity")
+        self.rating_slot = slots.slot(f"{node.name}.target_rating")
+
+    def activation(self, values: list[float]) -> float:
+        inhibition = 0.0
+        for slot in self.inhibition:
+            v = values[slot]
+            if v > inhibition:
+                inhibition = v
+        iota = values[self.stimulation] * (1.0 - inhibition)
+        values[self.iota] = iota
+        return iota
+
+    def sanitise(self, cycle: int, name: str, value: float) -> float:
+        if self.monitor is None:
+            return meta_value(value)
+        return self.monitor.meta(cycle, self.name, name, value)
+
+    def finish(self, values: list[float], cycle: int, iota: float, rating: float,
+               activity: float) -> None:
+        values[self.rating_slot] = rating
+        values[self.activity_slot] = activity
+        if self.monitor is not None:
+            self.monitor.activity(cycle, self.name, iota, activity, rating)
+
+
+class ExpressionNode(_Meta):
+    """An expression behaviour."""
+
+    def __init__(self, node: ExpressionBehaviour, slots: Slots, monitor: Monitor | None) -> None:
+        super().__init__(node, slots, monitor)
+        symbol_slot: dict = {}
+        for local in node.inputs:
+            symbol_slot[local.symbol] = slots.of(local.ref)
+        for name, symbol in node.symbols:
+            symbol_slot[symbol] = {"iota": self.iota, "rating": self.rating_slot,
+                                   "activity": self.activity_slot, "dt": slots.slot("dt")}[name]
+        for state in node.state:
+            symbol_slot[state.symbol] = slots.slot(f"state:{state.symbol.key}", state.init)
+
+        def slot_of(symbol) -> int:
+            if symbol in symbol_slot:
+                return symbol_slot[symbol]
+            if symbol.kind == "param":
+                return slots.slot(f"param:{symbol.key}")
+            raise KeyError(symbol)
+
+        self.outputs = tuple((f"{node.name}.{name}", slots.slot(f"{node.name}.{name}"),
+                              compile_expression(f.expr, slot_of)) for name, f in node.outputs)
+        self.rating = compile_expression(node.rating.expr, slot_of)
+        self.activity = compile_expression(node.activity.expr, slot_of)
+        self.derived = tuple((name, slots.slot(f"{node.name}.derived.{name}"),
+                              compile_expression(f.expr, slot_of)) for name, f in node.derived)
+        self.state = tuple((symbol_slot[s.symbol], compile_expression(s.next.expr, slot_of))
+                           for s in node.state)
+        self.next_state = [0.0] * len(self.state)
+
+    def run(self, values: list[float], cycle: int) -> None:
+        iota = self.activation(values)
+        for name, slot, evaluate in self.outputs:
+            value = evaluate(values)
+            values[slot] = value
+            if self.monitor is not None:
+                self.monitor.finite(cycle, self.name, name, value)
+        rating = self.sanitise(cycle, "target rating", self.rating(values))
+        values[self.rating_slot] = rating
+        activity = self.sanitise(cycle, "activity", self.activity(values))
+        self.finish(values, cycle, iota, rating, activity)
+        for name, slot, evaluate in self.derived:
+            value = self.sanitise(cycle, f"derived activity {name}", evaluate(values))
+            values[slot] = value
+            if self.monitor is not None:
+                self.monitor.derived(cycle, self.name, name, value, activity)
+        for k, (_, evaluate) in enumerate(self.state):
+            self.next_state[k] = evaluate(values)
+        for k, (slot, _) in enumerate(self.state):
+            values[slot] = self.next_state[k]
+
+
+class SkillNode(_Meta):
+    """A behaviour skill from the library."""
+
+    def __init__(self, node: SkillBehaviour, slots: Slots, monitor: Monitor | None) -> None:
+        super().__init__(node, slots, monitor)
+        cls = registry.lookup(node.skill)
+        assert cls is not None, node.skill
+        self.skill = cls({p.name: p.value for p in node.params})
+        self.input_slots = tuple(slots.of(r) for _, r in node.inputs)
+        self.inputs = [0.0] * len(self.input_slots)
+        self.output_slots = tuple(slots.slot(f"{node.name}.{o}") for o in node.outputs)
+        self.output_names = node.outputs
+        self.outputs = [0.0] * len(node.outputs)
+        self.derived_slots = tuple(slots.slot(f"{node.name}.derived.{d}") for d in node.derived)
+        self.derived_names = node.derived
+        self.derived = [0.0] * len(node.derived)
+        self.dt = slots.slot("dt")
+
+    def run(self, values: list[float], cycle: int) -> None:
+        iota = self.activation(values)
+        inputs = self.inputs
+        for k, slot in enumerate(self.input_slots):
+            inputs[k] = values[slot]
+        dt = values[self.dt]
+        self.skill.transfer(inputs, iota, dt, self.outputs)
+        for k, slot in enumerate(self.output_slots):
+            values[slot] = self.outputs[k]
+            if self.monitor is not None:
+                self.monitor.finite(cycle, self.name, self.output_names[k], self.outputs[k])
+        rating = self.sanitise(cycle, "target rating", self.skill.target_rating(inputs))
+        values[self.rating_slot] = rating
+        activity = self.sanitise(cycle, "activity", self.skill.activity(inputs, iota, rating))
+        self.finish(values, cycle, iota, rating, activity)
+        if self.derived_slots:
+            self.skill.derived(inputs, iota, rating, activity, self.derived)
+            for k, slot in enumerate(self.derived_slots):
+                value = self.sanitise(cycle, f"derived activity {self.derived_names[k]}",
+                                      self.derived[k])
+                values[slot] = value
+                if self.monitor is not None:
+                    self.monitor.derived(cycle, self.name, self.derived_names[k], value, activity)
+        self.skill.commit(inputs, iota, dt)
+
+
+class FusionNode(_Meta):
+    """A fusion behaviour."""
+
+    def __init__(self, node: FusionBehaviour, slots: Slots, monitor: Monitor | None) -> None:
+        super().__init__(node, slots, monitor)
+        self.fuse = FUSION_MODES[node.mode]
+        self.n = len(node.fuse)
+        self.activity_slots = tuple(slots.of(c.activity) for c in node.channels)
+        self.rating_slots = tuple(slots.of(c.rating) for c in node.channels)
+        self.value_slots = tuple(slots.of(v) for c in node.channels for v in c.values)
+        self.output_slots = tuple(slots.slot(f"{node.name}.{f}") for f in node.fuse)
+        self.activities = [0.0] * len(node.channels)
+        self.ratings = [0.0] * len(node.channels)
+        self.values = [0.0] * len(self.value_slots)
+        self.out = [0.0] * (2 + self.n)
+
+    def run(self, values: list[float], cycle: int) -> None:
+        iota = self.activation(values)
+        for k, slot in enumerate(self.activity_slots):
+            self.activities[k] = values[slot]
+        for k, slot in enumerate(self.rating_slots):
+            self.ratings[k] = values[slot]
+        for k, slot in enumerate(self.value_slots):
+            self.values[k] = values[slot]
+        out = self.out
+        self.fuse(self.activities, self.ratings, self.values, self.n, iota, out)
+        for j, slot in enumerate(self.output_slots):
+            values[slot] = out[2 + j]
+        rating = self.sanitise(cycle, "target rating", out[1])
+        activity = self.sanitise(cycle, "activity", out[0])
+        self.finish(values, cycle, iota, rating, activity)
+
+
+class GroupActivation(_Meta):
+    """A group node: its activation, and the characteristic member's activity and rating."""
+
+    def __init__(self, node: GroupNode, slots: Slots, monitor: Monitor | None) -> None:
+        super().__init__(node, slots, monitor)
+        self.member_activity = slots.slot(f"{node.characteristic}.activity")
+        self.member_rating = slots.slot(f"{node.characteristic}.target_rating")
+        self.copies = tuple((slots.of(ref), slots.slot(f"{node.name}.{name}"))
+                            for name, ref in node.outputs)
+
+    def run(self, values: list[float], cycle: int) -> None:
+        iota = self.activation(values)
+        for source, target in self.copies:
+            values[target] = values[source]
+        self.finish(values, cycle, iota, values[self.member_rating], values[self.member_activity])
+
+
+class ModuleNode:
+    """A sensing or actuation module, run every `every` cycles; outputs hold in between."""
+
+    def __init__(self, node: ModuleIR, slots: Slots, monitor: Monitor | None) -> None:
+        cls = registry.lookup(node.skill)
+        assert cls is not None, node.skill
+        self.name = node.name
+        self.module = cls({p.name: p.value for p in node.params})
+        self.every = node.every
+        self.input_slots = tuple(slots.of(r) for _, r in node.inputs)
+        self.inputs = [0.0] * len(self.input_slots)
+        self.output_slots = tuple(slots.slot(f"{node.name}.{o}") for o in node.outputs)
+        self.outputs = [0.0] * len(self.output_slots)
+        self.dt = slots.slot("dt")
+
+    def run(self, values: list[float], cycle: int) -> None:
+        if cycle % self.every:
+            return
+        for k, slot in enumerate(self.input_slots):
+            self.inputs[k] = values[slot]
+        self.module.step(self.inputs, values[self.dt] * self.every, self.outputs)
+        for k, slot in enumerate(self.output_slots):
+            values[slot] = self.outputs[k]
+
+
+def executable(node, slots: Slots, monitor: Monitor | None):
+    """The executable form of an IR node."""
+    kinds = {ExpressionBehaviour: ExpressionNode, SkillBehaviour: SkillNode,
+             FusionBehaviour: FusionNode, GroupNode: GroupActivation, ModuleIR: ModuleNode}
+    return kinds[type(node)](node, slots, monitor)
