@@ -151,7 +151,7 @@ def tokenize(text: str) -> list[Token]:
 
 def _lex_symbol(text: str, position: int) -> Token:
     pair = text[position:position + 2]
-    if pair in _FOREIGN:
+    if len(pair) == 2 and pair in _FOREIGN:
         message, hint = _FOREIGN[pair]
         return _error(message, position, position + 2, hint)
     for operator in _OPERATORS:

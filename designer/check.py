@@ -1,0 +1,46 @@
+"""The whole design-time pipeline: load, resolve, run the checks.
+
+>>> result = check_network("tests/fixtures/stimulation_bad_rating.yaml")
+>>> [(d.code, d.line) for d in result.diagnostics]
+[('P501', 19)]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from ib2c.designer.checks import CheckContext, run_checks
+from ib2c.designer.diagnostics import Diagnostic
+from ib2c.designer.ir import NetworkIR
+from ib2c.designer.resolve import build
+from ib2c.designer.yaml_source import YamlDocument
+
+
+@dataclass
+class CheckResult:
+    """The IR (when it could be built), every diagnostic, and the documents read."""
+
+    ir: NetworkIR | None
+    diagnostics: list[Diagnostic]
+    documents: dict[str, YamlDocument]
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        """The diagnostics of severity error."""
+        return [d for d in self.diagnostics if d.is_error]
+
+    @property
+    def sources(self) -> dict[str, list[str]]:
+        """Source lines by file, for printing."""
+        return {name: doc.lines() for name, doc in self.documents.items()}
+
+
+def check_network(path: Path | str, shown: str | None = None, **options) -> CheckResult:
+    """Build the network at `path` and, when it resolves, run every design rule on it."""
+    built = build(path, shown)
+    diagnostics = list(built.diagnostics)
+    if built.ir is not None:
+        diagnostics += run_checks(CheckContext(built.ir, options))
+    diagnostics.sort(key=Diagnostic.sort_key)
+    return CheckResult(built.ir, diagnostics, built.documents)

@@ -1,0 +1,70 @@
+"""Diagnostics printed for people (like a compiler) and for machines (JSON, spec §4).
+
+>>> from ib2c.designer.diagnostics import Diagnostic, Severity
+>>> d = Diagnostic("E102", Severity.ERROR, "n.yaml", 2, 3, "unknown key `rate`",
+...                "did you mean `rating`?", 4)
+>>> print(human([d], {"n.yaml": ["ib2c: 1", "  rate: 0"]}))
+n.yaml:2:3: error[E102]: unknown key `rate`
+    2 |   rate: 0
+      |   ^^^^
+      = hint: did you mean `rating`?
+<BLANKLINE>
+1 error
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+
+from ib2c.designer.diagnostics import Diagnostic, Severity
+
+
+def human(diagnostics: Sequence[Diagnostic], sources: Mapping[str, Sequence[str]],
+          color: bool = False) -> str:
+    """Compiler-style text: location, severity and code, message, source line, caret, hint."""
+    paint = _painter(color)
+    blocks = []
+    for d in diagnostics:
+        head = f"{paint('bold', d.location)}: {paint(d.severity.value, d.severity.value)}" \
+               f"[{d.code}]: {d.message}"
+        lines = [head]
+        source = sources.get(d.file)
+        if source is not None and 1 <= d.line <= len(source):
+            text = source[d.line - 1].rstrip("\n")
+            gutter = f"{d.line:>5}"
+            width = max(1, min(d.length, max(1, len(text) - d.column + 1)))
+            lines.append(f"{gutter} | {text}")
+            lines.append(f"{' ' * len(gutter)} | {' ' * (d.column - 1)}"
+                         f"{paint(d.severity.value, '^' * width)}")
+        if d.counterexample is not None:
+            lines.append(f"      = counterexample: {d.counterexample.describe()}")
+        if d.hint:
+            lines.append(f"      = hint: {d.hint}")
+        for file, line, column, text in d.related:
+            lines.append(f"      = note: {file}:{line}:{column}: {text}")
+        blocks.append("\n".join(lines))
+    blocks.append(summary(diagnostics))
+    return "\n\n".join(blocks)
+
+
+def summary(diagnostics: Sequence[Diagnostic]) -> str:
+    """`2 errors, 1 warning`, or `clean`."""
+    counts = {s: sum(1 for d in diagnostics if d.severity is s) for s in Severity}
+    parts = [f"{n} {s.value}{'s' if n != 1 else ''}" for s, n in counts.items() if n]
+    return ", ".join(parts) if parts else "clean"
+
+
+def as_json(diagnostics: Sequence[Diagnostic]) -> str:
+    """`{"diagnostics": [...]}` with the keys of spec §4."""
+    return json.dumps({"diagnostics": [d.to_json() for d in diagnostics]}, indent=2)
+
+
+_COLORS = {"error": "31;1", "warning": "33;1", "note": "36;1", "bold": "1"}
+
+
+def _painter(color: bool):
+    def paint(style: str, text: str) -> str:
+        return f"\x1b[{_COLORS[style]}m{text}\x1b[0m" if color else text
+
+    return paint

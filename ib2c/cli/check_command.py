@@ -1,0 +1,53 @@
+"""Validate and analyse networks: schema, references, structure, principles, design warnings.
+
+Exit code 0 when there is no error (warnings may be printed), 1 when there are errors, 2 for a
+usage or I/O problem (a file that cannot be read).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
+from ib2c.designer.check import check_network
+from ib2c.designer.report import human
+
+FORMATS = ("text", "json", "sarif")
+
+
+def configure(parser) -> None:
+    """Arguments of `ib2c check`."""
+    parser.add_argument("networks", metavar="NET.yaml", nargs="+", help="network files")
+    parser.add_argument("--format", choices=FORMATS, default="text", help="output format")
+    parser.add_argument("--no-warnings", action="store_true", help="print errors only")
+
+
+def run(args) -> int:
+    """Check each file; print diagnostics; return the exit code."""
+    code = EXIT_OK
+    everything = []
+    results = []
+    for path in args.networks:
+        if not Path(path).is_file():
+            print(f"ib2c: {path}: no such file", file=sys.stderr)
+            code = max(code, EXIT_USAGE)
+            continue
+        result = check_network(path)
+        diagnostics = [d for d in result.diagnostics if d.is_error or not args.no_warnings]
+        everything.extend(diagnostics)
+        results.append((result, diagnostics))
+        if result.errors:
+            code = max(code, EXIT_ERRORS)
+    if args.format == "json":
+        print(json.dumps({"diagnostics": [d.to_json() for d in everything]}, indent=2))
+    elif args.format == "sarif":
+        from ib2c.designer.sarif import sarif
+
+        print(json.dumps(sarif(everything), indent=2))
+    else:
+        for (result, diagnostics), path in zip(results, args.networks, strict=False):
+            text = human(diagnostics, result.sources, color=sys.stdout.isatty())
+            print(text if diagnostics else f"{path}: {text}")
+    return code

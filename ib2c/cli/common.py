@@ -1,0 +1,40 @@
+"""What several subcommands share: loading a network and printing its diagnostics."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ib2c.designer.check import CheckResult, check_network
+from ib2c.designer.report import as_json, human
+
+EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
+
+
+def add_network_argument(parser) -> None:
+    """The positional NET.yaml argument."""
+    parser.add_argument("network", metavar="NET.yaml", help="the network file")
+
+
+def load_checked(path: str, *, quiet_warnings: bool = True) -> tuple[CheckResult | None, int]:
+    """Check the network; print errors to stderr; return the result and an exit code.
+
+    The result is None (with exit code 1 or 2) when the network has errors.
+    """
+    if not Path(path).exists():
+        print(f"ib2c: {path}: no such file", file=sys.stderr)
+        return None, EXIT_USAGE
+    result = check_network(path)
+    shown = result.diagnostics if not quiet_warnings else result.errors
+    if result.errors or result.ir is None:
+        print(human(shown, result.sources, color=sys.stderr.isatty()), file=sys.stderr)
+        return None, EXIT_ERRORS
+    return result, EXIT_OK
+
+
+def print_diagnostics(result: CheckResult, fmt: str) -> None:
+    """Print in the chosen format to stdout."""
+    if fmt == "json":
+        print(as_json(result.diagnostics))
+    else:
+        print(human(result.diagnostics, result.sources, color=sys.stdout.isatty()))
