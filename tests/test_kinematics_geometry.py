@@ -221,3 +221,17 @@ def test_differential_modules_are_registered_and_compute_eq_2_24() -> None:
     assert signature.input_names == ("v", "omega")
     assert signature.output_names == ("left", "right")
     assert set(signature.param_defaults()) == {"track_width", "wheel_radius"}
+
+
+def test_kinematics_docstring_examples() -> None:
+    import doctest
+    import importlib
+    import pkgutil
+
+    import ib2c.library.kinematics as package
+
+    for info in pkgutil.iter_modules(package.__path__):
+        module = importlib.import_module(f"{package.__name__}.{info.name}")
+        result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
+        assert result.failed == 0, info.name
+        assert result.attempted > 0, info.name
