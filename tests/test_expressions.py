@@ -358,3 +358,22 @@ def test_runtime_expression_doctests() -> None:
 
     result = doctest.testmod(expression)
     assert result.failed == 0 and result.attempted > 0
+
+
+def test_nodes_reject_unknown_operators_and_symbol_kinds() -> None:
+    with pytest.raises(ValueError):
+        Binary("%", x, y)
+    with pytest.raises(ValueError):
+        Unary("!", x)
+    with pytest.raises(ValueError):
+        Compare("=", x, y)
+    with pytest.raises(ValueError):
+        Logic("&&", x, y)
+    with pytest.raises(ValueError):
+        Symbol("variable", "x")
+
+
+def test_trees_hash_and_compare_without_offsets() -> None:
+    first, second = parse("x+1"), parse("  x   +   1")
+    assert first == second and hash(first) == hash(second)
+    assert first.end != second.end

@@ -19,6 +19,10 @@ class Type(enum.Enum):
     BOOL = "bool"
 
 
+UNARY_OPERATORS = ("-", "+", "not")
+ARITHMETIC_OPERATORS = ("+", "-", "*", "/", "**")
+COMPARISON_OPERATORS = ("<", "<=", ">", ">=", "==", "!=")
+LOGIC_OPERATORS = ("and", "or")
 SYMBOL_KINDS = frozenset({"input", "param", "state", "iota", "rating", "activity", "dt"})
 
 
@@ -82,6 +86,10 @@ class Unary(Node):
     op: str
     operand: Expr
 
+    def __post_init__(self) -> None:
+        if self.op not in UNARY_OPERATORS:
+            raise ValueError(f"unknown unary operator {self.op!r}")
+
 
 @dataclass(frozen=True)
 class Binary(Node):
@@ -90,6 +98,10 @@ class Binary(Node):
     op: str
     left: Expr
     right: Expr
+
+    def __post_init__(self) -> None:
+        if self.op not in ARITHMETIC_OPERATORS:
+            raise ValueError(f"unknown arithmetic operator {self.op!r}")
 
 
 @dataclass(frozen=True)
@@ -100,6 +112,10 @@ class Compare(Node):
     left: Expr
     right: Expr
 
+    def __post_init__(self) -> None:
+        if self.op not in COMPARISON_OPERATORS:
+            raise ValueError(f"unknown comparison operator {self.op!r}")
+
 
 @dataclass(frozen=True)
 class Logic(Node):
@@ -108,6 +124,10 @@ class Logic(Node):
     op: str
     left: Expr
     right: Expr
+
+    def __post_init__(self) -> None:
+        if self.op not in LOGIC_OPERATORS:
+            raise ValueError(f"unknown logic operator {self.op!r}")
 
 
 @dataclass(frozen=True)
@@ -119,12 +139,6 @@ class Call(Node):
 
 
 Expr = Union[Number, Name, Unary, Binary, Compare, Logic, Call]  # noqa: UP007
-
-UNARY_OPERATORS = ("-", "+", "not")
-ARITHMETIC_OPERATORS = ("+", "-", "*", "/", "**")
-COMPARISON_OPERATORS = ("<", "<=", ">", ">=", "==", "!=")
-LOGIC_OPERATORS = ("and", "or")
-
 
 def children(expr: Expr) -> tuple[Expr, ...]:
     """The direct sub-expressions of a node, left to right.

@@ -151,14 +151,15 @@ def to_python(expr: Expr, name_of: Callable[[Symbol], str], module: str = "_m") 
             args = [render(arg) for arg in node.args]
             if node.func == "select":
                 return f"({args[1]} if {args[0]} else {args[2]})"
-            function = f"{module}.{FUNCTIONS[node.func].python_name}"
-            text = f"{function}({args[0]}" + (f", {args[1]})" if len(args) > 1 else ")")
-            if len(args) > 2 and FUNCTIONS[node.func].variadic:
+            spec = FUNCTIONS[node.func]
+            function = f"{module}.{spec.python_name}"
+            if spec.variadic:
+                # min and max fold left: min(a, b, c) is minimum(minimum(a, b), c).
+                text = f"{function}({args[0]}, {args[1]})"
                 for arg in args[2:]:
                     text = f"{function}({text}, {arg})"
-            elif len(args) > 2:
-                text = f"{function}({', '.join(args)})"
-            return text
+                return text
+            return f"{function}({', '.join(args)})"
         raise TypeError(f"not an expression node: {node!r}")
 
     return render(expr)
