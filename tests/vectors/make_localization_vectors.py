@@ -197,6 +197,15 @@ def gps_case() -> dict:
                           "gdop": 12.595, "pdop": 10.125}}
 
 
+def twin_laser_case() -> dict:
+    """Beams ±a/2 about the rotation axis: sin(π·T_Zw/T) = a/(2d) at distance d."""
+    a, period, d = 0.1, 0.2, 5.0
+    twin = period / math.pi * math.asin(a / (2 * d))
+    printed = a / (2 * math.sin(twin / period) * math.pi)  # 4.61 as printed
+    return {"separation": a, "period": period, "distance": d, "twin_interval": twin,
+            "printed_distance": printed}
+
+
 def localization() -> dict:
     return {
         "corridor": corridor(1.0),
@@ -212,9 +221,7 @@ def localization() -> dict:
         "circumcircle": {"landmarks": [[0.0, 5.0], [5.0, 5.0], [5.0, 0.0]],
                          "position": [-0.981821, 1.886061]},
         "two_ranges": two_range_cases(),
-        "twin_laser": {"separation": 0.1, "period": 0.2, "distance": 5.0,
-                       "twin_interval": 0.2 / math.pi * math.asin(0.1 / 10.0),
-                       "printed_distance": 4.999967},
+        "twin_laser": twin_laser_case(),
         "edges": {"ranges": [2, 2, 2, 2, 1, 1, 1, 2, 2, 2], "threshold": 0.5,
                   "indices": [3, 4, 6, 7]},
         "split": [
