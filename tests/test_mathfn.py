@@ -239,3 +239,10 @@ def test_never_raises_and_returns_float(fn, arity: int, data: st.DataObject) -> 
     args = data.draw(st.tuples(*[st.floats(allow_nan=True, allow_infinity=True)] * arity))
     result = fn(*args)
     assert type(result) is float
+
+
+def test_docstring_examples() -> None:
+    import doctest
+
+    result = doctest.testmod(mathfn)
+    assert result.failed == 0 and result.attempted >= 19
