@@ -48,13 +48,13 @@ class _DriftingSensor:
         if self.bias_drift > 0.0 or self.noise > 0.0:
             if rng is None:
                 raise ValueError("a random generator is needed when bias_drift or noise > 0")
-        if self.bias_drift > 0.0:
+        if rng is not None and self.bias_drift > 0.0:
             self._draw[...] = rng.standard_normal(self._draw.shape)
             self._bias += self.bias_drift * math.sqrt(dt) * self._draw
         reading = self._reading
         np.multiply(1.0 + self.scale_factor, truth, out=reading)
         reading += self._bias
-        if self.noise > 0.0:
+        if rng is not None and self.noise > 0.0:
             self._draw[...] = rng.standard_normal(self._draw.shape)
             reading += self.noise * self._draw
         np.clip(reading, -self.limit, self.limit, out=reading)

@@ -187,11 +187,12 @@ class SonarModel:
         echo = true_range * self.range_scale
         if abs(incidence_angle) > self.specular_angle or not echo < self.max_range:
             echo = float("inf")
-        elif self.sigma > 0.0 or self.relative_sigma > 0.0:
+        elif rng is not None and (self.sigma > 0.0 or self.relative_sigma > 0.0):
             spread = math.hypot(self.sigma, self.relative_sigma * echo)
             echo += spread * float(rng.standard_normal())
         echo = min(echo, foreign_echo_range)
-        if self.crosstalk_probability > 0.0 and rng.random() < self.crosstalk_probability:
+        if rng is not None and self.crosstalk_probability > 0.0 \
+                and rng.random() < self.crosstalk_probability:
             echo = min(echo, float(rng.uniform(self.min_range, self.max_range)))
         if echo >= self.max_range:
             return self.max_range
