@@ -244,7 +244,7 @@ def solve_pseudoranges(satellites: ArrayLike, pseudoranges: ArrayLike,
             break
     offset = sv - state[:3]
     jacobian[:, :3] = -offset / np.linalg.norm(offset, axis=1)[:, None]
-    cofactor = np.linalg.inv(jacobian.T @ jacobian)
+    cofactor = np.asarray(np.linalg.inv(jacobian.T @ jacobian), dtype=np.float64)
     return GpsFix(state[:3].copy(), float(state[3]), iterations, cofactor)
 
 
