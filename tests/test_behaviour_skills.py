@@ -146,7 +146,8 @@ def test_turn_rating_is_zero_only_at_zero_bearing(bearing, iota):
     skill = TurnToBearing({})
     rating = skill.target_rating([bearing])
     wrapped = math.remainder(bearing, 2 * math.pi)
-    assert (rating == 0.0) == (wrapped == 0.0)
+    if rating == 0.0:  # the shared wrap_angle rounds through x + π, so only to ~1e-15
+        assert abs(wrapped) < 1e-12
     assert rating == pytest.approx(min(abs(wrapped) / 0.8, 1.0), abs=1e-12)
 
 

@@ -3,8 +3,9 @@
 Every skill here is stateless, reads its params each cycle (so live tuning takes effect at
 once), and uses the activity a = ι·r: with r ∈ [0, 1] this gives 0 ≤ a ≤ ι (principle 1),
 a = 0 whenever r = 0 (principle 2), and r never sees ι by the base class's signature
-(principle 3). The C++ counterparts in `ib2c/skills/behaviours.hpp` do the same operations in
-the same order.
+(principle 3). The arithmetic is that of the expression language (`ib2c.library.mathfn`), so a
+skill's numbers equal its formula strings evaluated by the designer; the C++ counterparts in
+`ib2c/skills/behaviours.hpp` do the same operations through `ib2c/math.hpp`.
 
 >>> from ib2c.library import registry
 >>> registry.lookup("behaviour.stop_at_distance") is StopAtDistance
@@ -16,7 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
 
-from ib2c.library.behaviours.shaping import clamp, ramp, wrap_angle, wrap_half_angle
+from ib2c.library.mathfn import absolute, clamp, div, maximum, minimum, ramp, wrap_angle
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, SkillKind
 from ib2c.library.skill import BehaviourSkill
@@ -24,6 +25,11 @@ from ib2c.library.skill import BehaviourSkill
 _MODULE = "ib2c.library.behaviours.reactive"
 _HEADER = "ib2c/skills/behaviours.hpp"
 _PRINCIPLES = frozenset({"P1", "P2", "P3"})
+
+
+def _line_angle(angle: float) -> float:
+    """An undirected line's direction in (−π/2, π/2] [rad]: a wall is the same after π."""
+    return wrap_angle(2.0 * angle) / 2.0
 
 
 class _RatedBehaviour(BehaviourSkill):
@@ -77,12 +83,12 @@ class TurnToBearing(_RatedBehaviour):
                  outputs: MutableSequence[float]) -> None:
         """Output omega = omega_max·clamp(wrap(bearing)/beta_max, −1, 1) [rad/s]."""
         bearing = wrap_angle(inputs[0])
-        outputs[0] = self.params["omega_max"] * clamp(bearing / self.params["beta_max"],
+        outputs[0] = self.params["omega_max"] * clamp(div(bearing, self.params["beta_max"]),
                                                       -1.0, 1.0)
 
     def target_rating(self, inputs: Sequence[float]) -> float:
         """Rating r = min(|wrap(bearing)|/beta_max, 1)."""
-        return min(abs(wrap_angle(inputs[0])) / self.params["beta_max"], 1.0)
+        return minimum(div(absolute(wrap_angle(inputs[0])), self.params["beta_max"]), 1.0)
 
 
 @register
@@ -133,7 +139,7 @@ class KeepWallDistance(_RatedBehaviour):
     """Hold a lateral distance to a wall on one side by steering.
 
     With e = d − d_target and ψ the wall's direction relative to the heading wrapped into
-    [−π/2, π/2] (CCW positive), omega = clamp(side·k_distance·e + k_angle·ψ, −omega_max,
+    (−π/2, π/2] (CCW positive), omega = clamp(side·k_distance·e + k_angle·ψ, −omega_max,
     omega_max): too far from a left wall (side = +1) turns left, and the heading is turned
     toward the wall's direction. r = min(max(|e|/distance_tolerance,
     |ψ|/angle_tolerance), 1), a = ι·r.
@@ -174,7 +180,7 @@ class KeepWallDistance(_RatedBehaviour):
         ),
         activity="iota * rating",
         rating="min(max(abs(wall_distance - d_target) / distance_tolerance, "
-               "abs(wall_angle) / angle_tolerance), 1)",
+               "abs(wrap_angle(2 * wall_angle) / 2) / angle_tolerance), 1)",
         properties=_PRINCIPLES,
         python=f"{_MODULE}:KeepWallDistance",
         cpp_header=_HEADER,
@@ -186,16 +192,16 @@ class KeepWallDistance(_RatedBehaviour):
         """Output omega = clamp(side·k_distance·e + k_angle·ψ, ±omega_max) [rad/s]."""
         p = self.params
         error = inputs[0] - p["d_target"]
-        angle = wrap_half_angle(inputs[1])
+        angle = _line_angle(inputs[1])
         command = p["side"] * p["k_distance"] * error + p["k_angle"] * angle
         outputs[0] = clamp(command, -p["omega_max"], p["omega_max"])
 
     def target_rating(self, inputs: Sequence[float]) -> float:
         """Rating r = min(max(|e|/distance_tolerance, |ψ|/angle_tolerance), 1)."""
         p = self.params
-        distance_part = abs(inputs[0] - p["d_target"]) / p["distance_tolerance"]
-        angle_part = abs(wrap_half_angle(inputs[1])) / p["angle_tolerance"]
-        return min(max(distance_part, angle_part), 1.0)
+        distance_part = div(absolute(inputs[0] - p["d_target"]), p["distance_tolerance"])
+        angle_part = div(absolute(_line_angle(inputs[1])), p["angle_tolerance"])
+        return minimum(maximum(distance_part, angle_part), 1.0)
 
 
 @register
@@ -246,6 +252,6 @@ class EmergencyStop(_RatedBehaviour):
 
     def target_rating(self, inputs: Sequence[float]) -> float:
         """Rating r = ramp(nearest sector distance, stop_distance + margin, stop_distance)."""
-        nearest = min(inputs[0], inputs[1], inputs[2])
+        nearest = minimum(minimum(inputs[0], inputs[1]), inputs[2])
         stop = self.params["stop_distance"]
         return ramp(nearest, stop + self.params["margin"], stop)

@@ -3,45 +3,24 @@
 // Each skill splits its work as the Python class does: transfer (the output vector),
 // target_rating (which never sees the activation, principle 3) and activity (a = iota * r,
 // so 0 <= a <= iota and a = 0 at r = 0, principles 1 and 2). The operations are the same
-// as in Python and in the same order, so doubles agree to the last bit. Nothing allocates.
+// as in Python (ib2c.library.mathfn <-> ib2c/math.hpp) in the same order, so doubles agree to
+// the last bit. Nothing allocates.
 #pragma once
 
 #include <array>
 #include <cmath>
 #include <cstddef>
 
+#include "ib2c/math.hpp"
+
 namespace ib2c {
 namespace skills {
 
-/// Shaping functions of the expression language (spec 3.1).
+/// Operations of the expression language shared with generated code (ib2c/math.hpp).
 template <class T>
 struct Shaping {
-  static constexpr T kPi = T(3.141592653589793238462643383279502884L);
-
-  static T clamp(T value, T low, T high) noexcept {
-    if (value < low) return low;
-    if (value > high) return high;
-    return value;
-  }
-
-  // 0 at start, 1 at end, clamped; a step at start when start == end.
-  static T ramp(T value, T start, T end) noexcept {
-    if (start == end) return value < start ? T(0) : T(1);
-    return clamp((value - start) / (end - start), T(0), T(1));
-  }
-
-  // Into (-pi, pi]; std::remainder is exact, as is Python's math.remainder.
-  static T wrap_angle(T angle) noexcept {
-    const T wrapped = std::remainder(angle, T(2) * kPi);
-    return wrapped == -kPi ? kPi : wrapped;
-  }
-
-  // An undirected line's direction into [-pi/2, pi/2].
-  static T wrap_half_angle(T angle) noexcept { return std::remainder(angle, kPi); }
-
-  // min as Python's builtin: keeps the first argument unless the second is smaller.
-  static T min2(T first, T second) noexcept { return second < first ? second : first; }
-  static T max2(T first, T second) noexcept { return second > first ? second : first; }
+  // An undirected line's direction into (-pi/2, pi/2]: wrap_angle(2 psi) / 2.
+  static T line_angle(T angle) noexcept { return math::wrap_angle(T(2) * angle) / T(2); }
 };
 
 /// Turn to object (book 8.3.1): omega = omega_max * clamp(beta / beta_max, -1, 1).
@@ -60,11 +39,12 @@ struct TurnToBearing {
 
   void reset() noexcept {}
   void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
-    const T bearing = Shaping<T>::wrap_angle(in[0]);
-    out[0] = params.omega_max * Shaping<T>::clamp(bearing / params.beta_max, T(-1), T(1));
+    const T bearing = math::wrap_angle(in[0]);
+    out[0] = params.omega_max * math::clamp(math::div(bearing, params.beta_max), T(-1), T(1));
   }
   T target_rating(const Inputs& in) const noexcept {
-    return Shaping<T>::min2(std::fabs(Shaping<T>::wrap_angle(in[0])) / params.beta_max, T(1));
+    const T magnitude = math::absolute(math::wrap_angle(in[0]));
+    return math::minimum(math::div(magnitude, params.beta_max), T(1));
   }
   T activity(const Inputs& /*in*/, T iota, T rating) const noexcept { return iota * rating; }
 };
@@ -88,7 +68,7 @@ struct StopAtDistance {
     out[0] = T(0);
   }
   T target_rating(const Inputs& in) const noexcept {
-    return Shaping<T>::ramp(in[0], params.d_slow, params.d_stop);
+    return math::ramp(in[0], params.d_slow, params.d_stop);
   }
   T activity(const Inputs& /*in*/, T iota, T rating) const noexcept { return iota * rating; }
 };
@@ -115,14 +95,16 @@ struct KeepWallDistance {
   void reset() noexcept {}
   void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
     const T error = in[0] - params.d_target;
-    const T angle = Shaping<T>::wrap_half_angle(in[1]);
+    const T angle = Shaping<T>::line_angle(in[1]);
     const T command = params.side * params.k_distance * error + params.k_angle * angle;
-    out[0] = Shaping<T>::clamp(command, -params.omega_max, params.omega_max);
+    out[0] = math::clamp(command, -params.omega_max, params.omega_max);
   }
   T target_rating(const Inputs& in) const noexcept {
-    const T distance_part = std::fabs(in[0] - params.d_target) / params.distance_tolerance;
-    const T angle_part = std::fabs(Shaping<T>::wrap_half_angle(in[1])) / params.angle_tolerance;
-    return Shaping<T>::min2(Shaping<T>::max2(distance_part, angle_part), T(1));
+    const T distance_part =
+        math::div(math::absolute(in[0] - params.d_target), params.distance_tolerance);
+    const T angle_part =
+        math::div(math::absolute(Shaping<T>::line_angle(in[1])), params.angle_tolerance);
+    return math::minimum(math::maximum(distance_part, angle_part), T(1));
   }
   T activity(const Inputs& /*in*/, T iota, T rating) const noexcept { return iota * rating; }
 };
@@ -146,8 +128,8 @@ struct EmergencyStop {
     out[0] = T(0);
   }
   T target_rating(const Inputs& in) const noexcept {
-    const T nearest = Shaping<T>::min2(Shaping<T>::min2(in[0], in[1]), in[2]);
-    return Shaping<T>::ramp(nearest, params.stop_distance + params.margin,
+    const T nearest = math::minimum(math::minimum(in[0], in[1]), in[2]);
+    return math::ramp(nearest, params.stop_distance + params.margin,
                             params.stop_distance);
   }
   T activity(const Inputs& /*in*/, T iota, T rating) const noexcept { return iota * rating; }
