@@ -45,14 +45,41 @@ def validate(document: YamlDocument) -> NetworkSpec:
     if root.get("ib2c") is None:
         raise DiagnosticError([root.position.diagnostic(
             "E104", "missing format version", hint="start the file with `ib2c: 1`")])
-    try:
-        spec = NetworkSpec.model_validate(root.plain())
-    except ValidationError as exc:
-        raise DiagnosticError(_diagnostics(exc, root, document.file)) from None
+    spec = validate_model(document, NetworkSpec)
     problems = _form_problems(spec, root)
     if problems:
         raise DiagnosticError(problems)
     return spec
+
+
+ModelT = typing.TypeVar("ModelT", bound=BaseModel)
+
+
+def validate_model(document: YamlDocument, model: type[ModelT]) -> ModelT:
+    """Validate a parsed document against any pydantic model, errors at file:line:column.
+
+    Unknown keys get a did-you-mean hint from the keys `model` accepts at that place; missing
+    keys, wrong types and invalid values become `E1xx` diagnostics at the node concerned.
+
+    Raises:
+        DiagnosticError: with every problem found.
+
+    >>> from pydantic import ConfigDict
+    >>> from ib2c.designer.yaml_source import parse_text
+    >>> class Box(BaseModel):
+    ...     model_config = ConfigDict(extra="forbid")
+    ...     width: float
+    >>> try:
+    ...     validate_model(parse_text("widht: 2", "box.yaml"), Box)
+    ... except DiagnosticError as exc:
+    ...     [(d.code, d.line, d.column, d.hint) for d in exc.diagnostics]
+    [('E102', 1, 1, 'did you mean `width`?'), ('E104', 1, 1, None)]
+    """
+    root = document.root
+    try:
+        return model.model_validate(root.plain())
+    except ValidationError as exc:
+        raise DiagnosticError(_diagnostics(exc, root, document.file, model)) from None
 
 
 def locate(root: YNode, loc: tuple, *, key: bool = False) -> SourcePosition:
@@ -74,7 +101,8 @@ def locate(root: YNode, loc: tuple, *, key: bool = False) -> SourcePosition:
     return position
 
 
-def _diagnostics(exc: ValidationError, root: YNode, file: str) -> list[Diagnostic]:
+def _diagnostics(exc: ValidationError, root: YNode, file: str,
+                 model: type[BaseModel] = NetworkSpec) -> list[Diagnostic]:
     seen: set[tuple] = set()
     result: list[Diagnostic] = []
     for error in exc.errors():
@@ -84,7 +112,7 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str) -> list[Diagnosti
         if kind == "extra_forbidden":
             pos = locate(root, loc, key=True)
             name = str(loc[-1])
-            allowed = _allowed_keys(loc[:-1])
+            allowed = _allowed_keys(loc[:-1], model)
             close = difflib.get_close_matches(name, sorted(allowed), n=1, cutoff=0.6)
             hint = f"did you mean `{close[0]}`?" if close else (
                 "allowed here: " + ", ".join(f"`{k}`" for k in sorted(allowed)) if allowed else None)
@@ -126,9 +154,9 @@ def _hint(kind: str) -> str | None:
     return None
 
 
-def _allowed_keys(loc: tuple) -> set[str]:
+def _allowed_keys(loc: tuple, root_model: type[BaseModel] = NetworkSpec) -> set[str]:
     """Keys the model at `loc` accepts (field names and aliases)."""
-    current: Any = NetworkSpec
+    current: Any = root_model
     for element in loc:
         current = _step(current, element)
         if current is None:
@@ -229,4 +257,4 @@ def _required_hint(form: str) -> str:
     return "a fusion behaviour has `fusion: MODE`, `channels: [...]` and `fuse: [...]`"
 
 
-__all__ = ["load", "validate", "locate", "BehaviourSpec", "Severity"]
+__all__ = ["load", "validate", "validate_model", "locate", "BehaviourSpec", "Severity"]
