@@ -578,6 +578,7 @@ class _Builder:
             return
         stimulation, inhibition = meta
         qualified = scope.qualified(name)
+        characteristic = self.check_characteristic(child, scope, standalone=False, at=pos)
         bindings: dict[str, Ref] = {}
         for input_name, spec in behaviour.inputs.items():
             at = locate(root, ("behaviours", name, "inputs", input_name))
@@ -595,7 +596,7 @@ class _Builder:
         for input_name in missing:
             scope.error(pos, "E202", f"input `{input_name}` of group `{name}` is not connected",
                         hint=f"add `{input_name}: REF` to its `inputs:`")
-        if missing or len(bindings) != len(behaviour.inputs):
+        if missing or len(bindings) != len(behaviour.inputs) or characteristic is None:
             return
         overrides = {p: (s, locate(root, ("behaviours", name, "params", p)))
                      for p, s in behaviour.params.items()}
@@ -603,7 +604,6 @@ class _Builder:
         index = len(self.nodes)
         inner = self.expand(child, qualified + ".", bindings, units, overrides, stimulation,
                             inhibition)
-        characteristic = self.check_characteristic(child, inner, standalone=False, at=pos)
         outputs = []
         for oname, out in child.spec.outputs.items():
             opos = locate(child.document.root, ("outputs", oname))
@@ -611,8 +611,6 @@ class _Builder:
             if ref is not None:
                 outputs.append((oname, ref))
         self.diagnostics.extend(inner.diagnostics)
-        if characteristic is None:
-            return
         members = tuple(inner.qualified(m) for m in child.spec.behaviours)
         self.nodes.insert(index, GroupNode(
             name=qualified, pos=pos, group=scope.prefix[:-1] or None, doc=behaviour.doc,

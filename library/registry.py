@@ -15,7 +15,10 @@ import importlib
 from ib2c.library.signature import Signature
 
 _SKILL_MODULES: tuple[str, ...] = (
-    "ib2c.library.behaviours",
+    "ib2c.library.behaviours.reactive",
+    "ib2c.library.kinematics.skills",
+    "ib2c.library.localization.skills",
+    "ib2c.library.sensing.skills",
 )
 
 _skills: dict[str, type] = {}

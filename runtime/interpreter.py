@@ -8,7 +8,7 @@ read the outputs.
 >>> net = Interpreter(build("tests/fixtures/turn_and_stop.yaml").ir)
 >>> out = net.step({"bearing": 0.4, "distance": 4.0, "go": 1.0})
 >>> out["v"], out["rot"]
-(0.4, 0.5)
+(0.4, 0.25)
 """
 
 from __future__ import annotations

@@ -1,0 +1,99 @@
+"""The command line: exit codes, JSON diagnostics, traces, schema, skills."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import pytest
+
+from ib2c.cli.main import main
+from tests.helpers import FIXTURES
+
+IB2C = [sys.executable, "-m", "ib2c"]
+
+
+def test_check_clean_and_errors(capsys):
+    assert main(["check", str(FIXTURES / "turn_and_stop.yaml")]) == 0
+    assert main(["check", str(FIXTURES / "loop_bad_algebraic.yaml")]) == 1
+    out = capsys.readouterr().out
+    assert "loop_bad_algebraic.yaml:13:27: error[E301]" in out and "^^^^^^^^" in out
+
+
+def test_check_missing_file_is_usage_error(capsys):
+    assert main(["check", "does/not/exist.yaml"]) == 2
+
+
+def test_check_json_is_the_spec_shape():
+    result = subprocess.run([*IB2C, "check", "--format", "json",
+                             str(FIXTURES / "stimulation_bad_rating.yaml")],
+                            capture_output=True, text=True)
+    assert result.returncode == 1
+    data = json.loads(result.stdout)
+    (diagnostic,) = data["diagnostics"]
+    assert set(diagnostic) >= {"code", "severity", "file", "line", "column", "message", "hint"}
+    assert (diagnostic["code"][:2], diagnostic["line"], diagnostic["severity"]) == (
+        "P5", 19, "error")
+
+
+def test_trace_round_trip(tmp_path):
+    inputs = tmp_path / "in.csv"
+    inputs.write_text("bearing,distance,go,ignored\n0.4,4,1,x\n-0.4,0.65,1,y\n0,0.1,0,z\n")
+    out = tmp_path / "out.csv"
+    assert main(["trace", str(FIXTURES / "turn_and_stop.yaml"), "--inputs", str(inputs),
+                 "-o", str(out)]) == 0
+    rows = list(csv.DictReader(out.open()))
+    assert [r["cycle"] for r in rows] == ["0", "1", "2"]
+    assert rows[0]["v"] == "0.4" and rows[0]["rot"] == "0.25"
+    assert float(rows[2]["stop.activity"]) == 1.0
+    header = out.read_text().splitlines()[0].split(",")
+    assert header[:3] == ["cycle", "v", "rot"]
+    assert "turn_to_target.iota" in header and "fuse_rot.target_rating" in header
+
+
+def test_trace_missing_column(tmp_path, capsys):
+    inputs = tmp_path / "in.csv"
+    inputs.write_text("bearing,go\n0.4,1\n")
+    assert main(["trace", str(FIXTURES / "turn_and_stop.yaml"), "--inputs", str(inputs)]) == 1
+    assert "missing input column `distance`" in capsys.readouterr().err
+
+
+def test_trace_bad_number(tmp_path, capsys):
+    inputs = tmp_path / "in.csv"
+    inputs.write_text("bearing,distance,go\n0.4,far,1\n")
+    assert main(["trace", str(FIXTURES / "turn_and_stop.yaml"), "--inputs", str(inputs)]) == 1
+    assert "in.csv:2:2" in capsys.readouterr().err
+
+
+def test_trace_refuses_a_network_with_errors(tmp_path, capsys):
+    inputs = tmp_path / "in.csv"
+    inputs.write_text("x\n1\n")
+    assert main(["trace", str(FIXTURES / "loop_bad_algebraic.yaml"), "--inputs",
+                 str(inputs)]) == 1
+    assert "E301" in capsys.readouterr().err
+
+
+def test_schema_is_json_schema(capsys):
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert schema["title"] == "ib2c network"
+    assert "behaviours" in schema["properties"] and "ib2c" in schema["required"]
+
+
+def test_skills_listing(capsys):
+    assert main(["skills", "--format", "json"]) == 0
+    names = {s["name"] for s in json.loads(capsys.readouterr().out)}
+    assert "behaviour.turn_to_bearing" in names
+    assert main(["skills", "behaviour.stop_at_distance"]) == 0
+    assert "d_stop" in capsys.readouterr().out
+    assert main(["skills", "behaviour.nope"]) == 2
+
+
+@pytest.mark.parametrize("args", [[], ["check"], ["trace", "x.yaml"]])
+def test_usage_errors(args):
+    with pytest.raises(SystemExit) as exc:
+        code = main(args)
+        raise SystemExit(code)
+    assert exc.value.code == 2

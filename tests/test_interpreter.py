@@ -1,0 +1,281 @@
+"""The reference interpreter against spec §2 and §2.1, computed independently of its code."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ib2c.runtime.interpreter import Interpreter
+from ib2c.runtime.monitors import Monitor
+from tests.helpers import FIXTURES, HEADER, build_text
+
+
+def fusion_network(tmp_path, mode: str, count: int, fused_inputs=True):
+    """Channels whose activity, rating and output are network inputs a_c, r_c, u_c."""
+    inputs = "\n".join(f"  a{c}: {{kind: activity}}\n  r{c}: {{range: [0, 1]}}\n  u{c}: {{}}"
+                       for c in range(count))
+    behaviours = "\n".join(f"""
+  c{c}:
+    stimulation: 1
+    inputs: {{a: a{c}, r: r{c}, u: u{c}}}
+    outputs: {{u: u}}
+    rating: r
+    activity: iota * a""" for c in range(count))
+    text = HEADER + f"""
+inputs:
+  go: {{kind: activity}}
+{inputs}
+behaviours:{behaviours}
+  f:
+    fusion: {mode}
+    channels: [{", ".join(f"c{c}" for c in range(count))}]
+    fuse: [u]
+    stimulation: go
+outputs: {{u: f.u}}
+"""
+    result = build_text(tmp_path, text)
+    assert result.ok, result.diagnostics
+    return Interpreter(result.ir, Monitor())
+
+
+def run_fusion(net, a, r, u, go=1.0):
+    values = {"go": go}
+    for c in range(len(a)):
+        values.update({f"a{c}": a[c], f"r{c}": r[c], f"u{c}": u[c]})
+    out = net.step(values)
+    return out["u"], net.signal("f.activity"), net.signal("f.target_rating")
+
+
+def test_spec_maximum_example(tmp_path):
+    net = fusion_network(tmp_path, "maximum", 3)
+    assert run_fusion(net, [0.2, 0.8, 0.8], [0.1, 0.5, 0.9], [10, 20, 30]) == (20.0, 0.8, 0.5)
+
+
+def test_spec_weighted_average_example(tmp_path):
+    net = fusion_network(tmp_path, "weighted_average", 2)
+    u, a, r = run_fusion(net, [0.2, 0.8], [0.1, 0.5], [10, 20])
+    assert u == pytest.approx(18, abs=1e-12) and a == pytest.approx(0.68, abs=1e-12)
+    assert r == pytest.approx(0.42, abs=1e-12)
+
+
+def test_all_zero_activity_rules(tmp_path):
+    avg = fusion_network(tmp_path / "avg", "weighted_average", 2)
+    assert run_fusion(avg, [0, 0], [0.2, 0.6], [1, 4]) == (2.5, 0.0, pytest.approx(0.4))
+    wsum = fusion_network(tmp_path / "sum", "weighted_sum", 2)
+    assert run_fusion(wsum, [0, 0], [0.2, 0.6], [1, 4]) == (0.0, 0.0, pytest.approx(0.4))
+    mx = fusion_network(tmp_path / "max", "maximum", 2)
+    assert run_fusion(mx, [0, 0], [0.2, 0.6], [1, 4]) == (1.0, 0.0, 0.2)
+
+
+def test_weighted_sum_is_not_clipped(tmp_path):
+    net = fusion_network(tmp_path, "weighted_sum", 2)
+    u, a, r = run_fusion(net, [0.5, 0.5], [0.2, 0.6], [1, 2])
+    assert u == 3.0 and a == 1.0 and r == pytest.approx(0.4)
+    u, a, _ = run_fusion(net, [0.2, 0.4], [0, 0], [1, 1])
+    assert u == pytest.approx(0.6 / 0.4) and a == pytest.approx(0.2 / 0.4)
+
+
+def test_iota_scales_only_activity(tmp_path):
+    net = fusion_network(tmp_path, "weighted_average", 2)
+    u1, a1, r1 = run_fusion(net, [0.2, 0.8], [0.1, 0.5], [10, 20], go=1.0)
+    u2, a2, r2 = run_fusion(net, [0.2, 0.8], [0.1, 0.5], [10, 20], go=0.25)
+    assert (u1, r1) == (u2, r2) and a2 == pytest.approx(0.25 * a1)
+
+
+def independent(mode, a, r, u, iota):
+    """Spec §2.1 written out again, with math.fsum and no shared code."""
+    p = len(a)
+    k = max(range(p), key=lambda c: (a[c], -c))
+    if mode == "maximum":
+        return u[k], iota * a[k], r[k]
+    total = math.fsum(a)
+    if mode == "weighted_average":
+        if total == 0:
+            return math.fsum(u) / p, 0.0, math.fsum(r) / p
+        return (math.fsum(x * y for x, y in zip(a, u, strict=True)) / total,
+                iota * math.fsum(x * x for x in a) / total,
+                math.fsum(x * y for x, y in zip(a, r, strict=True)) / total)
+    top = max(a)
+    if top == 0:
+        return 0.0, 0.0, math.fsum(r) / p
+    return (math.fsum(x * y for x, y in zip(a, u, strict=True)) / top,
+            iota * min(1.0, math.fsum(x * x for x in a) / top),
+            math.fsum(x * y for x, y in zip(a, r, strict=True)) / total)
+
+
+unit = st.floats(0, 1)
+channels = st.integers(1, 5).flatmap(lambda p: st.tuples(
+    st.lists(unit | st.sampled_from([0.0, 0.5, 1.0]), min_size=p, max_size=p),
+    st.lists(unit, min_size=p, max_size=p),
+    st.lists(st.floats(-100, 100), min_size=p, max_size=p)))
+
+
+@pytest.mark.parametrize("mode", ["maximum", "weighted_average", "weighted_sum"])
+@settings(max_examples=150, deadline=None)
+@given(data=channels, iota=unit)
+def test_fusion_matches_formulas_and_principle_4(tmp_path_factory, mode, data, iota):
+    a, r, u = data
+    net = _cached_network(tmp_path_factory, mode, len(a))
+    got_u, got_a, got_r = run_fusion(net, a, r, u, go=iota)
+    want_u, want_a, want_r = independent(mode, a, r, u, iota)
+    assert got_u == pytest.approx(want_u, rel=1e-9, abs=1e-9)
+    assert got_a == pytest.approx(want_a, rel=1e-9, abs=1e-12)
+    assert got_r == pytest.approx(want_r, rel=1e-9, abs=1e-12)
+    # Principle 4: min a_c·ι ≤ a ≤ min(1, Σa_c)·ι and min r_c ≤ r ≤ max r_c.
+    eps = 1e-12
+    assert min(a) * iota - eps <= got_a <= min(1.0, sum(a)) * iota + eps
+    assert min(r) - eps <= got_r <= max(r) + eps
+
+
+_networks: dict = {}
+
+
+def _cached_network(factory, mode, count):
+    key = (mode, count)
+    if key not in _networks:
+        _networks[key] = fusion_network(factory.mktemp(f"{mode}{count}"), mode, count)
+    net = _networks[key]
+    net.reset()
+    return net
+
+
+def test_turn_and_stop_cycle_by_hand():
+    from ib2c.designer.resolve import build
+
+    net = Interpreter(build(FIXTURES / "turn_and_stop.yaml").ir, Monitor())
+    net.step({"bearing": -0.4, "distance": 0.65, "go": 1.0})
+    s = net.signals
+    stop_r = (0.65 - 1.0) / (0.3 - 1.0)  # ramp(d, d_slow, d_stop)
+    assert s["stop"]["target_rating"] == pytest.approx(stop_r) and stop_r == pytest.approx(0.5)
+    assert s["turn_to_target"]["iota"] == pytest.approx(1 - stop_r)
+    turn_a = (1 - stop_r) * 0.5
+    assert s["turn_to_target"]["activity"] == pytest.approx(turn_a)
+    assert s["cruise"]["activity"] == pytest.approx(1 - stop_r)
+    assert s["hold_heading"]["iota"] == pytest.approx(1 - turn_a)
+    out = net.outputs
+    # maximum of stop (0.5) and cruise (0.5): tie → first channel (stop), v = 0
+    assert out["v"] == 0.0
+    weights = [turn_a, 1 - turn_a]
+    assert out["rot"] == pytest.approx((weights[0] * -0.5) / sum(weights))
+
+
+def test_groups_semantics():
+    from ib2c.designer.resolve import build
+
+    net = Interpreter(build(FIXTURES / "grouped_drive.yaml").ir, Monitor())
+    out = net.step({"front": 0.75, "bump": 0.0})
+    s = net.signals
+    assert s["safety.halt_on_range"]["activity"] == pytest.approx(0.5)  # ramp(0.75, 1.0, 0.5)
+    assert s["safety"]["activity"] == s["safety.halt"]["activity"] == pytest.approx(0.5)
+    assert s["safety"]["iota"] == 1.0
+    assert s["cruise"]["iota"] == pytest.approx(0.5)
+    assert out["v"] == 0.0  # tie 0.5/0.5 → first channel, the safety group
+    out = net.step({"front": 0.75, "bump": 1.0})
+    assert out["v"] == -0.05
+
+
+def test_state_delay_and_init(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+dt: 0.5
+inputs: {x: {range: [0, 10]}}
+behaviours:
+  integrate:
+    stimulation: 1
+    inputs: {x: x, last: {from: echo.y, delay: 1, init: 7}}
+    state: {total: {init: 1, next: total + x * dt}}
+    outputs: {y: total, seen: last}
+    rating: 0
+    activity: iota
+  echo:
+    stimulation: 1
+    inputs: {y: integrate.y}
+    outputs: {y: y}
+    rating: 0
+    activity: iota
+outputs: {y: integrate.y, seen: integrate.seen}
+""")
+    net = Interpreter(result.ir)
+    rows = [net.step({"x": x}) for x in (2, 4, 6)]
+    assert [r["y"] for r in rows] == [1.0, 2.0, 4.0]
+    assert [r["seen"] for r in rows] == [7.0, 1.0, 2.0]
+    net.reset()
+    assert net.step({"x": 0})["y"] == 1.0
+
+
+def test_meta_values_are_guarded_and_reported(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+inputs: {x: {}, go: {kind: activity}}
+behaviours:
+  wild:
+    stimulation: go
+    inputs: {x: x}
+    outputs: {v: x / 0}
+    rating: x
+    activity: iota * 2
+    derived: {half: activity}
+outputs: {v: wild.v}
+""")
+    monitor = Monitor()
+    net = Interpreter(result.ir, monitor)
+    net.step({"x": float("nan"), "go": 0.4})
+    s = net.signals["wild"]
+    assert s["target_rating"] == 0.0 and s["activity"] == 0.8 and s["iota"] == 0.4
+    kinds = sorted(v.kind for v in monitor.violations)
+    assert kinds == ["P1", "meta_range", "non_finite"]
+    net.step({"x": 0.5, "go": 1.5})
+    assert net.signals["wild"]["iota"] == 0.0  # activity input outside [0, 1] → 0
+    assert any("activity input" in v.message for v in monitor.violations)
+
+
+def test_principle_2_monitor(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+inputs: {x: {range: [0, 1]}}
+behaviours:
+  drift:
+    stimulation: 1
+    inputs: {x: x}
+    outputs: {v: 0}
+    rating: 0
+    activity: iota * x
+""")
+    monitor = Monitor()
+    net = Interpreter(result.ir, monitor)
+    net.step({"x": 0.2})
+    net.step({"x": 0.3})
+    assert [v.kind for v in monitor.violations] == ["P2"]
+    assert monitor.violations[0].cycle == 1
+
+
+def test_live_param_and_trace_row():
+    from ib2c.designer.resolve import build
+
+    ir = build(FIXTURES / "turn_and_stop.yaml").ir
+    net = Interpreter(ir)
+    net.set_param("beta_max", 0.4)
+    out = net.step({"bearing": 0.2, "distance": 4, "go": 1})
+    assert net.signal("turn_to_target.target_rating") == 0.5
+    assert len(net.row()) == len(ir.trace_columns()) - 1
+    assert net.row()[:2] == [out["v"], out["rot"]]
+    net.reset()
+    assert net.params["beta_max"] == 0.4
+
+
+def test_skill_behaviour_runs(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+inputs: {b: {unit: rad, range: [-3, 3]}}
+behaviours:
+  turn:
+    skill: behaviour.turn_to_bearing
+    stimulation: 1
+    inputs: {bearing: b}
+    params: {beta_max: 0.5}
+outputs: {omega: turn.omega}
+""")
+    assert result.ok, result.diagnostics
+    net = Interpreter(result.ir, Monitor())
+    net.step({"b": 0.25})
+    assert net.signal("turn.target_rating") == pytest.approx(0.5)
+    assert net.signal("turn.activity") == pytest.approx(0.5)
