@@ -210,12 +210,16 @@ FORM_KEYS: dict[str, frozenset[str]] = {
 COMMON_KEYS = frozenset({"doc", "stimulation", "inhibition"})
 
 
+def _listed(value: Any) -> Any:
+    return [value] if isinstance(value, str | dict) else value
+
+
 class BehaviourSpec(Strict):
     """A behaviour: an expression behaviour, a library skill, a group or a fusion behaviour."""
 
     doc: str = ""
     stimulation: RefLike
-    inhibition: list[RefLike] = []
+    inhibition: Annotated[list[RefLike], BeforeValidator(_listed)] = []
     inputs: dict[Identifier, RefLike] = {}
     params: dict[Identifier, ParamLike] = {}
     outputs: dict[Identifier, ExpressionText] | None = None
@@ -245,6 +249,7 @@ class InterfaceSpec(Strict):
     """What a network offers when used as a group: its characteristic member."""
 
     characteristic: Identifier
+    doc: str = ""
 
 
 class NetworkSpec(Strict):

@@ -231,7 +231,7 @@ def _form_problems(spec: NetworkSpec, root: YMap) -> list[Diagnostic]:
                 problems.append(pos.diagnostic(
                     "E102", f"key `{key}` does not belong in a {form} behaviour",
                     hint=_form_hint(form, key)))
-        required = {"expression": ("outputs", "rating", "activity"),
+        required = {"expression": ("rating", "activity"),
                     "fusion": ("fusion", "channels", "fuse")}.get(form, ())
         for key in required:
             if getattr(behaviour, key) is None:
@@ -253,7 +253,7 @@ def _form_hint(form: str, key: str) -> str:
 
 def _required_hint(form: str) -> str:
     if form == "expression":
-        return "an expression behaviour has `outputs`, `rating` and `activity`"
+        return "an expression behaviour has `rating` and `activity` (and usually `outputs`)"
     return "a fusion behaviour has `fusion: MODE`, `channels: [...]` and `fuse: [...]`"
 
 
