@@ -12,10 +12,10 @@ in `CODES` with its title, so documentation and SARIF rules come from one table.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 
 
-class Severity(str, Enum):
+class Severity(StrEnum):
     """How bad a diagnostic is; only errors make `ib2c check` fail."""
 
     ERROR = "error"

@@ -1,4 +1,4 @@
-"""The intermediate representation of a behaviour network: the one thing codegen and runtime consume.
+"""The intermediate representation of a network: the one thing codegen and runtime consume.
 
 A `NetworkIR` is the resolved, flattened network: groups are expanded into their members with
 qualified names (`safety.halt`), every reference is resolved to a `Ref` naming the node and port
@@ -15,8 +15,8 @@ be one of the reserved meta names).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
-from typing import TYPE_CHECKING, Union
+from enum import StrEnum
+from typing import TYPE_CHECKING
 
 from ib2c.designer.diagnostics import SourcePosition
 
@@ -28,7 +28,7 @@ RESERVED_PORTS = frozenset(
 )
 
 
-class SignalKind(str, Enum):
+class SignalKind(StrEnum):
     """What a referenced value is, which decides where it may be used (principles 5 and 6)."""
 
     CONSTANT = "constant"
@@ -291,8 +291,8 @@ class ModuleIR(NodeBase):
     every: int = 1
 
 
-Behaviour = Union[ExpressionBehaviour, SkillBehaviour, FusionBehaviour, GroupNode]
-Node = Union[ExpressionBehaviour, SkillBehaviour, FusionBehaviour, GroupNode, ModuleIR]
+Behaviour = ExpressionBehaviour | SkillBehaviour | FusionBehaviour | GroupNode
+Node = ExpressionBehaviour | SkillBehaviour | FusionBehaviour | GroupNode | ModuleIR
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
-"""Load a network file: YAML with positions → validated `NetworkSpec`, errors at file:line:column.
+r"""Load a network file: YAML with positions → validated `NetworkSpec`, errors at file:line:column.
 
 >>> from ib2c.designer.yaml_source import parse_text
->>> doc = parse_text("ib2c: 1\\nnetwork: n\\nbehaviours: {b: {stimulaton: 1}}\\n", "n.yaml")
+>>> doc = parse_text("ib2c: 1\nnetwork: n\nbehaviours: {b: {stimulaton: 1}}\n", "n.yaml")
 >>> try:
 ...     validate(doc)
 ... except DiagnosticError as exc:
@@ -114,8 +114,9 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str,
             name = str(loc[-1])
             allowed = _allowed_keys(loc[:-1], model)
             close = difflib.get_close_matches(name, sorted(allowed), n=1, cutoff=0.6)
-            hint = f"did you mean `{close[0]}`?" if close else (
-                "allowed here: " + ", ".join(f"`{k}`" for k in sorted(allowed)) if allowed else None)
+            listed = ", ".join(f"`{k}`" for k in sorted(allowed))
+            hint = (f"did you mean `{close[0]}`?" if close
+                    else f"allowed here: {listed}" if allowed else None)
             diag = pos.diagnostic("E102", f"unknown key `{name}`", hint=hint)
         elif kind == "missing":
             pos = locate(root, loc[:-1], key=True)

@@ -24,8 +24,8 @@ from ib2c.designer.expressions import (
 )
 from ib2c.designer.ir import (
     Channel,
-    ExprField,
     ExpressionBehaviour,
+    ExprField,
     FusionBehaviour,
     GroupNode,
     InputIR,
@@ -344,7 +344,7 @@ class _Builder:
         bound: list[tuple[str, Ref]] = []
         ok = True
         ports = {p.name: p for p in signature.inputs}
-        for port_name, spec in given.items():
+        for port_name in given:
             if port_name not in ports:
                 scope.error(locate(root, (*where, "inputs", port_name), key=True), "E203",
                             f"skill `{signature.name}` has no input `{port_name}`",

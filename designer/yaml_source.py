@@ -1,10 +1,10 @@
-"""YAML documents as trees that remember where every node was written.
+r"""YAML documents as trees that remember where every node was written.
 
 Loading never raises anything but `DiagnosticError`: unreadable, oversized, binary or empty
 files, syntax errors, duplicate keys, alias bombs, recursive aliases and absurd nesting all
 become `E1xx` diagnostics with a position.
 
->>> doc = parse_text("a: {b: [1, 2.5, x]}\\n", "net.yaml")
+>>> doc = parse_text("a: {b: [1, 2.5, x]}\n", "net.yaml")
 >>> doc.root.get("a").get("b").items[2].position.column
 17
 >>> doc.root.plain()

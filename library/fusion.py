@@ -74,7 +74,9 @@ def fuse_maximum(activities: Sequence[float], ratings: Sequence[float], values: 
 def fuse_weighted_average(activities: Sequence[float], ratings: Sequence[float],
                           values: Sequence[float], n: int, iota: float,
                           out: MutableSequence[float]) -> None:
-    """u = Σa_c·u_c / Σa_c, a = ι·Σa_c² / Σa_c, r = Σa_c·r_c / Σa_c; equal weights if all a_c = 0.
+    """Weighted average: u = Σa_c·u_c / Σa_c, a = ι·Σa_c² / Σa_c, r = Σa_c·r_c / Σa_c.
+
+    When every a_c is 0 the weights are equal (plain mean of u and r) and a = 0.
 
     Args:
         activities: channel activities a_c, each in [0, 1].
@@ -122,7 +124,9 @@ def fuse_weighted_average(activities: Sequence[float], ratings: Sequence[float],
 def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
                       values: Sequence[float], n: int, iota: float,
                       out: MutableSequence[float]) -> None:
-    """u = Σa_c·u_c / max a_c (not clipped), a = ι·min(1, Σa_c² / max a_c), r = Σa_c·r_c / Σa_c.
+    """Weighted sum: u = Σa_c·u_c / max a_c (unclipped), a = ι·min(1, Σa_c²/max a_c).
+
+    The rating is r = Σa_c·r_c / Σa_c.
 
     When every a_c is 0: u = 0, r = the plain mean of r_c, a = 0.
 

@@ -15,10 +15,10 @@ codegen binds the skill's Python class or C++ class from it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 
 
-class SkillKind(str, Enum):
+class SkillKind(StrEnum):
     """Where a skill may be used in a network."""
 
     SENSING = "sensing"

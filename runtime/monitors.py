@@ -1,4 +1,4 @@
-"""Run-time monitors (spec §7): principles 1 and 2, the derived-activity bound, NaN and range guards.
+"""Run-time monitors (spec §7): principles 1 and 2, the derived-activity bound, NaN guards.
 
 Each violation is reported with the behaviour's name and the cycle number, through a callback,
 without stopping the controller. The default sink keeps the violations in a list.

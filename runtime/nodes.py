@@ -93,6 +93,7 @@ class ExpressionNode(_Meta):
         self.next_state = [0.0] * len(self.state)
 
     def run(self, values: list[float], cycle: int) -> None:
+        """Evaluate the node for one cycle, reading and writing `values`."""
         iota = self.activation(values)
         for name, slot, evaluate in self.outputs:
             value = evaluate(values)
@@ -133,6 +134,7 @@ class SkillNode(_Meta):
         self.dt = slots.slot("dt")
 
     def run(self, values: list[float], cycle: int) -> None:
+        """Evaluate the node for one cycle, reading and writing `values`."""
         iota = self.activation(values)
         inputs = self.inputs
         for k, slot in enumerate(self.input_slots):
@@ -175,6 +177,7 @@ class FusionNode(_Meta):
         self.out = [0.0] * (2 + self.n)
 
     def run(self, values: list[float], cycle: int) -> None:
+        """Evaluate the node for one cycle, reading and writing `values`."""
         iota = self.activation(values)
         for k, slot in enumerate(self.activity_slots):
             self.activities[k] = values[slot]
@@ -202,6 +205,7 @@ class GroupActivation(_Meta):
                             for name, ref in node.outputs)
 
     def run(self, values: list[float], cycle: int) -> None:
+        """Evaluate the node for one cycle, reading and writing `values`."""
         iota = self.activation(values)
         for source, target in self.copies:
             values[target] = values[source]
@@ -224,6 +228,7 @@ class ModuleNode:
         self.dt = slots.slot("dt")
 
     def run(self, values: list[float], cycle: int) -> None:
+        """Evaluate the node for one cycle, reading and writing `values`."""
         if cycle % self.every:
             return
         for k, slot in enumerate(self.input_slots):

@@ -1,10 +1,10 @@
-"""Traces as CSV (spec §5.1): input traces in, output traces out.
+r"""Traces as CSV (spec §5.1): input traces in, output traces out.
 
 An input trace has a header naming network inputs and one row per cycle; a missing input column
 is an error, extra columns are ignored. Numbers are written with round-trip precision (`repr`).
 
 >>> import io
->>> rows = read_inputs(io.StringIO("a,b,extra\\n1,2.5,x\\n0,nan,y\\n"), ("b", "a"), "in.csv")
+>>> rows = read_inputs(io.StringIO("a,b,extra\n1,2.5,x\n0,nan,y\n"), ("b", "a"), "in.csv")
 >>> rows[0], rows[1][0] != rows[1][0]
 ([2.5, 1.0], True)
 """

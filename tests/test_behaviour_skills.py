@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from ib2c.library.behaviours.reactive import (
     EmergencyStop,
     KeepWallDistance,
@@ -16,7 +17,6 @@ from ib2c.library.behaviours.reactive import (
     TurnToBearing,
 )
 from ib2c.library.signature import SkillKind
-
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 VECTORS = json.loads((Path(__file__).parent / "vectors" / "behaviours.json").read_text())

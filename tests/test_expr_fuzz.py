@@ -10,6 +10,7 @@ import struct
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+
 from ib2c.designer.expressions import (
     FUNCTIONS,
     Binary,
@@ -32,7 +33,6 @@ from ib2c.designer.expressions import (
 )
 from ib2c.library import mathfn
 from ib2c.runtime.expression import compile_expression
-
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 NAMES = ("x", "y", "z")

@@ -8,6 +8,7 @@ import math
 import struct
 
 import pytest
+
 from ib2c.designer.expressions import (
     Binary,
     Call,
@@ -29,7 +30,6 @@ from ib2c.designer.expressions import (
 )
 from ib2c.library import mathfn
 from ib2c.runtime.expression import compile_expression
-
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 x, y, z = Name("x"), Name("y"), Name("z")

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from ib2c.library.localization.ekf import OdometryEkf
 from ib2c.library.localization.kalman import KalmanFilter, corridor_filter, invert_small
-
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 VECTORS = json.loads((Path(__file__).parent / "vectors" / "localization.json").read_text())

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from ib2c.library.kinematics.car_drives import (
     ackermann_wheel_angles,
     ackermann_wheel_speeds,

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from ib2c.library import registry
 from ib2c.library.kinematics import frames, pose
 from ib2c.library.kinematics.mobility import Mobility, mobility

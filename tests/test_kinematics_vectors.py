@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from ib2c.library.kinematics import frames, pose
 from ib2c.library.kinematics.drives import make_drive
-
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 from tests.vectors import make_kinematics_vectors
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from ib2c.library.localization.angle_histogram import (
     angle_histogram,
     box_feature,
@@ -27,7 +28,6 @@ from ib2c.library.localization.split_and_merge import (
     project_onto_line,
     split,
 )
-
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 VECTORS = json.loads((Path(__file__).parent / "vectors" / "localization.json").read_text())

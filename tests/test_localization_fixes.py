@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+
 from ib2c.library.localization.active_landmarks import (
     position_from_beacon,
     twin_laser_bearing,

@@ -8,8 +8,8 @@ import random
 import struct
 
 import pytest
-from ib2c.library import mathfn
 
+from ib2c.library import mathfn
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 pytestmark = pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")

@@ -8,11 +8,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from ib2c.library import registry
 from ib2c.library.localization import dead_reckoning, odometry, odometry_error
 from ib2c.library.localization.skills import DeadReckoning, Odometry
 from ib2c.library.sensing.skills import EncoderSpeed
-
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 VECTORS = json.loads((Path(__file__).parent / "vectors" / "odometry.json").read_text())

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from ib2c.library.sensing import correlation, encoder
 from ib2c.library.sensing.inertial import STANDARD_GRAVITY, adxl202_acceleration, sagnac_phase
 from ib2c.library.sensing.models import (

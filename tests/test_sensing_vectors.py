@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from ib2c.library.sensing import compass as compass_module
 from ib2c.library.sensing import (
     encoder,
@@ -19,7 +20,6 @@ from ib2c.library.sensing import (
     stereo_matching,
     ultrasonic,
 )
-
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 VECTORS = json.loads((Path(__file__).parent / "vectors" / "sensing.json").read_text())

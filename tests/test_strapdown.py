@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from ib2c.library.localization import imu_calibration, optical_flow, strapdown
 from ib2c.library.localization.strapdown import STANDARD_GRAVITY as G
 
