@@ -1,0 +1,126 @@
+"""Derived readings: sector clearances, the current goal, pose and clock, next to raw readings.
+
+Networks rarely want a raw scan; they want "how much room is there ahead". This layer turns the
+raw readings of `ib2c.runtime.sensor_suite` into named scalars a network input can bind to:
+
+- clearances [m], from every range beam (laser, sonars, infrared) whose axis points into the
+  sector (bearings from the body x axis), measured from the body outline: the end point's
+  distance from the body origin minus the body's extent along the beam, never below 0:
+  `front` (|bearing| ≤ 25°), `front_left` (25°…70°), `left` (70°…110°), `front_right`,
+  `right` (mirrored), `rear` (|bearing| ≥ 135°) and `clearance` (every beam); plus the
+  robot file's own `readings:`
+  sectors. A sector no beam covers is not offered, so binding to it fails loudly.
+- `bump`: the maximum of every bumper (0 when the robot has none).
+- `heading` (the first compass), `yaw_rate` (the first gyro).
+- the current goal of the world (goals are visited in order; a goal counts as reached within
+  `goal_tolerance`): `goal_distance` [m], `goal_bearing` (alias `bearing`) [rad] in
+  (−π, π] relative to the heading, `goals_left`, and `go`, 1 while a goal remains and 1 in a
+  world without goals (an activity, for networks started by an operator). Goal readings use the
+  simulator's true pose: a perfect localisation.
+- `x`, `y`, `theta`: the true pose [m, m, rad]; `time` [s].
+
+>>> import math
+>>> sectors = default_sectors()
+>>> [name for name, _ in sectors][:3], round(math.degrees(sectors[0][1][1]), 6)
+(['front', 'front_left', 'left'], 25.0)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ib2c.library.sensing.compass import wrap_angle
+from ib2c.runtime.robot_description import BumperSpec, CompassSpec, GyroSpec, RobotSpec
+from ib2c.runtime.sensor_suite import SensorSuite, Truth
+from ib2c.runtime.world_description import WorldSpec
+
+
+def default_sectors() -> list[tuple[str, tuple[float, float]]]:
+    """The built-in clearance sectors as (name, (from, to)) bearings [rad]."""
+    d = math.radians
+    return [("front", (d(-25.0), d(25.0))), ("front_left", (d(25.0), d(70.0))),
+            ("left", (d(70.0), d(110.0))), ("front_right", (d(-70.0), d(-25.0))),
+            ("right", (d(-110.0), d(-70.0))), ("rear", (d(135.0), d(225.0))),
+            ("clearance", (-math.pi, math.pi))]
+
+
+class Readings:
+    """Computes every reading of one cycle from the sensor suite and the world.
+
+    Args:
+        robot: the robot description.
+        world: the world (start, goals).
+        suite: the robot's sensors.
+    """
+
+    def __init__(self, robot: RobotSpec, world: WorldSpec, suite: SensorSuite) -> None:
+        self.robot = robot
+        self.world = world
+        self.suite = suite
+        _, bearings = suite.points()
+        self.extent = np.array([robot.body.extent(float(b)) for b in bearings])
+        sectors = default_sectors() + [(n, s.sector) for n, s in robot.readings.items()]
+        self.sectors = []
+        for name, (low, high) in sectors:
+            mask = _sector_mask(bearings, low, high)
+            if mask.any():
+                self.sectors.append((name, mask))
+        self.bumpers = [n for n, s in robot.sensors.items() if isinstance(s, BumperSpec)]
+        self.compass = next((n for n, s in robot.sensors.items() if isinstance(s, CompassSpec)),
+                            None)
+        self.gyro = next((n for n, s in robot.sensors.items() if isinstance(s, GyroSpec)), None)
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the first goal."""
+        self.goal_index = 0
+
+    def names(self) -> list[str]:
+        """Every reading offered, raw first."""
+        derived = [name for name, _ in self.sectors] + ["bump"]
+        derived += ["heading"] if self.compass else []
+        derived += ["yaw_rate"] if self.gyro else []
+        derived += ["goal_distance", "goal_bearing", "bearing", "goals_left", "go",
+                    "x", "y", "theta", "time"]
+        return list(self.suite.values) + derived
+
+    def compute(self, truth: Truth) -> dict[str, float]:
+        """Raw and derived readings after `suite.read(truth)`."""
+        values = dict(self.suite.values)
+        points, _ = self.suite.points()
+        clearance = np.maximum(np.hypot(points[:, 0], points[:, 1]) - self.extent, 0.0)
+        for name, mask in self.sectors:
+            values[name] = float(clearance[mask].min())
+        values["bump"] = max((values[n] for n in self.bumpers), default=0.0)
+        if self.compass:
+            values["heading"] = values[self.compass]
+        if self.gyro:
+            values["yaw_rate"] = values[self.gyro]
+        x, y, theta = truth.pose
+        goals = self.world.goals
+        while self.goal_index < len(goals) and math.hypot(
+                goals[self.goal_index][0] - x, goals[self.goal_index][1] - y) \
+                <= self.world.goal_tolerance:
+            self.goal_index += 1
+        if self.goal_index < len(goals):
+            gx, gy = goals[self.goal_index]
+            values["goal_distance"] = math.hypot(gx - x, gy - y)
+            values["goal_bearing"] = wrap_angle(math.atan2(gy - y, gx - x) - theta)
+        else:
+            values["goal_distance"] = 0.0
+            values["goal_bearing"] = 0.0
+        values["bearing"] = values["goal_bearing"]
+        values["goals_left"] = float(len(goals) - self.goal_index)
+        values["go"] = 1.0 if not goals or self.goal_index < len(goals) else 0.0
+        values["x"], values["y"], values["theta"] = x, y, theta
+        values["time"] = truth.time
+        return values
+
+
+def _sector_mask(bearings: np.ndarray, low: float, high: float) -> np.ndarray:
+    if high - low >= 2.0 * math.pi - 1e-12:
+        return np.ones(len(bearings), dtype=bool)
+    offset = np.mod(bearings - low, 2.0 * math.pi)
+    return offset <= np.mod(high - low, 2.0 * math.pi) + 1e-12

@@ -1,0 +1,334 @@
+r"""Robot description files: drive, body, limits, mounted sensors, readings and bindings.
+
+A robot file is YAML validated like a network file (errors at file:line:column, `E1xx`
+codes, did-you-mean hints). Angles are radians, lengths metres, poses `[x, y, yaw]` in the
+body frame (x forward, y left, origin at the drive's kinematic centre)::
+
+    ib2c: 1                       # optional format version
+    robot: diff_small
+    drive:                        # `kind` is one of DRIVE_KINDS, the rest its parameters
+      kind: differential
+      track_width: 0.30
+      wheel_radius: 0.05
+    body: {shape: circle, radius: 0.18, mass: 4.0}    # or shape: box, length, width
+    limits: {max_speed: 0.6, max_omega: 2.5, max_wheel_rate: 15, max_force: 60}
+    sensors:
+      laser: {type: laser, pose: [0.1, 0, 0], beams: 181, field_of_view: 3.1416, rate: 10}
+      sonar: {type: sonar_ring, count: 8, radius: 0.18}
+      bumper: {type: bumper}
+      gyro: {type: gyro, bias_drift: 0.0005}
+    readings:                     # extra sector clearances (see ib2c.runtime.readings)
+      ahead: {sector: [-0.2, 0.2]}
+    bind:                         # network name → reading / body command, when names differ
+      inputs: {distance: front}
+      outputs: {omega: {from: rot, scale: 1.5}}
+
+Sensor types and their model parameters (ib2c.library.sensing.models): `laser`
+(LaserScannerModel), `sonar` and `sonar_ring` (SonarModel, cast with `rays` rays across the
+beam cone), `infrared` (InfraredModel), `bumper` (BumperModel; `sector` limits the contact
+directions), `encoders` (EncoderModel on every driven wheel), `gyro` (GyroModel), `accelerometer`
+(AccelerometerModel) and `compass` (CompassModel). Every sensor has a `rate` [Hz] (default: every
+control cycle) and is sampled and held between updates.
+
+>>> from ib2c.designer.yaml_source import parse_text
+>>> robot = validate(parse_text(
+...     "robot: r\ndrive: {kind: differential, track_width: 0.4, wheel_radius: 0.05}\n"
+...     "body: {radius: 0.2, mass: 3}\n", "r.yaml"))
+>>> robot.kinematics().inverse(0.5, 0.0, 2.5).tolist()
+[0.0, 20.0]
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import Field, PositiveFloat, create_model, model_validator
+
+from ib2c.designer.diagnostics import DiagnosticError
+from ib2c.designer.language import Identifier, Strict
+from ib2c.designer.loader import locate, validate_model
+from ib2c.designer.yaml_source import YamlDocument, YMap, read_file
+from ib2c.library.kinematics.drives import DRIVE_KINDS, DriveKinematics, drive_class, make_drive
+
+Pose = tuple[float, float, float]
+NonNegative = Annotated[float, Field(ge=0.0)]
+Rate = Annotated[float, Field(gt=0.0, le=10_000.0)]
+
+
+def _drive_model(kind: str) -> type[Strict]:
+    """A model for one drive kind with exactly its constructor's parameters."""
+    fields: dict[str, Any] = {"kind": (Literal[kind], ...)}  # type: ignore[valid-type]
+    for name, parameter in inspect.signature(drive_class(kind).__init__).parameters.items():
+        if name == "self":
+            continue
+        default = ... if parameter.default is inspect.Parameter.empty else parameter.default
+        kind_of = float if name.startswith("wheel_angle") else PositiveFloat
+        fields[name] = (kind_of, default)
+    return create_model(f"{kind.title().replace('_', '')}DriveSpec", __base__=Strict, **fields)
+
+
+DRIVE_MODELS = tuple(_drive_model(kind) for kind in DRIVE_KINDS if kind != "generalized_omni")
+DriveSpec = Annotated[Union[DRIVE_MODELS], Field(discriminator="kind")]  # type: ignore  # noqa: UP007
+
+
+class BodySpec(Strict):
+    """The chassis footprint and mass.
+
+    Attributes:
+        shape: `circle` or `box`.
+        radius: circle radius [m].
+        length: box extent along x [m].
+        width: box extent along y [m].
+        center: footprint centre in the body frame [m].
+        mass: total mass [kg].
+        height: chassis height, for the 3-D backend [m].
+    """
+
+    shape: Literal["circle", "box"] = "circle"
+    radius: PositiveFloat | None = None
+    length: PositiveFloat | None = None
+    width: PositiveFloat | None = None
+    center: tuple[float, float] = (0.0, 0.0)
+    mass: PositiveFloat = 5.0
+    height: PositiveFloat = 0.15
+
+    @model_validator(mode="after")
+    def _dimensions(self) -> BodySpec:
+        if self.shape == "circle" and self.radius is None:
+            raise ValueError("a circular body needs `radius`")
+        if self.shape == "box" and (self.length is None or self.width is None):
+            raise ValueError("a box body needs `length` and `width`")
+        return self
+
+    def bounding_radius(self) -> float:
+        """Radius of the smallest circle about the body origin enclosing the footprint [m]."""
+        offset = math.hypot(*self.center)
+        if self.shape == "circle":
+            return offset + float(self.radius)  # type: ignore[arg-type]
+        return offset + 0.5 * math.hypot(float(self.length), float(self.width))  # type: ignore
+
+    def extent(self, direction: float) -> float:
+        """Distance from the body origin to the outline along `direction` [rad] → [m].
+
+        Exact for a centred footprint; an offset footprint uses the ray from the origin.
+        """
+        c, s = math.cos(direction), math.sin(direction)
+        cx, cy = self.center
+        if self.shape == "circle":
+            radius = float(self.radius)  # type: ignore[arg-type]
+            along = c * cx + s * cy
+            return along + math.sqrt(max(radius * radius - (cx * cx + cy * cy) + along * along,
+                                         0.0))
+        half_x, half_y = 0.5 * float(self.length), 0.5 * float(self.width)  # type: ignore
+        limits = []
+        if abs(c) > 1e-12:
+            limits.append(max((cx + half_x) / c, (cx - half_x) / c))
+        if abs(s) > 1e-12:
+            limits.append(max((cy + half_y) / s, (cy - half_y) / s))
+        return max(min(limits), 0.0)
+
+
+class LimitsSpec(Strict):
+    """Motion and motor limits.
+
+    Attributes:
+        max_speed: body speed limit (|vx| and |vy|) [m/s].
+        max_omega: yaw-rate limit [rad/s].
+        max_wheel_rate: spin-rate limit of every wheel motor [rad/s].
+        max_steer: steering angle limit of car-like drives [rad].
+        max_force: force the drive can exert to follow its command (traction) [N].
+        max_torque: yaw torque the drive can exert [N m].
+    """
+
+    max_speed: PositiveFloat = 1.0
+    max_omega: PositiveFloat = 3.0
+    max_wheel_rate: PositiveFloat = 50.0
+    max_steer: PositiveFloat = 1.2
+    max_force: PositiveFloat = 100.0
+    max_torque: PositiveFloat = 20.0
+
+
+class SensorBase(Strict):
+    """What every sensor has: a mounting pose and an update rate."""
+
+    pose: Pose = (0.0, 0.0, 0.0)
+    rate: Rate | None = None
+
+
+class LaserSpec(SensorBase):
+    """A scanning laser; beams spread evenly over the field of view about the mount's x axis."""
+
+    type: Literal["laser"]
+    beams: Annotated[int, Field(ge=2, le=4096)] = 181
+    field_of_view: Annotated[float, Field(gt=0.0, le=2.0 * math.pi)] = math.pi
+    max_range: PositiveFloat = 8.0
+    min_range: NonNegative = 0.05
+    sigma: NonNegative = 0.005
+    resolution: NonNegative = 0.01
+    bias: float = 0.0
+
+
+class SonarSpec(SensorBase):
+    """One ultrasonic sensor; `rays` rays are cast across its cone."""
+
+    type: Literal["sonar"]
+    rays: Annotated[int, Field(ge=1, le=64)] = 5
+    min_range: NonNegative = 0.2
+    max_range: PositiveFloat = 10.5
+    beam_width: Annotated[float, Field(gt=0.0, lt=math.pi)] = math.radians(30.0)
+    specular_angle: Annotated[float, Field(gt=0.0, le=0.5 * math.pi)] = math.radians(25.0)
+    sigma: NonNegative = 0.0
+    relative_sigma: NonNegative = 0.0
+    crosstalk_probability: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
+
+
+class SonarRingSpec(SonarSpec):
+    """`count` sonars evenly spaced on a circle of `radius`, the first at `first_angle`."""
+
+    type: Literal["sonar_ring"]  # type: ignore[assignment]
+    count: Annotated[int, Field(ge=1, le=64)] = 8
+    radius: NonNegative = 0.2
+    first_angle: float = 0.0
+
+
+class InfraredSpec(SensorBase):
+    """A triangulating infrared distance sensor (one ray)."""
+
+    type: Literal["infrared"]
+    min_range: PositiveFloat = 0.08
+    max_range: PositiveFloat = 0.8
+    focal_length: PositiveFloat = 0.01
+    baseline: PositiveFloat = 0.02
+    spot_sigma: NonNegative = 0.0
+
+
+class BumperSpec(SensorBase):
+    """A bumper shield; `sector` [from, to] [rad] limits the contact directions it covers."""
+
+    type: Literal["bumper"]
+    release_cycles: Annotated[int, Field(ge=0, le=1000)] = 0
+    sector: tuple[float, float] = (-math.pi, math.pi)
+
+
+class EncodersSpec(SensorBase):
+    """Incremental encoders on every wheel motor of the drive."""
+
+    type: Literal["encoders"]
+    ticks_per_revolution: Annotated[int, Field(gt=0)] = 2048
+    missed_tick_probability: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
+
+
+class GyroSpec(SensorBase):
+    """A yaw-rate gyro with a drifting bias."""
+
+    type: Literal["gyro"]
+    bias: float = 0.0
+    bias_drift: NonNegative = 0.0
+    noise: NonNegative = 0.0
+    scale_factor: float = 0.0
+    max_rate: PositiveFloat = math.radians(300.0)
+    resolution: NonNegative = 0.0
+
+
+class AccelerometerSpec(SensorBase):
+    """A planar (x, y) accelerometer with a drifting bias."""
+
+    type: Literal["accelerometer"]
+    bias: float = 0.0
+    bias_drift: NonNegative = 0.0
+    noise: NonNegative = 0.0
+    scale_factor: float = 0.0
+    max_acceleration: PositiveFloat = 49.03325
+    resolution: NonNegative = 0.0
+
+
+class CompassSpec(SensorBase):
+    """A flux-gate compass; the world x axis points to true north."""
+
+    type: Literal["compass"]
+    declination: float = 0.0
+    field_strength: PositiveFloat = 20e-6
+    hard_iron: tuple[float, float] = (0.0, 0.0)
+    field_noise: NonNegative = 0.0
+
+
+SensorSpec = Annotated[
+    LaserSpec | SonarRingSpec | SonarSpec | InfraredSpec | BumperSpec | EncodersSpec | GyroSpec
+    | AccelerometerSpec | CompassSpec,
+    Field(discriminator="type"),
+]
+
+
+class SectorSpec(Strict):
+    """A named clearance reading over the bearings [from, to] [rad] of the body frame."""
+
+    sector: tuple[float, float]
+
+
+class OutputBinding(Strict):
+    """A body command taken from a network output times `scale`."""
+
+    source: Identifier = Field(alias="from")
+    scale: float = 1.0
+
+
+class BindSpec(Strict):
+    """Explicit bindings: network input → reading, body command → network output."""
+
+    inputs: dict[Identifier, str] = {}
+    outputs: dict[Identifier, OutputBinding] = {}
+
+
+class RobotSpec(Strict):
+    """A robot description file."""
+
+    ib2c: Literal[1] = 1
+    robot: Identifier
+    doc: str = ""
+    drive: DriveSpec
+    body: BodySpec
+    limits: LimitsSpec = LimitsSpec()
+    sensors: dict[Identifier, SensorSpec] = {}
+    readings: dict[Identifier, SectorSpec] = {}
+    bind: BindSpec = BindSpec()
+
+    def drive_params(self) -> dict[str, float]:
+        """The drive's constructor parameters [m, rad]."""
+        return {k: float(v) for k, v in self.drive.model_dump().items() if k != "kind"}
+
+    def kinematics(self) -> DriveKinematics:
+        """A fresh kinematics object for the drive (stateful drives remember steering)."""
+        return make_drive(self.drive.kind, **self.drive_params())
+
+
+def validate(document: YamlDocument) -> RobotSpec:
+    """Validate a parsed robot document.
+
+    Raises:
+        DiagnosticError: with every problem, positioned.
+    """
+    root = document.root
+    if not isinstance(root, YMap):
+        raise DiagnosticError([root.position.diagnostic(
+            "E103", "a robot file is a mapping of keys (`robot:`, `drive:`, `body:`, …)")])
+    spec = validate_model(document, RobotSpec)
+    try:
+        spec.kinematics()
+    except ValueError as error:
+        raise DiagnosticError([locate(root, ("drive",)).diagnostic("E106", str(error))]) from None
+    return spec
+
+
+def load_robot(path: Path | str) -> RobotSpec:
+    """Read and validate the robot file at `path`.
+
+    Raises:
+        DiagnosticError: on an unreadable file or any validation problem.
+    """
+    return validate(read_file(Path(path), str(path)))
+
+
+__all__ = ["RobotSpec", "SensorSpec", "load_robot", "validate"]

@@ -1,0 +1,287 @@
+"""The mounted sensors of a robot: geometric truth from a backend in, modelled readings out.
+
+Each sensor of the robot description is paired with its library model
+(`ib2c.library.sensing.models`) and updated at its own `rate` on the simulated clock; between
+updates its readings are held. Raw readings, by sensor name `S`:
+
+- laser: `S.min` (nearest beam [m]); the whole scan is kept in `scans[S]`.
+- sonar: `S` [m]; sonar_ring: `S.0` … `S.{count-1}` [m], counter-clockwise from `first_angle`.
+- infrared: `S` [m].   bumper: `S` (0 or 1).   gyro: `S` [rad/s].   compass: `S` [rad].
+- accelerometer: `S.x`, `S.y` specific force in the body frame [m/s²].
+- encoders: `S.PORT` tick counts, one per wheel-spin command port of the drive (`S.left`, …);
+  the wheels turn with the commanded (limited) spin rates, so they slip when the body is held.
+
+Every range beam also lands in the `points` list used by the derived readings layer
+(`ib2c.runtime.readings`). All randomness comes from one generator seeded by the run's seed,
+drawn in a fixed order, so a run is reproducible bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ib2c.library.sensing.models import (
+    AccelerometerModel,
+    BumperModel,
+    CompassModel,
+    EncoderModel,
+    GyroModel,
+    InfraredModel,
+    LaserScannerModel,
+    SonarModel,
+)
+from ib2c.runtime.robot_description import (
+    AccelerometerSpec,
+    BumperSpec,
+    CompassSpec,
+    EncodersSpec,
+    GyroSpec,
+    InfraredSpec,
+    LaserSpec,
+    RobotSpec,
+    SonarRingSpec,
+    SonarSpec,
+)
+
+CastRays = Callable[[np.ndarray, np.ndarray, float], tuple[np.ndarray, np.ndarray]]
+
+
+@dataclass
+class Truth:
+    """What a backend reports about the robot after a control period.
+
+    Attributes:
+        time: simulated time [s].
+        pose: (x [m], y [m], heading [rad]) of the kinematic centre in the world.
+        velocity: (vx [m/s], vy [m/s], omega [rad/s]) of the kinematic centre, world frame.
+        contacts: bearings of current contact points in the body frame [rad].
+        cast: the backend's ray caster (world origins, unit directions, max range).
+    """
+
+    time: float
+    pose: tuple[float, float, float]
+    velocity: tuple[float, float, float]
+    contacts: list[float]
+    cast: CastRays
+
+
+@dataclass
+class _RangeSensor:
+    name: str
+    origins: np.ndarray  # (n, 2) body frame [m]
+    angles: np.ndarray  # (n,) body-frame ray directions [rad]
+    max_range: float
+    measure: Callable[[np.ndarray, np.ndarray, np.random.Generator], np.ndarray]
+    keys: list[str]
+    readings: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+
+class SensorSuite:
+    """All sensors of one robot.
+
+    Args:
+        robot: the robot description.
+        spin_ports: indices of the drive's wheel-spin commands (for the encoders).
+        port_names: names of those commands.
+        control_period: the control cycle [s] (the default sensor period).
+    """
+
+    def __init__(self, robot: RobotSpec, spin_ports: list[int], port_names: list[str],
+                 control_period: float) -> None:
+        self.robot = robot
+        self.control_period = control_period
+        self.spin_ports = spin_ports
+        self.range_sensors: list[_RangeSensor] = []
+        self.others: list[tuple[str, object, object]] = []
+        for name, spec in robot.sensors.items():
+            if isinstance(spec, LaserSpec | SonarSpec | InfraredSpec):
+                self.range_sensors.append(_range_sensor(name, spec))
+            elif isinstance(spec, BumperSpec):
+                self.others.append((name, spec, BumperModel(spec.release_cycles)))
+            elif isinstance(spec, EncodersSpec):
+                models = [EncoderModel(spec.ticks_per_revolution, 0.0,
+                                       spec.missed_tick_probability) for _ in spin_ports]
+                self.others.append((name, spec, (models, port_names)))
+            elif isinstance(spec, GyroSpec):
+                self.others.append((name, spec, GyroModel(
+                    spec.bias, spec.bias_drift, spec.noise, spec.scale_factor, spec.max_rate,
+                    spec.resolution)))
+            elif isinstance(spec, AccelerometerSpec):
+                self.others.append((name, spec, AccelerometerModel(
+                    np.full(2, spec.bias), spec.bias_drift, spec.noise, spec.scale_factor,
+                    spec.max_acceleration, spec.resolution)))
+            elif isinstance(spec, CompassSpec):
+                self.others.append((name, spec, CompassModel(
+                    spec.declination, spec.field_strength, spec.hard_iron, spec.field_noise)))
+        self.reset(0)
+
+    def reset(self, seed: int) -> None:
+        """Forget every reading and model state; reseed the noise."""
+        self.rng = np.random.default_rng(seed)
+        self.values: dict[str, float] = {}
+        self.scans: dict[str, np.ndarray] = {}
+        self.last_update: dict[str, float] = {}
+        self.wheel_angles = np.zeros(len(self.spin_ports))
+        self.previous_velocity: tuple[float, float] | None = None
+        for sensor in self.range_sensors:
+            sensor.readings = np.full(len(sensor.angles), sensor.max_range)
+            for key in sensor.keys:
+                self.values[key] = sensor.max_range
+        for name, spec, model in self.others:
+            if isinstance(model, tuple):
+                for encoder in model[0]:
+                    encoder.reset()
+                for port in model[1]:
+                    self.values[f"{name}.{port}"] = 0.0
+            else:
+                if hasattr(model, "reset"):
+                    model.reset()
+                for key in _keys(name, spec):
+                    self.values[key] = 0.0
+
+    def advance_wheels(self, commands: np.ndarray, duration: float) -> None:
+        """Turn the wheels at the commanded spin rates for `duration` [s]."""
+        for k, port in enumerate(self.spin_ports):
+            self.wheel_angles[k] += float(commands[port]) * duration
+
+    def _due(self, name: str, rate: float | None, time: float) -> float | None:
+        """Seconds since the sensor's last update if it is due now, else None."""
+        period = self.control_period if rate is None else 1.0 / rate
+        last = self.last_update.get(name)
+        if last is not None and time - last < period - 1e-9:
+            return None
+        self.last_update[name] = time
+        return self.control_period if last is None else time - last
+
+    def read(self, truth: Truth) -> dict[str, float]:
+        """Update the sensors due at `truth.time` and return every raw reading."""
+        x, y, heading = truth.pose
+        c, s = math.cos(heading), math.sin(heading)
+        for sensor in self.range_sensors:
+            spec = self.robot.sensors[sensor.name]
+            if self._due(sensor.name, spec.rate, truth.time) is None:
+                continue
+            origins = np.column_stack([x + c * sensor.origins[:, 0] - s * sensor.origins[:, 1],
+                                       y + s * sensor.origins[:, 0] + c * sensor.origins[:, 1]])
+            world = sensor.angles + heading
+            directions = np.column_stack([np.cos(world), np.sin(world)])
+            ranges, incidence = truth.cast(origins, directions, sensor.max_range)
+            sensor.readings = sensor.measure(ranges, incidence, self.rng)
+            if isinstance(spec, LaserSpec):
+                self.scans[sensor.name] = sensor.readings
+                self.values[sensor.keys[0]] = float(sensor.readings.min())
+            else:
+                for key, value in zip(sensor.keys, sensor.readings, strict=True):
+                    self.values[key] = float(value)
+        world_vx, world_vy, omega = truth.velocity
+        for name, spec, model in self.others:
+            elapsed = self._due(name, spec.rate, truth.time)  # type: ignore[attr-defined]
+            if elapsed is None:
+                continue
+            if isinstance(model, BumperModel):
+                low, high = spec.sector  # type: ignore[attr-defined]
+                touched = any(_in_sector(b, low, high) for b in truth.contacts)
+                self.values[name] = model.measure(touched)
+            elif isinstance(model, tuple):
+                for k, (encoder, port) in enumerate(zip(*model, strict=True)):
+                    self.values[f"{name}.{port}"] = float(
+                        encoder.measure(float(self.wheel_angles[k]), self.rng))
+            elif isinstance(model, GyroModel):
+                self.values[name] = float(model.measure(omega, elapsed, self.rng))
+            elif isinstance(model, AccelerometerModel):
+                previous = self.previous_velocity or (world_vx, world_vy)
+                ax = (world_vx - previous[0]) / elapsed
+                ay = (world_vy - previous[1]) / elapsed
+                self.previous_velocity = (world_vx, world_vy)
+                body = np.array([c * ax + s * ay, -s * ax + c * ay])
+                measured = model.measure(body, elapsed, self.rng)
+                self.values[f"{name}.x"], self.values[f"{name}.y"] = (float(measured[0]),
+                                                                      float(measured[1]))
+            elif isinstance(model, CompassModel):
+                self.values[name] = float(model.measure(heading, self.rng))
+        return self.values
+
+    def points(self) -> tuple[np.ndarray, np.ndarray]:
+        """Body-frame end points of every current range reading and their beam axes [m, rad]."""
+        if not self.range_sensors:
+            return np.zeros((0, 2)), np.zeros(0)
+        chunks, axes = [], []
+        for sensor in self.range_sensors:
+            count = len(sensor.readings)
+            # A sonar casts several rays per reading; its reading lies on the cone's axis.
+            axis = sensor.angles.reshape(count, -1).mean(axis=1)
+            origin = sensor.origins.reshape(count, -1, 2).mean(axis=1)
+            chunks.append(origin + sensor.readings[:, None]
+                          * np.column_stack([np.cos(axis), np.sin(axis)]))
+            axes.append(axis)
+        return np.concatenate(chunks), np.concatenate(axes)
+
+
+def _in_sector(bearing: float, low: float, high: float) -> bool:
+    if high - low >= 2.0 * math.pi:
+        return True
+    offset = (bearing - low) % (2.0 * math.pi)
+    return offset <= (high - low) % (2.0 * math.pi) + 1e-12
+
+
+def _keys(name: str, spec: object) -> list[str]:
+    if isinstance(spec, AccelerometerSpec):
+        return [f"{name}.x", f"{name}.y"]
+    return [name]
+
+
+def _range_sensor(name: str, spec: LaserSpec | SonarSpec | InfraredSpec) -> _RangeSensor:
+    """Ray layout and measurement function of one range sensor (a ring is several sonars)."""
+    if isinstance(spec, LaserSpec):
+        model = LaserScannerModel(spec.max_range, spec.min_range, spec.sigma, spec.resolution,
+                                  spec.bias)
+        fov = spec.field_of_view
+        angles = (np.linspace(-0.5 * fov, 0.5 * fov, spec.beams) if fov < 2.0 * math.pi
+                  else np.arange(spec.beams) * (2.0 * math.pi / spec.beams)) + spec.pose[2]
+        origins = np.tile(np.array(spec.pose[:2]), (spec.beams, 1))
+
+        def laser(ranges: np.ndarray, incidence: np.ndarray, rng: np.random.Generator
+                  ) -> np.ndarray:
+            return model.measure(ranges, rng).copy()
+
+        return _RangeSensor(name, origins, angles, spec.max_range, laser, [f"{name}.min"])
+    if isinstance(spec, InfraredSpec):
+        infrared = InfraredModel(spec.min_range, spec.max_range, spec.focal_length,
+                                 spec.baseline, spec.spot_sigma)
+
+        def measure_infrared(ranges: np.ndarray, incidence: np.ndarray,
+                             rng: np.random.Generator) -> np.ndarray:
+            return np.array([infrared.measure(float(ranges[0]), rng)])
+
+        return _RangeSensor(name, np.array([spec.pose[:2]]), np.array([spec.pose[2]]),
+                            spec.max_range, measure_infrared, [name])
+    sonar = SonarModel(spec.min_range, spec.max_range, spec.beam_width, spec.specular_angle,
+                       spec.sigma, spec.relative_sigma,
+                       crosstalk_probability=spec.crosstalk_probability)
+    cone = sonar.ray_angles(spec.rays)
+    if isinstance(spec, SonarRingSpec):
+        axes = spec.first_angle + np.arange(spec.count) * (2.0 * math.pi / spec.count)
+        mounts = np.column_stack([spec.radius * np.cos(axes), spec.radius * np.sin(axes)])
+        keys = [f"{name}.{k}" for k in range(spec.count)]
+    else:
+        axes = np.array([spec.pose[2]])
+        mounts = np.array([spec.pose[:2]])
+        keys = [name]
+    angles = (axes[:, None] + cone[None, :]).reshape(-1)
+    origins = np.repeat(mounts, len(cone), axis=0)
+    rays = len(cone)
+
+    def measure_sonar(ranges: np.ndarray, incidence: np.ndarray, rng: np.random.Generator
+                      ) -> np.ndarray:
+        # The echo comes from the nearest object inside the cone.
+        per_sensor = ranges.reshape(-1, rays)
+        nearest = np.argmin(per_sensor, axis=1)
+        angle = incidence.reshape(-1, rays)[np.arange(len(nearest)), nearest]
+        return np.array([sonar.measure(float(per_sensor[k, nearest[k]]), float(angle[k]), rng)
+                         for k in range(len(nearest))])
+
+    return _RangeSensor(name, origins, angles, spec.max_range, measure_sonar, keys)

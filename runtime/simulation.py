@@ -1,0 +1,143 @@
+"""The simulation loop: a controller, a robot and a world on one simulated clock.
+
+Each control cycle k (period dt of the network) at simulated time t_k = k·dt:
+
+1. the backend's readings at t_k (sensors sampled at their own rates, held in between);
+2. network inputs from readings through the binding (`ib2c.runtime.binding`);
+3. one controller step;
+4. network outputs → body command → limits → inverse kinematics → actuator commands;
+5. the backend integrates physics at its own rate up to t_{k+1}.
+
+The controller is anything with `input_names`, `output_names` and `step(dict) -> dict`; its
+`row()` (trace row in `ir.trace_columns()[1:]` order) is recorded when it has one, so the
+reference interpreter and generated Python controllers plug in the same way. No wall time is
+read anywhere: a run is a pure function of its files and its seed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ib2c.runtime.backends.base import Backend
+from ib2c.runtime.binding import Actuation, input_sources
+
+
+@dataclass
+class SimulationResult:
+    """Everything a run produced.
+
+    Attributes:
+        network: the network's name.
+        dt: the control period [s].
+        input_names: network inputs, in order.
+        trace_columns: output trace columns (spec §5.1), `cycle` first.
+        inputs: one row of input values per cycle.
+        trace: one trace row per cycle (without the cycle column).
+        pose: (time [s], x [m], y [m], heading [rad]) per cycle, before its command.
+        commands: (vx [m/s], vy [m/s], omega [rad/s]) body command per cycle.
+        readings: names of every reading recorded in `reading_rows`.
+        reading_rows: every reading per cycle.
+        scans: (time [s], sensor, ranges [m]) of every laser update.
+        collisions: contact episodes between chassis and obstacles.
+        goals_reached: goals of the world reached, in order.
+    """
+
+    network: str
+    dt: float
+    input_names: tuple[str, ...]
+    trace_columns: tuple[str, ...]
+    inputs: list[list[float]] = field(default_factory=list)
+    trace: list[list[float]] = field(default_factory=list)
+    pose: list[tuple[float, float, float, float]] = field(default_factory=list)
+    commands: list[tuple[float, float, float]] = field(default_factory=list)
+    readings: tuple[str, ...] = ()
+    reading_rows: list[list[float]] = field(default_factory=list)
+    scans: list[tuple[float, str, np.ndarray]] = field(default_factory=list)
+    collisions: int = 0
+    goals_reached: int = 0
+
+    @property
+    def trajectory(self) -> np.ndarray:
+        """(n, 3) array of x [m], y [m], heading [rad]."""
+        return np.array([p[1:] for p in self.pose]).reshape(-1, 3)
+
+
+class Simulation:
+    """Runs a controller on a backend.
+
+    Args:
+        controller: the network controller (interpreter or generated).
+        backend: the robot in its world.
+        input_bindings: network input → reading (overriding the robot file's).
+        output_bindings: body command → (network output, scale).
+        trace_columns: the controller's trace columns (`ir.trace_columns()`).
+        network: the network's name.
+
+    Raises:
+        BindingError: when an input has no reading or no output drives the robot.
+    """
+
+    def __init__(self, controller: Any, backend: Backend, *, trace_columns: Sequence[str],
+                 network: str, input_bindings: dict[str, str] | None = None,
+                 output_bindings: dict[str, tuple[str, float]] | None = None) -> None:
+        self.controller = controller
+        self.backend = backend
+        self.network = network
+        self.trace_columns = tuple(trace_columns)
+        self.actuation = Actuation(backend.robot, tuple(controller.output_names),
+                                   output_bindings)
+        available = backend.readings.names()
+        self.sources = input_sources(tuple(controller.input_names), available, backend.robot,
+                                     input_bindings or {})
+
+    def run(self, seconds: float, seed: int = 0,
+            start: tuple[float, float, float] | None = None,
+            progress: Callable[[int, int], None] | None = None,
+            stop_when_done: bool = False) -> SimulationResult:
+        """Simulate `seconds` of simulated time from `start` (default: the world's).
+
+        Args:
+            seconds: duration [s]; rounded to whole control cycles.
+            seed: seeds every sensor's noise.
+            start: start pose (x [m], y [m], heading [rad]).
+            progress: called with (cycle, total) after every cycle.
+            stop_when_done: end early once every goal of the world is reached.
+        """
+        backend = self.backend
+        controller = self.controller
+        if hasattr(controller, "reset"):
+            controller.reset()
+        readings = backend.reset(seed, start)
+        names = tuple(readings)
+        total = max(int(round(seconds / backend.control_period)), 0)
+        result = SimulationResult(self.network, backend.control_period,
+                                  tuple(controller.input_names), self.trace_columns,
+                                  readings=names)
+        has_row = hasattr(controller, "row")
+        input_names = tuple(controller.input_names)
+        for cycle in range(total):
+            values = [float(s) if isinstance(s, float) else readings[s] for s in self.sources]
+            outputs = controller.step(dict(zip(input_names, values, strict=True)))
+            commands = self.actuation.commands(outputs)
+            x, y, heading = backend.pose()
+            result.inputs.append(values)
+            result.trace.append(list(controller.row()) if has_row else
+                                [outputs[n] for n in controller.output_names])
+            result.pose.append((backend.time, x, y, heading))
+            result.commands.append(self.actuation.body_velocity(outputs))
+            result.reading_rows.append([readings[n] for n in names])
+            for sensor, scan in backend.suite.scans.items():
+                if backend.suite.last_update.get(sensor) == backend.time:
+                    result.scans.append((backend.time, sensor, scan.copy()))
+            readings = backend.step(commands)
+            if progress is not None:
+                progress(cycle + 1, total)
+            if stop_when_done and backend.world.goals and readings["goals_left"] == 0.0:
+                break
+        result.collisions = backend.collisions
+        result.goals_reached = backend.readings.goal_index
+        return result

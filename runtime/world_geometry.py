@@ -1,0 +1,157 @@
+"""Planar world geometry: convex polygons and circles, with vectorised ray casting.
+
+Every obstacle of a world becomes a convex polygon (walls, boxes, closed doors, occupied map
+cells) or a circle (cylinders). Ray casting intersects many rays with every polygon edge and
+circle at once in numpy, returning the first hit's range and the incidence angle between the
+ray and the surface normal (what a sonar's specular model needs).
+
+>>> world = WorldGeometry(polygons=[box_polygon((2.0, 0.0), (0.2, 2.0), 0.0)],
+...                       circles=[(0.0, 3.0, 0.5)])
+>>> ranges, incidence = world.cast(np.zeros((2, 2)), np.array([[1.0, 0.0], [0.0, 1.0]]), 10.0)
+>>> ranges.round(9).tolist(), incidence.round(9).tolist()
+([1.9, 2.5], [0.0, 0.0])
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+
+def box_polygon(center: Sequence[float], size: Sequence[float], angle: float) -> np.ndarray:
+    """Corners of a rotated rectangle, counter-clockwise.
+
+    Args:
+        center: (x, y) of the centre [m].
+        size: (length along the box's x, width along its y) [m].
+        angle: rotation of the box's x axis from the world x axis [rad].
+
+    Returns:
+        A (4, 2) array of corners [m].
+
+    >>> box_polygon((0.0, 0.0), (2.0, 1.0), 0.0).tolist()
+    [[-1.0, -0.5], [1.0, -0.5], [1.0, 0.5], [-1.0, 0.5]]
+    """
+    half_x, half_y = 0.5 * size[0], 0.5 * size[1]
+    local = np.array([[-half_x, -half_y], [half_x, -half_y], [half_x, half_y], [-half_x, half_y]])
+    c, s = math.cos(angle), math.sin(angle)
+    rotation = np.array([[c, -s], [s, c]])
+    return local @ rotation.T + np.asarray(center, dtype=float)
+
+
+def segment_polygon(start: Sequence[float], end: Sequence[float], thickness: float) -> np.ndarray:
+    """A wall of `thickness` [m] centred on the segment start → end [m], as a rectangle.
+
+    >>> segment_polygon((0.0, 0.0), (2.0, 0.0), 0.2).round(9).tolist()
+    [[0.0, -0.1], [2.0, -0.1], [2.0, 0.1], [0.0, 0.1]]
+    """
+    dx, dy = end[0] - start[0], end[1] - start[1]
+    length = math.hypot(dx, dy)
+    if length == 0.0:
+        raise ValueError("a wall needs two distinct end points")
+    center = (0.5 * (start[0] + end[0]), 0.5 * (start[1] + end[1]))
+    return box_polygon(center, (length, thickness), math.atan2(dy, dx))
+
+
+class WorldGeometry:
+    """Static obstacles of a world for ray casting and plotting.
+
+    Args:
+        polygons: convex polygons, each an (n, 2) array of corners in order [m].
+        circles: (x, y, radius) of every circular obstacle [m].
+
+    >>> WorldGeometry([box_polygon((0, 0), (1, 1), 0.0)], []).bounds()
+    (-0.5, -0.5, 0.5, 0.5)
+    """
+
+    def __init__(self, polygons: Sequence[np.ndarray], circles: Sequence[tuple[float, float, float]]
+                 ) -> None:
+        self.polygons = [np.asarray(p, dtype=float).reshape(-1, 2) for p in polygons]
+        self.circles = np.asarray(circles, dtype=float).reshape(-1, 3)
+        starts = [p for p in self.polygons]
+        ends = [np.roll(p, -1, axis=0) for p in self.polygons]
+        self.segment_start = np.concatenate(starts) if starts else np.zeros((0, 2))
+        self.segment_end = np.concatenate(ends) if ends else np.zeros((0, 2))
+        edge = self.segment_end - self.segment_start
+        length = np.hypot(edge[:, 0], edge[:, 1])
+        self._edge = edge
+        self._unit_edge = edge / np.where(length > 0.0, length, 1.0)[:, None]
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(x_min, y_min, x_max, y_max) over every obstacle [m]; zeros for an empty world."""
+        points = [self.segment_start] if len(self.segment_start) else []
+        if len(self.circles):
+            c = self.circles
+            points.append(np.column_stack([c[:, 0] - c[:, 2], c[:, 1] - c[:, 2]]))
+            points.append(np.column_stack([c[:, 0] + c[:, 2], c[:, 1] + c[:, 2]]))
+        if not points:
+            return (0.0, 0.0, 0.0, 0.0)
+        every = np.concatenate(points)
+        low, high = every.min(axis=0), every.max(axis=0)
+        return (float(low[0]), float(low[1]), float(high[0]), float(high[1]))
+
+    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float
+             ) -> tuple[np.ndarray, np.ndarray]:
+        """First hit of every ray.
+
+        Args:
+            origins: (n, 2) ray start points [m].
+            directions: (n, 2) unit directions.
+            max_range: rays longer than this report inf [m].
+
+        Returns:
+            (ranges [m], inf where nothing is hit; incidence angles [rad] between the ray and
+            the hit surface's normal, 0 where nothing is hit).
+        """
+        count = len(origins)
+        best = np.full(count, np.inf)
+        incidence_cos = np.ones(count)
+        if len(self.segment_start):
+            ox, oy = origins[:, 0:1], origins[:, 1:2]
+            dx, dy = directions[:, 0:1], directions[:, 1:2]
+            ex, ey = self._edge[:, 0][None, :], self._edge[:, 1][None, :]
+            ax = self.segment_start[:, 0][None, :] - ox
+            ay = self.segment_start[:, 1][None, :] - oy
+            denominator = dx * ey - dy * ex
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (ax * ey - ay * ex) / denominator
+                u = (ax * dy - ay * dx) / denominator
+            valid = (denominator != 0.0) & (t >= 0.0) & (u >= 0.0) & (u <= 1.0)
+            t = np.where(valid, t, np.inf)
+            index = np.argmin(t, axis=1)
+            hit = t[np.arange(count), index]
+            closer = hit < best
+            best = np.where(closer, hit, best)
+            unit = self._unit_edge[index]
+            along = np.abs(directions[:, 0] * unit[:, 0] + directions[:, 1] * unit[:, 1])
+            # The normal is perpendicular to the edge, so cos(incidence) = sin(ray, edge).
+            incidence_cos = np.where(closer, np.sqrt(np.clip(1.0 - along * along, 0.0, 1.0)),
+                                     incidence_cos)
+        if len(self.circles):
+            cx = self.circles[:, 0][None, :] - origins[:, 0:1]
+            cy = self.circles[:, 1][None, :] - origins[:, 1:2]
+            radius = self.circles[:, 2][None, :]
+            b = cx * directions[:, 0:1] + cy * directions[:, 1:2]
+            c = cx * cx + cy * cy - radius * radius
+            disc = b * b - c
+            with np.errstate(invalid="ignore"):
+                root = np.sqrt(disc)
+            t = np.where(c <= 0.0, 0.0, b - root)
+            t = np.where((disc >= 0.0) & (t >= 0.0), t, np.inf)
+            index = np.argmin(t, axis=1)
+            hit = t[np.arange(count), index]
+            closer = hit < best
+            best = np.where(closer, hit, best)
+            finite = np.where(np.isfinite(hit), hit, 0.0)
+            px = origins[:, 0] + finite * directions[:, 0] - self.circles[index, 0]
+            py = origins[:, 1] + finite * directions[:, 1] - self.circles[index, 1]
+            with np.errstate(invalid="ignore"):
+                cosine = np.abs(px * directions[:, 0] + py * directions[:, 1]) \
+                    / self.circles[index, 2]
+            incidence_cos = np.where(closer, np.clip(np.nan_to_num(cosine, nan=1.0), 0.0, 1.0),
+                                     incidence_cos)
+        best[best > max_range] = np.inf
+        incidence = np.where(np.isfinite(best), np.arccos(incidence_cos), 0.0)
+        return best, incidence
