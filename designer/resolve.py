@@ -14,41 +14,25 @@ from pathlib import Path
 
 from ib2c.designer import schedule
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, SourcePosition
-from ib2c.designer.expressions import (
-    ExpressionError,
-    Symbol,
-    Type,
-    parse,
-    resolve,
-    typecheck,
-)
 from ib2c.designer.ir import (
     Channel,
-    ExpressionBehaviour,
-    ExprField,
     FusionBehaviour,
     GroupNode,
     InputIR,
-    LocalInput,
-    ModuleIR,
     NetworkIR,
     Node,
     OutputIR,
     ParamIR,
     Ref,
     SignalKind,
-    SkillBehaviour,
-    StateIR,
 )
-from ib2c.designer.language import BehaviourSpec, ModuleSpec, NetworkSpec, ParamSpec, RefSpec
+from ib2c.designer.language import BehaviourSpec, NetworkSpec, ParamSpec
 from ib2c.designer.loader import locate, validate
-from ib2c.designer.scope import Declared, Scope, reserved_output
-from ib2c.designer.units import same_unit
-from ib2c.designer.yaml_source import YamlDocument, YScalar, read_file
+from ib2c.designer.resolve_expressions import ExpressionBuilding
+from ib2c.designer.resolve_skills import SkillBinding
+from ib2c.designer.scope import Declared, Scope, suggest
+from ib2c.designer.yaml_source import YamlDocument, read_file
 from ib2c.library import registry
-from ib2c.library.signature import SkillKind
-
-RESERVED_NAMES = frozenset({"iota", "rating", "activity", "dt", "pi", "group"})
 
 
 @dataclass
@@ -80,7 +64,7 @@ def build(path: Path | str, shown: str | None = None) -> BuildResult:
     return _Builder().build(Path(path), shown if shown is not None else str(path))
 
 
-class _Builder:
+class _Builder(SkillBinding, ExpressionBuilding):
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
         self.nodes: list[Node] = []
@@ -181,7 +165,7 @@ class _Builder:
         for name, (_, at) in overrides.items():
             if name not in spec.params:
                 scope.error(at, "E205", f"the group has no param `{name}`",
-                            hint=_suggest_text(name, list(spec.params)))
+                            hint=suggest(name, list(spec.params)))
         self.declare(use, scope)
         for name, module in spec.sensing.items():
             self.module(use, scope, "sensing", name, module)
@@ -337,240 +321,6 @@ class _Builder:
         return FusionBehaviour(**common, mode=behaviour.fusion or "maximum",
                                channels=tuple(channels), fuse=fuse)
 
-    def bind_ports(self, use, scope, where: tuple, signature, given: dict[str, RefSpec]
-                   ) -> tuple[tuple[str, Ref], ...] | None:
-        root = use.document.root
-        owner_pos = locate(root, where, key=True)
-        bound: list[tuple[str, Ref]] = []
-        ok = True
-        ports = {p.name: p for p in signature.inputs}
-        for port_name in given:
-            if port_name not in ports:
-                scope.error(locate(root, (*where, "inputs", port_name), key=True), "E203",
-                            f"skill `{signature.name}` has no input `{port_name}`",
-                            hint=_suggest_text(port_name, list(ports)))
-                ok = False
-        for port in signature.inputs:
-            if port.name not in given:
-                scope.error(owner_pos, "E202", f"input `{port.name}` of skill "
-                            f"`{signature.name}` is not connected",
-                            hint=f"add `inputs: {{{port.name}: REF}}` [{port.unit}]")
-                ok = False
-                continue
-            pos = locate(root, (*where, "inputs", port.name))
-            ref = scope.resolve(given[port.name], pos)
-            if ref is None:
-                ok = False
-                continue
-            self.check_unit(scope, ref, port.unit, pos, f"input `{port.name}`")
-            bound.append((port.name, ref))
-        return tuple(bound) if ok else None
-
-    def skill_params(self, use, scope, where: tuple, signature, given: dict[str, ParamSpec],
-                     qualified: str) -> tuple[ParamIR, ...]:
-        root = use.document.root
-        params = []
-        for name in given:
-            if signature.param(name) is None:
-                scope.error(locate(root, (*where, "params", name), key=True), "E205",
-                            f"skill `{signature.name}` has no param `{name}`",
-                            hint=_suggest_text(name, [p.name for p in signature.params]))
-        for param in signature.params:
-            spec = given.get(param.name)
-            if spec is None:
-                pos = locate(root, where, key=True)
-                ir = ParamIR(f"{qualified}.{param.name}", param.name, param.default, None,
-                             pos, param.unit)
-            else:
-                pos = locate(root, (*where, "params", param.name))
-                if not param.admits(spec.value):
-                    scope.error(pos, "E106", f"param `{param.name}` = {spec.value} lies outside "
-                                f"the skill's range {list(param.range or ())}")
-                ir = ParamIR(f"{qualified}.{param.name}", param.name, spec.value, spec.range,
-                             pos, param.unit)
-            params.append(ir)
-            self.params.append(ir)
-        return tuple(params)
-
-    def signature_of(self, use, scope, where: tuple, skill: str, kind: SkillKind):
-        signature = registry.signature(skill)
-        pos = locate(use.document.root, (*where, "skill"))
-        if signature is None:
-            scope.error(pos, "E204", f"unknown skill `{skill}`",
-                        hint=_suggest_text(skill, registry.names()) or
-                        "`ib2c skills` lists the library's skills")
-            return None
-        if signature.kind is not kind:
-            scope.error(pos, "E212", f"skill `{skill}` is a {signature.kind.value} skill, "
-                        f"not a {kind.value} one")
-            return None
-        return signature
-
-    def skill_behaviour(self, use, scope, name, behaviour, common) -> SkillBehaviour | None:
-        where = ("behaviours", name)
-        signature = self.signature_of(use, scope, where, behaviour.skill, SkillKind.BEHAVIOUR)
-        if signature is None:
-            return None
-        inputs = self.bind_ports(use, scope, where, signature, behaviour.inputs)
-        params = self.skill_params(use, scope, where, signature, behaviour.params,
-                                   common["name"])
-        if inputs is None:
-            return None
-        return SkillBehaviour(**common, skill=signature.name, inputs=inputs, params=params,
-                              outputs=signature.output_names, derived=signature.derived)
-
-    def module(self, use, scope, section: str, name: str, module: ModuleSpec) -> None:
-        where = (section, name)
-        kind = SkillKind.SENSING if section == "sensing" else SkillKind.ACTUATION
-        signature = self.signature_of(use, scope, where, module.skill, kind)
-        if signature is None:
-            return
-        inputs = self.bind_ports(use, scope, where, signature, module.inputs)
-        qualified = scope.qualified(name)
-        params = self.skill_params(use, scope, where, signature, module.params, qualified)
-        if inputs is None:
-            return
-        self.nodes.append(ModuleIR(
-            name=qualified, pos=locate(use.document.root, where, key=True),
-            group=scope.prefix[:-1] or None, doc=module.doc, section=section,
-            skill=signature.name, inputs=inputs, params=params,
-            outputs=signature.output_names, every=module.every))
-
-    def expression_behaviour(self, use, scope, name, behaviour: BehaviourSpec, common
-                             ) -> ExpressionBehaviour | None:
-        root = use.document.root
-        q = common["name"]
-        where = ("behaviours", name)
-        locals_: dict[str, Symbol] = {}
-        inputs: list[LocalInput] = []
-        failed = False
-        for local, spec in behaviour.inputs.items():
-            pos = locate(root, (*where, "inputs", local))
-            key_pos = locate(root, (*where, "inputs", local), key=True)
-            if local in RESERVED_NAMES:
-                scope.error(key_pos, "E210", f"`{local}` is reserved and cannot name an input")
-                failed = True
-                continue
-            ref = scope.resolve(spec, pos)
-            if ref is None:
-                failed = True
-                continue
-            symbol = Symbol("input", f"{q}.input.{local}")
-            locals_[local] = symbol
-            inputs.append(LocalInput(local, ref, symbol))
-        params: list[ParamIR] = []
-        for pname, pspec in behaviour.params.items():
-            key_pos = locate(root, (*where, "params", pname), key=True)
-            if pname in locals_ or pname in RESERVED_NAMES:
-                scope.error(key_pos, "E210", f"param `{pname}` clashes with "
-                            f"{'a reserved name' if pname in RESERVED_NAMES else 'an input'}")
-                failed = True
-                continue
-            ir = ParamIR(f"{q}.{pname}", pname, pspec.value, pspec.range,
-                         locate(root, (*where, "params", pname)), pspec.unit)
-            params.append(ir)
-            self.params.append(ir)
-            locals_[pname] = Symbol("param", ir.key)
-        state_symbols: dict[str, Symbol] = {}
-        for sname in behaviour.state:
-            key_pos = locate(root, (*where, "state", sname), key=True)
-            if sname in locals_ or sname in RESERVED_NAMES:
-                scope.error(key_pos, "E210", f"state `{sname}` clashes with another name")
-                failed = True
-                continue
-            state_symbols[sname] = Symbol("state", f"{q}.state.{sname}")
-        locals_.update(state_symbols)
-        for pname, pir in scope.params.items():
-            locals_.setdefault(pname, Symbol("param", pir.key))
-        iota = Symbol("iota", f"{q}.iota")
-        rating_symbol = Symbol("rating", f"{q}.target_rating")
-        activity_symbol = Symbol("activity", f"{q}.activity")
-        dt = Symbol("dt", "dt")
-        base = {**locals_, "iota": iota, "dt": dt}
-        with_rating = {**base, "rating": rating_symbol}
-        with_activity = {**with_rating, "activity": activity_symbol}
-        later = {"rating": "activity, derived and state", "activity": "derived and state"}
-
-        def field(loc: tuple, names: dict[str, Symbol]) -> ExprField | None:
-            return self.expression(use, scope, loc, names, later)
-
-        outputs = []
-        for oname in behaviour.outputs or {}:
-            if reserved_output(oname):
-                scope.error(locate(root, (*where, "outputs", oname), key=True), "E210",
-                            f"`{oname}` is a meta port name and cannot name an output")
-                failed = True
-                continue
-            f = field((*where, "outputs", oname), base)
-            failed |= f is None
-            if f is not None:
-                outputs.append((oname, f))
-        rating = field((*where, "rating"), base)
-        activity = field((*where, "activity"), with_rating)
-        derived = []
-        for dname in behaviour.derived:
-            f = field((*where, "derived", dname), with_activity)
-            failed |= f is None
-            if f is not None:
-                derived.append((dname, f))
-        state = []
-        for sname, sspec in behaviour.state.items():
-            if sname not in state_symbols:
-                continue
-            f = field((*where, "state", sname, "next"), with_activity)
-            failed |= f is None
-            if f is not None:
-                state.append(StateIR(sname, state_symbols[sname], sspec.init, f, sspec.range,
-                                     locate(root, (*where, "state", sname), key=True)))
-        if failed or rating is None or activity is None:
-            return None
-        symbols = (("iota", iota), ("rating", rating_symbol), ("activity", activity_symbol),
-                   ("dt", dt))
-        return ExpressionBehaviour(**common, inputs=tuple(inputs), params=tuple(params),
-                                   outputs=tuple(outputs), rating=rating, activity=activity,
-                                   derived=tuple(derived), state=tuple(state), symbols=symbols)
-
-    def expression(self, use: _Use, scope: Scope, loc: tuple, names: dict[str, Symbol],
-                   later: dict[str, str]) -> ExprField | None:
-        root = use.document.root
-        node = _node_at(use.document, loc)
-        pos = locate(root, loc)
-        text = str(node.value if node is not None and not isinstance(node.value, str)
-                   else (node.text if node is not None else ""))
-        if node is not None and not isinstance(node.value, str):
-            text = node.text
-        offset = 1 if node is not None and node.quoted else 0
-
-        def at(error: ExpressionError) -> SourcePosition:
-            if node is not None and "\n" in node.text:
-                return pos
-            return pos.shifted(offset + error.start, max(1, error.end - error.start))
-
-        try:
-            tree = parse(text)
-        except ExpressionError as error:
-            scope.error(at(error), error.code, error.message, error.hint)
-            return None
-        resolved, errors = resolve(tree, names.get, known_names=sorted(names))
-        for error in errors:
-            hint = error.hint
-            word = text[error.start:error.end]
-            if word in later:
-                hint = f"`{word}` is only available in {later[word]} expressions"
-            scope.error(at(error), error.code, error.message, hint)
-        if errors:
-            return None
-        kind, type_errors = typecheck(resolved)
-        for error in type_errors:
-            scope.error(at(error), error.code, error.message, error.hint)
-        if type_errors:
-            return None
-        if kind is not Type.REAL:
-            scope.error(pos, "E207", "this expression is a condition, not a number",
-                        hint="use select(CONDITION, VALUE_IF_TRUE, VALUE_IF_FALSE)")
-            return None
-        return ExprField(resolved, text, pos)
-
     def group(self, use, scope, name, behaviour: BehaviourSpec, meta, pos) -> None:
         root = use.document.root
         child = self.child(use, name, behaviour)
@@ -585,7 +335,7 @@ class _Builder:
             if input_name not in child.spec.inputs:
                 scope.error(locate(root, ("behaviours", name, "inputs", input_name), key=True),
                             "E202", f"group `{name}` has no input `{input_name}`",
-                            hint=_suggest_text(input_name, list(child.spec.inputs)))
+                            hint=suggest(input_name, list(child.spec.inputs)))
                 continue
             ref = scope.resolve(spec, at)
             if ref is not None:
@@ -633,7 +383,7 @@ class _Builder:
         member = spec.behaviours.get(name)
         if member is None:
             scope.error(pos, "E305", f"characteristic `{name}` is not a behaviour of the group",
-                        hint=_suggest_text(name, list(spec.behaviours)))
+                        hint=suggest(name, list(spec.behaviours)))
             return None
         if member.stimulation.source != "group":
             scope.error(pos, "E305", f"characteristic `{name}` must declare `stimulation: group`",
@@ -641,33 +391,7 @@ class _Builder:
             return None
         return name
 
-    def check_unit(self, scope: Scope, ref: Ref, unit: str | None, pos: SourcePosition,
-                   what: str) -> None:
-        source = scope.unit_of(ref)
-        if unit is None or source is None or same_unit(unit, source):
-            return
-        scope.error(pos, "E208", f"unit mismatch: `{ref.text}` is in [{source}] but {what} "
-                    f"expects [{unit}]")
-
-
-def _node_at(document: YamlDocument, loc: tuple) -> YScalar | None:
-    node = document.root
-    for element in loc:
-        getter = getattr(node, "get", None)
-        if getter is None:
-            return None
-        node = getter(element)
-        if node is None:
-            return None
-    return node if isinstance(node, YScalar) else None
-
 
 def _relative(parent_shown: str, path: str) -> str:
     return os.path.normpath(os.path.join(os.path.dirname(parent_shown), path))
 
-
-def _suggest_text(name: str, known: list[str]) -> str | None:
-    import difflib
-
-    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
-    return f"did you mean `{close[0]}`?" if close else None

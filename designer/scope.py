@@ -106,20 +106,20 @@ class Scope:
             known = list(self.inputs) + [n for n, d in self.declared.items()
                                           if d.kind in ("behaviour", "group")]
             self.error(pos, "E201", f"unknown input or behaviour `{head}`",
-                       hint=_suggest(head, known))
+                       hint=suggest(head, known))
             return None
         declared = self.declared.get(head)
         if declared is None:
             known = [n for n in self.declared] + list(self.inputs)
             self.error(pos, "E201", f"unknown behaviour or module `{head}`",
-                       hint=_suggest(head, known))
+                       hint=suggest(head, known))
             return None
         node = self.qualified(head)
         if declared.kind in ("sensing", "actuation"):
             port = ".".join(parts[1:])
             if port not in declared.outputs:
                 self.error(pos, "E203", f"module `{head}` has no output `{port}`",
-                           hint=_suggest(port, list(declared.outputs)))
+                           hint=suggest(port, list(declared.outputs)))
                 return None
             kind = SignalKind.SENSOR if declared.kind == "sensing" else SignalKind.ACTUATION
             return Ref(node, port, kind, pos, text)
@@ -127,7 +127,7 @@ class Scope:
             if len(parts) != 3 or parts[2] not in declared.derived:
                 name = parts[2] if len(parts) > 2 else ""
                 self.error(pos, "E211", f"behaviour `{head}` has no derived activity `{name}`",
-                           hint=_suggest(name, list(declared.derived)) or (
+                           hint=suggest(name, list(declared.derived)) or (
                                None if declared.derived else f"`{head}` declares no `derived:`"))
                 return None
             return Ref(node, f"derived.{parts[2]}", SignalKind.DERIVED, pos, text)
@@ -143,11 +143,12 @@ class Scope:
         if port in declared.outputs:
             return Ref(node, port, SignalKind.CONTROL, pos, text)
         self.error(pos, "E203", f"behaviour `{head}` has no output `{port}`",
-                   hint=_suggest(port, list(declared.outputs) + sorted(meta)))
+                   hint=suggest(port, list(declared.outputs) + sorted(meta)))
         return None
 
 
-def _suggest(name: str, known: list[str]) -> str | None:
+def suggest(name: str, known: list[str]) -> str | None:
+    """`did you mean `x`?` for the closest known name, or None."""
     close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
     return f"did you mean `{close[0]}`?" if close else None
 

@@ -1,0 +1,174 @@
+"""Resolution of expression behaviours: local names, params, state and the typed expressions.
+
+A mixin of the resolver (`ib2c.designer.resolve`). Names visible in an expression are, in this
+order of precedence, the behaviour's local inputs, its params, its state, the network's params,
+and `iota` and `dt`; `rating` is visible in activity, derived and state expressions, `activity`
+in derived and state expressions.
+"""
+
+from __future__ import annotations
+
+from ib2c.designer.diagnostics import SourcePosition
+from ib2c.designer.expressions import ExpressionError, Symbol, Type, parse, resolve, typecheck
+from ib2c.designer.ir import ExpressionBehaviour, ExprField, LocalInput, ParamIR, StateIR
+from ib2c.designer.language import BehaviourSpec
+from ib2c.designer.loader import locate
+from ib2c.designer.scope import Scope, reserved_output
+from ib2c.designer.yaml_source import YamlDocument, YScalar
+
+RESERVED_NAMES = frozenset({"iota", "rating", "activity", "dt", "pi", "group"})
+
+
+class ExpressionBuilding:
+    """Builds `ExpressionBehaviour` nodes; expects a `params` list."""
+
+    params: list[ParamIR]
+
+    def expression_behaviour(self, use, scope, name, behaviour: BehaviourSpec, common
+                             ) -> ExpressionBehaviour | None:
+        """A behaviour written with expressions."""
+        root = use.document.root
+        q = common["name"]
+        where = ("behaviours", name)
+        locals_: dict[str, Symbol] = {}
+        inputs: list[LocalInput] = []
+        failed = False
+        for local, spec in behaviour.inputs.items():
+            pos = locate(root, (*where, "inputs", local))
+            key_pos = locate(root, (*where, "inputs", local), key=True)
+            if local in RESERVED_NAMES:
+                scope.error(key_pos, "E210", f"`{local}` is reserved and cannot name an input")
+                failed = True
+                continue
+            ref = scope.resolve(spec, pos)
+            if ref is None:
+                failed = True
+                continue
+            symbol = Symbol("input", f"{q}.input.{local}")
+            locals_[local] = symbol
+            inputs.append(LocalInput(local, ref, symbol))
+        params: list[ParamIR] = []
+        for pname, pspec in behaviour.params.items():
+            key_pos = locate(root, (*where, "params", pname), key=True)
+            if pname in locals_ or pname in RESERVED_NAMES:
+                scope.error(key_pos, "E210", f"param `{pname}` clashes with "
+                            f"{'a reserved name' if pname in RESERVED_NAMES else 'an input'}")
+                failed = True
+                continue
+            ir = ParamIR(f"{q}.{pname}", pname, pspec.value, pspec.range,
+                         locate(root, (*where, "params", pname)), pspec.unit)
+            params.append(ir)
+            self.params.append(ir)
+            locals_[pname] = Symbol("param", ir.key)
+        state_symbols: dict[str, Symbol] = {}
+        for sname in behaviour.state:
+            key_pos = locate(root, (*where, "state", sname), key=True)
+            if sname in locals_ or sname in RESERVED_NAMES:
+                scope.error(key_pos, "E210", f"state `{sname}` clashes with another name")
+                failed = True
+                continue
+            state_symbols[sname] = Symbol("state", f"{q}.state.{sname}")
+        locals_.update(state_symbols)
+        for pname, pir in scope.params.items():
+            locals_.setdefault(pname, Symbol("param", pir.key))
+        iota = Symbol("iota", f"{q}.iota")
+        rating_symbol = Symbol("rating", f"{q}.target_rating")
+        activity_symbol = Symbol("activity", f"{q}.activity")
+        dt = Symbol("dt", "dt")
+        base = {**locals_, "iota": iota, "dt": dt}
+        with_rating = {**base, "rating": rating_symbol}
+        with_activity = {**with_rating, "activity": activity_symbol}
+        later = {"rating": "activity, derived and state", "activity": "derived and state"}
+
+        def field(loc: tuple, names: dict[str, Symbol]) -> ExprField | None:
+            return self.expression(use, scope, loc, names, later)
+
+        outputs = []
+        for oname in behaviour.outputs or {}:
+            if reserved_output(oname):
+                scope.error(locate(root, (*where, "outputs", oname), key=True), "E210",
+                            f"`{oname}` is a meta port name and cannot name an output")
+                failed = True
+                continue
+            f = field((*where, "outputs", oname), base)
+            failed |= f is None
+            if f is not None:
+                outputs.append((oname, f))
+        rating = field((*where, "rating"), base)
+        activity = field((*where, "activity"), with_rating)
+        derived = []
+        for dname in behaviour.derived:
+            f = field((*where, "derived", dname), with_activity)
+            failed |= f is None
+            if f is not None:
+                derived.append((dname, f))
+        state = []
+        for sname, sspec in behaviour.state.items():
+            if sname not in state_symbols:
+                continue
+            f = field((*where, "state", sname, "next"), with_activity)
+            failed |= f is None
+            if f is not None:
+                state.append(StateIR(sname, state_symbols[sname], sspec.init, f, sspec.range,
+                                     locate(root, (*where, "state", sname), key=True)))
+        if failed or rating is None or activity is None:
+            return None
+        symbols = (("iota", iota), ("rating", rating_symbol), ("activity", activity_symbol),
+                   ("dt", dt))
+        return ExpressionBehaviour(**common, inputs=tuple(inputs), params=tuple(params),
+                                   outputs=tuple(outputs), rating=rating, activity=activity,
+                                   derived=tuple(derived), state=tuple(state), symbols=symbols)
+
+    def expression(self, use, scope: Scope, loc: tuple, names: dict[str, Symbol],
+                   later: dict[str, str]) -> ExprField | None:
+        """Parse, resolve and type-check the expression at `loc` of the document."""
+        root = use.document.root
+        node = _node_at(use.document, loc)
+        pos = locate(root, loc)
+        text = str(node.value if node is not None and not isinstance(node.value, str)
+                   else (node.text if node is not None else ""))
+        if node is not None and not isinstance(node.value, str):
+            text = node.text
+        offset = 1 if node is not None and node.quoted else 0
+
+        def at(error: ExpressionError) -> SourcePosition:
+            if node is not None and "\n" in node.text:
+                return pos
+            return pos.shifted(offset + error.start, max(1, error.end - error.start))
+
+        try:
+            tree = parse(text)
+        except ExpressionError as error:
+            scope.error(at(error), error.code, error.message, error.hint)
+            return None
+        resolved, errors = resolve(tree, names.get, known_names=sorted(names))
+        for error in errors:
+            hint = error.hint
+            word = text[error.start:error.end]
+            if word in later:
+                hint = f"`{word}` is only available in {later[word]} expressions"
+            scope.error(at(error), error.code, error.message, hint)
+        if errors:
+            return None
+        kind, type_errors = typecheck(resolved)
+        for error in type_errors:
+            scope.error(at(error), error.code, error.message, error.hint)
+        if type_errors:
+            return None
+        if kind is not Type.REAL:
+            scope.error(pos, "E207", "this expression is a condition, not a number",
+                        hint="use select(CONDITION, VALUE_IF_TRUE, VALUE_IF_FALSE)")
+            return None
+        return ExprField(resolved, text, pos)
+
+
+def _node_at(document: YamlDocument, loc: tuple) -> YScalar | None:
+    node = document.root
+    for element in loc:
+        getter = getattr(node, "get", None)
+        if getter is None:
+            return None
+        node = getter(element)
+        if node is None:
+            return None
+    return node if isinstance(node, YScalar) else None
