@@ -1,0 +1,171 @@
+"""The storage plan shared by every target: where each value of a cycle lives and its name.
+
+The reference interpreter keeps every value in one slot list (`ib2c.runtime.slots`); generated
+code keeps the same values in named variables instead. The plan decides, once for all targets,
+which values exist, which persist between cycles (state, delayed copies, module outputs, which
+hold between the cycles a module runs), their identifiers and initial values, and what a
+reference reads. Walking the IR in declaration order keeps the names deterministic.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ib2c.codegen.naming import Namer
+from ib2c.designer.expressions import Symbol
+from ib2c.designer.ir import (
+    ExpressionBehaviour,
+    ModuleIR,
+    NetworkIR,
+    Ref,
+    SignalKind,
+)
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A named value.
+
+    Attributes:
+        key: the IR signal key (`stop.activity`), param key, state key or delayed key.
+        ident: the identifier in generated code.
+        initial: its value before the first cycle.
+        doc: one line for comments.
+    """
+
+    key: str
+    ident: str
+    initial: float
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class Delay:
+    """A delayed copy: `target` holds what `source` had at the end of the previous cycle."""
+
+    variable: Variable
+    source: Ref
+
+
+@dataclass(frozen=True)
+class Read:
+    """What a reference reads: a place (`input`, `param`, `signal`, `state`, `delayed`,
+    `constant`) and the identifier there, or the constant's value."""
+
+    place: str
+    ident: str = ""
+    value: float = 0.0
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Every variable of the generated controller, in a deterministic order."""
+
+    ir: NetworkIR
+    inputs: tuple[Variable, ...]
+    activity_inputs: tuple[int, ...]
+    params: tuple[Variable, ...]
+    signals: tuple[Variable, ...]  # per-cycle values (module outputs hold between runs)
+    states: tuple[Variable, ...]
+    delays: tuple[Delay, ...]
+    outputs: tuple[tuple[Variable, Ref], ...]
+    columns: tuple[tuple[str, Read], ...]  # trace columns after `cycle`
+    by_key: dict[str, Read]
+
+    def read(self, ref: Ref) -> Read:
+        """What `ref` reads."""
+        if ref.kind is SignalKind.CONSTANT:
+            assert ref.constant is not None
+            return Read("constant", value=float(ref.constant))
+        if ref.delay:
+            return self.by_key[_delayed_key(ref)]
+        return self.by_key[ref.key]
+
+    def symbol(self, symbol: Symbol) -> Read:
+        """What a name in an expression reads (its local inputs are resolved by the caller)."""
+        if symbol.kind == "dt":
+            return Read("constant", value=float(self.ir.dt))
+        if symbol.kind == "param":
+            return self.by_key[f"param:{symbol.key}"]
+        if symbol.kind == "state":
+            return self.by_key[f"state:{symbol.key}"]
+        return self.by_key[symbol.key]  # iota, rating and activity are signal keys
+
+
+def _delayed_key(ref: Ref) -> str:
+    return f"delayed:{ref.key}:{ref.init!r}"
+
+
+def _node_refs(node) -> list[Ref]:
+    from ib2c.designer.schedule import node_refs
+
+    return list(node_refs(node))
+
+
+def build_plan(ir: NetworkIR, namer: Namer) -> Plan:
+    """Name every value of `ir` with `namer`."""
+    by_key: dict[str, Read] = {}
+    inputs = []
+    for spec in ir.inputs:
+        variable = Variable(spec.name, namer.name(spec.name),
+                            0.0, spec.doc)
+        inputs.append(variable)
+        by_key[spec.name] = Read("input", variable.ident)
+    activity_inputs = tuple(k for k, spec in enumerate(ir.inputs) if spec.kind == "activity")
+    params = []
+    for spec in ir.params:
+        variable = Variable(spec.key, namer.name(spec.key), float(spec.value))
+        params.append(variable)
+        by_key[f"param:{spec.key}"] = Read("param", variable.ident)
+    signals = []
+    states = []
+
+    def signal(key: str) -> None:
+        variable = Variable(key, namer.name(key), 0.0)
+        signals.append(variable)
+        by_key[key] = Read("signal", variable.ident)
+
+    for node in ir.nodes:
+        if isinstance(node, ModuleIR):
+            for output in node.outputs:
+                signal(f"{node.name}.{output}")
+            continue
+        for port in ("iota", "activity", "target_rating"):
+            signal(f"{node.name}.{port}")
+        for derived in node.derived_names:
+            signal(f"{node.name}.derived.{derived}")
+        for output in node.output_names:
+            signal(f"{node.name}.{output}")
+        if isinstance(node, ExpressionBehaviour):
+            for state in node.state:
+                key = f"state:{state.symbol.key}"
+                variable = Variable(state.symbol.key, namer.name(state.symbol.key),
+                                    float(state.init))
+                states.append(variable)
+                by_key[key] = Read("state", variable.ident)
+    delays: list[Delay] = []
+    ordered = [ir.node(name) for name in ir.order]
+    delayed_refs = [ref for node in ordered for ref in _node_refs(node)]
+    delayed_refs += [out.ref for out in ir.outputs]
+    for ref in delayed_refs:
+        if not ref.delay or ref.kind is SignalKind.CONSTANT:
+            continue
+        key = _delayed_key(ref)
+        if key in by_key:
+            continue
+        variable = Variable(key, namer.name(f"delayed.{ref.key}"), float(ref.init))
+        delays.append(Delay(variable, ref))
+        by_key[key] = Read("delayed", variable.ident)
+    outputs = tuple((Variable(out.name, namer.name(f"out.{out.name}"), 0.0), out.ref)
+                    for out in ir.outputs)
+    plan = Plan(ir, tuple(inputs), activity_inputs, tuple(params), tuple(signals),
+                tuple(states), tuple(delays), outputs, (), by_key)
+    columns = []
+    output_refs = {out.name: out.ref for out in ir.outputs}
+    for column in ir.trace_columns()[1:]:
+        if column in output_refs:
+            columns.append((column, plan.read(output_refs[column])))
+        else:
+            columns.append((column, by_key[column]))
+    return Plan(ir, tuple(inputs), activity_inputs, tuple(params), tuple(signals),
+                tuple(states), tuple(delays), outputs, tuple(columns), by_key)

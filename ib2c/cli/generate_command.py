@@ -1,0 +1,45 @@
+"""Generate a Python or C++ controller from a checked network (spec §6).
+
+Python: one module `DIR/NETWORK.py` with a `Controller` class; run as a script it turns an
+input trace on stdin into an output trace on stdout. C++: a header, a source, a `main`, a
+`CMakeLists.txt` and the runtime and skill headers they use, so `cmake -S DIR -B DIR/build &&
+cmake --build DIR/build` builds the library and an executable named after the network.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.codegen.writer import LANGUAGES, CodegenError, render, write
+
+
+def configure(parser) -> None:
+    """Arguments of `ib2c generate`."""
+    add_network_argument(parser)
+    parser.add_argument("--lang", required=True, choices=LANGUAGES, help="target language")
+    parser.add_argument("-o", "--output", required=True, metavar="DIR",
+                        help="output folder (created if needed)")
+    parser.add_argument("--monitors", action="store_true",
+                        help="compile in the run-time monitors of spec §7")
+
+
+def run(args) -> int:
+    """Check the network, then write its controller."""
+    result, code = load_checked(args.network)
+    if result is None:
+        return code
+    assert result.ir is not None
+    try:
+        files = render(result.ir, args.lang, monitors=args.monitors)
+    except CodegenError as exc:
+        print(f"ib2c: {args.network}: {exc}", file=sys.stderr)
+        return EXIT_ERRORS
+    try:
+        paths = write(files, args.output)
+    except OSError as exc:
+        print(f"ib2c: {args.output}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_USAGE
+    for path in paths:
+        print(path)
+    return EXIT_OK
