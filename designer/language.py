@@ -22,6 +22,7 @@ from pydantic import (
     ConfigDict,
     Field,
     StringConstraints,
+    WithJsonSchema,
     field_validator,
     model_validator,
 )
@@ -50,7 +51,9 @@ def _expression_text(value: Any) -> Any:
 
 
 ExpressionText = Annotated[
-    str, BeforeValidator(_expression_text), StringConstraints(min_length=1, max_length=4096)
+    str, BeforeValidator(_expression_text), StringConstraints(min_length=1, max_length=4096),
+    WithJsonSchema({"anyOf": [{"type": "string", "minLength": 1}, {"type": "number"}],
+                    "description": "an expression (spec §3.1), e.g. `iota * rating`"}),
 ]
 
 
@@ -124,7 +127,13 @@ def _ref(value: Any) -> Any:
     return value
 
 
-RefLike = Annotated[RefSpec, BeforeValidator(_ref)]
+_REF_SCHEMA = {"anyOf": [
+    {"type": "string", "description": "NAME, B.OUTPUT, B.activity, B.target_rating, "
+     "B.derived.NAME or group"},
+    {"type": "number", "description": "a constant"},
+    {"x-ib2c-ref": "RefSpec"},
+]}
+RefLike = Annotated[RefSpec, BeforeValidator(_ref), WithJsonSchema(_REF_SCHEMA)]
 
 
 class ParamSpec(Strict):
@@ -151,7 +160,8 @@ def _param(value: Any) -> Any:
     return value
 
 
-ParamLike = Annotated[ParamSpec, BeforeValidator(_param)]
+ParamLike = Annotated[ParamSpec, BeforeValidator(_param), WithJsonSchema(
+    {"anyOf": [{"type": "number"}, {"x-ib2c-ref": "ParamSpec"}]})]
 
 
 class InputSpec(Strict):
@@ -175,7 +185,8 @@ def _output(value: Any) -> Any:
     return {"from": value} if isinstance(value, str) else value
 
 
-OutputLike = Annotated[OutputSpec, BeforeValidator(_output)]
+OutputLike = Annotated[OutputSpec, BeforeValidator(_output), WithJsonSchema(
+    {"anyOf": [{"type": "string"}, {"x-ib2c-ref": "OutputSpec"}]})]
 
 
 class StateSpec(Strict):
@@ -219,7 +230,8 @@ class BehaviourSpec(Strict):
 
     doc: str = ""
     stimulation: RefLike
-    inhibition: Annotated[list[RefLike], BeforeValidator(_listed)] = []
+    inhibition: Annotated[list[RefLike], BeforeValidator(_listed), WithJsonSchema(
+        {"anyOf": [{"type": "array", "items": _REF_SCHEMA}, _REF_SCHEMA]})] = []
     inputs: dict[Identifier, RefLike] = {}
     params: dict[Identifier, ParamLike] = {}
     outputs: dict[Identifier, ExpressionText] | None = None
@@ -277,9 +289,26 @@ class NetworkSpec(Strict):
         return value
 
 
+def _link(node: Any) -> Any:
+    if isinstance(node, dict):
+        if "x-ib2c-ref" in node:
+            return {"$ref": f"#/$defs/{node['x-ib2c-ref']}"}
+        return {k: _link(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_link(v) for v in node]
+    return node
+
+
 def json_schema() -> dict:
     """The JSON Schema of a network file, for editors."""
     schema = NetworkSpec.model_json_schema(by_alias=True)
+    # The hand-written schemas of the shorthand forms name these models by placeholder.
+    definitions = schema.setdefault("$defs", {})
+    for model in (RefSpec, ParamSpec, OutputSpec):
+        definition = model.model_json_schema(by_alias=True)
+        definitions.update(definition.pop("$defs", {}))
+        definitions.setdefault(model.__name__, definition)
+    schema = _link(schema)
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "ib2c network"
     return schema
