@@ -97,3 +97,16 @@ def test_usage_errors(args):
         code = main(args)
         raise SystemExit(code)
     assert exc.value.code == 2
+
+
+def test_trace_identical_under_hash_seeds(tmp_path):
+    inputs = tmp_path / "in.csv"
+    inputs.write_text("front,bump\n" + "".join(f"{d / 10},{d % 3 == 0:d}\n" for d in range(40)))
+    outputs = []
+    for seed in ("0", "1", "4242"):
+        out = tmp_path / f"out{seed}.csv"
+        subprocess.run([*IB2C, "trace", str(FIXTURES / "grouped_drive.yaml"), "--inputs",
+                        str(inputs), "-o", str(out)], check=True,
+                       env={**__import__("os").environ, "PYTHONHASHSEED": seed})
+        outputs.append(out.read_bytes())
+    assert outputs[0] == outputs[1] == outputs[2]
