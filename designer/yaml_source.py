@@ -283,7 +283,8 @@ class _Builder:
         return ScalarNode("tag:yaml.org,2002:str", text, first.start_mark, last.end_mark)
 
     def scalar(self, node: ScalarNode) -> YScalar:
-        text = node.value
+        # The round-trip composer marks folding points of `>` scalars with BEL; drop them.
+        text = node.value.replace("\a", "") if node.style == ">" else node.value
         tag = str(node.tag)
         quoted = node.style in ("'", '"')
         value: Any = text

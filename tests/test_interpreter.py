@@ -279,3 +279,26 @@ outputs: {omega: turn.omega}
     net.step({"b": 0.25})
     assert net.signal("turn.target_rating") == pytest.approx(0.5)
     assert net.signal("turn.activity") == pytest.approx(0.5)
+
+
+def test_language_tour_numbers_by_hand():
+    from pathlib import Path
+
+    from ib2c.designer.check import check_network
+
+    result = check_network(Path(__file__).parent / "networks" / "language_tour" / "net.yaml")
+    assert not result.errors
+    net = Interpreter(result.ir, Monitor())
+    out = net.step({"d": 0.5, "op": 1.0})
+    # left.m: rating ramp(0.5, 0, 2) = 0.25 = activity, u = 0.2 * 0.5 (gain overridden)
+    assert net.signal("left.activity") == 0.25 and net.signal("left.u") == 0.1
+    # right is stimulated by last cycle's left activity: 0 before the first cycle
+    assert net.signal("right.iota") == 0.0
+    # split: rating min(1, 2 * 0.25); select(0.5 < 1 and 0.25 > 0.1, -k, k) = -1
+    assert net.signal("split.activity") == 0.5 and out["a"] == -1.0
+    # weighted_sum over a = [0.25, 0, 0.25 (split.derived.half)], u = [0.1, 0.25, -1]
+    assert out["u"] == pytest.approx((0.25 * 0.1 + 0.25 * -1.0) / 0.25)
+    assert net.signal("f.activity") == pytest.approx(min(1, (0.25**2 * 2) / 0.25))
+    assert net.signal("f.target_rating") == pytest.approx((0.25 * 0.25 + 0.25 * 0.5) / 0.5)
+    net.step({"d": 1.5, "op": 0.5})
+    assert net.signal("right.iota") == pytest.approx(0.25 * (1 - 0.375))
