@@ -24,6 +24,7 @@ import numpy as np
 
 from ib2c.runtime.backends.base import Backend
 from ib2c.runtime.binding import Actuation, input_sources
+from ib2c.runtime.robot_description import LaserSpec
 
 
 @dataclass
@@ -42,6 +43,7 @@ class SimulationResult:
         readings: names of every reading recorded in `reading_rows`.
         reading_rows: every reading per cycle.
         scans: (time [s], sensor, ranges [m]) of every laser update.
+        scan_angles: first and last beam direction of every laser [rad].
         collisions: contact episodes between chassis and obstacles.
         goals_reached: goals of the world reached, in order.
     """
@@ -57,6 +59,7 @@ class SimulationResult:
     readings: tuple[str, ...] = ()
     reading_rows: list[list[float]] = field(default_factory=list)
     scans: list[tuple[float, str, np.ndarray]] = field(default_factory=list)
+    scan_angles: dict[str, tuple[float, float]] = field(default_factory=dict)
     collisions: int = 0
     goals_reached: int = 0
 
@@ -117,6 +120,10 @@ class Simulation:
         result = SimulationResult(self.network, backend.control_period,
                                   tuple(controller.input_names), self.trace_columns,
                                   readings=names)
+        for name, spec in backend.robot.sensors.items():
+            if isinstance(spec, LaserSpec):
+                result.scan_angles[name] = (spec.pose[2] - 0.5 * spec.field_of_view,
+                                            spec.pose[2] + 0.5 * spec.field_of_view)
         has_row = hasattr(controller, "row")
         input_names = tuple(controller.input_names)
         for cycle in range(total):

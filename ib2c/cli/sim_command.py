@@ -1,0 +1,167 @@
+"""Run a network in simulation and write its trace and plots.
+
+`ib2c sim NET.yaml --robot ROBOT.yaml --world WORLD.yaml [--backend pymunk|pybullet]
+[--seconds T] [--seed S] [--bind NAME=SOURCE ...] [-o DIR]`
+
+The network's inputs read the robot's readings by name and its outputs drive the robot's
+body velocity (see `ib2c.runtime.binding` and `ib2c.runtime.readings`); the robot defaults to the
+network's `robot:` file, the world to an empty plane. The run writes `trace.mcap` (open it in
+Foxglove), `trace.csv`, `inputs.csv` and `trajectory.csv` (`ib2c.runtime.mcap_trace`) and
+`trajectory.png`, `behaviours.png` into DIR (default `out/NETWORK/`). The same files and seed
+give the same bytes. Exit codes: 0 done, 1 network, robot, world or binding errors (or more
+collisions than `--max-collisions`), 2 usage or I/O problems.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.designer.diagnostics import DiagnosticError
+from ib2c.designer.report import human
+from ib2c.runtime.backends.base import BACKENDS
+
+
+class ProgressBar:
+    """A one-line progress bar on stderr, silent when stderr is not a terminal.
+
+    Args:
+        label: text before the bar.
+        stream: where to draw (default stderr).
+        enabled: force on or off; None decides by `stream.isatty()`.
+    """
+
+    def __init__(self, label: str, stream=None, enabled: bool | None = None) -> None:
+        self.stream = stream if stream is not None else sys.stderr
+        self.enabled = self.stream.isatty() if enabled is None else enabled
+        self.label = label
+        self.shown = -1
+
+    def __call__(self, done: int, total: int) -> None:
+        """Redraw when the shown percentage changes."""
+        if not self.enabled or total <= 0:
+            return
+        percent = 100 * done // total
+        if percent == self.shown:
+            return
+        self.shown = percent
+        filled = 30 * done // total
+        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (30 - filled)}] {percent:3d}%")
+        if done >= total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def configure(parser) -> None:
+    """Arguments of `ib2c sim`."""
+    add_network_argument(parser)
+    parser.add_argument("--robot", metavar="ROBOT.yaml",
+                        help="robot description (default: the network's `robot:`)")
+    parser.add_argument("--world", metavar="WORLD.yaml", help="world description (default: "
+                        "an empty plane)")
+    parser.add_argument("--backend", choices=BACKENDS, default="pymunk")
+    parser.add_argument("--seconds", type=float, default=30.0, help="simulated time [s]")
+    parser.add_argument("--seed", type=int, default=0, help="seed of every sensor's noise")
+    parser.add_argument("--bind", action="append", default=[], metavar="NAME=SOURCE",
+                        help="network input ← reading (`distance=front`, `go=1`) or body "
+                        "command ← output (`omega=rot*1.5`); repeatable")
+    parser.add_argument("--start", metavar="X,Y,THETA", help="start pose [m, m, rad] "
+                        "(default: the world's)")
+    parser.add_argument("--max-collisions", type=int, metavar="N",
+                        help="exit 1 when the run has more than N collisions")
+    parser.add_argument("--until-goals", action="store_true",
+                        help="stop once every goal of the world is reached")
+    parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    parser.add_argument("-o", "--output", metavar="DIR", help="output directory "
+                        "(default: out/NETWORK/)")
+
+
+def _describe(error: DiagnosticError) -> str:
+    sources: dict[str, list[str]] = {}
+    for d in error.diagnostics:
+        try:
+            sources[d.file] = Path(d.file).read_text(encoding="utf-8").splitlines()
+        except (OSError, UnicodeDecodeError):
+            pass
+    return human(error.diagnostics, sources, color=sys.stderr.isatty())
+
+
+def run(args) -> int:
+    """Simulate the network."""
+    from ib2c.runtime.backends.base import make_backend
+    from ib2c.runtime.binding import BindingError, parse_bind_options
+    from ib2c.runtime.interpreter import Interpreter
+    from ib2c.runtime.mcap_trace import write_run
+    from ib2c.runtime.monitors import Monitor
+    from ib2c.runtime.robot_description import load_robot
+    from ib2c.runtime.simulation import Simulation
+    from ib2c.runtime.world_description import WorldSpec, load_world
+
+    result, code = load_checked(args.network)
+    if result is None:
+        return code
+    ir = result.ir
+    assert ir is not None
+    robot_path = args.robot or ir.robot
+    if robot_path is None:
+        print("ib2c: sim needs a robot: pass --robot ROBOT.yaml or name one in the network's "
+              "`robot:`", file=sys.stderr)
+        return EXIT_USAGE
+    for path in (robot_path, args.world):
+        if path is not None and not Path(path).is_file():
+            print(f"ib2c: {path}: no such file", file=sys.stderr)
+            return EXIT_USAGE
+    start = None
+    if args.start:
+        try:
+            x, y, theta = (float(v) for v in args.start.split(","))
+            start = (x, y, theta)
+        except ValueError:
+            print(f"ib2c: --start {args.start!r}: write X,Y,THETA", file=sys.stderr)
+            return EXIT_USAGE
+    try:
+        robot = load_robot(robot_path)
+        world = load_world(args.world) if args.world else WorldSpec(world="empty")
+    except DiagnosticError as error:
+        print(_describe(error), file=sys.stderr)
+        return EXIT_ERRORS
+    monitor = Monitor()
+    backend = make_backend(args.backend, robot, world, ir.dt)
+    try:
+        inputs, outputs = parse_bind_options(args.bind)
+        simulation = Simulation(Interpreter(ir, monitor), backend,
+                                trace_columns=ir.trace_columns(), network=ir.name,
+                                input_bindings=inputs, output_bindings=outputs)
+        run_result = simulation.run(args.seconds, seed=args.seed, start=start,
+                                    progress=ProgressBar(f"{ir.name} ({args.backend})"),
+                                    stop_when_done=args.until_goals)
+    except BindingError as error:
+        print(f"ib2c: {error}", file=sys.stderr)
+        return EXIT_ERRORS
+    finally:
+        backend.close()
+    directory = Path(args.output) if args.output else Path("out") / ir.name
+    try:
+        written = write_run(run_result, directory)
+        if not args.no_plots:
+            from ib2c.runtime.plots import write_plots
+
+            written += write_plots(run_result, robot, world, directory)
+    except OSError as error:
+        print(f"ib2c: {directory}: {error.strerror}", file=sys.stderr)
+        return EXIT_USAGE
+    trajectory = run_result.trajectory
+    travelled = float(sum(((trajectory[1:, :2] - trajectory[:-1, :2]) ** 2).sum(axis=1) ** 0.5)) \
+        if len(trajectory) > 1 else 0.0
+    print(f"{ir.name}: {len(run_result.pose) * ir.dt:.2f} s simulated on {args.backend}, "
+          f"{travelled:.2f} m travelled, {run_result.collisions} collisions, "
+          f"{run_result.goals_reached}/{len(world.goals)} goals reached")
+    if monitor.violations:
+        print(f"monitors: {monitor.summary()}")
+    print("wrote " + ", ".join(str(p) for p in written))
+    if args.max_collisions is not None and run_result.collisions > args.max_collisions:
+        print(f"ib2c: {run_result.collisions} collisions (allowed: {args.max_collisions})",
+              file=sys.stderr)
+        return EXIT_ERRORS
+    return EXIT_OK

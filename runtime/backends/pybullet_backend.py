@@ -1,0 +1,209 @@
+"""The 3-D backend on pybullet: `DIRECT` mode, fixed 240 Hz physics, manual stepping.
+
+The robot is loaded from a URDF generated from its description (`urdf.robot_urdf`), the world's
+obstacles become 0.5 m high static boxes, polygon prisms and cylinders on a ground plane. The
+chassis glides on the frictionless ground under gravity and is driven by the kinematic
+constraint: each tick a force- and torque-limited velocity servo (`max_force` [N],
+`max_torque` [N m]) pushes the chassis towards the body velocity the drive's forward
+kinematics gives for the commands — the 3-D counterpart of the pymunk backend's pivot and gear
+joints. Wheels are not in contact with the ground; their joints are set to the commanded
+angles, so Mecanum rollers and tyre slip are approximated by the drive's kinematic constraint
+rather than modelled. Range sensors use `rayTestBatch` (single-threaded, deterministic) at
+half the chassis height.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pybullet
+
+from ib2c.runtime.backends.base import PHYSICS_RATE, Backend
+from ib2c.runtime.backends.urdf import robot_urdf, wheel_layout
+from ib2c.runtime.robot_description import RobotSpec
+from ib2c.runtime.world_description import WorldSpec
+
+OBSTACLE_HEIGHT = 0.5
+ROBOT_GROUP, WORLD_GROUP = 4, 1
+
+
+class PybulletBackend(Backend):
+    """A robot in a pybullet world (see the module docstring)."""
+
+    name = "pybullet"
+
+    def __init__(self, robot: RobotSpec, world: WorldSpec, control_period: float,
+                 physics_rate: float = PHYSICS_RATE) -> None:
+        super().__init__(robot, world, control_period, physics_rate)
+        self.client = pybullet.connect(pybullet.DIRECT)
+        self._directory = tempfile.TemporaryDirectory(prefix="ib2c-urdf-")
+        self._urdf = Path(self._directory.name) / f"{robot.robot}.urdf"
+        self._urdf.write_text(robot_urdf(robot), encoding="utf-8")
+        self.ray_height = self.robot.body.height * 0.5
+        self._joints: list[tuple[int, int | None]] = []
+        self._in_contact = False
+
+    def _call(self, function, *args, **kwargs):
+        return function(*args, physicsClientId=self.client, **kwargs)
+
+    def _build(self) -> None:
+        call = self._call
+        call(pybullet.resetSimulation)
+        call(pybullet.setGravity, 0.0, 0.0, -9.81)
+        call(pybullet.setTimeStep, self.tick_period)
+        call(pybullet.setPhysicsEngineParameter, deterministicOverlappingPairs=1)
+        plane = call(pybullet.createCollisionShape, pybullet.GEOM_PLANE)
+        self.ground = call(pybullet.createMultiBody, 0.0, plane)
+        call(pybullet.changeDynamics, self.ground, -1, lateralFriction=0.0)
+        half = 0.5 * OBSTACLE_HEIGHT
+        for polygon in self.geometry.polygons:
+            vertices = [[float(x), float(y), z] for x, y in polygon for z in (-half, half)]
+            shape = call(pybullet.createCollisionShape, pybullet.GEOM_MESH, vertices=vertices)
+            body = call(pybullet.createMultiBody, 0.0, shape, -1, [0.0, 0.0, half])
+            self._obstacle(body)
+        for x, y, radius in self.geometry.circles:
+            shape = call(pybullet.createCollisionShape, pybullet.GEOM_CYLINDER,
+                         radius=float(radius), height=OBSTACLE_HEIGHT)
+            body = call(pybullet.createMultiBody, 0.0, shape, -1, [float(x), float(y), half])
+            self._obstacle(body)
+        self.body = call(pybullet.loadURDF, str(self._urdf), [0.0, 0.0, 0.0],
+                         flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
+        call(pybullet.changeDynamics, self.body, -1, linearDamping=0.0, angularDamping=0.0,
+             lateralFriction=0.5)
+        call(pybullet.setCollisionFilterGroupMask, self.body, -1, ROBOT_GROUP, WORLD_GROUP)
+        names = {call(pybullet.getJointInfo, self.body, j)[1].decode(): j
+                 for j in range(call(pybullet.getNumJoints, self.body))}
+        for j in names.values():
+            call(pybullet.setJointMotorControl2, self.body, j, pybullet.VELOCITY_CONTROL,
+                 force=0.0)
+            call(pybullet.setCollisionFilterGroupMask, self.body, j, 0, 0)
+        self._joints = [(names[f"{name}_wheel"], names.get(f"{name}_steer"))
+                        for name, _, _ in wheel_layout(self.robot)]
+        dynamics = call(pybullet.getDynamicsInfo, self.body, -1)
+        self.mass = float(dynamics[0])
+        self.inertia_z = float(dynamics[2][2])
+        self.com_offset = self.robot.body.center
+
+    def _obstacle(self, body: int) -> None:
+        self._call(pybullet.changeDynamics, body, -1, lateralFriction=0.5)
+        self._call(pybullet.setCollisionFilterGroupMask, body, -1, WORLD_GROUP, -1)
+
+    def _place(self, pose: tuple[float, float, float]) -> None:
+        self._build()
+        x, y, heading = pose
+        c, s = math.cos(heading), math.sin(heading)
+        cx, cy = self.com_offset
+        # The base position pybullet sets is the centre of mass, which the URDF puts at the
+        # chassis centre: half the height puts the chassis on the ground.
+        z = 0.5 * self.robot.body.height + 1e-4
+        position = [x + c * cx - s * cy, y + s * cx + c * cy, z]
+        self._call(pybullet.resetBasePositionAndOrientation, self.body, position,
+                   pybullet.getQuaternionFromEuler([0.0, 0.0, heading]))
+        self._call(pybullet.resetBaseVelocity, self.body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+        self._in_contact = False
+
+    def _com_state(self) -> tuple[list[float], float, list[float], list[float]]:
+        position, orientation = self._call(pybullet.getBasePositionAndOrientation, self.body)
+        linear, angular = self._call(pybullet.getBaseVelocity, self.body)
+        heading = pybullet.getEulerFromQuaternion(orientation)[2]
+        return list(position), heading, list(linear), list(angular)
+
+    def _tick(self, vx: float, vy: float, omega: float) -> None:
+        position, heading, linear, angular = self._com_state()
+        c, s = math.cos(heading), math.sin(heading)
+        cx, cy = self.com_offset
+        arm_x, arm_y = c * cx - s * cy, s * cx + c * cy
+        want_x = c * vx - s * vy - omega * arm_y
+        want_y = s * vx + c * vy + omega * arm_x
+        force_x = self.mass * (want_x - linear[0]) / self.tick_period
+        force_y = self.mass * (want_y - linear[1]) / self.tick_period
+        size = math.hypot(force_x, force_y)
+        cap = self.robot.limits.max_force
+        if size > cap:
+            force_x, force_y = force_x * cap / size, force_y * cap / size
+        torque = self.inertia_z * (omega - angular[2]) / self.tick_period
+        cap = self.robot.limits.max_torque
+        torque = min(max(torque, -cap), cap)
+        self._call(pybullet.applyExternalForce, self.body, -1, [force_x, force_y, 0.0],
+                   position, pybullet.WORLD_FRAME)
+        self._call(pybullet.applyExternalTorque, self.body, -1, [0.0, 0.0, torque],
+                   pybullet.WORLD_FRAME)
+        self._call(pybullet.stepSimulation)
+        touching = bool(self._obstacle_contacts())
+        if touching and not self._in_contact:
+            self.collisions += 1
+        self._in_contact = touching
+
+    def step(self, commands: np.ndarray) -> dict[str, float]:
+        """Apply commands for one control period; pose the wheel joints as commanded."""
+        readings = super().step(commands)
+        angles = self.suite.wheel_angles
+        steer = [k for k, p in enumerate(self.drive.commands) if p.unit == "rad"]
+        for k, (wheel, steering) in enumerate(self._joints):
+            if k < len(angles):
+                self._call(pybullet.resetJointState, self.body, wheel, float(angles[k]))
+            if steering is not None and steer:
+                value = float(commands[steer[min(k, len(steer) - 1)]])
+                self._call(pybullet.resetJointState, self.body, steering, value)
+        return readings
+
+    def _obstacle_contacts(self) -> list:
+        points = self._call(pybullet.getContactPoints, bodyA=self.body)
+        return [p for p in points if p[2] != self.ground]
+
+    def pose(self) -> tuple[float, float, float]:
+        """(x [m], y [m], heading [rad]) of the kinematic centre."""
+        position, heading, _, _ = self._com_state()
+        c, s = math.cos(heading), math.sin(heading)
+        cx, cy = self.com_offset
+        return position[0] - (c * cx - s * cy), position[1] - (s * cx + c * cy), heading
+
+    def velocity(self) -> tuple[float, float, float]:
+        """World-frame (vx [m/s], vy [m/s], omega [rad/s]) of the kinematic centre."""
+        _, heading, linear, angular = self._com_state()
+        c, s = math.cos(heading), math.sin(heading)
+        cx, cy = self.com_offset
+        arm_x, arm_y = c * cx - s * cy, s * cx + c * cy
+        return linear[0] + angular[2] * arm_y, linear[1] - angular[2] * arm_x, angular[2]
+
+    def contacts(self) -> list[float]:
+        """Body-frame bearings of the chassis' current contact points [rad]."""
+        x, y, heading = self.pose()
+        bearings = []
+        for point in self._obstacle_contacts():
+            px, py = point[5][0] - x, point[5][1] - y
+            bearings.append(math.remainder(math.atan2(py, px) - heading, 2.0 * math.pi))
+        return bearings
+
+    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float
+             ) -> tuple[np.ndarray, np.ndarray]:
+        """Ranges [m] (inf on a miss) and incidence angles [rad] via `rayTestBatch`."""
+        count = len(origins)
+        if count == 0:
+            return np.zeros(0), np.zeros(0)
+        starts = [[float(o[0]), float(o[1]), self.ray_height] for o in origins]
+        ends = [[float(o[0] + max_range * d[0]), float(o[1] + max_range * d[1]),
+                 self.ray_height] for o, d in zip(origins, directions, strict=True)]
+        ranges = np.full(count, np.inf)
+        incidence = np.zeros(count)
+        hits = self._call(pybullet.rayTestBatch, starts, ends, numThreads=1,
+                          collisionFilterMask=WORLD_GROUP)
+        for k, hit in enumerate(hits):
+            if hit[0] < 0 or hit[0] == self.body:
+                continue
+            ranges[k] = hit[2] * max_range
+            normal = hit[4]
+            cosine = abs(normal[0] * directions[k, 0] + normal[1] * directions[k, 1])
+            incidence[k] = math.acos(min(cosine / max(math.hypot(normal[0], normal[1]), 1e-12),
+                                         1.0))
+        return ranges, incidence
+
+    def close(self) -> None:
+        """Disconnect from the physics server and remove the URDF."""
+        if self.client >= 0:
+            pybullet.disconnect(physicsClientId=self.client)
+            self.client = -1
+        self._directory.cleanup()

@@ -1,0 +1,130 @@
+"""Plots of a simulation run (matplotlib, Agg backend: no display needed).
+
+- `trajectory.png`: the world map (obstacles grey, open doors dashed), start, goals, the path
+  coloured by time and the robot's footprint at the start and at the end.
+- `behaviours.png`: for every behaviour its activation ι, activity a and target rating r over
+  simulated time, one small panel each.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+from ib2c.runtime.mcap_trace import behaviour_names  # noqa: E402
+from ib2c.runtime.robot_description import RobotSpec  # noqa: E402
+from ib2c.runtime.simulation import SimulationResult  # noqa: E402
+from ib2c.runtime.world_description import WorldSpec  # noqa: E402
+
+
+def _footprint(axes, robot: RobotSpec, pose: tuple[float, float, float], colour: str) -> None:
+    x, y, heading = pose
+    c, s = math.cos(heading), math.sin(heading)
+    body = robot.body
+    cx, cy = body.center
+    centre = (x + c * cx - s * cy, y + s * cx + c * cy)
+    if body.shape == "circle":
+        axes.add_patch(Circle(centre, float(body.radius), fill=False, color=colour, lw=1.5))
+        reach = float(body.radius)
+    else:
+        half_x, half_y = 0.5 * float(body.length), 0.5 * float(body.width)
+        corners = [(cx + sx * half_x, cy + sy * half_y) for sx, sy in
+                   ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        axes.add_patch(Polygon([(x + c * px - s * py, y + s * px + c * py) for px, py in corners],
+                               closed=True, fill=False, color=colour, lw=1.5))
+        reach = half_x
+    axes.plot([x, x + c * reach], [y, y + s * reach], color=colour, lw=1.5)
+
+
+def plot_trajectory(result: SimulationResult, robot: RobotSpec, world: WorldSpec,
+                    path: Path) -> None:
+    """The path over the world map, written to `path`."""
+    geometry = world.geometry()
+    figure, axes = plt.subplots(figsize=(7, 6), dpi=110)
+    for polygon in geometry.polygons:
+        axes.add_patch(Polygon(polygon, closed=True, color="0.45"))
+    for x, y, radius in geometry.circles:
+        axes.add_patch(Circle((x, y), radius, color="0.45"))
+    for door in world.doors:
+        if door.open:
+            axes.plot([door.start[0], door.end[0]], [door.start[1], door.end[1]], "--",
+                      color="tab:brown", lw=1)
+    trajectory = result.trajectory
+    if len(trajectory):
+        times = np.array([p[0] for p in result.pose])
+        points = axes.scatter(trajectory[:, 0], trajectory[:, 1], c=times, s=2, cmap="viridis")
+        figure.colorbar(points, ax=axes, label="time [s]")
+        _footprint(axes, robot, tuple(trajectory[0]), "tab:green")
+        _footprint(axes, robot, tuple(trajectory[-1]), "tab:red")
+    for k, (gx, gy) in enumerate(world.goals):
+        axes.add_patch(Circle((gx, gy), world.goal_tolerance, fill=False, color="tab:orange",
+                              ls=":"))
+        axes.plot(gx, gy, "*", color="tab:orange", ms=12)
+        axes.annotate(f"goal {k + 1}", (gx, gy), textcoords="offset points", xytext=(6, 6))
+    x_min, y_min, x_max, y_max = geometry.bounds()
+    if len(trajectory):
+        x_min, x_max = min(x_min, trajectory[:, 0].min()), max(x_max, trajectory[:, 0].max())
+        y_min, y_max = min(y_min, trajectory[:, 1].min()), max(y_max, trajectory[:, 1].max())
+    margin = 0.3
+    axes.set_xlim(x_min - margin, x_max + margin)
+    axes.set_ylim(y_min - margin, y_max + margin)
+    axes.set_aspect("equal")
+    axes.set_xlabel("x [m]")
+    axes.set_ylabel("y [m]")
+    axes.set_title(f"{result.network} on {robot.robot} in {world.world}: "
+                   f"{len(result.pose) * result.dt:.1f} s, {result.collisions} collisions, "
+                   f"{result.goals_reached}/{len(world.goals)} goals")
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)
+
+
+def plot_behaviours(result: SimulationResult, path: Path) -> None:
+    """ι, a and r of every behaviour over time, written to `path`."""
+    names = behaviour_names(result.trace_columns)
+    columns = list(result.trace_columns[1:])
+    data = np.array(result.trace, dtype=float).reshape(len(result.trace), len(columns))
+    times = np.array([p[0] for p in result.pose])
+    count = max(len(names), 1)
+    cols = 3 if count > 4 else 1 if count == 1 else 2
+    rows = math.ceil(count / cols)
+    figure, grid = plt.subplots(rows, cols, figsize=(4.2 * cols, 1.9 * rows + 0.6), dpi=100,
+                                sharex=True, squeeze=False)
+    for k, name in enumerate(names):
+        axes = grid[k // cols][k % cols]
+        for signal, style, label in (("iota", ":", "ι"), ("activity", "-", "a"),
+                                     ("target_rating", "--", "r")):
+            axes.plot(times, data[:, columns.index(f"{name}.{signal}")], style, label=label,
+                      lw=1.2)
+        axes.set_title(name, fontsize=9)
+        axes.set_ylim(-0.05, 1.05)
+        axes.tick_params(labelsize=7)
+        if k == 0:
+            axes.legend(fontsize=7, loc="upper right", ncol=3)
+    for k in range(len(names), rows * cols):
+        grid[k // cols][k % cols].axis("off")
+    for axes in grid[-1]:
+        axes.set_xlabel("time [s]", fontsize=8)
+    figure.suptitle(f"{result.network}: activation ι, activity a, target rating r")
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)
+
+
+def write_plots(result: SimulationResult, robot: RobotSpec, world: WorldSpec,
+                directory: Path | str) -> list[Path]:
+    """Both plots into `directory`; return their paths."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    trajectory, behaviours = directory / "trajectory.png", directory / "behaviours.png"
+    plot_trajectory(result, robot, world, trajectory)
+    plot_behaviours(result, behaviours)
+    return [trajectory, behaviours]
