@@ -91,34 +91,17 @@ def fuse_weighted_average(activities: Sequence[float], ratings: Sequence[float],
     [0.0, 0.4, 1.5]
     """
     p = len(activities)
-    total = 0.0
-    squares = 0.0
-    for c in range(p):
-        a = activities[c]
-        total += a
-        squares += a * a
+    total = _total(activities)
     if total == 0.0:
-        rating = 0.0
-        for c in range(p):
-            rating += ratings[c]
         out[0] = iota * 0.0
-        out[1] = rating / p
+        out[1] = _total(ratings) / p
         for j in range(n):
-            u = 0.0
-            for c in range(p):
-                u += values[c * n + j]
-            out[2 + j] = u / p
+            out[2 + j] = _column_total(values, n, j, p) / p
         return
-    rating = 0.0
-    for c in range(p):
-        rating += activities[c] * ratings[c]
-    out[0] = iota * (squares / total)
-    out[1] = rating / total
+    out[0] = iota * (_weighted(activities, activities) / total)
+    out[1] = _weighted(activities, ratings) / total
     for j in range(n):
-        u = 0.0
-        for c in range(p):
-            u += activities[c] * values[c * n + j]
-        out[2 + j] = u / total
+        out[2 + j] = _weighted_column(activities, values, n, j) / total
 
 
 def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
@@ -126,9 +109,8 @@ def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
                       out: MutableSequence[float]) -> None:
     """Weighted sum: u = Σa_c·u_c / max a_c (unclipped), a = ι·min(1, Σa_c²/max a_c).
 
-    The rating is r = Σa_c·r_c / Σa_c.
-
-    When every a_c is 0: u = 0, r = the plain mean of r_c, a = 0.
+    The rating is r = Σa_c·r_c / Σa_c. When every a_c is 0: u = 0, r = the plain mean of r_c,
+    a = 0.
 
     Args:
         activities: channel activities a_c, each in [0, 1].
@@ -143,35 +125,48 @@ def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
     [1.0, 0.4, 3.0]
     """
     p = len(activities)
-    total = 0.0
-    squares = 0.0
-    largest = 0.0
-    for c in range(p):
-        a = activities[c]
-        total += a
-        squares += a * a
-        if a > largest:
-            largest = a
+    largest = activities[strongest(activities)]
     if largest == 0.0:
-        rating = 0.0
-        for c in range(p):
-            rating += ratings[c]
         out[0] = iota * 0.0
-        out[1] = rating / p
+        out[1] = _total(ratings) / p
         for j in range(n):
             out[2 + j] = 0.0
         return
-    rating = 0.0
-    for c in range(p):
-        rating += activities[c] * ratings[c]
-    ratio = squares / largest
+    ratio = _weighted(activities, activities) / largest
     out[0] = iota * (ratio if ratio < 1.0 else 1.0)
-    out[1] = rating / total
+    out[1] = _weighted(activities, ratings) / _total(activities)
     for j in range(n):
-        u = 0.0
-        for c in range(p):
-            u += activities[c] * values[c * n + j]
-        out[2 + j] = u / largest
+        out[2 + j] = _weighted_column(activities, values, n, j) / largest
+
+
+# The sums run in channel order, starting from 0.0, so every implementation adds in the same
+# order and agrees to the last bit.
+def _total(xs: Sequence[float]) -> float:
+    total = 0.0
+    for x in xs:
+        total += x
+    return total
+
+
+def _weighted(weights: Sequence[float], xs: Sequence[float]) -> float:
+    total = 0.0
+    for c in range(len(weights)):
+        total += weights[c] * xs[c]
+    return total
+
+
+def _column_total(values: Sequence[float], n: int, j: int, p: int) -> float:
+    total = 0.0
+    for c in range(p):
+        total += values[c * n + j]
+    return total
+
+
+def _weighted_column(weights: Sequence[float], values: Sequence[float], n: int, j: int) -> float:
+    total = 0.0
+    for c in range(len(weights)):
+        total += weights[c] * values[c * n + j]
+    return total
 
 
 FUSION_MODES: dict[str, FusionFunction] = {
