@@ -49,8 +49,13 @@ class Delay:
 
 @dataclass(frozen=True)
 class Read:
-    """What a reference reads: a place (`input`, `param`, `signal`, `state`, `delayed`,
-    `constant`) and the identifier there, or the constant's value."""
+    """What a reference reads.
+
+    Attributes:
+        place: `input`, `param`, `signal`, `state`, `delayed` or `constant`.
+        ident: the identifier there.
+        value: the constant's value.
+    """
 
     place: str
     ident: str = ""
@@ -153,7 +158,7 @@ def build_plan(ir: NetworkIR, namer: Namer) -> Plan:
         key = _delayed_key(ref)
         if key in by_key:
             continue
-        variable = Variable(key, namer.name(f"delayed.{ref.key}"), float(ref.init))
+        variable = Variable(key, namer.name(key), float(ref.init))
         delays.append(Delay(variable, ref))
         by_key[key] = Read("delayed", variable.ident)
     outputs = tuple((Variable(out.name, namer.name(f"out.{out.name}"), 0.0), out.ref)

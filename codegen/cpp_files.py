@@ -1,0 +1,70 @@
+"""The files of a C++ output folder: controller, `main`, CMake file and the headers they need.
+
+The folder is self-contained: the runtime headers (`ib2c/*.hpp`) and the C++ skill headers
+the network uses, with every header they include in turn, are copied under `include/`, so it
+builds on a computer without ib2c.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import jinja2
+
+from ib2c.codegen.cpp_target import cpp_model
+
+RUNTIME_INCLUDE = Path(__file__).resolve().parent.parent / "runtime" / "cpp" / "include"
+LIBRARY_INCLUDE = Path(__file__).resolve().parent.parent / "library" / "cpp" / "include"
+RUNTIME_HEADERS = ("ib2c/abi.hpp", "ib2c/fusion.hpp", "ib2c/math.hpp", "ib2c/meta.hpp",
+                   "ib2c/monitors.hpp")
+_INCLUDE = re.compile(r'^\s*#\s*include\s+"(ib2c/[^"]+)"', re.MULTILINE)
+
+
+def _include_roots() -> tuple[Path, ...]:
+    """Where headers are found: beside the package (installed) or in the source tree."""
+    from ib2c import library, runtime
+
+    roots = [Path(runtime.__file__).resolve().parent / "cpp" / "include",
+             Path(library.__file__).resolve().parent / "cpp" / "include",
+             RUNTIME_INCLUDE, LIBRARY_INCLUDE]
+    return tuple(dict.fromkeys(root for root in roots if root.is_dir()))
+
+
+def header_text(relative: str) -> str:
+    """The text of a header named like `ib2c/fusion.hpp`."""
+    for root in _include_roots():
+        path = root / relative
+        if path.is_file():
+            return path.read_text(encoding="utf-8")
+    raise FileNotFoundError(f"header {relative} not found under {_include_roots()}")
+
+
+def headers_closure(names: tuple[str, ...]) -> dict[str, str]:
+    """The headers and everything they include (quoted `ib2c/...` includes), by name."""
+    found: dict[str, str] = {}
+    pending = list(names)
+    while pending:
+        name = pending.pop(0)
+        if name in found:
+            continue
+        text = header_text(name)
+        found[name] = text
+        pending += _INCLUDE.findall(text)
+    return dict(sorted(found.items()))
+
+
+def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
+              monitors: bool) -> dict[str, str]:
+    """Every file of the output folder as relative path → text."""
+    model = cpp_model(ir, provenance, monitors)
+    files = {
+        f"{ir.name}.hpp": env.get_template("cpp_header.hpp.j2").render(model=model),
+        f"{ir.name}.cpp": env.get_template("cpp_source.cpp.j2").render(model=model),
+        "main.cpp": env.get_template("cpp_main.cpp.j2").render(model=model),
+        "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(model=model),
+        "README.md": env.get_template("cpp_readme.md.j2").render(model=model),
+    }
+    for name, text in headers_closure(RUNTIME_HEADERS + model.headers).items():
+        files[f"include/{name}"] = text
+    return files

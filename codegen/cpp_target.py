@@ -1,0 +1,324 @@
+"""The C++ view-model: structs, skill members and every statement of `step`, rendered in order.
+
+Values live in plain structs (`Inputs`, `Outputs`, `Params`, `Signals`, `State`) templated on
+the scalar type. `step` runs the nodes in the interpreter's order (`ib2c.runtime.nodes`),
+split into member functions of at most `PART_SIZE` nodes so that compile time grows linearly
+with the network. Statements repeat the interpreter's operations in the same order, through
+`ib2c::math`, `ib2c::fusion` and `ib2c::meta_value`; nothing allocates or throws.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ib2c.codegen.naming import RESERVED, Namer, sanitise
+from ib2c.codegen.plan import Plan, Read, build_plan
+from ib2c.codegen.writer import CodegenError
+from ib2c.designer.expressions import to_cpp
+from ib2c.designer.ir import (
+    BehaviourBase,
+    ExpressionBehaviour,
+    FusionBehaviour,
+    GroupNode,
+    ModuleIR,
+    NetworkIR,
+    Ref,
+    SkillBehaviour,
+)
+from ib2c.library import registry
+
+PART_SIZE = 40
+"""Nodes per generated member function."""
+
+_PLACES = {"input": "in", "param": "p", "signal": "s", "state": "x", "delayed": "x"}
+
+
+@dataclass(frozen=True)
+class Field:
+    """A struct member with its initial value and the key it stands for."""
+
+    ident: str
+    initial: str
+    key: str
+
+
+@dataclass(frozen=True)
+class SkillMember:
+    """A library skill object the controller owns."""
+
+    ident: str
+    type: str
+
+
+@dataclass(frozen=True)
+class Part:
+    """One member function of `step`: its name and statements."""
+
+    name: str
+    lines: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class CppModel:
+    """Everything the C++ templates print."""
+
+    provenance: tuple[str, ...]
+    network: str
+    doc: str
+    namespace: str
+    prefix: str  # of the C ABI functions
+    guard: str
+    headers: tuple[str, ...]
+    inputs: tuple[Field, ...]
+    outputs: tuple[Field, ...]
+    params: tuple[Field, ...]
+    signals: tuple[Field, ...]
+    state: tuple[Field, ...]
+    skills: tuple[SkillMember, ...]
+    guards: tuple[str, ...]
+    parts: tuple[Part, ...]
+    finish: tuple[str, ...]
+    columns: tuple[tuple[str, str], ...]  # (column name, read)
+    signal_offset: int  # first behaviour column in the row
+    behaviours: int
+    monitors: bool
+
+
+def literal(value: float) -> str:
+    """A `T(...)` literal that reads back as the same double."""
+    return f"T({float(value)!r})"
+
+
+class _Builder:
+    def __init__(self, ir: NetworkIR, monitors: bool) -> None:
+        self.ir = ir
+        self.monitors = monitors
+        self.namer = Namer()
+        self.plan: Plan = build_plan(ir, self.namer)
+        self.skills: list[SkillMember] = []
+        self.headers: list[str] = []
+        self.history: dict[str, int] = {b.name: k for k, b in enumerate(ir.behaviours)}
+
+    def read(self, where: Read) -> str:
+        if where.place == "constant":
+            return literal(where.value)
+        return f"{_PLACES[where.place]}.{where.ident}"
+
+    def ref(self, ref: Ref) -> str:
+        return self.read(self.plan.read(ref))
+
+    def signal(self, key: str) -> str:
+        return self.read(self.plan.by_key[key])
+
+    def meta(self, node: str, what: str, target: str, value: str) -> str:
+        if self.monitors:
+            return f"{target} = monitor_.meta(cycle_, \"{node}\", \"{what}\", {value});"
+        return f"{target} = ib2c::meta_value<T>({value});"
+
+    def activation(self, node: BehaviourBase) -> list[str]:
+        iota = self.signal(f"{node.name}.iota")
+        stimulation = self.ref(node.stimulation)
+        if not node.inhibition:
+            return [f"{iota} = {stimulation};"]
+        lines = ["T _i = T(0);"]
+        for ref in node.inhibition:
+            value = self.ref(ref)
+            lines.append(f"if ({value} > _i) _i = {value};")
+        return lines + [f"{iota} = {stimulation} * (T(1) - _i);"]
+
+    def names(self, node: BehaviourBase) -> tuple[str, str, str]:
+        return (self.signal(f"{node.name}.iota"), self.signal(f"{node.name}.target_rating"),
+                self.signal(f"{node.name}.activity"))
+
+    def finish_node(self, node: BehaviourBase) -> list[str]:
+        if not self.monitors:
+            return []
+        iota, rating, activity = self.names(node)
+        k = self.history[node.name]
+        return [f"monitor_.activity(cycle_, \"{node.name}\", {iota}, {activity}, {rating}, "
+                f"history_[{k}], seen_[{k}]);"]
+
+    def finite(self, node: str, name: str, target: str) -> list[str]:
+        if not self.monitors:
+            return []
+        return [f"monitor_.finite(cycle_, \"{node}\", \"{name}\", {target});"]
+
+    def derived_check(self, node: str, name: str, target: str, activity: str) -> list[str]:
+        if not self.monitors:
+            return []
+        return [f"monitor_.derived(cycle_, \"{node}\", \"{name}\", {target}, {activity});"]
+
+    def expression(self, node: ExpressionBehaviour) -> list[str]:
+        locals_ = {local.symbol: self.ref(local.ref) for local in node.inputs}
+
+        def name_of(symbol) -> str:
+            if symbol in locals_:
+                return locals_[symbol]
+            return self.read(self.plan.symbol(symbol))
+
+        def render(field) -> str:
+            return to_cpp(field.expr, name_of)
+
+        iota, rating, activity = self.names(node)
+        lines = self.activation(node)
+        for name, field in node.outputs:
+            target = self.signal(f"{node.name}.{name}")
+            lines.append(f"{target} = {render(field)};")
+            lines += self.finite(node.name, name, target)
+        lines.append(self.meta(node.name, "target rating", rating, render(node.rating)))
+        lines.append(self.meta(node.name, "activity", activity, render(node.activity)))
+        lines += self.finish_node(node)
+        for name, field in node.derived:
+            target = self.signal(f"{node.name}.derived.{name}")
+            lines.append(self.meta(node.name, f"derived activity {name}", target, render(field)))
+            lines += self.derived_check(node.name, name, target, activity)
+        for k, state in enumerate(node.state):
+            lines.append(f"const T _n{k} = {render(state.next)};")
+        for k, state in enumerate(node.state):
+            lines.append(f"{self.read(self.plan.by_key[f'state:{state.symbol.key}'])} = _n{k};")
+        return lines
+
+    def skill_member(self, node: SkillBehaviour | ModuleIR) -> tuple[str, str]:
+        signature = registry.signature(node.skill)
+        assert signature is not None, node.skill
+        if not signature.cpp_class or not signature.cpp_header:
+            raise CodegenError(f"skill `{node.skill}` (used by `{node.name}`) has no C++ "
+                               "counterpart; generate Python instead or implement it")
+        if signature.cpp_header not in self.headers:
+            self.headers.append(signature.cpp_header)
+        ident = self.namer.fresh(f"{node.name}_skill")
+        cls = f"{signature.cpp_class}<T>"
+        self.skills.append(SkillMember(ident, cls))
+        return ident, cls
+
+    def skill_body(self, node: SkillBehaviour | ModuleIR, ident: str, cls: str) -> list[str]:
+        lines = [f"auto& _sk = {ident};"]
+        lines += [f"_sk.params.{p.name} = {self.read(self.plan.by_key[f'param:{p.key}'])};"
+                  for p in node.params]
+        lines.append(f"typename {cls}::Inputs _si{{}};")
+        lines += [f"_si[{k}] = {self.ref(ref)};" for k, (_, ref) in enumerate(node.inputs)]
+        lines.append(f"typename {cls}::Outputs _so{{}};")
+        return lines
+
+    def skill(self, node: SkillBehaviour) -> list[str]:
+        ident, cls = self.skill_member(node)
+        iota, rating, activity = self.names(node)
+        dt = literal(self.ir.dt)
+        lines = self.activation(node) + self.skill_body(node, ident, cls)
+        lines.append(f"_sk.transfer(_si, {iota}, {dt}, _so);")
+        for k, name in enumerate(node.outputs):
+            target = self.signal(f"{node.name}.{name}")
+            lines.append(f"{target} = _so[{k}];")
+            lines += self.finite(node.name, name, target)
+        lines.append(self.meta(node.name, "target rating", rating, "_sk.target_rating(_si)"))
+        lines.append(self.meta(node.name, "activity", activity,
+                               f"_sk.activity(_si, {iota}, {rating})"))
+        lines += self.finish_node(node)
+        if node.derived:
+            lines.append(f"std::array<T, {len(node.derived)}> _sd{{}};")
+            lines.append(f"_sk.derived(_si, {iota}, {rating}, {activity}, _sd);")
+            for k, name in enumerate(node.derived):
+                target = self.signal(f"{node.name}.derived.{name}")
+                lines.append(self.meta(node.name, f"derived activity {name}", target,
+                                       f"_sd[{k}]"))
+                lines += self.derived_check(node.name, name, target, activity)
+        lines.append(f"ib2c::commit_skill(_sk, _si, {iota}, {dt});")
+        return lines
+
+    def fusion(self, node: FusionBehaviour) -> list[str]:
+        iota, rating, activity = self.names(node)
+        p, n = len(node.channels), len(node.fuse)
+        lines = self.activation(node)
+        activities = ", ".join(self.ref(c.activity) for c in node.channels)
+        ratings = ", ".join(self.ref(c.rating) for c in node.channels)
+        values = ", ".join(self.ref(v) for c in node.channels for v in c.values)
+        lines += [f"const T _fa[{p}] = {{{activities}}};", f"const T _fr[{p}] = {{{ratings}}};",
+                  f"const T _fv[{p * n}] = {{{values}}};", f"T _fo[{2 + n}];",
+                  f"ib2c::fusion::fuse_{node.mode}<T>(_fa, _fr, _fv, {p}, {n}, {iota}, _fo);"]
+        for j, name in enumerate(node.fuse):
+            lines.append(f"{self.signal(f'{node.name}.{name}')} = _fo[{2 + j}];")
+        lines.append(self.meta(node.name, "target rating", rating, "_fo[1]"))
+        lines.append(self.meta(node.name, "activity", activity, "_fo[0]"))
+        return lines + self.finish_node(node)
+
+    def group(self, node: GroupNode) -> list[str]:
+        _, rating, activity = self.names(node)
+        lines = self.activation(node)
+        for name, ref in node.outputs:
+            lines.append(f"{self.signal(f'{node.name}.{name}')} = {self.ref(ref)};")
+        lines.append(f"{rating} = {self.signal(f'{node.characteristic}.target_rating')};")
+        lines.append(f"{activity} = {self.signal(f'{node.characteristic}.activity')};")
+        return lines + self.finish_node(node)
+
+    def module(self, node: ModuleIR) -> list[str]:
+        ident, cls = self.skill_member(node)
+        lines = self.skill_body(node, ident, cls)
+        lines.append(f"_sk.step(_si, {literal(self.ir.dt * node.every)}, _so);")
+        lines += [f"{self.signal(f'{node.name}.{o}')} = _so[{k}];"
+                  for k, o in enumerate(node.outputs)]
+        if node.every == 1:
+            return lines
+        return [f"if (cycle_ % {node.every}u == 0) {{"] + ["  " + line for line in lines] + ["}"]
+
+    def block(self, name: str) -> list[str]:
+        node = self.ir.node(name)
+        if isinstance(node, ExpressionBehaviour):
+            body, what = self.expression(node), "expression behaviour"
+        elif isinstance(node, SkillBehaviour):
+            body, what = self.skill(node), f"skill {node.skill}"
+        elif isinstance(node, FusionBehaviour):
+            body, what = self.fusion(node), f"{node.mode} fusion"
+        elif isinstance(node, GroupNode):
+            body, what = self.group(node), "group"
+        else:
+            assert isinstance(node, ModuleIR)
+            body, what = self.module(node), f"{node.section} module {node.skill}"
+        return [f"// {name}: {what}", "{"] + ["  " + line for line in body] + ["}"]
+
+
+def _fields(variables, initial=None) -> tuple[Field, ...]:
+    return tuple(Field(v.ident, literal(v.initial if initial is None else initial), v.key)
+                 for v in variables)
+
+
+def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False) -> CppModel:
+    """The view-model of the C++ controller of `ir`."""
+    builder = _Builder(ir, monitors)
+    plan = builder.plan
+    order = ir.order
+    parts = []
+    for start in range(0, len(order), PART_SIZE):
+        lines = []
+        for name in order[start:start + PART_SIZE]:
+            lines += builder.block(name)
+        parts.append(Part(f"part_{start // PART_SIZE}", tuple(lines)))
+    guards = []
+    for k in plan.activity_inputs:
+        ident = f"inputs_.{plan.inputs[k].ident}"
+        if monitors:
+            guards.append(f"{ident} = monitor_.meta(cycle_, \"{ir.inputs[k].name}\", "
+                          f"\"activity input\", {ident});")
+        else:
+            guards.append(f"if (!({ident} >= T(0) && {ident} <= T(1))) {ident} = T(0);")
+    finish = [f"x.{d.variable.ident} = {builder.ref(_undelayed(d.source))};"
+              for d in plan.delays]
+    finish += [f"outputs_.{variable.ident} = {builder.ref(ref)};"
+               for variable, ref in plan.outputs]
+    base = sanitise(ir.name)
+    namespace = base + "_" if base in RESERVED else base
+    state = _fields(plan.states) + tuple(Field(d.variable.ident, literal(d.variable.initial),
+                                               d.variable.key) for d in plan.delays)
+    return CppModel(
+        provenance=provenance, network=ir.name, doc=ir.doc or f"The {ir.name} network.",
+        namespace=namespace, prefix=f"ib2c_{base}", guard=f"IB2C_GENERATED_{base.upper()}_HPP",
+        headers=tuple(builder.headers), inputs=_fields(plan.inputs),
+        outputs=tuple(Field(v.ident, "T(0.0)", v.key) for v, _ in plan.outputs),
+        params=_fields(plan.params), signals=_fields(plan.signals), state=state,
+        skills=tuple(builder.skills), guards=tuple(guards), parts=tuple(parts),
+        finish=tuple(finish),
+        columns=tuple((name, builder.read(read)) for name, read in plan.columns),
+        signal_offset=len(ir.outputs), behaviours=len(ir.behaviours), monitors=monitors)
+
+
+def _undelayed(ref: Ref) -> Ref:
+    return Ref(ref.node, ref.port, ref.kind, ref.pos, ref.text)

@@ -1,0 +1,45 @@
+// Meta-signal helpers of generated controllers, C++ counterpart of ib2c.library.fusion.meta_value
+// and of the skill calls of ib2c.runtime.nodes.
+#ifndef IB2C_META_HPP
+#define IB2C_META_HPP
+
+#include <type_traits>
+#include <utility>
+
+namespace ib2c {
+
+/// A meta signal as the framework uses it: NaN or a value outside [0, 1] becomes 0.
+template <class T>
+constexpr T meta_value(T value) noexcept {
+  return (value >= T(0) && value <= T(1)) ? value : T(0);
+}
+
+namespace detail {
+
+template <class Skill, class Inputs, class T, class = void>
+struct has_commit : std::false_type {};
+
+template <class Skill, class Inputs, class T>
+struct has_commit<Skill, Inputs, T,
+                  decltype(std::declval<Skill&>().commit(std::declval<const Inputs&>(),
+                                                         std::declval<T>(), std::declval<T>()),
+                           void())> : std::true_type {};
+
+}  // namespace detail
+
+/// Advance a behaviour skill's internal state after the cycle, when the skill has any.
+template <class Skill, class Inputs, class T>
+void commit_skill(Skill& skill, const Inputs& inputs, T iota, T dt) noexcept {
+  if constexpr (detail::has_commit<Skill, Inputs, T>::value) {
+    skill.commit(inputs, iota, dt);
+  } else {
+    (void)skill;
+    (void)inputs;
+    (void)iota;
+    (void)dt;
+  }
+}
+
+}  // namespace ib2c
+
+#endif  // IB2C_META_HPP

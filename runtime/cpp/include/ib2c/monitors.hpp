@@ -1,0 +1,90 @@
+// Run-time monitors of generated controllers (spec 7), the C++ counterpart of
+// ib2c.runtime.monitors: principles 1 and 2 (absolute tolerance 1e-6), the derived-activity
+// bound and NaN and range guards, each reported through a callback with the behaviour's name
+// and the cycle number, without stopping the controller. Generated code calls these only when
+// it was generated with --monitors, so a controller without monitors pays nothing.
+#ifndef IB2C_MONITORS_HPP
+#define IB2C_MONITORS_HPP
+
+#include <cmath>
+#include <cstdint>
+
+namespace ib2c {
+
+/// What was violated.
+enum class ViolationKind : int { P1 = 1, P2 = 2, Derived = 3, MetaRange = 4, NonFinite = 5 };
+
+/// One violation; the strings are static and outlive the call.
+struct Violation {
+  std::uint64_t cycle;
+  const char* behaviour;
+  ViolationKind kind;
+  const char* what;  // "activity", "target rating", a derived or output name
+  double value;      // the offending value
+  double bound;      // the activation, previous activity or activity it was checked against
+};
+
+/// Receives violations; `context` is passed back unchanged.
+using ViolationCallback = void (*)(const Violation& violation, void* context);
+
+/// Reports to an optional callback and counts what it reported.
+template <class T>
+class Monitor {
+ public:
+  static constexpr T kTolerance = T(1e-6);
+
+  ViolationCallback callback = nullptr;
+  void* context = nullptr;
+  std::uint64_t count = 0;
+
+  /// NaN or a value outside [0, 1] is reported and replaced by 0.
+  T meta(std::uint64_t cycle, const char* behaviour, const char* what, T value) noexcept {
+    if (value >= T(0) && value <= T(1)) return value;
+    report({cycle, behaviour, ViolationKind::MetaRange, what, double(value), 0.0});
+    return T(0);
+  }
+
+  /// Principle 1 (a <= iota) and principle 2 (r = 0 and iota constant => a constant); the
+  /// caller keeps the previous (iota, activity, rating) of the behaviour in `history`.
+  void activity(std::uint64_t cycle, const char* behaviour, T iota, T activity, T rating,
+                T* history, bool& seen) noexcept {
+    if (activity > iota + kTolerance) {
+      report({cycle, behaviour, ViolationKind::P1, "activity", double(activity), double(iota)});
+    }
+    if (seen && rating == T(0) && history[2] == T(0) &&
+        std::fabs(iota - history[0]) <= kTolerance &&
+        std::fabs(activity - history[1]) > kTolerance) {
+      report({cycle, behaviour, ViolationKind::P2, "activity", double(activity),
+              double(history[1])});
+    }
+    history[0] = iota;
+    history[1] = activity;
+    history[2] = rating;
+    seen = true;
+  }
+
+  /// A derived activity must not exceed the activity.
+  void derived(std::uint64_t cycle, const char* behaviour, const char* name, T value,
+               T activity) noexcept {
+    if (value > activity + kTolerance) {
+      report({cycle, behaviour, ViolationKind::Derived, name, double(value), double(activity)});
+    }
+  }
+
+  /// A control output that is NaN or infinite.
+  void finite(std::uint64_t cycle, const char* behaviour, const char* name, T value) noexcept {
+    if (!std::isfinite(value)) {
+      report({cycle, behaviour, ViolationKind::NonFinite, name, double(value), 0.0});
+    }
+  }
+
+ private:
+  void report(const Violation& violation) noexcept {
+    ++count;
+    if (callback != nullptr) callback(violation, context);
+  }
+};
+
+}  // namespace ib2c
+
+#endif  // IB2C_MONITORS_HPP
