@@ -1,7 +1,8 @@
 """Line extraction from scans: clustering, split-and-merge and orthogonal regression (§5.1.1).
 
 Consecutive points closer than a gap form clusters (Algorithm 5.1, with its counter and loop
-bugs fixed); each cluster is split recursively at the point farthest from the chord between
+bugs fixed; a single outlier bridged inside a cluster is a corner and stays out of its lines);
+each cluster is split recursively at the point farthest from the chord between
 its ends (iterative end-point fit); adjacent pieces that are one line after all are merged;
 every piece gets a total-least-squares line.
 
@@ -28,7 +29,8 @@ class LineSegment:
 
     Attributes:
         first: index of the first point of the piece.
-        last: index of the last point (inclusive).
+        last: index of the last point (inclusive); a bridged outlier between them is not
+            part of the fit.
         centroid: (x_s, y_s), a point of the fitted line [m].
         direction: γ, direction of the line in (−π/2, π/2] [rad].
         start: the first point projected onto the line [m].
@@ -93,12 +95,62 @@ def chord_distances(points: NDArray[np.float64]) -> NDArray[np.float64]:
             - (points[:, 0] - points[0, 0]) * math.sin(psi))
 
 
+def cluster_members(points: NDArray[np.float64],
+                    max_gap: float) -> tuple[list[list[int]], list[int]]:
+    """Clusters of neighbouring scan points and the single outliers bridged inside them.
+
+    Algorithm 5.1 with its loop bugs fixed: a point whose neighbours on both sides are near
+    each other but far from it is an outlier; it is stored apart and the walk continues from
+    the point after it (the book advances by one and compares against the outlier next), and
+    an isolated point ends the cluster instead of stalling the loop. The last point is
+    examined like every other.
+
+    Args:
+        points: (n, 2) points in scan order [m]; non-finite points break clusters.
+        max_gap: d, the largest gap between neighbours of a cluster [m].
+
+    Returns:
+        (clusters as lists of point indices in scan order, without their outliers; the
+        indices of the bridged outliers). Every finite point is in exactly one of them.
+
+    >>> pts = np.array([[0, 0], [0.1, 0], [0.15, 2], [0.2, 0], [3, 3], [6, 6.0]])
+    >>> cluster_members(pts, 0.25)
+    ([[0, 1, 3], [4], [5]], [2])
+    """
+    clusters: list[list[int]] = []
+    outliers: list[int] = []
+    n = len(points)
+    finite = np.all(np.isfinite(points), axis=1)
+
+    def near(i: int, j: int) -> bool:
+        return bool(finite[i] and finite[j]
+                    and math.dist(points[i], points[j]) < max_gap)
+
+    i = 0
+    while i < n:
+        members = [i]
+        while i + 1 < n:
+            if near(i, i + 1):
+                i += 1
+            elif i + 2 < n and near(i, i + 2):
+                outliers.append(i + 1)
+                i += 2
+            else:
+                break
+            members.append(i)
+        if finite[members[0]]:
+            clusters.append(members)
+        i += 1
+    return clusters, outliers
+
+
 def cluster_scan(points: NDArray[np.float64], max_gap: float,
                  min_points: int = 3) -> list[tuple[int, int]]:
-    """Runs of consecutive points with neighbour gaps below `max_gap` (Algorithm 5.1).
+    """Index spans of the clusters that are segments, not corners (Algorithm 5.1).
 
-    A single outlier inside a run is bridged when its successor is near the run again;
-    runs of fewer than `min_points` points are corners, not segments, and are dropped.
+    A single outlier inside a run is bridged when its successor is near the run again; it
+    lies inside the span but is not a member (see `cluster_members`). Clusters of fewer than
+    `min_points` members are corners, not segments, and are dropped.
 
     Args:
         points: (n, 2) points in scan order [m]; non-finite points break runs.
@@ -112,28 +164,8 @@ def cluster_scan(points: NDArray[np.float64], max_gap: float,
     >>> cluster_scan(pts, 0.2)
     [(0, 2), (3, 5)]
     """
-    clusters: list[tuple[int, int]] = []
-    n = len(points)
-    finite = np.all(np.isfinite(points), axis=1)
-
-    def near(i: int, j: int) -> bool:
-        return bool(finite[i] and finite[j]
-                    and math.dist(points[i], points[j]) < max_gap)
-
-    i = 0
-    while i < n:
-        first = i
-        while i + 1 < n:
-            if near(i, i + 1):
-                i += 1
-            elif i + 2 < n and near(i, i + 2):
-                i += 2  # bridge one outlier
-            else:
-                break
-        if i - first + 1 >= min_points and finite[first]:
-            clusters.append((first, i))
-        i += 1
-    return clusters
+    clusters, _ = cluster_members(points, max_gap)
+    return [(members[0], members[-1]) for members in clusters if len(members) >= min_points]
 
 
 def split(points: NDArray[np.float64], tolerance: float, first: int = 0,
@@ -244,14 +276,18 @@ def extract_lines(points: NDArray[np.float64], max_gap: float, tolerance: float,
     (45.0, (1.5, 2.5))
     """
     segments = []
-    for first, last in cluster_scan(points, max_gap, min_points):
-        pieces = merge(points, split(points, tolerance, first, last), tolerance)
-        for q, r in pieces:
+    clusters, _ = cluster_members(points, max_gap)
+    for members in clusters:
+        if len(members) < min_points:
+            continue
+        index = np.asarray(members)
+        cluster = points[index]  # bridged outliers are corners, not part of any line
+        for q, r in merge(cluster, split(cluster, tolerance), tolerance):
             if r - q + 1 < min(min_points, 2) or r == q:
                 continue
-            centroid, direction = fit_line(points[q:r + 1])
+            centroid, direction = fit_line(cluster[q:r + 1])
             segments.append(LineSegment(
-                q, r, centroid, direction,
-                project_onto_line(points[q], centroid, direction),
-                project_onto_line(points[r], centroid, direction)))
+                int(index[q]), int(index[r]), centroid, direction,
+                project_onto_line(cluster[q], centroid, direction),
+                project_onto_line(cluster[r], centroid, direction)))
     return segments
