@@ -79,9 +79,9 @@ def plot_trajectory(result: SimulationResult, robot: RobotSpec, world: WorldSpec
     axes.set_aspect("equal")
     axes.set_xlabel("x [m]")
     axes.set_ylabel("y [m]")
-    axes.set_title(f"{result.network} on {robot.robot} in {world.world}: "
+    axes.set_title(f"{result.network} on {robot.robot} in {world.world}\n"
                    f"{len(result.pose) * result.dt:.1f} s, {result.collisions} collisions, "
-                   f"{result.goals_reached}/{len(world.goals)} goals")
+                   f"{result.goals_reached}/{len(world.goals)} goals", fontsize=10)
     figure.tight_layout()
     figure.savefig(path)
     plt.close(figure)

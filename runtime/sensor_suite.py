@@ -77,6 +77,7 @@ class _RangeSensor:
     max_range: float
     measure: Callable[[np.ndarray, np.ndarray, np.random.Generator], np.ndarray]
     keys: list[str]
+    rays_per_reading: int = 1
     readings: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
@@ -128,7 +129,8 @@ class SensorSuite:
         self.wheel_angles = np.zeros(len(self.spin_ports))
         self.previous_velocity: tuple[float, float] | None = None
         for sensor in self.range_sensors:
-            sensor.readings = np.full(len(sensor.angles), sensor.max_range)
+            sensor.readings = np.full(len(sensor.angles) // sensor.rays_per_reading,
+                                      sensor.max_range)
             for key in sensor.keys:
                 self.values[key] = sensor.max_range
         for name, spec, model in self.others:
@@ -284,4 +286,4 @@ def _range_sensor(name: str, spec: LaserSpec | SonarSpec | InfraredSpec) -> _Ran
         return np.array([sonar.measure(float(per_sensor[k, nearest[k]]), float(angle[k]), rng)
                          for k in range(len(nearest))])
 
-    return _RangeSensor(name, origins, angles, spec.max_range, measure_sonar, keys)
+    return _RangeSensor(name, origins, angles, spec.max_range, measure_sonar, keys, rays)
