@@ -10,6 +10,7 @@ import ctypes
 import hashlib
 import importlib.util
 import math
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -38,10 +39,14 @@ def generated_dir(ir: NetworkIR, language: str, monitors: bool = False) -> Path:
     digest = hashlib.sha256(repr(sorted(files.items())).encode()).hexdigest()[:16]
     directory = BUILD / f"{ir.name}-{language}-{digest}"
     if not directory.exists():
-        temporary = directory.with_suffix(".tmp")
+        # Parallel test workers may build the same folder: write aside, then rename.
+        temporary = directory.with_name(f"{directory.name}.{os.getpid()}.tmp")
         shutil.rmtree(temporary, ignore_errors=True)
         write(files, temporary)
-        temporary.rename(directory)
+        try:
+            temporary.rename(directory)
+        except OSError:
+            shutil.rmtree(temporary, ignore_errors=True)
     return directory
 
 
@@ -64,11 +69,11 @@ def compile_cpp_dir(directory: Path, sources: tuple[str, ...], output: str,
     if target.exists():
         return target
     cmd = [cxx or compiler(), *WARNINGS, *flags, f"-I{directory}", f"-I{directory / 'include'}",
-           *(str(directory / s) for s in sources), "-o", str(target) + ".tmp"]
+           *(str(directory / s) for s in sources), "-o", f"{target}.{os.getpid()}.tmp"]
     result = subprocess.run(cmd, capture_output=True, text=True)
     if result.returncode != 0:
         raise AssertionError(f"C++ compilation failed:\n{' '.join(cmd)}\n{result.stderr[:4000]}")
-    Path(str(target) + ".tmp").rename(target)
+    os.replace(f"{target}.{os.getpid()}.tmp", target)
     return target
 
 
