@@ -190,7 +190,27 @@ def _model_of(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
+def _tagged_member(annotation: Any, element: Any) -> Any:
+    """The member of a discriminated union whose tag is `element` (pydantic puts tags in locs)."""
+    while typing.get_origin(annotation) is typing.Annotated:
+        annotation = typing.get_args(annotation)[0]
+    if typing.get_origin(annotation) not in (typing.Union, types.UnionType):
+        return None
+    for option in typing.get_args(annotation):
+        model = _model_of(option)
+        if model is None:
+            continue
+        for info in model.model_fields.values():
+            if typing.get_origin(info.annotation) is typing.Literal \
+                    and element in typing.get_args(info.annotation):
+                return option
+    return None
+
+
 def _step(annotation: Any, element: Any) -> Any:
+    tagged = _tagged_member(annotation, element)
+    if tagged is not None:
+        return tagged
     annotation = _unwrap(annotation)
     model = _model_of(annotation)
     if model is not None:
