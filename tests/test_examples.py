@@ -1,0 +1,58 @@
+import pytest
+
+from ib2c.cli.main import main
+from ib2c.designer.check import check_network
+from ib2c.designer.resolve import build
+from ib2c.runtime.backends.base import make_backend
+from ib2c.runtime.interpreter import Interpreter
+from ib2c.runtime.robot_description import load_robot
+from ib2c.runtime.simulation import Simulation
+from ib2c.runtime.world_description import load_world
+
+FLAGSHIP = "examples/05_flagship_explorer/network.yaml"
+EXAMPLES = ["examples/01_turn_and_stop/network.yaml",
+            "examples/02_priority_arbitration/network.yaml",
+            "examples/03_grouped_drive/network.yaml", FLAGSHIP]
+
+
+@pytest.mark.parametrize("path", EXAMPLES)
+def test_examples_check_clean(path):
+    result = check_network(path)
+    assert result.ir is not None and not result.errors
+
+
+def flagship_run(seconds, seed, start=None):
+    ir = build(FLAGSHIP).ir
+    robot = load_robot("examples/robots/diff_explorer.yaml")
+    world = load_world("examples/worlds/two_rooms.yaml")
+    sim = Simulation(Interpreter(ir), make_backend("pymunk", robot, world, ir.dt),
+                     trace_columns=ir.trace_columns(), network=ir.name)
+    return sim.run(seconds, seed=seed, start=start, stop_when_done=True)
+
+
+@pytest.mark.parametrize("seed,start", [(1, None), (2, (2.5, 5.0, -1.5)), (3, (6.0, 4.0, 3.0))])
+def test_flagship_never_collides(seed, start):
+    result = flagship_run(25.0, seed, start)
+    path = result.trajectory[:, :2]
+    assert result.collisions == 0
+    assert float(abs(path[1:] - path[:-1]).sum()) > 2.0  # it explored rather than froze
+
+
+def test_flagship_tour_completes_without_collision(tmp_path):
+    assert main(["sim", FLAGSHIP, "--world", "examples/worlds/two_rooms.yaml", "--seconds",
+                 "150", "--until-goals", "--max-collisions", "0", "-o", str(tmp_path)]) == 0
+    result = flagship_run(150.0, 0)
+    assert result.collisions == 0 and result.goals_reached == 13
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(10, 20))
+def test_flagship_soak_from_random_starts(seed):
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    free = [(1.0, 1.0), (3.0, 1.0), (1.0, 3.0), (2.5, 5.3), (5.0, 2.0), (7.2, 1.5), (5.0, 5.3),
+            (7.3, 4.0)]
+    x, y = free[int(rng.integers(len(free)))]
+    result = flagship_run(200.0, seed, (x, y, float(rng.uniform(-3.1, 3.1))))
+    assert result.collisions == 0
