@@ -27,7 +27,7 @@ from ib2c.designer.ir import (
 )
 from ib2c.library import registry
 
-PART_SIZE = 40
+PART_SIZE = 10
 """Nodes per generated member function."""
 
 _PLACES = {"input": "in", "param": "p", "signal": "s", "state": "x", "delayed": "x"}
