@@ -7,9 +7,9 @@ sin. The same rule integrates a gyro into a heading (eq. 3.1).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+from ib2c.library import mathfn
 
 
 def integrate_trapezoid(rates: np.ndarray, dt: float, initial: float = 0.0) -> np.ndarray:
@@ -110,9 +110,9 @@ class TrapezoidDeadReckoning:
         if self._speed is not None:
             previous_heading = self.heading
             self.heading += 0.5 * dt * (self._rate + yaw_rate)
-            self.x += 0.5 * dt * (self._speed * math.cos(previous_heading)
-                                  + speed * math.cos(self.heading))
-            self.y += 0.5 * dt * (self._speed * math.sin(previous_heading)
-                                  + speed * math.sin(self.heading))
+            self.x += 0.5 * dt * (self._speed * mathfn.cos(previous_heading)
+                                  + speed * mathfn.cos(self.heading))
+            self.y += 0.5 * dt * (self._speed * mathfn.sin(previous_heading)
+                                  + speed * mathfn.sin(self.heading))
         self._speed, self._rate = float(speed), float(yaw_rate)
         return self.x, self.y, self.heading

@@ -24,8 +24,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ib2c.library.localization.kalman import GainWorkspace
 from numpy.typing import ArrayLike, NDArray
+
+from ib2c.library.localization.kalman import GainWorkspace
 
 
 def _wrap(angle: float) -> float:

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 
+from ib2c.library import mathfn
+
 TWO_PI = 2.0 * math.pi
 
 
@@ -99,10 +101,10 @@ def arc_step(x: float, y: float, theta: float, distance: float,
     """
     half = 0.5 * turn
     # sin(h)/h loses precision near 0; its series is exact to double there.
-    ratio = 1.0 - half * half / 6.0 if abs(half) < 1e-4 else math.sin(half) / half
+    ratio = 1.0 - half * half / 6.0 if abs(half) < 1e-4 else mathfn.sin(half) / half
     chord = distance * ratio
     heading = theta + half
-    return x + chord * math.cos(heading), y + chord * math.sin(heading), theta + turn
+    return x + chord * mathfn.cos(heading), y + chord * mathfn.sin(heading), theta + turn
 
 
 class TickOdometry:

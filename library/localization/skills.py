@@ -14,9 +14,9 @@ are read each cycle; nothing allocates per cycle.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, MutableSequence, Sequence
 
+from ib2c.library.localization.dead_reckoning import TrapezoidDeadReckoning
 from ib2c.library.localization.odometry import arc_step, tick_increment
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, SkillKind
@@ -49,6 +49,7 @@ class _PoseModule(Module):
 class Odometry(_PoseModule):
     """Differential-drive pose from cumulative encoder counts; track_width is the full track.
 
+    >>> import math
     >>> odo = Odometry({"ticks_per_revolution": 4096, "wheel_radius": 0.1, "track_width": 0.5})
     >>> out = [0.0, 0.0, 0.0]
     >>> odo.step([0.0, 0.0], 0.02, out); odo.step([4000.0, 5000.0], 0.02, out)
@@ -114,16 +115,12 @@ class DeadReckoning(_PoseModule):
         cpp_class="ib2c::skills::DeadReckoningModule",
     )
 
+    def reset(self) -> None:
+        """Return to the origin and forget the previous reading."""
+        super().reset()
+        self._integrator = TrapezoidDeadReckoning()
+
     def step(self, inputs: Sequence[float], dt: float, outputs: MutableSequence[float]) -> None:
         """Write (x [m], y [m], theta [rad]) for inputs (v [m/s], omega [rad/s])."""
-        speed, rate = inputs[0], inputs[1]
-        if self._started:
-            previous = self._theta
-            self._theta = self._theta + 0.5 * dt * (self._second + rate)
-            self._x = self._x + 0.5 * dt * (self._first * math.cos(previous)
-                                            + speed * math.cos(self._theta))
-            self._y = self._y + 0.5 * dt * (self._first * math.sin(previous)
-                                            + speed * math.sin(self._theta))
-        self._first, self._second = speed, rate
-        self._started = True
+        self._x, self._y, self._theta = self._integrator.step(inputs[0], inputs[1], dt)
         self._write(outputs)
