@@ -21,6 +21,15 @@ from ib2c.runtime.nodes import ModuleNode, executable
 from ib2c.runtime.slots import Slots
 
 
+class CycleError(RuntimeError):
+    """A node failed while running a cycle (a library skill raised, say)."""
+
+    def __init__(self, cycle: int, node: str, cause: BaseException) -> None:
+        super().__init__(f"cycle {cycle}: node `{node}` failed: {type(cause).__name__}: {cause}")
+        self.cycle = cycle
+        self.node = node
+
+
 class Interpreter:
     """Executes a network; `step` maps input values to output values.
 
@@ -95,8 +104,12 @@ class Interpreter:
                 if self.monitor is not None:
                     self.monitor.meta(cycle, self.input_names[k], "activity input", v)
                 values[slot] = 0.0
-        for step in self.steps:
-            step.run(values, cycle)
+        k = 0
+        try:
+            for k, step in enumerate(self.steps):  # noqa: B007 - k names the failing node
+                step.run(values, cycle)
+        except Exception as exc:
+            raise CycleError(cycle, self.steps[k].name, exc) from exc
         for source, delayed in self.slots.delays:
             values[delayed] = values[source]
         self.cycle = cycle + 1

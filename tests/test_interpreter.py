@@ -302,3 +302,40 @@ def test_language_tour_numbers_by_hand():
     assert net.signal("f.target_rating") == pytest.approx((0.25 * 0.25 + 0.25 * 0.5) / 0.5)
     net.step({"d": 1.5, "op": 0.5})
     assert net.signal("right.iota") == pytest.approx(0.25 * (1 - 0.375))
+
+
+def test_a_failing_skill_is_reported_with_cycle_and_node(tmp_path):
+    from ib2c.library import registry
+    from ib2c.library.signature import Port, Signature, SkillKind
+    from ib2c.library.skill import Module
+    from ib2c.runtime.interpreter import CycleError
+
+    class Fragile(Module):
+        signature = Signature("test.fragile", SkillKind.SENSING, "Fails above 1.",
+                              inputs=(Port("x"),), outputs=(Port("y"),))
+
+        def step(self, inputs, dt, outputs):
+            if inputs[0] > 1:
+                raise ValueError("too large")
+            outputs[0] = inputs[0]
+
+    if registry.lookup("test.fragile") is None:
+        registry.register(Fragile)
+    result = build_text(tmp_path, HEADER + """
+inputs: {x: {}}
+sensing:
+  f: {skill: test.fragile, inputs: {x: x}}
+behaviours:
+  b:
+    stimulation: 1
+    inputs: {y: f.y}
+    outputs: {v: y}
+    rating: 0
+    activity: iota
+outputs: {v: b.v}
+""")
+    net = Interpreter(result.ir)
+    assert net.step({"x": 0.5})["v"] == 0.5
+    with pytest.raises(CycleError) as exc:
+        net.step({"x": 2.0})
+    assert (exc.value.cycle, exc.value.node) == (1, "f") and "too large" in str(exc.value)

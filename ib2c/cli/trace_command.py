@@ -11,7 +11,7 @@ import sys
 from contextlib import ExitStack
 
 from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
-from ib2c.runtime.interpreter import Interpreter
+from ib2c.runtime.interpreter import CycleError, Interpreter
 from ib2c.runtime.monitors import Monitor
 from ib2c.runtime.trace_csv import TraceError, read_inputs
 
@@ -57,7 +57,12 @@ def run(args) -> int:
             return EXIT_USAGE
         out.write(",".join(ir.trace_columns()) + "\n")
         for cycle, row in enumerate(rows):
-            interpreter.step_values(row)
+            try:
+                interpreter.step_values(row)
+            except CycleError as exc:
+                print(f"ib2c: {exc}; the trace up to the previous cycle is written",
+                      file=sys.stderr)
+                return EXIT_ERRORS
             out.write(f"{cycle}," + ",".join(map(repr, interpreter.row())) + "\n")
     if monitor.violations:
         print(f"ib2c: monitors: {monitor.summary()}", file=sys.stderr)
