@@ -15,6 +15,11 @@ from ib2c.designer.ir import NetworkIR
 
 RULES: tuple[str, ...] = (
     "stimulation_sources",
+    "signal_availability",
+    "principles",
+    "fusion_neutrality",
+    "ieee_hazards",
+    "activity_flow",
 )
 """Rule modules of this package, run in this order."""
 

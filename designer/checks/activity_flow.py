@@ -1,0 +1,216 @@
+"""Design warnings from the activity flow (book §8.3.3, §8.3.5, §8.3.6).
+
+- `W401` a cycle of stimulation, inhibition or activity transfer (oscillation risk), with the
+  whole cycle;
+- `W402` a behaviour that can never be active (never stimulated, or its activity is always 0);
+- `W403` a behaviour that is always fully inhibited;
+- `W404` a behaviour output nobody reads;
+- `W405` a network output whose final fusion can have every channel at activity 0 at once (or
+  whose behaviour can be inactive): the robot keeps a stale command;
+- `W406` a network output that does not pass through a fusion behaviour.
+
+Impossibility (W402, W403) is proved with z3 on the composed network (`NetworkModel`); before
+that, a few interpreter runs over random and corner inputs show most behaviours active, which
+settles them without a solver. Possibility (W405) is a z3 model, replayed in the interpreter.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Iterator
+
+import z3
+
+from ib2c.designer.activity_flow import activity_graph, cycles
+from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
+from ib2c.designer.ir import (
+    ExpressionBehaviour,
+    FusionBehaviour,
+    GroupNode,
+    ModuleIR,
+    NetworkIR,
+    Ref,
+    SignalKind,
+)
+from ib2c.designer.smt import value_of
+from ib2c.designer.smt_network import NetworkModel
+
+FLOW_TIMEOUT_MS = 500
+_SAMPLES = 24
+
+
+def check(context) -> Iterator[Diagnostic]:
+    """Yield the activity-flow warnings."""
+    ir: NetworkIR = context.ir
+    timeout = int(context.options.get("flow_timeout_ms", FLOW_TIMEOUT_MS))
+    graph = activity_graph(ir)
+    yield from _cycles(ir, graph)
+    yield from _unused(ir)
+    model = NetworkModel(ir)
+    active, activated = _observed(ir)
+    yield from _dead(ir, model, active, activated, timeout)
+    yield from _outputs(ir, model, timeout)
+
+
+def _warning(ref_pos, code: str, message: str, **extra) -> Diagnostic:
+    return ref_pos.diagnostic(code, message, severity=Severity.WARNING, **extra)
+
+
+def _cycles(ir: NetworkIR, graph) -> Iterator[Diagnostic]:
+    for cycle in cycles(graph):
+        ring = [*cycle, cycle[0]]
+        related = []
+        for u, v in zip(ring, ring[1:], strict=False):
+            data = min(graph.get_edge_data(u, v).values(), key=lambda d: d["kind"])
+            related.append((data["pos"].file, data["pos"].line, data["pos"].column,
+                            f"{u} → {v} ({data['kind']}{', delayed' if data['delay'] else ''})"))
+        first = graph.nodes[cycle[0]]["pos"]
+        yield first.diagnostic(
+            "W401", f"activity flows in a cycle: {' → '.join(ring)} (oscillation risk)",
+            severity=Severity.WARNING, related=tuple(related),
+            hint="break the cycle, or make sure the loop settles (book §8.3.6)")
+
+
+def _references(ir: NetworkIR) -> list[Ref]:
+    refs: list[Ref] = [o.ref for o in ir.outputs]
+    for node in ir.nodes:
+        if isinstance(node, ExpressionBehaviour):
+            refs += [local.ref for local in node.inputs]
+        elif isinstance(node, FusionBehaviour):
+            refs += [v for c in node.channels for v in c.values]
+        elif isinstance(node, GroupNode):
+            refs += [r for _, r in node.outputs]
+        else:
+            refs += [r for _, r in getattr(node, "inputs", ())]
+    return refs
+
+
+def _unused(ir: NetworkIR) -> Iterator[Diagnostic]:
+    used = {r.key for r in _references(ir)}
+    for node in ir.behaviours:
+        for name in node.output_names:
+            if f"{node.name}.{name}" in used:
+                continue
+            pos = dict(node.outputs)[name].pos if isinstance(node, ExpressionBehaviour) \
+                else node.pos
+            yield _warning(pos, "W404", f"output `{name}` of `{node.name}` is never used",
+                           hint="connect it, or remove it")
+
+
+def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
+    """Behaviours seen active, and seen activated, in interpreter runs over sampled inputs."""
+    from ib2c.runtime.interpreter import Interpreter
+
+    try:
+        interpreter = Interpreter(ir)
+    except Exception:  # noqa: BLE001 - a network the interpreter cannot run is simply not sampled
+        return set(), set()
+    rng = random.Random(0)
+    names = [b.name for b in ir.behaviours]
+    active: set[str] = set()
+    activated: set[str] = set()
+
+    def draw(kind: str) -> list[float]:
+        row = []
+        for i in ir.inputs:
+            lo, hi = i.bounds if i.bounds is not None else (-10.0, 10.0)
+            lo, hi = max(lo, -1e6), min(hi, 1e6)
+            row.append({"lo": lo, "hi": hi}.get(kind, rng.uniform(lo, hi)))
+        return row
+
+    plans = ["lo", "hi"] + ["random"] * _SAMPLES
+    try:
+        for plan in plans:
+            interpreter.step_values(draw(plan))
+            for name in names:
+                if interpreter.signal(f"{name}.activity") > 0:
+                    active.add(name)
+                if interpreter.signal(f"{name}.iota") > 0:
+                    activated.add(name)
+    except Exception:  # noqa: BLE001 - a crashing run proves nothing; the solver decides
+        pass
+    return active, activated
+
+
+def _impossible(model: NetworkModel, condition, timeout: int) -> bool:
+    solver = z3.Solver()
+    solver.set("timeout", timeout)
+    solver.add(condition)
+    solver.add(*model.facts)
+    return solver.check() == z3.unsat
+
+
+def _dead(ir: NetworkIR, model: NetworkModel, active: set[str], activated: set[str],
+          timeout: int) -> Iterator[Diagnostic]:
+    for node in ir.behaviours:
+        if node.name in active:
+            continue
+        stimulation = model.signal(node.stimulation)
+        if node.name not in activated and _impossible(model, stimulation > 0, timeout):
+            yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never stimulated "
+                           f"(`{node.stimulation.text}` is always 0), so it is never active")
+            continue
+        if node.name not in activated and _impossible(model, model.iota(node.name) > 0, timeout):
+            blockers = [r.text for r in node.inhibition
+                        if _impossible(model, model.signal(r) < 1, timeout)]
+            by = f" by `{blockers[0]}`, which is always fully active" if blockers else ""
+            yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
+                           "it can never act", hint="check the inhibition sources")
+            continue
+        if _impossible(model, model.activity(node.name) > 0, timeout):
+            yield _warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
+                           "is 0 over every reachable input", hint="check its activity expression")
+
+
+def _final(ir: NetworkIR, ref: Ref) -> tuple[list, str | None]:
+    """The behaviours a network output comes from, and whether it passes a fusion."""
+    if ref.node is None or ref.kind not in (SignalKind.CONTROL, SignalKind.ACTUATION):
+        return [], None
+    node = ir.node(ref.node)
+    if isinstance(node, FusionBehaviour):
+        return [node], "fusion"
+    if isinstance(node, GroupNode):
+        inner = dict(node.outputs).get(ref.port)
+        return _final(ir, inner) if inner is not None else ([], None)
+    if isinstance(node, ModuleIR):
+        found: list = []
+        kinds = set()
+        for _, r in node.inputs:
+            nodes, kind = _final(ir, r)
+            found += nodes
+            kinds.add(kind)
+        kinds.discard(None)
+        return found, ("fusion" if kinds == {"fusion"} else "behaviour") if kinds else None
+    return [node], "behaviour"
+
+
+def _outputs(ir: NetworkIR, model: NetworkModel, timeout: int) -> Iterator[Diagnostic]:
+    for output in ir.outputs:
+        nodes, kind = _final(ir, output.ref)
+        if not nodes:
+            continue
+        if kind == "behaviour":
+            names = ", ".join(f"`{n.name}`" for n in nodes if not isinstance(n, FusionBehaviour))
+            yield _warning(output.ref.pos, "W406", f"network output `{output.name}` comes from "
+                           f"{names} without a fusion behaviour",
+                           hint="coordinate every actuator value with a fusion behaviour "
+                                "(book §8.3.5)")
+        channels = []
+        for n in nodes:
+            channels += [c.activity for c in n.channels] if isinstance(n, FusionBehaviour) \
+                else [Ref(n.name, "activity", SignalKind.ACTIVITY, n.pos, n.name)]
+        idle = z3.And(*[model.signal(r) == 0 for r in channels])
+        solver = z3.Solver()
+        solver.set("timeout", timeout)
+        solver.add(idle)
+        solver.add(*model.facts)
+        if solver.check() != z3.sat:
+            continue
+        found = solver.model()
+        values = tuple((name, value_of(found, term)) for name, term in model.inputs.items())
+        who = ", ".join(sorted({r.text for r in channels}))
+        yield _warning(output.ref.pos, "W405", f"network output `{output.name}` can be left "
+                       f"with no active behaviour ({who} all at activity 0): the robot keeps "
+                       "a stale command", counterexample=Counterexample(values),
+                       hint="add a constantly stimulated fallback channel, inhibited by the "
+                            "others")

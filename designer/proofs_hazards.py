@@ -1,0 +1,95 @@
+"""IEEE-754 hazards of an expression over the declared ranges (spec §3.1).
+
+A division whose denominator can be 0, a square root whose argument can be negative, a logarithm
+whose argument can be 0 or negative, or a power with no real value can give ±inf or NaN at run
+time. Each site is first ruled out cheaply by interval enclosure; what remains is asked of z3
+(with the site's path condition, so `select(d > 0, 1 / d, 0)` is safe). A possible hazard comes
+with values that reach it.
+
+>>> from ib2c.designer.check import check_network
+>>> from ib2c.designer.proofs_model import describe
+>>> ir = check_network("tests/fixtures/turn_and_stop.yaml").ir
+>>> problem, _ = describe(ir.node("turn_to_target"), ir)
+>>> hazards(problem, problem.outputs[0])
+()
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import z3
+
+from ib2c.designer.expressions import Binary, Call, Expr
+from ib2c.designer.intervals import enclose
+from ib2c.designer.proofs import TIMEOUT_MS
+from ib2c.designer.proofs_model import Problem, World
+from ib2c.designer.smt import Encoder
+
+
+@dataclass(frozen=True)
+class HazardSite:
+    """A possible hazard: what, where in the expression text, and values that reach it.
+
+    Attributes:
+        kind: e.g. `division by zero`.
+        start: offset of the sub-expression in the expression text.
+        end: end offset of the sub-expression.
+        values: (variable index or -1 for ι, value) reaching it.
+    """
+
+    kind: str
+    start: int
+    end: int
+    values: tuple[tuple[int, float], ...]
+
+
+def _operand(node: Expr) -> Expr | None:
+    if isinstance(node, Binary) and node.op == "/":
+        return node.right
+    if isinstance(node, Call) and node.func in ("sqrt", "log"):
+        return node.args[0]
+    if isinstance(node, Binary) and node.op == "**":
+        return node.left
+    return None
+
+
+def _excluded(kind: str, node: Expr, world: World) -> bool:
+    """Interval arithmetic shows the hazard cannot happen."""
+    operand = _operand(node)
+    if operand is None:
+        return False
+    found = enclose(operand, world._bounds)
+    if found is None:
+        return False
+    if kind == "division by zero":
+        return found.lo > 0 or found.hi < 0
+    if kind == "square root of a negative":
+        return found.lo >= 0
+    if kind == "logarithm of a non-positive number":
+        return found.lo > 0
+    return found.lo > 0
+
+
+@functools.lru_cache(maxsize=16384)
+def hazards(problem: Problem, expr: Expr, timeout_ms: int = TIMEOUT_MS
+            ) -> tuple[HazardSite, ...]:
+    """The hazard sites of `expr` (one of the problem's expressions) that can be reached."""
+    world = World(Problem(problem.variables, problem.iota, problem.sources, problem.rating,
+                          problem.activity), "")
+    encoder = Encoder(world._variable, world._bounds)
+    encoder.real(expr)
+    found = []
+    for hazard in encoder.hazards:
+        if _excluded(hazard.kind, hazard.node, world):
+            continue
+        solver = z3.Solver()
+        solver.set("timeout", timeout_ms)
+        solver.add(*world.constraints(), *encoder.side, hazard.condition)
+        if solver.check() != z3.sat:
+            continue
+        values, iota = world.values(solver.model())
+        found.append(HazardSite(hazard.kind, hazard.node.start, hazard.node.end,
+                                (*enumerate(values), (-1, iota))))
+    return tuple(found)

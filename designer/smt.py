@@ -1,0 +1,349 @@
+"""Expressions as z3 terms over the reals, for the principle proofs.
+
+`Encoder.real(expr)` turns a resolved expression into a z3 real term. Every operator and every
+piecewise function of the catalogue is encoded exactly (`+ - * /`, comparisons, `and or not`,
+`select`, `min max abs clamp ramp floor ceil`, integer powers); the transcendental ones (`sqrt exp
+log sin cos tan atan2 hypot sigmoid wrap_angle` and general `**`) become uninterpreted functions
+constrained by sound facts: their range, their interval image over the argument's enclosure,
+monotonicity, and exact identities such as sqrt(x)² = x. A proof with these facts holds for the
+real functions; a counterexample that uses one of them may be spurious, so the caller must
+confirm it numerically (`Encoder.approximated` names the functions involved).
+
+The encoding is over the reals: float rounding is not modelled. The callers guard against it by
+asking for violations larger than `SLACK` and by replaying every counterexample with the
+IEEE-754 functions the runtime uses.
+
+IEEE hazards — a division by zero, the root of a negative, the logarithm of a non-positive number,
+a power with no real value — are collected per site with the condition under which they occur
+(`Encoder.hazards`); `Encoder.domain` holds the facts that none occurs. Principle queries assume
+the domain facts, because hazard sites are reported on their own and the runtime replaces a
+NaN or infinite meta signal by 0.
+
+>>> import z3
+>>> from ib2c.designer.expressions import parse, resolve, Symbol
+>>> tree, _ = resolve(parse("clamp(x / k, 0, 1)"), lambda n: Symbol("input", n))
+>>> x, k = z3.Reals("x k")
+>>> enc = Encoder({Symbol("input", "x"): x, Symbol("input", "k"): k}.__getitem__)
+>>> solver = z3.Solver()
+>>> solver.add(enc.real(tree) > 1, *enc.side)
+>>> solver.check()
+unsat
+>>> [h.kind for h in enc.hazards]
+['division by zero']
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import z3
+
+from ib2c.designer.expressions import (
+    Binary,
+    Call,
+    Compare,
+    Expr,
+    Logic,
+    Name,
+    Number,
+    Symbol,
+    Unary,
+)
+from ib2c.designer.intervals import PI_UP, Interval, enclose
+
+SLACK = 1e-9
+"""Violations smaller than this are ignored: they are within float rounding of the real model."""
+
+_R = z3.RealSort()
+_FUNCTIONS = {
+    name: z3.Function(f"ib2c_{name}", *([_R] * arity), _R)
+    for name, arity in (("sqrt", 1), ("exp", 1), ("log", 1), ("sin", 1), ("cos", 1), ("tan", 1),
+                        ("atan2", 2), ("hypot", 2), ("sigmoid", 1), ("wrap_angle", 1),
+                        ("pow", 2))
+}
+_MONOTONE = frozenset({"sqrt", "exp", "log", "sigmoid"})
+_PI_DOWN = z3.RealVal("3.14159265358979")  # strictly below π, to stay sound
+_PI_BOUND = z3.RealVal(repr(PI_UP))
+
+
+@dataclass(frozen=True)
+class Hazard:
+    """One place where an IEEE special value can arise.
+
+    Attributes:
+        kind: `division by zero`, `square root of a negative`, `logarithm of a non-positive
+            number` or `power without a real value`.
+        node: the sub-expression (its offsets locate it in the source text).
+        condition: when it happens (a z3 condition over the encoder's variables).
+    """
+
+    kind: str
+    node: Expr
+    condition: z3.BoolRef
+
+
+@dataclass
+class Encoder:
+    """Encodes expressions over one set of variables.
+
+    Attributes:
+        variable: the z3 term of a symbol (a variable or a constant).
+        bounds: the interval of a symbol, used to tighten the facts about transcendental
+            functions (None: unbounded).
+        side: facts about the uninterpreted functions; always assert them.
+        domain: facts that no IEEE hazard occurs.
+        hazards: every hazard site met, with its condition.
+        approximated: names of the functions encoded by facts rather than exactly.
+    """
+
+    variable: Callable[[Symbol], z3.ArithRef]
+    bounds: Callable[[Symbol], Interval | None] = lambda symbol: None
+    side: list[z3.BoolRef] = field(default_factory=list)
+    domain: list[z3.BoolRef] = field(default_factory=list)
+    hazards: list[Hazard] = field(default_factory=list)
+    approximated: set[str] = field(default_factory=set)
+    _path: list[z3.BoolRef] = field(default_factory=list)
+    _applications: dict[str, list[z3.ArithRef]] = field(default_factory=dict)
+
+    # -- public ----------------------------------------------------------------------------
+    def real(self, expr: Expr) -> z3.ArithRef:
+        """The z3 term of a real-valued expression."""
+        if isinstance(expr, Number):
+            return number(expr.value)
+        if isinstance(expr, Name):
+            assert expr.symbol is not None, f"unresolved name {expr.id}"
+            return self.variable(expr.symbol)
+        if isinstance(expr, Unary):
+            inner = self.real(expr.operand)
+            return -inner if expr.op == "-" else inner
+        if isinstance(expr, Binary):
+            return self._binary(expr)
+        if isinstance(expr, Call):
+            return self._call(expr)
+        raise TypeError(f"not a real expression: {expr!r}")
+
+    def boolean(self, expr: Expr) -> z3.BoolRef:
+        """The z3 term of a condition."""
+        if isinstance(expr, Compare):
+            left, right = self.real(expr.left), self.real(expr.right)
+            return {"<": left < right, "<=": left <= right, ">": left > right,
+                    ">=": left >= right, "==": left == right, "!=": left != right}[expr.op]
+        if isinstance(expr, Logic):
+            left = self.boolean(expr.left)
+            # The right operand is only evaluated when the left does not decide.
+            with _Guard(self, left if expr.op == "and" else z3.Not(left)):
+                right = self.boolean(expr.right)
+            return z3.And(left, right) if expr.op == "and" else z3.Or(left, right)
+        if isinstance(expr, Unary) and expr.op == "not":
+            return z3.Not(self.boolean(expr.operand))
+        raise TypeError(f"not a condition: {expr!r}")
+
+    def monotonicity(self) -> list[z3.BoolRef]:
+        """Order facts between every two applications of the same monotone function."""
+        facts = []
+        for name, applications in self._applications.items():
+            if name not in _MONOTONE:
+                continue
+            function = _FUNCTIONS[name]
+            for k, a in enumerate(applications):
+                for b in applications[k + 1:]:
+                    facts.append(z3.Implies(a <= b, function(a) <= function(b)))
+                    facts.append(z3.Implies(b <= a, function(b) <= function(a)))
+        return facts
+
+    # -- pieces ----------------------------------------------------------------------------
+    def _hazard(self, kind: str, node: Expr, condition: z3.BoolRef) -> None:
+        guarded = z3.And(*self._path, condition) if self._path else condition
+        self.hazards.append(Hazard(kind, node, guarded))
+        self.domain.append(z3.Not(guarded))
+
+    def _binary(self, expr: Binary) -> z3.ArithRef:
+        left, right = self.real(expr.left), self.real(expr.right)
+        if expr.op == "+":
+            return left + right
+        if expr.op == "-":
+            return left - right
+        if expr.op == "*":
+            return left * right
+        if expr.op == "/":
+            self._hazard("division by zero", expr, right == 0)
+            return left / right
+        return self._power(expr, left, right)
+
+    def _power(self, expr: Binary, base: z3.ArithRef, exponent: z3.ArithRef) -> z3.ArithRef:
+        if isinstance(expr.right, Number) and expr.right.value.is_integer() \
+                and abs(expr.right.value) <= 16:
+            n = int(expr.right.value)
+            product: z3.ArithRef = number(1.0)
+            for _ in range(abs(n)):
+                product = product * base
+            if n >= 0:
+                return product
+            self._hazard("division by zero", expr, base == 0)
+            return 1 / product
+        if isinstance(expr.right, Number) and expr.right.value == 0.5:
+            return self._root(expr, base)
+        self.approximated.add("**")
+        self._hazard("power without a real value", expr, z3.Or(
+            z3.And(base < 0, z3.Not(z3.IsInt(exponent))), z3.And(base == 0, exponent < 0)))
+        value = _FUNCTIONS["pow"](base, exponent)
+        self.side.append(z3.Implies(base > 0, value > 0))
+        self.side.append(z3.Implies(exponent == 0, value == 1))
+        self.side.append(z3.Implies(exponent == 1, value == base))
+        return value
+
+    def _root(self, node: Expr, x: z3.ArithRef) -> z3.ArithRef:
+        self._hazard("square root of a negative", node, x < 0)
+        value = self._apply("sqrt", x)
+        self.side.append(value >= 0)
+        self.side.append(z3.Implies(x >= 0, value * value == x))
+        return value
+
+    def _apply(self, name: str, *args: z3.ArithRef) -> z3.ArithRef:
+        if len(args) == 1:
+            self._applications.setdefault(name, []).append(args[0])
+        return _FUNCTIONS[name](*args)
+
+    def _enclosure(self, value: z3.ArithRef, expr: Expr) -> None:
+        found = enclose(expr, self.bounds)
+        if found is None:
+            return
+        if found.lo > -math.inf:
+            self.side.append(value >= number(found.lo))
+        if found.hi < math.inf:
+            self.side.append(value <= number(found.hi))
+
+    def _call(self, expr: Call) -> z3.ArithRef:
+        name = expr.func
+        if name == "select":
+            condition = self.boolean(expr.args[0])
+            with _Guard(self, condition):
+                chosen = self.real(expr.args[1])
+            with _Guard(self, z3.Not(condition)):
+                otherwise = self.real(expr.args[2])
+            return z3.If(condition, chosen, otherwise)
+        args = [self.real(a) for a in expr.args]
+        if name in ("min", "max"):
+            result = args[0]
+            for a in args[1:]:
+                result = z3.If(a < result, a, result) if name == "min" else \
+                    z3.If(a > result, a, result)
+            return result
+        if name == "abs":
+            return z3.If(args[0] < 0, -args[0], args[0])
+        if name == "clamp":
+            return clamp(*args)
+        if name == "ramp":
+            return ramp(*args)
+        if name == "floor":
+            return z3.ToReal(z3.ToInt(args[0]))
+        if name == "ceil":
+            return -z3.ToReal(z3.ToInt(-args[0]))
+        if name == "sqrt":
+            return self._root(expr, args[0])
+        self.approximated.add(name)
+        if name == "sigmoid":
+            step = ramp(*args)
+            value = self._apply("sigmoid", step)
+            self.side += [value >= 0, value <= 1, z3.Implies(step == 0, value == 0),
+                          z3.Implies(step == 1, value == 1)]
+            return value
+        value = self._apply(name, *args)
+        self._enclosure(value, expr)
+        x = args[0]
+        if name == "exp":
+            self.side += [value > 0, value >= 1 + x]
+        elif name == "log":
+            self._hazard("logarithm of a non-positive number", expr, x <= 0)
+            self.side += [z3.Implies(x > 0, value <= x - 1), z3.Implies(x == 1, value == 0),
+                          z3.Implies(x > 0, value * x >= x - 1)]
+        elif name in ("sin", "cos"):
+            self.side += [value >= -1, value <= 1]
+            if name == "sin":
+                self.side += [z3.Implies(x >= 0, value <= x), z3.Implies(x <= 0, value >= x)]
+            else:
+                self.side.append(value >= 1 - x * x / 2)
+        elif name == "tan":
+            self.side.append(z3.Implies(x == 0, value == 0))
+        elif name in ("atan2", "wrap_angle"):
+            self.side += [value >= -_PI_BOUND, value <= _PI_BOUND]
+            if name == "wrap_angle":
+                self.side.append(z3.Implies(z3.And(x > -_PI_DOWN, x <= _PI_DOWN), value == x))
+        elif name == "hypot":
+            y = args[1]
+            self.side += [value >= 0, value * value == x * x + y * y]
+        return value
+
+
+class _Guard:
+    """Adds a condition to the encoder's path while a branch is encoded."""
+
+    def __init__(self, encoder: Encoder, condition: z3.BoolRef) -> None:
+        self.encoder = encoder
+        self.condition = condition
+
+    def __enter__(self) -> None:
+        self.encoder._path.append(self.condition)
+
+    def __exit__(self, *exc: object) -> None:
+        self.encoder._path.pop()
+
+
+def number(value: float) -> z3.ArithRef:
+    """The rational a float literal denotes, written as its shortest decimal.
+
+    >>> number(0.1)
+    1/10
+    """
+    return z3.RealVal(repr(float(value)))
+
+
+def clamp(x: z3.ArithRef, lo: z3.ArithRef, hi: z3.ArithRef) -> z3.ArithRef:
+    """min(max(x, lo), hi), as `ib2c.library.mathfn.clamp`.
+
+    >>> z3.simplify(clamp(z3.RealVal(3), z3.RealVal(0), z3.RealVal(1)))
+    1
+    """
+    low = z3.If(x > lo, x, lo)
+    return z3.If(low < hi, low, hi)
+
+
+def ramp(x: z3.ArithRef, x0: z3.ArithRef, x1: z3.ArithRef) -> z3.ArithRef:
+    """clamp((x − x0)/(x1 − x0), 0, 1); for x0 = x1 a step (0 below x0, 1 from x0 on).
+
+    >>> z3.simplify(ramp(z3.RealVal("0.65"), z3.RealVal(1), z3.RealVal("0.3")))
+    1/2
+    """
+    zero, one = z3.RealVal(0), z3.RealVal(1)
+    sloped = clamp((x - x0) / (x1 - x0), zero, one)
+    return z3.If(x0 == x1, z3.If(x < x0, zero, one), sloped)
+
+
+def meta(raw: z3.ArithRef) -> z3.ArithRef:
+    """The meta value the runtime uses: the raw value inside [0, 1], else 0.
+
+    >>> z3.simplify(meta(z3.RealVal(2)))
+    0
+    """
+    return z3.If(z3.And(raw >= 0, raw <= 1), raw, z3.RealVal(0))
+
+
+def value_of(model: z3.ModelRef, term: z3.ArithRef) -> float:
+    """The float nearest to a term's value in a model (algebraic numbers are approximated).
+
+    >>> x = z3.Real("x"); s = z3.Solver(); s.add(x * x == 2, x > 0); _ = s.check()
+    >>> round(value_of(s.model(), x), 12)
+    1.414213562373
+    """
+    value = model.eval(term, model_completion=True)
+    if z3.is_rational_value(value):
+        return value.numerator_as_long() / value.denominator_as_long()
+    if z3.is_algebraic_value(value):
+        approx = value.approx(20)
+        return approx.numerator_as_long() / approx.denominator_as_long()
+    try:
+        return float(value.as_decimal(20).rstrip("?"))
+    except (AttributeError, ValueError):
+        return math.nan

@@ -1,0 +1,182 @@
+"""The whole network's meta signals as z3 terms of its inputs, built on demand.
+
+`NetworkModel(ir).activity(name)` is the z3 term of a behaviour's activity as a function of the
+network inputs (each a variable over its declared range), composed through every behaviour it
+depends on: expression behaviours exactly as in the proofs, fusion behaviours with their mode's
+formulas, groups through their characteristic member. What cannot be composed becomes a fresh
+variable over a sound range: a delayed value (its range), state (its declared range), a skill
+behaviour's activity (in [0, ι] when the skill declares principle 1) and rating ([0, 1]), a
+module output (its port range). So a query that is unsatisfiable here is impossible in the
+network; a model is a candidate the caller replays in the interpreter.
+
+>>> import z3
+>>> from ib2c.designer.check import check_network
+>>> model = NetworkModel(check_network("tests/fixtures/turn_and_stop.yaml").ir)
+>>> both_idle = z3.And(model.activity("stop") == 0, model.activity("cruise") == 0)
+>>> solver = z3.Solver()
+>>> solver.add(*model.facts, both_idle)
+>>> solver.check()
+unsat
+"""
+
+from __future__ import annotations
+
+import math
+
+import z3
+
+from ib2c.designer.ir import (
+    ExpressionBehaviour,
+    FusionBehaviour,
+    GroupNode,
+    NetworkIR,
+    Ref,
+    SignalKind,
+    SkillBehaviour,
+)
+from ib2c.designer.proofs_fusion import fused
+from ib2c.designer.proofs_model import World, describe, ref_bounds
+from ib2c.designer.smt import meta, number
+from ib2c.library import registry
+
+
+class NetworkModel:
+    """Lazily composed z3 terms of every behaviour's ι, r and a.
+
+    Attributes:
+        facts: constraints every query must assert (ranges and function facts), growing as
+            terms are built.
+        inputs: the variable of each network input, by name.
+    """
+
+    def __init__(self, ir: NetworkIR) -> None:
+        self.ir = ir
+        self.facts: list[z3.BoolRef] = []
+        self.inputs: dict[str, z3.ArithRef] = {}
+        self._signals: dict[tuple[str, int], z3.ArithRef] = {}
+        self._meta: dict[str, tuple[z3.ArithRef, z3.ArithRef, z3.ArithRef]] = {}
+        self._busy: set[str] = set()
+        self._fresh = 0
+
+    def _variable(self, prefix: str, bounds: tuple[float, float] | None) -> z3.ArithRef:
+        self._fresh += 1
+        term = z3.Real(f"{prefix}#{self._fresh}")
+        self._bound(term, bounds)
+        return term
+
+    def _bound(self, term: z3.ArithRef, bounds: tuple[float, float] | None) -> None:
+        if bounds is None:
+            return
+        if bounds[0] > -math.inf:
+            self.facts.append(term >= number(bounds[0]))
+        if bounds[1] < math.inf:
+            self.facts.append(term <= number(bounds[1]))
+
+    def signal(self, ref: Ref) -> z3.ArithRef:
+        """The term of a referenced value."""
+        if ref.kind is SignalKind.CONSTANT:
+            return number(ref.constant or 0.0)
+        key = (ref.key, ref.delay)
+        if key in self._signals:
+            return self._signals[key]
+        if ref.delay or ref.node is None and ref.port not in {i.name for i in self.ir.inputs}:
+            term = self._variable(ref.key, ref_bounds(ref, self.ir))
+        elif ref.node is None:
+            term = z3.Real(ref.port)
+            self._bound(term, ref_bounds(ref, self.ir))
+            self.inputs[ref.port] = term
+        else:
+            term = self._port(ref)
+        self._signals[key] = term
+        return term
+
+    def _port(self, ref: Ref) -> z3.ArithRef:
+        name, port = ref.node, ref.port
+        assert name is not None
+        node = self.ir.node(name)
+        if port in ("activity", "target_rating", "iota") and name not in self._busy:
+            iota, rating, activity = self.meta(name)
+            return {"activity": activity, "target_rating": rating, "iota": iota}[port]
+        if port.startswith("derived.") and isinstance(node, ExpressionBehaviour) \
+                and name not in self._busy:
+            self.meta(name)
+            return self._signals[(ref.key, 0)]
+        if isinstance(node, ExpressionBehaviour) and port in node.output_names \
+                and name not in self._busy:
+            self.meta(name)
+            return self._signals[(ref.key, 0)]
+        return self._variable(ref.key, ref_bounds(ref, self.ir))
+
+    def iota(self, name: str) -> z3.ArithRef:
+        """The activation term of a behaviour."""
+        return self.meta(name)[0]
+
+    def rating(self, name: str) -> z3.ArithRef:
+        """The target-rating term of a behaviour."""
+        return self.meta(name)[1]
+
+    def activity(self, name: str) -> z3.ArithRef:
+        """The activity term of a behaviour."""
+        return self.meta(name)[2]
+
+    def meta(self, name: str) -> tuple[z3.ArithRef, z3.ArithRef, z3.ArithRef]:
+        """(ι, r, a) of a behaviour."""
+        if name in self._meta:
+            return self._meta[name]
+        self._busy.add(name)
+        node = self.ir.node(name)
+        inhibition: z3.ArithRef = number(0.0)
+        for ref in node.inhibition:
+            term = self.signal(ref)
+            inhibition = z3.If(term > inhibition, term, inhibition)
+        iota = self.signal(node.stimulation) * (1 - inhibition)
+        if isinstance(node, ExpressionBehaviour):
+            result = self._expression(node, iota)
+        elif isinstance(node, FusionBehaviour):
+            activities = [self.signal(c.activity) for c in node.channels]
+            ratings = [self.signal(c.rating) for c in node.channels]
+            activity, rating = fused(node.mode, iota, activities, ratings)
+            result = (iota, rating, activity)
+        elif isinstance(node, GroupNode):
+            _, rating, activity = self.meta(node.characteristic)
+            result = (iota, rating, activity)
+        else:
+            result = self._skill(node, iota)
+        self._meta[name] = result
+        self._busy.discard(name)
+        return result
+
+    def _expression(self, node: ExpressionBehaviour, iota: z3.ArithRef):
+        problem, _ = describe(node, self.ir)
+        shared: dict[int, z3.ArithRef] = {}
+        by_name = {local.name: local.ref for local in node.inputs}
+        names = describe(node, self.ir)[1].variables
+        for k, (kind, bounds) in enumerate(problem.variables):
+            if kind == "input" and names[k] in by_name:
+                shared[k] = self.signal(by_name[names[k]])
+            elif kind == "source":
+                continue
+            else:
+                shared[k] = self._variable(f"{node.name}.{names[k]}", bounds)
+        world = World(problem, f"@{node.name}", shared, iota)
+        self.facts += [*world.encoder.side, *world.encoder.domain]
+        for name, expr in zip(node.derived_names, world.raw_derived, strict=True):
+            self._signals[(f"{node.name}.derived.{name}", 0)] = meta(expr)
+        from ib2c.designer.smt import Encoder
+
+        encoder = Encoder(world._variable, world._bounds)
+        for (name, _), expr in zip(node.outputs, problem.outputs, strict=True):
+            self._signals[(f"{node.name}.{name}", 0)] = encoder.real(expr)
+        self.facts += encoder.side
+        return iota, world.rating, world.activity
+
+    def _skill(self, node: SkillBehaviour, iota: z3.ArithRef):
+        signature = registry.signature(node.skill)
+        declared = signature.properties if signature is not None else frozenset()
+        rating = self._variable(f"{node.name}.target_rating", (0.0, 1.0))
+        activity = self._variable(f"{node.name}.activity", (0.0, 1.0))
+        if "P1" in declared:
+            self.facts.append(activity <= iota)
+        if "P2" in declared and signature is not None and signature.activity == "iota * rating":
+            self.facts.append(activity == iota * rating)
+        return iota, rating, activity
