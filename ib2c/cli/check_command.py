@@ -22,6 +22,8 @@ def configure(parser) -> None:
     parser.add_argument("networks", metavar="NET.yaml", nargs="+", help="network files")
     parser.add_argument("--format", choices=FORMATS, default="text", help="output format")
     parser.add_argument("--no-warnings", action="store_true", help="print errors only")
+    parser.add_argument("--proofs", action="store_true",
+                        help="list every principle result per behaviour, proved ones as notes")
 
 
 def run(args) -> int:
@@ -34,7 +36,7 @@ def run(args) -> int:
             print(f"ib2c: {path}: no such file", file=sys.stderr)
             code = max(code, EXIT_USAGE)
             continue
-        result = check_network(path)
+        result = check_network(path, proofs=args.proofs)
         diagnostics = [d for d in result.diagnostics if d.is_error or not args.no_warnings]
         everything.extend(diagnostics)
         results.append((result, diagnostics))

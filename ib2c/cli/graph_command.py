@@ -1,0 +1,39 @@
+"""Draw the activity graph (book fig. 8.15) as SVG, PNG, PDF or DOT.
+
+Stimulation, inhibition and activity-transfer edges are styled apart; groups are clusters
+(`--collapse-groups` draws each as one node); `--data` adds the data edges.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+from ib2c.cli.common import EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.designer.graph import GraphvizMissing, render, to_dot
+
+
+def configure(parser) -> None:
+    """Arguments of `ib2c graph`."""
+    add_network_argument(parser)
+    parser.add_argument("-o", "--output", metavar="FILE", required=True,
+                        help="output file: .svg, .png, .pdf or .dot")
+    parser.add_argument("--collapse-groups", action="store_true",
+                        help="draw each group as one node")
+    parser.add_argument("--data", action="store_true", help="also draw data edges")
+
+
+def run(args) -> int:
+    """Write the graph; return the exit code."""
+    result, code = load_checked(args.network)
+    if result is None:
+        return code
+    assert result.ir is not None
+    text = to_dot(result.ir, collapse_groups=args.collapse_groups, data_edges=args.data)
+    try:
+        render(text, Path(args.output))
+    except (ValueError, GraphvizMissing, OSError, subprocess.SubprocessError) as exc:
+        print(f"ib2c: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    return EXIT_OK
