@@ -75,30 +75,30 @@ behaviours:
     inhibition: [avoid_right]
     inputs: {l: left, b: goal_bearing}
     outputs: {omega: clamp(2 * (l - d_side), 0, w_follow)}
-    rating: ramp(l, d_side, d_follow)
-    activity: iota * ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8)
+    rating: ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side + 0.1)
+    activity: iota * rating
 
   follow_left_out:             # omega < 0: away from a wall on the left that comes too close
     stimulation: go
     inputs: {l: left, b: goal_bearing}
     outputs: {omega: -clamp(2 * (d_side - l), 0, w_follow)}
-    rating: ramp(l, d_side, d_stop)
-    activity: iota * ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8)
+    rating: ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side - 0.1)
+    activity: iota * rating
 
   follow_right_in:             # omega < 0: back towards a wall on the right
     stimulation: go
     inhibition: [avoid_left]
     inputs: {r: right, b: goal_bearing}
     outputs: {omega: -clamp(2 * (r - d_side), 0, w_follow)}
-    rating: ramp(r, d_side, d_follow)
-    activity: iota * ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8)
+    rating: ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side + 0.1)
+    activity: iota * rating
 
   follow_right_out:            # omega > 0: away from a wall on the right
     stimulation: go
     inputs: {r: right, b: goal_bearing}
     outputs: {omega: clamp(2 * (d_side - r), 0, w_follow)}
-    rating: ramp(r, d_side, d_stop)
-    activity: iota * ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8)
+    rating: ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side - 0.1)
+    activity: iota * rating
 
   # ---- layer 3: obstacle avoidance --------------------------------------------------------
   avoid_left:                  # omega > 0: turn away from obstacles on the right (or ahead)
