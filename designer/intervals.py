@@ -214,8 +214,9 @@ def _call(name: str, args: list[Interval | None]) -> Interval:
         (x,) = reals
         if x.hi <= 0:
             return Interval.point(0.0)
-        return _monotone(math.log, Interval(max(x.lo, 0.0), x.hi), -INF, INF) \
-            if x.lo > 0 else Interval(-INF, _monotone(math.log, x, -INF, INF).hi)
+        if x.lo > 0:
+            return _monotone(math.log, x, -INF, INF)
+        return Interval(-INF, math.nextafter(math.log(x.hi), INF) if x.hi < INF else INF)
     if name == "sin":
         return _periodic(reals[0], math.sin, (math.pi / 2, -math.pi / 2))
     if name == "cos":
@@ -231,7 +232,7 @@ def _call(name: str, args: list[Interval | None]) -> Interval:
         return Interval(-PI_UP, PI_UP)
     if name == "hypot":
         x, y = (abs_interval(a) for a in reals)
-        return _monotone(math.sqrt, x * x + y * y, 0.0, INF).at_least(0.0)
+        return _monotone(math.sqrt, (x * x + y * y).at_least(0.0), 0.0, INF).at_least(0.0)
     if name in ("floor", "ceil"):
         (x,) = reals
         f = math.floor if name == "floor" else math.ceil

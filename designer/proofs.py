@@ -35,9 +35,11 @@ from enum import StrEnum
 import z3
 
 from ib2c.designer.diagnostics import Counterexample
-from ib2c.designer.expressions import free_symbols
+from ib2c.designer.expressions import Binary, Call, Expr, Name, Symbol, free_symbols
+from ib2c.designer.intervals import Interval, enclose
 from ib2c.designer.ir import ExpressionBehaviour, ExprField, NetworkIR
 from ib2c.designer.proofs_model import (
+    ACTIVITY,
     IOTA,
     RATING,
     Names,
@@ -120,14 +122,15 @@ def decide(problem: Problem, query: str, index: int = 0, timeout_ms: int = TIMEO
     Returns:
         The outcome.
     """
-    return _decide_cached(_relevant(problem, query), query, index, timeout_ms)
+    relevant = _relevant(problem, query, index)
+    return _decide_cached(relevant, query, 0, timeout_ms)
 
 
-def _relevant(problem: Problem, query: str) -> Problem:
+def _relevant(problem: Problem, query: str, index: int) -> Problem:
     # Drop what a query does not read, so more behaviours share one cache entry.
-    keep_derived = query.startswith("derived")
+    derived = (problem.derived[index],) if query.startswith("derived") else ()
     return Problem(problem.variables, problem.iota, problem.sources, problem.rating,
-                   problem.activity, problem.derived if keep_derived else ())
+                   problem.activity, derived)
 
 
 @functools.lru_cache(maxsize=65536)
@@ -196,11 +199,61 @@ def _worlds(problem: Problem, query: str) -> list[World]:
 
 
 def _shortcut(problem: Problem, query: str) -> Outcome | None:
+    """Proofs that need no solver: syntactic facts and interval enclosures (both sound)."""
     if query == "independence" and IOTA not in free_symbols(problem.rating):
         return Outcome(Status.PROVED)
     if query == "goal_state" and free_symbols(problem.activity) <= {IOTA, RATING}:
         return Outcome(Status.PROVED)  # a function of ι and r alone is constant when both are
+    bounds = _bounds_of(problem)
+    field = {"rating_range": problem.rating, "activity_range": problem.activity}.get(query)
+    if query == "derived_range":
+        field = problem.derived[0] if len(problem.derived) == 1 else None
+    if field is not None and _within_unit(enclose(field, bounds)):
+        return Outcome(Status.PROVED)
+    if query == "limitation" and _bounded_by(problem.activity, IOTA, bounds):
+        return Outcome(Status.PROVED)
+    if query == "derived_limit" and len(problem.derived) == 1 \
+            and _bounded_by(problem.derived[0], ACTIVITY, bounds):
+        return Outcome(Status.PROVED)
     return None
+
+
+def _bounds_of(problem: Problem) -> Callable[[Symbol], Interval | None]:
+    def bounds(symbol: Symbol) -> Interval | None:
+        if symbol.kind == "iota":
+            return Interval(*problem.iota)
+        if symbol.kind in ("rating", "activity"):
+            return Interval(0.0, 1.0)
+        found = problem.variables[int(symbol.key[1:])][1]
+        return Interval(*found) if found is not None else None
+
+    return bounds
+
+
+def _within_unit(found: Interval | None) -> bool:
+    return found is not None and found.lo >= -SLACK and found.hi <= 1 + SLACK
+
+
+def _bounded_by(expr: Expr, symbol: Symbol, bounds) -> bool:
+    """Tell whether `expr` ≤ the (non-negative) value of `symbol` by its form alone.
+
+    The forms: the symbol itself, its product with a factor at most 1, a minimum with it
+    among the arguments, a select whose branches are such, or an expression at most 0.
+    """
+    if isinstance(expr, Name) and expr.symbol == symbol:
+        return True
+    if isinstance(expr, Binary) and expr.op == "*":
+        for own, other in ((expr.left, expr.right), (expr.right, expr.left)):
+            if isinstance(own, Name) and own.symbol == symbol:
+                factor = enclose(other, bounds)
+                if factor is not None and factor.hi <= 1 + SLACK:
+                    return True
+    if isinstance(expr, Call) and expr.func == "min":
+        return any(_bounded_by(a, symbol, bounds) for a in expr.args)
+    if isinstance(expr, Call) and expr.func == "select":
+        return all(_bounded_by(a, symbol, bounds) for a in expr.args[1:])
+    found = enclose(expr, bounds)
+    return found is not None and found.hi <= 0
 
 
 def _outside(term: z3.ArithRef, margin: float) -> z3.BoolRef:

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import z3
 
-from ib2c.designer.expressions import Binary, Call, Expr
+from ib2c.designer.expressions import Binary, Call, Expr, Number, children
 from ib2c.designer.intervals import enclose
 from ib2c.designer.proofs import TIMEOUT_MS
 from ib2c.designer.proofs_model import Problem, World
@@ -55,20 +55,25 @@ def _operand(node: Expr) -> Expr | None:
     return None
 
 
-def _excluded(kind: str, node: Expr, world: World) -> bool:
-    """Interval arithmetic shows the hazard cannot happen."""
+def _walk(expr: Expr):
+    yield expr
+    for child in children(expr):
+        yield from _walk(child)
+
+
+def _excluded(node: Expr, bounds) -> bool:
+    """Interval arithmetic shows the site's hazard cannot happen."""
     operand = _operand(node)
-    if operand is None:
-        return False
-    found = enclose(operand, world._bounds)
+    if isinstance(node, Binary) and node.op == "**" and isinstance(node.right, Number) \
+            and node.right.value.is_integer() and node.right.value >= 0:
+        return True  # a non-negative integer power is always defined
+    found = enclose(operand, bounds) if operand is not None else None
     if found is None:
         return False
-    if kind == "division by zero":
+    if isinstance(node, Binary) and node.op == "/":
         return found.lo > 0 or found.hi < 0
-    if kind == "square root of a negative":
+    if isinstance(node, Call) and node.func == "sqrt":
         return found.lo >= 0
-    if kind == "logarithm of a non-positive number":
-        return found.lo > 0
     return found.lo > 0
 
 
@@ -76,13 +81,20 @@ def _excluded(kind: str, node: Expr, world: World) -> bool:
 def hazards(problem: Problem, expr: Expr, timeout_ms: int = TIMEOUT_MS
             ) -> tuple[HazardSite, ...]:
     """The hazard sites of `expr` (one of the problem's expressions) that can be reached."""
+    from ib2c.designer.proofs import _bounds_of
+
+    bounds = _bounds_of(problem)
+    suspects = {(n.start, n.end) for n in _walk(expr)
+                if _operand(n) is not None and not _excluded(n, bounds)}
+    if not suspects:
+        return ()
     world = World(Problem(problem.variables, problem.iota, problem.sources, problem.rating,
                           problem.activity), "")
     encoder = Encoder(world._variable, world._bounds)
     encoder.real(expr)
     found = []
     for hazard in encoder.hazards:
-        if _excluded(hazard.kind, hazard.node, world):
+        if (hazard.node.start, hazard.node.end) not in suspects:
             continue
         solver = z3.Solver()
         solver.set("timeout", timeout_ms)

@@ -6,9 +6,10 @@ its declared `range`, state unbounded unless ranged), substitutes fixed params a
 numbers, and records how the activation is formed. Two behaviours with the same expressions
 over the same ranges give equal problems, so proof results are cached by problem, not by name.
 
-The activation ι = s·(1 − max i_k) is one variable over its exact range when the stimulation
-and inhibition sources are read nowhere else; otherwise the sources are variables and ι is
-their product, so correlations with the inputs are kept.
+The activation ι = s·(1 − max i_k) is one variable over [0, 1] when the stimulation and
+inhibition sources are read nowhere else (a principle is a property of the behaviour, whatever
+stimulates it today); otherwise the sources are variables and ι is their product, so
+correlations with the inputs are kept.
 
 >>> from ib2c.designer.check import check_network
 >>> ir = check_network("tests/fixtures/activity_bad_limit.yaml").ir
@@ -190,9 +191,9 @@ def describe(node: ExpressionBehaviour, ir: NetworkIR) -> tuple[Problem, Names]:
     shared = any((r.key, r.delay) in by_signal for r in refs if r.kind is not SignalKind.CONSTANT)
     stimulation = _source_bounds(node.stimulation, ir)
     inhibition = [_source_bounds(r, ir) for r in node.inhibition]
-    i_lo = max((b[0] for b in inhibition), default=0.0)
-    i_hi = max((b[1] for b in inhibition), default=0.0)
-    iota = (stimulation[0] * (1.0 - i_hi), stimulation[1] * (1.0 - i_lo))
+    # A principle is a property of the behaviour, not of its wiring: ι ranges over [0, 1]
+    # (unless its sources are read as inputs too; then their relation is kept exactly).
+    iota = _UNIT
     sources = None
     if shared:
         items = []

@@ -17,6 +17,7 @@ settles them without a solver. Possibility (W405) is a z3 model, replayed in the
 from __future__ import annotations
 
 import random
+import time
 from collections.abc import Iterator
 
 import z3
@@ -32,11 +33,14 @@ from ib2c.designer.ir import (
     Ref,
     SignalKind,
 )
+from ib2c.designer.proofs_model import World, describe
 from ib2c.designer.smt import value_of
 from ib2c.designer.smt_network import NetworkModel
 
-FLOW_TIMEOUT_MS = 500
-_SAMPLES = 24
+FLOW_TIMEOUT_MS = 100
+FLOW_BUDGET_S = 2.0
+"""Wall-clock budget of the solver queries of one rule group; later queries are skipped."""
+_SAMPLES = 160
 
 
 def check(context) -> Iterator[Diagnostic]:
@@ -46,10 +50,10 @@ def check(context) -> Iterator[Diagnostic]:
     graph = activity_graph(ir)
     yield from _cycles(ir, graph)
     yield from _unused(ir)
-    model = NetworkModel(ir)
+    budget = float(context.options.get("flow_budget_s", FLOW_BUDGET_S))
     active, activated = _observed(ir)
-    yield from _dead(ir, model, active, activated, timeout)
-    yield from _outputs(ir, model, timeout)
+    yield from _dead(ir, active, activated, timeout, time.monotonic() + budget)
+    yield from _outputs(ir, timeout, time.monotonic() + budget)
 
 
 def _warning(ref_pos, code: str, message: str, **extra) -> Diagnostic:
@@ -132,32 +136,56 @@ def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
     return active, activated
 
 
-def _impossible(model: NetworkModel, condition, timeout: int) -> bool:
+def _impossible(ir: NetworkIR, condition, timeout: int) -> bool:
+    """Tell whether z3 proves `condition(model)` unsatisfiable on the composed network.
+
+    Each query composes only the terms it needs, so its facts stay those of its cone.
+    """
+    model = NetworkModel(ir)
+    term = condition(model)
     solver = z3.Solver()
     solver.set("timeout", timeout)
-    solver.add(condition)
+    solver.add(term)
     solver.add(*model.facts)
     return solver.check() == z3.unsat
 
 
-def _dead(ir: NetworkIR, model: NetworkModel, active: set[str], activated: set[str],
-          timeout: int) -> Iterator[Diagnostic]:
+def _locally_idle(ir: NetworkIR, node) -> bool:
+    """The behaviour's own activity is 0 over its own ranges (sound: they enclose the network)."""
+    if not isinstance(node, ExpressionBehaviour):
+        return False
+    problem, _ = describe(node, ir)
+    world = World(problem, "")
+    solver = z3.Solver()
+    solver.set("timeout", FLOW_TIMEOUT_MS)
+    solver.add(*world.constraints(), world.activity > 0)
+    return solver.check() == z3.unsat
+
+
+def _dead(ir: NetworkIR, active: set[str], activated: set[str],
+          timeout: int, deadline: float) -> Iterator[Diagnostic]:
     for node in ir.behaviours:
-        if node.name in active:
+        if node.name in active or time.monotonic() > deadline:
             continue
-        stimulation = model.signal(node.stimulation)
-        if node.name not in activated and _impossible(model, stimulation > 0, timeout):
+        if _locally_idle(ir, node):
+            yield _warning(node.activity.pos, "W402", f"`{node.name}` can never be active: its "
+                           "activity is 0 over every input in range",
+                           hint="check its activity and rating expressions")
+            continue
+        if node.name not in activated and _impossible(
+                ir, lambda m, n=node: m.signal(n.stimulation) > 0, timeout):
             yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never stimulated "
                            f"(`{node.stimulation.text}` is always 0), so it is never active")
             continue
-        if node.name not in activated and _impossible(model, model.iota(node.name) > 0, timeout):
+        if node.name not in activated and _impossible(
+                ir, lambda m, n=node: m.iota(n.name) > 0, timeout):
             blockers = [r.text for r in node.inhibition
-                        if _impossible(model, model.signal(r) < 1, timeout)]
+                        if _impossible(ir, lambda m, r=r: m.signal(r) < 1, timeout)]
             by = f" by `{blockers[0]}`, which is always fully active" if blockers else ""
             yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
                            "it can never act", hint="check the inhibition sources")
             continue
-        if _impossible(model, model.activity(node.name) > 0, timeout):
+        if _impossible(ir, lambda m, n=node: m.activity(n.name) > 0, timeout):
             yield _warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
                            "is 0 over every reachable input", hint="check its activity expression")
 
@@ -184,7 +212,7 @@ def _final(ir: NetworkIR, ref: Ref) -> tuple[list, str | None]:
     return [node], "behaviour"
 
 
-def _outputs(ir: NetworkIR, model: NetworkModel, timeout: int) -> Iterator[Diagnostic]:
+def _outputs(ir: NetworkIR, timeout: int, deadline: float) -> Iterator[Diagnostic]:
     for output in ir.outputs:
         nodes, kind = _final(ir, output.ref)
         if not nodes:
@@ -199,6 +227,9 @@ def _outputs(ir: NetworkIR, model: NetworkModel, timeout: int) -> Iterator[Diagn
         for n in nodes:
             channels += [c.activity for c in n.channels] if isinstance(n, FusionBehaviour) \
                 else [Ref(n.name, "activity", SignalKind.ACTIVITY, n.pos, n.name)]
+        if time.monotonic() > deadline:
+            continue
+        model = NetworkModel(ir)
         idle = z3.And(*[model.signal(r) == 0 for r in channels])
         solver = z3.Solver()
         solver.set("timeout", timeout)
