@@ -1,0 +1,62 @@
+"""Time `ib2c check` on random networks (the design-time pipeline: build, proofs, flow).
+
+`python bench/bench_check.py` generates networks of 100 and 500 behaviours with
+`tests/network_generator.py` (seed 1) and reports, per size, the time to build the IR and the
+time of each check rule, then the total. Target: a 500-behaviour network checks in seconds.
+Options: `--sizes 100 500 1000`, `--seed N`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:  # the generator lives in tests/, which is not installed
+    sys.path.insert(0, str(ROOT))
+
+from ib2c.designer.checks import RULES, CheckContext  # noqa: E402
+from ib2c.designer.resolve import build  # noqa: E402
+from tests.network_generator import generate_network  # noqa: E402
+
+
+def measure(behaviours: int, seed: int) -> dict[str, float]:
+    """Seconds spent building and in each rule for one generated network."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / f"bench_{behaviours}.yaml"
+        path.write_text(generate_network(behaviours, seed), encoding="utf-8")
+        start = time.perf_counter()
+        built = build(path)
+        times = {"build": time.perf_counter() - start}
+        if built.ir is None:
+            raise SystemExit(f"generated network does not build: {built.diagnostics[:3]}")
+        context = CheckContext(built.ir, {})
+        for name in RULES:
+            module = importlib.import_module(f"ib2c.designer.checks.{name}")
+            start = time.perf_counter()
+            list(module.check(context))
+            times[name] = time.perf_counter() - start
+    return times
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark and print one table per size."""
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--sizes", type=int, nargs="+", default=[100, 500])
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args(argv)
+    for size in args.sizes:
+        times = measure(size, args.seed)
+        print(f"{size} behaviours")
+        for name, seconds in times.items():
+            print(f"  {name:<22} {seconds:8.3f} s")
+        print(f"  {'total':<22} {sum(times.values()):8.3f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

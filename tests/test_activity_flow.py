@@ -1,0 +1,108 @@
+"""The activity graph, its cycles and the activity-flow warnings."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ib2c.designer.activity_flow import activity_graph, cycles, relations
+from ib2c.designer.check import check_network
+
+ROOT = Path(__file__).parent
+PRINCIPLES = ROOT / "networks" / "principles"
+
+
+def _ir(path: Path):
+    return check_network(path).ir
+
+
+def test_edges_are_typed_as_in_the_spec_example() -> None:
+    graph = activity_graph(_ir(ROOT / "fixtures" / "turn_and_stop.yaml"))
+    kinds = {(u, v, k) for u, v, k in graph.edges(data="kind")}
+    assert ("input:go", "turn_to_target", "stimulation") in kinds
+    assert ("stop", "cruise", "inhibition") in kinds
+    assert ("stop", "fuse_v", "transfer") in kinds and ("cruise", "fuse_v", "transfer") in kinds
+    assert graph.nodes["fuse_v"]["kind"] == "fusion"
+
+
+def test_group_characteristic_hands_activity_to_the_group() -> None:
+    graph = activity_graph(_ir(ROOT / "fixtures" / "grouped_drive.yaml"))
+    assert graph.has_edge("safety.halt", "safety")
+    assert graph.nodes["safety"]["kind"] == "group"
+    assert graph.nodes["safety.halt_on_bump"]["group"] == "safety"
+
+
+def test_mutual_inhibition_is_one_cycle_with_both_behaviours() -> None:
+    result = check_network(PRINCIPLES / "mutual_inhibition_cycle.yaml")
+    assert cycles(activity_graph(result.ir)) == [["left", "right"]]
+    (warning,) = [d for d in result.diagnostics if d.code == "W401"]
+    assert "left → right → left" in warning.message and len(warning.related) == 2
+
+
+def test_acyclic_examples_have_no_cycle() -> None:
+    for name in ("turn_and_stop.yaml", "priority_arbitration.yaml", "grouped_drive.yaml"):
+        assert cycles(activity_graph(_ir(ROOT / "fixtures" / name))) == []
+
+
+def test_fallback_channels_keep_outputs_active() -> None:
+    # turn_and_stop: cruise = 1 - stop and hold_heading = 1 - turn: never all idle.
+    for name in ("turn_and_stop.yaml", "priority_arbitration.yaml", "grouped_drive.yaml"):
+        assert not [d for d in check_network(ROOT / "fixtures" / name).diagnostics
+                    if d.code == "W405"]
+
+
+def test_stale_command_witness_replays_in_the_interpreter() -> None:
+    from ib2c.runtime.interpreter import Interpreter
+
+    result = check_network(PRINCIPLES / "stale_command.yaml")
+    (warning,) = [d for d in result.diagnostics if d.code == "W405"]
+    d = dict(warning.counterexample.assignment)["d"]
+    assert 1.0 <= d <= 2.0  # where both ramps are 0, derived from the formulas
+    interpreter = Interpreter(result.ir)
+    interpreter.step({"d": d})
+    assert interpreter.signal("near.activity") == 0 == interpreter.signal("far.activity")
+
+
+def test_never_stimulated_and_never_active(tmp_path: Path) -> None:
+    path = tmp_path / "dead.yaml"
+    path.write_text("""ib2c: 1
+network: dead
+inputs:
+  d: {unit: m, range: [0, 5]}
+behaviours:
+  asleep:
+    stimulation: 0
+    outputs: {v: 0}
+    rating: 0
+    activity: iota
+  idle:
+    stimulation: 1
+    inputs: {d: d}
+    outputs: {v: 1}
+    rating: ramp(d, 6, 7)
+    activity: iota * rating
+  fuse:
+    fusion: maximum
+    channels: [asleep, idle]
+    fuse: [v]
+    stimulation: 1
+outputs:
+  v: {from: fuse.v}
+""")
+    found = {(d.code, d.message.split("`")[1]) for d in check_network(path).diagnostics}
+    assert ("W402", "asleep") in found and ("W402", "idle") in found
+    assert ("W405", "v") in found
+
+
+def test_unused_output_and_missing_fusion() -> None:
+    result = check_network(ROOT / "fixtures" / "stimulation_bad_rating.yaml")
+    codes = {(d.code, d.line) for d in result.diagnostics}
+    assert ("W404", 14) in codes and ("W406", 25) in codes
+
+
+def test_relations_sources_and_sinks() -> None:
+    graph = activity_graph(_ir(ROOT / "fixtures" / "priority_arbitration.yaml"))
+    seek = relations(graph, "seek")
+    assert seek.inhibited_by == ("escape", "avoid")
+    assert seek.transfers_to == ("arbiter",)
+    assert ("escape", "constantly stimulated") in seek.sources
+    assert any(b == "arbiter" and "fusion" in why for b, why in seek.sinks)

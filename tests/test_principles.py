@@ -1,0 +1,161 @@
+"""Principle proofs: fixtures, test networks with known violations and subtle valid cases."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from ib2c.designer.check import check_network
+from ib2c.designer.diagnostics import Severity
+from ib2c.designer.proofs import Status, prove_behaviour
+from ib2c.library.mathfn import ramp
+
+ROOT = Path(__file__).parent
+FIXTURES = sorted((ROOT / "fixtures").glob("*.yaml"))
+NETWORKS = sorted((ROOT / "networks" / "principles").glob("*.yaml"))
+
+
+def _header(path: Path) -> dict[str, list[str]]:
+    found: dict[str, list[str]] = {}
+    for line in path.read_text().splitlines()[:4]:
+        match = re.match(r"#\s*(expect|warns|forbids):\s*(.+)", line)
+        if match:
+            found.setdefault(match.group(1), []).append(match.group(2).strip())
+    return found
+
+
+@pytest.mark.parametrize("path", FIXTURES + NETWORKS, ids=lambda p: p.name)
+def test_network_reports_what_its_header_says(path: Path) -> None:
+    header = _header(path)
+    result = check_network(path)
+    (expect,) = header["expect"]
+    if expect == "clean":
+        assert not result.errors, [d.message for d in result.errors]
+    else:
+        family, lines = re.match(r"(\w+) at ([\d|]+)", expect).groups()
+        wanted = {int(n) for n in lines.split("|")}
+        assert any(d.code.startswith(family) and d.line in wanted and d.is_error
+                   for d in result.diagnostics), [(d.code, d.line) for d in result.diagnostics]
+    for warning in header.get("warns", []):
+        code, line = re.match(r"(\w+) at (\d+)", warning).groups()
+        assert any(d.code == code and d.line == int(line) for d in result.diagnostics), \
+            [(d.code, d.line) for d in result.diagnostics]
+    for code in header.get("forbids", []):
+        assert all(d.code != code for d in result.diagnostics)
+
+
+def test_activity_limit_counterexample_replays_with_the_book_formula() -> None:
+    result = check_network(ROOT / "fixtures" / "activity_bad_limit.yaml")
+    (p1,) = [d for d in result.diagnostics if d.code == "P101"]
+    assert p1.line == 17 and p1.severity is Severity.ERROR
+    values = dict(p1.counterexample.assignment)
+    go, d, iota = values["go"], values["d"], values["iota"]
+    assert iota == pytest.approx(go)  # no inhibition: ι = s
+    activity = max(0.5 * ramp(d, 0.2, 1.0), min(iota, 0.5))  # the fixture's formula
+    assert activity > iota
+    assert dict(p1.counterexample.results)["activity"] == pytest.approx(activity)
+
+
+def test_every_proof_of_the_clean_examples_is_proved() -> None:
+    ir = check_network(ROOT / "fixtures" / "turn_and_stop.yaml").ir
+    for node in ir.behaviours:
+        if hasattr(node, "rating"):
+            assert all(r.status is Status.PROVED for r in prove_behaviour(node, ir))
+
+
+def test_proofs_listing_gives_a_note_per_principle() -> None:
+    result = check_network(ROOT / "fixtures" / "priority_arbitration.yaml", proofs=True)
+    notes = {(d.code, d.message.split("`")[1]) for d in result.diagnostics
+             if d.severity is Severity.NOTE}
+    for behaviour in ("escape", "avoid", "seek"):
+        for code in ("P100", "P200", "P300"):
+            assert (code, behaviour) in notes
+    assert any(code == "P400" for code, _ in notes)
+
+
+def _network(tmp_path: Path, behaviour: str, inputs: str = "d: {unit: m, range: [0, 5]}"
+             ) -> Path:
+    text = f"""ib2c: 1
+network: t
+inputs:
+  {inputs}
+behaviours:
+  b:
+    stimulation: 1
+{behaviour}
+outputs:
+  v: {{from: b.v}}
+"""
+    path = tmp_path / "t.yaml"
+    path.write_text(text)
+    return path
+
+
+def _codes(path: Path) -> set[str]:
+    return {d.code for d in check_network(path).diagnostics}
+
+
+def test_rating_range_decided_at_the_corner(tmp_path: Path) -> None:
+    # d/5 reaches exactly 1 at the corner: in range; d/4.999 leaves it just inside the range.
+    ok = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n    rating: d / 5\n"
+                  "    activity: iota * rating")
+    assert "P103" not in _codes(ok)
+    bad = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n    rating: d / 4.999\n"
+                   "    activity: iota * rating")
+    assert "P103" in _codes(bad)
+
+
+def test_unbounded_input_refutes_what_a_range_would_prove(tmp_path: Path) -> None:
+    path = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n    rating: 0\n"
+                    "    activity: iota * d / 5", inputs="d: {unit: m}")
+    assert "P101" in _codes(path)
+
+
+def test_state_range_is_quantified(tmp_path: Path) -> None:
+    behaviour = ("    inputs: {d: d}\n    outputs: {v: 0}\n    rating: ramp(d, 1, 0.2)\n"
+                 "    activity: iota * max(rating, s)\n"
+                 "    state: {s: {init: 0, next: 0.5 * s, range: [0, RANGE]}}")
+    assert "P201" in _codes(_network(tmp_path, behaviour.replace("RANGE", "1")))
+    fixed = behaviour.replace("max(rating, s)", "max(rating, 0 * s)").replace("RANGE", "1")
+    assert "P201" not in _codes(_network(tmp_path, fixed))
+
+
+def test_nonlinear_functions_use_sound_enclosures(tmp_path: Path) -> None:
+    safe = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n"
+                    "    rating: exp(-d)\n    activity: iota * rating")
+    assert not {c for c in _codes(safe) if c.startswith("P")}
+    bad = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n"
+                   "    rating: exp(d) - 1\n    activity: iota * min(rating, 1)")
+    codes = _codes(bad)
+    assert "P103" in codes or "P109" in codes  # refuted when the replay confirms it
+
+
+def test_derived_limit_and_goal_state_codes(tmp_path: Path) -> None:
+    path = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n"
+                    "    rating: ramp(d, 2, 0.5)\n    activity: iota * rating\n"
+                    "    derived: {fine: activity * 0.5, bad: min(1, activity + 0.1)}")
+    result = check_network(path)
+    bad = [d for d in result.diagnostics if d.code == "P102"]
+    assert len(bad) == 1 and "bad" in bad[0].message
+
+
+def test_many_copies_are_proved_from_the_cache(tmp_path: Path) -> None:
+    import time
+
+    behaviours = "".join(
+        f"  b{k}:\n    stimulation: 1\n    inputs: {{d: d}}\n    outputs: {{v: 0}}\n"
+        f"    rating: ramp(d, 1.0, 0.3)\n    activity: iota * max(0.2, rating)\n"
+        for k in range(200))
+    path = tmp_path / "many.yaml"
+    path.write_text("ib2c: 1\nnetwork: many\ninputs:\n  d: {unit: m, range: [0, 5]}\n"
+                    f"behaviours:\n{behaviours}")
+    from ib2c.designer.checks import CheckContext, principles
+    from ib2c.designer.resolve import build
+
+    ir = build(path).ir
+    start = time.perf_counter()
+    found = list(principles.check(CheckContext(ir, {})))
+    assert not found
+    assert time.perf_counter() - start < 5.0
