@@ -1,7 +1,7 @@
 """The whole design-time pipeline: load, resolve, run the checks.
 
 >>> result = check_network("tests/fixtures/stimulation_bad_rating.yaml")
->>> [(d.code, d.line) for d in result.diagnostics]
+>>> [(d.code, d.line) for d in result.errors]
 [('P501', 19)]
 """
 
