@@ -22,8 +22,26 @@ test: setup
 lint: setup
 	$(BIN)/ruff check ib2c designer runtime codegen library
 
+# The flagship: check it, draw it, generate Python and C++ controllers, simulate it headless on
+# pymunk (trace, MCAP and plots in out/flagship/), then replay the simulated inputs through the
+# compiled C++ controller and require it to reproduce the interpreter's trace.
+FLAGSHIP := examples/05_flagship_explorer/network.yaml
+DEMO_OUT := out/flagship
+
 demo: setup
-	$(BIN)/ib2c check tests/fixtures/turn_and_stop.yaml
+	$(BIN)/ib2c check $(FLAGSHIP)
+	@mkdir -p $(DEMO_OUT)
+	$(BIN)/ib2c graph $(FLAGSHIP) -o $(DEMO_OUT)/graph.svg
+	$(BIN)/ib2c generate $(FLAGSHIP) --lang python -o $(DEMO_OUT)/python
+	$(BIN)/ib2c generate $(FLAGSHIP) --lang cpp -o $(DEMO_OUT)/cpp
+	cmake -S $(DEMO_OUT)/cpp -B $(DEMO_OUT)/cpp/build -DCMAKE_BUILD_TYPE=Release > /dev/null
+	cmake --build $(DEMO_OUT)/cpp/build -j $(JOBS) > /dev/null
+	$(BIN)/ib2c sim $(FLAGSHIP) --world examples/worlds/two_rooms.yaml --seconds 120 \
+	    --until-goals --max-collisions 0 -o $(DEMO_OUT)
+	$(DEMO_OUT)/cpp/build/flagship_explorer < $(DEMO_OUT)/inputs.csv > $(DEMO_OUT)/cpp_trace.csv
+	$(BIN)/ib2c trace $(FLAGSHIP) --inputs $(DEMO_OUT)/inputs.csv -o $(DEMO_OUT)/replay.csv \
+	    --expect $(DEMO_OUT)/cpp_trace.csv --tolerance 1e-12
+	@echo "demo: results in $(DEMO_OUT)/ (trajectory.png, behaviours.png, graph.svg, trace.mcap)"
 
 bench: setup
 	$(BIN)/python bench/bench_cycle.py

@@ -110,3 +110,24 @@ def test_trace_identical_under_hash_seeds(tmp_path):
                        env={**__import__("os").environ, "PYTHONHASHSEED": seed})
         outputs.append(out.read_bytes())
     assert outputs[0] == outputs[1] == outputs[2]
+
+
+def test_trace_expect_compares(tmp_path, capsys):
+    inputs = tmp_path / "in.csv"
+    inputs.write_text("bearing,distance,go\n0.4,4,1\n-0.4,0.65,1\n")
+    out = tmp_path / "out.csv"
+    net = str(FIXTURES / "turn_and_stop.yaml")
+    assert main(["trace", net, "--inputs", str(inputs), "-o", str(out)]) == 0
+    expected = tmp_path / "expected.csv"
+    expected.write_text(out.read_text())
+    assert main(["trace", net, "--inputs", str(inputs), "-o", str(tmp_path / "again.csv"),
+                 "--expect", str(expected)]) == 0
+    lines = expected.read_text().splitlines()
+    cells = lines[2].split(",")
+    cells[1] = repr(float(cells[1]) + 1e-9)
+    expected.write_text("\n".join([*lines[:2], ",".join(cells), *lines[3:]]) + "\n")
+    assert main(["trace", net, "--inputs", str(inputs), "-o", str(tmp_path / "again.csv"),
+                 "--expect", str(expected)]) == 1
+    assert "column `v` at cycle 1" in capsys.readouterr().err
+    assert main(["trace", net, "--inputs", str(inputs), "-o", str(tmp_path / "again.csv"),
+                 "--expect", str(expected), "--tolerance", "1e-6"]) == 0

@@ -13,6 +13,7 @@ from contextlib import ExitStack
 from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
 from ib2c.runtime.interpreter import CycleError, Interpreter
 from ib2c.runtime.monitors import Monitor
+from ib2c.runtime.trace_compare import compare
 from ib2c.runtime.trace_csv import TraceError, read_inputs
 
 
@@ -24,6 +25,11 @@ def configure(parser) -> None:
     parser.add_argument("-o", "--output", default="-", metavar="OUT.csv",
                         help="output trace (default: standard output)")
     parser.add_argument("--violations", metavar="FILE", help="write every monitor violation")
+    parser.add_argument("--expect", metavar="TRACE.csv",
+                        help="compare the output with this trace (e.g. from generated code); "
+                             "exit 1 when they differ")
+    parser.add_argument("--tolerance", type=float, default=0.0,
+                        help="relative tolerance of --expect (default 0: bit-identical)")
 
 
 def run(args) -> int:
@@ -64,9 +70,30 @@ def run(args) -> int:
                       file=sys.stderr)
                 return EXIT_ERRORS
             out.write(f"{cycle}," + ",".join(map(repr, interpreter.row())) + "\n")
+    code = EXIT_OK
+    if args.expect:
+        code = _compare(args)
     if monitor.violations:
         print(f"ib2c: monitors: {monitor.summary()}", file=sys.stderr)
         if args.violations:
             with open(args.violations, "w", encoding="utf-8") as stream:
                 stream.writelines(v.describe() + "\n" for v in monitor.violations)
-    return EXIT_OK
+    return code
+
+
+def _compare(args) -> int:
+    if args.output == "-":
+        print("ib2c: --expect needs -o FILE", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        with open(args.output, encoding="utf-8") as ours, \
+                open(args.expect, encoding="utf-8") as theirs:
+            comparison = compare(ours, theirs, args.tolerance)
+    except OSError as exc:
+        print(f"ib2c: {exc.filename}: {exc.strerror}", file=sys.stderr)
+        return EXIT_USAGE
+    except (ValueError, IndexError):
+        print(f"ib2c: {args.expect}: not a trace", file=sys.stderr)
+        return EXIT_ERRORS
+    print(f"ib2c: {args.expect}: {comparison.describe()}", file=sys.stderr)
+    return EXIT_OK if comparison.equal else EXIT_ERRORS
