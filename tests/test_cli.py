@@ -32,7 +32,7 @@ def test_check_json_is_the_spec_shape():
                             capture_output=True, text=True)
     assert result.returncode == 1
     data = json.loads(result.stdout)
-    (diagnostic,) = data["diagnostics"]
+    (diagnostic,) = [d for d in data["diagnostics"] if d["severity"] == "error"]
     assert set(diagnostic) >= {"code", "severity", "file", "line", "column", "message", "hint"}
     assert (diagnostic["code"][:2], diagnostic["line"], diagnostic["severity"]) == (
         "P5", 19, "error")

@@ -39,7 +39,7 @@ def run(args) -> int:
         result = check_network(path, proofs=args.proofs)
         diagnostics = [d for d in result.diagnostics if d.is_error or not args.no_warnings]
         everything.extend(diagnostics)
-        results.append((result, diagnostics))
+        results.append((path, result, diagnostics))
         if result.errors:
             code = max(code, EXIT_ERRORS)
     if args.format == "json":
@@ -49,7 +49,7 @@ def run(args) -> int:
 
         print(json.dumps(sarif(everything), indent=2))
     else:
-        for (result, diagnostics), path in zip(results, args.networks, strict=False):
+        for path, result, diagnostics in results:
             text = human(diagnostics, result.sources, color=sys.stdout.isatty())
             print(text if diagnostics else f"{path}: {text}")
     return code
