@@ -111,9 +111,9 @@ class _Builder(SkillBinding, ExpressionBuilding):
         scope = self.expand(use, "", bindings, units, {}, group_ref, ())
         outputs = []
         for name, out in spec.outputs.items():
-            pos = locate(document.root, ("outputs", name, "from")) if isinstance(
-                document.root.plain().get("outputs", {}).get(name), dict) else locate(
-                document.root, ("outputs", name))
+            # `locate` stops at the deepest node that exists: the scalar of `v: REF`, or the
+            # `from:` value of `v: {from: REF}`.
+            pos = locate(document.root, ("outputs", name, "from"))
             ref = scope.resolve(out.source, pos)
             if ref is None:
                 continue
@@ -237,9 +237,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
     def meta(self, use: _Use, scope: Scope, name: str, behaviour: BehaviourSpec
              ) -> tuple[Ref, tuple[Ref, ...]] | None:
         root = use.document.root
-        stim_pos = locate(root, ("behaviours", name, "stimulation"))
-        if isinstance(root.plain()["behaviours"][name]["stimulation"], dict):
-            stim_pos = locate(root, ("behaviours", name, "stimulation", "from"))
+        stim_pos = locate(root, ("behaviours", name, "stimulation", "from"))
         stimulation = scope.resolve(behaviour.stimulation, stim_pos, allow_group=True)
         if stimulation is not None and stimulation.kind is SignalKind.CONSTANT:
             value = stimulation.constant
