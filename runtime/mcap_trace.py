@@ -57,61 +57,91 @@ def behaviour_names(columns: tuple[str, ...]) -> list[str]:
     return [c[: -len(".iota")] for c in columns if c.endswith(".iota")]
 
 
+class _Layout:
+    """Which trace columns are outputs and which belong to behaviours."""
+
+    def __init__(self, trace_columns: tuple[str, ...]) -> None:
+        self.columns = trace_columns[1:]
+        self.behaviours = behaviour_names(trace_columns)
+        self.outputs = [c for c in self.columns
+                        if not any(c.startswith(b + ".") for b in self.behaviours)]
+
+
+def _register(writer: Writer) -> tuple[dict[str, int], int]:
+    """The record channels and the laser-scan schema."""
+    schema = writer.register_schema("ib2c.Record", "jsonschema", json.dumps(_OBJECT).encode())
+    scan_schema = writer.register_schema("foxglove.LaserScan", "jsonschema",
+                                         json.dumps(_LASER_SCAN).encode())
+    channel = {topic: writer.register_channel(topic, "json", schema) for topic in (
+        "/ib2c/inputs", "/ib2c/outputs", "/ib2c/behaviours", "/ib2c/readings", "/ib2c/pose")}
+    return channel, scan_schema
+
+
+def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
+                 result: SimulationResult, index: int, cycle: int) -> None:
+    """The messages of the cycle stored at `index` of the result's lists."""
+    time, x, y, heading = result.pose[index]
+    stamp = _nanoseconds(time)
+    row = dict(zip(layout.columns, result.trace[index], strict=True))
+    meta = {}
+    for b in layout.behaviours:
+        entry = {m: _number(row[f"{b}.{m}"]) for m in ("iota", "activity", "target_rating")}
+        entry["derived"] = {c[len(b) + 9:]: _number(row[c]) for c in layout.columns
+                            if c.startswith(f"{b}.derived.")}
+        meta[b] = entry
+    vx, vy, omega = result.commands[index]
+    messages = {
+        "/ib2c/inputs": {n: _number(v) for n, v in zip(
+            result.input_names, result.inputs[index], strict=True)},
+        "/ib2c/outputs": {n: _number(row[n]) for n in layout.outputs},
+        "/ib2c/behaviours": meta,
+        "/ib2c/readings": {n: _number(v) for n, v in zip(
+            result.readings, result.reading_rows[index], strict=True)},
+        "/ib2c/pose": {"x": x, "y": y, "theta": heading, "vx": vx, "vy": vy, "omega": omega},
+    }
+    for topic, message in messages.items():
+        message = {"cycle": cycle, "time": time, **message}
+        writer.add_message(channel[topic], stamp, json.dumps(message).encode(), stamp,
+                           sequence=cycle)
+
+
+def _write_scan(writer: Writer, channel: int, result: SimulationResult, time: float,
+                sensor: str, ranges: object) -> None:
+    stamp = _nanoseconds(time)
+    values = [float(r) for r in ranges]  # type: ignore[attr-defined]
+    first, last = result.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
+    message = {"timestamp": {"sec": stamp // 10**9, "nsec": stamp % 10**9},
+               "frame_id": sensor,
+               "pose": {"position": {"x": 0.0, "y": 0.0, "z": 0.0},
+                        "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+               "start_angle": first, "end_angle": last,
+               "ranges": values, "intensities": [0.0] * len(values)}
+    writer.add_message(channel, stamp, json.dumps(message).encode(), stamp)
+
+
 def write_mcap(result: SimulationResult, path: Path) -> None:
     """The run as an MCAP file (see the module docstring)."""
-    columns = result.trace_columns[1:]
-    behaviours = behaviour_names(result.trace_columns)
-    outputs = [c for c in columns if not any(c.startswith(b + ".") for b in behaviours)]
+    layout = _Layout(result.trace_columns)
     with open(path, "wb") as stream:
         writer = Writer(stream, compression=CompressionType.ZSTD)
         writer.start(profile="", library="ib2c")
-        schema = writer.register_schema("ib2c.Record", "jsonschema",
-                                        json.dumps(_OBJECT).encode())
-        scan_schema = writer.register_schema("foxglove.LaserScan", "jsonschema",
-                                             json.dumps(_LASER_SCAN).encode())
-        channel = {topic: writer.register_channel(topic, "json", schema) for topic in (
-            "/ib2c/inputs", "/ib2c/outputs", "/ib2c/behaviours", "/ib2c/readings", "/ib2c/pose")}
-        scans = {}
-        for cycle, (time, x, y, heading) in enumerate(result.pose):
-            stamp = _nanoseconds(time)
-            row = dict(zip(columns, result.trace[cycle], strict=True))
-            meta = {}
-            for b in behaviours:
-                entry = {m: _number(row[f"{b}.{m}"]) for m in ("iota", "activity",
-                                                                "target_rating")}
-                entry["derived"] = {c[len(b) + 9:]: _number(row[c]) for c in columns
-                                    if c.startswith(f"{b}.derived.")}
-                meta[b] = entry
-            vx, vy, omega = result.commands[cycle]
-            messages = {
-                "/ib2c/inputs": {n: _number(v) for n, v in zip(
-                    result.input_names, result.inputs[cycle], strict=True)},
-                "/ib2c/outputs": {n: _number(row[n]) for n in outputs},
-                "/ib2c/behaviours": meta,
-                "/ib2c/readings": {n: _number(v) for n, v in zip(
-                    result.readings, result.reading_rows[cycle], strict=True)},
-                "/ib2c/pose": {"x": x, "y": y, "theta": heading, "vx": vx, "vy": vy,
-                               "omega": omega},
-            }
-            for topic, message in messages.items():
-                message = {"cycle": cycle, "time": time, **message}
-                writer.add_message(channel[topic], stamp, json.dumps(message).encode(), stamp,
-                                   sequence=cycle)
+        channel, scan_schema = _register(writer)
+        scans: dict[str, int] = {}
+        for cycle in range(len(result.pose)):
+            _write_cycle(writer, channel, layout, result, cycle, cycle)
         for time, sensor, ranges in result.scans:
             if sensor not in scans:
                 scans[sensor] = writer.register_channel(f"/ib2c/scan/{sensor}", "json",
                                                         scan_schema)
-            stamp = _nanoseconds(time)
-            count = len(ranges)
-            first, last = result.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
-            message = {"timestamp": {"sec": stamp // 10**9, "nsec": stamp % 10**9},
-                       "frame_id": sensor,
-                       "pose": {"position": {"x": 0.0, "y": 0.0, "z": 0.0},
-                                "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
-                       "start_angle": first, "end_angle": last,
-                       "ranges": [float(r) for r in ranges], "intensities": [0.0] * count}
-            writer.add_message(scans[sensor], stamp, json.dumps(message).encode(), stamp)
+            _write_scan(writer, scans[sensor], result, time, sensor, ranges)
         writer.finish()
+
+
+def _numbers(values: object) -> str:
+    return ",".join(repr(float(v)) for v in values)  # type: ignore[attr-defined]
+
+
+TRAJECTORY_HEADER = "cycle,time,x,y,theta,vx,vy,omega\n"
 
 
 def write_csv(result: SimulationResult, directory: Path) -> None:
@@ -119,16 +149,89 @@ def write_csv(result: SimulationResult, directory: Path) -> None:
     with open(directory / "trace.csv", "w", encoding="utf-8", newline="") as stream:
         stream.write(",".join(result.trace_columns) + "\n")
         for cycle, row in enumerate(result.trace):
-            stream.write(f"{cycle}," + ",".join(repr(float(v)) for v in row) + "\n")
+            stream.write(f"{cycle},{_numbers(row)}\n")
     with open(directory / "inputs.csv", "w", encoding="utf-8", newline="") as stream:
         stream.write(",".join(result.input_names) + "\n")
         for row in result.inputs:
-            stream.write(",".join(repr(float(v)) for v in row) + "\n")
+            stream.write(_numbers(row) + "\n")
     with open(directory / "trajectory.csv", "w", encoding="utf-8", newline="") as stream:
-        stream.write("cycle,time,x,y,theta,vx,vy,omega\n")
+        stream.write(TRAJECTORY_HEADER)
         for cycle, (pose, command) in enumerate(zip(result.pose, result.commands, strict=True)):
-            stream.write(f"{cycle}," + ",".join(repr(float(v)) for v in (*pose, *command))
-                         + "\n")
+            stream.write(f"{cycle},{_numbers((*pose, *command))}\n")
+
+
+class LiveRunWriter:
+    """Writes the same files as `write_run` while a run goes on, flushed every cycle.
+
+    Pass it as `on_cycle` to `Simulation.run`: each call writes the cycles recorded since the
+    previous one and clears the result's per-cycle lists, so an endless run on hardware keeps
+    no history in memory. The MCAP file is unchunked (every message is on disk after the
+    flush); `close()` writes its index. Plots need the whole run and are not drawn.
+
+    Args:
+        directory: where to write (created).
+    """
+
+    def __init__(self, directory: Path | str) -> None:
+        self.directory = Path(directory)
+        self.directory.mkdir(parents=True, exist_ok=True)
+        self.cycles = 0
+        self.streams: list = []
+        self.writer: Writer | None = None
+
+    @property
+    def paths(self) -> list[Path]:
+        """The files written."""
+        return [self.directory / name for name in ("trace.mcap", "trace.csv", "inputs.csv",
+                                                   "trajectory.csv")]
+
+    def _open(self, result: SimulationResult) -> None:
+        mcap_path, trace, inputs, trajectory = self.paths
+        binary = open(mcap_path, "wb")  # noqa: SIM115 - closed in close()
+        self.streams = [binary] + [open(p, "w", encoding="utf-8", newline="")  # noqa: SIM115
+                                   for p in (trace, inputs, trajectory)]
+        self.streams[1].write(",".join(result.trace_columns) + "\n")
+        self.streams[2].write(",".join(result.input_names) + "\n")
+        self.streams[3].write(TRAJECTORY_HEADER)
+        self.writer = Writer(binary, use_chunking=False)
+        self.writer.start(profile="", library="ib2c")
+        self.channel, self.scan_schema = _register(self.writer)
+        self.scan_channels: dict[str, int] = {}
+        self.layout = _Layout(result.trace_columns)
+
+    def __call__(self, result: SimulationResult) -> None:
+        """Write and forget every cycle recorded in `result`; flush."""
+        if self.writer is None:
+            self._open(result)
+        assert self.writer is not None
+        _, trace, inputs, trajectory = self.streams
+        for index in range(len(result.pose)):
+            cycle = self.cycles + index
+            _write_cycle(self.writer, self.channel, self.layout, result, index, cycle)
+            trace.write(f"{cycle},{_numbers(result.trace[index])}\n")
+            inputs.write(_numbers(result.inputs[index]) + "\n")
+            trajectory.write(f"{cycle},{_numbers((*result.pose[index], *result.commands[index]))}"
+                             "\n")
+        for time, sensor, ranges in result.scans:
+            if sensor not in self.scan_channels:
+                self.scan_channels[sensor] = self.writer.register_channel(
+                    f"/ib2c/scan/{sensor}", "json", self.scan_schema)
+            _write_scan(self.writer, self.scan_channels[sensor], result, time, sensor, ranges)
+        self.cycles += len(result.pose)
+        for rows in (result.pose, result.trace, result.inputs, result.commands,
+                     result.reading_rows, result.scans):
+            rows.clear()
+        for stream in self.streams:
+            stream.flush()
+
+    def close(self) -> None:
+        """Finish the MCAP file and close every file (also when nothing was written)."""
+        if self.writer is not None:
+            self.writer.finish()
+            self.writer = None
+        for stream in self.streams:
+            stream.close()
+        self.streams = []
 
 
 def write_run(result: SimulationResult, directory: Path | str) -> list[Path]:

@@ -16,13 +16,14 @@ read anywhere: a run is a pure function of its files and its seed.
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from ib2c.runtime.backends.base import Backend
 from ib2c.runtime.binding import Actuation, input_sources
 from ib2c.runtime.robot_description import LaserSpec
 
@@ -74,7 +75,8 @@ class Simulation:
 
     Args:
         controller: the network controller (interpreter or generated).
-        backend: the robot in its world.
+        backend: the robot in its world: a simulator (`ib2c.runtime.backends.base.Backend`)
+            or a robot on a serial link (`ib2c.runtime.serial_backend.SerialBackend`).
         input_bindings: network input → reading (overriding the robot file's).
         output_bindings: body command → (network output, scale).
         trace_columns: the controller's trace columns (`ir.trace_columns()`).
@@ -84,7 +86,7 @@ class Simulation:
         BindingError: when an input has no reading or no output drives the robot.
     """
 
-    def __init__(self, controller: Any, backend: Backend, *, trace_columns: Sequence[str],
+    def __init__(self, controller: Any, backend: Any, *, trace_columns: Sequence[str],
                  network: str, input_bindings: dict[str, str] | None = None,
                  output_bindings: dict[str, tuple[str, float]] | None = None) -> None:
         self.controller = controller
@@ -100,15 +102,19 @@ class Simulation:
     def run(self, seconds: float, seed: int = 0,
             start: tuple[float, float, float] | None = None,
             progress: Callable[[int, int], None] | None = None,
-            stop_when_done: bool = False) -> SimulationResult:
+            stop_when_done: bool = False,
+            on_cycle: Callable[[SimulationResult], None] | None = None) -> SimulationResult:
         """Simulate `seconds` of simulated time from `start` (default: the world's).
 
         Args:
-            seconds: duration [s]; rounded to whole control cycles.
+            seconds: duration [s]; rounded to whole control cycles; `math.inf` runs until the
+                backend raises (a robot on hardware).
             seed: seeds every sensor's noise.
             start: start pose (x [m], y [m], heading [rad]).
-            progress: called with (cycle, total) after every cycle.
+            progress: called with (cycle, total) after every cycle (not for an endless run).
             stop_when_done: end early once every goal of the world is reached.
+            on_cycle: called with the result once a cycle is recorded, before its commands are
+                applied; a live recorder may write out and clear the per-cycle lists.
         """
         backend = self.backend
         controller = self.controller
@@ -116,7 +122,8 @@ class Simulation:
             controller.reset()
         readings = backend.reset(seed, start)
         names = tuple(readings)
-        total = max(int(round(seconds / backend.control_period)), 0)
+        endless = math.isinf(seconds) and seconds > 0
+        total = 0 if endless else max(int(round(seconds / backend.control_period)), 0)
         result = SimulationResult(self.network, backend.control_period,
                                   tuple(controller.input_names), self.trace_columns,
                                   readings=names)
@@ -126,7 +133,7 @@ class Simulation:
                                             spec.pose[2] + 0.5 * spec.field_of_view)
         has_row = hasattr(controller, "row")
         input_names = tuple(controller.input_names)
-        for cycle in range(total):
+        for cycle in itertools.count() if endless else range(total):
             values = [float(s) if isinstance(s, float) else readings[s] for s in self.sources]
             outputs = controller.step(dict(zip(input_names, values, strict=True)))
             commands = self.actuation.commands(outputs)
@@ -140,8 +147,10 @@ class Simulation:
             for sensor, scan in backend.suite.scans.items():
                 if backend.suite.last_update.get(sensor) == backend.time:
                     result.scans.append((backend.time, sensor, scan.copy()))
+            if on_cycle is not None:
+                on_cycle(result)
             readings = backend.step(commands)
-            if progress is not None:
+            if progress is not None and not endless:
                 progress(cycle + 1, total)
             if stop_when_done and backend.world.goals and readings["goals_left"] == 0.0:
                 break
