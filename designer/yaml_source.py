@@ -161,7 +161,9 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
     ):
         raise _error(file, 1, 1, "E100", "empty document",
                      "a network file starts with `ib2c: 1` and `network: NAME`")
-    yaml = YAML(typ="rt")
+    # The safe loader composes through libyaml (ruamel.yaml.clib) when it is installed, seven
+    # times faster than the pure parser; positions and tags are the same.
+    yaml = YAML(typ="safe", pure=False)
     try:
         composed = yaml.compose(io.StringIO(text))
     except MarkedYAMLError as exc:
@@ -283,8 +285,7 @@ class _Builder:
         return ScalarNode("tag:yaml.org,2002:str", text, first.start_mark, last.end_mark)
 
     def scalar(self, node: ScalarNode) -> YScalar:
-        # The round-trip composer marks folding points of `>` scalars with BEL; drop them.
-        text = node.value.replace("\a", "") if node.style == ">" else node.value
+        text = node.value
         tag = str(node.tag)
         quoted = node.style in ("'", '"')
         value: Any = text
