@@ -92,8 +92,8 @@ class Counterexample:
 
     def describe(self) -> str:
         """One line such as `go=0.2, d=5 gives activity=0.5, iota=0.2`."""
-        given = ", ".join(f"{k}={v:.6g}" for k, v in self.assignment)
-        gives = ", ".join(f"{k}={v:.6g}" for k, v in self.results)
+        given = ", ".join(f"{k}={v:.9g}" for k, v in self.assignment)
+        gives = ", ".join(f"{k}={v:.9g}" for k, v in self.results)
         return f"{given} gives {gives}" if gives else given
 
 
