@@ -12,7 +12,9 @@
   the run's controller exactly;
 - `trajectory.csv`: cycle, time, pose and body command.
 
-Nothing written depends on wall time, so the same run gives the same bytes.
+Nothing written depends on wall time, so the same run gives the same bytes. `LiveRunWriter`
+writes the same files cycle by cycle while a run goes on (`ib2c run` on hardware), flushed
+every cycle.
 """
 
 from __future__ import annotations
