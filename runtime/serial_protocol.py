@@ -142,7 +142,9 @@ def parse(line: bytes) -> Message:
     tokens = text.split()
     if not tokens:
         raise ProtocolError("empty message")
-    kind, plain, values, lists = tokens[0], [], {}, {}
+    kind, plain = tokens[0], []
+    values: dict[str, float] = {}
+    lists: dict[str, tuple[str, ...]] = {}
     for token in tokens[1:]:
         name, equals, value = token.partition("=")
         if not equals:

@@ -147,8 +147,9 @@ def run(args) -> int:
     cycles = writer.cycles if writer is not None else 0
     where = f" after {cycles} cycles" if writer is not None else ""
     stop_note = "sent the stop command" if stopped else "COULD NOT SEND THE STOP COMMAND"
+    commanded = backend is not None and backend.identity is not None
     if code != EXIT_OK:
-        if "sent the stop command" not in message:
+        if commanded and "sent the stop command" not in message:
             message = f"{message}; {stop_note}"
         return _fail(f"{ir.name}{where}: {message}", code)
     if writer is not None:
