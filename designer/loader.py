@@ -139,7 +139,7 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str,
     return sorted(result, key=Diagnostic.sort_key)
 
 
-def _message(error: dict) -> str:
+def _message(error: Any) -> str:
     msg = str(error["msg"])
     for prefix in ("Value error, ", "Assertion failed, "):
         if msg.startswith(prefix):

@@ -142,17 +142,17 @@ class ExpressionBuilding:
             scope.error(at(error), error.code, error.message, error.hint)
             return None
         resolved, errors = resolve(tree, names.get, known_names=sorted(names))
-        for error in errors:
-            hint = error.hint
-            word = text[error.start:error.end]
+        for problem in errors:
+            hint = problem.hint
+            word = text[problem.start:problem.end]
             if word in later:
                 hint = f"`{word}` is only available in {later[word]} expressions"
-            scope.error(at(error), error.code, error.message, hint)
+            scope.error(at(problem), problem.code, problem.message, hint)
         if errors:
             return None
         kind, type_errors = typecheck(resolved)
-        for error in type_errors:
-            scope.error(at(error), error.code, error.message, error.hint)
+        for problem in type_errors:
+            scope.error(at(problem), problem.code, problem.message, problem.hint)
         if type_errors:
             return None
         if kind is not Type.REAL:

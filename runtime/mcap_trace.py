@@ -85,14 +85,15 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
     time, x, y, heading = result.pose[index]
     stamp = _nanoseconds(time)
     row = dict(zip(layout.columns, result.trace[index], strict=True))
-    meta = {}
+    meta: dict[str, dict] = {}
     for b in layout.behaviours:
-        entry = {m: _number(row[f"{b}.{m}"]) for m in ("iota", "activity", "target_rating")}
+        entry: dict = {m: _number(row[f"{b}.{m}"]) for m in ("iota", "activity",
+                                                             "target_rating")}
         entry["derived"] = {c[len(b) + 9:]: _number(row[c]) for c in layout.columns
                             if c.startswith(f"{b}.derived.")}
         meta[b] = entry
     vx, vy, omega = result.commands[index]
-    messages = {
+    messages: dict[str, dict] = {
         "/ib2c/inputs": {n: _number(v) for n, v in zip(
             result.input_names, result.inputs[index], strict=True)},
         "/ib2c/outputs": {n: _number(row[n]) for n in layout.outputs},

@@ -45,7 +45,7 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import Field, PositiveFloat, create_model, model_validator
+from pydantic import BaseModel, Field, PositiveFloat, create_model, model_validator
 
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.language import Identifier, Strict
@@ -297,11 +297,12 @@ class RobotSpec(Strict):
 
     def drive_params(self) -> dict[str, float]:
         """The drive's constructor parameters [m, rad]."""
-        return {k: float(v) for k, v in self.drive.model_dump().items() if k != "kind"}
+        drive: BaseModel = self.drive  # one of DRIVE_MODELS
+        return {k: float(v) for k, v in drive.model_dump().items() if k != "kind"}
 
     def kinematics(self) -> DriveKinematics:
         """A fresh kinematics object for the drive (stateful drives remember steering)."""
-        return make_drive(self.drive.kind, **self.drive_params())
+        return make_drive(str(getattr(self.drive, "kind")), **self.drive_params())  # noqa: B009
 
 
 def validate(document: YamlDocument) -> RobotSpec:

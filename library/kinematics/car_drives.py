@@ -17,6 +17,7 @@ import math
 from typing import ClassVar
 
 import numpy as np
+
 from ib2c.library.kinematics.drive_base import DriveKinematics, require_positive
 from ib2c.library.signature import Port
 

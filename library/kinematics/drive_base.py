@@ -18,6 +18,7 @@ import math
 from typing import ClassVar
 
 import numpy as np
+
 from ib2c.library.signature import Port
 
 

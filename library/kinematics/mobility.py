@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
+
 from ib2c.library.kinematics.wheel_constraints import Wheel, WheelType
 
 _RANK_TOLERANCE = 1e-9

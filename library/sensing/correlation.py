@@ -10,6 +10,7 @@ different sensors barely correlate, so simultaneous firing no longer causes cros
 from __future__ import annotations
 
 import numpy as np
+
 from ib2c.library.sensing.ultrasonic import BOOK_SPEED_OF_SOUND
 
 # Feedback taps (1-based register stages) of primitive polynomials, one per register length.

@@ -51,15 +51,15 @@ class PymunkBackend(Backend):
         space.gravity = (0.0, 0.0)
         space.iterations = 20
         for polygon in self.geometry.polygons:
-            shape = pymunk.Poly(space.static_body, [tuple(p) for p in polygon])
-            shape.friction = FRICTION
-            shape.collision_type = OBSTACLE
-            space.add(shape)
+            wall: pymunk.Shape = pymunk.Poly(space.static_body, [tuple(p) for p in polygon])
+            wall.friction = FRICTION
+            wall.collision_type = OBSTACLE
+            space.add(wall)
         for x, y, radius in self.geometry.circles:
-            shape = pymunk.Circle(space.static_body, float(radius), (float(x), float(y)))
-            shape.friction = FRICTION
-            shape.collision_type = OBSTACLE
-            space.add(shape)
+            wall = pymunk.Circle(space.static_body, float(radius), (float(x), float(y)))
+            wall.friction = FRICTION
+            wall.collision_type = OBSTACLE
+            space.add(wall)
         body_spec = self.robot.body
         mass = body_spec.mass
         center = body_spec.center
@@ -67,7 +67,7 @@ class PymunkBackend(Backend):
             radius = float(body_spec.radius)  # type: ignore[arg-type]
             moment = pymunk.moment_for_circle(mass, 0.0, radius, center)
             chassis = pymunk.Body(mass, moment)
-            shape = pymunk.Circle(chassis, radius, center)
+            shape: pymunk.Shape = pymunk.Circle(chassis, radius, center)
         else:
             half_x = 0.5 * float(body_spec.length)  # type: ignore[arg-type]
             half_y = 0.5 * float(body_spec.width)  # type: ignore[arg-type]
