@@ -228,7 +228,10 @@ def _call(name: str, args: list[Interval | None]) -> Interval:
         return Interval.everything()
     if name in ("atan2", "wrap_angle"):
         if name == "wrap_angle" and -3.14159265 < reals[0].lo and reals[0].hi <= 3.14159265:
-            return _outward(reals[0].lo, reals[0].hi)
+            # Computed as fmod(x + π, 2π) − π: the identity up to the rounding of x + π and of
+            # the subtraction, two ulps of 2π at most.
+            slack = 2.0 * math.ulp(2.0 * math.pi)
+            return _outward(reals[0].lo - slack, reals[0].hi + slack)
         return Interval(-PI_UP, PI_UP)
     if name == "hypot":
         x, y = (abs_interval(a) for a in reals)
