@@ -1,10 +1,12 @@
 """Cycle time of random networks: interpreter, generated Python, generated C++ and py_trees.
 
-Run `python bench/bench_cycle.py [--sizes 10 100 1000] [--cycles N]`. For each size a random
-network (tests/network_generator.py) is built, interpreted, generated as Python and as C++
-(compiled with -O2, compile time measured), and a py_trees tree of the same node count is
-ticked as the peer. Prints one table with per-cycle and per-node times and the ratios the
-targets in bench/README.md are stated in. Exit status 0 always (a report, not a test).
+Run `python bench/bench_cycle.py [--sizes 10 100 1000] [--profiles typical heavy]`. For each
+expression mix (`tests/network_expressions.py`) and size a random network
+(`tests/network_generator.py`, seed 1) is built, interpreted, generated as Python and as C++
+(compiled with -O2 -ffp-contract=off, compile time measured), and a py_trees tree of the same
+node count is ticked as the peer. All four run on the same random in-range input rows. Prints
+one table with per-cycle and per-node times and the ratios the targets in bench/README.md are
+stated in. Exit status 0 always (a report, not a test).
 """
 
 from __future__ import annotations
@@ -23,91 +25,147 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # run as a script from anywhere: `tests` is a package there
     sys.path.insert(0, str(ROOT))
 
+from ib2c.codegen.cpp_target import cpp_model  # noqa: E402
 from ib2c.codegen.writer import generate  # noqa: E402
 from ib2c.designer.resolve import build  # noqa: E402
 from ib2c.runtime.interpreter import Interpreter  # noqa: E402
 from tests.network_generator import write_network  # noqa: E402
 
+CXXFLAGS = ("-std=c++17", "-O2", "-ffp-contract=off")
+ROWS = 500  # distinct input rows, cycled through by every contender
+
 _BENCH_MAIN = """
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 #include "NETWORK.hpp"
+// Reads input rows (whitespace-separated numbers) on stdin, cycles through them for
+// argv[1] cycles, three times; prints the best nanoseconds per cycle.
 int main(int argc, char** argv) {
   using C = NS::Controller<double>;
   static C controller;
   NS::Inputs<double> in{};
-  const long cycles = argc > 1 ? std::atol(argv[1]) : 100000;
-  double sink = 0;
   double* fields = reinterpret_cast<double*>(&in);
   const std::size_t n = sizeof(in) / sizeof(double);
-  const auto start = std::chrono::steady_clock::now();
-  for (long k = 0; k < cycles; ++k) {
-    for (std::size_t j = 0; j < n; ++j) fields[j] = 0.001 * double((k * 7 + j * 13) % 1000) - 0.3;
-    sink += controller.step(in).OUTPUT;
+  std::vector<double> rows;
+  for (double v; std::scanf("%lf", &v) == 1;) rows.push_back(v);
+  const std::size_t count = n ? rows.size() / n : 1;
+  const long cycles = argc > 1 ? std::atol(argv[1]) : 100000;
+  double sink = 0;
+  double best = 1e300;
+  for (int pass = 0; pass < 3; ++pass) {
+    const auto start = std::chrono::steady_clock::now();
+    std::size_t r = 0;
+    for (long k = 0; k < cycles; ++k) {
+      for (std::size_t j = 0; j < n; ++j) fields[j] = rows[r * n + j];
+      r = r + 1 == count ? 0 : r + 1;
+      sink += controller.step(in).OUTPUT;
+    }
+    const auto stop = std::chrono::steady_clock::now();
+    const double ns = std::chrono::duration<double, std::nano>(stop - start).count();
+    if (ns / double(cycles) < best) best = ns / double(cycles);
   }
-  const auto stop = std::chrono::steady_clock::now();
-  const double ns = std::chrono::duration<double, std::nano>(stop - start).count() / double(cycles);
-  std::printf("%.3f %g\\n", ns, sink);
+  std::printf("%.3f %g\\n", best, sink);
 }
 """
 
 
-def _inputs(ir, cycles: int, seed: int) -> list[list[float]]:
+def _inputs(ir, count: int, seed: int) -> list[list[float]]:
     rng = random.Random(seed)
-    bounds = [i.bounds or (-1.0, 1.0) for i in ir.inputs]
-    return [[rng.uniform(lo, hi) for lo, hi in bounds] for _ in range(cycles)]
+    bounds = [i.bounds or (0.0, 1.0) for i in ir.inputs]
+    return [[rng.uniform(lo, hi) for lo, hi in bounds] for _ in range(count)]
 
 
-def _time_python(step, rows) -> float:
-    """Seconds per cycle (best of three passes)."""
+def _time_python(step, rows: list[list[float]], cycles: int) -> float:
+    """Seconds per cycle (best of three passes over `cycles` cycles)."""
     best = float("inf")
+    schedule = [rows[k % len(rows)] for k in range(cycles)]
     for _ in range(3):
         start = time.perf_counter()
-        for row in rows:
+        for row in schedule:
             step(row)
-        best = min(best, (time.perf_counter() - start) / len(rows))
-    return best
-
-
-def _py_trees(nodes: int, cycles: int) -> float | None:
-    try:
-        import py_trees
-    except ImportError:
-        return None
-    root = py_trees.composites.Sequence(name="root", memory=False)
-    root.add_children([py_trees.behaviours.Success(name=f"n{k}") for k in range(nodes - 1)])
-    tree = py_trees.trees.BehaviourTree(root)
-    tree.setup()
-    best = float("inf")
-    for _ in range(3):
-        start = time.perf_counter()
-        for _ in range(cycles):
-            tree.tick()
         best = min(best, (time.perf_counter() - start) / cycles)
     return best
 
 
-def _cpp(ir, folder: Path, cycles: int) -> tuple[float, float] | None:
-    """(seconds per cycle, compile seconds) of the -O2 build, or None without g++."""
+def _py_trees(nodes: int, rows: list[list[float]], cycles: int) -> float | None:
+    """Seconds per tick of a sequence of `nodes` blackboard conditions, inputs written first.
+
+    Every node reads one input from the blackboard and compares it with its threshold (the
+    smallest work a behaviour does), then succeeds so that every node is ticked each cycle.
+    """
+    try:
+        import py_trees
+        from py_trees.common import Access, Status
+    except ImportError:
+        return None
+
+    class Condition(py_trees.behaviour.Behaviour):
+        def __init__(self, name: str, key: str, threshold: float) -> None:
+            super().__init__(name)
+            self.key = key
+            self.threshold = threshold
+            self.satisfied = False
+            self.blackboard = self.attach_blackboard_client(name=name)
+            self.blackboard.register_key(key=key, access=Access.READ)
+
+        def update(self) -> Status:
+            self.satisfied = self.blackboard.get(self.key) > self.threshold
+            return Status.SUCCESS
+
+    py_trees.blackboard.Blackboard.clear()
+    keys = [f"in{k}" for k in range(len(rows[0]))]
+    writer = py_trees.blackboard.Client(name="inputs")
+    for key in keys:
+        writer.register_key(key=key, access=Access.WRITE)
+        writer.set(key, 0.0)
+    root = py_trees.composites.Sequence(name="root", memory=False)
+    root.add_children([Condition(f"n{k}", keys[k % len(keys)], 0.1 * (k % 7))
+                       for k in range(nodes - 1)])
+    tree = py_trees.trees.BehaviourTree(root)
+    tree.setup()
+
+    def tick(row: list[float]) -> None:
+        for key, value in zip(keys, row, strict=True):
+            writer.set(key, value)
+        tree.tick()
+
+    return _time_python(tick, rows, cycles)
+
+
+def _seconds(command: list[str], **options) -> float:
+    start = time.perf_counter()
+    subprocess.run(command, check=True, capture_output=True, **options)
+    return time.perf_counter() - start
+
+
+def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool) -> dict:
+    """Per-cycle seconds of the -O2 build, its compile seconds and the CMake -j2 build time."""
     compiler = shutil.which("g++")
     if compiler is None:
-        return None
+        return {}
     generate(ir, "cpp", folder)
-    from ib2c.codegen.cpp_target import cpp_model
-
     model = cpp_model(ir, ())
     main = (_BENCH_MAIN.replace("NETWORK", ir.name).replace("NS", model.namespace)
             .replace("OUTPUT", model.outputs[0].ident))
     (folder / "bench_main.cpp").write_text(main)
     exe = folder / "bench"
-    start = time.perf_counter()
-    subprocess.run([compiler, "-std=c++17", "-O2", "-ffp-contract=off", f"-I{folder}",
-                    f"-I{folder / 'include'}", str(folder / f"{ir.name}.cpp"),
-                    str(folder / "bench_main.cpp"), "-o", str(exe)], check=True)
-    compile_seconds = time.perf_counter() - start
-    output = subprocess.run([str(exe), str(cycles)], capture_output=True, text=True, check=True)
-    return float(output.stdout.split()[0]) * 1e-9, compile_seconds
+    sources = [str(folder / name) for name in model.sources]
+    result = {"compile": _seconds([compiler, *CXXFLAGS, f"-I{folder}",
+                                   f"-I{folder / 'include'}", *sources,
+                                   str(folder / "bench_main.cpp"), "-o", str(exe)])}
+    text = "\n".join(" ".join(repr(v) for v in row) for row in rows) + "\n"
+    output = subprocess.run([str(exe), str(cycles)], input=text, capture_output=True,
+                            text=True, check=True)
+    result["cpp"] = float(output.stdout.split()[0]) * 1e-9
+    if cmake and shutil.which("cmake"):
+        build_dir = folder / "build"
+        subprocess.run(["cmake", "-S", str(folder), "-B", str(build_dir),
+                        "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"],
+                       check=True, capture_output=True)
+        result["cmake"] = _seconds(["cmake", "--build", str(build_dir), "-j2"])
+    return result
 
 
 def _load(path: Path):
@@ -118,64 +176,73 @@ def _load(path: Path):
     return module
 
 
-def run(sizes: list[int], cycles: int) -> list[dict]:
+def run(sizes: list[int], cycles: int, profiles: list[str]) -> list[dict]:
+    """Measure every contender for every profile and size."""
     results = []
     with tempfile.TemporaryDirectory() as scratch:
-        for size in sizes:
-            folder = Path(scratch) / f"n{size}"
-            ir = build(write_network(folder, size, seed=1)).ir
-            assert ir is not None
-            nodes = len(ir.behaviours)
-            python_cycles = max(20, cycles // max(1, size // 10))
-            rows = _inputs(ir, python_cycles, seed=size)
-            interpreter = Interpreter(ir)
-            module = _load(generate(ir, "python", folder / "python")[0])
-            controller = module.Controller()
-            result = {"size": size, "nodes": nodes,
-                      "interpreter": _time_python(interpreter.step_values, rows),
-                      "python": _time_python(controller.step_values, rows),
-                      "py_trees": _py_trees(nodes, python_cycles)}
-            cpp = _cpp(ir, folder / "cpp", max(1000, cycles * 100 // max(1, size // 10)))
-            result["cpp"], result["compile"] = cpp if cpp else (None, None)
-            results.append(result)
+        for profile in profiles:
+            for size in sizes:
+                folder = Path(scratch) / f"{profile}{size}"
+                ir = build(write_network(folder, size, seed=1, profile=profile)).ir
+                assert ir is not None
+                nodes = len(ir.behaviours)
+                python_cycles = max(50, cycles // max(1, size // 10))
+                rows = _inputs(ir, ROWS, seed=size)
+                module = _load(generate(ir, "python", folder / "python")[0])
+                result = {"profile": profile, "size": size, "nodes": nodes,
+                          "interpreter": _time_python(Interpreter(ir).step_values, rows,
+                                                      python_cycles),
+                          "python": _time_python(module.Controller().step_values, rows,
+                                                 python_cycles),
+                          "py_trees": _py_trees(nodes, rows, python_cycles)}
+                result |= _cpp(ir, folder / "cpp", rows,
+                               max(2000, cycles * 200 // max(1, size // 10)), size >= 1000)
+                results.append(result)
     return results
 
 
-def _fmt(seconds: float | None, scale: float, unit: str) -> str:
-    return "n/a" if seconds is None else f"{seconds * scale:10.3f} {unit}"
+def _ratio(a: float | None, b: float | None, digits: int) -> str:
+    return "n/a" if not a or not b else f"{a / b:.{digits}f}"
 
 
 def report(results: list[dict]) -> str:
-    lines = [f"{'size':>5} {'nodes':>5} | {'interpreter':>14} {'gen. Python':>14} "
-             f"{'gen. C++ -O2':>14} {'py_trees':>14} | {'C++ ns/node':>11} "
-             f"{'C++:pytrees':>11} {'Py:pytrees':>10} {'Py:interp':>9} {'compile':>8}"]
+    """The table: µs per cycle, ns per node, ratios per node, compile seconds."""
+    lines = [f"{'profile':>7} {'size':>5} | {'interpreter':>11} {'gen. Py':>9} {'gen. C++':>9} "
+             f"{'py_trees':>9} | {'C++':>7} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
+             f"{'g++ -O2':>8} {'cmake':>6}",
+             f"{'':>7} {'':>5} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
+             f"{'us/cycle':>9} | {'ns/node':>7} {'pytree':>6} {'pytr':>5} {'interp':>6} | "
+             f"{'1 proc.':>8} {'-j2':>6}"]
     for r in results:
         nodes = r["nodes"]
-        per_node = {k: (r[k] / nodes if r[k] is not None else None)
-                    for k in ("interpreter", "python", "cpp", "py_trees")}
-        peer = per_node["py_trees"]
-        cpp_ratio = f"{peer / per_node['cpp']:11.0f}" if peer and per_node["cpp"] else "n/a"
-        py_ratio = f"{peer / per_node['python']:10.1f}" if peer else "n/a"
+        cpp = r.get("cpp")
+        us = {k: "n/a" if r.get(k) is None else f"{r[k] * 1e6:.3f}"
+              for k in ("interpreter", "python", "cpp", "py_trees")}
+        compile_text = f"{r['compile']:.2f}s" if "compile" in r else "n/a"
+        cmake_text = f"{r['cmake']:.2f}s" if "cmake" in r else "-"
         lines.append(
-            f"{r['size']:>5} {nodes:>5} | {_fmt(r['interpreter'], 1e6, 'us')} "
-            f"{_fmt(r['python'], 1e6, 'us')} {_fmt(r['cpp'], 1e6, 'us')} "
-            f"{_fmt(r['py_trees'], 1e6, 'us')} | "
-            f"{(per_node['cpp'] or 0) * 1e9:11.2f} {cpp_ratio:>11} {py_ratio:>10} "
-            f"{r['interpreter'] / r['python']:9.1f} "
-            f"{'n/a' if r['compile'] is None else format(r['compile'], '7.2f') + 's'}")
-    lines.append("targets: C++ <= 5 ns/node and >= 500x py_trees per node; generated Python "
-                 ">= 20x py_trees per node and faster than the interpreter; C++ compile of "
-                 "1000 behaviours < 10 s")
+            f"{r['profile']:>7} {r['size']:>5} | {us['interpreter']:>11} {us['python']:>9} "
+            f"{us['cpp']:>9} {us['py_trees']:>9} | "
+            f"{'n/a' if cpp is None else format(cpp / nodes * 1e9, '.2f'):>7} "
+            f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r['python'], 1):>5} "
+            f"{_ratio(r['interpreter'], r['python'], 1):>6} | {compile_text:>8} "
+            f"{cmake_text:>6}")
+    lines.append("targets (typical profile): C++ <= 5 ns/node and >= 500x py_trees; generated "
+                 "Python >= 20x py_trees and faster than the interpreter; C++ compile of 1000 "
+                 "behaviours < 10 s")
     return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark and print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000])
+    parser.add_argument("--profiles", nargs="+", default=["typical", "heavy"],
+                        choices=["typical", "heavy"])
     parser.add_argument("--cycles", type=int, default=2000,
                         help="Python cycles of the 10-behaviour network (fewer for larger)")
     args = parser.parse_args(argv)
-    print(report(run(args.sizes, args.cycles)))
+    print(report(run(args.sizes, args.cycles, args.profiles)))
     return 0
 
 

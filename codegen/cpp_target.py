@@ -82,6 +82,7 @@ class CppModel:
     signal_offset: int  # first behaviour column in the row
     behaviours: int
     monitors: bool
+    sources: tuple[str, ...]  # the controller's translation units (without main.cpp)
 
 
 def literal(value: float) -> str:
@@ -317,7 +318,8 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         skills=tuple(builder.skills), guards=tuple(guards), parts=tuple(parts),
         finish=tuple(finish),
         columns=tuple((name, builder.read(read)) for name, read in plan.columns),
-        signal_offset=len(ir.outputs), behaviours=len(ir.behaviours), monitors=monitors)
+        signal_offset=len(ir.outputs), behaviours=len(ir.behaviours), monitors=monitors,
+        sources=(f"{ir.name}.cpp",))
 
 
 def _undelayed(ref: Ref) -> Ref:

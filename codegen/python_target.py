@@ -3,9 +3,11 @@
 The generated `step_values` is straight-line code in the interpreter's evaluation order
 (`ib2c.runtime.nodes`): per-cycle values are local variables, params and persistent values
 (state, delayed copies, module outputs) are unpacked from preallocated lists at the start and
-stored back at the end. Expressions call `ib2c.library.mathfn` through `to_python`, fusion calls
-`ib2c.library.fusion`, skills are the library's classes, so results agree bit for bit with the
-interpreter. Meta values are sanitised inline with exactly `meta_value`'s test.
+stored back at the end. Expressions are rendered by `ib2c.codegen.python_expr`, which inlines
+the cheap `ib2c.library.mathfn` functions and calls the others; fusion is unrolled by
+`ib2c.codegen.python_fusion` with the additions of `ib2c.library.fusion` in the same order;
+skills are the library's classes. So results agree bit for bit with the interpreter. Meta
+values are sanitised inline with exactly `meta_value`'s test.
 """
 
 from __future__ import annotations
@@ -14,7 +16,8 @@ from dataclasses import dataclass
 
 from ib2c.codegen.naming import Namer
 from ib2c.codegen.plan import Plan, Read, build_plan
-from ib2c.designer.expressions import to_python
+from ib2c.codegen.python_expr import ALIASES, PythonExpressions, literal
+from ib2c.codegen.python_fusion import fusion_lines
 from ib2c.designer.ir import (
     BehaviourBase,
     ExpressionBehaviour,
@@ -56,6 +59,8 @@ class PythonModel:
     network: str
     doc: str
     imports: tuple[tuple[str, str, str], ...]  # (module, class, alias)
+    aliases: tuple[str, ...]  # mathfn functions bound as `_name`
+    behaviour_skills: tuple[str, ...]  # class aliases whose `commit` may be overridden
     input_names: str
     output_names: str
     columns: str
@@ -64,7 +69,6 @@ class PythonModel:
     param_values: str
     skill_params: str  # {key: (attribute, name)}
     skills: tuple[Skill, ...]
-    buffers: tuple[tuple[str, int], ...]  # fusion buffers: (attribute, size)
     persistent_idents: str
     persistent_initial: str
     has_persistent: bool
@@ -72,17 +76,10 @@ class PythonModel:
     input_unpack: str
     guards: tuple[str, ...]
     blocks: tuple[Block, ...]
-    delays: tuple[str, ...]
-    stores: tuple[str, ...]
+    store: str  # the persistent values after the cycle, a list display
     row: str
     outputs_count: int
     monitors: bool
-
-
-def literal(value: float) -> str:
-    """A float literal that reads back as the same double."""
-    text = repr(float(value))
-    return f"({text})" if text.startswith("-") else text
 
 
 class _Builder:
@@ -93,7 +90,7 @@ class _Builder:
         self.skills: list[Skill] = []
         self.imports: dict[str, tuple[str, str, str]] = {}
         self.skill_params: list[str] = []
-        self.buffers: list[tuple[str, int]] = []
+        self.committing: dict[str, None] = {}  # aliases of behaviour-skill classes
 
     def read(self, where: Read) -> str:
         return literal(where.value) if where.place == "constant" else where.ident
@@ -104,18 +101,27 @@ class _Builder:
     def meta(self, node: str, what: str, target: str, value: str) -> list[str]:
         if self.monitors:
             return [f"_v = {value}", f"{target} = _mon.meta(cycle, {node!r}, {what!r}, _v)"]
-        return [f"_v = {value}", f"{target} = _v if 0.0 <= _v <= 1.0 else 0.0"]
+        # Two fused compare-and-jumps: cheaper in CPython than a chained comparison.
+        return [f"{target} = {value}",
+                f"if not ({target} >= 0.0 and {target} <= 1.0): {target} = 0.0"]
 
     def activation(self, node: BehaviourBase) -> list[str]:
         iota = self.plan.by_key[f"{node.name}.iota"].ident
         stimulation = self.ref(node.stimulation)
         if not node.inhibition:
             return [f"{iota} = {stimulation}"]
-        lines = ["_i = 0.0"]
+        # The interpreter's running maximum from 0.0, as one expression: each step is
+        # `v if v > max_so_far else max_so_far`.
+        strongest = "0.0"
         for ref in node.inhibition:
             value = self.ref(ref)
-            lines.append(f"if {value} > _i: _i = {value}")
-        return lines + [f"{iota} = {stimulation} * (1.0 - _i)"]
+            if strongest == "0.0":
+                strongest = f"({value} if {value} > 0.0 else 0.0)"
+            else:
+                strongest = f"({value} if {value} > (_i := {strongest}) else _i)"
+        if node.stimulation.constant == 1.0:  # 1.0 * x is x
+            return [f"{iota} = (1.0 - {strongest})"]
+        return [f"{iota} = {stimulation} * (1.0 - {strongest})"]
 
     def names(self, node: BehaviourBase) -> tuple[str, str, str]:
         by_key = self.plan.by_key
@@ -131,16 +137,35 @@ class _Builder:
     def finite(self, node: str, output: str, ident: str) -> list[str]:
         return [f"_mon.finite(cycle, {node!r}, {output!r}, {ident})"] if self.monitors else []
 
+    def constant_iota(self, node: BehaviourBase) -> float | None:
+        """ι when it is known at generation time: constant stimulation, no inhibition."""
+        if node.inhibition or node.stimulation.constant is None:
+            return None
+        return float(node.stimulation.constant)
+
     def expression(self, node: ExpressionBehaviour) -> list[str]:
-        locals_ = {local.symbol: self.ref(local.ref) for local in node.inputs}
+        locals_ = {local.symbol: local.ref for local in node.inputs}
+        iota_symbol = dict(node.symbols).get("iota")
+        iota_value = self.constant_iota(node)
 
         def name_of(symbol) -> str:
             if symbol in locals_:
-                return locals_[symbol]
+                return self.ref(locals_[symbol])
             return self.read(self.plan.symbol(symbol))
 
+        def constant_of(symbol) -> float | None:
+            if symbol in locals_:
+                where = self.plan.read(locals_[symbol])
+            elif symbol == iota_symbol:
+                return iota_value
+            else:
+                where = self.plan.symbol(symbol)
+            return where.value if where.place == "constant" else None
+
+        renderer = PythonExpressions(name_of, constant_of)
+
         def render(field) -> str:
-            return to_python(field.expr, name_of)
+            return renderer.render(field.expr)
 
         iota, rating, activity = self.names(node)
         lines = self.activation(node)
@@ -204,27 +229,23 @@ class _Builder:
                 if self.monitors:
                     lines.append(f"_mon.derived(cycle, {node.name!r}, {name!r}, {ident}, "
                                  f"{activity})")
-        lines.append(f"_sk.commit(_si, {iota}, {dt})")
+        # The interpreter calls commit on every skill; the base class's is empty, and the
+        # module checks once, at import, whether this skill's class overrides it.
+        alias = self.imports[node.skill][2]
+        self.committing.setdefault(alias, None)
+        lines.append(f"if {alias}_commits: _sk.commit(_si, {iota}, {dt})")
         return lines
 
     def fusion(self, node: FusionBehaviour) -> list[str]:
         iota, rating, activity = self.names(node)
-        p, n = len(node.channels), len(node.fuse)
-        base = f"_fusion{len(self.buffers) // 4}"
-        for suffix, size in (("_a", p), ("_r", p), ("_v", p * n), ("_out", 2 + n)):
-            self.buffers.append((base + suffix, size))
+        targets = [self.plan.by_key[f"{node.name}.{name}"].ident for name in node.fuse]
         lines = self.activation(node)
-        lines += [f"_fa = self.{base}_a", f"_fr = self.{base}_r", f"_fv = self.{base}_v",
-                  f"_fo = self.{base}_out"]
-        for c, channel in enumerate(node.channels):
-            lines.append(f"_fa[{c}] = {self.ref(channel.activity)}")
-            lines.append(f"_fr[{c}] = {self.ref(channel.rating)}")
-            lines += [f"_fv[{c * n + j}] = {self.ref(v)}" for j, v in enumerate(channel.values)]
-        lines.append(f"_fusion.fuse_{node.mode}(_fa, _fr, _fv, {n}, {iota}, _fo)")
-        for j, name in enumerate(node.fuse):
-            lines.append(f"{self.plan.by_key[f'{node.name}.{name}'].ident} = _fo[{2 + j}]")
-        lines += self.meta(node.name, "target rating", rating, "_fo[1]")
-        lines += self.meta(node.name, "activity", activity, "_fo[0]")
+        lines += fusion_lines(node.mode, iota, [self.ref(c.activity) for c in node.channels],
+                              [self.ref(c.rating) for c in node.channels],
+                              [[self.ref(v) for v in c.values] for c in node.channels],
+                              targets)
+        lines += self.meta(node.name, "target rating", rating, "_fr")
+        lines += self.meta(node.name, "activity", activity, "_fa")
         return lines + self.finish(node)
 
     def group(self, node: GroupNode) -> list[str]:
@@ -286,6 +307,10 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
     initial = ([literal(v.initial) for v in plan.states]
                + [literal(d.variable.initial) for d in plan.delays]
                + ["0.0"] * len(modules_outputs))
+    # After the cycle a delayed copy holds its source's value: store and show the source.
+    refreshed = {d.variable.ident: builder.ref(_undelayed(d.source)) for d in plan.delays}
+    stored = ([v.ident for v in plan.states] + [refreshed[d.variable.ident] for d in plan.delays]
+              + modules_outputs)
     guards = []
     for k in plan.activity_inputs:
         ident = plan.inputs[k].ident
@@ -293,7 +318,7 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
             guards.append(f"{ident} = _mon.meta(cycle, {ir.inputs[k].name!r}, "
                           f"'activity input', {ident})")
         else:
-            guards.append(f"if not 0.0 <= {ident} <= 1.0: {ident} = 0.0")
+            guards.append(f"if not ({ident} >= 0.0 and {ident} <= 1.0): {ident} = 0.0")
     columns = [c for c, _ in plan.columns]
     behaviour_columns = []
     for b in ir.behaviours:
@@ -302,7 +327,8 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         behaviour_columns.append(f"({b.name!r}, {_tuple(entries)})")
     return PythonModel(
         provenance=provenance, network=ir.name, doc=ir.doc or f"The {ir.name} network.",
-        imports=tuple(builder.imports.values()),
+        imports=tuple(builder.imports.values()), aliases=ALIASES,
+        behaviour_skills=tuple(builder.committing),
         input_names=_tuple([repr(v.key) for v in plan.inputs]),
         output_names=_tuple([repr(o.name) for o in ir.outputs]),
         columns=_tuple([repr(c) for c in columns]),
@@ -310,16 +336,15 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         param_keys=_tuple([repr(v.key) for v in plan.params]),
         param_values="[" + ", ".join(literal(v.initial) for v in plan.params) + "]",
         skill_params="{" + ", ".join(builder.skill_params) + "}",
-        skills=tuple(builder.skills), buffers=tuple(builder.buffers),
+        skills=tuple(builder.skills),
         persistent_idents=", ".join(persistent), persistent_initial=", ".join(initial),
         has_persistent=bool(persistent),
         param_unpack=_unpack([v.ident for v in plan.params], "self._params"),
         input_unpack=_unpack([v.ident for v in plan.inputs], "inputs"),
         guards=tuple(guards), blocks=blocks,
-        delays=tuple(f"{d.variable.ident} = {builder.ref(_undelayed(d.source))}"
-                     for d in plan.delays),
-        stores=tuple(f"_p[{k}] = {ident}" for k, ident in enumerate(persistent)),
-        row=_tuple([builder.read(r) for _, r in plan.columns]),
+        store="[" + ", ".join(stored) + "]",
+        row=_tuple([refreshed[r.ident] if r.place == "delayed" else builder.read(r)
+                    for _, r in plan.columns]),
         outputs_count=len(ir.outputs), monitors=monitors)
 
 

@@ -8,6 +8,11 @@ fusions and channels that are derived activities), delayed edges (also backwards
 loops), internal state, derived activities, priority inhibition chains, library skills,
 sensing and actuation modules and, with `groups=True`, group uses.
 
+The `profile` chooses the expression mix (`tests/network_expressions.py`): `heavy` (the
+default, several libm calls per behaviour, the widest coverage, used by the differential
+tests) or `typical` (ramps, clamps, min/max, gains, comparisons and fusion with an occasional
+trigonometric function, as in real networks; the benchmark's default).
+
 Principles hold by construction: ratings are built from `ramp`, `sigmoid`, `clamp` and
 `min(…, 1)`, activities are `iota` times a function of the rating that stays in [0, 1],
 derived activities never exceed the activity, and stimulation and inhibition only read
@@ -24,8 +29,9 @@ import random
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from tests.network_expressions import EXPRESSIONS, PROFILES
+
 FUSION_MODES = ("maximum", "weighted_average", "weighted_sum")
-_UNARY = ("sin", "cos", "abs", "floor", "ceil", "wrap_angle")
 
 
 @dataclass
@@ -45,6 +51,7 @@ class _Network:
     rng: random.Random
     inputs: list[str]
     params: list[str]
+    profile: str = "heavy"
     module_values: list[str] = field(default_factory=list)
     behaviours: list[_Behaviour] = field(default_factory=list)
     names: list[str] = field(default_factory=list)  # every behaviour name, declared or not yet
@@ -54,87 +61,6 @@ class _Network:
         return repr(round(self.rng.uniform(lo, hi), 2))
 
 
-class _Expressions:
-    """Random expressions over a behaviour's locals and the visible params."""
-
-    def __init__(self, rng: random.Random, leaves: list[str], params: list[str]) -> None:
-        self.rng = rng
-        self.leaves = leaves
-        self.params = params
-
-    def leaf(self) -> str:
-        choice = self.rng.random()
-        if choice < 0.6 and self.leaves:
-            return self.rng.choice(self.leaves)
-        if choice < 0.8 and self.params:
-            return self.rng.choice(self.params)
-        return repr(round(self.rng.uniform(-2.0, 2.0), 2))
-
-    def value(self, depth: int = 2) -> str:
-        """An unbounded-sign value whose magnitude stays bounded for bounded leaves."""
-        if depth <= 0 or self.rng.random() < 0.25:
-            return self.leaf()
-        a = self.value(depth - 1)
-        form = self.rng.randrange(16)
-        if form < 3:
-            op = self.rng.choice(("+", "-", "*"))
-            return f"({a} {op} {self.value(depth - 1)})"
-        if form == 3:
-            return f"{self.rng.choice(_UNARY)}({a})"
-        if form == 4:
-            return f"{a} / (1 + abs({self.value(depth - 1)}))"
-        if form == 5:
-            return f"{a} / {self.rng.choice(self.params)}" if self.params else f"-{a}"
-        if form == 6:
-            return f"clamp({a}, -1.5, 1.5)"
-        if form == 7:
-            fn = self.rng.choice(("min", "max"))
-            return f"{fn}({a}, {self.value(depth - 1)}, {self.leaf()})"
-        if form == 8:
-            return f"sqrt(abs({a}))"
-        if form == 9:
-            return f"exp(clamp({a}, -3, 3))"
-        if form == 10:
-            return f"log(1 + abs({a}))"
-        if form == 11:
-            return f"atan2({a}, {self.value(depth - 1)})"
-        if form == 12:
-            return f"hypot({a}, {self.value(depth - 1)})"
-        if form == 13:
-            op = self.rng.choice(("<", "<=", ">", ">=", "==", "!="))
-            joint = self.rng.choice(("", " and ", " or "))
-            condition = f"{a} {op} {self.leaf()}"
-            if joint:
-                condition = f"{condition}{joint}not {self.leaf()} > {self.value(0)}"
-            return f"select({condition}, {self.value(depth - 1)}, {self.value(depth - 1)})"
-        if form == 14:
-            return f"abs({a}) ** 0.5"
-        return f"tan(clamp({a}, -1, 1))"
-
-    def unit(self) -> str:
-        """A value in [0, 1] (a target rating)."""
-        a = self.value(self.rng.randrange(1, 3))
-        lo, hi = sorted(round(self.rng.uniform(-2.0, 2.0), 2) for _ in range(2))
-        if self.rng.random() < 0.5:
-            lo, hi = hi, lo
-        form = self.rng.randrange(6)
-        if form == 0:
-            return f"ramp({a}, {lo}, {hi})"
-        if form == 1:
-            return f"sigmoid({a}, {lo}, {hi})"
-        if form == 2:
-            return f"clamp({a}, 0, 1)"
-        if form == 3:
-            divisor = self.rng.choice(self.params) if self.params else "0.7"
-            return f"min(abs({a}) / {divisor}, 1)"
-        if form == 4:
-            return "0"
-        return f"ramp({a}, {lo}, {lo})"
-
-
-_ACTIVITIES = ("iota * rating", "iota", "iota * max(0.2, rating)", "iota * min(1, 2 * rating)",
-               "iota * sigmoid(rating, 0, 1)", "select(rating > 0.5, iota, iota * rating)",
-               "iota * (1 - rating)")
 _DERIVED = ("activity * 0.5", "min(activity, rating)", "activity")
 
 
@@ -158,6 +84,21 @@ def _ref(network: _Network, rng: random.Random) -> str:
     if earlier:
         return f"{rng.choice(earlier).name}.u"
     return rng.choice(network.inputs)
+
+
+def _earlier_ref(network: _Network, rng: random.Random) -> str | None:
+    """An input (one in five), or an earlier behaviour's output (delayed one in five) or
+    target rating; None before the first behaviour with an output."""
+    earlier = [b for b in network.behaviours if "u" in b.outputs]
+    choice = rng.random()
+    if not earlier or choice < 0.2:
+        return None
+    source = rng.choice(earlier)
+    if choice < 0.35:
+        return f"{source.name}.target_rating"
+    if choice < 0.5:
+        return f"{{from: {source.name}.u, delay: 1, init: {network.number()}}}"
+    return f"{source.name}.u"
 
 
 def _stimulation(network: _Network, rng: random.Random) -> str:
@@ -187,15 +128,24 @@ def _inhibition(network: _Network, rng: random.Random, chain: list[str]) -> list
 
 def _expression_behaviour(network: _Network, name: str, chain: list[str]) -> list[str]:
     rng = network.rng
-    locals_ = [f"x{k}" for k in range(rng.randrange(1, 4))]
-    refs = [_ref(network, rng) for _ in locals_]
+    typical = network.profile == "typical"
+    locals_ = [f"x{k}" for k in range(rng.randrange(2 if typical else 1, 4))]
+    if typical:
+        # A typical behaviour reads a sensed value and what other behaviours computed.
+        use_module = network.module_values and rng.random() < 0.05
+        refs = [rng.choice(network.module_values if use_module else network.inputs)]
+        refs += [_earlier_ref(network, rng) or rng.choice(network.inputs)
+                 for _ in locals_[1:]]
+    else:
+        refs = [_ref(network, rng) for _ in locals_]
     # Integrated module values are unbounded: read them through wrap_angle.
     leaves = [f"wrap_angle({x})" if "." in ref and ref.split(".")[0] in ("dr",) else x
               for x, ref in zip(locals_, refs, strict=True)]
     own_params = ["gain"] if rng.random() < 0.3 else []
     state = ["s0"] if rng.random() < 0.3 else []
-    expressions = _Expressions(rng, leaves + own_params, network.params + own_params)
-    with_state = _Expressions(rng, leaves + own_params + state, network.params + own_params)
+    kind = EXPRESSIONS[network.profile]
+    expressions = kind(rng, leaves + own_params, network.params + own_params)
+    with_state = kind(rng, leaves + own_params + state, network.params + own_params)
     lines = [f"  {name}:", f"    stimulation: {_stimulation(network, rng)}"]
     inhibition = _inhibition(network, rng, chain)
     if inhibition:
@@ -209,7 +159,7 @@ def _expression_behaviour(network: _Network, name: str, chain: list[str]) -> lis
     lines.append("    outputs:")
     lines += [f"      {o}: {_quote(with_state.value(3))}" for o in outputs]
     lines.append(f"    rating: {_quote(expressions.unit())}")
-    lines.append(f"    activity: {_quote(rng.choice(_ACTIVITIES))}")
+    lines.append(f"    activity: {_quote(expressions.activity())}")
     derived = ("d0",) if rng.random() < 0.3 else ()
     if derived:
         lines.append(f"    derived: {{d0: {_quote(rng.choice(_DERIVED))}}}")
@@ -299,13 +249,24 @@ def _kinds(behaviours: int, rng: random.Random, groups: bool) -> list[str]:
     return kinds
 
 
-def generate_files(behaviours: int, seed: int, *, groups: bool = False) -> dict[str, str]:
+def network_name(behaviours: int, seed: int, profile: str = "heavy") -> str:
+    """The name of a generated network (and the stem of its file).
+
+    >>> network_name(10, 1), network_name(10, 1, "typical")
+    ('random_10_1', 'typical_10_1')
+    """
+    return f"{'random' if profile == 'heavy' else profile}_{behaviours}_{seed}"
+
+
+def generate_files(behaviours: int, seed: int, *, groups: bool = False,
+                   profile: str = "heavy") -> dict[str, str]:
     """The network's YAML text under `network.yaml` and the group files it uses.
 
     Args:
         behaviours: number of behaviours declared in the network file (group uses count once).
         seed: the random seed; equal arguments give equal texts.
         groups: also use group files (written under `groups/`).
+        profile: the expression mix, `heavy` or `typical` (`tests/network_expressions.py`).
 
     Returns:
         Relative path → file text.
@@ -313,14 +274,18 @@ def generate_files(behaviours: int, seed: int, *, groups: bool = False) -> dict[
     >>> sorted(generate_files(12, 1, groups=True))[0]
     'groups/random_group_0.yaml'
     """
+    if profile not in PROFILES:
+        raise ValueError(f"unknown profile {profile!r} (choose from {', '.join(PROFILES)})")
     rng = random.Random(seed)
     inputs = [f"in{k}" for k in range(max(2, min(8, behaviours // 6 + 2)))]
     params = ["k0", "k1"]
-    network = _Network(rng, inputs, params)
+    network = _Network(rng, inputs, params, profile)
     kinds = _kinds(behaviours, rng, groups)
     network.names = [f"b{k}_{kind[:3]}" for k, kind in enumerate(kinds)]
-    lines = ["ib2c: 1", f"network: random_{behaviours}_{seed}",
-             f"doc: Random network with {behaviours} behaviours (seed {seed}).", "dt: 0.05",
+    lines = ["ib2c: 1", f"network: {network_name(behaviours, seed, profile)}",
+             f"doc: Random network with {behaviours} behaviours (seed {seed}"
+             f"{'' if profile == 'heavy' else ', ' + profile + ' mix'}).",
+             "dt: 0.05",
              "inputs:"]
     ranges = ("[-2, 2]", "[0, 5]", "[-3.1416, 3.1416]")
     lines += [f"  {name}: {{range: {ranges[k % 3]}}}" for k, name in enumerate(inputs)]
@@ -365,7 +330,8 @@ def generate_files(behaviours: int, seed: int, *, groups: bool = False) -> dict[
     return dict(sorted(files.items()))
 
 
-def generate_network(behaviours: int, seed: int, *, groups: bool = False) -> str:
+def generate_network(behaviours: int, seed: int, *, groups: bool = False,
+                     profile: str = "heavy") -> str:
     """The YAML text of a valid random network (group files: see `write_network`).
 
     Args:
@@ -373,15 +339,16 @@ def generate_network(behaviours: int, seed: int, *, groups: bool = False) -> str
         seed: the random seed.
         groups: also use groups; the text then names files under `groups/` that
             `write_network` writes beside it.
+        profile: the expression mix, `heavy` or `typical` (`tests/network_expressions.py`).
 
     Returns:
         The network file's text.
     """
-    return generate_files(behaviours, seed, groups=groups)["network.yaml"]
+    return generate_files(behaviours, seed, groups=groups, profile=profile)["network.yaml"]
 
 
 def write_network(directory: Path | str, behaviours: int, seed: int, *,
-                  groups: bool = False) -> Path:
+                  groups: bool = False, profile: str = "heavy") -> Path:
     """Write a random network (and its group files) into `directory`; return its path.
 
     >>> import tempfile
@@ -390,7 +357,7 @@ def write_network(directory: Path | str, behaviours: int, seed: int, *,
     'random_5_2.yaml'
     """
     directory = Path(directory)
-    files = generate_files(behaviours, seed, groups=groups)
+    files = generate_files(behaviours, seed, groups=groups, profile=profile)
     for relative, text in files.items():
         if relative == "network.yaml":
             continue
@@ -398,6 +365,6 @@ def write_network(directory: Path | str, behaviours: int, seed: int, *,
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_text(text, encoding="utf-8")
     directory.mkdir(parents=True, exist_ok=True)
-    path = directory / f"random_{behaviours}_{seed}.yaml"
+    path = directory / f"{network_name(behaviours, seed, profile)}.yaml"
     path.write_text(files["network.yaml"], encoding="utf-8")
     return path

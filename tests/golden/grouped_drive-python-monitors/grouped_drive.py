@@ -10,8 +10,28 @@ trace (CSV on stdin) into an output trace (CSV on stdout).
 import csv
 import sys
 
-from ib2c.library import fusion as _fusion
 from ib2c.library import mathfn as _m
+from ib2c.library.skill import BehaviourSkill as _BehaviourSkill
+
+_absolute = _m.absolute
+_atan2 = _m.atan2
+_ceil = _m.ceil
+_clamp = _m.clamp
+_cos = _m.cos
+_div = _m.div
+_exp = _m.exp
+_floor = _m.floor
+_hypot = _m.hypot
+_log = _m.log
+_maximum = _m.maximum
+_minimum = _m.minimum
+_power = _m.power
+_ramp = _m.ramp
+_sigmoid = _m.sigmoid
+_sin = _m.sin
+_sqrt = _m.sqrt
+_tan = _m.tan
+_wrap_angle = _m.wrap_angle
 
 INPUT_NAMES = ('front', 'bump')
 OUTPUT_NAMES = ('v',)
@@ -95,14 +115,6 @@ class Controller:
     def __init__(self, callback=None):
         self._monitor = _Monitor(callback)
         self._params = [0.5]
-        self._fusion0_a = [0.0] * 2
-        self._fusion0_r = [0.0] * 2
-        self._fusion0_v = [0.0] * 2
-        self._fusion0_out = [0.0] * 3
-        self._fusion1_a = [0.0] * 2
-        self._fusion1_r = [0.0] * 2
-        self._fusion1_v = [0.0] * 2
-        self._fusion1_out = [0.0] * 3
         self.reset()
 
     def reset(self):
@@ -158,14 +170,13 @@ class Controller:
         _mon = self._monitor
         front, bump = inputs
         safety_d_stop, = self._params
-        _p = self._persist
         # safety.halt_on_range: expression behaviour
         safety_halt_on_range_iota = 1.0
         safety_halt_on_range_v = 0.0
         _mon.finite(cycle, 'safety.halt_on_range', 'v', safety_halt_on_range_v)
-        _v = _m.ramp(front, (2.0 * safety_d_stop), safety_d_stop)
+        _v = ((_t1 if (_t1 := ((front - _t0) / (safety_d_stop - _t0))) > 0.0 and _t1 < 1.0 else (0.0 if _t1 < 0.0 else (1.0 if _t1 > 1.0 else _clamp(_t1, 0.0, 1.0)))) if (_t0 := (2.0 * safety_d_stop)) != safety_d_stop else _ramp(front, _t0, safety_d_stop))
         safety_halt_on_range_target_rating = _mon.meta(cycle, 'safety.halt_on_range', 'target rating', _v)
-        _v = (safety_halt_on_range_iota * safety_halt_on_range_target_rating)
+        _v = safety_halt_on_range_target_rating
         safety_halt_on_range_activity = _mon.meta(cycle, 'safety.halt_on_range', 'activity', _v)
         _mon.activity(cycle, 'safety.halt_on_range', safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating)
         # safety.halt_on_bump: expression behaviour
@@ -174,26 +185,17 @@ class Controller:
         _mon.finite(cycle, 'safety.halt_on_bump', 'v', safety_halt_on_bump_v)
         _v = bump
         safety_halt_on_bump_target_rating = _mon.meta(cycle, 'safety.halt_on_bump', 'target rating', _v)
-        _v = (safety_halt_on_bump_iota * bump)
+        _v = bump
         safety_halt_on_bump_activity = _mon.meta(cycle, 'safety.halt_on_bump', 'activity', _v)
         _mon.activity(cycle, 'safety.halt_on_bump', safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating)
         # safety.halt: maximum fusion
         safety_halt_iota = 1.0
-        _fa = self._fusion0_a
-        _fr = self._fusion0_r
-        _fv = self._fusion0_v
-        _fo = self._fusion0_out
-        _fa[0] = safety_halt_on_bump_activity
-        _fr[0] = safety_halt_on_bump_target_rating
-        _fv[0] = safety_halt_on_bump_v
-        _fa[1] = safety_halt_on_range_activity
-        _fr[1] = safety_halt_on_range_target_rating
-        _fv[1] = safety_halt_on_range_v
-        _fusion.fuse_maximum(_fa, _fr, _fv, 1, safety_halt_iota, _fo)
-        safety_halt_v = _fo[2]
-        _v = _fo[1]
+        _fb = safety_halt_on_bump_activity; _fr = safety_halt_on_bump_target_rating; safety_halt_v = safety_halt_on_bump_v
+        if safety_halt_on_range_activity > _fb: _fb = safety_halt_on_range_activity; _fr = safety_halt_on_range_target_rating; safety_halt_v = safety_halt_on_range_v
+        _fa = safety_halt_iota * _fb
+        _v = _fr
         safety_halt_target_rating = _mon.meta(cycle, 'safety.halt', 'target rating', _v)
-        _v = _fo[0]
+        _v = _fa
         safety_halt_activity = _mon.meta(cycle, 'safety.halt', 'activity', _v)
         _mon.activity(cycle, 'safety.halt', safety_halt_iota, safety_halt_activity, safety_halt_target_rating)
         # safety: group /work/main/tests/fixtures/groups/safety.yaml
@@ -203,9 +205,7 @@ class Controller:
         safety_activity = safety_halt_activity
         _mon.activity(cycle, 'safety', safety_iota, safety_activity, safety_target_rating)
         # cruise: expression behaviour
-        _i = 0.0
-        if safety_activity > _i: _i = safety_activity
-        cruise_iota = 1.0 * (1.0 - _i)
+        cruise_iota = (1.0 - (safety_activity if safety_activity > 0.0 else 0.0))
         cruise_v = 0.3
         _mon.finite(cycle, 'cruise', 'v', cruise_v)
         _v = 0.0
@@ -215,24 +215,16 @@ class Controller:
         _mon.activity(cycle, 'cruise', cruise_iota, cruise_activity, cruise_target_rating)
         # fuse_v: maximum fusion
         fuse_v_iota = 1.0
-        _fa = self._fusion1_a
-        _fr = self._fusion1_r
-        _fv = self._fusion1_v
-        _fo = self._fusion1_out
-        _fa[0] = safety_activity
-        _fr[0] = safety_target_rating
-        _fv[0] = safety_v
-        _fa[1] = cruise_activity
-        _fr[1] = cruise_target_rating
-        _fv[1] = cruise_v
-        _fusion.fuse_maximum(_fa, _fr, _fv, 1, fuse_v_iota, _fo)
-        fuse_v_v = _fo[2]
-        _v = _fo[1]
+        _fb = safety_activity; _fr = safety_target_rating; fuse_v_v = safety_v
+        if cruise_activity > _fb: _fb = cruise_activity; _fr = cruise_target_rating; fuse_v_v = cruise_v
+        _fa = fuse_v_iota * _fb
+        _v = _fr
         fuse_v_target_rating = _mon.meta(cycle, 'fuse_v', 'target rating', _v)
-        _v = _fo[0]
+        _v = _fa
         fuse_v_activity = _mon.meta(cycle, 'fuse_v', 'activity', _v)
         _mon.activity(cycle, 'fuse_v', fuse_v_iota, fuse_v_activity, fuse_v_target_rating)
-        # delayed values for the next cycle
+        # state, delayed values and module outputs for the next cycle
+        self._persist = []
         self._last = (fuse_v_v, safety_iota, safety_activity, safety_target_rating, safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating, safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating, safety_halt_iota, safety_halt_activity, safety_halt_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating)
         self.cycle = cycle + 1
 

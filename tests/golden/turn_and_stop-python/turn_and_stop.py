@@ -9,8 +9,28 @@ trace (CSV on stdin) into an output trace (CSV on stdout).
 import csv
 import sys
 
-from ib2c.library import fusion as _fusion
 from ib2c.library import mathfn as _m
+from ib2c.library.skill import BehaviourSkill as _BehaviourSkill
+
+_absolute = _m.absolute
+_atan2 = _m.atan2
+_ceil = _m.ceil
+_clamp = _m.clamp
+_cos = _m.cos
+_div = _m.div
+_exp = _m.exp
+_floor = _m.floor
+_hypot = _m.hypot
+_log = _m.log
+_maximum = _m.maximum
+_minimum = _m.minimum
+_power = _m.power
+_ramp = _m.ramp
+_sigmoid = _m.sigmoid
+_sin = _m.sin
+_sqrt = _m.sqrt
+_tan = _m.tan
+_wrap_angle = _m.wrap_angle
 
 INPUT_NAMES = ('bearing', 'distance', 'go')
 OUTPUT_NAMES = ('v', 'rot')
@@ -29,14 +49,6 @@ class Controller:
 
     def __init__(self):
         self._params = [0.8, 0.3, 1.0]
-        self._fusion0_a = [0.0] * 2
-        self._fusion0_r = [0.0] * 2
-        self._fusion0_v = [0.0] * 2
-        self._fusion0_out = [0.0] * 3
-        self._fusion1_a = [0.0] * 2
-        self._fusion1_r = [0.0] * 2
-        self._fusion1_v = [0.0] * 2
-        self._fusion1_out = [0.0] * 3
         self.reset()
 
     def reset(self):
@@ -85,79 +97,61 @@ class Controller:
         cycle = self.cycle
         bearing, distance, go = inputs
         beta_max, stop_d_stop, stop_d_slow = self._params
-        _p = self._persist
-        if not 0.0 <= go <= 1.0: go = 0.0
+        if not (go >= 0.0 and go <= 1.0): go = 0.0
         # stop: expression behaviour
         stop_iota = 1.0
         stop_v = 0.0
-        _v = _m.ramp(distance, stop_d_slow, stop_d_stop)
-        stop_target_rating = _v if 0.0 <= _v <= 1.0 else 0.0
-        _v = (stop_iota * stop_target_rating)
-        stop_activity = _v if 0.0 <= _v <= 1.0 else 0.0
+        stop_target_rating = ((_t0 if (_t0 := ((distance - stop_d_slow) / (stop_d_stop - stop_d_slow))) > 0.0 and _t0 < 1.0 else (0.0 if _t0 < 0.0 else (1.0 if _t0 > 1.0 else _clamp(_t0, 0.0, 1.0)))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
+        if not (stop_target_rating >= 0.0 and stop_target_rating <= 1.0): stop_target_rating = 0.0
+        stop_activity = stop_target_rating
+        if not (stop_activity >= 0.0 and stop_activity <= 1.0): stop_activity = 0.0
         # turn_to_target: expression behaviour
-        _i = 0.0
-        if stop_activity > _i: _i = stop_activity
-        turn_to_target_iota = go * (1.0 - _i)
-        turn_to_target_rot = _m.clamp(_m.div(bearing, beta_max), (-1.0), 1.0)
-        _v = _m.minimum(_m.div(_m.absolute(bearing), beta_max), 1.0)
-        turn_to_target_target_rating = _v if 0.0 <= _v <= 1.0 else 0.0
-        _v = (turn_to_target_iota * turn_to_target_target_rating)
-        turn_to_target_activity = _v if 0.0 <= _v <= 1.0 else 0.0
+        turn_to_target_iota = go * (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
+        turn_to_target_rot = (_t0 if (_t0 := (bearing / beta_max if beta_max != 0.0 else _div(bearing, beta_max))) > (-1.0) and _t0 < 1.0 else ((-1.0) if _t0 < (-1.0) else (1.0 if _t0 > 1.0 else _clamp(_t0, (-1.0), 1.0))))
+        turn_to_target_target_rating = (_t0 if (_t0 := (abs(bearing) / beta_max if beta_max != 0.0 else _div(abs(bearing), beta_max))) < 1.0 else (1.0 if 1.0 < _t0 else _minimum(_t0, 1.0)))
+        if not (turn_to_target_target_rating >= 0.0 and turn_to_target_target_rating <= 1.0): turn_to_target_target_rating = 0.0
+        turn_to_target_activity = (turn_to_target_iota * turn_to_target_target_rating)
+        if not (turn_to_target_activity >= 0.0 and turn_to_target_activity <= 1.0): turn_to_target_activity = 0.0
         # cruise: expression behaviour
-        _i = 0.0
-        if stop_activity > _i: _i = stop_activity
-        cruise_iota = 1.0 * (1.0 - _i)
+        cruise_iota = (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
         cruise_v = 0.4
-        _v = 0.0
-        cruise_target_rating = _v if 0.0 <= _v <= 1.0 else 0.0
-        _v = cruise_iota
-        cruise_activity = _v if 0.0 <= _v <= 1.0 else 0.0
+        cruise_target_rating = 0.0
+        if not (cruise_target_rating >= 0.0 and cruise_target_rating <= 1.0): cruise_target_rating = 0.0
+        cruise_activity = cruise_iota
+        if not (cruise_activity >= 0.0 and cruise_activity <= 1.0): cruise_activity = 0.0
         # fuse_v: maximum fusion
         fuse_v_iota = 1.0
-        _fa = self._fusion0_a
-        _fr = self._fusion0_r
-        _fv = self._fusion0_v
-        _fo = self._fusion0_out
-        _fa[0] = stop_activity
-        _fr[0] = stop_target_rating
-        _fv[0] = stop_v
-        _fa[1] = cruise_activity
-        _fr[1] = cruise_target_rating
-        _fv[1] = cruise_v
-        _fusion.fuse_maximum(_fa, _fr, _fv, 1, fuse_v_iota, _fo)
-        fuse_v_v = _fo[2]
-        _v = _fo[1]
-        fuse_v_target_rating = _v if 0.0 <= _v <= 1.0 else 0.0
-        _v = _fo[0]
-        fuse_v_activity = _v if 0.0 <= _v <= 1.0 else 0.0
+        _fb = stop_activity; _fr = stop_target_rating; fuse_v_v = stop_v
+        if cruise_activity > _fb: _fb = cruise_activity; _fr = cruise_target_rating; fuse_v_v = cruise_v
+        _fa = fuse_v_iota * _fb
+        fuse_v_target_rating = _fr
+        if not (fuse_v_target_rating >= 0.0 and fuse_v_target_rating <= 1.0): fuse_v_target_rating = 0.0
+        fuse_v_activity = _fa
+        if not (fuse_v_activity >= 0.0 and fuse_v_activity <= 1.0): fuse_v_activity = 0.0
         # hold_heading: expression behaviour
-        _i = 0.0
-        if turn_to_target_activity > _i: _i = turn_to_target_activity
-        hold_heading_iota = 1.0 * (1.0 - _i)
+        hold_heading_iota = (1.0 - (turn_to_target_activity if turn_to_target_activity > 0.0 else 0.0))
         hold_heading_rot = 0.0
-        _v = 0.0
-        hold_heading_target_rating = _v if 0.0 <= _v <= 1.0 else 0.0
-        _v = hold_heading_iota
-        hold_heading_activity = _v if 0.0 <= _v <= 1.0 else 0.0
+        hold_heading_target_rating = 0.0
+        if not (hold_heading_target_rating >= 0.0 and hold_heading_target_rating <= 1.0): hold_heading_target_rating = 0.0
+        hold_heading_activity = hold_heading_iota
+        if not (hold_heading_activity >= 0.0 and hold_heading_activity <= 1.0): hold_heading_activity = 0.0
         # fuse_rot: weighted_average fusion
         fuse_rot_iota = 1.0
-        _fa = self._fusion1_a
-        _fr = self._fusion1_r
-        _fv = self._fusion1_v
-        _fo = self._fusion1_out
-        _fa[0] = turn_to_target_activity
-        _fr[0] = turn_to_target_target_rating
-        _fv[0] = turn_to_target_rot
-        _fa[1] = hold_heading_activity
-        _fr[1] = hold_heading_target_rating
-        _fv[1] = hold_heading_rot
-        _fusion.fuse_weighted_average(_fa, _fr, _fv, 1, fuse_rot_iota, _fo)
-        fuse_rot_rot = _fo[2]
-        _v = _fo[1]
-        fuse_rot_target_rating = _v if 0.0 <= _v <= 1.0 else 0.0
-        _v = _fo[0]
-        fuse_rot_activity = _v if 0.0 <= _v <= 1.0 else 0.0
-        # delayed values for the next cycle
+        _ft = (0.0 + turn_to_target_activity + hold_heading_activity)
+        if _ft == 0.0:
+            _fa = fuse_rot_iota * 0.0
+            _fr = (0.0 + turn_to_target_target_rating + hold_heading_target_rating) / 2.0
+            fuse_rot_rot = (0.0 + turn_to_target_rot + hold_heading_rot) / 2.0
+        else:
+            _fa = fuse_rot_iota * ((0.0 + turn_to_target_activity * turn_to_target_activity + hold_heading_activity * hold_heading_activity) / _ft)
+            _fr = (0.0 + turn_to_target_activity * turn_to_target_target_rating + hold_heading_activity * hold_heading_target_rating) / _ft
+            fuse_rot_rot = (0.0 + turn_to_target_activity * turn_to_target_rot + hold_heading_activity * hold_heading_rot) / _ft
+        fuse_rot_target_rating = _fr
+        if not (fuse_rot_target_rating >= 0.0 and fuse_rot_target_rating <= 1.0): fuse_rot_target_rating = 0.0
+        fuse_rot_activity = _fa
+        if not (fuse_rot_activity >= 0.0 and fuse_rot_activity <= 1.0): fuse_rot_activity = 0.0
+        # state, delayed values and module outputs for the next cycle
+        self._persist = []
         self._last = (fuse_v_v, fuse_rot_rot, turn_to_target_iota, turn_to_target_activity, turn_to_target_target_rating, stop_iota, stop_activity, stop_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating, hold_heading_iota, hold_heading_activity, hold_heading_target_rating, fuse_rot_iota, fuse_rot_activity, fuse_rot_target_rating)
         self.cycle = cycle + 1
 
