@@ -221,28 +221,28 @@ class EncodersSpec(SensorBase):
     missed_tick_probability: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
 
 
-class GyroSpec(SensorBase):
+class InertialSpec(SensorBase):
+    """What gyros and accelerometers share: bias and its random-walk drift, noise, scale."""
+
+    bias: float = 0.0
+    bias_drift: NonNegative = 0.0
+    noise: NonNegative = 0.0
+    scale_factor: float = 0.0
+    resolution: NonNegative = 0.0
+
+
+class GyroSpec(InertialSpec):
     """A yaw-rate gyro with a drifting bias."""
 
     type: Literal["gyro"]
-    bias: float = 0.0
-    bias_drift: NonNegative = 0.0
-    noise: NonNegative = 0.0
-    scale_factor: float = 0.0
     max_rate: PositiveFloat = math.radians(300.0)
-    resolution: NonNegative = 0.0
 
 
-class AccelerometerSpec(SensorBase):
+class AccelerometerSpec(InertialSpec):
     """A planar (x, y) accelerometer with a drifting bias."""
 
     type: Literal["accelerometer"]
-    bias: float = 0.0
-    bias_drift: NonNegative = 0.0
-    noise: NonNegative = 0.0
-    scale_factor: float = 0.0
     max_acceleration: PositiveFloat = 49.03325
-    resolution: NonNegative = 0.0
 
 
 class CompassSpec(SensorBase):
