@@ -132,7 +132,7 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str,
             pos = locate(root, loc)
             subject = f"name `{loc[-2]}`" if loc and loc[-1] == "[key]" else f"`{path}`"
             diag = pos.diagnostic("E106", f"invalid {subject}: {_message(error)}",
-                                  hint=_hint(kind))
+                                  hint=_hint(error))
         if (diag.line, diag.column, diag.code) not in seen:
             seen.add((diag.line, diag.column, diag.code))
             result.append(diag)
@@ -149,9 +149,9 @@ def _message(error: Any) -> str:
     return msg[0].lower() + msg[1:] if msg else msg
 
 
-def _hint(kind: str) -> str | None:
-    if kind == "literal_error":
-        return None
+def _hint(error: Any) -> str | None:
+    if error["type"] == "literal_error":
+        return f"write one of {error.get('ctx', {}).get('expected', 'the listed values')}"
     return None
 
 

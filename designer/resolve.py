@@ -120,10 +120,9 @@ class _Builder(SkillBinding, ExpressionBuilding):
             self.check_unit(scope, ref, out.unit, pos, f"network output `{name}`")
             outputs.append(OutputIR(name, ref, out.unit, locate(document.root, ("outputs", name),
                                                                    key=True)))
-        self.diagnostics.extend(scope.diagnostics)
         if spec.interface is not None:
-            self.check_characteristic(use, scope, standalone=True)
-            self.diagnostics.extend(scope.diagnostics[len(scope.diagnostics):])
+            self.check_characteristic(use, scope)
+        self.diagnostics.extend(scope.diagnostics)
         graph = schedule.dependency_graph(self.nodes)
         self.diagnostics.extend(schedule.algebraic_loops(self.nodes, graph))
         diagnostics = sorted(self.diagnostics, key=Diagnostic.sort_key)
@@ -326,7 +325,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
             return
         stimulation, inhibition = meta
         qualified = scope.qualified(name)
-        characteristic = self.check_characteristic(child, scope, standalone=False, at=pos)
+        characteristic = self.check_characteristic(child, scope, at=pos)
         bindings: dict[str, Ref] = {}
         for input_name, spec in behaviour.inputs.items():
             at = locate(root, ("behaviours", name, "inputs", input_name))
@@ -366,8 +365,9 @@ class _Builder(SkillBinding, ExpressionBuilding):
             characteristic=inner.qualified(characteristic), members=members,
             outputs=tuple(outputs)))
 
-    def check_characteristic(self, use: _Use, scope: Scope, *, standalone: bool,
+    def check_characteristic(self, use: _Use, scope: Scope,
                              at: SourcePosition | None = None) -> str | None:
+        """The characteristic member named by the file's interface, or None (with an E305)."""
         spec = use.spec
         root = use.document.root
         if spec.interface is None:

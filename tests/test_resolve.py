@@ -271,3 +271,16 @@ def test_schedule_is_deterministic_generations():
     ir = build(FIXTURES / "turn_and_stop.yaml").ir
     assert ir.schedule == (("stop",), ("turn_to_target", "cruise"), ("fuse_v", "hold_heading"),
                            ("fuse_rot",))
+
+
+def test_characteristic_of_a_file_checked_on_its_own(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+behaviours:
+  a:
+    stimulation: 1
+    outputs: {v: 0}
+    rating: 0
+    activity: iota
+interface: {characteristic: a}
+""")
+    assert codes(result) == [("E305", 10)]

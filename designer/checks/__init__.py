@@ -7,7 +7,7 @@ Adding a rule means adding a module here and its name to `RULES`, plus its test.
 from __future__ import annotations
 
 import importlib
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from ib2c.designer.diagnostics import Diagnostic
@@ -40,7 +40,3 @@ def run_checks(context: CheckContext, rules: Iterable[str] = RULES) -> list[Diag
         found.extend(module.check(context))
     return sorted(found, key=Diagnostic.sort_key)
 
-
-def iterate(diagnostics: Iterable[Diagnostic]) -> Iterator[Diagnostic]:
-    """Pass diagnostics through (helper for rules written as generators)."""
-    yield from diagnostics
