@@ -12,6 +12,7 @@ r"""Load a network file: YAML with positions → validated `NetworkSpec`, errors
 from __future__ import annotations
 
 import difflib
+import re
 import types
 import typing
 from pathlib import Path
@@ -151,7 +152,9 @@ def _message(error: Any) -> str:
 
 def _hint(error: Any) -> str | None:
     if error["type"] == "literal_error":
-        return f"write one of {error.get('ctx', {}).get('expected', 'the listed values')}"
+        options = re.findall(r"'([^']*)'", str(error.get("ctx", {}).get("expected", "")))
+        close = difflib.get_close_matches(str(error.get("input")), options, n=1, cutoff=0.5)
+        return f"did you mean `{close[0]}`?" if close else None
     return None
 
 
