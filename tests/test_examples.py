@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import pytest
 
 from ib2c.cli.main import main
@@ -10,9 +12,11 @@ from ib2c.runtime.simulation import Simulation
 from ib2c.runtime.world_description import load_world
 
 FLAGSHIP = "examples/05_flagship_explorer/network.yaml"
-EXAMPLES = ["examples/01_turn_and_stop/network.yaml",
-            "examples/02_priority_arbitration/network.yaml",
-            "examples/03_grouped_drive/network.yaml", FLAGSHIP]
+EXAMPLES = sorted(str(p) for p in Path("examples").glob("[0-9]*/network.yaml"))
+
+
+def test_the_ladder_has_every_rung():
+    assert [Path(p).parent.name[:2] for p in EXAMPLES] == ["01", "02", "03", "04", "05"]
 
 
 @pytest.mark.parametrize("path", EXAMPLES)
