@@ -65,6 +65,9 @@ def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(model=model),
         "README.md": env.get_template("cpp_readme.md.j2").render(model=model),
     }
+    part_template = env.get_template("cpp_part.cpp.j2")
+    for unit in model.units:
+        files[unit.file] = part_template.render(model=model, unit=unit)
     for name, text in headers_closure(RUNTIME_HEADERS + model.headers).items():
         files[f"include/{name}"] = text
     return files

@@ -2,15 +2,19 @@
 
 Values live in plain structs (`Inputs`, `Outputs`, `Params`, `Signals`, `State`) templated on
 the scalar type. `step` runs the nodes in the interpreter's order (`ib2c.runtime.nodes`),
-split into member functions of at most `PART_SIZE` nodes so that compile time grows linearly
-with the network. Statements repeat the interpreter's operations in the same order, through
-`ib2c::math`, `ib2c::fusion` and `ib2c::meta_value`; nothing allocates or throws.
+split into member functions of at most `PART_SIZE` nodes, `UNIT_SIZE` of them to a
+translation unit (`NETWORK_part0.cpp`, ...): the compiler then optimises many small functions
+instead of one huge one, compile time grows linearly with the network, and a parallel build
+compiles the units side by side. Statements repeat the interpreter's operations in the same
+order, through `ib2c::math` and `ib2c::meta_value`, with fusion unrolled by
+`ib2c.codegen.cpp_fusion`; nothing allocates or throws.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ib2c.codegen.cpp_fusion import cpp_fusion_lines
 from ib2c.codegen.naming import RESERVED, Namer, sanitise
 from ib2c.codegen.plan import Plan, Read, build_plan
 from ib2c.codegen.writer import CodegenError
@@ -29,6 +33,13 @@ from ib2c.library import registry
 
 PART_SIZE = 10
 """Nodes per generated member function."""
+
+UNIT_SIZE = 25
+"""Member functions per translation unit."""
+
+BLOCK_SIZE = 400
+"""Members per base struct of `Signals` (GCC's time for a class template grows with the square
+of its member count: 4000 members take it 0.5 s in every translation unit)."""
 
 _PLACES = {"input": "in", "param": "p", "signal": "s", "state": "x", "delayed": "x"}
 
@@ -59,6 +70,14 @@ class Part:
 
 
 @dataclass(frozen=True)
+class Unit:
+    """A translation unit defining some of the member functions of `step`."""
+
+    file: str
+    parts: tuple[Part, ...]
+
+
+@dataclass(frozen=True)
 class CppModel:
     """Everything the C++ templates print."""
 
@@ -73,12 +92,16 @@ class CppModel:
     outputs: tuple[Field, ...]
     params: tuple[Field, ...]
     signals: tuple[Field, ...]
+    signal_blocks: tuple[tuple[Field, ...], ...]  # Signals derives from one struct per block
     state: tuple[Field, ...]
     skills: tuple[SkillMember, ...]
     guards: tuple[str, ...]
     parts: tuple[Part, ...]
+    units: tuple[Unit, ...]
     finish: tuple[str, ...]
     columns: tuple[tuple[str, str], ...]  # (column name, read)
+    column_table: tuple[tuple[int, str], ...]  # per column: (struct index, offsetof(...))
+    column_constants: tuple[tuple[int, str], ...]  # (column index, literal)
     signal_offset: int  # first behaviour column in the row
     behaviours: int
     monitors: bool
@@ -228,18 +251,13 @@ class _Builder:
 
     def fusion(self, node: FusionBehaviour) -> list[str]:
         iota, rating, activity = self.names(node)
-        p, n = len(node.channels), len(node.fuse)
         lines = self.activation(node)
-        activities = ", ".join(self.ref(c.activity) for c in node.channels)
-        ratings = ", ".join(self.ref(c.rating) for c in node.channels)
-        values = ", ".join(self.ref(v) for c in node.channels for v in c.values)
-        lines += [f"const T _fa[{p}] = {{{activities}}};", f"const T _fr[{p}] = {{{ratings}}};",
-                  f"const T _fv[{p * n}] = {{{values}}};", f"T _fo[{2 + n}];",
-                  f"ib2c::fusion::fuse_{node.mode}<T>(_fa, _fr, _fv, {p}, {n}, {iota}, _fo);"]
-        for j, name in enumerate(node.fuse):
-            lines.append(f"{self.signal(f'{node.name}.{name}')} = _fo[{2 + j}];")
-        lines.append(self.meta(node.name, "target rating", rating, "_fo[1]"))
-        lines.append(self.meta(node.name, "activity", activity, "_fo[0]"))
+        lines += cpp_fusion_lines(node.mode, iota, [self.ref(c.activity) for c in node.channels],
+                                  [self.ref(c.rating) for c in node.channels],
+                                  [[self.ref(v) for v in c.values] for c in node.channels],
+                                  [self.signal(f"{node.name}.{name}") for name in node.fuse])
+        lines.append(self.meta(node.name, "target rating", rating, "_fr"))
+        lines.append(self.meta(node.name, "activity", activity, "_fa"))
         return lines + self.finish_node(node)
 
     def group(self, node: GroupNode) -> list[str]:
@@ -293,6 +311,11 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         for name in order[start:start + PART_SIZE]:
             lines += builder.block(name)
         parts.append(Part(f"part_{start // PART_SIZE}", tuple(lines)))
+    units = tuple(Unit(f"{ir.name}_part{k // UNIT_SIZE}.cpp", tuple(parts[k:k + UNIT_SIZE]))
+                  for k in range(0, len(parts), UNIT_SIZE))
+    signals = _fields(plan.signals)
+    blocks = tuple(signals[k:k + BLOCK_SIZE] for k in range(0, len(signals), BLOCK_SIZE)) or ((),)
+    block_of = {f.ident: k for k, block in enumerate(blocks) for f in block}
     guards = []
     for k in plan.activity_inputs:
         ident = f"inputs_.{plan.inputs[k].ident}"
@@ -314,12 +337,33 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         namespace=namespace, prefix=f"ib2c_{base}", guard=f"IB2C_GENERATED_{base.upper()}_HPP",
         headers=tuple(builder.headers), inputs=_fields(plan.inputs),
         outputs=tuple(Field(v.ident, "T(0.0)", v.key) for v, _ in plan.outputs),
-        params=_fields(plan.params), signals=_fields(plan.signals), state=state,
-        skills=tuple(builder.skills), guards=tuple(guards), parts=tuple(parts),
+        params=_fields(plan.params), signals=signals, state=state,
+        skills=tuple(builder.skills), guards=tuple(guards), parts=tuple(parts), units=units,
         finish=tuple(finish),
         columns=tuple((name, builder.read(read)) for name, read in plan.columns),
+        signal_blocks=blocks,
+        column_table=tuple(_column_entry(read, block_of, len(blocks)) for _, read in plan.columns),
+        column_constants=tuple((k, literal(read.value)) for k, (_, read) in enumerate(plan.columns)
+                               if read.place == "constant"),
         signal_offset=len(ir.outputs), behaviours=len(ir.behaviours), monitors=monitors,
-        sources=(f"{ir.name}.cpp",))
+        sources=(f"{ir.name}.cpp", *(unit.file for unit in units)))
+
+
+# row() copies the columns through a table of (struct, offset): as 3000 assignments it
+# would take GCC seconds to compile (its alias walk is quadratic in a function's stores).
+# The structs are the signal blocks, then inputs, state and params.
+_STRUCTS = {"input": (0, "Inputs"), "state": (1, "State"), "delayed": (1, "State"),
+            "param": (2, "Params")}
+
+
+def _column_entry(read: Read, block_of: dict[str, int], blocks: int) -> tuple[int, str]:
+    if read.place == "constant":
+        return 255, "0"  # written after the loop
+    if read.place == "signal":
+        block = block_of[read.ident]
+        return block, f"offsetof(SignalBlock{block}<T>, {read.ident})"
+    index, struct = _STRUCTS[read.place]
+    return blocks + index, f"offsetof({struct}<T>, {read.ident})"
 
 
 def _undelayed(ref: Ref) -> Ref:

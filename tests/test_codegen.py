@@ -28,6 +28,7 @@ from tests.test_codegen_support import (
     CppController,
     close,
     compile_cpp_dir,
+    controller_sources,
     generated_dir,
     load_ir,
     load_python,
@@ -124,7 +125,7 @@ def test_hostile_names_generate_valid_python_that_agrees(tmp_path) -> None:
 def test_hostile_names_compile_warning_free_and_agree(tmp_path) -> None:
     ir = _hostile(tmp_path)
     directory = generated_dir(ir, "cpp")
-    compile_cpp_dir(directory, ("class.cpp", "main.cpp"), "main", ("-O0",))
+    compile_cpp_dir(directory, (*controller_sources(ir), "main.cpp"), "main", ("-O0",))
     cpp = CppController(ir)
     interpreter = Interpreter(ir)
     for k in range(40):
@@ -283,7 +284,7 @@ def test_float_build_tracks_double(tmp_path) -> None:
     ir = load_ir(FIXTURES / "turn_and_stop.yaml")
     directory = generated_dir(ir, "cpp")
     (directory / "float_main.cpp").write_text(_FLOAT_MAIN)
-    exe = compile_cpp_dir(directory, ("turn_and_stop.cpp", "float_main.cpp"), "float",
+    exe = compile_cpp_dir(directory, (*controller_sources(ir), "float_main.cpp"), "float",
                           ("-O1", "-DIB2C_WITH_FLOAT"))
     output = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout
     rows = [[-1.0 + 0.1 * k, 0.2 * k, 1.0] for k in range(20)]
@@ -298,7 +299,7 @@ def test_sanitizers_report_nothing(tmp_path) -> None:
 
     ir = load_ir(write_network(tmp_path, 30, 9, groups=True))
     directory = generated_dir(ir, "cpp", monitors=True)
-    exe = compile_cpp_dir(directory, (f"{ir.name}.cpp", "main.cpp"), "asan",
+    exe = compile_cpp_dir(directory, (*controller_sources(ir), "main.cpp"), "asan",
                           ("-O1", "-g", "-fsanitize=address,undefined",
                            "-fno-sanitize-recover=all"))
     names = [i.name for i in ir.inputs]
@@ -318,7 +319,7 @@ def test_clang_compiles_warning_free(tmp_path) -> None:
     ir = load_ir(write_network(tmp_path, 25, 4, groups=True))
     for monitors in (False, True):
         directory = generated_dir(ir, "cpp", monitors=monitors)
-        compile_cpp_dir(directory, (f"{ir.name}.cpp", "main.cpp"), "clang",
+        compile_cpp_dir(directory, (*controller_sources(ir), "main.cpp"), "clang",
                         ("-O1", "-DIB2C_WITH_FLOAT"), cxx="clang++")
 
 

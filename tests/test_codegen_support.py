@@ -61,6 +61,13 @@ def load_python(ir: NetworkIR, monitors: bool = False):
     return module
 
 
+def controller_sources(ir: NetworkIR) -> tuple[str, ...]:
+    """The controller's translation units in a generated folder (without `main.cpp`)."""
+    from ib2c.codegen.cpp_target import cpp_model
+
+    return cpp_model(ir, ()).sources
+
+
 def compile_cpp_dir(directory: Path, sources: tuple[str, ...], output: str,
                     flags: tuple[str, ...] = (), cxx: str | None = None) -> Path:
     """Compile sources of a generated folder into `output` there (cached); return its path."""
@@ -82,7 +89,7 @@ class CppController:
 
     def __init__(self, ir: NetworkIR, monitors: bool = False) -> None:
         directory = generated_dir(ir, "cpp", monitors)
-        library = compile_cpp_dir(directory, (f"{ir.name}.cpp",), "lib.so",
+        library = compile_cpp_dir(directory, controller_sources(ir), "lib.so",
                                   ("-O1", "-shared", "-fPIC"))
         self.lib = ctypes.CDLL(str(library))
         from ib2c.codegen.naming import sanitise

@@ -12,7 +12,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-add_library(priority_arbitration_controller SHARED priority_arbitration.cpp)
+add_library(priority_arbitration_controller SHARED
+            priority_arbitration.cpp
+            priority_arbitration_part0.cpp)
 target_include_directories(priority_arbitration_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Plain IEEE-754 evaluation, so results match the reference interpreter.

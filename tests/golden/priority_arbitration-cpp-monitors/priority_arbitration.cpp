@@ -31,78 +31,20 @@ const Outputs<T>& Controller<T>::step(const Inputs<T>& inputs) noexcept {
 
 template <class T>
 void Controller<T>::row(T* out) const noexcept {
-  [[maybe_unused]] const Signals<T>& s = signals_;
-  [[maybe_unused]] const Inputs<T>& in = inputs_;
-  [[maybe_unused]] const State<T>& x = state_;
-  [[maybe_unused]] const Params<T>& p = params;
-  out[0] = s.arbiter_omega;  // omega
-  out[1] = s.escape_iota;  // escape.iota
-  out[2] = s.escape_activity;  // escape.activity
-  out[3] = s.escape_target_rating;  // escape.target_rating
-  out[4] = s.avoid_iota;  // avoid.iota
-  out[5] = s.avoid_activity;  // avoid.activity
-  out[6] = s.avoid_target_rating;  // avoid.target_rating
-  out[7] = s.seek_iota;  // seek.iota
-  out[8] = s.seek_activity;  // seek.activity
-  out[9] = s.seek_target_rating;  // seek.target_rating
-  out[10] = s.arbiter_iota;  // arbiter.iota
-  out[11] = s.arbiter_activity;  // arbiter.activity
-  out[12] = s.arbiter_target_rating;  // arbiter.target_rating
-}
-
-template <class T>
-void Controller<T>::part_0() noexcept {
-  [[maybe_unused]] Signals<T>& s = signals_;
-  [[maybe_unused]] const Inputs<T>& in = inputs_;
-  [[maybe_unused]] State<T>& x = state_;
-  [[maybe_unused]] const Params<T>& p = params;
-  // escape: expression behaviour
-  {
-    s.escape_iota = T(1.0);
-    s.escape_omega = T(1.5);
-    monitor_.finite(cycle_, "escape", "omega", s.escape_omega);
-    s.escape_target_rating = monitor_.meta(cycle_, "escape", "target rating", in.bump);
-    s.escape_activity = monitor_.meta(cycle_, "escape", "activity", (s.escape_iota * in.bump));
-    monitor_.activity(cycle_, "escape", s.escape_iota, s.escape_activity, s.escape_target_rating, history_[0], seen_[0]);
-  }
-  // avoid: expression behaviour
-  {
-    T _i = T(0);
-    if (s.escape_activity > _i) _i = s.escape_activity;
-    s.avoid_iota = T(1.0) * (T(1) - _i);
-    s.avoid_omega = (-T(1.0));
-    monitor_.finite(cycle_, "avoid", "omega", s.avoid_omega);
-    s.avoid_target_rating = monitor_.meta(cycle_, "avoid", "target rating", ib2c::math::ramp<T>(in.front, p.avoid_far, p.avoid_near));
-    s.avoid_activity = monitor_.meta(cycle_, "avoid", "activity", (s.avoid_iota * s.avoid_target_rating));
-    monitor_.activity(cycle_, "avoid", s.avoid_iota, s.avoid_activity, s.avoid_target_rating, history_[1], seen_[1]);
-  }
-  // seek: expression behaviour
-  {
-    T _i = T(0);
-    if (s.escape_activity > _i) _i = s.escape_activity;
-    if (s.avoid_activity > _i) _i = s.avoid_activity;
-    s.seek_iota = T(1.0) * (T(1) - _i);
-    s.seek_omega = ib2c::math::clamp<T>((T(2.0) * in.goal_turn), (-T(1.5)), T(1.5));
-    monitor_.finite(cycle_, "seek", "omega", s.seek_omega);
-    s.seek_target_rating = monitor_.meta(cycle_, "seek", "target rating", ib2c::math::minimum<T>(ib2c::math::absolute<T>(in.goal_turn), T(1.0)));
-    s.seek_activity = monitor_.meta(cycle_, "seek", "activity", (s.seek_iota * ib2c::math::maximum<T>(T(0.2), s.seek_target_rating)));
-    monitor_.activity(cycle_, "seek", s.seek_iota, s.seek_activity, s.seek_target_rating, history_[2], seen_[2]);
-  }
-  // arbiter: maximum fusion
-  {
-    s.arbiter_iota = T(1.0);
-    const T _fa[3] = {s.escape_activity, s.avoid_activity, s.seek_activity};
-    const T _fr[3] = {s.escape_target_rating, s.avoid_target_rating, s.seek_target_rating};
-    const T _fv[3] = {s.escape_omega, s.avoid_omega, s.seek_omega};
-    T _fo[3];
-    ib2c::fusion::fuse_maximum<T>(_fa, _fr, _fv, 3, 1, s.arbiter_iota, _fo);
-    s.arbiter_omega = _fo[2];
-    s.arbiter_target_rating = monitor_.meta(cycle_, "arbiter", "target rating", _fo[1]);
-    s.arbiter_activity = monitor_.meta(cycle_, "arbiter", "activity", _fo[0]);
-    monitor_.activity(cycle_, "arbiter", s.arbiter_iota, s.arbiter_activity, s.arbiter_target_rating, history_[3], seen_[3]);
+  // Column k is the member at kOffset[k] of the struct kStruct[k] (the signal blocks, inputs,
+  // state, params; 255 for a constant, written below).
+  static constexpr unsigned char kStruct[] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  static constexpr std::size_t kOffset[] = {offsetof(SignalBlock0<T>, arbiter_omega), offsetof(SignalBlock0<T>, escape_iota), offsetof(SignalBlock0<T>, escape_activity), offsetof(SignalBlock0<T>, escape_target_rating), offsetof(SignalBlock0<T>, avoid_iota), offsetof(SignalBlock0<T>, avoid_activity), offsetof(SignalBlock0<T>, avoid_target_rating), offsetof(SignalBlock0<T>, seek_iota), offsetof(SignalBlock0<T>, seek_activity), offsetof(SignalBlock0<T>, seek_target_rating), offsetof(SignalBlock0<T>, arbiter_iota), offsetof(SignalBlock0<T>, arbiter_activity), offsetof(SignalBlock0<T>, arbiter_target_rating), 0};
+  const char* const bases[] = {
+      reinterpret_cast<const char*>(static_cast<const SignalBlock0<T>*>(&signals_)),
+      reinterpret_cast<const char*>(&inputs_), reinterpret_cast<const char*>(&state_),
+      reinterpret_cast<const char*>(&params)};
+  for (std::size_t k = 0; k < kColumns; ++k) {
+    if (kStruct[k] != 255) out[k] = *reinterpret_cast<const T*>(bases[kStruct[k]] + kOffset[k]);
   }
 }
 
+// The member functions part_* are defined in the priority_arbitration_part*.cpp units.
 template class Controller<double>;
 #ifdef IB2C_WITH_FLOAT
 template class Controller<float>;

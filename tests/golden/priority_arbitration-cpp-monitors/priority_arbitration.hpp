@@ -42,10 +42,9 @@ struct Params {
   T avoid_far = T(1.2);  // avoid.far
 };
 
-/// Every value of the last cycle: activation, activity, target rating, derived activities
-/// and outputs of every behaviour, and module outputs.
+/// Signals, block 0 (Signals derives from every block).
 template <class T>
-struct Signals {
+struct SignalBlock0 {
   T escape_iota = T(0.0);  // escape.iota
   T escape_activity = T(0.0);  // escape.activity
   T escape_target_rating = T(0.0);  // escape.target_rating
@@ -63,6 +62,11 @@ struct Signals {
   T arbiter_target_rating = T(0.0);  // arbiter.target_rating
   T arbiter_omega = T(0.0);  // arbiter.omega
 };
+
+/// Every value of the last cycle: activation, activity, target rating, derived activities
+/// and outputs of every behaviour, and module outputs.
+template <class T>
+struct Signals : SignalBlock0<T> {};
 
 /// What persists between cycles: internal state and delayed values.
 template <class T>

@@ -12,7 +12,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-add_library(turn_and_stop_controller SHARED turn_and_stop.cpp)
+add_library(turn_and_stop_controller SHARED
+            turn_and_stop.cpp
+            turn_and_stop_part0.cpp)
 target_include_directories(turn_and_stop_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Plain IEEE-754 evaluation, so results match the reference interpreter.

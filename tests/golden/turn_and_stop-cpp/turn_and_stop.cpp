@@ -32,98 +32,20 @@ const Outputs<T>& Controller<T>::step(const Inputs<T>& inputs) noexcept {
 
 template <class T>
 void Controller<T>::row(T* out) const noexcept {
-  [[maybe_unused]] const Signals<T>& s = signals_;
-  [[maybe_unused]] const Inputs<T>& in = inputs_;
-  [[maybe_unused]] const State<T>& x = state_;
-  [[maybe_unused]] const Params<T>& p = params;
-  out[0] = s.fuse_v_v;  // v
-  out[1] = s.fuse_rot_rot;  // rot
-  out[2] = s.turn_to_target_iota;  // turn_to_target.iota
-  out[3] = s.turn_to_target_activity;  // turn_to_target.activity
-  out[4] = s.turn_to_target_target_rating;  // turn_to_target.target_rating
-  out[5] = s.stop_iota;  // stop.iota
-  out[6] = s.stop_activity;  // stop.activity
-  out[7] = s.stop_target_rating;  // stop.target_rating
-  out[8] = s.cruise_iota;  // cruise.iota
-  out[9] = s.cruise_activity;  // cruise.activity
-  out[10] = s.cruise_target_rating;  // cruise.target_rating
-  out[11] = s.fuse_v_iota;  // fuse_v.iota
-  out[12] = s.fuse_v_activity;  // fuse_v.activity
-  out[13] = s.fuse_v_target_rating;  // fuse_v.target_rating
-  out[14] = s.hold_heading_iota;  // hold_heading.iota
-  out[15] = s.hold_heading_activity;  // hold_heading.activity
-  out[16] = s.hold_heading_target_rating;  // hold_heading.target_rating
-  out[17] = s.fuse_rot_iota;  // fuse_rot.iota
-  out[18] = s.fuse_rot_activity;  // fuse_rot.activity
-  out[19] = s.fuse_rot_target_rating;  // fuse_rot.target_rating
-}
-
-template <class T>
-void Controller<T>::part_0() noexcept {
-  [[maybe_unused]] Signals<T>& s = signals_;
-  [[maybe_unused]] const Inputs<T>& in = inputs_;
-  [[maybe_unused]] State<T>& x = state_;
-  [[maybe_unused]] const Params<T>& p = params;
-  // stop: expression behaviour
-  {
-    s.stop_iota = T(1.0);
-    s.stop_v = T(0.0);
-    s.stop_target_rating = ib2c::meta_value<T>(ib2c::math::ramp<T>(in.distance, p.stop_d_slow, p.stop_d_stop));
-    s.stop_activity = ib2c::meta_value<T>((s.stop_iota * s.stop_target_rating));
-  }
-  // turn_to_target: expression behaviour
-  {
-    T _i = T(0);
-    if (s.stop_activity > _i) _i = s.stop_activity;
-    s.turn_to_target_iota = in.go * (T(1) - _i);
-    s.turn_to_target_rot = ib2c::math::clamp<T>(ib2c::math::div<T>(in.bearing, p.beta_max), (-T(1.0)), T(1.0));
-    s.turn_to_target_target_rating = ib2c::meta_value<T>(ib2c::math::minimum<T>(ib2c::math::div<T>(ib2c::math::absolute<T>(in.bearing), p.beta_max), T(1.0)));
-    s.turn_to_target_activity = ib2c::meta_value<T>((s.turn_to_target_iota * s.turn_to_target_target_rating));
-  }
-  // cruise: expression behaviour
-  {
-    T _i = T(0);
-    if (s.stop_activity > _i) _i = s.stop_activity;
-    s.cruise_iota = T(1.0) * (T(1) - _i);
-    s.cruise_v = T(0.4);
-    s.cruise_target_rating = ib2c::meta_value<T>(T(0.0));
-    s.cruise_activity = ib2c::meta_value<T>(s.cruise_iota);
-  }
-  // fuse_v: maximum fusion
-  {
-    s.fuse_v_iota = T(1.0);
-    const T _fa[2] = {s.stop_activity, s.cruise_activity};
-    const T _fr[2] = {s.stop_target_rating, s.cruise_target_rating};
-    const T _fv[2] = {s.stop_v, s.cruise_v};
-    T _fo[3];
-    ib2c::fusion::fuse_maximum<T>(_fa, _fr, _fv, 2, 1, s.fuse_v_iota, _fo);
-    s.fuse_v_v = _fo[2];
-    s.fuse_v_target_rating = ib2c::meta_value<T>(_fo[1]);
-    s.fuse_v_activity = ib2c::meta_value<T>(_fo[0]);
-  }
-  // hold_heading: expression behaviour
-  {
-    T _i = T(0);
-    if (s.turn_to_target_activity > _i) _i = s.turn_to_target_activity;
-    s.hold_heading_iota = T(1.0) * (T(1) - _i);
-    s.hold_heading_rot = T(0.0);
-    s.hold_heading_target_rating = ib2c::meta_value<T>(T(0.0));
-    s.hold_heading_activity = ib2c::meta_value<T>(s.hold_heading_iota);
-  }
-  // fuse_rot: weighted_average fusion
-  {
-    s.fuse_rot_iota = T(1.0);
-    const T _fa[2] = {s.turn_to_target_activity, s.hold_heading_activity};
-    const T _fr[2] = {s.turn_to_target_target_rating, s.hold_heading_target_rating};
-    const T _fv[2] = {s.turn_to_target_rot, s.hold_heading_rot};
-    T _fo[3];
-    ib2c::fusion::fuse_weighted_average<T>(_fa, _fr, _fv, 2, 1, s.fuse_rot_iota, _fo);
-    s.fuse_rot_rot = _fo[2];
-    s.fuse_rot_target_rating = ib2c::meta_value<T>(_fo[1]);
-    s.fuse_rot_activity = ib2c::meta_value<T>(_fo[0]);
+  // Column k is the member at kOffset[k] of the struct kStruct[k] (the signal blocks, inputs,
+  // state, params; 255 for a constant, written below).
+  static constexpr unsigned char kStruct[] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  static constexpr std::size_t kOffset[] = {offsetof(SignalBlock0<T>, fuse_v_v), offsetof(SignalBlock0<T>, fuse_rot_rot), offsetof(SignalBlock0<T>, turn_to_target_iota), offsetof(SignalBlock0<T>, turn_to_target_activity), offsetof(SignalBlock0<T>, turn_to_target_target_rating), offsetof(SignalBlock0<T>, stop_iota), offsetof(SignalBlock0<T>, stop_activity), offsetof(SignalBlock0<T>, stop_target_rating), offsetof(SignalBlock0<T>, cruise_iota), offsetof(SignalBlock0<T>, cruise_activity), offsetof(SignalBlock0<T>, cruise_target_rating), offsetof(SignalBlock0<T>, fuse_v_iota), offsetof(SignalBlock0<T>, fuse_v_activity), offsetof(SignalBlock0<T>, fuse_v_target_rating), offsetof(SignalBlock0<T>, hold_heading_iota), offsetof(SignalBlock0<T>, hold_heading_activity), offsetof(SignalBlock0<T>, hold_heading_target_rating), offsetof(SignalBlock0<T>, fuse_rot_iota), offsetof(SignalBlock0<T>, fuse_rot_activity), offsetof(SignalBlock0<T>, fuse_rot_target_rating), 0};
+  const char* const bases[] = {
+      reinterpret_cast<const char*>(static_cast<const SignalBlock0<T>*>(&signals_)),
+      reinterpret_cast<const char*>(&inputs_), reinterpret_cast<const char*>(&state_),
+      reinterpret_cast<const char*>(&params)};
+  for (std::size_t k = 0; k < kColumns; ++k) {
+    if (kStruct[k] != 255) out[k] = *reinterpret_cast<const T*>(bases[kStruct[k]] + kOffset[k]);
   }
 }
 
+// The member functions part_* are defined in the turn_and_stop_part*.cpp units.
 template class Controller<double>;
 #ifdef IB2C_WITH_FLOAT
 template class Controller<float>;

@@ -43,10 +43,9 @@ struct Params {
   T stop_d_slow = T(1.0);  // stop.d_slow
 };
 
-/// Every value of the last cycle: activation, activity, target rating, derived activities
-/// and outputs of every behaviour, and module outputs.
+/// Signals, block 0 (Signals derives from every block).
 template <class T>
-struct Signals {
+struct SignalBlock0 {
   T turn_to_target_iota = T(0.0);  // turn_to_target.iota
   T turn_to_target_activity = T(0.0);  // turn_to_target.activity
   T turn_to_target_target_rating = T(0.0);  // turn_to_target.target_rating
@@ -72,6 +71,11 @@ struct Signals {
   T fuse_rot_target_rating = T(0.0);  // fuse_rot.target_rating
   T fuse_rot_rot = T(0.0);  // fuse_rot.rot
 };
+
+/// Every value of the last cycle: activation, activity, target rating, derived activities
+/// and outputs of every behaviour, and module outputs.
+template <class T>
+struct Signals : SignalBlock0<T> {};
 
 /// What persists between cycles: internal state and delayed values.
 template <class T>

@@ -7,16 +7,47 @@
 //
 // Bit agreement needs plain IEEE-754 evaluation: compile with -ffp-contract=off on targets
 // with fused multiply-add (aarch64, -march=native on x86-64), and never with -ffast-math.
+//
+// Generated controllers call these thousands of times per cycle, so every function is
+// declared inline and keeps only its common case in line; the rare cases (ties of signed
+// zeros, NaN, a step ramp) are out-of-line cold functions with the same tests, so inlined
+// code stays small and fast without changing a single result.
 #ifndef IB2C_MATH_HPP
 #define IB2C_MATH_HPP
 
 #include <cmath>
 #include <limits>
 
+#if defined(__GNUC__) || defined(__clang__)
+#define IB2C_COLD __attribute__((cold, noinline))
+#else
+#define IB2C_COLD
+#endif
+
 namespace ib2c {
 namespace math {
 
 namespace detail {
+
+// minimum/maximum when neither argument is below the other: equal (signed zeros) or NaN.
+template <class T>
+IB2C_COLD T minimum_unordered(T a, T b) noexcept {
+  if (a == b) return std::signbit(a) ? a : b;
+  return std::numeric_limits<T>::quiet_NaN();
+}
+
+template <class T>
+IB2C_COLD T maximum_unordered(T a, T b) noexcept {
+  if (a == b) return std::signbit(a) ? b : a;
+  return std::numeric_limits<T>::quiet_NaN();
+}
+
+// ramp with x0 == x1: a step, NaN for NaN.
+template <class T>
+IB2C_COLD T ramp_step(T x, T x0) noexcept {
+  if (x != x) return std::numeric_limits<T>::quiet_NaN();
+  return x < x0 ? T(0) : T(1);
+}
 
 // Exact power of two as T; constexpr so the hypot scale factors cost nothing per call.
 template <class T>
@@ -48,62 +79,62 @@ constexpr T pi() noexcept {
 
 /// IEEE-754 division: nonzero / +-0 is +-inf, 0/0 is NaN.
 template <class T>
-T div(T a, T b) noexcept {
+inline T div(T a, T b) noexcept {
   return a / b;
 }
 
 /// C pow: negative base with non-integer exponent is NaN, +-0 to a negative power is +-inf.
 template <class T>
-T power(T a, T b) noexcept {
+inline T power(T a, T b) noexcept {
   return std::pow(a, b);
 }
 
 /// Square root; NaN for negative arguments.
 template <class T>
-T sqrt(T x) noexcept {
+inline T sqrt(T x) noexcept {
   return std::sqrt(x);
 }
 
 /// Exponential; +inf on overflow.
 template <class T>
-T exp(T x) noexcept {
+inline T exp(T x) noexcept {
   return std::exp(x);
 }
 
 /// Natural logarithm; -inf at +-0, NaN below 0.
 template <class T>
-T log(T x) noexcept {
+inline T log(T x) noexcept {
   return std::log(x);
 }
 
 /// Sine [rad]; NaN for +-inf.
 template <class T>
-T sin(T x) noexcept {
+inline T sin(T x) noexcept {
   return std::sin(x);
 }
 
 /// Cosine [rad]; NaN for +-inf.
 template <class T>
-T cos(T x) noexcept {
+inline T cos(T x) noexcept {
   return std::cos(x);
 }
 
 /// Tangent [rad]; NaN for +-inf.
 template <class T>
-T tan(T x) noexcept {
+inline T tan(T x) noexcept {
   return std::tan(x);
 }
 
 /// Angle of (x, y) in (-pi, pi] [rad].
 template <class T>
-T atan2(T y, T x) noexcept {
+inline T atan2(T y, T x) noexcept {
   return std::atan2(y, x);
 }
 
 /// sqrt(x^2 + y^2) with power-of-two scaling; the fixed order of ib2c.library.mathfn.hypot
 /// (not libm's hypot, whose rounding differs between implementations).
 template <class T>
-T hypot(T x, T y) noexcept {
+inline T hypot(T x, T y) noexcept {
   constexpr T infinity = std::numeric_limits<T>::infinity();
   constexpr T big_threshold = detail::pow2<T>(detail::hypot_threshold_exponent<T>());
   constexpr T small_threshold = detail::pow2<T>(-detail::hypot_threshold_exponent<T>());
@@ -129,67 +160,69 @@ T hypot(T x, T y) noexcept {
 
 /// Largest integral value not above x.
 template <class T>
-T floor(T x) noexcept {
+inline T floor(T x) noexcept {
   return std::floor(x);
 }
 
 /// Smallest integral value not below x.
 template <class T>
-T ceil(T x) noexcept {
+inline T ceil(T x) noexcept {
   return std::ceil(x);
 }
 
 /// Smaller of two values; NaN if either is NaN (unlike fmin), -0 below +0.
 template <class T>
-T minimum(T a, T b) noexcept {
+inline T minimum(T a, T b) noexcept {
+  // Equal or unordered is rare; otherwise a select (minsd), so no data-dependent branch.
   if (a < b) return a;
   if (b < a) return b;
-  if (a == b) return std::signbit(a) ? a : b;
-  return std::numeric_limits<T>::quiet_NaN();
+  return detail::minimum_unordered(a, b);
 }
 
 /// Larger of two values; NaN if either is NaN (unlike fmax), +0 above -0.
 template <class T>
-T maximum(T a, T b) noexcept {
+inline T maximum(T a, T b) noexcept {
   if (a > b) return a;
   if (b > a) return b;
-  if (a == b) return std::signbit(a) ? b : a;
-  return std::numeric_limits<T>::quiet_NaN();
+  return detail::maximum_unordered(a, b);
 }
 
 /// Magnitude.
 template <class T>
-T absolute(T x) noexcept {
+inline T absolute(T x) noexcept {
   return std::fabs(x);
 }
 
 /// minimum(maximum(x, lo), hi); NaN in any argument gives NaN, lo > hi gives hi.
 template <class T>
-T clamp(T x, T lo, T hi) noexcept {
+inline T clamp(T x, T lo, T hi) noexcept {
   return minimum(maximum(x, lo), hi);
 }
 
 /// clamp((x - x0) / (x1 - x0), 0, 1); a step (0 below x0, 1 from x0 on) when x0 == x1.
 template <class T>
-T ramp(T x, T x0, T x1) noexcept {
-  if (x0 == x1) {
-    if (x != x) return std::numeric_limits<T>::quiet_NaN();
-    return x < x0 ? T(0) : T(1);
-  }
+inline T ramp(T x, T x0, T x1) noexcept {
+  if (x0 == x1) return detail::ramp_step(x, x0);
   return clamp(div(x - x0, x1 - x0), T(0), T(1));
 }
 
 /// 0.5 - 0.5 cos(pi ramp(x, x0, x1)): the smooth ramp.
 template <class T>
-T sigmoid(T x, T x0, T x1) noexcept {
-  return T(0.5) - T(0.5) * std::cos(pi<T>() * ramp(x, x0, x1));
+inline T sigmoid(T x, T x0, T x1) noexcept {
+  const T r = ramp(x, x0, x1);
+  // cos(+0) is exactly 1 (C Annex F), so below x0 the cosine need not be evaluated.
+  const T c = r == T(0) ? T(1) : std::cos(pi<T>() * r);
+  return T(0.5) - T(0.5) * c;
 }
 
 /// Angle wrapped into (-pi, pi] [rad]; both +-pi map to pi, +-inf and NaN give NaN.
 template <class T>
-T wrap_angle(T x) noexcept {
+inline T wrap_angle(T x) noexcept {
   const T two_pi = T(2) * pi<T>();
-  T r = std::fmod(x + pi<T>(), two_pi);
+  const T shifted = x + pi<T>();
+  // fmod(y, 2 pi) is y itself for 0 < y < 2 pi (fmod is exact), the common case.
+  if (shifted > T(0) && shifted < two_pi) return shifted - pi<T>();
+  T r = std::fmod(shifted, two_pi);
   if (r <= T(0)) r = r + two_pi;
   return r - pi<T>();
 }
