@@ -29,8 +29,10 @@ from tests.test_codegen_support import (
 
 FIXTURE_FILES = ("turn_and_stop.yaml", "priority_arbitration.yaml", "grouped_drive.yaml",
                  "groups/safety.yaml")
-RANDOM_NETWORKS = ((4, 1, False), (8, 2, True), (12, 3, False), (25, 4, True), (40, 5, False),
-                   (60, 6, True))
+# The heavy mix covers the whole function catalogue; the typical mix what real networks do.
+RANDOM_NETWORKS = ((4, 1, False, "heavy"), (8, 2, True, "heavy"), (12, 3, False, "heavy"),
+                   (25, 4, True, "heavy"), (40, 5, False, "heavy"), (60, 6, True, "heavy"),
+                   (30, 7, True, "typical"), (80, 8, False, "typical"))
 CYCLES = 60
 
 
@@ -100,9 +102,10 @@ def test_fixtures_agree(fixture: str) -> None:
     _check(load_ir(FIXTURES / fixture), seed=11)
 
 
-@pytest.mark.parametrize(("behaviours", "seed", "groups"), RANDOM_NETWORKS)
-def test_random_networks_agree(tmp_path, behaviours: int, seed: int, groups: bool) -> None:
-    path = write_network(tmp_path, behaviours, seed, groups=groups)
+@pytest.mark.parametrize(("behaviours", "seed", "groups", "profile"), RANDOM_NETWORKS)
+def test_random_networks_agree(tmp_path, behaviours: int, seed: int, groups: bool,
+                               profile: str) -> None:
+    path = write_network(tmp_path, behaviours, seed, groups=groups, profile=profile)
     _check(load_ir(path), seed=seed)
 
 
