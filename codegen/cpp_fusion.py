@@ -3,8 +3,9 @@
 The same operations as `ib2c.library.fusion` (and `ib2c.codegen.python_fusion`) in the same
 order: sums start from `T(0)` and add in channel order (C++ `+` associates to the left, and
 -ffp-contract=off keeps every product rounded), the strongest channel is found by a strict
-`>` scan from channel 0, and every quotient divides the same operands. Unrolled, the
-compiler keeps every value in registers and needs no buffers, loops or calls.
+`>` scan from channel 0, and every weight is the same quotient (`a_c / sum a_c` or
+`a_c / max a_c`). Unrolled, the compiler keeps every value in registers and needs no
+buffers, loops or calls.
 
 The statements declare `_fa` (the fused activity before `meta_value`) and `_fr` (the fused
 target rating) and assign fused output j to the given target.
@@ -58,23 +59,31 @@ def cpp_fusion_lines(mode: str, iota: str, activities: Sequence[str], ratings: S
                 + [f"{t} = _fu{j};" for j, t in enumerate(targets)])
     count = f"T({float(p)!r})"
     if mode == "weighted_average":
+        # Normalised weights w_c = a_c / sum a_c, like the library: a_c * x_c could underflow.
+        weights = [f"_w{c}" for c in range(p)]
         return (["T _fa;", "T _fr;", f"const T _ft = {_sum(activities)};",
                  "if (_ft == T(0)) {", f"  _fa = {iota} * T(0);",
                  f"  _fr = {_sum(ratings)} / {count};"]
                 + [f"  {t} = {_sum(column)} / {count};" for t, column in pairs]
-                + ["} else {", f"  _fa = {iota} * ({_sum(_products(activities, activities))} "
-                   "/ _ft);", f"  _fr = {_sum(_products(activities, ratings))} / _ft;"]
-                + [f"  {t} = {_sum(_products(activities, column))} / _ft;"
-                   for t, column in pairs]
+                + ["} else {"]
+                + [f"  const T {w} = {a} / _ft;" for w, a in zip(weights, activities,
+                                                                 strict=True)]
+                + [f"  _fa = {iota} * {_sum(_products(weights, activities))};",
+                   f"  _fr = {_sum(_products(weights, ratings))};"]
+                + [f"  {t} = {_sum(_products(weights, column))};" for t, column in pairs]
                 + ["}"])
     assert mode == "weighted_sum", mode
+    quotients = [f"_w{c}" for c in range(p)]
+    shares = [f"({a} / _fs)" for a in activities]
     lines = ["T _fa;", "T _fr;", f"T _fb = {activities[0]};"]
     lines += [f"if ({a} > _fb) _fb = {a};" for a in activities[1:]]
     return (lines + ["if (_fb == T(0)) {", f"  _fa = {iota} * T(0);",
                      f"  _fr = {_sum(ratings)} / {count};"]
             + [f"  {t} = T(0);" for t in targets]
-            + ["} else {", f"  const T _fq = {_sum(_products(activities, activities))} / _fb;",
+            + ["} else {", f"  const T _fs = {_sum(activities)};"]
+            + [f"  const T {q} = {a} / _fb;" for q, a in zip(quotients, activities, strict=True)]
+            + [f"  const T _fq = {_sum(_products(quotients, activities))};",
                f"  _fa = {iota} * (_fq < T(1) ? _fq : T(1));",
-               f"  _fr = {_sum(_products(activities, ratings))} / {_sum(activities)};"]
-            + [f"  {t} = {_sum(_products(activities, column))} / _fb;" for t, column in pairs]
+               f"  _fr = {_sum(_products(shares, ratings))};"]
+            + [f"  {t} = {_sum(_products(quotients, column))};" for t, column in pairs]
             + ["}"])

@@ -3,8 +3,9 @@
 `ib2c.library.fusion` loops over flat buffers; unrolled for a known number of channels the
 same operations need no buffers and no calls. Every sum starts from `0.0` and adds in
 channel order, like the library's `_total`, `_weighted` and `_weighted_column`, every
-quotient divides the same operands, and the strongest channel is found by the same strict
-`>` scan from channel 0 (`strongest`), so the results are the library's to the last bit.
+weight is the same quotient (`a_c / Σa_c` or `a_c / max a_c`), and the strongest channel
+is found by the same strict `>` scan from channel 0 (`strongest`), so the results are the
+library's to the last bit.
 
 The statements leave the fused activity (before `meta_value`) in `_fa`, the fused target
 rating in `_fr` and fused output j in the given target variable.
@@ -53,21 +54,29 @@ def fusion_lines(mode: str, iota: str, activities: Sequence[str], ratings: Seque
         return lines + [f"_fa = {iota} * _fb"]
     count = repr(float(p))
     if mode == "weighted_average":
+        # Normalised weights w_c = a_c / Σa_c, like the library: a_c·x_c could underflow.
+        weights = [f"_w{c}" for c in range(p)]
         return ([f"_ft = {_sum(activities)}", "if _ft == 0.0:",
                  f"    _fa = {iota} * 0.0", f"    _fr = {_sum(ratings)} / {count}"]
                 + [f"    {t} = {_sum(column)} / {count}" for t, column in zip(targets, columns,
                                                                                strict=True)]
-                + ["else:", f"    _fa = {iota} * ({_sum(_products(activities, activities))} "
-                   "/ _ft)", f"    _fr = {_sum(_products(activities, ratings))} / _ft"]
-                + [f"    {t} = {_sum(_products(activities, column))} / _ft"
+                + ["else:"] + [f"    {w} = {a} / _ft" for w, a in zip(weights, activities,
+                                                                      strict=True)]
+                + [f"    _fa = {iota} * {_sum(_products(weights, activities))}",
+                   f"    _fr = {_sum(_products(weights, ratings))}"]
+                + [f"    {t} = {_sum(_products(weights, column))}"
                    for t, column in zip(targets, columns, strict=True)])
     assert mode == "weighted_sum", mode
+    quotients = [f"_w{c}" for c in range(p)]
+    shares = [f"({a} / _fs)" for a in activities]
     lines = [f"_fb = {activities[0]}"] + [f"if {a} > _fb: _fb = {a}" for a in activities[1:]]
     return (lines + ["if _fb == 0.0:", f"    _fa = {iota} * 0.0",
                      f"    _fr = {_sum(ratings)} / {count}"]
             + [f"    {t} = 0.0" for t in targets]
-            + ["else:", f"    _fq = {_sum(_products(activities, activities))} / _fb",
+            + ["else:", f"    _fs = {_sum(activities)}"]
+            + [f"    {q} = {a} / _fb" for q, a in zip(quotients, activities, strict=True)]
+            + [f"    _fq = {_sum(_products(quotients, activities))}",
                f"    _fa = {iota} * (_fq if _fq < 1.0 else 1.0)",
-               f"    _fr = {_sum(_products(activities, ratings))} / {_sum(activities)}"]
-            + [f"    {t} = {_sum(_products(activities, column))} / _fb"
+               f"    _fr = {_sum(_products(shares, ratings))}"]
+            + [f"    {t} = {_sum(_products(quotients, column))}"
                for t, column in zip(targets, columns, strict=True)])

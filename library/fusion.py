@@ -76,7 +76,8 @@ def fuse_weighted_average(activities: Sequence[float], ratings: Sequence[float],
                           out: MutableSequence[float]) -> None:
     """Weighted average: u = Σa_c·u_c / Σa_c, a = ι·Σa_c² / Σa_c, r = Σa_c·r_c / Σa_c.
 
-    When every a_c is 0 the weights are equal (plain mean of u and r) and a = 0.
+    Computed with the normalised weights w_c = a_c / Σa_c: u = Σw_c·u_c, a = ι·Σw_c·a_c,
+    r = Σw_c·r_c. When every a_c is 0 the weights are equal (plain mean of u and r) and a = 0.
 
     Args:
         activities: channel activities a_c, each in [0, 1].
@@ -89,6 +90,8 @@ def fuse_weighted_average(activities: Sequence[float], ratings: Sequence[float],
     >>> out = [0.0] * 3
     >>> fuse_weighted_average([0.0, 0.0], [0.2, 0.6], [1.0, 2.0], 1, 1.0, out); out
     [0.0, 0.4, 1.5]
+    >>> fuse_weighted_average([5e-324], [0.5], [3.0], 1, 1.0, out); out
+    [5e-324, 0.5, 3.0]
     """
     p = len(activities)
     total = _total(activities)
@@ -98,10 +101,12 @@ def fuse_weighted_average(activities: Sequence[float], ratings: Sequence[float],
         for j in range(n):
             out[2 + j] = _column_total(values, n, j, p) / p
         return
-    out[0] = iota * (_weighted(activities, activities) / total)
-    out[1] = _weighted(activities, ratings) / total
+    # Normalise before multiplying: a_c·r_c underflows to 0 for a subnormal a_c, which would
+    # take r out of [min r_c, max r_c]; a_c / Σa_c is in [0, 1] and never underflows that way.
+    out[0] = iota * _weighted(activities, total, activities)
+    out[1] = _weighted(activities, total, ratings)
     for j in range(n):
-        out[2 + j] = _weighted_column(activities, values, n, j) / total
+        out[2 + j] = _weighted_column(activities, total, values, n, j)
 
 
 def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
@@ -109,8 +114,9 @@ def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
                       out: MutableSequence[float]) -> None:
     """Weighted sum: u = Σa_c·u_c / max a_c (unclipped), a = ι·min(1, Σa_c²/max a_c).
 
-    The rating is r = Σa_c·r_c / Σa_c. When every a_c is 0: u = 0, r = the plain mean of r_c,
-    a = 0.
+    The rating is r = Σa_c·r_c / Σa_c. Computed with q_c = a_c / max a_c: u = Σq_c·u_c,
+    a = ι·min(1, Σq_c·a_c), r = Σ(a_c / Σa_c)·r_c. When every a_c is 0: u = 0, r = the plain
+    mean of r_c, a = 0.
 
     Args:
         activities: channel activities a_c, each in [0, 1].
@@ -123,6 +129,8 @@ def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
     >>> out = [0.0] * 3
     >>> fuse_weighted_sum([0.5, 0.5], [0.2, 0.6], [1.0, 2.0], 1, 1.0, out); out
     [1.0, 0.4, 3.0]
+    >>> fuse_weighted_sum([5e-324], [0.5], [3.0], 1, 1.0, out); out
+    [5e-324, 0.5, 3.0]
     """
     p = len(activities)
     largest = activities[strongest(activities)]
@@ -132,11 +140,13 @@ def fuse_weighted_sum(activities: Sequence[float], ratings: Sequence[float],
         for j in range(n):
             out[2 + j] = 0.0
         return
-    ratio = _weighted(activities, activities) / largest
+    # Normalised weights, as in the weighted average: a_c·x_c would underflow for a
+    # subnormal a_c, a_c / max a_c does not.
+    ratio = _weighted(activities, largest, activities)
     out[0] = iota * (ratio if ratio < 1.0 else 1.0)
-    out[1] = _weighted(activities, ratings) / _total(activities)
+    out[1] = _weighted(activities, _total(activities), ratings)
     for j in range(n):
-        out[2 + j] = _weighted_column(activities, values, n, j) / largest
+        out[2 + j] = _weighted_column(activities, largest, values, n, j)
 
 
 # The sums run in channel order, starting from 0.0, so every implementation adds in the same
@@ -148,10 +158,12 @@ def _total(xs: Sequence[float]) -> float:
     return total
 
 
-def _weighted(weights: Sequence[float], xs: Sequence[float]) -> float:
+def _weighted(activities: Sequence[float], norm: float, xs: Sequence[float]) -> float:
+    # Σ (a_c / norm)·x_c; the weight is recomputed per sum rather than stored so the
+    # per-cycle path allocates nothing, and a division gives the same bits every time.
     total = 0.0
-    for c in range(len(weights)):
-        total += weights[c] * xs[c]
+    for c in range(len(activities)):
+        total += (activities[c] / norm) * xs[c]
     return total
 
 
@@ -162,10 +174,11 @@ def _column_total(values: Sequence[float], n: int, j: int, p: int) -> float:
     return total
 
 
-def _weighted_column(weights: Sequence[float], values: Sequence[float], n: int, j: int) -> float:
+def _weighted_column(activities: Sequence[float], norm: float, values: Sequence[float], n: int,
+                     j: int) -> float:
     total = 0.0
-    for c in range(len(weights)):
-        total += weights[c] * values[c * n + j]
+    for c in range(len(activities)):
+        total += (activities[c] / norm) * values[c * n + j]
     return total
 
 

@@ -2,7 +2,7 @@
 
 The same input traces — random within and beyond the declared ranges, all zero (every
 activity 0), constant (ties between channels), with NaN and infinite inputs, at the range
-corners, and with activity inputs outside [0, 1] — drive the reference interpreter, the
+corners, subnormal, and with activity inputs outside [0, 1] — drive the reference interpreter, the
 generated Python module and the generated C++ library (through its C ABI). Every output and
 every ι, a, r and derived activity must agree: bit for bit for Python, within 1e-12 for C++.
 """
@@ -65,6 +65,9 @@ def traces(ir: NetworkIR, seed: int) -> dict[str, list[list[float]]]:
                  for lo, hi in bounds] for _ in range(CYCLES)],
         "corners": corners,
         "steps": [[(lo, hi)[(cycle // 7) % 2] for lo, hi in bounds] for cycle in range(30)],
+        # Subnormal activities: fusion must normalise before it multiplies.
+        "subnormal": [[rng.choice((5e-324, 1e-310, 2.5e-308, -5e-324, lo, hi))
+                       for lo, hi in bounds] for _ in range(20)],
     }
 
 

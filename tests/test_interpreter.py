@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import math
+from fractions import Fraction
 
 import pytest
 from hypothesis import given, settings
@@ -86,24 +86,25 @@ def test_iota_scales_only_activity(tmp_path):
 
 
 def independent(mode, a, r, u, iota):
-    """Spec §2.1 written out again, with math.fsum and no shared code."""
+    """Spec §2.1 written out again in exact rational arithmetic, with no shared code."""
     p = len(a)
     k = max(range(p), key=lambda c: (a[c], -c))
     if mode == "maximum":
         return u[k], iota * a[k], r[k]
-    total = math.fsum(a)
+    a, r, u = ([Fraction(x) for x in xs] for xs in (a, r, u))
+    total = sum(a, Fraction(0))
     if mode == "weighted_average":
         if total == 0:
-            return math.fsum(u) / p, 0.0, math.fsum(r) / p
-        return (math.fsum(x * y for x, y in zip(a, u, strict=True)) / total,
-                iota * math.fsum(x * x for x in a) / total,
-                math.fsum(x * y for x, y in zip(a, r, strict=True)) / total)
+            return float(sum(u) / p), 0.0, float(sum(r) / p)
+        return (float(sum(x * y for x, y in zip(a, u, strict=True)) / total),
+                float(Fraction(iota) * sum(x * x for x in a) / total),
+                float(sum(x * y for x, y in zip(a, r, strict=True)) / total))
     top = max(a)
     if top == 0:
-        return 0.0, 0.0, math.fsum(r) / p
-    return (math.fsum(x * y for x, y in zip(a, u, strict=True)) / top,
-            iota * min(1.0, math.fsum(x * x for x in a) / top),
-            math.fsum(x * y for x, y in zip(a, r, strict=True)) / total)
+        return 0.0, 0.0, float(sum(r) / p)
+    return (float(sum(x * y for x, y in zip(a, u, strict=True)) / top),
+            float(Fraction(iota) * min(Fraction(1), sum(x * x for x in a) / top)),
+            float(sum(x * y for x, y in zip(a, r, strict=True)) / total))
 
 
 unit = st.floats(0, 1)
@@ -339,3 +340,16 @@ outputs: {v: b.v}
     with pytest.raises(CycleError) as exc:
         net.step({"x": 2.0})
     assert (exc.value.cycle, exc.value.node) == (1, "f") and "too large" in str(exc.value)
+
+
+@pytest.mark.parametrize("mode", ["weighted_average", "weighted_sum"])
+def test_a_subnormal_activity_keeps_the_rating_and_output(tmp_path, mode):
+    # a·r = 5e-324 · 0.5 rounds to 0: the unnormalised Σa·r / Σa gave r = 0 ∉ [0.5, 0.5].
+    net = fusion_network(tmp_path / "one", mode, 1)
+    u, a, r = run_fusion(net, [5e-324], [0.5], [3.0])
+    assert (u, a, r) == (3.0, 5e-324, 0.5)
+    net = fusion_network(tmp_path / "two", mode, 2)
+    u, a, r = run_fusion(net, [5e-324, 5e-324], [0.25, 0.75], [2.0, 4.0])
+    assert (u, r) == ((3.0, 0.5) if mode == "weighted_average" else (6.0, 0.5))
+    # Σa²/Σa = 5e-324 and min(1, Σa²/max a) = 1e-323; w_c·a_c = 0.5 · 5e-324 may round to 0.
+    assert a == 1e-323 if mode == "weighted_sum" else 0.0 <= a <= 5e-324

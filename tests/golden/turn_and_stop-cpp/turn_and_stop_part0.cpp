@@ -67,9 +67,11 @@ void Controller<T>::part_0() noexcept {
       _fr = (T(0) + s.turn_to_target_target_rating + s.hold_heading_target_rating) / T(2.0);
       s.fuse_rot_rot = (T(0) + s.turn_to_target_rot + s.hold_heading_rot) / T(2.0);
     } else {
-      _fa = s.fuse_rot_iota * ((T(0) + s.turn_to_target_activity * s.turn_to_target_activity + s.hold_heading_activity * s.hold_heading_activity) / _ft);
-      _fr = (T(0) + s.turn_to_target_activity * s.turn_to_target_target_rating + s.hold_heading_activity * s.hold_heading_target_rating) / _ft;
-      s.fuse_rot_rot = (T(0) + s.turn_to_target_activity * s.turn_to_target_rot + s.hold_heading_activity * s.hold_heading_rot) / _ft;
+      const T _w0 = s.turn_to_target_activity / _ft;
+      const T _w1 = s.hold_heading_activity / _ft;
+      _fa = s.fuse_rot_iota * (T(0) + _w0 * s.turn_to_target_activity + _w1 * s.hold_heading_activity);
+      _fr = (T(0) + _w0 * s.turn_to_target_target_rating + _w1 * s.hold_heading_target_rating);
+      s.fuse_rot_rot = (T(0) + _w0 * s.turn_to_target_rot + _w1 * s.hold_heading_rot);
     }
     s.fuse_rot_target_rating = ib2c::meta_value<T>(_fr);
     s.fuse_rot_activity = ib2c::meta_value<T>(_fa);

@@ -143,9 +143,11 @@ class Controller:
             _fr = (0.0 + turn_to_target_target_rating + hold_heading_target_rating) / 2.0
             fuse_rot_rot = (0.0 + turn_to_target_rot + hold_heading_rot) / 2.0
         else:
-            _fa = fuse_rot_iota * ((0.0 + turn_to_target_activity * turn_to_target_activity + hold_heading_activity * hold_heading_activity) / _ft)
-            _fr = (0.0 + turn_to_target_activity * turn_to_target_target_rating + hold_heading_activity * hold_heading_target_rating) / _ft
-            fuse_rot_rot = (0.0 + turn_to_target_activity * turn_to_target_rot + hold_heading_activity * hold_heading_rot) / _ft
+            _w0 = turn_to_target_activity / _ft
+            _w1 = hold_heading_activity / _ft
+            _fa = fuse_rot_iota * (0.0 + _w0 * turn_to_target_activity + _w1 * hold_heading_activity)
+            _fr = (0.0 + _w0 * turn_to_target_target_rating + _w1 * hold_heading_target_rating)
+            fuse_rot_rot = (0.0 + _w0 * turn_to_target_rot + _w1 * hold_heading_rot)
         fuse_rot_target_rating = _fr
         if not (fuse_rot_target_rating >= 0.0 and fuse_rot_target_rating <= 1.0): fuse_rot_target_rating = 0.0
         fuse_rot_activity = _fa

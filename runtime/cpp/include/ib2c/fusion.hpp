@@ -36,18 +36,14 @@ void fuse_maximum(const T* activities, const T* ratings, const T* values, std::s
   for (std::size_t j = 0; j < n; ++j) out[2 + j] = values[base + j];
 }
 
-/// u = sum a_c u_c / sum a_c, a = iota * sum a_c^2 / sum a_c, r = sum a_c r_c / sum a_c;
-/// plain means of u and r when every a_c is 0.
+/// u = sum a_c u_c / sum a_c, a = iota * sum a_c^2 / sum a_c, r = sum a_c r_c / sum a_c,
+/// computed with the normalised weights w_c = a_c / sum a_c (u = sum w_c u_c, ...); plain
+/// means of u and r when every a_c is 0.
 template <class T>
 void fuse_weighted_average(const T* activities, const T* ratings, const T* values,
                            std::size_t p, std::size_t n, T iota, T* out) noexcept {
   T total = T(0);
-  T squares = T(0);
-  for (std::size_t c = 0; c < p; ++c) {
-    const T a = activities[c];
-    total += a;
-    squares += a * a;
-  }
+  for (std::size_t c = 0; c < p; ++c) total += activities[c];
   const T count = static_cast<T>(p);
   if (total == T(0)) {
     T rating = T(0);
@@ -61,31 +57,32 @@ void fuse_weighted_average(const T* activities, const T* ratings, const T* value
     }
     return;
   }
+  // Normalise before multiplying: a_c * r_c underflows to 0 for a subnormal a_c and would
+  // take r out of [min r_c, max r_c]; a_c / total does not.
+  T squares = T(0);
   T rating = T(0);
-  for (std::size_t c = 0; c < p; ++c) rating += activities[c] * ratings[c];
-  out[0] = iota * (squares / total);
-  out[1] = rating / total;
+  for (std::size_t c = 0; c < p; ++c) {
+    const T w = activities[c] / total;
+    squares += w * activities[c];
+    rating += w * ratings[c];
+  }
+  out[0] = iota * squares;
+  out[1] = rating;
   for (std::size_t j = 0; j < n; ++j) {
     T u = T(0);
-    for (std::size_t c = 0; c < p; ++c) u += activities[c] * values[c * n + j];
-    out[2 + j] = u / total;
+    for (std::size_t c = 0; c < p; ++c) u += (activities[c] / total) * values[c * n + j];
+    out[2 + j] = u;
   }
 }
 
 /// u = sum a_c u_c / max a_c (not clipped), a = iota * min(1, sum a_c^2 / max a_c),
-/// r = sum a_c r_c / sum a_c; u = 0 and the plain mean of r when every a_c is 0.
+/// r = sum a_c r_c / sum a_c, computed with q_c = a_c / max a_c (u = sum q_c u_c,
+/// a = iota * min(1, sum q_c a_c)) and r = sum (a_c / sum a_c) r_c; u = 0 and the plain mean
+/// of r when every a_c is 0.
 template <class T>
 void fuse_weighted_sum(const T* activities, const T* ratings, const T* values, std::size_t p,
                        std::size_t n, T iota, T* out) noexcept {
-  T total = T(0);
-  T squares = T(0);
-  T largest = T(0);
-  for (std::size_t c = 0; c < p; ++c) {
-    const T a = activities[c];
-    total += a;
-    squares += a * a;
-    if (a > largest) largest = a;
-  }
+  const T largest = activities[strongest(activities, p)];
   if (largest == T(0)) {
     T rating = T(0);
     for (std::size_t c = 0; c < p; ++c) rating += ratings[c];
@@ -94,15 +91,21 @@ void fuse_weighted_sum(const T* activities, const T* ratings, const T* values, s
     for (std::size_t j = 0; j < n; ++j) out[2 + j] = T(0);
     return;
   }
+  T total = T(0);
+  for (std::size_t c = 0; c < p; ++c) total += activities[c];
+  // Normalised weights, as in the weighted average, so nothing underflows.
+  T ratio = T(0);
   T rating = T(0);
-  for (std::size_t c = 0; c < p; ++c) rating += activities[c] * ratings[c];
-  const T ratio = squares / largest;
+  for (std::size_t c = 0; c < p; ++c) {
+    ratio += (activities[c] / largest) * activities[c];
+    rating += (activities[c] / total) * ratings[c];
+  }
   out[0] = iota * (ratio < T(1) ? ratio : T(1));
-  out[1] = rating / total;
+  out[1] = rating;
   for (std::size_t j = 0; j < n; ++j) {
     T u = T(0);
-    for (std::size_t c = 0; c < p; ++c) u += activities[c] * values[c * n + j];
-    out[2 + j] = u / largest;
+    for (std::size_t c = 0; c < p; ++c) u += (activities[c] / largest) * values[c * n + j];
+    out[2 + j] = u;
   }
 }
 
