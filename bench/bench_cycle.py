@@ -4,9 +4,12 @@ Run `python bench/bench_cycle.py [--sizes 10 100 1000] [--profiles typical heavy
 expression mix (`tests/network_expressions.py`) and size a random network
 (`tests/network_generator.py`, seed 1) is built, interpreted, generated as Python and as C++
 (compiled with -O2 -ffp-contract=off, compile time measured), and a py_trees tree of the same
-node count is ticked as the peer. All four run on the same random in-range input rows. Prints
-one table with per-cycle and per-node times and the ratios the targets in bench/README.md are
-stated in. Exit status 0 always (a report, not a test).
+node count is ticked as the peer. All four run on the same input rows, twice: a bounded
+random walk over each input's declared range (`smooth`, how sensor values move at 50 Hz; the
+targets are judged on it) and independent uniform draws every cycle (`random`, which mostly
+measures branch misprediction). Prints one table with per-cycle and per-node times and the
+ratios the targets in bench/README.md are stated in. Exit status 0 always (a report, not a
+test).
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ from ib2c.runtime.interpreter import Interpreter  # noqa: E402
 from tests.network_generator import write_network  # noqa: E402
 
 CXXFLAGS = ("-std=c++17", "-O2", "-ffp-contract=off")
-ROWS = 500  # distinct input rows, cycled through by every contender
+ROWS = 1000  # input rows, cycled through by every contender
 
 _BENCH_MAIN = """
 #include <chrono>
@@ -71,10 +74,35 @@ int main(int argc, char** argv) {
 """
 
 
-def _inputs(ir, count: int, seed: int) -> list[list[float]]:
+def _random_inputs(ir, count: int, seed: int) -> list[list[float]]:
+    """Independent uniform values in each input's declared range, a new draw every cycle."""
     rng = random.Random(seed)
     bounds = [i.bounds or (0.0, 1.0) for i in ir.inputs]
     return [[rng.uniform(lo, hi) for lo, hi in bounds] for _ in range(count)]
+
+
+def _smooth_inputs(ir, count: int, seed: int) -> list[list[float]]:
+    """A bounded random walk per input, as sensor values sampled at 50 Hz move.
+
+    Each cycle an input moves by a normal step of 2 % of its range (reflected at the
+    bounds), so it crosses its whole range in a few seconds. The walk runs forward for half
+    the rows and back the same way for the other half, so cycling through the rows never
+    jumps.
+    """
+    rng = random.Random(seed)
+    bounds = [i.bounds or (0.0, 1.0) for i in ir.inputs]
+    row = [rng.uniform(lo, hi) for lo, hi in bounds]
+    rows = []
+    for _ in range((count + 1) // 2):
+        for j, (lo, hi) in enumerate(bounds):
+            x = row[j] + rng.gauss(0.0, 0.02 * (hi - lo))
+            x = lo + (lo - x) if x < lo else hi - (x - hi) if x > hi else x
+            row[j] = min(hi, max(lo, x))
+        rows.append(list(row))
+    return rows + rows[::-1]
+
+
+INPUT_TRACES = {"smooth": _smooth_inputs, "random": _random_inputs}
 
 
 def _time_python(step, rows: list[list[float]], cycles: int) -> float:
@@ -140,21 +168,24 @@ def _seconds(command: list[str], **options) -> float:
     return time.perf_counter() - start
 
 
-def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool) -> dict:
+def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
+         compile_again: bool = True) -> dict:
     """Per-cycle seconds of the -O2 build, its compile seconds and the CMake -j2 build time."""
     compiler = shutil.which("g++")
     if compiler is None:
         return {}
-    generate(ir, "cpp", folder)
-    model = cpp_model(ir, ())
-    main = (_BENCH_MAIN.replace("NETWORK", ir.name).replace("NS", model.namespace)
-            .replace("OUTPUT", model.outputs[0].ident))
-    (folder / "bench_main.cpp").write_text(main)
     exe = folder / "bench"
-    sources = [str(folder / name) for name in model.sources]
-    result = {"compile": _seconds([compiler, *CXXFLAGS, f"-I{folder}",
-                                   f"-I{folder / 'include'}", *sources,
-                                   str(folder / "bench_main.cpp"), "-o", str(exe)])}
+    result = {}
+    if compile_again or not exe.exists():
+        generate(ir, "cpp", folder)
+        model = cpp_model(ir, ())
+        main = (_BENCH_MAIN.replace("NETWORK", ir.name).replace("NS", model.namespace)
+                .replace("OUTPUT", model.outputs[0].ident))
+        (folder / "bench_main.cpp").write_text(main)
+        sources = [str(folder / name) for name in model.sources]
+        result["compile"] = _seconds([compiler, *CXXFLAGS, f"-I{folder}",
+                                      f"-I{folder / 'include'}", *sources,
+                                      str(folder / "bench_main.cpp"), "-o", str(exe)])
     text = "\n".join(" ".join(repr(v) for v in row) for row in rows) + "\n"
     output = subprocess.run([str(exe), str(cycles)], input=text, capture_output=True,
                             text=True, check=True)
@@ -176,8 +207,8 @@ def _load(path: Path):
     return module
 
 
-def run(sizes: list[int], cycles: int, profiles: list[str]) -> list[dict]:
-    """Measure every contender for every profile and size."""
+def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -> list[dict]:
+    """Measure every contender for every profile, size and input trace."""
     results = []
     with tempfile.TemporaryDirectory() as scratch:
         for profile in profiles:
@@ -187,17 +218,20 @@ def run(sizes: list[int], cycles: int, profiles: list[str]) -> list[dict]:
                 assert ir is not None
                 nodes = len(ir.behaviours)
                 python_cycles = max(50, cycles // max(1, size // 10))
-                rows = _inputs(ir, ROWS, seed=size)
                 module = _load(generate(ir, "python", folder / "python")[0])
-                result = {"profile": profile, "size": size, "nodes": nodes,
-                          "interpreter": _time_python(Interpreter(ir).step_values, rows,
-                                                      python_cycles),
-                          "python": _time_python(module.Controller().step_values, rows,
-                                                 python_cycles),
-                          "py_trees": _py_trees(nodes, rows, python_cycles)}
-                result |= _cpp(ir, folder / "cpp", rows,
-                               max(2000, cycles * 200 // max(1, size // 10)), size >= 1000)
-                results.append(result)
+                for k, trace in enumerate(traces):
+                    rows = INPUT_TRACES[trace](ir, ROWS, seed=size)
+                    result = {"profile": profile, "size": size, "nodes": nodes,
+                              "inputs": trace,
+                              "interpreter": _time_python(Interpreter(ir).step_values, rows,
+                                                          python_cycles),
+                              "python": _time_python(module.Controller().step_values, rows,
+                                                     python_cycles),
+                              "py_trees": _py_trees(nodes, rows, python_cycles)}
+                    result |= _cpp(ir, folder / "cpp", rows,
+                                   max(2000, cycles * 200 // max(1, size // 10)),
+                                   size >= 1000 and k == 0, compile_again=k == 0)
+                    results.append(result)
     return results
 
 
@@ -207,10 +241,11 @@ def _ratio(a: float | None, b: float | None, digits: int) -> str:
 
 def report(results: list[dict]) -> str:
     """The table: µs per cycle, ns per node, ratios per node, compile seconds."""
-    lines = [f"{'profile':>7} {'size':>5} | {'interpreter':>11} {'gen. Py':>9} {'gen. C++':>9} "
+    lines = [f"{'profile':>7} {'size':>5} {'inputs':>6} | {'interpreter':>11} "
+             f"{'gen. Py':>9} {'gen. C++':>9} "
              f"{'py_trees':>9} | {'C++':>7} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
              f"{'g++ -O2':>8} {'cmake':>6}",
-             f"{'':>7} {'':>5} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
+             f"{'':>7} {'':>5} {'':>6} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
              f"{'us/cycle':>9} | {'ns/node':>7} {'pytree':>6} {'pytr':>5} {'interp':>6} | "
              f"{'1 proc.':>8} {'-j2':>6}"]
     for r in results:
@@ -218,18 +253,19 @@ def report(results: list[dict]) -> str:
         cpp = r.get("cpp")
         us = {k: "n/a" if r.get(k) is None else f"{r[k] * 1e6:.3f}"
               for k in ("interpreter", "python", "cpp", "py_trees")}
-        compile_text = f"{r['compile']:.2f}s" if "compile" in r else "n/a"
+        compile_text = f"{r['compile']:.2f}s" if "compile" in r else "-"
         cmake_text = f"{r['cmake']:.2f}s" if "cmake" in r else "-"
         lines.append(
-            f"{r['profile']:>7} {r['size']:>5} | {us['interpreter']:>11} {us['python']:>9} "
+            f"{r['profile']:>7} {r['size']:>5} {r['inputs']:>6} | {us['interpreter']:>11} "
+            f"{us['python']:>9} "
             f"{us['cpp']:>9} {us['py_trees']:>9} | "
             f"{'n/a' if cpp is None else format(cpp / nodes * 1e9, '.2f'):>7} "
             f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r['python'], 1):>5} "
             f"{_ratio(r['interpreter'], r['python'], 1):>6} | {compile_text:>8} "
             f"{cmake_text:>6}")
-    lines.append("targets (typical profile): C++ <= 5 ns/node and >= 500x py_trees; generated "
-                 "Python >= 20x py_trees and faster than the interpreter; C++ compile of 1000 "
-                 "behaviours < 10 s")
+    lines.append("targets (typical profile, smooth inputs): C++ <= 5 ns/node and >= 500x "
+                 "py_trees; generated Python >= 20x py_trees and faster than the interpreter; "
+                 "C++ compile of 1000 behaviours < 10 s")
     return "\n".join(lines)
 
 
@@ -241,8 +277,12 @@ def main(argv: list[str] | None = None) -> int:
                         choices=["typical", "heavy"])
     parser.add_argument("--cycles", type=int, default=2000,
                         help="Python cycles of the 10-behaviour network (fewer for larger)")
+    parser.add_argument("--inputs", nargs="+", default=["smooth", "random"],
+                        choices=sorted(INPUT_TRACES),
+                        help="input traces: a bounded random walk (smooth, the targets are "
+                             "judged on it) and independent uniform draws (random)")
     args = parser.parse_args(argv)
-    print(report(run(args.sizes, args.cycles, args.profiles)))
+    print(report(run(args.sizes, args.cycles, args.profiles, args.inputs)))
     return 0
 
 
