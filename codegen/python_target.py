@@ -13,6 +13,7 @@ values are sanitised inline with exactly `meta_value`'s test.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 from ib2c.codegen.naming import Namer
 from ib2c.codegen.plan import Plan, Read, build_plan
@@ -278,7 +279,7 @@ class _Builder:
         if isinstance(node, FusionBehaviour):
             return Block(f"{name}: {node.mode} fusion", tuple(self.fusion(node)))
         if isinstance(node, GroupNode):
-            return Block(f"{name}: group {node.source}", tuple(self.group(node)))
+            return Block(f"{name}: group {Path(node.source).name}", tuple(self.group(node)))
         assert isinstance(node, ModuleIR)
         return Block(f"{name}: {node.section} module {node.skill}", tuple(self.module(node)))
 

@@ -198,7 +198,7 @@ class Controller:
         _v = _fa
         safety_halt_activity = _mon.meta(cycle, 'safety.halt', 'activity', _v)
         _mon.activity(cycle, 'safety.halt', safety_halt_iota, safety_halt_activity, safety_halt_target_rating)
-        # safety: group /work/main/tests/fixtures/groups/safety.yaml
+        # safety: group safety.yaml
         safety_iota = 1.0
         safety_v = safety_halt_v
         safety_target_rating = safety_halt_target_rating
