@@ -31,3 +31,13 @@ def test_fixtures_validate(path):
 ])
 def test_schema_rejects(document):
     assert list(VALIDATOR.iter_errors(document))
+
+
+def test_every_diagnostic_code_is_documented():
+    from pathlib import Path
+
+    from ib2c.designer.diagnostics import CODES
+
+    text = (Path(__file__).parent.parent / "docs" / "diagnostics.md").read_text()
+    missing = [code for code, title in CODES.items() if f"| `{code}` | {title} |" not in text]
+    assert not missing
