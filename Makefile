@@ -45,7 +45,7 @@ demo: setup
 
 bench: setup
 	$(BIN)/python bench/bench_cycle.py
-	$(BIN)/python bench/bench_check.py
+	$(BIN)/python -m bench.bench_check
 
 clean:
 	rm -rf .build out .pytest_cache .hypothesis

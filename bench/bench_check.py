@@ -1,6 +1,7 @@
 """Time `ib2c check` on random networks (the design-time pipeline: build, proofs, flow).
 
-`python bench/bench_check.py` generates networks of 100 and 500 behaviours with
+`python -m bench.bench_check` (from the project root, so `tests` imports) generates networks
+of 100 and 500 behaviours with
 `tests/network_generator.py` (seed 1) and reports, per size, the time to build the IR and the
 time of each check rule, then the total. Target: a 500-behaviour network checks in seconds.
 Options: `--sizes 100 500 1000`, `--seed N`.
@@ -15,13 +16,9 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-if str(ROOT) not in sys.path:  # the generator lives in tests/, which is not installed
-    sys.path.insert(0, str(ROOT))
-
-from ib2c.designer.checks import RULES, CheckContext  # noqa: E402
-from ib2c.designer.resolve import build  # noqa: E402
-from tests.network_generator import generate_network  # noqa: E402
+from ib2c.designer.checks import RULES, CheckContext
+from ib2c.designer.resolve import build
+from tests.network_generator import generate_network
 
 
 def measure(behaviours: int, seed: int) -> dict[str, float]:
