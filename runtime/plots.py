@@ -64,11 +64,21 @@ def plot_trajectory(result: SimulationResult, robot: RobotSpec, world: WorldSpec
         figure.colorbar(points, ax=axes, label="time [s]")
         _footprint(axes, robot, tuple(trajectory[0]), "tab:green")
         _footprint(axes, robot, tuple(trajectory[-1]), "tab:red")
+    # A tour may visit a place twice: one marker per place, labelled with every visit.
+    visits: dict[tuple[float, float], list[int]] = {}
     for k, (gx, gy) in enumerate(world.goals):
+        visits.setdefault((float(gx), float(gy)), []).append(k + 1)
+    for place, ((gx, gy), numbers) in enumerate(visits.items()):
         axes.add_patch(Circle((gx, gy), world.goal_tolerance, fill=False, color="tab:orange",
                               ls=":"))
         axes.plot(gx, gy, "*", color="tab:orange", ms=12)
-        axes.annotate(f"goal {k + 1}", (gx, gy), textcoords="offset points", xytext=(6, 6))
+        label = (f"goal {numbers[0]}" if len(numbers) == 1
+                 else "goals " + ", ".join(map(str, numbers)))
+        # Alternate above and below so labels of neighbouring goals do not run into each other.
+        axes.annotate(label, (gx, gy), textcoords="offset points",
+                      xytext=(6, 6 if place % 2 == 0 else -14), fontsize=9,
+                      bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
+                            "alpha": 0.8})
     x_min, y_min, x_max, y_max = geometry.bounds()
     if len(trajectory):
         x_min, x_max = min(x_min, trajectory[:, 0].min()), max(x_max, trajectory[:, 0].max())
