@@ -151,11 +151,15 @@ def _message(error: Any) -> str:
 
 
 def _hint(error: Any) -> str | None:
+    context = error.get("ctx", {})
     if error["type"] == "literal_error":
-        options = re.findall(r"'([^']*)'", str(error.get("ctx", {}).get("expected", "")))
-        close = difflib.get_close_matches(str(error.get("input")), options, n=1, cutoff=0.5)
-        return f"did you mean `{close[0]}`?" if close else None
-    return None
+        given, listed = str(error.get("input")), str(context.get("expected", ""))
+    elif error["type"] == "union_tag_invalid":
+        given, listed = str(context.get("tag")), str(context.get("expected_tags", ""))
+    else:
+        return None
+    close = difflib.get_close_matches(given, re.findall(r"'([^']*)'", listed), n=1, cutoff=0.5)
+    return f"did you mean `{close[0]}`?" if close else None
 
 
 def _allowed_keys(loc: tuple, root_model: type[BaseModel] = NetworkSpec) -> set[str]:
