@@ -81,6 +81,8 @@ class PythonModel:
     row: str
     outputs_count: int
     monitors: bool
+    bound_names: str  # the skill objects, methods and buffers as step_values' locals
+    bound_values: str  # what `__init__` binds them to, a tuple display
 
 
 class _Builder:
@@ -92,6 +94,13 @@ class _Builder:
         self.imports: dict[str, tuple[str, str, str]] = {}
         self.skill_params: list[str] = []
         self.committing: dict[str, None] = {}  # aliases of behaviour-skill classes
+        # Locals of step_values bound once in __init__: a local read is one instruction, an
+        # attribute or method lookup on `self` and on the skill several, per call.
+        self.bound: list[tuple[str, str]] = []
+
+    def bind(self, local: str, value: str) -> str:
+        self.bound.append((local, value))
+        return local
 
     def read(self, where: Read) -> str:
         return literal(where.value) if where.place == "constant" else where.ident
@@ -209,24 +218,28 @@ class _Builder:
         iota, rating, activity = self.names(node)
         dt = literal(self.ir.dt)
         lines = self.activation(node)
-        lines += [f"_sk = self.{attribute}", f"_si = self.{attribute}_in",
-                  f"_so = self.{attribute}_out"]
-        lines += [f"_si[{k}] = {self.ref(ref)}" for k, (_, ref) in enumerate(node.inputs)]
-        lines.append(f"_sk.transfer(_si, {iota}, {dt}, _so)")
+        sk = self.bind(attribute, f"self.{attribute}")
+        si = self.bind(f"{attribute}_in", f"self.{attribute}_in")
+        so = self.bind(f"{attribute}_out", f"self.{attribute}_out")
+        transfer = self.bind(f"{attribute}_transfer", f"self.{attribute}.transfer")
+        target_rating = self.bind(f"{attribute}_rating", f"self.{attribute}.target_rating")
+        activity_of = self.bind(f"{attribute}_activity", f"self.{attribute}.activity")
+        lines += [f"{si}[{k}] = {self.ref(ref)}" for k, (_, ref) in enumerate(node.inputs)]
+        lines.append(f"{transfer}({si}, {iota}, {dt}, {so})")
         for k, name in enumerate(node.outputs):
             ident = self.plan.by_key[f"{node.name}.{name}"].ident
-            lines.append(f"{ident} = _so[{k}]")
+            lines.append(f"{ident} = {so}[{k}]")
             lines += self.finite(node.name, name, ident)
-        lines += self.meta(node.name, "target rating", rating, "_sk.target_rating(_si)")
+        lines += self.meta(node.name, "target rating", rating, f"{target_rating}({si})")
         lines += self.meta(node.name, "activity", activity,
-                           f"_sk.activity(_si, {iota}, {rating})")
+                           f"{activity_of}({si}, {iota}, {rating})")
         lines += self.finish(node)
         if node.derived:
-            lines += [f"_sd = self.{attribute}_derived",
-                      f"_sk.derived(_si, {iota}, {rating}, {activity}, _sd)"]
+            sd = self.bind(f"{attribute}_derived", f"self.{attribute}_derived")
+            lines += [f"{sk}.derived({si}, {iota}, {rating}, {activity}, {sd})"]
             for k, name in enumerate(node.derived):
                 ident = self.plan.by_key[f"{node.name}.derived.{name}"].ident
-                lines += self.meta(node.name, f"derived activity {name}", ident, f"_sd[{k}]")
+                lines += self.meta(node.name, f"derived activity {name}", ident, f"{sd}[{k}]")
                 if self.monitors:
                     lines.append(f"_mon.derived(cycle, {node.name!r}, {name!r}, {ident}, "
                                  f"{activity})")
@@ -234,7 +247,7 @@ class _Builder:
         # module checks once, at import, whether this skill's class overrides it.
         alias = self.imports[node.skill][2]
         self.committing.setdefault(alias, None)
-        lines.append(f"if {alias}_commits: _sk.commit(_si, {iota}, {dt})")
+        lines.append(f"if {alias}_commits: {sk}.commit({si}, {iota}, {dt})")
         return lines
 
     def fusion(self, node: FusionBehaviour) -> list[str]:
@@ -261,10 +274,12 @@ class _Builder:
 
     def module(self, node: ModuleIR) -> list[str]:
         attribute = self.skill_object(node)
-        body = [f"_mi = self.{attribute}_in", f"_mo = self.{attribute}_out"]
-        body += [f"_mi[{k}] = {self.ref(ref)}" for k, (_, ref) in enumerate(node.inputs)]
-        body.append(f"self.{attribute}.step(_mi, {literal(self.ir.dt * node.every)}, _mo)")
-        body += [f"{self.plan.by_key[f'{node.name}.{o}'].ident} = _mo[{k}]"
+        mi = self.bind(f"{attribute}_in", f"self.{attribute}_in")
+        mo = self.bind(f"{attribute}_out", f"self.{attribute}_out")
+        step = self.bind(f"{attribute}_step", f"self.{attribute}.step")
+        body = [f"{mi}[{k}] = {self.ref(ref)}" for k, (_, ref) in enumerate(node.inputs)]
+        body.append(f"{step}({mi}, {literal(self.ir.dt * node.every)}, {mo})")
+        body += [f"{self.plan.by_key[f'{node.name}.{o}'].ident} = {mo}[{k}]"
                  for k, o in enumerate(node.outputs)]
         if node.every == 1:
             return body
@@ -346,7 +361,9 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         store="[" + ", ".join(stored) + "]",
         row=_tuple([refreshed[r.ident] if r.place == "delayed" else builder.read(r)
                     for _, r in plan.columns]),
-        outputs_count=len(ir.outputs), monitors=monitors)
+        outputs_count=len(ir.outputs), monitors=monitors,
+        bound_names=", ".join(local for local, _ in builder.bound),
+        bound_values=_tuple([value for _, value in builder.bound]))
 
 
 def _undelayed(ref: Ref) -> Ref:

@@ -115,6 +115,7 @@ class Controller:
     def __init__(self, callback=None):
         self._monitor = _Monitor(callback)
         self._params = [0.5]
+        self._bound = ()
         self.reset()
 
     def reset(self):

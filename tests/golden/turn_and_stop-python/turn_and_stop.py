@@ -49,6 +49,7 @@ class Controller:
 
     def __init__(self):
         self._params = [0.8, 0.3, 1.0]
+        self._bound = ()
         self.reset()
 
     def reset(self):
