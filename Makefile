@@ -44,7 +44,7 @@ demo: setup
 	@echo "demo: results in $(DEMO_OUT)/ (trajectory.png, behaviours.png, graph.svg, trace.mcap)"
 
 bench: setup
-	$(BIN)/python bench/bench_cycle.py
+	$(BIN)/python -m bench.bench_cycle
 	$(BIN)/python -m bench.bench_check
 
 clean:

@@ -1,6 +1,6 @@
 """Cycle time of random networks: interpreter, generated Python, generated C++ and py_trees.
 
-Run `python bench/bench_cycle.py [--sizes 10 100 1000] [--profiles typical heavy]`. For each
+Run `python -m bench.bench_cycle [--sizes 10 100 1000] [--profiles typical heavy]`. For each
 expression mix (`tests/network_expressions.py`) and size a random network
 (`tests/network_generator.py`, seed 1) is built, interpreted, generated as Python and as C++
 (compiled with -O2 -ffp-contract=off, compile time measured), and a py_trees tree of the same
@@ -24,15 +24,13 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-if str(ROOT) not in sys.path:  # run as a script from anywhere: `tests` is a package there
-    sys.path.insert(0, str(ROOT))
+from ib2c.codegen.cpp_target import cpp_model
+from ib2c.codegen.writer import generate
+from ib2c.designer.resolve import build
+from ib2c.runtime.interpreter import Interpreter
+from tests.network_generator import write_network
 
-from ib2c.codegen.cpp_target import cpp_model  # noqa: E402
-from ib2c.codegen.writer import generate  # noqa: E402
-from ib2c.designer.resolve import build  # noqa: E402
-from ib2c.runtime.interpreter import Interpreter  # noqa: E402
-from tests.network_generator import write_network  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 CXXFLAGS = ("-std=c++17", "-O2", "-ffp-contract=off")
 ROWS = 1000  # input rows, cycled through by every contender
