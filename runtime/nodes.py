@@ -86,7 +86,8 @@ class ExpressionNode(_Meta):
                               compile_expression(f.expr, slot_of)) for name, f in node.outputs)
         self.rating = compile_expression(node.rating.expr, slot_of)
         self.activity = compile_expression(node.activity.expr, slot_of)
-        self.derived = tuple((name, slots.slot(f"{node.name}.derived.{name}"),
+        self.derived = tuple((name, f"derived activity {name}",
+                              slots.slot(f"{node.name}.derived.{name}"),
                               compile_expression(f.expr, slot_of)) for name, f in node.derived)
         self.state = tuple((symbol_slot[s.symbol], compile_expression(s.next.expr, slot_of))
                            for s in node.state)
@@ -104,8 +105,8 @@ class ExpressionNode(_Meta):
         values[self.rating_slot] = rating
         activity = self.sanitise(cycle, "activity", self.activity(values))
         self.finish(values, cycle, iota, rating, activity)
-        for name, slot, evaluate in self.derived:
-            value = self.sanitise(cycle, f"derived activity {name}", evaluate(values))
+        for name, label, slot, evaluate in self.derived:
+            value = self.sanitise(cycle, label, evaluate(values))
             values[slot] = value
             if self.monitor is not None:
                 self.monitor.derived(cycle, self.name, name, value, activity)
@@ -130,6 +131,7 @@ class SkillNode(_Meta):
         self.outputs = [0.0] * len(node.outputs)
         self.derived_slots = tuple(slots.slot(f"{node.name}.derived.{d}") for d in node.derived)
         self.derived_names = node.derived
+        self.derived_labels = tuple(f"derived activity {d}" for d in node.derived)
         self.derived = [0.0] * len(node.derived)
         self.dt = slots.slot("dt")
 
@@ -152,8 +154,7 @@ class SkillNode(_Meta):
         if self.derived_slots:
             self.skill.derived(inputs, iota, rating, activity, self.derived)
             for k, slot in enumerate(self.derived_slots):
-                value = self.sanitise(cycle, f"derived activity {self.derived_names[k]}",
-                                      self.derived[k])
+                value = self.sanitise(cycle, self.derived_labels[k], self.derived[k])
                 values[slot] = value
                 if self.monitor is not None:
                     self.monitor.derived(cycle, self.name, self.derived_names[k], value, activity)

@@ -353,3 +353,23 @@ def test_a_subnormal_activity_keeps_the_rating_and_output(tmp_path, mode):
     assert (u, r) == ((3.0, 0.5) if mode == "weighted_average" else (6.0, 0.5))
     # Σa²/Σa = 5e-324 and min(1, Σa²/max a) = 1e-323; w_c·a_c = 0.5 · 5e-324 may round to 0.
     assert a == 1e-323 if mode == "weighted_sum" else 0.0 <= a <= 5e-324
+
+
+def test_a_derived_activity_out_of_range_is_reported_by_name(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+inputs: {go: {kind: activity}}
+behaviours:
+  lead:
+    stimulation: go
+    outputs: {v: 0}
+    rating: 0
+    activity: iota
+    derived: {over: 3 * activity}
+outputs: {v: lead.v}
+""")
+    monitor = Monitor()
+    net = Interpreter(result.ir, monitor)
+    net.step({"go": 0.5})
+    assert net.signal("lead.derived.over") == 0.0  # 1.5 is outside [0, 1] → 0
+    messages = [v.message for v in monitor.violations if v.kind == "meta_range"]
+    assert messages == ["derived activity over 1.5 is outside [0, 1]; replaced by 0"]
