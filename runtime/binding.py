@@ -85,9 +85,9 @@ def input_sources(input_names: Sequence[str], available: Sequence[str],
         except ValueError:
             pass
         if source not in available:
-            how = f"bound to `{source}`, which" if source != name else "no reading is called so;"
+            how = f"is bound to `{source}`, which is" if source != name else "is"
             raise BindingError(
-                f"network input `{name}` is {how} not a reading of robot `{robot.robot}`; "
+                f"network input `{name}` {how} not a reading of robot `{robot.robot}`; "
                 f"bind it with `--bind {name}=READING` (readings: {', '.join(available)})")
         sources.append(source)
     return sources
@@ -144,14 +144,21 @@ class Actuation:
             values.append(min(max(value, -bound), bound))
         return values[0], values[1], values[2]
 
-    def commands(self, outputs: Mapping[str, float]) -> np.ndarray:
-        """Actuator commands for this cycle (the same array every call)."""
+    def commands(self, outputs: Mapping[str, float],
+                 body: tuple[float, float, float] | None = None) -> np.ndarray:
+        """Actuator commands for this cycle (the same array every call).
+
+        Args:
+            outputs: the network outputs of the cycle.
+            body: `body_velocity(outputs)` when the caller has it already (vx [m/s],
+                vy [m/s], omega [rad/s]); computed here otherwise.
+        """
         if self.direct:
             for k, name in enumerate(self.ports):
                 value = outputs[name]
                 self.buffer[k] = value if math.isfinite(value) else 0.0
         else:
-            self.drive.inverse(*self.body_velocity(outputs), out=self.buffer)
+            self.drive.inverse(*(body or self.body_velocity(outputs)), out=self.buffer)
         return self.limit(self.buffer)
 
     def limit(self, commands: np.ndarray) -> np.ndarray:

@@ -136,13 +136,14 @@ class Simulation:
         for cycle in itertools.count() if endless else range(total):
             values = [float(s) if isinstance(s, float) else readings[s] for s in self.sources]
             outputs = controller.step(dict(zip(input_names, values, strict=True)))
-            commands = self.actuation.commands(outputs)
+            body = self.actuation.body_velocity(outputs)
+            commands = self.actuation.commands(outputs, body)
             x, y, heading = backend.pose()
             result.inputs.append(values)
             result.trace.append(list(controller.row()) if has_row else
                                 [outputs[n] for n in controller.output_names])
             result.pose.append((backend.time, x, y, heading))
-            result.commands.append(self.actuation.body_velocity(outputs))
+            result.commands.append(body)
             result.reading_rows.append([readings[n] for n in names])
             for sensor, scan in backend.suite.scans.items():
                 if backend.suite.last_update.get(sensor) == backend.time:

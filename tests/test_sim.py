@@ -110,6 +110,9 @@ def test_actuation_limits_keep_the_curvature():
     left, right = actuation.commands({"v": 1.0, "omega": 1.0})
     # Unlimited: (1 ∓ 0.2)/0.1 = 8 and 12 rad/s; scaled together so the faster wheel is at 4.
     assert (left, right) == pytest.approx((8.0 / 3.0, 4.0))
+    # A body command computed already is used as given: v = 0.2 m/s, ω = 0 → 0.2/0.1 = 2 rad/s.
+    assert actuation.commands({"v": 1.0, "omega": 1.0}, (0.2, 0.0, 0.0)).tolist() == \
+        pytest.approx([2.0, 2.0])
     with pytest.raises(BindingError):
         Actuation(robot, ("speed",))
 
