@@ -67,6 +67,15 @@ def test_trace_bad_number(tmp_path, capsys):
     assert "in.csv:2:2" in capsys.readouterr().err
 
 
+def test_trace_unwritable_violations_file_is_a_usage_error(tmp_path, capsys):
+    inputs = tmp_path / "in.csv"
+    inputs.write_text("bearing,distance,go\n0.4,4,1.5\n")  # go outside [0, 1] is a violation
+    target = tmp_path / "missing" / "violations.txt"
+    assert main(["trace", str(FIXTURES / "turn_and_stop.yaml"), "--inputs", str(inputs),
+                 "-o", str(tmp_path / "out.csv"), "--violations", str(target)]) == 2
+    assert f"ib2c: {target}: No such file or directory" in capsys.readouterr().err
+
+
 def test_trace_refuses_a_network_with_errors(tmp_path, capsys):
     inputs = tmp_path / "in.csv"
     inputs.write_text("x\n1\n")

@@ -76,8 +76,12 @@ def run(args) -> int:
     if monitor.violations:
         print(f"ib2c: monitors: {monitor.summary()}", file=sys.stderr)
         if args.violations:
-            with open(args.violations, "w", encoding="utf-8") as stream:
-                stream.writelines(v.describe() + "\n" for v in monitor.violations)
+            try:
+                with open(args.violations, "w", encoding="utf-8") as stream:
+                    stream.writelines(v.describe() + "\n" for v in monitor.violations)
+            except OSError as exc:
+                print(f"ib2c: {args.violations}: {exc.strerror}", file=sys.stderr)
+                return EXIT_USAGE
     return code
 
 
