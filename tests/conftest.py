@@ -1,6 +1,18 @@
-"""Shared pytest configuration: the `slow` marker for long soak runs, deselected by default."""
+"""Shared pytest configuration: the `slow` marker, and reproducible property tests in CI.
+
+In CI (`CI` set in the environment) hypothesis runs derandomized: every run tries the same
+examples, so a red build always means a change broke something, never an unlucky draw. Local
+runs keep exploring new examples (and remember failures in `.hypothesis/`).
+"""
+
+import os
 
 import pytest
+from hypothesis import settings
+
+settings.register_profile("ci", derandomize=True, database=None)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 
 def pytest_configure(config: pytest.Config) -> None:
