@@ -14,6 +14,7 @@ collisions than `--max-collisions`), 2 usage or I/O problems.
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -112,6 +113,9 @@ def run(args) -> int:
         if path is not None and not Path(path).is_file():
             print(f"ib2c: {path}: no such file", file=sys.stderr)
             return EXIT_USAGE
+    if not 0.0 < args.seconds < math.inf:
+        print("ib2c: --seconds must be positive and finite", file=sys.stderr)
+        return EXIT_USAGE
     start = None
     if args.start:
         try:
