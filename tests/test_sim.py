@@ -65,6 +65,20 @@ def test_sim_refuses_a_duration_that_is_not_positive_and_finite(tmp_path, capsys
     assert "--seconds must be positive and finite" in capsys.readouterr().err
 
 
+def test_sim_reports_a_failing_node_in_one_line(tmp_path, capsys, monkeypatch):
+    from ib2c.runtime.interpreter import CycleError
+
+    def fail(self, inputs):
+        raise CycleError(self.cycle, "stop", ZeroDivisionError("division by zero"))
+
+    monkeypatch.setattr(Interpreter, "step_values", fail)
+    assert main(["sim", "examples/01_turn_and_stop/network.yaml", "--robot",
+                 "examples/01_turn_and_stop/robot.yaml", "--seconds", "1", "--no-plots",
+                 "-o", str(tmp_path)]) == 1
+    assert capsys.readouterr().err.strip() == (
+        "ib2c: cycle 0: node `stop` failed: ZeroDivisionError: division by zero")
+
+
 def test_trace_replays_through_ib2c_trace(tmp_path):
     assert main(["sim", "examples/01_turn_and_stop/network.yaml", "--robot",
                  "examples/01_turn_and_stop/robot.yaml", "--world",

@@ -92,7 +92,7 @@ def run(args) -> int:
     """Simulate the network."""
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.binding import BindingError, parse_bind_options
-    from ib2c.runtime.interpreter import Interpreter
+    from ib2c.runtime.interpreter import CycleError, Interpreter
     from ib2c.runtime.mcap_trace import write_run
     from ib2c.runtime.monitors import Monitor
     from ib2c.runtime.robot_description import load_robot
@@ -140,7 +140,7 @@ def run(args) -> int:
         run_result = simulation.run(args.seconds, seed=args.seed, start=start,
                                     progress=ProgressBar(f"{ir.name} ({args.backend})"),
                                     stop_when_done=args.until_goals)
-    except BindingError as error:
+    except (BindingError, CycleError) as error:
         print(f"ib2c: {error}", file=sys.stderr)
         return EXIT_ERRORS
     finally:
