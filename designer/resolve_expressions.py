@@ -41,11 +41,12 @@ class ExpressionBuilding:
                 failed = True
                 continue
             ref = scope.resolve(spec, pos)
+            symbol = Symbol("input", f"{q}.input.{local}")
+            # Declared even when its source is unknown, so its uses raise no second error.
+            locals_[local] = symbol
             if ref is None:
                 failed = True
                 continue
-            symbol = Symbol("input", f"{q}.input.{local}")
-            locals_[local] = symbol
             inputs.append(LocalInput(local, ref, symbol))
         params: list[ParamIR] = []
         for pname, pspec in behaviour.params.items():

@@ -36,7 +36,7 @@ def check(context) -> Iterator[Diagnostic]:
             node.state, problem.states, strict=True)]
         for what, field, expr in fields:
             for site in hazards(problem, expr, timeout):
-                text = field.text[site.start:site.end] or field.text
+                text = _balanced(field.text, site.start, site.end) or field.text
                 values = tuple((names.variables[k] if k >= 0 else "iota", v)
                                for k, v in site.values
                                if k < 0 or problem.variables[k][0] != "source")
@@ -45,3 +45,16 @@ def check(context) -> Iterator[Diagnostic]:
                     f"at `{text}` over the declared ranges", severity=Severity.WARNING,
                     hint="guard it with select(...) or tighten the declared ranges",
                     counterexample=Counterexample(values))
+
+
+def _balanced(text: str, start: int, end: int) -> str:
+    """`text[start:end]` widened over the parentheses that the parser leaves out of spans.
+
+    A parenthesised operand's span excludes its own parentheses, so `a / (b - c)` would be
+    quoted as `a / (b - c`.
+    """
+    while start > 0 and text[start:end].count(")") > text[start:end].count("("):
+        start -= 1
+    while end < len(text) and text[start:end].count("(") > text[start:end].count(")"):
+        end += 1
+    return text[start:end]

@@ -34,6 +34,10 @@ def configure(parser) -> None:
 
 def run(args) -> int:
     """Interpret the network over the input trace."""
+    if args.expect and args.output == "-":
+        # Refused before running, so no trace floods standard output first.
+        print("ib2c: --expect needs -o FILE", file=sys.stderr)
+        return EXIT_USAGE
     result, code = load_checked(args.network)
     if result is None:
         return code
@@ -86,9 +90,6 @@ def run(args) -> int:
 
 
 def _compare(args) -> int:
-    if args.output == "-":
-        print("ib2c: --expect needs -o FILE", file=sys.stderr)
-        return EXIT_USAGE
     try:
         with open(args.output, encoding="utf-8") as ours, \
                 open(args.expect, encoding="utf-8") as theirs:
