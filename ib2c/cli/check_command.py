@@ -33,7 +33,8 @@ def run(args) -> int:
     results = []
     for path in args.networks:
         if not Path(path).is_file():
-            print(f"ib2c: {path}: no such file", file=sys.stderr)
+            problem = "is a directory" if Path(path).is_dir() else "no such file"
+            print(f"ib2c: {path}: {problem}", file=sys.stderr)
             code = max(code, EXIT_USAGE)
             continue
         result = check_network(path, proofs=args.proofs)

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from ib2c.designer.check import CheckResult, check_network
+from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.report import as_json, human
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
@@ -21,8 +22,9 @@ def load_checked(path: str, *, quiet_warnings: bool = True) -> tuple[CheckResult
 
     The result is None (with exit code 1 or 2) when the network has errors.
     """
-    if not Path(path).exists():
-        print(f"ib2c: {path}: no such file", file=sys.stderr)
+    if not Path(path).is_file():
+        problem = "is a directory" if Path(path).is_dir() else "no such file"
+        print(f"ib2c: {path}: {problem}", file=sys.stderr)
         return None, EXIT_USAGE
     result = check_network(path)
     shown = result.diagnostics if not quiet_warnings else result.errors
@@ -30,6 +32,30 @@ def load_checked(path: str, *, quiet_warnings: bool = True) -> tuple[CheckResult
         print(human(shown, result.sources, color=sys.stderr.isatty()), file=sys.stderr)
         return None, EXIT_ERRORS
     return result, EXIT_OK
+
+
+def robot_file(args, ir, command: str) -> tuple[str | None, int]:
+    """The robot file from `--robot` or the network's `robot:`; prints why when there is none."""
+    path = args.robot or ir.robot
+    if path is None:
+        print(f"ib2c: {command} needs a robot: pass --robot ROBOT.yaml or name one in the "
+              "network's `robot:`", file=sys.stderr)
+        return None, EXIT_USAGE
+    if not Path(path).is_file():
+        print(f"ib2c: {path}: no such file", file=sys.stderr)
+        return None, EXIT_USAGE
+    return path, EXIT_OK
+
+
+def print_error(error: DiagnosticError) -> None:
+    """Print the diagnostics of a description file that failed to load (robot, world)."""
+    sources: dict[str, list[str]] = {}
+    for d in error.diagnostics:
+        try:
+            sources[d.file] = Path(d.file).read_text(encoding="utf-8").splitlines()
+        except (OSError, UnicodeDecodeError):
+            pass
+    print(human(error.diagnostics, sources, color=sys.stderr.isatty()), file=sys.stderr)
 
 
 def print_diagnostics(result: CheckResult, fmt: str) -> None:

@@ -23,7 +23,15 @@ import math
 import sys
 from pathlib import Path
 
-from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.cli.common import (
+    EXIT_ERRORS,
+    EXIT_OK,
+    EXIT_USAGE,
+    add_network_argument,
+    load_checked,
+    print_error,
+    robot_file,
+)
 from ib2c.designer.diagnostics import DiagnosticError
 
 EXIT_INTERRUPTED = 130
@@ -91,20 +99,16 @@ def run(args) -> int:
         return code
     ir = result.ir
     assert ir is not None
-    robot_path = args.robot or ir.robot
+    robot_path, code = robot_file(args, ir, "run")
     if robot_path is None:
-        return _fail("run needs a robot: pass --robot ROBOT.yaml or name one in the network's "
-                     "`robot:`", EXIT_USAGE)
-    if not Path(robot_path).is_file():
-        return _fail(f"{robot_path}: no such file", EXIT_USAGE)
+        return code
     if args.seconds is not None and not args.seconds > 0:
         return _fail("--seconds must be positive", EXIT_USAGE)
     try:
         robot = load_robot(robot_path)
     except DiagnosticError as error:
-        first, more = error.diagnostics[0], len(error.diagnostics) - 1
-        return _fail(f"{first.file}:{first.line}:{first.column}: {first.code} {first.message}"
-                     + (f" (and {more} more; `ib2c sim` shows them all)" if more else ""))
+        print_error(error)
+        return EXIT_ERRORS
     try:
         port = open_port(args.port, args.baud)
     except SerialFault as error:

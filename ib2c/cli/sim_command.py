@@ -18,9 +18,16 @@ import math
 import sys
 from pathlib import Path
 
-from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.cli.common import (
+    EXIT_ERRORS,
+    EXIT_OK,
+    EXIT_USAGE,
+    add_network_argument,
+    load_checked,
+    print_error,
+    robot_file,
+)
 from ib2c.designer.diagnostics import DiagnosticError
-from ib2c.designer.report import human
 from ib2c.runtime.backends.base import BACKENDS
 
 
@@ -78,16 +85,6 @@ def configure(parser) -> None:
                         "(default: out/NETWORK/)")
 
 
-def _describe(error: DiagnosticError) -> str:
-    sources: dict[str, list[str]] = {}
-    for d in error.diagnostics:
-        try:
-            sources[d.file] = Path(d.file).read_text(encoding="utf-8").splitlines()
-        except (OSError, UnicodeDecodeError):
-            pass
-    return human(error.diagnostics, sources, color=sys.stderr.isatty())
-
-
 def run(args) -> int:
     """Simulate the network."""
     from ib2c.runtime.backends.base import make_backend
@@ -104,15 +101,12 @@ def run(args) -> int:
         return code
     ir = result.ir
     assert ir is not None
-    robot_path = args.robot or ir.robot
+    robot_path, code = robot_file(args, ir, "sim")
     if robot_path is None:
-        print("ib2c: sim needs a robot: pass --robot ROBOT.yaml or name one in the network's "
-              "`robot:`", file=sys.stderr)
+        return code
+    if args.world is not None and not Path(args.world).is_file():
+        print(f"ib2c: {args.world}: no such file", file=sys.stderr)
         return EXIT_USAGE
-    for path in (robot_path, args.world):
-        if path is not None and not Path(path).is_file():
-            print(f"ib2c: {path}: no such file", file=sys.stderr)
-            return EXIT_USAGE
     if not 0.0 < args.seconds < math.inf:
         print("ib2c: --seconds must be positive and finite", file=sys.stderr)
         return EXIT_USAGE
@@ -128,7 +122,7 @@ def run(args) -> int:
         robot = load_robot(robot_path)
         world = load_world(args.world) if args.world else WorldSpec(world="empty")
     except DiagnosticError as error:
-        print(_describe(error), file=sys.stderr)
+        print_error(error)
         return EXIT_ERRORS
     monitor = Monitor()
     backend = make_backend(args.backend, robot, world, ir.dt)
