@@ -159,8 +159,10 @@ class _Builder:
             return []
         iota, rating, activity = self.names(node)
         k = self.history[node.name]
+        # Principle 2 is checked on behaviours with an activity function of their own.
+        flag = ", false" if isinstance(node, FusionBehaviour | GroupNode) else ""
         return [f"monitor_.activity(cycle_, \"{node.name}\", {iota}, {activity}, {rating}, "
-                f"history_[{k}], seen_[{k}]);"]
+                f"history_[{k}], seen_[{k}]{flag});"]
 
     def finite(self, node: str, name: str, target: str) -> list[str]:
         if not self.monitors:

@@ -142,7 +142,10 @@ class _Builder:
         if not self.monitors:
             return []
         iota, rating, activity = self.names(node)
-        return [f"_mon.activity(cycle, {node.name!r}, {iota}, {activity}, {rating})"]
+        # Principle 2 is checked on behaviours with an activity function of their own.
+        derived = isinstance(node, FusionBehaviour | GroupNode)
+        flag = ", False" if derived else ""
+        return [f"_mon.activity(cycle, {node.name!r}, {iota}, {activity}, {rating}{flag})"]
 
     def finite(self, node: str, output: str, ident: str) -> list[str]:
         return [f"_mon.finite(cycle, {node!r}, {output!r}, {ident})"] if self.monitors else []

@@ -74,11 +74,18 @@ class Monitor:
         return 0.0
 
     def activity(self, cycle: int, behaviour: str, iota: float, activity: float,
-                 rating: float) -> None:
-        """Check principles 1 (a ≤ ι) and 2 (r = 0 and ι constant ⇒ a constant)."""
+                 rating: float, goal_state: bool = True) -> None:
+        """Check principles 1 (a ≤ ι) and 2 (r = 0 and ι constant ⇒ a constant).
+
+        Principle 2 concerns a behaviour's own activity function; fusion behaviours and groups
+        pass `goal_state=False`: their activity follows their channels' (principle 4), which
+        may change in their own goal states when their activations change.
+        """
         if activity > iota + TOLERANCE:
             self.report(cycle, behaviour, "P1",
                         f"activity {activity!r} exceeds activation {iota!r} (principle 1)")
+        if not goal_state:
+            return
         previous = self._previous.get(behaviour)
         if previous is not None:
             p_iota, p_activity, p_rating = previous

@@ -54,11 +54,11 @@ class _Meta:
         return self.monitor.meta(cycle, self.name, name, value)
 
     def finish(self, values: list[float], cycle: int, iota: float, rating: float,
-               activity: float) -> None:
+               activity: float, goal_state: bool = True) -> None:
         values[self.rating_slot] = rating
         values[self.activity_slot] = activity
         if self.monitor is not None:
-            self.monitor.activity(cycle, self.name, iota, activity, rating)
+            self.monitor.activity(cycle, self.name, iota, activity, rating, goal_state)
 
 
 class ExpressionNode(_Meta):
@@ -192,7 +192,7 @@ class FusionNode(_Meta):
             values[slot] = out[2 + j]
         rating = self.sanitise(cycle, "target rating", out[1])
         activity = self.sanitise(cycle, "activity", out[0])
-        self.finish(values, cycle, iota, rating, activity)
+        self.finish(values, cycle, iota, rating, activity, goal_state=False)
 
 
 class GroupActivation(_Meta):
@@ -210,7 +210,8 @@ class GroupActivation(_Meta):
         iota = self.activation(values)
         for source, target in self.copies:
             values[target] = values[source]
-        self.finish(values, cycle, iota, values[self.member_rating], values[self.member_activity])
+        self.finish(values, cycle, iota, values[self.member_rating], values[self.member_activity],
+                    goal_state=False)
 
 
 class ModuleNode:

@@ -323,8 +323,12 @@ def test_clang_compiles_warning_free(tmp_path) -> None:
                         ("-O1", "-DIB2C_WITH_FLOAT"), cxx="clang++")
 
 
-def test_python_monitors_report_what_the_interpreter_reports() -> None:
-    ir = load_ir(FIXTURES / "activity_bad_limit.yaml")
+MONITORED = ("activity_bad_limit.yaml", "grouped_drive.yaml", "turn_and_stop.yaml")
+
+
+@pytest.mark.parametrize("fixture", MONITORED)
+def test_python_monitors_report_what_the_interpreter_reports(fixture: str) -> None:
+    ir = load_ir(FIXTURES / fixture)
     module = load_python(ir, monitors=True)
     seen = []
     controller = module.Controller(seen.append)
@@ -338,14 +342,16 @@ def test_python_monitors_report_what_the_interpreter_reports() -> None:
         controller.step_values(values)
         assert controller.row() == pytest.approx(interpreter.row(), nan_ok=True)
     expected = [(v.cycle, v.behaviour, v.kind, v.message) for v in monitor.violations]
-    assert expected, "the fixture is meant to violate a principle"
+    if fixture == "activity_bad_limit.yaml":
+        assert expected, "the fixture is meant to violate a principle"
     assert [tuple(v) for v in controller.violations] == expected
     assert [tuple(v) for v in seen] == expected
 
 
 @needs_cxx
-def test_cpp_monitors_count_what_the_interpreter_reports() -> None:
-    ir = load_ir(FIXTURES / "activity_bad_limit.yaml")
+@pytest.mark.parametrize("fixture", MONITORED)
+def test_cpp_monitors_count_what_the_interpreter_reports(fixture: str) -> None:
+    ir = load_ir(FIXTURES / fixture)
     cpp = CppController(ir, monitors=True)
     monitor = Monitor()
     interpreter = Interpreter(ir, monitor)
@@ -354,7 +360,8 @@ def test_cpp_monitors_count_what_the_interpreter_reports() -> None:
         values = [(-1.0) ** k * 0.37 * k if j % 2 else 0.1 * k for j in range(len(names))]
         interpreter.step_values(values)
         cpp.step_values(values)
-    assert cpp.fn["violation_count"](cpp.handle) == len(monitor.violations) > 0
+    assert cpp.fn["violation_count"](cpp.handle) == len(monitor.violations)
+    assert monitor.violations or fixture != "activity_bad_limit.yaml"
     cpp.close()
 
 

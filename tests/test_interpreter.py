@@ -373,3 +373,15 @@ outputs: {v: lead.v}
     assert net.signal("lead.derived.over") == 0.0  # 1.5 is outside [0, 1] → 0
     messages = [v.message for v in monitor.violations if v.kind == "meta_range"]
     assert messages == ["derived activity over 1.5 is outside [0, 1]; replaced by 0"]
+
+
+def test_principle_2_is_not_applied_to_fusion_behaviours(tmp_path):
+    # Both channels sit in their goal state (r = 0) while one's activation changes: the fused
+    # activity follows (principle 4) although the fusion's own rating is 0 and its iota fixed.
+    net = fusion_network(tmp_path, "weighted_average", 2)
+    run_fusion(net, [0.2, 0.8], [0.0, 0.0], [1, 2])
+    run_fusion(net, [0.5, 0.8], [0.0, 0.0], [1, 2])
+    assert net.signal("f.target_rating") == 0.0 and net.signal("f.iota") == 1.0
+    kinds = [(v.behaviour, v.kind) for v in net.monitor.violations]
+    assert ("f", "P2") not in kinds
+    assert ("c0", "P2") in kinds  # the channel whose activity changed in its goal state

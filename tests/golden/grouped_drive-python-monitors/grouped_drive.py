@@ -76,10 +76,12 @@ class _Monitor:
         self.report(cycle, behaviour, "meta_range", f"{name} {value!r} is {state}; replaced by 0")
         return 0.0
 
-    def activity(self, cycle, behaviour, iota, activity, rating):
+    def activity(self, cycle, behaviour, iota, activity, rating, goal_state=True):
         if activity > iota + TOLERANCE:
             self.report(cycle, behaviour, "P1",
                         f"activity {activity!r} exceeds activation {iota!r} (principle 1)")
+        if not goal_state:
+            return
         previous = self.previous.get(behaviour)
         if previous is not None:
             p_iota, p_activity, p_rating = previous
@@ -198,13 +200,13 @@ class Controller:
         safety_halt_target_rating = _mon.meta(cycle, 'safety.halt', 'target rating', _v)
         _v = _fa
         safety_halt_activity = _mon.meta(cycle, 'safety.halt', 'activity', _v)
-        _mon.activity(cycle, 'safety.halt', safety_halt_iota, safety_halt_activity, safety_halt_target_rating)
+        _mon.activity(cycle, 'safety.halt', safety_halt_iota, safety_halt_activity, safety_halt_target_rating, False)
         # safety: group safety.yaml
         safety_iota = 1.0
         safety_v = safety_halt_v
         safety_target_rating = safety_halt_target_rating
         safety_activity = safety_halt_activity
-        _mon.activity(cycle, 'safety', safety_iota, safety_activity, safety_target_rating)
+        _mon.activity(cycle, 'safety', safety_iota, safety_activity, safety_target_rating, False)
         # cruise: expression behaviour
         cruise_iota = (1.0 - (safety_activity if safety_activity > 0.0 else 0.0))
         cruise_v = 0.3
@@ -223,7 +225,7 @@ class Controller:
         fuse_v_target_rating = _mon.meta(cycle, 'fuse_v', 'target rating', _v)
         _v = _fa
         fuse_v_activity = _mon.meta(cycle, 'fuse_v', 'activity', _v)
-        _mon.activity(cycle, 'fuse_v', fuse_v_iota, fuse_v_activity, fuse_v_target_rating)
+        _mon.activity(cycle, 'fuse_v', fuse_v_iota, fuse_v_activity, fuse_v_target_rating, False)
         # state, delayed values and module outputs for the next cycle
         self._persist = []
         self._last = (fuse_v_v, safety_iota, safety_activity, safety_target_rating, safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating, safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating, safety_halt_iota, safety_halt_activity, safety_halt_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating)

@@ -54,7 +54,7 @@ void Controller<T>::part_0() noexcept {
     s.arbiter_omega = _fu0;
     s.arbiter_target_rating = monitor_.meta(cycle_, "arbiter", "target rating", _fr);
     s.arbiter_activity = monitor_.meta(cycle_, "arbiter", "activity", _fa);
-    monitor_.activity(cycle_, "arbiter", s.arbiter_iota, s.arbiter_activity, s.arbiter_target_rating, history_[3], seen_[3]);
+    monitor_.activity(cycle_, "arbiter", s.arbiter_iota, s.arbiter_activity, s.arbiter_target_rating, history_[3], seen_[3], false);
   }
 }
 

@@ -46,12 +46,14 @@ class Monitor {
 
   /// Principle 1 (a <= iota) and principle 2 (r = 0 and iota constant => a constant); the
   /// caller keeps the previous (iota, activity, rating) of the behaviour in `history`.
+  /// Fusion behaviours and groups pass goal_state = false: their activity follows their
+  /// channels' (principle 4), so principle 2 is checked on the channels, not on them.
   void activity(std::uint64_t cycle, const char* behaviour, T iota, T activity, T rating,
-                T* history, bool& seen) noexcept {
+                T* history, bool& seen, bool goal_state = true) noexcept {
     if (activity > iota + kTolerance) {
       report({cycle, behaviour, ViolationKind::P1, "activity", double(activity), double(iota)});
     }
-    if (seen && rating == T(0) && history[2] == T(0) &&
+    if (goal_state && seen && rating == T(0) && history[2] == T(0) &&
         std::fabs(iota - history[0]) <= kTolerance &&
         std::fabs(activity - history[1]) > kTolerance) {
       report({cycle, behaviour, ViolationKind::P2, "activity", double(activity),
