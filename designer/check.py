@@ -32,8 +32,15 @@ class CheckResult:
 
     @property
     def sources(self) -> dict[str, list[str]]:
-        """Source lines by file, for printing."""
-        return {name: doc.lines() for name, doc in self.documents.items()}
+        """Source lines by file, for printing (also of files that did not parse)."""
+        lines = {name: doc.lines() for name, doc in self.documents.items()}
+        for d in self.diagnostics:
+            if d.file not in lines and d.code not in ("E100", "E303"):
+                try:
+                    lines[d.file] = Path(d.file).read_text(encoding="utf-8").splitlines()
+                except (OSError, UnicodeDecodeError):
+                    lines[d.file] = []
+        return lines
 
 
 def check_network(path: Path | str, shown: str | None = None, **options) -> CheckResult:

@@ -140,3 +140,46 @@ def test_trace_expect_compares(tmp_path, capsys):
     assert "column `v` at cycle 1" in capsys.readouterr().err
     assert main(["trace", net, "--inputs", str(inputs), "-o", str(tmp_path / "again.csv"),
                  "--expect", str(expected), "--tolerance", "1e-6"]) == 0
+
+
+def test_syntax_errors_show_their_source_line(tmp_path, capsys):
+    path = tmp_path / "dup.yaml"
+    path.write_text("ib2c: 1\nnetwork: n\ndt: 0.1\ndt: 0.2\n")
+    assert main(["check", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "error[E107]" in out and "    4 | dt: 0.2" in out and "^" in out
+
+
+def test_sim_writes_violations(tmp_path, capsys):
+    net = tmp_path / "net.yaml"
+    net.write_text("""ib2c: 1
+network: drift
+inputs: {front: {unit: m, range: [0, 10]}}
+behaviours:
+  crawl:
+    stimulation: 1
+    inputs: {d: front}
+    outputs: {v: 0.1, probe: 0 / (d - d)}
+    rating: 0
+    activity: 0.5 * iota
+  hold:
+    stimulation: 1
+    inhibition: [crawl]
+    outputs: {v: 0}
+    rating: 0
+    activity: iota
+  fuse_v:
+    fusion: maximum
+    channels: [crawl, hold]
+    fuse: [v]
+    stimulation: 1
+outputs: {v: fuse_v.v}
+""")
+    violations = tmp_path / "violations.txt"
+    code = main(["sim", str(net), "--robot", "examples/robots/diff_small.yaml", "--world",
+                 "examples/worlds/corridor.yaml", "--seconds", "2", "-o", str(tmp_path / "out"),
+                 "--violations", str(violations)])
+    assert code == 0
+    lines = violations.read_text().splitlines()
+    assert lines and all(": crawl: output crawl.probe is nan" in line for line in lines)
+    assert "monitors: non_finite:" in capsys.readouterr().out

@@ -71,6 +71,8 @@ def configure(parser) -> None:
     parser.add_argument("--backend", choices=BACKENDS, default="pymunk")
     parser.add_argument("--seconds", type=float, default=30.0, help="simulated time [s]")
     parser.add_argument("--seed", type=int, default=0, help="seed of every sensor's noise")
+    parser.add_argument("--violations", metavar="FILE",
+                        help="write every run-time monitor violation (spec §7)")
     parser.add_argument("--bind", action="append", default=[], metavar="NAME=SOURCE",
                         help="network input ← reading (`distance=front`, `go=1`) or body "
                         "command ← output (`omega=rot*1.5`); repeatable")
@@ -156,7 +158,15 @@ def run(args) -> int:
           f"{travelled:.2f} m travelled, {run_result.collisions} collisions, "
           f"{run_result.goals_reached}/{len(world.goals)} goals reached")
     if monitor.violations:
-        print(f"monitors: {monitor.summary()}")
+        print(f"monitors: {monitor.summary()}"
+              + ("" if args.violations else " (--violations FILE lists each)"))
+        if args.violations:
+            try:
+                with open(args.violations, "w", encoding="utf-8") as stream:
+                    stream.writelines(v.describe() + "\n" for v in monitor.violations)
+            except OSError as exc:
+                print(f"ib2c: {args.violations}: {exc.strerror}", file=sys.stderr)
+                return EXIT_USAGE
     print("wrote " + ", ".join(str(p) for p in written))
     if args.max_collisions is not None and run_result.collisions > args.max_collisions:
         print(f"ib2c: {run_result.collisions} collisions (allowed: {args.max_collisions})",

@@ -78,7 +78,8 @@ def run(args) -> int:
     if args.expect:
         code = _compare(args)
     if monitor.violations:
-        print(f"ib2c: monitors: {monitor.summary()}", file=sys.stderr)
+        print(f"ib2c: monitors: {monitor.summary()}"
+              + ("" if args.violations else " (--violations FILE lists each)"), file=sys.stderr)
         if args.violations:
             try:
                 with open(args.violations, "w", encoding="utf-8") as stream:
