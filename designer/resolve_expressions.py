@@ -9,6 +9,7 @@ in derived and state expressions.
 from __future__ import annotations
 
 from ib2c.designer.diagnostics import SourcePosition
+from ib2c.designer.dimensions import format_unit, infer
 from ib2c.designer.expressions import ExpressionError, Symbol, Type, parse, resolve, typecheck
 from ib2c.designer.ir import ExpressionBehaviour, ExprField, LocalInput, ParamIR, StateIR
 from ib2c.designer.language import BehaviourSpec
@@ -81,8 +82,15 @@ class ExpressionBuilding:
         with_activity = {**with_rating, "activity": activity_symbol}
         later = {"rating": "activity, derived and state", "activity": "derived and state"}
 
+        # Units of the names, for checking that expressions combine like with like.
+        units: dict[Symbol, str | None] = {iota: "1", rating_symbol: "1",
+                                           activity_symbol: "1", dt: "s"}
+        units.update({local.symbol: scope.unit_of(local.ref) for local in inputs})
+        units.update({Symbol("param", p.key): p.unit for p in (*params,
+                                                               *scope.params.values())})
+
         def field(loc: tuple, names: dict[str, Symbol]) -> ExprField | None:
-            return self.expression(use, scope, loc, names, later)
+            return self.expression(use, scope, loc, names, later, units)
 
         outputs = []
         for oname in behaviour.outputs or {}:
@@ -95,6 +103,11 @@ class ExpressionBuilding:
             failed |= f is None
             if f is not None:
                 outputs.append((oname, f))
+                # A dimensionless result is mostly a normalisation (`ramp(...)`) that a gain
+                # downstream makes physical; only physical units are handed on to be checked.
+                unit = format_unit(infer(f.expr, units.get)[0])
+                if unit not in (None, "1") and name in scope.declared:
+                    scope.declared[name].outputs[oname] = unit
         rating = field((*where, "rating"), base)
         activity = field((*where, "activity"), with_rating)
         derived = []
@@ -121,7 +134,8 @@ class ExpressionBuilding:
                                    derived=tuple(derived), state=tuple(state), symbols=symbols)
 
     def expression(self, use, scope: Scope, loc: tuple, names: dict[str, Symbol],
-                   later: dict[str, str]) -> ExprField | None:
+                   later: dict[str, str],
+                   units: dict[Symbol, str | None] | None = None) -> ExprField | None:
         """Parse, resolve and type-check the expression at `loc` of the document."""
         root = use.document.root
         node = _node_at(use.document, loc)
@@ -160,6 +174,14 @@ class ExpressionBuilding:
             scope.error(pos, "E207", "this expression is a condition, not a number",
                         hint="use select(CONDITION, VALUE_IF_TRUE, VALUE_IF_FALSE)")
             return None
+        if units is not None:
+            _, collisions = infer(resolved, units.get)
+            for part, message in collisions:
+                span = ExpressionError(message, part.start, part.end, "E208")  # type: ignore[attr-defined]
+                scope.error(at(span), "E208", f"unit mismatch: {message}",
+                            hint="convert one side, or declare the units of inputs and params")
+            if collisions:
+                return None
         return ExprField(resolved, text, pos)
 
 

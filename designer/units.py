@@ -1,7 +1,7 @@
 """Units as written in network files and skill signatures, compared after normalisation.
 
->>> same_unit("m/s", "m s^-1"), same_unit("rad", "m"), same_unit("1", "")
-(True, False, True)
+>>> same_unit("m/s", "m s^-1"), same_unit("rad", "m"), same_unit("1", ""), same_unit("rad", "1")
+(True, False, True, True)
 """
 
 from __future__ import annotations
@@ -32,5 +32,11 @@ def _factors(unit: str) -> dict[str, int]:
 
 
 def same_unit(a: str, b: str) -> bool:
-    """Tell whether two unit strings mean the same unit (`m/s` = `m s^-1`; `1` = ``)."""
-    return _factors(a) == _factors(b)
+    """Tell whether two unit strings mean the same unit (`m/s` = `m s^-1`; `1` = `` = `rad`).
+
+    Angles in rad are pure numbers, as in SI.
+    """
+    def pure(unit: str) -> dict[str, int]:
+        return {k: v for k, v in _factors(unit).items() if k != "rad"}
+
+    return pure(a) == pure(b)

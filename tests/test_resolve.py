@@ -284,3 +284,40 @@ behaviours:
 interface: {characteristic: a}
 """)
     assert codes(result) == [("E305", 10)]
+
+
+def test_units_collide_inside_expressions(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+inputs: {d: {unit: m, range: [0, 5]}, t: {unit: s, range: [0, 1]}, e: {unit: rad}}
+params: {gain: {value: 2, unit: m}}
+behaviours:
+  b:
+    stimulation: 1
+    inputs: {d: d, t: t, e: e}
+    outputs: {sum: d + t, near: select(d < t, 1, 0), fine: d - 0.3 + gain, angle: e + 1}
+    rating: ramp(d, 0, t)
+    activity: iota
+outputs: {y: {from: b.fine, unit: rad}, z: {from: b.angle, unit: rad}}
+""")
+    got = {(d.code, d.line, d.column): d.message for d in result.diagnostics}
+    assert got[("E208", 10, 20)] == "unit mismatch: `d + t` adds [m] and [s]"
+    assert got[("E208", 10, 40)] == "unit mismatch: `d < t` compares [m] and [s]"
+    assert got[("E208", 11, 13)] == "unit mismatch: `ramp(d, 0, t)` mixes [m] and [s]"
+    # the inferred [m] of `fine` meets the declared [rad] of the network output
+    assert got[("E208", 13, 21)] == ("unit mismatch: `b.fine` is in [m] but network output `y` "
+                                     "expects [rad]")
+    assert len(got) == 4  # `angle` in rad feeds `z` in rad: angles are pure numbers
+
+
+def test_literals_take_the_unit_their_context_needs(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+inputs: {d: {unit: m, range: [0, 5]}, v: {unit: m/s}}
+behaviours:
+  b:
+    stimulation: 1
+    inputs: {d: d, v: v}
+    outputs: {u: min(d / 5, 1) + max(v * 0.5, 0.1), w: exp(-2 * d) + sin(d)}
+    rating: clamp(d / 5, 0, 1)
+    activity: iota * rating
+""")
+    assert result.ok, [d.message for d in result.diagnostics]
