@@ -147,6 +147,8 @@ def _message(error: Any) -> str:
             msg = msg[len(prefix):]
     if error["type"] == "string_pattern_mismatch":
         return "must be an identifier (letters, digits, underscore; not starting with a digit)"
+    # Model class names mean nothing to the author of a YAML file.
+    msg = re.sub(r" or instance of \w+", "", msg)
     return msg[0].lower() + msg[1:] if msg else msg
 
 
