@@ -116,6 +116,8 @@ class Actuation:
         self.direct = all(name in output_names for name in self.ports)
         explicit = {name: (b.source, b.scale) for name, b in robot.bind.outputs.items()}
         explicit.update(overrides or {})
+        limits = robot.limits
+        self.bounds = (limits.max_speed, limits.max_speed, limits.max_omega)
         self.sources: list[tuple[str, float] | None] = []
         for command in BODY_COMMANDS:
             if command in explicit:
@@ -135,14 +137,15 @@ class Actuation:
 
     def body_velocity(self, outputs: Mapping[str, float]) -> tuple[float, float, float]:
         """The limited body command (vx [m/s], vy [m/s], omega [rad/s]); NaN counts as 0."""
-        limits = self.robot.limits
-        values = []
-        for source, bound in zip(self.sources, (limits.max_speed, limits.max_speed,
-                                                limits.max_omega), strict=True):
-            value = 0.0 if source is None else outputs[source[0]] * source[1]
-            value = 0.0 if not math.isfinite(value) else value
-            values.append(min(max(value, -bound), bound))
-        return values[0], values[1], values[2]
+        vx, vy, omega = (self._limited(source, bound, outputs)
+                         for source, bound in zip(self.sources, self.bounds, strict=True))
+        return vx, vy, omega
+
+    @staticmethod
+    def _limited(source: tuple[str, float] | None, bound: float,
+                 outputs: Mapping[str, float]) -> float:
+        value = 0.0 if source is None else outputs[source[0]] * source[1]
+        return min(max(value, -bound), bound) if math.isfinite(value) else 0.0
 
     def commands(self, outputs: Mapping[str, float],
                  body: tuple[float, float, float] | None = None) -> np.ndarray:
