@@ -6,7 +6,8 @@ split into member functions of at most `PART_SIZE` nodes, `UNIT_SIZE` of them to
 translation unit (`NETWORK_part0.cpp`, ...): the compiler then optimises many small functions
 instead of one huge one, compile time grows linearly with the network, and a parallel build
 compiles the units side by side. Statements repeat the interpreter's operations in the same
-order, through `ib2c::math` and `ib2c::meta_value`, with fusion unrolled by
+order, through `ib2c::math` and `ib2c::meta_value` (stateless skills that declare formulas
+inline, `ib2c.codegen.closed_form`), with fusion unrolled by
 `ib2c.codegen.cpp_fusion`; nothing allocates or throws.
 """
 
@@ -14,7 +15,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ib2c.codegen.closed_form import closed_form
 from ib2c.codegen.cpp_fusion import cpp_fusion_lines
+from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import RESERVED, Namer, sanitise
 from ib2c.codegen.plan import Plan, Read, build_plan
 from ib2c.codegen.writer import CodegenError
@@ -134,9 +137,14 @@ class _Builder:
     def signal(self, key: str) -> str:
         return self.read(self.plan.by_key[key])
 
-    def meta(self, node: str, what: str, target: str, value: str) -> str:
+    def meta(self, node: str, what: str, target: str, value: str, guard: str = "range") -> str:
         if self.monitors:
             return f"{target} = monitor_.meta(cycle_, \"{node}\", \"{what}\", {value});"
+        # What the value can be whatever the inputs decides the test (`ib2c.codegen.guards`).
+        if not guard:
+            return f"{target} = {value};"
+        if guard == "nan":
+            return f"{target} = ib2c::meta_nan<T>({value});"
         return f"{target} = ib2c::meta_value<T>({value});"
 
     def activation(self, node: BehaviourBase) -> list[str]:
@@ -186,17 +194,21 @@ class _Builder:
             return to_cpp(field.expr, name_of)
 
         iota, rating, activity = self.names(node)
+        guards = GuardPlan(node, self.ir.dt)
         lines = self.activation(node)
         for name, field in node.outputs:
             target = self.signal(f"{node.name}.{name}")
             lines.append(f"{target} = {render(field)};")
             lines += self.finite(node.name, name, target)
-        lines.append(self.meta(node.name, "target rating", rating, render(node.rating)))
-        lines.append(self.meta(node.name, "activity", activity, render(node.activity)))
+        lines.append(self.meta(node.name, "target rating", rating, render(node.rating),
+                               guards.needed(node.rating.expr)))
+        lines.append(self.meta(node.name, "activity", activity, render(node.activity),
+                               guards.needed(node.activity.expr)))
         lines += self.finish_node(node)
         for name, field in node.derived:
             target = self.signal(f"{node.name}.derived.{name}")
-            lines.append(self.meta(node.name, f"derived activity {name}", target, render(field)))
+            lines.append(self.meta(node.name, f"derived activity {name}", target, render(field),
+                                   guards.needed(field.expr)))
             lines += self.derived_check(node.name, name, target, activity)
         for k, state in enumerate(node.state):
             lines.append(f"const T _n{k} = {render(state.next)};")
@@ -285,6 +297,8 @@ class _Builder:
         node = self.ir.node(name)
         if isinstance(node, ExpressionBehaviour):
             body, what = self.expression(node), "expression behaviour"
+        elif isinstance(node, SkillBehaviour) and (inline := closed_form(node)) is not None:
+            body, what = self.expression(inline), f"skill {node.skill}, inline"
         elif isinstance(node, SkillBehaviour):
             body, what = self.skill(node), f"skill {node.skill}"
         elif isinstance(node, FusionBehaviour):

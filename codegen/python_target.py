@@ -6,7 +6,8 @@ The generated `step_values` is straight-line code in the interpreter's evaluatio
 stored back at the end. Expressions are rendered by `ib2c.codegen.python_expr`, which inlines
 the cheap `ib2c.library.mathfn` functions and calls the others; fusion is unrolled by
 `ib2c.codegen.python_fusion` with the additions of `ib2c.library.fusion` in the same order;
-skills are the library's classes. So results agree bit for bit with the interpreter. Meta
+skills are the library's classes, or their formulas inline where a stateless skill declares
+them (`ib2c.codegen.closed_form`). So results agree bit for bit with the interpreter. Meta
 values are sanitised inline with exactly `meta_value`'s test.
 """
 
@@ -15,6 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from ib2c.codegen.closed_form import closed_form
+from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import Namer
 from ib2c.codegen.plan import Plan, Read, build_plan
 from ib2c.codegen.python_expr import ALIASES, PythonExpressions, literal
@@ -108,9 +111,15 @@ class _Builder:
     def ref(self, ref: Ref) -> str:
         return self.read(self.plan.read(ref))
 
-    def meta(self, node: str, what: str, target: str, value: str) -> list[str]:
+    def meta(self, node: str, what: str, target: str, value: str, guard: str = "range"
+             ) -> list[str]:
         if self.monitors:
             return [f"_v = {value}", f"{target} = _mon.meta(cycle, {node!r}, {what!r}, _v)"]
+        # What the value can be whatever the inputs decides the test (`ib2c.codegen.guards`).
+        if not guard:
+            return [f"{target} = {value}"]
+        if guard == "nan":
+            return [f"{target} = {value}", f"if {target} != {target}: {target} = 0.0"]
         # Two fused compare-and-jumps: cheaper in CPython than a chained comparison.
         return [f"{target} = {value}",
                 f"if not ({target} >= 0.0 and {target} <= 1.0): {target} = 0.0"]
@@ -181,17 +190,21 @@ class _Builder:
             return renderer.render(field.expr)
 
         iota, rating, activity = self.names(node)
+        guards = GuardPlan(node, self.ir.dt)
         lines = self.activation(node)
         for name, field in node.outputs:
             ident = self.plan.by_key[f"{node.name}.{name}"].ident
             lines.append(f"{ident} = {render(field)}")
             lines += self.finite(node.name, name, ident)
-        lines += self.meta(node.name, "target rating", rating, render(node.rating))
-        lines += self.meta(node.name, "activity", activity, render(node.activity))
+        lines += self.meta(node.name, "target rating", rating, render(node.rating),
+                           guards.needed(node.rating.expr))
+        lines += self.meta(node.name, "activity", activity, render(node.activity),
+                           guards.needed(node.activity.expr))
         lines += self.finish(node)
         for name, field in node.derived:
             ident = self.plan.by_key[f"{node.name}.derived.{name}"].ident
-            lines += self.meta(node.name, f"derived activity {name}", ident, render(field))
+            lines += self.meta(node.name, f"derived activity {name}", ident, render(field),
+                               guards.needed(field.expr))
             if self.monitors:
                 lines.append(f"_mon.derived(cycle, {node.name!r}, {name!r}, {ident}, "
                              f"{activity})")
@@ -293,6 +306,10 @@ class _Builder:
         if isinstance(node, ExpressionBehaviour):
             return Block(f"{name}: expression behaviour", tuple(self.expression(node)))
         if isinstance(node, SkillBehaviour):
+            inline = closed_form(node)
+            if inline is not None:
+                return Block(f"{name}: skill {node.skill}, inline",
+                             tuple(self.expression(inline)))
             return Block(f"{name}: skill {node.skill}", tuple(self.skill(node)))
         if isinstance(node, FusionBehaviour):
             return Block(f"{name}: {node.mode} fusion", tuple(self.fusion(node)))

@@ -84,6 +84,9 @@ class Signature:
         derived: names of derived activities (behaviour skills only).
         activity: the activity function as a formula (behaviour skills only).
         rating: the target-rating function as a formula (behaviour skills only).
+        transfer: the transfer function as formulas, one per output in order (stateless
+            behaviour skills only); generated controllers evaluate these inline instead of
+            calling the skill, so they must repeat the implementation's operations exactly.
         properties: principles the implementation is proved (by property tests) to obey,
             e.g. `{"P1", "P2", "P3"}`.
         python: the implementing class, `module:Class`.
@@ -100,6 +103,7 @@ class Signature:
     derived: tuple[str, ...] = ()
     activity: str = ""
     rating: str = ""
+    transfer: tuple[str, ...] = ()
     properties: frozenset[str] = field(default_factory=frozenset)
     python: str = ""
     cpp_header: str | None = None
@@ -144,6 +148,7 @@ class Signature:
             "derived": list(self.derived),
             "activity": self.activity,
             "rating": self.rating,
+            "transfer": list(self.transfer),
             "properties": sorted(self.properties),
             "python": self.python,
             "cpp": {"header": self.cpp_header, "class": self.cpp_class} if self.cpp_class else None,

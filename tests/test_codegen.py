@@ -18,7 +18,6 @@ import pytest
 from ib2c.cli.main import main as cli_main
 from ib2c.codegen.naming import Namer, sanitise
 from ib2c.codegen.writer import CodegenError, render
-from ib2c.library import registry
 from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.monitors import Monitor
 from tests.cpp_support import have_compiler
@@ -188,21 +187,20 @@ def test_golden_files(fixture: str, language: str, monitors: bool) -> None:
 
 
 def test_skill_without_cpp_counterpart_is_an_error(monkeypatch, tmp_path, capsys) -> None:
-    original = registry.signature
-
-    def without_cpp(name: str):
-        signature = original(name)
-        if name == "behaviour.stop_at_distance" and signature is not None:
-            return dataclasses.replace(signature, cpp_class=None, cpp_header=None)
-        return signature
+    from ib2c.library.behaviours.reactive import StopAtDistance
 
     path = tmp_path / "skilled.yaml"
     path.write_text("ib2c: 1\nnetwork: skilled\ninputs:\n  d: {range: [0, 4], unit: m}\n"
                     "behaviours:\n  stop:\n    skill: behaviour.stop_at_distance\n"
                     "    stimulation: 1\n    inputs: {distance: d}\n"
                     "outputs:\n  v: {from: stop.v}\n")
-    assert render(load_ir(path), "cpp")  # binds the real C++ class
-    monkeypatch.setattr(registry, "signature", without_cpp)
+    assert "ramp<T>(in.d, p.stop_d_slow" in render(load_ir(path), "cpp")["skilled_part0.cpp"]
+    # Without a C++ class, a skill that declares its formulas still generates (inline) ...
+    plain = dataclasses.replace(StopAtDistance.signature, cpp_class=None, cpp_header=None)
+    monkeypatch.setattr(StopAtDistance, "signature", plain)
+    assert "ramp" in render(load_ir(path), "cpp")["skilled_part0.cpp"]
+    # ... and one that does not is an error for C++ only.
+    monkeypatch.setattr(StopAtDistance, "signature", dataclasses.replace(plain, transfer=()))
     with pytest.raises(CodegenError, match="behaviour.stop_at_distance"):
         render(load_ir(path), "cpp")
     code = cli_main(["generate", str(path), "--lang", "cpp", "-o", str(tmp_path / "out")])

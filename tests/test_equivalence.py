@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import random
+from pathlib import Path
 
 import pytest
 
@@ -34,6 +35,8 @@ RANDOM_NETWORKS = ((4, 1, False, "heavy"), (8, 2, True, "heavy"), (12, 3, False,
                    (25, 4, True, "heavy"), (40, 5, False, "heavy"), (60, 6, True, "heavy"),
                    (30, 7, True, "typical"), (80, 8, False, "typical"))
 CYCLES = 60
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("0*/network.yaml"))
 
 
 def _bounds(ir: NetworkIR) -> list[tuple[float, float]]:
@@ -105,6 +108,12 @@ def test_fixtures_agree(fixture: str) -> None:
     _check(load_ir(FIXTURES / fixture), seed=11)
 
 
+@pytest.mark.parametrize("example", EXAMPLES)
+def test_examples_agree(example: str) -> None:
+    """The examples use every behaviour skill of the library, generated inline."""
+    _check(load_ir(ROOT / "examples" / example / "network.yaml"), seed=5)
+
+
 @pytest.mark.parametrize(("behaviours", "seed", "groups", "profile"), RANDOM_NETWORKS)
 def test_random_networks_agree(tmp_path, behaviours: int, seed: int, groups: bool,
                                profile: str) -> None:
@@ -112,15 +121,24 @@ def test_random_networks_agree(tmp_path, behaviours: int, seed: int, groups: boo
     _check(load_ir(path), seed=seed)
 
 
-def test_params_and_reset_agree(tmp_path) -> None:
+TUNED = (("turn_and_stop", FIXTURES / "turn_and_stop.yaml",
+          (("beta_max", 0.4), ("stop.d_slow", 2.0))),
+         # params of a skill that is generated inline
+         ("skills", ROOT / "examples" / "04_skills_wall_follower" / "network.yaml",
+          (("follow_wall.k_distance", 0.7), ("follow_wall.omega_max", 0.3))))
+
+
+@pytest.mark.parametrize(("network", "tuned"), [(path, tuned) for _, path, tuned in TUNED],
+                         ids=[name for name, _, _ in TUNED])
+def test_params_and_reset_agree(network: Path, tuned) -> None:
     """Live-tuned params and reset act the same in all three."""
-    ir = load_ir(FIXTURES / "turn_and_stop.yaml")
+    ir = load_ir(network)
     module = load_python(ir)
     interpreter = Interpreter(ir)
     python = module.Controller()
     cpp = CppController(ir) if have_compiler() else None
     trace = traces(ir, 3)["random"]
-    for key, value in (("beta_max", 0.4), ("stop.d_slow", 2.0)):
+    for key, value in tuned:
         interpreter.set_param(key, value)
         python.set_param(key, value)
         if cpp is not None:
@@ -139,7 +157,7 @@ def test_params_and_reset_agree(tmp_path) -> None:
     for values in trace[20:]:
         interpreter.step_values(values)
         python.step_values(values)
-        assert python.row() == interpreter.row()
+        assert all(same_bits(a, b) for a, b in zip(interpreter.row(), python.row(), strict=True))
         if cpp is not None:
             cpp.step_values(values)
             assert all(close(a, b) for a, b in zip(interpreter.row(), cpp.row(), strict=True))

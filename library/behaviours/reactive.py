@@ -73,6 +73,7 @@ class TurnToBearing(_RatedBehaviour):
         ),
         activity="iota * rating",
         rating="min(abs(wrap_angle(bearing)) / beta_max, 1)",
+        transfer=("omega_max * clamp(wrap_angle(bearing) / beta_max, -1, 1)",),
         properties=_PRINCIPLES,
         python=f"{_MODULE}:TurnToBearing",
         cpp_header=_HEADER,
@@ -118,6 +119,7 @@ class StopAtDistance(_RatedBehaviour):
         ),
         activity="iota * rating",
         rating="ramp(distance, d_slow, d_stop)",
+        transfer=("0",),
         properties=_PRINCIPLES,
         python=f"{_MODULE}:StopAtDistance",
         cpp_header=_HEADER,
@@ -181,6 +183,8 @@ class KeepWallDistance(_RatedBehaviour):
         activity="iota * rating",
         rating="min(max(abs(wall_distance - d_target) / distance_tolerance, "
                "abs(wrap_angle(2 * wall_angle) / 2) / angle_tolerance), 1)",
+        transfer=("clamp(side * k_distance * (wall_distance - d_target) "
+                  "+ k_angle * (wrap_angle(2 * wall_angle) / 2), -omega_max, omega_max)",),
         properties=_PRINCIPLES,
         python=f"{_MODULE}:KeepWallDistance",
         cpp_header=_HEADER,
@@ -239,6 +243,7 @@ class EmergencyStop(_RatedBehaviour):
         activity="iota * rating",
         rating="ramp(min(distance_left, distance_front, distance_right), "
                "stop_distance + margin, stop_distance)",
+        transfer=("0",),
         properties=_PRINCIPLES,
         python=f"{_MODULE}:EmergencyStop",
         cpp_header=_HEADER,

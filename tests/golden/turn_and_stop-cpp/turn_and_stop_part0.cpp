@@ -16,8 +16,8 @@ void Controller<T>::part_0() noexcept {
   {
     s.stop_iota = T(1.0);
     s.stop_v = T(0.0);
-    s.stop_target_rating = ib2c::meta_value<T>(ib2c::math::ramp<T>(in.distance, p.stop_d_slow, p.stop_d_stop));
-    s.stop_activity = ib2c::meta_value<T>((s.stop_iota * s.stop_target_rating));
+    s.stop_target_rating = ib2c::meta_nan<T>(ib2c::math::ramp<T>(in.distance, p.stop_d_slow, p.stop_d_stop));
+    s.stop_activity = (s.stop_iota * s.stop_target_rating);
   }
   // turn_to_target: expression behaviour
   {
@@ -26,7 +26,7 @@ void Controller<T>::part_0() noexcept {
     s.turn_to_target_iota = in.go * (T(1) - _i);
     s.turn_to_target_rot = ib2c::math::clamp<T>(ib2c::math::div<T>(in.bearing, p.beta_max), (-T(1.0)), T(1.0));
     s.turn_to_target_target_rating = ib2c::meta_value<T>(ib2c::math::minimum<T>(ib2c::math::div<T>(ib2c::math::absolute<T>(in.bearing), p.beta_max), T(1.0)));
-    s.turn_to_target_activity = ib2c::meta_value<T>((s.turn_to_target_iota * s.turn_to_target_target_rating));
+    s.turn_to_target_activity = (s.turn_to_target_iota * s.turn_to_target_target_rating);
   }
   // cruise: expression behaviour
   {
@@ -34,8 +34,8 @@ void Controller<T>::part_0() noexcept {
     if (s.stop_activity > _i) _i = s.stop_activity;
     s.cruise_iota = T(1.0) * (T(1) - _i);
     s.cruise_v = T(0.4);
-    s.cruise_target_rating = ib2c::meta_value<T>(T(0.0));
-    s.cruise_activity = ib2c::meta_value<T>(s.cruise_iota);
+    s.cruise_target_rating = T(0.0);
+    s.cruise_activity = s.cruise_iota;
   }
   // fuse_v: maximum fusion
   {
@@ -53,8 +53,8 @@ void Controller<T>::part_0() noexcept {
     if (s.turn_to_target_activity > _i) _i = s.turn_to_target_activity;
     s.hold_heading_iota = T(1.0) * (T(1) - _i);
     s.hold_heading_rot = T(0.0);
-    s.hold_heading_target_rating = ib2c::meta_value<T>(T(0.0));
-    s.hold_heading_activity = ib2c::meta_value<T>(s.hold_heading_iota);
+    s.hold_heading_target_rating = T(0.0);
+    s.hold_heading_activity = s.hold_heading_iota;
   }
   // fuse_rot: weighted_average fusion
   {

@@ -103,23 +103,19 @@ class Controller:
         stop_iota = 1.0
         stop_v = 0.0
         stop_target_rating = ((_t0 if (_t0 := ((distance - stop_d_slow) / (stop_d_stop - stop_d_slow))) > 0.0 and _t0 < 1.0 else (0.0 if _t0 < 0.0 else (1.0 if _t0 > 1.0 else _clamp(_t0, 0.0, 1.0)))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
-        if not (stop_target_rating >= 0.0 and stop_target_rating <= 1.0): stop_target_rating = 0.0
+        if stop_target_rating != stop_target_rating: stop_target_rating = 0.0
         stop_activity = stop_target_rating
-        if not (stop_activity >= 0.0 and stop_activity <= 1.0): stop_activity = 0.0
         # turn_to_target: expression behaviour
         turn_to_target_iota = go * (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
         turn_to_target_rot = (_t0 if (_t0 := (bearing / beta_max if beta_max != 0.0 else _div(bearing, beta_max))) > (-1.0) and _t0 < 1.0 else ((-1.0) if _t0 < (-1.0) else (1.0 if _t0 > 1.0 else _clamp(_t0, (-1.0), 1.0))))
         turn_to_target_target_rating = (_t0 if (_t0 := (abs(bearing) / beta_max if beta_max != 0.0 else _div(abs(bearing), beta_max))) < 1.0 else (1.0 if 1.0 < _t0 else _minimum(_t0, 1.0)))
         if not (turn_to_target_target_rating >= 0.0 and turn_to_target_target_rating <= 1.0): turn_to_target_target_rating = 0.0
         turn_to_target_activity = (turn_to_target_iota * turn_to_target_target_rating)
-        if not (turn_to_target_activity >= 0.0 and turn_to_target_activity <= 1.0): turn_to_target_activity = 0.0
         # cruise: expression behaviour
         cruise_iota = (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
         cruise_v = 0.4
         cruise_target_rating = 0.0
-        if not (cruise_target_rating >= 0.0 and cruise_target_rating <= 1.0): cruise_target_rating = 0.0
         cruise_activity = cruise_iota
-        if not (cruise_activity >= 0.0 and cruise_activity <= 1.0): cruise_activity = 0.0
         # fuse_v: maximum fusion
         fuse_v_iota = 1.0
         _fb = stop_activity; _fr = stop_target_rating; fuse_v_v = stop_v
@@ -133,9 +129,7 @@ class Controller:
         hold_heading_iota = (1.0 - (turn_to_target_activity if turn_to_target_activity > 0.0 else 0.0))
         hold_heading_rot = 0.0
         hold_heading_target_rating = 0.0
-        if not (hold_heading_target_rating >= 0.0 and hold_heading_target_rating <= 1.0): hold_heading_target_rating = 0.0
         hold_heading_activity = hold_heading_iota
-        if not (hold_heading_activity >= 0.0 and hold_heading_activity <= 1.0): hold_heading_activity = 0.0
         # fuse_rot: weighted_average fusion
         fuse_rot_iota = 1.0
         _ft = (0.0 + turn_to_target_activity + hold_heading_activity)

@@ -14,6 +14,12 @@ constexpr T meta_value(T value) noexcept {
   return (value >= T(0) && value <= T(1)) ? value : T(0);
 }
 
+/// `meta_value` of a value known to lie in [0, 1] unless it is NaN: only NaN becomes 0.
+template <class T>
+constexpr T meta_nan(T value) noexcept {
+  return value == value ? value : T(0);
+}
+
 namespace detail {
 
 template <class Skill, class Inputs, class T, class = void>
