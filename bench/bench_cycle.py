@@ -15,6 +15,7 @@ test).
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib.util
 import random
 import shutil
@@ -103,20 +104,39 @@ def _smooth_inputs(ir, count: int, seed: int) -> list[list[float]]:
 INPUT_TRACES = {"smooth": _smooth_inputs, "random": _random_inputs}
 
 
-def _time_python(step, rows: list[list[float]], cycles: int) -> float:
-    """Seconds per cycle (best of three passes over `cycles` cycles)."""
-    best = float("inf")
+PASSES = 5
+"""Timed passes per contender; the contenders' passes alternate, the best counts."""
+
+
+def _time_python(steps: dict[str, object], rows: list[list[float]], cycles: int
+                 ) -> dict[str, float]:
+    """Seconds per cycle of each step function, best of `PASSES` interleaved passes.
+
+    On a shared machine the load comes and goes; alternating the contenders pass by pass
+    exposes them to the same phases, and the best pass of each is its least disturbed one.
+    The garbage collector is off while timing, as `timeit` does.
+    """
+    best = {name: float("inf") for name in steps}
     schedule = [rows[k % len(rows)] for k in range(cycles)]
-    for _ in range(3):
-        start = time.perf_counter()
-        for row in schedule:
-            step(row)
-        best = min(best, (time.perf_counter() - start) / cycles)
-    return best
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        for _ in range(PASSES):
+            for name, step in steps.items():
+                if step is None:
+                    continue
+                start = time.perf_counter()
+                for row in schedule:
+                    step(row)  # type: ignore[operator]
+                best[name] = min(best[name], (time.perf_counter() - start) / cycles)
+    finally:
+        if enabled:
+            gc.enable()
+    return {name: value for name, value in best.items() if steps[name] is not None}
 
 
-def _py_trees(nodes: int, rows: list[list[float]], cycles: int) -> float | None:
-    """Seconds per tick of a sequence of `nodes` blackboard conditions, inputs written first.
+def _py_trees(nodes: int, rows: list[list[float]]):
+    """A step function ticking a sequence of `nodes` blackboard conditions, inputs written first.
 
     Every node reads one input from the blackboard and compares it with its threshold (the
     smallest work a behaviour does), then succeeds so that every node is ticked each cycle.
@@ -157,7 +177,7 @@ def _py_trees(nodes: int, rows: list[list[float]], cycles: int) -> float | None:
             writer.set(key, value)
         tree.tick()
 
-    return _time_python(tick, rows, cycles)
+    return tick
 
 
 def _seconds(command: list[str], **options) -> float:
@@ -220,12 +240,11 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
                 for k, trace in enumerate(traces):
                     rows = INPUT_TRACES[trace](ir, ROWS, seed=size)
                     result = {"profile": profile, "size": size, "nodes": nodes,
-                              "inputs": trace,
-                              "interpreter": _time_python(Interpreter(ir).step_values, rows,
-                                                          python_cycles),
-                              "python": _time_python(module.Controller().step_values, rows,
-                                                     python_cycles),
-                              "py_trees": _py_trees(nodes, rows, python_cycles)}
+                              "inputs": trace, "py_trees": None}
+                    result |= _time_python({"interpreter": Interpreter(ir).step_values,
+                                            "python": module.Controller().step_values,
+                                            "py_trees": _py_trees(nodes, rows)},
+                                           rows, python_cycles)
                     result |= _cpp(ir, folder / "cpp", rows,
                                    max(2000, cycles * 200 // max(1, size // 10)),
                                    size >= 1000 and k == 0, compile_again=k == 0)

@@ -6,17 +6,19 @@ writes the common cases of `min`, `max`, `clamp`, `ramp`, `sigmoid`, `abs` and `
 conditional expressions and leaves the rare cases (ties, NaN, zero divisors) to the very
 `mathfn` function, so results stay identical to the interpreter's for every float input:
 
-- `minimum(a, b)` is `a if a < b else (b if b < a else minimum(a, b))`: the function's own
-  first two tests, then the function for ties (signed zeros) and NaN; `maximum` likewise.
+- `minimum(a, b)` is `a if a < b else (b if b < a else ...)`: the function's own first two
+  tests, then ties (equal values, signed zeros combined by arithmetic) inline and the
+  function for NaN; `maximum` likewise.
 - `clamp(x, lo, hi)` is `x if x > lo and x < hi else minimum(maximum(x, lo), hi)`, the latter
   inlined as above (strictly inside the limits both functions return x); with literal limits
-  lo < hi it is lo below lo, hi above hi, and the function for ties and NaN.
+  lo < hi it is lo below lo, hi above hi, the limit at a tie, and the function for NaN.
 - `div(a, b)` is `a / b` when `b` is a nonzero literal, else `a / b if b != 0.0 else div(a, b)`.
 - `ramp(x, x0, x1)` is `clamp((x - x0) / (x1 - x0), 0.0, 1.0)` when `x0 != x1` (then
   `x1 - x0` is nonzero or NaN, so `div` is `/`), else the function; with literal bounds the
   denominator is folded (the same IEEE subtraction, done once).
 - `sigmoid(x, x0, x1)` is `0.5 - 0.5 * cos(pi * ramp(x, x0, x1))`, its definition, with
-  `mathfn.cos` and the ramp inlined.
+  the ramp inlined and the cosine of a zero ramp taken as exactly 1.
+- `wrap_angle(x)` is `(x + pi) - pi` when `0 < x + pi < 2 pi`, where `fmod` is exact.
 - `abs(x)` is the builtin: for floats it is C's `fabs` like `mathfn.absolute` (the sign bit
   cleared, NaN kept).
 - `1.0 * x` and `x * 1.0` are `x` (IEEE multiplication by one is exact, NaN stays NaN), and
@@ -184,8 +186,17 @@ class PythonExpressions:
         if node.func == "ramp":
             return self._ramp(*args)
         if node.func == "sigmoid":
-            ramp = self._ramp(*args)
-            return _Text(f"(0.5 - (0.5 * _cos((3.141592653589793 * {ramp.code}))))")
+            # cos(±0) is exactly 1: below x0 the cosine is not evaluated (as in C++).
+            first, later = self._bind(self._ramp(*args))
+            return _Text(f"(0.5 - (0.5 * (1.0 if {first} == 0.0 else "
+                         f"_cos((3.141592653589793 * {later})))))")
+        if node.func == "wrap_angle":
+            # fmod(y, 2π) is y itself for 0 < y < 2π: the common case needs no call.
+            first, later = self._bind(args[0])
+            shifted = self._temporary()
+            return _Text(f"(({shifted} - 3.141592653589793) if 0.0 < ({shifted} := ({first} "
+                         f"+ 3.141592653589793)) < 6.283185307179586 else "
+                         f"_wrap_angle({later}))")
         name = FUNCTIONS[node.func].python_name
         return _Text(f"_{name}({', '.join(arg.code for arg in args)})")
 
@@ -194,8 +205,14 @@ class PythonExpressions:
         op, name = ("<", "_minimum") if func == "min" else (">", "_maximum")
         a_first, a_later = self._bind(a)
         b_first, b_later = self._bind(b)
+        # A tie of equal nonzero values is either; a tie of zeros is +0 unless both are -0
+        # for maximum (their sum), -0 unless both are +0 for minimum; NaN is the function's.
+        zeros = (f"{a_later} + {b_later}" if func == "max"
+                 else f"-((-{a_later}) - {b_later})")
+        tie = f"({a_later} if {a_later} != 0.0 else {zeros})"
         return _Text(f"({a_later} if {a_first} {op} {b_first} else ({b_later} if {b_later} "
-                     f"{op} {a_later} else {name}({a_later}, {b_later})))")
+                     f"{op} {a_later} else ({tie} if {a_later} == {b_later} else "
+                     f"{name}({a_later}, {b_later}))))")
 
     def _clamp(self, x: _Text, lo: _Text, hi: _Text) -> _Text:
         if not (lo.simple and hi.simple):
@@ -204,9 +221,14 @@ class PythonExpressions:
         first, later = self._bind(x)
         if lo.value is not None and hi.value is not None and lo.value < hi.value:
             # Below lo, maximum gives lo and minimum(lo, hi) keeps it; above hi (> lo) it
-            # is hi; ties and NaN go to the function.
+            # is hi. At a limit that is not zero x is the limit; at a zero limit the signed
+            # zeros combine as in `maximum` (x + lo) and `minimum` (-(-x - hi)). NaN goes to
+            # the function.
+            at_lo = lo.code if lo.value != 0.0 else f"({later} + {lo.code})"
+            at_hi = hi.code if hi.value != 0.0 else f"(-((-{later}) - {hi.code}))"
             outside = (f"({lo.code} if {later} < {lo.code} else ({hi.code} if {later} > "
-                       f"{hi.code} else _clamp({later}, {lo.code}, {hi.code})))")
+                       f"{hi.code} else ({at_lo} if {later} == {lo.code} else ({at_hi} if "
+                       f"{later} == {hi.code} else _clamp({later}, {lo.code}, {hi.code})))))")
         else:
             bound = _Text(later, True, x.value)
             outside = self._extreme("min", self._extreme("max", bound, lo), hi).code

@@ -1,7 +1,7 @@
 """The inlined Python of generated controllers against the interpreter, bit for bit.
 
-`ib2c.codegen.python_expr` writes `min`, `max`, `clamp`, `ramp`, `sigmoid`, `abs` and `/` as
-conditional expressions and folds literal-only expressions; `ib2c.codegen.python_fusion`
+`ib2c.codegen.python_expr` writes `min`, `max`, `clamp`, `ramp`, `sigmoid`, `abs`,
+`wrap_angle` and `/` as conditional expressions and folds literal-only expressions; `ib2c.codegen.python_fusion`
 unrolls the three fusion modes. Random trees and channel sets, drawn to hit ties, signed
 zeros, NaN, infinities and zero divisors often, must give exactly what the interpreter's
 expression compiler and `ib2c.library.fusion` give.
@@ -36,10 +36,11 @@ from tests.test_codegen_support import same_bits
 NAMES = ("x", "y", "z", "c")  # c is known at generation time (a constant reference)
 SYMBOLS = {name: Symbol("input", name) for name in NAMES}
 SLOT = {name: k for k, name in enumerate(NAMES)}
-SPECIAL = [0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 0.3, math.nan, math.inf, -math.inf, 1e308, 5e-324]
+SPECIAL = [0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 0.3, math.nan, math.inf, -math.inf, 1e308, 5e-324,
+           math.pi, -math.pi, 3.1415926535897936, -3.1415926535897927]
 values = st.sampled_from(SPECIAL) | st.floats(allow_nan=True, allow_infinity=True)
 literals = st.sampled_from([0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 0.3, 1e308]).map(Number)
-INLINED = ("min", "max", "clamp", "ramp", "sigmoid", "abs")
+INLINED = ("min", "max", "clamp", "ramp", "sigmoid", "abs", "wrap_angle")
 OTHERS = sorted(name for name in FUNCTIONS if name not in INLINED + ("select",))
 
 
