@@ -1,9 +1,11 @@
 """The Python view-model: every statement of the generated controller, rendered in order.
 
-The generated `step_values` is straight-line code in the interpreter's evaluation order
-(`ib2c.runtime.nodes`): per-cycle values are local variables, params and persistent values
-(state, delayed copies, module outputs) are unpacked from preallocated lists at the start and
-stored back at the end. Expressions are rendered by `ib2c.codegen.python_expr`, which inlines
+The generated controller runs its cycles in a generator (`_run`), one loop pass per
+`step_values`: straight-line code in the interpreter's evaluation order
+(`ib2c.runtime.nodes`) in which every value is a local of the generator's frame. Persistent
+values (state, delayed copies, module outputs) simply stay in that frame between cycles,
+params are unpacked again only after `set_param`, and the trace row is read from the frame
+when asked for. Expressions are rendered by `ib2c.codegen.python_expr`, which inlines
 the cheap `ib2c.library.mathfn` functions and calls the others; fusion is unrolled by
 `ib2c.codegen.python_fusion` with the additions of `ib2c.library.fusion` in the same order;
 skills are the library's classes, or their formulas inline where a stateless skill declares
@@ -80,8 +82,8 @@ class PythonModel:
     input_unpack: str
     guards: tuple[str, ...]
     blocks: tuple[Block, ...]
-    store: str  # the persistent values after the cycle, a list display
-    row: str
+    refresh: tuple[str, ...]  # delayed copies take their sources' values after the cycle
+    row: str  # the trace row from the generator frame's locals `L`, a list display
     outputs_count: int
     monitors: bool
     bound_names: str  # the skill objects, methods and buffers as step_values' locals
@@ -97,8 +99,8 @@ class _Builder:
         self.imports: dict[str, tuple[str, str, str]] = {}
         self.skill_params: list[str] = []
         self.committing: dict[str, None] = {}  # aliases of behaviour-skill classes
-        # Locals of step_values bound once in __init__: a local read is one instruction, an
-        # attribute or method lookup on `self` and on the skill several, per call.
+        # Locals of the cycle loop bound once: a local read is one instruction, an attribute
+        # or method lookup on `self` and on the skill several, per call.
         self.bound: list[tuple[str, str]] = []
 
     def bind(self, local: str, value: str) -> str:
@@ -343,10 +345,10 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
     initial = ([literal(v.initial) for v in plan.states]
                + [literal(d.variable.initial) for d in plan.delays]
                + ["0.0"] * len(modules_outputs))
-    # After the cycle a delayed copy holds its source's value: store and show the source.
-    refreshed = {d.variable.ident: builder.ref(_undelayed(d.source)) for d in plan.delays}
-    stored = ([v.ident for v in plan.states] + [refreshed[d.variable.ident] for d in plan.delays]
-              + modules_outputs)
+    # After the cycle a delayed copy holds its source's value. No source is itself a delayed
+    # copy, so the copies can be refreshed one after the other.
+    refresh = tuple(f"{d.variable.ident} = {builder.ref(_undelayed(d.source))}"
+                    for d in plan.delays)
     guards = []
     for k in plan.activity_inputs:
         ident = plan.inputs[k].ident
@@ -378,9 +380,9 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         param_unpack=_unpack([v.ident for v in plan.params], "self._params"),
         input_unpack=_unpack([v.ident for v in plan.inputs], "inputs"),
         guards=tuple(guards), blocks=blocks,
-        store="[" + ", ".join(stored) + "]",
-        row=_tuple([refreshed[r.ident] if r.place == "delayed" else builder.read(r)
-                    for _, r in plan.columns]),
+        refresh=refresh,
+        row="[" + ", ".join(builder.read(r) if r.place == "constant" else f"L[{r.ident!r}]"
+                            for _, r in plan.columns) + "]",
         outputs_count=len(ir.outputs), monitors=monitors,
         bound_names=", ".join(local for local, _ in builder.bound),
         bound_values=_tuple([value for _, value in builder.bound]))

@@ -117,15 +117,17 @@ class Controller:
     def __init__(self, callback=None):
         self._monitor = _Monitor(callback)
         self._params = [0.5]
+        self._version = 0
         self._bound = ()
         self.reset()
 
     def reset(self):
         """Back to the state before the first cycle (params keep their current values)."""
-        self._persist = []
-        self._last = (0.0,) * len(COLUMNS)
         self.cycle = 0
         self._monitor.previous.clear()
+        self._cycles = self._run()
+        next(self._cycles)
+        self._send = self._cycles.send
 
     @property
     def violations(self):
@@ -142,6 +144,7 @@ class Controller:
         if key not in PARAM_KEYS:
             raise KeyError(key)
         self._params[PARAM_KEYS.index(key)] = float(value)
+        self._version += 1
         if key in _SKILL_PARAMS:
             attribute, name = _SKILL_PARAMS[key]
             getattr(self, attribute).params[name] = float(value)
@@ -154,82 +157,100 @@ class Controller:
     @property
     def outputs(self):
         """The network outputs of the last cycle."""
-        return dict(zip(OUTPUT_NAMES, self._last[:1]))
+        return dict(zip(OUTPUT_NAMES, self.row()[:1]))
 
     def row(self):
         """The last cycle's trace row (spec 5.1) without the cycle column."""
-        return list(self._last)
+        if self.cycle == 0:
+            return [0.0] * len(COLUMNS)
+        L = self._cycles.gi_frame.f_locals
+        return [L['fuse_v_v'], L['safety_iota'], L['safety_activity'], L['safety_target_rating'], L['safety_halt_on_range_iota'], L['safety_halt_on_range_activity'], L['safety_halt_on_range_target_rating'], L['safety_halt_on_bump_iota'], L['safety_halt_on_bump_activity'], L['safety_halt_on_bump_target_rating'], L['safety_halt_iota'], L['safety_halt_activity'], L['safety_halt_target_rating'], L['cruise_iota'], L['cruise_activity'], L['cruise_target_rating'], L['fuse_v_iota'], L['fuse_v_activity'], L['fuse_v_target_rating']]
 
     @property
     def signals(self):
         """iota, activity, target rating and derived activities of every behaviour."""
-        last = self._last
+        last = self.row()
         return {name: {label: last[k] for label, k in entries}
                 for name, entries in BEHAVIOUR_COLUMNS}
 
     def step_values(self, inputs):
         """Run one cycle with inputs in `INPUT_NAMES` order."""
-        cycle = self.cycle
+        try:
+            self._send(inputs)
+        except StopIteration:
+            raise RuntimeError("the controller stopped at an earlier error; reset() it") from None
+
+    def _run(self):
+        """The cycles, one per `send(inputs)`.
+
+        Every value of a cycle is a local of this generator's frame, which lives from one
+        cycle to the next: state, delayed copies and module outputs simply stay, and nothing
+        is unpacked or stored back per cycle (params only after `set_param`).
+        """
+        cycle = 0
+        version = -1
         _mon = self._monitor
-        front, bump = inputs
-        safety_d_stop, = self._params
-        # safety.halt_on_range: expression behaviour
-        safety_halt_on_range_iota = 1.0
-        safety_halt_on_range_v = 0.0
-        _mon.finite(cycle, 'safety.halt_on_range', 'v', safety_halt_on_range_v)
-        _v = ((_t1 if (_t1 := ((front - _t0) / (safety_d_stop - _t0))) > 0.0 and _t1 < 1.0 else (0.0 if _t1 < 0.0 else (1.0 if _t1 > 1.0 else ((_t1 + 0.0) if _t1 == 0.0 else (1.0 if _t1 == 1.0 else _clamp(_t1, 0.0, 1.0)))))) if (_t0 := (2.0 * safety_d_stop)) != safety_d_stop else _ramp(front, _t0, safety_d_stop))
-        safety_halt_on_range_target_rating = _mon.meta(cycle, 'safety.halt_on_range', 'target rating', _v)
-        _v = safety_halt_on_range_target_rating
-        safety_halt_on_range_activity = _mon.meta(cycle, 'safety.halt_on_range', 'activity', _v)
-        _mon.activity(cycle, 'safety.halt_on_range', safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating)
-        # safety.halt_on_bump: expression behaviour
-        safety_halt_on_bump_iota = 1.0
-        safety_halt_on_bump_v = (-0.05)
-        _mon.finite(cycle, 'safety.halt_on_bump', 'v', safety_halt_on_bump_v)
-        _v = bump
-        safety_halt_on_bump_target_rating = _mon.meta(cycle, 'safety.halt_on_bump', 'target rating', _v)
-        _v = bump
-        safety_halt_on_bump_activity = _mon.meta(cycle, 'safety.halt_on_bump', 'activity', _v)
-        _mon.activity(cycle, 'safety.halt_on_bump', safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating)
-        # safety.halt: maximum fusion
-        safety_halt_iota = 1.0
-        _fb = safety_halt_on_bump_activity; _fr = safety_halt_on_bump_target_rating; safety_halt_v = safety_halt_on_bump_v
-        if safety_halt_on_range_activity > _fb: _fb = safety_halt_on_range_activity; _fr = safety_halt_on_range_target_rating; safety_halt_v = safety_halt_on_range_v
-        _fa = safety_halt_iota * _fb
-        _v = _fr
-        safety_halt_target_rating = _mon.meta(cycle, 'safety.halt', 'target rating', _v)
-        _v = _fa
-        safety_halt_activity = _mon.meta(cycle, 'safety.halt', 'activity', _v)
-        _mon.activity(cycle, 'safety.halt', safety_halt_iota, safety_halt_activity, safety_halt_target_rating, False)
-        # safety: group safety.yaml
-        safety_iota = 1.0
-        safety_v = safety_halt_v
-        safety_target_rating = safety_halt_target_rating
-        safety_activity = safety_halt_activity
-        _mon.activity(cycle, 'safety', safety_iota, safety_activity, safety_target_rating, False)
-        # cruise: expression behaviour
-        cruise_iota = (1.0 - (safety_activity if safety_activity > 0.0 else 0.0))
-        cruise_v = 0.3
-        _mon.finite(cycle, 'cruise', 'v', cruise_v)
-        _v = 0.0
-        cruise_target_rating = _mon.meta(cycle, 'cruise', 'target rating', _v)
-        _v = cruise_iota
-        cruise_activity = _mon.meta(cycle, 'cruise', 'activity', _v)
-        _mon.activity(cycle, 'cruise', cruise_iota, cruise_activity, cruise_target_rating)
-        # fuse_v: maximum fusion
-        fuse_v_iota = 1.0
-        _fb = safety_activity; _fr = safety_target_rating; fuse_v_v = safety_v
-        if cruise_activity > _fb: _fb = cruise_activity; _fr = cruise_target_rating; fuse_v_v = cruise_v
-        _fa = fuse_v_iota * _fb
-        _v = _fr
-        fuse_v_target_rating = _mon.meta(cycle, 'fuse_v', 'target rating', _v)
-        _v = _fa
-        fuse_v_activity = _mon.meta(cycle, 'fuse_v', 'activity', _v)
-        _mon.activity(cycle, 'fuse_v', fuse_v_iota, fuse_v_activity, fuse_v_target_rating, False)
-        # state, delayed values and module outputs for the next cycle
-        self._persist = []
-        self._last = (fuse_v_v, safety_iota, safety_activity, safety_target_rating, safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating, safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating, safety_halt_iota, safety_halt_activity, safety_halt_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating)
-        self.cycle = cycle + 1
+        inputs = yield
+        while True:
+            if self._version != version:
+                version = self._version
+                safety_d_stop, = self._params
+            front, bump = inputs
+            # safety.halt_on_range: expression behaviour
+            safety_halt_on_range_iota = 1.0
+            safety_halt_on_range_v = 0.0
+            _mon.finite(cycle, 'safety.halt_on_range', 'v', safety_halt_on_range_v)
+            _v = ((_t1 if (_t1 := ((front - _t0) / (safety_d_stop - _t0))) > 0.0 and _t1 < 1.0 else (0.0 if _t1 < 0.0 else (1.0 if _t1 > 1.0 else ((_t1 + 0.0) if _t1 == 0.0 else (1.0 if _t1 == 1.0 else _clamp(_t1, 0.0, 1.0)))))) if (_t0 := (2.0 * safety_d_stop)) != safety_d_stop else _ramp(front, _t0, safety_d_stop))
+            safety_halt_on_range_target_rating = _mon.meta(cycle, 'safety.halt_on_range', 'target rating', _v)
+            _v = safety_halt_on_range_target_rating
+            safety_halt_on_range_activity = _mon.meta(cycle, 'safety.halt_on_range', 'activity', _v)
+            _mon.activity(cycle, 'safety.halt_on_range', safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating)
+            # safety.halt_on_bump: expression behaviour
+            safety_halt_on_bump_iota = 1.0
+            safety_halt_on_bump_v = (-0.05)
+            _mon.finite(cycle, 'safety.halt_on_bump', 'v', safety_halt_on_bump_v)
+            _v = bump
+            safety_halt_on_bump_target_rating = _mon.meta(cycle, 'safety.halt_on_bump', 'target rating', _v)
+            _v = bump
+            safety_halt_on_bump_activity = _mon.meta(cycle, 'safety.halt_on_bump', 'activity', _v)
+            _mon.activity(cycle, 'safety.halt_on_bump', safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating)
+            # safety.halt: maximum fusion
+            safety_halt_iota = 1.0
+            _fb = safety_halt_on_bump_activity; _fr = safety_halt_on_bump_target_rating; safety_halt_v = safety_halt_on_bump_v
+            if safety_halt_on_range_activity > _fb: _fb = safety_halt_on_range_activity; _fr = safety_halt_on_range_target_rating; safety_halt_v = safety_halt_on_range_v
+            _fa = safety_halt_iota * _fb
+            _v = _fr
+            safety_halt_target_rating = _mon.meta(cycle, 'safety.halt', 'target rating', _v)
+            _v = _fa
+            safety_halt_activity = _mon.meta(cycle, 'safety.halt', 'activity', _v)
+            _mon.activity(cycle, 'safety.halt', safety_halt_iota, safety_halt_activity, safety_halt_target_rating, False)
+            # safety: group safety.yaml
+            safety_iota = 1.0
+            safety_v = safety_halt_v
+            safety_target_rating = safety_halt_target_rating
+            safety_activity = safety_halt_activity
+            _mon.activity(cycle, 'safety', safety_iota, safety_activity, safety_target_rating, False)
+            # cruise: expression behaviour
+            cruise_iota = (1.0 - (safety_activity if safety_activity > 0.0 else 0.0))
+            cruise_v = 0.3
+            _mon.finite(cycle, 'cruise', 'v', cruise_v)
+            _v = 0.0
+            cruise_target_rating = _mon.meta(cycle, 'cruise', 'target rating', _v)
+            _v = cruise_iota
+            cruise_activity = _mon.meta(cycle, 'cruise', 'activity', _v)
+            _mon.activity(cycle, 'cruise', cruise_iota, cruise_activity, cruise_target_rating)
+            # fuse_v: maximum fusion
+            fuse_v_iota = 1.0
+            _fb = safety_activity; _fr = safety_target_rating; fuse_v_v = safety_v
+            if cruise_activity > _fb: _fb = cruise_activity; _fr = cruise_target_rating; fuse_v_v = cruise_v
+            _fa = fuse_v_iota * _fb
+            _v = _fr
+            fuse_v_target_rating = _mon.meta(cycle, 'fuse_v', 'target rating', _v)
+            _v = _fa
+            fuse_v_activity = _mon.meta(cycle, 'fuse_v', 'activity', _v)
+            _mon.activity(cycle, 'fuse_v', fuse_v_iota, fuse_v_activity, fuse_v_target_rating, False)
+            self.cycle = cycle = cycle + 1
+            inputs = yield
 
 
 def _read_inputs(stream, file):

@@ -49,14 +49,16 @@ class Controller:
 
     def __init__(self):
         self._params = [0.8, 0.3, 1.0]
+        self._version = 0
         self._bound = ()
         self.reset()
 
     def reset(self):
         """Back to the state before the first cycle (params keep their current values)."""
-        self._persist = []
-        self._last = (0.0,) * len(COLUMNS)
         self.cycle = 0
+        self._cycles = self._run()
+        next(self._cycles)
+        self._send = self._cycles.send
 
     @property
     def params(self):
@@ -68,6 +70,7 @@ class Controller:
         if key not in PARAM_KEYS:
             raise KeyError(key)
         self._params[PARAM_KEYS.index(key)] = float(value)
+        self._version += 1
         if key in _SKILL_PARAMS:
             attribute, name = _SKILL_PARAMS[key]
             getattr(self, attribute).params[name] = float(value)
@@ -80,77 +83,95 @@ class Controller:
     @property
     def outputs(self):
         """The network outputs of the last cycle."""
-        return dict(zip(OUTPUT_NAMES, self._last[:2]))
+        return dict(zip(OUTPUT_NAMES, self.row()[:2]))
 
     def row(self):
         """The last cycle's trace row (spec 5.1) without the cycle column."""
-        return list(self._last)
+        if self.cycle == 0:
+            return [0.0] * len(COLUMNS)
+        L = self._cycles.gi_frame.f_locals
+        return [L['fuse_v_v'], L['fuse_rot_rot'], L['turn_to_target_iota'], L['turn_to_target_activity'], L['turn_to_target_target_rating'], L['stop_iota'], L['stop_activity'], L['stop_target_rating'], L['cruise_iota'], L['cruise_activity'], L['cruise_target_rating'], L['fuse_v_iota'], L['fuse_v_activity'], L['fuse_v_target_rating'], L['hold_heading_iota'], L['hold_heading_activity'], L['hold_heading_target_rating'], L['fuse_rot_iota'], L['fuse_rot_activity'], L['fuse_rot_target_rating']]
 
     @property
     def signals(self):
         """iota, activity, target rating and derived activities of every behaviour."""
-        last = self._last
+        last = self.row()
         return {name: {label: last[k] for label, k in entries}
                 for name, entries in BEHAVIOUR_COLUMNS}
 
     def step_values(self, inputs):
         """Run one cycle with inputs in `INPUT_NAMES` order."""
-        cycle = self.cycle
-        bearing, distance, go = inputs
-        beta_max, stop_d_stop, stop_d_slow = self._params
-        if not (go >= 0.0 and go <= 1.0): go = 0.0
-        # stop: expression behaviour
-        stop_iota = 1.0
-        stop_v = 0.0
-        stop_target_rating = ((_t0 if (_t0 := ((distance - stop_d_slow) / (stop_d_stop - stop_d_slow))) > 0.0 and _t0 < 1.0 else (0.0 if _t0 < 0.0 else (1.0 if _t0 > 1.0 else ((_t0 + 0.0) if _t0 == 0.0 else (1.0 if _t0 == 1.0 else _clamp(_t0, 0.0, 1.0)))))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
-        if stop_target_rating != stop_target_rating: stop_target_rating = 0.0
-        stop_activity = stop_target_rating
-        # turn_to_target: expression behaviour
-        turn_to_target_iota = go * (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
-        turn_to_target_rot = (_t0 if (_t0 := (bearing / beta_max if beta_max != 0.0 else _div(bearing, beta_max))) > (-1.0) and _t0 < 1.0 else ((-1.0) if _t0 < (-1.0) else (1.0 if _t0 > 1.0 else ((-1.0) if _t0 == (-1.0) else (1.0 if _t0 == 1.0 else _clamp(_t0, (-1.0), 1.0))))))
-        turn_to_target_target_rating = (_t0 if (_t0 := (abs(bearing) / beta_max if beta_max != 0.0 else _div(abs(bearing), beta_max))) < 1.0 else (1.0 if 1.0 < _t0 else ((_t0 if _t0 != 0.0 else -((-_t0) - 1.0)) if _t0 == 1.0 else _minimum(_t0, 1.0))))
-        if not (turn_to_target_target_rating >= 0.0 and turn_to_target_target_rating <= 1.0): turn_to_target_target_rating = 0.0
-        turn_to_target_activity = (turn_to_target_iota * turn_to_target_target_rating)
-        # cruise: expression behaviour
-        cruise_iota = (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
-        cruise_v = 0.4
-        cruise_target_rating = 0.0
-        cruise_activity = cruise_iota
-        # fuse_v: maximum fusion
-        fuse_v_iota = 1.0
-        _fb = stop_activity; _fr = stop_target_rating; fuse_v_v = stop_v
-        if cruise_activity > _fb: _fb = cruise_activity; _fr = cruise_target_rating; fuse_v_v = cruise_v
-        _fa = fuse_v_iota * _fb
-        fuse_v_target_rating = _fr
-        if not (fuse_v_target_rating >= 0.0 and fuse_v_target_rating <= 1.0): fuse_v_target_rating = 0.0
-        fuse_v_activity = _fa
-        if not (fuse_v_activity >= 0.0 and fuse_v_activity <= 1.0): fuse_v_activity = 0.0
-        # hold_heading: expression behaviour
-        hold_heading_iota = (1.0 - (turn_to_target_activity if turn_to_target_activity > 0.0 else 0.0))
-        hold_heading_rot = 0.0
-        hold_heading_target_rating = 0.0
-        hold_heading_activity = hold_heading_iota
-        # fuse_rot: weighted_average fusion
-        fuse_rot_iota = 1.0
-        _ft = (0.0 + turn_to_target_activity + hold_heading_activity)
-        if _ft == 0.0:
-            _fa = fuse_rot_iota * 0.0
-            _fr = (0.0 + turn_to_target_target_rating + hold_heading_target_rating) / 2.0
-            fuse_rot_rot = (0.0 + turn_to_target_rot + hold_heading_rot) / 2.0
-        else:
-            _w0 = turn_to_target_activity / _ft
-            _w1 = hold_heading_activity / _ft
-            _fa = fuse_rot_iota * (0.0 + _w0 * turn_to_target_activity + _w1 * hold_heading_activity)
-            _fr = (0.0 + _w0 * turn_to_target_target_rating + _w1 * hold_heading_target_rating)
-            fuse_rot_rot = (0.0 + _w0 * turn_to_target_rot + _w1 * hold_heading_rot)
-        fuse_rot_target_rating = _fr
-        if not (fuse_rot_target_rating >= 0.0 and fuse_rot_target_rating <= 1.0): fuse_rot_target_rating = 0.0
-        fuse_rot_activity = _fa
-        if not (fuse_rot_activity >= 0.0 and fuse_rot_activity <= 1.0): fuse_rot_activity = 0.0
-        # state, delayed values and module outputs for the next cycle
-        self._persist = []
-        self._last = (fuse_v_v, fuse_rot_rot, turn_to_target_iota, turn_to_target_activity, turn_to_target_target_rating, stop_iota, stop_activity, stop_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating, hold_heading_iota, hold_heading_activity, hold_heading_target_rating, fuse_rot_iota, fuse_rot_activity, fuse_rot_target_rating)
-        self.cycle = cycle + 1
+        try:
+            self._send(inputs)
+        except StopIteration:
+            raise RuntimeError("the controller stopped at an earlier error; reset() it") from None
+
+    def _run(self):
+        """The cycles, one per `send(inputs)`.
+
+        Every value of a cycle is a local of this generator's frame, which lives from one
+        cycle to the next: state, delayed copies and module outputs simply stay, and nothing
+        is unpacked or stored back per cycle (params only after `set_param`).
+        """
+        cycle = 0
+        version = -1
+        inputs = yield
+        while True:
+            if self._version != version:
+                version = self._version
+                beta_max, stop_d_stop, stop_d_slow = self._params
+            bearing, distance, go = inputs
+            if not (go >= 0.0 and go <= 1.0): go = 0.0
+            # stop: expression behaviour
+            stop_iota = 1.0
+            stop_v = 0.0
+            stop_target_rating = ((_t0 if (_t0 := ((distance - stop_d_slow) / (stop_d_stop - stop_d_slow))) > 0.0 and _t0 < 1.0 else (0.0 if _t0 < 0.0 else (1.0 if _t0 > 1.0 else ((_t0 + 0.0) if _t0 == 0.0 else (1.0 if _t0 == 1.0 else _clamp(_t0, 0.0, 1.0)))))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
+            if stop_target_rating != stop_target_rating: stop_target_rating = 0.0
+            stop_activity = stop_target_rating
+            # turn_to_target: expression behaviour
+            turn_to_target_iota = go * (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
+            turn_to_target_rot = (_t0 if (_t0 := (bearing / beta_max if beta_max != 0.0 else _div(bearing, beta_max))) > (-1.0) and _t0 < 1.0 else ((-1.0) if _t0 < (-1.0) else (1.0 if _t0 > 1.0 else ((-1.0) if _t0 == (-1.0) else (1.0 if _t0 == 1.0 else _clamp(_t0, (-1.0), 1.0))))))
+            turn_to_target_target_rating = (_t0 if (_t0 := (abs(bearing) / beta_max if beta_max != 0.0 else _div(abs(bearing), beta_max))) < 1.0 else (1.0 if 1.0 < _t0 else ((_t0 if _t0 != 0.0 else -((-_t0) - 1.0)) if _t0 == 1.0 else _minimum(_t0, 1.0))))
+            if not (turn_to_target_target_rating >= 0.0 and turn_to_target_target_rating <= 1.0): turn_to_target_target_rating = 0.0
+            turn_to_target_activity = (turn_to_target_iota * turn_to_target_target_rating)
+            # cruise: expression behaviour
+            cruise_iota = (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
+            cruise_v = 0.4
+            cruise_target_rating = 0.0
+            cruise_activity = cruise_iota
+            # fuse_v: maximum fusion
+            fuse_v_iota = 1.0
+            _fb = stop_activity; _fr = stop_target_rating; fuse_v_v = stop_v
+            if cruise_activity > _fb: _fb = cruise_activity; _fr = cruise_target_rating; fuse_v_v = cruise_v
+            _fa = fuse_v_iota * _fb
+            fuse_v_target_rating = _fr
+            if not (fuse_v_target_rating >= 0.0 and fuse_v_target_rating <= 1.0): fuse_v_target_rating = 0.0
+            fuse_v_activity = _fa
+            if not (fuse_v_activity >= 0.0 and fuse_v_activity <= 1.0): fuse_v_activity = 0.0
+            # hold_heading: expression behaviour
+            hold_heading_iota = (1.0 - (turn_to_target_activity if turn_to_target_activity > 0.0 else 0.0))
+            hold_heading_rot = 0.0
+            hold_heading_target_rating = 0.0
+            hold_heading_activity = hold_heading_iota
+            # fuse_rot: weighted_average fusion
+            fuse_rot_iota = 1.0
+            _ft = (0.0 + turn_to_target_activity + hold_heading_activity)
+            if _ft == 0.0:
+                _fa = fuse_rot_iota * 0.0
+                _fr = (0.0 + turn_to_target_target_rating + hold_heading_target_rating) / 2.0
+                fuse_rot_rot = (0.0 + turn_to_target_rot + hold_heading_rot) / 2.0
+            else:
+                _w0 = turn_to_target_activity / _ft
+                _w1 = hold_heading_activity / _ft
+                _fa = fuse_rot_iota * (0.0 + _w0 * turn_to_target_activity + _w1 * hold_heading_activity)
+                _fr = (0.0 + _w0 * turn_to_target_target_rating + _w1 * hold_heading_target_rating)
+                fuse_rot_rot = (0.0 + _w0 * turn_to_target_rot + _w1 * hold_heading_rot)
+            fuse_rot_target_rating = _fr
+            if not (fuse_rot_target_rating >= 0.0 and fuse_rot_target_rating <= 1.0): fuse_rot_target_rating = 0.0
+            fuse_rot_activity = _fa
+            if not (fuse_rot_activity >= 0.0 and fuse_rot_activity <= 1.0): fuse_rot_activity = 0.0
+            self.cycle = cycle = cycle + 1
+            inputs = yield
 
 
 def _read_inputs(stream, file):
