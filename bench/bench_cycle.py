@@ -217,6 +217,19 @@ def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
     return result
 
 
+def machine_floor() -> float | None:
+    """Nanoseconds per behaviour of `bench/floor_behaviour.cpp`, the least one costs here."""
+    compiler = shutil.which("g++")
+    if compiler is None:
+        return None
+    with tempfile.TemporaryDirectory() as scratch:
+        exe = Path(scratch) / "floor"
+        subprocess.run([compiler, *CXXFLAGS, str(ROOT / "bench" / "floor_behaviour.cpp"),
+                        "-o", str(exe)], check=True, capture_output=True)
+        output = subprocess.run([str(exe)], capture_output=True, text=True, check=True)
+    return float(output.stdout.split()[0])
+
+
 def _load(path: Path):
     spec = importlib.util.spec_from_file_location(path.stem, path)
     assert spec is not None and spec.loader is not None
@@ -300,6 +313,10 @@ def main(argv: list[str] | None = None) -> int:
                              "judged on it) and independent uniform draws (random)")
     args = parser.parse_args(argv)
     print(report(run(args.sizes, args.cycles, args.profiles, args.inputs)))
+    floor = machine_floor()
+    if floor is not None:
+        print(f"machine floor: {floor:.2f} ns per behaviour for the least a behaviour does, "
+              "hand-written in a tight loop (bench/floor_behaviour.cpp)")
     return 0
 
 

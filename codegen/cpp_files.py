@@ -60,6 +60,7 @@ def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
     model = cpp_model(ir, provenance, monitors)
     files = {
         f"{ir.name}.hpp": env.get_template("cpp_header.hpp.j2").render(model=model),
+        f"{ir.name}_c.h": env.get_template("cpp_c_header.h.j2").render(model=model),
         f"{ir.name}.cpp": env.get_template("cpp_source.cpp.j2").render(model=model),
         "main.cpp": env.get_template("cpp_main.cpp.j2").render(model=model),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(model=model),

@@ -366,3 +366,19 @@ def test_cpp_monitors_count_what_the_interpreter_reports(fixture: str) -> None:
 def test_unknown_language_is_an_error() -> None:
     with pytest.raises(CodegenError, match="rust"):
         render(load_ir(FIXTURES / "turn_and_stop.yaml"), "rust")
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc not installed")
+def test_c_header_is_plain_c(tmp_path) -> None:
+    """The C ABI header compiles as strict C and declares what the library defines."""
+    ir = load_ir(FIXTURES / "turn_and_stop.yaml")
+    directory = generated_dir(ir, "cpp")
+    program = tmp_path / "use.c"
+    program.write_text('#include "turn_and_stop_c.h"\n'
+                       "int main(void) { void* c = ib2c_turn_and_stop_create();\n"
+                       "  int version = ib2c_turn_and_stop_abi_version();\n"
+                       "  ib2c_turn_and_stop_destroy(c); return version == 1 ? 0 : 1; }\n")
+    result = subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
+                             "-fsyntax-only", f"-I{directory}", str(program)],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr

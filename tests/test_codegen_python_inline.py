@@ -2,9 +2,9 @@
 
 `ib2c.codegen.python_expr` writes `min`, `max`, `clamp`, `ramp`, `sigmoid`, `abs`,
 `wrap_angle` and `/` as conditional expressions and folds literal-only expressions;
-`ib2c.codegen.python_fusion` unrolls the three fusion modes. Random trees and channel sets, drawn to hit ties, signed
-zeros, NaN, infinities and zero divisors often, must give exactly what the interpreter's
-expression compiler and `ib2c.library.fusion` give.
+`ib2c.codegen.python_fusion` unrolls the three fusion modes. Random trees and channel sets,
+drawn to hit ties, signed zeros, NaN, infinities and zero divisors often, must give exactly
+what the interpreter's expression compiler and `ib2c.library.fusion` give.
 """
 
 from __future__ import annotations

@@ -24,6 +24,10 @@ if(IB2C_WITH_FLOAT)
   target_compile_definitions(priority_arbitration_controller PUBLIC IB2C_WITH_FLOAT)
 endif()
 
-add_executable(priority_arbitration_main main.cpp)
+# main.cpp needs only the C header: as an object library of its own it compiles while the
+# controller does, instead of after it.
+add_library(priority_arbitration_main_objects OBJECT main.cpp)
+target_include_directories(priority_arbitration_main_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(priority_arbitration_main $<TARGET_OBJECTS:priority_arbitration_main_objects>)
 set_target_properties(priority_arbitration_main PROPERTIES OUTPUT_NAME priority_arbitration)
 target_link_libraries(priority_arbitration_main PRIVATE priority_arbitration_controller)

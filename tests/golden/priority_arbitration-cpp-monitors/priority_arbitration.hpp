@@ -116,27 +116,9 @@ extern template class Controller<float>;
 }  // namespace priority_arbitration
 
 // C ABI for foreign-function use (double precision).
+#include "priority_arbitration_c.h"
+
 extern "C" {
-void* ib2c_priority_arbitration_create(void);
-void ib2c_priority_arbitration_destroy(void* handle);
-void ib2c_priority_arbitration_reset(void* handle);
-/// One cycle; returns 0, or -1 when a count does not match the network.
-int ib2c_priority_arbitration_step(void* handle, const double* inputs, std::size_t n_inputs,
-                            double* outputs, std::size_t n_outputs);
-/// The behaviour columns of the trace row (iota, activity, target rating, derived).
-int ib2c_priority_arbitration_get_signals(const void* handle, double* out, std::size_t n);
-/// The whole trace row without the cycle column.
-int ib2c_priority_arbitration_row(const void* handle, double* out, std::size_t n);
-int ib2c_priority_arbitration_set_param(void* handle, const char* key, double value);
-int ib2c_priority_arbitration_get_param(const void* handle, const char* key, double* value);
-std::size_t ib2c_priority_arbitration_input_count(void);
-std::size_t ib2c_priority_arbitration_output_count(void);
-std::size_t ib2c_priority_arbitration_column_count(void);
-std::size_t ib2c_priority_arbitration_signal_count(void);
-const char* ib2c_priority_arbitration_input_name(std::size_t k);
-const char* ib2c_priority_arbitration_output_name(std::size_t k);
-const char* ib2c_priority_arbitration_column_name(std::size_t k);
-int ib2c_priority_arbitration_abi_version(void);
 /// Receive monitor violations; pass a null callback to stop.
 void ib2c_priority_arbitration_set_monitor(void* handle, ib2c::ViolationCallback callback,
                                     void* context);

@@ -24,6 +24,10 @@ if(IB2C_WITH_FLOAT)
   target_compile_definitions(turn_and_stop_controller PUBLIC IB2C_WITH_FLOAT)
 endif()
 
-add_executable(turn_and_stop_main main.cpp)
+# main.cpp needs only the C header: as an object library of its own it compiles while the
+# controller does, instead of after it.
+add_library(turn_and_stop_main_objects OBJECT main.cpp)
+target_include_directories(turn_and_stop_main_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(turn_and_stop_main $<TARGET_OBJECTS:turn_and_stop_main_objects>)
 set_target_properties(turn_and_stop_main PROPERTIES OUTPUT_NAME turn_and_stop)
 target_link_libraries(turn_and_stop_main PRIVATE turn_and_stop_controller)

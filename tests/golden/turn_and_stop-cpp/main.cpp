@@ -2,13 +2,15 @@
 // source turn_and_stop.yaml sha256 4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d
 //
 // Reads an input trace (CSV, spec 5.1) on stdin and writes the output trace on stdout, with
-// numbers printed as %.17g so every double reads back exactly.
+// numbers printed as %.17g so every double reads back exactly. Uses only the C ABI, so it
+// compiles without the controller's C++ header and links against the library.
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
-#include "turn_and_stop.hpp"
+#include "turn_and_stop_c.h"
 
 namespace {
 
@@ -45,8 +47,9 @@ bool read_line(std::string& line) {
 }  // namespace
 
 int main() {
-  const char* const input_names[] = {"bearing", "distance", "go", nullptr};
-  const char* const column_names[] = {"v", "rot", "turn_to_target.iota", "turn_to_target.activity", "turn_to_target.target_rating", "stop.iota", "stop.activity", "stop.target_rating", "cruise.iota", "cruise.activity", "cruise.target_rating", "fuse_v.iota", "fuse_v.activity", "fuse_v.target_rating", "hold_heading.iota", "hold_heading.activity", "hold_heading.target_rating", "fuse_rot.iota", "fuse_rot.activity", "fuse_rot.target_rating", nullptr};
+  const std::size_t n_inputs = ib2c_turn_and_stop_input_count();
+  const std::size_t n_outputs = ib2c_turn_and_stop_output_count();
+  const std::size_t n_columns = ib2c_turn_and_stop_column_count();
   std::string line;
   if (!read_line(line)) {
     std::fprintf(stderr, "turn_and_stop: <stdin>:1:1: empty input trace\n");
@@ -54,56 +57,62 @@ int main() {
   }
   const std::vector<std::string> header = split(line);
   std::vector<std::size_t> columns;
-  for (std::size_t k = 0; input_names[k] != nullptr; ++k) {
+  for (std::size_t k = 0; k < n_inputs; ++k) {
+    const std::string name = ib2c_turn_and_stop_input_name(k);
     std::size_t found = header.size();
     for (std::size_t h = 0; h < header.size(); ++h) {
-      if (header[h] == input_names[k]) {
+      if (header[h] == name) {
         found = h;
         break;
       }
     }
     if (found == header.size()) {
       std::fprintf(stderr, "turn_and_stop: <stdin>:1:1: missing input column `%s`\n",
-                   input_names[k]);
+                   name.c_str());
       return 1;
     }
     columns.push_back(found);
   }
-  using Controller = turn_and_stop::Controller<double>;
-  static Controller controller;
-  std::vector<double> values(columns.size());
-  double row[Controller::kColumns + 1];
+  void* controller = ib2c_turn_and_stop_create();
+  if (controller == nullptr) {
+    std::fprintf(stderr, "turn_and_stop: out of memory\n");
+    return 1;
+  }
+  std::vector<double> values(n_inputs);
+  std::vector<double> outputs(n_outputs);
+  std::vector<double> row(n_columns);
   std::fputs("cycle", stdout);
-  for (std::size_t k = 0; column_names[k] != nullptr; ++k) std::printf(",%s", column_names[k]);
+  for (std::size_t k = 0; k < n_columns; ++k) {
+    std::printf(",%s", ib2c_turn_and_stop_column_name(k));
+  }
   std::fputs("\n", stdout);
   std::size_t number = 1;
   std::uint64_t cycle = 0;
-  while (read_line(line)) {
+  int status = 0;
+  while (status == 0 && read_line(line)) {
     ++number;
     const std::vector<std::string> cells = split(line);
     bool blank = true;
     for (const std::string& cell : cells) blank = blank && cell.empty();
     if (blank) continue;
-    for (std::size_t k = 0; k < columns.size(); ++k) {
+    for (std::size_t k = 0; k < columns.size() && status == 0; ++k) {
       const char* text = columns[k] < cells.size() ? cells[columns[k]].c_str() : "";
       char* end = nullptr;
       values[k] = std::strtod(text, &end);
       if (*text == '\0' || *end != '\0') {
         std::fprintf(stderr, "turn_and_stop: <stdin>:%zu:%zu: `%s` is not a number\n",
                      number, columns[k] + 1, text);
-        return 1;
+        status = 1;
       }
     }
-    turn_and_stop::Inputs<double> inputs{};
-    inputs.bearing = values[0];
-    inputs.distance = values[1];
-    inputs.go = values[2];
-    controller.step(inputs);
-    controller.row(row);
+    if (status != 0) break;
+    ib2c_turn_and_stop_step(controller, values.data(), n_inputs, outputs.data(), n_outputs);
+    ib2c_turn_and_stop_row(controller, row.data(), n_columns);
     std::printf("%llu", static_cast<unsigned long long>(cycle));
-    for (std::size_t k = 0; k < Controller::kColumns; ++k) std::printf(",%.17g", row[k]);
+    for (std::size_t k = 0; k < n_columns; ++k) std::printf(",%.17g", row[k]);
     std::fputs("\n", stdout);
     ++cycle;
   }
-  return 0;
+  ib2c_turn_and_stop_destroy(controller);
+  return status;
 }

@@ -122,27 +122,6 @@ extern template class Controller<float>;
 }  // namespace turn_and_stop
 
 // C ABI for foreign-function use (double precision).
-extern "C" {
-void* ib2c_turn_and_stop_create(void);
-void ib2c_turn_and_stop_destroy(void* handle);
-void ib2c_turn_and_stop_reset(void* handle);
-/// One cycle; returns 0, or -1 when a count does not match the network.
-int ib2c_turn_and_stop_step(void* handle, const double* inputs, std::size_t n_inputs,
-                            double* outputs, std::size_t n_outputs);
-/// The behaviour columns of the trace row (iota, activity, target rating, derived).
-int ib2c_turn_and_stop_get_signals(const void* handle, double* out, std::size_t n);
-/// The whole trace row without the cycle column.
-int ib2c_turn_and_stop_row(const void* handle, double* out, std::size_t n);
-int ib2c_turn_and_stop_set_param(void* handle, const char* key, double value);
-int ib2c_turn_and_stop_get_param(const void* handle, const char* key, double* value);
-std::size_t ib2c_turn_and_stop_input_count(void);
-std::size_t ib2c_turn_and_stop_output_count(void);
-std::size_t ib2c_turn_and_stop_column_count(void);
-std::size_t ib2c_turn_and_stop_signal_count(void);
-const char* ib2c_turn_and_stop_input_name(std::size_t k);
-const char* ib2c_turn_and_stop_output_name(std::size_t k);
-const char* ib2c_turn_and_stop_column_name(std::size_t k);
-int ib2c_turn_and_stop_abi_version(void);
-}
+#include "turn_and_stop_c.h"
 
 #endif  // IB2C_GENERATED_TURN_AND_STOP_HPP

@@ -9,9 +9,10 @@
 // with fused multiply-add (aarch64, -march=native on x86-64), and never with -ffast-math.
 //
 // Generated controllers call these thousands of times per cycle, so every function is
-// declared inline and keeps only its common case in line; the rare cases (ties of signed
-// zeros, NaN, a step ramp) are out-of-line cold functions with the same tests, so inlined
-// code stays small and fast without changing a single result.
+// declared inline with its common case first. Ties and NaN in minimum and maximum stay in
+// line too: they are a few instructions, while a call would make the compiler save every
+// live floating-point register around it (larger code, slower compiles). The rare step ramp
+// (x0 == x1) is an out-of-line cold function with the same tests.
 #ifndef IB2C_MATH_HPP
 #define IB2C_MATH_HPP
 
@@ -31,13 +32,13 @@ namespace detail {
 
 // minimum/maximum when neither argument is below the other: equal (signed zeros) or NaN.
 template <class T>
-IB2C_COLD T minimum_unordered(T a, T b) noexcept {
+inline T minimum_unordered(T a, T b) noexcept {
   if (a == b) return std::signbit(a) ? a : b;
   return std::numeric_limits<T>::quiet_NaN();
 }
 
 template <class T>
-IB2C_COLD T maximum_unordered(T a, T b) noexcept {
+inline T maximum_unordered(T a, T b) noexcept {
   if (a == b) return std::signbit(a) ? b : a;
   return std::numeric_limits<T>::quiet_NaN();
 }
