@@ -227,3 +227,40 @@ def test_cpp_matches_python_bit_for_bit():
     assert len(got) == len(expected)
     for g, e, case in zip(got, expected, cases, strict=True):
         assert g == e, case
+
+
+def _formula(text: str, names: list[str]):
+    from ib2c.designer.expressions import Symbol, parse, resolve
+    from ib2c.runtime.expression import compile_expression
+
+    symbols = {name: Symbol("input", name) for name in names}
+    tree, errors = resolve(parse(text), symbols.get, known_names=sorted(symbols))
+    assert not errors, (text, errors)
+    slots = {symbol: k for k, symbol in enumerate(symbols.values())}
+    return compile_expression(tree, slots.__getitem__)
+
+
+_ANY = st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from(
+    [0.0, -0.0, 0.3, 1.0, -1.0, math.pi, -math.pi, 3.0 * math.pi])
+
+
+@pytest.mark.parametrize("name", sorted(CLASSES))
+@settings(max_examples=200, deadline=None)
+@given(data=st.data())
+def test_formulas_repeat_the_implementation_bit_for_bit(name, data):
+    """Generated code evaluates the signature's formulas instead of calling the skill."""
+    cls = CLASSES[name]
+    sig = cls.signature
+    assert len(sig.transfer) == len(sig.outputs)
+    params = {p.name: data.draw(st.floats(*p.range) if p.range else _ANY) for p in sig.params}
+    inputs = [data.draw(_ANY) for _ in sig.inputs]
+    iota = data.draw(st.floats(0.0, 1.0))
+    skill = cls(params)
+    out, rating, activity, _ = _evaluate(skill, inputs, iota)
+    names = [*sig.input_names, *(p.name for p in sig.params), "iota", "rating"]
+    values = [*inputs, *(params[p.name] for p in sig.params), iota, rating]
+    expected = [*out, rating, activity]
+    formulas = [*sig.transfer, sig.rating, sig.activity]
+    for text, want in zip(formulas, expected, strict=True):
+        got = _formula(text, names)(values)
+        assert repr(got) == repr(want) or (math.isnan(got) and math.isnan(want)), (text, got, want)

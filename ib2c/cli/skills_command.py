@@ -54,6 +54,8 @@ def run(args) -> int:
             print(f"  activity: {s.activity}")
         if s.rating:
             print(f"  rating: {s.rating}")
+        for port, formula in zip(s.outputs, s.transfer, strict=False):
+            print(f"  {port.name} = {formula}")
         if s.properties:
             print(f"  proved: {', '.join(sorted(s.properties))}")
     return 0
