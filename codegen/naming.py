@@ -22,7 +22,7 @@ PYTHON_RESERVED = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist) | fr
     "self", "cls", "float", "int", "len", "min", "max", "abs", "range", "list", "tuple", "dict",
     "print", "object", "super", "property", "staticmethod", "sys", "csv", "math", "main",
     "inputs", "outputs", "values", "cycle", "row", "signals", "params", "reset", "step",
-    "step_values", "set_param", "monitor", "Controller",
+    "step_values", "set_param", "monitor", "Controller", "version",
 })
 CPP_RESERVED = frozenset({
     "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break",

@@ -43,6 +43,7 @@ network: class
 inputs:
   float: {range: [-2, 2]}
   return: {kind: activity}
+  version: {range: [0, 5]}
 params:
   double: 0.5
 behaviours:
@@ -77,6 +78,15 @@ behaviours:
     outputs: {u: 2}
     rating: 0
     activity: iota
+  cycle:
+    skill: behaviour.stop_at_distance
+    stimulation: 1
+    inputs: {distance: version}
+    params: {d_stop: 0.3, d_slow: 1.0}
+  inputs:
+    skill: behaviour.turn_to_bearing
+    stimulation: cycle
+    inputs: {bearing: float}
   Controller:
     fusion: maximum
     channels: [std, a__b, a_b]
@@ -85,6 +95,7 @@ behaviours:
 outputs:
   int: {from: Controller.u}
   Signals: {from: std.u}
+  self: {from: inputs.omega}
 """
 
 
@@ -111,12 +122,12 @@ def test_hostile_names_generate_valid_python_that_agrees(tmp_path) -> None:
     interpreter = Interpreter(ir)
     controller = module.Controller()
     for k in range(40):
-        values = [(-2.0 + 0.1 * k), (k % 5) / 4.0]
+        values = [(-2.0 + 0.1 * k), (k % 5) / 4.0, 0.125 * k]
         interpreter.step_values(values)
         controller.step_values(values)
         assert all(same_bits(a, b) for a, b in zip(interpreter.row(), controller.row(),
                                                    strict=True))
-    assert set(controller.outputs) == {"int", "Signals"}
+    assert set(controller.outputs) == {"int", "Signals", "self"}
     assert controller.signals["step"]["derived.T"] == interpreter.signals["step"]["derived.T"]
 
 
@@ -128,7 +139,7 @@ def test_hostile_names_compile_warning_free_and_agree(tmp_path) -> None:
     cpp = CppController(ir)
     interpreter = Interpreter(ir)
     for k in range(40):
-        values = [(-2.0 + 0.1 * k), (k % 5) / 4.0]
+        values = [(-2.0 + 0.1 * k), (k % 5) / 4.0, 0.125 * k]
         interpreter.step_values(values)
         cpp.step_values(values)
         assert all(close(a, b) for a, b in zip(interpreter.row(), cpp.row(), strict=True))
