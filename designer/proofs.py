@@ -314,8 +314,36 @@ def prove_behaviour(node: ExpressionBehaviour, ir: NetworkIR, timeout_ms: int = 
         add("P1", "P102", f"derived activity `{name}` ≤ activity", "derived_limit", field, k)
     add("P2", "P201", "activity constant when r = 0 and ι is fixed", "goal_state",
         node.activity)
-    add("P3", "P301", "target rating independent of ι", "independence", node.rating)
+    through = _activation_through_state(node)
+    if through is not None:
+        # Within one cycle r may not see ι, but a state fed by ι carries it into the next.
+        results.append(ProofResult(
+            node.name, "P3", "P301", "target rating independent of ι", Status.REFUTED,
+            node.rating, reason=f"it reads state `{through}`, whose next value depends on ι"))
+    else:
+        add("P3", "P301", "target rating independent of ι", "independence", node.rating)
     return results
+
+
+def _activation_through_state(node: ExpressionBehaviour) -> str | None:
+    """A state the rating reads whose next value depends on ι, now or through other states."""
+    driven = {"iota", "activity"}  # activity and derived activities are made from ι
+    fed: set[str] = set()
+    changed = True
+    while changed:
+        changed = False
+        for state in node.state:
+            if state.name in fed:
+                continue
+            reads = free_symbols(state.next.expr)
+            if any(symbol.kind in driven or (symbol.kind == "state"
+                                             and symbol in {s.symbol for s in node.state
+                                                            if s.name in fed})
+                   for symbol in reads):
+                fed.add(state.name)
+                changed = True
+    read = free_symbols(node.rating.expr)
+    return next((s.name for s in node.state if s.name in fed and s.symbol in read), None)
 
 
 def _counterexample(problem: Problem, names: Names, outcome: Outcome) -> Counterexample:

@@ -159,3 +159,33 @@ def test_many_copies_are_proved_from_the_cache(tmp_path: Path) -> None:
     found = list(principles.check(CheckContext(ir, {})))
     assert not found
     assert time.perf_counter() - start < 5.0
+
+
+def test_rating_fed_by_activation_through_state_is_refuted(tmp_path) -> None:
+    """Principle 3 across cycles: a state that integrates ι carries it into the rating."""
+    from ib2c.designer.check import check_network
+
+    text = """\
+ib2c: 1
+network: p3state
+inputs:
+  d: {range: [0, 5]}
+behaviours:
+  b:
+    stimulation: 1
+    inputs: {x: d}
+    outputs: {u: x}
+    rating: "clamp(n, 0, 1)"
+    activity: "iota * rating"
+    state:
+      m: {init: 0, next: "0.5 * m + 0.5 * activity", range: [0, 1]}
+      n: {init: 0, next: "m", range: [0, 1]}
+      k: {init: 0, next: "ramp(x, 0, 5)", range: [0, 1]}
+"""
+    path = tmp_path / "p3state.yaml"
+    path.write_text(text)
+    codes = [(d.code, d.line) for d in check_network(path).diagnostics]
+    assert ("P301", 10) in codes
+    # a state fed by the inputs only is fine
+    path.write_text(text.replace('rating: "clamp(n, 0, 1)"', 'rating: "clamp(k, 0, 1)"'))
+    assert "P301" not in [d.code for d in check_network(path).diagnostics]

@@ -78,5 +78,5 @@ _HINTS = {
     "P102": "derive from the activity, e.g. `activity * 0.5`",
     "P103": "clamp the value into [0, 1] or tighten the declared ranges",
     "P201": "make the activity a function of iota and rating alone when rating is 0",
-    "P301": "compute the rating from inputs and state only, never from iota",
+    "P301": "compute the rating from inputs and from state that iota and activity do not feed",
 }
