@@ -393,3 +393,35 @@ def test_c_header_is_plain_c(tmp_path) -> None:
                              "-fsyntax-only", f"-I{directory}", str(program)],
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
+
+
+def test_a_failing_skill_stops_the_python_controller_until_reset(tmp_path, monkeypatch) -> None:
+    """An exception from a skill reaches the caller; the controller then asks for reset()."""
+    from ib2c.library.localization.skills import DeadReckoning
+    from tests.network_generator import write_network
+
+    failing = {"now": False}
+    original = DeadReckoning.step
+
+    def step(self, inputs, dt, outputs):
+        if failing["now"]:
+            raise ArithmeticError("sensor fault")
+        original(self, inputs, dt, outputs)
+
+    monkeypatch.setattr(DeadReckoning, "step", step)
+    ir = load_ir(write_network(tmp_path, 10, seed=1))
+    controller = load_python(ir).Controller()
+    row = [0.5] * len(ir.inputs)
+    controller.step_values(row)
+    failing["now"] = True
+    with pytest.raises(ArithmeticError, match="sensor fault"):
+        controller.step_values(row)
+        controller.step_values(row)  # the module runs every second cycle
+    with pytest.raises(RuntimeError, match="reset"):
+        controller.step_values(row)
+    failing["now"] = False
+    controller.reset()
+    controller.step_values(row)
+    interpreter = Interpreter(ir)
+    interpreter.step_values(row)
+    assert all(same_bits(a, b) for a, b in zip(interpreter.row(), controller.row(), strict=True))
