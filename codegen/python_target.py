@@ -4,8 +4,8 @@ The generated controller runs its cycles in a generator (`_run`), one loop pass 
 `step_values`: straight-line code in the interpreter's evaluation order
 (`ib2c.runtime.nodes`) in which every value is a local of the generator's frame. Persistent
 values (state, delayed copies, module outputs) simply stay in that frame between cycles,
-params are unpacked again only after `set_param`, and the trace row is read from the frame
-when asked for. Expressions are rendered by `ib2c.codegen.python_expr`, which inlines
+params are unpacked again only after `set_param`; each pass yields the network outputs, and
+builds the trace row only once a caller has asked for one. Expressions are rendered by `ib2c.codegen.python_expr`, which inlines
 the cheap `ib2c.library.mathfn` functions and calls the others; fusion is unrolled by
 `ib2c.codegen.python_fusion` with the additions of `ib2c.library.fusion` in the same order;
 skills are the library's classes, or their formulas inline where a stateless skill declares
@@ -84,6 +84,8 @@ class PythonModel:
     blocks: tuple[Block, ...]
     refresh: tuple[str, ...]  # delayed copies take their sources' values after the cycle
     row: str  # the trace row from the generator frame's locals `L`, a list display
+    row_tuple: str  # the trace row inside the cycle loop, a tuple display
+    outputs_tuple: str  # the network outputs inside the cycle loop, a tuple display
     outputs_count: int
     monitors: bool
     bound_names: str  # the skill objects, methods and buffers as step_values' locals
@@ -383,6 +385,8 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         refresh=refresh,
         row="[" + ", ".join(builder.read(r) if r.place == "constant" else f"L[{r.ident!r}]"
                             for _, r in plan.columns) + "]",
+        row_tuple=_tuple([builder.read(r) for _, r in plan.columns]),
+        outputs_tuple=_tuple([builder.read(r) for _, r in plan.columns[:len(ir.outputs)]]),
         outputs_count=len(ir.outputs), monitors=monitors,
         bound_names=", ".join(local for local, _ in builder.bound),
         bound_values=_tuple([value for _, value in builder.bound]))

@@ -124,6 +124,10 @@ class Controller:
     def reset(self):
         """Back to the state before the first cycle (params keep their current values)."""
         self.cycle = 0
+        self._outputs = (0.0,) * len(OUTPUT_NAMES)
+        self._record = False  # build the trace row in the loop once row() is asked for
+        self._last = ()
+        self._last_cycle = -1
         self._monitor.previous.clear()
         self._cycles = self._run()
         next(self._cycles)
@@ -157,12 +161,19 @@ class Controller:
     @property
     def outputs(self):
         """The network outputs of the last cycle."""
-        return dict(zip(OUTPUT_NAMES, self.row()[:1]))
+        return dict(zip(OUTPUT_NAMES, self._outputs))
 
     def row(self):
-        """The last cycle's trace row (spec 5.1) without the cycle column."""
+        """The last cycle's trace row (spec 5.1) without the cycle column.
+
+        The first call reads it from the cycle loop's frame; from then on the loop builds the
+        row as it goes, which is cheaper for a caller that wants it every cycle.
+        """
         if self.cycle == 0:
             return [0.0] * len(COLUMNS)
+        if self._last_cycle == self.cycle:
+            return list(self._last)
+        self._record = True
         L = self._cycles.gi_frame.f_locals
         return [L['fuse_v_v'], L['safety_iota'], L['safety_activity'], L['safety_target_rating'], L['safety_halt_on_range_iota'], L['safety_halt_on_range_activity'], L['safety_halt_on_range_target_rating'], L['safety_halt_on_bump_iota'], L['safety_halt_on_bump_activity'], L['safety_halt_on_bump_target_rating'], L['safety_halt_iota'], L['safety_halt_activity'], L['safety_halt_target_rating'], L['cruise_iota'], L['cruise_activity'], L['cruise_target_rating'], L['fuse_v_iota'], L['fuse_v_activity'], L['fuse_v_target_rating']]
 
@@ -176,7 +187,7 @@ class Controller:
     def step_values(self, inputs):
         """Run one cycle with inputs in `INPUT_NAMES` order."""
         try:
-            self._send(inputs)
+            self._outputs = self._send(inputs)
         except StopIteration:
             raise RuntimeError("the controller stopped at an earlier error; reset() it") from None
 
@@ -188,7 +199,7 @@ class Controller:
         is unpacked or stored back per cycle (params only after `set_param`).
         """
         cycle = 0
-        version = -1
+        version = -1  # of the params last unpacked
         _mon = self._monitor
         inputs = yield
         while True:
@@ -250,7 +261,10 @@ class Controller:
             fuse_v_activity = _mon.meta(cycle, 'fuse_v', 'activity', _v)
             _mon.activity(cycle, 'fuse_v', fuse_v_iota, fuse_v_activity, fuse_v_target_rating, False)
             self.cycle = cycle = cycle + 1
-            inputs = yield
+            if self._record:
+                self._last = (fuse_v_v, safety_iota, safety_activity, safety_target_rating, safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating, safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating, safety_halt_iota, safety_halt_activity, safety_halt_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating)
+                self._last_cycle = cycle
+            inputs = yield (fuse_v_v,)
 
 
 def _read_inputs(stream, file):

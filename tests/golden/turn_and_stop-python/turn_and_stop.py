@@ -56,6 +56,10 @@ class Controller:
     def reset(self):
         """Back to the state before the first cycle (params keep their current values)."""
         self.cycle = 0
+        self._outputs = (0.0,) * len(OUTPUT_NAMES)
+        self._record = False  # build the trace row in the loop once row() is asked for
+        self._last = ()
+        self._last_cycle = -1
         self._cycles = self._run()
         next(self._cycles)
         self._send = self._cycles.send
@@ -83,12 +87,19 @@ class Controller:
     @property
     def outputs(self):
         """The network outputs of the last cycle."""
-        return dict(zip(OUTPUT_NAMES, self.row()[:2]))
+        return dict(zip(OUTPUT_NAMES, self._outputs))
 
     def row(self):
-        """The last cycle's trace row (spec 5.1) without the cycle column."""
+        """The last cycle's trace row (spec 5.1) without the cycle column.
+
+        The first call reads it from the cycle loop's frame; from then on the loop builds the
+        row as it goes, which is cheaper for a caller that wants it every cycle.
+        """
         if self.cycle == 0:
             return [0.0] * len(COLUMNS)
+        if self._last_cycle == self.cycle:
+            return list(self._last)
+        self._record = True
         L = self._cycles.gi_frame.f_locals
         return [L['fuse_v_v'], L['fuse_rot_rot'], L['turn_to_target_iota'], L['turn_to_target_activity'], L['turn_to_target_target_rating'], L['stop_iota'], L['stop_activity'], L['stop_target_rating'], L['cruise_iota'], L['cruise_activity'], L['cruise_target_rating'], L['fuse_v_iota'], L['fuse_v_activity'], L['fuse_v_target_rating'], L['hold_heading_iota'], L['hold_heading_activity'], L['hold_heading_target_rating'], L['fuse_rot_iota'], L['fuse_rot_activity'], L['fuse_rot_target_rating']]
 
@@ -102,7 +113,7 @@ class Controller:
     def step_values(self, inputs):
         """Run one cycle with inputs in `INPUT_NAMES` order."""
         try:
-            self._send(inputs)
+            self._outputs = self._send(inputs)
         except StopIteration:
             raise RuntimeError("the controller stopped at an earlier error; reset() it") from None
 
@@ -114,7 +125,7 @@ class Controller:
         is unpacked or stored back per cycle (params only after `set_param`).
         """
         cycle = 0
-        version = -1
+        version = -1  # of the params last unpacked
         inputs = yield
         while True:
             if self._version != version:
@@ -171,7 +182,10 @@ class Controller:
             fuse_rot_activity = _fa
             if not (fuse_rot_activity >= 0.0 and fuse_rot_activity <= 1.0): fuse_rot_activity = 0.0
             self.cycle = cycle = cycle + 1
-            inputs = yield
+            if self._record:
+                self._last = (fuse_v_v, fuse_rot_rot, turn_to_target_iota, turn_to_target_activity, turn_to_target_target_rating, stop_iota, stop_activity, stop_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating, hold_heading_iota, hold_heading_activity, hold_heading_target_rating, fuse_rot_iota, fuse_rot_activity, fuse_rot_target_rating)
+                self._last_cycle = cycle
+            inputs = yield (fuse_v_v, fuse_rot_rot)
 
 
 def _read_inputs(stream, file):
