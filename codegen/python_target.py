@@ -5,8 +5,9 @@ The generated controller runs its cycles in a generator (`_run`), one loop pass 
 (`ib2c.runtime.nodes`) in which every value is a local of the generator's frame. Persistent
 values (state, delayed copies, module outputs) simply stay in that frame between cycles,
 params are unpacked again only after `set_param`; each pass yields the network outputs, and
-builds the trace row only once a caller has asked for one. Expressions are rendered by `ib2c.codegen.python_expr`, which inlines
-the cheap `ib2c.library.mathfn` functions and calls the others; fusion is unrolled by
+builds the trace row only once a caller has asked for one. Expressions are rendered by
+`ib2c.codegen.python_expr`, which inlines the cheap `ib2c.library.mathfn` functions and
+calls the others; fusion is unrolled by
 `ib2c.codegen.python_fusion` with the additions of `ib2c.library.fusion` in the same order;
 skills are the library's classes, or their formulas inline where a stateless skill declares
 them (`ib2c.codegen.closed_form`). So results agree bit for bit with the interpreter. Meta
