@@ -419,6 +419,8 @@ def test_a_failing_skill_stops_the_python_controller_until_reset(tmp_path, monke
         controller.step_values(row)  # the module runs every second cycle
     with pytest.raises(RuntimeError, match="reset"):
         controller.step_values(row)
+    with pytest.raises(RuntimeError, match="reset"):
+        controller.row()
     failing["now"] = False
     controller.reset()
     controller.step_values(row)

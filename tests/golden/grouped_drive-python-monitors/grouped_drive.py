@@ -174,7 +174,10 @@ class Controller:
         if self._last_cycle == self.cycle:
             return list(self._last)
         self._record = True
-        L = self._cycles.gi_frame.f_locals
+        frame = self._cycles.gi_frame
+        if frame is None:
+            raise RuntimeError("the controller stopped at an earlier error; reset() it")
+        L = frame.f_locals
         return [L['fuse_v_v'], L['safety_iota'], L['safety_activity'], L['safety_target_rating'], L['safety_halt_on_range_iota'], L['safety_halt_on_range_activity'], L['safety_halt_on_range_target_rating'], L['safety_halt_on_bump_iota'], L['safety_halt_on_bump_activity'], L['safety_halt_on_bump_target_rating'], L['safety_halt_iota'], L['safety_halt_activity'], L['safety_halt_target_rating'], L['cruise_iota'], L['cruise_activity'], L['cruise_target_rating'], L['fuse_v_iota'], L['fuse_v_activity'], L['fuse_v_target_rating']]
 
     @property

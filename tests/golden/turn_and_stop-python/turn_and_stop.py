@@ -100,7 +100,10 @@ class Controller:
         if self._last_cycle == self.cycle:
             return list(self._last)
         self._record = True
-        L = self._cycles.gi_frame.f_locals
+        frame = self._cycles.gi_frame
+        if frame is None:
+            raise RuntimeError("the controller stopped at an earlier error; reset() it")
+        L = frame.f_locals
         return [L['fuse_v_v'], L['fuse_rot_rot'], L['turn_to_target_iota'], L['turn_to_target_activity'], L['turn_to_target_target_rating'], L['stop_iota'], L['stop_activity'], L['stop_target_rating'], L['cruise_iota'], L['cruise_activity'], L['cruise_target_rating'], L['fuse_v_iota'], L['fuse_v_activity'], L['fuse_v_target_rating'], L['hold_heading_iota'], L['hold_heading_activity'], L['hold_heading_target_rating'], L['fuse_rot_iota'], L['fuse_rot_activity'], L['fuse_rot_target_rating']]
 
     @property
