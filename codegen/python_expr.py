@@ -11,7 +11,8 @@ conditional expressions and leaves the rare cases (ties, NaN, zero divisors) to 
   function for NaN; `maximum` likewise.
 - `clamp(x, lo, hi)` is `x if x > lo and x < hi else minimum(maximum(x, lo), hi)`, the latter
   inlined as above (strictly inside the limits both functions return x); with literal limits
-  lo < hi it is lo below lo, hi above hi, the limit at a tie, and the function for NaN.
+  lo < hi it is lo at or below lo, x inside, hi at or above hi (ties and signed zeros as the
+  functions give them) and the function for NaN.
 - `div(a, b)` is `a / b` when `b` is a nonzero literal, else `a / b if b != 0.0 else div(a, b)`.
 - `ramp(x, x0, x1)` is `clamp((x - x0) / (x1 - x0), 0.0, 1.0)` when `x0 != x1` (then
   `x1 - x0` is nonzero or NaN, so `div` is `/`), else the function; with literal bounds the
@@ -219,6 +220,15 @@ class PythonExpressions:
             return self._extreme("min", self._extreme("max", x, lo), hi)
         # Inside (lo, hi) both tests of `maximum` and `minimum` pass at once: x itself.
         first, later = self._bind(x)
+        if (lo.value is not None and hi.value is not None and lo.value < hi.value
+                and not (lo.value == 0.0 and math.copysign(1.0, lo.value) < 0.0)
+                and hi.value != 0.0):
+            # Literal limits, lo not -0 and hi not zero: at or below lo the result is lo (a
+            # -0 or +0 x meets +0 as `maximum` joins them, to +0), at or above hi it is hi;
+            # three tests in the order that a saturating ramp passes soonest.
+            return _Text(f"({lo.code} if {first} <= {lo.code} else ({later} if {later} < "
+                         f"{hi.code} else ({hi.code} if {later} >= {hi.code} else "
+                         f"_clamp({later}, {lo.code}, {hi.code}))))")
         if lo.value is not None and hi.value is not None and lo.value < hi.value:
             # Below lo, maximum gives lo and minimum(lo, hi) keeps it; above hi (> lo) it
             # is hi. At a limit that is not zero x is the limit; at a zero limit the signed
