@@ -217,17 +217,23 @@ def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
     return result
 
 
-def machine_floor() -> float | None:
-    """Nanoseconds per behaviour of `bench/floor_behaviour.cpp`, the least one costs here."""
+def _floor_program(folder: Path) -> Path | None:
+    """`bench/floor_behaviour.cpp` compiled with the controllers' flags, or None."""
     compiler = shutil.which("g++")
     if compiler is None:
         return None
-    with tempfile.TemporaryDirectory() as scratch:
-        exe = Path(scratch) / "floor"
-        subprocess.run([compiler, *CXXFLAGS, str(ROOT / "bench" / "floor_behaviour.cpp"),
-                        "-o", str(exe)], check=True, capture_output=True)
-        output = subprocess.run([str(exe)], capture_output=True, text=True, check=True)
-    return float(output.stdout.split()[0])
+    exe = folder / "floor"
+    subprocess.run([compiler, *CXXFLAGS, str(ROOT / "bench" / "floor_behaviour.cpp"), "-o",
+                    str(exe)], check=True, capture_output=True)
+    return exe
+
+
+def _floor(exe: Path | None) -> float | None:
+    """Nanoseconds per behaviour of the floor program: the least a behaviour costs here."""
+    if exe is None:
+        return None
+    output = subprocess.run([str(exe)], capture_output=True, text=True, check=True)
+    return float(output.stdout.split()[0]) * 1e-9
 
 
 def _load(path: Path):
@@ -242,6 +248,7 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
     """Measure every contender for every profile, size and input trace."""
     results = []
     with tempfile.TemporaryDirectory() as scratch:
+        floor = _floor_program(Path(scratch))
         for profile in profiles:
             for size in sizes:
                 folder = Path(scratch) / f"{profile}{size}"
@@ -261,6 +268,7 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
                     result |= _cpp(ir, folder / "cpp", rows,
                                    max(2000, cycles * 200 // max(1, size // 10)),
                                    size >= 1000 and k == 0, compile_again=k == 0)
+                    result["floor"] = _floor(floor)  # in the same load phase as the C++ run
                     results.append(result)
     return results
 
@@ -273,11 +281,11 @@ def report(results: list[dict]) -> str:
     """The table: µs per cycle, ns per node, ratios per node, compile seconds."""
     lines = [f"{'profile':>7} {'size':>5} {'inputs':>6} | {'interpreter':>11} "
              f"{'gen. Py':>9} {'gen. C++':>9} "
-             f"{'py_trees':>9} | {'C++':>7} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
+             f"{'py_trees':>9} | {'C++':>7} {'floor':>6} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
              f"{'g++ -O2':>8} {'cmake':>6}",
              f"{'':>7} {'':>5} {'':>6} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
-             f"{'us/cycle':>9} | {'ns/node':>7} {'pytree':>6} {'pytr':>5} {'interp':>6} | "
-             f"{'1 proc.':>8} {'-j2':>6}"]
+             f"{'us/cycle':>9} | {'ns/node':>7} {'ns':>6} {'pytree':>6} {'pytr':>5} "
+             f"{'interp':>6} | {'1 proc.':>8} {'-j2':>6}"]
     for r in results:
         nodes = r["nodes"]
         cpp = r.get("cpp")
@@ -290,12 +298,15 @@ def report(results: list[dict]) -> str:
             f"{us['python']:>9} "
             f"{us['cpp']:>9} {us['py_trees']:>9} | "
             f"{'n/a' if cpp is None else format(cpp / nodes * 1e9, '.2f'):>7} "
+            f"{'n/a' if r.get('floor') is None else format(r['floor'] * 1e9, '.2f'):>6} "
             f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r['python'], 1):>5} "
             f"{_ratio(r['interpreter'], r['python'], 1):>6} | {compile_text:>8} "
             f"{cmake_text:>6}")
     lines.append("targets (typical profile, smooth inputs): C++ <= 5 ns/node and >= 500x "
                  "py_trees; generated Python >= 20x py_trees and faster than the interpreter; "
                  "C++ compile of 1000 behaviours < 10 s")
+    lines.append("floor: bench/floor_behaviour.cpp, the least a behaviour does hand-written in a "
+                 "tight loop, run right after the row's C++ (the same load phase)")
     return "\n".join(lines)
 
 
@@ -313,10 +324,6 @@ def main(argv: list[str] | None = None) -> int:
                              "judged on it) and independent uniform draws (random)")
     args = parser.parse_args(argv)
     print(report(run(args.sizes, args.cycles, args.profiles, args.inputs)))
-    floor = machine_floor()
-    if floor is not None:
-        print(f"machine floor: {floor:.2f} ns per behaviour for the least a behaviour does, "
-              "hand-written in a tight loop (bench/floor_behaviour.cpp)")
     return 0
 
 

@@ -1,0 +1,28 @@
+"""The benchmark runs end to end on a small network and reports every contender."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.cpp_support import have_compiler
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
+def test_bench_cycle_reports_a_row_per_size() -> None:
+    result = subprocess.run([sys.executable, "-m", "bench.bench_cycle", "--sizes", "10",
+                             "--profiles", "typical", "--inputs", "smooth", "--cycles", "50"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    rows = [line for line in result.stdout.splitlines() if line.startswith("typical")]
+    assert len(rows) == 1
+    fields = rows[0].replace("|", " ").split()
+    # profile size inputs, four cycle times, C++ ns/node, floor ns, three ratios, compile time
+    numbers = [float(f) for f in fields[3:12]]
+    assert all(value > 0 for value in numbers), rows[0]
+    assert fields[12].endswith("s")
