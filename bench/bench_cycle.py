@@ -43,7 +43,7 @@ _BENCH_MAIN = """
 #include <vector>
 #include "NETWORK.hpp"
 // Reads input rows (whitespace-separated numbers) on stdin, cycles through them for
-// argv[1] cycles, three times; prints the best nanoseconds per cycle.
+// argv[1] cycles, seven times; prints the best nanoseconds per cycle.
 int main(int argc, char** argv) {
   using C = NS::Controller<double>;
   static C controller;
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   const long cycles = argc > 1 ? std::atol(argv[1]) : 100000;
   double sink = 0;
   double best = 1e300;
-  for (int pass = 0; pass < 3; ++pass) {
+  for (int pass = 0; pass < 7; ++pass) {
     const auto start = std::chrono::steady_clock::now();
     std::size_t r = 0;
     for (long k = 0; k < cycles; ++k) {
@@ -104,7 +104,7 @@ def _smooth_inputs(ir, count: int, seed: int) -> list[list[float]]:
 INPUT_TRACES = {"smooth": _smooth_inputs, "random": _random_inputs}
 
 
-PASSES = 5
+PASSES = 11
 """Timed passes per contender; the contenders' passes alternate, the best counts."""
 
 
@@ -255,7 +255,7 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
                 ir = build(write_network(folder, size, seed=1, profile=profile)).ir
                 assert ir is not None
                 nodes = len(ir.behaviours)
-                python_cycles = max(50, cycles // max(1, size // 10))
+                python_cycles = max(30, cycles // max(1, size // 10))
                 module = _load(generate(ir, "python", folder / "python")[0])
                 for k, trace in enumerate(traces):
                     rows = INPUT_TRACES[trace](ir, ROWS, seed=size)
@@ -266,7 +266,7 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
                                             "py_trees": _py_trees(nodes, rows)},
                                            rows, python_cycles)
                     result |= _cpp(ir, folder / "cpp", rows,
-                                   max(2000, cycles * 200 // max(1, size // 10)),
+                                   max(4000, cycles * 400 // max(1, size // 10)),
                                    size >= 1000 and k == 0, compile_again=k == 0)
                     result["floor"] = _floor(floor)  # in the same load phase as the C++ run
                     results.append(result)
@@ -316,7 +316,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000])
     parser.add_argument("--profiles", nargs="+", default=["typical", "heavy"],
                         choices=["typical", "heavy"])
-    parser.add_argument("--cycles", type=int, default=2000,
+    parser.add_argument("--cycles", type=int, default=1000,
                         help="Python cycles of the 10-behaviour network (fewer for larger)")
     parser.add_argument("--inputs", nargs="+", default=["smooth", "random"],
                         choices=sorted(INPUT_TRACES),

@@ -3,7 +3,7 @@
 // division), activity = activation * rating, both meta values tested for [0, 1], one gain
 // output, four stores — in a tight loop over a table of operands (compact code, no
 // instruction-cache misses). Inputs move a little every cycle, as sensor values do.
-// Prints the best nanoseconds per behaviour of three passes. Not generated code: a bound
+// Prints the best nanoseconds per behaviour of seven passes. Not generated code: a bound
 // that no generator of this arithmetic can beat on this machine.
 #include <chrono>
 #include <cstdio>
@@ -49,7 +49,7 @@ int main() {
   for (int j = 0; j < kBehaviours; ++j) table[j] = {0.1 * (j % 7), 2.0 + 0.1 * (j % 5), 1.5, j % kInputs};
   const long cycles = 20000;
   double best = 1e300;
-  for (int pass = 0; pass < 3; ++pass) {
+  for (int pass = 0; pass < 7; ++pass) {
     const auto start = std::chrono::steady_clock::now();
     for (long c = 0; c < cycles; ++c) {
       for (int k = 0; k < kInputs; ++k) inputs[k] = 0.5 + 0.001 * double((c + 37 * k) % 1000);

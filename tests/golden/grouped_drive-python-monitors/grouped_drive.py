@@ -214,7 +214,7 @@ class Controller:
             safety_halt_on_range_iota = 1.0
             safety_halt_on_range_v = 0.0
             _mon.finite(cycle, 'safety.halt_on_range', 'v', safety_halt_on_range_v)
-            _v = ((_t1 if (_t1 := ((front - _t0) / (safety_d_stop - _t0))) > 0.0 and _t1 < 1.0 else (0.0 if _t1 < 0.0 else (1.0 if _t1 > 1.0 else ((_t1 + 0.0) if _t1 == 0.0 else (1.0 if _t1 == 1.0 else _clamp(_t1, 0.0, 1.0)))))) if (_t0 := (2.0 * safety_d_stop)) != safety_d_stop else _ramp(front, _t0, safety_d_stop))
+            _v = ((0.0 if (_t1 := ((front - _t0) / (safety_d_stop - _t0))) <= 0.0 else (_t1 if _t1 < 1.0 else (1.0 if _t1 >= 1.0 else _clamp(_t1, 0.0, 1.0)))) if (_t0 := (2.0 * safety_d_stop)) != safety_d_stop else _ramp(front, _t0, safety_d_stop))
             safety_halt_on_range_target_rating = _mon.meta(cycle, 'safety.halt_on_range', 'target rating', _v)
             _v = safety_halt_on_range_target_rating
             safety_halt_on_range_activity = _mon.meta(cycle, 'safety.halt_on_range', 'activity', _v)

@@ -139,12 +139,12 @@ class Controller:
             # stop: expression behaviour
             stop_iota = 1.0
             stop_v = 0.0
-            stop_target_rating = ((_t0 if (_t0 := ((distance - stop_d_slow) / (stop_d_stop - stop_d_slow))) > 0.0 and _t0 < 1.0 else (0.0 if _t0 < 0.0 else (1.0 if _t0 > 1.0 else ((_t0 + 0.0) if _t0 == 0.0 else (1.0 if _t0 == 1.0 else _clamp(_t0, 0.0, 1.0)))))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
+            stop_target_rating = ((0.0 if (_t0 := ((distance - stop_d_slow) / (stop_d_stop - stop_d_slow))) <= 0.0 else (_t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, 0.0, 1.0)))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
             if stop_target_rating != stop_target_rating: stop_target_rating = 0.0
             stop_activity = stop_target_rating
             # turn_to_target: expression behaviour
             turn_to_target_iota = go * (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
-            turn_to_target_rot = (_t0 if (_t0 := (bearing / beta_max if beta_max != 0.0 else _div(bearing, beta_max))) > (-1.0) and _t0 < 1.0 else ((-1.0) if _t0 < (-1.0) else (1.0 if _t0 > 1.0 else ((-1.0) if _t0 == (-1.0) else (1.0 if _t0 == 1.0 else _clamp(_t0, (-1.0), 1.0))))))
+            turn_to_target_rot = ((-1.0) if (_t0 := (bearing / beta_max if beta_max != 0.0 else _div(bearing, beta_max))) <= (-1.0) else (_t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, (-1.0), 1.0))))
             turn_to_target_target_rating = (_t0 if (_t0 := (abs(bearing) / beta_max if beta_max != 0.0 else _div(abs(bearing), beta_max))) < 1.0 else (1.0 if 1.0 < _t0 else ((_t0 if _t0 != 0.0 else -((-_t0) - 1.0)) if _t0 == 1.0 else _minimum(_t0, 1.0))))
             if not (turn_to_target_target_rating >= 0.0 and turn_to_target_target_rating <= 1.0): turn_to_target_target_rating = 0.0
             turn_to_target_activity = (turn_to_target_iota * turn_to_target_target_rating)
