@@ -87,7 +87,6 @@ class PythonModel:
     row: str  # the trace row from the generator frame's locals `L`, a list display
     row_tuple: str  # the trace row inside the cycle loop, a tuple display
     outputs_tuple: str  # the network outputs inside the cycle loop, a tuple display
-    outputs_count: int
     monitors: bool
     bound_names: str  # the skill objects, methods and buffers as step_values' locals
     bound_values: str  # what `__init__` binds them to, a tuple display
@@ -388,7 +387,7 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
                             for _, r in plan.columns) + "]",
         row_tuple=_tuple([builder.read(r) for _, r in plan.columns]),
         outputs_tuple=_tuple([builder.read(r) for _, r in plan.columns[:len(ir.outputs)]]),
-        outputs_count=len(ir.outputs), monitors=monitors,
+        monitors=monitors,
         bound_names=", ".join(local for local, _ in builder.bound),
         bound_values=_tuple([value for _, value in builder.bound]))
 

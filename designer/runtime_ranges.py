@@ -18,10 +18,10 @@ real bounds 0 and 1 are representable), while `0.5 * rating + 0.6 * iota` does n
 >>> def typed(text):
 ...     return resolve(parse(text), lambda name: Symbol("input", name), known_names=[])[0]
 >>> meta = lambda symbol: UNIT
->>> needs_guard(typed("0.5 * min(1, 2 * x)"), meta), needs_guard(typed("x + y"), meta)
-(False, True)
->>> needs_guard(typed("x * y"), lambda symbol: None)
-True
+>>> guard_kind(typed("0.5 * min(1, 2 * x)"), meta), guard_kind(typed("x + y"), meta)
+('', 'range')
+>>> guard_kind(typed("x * y"), lambda symbol: None)
+'range'
 """
 
 from __future__ import annotations
@@ -161,11 +161,6 @@ def runtime_range(expr: Expr, symbol_range: SymbolRange) -> Range:
         return ANY  # a condition, only ever an argument of select
     assert isinstance(expr, Call)
     return _call(expr.func, [runtime_range(a, symbol_range) for a in expr.args])
-
-
-def needs_guard(expr: Expr, symbol_range: SymbolRange) -> bool:
-    """Whether a meta value computed by `expr` can be NaN or leave [0, 1] at run time."""
-    return not runtime_range(expr, symbol_range).meta
 
 
 def guard_kind(expr: Expr, symbol_range: SymbolRange) -> str:
