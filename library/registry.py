@@ -1,7 +1,10 @@
 """The registry of library skills, keyed by their dotted names.
 
 Skill modules register their classes with `@register`; `load()` imports every skill module
-of the library in a fixed order so the registry's content never depends on import history.
+of the library in a fixed order so the registry's content never depends on import history. A
+skill module is `ib2c.library.behaviours.reactive` or any module of the library whose name is
+`skills` or starts with `skills_` (`ib2c.library.sensing.skills_ranges`), imported in sorted
+order of their dotted names.
 
 >>> from ib2c.library import registry
 >>> "behaviour.turn_to_bearing" in registry.names()
@@ -11,15 +14,23 @@ True
 from __future__ import annotations
 
 import importlib
+import pkgutil
+from pathlib import Path
 
 from ib2c.library.signature import Signature
 
-_SKILL_MODULES: tuple[str, ...] = (
-    "ib2c.library.behaviours.reactive",
-    "ib2c.library.kinematics.skills",
-    "ib2c.library.localization.skills",
-    "ib2c.library.sensing.skills",
-)
+_EXPLICIT_MODULES: tuple[str, ...] = ("ib2c.library.behaviours.reactive",)
+
+
+def skill_modules() -> tuple[str, ...]:
+    """Every skill module of the library, in the order `load()` imports them."""
+    root = Path(__file__).resolve().parent
+    found = set(_EXPLICIT_MODULES)
+    for info in pkgutil.walk_packages([str(root)], prefix="ib2c.library."):
+        leaf = info.name.rsplit(".", 1)[-1]
+        if not info.ispkg and (leaf == "skills" or leaf.startswith("skills_")):
+            found.add(info.name)
+    return tuple(sorted(found))
 
 _skills: dict[str, type] = {}
 _loaded = False
@@ -38,7 +49,7 @@ def load() -> None:
     """Import every skill module of the library (idempotent)."""
     global _loaded
     if not _loaded:
-        for module in _SKILL_MODULES:
+        for module in skill_modules():
             importlib.import_module(module)
         _loaded = True
 

@@ -14,8 +14,13 @@ codegen binds the skill's Python class or C++ class from it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from enum import StrEnum
+
+Shape = tuple[int | str, ...]
+"""The shape of a port or param: `()` for a scalar, `(N,)` for a vector of N elements, N an
+integer or the name of one of the signature's `sizes`."""
 
 
 class SkillKind(StrEnum):
@@ -41,6 +46,32 @@ class Port:
     unit: str = "1"
     range: tuple[float, float] | None = None
     doc: str = ""
+    shape: Shape = ()
+
+    @property
+    def is_vector(self) -> bool:
+        """True for a vector port."""
+        return bool(self.shape)
+
+
+@dataclass(frozen=True)
+class Size:
+    """A length that vector ports and params of a skill share, fixed when the network is built.
+
+    A size is found from the shape of a vector connected to an input port that names it, or
+    from the length of a vector param that names it, or set in YAML `params:` like a param
+    (`params: {beams: 181}`). The C++ counterpart takes the sizes as template arguments after
+    the scalar type, in the signature's order: `SectorClearances<T, 181>`.
+
+    Attributes:
+        name: identifier used in shapes and YAML.
+        doc: one line of description.
+        range: smallest and largest admissible length.
+    """
+
+    name: str
+    doc: str = ""
+    range: tuple[int, int] = (1, 4096)
 
 
 @dataclass(frozen=True)
@@ -49,10 +80,13 @@ class Param:
 
     Attributes:
         name: identifier used in YAML `params:`.
-        default: value used when the network does not set it.
-        range: closed interval of admissible values, or None when any float is admissible.
+        default: value used when the network does not set it; for a vector param, the value
+            of every element.
+        range: closed interval of admissible values (of every element), or None when any
+            float is admissible.
         unit: physical unit.
         doc: one line of description.
+        shape: `()` for a scalar param, `(N,)` for a vector param (a YAML list).
     """
 
     name: str
@@ -60,14 +94,22 @@ class Param:
     range: tuple[float, float] | None = None
     unit: str = "1"
     doc: str = ""
+    shape: Shape = ()
 
-    def admits(self, value: float) -> bool:
+    def admits(self, value: float | list[float] | tuple[float, ...]) -> bool:
         """Tell whether `value` lies in the declared range.
+
+        A vector value is admitted when every element is.
 
         >>> Param("k", 1.0, range=(0.0, 2.0)).admits(3.0)
         False
+        >>> Param("w", 0.0, range=(-1.0, 1.0), shape=("n",)).admits([0.5, -0.5])
+        True
         """
-        return self.range is None or self.range[0] <= value <= self.range[1]
+        if self.range is None:
+            return True
+        values = value if isinstance(value, list | tuple) else (value,)
+        return all(self.range[0] <= v <= self.range[1] for v in values)
 
 
 @dataclass(frozen=True)
@@ -81,6 +123,7 @@ class Signature:
         inputs: ports read each cycle, in the order the implementation receives them.
         outputs: ports written each cycle, in the order the implementation fills them.
         params: parameters with defaults and ranges.
+        sizes: lengths shared by vector ports and params, in template-argument order.
         derived: names of derived activities (behaviour skills only).
         activity: the activity function as a formula (behaviour skills only).
         rating: the target-rating function as a formula (behaviour skills only).
@@ -100,6 +143,7 @@ class Signature:
     inputs: tuple[Port, ...] = ()
     outputs: tuple[Port, ...] = ()
     params: tuple[Param, ...] = ()
+    sizes: tuple[Size, ...] = ()
     derived: tuple[str, ...] = ()
     activity: str = ""
     rating: str = ""
@@ -123,6 +167,10 @@ class Signature:
         """Return the param called `name`, or None."""
         return next((p for p in self.params if p.name == name), None)
 
+    def size(self, name: str) -> Size | None:
+        """Return the size called `name`, or None."""
+        return next((z for z in self.sizes if z.name == name), None)
+
     def param_defaults(self) -> dict[str, float]:
         """Map every param name to its default."""
         return {p.name: p.default for p in self.params}
@@ -131,8 +179,8 @@ class Signature:
         """A JSON-ready description, as printed by `ib2c skills --format json`."""
 
         def port(p: Port) -> dict:
-            return {"name": p.name, "unit": p.unit, "range": list(p.range) if p.range else None,
-                    "doc": p.doc}
+            return {"name": p.name, "unit": p.unit, "range": _json_range(p.range),
+                    "shape": list(p.shape), "doc": p.doc}
 
         return {
             "name": self.name,
@@ -141,10 +189,13 @@ class Signature:
             "inputs": [port(p) for p in self.inputs],
             "outputs": [port(p) for p in self.outputs],
             "params": [
-                {"name": p.name, "default": p.default,
-                 "range": list(p.range) if p.range else None, "unit": p.unit, "doc": p.doc}
+                {"name": p.name, "default": _json_number(p.default),
+                 "range": _json_range(p.range), "unit": p.unit, "shape": list(p.shape),
+                 "doc": p.doc}
                 for p in self.params
             ],
+            "sizes": [{"name": z.name, "range": list(z.range), "doc": z.doc}
+                      for z in self.sizes],
             "derived": list(self.derived),
             "activity": self.activity,
             "rating": self.rating,
@@ -153,3 +204,90 @@ class Signature:
             "python": self.python,
             "cpp": {"header": self.cpp_header, "class": self.cpp_class} if self.cpp_class else None,
         }
+
+
+def _json_number(value: float) -> float | None:
+    """A number for JSON: infinities and NaN, which JSON has no words for, become null."""
+    return float(value) if math.isfinite(value) else None
+
+
+def _json_range(bounds: tuple[float, float] | None) -> list[float | None] | None:
+    """A range for JSON; an infinite bound is null (unbounded on that side)."""
+    return None if bounds is None else [_json_number(bounds[0]), _json_number(bounds[1])]
+
+
+class ShapeError(ValueError):
+    """Lengths that do not fit a signature's shapes; the message names the port or param."""
+
+
+def port_length(shape: Shape, sizes: dict[str, int]) -> int:
+    """The number of elements of a port or param of `shape`; 1 for a scalar.
+
+    >>> port_length(("n",), {"n": 5}), port_length((), {}), port_length((3,), {})
+    (5, 1, 3)
+    """
+    if not shape:
+        return 1
+    (extent,) = shape
+    return extent if isinstance(extent, int) else sizes[extent]
+
+
+def infer_sizes(signature: Signature, given: dict[str, int],
+                input_lengths: dict[str, int], param_lengths: dict[str, int]) -> dict[str, int]:
+    """The value of every size of `signature`, from what a use of the skill connects.
+
+    Args:
+        signature: the skill.
+        given: sizes set explicitly (YAML `params: {beams: 181}`).
+        input_lengths: for each connected input port, the length of the value connected (1 for
+            a scalar).
+        param_lengths: for each param set, the length of its value (1 for a scalar).
+
+    Returns:
+        Size name → length, in the signature's order.
+
+    Raises:
+        ShapeError: when a size cannot be found, lengths disagree, a scalar meets a vector or a
+            size lies outside its range.
+
+    >>> sig = Signature(name="demo.sum", kind=SkillKind.SENSING, doc="",
+    ...                 inputs=(Port("v", shape=("n",)),), sizes=(Size("n"),))
+    >>> infer_sizes(sig, {}, {"v": 4}, {})
+    {'n': 4}
+    """
+    found: dict[str, tuple[int, str]] = {name: (value, f"`{name}`") for name, value in
+                                         given.items()}
+    for kind, items, lengths in (("input", signature.inputs, input_lengths),
+                                 ("param", signature.params, param_lengths)):
+        for item in items:
+            if item.name not in lengths:
+                continue
+            length = lengths[item.name]
+            if not item.shape:
+                if length != 1:
+                    raise ShapeError(f"{kind} `{item.name}` is a scalar, not a vector of "
+                                     f"{length}")
+                continue
+            (extent,) = item.shape
+            if isinstance(extent, int):
+                if length != extent:
+                    raise ShapeError(f"{kind} `{item.name}` has {extent} elements, not {length}")
+                continue
+            if kind == "param" and length == 1 and extent not in found:
+                continue  # a scalar given for a vector param fills every element
+            if extent in found and found[extent][0] != length and not (
+                    kind == "param" and length == 1):
+                raise ShapeError(f"{kind} `{item.name}` has {length} elements but "
+                                 f"{found[extent][1]} makes `{extent}` {found[extent][0]}")
+            found.setdefault(extent, (length, f"{kind} `{item.name}`"))
+    result = {}
+    for size in signature.sizes:
+        if size.name not in found:
+            raise ShapeError(f"size `{size.name}` is not known: connect a vector to a port "
+                             f"that has it or set `{size.name}` in `params:`")
+        value = found[size.name][0]
+        low, high = size.range
+        if not low <= value <= high:
+            raise ShapeError(f"size `{size.name}` = {value} lies outside [{low}, {high}]")
+        result[size.name] = value
+    return result
