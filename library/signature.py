@@ -40,6 +40,9 @@ class Port:
         unit: physical unit, e.g. `m`, `rad`, `m/s`; `1` for dimensionless.
         range: closed interval the value lies in, or None when unbounded.
         doc: one line of description.
+        shape: `()` for a scalar, `(N,)` for a vector of N elements.
+        default: for an input port, the value it reads when the network leaves it
+            unconnected (NaN allowed: "no measurement"); None when it must be connected.
     """
 
     name: str
@@ -47,6 +50,7 @@ class Port:
     range: tuple[float, float] | None = None
     doc: str = ""
     shape: Shape = ()
+    default: float | None = None
 
     @property
     def is_vector(self) -> bool:
@@ -180,7 +184,9 @@ class Signature:
 
         def port(p: Port) -> dict:
             return {"name": p.name, "unit": p.unit, "range": _json_range(p.range),
-                    "shape": list(p.shape), "doc": p.doc}
+                    "shape": list(p.shape), "doc": p.doc,
+                    "optional": p.default is not None,
+                    "default": None if p.default is None else _json_number(p.default)}
 
         return {
             "name": self.name,
