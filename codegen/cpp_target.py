@@ -13,6 +13,8 @@ inline, `ib2c.codegen.closed_form`), with fusion unrolled by
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 
 from ib2c.codegen.closed_form import closed_form
@@ -49,19 +51,40 @@ _PLACES = {"input": "in", "param": "p", "signal": "s", "state": "x", "delayed": 
 
 @dataclass(frozen=True)
 class Field:
-    """A struct member with its initial value and the key it stands for."""
+    """A struct member with its initial value and the key it stands for.
+
+    `length` is 0 for a scalar `T`, N for a `std::array<T, N>` (every element 0).
+    """
 
     ident: str
     initial: str
     key: str
+    length: int = 0
+
+    @property
+    def declaration(self) -> str:
+        """The member declaration, e.g. `T front = T(0.0)` or `std::array<T, 181> laser{}`."""
+        if self.length:
+            return f"std::array<T, {self.length}> {self.ident}{{}}"
+        return f"T {self.ident} = {self.initial}"
+
+    @property
+    def c_declaration(self) -> str:
+        """The member of the plain C struct, e.g. `double laser[181]`."""
+        return f"double {self.ident}" + (f"[{self.length}]" if self.length else "")
 
 
 @dataclass(frozen=True)
 class SkillMember:
-    """A library skill object the controller owns."""
+    """A library skill object the controller owns.
+
+    `configure` sets its params from the controller's before `reset()`, so a skill whose
+    initial state comes from a param (a start heading, say) starts from the value in force.
+    """
 
     ident: str
     type: str
+    configure: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -93,6 +116,14 @@ class CppModel:
     headers: tuple[str, ...]
     inputs: tuple[Field, ...]
     outputs: tuple[Field, ...]
+    input_columns: tuple[str, ...]  # every input element, flat, as the C ABI takes them
+    output_columns: tuple[str, ...]
+    abi_inputs: tuple[str, ...]  # statements copying the flat C array into Inputs<double>
+    abi_outputs: tuple[str, ...]  # statements copying Outputs<double> into the flat C array
+    c_inputs: tuple[str, ...]  # members of the plain C input struct
+    c_outputs: tuple[str, ...]
+    struct_inputs: tuple[str, ...]  # statements copying the C input struct into Inputs<double>
+    struct_outputs: tuple[str, ...]
     params: tuple[Field, ...]
     signals: tuple[Field, ...]
     signal_blocks: tuple[tuple[Field, ...], ...]  # Signals derives from one struct per block
@@ -112,8 +143,17 @@ class CppModel:
 
 
 def literal(value: float) -> str:
-    """A `T(...)` literal that reads back as the same double."""
-    return f"T({float(value)!r})"
+    """A `T(...)` literal that reads back as the same double; NaN and infinities by name.
+
+    >>> literal(0.25), literal(float("nan"))
+    ('T(0.25)', 'std::numeric_limits<T>::quiet_NaN()')
+    """
+    value = float(value)
+    if value != value:
+        return "std::numeric_limits<T>::quiet_NaN()"
+    if value in (math.inf, -math.inf):
+        return ("" if value > 0 else "-") + "std::numeric_limits<T>::infinity()"
+    return f"T({value!r})"
 
 
 class _Builder:
@@ -129,7 +169,8 @@ class _Builder:
     def read(self, where: Read) -> str:
         if where.place == "constant":
             return literal(where.value)
-        return f"{_PLACES[where.place]}.{where.ident}"
+        element = "" if where.index is None else f"[{where.index}]"
+        return f"{_PLACES[where.place]}.{where.ident}{element}"
 
     def ref(self, ref: Ref) -> str:
         return self.read(self.plan.read(ref))
@@ -225,16 +266,33 @@ class _Builder:
         if signature.cpp_header not in self.headers:
             self.headers.append(signature.cpp_header)
         ident = self.namer.fresh(f"{node.name}_skill")
-        cls = f"{signature.cpp_class}<T>"
-        self.skills.append(SkillMember(ident, cls))
+        sizes = "".join(f", {value}" for _, value in getattr(node, "sizes", ()))
+        cls = f"{signature.cpp_class}<T{sizes}>"
+        configure = []
+        for p in node.params:
+            element = "" if p.element is None else f"[{p.element}]"
+            configure.append(f"{ident}.params.{p.name}{element} = "
+                             f"params.{self.plan.by_key[f'param:{p.key}'].ident};")
+        self.skills.append(SkillMember(ident, cls, tuple(configure)))
         return ident, cls
 
     def skill_body(self, node: SkillBehaviour | ModuleIR, ident: str, cls: str) -> list[str]:
         lines = [f"auto& _sk = {ident};"]
-        lines += [f"_sk.params.{p.name} = {self.read(self.plan.by_key[f'param:{p.key}'])};"
-                  for p in node.params]
+        for p in node.params:
+            element = "" if p.element is None else f"[{p.element}]"
+            lines.append(f"_sk.params.{p.name}{element} = "
+                         f"{self.read(self.plan.by_key[f'param:{p.key}'])};")
         lines.append(f"typename {cls}::Inputs _si{{}};")
-        lines += [f"_si[{k}] = {self.ref(ref)};" for k, (_, ref) in enumerate(node.inputs)]
+        offset = 0
+        for _, ref in node.inputs:
+            if ref.shape:
+                whole, first, _ = self.plan.vector(ref)
+                lines.append(f"for (std::size_t _k = 0; _k < {ref.length}u; ++_k) "
+                             f"_si[{offset}u + _k] = {self.read(whole)}[{first}u + _k];")
+                offset += ref.length
+            else:
+                lines.append(f"_si[{offset}] = {self.ref(ref)};")
+                offset += 1
         lines.append(f"typename {cls}::Outputs _so{{}};")
         return lines
 
@@ -287,8 +345,17 @@ class _Builder:
         ident, cls = self.skill_member(node)
         lines = self.skill_body(node, ident, cls)
         lines.append(f"_sk.step(_si, {literal(self.ir.dt * node.every)}, _so);")
-        lines += [f"{self.signal(f'{node.name}.{o}')} = _so[{k}];"
-                  for k, o in enumerate(node.outputs)]
+        offset = 0
+        for o in node.outputs:
+            target = self.signal(f"{node.name}.{o}")
+            shape = node.output_shape(o)
+            if shape:
+                lines.append(f"for (std::size_t _k = 0; _k < {shape[0]}u; ++_k) "
+                             f"{target}[_k] = _so[{offset}u + _k];")
+                offset += shape[0]
+            else:
+                lines.append(f"{target} = _so[{offset}];")
+                offset += 1
         if node.every == 1:
             return lines
         return [f"if (cycle_ % {node.every}u == 0) {{"] + ["  " + line for line in lines] + ["}"]
@@ -312,8 +379,25 @@ class _Builder:
 
 
 def _fields(variables, initial=None) -> tuple[Field, ...]:
-    return tuple(Field(v.ident, literal(v.initial if initial is None else initial), v.key)
-                 for v in variables)
+    return tuple(Field(v.ident, literal(v.initial if initial is None else initial), v.key,
+                       v.length) for v in variables)
+
+
+def _abi_copies(fields: tuple[Field, ...], struct: str, array: str, inward: bool
+                ) -> tuple[str, ...]:
+    """Statements copying between the flat C array and the struct, element by element."""
+    lines, offset = [], 0
+    for f in fields:
+        if f.length:
+            member, flat = f"{struct}.{f.ident}[_k]", f"{array}[{offset}u + _k]"
+            lines.append(f"for (std::size_t _k = 0; _k < {f.length}u; ++_k) "
+                         + (f"{member} = {flat};" if inward else f"{flat} = {member};"))
+            offset += f.length
+        else:
+            member, flat = f"{struct}.{f.ident}", f"{array}[{offset}]"
+            lines.append(f"{member} = {flat};" if inward else f"{flat} = {member};")
+            offset += 1
+    return tuple(lines)
 
 
 def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False) -> CppModel:
@@ -342,17 +426,30 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
             guards.append(f"if (!({ident} >= T(0) && {ident} <= T(1))) {ident} = T(0);")
     finish = [f"x.{d.variable.ident} = {builder.ref(_undelayed(d.source))};"
               for d in plan.delays]
-    finish += [f"outputs_.{variable.ident} = {builder.ref(ref)};"
-               for variable, ref in plan.outputs]
+    for variable, ref in plan.outputs:
+        if ref.shape:
+            whole, first, _ = plan.vector(ref)
+            finish.append(f"for (std::size_t _k = 0; _k < {ref.length}u; ++_k) "
+                          f"outputs_.{variable.ident}[_k] = {builder.read(whole)}[{first}u + _k];")
+        else:
+            finish.append(f"outputs_.{variable.ident} = {builder.ref(ref)};")
     base = sanitise(ir.name)
     namespace = base + "_" if base in RESERVED else base
     state = _fields(plan.states) + tuple(Field(d.variable.ident, literal(d.variable.initial),
                                                d.variable.key) for d in plan.delays)
+    inputs = _fields(plan.inputs)
+    outputs = tuple(Field(v.ident, "T(0.0)", v.key, v.length) for v, _ in plan.outputs)
     return CppModel(
         provenance=provenance, network=ir.name, doc=ir.doc or f"The {ir.name} network.",
         namespace=namespace, prefix=f"ib2c_{base}", guard=f"IB2C_GENERATED_{base.upper()}_HPP",
-        headers=tuple(builder.headers), inputs=_fields(plan.inputs),
-        outputs=tuple(Field(v.ident, "T(0.0)", v.key) for v, _ in plan.outputs),
+        headers=tuple(builder.headers), inputs=inputs, outputs=outputs,
+        input_columns=ir.input_columns(), output_columns=ir.output_columns(),
+        abi_inputs=_abi_copies(inputs, "in", "inputs", True),
+        abi_outputs=_abi_copies(outputs, "out", "outputs", False),
+        c_inputs=tuple(f.c_declaration for f in inputs) or ("char empty_",),
+        c_outputs=tuple(f.c_declaration for f in outputs) or ("char empty_",),
+        struct_inputs=_struct_copies(inputs, "in", "inputs->", True),
+        struct_outputs=_struct_copies(outputs, "out", "outputs->", False),
         params=_fields(plan.params), signals=signals, state=state,
         skills=tuple(builder.skills), guards=tuple(guards), parts=tuple(parts), units=units,
         finish=tuple(finish),
@@ -361,7 +458,7 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         column_table=tuple(_column_entry(read, block_of, len(blocks)) for _, read in plan.columns),
         column_constants=tuple((k, literal(read.value)) for k, (_, read) in enumerate(plan.columns)
                                if read.place == "constant"),
-        signal_offset=len(ir.outputs), behaviours=len(ir.behaviours), monitors=monitors,
+        signal_offset=len(ir.output_columns()), behaviours=len(ir.behaviours), monitors=monitors,
         sources=(f"{ir.name}.cpp", *(unit.file for unit in units)))
 
 
@@ -372,15 +469,30 @@ _STRUCTS = {"input": (0, "Inputs"), "state": (1, "State"), "delayed": (1, "State
             "param": (2, "Params")}
 
 
+def _struct_copies(fields: tuple[Field, ...], struct: str, pointer: str, inward: bool
+                   ) -> tuple[str, ...]:
+    """Statements copying between a plain C struct and the C++ struct, member by member."""
+    lines = []
+    for f in fields:
+        member, plain = f"{struct}.{f.ident}", f"{pointer}{f.ident}"
+        if f.length:
+            member, plain = member + "[_k]", plain + "[_k]"
+        copy = f"{member} = {plain};" if inward else f"{plain} = {member};"
+        lines.append(f"for (std::size_t _k = 0; _k < {f.length}u; ++_k) {copy}" if f.length
+                     else copy)
+    return tuple(lines)
+
+
 def _column_entry(read: Read, block_of: dict[str, int], blocks: int) -> tuple[int, str]:
     if read.place == "constant":
         return 255, "0"  # written after the loop
+    element = "" if read.index is None else f" + {read.index} * sizeof(T)"
     if read.place == "signal":
         block = block_of[read.ident]
-        return block, f"offsetof(SignalBlock{block}<T>, {read.ident})"
+        return block, f"offsetof(SignalBlock{block}<T>, {read.ident}){element}"
     index, struct = _STRUCTS[read.place]
-    return blocks + index, f"offsetof({struct}<T>, {read.ident})"
+    return blocks + index, f"offsetof({struct}<T>, {read.ident}){element}"
 
 
 def _undelayed(ref: Ref) -> Ref:
-    return Ref(ref.node, ref.port, ref.kind, ref.pos, ref.text)
+    return dataclasses.replace(ref, delay=0, init=0.0)

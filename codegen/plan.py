@@ -29,14 +29,16 @@ class Variable:
     Attributes:
         key: the IR signal key (`stop.activity`), param key, state key or delayed key.
         ident: the identifier in generated code.
-        initial: its value before the first cycle.
+        initial: its value before the first cycle (of every element of a vector).
         doc: one line for comments.
+        length: 0 for a scalar, N for a vector of N elements (an array in generated code).
     """
 
     key: str
     ident: str
     initial: float
     doc: str = ""
+    length: int = 0
 
 
 @dataclass(frozen=True)
@@ -55,11 +57,14 @@ class Read:
         place: `input`, `param`, `signal`, `state`, `delayed` or `constant`.
         ident: the identifier there.
         value: the constant's value.
+        index: the element read of the vector `ident`, or None for a scalar (or a whole
+            vector).
     """
 
     place: str
     ident: str = ""
     value: float = 0.0
+    index: int | None = None
 
 
 @dataclass(frozen=True)
@@ -78,13 +83,25 @@ class Plan:
     by_key: dict[str, Read]
 
     def read(self, ref: Ref) -> Read:
-        """What `ref` reads."""
+        """What `ref` reads (a scalar: a whole vector is read element by element)."""
         if ref.kind is SignalKind.CONSTANT:
             assert ref.constant is not None
             return Read("constant", value=float(ref.constant))
         if ref.delay:
             return self.by_key[_delayed_key(ref)]
         return self.by_key[ref.key]
+
+    def elements(self, ref: Ref) -> tuple[Read, ...]:
+        """What each element of a vector reference reads, in order (one read for a scalar)."""
+        if not ref.shape:
+            return (self.read(ref),)
+        return tuple(self.read(ref.element(k)) for k in range(ref.length))
+
+    def vector(self, ref: Ref) -> tuple[Read, int, int]:
+        """The whole vector a vector reference reads from, and the span [first, last) read."""
+        whole = self.by_key[ref.base_key]
+        first = ref.index or 0
+        return whole, first, first + ref.length
 
     def symbol(self, symbol: Symbol) -> Read:
         """What a name in an expression reads (its local inputs are resolved by the caller)."""
@@ -112,10 +129,12 @@ def build_plan(ir: NetworkIR, namer: Namer) -> Plan:
     by_key: dict[str, Read] = {}
     inputs = []
     for spec in ir.inputs:
-        variable = Variable(spec.name, namer.name(spec.name),
-                            0.0, spec.doc)
+        length = spec.shape[0] if spec.shape else 0
+        variable = Variable(spec.name, namer.name(spec.name), 0.0, spec.doc, length)
         inputs.append(variable)
         by_key[spec.name] = Read("input", variable.ident)
+        for k in range(length):
+            by_key[f"{spec.name}[{k}]"] = Read("input", variable.ident, index=k)
     activity_inputs = tuple(k for k, spec in enumerate(ir.inputs) if spec.kind == "activity")
     params = []
     for spec in ir.params:
@@ -125,15 +144,18 @@ def build_plan(ir: NetworkIR, namer: Namer) -> Plan:
     signals = []
     states = []
 
-    def signal(key: str) -> None:
-        variable = Variable(key, namer.name(key), 0.0)
+    def signal(key: str, length: int = 0) -> None:
+        variable = Variable(key, namer.name(key), 0.0, length=length)
         signals.append(variable)
         by_key[key] = Read("signal", variable.ident)
+        for k in range(length):
+            by_key[f"{key}[{k}]"] = Read("signal", variable.ident, index=k)
 
     for node in ir.nodes:
         if isinstance(node, ModuleIR):
             for output in node.outputs:
-                signal(f"{node.name}.{output}")
+                shape = node.output_shape(output)
+                signal(f"{node.name}.{output}", shape[0] if shape else 0)
             continue
         for port in ("iota", "activity", "target_rating"):
             signal(f"{node.name}.{port}")
@@ -161,15 +183,17 @@ def build_plan(ir: NetworkIR, namer: Namer) -> Plan:
         variable = Variable(key, namer.name(key), float(ref.init))
         delays.append(Delay(variable, ref))
         by_key[key] = Read("delayed", variable.ident)
-    outputs = tuple((Variable(out.name, namer.name(f"out.{out.name}"), 0.0), out.ref)
+    outputs = tuple((Variable(out.name, namer.name(f"out.{out.name}"), 0.0,
+                              length=out.ref.length if out.ref.shape else 0), out.ref)
                     for out in ir.outputs)
     plan = Plan(ir, tuple(inputs), activity_inputs, tuple(params), tuple(signals),
                 tuple(states), tuple(delays), outputs, (), by_key)
     columns = []
-    output_refs = {out.name: out.ref for out in ir.outputs}
+    output_reads = {column: read for out in ir.outputs
+                    for column, read in zip(out.columns, plan.elements(out.ref), strict=True)}
     for column in ir.trace_columns()[1:]:
-        if column in output_refs:
-            columns.append((column, plan.read(output_refs[column])))
+        if column in output_reads:
+            columns.append((column, output_reads[column]))
         else:
             columns.append((column, by_key[column]))
     return Plan(ir, tuple(inputs), activity_inputs, tuple(params), tuple(signals),

@@ -59,8 +59,17 @@ _COMPARE = {"<": float.__lt__, "<=": float.__le__, ">": float.__gt__, ">=": floa
 
 
 def literal(value: float) -> str:
-    """A float literal that reads back as the same double (negative ones parenthesised)."""
-    text = repr(float(value))
+    """A float literal that reads back as the same double (negative ones parenthesised).
+
+    >>> literal(-0.5), literal(float("nan")), literal(float("-inf"))
+    ('(-0.5)', "float('nan')", "(-float('inf'))")
+    """
+    value = float(value)
+    if value != value:
+        return "float('nan')"
+    if value in (math.inf, -math.inf):
+        return "float('inf')" if value > 0 else "(-float('inf'))"
+    text = repr(value)
     return f"({text})" if text.startswith("-") else text
 
 

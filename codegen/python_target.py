@@ -16,6 +16,7 @@ values are sanitised inline with exactly `meta_value`'s test.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -53,8 +54,8 @@ class Skill:
     attribute: str
     alias: str
     params: str  # dict literal
-    inputs: int
-    outputs: int
+    inputs: str  # list display: 0.0 per scalar port, a numpy array per vector port
+    outputs: str
     derived: int
 
 
@@ -69,7 +70,10 @@ class PythonModel:
     aliases: tuple[str, ...]  # mathfn functions bound as `_name`
     behaviour_skills: tuple[str, ...]  # class aliases whose `commit` may be overridden
     input_names: str
+    input_columns: str
+    input_shapes: str
     output_names: str
+    output_shapes: str
     columns: str
     behaviour_columns: str  # ((name, ((label, index), ...)), ...)
     param_keys: str
@@ -88,6 +92,7 @@ class PythonModel:
     row_tuple: str  # the trace row inside the cycle loop, a tuple display
     outputs_tuple: str  # the network outputs inside the cycle loop, a tuple display
     monitors: bool
+    numpy_import: str  # the import of numpy when a module has vector ports, else empty
     bound_names: str  # the skill objects, methods and buffers as step_values' locals
     bound_values: str  # what `__init__` binds them to, a tuple display
 
@@ -104,13 +109,27 @@ class _Builder:
         # Locals of the cycle loop bound once: a local read is one instruction, an attribute
         # or method lookup on `self` and on the skill several, per call.
         self.bound: list[tuple[str, str]] = []
+        self.lengths = {v.key: v.length for v in (*self.plan.inputs, *self.plan.signals)}
 
     def bind(self, local: str, value: str) -> str:
         self.bound.append((local, value))
         return local
 
     def read(self, where: Read) -> str:
-        return literal(where.value) if where.place == "constant" else where.ident
+        if where.place == "constant":
+            return literal(where.value)
+        return where.ident if where.index is None else f"{where.ident}[{where.index}]"
+
+    def vector(self, ref: Ref) -> str:
+        """A list holding the elements a vector reference reads."""
+        whole, first, last = self.plan.vector(ref)
+        if (first, last) == (0, self.length_of(whole)):
+            return whole.ident
+        return f"{whole.ident}[{first}:{last}]"
+
+    def length_of(self, whole: Read) -> int:
+        key = next(k for k, r in self.plan.by_key.items() if r == whole)
+        return self.lengths[key]
 
     def ref(self, ref: Ref) -> str:
         return self.read(self.plan.read(ref))
@@ -225,12 +244,28 @@ class _Builder:
         alias = self.imports.setdefault(node.skill, (module, class_name,
                                                      f"_Skill{len(self.imports)}"))[2]
         attribute = f"_skill{len(self.skills)}"
-        params = "{" + ", ".join(f"{p.name!r}: {literal(p.value)}" for p in node.params) + "}"
-        derived = len(node.derived) if isinstance(node, SkillBehaviour) else 0
-        self.skills.append(Skill(attribute, alias, params, len(node.inputs), len(node.outputs),
-                                 derived))
+        entries: dict[str, list[str] | str] = {}
         for p in node.params:
-            self.skill_params.append(f"{p.key!r}: ({attribute!r}, {p.name!r})")
+            if p.element is None:
+                entries[p.name] = literal(p.value)
+            else:
+                entries.setdefault(p.name, []).append(literal(p.value))  # type: ignore[union-attr]
+        if isinstance(node, ModuleIR):
+            entries.update({name: repr(value) for name, value in node.sizes})
+        params = "{" + ", ".join(
+            f"{name!r}: {'[' + ', '.join(v) + ']' if isinstance(v, list) else v}"
+            for name, v in entries.items()) + "}"
+        derived = len(node.derived) if isinstance(node, SkillBehaviour) else 0
+        if isinstance(node, ModuleIR):
+            inputs = _buffers([ref.length if ref.shape else 0 for _, ref in node.inputs])
+            outputs = _buffers([node.output_shape(o)[0] if node.output_shape(o) else 0
+                                for o in node.outputs])
+        else:
+            inputs, outputs = _buffers([0] * len(node.inputs)), _buffers([0] * len(node.outputs))
+        self.skills.append(Skill(attribute, alias, params, inputs, outputs, derived))
+        for p in node.params:
+            element = "" if p.element is None else f", {p.element}"
+            self.skill_params.append(f"{p.key!r}: ({attribute!r}, {p.name!r}{element})")
         return attribute
 
     def skill(self, node: SkillBehaviour) -> list[str]:
@@ -297,10 +332,19 @@ class _Builder:
         mi = self.bind(f"{attribute}_in", f"self.{attribute}_in")
         mo = self.bind(f"{attribute}_out", f"self.{attribute}_out")
         step = self.bind(f"{attribute}_step", f"self.{attribute}.step")
-        body = [f"{mi}[{k}] = {self.ref(ref)}" for k, (_, ref) in enumerate(node.inputs)]
+        body = []
+        for k, (_, ref) in enumerate(node.inputs):
+            if ref.shape:
+                body.append(f"{mi}[{k}][:] = {self.vector(ref)}")
+            else:
+                body.append(f"{mi}[{k}] = {self.ref(ref)}")
         body.append(f"{step}({mi}, {literal(self.ir.dt * node.every)}, {mo})")
-        body += [f"{self.plan.by_key[f'{node.name}.{o}'].ident} = {mo}[{k}]"
-                 for k, o in enumerate(node.outputs)]
+        for k, o in enumerate(node.outputs):
+            ident = self.plan.by_key[f'{node.name}.{o}'].ident
+            if node.output_shape(o):
+                body.append(f"{ident} = {mo}[{k}].tolist()")
+            else:
+                body.append(f"{ident} = float({mo}[{k}])")
         if node.every == 1:
             return body
         return [f"if cycle % {node.every} == 0:"] + ["    " + line for line in body]
@@ -323,6 +367,30 @@ class _Builder:
         return Block(f"{name}: {node.section} module {node.skill}", tuple(self.module(node)))
 
 
+def _buffers(lengths: list[int]) -> str:
+    """A list display of port buffers: 0.0 for a scalar, a numpy array for a vector."""
+    return "[" + ", ".join(f"_np.zeros({n})" if n else "0.0" for n in lengths) + "]"
+
+
+def _input_unpack(plan: Plan) -> str:
+    """The statement binding every input's local from the flat `inputs` list."""
+    if not plan.inputs:
+        return ""
+    if all(not v.length for v in plan.inputs):
+        return _unpack([v.ident for v in plan.inputs], "inputs")
+    if len(plan.inputs) == 1:
+        return f"{plan.inputs[0].ident} = inputs[0:{plan.inputs[0].length}]"
+    parts, offset = [], 0
+    for v in plan.inputs:
+        if v.length:
+            parts.append(f"inputs[{offset}:{offset + v.length}]")
+            offset += v.length
+        else:
+            parts.append(f"inputs[{offset}]")
+            offset += 1
+    return _unpack([v.ident for v in plan.inputs], ", ".join(parts))
+
+
 def _tuple(items: list[str]) -> str:
     if not items:
         return "()"
@@ -341,12 +409,13 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
     builder = _Builder(ir, monitors)
     plan = builder.plan
     blocks = tuple(builder.block(name) for name in ir.order)
-    modules_outputs = [plan.by_key[f"{m.name}.{o}"].ident for m in ir.modules for o in m.outputs]
+    modules_outputs = [(plan.by_key[f"{m.name}.{o}"].ident, m.output_shape(o))
+                       for m in ir.modules for o in m.outputs]
     persistent = ([v.ident for v in plan.states] + [d.variable.ident for d in plan.delays]
-                  + modules_outputs)
+                  + [ident for ident, _ in modules_outputs])
     initial = ([literal(v.initial) for v in plan.states]
                + [literal(d.variable.initial) for d in plan.delays]
-               + ["0.0"] * len(modules_outputs))
+               + [f"[0.0] * {shape[0]}" if shape else "0.0" for _, shape in modules_outputs])
     # After the cycle a delayed copy holds its source's value. No source is itself a delayed
     # copy, so the copies can be refreshed one after the other.
     refresh = tuple(f"{d.variable.ident} = {builder.ref(_undelayed(d.source))}"
@@ -370,7 +439,10 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         imports=tuple(builder.imports.values()), aliases=ALIASES,
         behaviour_skills=tuple(builder.committing),
         input_names=_tuple([repr(v.key) for v in plan.inputs]),
+        input_columns=_tuple([repr(c) for c in ir.input_columns()]),
+        input_shapes=_tuple([repr(i.shape) for i in ir.inputs]),
         output_names=_tuple([repr(o.name) for o in ir.outputs]),
+        output_shapes=_tuple([repr(o.ref.shape) for o in ir.outputs]),
         columns=_tuple([repr(c) for c in columns]),
         behaviour_columns=_tuple(behaviour_columns),
         param_keys=_tuple([repr(v.key) for v in plan.params]),
@@ -380,17 +452,27 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         persistent_idents=", ".join(persistent), persistent_initial=", ".join(initial),
         has_persistent=bool(persistent),
         param_unpack=_unpack([v.ident for v in plan.params], "self._params"),
-        input_unpack=_unpack([v.ident for v in plan.inputs], "inputs"),
+        input_unpack=_input_unpack(plan),
         guards=tuple(guards), blocks=blocks,
         refresh=refresh,
-        row="[" + ", ".join(builder.read(r) if r.place == "constant" else f"L[{r.ident!r}]"
-                            for _, r in plan.columns) + "]",
+        row="[" + ", ".join(_frame_read(builder, r) for _, r in plan.columns) + "]",
         row_tuple=_tuple([builder.read(r) for _, r in plan.columns]),
-        outputs_tuple=_tuple([builder.read(r) for _, r in plan.columns[:len(ir.outputs)]]),
+        outputs_tuple=_tuple([builder.vector(o.ref) if o.ref.shape else builder.ref(o.ref)
+                              for o in ir.outputs]),
         monitors=monitors,
+        numpy_import="\nimport numpy as _np\n" if any("_np." in s.inputs + s.outputs
+                                                     for s in builder.skills) else "",
         bound_names=", ".join(local for local, _ in builder.bound),
         bound_values=_tuple([value for _, value in builder.bound]))
 
 
+def _frame_read(builder: _Builder, read: Read) -> str:
+    """How `row()` reads a value from the cycle loop's frame locals `L`."""
+    if read.place == "constant":
+        return builder.read(read)
+    element = "" if read.index is None else f"[{read.index}]"
+    return f"L[{read.ident!r}]{element}"
+
+
 def _undelayed(ref: Ref) -> Ref:
-    return Ref(ref.node, ref.port, ref.kind, ref.pos, ref.text)
+    return dataclasses.replace(ref, delay=0, init=0.0)

@@ -41,6 +41,7 @@ from ib2c.designer.expressions import (
     Unary,
     to_source,
 )
+from ib2c.designer.expressions.ast import Reduce, Subscript
 from ib2c.designer.units import _factors
 
 Factors = tuple[tuple[str, int], ...]
@@ -100,6 +101,10 @@ class _Inference:
             return None
         if isinstance(node, Call):
             return self.call(node)
+        if isinstance(node, Subscript):  # an element has its vector's unit
+            return self.unit(node.value)
+        if isinstance(node, Reduce):  # the least, greatest or mean element: the same unit
+            return self.unit(node.operand)
         return None
 
     def same(self, node, operands, verb: str) -> Unit:

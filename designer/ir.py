@@ -9,7 +9,8 @@ rendered from it is the same under any hash seed.
 Signal keys name every value of a cycle: a network input is its name (`distance`); a node's
 values are `NODE.iota`, `NODE.activity`, `NODE.target_rating`, `NODE.derived.NAME`,
 `NODE.stimulation`, `NODE.inhibition` and `NODE.OUTPUT` for its outputs (names of outputs may not
-be one of the reserved meta names).
+be one of the reserved meta names). Element k of a vector signal `KEY` is the scalar signal
+`KEY[k]`; a vector is its elements in order.
 """
 
 from __future__ import annotations
@@ -61,6 +62,9 @@ class Ref:
         delay: 1 to read the value at the end of the previous cycle, else 0.
         init: the value read through a delayed edge before the first cycle.
         constant: the number, for kind CONSTANT.
+        shape: the shape of the value read: `()` a scalar, `(n,)` a vector of n elements.
+        index: for a reference into a vector, the element read (shape `()`) or the first
+            element of the slice read (shape `(n,)`); None when the whole value is read.
     """
 
     node: str | None
@@ -71,13 +75,41 @@ class Ref:
     delay: int = 0
     init: float = 0.0
     constant: float | None = None
+    shape: tuple[int, ...] = ()
+    index: int | None = None
 
     @property
-    def key(self) -> str:
-        """The signal key this reference reads (empty for constants)."""
+    def base_key(self) -> str:
+        """The key of the whole signal the reference reads from (empty for constants)."""
         if self.kind is SignalKind.CONSTANT:
             return ""
         return self.port if self.node is None else f"{self.node}.{self.port}"
+
+    @property
+    def key(self) -> str:
+        """The signal key this reference reads: an element's own key for one element."""
+        base = self.base_key
+        if self.index is not None and not self.shape and base:
+            return f"{base}[{self.index}]"
+        return base
+
+    @property
+    def length(self) -> int:
+        """How many numbers the reference reads."""
+        return self.shape[0] if self.shape else 1
+
+    def element_keys(self) -> tuple[str, ...]:
+        """The keys of the scalars read, in order (one for a scalar)."""
+        if not self.shape:
+            return (self.key,)
+        first = self.index or 0
+        return tuple(f"{self.base_key}[{first + k}]" for k in range(self.shape[0]))
+
+    def element(self, k: int) -> Ref:
+        """A reference to element `k` of the vector this reference reads."""
+        first = self.index or 0
+        return Ref(self.node, self.port, self.kind, self.pos, f"{self.text}[{k}]", self.delay,
+                   self.init, self.constant, (), first + k)
 
 
 @dataclass(frozen=True)
@@ -91,6 +123,14 @@ class InputIR:
     pos: SourcePosition
     doc: str = ""
     implicit: bool = False  # the `group` input of a group file checked or run on its own
+    shape: tuple[int, ...] = ()
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """The input-trace columns of this input: its name, or `NAME[k]` per element."""
+        if not self.shape:
+            return (self.name,)
+        return tuple(f"{self.name}[{k}]" for k in range(self.shape[0]))
 
     @property
     def bounds(self) -> tuple[float, float] | None:
@@ -109,6 +149,9 @@ class ParamIR:
         value: the value in force.
         range: the range it may take when tuned live, or None (then it is fixed at `value`).
         pos: where its value is written (the override, if overridden).
+        unit: its unit, when declared.
+        element: for one element of a skill's vector param, its index (the key is then
+            `NAME[k]` qualified, the name the param's); None for a scalar param.
     """
 
     key: str
@@ -117,6 +160,7 @@ class ParamIR:
     range: tuple[float, float] | None
     pos: SourcePosition
     unit: str | None = None
+    element: int | None = None
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -286,9 +330,24 @@ class ModuleIR(NodeBase):
     section: str  # "sensing" or "actuation"
     skill: str
     inputs: tuple[tuple[str, Ref], ...]  # in the signature's port order
-    params: tuple[ParamIR, ...]  # in the signature's param order
+    params: tuple[ParamIR, ...]  # in the signature's param order, vector params element-wise
     outputs: tuple[str, ...]
     every: int = 1
+    output_shapes: tuple[tuple[int, ...], ...] = ()  # per output, () for a scalar
+    sizes: tuple[tuple[str, int], ...] = ()  # the signature's sizes, in its order
+
+    def output_shape(self, name: str) -> tuple[int, ...]:
+        """The shape of output `name`."""
+        return self.output_shapes[self.outputs.index(name)] if self.output_shapes else ()
+
+    def output_keys(self) -> tuple[str, ...]:
+        """Every scalar the module writes, element by element, in port order."""
+        keys: list[str] = []
+        for name, shape in zip(self.outputs, self.output_shapes or ((),) * len(self.outputs),
+                               strict=True):
+            base = f"{self.name}.{name}"
+            keys += [base] if not shape else [f"{base}[{k}]" for k in range(shape[0])]
+        return tuple(keys)
 
 
 Behaviour = ExpressionBehaviour | SkillBehaviour | FusionBehaviour | GroupNode
@@ -303,6 +362,13 @@ class OutputIR:
     ref: Ref
     unit: str | None
     pos: SourcePosition
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """The trace columns of this output: its name, or `NAME[k]` per element."""
+        if not self.ref.shape:
+            return (self.name,)
+        return tuple(f"{self.name}[{k}]" for k in range(self.ref.shape[0]))
 
 
 @dataclass(frozen=True)
@@ -375,9 +441,17 @@ class NetworkIR:
                 return i
         raise KeyError(name)
 
+    def input_columns(self) -> tuple[str, ...]:
+        """Column names of an input trace: each input, a vector element by element."""
+        return tuple(c for i in self.inputs for c in i.columns)
+
+    def output_columns(self) -> tuple[str, ...]:
+        """The network outputs' columns, a vector element by element."""
+        return tuple(c for o in self.outputs for c in o.columns)
+
     def trace_columns(self) -> tuple[str, ...]:
         """Column names of an output trace (spec §5.1): cycle, outputs, then per behaviour."""
-        columns = ["cycle", *(o.name for o in self.outputs)]
+        columns = ["cycle", *self.output_columns()]
         for b in self.behaviours:
             columns += [f"{b.name}.iota", f"{b.name}.activity", f"{b.name}.target_rating"]
             columns += [f"{b.name}.derived.{d}" for d in b.derived_names]

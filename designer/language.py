@@ -29,7 +29,11 @@ from pydantic import (
 
 FORMAT_VERSION = 1
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
-REFERENCE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
+_INDEX = r"[A-Za-z0-9_]*"
+REFERENCE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*"
+                       rf"(\[\s*{_INDEX}\s*(:\s*{_INDEX}\s*)?\])?$")
+ROBOT_VALUE = re.compile(r"^robot(\.[A-Za-z_][A-Za-z0-9_]*)+(\[[0-9]+\])?$")
+"""A value taken from the network's robot file: `robot.drive.track_width`."""
 
 Identifier = Annotated[str, StringConstraints(pattern=IDENTIFIER, max_length=128)]
 
@@ -136,41 +140,96 @@ _REF_SCHEMA = {"anyOf": [
 RefLike = Annotated[RefSpec, BeforeValidator(_ref), WithJsonSchema(_REF_SCHEMA)]
 
 
-class ParamSpec(Strict):
-    """A param: a number, or `{value: V, range: [lo, hi], unit: U, doc: D}`."""
+def _robot_value(value: Any) -> Any:
+    if isinstance(value, str) and not ROBOT_VALUE.match(value.strip()):
+        raise ValueError(f"`{value}` is not a number or a robot-file value `robot.PATH`")
+    return value.strip() if isinstance(value, str) else value
 
-    value: Number
+
+RobotValue = Annotated[str, BeforeValidator(_robot_value)]
+
+
+class ParamSpec(Strict):
+    """A param: a number, or `{value: V, range: [lo, hi], unit: U, doc: D}`.
+
+    The value may also be `robot.PATH` (resolved from the robot file when the network is
+    built) or, for a skill's vector param, a list of numbers.
+    """
+
+    value: Number | list[Number] | RobotValue
     range: RangeValue | None = None
     unit: str | None = None
     doc: str = ""
 
     @model_validator(mode="after")
     def _inside(self) -> ParamSpec:
-        _finite(self.value)
-        if self.range is not None and not self.range[0] <= self.value <= self.range[1]:
-            raise ValueError(f"value {self.value} lies outside its range {list(self.range)}")
+        values = self.value if isinstance(self.value, list) else [self.value]
+        if isinstance(self.value, list) and not self.value:
+            raise ValueError("a vector param needs at least one element")
+        for value in values:
+            if isinstance(value, str):
+                continue
+            if math.isnan(value):
+                raise ValueError("a param value must not be NaN")
+            if self.range is not None and not self.range[0] <= value <= self.range[1]:
+                raise ValueError(f"value {value} lies outside its range {list(self.range)}")
         return self
+
+    @property
+    def robot_path(self) -> str | None:
+        """The `robot.PATH` text when the value comes from the robot file."""
+        return self.value if isinstance(self.value, str) else None
 
 
 def _param(value: Any) -> Any:
     if isinstance(value, bool):
         raise ValueError("expected a number, got a boolean")
-    if isinstance(value, int | float):
+    if isinstance(value, int | float | str | list):
         return {"value": value}
     return value
 
 
 ParamLike = Annotated[ParamSpec, BeforeValidator(_param), WithJsonSchema(
-    {"anyOf": [{"type": "number"}, {"x-ib2c-ref": "ParamSpec"}]})]
+    {"anyOf": [{"type": "number"}, {"type": "string", "pattern": ROBOT_VALUE.pattern},
+               {"type": "array", "items": {"type": "number"}}, {"x-ib2c-ref": "ParamSpec"}]})]
+
+
+def _extent(value: Any) -> Any:
+    if isinstance(value, bool):
+        raise ValueError("a length is a whole number, a param name or robot.PATH")
+    if isinstance(value, int):
+        if value < 1:
+            raise ValueError(f"a vector has at least one element, not {value}")
+        return value
+    if isinstance(value, float):
+        raise ValueError(f"a length is a whole number, not {value!r}")
+    if isinstance(value, str) and (re.match(IDENTIFIER, value.strip())
+                                   or ROBOT_VALUE.match(value.strip())):
+        return value.strip()
+    raise ValueError("a length is a whole number, a param name or robot.PATH")
+
+
+Extent = Annotated[int | str, BeforeValidator(_extent), WithJsonSchema(
+    {"anyOf": [{"type": "integer", "minimum": 1}, {"type": "string"}]})]
 
 
 class InputSpec(Strict):
-    """A network input: `{unit: m, range: [0, 4]}` or `{kind: activity}`."""
+    """A network input: `{unit: m, range: [0, 4]}`, `{kind: activity}` or a vector.
+
+    A vector input has a shape of one length: `{unit: m, shape: [181]}`.
+    """
 
     kind: Literal["value", "activity"] = "value"
     unit: str | None = None
     range: RangeValue | None = None
+    shape: Annotated[list[Extent], Field(min_length=1, max_length=1)] | None = None
     doc: str = ""
+
+    @model_validator(mode="after")
+    def _scalar_activity(self) -> InputSpec:
+        if self.kind == "activity" and self.shape is not None:
+            raise ValueError("an activity input is a scalar; it has no `shape`")
+        return self
 
 
 class OutputSpec(Strict):

@@ -8,6 +8,7 @@ produced when there is no error.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,6 +31,7 @@ from ib2c.designer.language import BehaviourSpec, NetworkSpec, ParamSpec
 from ib2c.designer.loader import locate, validate
 from ib2c.designer.resolve_expressions import ExpressionBuilding
 from ib2c.designer.resolve_skills import SkillBinding
+from ib2c.designer.robot_values import RobotValues
 from ib2c.designer.scope import Declared, Scope, suggest
 from ib2c.designer.yaml_source import YamlDocument, read_file
 from ib2c.library import registry
@@ -59,13 +61,23 @@ class _Use:
     chain: tuple[Path, ...]
 
 
-def build(path: Path | str, shown: str | None = None) -> BuildResult:
-    """Load, validate and resolve the network at `path` into its IR."""
-    return _Builder().build(Path(path), shown if shown is not None else str(path))
+def build(path: Path | str, shown: str | None = None,
+          robot: Path | str | None = None) -> BuildResult:
+    """Load, validate and resolve the network at `path` into its IR.
+
+    Args:
+        path: the network file.
+        shown: how diagnostics name it (default: `path`).
+        robot: the robot file whose values `robot.PATH` reads (default: the network's
+            `robot:`).
+    """
+    return _Builder(robot).build(Path(path), shown if shown is not None else str(path))
 
 
 class _Builder(SkillBinding, ExpressionBuilding):
-    def __init__(self) -> None:
+    def __init__(self, robot: Path | str | None = None) -> None:
+        self.robot_override = None if robot is None else Path(robot)
+        self.robot_values = RobotValues(None)
         self.diagnostics: list[Diagnostic] = []
         self.nodes: list[Node] = []
         self.params: list[ParamIR] = []
@@ -95,11 +107,17 @@ class _Builder(SkillBinding, ExpressionBuilding):
         if loaded is None:
             return BuildResult(None, self.diagnostics, self.documents)
         spec, document = loaded
+        if self.robot_override is not None:
+            self.robot_values = RobotValues(self.robot_override)
+        elif spec.robot is not None:
+            self.robot_values = RobotValues(path.parent / spec.robot,
+                                            _relative(shown, spec.robot))
         use = _Use(spec, document, path, (path.resolve(),))
-        inputs = [self._input(name, s, document) for name, s in spec.inputs.items()]
+        inputs = [self._input(name, s, spec, document) for name, s in spec.inputs.items()]
         uses_group = any(b.stimulation.source == "group" for b in spec.behaviours.values())
         bindings = {i.name: Ref(None, i.name, SignalKind.ACTIVITY_INPUT if i.kind == "activity"
-                                else SignalKind.SENSOR, i.pos, i.name) for i in inputs}
+                                else SignalKind.SENSOR, i.pos, i.name, shape=i.shape)
+                    for i in inputs}
         group_ref = None
         if uses_group and "group" not in spec.inputs:
             pos = SourcePosition(shown, 1, 1)
@@ -123,6 +141,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
         if spec.interface is not None:
             self.check_characteristic(use, scope)
         self.diagnostics.extend(scope.diagnostics)
+        self.diagnostics.extend(self.robot_values.diagnostics)
         graph = schedule.dependency_graph(self.nodes)
         self.diagnostics.extend(schedule.algebraic_loops(self.nodes, graph))
         diagnostics = sorted(self.diagnostics, key=Diagnostic.sort_key)
@@ -136,9 +155,68 @@ class _Builder(SkillBinding, ExpressionBuilding):
             robot=_relative(shown, spec.robot) if spec.robot else None)
         return BuildResult(ir, diagnostics, self.documents)
 
-    def _input(self, name: str, spec, document: YamlDocument) -> InputIR:
+    def _input(self, name: str, spec, network: NetworkSpec, document: YamlDocument) -> InputIR:
         pos = locate(document.root, ("inputs", name), key=True)
-        return InputIR(name, spec.kind, spec.unit, spec.range, pos, spec.doc)
+        shape: tuple[int, ...] = ()
+        if spec.shape is not None:
+            length = self.extent(spec.shape[0], network, locate(document.root,
+                                                                 ("inputs", name, "shape", 0)))
+            shape = (length,) if length is not None else (1,)
+        return InputIR(name, spec.kind, spec.unit, spec.range, pos, spec.doc, shape=shape)
+
+    def extent(self, written: int | str, network: NetworkSpec, pos: SourcePosition
+               ) -> int | None:
+        """The length a `shape:` entry stands for: a literal, a fixed param or robot.PATH."""
+        if isinstance(written, int):
+            return written
+        if written.startswith("robot."):
+            value = self.robot_values.number(written, pos)
+            what = f"`{written}`"
+        else:
+            param = network.params.get(written)
+            if param is None:
+                self.diagnostics.append(pos.diagnostic(
+                    "E205", f"unknown param `{written}` as a length",
+                    hint=suggest(written, list(network.params))))
+                return None
+            if param.range is not None:
+                self.diagnostics.append(pos.diagnostic(
+                    "E214", f"param `{written}` has a range; a length is fixed at build time",
+                    hint="drop its `range`"))
+                return None
+            value = self.param_value(param, pos)
+            what = f"param `{written}`"
+        if value is None:
+            return None
+        if not isinstance(value, float) or value != int(value) or value < 1:
+            self.diagnostics.append(pos.diagnostic(
+                "E214", f"{what} = {value} is not a whole number of elements"))
+            return None
+        return int(value)
+
+    def param_value(self, spec: ParamSpec, pos: SourcePosition) -> float | list[float] | None:
+        """A param's written value, a robot-file value looked up."""
+        if spec.robot_path is not None:
+            return self.robot_values.value(spec.robot_path, pos)
+        return spec.value  # type: ignore[return-value]
+
+    def scalar_param(self, scope: Scope, spec: ParamSpec, pos: SourcePosition,
+                     name: str) -> float | None:
+        """A param that must be one number: a list is an error."""
+        value = self.param_value(spec, pos)
+        if isinstance(value, list):
+            scope.error(pos, "E213", f"param `{name}` is a number, not a list",
+                        hint="only a skill's vector params take lists")
+            return None
+        if value is not None and not math.isfinite(value):
+            scope.error(pos, "E106", f"param `{name}` = {value} must be a finite number",
+                        hint="only a skill's params may be infinite (no limit)")
+            return None
+        if spec.robot_path is not None and value is not None and spec.range is not None \
+                and not spec.range[0] <= value <= spec.range[1]:
+            scope.error(pos, "E106", f"`{spec.robot_path}` = {value} lies outside the range "
+                        f"{list(spec.range)} of `{name}`")
+        return value
 
     # -- one use of a file ---------------------------------------------------------------
     def expand(self, use: _Use, prefix: str, bindings: dict[str, Ref],
@@ -150,14 +228,17 @@ class _Builder(SkillBinding, ExpressionBuilding):
         root = document.root
         for name, param in spec.params.items():
             pos = locate(root, ("params", name))
-            value, range_, at = param.value, param.range, pos
+            value, range_, at = self.scalar_param(scope, param, pos, name), param.range, pos
             if name in overrides:
                 override, at = overrides[name]
-                value = override.value
+                value = self.scalar_param(scope, override, at, name)
                 range_ = override.range if override.range is not None else param.range
-                if range_ is not None and not range_[0] <= value <= range_[1]:
+                if value is not None and range_ is not None and \
+                        not range_[0] <= value <= range_[1]:
                     scope.error(at, "E106", f"value {value} for `{name}` lies outside its "
                                 f"declared range {list(range_)}")
+            if value is None:
+                value = 0.0  # reported; declared anyway so its uses raise no second error
             ir = ParamIR(prefix + name, name, value, range_, at, param.unit)
             scope.params[name] = ir
             self.params.append(ir)
@@ -180,7 +261,10 @@ class _Builder(SkillBinding, ExpressionBuilding):
             for name, module in modules.items():
                 signature = registry.signature(module.skill)
                 outputs = {p.name: p.unit for p in signature.outputs} if signature else {}
-                scope.declared[name] = Declared(name, section, outputs)
+                # A length that depends on a size is known once the module is resolved.
+                shapes = {p.name: (p.shape if all(isinstance(e, int) for e in p.shape)
+                                   else None) for p in signature.outputs} if signature else {}
+                scope.declared[name] = Declared(name, section, outputs, shapes=shapes)
         for name, behaviour in spec.behaviours.items():
             if name in scope.declared:
                 pos = locate(use.document.root, ("behaviours", name), key=True)
@@ -238,6 +322,10 @@ class _Builder(SkillBinding, ExpressionBuilding):
         root = use.document.root
         stim_pos = locate(root, ("behaviours", name, "stimulation", "from"))
         stimulation = scope.resolve(behaviour.stimulation, stim_pos, allow_group=True)
+        if stimulation is not None and stimulation.shape:
+            scope.error(stim_pos, "E213", f"stimulation `{stimulation.text}` is a vector of "
+                        f"{stimulation.length}; meta signals are numbers")
+            stimulation = None
         if stimulation is not None and stimulation.kind is SignalKind.CONSTANT:
             value = stimulation.constant
             if value is None or not 0.0 <= value <= 1.0:
@@ -245,8 +333,12 @@ class _Builder(SkillBinding, ExpressionBuilding):
                             f"not {value}")
         inhibition = []
         for k, spec in enumerate(behaviour.inhibition):
-            ref = scope.resolve(spec, locate(root, ("behaviours", name, "inhibition", k)))
-            if ref is not None:
+            at = locate(root, ("behaviours", name, "inhibition", k))
+            ref = scope.resolve(spec, at)
+            if ref is not None and ref.shape:
+                scope.error(at, "E213", f"inhibition `{ref.text}` is a vector of {ref.length}; "
+                            "meta signals are numbers")
+            elif ref is not None:
                 inhibition.append(ref)
         if behaviour.stimulation.source == "group":
             inhibition.extend(scope.group_inhibition)
@@ -338,6 +430,16 @@ class _Builder(SkillBinding, ExpressionBuilding):
             if ref is not None:
                 self.check_unit(scope, ref, child.spec.inputs[input_name].unit, at,
                                 f"group input `{input_name}`")
+                declared = child.spec.inputs[input_name].shape
+                length = (self.extent(declared[0], child.spec, at) if declared is not None
+                          else 1)
+                if length is not None and (ref.length != length
+                                           or bool(ref.shape) != (declared is not None)):
+                    want = f"a vector of {length}" if declared is not None else "a scalar"
+                    have = f"a vector of {ref.length}" if ref.shape else "a scalar"
+                    scope.error(at, "E213", f"group input `{input_name}` is {want}, but "
+                                f"`{ref.text}` is {have}")
+                    continue
                 bindings[input_name] = ref
         missing = [i for i in child.spec.inputs if i not in behaviour.inputs]
         for input_name in missing:
@@ -355,7 +457,12 @@ class _Builder(SkillBinding, ExpressionBuilding):
         for oname, out in child.spec.outputs.items():
             opos = locate(child.document.root, ("outputs", oname))
             ref = inner.resolve(out.source, opos)
-            if ref is not None:
+            if ref is not None and ref.shape:
+                inner.error(opos, "E213", f"output `{oname}` of a group is a behaviour output "
+                            f"and a scalar, but `{ref.text}` is a vector of {ref.length}",
+                            hint="pass vectors to the modules of the network that uses the "
+                                 "group, or pick an element")
+            elif ref is not None:
                 outputs.append((oname, ref))
         self.diagnostics.extend(inner.diagnostics)
         members = tuple(inner.qualified(m) for m in child.spec.behaviours)

@@ -8,10 +8,22 @@ in derived and state expressions.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
+from ib2c.designer import vectors as vector_uses
 from ib2c.designer.diagnostics import SourcePosition
 from ib2c.designer.dimensions import format_unit, infer
-from ib2c.designer.expressions import ExpressionError, Symbol, Type, parse, resolve, typecheck
-from ib2c.designer.ir import ExpressionBehaviour, ExprField, LocalInput, ParamIR, StateIR
+from ib2c.designer.expressions import (
+    ExpressionError,
+    Name,
+    Number,
+    Symbol,
+    Type,
+    parse,
+    resolve,
+    typecheck,
+)
+from ib2c.designer.ir import ExpressionBehaviour, ExprField, LocalInput, ParamIR, Ref, StateIR
 from ib2c.designer.language import BehaviourSpec
 from ib2c.designer.loader import locate
 from ib2c.designer.scope import Scope, reserved_output
@@ -21,9 +33,10 @@ RESERVED_NAMES = frozenset({"iota", "rating", "activity", "dt", "pi", "group"})
 
 
 class ExpressionBuilding:
-    """Builds `ExpressionBehaviour` nodes; expects a `params` list."""
+    """Builds `ExpressionBehaviour` nodes; expects a `params` list and `scalar_param`."""
 
     params: list[ParamIR]
+    scalar_param: Callable[..., float | None]  # the resolver's: a param's one number
 
     def expression_behaviour(self, use, scope, name, behaviour: BehaviourSpec, common
                              ) -> ExpressionBehaviour | None:
@@ -33,6 +46,7 @@ class ExpressionBuilding:
         where = ("behaviours", name)
         locals_: dict[str, Symbol] = {}
         inputs: list[LocalInput] = []
+        vectors: dict[str, tuple[Symbol, Ref]] = {}
         failed = False
         for local, spec in behaviour.inputs.items():
             pos = locate(root, (*where, "inputs", local))
@@ -43,6 +57,10 @@ class ExpressionBuilding:
                 continue
             ref = scope.resolve(spec, pos)
             symbol = Symbol("input", f"{q}.input.{local}")
+            if ref is not None and ref.shape:
+                # A vector is read element by element; only the elements used become inputs.
+                vectors[local] = (symbol, ref)
+                continue
             # Declared even when its source is unknown, so its uses raise no second error.
             locals_[local] = symbol
             if ref is None:
@@ -57,7 +75,12 @@ class ExpressionBuilding:
                             f"{'a reserved name' if pname in RESERVED_NAMES else 'an input'}")
                 failed = True
                 continue
-            ir = ParamIR(f"{q}.{pname}", pname, pspec.value, pspec.range,
+            value = self.scalar_param(scope, pspec, locate(root, (*where, "params", pname)),
+                                      pname)
+            if value is None:
+                failed = True
+                continue
+            ir = ParamIR(f"{q}.{pname}", pname, value, pspec.range,
                          locate(root, (*where, "params", pname)), pspec.unit)
             params.append(ir)
             self.params.append(ir)
@@ -86,11 +109,39 @@ class ExpressionBuilding:
         units: dict[Symbol, str | None] = {iota: "1", rating_symbol: "1",
                                            activity_symbol: "1", dt: "s"}
         units.update({local.symbol: scope.unit_of(local.ref) for local in inputs})
+        units.update({symbol: scope.unit_of(ref) for symbol, ref in vectors.values()})
         units.update({Symbol("param", p.key): p.unit for p in (*params,
                                                                *scope.params.values())})
+        fixed = {p.name: p for p in scope.params.values()}
+        fixed.update({p.name: p for p in params})
+        elements: dict[str, LocalInput] = {}
+        by_symbol = {symbol: (local, ref) for local, (symbol, ref) in vectors.items()}
+
+        def element(symbol: Symbol, k: int) -> Name:
+            local, ref = by_symbol[symbol]
+            name = f"{local}[{k}]"
+            if name not in elements:
+                element_symbol = Symbol("input", f"{symbol.key}[{k}]")
+                elements[name] = LocalInput(name, ref.element(k), element_symbol)
+                units[element_symbol] = scope.unit_of(ref)
+            return Name(name, symbol=elements[name].symbol)
+
+        def index_of(bound) -> tuple[int | None, str | None]:
+            if isinstance(bound, Number):
+                return int(bound.value), None
+            param = fixed.get(bound.id)
+            if param is None:
+                return None, f"index '{bound.id}' is not a whole number or a param"
+            if param.range is not None or param.value != int(param.value) or param.value < 0:
+                return None, (f"index param '{bound.id}' = {param.value:g} must be a whole "
+                              "number fixed at build time (no `range`)")
+            return int(param.value), None
+
+        vector_table = {local: (symbol, ref.length) for local, (symbol, ref) in vectors.items()}
 
         def field(loc: tuple, names: dict[str, Symbol]) -> ExprField | None:
-            return self.expression(use, scope, loc, names, later, units)
+            return self.expression(use, scope, loc, names, later, units,
+                                   (vector_table, index_of, element))
 
         outputs = []
         for oname in behaviour.outputs or {}:
@@ -127,6 +178,7 @@ class ExpressionBuilding:
                                      locate(root, (*where, "state", sname), key=True)))
         if failed or rating is None or activity is None:
             return None
+        inputs += elements.values()
         symbols = (("iota", iota), ("rating", rating_symbol), ("activity", activity_symbol),
                    ("dt", dt))
         return ExpressionBehaviour(**common, inputs=tuple(inputs), params=tuple(params),
@@ -135,8 +187,13 @@ class ExpressionBuilding:
 
     def expression(self, use, scope: Scope, loc: tuple, names: dict[str, Symbol],
                    later: dict[str, str],
-                   units: dict[Symbol, str | None] | None = None) -> ExprField | None:
-        """Parse, resolve and type-check the expression at `loc` of the document."""
+                   units: dict[Symbol, str | None] | None = None,
+                   vectors: tuple | None = None) -> ExprField | None:
+        """Parse, resolve and type-check the expression at `loc` of the document.
+
+        `vectors` is (vector inputs, index evaluation, element naming) of the behaviour
+        (`ib2c.designer.vectors`); the field's tree has its vector uses expanded to scalars.
+        """
         root = use.document.root
         node = _node_at(use.document, loc)
         pos = locate(root, loc)
@@ -156,6 +213,12 @@ class ExpressionBuilding:
         except ExpressionError as error:
             scope.error(at(error), error.code, error.message, error.hint)
             return None
+        if vectors is not None:
+            tree, vector_errors = vector_uses.bind(tree, vectors[0], vectors[1])
+            for problem in vector_errors:
+                scope.error(at(problem), problem.code, problem.message, problem.hint)
+            if vector_errors:
+                return None
         resolved, errors = resolve(tree, names.get, known_names=sorted(names))
         for problem in errors:
             hint = problem.hint
@@ -182,6 +245,8 @@ class ExpressionBuilding:
                             hint="convert one side, or declare the units of inputs and params")
             if collisions:
                 return None
+        if vectors is not None:
+            resolved = vector_uses.expand(resolved, vectors[2])
         return ExprField(resolved, text, pos)
 
 

@@ -8,7 +8,8 @@ ports and derived activities, and the qualified-name prefix of the group use.
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass, field
+import re
+from dataclasses import dataclass, field, replace
 
 from ib2c.designer.diagnostics import Diagnostic, SourcePosition
 from ib2c.designer.ir import RESERVED_PORTS, ParamIR, Ref, SignalKind
@@ -23,6 +24,13 @@ class Declared:
     kind: str  # "behaviour", "group", "sensing", "actuation"
     outputs: dict[str, str | None]
     derived: tuple[str, ...] = ()
+    # Shapes of module outputs; None while a vector's length is not known yet (its module
+    # is resolved later in the file).
+    shapes: dict[str, tuple[int, ...] | None] = field(default_factory=dict)
+
+
+_SUBSCRIPT = re.compile(r"^(?P<base>[^\[]+)\[\s*(?P<first>[A-Za-z0-9_]*)\s*"
+                        r"(?:(?P<colon>:)\s*(?P<last>[A-Za-z0-9_]*)\s*)?\]$")
 
 
 @dataclass
@@ -65,12 +73,85 @@ class Scope:
             return Ref(None, "", SignalKind.CONSTANT, pos, repr(spec.constant),
                        constant=spec.constant)
         text = spec.source or ""
-        ref = self._resolve_text(text, pos, allow_group)
+        match = _SUBSCRIPT.match(text)
+        base = match.group("base").strip() if match else text
+        ref = self._resolve_text(base, pos, allow_group)
         if ref is None:
             return None
+        if match:
+            ref = self.subscript(ref, match, pos, text)
+            if ref is None:
+                return None
         if spec.delay:
-            ref = Ref(ref.node, ref.port, ref.kind, pos, text, 1, spec.init, ref.constant)
+            if ref.shape:
+                self.error(pos, "E213", f"`{text}` is a vector; a delayed reference reads one "
+                           "element", hint=f"write `{{from: {text}[k], delay: 1}}` per element")
+                return None
+            ref = replace(ref, pos=pos, text=text, delay=1, init=spec.init)
         return ref
+
+    def index_value(self, token: str, pos: SourcePosition, text: str) -> int | None:
+        """The whole number an index token stands for: a literal or a fixed network param."""
+        if token.isdigit():
+            return int(token)
+        param = self.params.get(token)
+        if param is None:
+            self.error(pos, "E214", f"index `{token}` in `{text}` is not a whole number or a "
+                       "param", hint=suggest(token, list(self.params)))
+            return None
+        if param.range is not None or param.value != int(param.value) or param.value < 0:
+            self.error(pos, "E214", f"index param `{token}` = {param.value:g} must be a whole "
+                       "number fixed at build time (no `range`)")
+            return None
+        return int(param.value)
+
+    def subscript(self, ref: Ref, match: re.Match, pos: SourcePosition, text: str
+                  ) -> Ref | None:
+        """Element or slice `match` of the vector `ref` reads."""
+        if ref.shape == () and ref.kind is not SignalKind.CONSTANT and ref.index is None \
+                and not self.vector_pending(ref):
+            self.error(pos, "E213", f"`{match.group('base').strip()}` is a scalar and has no "
+                       "elements", hint=f"write `{match.group('base').strip()}`")
+            return None
+        if not ref.shape:
+            self.error(pos, "E213", f"the length of `{match.group('base').strip()}` is not "
+                       "known here", hint="declare the module before the references to its "
+                       "vector outputs")
+            return None
+        length = ref.shape[0]
+        first_token, last_token = match.group("first"), match.group("last")
+        if match.group("colon") is None:
+            if not first_token:
+                self.error(pos, "E214", f"`{text}`: write an index between the brackets")
+                return None
+            index = self.index_value(first_token, pos, text)
+            if index is None:
+                return None
+            if index >= length:
+                self.error(pos, "E214", f"index {index} is outside `{match.group('base')}`, "
+                           f"which has {length} elements (0 … {length - 1})")
+                return None
+            return replace(ref.element(index), text=text)
+        first = self.index_value(first_token, pos, text) if first_token else 0
+        last = self.index_value(last_token, pos, text) if last_token else length
+        if first is None or last is None:
+            return None
+        if not 0 <= first < last <= length:
+            self.error(pos, "E214", f"slice [{first}:{last}] of `{match.group('base')}` is "
+                       f"empty or outside its {length} elements")
+            return None
+        return replace(ref, text=text, shape=(last - first,), index=(ref.index or 0) + first)
+
+    def vector_pending(self, ref: Ref) -> bool:
+        """True for a module output whose length is not known yet."""
+        declared = self.declared_of(ref)
+        return declared is not None and declared.shapes.get(ref.port, ()) is None
+
+    def declared_of(self, ref: Ref) -> Declared | None:
+        """What declares the node `ref` reads, if it is declared in this file."""
+        if ref.node is None or not ref.node.startswith(self.prefix):
+            return None
+        return self.declared.get(ref.node[len(self.prefix):])
 
     def _resolve_text(self, text: str, pos: SourcePosition, allow_group: bool) -> Ref | None:
         parts = text.split(".")
@@ -83,14 +164,10 @@ class Scope:
             if self.group_stimulation is None:
                 self.error(pos, "E212", "`stimulation: group` outside a group")
                 return None
-            source = self.group_stimulation
-            return Ref(source.node, source.port, source.kind, pos, text, source.delay,
-                       source.init, source.constant)
+            return replace(self.group_stimulation, pos=pos, text=text)
         if len(parts) == 1:
             if head in self.inputs:
-                bound = self.inputs[head]
-                return Ref(bound.node, bound.port, bound.kind, pos, text, bound.delay,
-                           bound.init, bound.constant)
+                return replace(self.inputs[head], pos=pos, text=text)
             declared = self.declared.get(head)
             if declared is not None and declared.kind in ("behaviour", "group"):
                 return Ref(self.qualified(head), "activity", SignalKind.ACTIVITY, pos, text)
@@ -122,7 +199,7 @@ class Scope:
                            hint=suggest(port, list(declared.outputs)))
                 return None
             kind = SignalKind.SENSOR if declared.kind == "sensing" else SignalKind.ACTUATION
-            return Ref(node, port, kind, pos, text)
+            return Ref(node, port, kind, pos, text, shape=declared.shapes.get(port) or ())
         if parts[1] == "derived":
             if len(parts) != 3 or parts[2] not in declared.derived:
                 name = parts[2] if len(parts) > 2 else ""

@@ -82,9 +82,10 @@ class NetworkModel:
         if ref.delay or ref.node is None and ref.port not in {i.name for i in self.ir.inputs}:
             term = self._variable(ref.key, ref_bounds(ref, self.ir))
         elif ref.node is None:
-            term = z3.Real(ref.port)
+            # Every element of a vector input is a variable of its own: `scan[3]`.
+            term = z3.Real(ref.key)
             self._bound(term, ref_bounds(ref, self.ir))
-            self.inputs[ref.port] = term
+            self.inputs[ref.key] = term
         else:
             term = self._port(ref)
         self._signals[key] = term

@@ -170,7 +170,8 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
         mark = exc.problem_mark or exc.context_mark
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         problem = exc.problem or exc.context or "invalid YAML"
-        raise _error(file, line, column, "E101", f"YAML syntax error: {problem}") from None
+        raise _error(file, line, column, "E101", f"YAML syntax error: {problem}",
+                     _subscript_hint(text, line)) from None
     except RecursionError:
         raise _error(file, 1, 1, "E108", "the document is nested too deeply") from None
     except (YAMLError, ValueError, TypeError) as exc:
@@ -180,6 +181,19 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
     builder = _Builder(file, text)
     root = builder.build(composed, 0)
     return YamlDocument(file, text, sha256, root)
+
+
+_FLOW_SUBSCRIPT = re.compile(r"\{[^}]*:[^}]*[A-Za-z0-9_]\[")
+
+
+def _subscript_hint(text: str, line: int) -> str | None:
+    """A hint for a subscript written unquoted inside a flow mapping, which YAML cannot read."""
+    lines = text.splitlines()
+    source = lines[line - 1] if 0 < line <= len(lines) else ""
+    if _FLOW_SUBSCRIPT.search(source):
+        return ('inside `{...}` a value with `[...]` must be quoted, e.g. '
+                '`{f: "laser[90]"}`, or written on a line of its own (`f: laser[90]`)')
+    return None
 
 
 class _Builder:

@@ -16,7 +16,7 @@ Limits, applied each cycle: |vx|, |vy| ≤ max_speed and |omega| ≤ max_omega; 
 wheel-spin command is scaled down together so none exceeds max_wheel_rate (keeping the path's
 curvature), and car-like steering angles are clipped to ±max_steer.
 
->>> from ib2c.runtime.robot_description import RobotSpec
+>>> from ib2c.designer.robot_description import RobotSpec
 >>> robot = RobotSpec.model_validate({"robot": "r", "drive": {"kind": "differential",
 ...     "track_width": 0.4, "wheel_radius": 0.1}, "body": {"radius": 0.25},
 ...     "limits": {"max_wheel_rate": 5.0}})
@@ -34,7 +34,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from ib2c.runtime.robot_description import RobotSpec
+from ib2c.designer.robot_description import RobotSpec
+from ib2c.library.kinematics.limits import CAR_LIKE_KINDS, limit_commands
 
 BODY_COMMANDS = ("vx", "vy", "omega")
 _DEFAULT_SOURCES = {"vx": ("vx", "v"), "vy": ("vy",), "omega": ("omega",)}
@@ -69,26 +70,54 @@ def parse_bind_options(options: Sequence[str]) -> tuple[dict[str, str], dict[str
 
 
 def input_sources(input_names: Sequence[str], available: Sequence[str],
-                  robot: RobotSpec, overrides: Mapping[str, str]) -> list[str | float]:
+                  robot: RobotSpec, overrides: Mapping[str, str],
+                  input_shapes: Sequence[tuple[int, ...]] | None = None,
+                  available_shapes: Mapping[str, tuple[int, ...]] | None = None
+                  ) -> list[str | float]:
     """For every network input, the reading it reads (or a constant).
 
+    Args:
+        input_names: the network's inputs.
+        available: every reading the robot offers.
+        robot: the robot description (its `bind:`).
+        overrides: input → reading from the command line.
+        input_shapes: the shape of every input (default: all scalars).
+        available_shapes: the shape of every vector reading.
+
     Raises:
-        BindingError: naming an input with no reading of that name.
+        BindingError: naming an input with no reading of that name, or a vector input bound
+            to a reading of another shape.
     """
     explicit = {**robot.bind.inputs, **overrides}
+    shapes = list(input_shapes) if input_shapes is not None else [()] * len(input_names)
+    vectors = dict(available_shapes or {})
     sources: list[str | float] = []
-    for name in input_names:
+    for name, shape in zip(input_names, shapes, strict=True):
         source = explicit.get(name, name)
         try:
-            sources.append(float(source))
-            continue
+            constant = float(source)
         except ValueError:
             pass
+        else:
+            if shape:
+                raise BindingError(f"network input `{name}` is a vector of {shape[0]}; it "
+                                   f"cannot be bound to the number {source}")
+            sources.append(constant)
+            continue
         if source not in available:
             how = f"is bound to `{source}`, which is" if source != name else "is"
+            offered = [n for n in available if vectors.get(n, ()) == shape]
             raise BindingError(
                 f"network input `{name}` {how} not a reading of robot `{robot.robot}`; "
-                f"bind it with `--bind {name}=READING` (readings: {', '.join(available)})")
+                f"bind it with `--bind {name}=READING` ("
+                + (f"readings of shape [{shape[0]}]" if shape else "scalar readings")
+                + f": {', '.join(offered) or 'none'})")
+        found = vectors.get(source, ())
+        if found != shape:
+            what = f"a vector of {shape[0]}" if shape else "a scalar"
+            have = f"a vector of {found[0]}" if found else "a scalar"
+            raise BindingError(f"network input `{name}` is {what}, but reading `{source}` of "
+                               f"robot `{robot.robot}` is {have}")
         sources.append(source)
     return sources
 
@@ -167,11 +196,6 @@ class Actuation:
     def limit(self, commands: np.ndarray) -> np.ndarray:
         """Scale spin rates to max_wheel_rate together; clip car-like steering angles."""
         limits = self.robot.limits
-        if self.spin:
-            peak = float(np.max(np.abs(commands[self.spin])))
-            if peak > limits.max_wheel_rate:
-                commands[self.spin] *= limits.max_wheel_rate / peak
-        if self.drive.kind in ("tricycle", "ackermann", "double_ackermann"):
-            for k in self.steer:
-                commands[k] = min(max(commands[k], -limits.max_steer), limits.max_steer)
-        return commands
+        steer = self.steer if self.drive.kind in CAR_LIKE_KINDS else ()
+        return limit_commands(commands, self.spin, steer, limits.max_wheel_rate,
+                              limits.max_steer)

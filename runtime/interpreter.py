@@ -2,7 +2,9 @@
 
 It is the semantic oracle for generated code. Each cycle: write the network inputs (activity
 inputs guarded to [0, 1]), run every node once in schedule order, refresh the delayed values,
-read the outputs.
+read the outputs. A vector input or output is its elements in order: `step_values` takes every
+input element flat, in `input_columns` order; `step` takes a sequence for a vector input and
+gives a list for a vector output.
 
 >>> from ib2c.designer.resolve import build
 >>> net = Interpreter(build("tests/fixtures/turn_and_stop.yaml").ir)
@@ -47,15 +49,22 @@ class Interpreter:
         for param in ir.params:
             slots.slot(f"param:{param.key}", param.value)
         self.input_names = tuple(i.name for i in ir.inputs)
-        self.input_slots = tuple(slots.slot(name) for name in self.input_names)
-        self.activity_inputs = tuple(k for k, i in enumerate(ir.inputs) if i.kind == "activity")
+        self.input_columns = ir.input_columns()
+        self.input_shapes = tuple(i.shape for i in ir.inputs)
+        self.input_slots = tuple(slots.slot(column) for column in self.input_columns)
+        self.activity_inputs = tuple(self.input_columns.index(i.name) for i in ir.inputs
+                                     if i.kind == "activity")
         self.steps = [executable(ir.node(name), slots, monitor) for name in ir.order]
         self.output_names = tuple(o.name for o in ir.outputs)
-        self.output_slots = tuple(slots.of(o.ref) for o in ir.outputs)
+        self.output_shapes = tuple(o.ref.shape for o in ir.outputs)
+        self.output_slots = tuple(tuple(slots.of(o.ref.element(k)) for k in range(o.ref.length))
+                                  if o.ref.shape else slots.of(o.ref) for o in ir.outputs)
+        output_columns = dict(zip(ir.output_columns(), (
+            slot for o, at in zip(ir.outputs, self.output_slots, strict=True)
+            for slot in (at if o.ref.shape else (at,))), strict=True))
         self.columns = ir.trace_columns()[1:]
-        self.column_slots = tuple(
-            self.output_slots[self.output_names.index(c)] if c in self.output_names
-            else slots.slot(c) for c in self.columns)
+        self.column_slots = tuple(output_columns[c] if c in output_columns else slots.slot(c)
+                                  for c in self.columns)
         self.slots = slots
         self.values: list[float] = []
         self.cycle = 0
@@ -80,13 +89,22 @@ class Interpreter:
         return {p.key: self.values[self.slots.index[f"param:{p.key}"]] for p in self.ir.params}
 
     def set_param(self, key: str, value: float) -> None:
-        """Change a param between cycles; KeyError if there is none called `key`."""
+        """Change a param between cycles; KeyError if there is none called `key`.
+
+        An element of a skill's vector param is keyed `NODE.NAME[k]`.
+        """
         param = self.ir.param(key)
         self.values[self.slots.index[f"param:{key}"]] = float(value)
+        owner = key[:len(key) - len(param.name)
+                    - (0 if param.element is None else len(f"[{param.element}]")) - 1]
         for step in self.steps:
             target = _skill_of(step)
-            if target is not None and key == f"{step.name}.{param.name}":
+            if target is None or step.name != owner:
+                continue
+            if param.element is None:
                 target.params[param.name] = float(value)
+            else:
+                target.params[param.name][param.element] = float(value)
 
     def _skills(self) -> list:
         return [t for t in (_skill_of(step) for step in self.steps) if t is not None]
@@ -114,16 +132,20 @@ class Interpreter:
             values[delayed] = values[source]
         self.cycle = cycle + 1
 
-    def step(self, inputs: Mapping[str, float]) -> dict[str, float]:
-        """Run one cycle; KeyError names a missing input."""
-        self.step_values([float(inputs[name]) for name in self.input_names])
+    def step(self, inputs: Mapping[str, float | Sequence[float]]) -> dict:
+        """Run one cycle; KeyError names a missing input, ValueError a vector's wrong length."""
+        self.step_values(flatten_inputs(self.input_names, self.input_shapes, inputs))
         return self.outputs
 
     @property
-    def outputs(self) -> dict[str, float]:
-        """The network outputs of the last cycle."""
-        return {n: self.values[s] for n, s in zip(self.output_names, self.output_slots,
-                                                  strict=True)}
+    def outputs(self) -> dict:
+        """The network outputs of the last cycle (a list of floats for a vector output)."""
+        values = self.values
+        result: dict = {}
+        for name, slots in zip(self.output_names, self.output_slots, strict=True):
+            result[name] = [values[k] for k in slots] if isinstance(slots, tuple) \
+                else values[slots]
+        return result
 
     def signal(self, key: str) -> float:
         """Any signal of the last cycle by key, e.g. `stop.activity`."""
@@ -145,6 +167,26 @@ class Interpreter:
         """The last cycle's trace row (spec §5.1) without the cycle column."""
         values = self.values
         return [values[s] for s in self.column_slots]
+
+
+def flatten_inputs(names: Sequence[str], shapes: Sequence[tuple[int, ...]],
+                   inputs: Mapping[str, float | Sequence[float]]) -> list[float]:
+    """Input values by name → the flat list `step_values` takes (vectors element by element).
+
+    >>> flatten_inputs(("a", "v"), ((), (2,)), {"a": 1, "v": [2.0, 3.0]})
+    [1.0, 2.0, 3.0]
+    """
+    flat: list[float] = []
+    for name, shape in zip(names, shapes, strict=True):
+        value = inputs[name]
+        if not shape:
+            flat.append(float(value))  # type: ignore[arg-type]
+            continue
+        elements = [float(v) for v in value]  # type: ignore[union-attr]
+        if len(elements) != shape[0]:
+            raise ValueError(f"input `{name}` has {shape[0]} elements, got {len(elements)}")
+        flat += elements
+    return flat
 
 
 def _skill_of(step):

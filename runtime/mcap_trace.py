@@ -94,8 +94,7 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
         meta[b] = entry
     vx, vy, omega = result.commands[index]
     messages: dict[str, dict] = {
-        "/ib2c/inputs": {n: _number(v) for n, v in zip(
-            result.input_names, result.inputs[index], strict=True)},
+        "/ib2c/inputs": _grouped(result, result.inputs[index]),
         "/ib2c/outputs": {n: _number(row[n]) for n in layout.outputs},
         "/ib2c/behaviours": meta,
         "/ib2c/readings": {n: _number(v) for n, v in zip(
@@ -106,6 +105,19 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
         message = {"cycle": cycle, "time": time, **message}
         writer.add_message(channel[topic], stamp, json.dumps(message).encode(), stamp,
                            sequence=cycle)
+
+
+def _grouped(result: SimulationResult, row: list[float]) -> dict:
+    """One cycle's inputs by name: a number, or an array for a vector input."""
+    columns = result.input_columns or result.input_names
+    message: dict = {}
+    for column, value in zip(columns, row, strict=True):
+        name, bracket, _ = column.partition("[")
+        if bracket:
+            message.setdefault(name, []).append(_number(value))
+        else:
+            message[name] = _number(value)
+    return message
 
 
 def _write_scan(writer: Writer, channel: int, result: SimulationResult, time: float,
@@ -154,7 +166,7 @@ def write_csv(result: SimulationResult, directory: Path) -> None:
         for cycle, row in enumerate(result.trace):
             stream.write(f"{cycle},{_numbers(row)}\n")
     with open(directory / "inputs.csv", "w", encoding="utf-8", newline="") as stream:
-        stream.write(",".join(result.input_names) + "\n")
+        stream.write(",".join(result.input_columns or result.input_names) + "\n")
         for row in result.inputs:
             stream.write(_numbers(row) + "\n")
     with open(directory / "trajectory.csv", "w", encoding="utf-8", newline="") as stream:
@@ -194,7 +206,7 @@ class LiveRunWriter:
         self.streams = [binary] + [open(p, "w", encoding="utf-8", newline="")  # noqa: SIM115
                                    for p in (trace, inputs, trajectory)]
         self.streams[1].write(",".join(result.trace_columns) + "\n")
-        self.streams[2].write(",".join(result.input_names) + "\n")
+        self.streams[2].write(",".join(result.input_columns or result.input_names) + "\n")
         self.streams[3].write(TRAJECTORY_HEADER)
         self.writer = Writer(binary, use_chunking=False)
         self.writer.start(profile="", library="ib2c")

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import numpy as np
+
 from ib2c.designer.ir import (
     BehaviourBase,
     ExpressionBehaviour,
@@ -123,7 +125,7 @@ class SkillNode(_Meta):
         super().__init__(node, slots, monitor)
         cls = registry.lookup(node.skill)
         assert cls is not None, node.skill
-        self.skill = cls({p.name: p.value for p in node.params})
+        self.skill = cls(skill_params(node))
         self.input_slots = tuple(slots.of(r) for _, r in node.inputs)
         self.inputs = [0.0] * len(self.input_slots)
         self.output_slots = tuple(slots.slot(f"{node.name}.{o}") for o in node.outputs)
@@ -214,30 +216,85 @@ class GroupActivation(_Meta):
                     goal_state=False)
 
 
+def skill_params(node: ModuleIR | SkillBehaviour) -> dict:
+    """The constructor params of a skill's Python class.
+
+    Scalar params are floats, vector params lists (one entry per element, in order), sizes ints.
+    """
+    params: dict = {}
+    for p in node.params:
+        if p.element is None:
+            params[p.name] = p.value
+        else:
+            params.setdefault(p.name, []).append(p.value)
+    if isinstance(node, ModuleIR):
+        params.update(dict(node.sizes))
+    return params
+
+
 class ModuleNode:
-    """A sensing or actuation module, run every `every` cycles; outputs hold in between."""
+    """A sensing or actuation module, run every `every` cycles; outputs hold in between.
+
+    A scalar port is a float; a vector port a numpy array the module reads, or fills in place.
+    """
 
     def __init__(self, node: ModuleIR, slots: Slots, monitor: Monitor | None) -> None:
         cls = registry.lookup(node.skill)
         assert cls is not None, node.skill
         self.name = node.name
-        self.module = cls({p.name: p.value for p in node.params})
+        self.module = cls(skill_params(node))
         self.every = node.every
-        self.input_slots = tuple(slots.of(r) for _, r in node.inputs)
-        self.inputs = [0.0] * len(self.input_slots)
-        self.output_slots = tuple(slots.slot(f"{node.name}.{o}") for o in node.outputs)
-        self.outputs = [0.0] * len(self.output_slots)
+        self.scalar_inputs: list[tuple[int, int]] = []  # (port, slot)
+        # (port, slots): a slice when the slots are consecutive, else the slots one by one
+        self.vector_inputs: list[tuple[int, slice | tuple[int, ...]]] = []
+        self.inputs: list = []
+        for k, (_, ref) in enumerate(node.inputs):
+            if ref.shape:
+                self.vector_inputs.append((k, _span(tuple(slots.of(ref.element(j))
+                                                          for j in range(ref.length)))))
+                self.inputs.append(np.zeros(ref.length))
+            else:
+                self.scalar_inputs.append((k, slots.of(ref)))
+                self.inputs.append(0.0)
+        self.scalar_outputs: list[tuple[int, int]] = []
+        self.vector_outputs: list[tuple[int, slice | tuple[int, ...]]] = []
+        self.outputs: list = []
+        shapes = node.output_shapes or ((),) * len(node.outputs)
+        for k, (name, shape) in enumerate(zip(node.outputs, shapes, strict=True)):
+            if shape:
+                self.vector_outputs.append((k, _span(tuple(
+                    slots.slot(f"{node.name}.{name}[{j}]") for j in range(shape[0])))))
+                self.outputs.append(np.zeros(shape[0]))
+            else:
+                self.scalar_outputs.append((k, slots.slot(f"{node.name}.{name}")))
+                self.outputs.append(0.0)
         self.dt = slots.slot("dt")
 
     def run(self, values: list[float], cycle: int) -> None:
         """Evaluate the node for one cycle, reading and writing `values`."""
         if cycle % self.every:
             return
-        for k, slot in enumerate(self.input_slots):
-            self.inputs[k] = values[slot]
-        self.module.step(self.inputs, values[self.dt] * self.every, self.outputs)
-        for k, slot in enumerate(self.output_slots):
-            values[slot] = self.outputs[k]
+        inputs, outputs = self.inputs, self.outputs
+        for k, slot in self.scalar_inputs:
+            inputs[k] = values[slot]
+        for k, span in self.vector_inputs:
+            inputs[k][:] = values[span] if isinstance(span, slice) else [values[s] for s in span]
+        self.module.step(inputs, values[self.dt] * self.every, outputs)
+        for k, slot in self.scalar_outputs:
+            values[slot] = float(outputs[k])
+        for k, span in self.vector_outputs:
+            if isinstance(span, slice):
+                values[span] = outputs[k].tolist()
+            else:
+                for slot, value in zip(span, outputs[k].tolist(), strict=True):
+                    values[slot] = value
+
+
+def _span(slots: tuple[int, ...]) -> slice | tuple[int, ...]:
+    """A slice when the slots are consecutive (copies are one operation), else the slots."""
+    if slots and all(b == a + 1 for a, b in zip(slots, slots[1:], strict=False)):
+        return slice(slots[0], slots[-1] + 1)
+    return slots
 
 
 def executable(node, slots: Slots, monitor: Monitor | None):

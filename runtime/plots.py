@@ -19,8 +19,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
+from ib2c.designer.robot_description import RobotSpec  # noqa: E402
 from ib2c.runtime.mcap_trace import behaviour_names  # noqa: E402
-from ib2c.runtime.robot_description import RobotSpec  # noqa: E402
 from ib2c.runtime.simulation import SimulationResult  # noqa: E402
 from ib2c.runtime.world_description import WorldSpec  # noqa: E402
 

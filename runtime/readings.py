@@ -1,7 +1,10 @@
 """Derived readings: sector clearances, the current goal, pose and clock, next to raw readings.
 
-Networks rarely want a raw scan; they want "how much room is there ahead". This layer turns the
-raw readings of `ib2c.runtime.sensor_suite` into named scalars a network input can bind to:
+A network may read the raw readings of `ib2c.runtime.sensor_suite` — scalars, and vectors such
+as a laser scan `laser`, a sonar ring `sonar`, the encoders' ticks `wheels` — and compute its
+own perception, localization and kinematics with library skills (the way a controller on a
+robot must). For small examples this layer also offers convenience readings, computed here from
+the simulator's truth, as named scalars a network input can bind to:
 
 - clearances [m], from every range beam (laser, sonars, infrared) whose axis points into the
   sector (bearings from the body x axis), measured from the body outline: the end point's
@@ -15,9 +18,14 @@ raw readings of `ib2c.runtime.sensor_suite` into named scalars a network input c
 - the current goal of the world (goals are visited in order; a goal counts as reached within
   `goal_tolerance`): `goal_distance` [m], `goal_bearing` (alias `bearing`) [rad] in
   (−π, π] relative to the heading, `goals_left`, and `go`, 1 while a goal remains and 1 in a
-  world without goals (an activity, for networks started by an operator). Goal readings use the
-  simulator's true pose: a perfect localisation.
+  world without goals (an activity, for networks started by an operator). Distance and bearing
+  use the simulator's true pose: a perfect localisation.
 - `x`, `y`, `theta`: the true pose [m, m, rad]; `time` [s].
+
+What a mission gives a robot, without any oracle: `goal_x`, `goal_y`, the current goal in the
+world frame [m] (the last goal once all are reached, the start in a world without goals), and
+`start_x`, `start_y`, `start_theta`, the pose the run started from (the initial pose an
+operator tells a localization filter) [m, m, rad].
 
 >>> import math
 >>> sectors = default_sectors()
@@ -31,8 +39,8 @@ import math
 
 import numpy as np
 
+from ib2c.designer.robot_description import BumperSpec, CompassSpec, GyroSpec, RobotSpec
 from ib2c.library.sensing.compass import wrap_angle
-from ib2c.runtime.robot_description import BumperSpec, CompassSpec, GyroSpec, RobotSpec
 from ib2c.runtime.sensor_suite import SensorSuite, Truth
 from ib2c.runtime.world_description import WorldSpec
 
@@ -73,22 +81,30 @@ class Readings:
         self.gyro = next((n for n, s in robot.sensors.items() if isinstance(s, GyroSpec)), None)
         self.reset()
 
-    def reset(self) -> None:
-        """Back to the first goal."""
+    def reset(self, start: tuple[float, float, float] | None = None) -> None:
+        """Back to the first goal; `start` is the pose the run starts from (default: world's)."""
         self.goal_index = 0
+        self.start = tuple(float(v) for v in (start if start is not None else
+                                              self.world.start))
 
     def names(self) -> list[str]:
-        """Every reading offered, raw first."""
+        """Every reading offered, raw first (vectors among them, see `shapes`)."""
         derived = [name for name, _ in self.sectors] + ["bump"]
         derived += ["heading"] if self.compass else []
         derived += ["yaw_rate"] if self.gyro else []
         derived += ["goal_distance", "goal_bearing", "bearing", "goals_left", "go",
+                    "goal_x", "goal_y", "start_x", "start_y", "start_theta",
                     "x", "y", "theta", "time"]
-        return list(self.suite.values) + derived
+        return list(self.suite.values) + list(self.suite.vectors) + derived
 
-    def compute(self, truth: Truth) -> dict[str, float]:
-        """Raw and derived readings after `suite.read(truth)`."""
-        values = dict(self.suite.values)
+    def shapes(self) -> dict[str, tuple[int, ...]]:
+        """The shape of every vector reading, by name (scalars are not listed)."""
+        return {name: (len(vector),) for name, vector in self.suite.vectors.items()}
+
+    def compute(self, truth: Truth) -> dict:
+        """Raw and derived readings after `suite.read(truth)`; a vector reading is an array."""
+        values: dict = dict(self.suite.values)
+        values.update(self.suite.vectors)
         points, _ = self.suite.points()
         clearance = np.maximum(np.hypot(points[:, 0], points[:, 1]) - self.extent, 0.0)
         for name, mask in self.sectors:
@@ -111,6 +127,9 @@ class Readings:
         else:
             values["goal_distance"] = 0.0
             values["goal_bearing"] = 0.0
+        current = goals[min(self.goal_index, len(goals) - 1)] if goals else self.start[:2]
+        values["goal_x"], values["goal_y"] = float(current[0]), float(current[1])
+        values["start_x"], values["start_y"], values["start_theta"] = self.start
         values["bearing"] = values["goal_bearing"]
         values["goals_left"] = float(len(goals) - self.goal_index)
         values["go"] = 1.0 if not goals or self.goal_index < len(goals) else 0.0

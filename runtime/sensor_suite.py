@@ -2,14 +2,20 @@
 
 Each sensor of the robot description is paired with its library model
 (`ib2c.library.sensing.models`) and updated at its own `rate` on the simulated clock; between
-updates its readings are held. Raw readings, by sensor name `S`:
+updates its readings are held. Raw readings, by sensor name `S` — scalars in `values`, vectors
+(numpy arrays, the same array object between updates) in `vectors`:
 
-- laser: `S.min` (nearest beam [m]); the whole scan is kept in `scans[S]`.
-- sonar: `S` [m]; sonar_ring: `S.0` … `S.{count-1}` [m], counter-clockwise from `first_angle`.
-- infrared: `S` [m].   bumper: `S` (0 or 1).   gyro: `S` [rad/s].   compass: `S` [rad].
-- accelerometer: `S.x`, `S.y` specific force in the body frame [m/s²].
-- encoders: `S.PORT` tick counts, one per wheel-spin command port of the drive (`S.left`, …);
-  the wheels turn with the commanded (limited) spin rates, so they slip when the body is held.
+- laser: the vector `S` of every beam's range [m], first beam first (at the mount's yaw minus
+  half the field of view), and `S.min` (nearest beam [m]); the scan is also kept in `scans[S]`.
+- sonar: `S` [m]; sonar_ring: the vector `S` and the scalars `S.0` … `S.{count-1}` [m],
+  counter-clockwise from `first_angle`.
+- infrared: `S` [m].   bumper: `S` (0 or 1).   gyro: `S` [rad/s].
+- compass: `S`, the heading it reports [rad], and its raw field `S.field_x`, `S.field_y` in
+  the body frame [T].
+- accelerometer: `S.x`, `S.y` specific force in the body frame [m/s²], and the vector `S`.
+- encoders: the vector `S` and the scalars `S.PORT`: tick counts, one per wheel-spin command
+  port of the drive (`S.left`, …); the wheels turn with the commanded (limited) spin rates, so
+  they slip when the body is held.
 
 Every range beam also lands in the `points` list used by the derived readings layer
 (`ib2c.runtime.readings`). All randomness comes from one generator seeded by the run's seed,
@@ -24,17 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ib2c.library.sensing.models import (
-    AccelerometerModel,
-    BumperModel,
-    CompassModel,
-    EncoderModel,
-    GyroModel,
-    InfraredModel,
-    LaserScannerModel,
-    SonarModel,
-)
-from ib2c.runtime.robot_description import (
+from ib2c.designer.robot_description import (
     AccelerometerSpec,
     BumperSpec,
     CompassSpec,
@@ -45,6 +41,16 @@ from ib2c.runtime.robot_description import (
     RobotSpec,
     SonarRingSpec,
     SonarSpec,
+)
+from ib2c.library.sensing.models import (
+    AccelerometerModel,
+    BumperModel,
+    CompassModel,
+    EncoderModel,
+    GyroModel,
+    InfraredModel,
+    LaserScannerModel,
+    SonarModel,
 )
 
 CastRays = Callable[[np.ndarray, np.ndarray, float], tuple[np.ndarray, np.ndarray]]
@@ -124,6 +130,7 @@ class SensorSuite:
         """Forget every reading and model state; reseed the noise."""
         self.rng = np.random.default_rng(seed)
         self.values: dict[str, float] = {}
+        self.vectors: dict[str, np.ndarray] = {}
         self.scans: dict[str, np.ndarray] = {}
         self.last_update: dict[str, float] = {}
         self.wheel_angles = np.zeros(len(self.spin_ports))
@@ -133,17 +140,22 @@ class SensorSuite:
                                       sensor.max_range)
             for key in sensor.keys:
                 self.values[key] = sensor.max_range
+            if isinstance(self.robot.sensors[sensor.name], LaserSpec | SonarRingSpec):
+                self.vectors[sensor.name] = sensor.readings
         for name, spec, model in self.others:
             if isinstance(model, tuple):
                 for encoder in model[0]:
                     encoder.reset()
                 for port in model[1]:
                     self.values[f"{name}.{port}"] = 0.0
+                self.vectors[name] = np.zeros(len(model[1]))
             else:
                 if hasattr(model, "reset"):
                     model.reset()
                 for key in _keys(name, spec):
                     self.values[key] = 0.0
+                if isinstance(spec, AccelerometerSpec):
+                    self.vectors[name] = np.zeros(2)
 
     def advance_wheels(self, commands: np.ndarray, duration: float) -> None:
         """Turn the wheels at the commanded spin rates for `duration` [s]."""
@@ -173,6 +185,8 @@ class SensorSuite:
             directions = np.column_stack([np.cos(world), np.sin(world)])
             ranges, incidence = truth.cast(origins, directions, sensor.max_range)
             sensor.readings = sensor.measure(ranges, incidence, self.rng)
+            if sensor.name in self.vectors:
+                self.vectors[sensor.name] = sensor.readings
             if isinstance(spec, LaserSpec):
                 self.scans[sensor.name] = sensor.readings
                 self.values[sensor.keys[0]] = float(sensor.readings.min())
@@ -189,9 +203,11 @@ class SensorSuite:
                 touched = any(_in_sector(b, low, high) for b in truth.contacts)
                 self.values[name] = model.measure(touched)
             elif isinstance(model, tuple):
+                ticks = np.empty(len(model[1]))
                 for k, (encoder, port) in enumerate(zip(*model, strict=True)):
-                    self.values[f"{name}.{port}"] = float(
-                        encoder.measure(float(self.wheel_angles[k]), self.rng))
+                    ticks[k] = float(encoder.measure(float(self.wheel_angles[k]), self.rng))
+                    self.values[f"{name}.{port}"] = float(ticks[k])
+                self.vectors[name] = ticks
             elif isinstance(model, GyroModel):
                 self.values[name] = float(model.measure(omega, elapsed, self.rng))
             elif isinstance(model, AccelerometerModel):
@@ -203,8 +219,11 @@ class SensorSuite:
                 measured = model.measure(body, elapsed, self.rng)
                 self.values[f"{name}.x"], self.values[f"{name}.y"] = (float(measured[0]),
                                                                       float(measured[1]))
+                self.vectors[name] = np.array([float(measured[0]), float(measured[1])])
             elif isinstance(model, CompassModel):
-                self.values[name] = float(model.measure(heading, self.rng))
+                field_x, field_y = model.measure_field(heading, self.rng)
+                self.values[name] = float(model.heading(field_x, field_y))
+                self.values[f"{name}.field_x"], self.values[f"{name}.field_y"] = field_x, field_y
         return self.values
 
     def points(self) -> tuple[np.ndarray, np.ndarray]:
@@ -233,6 +252,8 @@ def _in_sector(bearing: float, low: float, high: float) -> bool:
 def _keys(name: str, spec: object) -> list[str]:
     if isinstance(spec, AccelerometerSpec):
         return [f"{name}.x", f"{name}.y"]
+    if isinstance(spec, CompassSpec):
+        return [name, f"{name}.field_x", f"{name}.field_y"]
     return [name]
 
 

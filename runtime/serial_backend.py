@@ -38,10 +38,10 @@ from typing import Any
 
 import numpy as np
 
+from ib2c.designer.robot_description import EncodersSpec, LaserSpec, RobotSpec
 from ib2c.library.localization.odometry import arc_step
 from ib2c.runtime import serial_protocol as protocol
 from ib2c.runtime.readings import Readings
-from ib2c.runtime.robot_description import EncodersSpec, LaserSpec, RobotSpec
 from ib2c.runtime.sensor_suite import SensorSuite, Truth
 from ib2c.runtime.world_description import WorldSpec
 
@@ -261,7 +261,7 @@ class SerialBackend:
         self.stop()
         self.cycle = 0
         self.collisions = 0
-        self.readings.reset()
+        self.readings.reset(start)
         self._reset_state(start if start is not None else self.world.start)
         deadline = self.clock() + self.handshake_timeout
         while self.latest is None:
@@ -408,6 +408,8 @@ class SerialBackend:
             if name in self.ranges:
                 sensor, k = self.ranges[name]
                 sensor.readings[k] = value
+        for (name, _), keys in zip(self.encoders, self.encoder_keys, strict=True):
+            self.suite.vectors[name][:] = [self.latest[key] for key in keys]
         values = self.readings.compute(Truth(self.time, self.pose(), (0.0, 0.0, 0.0), [],
                                              _no_rays))
         bumped = values["bump"] > 0.0

@@ -8,10 +8,12 @@ Each control cycle k (period dt of the network) at simulated time t_k = k·dt:
 4. network outputs → body command → limits → inverse kinematics → actuator commands;
 5. the backend integrates physics at its own rate up to t_{k+1}.
 
-The controller is anything with `input_names`, `output_names` and `step(dict) -> dict`; its
-`row()` (trace row in `ir.trace_columns()[1:]` order) is recorded when it has one, so the
-reference interpreter and generated Python controllers plug in the same way. No wall time is
-read anywhere: a run is a pure function of its files and its seed.
+The controller is anything with `input_names`, `output_names` and `step(dict) -> dict`; one
+with `input_shapes`, `step_values(flat)` and `outputs` (the interpreter, generated Python
+controllers) takes vector inputs, fed element by element. Its `row()` (trace row in
+`ir.trace_columns()[1:]` order) is recorded when it has one, so the reference interpreter and
+generated Python controllers plug in the same way. No wall time is read anywhere: a run is a
+pure function of its files and its seed.
 """
 
 from __future__ import annotations
@@ -24,8 +26,8 @@ from typing import Any
 
 import numpy as np
 
+from ib2c.designer.robot_description import LaserSpec
 from ib2c.runtime.binding import Actuation, input_sources
-from ib2c.runtime.robot_description import LaserSpec
 
 
 @dataclass
@@ -37,7 +39,8 @@ class SimulationResult:
         dt: the control period [s].
         input_names: network inputs, in order.
         trace_columns: output trace columns (spec §5.1), `cycle` first.
-        inputs: one row of input values per cycle.
+        inputs: one row of input values per cycle, a vector input element by element.
+        input_columns: the columns of those rows (`laser[0]`, …), an input trace's header.
         trace: one trace row per cycle (without the cycle column).
         pose: (time [s], x [m], y [m], heading [rad]) per cycle, before its command.
         commands: (vx [m/s], vy [m/s], omega [rad/s]) body command per cycle.
@@ -54,6 +57,7 @@ class SimulationResult:
     input_names: tuple[str, ...]
     trace_columns: tuple[str, ...]
     inputs: list[list[float]] = field(default_factory=list)
+    input_columns: tuple[str, ...] = ()
     trace: list[list[float]] = field(default_factory=list)
     pose: list[tuple[float, float, float, float]] = field(default_factory=list)
     commands: list[tuple[float, float, float]] = field(default_factory=list)
@@ -96,8 +100,15 @@ class Simulation:
         self.actuation = Actuation(backend.robot, tuple(controller.output_names),
                                    output_bindings)
         available = backend.readings.names()
+        self.shapes = tuple(getattr(controller, "input_shapes", ((),) * len(
+            controller.input_names)))
         self.sources = input_sources(tuple(controller.input_names), available, backend.robot,
-                                     input_bindings or {})
+                                     input_bindings or {}, self.shapes,
+                                     backend.readings.shapes())
+        self.columns = tuple(name if not shape else f"{name}[{k}]"
+                             for name, shape in zip(controller.input_names, self.shapes,
+                                                    strict=True)
+                             for k in range(shape[0] if shape else 1))
 
     def run(self, seconds: float, seed: int = 0,
             start: tuple[float, float, float] | None = None,
@@ -121,21 +132,35 @@ class Simulation:
         if hasattr(controller, "reset"):
             controller.reset()
         readings = backend.reset(seed, start)
-        names = tuple(readings)
+        # Vector readings (scans, rings, ticks) are recorded as inputs and scans, not here.
+        names = tuple(n for n, v in readings.items() if not isinstance(v, np.ndarray))
         endless = math.isinf(seconds) and seconds > 0
         total = 0 if endless else max(int(round(seconds / backend.control_period)), 0)
         result = SimulationResult(self.network, backend.control_period,
                                   tuple(controller.input_names), self.trace_columns,
-                                  readings=names)
+                                  readings=names, input_columns=self.columns)
         for name, spec in backend.robot.sensors.items():
             if isinstance(spec, LaserSpec):
                 result.scan_angles[name] = (spec.pose[2] - 0.5 * spec.field_of_view,
                                             spec.pose[2] + 0.5 * spec.field_of_view)
         has_row = hasattr(controller, "row")
         input_names = tuple(controller.input_names)
+        flat = hasattr(controller, "step_values")
+        vector = [bool(shape) for shape in self.shapes]
         for cycle in itertools.count() if endless else range(total):
-            values = [float(s) if isinstance(s, float) else readings[s] for s in self.sources]
-            outputs = controller.step(dict(zip(input_names, values, strict=True)))
+            values: list[float] = []
+            for source, is_vector in zip(self.sources, vector, strict=True):
+                if isinstance(source, float):
+                    values.append(source)
+                elif is_vector:
+                    values += readings[source].tolist()
+                else:
+                    values.append(readings[source])
+            if flat:
+                controller.step_values(values)
+                outputs = controller.outputs
+            else:
+                outputs = controller.step(dict(zip(input_names, values, strict=True)))
             body = self.actuation.body_velocity(outputs)
             commands = self.actuation.commands(outputs, body)
             x, y, heading = backend.pose()
@@ -144,7 +169,7 @@ class Simulation:
                                 [outputs[n] for n in controller.output_names])
             result.pose.append((backend.time, x, y, heading))
             result.commands.append(body)
-            result.reading_rows.append([readings[n] for n in names])
+            result.reading_rows.append([readings[n] for n in names])  # vectors as arrays
             for sensor, scan in backend.suite.scans.items():
                 if backend.suite.last_update.get(sensor) == backend.time:
                     result.scans.append((backend.time, sensor, scan.copy()))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -15,8 +16,6 @@ FLAGS = ("-std=c++17", "-O1", "-Wall", "-Wextra", "-Wpedantic", "-Werror")
 
 def compiler() -> str:
     """The C++ compiler to use (g++ unless CXX names another)."""
-    import os
-
     return os.environ.get("CXX", "g++")
 
 
@@ -39,14 +38,17 @@ def compile_cpp(source: str, extra_flags: tuple[str, ...] = ()) -> Path:
     exe = BUILD / f"prog_{key}"
     if exe.exists():
         return exe
-    src = BUILD / f"prog_{key}.cpp"
+    # Parallel workers may build the same program: each writes files of its own, then renames.
+    own = f"{os.getpid()}"
+    src = BUILD / f"prog_{key}.{own}.cpp"
     src.write_text(source)
+    temporary = f"{exe}.{own}.tmp"
     cmd = [compiler(), *FLAGS, *extra_flags, *(f"-I{inc}" for inc in INCLUDES),
-           str(src), "-o", str(exe) + ".tmp", "-lm"]
+           str(src), "-o", temporary, "-lm"]
     result = subprocess.run(cmd, capture_output=True, text=True)
     if result.returncode != 0:
         raise AssertionError(f"C++ compilation failed:\n{' '.join(cmd)}\n{result.stderr}")
-    Path(str(exe) + ".tmp").rename(exe)
+    os.replace(temporary, exe)
     return exe
 
 

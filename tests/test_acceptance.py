@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from ib2c.cli.main import main
+from ib2c.designer.robot_description import RobotSpec
 from ib2c.runtime.binding import BindingError, input_sources
-from ib2c.runtime.robot_description import RobotSpec
 from tests.helpers import check_text, write
 
 HAZARD = """

@@ -2,8 +2,8 @@ import math
 
 import pytest
 
+from ib2c.designer.robot_description import RobotSpec
 from ib2c.runtime.backends.base import make_backend
-from ib2c.runtime.robot_description import RobotSpec
 from ib2c.runtime.world_description import WorldSpec
 
 # Both backends drive the chassis with the same force-limited velocity servo, so on a free

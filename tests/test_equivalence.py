@@ -40,7 +40,8 @@ EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("0*/network.ya
 
 
 def _bounds(ir: NetworkIR) -> list[tuple[float, float]]:
-    return [i.bounds or (-3.0, 3.0) for i in ir.inputs]
+    """Per input column (a vector's every element) the bounds its values are drawn around."""
+    return [i.bounds or (-3.0, 3.0) for i in ir.inputs for _ in i.columns]
 
 
 def traces(ir: NetworkIR, seed: int) -> dict[str, list[list[float]]]:

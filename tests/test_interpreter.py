@@ -305,7 +305,7 @@ def test_language_tour_numbers_by_hand():
     assert net.signal("right.iota") == pytest.approx(0.25 * (1 - 0.375))
 
 
-def test_a_failing_skill_is_reported_with_cycle_and_node(tmp_path):
+def test_a_failing_skill_is_reported_with_cycle_and_node(tmp_path, monkeypatch):
     from ib2c.library import registry
     from ib2c.library.signature import Port, Signature, SkillKind
     from ib2c.library.skill import Module
@@ -320,8 +320,9 @@ def test_a_failing_skill_is_reported_with_cycle_and_node(tmp_path):
                 raise ValueError("too large")
             outputs[0] = inputs[0]
 
-    if registry.lookup("test.fragile") is None:
-        registry.register(Fragile)
+    registry.load()
+    # Registered for this test only, so no other test sees a skill without vectors.
+    monkeypatch.setitem(registry._skills, "test.fragile", Fragile)
     result = build_text(tmp_path, HEADER + """
 inputs: {x: {}}
 sensing:

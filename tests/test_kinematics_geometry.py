@@ -221,7 +221,7 @@ def test_differential_modules_are_registered_and_compute_eq_2_24() -> None:
     signature = DifferentialInverse.signature
     assert signature.input_names == ("v", "omega")
     assert signature.output_names == ("left", "right")
-    assert set(signature.param_defaults()) == {"track_width", "wheel_radius"}
+    assert set(signature.param_defaults()) == {"track_width", "wheel_radius", "max_wheel_rate"}
 
 
 def test_kinematics_docstring_examples() -> None:

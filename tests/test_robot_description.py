@@ -6,9 +6,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ib2c.designer.diagnostics import DiagnosticError
+from ib2c.designer.robot_description import RobotSpec, load_robot, validate
 from ib2c.designer.yaml_source import parse_text
 from ib2c.library.kinematics.drives import DRIVE_KINDS
-from ib2c.runtime.robot_description import RobotSpec, load_robot, validate
 
 DRIVES = {
     "differential": {"track_width": 0.4, "wheel_radius": 0.05},

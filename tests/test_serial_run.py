@@ -280,16 +280,18 @@ def test_a_fault_in_the_controller_leaves_the_stop_command_last(link, tmp_path, 
 
     port, start = link
     robot = start()
-    original = Interpreter.step
+    original = Interpreter.step_values
     calls = []
 
     def failing_step(self, inputs):
+        if self.monitor is None:  # the checker's own sampling of the network
+            return original(self, inputs)
         calls.append(1)
         if len(calls) == 25:
             raise fault
         return original(self, inputs)
 
-    monkeypatch.setattr(Interpreter, "step", failing_step)
+    monkeypatch.setattr(Interpreter, "step_values", failing_step)
     assert run(port, tmp_path, "--seconds", "20") == code
     message = one_line(capsys.readouterr().err)
     assert text in message and "after 24 cycles" in message and "sent the stop command" in message

@@ -3,7 +3,7 @@ import importlib
 
 import pytest
 
-MODULES = ["ib2c.runtime.robot_description", "ib2c.runtime.world_description",
+MODULES = ["ib2c.designer.robot_description", "ib2c.runtime.world_description",
            "ib2c.runtime.world_geometry", "ib2c.runtime.readings", "ib2c.runtime.binding",
            "ib2c.runtime.mcap_trace", "ib2c.runtime.backends.pymunk_backend",
            "ib2c.runtime.backends.urdf", "ib2c.designer.loader"]

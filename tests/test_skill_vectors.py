@@ -9,7 +9,10 @@ from ib2c.library.signature import SkillKind
 from tests.cpp_support import have_compiler
 from tests.skill_vectors import compare, load, run_cpp, run_python, vector_files
 
-CASES = [(path, k) for path in vector_files() for k in range(len(load(path)["cases"]))]
+# Behaviour skills are run directly by tests/test_behaviour_skills.py; here the modules.
+MODULE_FILES = [path for path in vector_files()
+                if registry.signature(load(path)["skill"]).kind is not SkillKind.BEHAVIOUR]
+CASES = [(path, k) for path in MODULE_FILES for k in range(len(load(path)["cases"]))]
 
 
 def _ids(item) -> str:
@@ -27,7 +30,7 @@ def test_python_matches_vectors(item) -> None:
 
 
 @pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
-@pytest.mark.parametrize("path", vector_files(), ids=[p.stem for p in vector_files()])
+@pytest.mark.parametrize("path", MODULE_FILES, ids=[p.stem for p in MODULE_FILES])
 def test_cpp_matches_vectors(path) -> None:
     data = load(path)
     signature = registry.signature(data["skill"])

@@ -119,7 +119,8 @@ def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
         for i in ir.inputs:
             lo, hi = i.bounds if i.bounds is not None else (-10.0, 10.0)
             lo, hi = max(lo, -1e6), min(hi, 1e6)
-            row.append({"lo": lo, "hi": hi}.get(kind, rng.uniform(lo, hi)))
+            for _ in i.columns:
+                row.append({"lo": lo, "hi": hi}.get(kind, rng.uniform(lo, hi)))
         return row
 
     plans = ["lo", "hi"] + ["random"] * _SAMPLES

@@ -138,7 +138,30 @@ class Call(Node):
     args: tuple[Expr, ...]
 
 
-Expr = Union[Number, Name, Unary, Binary, Compare, Logic, Call]  # noqa: UP007
+@dataclass(frozen=True)
+class Subscript(Node):
+    """An element `v[k]` or a slice `v[i:j]` of a vector name; bounds are literals or names.
+
+    Vector expressions exist only until the resolver of behaviours replaces them by scalar
+    names (one per element) and reductions by trees of `min`, `max`, `+` (see
+    `ib2c.designer.vectors`); every later stage sees scalars only.
+    """
+
+    value: Name
+    first: Number | Name | None
+    last: Number | Name | None = None
+    is_slice: bool = False
+
+
+@dataclass(frozen=True)
+class Reduce(Node):
+    """`min_of(v)`, `max_of(v)` or `mean_of(v)` of a vector name or slice."""
+
+    func: str
+    operand: Name | Subscript
+
+
+Expr = Union[Number, Name, Unary, Binary, Compare, Logic, Call, Subscript, Reduce]  # noqa: UP007
 
 def children(expr: Expr) -> tuple[Expr, ...]:
     """The direct sub-expressions of a node, left to right.
@@ -159,4 +182,6 @@ def children(expr: Expr) -> tuple[Expr, ...]:
         return (expr.left, expr.right)
     if isinstance(expr, Call):
         return expr.args
+    if isinstance(expr, Reduce):
+        return (expr.operand,)
     return ()

@@ -92,8 +92,15 @@ FUNCTIONS: dict[str, FunctionSpec] = {
     )
 }
 
+# Reductions of a vector to a number: `min_of(scan[0:30])` (see `ib2c.designer.vectors`).
+REDUCTIONS: dict[str, str] = {
+    "min_of": "the least element",
+    "max_of": "the greatest element",
+    "mean_of": "the mean of the elements",
+}
+
 # Names that can never refer to a user's value: the functions and the constant pi.
 CONSTANTS: dict[str, float] = {"pi": 3.141592653589793}
-RESERVED_NAMES = frozenset(FUNCTIONS) | frozenset(CONSTANTS)
+RESERVED_NAMES = frozenset(FUNCTIONS) | frozenset(REDUCTIONS) | frozenset(CONSTANTS)
 DIVISION = "div"
 POWER = "power"

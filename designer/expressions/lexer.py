@@ -19,7 +19,8 @@ MAX_SOURCE_LENGTH = 4096
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _NUMBER = re.compile(r"(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _WORD_CHARACTERS = re.compile(r"[A-Za-z0-9_.]")
-_OPERATORS = ("**", "<=", ">=", "==", "!=", "+", "-", "*", "/", "<", ">", "(", ")", ",")
+_OPERATORS = ("**", "<=", ">=", "==", "!=", "+", "-", "*", "/", "<", ">", "(", ")", ",", "[",
+              "]", ":")
 _WORD_OPERATORS = frozenset({"and", "or", "not"})
 _WHITESPACE = " \t\r\n"
 
@@ -33,11 +34,8 @@ _FOREIGN = {
     "|": ("'|' is not an operator", "use 'or'"),
     "^": ("'^' is not an operator", "use '**' for powers"),
     "%": ("'%' is not an operator", "use wrap_angle(x) for angles or floor for remainders"),
-    "[": ("subscripts ('[') are not part of the expression language", None),
-    "]": ("subscripts (']') are not part of the expression language", None),
     "'": ("strings are not part of the expression language", None),
     '"': ("strings are not part of the expression language", None),
-    ":": ("':' is not part of the expression language", "use select(cond, a, b) for choices"),
     "?": ("'?' is not part of the expression language", "use select(cond, a, b) for choices"),
     ";": ("';' is not part of the expression language", "write one expression"),
 }

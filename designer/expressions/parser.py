@@ -20,10 +20,12 @@ from ib2c.designer.expressions.ast import (
     Logic,
     Name,
     Number,
+    Reduce,
+    Subscript,
     Unary,
 )
 from ib2c.designer.expressions.errors import SYNTAX, UNKNOWN_FUNCTION, ExpressionError
-from ib2c.designer.expressions.functions import CONSTANTS, FUNCTIONS
+from ib2c.designer.expressions.functions import CONSTANTS, FUNCTIONS, REDUCTIONS
 from ib2c.designer.expressions.lexer import Token, tokenize
 
 MAX_DEPTH = 64
@@ -96,6 +98,11 @@ class _Parser:
             hint = "is an operator missing?"
         elif self.is_op(token, "("):
             hint = "only the built-in functions can be called"
+        elif self.is_op(token, ":"):
+            hint = "use select(cond, a, b) for choices; ':' only separates the bounds of a " \
+                   "slice v[i:j]"
+        elif self.is_op(token, "["):
+            hint = "only a vector name can be subscripted: v[k]"
         return ExpressionError(f"{expected}, found {found}", token.start, token.end, SYNTAX,
                                hint)
 
@@ -201,14 +208,72 @@ class _Parser:
                 spec = FUNCTIONS[token.text]
                 raise ExpressionError(f"'{token.text}' is a function", token.start, token.end,
                                       UNKNOWN_FUNCTION, f"call it as {spec.signature()}")
-            return Name(token.text, start=token.start, end=token.end), 1
+            if token.text in REDUCTIONS:
+                raise ExpressionError(f"'{token.text}' is a function", token.start, token.end,
+                                      UNKNOWN_FUNCTION, f"call it as {token.text}(v[i:j])")
+            name = Name(token.text, start=token.start, end=token.end)
+            if self.is_op(self.peek(), "["):
+                return self.parse_subscript(name), 1
+            return name, 1
+        if token.text in REDUCTIONS:
+            return self.parse_reduction(token), 1
         if token.text not in FUNCTIONS:
-            close = difflib.get_close_matches(token.text, list(FUNCTIONS), n=1)
+            known = [*FUNCTIONS, *REDUCTIONS]
+            close = difflib.get_close_matches(token.text, known, n=1)
             hint = f"did you mean '{close[0]}'?" if close else (
-                "the functions are " + ", ".join(FUNCTIONS))
+                "the functions are " + ", ".join(known))
             raise ExpressionError(f"unknown function '{token.text}'", token.start, token.end,
                                   UNKNOWN_FUNCTION, hint)
         return self.parse_call(token)
+
+    def parse_bound(self) -> Number | Name | None:
+        """A subscript bound: a whole-number literal or a name; None when omitted."""
+        token = self.peek()
+        if self.is_op(token, "]", ":"):
+            return None
+        if token.kind == "number":
+            self.advance()
+            if not token.text.isdigit():
+                raise ExpressionError(f"index '{token.text}' is not a whole number",
+                                      token.start, token.end, "E214",
+                                      "indices count elements from 0: v[0], v[1], ...")
+            return Number(token.value, start=token.start, end=token.end)
+        if token.kind == "name" and token.text not in FUNCTIONS and \
+                token.text not in CONSTANTS:
+            self.advance()
+            return Name(token.text, start=token.start, end=token.end)
+        raise self.unexpected(token, "expected an index (a whole number or a param name)")
+
+    def parse_subscript(self, name: Name) -> Subscript:
+        """`name[k]`, `name[i:j]`, `name[:j]`, `name[i:]` after the name."""
+        opening = self.advance()
+        first = self.parse_bound()
+        is_slice = False
+        last = None
+        if self.is_op(self.peek(), ":"):
+            self.advance()
+            is_slice = True
+            last = self.parse_bound()
+        elif first is None:
+            raise ExpressionError("write an index between the brackets", opening.start,
+                                  opening.end + 1, "E214")
+        closing = self.expect("]", f"to close the '[' at offset {opening.start}")
+        return Subscript(name, first, last, is_slice, start=name.start, end=closing.end)
+
+    def parse_reduction(self, name: Token) -> Reduce:
+        """`min_of(v)`, `max_of(v[i:j])`, `mean_of(...)`: one vector name or slice."""
+        self.advance()
+        token = self.peek()
+        if token.kind != "name":
+            raise ExpressionError(f"{name.text} takes a vector: {name.text}(v) or "
+                                  f"{name.text}(v[i:j])", token.start, token.end,
+                                  UNKNOWN_FUNCTION)
+        self.advance()
+        operand: Name | Subscript = Name(token.text, start=token.start, end=token.end)
+        if self.is_op(self.peek(), "["):
+            operand = self.parse_subscript(operand)
+        closing = self.expect(")", f"after the vector of {name.text}")
+        return Reduce(name.text, operand, start=name.start, end=closing.end)
 
     def parse_call(self, name: Token) -> tuple[Expr, int]:
         spec = FUNCTIONS[name.text]

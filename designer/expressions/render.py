@@ -19,6 +19,8 @@ from ib2c.designer.expressions.ast import (
     Logic,
     Name,
     Number,
+    Reduce,
+    Subscript,
     Symbol,
     Unary,
 )
@@ -96,6 +98,14 @@ def to_source(expr: Expr) -> str:
                 f"{_wrap(to_source(expr.right), right_parens)}")
     if isinstance(expr, Call):
         return f"{expr.func}({', '.join(to_source(arg) for arg in expr.args)})"
+    if isinstance(expr, Subscript):
+        first = "" if expr.first is None else to_source(expr.first)
+        if not expr.is_slice:
+            return f"{expr.value.id}[{first}]"
+        last = "" if expr.last is None else to_source(expr.last)
+        return f"{expr.value.id}[{first}:{last}]"
+    if isinstance(expr, Reduce):
+        return f"{expr.func}({to_source(expr.operand)})"
     raise TypeError(f"not an expression node: {expr!r}")
 
 

@@ -64,7 +64,7 @@ def resolve(
             return dataclasses.replace(node, left=left, right=visit(node.right))
         if isinstance(node, Call):
             return dataclasses.replace(node, args=tuple(visit(arg) for arg in node.args))
-        return node
+        return node  # numbers; vector subscripts and reductions are typecheck's to report
 
     return visit(expr), errors
 

@@ -10,6 +10,8 @@ from ib2c.designer.expressions.ast import (
     Logic,
     Name,
     Number,
+    Reduce,
+    Subscript,
     Type,
     Unary,
 )
@@ -86,6 +88,18 @@ def _check(expr: Expr, errors: list[ExpressionError]) -> Type:
         return Type.BOOL
     if isinstance(expr, Call):
         return _check_call(expr, errors)
+    if isinstance(expr, Subscript | Reduce):
+        # Vector uses checked by `ib2c.designer.vectors.bind` carry the vector's symbol and
+        # are numbers; anything else subscripts a name that is not a vector input.
+        vector = expr.value if isinstance(expr, Subscript) else expr.operand
+        if isinstance(vector, Subscript):
+            vector = vector.value
+        if vector.symbol is not None:
+            return Type.REAL
+        errors.append(ExpressionError(
+            f"'{expr.value.id if isinstance(expr, Subscript) else expr.func}': vectors are "
+            "read only through a behaviour's vector inputs", expr.start, expr.end, "E213"))
+        return Type.REAL
     raise TypeError(f"not an expression node: {expr!r}")
 
 

@@ -86,11 +86,11 @@ def _bindings(simulation) -> list[str]:
 
 def run(args) -> int:
     """Run the network on the robot."""
+    from ib2c.designer.robot_description import load_robot
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.interpreter import Interpreter
     from ib2c.runtime.mcap_trace import LiveRunWriter
     from ib2c.runtime.monitors import Monitor
-    from ib2c.runtime.robot_description import load_robot
     from ib2c.runtime.serial_backend import SerialBackend, SerialFault, open_port
     from ib2c.runtime.simulation import Simulation
 

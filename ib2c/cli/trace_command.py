@@ -43,7 +43,7 @@ def run(args) -> int:
         return code
     ir = result.ir
     assert ir is not None
-    names = tuple(i.name for i in ir.inputs)
+    names = ir.input_columns()
     try:
         if args.inputs == "-":
             rows = read_inputs(sys.stdin, names, "<stdin>")

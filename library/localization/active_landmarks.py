@@ -77,3 +77,24 @@ def position_from_beacon(beacon: ArrayLike, beacon_heading: float, distance: flo
     origin = np.asarray(beacon, dtype=float)
     direction = beacon_heading + bearing
     return origin + distance * np.array([math.cos(direction), math.sin(direction)])
+
+
+def bearing_to_beacon(beacon_heading: float, bearing: float, heading: float) -> float:
+    """Bearing of the beacon as the robot sees it, relative to the robot's heading.
+
+    The robot lies in world direction ψ = beacon_heading + ω from the beacon, so the beacon
+    lies in direction ψ + π from the robot; relative to the heading θ that is
+    wrap(ψ + π − θ), CCW positive.
+
+    Args:
+        beacon_heading: world direction of the beacon's zero bearing [rad].
+        bearing: ω from `twin_laser_bearing` [rad].
+        heading: θ, the robot's world heading [rad].
+
+    Returns:
+        bearing in [−π, π] [rad].
+
+    >>> round(bearing_to_beacon(0.0, math.pi / 2, 0.0), 12)     # robot north of the beacon
+    -1.570796326795
+    """
+    return math.remainder(beacon_heading + bearing + math.pi - heading, 2.0 * math.pi)

@@ -99,6 +99,9 @@ class LocalTangentPlane:
     def ecef_to_enu(self, ecef: ArrayLike) -> NDArray[np.float64]:
         """East, north, up of an ECEF point relative to the reference [m].
 
+        The rotation is applied row by row with sums left to right (not `@`, whose BLAS
+        order varies), so a C++ counterpart reproduces it bit for bit.
+
         Args:
             ecef: (x, y, z) [m].
 
@@ -109,7 +112,11 @@ class LocalTangentPlane:
         >>> plane.ecef_to_enu([6371001.0, 2.0, 3.0]).round(9).tolist()
         [2.0, 3.0, 1.0]
         """
-        return self.rotation @ (np.asarray(ecef, dtype=float) - self.origin)
+        d = np.asarray(ecef, dtype=float) - self.origin
+        r = self.rotation
+        return np.array([r[0, 0] * d[0] + r[0, 1] * d[1] + r[0, 2] * d[2],
+                         r[1, 0] * d[0] + r[1, 1] * d[1] + r[1, 2] * d[2],
+                         r[2, 0] * d[0] + r[2, 1] * d[1] + r[2, 2] * d[2]])
 
     def to_plane(self, latitude: float, longitude: float,
                  height: float = 0.0) -> tuple[float, float]:

@@ -24,7 +24,7 @@ def fit_linear_calibration(measured: np.ndarray,
 
     >>> raw = np.array([[1.0, 0, 0], [0, 1, 0], [0, 0, 1], [0, 0, 0]]) - 0.5
     >>> k, a = fit_linear_calibration(raw, 2.0 * (raw + 0.5))
-    >>> k.round(12).tolist()[0], a.round(12).tolist()
+    >>> (k.round(12) + 0.0).tolist()[0], (a.round(12) + 0.0).tolist()  # + 0.0: no signed zeros
     ([2.0, 0.0, 0.0], [0.5, 0.5, 0.5])
     """
     measured = np.asarray(measured, dtype=float)

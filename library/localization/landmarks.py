@@ -30,20 +30,27 @@ def _wrap(angle: float) -> float:
     return math.remainder(angle, 2.0 * math.pi)
 
 
-def bearing_circle(first: ArrayLike, second: ArrayLike,
-                   angle: float) -> tuple[NDArray[np.float64], float]:
+def bearing_circle(first: ArrayLike, second: ArrayLike, angle: float,
+                   min_angle: float = 0.0) -> tuple[NDArray[np.float64], float]:
     """Circle of the points that see `second` at `angle` CCW from `first` (inscribed angle).
 
     Centre M = m + (c/2)·cot φ·n with m the chord midpoint, c the chord length and n the
-    chord's left normal; radius R = c/(2|sin φ|). Valid for either sign of φ.
+    chord's left normal; radius R = c/(2|sin φ|). Valid for either sign of φ. Lengths are
+    √(x² + y²) rather than `math.hypot`, so a C++ counterpart reproduces them bit for bit.
 
     Args:
         first: landmark Pᵢ (x, y) [m].
         second: landmark Pⱼ (x, y) [m].
         angle: φ = bearing to Pⱼ − bearing to Pᵢ, not 0 or π [rad].
+        min_angle: φ nearer than this to 0 or π (|sin φ| ≤ sin min_angle) is singular: the
+            vehicle is (almost) on the line through the pair and the circle degenerates to
+            that line; 0 rejects only sin φ = 0 [rad].
 
     Returns:
         (centre (2,) [m], radius [m]).
+
+    Raises:
+        ValueError: when φ is singular or the landmarks coincide.
 
     >>> centre, radius = bearing_circle([0.0, 0.0], [2.0, 0.0], np.pi / 2)
     >>> np.round(centre, 12), round(radius, 12)
@@ -52,10 +59,10 @@ def bearing_circle(first: ArrayLike, second: ArrayLike,
     p = np.asarray(first, dtype=float)
     q = np.asarray(second, dtype=float)
     chord = q - p
-    length = math.hypot(chord[0], chord[1])
+    length = math.sqrt(chord[0] * chord[0] + chord[1] * chord[1])
     phi = _wrap(angle)
     sin_phi = math.sin(phi)
-    if sin_phi == 0.0 or length == 0.0:
+    if abs(sin_phi) <= math.sin(min_angle) or length == 0.0:
         raise ValueError("bearing angle 0 or π (vehicle collinear with the landmarks)")
     normal = np.array([-chord[1], chord[0]]) / length
     centre = 0.5 * (p + q) + 0.5 * length * (math.cos(phi) / sin_phi) * normal
@@ -85,7 +92,7 @@ def circle_intersections(centre_1: ArrayLike, radius_1: float, centre_2: ArrayLi
     m1 = np.asarray(centre_1, dtype=float)
     m2 = np.asarray(centre_2, dtype=float)
     axis = m2 - m1
-    distance = math.hypot(axis[0], axis[1])
+    distance = math.sqrt(axis[0] * axis[0] + axis[1] * axis[1])
     if distance == 0.0:
         raise ValueError("concentric circles (vehicle on the landmarks' circumcircle)")
     e = axis / distance
@@ -96,17 +103,23 @@ def circle_intersections(centre_1: ArrayLike, radius_1: float, centre_2: ArrayLi
 
 
 def pose_from_three_bearings(landmarks: ArrayLike, bearings: ArrayLike,
-                             min_centre_distance: float = 1e-9) -> NDArray[np.float64]:
+                             min_centre_distance: float = 1e-9,
+                             min_angle: float = 0.0) -> NDArray[np.float64]:
     """Position and heading from bearings to three landmarks (4.40–4.58, corrected).
+
+    The position is P₂ mirrored across the line of the circle centres M₁M₂; every length
+    and dot product is written out in scalar operations so that a C++ counterpart
+    (`ib2c/skills/fixes.hpp`) reproduces the result bit for bit.
 
     Args:
         landmarks: (3, 2) positions P₁, P₂, P₃, not collinear [m].
         bearings: (3,) bearings α, β, γ relative to the vehicle axis, CCW positive [rad].
         min_centre_distance: below this distance of the circle centres the vehicle is on
             the landmarks' circumcircle and the fix is undetermined [m].
+        min_angle: passed to `bearing_circle` for both landmark pairs [rad].
 
     Returns:
-        (x [m], y [m], θ [rad]) with θ in (−π, π].
+        (x [m], y [m], θ [rad]) with θ in [−π, π].
 
     Raises:
         ValueError: at a singular configuration (on the circumcircle, or collinear with a
@@ -118,14 +131,16 @@ def pose_from_three_bearings(landmarks: ArrayLike, bearings: ArrayLike,
     """
     marks = np.asarray(landmarks, dtype=float)
     angles = np.asarray(bearings, dtype=float)
-    centre_1, radius_1 = bearing_circle(marks[0], marks[1], angles[1] - angles[0])
-    centre_2, radius_2 = bearing_circle(marks[1], marks[2], angles[2] - angles[1])
-    if math.dist(centre_1, centre_2) < min_centre_distance:
+    centre_1, _ = bearing_circle(marks[0], marks[1], angles[1] - angles[0], min_angle)
+    centre_2, _ = bearing_circle(marks[1], marks[2], angles[2] - angles[1], min_angle)
+    between = centre_2 - centre_1
+    distance = math.sqrt(between[0] * between[0] + between[1] * between[1])
+    if distance < min_centre_distance:
         raise ValueError("vehicle on the landmarks' circumcircle: position undetermined")
     # both circles pass through P₂; the position is P₂ mirrored across the line M₁M₂
-    axis = (centre_2 - centre_1) / math.dist(centre_1, centre_2)
+    axis = between / distance
     offset = marks[1] - centre_1
-    along = float(np.dot(offset, axis))
+    along = float(offset[0] * axis[0] + offset[1] * axis[1])
     position = centre_1 + 2.0 * along * axis - offset
     to_first = marks[0] - position
     heading = _wrap(math.atan2(to_first[1], to_first[0]) - angles[0])

@@ -5,11 +5,18 @@ frame, with L_i^b = R·L_i^a + T + e_i. R and T minimise e² = (1/N)·Σ‖L_i^b
 (the book prints a stray "L −" and no square, erratum 13); the SVD solution of Kabsch/Arun
 gives them in closed form. The robot moved by the inverse, (Rᵀ, −Rᵀ·T). Features whose motion
 disagrees with the wheel-odometry prediction (moving people, cars, plants) are dropped first.
+
+For a ground vehicle whose motion is a rotation about the vertical axis, `planar_motion` gives
+the same least-squares optimum for points projected onto the ground plane in closed form,
+without an SVD, so a C++ counterpart repeats it exactly (`localization.visual_odometry`).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 def estimate_rigid_motion(previous: np.ndarray,
@@ -112,3 +119,80 @@ def visual_odometry_step(previous: np.ndarray, current: np.ndarray,
         raise ValueError("fewer than three features agree with the odometry prediction")
     rotation, translation = estimate_rigid_motion(previous[kept], current[kept])
     return rotation.T, -rotation.T @ translation, kept
+
+
+def planar_point_motion(dx: float, dy: float, dtheta: float, x: float,
+                        y: float) -> tuple[float, float]:
+    """Where a static point appears after the robot moved by (dx, dy, dtheta).
+
+    The point has (x, y) in the previous robot frame; the robot's new pose in that frame is
+    (dx, dy, dtheta). In the new frame the point lies at R(−dtheta)·((x, y) − (dx, dy)).
+
+    Args:
+        dx: forward motion of the robot, previous frame [m].
+        dy: leftward motion of the robot, previous frame [m].
+        dtheta: heading change of the robot, CCW positive [rad].
+        x: point x in the previous robot frame [m].
+        y: point y in the previous robot frame [m].
+
+    Returns:
+        (x, y) of the point in the current robot frame [m].
+
+    >>> [round(v, 12) for v in planar_point_motion(1.0, 0.0, math.pi / 2, 2.0, 0.0)]
+    [0.0, -1.0]
+    """
+    c, s = math.cos(dtheta), math.sin(dtheta)
+    u, v = x - dx, y - dy
+    return c * u + s * v, c * v - s * u
+
+
+def planar_motion(previous: ArrayLike, current: ArrayLike) -> tuple[float, float, float]:
+    """Least-squares planar robot motion from matched ground-plane points, in closed form.
+
+    With the rotation restricted to the vertical axis, minimising eq. 4.33 (corrected) needs
+    no SVD: for centred points a′ = a − ā, b′ = b − b̄ the point rotation is
+    φ = atan2(Σ a′×b′, Σ a′·b′), and the robot moved by the inverse motion, dθ = −φ and
+    (dx, dy) = ā − R(dθ)·b̄. Sums run left to right in scalar operations, so a C++
+    counterpart reproduces the result bit for bit (the 3-D `estimate_rigid_motion` uses
+    LAPACK's SVD, which C++ cannot repeat exactly).
+
+    Args:
+        previous: L^a, shape (n, 2), points in the previous robot frame, n ≥ 2 [m].
+        current: L^b, shape (n, 2), the same points in the current robot frame [m].
+
+    Returns:
+        (dx [m], dy [m], dtheta [rad]): the robot's new pose in its previous frame.
+
+    Raises:
+        ValueError: with fewer than two points, or when the rotation is undetermined
+            (all points coincide).
+
+    >>> a = [[2.0, 0.0], [0.0, 1.0], [1.0, -1.0]]
+    >>> b = [list(planar_point_motion(0.5, 0.1, 0.2, x, y)) for x, y in a]
+    >>> [round(v, 12) for v in planar_motion(a, b)]
+    [0.5, 0.1, 0.2]
+    """
+    points_a = np.asarray(previous, dtype=float).tolist()
+    points_b = np.asarray(current, dtype=float).tolist()
+    count = len(points_a)
+    if count < 2 or len(points_b) != count:
+        raise ValueError("a planar fit needs at least two matched points")
+    sum_ax = sum_ay = sum_bx = sum_by = 0.0
+    for (ax, ay), (bx, by) in zip(points_a, points_b, strict=True):
+        sum_ax += ax
+        sum_ay += ay
+        sum_bx += bx
+        sum_by += by
+    mean_ax, mean_ay = sum_ax / count, sum_ay / count
+    mean_bx, mean_by = sum_bx / count, sum_by / count
+    cross = dot = 0.0
+    for (ax, ay), (bx, by) in zip(points_a, points_b, strict=True):
+        ux, uy = ax - mean_ax, ay - mean_ay
+        vx, vy = bx - mean_bx, by - mean_by
+        cross += uy * vx - ux * vy
+        dot += ux * vx + uy * vy
+    if cross == 0.0 and dot == 0.0:
+        raise ValueError("rotation undetermined: the points coincide")
+    dtheta = math.atan2(cross, dot)
+    c, s = math.cos(dtheta), math.sin(dtheta)
+    return mean_ax - (c * mean_bx - s * mean_by), mean_ay - (s * mean_bx + c * mean_by), dtheta

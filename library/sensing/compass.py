@@ -132,13 +132,40 @@ class CompassModel:
         >>> round(math.degrees(compass.measure(math.radians(30.0), None)), 9)
         30.0
         """
+        body_x, body_y = self.measure_field(true_heading, rng, disturbance)
+        return self.heading(body_x, body_y)
+
+    def measure_field(self, true_heading: float, rng: np.random.Generator | None,
+                      disturbance: tuple[float, float] = (0.0, 0.0)) -> tuple[float, float]:
+        """The field the two slabs measure, noise included: the compass's raw reading.
+
+        Args:
+            true_heading: yaw relative to true north, CCW positive [rad].
+            rng: random source; may be None when `field_noise` is 0.
+            disturbance: extra field in the true-north world frame, (north, west) [T].
+
+        Returns:
+            (B_x, B_y) in the body frame [T].
+
+        >>> bx, by = CompassModel().measure_field(0.0, None)
+        >>> round(bx * 1e6, 9), round(by * 1e6, 9)
+        (20.0, 0.0)
+        """
         body_x, body_y = self.body_field(true_heading, disturbance)
         if self.field_noise > 0.0:
             if rng is None:
                 raise ValueError("a random generator is needed when field_noise > 0")
             body_x += self.field_noise * float(rng.standard_normal())
             body_y += self.field_noise * float(rng.standard_normal())
-        magnetic = heading_from_field(body_x, body_y)
+        return body_x, body_y
+
+    def heading(self, field_x: float, field_y: float) -> float:
+        """The heading this compass reports for a measured body field.
+
+        >>> round(math.degrees(CompassModel().heading(0.0, -20e-6)), 9)
+        90.0
+        """
+        magnetic = heading_from_field(field_x, field_y)
         return true_heading_from_magnetic(magnetic, self.declination) if self.report_true_north \
             else magnetic
 

@@ -21,8 +21,8 @@ import math
 
 import numpy as np
 
+from ib2c.designer.robot_description import RobotSpec
 from ib2c.runtime.readings import Readings
-from ib2c.runtime.robot_description import RobotSpec
 from ib2c.runtime.sensor_suite import SensorSuite, Truth
 from ib2c.runtime.world_description import WorldSpec
 
@@ -72,7 +72,7 @@ class Backend(abc.ABC):
         if hasattr(self.drive, "reset"):
             self.drive.reset()
         self.suite.reset(seed)
-        self.readings.reset()
+        self.readings.reset(start)
         self._place(start if start is not None else self.world.start)
         return self._sense()
 

@@ -21,9 +21,9 @@ from pathlib import Path
 import numpy as np
 import pybullet
 
+from ib2c.designer.robot_description import RobotSpec
 from ib2c.runtime.backends.base import PHYSICS_RATE, Backend
 from ib2c.runtime.backends.urdf import robot_urdf, wheel_layout
-from ib2c.runtime.robot_description import RobotSpec
 from ib2c.runtime.world_description import WorldSpec
 
 OBSTACLE_HEIGHT = 0.5

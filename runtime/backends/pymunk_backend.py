@@ -9,7 +9,7 @@ that a wall can overcome. Obstacles are static polygons and circles; range senso
 against the world's segments and circles in one vectorised numpy pass
 (`ib2c.runtime.world_geometry`).
 
->>> from ib2c.runtime.robot_description import RobotSpec
+>>> from ib2c.designer.robot_description import RobotSpec
 >>> from ib2c.runtime.world_description import WorldSpec
 >>> robot = RobotSpec.model_validate({"robot": "r", "drive": {"kind": "differential",
 ...     "track_width": 0.3, "wheel_radius": 0.05}, "body": {"radius": 0.15}})
@@ -28,8 +28,8 @@ import math
 import numpy as np
 import pymunk
 
+from ib2c.designer.robot_description import RobotSpec
 from ib2c.runtime.backends.base import PHYSICS_RATE, Backend
-from ib2c.runtime.robot_description import RobotSpec
 from ib2c.runtime.world_description import WorldSpec
 
 ROBOT, OBSTACLE = 1, 2

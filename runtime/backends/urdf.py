@@ -8,7 +8,7 @@ collision geometry: the chassis glides on the ground and the drive is imposed by
 kinematic constraint (see `pybullet_backend`), so Mecanum rollers are not modelled — they are
 approximated by the Mecanum drive's kinematic constraint.
 
->>> from ib2c.runtime.robot_description import RobotSpec
+>>> from ib2c.designer.robot_description import RobotSpec
 >>> robot = RobotSpec.model_validate({"robot": "r", "drive": {"kind": "differential",
 ...     "track_width": 0.3, "wheel_radius": 0.05}, "body": {"radius": 0.15}})
 >>> [name for name, _, _ in wheel_layout(robot)]
@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 
-from ib2c.runtime.robot_description import RobotSpec
+from ib2c.designer.robot_description import RobotSpec
 
 
 def wheel_layout(robot: RobotSpec) -> list[tuple[str, tuple[float, float], bool]]:

@@ -34,7 +34,10 @@ _tan = _m.tan
 _wrap_angle = _m.wrap_angle
 
 INPUT_NAMES = ('front', 'bump')
+INPUT_SHAPES = ((), ())
+INPUT_COLUMNS = ('front', 'bump')
 OUTPUT_NAMES = ('v',)
+OUTPUT_SHAPES = ((),)
 COLUMNS = ('v', 'safety.iota', 'safety.activity', 'safety.target_rating', 'safety.halt_on_range.iota', 'safety.halt_on_range.activity', 'safety.halt_on_range.target_rating', 'safety.halt_on_bump.iota', 'safety.halt_on_bump.activity', 'safety.halt_on_bump.target_rating', 'safety.halt.iota', 'safety.halt.activity', 'safety.halt.target_rating', 'cruise.iota', 'cruise.activity', 'cruise.target_rating', 'fuse_v.iota', 'fuse_v.activity', 'fuse_v.target_rating')
 BEHAVIOUR_COLUMNS = (('safety', (('iota', 1), ('activity', 2), ('target_rating', 3))), ('safety.halt_on_range', (('iota', 4), ('activity', 5), ('target_rating', 6))), ('safety.halt_on_bump', (('iota', 7), ('activity', 8), ('target_rating', 9))), ('safety.halt', (('iota', 10), ('activity', 11), ('target_rating', 12))), ('cruise', (('iota', 13), ('activity', 14), ('target_rating', 15))), ('fuse_v', (('iota', 16), ('activity', 17), ('target_rating', 18))))
 PARAM_KEYS = ('safety.d_stop',)
@@ -144,18 +147,36 @@ class Controller:
         return dict(zip(PARAM_KEYS, self._params))
 
     def set_param(self, key, value):
-        """Change a param between cycles; KeyError if there is none called `key`."""
+        """Change a param between cycles; KeyError if there is none called `key`.
+
+        An element of a skill's vector param is keyed `NODE.NAME[k]`.
+        """
         if key not in PARAM_KEYS:
             raise KeyError(key)
         self._params[PARAM_KEYS.index(key)] = float(value)
         self._version += 1
         if key in _SKILL_PARAMS:
-            attribute, name = _SKILL_PARAMS[key]
-            getattr(self, attribute).params[name] = float(value)
+            attribute, name, *element = _SKILL_PARAMS[key]
+            params = getattr(self, attribute).params
+            if element:
+                params[name][element[0]] = float(value)
+            else:
+                params[name] = float(value)
 
     def step(self, inputs):
-        """Run one cycle from a mapping of input values; return the outputs."""
-        self.step_values([float(inputs[name]) for name in INPUT_NAMES])
+        """Run one cycle from a mapping of input values (a sequence for a vector input);
+        return the outputs."""
+        flat = []
+        for name, shape in zip(INPUT_NAMES, INPUT_SHAPES):
+            if shape:
+                values = [float(v) for v in inputs[name]]
+                if len(values) != shape[0]:
+                    raise ValueError(f"input `{name}` has {shape[0]} elements, got "
+                                     f"{len(values)}")
+                flat += values
+            else:
+                flat.append(float(inputs[name]))
+        self.step_values(flat)
         return self.outputs
 
     @property
@@ -188,7 +209,7 @@ class Controller:
                 for name, entries in BEHAVIOUR_COLUMNS}
 
     def step_values(self, inputs):
-        """Run one cycle with inputs in `INPUT_NAMES` order."""
+        """Run one cycle with inputs in `INPUT_COLUMNS` order (vectors element by element)."""
         try:
             self._outputs = self._send(inputs)
         except StopIteration:
@@ -273,10 +294,10 @@ class Controller:
 def _read_inputs(stream, file):
     reader = csv.reader(stream)
     header = [cell.strip() for cell in next(reader, [])]
-    missing = [name for name in INPUT_NAMES if name not in header]
+    missing = [name for name in INPUT_COLUMNS if name not in header]
     if missing:
         raise ValueError(f"{file}:1:1: missing input column `{missing[0]}`")
-    columns = [header.index(name) for name in INPUT_NAMES]
+    columns = [header.index(name) for name in INPUT_COLUMNS]
     rows = []
     for line, record in enumerate(reader, start=2):
         if not record or all(not cell.strip() for cell in record):

@@ -96,6 +96,20 @@ int ib2c_priority_arbitration_step(void* handle, const double* inputs, std::size
   return 0;
 }
 
+int ib2c_priority_arbitration_step_io(void* handle, const ib2c_priority_arbitration_inputs* inputs,
+                               ib2c_priority_arbitration_outputs* outputs) {
+  priority_arbitration::Inputs<double> in{};
+  in.bump = inputs->bump;
+  in.front = inputs->front;
+  in.goal_turn = inputs->goal_turn;
+  [[maybe_unused]] const priority_arbitration::Outputs<double>& out =
+      static_cast<Controller<double>*>(handle)->step(in);
+  outputs->out_omega = out.out_omega;
+  (void)inputs;
+  (void)outputs;
+  return 0;
+}
+
 int ib2c_priority_arbitration_row(const void* handle, double* out, std::size_t n) {
   if (n != Controller<double>::kColumns) return -1;
   static_cast<const Controller<double>*>(handle)->row(out);

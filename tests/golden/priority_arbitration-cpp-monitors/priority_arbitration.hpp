@@ -76,7 +76,7 @@ struct State {
 template <class T>
 class Controller {
  public:
-  static constexpr std::size_t kInputs = 3;
+  static constexpr std::size_t kInputs = 3;  // elements
   static constexpr std::size_t kOutputs = 1;
   static constexpr std::size_t kColumns = 13;
   static constexpr std::size_t kSignalOffset = 1;

@@ -98,6 +98,21 @@ int ib2c_turn_and_stop_step(void* handle, const double* inputs, std::size_t n_in
   return 0;
 }
 
+int ib2c_turn_and_stop_step_io(void* handle, const ib2c_turn_and_stop_inputs* inputs,
+                               ib2c_turn_and_stop_outputs* outputs) {
+  turn_and_stop::Inputs<double> in{};
+  in.bearing = inputs->bearing;
+  in.distance = inputs->distance;
+  in.go = inputs->go;
+  [[maybe_unused]] const turn_and_stop::Outputs<double>& out =
+      static_cast<Controller<double>*>(handle)->step(in);
+  outputs->out_v = out.out_v;
+  outputs->out_rot = out.out_rot;
+  (void)inputs;
+  (void)outputs;
+  return 0;
+}
+
 int ib2c_turn_and_stop_row(const void* handle, double* out, std::size_t n) {
   if (n != Controller<double>::kColumns) return -1;
   static_cast<const Controller<double>*>(handle)->row(out);

@@ -85,7 +85,7 @@ struct State {
 template <class T>
 class Controller {
  public:
-  static constexpr std::size_t kInputs = 3;
+  static constexpr std::size_t kInputs = 3;  // elements
   static constexpr std::size_t kOutputs = 2;
   static constexpr std::size_t kColumns = 20;
   static constexpr std::size_t kSignalOffset = 2;

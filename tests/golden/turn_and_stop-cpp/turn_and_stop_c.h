@@ -13,12 +13,27 @@
 extern "C" {
 #endif
 
+/* The inputs and outputs as structs; a vector is a fixed array of its elements. */
+typedef struct ib2c_turn_and_stop_inputs {
+  double bearing;
+  double distance;
+  double go;
+} ib2c_turn_and_stop_inputs;
+
+typedef struct ib2c_turn_and_stop_outputs {
+  double out_v;
+  double out_rot;
+} ib2c_turn_and_stop_outputs;
+
 void* ib2c_turn_and_stop_create(void);
 void ib2c_turn_and_stop_destroy(void* handle);
 void ib2c_turn_and_stop_reset(void* handle);
 /* One cycle; returns 0, or -1 when a count does not match the network. */
 int ib2c_turn_and_stop_step(void* handle, const double* inputs, size_t n_inputs, double* outputs,
                             size_t n_outputs);
+/* One cycle with the structs; returns 0. */
+int ib2c_turn_and_stop_step_io(void* handle, const ib2c_turn_and_stop_inputs* inputs,
+                               ib2c_turn_and_stop_outputs* outputs);
 /* The behaviour columns of the trace row (iota, activity, target rating, derived). */
 int ib2c_turn_and_stop_get_signals(const void* handle, double* out, size_t n);
 /* The whole trace row without the cycle column. */

@@ -33,7 +33,10 @@ _tan = _m.tan
 _wrap_angle = _m.wrap_angle
 
 INPUT_NAMES = ('bearing', 'distance', 'go')
+INPUT_SHAPES = ((), (), ())
+INPUT_COLUMNS = ('bearing', 'distance', 'go')
 OUTPUT_NAMES = ('v', 'rot')
+OUTPUT_SHAPES = ((), ())
 COLUMNS = ('v', 'rot', 'turn_to_target.iota', 'turn_to_target.activity', 'turn_to_target.target_rating', 'stop.iota', 'stop.activity', 'stop.target_rating', 'cruise.iota', 'cruise.activity', 'cruise.target_rating', 'fuse_v.iota', 'fuse_v.activity', 'fuse_v.target_rating', 'hold_heading.iota', 'hold_heading.activity', 'hold_heading.target_rating', 'fuse_rot.iota', 'fuse_rot.activity', 'fuse_rot.target_rating')
 BEHAVIOUR_COLUMNS = (('turn_to_target', (('iota', 2), ('activity', 3), ('target_rating', 4))), ('stop', (('iota', 5), ('activity', 6), ('target_rating', 7))), ('cruise', (('iota', 8), ('activity', 9), ('target_rating', 10))), ('fuse_v', (('iota', 11), ('activity', 12), ('target_rating', 13))), ('hold_heading', (('iota', 14), ('activity', 15), ('target_rating', 16))), ('fuse_rot', (('iota', 17), ('activity', 18), ('target_rating', 19))))
 PARAM_KEYS = ('beta_max', 'stop.d_stop', 'stop.d_slow')
@@ -70,18 +73,36 @@ class Controller:
         return dict(zip(PARAM_KEYS, self._params))
 
     def set_param(self, key, value):
-        """Change a param between cycles; KeyError if there is none called `key`."""
+        """Change a param between cycles; KeyError if there is none called `key`.
+
+        An element of a skill's vector param is keyed `NODE.NAME[k]`.
+        """
         if key not in PARAM_KEYS:
             raise KeyError(key)
         self._params[PARAM_KEYS.index(key)] = float(value)
         self._version += 1
         if key in _SKILL_PARAMS:
-            attribute, name = _SKILL_PARAMS[key]
-            getattr(self, attribute).params[name] = float(value)
+            attribute, name, *element = _SKILL_PARAMS[key]
+            params = getattr(self, attribute).params
+            if element:
+                params[name][element[0]] = float(value)
+            else:
+                params[name] = float(value)
 
     def step(self, inputs):
-        """Run one cycle from a mapping of input values; return the outputs."""
-        self.step_values([float(inputs[name]) for name in INPUT_NAMES])
+        """Run one cycle from a mapping of input values (a sequence for a vector input);
+        return the outputs."""
+        flat = []
+        for name, shape in zip(INPUT_NAMES, INPUT_SHAPES):
+            if shape:
+                values = [float(v) for v in inputs[name]]
+                if len(values) != shape[0]:
+                    raise ValueError(f"input `{name}` has {shape[0]} elements, got "
+                                     f"{len(values)}")
+                flat += values
+            else:
+                flat.append(float(inputs[name]))
+        self.step_values(flat)
         return self.outputs
 
     @property
@@ -114,7 +135,7 @@ class Controller:
                 for name, entries in BEHAVIOUR_COLUMNS}
 
     def step_values(self, inputs):
-        """Run one cycle with inputs in `INPUT_NAMES` order."""
+        """Run one cycle with inputs in `INPUT_COLUMNS` order (vectors element by element)."""
         try:
             self._outputs = self._send(inputs)
         except StopIteration:
@@ -194,10 +215,10 @@ class Controller:
 def _read_inputs(stream, file):
     reader = csv.reader(stream)
     header = [cell.strip() for cell in next(reader, [])]
-    missing = [name for name in INPUT_NAMES if name not in header]
+    missing = [name for name in INPUT_COLUMNS if name not in header]
     if missing:
         raise ValueError(f"{file}:1:1: missing input column `{missing[0]}`")
-    columns = [header.index(name) for name in INPUT_NAMES]
+    columns = [header.index(name) for name in INPUT_COLUMNS]
     rows = []
     for line, record in enumerate(reader, start=2):
         if not record or all(not cell.strip() for cell in record):

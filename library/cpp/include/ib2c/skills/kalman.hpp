@@ -2,11 +2,15 @@
 //
 // Mirrors ib2c.library.localization.kalman: predict P = A P A^T + Q; update with
 // K = P H^T (H P H^T + R)^-1 and the Joseph covariance form. N states, M measurements.
+// Products sum left to right from zero and small inverses use the same closed forms and
+// Gauss-Jordan steps as the Python module, so both agree to the last bits. A correction
+// is applied only when the squared Mahalanobis distance of its innovation is <= a gate.
 #pragma once
 
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <utility>
 
 namespace ib2c {
@@ -50,50 +54,72 @@ void multiply(const Matrix<T, R, C>& a, const Vector<T, C>& x, Vector<T, R>& out
   }
 }
 
-// Gauss-Jordan with partial pivoting; returns false for a singular matrix.
+// Closed form for sizes 1 and 2, Gauss-Jordan with partial pivoting beyond; returns false
+// for a singular matrix (zero determinant or pivot).
 template <class T, std::size_t M>
 bool invert(Matrix<T, M, M> a, Matrix<T, M, M>& out) noexcept {
-  for (std::size_t i = 0; i < M; ++i)
-    for (std::size_t j = 0; j < M; ++j) out[i][j] = i == j ? T(1) : T(0);
-  for (std::size_t col = 0; col < M; ++col) {
-    std::size_t pivot = col;
-    for (std::size_t row = col + 1; row < M; ++row)
-      if (std::fabs(a[row][col]) > std::fabs(a[pivot][col])) pivot = row;
-    if (a[pivot][col] == T(0)) return false;
-    std::swap(a[pivot], a[col]);
-    std::swap(out[pivot], out[col]);
-    const T scale = T(1) / a[col][col];
-    for (std::size_t j = 0; j < M; ++j) {
-      a[col][j] *= scale;
-      out[col][j] *= scale;
-    }
-    for (std::size_t row = 0; row < M; ++row) {
-      if (row == col) continue;
-      const T factor = a[row][col];
+  if constexpr (M == 1) {
+    if (a[0][0] == T(0)) return false;
+    out[0][0] = T(1) / a[0][0];
+    return true;
+  } else if constexpr (M == 2) {
+    const T det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    if (det == T(0)) return false;
+    out[0][0] = a[1][1] / det;
+    out[0][1] = -a[0][1] / det;
+    out[1][0] = -a[1][0] / det;
+    out[1][1] = a[0][0] / det;
+    return true;
+  } else {
+    for (std::size_t i = 0; i < M; ++i)
+      for (std::size_t j = 0; j < M; ++j) out[i][j] = i == j ? T(1) : T(0);
+    for (std::size_t col = 0; col < M; ++col) {
+      std::size_t pivot = col;
+      for (std::size_t row = col + 1; row < M; ++row)
+        if (std::fabs(a[row][col]) > std::fabs(a[pivot][col])) pivot = row;
+      if (a[pivot][col] == T(0)) return false;
+      std::swap(a[pivot], a[col]);
+      std::swap(out[pivot], out[col]);
+      const T scale = T(1) / a[col][col];
       for (std::size_t j = 0; j < M; ++j) {
-        a[row][j] -= factor * a[col][j];
-        out[row][j] -= factor * out[col][j];
+        a[col][j] *= scale;
+        out[col][j] *= scale;
+      }
+      for (std::size_t row = 0; row < M; ++row) {
+        if (row == col) continue;
+        const T factor = a[row][col];
+        for (std::size_t j = 0; j < M; ++j) {
+          a[row][j] -= factor * a[col][j];
+          out[row][j] -= factor * out[col][j];
+        }
       }
     }
+    return true;
   }
-  return true;
 }
 
 }  // namespace detail
 
-/// Kalman correction workspace: x += K nu, Joseph update of P; returns nu^T S^-1 nu.
+/// Kalman correction workspace: d2 = nu^T S^-1 nu first; when d2 <= gate, x += K nu and the
+/// Joseph update of P. Returns d2 (NaN and no correction for a singular S).
 template <class T, int N, int M>
 struct GainWorkspace {
   Matrix<T, N, M> gain{};
   Matrix<T, M, M> innovation_covariance{};
 
   T correct(Vector<T, N>& x, Matrix<T, N, N>& p, const Matrix<T, M, N>& h,
-            const Vector<T, M>& innovation, const Matrix<T, M, M>& noise) noexcept {
+            const Vector<T, M>& innovation, const Matrix<T, M, M>& noise,
+            T gate = std::numeric_limits<T>::infinity()) noexcept {
     detail::multiply_transposed(p, h, pht_);
     detail::multiply(h, pht_, innovation_covariance);
     for (int i = 0; i < M; ++i)
       for (int j = 0; j < M; ++j) innovation_covariance[i][j] += noise[i][j];
-    if (!detail::invert(innovation_covariance, inverse_)) return T(NAN);
+    if (!detail::invert(innovation_covariance, inverse_))
+      return std::numeric_limits<T>::quiet_NaN();
+    detail::multiply(inverse_, innovation, weighted_);
+    T distance = T(0);
+    for (int i = 0; i < M; ++i) distance += innovation[i] * weighted_[i];
+    if (!(distance <= gate)) return distance;
     detail::multiply(pht_, inverse_, gain);
     detail::multiply(gain, innovation, dx_);
     for (int i = 0; i < N; ++i) x[i] += dx_[i];
@@ -106,15 +132,12 @@ struct GainWorkspace {
     detail::multiply_transposed(nm_, gain, nn_);
     for (int i = 0; i < N; ++i)
       for (int j = 0; j < N; ++j) p[i][j] += nn_[i][j];
-    Vector<T, M> weighted{};
-    detail::multiply(inverse_, innovation, weighted);
-    T distance = T(0);
-    for (int i = 0; i < M; ++i) distance += innovation[i] * weighted[i];
     return distance;
   }
 
  private:
   Matrix<T, M, M> inverse_{};
+  Vector<T, M> weighted_{};
   Matrix<T, N, M> pht_{};
   Matrix<T, N, M> nm_{};
   Matrix<T, N, N> nn_{};
@@ -153,10 +176,12 @@ struct KalmanFilter {
 
   T update(const Vector<T, M>& y) noexcept { return update(y, measurement_noise); }
 
-  T update(const Vector<T, M>& y, const Matrix<T, M, M>& noise) noexcept {
+  /// Correct with y and the noise R of this measurement; rejected when d2 > gate.
+  T update(const Vector<T, M>& y, const Matrix<T, M, M>& noise,
+           T gate = std::numeric_limits<T>::infinity()) noexcept {
     detail::multiply(observation, state, innovation);
     for (int i = 0; i < M; ++i) innovation[i] = y[i] - innovation[i];
-    return work_.correct(state, covariance, observation, innovation, noise);
+    return work_.correct(state, covariance, observation, innovation, noise, gate);
   }
 
  private:

@@ -14,6 +14,12 @@ namespace skills {
 
 enum class FenceState : int { kFree = 0, kEvade = 1, kEmergencyStop = 2 };
 
+/// Half the opening angle of the obstacle cone, alpha/2 = atan2(b, 2 r0) [rad].
+template <class T>
+T cone_half_angle(T width, T reach) noexcept {
+  return std::atan2(width, T(2) * reach);
+}
+
 template <class T, std::size_t Beams>
 struct SafetyFence {
   T width = T(0.6);               // b [m]
@@ -22,8 +28,8 @@ struct SafetyFence {
   std::array<T, Beams> angles{};  // beam angles, 0 = driving direction, CCW [rad]
 
   FenceState classify(const std::array<T, Beams>& ranges) const noexcept {
-    const T emergency_half = std::atan2(width, T(2) * emergency_distance);
-    const T evade_half = std::atan2(width, T(2) * evade_distance);
+    const T emergency_half = cone_half_angle(width, emergency_distance);
+    const T evade_half = cone_half_angle(width, evade_distance);
     bool evade = false;
     for (std::size_t i = 0; i < Beams; ++i) {
       const T magnitude = std::fabs(angles[i]);
@@ -37,7 +43,7 @@ struct SafetyFence {
   // Nearest range left of, inside and right of the evade cone (infinity where empty).
   void sector_distances(const std::array<T, Beams>& ranges,
                         std::array<T, 3>& out) const noexcept {
-    const T evade_half = std::atan2(width, T(2) * evade_distance);
+    const T evade_half = cone_half_angle(width, evade_distance);
     out.fill(std::numeric_limits<T>::infinity());
     for (std::size_t i = 0; i < Beams; ++i) {
       const std::size_t sector =

@@ -1,8 +1,9 @@
 // Sensing conversions of ib2c.library.sensing for control loops, header-only C++17.
 //
-// Encoder ticks to angles, distances and speeds (book 3.2.1), time of flight to range and
-// back (3.4.2, 3.4.4), and stereo depth from disparity (3.5.3). The operations follow the
-// Python functions in the same order, so doubles agree with them. Nothing allocates.
+// Encoder ticks to angles, distances and speeds (book 3.2.1), compass heading (3.2.2),
+// tilt from the specific force (3.2.3), time of flight to range and back (3.4.2, 3.4.4),
+// and stereo depth from disparity (3.5.3). The operations follow the Python functions in
+// the same order, so doubles agree with them. Nothing allocates.
 #pragma once
 
 #include <array>
@@ -45,6 +46,36 @@ long long angle_to_ticks(T wheel_angle, T ticks_per_revolution) noexcept {
   // The small epsilon keeps exact multiples of a step from rounding down.
   return static_cast<long long>(
       std::floor(wheel_angle * ticks_per_revolution / SensingConstants<T>::kTwoPi + T(1e-9)));
+}
+
+/// Angle wrapped into (-pi, pi] with the IEEE remainder, as ib2c.library.sensing.compass.
+template <class T>
+T compass_wrap_angle(T angle) noexcept {
+  const T wrapped = std::remainder(angle, SensingConstants<T>::kTwoPi);
+  return wrapped == -SensingConstants<T>::kPi ? SensingConstants<T>::kPi : wrapped;
+}
+
+/// Yaw relative to magnetic north, -atan2(B_y, B_x) wrapped, from the body-frame field [rad].
+template <class T>
+T heading_from_field(T field_x, T field_y) noexcept {
+  return compass_wrap_angle(-std::atan2(field_y, field_x));
+}
+
+/// Yaw relative to true north, magnetic heading minus declination (positive east) [rad].
+template <class T>
+T true_heading_from_magnetic(T magnetic_heading, T declination) noexcept {
+  return compass_wrap_angle(magnetic_heading - declination);
+}
+
+template <class T>
+struct Tilt {
+  T roll{}, pitch{};  // [rad]
+};
+
+/// Roll atan2(f_y, f_z) and pitch atan2(-f_x, hypot(f_y, f_z)) from a static specific force.
+template <class T>
+Tilt<T> tilt_from_specific_force(T force_x, T force_y, T force_z) noexcept {
+  return {std::atan2(force_y, force_z), std::atan2(-force_x, std::hypot(force_y, force_z))};
 }
 
 /// Speed of sound in air 331.3 + 0.606*T [m/s] for a temperature in degrees Celsius.
@@ -115,6 +146,8 @@ StereoPoint<T> triangulate(T left_x, T right_x, T left_y, T baseline, T focal_le
 }
 
 /// Network module sensing.encoder_speed: (ticks) -> (wheel_speed [rad/s], speed [m/s]).
+/// A non-finite count gives NaN; the next finite one is differenced over the time since
+/// the last finite one.
 template <class T>
 struct EncoderSpeedModule {
   static constexpr std::size_t kInputs = 1;
@@ -129,24 +162,33 @@ struct EncoderSpeedModule {
 
   void reset() noexcept {
     previous_ = T(0);
+    elapsed_ = T(0);
     started_ = false;
   }
 
   void step(const Inputs& inputs, T dt, Outputs& outputs) noexcept {
     const T ticks = inputs[0];
+    elapsed_ += dt;
+    if (!std::isfinite(ticks)) {
+      outputs[0] = std::numeric_limits<T>::quiet_NaN();
+      outputs[1] = std::numeric_limits<T>::quiet_NaN();
+      return;
+    }
     T wheel_speed = T(0);
-    if (started_ && dt > T(0)) {
+    if (started_ && elapsed_ > T(0)) {
       wheel_speed = SensingConstants<T>::kTwoPi * (ticks - previous_) /
-                    (params.ticks_per_revolution * dt);
+                    (params.ticks_per_revolution * elapsed_);
     }
     outputs[0] = wheel_speed;
     outputs[1] = params.wheel_radius * wheel_speed;
     previous_ = ticks;
+    elapsed_ = T(0);
     started_ = true;
   }
 
  private:
   T previous_ = T(0);
+  T elapsed_ = T(0);
   bool started_ = false;
 };
 
