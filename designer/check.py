@@ -43,9 +43,13 @@ class CheckResult:
         return lines
 
 
-def check_network(path: Path | str, shown: str | None = None, **options) -> CheckResult:
-    """Build the network at `path` and, when it resolves, run every design rule on it."""
-    built = build(path, shown)
+def check_network(path: Path | str, shown: str | None = None,
+                  robot: Path | str | None = None, **options) -> CheckResult:
+    """Build the network at `path` and, when it resolves, run every design rule on it.
+
+    `robot` names the robot file whose values `robot.PATH` reads, instead of the network's.
+    """
+    built = build(path, shown, robot)
     diagnostics = list(built.diagnostics)
     if built.ir is not None:
         diagnostics += run_checks(CheckContext(built.ir, options))

@@ -32,8 +32,7 @@ IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
 _INDEX = r"[A-Za-z0-9_]*"
 REFERENCE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*"
                        rf"(\[\s*{_INDEX}\s*(:\s*{_INDEX}\s*)?\])?$")
-ROBOT_VALUE = re.compile(r"^robot(\.[A-Za-z_][A-Za-z0-9_]*)+(\[[0-9]+\])?$")
-"""A value taken from the network's robot file: `robot.drive.track_width`."""
+MAX_COMPUTED_LENGTH = 1024
 
 Identifier = Annotated[str, StringConstraints(pattern=IDENTIFIER, max_length=128)]
 
@@ -140,23 +139,29 @@ _REF_SCHEMA = {"anyOf": [
 RefLike = Annotated[RefSpec, BeforeValidator(_ref), WithJsonSchema(_REF_SCHEMA)]
 
 
-def _robot_value(value: Any) -> Any:
-    if isinstance(value, str) and not ROBOT_VALUE.match(value.strip()):
-        raise ValueError(f"`{value}` is not a number or a robot-file value `robot.PATH`")
-    return value.strip() if isinstance(value, str) else value
+def _computed(value: Any) -> Any:
+    if isinstance(value, str):
+        value = value.strip()
+        if not value:
+            raise ValueError("expected a number, `robot.PATH` or an expression of them")
+        if len(value) > MAX_COMPUTED_LENGTH:
+            raise ValueError(f"a computed value is at most {MAX_COMPUTED_LENGTH} characters")
+    return value
 
 
-RobotValue = Annotated[str, BeforeValidator(_robot_value)]
+Computed = Annotated[str, BeforeValidator(_computed)]
+"""A value computed when the network is built (`ib2c.designer.constants`)."""
 
 
 class ParamSpec(Strict):
     """A param: a number, or `{value: V, range: [lo, hi], unit: U, doc: D}`.
 
-    The value may also be `robot.PATH` (resolved from the robot file when the network is
-    built) or, for a skill's vector param, a list of numbers.
+    The value may also be text: `robot.PATH` or an expression over numbers and robot values,
+    computed when the network is built (`ib2c.designer.constants`); or, for a skill's vector
+    param, a list of numbers.
     """
 
-    value: Number | list[Number] | RobotValue
+    value: Number | list[Number] | Computed
     range: RangeValue | None = None
     unit: str | None = None
     doc: str = ""
@@ -176,8 +181,8 @@ class ParamSpec(Strict):
         return self
 
     @property
-    def robot_path(self) -> str | None:
-        """The `robot.PATH` text when the value comes from the robot file."""
+    def computed(self) -> str | None:
+        """The text of a value computed when the network is built, or None for a number."""
         return self.value if isinstance(self.value, str) else None
 
 
@@ -190,7 +195,8 @@ def _param(value: Any) -> Any:
 
 
 ParamLike = Annotated[ParamSpec, BeforeValidator(_param), WithJsonSchema(
-    {"anyOf": [{"type": "number"}, {"type": "string", "pattern": ROBOT_VALUE.pattern},
+    {"anyOf": [{"type": "number"}, {"type": "string", "description": "robot.PATH or an "
+                                     "expression of numbers and robot values"},
                {"type": "array", "items": {"type": "number"}}, {"x-ib2c-ref": "ParamSpec"}]})]
 
 
@@ -203,8 +209,7 @@ def _extent(value: Any) -> Any:
         return value
     if isinstance(value, float):
         raise ValueError(f"a length is a whole number, not {value!r}")
-    if isinstance(value, str) and (re.match(IDENTIFIER, value.strip())
-                                   or ROBOT_VALUE.match(value.strip())):
+    if isinstance(value, str) and value.strip() and len(value) <= MAX_COMPUTED_LENGTH:
         return value.strip()
     raise ValueError("a length is a whole number, a param name or robot.PATH")
 

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import z3
 
 from ib2c.designer.expressions import Expr, Name, Number, Symbol, children
+from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.designer.intervals import Interval
 from ib2c.designer.ir import (
     ExpressionBehaviour,
@@ -40,7 +41,6 @@ from ib2c.designer.ir import (
 )
 from ib2c.designer.smt import Encoder, meta, number
 from ib2c.library import registry
-from ib2c.runtime.expression import compile_expression
 
 Bounds = tuple[float, float] | None
 IOTA = Symbol("iota", "iota")

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ib2c.designer import schedule
+from ib2c.designer.constants import evaluate
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, SourcePosition
 from ib2c.designer.ir import (
     Channel,
@@ -166,11 +167,18 @@ class _Builder(SkillBinding, ExpressionBuilding):
 
     def extent(self, written: int | str, network: NetworkSpec, pos: SourcePosition
                ) -> int | None:
-        """The length a `shape:` entry stands for: a literal, a fixed param or robot.PATH."""
+        """The length a `shape:` entry stands for: a literal, a fixed param or a computed value.
+
+        A computed value reads the robot file: `robot.sensors.laser.beams`.
+        """
         if isinstance(written, int):
             return written
-        if written.startswith("robot."):
-            value = self.robot_values.number(written, pos)
+        if written not in network.params:
+            value = evaluate(written, pos, self.robot_values)
+            if isinstance(value, list):
+                self.diagnostics.append(pos.diagnostic(
+                    "E214", f"`{written}` is a list, not a number of elements"))
+                return None
             what = f"`{written}`"
         else:
             param = network.params.get(written)
@@ -195,9 +203,9 @@ class _Builder(SkillBinding, ExpressionBuilding):
         return int(value)
 
     def param_value(self, spec: ParamSpec, pos: SourcePosition) -> float | list[float] | None:
-        """A param's written value, a robot-file value looked up."""
-        if spec.robot_path is not None:
-            return self.robot_values.value(spec.robot_path, pos)
+        """A param's written value, a computed value (robot values) evaluated."""
+        if spec.computed is not None:
+            return evaluate(spec.computed, pos, self.robot_values)
         return spec.value  # type: ignore[return-value]
 
     def scalar_param(self, scope: Scope, spec: ParamSpec, pos: SourcePosition,
@@ -212,9 +220,9 @@ class _Builder(SkillBinding, ExpressionBuilding):
             scope.error(pos, "E106", f"param `{name}` = {value} must be a finite number",
                         hint="only a skill's params may be infinite (no limit)")
             return None
-        if spec.robot_path is not None and value is not None and spec.range is not None \
+        if spec.computed is not None and value is not None and spec.range is not None \
                 and not spec.range[0] <= value <= spec.range[1]:
-            scope.error(pos, "E106", f"`{spec.robot_path}` = {value} lies outside the range "
+            scope.error(pos, "E106", f"`{spec.computed}` = {value} lies outside the range "
                         f"{list(spec.range)} of `{name}`")
         return value
 

@@ -101,6 +101,10 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
             result.readings, result.reading_rows[index], strict=True)},
         "/ib2c/pose": {"x": x, "y": y, "theta": heading, "vx": vx, "vy": vy, "omega": omega},
     }
+    if index < len(result.estimates):  # the controller's own belief of the pose
+        ex, ey, etheta = result.estimates[index]
+        messages["/ib2c/pose"]["estimate"] = {"x": _number(ex), "y": _number(ey),
+                                              "theta": _number(etheta)}
     for topic, message in messages.items():
         message = {"cycle": cycle, "time": time, **message}
         writer.add_message(channel[topic], stamp, json.dumps(message).encode(), stamp,
@@ -234,7 +238,7 @@ class LiveRunWriter:
             _write_scan(self.writer, self.scan_channels[sensor], result, time, sensor, ranges)
         self.cycles += len(result.pose)
         for rows in (result.pose, result.trace, result.inputs, result.commands,
-                     result.reading_rows, result.scans):
+                     result.reading_rows, result.scans, result.estimates):
             rows.clear()
         for stream in self.streams:
             stream.flush()

@@ -64,6 +64,14 @@ def plot_trajectory(result: SimulationResult, robot: RobotSpec, world: WorldSpec
         figure.colorbar(points, ax=axes, label="time [s]")
         _footprint(axes, robot, tuple(trajectory[0]), "tab:green")
         _footprint(axes, robot, tuple(trajectory[-1]), "tab:red")
+    if result.estimates:
+        estimate = np.array(result.estimates)
+        position, _ = result.localization_errors()
+        module = result.estimate[0].rsplit(".", 1)[0]
+        axes.plot(estimate[:, 0], estimate[:, 1], "--", color="black", lw=0.8,
+                  label=f"estimate `{module}` (error mean {np.nanmean(position):.3f} m, "
+                        f"max {np.nanmax(position):.3f} m)")
+        axes.legend(loc="lower right", fontsize=8, framealpha=0.85)
     # A tour may visit a place twice: one marker per place, labelled with every visit.
     visits: dict[tuple[float, float], list[int]] = {}
     for k, (gx, gy) in enumerate(world.goals):

@@ -50,6 +50,10 @@ class SimulationResult:
         scan_angles: first and last beam direction of every laser [rad].
         collisions: contact episodes between chassis and obstacles.
         goals_reached: goals of the world reached, in order.
+        estimate: the signals of the controller's pose estimate (`MODULE.x`, `.y`, `.theta`),
+            or empty when it has none.
+        estimates: (x [m], y [m], heading [rad]) of that estimate per cycle: the controller's
+            belief of the pose at the cycle's readings, which `pose` holds.
     """
 
     network: str
@@ -67,6 +71,21 @@ class SimulationResult:
     scan_angles: dict[str, tuple[float, float]] = field(default_factory=dict)
     collisions: int = 0
     goals_reached: int = 0
+    estimate: tuple[str, ...] = ()
+    estimates: list[tuple[float, float, float]] = field(default_factory=list)
+
+    def localization_errors(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per cycle, the estimate's position [m] and heading [rad] errors against the truth.
+
+        Both are empty without an estimate.
+        """
+        if not self.estimates:
+            return np.zeros(0), np.zeros(0)
+        estimate = np.array(self.estimates)
+        truth = self.trajectory[:len(estimate)]
+        position = np.hypot(*(estimate[:, :2] - truth[:, :2]).T)
+        heading = np.abs(np.remainder(estimate[:, 2] - truth[:, 2] + np.pi, 2 * np.pi) - np.pi)
+        return position, heading
 
     @property
     def trajectory(self) -> np.ndarray:
@@ -92,10 +111,12 @@ class Simulation:
 
     def __init__(self, controller: Any, backend: Any, *, trace_columns: Sequence[str],
                  network: str, input_bindings: dict[str, str] | None = None,
-                 output_bindings: dict[str, tuple[str, float]] | None = None) -> None:
+                 output_bindings: dict[str, tuple[str, float]] | None = None,
+                 estimate: Sequence[str] = ()) -> None:
         self.controller = controller
         self.backend = backend
         self.network = network
+        self.estimate = tuple(estimate)
         self.trace_columns = tuple(trace_columns)
         self.actuation = Actuation(backend.robot, tuple(controller.output_names),
                                    output_bindings)
@@ -138,7 +159,8 @@ class Simulation:
         total = 0 if endless else max(int(round(seconds / backend.control_period)), 0)
         result = SimulationResult(self.network, backend.control_period,
                                   tuple(controller.input_names), self.trace_columns,
-                                  readings=names, input_columns=self.columns)
+                                  readings=names, input_columns=self.columns,
+                                  estimate=self.estimate)
         for name, spec in backend.robot.sensors.items():
             if isinstance(spec, LaserSpec):
                 result.scan_angles[name] = (spec.pose[2] - 0.5 * spec.field_of_view,
@@ -161,8 +183,14 @@ class Simulation:
                 outputs = controller.outputs
             else:
                 outputs = controller.step(dict(zip(input_names, values, strict=True)))
-            body = self.actuation.body_velocity(outputs)
-            commands = self.actuation.commands(outputs, body)
+            if self.actuation.direct:  # the network commands the actuators itself
+                commands = self.actuation.commands(outputs)
+                body = backend.drive.forward(commands)
+            else:
+                body = self.actuation.body_velocity(outputs)
+                commands = self.actuation.commands(outputs, body)
+            if self.estimate:
+                result.estimates.append(tuple(controller.signal(key) for key in self.estimate))
             x, y, heading = backend.pose()
             result.inputs.append(values)
             result.trace.append(list(controller.row()) if has_row else

@@ -231,7 +231,7 @@ def test_cpp_matches_python_bit_for_bit():
 
 def _formula(text: str, names: list[str]):
     from ib2c.designer.expressions import Symbol, parse, resolve
-    from ib2c.runtime.expression import compile_expression
+    from ib2c.designer.expressions.evaluate import compile_expression
 
     symbols = {name: Symbol("input", name) for name in names}
     tree, errors = resolve(parse(text), symbols.get, known_names=sorted(symbols))

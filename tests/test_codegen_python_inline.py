@@ -29,8 +29,8 @@ from ib2c.designer.expressions import (
     Symbol,
     Unary,
 )
+from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.library import fusion, mathfn
-from ib2c.runtime.expression import compile_expression
 from tests.test_codegen_support import same_bits
 
 NAMES = ("x", "y", "z", "c")  # c is known at generation time (a constant reference)

@@ -31,8 +31,8 @@ from ib2c.designer.expressions import (
     to_source,
     typecheck,
 )
+from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.library import mathfn
-from ib2c.runtime.expression import compile_expression
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 NAMES = ("x", "y", "z")

@@ -28,8 +28,8 @@ from ib2c.designer.expressions import (
     to_source,
     typecheck,
 )
+from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.library import mathfn
-from ib2c.runtime.expression import compile_expression
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 x, y, z = Name("x"), Name("y"), Name("z")
@@ -355,7 +355,7 @@ def test_expression_module_doctests(module: str) -> None:
 
 
 def test_runtime_expression_doctests() -> None:
-    import ib2c.runtime.expression as expression
+    import ib2c.designer.expressions.evaluate as expression
 
     result = doctest.testmod(expression)
     assert result.failed == 0 and result.attempted > 0

@@ -9,9 +9,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ib2c.designer.expressions import Symbol, parse, resolve
+from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.designer.intervals import Interval, enclose
 from ib2c.designer.smt import Encoder, number
-from ib2c.runtime.expression import compile_expression
 
 EXPRESSIONS = [
     "x * y - x / (y + 3)", "min(x, y, 0.3) + max(x, -y)", "abs(x) * clamp(y, -1, 0.5)",

@@ -9,8 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ib2c.designer.expressions import Symbol, parse, resolve, typecheck
+from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.designer.runtime_ranges import UNIT, guard_kind, runtime_range
-from ib2c.runtime.expression import compile_expression
 
 META = ("iota", "rating", "activity")
 SYMBOLS = {name: Symbol("input", name) for name in (*META, "x", "y")}

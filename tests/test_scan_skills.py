@@ -47,9 +47,10 @@ def make(name: str, **params):
 
 
 def run(module, ranges) -> list[float]:
-    out = [0.0] * len(module.signature.outputs)
+    """The scalar outputs of one step (a vector output, the `sectors` repeat, left out)."""
+    out: list = [np.zeros(p.shape[0]) if p.shape else 0.0 for p in module.signature.outputs]
     module.step([np.asarray(ranges, dtype=float)], 0.02, out)
-    return out
+    return [v for v, p in zip(out, module.signature.outputs, strict=True) if not p.shape]
 
 
 def same(first: list[float], second: list[float]) -> bool:
@@ -383,7 +384,7 @@ def test_the_modules_compile_and_run_for_float():
     for name, row in zip(SCAN_SKILLS, rows, strict=True):
         size = "count" if name == "sensing.ring_clearances" else "beams"
         expected = run(make(name, **{size: 13, "first_angle": -1.2}), ranges)
-        assert len(row) == len(expected)
+        row = row[:len(expected)]  # the scalars; a `sectors` vector repeats them
         for a, b in zip(row, expected, strict=True):
             assert (math.isnan(a) and math.isnan(b)) or a == pytest.approx(b, rel=1e-4,
                                                                          abs=1e-4), name

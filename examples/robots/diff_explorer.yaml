@@ -15,3 +15,5 @@ sensors:
   wheels:  {type: encoders, ticks_per_revolution: 2048, missed_tick_probability: 0.001}
   gyro:    {type: gyro, bias: 0.002, bias_drift: 0.0005, noise: 0.002}
   compass: {type: compass, field_noise: 2.0e-7}
+bind:                          # network inputs named unlike the raw readings they read
+  inputs: {field_x: compass.field_x, field_y: compass.field_y}

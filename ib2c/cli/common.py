@@ -17,16 +17,21 @@ def add_network_argument(parser) -> None:
     parser.add_argument("network", metavar="NET.yaml", help="the network file")
 
 
-def load_checked(path: str, *, quiet_warnings: bool = True) -> tuple[CheckResult | None, int]:
+def load_checked(path: str, *, quiet_warnings: bool = True,
+                 robot: str | None = None) -> tuple[CheckResult | None, int]:
     """Check the network; print errors to stderr; return the result and an exit code.
 
-    The result is None (with exit code 1 or 2) when the network has errors.
+    The result is None (with exit code 1 or 2) when the network has errors. `robot` is the
+    robot file a command was given (`--robot`), whose values the network's `robot.PATH` read.
     """
     if not Path(path).is_file():
         problem = "is a directory" if Path(path).is_dir() else "no such file"
         print(f"ib2c: {path}: {problem}", file=sys.stderr)
         return None, EXIT_USAGE
-    result = check_network(path)
+    if robot is not None and not Path(robot).is_file():
+        print(f"ib2c: {robot}: no such file", file=sys.stderr)
+        return None, EXIT_USAGE
+    result = check_network(path, robot=robot)
     shown = result.diagnostics if not quiet_warnings else result.errors
     if result.errors or result.ir is None:
         print(human(shown, result.sources, color=sys.stderr.isatty()), file=sys.stderr)

@@ -94,7 +94,7 @@ def run(args) -> int:
     from ib2c.runtime.serial_backend import SerialBackend, SerialFault, open_port
     from ib2c.runtime.simulation import Simulation
 
-    result, code = load_checked(args.network)
+    result, code = load_checked(args.network, robot=args.robot)
     if result is None:
         return code
     ir = result.ir

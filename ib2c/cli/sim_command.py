@@ -18,6 +18,8 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from ib2c.cli.common import (
     EXIT_ERRORS,
     EXIT_OK,
@@ -82,9 +84,32 @@ def configure(parser) -> None:
                         help="exit 1 when the run has more than N collisions")
     parser.add_argument("--until-goals", action="store_true",
                         help="stop once every goal of the world is reached")
+    parser.add_argument("--estimate", metavar="MODULE",
+                        help="the sensing module whose x, y, theta the report compares with the "
+                        "true pose (default: the first that has them; `none` for none)")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("-o", "--output", metavar="DIR", help="output directory "
                         "(default: out/NETWORK/)")
+
+
+def _estimate(ir, choice: str | None) -> tuple[tuple[str, ...] | None, int]:
+    """The signals of the pose estimate to report on: `MODULE.x`, `.y`, `.theta`, or none."""
+    from ib2c.designer.ir import ModuleIR
+
+    if choice == "none":
+        return (), EXIT_OK
+    candidates = [n for n in ir.nodes if isinstance(n, ModuleIR) and n.section == "sensing"
+                  and {"x", "y", "theta"} <= set(n.outputs)]
+    if choice is None:
+        found = next(iter(candidates), None)
+        return ((f"{found.name}.x", f"{found.name}.y", f"{found.name}.theta") if found
+                else ()), EXIT_OK
+    if choice not in {n.name for n in candidates}:
+        names = ", ".join(f"`{n.name}`" for n in candidates) or "none"
+        print(f"ib2c: --estimate {choice}: not a sensing module with outputs x, y, theta "
+              f"(those of this network: {names})", file=sys.stderr)
+        return None, EXIT_USAGE
+    return (f"{choice}.x", f"{choice}.y", f"{choice}.theta"), EXIT_OK
 
 
 def run(args) -> int:
@@ -98,7 +123,7 @@ def run(args) -> int:
     from ib2c.runtime.simulation import Simulation
     from ib2c.runtime.world_description import WorldSpec, load_world
 
-    result, code = load_checked(args.network)
+    result, code = load_checked(args.network, robot=args.robot)
     if result is None:
         return code
     ir = result.ir
@@ -126,13 +151,17 @@ def run(args) -> int:
     except DiagnosticError as error:
         print_error(error)
         return EXIT_ERRORS
+    estimate, code = _estimate(ir, args.estimate)
+    if estimate is None:
+        return code
     monitor = Monitor()
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
         inputs, outputs = parse_bind_options(args.bind)
         simulation = Simulation(Interpreter(ir, monitor), backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
-                                input_bindings=inputs, output_bindings=outputs)
+                                input_bindings=inputs, output_bindings=outputs,
+                                estimate=estimate)
         run_result = simulation.run(args.seconds, seed=args.seed, start=start,
                                     progress=ProgressBar(f"{ir.name} ({args.backend})"),
                                     stop_when_done=args.until_goals)
@@ -157,6 +186,13 @@ def run(args) -> int:
     print(f"{ir.name}: {len(run_result.pose) * ir.dt:.2f} s simulated on {args.backend}, "
           f"{travelled:.2f} m travelled, {run_result.collisions} collisions, "
           f"{run_result.goals_reached}/{len(world.goals)} goals reached")
+    position, heading = run_result.localization_errors()
+    if len(position):
+        module = estimate[0].rsplit(".", 1)[0]
+        print(f"localization (`{module}` against the true pose): position error mean "
+              f"{np.nanmean(position):.3f} m, max {np.nanmax(position):.3f} m; heading error "
+              f"mean {math.degrees(np.nanmean(heading)):.2f}°, max "
+              f"{math.degrees(np.nanmax(heading)):.2f}°")
     if monitor.violations:
         print(f"monitors: {monitor.summary()}"
               + ("" if args.violations else " (--violations FILE lists each)"))

@@ -113,6 +113,11 @@ _CLEARANCE_OUTPUTS = tuple(
                         ("rear", "rear sector, |bearing| ≥ 135°"),
                         ("nearest", "nearest obstacle over every beam")))
 
+SECTORS_OUTPUT = Port("sectors", unit="m", range=(0.0, math.inf), shape=(len(NAMED_SECTORS),),
+                      doc="the seven clearances above as one vector, in that order (for "
+                          "sensing.clearance_fusion)")
+_NAMED_OUTPUTS = _CLEARANCE_OUTPUTS + (SECTORS_OUTPUT,)
+
 
 def floor_mod(value: float, divisor: float) -> float:
     """Python's float remainder, the sign of the divisor (what the C++ `floor_mod` computes).
@@ -253,7 +258,7 @@ class _ClearanceModule(Module):
         super().__init__({**self.signature.param_defaults(), **params})
         count = int(self.params[self._size])
         self._beams = BeamDirections(count)
-        sectors = len(self.signature.outputs)
+        sectors = sum(1 for port in self.signature.outputs if not port.shape)
         self._mount_x = np.zeros(count)
         self._mount_y = np.zeros(count)
         self._extent = np.zeros(count)
@@ -300,8 +305,13 @@ class _ClearanceModule(Module):
                                                   *body)
             self._extent_key = body
 
-    def step(self, inputs: Sequence, dt: float, outputs: MutableSequence[float]) -> None:
+    def step(self, inputs: Sequence, dt: float, outputs: MutableSequence) -> None:
         """Write the sector clearances [m] for input (ranges [m]), in output order."""
+        # Huge ranges overflow to inf as in C++; that is the answer, not a warning.
+        with np.errstate(over="ignore", invalid="ignore"):
+            self._clearances(inputs, outputs)
+
+    def _clearances(self, inputs: Sequence, outputs: MutableSequence) -> None:
         self._refresh()
         ranges = inputs[0]
         valid, finite, flag, work = self._valid, self._finite, self._flag, self._range
@@ -330,8 +340,10 @@ class _ClearanceModule(Module):
         self._table.fill(math.nan)
         np.copyto(self._table, clearance, where=self._masks)
         np.fmin.reduce(self._table, axis=1, out=self._result)
-        for k in range(len(outputs)):
+        for k in range(len(self._result)):
             outputs[k] = float(self._result[k])
+        if len(outputs) > len(self._result):  # the `sectors` vector
+            outputs[len(self._result)][:] = self._result
 
 
 class _LaserClearanceModule(_ClearanceModule):
@@ -353,7 +365,7 @@ class ScanClearances(_LaserClearanceModule):
     """The simulator's named sector clearances from a laser scan (see the module doc).
 
     >>> module = ScanClearances({"beams": 3, "first_angle": -0.1, "angle_increment": 0.1})
-    >>> out = [0.0] * 7
+    >>> out = [0.0] * 7 + [np.zeros(7)]
     >>> module.step([np.array([math.nan, 2.0, math.inf])], 0.02, out)
     >>> out[0], out[1], out[6]
     (2.0, nan, 2.0)
@@ -369,7 +381,7 @@ class ScanClearances(_LaserClearanceModule):
             "scanner, eqs. 4.34–4.35 end points; sectors as in the simulator's readings).",
         inputs=(Port("ranges", unit="m", range=(0.0, math.inf), shape=("beams",),
                      doc=RANGES_DOC),),
-        outputs=_CLEARANCE_OUTPUTS,
+        outputs=_NAMED_OUTPUTS,
         params=SCAN_PARAMS + BODY_PARAMS,
         sizes=(BEAMS,),
         python=f"{_MODULE}:ScanClearances",
@@ -424,9 +436,9 @@ class RingClearances(_ClearanceModule):
     """The named sector clearances from a ring of radial sonars (see the module doc).
 
     >>> module = RingClearances({"count": 4, "ring_radius": 0.2, "body_radius": 0.25})
-    >>> out = [0.0] * 7
+    >>> out = [0.0] * 7 + [np.zeros(7)]
     >>> module.step([np.array([1.0, 2.0, 3.0, math.nan])], 0.02, out)
-    >>> [round(v, 12) for v in out]
+    >>> [round(v, 12) for v in out[:7]]
     [0.95, nan, 1.95, nan, nan, 2.95, 0.95]
     """
 
@@ -441,7 +453,7 @@ class RingClearances(_ClearanceModule):
         inputs=(Port("ranges", unit="m", range=(0.0, math.inf), shape=("count",),
                      doc="range of every sonar, sonar 0 first; NaN or negative: no "
                          "measurement, +inf: no echo"),),
-        outputs=_CLEARANCE_OUTPUTS,
+        outputs=_NAMED_OUTPUTS,
         params=(
             Param("first_angle", 0.0, range=(-TWO_PI, TWO_PI), unit="rad",
                   doc="bearing of sonar 0 in the body frame, CCW positive"),
@@ -585,3 +597,63 @@ class ScanSafetyFence(Module):
         outputs[0] = state
         outputs[1] = nearest_emergency
         outputs[2] = nearest_evade
+
+
+def nearer(first: float, second: float) -> float:
+    """The smaller of two clearances, a NaN (no measurement) giving way to the other.
+
+    >>> nearer(1.0, 2.0), nearer(math.nan, 2.0), nearer(math.nan, math.nan) != 0.0
+    (1.0, 2.0, True)
+    """
+    if first != first:
+        return second
+    if second != second:
+        return first
+    return first if first <= second else second
+
+
+@register
+class ClearanceFusion(Module):
+    """The nearer of two sensors' named clearances, sector by sector.
+
+    Each sensor's `sectors` vector (sensing.scan_clearances, sensing.ring_clearances, or an
+    earlier fusion) holds front, front_left, left, front_right, right, rear, nearest; a sector
+    one sensor does not see (NaN) takes the other's clearance.
+
+    >>> fusion = ClearanceFusion({})
+    >>> out = [0.0] * 7 + [np.zeros(7)]
+    >>> laser = np.array([1.0, 2.0, 3.0, 2.5, 0.8, math.nan, 0.8])
+    >>> sonar = np.array([1.2, 1.5, math.nan, 2.0, 1.0, 0.6, 0.6])
+    >>> fusion.step([laser, sonar], 0.02, out)
+    >>> out[:7]
+    [1.0, 1.5, 3.0, 2.0, 0.8, 0.6, 0.6]
+    """
+
+    signature = Signature(
+        name="sensing.clearance_fusion",
+        kind=SkillKind.SENSING,
+        doc="The nearer of two sensors' clearances in every named sector (front, front_left, "
+            "left, front_right, right, rear, nearest), so a laser ahead and a sonar ring all "
+            "round give one set; a sector one sensor does not see (NaN) takes the other's, "
+            "NaN only when neither measures it (book §3.4 range sensors combined).",
+        inputs=(Port("first", unit="m", range=(0.0, math.inf), shape=(len(NAMED_SECTORS),),
+                     doc="the `sectors` of one sensor's clearances"),
+                Port("second", unit="m", range=(0.0, math.inf), shape=(len(NAMED_SECTORS),),
+                     doc="the `sectors` of the other sensor's clearances")),
+        outputs=_NAMED_OUTPUTS,
+        python=f"{_MODULE}:ClearanceFusion",
+        cpp_header=_HEADER,
+        cpp_class="ib2c::skills::ClearanceFusionModule",
+    )
+
+    def __init__(self, params: Mapping[str, float]) -> None:
+        super().__init__(params)
+
+    def step(self, inputs: Sequence[NDArray[np.float64]], dt: float,
+             outputs: MutableSequence) -> None:
+        """Write the fused clearances [m] and their `sectors` vector for (first, second)."""
+        first, second, sectors = inputs[0], inputs[1], outputs[len(NAMED_SECTORS)]
+        for k in range(len(NAMED_SECTORS)):
+            value = nearer(float(first[k]), float(second[k]))
+            outputs[k] = value
+            sectors[k] = value

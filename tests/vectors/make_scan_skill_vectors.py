@@ -149,8 +149,10 @@ def sector_minimum(ranges, degrees, mounts, body, member):
 
 
 def named_clearances(ranges, degrees, mounts, body):
-    return {name: sector_minimum(ranges, degrees, mounts, body, member)
-            for name, member in NAMED.items()}
+    values = {name: sector_minimum(ranges, degrees, mounts, body, member)
+              for name, member in NAMED.items()}
+    values["sectors"] = list(values.values())
+    return values
 
 
 def custom_member(from_deg, to_deg):
@@ -692,6 +694,30 @@ def make_wall_line():
     ]
 
 
+def make_clearance_fusion():
+    def fused(first, second):
+        values = []
+        for a, b in zip(first, second, strict=True):
+            measured = [v for v in (a, b) if not math.isnan(v)]
+            values.append(min(measured) if measured else NAN)
+        outputs = dict(zip(NAMED, values, strict=True))
+        outputs["sectors"] = values
+        return outputs
+
+    pairs = [
+        ("laser ahead, sonar all round",
+         [1.0, 2.0, 3.0, 2.5, 0.8, NAN, 0.8], [1.2, 1.5, NAN, 2.0, 1.0, 0.6, 0.6]),
+        ("neither sees the rear", [0.5, 0.5, 0.5, 0.5, 0.5, NAN, 0.5],
+         [0.7, 0.4, 0.9, 0.3, 0.6, NAN, 0.3]),
+        ("ties, zero and open", [0.0, INF, 2.0, 1.0, 1.0, 3.0, 0.0],
+         [0.0, 4.0, 2.0, INF, 1.0, INF, 0.0]),
+    ]
+    return [{"name": name, "params": {}, "dt": 0.02,
+             "steps": [{"inputs": {"first": a, "second": b}, "outputs": fused(a, b)},
+                       {"inputs": {"first": b, "second": a}, "outputs": fused(b, a)}]}
+            for name, a, b in pairs]
+
+
 # --- writing --------------------------------------------------------------------------------
 
 def _clean(value):
@@ -719,6 +745,8 @@ SOURCES = {
                    "⌊v/Δ + ½⌋, distance of the two strongest bins ≥ min_separation apart",
     "scan_edges": "book §4.4.2 / L11: |r_{i−1} − 2rᵢ + r_{i+1}| > τ between three points; "
                   "runs of flagged beams; nearest flagged point",
+    "clearance_fusion": "the smaller of two measured clearances per sector, NaN only when "
+                        "neither is measured",
     "wall_line": "book §5.1.1 / Appendix A: Algorithm 5.1 (fixed), iterative end-point fit, "
                  "merge, orthogonal regression γ = ½·atan2(2a, b) with b corrected; the "
                  "segment passing nearest the origin",
@@ -730,7 +758,8 @@ def main() -> None:
     makers = {"scan_clearances": make_scan_clearances, "ring_clearances": make_ring_clearances,
               "sector_clearance": make_sector_clearance, "safety_fence": make_safety_fence,
               "wall_direction": make_wall_direction, "box_feature": make_box_feature,
-              "scan_edges": make_scan_edges, "wall_line": make_wall_line}
+              "scan_edges": make_scan_edges, "wall_line": make_wall_line,
+              "clearance_fusion": make_clearance_fusion}
     for name, make in makers.items():
         data = {"skill": f"sensing.{name}",
                 "source": f"tests/vectors/make_scan_skill_vectors.py: {SOURCES[name]}",

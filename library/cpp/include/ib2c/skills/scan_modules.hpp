@@ -124,11 +124,11 @@ struct NamedSectors {
 }  // namespace scan
 
 /// Network module sensing.scan_clearances: (ranges[Beams]) -> (front, front_left, left,
-/// front_right, right, rear, nearest) [m].
+/// front_right, right, rear, nearest, sectors[7]) [m]; `sectors` repeats the seven.
 template <class T, std::size_t Beams>
 struct ScanClearancesModule {
   static constexpr std::size_t kInputs = Beams;
-  static constexpr std::size_t kOutputs = scan::NamedSectors<T>::kCount;
+  static constexpr std::size_t kOutputs = 2 * scan::NamedSectors<T>::kCount;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
   struct Params {
@@ -164,6 +164,7 @@ struct ScanClearancesModule {
           scan::keep_nearest(out[k], clearance);
       }
     }
+    for (std::size_t k = 0; k < Sectors::kCount; ++k) out[Sectors::kCount + k] = out[k];
   }
 };
 
@@ -210,11 +211,11 @@ struct SectorClearanceModule {
 };
 
 /// Network module sensing.ring_clearances: (ranges[Count]) of a ring of radial sonars ->
-/// (front, front_left, left, front_right, right, rear, nearest) [m].
+/// (front, front_left, left, front_right, right, rear, nearest, sectors[7]) [m].
 template <class T, std::size_t Count>
 struct RingClearancesModule {
   static constexpr std::size_t kInputs = Count;
-  static constexpr std::size_t kOutputs = scan::NamedSectors<T>::kCount;
+  static constexpr std::size_t kOutputs = 2 * scan::NamedSectors<T>::kCount;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
   struct Params {
@@ -247,6 +248,7 @@ struct RingClearancesModule {
           scan::keep_nearest(out[j], clearance);
       }
     }
+    for (std::size_t j = 0; j < Sectors::kCount; ++j) out[Sectors::kCount + j] = out[j];
   }
 };
 
@@ -310,6 +312,39 @@ struct ScanSafetyFenceModule {
     }
     out[1] = nearest_emergency;
     out[2] = nearest_evade;
+  }
+};
+
+/// Network module sensing.clearance_fusion: (first[7], second[7]) -> (front, front_left,
+/// left, front_right, right, rear, nearest, sectors[7]) [m], the nearer of the two in each
+/// sector; a NaN (not measured) gives way to the other.
+template <class T>
+struct ClearanceFusionModule {
+  static constexpr std::size_t kSectors = 7;
+  static constexpr std::size_t kInputs = 2 * kSectors;
+  static constexpr std::size_t kOutputs = 2 * kSectors;
+  using Inputs = std::array<T, kInputs>;
+  using Outputs = std::array<T, kOutputs>;
+  struct Params {};
+  Params params{};
+
+  void reset() noexcept {}
+
+  void step(const Inputs& in, T /*dt*/, Outputs& out) const noexcept {
+    for (std::size_t k = 0; k < kSectors; ++k) {
+      const T first = in[k];
+      const T second = in[kSectors + k];
+      T value;
+      if (first != first) {
+        value = second;
+      } else if (second != second) {
+        value = first;
+      } else {
+        value = first <= second ? first : second;
+      }
+      out[k] = value;
+      out[kSectors + k] = value;
+    }
   }
 };
 
