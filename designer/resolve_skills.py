@@ -132,6 +132,12 @@ class SkillBinding:
             explicit[size.name] = int(value)
         ports = {p.name: p for p in signature.inputs}
         for port_name, ref in inputs:
+            if ref.shape and not ports[port_name].shape:
+                scope.error(locate(root, (*where, "inputs", port_name)), "E213",
+                            f"input `{port_name}` of skill `{signature.name}` is a scalar, but "
+                            f"`{ref.text}` is a vector of {ref.length}",
+                            hint=f"pick one element, e.g. `{ref.text}[0]`")
+                return None
             if ports[port_name].shape and not ref.shape:
                 what = "a constant" if ref.kind is SignalKind.CONSTANT else "a scalar"
                 scope.error(locate(root, (*where, "inputs", port_name)), "E213",

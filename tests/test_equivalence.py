@@ -75,6 +75,12 @@ def traces(ir: NetworkIR, seed: int) -> dict[str, list[list[float]]]:
     }
 
 
+def _flat(outputs: dict) -> list[float]:
+    """Output values in order, a vector output element by element."""
+    return [v for value in outputs.values()
+            for v in (value if isinstance(value, list) else [value])]
+
+
 def _check(ir: NetworkIR, seed: int) -> None:
     module = load_python(ir)
     cpp = CppController(ir) if have_compiler() else None
@@ -97,7 +103,8 @@ def _check(ir: NetworkIR, seed: int) -> None:
                     cpp.step_values(values)
                     for column, a, b in zip(columns, expected, cpp.row(), strict=True):
                         assert close(a, b), (name, cycle, column, a, b)
-            assert python.outputs == pytest.approx(interpreter.outputs, nan_ok=True)
+            assert _flat(python.outputs) == pytest.approx(_flat(interpreter.outputs),
+                                                          nan_ok=True)
             assert python.signals.keys() == interpreter.signals.keys()
     finally:
         if cpp is not None:

@@ -30,7 +30,8 @@ def flagship_run(seconds, seed, start=None):
     robot = load_robot("examples/robots/diff_explorer.yaml")
     world = load_world("examples/worlds/two_rooms.yaml")
     sim = Simulation(Interpreter(ir), make_backend("pymunk", robot, world, ir.dt),
-                     trace_columns=ir.trace_columns(), network=ir.name)
+                     trace_columns=ir.trace_columns(), network=ir.name,
+                     estimate=("pose.x", "pose.y", "pose.theta"))
     return sim.run(seconds, seed=seed, start=start, stop_when_done=True)
 
 
@@ -42,11 +43,24 @@ def test_flagship_never_collides(seed, start):
     assert float(abs(path[1:] - path[:-1]).sum()) > 2.0  # it explored rather than froze
 
 
-def test_flagship_tour_completes_without_collision(tmp_path):
+def test_flagship_tour_completes_without_collision(tmp_path, capsys):
+    """The whole controller runs in the network: no reading comes from the simulator's truth."""
+    ir = build(FLAGSHIP).ir
+    oracles = {"x", "y", "theta", "goal_distance", "goal_bearing", "bearing", "front", "left",
+               "right", "rear", "front_left", "front_right", "clearance", "heading"}
+    assert not oracles & {i.name for i in ir.inputs}
     assert main(["sim", FLAGSHIP, "--world", "examples/worlds/two_rooms.yaml", "--seconds",
-                 "150", "--until-goals", "--max-collisions", "0", "-o", str(tmp_path)]) == 0
+                 "150", "--until-goals", "--max-collisions", "0", "--no-plots",
+                 "-o", str(tmp_path)]) == 0
+    report = capsys.readouterr().out
+    assert "13/13 goals reached" in report and "0 collisions" in report
+    assert "localization (`pose` against the true pose): position error mean" in report
     result = flagship_run(150.0, 0)
     assert result.collisions == 0 and result.goals_reached == 13
+    position, heading = result.localization_errors()
+    assert len(position) == len(result.pose)
+    assert float(position.mean()) < 0.05 and float(position.max()) < 0.15
+    assert float(heading.max()) < 0.1
 
 
 @pytest.mark.slow

@@ -1,5 +1,7 @@
 import csv
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -149,3 +151,88 @@ def test_bumper_reports_contact_and_collisions_are_counted():
         readings = backend.step(backend.drive.inverse(0.3, 0.0, 0.0))
     assert readings["bump"] == 1.0 and backend.collisions >= 1
     assert backend.pose()[0] == pytest.approx(1.0 - 0.05 - 0.18, abs=0.02)
+
+
+EXPLORER = Path("examples/robots/diff_explorer.yaml")
+RAW = """ib2c: 1
+network: raw
+robot: {robot}
+inputs:
+  laser: {{unit: m, range: [0, 6], shape: [robot.sensors.laser.beams]}}
+  sonar: {{unit: m, shape: [robot.sensors.sonar.count]}}
+  wheels: {{unit: "1", shape: [2]}}
+  gyro: {{unit: rad/s}}
+  field_x: {{unit: T}}
+  field_y: {{unit: T}}
+  go: {{kind: activity}}
+sensing:
+  sectors:
+    skill: sensing.scan_clearances
+    inputs: {{ranges: laser}}
+    params: {{first_angle: -robot.sensors.laser.field_of_view / 2,
+              angle_increment: robot.sensors.laser.field_of_view / (robot.sensors.laser.beams - 1),
+              mount_x: "robot.sensors.laser.pose[0]", body_radius: robot.body.radius}}
+behaviours:
+  cruise:
+    stimulation: go
+    inputs: {{f: sectors.front}}
+    outputs: {{v: 0.2}}
+    rating: ramp(f, 1, 0.3)
+    activity: iota
+  turn:
+    stimulation: 1
+    outputs: {{omega: 0.3}}
+    rating: 0
+    activity: iota
+actuation:
+  drive:
+    skill: kinematics.differential.inverse
+    inputs: {{v: cruise.v, omega: turn.omega}}
+    params: {{track_width: robot.drive.track_width, wheel_radius: robot.drive.wheel_radius,
+              max_wheel_rate: robot.limits.max_wheel_rate}}
+outputs:
+  left: drive.left
+  right: drive.right
+"""
+
+
+def test_raw_vector_readings_in_and_wheel_rates_out(tmp_path):
+    from mcap.reader import make_reader
+
+    from ib2c.designer.resolve import build as build_network
+
+    path = tmp_path / "raw.yaml"
+    path.write_text(RAW.format(robot=EXPLORER.resolve()))
+    ir = build_network(path).ir
+    assert ir is not None
+    assert main(["sim", str(path), "--world", "examples/worlds/open_box.yaml", "--seconds",
+                 "1", "--no-plots", "-o", str(tmp_path / "out")]) == 0
+    header = (tmp_path / "out" / "inputs.csv").read_text().splitlines()[0].split(",")
+    assert header == ([f"laser[{k}]" for k in range(181)] + [f"sonar[{k}]" for k in range(12)]
+                      + ["wheels[0]", "wheels[1]", "gyro", "field_x", "field_y", "go"])
+    with open(tmp_path / "out" / "trace.mcap", "rb") as stream:
+        messages = [m for _, _, m in make_reader(stream).iter_messages(topics=["/ib2c/inputs"])]
+    first = json.loads(messages[-1].data)
+    assert len(first["laser"]) == 181 and len(first["sonar"]) == 12 and len(first["wheels"]) == 2
+    # the network drives its wheels itself, so the body command recorded is their motion
+    trajectory = np.loadtxt(tmp_path / "out" / "trajectory.csv", delimiter=",", skiprows=1)
+    assert (np.abs(trajectory[5:, 7] - 0.3) < 1e-9).all()  # omega from the wheel rates
+    assert trajectory[-1, 5] > 0.1  # vx from them too
+
+
+def test_a_vector_input_needs_a_vector_reading_of_its_length(tmp_path):
+    robot = EXPLORER.resolve()
+    text = RAW.format(robot=robot).replace("shape: [robot.sensors.sonar.count]", "shape: [8]")
+    path = tmp_path / "raw.yaml"
+    path.write_text(text)
+    ir = build(path).ir
+    sim_robot = load_robot(EXPLORER)
+    backend = make_backend("pymunk", sim_robot, WorldSpec(world="empty"), ir.dt)
+    with pytest.raises(BindingError, match="`sonar` is a vector of 8, but reading `sonar`"):
+        Simulation(Interpreter(ir), backend, trace_columns=ir.trace_columns(), network=ir.name)
+    path.write_text(RAW.format(robot=robot).replace("  gyro: {unit: rad/s}\n",
+                                                    "  gyro: {unit: rad/s, shape: [3]}\n"))
+    ir = build(path).ir
+    with pytest.raises(BindingError, match="`gyro` is a vector of 3, but reading `gyro`.* is "
+                                           "a scalar"):
+        Simulation(Interpreter(ir), backend, trace_columns=ir.trace_columns(), network=ir.name)

@@ -1,4 +1,9 @@
-"""List the library's skills and their signatures: ports with units, params, properties."""
+"""List the library's skills and their signatures: ports with units, params, properties.
+
+`ib2c skills` lists every skill by kind (sensing, behaviour, actuation); `ib2c skills NAME`
+shows one signature; `--format json` prints them as strict JSON (an unbounded range or an
+infinite default is `null`).
+"""
 
 from __future__ import annotations
 
@@ -26,28 +31,36 @@ def run(args) -> int:
             print(f"ib2c: unknown skill `{args.name}`{hint}", file=sys.stderr)
             return 2
         names = [args.name]
-    signatures = [registry.signature(n) for n in names]
+    signatures = [s for s in (registry.signature(n) for n in names) if s is not None]
     if args.format == "json":
-        data = [s.to_json() for s in signatures if s]
-        print(json.dumps(data[0] if args.name else data, indent=2))
+        data = [s.to_json() for s in signatures]
+        print(json.dumps(data[0] if args.name else data, indent=2, allow_nan=False))
+        return 0
+    if not args.name:
+        _list_by_kind(signatures)
         return 0
     for s in signatures:
-        assert s is not None
-        if not args.name:
-            print(f"{s.name:<40} {s.kind.value:<10} {s.doc.splitlines()[0] if s.doc else ''}")
-            continue
         print(f"{s.name} ({s.kind.value})\n  {s.doc}")
         for title, ports in (("inputs", s.inputs), ("outputs", s.outputs)):
             if ports:
                 print(f"  {title}:")
                 for p in ports:
                     rng = f" in [{p.range[0]:g}, {p.range[1]:g}]" if p.range else ""
-                    print(f"    {p.name} [{p.unit}]{rng}  {p.doc}")
+                    shape = f"[{p.shape[0]}]" if p.shape else ""
+                    optional = f" (optional, default {p.default:g})" \
+                        if p.default is not None else ""
+                    print(f"    {p.name}{shape} [{p.unit}]{rng}{optional}  {p.doc}")
         if s.params:
             print("  params:")
             for p in s.params:
                 rng = f" in [{p.range[0]:g}, {p.range[1]:g}]" if p.range else ""
-                print(f"    {p.name} = {p.default:g} [{p.unit}]{rng}  {p.doc}")
+                shape = f"[{p.shape[0]}]" if p.shape else ""
+                each = " each" if p.shape else ""
+                print(f"    {p.name}{shape} = {p.default:g}{each} [{p.unit}]{rng}  {p.doc}")
+        if s.sizes:
+            print("  sizes (fixed when the network is built):")
+            for z in s.sizes:
+                print(f"    {z.name} in [{z.range[0]}, {z.range[1]}]  {z.doc}")
         if s.derived:
             print(f"  derived: {', '.join(s.derived)}")
         if s.activity:
@@ -59,3 +72,19 @@ def run(args) -> int:
         if s.properties:
             print(f"  proved: {', '.join(sorted(s.properties))}")
     return 0
+
+
+def _list_by_kind(signatures) -> None:
+    """One line per skill under a heading per kind, sensing first."""
+    from ib2c.library.signature import SkillKind
+
+    for kind in (SkillKind.SENSING, SkillKind.BEHAVIOUR, SkillKind.ACTUATION):
+        of_kind = [s for s in signatures if s.kind is kind]
+        if not of_kind:
+            continue
+        print(f"{kind.value} ({len(of_kind)}):")
+        for s in of_kind:
+            summary = s.doc.split(": ")[0].split(" (book")[0] if s.doc else ""
+            if len(summary) > 70:
+                summary = summary[:69].rstrip() + "…"
+            print(f"  {s.name:<36} {summary}")

@@ -161,12 +161,7 @@ struct WallDirectionModule {
   static constexpr std::size_t kOutputs = 3;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
-  struct Params {
-    T first_angle = T(-1.5707963267948966);      // [rad]
-    T angle_increment = T(0.017453292519943295);  // [rad]
-    T mount_x = T(0);                             // [m]
-    T mount_y = T(0);                             // [m]
-    T mount_yaw = T(0);                           // [rad]
+  struct Params : scan::ScanGeometry<T> {
     T max_range = ScanConstants<T>::kInfinity;    // [m]
     T step = T(3);                                // pair distance k [beams]
     T bin_width = T(0.017453292519943295);        // [rad]
@@ -203,12 +198,7 @@ struct BoxFeatureModule {
   static constexpr std::size_t kOutputs = 3;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
-  struct Params {
-    T first_angle = T(-1.5707963267948966);      // [rad]
-    T angle_increment = T(0.017453292519943295);  // [rad]
-    T mount_x = T(0);                             // [m]
-    T mount_y = T(0);                             // [m]
-    T mount_yaw = T(0);                           // [rad]
+  struct Params : scan::ScanGeometry<T> {
     T max_range = ScanConstants<T>::kInfinity;    // [m]
     T step = T(3);                                // pair distance k [beams]
     T bin_width = T(0.017453292519943295);        // [rad]
@@ -265,12 +255,7 @@ struct ScanEdgesModule {
   static constexpr std::size_t kOutputs = 3;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
-  struct Params {
-    T first_angle = T(-1.5707963267948966);      // [rad]
-    T angle_increment = T(0.017453292519943295);  // [rad]
-    T mount_x = T(0);                             // [m]
-    T mount_y = T(0);                             // [m]
-    T mount_yaw = T(0);                           // [rad]
+  struct Params : scan::ScanGeometry<T> {
     T max_range = ScanConstants<T>::kInfinity;    // [m]
     T threshold = T(0.3);                         // tau_r [m]
   };
@@ -322,12 +307,7 @@ struct WallLineModule {
   static constexpr std::size_t kOutputs = 4;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
-  struct Params {
-    T first_angle = T(-1.5707963267948966);      // [rad]
-    T angle_increment = T(0.017453292519943295);  // [rad]
-    T mount_x = T(0);                             // [m]
-    T mount_y = T(0);                             // [m]
-    T mount_yaw = T(0);                           // [rad]
+  struct Params : scan::ScanGeometry<T> {
     T max_range = ScanConstants<T>::kInfinity;    // [m]
     T max_gap = T(0.3);                           // d [m]
     T tolerance = T(0.05);                        // epsilon [m]

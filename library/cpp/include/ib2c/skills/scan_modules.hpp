@@ -121,6 +121,25 @@ struct NamedSectors {
       ScanConstants<T>::kPi};
 };
 
+/// The geometry params every laser-scan module has: beam i points along
+/// mount_yaw + first_angle + i * angle_increment from (mount_x, mount_y) in the body frame.
+template <class T>
+struct ScanGeometry {
+  T first_angle = T(-1.5707963267948966);      // [rad]
+  T angle_increment = T(0.017453292519943295);  // [rad]
+  T mount_x = T(0);                             // [m]
+  T mount_y = T(0);                             // [m]
+  T mount_yaw = T(0);                           // [rad]
+};
+
+/// The body outline of the clearance modules: a circle and a box about the body origin.
+template <class T>
+struct BodyOutline {
+  T body_radius = T(0);       // [m]
+  T body_half_length = T(0);  // [m]
+  T body_half_width = T(0);   // [m]
+};
+
 }  // namespace scan
 
 /// Network module sensing.scan_clearances: (ranges[Beams]) -> (front, front_left, left,
@@ -131,15 +150,7 @@ struct ScanClearancesModule {
   static constexpr std::size_t kOutputs = 2 * scan::NamedSectors<T>::kCount;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
-  struct Params {
-    T first_angle = T(-1.5707963267948966);      // [rad]
-    T angle_increment = T(0.017453292519943295);  // [rad]
-    T mount_x = T(0);                             // [m]
-    T mount_y = T(0);                             // [m]
-    T mount_yaw = T(0);                           // [rad]
-    T body_radius = T(0);                         // [m]
-    T body_half_length = T(0);                    // [m]
-    T body_half_width = T(0);                     // [m]
+  struct Params : scan::ScanGeometry<T>, scan::BodyOutline<T> {
   };
   Params params{};
 
@@ -176,15 +187,7 @@ struct SectorClearanceModule {
   static constexpr std::size_t kOutputs = 1;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
-  struct Params {
-    T first_angle = T(-1.5707963267948966);      // [rad]
-    T angle_increment = T(0.017453292519943295);  // [rad]
-    T mount_x = T(0);                             // [m]
-    T mount_y = T(0);                             // [m]
-    T mount_yaw = T(0);                           // [rad]
-    T body_radius = T(0);                         // [m]
-    T body_half_length = T(0);                    // [m]
-    T body_half_width = T(0);                     // [m]
+  struct Params : scan::ScanGeometry<T>, scan::BodyOutline<T> {
     T from_angle = T(-0.4363323129985824);        // [rad]
     T to_angle = T(0.4363323129985824);           // [rad]
   };
@@ -218,12 +221,9 @@ struct RingClearancesModule {
   static constexpr std::size_t kOutputs = 2 * scan::NamedSectors<T>::kCount;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
-  struct Params {
-    T first_angle = T(0);       // [rad]
-    T ring_radius = T(0.2);     // [m]
-    T body_radius = T(0);       // [m]
-    T body_half_length = T(0);  // [m]
-    T body_half_width = T(0);   // [m]
+  struct Params : scan::BodyOutline<T> {
+    T first_angle = T(0);    // [rad]
+    T ring_radius = T(0.2);  // [m]
   };
   Params params{};
 
@@ -261,12 +261,7 @@ struct ScanSafetyFenceModule {
   static constexpr std::size_t kOutputs = 3;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
-  struct Params {
-    T first_angle = T(-1.5707963267948966);      // [rad]
-    T angle_increment = T(0.017453292519943295);  // [rad]
-    T mount_x = T(0);                             // [m]
-    T mount_y = T(0);                             // [m]
-    T mount_yaw = T(0);                           // [rad]
+  struct Params : scan::ScanGeometry<T> {
     T width = T(0.6);                             // b [m]
     T emergency_distance = T(0.5);                // r01 [m]
     T evade_distance = T(1.5);                    // r02 [m]
