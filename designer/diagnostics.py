@@ -80,6 +80,7 @@ CODES: dict[str, str] = {
     "W411": "square root of a negative possible over the declared ranges",
     "W412": "logarithm of a non-positive number possible over the declared ranges",
     "W413": "power without a real value possible over the declared ranges",
+    "W414": "a network output is sensor data, not a behaviour's control value",
 }
 
 

@@ -95,7 +95,7 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
     vx, vy, omega = result.commands[index]
     messages: dict[str, dict] = {
         "/ib2c/inputs": _grouped(result, result.inputs[index]),
-        "/ib2c/outputs": {n: _number(row[n]) for n in layout.outputs},
+        "/ib2c/outputs": _grouped_columns(layout.outputs, [row[n] for n in layout.outputs]),
         "/ib2c/behaviours": meta,
         "/ib2c/readings": {n: _number(v) for n, v in zip(
             result.readings, result.reading_rows[index], strict=True)},
@@ -113,7 +113,15 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
 
 def _grouped(result: SimulationResult, row: list[float]) -> dict:
     """One cycle's inputs by name: a number, or an array for a vector input."""
-    columns = result.input_columns or result.input_names
+    return _grouped_columns(result.input_columns or result.input_names, row)
+
+
+def _grouped_columns(columns, row) -> dict:
+    """Values by column name, the columns `V[0]` … `V[N-1]` of a vector as the array `V`.
+
+    >>> _grouped_columns(("a", "v[0]", "v[1]"), [1.0, 2.0, float("nan")])
+    {'a': 1.0, 'v': [2.0, None]}
+    """
     message: dict = {}
     for column, value in zip(columns, row, strict=True):
         name, bracket, _ = column.partition("[")

@@ -141,5 +141,8 @@ class Readings:
 def _sector_mask(bearings: np.ndarray, low: float, high: float) -> np.ndarray:
     if high - low >= 2.0 * math.pi - 1e-12:
         return np.ones(len(bearings), dtype=bool)
+    # Closed at both borders with the same tolerance as `sensing.scan_clearances`: a beam a
+    # rounding error below the lower border still counts.
     offset = np.mod(bearings - low, 2.0 * math.pi)
-    return offset <= np.mod(high - low, 2.0 * math.pi) + 1e-12
+    return (offset <= np.mod(high - low, 2.0 * math.pi) + 1e-12) | \
+        (offset >= 2.0 * math.pi - 1e-12)

@@ -100,6 +100,40 @@ def test_skills_listing(capsys):
     assert main(["skills", "behaviour.nope"]) == 2
 
 
+def test_skills_json_is_strict_and_every_loop_side_skill_is_there(capsys):
+    assert main(["skills", "--format", "json"]) == 0
+    text = capsys.readouterr().out
+    # Strict JSON: no Infinity or NaN, which Python's parser would otherwise accept.
+    data = json.loads(text, parse_constant=lambda word: pytest.fail(f"{word} in the JSON"))
+    kinds: dict[str, set] = {}
+    for skill in data:
+        kinds.setdefault(skill["kind"], set()).add(skill["name"])
+        assert skill["cpp"] is not None, f"{skill['name']} has no C++ counterpart"
+    drives = ("differential", "tricycle", "ackermann", "double_ackermann", "synchro",
+              "omni_two_steered", "omni_steered", "mecanum", "generalized_omni")
+    assert {f"kinematics.{d}.inverse" for d in drives} == kinds["actuation"]
+    assert {f"kinematics.{d}.forward" for d in drives} <= kinds["sensing"]
+    assert {"sensing.encoder_speed", "sensing.compass_heading", "sensing.inclinometer",
+            "sensing.gyro_heading", "sensing.strapdown", "sensing.infrared_range",
+            "sensing.sonar_range", "sensing.laser_range", "sensing.safety_fence",
+            "sensing.scan_clearances", "sensing.wall_direction", "sensing.wall_line",
+            "sensing.box_feature", "sensing.scan_edges", "localization.three_bearings",
+            "localization.trilateration", "localization.twin_laser_beacon",
+            "localization.odometry", "localization.dead_reckoning",
+            "localization.visual_odometry", "localization.kalman", "localization.ekf",
+            "localization.gps_local"} <= kinds["sensing"]
+    infinite = next(s for s in data if s["name"] == "kinematics.differential.inverse")
+    limit = next(p for p in infinite["params"] if p["name"] == "max_wheel_rate")
+    assert limit["default"] is None  # inf: no limit
+    scan = next(s for s in data if s["name"] == "sensing.scan_clearances")
+    assert scan["inputs"][0]["shape"] == ["beams"] and scan["sizes"][0]["name"] == "beams"
+    assert main(["skills"]) == 0
+    listing = capsys.readouterr().out.splitlines()
+    assert [line for line in listing if not line.startswith(" ")] == [
+        f"sensing ({len(kinds['sensing'])}):", f"behaviour ({len(kinds['behaviour'])}):",
+        f"actuation ({len(kinds['actuation'])}):"]
+
+
 @pytest.mark.parametrize("args", [[], ["check"], ["trace", "x.yaml"]])
 def test_usage_errors(args):
     with pytest.raises(SystemExit) as exc:

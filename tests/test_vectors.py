@@ -424,3 +424,20 @@ def test_generated_programs_read_vector_columns(tmp_path):
     assert module.INPUT_COLUMNS == ir.input_columns()
     assert module.Controller().step({"scan": [1, 2, 3, 4, 5], "go": 1, "d": 0.5}) == \
         Interpreter(ir).step({"scan": [1, 2, 3, 4, 5], "go": 1, "d": 0.5})
+
+
+def test_a_module_output_leaving_the_network_is_sensor_data_not_an_error(tmp_path):
+    from tests.helpers import check_text
+
+    result = check_text(tmp_path, SCAN + """sensing:
+  sectors:
+    skill: sensing.scan_clearances
+    inputs: {ranges: scan}
+outputs:
+  front: sectors.front
+  all: sectors.sectors
+  echo: d
+""")
+    found = [(d.code, d.line) for d in result.diagnostics if d.code in ("W414", "P602")]
+    assert found == [("W414", 12), ("W414", 13), ("P602", 14)]
+    assert not [d for d in result.diagnostics if d.is_error and d.code != "P602"]

@@ -3,9 +3,13 @@
 - `P601` (warning): a behaviour reads another behaviour's output without also receiving that
   behaviour's activity (as stimulation, inhibition or an input); its own activity and rating
   then stand for the value (spec §4).
-- `P602` (error): a network output that is a control value but does not come from a behaviour
-  output — a network input, a sensing module, a constant, or an actuation module fed by no
-  behaviour — so no activity and rating ever accompanied it.
+- `P602` (error): a network output that does not come from a behaviour output and is no
+  module's output either — a network input passed through, a constant — so no activity and
+  rating ever accompanied it.
+- `W414` (warning): a network output that is sensor data — the output of a sensing module, or
+  of an actuation module fed by no behaviour. Sensor data needs no meta signals (spec §1):
+  a pose estimate handed out as telemetry, or a module run on its own to test it, is
+  legitimate; an actuator commanded this way would bypass every behaviour, hence the warning.
 """
 
 from __future__ import annotations
@@ -58,11 +62,20 @@ def check(context) -> Iterator[Diagnostic]:
                      "or fuse the value")
     for output in ir.outputs:
         problem = _unaccompanied(output.ref, ir, behaviours)
-        if problem:
+        if problem and problem.startswith(_SENSOR_DATA):
+            yield output.ref.pos.diagnostic(
+                "W414", f"network output `{output.name}` is {problem}: sensor data, which "
+                "carries no activity or target rating", severity=Severity.WARNING,
+                hint="fine for telemetry or a module tested alone; let behaviours (and a "
+                     "fusion behaviour) produce what drives an actuator")
+        elif problem:
             yield output.ref.pos.diagnostic(
                 "P602", f"network output `{output.name}` is {problem}, so no activity and "
                 "target rating accompany it (principle 6)",
                 hint="let a behaviour produce the value (and a fusion behaviour coordinate it)")
+
+
+_SENSOR_DATA = ("the output of", "computed by")
 
 
 def _unaccompanied(ref: Ref, ir: NetworkIR, behaviours: set[str]) -> str | None:

@@ -103,7 +103,8 @@ class SafetyFence:
                          out: NDArray[np.float64]) -> NDArray[np.float64]:
         """Nearest range left of, inside and right of the evade cone (inf where empty).
 
-        These are the inputs of the `behaviour.emergency_stop` skill.
+        These are the inputs of the `behaviour.emergency_stop` skill. A NaN beam (no
+        measurement) is ignored, as in the C++ counterpart.
 
         Args:
             ranges: measured ranges rᵢ, one per beam angle [m].
@@ -115,9 +116,13 @@ class SafetyFence:
         >>> fence = SafetyFence(0.6, 0.5, 1.5, np.radians([0.0, 90.0]))
         >>> fence.sector_distances(np.array([1.0, 0.7]), np.empty(3))
         array([0.7, 1. , inf])
+        >>> fence.sector_distances(np.array([np.nan, 0.7]), np.empty(3))
+        array([0.7, inf, inf])
         """
         for index, mask in enumerate((self._left, self._in_evade_cone, self._right)):
             self._masked.fill(np.inf)
-            np.copyto(self._masked, ranges, where=mask)
+            np.equal(ranges, ranges, out=self._near)  # False for NaN
+            np.logical_and(self._near, mask, out=self._near)
+            np.copyto(self._masked, ranges, where=self._near)
             out[index] = self._masked.min() if self._masked.size else np.inf
         return out
