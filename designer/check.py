@@ -44,12 +44,14 @@ class CheckResult:
 
 
 def check_network(path: Path | str, shown: str | None = None,
-                  robot: Path | str | None = None, **options) -> CheckResult:
+                  robot: Path | str | None = None, allow_outside: bool = False,
+                  **options) -> CheckResult:
     """Build the network at `path` and, when it resolves, run every design rule on it.
 
-    `robot` names the robot file whose values `robot.PATH` reads, instead of the network's.
+    `robot` names the robot file whose values `robot.PATH` reads, instead of the network's;
+    `allow_outside` lets group files lie outside the network's folder.
     """
-    built = build(path, shown, robot)
+    built = build(path, shown, robot, allow_outside)
     diagnostics = list(built.diagnostics)
     if built.ir is not None:
         diagnostics += run_checks(CheckContext(built.ir, options))

@@ -309,6 +309,11 @@ class BehaviourSpec(Strict):
     channels: list[RefLike] | None = None
     fuse: list[Identifier] | None = None
 
+    @field_validator("group")
+    @classmethod
+    def _group_file(cls, value: str | None) -> str | None:
+        return _yaml_file(value, "group")
+
     @property
     def form(self) -> str:
         """Which of the four forms this behaviour has."""
@@ -344,6 +349,11 @@ class NetworkSpec(Strict):
     outputs: dict[Identifier, OutputLike] = {}
     interface: InterfaceSpec | None = None
 
+    @field_validator("robot")
+    @classmethod
+    def _robot_file(cls, value: str | None) -> str | None:
+        return _yaml_file(value, "robot")
+
     @field_validator("ib2c")
     @classmethod
     def _version(cls, value: int) -> int:
@@ -351,6 +361,17 @@ class NetworkSpec(Strict):
             raise ValueError(f"format version {value} is not supported; this ib2c reads "
                              f"version {FORMAT_VERSION}")
         return value
+
+
+def _yaml_file(value: str | None, what: str) -> str | None:
+    """A file a network names: a YAML file with a name of reasonable length."""
+    if value is None:
+        return None
+    if len(value) > 1024 or "\x00" in value:
+        raise ValueError(f"a {what} file name is at most 1024 characters, without NUL")
+    if not value.lower().endswith((".yaml", ".yml")):
+        raise ValueError(f"a {what} file is a YAML file ending in .yaml or .yml")
+    return value
 
 
 def _link(node: Any) -> Any:

@@ -63,7 +63,7 @@ class _Use:
 
 
 def build(path: Path | str, shown: str | None = None,
-          robot: Path | str | None = None) -> BuildResult:
+          robot: Path | str | None = None, allow_outside: bool = False) -> BuildResult:
     """Load, validate and resolve the network at `path` into its IR.
 
     Args:
@@ -71,13 +71,17 @@ def build(path: Path | str, shown: str | None = None,
         shown: how diagnostics name it (default: `path`).
         robot: the robot file whose values `robot.PATH` reads (default: the network's
             `robot:`).
+        allow_outside: let group files lie outside the network's folder.
     """
-    return _Builder(robot).build(Path(path), shown if shown is not None else str(path))
+    return _Builder(robot, allow_outside).build(Path(path),
+                                                shown if shown is not None else str(path))
 
 
 class _Builder(SkillBinding, ExpressionBuilding):
-    def __init__(self, robot: Path | str | None = None) -> None:
+    def __init__(self, robot: Path | str | None = None, allow_outside: bool = False) -> None:
         self.robot_override = None if robot is None else Path(robot)
+        self.allow_outside = allow_outside
+        self.root_dir = Path(".").resolve()
         self.robot_values = RobotValues(None)
         self.diagnostics: list[Diagnostic] = []
         self.nodes: list[Node] = []
@@ -108,6 +112,10 @@ class _Builder(SkillBinding, ExpressionBuilding):
         if loaded is None:
             return BuildResult(None, self.diagnostics, self.documents)
         spec, document = loaded
+        try:
+            self.root_dir = path.resolve().parent
+        except (OSError, RuntimeError):
+            self.root_dir = path.absolute().parent
         if self.robot_override is not None:
             self.robot_values = RobotValues(self.robot_override)
         elif spec.robot is not None:
@@ -301,6 +309,12 @@ class _Builder(SkillBinding, ExpressionBuilding):
         pos = locate(use.document.root, ("behaviours", name, "group"))
         path = use.path.parent / behaviour.group
         shown = _relative(use.document.file, behaviour.group)
+        problem = self.unreadable(path)
+        if problem is not None:
+            if report:
+                self.diagnostics.append(pos.diagnostic(
+                    "E303", f"group file `{behaviour.group[:120]}` {problem[0]}", hint=problem[1]))
+            return None
         if path.resolve() in use.chain:
             if report:
                 chain = " → ".join(p.name for p in (*use.chain, path.resolve()))
@@ -323,6 +337,32 @@ class _Builder(SkillBinding, ExpressionBuilding):
                     "E303", f"group file `{behaviour.group}` has errors (reported above)"))
             return None
         return _Use(loaded[0], loaded[1], path, (*use.chain, path.resolve()))
+
+    def unreadable(self, path: Path) -> tuple[str, str] | None:
+        """Why a file a network names may not be read, or None: (problem, hint).
+
+        A group must be a YAML file inside the root network's folder (symbolic links
+        followed) unless the caller allows more, so a network cannot make the checker read,
+        and quote, a file elsewhere on the machine.
+        """
+        if path.suffix.lower() not in (".yaml", ".yml"):
+            return "is not a YAML file", "group files end in .yaml or .yml"
+        try:
+            resolved = path.resolve()
+        except (OSError, RuntimeError) as error:  # a name too long, a loop of links
+            return (f"cannot be opened: {getattr(error, 'strerror', None) or error}",
+                    "name a group file of the network's folder")
+        if not self.allow_outside and self.root_dir not in resolved.parents:
+            return (f"lies outside the network's folder {self.root_dir}",
+                    "move it into the folder, or allow it with --allow-outside")
+        try:
+            resolved.stat()
+        except FileNotFoundError:
+            return None  # reported as not found, with where it was looked for
+        except OSError as error:
+            return (f"cannot be opened: {error.strerror or error}",
+                    "name a group file of the network's folder")
+        return None
 
     # -- nodes ---------------------------------------------------------------------------
     def meta(self, use: _Use, scope: Scope, name: str, behaviour: BehaviourSpec

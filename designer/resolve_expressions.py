@@ -13,6 +13,7 @@ from collections.abc import Callable
 from ib2c.designer import vectors as vector_uses
 from ib2c.designer.diagnostics import SourcePosition
 from ib2c.designer.dimensions import format_unit, infer
+from ib2c.designer.expressions.balance import balance
 from ib2c.designer.expressions import (
     ExpressionError,
     Name,
@@ -209,7 +210,7 @@ class ExpressionBuilding:
             return pos.shifted(offset + error.start, max(1, error.end - error.start))
 
         try:
-            tree = parse(text)
+            tree = balance(parse(text))
         except ExpressionError as error:
             scope.error(at(error), error.code, error.message, error.hint)
             return None

@@ -165,6 +165,7 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
     # times faster than the pure parser; positions and tags are the same.
     yaml = YAML(typ="safe", pure=False)
     try:
+        _bound_nesting(yaml, text, file)
         composed = yaml.compose(io.StringIO(text))
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
@@ -181,6 +182,32 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
     builder = _Builder(file, text)
     root = builder.build(composed, 0)
     return YamlDocument(file, text, sha256, root)
+
+
+_COLLECTION_STARTS = frozenset({"SequenceStartEvent", "MappingStartEvent"})
+_COLLECTION_ENDS = frozenset({"SequenceEndEvent", "MappingEndEvent"})
+
+
+def _bound_nesting(yaml: YAML, text: str, file: str) -> None:
+    """Refuse a document nested deeper than MAX_DEPTH before it is composed.
+
+    libyaml's composer recurses in C for every level and overflows the stack (a crash, not
+    an exception) on tens of thousands of nested collections; its event parser does not
+    recurse, so the depth is counted on the events and the parse stops at the first level
+    too many.
+    """
+    depth = 0
+    for event in yaml.parse(io.StringIO(text)):
+        kind = type(event).__name__
+        if kind in _COLLECTION_STARTS:
+            depth += 1
+            if depth > MAX_DEPTH:
+                mark = event.start_mark
+                raise _error(file, mark.line + 1, mark.column + 1, "E108",
+                             f"the document is nested more than {MAX_DEPTH} levels deep",
+                             "a network file needs a handful of levels; flatten it")
+        elif kind in _COLLECTION_ENDS:
+            depth -= 1
 
 
 _FLOW_SUBSCRIPT = re.compile(r"\{[^}]*:[^}]*[A-Za-z0-9_]\[")
@@ -305,6 +332,12 @@ class _Builder:
         value: Any = text
         if not quoted and node.style not in ("|", ">"):
             value = _typed(tag, text)
+        if isinstance(value, int) and not isinstance(value, bool):
+            try:
+                float(value)
+            except OverflowError:
+                self.fail(node, "E106", f"the number {text[:12]}… ({len(text)} characters) is "
+                          "too large for a double", "numbers lie within ±1.8e308")
         return YScalar(self.position(node), value, text, quoted)
 
 

@@ -10,7 +10,7 @@ import json
 import sys
 from pathlib import Path
 
-from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
+from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument
 from ib2c.designer.check import check_network
 from ib2c.designer.report import human
 
@@ -19,7 +19,7 @@ FORMATS = ("text", "json", "sarif")
 
 def configure(parser) -> None:
     """Arguments of `ib2c check`."""
-    parser.add_argument("networks", metavar="NET.yaml", nargs="+", help="network files")
+    add_network_argument(parser, many=True)
     parser.add_argument("--format", choices=FORMATS, default="text", help="output format")
     parser.add_argument("--no-warnings", action="store_true", help="print errors only")
     parser.add_argument("--proofs", action="store_true",
@@ -37,7 +37,7 @@ def run(args) -> int:
             print(f"ib2c: {path}: {problem}", file=sys.stderr)
             code = max(code, EXIT_USAGE)
             continue
-        result = check_network(path, proofs=args.proofs)
+        result = check_network(path, proofs=args.proofs, allow_outside=args.allow_outside)
         diagnostics = [d for d in result.diagnostics if d.is_error or not args.no_warnings]
         everything.extend(diagnostics)
         results.append((path, result, diagnostics))

@@ -12,13 +12,18 @@ from ib2c.designer.report import as_json, human
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 
 
-def add_network_argument(parser) -> None:
-    """The positional NET.yaml argument."""
-    parser.add_argument("network", metavar="NET.yaml", help="the network file")
+def add_network_argument(parser, *, many: bool = False) -> None:
+    """The positional NET.yaml argument (several with `many`) and `--allow-outside`."""
+    if many:
+        parser.add_argument("networks", nargs="+", metavar="NET.yaml", help="network files")
+    else:
+        parser.add_argument("network", metavar="NET.yaml", help="the network file")
+    parser.add_argument("--allow-outside", action="store_true",
+                        help="let group files lie outside the network's folder")
 
 
-def load_checked(path: str, *, quiet_warnings: bool = True,
-                 robot: str | None = None) -> tuple[CheckResult | None, int]:
+def load_checked(path: str, *, quiet_warnings: bool = True, robot: str | None = None,
+                 allow_outside: bool = False) -> tuple[CheckResult | None, int]:
     """Check the network; print errors to stderr; return the result and an exit code.
 
     The result is None (with exit code 1 or 2) when the network has errors. `robot` is the
@@ -31,7 +36,7 @@ def load_checked(path: str, *, quiet_warnings: bool = True,
     if robot is not None and not Path(robot).is_file():
         print(f"ib2c: {robot}: no such file", file=sys.stderr)
         return None, EXIT_USAGE
-    result = check_network(path, robot=robot)
+    result = check_network(path, robot=robot, allow_outside=allow_outside)
     shown = result.diagnostics if not quiet_warnings else result.errors
     if result.errors or result.ir is None:
         print(human(shown, result.sources, color=sys.stderr.isatty()), file=sys.stderr)

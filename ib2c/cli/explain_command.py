@@ -24,7 +24,7 @@ def configure(parser) -> None:
 
 def run(args) -> int:
     """Print the relations of the behaviour; return the exit code."""
-    result, code = load_checked(args.network)
+    result, code = load_checked(args.network, allow_outside=args.allow_outside)
     if result is None:
         return code
     assert result.ir is not None

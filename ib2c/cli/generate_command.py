@@ -26,7 +26,7 @@ def configure(parser) -> None:
 
 def run(args) -> int:
     """Check the network, then write its controller."""
-    result, code = load_checked(args.network)
+    result, code = load_checked(args.network, allow_outside=args.allow_outside)
     if result is None:
         return code
     assert result.ir is not None

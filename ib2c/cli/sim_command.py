@@ -123,7 +123,8 @@ def run(args) -> int:
     from ib2c.runtime.simulation import Simulation
     from ib2c.runtime.world_description import WorldSpec, load_world
 
-    result, code = load_checked(args.network, robot=args.robot)
+    result, code = load_checked(args.network, robot=args.robot,
+                                allow_outside=args.allow_outside)
     if result is None:
         return code
     ir = result.ir

@@ -38,7 +38,7 @@ def run(args) -> int:
         # Refused before running, so no trace floods standard output first.
         print("ib2c: --expect needs -o FILE", file=sys.stderr)
         return EXIT_USAGE
-    result, code = load_checked(args.network)
+    result, code = load_checked(args.network, allow_outside=args.allow_outside)
     if result is None:
         return code
     ir = result.ir
