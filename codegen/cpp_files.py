@@ -59,9 +59,9 @@ def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
     """Every file of the output folder as relative path → text."""
     model = cpp_model(ir, provenance, monitors)
     files = {
-        f"{ir.name}.hpp": env.get_template("cpp_header.hpp.j2").render(model=model),
-        f"{ir.name}_c.h": env.get_template("cpp_c_header.h.j2").render(model=model),
-        f"{ir.name}.cpp": env.get_template("cpp_source.cpp.j2").render(model=model),
+        f"{model.file_base}.hpp": env.get_template("cpp_header.hpp.j2").render(model=model),
+        f"{model.file_base}_c.h": env.get_template("cpp_c_header.h.j2").render(model=model),
+        f"{model.file_base}.cpp": env.get_template("cpp_source.cpp.j2").render(model=model),
         "main.cpp": env.get_template("cpp_main.cpp.j2").render(model=model),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(model=model),
         "README.md": env.get_template("cpp_readme.md.j2").render(model=model),

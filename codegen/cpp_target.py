@@ -16,12 +16,14 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 from ib2c.codegen.closed_form import closed_form
 from ib2c.codegen.cpp_fusion import cpp_fusion_lines
 from ib2c.codegen.guards import GuardPlan
-from ib2c.codegen.naming import RESERVED, Namer, sanitise
+from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
 from ib2c.codegen.plan import Plan, Read, build_plan
+from ib2c.codegen.text import c_string
 from ib2c.codegen.writer import CodegenError
 from ib2c.designer.expressions import to_cpp
 from ib2c.designer.ir import (
@@ -107,9 +109,15 @@ class Unit:
 class CppModel:
     """Everything the C++ templates print."""
 
-    provenance: tuple[str, ...]
+    provenance: tuple[str, ...]  # comment lines
     network: str
-    doc: str
+    file_base: str  # of BASE.hpp, BASE_c.h, BASE.cpp, BASE_partK.cpp
+    description: str  # the network's doc, a string literal
+    source_table: tuple[tuple[str, str], ...]  # (file name, sha256) of every source, literals
+    input_literals: tuple[str, ...]  # the C ABI's names, as string literals
+    output_literals: tuple[str, ...]
+    column_literals: tuple[str, ...]
+    param_literals: tuple[str, ...]
     namespace: str
     prefix: str  # of the C ABI functions
     guard: str
@@ -180,7 +188,7 @@ class _Builder:
 
     def meta(self, node: str, what: str, target: str, value: str, guard: str = "range") -> str:
         if self.monitors:
-            return f"{target} = monitor_.meta(cycle_, \"{node}\", \"{what}\", {value});"
+            return f"{target} = monitor_.meta(cycle_, {c_string(node)}, {c_string(what)}, {value});"
         # What the value can be whatever the inputs decides the test (`ib2c.codegen.guards`).
         if not guard:
             return f"{target} = {value};"
@@ -210,18 +218,19 @@ class _Builder:
         k = self.history[node.name]
         # Principle 2 is checked on behaviours with an activity function of their own.
         flag = ", false" if isinstance(node, FusionBehaviour | GroupNode) else ""
-        return [f"monitor_.activity(cycle_, \"{node.name}\", {iota}, {activity}, {rating}, "
+        return [f"monitor_.activity(cycle_, {c_string(node.name)}, {iota}, {activity}, {rating}, "
                 f"history_[{k}], seen_[{k}]{flag});"]
 
     def finite(self, node: str, name: str, target: str) -> list[str]:
         if not self.monitors:
             return []
-        return [f"monitor_.finite(cycle_, \"{node}\", \"{name}\", {target});"]
+        return [f"monitor_.finite(cycle_, {c_string(node)}, {c_string(name)}, {target});"]
 
     def derived_check(self, node: str, name: str, target: str, activity: str) -> list[str]:
         if not self.monitors:
             return []
-        return [f"monitor_.derived(cycle_, \"{node}\", \"{name}\", {target}, {activity});"]
+        return [f"monitor_.derived(cycle_, {c_string(node)}, {c_string(name)}, {target}, "
+                f"{activity});"]
 
     def expression(self, node: ExpressionBehaviour) -> list[str]:
         locals_ = {local.symbol: self.ref(local.ref) for local in node.inputs}
@@ -411,7 +420,8 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         for name in order[start:start + PART_SIZE]:
             lines += builder.block(name)
         parts.append(Part(f"part_{start // PART_SIZE}", tuple(lines)))
-    units = tuple(Unit(f"{ir.name}_part{k // UNIT_SIZE}.cpp", tuple(parts[k:k + UNIT_SIZE]))
+    file_base = cpp_file_base(ir.name)
+    units = tuple(Unit(f"{file_base}_part{k // UNIT_SIZE}.cpp", tuple(parts[k:k + UNIT_SIZE]))
                   for k in range(0, len(parts), UNIT_SIZE))
     signals = _fields(plan.signals)
     blocks = tuple(signals[k:k + BLOCK_SIZE] for k in range(0, len(signals), BLOCK_SIZE)) or ((),)
@@ -420,7 +430,7 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
     for k in plan.activity_inputs:
         ident = f"inputs_.{plan.inputs[k].ident}"
         if monitors:
-            guards.append(f"{ident} = monitor_.meta(cycle_, \"{ir.inputs[k].name}\", "
+            guards.append(f"{ident} = monitor_.meta(cycle_, {c_string(ir.inputs[k].name)}, "
                           f"\"activity input\", {ident});")
         else:
             guards.append(f"if (!({ident} >= T(0) && {ident} <= T(1))) {ident} = T(0);")
@@ -440,7 +450,14 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
     inputs = _fields(plan.inputs)
     outputs = tuple(Field(v.ident, "T(0.0)", v.key, v.length) for v, _ in plan.outputs)
     return CppModel(
-        provenance=provenance, network=ir.name, doc=ir.doc or f"The {ir.name} network.",
+        provenance=provenance, network=ir.name, file_base=file_base,
+        description=c_string(ir.doc or f"The {ir.name} network."),
+        source_table=tuple((c_string(Path(path).name), c_string(digest))
+                           for path, digest in ir.sources),
+        input_literals=tuple(c_string(c) for c in ir.input_columns()),
+        output_literals=tuple(c_string(c) for c in ir.output_columns()),
+        column_literals=tuple(c_string(name) for name, _ in plan.columns),
+        param_literals=tuple(c_string(v.key) for v in plan.params),
         namespace=namespace, prefix=f"ib2c_{base}", guard=f"IB2C_GENERATED_{base.upper()}_HPP",
         headers=tuple(builder.headers), inputs=inputs, outputs=outputs,
         input_columns=ir.input_columns(), output_columns=ir.output_columns(),
@@ -459,7 +476,7 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         column_constants=tuple((k, literal(read.value)) for k, (_, read) in enumerate(plan.columns)
                                if read.place == "constant"),
         signal_offset=len(ir.output_columns()), behaviours=len(ir.behaviours), monitors=monitors,
-        sources=(f"{ir.name}.cpp", *(unit.file for unit in units)))
+        sources=(f"{file_base}.cpp", *(unit.file for unit in units)))
 
 
 # row() copies the columns through a table of (struct, offset): as 3000 assignments it

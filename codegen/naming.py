@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import keyword
 import re
+import sys
 
 PYTHON_RESERVED = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist) | frozenset({
     "self", "cls", "float", "int", "len", "min", "max", "abs", "range", "list", "tuple", "dict",
@@ -44,6 +45,33 @@ CPP_RESERVED = frozenset({
 })
 RESERVED = PYTHON_RESERVED | CPP_RESERVED
 """Words no generated identifier may be."""
+
+# A generated Python module must not shadow what it (or its user) imports: the standard
+# library, the packages the controller needs, keywords (no `import class`).
+_PYTHON_TAKEN = (frozenset(sys.stdlib_module_names) | frozenset(keyword.kwlist)
+                 | frozenset(keyword.softkwlist)
+                 | frozenset({"ib2c", "numpy", "scipy", "yaml", "jinja2", "pydantic"}))
+# The C++ folder's fixed files; compared case-blind for case-insensitive file systems.
+_CPP_TAKEN = frozenset({"main", "cmakelists", "readme"})
+
+
+def python_file_base(network: str) -> str:
+    """The generated Python module's file name without `.py`.
+
+    >>> python_file_base("patrol"), python_file_base("ib2c"), python_file_base("csv")
+    ('patrol', 'ib2c_network', 'csv_network')
+    """
+    return f"{network}_network" if network in _PYTHON_TAKEN else network
+
+
+def cpp_file_base(network: str) -> str:
+    """The base of the generated C++ files (`BASE.hpp`, `BASE_c.h`, `BASE.cpp`).
+
+    >>> cpp_file_base("patrol"), cpp_file_base("main"), cpp_file_base("README")
+    ('patrol', 'main_network', 'README_network')
+    """
+    return f"{network}_network" if network.lower() in _CPP_TAKEN else network
+
 
 _NOT_WORD = re.compile(r"[^A-Za-z0-9]+")
 

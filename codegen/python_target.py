@@ -26,6 +26,7 @@ from ib2c.codegen.naming import Namer
 from ib2c.codegen.plan import Plan, Read, build_plan
 from ib2c.codegen.python_expr import ALIASES, PythonExpressions, literal
 from ib2c.codegen.python_fusion import fusion_lines
+from ib2c.codegen.text import comment_safe, python_docstring, python_string
 from ib2c.designer.ir import (
     BehaviourBase,
     ExpressionBehaviour,
@@ -46,6 +47,9 @@ class Block:
     comment: str
     lines: tuple[str, ...]
 
+    def __post_init__(self) -> None:
+        comment_safe(self.comment)
+
 
 @dataclass(frozen=True)
 class Skill:
@@ -63,9 +67,10 @@ class Skill:
 class PythonModel:
     """Everything the Python template prints."""
 
-    provenance: tuple[str, ...]
+    provenance: tuple[str, ...]  # comment lines
     network: str
-    doc: str
+    docstring: str  # the module docstring, a literal
+    sources: str  # ((file name, sha256), ...), a tuple display
     imports: tuple[tuple[str, str, str], ...]  # (module, class, alias)
     aliases: tuple[str, ...]  # mathfn functions bound as `_name`
     behaviour_skills: tuple[str, ...]  # class aliases whose `commit` may be overridden
@@ -137,7 +142,8 @@ class _Builder:
     def meta(self, node: str, what: str, target: str, value: str, guard: str = "range"
              ) -> list[str]:
         if self.monitors:
-            return [f"_v = {value}", f"{target} = _mon.meta(cycle, {node!r}, {what!r}, _v)"]
+            call = f"_mon.meta(cycle, {python_string(node)}, {python_string(what)}, _v)"
+            return [f"_v = {value}", f"{target} = {call}"]
         # What the value can be whatever the inputs decides the test (`ib2c.codegen.guards`).
         if not guard:
             return [f"{target} = {value}"]
@@ -177,10 +183,13 @@ class _Builder:
         # Principle 2 is checked on behaviours with an activity function of their own.
         derived = isinstance(node, FusionBehaviour | GroupNode)
         flag = ", False" if derived else ""
-        return [f"_mon.activity(cycle, {node.name!r}, {iota}, {activity}, {rating}{flag})"]
+        return [f"_mon.activity(cycle, {python_string(node.name)}, {iota}, {activity}, "
+                f"{rating}{flag})"]
 
     def finite(self, node: str, output: str, ident: str) -> list[str]:
-        return [f"_mon.finite(cycle, {node!r}, {output!r}, {ident})"] if self.monitors else []
+        if not self.monitors:
+            return []
+        return [f"_mon.finite(cycle, {python_string(node)}, {python_string(output)}, {ident})"]
 
     def constant_iota(self, node: BehaviourBase) -> float | None:
         """ι when it is known at generation time: constant stimulation, no inhibition."""
@@ -229,8 +238,8 @@ class _Builder:
             lines += self.meta(node.name, f"derived activity {name}", ident, render(field),
                                guards.needed(field.expr))
             if self.monitors:
-                lines.append(f"_mon.derived(cycle, {node.name!r}, {name!r}, {ident}, "
-                             f"{activity})")
+                lines.append(f"_mon.derived(cycle, {python_string(node.name)}, "
+                             f"{python_string(name)}, {ident}, {activity})")
         for k, state in enumerate(node.state):
             lines.append(f"_n{k} = {render(state.next)}")
         for k, state in enumerate(node.state):
@@ -253,7 +262,7 @@ class _Builder:
         if isinstance(node, ModuleIR):
             entries.update({name: repr(value) for name, value in node.sizes})
         params = "{" + ", ".join(
-            f"{name!r}: {'[' + ', '.join(v) + ']' if isinstance(v, list) else v}"
+            f"{python_string(name)}: {'[' + ', '.join(v) + ']' if isinstance(v, list) else v}"
             for name, v in entries.items()) + "}"
         derived = len(node.derived) if isinstance(node, SkillBehaviour) else 0
         if isinstance(node, ModuleIR):
@@ -265,7 +274,8 @@ class _Builder:
         self.skills.append(Skill(attribute, alias, params, inputs, outputs, derived))
         for p in node.params:
             element = "" if p.element is None else f", {p.element}"
-            self.skill_params.append(f"{p.key!r}: ({attribute!r}, {p.name!r}{element})")
+            self.skill_params.append(f"{python_string(p.key)}: ({python_string(attribute)}, "
+                                     f"{python_string(p.name)}{element})")
         return attribute
 
     def skill(self, node: SkillBehaviour) -> list[str]:
@@ -296,8 +306,8 @@ class _Builder:
                 ident = self.plan.by_key[f"{node.name}.derived.{name}"].ident
                 lines += self.meta(node.name, f"derived activity {name}", ident, f"{sd}[{k}]")
                 if self.monitors:
-                    lines.append(f"_mon.derived(cycle, {node.name!r}, {name!r}, {ident}, "
-                                 f"{activity})")
+                    lines.append(f"_mon.derived(cycle, {python_string(node.name)}, "
+                                 f"{python_string(name)}, {ident}, {activity})")
         # The interpreter calls commit on every skill; the base class's is empty, and the
         # module checks once, at import, whether this skill's class overrides it.
         alias = self.imports[node.skill][2]
@@ -362,7 +372,7 @@ class _Builder:
         if isinstance(node, FusionBehaviour):
             return Block(f"{name}: {node.mode} fusion", tuple(self.fusion(node)))
         if isinstance(node, GroupNode):
-            return Block(f"{name}: group {Path(node.source).name}", tuple(self.group(node)))
+            return Block(f"{name}: group", tuple(self.group(node)))
         assert isinstance(node, ModuleIR)
         return Block(f"{name}: {node.section} module {node.skill}", tuple(self.module(node)))
 
@@ -424,7 +434,7 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
     for k in plan.activity_inputs:
         ident = plan.inputs[k].ident
         if monitors:
-            guards.append(f"{ident} = _mon.meta(cycle, {ir.inputs[k].name!r}, "
+            guards.append(f"{ident} = _mon.meta(cycle, {python_string(ir.inputs[k].name)}, "
                           f"'activity input', {ident})")
         else:
             guards.append(f"if not ({ident} >= 0.0 and {ident} <= 1.0): {ident} = 0.0")
@@ -432,20 +442,23 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
     behaviour_columns = []
     for b in ir.behaviours:
         labels = ["iota", "activity", "target_rating"] + [f"derived.{d}" for d in b.derived_names]
-        entries = [f"({label!r}, {columns.index(f'{b.name}.{label}')})" for label in labels]
-        behaviour_columns.append(f"({b.name!r}, {_tuple(entries)})")
+        entries = [f"({python_string(label)}, {columns.index(f'{b.name}.{label}')})"
+                   for label in labels]
+        behaviour_columns.append(f"({python_string(b.name)}, {_tuple(entries)})")
     return PythonModel(
-        provenance=provenance, network=ir.name, doc=ir.doc or f"The {ir.name} network.",
+        provenance=provenance, network=ir.name, docstring=_docstring(ir),
+        sources=_tuple([f"({python_string(Path(path).name)}, {python_string(digest)})"
+                        for path, digest in ir.sources]),
         imports=tuple(builder.imports.values()), aliases=ALIASES,
         behaviour_skills=tuple(builder.committing),
-        input_names=_tuple([repr(v.key) for v in plan.inputs]),
-        input_columns=_tuple([repr(c) for c in ir.input_columns()]),
+        input_names=_tuple([python_string(v.key) for v in plan.inputs]),
+        input_columns=_tuple([python_string(c) for c in ir.input_columns()]),
         input_shapes=_tuple([repr(i.shape) for i in ir.inputs]),
-        output_names=_tuple([repr(o.name) for o in ir.outputs]),
+        output_names=_tuple([python_string(o.name) for o in ir.outputs]),
         output_shapes=_tuple([repr(o.ref.shape) for o in ir.outputs]),
-        columns=_tuple([repr(c) for c in columns]),
+        columns=_tuple([python_string(c) for c in columns]),
         behaviour_columns=_tuple(behaviour_columns),
-        param_keys=_tuple([repr(v.key) for v in plan.params]),
+        param_keys=_tuple([python_string(v.key) for v in plan.params]),
         param_values="[" + ", ".join(literal(v.initial) for v in plan.params) + "]",
         skill_params="{" + ", ".join(builder.skill_params) + "}",
         skills=tuple(builder.skills),
@@ -466,12 +479,21 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         bound_values=_tuple([value for _, value in builder.bound]))
 
 
+def _docstring(ir: NetworkIR) -> str:
+    """The module docstring: the network's doc is free text, so it is escaped as a literal."""
+    doc = ir.doc or f"The {ir.name} network."
+    return python_docstring(
+        f"Controller of the `{ir.name}` network: {doc}\n\nUse `Controller().step({{input: value, "
+        "...})`, or run this file as a script to turn an input\ntrace (CSV on stdin) into an "
+        "output trace (CSV on stdout).\n")
+
+
 def _frame_read(builder: _Builder, read: Read) -> str:
     """How `row()` reads a value from the cycle loop's frame locals `L`."""
     if read.place == "constant":
         return builder.read(read)
     element = "" if read.index is None else f"[{read.index}]"
-    return f"L[{read.ident!r}]{element}"
+    return f"L[{python_string(read.ident)}]{element}"
 
 
 def _undelayed(ref: Ref) -> Ref:

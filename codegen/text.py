@@ -1,4 +1,4 @@
-"""The one way text from a network reaches generated code: as a literal the target reads back.
+r"""The one way text from a network reaches generated code: as a literal the target reads back.
 
 A network's docs and the names of its files are free text; a generated file holds them only
 inside string literals, escaped so that the target language's own lexer reads the exact text
@@ -8,35 +8,42 @@ and the keys built from them (`stop.activity`, `laser[3]`), which `comment_safe`
 more before they are written into a comment.
 
 >>> import ast
->>> hostile = 'say ' + '"' * 3 + 'hi \\\\N{x} \\x00 \\r\\n ü'
+>>> hostile = 'say ' + '"' * 3 + 'hi \\N{x} \x00 \r\n ü'
 >>> ast.literal_eval(python_docstring(hostile)) == hostile
 True
 >>> print(c_string('a "b"??='))
-"a \\"b\\"\\?\\?="
+"a \"b\"\?\?="
 """
 
 from __future__ import annotations
 
 import re
 
-from ib2c.codegen.writer import CodegenError
+from ib2c.codegen.errors import CodegenError
 
 _COMMENT_SAFE = re.compile(r"[A-Za-z0-9_.:\[\]\-+ ,`()]*\Z")
 
 
 def python_string(text: str) -> str:
-    """A one-line Python string literal of `text`, pure ASCII.
+    r"""A one-line Python string literal of `text`, pure ASCII.
 
     >>> import ast
-    >>> ast.literal_eval(python_string("über\\n'x'\\x00")) == "über\\n'x'\\x00"
+    >>> ast.literal_eval(python_string("über\n'x'\x00")) == "über\n'x'\x00"
     True
     """
     return '"' + "".join(_python_char(c, quote='"') for c in text) + '"'
 
 
 def python_docstring(text: str) -> str:
-    """A triple-quoted Python literal of `text`: its line breaks stay lines, everything that
-    could end the literal or start an escape is escaped, and it is pure ASCII."""
+    r"""A triple-quoted Python literal of `text`, pure ASCII.
+
+    Its line breaks stay lines; everything that could end the literal or start an escape is
+    escaped.
+
+    >>> print(python_docstring("a\nb'c")[3:-3])
+    a
+    b'c
+    """
     body = "".join("\n" if c == "\n" else _python_char(c, quote='"') for c in text)
     return f'"""{body}"""'
 
@@ -57,16 +64,16 @@ def _python_char(c: str, quote: str) -> str:
 
 
 def c_string(text: str) -> str:
-    """A C and C++ string literal of `text` (its UTF-8 bytes), pure printable ASCII.
+    r"""A C and C++ string literal of `text` (its UTF-8 bytes), pure printable ASCII.
 
     Octal escapes (always three digits, so a following digit cannot join them) stand for
     every byte outside printable ASCII; `?` is escaped so no trigraph forms in C.
 
-    >>> print(c_string("ü\\n"))
-    "\\303\\274\\n"
+    >>> print(c_string("ü\n"))
+    "\303\274\n"
     """
     out = []
-    for byte in text.encode("utf-8"):
+    for byte in text.encode("utf-8", errors="surrogatepass"):
         c = chr(byte)
         if c in '\\"?':
             out.append("\\" + c)

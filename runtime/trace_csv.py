@@ -3,52 +3,109 @@ r"""Traces as CSV (spec §5.1): input traces in, output traces out.
 An input trace has a header naming network inputs and one row per cycle; a missing input column
 is an error, extra columns are ignored. Numbers are written with round-trip precision (`repr`).
 
+Input traces are read by one grammar, the same in `ib2c trace`, the generated Python and the
+generated C++ trace program (docs/generated-code.md, "Input traces"): lines end at `\n` (one
+`\r` before it is dropped), cells are split at every `,` (no quoting) and trimmed of spaces and
+tabs, a row of empty cells is skipped, and a number is `NUMBER` below — decimal digits with an
+optional point and exponent, or `nan`, `inf`, `infinity` in any case, each with an optional
+sign. Hexadecimal floats, `nan(...)`, digit separators and non-ASCII digits are not numbers.
+
 >>> import io
 >>> rows = read_inputs(io.StringIO("a,b,extra\n1,2.5,x\n0,nan,y\n"), ("b", "a"), "in.csv")
 >>> rows[0], rows[1][0] != rows[1][0]
 ([2.5, 1.0], True)
+>>> [parse_number(t) for t in ("-1.5e3", ".5", "5.", "+INF")]
+[-1500.0, 0.5, 5.0, inf]
+>>> [bool(NUMBER.match(t)) for t in ("0x1p3", "nan(123)", "1_0", "\u0661", "1e", "")]
+[False, False, False, False, False, False]
 """
 
 from __future__ import annotations
 
-import csv
+import re
 from collections.abc import Iterable, Sequence
 from typing import TextIO
+
+NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+                    r"|[nN][aA][nN]|[iI][nN][fF](?:[iI][nN][iI][tT][yY])?)\Z")
+SHOWN = 40  # characters of an offending cell or name quoted in a message
 
 
 class TraceError(Exception):
     """A malformed trace file; the message names file, line and column."""
 
 
+def parse_number(cell: str) -> float:
+    """The value of a cell that is a `NUMBER`.
+
+    Raises:
+        ValueError: the cell is not a number of the trace grammar.
+    """
+    if not NUMBER.match(cell):
+        raise ValueError(f"not a number: {shown(cell)}")
+    return float(cell)
+
+
+def split_cells(line: str) -> list[str]:
+    """The trimmed cells of one line (without its line end)."""
+    return [cell.strip(" \t") for cell in line.split(",")]
+
+
+def shown(text: str) -> str:
+    """`text` quoted for a message: at most `SHOWN` characters, control characters escaped."""
+    cut = text[:SHOWN]
+    visible = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" if ord(c) < 0x100
+                      else f"\\u{ord(c):04x}" for c in cut)
+    return f"`{visible}`" + ("…" if len(text) > SHOWN else "")
+
+
+def lines_of(stream: TextIO) -> Iterable[str]:
+    """The lines of a stream opened with `newline=""`, without their line ends."""
+    for line in stream:
+        if line.endswith("\n"):
+            line = line[:-1]
+            if line.endswith("\r"):
+                line = line[:-1]
+        yield line
+
+
 def read_inputs(stream: TextIO, names: Sequence[str], file: str) -> list[list[float]]:
-    """Rows of input values in the order of `names`."""
-    reader = csv.reader(stream)
-    try:
-        header = next(reader)
-    except StopIteration:
-        raise TraceError(f"{file}:1:1: empty input trace; the first row names the inputs") \
-            from None
-    header = [h.strip() for h in header]
+    """Rows of input values in the order of `names`.
+
+    Args:
+        stream: the trace, opened with `newline=""` so that line ends reach the grammar.
+        names: the input columns wanted.
+        file: the name messages give.
+
+    Raises:
+        TraceError: a missing column or a cell that is not a number, with line and column.
+    """
+    lines = iter(lines_of(stream))
+    first = next(lines, None)
+    if first is None:
+        raise TraceError(f"{file}:1:1: empty input trace; the first row names the inputs")
+    header = split_cells(first)
     columns = []
     for name in names:
         if name not in header:
-            raise TraceError(f"{file}:1:1: missing input column `{name}` (have: "
-                             f"{', '.join(header) or 'none'})")
+            have = ", ".join(shown(h) for h in header[:8]) or "none"
+            more = f" and {len(header) - 8} more" if len(header) > 8 else ""
+            raise TraceError(f"{file}:1:1: missing input column `{name}` (have: {have}{more})")
         columns.append(header.index(name))
     rows = []
-    for line, record in enumerate(reader, start=2):
-        if not record or all(not cell.strip() for cell in record):
+    for line, text in enumerate(lines, start=2):
+        record = split_cells(text)
+        if all(not cell for cell in record):
             continue
         row = []
         for name, index in zip(names, columns, strict=True):
             if index >= len(record):
                 raise TraceError(f"{file}:{line}:1: row has {len(record)} values, no `{name}`")
-            cell = record[index].strip()
-            try:
-                row.append(float(cell))
-            except ValueError:
-                raise TraceError(f"{file}:{line}:{index + 1}: `{cell}` is not a number "
-                                 f"(input `{name}`)") from None
+            cell = record[index]
+            if not NUMBER.match(cell):
+                raise TraceError(f"{file}:{line}:{index + 1}: {shown(cell)} is not a number "
+                                 f"(input `{name}`)")
+            row.append(float(cell))
         rows.append(row)
     return rows
 

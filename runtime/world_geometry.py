@@ -92,6 +92,46 @@ class WorldGeometry:
         low, high = every.min(axis=0), every.max(axis=0)
         return (float(low[0]), float(low[1]), float(high[0]), float(high[1]))
 
+    def overlaps_circle(self, center: Sequence[float], radius: float) -> bool:
+        """Tell whether a disc touches or overlaps an obstacle.
+
+        >>> world = WorldGeometry([box_polygon((2.0, 0.0), (0.2, 2.0), 0.0)], [(0, 3, 0.5)])
+        >>> world.overlaps_circle((1.7, 0.0), 0.2), world.overlaps_circle((1.0, 0.0), 0.2)
+        (True, False)
+        >>> world.overlaps_circle((0.0, 2.3), 0.25)
+        True
+        """
+        point = np.asarray(center, dtype=float)
+        if len(self.circles):
+            gap = np.hypot(*(self.circles[:, :2] - point).T) - self.circles[:, 2]
+            if (gap <= radius).any():
+                return True
+        return any(_polygon_distance(polygon, point) <= radius
+                   for polygon in self._near(point, radius))
+
+    def overlaps_polygon(self, outline: np.ndarray) -> bool:
+        """Tell whether a convex polygon (n, 2) [m] touches or overlaps an obstacle.
+
+        >>> world = WorldGeometry([box_polygon((2.0, 0.0), (0.2, 2.0), 0.0)], [])
+        >>> world.overlaps_polygon(box_polygon((1.5, 0.0), (0.8, 0.4), 0.0))
+        True
+        >>> world.overlaps_polygon(box_polygon((1.5, 0.0), (0.8, 0.4), math.pi / 2))
+        False
+        """
+        outline = np.asarray(outline, dtype=float).reshape(-1, 2)
+        middle = outline.mean(axis=0)
+        reach = float(np.hypot(*(outline - middle).T).max())
+        if len(self.circles):
+            for x, y, r in self.circles:
+                if _polygon_distance(outline, np.array([x, y])) <= r:
+                    return True
+        return any(_convex_overlap(outline, polygon) for polygon in self._near(middle, reach))
+
+    def _near(self, point: np.ndarray, reach: float) -> list[np.ndarray]:
+        """The polygons whose bounding circle comes within `reach` of `point`."""
+        return [p for p in self.polygons
+                if np.hypot(*(p - point).T).min() <= reach + _diameter(p)]
+
     def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float
              ) -> tuple[np.ndarray, np.ndarray]:
         """First hit of every ray.
@@ -155,3 +195,51 @@ class WorldGeometry:
         best[best > max_range] = np.inf
         incidence = np.where(np.isfinite(best), np.arccos(incidence_cos), 0.0)
         return best, incidence
+
+
+def _diameter(polygon: np.ndarray) -> float:
+    return float(np.hypot(*(polygon.max(axis=0) - polygon.min(axis=0))))
+
+
+def _polygon_distance(polygon: np.ndarray, point: np.ndarray) -> float:
+    """Distance from `point` to a convex polygon, 0 inside it [m]."""
+    start = polygon
+    edge = np.roll(polygon, -1, axis=0) - start
+    to_point = point - start
+    cross = edge[:, 0] * to_point[:, 1] - edge[:, 1] * to_point[:, 0]
+    if (cross >= 0.0).all() or (cross <= 0.0).all():
+        return 0.0
+    length2 = np.maximum((edge * edge).sum(axis=1), 1e-300)
+    t = np.clip((to_point * edge).sum(axis=1) / length2, 0.0, 1.0)
+    closest = start + t[:, None] * edge
+    return float(np.hypot(*(closest - point).T).min())
+
+
+def _convex_overlap(a: np.ndarray, b: np.ndarray) -> bool:
+    """Separating-axis test of two convex polygons: no axis separates them (touching counts)."""
+    for polygon in (a, b):
+        edge = np.roll(polygon, -1, axis=0) - polygon
+        axes = np.column_stack([-edge[:, 1], edge[:, 0]])
+        project_a, project_b = a @ axes.T, b @ axes.T
+        separated = (project_a.max(axis=0) < project_b.min(axis=0)) | \
+            (project_b.max(axis=0) < project_a.min(axis=0))
+        if separated.any():
+            return False
+    return True
+
+
+def body_overlaps(geometry: WorldGeometry, body, pose: Sequence[float]) -> bool:
+    """Tell whether a robot body touches an obstacle.
+
+    Args:
+        geometry: the world's obstacles.
+        body: the robot's `designer.robot_description.BodySpec`.
+        pose: x [m], y [m], heading [rad].
+    """
+    x, y, theta = (float(v) for v in pose)
+    c, s = math.cos(theta), math.sin(theta)
+    cx, cy = body.center
+    center = (x + c * cx - s * cy, y + s * cx + c * cy)
+    if body.shape == "circle":
+        return geometry.overlaps_circle(center, float(body.radius))
+    return geometry.overlaps_polygon(box_polygon(center, (body.length, body.width), theta))

@@ -15,6 +15,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+from ib2c.codegen.naming import python_file_base
 from ib2c.codegen.writer import render, write
 from ib2c.designer.ir import NetworkIR
 from ib2c.designer.resolve import build
@@ -53,7 +54,7 @@ def generated_dir(ir: NetworkIR, language: str, monitors: bool = False) -> Path:
 def load_python(ir: NetworkIR, monitors: bool = False):
     """Import the generated Python module of `ir` (not registered in sys.modules)."""
     directory = generated_dir(ir, "python", monitors)
-    path = directory / f"{ir.name}.py"
+    path = directory / f"{python_file_base(ir.name)}.py"
     spec = importlib.util.spec_from_file_location(f"generated_{directory.name}", path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ib2c.cli.arguments import count, duration, pose, seed
 from ib2c.cli.common import (
     EXIT_ERRORS,
     EXIT_OK,
@@ -63,6 +64,33 @@ class ProgressBar:
         self.stream.flush()
 
 
+# The run keeps every cycle's inputs, trace row, pose and readings in memory for the files and
+# plots written at its end, about 32 bytes a value: this bounds the run to about 640 MB.
+MAX_RECORDED_VALUES = 20_000_000
+VALUES_PER_CYCLE_BESIDES_TRACE = 16  # pose, body command, scalar readings
+
+
+def _cycle_limit(ir) -> int:
+    """The most cycles a run of `ir` may have."""
+    per_cycle = (len(ir.input_columns()) + len(ir.trace_columns())
+                 + VALUES_PER_CYCLE_BESIDES_TRACE)
+    return MAX_RECORDED_VALUES // per_cycle
+
+
+def _start_problem(robot, world, start) -> str | None:
+    """Why the robot cannot start at `start` (default: the world's start), or None."""
+    from ib2c.runtime.world_geometry import body_overlaps
+
+    pose = start if start is not None else world.start
+    where = "--start" if start is not None else f"the world's start {list(pose)}"
+    if not all(math.isfinite(v) for v in pose):
+        return f"{where}: the start pose must be finite"
+    if body_overlaps(world.geometry(), robot.body, pose):
+        return (f"{where}: the robot's body at ({pose[0]:g}, {pose[1]:g}, {pose[2]:g}) "
+                "overlaps an obstacle of the world; choose a free start")
+    return None
+
+
 def configure(parser) -> None:
     """Arguments of `ib2c sim`."""
     add_network_argument(parser)
@@ -71,16 +99,17 @@ def configure(parser) -> None:
     parser.add_argument("--world", metavar="WORLD.yaml", help="world description (default: "
                         "an empty plane)")
     parser.add_argument("--backend", choices=BACKENDS, default="pymunk")
-    parser.add_argument("--seconds", type=float, default=30.0, help="simulated time [s]")
-    parser.add_argument("--seed", type=int, default=0, help="seed of every sensor's noise")
+    parser.add_argument("--seconds", type=duration, default=30.0, help="simulated time [s]")
+    parser.add_argument("--seed", type=seed, default=0, help="seed of every sensor's noise "
+                        "(a whole number in [0, 2**63))")
     parser.add_argument("--violations", metavar="FILE",
                         help="write every run-time monitor violation (spec §7)")
     parser.add_argument("--bind", action="append", default=[], metavar="NAME=SOURCE",
                         help="network input ← reading (`distance=front`, `go=1`) or body "
                         "command ← output (`omega=rot*1.5`); repeatable")
-    parser.add_argument("--start", metavar="X,Y,THETA", help="start pose [m, m, rad] "
+    parser.add_argument("--start", type=pose, metavar="X,Y,THETA", help="start pose [m, m, rad] "
                         "(default: the world's)")
-    parser.add_argument("--max-collisions", type=int, metavar="N",
+    parser.add_argument("--max-collisions", type=count, metavar="N",
                         help="exit 1 when the run has more than N collisions")
     parser.add_argument("--until-goals", action="store_true",
                         help="stop once every goal of the world is reached")
@@ -135,23 +164,24 @@ def run(args) -> int:
     if args.world is not None and not Path(args.world).is_file():
         print(f"ib2c: {args.world}: no such file", file=sys.stderr)
         return EXIT_USAGE
-    if not 0.0 < args.seconds < math.inf:
-        print("ib2c: --seconds must be positive and finite", file=sys.stderr)
-        return EXIT_USAGE
-    start = None
-    if args.start:
-        try:
-            x, y, theta = (float(v) for v in args.start.split(","))
-            start = (x, y, theta)
-        except ValueError:
-            print(f"ib2c: --start {args.start!r}: write X,Y,THETA", file=sys.stderr)
-            return EXIT_USAGE
+    start = args.start
     try:
         robot = load_robot(robot_path)
         world = load_world(args.world) if args.world else WorldSpec(world="empty")
     except DiagnosticError as error:
         print_error(error)
         return EXIT_ERRORS
+    problem = _start_problem(robot, world, start)
+    if problem:
+        print(f"ib2c: {problem}", file=sys.stderr)
+        return EXIT_ERRORS
+    cycles_allowed = _cycle_limit(ir)
+    if args.seconds / ir.dt > cycles_allowed:
+        print(f"ib2c: --seconds {args.seconds:g} is {args.seconds / ir.dt:.3g} cycles of "
+              f"{ir.dt:g} s; a run of `{ir.name}` keeps its trace in memory and may have at most "
+              f"{cycles_allowed} cycles ({cycles_allowed * ir.dt:g} s): run shorter pieces",
+              file=sys.stderr)
+        return EXIT_USAGE
     estimate, code = _estimate(ir, args.estimate)
     if estimate is None:
         return code

@@ -7,6 +7,7 @@ violations (spec §7) are summarised on stderr; `--violations FILE` writes them 
 
 from __future__ import annotations
 
+import io
 import sys
 from contextlib import ExitStack
 
@@ -45,15 +46,20 @@ def run(args) -> int:
     assert ir is not None
     names = ir.input_columns()
     try:
+        # Undecodable bytes stay in the text (as surrogates) so that the cell holding them is
+        # reported like any other cell that is not a number.
         if args.inputs == "-":
-            rows = read_inputs(sys.stdin, names, "<stdin>")
+            stdin = io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8",
+                                     errors="surrogateescape", newline="")
+            rows = read_inputs(stdin, names, "<stdin>")
         else:
-            with open(args.inputs, newline="", encoding="utf-8") as stream:
+            with open(args.inputs, newline="", encoding="utf-8",
+                      errors="surrogateescape") as stream:
                 rows = read_inputs(stream, names, args.inputs)
     except OSError as exc:
         print(f"ib2c: {args.inputs}: {exc.strerror}", file=sys.stderr)
         return EXIT_USAGE
-    except (TraceError, UnicodeDecodeError) as exc:
+    except TraceError as exc:
         print(f"ib2c: {exc}", file=sys.stderr)
         return EXIT_ERRORS
     monitor = Monitor()
