@@ -15,9 +15,34 @@ n.yaml:2:3: error[E102]: unknown key `rate`
 from __future__ import annotations
 
 import json
+import unicodedata
 from collections.abc import Mapping, Sequence
 
 from ib2c.designer.diagnostics import Diagnostic, Severity
+
+
+def visible(text: str, limit: int | None = None) -> str:
+    r"""`text` safe to print on a terminal, at most `limit` characters.
+
+    Control and format characters (escape sequences, carriage returns, bidirectional
+    overrides) are written as escapes.
+
+    >>> print(visible("x\x1b[2J\u202e"), visible("abcdef", limit=3))
+    x\x1b[2J\u202e abc…
+    """
+    cut = text if limit is None or len(text) <= limit else text[:limit]
+    shown = "".join(_escape(c) if c != "\t" and unicodedata.category(c) in _HIDDEN else c
+                    for c in cut)
+    return shown + ("…" if cut is not text else "")
+
+
+_HIDDEN = frozenset({"Cc", "Cf", "Cs", "Co", "Cn", "Zl", "Zp"})
+
+
+def _escape(c: str) -> str:
+    code = ord(c)
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}" if code < 0x10000 \
+        else f"\\U{code:08x}"
 
 
 def human(diagnostics: Sequence[Diagnostic], sources: Mapping[str, Sequence[str]],
@@ -26,23 +51,23 @@ def human(diagnostics: Sequence[Diagnostic], sources: Mapping[str, Sequence[str]
     paint = _painter(color)
     blocks = []
     for d in diagnostics:
-        head = f"{paint('bold', d.location)}: {paint(d.severity.value, d.severity.value)}" \
-               f"[{d.code}]: {d.message}"
+        head = f"{paint('bold', visible(d.location))}: " \
+               f"{paint(d.severity.value, d.severity.value)}[{d.code}]: {visible(d.message)}"
         lines = [head]
         source = sources.get(d.file)
         if source is not None and 1 <= d.line <= len(source):
-            text = source[d.line - 1].rstrip("\n")
+            text = visible(source[d.line - 1].rstrip("\n"))
             gutter = f"{d.line:>5}"
             width = max(1, min(d.length, max(1, len(text) - d.column + 1)))
             lines.append(f"{gutter} | {text}")
             lines.append(f"{' ' * len(gutter)} | {' ' * (d.column - 1)}"
                          f"{paint(d.severity.value, '^' * width)}")
         if d.counterexample is not None:
-            lines.append(f"      = counterexample: {d.counterexample.describe()}")
+            lines.append(f"      = counterexample: {visible(d.counterexample.describe())}")
         if d.hint:
-            lines.append(f"      = hint: {d.hint}")
+            lines.append(f"      = hint: {visible(d.hint)}")
         for file, line, column, text in d.related:
-            lines.append(f"      = note: {file}:{line}:{column}: {text}")
+            lines.append(f"      = note: {visible(file)}:{line}:{column}: {visible(text)}")
         blocks.append("\n".join(lines))
     blocks.append(summary(diagnostics))
     return "\n\n".join(blocks)

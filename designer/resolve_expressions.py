@@ -13,7 +13,6 @@ from collections.abc import Callable
 from ib2c.designer import vectors as vector_uses
 from ib2c.designer.diagnostics import SourcePosition
 from ib2c.designer.dimensions import format_unit, infer
-from ib2c.designer.expressions.balance import balance
 from ib2c.designer.expressions import (
     ExpressionError,
     Name,
@@ -24,6 +23,7 @@ from ib2c.designer.expressions import (
     resolve,
     typecheck,
 )
+from ib2c.designer.expressions.balance import balance
 from ib2c.designer.ir import ExpressionBehaviour, ExprField, LocalInput, ParamIR, Ref, StateIR
 from ib2c.designer.language import BehaviourSpec
 from ib2c.designer.loader import locate

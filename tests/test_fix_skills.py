@@ -10,6 +10,7 @@ Python and C++ are run side by side on random and hostile inputs.
 from __future__ import annotations
 
 import importlib.util
+import json
 import math
 
 import numpy as np
@@ -71,13 +72,27 @@ def test_optional_ports_are_the_documented_ones():
     }
 
 
+def _same(a, b) -> bool:
+    """JSON values equal, numbers within 1e-12 (relative, or absolute near zero)."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(map(_same, a, b))
+    if isinstance(a, float) or isinstance(b, float):
+        return isinstance(b, int | float) and math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12)
+    return a == b
+
+
 def test_vector_files_are_what_the_independent_script_writes():
     path = VECTORS.parent / "make_fix_skill_vectors.py"
     spec = importlib.util.spec_from_file_location("make_fix_skill_vectors", path)
     script = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(script)
+    # Equal up to the last bits: the script's linear algebra may round differently in another
+    # numpy build, far inside every case's tolerance.
     for name, text in script.render().items():
-        assert (VECTORS / name).read_text() == text, f"{name} is stale: rerun {path.name}"
+        assert _same(json.loads((VECTORS / name).read_text()), json.loads(text)), \
+            f"{name} is stale: rerun {path.name}"
     assert "ib2c" not in path.read_text().split('"""', 2)[2].split("def ")[0], \
         "the vector script must not import the library"
 

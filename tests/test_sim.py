@@ -61,10 +61,12 @@ def test_same_seed_gives_bit_identical_files_and_another_seed_does_not(tmp_path)
 
 @pytest.mark.parametrize("seconds", ["0", "-1", "nan", "inf"])
 def test_sim_refuses_a_duration_that_is_not_positive_and_finite(tmp_path, capsys, seconds):
-    assert main(["sim", "examples/01_turn_and_stop/network.yaml", "--robot",
-                 "examples/01_turn_and_stop/robot.yaml", f"--seconds={seconds}", "--no-plots",
-                 "-o", str(tmp_path)]) == 2
-    assert "--seconds must be positive and finite" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        main(["sim", "examples/01_turn_and_stop/network.yaml", "--robot",
+              "examples/01_turn_and_stop/robot.yaml", f"--seconds={seconds}", "--no-plots",
+              "-o", str(tmp_path)])
+    assert stop.value.code == 2
+    assert "is not a positive finite number of seconds" in capsys.readouterr().err
 
 
 def test_sim_reports_a_failing_node_in_one_line(tmp_path, capsys, monkeypatch):

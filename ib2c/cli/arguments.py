@@ -15,6 +15,8 @@ from __future__ import annotations
 import argparse
 import math
 
+from ib2c.designer.report import visible
+
 SEED_LIMIT = 2**63
 
 
@@ -22,7 +24,7 @@ def seed(text: str) -> int:
     """A noise seed: a whole number in [0, 2⁶³)."""
     value = _integer(text, "a seed")
     if not 0 <= value < SEED_LIMIT:
-        raise argparse.ArgumentTypeError(f"seed {text.strip()} is outside [0, 2**63)")
+        raise argparse.ArgumentTypeError(f"seed {visible(text.strip(), 60)} is outside [0, 2**63)")
     return value
 
 
@@ -30,7 +32,7 @@ def count(text: str) -> int:
     """A whole number ≥ 0."""
     value = _integer(text, "a count")
     if value < 0:
-        raise argparse.ArgumentTypeError(f"`{text.strip()}` is negative")
+        raise argparse.ArgumentTypeError(f"`{visible(text.strip(), 60)}` is negative")
     return value
 
 
@@ -38,8 +40,17 @@ def duration(text: str) -> float:
     """A positive, finite time [s]."""
     value = _number(text)
     if not 0.0 < value < math.inf:
-        raise argparse.ArgumentTypeError(f"`{text.strip()}` is not a positive finite number of "
-                                         "seconds")
+        raise argparse.ArgumentTypeError(f"`{visible(text.strip(), 60)}` is not a positive "
+                                         "finite number of seconds")
+    return value
+
+
+def tolerance(text: str) -> float:
+    """A relative tolerance: finite and ≥ 0."""
+    value = _number(text)
+    if not 0.0 <= value < math.inf:
+        raise argparse.ArgumentTypeError(f"`{visible(text.strip(), 60)}` is not a finite "
+                                         "tolerance ≥ 0")
     return value
 
 
@@ -47,10 +58,10 @@ def pose(text: str) -> tuple[float, float, float]:
     """X,Y,THETA: a finite position [m, m] and heading [rad]."""
     parts = text.split(",")
     if len(parts) != 3:
-        raise argparse.ArgumentTypeError(f"`{text[:60]}`: write X,Y,THETA")
+        raise argparse.ArgumentTypeError(f"`{visible(text, 60)}`: write X,Y,THETA")
     values = tuple(_number(part) for part in parts)
     if not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"`{text[:60]}`: the pose must be finite")
+        raise argparse.ArgumentTypeError(f"`{visible(text, 60)}`: the pose must be finite")
     x, y, theta = values
     return (x, y, theta)
 
@@ -58,7 +69,7 @@ def pose(text: str) -> tuple[float, float, float]:
 def _integer(text: str, what: str) -> int:
     word = text.strip()
     if not (word.isascii() and word.lstrip("+-").isdigit()) or len(word) > 40:
-        raise argparse.ArgumentTypeError(f"`{text[:60]}` is not {what} (a whole number)")
+        raise argparse.ArgumentTypeError(f"`{visible(text, 60)}` is not {what} (a whole number)")
     return int(word)
 
 
@@ -69,4 +80,4 @@ def _number(text: str) -> float:
             raise ValueError
         return float(word)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"`{text[:60]}` is not a number") from None
+        raise argparse.ArgumentTypeError(f"`{visible(text, 60)}` is not a number") from None

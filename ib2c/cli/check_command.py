@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument
 from ib2c.designer.check import check_network
-from ib2c.designer.report import human
+from ib2c.designer.report import human, visible
 
 FORMATS = ("text", "json", "sarif")
 
@@ -34,7 +34,7 @@ def run(args) -> int:
     for path in args.networks:
         if not Path(path).is_file():
             problem = "is a directory" if Path(path).is_dir() else "no such file"
-            print(f"ib2c: {path}: {problem}", file=sys.stderr)
+            print(visible(f"ib2c: {path}: {problem}"), file=sys.stderr)
             code = max(code, EXIT_USAGE)
             continue
         result = check_network(path, proofs=args.proofs, allow_outside=args.allow_outside)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ib2c.designer.check import CheckResult, check_network
 from ib2c.designer.diagnostics import DiagnosticError
-from ib2c.designer.report import as_json, human
+from ib2c.designer.report import as_json, human, visible
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 
@@ -31,10 +31,10 @@ def load_checked(path: str, *, quiet_warnings: bool = True, robot: str | None = 
     """
     if not Path(path).is_file():
         problem = "is a directory" if Path(path).is_dir() else "no such file"
-        print(f"ib2c: {path}: {problem}", file=sys.stderr)
+        print(visible(f"ib2c: {path}: {problem}"), file=sys.stderr)
         return None, EXIT_USAGE
     if robot is not None and not Path(robot).is_file():
-        print(f"ib2c: {robot}: no such file", file=sys.stderr)
+        print(visible(f"ib2c: {robot}: no such file"), file=sys.stderr)
         return None, EXIT_USAGE
     result = check_network(path, robot=robot, allow_outside=allow_outside)
     shown = result.diagnostics if not quiet_warnings else result.errors
@@ -48,11 +48,11 @@ def robot_file(args, ir, command: str) -> tuple[str | None, int]:
     """The robot file from `--robot` or the network's `robot:`; prints why when there is none."""
     path = args.robot or ir.robot
     if path is None:
-        print(f"ib2c: {command} needs a robot: pass --robot ROBOT.yaml or name one in the "
-              "network's `robot:`", file=sys.stderr)
+        print(visible(f"ib2c: {command} needs a robot: pass --robot ROBOT.yaml or name one in the "
+              "network's `robot:`"), file=sys.stderr)
         return None, EXIT_USAGE
     if not Path(path).is_file():
-        print(f"ib2c: {path}: no such file", file=sys.stderr)
+        print(visible(f"ib2c: {path}: no such file"), file=sys.stderr)
         return None, EXIT_USAGE
     return path, EXIT_OK
 

@@ -11,6 +11,7 @@ import sys
 
 from ib2c.cli.common import EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
 from ib2c.designer.explain import as_text, explain
+from ib2c.designer.report import visible
 
 
 def configure(parser) -> None:
@@ -34,7 +35,8 @@ def run(args) -> int:
 
         close = difflib.get_close_matches(args.behaviour, names, n=1)
         hint = f"; did you mean `{close[0]}`?" if close else f"; behaviours: {', '.join(names)}"
-        print(f"ib2c: no behaviour `{args.behaviour}` in {args.network}{hint}", file=sys.stderr)
+        print(visible(f"ib2c: no behaviour `{visible(args.behaviour, 80)}` in {args.network}"
+                      f"{hint}"), file=sys.stderr)
         return EXIT_USAGE
     report = explain(result.ir, args.behaviour)
     print(json.dumps(report, indent=2) if args.format == "json" else as_text(report))

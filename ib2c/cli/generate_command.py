@@ -12,6 +12,7 @@ import sys
 
 from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
 from ib2c.codegen.writer import LANGUAGES, CodegenError, render, write
+from ib2c.designer.report import visible
 
 
 def configure(parser) -> None:
@@ -33,12 +34,12 @@ def run(args) -> int:
     try:
         files = render(result.ir, args.lang, monitors=args.monitors)
     except CodegenError as exc:
-        print(f"ib2c: {args.network}: {exc}", file=sys.stderr)
+        print(visible(f"ib2c: {args.network}: {exc}"), file=sys.stderr)
         return EXIT_ERRORS
     try:
         paths = write(files, args.output)
     except OSError as exc:
-        print(f"ib2c: {args.output}: {exc.strerror or exc}", file=sys.stderr)
+        print(visible(f"ib2c: {args.output}: {exc.strerror or exc}"), file=sys.stderr)
         return EXIT_USAGE
     for path in paths:
         print(path)

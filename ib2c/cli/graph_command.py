@@ -12,6 +12,7 @@ from pathlib import Path
 
 from ib2c.cli.common import EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
 from ib2c.designer.graph import GraphvizMissing, render, to_dot
+from ib2c.designer.report import visible
 
 
 def configure(parser) -> None:
@@ -32,17 +33,17 @@ def run(args) -> int:
     assert result.ir is not None
     folder = Path(args.output).parent
     if not folder.is_dir():
-        print(f"ib2c: {folder}: no such directory", file=sys.stderr)
+        print(visible(f"ib2c: {folder}: no such directory"), file=sys.stderr)
         return EXIT_USAGE
     text = to_dot(result.ir, collapse_groups=args.collapse_groups, data_edges=args.data)
     try:
         render(text, Path(args.output))
     except subprocess.CalledProcessError as exc:
         detail = exc.stderr.decode(errors="replace").strip().splitlines() if exc.stderr else []
-        print(f"ib2c: graphviz could not write {args.output}"
-              + (f": {detail[-1]}" if detail else ""), file=sys.stderr)
+        print(visible(f"ib2c: graphviz could not write {args.output}"
+              + (f": {detail[-1]}" if detail else "")), file=sys.stderr)
         return EXIT_USAGE
     except (ValueError, GraphvizMissing, OSError, subprocess.SubprocessError) as exc:
-        print(f"ib2c: {exc}", file=sys.stderr)
+        print(visible(f"ib2c: {exc}"), file=sys.stderr)
         return EXIT_USAGE
     return EXIT_OK

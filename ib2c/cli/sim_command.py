@@ -31,6 +31,7 @@ from ib2c.cli.common import (
     robot_file,
 )
 from ib2c.designer.diagnostics import DiagnosticError
+from ib2c.designer.report import visible
 from ib2c.runtime.backends.base import BACKENDS
 
 
@@ -135,8 +136,8 @@ def _estimate(ir, choice: str | None) -> tuple[tuple[str, ...] | None, int]:
                 else ()), EXIT_OK
     if choice not in {n.name for n in candidates}:
         names = ", ".join(f"`{n.name}`" for n in candidates) or "none"
-        print(f"ib2c: --estimate {choice}: not a sensing module with outputs x, y, theta "
-              f"(those of this network: {names})", file=sys.stderr)
+        print(visible(f"ib2c: --estimate {choice}: not a sensing module with outputs x, y, theta "
+              f"(those of this network: {names})"), file=sys.stderr)
         return None, EXIT_USAGE
     return (f"{choice}.x", f"{choice}.y", f"{choice}.theta"), EXIT_OK
 
@@ -162,7 +163,7 @@ def run(args) -> int:
     if robot_path is None:
         return code
     if args.world is not None and not Path(args.world).is_file():
-        print(f"ib2c: {args.world}: no such file", file=sys.stderr)
+        print(visible(f"ib2c: {args.world}: no such file"), file=sys.stderr)
         return EXIT_USAGE
     start = args.start
     try:
@@ -173,13 +174,13 @@ def run(args) -> int:
         return EXIT_ERRORS
     problem = _start_problem(robot, world, start)
     if problem:
-        print(f"ib2c: {problem}", file=sys.stderr)
+        print(visible(f"ib2c: {problem}"), file=sys.stderr)
         return EXIT_ERRORS
     cycles_allowed = _cycle_limit(ir)
     if args.seconds / ir.dt > cycles_allowed:
-        print(f"ib2c: --seconds {args.seconds:g} is {args.seconds / ir.dt:.3g} cycles of "
+        print(visible(f"ib2c: --seconds {args.seconds:g} is {args.seconds / ir.dt:.3g} cycles of "
               f"{ir.dt:g} s; a run of `{ir.name}` keeps its trace in memory and may have at most "
-              f"{cycles_allowed} cycles ({cycles_allowed * ir.dt:g} s): run shorter pieces",
+              f"{cycles_allowed} cycles ({cycles_allowed * ir.dt:g} s): run shorter pieces"),
               file=sys.stderr)
         return EXIT_USAGE
     estimate, code = _estimate(ir, args.estimate)
@@ -197,7 +198,7 @@ def run(args) -> int:
                                     progress=ProgressBar(f"{ir.name} ({args.backend})"),
                                     stop_when_done=args.until_goals)
     except (BindingError, CycleError) as error:
-        print(f"ib2c: {error}", file=sys.stderr)
+        print(visible(f"ib2c: {error}"), file=sys.stderr)
         return EXIT_ERRORS
     finally:
         backend.close()
@@ -209,7 +210,7 @@ def run(args) -> int:
 
             written += write_plots(run_result, robot, world, directory)
     except OSError as error:
-        print(f"ib2c: {directory}: {error.strerror}", file=sys.stderr)
+        print(visible(f"ib2c: {directory}: {error.strerror}"), file=sys.stderr)
         return EXIT_USAGE
     trajectory = run_result.trajectory
     travelled = float(sum(((trajectory[1:, :2] - trajectory[:-1, :2]) ** 2).sum(axis=1) ** 0.5)) \
@@ -232,11 +233,11 @@ def run(args) -> int:
                 with open(args.violations, "w", encoding="utf-8") as stream:
                     stream.writelines(v.describe() + "\n" for v in monitor.violations)
             except OSError as exc:
-                print(f"ib2c: {args.violations}: {exc.strerror}", file=sys.stderr)
+                print(visible(f"ib2c: {args.violations}: {exc.strerror}"), file=sys.stderr)
                 return EXIT_USAGE
     print("wrote " + ", ".join(str(p) for p in written))
     if args.max_collisions is not None and run_result.collisions > args.max_collisions:
-        print(f"ib2c: {run_result.collisions} collisions (allowed: {args.max_collisions})",
+        print(visible(f"ib2c: {run_result.collisions} collisions (allowed: {args.max_collisions})"),
               file=sys.stderr)
         return EXIT_ERRORS
     return EXIT_OK

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import sys
 
+from ib2c.designer.report import visible
 from ib2c.library import registry
 
 
@@ -28,7 +29,7 @@ def run(args) -> int:
 
             close = difflib.get_close_matches(args.name, names, n=3)
             hint = f"; did you mean {', '.join(close)}?" if close else ""
-            print(f"ib2c: unknown skill `{args.name}`{hint}", file=sys.stderr)
+            print(visible(f"ib2c: unknown skill `{visible(args.name, 80)}`{hint}"), file=sys.stderr)
             return 2
         names = [args.name]
     signatures = [s for s in (registry.signature(n) for n in names) if s is not None]

@@ -7,11 +7,14 @@ violations (spec §7) are summarised on stderr; `--violations FILE` writes them 
 
 from __future__ import annotations
 
+import csv
 import io
 import sys
 from contextlib import ExitStack
 
+from ib2c.cli.arguments import tolerance
 from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.designer.report import visible
 from ib2c.runtime.interpreter import CycleError, Interpreter
 from ib2c.runtime.monitors import Monitor
 from ib2c.runtime.trace_compare import compare
@@ -29,7 +32,7 @@ def configure(parser) -> None:
     parser.add_argument("--expect", metavar="TRACE.csv",
                         help="compare the output with this trace (e.g. from generated code); "
                              "exit 1 when they differ")
-    parser.add_argument("--tolerance", type=float, default=0.0,
+    parser.add_argument("--tolerance", type=tolerance, default=0.0,
                         help="relative tolerance of --expect (default 0: bit-identical)")
 
 
@@ -57,10 +60,10 @@ def run(args) -> int:
                       errors="surrogateescape") as stream:
                 rows = read_inputs(stream, names, args.inputs)
     except OSError as exc:
-        print(f"ib2c: {args.inputs}: {exc.strerror}", file=sys.stderr)
+        print(visible(f"ib2c: {args.inputs}: {exc.strerror}"), file=sys.stderr)
         return EXIT_USAGE
     except TraceError as exc:
-        print(f"ib2c: {exc}", file=sys.stderr)
+        print(visible(f"ib2c: {exc}"), file=sys.stderr)
         return EXIT_ERRORS
     monitor = Monitor()
     interpreter = Interpreter(ir, monitor)
@@ -69,14 +72,14 @@ def run(args) -> int:
             out = sys.stdout if args.output == "-" else stack.enter_context(
                 open(args.output, "w", encoding="utf-8", newline=""))
         except OSError as exc:
-            print(f"ib2c: {args.output}: {exc.strerror}", file=sys.stderr)
+            print(visible(f"ib2c: {args.output}: {exc.strerror}"), file=sys.stderr)
             return EXIT_USAGE
         out.write(",".join(ir.trace_columns()) + "\n")
         for cycle, row in enumerate(rows):
             try:
                 interpreter.step_values(row)
             except CycleError as exc:
-                print(f"ib2c: {exc}; the trace up to the previous cycle is written",
+                print(visible(f"ib2c: {exc}; the trace up to the previous cycle is written"),
                       file=sys.stderr)
                 return EXIT_ERRORS
             out.write(f"{cycle}," + ",".join(map(repr, interpreter.row())) + "\n")
@@ -84,14 +87,14 @@ def run(args) -> int:
     if args.expect:
         code = _compare(args)
     if monitor.violations:
-        print(f"ib2c: monitors: {monitor.summary()}"
-              + ("" if args.violations else " (--violations FILE lists each)"), file=sys.stderr)
+        print(visible(f"ib2c: monitors: {monitor.summary()}"
+              + ("" if args.violations else " (--violations FILE lists each)")), file=sys.stderr)
         if args.violations:
             try:
                 with open(args.violations, "w", encoding="utf-8") as stream:
                     stream.writelines(v.describe() + "\n" for v in monitor.violations)
             except OSError as exc:
-                print(f"ib2c: {args.violations}: {exc.strerror}", file=sys.stderr)
+                print(visible(f"ib2c: {args.violations}: {exc.strerror}"), file=sys.stderr)
                 return EXIT_USAGE
     return code
 
@@ -102,10 +105,10 @@ def _compare(args) -> int:
                 open(args.expect, encoding="utf-8") as theirs:
             comparison = compare(ours, theirs, args.tolerance)
     except OSError as exc:
-        print(f"ib2c: {exc.filename}: {exc.strerror}", file=sys.stderr)
+        print(visible(f"ib2c: {exc.filename}: {exc.strerror}"), file=sys.stderr)
         return EXIT_USAGE
-    except (ValueError, IndexError):
-        print(f"ib2c: {args.expect}: not a trace", file=sys.stderr)
+    except (ValueError, IndexError, csv.Error):
+        print(visible(f"ib2c: {args.expect}: not a trace"), file=sys.stderr)
         return EXIT_ERRORS
-    print(f"ib2c: {args.expect}: {comparison.describe()}", file=sys.stderr)
+    print(visible(f"ib2c: {args.expect}: {comparison.describe()}"), file=sys.stderr)
     return EXIT_OK if comparison.equal else EXIT_ERRORS
