@@ -37,6 +37,11 @@ from ib2c.designer.scope import Declared, Scope, suggest
 from ib2c.designer.yaml_source import YamlDocument, read_file
 from ib2c.library import registry
 
+# A vector is a fixed buffer in every engine and a run records every element of every cycle:
+# laser scans have some thousand beams; longer vectors belong to skills, not to the network.
+MAX_VECTOR_LENGTH = 65_536
+MAX_INPUT_ELEMENTS = 262_144
+
 
 @dataclass
 class BuildResult:
@@ -123,6 +128,13 @@ class _Builder(SkillBinding, ExpressionBuilding):
                                             _relative(shown, spec.robot))
         use = _Use(spec, document, path, (path.resolve(),))
         inputs = [self._input(name, s, spec, document) for name, s in spec.inputs.items()]
+        elements = sum(math.prod(i.shape) for i in inputs)
+        if elements > MAX_INPUT_ELEMENTS:
+            self.diagnostics.append(locate(document.root, ("inputs",), key=True).diagnostic(
+                "E214", f"the inputs have {elements} elements; a network reads at most "
+                f"{MAX_INPUT_ELEMENTS} per cycle"))
+            return BuildResult(None, sorted(self.diagnostics, key=Diagnostic.sort_key),
+                               self.documents)
         uses_group = any(b.stimulation.source == "group" for b in spec.behaviours.values())
         bindings = {i.name: Ref(None, i.name, SignalKind.ACTIVITY_INPUT if i.kind == "activity"
                                 else SignalKind.SENSOR, i.pos, i.name, shape=i.shape)
@@ -180,6 +192,10 @@ class _Builder(SkillBinding, ExpressionBuilding):
         A computed value reads the robot file: `robot.sensors.laser.beams`.
         """
         if isinstance(written, int):
+            if written > MAX_VECTOR_LENGTH:
+                self.diagnostics.append(pos.diagnostic(
+                    "E214", f"{written} elements; a vector has at most {MAX_VECTOR_LENGTH}"))
+                return None
             return written
         if written not in network.params:
             value = evaluate(written, pos, self.robot_values)
@@ -204,9 +220,14 @@ class _Builder(SkillBinding, ExpressionBuilding):
             what = f"param `{written}`"
         if value is None:
             return None
-        if not isinstance(value, float) or value != int(value) or value < 1:
+        if not isinstance(value, int | float) or value != int(value) or value < 1:
             self.diagnostics.append(pos.diagnostic(
                 "E214", f"{what} = {value} is not a whole number of elements"))
+            return None
+        if value > MAX_VECTOR_LENGTH:
+            self.diagnostics.append(pos.diagnostic(
+                "E214", f"{what} = {int(value)} elements; a vector has at most "
+                f"{MAX_VECTOR_LENGTH}"))
             return None
         return int(value)
 

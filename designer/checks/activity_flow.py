@@ -41,6 +41,7 @@ FLOW_TIMEOUT_MS = 100
 FLOW_BUDGET_S = 2.0
 """Wall-clock budget of the solver queries of one rule group; later queries are skipped."""
 _SAMPLES = 160
+_SAMPLE_BUDGET = 2_000_000  # input elements drawn over all samples
 
 
 def check(context) -> Iterator[Diagnostic]:
@@ -114,16 +115,26 @@ def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
     active: set[str] = set()
     activated: set[str] = set()
 
+    spans = []
+    for i in ir.inputs:
+        lo, hi = i.bounds if i.bounds is not None else (-10.0, 10.0)
+        spans.append((max(lo, -1e6), min(hi, 1e6), len(i.columns)))
+    elements = max(1, sum(count for _, _, count in spans))
+
     def draw(kind: str) -> list[float]:
-        row = []
-        for i in ir.inputs:
-            lo, hi = i.bounds if i.bounds is not None else (-10.0, 10.0)
-            lo, hi = max(lo, -1e6), min(hi, 1e6)
-            for _ in i.columns:
-                row.append({"lo": lo, "hi": hi}.get(kind, rng.uniform(lo, hi)))
+        row: list[float] = []
+        for lo, hi, count in spans:
+            if kind == "random":
+                row.extend(rng.uniform(lo, hi) for _ in range(count))
+                continue
+            for _ in range(count):  # every plan advances the generator alike
+                rng.random()
+            row.extend([lo if kind == "lo" else hi] * count)
         return row
 
-    plans = ["lo", "hi"] + ["random"] * _SAMPLES
+    # Wide vector inputs make each run costly: fewer samples keep the check's time bounded.
+    samples = min(_SAMPLES, max(1, _SAMPLE_BUDGET // elements))
+    plans = ["lo", "hi"] + ["random"] * samples
     try:
         for plan in plans:
             interpreter.step_values(draw(plan))
