@@ -1,31 +1,29 @@
 """A real robot behind a serial link, with the interface of the simulator backends.
 
-The host and the robot's microcontroller speak the line protocol of
-`ib2c.runtime.serial_protocol` (also described in `docs/serial-protocol.md`):
+The host and the robot's microcontroller speak protocol version 2 (`docs/serial-protocol.md`;
+frames in `ib2c.runtime.serial_protocol`, payloads in `ib2c.runtime.serial_messages`, the port
+in `ib2c.runtime.serial_link`):
 
-1. handshake: the host sends `H 1 <period_ms>` (again every second, since many boards reboot
-   when the port opens) until the robot answers `I 1 <robot> commands=... readings=...`; the
-   announced names must be exactly the drive's actuator commands and the raw readings of the
-   robot description's sensors (`ib2c.runtime.sensor_suite` names them: `wheels.left`,
-   `bumper`, `sonar.0`, …), otherwise `HandshakeError` says which names differ. A laser cannot
-   be described: a scan does not fit a line.
-2. the robot streams `S <seq> <t_ms> name=value ...` every `period_ms`; the host sends one
-   `C <seq> name=value ...` per control cycle.
+1. handshake: the host sends HELLO (again every second, since many boards reboot when the port
+   opens) until the robot answers with its IDENTITY; the announced name table must be exactly
+   the drive's actuator commands and the raw readings of the robot description's sensors
+   (`expected_fields`), otherwise `HandshakeError` says what differs.
+2. the robot streams READINGS every control period and a HEARTBEAT every 200 ms; the host
+   sends one COMMAND per control cycle and a HEARTBEAT every 200 ms.
 
 `SerialBackend` offers what `ib2c.runtime.simulation.Simulation` uses of a simulator backend
 (`robot`, `world`, `control_period`, `readings`, `suite`, `reset`, `step`, `pose`, `time`,
 `collisions`, `close`), so the same binding, readings layer and inverse kinematics serve
-simulation and hardware. Differences: `step` paces on the wall clock (the one place in ib2c that
-reads it: cycle k ends at t₀ + (k + 1)·dt on `time.monotonic`); the pose is odometry from the
-encoder counts through the drive's forward kinematics (the start pose when the robot has no
-encoders), so goal readings are only as good as dead reckoning; `collisions` counts bumper
-presses.
+simulation and hardware. Differences: `step` paces on the wall clock (cycle k ends at
+t₀ + (k + 1)·dt on `time.monotonic`); the pose is odometry from the encoder counts through the
+drive's forward kinematics (the start pose when the robot has no encoders), so goal readings
+are only as good as dead reckoning; `collisions` counts bumper presses.
 
-Robustness: lines with a bad checksum or that do not parse are skipped and counted in `stats`,
-gaps in the robot's sequence numbers count lost lines; when no valid reading has arrived for
-`watchdog` seconds the host sends the stop command (every wheel-spin command 0, steering held)
-and raises `WatchdogError`. Serial I/O failures raise `LinkError`. `stop()` and `close()` send
-the stop command too, so a caller that stops on any exception leaves the robot standing.
+Safety: a READINGS frame with a NaN or infinite value is rejected and counted, and more than
+`max_invalid` in a row raise `ReadingError`; when no valid reading has arrived for `watchdog`
+seconds `WatchdogError` is raised; an ESTOP from the robot raises `RobotStopError`. Each is
+raised after the stop command went out. `close()` sends the stop command and an ESTOP, so a
+caller that closes on every exit leaves the robot standing and latched.
 """
 
 from __future__ import annotations
@@ -33,110 +31,92 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ib2c.designer.robot_description import EncodersSpec, LaserSpec, RobotSpec
 from ib2c.library.localization.odometry import arc_step
+from ib2c.runtime import serial_messages as messages
 from ib2c.runtime import serial_protocol as protocol
 from ib2c.runtime.readings import Readings
 from ib2c.runtime.sensor_suite import SensorSuite, Truth
+from ib2c.runtime.serial_link import LinkError, LinkStatistics, SerialFault, SerialLink
 from ib2c.runtime.world_description import WorldSpec
 
+__all__ = ["HandshakeError", "LinkError", "LinkStatistics", "ReadingError", "RobotStopError",
+           "SerialBackend", "SerialFault", "WatchdogError", "expected_fields"]
+
 HELLO_INTERVAL = 1.0
-
-
-class SerialFault(RuntimeError):
-    """Running on the robot failed; the message is one line saying why."""
+HEARTBEAT_INTERVAL = 0.2
+DEADMAN_MS = 250
+MAX_INVALID = 5
 
 
 class HandshakeError(SerialFault):
-    """The robot did not answer the hello, or announced other names than described."""
+    """The robot did not answer the hello, or announced another name table than described."""
 
 
 class WatchdogError(SerialFault):
     """No valid reading arrived within the watchdog timeout (the stop command was sent)."""
 
 
-class LinkError(SerialFault):
-    """Reading from or writing to the serial port failed."""
+class ReadingError(SerialFault):
+    """Too many readings in a row had NaN or infinite values (the stop command was sent)."""
 
 
-@dataclass
-class LinkStatistics:
-    """Counters of one connection.
+class RobotStopError(SerialFault):
+    """The robot sent an ESTOP or reported one latched (the stop command was sent)."""
 
-    Attributes:
-        readings: valid `S` lines received.
-        bad_checksum: lines with a missing or wrong checksum.
-        malformed: lines that did not parse, were too long, or lacked announced readings.
-        lost: `S` lines missing from the robot's sequence numbers.
-        commands: `C` lines sent.
-        stale_cycles: control cycles in which no new reading arrived.
-        late_cycles: control cycles that ended after their deadline.
+
+def expected_fields(robot: RobotSpec, suite: SensorSuite) -> tuple[list[str], dict[str, int]]:
+    """The actuator commands and the raw readings (name → element count) the robot announces.
+
+    Every scalar raw reading of the suite counts one; a laser is one array of its beams (its
+    `NAME.min` is computed on the host).
     """
-
-    readings: int = 0
-    bad_checksum: int = 0
-    malformed: int = 0
-    lost: int = 0
-    commands: int = 0
-    stale_cycles: int = 0
-    late_cycles: int = 0
-
-    def summary(self) -> str:
-        """One line of the counters."""
-        return (f"{self.readings} readings, {self.commands} commands, {self.bad_checksum} bad "
-                f"checksums, {self.malformed} malformed, {self.lost} lost, {self.stale_cycles} "
-                f"stale and {self.late_cycles} late cycles")
+    lasers = {name: spec.beams for name, spec in robot.sensors.items()
+              if isinstance(spec, LaserSpec)}
+    readings = {name: 1 for name in suite.values
+                if not (name.endswith(".min") and name[:-4] in lasers)}
+    readings.update(lasers)
+    return [port.name for port in robot.kinematics().commands], readings
 
 
-@dataclass(frozen=True)
-class Identity:
-    """What the robot announced in its `I` line."""
-
-    robot: str
-    commands: tuple[str, ...]
-    readings: tuple[str, ...]
-
-
-def expected_names(robot: RobotSpec, suite: SensorSuite) -> tuple[list[str], list[str]]:
-    """The actuator commands and raw readings the robot must announce.
-
-    Raises:
-        HandshakeError: when the description has a laser.
-    """
-    for name, spec in robot.sensors.items():
-        if isinstance(spec, LaserSpec):
-            raise HandshakeError(f"robot `{robot.robot}`: laser `{name}` cannot be read over "
-                                 f"the serial line protocol; describe the robot without it")
-    return [port.name for port in robot.kinematics().commands], list(suite.values)
-
-
-def open_port(url: str, baud: int) -> Any:
-    """Open a serial port (a device path or a pyserial URL such as `loop://`).
-
-    Raises:
-        LinkError: when the port cannot be opened.
-    """
-    import serial
-
-    try:
-        return serial.serial_for_url(url, baudrate=baud, timeout=0.01, write_timeout=1.0)
-    except (serial.SerialException, OSError, ValueError) as error:
-        raise LinkError(f"cannot open {url}: {error}") from None
-
-
-def _mismatch(what: str, announced: tuple[str, ...], expected: list[str]) -> str | None:
+def _mismatch(what: str, announced: list[str], expected: list[str]) -> list[str]:
     missing = [n for n in expected if n not in announced]
     extra = [n for n in announced if n not in expected]
-    if not missing and not extra:
-        return None
     parts = [f"missing {', '.join(missing)}"] if missing else []
     parts += [f"unexpected {', '.join(extra)}"] if extra else []
-    return f"{what}: {'; '.join(parts)}"
+    return [f"{what}: {'; '.join(parts)}"] if parts else []
+
+
+def check_identity(identity: messages.Identity, robot: RobotSpec, commands: list[str],
+                   readings: dict[str, int]) -> None:
+    """Compare the announced table with the description's.
+
+    Raises:
+        HandshakeError: naming every difference.
+    """
+    if identity.version != protocol.VERSION:
+        raise HandshakeError(f"the robot speaks protocol version {identity.version}, this host "
+                             f"{protocol.VERSION}")
+    problems = _mismatch("commands", [f.name for f in identity.commands], commands)
+    problems += _mismatch("readings", [f.name for f in identity.readings], list(readings))
+    if not problems:
+        problems += [f"command {f.name} is {messages.TYPES[f.type]}"
+                     f"{'' if f.count == 1 else f'[{f.count}]'}, expected f32 or f64"
+                     for f in identity.commands
+                     if f.type not in messages.FLOAT_TYPES or f.count != 1]
+        problems += [f"reading {f.name} has {f.count} elements, expected {readings[f.name]}"
+                     for f in identity.readings if f.count != readings[f.name]]
+    if not problems:
+        size = messages.Layout(identity.commands).size
+        if size > identity.max_payload:
+            problems.append(f"commands need {size} bytes, the robot accepts {identity.max_payload}")
+    if problems:
+        raise HandshakeError(f"robot `{identity.robot}` does not match robot description "
+                             f"`{robot.robot}`: {'; '.join(problems)}")
 
 
 class SerialBackend:
@@ -147,53 +127,66 @@ class SerialBackend:
         robot: the robot description.
         control_period: the network's cycle period dt [s].
         world: goals and start pose for the readings layer (default: none, start at origin).
-        watchdog: longest time without a valid reading before stopping [s].
-        handshake_timeout: longest wait for the robot's `I` line and first reading [s].
+        watchdog: longest time without a valid reading before stopping [s] (default four
+            control periods).
+        handshake_timeout: longest wait for the robot's IDENTITY and first reading [s].
+        max_invalid: READINGS frames with non-finite values tolerated in a row.
         clock: the wall clock [s] (monotonic).
+        interrupt: called several times per cycle while waiting; raises to end the run at a
+            safe point (stop signals, `ib2c.cli.stop_signals`).
     """
 
     name = "serial"
 
     def __init__(self, port: Any, robot: RobotSpec, control_period: float, *,
-                 world: WorldSpec | None = None, watchdog: float = 0.5,
-                 handshake_timeout: float = 5.0,
-                 clock: Callable[[], float] = time.monotonic) -> None:
-        self.port = port
+                 world: WorldSpec | None = None, watchdog: float | None = None,
+                 handshake_timeout: float = 5.0, max_invalid: int = MAX_INVALID,
+                 clock: Callable[[], float] = time.monotonic,
+                 interrupt: Callable[[], None] = lambda: None) -> None:
+        self.interrupt = interrupt
+        self.link = SerialLink(port)
         self.robot = robot
         self.world = world if world is not None else WorldSpec(world="empty")
         self.control_period = float(control_period)
-        self.watchdog = float(watchdog)
+        self.watchdog = float(watchdog) if watchdog is not None else 4.0 * self.control_period
         self.handshake_timeout = float(handshake_timeout)
+        self.max_invalid = max_invalid
         self.clock = clock
         self.drive = robot.kinematics()
         self.spin = [k for k, p in enumerate(self.drive.commands) if p.unit == "rad/s"]
         spin_names = [self.drive.commands[k].name for k in self.spin]
         self.suite = SensorSuite(robot, self.spin, spin_names, self.control_period)
         self.readings = Readings(robot, self.world, self.suite)
-        self.command_names, self.reading_names = expected_names(robot, self.suite)
+        self.command_names, self.reading_counts = expected_fields(robot, self.suite)
+        self.lasers = [name for name, spec in robot.sensors.items()
+                       if isinstance(spec, LaserSpec)]
         self.ranges = {key: (sensor, k) for sensor in self.suite.range_sensors
-                       for k, key in enumerate(sensor.keys)}
+                       if sensor.name not in self.lasers for k, key in enumerate(sensor.keys)}
         self.encoders = [(name, spec) for name, spec in robot.sensors.items()
                          if isinstance(spec, EncodersSpec)]
         self.encoder_keys = [[f"{name}.{port}" for port in spin_names]
                              for name, _ in self.encoders]
-        self.stats = LinkStatistics()
-        self.splitter = protocol.LineSplitter()
-        self.identity: Identity | None = None
+        self.identity: messages.Identity | None = None
         self.sent = np.zeros(len(self.command_names))
-        self.sequence = 0
         self.collisions = 0
         self.cycle = 0
+        self.robot_uptime: int | None = None
+        self.next_heartbeat = 0.0
         self._reset_state(self.world.start)
+
+    @property
+    def stats(self) -> LinkStatistics:
+        """The link's counters."""
+        return self.link.stats
 
     def _reset_state(self, start: tuple[float, float, float]) -> None:
         self.odometry = [float(v) for v in start]
-        self.latest: dict[str, float] | None = None
+        self.latest: dict[str, Any] | None = None
         self.previous_ticks: list[float] | None = None
-        self.remote_sequence: int | None = None
         self.robot_time = 0.0
         self.fresh = False
         self.bumped = False
+        self.invalid_run = 0
         self.started = self.clock()
         self.last_valid = self.started
         self.now = self.started
@@ -207,46 +200,42 @@ class SerialBackend:
         """Odometry pose (x [m], y [m], heading [rad]) since `reset`."""
         return self.odometry[0], self.odometry[1], self.odometry[2]
 
-    def handshake(self) -> Identity:
-        """Say hello until the robot identifies itself; check its names (once per connection).
+    def handshake(self) -> messages.Identity:
+        """Say hello until the robot identifies itself; check its table (once per connection).
 
         Raises:
-            HandshakeError: on no answer within `handshake_timeout` or any name mismatch.
+            HandshakeError: on no answer within `handshake_timeout` or any table mismatch.
         """
         if self.identity is not None:
             return self.identity
         period_ms = max(int(round(self.control_period * 1000.0)), 1)
+        hello = messages.encode_hello(messages.Hello(protocol.VERSION, period_ms, DEADMAN_MS))
         deadline = self.clock() + self.handshake_timeout
         next_hello = self.clock()
         while True:
+            self.interrupt()
             now = self.clock()
             if now >= next_hello:
-                self._write(protocol.encode("H", [protocol.VERSION, period_ms]))
+                self.link.send(protocol.HELLO, hello, resync=True)
                 next_hello = now + HELLO_INTERVAL
-            for message in self._receive():
-                if message.kind == "I":
-                    self.identity = self._identify(message)
-                    return self.identity
+            for frame in self.link.receive():
+                if frame.kind != protocol.IDENTITY:
+                    continue
+                try:
+                    identity = messages.decode_identity(frame.payload)
+                except messages.MessageError as error:
+                    raise HandshakeError(f"the robot's identity does not parse: {error}"
+                                         ) from None
+                check_identity(identity, self.robot, self.command_names, self.reading_counts)
+                self.identity = identity
+                self.command_layout = messages.Layout(identity.commands)
+                self.reading_layout = messages.Layout(identity.readings, stamped=True)
+                return identity
             if self.clock() >= deadline:
                 raise HandshakeError(
-                    f"no answer to the hello on {getattr(self.port, 'name', 'the port')} within "
-                    f"{self.handshake_timeout:g} s; check the port, the baud rate and the "
-                    f"firmware")
-
-    def _identify(self, message: protocol.Message) -> Identity:
-        if message.fields[:1] != (str(protocol.VERSION),):
-            raise HandshakeError(f"the robot speaks protocol version "
-                                 f"{message.fields[0] if message.fields else '?'}, this host "
-                                 f"{protocol.VERSION}")
-        identity = Identity(message.fields[1] if len(message.fields) > 1 else "?",
-                            message.lists.get("commands", ()), message.lists.get("readings", ()))
-        problems = [p for p in (_mismatch("commands", identity.commands, self.command_names),
-                                _mismatch("readings", identity.readings, self.reading_names))
-                    if p]
-        if problems:
-            raise HandshakeError(f"robot `{identity.robot}` does not match robot description "
-                                 f"`{self.robot.robot}`: {'; '.join(problems)}")
-        return identity
+                    f"no answer to the hello on {getattr(self.link.port, 'name', 'the port')} "
+                    f"within {self.handshake_timeout:g} s; check the port, the baud rate and "
+                    f"the firmware")
 
     def reset(self, seed: int = 0, start: tuple[float, float, float] | None = None
               ) -> dict[str, float]:
@@ -265,7 +254,8 @@ class SerialBackend:
         self._reset_state(start if start is not None else self.world.start)
         deadline = self.clock() + self.handshake_timeout
         while self.latest is None:
-            self._take(self._receive())
+            self.interrupt()
+            self._take(self.link.receive())
             if self.latest is None and self.clock() >= deadline:
                 raise HandshakeError(f"the robot identified itself but sent no valid reading "
                                      f"within {self.handshake_timeout:g} s")
@@ -277,6 +267,8 @@ class SerialBackend:
 
         Raises:
             WatchdogError: when no valid reading arrives for `watchdog` seconds.
+            ReadingError: when more than `max_invalid` readings in a row were not finite.
+            RobotStopError: when the robot reports an e-stop.
             LinkError: on a serial I/O failure.
         """
         self._send(commands)
@@ -284,13 +276,15 @@ class SerialBackend:
         deadline = self.started + self.cycle * self.control_period
         self.fresh = False
         while True:
-            self._take(self._receive())
+            self.interrupt()
+            self._take(self.link.receive())
             now = self.clock()
             if now - self.last_valid > self.watchdog:
-                self.stop()
-                raise WatchdogError(f"no valid reading from the robot for "
-                                    f"{now - self.last_valid:.2f} s (watchdog "
-                                    f"{self.watchdog:g} s); sent the stop command")
+                self._halt(WatchdogError(f"no valid reading from the robot for "
+                                         f"{now - self.last_valid:.3f} s (watchdog "
+                                         f"{self.watchdog:g} s)"))
+            if now >= self.next_heartbeat:
+                self._heartbeat(now)
             if now >= deadline:
                 break
         if now - deadline > self.control_period:
@@ -302,8 +296,15 @@ class SerialBackend:
         self.now = now
         return self._compute()
 
+    def _halt(self, error: SerialFault) -> None:
+        """Send the stop command, then raise `error` saying whether it went out."""
+        sent = self.stop()
+        raise type(error)(f"{error}; {'sent' if sent else 'COULD NOT SEND'} the stop command")
+
     def stop(self) -> bool:
         """Send the stop command (wheel spin 0, steering held); False when the link failed."""
+        if self.identity is None:
+            return True  # nothing was ever commanded
         commands = self.sent.copy()
         commands[self.spin] = 0.0
         try:
@@ -312,75 +313,80 @@ class SerialBackend:
             return False
         return True
 
-    def close(self) -> bool:
-        """Send the stop command and close the port; False when the stop could not be sent."""
+    def close(self, reason: messages.Reason = messages.Reason.END_OF_RUN) -> bool:
+        """Send the stop command and an ESTOP, close the port; False when the stop failed."""
         try:
-            return self.stop()
+            stopped = self.stop()
+            if stopped and self.identity is not None:
+                try:
+                    self.link.send(protocol.ESTOP, messages.ESTOP.pack(int(reason)))
+                except LinkError:
+                    pass  # the stop command went out; the deadman covers the rest
+            return stopped
         finally:
-            try:
-                self.port.close()
-            except Exception:  # noqa: BLE001 - closing a failed port must not mask the fault
-                pass
+            self.link.close()
 
     def _send(self, commands: np.ndarray) -> None:
-        values = {name: float(commands[k]) for k, name in enumerate(self.command_names)}
-        self._write(protocol.encode("C", [self.sequence], values))
+        self.link.send(protocol.COMMAND, self.command_layout.pack(commands.tolist()))
         self.sent[:] = commands
-        self.sequence += 1
         self.stats.commands += 1
 
-    def _write(self, line: bytes) -> None:
-        try:
-            self.port.write(line)
-            self.port.flush()
-        except Exception as error:  # noqa: BLE001 - pyserial raises several types
-            raise LinkError(f"writing to the robot failed: {error}") from None
+    def _heartbeat(self, now: float) -> None:
+        self.next_heartbeat = now + HEARTBEAT_INTERVAL
+        rejected = self.stats.framing + self.stats.crc + self.stats.malformed
+        self.link.send(protocol.HEARTBEAT, messages.encode_heartbeat(
+            messages.Heartbeat(int(now * 1000.0), 0, rejected)))
 
-    def _receive(self) -> list[protocol.Message]:
-        """Every valid message received now (waits at most the port's read timeout)."""
-        try:
-            data = self.port.read(max(1, self.port.in_waiting))
-        except Exception as error:  # noqa: BLE001 - pyserial raises several types
-            raise LinkError(f"reading from the robot failed: {error}") from None
-        overlong = self.splitter.overlong
-        lines = self.splitter.feed(data)
-        self.stats.malformed += self.splitter.overlong - overlong
-        messages = []
-        for line in lines:
+    def _take(self, frames: list[protocol.Frame]) -> None:
+        """Act on the robot's new frames: readings, heartbeats and e-stops."""
+        for frame in frames:
             try:
-                messages.append(protocol.parse(line))
-            except protocol.ChecksumError:
-                self.stats.bad_checksum += 1
-            except protocol.ProtocolError:
-                self.stats.malformed += 1
-        return messages
+                if frame.kind == protocol.READINGS:
+                    self._reading(self.reading_layout.unpack(frame.payload))
+                elif frame.kind == protocol.HEARTBEAT:
+                    self._robot_heartbeat(messages.decode_heartbeat(frame.payload))
+                elif frame.kind == protocol.ESTOP:
+                    reason = messages.decode_estop(frame.payload)
+                    self._halt(RobotStopError(f"the robot sent an e-stop ({_reason(reason)})"))
+            except messages.MessageError:
+                self.link.malformed()
 
-    def _take(self, messages: list[protocol.Message]) -> None:
-        """Accept the valid reading lines among `messages`."""
-        for message in messages:
-            if message.kind != "S":
-                continue
-            try:
-                sequence = protocol.integer_field(message, 0, "sequence number")
-                robot_time = protocol.integer_field(message, 1, "time stamp")
-            except protocol.ProtocolError:
-                self.stats.malformed += 1
-                continue
-            if any(name not in message.values for name in self.reading_names):
-                self.stats.malformed += 1
-                continue
-            if self.remote_sequence is not None:
-                self.stats.lost += (sequence - self.remote_sequence - 1) \
-                    % protocol.SEQUENCE_MODULUS
-            self.remote_sequence = sequence
-            self.robot_time = robot_time / 1000.0
-            self.stats.readings += 1
-            self.latest = message.values
-            self.fresh = True
-            self.last_valid = self.clock()
-            self._integrate(message.values)
+    def _robot_heartbeat(self, heartbeat: messages.Heartbeat) -> None:
+        self.stats.robot_rejected = heartbeat.rejected
+        if heartbeat.flags & messages.FLAG_DEADMAN:
+            self.stats.deadman += 1
+        previous, self.robot_uptime = self.robot_uptime, heartbeat.uptime_ms
+        if previous is not None and 0 < (previous - heartbeat.uptime_ms) % (1 << 32) < 1 << 31:
+            self._halt(RobotStopError("the robot rebooted (its uptime went backwards)"))
+        if heartbeat.flags & messages.FLAG_ESTOP:
+            self._halt(RobotStopError("the robot reports its e-stop latched"))
 
-    def _integrate(self, values: dict[str, float]) -> None:
+    def _reading(self, values: tuple) -> None:
+        bad = messages.first_non_finite(self.identity.readings, values, 1)  # type: ignore
+        if bad is not None:
+            self.stats.invalid += 1
+            self.invalid_run += 1
+            if self.invalid_run > self.max_invalid:
+                self._halt(ReadingError(f"{self.invalid_run} readings in a row with a value "
+                                        f"that is not finite (last: {bad})"))
+            return
+        self.invalid_run = 0
+        latest: dict[str, Any] = {}
+        index = 1
+        for entry in self.identity.readings:  # type: ignore[union-attr]
+            if entry.count == 1:
+                latest[entry.name] = float(values[index])
+            else:
+                latest[entry.name] = np.array(values[index:index + entry.count], dtype=float)
+            index += entry.count
+        self.robot_time = values[0] / 1000.0
+        self.stats.readings += 1
+        self.latest = latest
+        self.fresh = True
+        self.last_valid = self.clock()
+        self._integrate(latest)
+
+    def _integrate(self, values: dict[str, Any]) -> None:
         """Dead-reckon the pose from the first encoders' counts since the previous reading."""
         if not self.encoders:
             return
@@ -402,8 +408,16 @@ class SerialBackend:
 
     def _compute(self) -> dict[str, float]:
         assert self.latest is not None
-        for name in self.reading_names:
+        for name in self.reading_counts:
             value = self.latest[name]
+            if name in self.lasers:
+                scan = self.suite.vectors[name]
+                if not np.array_equal(scan, value):
+                    scan[:] = value
+                    self.suite.scans[name] = scan
+                    self.suite.last_update[name] = self.time
+                self.suite.values[f"{name}.min"] = float(value.min())
+                continue
             self.suite.values[name] = value
             if name in self.ranges:
                 sensor, k = self.ranges[name]
@@ -417,6 +431,13 @@ class SerialBackend:
             self.collisions += 1
         self.bumped = bumped
         return values
+
+
+def _reason(code: int) -> str:
+    try:
+        return messages.Reason(code).name.lower().replace("_", " ")
+    except ValueError:
+        return f"reason {code}"
 
 
 def _no_rays(origins: np.ndarray, directions: np.ndarray, max_range: float

@@ -1,220 +1,214 @@
-r"""Framing and parsing of the serial line protocol between a host and a robot (version 1).
+r"""Frames of the serial link protocol (version 2): COBS, CRC-16, sequence numbers.
 
-Every message is one line of printable ASCII ending in `\n` (a `\r` before it is ignored),
-at most `MAX_LINE` bytes, with a CRC-8 checksum after the last ` *`::
+A frame is `type u8 | seq u16 | payload | crc u16` (little-endian), the CRC being
+CRC-16/CCITT-FALSE over everything before it; on the wire it is COBS-encoded and ended by a
+`0x00` (`docs/serial-protocol.md`). The payloads of each type are in
+`ib2c.runtime.serial_messages`.
 
-    TYPE FIELD FIELD ... *CC
-
-`CC` is two hexadecimal digits (either case) of the CRC-8 (polynomial 0x07, initial value 0,
-no reflection, no final xor: CRC-8/SMBUS, check value 0xF4 for `123456789`) over every byte
-before the ` *`. A line with a wrong or missing checksum is discarded and counted; so is one
-that is too long or does not parse. Names are `[A-Za-z_][A-Za-z0-9_.]*`, values are decimal
-numbers as C's `strtod` reads them (`nan` and `inf` allowed). Messages:
-
-- host → robot `H <version> <period_ms>`: hello; asks the robot to stop its motors, answer
-  with `I` and then send readings every `period_ms` milliseconds.
-- robot → host `I <version> <robot> commands=<name>,<name>,... readings=<name>,...`: identity,
-  the actuator commands it accepts and the readings it sends (lists may be empty: `readings=`).
-- host → robot `C <seq> <name>=<value> ...`: actuator commands [rad/s for wheel spin, rad for
-  steering], every command the robot announced; `seq` counts up from 0. The *stop command* is a
-  `C` line with every wheel-spin command 0.
-- robot → host `S <seq> <t_ms> <name>=<value> ...`: readings, every announced one; `seq` counts
-  up from 0 modulo 2^16 (a gap counts lost lines), `t_ms` is the robot's clock modulo 2^32 [ms].
-
->>> line = encode("C", [3], {"left": 1.5, "right": -0.25})
->>> line
-b'C 3 left=1.5 right=-0.25 *F3\n'
->>> message = parse(line)
->>> message.kind, message.fields, message.values
-('C', ('3',), {'left': 1.5, 'right': -0.25})
->>> parse(b'C 3 left=1.5 right=-0.25 *F4\n')
-Traceback (most recent call last):
-...
-ib2c.runtime.serial_protocol.ChecksumError: checksum F4, expected F3
+>>> wire = encode_frame(COMMAND, 7, b"\x00\x00\x80\x3f")
+>>> wire.count(0), wire[-1]
+(1, 0)
+>>> decoder = FrameDecoder()
+>>> [(f.kind, f.sequence, f.payload) for f in decoder.feed(wire[:5]) + decoder.feed(wire[5:])]
+[(16, 7, b'\x00\x00\x80?')]
+>>> decoder.feed(wire[:-4] + bytes([wire[-4] ^ 0x40]) + wire[-3:]), decoder.counters.crc
+([], 1)
 """
 
 from __future__ import annotations
 
-import math
-import re
-from collections.abc import Iterable, Mapping
+import binascii
+import struct
 from dataclasses import dataclass, field
+from enum import Enum
 
-VERSION = 1
-MAX_LINE = 1024
+from cobs import cobs
+
+VERSION = 2
+HELLO, IDENTITY, COMMAND, READINGS, HEARTBEAT, ESTOP = 0x01, 0x02, 0x10, 0x20, 0x30, 0x31
+FRAME_TYPES = (HELLO, IDENTITY, COMMAND, READINGS, HEARTBEAT, ESTOP)
+HEADER = struct.Struct("<BH")
+CRC = struct.Struct("<H")
+MAX_PAYLOAD = 1019
+MAX_RAW = HEADER.size + MAX_PAYLOAD + CRC.size
+# COBS adds one byte per 254 and never more; past this a receiver drops bytes up to a 0x00.
+MAX_WIRE = MAX_RAW + MAX_RAW // 254 + 1
 SEQUENCE_MODULUS = 1 << 16
-CLOCK_MODULUS = 1 << 32
-_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
+WINDOW = 64
 
 
-class ProtocolError(ValueError):
-    """A line that is not a valid message; the message says why."""
+def crc16(data: bytes) -> int:
+    """CRC-16/CCITT-FALSE (polynomial 0x1021, initial 0xFFFF, unreflected) of `data`.
 
-
-class ChecksumError(ProtocolError):
-    """A line whose checksum does not match its content."""
-
-
-def crc8(data: bytes) -> int:
-    """CRC-8/SMBUS (polynomial 0x07, initial 0, unreflected) of `data`.
-
-    >>> hex(crc8(b"123456789"))
-    '0xf4'
+    >>> hex(crc16(b"123456789"))
+    '0x29b1'
     """
-    crc = 0
-    for byte in data:
-        crc ^= byte
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x07) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc
+    return binascii.crc_hqx(data, 0xFFFF)
 
 
-def format_value(value: float) -> str:
-    """A number as the protocol writes it: shortest round-trip decimal, `nan`, `inf`, `-inf`.
+def encode_frame(kind: int, sequence: int, payload: bytes) -> bytes:
+    """One frame on the wire: COBS of header, payload and CRC, then the `0x00` delimiter.
 
-    >>> format_value(2.0), format_value(0.1), format_value(float("-inf"))
-    ('2', '0.1', '-inf')
+    Raises:
+        ValueError: when the payload is longer than `MAX_PAYLOAD`.
     """
-    value = float(value)
-    if math.isnan(value):
-        return "nan"
-    if math.isinf(value):
-        return "inf" if value > 0 else "-inf"
-    if value == int(value) and abs(value) < 1e15:
-        return str(int(value))
-    return repr(value)
+    if len(payload) > MAX_PAYLOAD:
+        raise ValueError(f"payload of {len(payload)} bytes (at most {MAX_PAYLOAD})")
+    raw = HEADER.pack(kind, sequence % SEQUENCE_MODULUS) + payload
+    return cobs.encode(raw + CRC.pack(crc16(raw))) + b"\x00"
 
 
-def encode(kind: str, fields: Iterable[object], values: Mapping[str, float] | None = None
-           ) -> bytes:
-    r"""One framed line: `kind`, the plain `fields`, then `name=value` pairs and the checksum.
+@dataclass(frozen=True)
+class Frame:
+    """A frame whose COBS coding and CRC were valid (its payload is not checked yet)."""
 
-    >>> encode("H", [1, 20])
-    b'H 1 20 *E2\n'
-    """
-    parts = [kind, *(str(f) for f in fields)]
-    parts += [f"{name}={format_value(v)}" for name, v in (values or {}).items()]
-    payload = " ".join(parts).encode("ascii")
-    return payload + b" *%02X\n" % crc8(payload)
+    kind: int
+    sequence: int
+    payload: bytes
 
 
 @dataclass
-class Message:
-    """A parsed line.
+class RejectCounters:
+    """Frames a receiver dropped, by reason.
 
     Attributes:
-        kind: the message type (`H`, `I`, `C`, `S`).
-        fields: the plain fields after the type, as text.
-        values: the `name=value` pairs, numbers parsed, in line order.
-        lists: the `name=a,b,c` pairs of an `I` line.
+        framing: COBS errors, frames too short to hold a header and CRC, overlong frames.
+        crc: frames whose CRC did not match.
+        malformed: frames of an unknown type or of a wrong length for their type.
     """
 
-    kind: str
-    fields: tuple[str, ...]
-    values: dict[str, float] = field(default_factory=dict)
-    lists: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    framing: int = 0
+    crc: int = 0
+    malformed: int = 0
+
+    @property
+    def total(self) -> int:
+        """Every rejected frame."""
+        return self.framing + self.crc + self.malformed
 
 
-def parse(line: bytes) -> Message:
-    """Check and split one line (with or without its line end).
+class FrameDecoder:
+    """Cuts a byte stream at `0x00` delimiters into checked frames; counts what it rejects.
 
-    Raises:
-        ChecksumError: when the checksum is missing or wrong.
-        ProtocolError: when the line is too long, not ASCII, or a field does not parse.
-    """
-    line = line.rstrip(b"\r\n")
-    if len(line) > MAX_LINE:
-        raise ProtocolError(f"line of {len(line)} bytes (at most {MAX_LINE})")
-    payload, star, checksum = line.rpartition(b" *")
-    if not star or len(checksum) != 2:
-        raise ChecksumError("no checksum (` *CC` at the end)")
-    try:
-        expected = int(checksum, 16)
-    except ValueError:
-        raise ChecksumError(f"checksum {checksum!r} is not two hex digits") from None
-    if expected != crc8(payload):
-        raise ChecksumError(f"checksum {checksum.decode('ascii', 'replace')}, expected "
-                            f"{crc8(payload):02X}")
-    try:
-        text = payload.decode("ascii")
-    except UnicodeDecodeError:
-        raise ProtocolError("line is not ASCII") from None
-    tokens = text.split()
-    if not tokens:
-        raise ProtocolError("empty message")
-    kind, plain = tokens[0], []
-    values: dict[str, float] = {}
-    lists: dict[str, tuple[str, ...]] = {}
-    for token in tokens[1:]:
-        name, equals, value = token.partition("=")
-        if not equals:
-            if values or lists:
-                raise ProtocolError(f"plain field {token!r} after name=value pairs")
-            plain.append(token)
-            continue
-        if not _NAME.match(name):
-            raise ProtocolError(f"{name!r} is not a name")
-        if name in values or name in lists:
-            raise ProtocolError(f"`{name}` twice")
-        if kind == "I":
-            items = tuple(item for item in value.split(",") if item)
-            for item in items:
-                if not _NAME.match(item):
-                    raise ProtocolError(f"{item!r} in `{name}` is not a name")
-            lists[name] = items
-            continue
-        try:
-            values[name] = float(value)
-        except ValueError:
-            raise ProtocolError(f"`{name}={value}`: not a number") from None
-    return Message(kind, tuple(plain), values, lists)
-
-
-def integer_field(message: Message, index: int, what: str) -> int:
-    """The plain field at `index` as a non-negative integer.
-
-    Raises:
-        ProtocolError: when it is missing or not a non-negative integer.
-
-    >>> integer_field(parse(encode("S", [7, 1200])), 1, "t_ms")
-    1200
-    """
-    if index >= len(message.fields) or not message.fields[index].isdigit():
-        raise ProtocolError(f"`{message.kind}` line without a valid {what}")
-    return int(message.fields[index])
-
-
-class LineSplitter:
-    r"""Cuts a byte stream into lines; an overlong line is dropped up to its end and counted.
-
-    >>> splitter = LineSplitter()
-    >>> splitter.feed(b"S 1 2 *AB\nS 2"), splitter.feed(b" 3 *CD\n")
-    ([b'S 1 2 *AB'], [b'S 2 3 *CD'])
+    Args:
+        limit: the longest encoded frame accepted [bytes]; longer ones are dropped up to their
+            delimiter and counted as framing errors, so memory never grows.
     """
 
-    def __init__(self, limit: int = MAX_LINE) -> None:
+    def __init__(self, limit: int = MAX_WIRE) -> None:
         self.limit = limit
         self.buffer = bytearray()
         self.skipping = False
-        self.overlong = 0
+        self.counters = RejectCounters()
 
-    def feed(self, data: bytes) -> list[bytes]:
-        """Add received bytes; return the lines they complete (without line ends)."""
-        lines = []
-        self.buffer += data
+    def feed(self, data: bytes) -> list[Frame]:
+        """Add received bytes; return the frames they complete, in order."""
+        frames: list[Frame] = []
+        start = 0
         while True:
-            end = self.buffer.find(b"\n")
+            end = data.find(b"\x00", start)
             if end < 0:
                 break
-            line = bytes(self.buffer[:end]).rstrip(b"\r")
-            del self.buffer[:end + 1]
+            self._append(data[start:end])
             if self.skipping:
                 self.skipping = False
-            elif line:
-                lines.append(line)
-        if len(self.buffer) > self.limit:
-            if not self.skipping:
-                self.overlong += 1
+            elif self.buffer:
+                frame = self._check(bytes(self.buffer))
+                if frame is not None:
+                    frames.append(frame)
+            self.buffer.clear()
+            start = end + 1
+        self._append(data[start:])
+        return frames
+
+    def _append(self, chunk: bytes) -> None:
+        if self.skipping or not chunk:
+            return
+        if len(self.buffer) + len(chunk) > self.limit:
+            self.counters.framing += 1
             self.buffer.clear()
             self.skipping = True
-        return lines
+            return
+        self.buffer += chunk
+
+    def _check(self, encoded: bytes) -> Frame | None:
+        try:
+            raw = cobs.decode(encoded)
+        except cobs.DecodeError:
+            self.counters.framing += 1
+            return None
+        if len(raw) < HEADER.size + CRC.size:
+            self.counters.framing += 1
+            return None
+        body, (received,) = raw[:-CRC.size], CRC.unpack(raw[-CRC.size:])
+        if crc16(body) != received:
+            self.counters.crc += 1
+            return None
+        kind, sequence = HEADER.unpack_from(body)
+        return Frame(kind, sequence, body[HEADER.size:])
+
+
+class Verdict(Enum):
+    """What a receiver does with a frame, by its sequence number."""
+
+    NEW = "new"
+    DUPLICATE = "duplicate"
+    LATE = "late"
+    STALE = "stale"
+
+
+@dataclass
+class SequenceWindow:
+    """Classifies the sequence numbers of one sender (see `docs/serial-protocol.md`).
+
+    Only NEW frames are acted on. `lost` counts frames that never arrived: a gap adds to it and
+    a late frame filling the gap takes it back. A frame older than the window, or numbered
+    before the first one after a reset, is stale.
+
+    >>> window = SequenceWindow()
+    >>> [window.classify(s).value for s in (5, 6, 6, 9, 8, 7, 2)]
+    ['new', 'new', 'duplicate', 'new', 'late', 'late', 'stale']
+    >>> window.lost, window.duplicates, window.reordered, window.stale
+    (0, 1, 2, 1)
+    """
+
+    highest: int | None = None
+    seen: int = 0  # bit k: highest − k arrived
+    span: int = 0  # numbers from the first frame after a reset to `highest`, at most WINDOW
+    lost: int = 0
+    duplicates: int = 0
+    reordered: int = 0
+    stale: int = 0
+    accepted: int = 0
+    _mask: int = field(default=(1 << WINDOW) - 1, repr=False)
+
+    def reset(self) -> None:
+        """Forget the sender's numbering (it restarted); keep the counters."""
+        self.highest = None
+        self.seen = self.span = 0
+
+    def classify(self, sequence: int) -> Verdict:
+        """The verdict on a frame numbered `sequence`; updates the counters."""
+        if self.highest is None:
+            self.highest, self.seen, self.span = sequence, 1, 1
+            self.accepted += 1
+            return Verdict.NEW
+        ahead = (sequence - self.highest) % SEQUENCE_MODULUS
+        if 0 < ahead < SEQUENCE_MODULUS // 2:
+            self.lost += ahead - 1
+            self.seen = ((self.seen << ahead) | 1) & self._mask
+            self.highest = sequence
+            self.span = min(self.span + ahead, WINDOW)
+            self.accepted += 1
+            return Verdict.NEW
+        behind = (SEQUENCE_MODULUS - ahead) % SEQUENCE_MODULUS
+        if behind >= self.span:  # older than the window, or than the sender's restart
+            self.stale += 1
+            return Verdict.STALE
+        if self.seen >> behind & 1:
+            self.duplicates += 1
+            return Verdict.DUPLICATE
+        self.seen |= 1 << behind
+        self.lost -= 1
+        self.reordered += 1
+        return Verdict.LATE

@@ -1,93 +1,193 @@
 import doctest
+import random
+import struct
 
 import pytest
+from crc import Calculator, Crc16
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from ib2c.runtime import serial_messages as messages
 from ib2c.runtime import serial_protocol as protocol
 
-
-def reference_crc8(data: bytes) -> int:
-    # Table-free, bit-reflected-free CRC-8 with polynomial x^8 + x^2 + x + 1, computed as the
-    # remainder of the message polynomial times x^8 (long division over GF(2)).
-    remainder = int.from_bytes(data, "big") << 8
-    generator = 0x107
-    for bit in range(remainder.bit_length() - 1, 7, -1):
-        if remainder >> bit & 1:
-            remainder ^= generator << (bit - 8)
-    return remainder
+ORACLE = Calculator(Crc16.IBM_3740)  # CRC-16/CCITT-FALSE from an independent package
 
 
-def test_crc8_is_crc8_smbus():
-    assert protocol.crc8(b"123456789") == 0xF4  # the catalogued check value
-    assert protocol.crc8(b"") == 0
+def test_crc_is_crc16_ccitt_false():
+    assert protocol.crc16(b"123456789") == 0x29B1  # the catalogued check value
+    assert protocol.crc16(b"") == 0xFFFF
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.binary(max_size=64))
-def test_crc8_matches_polynomial_division(data):
-    assert protocol.crc8(data) == reference_crc8(data)
+@given(st.binary(max_size=300))
+def test_crc_matches_an_independent_implementation(data):
+    assert protocol.crc16(data) == ORACLE.checksum(data)
 
 
-names = st.from_regex(r"[A-Za-z_][A-Za-z0-9_.]{0,8}", fullmatch=True)
-numbers = st.floats(allow_nan=False, width=64)
+kinds = st.sampled_from(protocol.FRAME_TYPES)
+sequences = st.integers(0, protocol.SEQUENCE_MODULUS - 1)
+payloads = st.binary(max_size=protocol.MAX_PAYLOAD)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(kinds, sequences, payloads), min_size=1, max_size=6),
+       st.integers(1, 64))
+def test_frames_round_trip_through_any_chunking(frames, chunk):
+    wire = b"".join(protocol.encode_frame(*frame) for frame in frames)
+    assert wire.count(0) == len(frames)  # 0x00 only ever delimits
+    decoder = protocol.FrameDecoder()
+    received = []
+    for start in range(0, len(wire), chunk):
+        received += decoder.feed(wire[start:start + chunk])
+    assert [(f.kind, f.sequence, f.payload) for f in received] == frames
+    assert decoder.counters.total == 0
+
+
+def _single_frame_verdict(wire: bytes) -> tuple[list, int]:
+    decoder = protocol.FrameDecoder()
+    return decoder.feed(wire), decoder.counters.total
+
+
+@settings(max_examples=60, deadline=None)
+@given(kinds, sequences, st.binary(min_size=0, max_size=40))
+def test_every_single_byte_error_is_detected(kind, sequence, payload):
+    wire = protocol.encode_frame(kind, sequence, payload)
+    for position in range(len(wire) - 1):  # every byte but the delimiter
+        for value in range(256):
+            if value == wire[position]:
+                continue
+            damaged = wire[:position] + bytes([value]) + wire[position + 1:]
+            frames, rejected = _single_frame_verdict(damaged)
+            # A byte turned into 0x00 cuts the frame in two; neither part may pass.
+            assert frames == [], (position, value)
+            assert rejected >= 1
+
+
+@settings(max_examples=60, deadline=None)
+@given(kinds, sequences, st.binary(min_size=0, max_size=60))
+def test_every_dropped_or_doubled_byte_is_detected(kind, sequence, payload):
+    wire = protocol.encode_frame(kind, sequence, payload)
+    for position in range(len(wire) - 1):
+        for damaged in (wire[:position] + wire[position + 1:],
+                        wire[:position + 1] + wire[position:]):
+            assert _single_frame_verdict(damaged)[0] == []
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.integers(0, 65535), st.dictionaries(names, numbers, max_size=6))
-def test_commands_round_trip_exactly(sequence, values):
-    message = protocol.parse(protocol.encode("C", [sequence], values))
-    assert message.kind == "C" and message.fields == (str(sequence),)
-    assert message.values == values
-    assert list(message.values) == list(values)
+@given(st.lists(st.tuples(kinds, sequences, st.binary(max_size=30)), min_size=1, max_size=20),
+       st.integers(0, 2**32 - 1), st.floats(0.001, 0.2))
+def test_random_corruption_never_yields_a_frame_that_was_not_sent(frames, seed, rate):
+    rng = random.Random(seed)
+    wire = bytearray(b"".join(protocol.encode_frame(*frame) for frame in frames))
+    for position in range(len(wire)):
+        if rng.random() < rate:
+            wire[position] = rng.randrange(256)
+    decoder = protocol.FrameDecoder()
+    sent = set(frames)
+    for frame in decoder.feed(bytes(wire)):
+        assert (frame.kind, frame.sequence, frame.payload) in sent
 
 
-def test_nan_and_infinities_travel():
-    message = protocol.parse(protocol.encode("S", [1, 2], {"a": float("nan"),
-                                                           "b": float("-inf")}))
-    assert message.values["a"] != message.values["a"] and message.values["b"] == float("-inf")
+def test_decoder_resynchronises_after_junk_and_bounds_its_memory():
+    decoder = protocol.FrameDecoder(limit=64)
+    good = protocol.encode_frame(protocol.HEARTBEAT, 3, b"\x01" * 7)
+    assert decoder.feed(b"\xff" * 1000) == []
+    assert len(decoder.buffer) <= 64
+    assert decoder.feed(b"\x00boot banner\r\n\x00" + good)[0].sequence == 3
+    assert decoder.counters.framing == 2  # the overlong run and the banner
 
 
-def test_identity_lists():
-    line = protocol.encode("I", [1, "bot", "commands=left,right", "readings="])
-    # Plain fields may not follow pairs, so an `I` line carries its lists as the pairs.
-    assert b"commands=left,right readings= *" in line
-    message = protocol.parse(line)
-    assert message.fields == ("1", "bot")
-    assert message.lists == {"commands": ("left", "right"), "readings": ()}
+def test_sequence_window_counts_loss_duplicates_and_reordering():
+    window = protocol.SequenceWindow()
+    arrivals = [0, 1, 3, 2, 3, 4, 4, 7, 6, 5, 8]
+    verdicts = [window.classify(s).value for s in arrivals]
+    assert verdicts == ["new", "new", "new", "late", "duplicate", "new", "duplicate", "new",
+                        "late", "late", "new"]
+    assert (window.lost, window.duplicates, window.reordered) == (0, 2, 3)
 
 
-@pytest.mark.parametrize("line, error", [
-    (b"C 1 left=1 right=2", protocol.ChecksumError),
-    (b"C 1 left=1 right=2 *ZZ", protocol.ChecksumError),
-    (b"C 1 left=1 right=3 *" + b"%02X" % protocol.crc8(b"C 1 left=1 right=2"),
-     protocol.ChecksumError),
-    (b"C 1 left=x *" + b"%02X" % protocol.crc8(b"C 1 left=x"), protocol.ProtocolError),
-    (b"C 1 2x=1 *" + b"%02X" % protocol.crc8(b"C 1 2x=1"), protocol.ProtocolError),
-    (b"C 1 a=1 a=2 *" + b"%02X" % protocol.crc8(b"C 1 a=1 a=2"), protocol.ProtocolError),
-    (b"C a=1 7 *" + b"%02X" % protocol.crc8(b"C a=1 7"), protocol.ProtocolError),
-])
-def test_bad_lines_are_rejected(line, error):
-    with pytest.raises(error):
-        protocol.parse(line)
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 65535), st.lists(st.sampled_from(["keep", "drop", "dup", "swap"]),
+                                       min_size=1, max_size=300))
+def test_sequence_window_lost_counter_is_exact(first, faults):
+    # Frames first, first + 1, ... (wrapping) each kept, dropped, doubled or swapped with the
+    # next; at the end `lost` is exactly the dropped ones, duplicates exactly the doubled.
+    window = protocol.SequenceWindow()
+    stream, dropped, doubled = [], 0, 0
+    numbers = [(first + k) % 65536 for k in range(len(faults) + 1)]
+    k = 0
+    while k < len(faults):
+        fault, number = faults[k], numbers[k]
+        if fault == "drop" and k > 0:
+            dropped += 1
+        elif fault == "dup":
+            stream += [number, number]
+            doubled += 1
+        elif fault == "swap" and k > 0 and k + 1 < len(faults):
+            stream += [numbers[k + 1], number]
+            k += 1
+        else:
+            stream.append(number)
+        k += 1
+    stream.append(numbers[len(faults)])  # a last frame closes every gap
+    new = [s for s in stream if window.classify(s) is protocol.Verdict.NEW]
+    assert window.lost == dropped and window.duplicates == doubled
+    assert len(new) == len(set(new))  # never acted on twice
+    assert all((b - a) % 65536 < 32768 for a, b in zip(new, new[1:], strict=False))
 
 
-def test_a_flipped_character_is_caught():
-    line = protocol.encode("S", [5, 100], {"sonar": 1.25, "bumper": 0})
-    damaged = line.replace(b"1.25", b"1.26")
-    with pytest.raises(protocol.ChecksumError):
-        protocol.parse(damaged)
+def test_window_ignores_frames_from_before_a_restart():
+    window = protocol.SequenceWindow()
+    window.classify(500)
+    window.reset()
+    assert window.classify(0) is protocol.Verdict.NEW
+    assert window.classify(65535) is protocol.Verdict.STALE
+    assert window.lost == 0
 
 
-def test_splitter_joins_fragments_and_drops_overlong_lines():
-    splitter = protocol.LineSplitter(limit=16)
-    assert splitter.feed(b"ab") == []
-    assert splitter.feed(b"c\r\nde\nf") == [b"abc", b"de"]
-    assert splitter.feed(b"x" * 40) == []
-    assert splitter.overlong == 1
-    assert splitter.feed(b"yyy\nok\n") == [b"ok"]  # the rest of the long line is dropped
+names = st.from_regex(r"[A-Za-z_][A-Za-z0-9_.]{0,12}", fullmatch=True)
+fields = st.builds(messages.Field, names, st.sampled_from(sorted(messages.TYPES)),
+                   st.integers(1, 8))
 
 
-def test_docstring_examples():
-    failures, tried = doctest.testmod(protocol)
+@settings(max_examples=200, deadline=None)
+@given(names, st.lists(st.builds(messages.Field, names, st.sampled_from(["f", "d"])),
+                       max_size=4),
+       st.lists(fields, max_size=12), st.integers(0, 1019))
+def test_identity_round_trips(robot, commands, readings, limit):
+    identity = messages.Identity(2, limit, robot, tuple(commands), tuple(readings))
+    assert messages.decode_identity(messages.encode_identity(identity)) == identity
+
+
+def test_identity_with_trailing_or_missing_bytes_is_refused():
+    payload = messages.encode_identity(messages.Identity(2, 250, "bot",
+                                                         (messages.Field("left", "f"),), ()))
+    for damaged in (payload + b"\x00", payload[:-1], payload.replace(b"f", b"q")):
+        with pytest.raises(messages.MessageError):
+            messages.decode_identity(damaged)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.floats(width=32, allow_nan=False),
+       st.integers(0, 255), st.integers(-2**31, 2**31 - 1))
+def test_typed_readings_round_trip_little_endian(stamp, sonar, bumper, ticks):
+    table = (messages.Field("sonar", "f"), messages.Field("bumper", "B"),
+             messages.Field("wheels.left", "i"))
+    layout = messages.Layout(table, stamped=True)
+    payload = layout.pack([stamp, sonar, bumper, ticks])
+    assert payload == struct.pack("<IfBi", stamp, sonar, bumper, ticks)
+    assert layout.unpack(payload) == (stamp, sonar, bumper, ticks)
+    with pytest.raises(messages.MessageError):
+        layout.unpack(payload[:-1])
+
+
+def test_non_finite_values_are_named():
+    table = (messages.Field("a", "f"), messages.Field("scan", "f", 3))
+    assert messages.first_non_finite(table, (0, 1.0, 2.0, float("inf"), 3.0), 1) == "scan[1]"
+    assert messages.first_non_finite(table, (0, 1.0, 2.0, 2.0, 3.0), 1) is None
+
+
+@pytest.mark.parametrize("module", [protocol, messages])
+def test_docstring_examples(module):
+    failures, tried = doctest.testmod(module)
     assert tried > 0 and failures == 0

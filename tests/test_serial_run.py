@@ -14,6 +14,7 @@ from mcap.reader import make_reader
 
 from ib2c.cli.main import main
 from ib2c.designer.resolve import build
+from ib2c.runtime import serial_messages as messages
 from ib2c.runtime import serial_protocol as protocol
 
 ROBOT = "examples/hardware/robot.yaml"
@@ -24,25 +25,35 @@ READINGS = ("sonar", "bumper", "wheels.left", "wheels.right")
 
 
 class FakeRobot(threading.Thread):
-    """Speaks the protocol on the master side of a pty; drives towards a wall at x = `wall`."""
+    """Speaks protocol v2 on the master side of a pty; drives towards a wall at x = `wall`."""
 
     def __init__(self, fd, *, wall=2.0, commands=("left", "right"), readings=READINGS,
-                 corrupt_every=0, silent_after=None):
+                 corrupt_every=0, silent_after=None, nan_after=None, counts=None):
         super().__init__(daemon=True)
         self.fd, self.wall = fd, wall
-        self.announced = (commands, readings)
-        self.corrupt_every, self.silent_after = corrupt_every, silent_after
+        table = {"sonar": "f", "bumper": "B", "wheels.left": "i", "wheels.right": "i"}
+        self.identity = messages.Identity(
+            protocol.VERSION, 250, "fake", tuple(messages.Field(n, "f") for n in commands),
+            tuple(messages.Field(n, table.get(n, "f"), (counts or {}).get(n, 1))
+                  for n in readings))
+        self.layout = messages.Layout(self.identity.readings, stamped=True)
+        self.command_layout = messages.Layout(self.identity.commands)
+        self.corrupt_every, self.silent_after, self.nan_after = (corrupt_every, silent_after,
+                                                                 nan_after)
         self.x = self.y = self.theta = 0.0
         self.rates = {"left": 0.0, "right": 0.0}
         self.angles = {"left": 0.0, "right": 0.0}
-        self.received = []  # (time, {name: value}) of every valid command
+        self.received = []  # (time, {name: value}) of every command
+        self.estops = []
         self.sent_readings, self.corrupted, self.last_reading_time = 0, 0, None
         self.bumped = False
         self.period = None
         self.streaming_since = None
+        self.sequence = 0
         self.done = threading.Event()
         self.silence = threading.Event()
-        self.splitter = protocol.LineSplitter()
+        self.decoder = protocol.FrameDecoder()
+        self.window = protocol.SequenceWindow()
 
     def run(self):
         next_send = time.monotonic()
@@ -55,8 +66,8 @@ class FakeRobot(threading.Thread):
                     data = os.read(self.fd, 4096)
                 except OSError:
                     return
-                for line in self.splitter.feed(data):
-                    self.handle(protocol.parse(line))
+                for frame in self.decoder.feed(data):
+                    self.handle(frame)
             now = time.monotonic()
             self.integrate(now - last)
             last = now
@@ -64,18 +75,25 @@ class FakeRobot(threading.Thread):
                 next_send = now + self.period
                 self.send_reading(now)
 
-    def handle(self, message):
-        if message.kind == "H":
-            commands, readings = self.announced
-            self.period = int(message.fields[1]) / 1000.0
+    def handle(self, frame):
+        if frame.kind == protocol.HELLO:
+            self.window.reset()
+            self.window.classify(frame.sequence)
+            self.period = messages.decode_hello(frame.payload).period_ms / 1000.0
             self.rates = {"left": 0.0, "right": 0.0}
             self.sequence = 0
             self.streaming_since = time.monotonic()
-            self.write(protocol.encode("I", [1, "fake", "commands=" + ",".join(commands),
-                                             "readings=" + ",".join(readings)]))
-        elif message.kind == "C":
-            self.received.append((time.monotonic(), dict(message.values)))
-            self.rates = {side: message.values.get(side, 0.0) for side in ("left", "right")}
+            self.send(protocol.IDENTITY, messages.encode_identity(self.identity))
+        elif self.window.classify(frame.sequence) is not protocol.Verdict.NEW:
+            return
+        elif frame.kind == protocol.COMMAND:
+            values = dict(zip((f.name for f in self.identity.commands),
+                              self.command_layout.unpack(frame.payload), strict=True))
+            self.received.append((time.monotonic(), values))
+            self.rates = {side: values.get(side, 0.0) for side in ("left", "right")}
+        elif frame.kind == protocol.ESTOP:
+            self.estops.append((time.monotonic(), messages.decode_estop(frame.payload)))
+            self.rates = {"left": 0.0, "right": 0.0}
 
     def integrate(self, dt):
         # v = r (ω_r + ω_l) / 2, ω = r (ω_r − ω_l) / b, held against the wall by the bumper.
@@ -94,21 +112,30 @@ class FakeRobot(threading.Thread):
         if self.silent_after is not None and now - self.streaming_since > self.silent_after:
             self.silence.set()
             return
-        values = {"sonar": self.wall - self.x - SONAR_X, "bumper": float(self.bumped),
+        nan = self.nan_after is not None and now - self.streaming_since > self.nan_after
+        values = {"sonar": math.nan if nan else self.wall - self.x - SONAR_X,
+                  "bumper": int(self.bumped),
                   "wheels.left": math.floor(self.angles["left"] * TICKS / (2 * math.pi)),
                   "wheels.right": math.floor(self.angles["right"] * TICKS / (2 * math.pi))}
-        line = protocol.encode("S", [self.sequence % 65536, int(now * 1000) % 2**32], values)
+        flat = [int(now * 1000) % 2**32]
+        for entry in self.identity.readings:
+            flat += [values.get(entry.name, 0.0)] * entry.count
+        wire = protocol.encode_frame(protocol.READINGS, self.sequence, self.layout.pack(flat))
         self.sequence += 1
         if self.corrupt_every and self.sequence % self.corrupt_every == 0:
-            line = line.replace(b"S ", b"S 9", 1)  # a damaged digit; the checksum stays
+            wire = wire[:3] + bytes([wire[3] ^ 0x10 or 1]) + wire[4:]  # the CRC stays
             self.corrupted += 1
-        self.write(line)
+        self.write(wire)
         self.sent_readings += 1
         self.last_reading_time = now
 
-    def write(self, line):
+    def send(self, kind, payload):
+        self.write(protocol.encode_frame(kind, self.sequence, payload))
+        self.sequence += 1
+
+    def write(self, data):
         try:
-            os.write(self.fd, line)
+            os.write(self.fd, data)
         except (BlockingIOError, OSError):
             pass  # the host stopped reading; a real robot would drop the bytes too
 
@@ -216,7 +243,7 @@ def test_run_drives_the_robot_stops_before_the_wall_and_writes_the_trace(link, t
     assert robot.x > 0.05 and 0.3 < clearance < 0.9 and not robot.bumped
     cruising = [c for _, c in robot.received if c["left"] > 0.0]
     # cruise: v = 0.3 m/s → both wheels at v / r (a straight line)
-    assert cruising and math.isclose(cruising[0]["left"], 0.3 / WHEEL_RADIUS, rel_tol=1e-9)
+    assert cruising and math.isclose(cruising[0]["left"], 0.3 / WHEEL_RADIUS, rel_tol=1e-7)  # f32
     assert all(math.isclose(c["left"], c["right"]) for c in cruising)
     assert robot.received[-1][1] == {"left": 0.0, "right": 0.0}
     ir = build(NETWORK).ir
@@ -235,7 +262,7 @@ def test_run_drives_the_robot_stops_before_the_wall_and_writes_the_trace(link, t
         topics = [channel.topic for _, channel, _ in make_reader(stream).iter_messages()]
     assert topics.count("/ib2c/pose") == 150
     summary = capsys.readouterr().out
-    assert "150 cycles" in summary and "0 bad checksums" in summary
+    assert "150 cycles" in summary and "0 bad CRCs" in summary
 
 
 def test_corrupted_lines_are_skipped_and_counted(link, tmp_path, capsys):
@@ -244,7 +271,7 @@ def test_corrupted_lines_are_skipped_and_counted(link, tmp_path, capsys):
     assert run(port, tmp_path, "--seconds", "1") == 0
     robot.done.set()
     robot.join(5)
-    counted = int(re.search(r"(\d+) bad checksums", capsys.readouterr().out).group(1))
+    counted = int(re.search(r"(\d+) bad CRCs", capsys.readouterr().out).group(1))
     # the last lines may still be on their way when the host closes the port
     assert robot.corrupted - 3 <= counted <= robot.corrupted and counted >= 5
 
