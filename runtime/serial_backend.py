@@ -187,6 +187,7 @@ class SerialBackend:
         self.fresh = False
         self.bumped = False
         self.invalid_run = 0
+        self.invalid_name = ""
         self.started = self.clock()
         self.last_valid = self.started
         self.now = self.started
@@ -280,6 +281,8 @@ class SerialBackend:
             self._take(self.link.receive())
             now = self.clock()
             if now - self.last_valid > self.watchdog:
+                if self.invalid_run:  # the link is alive, the readings are not
+                    self._halt(ReadingError(self._invalid_message()))
                 self._halt(WatchdogError(f"no valid reading from the robot for "
                                          f"{now - self.last_valid:.3f} s (watchdog "
                                          f"{self.watchdog:g} s)"))
@@ -351,6 +354,10 @@ class SerialBackend:
             except messages.MessageError:
                 self.link.malformed()
 
+    def _invalid_message(self) -> str:
+        return (f"{self.invalid_run} readings in a row with a value that is not finite (last: "
+                f"{self.invalid_name})")
+
     def _robot_heartbeat(self, heartbeat: messages.Heartbeat) -> None:
         self.stats.robot_rejected = heartbeat.rejected
         if heartbeat.flags & messages.FLAG_DEADMAN:
@@ -366,9 +373,9 @@ class SerialBackend:
         if bad is not None:
             self.stats.invalid += 1
             self.invalid_run += 1
+            self.invalid_name = bad
             if self.invalid_run > self.max_invalid:
-                self._halt(ReadingError(f"{self.invalid_run} readings in a row with a value "
-                                        f"that is not finite (last: {bad})"))
+                self._halt(ReadingError(self._invalid_message()))
             return
         self.invalid_run = 0
         latest: dict[str, Any] = {}
