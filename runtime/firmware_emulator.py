@@ -61,11 +61,13 @@ class Emulator:
         self._sample()
         self.travelled = 0.0
         self.started = time.monotonic()
-        self.firmware = Firmware(library, robot.robot, self.table, motors=self._motors,
+        # Through lambdas, so a test or bench may wrap `_motors` and `_write` afterwards.
+        self.firmware = Firmware(library, robot.robot, self.table,
+                                 motors=lambda commands: self._motors(commands),
                                  encoders=lambda: self.encoder_counts,
                                  sensors=lambda: self.sensor_values,
                                  clock_ms=lambda: int((time.monotonic() - self.started) * 1e3),
-                                 read=self._read, write=self._write)
+                                 read=self._read, write=lambda data: self._write(data))
 
     def _motors(self, commands: list[float]) -> None:
         self.commands[:] = commands

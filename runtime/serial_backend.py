@@ -49,7 +49,7 @@ __all__ = ["HandshakeError", "LinkError", "LinkStatistics", "ReadingError", "Rob
 
 HELLO_INTERVAL = 1.0
 HEARTBEAT_INTERVAL = 0.2
-DEADMAN_MS = 250
+DEADMAN_MS = 200  # the firmware caps it at 250; margin for the link latency
 MAX_INVALID = 5
 
 
@@ -127,8 +127,8 @@ class SerialBackend:
         robot: the robot description.
         control_period: the network's cycle period dt [s].
         world: goals and start pose for the readings layer (default: none, start at origin).
-        watchdog: longest time without a valid reading before stopping [s] (default four
-            control periods).
+        watchdog: longest time without a valid reading before stopping [s] (default 3.5
+            control periods: 70 ms at 50 Hz).
         handshake_timeout: longest wait for the robot's IDENTITY and first reading [s].
         max_invalid: READINGS frames with non-finite values tolerated in a row.
         clock: the wall clock [s] (monotonic).
@@ -148,7 +148,7 @@ class SerialBackend:
         self.robot = robot
         self.world = world if world is not None else WorldSpec(world="empty")
         self.control_period = float(control_period)
-        self.watchdog = float(watchdog) if watchdog is not None else 4.0 * self.control_period
+        self.watchdog = float(watchdog) if watchdog is not None else 3.5 * self.control_period
         self.handshake_timeout = float(handshake_timeout)
         self.max_invalid = max_invalid
         self.clock = clock

@@ -5,7 +5,6 @@ import re
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 from mcap.reader import make_reader
@@ -81,11 +80,11 @@ def test_non_finite_readings_are_rejected_then_stop_the_robot(link, tmp_path, ca
 def test_link_loss_sends_the_stop_within_100_ms_at_50_hz(link, tmp_path, capsys):  # noqa: F811
     port, start = link
     robot = start(silent_after=0.6)
-    assert run(port, tmp_path, "--seconds", "20") == 1  # default watchdog: four cycles
+    assert run(port, tmp_path, "--seconds", "20") == 1  # default watchdog: 3.5 cycles
     assert "no valid reading from the robot" in one_line(capsys.readouterr().err)
     assert wait_until(lambda: [t for t, _ in robot.stop_commands()
                                if t > robot.last_reading_time])
     first_stop = min(t for t, _ in robot.stop_commands() if t > robot.last_reading_time)
     delay = first_stop - robot.last_reading_time
-    # The bound is the deliverable: 80 ms watchdog plus a 4 ms poll; margin for a busy CI.
-    assert 0.08 <= delay < 0.15, delay
+    # The bound is the deliverable: 70 ms watchdog plus a 4 ms poll; margin for a busy CI.
+    assert 0.07 <= delay < 0.15, delay

@@ -12,7 +12,7 @@ the network's `dt` on the wall clock, binding inputs and outputs exactly as `ib2
 odometry). Every cycle is appended to `trace.mcap`, `trace.csv` (spec §5.1), `inputs.csv` and
 `trajectory.csv` in DIR (default `out/NETWORK/`) and flushed. The run ends after T seconds, once
 every goal is reached (`--until-goals`), or on SIGINT, SIGTERM, SIGHUP, a serial error, the
-link watchdog (no valid reading for `--watchdog` seconds, default four cycles), more than
+link watchdog (no valid reading for `--watchdog` seconds, default 3.5 cycles), more than
 `--max-invalid` non-finite readings in a row, an e-stop from the robot or an exception in the
 controller; in every case the stop command (every wheel-spin command 0) and an e-stop frame
 are sent and the trace files closed readable. `--dry-run` only performs the handshake and
@@ -84,7 +84,7 @@ def configure(parser) -> None:
                         "`ib2c sim`; repeatable")
     parser.add_argument("--watchdog", type=_bounded(MAX_WATCHDOG), metavar="S",
                         help="stop when no valid reading arrives for S seconds, at most "
-                        f"{MAX_WATCHDOG:g} (default: four control cycles)")
+                        f"{MAX_WATCHDOG:g} (default: 3.5 control cycles)")
     parser.add_argument("--handshake-timeout", type=_bounded(MAX_HANDSHAKE), default=5.0,
                         metavar="S", help="wait at most S seconds for the robot to answer "
                         "(default 5)")

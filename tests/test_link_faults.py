@@ -1,0 +1,28 @@
+"""Fault injection on a pty pair: no wrong value is ever accepted, counters stay exact."""
+
+import pytest
+
+from bench.bench_link_faults import KINDS, deadman_delay, link_loss_to_stop, wrong_values
+
+FRAMES = 20_000
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_no_wrong_value_is_accepted_under_faults(kind):
+    result = wrong_values(FRAMES, kind, rate=0.01, seed=7)
+    assert result.wrong == 0
+    assert result.accepted > 0.7 * FRAMES
+    if kind == "drop-frames":
+        assert result.lost == result.dropped_frames > 0 and result.rejected == 0
+    if kind == "duplicate-frames":
+        assert result.duplicates == result.doubled_frames > 0
+        assert result.lost == 0 and result.accepted == FRAMES
+    if kind.endswith("bytes"):
+        assert result.rejected > 0
+
+
+def test_link_loss_and_deadman_bounds_on_a_pty():
+    # The bounds are the deliverable; generous margins for a busy machine (the bench prints
+    # the exact figures).
+    assert max(link_loss_to_stop(1)) < 0.15
+    assert max(deadman_delay(1)) < 0.25
