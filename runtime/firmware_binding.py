@@ -128,7 +128,9 @@ def firmware_table(robot: RobotSpec) -> Table:
     encoder_prefixes = tuple(f"{name}." for name, spec in robot.sensors.items()
                              if isinstance(spec, EncodersSpec))
     bumpers = {name for name, spec in robot.sensors.items() if isinstance(spec, BumperSpec)}
-    readings, sensors, encoders = [], [], []
+    readings: list[tuple[str, str, int, int, int]] = []
+    sensors: list[str] = []
+    encoders: list[str] = []
     for name, count in counts.items():
         if name.startswith(encoder_prefixes):
             readings.append((name, "i", 1, 1, len(encoders)))
