@@ -27,8 +27,15 @@ Sensor types and their model parameters (ib2c.library.sensing.models): `laser`
 (LaserScannerModel), `sonar` and `sonar_ring` (SonarModel, cast with `rays` rays across the
 beam cone), `infrared` (InfraredModel), `bumper` (BumperModel; `sector` limits the contact
 directions), `encoders` (EncoderModel on every driven wheel), `gyro` (GyroModel), `accelerometer`
-(AccelerometerModel) and `compass` (CompassModel). Every sensor has a `rate` [Hz] (default: every
-control cycle) and is sampled and held between updates.
+(AccelerometerModel) and `compass` (CompassModel); `cliff` (a floor sensor) and `wheel_drop`
+(a switch on every driven wheel) read 0 on the simulator's flat floor. Every sensor has a `rate`
+[Hz] (default: every control cycle) and is sampled and held between updates.
+
+An optional `create2:` section describes an iRobot Create 2 behind its Open Interface: the mode
+a run drives in, the sensor packets it streams and what stops it (`Create2Spec`). `ib2c run
+--protocol create2` needs it (`ib2c.runtime.create2`, `docs/create2.md`), and `validate` checks
+that the description is one a Create 2 can be: a differential drive whose sensors are the
+Create 2's.
 
 >>> from ib2c.designer.yaml_source import parse_text
 >>> robot = validate(parse_text(
@@ -214,10 +221,14 @@ class BumperSpec(SensorBase):
 
 
 class EncodersSpec(SensorBase):
-    """Incremental encoders on every wheel motor of the drive."""
+    """Incremental encoders on every wheel motor of the drive.
+
+    `ticks_per_revolution` need not be whole: a count may be taken behind a gear (the Create 2's
+    508.8 counts per wheel turn).
+    """
 
     type: Literal["encoders"]
-    ticks_per_revolution: Annotated[int, Field(gt=0)] = 2048
+    ticks_per_revolution: PositiveFloat = 2048
     missed_tick_probability: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
 
 
@@ -255,11 +266,76 @@ class CompassSpec(SensorBase):
     field_noise: NonNegative = 0.0
 
 
+class CliffSpec(SensorBase):
+    """A downward-looking floor sensor at `pose`: `S` is 1 over a drop-off (stairs, a table edge).
+
+    The simulated floor is flat and endless, so a simulated cliff sensor reads 0.
+    """
+
+    type: Literal["cliff"]
+
+
+class WheelDropSpec(SensorBase):
+    """A switch on every wheel motor of the drive, 1 while its wheel hangs down (robot lifted).
+
+    Readings `S.PORT` (`S.left`, `S.right` on a differential drive) and the vector `S`; the
+    simulated wheels stay on the floor, so they read 0.
+    """
+
+    type: Literal["wheel_drop"]
+
+
 SensorSpec = Annotated[
     LaserSpec | SonarRingSpec | SonarSpec | InfraredSpec | BumperSpec | EncodersSpec | GyroSpec
-    | AccelerometerSpec | CompassSpec,
+    | AccelerometerSpec | CompassSpec | CliffSpec | WheelDropSpec,
     Field(discriminator="type"),
 ]
+
+# What the Create 2's Open Interface measures, as the sensors of a robot file may read it.
+CREATE2_BUMPER_SIGNALS = ("bump_left", "bump_right", "bump")
+CREATE2_CLIFF_SIGNALS = ("cliff_left", "cliff_front_left", "cliff_front_right", "cliff_right")
+CREATE2_SENSOR_TYPES = ("bumper", "cliff", "wheel_drop", "encoders")
+Create2Signal = Literal["bump_left", "bump_right", "bump", "cliff_left", "cliff_front_left",
+                        "cliff_front_right", "cliff_right"]
+
+
+class Create2Spec(Strict):
+    """An iRobot Create 2 behind its Open Interface (OI) serial port.
+
+    Attributes:
+        mode: the OI mode a run drives in: `safe` (the robot stops itself and falls back to
+            Passive on a cliff, a wheel drop or the charger) or `full` (no such checks).
+        packets: the sensor packets to stream, every 15 ms: group 100 (everything) or a list
+            of packet ids and groups, which must hold every packet the description's sensors and
+            the host's own checks need (`ib2c.runtime.create2.create2_backend.required_packets`).
+        stop_on: what stops the wheels and ends a run on the host, whatever the network
+            commands: `cliff` (any of the four cliff sensors) and `wheel_drop` (either wheel).
+            Only a `full` mode run may leave one out (a bench test with the wheels in the air).
+        on_exit: what follows the final stop (Drive Direct 0 0): `passive` (Start: the robot
+            sleeps after 5 minutes and charges), `off` (Stop: the OI stops listening but for
+            Start) or `stay` (remain in the run's mode, wheels stopped).
+        sensors: the OI signal a `bumper` or `cliff` sensor reads, when its name is not that
+            signal's (`bump_left`, `bump_right`, `bump` (either switch), `cliff_left`,
+            `cliff_front_left`, `cliff_front_right`, `cliff_right`).
+    """
+
+    mode: Literal["safe", "full"] = "safe"
+    packets: Annotated[list[Annotated[int, Field(ge=0, le=255)]], Field(min_length=1)] = [100]
+    stop_on: list[Literal["cliff", "wheel_drop"]] = ["cliff", "wheel_drop"]
+    on_exit: Literal["passive", "off", "stay"] = "passive"
+    sensors: dict[Identifier, Create2Signal] = {}
+
+    def signal(self, name: str, kind: str) -> str | None:
+        """The OI signal the `kind` (`bumper` or `cliff`) sensor `name` reads, or None.
+
+        >>> Create2Spec(sensors={"front": "bump"}).signal("front", "bumper")
+        'bump'
+        >>> Create2Spec().signal("cliff_left", "cliff")
+        'cliff_left'
+        """
+        signals = CREATE2_BUMPER_SIGNALS if kind == "bumper" else CREATE2_CLIFF_SIGNALS
+        signal = self.sensors.get(name, name)
+        return signal if signal in signals else None
 
 
 class SectorSpec(Strict):
@@ -294,6 +370,7 @@ class RobotSpec(Strict):
     sensors: dict[Identifier, SensorSpec] = {}
     readings: dict[Identifier, SectorSpec] = {}
     bind: BindSpec = BindSpec()
+    create2: Create2Spec | None = None
 
     def drive_params(self) -> dict[str, float]:
         """The drive's constructor parameters [m, rad]."""
@@ -320,7 +397,46 @@ def validate(document: YamlDocument) -> RobotSpec:
         spec.kinematics()
     except ValueError as error:
         raise DiagnosticError([locate(root, ("drive",)).diagnostic("E106", str(error))]) from None
+    if spec.create2 is not None:
+        problems = _create2_problems(spec, root)
+        if problems:
+            raise DiagnosticError(problems)
     return spec
+
+
+def _create2_problems(spec: RobotSpec, root: YMap) -> list:
+    """Why the description cannot be a Create 2 behind its Open Interface (empty: it can)."""
+    create2 = spec.create2
+    assert create2 is not None
+    problems = []
+    if getattr(spec.drive, "kind") != "differential":  # noqa: B009 - one of DRIVE_MODELS
+        problems.append(locate(root, ("drive", "kind")).diagnostic(
+            "E106", "a Create 2 has a differential drive",
+            hint="`drive: {kind: differential, track_width: 0.235, wheel_radius: 0.036}`"))
+    for name, sensor in spec.sensors.items():
+        kind = sensor.type
+        if kind not in CREATE2_SENSOR_TYPES:
+            problems.append(locate(root, ("sensors", name, "type")).diagnostic(
+                "E106", f"sensor `{name}`: a Create 2 has no {kind} on its Open Interface",
+                hint=f"its sensors are of the types {', '.join(CREATE2_SENSOR_TYPES)}"))
+        elif kind in ("bumper", "cliff") and create2.signal(name, kind) is None:
+            signals = CREATE2_BUMPER_SIGNALS if kind == "bumper" else CREATE2_CLIFF_SIGNALS
+            where = ("create2", "sensors", name) if name in create2.sensors else ("sensors", name)
+            problems.append(locate(root, where).diagnostic(
+                "E106", f"{kind} `{name}` reads no Create 2 signal",
+                hint=f"name it after one, or map it: `create2: {{sensors: {{{name}: "
+                     f"{signals[0]}}}}}`; {kind} signals: {', '.join(signals)}"))
+    for name, signal in create2.sensors.items():
+        if name not in spec.sensors:
+            problems.append(locate(root, ("create2", "sensors", name), key=True).diagnostic(
+                "E106", f"`create2.sensors` maps `{name}` to {signal}, but the robot has no "
+                        f"sensor `{name}`"))
+    if create2.mode != "full" and set(create2.stop_on) != {"cliff", "wheel_drop"}:
+        problems.append(locate(root, ("create2", "stop_on")).diagnostic(
+            "E106", "only a `mode: full` run may leave cliff or wheel_drop out of `stop_on`",
+            hint="Safe mode stops the robot on them anyway; a bench test with the wheels in the "
+                 "air needs `mode: full`"))
+    return problems
 
 
 def load_robot(path: Path | str) -> RobotSpec:
@@ -332,4 +448,4 @@ def load_robot(path: Path | str) -> RobotSpec:
     return validate(read_file(Path(path), str(path)))
 
 
-__all__ = ["RobotSpec", "SensorSpec", "load_robot", "validate"]
+__all__ = ["Create2Spec", "RobotSpec", "SensorSpec", "load_robot", "validate"]

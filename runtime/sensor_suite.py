@@ -16,6 +16,9 @@ updates its readings are held. Raw readings, by sensor name `S` — scalars in `
 - encoders: the vector `S` and the scalars `S.PORT`: tick counts, one per wheel-spin command
   port of the drive (`S.left`, …); the wheels turn with the commanded (limited) spin rates, so
   they slip when the body is held.
+- cliff: `S`; wheel_drop: the vector `S` and the scalars `S.PORT`, one per wheel-spin port —
+  0 on the simulator's flat floor, where no wheel ever hangs (a real robot's backend reports
+  its own, `ib2c.runtime.create2_backend`).
 
 Every range beam also lands in the `points` list used by the derived readings layer
 (`ib2c.runtime.readings`). All randomness comes from one generator seeded by the run's seed,
@@ -33,6 +36,7 @@ import numpy as np
 from ib2c.designer.robot_description import (
     AccelerometerSpec,
     BumperSpec,
+    CliffSpec,
     CompassSpec,
     EncodersSpec,
     GyroSpec,
@@ -41,6 +45,7 @@ from ib2c.designer.robot_description import (
     RobotSpec,
     SonarRingSpec,
     SonarSpec,
+    WheelDropSpec,
 )
 from ib2c.library.sensing.models import (
     AccelerometerModel,
@@ -104,6 +109,8 @@ class SensorSuite:
         self.spin_ports = spin_ports
         self.range_sensors: list[_RangeSensor] = []
         self.others: list[tuple[str, object, object]] = []
+        self.floor: list[tuple[str, CliffSpec | WheelDropSpec]] = []
+        self.port_names = list(port_names)
         for name, spec in robot.sensors.items():
             if isinstance(spec, LaserSpec | SonarSpec | InfraredSpec):
                 self.range_sensors.append(_range_sensor(name, spec))
@@ -124,6 +131,8 @@ class SensorSuite:
             elif isinstance(spec, CompassSpec):
                 self.others.append((name, spec, CompassModel(
                     spec.declination, spec.field_strength, spec.hard_iron, spec.field_noise)))
+            elif isinstance(spec, CliffSpec | WheelDropSpec):
+                self.floor.append((name, spec))
         self.reset(0)
 
     def reset(self, seed: int) -> None:
@@ -156,6 +165,14 @@ class SensorSuite:
                     self.values[key] = 0.0
                 if isinstance(spec, AccelerometerSpec):
                     self.vectors[name] = np.zeros(2)
+        # The floor is flat: no cliff, no hanging wheel, so these hold 0 for the whole run.
+        for name, spec in self.floor:
+            if isinstance(spec, WheelDropSpec):
+                for port in self.port_names:
+                    self.values[f"{name}.{port}"] = 0.0
+                self.vectors[name] = np.zeros(len(self.port_names))
+            else:
+                self.values[name] = 0.0
 
     def advance_wheels(self, commands: np.ndarray, duration: float) -> None:
         """Turn the wheels at the commanded spin rates for `duration` [s]."""

@@ -13,6 +13,9 @@ serial error, the watchdog (no valid reading for `--watchdog` seconds) or an exc
 controller; in every case the stop command (every wheel-spin command 0) is sent before the port
 closes. `--dry-run` only performs the handshake and prints what would be bound.
 
+`--protocol create2` drives an iRobot Create 2 through its Open Interface instead
+(`ib2c.runtime.create2`, `docs/create2.md`).
+
 Exit codes: 0 done, 1 network, robot or binding errors, a handshake mismatch or a fault during
 the run, 2 usage or I/O problems, 130 interrupted.
 """
@@ -42,6 +45,9 @@ def configure(parser) -> None:
     add_network_argument(parser)
     parser.add_argument("--port", required=True, metavar="PORT",
                         help="serial device (`/dev/ttyUSB0`, `COM3`) or pyserial URL")
+    parser.add_argument("--protocol", choices=("ib2c", "create2"), default="ib2c",
+                        help="what the robot speaks: the ib2c serial protocol (default) or the "
+                        "iRobot Create 2 Open Interface (docs/create2.md)")
     parser.add_argument("--baud", type=int, default=115200, help="baud rate (default 115200)")
     parser.add_argument("--robot", metavar="ROBOT.yaml",
                         help="robot description (default: the network's `robot:`)")
@@ -118,7 +124,10 @@ def run(args) -> int:
     monitor = Monitor()
     outcome = (EXIT_OK, "")
     try:
-        backend = SerialBackend(port, robot, ir.dt, watchdog=args.watchdog,
+        backend_class = SerialBackend
+        if args.protocol == "create2":
+            from ib2c.runtime.create2.create2_backend import Create2Backend as backend_class
+        backend = backend_class(port, robot, ir.dt, watchdog=args.watchdog,
                                 handshake_timeout=args.handshake_timeout)
         inputs, outputs = parse_bind_options(args.bind)
         simulation = Simulation(Interpreter(ir, monitor), backend,

@@ -148,15 +148,18 @@ class EncoderModel:
     >>> enc = EncoderModel(ticks_per_revolution=4096)
     >>> enc.measure(2.0 * math.pi), enc.measure(-0.5 * math.pi)
     (4096, -1024)
+    >>> EncoderModel(508.8).measure(10.0 * math.pi)
+    2544
     """
 
-    def __init__(self, ticks_per_revolution: int, offset: float = 0.0,
+    def __init__(self, ticks_per_revolution: float, offset: float = 0.0,
                  missed_tick_probability: float = 0.0) -> None:
         if ticks_per_revolution <= 0:
             raise ValueError("ticks_per_revolution must be positive")
         if not 0.0 <= missed_tick_probability <= 1.0:
             raise ValueError("missed_tick_probability must lie in [0, 1]")
-        self.ticks_per_revolution = int(ticks_per_revolution)
+        # Not rounded: a count taken behind a gear need not be whole per wheel turn.
+        self.ticks_per_revolution = float(ticks_per_revolution)
         self.offset = float(offset)
         self.missed_tick_probability = float(missed_tick_probability)
         self.reset()
