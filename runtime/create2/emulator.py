@@ -172,7 +172,7 @@ class OIEmulator:
 
     def _enter(self, mode: int) -> None:
         if mode != self.mode and mode in (oi.MODE_OFF, oi.MODE_PASSIVE):
-            self._set_wheels(0, 0)
+            self.right = self.left = 0.0
             self.velocity = self.radius = 0
         self.mode = mode
 
