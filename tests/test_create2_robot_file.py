@@ -62,7 +62,7 @@ def test_the_backend_refuses_a_packet_list_without_what_it_reads():
     # groups 7–42 and 43–58: the 80 data bytes of group 100 after two ids
     assert Create2Backend(None, streaming(robot, [6, 101]), 0.02).parser.length == 2 + 80
     with pytest.raises(Create2Fault, match="more than the 172"):
-        Create2Backend(None, streaming(robot, [100, 6, 101]), 0.02)
+        Create2Backend(None, streaming(robot, [100, 6, 6]), 0.02)
 
 
 def streaming(robot, packets):
