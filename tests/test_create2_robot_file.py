@@ -68,3 +68,14 @@ def test_the_backend_refuses_a_packet_list_without_what_it_reads():
 def streaming(robot, packets):
     return robot.model_copy(update={"create2": robot.create2.model_copy(
         update={"packets": packets})})
+
+
+def test_the_simulator_reads_a_flat_floor():
+    from ib2c.runtime.sensor_suite import SensorSuite
+
+    robot = load_robot("examples/hardware/create2/robot.yaml")
+    suite = SensorSuite(robot, [0, 1], ["left", "right"], 0.02)
+    assert {key: suite.values[key] for key in ("cliff_left", "cliff_right", "wheel_drop.left",
+                                               "wheel_drop.right")} == dict.fromkeys(
+        ("cliff_left", "cliff_right", "wheel_drop.left", "wheel_drop.right"), 0.0)
+    assert suite.vectors["wheel_drop"].tolist() == [0.0, 0.0]

@@ -236,7 +236,7 @@ class Create2Backend:
         self.counts = [0, 0]
         self.reported_mode: int | None = None
         self.bits = 0  # packet 7, every bit set in a frame since the last readings
-        self.cliff_seen: set[int] = set()  # cliff packets that read 1 since the last readings
+        self.cliffs_seen = 0  # bit k: cliff packet 9 + k read 1 since the last readings
         self.fresh = False
         self.bumped = False
         self.started = self.clock()
@@ -440,9 +440,7 @@ class Create2Backend:
         self.pose_now = self.odometry.update(self.counts[0], self.counts[1])
         self.reported_mode = values[oi.OI_MODE]
         self.bits |= values[oi.BUMPS_WHEEL_DROPS]
-        for packet in oi.CLIFFS:
-            if values.get(packet):
-                self.cliff_seen.add(packet)
+        self.cliffs_seen |= _cliff_bits(values)
         self.stats.frames += 1
         self.fresh = True
         self.last_valid = self.clock()
@@ -450,8 +448,9 @@ class Create2Backend:
     def _check(self) -> None:
         """Stop and end the run on what must not be driven through."""
         stop_on = self.settings.stop_on
-        if "cliff" in stop_on and self.cliff_seen:
-            names = ", ".join(_CLIFF_NAMES[p] for p in sorted(self.cliff_seen))
+        if "cliff" in stop_on and self.cliffs_seen:
+            names = ", ".join(_CLIFF_NAMES[p] for p in oi.CLIFFS
+                              if self.cliffs_seen & _cliff_bit(p))
             self._safety_stop(f"the Create 2's cliff sensor {names} sees no floor")
         drops = self.bits & (oi.WHEEL_DROP_LEFT | oi.WHEEL_DROP_RIGHT)
         if "wheel_drop" in stop_on and drops:
@@ -475,7 +474,7 @@ class Create2Backend:
         for name, mask, bumper in self.bumpers:
             values[name] = bumper.measure(bool(bits & mask))
         for name, packet in self.cliffs:
-            values[name] = 1.0 if packet in self.cliff_seen else 0.0
+            values[name] = 1.0 if self.cliffs_seen & _cliff_bit(packet) else 0.0
         for name in self.wheel_drops:
             left = 1.0 if bits & oi.WHEEL_DROP_LEFT else 0.0
             right = 1.0 if bits & oi.WHEEL_DROP_RIGHT else 0.0
@@ -486,7 +485,7 @@ class Create2Backend:
             self.suite.vectors[name][:] = self.counts
         # Events are held for one set of readings; the next starts from the newest frame.
         self.bits = self.parser.values.get(oi.BUMPS_WHEEL_DROPS, 0)
-        self.cliff_seen = {p for p in oi.CLIFFS if self.parser.values.get(p)}
+        self.cliffs_seen = _cliff_bits(self.parser.values)
         readings = self.readings.compute(Truth(self.time, self.pose(), (0.0, 0.0, 0.0), [],
                                                _no_rays))
         bumped = readings["bump"] > 0.0
@@ -494,6 +493,15 @@ class Create2Backend:
             self.collisions += 1
         self.bumped = bumped
         return readings
+
+
+def _cliff_bit(packet: int) -> int:
+    return 1 << (packet - oi.CLIFF_LEFT)
+
+
+def _cliff_bits(values: dict[int, int]) -> int:
+    """The cliff packets 9–12 of a frame that read 1, as bits 0–3."""
+    return sum(_cliff_bit(p) for p in oi.CLIFFS if values.get(p))
 
 
 def _expand(packets: list[int]) -> list[int]:
