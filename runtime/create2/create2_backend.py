@@ -56,7 +56,7 @@ from ib2c.library.sensing.tactile import BumperModel
 from ib2c.runtime.create2 import oi_codec as oi
 from ib2c.runtime.readings import Readings
 from ib2c.runtime.sensor_suite import SensorSuite, Truth
-from ib2c.runtime.serial_backend import SerialFault
+from ib2c.runtime.serial_backend import Identity, SerialFault
 from ib2c.runtime.world_description import WorldSpec
 
 RETRY_INTERVAL = 1.0  # between repeated mode and stream requests while none is answered [s]
@@ -112,15 +112,6 @@ class Create2Statistics:
                 f"checksums, {self.bad_frames} bad frames, {self.junk} junk bytes, "
                 f"{self.deadman_stops} deadman stops, {self.stale_cycles} stale and "
                 f"{self.late_cycles} late cycles, {self.travel:.2f} m rolled")
-
-
-@dataclass(frozen=True)
-class Create2Identity:
-    """What the handshake established."""
-
-    robot: str
-    commands: tuple[str, ...]
-    readings: tuple[str, ...]
 
 
 def required_packets(robot: RobotSpec, settings: Create2Spec) -> set[int]:
@@ -204,7 +195,7 @@ class Create2Backend:
         self.odometry = TickOdometry(self.ticks_per_revolution, self.wheel_radius,
                                      params["track_width"])
         self.stats = Create2Statistics()
-        self.identity: Create2Identity | None = None
+        self.identity: Identity | None = None
         self.sent = np.zeros(2)
         self.collisions = 0
         self.cycle = 0
@@ -255,7 +246,7 @@ class Create2Backend:
 
     # -- the session ------------------------------------------------------------------------
 
-    def handshake(self) -> Create2Identity:
+    def handshake(self) -> Identity:
         """Wake the OI, enter the run's mode and start the stream (once per connection).
 
         Raises:
@@ -276,7 +267,7 @@ class Create2Backend:
                             + oi.packet_list(oi.STREAM, self.packets))
                 retry = now + RETRY_INTERVAL
             self._pump()
-        self.identity = Create2Identity(
+        self.identity = Identity(
             f"Create 2 ({oi.MODE_NAMES[self.mode]} mode, packets "
             f"{', '.join(map(str, self.packets))})", ("left", "right"),
             tuple(self.reading_names))
