@@ -1,6 +1,7 @@
 """`ib2c run --protocol create2` in closed loop with the OI emulator on a pseudo-terminal."""
 
 import csv
+import os
 import re
 import threading
 import time
@@ -194,6 +195,18 @@ def test_silence_trips_the_watchdog(emulator, tmp_path, capsys):
     message = one_line(capsys.readouterr().err)
     assert "no valid stream frame from the Create 2 for" in message
     assert wait_for_stop(pty)[-3:] == STOP_SEQUENCE
+
+
+def test_no_robot_on_the_port_is_a_clear_error(tmp_path, capsys):
+    master, slave = os.openpty()
+    try:
+        assert run(os.ttyname(slave), tmp_path, "--handshake-timeout", "0.3") == 1
+    finally:
+        os.close(master)
+        os.close(slave)
+    message = one_line(capsys.readouterr().err)
+    assert "no valid stream frame from the Create 2 on /dev/pts/" in message
+    assert "Clean button" in message
 
 
 def test_a_robot_file_without_a_create2_section_is_refused(emulator, tmp_path, capsys):

@@ -60,6 +60,7 @@ from ib2c.runtime.serial_backend import Identity, SerialFault
 from ib2c.runtime.world_description import WorldSpec
 
 RETRY_INTERVAL = 1.0  # between repeated mode and stream requests while none is answered [s]
+MODE_PAUSE = 0.02  # after a mode change, before the next command (the Roomba ROI's advice) [s]
 _BUMP_MASKS = {"bump_left": oi.BUMP_LEFT, "bump_right": oi.BUMP_RIGHT,
                "bump": oi.BUMP_LEFT | oi.BUMP_RIGHT}
 _CLIFF_PACKETS = {"cliff_left": oi.CLIFF_LEFT, "cliff_front_left": oi.CLIFF_FRONT_LEFT,
@@ -263,8 +264,11 @@ class Create2Backend:
                 raise Create2Fault(self._no_mode_reason())
             if now >= retry:
                 # Stop first: a robot left driving by a killed host obeys until told otherwise.
-                self._write(oi.drive_direct(0, 0) + bytes([oi.START, mode_command])
-                            + oi.packet_list(oi.STREAM, self.packets))
+                self._write(oi.drive_direct(0, 0) + bytes([oi.START]))
+                time.sleep(MODE_PAUSE)
+                self._write(bytes([mode_command]))
+                time.sleep(MODE_PAUSE)
+                self._write(oi.packet_list(oi.STREAM, self.packets))
                 retry = now + RETRY_INTERVAL
             self._pump()
         self.identity = Identity(
@@ -280,7 +284,8 @@ class Create2Backend:
             return (f"no valid stream frame from the Create 2 on "
                     f"{getattr(self.port, 'name', 'the port')} within "
                     f"{self.handshake_timeout:g} s ({self.parser.junk} other bytes); check the "
-                    f"cable, the baud rate (115200) and that the robot is on (docs/create2.md)")
+                    f"cable and the baud rate (115200), and wake the robot with its Clean "
+                    f"button (docs/create2.md)")
         return (f"the Create 2 stays in {oi.MODE_NAMES.get(self.reported_mode, '?')} mode, not "
                 f"{oi.MODE_NAMES[self.mode]}: a wheel hangs, a cliff sensor sees no floor or "
                 f"the charger is on (a bench run with the wheels in the air needs `create2: "
