@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 import os
 import select
+import signal
 import threading
 import time
 import tty
@@ -420,12 +421,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--wall", type=float, metavar="X", help="a wall at x = X [m]")
     parser.add_argument("--cliff", type=float, metavar="X", help="a drop-off at x = X [m]")
     args = parser.parse_args(argv)
+    ended = threading.Event()
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, lambda *_: ended.set())
     with PtyEmulator(OIEmulator(Floor(args.wall, args.cliff))) as emulator:
         print(f"emulated Create 2 on {emulator.port} (Ctrl-C ends it)", flush=True)
-        try:
-            while True:
-                time.sleep(1.0)
-        except KeyboardInterrupt:
+        while not ended.wait(0.5):
             pass
     return 0
 
