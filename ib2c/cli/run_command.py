@@ -94,6 +94,7 @@ def run(args) -> int:
     """Run the network on the robot."""
     from ib2c.designer.robot_description import load_robot
     from ib2c.runtime.binding import BindingError, parse_bind_options
+    from ib2c.runtime.create2.create2_backend import Create2Backend
     from ib2c.runtime.interpreter import Interpreter
     from ib2c.runtime.mcap_trace import LiveRunWriter
     from ib2c.runtime.monitors import Monitor
@@ -124,9 +125,7 @@ def run(args) -> int:
     monitor = Monitor()
     outcome = (EXIT_OK, "")
     try:
-        backend_class = SerialBackend
-        if args.protocol == "create2":
-            from ib2c.runtime.create2.create2_backend import Create2Backend as backend_class
+        backend_class = Create2Backend if args.protocol == "create2" else SerialBackend
         backend = backend_class(port, robot, ir.dt, watchdog=args.watchdog,
                                 handshake_timeout=args.handshake_timeout)
         inputs, outputs = parse_bind_options(args.bind)
