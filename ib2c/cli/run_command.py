@@ -18,6 +18,9 @@ controller; in every case the stop command (every wheel-spin command 0) and an e
 are sent and the trace files closed readable. `--dry-run` only performs the handshake and
 prints what would be bound.
 
+`--protocol create2` drives an iRobot Create 2 through its Open Interface instead
+(`ib2c.runtime.create2`, `docs/create2.md`).
+
 Exit codes: 0 done, 1 network, robot or binding errors, a handshake mismatch or a fault during
 the run, 2 usage or I/O problems, 128 + N after signal N (130 SIGINT, 143 SIGTERM, 129 SIGHUP).
 """
@@ -70,6 +73,9 @@ def configure(parser) -> None:
     add_network_argument(parser)
     parser.add_argument("--port", required=True, metavar="PORT",
                         help="serial device (`/dev/ttyUSB0`, `COM3`) or pyserial URL")
+    parser.add_argument("--protocol", choices=("ib2c", "create2"), default="ib2c",
+                        help="what the robot speaks: the ib2c serial protocol (default) or the "
+                        "iRobot Create 2 Open Interface (docs/create2.md)")
     parser.add_argument("--baud", type=int, default=115200, help="baud rate (default 115200)")
     parser.add_argument("--robot", metavar="ROBOT.yaml",
                         help="robot description (default: the network's `robot:`)")
@@ -126,6 +132,7 @@ def run(args) -> int:
     from ib2c.cli.stop_signals import Stopped, StopSignals
     from ib2c.designer.robot_description import load_robot
     from ib2c.runtime.binding import BindingError, parse_bind_options
+    from ib2c.runtime.create2.create2_backend import Create2Backend
     from ib2c.runtime.interpreter import Interpreter
     from ib2c.runtime.mcap_trace import LiveRunWriter
     from ib2c.runtime.monitors import Monitor
@@ -163,9 +170,15 @@ def run(args) -> int:
         outcome = (EXIT_OK, "")
         reason = Reason.END_OF_RUN
         try:
-            backend = SerialBackend(port, robot, ir.dt, world=world, watchdog=args.watchdog,
-                                    handshake_timeout=args.handshake_timeout,
-                                    max_invalid=args.max_invalid, interrupt=signals.check)
+            if args.protocol == "create2":
+                backend = Create2Backend(port, robot, ir.dt, world=world,
+                                         watchdog=args.watchdog,
+                                         handshake_timeout=args.handshake_timeout,
+                                         interrupt=signals.check)
+            else:
+                backend = SerialBackend(port, robot, ir.dt, world=world, watchdog=args.watchdog,
+                                        handshake_timeout=args.handshake_timeout,
+                                        max_invalid=args.max_invalid, interrupt=signals.check)
             inputs, outputs = parse_bind_options(args.bind)
             simulation = Simulation(Interpreter(ir, monitor), backend,
                                     trace_columns=ir.trace_columns(), network=ir.name,
