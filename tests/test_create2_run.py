@@ -15,7 +15,7 @@ from ib2c.cli.main import main
 from ib2c.designer.robot_description import load_robot
 from ib2c.runtime.create2.create2_backend import Create2Backend
 from ib2c.runtime.create2.emulator import Floor, OIEmulator, PtyEmulator
-from ib2c.runtime.serial_backend import open_port
+from ib2c.runtime.serial_link import open_port
 
 ROBOT = "examples/hardware/create2/robot.yaml"
 NETWORK = "examples/hardware/create2/network.yaml"

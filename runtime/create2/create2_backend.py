@@ -56,7 +56,7 @@ from ib2c.library.sensing.tactile import BumperModel
 from ib2c.runtime.create2 import oi_codec as oi
 from ib2c.runtime.readings import Readings
 from ib2c.runtime.sensor_suite import SensorSuite, Truth
-from ib2c.runtime.serial_backend import SerialFault
+from ib2c.runtime.serial_link import SerialFault
 from ib2c.runtime.serial_messages import Field, Identity, Reason
 from ib2c.runtime.world_description import WorldSpec
 
