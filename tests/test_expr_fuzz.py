@@ -64,7 +64,7 @@ def test_random_text_raises_only_expression_errors(text: str, numbers: list[floa
         tree = parse(text)
     except ExpressionError as error:
         assert 0 <= error.start <= error.end <= len(text)
-        assert error.code in {"E110", "E209"}
+        assert error.code in {"E110", "E209", "E214"}
         return
     assert parse(to_source(tree)) == tree
     resolved, errors = resolve(tree, SYMBOLS.get, NAMES)

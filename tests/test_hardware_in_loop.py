@@ -45,9 +45,10 @@ def test_flagship_tour_through_the_firmware_emulator_matches_the_simulator(tmp_p
     try:
         line = emulator.stdout.readline()
         assert line.startswith("port "), line
+        # The watchdog has tests of its own; a loaded test machine must not cut the tour short.
         code = main(["run", NETWORK, "--port", line.split()[1], "--world", WORLD,
                      "--seconds", str(SECONDS), "-o", str(tmp_path / "run"),
-                     "--handshake-timeout", "20"])
+                     "--handshake-timeout", "20", "--watchdog", "0.5"])
     finally:
         emulator.send_signal(signal.SIGTERM)
         emulator.wait(20)
