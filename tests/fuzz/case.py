@@ -57,22 +57,30 @@ def judge(code: int, output: str) -> str | None:
     return None
 
 
-_FRAME = re.compile(r'File "(?P<file>[^"]+)", line \d+, in (?P<function>\S+)')
+_FRAME = re.compile(r'File "(?P<file>[^"]+)", line \d+,? in (?P<function>\S+)')
+PROJECT_FOLDERS = ("designer", "runtime", "codegen", "library", "ib2c")
 
 
 def last_frame(output: str) -> tuple[str, str]:
-    """(file relative to the package root, function) of a traceback's innermost frame."""
-    frames = _FRAME.findall(output)
-    if not frames:
-        return "", ""
-    file, function = frames[-1]
-    return package_relative(file), function
+    """(file relative to the package root, function) of the innermost frame in the project.
+
+    Reads tracebacks (innermost frame last) and faulthandler dumps (innermost first); the
+    frame is the innermost one in the project's folders, else the innermost of all.
+    """
+    dump = output.rfind("most recent call first")
+    if dump >= 0:
+        frames = _FRAME.findall(output[dump:].split("\n\n", 1)[0])
+    else:
+        frames = _FRAME.findall(output)[::-1]
+    frames = [(package_relative(file), function) for file, function in frames]
+    ours = [f for f in frames if f[0].split("/", 1)[0] in PROJECT_FOLDERS]
+    return next(iter(ours or frames), ("", ""))
 
 
 def package_relative(file: str) -> str:
     """`/…/designer/resolve.py` → `designer/resolve.py`; other files keep their base name."""
     parts = file.replace("\\", "/").split("/")
-    for top in ("designer", "runtime", "codegen", "library", "ib2c", "tests"):
+    for top in (*PROJECT_FOLDERS, "tests"):
         if top in parts:
             index = len(parts) - 1 - parts[::-1].index(top)
             return "/".join(parts[index:])
@@ -92,9 +100,10 @@ def failure_class(case: Case, outcome: Outcome) -> str:
     """A failure's class: kind, exception and innermost frame, or kind, target and signal.
 
     >>> failure_class(Case("check", "noise.bytes", {}), Outcome("crash", -11, "", "SIGSEGV"))
-    'crash:check:SIGSEGV'
+    'crash:SIGSEGV::'
     """
+    file, function = last_frame(outcome.output)
     if outcome.kind in ("traceback", "memory"):
-        file, function = last_frame(outcome.output)
         return f"{outcome.kind}:{exception_name(outcome.output)}:{file}:{function}"
-    return f"{outcome.kind}:{case.target}:{outcome.detail.split(' ', 1)[0]}"
+    cause = outcome.detail if outcome.kind == "crash" else case.target
+    return f"{outcome.kind}:{cause}:{file}:{function}"

@@ -93,6 +93,13 @@ GENERATORS: tuple[tuple[float, Callable[[random.Random], Case]], ...] = (
 )
 
 
+def warm_up() -> None:
+    """Fill the generators' caches (seed files, the skill list) before workers are forked."""
+    for target in TARGETS:
+        seeds(target)
+    structured.skills()
+
+
 WEIGHTS = tuple(weight for weight, _ in GENERATORS)
 
 

@@ -63,7 +63,7 @@ def deep_nesting(rng: random.Random) -> str:
     if style == 1:
         return "{a: " * depth + "1" + "}" * depth
     if style == 2:
-        return "".join("  " * i + "- \n" for i in range(min(depth, 3000)))
+        return "".join("  " * i + "- \n" for i in range(min(depth, 300)))
     if style == 3:
         return "(" * depth + "1" + ")" * depth
     return "-" * depth + "1"
@@ -181,11 +181,14 @@ MUTATIONS: tuple[Callable[[random.Random, bytes], bytes], ...] = (
     insert_invalid_utf8, repeat_span)
 
 
+MAX_SIZE = 1 << 19  # [bytes]; larger files only slow the run down
+
+
 def mutate(rng: random.Random, data: bytes, others: list[bytes]) -> bytes:
     """Apply one to five random mutations (a splice with one of `others` among them)."""
     for _ in range(rng.choice((1, 1, 2, 3, 5))):
         if others and rng.random() < 0.1:
             data = splice(rng, data, rng.choice(others))
         else:
-            data = rng.choice(MUTATIONS)(rng, data)
+            data = rng.choice(MUTATIONS)(rng, data)[:MAX_SIZE]
     return data

@@ -11,6 +11,7 @@ input that failed, so every later input starts from a clean process.
 
 from __future__ import annotations
 
+import faulthandler
 import gc
 import io
 import json
@@ -28,10 +29,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from tests.fuzz import corpus
 from tests.fuzz.case import Case, Outcome, judge
 from tests.fuzz.targets import TARGETS, clean_case, prepare_workspace, warm_up, write_case
 
-TAIL_LINES = 25
+TAIL_LINES = 60
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,8 @@ class Summary:
         per_generator: inputs per generator.
         exit_codes: inputs per exit code.
         failures: every failing input.
+        generator_seconds: time the inputs of each generator took [s].
+        slowest: (time [s], index) of the slowest inputs.
     """
 
     inputs: int = 0
@@ -77,18 +81,24 @@ class Summary:
     per_generator: dict[str, int] = field(default_factory=dict)
     exit_codes: dict[int, int] = field(default_factory=dict)
     failures: list[Failure] = field(default_factory=list)
+    generator_seconds: dict[str, float] = field(default_factory=dict)
+    slowest: list[tuple[float, int]] = field(default_factory=list)
+
+
+def invoke(case: Case) -> int:
+    """Run one input's `ib2c` command line in this process; return its exit code."""
+    from ib2c.cli.main import main
+
+    return main(TARGETS[case.target].argv(case.flags))
 
 
 def run_one(case: Case) -> int:
-    """Run one input's command in this process; return its exit code.
+    """Run `invoke(case)`; return its exit code, 1 for an escaping exception.
 
-    An exception escaping the command is printed as Python would print it, so the judge
-    sees the traceback.
+    The exception is printed as Python prints it, so the judge sees the traceback.
     """
-    from ib2c.cli.main import main
-
     try:
-        return main(TARGETS[case.target].argv(case.flags))
+        return invoke(case)
     except SystemExit as stop:
         if stop.code is None or isinstance(stop.code, int):
             return int(stop.code or 0)
@@ -136,18 +146,22 @@ def _worker(indices: list[int], make_case: Callable[[int], Case], channel: int, 
         output = slot / "output.txt"
         os.chdir(case_dir)
         descriptor = _redirect_output(output)
+        faulthandler.enable(file=sys.stderr)  # a crash leaves its Python stack in the output
+        faulthandler.register(signal.SIGUSR1, file=sys.stderr)  # so does a hang
         for index in indices:
             os.write(channel, f"S {index}\n".encode())
             os.ftruncate(descriptor, 0)
             case = make_case(index)
             written = write_case(case_dir, case.files)
+            began = time.perf_counter()
             code = run_one(case)
+            elapsed = time.perf_counter() - began
             sys.stdout.flush()
             sys.stderr.flush()
             text = tail(output)
             kind = judge(code, text)
             clean_case(case_dir, written)
-            report = {"i": index, "g": case.generator, "code": code, "kind": kind,
+            report = {"i": index, "g": case.generator, "t": elapsed, "code": code, "kind": kind,
                       "output": text if kind else ""}
             os.write(channel, b"D " + json.dumps(report).encode() + b"\n")
             if kind:
@@ -195,6 +209,7 @@ class Pool:
         self.free_slots = [prepare_workspace(self.root / f"slot{k}").parent
                            for k in range(limits.jobs)]
         warm_up(self.free_slots[0] / "case")
+        corpus.warm_up()
         gc.collect()
         gc.freeze()  # forked workers then leave the parent's objects' pages shared
 
@@ -247,6 +262,8 @@ class Pool:
         now = time.monotonic()
         for worker in list(self.running.values()):
             if worker.deadline < now:
+                os.kill(worker.pid, signal.SIGUSR1)  # its stack into the output, then
+                time.sleep(0.2)
                 os.kill(worker.pid, signal.SIGKILL)
                 self._ended(worker, f"no result within {self.limits.timeout:g} s")
 
@@ -260,10 +277,10 @@ class Pool:
         worker.current = None
         worker.done.add(index)
         outcome = Outcome(report["kind"], report["code"], report["output"])
-        self._record(index, outcome, worker.confirming, report["g"])
+        self._record(index, outcome, worker.confirming, report["g"], report["t"])
 
     def _record(self, index: int, outcome: Outcome, confirming: Outcome | None,
-                generator: str | None = None) -> None:
+                generator: str | None = None, seconds: float | None = None) -> None:
         """Count an input's outcome; a confirming run that passed keeps the first failure."""
         if confirming is not None and outcome.kind is None:
             confirming.alone = False
@@ -272,6 +289,10 @@ class Pool:
         summary.inputs += 1
         generator = generator or self.make_case(index).generator
         summary.per_generator[generator] = summary.per_generator.get(generator, 0) + 1
+        seconds = self.limits.timeout if seconds is None else seconds
+        summary.generator_seconds[generator] = \
+            summary.generator_seconds.get(generator, 0.0) + seconds
+        summary.slowest = sorted([*summary.slowest, (seconds, index)], reverse=True)[:5]
         summary.exit_codes[outcome.code] = summary.exit_codes.get(outcome.code, 0) + 1
         if outcome.kind is not None:
             self.summary.failures.append(Failure(index, self.make_case(index), outcome))

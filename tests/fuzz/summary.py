@@ -27,8 +27,11 @@ def format_summary(summary: Summary) -> str:
              f"{len(summary.failures)} failures"
              + (" (" + ", ".join(f"{kinds[k]} {k}" for k in FAILURE_KINDS if kinds[k]) + ")"
                 if kinds else "")]
-    lines.append("  inputs per generator: " + ", ".join(
-        f"{name} {count}" for name, count in sorted(summary.per_generator.items())))
+    lines.append("  inputs per generator (mean time): " + ", ".join(
+        f"{name} {count} ({1000 * summary.generator_seconds.get(name, 0) / count:.0f} ms)"
+        for name, count in sorted(summary.per_generator.items())))
+    lines.append("  slowest inputs: " + ", ".join(
+        f"#{index} {seconds:.1f} s" for seconds, index in summary.slowest))
     lines.append("  exit codes: " + ", ".join(
         f"{code}: {count}" for code, count in sorted(summary.exit_codes.items())))
     for signature, count in classes(summary.failures).most_common():

@@ -96,8 +96,11 @@ def prepare_workspace(root: Path) -> Path:
 
 
 def warm_up(case_dir: Path) -> None:
-    """Run every target once on its example files, quietly, so that forked workers inherit
-    the imported modules and filled caches instead of each paying for them."""
+    """Run every target once on its example files, quietly.
+
+    Forked workers then inherit the imported modules and filled caches instead of each
+    paying for them.
+    """
     import contextlib
     import io
 
