@@ -45,16 +45,25 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, Field, PositiveFloat, create_model, model_validator
+from pydantic import BaseModel, Field, create_model, model_validator
 
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.language import Identifier, Strict
 from ib2c.designer.loader import locate, validate_model
+from ib2c.designer.quantities import (
+    Angle,
+    Count,
+    Finite,
+    Length,
+    Mass,
+    NonNegative,
+    Offset,
+    Positive,
+)
 from ib2c.designer.yaml_source import YamlDocument, YMap, read_file
 from ib2c.library.kinematics.drives import DRIVE_KINDS, DriveKinematics, drive_class, make_drive
 
-Pose = tuple[float, float, float]
-NonNegative = Annotated[float, Field(ge=0.0)]
+Pose = tuple[Offset, Offset, Angle]
 Rate = Annotated[float, Field(gt=0.0, le=10_000.0)]
 
 
@@ -65,7 +74,7 @@ def _drive_model(kind: str) -> type[Strict]:
         if name == "self":
             continue
         default = ... if parameter.default is inspect.Parameter.empty else parameter.default
-        kind_of = float if name.startswith("wheel_angle") else PositiveFloat
+        kind_of = Angle if name.startswith("wheel_angle") else Length
         fields[name] = (kind_of, default)
     return create_model(f"{kind.title().replace('_', '')}DriveSpec", __base__=Strict, **fields)
 
@@ -88,12 +97,12 @@ class BodySpec(Strict):
     """
 
     shape: Literal["circle", "box"] = "circle"
-    radius: PositiveFloat | None = None
-    length: PositiveFloat | None = None
-    width: PositiveFloat | None = None
-    center: tuple[float, float] = (0.0, 0.0)
-    mass: PositiveFloat = 5.0
-    height: PositiveFloat = 0.15
+    radius: Length | None = None
+    length: Length | None = None
+    width: Length | None = None
+    center: tuple[Offset, Offset] = (0.0, 0.0)
+    mass: Mass = 5.0
+    height: Length = 0.15
 
     @model_validator(mode="after")
     def _dimensions(self) -> BodySpec:
@@ -143,12 +152,12 @@ class LimitsSpec(Strict):
         max_torque: yaw torque the drive can exert [N m].
     """
 
-    max_speed: PositiveFloat = 1.0
-    max_omega: PositiveFloat = 3.0
-    max_wheel_rate: PositiveFloat = 50.0
-    max_steer: PositiveFloat = 1.2
-    max_force: PositiveFloat = 100.0
-    max_torque: PositiveFloat = 20.0
+    max_speed: Positive = 1.0
+    max_omega: Positive = 3.0
+    max_wheel_rate: Positive = 50.0
+    max_steer: Positive = 1.2
+    max_force: Positive = 100.0
+    max_torque: Positive = 20.0
 
 
 class SensorBase(Strict):
@@ -157,6 +166,13 @@ class SensorBase(Strict):
     pose: Pose = (0.0, 0.0, 0.0)
     rate: Rate | None = None
 
+    @model_validator(mode="after")
+    def _range_order(self) -> SensorBase:
+        low, high = getattr(self, "min_range", None), getattr(self, "max_range", None)
+        if low is not None and high is not None and not low < high:
+            raise ValueError(f"`min_range` ({low}) must be less than `max_range` ({high})")
+        return self
+
 
 class LaserSpec(SensorBase):
     """A scanning laser; beams spread evenly over the field of view about the mount's x axis."""
@@ -164,11 +180,11 @@ class LaserSpec(SensorBase):
     type: Literal["laser"]
     beams: Annotated[int, Field(ge=2, le=4096)] = 181
     field_of_view: Annotated[float, Field(gt=0.0, le=2.0 * math.pi)] = math.pi
-    max_range: PositiveFloat = 8.0
+    max_range: Length = 8.0
     min_range: NonNegative = 0.05
     sigma: NonNegative = 0.005
     resolution: NonNegative = 0.01
-    bias: float = 0.0
+    bias: Finite = 0.0
 
 
 class SonarSpec(SensorBase):
@@ -177,7 +193,7 @@ class SonarSpec(SensorBase):
     type: Literal["sonar"]
     rays: Annotated[int, Field(ge=1, le=64)] = 5
     min_range: NonNegative = 0.2
-    max_range: PositiveFloat = 10.5
+    max_range: Length = 10.5
     beam_width: Annotated[float, Field(gt=0.0, lt=math.pi)] = math.radians(30.0)
     specular_angle: Annotated[float, Field(gt=0.0, le=0.5 * math.pi)] = math.radians(25.0)
     sigma: NonNegative = 0.0
@@ -190,18 +206,18 @@ class SonarRingSpec(SonarSpec):
 
     type: Literal["sonar_ring"]  # type: ignore[assignment]
     count: Annotated[int, Field(ge=1, le=64)] = 8
-    radius: NonNegative = 0.2
-    first_angle: float = 0.0
+    radius: Offset = 0.2
+    first_angle: Angle = 0.0
 
 
 class InfraredSpec(SensorBase):
     """A triangulating infrared distance sensor (one ray)."""
 
     type: Literal["infrared"]
-    min_range: PositiveFloat = 0.08
-    max_range: PositiveFloat = 0.8
-    focal_length: PositiveFloat = 0.01
-    baseline: PositiveFloat = 0.02
+    min_range: Length = 0.08
+    max_range: Length = 0.8
+    focal_length: Length = 0.01
+    baseline: Length = 0.02
     spot_sigma: NonNegative = 0.0
 
 
@@ -210,24 +226,24 @@ class BumperSpec(SensorBase):
 
     type: Literal["bumper"]
     release_cycles: Annotated[int, Field(ge=0, le=1000)] = 0
-    sector: tuple[float, float] = (-math.pi, math.pi)
+    sector: tuple[Angle, Angle] = (-math.pi, math.pi)
 
 
 class EncodersSpec(SensorBase):
     """Incremental encoders on every wheel motor of the drive."""
 
     type: Literal["encoders"]
-    ticks_per_revolution: Annotated[int, Field(gt=0)] = 2048
+    ticks_per_revolution: Count = 2048
     missed_tick_probability: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
 
 
 class InertialSpec(SensorBase):
     """What gyros and accelerometers share: bias and its random-walk drift, noise, scale."""
 
-    bias: float = 0.0
+    bias: Finite = 0.0
     bias_drift: NonNegative = 0.0
     noise: NonNegative = 0.0
-    scale_factor: float = 0.0
+    scale_factor: Finite = 0.0
     resolution: NonNegative = 0.0
 
 
@@ -235,23 +251,23 @@ class GyroSpec(InertialSpec):
     """A yaw-rate gyro with a drifting bias."""
 
     type: Literal["gyro"]
-    max_rate: PositiveFloat = math.radians(300.0)
+    max_rate: Positive = math.radians(300.0)
 
 
 class AccelerometerSpec(InertialSpec):
     """A planar (x, y) accelerometer with a drifting bias."""
 
     type: Literal["accelerometer"]
-    max_acceleration: PositiveFloat = 49.03325
+    max_acceleration: Positive = 49.03325
 
 
 class CompassSpec(SensorBase):
     """A flux-gate compass; the world x axis points to true north."""
 
     type: Literal["compass"]
-    declination: float = 0.0
-    field_strength: PositiveFloat = 20e-6
-    hard_iron: tuple[float, float] = (0.0, 0.0)
+    declination: Angle = 0.0
+    field_strength: Positive = 20e-6
+    hard_iron: tuple[Finite, Finite] = (0.0, 0.0)
     field_noise: NonNegative = 0.0
 
 
@@ -265,14 +281,14 @@ SensorSpec = Annotated[
 class SectorSpec(Strict):
     """A named clearance reading over the bearings [from, to] [rad] of the body frame."""
 
-    sector: tuple[float, float]
+    sector: tuple[Angle, Angle]
 
 
 class OutputBinding(Strict):
     """A body command taken from a network output times `scale`."""
 
     source: Identifier = Field(alias="from")
-    scale: float = 1.0
+    scale: Finite = 1.0
 
 
 class BindSpec(Strict):

@@ -16,7 +16,10 @@ A world file is YAML validated like a network file. Coordinates are metres in th
 
 In a map image every pixel darker than `threshold` (0 black … 1 white) is occupied; pixel rows
 are merged into rectangles, the image's bottom-left corner sits at `origin` and one pixel is
-`resolution` metres wide.
+`resolution` metres wide. The image is a regular file in the world file's folder tree (unless
+the caller allows others), of at most MAX_MAP_PIXELS pixels; a world has at most MAX_OBSTACLES
+obstacles, map rectangles included, and every number is finite and bounded
+(`ib2c.designer.quantities`).
 
 >>> from ib2c.designer.yaml_source import parse_text
 >>> world = validate(parse_text("world: w\nwalls: [{from: [0, 0], to: [4, 0]}]\n"
@@ -28,19 +31,24 @@ are merged into rectangles, the image's bottom-left corner sits at `origin` and 
 
 from __future__ import annotations
 
+import stat
+import warnings
 from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import Field, PositiveFloat
+from pydantic import Field
 
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.language import Identifier, Strict
 from ib2c.designer.loader import locate, validate_model
+from ib2c.designer.quantities import Angle, Coordinate, Length
 from ib2c.designer.yaml_source import YamlDocument, YMap, read_file
 from ib2c.runtime.world_geometry import WorldGeometry, box_polygon, segment_polygon
 
-Point = tuple[float, float]
+Point = tuple[Coordinate, Coordinate]
+MAX_MAP_PIXELS = 4096 * 4096
+MAX_OBSTACLES = 10_000  # every ray is cast against every obstacle edge
 
 
 class WallSpec(Strict):
@@ -48,36 +56,36 @@ class WallSpec(Strict):
 
     start: Point = Field(alias="from")
     end: Point = Field(alias="to")
-    thickness: PositiveFloat = 0.1
+    thickness: Length = 0.1
 
 
 class BoxSpec(Strict):
     """A rectangular obstacle: centre [m], size (x, y extent) [m], rotation [rad]."""
 
     center: Point
-    size: tuple[PositiveFloat, PositiveFloat]
-    angle: float = 0.0
+    size: tuple[Length, Length]
+    angle: Angle = 0.0
 
 
 class CylinderSpec(Strict):
     """A round obstacle: centre and radius [m]."""
 
     center: Point
-    radius: PositiveFloat
+    radius: Length
 
 
 class DoorSpec(WallSpec):
     """A door in a doorway; open doors are drawn but never block."""
 
     open: bool = True
-    thickness: PositiveFloat = 0.05
+    thickness: Length = 0.05
 
 
 class MapSpec(Strict):
     """An occupancy image: dark pixels are obstacles."""
 
     image: str
-    resolution: PositiveFloat = 0.05
+    resolution: Length = 0.05
     origin: Point = (0.0, 0.0)
     threshold: Annotated[float, Field(gt=0.0, le=1.0)] = 0.5
 
@@ -97,9 +105,9 @@ class WorldSpec(Strict):
     cylinders: list[CylinderSpec] = []
     doors: list[DoorSpec] = []
     map: MapSpec | None = None
-    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    start: tuple[Coordinate, Coordinate, Angle] = (0.0, 0.0, 0.0)
     goals: list[Point] = []
-    goal_tolerance: PositiveFloat = 0.3
+    goal_tolerance: Length = 0.3
     base: str = Field(default=".", exclude=True)
 
     def geometry(self) -> WorldGeometry:
@@ -117,12 +125,39 @@ class WorldSpec(Strict):
 
 
 def load_occupancy(path: Path, threshold: float) -> np.ndarray:
-    """Occupied cells of an image: True where the grey level is below `threshold` (0–1)."""
+    """Occupied cells of an image: True where the grey level is below `threshold` (0–1).
+
+    Raises:
+        ValueError: the file is not a regular file, not an image or has more than
+            MAX_MAP_PIXELS pixels.
+    """
     from PIL import Image
 
-    with Image.open(path) as image:
-        grey = np.asarray(image.convert("L"), dtype=float) / 255.0
+    try:
+        mode = path.stat().st_mode
+    except OSError as error:
+        raise ValueError(error.strerror or str(error)) from None
+    if not stat.S_ISREG(mode):
+        raise ValueError("not a regular file")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            with Image.open(path) as image:
+                width, height = image.size
+                if width * height > MAX_MAP_PIXELS:
+                    raise ValueError(f"{width} x {height} pixels, more than {MAX_MAP_PIXELS}")
+                grey = np.asarray(image.convert("L"), dtype=float) / 255.0
+    except ValueError:
+        raise
+    except Exception as error:  # noqa: BLE001 - an image decoder fails in many ways
+        raise ValueError(f"not a readable image ({type(error).__name__}: {error})") from None
     return grey < threshold
+
+
+def occupied_runs(occupied: np.ndarray) -> int:
+    """Runs of occupied cells in the rows of an image: at least its number of rectangles."""
+    padded = np.pad(occupied.astype(np.int8), ((0, 0), (1, 0)))
+    return int((np.diff(padded, axis=1) == 1).sum())
 
 
 def occupancy_boxes(occupied: np.ndarray, resolution: float, origin: Point) -> list[np.ndarray]:
@@ -164,8 +199,11 @@ def occupancy_boxes(occupied: np.ndarray, resolution: float, origin: Point) -> l
     return boxes
 
 
-def validate(document: YamlDocument, base: str = ".") -> WorldSpec:
+def validate(document: YamlDocument, base: str = ".", *, allow_outside: bool = False
+             ) -> WorldSpec:
     """Validate a parsed world document; `base` is the directory of map images.
+
+    A map image must lie in the tree of `base` unless `allow_outside`.
 
     Raises:
         DiagnosticError: with every problem, positioned.
@@ -181,24 +219,59 @@ def validate(document: YamlDocument, base: str = ".") -> WorldSpec:
                 ("doors", index - len(spec.walls))
             raise DiagnosticError([locate(root, where).diagnostic(
                 "E106", "a wall or door needs two distinct end points")])
+    obstacles = len(spec.walls) + len(spec.boxes) + len(spec.cylinders) + len(spec.doors)
     if spec.map is not None:
-        image = Path(base) / spec.map.image
-        try:
-            load_occupancy(image, spec.map.threshold)
-        except (OSError, ValueError) as error:
-            raise DiagnosticError([locate(root, ("map", "image")).diagnostic(
-                "E106", f"cannot read map image `{image}`: {error}")]) from None
+        obstacles += _map_rectangles(root, spec.map, Path(base), allow_outside)
+    if obstacles > MAX_OBSTACLES:
+        raise DiagnosticError([root.position.diagnostic(
+            "E106", f"the world has {obstacles} obstacles (map rectangles included); at most "
+            f"{MAX_OBSTACLES} are allowed", hint="merge walls, or use a coarser map resolution")])
     return spec
 
 
-def load_world(path: Path | str) -> WorldSpec:
+def _map_rectangles(root: YMap, spec: MapSpec, base: Path, allow_outside: bool) -> int:
+    """Check the map image (confined, regular, small, decodable); bound its rectangles.
+
+    Returns:
+        An upper bound of the number of rectangles the map adds.
+
+    Raises:
+        DiagnosticError: at `map.image`, saying what is wrong with it.
+    """
+    image = base / spec.image
+    problem = None
+    if not allow_outside and not _inside(image, base):
+        problem = "lies outside the world file's folder"
+    else:
+        try:
+            return occupied_runs(load_occupancy(image, spec.threshold))
+        except ValueError as error:
+            problem = str(error)
+    raise DiagnosticError([locate(root, ("map", "image")).diagnostic(
+        "E106", f"cannot use map image `{spec.image}`: {problem}")])
+
+
+def _inside(path: Path, folder: Path) -> bool:
+    """Whether `path`, with every link resolved, lies in the tree of `folder`."""
+    try:
+        return path.resolve().is_relative_to(folder.resolve())
+    except (OSError, RuntimeError, ValueError):
+        return False
+
+
+def load_world(path: Path | str, *, allow_outside: bool = False) -> WorldSpec:
     """Read and validate the world file at `path`.
+
+    Args:
+        path: the world file.
+        allow_outside: accept a map image outside the world file's folder tree.
 
     Raises:
         DiagnosticError: on an unreadable file or any validation problem.
     """
     path = Path(path)
-    return validate(read_file(path, str(path)), str(path.parent))
+    return validate(read_file(path, str(path)), str(path.parent), allow_outside=allow_outside)
 
 
-__all__ = ["WorldSpec", "load_world", "occupancy_boxes", "validate"]
+__all__ = ["MAX_MAP_PIXELS", "MAX_OBSTACLES", "WorldSpec", "load_world", "occupancy_boxes",
+           "validate"]
