@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 JOBS   ?= 2
 
-.PHONY: setup test test-fast demo bench lint clean
+.PHONY: setup test test-fast demo bench lint fuzz clean
 
 setup: $(STAMP)
 
@@ -18,6 +18,15 @@ $(STAMP): pyproject.toml scripts/system-packages.sh
 
 test: setup
 	$(BIN)/python -m pytest -n $(JOBS) -p no:cacheprovider
+
+# Long fuzz run (docs/fuzzing.md): FUZZ_INPUTS inputs seeded from the time (or FUZZ_SEED) on
+# JOBS workers; reproducers of failures in out/fuzz/.
+FUZZ_INPUTS ?= 100000
+FUZZ_SEED   ?=
+
+fuzz: setup
+	nice -n 10 $(BIN)/python -m tests.fuzz --inputs $(FUZZ_INPUTS) --jobs $(JOBS) \
+	    $(if $(FUZZ_SEED),--seed $(FUZZ_SEED)) --out out/fuzz
 
 lint: setup
 	$(BIN)/ruff check ib2c designer runtime codegen library
