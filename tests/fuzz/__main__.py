@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -66,6 +67,7 @@ def _replay(paths: list[Path], limits: Limits) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Entry point."""
     args = _arguments(argv)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # workers stopped on the way out
     limits = Limits(timeout=args.timeout, memory=args.memory << 20, batch=args.batch,
                     jobs=max(1, args.jobs))
     if args.replay:

@@ -135,11 +135,23 @@ def _redirect_output(path: Path) -> int:
     return descriptor
 
 
+def _die_with_parent() -> None:
+    """Have the kernel kill this worker when the parent dies (Linux), so none outlives a run."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
 def _worker(indices: list[int], make_case: Callable[[int], Case], channel: int, slot: Path,
             limits: Limits) -> None:
     """Body of a forked worker; never returns."""
     try:
+        _die_with_parent()
         signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
         resource.setrlimit(resource.RLIMIT_AS, (limits.memory, limits.memory))
         case_dir = slot / "case"

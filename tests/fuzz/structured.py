@@ -92,7 +92,8 @@ def expression(rng: random.Random, names: list[str], depth: int = 0) -> str:
         arity = FUNCTIONS[function]
         count = -arity + rng.choice((0, 0, 1, 3, 200)) if arity < 0 else \
             arity + rng.choice((0, 0, 0, 0, -1, 1))
-        arguments = [expression(rng, names, depth + 1) for _ in range(max(count, 0))]
+        below = depth + 1 if count <= 4 else 99  # many arguments: leaves only
+        arguments = [expression(rng, names, below) for _ in range(max(count, 0))]
         return f"{function}({', '.join(arguments)})"
     if roll < 0.9:
         left, right = (expression(rng, names, depth + 1) for _ in range(2))

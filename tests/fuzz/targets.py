@@ -3,8 +3,9 @@
 A workspace is a folder whose `case/` subfolder is the working directory of every input: it
 holds the input's files, the group files the fixtures use, a robot and a world to simulate in,
 a small map image and the hostile neighbours an input may name (a fifo, a directory, a symlink
-loop). The robot, world and trace targets run their input with the example network of
-`examples/01_turn_and_stop`, which is clean, so only the fuzzed file can be wrong.
+loop). The robot, world and trace targets run their input with BASE_NETWORK, a small clean network
+with the inputs and outputs of `examples/01_turn_and_stop` (whose robot file binds them), so
+only the fuzzed file can be wrong and the network's own check stays quick.
 """
 
 from __future__ import annotations
@@ -24,10 +25,28 @@ SUPPORT_FILES = {
     "groups/safety.yaml": "tests/fixtures/groups/safety.yaml",
     "robot.yaml": "examples/04_skills_wall_follower/robot.yaml",
     "../robots/diff_explorer.yaml": "examples/robots/diff_explorer.yaml",
-    "base/network.yaml": "examples/01_turn_and_stop/network.yaml",
     "base/robot.yaml": "examples/01_turn_and_stop/robot.yaml",
     "base/world.yaml": "examples/worlds/open_box.yaml",
 }
+BASE_NETWORK = """\
+ib2c: 1
+network: fuzz_base
+dt: 0.05
+inputs:
+  bearing: {unit: rad, range: [-3.1416, 3.1416]}
+  distance: {unit: m, range: [0, 4]}
+  go: {kind: activity}
+behaviours:
+  drive:
+    stimulation: go
+    inputs: {beta: bearing, d: distance}
+    outputs: {v: 0.2 * clamp(d, 0, 1), rot: clamp(beta, -1, 1)}
+    rating: 0
+    activity: iota
+outputs:
+  v: {from: drive.v, unit: m/s}
+  rot: {from: drive.rot}
+"""
 SIM_FLAGS = ("--seconds", "0.1", "--no-plots", "-o", "sim_out")
 
 
@@ -85,6 +104,7 @@ def prepare_workspace(root: Path) -> Path:
         target = case / relative
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(ROOT / source, target)
+    (case / "base" / "network.yaml").write_text(BASE_NETWORK, encoding="utf-8")
     (case / "map.png").write_bytes(png(8, 8, bytes(255 if (i // 8 + i % 8) % 3 else 0
                                                   for i in range(64))))
     (case / "folder").mkdir(exist_ok=True)
