@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import json
+import sys
 
+from ib2c.cli.common import EXIT_OK, EXIT_USAGE
 from ib2c.designer.language import json_schema
 
 
@@ -15,9 +17,13 @@ def configure(parser) -> None:
 def run(args) -> int:
     """Print or write the schema."""
     text = json.dumps(json_schema(), indent=2, sort_keys=True)
-    if args.output:
+    if not args.output:
+        print(text)
+        return EXIT_OK
+    try:
         with open(args.output, "w", encoding="utf-8") as stream:
             stream.write(text + "\n")
-    else:
-        print(text)
-    return 0
+    except OSError as error:
+        print(f"ib2c: {args.output}: {error.strerror or error}", file=sys.stderr)
+        return EXIT_USAGE
+    return EXIT_OK
