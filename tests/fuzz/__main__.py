@@ -12,9 +12,10 @@ import sys
 import time
 from pathlib import Path
 
+from tests.fuzz.case import failure_class
 from tests.fuzz.corpus import case_at
-from tests.fuzz.reproducer import read_reproducer, write_reproducers
-from tests.fuzz.runner import Limits, Summary, run_cases
+from tests.fuzz.reproducer import ReproducerWriter, read_reproducer
+from tests.fuzz.runner import Failure, Limits, Summary, run_cases
 from tests.fuzz.summary import format_summary, new_failures
 
 
@@ -74,12 +75,18 @@ def main(argv: list[str] | None = None) -> int:
         return _replay(args.replay, limits)
     seed = args.seed if args.seed is not None else int(time.time())
     print(f"fuzz: seed {seed}, {args.inputs} inputs, {limits.jobs} workers", flush=True)
+    writer = ReproducerWriter(args.out, seed)
+
+    def report(failure: Failure) -> None:
+        path = writer.add(failure)
+        print(f"fuzz: input {failure.index} fails: {failure_class(failure.case, failure.outcome)}"
+              + (f" ({path})" if path else ""), file=sys.stderr, flush=True)
+
     summary = run_cases(lambda i: case_at(seed, i), list(range(args.inputs)), limits,
-                        Progress(args.inputs))
+                        Progress(args.inputs), report)
     print(format_summary(summary))
-    written = write_reproducers(summary.failures, args.out, seed)
-    if written:
-        print(f"  reproducers: {len(written)} files in {args.out}/ (replay one with "
+    if writer.written:
+        print(f"  reproducers: {len(writer.written)} files in {args.out}/ (replay one with "
               f"python -m tests.fuzz --replay FILE)")
     return 1 if new_failures(summary.failures) else 0
 

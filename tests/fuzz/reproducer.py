@@ -58,28 +58,43 @@ def describe(failure: Failure, seed: int | None) -> dict[str, Any]:
     }
 
 
+class ReproducerWriter:
+    """Writes reproducers as failures arrive, at most `per_class` for each failure class."""
+
+    def __init__(self, directory: Path, seed: int | None, per_class: int = 3) -> None:
+        self.directory = directory
+        self.seed = seed
+        self.per_class = per_class
+        self.counts: dict[str, int] = {}
+        self.written: list[Path] = []
+        self.yaml = YAML()
+        self.yaml.width = 100
+
+    def add(self, failure: Failure) -> Path | None:
+        """Write the reproducer of a failure unless its class has enough; return its path."""
+        document = describe(failure, self.seed)
+        signature = document["class"]
+        self.counts[signature] = self.counts.get(signature, 0) + 1
+        if self.counts[signature] > self.per_class:
+            return None
+        digest = hashlib.sha1(repr((signature, sorted(failure.case.files.items())))
+                              .encode()).hexdigest()[:10]
+        self.directory.mkdir(parents=True, exist_ok=True)
+        path = self.directory / f"crash-{failure.outcome.kind}-{digest}.yaml"
+        stream = io.StringIO()
+        self.yaml.dump(document, stream)
+        path.write_text(HEADER + stream.getvalue(), encoding="utf-8")
+        self.written.append(path)
+        return path
+
+
 def write_reproducers(failures: list[Failure], directory: Path, seed: int | None,
                       per_class: int = 3) -> list[Path]:
     """Write up to `per_class` reproducers of each failure class; return their paths."""
-    directory.mkdir(parents=True, exist_ok=True)
-    yaml = YAML()
-    yaml.width = 100
-    written: list[Path] = []
-    counts: dict[str, int] = {}
+    writer = ReproducerWriter(directory, seed, per_class)
     for failure in failures:
-        document = describe(failure, seed)
-        signature = document["class"]
-        counts[signature] = counts.get(signature, 0) + 1
-        if counts[signature] > per_class:
-            continue
-        digest = hashlib.sha1(repr((signature, sorted(failure.case.files.items())))
-                              .encode()).hexdigest()[:10]
-        path = directory / f"crash-{failure.outcome.kind}-{digest}.yaml"
-        stream = io.StringIO()
-        yaml.dump(document, stream)
-        path.write_text(HEADER + stream.getvalue(), encoding="utf-8")
-        written.append(path)
-    return written
+        writer.add(failure)
+    return writer.written
 
 
 def read_reproducer(path: Path) -> Case:

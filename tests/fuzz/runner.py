@@ -210,10 +210,12 @@ class Pool:
     """Forks workers over batches of inputs and collects their outcomes."""
 
     def __init__(self, make_case: Callable[[int], Case], limits: Limits,
-                 progress: Callable[[Summary], None] | None = None) -> None:
+                 progress: Callable[[Summary], None] | None = None,
+                 on_failure: Callable[[Failure], None] | None = None) -> None:
         self.make_case = make_case
         self.limits = limits
         self.progress = progress
+        self.on_failure = on_failure
         self.queue: deque[tuple[list[int], Outcome | None]] = deque()
         self.running: dict[int, _Running] = {}
         self.summary = Summary()
@@ -307,7 +309,10 @@ class Pool:
         summary.slowest = sorted([*summary.slowest, (seconds, index)], reverse=True)[:5]
         summary.exit_codes[outcome.code] = summary.exit_codes.get(outcome.code, 0) + 1
         if outcome.kind is not None:
-            self.summary.failures.append(Failure(index, self.make_case(index), outcome))
+            failure = Failure(index, self.make_case(index), outcome)
+            self.summary.failures.append(failure)
+            if self.on_failure is not None:
+                self.on_failure(failure)
         if self.progress is not None:
             self.progress(self.summary)
 
@@ -356,6 +361,10 @@ class Pool:
 
 
 def run_cases(make_case: Callable[[int], Case], indices: list[int], limits: Limits,
-              progress: Callable[[Summary], None] | None = None) -> Summary:
-    """Run the inputs `make_case(i)` for every i in `indices`; return the summary."""
-    return Pool(make_case, limits, progress).run(indices)
+              progress: Callable[[Summary], None] | None = None,
+              on_failure: Callable[[Failure], None] | None = None) -> Summary:
+    """Run the inputs `make_case(i)` for every i in `indices`; return the summary.
+
+    `progress` is called after every input, `on_failure` with every failure as it is found.
+    """
+    return Pool(make_case, limits, progress, on_failure).run(indices)
