@@ -53,8 +53,26 @@ def _mutated(target: str) -> Callable[[random.Random], Case]:
     return make
 
 
+SIM_VALUES = ("nan", "inf", "-1", "1e300", "", "0", "1e-300", "99999999999999999999999",
+              "a" * 300, "\x1b[2J", "-0", "0x10", "1_0")
+
+
+def _sim_flags(rng: random.Random) -> tuple[str, ...]:
+    """Hostile values for the flags of `ib2c sim` other than the run length."""
+    value = rng.choice(SIM_VALUES)
+    return rng.choice((
+        ("--start", ",".join(rng.choice((value, "0", "1")) for _ in range(rng.choice((3, 2))))),
+        ("--seed", value), ("--max-collisions", value), ("--estimate", value),
+        ("--bind", f"{rng.choice(('distance', 'go', 'omega', 'vx', 'zzz', ''))}={value}"),
+        ("--bind", f"omega=rot*{value}"), ("--until-goals",), ("--backend", "pybullet")))
+
+
 def _flags(rng: random.Random, target: str) -> tuple[str, ...]:
-    return rng.choice(CHECK_FLAGS) if target == "check" else ()
+    if target == "check":
+        return rng.choice(CHECK_FLAGS)
+    if target in ("robot", "world") and rng.random() < 0.15:
+        return _sim_flags(rng)
+    return ()
 
 
 def _structured(target: str, make_text: Callable[[random.Random], str]

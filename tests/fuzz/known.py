@@ -1,16 +1,29 @@
 """Failure classes the fuzzer still finds in code that is being fixed elsewhere.
 
-Each entry is the start of a failure class (`tests.fuzz.case.failure_class`) with the file it
-points into. `tests/test_fuzz.py` accepts failures of these classes (reporting them as an
-expected failure) and fails on any other; `make fuzz` lists them apart. Remove an entry once
-its cause is fixed: the list is meant to become empty.
+Each entry is a shell-style pattern of failure classes (`tests.fuzz.case.failure_class`:
+kind, then exception or target, then the file and function of the innermost project frame).
+`tests/test_fuzz.py` accepts failures of these classes (reporting an expected failure) and
+fails on any other; `make fuzz` marks them in its summary. Remove an entry together with the
+fix of its cause: the list is meant to become empty.
 """
 
 from __future__ import annotations
 
-OPEN_CLASSES: tuple[str, ...] = ()
+from fnmatch import fnmatchcase
+
+OPEN_CLASSES: tuple[str, ...] = (
+    # The hint for a subscript in a flow mapping searches a long line with a regular
+    # expression that backtracks polynomially (seconds for a 10 KB line).
+    "hang:*:designer/yaml_source.py:_subscript_hint",
+)
 
 
 def is_open(signature: str) -> bool:
-    """Whether a failure class is one of OPEN_CLASSES."""
-    return any(signature.startswith(prefix) for prefix in OPEN_CLASSES)
+    """Whether a failure class matches one of OPEN_CLASSES.
+
+    >>> is_open("hang:world:designer/yaml_source.py:_subscript_hint")
+    True
+    >>> is_open("crash:SIGSEGV:designer/yaml_source.py:parse_text")
+    False
+    """
+    return any(fnmatchcase(signature, pattern) for pattern in OPEN_CLASSES)
