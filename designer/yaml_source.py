@@ -210,14 +210,28 @@ def _bound_nesting(yaml: YAML, text: str, file: str) -> None:
             depth -= 1
 
 
-_FLOW_SUBSCRIPT = re.compile(r"\{[^}]*:[^}]*[A-Za-z0-9_]\[")
+_WORD_BRACKET = re.compile(r"[A-Za-z0-9_]\[")
+
+
+def _flow_subscript(source: str) -> bool:
+    """Tell whether a `{...}` on the line holds `key: ...word[`, in time linear in the line.
+
+    >>> _flow_subscript("inputs: {f: laser[90]}"), _flow_subscript("shape: [3]")
+    (True, False)
+    """
+    for segment in source.split("{")[1:]:
+        body = segment.split("}", 1)[0]
+        colon = body.find(":")
+        if colon >= 0 and _WORD_BRACKET.search(body, colon):
+            return True
+    return False
 
 
 def _subscript_hint(text: str, line: int) -> str | None:
     """A hint for a subscript written unquoted inside a flow mapping, which YAML cannot read."""
     lines = text.splitlines()
     source = lines[line - 1] if 0 < line <= len(lines) else ""
-    if _FLOW_SUBSCRIPT.search(source):
+    if _flow_subscript(source):
         return ('inside `{...}` a value with `[...]` must be quoted, e.g. '
                 '`{f: "laser[90]"}`, or written on a line of its own (`f: laser[90]`)')
     return None

@@ -38,6 +38,7 @@ from ib2c.designer.robot_description import RobotSpec
 from ib2c.library.kinematics.limits import CAR_LIKE_KINDS, limit_commands
 
 BODY_COMMANDS = ("vx", "vy", "omega")
+MAX_CONSTANT = 1e6  # largest constant input or command scale a binding may give
 _DEFAULT_SOURCES = {"vx": ("vx", "v"), "vy": ("vy",), "omega": ("omega",)}
 
 
@@ -61,9 +62,13 @@ def parse_bind_options(options: Sequence[str]) -> tuple[dict[str, str], dict[str
         if name in BODY_COMMANDS:
             output, star, scale = source.partition("*")
             try:
-                outputs[name] = (output.strip(), float(scale) if star else 1.0)
+                factor = float(scale) if star else 1.0
             except ValueError:
                 raise BindingError(f"--bind {option!r}: scale must be a number") from None
+            if not abs(factor) <= MAX_CONSTANT:
+                raise BindingError(f"--bind {option!r}: scale must be finite, at most "
+                                   f"{MAX_CONSTANT:g} in size")
+            outputs[name] = (output.strip(), factor)
         else:
             inputs[name] = source
     return inputs, outputs
@@ -88,6 +93,11 @@ def input_sources(input_names: Sequence[str], available: Sequence[str],
         BindingError: naming an input with no reading of that name, or a vector input bound
             to a reading of another shape.
     """
+    unknown = [name for name in overrides if name not in input_names]
+    if unknown:
+        raise BindingError(f"--bind {unknown[0]}=...: `{unknown[0]}` is neither a network input "
+                           f"({', '.join(input_names) or 'none'}) nor a body command "
+                           f"({', '.join(BODY_COMMANDS)})")
     explicit = {**robot.bind.inputs, **overrides}
     shapes = list(input_shapes) if input_shapes is not None else [()] * len(input_names)
     vectors = dict(available_shapes or {})
@@ -102,6 +112,9 @@ def input_sources(input_names: Sequence[str], available: Sequence[str],
             if shape:
                 raise BindingError(f"network input `{name}` is a vector of {shape[0]}; it "
                                    f"cannot be bound to the number {source}")
+            if not abs(constant) <= MAX_CONSTANT:
+                raise BindingError(f"network input `{name}` is bound to {source}: a constant "
+                                   f"input is finite, at most {MAX_CONSTANT:g} in size")
             sources.append(constant)
             continue
         if source not in available:

@@ -28,6 +28,7 @@ from typing import TextIO
 
 NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
                     r"|[nN][aA][nN]|[iI][nN][fF](?:[iI][nN][iI][tT][yY])?)\Z")
+MAX_LINE = 16 << 20  # characters of one row: 262 144 inputs of up to 64 characters each
 SHOWN = 40  # characters of an offending cell or name quoted in a message
 
 
@@ -59,9 +60,20 @@ def shown(text: str) -> str:
     return f"`{visible}`" + ("…" if len(text) > SHOWN else "")
 
 
-def lines_of(stream: TextIO) -> Iterable[str]:
-    """The lines of a stream opened with `newline=""`, without their line ends."""
-    for line in stream:
+def lines_of(stream: TextIO, file: str = "<stream>") -> Iterable[str]:
+    """The lines of a stream opened with `newline=""`, without their line ends.
+
+    Raises:
+        TraceError: a line longer than `MAX_LINE` characters (an endless stream of one line).
+    """
+    number = 0
+    while True:
+        line = stream.readline(MAX_LINE + 1)
+        if not line:
+            return
+        number += 1
+        if len(line) > MAX_LINE:
+            raise TraceError(f"{file}:{number}:1: line longer than {MAX_LINE} characters")
         if line.endswith("\n"):
             line = line[:-1]
             if line.endswith("\r"):
@@ -80,7 +92,7 @@ def read_inputs(stream: TextIO, names: Sequence[str], file: str) -> list[list[fl
     Raises:
         TraceError: a missing column or a cell that is not a number, with line and column.
     """
-    lines = iter(lines_of(stream))
+    lines = iter(lines_of(stream, file))
     first = next(lines, None)
     if first is None:
         raise TraceError(f"{file}:1:1: empty input trace; the first row names the inputs")

@@ -82,3 +82,36 @@ def test_diagnostics_and_messages_escape_terminal_controls(tmp_path, capsys):
         assert "\x1b" not in text and "\r" not in text and "\u202e" not in text
     assert "unknown key `\\x1b[31mred\\u202e`" in error.out
     assert len(error.err.splitlines()[0]) < 200
+
+
+@pytest.mark.parametrize("path", ["/dev/zero", "/", "a" * 300 + ".yaml", "missing.yaml"])
+def test_a_path_that_is_not_a_readable_file_is_a_usage_error(capsys, path):
+    assert _exit(["check", path]) == 2
+    assert _exit(["graph", path, "-o", "x.svg"]) == 2
+    error = capsys.readouterr().err
+    assert "Traceback" not in error and error.count("ib2c: ") == 2
+
+
+def test_trace_refuses_devices_and_survives_a_full_disk(tmp_path, capsys):
+    inputs = tmp_path / "in.csv"
+    inputs.write_text("bearing,distance,go\n0,1,1\n")
+    out = str(tmp_path / "o.csv")
+    assert _exit(["trace", str(SMALL), "--inputs", "/dev/zero", "-o", out]) == 2
+    assert _exit(["trace", str(SMALL), "--inputs", str(inputs), "-o", out, "--expect",
+                  "/dev/zero"]) == 2
+    assert _exit(["trace", str(SMALL), "--inputs", str(inputs), "-o", "/dev/full"]) == 2
+    error = capsys.readouterr().err
+    assert error.count("is not a regular file") == 2 and "No space left on device" in error
+
+
+@pytest.mark.parametrize("flags, code, message", [
+    (["--start", "1e300,0,0"], 2, "within 100000 m"),
+    (["--bind", "v=zzz"], 1, "neither a network input"),
+    (["--bind", "distance=nan"], 1, "a constant input is finite"),
+    (["--bind", "distance=1e300"], 1, "a constant input is finite"),
+    (["--bind", "omega=rot*nan"], 1, "scale must be finite"),
+])
+def test_sim_refuses_absurd_starts_and_bindings(tmp_path, capsys, flags, code, message):
+    assert _exit(["sim", str(SMALL), "--robot", str(SMALL.parent / "robot.yaml"), "--no-plots",
+                  "--seconds", "0.1", "-o", str(tmp_path), *flags]) == code
+    assert message in capsys.readouterr().err

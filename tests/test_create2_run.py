@@ -186,7 +186,14 @@ def test_silence_trips_the_watchdog(emulator, tmp_path, capsys):
     pty = emulator()
 
     def silence():
-        time.sleep(0.8)
+        # Once the run drives (loading the network may take seconds on a busy machine) ...
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline:
+            with pty.lock:
+                driving = sum(op == 145 for op, _, _ in pty.robot.executed) > 20
+            if driving:
+                break
+            time.sleep(0.01)
         with pty.lock:
             pty.robot.streaming = False  # the robot stops talking (cable pulled on its side)
 

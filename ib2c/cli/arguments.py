@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import math
 
+from ib2c.designer.quantities import MAX_ANGLE, MAX_COORDINATE
 from ib2c.designer.report import visible
 
 SEED_LIMIT = 2**63
@@ -63,6 +64,10 @@ def pose(text: str) -> tuple[float, float, float]:
     if not all(math.isfinite(v) for v in values):
         raise argparse.ArgumentTypeError(f"`{visible(text, 60)}`: the pose must be finite")
     x, y, theta = values
+    if max(abs(x), abs(y)) > MAX_COORDINATE or abs(theta) > MAX_ANGLE:
+        raise argparse.ArgumentTypeError(
+            f"`{visible(text, 60)}`: a position lies within {MAX_COORDINATE:g} m of the origin "
+            f"and a heading within {MAX_ANGLE:g} rad")
     return (x, y, theta)
 
 

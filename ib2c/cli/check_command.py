@@ -8,11 +8,10 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
 
-from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument
+from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, refuse_file
 from ib2c.designer.check import check_network
-from ib2c.designer.report import human, visible
+from ib2c.designer.report import human
 
 FORMATS = ("text", "json", "sarif")
 
@@ -32,9 +31,7 @@ def run(args) -> int:
     everything = []
     results = []
     for path in args.networks:
-        if not Path(path).is_file():
-            problem = "is a directory" if Path(path).is_dir() else "no such file"
-            print(visible(f"ib2c: {path}: {problem}"), file=sys.stderr)
+        if refuse_file(path):
             code = max(code, EXIT_USAGE)
             continue
         result = check_network(path, proofs=args.proofs, allow_outside=args.allow_outside)

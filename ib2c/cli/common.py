@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import stat
 import sys
 from pathlib import Path
 
@@ -19,7 +21,35 @@ def add_network_argument(parser, *, many: bool = False) -> None:
     else:
         parser.add_argument("network", metavar="NET.yaml", help="the network file")
     parser.add_argument("--allow-outside", action="store_true",
-                        help="let group files lie outside the network's folder")
+                        help="let group files and map images lie outside the folder of the file "
+                        "naming them")
+
+
+def file_problem(path: str) -> str | None:
+    """Why `path` is not a file a command can read, or None.
+
+    >>> file_problem("/"), file_problem("/dev/null"), file_problem("x" * 5000)
+    ('is a directory', 'is not a regular file', 'File name too long')
+    """
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return "no such file"
+    except (OSError, ValueError) as error:  # too long, a link loop, no permission, NUL
+        return getattr(error, "strerror", None) or "cannot be read"
+    if stat.S_ISDIR(mode):
+        return "is a directory"
+    if not stat.S_ISREG(mode):
+        return "is not a regular file"
+    return None
+
+
+def refuse_file(path: str) -> bool:
+    """Print why `path` cannot be read, if it cannot; tell whether it was refused."""
+    problem = file_problem(path)
+    if problem is not None:
+        print(visible(f"ib2c: {path}: {problem}", 300), file=sys.stderr)
+    return problem is not None
 
 
 def load_checked(path: str, *, quiet_warnings: bool = True, robot: str | None = None,
@@ -29,12 +59,7 @@ def load_checked(path: str, *, quiet_warnings: bool = True, robot: str | None = 
     The result is None (with exit code 1 or 2) when the network has errors. `robot` is the
     robot file a command was given (`--robot`), whose values the network's `robot.PATH` read.
     """
-    if not Path(path).is_file():
-        problem = "is a directory" if Path(path).is_dir() else "no such file"
-        print(visible(f"ib2c: {path}: {problem}"), file=sys.stderr)
-        return None, EXIT_USAGE
-    if robot is not None and not Path(robot).is_file():
-        print(visible(f"ib2c: {robot}: no such file"), file=sys.stderr)
+    if refuse_file(path) or (robot is not None and refuse_file(robot)):
         return None, EXIT_USAGE
     result = check_network(path, robot=robot, allow_outside=allow_outside)
     shown = result.diagnostics if not quiet_warnings else result.errors
@@ -51,8 +76,7 @@ def robot_file(args, ir, command: str) -> tuple[str | None, int]:
         print(visible(f"ib2c: {command} needs a robot: pass --robot ROBOT.yaml or name one in the "
               "network's `robot:`"), file=sys.stderr)
         return None, EXIT_USAGE
-    if not Path(path).is_file():
-        print(visible(f"ib2c: {path}: no such file"), file=sys.stderr)
+    if refuse_file(path):
         return None, EXIT_USAGE
     return path, EXIT_OK
 

@@ -37,6 +37,7 @@ from ib2c.cli.common import (
     EXIT_OK,
     EXIT_USAGE,
     add_network_argument,
+    file_problem,
     load_checked,
     print_error,
     robot_file,
@@ -150,11 +151,12 @@ def run(args) -> int:
     robot_path, code = robot_file(args, ir, "run")
     if robot_path is None:
         return code
-    if args.world is not None and not Path(args.world).is_file():
-        return _fail(f"{args.world}: no such file", EXIT_USAGE)
+    if args.world is not None and file_problem(args.world):
+        return _fail(f"{args.world}: {file_problem(args.world)}", EXIT_USAGE)
     try:
         robot = load_robot(robot_path)
-        world = load_world(args.world) if args.world else WorldSpec(world="empty")
+        world = load_world(args.world, allow_outside=args.allow_outside) if args.world \
+            else WorldSpec(world="empty")
     except DiagnosticError as error:
         print_error(error)
         return EXIT_ERRORS

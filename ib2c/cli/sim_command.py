@@ -28,6 +28,7 @@ from ib2c.cli.common import (
     add_network_argument,
     load_checked,
     print_error,
+    refuse_file,
     robot_file,
 )
 from ib2c.designer.diagnostics import DiagnosticError
@@ -162,13 +163,13 @@ def run(args) -> int:
     robot_path, code = robot_file(args, ir, "sim")
     if robot_path is None:
         return code
-    if args.world is not None and not Path(args.world).is_file():
-        print(visible(f"ib2c: {args.world}: no such file"), file=sys.stderr)
+    if args.world is not None and refuse_file(args.world):
         return EXIT_USAGE
     start = args.start
     try:
         robot = load_robot(robot_path)
-        world = load_world(args.world) if args.world else WorldSpec(world="empty")
+        world = load_world(args.world, allow_outside=args.allow_outside) if args.world \
+            else WorldSpec(world="empty")
     except DiagnosticError as error:
         print_error(error)
         return EXIT_ERRORS

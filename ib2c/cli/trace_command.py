@@ -9,11 +9,21 @@ from __future__ import annotations
 
 import csv
 import io
+import os
+import stat
 import sys
 from contextlib import ExitStack
 
 from ib2c.cli.arguments import tolerance
-from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.cli.common import (
+    EXIT_ERRORS,
+    EXIT_OK,
+    EXIT_USAGE,
+    add_network_argument,
+    file_problem,
+    load_checked,
+    refuse_file,
+)
 from ib2c.designer.report import visible
 from ib2c.runtime.interpreter import CycleError, Interpreter
 from ib2c.runtime.monitors import Monitor
@@ -42,6 +52,14 @@ def run(args) -> int:
         # Refused before running, so no trace floods standard output first.
         print("ib2c: --expect needs -o FILE", file=sys.stderr)
         return EXIT_USAGE
+    if args.expect and refuse_file(args.expect):
+        return EXIT_USAGE
+    problem = None if args.inputs == "-" else file_problem(args.inputs)
+    if problem is not None and not (problem == "is not a regular file"
+                                    and stat.S_ISFIFO(os.stat(args.inputs).st_mode)):
+        # A pipe (`<(...)`, a named pipe) is a stream of rows too; a device is not.
+        print(visible(f"ib2c: {args.inputs}: {problem}", 300), file=sys.stderr)
+        return EXIT_USAGE
     result, code = load_checked(args.network, allow_outside=args.allow_outside)
     if result is None:
         return code
@@ -67,22 +85,22 @@ def run(args) -> int:
         return EXIT_ERRORS
     monitor = Monitor()
     interpreter = Interpreter(ir, monitor)
-    with ExitStack() as stack:
-        try:
+    try:
+        with ExitStack() as stack:
             out = sys.stdout if args.output == "-" else stack.enter_context(
                 open(args.output, "w", encoding="utf-8", newline=""))
-        except OSError as exc:
-            print(visible(f"ib2c: {args.output}: {exc.strerror}"), file=sys.stderr)
-            return EXIT_USAGE
-        out.write(",".join(ir.trace_columns()) + "\n")
-        for cycle, row in enumerate(rows):
-            try:
-                interpreter.step_values(row)
-            except CycleError as exc:
-                print(visible(f"ib2c: {exc}; the trace up to the previous cycle is written"),
-                      file=sys.stderr)
-                return EXIT_ERRORS
-            out.write(f"{cycle}," + ",".join(map(repr, interpreter.row())) + "\n")
+            out.write(",".join(ir.trace_columns()) + "\n")
+            for cycle, row in enumerate(rows):
+                try:
+                    interpreter.step_values(row)
+                except CycleError as exc:
+                    print(visible(f"ib2c: {exc}; the trace up to the previous cycle is "
+                                  "written"), file=sys.stderr)
+                    return EXIT_ERRORS
+                out.write(f"{cycle}," + ",".join(map(repr, interpreter.row())) + "\n")
+    except OSError as exc:  # cannot open, a full disk, a closed pipe
+        print(visible(f"ib2c: {args.output}: {exc.strerror or exc}"), file=sys.stderr)
+        return EXIT_USAGE
     code = EXIT_OK
     if args.expect:
         code = _compare(args)

@@ -11,11 +11,7 @@ from __future__ import annotations
 
 from fnmatch import fnmatchcase
 
-OPEN_CLASSES: tuple[str, ...] = (
-    # The hint for a subscript in a flow mapping searches a long line with a regular
-    # expression that backtracks polynomially (seconds for a 10 KB line).
-    "hang:*:designer/yaml_source.py:_subscript_hint",
-)
+OPEN_CLASSES: tuple[str, ...] = ()
 
 
 def is_open(signature: str) -> bool:

@@ -297,8 +297,12 @@ class Pool:
                 generator: str | None = None, seconds: float | None = None) -> None:
         """Count an input's outcome; a confirming run that passed keeps the first failure."""
         if confirming is not None and outcome.kind is None:
-            confirming.alone = False
-            outcome = confirming
+            if confirming.kind == "hang":
+                # Alone and in time: the first run was starved by a busy machine, not stuck.
+                confirming = None
+            else:
+                confirming.alone = False
+                outcome = confirming
         summary = self.summary
         summary.inputs += 1
         generator = generator or self.make_case(index).generator
