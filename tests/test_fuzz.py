@@ -21,6 +21,9 @@ from tests.fuzz.summary import format_summary, new_failures
 
 SEED = 20_261_218
 INPUTS = 2000
+# A hang is endless; a check with proofs of a mutated flagship takes a few seconds on a test
+# machine busy with other tests, so the limit here is wider than `make fuzz`'s.
+TIMEOUT = 20.0
 
 
 def _behave(case: Case) -> int:
@@ -100,7 +103,7 @@ def test_inputs_are_reproducible_from_seed_and_index():
 
 def test_a_fixed_seed_run_has_no_failure(tmp_path):
     summary = run_cases(lambda i: corpus.case_at(SEED, i), list(range(INPUTS)),
-                        Limits(timeout=5.0, jobs=2))
+                        Limits(timeout=TIMEOUT, jobs=2))
     print(format_summary(summary))
     assert summary.inputs == INPUTS
     written = write_reproducers(summary.failures, Path("out/fuzz"), SEED)

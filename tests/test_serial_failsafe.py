@@ -65,7 +65,8 @@ def test_invalid_timeouts_are_refused_at_the_command_line(option, value, capsys)
 def test_non_finite_readings_are_rejected_then_stop_the_robot(link, tmp_path, capsys):  # noqa: F811
     port, start = link
     robot = start(nan_after=0.8)
-    assert run(port, tmp_path, "--seconds", "20", "--max-invalid", "3") == 1
+    # A watchdog a loaded machine cannot trip: the invalid readings must end the run.
+    assert run(port, tmp_path, "--seconds", "20", "--max-invalid", "3", "--watchdog", "1") == 1
     message = one_line(capsys.readouterr().err)
     # rejected past --max-invalid, or stopped by the watchdog while they were rejected
     assert re.search(r"[34] readings in a row with a value that is not finite \(last: sonar\)",
