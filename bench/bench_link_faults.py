@@ -4,8 +4,8 @@
 project root) measures three things and prints them:
 
 1. **Wrong values accepted.** READINGS frames of the `examples/hardware/robot.yaml` table
-   (24 bytes on the wire) go from pty A through a fault proxy to pty B, where a receiver
-   decodes them as `ib2c run` does (COBS, CRC-16, exact length, sequence window). The proxy
+   (26 bytes on the wire) go from pty A through a fault proxy to pty B, where a receiver
+   decodes them as `ib2c run` does (COBS, CRC-32, exact length, sequence window). The proxy
    either drops, corrupts (a random other value) or duplicates each *byte* with probability
    `--rate`, or drops or duplicates each *frame* with that probability. Every value is a
    function of the frame's index, so each accepted frame is checked; one that differs from

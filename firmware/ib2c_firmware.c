@@ -1,4 +1,4 @@
-/* Reference firmware of the ib2c serial link, protocol version 2: see ib2c_firmware.h. */
+/* Reference firmware of the ib2c serial link, protocol version 3: see ib2c_firmware.h. */
 #include "ib2c_firmware.h"
 
 #include <math.h>
@@ -9,15 +9,20 @@
 
 enum verdict { VERDICT_NEW, VERDICT_DUPLICATE, VERDICT_LATE, VERDICT_STALE };
 
-uint16_t ib2c_crc16(const uint8_t *data, size_t length) {
-  uint16_t crc = 0xFFFF;
+/* CRC-32/ISO-HDLC (zlib's crc32), four bits a step: a 64-byte table, no 1 KiB one. */
+static const uint32_t CRC_NIBBLES[16] = {
+    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u,
+    0x4DB26158u, 0x5005713Cu, 0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
+    0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu};
+
+uint32_t ib2c_crc32(const uint8_t *data, size_t length) {
+  uint32_t crc = 0xFFFFFFFFu;
   while (length--) {
-    crc ^= (uint16_t)((uint16_t)*data++ << 8);
-    for (int bit = 0; bit < 8; bit++) {
-      crc = (crc & 0x8000u) ? (uint16_t)(((unsigned)crc << 1) ^ 0x1021u) : (uint16_t)((unsigned)crc << 1);
-    }
+    crc ^= *data++;
+    crc = (crc >> 4) ^ CRC_NIBBLES[crc & 15u];
+    crc = (crc >> 4) ^ CRC_NIBBLES[crc & 15u];
   }
-  return crc;
+  return crc ^ 0xFFFFFFFFu;
 }
 
 size_t ib2c_cobs_encode(const uint8_t *input, size_t length, uint8_t *output) {
@@ -169,8 +174,8 @@ static void send_frame(ib2c_firmware *fw, uint8_t type, const uint8_t *payload, 
   raw[0] = type;
   put_u16(raw + 1, fw->tx_sequence++);
   memmove(raw + 3, payload, length);
-  put_u16(raw + 3 + length, ib2c_crc16(raw, 3 + length));
-  size_t wire = ib2c_cobs_encode(raw, 3 + length + 2, fw->tx);
+  put_u32(raw + 3 + length, ib2c_crc32(raw, 3 + length));
+  size_t wire = ib2c_cobs_encode(raw, 3 + length + 4, fw->tx);
   fw->tx[wire++] = 0;
   fw->hal->serial_write(fw->hal->context, fw->tx, wire);
   fw->counters.sent++;
@@ -326,19 +331,19 @@ static void handle_command(ib2c_firmware *fw, const uint8_t *payload, uint32_t n
 
 static void handle_frame(ib2c_firmware *fw, size_t encoded_length, uint32_t now) {
   long decoded = ib2c_cobs_decode(fw->rx, encoded_length, fw->raw, sizeof fw->raw);
-  if (decoded < 5) {
+  if (decoded < 7) {
     fw->counters.framing++;
     return;
   }
   size_t length = (size_t)decoded;
-  if (ib2c_crc16(fw->raw, length - 2) != get_u16(fw->raw + length - 2)) {
+  if (ib2c_crc32(fw->raw, length - 4) != get_u32(fw->raw + length - 4)) {
     fw->counters.crc++;
     return;
   }
   uint8_t type = fw->raw[0];
   uint16_t sequence = get_u16(fw->raw + 1);
   const uint8_t *payload = fw->raw + 3;
-  size_t payload_length = length - 5;
+  size_t payload_length = length - 7;
   size_t expected;
   switch (type) {
     case IB2C_HELLO: expected = 5; break;

@@ -1,11 +1,11 @@
-/* Reference firmware of the ib2c serial link, protocol version 2 (docs/serial-protocol.md).
+/* Reference firmware of the ib2c serial link, protocol version 3 (docs/serial-protocol.md).
  *
  * Portable C99, no allocation, no platform header. A port describes its robot in an
  * `ib2c_config` (name, command table with limits, reading table whose entries come from the
  * port's sensor values or encoder counts), supplies an `ib2c_hal` of callbacks and calls
  * `ib2c_firmware_poll` as often as it can (every millisecond or so). The firmware:
  *
- * - frames with COBS and CRC-16/CCITT-FALSE, rejects and counts bad frames, never acts on one;
+ * - frames with COBS and CRC-32/ISO-HDLC, rejects and counts bad frames, never acts on one;
  * - numbers its frames, classifies the host's by sequence number and applies only new ones;
  * - answers HELLO with its IDENTITY, then streams READINGS every period and a HEARTBEAT every
  *   200 ms;
@@ -25,7 +25,7 @@
 extern "C" {
 #endif
 
-#define IB2C_PROTOCOL_VERSION 2
+#define IB2C_PROTOCOL_VERSION 3
 #ifndef IB2C_MAX_PAYLOAD
 #define IB2C_MAX_PAYLOAD 250 /* largest payload accepted and sent [bytes], at most 1019 */
 #endif
@@ -40,7 +40,7 @@ extern "C" {
 #endif
 #define IB2C_DEADMAN_MAX_MS 250u
 #define IB2C_HEARTBEAT_MS 200u
-#define IB2C_MAX_RAW (3 + IB2C_MAX_PAYLOAD + 2)
+#define IB2C_MAX_RAW (3 + IB2C_MAX_PAYLOAD + 4)
 #define IB2C_MAX_WIRE (IB2C_MAX_RAW + IB2C_MAX_RAW / 254 + 2)
 
 enum ib2c_frame_type {
@@ -173,7 +173,8 @@ size_t ib2c_firmware_size(void);
 const ib2c_counters *ib2c_firmware_counters(const ib2c_firmware *firmware);
 
 /* Building blocks, exposed for tests and other ports. */
-uint16_t ib2c_crc16(const uint8_t *data, size_t length);
+/* CRC-32/ISO-HDLC as zlib's crc32: check value crc("123456789") = 0xCBF43926. */
+uint32_t ib2c_crc32(const uint8_t *data, size_t length);
 size_t ib2c_cobs_encode(const uint8_t *input, size_t length, uint8_t *output);
 /* Decoded length, or -1 on a COBS error or an output longer than `capacity`. */
 long ib2c_cobs_decode(const uint8_t *input, size_t length, uint8_t *output, size_t capacity);

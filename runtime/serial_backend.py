@@ -1,6 +1,6 @@
 """A real robot behind a serial link, with the interface of the simulator backends.
 
-The host and the robot's microcontroller speak protocol version 2 (`docs/serial-protocol.md`;
+The host and the robot's microcontroller speak protocol version 3 (`docs/serial-protocol.md`;
 frames in `ib2c.runtime.serial_protocol`, payloads in `ib2c.runtime.serial_messages`, the port
 in `ib2c.runtime.serial_link`):
 

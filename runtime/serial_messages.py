@@ -1,11 +1,11 @@
-"""Payloads of the serial link protocol's frames (version 2, `docs/serial-protocol.md`).
+"""Payloads of the serial link protocol's frames (version 3, `docs/serial-protocol.md`).
 
 HELLO, HEARTBEAT and ESTOP have fixed layouts; IDENTITY carries the robot's name table of typed
 fields, from which `Layout` packs COMMAND and unpacks READINGS payloads. Every multi-byte field
 is little-endian.
 
 >>> table = (Field("sonar", "f"), Field("bumper", "B"), Field("wheels.left", "i"))
->>> identity = Identity(2, 250, "bot", (Field("left", "f"), Field("right", "f")), table)
+>>> identity = Identity(3, 250, "bot", (Field("left", "f"), Field("right", "f")), table)
 >>> decode_identity(encode_identity(identity)) == identity
 True
 >>> readings = Layout(table, stamped=True)

@@ -1,8 +1,8 @@
-r"""Frames of the serial link protocol (version 2): COBS, CRC-16, sequence numbers.
+r"""Frames of the serial link protocol (version 3): COBS, CRC-32, sequence numbers.
 
-A frame is `type u8 | seq u16 | payload | crc u16` (little-endian), the CRC being
-CRC-16/CCITT-FALSE over everything before it; on the wire it is COBS-encoded and ended by a
-`0x00` (`docs/serial-protocol.md`). The payloads of each type are in
+A frame is `type u8 | seq u16 | payload | crc u32` (little-endian), the CRC being
+CRC-32/ISO-HDLC (`zlib.crc32`) over everything before it; on the wire it is COBS-encoded and
+ended by a `0x00` (`docs/serial-protocol.md`). The payloads of each type are in
 `ib2c.runtime.serial_messages`.
 
 >>> wire = encode_frame(COMMAND, 7, b"\x00\x00\x80\x3f")
@@ -17,18 +17,18 @@ CRC-16/CCITT-FALSE over everything before it; on the wire it is COBS-encoded and
 
 from __future__ import annotations
 
-import binascii
 import struct
+import zlib
 from dataclasses import dataclass, field
 from enum import Enum
 
 from cobs import cobs
 
-VERSION = 2
+VERSION = 3
 HELLO, IDENTITY, COMMAND, READINGS, HEARTBEAT, ESTOP = 0x01, 0x02, 0x10, 0x20, 0x30, 0x31
 FRAME_TYPES = (HELLO, IDENTITY, COMMAND, READINGS, HEARTBEAT, ESTOP)
 HEADER = struct.Struct("<BH")
-CRC = struct.Struct("<H")
+CRC = struct.Struct("<I")
 MAX_PAYLOAD = 1019
 MAX_RAW = HEADER.size + MAX_PAYLOAD + CRC.size
 # COBS adds one byte per 254 and never more; past this a receiver drops bytes up to a 0x00.
@@ -37,13 +37,13 @@ SEQUENCE_MODULUS = 1 << 16
 WINDOW = 64
 
 
-def crc16(data: bytes) -> int:
-    """CRC-16/CCITT-FALSE (polynomial 0x1021, initial 0xFFFF, unreflected) of `data`.
+def crc32(data: bytes) -> int:
+    """CRC-32/ISO-HDLC (reflected polynomial 0xEDB88320, initial and final xor 0xFFFFFFFF).
 
-    >>> hex(crc16(b"123456789"))
-    '0x29b1'
+    >>> hex(crc32(b"123456789"))
+    '0xcbf43926'
     """
-    return binascii.crc_hqx(data, 0xFFFF)
+    return zlib.crc32(data)
 
 
 def encode_frame(kind: int, sequence: int, payload: bytes) -> bytes:
@@ -55,7 +55,7 @@ def encode_frame(kind: int, sequence: int, payload: bytes) -> bytes:
     if len(payload) > MAX_PAYLOAD:
         raise ValueError(f"payload of {len(payload)} bytes (at most {MAX_PAYLOAD})")
     raw = HEADER.pack(kind, sequence % SEQUENCE_MODULUS) + payload
-    return cobs.encode(raw + CRC.pack(crc16(raw))) + b"\x00"
+    return cobs.encode(raw + CRC.pack(crc32(raw))) + b"\x00"
 
 
 @dataclass(frozen=True)
@@ -141,7 +141,7 @@ class FrameDecoder:
             self.counters.framing += 1
             return None
         body, (received,) = raw[:-CRC.size], CRC.unpack(raw[-CRC.size:])
-        if crc16(body) != received:
+        if crc32(body) != received:
             self.counters.crc += 1
             return None
         kind, sequence = HEADER.unpack_from(body)

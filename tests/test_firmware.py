@@ -70,9 +70,10 @@ class Bench:
     def command(self, left, right, sequence=None):
         self.send(protocol.COMMAND, struct.pack("<ff", left, right), sequence)
 
-    def hello(self, deadman_ms=250, period_ms=20):
+    def hello(self, deadman_ms=250, period_ms=20, version=protocol.VERSION):
         self.sequence = 0
-        self.send(protocol.HELLO, messages.encode_hello(messages.Hello(2, period_ms, deadman_ms)))
+        hello = messages.Hello(version, period_ms, deadman_ms)
+        self.send(protocol.HELLO, messages.encode_hello(hello))
 
     def run(self, milliseconds):
         for _ in range(milliseconds):
@@ -88,15 +89,16 @@ class Bench:
 
 def test_crc_and_cobs_match_the_host(library):
     lib = ctypes.CDLL(str(library))
-    lib.ib2c_crc16.restype = ctypes.c_uint16
+    lib.ib2c_crc32.restype = ctypes.c_uint32
     lib.ib2c_cobs_encode.restype = ctypes.c_size_t
     lib.ib2c_cobs_decode.restype = ctypes.c_long
-    assert lib.ib2c_crc16(b"123456789", 9) == 0x29B1
+    assert lib.ib2c_crc32(b"123456789", 9) == 0xCBF43926  # the catalogued check value
+    assert lib.ib2c_crc32(b"", 0) == 0
 
     @settings(max_examples=300, deadline=None)
     @given(st.binary(max_size=700))
     def check(data):
-        assert lib.ib2c_crc16(data, len(data)) == protocol.crc16(data)
+        assert lib.ib2c_crc32(data, len(data)) == protocol.crc32(data)
         out = ctypes.create_string_buffer(len(data) + len(data) // 254 + 2)
         size = lib.ib2c_cobs_encode(data, len(data), out)
         assert out.raw[:size] == cobs.encode(data)
@@ -126,6 +128,20 @@ def test_hello_gets_the_identity_then_readings_and_heartbeats(library):
     assert 4 <= len(bench.of(protocol.HEARTBEAT)) <= 6  # every 200 ms
     numbers = [f.sequence for f in bench.frames]
     assert numbers == list(range(len(numbers)))  # numbered from 0 after the hello
+
+
+def test_a_hello_of_another_version_gets_the_identity_and_nothing_more(library):
+    from ib2c.runtime.serial_backend import HandshakeError, check_identity
+
+    bench = Bench(library)
+    bench.hello(version=2)  # a host of the CRC-16 protocol
+    bench.run(500)
+    identity = messages.decode_identity(bench.of(protocol.IDENTITY)[0].payload)
+    assert identity.version == protocol.VERSION == 3
+    assert bench.of(protocol.READINGS) == []
+    older = messages.Identity(2, 250, "diff_serial", (), ())
+    with pytest.raises(HandshakeError, match="speaks protocol version 2, this host 3"):
+        check_identity(older, load_robot(ROBOT), ["left", "right"], {})
 
 
 def motion_stop_delay(bench):

@@ -3,25 +3,25 @@ import random
 import struct
 
 import pytest
-from crc import Calculator, Crc16
+from crc import Calculator, Crc32
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ib2c.runtime import serial_messages as messages
 from ib2c.runtime import serial_protocol as protocol
 
-ORACLE = Calculator(Crc16.IBM_3740)  # CRC-16/CCITT-FALSE from an independent package
+ORACLE = Calculator(Crc32.CRC32)  # CRC-32/ISO-HDLC from an independent package
 
 
-def test_crc_is_crc16_ccitt_false():
-    assert protocol.crc16(b"123456789") == 0x29B1  # the catalogued check value
-    assert protocol.crc16(b"") == 0xFFFF
+def test_crc_is_crc32_iso_hdlc():
+    assert protocol.crc32(b"123456789") == 0xCBF43926  # the catalogued check value
+    assert protocol.crc32(b"") == 0
 
 
 @settings(max_examples=200, deadline=None)
 @given(st.binary(max_size=300))
 def test_crc_matches_an_independent_implementation(data):
-    assert protocol.crc16(data) == ORACLE.checksum(data)
+    assert protocol.crc32(data) == ORACLE.checksum(data)
 
 
 kinds = st.sampled_from(protocol.FRAME_TYPES)
@@ -155,12 +155,12 @@ fields = st.builds(messages.Field, names, st.sampled_from(sorted(messages.TYPES)
                        max_size=4),
        st.lists(fields, max_size=12), st.integers(0, 1019))
 def test_identity_round_trips(robot, commands, readings, limit):
-    identity = messages.Identity(2, limit, robot, tuple(commands), tuple(readings))
+    identity = messages.Identity(protocol.VERSION, limit, robot, tuple(commands), tuple(readings))
     assert messages.decode_identity(messages.encode_identity(identity)) == identity
 
 
 def test_identity_with_trailing_or_missing_bytes_is_refused():
-    payload = messages.encode_identity(messages.Identity(2, 250, "bot",
+    payload = messages.encode_identity(messages.Identity(protocol.VERSION, 250, "bot",
                                                          (messages.Field("left", "f"),), ()))
     for damaged in (payload + b"\x00", payload[:-1], payload.replace(b"f", b"q")):
         with pytest.raises(messages.MessageError):

@@ -10,6 +10,7 @@ import time
 import tty
 
 import pytest
+from cobs import cobs
 from mcap.reader import make_reader
 
 from ib2c.cli.main import main
@@ -25,7 +26,7 @@ READINGS = ("sonar", "bumper", "wheels.left", "wheels.right")
 
 
 class FakeRobot(threading.Thread):
-    """Speaks protocol v2 on the master side of a pty; drives towards a wall at x = `wall`."""
+    """Speaks protocol v3 on the master side of a pty; drives towards a wall at x = `wall`."""
 
     def __init__(self, fd, *, wall=2.0, commands=("left", "right"), readings=READINGS,
                  corrupt_every=0, silent_after=None, nan_after=None, counts=None):
@@ -120,11 +121,16 @@ class FakeRobot(threading.Thread):
         flat = [int(now * 1000) % 2**32]
         for entry in self.identity.readings:
             flat += [values.get(entry.name, 0.0)] * entry.count
-        wire = protocol.encode_frame(protocol.READINGS, self.sequence, self.layout.pack(flat))
-        self.sequence += 1
-        if self.corrupt_every and self.sequence % self.corrupt_every == 0:
-            wire = wire[:3] + bytes([wire[3] ^ 0x10 or 1]) + wire[4:]  # the CRC stays
+        payload = self.layout.pack(flat)
+        wire = protocol.encode_frame(protocol.READINGS, self.sequence, payload)
+        if self.corrupt_every and (self.sequence + 1) % self.corrupt_every == 0:
+            # A flipped bit in the time stamp under the frame's original CRC: a CRC error.
+            raw = protocol.HEADER.pack(protocol.READINGS, self.sequence) + payload
+            check = protocol.CRC.pack(protocol.crc32(raw))
+            damaged = raw[:3] + bytes([raw[3] ^ 0x10]) + raw[4:]
+            wire = cobs.encode(damaged + check) + b"\x00"
             self.corrupted += 1
+        self.sequence += 1
         self.write(wire)
         self.sent_readings += 1
         self.last_reading_time = now

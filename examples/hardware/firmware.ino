@@ -1,5 +1,5 @@
 // Arduino port of the ib2c reference firmware (firmware/ib2c_firmware.{h,c}, protocol
-// version 2, docs/serial-protocol.md) for the differential drive of
+// version 3, docs/serial-protocol.md) for the differential drive of
 // examples/hardware/robot.yaml: two DC motors on an H-bridge (PWM + direction), two quadrature
 // encoders, a bumper switch and an HC-SR04 ultrasonic sensor, on an Arduino Uno/Nano at
 // 115200 baud. Copy firmware/ib2c_firmware.h and firmware/ib2c_firmware.c next to this sketch
@@ -13,7 +13,8 @@
 
 #include <Arduino.h>
 
-// The default frame buffers (payloads up to 250 bytes) take about 800 bytes of the Uno's 2 KB;
+// The default frame buffers (payloads up to 250 bytes) take about 800 bytes of the Uno's 2 KB
+// and the CRC-32's nibble table 64 more;
 // to shrink them, define IB2C_MAX_PAYLOAD as a build flag so every file sees the same value.
 #include "ib2c_firmware.h"
 

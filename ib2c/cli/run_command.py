@@ -5,7 +5,7 @@
 [-o DIR] [--dry-run]`
 
 The network is checked first (one with errors is refused). The host then greets the robot in
-protocol version 2 of `docs/serial-protocol.md` (`ib2c.runtime.serial_backend`), checks that
+protocol version 3 of `docs/serial-protocol.md` (`ib2c.runtime.serial_backend`), checks that
 its name table has the robot description's commands and readings, and runs the control loop at
 the network's `dt` on the wall clock, binding inputs and outputs exactly as `ib2c sim` does;
 `--world` gives the goals and start pose the readings layer needs (goals are judged on
