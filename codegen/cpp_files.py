@@ -13,6 +13,7 @@ from pathlib import Path
 import jinja2
 
 from ib2c.codegen.cpp_target import cpp_model
+from ib2c.codegen.errors import CodegenError
 
 RUNTIME_INCLUDE = Path(__file__).resolve().parent.parent / "runtime" / "cpp" / "include"
 LIBRARY_INCLUDE = Path(__file__).resolve().parent.parent / "library" / "cpp" / "include"
@@ -55,8 +56,16 @@ def headers_closure(names: tuple[str, ...]) -> dict[str, str]:
 
 
 def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
-              monitors: bool) -> dict[str, str]:
-    """Every file of the output folder as relative path → text."""
+              monitors: bool, serial: bool = False) -> dict[str, str]:
+    """Every file of the output folder as relative path → text.
+
+    With `serial`, also `serial_main.cpp`, the controller against a robot's firmware over the
+    serial link, its CMake target and README section and `ib2c/serial_link.hpp`.
+
+    Raises:
+        CodegenError: with `serial`, when the network's dt is not a whole number of
+            milliseconds from 1 to 65 535 (the HELLO's period field).
+    """
     model = cpp_model(ir, provenance, monitors)
     files = {
         f"{model.file_base}.hpp": env.get_template("cpp_header.hpp.j2").render(model=model),
@@ -69,6 +78,22 @@ def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
     part_template = env.get_template("cpp_part.cpp.j2")
     for unit in model.units:
         files[unit.file] = part_template.render(model=model, unit=unit)
-    for name, text in headers_closure(RUNTIME_HEADERS + model.headers).items():
+    headers = RUNTIME_HEADERS + model.headers
+    if serial:
+        headers += _serial_files(ir, env, model, files)
+    for name, text in headers_closure(headers).items():
         files[f"include/{name}"] = text
     return files
+
+
+def _serial_files(ir, env: jinja2.Environment, model, files: dict[str, str]) -> tuple[str, ...]:
+    """Add the serial main and its CMake and README parts to `files`; the headers it needs."""
+    period_ms = round(ir.dt * 1000.0)
+    if not (1 <= period_ms <= 65535 and abs(period_ms - ir.dt * 1000.0) < 1e-6):
+        raise CodegenError(f"--serial needs a dt of whole milliseconds from 0.001 to 65.535 s, "
+                           f"not {ir.dt!r}")
+    values = {"model": model, "period": repr(float(ir.dt)), "period_ms": period_ms}
+    files["serial_main.cpp"] = env.get_template("cpp_serial_main.cpp.j2").render(**values)
+    files["CMakeLists.txt"] += env.get_template("cpp_serial_cmake.txt.j2").render(**values)
+    files["README.md"] += env.get_template("cpp_serial_readme.md.j2").render(**values)
+    return ("ib2c/serial_link.hpp",)

@@ -42,12 +42,18 @@ def provenance(ir: NetworkIR, language: str, monitors: bool) -> tuple[str, ...]:
     return tuple(comment_safe(line) for line in lines)
 
 
-def render(ir: NetworkIR, language: str, *, monitors: bool = False) -> dict[str, str]:
+def render(ir: NetworkIR, language: str, *, monitors: bool = False,
+           serial: bool = False) -> dict[str, str]:
     """The generated files as relative path → text.
 
+    `serial` (C++ only) adds the serial main that runs the controller on a robot's firmware.
+
     Raises:
-        CodegenError: unknown language, or a skill without a counterpart in the target.
+        CodegenError: unknown language, a skill without a counterpart in the target, or
+            `serial` for another language than C++ or a dt the link cannot announce.
     """
+    if serial and language != "cpp":
+        raise CodegenError("--serial needs --lang cpp")
     if language == "python":
         from ib2c.codegen.python_target import python_model
 
@@ -57,7 +63,8 @@ def render(ir: NetworkIR, language: str, *, monitors: bool = False) -> dict[str,
     if language == "cpp":
         from ib2c.codegen.cpp_files import cpp_files
 
-        return cpp_files(ir, environment(), provenance(ir, language, monitors), monitors)
+        return cpp_files(ir, environment(), provenance(ir, language, monitors), monitors,
+                         serial)
     raise CodegenError(f"unknown target language `{language}` (choose from "
                        f"{', '.join(LANGUAGES)})")
 

@@ -3,7 +3,9 @@
 Python: one module `DIR/NETWORK.py` with a `Controller` class; run as a script it turns an
 input trace on stdin into an output trace on stdout. C++: a header, a source, a `main`, a
 `CMakeLists.txt` and the runtime and skill headers they use, so `cmake -S DIR -B DIR/build &&
-cmake --build DIR/build` builds the library and an executable named after the network.
+cmake --build DIR/build` builds the library and an executable named after the network;
+with `--serial` also `NETWORK_serial PORT`, the controller on a robot's firmware over the
+serial link (`docs/generated-code.md`).
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ def configure(parser) -> None:
                         help="output folder (created if needed)")
     parser.add_argument("--monitors", action="store_true",
                         help="compile in the run-time monitors of spec §7")
+    parser.add_argument("--serial", action="store_true",
+                        help="C++: also build NETWORK_serial, the controller on a robot's "
+                        "firmware over the serial link")
 
 
 def run(args) -> int:
@@ -32,7 +37,7 @@ def run(args) -> int:
         return code
     assert result.ir is not None
     try:
-        files = render(result.ir, args.lang, monitors=args.monitors)
+        files = render(result.ir, args.lang, monitors=args.monitors, serial=args.serial)
     except CodegenError as exc:
         print(visible(f"ib2c: {args.network}: {exc}"), file=sys.stderr)
         return EXIT_ERRORS
