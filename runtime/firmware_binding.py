@@ -19,11 +19,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from ib2c import firmware
 from ib2c.designer.robot_description import BumperSpec, EncodersSpec, LaserSpec, RobotSpec
 from ib2c.runtime.sensor_suite import SensorSuite
 from ib2c.runtime.serial_backend import expected_fields
 
-SOURCE = Path(__file__).resolve().parents[1] / "firmware"
+# The sources are package data of `ib2c.firmware`: found in the source tree and when installed.
+SOURCE = Path(firmware.__file__).resolve().parent
 # The host build takes the largest frames the protocol allows (a laser scan fits).
 DEFINES = {"IB2C_MAX_PAYLOAD": 1019, "IB2C_MAX_SENSORS": 512, "IB2C_MAX_ENCODERS": 8}
 

@@ -135,15 +135,8 @@ class Emulator:
         self.backend.close()
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run the emulator until a signal or `--seconds`."""
-    from ib2c.designer.diagnostics import DiagnosticError
-    from ib2c.designer.robot_description import load_robot
-    from ib2c.runtime.firmware_binding import FirmwareError
-    from ib2c.runtime.world_description import load_world
-
-    parser = argparse.ArgumentParser(prog="python -m ib2c.runtime.firmware_emulator",
-                                     description=__doc__.split("\n\n")[0])
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The emulator's arguments (for `python -m` and `ib2c emulate`)."""
     parser.add_argument("robot", metavar="ROBOT.yaml")
     parser.add_argument("--world", metavar="WORLD.yaml")
     parser.add_argument("--period", type=float, default=0.02, help="simulation step [s]")
@@ -152,19 +145,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--report", metavar="FILE", help="write the JSON report here")
     parser.add_argument("--build", metavar="DIR", default=str(Path(".build") / "firmware"),
                         help="where the firmware is compiled (default .build/firmware)")
-    args = parser.parse_args(argv)
+
+
+def serve(args: argparse.Namespace, program: str = "ib2c-emulator") -> int:
+    """Run the emulator until a signal or `--seconds`; the exit code (0, 1 or 2)."""
+    from ib2c.designer.diagnostics import DiagnosticError
+    from ib2c.designer.robot_description import load_robot
+    from ib2c.runtime.firmware_binding import FirmwareError
+    from ib2c.runtime.world_description import load_world
+
     if not (0.0 < args.period <= 1.0 and args.seconds > 0.0):
-        parser.error("--period must be in (0, 1] and --seconds positive")
+        print(f"{program}: --period must be in (0, 1] and --seconds positive", file=sys.stderr)
+        return 2
     try:
         robot = load_robot(args.robot)
         world = load_world(args.world) if args.world else WorldSpec(world="empty")
         emulator = Emulator(build_library(args.build), robot, world, period=args.period,
                             seed=args.seed)
-    except DiagnosticError as error:
-        print(f"ib2c-emulator: {error}", file=sys.stderr)
-        return 1
-    except (FirmwareError, OSError) as error:
-        print(f"ib2c-emulator: {error}", file=sys.stderr)
+    except (DiagnosticError, FirmwareError, OSError) as error:
+        print(f"{program}: {error}", file=sys.stderr)
         return 1
     stopping: list[int] = []
     for number in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
@@ -178,6 +177,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.report:
         Path(args.report).write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the emulator until a signal or `--seconds`."""
+    parser = argparse.ArgumentParser(prog="python -m ib2c.runtime.firmware_emulator",
+                                     description=__doc__.split("\n\n")[0])
+    add_arguments(parser)
+    return serve(parser.parse_args(argv))
 
 
 if __name__ == "__main__":
