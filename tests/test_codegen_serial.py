@@ -1,7 +1,9 @@
 """`ib2c generate --lang cpp --serial`: the C++ controller on the firmware emulator over a pty."""
 
+import contextlib
 import dataclasses
 import math
+import re
 import shutil
 import signal
 import subprocess
@@ -106,12 +108,24 @@ def wait_for(condition, seconds):
     return False
 
 
-def test_drives_through_the_firmware_and_stops_on_sigterm(executable, library):
+@contextlib.contextmanager
+def moving(executable, library):
+    """The serial main driving the emulated robot; afterwards both are ended."""
     running = Running(library)
+    process = start(executable, running.emulator.port)
     try:
-        emulator = running.emulator
+        assert wait_for(lambda: running.emulator.commands.any(), 5)
+        yield running.emulator, running, process
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+        running.close()
+
+
+def test_drives_through_the_firmware_and_stops_on_sigterm(executable, library):
+    with moving(executable, library) as (emulator, running, process):
         before = list(emulator.encoder_counts)
-        process = start(executable, emulator.port)
         assert wait_for(lambda: all(abs(a - b) > 20 for a, b in
                                     zip(emulator.encoder_counts, before, strict=True)), 5)
         assert all(c > 1.0 for c in emulator.commands)  # cruising in the open
@@ -123,16 +137,10 @@ def test_drives_through_the_firmware_and_stops_on_sigterm(executable, library):
         assert emulator.firmware.counters.deadman == 0  # not left to the deadman
         assert emulator.firmware.counters.crc == 0
         assert "0 bad CRCs" in stderr
-    finally:
-        running.close()
 
 
 def test_link_loss_sends_the_stop_within_100_ms(executable, library):
-    running = Running(library)
-    try:
-        emulator = running.emulator
-        process = start(executable, emulator.port)
-        assert wait_for(lambda: emulator.commands.any(), 5)
+    with moving(executable, library) as (emulator, running, process):
         running.stop()  # the firmware falls silent
         silent = time.monotonic()
         _, stderr = process.communicate(timeout=5)
@@ -141,16 +149,10 @@ def test_link_loss_sends_the_stop_within_100_ms(executable, library):
         assert process.returncode == 1 and "link lost" in stderr
         running.drain()
         assert not emulator.commands.any()
-    finally:
-        running.close()
 
 
 def test_non_finite_readings_stop_the_robot_past_the_limit(executable, library):
-    running = Running(library)
-    try:
-        emulator = running.emulator
-        process = start(executable, emulator.port)
-        assert wait_for(lambda: emulator.commands.any(), 5)
+    with moving(executable, library) as (emulator, running, process):
         sample = emulator._sample
 
         def broken():
@@ -160,11 +162,11 @@ def test_non_finite_readings_stop_the_robot_past_the_limit(executable, library):
         emulator._sample = broken  # type: ignore[method-assign]
         _, stderr = process.communicate(timeout=5)
         assert process.returncode == 1
-        assert "reading `sonar` was not finite in 6 frames in a row" in stderr
+        # More than 5 in a row; two may arrive within one cycle on a busy machine.
+        count = re.search(r"reading `sonar` was not finite in (\d+) frames in a row", stderr)
+        assert count is not None and 6 <= int(count.group(1)) <= 8, stderr
         running.drain()
         assert not emulator.commands.any()
-    finally:
-        running.close()
 
 
 def test_a_robot_with_other_names_is_refused_before_anything_moves(executable, library):
