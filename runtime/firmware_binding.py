@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import importlib
 import os
 import shutil
 import subprocess
@@ -19,13 +20,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from ib2c import firmware
 from ib2c.designer.robot_description import BumperSpec, EncodersSpec, LaserSpec, RobotSpec
 from ib2c.runtime.sensor_suite import SensorSuite
 from ib2c.runtime.serial_backend import expected_fields
 
 # The sources are package data of `ib2c.firmware`: found in the source tree and when installed.
-SOURCE = Path(firmware.__file__).resolve().parent
+SOURCE = Path(str(importlib.import_module("ib2c.firmware").__file__)).resolve().parent
 # The host build takes the largest frames the protocol allows (a laser scan fits).
 DEFINES = {"IB2C_MAX_PAYLOAD": 1019, "IB2C_MAX_SENSORS": 512, "IB2C_MAX_ENCODERS": 8}
 
