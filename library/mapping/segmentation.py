@@ -139,7 +139,7 @@ def anchor_points(ranges: ArrayLike, angles: ArrayLike, threshold: float, step: 
         the anchor points in beam order.
 
     >>> phi = np.radians(np.arange(-40.0, 60.5, 1.0))     # walls x = 2 and y = 1.5
-    >>> r = np.minimum(2 / np.cos(phi), np.where(phi > 0, 1.5 / np.abs(np.sin(phi)), 9.0))
+    >>> r = np.minimum(2 / np.cos(phi), 1.5 / np.maximum(np.sin(phi), 0.1))
     >>> r[10:20] = 1.0                                      # a box in front of the wall
     >>> [(a.index, a.kind, round(float(np.degrees(a.angle)))) for a in anchor_points(r, phi, 0.3)]
     [(10, 4, -30), (19, 4, -21), (77, 3, 37)]
@@ -162,8 +162,8 @@ def anchor_points(ranges: ArrayLike, angles: ArrayLike, threshold: float, step: 
         bending = turn > angle_tolerance
         # runs of bending: short ones are corners, long ones curved surfaces
         edges = np.diff(np.concatenate([[0], bending.astype(np.int8), [0]]))
-        for start, stop in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1),
-                               strict=True):
+        for start, stop in zip(np.flatnonzero(edges == 1).tolist(),
+                               np.flatnonzero(edges == -1).tolist(), strict=True):
             # α of the pieces p…p+k turns while the piece straddles a bend: a bend at beam c
             # turns the differences start = c − k … stop − 1 = c − 1
             if stop - start <= 2 * step + 1:
