@@ -74,12 +74,12 @@ def test_catalogue_smoothing():
 
 
 # --- RANSAC planes (A7) -----------------------------------------------------------------------
-def room_cloud(rng):
+def room_cloud(rng, scale: int = 2):
     """Floor z = 0 (2.4 m × 2.4 m) and a wall x = 2.4, both 4 mm noise, plus clutter."""
-    floor = np.c_[rng.uniform(0, 2.4, (6000, 2)), rng.normal(0, 0.004, 6000)]
-    wall = np.c_[2.4 + rng.normal(0, 0.004, 4000), rng.uniform(0, 2.4, 4000),
-                 rng.uniform(0.25, 2.0, 4000)]
-    clutter = rng.uniform([0.3, 0.3, 0.5], [1.8, 1.8, 1.5], (200, 3))
+    floor = np.c_[rng.uniform(0, 2.4, (3000 * scale, 2)), rng.normal(0, 0.004, 3000 * scale)]
+    wall = np.c_[2.4 + rng.normal(0, 0.004, 2000 * scale), rng.uniform(0, 2.4, 2000 * scale),
+                 rng.uniform(0.25, 2.0, 2000 * scale)]
+    clutter = rng.uniform([0.3, 0.3, 0.5], [1.8, 1.8, 1.5], (100 * scale, 3))
     return np.vstack([floor, wall, clutter])
 
 
@@ -99,9 +99,10 @@ def test_planes_of_a_floor_and_a_wall():
 
 
 def test_planes_are_reproducible_with_a_seed():
-    cloud = room_cloud(np.random.default_rng(2))
+    cloud = room_cloud(np.random.default_rng(2), scale=1)
     first = extract_planes(cloud, np.random.default_rng(9))
     second = extract_planes(cloud, np.random.default_rng(9))
+    assert len(first) == 2
     assert [p.members.tolist() for p in first] == [p.members.tolist() for p in second]
 
 
@@ -133,11 +134,17 @@ def test_range_segmentation_branches():
 
 
 def test_erratum_alg_5_3_branch_three_reads_the_next_difference():
-    # Printed "δr_i" in branch 3 would test the jump itself again and never start a segment.
+    # Printed δr_i in branch 3 repeats the failed test of branch 1, so branch 3 never fires:
+    # the jump after beam 1 would fall to branch 4 and make beam 2, the first of the far
+    # wall, a singular point. Read as Δr_{i+1}, beam 2 opens the new segment.
     r = np.array([1.0, 1.0, 3.0, 3.0, 3.0])
-    printed_branch_3 = abs(r[2] - r[1]) < 0.5    # Δr_i: the jump itself, false
-    assert not printed_branch_3
-    assert segment_ranges(r, 0.5).segments == [[0, 1], [2, 3, 4]]
+    s = 0.5
+    printed_branch_3 = abs(r[2] - r[1]) < s
+    corrected_branch_3 = abs(r[3] - r[2]) < s
+    assert not printed_branch_3 and corrected_branch_3
+    result = segment_ranges(r, s)
+    assert result.segments == [[0, 1], [2, 3, 4]] and result.singular == []
+    assert result.jumps == [1]
 
 
 def test_anchor_points_of_a_corner_a_box_and_a_cylinder():
