@@ -135,3 +135,13 @@ def test_update_of_a_large_grid_is_vectorised_and_consistent():
     crossings = (np.abs(np.floor((ex + 10) / 0.05) - np.floor(10.013 / 0.05))
                  + np.abs(np.floor((ey + 10) / 0.05) - np.floor(10.021 / 0.05)))
     assert grid.misses.sum() == int(crossings.sum())
+
+
+def test_end_point_on_a_grid_line_stays_with_its_own_ray():
+    # Ray 0 ends exactly on x = 2 (the border of cells 1 and 2): its end cell is cell 2
+    # (cells are closed on the left), and the next ray's cells follow it unmixed.
+    ray, i, _, last = trace_rays(GridGeometry((4, 1), 1.0), np.array([0.5, 0.5]),
+                                 np.array([[2.0, 0.5], [3.5, 0.5], [1.0, 0.5]]))
+    assert ray.tolist() == [0, 0, 0, 1, 1, 1, 1, 2, 2]
+    assert i.tolist() == [0, 1, 2, 0, 1, 2, 3, 0, 1]
+    assert last.tolist() == [False, False, True, False, False, False, True, False, True]

@@ -61,6 +61,7 @@ class GridGeometry:
     shape: tuple[int, int]
     resolution: float
     origin: tuple[float, float] = (0.0, 0.0)
+    """With origin (i₀ − ½, k₀ − ½)·d, cell [i, k] is the book's tile (i₀ + i, k₀ + k)."""
 
     def __post_init__(self) -> None:
         if len(self.shape) != 2 or min(self.shape) < 1:
@@ -159,8 +160,9 @@ def trace_rays(geometry: GridGeometry, start: NDArray[np.float64], ends: NDArray
     # each ray's pieces run between 0, its sorted crossings, and 1
     ray = np.concatenate([np.arange(n), ray_x, ray_y])
     t = np.concatenate([np.zeros(n), t_x, t_y])
-    # three runs each sorted by (ray, t): a stable sort merges them in linear time
-    order = np.argsort(ray + t, kind="stable")
+    # three runs each sorted by (ray, t): a stable sort merges them in linear time; the key
+    # 2·ray + t keeps a crossing at t = 1 (an end point on a grid line) before the next ray
+    order = np.argsort(2.0 * ray + t, kind="stable")
     ray, t = ray[order], t[order]
     next_t = np.append(t[1:], 1.0)
     ends_here = np.append(ray[1:] != ray[:-1], True)

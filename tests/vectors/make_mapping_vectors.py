@@ -127,6 +127,20 @@ def occupancy_update() -> dict:
         cases.append({"shape": list(shape), "resolution": d, "origin": list(origin),
                       "max_range": max_range, "scans": scans, "hits": hits,
                       "misses": misses, "log_odds": log_odds})
+    # end points exactly on grid lines (cos 0 = 1 and cos π = −1 are exact): the end tile is
+    # the one the point opens (tiles closed on the left and bottom)
+    shape, d, origin, max_range = (6, 3), 1.0, (0.0, 0.0), 4.0
+    hits = [[0] * shape[1] for _ in range(shape[0])]
+    misses = [[0] * shape[1] for _ in range(shape[0])]
+    scan = {"pose": [2.5, 1.5, 0.0], "angles": [0.0, 0.0, math.pi, math.pi, 0.0],
+            "ranges": [1.5, 0.5, 1.5, 2.5, 4.0]}
+    _occupancy_scan(shape, d, origin, scan["pose"], scan["angles"], scan["ranges"], max_range,
+                    hits, misses)
+    log_odds = [[max(-4.0, min(4.0, 0.85 * h - 0.4 * m)) for h, m in zip(hr, mr, strict=True)]
+                for hr, mr in zip(hits, misses, strict=True)]
+    cases.append({"shape": list(shape), "resolution": d, "origin": list(origin),
+                  "max_range": max_range, "scans": [scan], "hits": hits, "misses": misses,
+                  "log_odds": log_odds})
     return {"name": "occupancy.update",
             "source": "make_mapping_vectors.py: every (beam, tile) pair clipped on its own "
                       "(Liang–Barsky); hit = tile of the end point (book §5.2, eq. 5.46)",
