@@ -187,9 +187,9 @@ def link_loss_to_stop(trials: int = 5) -> list[float]:
                 send(kind, payload, resync=resync)
 
             backend.link.send = timed  # type: ignore[method-assign]
-            backend.reset()
             command = np.array([2.0, 2.0])
             try:
+                backend.reset()
                 for cycle in range(10_000):
                     if cycle == 50:
                         silent.set()  # the MCU and its cable are gone
@@ -197,8 +197,11 @@ def link_loss_to_stop(trials: int = 5) -> list[float]:
                     backend.step(command)
             except WatchdogError:
                 delays.append(stop_sent[-1] - last_reading[-1])
-            backend.link.close()
-            emulator.close()
+            finally:
+                silent.set()  # the emulator's thread ends before its pty closes
+                thread.join()
+                backend.link.close()
+                emulator.close()
     return delays
 
 
