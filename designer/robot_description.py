@@ -65,6 +65,7 @@ from ib2c.library.kinematics.drives import DRIVE_KINDS, DriveKinematics, drive_c
 
 Pose = tuple[Offset, Offset, Angle]
 Rate = Annotated[float, Field(gt=0.0, le=10_000.0)]
+MAX_CENTER_OFFSET = 10.0  # footprint centre from the body origin, in body sizes
 
 
 def _drive_model(kind: str) -> type[Strict]:
@@ -110,6 +111,13 @@ class BodySpec(Strict):
             raise ValueError("a circular body needs `radius`")
         if self.shape == "box" and (self.length is None or self.width is None):
             raise ValueError("a box body needs `length` and `width`")
+        # A tiny footprint far from the origin has a moment of inertia that rounding makes
+        # negative, which aborts the physics engine.
+        size = float(self.radius) if self.shape == "circle" else \
+            max(float(self.length), float(self.width))  # type: ignore[arg-type]
+        if math.hypot(*self.center) > MAX_CENTER_OFFSET * size:
+            raise ValueError(f"`center` lies more than {MAX_CENTER_OFFSET:g} times the body's "
+                             "size from the body origin")
         return self
 
     def bounding_radius(self) -> float:

@@ -111,3 +111,13 @@ def test_a_world_has_a_bounded_number_of_obstacles(tmp_path):
     walls = "".join(f"  - {{from: [{i}, 0], to: [{i}, 1]}}\n" for i in range(MAX_OBSTACLES + 1))
     assert "obstacles" in _world_error(tmp_path, "walls:\n" + walls)
     assert len(_world(tmp_path, "walls:\n" + walls[: walls.index("\n") + 1]).walls) == 1
+
+
+def test_a_tiny_footprint_far_from_the_body_origin_is_refused():
+    # Its moment of inertia rounds to a negative number, which aborted the physics engine.
+    far = ROBOT.replace("body: {radius: 0.2, mass: 3}",
+                        "body: {shape: box, length: 1e-4, width: 1e-4, center: [1e4, 1e4]}")
+    assert "center" in _robot_error(far)
+    near = ROBOT.replace("body: {radius: 0.2, mass: 3}",
+                         "body: {shape: box, length: 0.4, width: 0.3, center: [0.1, 0]}")
+    assert validate_robot(parse_text(near, "r.yaml")).body.center == (0.1, 0.0)
