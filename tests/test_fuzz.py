@@ -30,6 +30,8 @@ def _behave(case: Case) -> int:
         os.kill(os.getpid(), signal.SIGSEGV)
     if word == "hang":
         time.sleep(60)
+    while word == "spin":
+        pass
     if word == "raise":
         raise ValueError("boom")
     if word == "memory":
@@ -46,7 +48,7 @@ def _behave(case: Case) -> int:
 
 def test_every_failure_kind_is_caught_and_attributed(monkeypatch, tmp_path):
     words = ["ok", "ok", "segv", "ok", "hang", "ok", "raise", "exit3", "memory", "arm", "armed",
-             "ok", "exit2", "Traceback (most recent call last)"]
+             "ok", "exit2", "Traceback (most recent call last)", "spin"]
     cases = [Case("check", "test", {"network.yaml": w.encode()}) for w in words]
     monkeypatch.setattr(runner, "invoke", _behave)
     summary = run_cases(cases.__getitem__, list(range(len(cases))),
@@ -55,11 +57,12 @@ def test_every_failure_kind_is_caught_and_attributed(monkeypatch, tmp_path):
     assert summary.inputs == len(words)
     assert {i: o.kind for i, o in found.items()} == {
         2: "crash", 4: "hang", 6: "traceback", 7: "exit-code", 8: "memory", 10: "crash",
-        13: "traceback"}
+        13: "traceback", 14: "hang"}
     assert found[2].detail == "SIGSEGV" and found[2].alone
     assert found[10].detail == "SIGABRT" and not found[10].alone
     assert "ValueError: boom" in found[6].output
     assert "in _behave" in found[2].output
+    assert "in _behave" in found[14].output and "CPU time" in found[14].detail
     assert summary.exit_codes[0] == 7 and summary.exit_codes[2] == 1
     written = write_reproducers(summary.failures, tmp_path, seed=None)
     assert len(written) == len(found)

@@ -34,6 +34,7 @@ from tests.fuzz.case import Case, Outcome, judge
 from tests.fuzz.targets import TARGETS, clean_case, prepare_workspace, warm_up, write_case
 
 TAIL_LINES = 60
+WALL_FACTOR = 6  # a starved worker may take this many times the time limit in wall time
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,9 @@ class Limits:
     """How inputs are run.
 
     Attributes:
-        timeout: time one input may take [s].
+        timeout: CPU time one input may take [s]; in wall time it may take WALL_FACTOR
+            times as long, so a busy machine does not turn slow inputs into hangs, while an
+            input blocked without using the CPU still ends.
         memory: address-space limit of a worker [bytes].
         batch: inputs per forked worker.
         jobs: workers at once.
@@ -195,8 +198,20 @@ class _Running:
     confirming: Outcome | None
     deadline: float
     current: int | None = None
+    started: float = 0.0
+    cpu_at_start: float = 0.0
     done: set[int] = field(default_factory=set)
     buffer: bytes = b""
+
+
+def cpu_seconds(pid: int) -> float:
+    """User and system time a process has used [s], 0 when unknown."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as stream:
+            fields = stream.read().rsplit(b")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return 0.0
 
 
 def _signal_name(number: int) -> str:
@@ -256,8 +271,9 @@ class Pool:
             os.close(read_end)
             _worker(batch, self.make_case, write_end, slot, self.limits)
         os.close(write_end)
+        now = time.monotonic()
         self.running[read_end] = _Running(pid, read_end, slot, batch, confirming,
-                                          time.monotonic() + self.limits.timeout)
+                                          now + self.limits.timeout, started=now)
 
     def _wait(self) -> None:
         now = time.monotonic()
@@ -275,14 +291,26 @@ class Pool:
                 self._message(worker, line)
         now = time.monotonic()
         for worker in list(self.running.values()):
-            if worker.deadline < now:
+            if worker.deadline < now and not self._starved(worker, now):
                 os.kill(worker.pid, signal.SIGUSR1)  # its stack into the output, then
                 time.sleep(0.2)
                 os.kill(worker.pid, signal.SIGKILL)
-                self._ended(worker, f"no result within {self.limits.timeout:g} s")
+                self._ended(worker, f"no result within {self.limits.timeout:g} s of CPU time "
+                            f"({now - worker.started:.1f} s)")
+
+    def _starved(self, worker: _Running, now: float) -> bool:
+        """Whether a worker past its deadline used less CPU than allowed; then extend it."""
+        used = cpu_seconds(worker.pid) - worker.cpu_at_start
+        if used < self.limits.timeout and \
+                now - worker.started < WALL_FACTOR * self.limits.timeout:
+            worker.deadline = now + max(0.1, self.limits.timeout - used)
+            return True
+        return False
 
     def _message(self, worker: _Running, line: bytes) -> None:
-        worker.deadline = time.monotonic() + self.limits.timeout
+        worker.started = time.monotonic()
+        worker.deadline = worker.started + self.limits.timeout
+        worker.cpu_at_start = cpu_seconds(worker.pid)
         if line.startswith(b"S "):
             worker.current = int(line[2:])
             return
