@@ -257,6 +257,7 @@ class Pool:
             for worker in list(self.running.values()):
                 self._stop(worker)
             shutil.rmtree(self.root, ignore_errors=True)
+            gc.unfreeze()
         self.summary.seconds = time.monotonic() - start
         self.summary.failures.sort(key=lambda f: f.index)
         return self.summary
