@@ -103,7 +103,7 @@ def test_inputs_are_reproducible_from_seed_and_index():
 
 def test_a_fixed_seed_run_has_no_failure(tmp_path):
     summary = run_cases(lambda i: corpus.case_at(SEED, i), list(range(INPUTS)),
-                        Limits(timeout=5.0, jobs=2))
+                        Limits(timeout=3.0, jobs=2))
     print(format_summary(summary))
     assert summary.inputs == INPUTS
     written = write_reproducers(summary.failures, Path("out/fuzz"), SEED)
