@@ -60,8 +60,9 @@ def _replay(paths: list[Path], limits: Limits) -> int:
         if failure is None:
             print(f"{path}: passes now")
         else:
-            print(f"{path}: {failure.outcome.kind} ({failure.outcome.detail or 'exit code '}"
-                  f"{failure.outcome.code})\n{failure.outcome.output}")
+            outcome = failure.outcome
+            print(f"{path}: {outcome.kind} ({outcome.detail or f'exit code {outcome.code}'})"
+                  f"\n{outcome.output}")
     return 1 if failed else 0
 
 
