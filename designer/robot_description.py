@@ -113,8 +113,8 @@ class BodySpec(Strict):
             raise ValueError("a box body needs `length` and `width`")
         # A tiny footprint far from the origin has a moment of inertia that rounding makes
         # negative, which aborts the physics engine.
-        size = float(self.radius) if self.shape == "circle" else \
-            max(float(self.length), float(self.width))  # type: ignore[arg-type]
+        sizes = (self.radius,) if self.shape == "circle" else (self.length, self.width)
+        size = max(float(v) for v in sizes if v is not None)
         if math.hypot(*self.center) > MAX_CENTER_OFFSET * size:
             raise ValueError(f"`center` lies more than {MAX_CENTER_OFFSET:g} times the body's "
                              "size from the body origin")
