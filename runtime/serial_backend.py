@@ -42,6 +42,7 @@ from ib2c.runtime import serial_protocol as protocol
 from ib2c.runtime.readings import Readings
 from ib2c.runtime.sensor_suite import SensorSuite, Truth
 from ib2c.runtime.serial_link import LinkError, LinkStatistics, SerialFault, SerialLink
+from ib2c.runtime.wall_clock import WallClockCycles
 from ib2c.runtime.world_description import WorldSpec
 
 __all__ = ["HandshakeError", "LinkError", "LinkStatistics", "ReadingError", "RobotStopError",
@@ -119,7 +120,7 @@ def check_identity(identity: messages.Identity, robot: RobotSpec, commands: list
                              f"`{robot.robot}`: {'; '.join(problems)}")
 
 
-class SerialBackend:
+class SerialBackend(WallClockCycles):
     """A robot on a serial port, driven one control cycle at a time on the wall clock.
 
     Args:
@@ -290,13 +291,7 @@ class SerialBackend:
                 self._heartbeat(now)
             if now >= deadline:
                 break
-        if now - deadline > self.control_period:
-            self.stats.late_cycles += 1
-            # Far behind: start counting cycles afresh rather than racing to catch up.
-            self.started = now - self.cycle * self.control_period
-        if not self.fresh:
-            self.stats.stale_cycles += 1
-        self.now = now
+        self._end_cycle(now, deadline)
         return self._compute()
 
     def _halt(self, error: SerialFault) -> None:

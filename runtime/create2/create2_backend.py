@@ -58,6 +58,7 @@ from ib2c.runtime.readings import Readings
 from ib2c.runtime.sensor_suite import SensorSuite, Truth
 from ib2c.runtime.serial_link import SerialFault
 from ib2c.runtime.serial_messages import Field, Identity, Reason
+from ib2c.runtime.wall_clock import WallClockCycles
 from ib2c.runtime.world_description import WorldSpec
 
 RETRY_INTERVAL = 1.0  # between repeated mode and stream requests while none is answered [s]
@@ -135,7 +136,7 @@ def required_packets(robot: RobotSpec, settings: Create2Spec) -> set[int]:
     return packets
 
 
-class Create2Backend:
+class Create2Backend(WallClockCycles):
     """A Create 2 on a serial port, driven one control cycle at a time on the wall clock.
 
     Args:
@@ -345,13 +346,7 @@ class Create2Backend:
                                    f"{self.watchdog:g} s)")
             if now >= deadline:
                 break
-        if now - deadline > self.control_period:
-            self.stats.late_cycles += 1
-            # Far behind: start counting cycles afresh rather than racing to catch up.
-            self.started = now - self.cycle * self.control_period
-        if not self.fresh:
-            self.stats.stale_cycles += 1
-        self.now = now
+        self._end_cycle(now, deadline)
         return self._compute()
 
     def stop(self) -> bool:
