@@ -31,10 +31,16 @@ def visible(text: str, limit: int | None = None) -> str:
     x\x1b[2J\u202e abc…
     """
     cut = text if limit is None or len(text) <= limit else text[:limit]
-    shown = "".join(_escape(c) if c != "\t" and unicodedata.category(c) in _HIDDEN else c
-                    for c in cut)
+    if cut.isprintable():  # the common case, at C speed
+        shown = cut
+    else:
+        shown = "".join(_escape(c) if c != "\t" and unicodedata.category(c) in _HIDDEN else c
+                        for c in cut)
     return shown + ("…" if cut is not text else "")
 
+
+SHOWN = 2000  # characters of a message, hint or note at most
+WINDOW = 160  # characters of a source line around the column
 
 _HIDDEN = frozenset({"Cc", "Cf", "Cs", "Co", "Cn", "Zl", "Zp"})
 
@@ -51,23 +57,31 @@ def human(diagnostics: Sequence[Diagnostic], sources: Mapping[str, Sequence[str]
     paint = _painter(color)
     blocks = []
     for d in diagnostics:
-        head = f"{paint('bold', visible(d.location))}: " \
-               f"{paint(d.severity.value, d.severity.value)}[{d.code}]: {visible(d.message)}"
+        head = f"{paint('bold', visible(d.location, SHOWN))}: " \
+               f"{paint(d.severity.value, d.severity.value)}[{d.code}]: " \
+               f"{visible(d.message, SHOWN)}"
         lines = [head]
         source = sources.get(d.file)
         if source is not None and 1 <= d.line <= len(source):
-            text = visible(source[d.line - 1].rstrip("\n"))
+            line = source[d.line - 1].rstrip("\n")
+            # A long line is shown as a window around the column, so a caret still points.
+            start = max(0, min(d.column - 1 - WINDOW // 3, len(line) - WINDOW))
+            prefix = "…" if start > 0 else ""
+            text = prefix + visible(line[start:start + WINDOW]) \
+                + ("…" if start + WINDOW < len(line) else "")
+            column = d.column - start + len(prefix)
             gutter = f"{d.line:>5}"
-            width = max(1, min(d.length, max(1, len(text) - d.column + 1)))
+            width = max(1, min(d.length, max(1, len(text) - column + 1)))
             lines.append(f"{gutter} | {text}")
-            lines.append(f"{' ' * len(gutter)} | {' ' * (d.column - 1)}"
+            lines.append(f"{' ' * len(gutter)} | {' ' * (column - 1)}"
                          f"{paint(d.severity.value, '^' * width)}")
         if d.counterexample is not None:
-            lines.append(f"      = counterexample: {visible(d.counterexample.describe())}")
+            lines.append(f"      = counterexample: {visible(d.counterexample.describe(), SHOWN)}")
         if d.hint:
-            lines.append(f"      = hint: {visible(d.hint)}")
+            lines.append(f"      = hint: {visible(d.hint, SHOWN)}")
         for file, line, column, text in d.related:
-            lines.append(f"      = note: {visible(file)}:{line}:{column}: {visible(text)}")
+            lines.append(f"      = note: {visible(file, SHOWN)}:{line}:{column}: "
+                         f"{visible(text, SHOWN)}")
         blocks.append("\n".join(lines))
     blocks.append(summary(diagnostics))
     return "\n\n".join(blocks)

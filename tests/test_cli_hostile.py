@@ -115,3 +115,11 @@ def test_sim_refuses_absurd_starts_and_bindings(tmp_path, capsys, flags, code, m
     assert _exit(["sim", str(SMALL), "--robot", str(SMALL.parent / "robot.yaml"), "--no-plots",
                   "--seconds", "0.1", "-o", str(tmp_path), *flags]) == code
     assert message in capsys.readouterr().err
+
+
+def test_a_diagnostic_on_a_huge_line_shows_a_window(tmp_path, capsys):
+    network = tmp_path / "long.yaml"
+    network.write_text("ib2c: 1\nnetwork: s\n" + "xé" * 500_000 + ": 1\n", encoding="utf-8")
+    assert _exit(["check", str(network)]) == 1
+    out = capsys.readouterr().out
+    assert "error[" in out and "…" in out and len(out) < 5000
