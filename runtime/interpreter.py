@@ -106,6 +106,11 @@ class Interpreter:
             else:
                 target.params[param.name][param.element] = float(value)
 
+    def map_images(self) -> dict:
+        """The current map of every module that builds one (`map_image()`), by module name."""
+        return {step.name: step.module.map_image() for step in self.steps
+                if isinstance(step, ModuleNode) and hasattr(step.module, "map_image")}
+
     def _skills(self) -> list:
         return [t for t in (_skill_of(step) for step in self.steps) if t is not None]
 

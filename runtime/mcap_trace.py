@@ -6,7 +6,9 @@
   `/ib2c/inputs` (every network input), `/ib2c/outputs` (every network output),
   `/ib2c/behaviours` (per behaviour `iota`, `activity`, `target_rating`, `derived`),
   `/ib2c/readings` (every reading), `/ib2c/pose` (x, y, theta, commanded vx, vy, omega) and
-  `/ib2c/scan/SENSOR` (`foxglove.LaserScan`) for every laser;
+  `/ib2c/scan/SENSOR` (`foxglove.LaserScan`) for every laser, `/ib2c/map/MODULE`
+  (`foxglove.Grid`, `ib2c.runtime.maps`) for every map the controller builds; the pose
+  carries the controller's estimate and the others it is compared with (`compared`);
 - `trace.csv`: the output trace of spec §5.1 (`cycle`, outputs, ι, a, r, derived activities);
 - `inputs.csv`: the input trace (spec §5.1), so `ib2c trace NET --inputs inputs.csv` replays
   the run's controller exactly;
@@ -25,6 +27,7 @@ from pathlib import Path
 
 from mcap.writer import CompressionType, Writer
 
+from ib2c.runtime.maps import GRID_SCHEMA, grid_message
 from ib2c.runtime.simulation import SimulationResult
 
 _OBJECT = {"type": "object"}
@@ -69,14 +72,44 @@ class _Layout:
                         if not any(c.startswith(b + ".") for b in self.behaviours)]
 
 
-def _register(writer: Writer) -> tuple[dict[str, int], int]:
-    """The record channels and the laser-scan schema."""
+def _register(writer: Writer) -> tuple[dict[str, int], dict[str, int]]:
+    """The record channels and the schemas of laser scans (`scan`) and maps (`map`)."""
     schema = writer.register_schema("ib2c.Record", "jsonschema", json.dumps(_OBJECT).encode())
-    scan_schema = writer.register_schema("foxglove.LaserScan", "jsonschema",
-                                         json.dumps(_LASER_SCAN).encode())
+    schemas = {"scan": writer.register_schema("foxglove.LaserScan", "jsonschema",
+                                              json.dumps(_LASER_SCAN).encode()),
+               "map": writer.register_schema("foxglove.Grid", "jsonschema",
+                                             json.dumps(GRID_SCHEMA).encode())}
     channel = {topic: writer.register_channel(topic, "json", schema) for topic in (
         "/ib2c/inputs", "/ib2c/outputs", "/ib2c/behaviours", "/ib2c/readings", "/ib2c/pose")}
-    return channel, scan_schema
+    return channel, schemas
+
+
+class _Topics:
+    """Channels registered on first use: one per laser and one per map."""
+
+    def __init__(self, writer: Writer, schemas: dict[str, int]) -> None:
+        self.writer = writer
+        self.schemas = schemas
+        self.channels: dict[str, int] = {}
+
+    def channel(self, topic: str, kind: str) -> int:
+        """The channel of `topic`, registered with the schema of `kind` the first time."""
+        if topic not in self.channels:
+            self.channels[topic] = self.writer.register_channel(topic, "json",
+                                                                self.schemas[kind])
+        return self.channels[topic]
+
+    def write_extras(self, result: SimulationResult) -> None:
+        """Every laser scan and map snapshot held in `result`."""
+        for time, sensor, ranges in result.scans:
+            _write_scan(self.writer, self.channel(f"/ib2c/scan/{sensor}", "scan"), result, time,
+                        sensor, ranges)
+        for name, snapshots in result.maps.items():
+            channel = self.channel(f"/ib2c/map/{name}", "map")
+            for time, image in snapshots:
+                stamp = _nanoseconds(time)
+                self.writer.add_message(channel, stamp,
+                                        json.dumps(grid_message(image, time)).encode(), stamp)
 
 
 def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
@@ -105,6 +138,11 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
         ex, ey, etheta = result.estimates[index]
         messages["/ib2c/pose"]["estimate"] = {"x": _number(ex), "y": _number(ey),
                                               "theta": _number(etheta)}
+    if result.compared:
+        messages["/ib2c/pose"]["compared"] = {
+            name: {"x": _number(cx), "y": _number(cy), "theta": _number(ctheta)}
+            for name, rows in result.compared.items() if index < len(rows)
+            for cx, cy, ctheta in (rows[index],)}
     for topic, message in messages.items():
         message = {"cycle": cycle, "time": time, **message}
         writer.add_message(channel[topic], stamp, json.dumps(message).encode(), stamp,
@@ -152,15 +190,10 @@ def write_mcap(result: SimulationResult, path: Path) -> None:
     with open(path, "wb") as stream:
         writer = Writer(stream, compression=CompressionType.ZSTD)
         writer.start(profile="", library="ib2c")
-        channel, scan_schema = _register(writer)
-        scans: dict[str, int] = {}
+        channel, schemas = _register(writer)
         for cycle in range(len(result.pose)):
             _write_cycle(writer, channel, layout, result, cycle, cycle)
-        for time, sensor, ranges in result.scans:
-            if sensor not in scans:
-                scans[sensor] = writer.register_channel(f"/ib2c/scan/{sensor}", "json",
-                                                        scan_schema)
-            _write_scan(writer, scans[sensor], result, time, sensor, ranges)
+        _Topics(writer, schemas).write_extras(result)
         writer.finish()
 
 
@@ -222,8 +255,8 @@ class LiveRunWriter:
         self.streams[3].write(TRAJECTORY_HEADER)
         self.writer = Writer(binary, use_chunking=False)
         self.writer.start(profile="", library="ib2c")
-        self.channel, self.scan_schema = _register(self.writer)
-        self.scan_channels: dict[str, int] = {}
+        self.channel, schemas = _register(self.writer)
+        self.topics = _Topics(self.writer, schemas)
         self.layout = _Layout(result.trace_columns)
 
     def __call__(self, result: SimulationResult) -> None:
@@ -239,14 +272,11 @@ class LiveRunWriter:
             inputs.write(_numbers(result.inputs[index]) + "\n")
             trajectory.write(f"{cycle},{_numbers((*result.pose[index], *result.commands[index]))}"
                              "\n")
-        for time, sensor, ranges in result.scans:
-            if sensor not in self.scan_channels:
-                self.scan_channels[sensor] = self.writer.register_channel(
-                    f"/ib2c/scan/{sensor}", "json", self.scan_schema)
-            _write_scan(self.writer, self.scan_channels[sensor], result, time, sensor, ranges)
+        self.topics.write_extras(result)
         self.cycles += len(result.pose)
         for rows in (result.pose, result.trace, result.inputs, result.commands,
-                     result.reading_rows, result.scans, result.estimates):
+                     result.reading_rows, result.scans, result.estimates,
+                     *result.compared.values(), *result.maps.values()):
             rows.clear()
         for stream in self.streams:
             stream.flush()

@@ -4,6 +4,9 @@
   coloured by time and the robot's footprint at the start and at the end.
 - `behaviours.png`: for every behaviour its activation ι, activity a and target rating r over
   simulated time, one small panel each.
+- `map_MODULE.png`: for every map the controller builds, its final state (occupied dark, free
+  light, never observed tinted), the world's obstacles outlined over it, the true path and the
+  estimate, and the agreement with the world in the title.
 """
 
 from __future__ import annotations
@@ -137,12 +140,61 @@ def plot_behaviours(result: SimulationResult, path: Path) -> None:
     plt.close(figure)
 
 
+def plot_map(result: SimulationResult, module: str, world: WorldSpec, path: Path) -> None:
+    """The final map of `module` with the world outlined over it, written to `path`."""
+    from ib2c.runtime.maps import map_agreement
+
+    time, image = result.maps[module][-1]
+    geometry = world.geometry()
+    rows, columns = image.values.shape
+    extent = (image.origin_x, image.origin_x + columns * image.resolution,
+              image.origin_y, image.origin_y + rows * image.resolution)
+    figure, axes = plt.subplots(figsize=(7, 6), dpi=110)
+    colours = plt.get_cmap("gray_r").copy()
+    colours.set_bad("#cfe3f2")  # never observed
+    axes.imshow(np.ma.masked_invalid(image.values), origin="lower", extent=extent, cmap=colours,
+                vmin=0.0, vmax=1.0, interpolation="nearest")
+    for polygon in geometry.polygons:
+        axes.add_patch(Polygon(polygon, closed=True, fill=False, color="tab:red", lw=0.6))
+    for x, y, radius in geometry.circles:
+        axes.add_patch(Circle((x, y), radius, fill=False, color="tab:red", lw=0.6))
+    trajectory = result.trajectory
+    if len(trajectory):
+        axes.plot(trajectory[:, 0], trajectory[:, 1], color="tab:green", lw=1.0,
+                  label="true path")
+    if result.estimates:
+        estimate = np.array(result.estimates)
+        axes.plot(estimate[:, 0], estimate[:, 1], "--", color="tab:blue", lw=0.8,
+                  label=f"estimate `{result.estimate[0].rsplit('.', 1)[0]}`")
+    if len(trajectory) or result.estimates:
+        axes.legend(loc="lower right", fontsize=8, framealpha=0.85)
+    agreement = map_agreement(image, geometry)
+    axes.set_xlim(extent[0], extent[1])
+    axes.set_ylim(extent[2], extent[3])
+    axes.set_aspect("equal")
+    axes.set_xlabel("x [m]")
+    axes.set_ylabel("y [m]")
+    axes.set_title(f"{result.network}: map `{module}` at {time:.1f} s "
+                   f"({columns}×{rows} cells of {image.resolution:g} m)\n"
+                   f"{agreement.right_percent:.1f} % of observed cells right, "
+                   f"{agreement.observed_percent:.1f} % observed; world outlined in red",
+                   fontsize=9)
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)
+
+
 def write_plots(result: SimulationResult, robot: RobotSpec, world: WorldSpec,
                 directory: Path | str) -> list[Path]:
-    """Both plots into `directory`; return their paths."""
+    """Every plot into `directory`; return their paths."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     trajectory, behaviours = directory / "trajectory.png", directory / "behaviours.png"
     plot_trajectory(result, robot, world, trajectory)
     plot_behaviours(result, behaviours)
-    return [trajectory, behaviours]
+    written = [trajectory, behaviours]
+    for module in result.maps:
+        path = directory / f"map_{module}.png"
+        plot_map(result, module, world, path)
+        written.append(path)
+    return written

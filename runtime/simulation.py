@@ -54,6 +54,10 @@ class SimulationResult:
             or empty when it has none.
         estimates: (x [m], y [m], heading [rad]) of that estimate per cycle: the controller's
             belief of the pose at the cycle's readings, which `pose` holds.
+        compared: the other pose estimates of the controller (odometry beside SLAM, say), by
+            module name, each (x, y, heading) per cycle like `estimates`.
+        maps: snapshots (time [s], image) of every map the controller builds, by module name
+            (`ib2c.runtime.maps`), the last one taken after the last cycle.
     """
 
     network: str
@@ -73,15 +77,22 @@ class SimulationResult:
     goals_reached: int = 0
     estimate: tuple[str, ...] = ()
     estimates: list[tuple[float, float, float]] = field(default_factory=list)
+    compared: dict[str, list[tuple[float, float, float]]] = field(default_factory=dict)
+    maps: dict[str, list[tuple[float, Any]]] = field(default_factory=dict)
 
-    def localization_errors(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per cycle, the estimate's position [m] and heading [rad] errors against the truth.
+    def localization_errors(self, module: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Per cycle, an estimate's position [m] and heading [rad] errors against the truth.
 
-        Both are empty without an estimate.
+        Args:
+            module: one of `compared`; None for the estimate (`estimates`).
+
+        Returns:
+            Both empty without that estimate.
         """
-        if not self.estimates:
+        estimates = self.estimates if module is None else self.compared.get(module, [])
+        if not estimates:
             return np.zeros(0), np.zeros(0)
-        estimate = np.array(self.estimates)
+        estimate = np.array(estimates)
         truth = self.trajectory[:len(estimate)]
         position = np.hypot(*(estimate[:, :2] - truth[:, :2]).T)
         heading = np.abs(np.remainder(estimate[:, 2] - truth[:, 2] + np.pi, 2 * np.pi) - np.pi)
@@ -104,6 +115,9 @@ class Simulation:
         output_bindings: body command → (network output, scale).
         trace_columns: the controller's trace columns (`ir.trace_columns()`).
         network: the network's name.
+        estimate: the signals of the pose estimate (`MODULE.x`, `.y`, `.theta`).
+        compared: names of further modules with outputs x, y, theta to record beside it.
+        map_period: simulated time between two snapshots of the controller's maps [s].
 
     Raises:
         BindingError: when an input has no reading or no output drives the robot.
@@ -112,11 +126,14 @@ class Simulation:
     def __init__(self, controller: Any, backend: Any, *, trace_columns: Sequence[str],
                  network: str, input_bindings: dict[str, str] | None = None,
                  output_bindings: dict[str, tuple[str, float]] | None = None,
-                 estimate: Sequence[str] = ()) -> None:
+                 estimate: Sequence[str] = (), compared: Sequence[str] = (),
+                 map_period: float = 1.0) -> None:
         self.controller = controller
         self.backend = backend
         self.network = network
         self.estimate = tuple(estimate)
+        self.compared = {name: (f"{name}.x", f"{name}.y", f"{name}.theta") for name in compared}
+        self.map_period = map_period
         self.trace_columns = tuple(trace_columns)
         self.actuation = Actuation(backend.robot, tuple(controller.output_names),
                                    output_bindings)
@@ -169,6 +186,9 @@ class Simulation:
         input_names = tuple(controller.input_names)
         flat = hasattr(controller, "step_values")
         vector = [bool(shape) for shape in self.shapes]
+        maps = getattr(controller, "map_images", None)
+        every = max(1, int(round(self.map_period / backend.control_period)))
+        result.compared = {name: [] for name in self.compared}
         for cycle in itertools.count() if endless else range(total):
             values: list[float] = []
             for source, is_vector in zip(self.sources, vector, strict=True):
@@ -191,6 +211,10 @@ class Simulation:
                 commands = self.actuation.commands(outputs, body)
             if self.estimate:
                 result.estimates.append(tuple(controller.signal(key) for key in self.estimate))
+            for name, keys in self.compared.items():
+                result.compared[name].append(tuple(controller.signal(key) for key in keys))
+            if maps is not None and cycle % every == 0 and cycle:
+                _take_maps(result, maps(), backend.time)
             x, y, heading = backend.pose()
             result.inputs.append(values)
             result.trace.append(list(controller.row()) if has_row else
@@ -208,6 +232,16 @@ class Simulation:
                 progress(cycle + 1, total)
             if stop_when_done and backend.world.goals and readings["goals_left"] == 0.0:
                 break
+        if maps is not None:
+            _take_maps(result, maps(), backend.time)
         result.collisions = backend.collisions
         result.goals_reached = backend.readings.goal_index
         return result
+
+
+def _take_maps(result: SimulationResult, images: dict, time: float) -> None:
+    """Append a snapshot of every map to the result."""
+    from ib2c.runtime.maps import snapshot
+
+    for name, image in images.items():
+        result.maps.setdefault(name, []).append((time, snapshot(image)))

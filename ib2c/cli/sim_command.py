@@ -7,7 +7,9 @@ The network's inputs read the robot's readings by name and its outputs drive the
 body velocity (see `ib2c.runtime.binding` and `ib2c.runtime.readings`); the robot defaults to the
 network's `robot:` file, the world to an empty plane. The run writes `trace.mcap` (open it in
 Foxglove), `trace.csv`, `inputs.csv` and `trajectory.csv` (`ib2c.runtime.mcap_trace`) and
-`trajectory.png`, `behaviours.png` into DIR (default `out/NETWORK/`). The same files and seed
+`trajectory.png`, `behaviours.png` and, for every map the controller builds, `map_MODULE.png`
+into DIR (default `out/NETWORK/`). The report compares every pose estimate of the controller
+with the true pose and every map with the world (`ib2c.runtime.maps`). The same files and seed
 give the same bytes. Exit codes: 0 done, 1 network, robot, world or binding errors (or more
 collisions than `--max-collisions`), 2 usage or I/O problems.
 """
@@ -116,11 +118,25 @@ def configure(parser) -> None:
     parser.add_argument("--until-goals", action="store_true",
                         help="stop once every goal of the world is reached")
     parser.add_argument("--estimate", metavar="MODULE",
-                        help="the sensing module whose x, y, theta the report compares with the "
-                        "true pose (default: the first that has them; `none` for none)")
+                        help="the sensing module whose x, y, theta the plots and the MCAP pose "
+                        "show as the estimate (default: the last in schedule order that has "
+                        "them, the most refined; `none` for none); the report compares every "
+                        "such module with the true pose")
+    parser.add_argument("--map-period", type=duration, default=1.0, metavar="SECONDS",
+                        help="simulated time between two snapshots of the controller's maps "
+                        "in the MCAP trace [s] (default 1)")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("-o", "--output", metavar="DIR", help="output directory "
                         "(default: out/NETWORK/)")
+
+
+def pose_modules(ir) -> list[str]:
+    """The sensing modules with outputs x, y and theta, in schedule order."""
+    from ib2c.designer.ir import ModuleIR
+
+    modules = {n.name for n in ir.nodes if isinstance(n, ModuleIR) and n.section == "sensing"
+               and {"x", "y", "theta"} <= set(n.outputs)}
+    return [name for name in ir.order if name in modules]
 
 
 def _estimate(ir, choice: str | None) -> tuple[tuple[str, ...] | None, int]:
@@ -129,10 +145,10 @@ def _estimate(ir, choice: str | None) -> tuple[tuple[str, ...] | None, int]:
 
     if choice == "none":
         return (), EXIT_OK
-    candidates = [n for n in ir.nodes if isinstance(n, ModuleIR) and n.section == "sensing"
-                  and {"x", "y", "theta"} <= set(n.outputs)]
+    candidates = [ir.node(name) for name in pose_modules(ir)]
+    assert all(isinstance(n, ModuleIR) for n in candidates)
     if choice is None:
-        found = next(iter(candidates), None)
+        found = candidates[-1] if candidates else None
         return ((f"{found.name}.x", f"{found.name}.y", f"{found.name}.theta") if found
                 else ()), EXIT_OK
     if choice not in {n.name for n in candidates}:
@@ -187,6 +203,8 @@ def run(args) -> int:
     estimate, code = _estimate(ir, args.estimate)
     if estimate is None:
         return code
+    compared = [name for name in pose_modules(ir)
+                if estimate and name != estimate[0].rsplit(".", 1)[0]]
     monitor = Monitor()
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
@@ -194,7 +212,8 @@ def run(args) -> int:
         simulation = Simulation(Interpreter(ir, monitor), backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 input_bindings=inputs, output_bindings=outputs,
-                                estimate=estimate)
+                                estimate=estimate, compared=compared,
+                                map_period=args.map_period)
         run_result = simulation.run(args.seconds, seed=args.seed, start=start,
                                     progress=ProgressBar(f"{ir.name} ({args.backend})"),
                                     stop_when_done=args.until_goals)
@@ -219,13 +238,21 @@ def run(args) -> int:
     print(f"{ir.name}: {len(run_result.pose) * ir.dt:.2f} s simulated on {args.backend}, "
           f"{travelled:.2f} m travelled, {run_result.collisions} collisions, "
           f"{run_result.goals_reached}/{len(world.goals)} goals reached")
-    position, heading = run_result.localization_errors()
-    if len(position):
-        module = estimate[0].rsplit(".", 1)[0]
-        print(f"localization (`{module}` against the true pose): position error mean "
-              f"{np.nanmean(position):.3f} m, max {np.nanmax(position):.3f} m; heading error "
-              f"mean {math.degrees(np.nanmean(heading)):.2f}°, max "
-              f"{math.degrees(np.nanmax(heading)):.2f}°")
+    for module in ([estimate[0].rsplit(".", 1)[0]] if estimate else []) + compared:
+        position, heading = run_result.localization_errors(
+            None if module == estimate[0].rsplit(".", 1)[0] else module)
+        if len(position):
+            print(f"localization (`{module}` against the true pose): position error mean "
+                  f"{np.nanmean(position):.3f} m, max {np.nanmax(position):.3f} m; heading "
+                  f"error mean {math.degrees(np.nanmean(heading)):.2f}°, max "
+                  f"{math.degrees(np.nanmax(heading)):.2f}°")
+    if run_result.maps:
+        from ib2c.runtime.maps import map_agreement
+
+        geometry = world.geometry()
+        for module, snapshots in run_result.maps.items():
+            print(f"map (`{module}` against the world): "
+                  f"{map_agreement(snapshots[-1][1], geometry).describe()}")
     if monitor.violations:
         print(f"monitors: {monitor.summary()}"
               + ("" if args.violations else " (--violations FILE lists each)"))

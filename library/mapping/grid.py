@@ -30,6 +30,30 @@ _DEGENERATE = 1e-12
 """Pieces of a ray shorter than this fraction of it (a pass through a lattice corner) [1]."""
 
 
+@dataclass(frozen=True)
+class GridImage:
+    """A map as an image: what a mapping skill shows of itself (`map_image()`).
+
+    Cell (k, i) covers x ∈ [origin_x + i·resolution, origin_x + (i+1)·resolution) and y likewise
+    with k, so row k runs along x at height origin_y + k·resolution.
+
+    Attributes:
+        values: (rows, columns) probability of occupied in [0, 1]; NaN where never observed.
+        resolution: the cell edge [m].
+        origin_x: x of the lower-left corner of cell (0, 0) [m].
+        origin_y: y of that corner [m].
+
+    >>> image = GridImage(np.full((2, 3), np.nan), 0.5, -1.0, 0.0)
+    >>> image.values.shape, image.resolution
+    ((2, 3), 0.5)
+    """
+
+    values: NDArray[np.float64]
+    resolution: float
+    origin_x: float
+    origin_y: float
+
+
 def tile_index(coordinate: ArrayLike, width: float) -> NDArray[np.int64]:
     """Book tile index i = ⌈X/d − ½⌉ of tiles centred on i·d (5.44–5.45).
 
