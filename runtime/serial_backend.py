@@ -40,7 +40,7 @@ from ib2c.library.localization.odometry import arc_step
 from ib2c.runtime import serial_messages as messages
 from ib2c.runtime import serial_protocol as protocol
 from ib2c.runtime.readings import Readings
-from ib2c.runtime.sensor_suite import SensorSuite, Truth
+from ib2c.runtime.sensor_suite import SensorSuite
 from ib2c.runtime.serial_link import LinkError, LinkStatistics, SerialFault, SerialLink
 from ib2c.runtime.wall_clock import WallClockCycles
 from ib2c.runtime.world_description import WorldSpec
@@ -426,13 +426,7 @@ class SerialBackend(WallClockCycles):
                 sensor.readings[k] = value
         for (name, _), keys in zip(self.encoders, self.encoder_keys, strict=True):
             self.suite.vectors[name][:] = [self.latest[key] for key in keys]
-        values = self.readings.compute(Truth(self.time, self.pose(), (0.0, 0.0, 0.0), [],
-                                             _no_rays))
-        bumped = values["bump"] > 0.0
-        if bumped and not self.bumped:
-            self.collisions += 1
-        self.bumped = bumped
-        return values
+        return self._robot_readings()
 
 
 def _reason(code: int) -> str:
@@ -441,9 +435,3 @@ def _reason(code: int) -> str:
     except ValueError:
         return f"reason {code}"
 
-
-def _no_rays(origins: np.ndarray, directions: np.ndarray, max_range: float
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """A real robot measures its ranges itself; nothing is cast."""
-    count = len(origins)
-    return np.full(count, math.inf), np.zeros(count)

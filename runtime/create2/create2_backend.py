@@ -55,7 +55,7 @@ from ib2c.library.sensing.encoder import ticks_to_distance
 from ib2c.library.sensing.tactile import BumperModel
 from ib2c.runtime.create2 import oi_codec as oi
 from ib2c.runtime.readings import Readings
-from ib2c.runtime.sensor_suite import SensorSuite, Truth
+from ib2c.runtime.sensor_suite import SensorSuite
 from ib2c.runtime.serial_link import SerialFault
 from ib2c.runtime.serial_messages import Field, Identity, Reason
 from ib2c.runtime.wall_clock import WallClockCycles
@@ -490,13 +490,7 @@ class Create2Backend(WallClockCycles):
         # Events are held for one set of readings; the next starts from the newest frame.
         self.bits = self.parser.values.get(oi.BUMPS_WHEEL_DROPS, 0)
         self.cliffs_seen = _cliff_bits(self.parser.values)
-        readings = self.readings.compute(Truth(self.time, self.pose(), (0.0, 0.0, 0.0), [],
-                                               _no_rays))
-        bumped = readings["bump"] > 0.0
-        if bumped and not self.bumped:
-            self.collisions += 1
-        self.bumped = bumped
-        return readings
+        return self._robot_readings()
 
 
 def _cliff_bit(packet: int) -> int:
@@ -514,9 +508,3 @@ def _expand(packets: list[int]) -> list[int]:
     except oi.OIError as error:
         raise Create2Fault(f"`create2.packets`: {error}") from None
 
-
-def _no_rays(origins: np.ndarray, directions: np.ndarray, max_range: float
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """The Create 2 has no range sensor on the OI; nothing is cast."""
-    count = len(origins)
-    return np.full(count, math.inf), np.zeros(count)
