@@ -1,0 +1,155 @@
+"""Counter-based random numbers: the same draws in Python and C++ from (seed, step, particle, k).
+
+A draw is a pure function of its counters, not of a generator's history, so a particle filter
+vectorised in numpy and a loop in C++ (`ib2c/skills/fastslam.hpp`) sample identical noise:
+
+    h = s(s(s(s(seed) ⊕ step) ⊕ particle) ⊕ k),    s = the splitmix64 finaliser,
+    u = (⌊h / 2¹¹⌋ + ½) · 2⁻⁵³ ∈ (0, 1),
+    n = sqrt(−2 ln u(k = 2j)) · cos(2π u(k = 2j + 1))     (Box–Muller, normal draw j).
+
+All arithmetic is on uint64 and wraps modulo 2⁶⁴, as C++'s unsigned arithmetic does.
+
+>>> int(splitmix64(np.zeros(1, dtype=np.uint64))[0]) == 0xE220A8397B1DCDAF
+True
+>>> u = counter_uniform(7, 3, np.arange(4, dtype=np.uint64), 0)
+>>> bool(np.all((u > 0.0) & (u < 1.0)))
+True
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+GOLDEN_GAMMA = np.uint64(0x9E3779B97F4A7C15)
+"""The splitmix64 increment, 2⁶⁴/φ rounded to odd [1]."""
+_MIX_1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX_2 = np.uint64(0x94D049BB133111EB)
+_SHIFTS = (np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11))
+UNIT = 2.0 ** -53
+"""The spacing of the uniform draws [1]."""
+MASK = (1 << 64) - 1
+
+
+def splitmix64(values: NDArray[np.uint64], out: NDArray[np.uint64] | None = None,
+               work: NDArray[np.uint64] | None = None) -> NDArray[np.uint64]:
+    """The splitmix64 finaliser of every element, modulo 2⁶⁴.
+
+    Args:
+        values: uint64 inputs.
+        out: where to write the result (may be `values`); a new array when None.
+        work: scratch of the same shape; a new array when None.
+
+    Returns:
+        `out`, the mixed values.
+
+    >>> hex(int(splitmix64(np.array([1], dtype=np.uint64))[0]))
+    '0x910a2dec89025cc1'
+    """
+    if out is None:
+        out = np.empty_like(values)
+    if work is None:
+        work = np.empty_like(values)
+    np.add(values, GOLDEN_GAMMA, out=out)
+    np.right_shift(out, _SHIFTS[0], out=work)
+    np.bitwise_xor(out, work, out=out)
+    np.multiply(out, _MIX_1, out=out)
+    np.right_shift(out, _SHIFTS[1], out=work)
+    np.bitwise_xor(out, work, out=out)
+    np.multiply(out, _MIX_2, out=out)
+    np.right_shift(out, _SHIFTS[2], out=work)
+    np.bitwise_xor(out, work, out=out)
+    return out
+
+
+def splitmix64_int(value: int) -> int:
+    """The splitmix64 finaliser of one integer, on Python ints (for scalar counters).
+
+    >>> splitmix64_int(0) == 0xE220A8397B1DCDAF
+    True
+    """
+    z = (value + 0x9E3779B97F4A7C15) & MASK
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
+    return z ^ (z >> 31)
+
+
+def stream_key(seed: int, step: int) -> np.uint64:
+    """s(s(seed) ⊕ step), the part of the hash shared by every particle of one step."""
+    return np.uint64(splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK)))
+
+
+def counter_uniform(seed: int, step: int, particles: NDArray[np.uint64], k: int,
+                    out: NDArray[np.float64] | None = None,
+                    work: NDArray[np.uint64] | None = None,
+                    spare: NDArray[np.uint64] | None = None) -> NDArray[np.float64]:
+    """Uniform draws u ∈ (0, 1) for the counters (seed, step, particle, k) of every particle.
+
+    Args:
+        seed: the filter's seed.
+        step: the step counter.
+        particles: particle indices, uint64.
+        k: which draw of the particle in this step.
+        out: where to write the draws; new when None.
+        work: uint64 scratch shaped like `particles`; new when None.
+        spare: second uint64 scratch; new when None.
+
+    Returns:
+        `out`, one draw per particle [1].
+    """
+    if out is None:
+        out = np.empty(particles.shape)
+    if work is None:
+        work = np.empty_like(particles)
+    if spare is None:
+        spare = np.empty_like(particles)
+    np.bitwise_xor(particles, stream_key(seed, step), out=work)
+    splitmix64(work, out=work, work=spare)
+    np.bitwise_xor(work, np.uint64(k & MASK), out=work)
+    splitmix64(work, out=work, work=spare)
+    np.right_shift(work, _SHIFTS[3], out=work)
+    np.copyto(out, work, casting="unsafe")  # exact: the values are below 2⁵³
+    np.add(out, 0.5, out=out)
+    np.multiply(out, UNIT, out=out)
+    return out
+
+
+def counter_normal(seed: int, step: int, particles: NDArray[np.uint64], j: int,
+                   out: NDArray[np.float64] | None = None,
+                   second: NDArray[np.float64] | None = None,
+                   work: NDArray[np.uint64] | None = None,
+                   spare: NDArray[np.uint64] | None = None) -> NDArray[np.float64]:
+    """Standard normal draw j of every particle by Box–Muller from uniforms k = 2j, 2j + 1.
+
+    Args:
+        seed: the filter's seed.
+        step: the step counter.
+        particles: particle indices, uint64.
+        j: which normal draw of the particle in this step.
+        out: where to write the draws; new when None.
+        second: float scratch shaped like `particles`; new when None.
+        work: uint64 scratch; new when None.
+        spare: second uint64 scratch; new when None.
+
+    Returns:
+        `out`, one N(0, 1) draw per particle [1].
+
+    >>> draws = counter_normal(1, 0, np.arange(20000, dtype=np.uint64), 0)
+    >>> abs(float(draws.mean())) < 0.03, abs(float(draws.std()) - 1.0) < 0.03
+    (True, True)
+    """
+    if out is None:
+        out = np.empty(particles.shape)
+    if second is None:
+        second = np.empty(particles.shape)
+    counter_uniform(seed, step, particles, 2 * j, out, work, spare)
+    counter_uniform(seed, step, particles, 2 * j + 1, second, work, spare)
+    np.log(out, out=out)
+    np.multiply(out, -2.0, out=out)
+    np.sqrt(out, out=out)
+    np.multiply(second, 2.0 * math.pi, out=second)
+    np.cos(second, out=second)
+    np.multiply(out, second, out=out)
+    return out
