@@ -361,8 +361,9 @@ class FastSlam:
         cov = (self.covariances[:, landmark, 0, 0], self.covariances[:, landmark, 0, 1],
                self.covariances[:, landmark, 1, 1], self.covariances[:, landmark, 1, 0])
         seen = self.seen[:, landmark]
-        self._innovation(w, pose, mean, cov[:3], distance, bearing)
-        self._correct(w, mean, cov[:3])
+        with np.errstate(divide="ignore", invalid="ignore"):  # unseen: μ may sit at the pose
+            self._innovation(w, pose, mean, cov[:3], distance, bearing)
+            self._correct(w, mean, cov[:3])
         self._store(w, mean, cov, seen)
         np.copyto(w.tmp, w.log_likelihood)
         np.copyto(w.tmp, 0.0, where=~seen)  # a first sighting leaves the weight unchanged
@@ -392,6 +393,7 @@ class FastSlam:
                self.covariances[..., 1, 1], self.covariances[..., 1, 0])
         with np.errstate(divide="ignore", invalid="ignore"):  # unseen slots at the pose
             self._innovation(w, pose, mean, cov[:3], distance, bearing)
+            self._correct(w, mean, cov[:3])
         np.copyto(w.log_likelihood, -math.inf, where=~self.seen)
         np.copyto(w.log_likelihood, -math.inf, where=np.isnan(w.log_likelihood))
         best, free = self._best, self._free
@@ -403,7 +405,6 @@ class FastSlam:
         np.less(best_log, threshold, out=new)
         np.equal(self._slots, best[:, None], out=w.mask)
         np.logical_and(w.mask, ~new[:, None], out=w.mask)
-        self._correct(w, mean, cov[:3])
         self._store(w, mean, cov, w.mask)
         np.copyto(one.tmp, best_log)
         np.copyto(one.tmp, threshold, where=new)
