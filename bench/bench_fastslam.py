@@ -6,7 +6,8 @@ particle, fuse 5 range–bearing observations of 20 landmarks, normalise, estima
 N_eff, and low-variance resampling when N_eff < M/2. The three contenders run the same
 scripted drive (an arc through 20 landmarks, the 5 nearest observed with noise every step):
 
-- **vectorised** — `ib2c.library.slam.fastslam.FastSlam`, numpy over the particles;
+- **vectorised** — `ib2c.library.slam.fastslam.FastSlam`, numpy over the particles and over
+  the step's observations (`observe_many`, as the skill does for distinct landmarks);
 - **loop** — `LoopFastSlam` below, the same maths written particle by particle in plain
   Python (what FastSLAM looks like without vectorisation);
 - **C++** — `ib2c/skills/fastslam.hpp`'s `FastSlam<double, M, 20>` in a g++ -O2 driver that
@@ -28,6 +29,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 from ib2c.library.slam.counter_noise import splitmix64_int
 from ib2c.library.slam.fastslam import FastSlam
@@ -72,10 +75,11 @@ def run_vectorised(particles: int, script: list[Step]) -> tuple[float, float, fl
     """Run the drive through the library's FastSlam; the final estimate."""
     slam = FastSlam(particles, LANDMARKS, **SIGMAS)
     slam.reset()
-    for v, omega, ranges, bearings, ids in script:
+    rows = [(v, omega, np.array(ranges), np.array(bearings), np.array(ids, dtype=np.intp))
+            for v, omega, ranges, bearings, ids in script]
+    for v, omega, ranges, bearings, ids in rows:
         slam.predict(v, omega, DT)
-        for r, b, k in zip(ranges, bearings, ids, strict=True):
-            slam.observe(r, b, k)
+        slam.observe_many(ranges, bearings, ids)  # the 5 landmarks of a step are distinct
         slam.normalise()
         estimate = slam.estimate()
         if slam.effective_particles() < 0.5 * particles:
@@ -91,10 +95,10 @@ def _uniform(seed: int, step: int, particle: int, k: int) -> float:
     return ((h >> 11) + 0.5) * 2.0 ** -53
 
 
-def _normal(seed: int, step: int, particle: int, j: int) -> float:
-    first, second = _uniform(seed, step, particle, 2 * j), _uniform(seed, step, particle,
-                                                                    2 * j + 1)
-    return math.sqrt(-2.0 * math.log(first)) * math.cos(2.0 * math.pi * second)
+def _normals(seed: int, step: int, particle: int) -> tuple[float, float]:
+    radius = math.sqrt(-2.0 * math.log(_uniform(seed, step, particle, 0)))
+    angle = 2.0 * math.pi * _uniform(seed, step, particle, 1)
+    return radius * math.cos(angle), radius * math.sin(angle)
 
 
 def _wrap(angle: float) -> float:
@@ -116,8 +120,9 @@ class LoopFastSlam:
     def predict(self, v: float, omega: float) -> None:
         seed = SIGMAS["seed"]
         for m, pose in enumerate(self.poses):
-            speed = v + SIGMAS["speed_sigma"] * _normal(seed, self.step, m, 0)
-            turn = omega + SIGMAS["turn_rate_sigma"] * _normal(seed, self.step, m, 1)
+            first, second = _normals(seed, self.step, m)
+            speed = v + SIGMAS["speed_sigma"] * first
+            turn = omega + SIGMAS["turn_rate_sigma"] * second
             x, y, theta = pose
             if abs(turn) > 1e-9:
                 ratio = speed / turn
@@ -177,7 +182,7 @@ class LoopFastSlam:
                            sum(w * math.cos(p[2]) for w, p in zip(weights, self.poses,
                                                                   strict=True)))
         if 1.0 / sum(w * w for w in weights) < 0.5 * self.count:
-            draw = _uniform(SIGMAS["seed"], self.step, 0, 4)
+            draw = _uniform(SIGMAS["seed"], self.step, 0, 2)
             chosen, cumulative, i = [], weights[0], 0
             for m in range(self.count):
                 position = (m + draw) / self.count
@@ -186,7 +191,8 @@ class LoopFastSlam:
                     cumulative += weights[i]
                 chosen.append(i)
             self.poses = [list(self.poses[i]) for i in chosen]
-            self.maps = [[None if l is None else list(l) for l in self.maps[i]] for i in chosen]
+            self.maps = [[None if mark is None else list(mark) for mark in self.maps[i]]
+                         for i in chosen]
             self.log_weights = [0.0] * self.count
         return x, y, theta
 

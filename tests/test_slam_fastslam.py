@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ib2c.library.slam.counter_noise import counter_normal, counter_uniform, splitmix64_int
+from ib2c.library.slam.counter_noise import counter_normals, counter_uniform, splitmix64_int
 from ib2c.library.slam.fastslam import FastSlam
 
 VECTORS = Path(__file__).parent / "vectors"
@@ -85,7 +85,7 @@ def test_first_sighting_reproduces_table_6_2():
     assert np.abs(slam.means[:, 0] - TABLE_6_2_MEANS).max() < 0.15
     # Σ barely depends on the rounded heading: the printed values to their rounding
     assert np.abs(slam.covariances[:, 0] - TABLE_6_2_COVARIANCES).max() < 0.006
-    assert slam.likelihood.tolist() == [0.0] * 5  # the weight is unchanged (6.47)
+    assert slam.log_likelihood.tolist() == [0.0] * 5  # the weight is unchanged (6.47)
     assert slam.log_weights.tolist() == [0.0] * 5
 
 
@@ -110,10 +110,11 @@ def test_weights_of_t2_have_the_book_size_with_the_inverse():
         scale = 2 * math.pi * math.sqrt(np.linalg.det(s))
         inverse.append(math.exp(-0.5 * eps @ np.linalg.inv(s) @ eps) / scale)
         literal.append(math.exp(-0.5 * eps @ s @ eps) / scale)
-    assert slam.likelihood == pytest.approx(inverse, rel=1e-6)
-    assert min(slam.likelihood) == pytest.approx(28.4, abs=0.05)
-    assert max(slam.likelihood) == pytest.approx(43.1, abs=0.05)
-    assert min(literal) > 45.0 and max(slam.likelihood) < 45.0  # the printed form is too big
+    weights = np.exp(slam.log_likelihood)
+    assert weights == pytest.approx(inverse, rel=1e-6)
+    assert min(weights) == pytest.approx(28.4, abs=0.05)
+    assert max(weights) == pytest.approx(43.1, abs=0.05)
+    assert min(literal) > 45.0 and max(weights) < 45.0  # the printed form is too big
     book = np.array([0.19, 0.22, 0.22, 0.17, 0.21])
     assert np.abs(slam.weights() - book).max() < 0.03
 
@@ -216,9 +217,11 @@ def test_counter_noise_is_splitmix64_of_the_counters():
     for m in range(5):
         h = splitmix64_int(splitmix64_int(splitmix64_int(splitmix64_int(seed) ^ step) ^ m) ^ k)
         assert draws[m] == ((h >> 11) + 0.5) / 2.0 ** 53
-    normal = counter_normal(seed, step, particles, 1)
+    first, second = counter_normals(seed, step, particles, 1)
     u1, u2 = counter_uniform(seed, step, particles, 2), counter_uniform(seed, step, particles, 3)
-    assert normal == pytest.approx(np.sqrt(-2 * np.log(u1)) * np.cos(2 * np.pi * u2), rel=1e-14)
+    radius = np.sqrt(-2 * np.log(u1))
+    assert first == pytest.approx(radius * np.cos(2 * np.pi * u2), rel=1e-14)
+    assert second == pytest.approx(radius * np.sin(2 * np.pi * u2), rel=1e-14)
 
 
 # --- association and a whole run ---------------------------------------------------------
@@ -301,4 +304,4 @@ def test_update_vectors(case):
     assert slam.means[0, 0] == pytest.approx(case["updated_mean"], rel=1e-12, abs=1e-12)
     assert slam.covariances[0, 0] == pytest.approx(np.array(case["updated_covariance"]),
                                                    rel=1e-9, abs=1e-15)
-    assert slam.likelihood[0] == pytest.approx(case["likelihood"], rel=1e-9)
+    assert np.exp(slam.log_likelihood)[0] == pytest.approx(case["likelihood"], rel=1e-9)

@@ -5,7 +5,7 @@ vectorised in numpy and a loop in C++ (`ib2c/skills/fastslam.hpp`) sample identi
 
     h = s(s(s(s(seed) ⊕ step) ⊕ particle) ⊕ k),    s = the splitmix64 finaliser,
     u = (⌊h / 2¹¹⌋ + ½) · 2⁻⁵³ ∈ (0, 1),
-    n = sqrt(−2 ln u(k = 2j)) · cos(2π u(k = 2j + 1))     (Box–Muller, normal draw j).
+    (n, n') = sqrt(−2 ln u(k = 2j)) · (cos, sin)(2π u(k = 2j + 1))   (Box–Muller, pair j).
 
 All arithmetic is on uint64 and wraps modulo 2⁶⁴, as C++'s unsigned arithmetic does.
 
@@ -116,40 +116,63 @@ def counter_uniform(seed: int, step: int, particles: NDArray[np.uint64], k: int,
     return out
 
 
-def counter_normal(seed: int, step: int, particles: NDArray[np.uint64], j: int,
-                   out: NDArray[np.float64] | None = None,
-                   second: NDArray[np.float64] | None = None,
-                   work: NDArray[np.uint64] | None = None,
-                   spare: NDArray[np.uint64] | None = None) -> NDArray[np.float64]:
-    """Standard normal draw j of every particle by Box–Muller from uniforms k = 2j, 2j + 1.
+def counter_normals(seed: int, step: int, particles: NDArray[np.uint64], j: int,
+                    out: NDArray[np.float64] | None = None,
+                    scratch: NDArray[np.float64] | None = None,
+                    work: NDArray[np.uint64] | None = None,
+                    spare: NDArray[np.uint64] | None = None) -> NDArray[np.float64]:
+    """Normal pair j of every particle by Box–Muller from the uniforms k = 2j, 2j + 1.
+
+    Both outputs of the transform are used: ρ·cos(2π u₂) and ρ·sin(2π u₂), ρ = sqrt(−2 ln u₁).
+    The two uniforms of all particles are hashed as one (2, P) array, which halves the numpy
+    calls of two `counter_uniform`s.
 
     Args:
         seed: the filter's seed.
         step: the step counter.
-        particles: particle indices, uint64.
-        j: which normal draw of the particle in this step.
-        out: where to write the draws; new when None.
-        second: float scratch shaped like `particles`; new when None.
-        work: uint64 scratch; new when None.
-        spare: second uint64 scratch; new when None.
+        particles: (P,) particle indices, uint64.
+        j: which pair of the particle in this step.
+        out: (2, P) where to write the draws, cosine row first; new when None.
+        scratch: (P,) float scratch; new when None.
+        work: (2, P) uint64 scratch; new when None.
+        spare: (2, P) uint64 scratch; new when None.
 
     Returns:
-        `out`, one N(0, 1) draw per particle [1].
+        `out`, two independent N(0, 1) draws per particle [1].
 
-    >>> draws = counter_normal(1, 0, np.arange(20000, dtype=np.uint64), 0)
-    >>> abs(float(draws.mean())) < 0.03, abs(float(draws.std()) - 1.0) < 0.03
+    >>> a, b = counter_normals(1, 0, np.arange(20000, dtype=np.uint64), 0)
+    >>> abs(float(a.mean())) < 0.03, abs(float(b.std()) - 1.0) < 0.03
     (True, True)
+    >>> abs(float(np.corrcoef(a, b)[0, 1])) < 0.03
+    True
     """
+    shape = (2, *particles.shape)
     if out is None:
-        out = np.empty(particles.shape)
-    if second is None:
-        second = np.empty(particles.shape)
-    counter_uniform(seed, step, particles, 2 * j, out, work, spare)
-    counter_uniform(seed, step, particles, 2 * j + 1, second, work, spare)
-    np.log(out, out=out)
-    np.multiply(out, -2.0, out=out)
-    np.sqrt(out, out=out)
-    np.multiply(second, 2.0 * math.pi, out=second)
-    np.cos(second, out=second)
-    np.multiply(out, second, out=out)
+        out = np.empty(shape)
+    if scratch is None:
+        scratch = np.empty(particles.shape)
+    if work is None:
+        work = np.empty(shape, dtype=np.uint64)
+    if spare is None:
+        spare = np.empty(shape, dtype=np.uint64)
+    base, base_spare = work[0], spare[0]
+    np.bitwise_xor(particles, stream_key(seed, step), out=base)
+    splitmix64(base, out=base, work=base_spare)
+    np.bitwise_xor(base, np.uint64(2 * j + 1), out=work[1])  # row 1 first: row 0 is `base`
+    np.bitwise_xor(base, np.uint64(2 * j), out=base)
+    splitmix64(work, out=work, work=spare)
+    np.right_shift(work, _SHIFTS[3], out=work)
+    np.copyto(out, work, casting="unsafe")  # exact: the values are below 2⁵³
+    np.add(out, 0.5, out=out)
+    np.multiply(out, UNIT, out=out)
+    radius, angle = out[0], out[1]
+    np.log(radius, out=radius)
+    np.multiply(radius, -2.0, out=radius)
+    np.sqrt(radius, out=radius)
+    np.multiply(angle, 2.0 * math.pi, out=angle)
+    np.sin(angle, out=scratch)
+    np.cos(angle, out=angle)
+    np.multiply(scratch, radius, out=scratch)
+    np.multiply(radius, angle, out=radius)
+    np.copyto(angle, scratch)
     return out

@@ -43,15 +43,15 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ib2c.library.slam.counter_noise import counter_normal, counter_uniform
+from ib2c.library.slam.counter_noise import counter_normals, counter_uniform
 
 TWO_PI = 2.0 * math.pi
 LOG_TWO_PI = math.log(TWO_PI)
 STRAIGHT_TURN_RATE = 1e-9
 """Below this |ω| [rad/s] a motion is integrated as a straight line."""
-RESAMPLING_DRAW = 4
-"""The counter k of the one uniform draw of low-variance resampling (particle 0); k = 0…3 are
-the two normal draws of the motion."""
+RESAMPLING_DRAW = 2
+"""The counter k of the one uniform draw of low-variance resampling (particle 0); k = 0, 1 give
+the normal pair of the motion."""
 SURVIVOR_FRACTION = 0.75
 """The book's example keeps particles of at least this fraction of the mean weight [1]."""
 
@@ -109,8 +109,9 @@ class FastSlam:
 
     Attributes:
         step: the step counter of the noise, advanced by `predict`.
-        likelihood: the likelihood (6.53) of the last observation per particle, 0 for a
-            first sighting [1/(m·rad)].
+        log_likelihood: per particle, the change of the log weight by the last `observe*`
+            call: ln of the likelihood (6.53), summed over a batch, 0 for a first sighting
+            under known association.
     """
 
     def __init__(self, particles: int, landmarks: int, range_sigma: float = 0.1,
@@ -131,7 +132,8 @@ class FastSlam:
         self.covariances = np.zeros((count, slots, 2, 2))
         self.seen = np.zeros((count, slots), dtype=bool)
         self.log_weights = np.zeros(count)
-        self.likelihood = np.zeros(count)
+        self.log_likelihood = np.zeros(count)
+        self._batches: dict[int, _Work] = {}
         self.step = 0
         self._spares = (np.zeros_like(self.poses), np.zeros_like(self.means),
                         np.zeros_like(self.covariances), np.zeros_like(self.seen))
@@ -141,7 +143,8 @@ class FastSlam:
         self._all = _Work((count, slots))
         self._weights = np.zeros(count)
         self._float = [np.zeros(count) for _ in range(6)]
-        self._uint = [np.zeros(count, dtype=np.uint64) for _ in range(2)]
+        self._uint = [np.zeros((2, count), dtype=np.uint64) for _ in range(2)]
+        self._pair = np.zeros((2, count))
         self._flag = np.zeros(count, dtype=bool)
         self._best = np.zeros(count, dtype=np.intp)
         self._free = np.zeros(count, dtype=np.intp)
@@ -168,15 +171,15 @@ class FastSlam:
         self.covariances.fill(0.0)
         self.seen.fill(False)
         self.log_weights.fill(0.0)
-        self.likelihood.fill(0.0)
+        self.log_likelihood.fill(0.0)
         self.step = 0
 
     # --- motion --------------------------------------------------------------------------
     def predict(self, v: float, omega: float, dt: float) -> None:
         """Sample every particle's next pose from the velocity motion model.
 
-        The speed and turn rate are v + σ_v·n₀ and ω + σ_ω·n₁ with the counter-based normal
-        draws j = 0, 1 of (seed, step, particle); the pose moves along the arc of radius
+        The speed and turn rate are v + σ_v·n and ω + σ_ω·n' with the counter-based normal
+        pair j = 0 of (seed, step, particle); the pose moves along the arc of radius
         v/ω (a straight line when |ω| < 1e-9 rad/s) and θ is wrapped into (−π, π]. The step
         counter advances.
 
@@ -185,13 +188,13 @@ class FastSlam:
             omega: commanded turn rate [rad/s].
             dt: duration of the motion [s].
         """
-        speed, turn, ratio, new_angle, step_x, step_y = self._float
-        uints = self._uint
+        _, _, ratio, new_angle, step_x, step_y = self._float
         x, y, theta = self.poses[:, 0], self.poses[:, 1], self.poses[:, 2]
-        counter_normal(self.seed, self.step, self._indices, 0, speed, step_x, *uints)
+        counter_normals(self.seed, self.step, self._indices, 0, self._pair, step_x,
+                        *self._uint)
+        speed, turn = self._pair
         np.multiply(speed, self.speed_sigma, out=speed)
         np.add(speed, v, out=speed)
-        counter_normal(self.seed, self.step, self._indices, 1, turn, step_x, *uints)
         np.multiply(turn, self.turn_rate_sigma, out=turn)
         np.add(turn, omega, out=turn)
         straight = self._flag
@@ -281,13 +284,14 @@ class FastSlam:
 
     @staticmethod
     def _row(out: NDArray, p: NDArray, q: NDArray, r: NDArray, s: NDArray, tmp: NDArray,
-             first: float = 1.0, second: float = 1.0) -> None:
-        """Write first·p·q + second·r·s into `out` element by element (factors of 1 skipped)."""
+             first: float | NDArray | None = None,
+             second: float | NDArray | None = None) -> None:
+        """Write first·p·q + second·r·s into `out` element by element (None: a factor 1)."""
         np.multiply(p, q, out=out)
-        if first != 1.0:
+        if first is not None:
             np.multiply(out, first, out=out)
         np.multiply(r, s, out=tmp)
-        if second != 1.0:
+        if second is not None:
             np.multiply(tmp, second, out=tmp)
         np.add(out, tmp, out=out)
 
@@ -321,8 +325,14 @@ class FastSlam:
         np.multiply(w.new_b, -0.5, out=w.new_b)
         np.add(w.new_b, b, out=w.new_b)
 
-    def _initialise(self, w: _Work, pose: tuple, distance: float, bearing: float) -> None:
-        """Fill w.new_* with μ (6.46) and Σ = G R Gᵀ (6.47) of a first sighting."""
+    def _initialise(self, w: _Work, pose: tuple, distance: float | NDArray,
+                    bearing: float | NDArray, across: float | NDArray,
+                    negative_across: float | NDArray) -> None:
+        """Fill w.new_* with μ (6.46) and Σ = G R Gᵀ (6.47) of a first sighting.
+
+        `across` is σ₂²·r² [m²], the variance across the beam, and `negative_across` its
+        negative; arrays for several observations at once.
+        """
         x, y, theta = pose
         cosine, sine = w.h11, w.h12
         np.add(theta, bearing, out=w.tmp)
@@ -334,10 +344,9 @@ class FastSlam:
         np.add(w.new_y, y, out=w.new_y)
         # G R Gᵀ = σ1² (c, s)(c, s)ᵀ + σ2² r² (−s, c)(−s, c)ᵀ, with c, s of θ + b
         along = self.range_sigma * self.range_sigma
-        across = self.bearing_sigma * self.bearing_sigma * distance * distance
         self._row(w.new_a, cosine, cosine, sine, sine, w.tmp, along, across)
         self._row(w.new_c, sine, sine, cosine, cosine, w.tmp, along, across)
-        self._row(w.new_b, cosine, sine, cosine, sine, w.tmp, along, -across)
+        self._row(w.new_b, cosine, sine, cosine, sine, w.tmp, along, negative_across)
 
     def _store(self, w: _Work, mean: tuple, cov: tuple, where: NDArray[np.bool_]) -> None:
         """Copy w.new_* into the landmark arrays where `where` holds."""
@@ -355,25 +364,69 @@ class FastSlam:
             bearing: b, the measured bearing in the vehicle frame [rad].
             landmark: the landmark's slot, 0 ≤ landmark < `landmarks`.
         """
-        w = self._one
-        pose = (self.poses[:, 0], self.poses[:, 1], self.poses[:, 2])
-        mean = (self.means[:, landmark, 0], self.means[:, landmark, 1])
-        cov = (self.covariances[:, landmark, 0, 0], self.covariances[:, landmark, 0, 1],
-               self.covariances[:, landmark, 1, 1], self.covariances[:, landmark, 1, 0])
-        seen = self.seen[:, landmark]
+        self.observe_many(np.array([distance]), np.array([bearing]),
+                          np.array([landmark], dtype=np.intp))
+
+    def observe_many(self, distances: NDArray[np.float64], bearings: NDArray[np.float64],
+                     landmarks: NDArray[np.intp]) -> None:
+        """Fuse observations of distinct known landmarks at once.
+
+        Given the pose the landmark EKFs are independent, so observations of different
+        landmarks give the same result in one batch as one after another (up to the order
+        in which the log weights are summed). Work arrays are allocated on the first batch of
+        each length.
+
+        Args:
+            distances: r of every observation [m].
+            bearings: b of every observation, vehicle frame [rad].
+            landmarks: the slot of every observation, all different.
+        """
+        w = self._batch(len(landmarks))
+        slots = (w.mx, w.my, w.a, w.b, w.c)
+        np.take(self.means, landmarks, axis=1, out=w.means)
+        np.take(self.covariances, landmarks, axis=1, out=w.covariances)
+        np.take(self.seen, landmarks, axis=1, out=w.seen)
+        np.logical_not(w.seen, out=w.mask)
+        pose = (self.poses[:, 0:1], self.poses[:, 1:2], self.poses[:, 2:3])
+        mean, cov = (w.mx, w.my), (w.a, w.b, w.c)
         with np.errstate(divide="ignore", invalid="ignore"):  # unseen: μ may sit at the pose
-            self._innovation(w, pose, mean, cov[:3], distance, bearing)
-            self._correct(w, mean, cov[:3])
-        self._store(w, mean, cov, seen)
-        np.copyto(w.tmp, w.log_likelihood)
-        np.copyto(w.tmp, 0.0, where=~seen)  # a first sighting leaves the weight unchanged
-        np.add(self.log_weights, w.tmp, out=self.log_weights)
-        np.exp(w.log_likelihood, out=self.likelihood)
-        np.copyto(self.likelihood, 0.0, where=~seen)
-        np.logical_not(seen, out=w.mask)
-        self._initialise(w, pose, distance, bearing)
-        self._store(w, mean, cov, w.mask)
-        np.logical_or(seen, True, out=seen)
+            self._innovation(w, pose, mean, cov, distances, bearings)
+            self._correct(w, mean, cov)
+        np.copyto(w.log_likelihood, 0.0, where=w.mask)  # a first sighting keeps the weight
+        np.sum(w.log_likelihood, axis=1, out=self.log_likelihood)
+        np.add(self.log_weights, self.log_likelihood, out=self.log_weights)
+        for target, source in zip(slots, (w.new_x, w.new_y, w.new_a, w.new_b, w.new_c),
+                                  strict=True):
+            np.copyto(target, source, where=w.seen)
+        np.multiply(distances, distances, out=w.across)
+        np.multiply(w.across, self.bearing_sigma * self.bearing_sigma, out=w.across)
+        np.negative(w.across, out=w.negative_across)
+        self._initialise(w, pose, distances, bearings, w.across, w.negative_across)
+        for target, source in zip(slots, (w.new_x, w.new_y, w.new_a, w.new_b, w.new_c),
+                                  strict=True):
+            np.copyto(target, source, where=w.mask)
+        np.copyto(w.covariances[..., 1, 0], w.b)
+        self.means[:, landmarks] = w.means
+        self.covariances[:, landmarks] = w.covariances
+        self.seen[:, landmarks] = True
+
+    def _batch(self, count: int) -> _Work:
+        """The work arrays of a batch of `count` observations, allocated once per length."""
+        work = self._batches.get(count)
+        if work is None:
+            shape = (self.particles, count)
+            work = _Work(shape)
+            # views of the gathered landmarks, written back as a whole
+            work.means = np.zeros((*shape, 2))
+            work.covariances = np.zeros((*shape, 2, 2))
+            work.mx, work.my = work.means[..., 0], work.means[..., 1]
+            work.a, work.b = work.covariances[..., 0, 0], work.covariances[..., 0, 1]
+            work.c = work.covariances[..., 1, 1]
+            work.seen = np.zeros(shape, dtype=bool)
+            work.across = np.zeros(count)
+            work.negative_across = np.zeros(count)
+            self._batches[count] = work
+        return work
 
     def observe_unknown(self, distance: float, bearing: float) -> None:
         """Fuse one observation of an unidentified landmark, associated per particle.
@@ -409,13 +462,14 @@ class FastSlam:
         np.copyto(one.tmp, best_log)
         np.copyto(one.tmp, threshold, where=new)
         np.add(self.log_weights, one.tmp, out=self.log_weights)
-        np.exp(one.tmp, out=self.likelihood)
+        np.copyto(self.log_likelihood, one.tmp)
         # a new landmark goes to the first free slot; a particle without one ignores z
         np.sum(self.seen, axis=1, out=free)
         np.equal(self._slots, free[:, None], out=w.mask)
         np.logical_and(w.mask, new[:, None], out=w.mask)
+        across = self.bearing_sigma * self.bearing_sigma * (distance * distance)
         self._initialise(one, (self.poses[:, 0], self.poses[:, 1], self.poses[:, 2]),
-                         distance, bearing)
+                         distance, bearing, across, -across)
         for target, source in ((mean[0], one.new_x), (mean[1], one.new_y),
                                (cov[0], one.new_a), (cov[1], one.new_b), (cov[3], one.new_b),
                                (cov[2], one.new_c)):
@@ -456,7 +510,7 @@ class FastSlam:
         """Systematic (low-variance) resampling with one uniform draw; weights become equal.
 
         Particle m is copied from the first i with Σ_{j≤i} w_j ≥ (u + m)/M, u the uniform
-        draw k = 4 of particle 0 at the current step.
+        draw k = 2 of particle 0 at the current step.
         """
         count = self.particles
         weights = self.weights()

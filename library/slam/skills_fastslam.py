@@ -139,6 +139,11 @@ class FastSlamSkill(Module):
         slots = self._filter.landmarks
         self._seen_weight = np.zeros(slots)
         self._unseen = np.zeros(slots, dtype=bool)
+        count = int(merged["observations"])
+        self._distances = np.zeros(count)
+        self._bearings = np.zeros(count)
+        self._slots = np.zeros(count, dtype=np.intp)
+        self._taken = np.zeros(slots, dtype=bool)
         self._masked = np.zeros((int(merged["particles"]), slots))
         self._product = np.zeros_like(self._masked)
         super().__init__(merged)
@@ -165,17 +170,10 @@ class FastSlamSkill(Module):
         else:
             slam.step += 1
         unknown = params["association"] >= 0.5
-        ranges, bearings, ids = inputs[2], inputs[3], inputs[4]
-        for j in range(len(ranges)):
-            distance, bearing = float(ranges[j]), float(bearings[j])
-            if not (0.0 <= distance < math.inf and math.isfinite(bearing)):
-                continue
-            if unknown:
-                slam.observe_unknown(distance, bearing)
-                continue
-            landmark = _landmark_index(float(ids[j]), slam.landmarks)
-            if landmark >= 0:
-                slam.observe(distance, bearing, landmark)
+        if unknown:
+            self._observe_unknown(inputs[2], inputs[3])
+        else:
+            self._observe_known(inputs[2], inputs[3], inputs[4])
         slam.normalise()
         outputs[0], outputs[1], outputs[2] = slam.estimate()
         self._write_map(unknown, outputs[3], outputs[4])
@@ -185,6 +183,45 @@ class FastSlamSkill(Module):
             slam.resample_book()
         elif effective < 0.5 * slam.particles:
             slam.resample_low_variance()
+
+    def _observe_unknown(self, ranges: Sequence[float], bearings: Sequence[float]) -> None:
+        """Fuse the valid observations one after another, associated per particle."""
+        for j in range(len(ranges)):
+            distance, bearing = float(ranges[j]), float(bearings[j])
+            if 0.0 <= distance < math.inf and math.isfinite(bearing):
+                self._filter.observe_unknown(distance, bearing)
+
+    def _observe_known(self, ranges: Sequence[float], bearings: Sequence[float],
+                       ids: Sequence[float]) -> None:
+        """Fuse the valid observations in batches of distinct landmarks, in input order.
+
+        A batch ends before an observation of a landmark it already holds, so observations
+        of one landmark are fused in their order.
+        """
+        slam, taken = self._filter, self._taken
+        taken.fill(False)
+        size = 0
+        for j in range(len(ranges)):
+            distance, bearing = float(ranges[j]), float(bearings[j])
+            landmark = _landmark_index(float(ids[j]), slam.landmarks)
+            if not (0.0 <= distance < math.inf and math.isfinite(bearing)) or landmark < 0:
+                continue
+            if taken[landmark]:
+                self._flush(size)
+                taken.fill(False)
+                size = 0
+            self._distances[size] = distance
+            self._bearings[size] = bearing
+            self._slots[size] = landmark
+            taken[landmark] = True
+            size += 1
+        self._flush(size)
+
+    def _flush(self, size: int) -> None:
+        """Fuse the first `size` collected observations as one batch."""
+        if size:
+            self._filter.observe_many(self._distances[:size], self._bearings[:size],
+                                      self._slots[:size])
 
     def _write_map(self, unknown: bool, landmark_x: np.ndarray, landmark_y: np.ndarray) -> None:
         """Fill the landmark outputs [m] from the normalised weights (see the module doc)."""

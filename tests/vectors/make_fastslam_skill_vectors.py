@@ -11,9 +11,9 @@ nested lists: Jacobian H = [[d1/|d|, d2/|d|], [−d2/|d|², d1/|d|²]] (correcte
 S = H Σ Hᵀ + R (6.52), K = Σ Hᵀ S⁻¹, Σ' = (I − K H) Σ symmetrised, weight
 exp(−½ εᵀ S⁻¹ ε)/(2π √det S) (6.53 with the inverse), new landmarks μ = s + r (cos, sin)(θ + b),
 Σ = G R Gᵀ (6.46–6.47). The noise is splitmix64 of (seed, step, particle, k) written on Python
-ints, Box–Muller on math.log and math.cos. Weights are multiplied as plain numbers and
-normalised every cycle. Discrete decisions (resampling, association, the heaviest particle)
-must be clear by MARGIN, so rounding differences cannot flip them.
+ints, Box–Muller (both outputs) on math.log, math.cos and math.sin. Weights are multiplied as
+plain numbers and normalised every cycle. Discrete decisions (resampling, association, the
+heaviest particle) must be clear by MARGIN, so rounding differences cannot flip them.
 """
 
 from __future__ import annotations
@@ -50,9 +50,10 @@ def uniform(seed, step, particle, k):
     return ((h >> 11) + 0.5) / 2.0 ** 53
 
 
-def normal(seed, step, particle, j):
-    u1, u2 = uniform(seed, step, particle, 2 * j), uniform(seed, step, particle, 2 * j + 1)
-    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+def normal_pair(seed, step, particle):
+    u1, u2 = uniform(seed, step, particle, 0), uniform(seed, step, particle, 1)
+    rho = math.sqrt(-2.0 * math.log(u1))
+    return rho * math.cos(2.0 * math.pi * u2), rho * math.sin(2.0 * math.pi * u2)
 
 
 # --- 2×2 algebra --------------------------------------------------------------------------
@@ -131,8 +132,9 @@ class Particle:
 
 def move(particle, index, v, omega, dt, p, step):
     seed = int(p["seed"])
-    speed = v + p["speed_sigma"] * normal(seed, step, index, 0)
-    turn = omega + p["turn_rate_sigma"] * normal(seed, step, index, 1)
+    first, second = normal_pair(seed, step, index)
+    speed = v + p["speed_sigma"] * first
+    turn = omega + p["turn_rate_sigma"] * second
     x, y, theta = particle.pose
     if abs(turn) > 1e-9:
         x += speed / turn * (math.sin(theta + turn * dt) - math.sin(theta))
@@ -178,7 +180,7 @@ def observe_unknown(particle, r, b, p):
 
 def resample_systematic(particles, weights, seed, step):
     count = len(particles)
-    u = uniform(seed, step, 0, 4)
+    u = uniform(seed, step, 0, 2)
     chosen, cumulative, i = [], weights[0], 0
     for m in range(count):
         position = (u + m) / count

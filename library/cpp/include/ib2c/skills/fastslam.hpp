@@ -4,7 +4,7 @@
 // network module slam.fastslam) operation for operation, particle by particle:
 //   - noise: splitmix64 of (seed, step, particle, k) -> uniform (0, 1) -> Box-Muller, so the
 //     same seed gives the same particles as the vectorised Python filter;
-//   - motion: velocity model, speed v + speed_sigma n0 and turn rate omega + turn_rate_sigma n1,
+//   - motion: velocity model, speed v + speed_sigma n and turn rate omega + turn_rate_sigma n',
 //     along the arc (a straight line below 1e-9 rad/s), heading wrapped into (-pi, pi];
 //   - first sighting: mu = s + r (cos, sin)(theta + b), Sigma = G R G^T (6.46-6.47), weight
 //     unchanged;
@@ -57,13 +57,15 @@ T uniform(std::uint64_t seed, std::uint64_t step, std::uint64_t particle,
   return (static_cast<T>(h >> 11) + T(0.5)) * T(1.1102230246251565e-16);  // 2^-53
 }
 
-/// Standard normal draw j of (seed, step, particle) by Box-Muller from k = 2j, 2j + 1.
+/// Normal pair j of (seed, step, particle) by Box-Muller from k = 2j, 2j + 1: both outputs,
+/// rho cos(2 pi u2) and rho sin(2 pi u2), rho = sqrt(-2 ln u1).
 template <class T>
-T normal(std::uint64_t seed, std::uint64_t step, std::uint64_t particle,
-         std::uint64_t j) noexcept {
-  const T first = uniform<T>(seed, step, particle, 2 * j);
-  const T second = uniform<T>(seed, step, particle, 2 * j + 1);
-  return std::sqrt(std::log(first) * T(-2)) * std::cos(second * Constants<T>::kTwoPi);
+void normals(std::uint64_t seed, std::uint64_t step, std::uint64_t particle, std::uint64_t j,
+             T& first, T& second) noexcept {
+  const T radius = std::sqrt(std::log(uniform<T>(seed, step, particle, 2 * j)) * T(-2));
+  const T angle = uniform<T>(seed, step, particle, 2 * j + 1) * Constants<T>::kTwoPi;
+  first = std::cos(angle) * radius;
+  second = std::sin(angle) * radius;
 }
 
 /// (-pi, pi] by a ceiling: a - 2 pi ceil((a - pi) / 2 pi).
@@ -102,6 +104,7 @@ struct FastSlam {
   using C = fastslam::Constants<T>;
   using ParticleType = fastslam::Particle<T, Landmarks>;
   using Set = std::array<ParticleType, Particles>;
+  static constexpr T kLogTwoPi = T(1.8378770664093453);  // ln 2 pi
 
   T range_sigma = T(0.1);                              // sigma_1 [m]
   T bearing_sigma = T(0.017453292519943295);           // sigma_2 [rad]
@@ -110,7 +113,8 @@ struct FastSlam {
   std::uint64_t seed = 0;
   T new_landmark_likelihood = T(1e-3);                 // p0 [1/(m rad)]
   std::uint64_t step = 0;
-  std::array<T, Particles> likelihood{};               // of the last observation
+  // per particle, the change of the log weight by the last observe call
+  std::array<T, Particles> log_likelihood{};
 
   Set& particles() noexcept { return sets_[current_]; }
   const Set& particles() const noexcept { return sets_[current_]; }
@@ -123,7 +127,7 @@ struct FastSlam {
       p.y = y;
       p.theta = theta;
     }
-    likelihood.fill(T(0));
+    log_likelihood.fill(T(0));
     step = 0;
   }
 
@@ -131,8 +135,10 @@ struct FastSlam {
   void predict(T v, T omega, T dt) noexcept {
     std::size_t m = 0;
     for (ParticleType& p : particles()) {
-      T speed = fastslam::normal<T>(seed, step, m, 0) * speed_sigma + v;
-      const T turn = fastslam::normal<T>(seed, step, m, 1) * turn_rate_sigma + omega;
+      T first{}, second{};
+      fastslam::normals<T>(seed, step, m, 0, first, second);
+      T speed = first * speed_sigma + v;
+      const T turn = second * turn_rate_sigma + omega;
       const bool straight = std::fabs(turn) <= C::kStraightTurnRate;
       const T ratio = speed / (straight ? T(1) : turn);
       const T new_angle = turn * dt + p.theta;
@@ -161,11 +167,11 @@ struct FastSlam {
         innovation(p, l, distance, bearing, n);
         correct(l, n);
         p.log_weight = p.log_weight + n.log_likelihood;
-        likelihood[m] = std::exp(n.log_likelihood);
+        log_likelihood[m] = n.log_likelihood;
       } else {
         initialise(p, l, distance, bearing);
         p.seen[slot] = true;
-        likelihood[m] = T(0);
+        log_likelihood[m] = T(0);
       }
       ++m;
     }
@@ -194,10 +200,10 @@ struct FastSlam {
       if (!(best_log < threshold)) {
         correct(p.landmarks[best], chosen);
         p.log_weight = p.log_weight + best_log;
-        likelihood[m] = std::exp(best_log);
+        log_likelihood[m] = best_log;
       } else {
         p.log_weight = p.log_weight + threshold;
-        likelihood[m] = std::exp(threshold);
+        log_likelihood[m] = threshold;
         if (seen < Landmarks) {
           initialise(p, p.landmarks[seen], distance, bearing);
           p.seen[seen] = true;
@@ -250,10 +256,10 @@ struct FastSlam {
     theta = std::atan2(ss, sc);
   }
 
-  /// Systematic resampling with the uniform draw k = 4 of particle 0 at the current step.
+  /// Systematic resampling with the uniform draw k = 2 of particle 0 at the current step.
   void resample_low_variance() noexcept {
     weights(work_);
-    const T draw = fastslam::uniform<T>(seed, step, 0, 4);
+    const T draw = fastslam::uniform<T>(seed, step, 0, 2);
     std::size_t i = 0;
     T cumulative = work_[0];
     for (std::size_t m = 0; m < Particles; ++m) {
@@ -324,8 +330,11 @@ struct FastSlam {
     const T d2 = l.y - p.y;
     const T q = d1 * d1 + d2 * d2;
     const T dist = std::sqrt(q);
-    // corrected Jacobian (erratum 6.50-6.51): range row d/|d|, bearing row (-d2, d1)/|d|^2
-    const T h11 = d1 / dist, h12 = d2 / dist, h21 = -(d2 / q), h22 = d1 / q;
+    // corrected Jacobian (erratum 6.50-6.51): range row d/|d|, bearing row (-d2, d1)/|d|^2;
+    // reciprocals instead of divisions, which agrees with Python to rounding
+    const T inverse_dist = T(1) / dist, inverse_q = T(1) / q;
+    const T h11 = d1 * inverse_dist, h12 = d2 * inverse_dist;
+    const T h21 = -(d2 * inverse_q), h22 = d1 * inverse_q;
     n.t11 = h11 * l.a + h12 * l.b;
     n.t12 = h11 * l.b + h12 * l.c;
     n.t21 = h21 * l.a + h22 * l.b;
@@ -339,14 +348,15 @@ struct FastSlam {
     // eps^T S^-1 eps with the inverse (erratum 6.53)
     const T maha = ((n.e1 * n.e1 * n.s22 - n.e1 * n.e2 * n.s12 * T(2)) +
                     n.e2 * n.e2 * n.s11) / n.det;
-    n.log_likelihood = (std::log(n.det) + maha) * T(-0.5) - std::log(C::kTwoPi);
+    n.log_likelihood = (std::log(n.det) + maha) * T(-0.5) - kLogTwoPi;
   }
 
   static void correct(fastslam::Landmark<T>& l, const fastslam::Innovation<T>& n) noexcept {
-    const T k11 = (n.t11 * n.s22 - n.t21 * n.s12) / n.det;
-    const T k21 = (n.t12 * n.s22 - n.t22 * n.s12) / n.det;
-    const T k12 = (n.t21 * n.s11 - n.t11 * n.s12) / n.det;
-    const T k22 = (n.t22 * n.s11 - n.t12 * n.s12) / n.det;
+    const T inverse_det = T(1) / n.det;
+    const T k11 = (n.t11 * n.s22 - n.t21 * n.s12) * inverse_det;
+    const T k21 = (n.t12 * n.s22 - n.t22 * n.s12) * inverse_det;
+    const T k12 = (n.t21 * n.s11 - n.t11 * n.s12) * inverse_det;
+    const T k22 = (n.t22 * n.s11 - n.t12 * n.s12) * inverse_det;
     const T x = (k11 * n.e1 + k12 * n.e2) + l.x;
     const T y = (k21 * n.e1 + k22 * n.e2) + l.y;
     const T a = l.a - (k11 * n.t11 + k12 * n.t21);
