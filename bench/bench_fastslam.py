@@ -14,8 +14,8 @@ scripted drive (an arc through 20 landmarks, the 5 nearest observed with noise e
   times the same drive in a loop (no foreign-call overhead).
 
 All three draw the same counter-based noise, so their final estimates agree; the bench prints
-them as a check. Python contenders are timed in five passes with the garbage collector off,
-C++ in seven; the best pass counts. Exit status 0 always (a report, not a test).
+them as a check. The Python contenders are timed in five alternating passes with the garbage
+collector off, C++ in fifteen; the best pass counts. Exit status 0 always (a report, not a test).
 """
 
 from __future__ import annotations
@@ -216,7 +216,7 @@ _DRIVER = """
 #include <vector>
 #include "ib2c/skills/fastslam.hpp"
 // Reads the drive (steps, then v omega r[5] b[5] id[5] per step) on stdin; for each size
-// prints: particles, best nanoseconds per step of 7 passes, the final estimate x y theta.
+// prints: particles, best nanoseconds per step of 15 passes, the final estimate x y theta.
 constexpr std::size_t kLandmarks = LANDMARKS, kObservations = OBSERVATIONS;
 std::vector<double> script;
 std::size_t steps = 0;
@@ -226,7 +226,7 @@ void run() {
   using Filter = ib2c::skills::FastSlam<double, P, kLandmarks>;
   static Filter slam;
   double best = 1e300, x = 0, y = 0, theta = 0;
-  for (int pass = 0; pass < 7; ++pass) {
+  for (int pass = 0; pass < 15; ++pass) {
     slam.range_sigma = RANGE_SIGMA;
     slam.bearing_sigma = BEARING_SIGMA;
     slam.speed_sigma = SPEED_SIGMA;
@@ -290,20 +290,27 @@ def run_cpp(sizes: list[int], script: list[Step]) -> dict[int, tuple[float, tupl
     return result
 
 
-def best_time(function, passes: int) -> tuple[float, tuple]:
-    """Best wall time of `passes` calls [s] with the garbage collector off, and the result."""
-    best, result = math.inf, ()
+def best_times(functions: list, passes: int) -> list[tuple[float, tuple]]:
+    """Best wall time [s] and result of each function over `passes` alternating passes.
+
+    The garbage collector is off; the passes of the contenders alternate, so a load phase
+    of the shared machine hits all of them.
+    """
+    best: list[tuple[float, tuple]] = [(math.inf, ())] * len(functions)
     enabled = gc.isenabled()
     gc.disable()
     try:
         for _ in range(passes):
-            start = time.perf_counter()
-            result = function()
-            best = min(best, time.perf_counter() - start)
+            for index, function in enumerate(functions):
+                start = time.perf_counter()
+                result = function()
+                elapsed = time.perf_counter() - start
+                if elapsed < best[index][0]:
+                    best[index] = (elapsed, result)
     finally:
         if enabled:
             gc.enable()
-    return best, result
+    return best
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -320,10 +327,9 @@ def main(argv: list[str] | None = None) -> int:
           "vectorised : C++ | final x, y (vectorised; loop, C++ differences) |")
     print("|---:|---:|---:|---:|---:|---:|---|")
     for particles in args.particles:
-        loop_time, loop = best_time(lambda p=particles: run_loop(p, script),
-                                    max(1, args.passes // 2))
-        vector_time, vector = best_time(lambda p=particles: run_vectorised(p, script),
-                                        args.passes)
+        (loop_time, loop), (vector_time, vector) = best_times(
+            [lambda p=particles: run_loop(p, script),
+             lambda p=particles: run_vectorised(p, script)], args.passes)
         cpp_ns, cpp_estimate = cpp[particles]
         loop_ms = 1e3 * loop_time / args.steps
         vector_ms = 1e3 * vector_time / args.steps

@@ -26,3 +26,18 @@ def test_bench_cycle_reports_a_row_per_size() -> None:
     numbers = [float(f) for f in fields[3:12]]
     assert all(value > 0 for value in numbers), rows[0]
     assert fields[12].endswith("s")
+
+
+@pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
+def test_bench_fastslam_contenders_agree() -> None:
+    result = subprocess.run([sys.executable, "-m", "bench.bench_fastslam", "--particles", "20",
+                             "--steps", "6", "--passes", "1"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    rows = [line for line in result.stdout.splitlines() if line.startswith("| 20 |")]
+    assert len(rows) == 1
+    fields = [f.strip() for f in rows[0].strip("|").split("|")]
+    assert all(float(f) > 0 for f in fields[1:6]), rows[0]
+    # the last column: "x, y (loop difference; C++ difference)"
+    loop_gap, cpp_gap = fields[6].split("(")[1].rstrip(")").split(";")
+    assert float(loop_gap) < 1e-9 and float(cpp_gap) < 1e-9, rows[0]

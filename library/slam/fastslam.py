@@ -81,16 +81,54 @@ def wrap_angle(angles: NDArray[np.float64], out: NDArray[np.float64],
 
 
 class _Work:
-    """Scratch arrays of one shape for the EKF of a landmark, allocated once."""
+    """Scratch arrays of one shape for the landmark EKFs, allocated once.
 
-    NAMES = ("d1", "d2", "q", "dist", "h11", "h12", "h21", "h22", "t11", "t12", "t21", "t22",
-             "s11", "s12", "s22", "det", "e1", "e2", "maha", "log_likelihood", "k11", "k12",
-             "k21", "k22", "new_x", "new_y", "new_a", "new_b", "new_c", "tmp")
+    A batch of observations (`FastSlam.observe_many`) adds the gathered landmarks `means`,
+    `covariances` and `seen` with views `mx`, `my`, `a`, `b`, `c` into them, and the
+    across-beam variances; otherwise those are empty.
+    """
 
-    def __init__(self, shape: tuple[int, ...]) -> None:
-        for name in self.NAMES:
-            setattr(self, name, np.zeros(shape))
+    def __init__(self, shape: tuple[int, ...], batch: bool = False) -> None:
+        self.d1 = np.zeros(shape)
+        self.d2 = np.zeros(shape)
+        self.q = np.zeros(shape)
+        self.dist = np.zeros(shape)
+        self.h11 = np.zeros(shape)
+        self.h12 = np.zeros(shape)
+        self.h21 = np.zeros(shape)
+        self.h22 = np.zeros(shape)
+        self.t11 = np.zeros(shape)
+        self.t12 = np.zeros(shape)
+        self.t21 = np.zeros(shape)
+        self.t22 = np.zeros(shape)
+        self.s11 = np.zeros(shape)
+        self.s12 = np.zeros(shape)
+        self.s22 = np.zeros(shape)
+        self.det = np.zeros(shape)
+        self.e1 = np.zeros(shape)
+        self.e2 = np.zeros(shape)
+        self.maha = np.zeros(shape)
+        self.log_likelihood = np.zeros(shape)
+        self.k11 = np.zeros(shape)
+        self.k12 = np.zeros(shape)
+        self.k21 = np.zeros(shape)
+        self.k22 = np.zeros(shape)
+        self.new_x = np.zeros(shape)
+        self.new_y = np.zeros(shape)
+        self.new_a = np.zeros(shape)
+        self.new_b = np.zeros(shape)
+        self.new_c = np.zeros(shape)
+        self.tmp = np.zeros(shape)
         self.mask = np.zeros(shape, dtype=bool)
+        extent = shape if batch else (0,) * len(shape)
+        self.means = np.zeros((*extent, 2))
+        self.covariances = np.zeros((*extent, 2, 2))
+        self.seen = np.zeros(extent, dtype=bool)
+        self.mx, self.my = self.means[..., 0], self.means[..., 1]
+        self.a, self.b = self.covariances[..., 0, 0], self.covariances[..., 0, 1]
+        self.c = self.covariances[..., 1, 1]
+        self.across = np.zeros(extent[-1:] if batch else (0,))
+        self.negative_across = np.zeros_like(self.across)
 
 
 class FastSlam:
@@ -188,7 +226,7 @@ class FastSlam:
             omega: commanded turn rate [rad/s].
             dt: duration of the motion [s].
         """
-        _, _, ratio, new_angle, step_x, step_y = self._float
+        old_sin, old_cos, ratio, new_angle, step_x, step_y = self._float
         x, y, theta = self.poses[:, 0], self.poses[:, 1], self.poses[:, 2]
         counter_normals(self.seed, self.step, self._indices, 0, self._pair, step_x,
                         *self._uint)
@@ -206,30 +244,28 @@ class FastSlam:
         np.multiply(turn, dt, out=new_angle)
         np.add(new_angle, theta, out=new_angle)
         # arc: Δx = v/ω (sin(θ + ω dt) − sin θ), Δy = v/ω (cos θ − cos(θ + ω dt))
+        np.sin(theta, out=old_sin)
+        np.cos(theta, out=old_cos)
         np.sin(new_angle, out=step_x)
-        np.sin(theta, out=turn)
-        np.subtract(step_x, turn, out=step_x)
+        np.subtract(step_x, old_sin, out=step_x)
         np.multiply(step_x, ratio, out=step_x)
-        np.cos(theta, out=step_y)
-        np.cos(new_angle, out=turn)
-        np.subtract(step_y, turn, out=step_y)
+        np.cos(new_angle, out=step_y)
+        np.subtract(old_cos, step_y, out=step_y)
         np.multiply(step_y, ratio, out=step_y)
         # straight line: Δ = v dt (cos θ, sin θ)
         np.multiply(speed, dt, out=speed)
-        np.cos(theta, out=turn)
-        np.multiply(turn, speed, out=turn)
-        np.copyto(step_x, turn, where=straight)
-        np.sin(theta, out=turn)
-        np.multiply(turn, speed, out=turn)
-        np.copyto(step_y, turn, where=straight)
+        np.multiply(old_cos, speed, out=old_cos)
+        np.copyto(step_x, old_cos, where=straight)
+        np.multiply(old_sin, speed, out=old_sin)
+        np.copyto(step_y, old_sin, where=straight)
         np.add(x, step_x, out=x)
         np.add(y, step_y, out=y)
         wrap_angle(new_angle, theta, turn)
         self.step += 1
 
     # --- landmark EKFs -------------------------------------------------------------------
-    def _innovation(self, w: _Work, pose: tuple, mean: tuple, cov: tuple, distance: float,
-                    bearing: float) -> None:
+    def _innovation(self, w: _Work, pose: tuple, mean: tuple, cov: tuple,
+                    distance: float | NDArray, bearing: float | NDArray) -> None:
         """Fill w with the geometry, S, the innovation and log-likelihood of z (6.48–6.53)."""
         x, y, theta = pose
         mx, my = mean
@@ -414,17 +450,7 @@ class FastSlam:
         """The work arrays of a batch of `count` observations, allocated once per length."""
         work = self._batches.get(count)
         if work is None:
-            shape = (self.particles, count)
-            work = _Work(shape)
-            # views of the gathered landmarks, written back as a whole
-            work.means = np.zeros((*shape, 2))
-            work.covariances = np.zeros((*shape, 2, 2))
-            work.mx, work.my = work.means[..., 0], work.means[..., 1]
-            work.a, work.b = work.covariances[..., 0, 0], work.covariances[..., 0, 1]
-            work.c = work.covariances[..., 1, 1]
-            work.seen = np.zeros(shape, dtype=bool)
-            work.across = np.zeros(count)
-            work.negative_across = np.zeros(count)
+            work = _Work((self.particles, count), batch=True)
             self._batches[count] = work
         return work
 

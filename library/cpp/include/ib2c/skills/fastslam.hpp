@@ -142,12 +142,13 @@ struct FastSlam {
       const bool straight = std::fabs(turn) <= C::kStraightTurnRate;
       const T ratio = speed / (straight ? T(1) : turn);
       const T new_angle = turn * dt + p.theta;
-      T step_x = (std::sin(new_angle) - std::sin(p.theta)) * ratio;
-      T step_y = (std::cos(p.theta) - std::cos(new_angle)) * ratio;
+      const T old_sin = std::sin(p.theta), old_cos = std::cos(p.theta);
+      T step_x = (std::sin(new_angle) - old_sin) * ratio;
+      T step_y = (old_cos - std::cos(new_angle)) * ratio;
       speed = speed * dt;
       if (straight) {
-        step_x = std::cos(p.theta) * speed;
-        step_y = std::sin(p.theta) * speed;
+        step_x = old_cos * speed;
+        step_y = old_sin * speed;
       }
       p.x = p.x + step_x;
       p.y = p.y + step_y;
