@@ -145,6 +145,9 @@ class FastSlam:
         new_landmark_likelihood: p₀, the likelihood below which an observation starts a
             new landmark under unknown association [1/(m·rad)].
 
+    The per-step methods work in preallocated arrays; only resampling allocates its index
+    arrays (numpy's `searchsorted` and `argsort` take no `out`).
+
     Attributes:
         step: the step counter of the noise, advanced by `predict`.
         log_likelihood: per particle, the change of the log weight by the last `observe*`
@@ -473,8 +476,10 @@ class FastSlam:
         with np.errstate(divide="ignore", invalid="ignore"):  # unseen slots at the pose
             self._innovation(w, pose, mean, cov[:3], distance, bearing)
             self._correct(w, mean, cov[:3])
-        np.copyto(w.log_likelihood, -math.inf, where=~self.seen)
-        np.copyto(w.log_likelihood, -math.inf, where=np.isnan(w.log_likelihood))
+        np.logical_not(self.seen, out=w.mask)
+        np.copyto(w.log_likelihood, -math.inf, where=w.mask)
+        np.isnan(w.log_likelihood, out=w.mask)
+        np.copyto(w.log_likelihood, -math.inf, where=w.mask)
         best, free = self._best, self._free
         np.argmax(w.log_likelihood, axis=1, out=best)
         best_log = one.log_likelihood
@@ -483,7 +488,8 @@ class FastSlam:
         new = one.mask
         np.less(best_log, threshold, out=new)
         np.equal(self._slots, best[:, None], out=w.mask)
-        np.logical_and(w.mask, ~new[:, None], out=w.mask)
+        np.logical_not(new, out=self._flag)
+        np.logical_and(w.mask, self._flag[:, None], out=w.mask)
         self._store(w, mean, cov, w.mask)
         np.copyto(one.tmp, best_log)
         np.copyto(one.tmp, threshold, where=new)

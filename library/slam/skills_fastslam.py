@@ -229,11 +229,11 @@ class FastSlamSkill(Module):
         weights = slam.weights()
         if unknown:
             heaviest = int(np.argmax(weights))
-            seen = slam.seen[heaviest]
+            np.logical_not(slam.seen[heaviest], out=self._unseen)
             landmark_x[:] = slam.means[heaviest, :, 0]
             landmark_y[:] = slam.means[heaviest, :, 1]
-            np.copyto(landmark_x, math.nan, where=~seen)
-            np.copyto(landmark_y, math.nan, where=~seen)
+            np.copyto(landmark_x, math.nan, where=self._unseen)
+            np.copyto(landmark_y, math.nan, where=self._unseen)
             return
         masked, product = self._masked, self._product
         np.multiply(slam.seen, weights[:, None], out=masked)
