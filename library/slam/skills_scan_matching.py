@@ -1,0 +1,243 @@
+"""Scan matching in the loop: odometry corrected by ICP against a keyframe scan (book §6.2.2).
+
+`slam.scan_matcher` takes a laser scan (the conventions of
+`ib2c.library.sensing.skills_scan`: NaN or negative no measurement, +inf no echo; ranges at
+or beyond max_range are no echo too) and the odometry pose (x, y, θ), e.g. from
+`localization.dead_reckoning`. Each update:
+
+1. **predict**: the last corrected pose plus the odometry increment since the last update,
+   taken in the odometry's own frame: Δ = ⊖odometry_prev ⊕ odometry, predicted =
+   corrected_prev ⊕ Δ;
+2. **align**: the scan's points dᵢ, placed by the predicted pose, are registered on the
+   keyframe's points (in the world) by point-to-point ICP: each point is paired with its
+   nearest keyframe point (exact; of equally near ones the lowest index), pairs farther than
+   max_pair_distance are dropped, and the closed-form 2-D alignment
+   θ = atan2(Σ(x̃ỹ' − ỹx̃'), Σ(x̃x̃' + ỹỹ')), T = m̄ − R(θ) d̄ is solved from the pairs, up to
+   `iterations` times or until the pairs' mean squared error is at most mse_threshold;
+3. **accept** the aligned pose only when at least three pairs remain, their MSE is at most
+   accept_mse and the matched fraction (pairs / scan points) at least accept_fraction;
+   otherwise the prediction stands;
+4. **keyframe**: the scan, placed by the resulting pose, replaces the keyframe when the pose
+   is more than keyframe_distance or keyframe_angle away from the keyframe's pose, or the
+   keyframe holds fewer than three points.
+
+The first update after a reset takes the odometry pose as it is and the scan as the keyframe;
+its mse and matched_fraction are NaN (no match). mse is NaN without pairs, matched_fraction
+NaN without scan points. Meant to run at a fraction of the network rate (`every: N`): the
+odometry increment covers however long the module slept. Buffers are preallocated to the
+beam count; the k-d tree (`scipy.spatial.cKDTree`) is rebuilt only with the keyframe. Its
+query results and the gathering of paired points are the per-cycle temporaries left (scipy has
+no `out=`); the C++ counterpart allocates nothing.
+
+>>> angles = np.radians(np.arange(2.5, 360.0, 5.0))
+>>> room = np.minimum(2.0 / np.abs(np.cos(angles)), 1.5 / np.abs(np.sin(angles)))
+>>> matcher = ScanMatcher({"beams": 72, "first_angle": angles[0],
+...                        "angle_increment": math.radians(5.0)})
+>>> out = [0.0] * 5
+>>> matcher.step([room, 0.0, 0.0, 0.0], 0.1, out); out
+[0.0, 0.0, 0.0, nan, nan]
+>>> matcher.step([room, 0.05, 0.0, 0.01], 0.1, out)     # odometry drifted, the scan did not
+>>> [round(v, 9) + 0.0 for v in out]
+[0.0, 0.0, 0.0, 0.0, 1.0]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, MutableSequence, Sequence
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ib2c.library.localization.skills_features import FEATURE_SCAN_PARAMS, ScanPoints, _whole
+from ib2c.library.registry import register
+from ib2c.library.sensing.skills_scan import BEAMS, RANGES_DOC
+from ib2c.library.signature import Param, Port, Signature, SkillKind
+from ib2c.library.skill import Module
+from ib2c.library.slam.icp import planar_alignment
+
+_MODULE = "ib2c.library.slam.skills_scan_matching"
+_HEADER = "ib2c/skills/scan_matching.hpp"
+MIN_PAIRS = 3
+"""Fewest pairs an alignment is solved from and a match is accepted with."""
+MAX_ITERATIONS = 200
+"""Largest admissible iteration cap."""
+
+
+@register
+class ScanMatcher(Module):
+    """Odometry corrected by ICP against a keyframe scan (see the module doc)."""
+
+    signature = Signature(
+        name="slam.scan_matcher",
+        kind=SkillKind.SENSING,
+        doc="Scan matching (book §6.2.2, eqs. 6.16–6.30): predicts the pose from the last "
+            "corrected pose and the odometry increment, aligns the scan to a keyframe scan by "
+            "point-to-point ICP (nearest neighbours, pairs farther than max_pair_distance "
+            "dropped, closed-form 2-D alignment), accepts the correction when the MSE and "
+            "matched fraction are good enough, and replaces the keyframe when the robot moved "
+            "or turned more than keyframe_distance or keyframe_angle; mse and "
+            "matched_fraction are NaN when there is no match.",
+        inputs=(Port("ranges", unit="m", range=(0.0, math.inf), shape=("beams",),
+                     doc=RANGES_DOC),
+                Port("x", unit="m", doc="odometry position x"),
+                Port("y", unit="m", doc="odometry position y"),
+                Port("theta", unit="rad", doc="odometry heading, CCW positive, not wrapped")),
+        outputs=(Port("x", unit="m", doc="corrected position x in the odometry's world frame"),
+                 Port("y", unit="m", doc="corrected position y"),
+                 Port("theta", unit="rad", doc="corrected heading, not wrapped"),
+                 Port("mse", unit="m^2", range=(0.0, math.inf),
+                      doc="mean squared distance of the final pairs (NaN: no pairs)"),
+                 Port("matched_fraction", unit="1", range=(0.0, 1.0),
+                      doc="pairs per scan point (NaN: no scan points)")),
+        params=FEATURE_SCAN_PARAMS + (
+            Param("max_pair_distance", 0.3, range=(1e-3, 100.0), unit="m",
+                  doc="pairs farther apart are outliers and dropped"),
+            Param("iterations", 20.0, range=(0.0, float(MAX_ITERATIONS)), unit="1",
+                  doc="most alignments per update"),
+            Param("mse_threshold", 1e-6, range=(0.0, 100.0), unit="m^2",
+                  doc="ICP stops when the pairs' MSE is at most this"),
+            Param("accept_mse", 0.01, range=(0.0, 100.0), unit="m^2",
+                  doc="the correction is taken only when the MSE is at most this"),
+            Param("accept_fraction", 0.5, range=(0.0, 1.0), unit="1",
+                  doc="... and the matched fraction at least this"),
+            Param("keyframe_distance", 0.5, range=(0.0, 100.0), unit="m",
+                  doc="a new keyframe when the pose moved farther from the keyframe's"),
+            Param("keyframe_angle", 0.3, range=(0.0, 2.0 * math.pi), unit="rad",
+                  doc="a new keyframe when the heading turned more than this"),
+        ),
+        sizes=(BEAMS,),
+        python=f"{_MODULE}:ScanMatcher",
+        cpp_header=_HEADER,
+        cpp_class="ib2c::skills::ScanMatcherModule",
+    )
+
+    def __init__(self, params: Mapping[str, float]) -> None:
+        assert self.signature is not None
+        count = int(params["beams"])
+        self._points = ScanPoints(count)
+        self._body = np.zeros((2, count))
+        self._placed = np.zeros((2, count))
+        self._moved = np.zeros((count, 2))
+        self._key = np.zeros((count, 2))
+        self._model = np.zeros((2, count))
+        self._squared = np.zeros(count)
+        self._paired = np.zeros(count, dtype=bool)
+        self._nearest = np.zeros(count, dtype=np.intp)
+        self._tree: cKDTree | None = None
+        super().__init__({**self.signature.param_defaults(), **params})
+
+    def reset(self) -> None:
+        """Forget the keyframe and the odometry reference."""
+        self._started = False
+        self._pose = (0.0, 0.0, 0.0)
+        self._odometry = (0.0, 0.0, 0.0)
+        self._key_pose = (0.0, 0.0, 0.0)
+        self.keyframe_size = 0
+        self._tree = None
+
+    def step(self, inputs: Sequence, dt: float, outputs: MutableSequence[float]) -> None:
+        """Write (x [m], y [m], theta [rad], mse [m²], matched_fraction [1])."""
+        p = self.params
+        points = self._points
+        points.update_from(inputs[0], p)
+        count = 0
+        for index in range(points.count):
+            if points.valid[index]:
+                self._body[0, count] = points.x[index]
+                self._body[1, count] = points.y[index]
+                count += 1
+        odometry = (float(inputs[1]), float(inputs[2]), float(inputs[3]))
+        mse = fraction = math.nan
+        if not self._started:
+            self._pose = odometry
+            self._started = True
+        else:
+            predicted = self._predict(odometry)
+            pose, pairs, mse = self._align(predicted, count)
+            fraction = pairs / count if count else math.nan
+            good = pairs >= MIN_PAIRS and mse <= p["accept_mse"] \
+                and fraction >= p["accept_fraction"]
+            self._pose = pose if good else predicted
+        self._odometry = odometry
+        self._update_keyframe(count)
+        outputs[0], outputs[1], outputs[2] = self._pose
+        outputs[3], outputs[4] = mse, fraction
+
+    def _predict(self, odometry: tuple[float, float, float]) -> tuple[float, float, float]:
+        last_x, last_y, last_theta = self._odometry
+        c, s = math.cos(last_theta), math.sin(last_theta)
+        dx, dy = odometry[0] - last_x, odometry[1] - last_y
+        forward, left = c * dx + s * dy, -s * dx + c * dy
+        x, y, theta = self._pose
+        c, s = math.cos(theta), math.sin(theta)
+        return (x + (c * forward - s * left), y + (s * forward + c * left),
+                theta + (odometry[2] - last_theta))
+
+    def _pair(self, count: int, angle: float, shift_x: float, shift_y: float) -> tuple[int, float]:
+        """Pair the placed points moved by (angle, shift) with the keyframe; (pairs, MSE)."""
+        assert self._tree is not None
+        c, s = math.cos(angle), math.sin(angle)
+        px, py = self._placed[0, :count], self._placed[1, :count]
+        moved = self._moved[:count]
+        moved[:, 0] = c * px - s * py + shift_x
+        moved[:, 1] = s * px + c * py + shift_y
+        neighbours = min(2, self.keyframe_size)
+        distance, index = self._tree.query(moved, k=neighbours)
+        nearest = self._nearest[:count]
+        if neighbours == 1:
+            nearest[:] = index
+        else:
+            nearest[:] = index[:, 0]
+            # of two equally near keyframe points the lower index, as in C++
+            tie = (distance[:, 1] == distance[:, 0]) & (index[:, 1] < index[:, 0])
+            np.copyto(nearest, index[:, 1], where=tie)
+        squared, paired = self._squared[:count], self._paired[:count]
+        np.subtract(self._key[nearest, 0], moved[:, 0], out=moved[:, 0])
+        np.subtract(self._key[nearest, 1], moved[:, 1], out=moved[:, 1])
+        np.einsum("ij,ij->i", moved, moved, out=squared)
+        limit = self.params["max_pair_distance"]
+        np.less_equal(squared, limit * limit, out=paired)
+        pairs = int(paired.sum())
+        return pairs, float(squared[paired].sum()) / pairs if pairs else math.nan
+
+    def _align(self, predicted: tuple[float, float, float], count: int
+               ) -> tuple[tuple[float, float, float], int, float]:
+        """ICP of the scan placed by `predicted` on the keyframe; (pose, pairs, MSE)."""
+        if count == 0 or self.keyframe_size == 0:
+            return predicted, 0, math.nan
+        x, y, theta = predicted
+        c, s = math.cos(theta), math.sin(theta)
+        bx, by = self._body[0, :count], self._body[1, :count]
+        self._placed[0, :count] = c * bx - s * by + x
+        self._placed[1, :count] = s * bx + c * by + y
+        angle = shift_x = shift_y = 0.0
+        pairs, mse = self._pair(count, angle, shift_x, shift_y)
+        cap = _whole(self.params["iterations"], 0, MAX_ITERATIONS)
+        done = 0
+        while pairs >= MIN_PAIRS and not mse <= self.params["mse_threshold"] and done < cap:
+            paired = self._paired[:count]
+            chosen = self._nearest[:count][paired]
+            angle, shift_x, shift_y = planar_alignment(
+                self._key[chosen, 0], self._key[chosen, 1],
+                self._placed[0, :count][paired], self._placed[1, :count][paired])
+            done += 1
+            pairs, mse = self._pair(count, angle, shift_x, shift_y)
+        c, s = math.cos(angle), math.sin(angle)
+        return ((c * x - s * y + shift_x, s * x + c * y + shift_y, theta + angle), pairs, mse)
+
+    def _update_keyframe(self, count: int) -> None:
+        x, y, theta = self._pose
+        key_x, key_y, key_theta = self._key_pose
+        p = self.params
+        if (self.keyframe_size >= MIN_PAIRS
+                and not math.hypot(x - key_x, y - key_y) > p["keyframe_distance"]
+                and not abs(theta - key_theta) > p["keyframe_angle"]):
+            return
+        c, s = math.cos(theta), math.sin(theta)
+        bx, by = self._body[0, :count], self._body[1, :count]
+        self._key[:count, 0] = c * bx - s * by + x
+        self._key[:count, 1] = s * bx + c * by + y
+        self.keyframe_size = count
+        self._key_pose = self._pose
+        self._tree = cKDTree(self._key[:count]) if count else None
