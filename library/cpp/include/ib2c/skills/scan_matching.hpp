@@ -23,78 +23,118 @@ namespace skills {
 
 namespace slam {
 
-/// Exact nearest neighbour among up to Capacity planar points, a k-d tree split alternately
-/// on x and y at the median of each range; ties go to the lowest point index. The tree holds
-/// only the point order, so the caller passes the same coordinate arrays to build and query
-/// (and a copied module stays valid).
+/// Exact nearest neighbour among up to Capacity planar points: a k-d tree split at the
+/// median of each range, on the axis along which the range spreads more (walls parallel to an
+/// axis would make the other split useless), down to buckets of kBucket points; ties go to
+/// the lowest point index. The tree keeps its own copy of the points in tree order (contiguous
+/// buckets), so a copied module stays valid.
 template <class T, std::size_t Capacity>
 class KdTree2 {
  public:
+  static constexpr std::size_t kBucket = 8;
+
   /// Build over the points (x[i], y[i]), i < count.
   void build(const std::array<T, Capacity>& x, const std::array<T, Capacity>& y,
              std::size_t count) noexcept {
     count_ = count;
     for (std::size_t i = 0; i < count; ++i) index_[i] = i;
-    build_range(x, y, 0, count, 0);
+    build_range(x, y, 0, count);
+    for (std::size_t j = 0; j < count; ++j) {
+      x_[j] = x[index_[j]];
+      y_[j] = y[index_[j]];
+      position_[index_[j]] = j;
+    }
   }
 
   std::size_t size() const noexcept { return count_; }
 
-  /// Index of the point of (x, y) nearest (qx, qy); the tree must hold a point.
-  std::size_t nearest(const std::array<T, Capacity>& x, const std::array<T, Capacity>& y, T qx,
-                      T qy) const noexcept {
+  /// Where point `point` sits in tree order: near points have near positions.
+  std::size_t position(std::size_t point) const noexcept { return position_[point]; }
+
+  /// Index of the point nearest (qx, qy); the tree must hold a point. A `hint` (e.g. the
+  /// previous iteration's neighbour; Capacity for none) with its coordinates only starts the
+  /// search with a small bound: the answer is the same, found faster.
+  std::size_t nearest(T qx, T qy, std::size_t hint = Capacity, T hint_x = T(0),
+                      T hint_y = T(0)) const noexcept {
     T best = std::numeric_limits<T>::infinity();
     std::size_t best_index = Capacity;
-    search(x, y, 0, count_, 0, qx, qy, best, best_index);
+    if (hint < count_) {
+      const T dx = hint_x - qx;
+      const T dy = hint_y - qy;
+      best = dx * dx + dy * dy;
+      best_index = hint;
+    }
+    search(0, count_, qx, qy, best, best_index);
     return best_index;
   }
 
  private:
   void build_range(const std::array<T, Capacity>& x, const std::array<T, Capacity>& y,
-                   std::size_t low, std::size_t high, int axis) noexcept {
-    if (high - low <= 1) return;
+                   std::size_t low, std::size_t high) noexcept {
+    if (high - low <= kBucket) return;
     const std::size_t middle = low + (high - low) / 2;
-    const std::array<T, Capacity>& key = axis == 0 ? x : y;
+    T x_low = x[index_[low]], x_high = x_low, y_low = y[index_[low]], y_high = y_low;
+    for (std::size_t j = low + 1; j < high; ++j) {
+      const T px = x[index_[j]], py = y[index_[j]];
+      if (px < x_low) x_low = px;
+      if (px > x_high) x_high = px;
+      if (py < y_low) y_low = py;
+      if (py > y_high) y_high = py;
+    }
+    const bool on_x = x_high - x_low >= y_high - y_low;
+    const std::array<T, Capacity>& key = on_x ? x : y;
     std::nth_element(index_.begin() + low, index_.begin() + middle, index_.begin() + high,
                      [&key](std::size_t a, std::size_t b) {
                        return key[a] < key[b] || (key[a] == key[b] && a < b);
                      });
-    build_range(x, y, low, middle, 1 - axis);
-    build_range(x, y, middle + 1, high, 1 - axis);
+    // the children reorder [middle, high), so the split is kept apart; every range split
+    // has more than kBucket points, hence a middle of its own
+    split_[middle] = key[index_[middle]];
+    on_x_[middle] = on_x;
+    build_range(x, y, low, middle);
+    build_range(x, y, middle, high);
   }
 
-  void search(const std::array<T, Capacity>& x, const std::array<T, Capacity>& y,
-              std::size_t low, std::size_t high, int axis, T qx, T qy, T& best,
+  void search(std::size_t low, std::size_t high, T qx, T qy, T& best,
               std::size_t& best_index) const noexcept {
-    if (low >= high) return;
+    if (high - low <= kBucket) {
+      for (std::size_t j = low; j < high; ++j) {
+        const T dx = x_[j] - qx;
+        const T dy = y_[j] - qy;
+        const T squared = dx * dx + dy * dy;
+        if (squared < best || (squared == best && index_[j] < best_index)) {
+          best = squared;
+          best_index = index_[j];
+        }
+      }
+      return;
+    }
     const std::size_t middle = low + (high - low) / 2;
-    const std::size_t point = index_[middle];
-    const T dx = x[point] - qx;
-    const T dy = y[point] - qy;
-    const T squared = dx * dx + dy * dy;
-    if (squared < best || (squared == best && point < best_index)) {
-      best = squared;
-      best_index = point;
-    }
-    const T offset = axis == 0 ? qx - x[point] : qy - y[point];
-    // the far side may hold an equally near point with a lower index, hence <=
-    const bool left_first = offset < T(0);
-    if (left_first) {
-      search(x, y, low, middle, 1 - axis, qx, qy, best, best_index);
+    // [low, middle) lies at or below the split, [middle, high) at or above it
+    const T offset = (on_x_[middle] ? qx : qy) - split_[middle];
+    const bool below_first = offset < T(0);
+    if (below_first) {
+      search(low, middle, qx, qy, best, best_index);
     } else {
-      search(x, y, middle + 1, high, 1 - axis, qx, qy, best, best_index);
+      search(middle, high, qx, qy, best, best_index);
     }
+    // the far side may hold an equally near point with a lower index, hence <=
     if (offset * offset <= best) {
-      if (left_first) {
-        search(x, y, middle + 1, high, 1 - axis, qx, qy, best, best_index);
+      if (below_first) {
+        search(middle, high, qx, qy, best, best_index);
       } else {
-        search(x, y, low, middle, 1 - axis, qx, qy, best, best_index);
+        search(low, middle, qx, qy, best, best_index);
       }
     }
   }
 
   std::size_t count_ = 0;
   std::array<std::size_t, Capacity> index_{};
+  std::array<T, Capacity> x_{};
+  std::array<T, Capacity> y_{};
+  std::array<T, Capacity> split_{};
+  std::array<bool, Capacity> on_x_{};
+  std::array<std::size_t, Capacity> position_{};
 };
 
 /// A planar rigid motion m = R(theta) d + (x, y).
@@ -147,6 +187,77 @@ Motion<T> planar_alignment(const std::array<T, Capacity>& model_x,
   motion.y = my - (s * dx + c * dy);
   return motion;
 }
+
+/// Point-to-point ICP of up to Capacity data points onto up to Capacity model points: pair
+/// each moved data point with its nearest model point, drop pairs farther than max_distance,
+/// solve the closed form from the original data points, until the pairs' MSE is at most
+/// mse_threshold or `cap` alignments were made (the loop of
+/// ib2c.library.slam.skills_scan_matching and of the book's 6.2.2).
+template <class T, std::size_t Capacity>
+struct PointIcp {
+  static constexpr std::size_t kMinPairs = 3;
+  std::array<T, Capacity> model_x{};
+  std::array<T, Capacity> model_y{};
+  std::size_t model_count = 0;
+  std::array<std::size_t, Capacity> nearest{};
+  std::array<bool, Capacity> paired{};
+  std::array<std::size_t, Capacity> order{};  // data points in the tree order of their pairs
+  KdTree2<T, Capacity> tree{};
+
+  /// Index the model after model_x, model_y and model_count were written.
+  void build() noexcept { tree.build(model_x, model_y, model_count); }
+
+  /// Pair the data moved by `motion`. `warm` visits the points in `order` and starts each
+  /// search at the last neighbour: neighbouring queries then take neighbouring paths through
+  /// the tree, which the branch predictor and the caches reward; the pairs are the same.
+  void pair(const std::array<T, Capacity>& x, const std::array<T, Capacity>& y,
+            std::size_t count, const Motion<T>& motion, T max_distance, bool warm,
+            std::size_t& pairs, T& mse) noexcept {
+    const T c = std::cos(motion.theta), s = std::sin(motion.theta);
+    const T limit = max_distance * max_distance;
+    T sum = T(0);
+    pairs = 0;
+    for (std::size_t r = 0; r < count; ++r) {
+      const std::size_t i = warm ? order[r] : r;
+      const T mx = c * x[i] - s * y[i] + motion.x;
+      const T my = s * x[i] + c * y[i] + motion.y;
+      const std::size_t hint = warm ? nearest[i] : Capacity;
+      const std::size_t k = hint < model_count
+                                ? tree.nearest(mx, my, hint, model_x[hint], model_y[hint])
+                                : tree.nearest(mx, my);
+      nearest[i] = k;
+      const T ex = model_x[k] - mx;
+      const T ey = model_y[k] - my;
+      const T squared = ex * ex + ey * ey;
+      paired[i] = squared <= limit;
+      if (paired[i]) {
+        sum += squared;
+        ++pairs;
+      }
+    }
+    mse = pairs > 0 ? sum / T(pairs) : std::numeric_limits<T>::quiet_NaN();
+  }
+
+  /// The motion m = R d + T registering the data on the model; pairs and MSE of the last
+  /// pairing, `done` the alignments made. The model must hold a point.
+  Motion<T> align(const std::array<T, Capacity>& x, const std::array<T, Capacity>& y,
+                  std::size_t count, std::size_t cap, T mse_threshold, T max_distance,
+                  std::size_t& pairs, T& mse, std::size_t& done) noexcept {
+    Motion<T> motion{};
+    pair(x, y, count, motion, max_distance, false, pairs, mse);
+    for (std::size_t i = 0; i < count; ++i) order[i] = i;
+    std::sort(order.begin(), order.begin() + count, [this](std::size_t a, std::size_t b) {
+      return tree.position(nearest[a]) < tree.position(nearest[b]);
+    });
+    done = 0;
+    while (pairs >= kMinPairs && !(mse <= mse_threshold) && done < cap) {
+      motion = planar_alignment(model_x, model_y, x, y, nearest, paired, count);
+      ++done;
+      pair(x, y, count, motion, max_distance, true, pairs, mse);
+    }
+    return motion;
+  }
+};
 
 }  // namespace slam
 
@@ -232,30 +343,6 @@ struct ScanMatcherModule {
                 pose_.theta + (odometry.theta - odometry_.theta)};
   }
 
-  /// Pair the placed points moved by `motion` with the keyframe; pairs and their MSE.
-  void pair(std::size_t count, const slam::Motion<T>& motion, std::size_t& pairs,
-            T& mse) noexcept {
-    const T c = std::cos(motion.theta), s = std::sin(motion.theta);
-    const T limit = params.max_pair_distance * params.max_pair_distance;
-    T sum = T(0);
-    pairs = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-      const T mx = c * placed_x_[i] - s * placed_y_[i] + motion.x;
-      const T my = s * placed_x_[i] + c * placed_y_[i] + motion.y;
-      const std::size_t k = tree_.nearest(key_x_, key_y_, mx, my);
-      nearest_[i] = k;
-      const T ex = key_x_[k] - mx;
-      const T ey = key_y_[k] - my;
-      const T squared = ex * ex + ey * ey;
-      paired_[i] = squared <= limit;
-      if (paired_[i]) {
-        sum += squared;
-        ++pairs;
-      }
-    }
-    mse = pairs > 0 ? sum / T(pairs) : ScanConstants<T>::kNaN;
-  }
-
   Pose align(const Pose& predicted, std::size_t count, std::size_t& pairs, T& mse) noexcept {
     pairs = 0;
     mse = ScanConstants<T>::kNaN;
@@ -265,16 +352,10 @@ struct ScanMatcherModule {
       placed_x_[i] = c * body_x_[i] - s * body_y_[i] + predicted.x;
       placed_y_[i] = s * body_x_[i] + c * body_y_[i] + predicted.y;
     }
-    slam::Motion<T> motion{};
-    pair(count, motion, pairs, mse);
-    const std::size_t cap = scan::whole(params.iterations, 0, kMaxIterations);
     std::size_t done = 0;
-    while (pairs >= kMinPairs && !(mse <= params.mse_threshold) && done < cap) {
-      motion = slam::planar_alignment(key_x_, key_y_, placed_x_, placed_y_, nearest_, paired_,
-                                      count);
-      ++done;
-      pair(count, motion, pairs, mse);
-    }
+    const slam::Motion<T> motion =
+        icp_.align(placed_x_, placed_y_, count, scan::whole(params.iterations, 0, kMaxIterations),
+                   params.mse_threshold, params.max_pair_distance, pairs, mse, done);
     const T mc = std::cos(motion.theta), ms = std::sin(motion.theta);
     return Pose{mc * predicted.x - ms * predicted.y + motion.x,
                 ms * predicted.x + mc * predicted.y + motion.y, predicted.theta + motion.theta};
@@ -287,12 +368,13 @@ struct ScanMatcherModule {
       return;
     const T c = std::cos(pose_.theta), s = std::sin(pose_.theta);
     for (std::size_t i = 0; i < count; ++i) {
-      key_x_[i] = c * body_x_[i] - s * body_y_[i] + pose_.x;
-      key_y_[i] = s * body_x_[i] + c * body_y_[i] + pose_.y;
+      icp_.model_x[i] = c * body_x_[i] - s * body_y_[i] + pose_.x;
+      icp_.model_y[i] = s * body_x_[i] + c * body_y_[i] + pose_.y;
     }
+    icp_.model_count = count;
     key_count_ = count;
     key_pose_ = pose_;
-    tree_.build(key_x_, key_y_, count);
+    icp_.build();
   }
 
   bool started_ = false;
@@ -306,11 +388,7 @@ struct ScanMatcherModule {
   std::array<T, Beams> body_y_{};
   std::array<T, Beams> placed_x_{};
   std::array<T, Beams> placed_y_{};
-  std::array<T, Beams> key_x_{};
-  std::array<T, Beams> key_y_{};
-  std::array<std::size_t, Beams> nearest_{};
-  std::array<bool, Beams> paired_{};
-  slam::KdTree2<T, Beams> tree_{};
+  slam::PointIcp<T, Beams> icp_{};  // its model is the keyframe, in the world
 };
 
 }  // namespace skills
