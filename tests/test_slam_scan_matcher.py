@@ -96,3 +96,48 @@ def test_keyframe_is_replaced_after_a_move():
         matcher.step([ranges, 0.1 * k, 0.0, 0.0], 0.1, out)
         keyframes.append(matcher._key_pose[0])
     assert keyframes == pytest.approx([0.0, 0.0, 0.0, 0.3, 0.3, 0.3], abs=0.02)
+
+
+NETWORK = """ib2c: 1
+network: scan_matching
+dt: 0.02
+inputs:
+  laser: {unit: m, shape: [360]}
+  v: {unit: m/s}
+  omega: {unit: rad/s}
+sensing:
+  odometry:
+    skill: localization.dead_reckoning
+    inputs: {v: v, omega: omega}
+  matcher:
+    skill: slam.scan_matcher
+    every: 5
+    inputs: {ranges: laser, x: odometry.x, y: odometry.y, theta: odometry.theta}
+    params: {first_angle: -3.141592653589793, angle_increment: 0.017453292519943295}
+outputs:
+  x: matcher.x
+  theta: matcher.theta
+  mse: matcher.mse
+  believed: odometry.theta
+"""
+
+
+def test_in_a_network_every_five_cycles(tmp_path):
+    from ib2c.designer.resolve import build
+    from ib2c.runtime.interpreter import Interpreter
+
+    path = tmp_path / "scan_matching.yaml"
+    path.write_text(NETWORK, encoding="utf-8")
+    built = build(path)
+    assert built.ir is not None, [d.message for d in built.diagnostics if d.is_error]
+    interpreter = Interpreter(built.ir)
+    ranges, _ = room_scan((0.0, 0.0, 0.0), BEAMS, BOX)
+    # the robot stands still while the odometry believes it turns: the scans hold it in place
+    thetas = []
+    for _ in range(50):
+        interpreter.step_values([*ranges, 0.0, 0.2])
+        thetas.append(interpreter.outputs["theta"])
+    assert interpreter.outputs["believed"] == pytest.approx(0.2 * 0.02 * 49)  # trapezoids
+    assert abs(thetas[-1]) < 1e-6 and interpreter.outputs["mse"] < 1e-12
+    # the module runs on every fifth cycle only: its output holds in between
+    assert thetas[1:5] == [thetas[0]] * 4
