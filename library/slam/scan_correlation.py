@@ -198,7 +198,8 @@ def shift_correlation(first: NDArray[np.float64], second: NDArray[np.float64], m
     count = len(a)
     shifts = np.arange(-max_shift, max_shift + 1)
     values = np.empty(len(shifts))
-    for k, m in enumerate(shifts):
+    for k, shift in enumerate(shifts):
+        m = int(shift)
         low, high = max(0, m), min(count, count + m)
         values[k] = float(np.dot(a[low:high], b[low - m:high - m])) / (2.0 * half_range)
     return shifts, values
