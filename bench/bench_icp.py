@@ -1,11 +1,11 @@
 """Time point-to-point ICP: the library in Python, a plain numpy reference, and the C++ header.
 
-`python -m bench.bench_icp` (from the project root) builds, for each size (1000 and 2000
-points), a room-like point set (walls of an L-shaped room with a pillar, seed 1), moves it by
-a seeded random rigid motion (|θ| ≤ 0.1 rad, |T| ≤ 0.2 m) and adds 5 mm noise, and registers
-the moved set on the original with three implementations that make the same number of
-alignments (`--iterations`, default 30; the MSE threshold is 0 so it is never reached
-first):
+`python -m bench.bench_icp` (from the project root, so `tests` imports) builds, for each
+size (1000 and 2000 points), a room-like point set (`tests.slam_scenes.room_cloud`: walls of
+an L-shaped room with a pillar, seed 1), moves it by a seeded random rigid motion
+(|θ| ≤ 0.1 rad, |T| ≤ 0.2 m) and adds 5 mm noise, and registers the moved set on the original
+with three implementations that make the same number of alignments (`--iterations`, default
+30; the MSE threshold is 0 so it is never reached first):
 
 - **ours (Python)**: `ib2c.library.slam.icp.icp` (cKDTree pairs, SVD alignment with the
   reflection guard);
@@ -34,6 +34,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ib2c.library.slam.icp import icp, rotation_angle
+from tests.slam_scenes import room_cloud
 
 ROOT = Path(__file__).resolve().parent.parent
 INCLUDE = ROOT / "library" / "cpp" / "include"
@@ -76,22 +77,10 @@ int main(int argc, char** argv) {
 """
 
 
-def room_points(count: int, seed: int) -> np.ndarray:
-    """`count` points on the walls of an L-shaped room with a pillar [m]."""
-    rng = np.random.default_rng(seed)
-    walls = np.array([[-4, -3, 5, -3], [5, -3, 5, 1], [5, 1, 1, 1], [1, 1, 1, 4], [1, 4, -4, 4],
-                      [-4, 4, -4, -3], [-1, -1, 0, -1], [0, -1, 0, 0.2], [0, 0.2, -1, -1]],
-                     dtype=float)
-    lengths = np.hypot(walls[:, 2] - walls[:, 0], walls[:, 3] - walls[:, 1])
-    which = rng.choice(len(walls), size=count, p=lengths / lengths.sum())
-    t = rng.uniform(0.0, 1.0, count)[:, None]
-    return walls[which, :2] + t * (walls[which, 2:] - walls[which, :2])
-
-
 def scene(count: int, seed: int) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float]]:
     """(model, data, true motion (θ, Tx, Ty) with model ≈ R data + T)."""
     rng = np.random.default_rng(seed + 100)
-    model = room_points(count, seed)
+    model = room_cloud(count, seed)
     theta = rng.uniform(-0.1, 0.1)
     shift = rng.uniform(-0.2, 0.2, 2)
     c, s = math.cos(theta), math.sin(theta)
