@@ -42,3 +42,27 @@ def rigid(points: NDArray[np.float64], angle: float, shift: Sequence[float]
     """Points turned by `angle` [rad] about the origin, then shifted [m]."""
     c, s = math.cos(angle), math.sin(angle)
     return points @ np.array([[c, s], [-s, c]]) + np.asarray(shift, dtype=float)
+
+
+def segment_ranges(walls: Sequence[tuple[float, float, float, float]], pose: Sequence[float],
+                   beams: int) -> NDArray[np.float64]:
+    """Ranges of a 360° scan (φᵢ = −π + i·2π/beams) from `pose` against wall segments."""
+    px, py, heading = pose
+    angles = heading - math.pi + np.arange(beams) * 2.0 * math.pi / beams
+    dx, dy = np.cos(angles), np.sin(angles)
+    best = np.full(beams, np.inf)
+    for ax, ay, bx, by in walls:
+        ex, ey = bx - ax, by - ay
+        det = -dx * ey + dy * ex
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (-(ax - px) * ey + (ay - py) * ex) / det
+            u = (dx * (ay - py) - dy * (ax - px)) / det
+        hit = (np.abs(det) > 1e-15) & (t > 1e-12) & (u >= 0.0) & (u <= 1.0)
+        best = np.where(hit & (t < best), t, best)
+    return best
+
+
+def box_segments(x0: float, y0: float, x1: float, y1: float
+                 ) -> list[tuple[float, float, float, float]]:
+    """The four sides of an axis-parallel box, counter-clockwise."""
+    return [(x0, y0, x1, y0), (x1, y0, x1, y1), (x1, y1, x0, y1), (x0, y1, x0, y0)]

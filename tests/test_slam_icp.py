@@ -136,9 +136,10 @@ def test_filter_b_keeps_only_the_nearest_on_a_ray():
     assert kept.tolist() == [True] * 5 + [False] * 5 + [True]
     # within the depth tolerance both stay (the same surface seen twice)
     assert occlusion_mask(points, (0.0, 0.0), math.radians(1.0), 5.0).all()
-    # a point already filtered out hides nothing
+    # a point another filter removed is not kept, but still hides what lies behind it
     candidates = np.r_[np.zeros(5, bool), np.ones(6, bool)]
-    assert occlusion_mask(points, (0.0, 0.0), math.radians(1.0), 0.1, candidates)[5:].all()
+    assert occlusion_mask(points, (0.0, 0.0), math.radians(1.0), 0.1, candidates).tolist() == \
+        [False] * 10 + [True]
 
 
 def test_filter_b_wraps_round_the_back():
@@ -146,7 +147,7 @@ def test_filter_b_wraps_round_the_back():
     assert occlusion_mask(points, (0.0, 0.0), 0.01, 0.1).tolist() == [True, False]
 
 
-def test_projection_filter_improves_icp_when_the_view_changes():
+def test_projection_filter_removes_what_the_new_pose_cannot_see():
     # the reference sees the front of a pillar that the new pose, behind it, cannot see
     s = np.linspace(0.0, 1.0, 60)[:, None]
     room = np.r_[np.c_[s[:, 0] * 10 - 5, np.full(60, -3.0)], np.c_[s[:, 0] * 10 - 5,
@@ -157,4 +158,39 @@ def test_projection_filter_improves_icp_when_the_view_changes():
     reference = np.r_[room, pillar_front]
     kept = projection_filter(reference, (-2.0, 0.0), (3.0, 0.0), max_gap=0.3,
                              angular_tolerance=0.01, depth_tolerance=0.2)
-    assert not kept[len(room):].any() and kept[:len(room)].all()
+    assert not kept[len(room):].any()
+    # the pillar's face, turned away, still hides the wall behind it from the new pose
+    bearing = np.arctan2(room[:, 1], room[:, 0] - 3.0)
+    off_axis = np.abs(np.abs(bearing) - math.pi)
+    edge = math.atan2(0.3, 2.0)  # the pillar's half width seen from the new pose
+    shadow, clear = off_axis < edge - 0.01, off_axis > edge + 0.02  # borders left out
+    assert shadow.sum() > 0 and not kept[:len(room)][shadow].any()
+    assert kept[:len(room)][clear].all()
+
+
+def test_visible_icp_drops_the_unpartnered_points():
+    from ib2c.library.slam.poses import compose
+    from ib2c.library.slam.projection_filter import visible_icp
+    from tests.slam_scenes import box_segments, segment_ranges
+
+    walls = box_segments(-5.0, -3.0, 5.0, 3.0) + box_segments(-0.4, -0.3, 0.4, 0.5) + [
+        (2.0, -3.0, 3.0, -1.5)]
+    beams = 720
+    angles = -math.pi + np.arange(beams) * 2.0 * math.pi / beams
+    reference_pose, new_pose = (-1.0, 1.5, 0.0), (1.0, 1.6, 0.2)
+    r = segment_ranges(walls, reference_pose, beams)
+    reference = np.c_[r * np.cos(angles), r * np.sin(angles)] + reference_pose[:2]
+    r = segment_ranges(walls, new_pose, beams)
+    new = np.c_[r * np.cos(angles), r * np.sin(angles)]
+    predicted = compose(new_pose, (0.08, -0.06, 0.02))
+    pose, result, kept = visible_icp(reference, reference_pose[:2], new, predicted,
+                                     max_range=20.0, max_gap=0.1,
+                                     angular_tolerance=math.radians(0.5), depth_tolerance=0.2,
+                                     max_distance=0.5, max_iterations=200)
+    assert 0 < (~kept).sum() < len(kept) // 4  # the pillar's far face and what it hides
+    c, s = math.cos(predicted[2]), math.sin(predicted[2])
+    placed = new @ np.array([[c, s], [-s, c]]) + predicted[:2]
+    plain = icp(placed, reference, max_distance=0.5, max_iterations=200)
+    # the points without a partner are gone: the fit is tighter, the pose within 2 cm
+    assert result.mse < 0.6 * plain.mse
+    assert math.dist(pose[:2], new_pose[:2]) < 0.02 and abs(pose[2] - new_pose[2]) < 0.01
