@@ -154,7 +154,7 @@ def test_projection_filter_removes_what_the_new_pose_cannot_see():
                                                                     np.full(60, 3.0)],
                  np.c_[np.full(60, -5.0), s[:, 0] * 6 - 3], np.c_[np.full(60, 5.0),
                                                                  s[:, 0] * 6 - 3]]
-    pillar_front = np.c_[np.full(30, 1.0), s[:30, 0] * 0.6 - 0.3]
+    pillar_front = np.c_[np.full(30, 1.0), np.linspace(-0.3, 0.3, 30)]
     reference = np.r_[room, pillar_front]
     kept = projection_filter(reference, (-2.0, 0.0), (3.0, 0.0), max_gap=0.3,
                              angular_tolerance=0.01, depth_tolerance=0.2)
