@@ -194,3 +194,11 @@ def test_visible_icp_drops_the_unpartnered_points():
     # the points without a partner are gone: the fit is tighter, the pose within 2 cm
     assert result.mse < 0.6 * plain.mse
     assert math.dist(pose[:2], new_pose[:2]) < 0.02 and abs(pose[2] - new_pose[2]) < 0.01
+
+
+def test_large_clouds_need_no_dense_distance_matrix():
+    # 40 000 × 40 000 distances would take 12.8 GB; the k-d tree pairs them in well under a second
+    model = room_cloud(40_000, seed=12)
+    data = rigid(model - (0.02, 0.01), -0.01, (0.0, 0.0))
+    result = icp(model, data, max_iterations=3)
+    assert result.iterations == 3 and result.pairs == len(data)
