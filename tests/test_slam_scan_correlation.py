@@ -101,3 +101,21 @@ def test_peak_centre_wraps_round_the_circle():
     # lag 3 continues lag −4 across the wrap as −5: (2·(−4) + 2·(−5)) / 4
     assert peak_centre(lags, values) == pytest.approx(-4.5)
     assert peak_centre(lags, values, circular=False) == pytest.approx(-4.0)
+
+
+def test_the_skill_reproduces_the_catalogue_case():
+    from ib2c.library.slam.skills_scan_correlation import ScanCorrelation
+
+    module = ScanCorrelation({"beams": 720, "first_angle": -math.pi,
+                              "angle_increment": 2 * math.pi / 720})
+    out = [0.0, 0.0, 0.0]
+    module.step([room_scan((0.0, 0.0, 0.0))[0]], 0.1, out)
+    assert out == pytest.approx([0.0, 0.0, 0.0], abs=1e-12)
+    module.step([room_scan((0.60, 0.30, math.radians(10.0)))[0]], 0.1, out)
+    assert abs(math.degrees(out[0]) - 10.0) <= 1.0
+    assert out[1:] == pytest.approx([0.60, 0.30], abs=1e-9)  # m_x = 10, m_y = 5 bins
+    module.step([np.full(720, np.nan)], 0.1, out)
+    assert all(math.isnan(v) for v in out)
+    module.reset()  # the next scan is the new reference
+    module.step([room_scan((0.60, 0.30, math.radians(10.0)))[0]], 0.1, out)
+    assert out == pytest.approx([0.0, 0.0, 0.0], abs=1e-12)

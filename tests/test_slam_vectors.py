@@ -28,8 +28,9 @@ def load(name: str) -> list[dict]:
     return json.loads((HERE / "slam" / f"{name}.json").read_text(encoding="utf-8"))["cases"]
 
 
-def test_vectors_are_up_to_date():
-    result = subprocess.run([sys.executable, str(HERE / "make_slam_vectors.py"), "--check"],
+@pytest.mark.parametrize("script", ["make_slam_vectors.py", "make_slam_skill_vectors.py"])
+def test_vectors_are_up_to_date(script):
+    result = subprocess.run([sys.executable, str(HERE / script), "--check"],
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stdout + result.stderr
 

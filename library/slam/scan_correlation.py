@@ -105,7 +105,8 @@ def peak_centre(lags: NDArray[np.int_], values: NDArray[np.float64], max_lag: fl
         circular: the lags wrap round (an angle histogram); else the peak stops at the ends.
 
     Returns:
-        m_a = Σ_{m_l}^{m_r} R(m)·m / Σ R(m), the positive run of R around its maximum.
+        m_a = Σ_{m_l}^{m_r} R(m)·m / Σ R(m), the positive run of R around its maximum; NaN
+        when the maximum is not positive.
 
     >>> peak_centre(np.arange(-3, 3), np.array([-1.0, -1.0, 1.0, 3.0, 0.0, -2.0]))
     -0.25
@@ -129,7 +130,10 @@ def peak_centre(lags: NDArray[np.int_], values: NDArray[np.float64], max_lag: fl
     unwrapped = np.array([lags[peak] + ((k - peak + count // 2) % count - count // 2)
                           for k in run])
     weights = values[np.array(run)]
-    return float(np.dot(weights, unwrapped) / weights.sum())
+    total = float(weights.sum())
+    if not total > 0.0:  # no positive peak: the histograms are flat or empty
+        return math.nan
+    return float(np.dot(weights, unwrapped)) / total
 
 
 def main_direction_points(ranges: NDArray[np.float64], angles: NDArray[np.float64],

@@ -1,8 +1,9 @@
-"""Write the shared vectors of slam.scan_matcher from the algorithm, independently of the library.
+"""Write the shared vectors of the slam skills from the algorithms, independently of the library.
 
     .venv/bin/python tests/vectors/make_slam_skill_vectors.py          (--check only compares)
 
-writes `tests/vectors/skills/slam.scan_matcher.json`. Nothing here imports ib2c. Scans are
+writes `tests/vectors/skills/slam.scan_matcher.json` and `slam.scan_correlation.json`.
+Nothing here imports ib2c. Scans are
 ray-cast against the walls of a small room from a true trajectory; the odometry drifts (its
 increments are scaled and its heading biased). The expected outputs are those of the
 algorithm below, written out with plain Python floats and lists: nearest neighbours by brute
@@ -22,8 +23,17 @@ Algorithm (book §6.2.2, eqs. 6.16–6.30, 2-D closed form):
 - keyframe replaced by the scan placed by the pose when it holds < 3 points or the pose is
   more than keyframe_distance / keyframe_angle from the keyframe's pose.
 
-Every discrete decision (nearest against second nearest, pair limit, thresholds) must be clear
-by MARGIN, so rounding in other implementations cannot flip it. Tolerance 1e-9.
+Scan correlation (book §6.2.1, eqs. 6.1–6.15, 6.7–6.8 corrected), see `correlation`: body
+points' distance ρ and bearing ϑ from the body origin; angle votes of the lines through beams i
+and (i + k) mod n, weight (ρᵢ + ρ_{i+k})/2, modulo π into round(π/δα) bins; the circular
+correlation of the reference's and the current votes less their means, its maximum for
+|m| < max_rotation/width, the positive run around it (cyclic), its centre of gravity;
+then point histograms (bins ⌊v/δx⌋, −2P … 2P − 1) of ρ·cos/sin(ϑ) for the reference and of
+ρ·cos/sin(ϑ + Δα) for the current scan, their shift correlation over |m| ≤ max_shift.
+
+Every discrete decision (nearest against second nearest, pair limit, thresholds, histogram
+bins, maxima, zero crossings) must be clear by MARGIN, so rounding in other implementations
+cannot flip it. Tolerance 1e-9.
 """
 
 from __future__ import annotations
@@ -34,7 +44,7 @@ import random
 import sys
 from pathlib import Path
 
-OUT = Path(__file__).resolve().parent / "skills" / "slam.scan_matcher.json"
+OUT = Path(__file__).resolve().parent / "skills"
 NAN = float("nan")
 INF = float("inf")
 MARGIN = 1e-9
@@ -274,6 +284,164 @@ def cases():
     ]
 
 
+# --- scan correlation -------------------------------------------------------------------------
+
+CORRELATION_DEFAULTS = {"step": 4.0, "angle_bin": math.pi / 180.0, "max_rotation": math.pi / 4,
+                        "point_bin": 0.06, "half_range": 100.0, "max_shift": 30.0,
+                        "max_range": INF}
+
+
+def clear_whole(value, what):
+    if math.isfinite(value):
+        clear_of(value, float(round(value)), what)
+
+
+def polar(ranges, p):
+    out = []
+    for i, r in enumerate(ranges):
+        if r >= 0.0 and r < p["max_range"]:
+            a = p["mount_yaw"] + p["first_angle"] + i * p["angle_increment"]
+            x, y = p["mount_x"] + r * math.cos(a), p["mount_y"] + r * math.sin(a)
+            out.append((math.hypot(x, y), math.atan2(y, x)))
+        else:
+            out.append(None)
+    return out
+
+
+def votes(scan_polar, step, bins):
+    width = math.pi / bins
+    table = [0.0] * bins
+    n = len(scan_polar)
+    for i in range(n):
+        first, second = scan_polar[i], scan_polar[(i + step) % n]
+        if first is None or second is None:
+            continue
+        dx = second[0] * math.cos(second[1]) - first[0] * math.cos(first[1])
+        dy = second[0] * math.sin(second[1]) - first[0] * math.sin(first[1])
+        if dx == 0.0 and dy == 0.0:
+            continue
+        line = math.atan2(dy, dx) % math.pi
+        clear_whole(line / width, "line direction on a bin border")
+        clear_of(line, math.pi, "line direction at π")
+        table[int(line // width) % bins] += 0.5 * (first[0] + second[0])
+    return table
+
+
+def refined_lag(h0, h1, max_lag):
+    k = len(h0)
+    a = [v - math.fsum(h0) / k for v in h0]
+    b = [v - math.fsum(h1) / k for v in h1]
+    value = {m: math.fsum(a[j] * b[(j - m) % k] for j in range(k)) / (2 * k)
+             for m in range(-(k // 2), k - k // 2)}
+    inside = sorted((value[m], m) for m in value if abs(m) < max_lag)
+    for m in value:
+        clear_of(float(abs(m)), max_lag, "a lag at max_rotation")
+    if not inside or not inside[-1][0] > 0.0:
+        return NAN
+    if len(inside) > 1:
+        clear_of(inside[-2][0], inside[-1][0], "two equal correlation maxima")
+    peak = inside[-1][1]
+    run = [peak]
+    for direction in (-1, 1):
+        at = peak
+        for _ in range(k - 1):
+            nxt = at + direction
+            wrapped = (nxt + k // 2) % k - k // 2
+            if wrapped == peak:
+                break
+            clear_of(value[wrapped], 0.0, "a correlation value at zero")
+            if value[wrapped] <= 0.0:
+                break
+            run.append(nxt)
+            at = nxt
+    weights = [value[(m + k // 2) % k - k // 2] for m in run]
+    return math.fsum(w * m for w, m in zip(weights, run, strict=True)) / math.fsum(weights)
+
+
+def best_shift(reference, current, turn, axis, bin_width, half_range, max_shift):
+    half_bins = 2 * half_range
+    count = 2 * half_bins
+
+    def histogram(scan_polar, rotation):
+        counts = [0] * count
+        for point in scan_polar:
+            if point is None:
+                continue
+            angle = point[1] + rotation
+            v = point[0] * (math.cos(angle) if axis == 0 else math.sin(angle))
+            clear_whole(v / bin_width, "a point on a histogram border")
+            n = math.floor(v / bin_width) + half_bins
+            if 0 <= n < count:
+                counts[n] += 1
+        return counts
+
+    h0, h1 = histogram(reference, 0.0), histogram(current, turn)
+    m0, m1 = sum(h0) / count, sum(h1) / count
+    scores = []
+    for m in range(-max_shift, max_shift + 1):
+        total = math.fsum((h0[n] - m0) * (h1[n - m] - m1)
+                          for n in range(max(0, m), min(count, count + m)))
+        scores.append((total / (2 * half_range), -m))
+    scores.sort()
+    clear_of(scores[-2][0], scores[-1][0], "two equal shift maxima")
+    return -scores[-1][1]
+
+
+def correlation(p, scans):
+    rows = []
+    reference = None
+    bins = max(1, round(math.pi / max(p["angle_bin"], math.pi / 720)))
+    clear_of(math.pi / p["angle_bin"] % 1.0, 0.5, "half a bin")
+    width = math.pi / bins
+    half_range = int(p["half_range"])
+    for ranges in scans:
+        current = polar(ranges, p)
+        if reference is None:
+            reference = current
+        step = int(p["step"])
+        centre = refined_lag(votes(reference, step, bins), votes(current, step, bins),
+                             p["max_rotation"] / width)
+        if math.isnan(centre):
+            rows.append({"rotation": NAN, "x": NAN, "y": NAN})
+            continue
+        turn = centre * width
+        shifts = [best_shift(reference, current, turn, axis, p["point_bin"], half_range,
+                             int(p["max_shift"])) for axis in (0, 1)]
+        rows.append({"rotation": turn, "x": shifts[0] * p["point_bin"],
+                     "y": shifts[1] * p["point_bin"]})
+    return rows
+
+
+def correlation_case(name, geometry_params, beams, poses, noise, seed, params=None, edit=None):
+    rng = random.Random(seed)
+    scans = [scan(pose, geometry_params, beams, noise, rng) for pose in poses]
+    if edit:
+        scans = edit(scans)
+    # the default max_rotation, 45° = 45 bins of 1°, puts a lag on its border
+    given = {**geometry_params, "max_rotation": 0.7, **(params or {})}
+    rows = correlation({**CORRELATION_DEFAULTS, **given}, scans)
+    return {"name": name, "params": given, "dt": 0.1,
+            "tolerance": 1e-9,
+            "steps": [{"inputs": {"ranges": r}, "outputs": out}
+                      for r, out in zip(scans, rows, strict=True)]}
+
+
+def correlation_cases():
+    full = geometry(-179.5, 1.0)  # no beam along an axis: its point would sit on a bin border
+    start = (-0.8, -0.3, 0.23)
+    path = [start, (-0.6, -0.25, 0.29), (-0.45, -0.1, 0.37), (-0.3, 0.05, 0.18),
+            (-0.9, -0.5, 0.05)]
+    return [
+        correlation_case("a walk in the room, 360 beams all round", full, 360, path, 0.003, 5),
+        correlation_case("mounted ahead and turned, 240 beams, coarse bins, max_range",
+                         geometry(-120.0, 1.0, (0.15, 0.05, 3.0)), 240, path[:4], 0.002, 6,
+                         {"angle_bin": math.radians(2.0), "point_bin": 0.08, "step": 3.0,
+                          "max_range": 6.0, "half_range": 80.0, "max_shift": 20.0}),
+        correlation_case("a blind scan gives NaN, then the room again", full, 360,
+                         path[:3], 0.003, 7, edit=lambda s: [s[0], [NAN] * len(s[1]), s[2]]),
+    ]
+
+
 def _clean(value):
     if isinstance(value, dict):
         return {k: _clean(v) for k, v in value.items()}
@@ -284,25 +452,36 @@ def _clean(value):
     return value
 
 
-def render() -> str:
-    data = {"skill": "slam.scan_matcher",
-            "source": "tests/vectors/make_slam_skill_vectors.py: ICP of the scan placed by the "
-                      "odometry prediction on a keyframe scan (book §6.2.2, eqs. 6.16–6.30, "
-                      "2-D closed form), brute-force nearest neighbours, acceptance and "
-                      "keyframe rules as in its docstring",
-            "cases": _clean(cases())}
-    text = json.dumps(data, indent=1, ensure_ascii=False)
-    # JSON has no infinity; 1e999 is a valid number that every parser reads as +inf
-    return text.replace("-Infinity", "-1e999").replace("Infinity", "1e999") + "\n"
+SOURCES = {
+    "scan_matcher": "ICP of the scan placed by the odometry prediction on a keyframe scan "
+                    "(book §6.2.2, eqs. 6.16–6.30, 2-D closed form), brute-force nearest "
+                    "neighbours, acceptance and keyframe rules as in its docstring",
+    "scan_correlation": "book §6.2.1, eqs. 6.1–6.15 with 6.7–6.8 corrected: angle and point "
+                        "histograms by dictionaries and plain loops, as in its docstring",
+}
+
+
+def render() -> dict[str, str]:
+    texts = {}
+    for name, make in (("scan_matcher", cases), ("scan_correlation", correlation_cases)):
+        data = {"skill": f"slam.{name}",
+                "source": f"tests/vectors/make_slam_skill_vectors.py: {SOURCES[name]}",
+                "cases": _clean(make())}
+        text = json.dumps(data, indent=1, ensure_ascii=False)
+        # JSON has no infinity; 1e999 is a valid number that every parser reads as +inf
+        texts[f"slam.{name}.json"] = text.replace("-Infinity", "-1e999").replace(
+            "Infinity", "1e999") + "\n"
+    return texts
 
 
 def main() -> None:
-    text = render()
-    if "--check" in sys.argv[1:]:
-        if not OUT.exists() or OUT.read_text(encoding="utf-8") != text:
-            raise SystemExit(f"{OUT.name} is out of date: run {Path(__file__).name}")
-        return
-    OUT.write_text(text, encoding="utf-8")
+    for name, text in render().items():
+        path = OUT / name
+        if "--check" in sys.argv[1:]:
+            if not path.exists() or path.read_text(encoding="utf-8") != text:
+                raise SystemExit(f"{name} is out of date: run {Path(__file__).name}")
+        else:
+            path.write_text(text, encoding="utf-8")
 
 
 if __name__ == "__main__":
