@@ -176,8 +176,10 @@ struct ScanCorrelationModule {
       const long low = m > 0 ? m : 0;
       const long high = size + m < size ? size + m : size;
       T sum = T(0);
-      for (long n = low; n < high; ++n)
-        sum += (histogram_0_[std::size_t(n)] - mean_0) * (histogram_1_[std::size_t(n - m)] - mean_1);
+      for (long n = low; n < high; ++n) {
+        sum += (histogram_0_[std::size_t(n)] - mean_0) *
+               (histogram_1_[std::size_t(n - m)] - mean_1);
+      }
       const T value = sum / (T(2) * T(half_range));
       if (value > best) {
         best = value;
