@@ -1,0 +1,161 @@
+"""Area-covering paths on a raster map (§7.2.4, Algorithm 7.8, Figs. 7.28–7.29).
+
+The vehicle drives straight lanes and may turn inside a cell. While it drives a lane, the
+free cells of the two parallel lanes beside it that are not yet covered form runs; the start
+and end of every run are pushed onto a stack with the direction to drive them later (the
+open circles of Fig. 7.28). A lane ends at an obstacle, the map's border or a covered cell;
+then points are popped until one is still uncovered, the vehicle drives there through covered
+cells (a transfer leg when that takes more than one step) and drives its lane. The area is
+covered when the stack is empty.
+
+Choices where the book is silent: a run's start is pushed with the lane's direction and its
+end with the opposite one, so the end, on top, continues the meander without a transfer; the
+left side's runs are pushed before the right side's; a lane also pushes the free cell behind
+its first cell, so no free cell next to a covered one is ever forgotten and every free cell
+connected to the start (4-neighbourhood) is covered. Transfer legs are shortest 4-connected
+paths over covered cells (`wavefront`). Not implemented: the polygon version (Algorithm 7.9)
+and the wall-following spiral (Algorithm 7.10).
+
+>>> room = np.zeros((2, 3), dtype=bool)
+>>> meander_coverage(room, (0, 0)).cells
+[(0, 0), (0, 1), (0, 2), (1, 2), (1, 1), (1, 0)]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ib2c.library.navigation.wavefront import descend, flood
+
+Cell = tuple[int, int]
+
+
+@dataclass(frozen=True)
+class CoveragePath:
+    """Result of covering an area.
+
+    Attributes:
+        cells: (row, column) of every cell the vehicle drives through, in order, transfer
+            legs included (consecutive cells are 4-neighbours).
+        transfers: (first, last) indices into `cells` of every transfer leg, a stretch of more
+            than one step through covered cells.
+        covered: rows × columns, true for the cells driven through.
+    """
+
+    cells: list[tuple[int, int]]
+    transfers: list[tuple[int, int]]
+    covered: np.ndarray
+
+
+def _left(heading: tuple[int, int]) -> tuple[int, int]:
+    """Heading turned 90° counter-clockwise (rows grow southwards)."""
+    return -heading[1], heading[0]
+
+
+def meander_coverage(occupied: ArrayLike, start: tuple[int, int],
+                     heading: tuple[int, int] = (0, 1)) -> CoveragePath:
+    """Cover every free cell reachable from the start with straight lanes (Algorithm 7.8).
+
+    Args:
+        occupied: rows × columns, non-zero where a cell is blocked.
+        start: (row, column) of the first cell.
+        heading: (row, column) step of the first lane, one of (0, 1), (1, 0), (0, −1), (−1, 0).
+
+    Returns:
+        the driven cells, the transfer legs and the covered cells; a blocked start covers
+        nothing.
+
+    >>> walls = np.array([[0, 1, 0], [0, 1, 0], [0, 0, 0]])
+    >>> result = meander_coverage(walls, (0, 0), heading=(1, 0))
+    >>> result.cells, result.transfers
+    ([(0, 0), (1, 0), (2, 0), (2, 1), (2, 2), (1, 2), (0, 2)], [])
+    """
+    blocked = np.asarray(occupied).astype(bool)
+    covered = np.zeros_like(blocked)
+    cells: list[tuple[int, int]] = []
+    transfers: list[tuple[int, int]] = []
+    if blocked[start]:
+        return CoveragePath(cells, transfers, covered)
+
+    def open_cell(cell: tuple[int, int]) -> bool:
+        row, col = cell
+        return (0 <= row < blocked.shape[0] and 0 <= col < blocked.shape[1]
+                and not blocked[row, col] and not covered[row, col])
+
+    stack: list[tuple[tuple[int, int], tuple[int, int]]] = [(start, heading)]
+    while stack:
+        cell, direction = stack.pop()
+        if not open_cell(cell):
+            continue
+        if cells:
+            _transfer(blocked, covered, cells, transfers, cell)
+        else:
+            cells.append(cell)
+        behind = (cell[0] - direction[0], cell[1] - direction[1])
+        if open_cell(behind):
+            stack.append((behind, (-direction[0], -direction[1])))
+        lane = [cell]
+        covered[cell] = True
+        ahead = (cell[0] + direction[0], cell[1] + direction[1])
+        while open_cell(ahead):
+            lane.append(ahead)
+            covered[ahead] = True
+            ahead = (ahead[0] + direction[0], ahead[1] + direction[1])
+        cells += lane[1:]
+        left = _left(direction)
+        for side in (left, (-left[0], -left[1])):
+            _push_runs(lane, side, direction, open_cell, stack)
+    return CoveragePath(cells, transfers, covered)
+
+
+def _push_runs(lane: list[Cell], side: Cell, direction: Cell, open_cell: Callable[[Cell], bool],
+               stack: list[tuple[Cell, Cell]]) -> None:
+    """Push start (lane direction) and end (opposite) of each uncovered run beside the lane."""
+    run: list[Cell] = []
+    ends: list[Cell | None] = [*lane, None]
+    for cell in ends:
+        beside = None if cell is None else (cell[0] + side[0], cell[1] + side[1])
+        if beside is not None and open_cell(beside):
+            run.append(beside)
+            continue
+        if run:
+            stack.append((run[0], direction))
+            stack.append((run[-1], (-direction[0], -direction[1])))
+            run = []
+
+
+def _transfer(blocked: np.ndarray, covered: np.ndarray, cells: list[tuple[int, int]],
+              transfers: list[tuple[int, int]], target: tuple[int, int]) -> None:
+    """Drive from the last cell to `target` through covered cells; record long legs."""
+    passable = ~covered
+    passable[target] = False
+    leg = descend(flood(passable | blocked, target), cells[-1])
+    if leg is None:
+        raise RuntimeError("an uncovered point beside the covered area is always reachable")
+    if len(leg) > 2:
+        transfers.append((len(cells) - 1, len(cells) + len(leg) - 2))
+    cells += leg[1:]
+
+
+def coverage_ratio(occupied: ArrayLike, covered: ArrayLike, start: tuple[int, int]) -> float:
+    """Share of the free cells reachable from the start (4-neighbourhood) that are covered.
+
+    Args:
+        occupied: rows × columns, non-zero where a cell is blocked.
+        covered: rows × columns, true where the vehicle drove.
+        start: (row, column) the reachable area is counted from.
+
+    Returns:
+        covered reachable cells / reachable cells [1]; 1.0 when nothing is reachable.
+
+    >>> coverage_ratio(np.zeros((1, 4)), np.array([[1, 1, 0, 0]]), (0, 0))
+    0.5
+    """
+    reachable = flood(occupied, start) > 0
+    total = int(reachable.sum())
+    return 1.0 if total == 0 else float((np.asarray(covered).astype(bool) & reachable).sum()
+                                        / total)
