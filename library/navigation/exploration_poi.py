@@ -18,8 +18,9 @@ How the book's steps are read on a grid (the book gives them in words only):
   within R;
 - a POI is the known free cell nearest to its aim point that the vehicle can reach through
   known free cells and that keeps 3/2 r from every known obstacle;
-- a new POI within d of the vehicle or of a free POI is not placed (nothing new, or the same
-  through-way seen again); within d of another visited POI it closes a loop: it is pushed marked closed, and popping it just moves on
+- a new POI less than 3r from the vehicle (it would not move) or within d of a free POI (the
+  same through-way seen again) is not placed; within d of a visited POI (the start counts as
+  one) it closes a loop: it is pushed marked closed, and popping it just moves on
   to the next (the book's "not free, go on at (**)");
 - a free POI whose surroundings up to R were fully explored meanwhile is closed when popped;
 - driving is `astar.grid_astar` over the known free cells.
@@ -190,11 +191,18 @@ def explore(world: ArrayLike, start: tuple[int, int], vehicle_radius: float,
         start: (row, column) of the vehicle, free.
         vehicle_radius: r [cell edges].
         sensor_range: R [cell edges].
-        loop_distance: d [cell edges], r ≪ d < R.
+        loop_distance: d [cell edges], r ≪ d < 2/3 R (POIs lie 2/3 R to 4/5 R from the
+            vehicle; a larger d would close every new POI against the last visited one).
 
     Returns:
         the explored map, the route, the visited POIs, the loops closed and every POI.
+
+    Raises:
+        ValueError: if d is not between 0 and 2/3 R.
     """
+    if not 0 < loop_distance < 2 / 3 * sensor_range:
+        raise ValueError(f"loop distance {loop_distance} must lie in (0, 2/3 R = "
+                         f"{2 / 3 * sensor_range})")
     blocked = np.asarray(world).astype(bool)
     known = np.full(blocked.shape, UNKNOWN, dtype=np.int64)
     here = start
@@ -207,7 +215,7 @@ def explore(world: ArrayLike, start: tuple[int, int], vehicle_radius: float,
     while True:
         sense(blocked, known, here, sensor_range)
         for cell in place_points(known, here, vehicle_radius, sensor_range, last_bearing):
-            if (math.dist(cell, here) < loop_distance
+            if (math.dist(cell, here) < 3 * vehicle_radius
                     or _nearest(points, PoiState.FREE, cell) < loop_distance):
                 continue
             new = PointOfInterest(cell)
