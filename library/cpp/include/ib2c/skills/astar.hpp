@@ -12,12 +12,14 @@
 //   - the search ends when the goal is taken out; a blocked start or goal, a cell outside
 //     the grid or no path gives false.
 // All storage is sized at construction (rows x columns plus a frame of one blocked cell);
-// plan() allocates nothing and throws nothing.
+// plan() allocates nothing and throws nothing, and touches only the nodes it reaches (a stamp
+// per node tells a fresh plan from the last one) besides copying the grid.
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -39,14 +41,8 @@ class GridAstar {
         cols_(cols),
         width_(cols + 2),
         size_(static_cast<std::size_t>(rows + 2) * static_cast<std::size_t>(cols + 2)),
-        wall_(size_),
-        closed_(size_),
-        cost_(size_),
-        f_(size_),
-        h_(size_),
-        order_(size_),
-        parent_(size_),
-        slot_(size_),
+        wall_(size_, 1),
+        nodes_(size_),
         heap_(size_),
         path_(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols)) {}
 
@@ -56,16 +52,14 @@ class GridAstar {
     expanded_ = 0;
     cost_value_ = std::numeric_limits<double>::infinity();
     if (!inside(start) || !inside(goal)) return false;
-    for (std::size_t i = 0; i < size_; ++i) {
-      wall_[i] = 1;
-      closed_[i] = 0;
-      cost_[i] = std::numeric_limits<double>::infinity();
-      slot_[i] = -1;
-    }
-    for (int r = 0; r < rows_; ++r) {
-      const unsigned char* row = occupied + static_cast<std::size_t>(r) * cols_;
-      unsigned char* framed = &wall_[index(r, 0)];
-      for (int c = 0; c < cols_; ++c) framed[c] = row[c] != 0 ? 1 : 0;
+    // the frame stays blocked from construction; only the inner rows are copied
+    for (int r = 0; r < rows_; ++r)
+      std::memcpy(&wall_[index(r, 0)], occupied + static_cast<std::size_t>(r) * cols_,
+                  static_cast<std::size_t>(cols_));
+    // a new stamp marks every node untouched without clearing the arrays
+    if (++stamp_ == 0) {
+      for (Node& node : nodes_) node.stamp = 0;
+      stamp_ = 1;
     }
     const std::int32_t origin = index(start.row, start.col);
     const std::int32_t target = index(goal.row, goal.col);
@@ -73,40 +67,45 @@ class GridAstar {
     goal_row_ = goal.row + 1;
     goal_col_ = goal.col + 1;
     const std::int32_t w = width_;
-    const std::int32_t orthogonal[4] = {1, w, -1, -w};
-    const std::int32_t diagonal[4][3] = {
-        {w + 1, 1, w}, {w - 1, -1, w}, {-w - 1, -1, -w}, {-w + 1, 1, -w}};
+    // step, and its (row, column) change
+    const std::int32_t orthogonal[4][3] = {{1, 0, 1}, {w, 1, 0}, {-1, 0, -1}, {-w, -1, 0}};
+    // diagonal step, the two orthogonal steps it passes between, its (row, column) change
+    const std::int32_t diagonal[4][5] = {{w + 1, 1, w, 1, 1},
+                                         {w - 1, -1, w, 1, -1},
+                                         {-w - 1, -1, -w, -1, -1},
+                                         {-w + 1, 1, -w, -1, 1}};
     heap_size_ = 0;
     pushes_ = 0;
-    cost_[origin] = 0.0;
-    const double h0 = heuristic(origin);
+    touch(origin).cost = 0.0;
+    const double h0 = heuristic(start.row + 1, start.col + 1);
     offer(origin, h0, h0);
     bool found = false;
     while (heap_size_ > 0) {
       const std::int32_t cell = pop();
-      closed_[cell] = 1;
+      nodes_[cell].closed = true;
       ++expanded_;
       if (cell == target) {
         found = true;
         break;
       }
-      const double base = cost_[cell];
-      for (std::int32_t step : orthogonal) {
-        const std::int32_t next = cell + step;
-        if (wall_[next] || closed_[next]) continue;
-        relax(cell, next, base + 1.0);
+      const double base = nodes_[cell].cost;
+      const int row = cell / w, col = cell % w;
+      for (const auto& move : orthogonal) {
+        const std::int32_t next = cell + move[0];
+        if (wall_[next] || closed(next)) continue;
+        relax(cell, next, base + 1.0, row + move[1], col + move[2]);
       }
       for (const auto& move : diagonal) {
         const std::int32_t next = cell + move[0];
-        if (wall_[next] || closed_[next] || (wall_[cell + move[1]] && wall_[cell + move[2]]))
+        if (wall_[next] || closed(next) || (wall_[cell + move[1]] && wall_[cell + move[2]]))
           continue;
-        relax(cell, next, base + kDiagonal);
+        relax(cell, next, base + kDiagonal, row + move[3], col + move[4]);
       }
     }
     if (!found) return false;
-    cost_value_ = cost_[target];
+    cost_value_ = nodes_[target].cost;
     std::size_t count = 0;
-    for (std::int32_t c = target;; c = parent_[c]) {
+    for (std::int32_t c = target;; c = nodes_[c].parent) {
       path_[count++] = GridCell{c / w - 1, c % w - 1};
       if (c == origin) break;
     }
@@ -128,106 +127,117 @@ class GridAstar {
   std::size_t path_length() const noexcept { return path_length_; }
 
  private:
+  struct Node {
+    double cost;  // g [cell edges]
+    std::int32_t parent;
+    std::int32_t slot;  // position in the heap, -1 outside
+    std::uint32_t stamp;  // the plan that last touched the node
+    bool closed;
+  };
+  struct Entry {  // a heap slot holds its key, so comparisons stay inside the heap array
+    double f;
+    double h;
+    std::uint64_t order;  // insertion counter
+    std::int32_t cell;
+  };
+
   bool inside(GridCell cell) const noexcept {
     return cell.row >= 0 && cell.row < rows_ && cell.col >= 0 && cell.col < cols_;
   }
   std::int32_t index(int row, int col) const noexcept {
     return static_cast<std::int32_t>((row + 1) * width_ + col + 1);
   }
-  double heuristic(std::int32_t cell) const noexcept {
-    const int dr = std::abs(cell / width_ - goal_row_);
-    const int dc = std::abs(cell % width_ - goal_col_);
+  Node& touch(std::int32_t cell) noexcept {
+    Node& node = nodes_[cell];
+    if (node.stamp != stamp_) {
+      node.stamp = stamp_;
+      node.cost = std::numeric_limits<double>::infinity();
+      node.slot = -1;
+      node.closed = false;
+    }
+    return node;
+  }
+  bool closed(std::int32_t cell) const noexcept {
+    return nodes_[cell].stamp == stamp_ && nodes_[cell].closed;
+  }
+  double heuristic(int row, int col) const noexcept {
+    const int dr = std::abs(row - goal_row_);
+    const int dc = std::abs(col - goal_col_);
     const double excess = kDiagonal - 1.0;
     return dr > dc ? static_cast<double>(dr) + excess * static_cast<double>(dc)
                    : static_cast<double>(dc) + excess * static_cast<double>(dr);
   }
-  void relax(std::int32_t from, std::int32_t next, double candidate) noexcept {
-    if (!(candidate < cost_[next])) return;
-    cost_[next] = candidate;
-    parent_[next] = from;
-    const double h = heuristic(next);
+  void relax(std::int32_t from, std::int32_t next, double candidate, int row, int col) noexcept {
+    Node& node = touch(next);
+    if (!(candidate < node.cost)) return;
+    node.cost = candidate;
+    node.parent = from;
+    const double h = heuristic(row, col);
     offer(next, candidate + h, h);
   }
   // (f, h, order) lexicographic; order values are unique.
-  bool before(std::int32_t a, std::int32_t b) const noexcept {
-    if (f_[a] != f_[b]) return f_[a] < f_[b];
-    if (h_[a] != h_[b]) return h_[a] < h_[b];
-    return order_[a] < order_[b];
+  static bool before(const Entry& a, const Entry& b) noexcept {
+    if (a.f != b.f) return a.f < b.f;
+    if (a.h != b.h) return a.h < b.h;
+    return a.order < b.order;
   }
   void offer(std::int32_t cell, double f, double h) noexcept {
-    const std::uint64_t order = pushes_++;
-    if (slot_[cell] >= 0) {
+    const Entry entry{f, h, pushes_++, cell};
+    const std::int32_t slot = nodes_[cell].slot;
+    if (slot >= 0) {
       // keep the smaller key: the entry Python's lazy heap would pop first
-      const bool smaller = f < f_[cell] || (f == f_[cell] && h < h_[cell]);
-      if (!smaller) return;
-      f_[cell] = f;
-      h_[cell] = h;
-      order_[cell] = order;
-      sift_up(slot_[cell]);
+      const Entry& held = heap_[static_cast<std::size_t>(slot)];
+      if (!(f < held.f || (f == held.f && h < held.h))) return;
+      sift_up(slot, entry);
       return;
     }
-    f_[cell] = f;
-    h_[cell] = h;
-    order_[cell] = order;
-    heap_[heap_size_] = cell;
-    slot_[cell] = static_cast<std::int32_t>(heap_size_);
-    sift_up(static_cast<std::int32_t>(heap_size_++));
+    sift_up(static_cast<std::int32_t>(heap_size_++), entry);
   }
   std::int32_t pop() noexcept {
-    const std::int32_t top = heap_[0];
-    slot_[top] = -1;
+    const std::int32_t top = heap_[0].cell;
+    nodes_[top].slot = -1;
     --heap_size_;
-    if (heap_size_ > 0) {
-      heap_[0] = heap_[heap_size_];
-      slot_[heap_[0]] = 0;
-      sift_down(0);
-    }
+    if (heap_size_ > 0) sift_down(heap_[heap_size_]);
     return top;
   }
-  void place(std::int32_t at, std::int32_t cell) noexcept {
-    heap_[at] = cell;
-    slot_[cell] = at;
+  void place(std::int32_t at, const Entry& entry) noexcept {
+    heap_[static_cast<std::size_t>(at)] = entry;
+    nodes_[entry.cell].slot = at;
   }
-  void sift_up(std::int32_t at) noexcept {
-    const std::int32_t cell = heap_[at];
+  void sift_up(std::int32_t at, const Entry& entry) noexcept {
     while (at > 0) {
       const std::int32_t up = (at - 1) / 2;
-      if (!before(cell, heap_[up])) break;
-      place(at, heap_[up]);
+      if (!before(entry, heap_[static_cast<std::size_t>(up)])) break;
+      place(at, heap_[static_cast<std::size_t>(up)]);
       at = up;
     }
-    place(at, cell);
+    place(at, entry);
   }
-  void sift_down(std::int32_t at) noexcept {
-    const std::int32_t cell = heap_[at];
+  void sift_down(const Entry& entry) noexcept {
     const std::int32_t count = static_cast<std::int32_t>(heap_size_);
+    std::int32_t at = 0;
     for (;;) {
       std::int32_t child = 2 * at + 1;
       if (child >= count) break;
       if (child + 1 < count && before(heap_[child + 1], heap_[child])) ++child;
-      if (!before(heap_[child], cell)) break;
+      if (!before(heap_[child], entry)) break;
       place(at, heap_[child]);
       at = child;
     }
-    place(at, cell);
+    place(at, entry);
   }
 
   int rows_;
   int cols_;
   int width_;
   std::size_t size_;
-  std::vector<unsigned char> wall_;
-  std::vector<unsigned char> closed_;
-  std::vector<double> cost_;
-  std::vector<double> f_;
-  std::vector<double> h_;
-  std::vector<std::uint64_t> order_;
-  std::vector<std::int32_t> parent_;
-  std::vector<std::int32_t> slot_;
-  std::vector<std::int32_t> heap_;
+  std::vector<unsigned char> wall_;  // non-zero blocked, a blocked frame around the grid
+  std::vector<Node> nodes_;
+  std::vector<Entry> heap_;
   std::vector<GridCell> path_;
   std::size_t heap_size_ = 0;
   std::uint64_t pushes_ = 0;
+  std::uint32_t stamp_ = 0;
   std::size_t expanded_ = 0;
   std::size_t path_length_ = 0;
   double cost_value_ = std::numeric_limits<double>::infinity();
