@@ -12,14 +12,15 @@
 //   - the search ends when the goal is taken out; a blocked start or goal, a cell outside
 //     the grid or no path gives false.
 // All storage is sized at construction (rows x columns plus a frame of one blocked cell);
-// plan() allocates nothing and throws nothing, and touches only the nodes it reaches (a stamp
-// per node tells a fresh plan from the last one) besides copying the grid.
+// plan() allocates nothing and throws nothing. It copies the grid into the framed buffer,
+// where closed cells are marked too, and touches only the nodes it reaches (a stamp per node
+// tells a fresh plan from the last one). The heap pops by a bottom-up sift with branch-free
+// key comparisons, which the profile of large grids is dominated by.
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -35,13 +36,14 @@ class GridAstar {
  public:
   static constexpr double kDiagonal = 1.4142135623730951;  // sqrt(2) [cell edges]
 
-  /// Storage for grids of up to rows x cols cells.
+  /// Storage for planning on rows x cols grids (at most 2^28 cells: cells are 32-bit indices
+  /// and the insertion counter, at most 8 pushes per cell, is 32 bits).
   GridAstar(int rows, int cols)
       : rows_(rows),
         cols_(cols),
         width_(cols + 2),
         size_(static_cast<std::size_t>(rows + 2) * static_cast<std::size_t>(cols + 2)),
-        wall_(size_, 1),
+        cell_(size_, kBlocked),
         nodes_(size_),
         heap_(size_),
         path_(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols)) {}
@@ -53,9 +55,11 @@ class GridAstar {
     cost_value_ = std::numeric_limits<double>::infinity();
     if (!inside(start) || !inside(goal)) return false;
     // the frame stays blocked from construction; only the inner rows are copied
-    for (int r = 0; r < rows_; ++r)
-      std::memcpy(&wall_[index(r, 0)], occupied + static_cast<std::size_t>(r) * cols_,
-                  static_cast<std::size_t>(cols_));
+    for (int r = 0; r < rows_; ++r) {
+      const unsigned char* from = occupied + static_cast<std::size_t>(r) * cols_;
+      unsigned char* to = &cell_[index(r, 0)];
+      for (int c = 0; c < cols_; ++c) to[c] = from[c] != 0 ? kBlocked : kOpen;
+    }
     // a new stamp marks every node untouched without clearing the arrays
     if (++stamp_ == 0) {
       for (Node& node : nodes_) node.stamp = 0;
@@ -63,7 +67,7 @@ class GridAstar {
     }
     const std::int32_t origin = index(start.row, start.col);
     const std::int32_t target = index(goal.row, goal.col);
-    if (wall_[origin] || wall_[target]) return false;
+    if (cell_[origin] != kOpen || cell_[target] != kOpen) return false;
     goal_row_ = goal.row + 1;
     goal_col_ = goal.col + 1;
     const std::int32_t w = width_;
@@ -82,7 +86,7 @@ class GridAstar {
     bool found = false;
     while (heap_size_ > 0) {
       const std::int32_t cell = pop();
-      nodes_[cell].closed = true;
+      cell_[cell] = kClosed;
       ++expanded_;
       if (cell == target) {
         found = true;
@@ -92,12 +96,13 @@ class GridAstar {
       const int row = cell / w, col = cell % w;
       for (const auto& move : orthogonal) {
         const std::int32_t next = cell + move[0];
-        if (wall_[next] || closed(next)) continue;
+        if (cell_[next] != kOpen) continue;
         relax(cell, next, base + 1.0, row + move[1], col + move[2]);
       }
       for (const auto& move : diagonal) {
         const std::int32_t next = cell + move[0];
-        if (wall_[next] || closed(next) || (wall_[cell + move[1]] && wall_[cell + move[2]]))
+        if (cell_[next] != kOpen || (cell_[cell + move[1]] == kBlocked &&
+                                     cell_[cell + move[2]] == kBlocked))
           continue;
         relax(cell, next, base + kDiagonal, row + move[3], col + move[4]);
       }
@@ -127,17 +132,20 @@ class GridAstar {
   std::size_t path_length() const noexcept { return path_length_; }
 
  private:
+  static constexpr unsigned char kOpen = 0;
+  static constexpr unsigned char kBlocked = 1;
+  static constexpr unsigned char kClosed = 2;
+
   struct Node {
     double cost;  // g [cell edges]
     std::int32_t parent;
     std::int32_t slot;  // position in the heap, -1 outside
     std::uint32_t stamp;  // the plan that last touched the node
-    bool closed;
   };
   struct Entry {  // a heap slot holds its key, so comparisons stay inside the heap array
     double f;
     double h;
-    std::uint64_t order;  // insertion counter
+    std::uint32_t order;  // insertion counter (at most 8 per cell, so 32 bits suffice)
     std::int32_t cell;
   };
 
@@ -153,12 +161,8 @@ class GridAstar {
       node.stamp = stamp_;
       node.cost = std::numeric_limits<double>::infinity();
       node.slot = -1;
-      node.closed = false;
     }
     return node;
-  }
-  bool closed(std::int32_t cell) const noexcept {
-    return nodes_[cell].stamp == stamp_ && nodes_[cell].closed;
   }
   double heuristic(int row, int col) const noexcept {
     const int dr = std::abs(row - goal_row_);
@@ -176,10 +180,9 @@ class GridAstar {
     offer(next, candidate + h, h);
   }
   // (f, h, order) lexicographic; order values are unique.
+  // Without branches: ties in f are common on a grid, so branches would mispredict.
   static bool before(const Entry& a, const Entry& b) noexcept {
-    if (a.f != b.f) return a.f < b.f;
-    if (a.h != b.h) return a.h < b.h;
-    return a.order < b.order;
+    return (a.f < b.f) | ((a.f == b.f) & ((a.h < b.h) | ((a.h == b.h) & (a.order < b.order))));
   }
   void offer(std::int32_t cell, double f, double h) noexcept {
     const Entry entry{f, h, pushes_++, cell};
@@ -213,6 +216,9 @@ class GridAstar {
     }
     place(at, entry);
   }
+  // Bottom-up: the hole at the root walks down along the smaller children to a leaf (one
+  // comparison per level), then the entry climbs from there; it usually belongs near the
+  // bottom, so this needs about half the comparisons of the usual sift-down.
   void sift_down(const Entry& entry) noexcept {
     const std::int32_t count = static_cast<std::int32_t>(heap_size_);
     std::int32_t at = 0;
@@ -220,23 +226,23 @@ class GridAstar {
       std::int32_t child = 2 * at + 1;
       if (child >= count) break;
       if (child + 1 < count && before(heap_[child + 1], heap_[child])) ++child;
-      if (!before(heap_[child], entry)) break;
       place(at, heap_[child]);
       at = child;
     }
-    place(at, entry);
+    sift_up(at, entry);
   }
 
   int rows_;
   int cols_;
   int width_;
   std::size_t size_;
-  std::vector<unsigned char> wall_;  // non-zero blocked, a blocked frame around the grid
+  // kOpen, kBlocked (also the frame around the grid) or kClosed, rewritten by every plan
+  std::vector<unsigned char> cell_;
   std::vector<Node> nodes_;
   std::vector<Entry> heap_;
   std::vector<GridCell> path_;
   std::size_t heap_size_ = 0;
-  std::uint64_t pushes_ = 0;
+  std::uint32_t pushes_ = 0;
   std::uint32_t stamp_ = 0;
   std::size_t expanded_ = 0;
   std::size_t path_length_ = 0;
