@@ -55,6 +55,7 @@ demo: setup
 bench: setup
 	$(BIN)/python -m bench.bench_cycle
 	$(BIN)/python -m bench.bench_check
+	$(BIN)/python -m bench.bench_astar
 
 clean:
 	rm -rf .build out .pytest_cache .hypothesis

@@ -19,7 +19,10 @@ plan the same query:
   prices every step by the entered cell's weight, so its cost (the path's Euclidean length,
   printed) may be lower than ours; it is timed for speed only.
 
-Every contender's best of `--runs` runs counts. Targets (bench/README.md): ours at most as slow
+The contenders take turns: each pass runs every one of them once (the two compiled ones plan
+three times per pass and keep their best, timed around the call, the C++ inside its driver),
+so a load phase of the shared machine hits all of them; each contender's best pass of
+`--runs` counts. Targets (bench/README.md): ours at most as slow
 as plain, C++ at most 1.5 × pyastar2d. Exit status 1 if ours and plain disagree on the cost.
 """
 
@@ -33,6 +36,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -96,14 +100,16 @@ def plain_astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, in
     return None
 
 
-def best_time(function, runs: int):
-    """Best wall time of `runs` calls and the last result."""
-    best, result = math.inf, None
-    for _ in range(runs):
-        begin = time.perf_counter()
-        result = function()
-        best = min(best, time.perf_counter() - begin)
-    return best, result
+def timed(function):
+    """Wall time of one call and its result."""
+    begin = time.perf_counter()
+    result = function()
+    return time.perf_counter() - begin, result
+
+
+def best_of(function, repeats: int):
+    """Best wall time of `repeats` calls and the result."""
+    return min((timed(function) for _ in range(repeats)), key=lambda pair: pair[0])
 
 
 def cpp_driver(folder: Path) -> Path | None:
@@ -116,47 +122,67 @@ def cpp_driver(folder: Path) -> Path | None:
     return exe
 
 
-def cpp_time(exe: Path, folder: Path, blocked: np.ndarray, goal: tuple[int, int], runs: int):
-    grid_file = folder / f"grid_{blocked.shape[0]}.bin"
-    grid_file.write_bytes(blocked.astype(np.uint8).tobytes())
-    rows, cols = blocked.shape
-    output = subprocess.run([str(exe), str(grid_file), str(rows), str(cols), "0", "0",
-                             str(goal[0]), str(goal[1]), str(runs)],
+def cpp_plan(exe: Path, grid_file: Path, size: int, repeats: int):
+    """Best in-driver time of `repeats` plans and the cost (None without a path)."""
+    output = subprocess.run([str(exe), str(grid_file), str(size), str(size), "0", "0",
+                             str(size - 1), str(size - 1), str(repeats)],
                             check=True, capture_output=True, text=True).stdout.split()
     return float(output[0]), (float(output[1]) if output[1] != "none" else None)
 
 
-def pyastar2d_time(blocked: np.ndarray, goal: tuple[int, int], runs: int):
+def pyastar2d_planner():
+    """pyastar2d.astar_path, or None when the package is not installed."""
     try:
         import pyastar2d
     except ImportError:
         return None
-    weights = np.where(blocked, np.inf, 1.0).astype(np.float32)
-    seconds, path = best_time(
-        lambda: pyastar2d.astar_path(weights, (0, 0), goal, allow_diagonal=True), runs)
-    length = float(np.hypot(*np.diff(path, axis=0).T).sum()) if path is not None else None
-    return seconds, length
+    return pyastar2d.astar_path
 
 
 def run(sizes: list[int], runs: int, seed: int) -> tuple[list[dict], bool]:
+    """Every contender once per pass, passes alternating, best pass counted."""
     rows, agree = [], True
+    peer = pyastar2d_planner()
     with tempfile.TemporaryDirectory() as name:
         folder = Path(name)
         exe = cpp_driver(folder)
         for size in sizes:
             blocked = make_grid(size, seed)
             goal = (size - 1, size - 1)
-            ours_s, ours = best_time(lambda: grid_astar(blocked, (0, 0), goal), runs)
-            plain_s, plain = best_time(lambda: plain_astar(blocked, (0, 0), goal), runs)
-            row = {"size": size, "ours": ours_s, "plain": plain_s, "cost": ours.cost,
-                   "plain_cost": plain[0], "expanded": ours.expanded}
-            agree &= abs(ours.cost - plain[0]) <= 1e-9
-            if exe is not None:
-                row["cpp"], row["cpp_cost"] = cpp_time(exe, folder, blocked, goal, runs)
+            grid_file = folder / f"grid_{size}.bin"
+            grid_file.write_bytes(blocked.astype(np.uint8).tobytes())
+            weights = np.where(blocked, np.inf, 1.0).astype(np.float32)
+            # the compiled contenders are quick: a few repeats inside each pass steady them
+            repeats = 3
+            times: dict[str, float] = {}
+            results: dict[str, object] = {}
+            for _ in range(runs):
+                contenders = {"ours": partial(grid_astar, blocked, (0, 0), goal),
+                              "plain": partial(plain_astar, blocked, (0, 0), goal)}
+                if exe is not None:
+                    contenders["cpp"] = partial(cpp_plan, exe, grid_file, size, repeats)
+                if peer is not None:
+                    contenders["pyastar2d"] = partial(
+                        best_of, partial(peer, weights, (0, 0), goal, allow_diagonal=True),
+                        repeats)
+                for key, function in contenders.items():
+                    seconds, result = timed(function)
+                    if key in ("cpp", "pyastar2d"):
+                        seconds, result = result  # their own best over the repeats
+                    times[key] = min(times.get(key, math.inf), seconds)
+                    results[key] = result
+            ours, (plain_cost, _) = results["ours"], results["plain"]
+            row = {"size": size, "ours": times["ours"], "plain": times["plain"],
+                   "cost": ours.cost, "plain_cost": plain_cost, "expanded": ours.expanded}
+            agree &= abs(ours.cost - plain_cost) <= 1e-9
+            if "cpp" in results:
+                row["cpp"], row["cpp_cost"] = times["cpp"], results["cpp"]
                 agree &= row["cpp_cost"] == ours.cost
-            peer = pyastar2d_time(blocked, goal, runs)
-            if peer is not None:
-                row["pyastar2d"], row["pyastar2d_length"] = peer
+            if "pyastar2d" in results:
+                path = results["pyastar2d"]
+                row["pyastar2d"] = times["pyastar2d"]
+                row["pyastar2d_length"] = (float(np.hypot(*np.diff(path, axis=0).T).sum())
+                                           if path is not None else None)
             rows.append(row)
     return rows, agree
 

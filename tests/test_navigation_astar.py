@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 
 import numpy as np
 import pytest
@@ -40,7 +41,7 @@ def grid_matrix(blocked: np.ndarray) -> csr_matrix:
 
 
 def path_cost(cells) -> float:
-    return sum(math.hypot(a[0] - b[0], a[1] - b[1]) for a, b in zip(cells, cells[1:]))
+    return sum(math.hypot(a[0] - b[0], a[1] - b[1]) for a, b in pairwise(cells))
 
 
 def test_switching_between_branches_as_in_fig_7_3():
@@ -91,7 +92,7 @@ def test_random_graphs_match_dijkstra(seed):
                 continue
             assert found.cost == pytest.approx(distances[goal], rel=1e-12)
             priced = {(s, b): p for s, b, p in edges}
-            assert sum(priced[a, b] for a, b in zip(found.nodes, found.nodes[1:])) == \
+            assert sum(priced[a, b] for a, b in pairwise(found.nodes)) == \
                 pytest.approx(found.cost, rel=1e-12)
 
 

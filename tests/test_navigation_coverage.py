@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import deque
+from itertools import pairwise
 
 import numpy as np
 import pytest
@@ -42,7 +43,7 @@ def test_random_maps_are_fully_covered(seed):
     assert set(result.cells) == area
     assert coverage_ratio(blocked, result.covered, (7, 9)) == 1.0
     assert all(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1
-               for a, b in zip(result.cells, result.cells[1:]))
+               for a, b in pairwise(result.cells))
     # transfer legs cross only cells covered before the leg
     for first, last in result.transfers:
         before = set(result.cells[:first + 1])

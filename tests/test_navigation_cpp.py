@@ -79,7 +79,7 @@ def test_cpp_paths_equal_python_paths():
     selected = cases()
     outputs = run(program, selected)
     assert len(outputs) == len(selected)
-    for case, output in zip(selected, outputs):
+    for case, output in zip(selected, outputs, strict=True):
         grid = np.array([[c == "1" for c in row] for row in case["grid"]])
         found = grid_astar(grid, tuple(case["start"]), tuple(case["goal"]))
         if found is None:

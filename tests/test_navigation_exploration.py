@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 import pytest
 
@@ -30,7 +32,7 @@ def check_run(world, start, result):
     seen = result.known != UNKNOWN
     assert ((result.known[seen] == OBSTACLE) == world[seen]).all()
     assert all(max(abs(a[0] - b[0]), abs(a[1] - b[1])) == 1
-               for a, b in zip(result.route, result.route[1:]))
+               for a, b in pairwise(result.route))
     assert not any(world[cell] for cell in result.route)
     assert all(p.state is not PoiState.FREE for p in result.points)  # the stack ran empty
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import networkx as nx
 import pytest
 
@@ -15,7 +17,7 @@ CATALOGUE = {"a": [("b", 2.0), ("e", 3.0)], "b": [("a", 2.0), ("c", 1.0), ("d", 
 def test_catalogue_backtracking():
     result = backtrack(CATALOGUE, "a", "g")
     assert result.path == ["a", "b", "d", "g"]
-    assert result.length == sum(dict(CATALOGUE[a])[b] for a, b in zip("abd", "bdg"))
+    assert result.length == sum(dict(CATALOGUE[a])[b] for a, b in zip("abd", "bdg", strict=True))
     assert result.moves == ["a", "b", "c", "b", "d", "e", "a", "e", "d", "g"]
     assert result.markers["c", "b"] is Marker.OCCUPIED  # dead end
     assert result.markers["e", "a"] is Marker.OCCUPIED  # the cycle closed at a
@@ -42,9 +44,9 @@ def test_backtracking_moves_are_edges_and_path_is_simple(seed):
     result = backtrack(adjacency, 0, 24)
     assert result.path[0] == 0 and result.path[-1] == 24
     assert len(set(result.path)) == len(result.path)
-    assert all(graph.has_edge(a, b) for a, b in zip(result.moves, result.moves[1:]))
+    assert all(graph.has_edge(a, b) for a, b in pairwise(result.moves))
     assert result.length == pytest.approx(
-        sum(dict(adjacency[a])[b] for a, b in zip(result.path, result.path[1:])))
+        sum(dict(adjacency[a])[b] for a, b in pairwise(result.path)))
 
 
 @pytest.mark.parametrize("seed", range(10))
@@ -55,7 +57,7 @@ def test_ariadne_on_tree_mazes(seed):
         result = ariadne(adjacency, 0, goal)
         assert result.string == nx.shortest_path(tree, 0, goal)  # the only simple path
         assert result.moves[0] == result.moves[-1] == 0
-        assert all(tree.has_edge(a, b) for a, b in zip(result.moves, result.moves[1:]))
+        assert all(tree.has_edge(a, b) for a, b in pairwise(result.moves))
 
 
 def test_ariadne_takes_the_rightmost_exit_first():

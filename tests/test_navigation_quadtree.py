@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 
 import networkx as nx
 import numpy as np
@@ -36,7 +37,7 @@ def expected_cost(leaves, alpha, tree) -> float:
 
     highest = max(clearance(leaf) for leaf in free)
     return sum(math.dist(centre(a), centre(b)) + alpha * (highest - clearance(b))
-               for a, b in zip(leaves, leaves[1:]))
+               for a, b in pairwise(leaves))
 
 
 @pytest.mark.parametrize("alpha", [0.0, 1.0])

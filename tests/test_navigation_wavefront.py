@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import deque
+from itertools import pairwise
 
 import numpy as np
 import pytest
@@ -92,7 +93,7 @@ def test_random_rasters_match_bfs(neighbourhood, seed):
     for cell in np.argwhere(expected > 0)[:10]:
         path = descend(values, tuple(int(v) for v in cell), neighbourhood)
         assert len(path) == expected[tuple(cell)] + 1 and path[-1] == (6, 9)
-        for (r, c), (rr, cc) in zip(path, path[1:]):
+        for (r, c), (rr, cc) in pairwise(path):
             assert max(abs(r - rr), abs(c - cc)) == 1 and not blocked[rr, cc]
             if neighbourhood == 4:
                 assert abs(r - rr) + abs(c - cc) == 1

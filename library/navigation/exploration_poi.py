@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -48,7 +48,7 @@ UNKNOWN, FREE, OBSTACLE = -1, 0, 1
 """Cell values of the explored map."""
 
 
-class PoiState(str, Enum):
+class PoiState(StrEnum):
     """Mark of a point of interest."""
 
     FREE = "free"

@@ -38,10 +38,10 @@ from __future__ import annotations
 
 from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 
 
-class Marker(str, Enum):
+class Marker(StrEnum):
     """State of one adjacency entry during back tracking."""
 
     NIL = "nil"

@@ -32,6 +32,7 @@ import math
 import random
 import sys
 from collections import deque
+from itertools import pairwise
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent / "navigation"
@@ -194,7 +195,7 @@ def backtrack_cases() -> list[dict]:
         lengths = {(a, e[0]): e[1] for a, es in adjacency.items() for e in es}
         cases.append({"adjacency": adjacency, "entrance": "0", "goal": str(goal),
                       "path": [str(n) for n in path],
-                      "length": float(sum(lengths[str(a), str(b)] for a, b in zip(path, path[1:]))),
+                      "length": float(sum(lengths[str(a), str(b)] for a, b in pairwise(path))),
                       "moves": None})
     return cases
 
