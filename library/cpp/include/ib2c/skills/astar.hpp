@@ -14,8 +14,9 @@
 // All storage is sized at construction (rows x columns plus a frame of one blocked cell);
 // plan() allocates nothing and throws nothing. It copies the grid into the framed buffer,
 // where closed cells are marked too, and touches only the nodes it reaches (a stamp per node
-// tells a fresh plan from the last one). The heap pops by a bottom-up sift with branch-free
-// key comparisons, which the profile of large grids is dominated by.
+// tells a fresh plan from the last one). The heap pops by a bottom-up sift, as heap work
+// dominates the profile on large grids (a 4-ary heap and branch-free comparisons measured
+// no faster).
 #pragma once
 
 #include <cmath>
@@ -180,9 +181,11 @@ class GridAstar {
     offer(next, candidate + h, h);
   }
   // (f, h, order) lexicographic; order values are unique.
-  // Without branches: ties in f are common on a grid, so branches would mispredict.
+  // (f, h, order) lexicographic; order values are unique.
   static bool before(const Entry& a, const Entry& b) noexcept {
-    return (a.f < b.f) | ((a.f == b.f) & ((a.h < b.h) | ((a.h == b.h) & (a.order < b.order))));
+    if (a.f != b.f) return a.f < b.f;
+    if (a.h != b.h) return a.h < b.h;
+    return a.order < b.order;
   }
   void offer(std::int32_t cell, double f, double h) noexcept {
     const Entry entry{f, h, pushes_++, cell};
