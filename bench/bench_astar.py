@@ -38,6 +38,7 @@ import tempfile
 import time
 from functools import partial
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -68,7 +69,7 @@ def plain_astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, in
         return dr + (SQRT2 - 1.0) * dc if dr > dc else dc + (SQRT2 - 1.0) * dr
 
     g = {start: 0.0}
-    parent = {start: None}
+    parent: dict[tuple[int, int], tuple[int, int] | None] = {start: None}
     closed = set()
     h0 = h(start)
     frontier = [(h0, h0, 0, start)]
@@ -79,9 +80,11 @@ def plain_astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, in
             continue
         closed.add(cell)
         if cell == goal:
-            path = [cell]
-            while parent[path[-1]] is not None:
-                path.append(parent[path[-1]])
+            path: list[tuple[int, int]] = []
+            step: tuple[int, int] | None = cell
+            while step is not None:
+                path.append(step)
+                step = parent[step]
             return g[cell], path[::-1]
         r, c = cell
         for dr, dc, price in MOVES:
@@ -155,7 +158,7 @@ def run(sizes: list[int], runs: int, seed: int) -> tuple[list[dict], bool]:
             # the compiled contenders are quick: a few repeats inside each pass steady them
             repeats = 3
             times: dict[str, float] = {}
-            results: dict[str, object] = {}
+            results: dict[str, Any] = {}
             for _ in range(runs):
                 contenders = {"ours": partial(grid_astar, blocked, (0, 0), goal),
                               "plain": partial(plain_astar, blocked, (0, 0), goal)}
