@@ -67,3 +67,8 @@ def test_partial_coverage_ratio_and_blocked_start():
     assert coverage_ratio(blocked, covered, (0, 0)) == pytest.approx(3 / 9)
     blocked[1, 1] = True
     assert meander_coverage(blocked, (1, 1)).cells == []
+
+
+def test_heading_is_checked():
+    with pytest.raises(ValueError):
+        meander_coverage(np.zeros((2, 2), dtype=bool), (0, 0), (1, 1))

@@ -85,6 +85,8 @@ def test_sensing_respects_line_of_sight():
     assert (known[:, 5:] == UNKNOWN).all()
 
 
-def test_loop_distance_is_checked():
+def test_loop_distance_and_start_are_checked():
     with pytest.raises(ValueError):
         explore(l_corridor(), (4, 3), vehicle_radius=1.0, sensor_range=8.0, loop_distance=6.0)
+    with pytest.raises(ValueError):
+        explore(l_corridor(), (0, 0), vehicle_radius=1.0, sensor_range=8.0, loop_distance=3.0)

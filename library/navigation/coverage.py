@@ -69,11 +69,16 @@ def meander_coverage(occupied: ArrayLike, start: tuple[int, int],
         the driven cells, the transfer legs and the covered cells; a blocked start covers
         nothing.
 
+    Raises:
+        ValueError: if the heading is not one of the four unit steps.
+
     >>> walls = np.array([[0, 1, 0], [0, 1, 0], [0, 0, 0]])
     >>> result = meander_coverage(walls, (0, 0), heading=(1, 0))
     >>> result.cells, result.transfers
     ([(0, 0), (1, 0), (2, 0), (2, 1), (2, 2), (1, 2), (0, 2)], [])
     """
+    if tuple(heading) not in ((0, 1), (1, 0), (0, -1), (-1, 0)):
+        raise ValueError(f"heading must be a unit step along a row or a column, got {heading}")
     blocked = np.asarray(occupied).astype(bool)
     covered = np.zeros_like(blocked)
     cells: list[tuple[int, int]] = []

@@ -198,12 +198,14 @@ def explore(world: ArrayLike, start: tuple[int, int], vehicle_radius: float,
         the explored map, the route, the visited POIs, the loops closed and every POI.
 
     Raises:
-        ValueError: if d is not between 0 and 2/3 R.
+        ValueError: if d is not between 0 and 2/3 R, or the start is blocked.
     """
     if not 0 < loop_distance < 2 / 3 * sensor_range:
         raise ValueError(f"loop distance {loop_distance} must lie in (0, 2/3 R = "
                          f"{2 / 3 * sensor_range})")
     blocked = np.asarray(world).astype(bool)
+    if blocked[start]:
+        raise ValueError(f"the start {start} is blocked")
     known = np.full(blocked.shape, UNKNOWN, dtype=np.int64)
     here = start
     route, visited = [start], []
