@@ -80,12 +80,13 @@ class GridAstar {
                                          {-w - 1, -1, -w, -1, -1},
                                          {-w + 1, 1, -w, -1, 1}};
     heap_size_ = 0;
+    front_.cell = -1;
     pushes_ = 0;
     touch(origin).cost = 0.0;
     const double h0 = heuristic(start.row + 1, start.col + 1);
     offer(origin, h0, h0);
     bool found = false;
-    while (heap_size_ > 0) {
+    while (front_.cell >= 0 || heap_size_ > 0) {
       const std::int32_t cell = pop();
       cell_[cell] = kClosed;
       ++expanded_;
@@ -136,6 +137,7 @@ class GridAstar {
   static constexpr unsigned char kOpen = 0;
   static constexpr unsigned char kBlocked = 1;
   static constexpr unsigned char kClosed = 2;
+  static constexpr std::int32_t kInFront = -2;  // slot of the cell held in front_
 
   struct Node {
     double cost;  // g [cell edges]
@@ -181,27 +183,66 @@ class GridAstar {
     offer(next, candidate + h, h);
   }
   // (f, h, order) lexicographic; order values are unique.
-  // (f, h, order) lexicographic; order values are unique.
   static bool before(const Entry& a, const Entry& b) noexcept {
     if (a.f != b.f) return a.f < b.f;
     if (a.h != b.h) return a.h < b.h;
     return a.order < b.order;
   }
+  // The smallest entry is often the one just offered (a step towards the goal keeps f and
+  // lowers h), so it waits in front_, outside the heap, and is popped without heap work.
+  // Invariant: front_ (when cell >= 0) is smaller than every heap entry.
   void offer(std::int32_t cell, double f, double h) noexcept {
     const Entry entry{f, h, pushes_++, cell};
     const std::int32_t slot = nodes_[cell].slot;
+    if (slot == kInFront) {
+      if (f < front_.f || (f == front_.f && h < front_.h)) front_ = entry;
+      return;
+    }
     if (slot >= 0) {
       // keep the smaller key: the entry Python's lazy heap would pop first
       const Entry& held = heap_[static_cast<std::size_t>(slot)];
       if (!(f < held.f || (f == held.f && h < held.h))) return;
       sift_up(slot, entry);
+      if (front_.cell >= 0 && before(heap_[0], front_)) {
+        const Entry behind = front_;
+        to_front(heap_pop());
+        sift_up(static_cast<std::int32_t>(heap_size_++), behind);
+      }
+      return;
+    }
+    if (front_.cell < 0) {
+      if (heap_size_ == 0 || before(entry, heap_[0])) {
+        to_front(entry);
+      } else {
+        sift_up(static_cast<std::int32_t>(heap_size_++), entry);
+      }
+      return;
+    }
+    if (before(entry, front_)) {
+      const Entry behind = front_;
+      to_front(entry);
+      sift_up(static_cast<std::int32_t>(heap_size_++), behind);
       return;
     }
     sift_up(static_cast<std::int32_t>(heap_size_++), entry);
   }
+  void to_front(const Entry& entry) noexcept {
+    front_ = entry;
+    nodes_[entry.cell].slot = kInFront;
+  }
   std::int32_t pop() noexcept {
-    const std::int32_t top = heap_[0].cell;
-    nodes_[top].slot = -1;
+    if (front_.cell >= 0) {
+      const std::int32_t cell = front_.cell;
+      nodes_[cell].slot = -1;
+      front_.cell = -1;
+      return cell;
+    }
+    const Entry top = heap_pop();
+    nodes_[top.cell].slot = -1;
+    return top.cell;
+  }
+  Entry heap_pop() noexcept {
+    const Entry top = heap_[0];
     --heap_size_;
     if (heap_size_ > 0) sift_down(heap_[heap_size_]);
     return top;
@@ -245,6 +286,7 @@ class GridAstar {
   std::vector<Entry> heap_;
   std::vector<GridCell> path_;
   std::size_t heap_size_ = 0;
+  Entry front_{0.0, 0.0, 0, -1};
   std::uint32_t pushes_ = 0;
   std::uint32_t stamp_ = 0;
   std::size_t expanded_ = 0;
