@@ -14,14 +14,17 @@
 // All storage is sized at construction (rows x columns plus a frame of one blocked cell);
 // plan() allocates nothing and throws nothing. It copies the grid into the framed buffer,
 // where closed cells are marked too, and touches only the nodes it reaches (a stamp per node
-// tells a fresh plan from the last one). The heap pops by a bottom-up sift, as heap work
-// dominates the profile on large grids (a 4-ary heap and branch-free comparisons measured
+// tells a fresh plan from the last one). Heap work dominates the profile on large grids, so:
+// pops sift bottom-up, keys are compared as the bit patterns of the non-negative doubles
+// (integer comparisons, same order), and the smallest entry waits outside the heap when it
+// is the one just offered (a 4-ary heap, lazy deletion and branch-free comparisons measured
 // no faster).
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -146,8 +149,8 @@ class GridAstar {
     std::uint32_t stamp;  // the plan that last touched the node
   };
   struct Entry {  // a heap slot holds its key, so comparisons stay inside the heap array
-    double f;
-    double h;
+    std::uint64_t f;  // bit patterns of the non-negative doubles f and h: ordered as the values
+    std::uint64_t h;
     std::uint32_t order;  // insertion counter (at most 8 per cell, so 32 bits suffice)
     std::int32_t cell;
   };
@@ -192,16 +195,16 @@ class GridAstar {
   // lowers h), so it waits in front_, outside the heap, and is popped without heap work.
   // Invariant: front_ (when cell >= 0) is smaller than every heap entry.
   void offer(std::int32_t cell, double f, double h) noexcept {
-    const Entry entry{f, h, pushes_++, cell};
+    const Entry entry{bits(f), bits(h), pushes_++, cell};
     const std::int32_t slot = nodes_[cell].slot;
     if (slot == kInFront) {
-      if (f < front_.f || (f == front_.f && h < front_.h)) front_ = entry;
+      if (entry.f < front_.f || (entry.f == front_.f && entry.h < front_.h)) front_ = entry;
       return;
     }
     if (slot >= 0) {
       // keep the smaller key: the entry Python's lazy heap would pop first
       const Entry& held = heap_[static_cast<std::size_t>(slot)];
-      if (!(f < held.f || (f == held.f && h < held.h))) return;
+      if (!(entry.f < held.f || (entry.f == held.f && entry.h < held.h))) return;
       sift_up(slot, entry);
       if (front_.cell >= 0 && before(heap_[0], front_)) {
         const Entry behind = front_;
@@ -225,6 +228,11 @@ class GridAstar {
       return;
     }
     sift_up(static_cast<std::int32_t>(heap_size_++), entry);
+  }
+  static std::uint64_t bits(double value) noexcept {
+    std::uint64_t pattern;
+    std::memcpy(&pattern, &value, sizeof pattern);
+    return pattern;
   }
   void to_front(const Entry& entry) noexcept {
     front_ = entry;
@@ -286,7 +294,7 @@ class GridAstar {
   std::vector<Entry> heap_;
   std::vector<GridCell> path_;
   std::size_t heap_size_ = 0;
-  Entry front_{0.0, 0.0, 0, -1};
+  Entry front_{0, 0, 0, -1};
   std::uint32_t pushes_ = 0;
   std::uint32_t stamp_ = 0;
   std::size_t expanded_ = 0;
