@@ -125,7 +125,8 @@ def world_raster(image: GridImage, world: WorldGeometry,
         _mark_convex(covered, px, py, polygon)
     for cx, cy, radius in world.circles:
         covered |= (px - cx) ** 2 + (py - cy) ** 2 <= radius * radius
-    return covered.reshape(rows, samples, columns, samples).any(axis=(1, 3))
+    blocks = covered.reshape(rows, samples, columns, samples)
+    return np.asarray(blocks.any(axis=(1, 3)), dtype=bool)
 
 
 def _mark_convex(covered: NDArray[np.bool_], px: NDArray[np.float64], py: NDArray[np.float64],
