@@ -4,7 +4,8 @@ A mixin of the resolver (`ib2c.designer.resolve`): the signature is looked up in
 every input port must be connected (with a matching unit where both are known) unless it has a
 default, params take the signature's defaults unless set, and values outside a param's range
 are errors. Vector ports and params fix the skill's sizes (`ib2c.library.signature.Size`):
-what is connected must have the length the port's shape asks for.
+what is connected must have the length the port's shape asks for; a derived size (a product of
+others) is computed, never set.
 """
 
 from __future__ import annotations
@@ -123,6 +124,12 @@ class SkillBinding:
             if spec is None:
                 continue
             pos = locate(root, (*where, "params", size.name))
+            if size.product:
+                scope.error(locate(root, (*where, "params", size.name), key=True), "E214",
+                            f"size `{size.name}` of skill `{signature.name}` is "
+                            f"{size.formula}: it is computed and cannot be set",
+                            hint="set " + " and ".join(f"`{f}`" for f in size.product))
+                return None
             value = self.param_value(spec, pos)  # type: ignore[attr-defined]
             if value is None:
                 return None

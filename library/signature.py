@@ -67,15 +67,29 @@ class Size:
     (`params: {beams: 181}`). The C++ counterpart takes the sizes as template arguments after
     the scalar type, in the signature's order: `SectorClearances<T, 181>`.
 
+    A derived size is the product of other sizes of the signature (`Size("cells",
+    product=("columns", "rows"))` for a flat grid): it is always computed, a network may not
+    set it, and a vector connected to a port of that shape must have exactly that length.
+
     Attributes:
         name: identifier used in shapes and YAML.
         doc: one line of description.
         range: smallest and largest admissible length.
+        product: names of the sizes whose product this size is; empty for a free size.
+
+    >>> Size("cells", product=("columns", "rows")).formula
+    'columns·rows'
     """
 
     name: str
     doc: str = ""
     range: tuple[int, int] = (1, 4096)
+    product: tuple[str, ...] = ()
+
+    @property
+    def formula(self) -> str:
+        """The product as text, `columns·rows`; empty for a free size."""
+        return "·".join(self.product)
 
 
 @dataclass(frozen=True)
@@ -200,7 +214,8 @@ class Signature:
                  "doc": p.doc}
                 for p in self.params
             ],
-            "sizes": [{"name": z.name, "range": list(z.range), "doc": z.doc}
+            "sizes": [{"name": z.name, "range": list(z.range), "doc": z.doc,
+                       "product": list(z.product)}
                       for z in self.sizes],
             "derived": list(self.derived),
             "activity": self.activity,
@@ -253,14 +268,23 @@ def infer_sizes(signature: Signature, given: dict[str, int],
         Size name → length, in the signature's order.
 
     Raises:
-        ShapeError: when a size cannot be found, lengths disagree, a scalar meets a vector or a
-            size lies outside its range.
+        ShapeError: when a size cannot be found, lengths disagree, a scalar meets a vector, a
+            size lies outside its range, or a derived size is set.
 
     >>> sig = Signature(name="demo.sum", kind=SkillKind.SENSING, doc="",
     ...                 inputs=(Port("v", shape=("n",)),), sizes=(Size("n"),))
     >>> infer_sizes(sig, {}, {"v": 4}, {})
     {'n': 4}
+    >>> grid = Signature(name="demo.grid", kind=SkillKind.SENSING, doc="",
+    ...                  inputs=(Port("map", shape=("cells",)),),
+    ...                  sizes=(Size("columns"), Size("rows"),
+    ...                         Size("cells", product=("columns", "rows"))))
+    >>> infer_sizes(grid, {"columns": 3, "rows": 2}, {"map": 6}, {})
+    {'columns': 3, 'rows': 2, 'cells': 6}
     """
+    for size in signature.sizes:
+        if size.product and size.name in given:
+            raise ShapeError(f"size `{size.name}` is {size.formula} and cannot be set")
     found: dict[str, tuple[int, str]] = {name: (value, f"`{name}`") for name, value in
                                          given.items()}
     for kind, items, lengths in (("input", signature.inputs, input_lengths),
@@ -286,14 +310,41 @@ def infer_sizes(signature: Signature, given: dict[str, int],
                 raise ShapeError(f"{kind} `{item.name}` has {length} elements but "
                                  f"{found[extent][1]} makes `{extent}` {found[extent][0]}")
             found.setdefault(extent, (length, f"{kind} `{item.name}`"))
-    result = {}
+    result: dict[str, int] = {}
     for size in signature.sizes:
-        if size.name not in found:
-            raise ShapeError(f"size `{size.name}` is not known: connect a vector to a port "
-                             f"that has it or set `{size.name}` in `params:`")
-        value = found[size.name][0]
-        low, high = size.range
-        if not low <= value <= high:
-            raise ShapeError(f"size `{size.name}` = {value} lies outside [{low}, {high}]")
-        result[size.name] = value
-    return result
+        if size.product:
+            continue
+        result[size.name] = _known_size(size, found)
+    for size in signature.sizes:
+        if size.product:
+            result[size.name] = _derived_size(size, result, found)
+    return {size.name: result[size.name] for size in signature.sizes}
+
+
+def _known_size(size: Size, found: dict[str, tuple[int, str]]) -> int:
+    """The length of a free size as found, checked against its range."""
+    if size.name not in found:
+        raise ShapeError(f"size `{size.name}` is not known: connect a vector to a port "
+                         f"that has it or set `{size.name}` in `params:`")
+    return _in_range(size, found[size.name][0])
+
+
+def _derived_size(size: Size, known: dict[str, int], found: dict[str, tuple[int, str]]) -> int:
+    """The product of a derived size's factors, checked against what was connected."""
+    value = math.prod(known[factor] for factor in size.product)
+    factors = " · ".join(str(known[factor]) for factor in size.product)
+    if size.name in found and found[size.name][0] != value:
+        length, source = found[size.name]
+        raise ShapeError(f"{source} has {length} elements but `{size.name}` = {size.formula} "
+                         f"= {factors} = {value}")
+    return _in_range(size, value)
+
+
+def _in_range(size: Size, value: int) -> int:
+    """`value`, or a ShapeError when it lies outside the size's range."""
+    low, high = size.range
+    if not low <= value <= high:
+        what = f"`{size.name}` = {size.formula} = {value}" if size.product \
+            else f"`{size.name}` = {value}"
+        raise ShapeError(f"size {what} lies outside [{low}, {high}]")
+    return value

@@ -61,7 +61,8 @@ def run(args) -> int:
         if s.sizes:
             print("  sizes (fixed when the network is built):")
             for z in s.sizes:
-                print(f"    {z.name} in [{z.range[0]}, {z.range[1]}]  {z.doc}")
+                derived = f" = {z.formula}" if z.product else ""
+                print(f"    {z.name}{derived} in [{z.range[0]}, {z.range[1]}]  {z.doc}")
         if s.derived:
             print(f"  derived: {', '.join(s.derived)}")
         if s.activity:

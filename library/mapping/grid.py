@@ -115,6 +115,30 @@ class GridGeometry:
         return np.meshgrid(x, y, indexing="ij")
 
 
+@dataclass(frozen=True)
+class GridImage:
+    """A map as an image for display: row k along y, column i along x.
+
+    Cell (k, i) covers x ∈ [origin_x + i·resolution, origin_x + (i+1)·resolution) and y likewise
+    with k, so `values[0, 0]` is the lower-left cell.
+
+    Attributes:
+        values: (rows, columns) probability of occupied in [0, 1], NaN where never observed.
+        resolution: cell edge [m].
+        origin_x: x of the lower-left corner of cell (0, 0) [m].
+        origin_y: y of that corner [m].
+
+    >>> image = GridImage(np.full((2, 3), np.nan), 0.5, -1.0, 0.0)
+    >>> image.values.shape, image.resolution
+    ((2, 3), 0.5)
+    """
+
+    values: NDArray[np.float64]
+    resolution: float
+    origin_x: float
+    origin_y: float
+
+
 def _crossings(start: NDArray[np.float64], delta: NDArray[np.float64]
                ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
     """Ray number and parameter t ∈ (0, 1) of every grid-line crossing along one axis."""

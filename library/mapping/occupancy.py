@@ -8,7 +8,9 @@ seen has no value (NaN), there is no division by zero. Alongside, the usual log-
 L = Σ l_occ (hits) + Σ l_free (misses), clamped, gives P = 1 − 1/(1 + eᴸ).
 
 The update is vectorised: the cells of all beams come from one exact ray traversal
-(`grid.trace_rays`) and are counted with `numpy.bincount`, no loop over cells or beams.
+(`grid.trace_rays`) and are counted with `numpy.bincount`, no loop over cells or beams. A
+tile's log-odds change once per scan, by all its hits and misses together, and are clamped
+after that.
 
 World point of a beam (the book adds only the vehicle position, i.e. it assumes beam angles in
 world orientation; here the heading is applied): X = x + r cos(φ + ψ), Y = y + r sin(φ + ψ).
@@ -88,8 +90,29 @@ def scan_cells(geometry: GridGeometry, pose: Sequence[float], angles: NDArray[np
         raise ValueError("ranges must not be negative")
     echo = np.isfinite(ranges) & (ranges < max_range)
     reach = np.where(echo, ranges, max_range)
-    ray, i, k, last = trace_rays(geometry, np.asarray(pose[:2], dtype=float),
-                                 beam_end_points(pose, angles, reach))
+    return ray_cells(geometry, np.asarray(pose[:2], dtype=float),
+                     beam_end_points(pose, angles, reach), echo)
+
+
+def ray_cells(geometry: GridGeometry, start: NDArray[np.float64], ends: NDArray[np.float64],
+              echo: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Flat cell indices (i·ny + k) of the hits and misses of beams from one start point.
+
+    Args:
+        geometry: the grid.
+        start: (2,) the sensor's position [m].
+        ends: (n, 2) the beams' end points [m].
+        echo: (n,) whether a beam ends on an obstacle (its end tile is a hit) or is open (every
+            tile up to its end is a miss).
+
+    Returns:
+        (hit cells, missed cells), as `scan_cells`.
+
+    >>> g = GridGeometry((3, 1), 1.0)
+    >>> ray_cells(g, np.array([0.5, 0.5]), np.array([[2.5, 0.5]]), np.array([True]))
+    (array([2]), array([0, 1]))
+    """
+    ray, i, k, last = trace_rays(geometry, start, ends)
     flat = i * geometry.shape[1] + k
     hit = last & echo[ray]
     return flat[hit], flat[~hit]
@@ -148,15 +171,33 @@ class OccupancyGrid:
         >>> grid.log_odds.ravel().tolist()
         [-0.4, -0.4, 0.85]
         """
-        hit, miss = scan_cells(self.geometry, pose, angles, ranges, max_range)
-        # only the touched tiles change; np.add.at counts repeated tiles
-        np.add.at(self.hits.reshape(-1), hit, 1)
-        np.add.at(self.misses.reshape(-1), miss, 1)
+        self.add_cells(*scan_cells(self.geometry, pose, angles, ranges, max_range))
+
+    def add_cells(self, hit: NDArray[np.int64], miss: NDArray[np.int64]) -> None:
+        """Count one scan's hits and misses (flat indices i·ny + k, repeats allowed).
+
+        The log-odds of a tile move once per scan by its hits·l_occ + misses·l_free and are then
+        clamped, so the order of the beams does not matter.
+
+        Args:
+            hit: tiles where a beam ended.
+            miss: tiles a beam crossed.
+
+        >>> grid = OccupancyGrid(GridGeometry((2, 1), 1.0), clamp=(-4.0, 1.0))
+        >>> grid.add_cells(np.array([0, 0]), np.array([0, 1]))
+        >>> grid.log_odds.ravel().tolist()
+        [1.0, -0.4]
+        """
+        cells = self.hits.size
+        hit_count = np.bincount(hit, minlength=cells)
+        miss_count = np.bincount(miss, minlength=cells)
+        self.hits.reshape(-1)[:] += hit_count
+        self.misses.reshape(-1)[:] += miss_count
         flat = self.log_odds.reshape(-1)
-        np.add.at(flat, hit, self.hit_log_odds)
-        np.add.at(flat, miss, self.miss_log_odds)
-        for touched in (hit, miss):
-            flat[touched] = np.clip(flat[touched], self.clamp[0], self.clamp[1])
+        # L + h·l_occ + m·l_free in this order, as the C++ counterpart sums it
+        flat += hit_count * self.hit_log_odds
+        flat += miss_count * self.miss_log_odds
+        np.clip(flat, self.clamp[0], self.clamp[1], out=flat)
 
     def occupancy(self) -> NDArray[np.float64]:
         """C(i, k) = hits/(hits + miss) (5.46); NaN where the tile was never seen.

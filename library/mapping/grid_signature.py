@@ -1,0 +1,84 @@
+"""What the map-building skills share: the grid's params and sizes, the pose inputs, the frame.
+
+A skill's grid is a flat vector of `cells = columns·rows` elements, row-major: row k runs along
+y from origin_y, column i along x from origin_x, and element k·columns + i is the cell covering
+x ∈ [origin_x + i·resolution, origin_x + (i+1)·resolution), y likewise with k. The robot pose
+(x, y, theta) is given in the map frame; a non-finite pose leaves the map as it is.
+
+>>> [size.name for size in GRID_SIZES], CELLS.formula
+(['columns', 'rows', 'cells'], 'columns·rows')
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ib2c.library.mapping.grid import GridGeometry, GridImage
+from ib2c.library.signature import Param, Port, Size
+
+COLUMNS = Size("columns", doc="number of cells along x", range=(1, 4096))
+ROWS = Size("rows", doc="number of cells along y", range=(1, 4096))
+CELLS = Size("cells", doc="number of cells, row-major (element k·columns + i)",
+             range=(1, 65536), product=("columns", "rows"))
+GRID_SIZES: tuple[Size, ...] = (COLUMNS, ROWS, CELLS)
+"""The grid's sizes, in template-argument order after the scan's `beams`."""
+
+GRID_PARAMS: tuple[Param, ...] = (
+    Param("origin_x", 0.0, range=(-1e4, 1e4), unit="m",
+          doc="x of the lower-left corner of cell 0 in the map frame"),
+    Param("origin_y", 0.0, range=(-1e4, 1e4), unit="m",
+          doc="y of the lower-left corner of cell 0 in the map frame"),
+    Param("resolution", 0.05, range=(1e-3, 100.0), unit="m", doc="cell edge"),
+)
+"""Placement and cell edge of the grid."""
+
+POSE_INPUTS: tuple[Port, ...] = (
+    Port("x", unit="m", doc="robot x in the map frame (not finite: the map is not updated)"),
+    Port("y", unit="m", doc="robot y in the map frame"),
+    Port("theta", unit="rad", doc="robot heading in the map frame, CCW from the x axis"),
+)
+"""The robot pose in the map frame."""
+
+
+def pose_is_known(x: float, y: float, theta: float) -> bool:
+    """True when every pose component is finite.
+
+    >>> pose_is_known(1.0, 2.0, 0.5), pose_is_known(math.nan, 0.0, 0.0)
+    (True, False)
+    """
+    return math.isfinite(x) and math.isfinite(y) and math.isfinite(theta)
+
+
+class GridFrame:
+    """The grid's geometry from the params, rebuilt only when origin or resolution change.
+
+    Args:
+        columns: cells along x.
+        rows: cells along y.
+
+    >>> frame = GridFrame(4, 3)
+    >>> frame.update({"origin_x": -1.0, "origin_y": 0.0, "resolution": 0.5}).shape
+    (4, 3)
+    """
+
+    def __init__(self, columns: int, rows: int) -> None:
+        self.columns = columns
+        self.rows = rows
+        self.geometry = GridGeometry((columns, rows), 1.0)
+        self._key: tuple[float, float, float] | None = None
+
+    def update(self, params: dict[str, float]) -> GridGeometry:
+        """The geometry for the current params (origin_x, origin_y [m], resolution [m])."""
+        key = (params["origin_x"], params["origin_y"], params["resolution"])
+        if key != self._key:
+            self.geometry = GridGeometry((self.columns, self.rows), key[2], (key[0], key[1]))
+            self._key = key
+        return self.geometry
+
+    def image(self, values: NDArray[np.float64]) -> GridImage:
+        """A `GridImage` of (rows, columns) values in the current geometry."""
+        origin = self.geometry.origin
+        return GridImage(values, self.geometry.resolution, origin[0], origin[1])
