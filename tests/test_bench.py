@@ -26,3 +26,18 @@ def test_bench_cycle_reports_a_row_per_size() -> None:
     numbers = [float(f) for f in fields[3:12]]
     assert all(value > 0 for value in numbers), rows[0]
     assert fields[12].endswith("s")
+
+
+@pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
+def test_bench_occupancy_agrees_on_a_tiny_grid() -> None:
+    result = subprocess.run([sys.executable, "-m", "bench.bench_occupancy", "--columns", "60",
+                             "--rows", "50", "--beams", "36", "--repeats", "1"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    exact = next(line for line in lines if line.startswith("  skill in Python vs C++"))
+    assert "(0 of 3000)" in exact, result.stdout
+    against = next(line for line in lines if line.startswith("  library vs numpy ref"))
+    share = float(against.split(":")[1].split("%")[0])
+    assert 0.0 <= share < 10.0, result.stdout  # the two ways of marking cells mostly agree
+    assert "observed: library 0" not in against, result.stdout

@@ -227,6 +227,10 @@ class OccupancyGridSkill(Module):
         np.add(grid.hits, grid.misses, out=self._seen)
         self._known = int(np.count_nonzero(self._seen)) / self._seen.size
 
+    def log_odds(self) -> NDArray[np.float64]:
+        """The clamped log-odds of every cell, (rows, columns) [1] (a view, not a copy)."""
+        return self._grid.log_odds.T
+
     def map_image(self) -> GridImage:
         """The map for display: probability of occupied, NaN where never observed."""
         values = np.where(self._seen > 0, self._probability, math.nan).T
