@@ -1,4 +1,4 @@
-"""Write the shared vectors of the map-building skills from the formulas, independently of the library.
+"""Write the shared vectors of the map-building skills from the formulas, not from the library.
 
     .venv/bin/python tests/vectors/make_mapping_skill_vectors.py
 
