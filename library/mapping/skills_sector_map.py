@@ -155,6 +155,7 @@ class SectorMapSkill(Module):
         self._angle = np.zeros((rows, columns))
         self._distance = np.zeros((rows, columns))
         self._inside = np.zeros((rows, columns), dtype=bool)
+        self._sector = np.zeros((rows, columns), dtype=np.int64)
         self._flag = np.zeros((rows, columns), dtype=bool)
         super().__init__(merged)
 
@@ -243,8 +244,10 @@ class SectorMapSkill(Module):
             self._centre_y[:, 0] = geometry.origin[1] + (np.arange(self._frame.rows) + 0.5) * d
             self._centre_key = geometry
         limit = self._squared_limit
-        limit[:-1] = np.where(np.isfinite(self._nearest), self._nearest, p["max_range"])
-        limit[:-1] = np.where(self._measured, limit[:-1] * limit[:-1], math.nan)
+        for s in range(self._count):
+            reach = float(self._nearest[s])
+            reach = reach if reach != math.inf else p["max_range"]
+            limit[s] = reach * reach if self._measured[s] else math.nan
         limit[-1] = math.nan
         dx, dy, angle, distance = self._dx, self._dy, self._angle, self._distance
         inside, flag = self._inside, self._flag
@@ -261,12 +264,13 @@ class SectorMapSkill(Module):
         np.divide(angle, width, out=angle)
         np.floor(angle, out=angle)
         np.minimum(angle, self._count, out=angle)
-        sector = angle.astype(np.int64)
+        np.copyto(self._sector, angle, casting="unsafe")
+        np.take(limit, self._sector, out=angle)  # each centre's squared limit
         np.multiply(dx, dx, out=distance)
         np.multiply(dy, dy, out=dx)
         np.add(distance, dx, out=distance)
         with np.errstate(invalid="ignore"):
-            np.less(distance, limit[sector], out=flag)
+            np.less(distance, angle, out=flag)
         np.logical_and(inside, flag, out=inside)
         self._misses += inside
 

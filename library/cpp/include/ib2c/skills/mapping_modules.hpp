@@ -325,8 +325,9 @@ struct SectorMapModule {
       T bearing{};
       scan::body_polar(range, std::cos(angle), std::sin(angle), p.mount_x, p.mount_y, radius,
                        bearing);
-      const long s = mapping::sector_index(bearing, start, width, Sectors);
-      if (s < 0) continue;
+      const long sector = mapping::sector_index(bearing, start, width, Sectors);
+      if (sector < 0) continue;
+      const auto s = static_cast<std::size_t>(sector);
       measured_[s] = true;
       if (range < p.max_range && radius < nearest_[s]) {
         nearest_[s] = radius;
