@@ -214,3 +214,21 @@ def test_sector_clearances_subtract_the_body_and_mark_unmeasured_sectors():
     assert math.isnan(out[0][2]) and math.isnan(out[1][2])
     # the nearest is the oblique sector, its echo nearer the box's corner
     assert out[2] == pytest.approx(2.0 - border) and out[3] == pytest.approx(math.radians(-30.0))
+
+
+def test_a_scan_without_measurements_leaves_the_map_unknown():
+    module = _occupancy()
+    out = [np.zeros(24), 0.0]
+    module.step([np.array([math.nan, -1.0, math.nan]), 0.4, 0.9, 0.0], 0.1, out)
+    assert np.all(out[0] == 0.5) and out[1] == 0.0
+    assert np.isnan(module.map_image().values).all()
+
+
+def test_a_robot_outside_the_grid_marks_only_the_cells_its_beams_reach():
+    module = _occupancy(first_angle=0.0, angle_increment=0.01, max_range=20.0)
+    out = [np.zeros(24), 0.0]
+    # from 2 m left of the grid along +x on row 1: the beam enters at x = 0, ends at x = 2.2
+    module.step([np.array([4.2, 4.2, 4.2]), -2.0, 0.7, 0.0], 0.1, out)
+    occupancy = out[0].reshape(4, 6)
+    assert np.all(occupancy[1, :4] < 0.5) and occupancy[1, 4] > 0.5
+    assert np.all(occupancy[[0, 2, 3], :] == 0.5) and occupancy[1, 5] == 0.5

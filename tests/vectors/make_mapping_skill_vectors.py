@@ -194,8 +194,14 @@ def make_occupancy_grid():
     # by hand: heading 90°, beam at −90° → along +x from x = 0.7 to 2.3 on row 2 of 0.5 m cells
     grid = {"columns": 6, "rows": 4, "origin_x": 0.0, "origin_y": 0.0, "resolution": 0.5}
     laser = {"first": -90.0, "increment": 90.0, "mount": (0.0, 0.0, 0.0)}
-    cases.append(occupancy_case("one beam along a row, one without a measurement", grid, laser,
-                                {"max_range": 4.0}, [(0.7, 1.2, math.pi / 2)], [[1.6, NAN]]))
+    cases.append(occupancy_case("one beam along a row, one without a measurement, then none",
+                                grid, laser, {"max_range": 4.0},
+                                [(0.7, 1.2, math.pi / 2)] * 2, [[1.6, NAN], [NAN, -1.0]]))
+    # from outside the grid: the beams enter it on the way
+    grid = {"columns": 6, "rows": 4, "origin_x": 0.0, "origin_y": 0.0, "resolution": 0.5}
+    laser = {"first": -1.3, "increment": 1.1, "mount": (0.0, 0.0, 0.0)}
+    cases.append(occupancy_case("robot outside the grid", grid, laser, {"max_range": 20.0},
+                                [(-2.03, 0.71, math.radians(4.0))], [[4.23, 4.61, 30.0]]))
     # room scans with an offset, yawed mount; the third pose is unknown (map unchanged)
     grid = {"columns": 18, "rows": 14, "origin_x": -0.23, "origin_y": -0.21, "resolution": 0.25}
     laser = {"first": -133.7, "increment": 9.9, "mount": (0.11, 0.04, math.radians(5.0))}
