@@ -41,3 +41,16 @@ def test_bench_fastslam_contenders_agree() -> None:
     # the last column: "x, y (loop difference; C++ difference)"
     loop_gap, cpp_gap = fields[6].split("(")[1].rstrip(")").split(";")
     assert float(loop_gap) < 1e-9 and float(cpp_gap) < 1e-9, rows[0]
+
+def test_bench_occupancy_agrees_on_a_tiny_grid() -> None:
+    result = subprocess.run([sys.executable, "-m", "bench.bench_occupancy", "--columns", "60",
+                             "--rows", "50", "--beams", "36", "--repeats", "1"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    exact = next(line for line in lines if line.startswith("  skill in Python vs C++"))
+    assert "(0 of 3000)" in exact, result.stdout
+    against = next(line for line in lines if line.startswith("  library vs numpy ref"))
+    share = float(against.split(":")[1].split("%")[0])
+    assert 0.0 <= share < 10.0, result.stdout  # the two ways of marking cells mostly agree
+    assert "observed: library 0" not in against, result.stdout
