@@ -15,6 +15,8 @@ import json
 import sys
 from pathlib import Path
 
+from freshness import is_fresh  # beside this script
+
 from ib2c.library import registry
 
 HERE = Path(__file__).resolve().parent
@@ -50,7 +52,7 @@ def main(argv: list[str]) -> int:
     for name, text in skill_files().items():
         path = target / name
         if "--check" in argv:
-            if not path.exists() or path.read_text(encoding="utf-8") != text:
+            if not is_fresh(path, text):
                 stale.append(name)
         else:
             path.write_text(text, encoding="utf-8")

@@ -24,6 +24,8 @@ import random
 import sys
 from pathlib import Path
 
+from freshness import is_fresh  # beside this script
+
 HERE = Path(__file__).resolve().parent
 MASK = (1 << 64) - 1
 MARGIN = 1e-6
@@ -399,8 +401,7 @@ def main(argv):
     for path, data in outputs().items():
         text = json.dumps(data, indent=1, ensure_ascii=False) + "\n"
         if "--check" in argv:
-            old = json.loads(path.read_text(encoding="utf-8")) if path.exists() else None
-            if old != json.loads(text):
+            if not is_fresh(path, text):
                 stale.append(path.name)
             continue
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -35,6 +35,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from freshness import is_fresh  # beside this script
 
 HERE = Path(__file__).resolve().parent / "mapping"
 
@@ -365,7 +366,7 @@ def main(argv: list[str]) -> int:
     files = render()
     if "--check" in argv:
         stale = [name for name, text in files.items()
-                 if not (HERE / name).exists() or (HERE / name).read_text() != text]
+                 if not is_fresh(HERE / name, text)]
         print("stale: " + ", ".join(stale) if stale else "up to date")
         return 1 if stale else 0
     HERE.mkdir(parents=True, exist_ok=True)

@@ -35,6 +35,8 @@ from collections import deque
 from itertools import pairwise
 from pathlib import Path
 
+from freshness import is_fresh  # beside this script
+
 HERE = Path(__file__).resolve().parent / "navigation"
 
 
@@ -283,7 +285,7 @@ def main() -> int:
                            "cases": cases}, indent=1) + "\n"
         path = HERE / f"{name}.json"
         if check:
-            if not path.exists() or path.read_text() != text:
+            if not is_fresh(path, text):
                 stale.append(name)
         else:
             path.write_text(text)

@@ -44,6 +44,8 @@ import random
 import sys
 from pathlib import Path
 
+from freshness import is_fresh  # beside this script
+
 OUT = Path(__file__).resolve().parent / "skills"
 NAN = float("nan")
 INF = float("inf")
@@ -478,7 +480,7 @@ def main() -> None:
     for name, text in render().items():
         path = OUT / name
         if "--check" in sys.argv[1:]:
-            if not path.exists() or path.read_text(encoding="utf-8") != text:
+            if not is_fresh(path, text):
                 raise SystemExit(f"{name} is out of date: run {Path(__file__).name}")
         else:
             path.write_text(text, encoding="utf-8")

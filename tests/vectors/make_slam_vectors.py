@@ -31,6 +31,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from freshness import is_fresh  # beside this script
 
 HERE = Path(__file__).resolve().parent / "slam"
 
@@ -297,7 +298,7 @@ def main() -> None:
     for name, text in render().items():
         path = HERE / f"{name}.json"
         if check:
-            if not path.exists() or path.read_text(encoding="utf-8") != text:
+            if not is_fresh(path, text):
                 stale.append(path.name)
         else:
             path.write_text(text, encoding="utf-8")
