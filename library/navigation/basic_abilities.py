@@ -26,7 +26,7 @@ from ib2c.library.navigation.turn_profile import SmoothTurn
 
 
 def turning_radius(speed: float, rate: float) -> float:
-    """r = |v/ω₀| of an arc driven at speed v with the rate ω₀ (corrected from v·ω₀).
+    """Radius r = |v/ω₀| of an arc driven at speed v with the rate ω₀ (corrected from v·ω₀).
 
     Args:
         speed: v [m/s].

@@ -66,17 +66,17 @@ class _Turn:
 
     @property
     def corner_height(self) -> float:
-        """h = x0 tan α, the height of the legs' corner P0 [m]."""
+        """Height h = x0 tan α of the legs' corner P0 [m]."""
         return self.half_width * math.tan(self.half_angle)
 
     @property
     def clearance(self) -> float:
-        """h − A, how far the curve stays from the corner [m]."""
+        """Clearance h − A: how far the curve stays from the corner [m]."""
         return self.corner_height - self.amplitude
 
     @property
     def leg_length(self) -> float:
-        """p = x0/cos α, the distance from P1 to the corner along the leg [m]."""
+        """Leg length p = x0/cos α, the distance from P1 to the corner along the leg [m]."""
         return self.half_width / math.cos(self.half_angle)
 
     def curvature(self, x: float) -> float:
@@ -84,7 +84,7 @@ class _Turn:
         return curvature(self.slope(x), self.second(x))
 
     def half_length(self) -> float:
-        """s = ∫_{−x0}^{0} √(1 + y'²) dx, evaluated numerically (7.30) [m]."""
+        """Half length s = ∫_{−x0}^{0} √(1 + y'²) dx, evaluated numerically (7.30) [m]."""
         return quad(lambda x: math.sqrt(1.0 + self.slope(x) ** 2), -self.half_width, 0.0,
                     epsabs=1e-12, epsrel=1e-12)[0]
 
