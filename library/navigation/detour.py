@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from ib2c.library.navigation.polygons import (
     Point,
+    Vector,
     ray_intersection,
     segment_distance,
     segment_polygon_distance,
@@ -34,7 +35,7 @@ from ib2c.library.navigation.polygons import (
 )
 
 
-def tangent_direction(point: Sequence[float], centre: Sequence[float], radius: float,
+def tangent_direction(point: Vector, centre: Vector, radius: float,
                       side: float) -> float:
     """Direction of the tangent from a point that passes the circle on the given side.
 
@@ -60,7 +61,7 @@ def tangent_direction(point: Sequence[float], centre: Sequence[float], radius: f
     return math.atan2(dy, dx) + side * math.asin(radius / distance)
 
 
-def detour_point(start: Sequence[float], end: Sequence[float], centre: Sequence[float],
+def detour_point(start: Vector, end: Vector, centre: Vector,
                  radius: float, side: float) -> Point:
     """M, the crossing of the tangents from B and E that pass the circle on one side.
 
@@ -85,7 +86,7 @@ def detour_point(start: Sequence[float], end: Sequence[float], centre: Sequence[
     return crossing
 
 
-def _farthest_on_each_side(start: Sequence[float], end: Sequence[float],
+def _farthest_on_each_side(start: Vector, end: Vector,
                            polygon: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
     sides = np.array([side_of(start, end, vertex) for vertex in polygon])
     left, right = sides.max(), -sides.min()
@@ -98,7 +99,7 @@ def _farthest_on_each_side(start: Sequence[float], end: Sequence[float],
     return -1.0, polygon[int(np.argmin(sides))]
 
 
-def plan_detour(start: Sequence[float], goal: Sequence[float],
+def plan_detour(start: Vector, goal: Vector,
                 obstacles: Sequence[NDArray[np.float64]], clearance: float,
                 depth: int = 8) -> list[Point]:
     """Path points from S to Z around polygonal obstacles (Algorithm 7.3).

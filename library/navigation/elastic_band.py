@@ -109,7 +109,8 @@ def critical_obstacle(centre: ArrayLike, obstacles: NDArray[np.float64],
     """
     if len(obstacles) == 0:
         return -1, math.inf
-    distances = np.hypot(obstacles[:, 0] - centre[0], obstacles[:, 1] - centre[1])
+    x, y = np.asarray(centre, dtype=float)
+    distances = np.hypot(obstacles[:, 0] - x, obstacles[:, 1] - y)
     distances[distances <= masking] = np.inf
     index = int(np.argmin(distances))
     radius = float(distances[index])

@@ -22,13 +22,12 @@ for parallel shores it is the midpoint of PQ.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
-from ib2c.library.navigation.polygons import Point, cross
+from ib2c.library.navigation.polygons import Point, Vector, cross
 from ib2c.library.navigation.river import foot_point
 
 
-def shore_intersection(first: Sequence[float], first_angle: float, second: Sequence[float],
+def shore_intersection(first: Vector, first_angle: float, second: Vector,
                        second_angle: float) -> Point | None:
     """S of (7.14–7.15) for shores through P1, P2 with direction angles α1, α2.
 
@@ -71,7 +70,7 @@ def bisector_angles(first_angle: float, second_angle: float) -> tuple[float, flo
     return middle, middle + 0.5 * math.pi
 
 
-def line_distance(point: Sequence[float], through: Sequence[float], angle: float) -> float:
+def line_distance(point: Vector, through: Vector, angle: float) -> float:
     """Distance of a point from the line through a point with a direction angle [m].
 
     Args:
@@ -89,7 +88,7 @@ def line_distance(point: Sequence[float], through: Sequence[float], angle: float
                      (point[0] - through[0], point[1] - through[1])))
 
 
-def narrow_way_point(point: Sequence[float], point_angle: float, opposite: Sequence[float],
+def narrow_way_point(point: Vector, point_angle: float, opposite: Vector,
                      opposite_angle: float) -> Point:
     """W on the normal from P to the opposite shore, equidistant from both shore lines.
 

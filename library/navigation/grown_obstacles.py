@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.ndimage import binary_dilation
 from scipy.spatial import ConvexHull
 
-from ib2c.library.navigation.polygons import Point, cross, inside_polygon
+from ib2c.library.navigation.polygons import Point, Vector, cross, inside_polygon
 
 
 def grow_polygon(polygon: ArrayLike, radius: float, sides: int = 16) -> NDArray[np.float64]:
@@ -51,9 +51,9 @@ def grow_polygon(polygon: ArrayLike, radius: float, sides: int = 16) -> NDArray[
     return cloud[hull.vertices]
 
 
-def _properly_cross(a: Sequence[float], b: Sequence[float], c: Sequence[float],
-                    d: Sequence[float]) -> bool:
-    def orient(p: Sequence[float], q: Sequence[float], r: Sequence[float]) -> float:
+def _properly_cross(a: Vector, b: Vector, c: Vector,
+                    d: Vector) -> bool:
+    def orient(p: Vector, q: Vector, r: Vector) -> float:
         return cross((q[0] - p[0], q[1] - p[1]), (r[0] - p[0], r[1] - p[1]))
 
     eps = 1e-12
@@ -62,7 +62,7 @@ def _properly_cross(a: Sequence[float], b: Sequence[float], c: Sequence[float],
         (d3 > eps and d4 < -eps) or (d3 < -eps and d4 > eps))
 
 
-def visible(start: Sequence[float], end: Sequence[float],
+def visible(start: Vector, end: Vector,
             polygons: Sequence[NDArray[np.float64]]) -> bool:
     """Whether a segment stays out of every convex polygon's interior.
 
@@ -88,7 +88,7 @@ def visible(start: Sequence[float], end: Sequence[float],
     return True
 
 
-def _strictly_inside(point: Sequence[float], polygon: NDArray[np.float64]) -> bool:
+def _strictly_inside(point: Vector, polygon: NDArray[np.float64]) -> bool:
     count = len(polygon)
     for i in range(count):
         a, b = polygon[i], polygon[(i + 1) % count]
@@ -98,7 +98,7 @@ def _strictly_inside(point: Sequence[float], polygon: NDArray[np.float64]) -> bo
     return inside_polygon(point, polygon)
 
 
-def visibility_path(start: Sequence[float], goal: Sequence[float],
+def visibility_path(start: Vector, goal: Vector,
                     polygons: Sequence[NDArray[np.float64]]) -> list[Point]:
     """Shortest path between the grown polygons on their visibility graph (Dijkstra).
 

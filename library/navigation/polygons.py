@@ -10,12 +10,14 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 Point = tuple[float, float]
+Vector = Sequence[float] | NDArray[np.float64]
+"""A point or a direction: a pair, or an array of two [m]."""
 
 
-def cross(a: ArrayLike, b: ArrayLike) -> float:
+def cross(a: Vector, b: Vector) -> float:
     """The 2-D cross product a_x b_y − a_y b_x.
 
     Args:
@@ -28,10 +30,10 @@ def cross(a: ArrayLike, b: ArrayLike) -> float:
     >>> cross((1.0, 0.0), (0.0, 2.0))
     2.0
     """
-    return float(a[0]) * float(b[1]) - float(a[1]) * float(b[0])  # type: ignore[index]
+    return float(a[0]) * float(b[1]) - float(a[1]) * float(b[0])
 
 
-def side_of(start: Sequence[float], end: Sequence[float], point: Sequence[float]) -> float:
+def side_of(start: Vector, end: Vector, point: Vector) -> float:
     """Signed distance of a point from the directed line start → end, positive on its left [m].
 
     Args:
@@ -49,8 +51,8 @@ def side_of(start: Sequence[float], end: Sequence[float], point: Sequence[float]
     return cross((dx, dy), (point[0] - start[0], point[1] - start[1])) / math.hypot(dx, dy)
 
 
-def segment_distance(point: Sequence[float], start: Sequence[float],
-                     end: Sequence[float]) -> float:
+def segment_distance(point: Vector, start: Vector,
+                     end: Vector) -> float:
     """Distance from a point to a segment [m].
 
     Args:
@@ -71,8 +73,8 @@ def segment_distance(point: Sequence[float], start: Sequence[float],
     return math.hypot(point[0] - start[0] - t * ex, point[1] - start[1] - t * ey)
 
 
-def segments_cross(a: Sequence[float], b: Sequence[float], c: Sequence[float],
-                   d: Sequence[float]) -> bool:
+def segments_cross(a: Vector, b: Vector, c: Vector,
+                   d: Vector) -> bool:
     """Whether the closed segments ab and cd share a point.
 
     Args:
@@ -89,7 +91,7 @@ def segments_cross(a: Sequence[float], b: Sequence[float], c: Sequence[float],
     >>> segments_cross((0, 0), (1, 0), (0, 1), (1, 1))
     False
     """
-    def orient(p: Sequence[float], q: Sequence[float], r: Sequence[float]) -> float:
+    def orient(p: Vector, q: Vector, r: Vector) -> float:
         return cross((q[0] - p[0], q[1] - p[1]), (r[0] - p[0], r[1] - p[1]))
 
     d1, d2 = orient(c, d, a), orient(c, d, b)
@@ -100,7 +102,7 @@ def segments_cross(a: Sequence[float], b: Sequence[float], c: Sequence[float],
                for o, p, s, e in ((d1, a, c, d), (d2, b, c, d), (d3, c, a, b), (d4, d, a, b)))
 
 
-def inside_polygon(point: Sequence[float], polygon: NDArray[np.float64]) -> bool:
+def inside_polygon(point: Vector, polygon: NDArray[np.float64]) -> bool:
     """Even-odd test of a point against a polygon.
 
     Args:
@@ -124,7 +126,7 @@ def inside_polygon(point: Sequence[float], polygon: NDArray[np.float64]) -> bool
     return inside
 
 
-def segment_polygon_distance(start: Sequence[float], end: Sequence[float],
+def segment_polygon_distance(start: Vector, end: Vector,
                              polygon: NDArray[np.float64]) -> float:
     """Distance between a segment and a polygon's area, 0 when they meet [m].
 
@@ -155,7 +157,7 @@ def segment_polygon_distance(start: Sequence[float], end: Sequence[float],
     return best
 
 
-def ray_intersection(origin: Sequence[float], direction: float, other: Sequence[float],
+def ray_intersection(origin: Vector, direction: float, other: Vector,
                      other_direction: float) -> Point | None:
     """Crossing of two lines given by a point and a direction angle each.
 

@@ -25,17 +25,17 @@ apart r is accepted, else Δr := Δr/2, r := r − Δr; if it does not cut f2, r
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
-from ib2c.library.navigation.polygons import Point, cross
+from ib2c.library.navigation.polygons import Point, Vector, cross
 
 
-def foot_point(point: Sequence[float], first: Sequence[float],
-               second: Sequence[float]) -> Point:
+def foot_point(point: Vector, first: Vector,
+               second: Vector) -> Point:
     """Foot Q of the normal from P onto the line P1P2 (7.1, corrected).
 
     Args:
@@ -56,8 +56,8 @@ def foot_point(point: Sequence[float], first: Sequence[float],
             float(point[1] - distance * math.cos(angle)))
 
 
-def within_segment(point: Sequence[float], first: Sequence[float],
-                   second: Sequence[float], tolerance: float = 1e-9) -> bool:
+def within_segment(point: Vector, first: Vector,
+                   second: Vector, tolerance: float = 1e-9) -> bool:
     """Whether a point of the line P1P2 lies between P1 and P2 (min/max bounds).
 
     Args:
