@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 
-from ib2c.library.navigation.polygons import Point, Vector, cross
+from ib2c.library.navigation.polygons import Point, Vector, cross, ray_intersection
 from ib2c.library.navigation.river import foot_point
 
 
@@ -43,14 +43,8 @@ def shore_intersection(first: Vector, first_angle: float, second: Vector,
     >>> shore_intersection((0, 0), 0.3, (0, 1), 0.3 + math.pi) is None
     True
     """
-    u = (math.cos(first_angle), math.sin(first_angle))
-    w = (math.cos(second_angle), math.sin(second_angle))
-    denominator = cross(u, w)
-    if abs(denominator) < 1e-12:
-        return None
-    # the form of (7.14) with tan α = sin α/cos α multiplied through, valid for vertical shores
-    t = cross((second[0] - first[0], second[1] - first[1]), w) / denominator
-    return (first[0] + t * u[0], first[1] + t * u[1])
+    # (7.14) with tan α = sin α/cos α multiplied through: also valid for vertical shores
+    return ray_intersection(first, first_angle, second, second_angle)
 
 
 def bisector_angles(first_angle: float, second_angle: float) -> tuple[float, float]:
