@@ -32,6 +32,7 @@ from ib2c.library.navigation.river import (
     river_path_points,
     within_segment,
 )
+from ib2c.library.navigation.schweikard import extent_along, first_cut, schweikard_path
 from ib2c.library.navigation.vehicle_footprint import (
     body_corners,
     book_corner,
@@ -100,6 +101,36 @@ def test_detours_keep_the_clearance_in_large_free_space():
         nearest = min(segment_polygon_distance(a, b, o)
                       for a, b in pairwise(path) for o in obstacles)
         assert nearest >= 0.4 - 1e-9
+
+
+# ------------------------------------------------------------------ Schweikard (C5)
+def test_cut_and_extent_helpers():
+    square = rectangle(1.5, 0.5, 0.5, 0.5)
+    assert first_cut((0.0, 0.5), (4.0, 0.5), square) == pytest.approx(0.25)
+    assert first_cut((0.0, 2.0), (4.0, 2.0), square) is None
+    assert extent_along((1.2, 0.3), (0.0, 1.0), square) == pytest.approx(0.7)
+    assert extent_along((1.2, 1.3), (0.0, 1.0), square) == 0.0
+
+
+def test_schweikard_corridor_keeps_half_width_clear():
+    rng = np.random.default_rng(705)
+    for _ in range(60):
+        obstacles = [rectangle(cx + rng.uniform(-0.5, 0.5), rng.uniform(-1, 1),
+                               *rng.uniform(0.3, 1.2, 2), rng.uniform(0, math.pi))
+                     for cx in (3.0, 8.0)]
+        path = schweikard_path((0.0, 0.0), (12.0, 0.0), obstacles, 0.5, 0.3)
+        assert min(segment_polygon_distance(a, b, o)
+                   for a, b in pairwise(path) for o in obstacles) >= 0.3 - 1e-9
+
+
+def test_schweikard_concave_obstacle_steps_past_its_depth():
+    # a U open upwards across the way: the line at right angles runs inside the arm for
+    # δ = 1.0 below the path (less than the 1.5 above), so the path point lies δ + d off
+    u = np.array([[2.0, -1.0], [4.0, -1.0], [4.0, 1.5], [3.8, 1.5], [3.8, -0.8], [2.2, -0.8],
+                  [2.2, 1.5], [2.0, 1.5]])
+    path = schweikard_path((0.0, 0.0), (6.0, 0.0), [u], 0.4, 0.25)
+    assert path[1][1] == pytest.approx(-(1.0 + 0.4))
+    assert min(segment_polygon_distance(a, b, u) for a, b in pairwise(path)) >= 0.25 - 1e-9
 
 
 # ------------------------------------------------------------------- river (C7, eq. 7.1)
