@@ -80,6 +80,7 @@ class ConeAvoidance:
         self._along = np.empty(self.fence.angles.shape)
         self._across = np.empty(self.fence.angles.shape)
         self._near = np.empty(self.fence.angles.shape, dtype=bool)
+        self._ahead = np.empty(self.fence.angles.shape, dtype=bool)
         self._masked = np.empty(self.fence.angles.shape)
         self.reset()
 
@@ -111,8 +112,10 @@ class ConeAvoidance:
             np.multiply(ranges, self._sin, out=self._across)
         np.abs(self._across, out=self._masked)
         np.less(self._masked, self.half_width, out=self._near)
-        self._near &= self._along > 0.0
-        self._near &= self._along < far
+        np.greater(self._along, 0.0, out=self._ahead)
+        self._near &= self._ahead
+        np.less(self._along, far, out=self._ahead)
+        self._near &= self._ahead
         if not self._near.any():
             self.correction *= math.exp(-dt / self.hold_time)
             out[0], out[1] = speed, rate + self.correction

@@ -43,7 +43,10 @@ def potential_force(ranges: NDArray[np.float64], bearings: NDArray[np.float64],
     """
     force_x = goal_gain * math.cos(goal_bearing)
     force_y = goal_gain * math.sin(goal_bearing)
-    for distance, bearing in zip(ranges.tolist(), bearings.tolist(), strict=True):
+    if ranges.shape != bearings.shape:
+        raise ValueError("need one bearing per range")
+    for index in range(len(ranges)):
+        distance, bearing = float(ranges[index]), float(bearings[index])
         ahead = math.cos(bearing)
         if ahead <= 0.0 or not math.isfinite(distance):
             continue
