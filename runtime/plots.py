@@ -150,8 +150,7 @@ def plot_map(result: SimulationResult, module: str, world: WorldSpec, path: Path
     extent = (image.origin_x, image.origin_x + columns * image.resolution,
               image.origin_y, image.origin_y + rows * image.resolution)
     figure, axes = plt.subplots(figsize=(7, 6), dpi=110)
-    colours = plt.get_cmap("gray_r").copy()
-    colours.set_bad("#cfe3f2")  # never observed
+    colours = plt.get_cmap("gray_r").with_extremes(bad="#cfe3f2")  # bad: never observed
     axes.imshow(np.ma.masked_invalid(image.values), origin="lower", extent=extent, cmap=colours,
                 vmin=0.0, vmax=1.0, interpolation="nearest")
     for polygon in geometry.polygons:

@@ -16,7 +16,8 @@ EXAMPLES = sorted(str(p) for p in Path("examples").glob("[0-9]*/network.yaml"))
 
 
 def test_the_ladder_has_every_rung():
-    assert [Path(p).parent.name[:2] for p in EXAMPLES] == ["01", "02", "03", "04", "05"]
+    assert [Path(p).parent.name[:2] for p in EXAMPLES] == ["01", "02", "03", "04", "05", "06",
+                                                          "07"]
 
 
 @pytest.mark.parametrize("path", EXAMPLES)
