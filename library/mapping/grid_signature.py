@@ -3,7 +3,8 @@
 A skill's grid is a flat vector of `cells = columns·rows` elements, row-major: row k runs along
 y from origin_y, column i along x from origin_x, and element k·columns + i is the cell covering
 x ∈ [origin_x + i·resolution, origin_x + (i+1)·resolution), y likewise with k. The robot pose
-(x, y, theta) is given in the map frame; a non-finite pose leaves the map as it is.
+(x, y, theta) is given in the map frame; a pose that is not finite, or farther than 10⁶ m
+(10⁶ rad) out, leaves the map as it is.
 
 >>> [size.name for size in GRID_SIZES], CELLS.formula
 (['columns', 'rows', 'cells'], 'columns·rows')
@@ -36,20 +37,27 @@ GRID_PARAMS: tuple[Param, ...] = (
 """Placement and cell edge of the grid."""
 
 POSE_INPUTS: tuple[Port, ...] = (
-    Port("x", unit="m", doc="robot x in the map frame (not finite: the map is not updated)"),
+    Port("x", unit="m", doc="robot x in the map frame (not finite or beyond 1e6: the map is not updated)"),
     Port("y", unit="m", doc="robot y in the map frame"),
     Port("theta", unit="rad", doc="robot heading in the map frame, CCW from the x axis"),
 )
 """The robot pose in the map frame."""
 
 
+MAX_POSE = 1e6
+"""Largest |x|, |y| [m] and |theta| [rad] of a pose a map is updated from: beyond it cell
+indices would leave the integers (and theta its precision), so the pose counts as unknown."""
+
+
 def pose_is_known(x: float, y: float, theta: float) -> bool:
-    """True when every pose component is finite.
+    """True when every pose component is finite and within `MAX_POSE`.
 
     >>> pose_is_known(1.0, 2.0, 0.5), pose_is_known(math.nan, 0.0, 0.0)
     (True, False)
+    >>> pose_is_known(1e300, 0.0, 0.0)
+    False
     """
-    return math.isfinite(x) and math.isfinite(y) and math.isfinite(theta)
+    return abs(x) <= MAX_POSE and abs(y) <= MAX_POSE and abs(theta) <= MAX_POSE
 
 
 class GridFrame:

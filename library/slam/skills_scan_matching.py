@@ -21,6 +21,10 @@ or beyond max_range are no echo too) and the odometry pose (x, y, θ), e.g. from
    is more than keyframe_distance or keyframe_angle away from the keyframe's pose, or the
    keyframe holds fewer than three points.
 
+A pose that is not finite — odometry with NaN or infinity, or a match lost to overflow —
+makes the module start over: it outputs the odometry as it is (NaN mse and matched_fraction)
+and takes the next update as a first one.
+
 The first update after a reset takes the odometry pose as it is and the scan as the keyframe;
 its mse and matched_fraction are NaN (no match). mse is NaN without pairs, matched_fraction
 NaN without scan points. Meant to run at a fraction of the network rate (`every: N`): the
@@ -159,6 +163,12 @@ class ScanMatcher(Module):
             good = pairs >= MIN_PAIRS and mse <= p["accept_mse"] \
                 and fraction >= p["accept_fraction"]
             self._pose = pose if good else predicted
+        if not all(math.isfinite(v) for v in self._pose):
+            # A pose lost to NaN or overflow: start over from the next finite odometry.
+            outputs[0], outputs[1], outputs[2] = odometry
+            outputs[3] = outputs[4] = math.nan
+            self.reset()
+            return
         self._odometry = odometry
         self._update_keyframe(count)
         outputs[0], outputs[1], outputs[2] = self._pose

@@ -36,10 +36,12 @@ struct GridPlacement {
   T resolution = T(0.05);  // [m]
 };
 
-/// Whether every component of a pose is finite.
+/// Whether a pose may update a map: every component finite and within 1e6 [m, m, rad], beyond
+/// which cell indices would leave the integers (as `pose_is_known` in grid_signature.py).
 template <class T>
 bool pose_is_known(T x, T y, T theta) noexcept {
-  return std::isfinite(x) && std::isfinite(y) && std::isfinite(theta);
+  const T limit = T(1e6);
+  return std::fabs(x) <= limit && std::fabs(y) <= limit && std::fabs(theta) <= limit;
 }
 
 /// The grid-line crossings of one ray along one axis, in grid units: crossing m lies at

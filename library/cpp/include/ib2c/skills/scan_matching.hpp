@@ -315,6 +315,15 @@ struct ScanMatcherModule {
                         fraction >= params.accept_fraction;
       pose_ = good ? aligned : predicted;
     }
+    if (!(std::isfinite(pose_.x) && std::isfinite(pose_.y) && std::isfinite(pose_.theta))) {
+      // A pose lost to NaN or overflow: start over from the next finite odometry.
+      out[0] = odometry.x;
+      out[1] = odometry.y;
+      out[2] = odometry.theta;
+      out[3] = out[4] = ScanConstants<T>::kNaN;
+      reset();
+      return;
+    }
     odometry_ = odometry;
     update_keyframe(count);
     out[0] = pose_.x;
