@@ -12,8 +12,6 @@ x ∈ [origin_x + i·resolution, origin_x + (i+1)·resolution), y likewise with 
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -37,7 +35,7 @@ GRID_PARAMS: tuple[Param, ...] = (
 """Placement and cell edge of the grid."""
 
 POSE_INPUTS: tuple[Port, ...] = (
-    Port("x", unit="m", doc="robot x in the map frame (not finite or beyond 1e6: the map is not updated)"),
+    Port("x", unit="m", doc="robot x in the map frame (not finite, or beyond 1e6: no update)"),
     Port("y", unit="m", doc="robot y in the map frame"),
     Port("theta", unit="rad", doc="robot heading in the map frame, CCW from the x axis"),
 )
@@ -52,7 +50,7 @@ indices would leave the integers (and theta its precision), so the pose counts a
 def pose_is_known(x: float, y: float, theta: float) -> bool:
     """True when every pose component is finite and within `MAX_POSE`.
 
-    >>> pose_is_known(1.0, 2.0, 0.5), pose_is_known(math.nan, 0.0, 0.0)
+    >>> pose_is_known(1.0, 2.0, 0.5), pose_is_known(float("nan"), 0.0, 0.0)
     (True, False)
     >>> pose_is_known(1e300, 0.0, 0.0)
     False
