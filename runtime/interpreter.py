@@ -111,6 +111,11 @@ class Interpreter:
         return {step.name: step.module.map_image() for step in self.steps
                 if isinstance(step, ModuleNode) and hasattr(step.module, "map_image")}
 
+    def plans(self) -> dict:
+        """The current plan of every module that plans a path (`plan_points()`), by name."""
+        return {step.name: step.module.plan_points() for step in self.steps
+                if isinstance(step, ModuleNode) and hasattr(step.module, "plan_points")}
+
     def _skills(self) -> list:
         return [t for t in (_skill_of(step) for step in self.steps) if t is not None]
 

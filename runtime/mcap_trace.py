@@ -7,7 +7,8 @@
   `/ib2c/behaviours` (per behaviour `iota`, `activity`, `target_rating`, `derived`),
   `/ib2c/readings` (every reading), `/ib2c/pose` (x, y, theta, commanded vx, vy, omega) and
   `/ib2c/scan/SENSOR` (`foxglove.LaserScan`) for every laser, `/ib2c/map/MODULE`
-  (`foxglove.Grid`, `ib2c.runtime.maps`) for every map the controller builds; the pose
+  (`foxglove.Grid`, `ib2c.runtime.maps`) for every map the controller builds, `/ib2c/plan/MODULE`
+  (the waypoints and length of every plan, `ib2c.runtime.plans`) for every planner; the pose
   carries the controller's estimate and the others it is compared with (`compared`);
 - `trace.csv`: the output trace of spec §5.1 (`cycle`, outputs, ι, a, r, derived activities);
 - `inputs.csv`: the input trace (spec §5.1), so `ib2c trace NET --inputs inputs.csv` replays
@@ -28,6 +29,7 @@ from pathlib import Path
 from mcap.writer import CompressionType, Writer
 
 from ib2c.runtime.maps import GRID_SCHEMA, grid_message
+from ib2c.runtime.plans import plan_length
 from ib2c.runtime.simulation import SimulationResult
 
 _OBJECT = {"type": "object"}
@@ -75,7 +77,7 @@ class _Layout:
 def _register(writer: Writer) -> tuple[dict[str, int], dict[str, int]]:
     """The record channels and the schemas of laser scans (`scan`) and maps (`map`)."""
     schema = writer.register_schema("ib2c.Record", "jsonschema", json.dumps(_OBJECT).encode())
-    schemas = {"scan": writer.register_schema("foxglove.LaserScan", "jsonschema",
+    schemas = {"record": schema, "scan": writer.register_schema("foxglove.LaserScan", "jsonschema",
                                               json.dumps(_LASER_SCAN).encode()),
                "map": writer.register_schema("foxglove.Grid", "jsonschema",
                                              json.dumps(GRID_SCHEMA).encode())}
@@ -110,6 +112,13 @@ class _Topics:
                 stamp = _nanoseconds(time)
                 self.writer.add_message(channel, stamp,
                                         json.dumps(grid_message(image, time)).encode(), stamp)
+        for name, plans in result.plans.items():
+            channel = self.channel(f"/ib2c/plan/{name}", "record")
+            for time, points in plans:
+                stamp = _nanoseconds(time)
+                message = {"time": time, "length": plan_length(points),
+                           "points": [[_number(x), _number(y)] for x, y in points]}
+                self.writer.add_message(channel, stamp, json.dumps(message).encode(), stamp)
 
 
 def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
@@ -276,7 +285,8 @@ class LiveRunWriter:
         self.cycles += len(result.pose)
         for rows in (result.pose, result.trace, result.inputs, result.commands,
                      result.reading_rows, result.scans, result.estimates,
-                     *result.compared.values(), *result.maps.values()):
+                     *result.compared.values(), *result.maps.values(),
+                     *result.plans.values()):
             rows.clear()
         for stream in self.streams:
             stream.flush()

@@ -1,7 +1,8 @@
 """Plots of a simulation run (matplotlib, Agg backend: no display needed).
 
 - `trajectory.png`: the world map (obstacles grey, open doors dashed), start, goals, the path
-  coloured by time and the robot's footprint at the start and at the end.
+  coloured by time, the robot's footprint at the start and at the end, the pose estimate and
+  the first and last plan of every planner.
 - `behaviours.png`: for every behaviour its activation ι, activity a and target rating r over
   simulated time, one small panel each.
 - `map_MODULE.png`: for every map the controller builds, its final state (occupied dark, free
@@ -74,6 +75,13 @@ def plot_trajectory(result: SimulationResult, robot: RobotSpec, world: WorldSpec
         axes.plot(estimate[:, 0], estimate[:, 1], "--", color="black", lw=0.8,
                   label=f"estimate `{module}` (error mean {np.nanmean(position):.3f} m, "
                         f"max {np.nanmax(position):.3f} m)")
+        axes.legend(loc="lower right", fontsize=8, framealpha=0.85)
+    for module, plans in result.plans.items():
+        drawn = [plans[0]] if len(plans) == 1 else [plans[0], plans[-1]]
+        for (time, points), style in zip(drawn, (":", "-."), strict=False):
+            if len(points):
+                axes.plot(points[:, 0], points[:, 1], style, color="tab:purple", lw=1.2,
+                          label=f"plan `{module}` at {time:.1f} s")
         axes.legend(loc="lower right", fontsize=8, framealpha=0.85)
     # A tour may visit a place twice: one marker per place, labelled with every visit.
     visits: dict[tuple[float, float], list[int]] = {}

@@ -58,6 +58,8 @@ class SimulationResult:
             module name, each (x, y, heading) per cycle like `estimates`.
         maps: snapshots (time [s], image) of every map the controller builds, by module name
             (`ib2c.runtime.maps`), the last one taken after the last cycle.
+        plans: snapshots (time [s], waypoints (n, 2) [m]) of every path the controller plans,
+            by module name (`ib2c.runtime.plans`), taken with the maps.
     """
 
     network: str
@@ -79,6 +81,7 @@ class SimulationResult:
     estimates: list[tuple[float, float, float]] = field(default_factory=list)
     compared: dict[str, list[tuple[float, float, float]]] = field(default_factory=dict)
     maps: dict[str, list[tuple[float, Any]]] = field(default_factory=dict)
+    plans: dict[str, list[tuple[float, np.ndarray]]] = field(default_factory=dict)
 
     def localization_errors(self, module: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Per cycle, an estimate's position [m] and heading [rad] errors against the truth.
@@ -187,6 +190,7 @@ class Simulation:
         flat = hasattr(controller, "step_values")
         vector = [bool(shape) for shape in self.shapes]
         maps = getattr(controller, "map_images", None)
+        plans = getattr(controller, "plans", None)
         every = max(1, int(round(self.map_period / backend.control_period)))
         result.compared = {name: [] for name in self.compared}
         for cycle in itertools.count() if endless else range(total):
@@ -213,8 +217,8 @@ class Simulation:
                 result.estimates.append(tuple(controller.signal(key) for key in self.estimate))
             for name, keys in self.compared.items():
                 result.compared[name].append(tuple(controller.signal(key) for key in keys))
-            if maps is not None and cycle % every == 0 and cycle:
-                _take_maps(result, maps(), backend.time)
+            if cycle % every == 0 and cycle:
+                _take_snapshots(result, maps, plans, backend.time)
             x, y, heading = backend.pose()
             result.inputs.append(values)
             result.trace.append(list(controller.row()) if has_row else
@@ -232,16 +236,19 @@ class Simulation:
                 progress(cycle + 1, total)
             if stop_when_done and backend.world.goals and readings["goals_left"] == 0.0:
                 break
-        if maps is not None:
-            _take_maps(result, maps(), backend.time)
+        _take_snapshots(result, maps, plans, backend.time)
         result.collisions = backend.collisions
         result.goals_reached = backend.readings.goal_index
         return result
 
 
-def _take_maps(result: SimulationResult, images: dict, time: float) -> None:
-    """Append a snapshot of every map to the result."""
+def _take_snapshots(result: SimulationResult, maps: Callable[[], dict] | None,
+                    plans: Callable[[], dict] | None, time: float) -> None:
+    """Append a snapshot of every map and every plan of the controller to the result."""
     from ib2c.runtime.maps import snapshot
 
-    for name, image in images.items():
+    for name, image in (maps() if maps is not None else {}).items():
         result.maps.setdefault(name, []).append((time, snapshot(image)))
+    for name, points in (plans() if plans is not None else {}).items():
+        result.plans.setdefault(name, []).append(
+            (time, np.array(points, dtype=float, copy=True).reshape(-1, 2)))

@@ -159,6 +159,33 @@ def _estimate(ir, choice: str | None) -> tuple[tuple[str, ...] | None, int]:
     return (f"{choice}.x", f"{choice}.y", f"{choice}.theta"), EXIT_OK
 
 
+def body_reach(body) -> float:
+    """How far the body reaches from the robot's origin, its outline's farthest point [m]."""
+    cx, cy = (float(v) for v in body.center)
+    if body.shape == "circle":
+        return float(body.radius) + math.hypot(cx, cy)
+    return math.hypot(0.5 * float(body.length) + abs(cx), 0.5 * float(body.width) + abs(cy))
+
+
+def _report_plans(result, robot, world, start, travelled: float) -> None:
+    """Distance travelled against every planner's first plan and the world's shortest path."""
+    from ib2c.runtime.plans import SHORTEST_RESOLUTION, plan_length, shortest_path_length
+
+    origin = start if start is not None else world.start
+    goals = list(world.goals)[:result.goals_reached]
+    shortest = shortest_path_length(world.geometry(), body_reach(robot.body), origin, goals)
+    for module, plans in result.plans.items():
+        first = next(((time, points) for time, points in plans if len(points) > 1), None)
+        planned = (f"first plan {plan_length(first[1]):.2f} m (at {first[0]:.1f} s)"
+                   if first else "no plan")
+        line = f"path (`{module}`): travelled {travelled:.2f} m; {planned}"
+        if goals:
+            line += (f"; shortest path clear of the body through the {len(goals)} goals reached "
+                     f"{shortest:.2f} m (on {SHORTEST_RESOLUTION * 100:g} cm cells), travelled/"
+                     f"shortest {travelled / shortest:.2f}")
+        print(line)
+
+
 def run(args) -> int:
     """Simulate the network."""
     from ib2c.designer.robot_description import load_robot
@@ -246,6 +273,8 @@ def run(args) -> int:
                   f"{np.nanmean(position):.3f} m, max {np.nanmax(position):.3f} m; heading "
                   f"error mean {math.degrees(np.nanmean(heading)):.2f}°, max "
                   f"{math.degrees(np.nanmax(heading)):.2f}°")
+    if run_result.plans:
+        _report_plans(run_result, robot, world, start, travelled)
     if run_result.maps:
         from ib2c.runtime.maps import map_agreement
 
