@@ -80,10 +80,10 @@ def run_vectorised(particles: int, script: list[Step]) -> tuple[float, float, fl
     for v, omega, ranges, bearings, ids in rows:
         slam.predict(v, omega, DT)
         slam.observe_many(ranges, bearings, ids)  # the 5 landmarks of a step are distinct
-        slam.normalise()
-        estimate = slam.estimate()
-        if slam.effective_particles() < 0.5 * particles:
-            slam.resample_low_variance()
+        weights = slam.normalise()
+        estimate = slam.estimate(weights)
+        if slam.effective_particles(weights) < 0.5 * particles:
+            slam.resample_low_variance(weights)
     return estimate
 
 
@@ -225,6 +225,7 @@ template <std::size_t P>
 void run() {
   using Filter = ib2c::skills::FastSlam<double, P, kLandmarks>;
   static Filter slam;
+  std::size_t slots[kObservations];
   double best = 1e300, x = 0, y = 0, theta = 0;
   for (int pass = 0; pass < 15; ++pass) {
     slam.range_sigma = RANGE_SIGMA;
@@ -238,11 +239,12 @@ void run() {
       const double* row = &script[s * (2 + 3 * kObservations)];
       slam.predict(row[0], row[1], DT);
       for (std::size_t j = 0; j < kObservations; ++j)
-        slam.observe(row[2 + j], row[2 + kObservations + j],
-                     static_cast<std::size_t>(row[2 + 2 * kObservations + j]));
-      slam.normalise();
-      slam.estimate(x, y, theta);
-      if (slam.effective_particles() < 0.5 * double(P)) slam.resample_low_variance();
+        slots[j] = static_cast<std::size_t>(row[2 + 2 * kObservations + j]);
+      // the 5 landmarks of a step are distinct: one batch, as the Python contender
+      slam.observe_many(row + 2, row + 2 + kObservations, slots, kObservations);
+      const auto& weights = slam.normalise();
+      slam.estimate(x, y, theta, weights);
+      if (slam.effective_particles(weights) < 0.5 * double(P)) slam.resample_low_variance(weights);
     }
     const auto stop = std::chrono::steady_clock::now();
     const double ns = std::chrono::duration<double, std::nano>(stop - start).count();

@@ -31,6 +31,12 @@ _SHIFTS = (np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11))
 UNIT = 2.0 ** -53
 """The spacing of the uniform draws [1]."""
 MASK = (1 << 64) - 1
+# 0-d arrays: numpy converts a scalar operand on every call, a 0-d array it takes as is
+_GAMMA, _MIX = np.array(GOLDEN_GAMMA), (np.array(_MIX_1), np.array(_MIX_2))
+_SHIFT = tuple(np.array(shift) for shift in _SHIFTS)
+_HALF, _UNIT = np.array(0.5), np.array(UNIT)
+_MINUS_TWO, _TWO_PI = np.array(-2.0), np.array(2.0 * math.pi)
+xor, shift_right, multiply = np.bitwise_xor, np.right_shift, np.multiply
 
 
 def splitmix64(values: NDArray[np.uint64], out: NDArray[np.uint64] | None = None,
@@ -52,15 +58,15 @@ def splitmix64(values: NDArray[np.uint64], out: NDArray[np.uint64] | None = None
         out = np.empty_like(values)
     if work is None:
         work = np.empty_like(values)
-    np.add(values, GOLDEN_GAMMA, out=out)
-    np.right_shift(out, _SHIFTS[0], out=work)
-    np.bitwise_xor(out, work, out=out)
-    np.multiply(out, _MIX_1, out=out)
-    np.right_shift(out, _SHIFTS[1], out=work)
-    np.bitwise_xor(out, work, out=out)
-    np.multiply(out, _MIX_2, out=out)
-    np.right_shift(out, _SHIFTS[2], out=work)
-    np.bitwise_xor(out, work, out=out)
+    np.add(values, _GAMMA, out)
+    shift_right(out, _SHIFT[0], work)
+    xor(out, work, out)
+    multiply(out, _MIX[0], out)
+    shift_right(out, _SHIFT[1], work)
+    xor(out, work, out)
+    multiply(out, _MIX[1], out)
+    shift_right(out, _SHIFT[2], work)
+    xor(out, work, out)
     return out
 
 
@@ -79,6 +85,21 @@ def splitmix64_int(value: int) -> int:
 def stream_key(seed: int, step: int) -> np.uint64:
     """s(s(seed) ⊕ step), the part of the hash shared by every particle of one step."""
     return np.uint64(splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK)))
+
+
+def counter_uniform_of(seed: int, step: int, particle: int, k: int) -> float:
+    """The uniform draw u ∈ (0, 1) of one particle's counters, on Python ints.
+
+    The same number as `counter_uniform` gives for that particle, without the numpy calls
+    of an array of one.
+
+    >>> draws = counter_uniform(7, 3, np.arange(4, dtype=np.uint64), 0)
+    >>> counter_uniform_of(7, 3, 2, 0) == float(draws[2])
+    True
+    """
+    h = splitmix64_int(splitmix64_int(splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK))
+                                      ^ (particle & MASK)) ^ (k & MASK))
+    return (float(h >> 11) + 0.5) * UNIT
 
 
 def counter_uniform(seed: int, step: int, particles: NDArray[np.uint64], k: int,
@@ -156,23 +177,21 @@ def counter_normals(seed: int, step: int, particles: NDArray[np.uint64], j: int,
     if spare is None:
         spare = np.empty(shape, dtype=np.uint64)
     base, base_spare = work[0], spare[0]
-    np.bitwise_xor(particles, stream_key(seed, step), out=base)
+    xor(particles, np.array(stream_key(seed, step)), base)
     splitmix64(base, out=base, work=base_spare)
-    np.bitwise_xor(base, np.uint64(2 * j + 1), out=work[1])  # row 1 first: row 0 is `base`
-    np.bitwise_xor(base, np.uint64(2 * j), out=base)
+    xor(base, np.array(2 * j + 1, dtype=np.uint64), work[1])  # row 1 first: row 0 is `base`
+    xor(base, np.array(2 * j, dtype=np.uint64), base)
     splitmix64(work, out=work, work=spare)
-    np.right_shift(work, _SHIFTS[3], out=work)
-    np.copyto(out, work, casting="unsafe")  # exact: the values are below 2⁵³
-    np.add(out, 0.5, out=out)
-    np.multiply(out, UNIT, out=out)
-    radius, angle = out[0], out[1]
-    np.log(radius, out=radius)
-    np.multiply(radius, -2.0, out=radius)
-    np.sqrt(radius, out=radius)
-    np.multiply(angle, 2.0 * math.pi, out=angle)
-    np.sin(angle, out=scratch)
-    np.cos(angle, out=angle)
-    np.multiply(scratch, radius, out=scratch)
-    np.multiply(radius, angle, out=radius)
-    np.copyto(angle, scratch)
+    shift_right(work, _SHIFT[3], work)
+    np.add(work, _HALF, out)  # the uint64 values below 2⁵³ convert exactly, as in C++
+    multiply(out, _UNIT, out)
+    first, angle = out[0], out[1]
+    np.log(first, scratch)
+    multiply(scratch, _MINUS_TWO, scratch)
+    np.sqrt(scratch, scratch)  # ρ
+    multiply(angle, _TWO_PI, angle)
+    np.cos(angle, first)
+    np.sin(angle, angle)
+    multiply(first, scratch, first)
+    multiply(angle, scratch, angle)
     return out

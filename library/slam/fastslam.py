@@ -11,7 +11,8 @@ Every particle carries a pose guess s = (x, y, θ) and one 2-D EKF (μ_k, Σ_k) 
    a landmark seen for the first time is initialised (6.46–6.47) and leaves the weight as it
    is; a known one is corrected by its EKF (6.48–6.52) and multiplies the weight by the
    likelihood of z (6.53);
-3. `estimate` and `effective_particles` on the normalised weights;
+3. `normalise`, then `estimate` and `effective_particles` on the normalised weights it
+   returns;
 4. `resample_low_variance` when N_eff = 1/Σw² < P/2, or `resample_book`, the rule of the
    book's example (keep particles of at least ¾ of the mean weight).
 
@@ -24,6 +25,10 @@ Unknown association chooses, per particle, the seen landmark of largest likeliho
 likelihood is below `new_landmark_likelihood` p₀ (or the particle has seen none) the
 observation starts a new landmark in the particle's first free slot and the weight is
 multiplied by p₀, the usual FastSLAM rule [MTKW02]; with every slot taken it is ignored.
+
+The arrays are stored component first — poses as (3, P), the landmark EKFs as (6, P, L) rows
+μx, μy, Σ₀₀, Σ₀₁, Σ₁₀, Σ₁₁ — so every EKF quantity of a batch is one contiguous (P, n) array
+and each formula is one numpy call on it; the (P, …) arrays above are views of that storage.
 
 The book's first sighting (Table 6.2, z₁ = (29.34 m, 0.38 rad)) from its first particle, whose
 heading is printed rounded to 0.01 rad, which moves μ by up to 0.15 m at 29 m (the book: μ =
@@ -43,7 +48,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ib2c.library.slam.counter_noise import counter_normals, counter_uniform
+from ib2c.library.slam.counter_noise import counter_normals, counter_uniform_of
 
 TWO_PI = 2.0 * math.pi
 LOG_TWO_PI = math.log(TWO_PI)
@@ -54,6 +59,11 @@ RESAMPLING_DRAW = 2
 the normal pair of the motion."""
 SURVIVOR_FRACTION = 0.75
 """The book's example keeps particles of at least this fraction of the mean weight [1]."""
+# 0-d arrays: numpy converts a Python float operand on every call, a 0-d array it takes as is
+_PI, _TWO_PI = np.array(math.pi), np.array(TWO_PI)
+_ONE, _MINUS_HALF, _LOG_TWO_PI = np.array(1.0), np.array(-0.5), np.array(LOG_TWO_PI)
+
+add, subtract, multiply, divide = np.add, np.subtract, np.multiply, np.divide
 
 
 def wrap_angle(angles: NDArray[np.float64], out: NDArray[np.float64],
@@ -72,63 +82,87 @@ def wrap_angle(angles: NDArray[np.float64], out: NDArray[np.float64],
     >>> wrap_angle(a, a, w).round(6).tolist()
     [3.141593, 3.141593, -2.283185]
     """
-    np.subtract(angles, math.pi, out=work)
-    np.divide(work, TWO_PI, out=work)
-    np.ceil(work, out=work)
-    np.multiply(work, TWO_PI, out=work)
-    np.subtract(angles, work, out=out)
+    subtract(angles, _PI, work)
+    divide(work, _TWO_PI, work)
+    np.ceil(work, work)
+    multiply(work, _TWO_PI, work)
+    subtract(angles, work, out)
     return out
 
 
-class _Work:
-    """Scratch arrays of one shape for the landmark EKFs, allocated once.
+def _sum_of_products(out: NDArray, p: NDArray, q: NDArray, r: NDArray, s: NDArray,
+                     work: NDArray) -> None:
+    """Write p·q + r·s into `out`, element by element."""
+    multiply(p, q, out)
+    multiply(r, s, work)
+    add(out, work, out)
 
-    A batch of observations (`FastSlam.observe_many`) adds the gathered landmarks `means`,
-    `covariances` and `seen` with views `mx`, `my`, `a`, `b`, `c` into them, and the
-    across-beam variances; otherwise those are empty.
+
+def _difference_of_products(out: NDArray, p: NDArray, q: NDArray, r: NDArray, s: NDArray,
+                            work: NDArray) -> None:
+    """Write p·q − r·s into `out`, element by element."""
+    multiply(p, q, out)
+    multiply(r, s, work)
+    subtract(out, work, out)
+
+
+class _ParticleSet:
+    """Poses, landmark EKFs (6, P, L) and `seen` (P, L), with the API's (P, …) views.
+
+    `pose` (6, P) holds the rows x, y, θ and a memo: the heading `heading_of` whose cos and
+    sin the last two rows hold (NaN: none), which the motion computes for the new heading
+    and the estimate and the next motion reuse while θ is unchanged.
     """
 
-    def __init__(self, shape: tuple[int, ...], batch: bool = False) -> None:
-        self.d1 = np.zeros(shape)
-        self.d2 = np.zeros(shape)
-        self.q = np.zeros(shape)
-        self.dist = np.zeros(shape)
-        self.h11 = np.zeros(shape)
-        self.h12 = np.zeros(shape)
-        self.h21 = np.zeros(shape)
-        self.h22 = np.zeros(shape)
-        self.t11 = np.zeros(shape)
-        self.t12 = np.zeros(shape)
-        self.t21 = np.zeros(shape)
-        self.t22 = np.zeros(shape)
-        self.s11 = np.zeros(shape)
-        self.s12 = np.zeros(shape)
-        self.s22 = np.zeros(shape)
-        self.det = np.zeros(shape)
-        self.e1 = np.zeros(shape)
-        self.e2 = np.zeros(shape)
-        self.maha = np.zeros(shape)
-        self.log_likelihood = np.zeros(shape)
-        self.k11 = np.zeros(shape)
-        self.k12 = np.zeros(shape)
-        self.k21 = np.zeros(shape)
-        self.k22 = np.zeros(shape)
-        self.new_x = np.zeros(shape)
-        self.new_y = np.zeros(shape)
-        self.new_a = np.zeros(shape)
-        self.new_b = np.zeros(shape)
-        self.new_c = np.zeros(shape)
-        self.tmp = np.zeros(shape)
+    def __init__(self, particles: int, landmarks: int) -> None:
+        self.pose = np.zeros((6, particles))
+        self.pose[3] = math.nan
+        self.map = np.zeros((6, particles, landmarks))
+        self.seen = np.zeros((particles, landmarks), dtype=bool)
+        self.poses = self.pose[0:3].T
+        self.means = self.map[0:2].transpose(1, 2, 0)
+        self.covariances = self.map[2:6].reshape(2, 2, particles, landmarks).transpose(2, 3, 0, 1)
+        self.pose_column = self.pose[0:3, :, None]
+        self.position = self.pose[0:2]
+        self.x, self.y, self.theta, self.heading_of, self.cosine, self.sine = self.pose
+        self.heading = self.pose[4:6]
+        self.rows = tuple(self.map)
+
+
+class _Batch:
+    """Work arrays for the EKFs of n landmarks of every particle, each (P, n), allocated once.
+
+    `gathered` holds the n landmarks' rows of the map, `pose` the poses and `measured` the
+    ranges and bearings, both repeated to (P, n); `updated` receives the corrected and
+    `initial` the first-sighting map rows.
+    """
+
+    _SCALARS = ("q", "dist", "h11", "h12", "h21", "h22", "t11", "t12", "t21", "t22", "s11",
+                "s12", "s22", "det", "inverse", "i11", "i12", "i22", "e1", "e2", "w1", "w2",
+                "maha", "log_likelihood", "k11", "k12", "k21", "k22", "base", "cosine",
+                "sine", "across", "tmp", "spare")
+
+    def __init__(self, particles: int, count: int) -> None:
+        shape = (particles, count)
+        self.gathered = np.zeros((6, *shape))
+        self.updated = np.zeros((6, *shape))
+        self.initial = np.zeros((6, *shape))
+        self.pose = np.zeros((3, *shape))
+        self.measured = np.zeros((2, *shape))
+        self.measurement = np.zeros((2, 1, count))
+        self.difference = np.zeros((2, *shape))
+        self.squares = np.zeros((2, *shape))
+        self.seen = np.zeros(shape, dtype=bool)
+        self.unseen = np.zeros(shape, dtype=bool)
         self.mask = np.zeros(shape, dtype=bool)
-        extent = shape if batch else (0,) * len(shape)
-        self.means = np.zeros((*extent, 2))
-        self.covariances = np.zeros((*extent, 2, 2))
-        self.seen = np.zeros(extent, dtype=bool)
-        self.mx, self.my = self.means[..., 0], self.means[..., 1]
-        self.a, self.b = self.covariances[..., 0, 0], self.covariances[..., 0, 1]
-        self.c = self.covariances[..., 1, 1]
-        self.across = np.zeros(extent[-1:] if batch else (0,))
-        self.negative_across = np.zeros_like(self.across)
+        self.ones = np.ones(count)
+        self.rows = tuple(np.zeros((len(self._SCALARS), *shape)))
+        for name, row in zip(self._SCALARS, self.rows, strict=True):
+            setattr(self, name, row)
+        self.position, self.pose_position = self.gathered[0:2], self.pose[0:2]
+        self.distance, self.bearing = self.measured
+        self.updated_rows, self.initial_rows = tuple(self.updated), tuple(self.initial)
+        self.gathered_rows = tuple(self.gathered)
 
 
 class FastSlam:
@@ -168,30 +202,37 @@ class FastSlam:
         self.seed = seed
         self.new_landmark_likelihood = new_landmark_likelihood
         count, slots = particles, landmarks
-        self.poses = np.zeros((count, 3))
-        self.means = np.zeros((count, slots, 2))
-        self.covariances = np.zeros((count, slots, 2, 2))
-        self.seen = np.zeros((count, slots), dtype=bool)
+        self._set, self._spare = _ParticleSet(count, slots), _ParticleSet(count, slots)
+        self._use(self._set)
         self.log_weights = np.zeros(count)
         self.log_likelihood = np.zeros(count)
-        self._batches: dict[int, _Work] = {}
+        self._batches: dict[int, _Batch] = {}
         self.step = 0
-        self._spares = (np.zeros_like(self.poses), np.zeros_like(self.means),
-                        np.zeros_like(self.covariances), np.zeros_like(self.seen))
         self._indices = np.arange(count, dtype=np.uint64)
         self._slots = np.arange(slots)
-        self._one = _Work((count,))
-        self._all = _Work((count, slots))
         self._weights = np.zeros(count)
-        self._float = [np.zeros(count) for _ in range(6)]
+        self._float = [np.zeros(count) for _ in range(5)]
+        self._new_heading = np.zeros((2, count))
+        self._steps = np.zeros((2, count))
+        self._straight = np.zeros(count, dtype=bool)
+        self._scalars = tuple(np.zeros(()) for _ in range(5))
         self._uint = [np.zeros((2, count), dtype=np.uint64) for _ in range(2)]
         self._pair = np.zeros((2, count))
         self._flag = np.zeros(count, dtype=bool)
+        self._new = np.zeros(count, dtype=bool)
         self._best = np.zeros(count, dtype=np.intp)
+        self._best_log = np.zeros(count)
         self._free = np.zeros(count, dtype=np.intp)
         self._cumulative = np.zeros(count)
         self._resampled = np.zeros(count, dtype=np.intp)
         self._positions = np.arange(count, dtype=np.float64)
+        self._sums = np.zeros(6)
+
+    def _use(self, particle_set: _ParticleSet) -> None:
+        """Make `particle_set` the current one and its views the public arrays."""
+        self._set = particle_set
+        self.poses, self.means = particle_set.poses, particle_set.means
+        self.covariances, self.seen = particle_set.covariances, particle_set.seen
 
     @property
     def particles(self) -> int:
@@ -205,15 +246,25 @@ class FastSlam:
 
     def reset(self, x: float = 0.0, y: float = 0.0, theta: float = 0.0) -> None:
         """Put every particle at (x [m], y [m], theta [rad]) without landmarks, equal weights."""
-        self.poses[:, 0] = x
-        self.poses[:, 1] = y
-        self.poses[:, 2] = theta
-        self.means.fill(0.0)
-        self.covariances.fill(0.0)
+        particle_set = self._set
+        particle_set.x.fill(x)
+        particle_set.y.fill(y)
+        particle_set.theta.fill(theta)
+        particle_set.heading_of.fill(math.nan)
+        particle_set.map.fill(0.0)
         self.seen.fill(False)
         self.log_weights.fill(0.0)
         self.log_likelihood.fill(0.0)
         self.step = 0
+
+    def _heading(self, particle_set: _ParticleSet) -> None:
+        """Bring the memo of cos θ and sin θ up to date where θ has changed."""
+        stale = self._flag
+        np.not_equal(particle_set.theta, particle_set.heading_of, stale)
+        if np.count_nonzero(stale):
+            np.cos(particle_set.theta, particle_set.cosine)
+            np.sin(particle_set.theta, particle_set.sine)
+            np.copyto(particle_set.heading_of, particle_set.theta)
 
     # --- motion --------------------------------------------------------------------------
     def predict(self, v: float, omega: float, dt: float) -> None:
@@ -229,171 +280,155 @@ class FastSlam:
             omega: commanded turn rate [rad/s].
             dt: duration of the motion [s].
         """
-        old_sin, old_cos, ratio, new_angle, step_x, step_y = self._float
-        x, y, theta = self.poses[:, 0], self.poses[:, 1], self.poses[:, 2]
-        counter_normals(self.seed, self.step, self._indices, 0, self._pair, step_x,
+        ratio, new_angle, scratch = self._float[0], self._float[1], self._float[2]
+        particle_set, new_heading, steps = self._set, self._new_heading, self._steps
+        old_cos, old_sin, theta = particle_set.cosine, particle_set.sine, particle_set.theta
+        speed_sigma, speed_mean, turn_sigma, turn_mean, duration = self._scalars
+        speed_sigma[()], speed_mean[()] = self.speed_sigma, v
+        turn_sigma[()], turn_mean[()], duration[()] = self.turn_rate_sigma, omega, dt
+        counter_normals(self.seed, self.step, self._indices, 0, self._pair, scratch,
                         *self._uint)
         speed, turn = self._pair
-        np.multiply(speed, self.speed_sigma, out=speed)
-        np.add(speed, v, out=speed)
-        np.multiply(turn, self.turn_rate_sigma, out=turn)
-        np.add(turn, omega, out=turn)
-        straight = self._flag
-        np.abs(turn, out=step_x)
-        np.less_equal(step_x, STRAIGHT_TURN_RATE, out=straight)
-        np.copyto(ratio, turn)
-        np.copyto(ratio, 1.0, where=straight)
-        np.divide(speed, ratio, out=ratio)
-        np.multiply(turn, dt, out=new_angle)
-        np.add(new_angle, theta, out=new_angle)
+        multiply(speed, speed_sigma, speed)
+        add(speed, speed_mean, speed)
+        multiply(turn, turn_sigma, turn)
+        add(turn, turn_mean, turn)
+        np.abs(turn, scratch)
+        straight = float(np.minimum.reduce(scratch)) <= STRAIGHT_TURN_RATE
+        if straight:  # rare: a turn rate of (nearly) zero divides by 1 instead
+            np.less_equal(scratch, STRAIGHT_TURN_RATE, self._straight)
+            np.copyto(ratio, turn)
+            np.copyto(ratio, 1.0, where=self._straight)
+            divide(speed, ratio, ratio)
+        else:
+            divide(speed, turn, ratio)
+        multiply(turn, duration, new_angle)
+        add(new_angle, theta, new_angle)
         # arc: Δx = v/ω (sin(θ + ω dt) − sin θ), Δy = v/ω (cos θ − cos(θ + ω dt))
-        np.sin(theta, out=old_sin)
-        np.cos(theta, out=old_cos)
-        np.sin(new_angle, out=step_x)
-        np.subtract(step_x, old_sin, out=step_x)
-        np.multiply(step_x, ratio, out=step_x)
-        np.cos(new_angle, out=step_y)
-        np.subtract(old_cos, step_y, out=step_y)
-        np.multiply(step_y, ratio, out=step_y)
-        # straight line: Δ = v dt (cos θ, sin θ)
-        np.multiply(speed, dt, out=speed)
-        np.multiply(old_cos, speed, out=old_cos)
-        np.copyto(step_x, old_cos, where=straight)
-        np.multiply(old_sin, speed, out=old_sin)
-        np.copyto(step_y, old_sin, where=straight)
-        np.add(x, step_x, out=x)
-        np.add(y, step_y, out=y)
-        wrap_angle(new_angle, theta, turn)
+        self._heading(particle_set)
+        np.cos(new_angle, new_heading[0])
+        np.sin(new_angle, new_heading[1])
+        subtract(new_heading[1], old_sin, steps[0])
+        multiply(steps[0], ratio, steps[0])
+        subtract(old_cos, new_heading[0], steps[1])
+        multiply(steps[1], ratio, steps[1])
+        if straight:  # straight line: Δ = v dt (cos θ, sin θ)
+            multiply(speed, duration, speed)
+            multiply(old_cos, speed, scratch)
+            np.copyto(steps[0], scratch, where=self._straight)
+            multiply(old_sin, speed, scratch)
+            np.copyto(steps[1], scratch, where=self._straight)
+        add(particle_set.position, steps, particle_set.position)
+        wrap_angle(new_angle, theta, scratch)
+        # the wrap moves the angle by whole turns: its cos and sin stay those of new_angle
+        np.copyto(particle_set.heading_of, theta)
+        np.copyto(particle_set.heading, new_heading)
         self.step += 1
 
     # --- landmark EKFs -------------------------------------------------------------------
-    def _innovation(self, w: _Work, pose: tuple, mean: tuple, cov: tuple,
-                    distance: float | NDArray, bearing: float | NDArray) -> None:
-        """Fill w with the geometry, S, the innovation and log-likelihood of z (6.48–6.53)."""
-        x, y, theta = pose
-        mx, my = mean
-        a, b, c = cov
-        np.subtract(mx, x, out=w.d1)
-        np.subtract(my, y, out=w.d2)
-        np.multiply(w.d1, w.d1, out=w.q)
-        np.multiply(w.d2, w.d2, out=w.tmp)
-        np.add(w.q, w.tmp, out=w.q)
-        np.sqrt(w.q, out=w.dist)
-        # corrected Jacobian (erratum 6.50–6.51): range row d/|d|, bearing row (−d2, d1)/|d|²
-        np.divide(w.d1, w.dist, out=w.h11)
-        np.divide(w.d2, w.dist, out=w.h12)
-        np.divide(w.d2, w.q, out=w.h21)
-        np.negative(w.h21, out=w.h21)
-        np.divide(w.d1, w.q, out=w.h22)
-        # HΣ, then S = HΣHᵀ + R (6.52); Σ symmetric [[a, b], [b, c]]
-        self._row(w.t11, w.h11, a, w.h12, b, w.tmp)
-        self._row(w.t12, w.h11, b, w.h12, c, w.tmp)
-        self._row(w.t21, w.h21, a, w.h22, b, w.tmp)
-        self._row(w.t22, w.h21, b, w.h22, c, w.tmp)
-        self._row(w.s11, w.t11, w.h11, w.t12, w.h12, w.tmp)
-        np.add(w.s11, self.range_sigma * self.range_sigma, out=w.s11)
-        self._row(w.s12, w.t11, w.h21, w.t12, w.h22, w.tmp)
-        self._row(w.s22, w.t21, w.h21, w.t22, w.h22, w.tmp)
-        np.add(w.s22, self.bearing_sigma * self.bearing_sigma, out=w.s22)
-        np.multiply(w.s11, w.s22, out=w.det)
-        np.multiply(w.s12, w.s12, out=w.tmp)
-        np.subtract(w.det, w.tmp, out=w.det)
-        # ε = z − ẑ (6.49), bearing wrapped
-        np.subtract(distance, w.dist, out=w.e1)
-        np.arctan2(w.d2, w.d1, out=w.e2)
-        np.subtract(w.e2, theta, out=w.e2)
-        np.subtract(bearing, w.e2, out=w.e2)
-        wrap_angle(w.e2, w.e2, w.tmp)
-        # εᵀS⁻¹ε with the inverse (erratum 6.53) = (e1² s22 − 2 e1 e2 s12 + e2² s11)/det
-        np.multiply(w.e1, w.e1, out=w.maha)
-        np.multiply(w.maha, w.s22, out=w.maha)
-        np.multiply(w.e1, w.e2, out=w.tmp)
-        np.multiply(w.tmp, w.s12, out=w.tmp)
-        np.multiply(w.tmp, 2.0, out=w.tmp)
-        np.subtract(w.maha, w.tmp, out=w.maha)
-        np.multiply(w.e2, w.e2, out=w.tmp)
-        np.multiply(w.tmp, w.s11, out=w.tmp)
-        np.add(w.maha, w.tmp, out=w.maha)
-        np.divide(w.maha, w.det, out=w.maha)
-        # ln w = −½ εᵀS⁻¹ε − ln 2π − ½ ln det S
-        np.log(w.det, out=w.log_likelihood)
-        np.add(w.log_likelihood, w.maha, out=w.log_likelihood)
-        np.multiply(w.log_likelihood, -0.5, out=w.log_likelihood)
-        np.subtract(w.log_likelihood, LOG_TWO_PI, out=w.log_likelihood)
+    def _spread(self, w: _Batch) -> None:
+        """Repeat the poses over the batch and add θ + b, the world bearing [rad]."""
+        np.copyto(w.pose, self._set.pose_column)
+        np.copyto(w.measured, w.measurement)
+        add(w.measured[1], w.pose[2], w.base)
 
-    @staticmethod
-    def _row(out: NDArray, p: NDArray, q: NDArray, r: NDArray, s: NDArray, tmp: NDArray,
-             first: float | NDArray | None = None,
-             second: float | NDArray | None = None) -> None:
-        """Write first·p·q + second·r·s into `out` element by element (None: a factor 1)."""
-        np.multiply(p, q, out=out)
-        if first is not None:
-            np.multiply(out, first, out=out)
-        np.multiply(r, s, out=tmp)
-        if second is not None:
-            np.multiply(tmp, second, out=tmp)
-        np.add(out, tmp, out=out)
+    def _ekf(self, w: _Batch, rows: tuple, position: NDArray[np.float64]) -> None:
+        """Fill w.updated and w.log_likelihood with the EKF update of every entry (6.48–6.53).
 
-    def _correct(self, w: _Work, mean: tuple, cov: tuple) -> None:
-        """Fill w.new_* with the EKF update μ + Kε, Σ − K(HΣ), K = ΣHᵀS⁻¹."""
-        mx, my = mean
-        a, b, c = cov
-        # K = (HΣ)ᵀ S⁻¹ with S⁻¹ = [[s22, −s12], [−s12, s11]]/det
-        for out, first, second in ((w.k11, w.t11, w.t21), (w.k21, w.t12, w.t22)):
-            np.multiply(first, w.s22, out=out)
-            np.multiply(second, w.s12, out=w.tmp)
-            np.subtract(out, w.tmp, out=out)
-            np.divide(out, w.det, out=out)
-        for out, first, second in ((w.k12, w.t11, w.t21), (w.k22, w.t12, w.t22)):
-            np.multiply(second, w.s11, out=out)
-            np.multiply(first, w.s12, out=w.tmp)
-            np.subtract(out, w.tmp, out=out)
-            np.divide(out, w.det, out=out)
-        self._row(w.new_x, w.k11, w.e1, w.k12, w.e2, w.tmp)
-        np.add(w.new_x, mx, out=w.new_x)
-        self._row(w.new_y, w.k21, w.e1, w.k22, w.e2, w.tmp)
-        np.add(w.new_y, my, out=w.new_y)
-        self._row(w.new_a, w.k11, w.t11, w.k12, w.t21, w.tmp)
-        np.subtract(a, w.new_a, out=w.new_a)
-        self._row(w.new_c, w.k21, w.t12, w.k22, w.t22, w.tmp)
-        np.subtract(c, w.new_c, out=w.new_c)
-        # the two off-diagonal terms of (I − KH)Σ, averaged to keep Σ symmetric
-        self._row(w.new_b, w.k11, w.t12, w.k12, w.t22, w.tmp)
-        self._row(w.maha, w.k21, w.t11, w.k22, w.t21, w.tmp)
-        np.add(w.new_b, w.maha, out=w.new_b)
-        np.multiply(w.new_b, -0.5, out=w.new_b)
-        np.add(w.new_b, b, out=w.new_b)
-
-    def _initialise(self, w: _Work, pose: tuple, distance: float | NDArray,
-                    bearing: float | NDArray, across: float | NDArray,
-                    negative_across: float | NDArray) -> None:
-        """Fill w.new_* with μ (6.46) and Σ = G R Gᵀ (6.47) of a first sighting.
-
-        `across` is σ₂²·r² [m²], the variance across the beam, and `negative_across` its
-        negative; arrays for several observations at once.
+        `rows` are the (P, n) rows μx, μy, Σ₀₀, Σ₀₁, Σ₁₀, Σ₁₁ of the landmarks and `position`
+        the first two stacked; w.pose, w.measured and w.base hold the rest.
         """
-        x, y, theta = pose
-        cosine, sine = w.h11, w.h12
-        np.add(theta, bearing, out=w.tmp)
-        np.cos(w.tmp, out=cosine)
-        np.sin(w.tmp, out=sine)
-        np.multiply(cosine, distance, out=w.new_x)
-        np.add(w.new_x, x, out=w.new_x)
-        np.multiply(sine, distance, out=w.new_y)
-        np.add(w.new_y, y, out=w.new_y)
-        # G R Gᵀ = σ1² (c, s)(c, s)ᵀ + σ2² r² (−s, c)(−s, c)ᵀ, with c, s of θ + b
-        along = self.range_sigma * self.range_sigma
-        self._row(w.new_a, cosine, cosine, sine, sine, w.tmp, along, across)
-        self._row(w.new_c, sine, sine, cosine, cosine, w.tmp, along, across)
-        self._row(w.new_b, cosine, sine, cosine, sine, w.tmp, along, negative_across)
+        mx, my, a, b, _, c = rows
+        (q, dist, h11, h12, h21, h22, t11, t12, t21, t22, s11, s12, s22, det, inverse, i11, i12,
+         i22, e1, e2, w1, w2, maha, log_likelihood, k11, k12, k21, k22, _, _, _, _, tmp,
+         spare) = w.rows
+        d1, d2 = w.difference
+        subtract(position, w.pose_position, w.difference)
+        multiply(w.difference, w.difference, w.squares)
+        add(w.squares[0], w.squares[1], q)
+        np.sqrt(q, dist)
+        # corrected Jacobian (erratum 6.50–6.51): range row d/|d|, bearing row (−d2, d1)/|d|²
+        divide(d1, dist, h11)
+        divide(d2, dist, h12)
+        divide(d2, q, h21)
+        np.negative(h21, h21)
+        divide(d1, q, h22)
+        # T = HΣ, then S = HΣHᵀ + R (6.52); Σ symmetric [[a, b], [b, c]]
+        _sum_of_products(t11, h11, a, h12, b, tmp)
+        _sum_of_products(t12, h11, b, h12, c, tmp)
+        _sum_of_products(t21, h21, a, h22, b, tmp)
+        _sum_of_products(t22, h21, b, h22, c, tmp)
+        _sum_of_products(s11, t11, h11, t12, h12, tmp)
+        add(s11, self.range_sigma * self.range_sigma, s11)
+        _sum_of_products(s12, t11, h21, t12, h22, tmp)
+        _sum_of_products(s22, t21, h21, t22, h22, tmp)
+        add(s22, self.bearing_sigma * self.bearing_sigma, s22)
+        _difference_of_products(det, s11, s22, s12, s12, tmp)
+        # ε = z − ẑ (6.49), the bearing (θ + b) − atan2(d2, d1) wrapped
+        subtract(w.distance, dist, e1)
+        np.arctan2(d2, d1, e2)
+        subtract(w.base, e2, e2)
+        wrap_angle(e2, e2, tmp)
+        # S⁻¹ = [[i11, −i12], [−i12, i22]] (erratum 6.53: the inverse), K = (HΣ)ᵀ S⁻¹
+        divide(_ONE, det, inverse)
+        multiply(s22, inverse, i11)
+        multiply(s12, inverse, i12)
+        multiply(s11, inverse, i22)
+        _difference_of_products(k11, t11, i11, t21, i12, tmp)
+        _difference_of_products(k12, t21, i22, t11, i12, tmp)
+        _difference_of_products(k21, t12, i11, t22, i12, tmp)
+        _difference_of_products(k22, t22, i22, t12, i12, tmp)
+        # ln w = −½ (ln det S + εᵀS⁻¹ε) − ln 2π
+        _difference_of_products(w1, i11, e1, i12, e2, tmp)
+        _difference_of_products(w2, i22, e2, i12, e1, tmp)
+        _sum_of_products(maha, e1, w1, e2, w2, tmp)
+        np.log(det, log_likelihood)
+        add(log_likelihood, maha, log_likelihood)
+        multiply(log_likelihood, _MINUS_HALF, log_likelihood)
+        subtract(log_likelihood, _LOG_TWO_PI, log_likelihood)
+        # μ + Kε, Σ − K(HΣ) with the two off-diagonal terms averaged to keep Σ symmetric
+        new_x, new_y, new_a, new_b, new_b_lower, new_c = w.updated_rows
+        _sum_of_products(new_x, k11, e1, k12, e2, tmp)
+        add(new_x, mx, new_x)
+        _sum_of_products(new_y, k21, e1, k22, e2, tmp)
+        add(new_y, my, new_y)
+        _sum_of_products(new_a, k11, t11, k12, t21, tmp)
+        subtract(a, new_a, new_a)
+        _sum_of_products(new_c, k21, t12, k22, t22, tmp)
+        subtract(c, new_c, new_c)
+        _sum_of_products(new_b, k11, t12, k12, t22, tmp)
+        _sum_of_products(spare, k21, t11, k22, t21, tmp)
+        add(new_b, spare, new_b)
+        multiply(new_b, _MINUS_HALF, new_b)
+        add(new_b, b, new_b)
+        np.copyto(new_b_lower, new_b)
 
-    def _store(self, w: _Work, mean: tuple, cov: tuple, where: NDArray[np.bool_]) -> None:
-        """Copy w.new_* into the landmark arrays where `where` holds."""
-        mx, my = mean
-        a, b, c, b_lower = cov
-        for target, source in ((mx, w.new_x), (my, w.new_y), (a, w.new_a), (b, w.new_b),
-                               (b_lower, w.new_b), (c, w.new_c)):
-            np.copyto(target, source, where=where)
+    def _initialise(self, w: _Batch, where: NDArray[np.bool_]) -> None:
+        """Fill w.initial where `where` holds with μ (6.46) and Σ = G R Gᵀ (6.47).
+
+        G R Gᵀ = σ₁² (c, s)(c, s)ᵀ + σ₂² r² (−s, c)(−s, c)ᵀ with c, s of θ + b; σ₂² r² is
+        the variance across the beam. Other entries get finite values of no meaning.
+        """
+        cosine, sine, across, tmp = w.cosine, w.sine, w.across, w.tmp
+        distance = w.measured[0]
+        new_x, new_y, new_a, new_b, new_b_lower, new_c = w.initial
+        np.cos(w.base, cosine, where=where)
+        np.sin(w.base, sine, where=where)
+        multiply(cosine, distance, new_x)
+        add(new_x, w.pose[0], new_x)
+        multiply(sine, distance, new_y)
+        add(new_y, w.pose[1], new_y)
+        multiply(distance, distance, across)
+        multiply(across, self.bearing_sigma * self.bearing_sigma, across)
+        along = self.range_sigma * self.range_sigma
+        multiply(cosine, cosine, w.spare)
+        multiply(sine, sine, w.k11)
+        multiply(cosine, sine, w.k12)
+        # the squares c², s² and the product c·s are reused for both diagonal terms
+        _sum_of_products(new_a, w.spare, along, w.k11, across, tmp)
+        _sum_of_products(new_c, w.k11, along, w.spare, across, tmp)
+        _difference_of_products(new_b, w.k12, along, w.k12, across, tmp)
+        np.copyto(new_b_lower, new_b)
 
     def observe(self, distance: float, bearing: float, landmark: int) -> None:
         """Fuse one observation of a landmark of known index into every particle.
@@ -420,40 +455,38 @@ class FastSlam:
             bearings: b of every observation, vehicle frame [rad].
             landmarks: the slot of every observation, all different.
         """
+        particle_set = self._set
         w = self._batch(len(landmarks))
-        slots = (w.mx, w.my, w.a, w.b, w.c)
-        np.take(self.means, landmarks, axis=1, out=w.means)
-        np.take(self.covariances, landmarks, axis=1, out=w.covariances)
-        np.take(self.seen, landmarks, axis=1, out=w.seen)
-        np.logical_not(w.seen, out=w.mask)
-        pose = (self.poses[:, 0:1], self.poses[:, 1:2], self.poses[:, 2:3])
-        mean, cov = (w.mx, w.my), (w.a, w.b, w.c)
-        with np.errstate(divide="ignore", invalid="ignore"):  # unseen: μ may sit at the pose
-            self._innovation(w, pose, mean, cov, distances, bearings)
-            self._correct(w, mean, cov)
-        np.copyto(w.log_likelihood, 0.0, where=w.mask)  # a first sighting keeps the weight
-        np.sum(w.log_likelihood, axis=1, out=self.log_likelihood)
-        np.add(self.log_weights, self.log_likelihood, out=self.log_weights)
-        for target, source in zip(slots, (w.new_x, w.new_y, w.new_a, w.new_b, w.new_c),
-                                  strict=True):
-            np.copyto(target, source, where=w.seen)
-        np.multiply(distances, distances, out=w.across)
-        np.multiply(w.across, self.bearing_sigma * self.bearing_sigma, out=w.across)
-        np.negative(w.across, out=w.negative_across)
-        self._initialise(w, pose, distances, bearings, w.across, w.negative_across)
-        for target, source in zip(slots, (w.new_x, w.new_y, w.new_a, w.new_b, w.new_c),
-                                  strict=True):
-            np.copyto(target, source, where=w.mask)
-        np.copyto(w.covariances[..., 1, 0], w.b)
-        self.means[:, landmarks] = w.means
-        self.covariances[:, landmarks] = w.covariances
-        self.seen[:, landmarks] = True
+        np.take(particle_set.map, landmarks, axis=2, out=w.gathered)
+        np.take(particle_set.seen, landmarks, axis=1, out=w.seen)
+        seen = np.count_nonzero(w.seen)
+        w.measurement[0, 0] = distances
+        w.measurement[1, 0] = bearings
+        self._spread(w)
+        if seen < w.seen.size:
+            np.logical_not(w.seen, w.unseen)
+            self._initialise(w, w.unseen)
+            particle_set.seen[:, landmarks] = True
+            if not seen:  # nothing to correct: every landmark of the batch is new
+                particle_set.map[:, :, landmarks] = w.initial
+                self.log_likelihood.fill(0.0)
+                return
+            # the EKF then runs on the initial values, well defined, and they are kept
+            np.copyto(w.gathered, w.initial, where=w.unseen)
+        with np.errstate(divide="ignore", invalid="ignore"):  # a landmark at the pose
+            self._ekf(w, w.gathered_rows, w.position)
+        if seen < w.seen.size:
+            np.copyto(w.updated, w.initial, where=w.unseen)
+            np.copyto(w.log_likelihood, 0.0, where=w.unseen)  # a first sighting keeps w
+        np.matmul(w.log_likelihood, w.ones, self.log_likelihood)
+        add(self.log_weights, self.log_likelihood, self.log_weights)
+        particle_set.map[:, :, landmarks] = w.updated
 
-    def _batch(self, count: int) -> _Work:
-        """The work arrays of a batch of `count` observations, allocated once per length."""
+    def _batch(self, count: int) -> _Batch:
+        """The work arrays of a batch of `count` landmarks, allocated once per length."""
         work = self._batches.get(count)
         if work is None:
-            work = _Work((self.particles, count), batch=True)
+            work = _Batch(self.particles, count)
             self._batches[count] = work
         return work
 
@@ -468,94 +501,114 @@ class FastSlam:
             distance: r, the measured range [m].
             bearing: b, the measured bearing in the vehicle frame [rad].
         """
-        w, one = self._all, self._one
-        pose = (self.poses[:, 0:1], self.poses[:, 1:2], self.poses[:, 2:3])
-        mean = (self.means[..., 0], self.means[..., 1])
-        cov = (self.covariances[..., 0, 0], self.covariances[..., 0, 1],
-               self.covariances[..., 1, 1], self.covariances[..., 1, 0])
+        particle_set = self._set
+        w = self._batch(self.landmarks)
+        w.measurement[0] = distance
+        w.measurement[1] = bearing
+        self._spread(w)
         with np.errstate(divide="ignore", invalid="ignore"):  # unseen slots at the pose
-            self._innovation(w, pose, mean, cov[:3], distance, bearing)
-            self._correct(w, mean, cov[:3])
-        np.logical_not(self.seen, out=w.mask)
-        np.copyto(w.log_likelihood, -math.inf, where=w.mask)
-        np.isnan(w.log_likelihood, out=w.mask)
-        np.copyto(w.log_likelihood, -math.inf, where=w.mask)
-        best, free = self._best, self._free
-        np.argmax(w.log_likelihood, axis=1, out=best)
-        best_log = one.log_likelihood
-        np.max(w.log_likelihood, axis=1, out=best_log)
+            self._ekf(w, particle_set.rows, particle_set.map[0:2])
+        log_likelihood = w.log_likelihood
+        np.logical_not(self.seen, w.mask)
+        np.copyto(log_likelihood, -math.inf, where=w.mask)
+        np.isnan(log_likelihood, w.mask)
+        np.copyto(log_likelihood, -math.inf, where=w.mask)
+        best, free, best_log, new = self._best, self._free, self._best_log, self._new
+        np.argmax(log_likelihood, axis=1, out=best)
+        np.max(log_likelihood, axis=1, out=best_log)
         threshold = math.log(self.new_landmark_likelihood)
-        new = one.mask
-        np.less(best_log, threshold, out=new)
-        np.equal(self._slots, best[:, None], out=w.mask)
-        np.logical_not(new, out=self._flag)
-        np.logical_and(w.mask, self._flag[:, None], out=w.mask)
-        self._store(w, mean, cov, w.mask)
-        np.copyto(one.tmp, best_log)
-        np.copyto(one.tmp, threshold, where=new)
-        np.add(self.log_weights, one.tmp, out=self.log_weights)
-        np.copyto(self.log_likelihood, one.tmp)
+        np.less(best_log, threshold, new)
+        np.equal(self._slots, best[:, None], w.mask)
+        np.logical_not(new, self._flag)
+        np.logical_and(w.mask, self._flag[:, None], w.mask)
+        np.copyto(particle_set.map, w.updated, where=w.mask)
+        np.copyto(best_log, threshold, where=new)
+        add(self.log_weights, best_log, self.log_weights)
+        np.copyto(self.log_likelihood, best_log)
         # a new landmark goes to the first free slot; a particle without one ignores z
         np.sum(self.seen, axis=1, out=free)
-        np.equal(self._slots, free[:, None], out=w.mask)
-        np.logical_and(w.mask, new[:, None], out=w.mask)
-        across = self.bearing_sigma * self.bearing_sigma * (distance * distance)
-        self._initialise(one, (self.poses[:, 0], self.poses[:, 1], self.poses[:, 2]),
-                         distance, bearing, across, -across)
-        for target, source in ((mean[0], one.new_x), (mean[1], one.new_y),
-                               (cov[0], one.new_a), (cov[1], one.new_b), (cov[3], one.new_b),
-                               (cov[2], one.new_c)):
-            np.copyto(target, source[:, None], where=w.mask)
-        np.logical_or(self.seen, w.mask, out=self.seen)
+        np.equal(self._slots, free[:, None], w.mask)
+        np.logical_and(w.mask, new[:, None], w.mask)
+        self._initialise(w, w.mask)
+        np.copyto(particle_set.map, w.initial, where=w.mask)
+        np.logical_or(self.seen, w.mask, self.seen)
 
     # --- weights, estimate, resampling ---------------------------------------------------
     def weights(self) -> NDArray[np.float64]:
         """The normalised weights w/Σw [1] (a view of a buffer overwritten by the next call)."""
+        self._normalised()
+        return self._weights
+
+    def _normalised(self) -> tuple[float, float]:
+        """Write w/Σw into the weights buffer; the largest log weight and Σ exp(ln w − max)."""
         weights = self._weights
-        np.subtract(self.log_weights, np.max(self.log_weights), out=weights)
-        np.exp(weights, out=weights)
-        np.divide(weights, np.sum(weights), out=weights)
-        return weights
+        largest = float(np.maximum.reduce(self.log_weights))
+        subtract(self.log_weights, largest, weights)
+        np.exp(weights, weights)
+        total = float(np.add.reduce(weights))
+        divide(weights, total, weights)
+        return largest, total
 
-    def normalise(self) -> None:
-        """Store the weights normalised (as logarithms), which the book does every step."""
-        np.log(self.weights(), out=self.log_weights)
+    def normalise(self) -> NDArray[np.float64]:
+        """Store the weights normalised (as logarithms), which the book does every step.
 
-    def effective_particles(self) -> float:
-        """N_eff = 1/Σw² of the normalised weights [particles]."""
-        weights = self.weights()
+        ln(w/Σw) is ln w − (max + ln Σ exp(ln w − max)), a subtraction instead of a logarithm
+        per particle.
+
+        Returns:
+            The normalised weights [1], as `weights` returns them, to hand to `estimate`,
+            `effective_particles` and the resampling of this step.
+        """
+        largest, total = self._normalised()
+        subtract(self.log_weights, largest + math.log(total), self.log_weights)
+        return self._weights
+
+    def effective_particles(self, weights: NDArray[np.float64] | None = None) -> float:
+        """N_eff = 1/Σw² of the normalised weights [particles].
+
+        Args:
+            weights: the current normalised weights [1] when known (`normalise` returns
+                them); computed when None.
+        """
+        if weights is None:
+            weights = self.weights()
         return 1.0 / float(np.dot(weights, weights))
 
-    def estimate(self) -> tuple[float, float, float]:
-        """The weighted mean pose: x [m], y [m] and θ [rad] by the circular mean."""
-        weights = self.weights()
-        x = float(np.dot(weights, self.poses[:, 0]))
-        y = float(np.dot(weights, self.poses[:, 1]))
-        work = self._float[5]
-        np.cos(self.poses[:, 2], out=work)
-        cosine = float(np.dot(weights, work))
-        np.sin(self.poses[:, 2], out=work)
-        sine = float(np.dot(weights, work))
-        return x, y, math.atan2(sine, cosine)
+    def estimate(self, weights: NDArray[np.float64] | None = None) -> tuple[float, float, float]:
+        """The weighted mean pose: x [m], y [m] and θ [rad] by the circular mean.
 
-    def resample_low_variance(self) -> None:
+        Args:
+            weights: the current normalised weights [1] when known; computed when None.
+        """
+        if weights is None:
+            weights = self.weights()
+        self._heading(self._set)
+        sums = self._sums
+        np.matmul(self._set.pose, weights, sums)  # Σw·x, Σw·y, …, Σw·cos θ, Σw·sin θ
+        return float(sums[0]), float(sums[1]), math.atan2(float(sums[5]), float(sums[4]))
+
+    def resample_low_variance(self, weights: NDArray[np.float64] | None = None) -> None:
         """Systematic (low-variance) resampling with one uniform draw; weights become equal.
 
         Particle m is copied from the first i with Σ_{j≤i} w_j ≥ (u + m)/M, u the uniform
         draw k = 2 of particle 0 at the current step.
+
+        Args:
+            weights: the current normalised weights [1] when known; computed when None.
         """
         count = self.particles
-        weights = self.weights()
+        if weights is None:
+            weights = self.weights()
         np.cumsum(weights, out=self._cumulative)
-        draw = counter_uniform(self.seed, self.step, self._indices[:1], RESAMPLING_DRAW)
-        positions = self._float[5]
-        np.add(self._positions, float(draw[0]), out=positions)
-        np.divide(positions, count, out=positions)
+        draw = counter_uniform_of(self.seed, self.step, 0, RESAMPLING_DRAW)
+        positions = self._float[4]
+        add(self._positions, draw, positions)
+        divide(positions, count, positions)
         indices = np.searchsorted(self._cumulative, positions, side="left")
         np.minimum(indices, count - 1, out=self._resampled)
         self._copy_particles(self._resampled)
 
-    def resample_book(self) -> bool:
+    def resample_book(self, weights: NDArray[np.float64] | None = None) -> bool:
         """The rule of the book's example: replace the particles below ¾ of the mean weight.
 
         Survivor j receives g·w_j/Σw_survivors of the g replaced slots, apportioned by
@@ -563,10 +616,14 @@ class FastSlam:
         ascending order with the copies of the survivors in ascending index order. The
         weights become equal.
 
+        Args:
+            weights: the current normalised weights [1] when known; computed when None.
+
         Returns:
             True when a particle was replaced.
         """
-        weights = self.weights()
+        if weights is None:
+            weights = self.weights()
         survivors = weights >= SURVIVOR_FRACTION * float(np.mean(weights))
         replaced = np.flatnonzero(~survivors)
         if replaced.size:
@@ -584,11 +641,10 @@ class FastSlam:
 
     def _copy_particles(self, indices: NDArray[np.intp]) -> None:
         """Replace particle m by particle indices[m]; weights become equal."""
-        poses, means, covariances, seen = self._spares
-        np.take(self.poses, indices, axis=0, out=poses)
-        np.take(self.means, indices, axis=0, out=means)
-        np.take(self.covariances, indices, axis=0, out=covariances)
-        np.take(self.seen, indices, axis=0, out=seen)
-        self._spares = (self.poses, self.means, self.covariances, self.seen)
-        self.poses, self.means, self.covariances, self.seen = poses, means, covariances, seen
+        source, target = self._set, self._spare
+        np.take(source.pose, indices, axis=1, out=target.pose)
+        np.take(source.map, indices, axis=1, out=target.map)
+        np.take(source.seen, indices, axis=0, out=target.seen)
+        self._spare = source
+        self._use(target)
         self.log_weights.fill(0.0)

@@ -174,15 +174,15 @@ class FastSlamSkill(Module):
             self._observe_unknown(inputs[2], inputs[3])
         else:
             self._observe_known(inputs[2], inputs[3], inputs[4])
-        slam.normalise()
-        outputs[0], outputs[1], outputs[2] = slam.estimate()
-        self._write_map(unknown, outputs[3], outputs[4])
-        effective = slam.effective_particles()
+        weights = slam.normalise()
+        outputs[0], outputs[1], outputs[2] = slam.estimate(weights)
+        self._write_map(unknown, weights, outputs[3], outputs[4])
+        effective = slam.effective_particles(weights)
         outputs[5] = effective
         if params["resampling"] >= 0.5:
-            slam.resample_book()
+            slam.resample_book(weights)
         elif effective < 0.5 * slam.particles:
-            slam.resample_low_variance()
+            slam.resample_low_variance(weights)
 
     def _observe_unknown(self, ranges: Sequence[float], bearings: Sequence[float]) -> None:
         """Fuse the valid observations one after another, associated per particle."""
@@ -223,10 +223,10 @@ class FastSlamSkill(Module):
             self._filter.observe_many(self._distances[:size], self._bearings[:size],
                                       self._slots[:size])
 
-    def _write_map(self, unknown: bool, landmark_x: np.ndarray, landmark_y: np.ndarray) -> None:
-        """Fill the landmark outputs [m] from the normalised weights (see the module doc)."""
+    def _write_map(self, unknown: bool, weights: np.ndarray, landmark_x: np.ndarray,
+                   landmark_y: np.ndarray) -> None:
+        """Fill the landmark outputs [m] from the normalised weights [1] (see the module doc)."""
         slam = self._filter
-        weights = slam.weights()
         if unknown:
             heaviest = int(np.argmax(weights))
             np.logical_not(slam.seen[heaviest], out=self._unseen)

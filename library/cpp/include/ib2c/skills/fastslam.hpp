@@ -48,30 +48,55 @@ constexpr std::uint64_t splitmix64(std::uint64_t z) noexcept {
   return z ^ (z >> 31);
 }
 
+/// s(s(seed) ^ step), the part of the hash shared by every particle of one step.
+constexpr std::uint64_t stream_key(std::uint64_t seed, std::uint64_t step) noexcept {
+  return splitmix64(splitmix64(seed) ^ step);
+}
+
+/// Uniform draw in (0, 1) of the counters (key = stream_key(seed, step), particle, k).
+template <class T>
+T uniform_of_key(std::uint64_t key, std::uint64_t particle, std::uint64_t k) noexcept {
+  const std::uint64_t h = splitmix64(splitmix64(key ^ particle) ^ k);
+  return (static_cast<T>(h >> 11) + T(0.5)) * T(1.1102230246251565e-16);  // 2^-53
+}
+
 /// Uniform draw in (0, 1) of the counters (seed, step, particle, k).
 template <class T>
 T uniform(std::uint64_t seed, std::uint64_t step, std::uint64_t particle,
           std::uint64_t k) noexcept {
-  const std::uint64_t h =
-      splitmix64(splitmix64(splitmix64(splitmix64(seed) ^ step) ^ particle) ^ k);
-  return (static_cast<T>(h >> 11) + T(0.5)) * T(1.1102230246251565e-16);  // 2^-53
+  return uniform_of_key<T>(stream_key(seed, step), particle, k);
 }
 
-/// Normal pair j of (seed, step, particle) by Box-Muller from k = 2j, 2j + 1: both outputs,
-/// rho cos(2 pi u2) and rho sin(2 pi u2), rho = sqrt(-2 ln u1).
+/// Normal pair j of (key = stream_key(seed, step), particle) by Box-Muller from k = 2j,
+/// 2j + 1: both outputs, rho cos(2 pi u2) and rho sin(2 pi u2), rho = sqrt(-2 ln u1). The
+/// particle's hash is shared by its two uniforms, as in the Python code.
 template <class T>
-void normals(std::uint64_t seed, std::uint64_t step, std::uint64_t particle, std::uint64_t j,
-             T& first, T& second) noexcept {
-  const T radius = std::sqrt(std::log(uniform<T>(seed, step, particle, 2 * j)) * T(-2));
-  const T angle = uniform<T>(seed, step, particle, 2 * j + 1) * Constants<T>::kTwoPi;
-  first = std::cos(angle) * radius;
+void normals_of_key(std::uint64_t key, std::uint64_t particle, std::uint64_t j, T& first,
+                    T& second) noexcept {
+  const std::uint64_t base = splitmix64(key ^ particle);
+  const std::uint64_t h1 = splitmix64(base ^ (2 * j)), h2 = splitmix64(base ^ (2 * j + 1));
+  const T u1 = (static_cast<T>(h1 >> 11) + T(0.5)) * T(1.1102230246251565e-16);
+  const T u2 = (static_cast<T>(h2 >> 11) + T(0.5)) * T(1.1102230246251565e-16);
+  const T radius = std::sqrt(std::log(u1) * T(-2));
+  const T angle = u2 * Constants<T>::kTwoPi;
+  first = std::cos(angle) * radius;  // with the sin below one sincos call
   second = std::sin(angle) * radius;
 }
 
-/// (-pi, pi] by a ceiling: a - 2 pi ceil((a - pi) / 2 pi).
+/// Normal pair j of (seed, step, particle); see normals_of_key.
+template <class T>
+void normals(std::uint64_t seed, std::uint64_t step, std::uint64_t particle, std::uint64_t j,
+             T& first, T& second) noexcept {
+  normals_of_key<T>(stream_key(seed, step), particle, j, first, second);
+}
+
+/// (-pi, pi] by a ceiling: a - 2 pi ceil((a - pi) / 2 pi). An angle already inside is
+/// returned as it is (the ceiling is 0 there), which keeps the division and the ceiling off
+/// the usual path.
 template <class T>
 T wrap(T angle) noexcept {
   using C = Constants<T>;
+  if (angle > -C::kPi && angle <= C::kPi) return angle;
   return angle - std::ceil((angle - C::kPi) / C::kTwoPi) * C::kTwoPi;
 }
 
@@ -82,28 +107,72 @@ struct Landmark {
 };
 
 /// One particle: a pose, its log weight and one EKF per landmark slot.
+///
+/// heading_cos and heading_sin are cos and sin of the heading heading_of (NaN: none yet):
+/// predict computes them for the new heading, and estimate and the next predict reuse them
+/// while theta still equals heading_of, so a heading costs one sin/cos pair per step.
 template <class T, std::size_t Landmarks>
 struct Particle {
   T x{}, y{}, theta{}, log_weight{};
+  T heading_of = Constants<T>::kNaN, heading_cos{}, heading_sin{};
   std::array<Landmark<T>, Landmarks> landmarks{};
   std::array<bool, Landmarks> seen{};
 };
 
-/// The innovation of one observation against one landmark (6.48-6.53).
+/// cos and sin of the particle's heading, from the memo when it belongs to theta.
+template <class T, std::size_t Landmarks>
+void heading(Particle<T, Landmarks>& p, T& cosine, T& sine) noexcept {
+  if (!(p.heading_of == p.theta)) {
+    p.heading_cos = std::cos(p.theta);
+    p.heading_sin = std::sin(p.theta);
+    p.heading_of = p.theta;
+  }
+  cosine = p.heading_cos;
+  sine = p.heading_sin;
+}
+
+/// The innovation of one observation against one landmark (6.48-6.53): HΣ, S, its inverse
+/// [[i11, -i12], [-i12, i22]], the gain K and the Mahalanobis distance eps^T S^-1 eps.
 template <class T>
 struct Innovation {
-  T t11{}, t12{}, t21{}, t22{}, s11{}, s12{}, s22{}, det{}, e1{}, e2{}, log_likelihood{};
+  T t11{}, t12{}, t21{}, t22{}, det{}, e1{}, e2{}, k11{}, k12{}, k21{}, k22{}, maha{};
+};
+
+/// ln of a product of determinants, multiplied in range and one logarithm at the end.
+template <class T>
+struct LogProduct {
+  T product = T(1), logarithm = T(0);
+  bool any = false;
+
+  void add(T value) noexcept {
+    any = true;
+    if (!(value > T(1e-100) && value < T(1e100))) {  // far out (or NaN): its own logarithm
+      logarithm += std::log(value);
+      return;
+    }
+    product *= value;
+    if (!(product > T(1e-200) && product < T(1e200))) {  // keep the product in range
+      logarithm += std::log(product);
+      product = T(1);
+    }
+  }
+  T log() const noexcept { return any ? logarithm + std::log(product) : T(0); }
 };
 
 }  // namespace fastslam
 
 /// The particle set of FastSLAM 1.0 (the Python class ib2c.library.slam.fastslam.FastSlam).
+///
+/// normalise() returns the normalised weights; estimate, effective_particles and the
+/// resampling take them, so a step computes them once (the overloads without weights
+/// compute them first).
 template <class T, std::size_t Particles, std::size_t Landmarks>
 struct FastSlam {
   static_assert(Particles >= 1 && Landmarks >= 1, "at least one particle and one landmark");
   using C = fastslam::Constants<T>;
   using ParticleType = fastslam::Particle<T, Landmarks>;
   using Set = std::array<ParticleType, Particles>;
+  using Weights = std::array<T, Particles>;
   static constexpr T kLogTwoPi = T(1.8378770664093453);  // ln 2 pi
 
   T range_sigma = T(0.1);                              // sigma_1 [m]
@@ -116,12 +185,12 @@ struct FastSlam {
   // per particle, the change of the log weight by the last observe call
   std::array<T, Particles> log_likelihood{};
 
-  Set& particles() noexcept { return sets_[current_]; }
-  const Set& particles() const noexcept { return sets_[current_]; }
+  Set& particles() noexcept { return set_; }
+  const Set& particles() const noexcept { return set_; }
 
   /// Every particle at (x, y, theta) without landmarks, equal weights; step 0.
   void reset(T x, T y, T theta) noexcept {
-    for (ParticleType& p : particles()) {
+    for (ParticleType& p : set_) {
       p = ParticleType{};
       p.x = x;
       p.y = y;
@@ -133,18 +202,20 @@ struct FastSlam {
 
   /// Sample every pose from the velocity motion model; the step counter advances.
   void predict(T v, T omega, T dt) noexcept {
+    const std::uint64_t key = fastslam::stream_key(seed, step);
     std::size_t m = 0;
-    for (ParticleType& p : particles()) {
-      T first{}, second{};
-      fastslam::normals<T>(seed, step, m, 0, first, second);
+    for (ParticleType& p : set_) {
+      T first{}, second{}, old_cos{}, old_sin{};
+      fastslam::normals_of_key<T>(key, m, 0, first, second);
       T speed = first * speed_sigma + v;
       const T turn = second * turn_rate_sigma + omega;
       const bool straight = std::fabs(turn) <= C::kStraightTurnRate;
       const T ratio = speed / (straight ? T(1) : turn);
       const T new_angle = turn * dt + p.theta;
-      const T old_sin = std::sin(p.theta), old_cos = std::cos(p.theta);
-      T step_x = (std::sin(new_angle) - old_sin) * ratio;
-      T step_y = (old_cos - std::cos(new_angle)) * ratio;
+      fastslam::heading(p, old_cos, old_sin);
+      const T new_sin = std::sin(new_angle), new_cos = std::cos(new_angle);
+      T step_x = (new_sin - old_sin) * ratio;
+      T step_y = (old_cos - new_cos) * ratio;
       speed = speed * dt;
       if (straight) {
         step_x = old_cos * speed;
@@ -153,6 +224,10 @@ struct FastSlam {
       p.x = p.x + step_x;
       p.y = p.y + step_y;
       p.theta = fastslam::wrap(new_angle);
+      // the wrap moves the angle by whole turns: its cos and sin stay those of new_angle
+      p.heading_of = p.theta;
+      p.heading_cos = new_cos;
+      p.heading_sin = new_sin;
       ++m;
     }
     ++step;
@@ -160,20 +235,41 @@ struct FastSlam {
 
   /// Fuse an observation (distance [m], bearing [rad]) of landmark slot `slot`.
   void observe(T distance, T bearing, std::size_t slot) noexcept {
+    observe_many(&distance, &bearing, &slot, 1);
+  }
+
+  /// Fuse `count` observations of distinct landmark slots at once: given the pose the
+  /// landmark EKFs are independent, so this equals observing them one after another; each
+  /// particle is visited once and takes one logarithm for all determinants.
+  void observe_many(const T* distances, const T* bearings, const std::size_t* slots,
+                    std::size_t count) noexcept {
     std::size_t m = 0;
-    for (ParticleType& p : particles()) {
-      fastslam::Landmark<T>& l = p.landmarks[slot];
-      if (p.seen[slot]) {
-        fastslam::Innovation<T> n{};
-        innovation(p, l, distance, bearing, n);
-        correct(l, n);
-        p.log_weight = p.log_weight + n.log_likelihood;
-        log_likelihood[m] = n.log_likelihood;
-      } else {
-        initialise(p, l, distance, bearing);
-        p.seen[slot] = true;
-        log_likelihood[m] = T(0);
+    std::array<T, Landmarks> directions{};
+    for (ParticleType& p : set_) {
+      // the library calls first: the EKF arithmetic below then runs without spilling its
+      // registers around calls
+      for (std::size_t j = 0; j < count; ++j) {
+        const fastslam::Landmark<T>& l = p.landmarks[slots[j]];
+        if (p.seen[slots[j]]) directions[j] = std::atan2(l.y - p.y, l.x - p.x);
       }
+      fastslam::LogProduct<T> determinants{};
+      T sum = T(0);
+      for (std::size_t j = 0; j < count; ++j) {
+        fastslam::Landmark<T>& l = p.landmarks[slots[j]];
+        if (p.seen[slots[j]]) {
+          fastslam::Innovation<T> n{};
+          innovation(p, l, distances[j], bearings[j], directions[j], n);
+          correct(l, n);
+          sum += n.maha * T(-0.5) - kLogTwoPi;
+          determinants.add(n.det);
+        } else {
+          initialise(p, l, distances[j], bearings[j]);
+          p.seen[slots[j]] = true;
+        }
+      }
+      // ln w = sum of -1/2 (ln det S + eps^T S^-1 eps) - ln 2 pi over the corrected ones
+      log_likelihood[m] = sum + determinants.log() * T(-0.5);
+      p.log_weight = p.log_weight + log_likelihood[m];
       ++m;
     }
   }
@@ -182,7 +278,7 @@ struct FastSlam {
   void observe_unknown(T distance, T bearing) noexcept {
     const T threshold = std::log(new_landmark_likelihood);
     std::size_t m = 0;
-    for (ParticleType& p : particles()) {
+    for (ParticleType& p : set_) {
       T best_log = -C::kInfinity;
       std::size_t best = 0;
       std::size_t seen = 0;
@@ -191,9 +287,11 @@ struct FastSlam {
         if (!p.seen[k]) continue;
         ++seen;
         fastslam::Innovation<T> n{};
-        innovation(p, p.landmarks[k], distance, bearing, n);
-        if (n.log_likelihood > best_log) {
-          best_log = n.log_likelihood;
+        const fastslam::Landmark<T>& l = p.landmarks[k];
+        innovation(p, l, distance, bearing, std::atan2(l.y - p.y, l.x - p.x), n);
+        const T log_w = (std::log(n.det) + n.maha) * T(-0.5) - kLogTwoPi;
+        if (log_w > best_log) {
+          best_log = log_w;
           best = k;
           chosen = n;
         }
@@ -215,76 +313,83 @@ struct FastSlam {
   }
 
   /// The normalised weights w / sum w.
-  void weights(std::array<T, Particles>& out) const noexcept {
-    const Set& set = particles();
-    T largest = set[0].log_weight;
-    for (const ParticleType& p : set) largest = p.log_weight > largest ? p.log_weight : largest;
-    T total = T(0);
-    for (std::size_t m = 0; m < Particles; ++m) {
-      out[m] = std::exp(set[m].log_weight - largest);
-      total += out[m];
-    }
-    for (T& w : out) w = w / total;
+  void weights(Weights& out) const noexcept {
+    T largest{}, total{};
+    normalised(out, largest, total);
   }
 
-  /// Store the weights normalised (as logarithms).
-  void normalise() noexcept {
-    weights(work_);
-    for (std::size_t m = 0; m < Particles; ++m) particles()[m].log_weight = std::log(work_[m]);
+  /// Store the weights normalised (as logarithms): ln w - (max + ln sum exp(ln w - max)).
+  /// Returns the normalised weights (valid until the next call that changes weights).
+  const Weights& normalise() noexcept {
+    T largest{}, total{};
+    normalised(work_, largest, total);
+    const T shift = largest + std::log(total);
+    for (ParticleType& p : set_) p.log_weight = p.log_weight - shift;
+    return work_;
   }
 
   /// N_eff = 1 / sum w^2 of the normalised weights [particles].
+  T effective_particles(const Weights& weights) const noexcept {
+    T sum = T(0);
+    for (T w : weights) sum += w * w;
+    return T(1) / sum;
+  }
   T effective_particles() noexcept {
     weights(work_);
-    T sum = T(0);
-    for (T w : work_) sum += w * w;
-    return T(1) / sum;
+    return effective_particles(work_);
   }
 
   /// The weighted mean pose, the heading by the circular mean.
-  void estimate(T& x, T& y, T& theta) noexcept {
-    weights(work_);
+  void estimate(T& x, T& y, T& theta, const Weights& weights) noexcept {
     T sx = T(0), sy = T(0), sc = T(0), ss = T(0);
     for (std::size_t m = 0; m < Particles; ++m) {
-      const ParticleType& p = particles()[m];
-      sx += work_[m] * p.x;
-      sy += work_[m] * p.y;
-      sc += work_[m] * std::cos(p.theta);
-      ss += work_[m] * std::sin(p.theta);
+      ParticleType& p = set_[m];
+      T cosine{}, sine{};
+      fastslam::heading(p, cosine, sine);
+      sx += weights[m] * p.x;
+      sy += weights[m] * p.y;
+      sc += weights[m] * cosine;
+      ss += weights[m] * sine;
     }
     x = sx;
     y = sy;
     theta = std::atan2(ss, sc);
   }
+  void estimate(T& x, T& y, T& theta) noexcept {
+    weights(work_);
+    estimate(x, y, theta, work_);
+  }
 
   /// Systematic resampling with the uniform draw k = 2 of particle 0 at the current step.
-  void resample_low_variance() noexcept {
-    weights(work_);
+  void resample_low_variance(const Weights& weights) noexcept {
     const T draw = fastslam::uniform<T>(seed, step, 0, 2);
     std::size_t i = 0;
-    T cumulative = work_[0];
+    T cumulative = weights[0];
     for (std::size_t m = 0; m < Particles; ++m) {
       const T position = (T(m) + draw) / T(Particles);
       while (position > cumulative && i + 1 < Particles) {
         ++i;
-        cumulative += work_[i];
+        cumulative += weights[i];
       }
       sources_[m] = i;
     }
     copy_particles();
   }
+  void resample_low_variance() noexcept {
+    weights(work_);
+    resample_low_variance(work_);
+  }
 
   /// The rule of the book's example; true when a particle was replaced.
-  bool resample_book() noexcept {
-    weights(work_);
+  bool resample_book(const Weights& weights) noexcept {
     T total = T(0);
-    for (T w : work_) total += w;
+    for (T w : weights) total += w;
     const T border = C::kSurvivorFraction * (total / T(Particles));
     std::size_t replaced = 0;
     T kept = T(0);
     for (std::size_t m = 0; m < Particles; ++m) {
-      if (work_[m] >= border) {
-        kept += work_[m];
+      if (weights[m] >= border) {
+        kept += weights[m];
       } else {
         ++replaced;
       }
@@ -295,8 +400,8 @@ struct FastSlam {
       for (std::size_t m = 0; m < Particles; ++m) {
         copies_[m] = 0;
         remainder_[m] = -C::kInfinity;
-        if (work_[m] < border) continue;
-        const T quota = T(replaced) * work_[m] / kept;
+        if (weights[m] < border) continue;
+        const T quota = T(replaced) * weights[m] / kept;
         const T whole = std::floor(quota);
         copies_[m] = static_cast<std::size_t>(whole);
         remainder_[m] = quota - whole;
@@ -305,7 +410,7 @@ struct FastSlam {
       for (; given < replaced; ++given) {  // largest remainder, ties to the lower index
         std::size_t pick = Particles;
         for (std::size_t m = 0; m < Particles; ++m) {
-          if (work_[m] >= border && (pick == Particles || remainder_[m] > remainder_[pick]))
+          if (weights[m] >= border && (pick == Particles || remainder_[m] > remainder_[pick]))
             pick = m;
         }
         ++copies_[pick];
@@ -313,83 +418,106 @@ struct FastSlam {
       }
       std::size_t source = 0;
       for (std::size_t m = 0; m < Particles; ++m) {
-        if (work_[m] >= border) continue;
+        if (weights[m] >= border) continue;
         while (copies_[source] == 0) ++source;
         sources_[m] = source;
         --copies_[source];
       }
       copy_particles();
     }
-    for (ParticleType& p : particles()) p.log_weight = T(0);
+    for (ParticleType& p : set_) p.log_weight = T(0);
     return replaced > 0;
+  }
+  bool resample_book() noexcept {
+    weights(work_);
+    return resample_book(work_);
   }
 
  private:
+  /// out = exp(ln w - max) / total; the largest log weight and the total.
+  void normalised(Weights& out, T& largest, T& total) const noexcept {
+    largest = set_[0].log_weight;
+    for (const ParticleType& p : set_) largest = p.log_weight > largest ? p.log_weight : largest;
+    total = T(0);
+    for (std::size_t m = 0; m < Particles; ++m) {
+      out[m] = std::exp(set_[m].log_weight - largest);
+      total += out[m];
+    }
+    for (T& w : out) w = w / total;
+  }
+
+  /// `direction` is atan2(l.y - p.y, l.x - p.x) [rad].
   void innovation(const ParticleType& p, const fastslam::Landmark<T>& l, T distance,
-                  T bearing, fastslam::Innovation<T>& n) const noexcept {
+                  T bearing, T direction, fastslam::Innovation<T>& n) const noexcept {
     const T d1 = l.x - p.x;
     const T d2 = l.y - p.y;
     const T q = d1 * d1 + d2 * d2;
     const T dist = std::sqrt(q);
     // corrected Jacobian (erratum 6.50-6.51): range row d/|d|, bearing row (-d2, d1)/|d|^2;
-    // reciprocals instead of divisions, which agrees with Python to rounding
-    const T inverse_dist = T(1) / dist, inverse_q = T(1) / q;
+    // one division: 1/|d| = |d| / |d|^2, which agrees with Python to rounding
+    const T inverse_q = T(1) / q;
+    const T inverse_dist = dist * inverse_q;
     const T h11 = d1 * inverse_dist, h12 = d2 * inverse_dist;
     const T h21 = -(d2 * inverse_q), h22 = d1 * inverse_q;
     n.t11 = h11 * l.a + h12 * l.b;
     n.t12 = h11 * l.b + h12 * l.c;
     n.t21 = h21 * l.a + h22 * l.b;
     n.t22 = h21 * l.b + h22 * l.c;
-    n.s11 = (n.t11 * h11 + n.t12 * h12) + range_sigma * range_sigma;
-    n.s12 = n.t11 * h21 + n.t12 * h22;
-    n.s22 = (n.t21 * h21 + n.t22 * h22) + bearing_sigma * bearing_sigma;
-    n.det = n.s11 * n.s22 - n.s12 * n.s12;
+    const T s11 = (n.t11 * h11 + n.t12 * h12) + range_sigma * range_sigma;
+    const T s12 = n.t11 * h21 + n.t12 * h22;
+    const T s22 = (n.t21 * h21 + n.t22 * h22) + bearing_sigma * bearing_sigma;
+    n.det = s11 * s22 - s12 * s12;
     n.e1 = distance - dist;
-    n.e2 = fastslam::wrap(bearing - (std::atan2(d2, d1) - p.theta));
-    // eps^T S^-1 eps with the inverse (erratum 6.53)
-    const T maha = ((n.e1 * n.e1 * n.s22 - n.e1 * n.e2 * n.s12 * T(2)) +
-                    n.e2 * n.e2 * n.s11) / n.det;
-    n.log_likelihood = (std::log(n.det) + maha) * T(-0.5) - kLogTwoPi;
+    n.e2 = fastslam::wrap((bearing + p.theta) - direction);
+    // S^-1 (erratum 6.53: the inverse) and K = (H Sigma)^T S^-1
+    const T inverse = T(1) / n.det;
+    const T i11 = s22 * inverse, i12 = s12 * inverse, i22 = s11 * inverse;
+    n.k11 = n.t11 * i11 - n.t21 * i12;
+    n.k12 = n.t21 * i22 - n.t11 * i12;
+    n.k21 = n.t12 * i11 - n.t22 * i12;
+    n.k22 = n.t22 * i22 - n.t12 * i12;
+    const T w1 = i11 * n.e1 - i12 * n.e2, w2 = i22 * n.e2 - i12 * n.e1;
+    n.maha = n.e1 * w1 + n.e2 * w2;
   }
 
   static void correct(fastslam::Landmark<T>& l, const fastslam::Innovation<T>& n) noexcept {
-    const T inverse_det = T(1) / n.det;
-    const T k11 = (n.t11 * n.s22 - n.t21 * n.s12) * inverse_det;
-    const T k21 = (n.t12 * n.s22 - n.t22 * n.s12) * inverse_det;
-    const T k12 = (n.t21 * n.s11 - n.t11 * n.s12) * inverse_det;
-    const T k22 = (n.t22 * n.s11 - n.t12 * n.s12) * inverse_det;
-    const T x = (k11 * n.e1 + k12 * n.e2) + l.x;
-    const T y = (k21 * n.e1 + k22 * n.e2) + l.y;
-    const T a = l.a - (k11 * n.t11 + k12 * n.t21);
-    const T c = l.c - (k21 * n.t12 + k22 * n.t22);
-    const T b = ((k11 * n.t12 + k12 * n.t22) + (k21 * n.t11 + k22 * n.t21)) * T(-0.5) + l.b;
+    const T x = (n.k11 * n.e1 + n.k12 * n.e2) + l.x;
+    const T y = (n.k21 * n.e1 + n.k22 * n.e2) + l.y;
+    const T a = l.a - (n.k11 * n.t11 + n.k12 * n.t21);
+    const T c = l.c - (n.k21 * n.t12 + n.k22 * n.t22);
+    const T b = ((n.k11 * n.t12 + n.k12 * n.t22) + (n.k21 * n.t11 + n.k22 * n.t21)) * T(-0.5) +
+                l.b;
     l = fastslam::Landmark<T>{x, y, a, b, c};
   }
 
   void initialise(const ParticleType& p, fastslam::Landmark<T>& l, T distance,
                   T bearing) const noexcept {
-    const T angle = p.theta + bearing;
+    const T angle = bearing + p.theta;
     const T cosine = std::cos(angle);
     const T sine = std::sin(angle);
     const T along = range_sigma * range_sigma;
-    const T across = bearing_sigma * bearing_sigma * distance * distance;
+    const T across = distance * distance * (bearing_sigma * bearing_sigma);
     l.x = cosine * distance + p.x;
     l.y = sine * distance + p.y;
     l.a = cosine * cosine * along + sine * sine * across;
     l.c = sine * sine * along + cosine * cosine * across;
-    l.b = cosine * sine * along + cosine * sine * -across;
+    l.b = cosine * sine * along - cosine * sine * across;
   }
 
+  /// Particle m becomes particle sources_[m], in place. The sources are nondecreasing (low
+  /// variance) or copy themselves (the book's rule), so a particle read has not been
+  /// overwritten yet: first those taken from a later index, in ascending order, then those
+  /// taken from an earlier one, in descending order.
   void copy_particles() noexcept {
-    const std::size_t next = 1 - current_;
-    for (std::size_t m = 0; m < Particles; ++m) sets_[next][m] = sets_[current_][sources_[m]];
-    current_ = next;
-    for (ParticleType& p : particles()) p.log_weight = T(0);
+    for (std::size_t m = 0; m < Particles; ++m)
+      if (sources_[m] > m) set_[m] = set_[sources_[m]];
+    for (std::size_t m = Particles; m-- > 0;)
+      if (sources_[m] < m) set_[m] = set_[sources_[m]];
+    for (ParticleType& p : set_) p.log_weight = T(0);
   }
 
-  std::array<Set, 2> sets_{};
-  std::size_t current_ = 0;
-  std::array<T, Particles> work_{};
+  Set set_{};
+  Weights work_{};
   std::array<T, Particles> remainder_{};
   std::array<std::size_t, Particles> sources_{};
   std::array<std::size_t, Particles> copies_{};
@@ -442,6 +570,8 @@ struct FastSlamModule {
       ++slam.step;
     }
     const bool unknown = params.association >= T(0.5);
+    taken_.fill(false);
+    std::size_t size = 0;
     for (std::size_t j = 0; j < Observations; ++j) {
       const T distance = in[2 + j];
       const T bearing = in[2 + Observations + j];
@@ -450,31 +580,43 @@ struct FastSlamModule {
       if (unknown) {
         slam.observe_unknown(distance, bearing);
       } else if (id >= T(0) && id < T(Landmarks) && id == std::floor(id)) {
-        slam.observe(distance, bearing, static_cast<std::size_t>(id));
+        // batches of distinct landmarks, as the Python skill fuses them
+        const std::size_t slot = static_cast<std::size_t>(id);
+        if (taken_[slot]) {
+          slam.observe_many(distances_.data(), bearings_.data(), slots_.data(), size);
+          taken_.fill(false);
+          size = 0;
+        }
+        distances_[size] = distance;
+        bearings_[size] = bearing;
+        slots_[size] = slot;
+        taken_[slot] = true;
+        ++size;
       }
     }
-    slam.normalise();
-    slam.estimate(out[0], out[1], out[2]);
-    write_map(unknown, out);
-    const T effective = slam.effective_particles();
+    if (size > 0) slam.observe_many(distances_.data(), bearings_.data(), slots_.data(), size);
+    const auto& weights = slam.normalise();
+    slam.estimate(out[0], out[1], out[2], weights);
+    write_map(unknown, weights, out);
+    const T effective = slam.effective_particles(weights);
     out[3 + 2 * Landmarks] = effective;
     if (params.resampling >= T(0.5)) {
-      slam.resample_book();
+      slam.resample_book(weights);
     } else if (effective < T(0.5) * T(Particles)) {
-      slam.resample_low_variance();
+      slam.resample_low_variance(weights);
     }
   }
 
   const FastSlam<T, Particles, Landmarks>& filter() const noexcept { return filter_; }
 
  private:
-  void write_map(bool unknown, Outputs& out) noexcept {
-    filter_.weights(weights_);
+  void write_map(bool unknown, const std::array<T, Particles>& weights,
+                 Outputs& out) noexcept {
     const auto& set = filter_.particles();
     if (unknown) {
       std::size_t heaviest = 0;
       for (std::size_t m = 1; m < Particles; ++m)
-        if (weights_[m] > weights_[heaviest]) heaviest = m;
+        if (weights[m] > weights[heaviest]) heaviest = m;
       for (std::size_t k = 0; k < Landmarks; ++k) {
         const bool seen = set[heaviest].seen[k];
         out[3 + k] = seen ? set[heaviest].landmarks[k].x : C::kNaN;
@@ -486,9 +628,9 @@ struct FastSlamModule {
       T weight = T(0), sx = T(0), sy = T(0);
       for (std::size_t m = 0; m < Particles; ++m) {
         if (!set[m].seen[k]) continue;
-        weight += weights_[m];
-        sx += weights_[m] * set[m].landmarks[k].x;
-        sy += weights_[m] * set[m].landmarks[k].y;
+        weight += weights[m];
+        sx += weights[m] * set[m].landmarks[k].x;
+        sy += weights[m] * set[m].landmarks[k].y;
       }
       out[3 + k] = weight == T(0) ? C::kNaN : sx / weight;
       out[3 + Landmarks + k] = weight == T(0) ? C::kNaN : sy / weight;
@@ -496,7 +638,9 @@ struct FastSlamModule {
   }
 
   FastSlam<T, Particles, Landmarks> filter_{};
-  std::array<T, Particles> weights_{};
+  std::array<T, Observations> distances_{}, bearings_{};
+  std::array<std::size_t, Observations> slots_{};
+  std::array<bool, Landmarks> taken_{};
   bool started_ = false;
 };
 
