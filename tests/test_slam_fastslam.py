@@ -19,6 +19,7 @@ import pytest
 
 from ib2c.library.slam.counter_noise import counter_normals, counter_uniform, splitmix64_int
 from ib2c.library.slam.fastslam import FastSlam
+from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 VECTORS = Path(__file__).parent / "vectors"
 SIGMA_RANGE, SIGMA_BEARING = 0.1, math.pi / 180.0
@@ -277,6 +278,120 @@ def test_a_run_round_a_circle_maps_the_landmarks(unknown):
     assert len(found) == len(landmarks)
     for landmark in landmarks:
         assert np.min(np.hypot(*(found - landmark).T)) < 0.3
+
+
+# --- batches, memo, weights handed on, in-place resampling in C++ -------------------------
+
+def filter_with_landmarks(seed: int = 2) -> FastSlam:
+    """Eight particles with three seen landmarks, spread poses and unequal weights."""
+    rng = np.random.default_rng(seed)
+    slam = FastSlam(8, 4, speed_sigma=0.1, turn_rate_sigma=0.05, seed=seed)
+    slam.reset()
+    slam.poses[:] = np.column_stack([rng.normal(0, 0.2, 8), rng.normal(0, 0.2, 8),
+                                     rng.normal(0, 0.1, 8)])
+    for k, landmark in enumerate([(4.0, 1.0), (-2.0, 3.0), (1.0, -5.0)]):
+        slam.observe(*observe_from((0.0, 0.0, 0.0), landmark), k)
+    return slam
+
+
+def test_a_batch_of_distinct_landmarks_equals_one_observation_after_another():
+    batch, single = filter_with_landmarks(), filter_with_landmarks()
+    z = [(4.2, 0.3, 0), (3.5, 1.9, 1), (6.0, 0.5, 3), (5.0, -1.3, 2)]  # slot 3 is new
+    batch.observe_many(np.array([r for r, _, _ in z]), np.array([b for _, b, _ in z]),
+                       np.array([k for _, _, k in z], dtype=np.intp))
+    for r, b, k in z:
+        single.observe(r, b, k)
+    assert batch.means == pytest.approx(single.means, rel=1e-12, abs=1e-12)
+    assert batch.covariances == pytest.approx(single.covariances, rel=1e-12, abs=1e-15)
+    assert batch.log_weights == pytest.approx(single.log_weights, rel=1e-12)
+    assert batch.seen.all() and single.seen.all()
+
+
+def test_the_estimate_follows_headings_written_from_outside():
+    slam = filter_with_landmarks()
+    slam.predict(0.5, 0.2, 1.0)  # leaves the memo of cos θ, sin θ for the new headings
+    slam.poses[:, 2] = np.linspace(-3.0, 3.0, 8)  # changes them behind the memo's back
+    weights = slam.weights()
+    theta = math.atan2(float(np.dot(weights, np.sin(slam.poses[:, 2]))),
+                       float(np.dot(weights, np.cos(slam.poses[:, 2]))))
+    assert slam.estimate()[2] == pytest.approx(theta, abs=1e-15)
+
+
+def test_normalise_returns_the_weights_and_stores_their_logarithms():
+    slam = filter_with_landmarks()
+    slam.log_weights[:] = np.linspace(-800.0, -790.0, 8)  # exp would underflow unshifted
+    expected = np.exp(slam.log_weights - slam.log_weights.max())
+    expected /= expected.sum()
+    weights = slam.normalise()
+    assert weights == pytest.approx(expected, rel=1e-12)
+    assert slam.log_weights == pytest.approx(np.log(expected), rel=1e-12)
+    assert slam.weights() == pytest.approx(expected, rel=1e-12)
+
+
+def test_resampling_with_the_weights_handed_on_equals_resampling_without():
+    handed, computed = filter_with_landmarks(), filter_with_landmarks()
+    for slam in (handed, computed):
+        slam.log_weights[:] = np.log([0.01, 0.3, 0.01, 0.01, 0.05, 0.25, 0.17, 0.2])
+    handed.resample_low_variance(handed.normalise())
+    computed.normalise()
+    computed.resample_low_variance()
+    assert np.array_equal(handed.poses, computed.poses)
+    assert np.array_equal(handed.means, computed.means)
+
+
+CPP_RESAMPLING = """
+#include <cstdio>
+#include "ib2c/skills/fastslam.hpp"
+// Reads: rule (0 low variance, 1 the book's), then 10 log weights; prints the particles' x
+// after resampling: particle m starts at x = m with landmark 0 at (m, -m).
+int main() {
+  static ib2c::skills::FastSlam<double, 10, 2> slam;
+  double rule = 0;
+  if (std::scanf("%lf", &rule) != 1) return 1;
+  slam.seed = 5;
+  slam.reset(0, 0, 0);
+  slam.step = 3;
+  auto& set = slam.particles();
+  for (std::size_t m = 0; m < 10; ++m) {
+    if (std::scanf("%lf", &set[m].log_weight) != 1) return 1;
+    set[m].x = double(m);
+    set[m].landmarks[0].x = double(m);
+    set[m].landmarks[0].y = -double(m);
+    set[m].seen[0] = true;
+  }
+  const auto& weights = slam.normalise();
+  if (rule > 0.5) slam.resample_book(weights); else slam.resample_low_variance(weights);
+  for (std::size_t m = 0; m < 10; ++m)
+    std::printf("%.17g %.17g %.17g\\n", set[m].x, set[m].landmarks[0].x, set[m].landmarks[0].y);
+}
+"""
+
+
+@pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
+@pytest.mark.parametrize("rule", [0.0, 1.0])
+def test_cpp_resampling_in_place_copies_the_particles_python_copies(rule):
+    """Sources moving both ways, and a chain: slot 3 takes particle 2 while slot 2 takes 1.
+
+    Copying in plain ascending order would hand slot 3 the copy of particle 1.
+    """
+    log_weights = np.log([0.01, 0.3, 0.1, 0.01, 0.01, 0.25, 0.1, 0.01, 0.2, 0.01])
+    slam = FastSlam(10, 2, seed=5)
+    slam.step = 3
+    slam.poses[:, 0] = np.arange(10)
+    slam.means[:, 0, 0], slam.means[:, 0, 1] = np.arange(10), -np.arange(10)
+    slam.log_weights[:] = log_weights
+    weights = slam.normalise()
+    if rule:
+        slam.resample_book(weights)
+    else:
+        slam.resample_low_variance(weights)
+    sources = slam.poses[:, 0].astype(int)
+    assert np.any(sources > np.arange(10)) and np.any(sources < np.arange(10))
+    if not rule:
+        assert any(sources[m] < m and sources[sources[m]] != sources[m] for m in range(10))
+    got = run_numbers(compile_cpp(CPP_RESAMPLING), [rule, *log_weights])
+    assert [row[0] for row in got] == slam.poses[:, 0].tolist()
+    assert [row[1:] for row in got] == slam.means[:, 0].tolist()
 
 
 # --- shared library vectors --------------------------------------------------------------

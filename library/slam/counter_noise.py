@@ -18,6 +18,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -84,7 +85,34 @@ def splitmix64_int(value: int) -> int:
 
 def stream_key(seed: int, step: int) -> np.uint64:
     """s(s(seed) ⊕ step), the part of the hash shared by every particle of one step."""
-    return np.uint64(splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK)))
+    return np.uint64(_stream_key_int(seed, step))
+
+
+@functools.lru_cache(maxsize=8)
+def _stream_key_int(seed: int, step: int) -> int:
+    """stream_key as a Python int, remembered.
+
+    The motion and the resampling of one filter step, and the next motion, hash the same
+    (seed, step).
+    """
+    return splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK))
+
+
+@functools.lru_cache(maxsize=8)
+def _stream_key_array(seed: int, step: int) -> NDArray[np.uint64]:
+    """stream_key as a read-only 0-d array, remembered."""
+    key = np.array(_stream_key_int(seed, step), dtype=np.uint64)
+    key.flags.writeable = False
+    return key
+
+
+@functools.lru_cache(maxsize=8)
+def _pair_counters(j: int) -> tuple[NDArray[np.uint64], NDArray[np.uint64]]:
+    """The counters k = 2j and 2j + 1 of normal pair j as read-only 0-d arrays."""
+    counters = (np.array(2 * j, dtype=np.uint64), np.array(2 * j + 1, dtype=np.uint64))
+    for counter in counters:
+        counter.flags.writeable = False
+    return counters
 
 
 def counter_uniform_of(seed: int, step: int, particle: int, k: int) -> float:
@@ -97,8 +125,8 @@ def counter_uniform_of(seed: int, step: int, particle: int, k: int) -> float:
     >>> counter_uniform_of(7, 3, 2, 0) == float(draws[2])
     True
     """
-    h = splitmix64_int(splitmix64_int(splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK))
-                                      ^ (particle & MASK)) ^ (k & MASK))
+    h = splitmix64_int(splitmix64_int(_stream_key_int(seed, step) ^ (particle & MASK))
+                       ^ (k & MASK))
     return (float(h >> 11) + 0.5) * UNIT
 
 
@@ -177,10 +205,11 @@ def counter_normals(seed: int, step: int, particles: NDArray[np.uint64], j: int,
     if spare is None:
         spare = np.empty(shape, dtype=np.uint64)
     base, base_spare = work[0], spare[0]
-    xor(particles, np.array(stream_key(seed, step)), base)
+    even, odd = _pair_counters(j)
+    xor(particles, _stream_key_array(seed, step), base)
     splitmix64(base, out=base, work=base_spare)
-    xor(base, np.array(2 * j + 1, dtype=np.uint64), work[1])  # row 1 first: row 0 is `base`
-    xor(base, np.array(2 * j, dtype=np.uint64), base)
+    xor(base, odd, work[1])  # row 1 first: row 0 is `base`
+    xor(base, even, base)
     splitmix64(work, out=work, work=spare)
     shift_right(work, _SHIFT[3], work)
     np.add(work, _HALF, out)  # the uint64 values below 2⁵³ convert exactly, as in C++

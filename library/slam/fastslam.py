@@ -216,6 +216,7 @@ class FastSlam:
         self._steps = np.zeros((2, count))
         self._straight = np.zeros(count, dtype=bool)
         self._scalars = tuple(np.zeros(()) for _ in range(5))
+        self._range_variance, self._bearing_variance = np.zeros(()), np.zeros(())
         self._uint = [np.zeros((2, count), dtype=np.uint64) for _ in range(2)]
         self._pair = np.zeros((2, count))
         self._flag = np.zeros(count, dtype=bool)
@@ -294,9 +295,9 @@ class FastSlam:
         multiply(turn, turn_sigma, turn)
         add(turn, turn_mean, turn)
         np.abs(turn, scratch)
-        straight = float(np.minimum.reduce(scratch)) <= STRAIGHT_TURN_RATE
+        np.less_equal(scratch, STRAIGHT_TURN_RATE, self._straight)
+        straight = bool(np.count_nonzero(self._straight))
         if straight:  # rare: a turn rate of (nearly) zero divides by 1 instead
-            np.less_equal(scratch, STRAIGHT_TURN_RATE, self._straight)
             np.copyto(ratio, turn)
             np.copyto(ratio, 1.0, where=self._straight)
             divide(speed, ratio, ratio)
@@ -327,7 +328,9 @@ class FastSlam:
 
     # --- landmark EKFs -------------------------------------------------------------------
     def _spread(self, w: _Batch) -> None:
-        """Repeat the poses over the batch and add θ + b, the world bearing [rad]."""
+        """Repeat the poses over the batch and add θ + b, the world bearing [rad]; σ₁², σ₂²."""
+        self._range_variance[()] = self.range_sigma * self.range_sigma
+        self._bearing_variance[()] = self.bearing_sigma * self.bearing_sigma
         np.copyto(w.pose, self._set.pose_column)
         np.copyto(w.measured, w.measurement)
         add(w.measured[1], w.pose[2], w.base)
@@ -359,10 +362,10 @@ class FastSlam:
         _sum_of_products(t21, h21, a, h22, b, tmp)
         _sum_of_products(t22, h21, b, h22, c, tmp)
         _sum_of_products(s11, t11, h11, t12, h12, tmp)
-        add(s11, self.range_sigma * self.range_sigma, s11)
+        add(s11, self._range_variance, s11)
         _sum_of_products(s12, t11, h21, t12, h22, tmp)
         _sum_of_products(s22, t21, h21, t22, h22, tmp)
-        add(s22, self.bearing_sigma * self.bearing_sigma, s22)
+        add(s22, self._bearing_variance, s22)
         _difference_of_products(det, s11, s22, s12, s12, tmp)
         # ε = z − ẑ (6.49), the bearing (θ + b) − atan2(d2, d1) wrapped
         subtract(w.distance, dist, e1)
@@ -419,8 +422,8 @@ class FastSlam:
         multiply(sine, distance, new_y)
         add(new_y, w.pose[1], new_y)
         multiply(distance, distance, across)
-        multiply(across, self.bearing_sigma * self.bearing_sigma, across)
-        along = self.range_sigma * self.range_sigma
+        multiply(across, self._bearing_variance, across)
+        along = self._range_variance
         multiply(cosine, cosine, w.spare)
         multiply(sine, sine, w.k11)
         multiply(cosine, sine, w.k12)
@@ -605,8 +608,9 @@ class FastSlam:
         add(self._positions, draw, positions)
         divide(positions, count, positions)
         indices = np.searchsorted(self._cumulative, positions, side="left")
-        np.minimum(indices, count - 1, out=self._resampled)
-        self._copy_particles(self._resampled)
+        if positions[-1] > self._cumulative[-1]:  # Σw rounded below the last position
+            np.minimum(indices, count - 1, out=indices)
+        self._copy_particles(indices)
 
     def resample_book(self, weights: NDArray[np.float64] | None = None) -> bool:
         """The rule of the book's example: replace the particles below ¾ of the mean weight.
