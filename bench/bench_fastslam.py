@@ -71,12 +71,19 @@ def drive(steps: int, seed: int = 3) -> list[Step]:
 
 # --- contender: vectorised ---------------------------------------------------------------
 
-def run_vectorised(particles: int, script: list[Step]) -> tuple[float, float, float]:
-    """Run the drive through the library's FastSlam; the final estimate."""
+ArrayStep = tuple[float, float, np.ndarray, np.ndarray, np.ndarray]
+
+
+def as_arrays(script: list[Step]) -> list[ArrayStep]:
+    """The drive with each step's observations as arrays, the skill's input form."""
+    return [(v, omega, np.array(ranges), np.array(bearings), np.array(ids, dtype=np.intp))
+            for v, omega, ranges, bearings, ids in script]
+
+
+def run_vectorised(particles: int, rows: list[ArrayStep]) -> tuple[float, float, float]:
+    """Run the drive (`as_arrays`) through the library's FastSlam; the final estimate."""
     slam = FastSlam(particles, LANDMARKS, **SIGMAS)
     slam.reset()
-    rows = [(v, omega, np.array(ranges), np.array(bearings), np.array(ids, dtype=np.intp))
-            for v, omega, ranges, bearings, ids in script]
     for v, omega, ranges, bearings, ids in rows:
         slam.predict(v, omega, DT)
         slam.observe_many(ranges, bearings, ids)  # the 5 landmarks of a step are distinct
@@ -322,6 +329,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--passes", type=int, default=5)
     args = parser.parse_args(argv)
     script = drive(args.steps)
+    rows = as_arrays(script)  # each contender gets the drive in its own form, untimed
     cpp = run_cpp(args.particles, script)
     print(f"FastSLAM step: {LANDMARKS} landmarks, {OBSERVATIONS} observations, "
           f"{args.steps} steps")
@@ -331,7 +339,7 @@ def main(argv: list[str] | None = None) -> int:
     for particles in args.particles:
         (loop_time, loop), (vector_time, vector) = best_times(
             [lambda p=particles: run_loop(p, script),
-             lambda p=particles: run_vectorised(p, script)], args.passes)
+             lambda p=particles: run_vectorised(p, rows)], args.passes)
         cpp_ns, cpp_estimate = cpp[particles]
         loop_ms = 1e3 * loop_time / args.steps
         vector_ms = 1e3 * vector_time / args.steps

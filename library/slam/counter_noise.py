@@ -88,7 +88,7 @@ def stream_key(seed: int, step: int) -> np.uint64:
     return np.uint64(_stream_key_int(seed, step))
 
 
-@functools.lru_cache(maxsize=8)
+@functools.lru_cache(maxsize=1024)
 def _stream_key_int(seed: int, step: int) -> int:
     """stream_key as a Python int, remembered.
 
@@ -204,17 +204,60 @@ def counter_normals(seed: int, step: int, particles: NDArray[np.uint64], j: int,
         work = np.empty(shape, dtype=np.uint64)
     if spare is None:
         spare = np.empty(shape, dtype=np.uint64)
-    base, base_spare = work[0], spare[0]
+    return _box_muller(_stream_key_array(seed, step), particles, j, out, scratch, work, spare)
+
+
+def counter_normals_of_steps(seed: int, first_step: int, particles: NDArray[np.uint64], j: int,
+                             out: NDArray[np.float64], scratch: NDArray[np.float64],
+                             work: NDArray[np.uint64], spare: NDArray[np.uint64],
+                             keys: NDArray[np.uint64]) -> NDArray[np.float64]:
+    """Normal pair j of every particle for S steps from `first_step` on, as `counter_normals`.
+
+    A draw depends on its counters only, so the noise of coming steps can be drawn at once:
+    one numpy call per operation for S steps instead of S calls.
+
+    Args:
+        seed: the filter's seed.
+        first_step: the step counter of out[0].
+        particles: (P,) particle indices, uint64.
+        j: which pair of the particle in each step.
+        out: (S, 2, P) where to write the draws; out[s] is `counter_normals` of step
+            first_step + s.
+        scratch: (S, P) float scratch.
+        work: (S, 2, P) uint64 scratch.
+        spare: (S, 2, P) uint64 scratch.
+        keys: (S, 1) uint64 scratch for the stream keys of the steps.
+
+    Returns:
+        `out` [1].
+
+    >>> particles = np.arange(5, dtype=np.uint64)
+    >>> block = counter_normals_of_steps(3, 7, particles, 0, np.empty((4, 2, 5)),
+    ...     np.empty((4, 5)), *np.empty((2, 4, 2, 5), dtype=np.uint64),
+    ...     np.empty((4, 1), dtype=np.uint64))
+    >>> bool(np.array_equal(block[2], counter_normals(3, 9, particles, 0)))
+    True
+    """
+    for offset in range(len(keys)):
+        keys[offset, 0] = _stream_key_int(seed, first_step + offset)
+    return _box_muller(keys, particles, j, out, scratch, work, spare)
+
+
+def _box_muller(keys: NDArray[np.uint64], particles: NDArray[np.uint64], j: int,
+                out: NDArray[np.float64], scratch: NDArray[np.float64],
+                work: NDArray[np.uint64], spare: NDArray[np.uint64]) -> NDArray[np.float64]:
+    """Normal pairs of the stream keys `keys` (0-d, or (S, 1) for S steps) into out (…, 2, P)."""
+    base, base_spare = work[..., 0, :], spare[..., 0, :]
     even, odd = _pair_counters(j)
-    xor(particles, _stream_key_array(seed, step), base)
+    xor(particles, keys, base)
     splitmix64(base, out=base, work=base_spare)
-    xor(base, odd, work[1])  # row 1 first: row 0 is `base`
+    xor(base, odd, work[..., 1, :])  # row 1 first: row 0 is `base`
     xor(base, even, base)
     splitmix64(work, out=work, work=spare)
     shift_right(work, _SHIFT[3], work)
     np.add(work, _HALF, out)  # the uint64 values below 2⁵³ convert exactly, as in C++
     multiply(out, _UNIT, out)
-    first, angle = out[0], out[1]
+    first, angle = out[..., 0, :], out[..., 1, :]
     np.log(first, scratch)
     multiply(scratch, _MINUS_TWO, scratch)
     np.sqrt(scratch, scratch)  # ρ

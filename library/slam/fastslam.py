@@ -48,7 +48,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ib2c.library.slam.counter_noise import counter_normals, counter_uniform_of
+from ib2c.library.slam.counter_noise import counter_normals_of_steps, counter_uniform_of
 
 TWO_PI = 2.0 * math.pi
 LOG_TWO_PI = math.log(TWO_PI)
@@ -59,6 +59,10 @@ RESAMPLING_DRAW = 2
 the normal pair of the motion."""
 SURVIVOR_FRACTION = 0.75
 """The book's example keeps particles of at least this fraction of the mean weight [1]."""
+NOISE_PARTICLE_STEPS = 4096
+"""The motion noise is drawn for about this many particle-steps at once, at least one step
+[1]: a draw depends on its counters only, so the coming steps' noise can be made ahead and
+the numpy calls of the hash are shared by several steps."""
 # 0-d arrays: numpy converts a Python float operand on every call, a 0-d array it takes as is
 _PI, _TWO_PI = np.array(math.pi), np.array(TWO_PI)
 _ONE, _MINUS_HALF, _LOG_TWO_PI = np.array(1.0), np.array(-0.5), np.array(LOG_TWO_PI)
@@ -157,8 +161,11 @@ class _Batch:
         self.mask = np.zeros(shape, dtype=bool)
         self.ones = np.ones(count)
         self.rows = tuple(np.zeros((len(self._SCALARS), *shape)))
-        for name, row in zip(self._SCALARS, self.rows, strict=True):
-            setattr(self, name, row)
+        (self.q, self.dist, self.h11, self.h12, self.h21, self.h22, self.t11, self.t12,
+         self.t21, self.t22, self.s11, self.s12, self.s22, self.det, self.inverse, self.i11,
+         self.i12, self.i22, self.e1, self.e2, self.w1, self.w2, self.maha,
+         self.log_likelihood, self.k11, self.k12, self.k21, self.k22, self.base, self.cosine,
+         self.sine, self.across, self.tmp, self.spare) = self.rows
         self.position, self.pose_position = self.gathered[0:2], self.pose[0:2]
         self.distance, self.bearing = self.measured
         self.updated_rows, self.initial_rows = tuple(self.updated), tuple(self.initial)
@@ -209,6 +216,12 @@ class FastSlam:
         self._batches: dict[int, _Batch] = {}
         self.step = 0
         self._indices = np.arange(count, dtype=np.uint64)
+        ahead = max(1, NOISE_PARTICLE_STEPS // count)
+        self._noise = np.zeros((ahead, 2, count))
+        self._noise_work = (np.zeros((ahead, count)),
+                            *np.zeros((2, ahead, 2, count), dtype=np.uint64),
+                            np.zeros((ahead, 1), dtype=np.uint64))
+        self._noise_from: tuple[int, int] | None = None  # (seed, first step) of self._noise
         self._slots = np.arange(slots)
         self._weights = np.zeros(count)
         self._float = [np.zeros(count) for _ in range(5)]
@@ -217,7 +230,6 @@ class FastSlam:
         self._straight = np.zeros(count, dtype=bool)
         self._scalars = tuple(np.zeros(()) for _ in range(5))
         self._range_variance, self._bearing_variance = np.zeros(()), np.zeros(())
-        self._uint = [np.zeros((2, count), dtype=np.uint64) for _ in range(2)]
         self._pair = np.zeros((2, count))
         self._flag = np.zeros(count, dtype=bool)
         self._new = np.zeros(count, dtype=bool)
@@ -268,6 +280,16 @@ class FastSlam:
             np.copyto(particle_set.heading_of, particle_set.theta)
 
     # --- motion --------------------------------------------------------------------------
+    def _motion_noise(self) -> NDArray[np.float64]:
+        """The (2, P) normal pair j = 0 of the current step, drawn ahead for several steps."""
+        ahead = len(self._noise)
+        drawn = self._noise_from
+        if drawn is None or drawn[0] != self.seed or not 0 <= self.step - drawn[1] < ahead:
+            counter_normals_of_steps(self.seed, self.step, self._indices, 0, self._noise,
+                                     *self._noise_work)
+            drawn = self._noise_from = (self.seed, self.step)
+        return self._noise[self.step - drawn[1]]
+
     def predict(self, v: float, omega: float, dt: float) -> None:
         """Sample every particle's next pose from the velocity motion model.
 
@@ -287,12 +309,11 @@ class FastSlam:
         speed_sigma, speed_mean, turn_sigma, turn_mean, duration = self._scalars
         speed_sigma[()], speed_mean[()] = self.speed_sigma, v
         turn_sigma[()], turn_mean[()], duration[()] = self.turn_rate_sigma, omega, dt
-        counter_normals(self.seed, self.step, self._indices, 0, self._pair, scratch,
-                        *self._uint)
+        noise = self._motion_noise()
         speed, turn = self._pair
-        multiply(speed, speed_sigma, speed)
+        multiply(noise[0], speed_sigma, speed)
         add(speed, speed_mean, speed)
-        multiply(turn, turn_sigma, turn)
+        multiply(noise[1], turn_sigma, turn)
         add(turn, turn_mean, turn)
         np.abs(turn, scratch)
         np.less_equal(scratch, STRAIGHT_TURN_RATE, self._straight)
@@ -353,18 +374,17 @@ class FastSlam:
         # corrected Jacobian (erratum 6.50–6.51): range row d/|d|, bearing row (−d2, d1)/|d|²
         divide(d1, dist, h11)
         divide(d2, dist, h12)
-        divide(d2, q, h21)
-        np.negative(h21, h21)
+        divide(d2, q, h21)  # −h21: the sign goes into the differences below, exactly
         divide(d1, q, h22)
         # T = HΣ, then S = HΣHᵀ + R (6.52); Σ symmetric [[a, b], [b, c]]
         _sum_of_products(t11, h11, a, h12, b, tmp)
         _sum_of_products(t12, h11, b, h12, c, tmp)
-        _sum_of_products(t21, h21, a, h22, b, tmp)
-        _sum_of_products(t22, h21, b, h22, c, tmp)
+        _difference_of_products(t21, h22, b, h21, a, tmp)
+        _difference_of_products(t22, h22, c, h21, b, tmp)
         _sum_of_products(s11, t11, h11, t12, h12, tmp)
         add(s11, self._range_variance, s11)
-        _sum_of_products(s12, t11, h21, t12, h22, tmp)
-        _sum_of_products(s22, t21, h21, t22, h22, tmp)
+        _difference_of_products(s12, t12, h22, t11, h21, tmp)
+        _difference_of_products(s22, t22, h22, t21, h21, tmp)
         add(s22, self._bearing_variance, s22)
         _difference_of_products(det, s11, s22, s12, s12, tmp)
         # ε = z − ẑ (6.49), the bearing (θ + b) − atan2(d2, d1) wrapped
@@ -460,8 +480,8 @@ class FastSlam:
         """
         particle_set = self._set
         w = self._batch(len(landmarks))
-        np.take(particle_set.map, landmarks, axis=2, out=w.gathered)
-        np.take(particle_set.seen, landmarks, axis=1, out=w.seen)
+        particle_set.map.take(landmarks, 2, w.gathered)
+        particle_set.seen.take(landmarks, 1, w.seen)
         seen = np.count_nonzero(w.seen)
         w.measurement[0, 0] = distances
         w.measurement[1, 0] = bearings
@@ -602,7 +622,7 @@ class FastSlam:
         count = self.particles
         if weights is None:
             weights = self.weights()
-        np.cumsum(weights, out=self._cumulative)
+        weights.cumsum(out=self._cumulative)
         draw = counter_uniform_of(self.seed, self.step, 0, RESAMPLING_DRAW)
         positions = self._float[4]
         add(self._positions, draw, positions)
@@ -646,9 +666,9 @@ class FastSlam:
     def _copy_particles(self, indices: NDArray[np.intp]) -> None:
         """Replace particle m by particle indices[m]; weights become equal."""
         source, target = self._set, self._spare
-        np.take(source.pose, indices, axis=1, out=target.pose)
-        np.take(source.map, indices, axis=1, out=target.map)
-        np.take(source.seen, indices, axis=0, out=target.seen)
+        source.pose.take(indices, 1, target.pose)
+        source.map.take(indices, 1, target.map)
+        source.seen.take(indices, 0, target.seen)
         self._spare = source
         self._use(target)
         self.log_weights.fill(0.0)

@@ -15,8 +15,11 @@
 //     the first free slot below new_landmark_likelihood (weight times that threshold);
 //   - resampling: low-variance, or the book's rule (keep >= 3/4 of the mean weight, copies by
 //     largest remainder).
-// Storage is std::array sized by the template arguments (two particle sets, for resampling);
-// nothing allocates, every function is noexcept.
+// Storage is std::array sized by the template arguments, one particle set resampled in place;
+// nothing allocates, every function is noexcept. Per particle and step the libm calls are one
+// log, sqrt and sin/cos pair for the noise, one sin/cos pair for the new heading (remembered
+// for the estimate and the next motion), one atan2 per observation and one log for all
+// determinants of a batch of observations (observe_many), one exp for the weights.
 #pragma once
 
 #include <array>
