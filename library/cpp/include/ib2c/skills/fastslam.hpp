@@ -28,6 +28,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "ib2c/skills/fastslam_trig.hpp"
+
 namespace ib2c {
 namespace skills {
 
@@ -82,8 +84,10 @@ void normals_of_key(std::uint64_t key, std::uint64_t particle, std::uint64_t j, 
   const T u2 = (static_cast<T>(h2 >> 11) + T(0.5)) * T(1.1102230246251565e-16);
   const T radius = std::sqrt(std::log(u1) * T(-2));
   const T angle = u2 * Constants<T>::kTwoPi;
-  first = std::cos(angle) * radius;  // with the sin below one sincos call
-  second = std::sin(angle) * radius;
+  T sine{}, cosine{};
+  sin_cos(angle, sine, cosine);
+  first = cosine * radius;
+  second = sine * radius;
 }
 
 /// Normal pair j of (seed, step, particle); see normals_of_key.
@@ -126,19 +130,19 @@ struct Particle {
 template <class T, std::size_t Landmarks>
 void heading(Particle<T, Landmarks>& p, T& cosine, T& sine) noexcept {
   if (!(p.heading_of == p.theta)) {
-    p.heading_cos = std::cos(p.theta);
-    p.heading_sin = std::sin(p.theta);
+    sin_cos(p.theta, p.heading_sin, p.heading_cos);
     p.heading_of = p.theta;
   }
   cosine = p.heading_cos;
   sine = p.heading_sin;
 }
 
-/// The innovation of one observation against one landmark (6.48-6.53): HΣ, S, its inverse
-/// [[i11, -i12], [-i12, i22]], the gain K and the Mahalanobis distance eps^T S^-1 eps.
+/// The innovation of one observation against one landmark (6.48-6.53): H Sigma, S and its
+/// determinant, eps; then the gain K and the Mahalanobis distance eps^T S^-1 eps.
 template <class T>
 struct Innovation {
-  T t11{}, t12{}, t21{}, t22{}, det{}, e1{}, e2{}, k11{}, k12{}, k21{}, k22{}, maha{};
+  T t11{}, t12{}, t21{}, t22{}, s11{}, s12{}, s22{}, det{}, e1{}, e2{};
+  T k11{}, k12{}, k21{}, k22{}, maha{};
 };
 
 /// ln of a product of determinants, multiplied in range and one logarithm at the end.
@@ -216,7 +220,8 @@ struct FastSlam {
       const T ratio = speed / (straight ? T(1) : turn);
       const T new_angle = turn * dt + p.theta;
       fastslam::heading(p, old_cos, old_sin);
-      const T new_sin = std::sin(new_angle), new_cos = std::cos(new_angle);
+      T new_sin{}, new_cos{};
+      fastslam::sin_cos(new_angle, new_sin, new_cos);
       T step_x = (new_sin - old_sin) * ratio;
       T step_y = (old_cos - new_cos) * ratio;
       speed = speed * dt;
@@ -249,19 +254,26 @@ struct FastSlam {
     std::size_t m = 0;
     std::array<T, Landmarks> directions{};
     for (ParticleType& p : set_) {
-      // the library calls first: the EKF arithmetic below then runs without spilling its
-      // registers around calls
+      // the directions first: the EKF arithmetic below then runs in one stretch
       for (std::size_t j = 0; j < count; ++j) {
         const fastslam::Landmark<T>& l = p.landmarks[slots[j]];
-        if (p.seen[slots[j]]) directions[j] = std::atan2(l.y - p.y, l.x - p.x);
+        if (p.seen[slots[j]]) directions[j] = fastslam::atan2(l.y - p.y, l.x - p.x);
       }
+      // innovations, then corrections: loops of short independent iterations, which the
+      // processor overlaps (one iteration of everything is a single long dependency chain)
+      for (std::size_t j = 0; j < count; ++j) {
+        if (p.seen[slots[j]])
+          innovation(p, p.landmarks[slots[j]], distances[j], bearings[j], directions[j],
+                     innovations_[j]);
+      }
+      for (std::size_t j = 0; j < count; ++j)
+        if (p.seen[slots[j]]) gain(innovations_[j]);
       fastslam::LogProduct<T> determinants{};
       T sum = T(0);
       for (std::size_t j = 0; j < count; ++j) {
         fastslam::Landmark<T>& l = p.landmarks[slots[j]];
         if (p.seen[slots[j]]) {
-          fastslam::Innovation<T> n{};
-          innovation(p, l, distances[j], bearings[j], directions[j], n);
+          const fastslam::Innovation<T>& n = innovations_[j];
           correct(l, n);
           sum += n.maha * T(-0.5) - kLogTwoPi;
           determinants.add(n.det);
@@ -291,7 +303,8 @@ struct FastSlam {
         ++seen;
         fastslam::Innovation<T> n{};
         const fastslam::Landmark<T>& l = p.landmarks[k];
-        innovation(p, l, distance, bearing, std::atan2(l.y - p.y, l.x - p.x), n);
+        innovation(p, l, distance, bearing, fastslam::atan2(l.y - p.y, l.x - p.x), n);
+        gain(n);
         const T log_w = (std::log(n.det) + n.maha) * T(-0.5) - kLogTwoPi;
         if (log_w > best_log) {
           best_log = log_w;
@@ -472,6 +485,14 @@ struct FastSlam {
     n.det = s11 * s22 - s12 * s12;
     n.e1 = distance - dist;
     n.e2 = fastslam::wrap((bearing + p.theta) - direction);
+    n.s11 = s11;
+    n.s12 = s12;
+    n.s22 = s22;
+  }
+
+  /// K = (H Sigma)^T S^-1 and eps^T S^-1 eps from innovation()'s S.
+  static void gain(fastslam::Innovation<T>& n) noexcept {
+    const T s11 = n.s11, s12 = n.s12, s22 = n.s22;
     // S^-1 (erratum 6.53: the inverse) and K = (H Sigma)^T S^-1
     const T inverse = T(1) / n.det;
     const T i11 = s22 * inverse, i12 = s12 * inverse, i22 = s11 * inverse;
@@ -495,9 +516,8 @@ struct FastSlam {
 
   void initialise(const ParticleType& p, fastslam::Landmark<T>& l, T distance,
                   T bearing) const noexcept {
-    const T angle = bearing + p.theta;
-    const T cosine = std::cos(angle);
-    const T sine = std::sin(angle);
+    T sine{}, cosine{};
+    fastslam::sin_cos(bearing + p.theta, sine, cosine);
     const T along = range_sigma * range_sigma;
     const T across = distance * distance * (bearing_sigma * bearing_sigma);
     l.x = cosine * distance + p.x;
@@ -520,6 +540,7 @@ struct FastSlam {
   }
 
   Set set_{};
+  std::array<fastslam::Innovation<T>, Landmarks> innovations_{};
   Weights work_{};
   std::array<T, Particles> remainder_{};
   std::array<std::size_t, Particles> sources_{};
