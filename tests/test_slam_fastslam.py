@@ -394,6 +394,43 @@ def test_cpp_resampling_in_place_copies_the_particles_python_copies(rule):
     assert [row[1:] for row in got] == slam.means[:, 0].tolist()
 
 
+CPP_TRIG = """
+#include <cstdio>
+#include "ib2c/skills/fastslam_trig.hpp"
+// Reads rows (x, y); prints sin x, cos x and atan2(y, x) of the inline functions.
+int main() {
+  double x = 0, y = 0;
+  while (std::scanf("%lf %lf", &x, &y) == 2) {
+    double sine = 0, cosine = 0;
+    ib2c::skills::fastslam::sin_cos(x, sine, cosine);
+    std::printf("%.17g %.17g %.17g\\n", sine, cosine, ib2c::skills::fastslam::atan2(y, x));
+  }
+}
+"""
+
+
+@pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
+def test_cpp_inline_trig_is_within_two_ulp_of_libm():
+    """The header's sin/cos and atan2 against math (glibc) over the filter's ranges and edges.
+
+    Two units in the last place; near a zero of sin or cos (|value| < 1e-9) the two-part π/2
+    of the reduction leaves an absolute error of about 1e-26 instead.
+    """
+    rng = np.random.default_rng(8)
+    xs = np.concatenate([rng.uniform(-20, 20, 3000), rng.uniform(-1e-3, 1e-3, 300),
+                         [0.0, math.pi, -math.pi, math.pi / 2, 3 * math.pi / 4, 999.0, 1e4,
+                          -2e5, 1e-300, -5e-324]])
+    ys = np.concatenate([rng.normal(0, 10, len(xs) - 8), [0.0, -0.0, 1.0, -1.0, 1e-300, 5.0,
+                                                          math.inf, -3.0]])
+    got = run_numbers(compile_cpp(CPP_TRIG), [[float(x), float(y)] for x, y in zip(xs, ys,
+                                                                                    strict=True)])
+    for (x, y), (sine, cosine, angle) in zip(zip(xs, ys, strict=True), got, strict=True):
+        for value, want in ((sine, math.sin(x)), (cosine, math.cos(x)),
+                            (angle, math.atan2(y, x))):
+            bound = 2 * math.ulp(want) if abs(want) >= 1e-9 else 1e-24
+            assert abs(value - want) <= bound, (x, y, value, want)
+
+
 # --- shared library vectors --------------------------------------------------------------
 
 def test_vectors_are_up_to_date():

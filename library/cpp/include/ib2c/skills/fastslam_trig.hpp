@@ -5,8 +5,9 @@
 // makes the compiler spill every live FP register around it. These functions are the
 // fdlibm algorithms (Sun Microsystems, 1993: k_sin.c, k_cos.c, s_atan.c, e_atan2.c) written
 // inline in double precision: Cody-Waite reduction by pi/2 and the fdlibm minimax
-// polynomials, errors of about one unit in the last place. Outside the fast range (|x| above
-// 1e3 for sin/cos, zeros, infinities, NaN for atan2) they call <cmath>.
+// polynomials, errors of about one unit in the last place (near a zero of sin or cos, where
+// the two-part pi/2 of the reduction limits it, about 1e-26 absolute). Outside the fast range
+// (|x| above 1e3 for sin/cos, zeros, infinities, NaN for atan2) they call <cmath>.
 #pragma once
 
 #include <cmath>
@@ -62,13 +63,29 @@ inline double atan_positive(double x) noexcept {
     }
   }
   const double z = x * x, w = z * z;
+  // odd and even terms of the polynomial in z = x^2, as fdlibm sums them
   const double s1 =
-      z * (kAtan[0] + w * (kAtan[2] + w * (kAtan[4] + w * (kAtan[6] + w * (kAtan[8] + w * kAtan[10])))));
-  const double s2 = w * (kAtan[1] + w * (kAtan[3] + w * (kAtan[5] + w * (kAtan[7] + w * kAtan[9]))));
+      z * (kAtan[0] +
+           w * (kAtan[2] + w * (kAtan[4] + w * (kAtan[6] + w * (kAtan[8] + w * kAtan[10])))));
+  const double s2 =
+      w * (kAtan[1] + w * (kAtan[3] + w * (kAtan[5] + w * (kAtan[7] + w * kAtan[9]))));
   if (id < 0) return x - x * (s1 + s2);
   return kAtanHigh[id] - ((x * (s1 + s2) - kAtanLow[id]) - x);
 }
 }  // namespace trig
+
+/// sin x and cos x [1] of an angle x [rad]; <cmath> for other types than double.
+template <class T>
+void sin_cos(T x, T& sine, T& cosine) noexcept {
+  sine = std::sin(x);
+  cosine = std::cos(x);
+}
+
+/// atan2(y, x) [rad]; <cmath> for other types than double.
+template <class T>
+T atan2(T y, T x) noexcept {
+  return std::atan2(y, x);
+}
 
 /// sin x and cos x [1] of an angle x [rad].
 inline void sin_cos(double x, double& sine, double& cosine) noexcept {
@@ -86,11 +103,23 @@ inline void sin_cos(double x, double& sine, double& cosine) noexcept {
   const double s = r + r * z * (kS1 + z * (kS2 + z * (kS3 + z * (kS4 + z * (kS5 + z * kS6)))));
   const double c =
       1.0 - (0.5 * z - z * z * (kC1 + z * (kC2 + z * (kC3 + z * (kC4 + z * (kC5 + z * kC6))))));
-  switch (k & 3) {
-    case 0: sine = s; cosine = c; break;
-    case 1: sine = c; cosine = -s; break;
-    case 2: sine = -s; cosine = -c; break;
-    default: sine = -c; cosine = s; break;
+  switch (static_cast<unsigned long>(k) & 3u) {  // the quadrant, k modulo 4
+    case 0:
+      sine = s;
+      cosine = c;
+      break;
+    case 1:
+      sine = c;
+      cosine = -s;
+      break;
+    case 2:
+      sine = -s;
+      cosine = -c;
+      break;
+    default:
+      sine = -c;
+      cosine = s;
+      break;
   }
 }
 
