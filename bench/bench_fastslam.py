@@ -11,11 +11,14 @@ scripted drive (an arc through 20 landmarks, the 5 nearest observed with noise e
 - **loop** — `LoopFastSlam` below, the same maths written particle by particle in plain
   Python (what FastSLAM looks like without vectorisation);
 - **C++** — `ib2c/skills/fastslam.hpp`'s `FastSlam<double, M, 20>` in a g++ -O2 driver that
-  times the same drive in a loop (no foreign-call overhead).
+  times the same drive in a loop (no foreign-call overhead), the step's observations also as
+  one batch (`observe_many`).
 
-All three draw the same counter-based noise, so their final estimates agree; the bench prints
-them as a check. The Python contenders are timed in five alternating passes with the garbage
-collector off, C++ in fifteen; the best pass counts. Exit status 0 always (a report, not a test).
+Each contender gets the drive in its own form before the timing: lists for the loop, arrays
+for the vectorised code (the skill's input), text for the C++ driver. All three draw the same
+counter-based noise, so their final estimates agree; the bench prints them as a check. The
+Python contenders are timed in five alternating passes with the garbage collector off, C++ in
+fifteen; the best pass counts. Exit status 0 always (a report, not a test).
 """
 
 from __future__ import annotations
