@@ -211,6 +211,19 @@ def test_motion_noise_has_the_given_spread():
     assert np.array_equal(again.poses, slam.poses)
 
 
+def test_motion_noise_drawn_ahead_follows_a_change_of_sigma():
+    """The noise is made ahead for several steps; a new sigma must scale the next step's."""
+    slam = FastSlam(6, 1, speed_sigma=0.2, turn_rate_sigma=0.0, seed=4)
+    slam.reset()
+    particles = np.arange(6, dtype=np.uint64)
+    for step, sigma in enumerate([0.2, 0.5, 0.5, 0.05]):
+        slam.speed_sigma = sigma
+        before = slam.poses[:, 0].copy()
+        slam.predict(1.0, 0.0, 0.5)  # straight along x: Δx = (v + σ n) dt
+        expected = (1.0 + sigma * counter_normals(4, step, particles, 0)[0]) * 0.5
+        assert slam.poses[:, 0] - before == pytest.approx(expected, rel=1e-14)
+
+
 def test_counter_noise_is_splitmix64_of_the_counters():
     seed, step, k = 123456789, 77, 3
     particles = np.arange(5, dtype=np.uint64)

@@ -17,8 +17,8 @@ Every particle carries a pose guess s = (x, y, θ) and one 2-D EKF (μ_k, Σ_k) 
    book's example (keep particles of at least ¾ of the mean weight).
 
 Corrected forms (catalogue ERRATA): the range row of the Jacobian is d/|d|, not d/|d|² (6.50,
-6.51), and the weight uses the inverse S⁻¹ of the innovation covariance (6.53). Σ is kept
-symmetric by averaging its off-diagonal terms after every correction, against rounding drift.
+6.51), and the weight uses the inverse S⁻¹ of the innovation covariance (6.53). Σ stays exactly
+symmetric: a correction computes one off-diagonal term and stores it in both places.
 Weights are kept as logarithms, so a long run of unlikely observations cannot underflow.
 
 Unknown association chooses, per particle, the seen landmark of largest likelihood; when that
@@ -222,13 +222,16 @@ class FastSlam:
                             *np.zeros((2, ahead, 2, count), dtype=np.uint64),
                             np.zeros((ahead, 1), dtype=np.uint64))
         self._noise_from: tuple[int, int] | None = None  # (seed, first step) of self._noise
+        self._scaled_noise = np.zeros_like(self._noise)
+        self._noise_scale = np.zeros((2, 1))
+        self._noise_sigmas: tuple[float, float] | None = None  # the scale of _scaled_noise
         self._slots = np.arange(slots)
         self._weights = np.zeros(count)
         self._float = [np.zeros(count) for _ in range(5)]
         self._new_heading = np.zeros((2, count))
         self._steps = np.zeros((2, count))
         self._straight = np.zeros(count, dtype=bool)
-        self._scalars = tuple(np.zeros(()) for _ in range(5))
+        self._scalars = tuple(np.zeros(()) for _ in range(3))
         self._range_variance, self._bearing_variance = np.zeros(()), np.zeros(())
         self._pair = np.zeros((2, count))
         self._flag = np.zeros(count, dtype=bool)
@@ -281,14 +284,24 @@ class FastSlam:
 
     # --- motion --------------------------------------------------------------------------
     def _motion_noise(self) -> NDArray[np.float64]:
-        """The (2, P) normal pair j = 0 of the current step, drawn ahead for several steps."""
+        """σ_v·n and σ_ω·n' (2, P) of the current step's normal pair j = 0 [m/s, rad/s].
+
+        The normals are drawn ahead for several steps and kept scaled by the sigmas of the
+        first step that uses them; a change of sigma rescales what is left.
+        """
         ahead = len(self._noise)
         drawn = self._noise_from
+        sigmas = (self.speed_sigma, self.turn_rate_sigma)
         if drawn is None or drawn[0] != self.seed or not 0 <= self.step - drawn[1] < ahead:
             counter_normals_of_steps(self.seed, self.step, self._indices, 0, self._noise,
                                      *self._noise_work)
             drawn = self._noise_from = (self.seed, self.step)
-        return self._noise[self.step - drawn[1]]
+            self._noise_sigmas = None
+        if self._noise_sigmas != sigmas:
+            self._noise_scale[:, 0] = sigmas
+            multiply(self._noise, self._noise_scale, self._scaled_noise)
+            self._noise_sigmas = sigmas
+        return self._scaled_noise[self.step - drawn[1]]
 
     def predict(self, v: float, omega: float, dt: float) -> None:
         """Sample every particle's next pose from the velocity motion model.
@@ -306,15 +319,12 @@ class FastSlam:
         ratio, new_angle, scratch = self._float[0], self._float[1], self._float[2]
         particle_set, new_heading, steps = self._set, self._new_heading, self._steps
         old_cos, old_sin, theta = particle_set.cosine, particle_set.sine, particle_set.theta
-        speed_sigma, speed_mean, turn_sigma, turn_mean, duration = self._scalars
-        speed_sigma[()], speed_mean[()] = self.speed_sigma, v
-        turn_sigma[()], turn_mean[()], duration[()] = self.turn_rate_sigma, omega, dt
+        speed_mean, turn_mean, duration = self._scalars
+        speed_mean[()], turn_mean[()], duration[()] = v, omega, dt
         noise = self._motion_noise()
         speed, turn = self._pair
-        multiply(noise[0], speed_sigma, speed)
-        add(speed, speed_mean, speed)
-        multiply(noise[1], turn_sigma, turn)
-        add(turn, turn_mean, turn)
+        add(noise[0], speed_mean, speed)  # the noise is scaled by the sigmas already
+        add(noise[1], turn_mean, turn)
         np.abs(turn, scratch)
         np.less_equal(scratch, STRAIGHT_TURN_RATE, self._straight)
         straight = bool(np.count_nonzero(self._straight))
@@ -409,7 +419,8 @@ class FastSlam:
         add(log_likelihood, maha, log_likelihood)
         multiply(log_likelihood, _MINUS_HALF, log_likelihood)
         subtract(log_likelihood, _LOG_TWO_PI, log_likelihood)
-        # μ + Kε, Σ − K(HΣ) with the two off-diagonal terms averaged to keep Σ symmetric
+        # μ + Kε, Σ − K(HΣ); K(HΣ) = ΣHᵀS⁻¹HΣ is symmetric, so one off-diagonal term is
+        # computed and stored in both places, which keeps Σ exactly symmetric
         new_x, new_y, new_a, new_b, new_b_lower, new_c = w.updated_rows
         _sum_of_products(new_x, k11, e1, k12, e2, tmp)
         add(new_x, mx, new_x)
@@ -420,10 +431,7 @@ class FastSlam:
         _sum_of_products(new_c, k21, t12, k22, t22, tmp)
         subtract(c, new_c, new_c)
         _sum_of_products(new_b, k11, t12, k12, t22, tmp)
-        _sum_of_products(spare, k21, t11, k22, t21, tmp)
-        add(new_b, spare, new_b)
-        multiply(new_b, _MINUS_HALF, new_b)
-        add(new_b, b, new_b)
+        subtract(b, new_b, new_b)
         np.copyto(new_b_lower, new_b)
 
     def _initialise(self, w: _Batch, where: NDArray[np.bool_]) -> None:

@@ -10,7 +10,7 @@
 //     unchanged;
 //   - known landmark: corrected Jacobian (range row d/|d|, erratum 6.50-6.51),
 //     S = H Sigma H^T + R, K = Sigma H^T S^-1, weight exp(-eps^T S^-1 eps / 2) / (2 pi sqrt det S)
-//     with the inverse (erratum 6.53), Sigma kept symmetric; weights kept as logarithms;
+//     with the inverse (erratum 6.53), Sigma stored symmetric; weights kept as logarithms;
 //   - unknown association: per particle the seen landmark of largest likelihood, a new one in
 //     the first free slot below new_landmark_likelihood (weight times that threshold);
 //   - resampling: low-variance, or the book's rule (keep >= 3/4 of the mean weight, copies by
@@ -509,8 +509,8 @@ struct FastSlam {
     const T y = (n.k21 * n.e1 + n.k22 * n.e2) + l.y;
     const T a = l.a - (n.k11 * n.t11 + n.k12 * n.t21);
     const T c = l.c - (n.k21 * n.t12 + n.k22 * n.t22);
-    const T b = ((n.k11 * n.t12 + n.k12 * n.t22) + (n.k21 * n.t11 + n.k22 * n.t21)) * T(-0.5) +
-                l.b;
+    // K (H Sigma) is symmetric: one off-diagonal term, stored for both
+    const T b = l.b - (n.k11 * n.t12 + n.k12 * n.t22);
     l = fastslam::Landmark<T>{x, y, a, b, c};
   }
 
