@@ -66,6 +66,7 @@ the numpy calls of the hash are shared by several steps."""
 # 0-d arrays: numpy converts a Python float operand on every call, a 0-d array it takes as is
 _PI, _TWO_PI = np.array(math.pi), np.array(TWO_PI)
 _ONE, _MINUS_HALF, _LOG_TWO_PI = np.array(1.0), np.array(-0.5), np.array(LOG_TWO_PI)
+_STRAIGHT = np.array(STRAIGHT_TURN_RATE)
 
 add, subtract, multiply, divide = np.add, np.subtract, np.multiply, np.divide
 
@@ -227,6 +228,7 @@ class FastSlam:
         self._noise_sigmas: tuple[float, float] | None = None  # the scale of _scaled_noise
         self._slots = np.arange(slots)
         self._weights = np.zeros(count)
+        self._ones = np.ones(count)
         self._float = [np.zeros(count) for _ in range(5)]
         self._new_heading = np.zeros((2, count))
         self._steps = np.zeros((2, count))
@@ -326,7 +328,7 @@ class FastSlam:
         add(noise[0], speed_mean, speed)  # the noise is scaled by the sigmas already
         add(noise[1], turn_mean, turn)
         np.abs(turn, scratch)
-        np.less_equal(scratch, STRAIGHT_TURN_RATE, self._straight)
+        np.less_equal(scratch, _STRAIGHT, self._straight)
         straight = bool(np.count_nonzero(self._straight))
         if straight:  # rare: a turn rate of (nearly) zero divides by 1 instead
             np.copyto(ratio, turn)
@@ -576,7 +578,7 @@ class FastSlam:
         largest = float(np.maximum.reduce(self.log_weights))
         subtract(self.log_weights, largest, weights)
         np.exp(weights, weights)
-        total = float(np.add.reduce(weights))
+        total = float(np.dot(weights, self._ones))
         divide(weights, total, weights)
         return largest, total
 
