@@ -229,7 +229,7 @@ class FastSlam:
         self._slots = np.arange(slots)
         self._weights = np.zeros(count)
         self._ones = np.ones(count)
-        self._float = [np.zeros(count) for _ in range(5)]
+        self._float = [np.zeros(count) for _ in range(4)]
         self._new_heading = np.zeros((2, count))
         self._steps = np.zeros((2, count))
         self._straight = np.zeros(count, dtype=bool)
@@ -634,7 +634,7 @@ class FastSlam:
             weights = self.weights()
         weights.cumsum(out=self._cumulative)
         draw = counter_uniform_of(self.seed, self.step, 0, RESAMPLING_DRAW)
-        positions = self._float[4]
+        positions = self._float[3]
         add(self._positions, draw, positions)
         divide(positions, count, positions)
         indices = np.searchsorted(self._cumulative, positions, side="left")
