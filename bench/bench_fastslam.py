@@ -11,11 +11,14 @@ scripted drive (an arc through 20 landmarks, the 5 nearest observed with noise e
 - **loop** — `LoopFastSlam` below, the same maths written particle by particle in plain
   Python (what FastSLAM looks like without vectorisation);
 - **C++** — `ib2c/skills/fastslam.hpp`'s `FastSlam<double, M, 20>` in a g++ -O2 driver that
-  times the same drive in a loop (no foreign-call overhead).
+  times the same drive in a loop (no foreign-call overhead), the step's observations also as
+  one batch (`observe_many`).
 
-All three draw the same counter-based noise, so their final estimates agree; the bench prints
-them as a check. The Python contenders are timed in five alternating passes with the garbage
-collector off, C++ in fifteen; the best pass counts. Exit status 0 always (a report, not a test).
+Each contender gets the drive in its own form before the timing: lists for the loop, arrays
+for the vectorised code (the skill's input), text for the C++ driver. All three draw the same
+counter-based noise, so their final estimates agree; the bench prints them as a check. The
+Python contenders are timed in five alternating passes with the garbage collector off, C++ in
+fifteen; the best pass counts. Exit status 0 always (a report, not a test).
 """
 
 from __future__ import annotations
@@ -71,19 +74,26 @@ def drive(steps: int, seed: int = 3) -> list[Step]:
 
 # --- contender: vectorised ---------------------------------------------------------------
 
-def run_vectorised(particles: int, script: list[Step]) -> tuple[float, float, float]:
-    """Run the drive through the library's FastSlam; the final estimate."""
+ArrayStep = tuple[float, float, np.ndarray, np.ndarray, np.ndarray]
+
+
+def as_arrays(script: list[Step]) -> list[ArrayStep]:
+    """The drive with each step's observations as arrays, the skill's input form."""
+    return [(v, omega, np.array(ranges), np.array(bearings), np.array(ids, dtype=np.intp))
+            for v, omega, ranges, bearings, ids in script]
+
+
+def run_vectorised(particles: int, rows: list[ArrayStep]) -> tuple[float, float, float]:
+    """Run the drive (`as_arrays`) through the library's FastSlam; the final estimate."""
     slam = FastSlam(particles, LANDMARKS, **SIGMAS)
     slam.reset()
-    rows = [(v, omega, np.array(ranges), np.array(bearings), np.array(ids, dtype=np.intp))
-            for v, omega, ranges, bearings, ids in script]
     for v, omega, ranges, bearings, ids in rows:
         slam.predict(v, omega, DT)
         slam.observe_many(ranges, bearings, ids)  # the 5 landmarks of a step are distinct
-        slam.normalise()
-        estimate = slam.estimate()
-        if slam.effective_particles() < 0.5 * particles:
-            slam.resample_low_variance()
+        weights = slam.normalise()
+        estimate = slam.estimate(weights)
+        if slam.effective_particles(weights) < 0.5 * particles:
+            slam.resample_low_variance(weights)
     return estimate
 
 
@@ -225,6 +235,7 @@ template <std::size_t P>
 void run() {
   using Filter = ib2c::skills::FastSlam<double, P, kLandmarks>;
   static Filter slam;
+  std::size_t slots[kObservations];
   double best = 1e300, x = 0, y = 0, theta = 0;
   for (int pass = 0; pass < 15; ++pass) {
     slam.range_sigma = RANGE_SIGMA;
@@ -238,11 +249,12 @@ void run() {
       const double* row = &script[s * (2 + 3 * kObservations)];
       slam.predict(row[0], row[1], DT);
       for (std::size_t j = 0; j < kObservations; ++j)
-        slam.observe(row[2 + j], row[2 + kObservations + j],
-                     static_cast<std::size_t>(row[2 + 2 * kObservations + j]));
-      slam.normalise();
-      slam.estimate(x, y, theta);
-      if (slam.effective_particles() < 0.5 * double(P)) slam.resample_low_variance();
+        slots[j] = static_cast<std::size_t>(row[2 + 2 * kObservations + j]);
+      // the 5 landmarks of a step are distinct: one batch, as the Python contender
+      slam.observe_many(row + 2, row + 2 + kObservations, slots, kObservations);
+      const auto& weights = slam.normalise();
+      slam.estimate(x, y, theta, weights);
+      if (slam.effective_particles(weights) < 0.5 * double(P)) slam.resample_low_variance(weights);
     }
     const auto stop = std::chrono::steady_clock::now();
     const double ns = std::chrono::duration<double, std::nano>(stop - start).count();
@@ -320,6 +332,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--passes", type=int, default=5)
     args = parser.parse_args(argv)
     script = drive(args.steps)
+    rows = as_arrays(script)  # each contender gets the drive in its own form, untimed
     cpp = run_cpp(args.particles, script)
     print(f"FastSLAM step: {LANDMARKS} landmarks, {OBSERVATIONS} observations, "
           f"{args.steps} steps")
@@ -329,7 +342,7 @@ def main(argv: list[str] | None = None) -> int:
     for particles in args.particles:
         (loop_time, loop), (vector_time, vector) = best_times(
             [lambda p=particles: run_loop(p, script),
-             lambda p=particles: run_vectorised(p, script)], args.passes)
+             lambda p=particles: run_vectorised(p, rows)], args.passes)
         cpp_ns, cpp_estimate = cpp[particles]
         loop_ms = 1e3 * loop_time / args.steps
         vector_ms = 1e3 * vector_time / args.steps

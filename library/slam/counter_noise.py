@@ -18,6 +18,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -31,6 +32,12 @@ _SHIFTS = (np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11))
 UNIT = 2.0 ** -53
 """The spacing of the uniform draws [1]."""
 MASK = (1 << 64) - 1
+# 0-d arrays: numpy converts a scalar operand on every call, a 0-d array it takes as is
+_GAMMA, _MIX = np.array(GOLDEN_GAMMA), (np.array(_MIX_1), np.array(_MIX_2))
+_SHIFT = tuple(np.array(shift) for shift in _SHIFTS)
+_HALF, _UNIT = np.array(0.5), np.array(UNIT)
+_MINUS_TWO, _TWO_PI = np.array(-2.0), np.array(2.0 * math.pi)
+xor, shift_right, multiply = np.bitwise_xor, np.right_shift, np.multiply
 
 
 def splitmix64(values: NDArray[np.uint64], out: NDArray[np.uint64] | None = None,
@@ -52,15 +59,15 @@ def splitmix64(values: NDArray[np.uint64], out: NDArray[np.uint64] | None = None
         out = np.empty_like(values)
     if work is None:
         work = np.empty_like(values)
-    np.add(values, GOLDEN_GAMMA, out=out)
-    np.right_shift(out, _SHIFTS[0], out=work)
-    np.bitwise_xor(out, work, out=out)
-    np.multiply(out, _MIX_1, out=out)
-    np.right_shift(out, _SHIFTS[1], out=work)
-    np.bitwise_xor(out, work, out=out)
-    np.multiply(out, _MIX_2, out=out)
-    np.right_shift(out, _SHIFTS[2], out=work)
-    np.bitwise_xor(out, work, out=out)
+    np.add(values, _GAMMA, out)
+    shift_right(out, _SHIFT[0], work)
+    xor(out, work, out)
+    multiply(out, _MIX[0], out)
+    shift_right(out, _SHIFT[1], work)
+    xor(out, work, out)
+    multiply(out, _MIX[1], out)
+    shift_right(out, _SHIFT[2], work)
+    xor(out, work, out)
     return out
 
 
@@ -78,7 +85,49 @@ def splitmix64_int(value: int) -> int:
 
 def stream_key(seed: int, step: int) -> np.uint64:
     """s(s(seed) ⊕ step), the part of the hash shared by every particle of one step."""
-    return np.uint64(splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK)))
+    return np.uint64(_stream_key_int(seed, step))
+
+
+@functools.lru_cache(maxsize=1024)
+def _stream_key_int(seed: int, step: int) -> int:
+    """stream_key as a Python int, remembered.
+
+    The motion and the resampling of one filter step, and the next motion, hash the same
+    (seed, step).
+    """
+    return splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK))
+
+
+@functools.lru_cache(maxsize=8)
+def _stream_key_array(seed: int, step: int) -> NDArray[np.uint64]:
+    """stream_key as a read-only 0-d array, remembered."""
+    key = np.array(_stream_key_int(seed, step), dtype=np.uint64)
+    key.flags.writeable = False
+    return key
+
+
+@functools.lru_cache(maxsize=8)
+def _pair_counters(j: int) -> tuple[NDArray[np.uint64], NDArray[np.uint64]]:
+    """The counters k = 2j and 2j + 1 of normal pair j as read-only 0-d arrays."""
+    counters = (np.array(2 * j, dtype=np.uint64), np.array(2 * j + 1, dtype=np.uint64))
+    for counter in counters:
+        counter.flags.writeable = False
+    return counters
+
+
+def counter_uniform_of(seed: int, step: int, particle: int, k: int) -> float:
+    """The uniform draw u ∈ (0, 1) of one particle's counters, on Python ints.
+
+    The same number as `counter_uniform` gives for that particle, without the numpy calls
+    of an array of one.
+
+    >>> draws = counter_uniform(7, 3, np.arange(4, dtype=np.uint64), 0)
+    >>> counter_uniform_of(7, 3, 2, 0) == float(draws[2])
+    True
+    """
+    h = splitmix64_int(splitmix64_int(_stream_key_int(seed, step) ^ (particle & MASK))
+                       ^ (k & MASK))
+    return (float(h >> 11) + 0.5) * UNIT
 
 
 def counter_uniform(seed: int, step: int, particles: NDArray[np.uint64], k: int,
@@ -155,24 +204,66 @@ def counter_normals(seed: int, step: int, particles: NDArray[np.uint64], j: int,
         work = np.empty(shape, dtype=np.uint64)
     if spare is None:
         spare = np.empty(shape, dtype=np.uint64)
-    base, base_spare = work[0], spare[0]
-    np.bitwise_xor(particles, stream_key(seed, step), out=base)
+    return _box_muller(_stream_key_array(seed, step), particles, j, out, scratch, work, spare)
+
+
+def counter_normals_of_steps(seed: int, first_step: int, particles: NDArray[np.uint64], j: int,
+                             out: NDArray[np.float64], scratch: NDArray[np.float64],
+                             work: NDArray[np.uint64], spare: NDArray[np.uint64],
+                             keys: NDArray[np.uint64]) -> NDArray[np.float64]:
+    """Normal pair j of every particle for S steps from `first_step` on, as `counter_normals`.
+
+    A draw depends on its counters only, so the noise of coming steps can be drawn at once:
+    one numpy call per operation for S steps instead of S calls.
+
+    Args:
+        seed: the filter's seed.
+        first_step: the step counter of out[0].
+        particles: (P,) particle indices, uint64.
+        j: which pair of the particle in each step.
+        out: (S, 2, P) where to write the draws; out[s] is `counter_normals` of step
+            first_step + s.
+        scratch: (S, P) float scratch.
+        work: (S, 2, P) uint64 scratch.
+        spare: (S, 2, P) uint64 scratch.
+        keys: (S, 1) uint64 scratch for the stream keys of the steps.
+
+    Returns:
+        `out` [1].
+
+    >>> particles = np.arange(5, dtype=np.uint64)
+    >>> block = counter_normals_of_steps(3, 7, particles, 0, np.empty((4, 2, 5)),
+    ...     np.empty((4, 5)), *np.empty((2, 4, 2, 5), dtype=np.uint64),
+    ...     np.empty((4, 1), dtype=np.uint64))
+    >>> bool(np.array_equal(block[2], counter_normals(3, 9, particles, 0)))
+    True
+    """
+    for offset in range(len(keys)):
+        keys[offset, 0] = _stream_key_int(seed, first_step + offset)
+    return _box_muller(keys, particles, j, out, scratch, work, spare)
+
+
+def _box_muller(keys: NDArray[np.uint64], particles: NDArray[np.uint64], j: int,
+                out: NDArray[np.float64], scratch: NDArray[np.float64],
+                work: NDArray[np.uint64], spare: NDArray[np.uint64]) -> NDArray[np.float64]:
+    """Normal pairs of the stream keys `keys` (0-d, or (S, 1) for S steps) into out (…, 2, P)."""
+    base, base_spare = work[..., 0, :], spare[..., 0, :]
+    even, odd = _pair_counters(j)
+    xor(particles, keys, base)
     splitmix64(base, out=base, work=base_spare)
-    np.bitwise_xor(base, np.uint64(2 * j + 1), out=work[1])  # row 1 first: row 0 is `base`
-    np.bitwise_xor(base, np.uint64(2 * j), out=base)
+    xor(base, odd, work[..., 1, :])  # row 1 first: row 0 is `base`
+    xor(base, even, base)
     splitmix64(work, out=work, work=spare)
-    np.right_shift(work, _SHIFTS[3], out=work)
-    np.copyto(out, work, casting="unsafe")  # exact: the values are below 2⁵³
-    np.add(out, 0.5, out=out)
-    np.multiply(out, UNIT, out=out)
-    radius, angle = out[0], out[1]
-    np.log(radius, out=radius)
-    np.multiply(radius, -2.0, out=radius)
-    np.sqrt(radius, out=radius)
-    np.multiply(angle, 2.0 * math.pi, out=angle)
-    np.sin(angle, out=scratch)
-    np.cos(angle, out=angle)
-    np.multiply(scratch, radius, out=scratch)
-    np.multiply(radius, angle, out=radius)
-    np.copyto(angle, scratch)
+    shift_right(work, _SHIFT[3], work)
+    np.add(work, _HALF, out)  # the uint64 values below 2⁵³ convert exactly, as in C++
+    multiply(out, _UNIT, out)
+    first, angle = out[..., 0, :], out[..., 1, :]
+    np.log(first, scratch)
+    multiply(scratch, _MINUS_TWO, scratch)
+    np.sqrt(scratch, scratch)  # ρ
+    multiply(angle, _TWO_PI, angle)
+    np.cos(angle, first)
+    np.sin(angle, angle)
+    multiply(first, scratch, first)
+    multiply(angle, scratch, angle)
     return out
