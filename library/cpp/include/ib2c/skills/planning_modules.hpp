@@ -1,0 +1,248 @@
+// Network module planning on the occupancy grid built in the loop, header-only C++17.
+//
+// Mirrors ib2c.library.navigation.skills_planning (and grid_plans) operation for operation, so
+// blocked cells, cell paths, waypoints and outputs agree with the Python class (build with
+// -ffp-contract=off, as the generated code is). Conventions:
+//   - the grid is Columns x Rows cells of edge `resolution`, row-major: element k*Columns + i
+//     covers x in [origin_x + i d, origin_x + (i+1) d), y likewise with k; the planners see
+//     (row k, column i), so their neighbour order E, S, W, N runs along +x, +y, -x, -y;
+//   - a cell is blocked when its probability exceeds occupied_threshold, or with
+//     unknown_blocked when it is neither below nor above 0.5 (never observed, or NaN); blocked
+//     cells grow by every offset (di, dk) with hypot(di, dk) * d <= robot_radius (the disc of
+//     grown_obstacles.dilate_grid); the robot's cell is free;
+//   - method < 0.5: GridAstar (astar.hpp); otherwise GridWavefront (wavefront.hpp), 8 neighbours;
+//   - waypoints: the centre of the first path cell at least waypoint_spacing of path length
+//     past the last waypoint, the goal itself last, at most Waypoints of them.
+// Plans on the first step, every replan_every-th step after and when the goal moves; every
+// step advances to the first waypoint farther than waypoint_reach. Storage is fixed by the
+// template sizes and sized at construction; step() allocates nothing and throws nothing.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "ib2c/math.hpp"
+#include "ib2c/skills/astar.hpp"
+#include "ib2c/skills/mapping_modules.hpp"
+#include "ib2c/skills/wavefront.hpp"
+
+namespace ib2c {
+namespace skills {
+
+/// Network module navigation.grid_planner: (occupancy[Cells], x, y, theta, goal_x, goal_y) ->
+/// (distance, bearing, distance_after, bearing_after, path_length, found, path_x[Waypoints],
+/// path_y[Waypoints]).
+template <class T, std::size_t Columns, std::size_t Rows, std::size_t Cells,
+          std::size_t Waypoints>
+struct GridPlannerModule {
+  static_assert(Cells == Columns * Rows, "cells must be columns * rows");
+  static constexpr std::size_t kInputs = Cells + 5;
+  static constexpr std::size_t kOutputs = 6 + 2 * Waypoints;
+  using Inputs = std::array<T, kInputs>;
+  using Outputs = std::array<T, kOutputs>;
+  struct Params : mapping::GridPlacement<T> {
+    T method = T(0);                // 0 A*, 1 wavefront [1]
+    T occupied_threshold = T(0.65); // [1]
+    T unknown_blocked = T(0);       // 1: never observed is an obstacle [1]
+    T robot_radius = T(0.2);        // [m]
+    T waypoint_spacing = T(0.5);    // [m]
+    T waypoint_reach = T(0.25);     // [m]
+    T replan_every = T(10);         // [steps]
+  };
+  Params params{};
+
+  void reset() noexcept {
+    drop();
+    goal_x_ = std::numeric_limits<T>::quiet_NaN();
+    goal_y_ = std::numeric_limits<T>::quiet_NaN();
+    steps_since_plan_ = 0;
+  }
+
+  void step(const Inputs& in, T /*dt*/, Outputs& out) noexcept {
+    const T x = in[Cells];
+    const T y = in[Cells + 1];
+    const T theta = in[Cells + 2];
+    const T goal_x = in[Cells + 3];
+    const T goal_y = in[Cells + 4];
+    const bool moved = !(goal_x == goal_x_ && goal_y == goal_y_);
+    if (steps_since_plan_ == 0 || moved) {
+      plan(in, x, y, goal_x, goal_y);
+      steps_since_plan_ = 0;
+    }
+    ++steps_since_plan_;
+    if (T(steps_since_plan_) >= params.replan_every) steps_since_plan_ = 0;
+    advance(x, y);
+    write(out, x, y, theta);
+  }
+
+ private:
+  static constexpr std::size_t kSpan = Columns > Rows ? Columns : Rows;
+
+  void drop() noexcept {
+    xs_.fill(std::numeric_limits<T>::quiet_NaN());
+    ys_.fill(std::numeric_limits<T>::quiet_NaN());
+    count_ = 0;
+    next_ = 0;
+    length_ = std::numeric_limits<T>::quiet_NaN();
+  }
+
+  /// Column (or row) of a coordinate, -1 outside [0, extent) or for a pose beyond 1e6 [m].
+  static long cell_of(T value, T origin, T resolution, std::size_t extent) noexcept {
+    if (!(std::fabs(value) <= T(1e6))) return -1L;
+    const T index = std::floor((value - origin) / resolution);
+    return index >= T(0) && index < T(extent) ? static_cast<long>(index) : -1L;
+  }
+
+  void plan(const Inputs& in, T x, T y, T goal_x, T goal_y) noexcept {
+    const Params& p = params;
+    drop();
+    goal_x_ = goal_x;
+    goal_y_ = goal_y;
+    const long column = cell_of(x, p.origin_x, p.resolution, Columns);
+    const long row = cell_of(y, p.origin_y, p.resolution, Rows);
+    const long goal_column = cell_of(goal_x, p.origin_x, p.resolution, Columns);
+    const long goal_row = cell_of(goal_y, p.origin_y, p.resolution, Rows);
+    if (column < 0 || row < 0 || goal_column < 0 || goal_row < 0) return;
+    block(in);
+    grow();
+    blocked_[static_cast<std::size_t>(row) * Columns + static_cast<std::size_t>(column)] = 0;
+    const GridCell start{static_cast<int>(row), static_cast<int>(column)};
+    const GridCell goal{static_cast<int>(goal_row), static_cast<int>(goal_column)};
+    const GridCell* cells = nullptr;
+    std::size_t length = 0;
+    if (p.method >= T(0.5)) {
+      if (!wavefront_.plan(blocked_.data(), start, goal, 8)) return;
+      cells = wavefront_.path();
+      length = wavefront_.path_length();
+    } else {
+      if (!astar_.plan(blocked_.data(), start, goal)) return;
+      cells = astar_.path();
+      length = astar_.path_length();
+    }
+    waypoints(cells, length, goal_x, goal_y);
+  }
+
+  void block(const Inputs& in) noexcept {
+    const T threshold = params.occupied_threshold;
+    const bool unknown_blocked = params.unknown_blocked >= T(0.5);
+    for (std::size_t cell = 0; cell < Cells; ++cell) {
+      const T probability = in[cell];
+      const bool unknown = !(probability < T(0.5) || probability > T(0.5));
+      obstacles_[cell] = probability > threshold || (unknown_blocked && unknown) ? 1 : 0;
+    }
+  }
+
+  // Grows the obstacles by the disc of robot_radius; offsets of kSpan or more never land on
+  // the grid, so the disc is cut there.
+  void grow() noexcept {
+    const T radius = params.robot_radius;
+    const T d = params.resolution;
+    if (!(radius > T(0))) {
+      blocked_ = obstacles_;
+      return;
+    }
+    const T whole = std::floor(radius / d);
+    const long reach = whole < T(kSpan - 1) ? static_cast<long>(whole)
+                                               : static_cast<long>(kSpan - 1);
+    // span_[|dk|]: the largest |di| inside the disc on that row of offsets, -1 for none
+    for (long dk = 0; dk <= reach; ++dk) {
+      long span = -1;
+      while (span < reach && std::hypot(T(span + 1), T(dk)) * d <= radius) ++span;
+      span_[static_cast<std::size_t>(dk)] = span;
+    }
+    blocked_.fill(0);
+    for (std::size_t k = 0; k < Rows; ++k) {
+      for (std::size_t i = 0; i < Columns; ++i) {
+        if (obstacles_[k * Columns + i] == 0) continue;
+        for (long dk = -reach; dk <= reach; ++dk) {
+          const long span = span_[static_cast<std::size_t>(dk < 0 ? -dk : dk)];
+          const long r = static_cast<long>(k) + dk;
+          if (span < 0 || r < 0 || r >= static_cast<long>(Rows)) continue;
+          const long first = static_cast<long>(i) - span < 0 ? 0 : static_cast<long>(i) - span;
+          const long last = static_cast<long>(i) + span >= static_cast<long>(Columns)
+                                ? static_cast<long>(Columns) - 1
+                                : static_cast<long>(i) + span;
+          unsigned char* line = &blocked_[static_cast<std::size_t>(r) * Columns];
+          for (long c = first; c <= last; ++c) line[c] = 1;
+        }
+      }
+    }
+  }
+
+  void waypoints(const GridCell* cells, std::size_t length, T goal_x, T goal_y) noexcept {
+    const Params& p = params;
+    const T spacing = p.waypoint_spacing / p.resolution;
+    const std::size_t final = length - 1;
+    T steps = T(0);
+    T last = T(0);
+    for (std::size_t j = 1; j <= final; ++j) {
+      const bool diagonal = cells[j].row != cells[j - 1].row && cells[j].col != cells[j - 1].col;
+      steps = steps + (diagonal ? T(GridAstar::kDiagonal) : T(1));
+      if (count_ < Waypoints && j < final && steps - last >= spacing) {
+        xs_[count_] = p.origin_x + (T(cells[j].col) + T(0.5)) * p.resolution;
+        ys_[count_] = p.origin_y + (T(cells[j].row) + T(0.5)) * p.resolution;
+        ++count_;
+        last = steps;
+      }
+    }
+    if (count_ < Waypoints) {
+      xs_[count_] = goal_x;
+      ys_[count_] = goal_y;
+      ++count_;
+    }
+    length_ = steps * p.resolution;
+  }
+
+  void advance(T x, T y) noexcept {
+    while (next_ + 1 < count_ &&
+           ib2c::math::hypot(xs_[next_] - x, ys_[next_] - y) <= params.waypoint_reach)
+      ++next_;
+  }
+
+  // Distance and bearing from the heading of a waypoint, as kinematics.relative_target.
+  static void view(T x, T y, T theta, T point_x, T point_y, T& distance, T& bearing) noexcept {
+    const T dx = point_x - x;
+    const T dy = point_y - y;
+    const T cosine = ib2c::math::cos(theta);
+    const T sine = ib2c::math::sin(theta);
+    const T body_x = cosine * dx + sine * dy;
+    const T body_y = cosine * dy - sine * dx;
+    distance = ib2c::math::hypot(dx, dy);
+    bearing = ib2c::math::wrap_angle(ib2c::math::atan2(body_y, body_x));
+  }
+
+  void write(Outputs& out, T x, T y, T theta) const noexcept {
+    for (std::size_t n = 0; n < Waypoints; ++n) {
+      out[6 + n] = xs_[n];
+      out[6 + Waypoints + n] = ys_[n];
+    }
+    out[4] = length_;
+    out[5] = count_ > 0 ? T(1) : T(0);
+    if (count_ == 0) {
+      out[0] = out[1] = out[2] = out[3] = std::numeric_limits<T>::quiet_NaN();
+      return;
+    }
+    const std::size_t after = next_ + 1 < count_ ? next_ + 1 : count_ - 1;
+    view(x, y, theta, xs_[next_], ys_[next_], out[0], out[1]);
+    view(x, y, theta, xs_[after], ys_[after], out[2], out[3]);
+  }
+
+  std::array<unsigned char, Cells> obstacles_{};  // before growing
+  std::array<unsigned char, Cells> blocked_{};    // grown, what the planners read
+  std::array<long, kSpan> span_{};
+  std::array<T, Waypoints> xs_{};
+  std::array<T, Waypoints> ys_{};
+  GridAstar astar_{static_cast<int>(Rows), static_cast<int>(Columns)};
+  GridWavefront wavefront_{static_cast<int>(Rows), static_cast<int>(Columns)};
+  std::size_t count_ = 0;
+  std::size_t next_ = 0;
+  std::size_t steps_since_plan_ = 0;
+  T length_ = std::numeric_limits<T>::quiet_NaN();
+  T goal_x_ = std::numeric_limits<T>::quiet_NaN();
+  T goal_y_ = std::numeric_limits<T>::quiet_NaN();
+};
+
+}  // namespace skills
+}  // namespace ib2c

@@ -1,0 +1,166 @@
+"""Plans on a probabilistic occupancy grid: blocked cells, a cell path, waypoints along it.
+
+What `navigation.grid_planner` does once per plan, as functions. The grid is (rows, columns),
+row k along y and column i along x as the map-building skills lay it out; a (row, column) cell
+is what `astar.grid_astar` and `wavefront.wavefront_path` take, so the planners' neighbour
+order (E, S, W, N, SE, SW, NW, NE with the row index growing) runs along +x, +y, −x, −y here.
+
+- blocked: probability of occupied above the threshold; a cell never observed (exactly 0.5, or
+  NaN) blocked only when asked; then grown by the robot radius (configuration space, §7.2.1,
+  `grown_obstacles.dilate_grid`); the robot's own cell is always free — it stands there.
+- cell path: A* (`METHOD_ASTAR`, shortest octile length) or the wavefront of Algorithm 7.7 with
+  the 8-neighbourhood (`METHOD_WAVEFRONT`, fewest steps), the same corner rule in both.
+- waypoints: walking the path from the start, the centre of the first cell at least `spacing`
+  of path length past the last waypoint, and the goal itself at the end; at most the capacity.
+
+>>> blocked = np.zeros((3, 5), dtype=bool); blocked[0:2, 2] = True
+>>> cells = plan_cells(blocked, (0, 0), (0, 4), METHOD_ASTAR)
+>>> cells
+[(0, 0), (1, 1), (2, 2), (1, 3), (0, 4)]
+>>> xs, ys = np.zeros(4), np.zeros(4)
+>>> count, steps = path_waypoints(cells, (0.0, 0.0, 1.0), 2.5, (4.5, 0.5), xs, ys)
+>>> count, round(steps, 6), xs[:count].tolist(), ys[:count].tolist()
+(2, 5.656854, [2.5, 4.5], [2.5, 0.5])
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ib2c.library.navigation.astar import DIAGONAL, grid_astar
+from ib2c.library.navigation.grown_obstacles import dilate_grid
+from ib2c.library.navigation.wavefront import wavefront_path
+
+METHOD_ASTAR = 0
+"""`method` param of A*: the shortest path by octile length."""
+
+METHOD_WAVEFRONT = 1
+"""`method` param of the wavefront: the path of fewest 8-connected steps."""
+
+UNKNOWN = 0.5
+"""Probability of occupied of a cell never observed."""
+
+Cell = tuple[int, int]
+
+
+def blocked_cells(probability: NDArray[np.float64], threshold: float, unknown_blocked: bool,
+                  radius: float, resolution: float, robot: Cell,
+                  out: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """The cells a plan must avoid, grown by the robot radius.
+
+    Args:
+        probability: (rows, columns) probability of occupied [1].
+        threshold: a cell above it is an obstacle [1].
+        unknown_blocked: whether a cell never observed (0.5 or NaN) is an obstacle too.
+        radius: growth of the obstacles [m]; 0 plans for a point.
+        resolution: cell edge [m].
+        robot: (row, column) of the robot, kept free.
+        out: (rows, columns) buffer for the obstacles before growing.
+
+    Returns:
+        (rows, columns) blocked cells (`out` itself when nothing is grown).
+
+    >>> grid = np.array([[0.9, 0.5, 0.1]])
+    >>> blocked_cells(grid, 0.65, True, 0.0, 1.0, (0, 2), np.zeros((1, 3), bool)).tolist()
+    [[True, True, False]]
+    >>> blocked_cells(grid, 0.65, False, 1.0, 1.0, (0, 2), np.zeros((1, 3), bool)).tolist()
+    [[True, True, False]]
+    """
+    with np.errstate(invalid="ignore"):
+        np.greater(probability, threshold, out=out)
+        if unknown_blocked:
+            # neither below nor above 0.5: exactly unknown, or NaN
+            out |= ~((probability < UNKNOWN) | (probability > UNKNOWN))
+    grown = dilate_grid(out, radius, resolution) if radius > 0.0 else out
+    grown[robot] = False
+    return grown
+
+
+def plan_cells(blocked: NDArray[np.bool_], start: Cell, goal: Cell,
+               method: int) -> list[Cell] | None:
+    """The cells from start to goal, both included, or None without a path.
+
+    Args:
+        blocked: (rows, columns) obstacles.
+        start: (row, column) of the start.
+        goal: (row, column) of the goal.
+        method: `METHOD_ASTAR` or `METHOD_WAVEFRONT`.
+
+    Returns:
+        the cell path; None when the goal is blocked or cannot be reached.
+
+    >>> plan_cells(np.zeros((1, 3), bool), (0, 0), (0, 2), METHOD_WAVEFRONT)
+    [(0, 0), (0, 1), (0, 2)]
+    """
+    if method == METHOD_WAVEFRONT:
+        return wavefront_path(blocked, start, goal, neighbourhood=8)
+    found = grid_astar(blocked, start, goal)
+    return None if found is None else found.cells
+
+
+def path_waypoints(cells: list[Cell], placement: tuple[float, float, float], spacing: float,
+                   goal: tuple[float, float], xs: NDArray[np.float64],
+                   ys: NDArray[np.float64]) -> tuple[int, float]:
+    """Waypoints along a cell path into `xs`, `ys`, and the path's length in cell edges.
+
+    Args:
+        cells: (row, column) cells from the start to the goal.
+        placement: origin_x [m], origin_y [m] and cell edge [m] of the grid.
+        spacing: path length between waypoints [m].
+        goal: the goal (x [m], y [m]), the last waypoint.
+        xs: capacity-long buffer for the waypoints' x [m].
+        ys: capacity-long buffer for their y [m].
+
+    Returns:
+        the number of waypoints written (at most the capacity; the goal is left out when the
+        capacity ends before it) and the path length [cell edges]: 1 per orthogonal step, √2
+        per diagonal step, summed from the start.
+
+    >>> xs, ys = np.zeros(2), np.zeros(2)
+    >>> path_waypoints([(0, 0)], (0.0, 0.0, 0.5), 1.0, (0.2, 0.1), xs, ys)
+    (1, 0.0)
+    """
+    origin_x, origin_y, resolution = placement
+    spacing_cells = spacing / resolution
+    capacity = len(xs)
+    count = 0
+    steps = 0.0
+    last = 0.0
+    final = len(cells) - 1
+    for j in range(1, final + 1):
+        (row, column), (before_row, before_column) = cells[j], cells[j - 1]
+        diagonal = row != before_row and column != before_column
+        steps = steps + (DIAGONAL if diagonal else 1.0)
+        if count < capacity and j < final and steps - last >= spacing_cells:
+            xs[count] = origin_x + (column + 0.5) * resolution
+            ys[count] = origin_y + (row + 0.5) * resolution
+            count += 1
+            last = steps
+    if count < capacity:
+        xs[count], ys[count] = goal
+        count += 1
+    return count, steps
+
+
+def grid_cell(x: float, y: float, placement: tuple[float, float, float],
+              shape: tuple[int, int]) -> Cell | None:
+    """The (row, column) cell holding a point, None outside the grid or for a non-finite point.
+
+    Args:
+        x: x in the map frame [m].
+        y: y [m].
+        placement: origin_x [m], origin_y [m] and cell edge [m] of the grid.
+        shape: (rows, columns) of the grid.
+
+    >>> grid_cell(1.2, 0.3, (0.0, 0.0, 0.5), (2, 4)), grid_cell(-0.1, 0.3, (0.0, 0.0, 0.5), (2, 4))
+    ((0, 2), None)
+    """
+    origin_x, origin_y, resolution = placement
+    column = math.floor((x - origin_x) / resolution) if abs(x) <= 1e6 else -1
+    row = math.floor((y - origin_y) / resolution) if abs(y) <= 1e6 else -1
+    if 0 <= row < shape[0] and 0 <= column < shape[1]:
+        return row, column
+    return None
