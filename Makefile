@@ -71,6 +71,7 @@ bench: setup
 	$(BIN)/python -m bench.bench_cycle
 	$(BIN)/python -m bench.bench_check
 	$(BIN)/python -m bench.bench_astar
+	$(BIN)/python -m bench.bench_wavefront
 
 clean:
 	rm -rf .build out .pytest_cache .hypothesis
