@@ -1,4 +1,4 @@
-"""navigation.grid_planner: its pieces, C++ against Python where paths have ties, the C++ wavefront."""
+"""navigation.grid_planner: its pieces, C++ against Python on grids with ties, the C++ wavefront."""
 
 from __future__ import annotations
 

@@ -44,7 +44,7 @@ from ib2c.library.navigation.grid_plans import (
     plan_cells,
 )
 from ib2c.library.registry import register
-from ib2c.library.signature import Param, Port, Signature, SkillKind, Size
+from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
 from ib2c.library.skill import Module
 
 PLANNING_HEADER = "ib2c/skills/planning_modules.hpp"

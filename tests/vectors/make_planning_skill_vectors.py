@@ -352,6 +352,10 @@ def make_cases():
             cases.append(run_case(f"wavefront from {side} room, radius {radius} m, unknown "
                                   f"{'blocked' if unknown else 'free'}", params, room, 16,
                                   [(pose, target) for pose in walk]))
+    back = planner_params(room, method=1.0, robot_radius=0.12, waypoint_spacing=0.29)
+    cases.append(run_case("wavefront back from the upper right room (descending along +x, +y)",
+                          back, room, 24, [((*target, -2.4), start[:2]),
+                                           (spot(15.1, 9.6, -2.2), start[:2])]))
     params = planner_params(room, method=1.0, robot_radius=0.25, waypoint_spacing=0.33)
     cases.append(run_case("wavefront, radius 0.25 m closes every passage: no path",
                           params, room, 16, [(start, target)]))
