@@ -232,3 +232,10 @@ def test_cpp_wavefront_numbers_every_reachable_cell(neighbourhood):
     assert (cpp > 1).sum() > 50
     assert np.array_equal(cpp, _bfs_numbers(blocked, (8, 11), neighbourhood))
     assert np.array_equal(cpp, flood(blocked, (8, 11), neighbourhood))
+
+
+def test_a_radius_beyond_the_grid_blocks_all_but_the_robot_and_stays_cheap():
+    grid = np.full((6, 8), 0.2)
+    grid[5, 7] = 0.9
+    grown = blocked_cells(grid, 0.65, False, 10.0, 0.001, (0, 0), np.zeros((6, 8), bool))
+    assert grown.sum() == grown.size - 1 and not grown[0, 0]

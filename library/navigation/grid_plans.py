@@ -74,6 +74,9 @@ def blocked_cells(probability: NDArray[np.float64], threshold: float, unknown_bl
         if unknown_blocked:
             # neither below nor above 0.5: exactly unknown, or NaN
             out |= ~((probability < UNKNOWN) | (probability > UNKNOWN))
+    # beyond the grid's diagonal a larger disc blocks no other cell: the cap bounds the work
+    rows, columns = out.shape
+    radius = min(radius, math.hypot(rows, columns) * resolution)
     grown = dilate_grid(out, radius, resolution) if radius > 0.0 else out
     grown[robot] = False
     return grown
