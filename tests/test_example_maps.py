@@ -1,4 +1,4 @@
-"""Rungs 06 and 07: maps built while the flagship's tour runs, and scan-matched odometry."""
+"""Rungs 06–08: maps built while the flagship's tour runs, scan-matched odometry, planning."""
 
 from __future__ import annotations
 
@@ -19,6 +19,7 @@ from ib2c.runtime.world_description import load_world
 
 MAPPING = "examples/06_mapping_explorer/network.yaml"
 SCAN_MATCHING = "examples/07_scan_matching/network.yaml"
+PLANNED = "examples/08_planned_explorer/network.yaml"
 WORLD = "examples/worlds/two_rooms.yaml"
 
 
@@ -79,3 +80,25 @@ def test_scan_matching_corrects_the_drifting_odometry():
     raw = map_agreement(result.maps["map_odometry"][-1][1], geometry)
     better = map_agreement(result.maps["map_corrected"][-1][1], geometry)
     assert better.right_percent > raw.right_percent + 3.0
+
+
+def test_the_planned_tour_follows_plans_nearly_as_short_as_the_world_allows():
+    from ib2c.cli.sim_command import body_reach
+    from ib2c.runtime.plans import plan_length, shortest_path_length
+
+    result, world = _tour(PLANNED, "pose")
+    assert result.collisions == 0 and result.goals_reached == 13
+    plans = result.plans["plan"]
+    assert len(plans) > 10 and all(len(points) >= 1 for _, points in plans)
+    goals = np.array(world.goals, dtype=float)
+    for _, points in plans:  # every plan ends at a goal, or within its tolerance
+        gap = np.hypot(*(goals - points[-1]).T).min()
+        assert gap <= world.goal_tolerance + 1e-9
+        assert plan_length(points) >= float(np.hypot(*(points[-1] - points[0]))) - 1e-9
+    path = result.trajectory[:, :2]
+    travelled = float(np.hypot(*np.diff(path, axis=0).T).sum())
+    shortest = shortest_path_length(world.geometry(), body_reach(
+        load_robot("examples/robots/diff_explorer.yaml").body), world.start, world.goals,
+        world.goal_tolerance)
+    # seed 0: 23.47 m against 22.58 m
+    assert shortest < travelled < 1.15 * shortest

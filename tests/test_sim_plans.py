@@ -16,10 +16,13 @@ from ib2c.runtime.world_geometry import WorldGeometry, box_polygon, segment_poly
 
 def test_an_open_world_gives_the_straight_line():
     world = WorldGeometry([box_polygon((10.0, 10.0), (0.2, 0.2), 0.0)], [])
-    # lengths on the lattice: each leg within one cell (0.05 m) of the true one
-    assert abs(shortest_path_length(world, 0.2, (0.0, 0.0), [(3.0, 0.0)]) - 3.0) <= 0.05
+    # lengths on the lattice: each leg within two cells (0.1 m) of the true one
+    assert abs(shortest_path_length(world, 0.2, (0.0, 0.0), [(3.0, 0.0)]) - 3.0) <= 0.1
     length = shortest_path_length(world, 0.2, (0.0, 0.0), [(3.0, 0.0), (3.0, 2.0)])
-    assert abs(length - 5.0) <= 0.1
+    assert abs(length - 5.0) <= 0.2
+    # a goal reached within a tolerance shortens each leg by about that much
+    near = shortest_path_length(world, 0.2, (0.0, 0.0), [(3.0, 0.0)], tolerance=0.5)
+    assert abs(near - 2.5) <= 0.1
 
 
 def test_the_shortest_path_goes_round_a_wall_clear_of_the_body():

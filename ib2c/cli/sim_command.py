@@ -173,14 +173,16 @@ def _report_plans(result, robot, world, start, travelled: float) -> None:
 
     origin = start if start is not None else world.start
     goals = list(world.goals)[:result.goals_reached]
-    shortest = shortest_path_length(world.geometry(), body_reach(robot.body), origin, goals)
+    shortest = shortest_path_length(world.geometry(), body_reach(robot.body), origin, goals,
+                                    world.goal_tolerance)
     for module, plans in result.plans.items():
         first = next(((time, points) for time, points in plans if len(points) > 1), None)
         planned = (f"first plan {plan_length(first[1]):.2f} m (at {first[0]:.1f} s)"
                    if first else "no plan")
         line = f"path (`{module}`): travelled {travelled:.2f} m; {planned}"
         if goals:
-            line += (f"; shortest path clear of the body through the {len(goals)} goals reached "
+            line += (f"; shortest path clear of the body to within {world.goal_tolerance:g} m of "
+                     f"the {len(goals)} goals reached "
                      f"{shortest:.2f} m (on {SHORTEST_RESOLUTION * 100:g} cm cells), travelled/"
                      f"shortest {travelled / shortest:.2f}")
         print(line)

@@ -167,3 +167,28 @@ def grid_cell(x: float, y: float, placement: tuple[float, float, float],
     if 0 <= row < shape[0] and 0 <= column < shape[1]:
         return row, column
     return None
+
+
+def nearest_free(blocked: NDArray[np.bool_], cell: Cell, reach: float) -> Cell | None:
+    """The free cell nearest `cell` within `reach` cell edges, centre to centre, or None.
+
+    Of equally near cells the one of the lowest row, then the lowest column (the C++ module
+    scans the same way, on exact integer distances).
+
+    >>> blocked = np.ones((3, 3), dtype=bool); blocked[0, 1] = blocked[1, 0] = False
+    >>> nearest_free(blocked, (1, 1), 1.0), nearest_free(blocked, (2, 2), 1.0)
+    ((0, 1), None)
+    """
+    rows, columns = blocked.shape
+    span = math.floor(reach)
+    low_row, high_row = max(cell[0] - span, 0), min(cell[0] + span, rows - 1)
+    low_column, high_column = max(cell[1] - span, 0), min(cell[1] + span, columns - 1)
+    best: tuple[int, Cell] | None = None
+    for row in range(low_row, high_row + 1):
+        for column in range(low_column, high_column + 1):
+            if blocked[row, column]:
+                continue
+            squared = (row - cell[0]) ** 2 + (column - cell[1]) ** 2
+            if squared <= reach * reach and (best is None or squared < best[0]):
+                best = (squared, (row, column))
+    return None if best is None else best[1]

@@ -40,6 +40,7 @@ from ib2c.library.navigation.grid_plans import (
     METHOD_WAVEFRONT,
     blocked_cells,
     grid_cell,
+    nearest_free,
     path_waypoints,
     plan_cells,
 )
@@ -95,8 +96,9 @@ class GridPlannerSkill(Module):
             "(shortest 8-connected path), 1 by the wavefront (fewest 8-connected steps). "
             "Waypoints lie waypoint_spacing apart along the path, the goal last. Plans on the "
             "first step, every replan_every-th step and when the goal moves; every step "
-            "advances to the first waypoint farther than waypoint_reach. No path: found 0, "
-            "the other outputs NaN.",
+            "advances to the first waypoint farther than waypoint_reach. A goal in a blocked "
+            "cell is replaced by the nearest free cell within goal_tolerance. No path: found "
+            "0, the other outputs NaN.",
         inputs=(
             Port("occupancy", unit="1", range=(0.0, 1.0), shape=("cells",),
                  doc="probability that each cell is occupied, row-major (element "
@@ -140,6 +142,9 @@ class GridPlannerSkill(Module):
                   doc="a waypoint this near the pose counts as reached"),
             Param("replan_every", 10.0, range=(1.0, 1e6), unit="1",
                   doc="steps from one plan to the next (the goal moving plans at once)"),
+            Param("goal_tolerance", 0.0, range=(0.0, 100.0), unit="m",
+                  doc="a goal in a blocked cell is planned to the nearest free cell this near "
+                      "it (cell centres), whose centre is then the last waypoint; 0: no path"),
         ),
         sizes=GRID_SIZES + (WAYPOINTS,),
         python="ib2c.library.navigation.skills_planning:GridPlannerSkill",
@@ -205,12 +210,20 @@ class GridPlannerSkill(Module):
         blocked = blocked_cells(occupancy.reshape(shape), p["occupied_threshold"],
                                 p["unknown_blocked"] >= 0.5, p["robot_radius"],
                                 placement[2], start, self._obstacles)
+        target = (goal_x, goal_y)
+        if blocked[goal]:
+            near = nearest_free(blocked, goal, p["goal_tolerance"] / placement[2])
+            if near is None:
+                return
+            goal = near
+            target = (placement[0] + (goal[1] + 0.5) * placement[2],
+                      placement[1] + (goal[0] + 0.5) * placement[2])
         method = METHOD_WAVEFRONT if p["method"] >= 0.5 else 0
         cells = plan_cells(blocked, start, goal, method)
         if cells is None:
             return
         self._count, steps = path_waypoints(cells, placement, p["waypoint_spacing"],
-                                            (goal_x, goal_y), self._xs, self._ys)
+                                            target, self._xs, self._ys)
         self._length = steps * placement[2]
         self._start = (x, y)
 

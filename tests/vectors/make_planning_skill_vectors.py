@@ -199,6 +199,20 @@ def cell_of(x, y, params, columns, rows):
     return (k, i) if 0 <= k < rows and 0 <= i < columns else None
 
 
+def nearest_free(cell, blocked, columns, rows, reach):
+    """The free cell nearest `cell` within `reach` cells (centre to centre), or None."""
+    best = None
+    span = math.floor(reach)
+    for k in range(cell[0] - span, cell[0] + span + 1):
+        for i in range(cell[1] - span, cell[1] + span + 1):
+            if not (0 <= k < rows and 0 <= i < columns) or (k, i) in blocked:
+                continue
+            squared = (k - cell[0]) ** 2 + (i - cell[1]) ** 2
+            if squared <= reach * reach and (best is None or squared < best[0]):
+                best = (squared, (k, i))
+    return None if best is None else best[1]
+
+
 def plan(probability, pose, goal, params, columns, rows, capacity):
     """(waypoints, path length [m]) of one plan, or None."""
     start = cell_of(pose[0], pose[1], params, columns, rows)
@@ -206,6 +220,15 @@ def plan(probability, pose, goal, params, columns, rows, capacity):
     if start is None or target is None:
         return None
     blocked = blocked_cells(probability, columns, rows, params, start)
+    if target in blocked:
+        # the free cell nearest the goal within goal_tolerance (cell centres; ties: lowest
+        # row, then lowest column), its centre the last waypoint
+        target = nearest_free(target, blocked, columns, rows,
+                              params["goal_tolerance"] / params["resolution"])
+        if target is None:
+            return None
+        goal = (params["origin_x"] + (target[1] + 0.5) * params["resolution"],
+                params["origin_y"] + (target[0] + 0.5) * params["resolution"])
     search = wavefront_path if params["method"] >= 0.5 else shortest_path
     cells = search(start, target, blocked, columns, rows)
     if cells is None:
@@ -280,7 +303,7 @@ def planner_params(grid, **changes):
     params = {"origin_x": grid["origin_x"], "origin_y": grid["origin_y"],
               "resolution": grid["resolution"], "method": 0.0, "occupied_threshold": 0.65,
               "unknown_blocked": 0.0, "robot_radius": 0.0, "waypoint_spacing": 0.6,
-              "waypoint_reach": 0.3, "replan_every": 3.0}
+              "waypoint_reach": 0.3, "replan_every": 3.0, "goal_tolerance": 0.0}
     params.update(changes)
     return params
 
@@ -332,6 +355,11 @@ def make_cases():
     cases.append(run_case("no path: goal in a wall, in a closed pocket, pose unknown or off "
                           "the grid, then found", planner_params(maze, replan_every=1.0),
                           maze, 12, fails))
+    cases.append(run_case("goal in a wall: with goal_tolerance the plan ends at the nearest "
+                          "free cell", planner_params(maze, replan_every=1.0,
+                                                      goal_tolerance=0.6),
+                          maze, 12, [(poses[0], at(6.5, 0.5)), (poses[1], at(6.5, 0.5)),
+                                     (poses[2], at(11.5, 3.5))]))
     room = {"columns": 20, "rows": 14, "origin_x": 0.03, "origin_y": -0.04, "resolution": 0.1,
             "probability": grid_from_text(ROOM, (0.2, 0.05, 0.45), (0.95, 0.8, 0.7))}
 

@@ -18,6 +18,7 @@
 // template sizes and sized at construction; step() allocates nothing and throws nothing.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -50,6 +51,7 @@ struct GridPlannerModule {
     T waypoint_spacing = T(0.5);    // [m]
     T waypoint_reach = T(0.25);     // [m]
     T replan_every = T(10);         // [steps]
+    T goal_tolerance = T(0);        // a blocked goal: nearest free cell this near [m]
   };
   Params params{};
 
@@ -109,7 +111,13 @@ struct GridPlannerModule {
     grow();
     blocked_[static_cast<std::size_t>(row) * Columns + static_cast<std::size_t>(column)] = 0;
     const GridCell start{static_cast<int>(row), static_cast<int>(column)};
-    const GridCell goal{static_cast<int>(goal_row), static_cast<int>(goal_column)};
+    GridCell goal{static_cast<int>(goal_row), static_cast<int>(goal_column)};
+    if (blocked_[static_cast<std::size_t>(goal.row) * Columns +
+                 static_cast<std::size_t>(goal.col)]) {
+      if (!nearest_free(goal, p.goal_tolerance / p.resolution)) return;
+      goal_x = p.origin_x + (T(goal.col) + T(0.5)) * p.resolution;
+      goal_y = p.origin_y + (T(goal.row) + T(0.5)) * p.resolution;
+    }
     const GridCell* cells = nullptr;
     std::size_t length = 0;
     if (p.method >= T(0.5)) {
@@ -122,6 +130,33 @@ struct GridPlannerModule {
       length = astar_.path_length();
     }
     waypoints(cells, length, goal_x, goal_y);
+  }
+
+  /// Replace `cell` by the free cell nearest it within `reach` cell edges (centre to centre;
+  /// ties: lowest row, then lowest column, as grid_plans.nearest_free); false when none.
+  bool nearest_free(GridCell& cell, T reach) const noexcept {
+    if (!(reach >= T(0))) return false;
+    const long span = static_cast<long>(std::floor(std::fmin(reach, T(Columns + Rows))));
+    const long low_row = std::max(long(cell.row) - span, 0L);
+    const long high_row = std::min(long(cell.row) + span, long(Rows) - 1);
+    const long low_column = std::max(long(cell.col) - span, 0L);
+    const long high_column = std::min(long(cell.col) + span, long(Columns) - 1);
+    long best = -1;
+    GridCell found = cell;
+    for (long r = low_row; r <= high_row; ++r) {
+      for (long c = low_column; c <= high_column; ++c) {
+        if (blocked_[static_cast<std::size_t>(r) * Columns + static_cast<std::size_t>(c)])
+          continue;
+        const long squared = (r - cell.row) * (r - cell.row) + (c - cell.col) * (c - cell.col);
+        if (T(squared) <= reach * reach && (best < 0 || squared < best)) {
+          best = squared;
+          found = GridCell{static_cast<int>(r), static_cast<int>(c)};
+        }
+      }
+    }
+    if (best < 0) return false;
+    cell = found;
+    return true;
   }
 
   void block(const Inputs& in) noexcept {
