@@ -13,8 +13,9 @@ end with the opposite one, so the end, on top, continues the meander without a t
 left side's runs are pushed before the right side's; a lane also pushes the free cell behind
 its first cell, so no free cell next to a covered one is ever forgotten and every free cell
 connected to the start (4-neighbourhood) is covered. Transfer legs are shortest 4-connected
-paths over covered cells (`wavefront`). Not implemented: the polygon version (Algorithm 7.9)
-and the wall-following spiral (Algorithm 7.10).
+paths over covered cells (`wavefront`). The polygon version (Algorithm 7.9) sweeps the same
+way on a lattice aligned with the map's main direction (`coverage_polygon`); the wall-following
+spiral (Algorithm 7.10) is `coverage_spiral`.
 
 >>> room = np.zeros((2, 3), dtype=bool)
 >>> meander_coverage(room, (0, 0)).cells
@@ -77,27 +78,53 @@ def meander_coverage(occupied: ArrayLike, start: tuple[int, int],
     >>> result.cells, result.transfers
     ([(0, 0), (1, 0), (2, 0), (2, 1), (2, 2), (1, 2), (0, 2)], [])
     """
+    return sweep(occupied, start, heading, transfer)
+
+
+Transfer = Callable[[np.ndarray, np.ndarray, list[Cell], list[tuple[int, int]], Cell], None]
+"""Drives from the last cell of the path to a target through covered cells and appends the leg."""
+
+
+def sweep(occupied: ArrayLike, start: Cell, heading: Cell, drive: Transfer) -> CoveragePath:
+    """Straight lanes with the run ends beside them on a stack (the loop of Algorithm 7.8).
+
+    Args:
+        occupied: rows × columns, non-zero where a cell is blocked.
+        start: (row, column) of the first cell.
+        heading: (row, column) step of the first lane, one of the four unit steps.
+        drive: plans and appends the way to each popped point (e.g. `transfer`).
+
+    Returns:
+        the driven cells, the transfer legs and the covered cells; a blocked start covers
+        nothing.
+
+    Raises:
+        ValueError: if the heading is not one of the four unit steps.
+
+    >>> sweep(np.zeros((1, 3)), (0, 1), (0, 1), transfer).cells
+    [(0, 1), (0, 2), (0, 1), (0, 0)]
+    """
     if tuple(heading) not in ((0, 1), (1, 0), (0, -1), (-1, 0)):
         raise ValueError(f"heading must be a unit step along a row or a column, got {heading}")
     blocked = np.asarray(occupied).astype(bool)
     covered = np.zeros_like(blocked)
-    cells: list[tuple[int, int]] = []
+    cells: list[Cell] = []
     transfers: list[tuple[int, int]] = []
     if blocked[start]:
         return CoveragePath(cells, transfers, covered)
 
-    def open_cell(cell: tuple[int, int]) -> bool:
+    def open_cell(cell: Cell) -> bool:
         row, col = cell
         return (0 <= row < blocked.shape[0] and 0 <= col < blocked.shape[1]
                 and not blocked[row, col] and not covered[row, col])
 
-    stack: list[tuple[tuple[int, int], tuple[int, int]]] = [(start, heading)]
+    stack: list[tuple[Cell, Cell]] = [(start, heading)]
     while stack:
         cell, direction = stack.pop()
         if not open_cell(cell):
             continue
         if cells:
-            _transfer(blocked, covered, cells, transfers, cell)
+            drive(blocked, covered, cells, transfers, cell)
         else:
             cells.append(cell)
         behind = (cell[0] - direction[0], cell[1] - direction[1])
@@ -133,9 +160,25 @@ def _push_runs(lane: list[Cell], side: Cell, direction: Cell, open_cell: Callabl
             run = []
 
 
-def _transfer(blocked: np.ndarray, covered: np.ndarray, cells: list[tuple[int, int]],
-              transfers: list[tuple[int, int]], target: tuple[int, int]) -> None:
-    """Drive from the last cell to `target` through covered cells; record long legs."""
+def transfer(blocked: np.ndarray, covered: np.ndarray, cells: list[Cell],
+             transfers: list[tuple[int, int]], target: Cell) -> None:
+    """Drive from the last cell to `target` on a shortest 4-connected way over covered cells.
+
+    Args:
+        blocked: rows × columns, true where a cell is blocked.
+        covered: rows × columns, true for the cells driven through so far.
+        cells: the path so far; the leg's cells after its last one are appended.
+        transfers: (first, last) indices of the legs longer than one step; extended.
+        target: (row, column) of an uncovered cell beside the covered area.
+
+    Raises:
+        RuntimeError: if the target does not border the covered area reached so far.
+
+    >>> cells, legs = [(0, 0)], []
+    >>> transfer(np.zeros((1, 3), bool), np.array([[1, 1, 0]], bool), cells, legs, (0, 2))
+    >>> cells, legs
+    ([(0, 0), (0, 1), (0, 2)], [(0, 2)])
+    """
     passable = ~covered
     passable[target] = False
     leg = descend(flood(passable | blocked, target), cells[-1])
