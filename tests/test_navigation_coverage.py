@@ -2,27 +2,13 @@
 
 from __future__ import annotations
 
-from collections import deque
-from itertools import pairwise
-
 import numpy as np
 import pytest
 
 from ib2c.library.navigation.coverage import coverage_ratio, meander_coverage
+from tests.coverage_properties import check_covering_path
 
 HEADINGS = [(0, 1), (1, 0), (0, -1), (-1, 0)]
-
-
-def reachable(blocked: np.ndarray, start) -> set:
-    seen, queue = {start}, deque([start])
-    while queue:
-        r, c = queue.popleft()
-        for rr, cc in ((r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)):
-            if (0 <= rr < blocked.shape[0] and 0 <= cc < blocked.shape[1]
-                    and not blocked[rr, cc] and (rr, cc) not in seen):
-                seen.add((rr, cc))
-                queue.append((rr, cc))
-    return seen
 
 
 @pytest.mark.parametrize("heading", HEADINGS)
@@ -39,16 +25,8 @@ def test_random_maps_are_fully_covered(seed):
     blocked = rng.uniform(size=(15, 18)) < 0.25
     blocked[7, 9] = False
     result = meander_coverage(blocked, (7, 9), HEADINGS[seed % 4])
-    area = reachable(blocked, (7, 9))
-    assert set(result.cells) == area
+    check_covering_path(blocked, (7, 9), result)
     assert coverage_ratio(blocked, result.covered, (7, 9)) == 1.0
-    assert all(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1
-               for a, b in pairwise(result.cells))
-    # transfer legs cross only cells covered before the leg
-    for first, last in result.transfers:
-        before = set(result.cells[:first + 1])
-        assert set(result.cells[first:last]) <= before
-        assert result.cells[last] not in before
 
 
 def test_room_with_a_pillar_needs_little_overlap():

@@ -41,7 +41,8 @@ class CoveragePath:
 
     Attributes:
         cells: (row, column) of every cell the vehicle drives through, in order, transfer
-            legs included (consecutive cells are 4-neighbours).
+            legs included (consecutive cells are 4-neighbours, except diagonal steps inside
+            the transfer legs of an 8-connected planner).
         transfers: (first, last) indices into `cells` of every transfer leg, a stretch of more
             than one step through covered cells.
         covered: rows × columns, true for the cells driven through.
@@ -81,6 +82,29 @@ def meander_coverage(occupied: ArrayLike, start: tuple[int, int],
     return sweep(occupied, start, heading, transfer)
 
 
+def begin_path(occupied: ArrayLike, heading: Cell) -> tuple[np.ndarray, CoveragePath]:
+    """Check the first heading and make the blocked cells and an empty path to extend.
+
+    Args:
+        occupied: rows × columns, non-zero where a cell is blocked.
+        heading: (row, column) step of the first move.
+
+    Returns:
+        the blocked cells (boolean) and a path without cells whose `covered` is all false.
+
+    Raises:
+        ValueError: if the heading is not one of the four unit steps.
+
+    >>> blocked, path = begin_path([[0, 1]], (0, -1))
+    >>> blocked.tolist(), path.cells, path.covered.tolist()
+    ([[False, True]], [], [[False, False]])
+    """
+    if tuple(heading) not in ((0, 1), (1, 0), (0, -1), (-1, 0)):
+        raise ValueError(f"heading must be a unit step along a row or a column, got {heading}")
+    blocked = np.asarray(occupied).astype(bool)
+    return blocked, CoveragePath([], [], np.zeros_like(blocked))
+
+
 Transfer = Callable[[np.ndarray, np.ndarray, list[Cell], list[tuple[int, int]], Cell], None]
 """Drives from the last cell of the path to a target through covered cells and appends the leg."""
 
@@ -104,14 +128,10 @@ def sweep(occupied: ArrayLike, start: Cell, heading: Cell, drive: Transfer) -> C
     >>> sweep(np.zeros((1, 3)), (0, 1), (0, 1), transfer).cells
     [(0, 1), (0, 2), (0, 1), (0, 0)]
     """
-    if tuple(heading) not in ((0, 1), (1, 0), (0, -1), (-1, 0)):
-        raise ValueError(f"heading must be a unit step along a row or a column, got {heading}")
-    blocked = np.asarray(occupied).astype(bool)
-    covered = np.zeros_like(blocked)
-    cells: list[Cell] = []
-    transfers: list[tuple[int, int]] = []
+    blocked, path = begin_path(occupied, heading)
+    cells, transfers, covered = path.cells, path.transfers, path.covered
     if blocked[start]:
-        return CoveragePath(cells, transfers, covered)
+        return path
 
     def open_cell(cell: Cell) -> bool:
         row, col = cell
@@ -141,7 +161,7 @@ def sweep(occupied: ArrayLike, start: Cell, heading: Cell, drive: Transfer) -> C
         left = _left(direction)
         for side in (left, (-left[0], -left[1])):
             _push_runs(lane, side, direction, open_cell, stack)
-    return CoveragePath(cells, transfers, covered)
+    return path
 
 
 def _push_runs(lane: list[Cell], side: Cell, direction: Cell, open_cell: Callable[[Cell], bool],

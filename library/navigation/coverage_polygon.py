@@ -23,7 +23,8 @@ y = (row + ½)·resolution. Steps and the choices made where the book is silent:
    the room covers both directions. The loop is `coverage.sweep`, shared with Algorithm 7.8.
 4. Popping (8): points already covered are dropped; the vehicle drives to the next one over
    covered lattice cells by `astar.grid_astar` (8-connected, so a transfer leg may step
-   diagonally) and drives the lane on top of the stack. Every leg other than one orthogonal
+   diagonally and clip the corner of one uncovered cell) and drives the lane on top of the
+   stack. Every leg other than one orthogonal
    step is recorded as a transfer.
 
 Hofner's four elementary abilities (Fig. 7.31) are not modelled; the plan is a list of lattice
@@ -171,8 +172,9 @@ def polygon_coverage(occupied: ArrayLike, start: Cell, resolution: float, brush_
 
     Returns:
         the lattice, its plan and the brush centres; the first lane starts in the free lattice
-        cell nearest to the start cell's centre, heading along `direction`; nothing is driven
-        when the lattice has no free cell.
+        cell nearest to the start cell's centre and heads along `direction` or against it,
+        whichever leaves the longer free run ahead; nothing is driven when the lattice has no
+        free cell.
 
     Raises:
         ValueError: if the overlap is negative or not smaller than the brush diameter.
@@ -196,7 +198,12 @@ def polygon_coverage(occupied: ArrayLike, start: Cell, resolution: float, brush_
     target = (np.array([start[1], start[0]]) + 0.5) * resolution - origin
     lattice_start = (target @ across / spacing - 0.5, target @ along / spacing - 0.5)
     first = free[np.argmin(np.hypot(free[:, 0] - lattice_start[0], free[:, 1] - lattice_start[1]))]
-    path = sweep(blocked, (int(first[0]), int(first[1])), (0, 1), _astar_transfer)
+    row, column = int(first[0]), int(first[1])
+    lane = blocked[row]
+    ahead = np.argmax(np.append(lane[column:], True))
+    behind = np.argmax(np.append(lane[column::-1], True))
+    # the first lane starts at the wall behind it, so it runs towards the farther wall
+    path = sweep(blocked, (row, column), (0, 1) if ahead >= behind else (0, -1), _astar_transfer)
     cells = np.array(path.cells, dtype=float).reshape(-1, 2) + 0.5
     points = np.asarray(origin) + spacing * (np.outer(cells[:, 1], along)
                                              + np.outer(cells[:, 0], across))
