@@ -1,0 +1,97 @@
+// Behaviour skills of local navigation (ib2c.library.navigation.skills_tracking and
+// skills_steering), header-only C++17.
+//
+// As in behaviours.hpp, each skill splits its work into transfer, target_rating (which never
+// sees the activation, principle 3), activity and commit (the state update after the cycle's
+// values are computed). The operations are those of the Python classes in the same order
+// (ib2c.library.mathfn <-> ib2c/math.hpp). Nothing allocates.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "ib2c/math.hpp"
+
+namespace ib2c {
+namespace skills {
+
+/// The Ljapunov-stable path tracker (book 7.3, eqs. 7.35-7.43) on the current path segment.
+template <class T>
+struct PathTracker {
+  static constexpr std::size_t kInputs = 7;   // x, y [m], heading [rad], from_x..to_y [m]
+  static constexpr std::size_t kOutputs = 2;  // v [m/s], omega [rad/s]
+  static constexpr std::size_t kDerived = 0;
+  using Inputs = std::array<T, kInputs>;
+  using Outputs = std::array<T, kOutputs>;
+  struct Params {
+    T q0 = T(1.0);               // [1/s^2]
+    T q1 = T(2.0);               // [1/s]
+    T path_speed = T(0.3);       // [m/s]
+    T min_speed = T(0.05);       // [m/s]
+    T max_speed = T(0.6);        // [m/s]
+    T max_rate = T(1.5);         // [rad/s]
+    T lead = T(0.5);             // [m]
+    T error_tolerance = T(0.5);  // [m]
+  };
+  Params params{};
+  T speed = T(0);     // the integrated speed command v (7.37) [m/s]
+  T progress = T(0);  // arc length of the reference point along the segment [m]
+  std::array<T, 4> segment{};
+
+  void reset() noexcept {
+    speed = math::clamp(params.min_speed, params.min_speed, params.max_speed);
+    progress = T(0);
+    segment.fill(std::numeric_limits<T>::quiet_NaN());
+  }
+  void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
+    out[0] = speed;
+    out[1] = math::clamp(acceleration(in)[1], -params.max_rate, params.max_rate);
+  }
+  T target_rating(const Inputs& in) const noexcept {
+    const auto e = errors(in);
+    return math::minimum(math::div(math::hypot(e[0], e[1]), params.error_tolerance), T(1));
+  }
+  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+  void commit(const Inputs& in, T /*iota*/, T dt) noexcept {
+    const T dv = acceleration(in)[0];
+    const auto g = geometry(in);
+    const T ahead = math::minimum(g[3] + params.lead, g[2]);
+    progress = math::clamp(g[4] + params.path_speed * dt, g[3], ahead);
+    segment = {in[3], in[4], in[5], in[6]};
+    speed = math::clamp(speed + dv * dt, params.min_speed, params.max_speed);
+  }
+
+ private:
+  // (u_x, u_y, length, s_robot, s): the segment's direction and the reference's arc length.
+  std::array<T, 5> geometry(const Inputs& in) const noexcept {
+    const T length = math::hypot(in[5] - in[3], in[6] - in[4]);
+    const T unit_x = length > T(0) ? math::div(in[5] - in[3], length) : T(0);
+    const T unit_y = length > T(0) ? math::div(in[6] - in[4], length) : T(0);
+    const T along = (in[0] - in[3]) * unit_x + (in[1] - in[4]) * unit_y;
+    const T robot = math::clamp(along, T(0), length);
+    const bool same = in[3] == segment[0] && in[4] == segment[1] && in[5] == segment[2] &&
+                      in[6] == segment[3];
+    return {unit_x, unit_y, length, robot, same ? progress : robot};
+  }
+  // (e_x, e_y, e_x', e_y') of the reference against the robot.
+  std::array<T, 4> errors(const Inputs& in) const noexcept {
+    const auto g = geometry(in);
+    const T moving = g[4] < g[2] ? params.path_speed : T(0);
+    return {in[3] + g[4] * g[0] - in[0], in[4] + g[4] * g[1] - in[1],
+            moving * g[0] - speed * std::cos(in[2]), moving * g[1] - speed * std::sin(in[2])};
+  }
+  // (v', omega) of z'' = q1 z_e' + q0 z_e through the flat inputs (7.36, 7.38).
+  std::array<T, 2> acceleration(const Inputs& in) const noexcept {
+    const auto e = errors(in);
+    const T wanted_x = params.q1 * e[2] + params.q0 * e[0];
+    const T wanted_y = params.q1 * e[3] + params.q0 * e[1];
+    const T c = std::cos(in[2]);
+    const T s = std::sin(in[2]);
+    return {wanted_x * c + wanted_y * s, (wanted_y * c - wanted_x * s) / speed};
+  }
+};
+
+}  // namespace skills
+}  // namespace ib2c

@@ -1,0 +1,263 @@
+"""Navigation behaviour skills: shared vectors (Python and C++), principles, closed loops."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ib2c.designer.resolve import build
+from ib2c.library import registry
+from ib2c.library.navigation.skills_tracking import PathTrackerBehaviour
+from ib2c.library.signature import SkillKind
+from ib2c.runtime.interpreter import Interpreter
+from tests.cpp_support import compile_cpp, have_compiler, run_numbers
+from tests.navigation_world import move
+from tests.skill_vectors import VECTORS, agree, load, number
+
+BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour}
+FILES = {name: VECTORS / f"{name}.json" for name in BEHAVIOURS}
+
+
+def _flat_step(signature, step: dict) -> tuple[list[float], float]:
+    return [number(step["inputs"][p.name]) for p in signature.inputs], \
+        number(step["inputs"]["stimulation"])
+
+
+def _expected(signature, step: dict) -> list[float]:
+    return [number(step["outputs"][name]) for name in
+            (*signature.output_names, "activity", "target_rating")]
+
+
+def _cycle(skill, inputs, iota, dt) -> list[float]:
+    """One cycle in the framework's order: transfer, rating, activity, then commit."""
+    out = [math.nan] * len(skill.signature.outputs)
+    skill.transfer(inputs, iota, dt, out)
+    rating = skill.target_rating(inputs)
+    activity = skill.activity(inputs, iota, rating)
+    skill.commit(inputs, iota, dt)
+    return [*out, activity, rating]
+
+
+def _cases():
+    return [(name, k) for name, path in FILES.items()
+            for k in range(len(load(path)["cases"]))]
+
+
+def test_vectors_are_up_to_date():
+    script = VECTORS.parent / "make_navigation_skill_vectors.py"
+    result = subprocess.run([sys.executable, str(script), "--check"], capture_output=True,
+                            text=True, cwd=script.parent)
+    assert result.returncode == 0, result.stderr
+
+
+def test_every_navigation_behaviour_is_registered_and_declared():
+    for name, cls in BEHAVIOURS.items():
+        signature = registry.signature(name)
+        assert signature is cls.signature and signature.kind is SkillKind.BEHAVIOUR
+        assert signature.activity and signature.rating and not signature.transfer
+        assert signature.properties == frozenset({"P1", "P2", "P3"})
+        assert signature.cpp_header == "ib2c/skills/navigation_behaviours.hpp"
+
+
+@pytest.mark.parametrize("item", _cases(), ids=lambda item: f"{item[0]}-{item[1]}")
+def test_python_matches_vectors(item):
+    name, k = item
+    case = load(FILES[name])["cases"][k]
+    skill = BEHAVIOURS[name](case["params"])
+    for index, step in enumerate(case["steps"]):
+        inputs, iota = _flat_step(skill.signature, step)
+        got = _cycle(skill, inputs, iota, case["dt"])
+        for want, value in zip(_expected(skill.signature, step), got, strict=True):
+            assert agree(want, value, case["tolerance"]), (case["name"], index, got)
+
+
+def _cpp_program(name: str, case: dict) -> str:
+    signature = registry.signature(name)
+    params = {**signature.param_defaults(), **case["params"]}
+    lines = [f'#include "{signature.cpp_header}"', "#include <cstdio>",
+             "int main() {", f"  {signature.cpp_class}<double> s;"]
+    lines += [f"  s.params.{p.name} = {params[p.name]!r};" for p in signature.params]
+    lines += ["  s.reset();",
+              "  typename decltype(s)::Inputs in{};",
+              "  typename decltype(s)::Outputs out{};",
+              "  double iota;",
+              "  for (;;) {",
+              "    for (auto& value : in) if (std::scanf(\"%lf\", &value) != 1) return 0;",
+              "    if (std::scanf(\"%lf\", &iota) != 1) return 2;",
+              f"    s.transfer(in, iota, {case['dt']!r}, out);",
+              "    const double r = s.target_rating(in);",
+              "    const double a = s.activity(in, iota, r);",
+              f"    s.commit(in, iota, {case['dt']!r});",
+              "    for (double value : out) std::printf(\"%.17g \", value);",
+              "    std::printf(\"%.17g %.17g\\n\", a, r);",
+              "  }",
+              "}"]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
+@pytest.mark.parametrize("name", sorted(BEHAVIOURS))
+def test_cpp_matches_vectors(name):
+    signature = registry.signature(name)
+    for case in load(FILES[name])["cases"]:
+        exe = compile_cpp(_cpp_program(name, case), ("-ffp-contract=off",))
+        rows = []
+        for step in case["steps"]:
+            inputs, iota = _flat_step(signature, step)
+            rows.append([*inputs, iota])
+        got = run_numbers(exe, rows)
+        for index, (step, row) in enumerate(zip(case["steps"], got, strict=True)):
+            for want, value in zip(_expected(signature, step), row, strict=True):
+                assert agree(want, value, case["tolerance"]), (case["name"], index, row)
+
+
+# ------------------------------------------------------------------ principles P1-P3
+def _params(data, signature) -> dict:
+    return {p.name: data.draw(st.floats(*p.range)) for p in signature.params}
+
+
+coordinates = st.floats(-50.0, 50.0, allow_nan=False)
+headings = st.floats(-20.0, 20.0, allow_nan=False)
+iotas = st.floats(0.0, 1.0)
+
+
+def _tracker_inputs(data) -> list[float]:
+    inputs = [data.draw(coordinates), data.draw(coordinates), data.draw(headings)]
+    if data.draw(st.booleans()):  # a planner often repeats a segment for many cycles
+        return inputs + [data.draw(coordinates) for _ in range(4)]
+    return inputs + [0.0, 0.0, 5.0, 0.0]
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data())
+def test_tracker_principles_over_runs(data):
+    """P1 and rating range every cycle; P3: a run under other activations rates the same."""
+    signature = PathTrackerBehaviour.signature
+    params = _params(data, signature)
+    first, second = PathTrackerBehaviour(params), PathTrackerBehaviour(params)
+    dt = data.draw(st.floats(1e-3, 0.5))
+    for _ in range(data.draw(st.integers(1, 12))):
+        inputs = _tracker_inputs(data)
+        iota, other = data.draw(iotas), data.draw(iotas)
+        a = _cycle(first, inputs, iota, dt)
+        b = _cycle(second, inputs, other, dt)
+        assert 0.0 <= a[-1] <= 1.0
+        assert 0.0 <= a[-2] <= iota  # P1
+        assert a[-1] == b[-1] and a[:2] == b[:2]  # P3: neither rating nor state sees ι
+        low = min(params["min_speed"], params["max_speed"])
+        assert low <= first.speed <= params["max_speed"]
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data(), iota=iotas)
+def test_tracker_goal_state_activity_is_the_activation(data, iota):
+    """P2: on its reference (r = 0) the activity is ι whatever the pose and segment."""
+    skill = PathTrackerBehaviour(_params(data, PathTrackerBehaviour.signature))
+    x, y, heading = data.draw(coordinates), data.draw(coordinates), data.draw(headings)
+    length, direction = data.draw(st.floats(0.0, 20.0)), data.draw(headings)
+    inputs = [x, y, heading, x, y, x + length * math.cos(direction),
+              y + length * math.sin(direction)]
+    rating = skill.target_rating(inputs)
+    assert rating == 0.0
+    assert skill.activity(inputs, iota, rating) == iota
+
+
+def test_rating_grows_with_the_tracking_error():
+    skill = PathTrackerBehaviour({"error_tolerance": 0.4})
+    ratings = [skill.target_rating([0.0, offset, 0.0, 0.0, 0.0, 5.0, 0.0])
+               for offset in (0.0, 0.1, 0.2, 0.4, 2.0)]
+    assert ratings == pytest.approx([0.0, 0.25, 0.5, 1.0, 1.0])
+
+
+def test_error_follows_the_books_linear_law_and_ljapunov_decreases():
+    """Unlimited, z_e'' = −q1 z_e' − q0 z_e, and V' = −q1|z_e'|² (not the printed −Q1 z_e'')."""
+    q0, q1, dt = 0.5, 1.5, 1e-3
+    skill = PathTrackerBehaviour({"q0": q0, "q1": q1, "path_speed": 0.5, "min_speed": 0.01,
+                                  "max_speed": 5.0, "max_rate": 50.0, "lead": 100.0})
+    skill.speed = 0.5
+    pose, segment = (0.0, 0.3, 0.1), [-1.0, 0.0, 50.0, 0.0]
+    history = []
+    for _ in range(12000):
+        inputs = [*pose, *segment]
+        error_x, error_y, rate_x, rate_y = skill._errors(inputs)
+        history.append((error_x, error_y, rate_x, rate_y))
+        out = [0.0, 0.0]
+        skill.transfer(inputs, 1.0, dt, out)
+        skill.commit(inputs, 1.0, dt)
+        pose = move(pose, out[0], out[1], dt)
+    values = [0.5 * (q0 * (ex * ex + ey * ey) + dx * dx + dy * dy) for ex, ey, dx, dy in history]
+    assert values[-1] < 0.05 * values[0]
+    for k in range(100, 6000, 700):
+        ex, ey, dx, dy = history[k]
+        rate = (values[k + 1] - values[k - 1]) / (2 * dt)
+        corrected = -q1 * (dx * dx + dy * dy)
+        second_x = (history[k + 1][2] - history[k - 1][2]) / (2 * dt)
+        second_y = (history[k + 1][3] - history[k - 1][3]) / (2 * dt)
+        printed = -q1 * (dx * second_x + dy * second_y)
+        assert rate == pytest.approx(corrected, rel=0.02, abs=1e-6)
+        assert abs(rate - printed) > 0.1 * abs(corrected)
+        assert second_x == pytest.approx(-q1 * dx - q0 * ex, rel=0.02, abs=1e-5)
+
+
+# ------------------------------------------------------------------ in a network, closed loop
+SQUARE_NETWORK = """
+ib2c: 1
+network: square_tour
+dt: 0.05
+inputs:
+  x: {unit: m}
+  y: {unit: m}
+  heading: {unit: rad}
+  from_x: {unit: m}
+  from_y: {unit: m}
+  to_x: {unit: m}
+  to_y: {unit: m}
+behaviours:
+  track:
+    skill: navigation.path_tracker
+    stimulation: 1
+    inputs: {x: x, y: y, heading: heading, from_x: from_x, from_y: from_y, to_x: to_x,
+             to_y: to_y}
+    params: {path_speed: 0.4, max_speed: 0.6, max_rate: 2.0, q0: 1.0, q1: 2.0}
+outputs:
+  v: {from: track.v, unit: m/s}
+  omega: {from: track.omega, unit: rad/s}
+  rating: {from: track.target_rating}
+"""
+
+
+def test_tracker_drives_a_square_in_a_network(tmp_path: Path):
+    """The interpreter runs the tracker; the loop plays the planner handing on waypoints."""
+    path = tmp_path / "square.yaml"
+    path.write_text(SQUARE_NETWORK, encoding="utf-8")
+    result = build(path)
+    assert result.ir is not None, [d.message for d in result.diagnostics if d.is_error]
+    network = Interpreter(result.ir)
+    corners = [(0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (0.0, 3.0), (0.0, 0.0)]
+    pose, leg, worst, dt = (0.0, -0.4, 0.5), 0, 0.0, 0.05
+    for _ in range(int(60.0 / dt)):
+        (ax, ay), (bx, by) = corners[leg], corners[leg + 1]
+        if math.hypot(bx - pose[0], by - pose[1]) < 0.3:
+            leg += 1
+            if leg == len(corners) - 1:
+                break
+            continue
+        outputs = network.step({"x": pose[0], "y": pose[1], "heading": pose[2],
+                                "from_x": ax, "from_y": ay, "to_x": bx, "to_y": by})
+        pose = move(pose, outputs["v"], outputs["omega"], dt)
+        if leg > 0 or pose[0] > 1.5:  # once the start offset is made good
+            worst = max(worst, _distance_to_segment(pose, (ax, ay), (bx, by)))
+    assert leg == len(corners) - 1, f"stopped on leg {leg} at {pose}"
+    assert worst < 0.35
+
+
+def _distance_to_segment(pose, a, b) -> float:
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    t = min(1.0, max(0.0, ((pose[0] - a[0]) * ex + (pose[1] - a[1]) * ey) / (ex * ex + ey * ey)))
+    return math.hypot(pose[0] - a[0] - t * ex, pose[1] - a[1] - t * ey)
