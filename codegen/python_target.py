@@ -259,8 +259,7 @@ class _Builder:
                 entries[p.name] = literal(p.value)
             else:
                 entries.setdefault(p.name, []).append(literal(p.value))  # type: ignore[union-attr]
-        if isinstance(node, ModuleIR):
-            entries.update({name: repr(value) for name, value in node.sizes})
+        entries.update({name: repr(value) for name, value in node.sizes})
         params = "{" + ", ".join(
             f"{python_string(name)}: {'[' + ', '.join(v) + ']' if isinstance(v, list) else v}"
             for name, v in entries.items()) + "}"
@@ -270,7 +269,8 @@ class _Builder:
             outputs = _buffers([node.output_shape(o)[0] if node.output_shape(o) else 0
                                 for o in node.outputs])
         else:
-            inputs, outputs = _buffers([0] * len(node.inputs)), _buffers([0] * len(node.outputs))
+            inputs = _buffers([ref.length if ref.shape else 0 for _, ref in node.inputs])
+            outputs = _buffers([0] * len(node.outputs))
         self.skills.append(Skill(attribute, alias, params, inputs, outputs, derived))
         for p in node.params:
             element = "" if p.element is None else f", {p.element}"
@@ -289,7 +289,8 @@ class _Builder:
         transfer = self.bind(f"{attribute}_transfer", f"self.{attribute}.transfer")
         target_rating = self.bind(f"{attribute}_rating", f"self.{attribute}.target_rating")
         activity_of = self.bind(f"{attribute}_activity", f"self.{attribute}.activity")
-        lines += [f"{si}[{k}] = {self.ref(ref)}" for k, (_, ref) in enumerate(node.inputs)]
+        lines += [f"{si}[{k}][:] = {self.vector(ref)}" if ref.shape else
+                  f"{si}[{k}] = {self.ref(ref)}" for k, (_, ref) in enumerate(node.inputs)]
         lines.append(f"{transfer}({si}, {iota}, {dt}, {so})")
         for k, name in enumerate(node.outputs):
             ident = self.plan.by_key[f"{node.name}.{name}"].ident

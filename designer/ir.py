@@ -259,6 +259,7 @@ class SkillBehaviour(BehaviourBase):
     params: tuple[ParamIR, ...]  # in the signature's param order
     outputs: tuple[str, ...]
     derived: tuple[str, ...]
+    sizes: tuple[tuple[str, int], ...] = ()  # the signature's sizes, in its order
 
     @property
     def output_names(self) -> tuple[str, ...]:

@@ -186,20 +186,18 @@ class SkillBinding:
         if signature is None:
             return None
         inputs = self.bind_ports(use, scope, where, signature, behaviour.inputs)
-        if inputs is not None:
-            for port, ref in inputs:
-                if ref.shape:
-                    scope.error(locate(use.document.root, (*where, "inputs", port)), "E213",
-                                f"input `{port}` of behaviour skill `{signature.name}` is a "
-                                f"scalar, but `{ref.text}` is a vector of {ref.length}")
-                    inputs = None
-                    break
-        params = self.skill_params(use, scope, where, signature, behaviour.params,
-                                   common["name"], {})
         if inputs is None:
+            self.skill_params(use, scope, where, signature, behaviour.params, common["name"],
+                              {})
             return None
+        sizes = self.skill_sizes(use, scope, where, signature, behaviour.params, inputs)
+        if sizes is None:
+            return None
+        params = self.skill_params(use, scope, where, signature, behaviour.params,
+                                   common["name"], sizes)
         return SkillBehaviour(**common, skill=signature.name, inputs=inputs, params=params,
-                              outputs=signature.output_names, derived=signature.derived)
+                              outputs=signature.output_names, derived=signature.derived,
+                              sizes=tuple(sizes.items()))
 
     def module(self, use, scope, section: str, name: str, module: ModuleSpec) -> None:
         """A sensing or actuation module; appended to the node list."""

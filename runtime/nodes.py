@@ -126,8 +126,13 @@ class SkillNode(_Meta):
         cls = registry.lookup(node.skill)
         assert cls is not None, node.skill
         self.skill = cls(skill_params(node))
-        self.input_slots = tuple(slots.of(r) for _, r in node.inputs)
-        self.inputs = [0.0] * len(self.input_slots)
+        self.input_slots = tuple(slots.of(r) for _, r in node.inputs if not r.shape)
+        self.scalar_ports = tuple(k for k, (_, r) in enumerate(node.inputs) if not r.shape)
+        # a vector port is a numpy array the skill reads, as for a module
+        self.vector_inputs = tuple(
+            (k, _span(tuple(slots.of(r.element(j)) for j in range(r.length))))
+            for k, (_, r) in enumerate(node.inputs) if r.shape)
+        self.inputs: list = [np.zeros(r.length) if r.shape else 0.0 for _, r in node.inputs]
         self.output_slots = tuple(slots.slot(f"{node.name}.{o}") for o in node.outputs)
         self.output_names = node.outputs
         self.outputs = [0.0] * len(node.outputs)
@@ -141,8 +146,10 @@ class SkillNode(_Meta):
         """Evaluate the node for one cycle, reading and writing `values`."""
         iota = self.activation(values)
         inputs = self.inputs
-        for k, slot in enumerate(self.input_slots):
+        for k, slot in zip(self.scalar_ports, self.input_slots, strict=True):
             inputs[k] = values[slot]
+        for k, span in self.vector_inputs:
+            inputs[k][:] = values[span] if isinstance(span, slice) else [values[s] for s in span]
         dt = values[self.dt]
         self.skill.transfer(inputs, iota, dt, self.outputs)
         for k, slot in enumerate(self.output_slots):
@@ -227,8 +234,7 @@ def skill_params(node: ModuleIR | SkillBehaviour) -> dict:
             params[p.name] = p.value
         else:
             params.setdefault(p.name, []).append(p.value)
-    if isinstance(node, ModuleIR):
-        params.update(dict(node.sizes))
+    params.update(dict(node.sizes))
     return params
 
 

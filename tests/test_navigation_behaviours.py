@@ -7,26 +7,36 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ib2c.designer.resolve import build
 from ib2c.library import registry
+from ib2c.library.navigation.skills_steering import PolarHistogramSteering
 from ib2c.library.navigation.skills_tracking import PathTrackerBehaviour
 from ib2c.library.signature import SkillKind
 from ib2c.runtime.interpreter import Interpreter
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 from tests.navigation_world import move
-from tests.skill_vectors import VECTORS, agree, load, number
+from tests.skill_vectors import VECTORS, agree, case_sizes, load, number
 
-BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour}
+BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour,
+              "navigation.polar_histogram": PolarHistogramSteering}
 FILES = {name: VECTORS / f"{name}.json" for name in BEHAVIOURS}
 
 
-def _flat_step(signature, step: dict) -> tuple[list[float], float]:
-    return [number(step["inputs"][p.name]) for p in signature.inputs], \
-        number(step["inputs"]["stimulation"])
+def _step_inputs(signature, step: dict) -> tuple[list, float]:
+    """A step's inputs in port order (a vector port as a numpy array) and its stimulation."""
+    inputs = [np.array([number(v) for v in step["inputs"][p.name]]) if p.shape
+              else number(step["inputs"][p.name]) for p in signature.inputs]
+    return inputs, number(step["inputs"]["stimulation"])
+
+
+def _flat(inputs: list) -> list[float]:
+    return [float(v) for value in inputs
+            for v in (value if isinstance(value, np.ndarray) else [value])]
 
 
 def _expected(signature, step: dict) -> list[float]:
@@ -69,31 +79,38 @@ def test_every_navigation_behaviour_is_registered_and_declared():
 def test_python_matches_vectors(item):
     name, k = item
     case = load(FILES[name])["cases"][k]
-    skill = BEHAVIOURS[name](case["params"])
+    sizes = case_sizes(BEHAVIOURS[name].signature, case)
+    skill = BEHAVIOURS[name]({**case["params"], **sizes})
     for index, step in enumerate(case["steps"]):
-        inputs, iota = _flat_step(skill.signature, step)
+        inputs, iota = _step_inputs(skill.signature, step)
         got = _cycle(skill, inputs, iota, case["dt"])
         for want, value in zip(_expected(skill.signature, step), got, strict=True):
-            assert agree(want, value, case["tolerance"]), (case["name"], index, got)
+            assert agree(want, value, case.get("tolerance", 1e-12)), (case["name"], index, got)
 
 
 def _cpp_program(name: str, case: dict) -> str:
     signature = registry.signature(name)
     params = {**signature.param_defaults(), **case["params"]}
-    lines = [f'#include "{signature.cpp_header}"', "#include <cstdio>",
-             "int main() {", f"  {signature.cpp_class}<double> s;"]
+    sizes = "".join(f", {value}" for value in case_sizes(signature, case).values())
+    lines = [f'#include "{signature.cpp_header}"', "#include <cstdio>", "#include <cstdlib>",
+             '#include "ib2c/meta.hpp"',
+             "int main() {", f"  {signature.cpp_class}<double{sizes}> s;"]
     lines += [f"  s.params.{p.name} = {params[p.name]!r};" for p in signature.params]
     lines += ["  s.reset();",
               "  typename decltype(s)::Inputs in{};",
               "  typename decltype(s)::Outputs out{};",
               "  double iota;",
               "  for (;;) {",
-              "    for (auto& value : in) if (std::scanf(\"%lf\", &value) != 1) return 0;",
+              "    char word[64];",
+              "    for (auto& value : in) {",
+              "      if (std::scanf(\"%63s\", word) != 1) return 0;",
+              "      value = std::strtod(word, nullptr);",
+              "    }",
               "    if (std::scanf(\"%lf\", &iota) != 1) return 2;",
               f"    s.transfer(in, iota, {case['dt']!r}, out);",
               "    const double r = s.target_rating(in);",
               "    const double a = s.activity(in, iota, r);",
-              f"    s.commit(in, iota, {case['dt']!r});",
+              f"    ib2c::commit_skill(s, in, iota, {case['dt']!r});",
               "    for (double value : out) std::printf(\"%.17g \", value);",
               "    std::printf(\"%.17g %.17g\\n\", a, r);",
               "  }",
@@ -109,12 +126,12 @@ def test_cpp_matches_vectors(name):
         exe = compile_cpp(_cpp_program(name, case), ("-ffp-contract=off",))
         rows = []
         for step in case["steps"]:
-            inputs, iota = _flat_step(signature, step)
-            rows.append([*inputs, iota])
+            inputs, iota = _step_inputs(signature, step)
+            rows.append([*_flat(inputs), iota])
         got = run_numbers(exe, rows)
         for index, (step, row) in enumerate(zip(case["steps"], got, strict=True)):
             for want, value in zip(_expected(signature, step), row, strict=True):
-                assert agree(want, value, case["tolerance"]), (case["name"], index, row)
+                assert agree(want, value, case.get("tolerance", 1e-12)), (case["name"], index, row)
 
 
 # ------------------------------------------------------------------ principles P1-P3
@@ -261,3 +278,96 @@ def _distance_to_segment(pose, a, b) -> float:
     ex, ey = b[0] - a[0], b[1] - a[1]
     t = min(1.0, max(0.0, ((pose[0] - a[0]) * ex + (pose[1] - a[1]) * ey) / (ex * ex + ey * ey)))
     return math.hypot(pose[0] - a[0] - t * ex, pose[1] - a[1] - t * ey)
+
+
+# ------------------------------------------------------------------ polar histogram
+ranges = st.one_of(st.floats(0.0, 5.0), st.just(math.inf), st.just(math.nan),
+                   st.floats(-1.0, -1e-6))
+
+
+def _steering_params(data) -> dict:
+    params = _params(data, PolarHistogramSteering.signature)
+    # a scan spans at most a full turn
+    beams = data.draw(st.integers(2, 40))
+    params["angle_increment"] = data.draw(st.floats(-2 * math.pi / beams, 2 * math.pi / beams))
+    params["beams"] = beams
+    return params
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.data(), iota=iotas, other_iota=iotas)
+def test_steering_principles_one_and_three_and_rating_range(data, iota, other_iota):
+    params = _steering_params(data)
+    skill = PolarHistogramSteering(params)
+    scan = np.array(data.draw(st.lists(ranges, min_size=params["beams"],
+                                       max_size=params["beams"])))
+    inputs = [scan, data.draw(headings)]
+    first = _cycle(skill, inputs, iota, 0.02)
+    second = _cycle(skill, inputs, other_iota, 0.02)
+    assert 0.0 <= first[-1] <= 1.0
+    assert 0.0 <= first[-2] <= iota  # P1
+    assert first[-1] == second[-1] and first[:2] == second[:2]  # P3
+    assert 0.0 <= first[0] <= params["speed"]
+    assert abs(first[1]) <= params["omega_max"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.data(), iota=iotas)
+def test_steering_goal_state_is_inactive(data, iota):
+    """P2: when the goal bearing is free (r = 0) the activity is 0 whatever the scan."""
+    params = _steering_params(data)
+    skill = PolarHistogramSteering(params)
+    scan = np.array(data.draw(st.lists(ranges, min_size=params["beams"],
+                                       max_size=params["beams"])))
+    inputs = [scan, data.draw(headings)]
+    rating = skill.target_rating(inputs)
+    if rating == 0.0:
+        assert skill.activity(inputs, iota, rating) == 0.0
+    # an open scan always is a goal state for a goal inside it
+    skill.params["gap"] = 0.0
+    open_scan = [np.full(params["beams"], math.inf), skill._beams.angles[-1]]
+    assert skill.target_rating(open_scan) == 0.0
+    assert skill.activity(open_scan, iota, 0.0) == 0.0
+
+
+def test_steering_aims_inside_the_valley_not_at_its_edge():
+    """With gap g the chosen beam lies g/2 inside the last free beam of its valley."""
+    degree = math.pi / 180.0
+    skill = PolarHistogramSteering({"beams": 181, "first_angle": -90 * degree,
+                                    "angle_increment": degree, "gap": 20 * degree,
+                                    "horizon": 1.0})
+    scan = np.full(181, math.inf)
+    scan[60:121] = 0.5  # blocked from −30° to +30°
+    direction, deviation = skill.steering([scan, 0.0])
+    # the free runs end at ∓31°; 10° inside them, and both equally far from the goal
+    assert abs(math.degrees(direction)) == pytest.approx(41.0)
+    assert deviation == pytest.approx(41 * degree)
+    skill.params["gap"] = 0.0
+    assert math.degrees(skill.steering([scan, 0.0])[0]) == pytest.approx(-31.0)
+
+
+def test_behaviour_skill_ports_check_shapes(tmp_path: Path):
+    text = """ib2c: 1
+network: shapes
+dt: 0.05
+inputs:
+  scan: {unit: m, shape: [5]}
+  goal: {unit: rad}
+behaviours:
+  steer:
+    skill: navigation.polar_histogram
+    stimulation: 1
+    inputs: {ranges: goal, goal_bearing: goal}
+  turn:
+    skill: behaviour.turn_to_bearing
+    stimulation: 1
+    inputs: {bearing: scan}
+outputs:
+  w: {from: turn.omega, unit: rad/s}
+"""
+    path = tmp_path / "shapes.yaml"
+    path.write_text(text, encoding="utf-8")
+    errors = [d for d in build(path).diagnostics if d.is_error and d.code != "E208"]
+    assert [e.code for e in errors] == ["E213", "E213"]  # E208: the units do not fit either
+    assert "is a vector, but `goal` is a scalar" in errors[0].message
+    assert "is a scalar, but `scan` is a vector of 5" in errors[1].message

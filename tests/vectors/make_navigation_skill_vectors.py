@@ -14,11 +14,23 @@ max_speed] after the cycle) and across h divided by v (ω, limited to ±max_rate
 min(|r − p|/error_tolerance, 1), activity ι. Closed-loop cases move the robot by the exact
 unicycle arc of the commanded (v, ω) over dt, so the inputs of a step follow from the outputs
 of the one before, as on a robot.
+
+Polar histogram (book §7.2.7, Fig. 7.41, one sector per beam): beam i points along
+φᵢ = mount_yaw + first_angle + i·Δ from the mount; it is free when it has no echo, or when its
+end point lies at least horizon + extent(φᵢ) from the body origin (extent of the circle ∪ box
+outline along the beam); NaN and negative ranges are not free. Valleys are maximal runs of
+free beams (itertools.groupby); a beam is a candidate when gap/2 fits between it and either
+end of its run; candidates are ranked by (|φᵢ − goal| folded into [0, π] with
+math.remainder, index); the goal itself is the control angle when it lies within Δ/2 of the
+winner. v = speed·max(cos φ*, 0), ω = omega_max·clamp(φ*/beta_max, ±1), rating = deviation/π
+(1 without a candidate, v = ω = 0 then), activity ι·rating. Every decision is kept clear of
+its border by 1e-9.
 """
 
 from __future__ import annotations
 
 import json
+import itertools
 import math
 import sys
 from pathlib import Path
@@ -26,6 +38,8 @@ from pathlib import Path
 from freshness import is_fresh  # beside this script
 
 OUT = Path(__file__).resolve().parent / "skills"
+NAN = float("nan")
+INF = float("inf")
 
 TRACKER_DEFAULTS = {"q0": 1.0, "q1": 2.0, "path_speed": 0.3, "min_speed": 0.05,
                     "max_speed": 0.6, "max_rate": 1.5, "lead": 0.5, "error_tolerance": 0.5}
@@ -131,13 +145,169 @@ def tracker_cases():
     ]
 
 
+STEERING_DEFAULTS = {"first_angle": -math.pi / 2, "angle_increment": math.pi / 180.0,
+                     "mount_x": 0.0, "mount_y": 0.0, "mount_yaw": 0.0, "body_radius": 0.0,
+                     "body_half_length": 0.0, "body_half_width": 0.0, "horizon": 1.5,
+                     "gap": 0.6, "speed": 0.3, "beta_max": 0.8, "omega_max": 1.0}
+MARGIN = 1e-9
+
+
+def clear_of(value, border, what):
+    """Fail when a decision's value lies within MARGIN of its border."""
+    if math.isfinite(value) and math.isfinite(border) \
+            and abs(value - border) <= MARGIN * max(1.0, abs(border)):
+        raise ValueError(f"fragile vector: {what} {value!r} is at its border {border!r}")
+
+
+def extent(angle, p):
+    """Distance from the body origin to the outline (circle ∪ centred box) along angle."""
+    c, s = abs(math.cos(angle)), abs(math.sin(angle))
+    box = min(p["body_half_length"] / c if c > 1e-12 else INF,
+              p["body_half_width"] / s if s > 1e-12 else INF)
+    return max(p["body_radius"], box)
+
+
+def free_beam(distance, angle, p):
+    """Whether a beam is free: no echo, or its end point beyond horizon + extent."""
+    if not distance >= 0.0:
+        return False
+    if distance == INF:
+        return True
+    end = (p["mount_x"] + distance * math.cos(angle), p["mount_y"] + distance * math.sin(angle))
+    reach = math.hypot(*end)
+    needed = p["horizon"] + extent(angle, p)
+    clear_of(reach, needed, "end point distance")
+    return reach >= needed
+
+
+def folded(angle):
+    """|angle| folded into [0, π]."""
+    return abs(math.remainder(angle, 2.0 * math.pi))
+
+
+def steer(ranges, goal, p):
+    """(v, ω, rating) of the polar-histogram steering."""
+    start, step = p["mount_yaw"] + p["first_angle"], p["angle_increment"]
+    angles = [start + i * step for i in range(len(ranges))]
+    flags = [free_beam(r, a, p) for r, a in zip(ranges, angles, strict=True)]
+    candidates = []
+    index = 0
+    for is_free, run in itertools.groupby(flags):
+        length = len(list(run))
+        if is_free:
+            for i in range(index, index + length):
+                for room in ((i - index) * abs(step), (index + length - 1 - i) * abs(step)):
+                    clear_of(room, p["gap"] / 2, "room to the valley's end")
+                if min(i - index, index + length - 1 - i) * abs(step) >= p["gap"] / 2:
+                    candidates.append((folded(angles[i] - goal), i))
+        index += length
+    if not candidates:
+        return 0.0, 0.0, 1.0
+    candidates.sort()
+    deviation, best = candidates[0]
+    if len(candidates) > 1:
+        clear_of(candidates[1][0], deviation, "runner-up deviation")
+    clear_of(deviation, abs(step) / 2, "deviation against half a step")
+    if deviation <= abs(step) / 2:
+        direction, deviation = math.remainder(goal, 2.0 * math.pi), 0.0
+    else:
+        direction = math.remainder(angles[best], 2.0 * math.pi)
+    clear_of(abs(direction), math.pi, "control angle")
+    v = p["speed"] * max(math.cos(direction), 0.0)
+    omega = p["omega_max"] * min(max(direction / p["beta_max"], -1.0), 1.0)
+    return v, omega, deviation / math.pi
+
+
+def _json_range(value):
+    return None if math.isnan(value) else value
+
+
+def steering_case(name, params, scans, iotas):
+    """A case of one or more cycles: scans as (ranges, goal_bearing)."""
+    p = {**STEERING_DEFAULTS, **params}
+    steps = []
+    for (ranges, goal), iota in zip(scans, iotas, strict=True):
+        v, omega, rating = steer(ranges, goal, p)
+        steps.append({"inputs": {"ranges": [_json_range(r) for r in ranges],
+                                 "goal_bearing": goal, "stimulation": iota},
+                      "outputs": {"v": v, "omega": omega, "activity": iota * rating,
+                                  "target_rating": rating}})
+    return {"name": name, "params": params, "dt": 0.02, "steps": steps}
+
+
+def wall_scan(count, first, step, walls, pose=(0.0, 0.0, 0.0)):
+    """Ranges of beams from pose against wall segments ((x0, y0), (x1, y1)); inf: no hit."""
+    x, y, heading = pose
+    ranges = []
+    for i in range(count):
+        angle = heading + first + i * step
+        dx, dy = math.cos(angle), math.sin(angle)
+        best = INF
+        for (ax, ay), (bx, by) in walls:
+            ex, ey = bx - ax, by - ay
+            det = ex * dy - ey * dx
+            if abs(det) < 1e-12:
+                continue
+            t = (ex * (ay - y) - ey * (ax - x)) / det
+            u = (dx * (ay - y) - dy * (ax - x)) / det
+            if t > 0.0 and 0.0 <= u <= 1.0:
+                best = min(best, t)
+        ranges.append(best)
+    return ranges
+
+
+def steering_cases():
+    """Cases of navigation.polar_histogram."""
+    degree = math.pi / 180.0
+    ten = {"first_angle": -90 * degree, "angle_increment": 10 * degree}
+    open_scan = [INF] * 19
+    blocked_ahead = [INF] * 6 + [1.0] * 7 + [INF] * 6
+    door = [((1.2, -3.0), (1.2, -0.3)), ((1.2, 0.45), (1.2, 3.0))]
+    doorway = wall_scan(181, -90 * degree, degree, door)
+    narrow = [3.0] * 8 + [INF] * 3 + [0.4] * 8
+    ring = [2.0] * 36
+    ring[5:9] = [INF] * 4
+    return [
+        steering_case("open scan: the goal bearing is free", ten,
+                      [(open_scan, 0.3), (open_scan, -1.2), (open_scan, 7.0)],
+                      [1.0, 0.5, 1.0]),
+        steering_case("obstacle ahead: the valley edge nearest the goal", ten,
+                      [(blocked_ahead, 0.05), (blocked_ahead, -0.2), (blocked_ahead, 0.9)],
+                      [1.0, 0.8, 1.0]),
+        steering_case("doorway in a wall, 181 beams", {"horizon": 1.4, "gap": 0.2},
+                      [(doorway, 0.6), (doorway, -0.3)], [1.0, 1.0]),
+        steering_case("valleys too narrow for the gap: none, or the wide one",
+                      {**ten, "gap": 0.5, "horizon": 1.0},
+                      [(narrow, 0.0), ([0.5] * 19, 0.0), (narrow[:11] + [INF] * 8, -0.1)],
+                      [1.0, 0.6, 1.0]),
+        steering_case("NaN beams and negative ranges split a valley",
+                      {**ten, "gap": 0.3},
+                      [([INF] * 8 + [NAN] + [INF] * 4 + [-1.0] + [INF] * 5, 0.05)], [1.0]),
+        steering_case("full ring, body and mount offsets, goal behind",
+                      {"first_angle": -math.pi + 5 * degree, "angle_increment": 10 * degree,
+                       "mount_x": 0.1, "mount_y": -0.05, "mount_yaw": 0.02,
+                       "body_radius": 0.2, "body_half_length": 0.3, "body_half_width": 0.15,
+                       "horizon": 1.6, "gap": 0.5, "speed": 0.4, "beta_max": 1.2,
+                       "omega_max": 1.5},
+                      [(ring, 3.0), (ring, -2.0)], [1.0, 0.3]),
+        steering_case("negative angle increment", {"first_angle": 90 * degree,
+                                                   "angle_increment": -10 * degree},
+                      [(list(reversed(blocked_ahead)), 0.05)], [1.0]),
+    ]
+
+
 def files() -> dict[str, str]:
     """File name → text of every navigation behaviour skill's vector file."""
     tracker = {"skill": "navigation.path_tracker",
                "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.3, eqs. "
                          "7.35–7.43 with a reference point running along the segment",
                "cases": tracker_cases()}
-    return {"navigation.path_tracker.json": json.dumps(tracker, indent=1) + "\n"}
+    steering = {"skill": "navigation.polar_histogram",
+                "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.2.7, "
+                          "Fig. 7.41, one histogram sector per beam",
+                "cases": steering_cases()}
+    return {"navigation.path_tracker.json": json.dumps(tracker, indent=1) + "\n",
+            "navigation.polar_histogram.json": json.dumps(steering, indent=1) + "\n"}
 
 
 def main(argv: list[str]) -> int:

@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "ib2c/math.hpp"
+#include "ib2c/skills/scan_modules.hpp"
 
 namespace ib2c {
 namespace skills {
@@ -90,6 +91,97 @@ struct PathTracker {
     const T c = std::cos(in[2]);
     const T s = std::sin(in[2]);
     return {wanted_x * c + wanted_y * s, (wanted_y * c - wanted_x * s) / speed};
+  }
+};
+
+/// Polar-histogram steering (book 7.2.7, Fig. 7.41) with one sector per beam of a scan:
+/// (ranges[Beams], goal_bearing) -> (v, omega) toward the nearest wide enough free valley.
+template <class T, std::size_t Beams>
+struct PolarHistogramSteering {
+  static constexpr std::size_t kInputs = Beams + 1;  // ranges [m], goal_bearing [rad]
+  static constexpr std::size_t kOutputs = 2;         // v [m/s], omega [rad/s]
+  static constexpr std::size_t kDerived = 0;
+  using Inputs = std::array<T, kInputs>;
+  using Outputs = std::array<T, kOutputs>;
+  struct Params : scan::ScanGeometry<T>, scan::BodyOutline<T> {
+    T horizon = T(1.5);    // [m]
+    T gap = T(0.6);        // [rad]
+    T speed = T(0.3);      // [m/s]
+    T beta_max = T(0.8);   // [rad]
+    T omega_max = T(1.0);  // [rad/s]
+  };
+  Params params{};
+
+  void reset() noexcept {}
+  void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
+    T deviation;
+    const T direction = steering(in, deviation);
+    if (direction != direction) {
+      out[0] = out[1] = T(0);
+      return;
+    }
+    out[0] = params.speed * math::maximum(std::cos(direction), T(0));
+    out[1] = params.omega_max *
+             math::clamp(math::div(direction, params.beta_max), T(-1), T(1));
+  }
+  T target_rating(const Inputs& in) const noexcept {
+    T deviation;
+    steering(in, deviation);
+    return deviation / ScanConstants<T>::kPi;
+  }
+  T activity(const Inputs& /*in*/, T iota, T rating) const noexcept { return iota * rating; }
+
+  /// The control angle phi* [rad] (NaN without a valley) and |wrap(phi* - goal)| [rad].
+  T steering(const Inputs& in, T& deviation) const noexcept {
+    using C = ScanConstants<T>;
+    std::array<bool, Beams> free{};
+    const T start = params.mount_yaw + params.first_angle;
+    for (std::size_t i = 0; i < Beams; ++i) {
+      const T range = in[i];
+      if (!(range >= T(0))) continue;  // no measurement: not free
+      const T angle = start + T(i) * params.angle_increment;
+      const T c = std::cos(angle);
+      const T s = std::sin(angle);
+      const T extent = scan::body_extent(c, s, params.body_radius, params.body_half_length,
+                                         params.body_half_width);
+      free[i] = scan::beam_clearance(range, c, s, params.mount_x, params.mount_y, extent) >=
+                params.horizon;
+    }
+    const T goal = in[Beams];
+    const T step = math::absolute(params.angle_increment);
+    const T half_gap = T(0.5) * params.gap;
+    std::size_t best = Beams;
+    T best_deviation = C::kInfinity;
+    std::size_t first = 0;
+    while (first < Beams) {
+      if (!free[first]) {
+        ++first;
+        continue;
+      }
+      std::size_t last = first;
+      while (last + 1 < Beams && free[last + 1]) ++last;
+      for (std::size_t i = first; i <= last; ++i) {
+        if (T(i - first) * step >= half_gap && T(last - i) * step >= half_gap) {
+          const T angle = start + T(i) * params.angle_increment;
+          const T d = math::absolute(math::wrap_angle(angle - goal));
+          if (d < best_deviation) {
+            best = i;
+            best_deviation = d;
+          }
+        }
+      }
+      first = last + 1;
+    }
+    if (best == Beams) {
+      deviation = C::kPi;
+      return C::kNaN;
+    }
+    if (best_deviation <= T(0.5) * step) {
+      deviation = T(0);
+      return math::wrap_angle(goal);
+    }
+    deviation = best_deviation;
+    return math::wrap_angle(start + T(best) * params.angle_increment);
   }
 };
 
