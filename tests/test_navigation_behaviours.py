@@ -18,8 +18,9 @@ from ib2c.library.navigation.skills_steering import PolarHistogramSteering
 from ib2c.library.navigation.skills_tracking import PathTrackerBehaviour
 from ib2c.library.signature import SkillKind
 from ib2c.runtime.interpreter import Interpreter
+from ib2c.runtime.world_description import load_world
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
-from tests.navigation_world import move
+from tests.navigation_world import clearance, move, scan
 from tests.skill_vectors import VECTORS, agree, case_sizes, load, number
 
 BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour,
@@ -371,3 +372,47 @@ outputs:
     assert [e.code for e in errors] == ["E213", "E213"]  # E208: the units do not fit either
     assert "is a vector, but `goal` is a scalar" in errors[0].message
     assert "is a scalar, but `scan` is a vector of 5" in errors[1].message
+
+
+DOORWAY_NETWORK = """
+ib2c: 1
+network: doorway
+dt: 0.05
+inputs:
+  scan: {unit: m, shape: [181]}
+  goal_bearing: {unit: rad}
+behaviours:
+  steer:
+    skill: navigation.polar_histogram
+    stimulation: 1
+    inputs: {ranges: scan, goal_bearing: goal_bearing}
+    params: {horizon: 1.0, gap: 0.8, speed: 0.4, beta_max: 0.6, omega_max: 1.5,
+             body_radius: 0.2}
+outputs:
+  v: {from: steer.v, unit: m/s}
+  omega: {from: steer.omega, unit: rad/s}
+"""
+
+
+def test_histogram_steering_passes_the_doorway_of_two_rooms(tmp_path: Path):
+    """Blocked toward the goal by the middle wall, the valley of the doorway leads through."""
+    world = load_world("examples/worlds/two_rooms.yaml")
+    walls = [(*w.start, *w.end) for w in world.walls]
+    path = tmp_path / "doorway.yaml"
+    path.write_text(DOORWAY_NETWORK, encoding="utf-8")
+    result = build(path)
+    assert result.ir is not None, [d.message for d in result.diagnostics if d.is_error]
+    network = Interpreter(result.ir)
+    angles = np.radians(np.arange(-90.0, 90.5, 1.0))
+    goal, pose, dt = (5.5, 2.0), (1.0, 1.0, 0.0), 0.05
+    nearest = math.inf
+    for _ in range(int(60.0 / dt)):
+        if math.hypot(goal[0] - pose[0], goal[1] - pose[1]) < 0.3:
+            break
+        bearing = math.atan2(goal[1] - pose[1], goal[0] - pose[0]) - pose[2]
+        outputs = network.step({"scan": scan(pose, angles, walls, 8.0).tolist(),
+                                "goal_bearing": bearing})
+        pose = move(pose, outputs["v"], outputs["omega"], dt)
+        nearest = min(nearest, clearance(pose[:2], walls))
+    assert math.hypot(goal[0] - pose[0], goal[1] - pose[1]) < 0.3, f"stuck at {pose}"
+    assert nearest > 0.2  # the body (radius 0.2 m) never touched a wall

@@ -24,6 +24,7 @@ never sees ι (principle 3). The skill is stateless; beam directions and body ex
 cached and recomputed only when the geometry params change, and the per-beam flags live in a
 preallocated list.
 
+>>> import numpy as np
 >>> steer = PolarHistogramSteering({"beams": 5, "first_angle": -1.0, "angle_increment": 0.5,
 ...                                 "horizon": 1.0, "gap": 0.9})
 >>> ranges = np.array([3.0, 3.0, 3.0, 0.5, 3.0])
@@ -37,8 +38,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
-
-import numpy as np
 
 from ib2c.library.mathfn import absolute, clamp, div, maximum, wrap_angle
 from ib2c.library.registry import register

@@ -29,8 +29,8 @@ its border by 1e-9.
 
 from __future__ import annotations
 
-import json
 import itertools
+import json
 import math
 import sys
 from pathlib import Path
