@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 from ib2c.designer.resolve import build
 from ib2c.library import registry
+from ib2c.library.navigation.skills_field import PotentialField
 from ib2c.library.navigation.skills_steering import PolarHistogramSteering
 from ib2c.library.navigation.skills_tracking import PathTrackerBehaviour
 from ib2c.library.signature import SkillKind
@@ -24,7 +25,8 @@ from tests.navigation_world import clearance, move, scan
 from tests.skill_vectors import VECTORS, agree, case_sizes, load, number
 
 BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour,
-              "navigation.polar_histogram": PolarHistogramSteering}
+              "navigation.polar_histogram": PolarHistogramSteering,
+              "navigation.potential_field": PotentialField}
 FILES = {name: VECTORS / f"{name}.json" for name in BEHAVIOURS}
 
 
@@ -286,8 +288,8 @@ ranges = st.one_of(st.floats(0.0, 5.0), st.just(math.inf), st.just(math.nan),
                    st.floats(-1.0, -1e-6))
 
 
-def _steering_params(data) -> dict:
-    params = _params(data, PolarHistogramSteering.signature)
+def _scan_params(data, cls) -> dict:
+    params = _params(data, cls.signature)
     # a scan spans at most a full turn
     beams = data.draw(st.integers(2, 40))
     params["angle_increment"] = data.draw(st.floats(-2 * math.pi / beams, 2 * math.pi / beams))
@@ -295,11 +297,18 @@ def _steering_params(data) -> dict:
     return params
 
 
+def _steering_params(data) -> dict:
+    return _scan_params(data, PolarHistogramSteering)
+
+
+@pytest.mark.parametrize("cls", [PolarHistogramSteering, PotentialField],
+                         ids=lambda cls: cls.signature.name)
 @settings(max_examples=200, deadline=None)
 @given(data=st.data(), iota=iotas, other_iota=iotas)
-def test_steering_principles_one_and_three_and_rating_range(data, iota, other_iota):
-    params = _steering_params(data)
-    skill = PolarHistogramSteering(params)
+def test_scan_behaviours_principles_one_and_three_and_rating_range(cls, data, iota,
+                                                                   other_iota):
+    params = _scan_params(data, cls)
+    skill = cls(params)
     scan = np.array(data.draw(st.lists(ranges, min_size=params["beams"],
                                        max_size=params["beams"])))
     inputs = [scan, data.draw(headings)]
@@ -309,7 +318,29 @@ def test_steering_principles_one_and_three_and_rating_range(data, iota, other_io
     assert 0.0 <= first[-2] <= iota  # P1
     assert first[-1] == second[-1] and first[:2] == second[:2]  # P3
     assert 0.0 <= first[0] <= params["speed"]
-    assert abs(first[1]) <= params["omega_max"]
+    if cls is PolarHistogramSteering:
+        assert abs(first[1]) <= params["omega_max"]
+    else:
+        assert abs(first[1]) <= params["turn_gain"] * math.pi
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.data(), iota=iotas)
+def test_field_goal_state_activity_is_the_activation(data, iota):
+    """P2: wherever the field is strong (r = 0) the activity is ι."""
+    params = _scan_params(data, PotentialField)
+    skill = PotentialField(params)
+    scan = np.array(data.draw(st.lists(ranges, min_size=params["beams"],
+                                       max_size=params["beams"])))
+    inputs = [scan, data.draw(headings)]
+    rating = skill.target_rating(inputs)
+    assert skill.activity(inputs, iota, rating) == iota
+    open_scan = [np.full(params["beams"], math.inf), data.draw(headings)]
+    rating = skill.target_rating(open_scan)
+    if params["goal_gain"] > params["stall_force"] * (1.0 + 1e-9):
+        assert rating <= 1e-12  # the pull alone, |F_g| = goal_gain up to rounding
+    elif params["goal_gain"] < params["stall_force"] * (1.0 - 1e-9):
+        assert rating == 1.0  # a pull too weak to have a direction
 
 
 @settings(max_examples=200, deadline=None)

@@ -25,6 +25,13 @@ math.remainder, index); the goal itself is the control angle when it lies within
 winner. v = speed·max(cos φ*, 0), ω = omega_max·clamp(φ*/beta_max, ±1), rating = deviation/π
 (1 without a candidate, v = ω = 0 then), activity ι·rating. Every decision is kept clear of
 its border by 1e-9.
+
+Potential field (book §7.2.7, Fig. 7.40): each beam's end point e = mount + r·(cos, sin) from
+the body origin, |e| raised to at least 1 mm, pushes by −obstacle_gain·(ê_x/|e|)·ê when
+|e| < influence and ê_x > 0 (ê = e/|e|; no echo and no measurement do not push); the goal
+pulls by goal_gain·(cos β, sin β); the sum F (math.fsum per axis) gives θ = atan2(F),
+v = speed·max(0, cos θ), ω = turn_gain·θ, rating max(0, 1 − |F|/goal_gain), activity ι;
+|F| < stall_force: v = ω = 0, rating 1.
 """
 
 from __future__ import annotations
@@ -296,6 +303,84 @@ def steering_cases():
     ]
 
 
+FIELD_DEFAULTS = {"first_angle": -math.pi / 2, "angle_increment": math.pi / 180.0,
+                  "mount_x": 0.0, "mount_y": 0.0, "mount_yaw": 0.0, "goal_gain": 1.0,
+                  "obstacle_gain": 0.05, "influence": 1.5, "speed": 0.3, "turn_gain": 1.0,
+                  "stall_force": 1e-3}
+
+
+def field(ranges, goal, p):
+    """(v, ω, rating) of the potential field."""
+    start, step = p["mount_yaw"] + p["first_angle"], p["angle_increment"]
+    xs, ys = [p["goal_gain"] * math.cos(goal)], [p["goal_gain"] * math.sin(goal)]
+    for i, r in enumerate(ranges):
+        if not r >= 0.0 or r == INF:
+            continue
+        angle = start + i * step
+        end = (p["mount_x"] + r * math.cos(angle), p["mount_y"] + r * math.sin(angle))
+        norm = max(math.hypot(*end), 1e-3)
+        clear_of(norm, p["influence"], "end point against the influence")
+        if norm >= p["influence"] or p["obstacle_gain"] == 0.0:
+            continue
+        unit = (end[0] / norm, end[1] / norm) if math.hypot(*end) > 0.0 else (1.0, 0.0)
+        clear_of(unit[0], 0.0, "end point beside the vehicle")
+        if unit[0] <= 0.0:
+            continue
+        push = p["obstacle_gain"] * unit[0] / norm
+        xs.append(-push * unit[0])
+        ys.append(-push * unit[1])
+    fx, fy = math.fsum(xs), math.fsum(ys)
+    strength = math.hypot(fx, fy)
+    clear_of(strength, p["stall_force"], "field strength")
+    if strength < p["stall_force"]:
+        return 0.0, 0.0, 1.0
+    theta = math.atan2(fy, fx)
+    return (p["speed"] * max(0.0, math.cos(theta)), p["turn_gain"] * theta,
+            max(0.0, 1.0 - strength / p["goal_gain"]))
+
+
+def field_case(name, params, scans, iotas):
+    """A case of one or more cycles: scans as (ranges, goal_bearing)."""
+    p = {**FIELD_DEFAULTS, **params}
+    steps = []
+    for (ranges, goal), iota in zip(scans, iotas, strict=True):
+        v, omega, rating = field(ranges, goal, p)
+        steps.append({"inputs": {"ranges": [_json_range(r) for r in ranges],
+                                 "goal_bearing": goal, "stimulation": iota},
+                      "outputs": {"v": v, "omega": omega, "activity": iota,
+                                  "target_rating": rating}})
+    return {"name": name, "params": params, "dt": 0.02, "steps": steps}
+
+
+def field_cases():
+    """Cases of navigation.potential_field."""
+    degree = math.pi / 180.0
+    ten = {"first_angle": -90 * degree, "angle_increment": 10 * degree}
+    corridor = wall_scan(161, -80 * degree, degree,
+                         [((-1.0, 0.6), (6.0, 0.6)), ((-1.0, -0.9), (6.0, -0.9))])
+    pillar = [INF] * 8 + [0.8, 0.7, 0.8] + [INF] * 8
+    head_on = [INF] * 9 + [0.5] + [INF] * 9
+    return [
+        field_case("free field: straight to the goal", ten,
+                   [([INF] * 19, 0.4), ([INF] * 19, -2.5), ([INF] * 19, 0.0)], [1.0, 0.3, 0.0]),
+        field_case("corridor, 161 beams: pushed toward the middle",
+                   {"first_angle": -80 * degree, "obstacle_gain": 0.01},
+                   [(corridor, 0.0), (corridor, 0.3)], [1.0, 1.0]),
+        field_case("pillar ahead, goal beside it", {**ten, "obstacle_gain": 0.2},
+                   [(pillar, 0.2), (pillar, -0.4)], [1.0, 0.7]),
+        field_case("local minimum: push equals pull head on",
+                   {**ten, "obstacle_gain": 0.5, "goal_gain": 1.0},
+                   [(head_on, 0.0), (head_on, 0.3)], [1.0, 1.0]),
+        field_case("mount offset, NaN, negative and touching beams",
+                   {**ten, "mount_x": 0.2, "mount_y": 0.05, "mount_yaw": 0.1,
+                    "obstacle_gain": 0.1, "influence": 2.0, "turn_gain": 2.0, "speed": 0.5},
+                   [([NAN, -1.0] + [1.2] * 5 + [0.0] + [INF] * 11, 0.5)], [1.0]),
+        field_case("no push: zero gain and everything beyond the influence",
+                   {**ten, "obstacle_gain": 0.0, "influence": 0.5},
+                   [([0.4] * 19, 0.7), ([0.6] * 19, 0.7)], [1.0, 1.0]),
+    ]
+
+
 def files() -> dict[str, str]:
     """File name → text of every navigation behaviour skill's vector file."""
     tracker = {"skill": "navigation.path_tracker",
@@ -306,7 +391,12 @@ def files() -> dict[str, str]:
                 "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.2.7, "
                           "Fig. 7.41, one histogram sector per beam",
                 "cases": steering_cases()}
+    potential = {"skill": "navigation.potential_field",
+                 "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.2.7, "
+                           "Fig. 7.40, one obstacle per beam",
+                 "cases": field_cases()}
     return {"navigation.path_tracker.json": json.dumps(tracker, indent=1) + "\n",
+            "navigation.potential_field.json": json.dumps(potential, indent=1) + "\n",
             "navigation.polar_histogram.json": json.dumps(steering, indent=1) + "\n"}
 
 

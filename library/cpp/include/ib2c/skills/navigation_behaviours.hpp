@@ -7,6 +7,7 @@
 // (ib2c.library.mathfn <-> ib2c/math.hpp). Nothing allocates.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -182,6 +183,70 @@ struct PolarHistogramSteering {
     }
     deviation = best_deviation;
     return math::wrap_angle(start + T(best) * params.angle_increment);
+  }
+};
+
+/// Potential-field steering (book 7.2.7, Fig. 7.40) with one obstacle per beam of a scan:
+/// (ranges[Beams], goal_bearing) -> (v, omega) along goal pull plus obstacle push.
+template <class T, std::size_t Beams>
+struct PotentialField {
+  static constexpr std::size_t kInputs = Beams + 1;  // ranges [m], goal_bearing [rad]
+  static constexpr std::size_t kOutputs = 2;         // v [m/s], omega [rad/s]
+  static constexpr std::size_t kDerived = 0;
+  using Inputs = std::array<T, kInputs>;
+  using Outputs = std::array<T, kOutputs>;
+  struct Params : scan::ScanGeometry<T> {
+    T goal_gain = T(1.0);        // [1/m]
+    T obstacle_gain = T(0.05);   // [1]
+    T influence = T(1.5);        // [m]
+    T speed = T(0.3);            // [m/s]
+    T turn_gain = T(1.0);        // [1/s]
+    T stall_force = T(1e-3);     // [1/m]
+  };
+  Params params{};
+
+  void reset() noexcept {}
+  void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
+    field(in, out);
+  }
+  T target_rating(const Inputs& in) const noexcept {
+    Outputs scratch{};
+    return field(in, scratch);
+  }
+  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+
+  /// Fills (v, omega) and returns the rating, as the library's PotentialFieldSteering.
+  T field(const Inputs& in, Outputs& out) const noexcept {
+    const T goal = in[Beams];
+    T force_x = params.goal_gain * std::cos(goal);
+    T force_y = params.goal_gain * std::sin(goal);
+    const T start = params.mount_yaw + params.first_angle;
+    for (std::size_t i = 0; i < Beams; ++i) {
+      const T range = in[i];
+      if (!(range >= T(0))) continue;
+      const T angle = start + T(i) * params.angle_increment;
+      T radius;
+      T bearing;
+      scan::body_polar(range, std::cos(angle), std::sin(angle), params.mount_x, params.mount_y,
+                       radius, bearing);
+      radius = math::maximum(radius, T(1e-3));  // nearer end points push as hard as 1 mm
+      if (!(radius < params.influence)) continue;
+      const T distance = math::div(radius, params.obstacle_gain);
+      const T ahead = std::cos(bearing);
+      if (ahead <= T(0) || !std::isfinite(distance)) continue;
+      const T magnitude = ahead / distance;
+      force_x -= magnitude * ahead;
+      force_y -= magnitude * std::sin(bearing);
+    }
+    const T strength = std::hypot(force_x, force_y);
+    if (strength < params.stall_force) {
+      out[0] = out[1] = T(0);
+      return T(1);
+    }
+    const T direction = std::atan2(force_y, force_x);
+    out[0] = params.speed * std::max(T(0), std::cos(direction));
+    out[1] = params.turn_gain * direction;
+    return std::max(T(0), T(1) - strength / params.goal_gain);
   }
 };
 
