@@ -17,6 +17,7 @@ from ib2c.library import registry
 from ib2c.library.navigation.skills_field import PotentialField
 from ib2c.library.navigation.skills_steering import PolarHistogramSteering
 from ib2c.library.navigation.skills_tracking import PathTrackerBehaviour
+from ib2c.library.navigation.skills_wall import WallFollowing, moment_direction
 from ib2c.library.signature import SkillKind
 from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.world_description import load_world
@@ -26,7 +27,8 @@ from tests.skill_vectors import VECTORS, agree, case_sizes, load, number
 
 BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour,
               "navigation.polar_histogram": PolarHistogramSteering,
-              "navigation.potential_field": PotentialField}
+              "navigation.potential_field": PotentialField,
+              "navigation.wall_following": WallFollowing}
 FILES = {name: VECTORS / f"{name}.json" for name in BEHAVIOURS}
 
 
@@ -301,7 +303,7 @@ def _steering_params(data) -> dict:
     return _scan_params(data, PolarHistogramSteering)
 
 
-@pytest.mark.parametrize("cls", [PolarHistogramSteering, PotentialField],
+@pytest.mark.parametrize("cls", [PolarHistogramSteering, PotentialField, WallFollowing],
                          ids=lambda cls: cls.signature.name)
 @settings(max_examples=200, deadline=None)
 @given(data=st.data(), iota=iotas, other_iota=iotas)
@@ -311,7 +313,7 @@ def test_scan_behaviours_principles_one_and_three_and_rating_range(cls, data, io
     skill = cls(params)
     scan = np.array(data.draw(st.lists(ranges, min_size=params["beams"],
                                        max_size=params["beams"])))
-    inputs = [scan, data.draw(headings)]
+    inputs = [scan] if cls is WallFollowing else [scan, data.draw(headings)]
     first = _cycle(skill, inputs, iota, 0.02)
     second = _cycle(skill, inputs, other_iota, 0.02)
     assert 0.0 <= first[-1] <= 1.0
@@ -320,8 +322,10 @@ def test_scan_behaviours_principles_one_and_three_and_rating_range(cls, data, io
     assert 0.0 <= first[0] <= params["speed"]
     if cls is PolarHistogramSteering:
         assert abs(first[1]) <= params["omega_max"]
-    else:
+    elif cls is PotentialField:
         assert abs(first[1]) <= params["turn_gain"] * math.pi
+    else:
+        assert abs(first[1]) <= max(params["max_rate"], params["search_rate"])
 
 
 @settings(max_examples=200, deadline=None)
@@ -360,6 +364,43 @@ def test_steering_goal_state_is_inactive(data, iota):
     open_scan = [np.full(params["beams"], math.inf), skill._beams.angles[-1]]
     assert skill.target_rating(open_scan) == 0.0
     assert skill.activity(open_scan, iota, 0.0) == 0.0
+
+
+@settings(max_examples=100, deadline=None)
+@given(data=st.data(), iota=iotas)
+def test_wall_following_activity_is_the_activation(data, iota):
+    """P2 (and P1): a = ι in every state, the goal state (r = 0) among them."""
+    params = _scan_params(data, WallFollowing)
+    skill = WallFollowing(params)
+    scan = np.array(data.draw(st.lists(ranges, min_size=params["beams"],
+                                       max_size=params["beams"])))
+    rating = skill.target_rating([scan])
+    assert skill.activity([scan], iota, rating) == iota
+
+
+@settings(max_examples=200, deadline=None)
+@given(points=st.lists(st.tuples(st.integers(-500, 500), st.integers(-500, 500)).map(
+    lambda p: (p[0] / 100.0, p[1] / 100.0)), min_size=3, max_size=12))
+def test_moment_direction_is_the_regression_line_of_mapping(points):
+    """The principal axis is the line of `mapping.lines.regression_line` (its roots of 5.15).
+
+    Coordinates on a 1 cm grid: regression_line's quadratic formula divides by 4a², which
+    underflows for subnormal correlations.
+    """
+    from ib2c.library.mapping.lines import regression_line
+
+    xs, ys = np.array(points).T
+    dx, dy = xs - xs.mean(), ys - ys.mean()
+    sxx, sxy, syy = float(dx @ dx), float(dx @ dy), float(dy @ dy)
+    if sxx + syy < 1e-6 or abs(sxx - syy) + abs(sxy) < 1e-6 * (sxx + syy):
+        return  # (nearly) one point, or isotropic: every direction fits equally
+    ours = moment_direction(sxx, sxy, syy)
+    theirs = regression_line(points).direction
+    assert -math.pi / 2 < ours <= math.pi / 2
+    difference = math.remainder(ours - theirs, math.pi)
+    assert abs(difference) < 1e-6
+    # and it is the principal axis of the scatter
+    assert abs(math.remainder(ours - 0.5 * math.atan2(2 * sxy, sxx - syy), math.pi)) < 1e-6
 
 
 def test_steering_aims_inside_the_valley_not_at_its_edge():

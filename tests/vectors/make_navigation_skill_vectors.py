@@ -32,6 +32,15 @@ the body origin, |e| raised to at least 1 mm, pushes by −obstacle_gain·(ê_x/
 pulls by goal_gain·(cos β, sin β); the sum F (math.fsum per axis) gives θ = atan2(F),
 v = speed·max(0, cos θ), ω = turn_gain·θ, rating max(0, 1 − |F|/goal_gain), activity ι;
 |F| < stall_force: v = ω = 0, rating 1.
+
+Wall following (book §7.2.8, Fig. 7.56): end points e (beams with a finite range ≥ 0) at
+bearing ψ = atan2(e); one with |ψ| < window/2 and |e| < front_distance is an inside corner
+(v = speed/2, ω = −s·max_rate, rating 1; s = ±1 the side's sign); the points with ψ within
+window of s·90° (math.remainder) are the wall's, fewer than 3: v = speed, ω = s·search_rate,
+rating 1; else the principal axis of their covariance, γ = ½·atan2(2Sxy, Sxx − Syy), and the
+distance of the origin from the line through their mean, d = |(0 − mean)×(cos γ, sin γ)|,
+give ω = clamp(k_d·s·(d − d*) + k_h·γ, ±max_rate), v = speed, rating min(|d − d*|/d*, 1),
+activity ι.
 """
 
 from __future__ import annotations
@@ -381,6 +390,101 @@ def field_cases():
     ]
 
 
+WALL_DEFAULTS = {"first_angle": -math.pi / 2, "angle_increment": math.pi / 180.0,
+                 "mount_x": 0.0, "mount_y": 0.0, "mount_yaw": 0.0, "side": 1.0,
+                 "distance": 0.5, "speed": 0.3, "distance_gain": 1.0, "heading_gain": 2.0,
+                 "max_rate": 1.0, "front_distance": 0.6, "search_rate": 0.3,
+                 "window": math.radians(60.0)}
+
+
+def follow_wall(ranges, p):
+    """(v, ω, rating) of the wall following."""
+    side = 1.0 if p["side"] >= 0.0 else -1.0
+    start, step = p["mount_yaw"] + p["first_angle"], p["angle_increment"]
+    points, corner = [], False
+    for i, r in enumerate(ranges):
+        if not (r >= 0.0 and r < INF):
+            continue
+        angle = start + i * step
+        e = (p["mount_x"] + r * math.cos(angle), p["mount_y"] + r * math.sin(angle))
+        psi = math.atan2(e[1], e[0])
+        clear_of(abs(psi), p["window"] / 2, "bearing against the front window")
+        if abs(psi) < p["window"] / 2:
+            clear_of(math.hypot(*e), p["front_distance"], "front point distance")
+            if math.hypot(*e) < p["front_distance"]:
+                corner = True
+        offset = abs(math.remainder(psi - side * math.pi / 2, 2.0 * math.pi))
+        clear_of(offset, p["window"], "bearing against the wall window")
+        if offset <= p["window"]:
+            points.append(e)
+    if corner:
+        return 0.5 * p["speed"], -side * p["max_rate"], 1.0
+    if len(points) < 3:
+        return p["speed"], side * p["search_rate"], 1.0
+    mx = math.fsum(x for x, _ in points) / len(points)
+    my = math.fsum(y for _, y in points) / len(points)
+    sxx = math.fsum((x - mx) ** 2 for x, _ in points)
+    syy = math.fsum((y - my) ** 2 for _, y in points)
+    sxy = math.fsum((x - mx) * (y - my) for x, y in points)
+    gamma = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
+    clear_of(abs(gamma), math.pi / 2, "wall direction")
+    distance = abs(-mx * math.sin(gamma) + my * math.cos(gamma))
+    error = distance - p["distance"]
+    rate = p["distance_gain"] * side * error + p["heading_gain"] * gamma
+    for limit in (-p["max_rate"], p["max_rate"]):
+        clear_of(rate, limit, "turn rate against its limit")
+    return (p["speed"], min(max(rate, -p["max_rate"]), p["max_rate"]),
+            min(abs(error) / p["distance"], 1.0))
+
+
+def wall_case(name, params, scans, iotas):
+    """A case of one or more cycles of scans."""
+    p = {**WALL_DEFAULTS, **params}
+    steps = []
+    for ranges, iota in zip(scans, iotas, strict=True):
+        v, omega, rating = follow_wall(ranges, p)
+        steps.append({"inputs": {"ranges": [_json_range(r) for r in ranges],
+                                 "stimulation": iota},
+                      "outputs": {"v": v, "omega": omega, "activity": iota,
+                                  "target_rating": rating}})
+    return {"name": name, "params": params, "dt": 0.02, "steps": steps}
+
+
+def wall_cases():
+    """Cases of navigation.wall_following."""
+    degree = math.pi / 180.0
+    ten = {"first_angle": -175 * degree, "angle_increment": 10 * degree}
+
+    def scene(walls, pose=(0.0, 0.0, 0.0)):
+        return wall_scan(36, -175 * degree, 10 * degree, walls, pose)
+
+    left = scene([((-5.0, 0.5), (5.0, 0.5))])
+    far_left = scene([((-5.0, 0.8), (5.0, 0.8))])
+    converging = scene([((-5.0, 1.0), (5.0, 0.2))])
+    corner = scene([((-5.0, 0.5), (0.45, 0.5)), ((0.45, 0.5), (0.45, -5.0))])
+    right = scene([((-5.0, -0.4), (5.0, -0.7))], pose=(0.0, 0.0, 0.05))
+    corridor = wall_scan(181, -90 * degree + 0.3 * degree, degree,
+                         [((-1.0, 0.7), (6.0, 0.55)), ((-1.0, -0.6), (6.0, -0.6))])
+    noisy = list(right)
+    noisy[3], noisy[5], noisy[30] = NAN, -1.0, INF
+    return [
+        wall_case("wall on the left at the wanted distance", ten, [left], [1.0]),
+        wall_case("wall too far, then converging", ten, [far_left, converging], [1.0, 0.4]),
+        wall_case("inside corner ahead", ten, [corner], [1.0]),
+        wall_case("no wall: search toward the side", {**ten, "side": -1.0},
+                  [[INF] * 36, [3.0] * 3 + [INF] * 33], [1.0, 0.2]),
+        wall_case("wall on the right, mount offset, NaN and negative ranges",
+                  {**ten, "side": -0.5, "mount_x": 0.1, "mount_y": 0.02, "mount_yaw": 0.01,
+                   "distance": 0.45, "distance_gain": 2.0, "heading_gain": 1.0,
+                   "max_rate": 2.0},
+                  [right, noisy], [1.0, 1.0]),
+        wall_case("corridor, 181 beams, rate limited",
+                  {"first_angle": -90 * degree + 0.3 * degree, "distance": 0.3,
+                   "distance_gain": 3.0, "max_rate": 0.5, "front_distance": 0.3},
+                  [corridor], [1.0]),
+    ]
+
+
 def files() -> dict[str, str]:
     """File name → text of every navigation behaviour skill's vector file."""
     tracker = {"skill": "navigation.path_tracker",
@@ -395,7 +499,13 @@ def files() -> dict[str, str]:
                  "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.2.7, "
                            "Fig. 7.40, one obstacle per beam",
                  "cases": field_cases()}
+    wall = {"skill": "navigation.wall_following",
+            "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.2.8, "
+                      "Fig. 7.56, regression line of §5.1.1 as the covariance's principal "
+                      "axis",
+            "cases": wall_cases()}
     return {"navigation.path_tracker.json": json.dumps(tracker, indent=1) + "\n",
+            "navigation.wall_following.json": json.dumps(wall, indent=1) + "\n",
             "navigation.potential_field.json": json.dumps(potential, indent=1) + "\n",
             "navigation.polar_histogram.json": json.dumps(steering, indent=1) + "\n"}
 

@@ -250,5 +250,118 @@ struct PotentialField {
   }
 };
 
+namespace navigation {
+
+/// Direction in (-pi/2, pi/2] of the orthogonal regression line from centred moments, the
+/// principal axis 0.5 atan2(2 Sxy, Sxx - Syy) (the corrected 5.15), as
+/// ib2c.library.navigation.skills_wall.moment_direction.
+template <class T>
+T moment_direction(T sxx, T sxy, T syy) noexcept {
+  constexpr T kPi = ScanConstants<T>::kPi;
+  const T direction = T(0.5) * std::atan2(T(2) * sxy, sxx - syy);
+  return direction <= T(-0.5) * kPi ? direction + kPi : direction;
+}
+
+}  // namespace navigation
+
+/// Wall following (book 7.2.8, Fig. 7.56) on the end points of a scan:
+/// (ranges[Beams]) -> (v, omega).
+template <class T, std::size_t Beams>
+struct WallFollowing {
+  static constexpr std::size_t kInputs = Beams;  // ranges [m]
+  static constexpr std::size_t kOutputs = 2;     // v [m/s], omega [rad/s]
+  static constexpr std::size_t kDerived = 0;
+  static constexpr std::size_t kMinWallPoints = 3;
+  using Inputs = std::array<T, kInputs>;
+  using Outputs = std::array<T, kOutputs>;
+  struct Params : scan::ScanGeometry<T> {
+    T side = T(1.0);                     // >= 0 wall on the left, < 0 on the right
+    T distance = T(0.5);                 // [m]
+    T speed = T(0.3);                    // [m/s]
+    T distance_gain = T(1.0);            // [1/(m s)]
+    T heading_gain = T(2.0);             // [1/s]
+    T max_rate = T(1.0);                 // [rad/s]
+    T front_distance = T(0.6);           // [m]
+    T search_rate = T(0.3);              // [rad/s]
+    T window = T(1.0471975511965976);    // [rad]
+  };
+  Params params{};
+
+  void reset() noexcept {}
+  void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
+    follow(in, out);
+  }
+  T target_rating(const Inputs& in) const noexcept {
+    Outputs scratch{};
+    return follow(in, scratch);
+  }
+  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+
+  /// Fills (v, omega) and returns the rating.
+  T follow(const Inputs& in, Outputs& out) const noexcept {
+    std::array<T, Beams> xs{};
+    std::array<T, Beams> ys{};
+    std::array<bool, Beams> wall{};
+    const T side = params.side >= T(0) ? T(1) : T(-1);
+    const T half_window = T(0.5) * params.window;
+    const T start = params.mount_yaw + params.first_angle;
+    std::size_t count = 0;
+    T sum_x = T(0);
+    T sum_y = T(0);
+    bool corner = false;
+    for (std::size_t i = 0; i < Beams; ++i) {
+      const T range = in[i];
+      if (!(range >= T(0) && range < ScanConstants<T>::kInfinity)) continue;
+      const T angle = start + T(i) * params.angle_increment;
+      const T c = std::cos(angle);
+      const T s = std::sin(angle);
+      T radius;
+      T bearing;
+      scan::body_polar(range, c, s, params.mount_x, params.mount_y, radius, bearing);
+      if (math::absolute(bearing) < half_window && radius < params.front_distance) corner = true;
+      if (math::absolute(math::wrap_angle(bearing - side * T(0.5) * ScanConstants<T>::kPi)) <=
+          params.window) {
+        xs[i] = params.mount_x + range * c;
+        ys[i] = params.mount_y + range * s;
+        wall[i] = true;
+        ++count;
+        sum_x += xs[i];
+        sum_y += ys[i];
+      }
+    }
+    if (corner) {
+      out[0] = T(0.5) * params.speed;
+      out[1] = -side * params.max_rate;
+      return T(1);
+    }
+    if (count < kMinWallPoints) {
+      out[0] = params.speed;
+      out[1] = side * params.search_rate;
+      return T(1);
+    }
+    const T mean_x = sum_x / T(count);
+    const T mean_y = sum_y / T(count);
+    T sxx = T(0);
+    T sxy = T(0);
+    T syy = T(0);
+    for (std::size_t i = 0; i < Beams; ++i) {
+      if (!wall[i]) continue;
+      const T dx = xs[i] - mean_x;
+      const T dy = ys[i] - mean_y;
+      sxx += dx * dx;
+      sxy += dx * dy;
+      syy += dy * dy;
+    }
+    const T direction = navigation::moment_direction(sxx, sxy, syy);
+    const T wall_distance =
+        math::absolute(mean_y * std::cos(direction) - mean_x * std::sin(direction));
+    const T error = wall_distance - params.distance;
+    const T rate = params.distance_gain * side * error + params.heading_gain * direction;
+    out[0] = params.speed;
+    out[1] = math::clamp(rate, -params.max_rate, params.max_rate);
+    return math::minimum(math::div(math::absolute(error), params.distance), T(1));
+  }
+};
+
 }  // namespace skills
 }  // namespace ib2c
