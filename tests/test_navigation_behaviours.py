@@ -22,7 +22,7 @@ from ib2c.library.signature import SkillKind
 from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.world_description import load_world
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
-from tests.navigation_world import clearance, move, scan
+from tests.navigation_world import box, clearance, move, scan
 from tests.skill_vectors import VECTORS, agree, case_sizes, load, number
 
 BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour,
@@ -488,3 +488,73 @@ def test_histogram_steering_passes_the_doorway_of_two_rooms(tmp_path: Path):
         nearest = min(nearest, clearance(pose[:2], walls))
     assert math.hypot(goal[0] - pose[0], goal[1] - pose[1]) < 0.3, f"stuck at {pose}"
     assert nearest > 0.2  # the body (radius 0.2 m) never touched a wall
+
+
+def _network(tmp_path: Path, name: str, skill: str, inputs: dict[str, str], params: str):
+    """An interpreter for a one-behaviour network driving (v, omega) from a skill."""
+    declared = "\n".join(f"  {key}: {shape}" for key, shape in inputs.items())
+    connected = ", ".join(f"{key}: {key}" for key in inputs)
+    text = f"""ib2c: 1
+network: {name}
+dt: 0.05
+inputs:
+{declared}
+behaviours:
+  drive:
+    skill: {skill}
+    stimulation: 1
+    inputs: {{{connected}}}
+    params: {params}
+outputs:
+  v: {{from: drive.v, unit: m/s}}
+  omega: {{from: drive.omega, unit: rad/s}}
+  rating: {{from: drive.target_rating}}
+"""
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(text, encoding="utf-8")
+    result = build(path)
+    assert result.ir is not None, [d.message for d in result.diagnostics if d.is_error]
+    return Interpreter(result.ir)
+
+
+@pytest.mark.parametrize("obstacle_gain, passes", [(0.02, True), (0.005, False)])
+def test_potential_field_passes_a_wall_or_reports_its_local_minimum(tmp_path, obstacle_gain,
+                                                                    passes):
+    """Strong enough, the push leads past a wall segment; too weak, the robot stalls in front
+    of it, and the rating rises toward 1 so that a network can hand over."""
+    network = _network(tmp_path, "field", "navigation.potential_field",
+                       {"ranges": "{unit: m, shape: [181]}", "goal_bearing": "{unit: rad}"},
+                       f"{{obstacle_gain: {obstacle_gain}, influence: 1.0, speed: 0.4}}")
+    walls = box(0.0, 0.0, 6.0, 4.0) + [(3.0, 1.6, 3.0, 2.5)]
+    angles = np.radians(np.arange(-90.0, 90.5, 1.0))
+    goal, pose, dt, nearest, outputs = (5.0, 2.3), (1.0, 2.0, 0.0), 0.05, math.inf, {}
+    for _ in range(int(40.0 / dt)):
+        if math.hypot(goal[0] - pose[0], goal[1] - pose[1]) < 0.3:
+            break
+        bearing = math.atan2(goal[1] - pose[1], goal[0] - pose[0]) - pose[2]
+        outputs = network.step({"ranges": scan(pose, angles, walls, 8.0).tolist(),
+                                "goal_bearing": bearing})
+        pose = move(pose, outputs["v"], outputs["omega"], dt)
+        nearest = min(nearest, clearance(pose[:2], walls))
+    reached = math.hypot(goal[0] - pose[0], goal[1] - pose[1]) < 0.3
+    assert reached is passes, pose
+    assert nearest > 0.15
+    if not passes:
+        assert pose[0] < 3.0 and outputs["rating"] > 0.9
+
+
+def test_wall_following_goes_round_a_room_at_its_distance(tmp_path):
+    network = _network(tmp_path, "walls", "navigation.wall_following",
+                       {"ranges": "{unit: m, shape: [72]}"},
+                       "{first_angle: -3.141592653589793, angle_increment: 0.0872664625997, "
+                       "distance: 0.6, front_distance: 0.7}")
+    room = box(0.0, 0.0, 4.0, 3.0)
+    angles = -math.pi + 0.0872664625997 * np.arange(72)
+    pose, dt, distances = (1.0, 2.4, 0.0), 0.05, []
+    for cycle in range(int(60.0 / dt)):
+        outputs = network.step({"ranges": scan(pose, angles, room, 8.0).tolist()})
+        pose = move(pose, outputs["v"], outputs["omega"], dt)
+        if cycle * dt > 10.0:  # once it has settled on the wall
+            distances.append(clearance(pose[:2], room))
+    assert abs(pose[2]) > 2 * math.pi  # at least one lap, turning at every inside corner
+    assert 0.4 < min(distances) and max(distances) < 0.75
