@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 from ib2c.designer.resolve import build
 from ib2c.library import registry
+from ib2c.library.navigation.skills_cone import SafetyCone
 from ib2c.library.navigation.skills_field import PotentialField
 from ib2c.library.navigation.skills_steering import PolarHistogramSteering
 from ib2c.library.navigation.skills_tracking import PathTrackerBehaviour
@@ -28,7 +29,8 @@ from tests.skill_vectors import VECTORS, agree, case_sizes, load, number
 BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour,
               "navigation.polar_histogram": PolarHistogramSteering,
               "navigation.potential_field": PotentialField,
-              "navigation.wall_following": WallFollowing}
+              "navigation.wall_following": WallFollowing,
+              "navigation.safety_cone": SafetyCone}
 FILES = {name: VECTORS / f"{name}.json" for name in BEHAVIOURS}
 
 
@@ -303,8 +305,8 @@ def _steering_params(data) -> dict:
     return _scan_params(data, PolarHistogramSteering)
 
 
-@pytest.mark.parametrize("cls", [PolarHistogramSteering, PotentialField, WallFollowing],
-                         ids=lambda cls: cls.signature.name)
+@pytest.mark.parametrize("cls", [PolarHistogramSteering, PotentialField, WallFollowing,
+                                 SafetyCone], ids=lambda cls: cls.signature.name)
 @settings(max_examples=200, deadline=None)
 @given(data=st.data(), iota=iotas, other_iota=iotas)
 def test_scan_behaviours_principles_one_and_three_and_rating_range(cls, data, iota,
@@ -314,17 +316,31 @@ def test_scan_behaviours_principles_one_and_three_and_rating_range(cls, data, io
     scan = np.array(data.draw(st.lists(ranges, min_size=params["beams"],
                                        max_size=params["beams"])))
     inputs = [scan] if cls is WallFollowing else [scan, data.draw(headings)]
+    if cls is SafetyCone:
+        inputs[1:] = [data.draw(st.floats(0.0, 2.0)), data.draw(headings)]
+        twin = SafetyCone(params)  # P3 for a stateful skill: runs under other activations
+        for _ in range(data.draw(st.integers(0, 4))):
+            scan_before = np.array(data.draw(st.lists(ranges, min_size=params["beams"],
+                                                      max_size=params["beams"])))
+            before = [scan_before, *inputs[1:]]
+            _cycle(skill, before, data.draw(iotas), 0.02)
+            _cycle(twin, before, data.draw(iotas), 0.02)
+    else:
+        twin = skill
     first = _cycle(skill, inputs, iota, 0.02)
-    second = _cycle(skill, inputs, other_iota, 0.02)
+    second = _cycle(twin, inputs, other_iota, 0.02)
     assert 0.0 <= first[-1] <= 1.0
     assert 0.0 <= first[-2] <= iota  # P1
     assert first[-1] == second[-1] and first[:2] == second[:2]  # P3
-    assert 0.0 <= first[0] <= params["speed"]
+    if cls is SafetyCone:  # the plan's speed, slowed down or stopped
+        assert 0.0 <= first[0] <= inputs[1]
+    else:
+        assert 0.0 <= first[0] <= params["speed"]
     if cls is PolarHistogramSteering:
         assert abs(first[1]) <= params["omega_max"]
     elif cls is PotentialField:
         assert abs(first[1]) <= params["turn_gain"] * math.pi
-    else:
+    elif cls is WallFollowing:
         assert abs(first[1]) <= max(params["max_rate"], params["search_rate"])
 
 
@@ -401,6 +417,29 @@ def test_moment_direction_is_the_regression_line_of_mapping(points):
     assert abs(difference) < 1e-6
     # and it is the principal axis of the scatter
     assert abs(math.remainder(ours - 0.5 * math.atan2(2 * sxy, sxx - syy), math.pi)) < 1e-6
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.data(), iota=iotas)
+def test_cone_goal_state_is_inactive(data, iota):
+    """P2: with nothing in the way (r = 0) the activity is 0, whatever the plan."""
+    params = _scan_params(data, SafetyCone)
+    skill = SafetyCone(params)
+    inputs = [np.full(params["beams"], math.inf), data.draw(st.floats(0.0, 2.0)),
+              data.draw(headings)]
+    rating = skill.target_rating(inputs)
+    assert rating == 0.0 and skill.activity(inputs, iota, rating) == 0.0
+
+
+def test_cone_correction_fades_with_the_hold_time():
+    skill = SafetyCone({"beams": 3, "first_angle": -0.2, "angle_increment": 0.2,
+                        "hold_time": 0.5})
+    blocked, free = [np.array([math.inf, 0.8, math.inf]), 0.5, 0.0], \
+        [np.full(3, math.inf), 0.5, 0.0]
+    first = _cycle(skill, blocked, 1.0, 0.1)
+    later = [_cycle(skill, free, 1.0, 0.1)[1] for _ in range(3)]
+    assert first[1] == pytest.approx(1.0 - 0.8 / 1.2)
+    assert later == pytest.approx([first[1] * math.exp(-0.2 * k) for k in (1, 2, 3)])
 
 
 def test_steering_aims_inside_the_valley_not_at_its_edge():

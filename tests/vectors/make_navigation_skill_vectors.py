@@ -41,6 +41,14 @@ rating 1; else the principal axis of their covariance, γ = ½·atan2(2Sxy, Sxx 
 distance of the origin from the line through their mean, d = |(0 − mean)×(cos γ, sin γ)|,
 give ω = clamp(k_d·s·(d − d*) + k_h·γ, ±max_rate), v = speed, rating min(|d − d*|/d*, 1),
 activity ι.
+
+Safety cone (book §7.2.6, §4.4.1): end points e of beams with a finite range ≥ 0, polar
+(ρ, ψ) from the body origin; one with |ψ| ≤ arctan(b/(2r₀₁)) and ρ < r₀₁ is an emergency
+(v = ω = 0, rating 1, correction kept). Else the points with |e_y| < b/2 and 0 < e_x < r₀₂
+(e = ρ(cos ψ, sin ψ)) are in the corridor: f = their smallest e_x, urgency
+u = min(1, max(0, (r₀₂ − f)/(r₀₂ − r₀₁))), correction c = s·turn_gain·(1 − f/r₀₂) with s = −1
+when Σe_y > 0, else +1; v = v_planned·(1 − u), ω = ω_planned + c, rating u. An empty corridor:
+c ← c·exp(−dt/hold_time), v = v_planned, ω = ω_planned + c, rating 0. Activity ι·rating.
 """
 
 from __future__ import annotations
@@ -485,6 +493,96 @@ def wall_cases():
     ]
 
 
+CONE_DEFAULTS = {"first_angle": -math.pi / 2, "angle_increment": math.pi / 180.0,
+                 "mount_x": 0.0, "mount_y": 0.0, "mount_yaw": 0.0, "width": 0.6,
+                 "emergency_distance": 0.4, "evade_distance": 1.2, "turn_gain": 1.0,
+                 "hold_time": 1.0}
+
+
+class Cone:
+    """An independent safety-cone avoidance holding its correction."""
+
+    def __init__(self, params):
+        self.p = {**CONE_DEFAULTS, **params}
+        self.c = 0.0
+
+    def cycle(self, ranges, v_planned, omega_planned, dt):
+        """(v, ω, rating); the correction moves on."""
+        p = self.p
+        start, step = p["mount_yaw"] + p["first_angle"], p["angle_increment"]
+        half = math.atan2(p["width"], 2.0 * p["emergency_distance"])
+        corridor = []
+        for i, r in enumerate(ranges):
+            if not (r >= 0.0 and r < INF):
+                continue
+            angle = start + i * step
+            e = (p["mount_x"] + r * math.cos(angle), p["mount_y"] + r * math.sin(angle))
+            rho, psi = math.hypot(*e), math.atan2(e[1], e[0])
+            clear_of(abs(psi), half, "bearing against the emergency cone")
+            clear_of(rho, p["emergency_distance"], "distance against r01")
+            if abs(psi) <= half and rho < p["emergency_distance"]:
+                return 0.0, 0.0, 1.0
+            clear_of(abs(e[1]), p["width"] / 2, "offset against the corridor")
+            clear_of(e[0], p["evade_distance"], "distance against r02")
+            if abs(e[1]) < p["width"] / 2 and 0.0 < e[0] < p["evade_distance"]:
+                corridor.append(e)
+        if not corridor:
+            self.c *= math.exp(-dt / p["hold_time"])
+            return v_planned, omega_planned + self.c, 0.0
+        front = min(x for x, _ in corridor)
+        lateral = math.fsum(y for _, y in corridor)
+        clear_of(lateral, 0.0, "side of the corridor's echoes")
+        far, near = p["evade_distance"], p["emergency_distance"]
+        urgency = min(1.0, max(0.0, (far - front) / (far - near)))
+        self.c = (-1.0 if lateral > 0.0 else 1.0) * p["turn_gain"] * (1.0 - front / far)
+        return v_planned * (1.0 - urgency), omega_planned + self.c, urgency
+
+
+def cone_case(name, params, steps_in, dt=0.1):
+    """A case of cycles (ranges, v_planned, omega_planned, stimulation)."""
+    cone = Cone(params)
+    steps = []
+    for ranges, v_planned, omega_planned, iota in steps_in:
+        v, omega, rating = cone.cycle(ranges, v_planned, omega_planned, dt)
+        steps.append({"inputs": {"ranges": [_json_range(r) for r in ranges],
+                                 "v_planned": v_planned, "omega_planned": omega_planned,
+                                 "stimulation": iota},
+                      "outputs": {"v": v, "omega": omega, "activity": iota * rating,
+                                  "target_rating": rating}})
+    return {"name": name, "params": params, "dt": dt, "steps": steps}
+
+
+def cone_cases():
+    """Cases of navigation.safety_cone."""
+    degree = math.pi / 180.0
+    ten = {"first_angle": -90 * degree, "angle_increment": 10 * degree}
+    free = [INF] * 19
+    right_box = wall_scan(19, -90 * degree, 10 * degree, [((0.8, -0.25), (0.8, 0.05))])
+    left_box = wall_scan(19, -90 * degree, 10 * degree, [((0.9, -0.05), (0.9, 0.28))])
+    close = [INF] * 9 + [0.3] + [INF] * 9
+    edge = [INF] * 4 + [0.3] + [INF] * 14
+    return [
+        cone_case("free corridor: the plan passes unchanged", ten,
+                  [(free, 0.4, 0.1, 1.0), (free, 0.3, -0.2, 0.5)]),
+        cone_case("obstacle right of centre: turn left, slow down, then fade", ten,
+                  [(right_box, 0.5, 0.0, 1.0), (right_box, 0.5, 0.2, 0.8)]
+                  + [(free, 0.5, 0.0, 1.0)] * 4),
+        cone_case("obstacle left of centre while turning", {**ten, "turn_gain": 2.0,
+                                                            "hold_time": 0.3},
+                  [(left_box, 0.3, 0.4, 1.0), (free, 0.3, 0.4, 1.0), (free, 0.3, 0.4, 1.0)]),
+        cone_case("emergency stop keeps the correction for afterwards", ten,
+                  [(right_box, 0.5, 0.0, 1.0), (close, 0.5, 0.0, 0.6), (free, 0.5, 0.0, 1.0)]),
+        cone_case("at the corridor's edge outside the emergency cone: urgent, no stop", ten,
+                  [(edge, 0.4, 0.0, 1.0)]),
+        cone_case("mount offset, NaN and negative beams, 181 beams",
+                  {"mount_x": 0.15, "mount_y": -0.03, "mount_yaw": 0.02, "width": 0.5,
+                   "emergency_distance": 0.3, "evade_distance": 1.0},
+                  [([NAN, -1.0] + wall_scan(179, -88 * degree, degree,
+                                            [((0.7, -0.3), (0.75, 0.12))]), 0.6, -0.1, 1.0)],
+                  dt=0.05),
+    ]
+
+
 def files() -> dict[str, str]:
     """File name → text of every navigation behaviour skill's vector file."""
     tracker = {"skill": "navigation.path_tracker",
@@ -504,7 +602,12 @@ def files() -> dict[str, str]:
                       "Fig. 7.56, regression line of §5.1.1 as the covariance's principal "
                       "axis",
             "cases": wall_cases()}
+    cone = {"skill": "navigation.safety_cone",
+            "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.2.6 and "
+                      "§4.4.1, the safety cone and the vehicle's corridor",
+            "cases": cone_cases()}
     return {"navigation.path_tracker.json": json.dumps(tracker, indent=1) + "\n",
+            "navigation.safety_cone.json": json.dumps(cone, indent=1) + "\n",
             "navigation.wall_following.json": json.dumps(wall, indent=1) + "\n",
             "navigation.potential_field.json": json.dumps(potential, indent=1) + "\n",
             "navigation.polar_histogram.json": json.dumps(steering, indent=1) + "\n"}

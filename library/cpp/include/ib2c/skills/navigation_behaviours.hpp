@@ -363,5 +363,76 @@ struct WallFollowing {
   }
 };
 
+/// Obstacle avoidance with the safety cone (book 7.2.6, 4.4.1) correcting a planned motion:
+/// (ranges[Beams], v_planned, omega_planned) -> (v, omega).
+template <class T, std::size_t Beams>
+struct SafetyCone {
+  static constexpr std::size_t kInputs = Beams + 2;  // ranges [m], v_planned, omega_planned
+  static constexpr std::size_t kOutputs = 2;         // v [m/s], omega [rad/s]
+  static constexpr std::size_t kDerived = 0;
+  using Inputs = std::array<T, kInputs>;
+  using Outputs = std::array<T, kOutputs>;
+  struct Params : scan::ScanGeometry<T> {
+    T width = T(0.6);               // [m]
+    T emergency_distance = T(0.4);  // [m]
+    T evade_distance = T(1.2);      // [m]
+    T turn_gain = T(1.0);           // [rad/s]
+    T hold_time = T(1.0);           // [s]
+  };
+  Params params{};
+  T correction = T(0);  // the last correction of the turn rate [rad/s]
+
+  void reset() noexcept { correction = T(0); }
+  void transfer(const Inputs& in, T /*iota*/, T dt, Outputs& out) const noexcept {
+    const Correction c = correct(in, dt);
+    if (c.emergency) {
+      out[0] = out[1] = T(0);
+      return;
+    }
+    out[0] = in[Beams] * (T(1) - c.urgency);
+    out[1] = in[Beams + 1] + c.rate;
+  }
+  T target_rating(const Inputs& in) const noexcept { return correct(in, T(0)).urgency; }
+  T activity(const Inputs& /*in*/, T iota, T rating) const noexcept { return iota * rating; }
+  void commit(const Inputs& in, T /*iota*/, T dt) noexcept { correction = correct(in, dt).rate; }
+
+ private:
+  struct Correction {
+    bool emergency;
+    T urgency;
+    T rate;
+  };
+  Correction correct(const Inputs& in, T dt) const noexcept {
+    const T near = params.emergency_distance;
+    const T far = params.evade_distance;
+    const T half_width = T(0.5) * params.width;
+    const T emergency_half = cone_half_angle(params.width, near);
+    const T start = params.mount_yaw + params.first_angle;
+    T front = ScanConstants<T>::kInfinity;
+    T lateral = T(0);
+    for (std::size_t i = 0; i < Beams; ++i) {
+      const T range = in[i];
+      if (!(range >= T(0) && range < ScanConstants<T>::kInfinity)) continue;
+      const T angle = start + T(i) * params.angle_increment;
+      T radius;
+      T bearing;
+      scan::body_polar(range, std::cos(angle), std::sin(angle), params.mount_x, params.mount_y,
+                       radius, bearing);
+      if (math::absolute(bearing) <= emergency_half && radius < near)
+        return {true, T(1), correction};
+      const T along = radius * std::cos(bearing);
+      const T across = radius * std::sin(bearing);
+      if (math::absolute(across) < half_width && along > T(0) && along < far) {
+        if (along < front) front = along;
+        lateral += across;
+      }
+    }
+    if (front == ScanConstants<T>::kInfinity)
+      return {false, T(0), correction * std::exp(-dt / params.hold_time)};
+    const T side = lateral > T(0) ? T(-1) : T(1);
+    return {false, math::ramp(front, far, near), side * params.turn_gain * (T(1) - front / far)};
+  }
+};
+
 }  // namespace skills
 }  // namespace ib2c
