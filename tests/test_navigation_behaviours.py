@@ -19,6 +19,7 @@ from ib2c.library.navigation.skills_field import PotentialField
 from ib2c.library.navigation.skills_steering import PolarHistogramSteering
 from ib2c.library.navigation.skills_tracking import PathTrackerBehaviour
 from ib2c.library.navigation.skills_wall import WallFollowing, moment_direction
+from ib2c.library.navigation.skills_wandering import WanderingStandpoint
 from ib2c.library.signature import SkillKind
 from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.world_description import load_world
@@ -30,7 +31,8 @@ BEHAVIOURS = {"navigation.path_tracker": PathTrackerBehaviour,
               "navigation.polar_histogram": PolarHistogramSteering,
               "navigation.potential_field": PotentialField,
               "navigation.wall_following": WallFollowing,
-              "navigation.safety_cone": SafetyCone}
+              "navigation.safety_cone": SafetyCone,
+              "navigation.wandering_standpoint": WanderingStandpoint}
 FILES = {name: VECTORS / f"{name}.json" for name in BEHAVIOURS}
 
 
@@ -440,6 +442,29 @@ def test_cone_correction_fades_with_the_hold_time():
     later = [_cycle(skill, free, 1.0, 0.1)[1] for _ in range(3)]
     assert first[1] == pytest.approx(1.0 - 0.8 / 1.2)
     assert later == pytest.approx([first[1] * math.exp(-0.2 * k) for k in (1, 2, 3)])
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data())
+def test_wandering_principles_over_runs(data):
+    """P1 and the rating range each cycle; P3: a run under other activations rates and
+    decides the same; P2: at the goal (r = 0) a = ι."""
+    params = _scan_params(data, WanderingStandpoint)
+    first, second = WanderingStandpoint(params), WanderingStandpoint(params)
+    beams = params["beams"]
+    for _ in range(data.draw(st.integers(1, 10))):
+        scan = np.array(data.draw(st.lists(ranges, min_size=beams, max_size=beams)))
+        inputs = [scan, *(data.draw(coordinates) for _ in range(2)), data.draw(headings),
+                  *(data.draw(coordinates) for _ in range(2))]
+        iota, other = data.draw(iotas), data.draw(iotas)
+        a = _cycle(first, inputs, iota, 0.05)
+        b = _cycle(second, inputs, other, 0.05)
+        assert 0.0 <= a[-1] <= 1.0 and 0.0 <= a[-2] <= iota
+        assert a[-1] == b[-1] and a[:2] == b[:2] and first.memory == second.memory
+        assert 0.0 <= a[0] <= params["speed"]
+    at_goal = [np.full(beams, math.inf), 1.0, 2.0, 0.3, 1.0, 2.0]
+    iota = data.draw(iotas)
+    assert _cycle(first, at_goal, iota, 0.05)[-2:] == [iota, 0.0]
 
 
 def test_steering_aims_inside_the_valley_not_at_its_edge():

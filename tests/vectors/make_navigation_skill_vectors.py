@@ -49,6 +49,15 @@ Safety cone (book §7.2.6, §4.4.1): end points e of beams with a finite range �
 u = min(1, max(0, (r₀₂ − f)/(r₀₂ − r₀₁))), correction c = s·turn_gain·(1 − f/r₀₂) with s = −1
 when Σe_y > 0, else +1; v = v_planned·(1 − u), ω = ω_planned + c, rating u. An empty corridor:
 c ← c·exp(−dt/hold_time), v = v_planned, ω = ω_planned + c, rating 0. Activity ι·rating.
+
+Wandering standpoint (book §7.2.6, Algorithm 7.12, band r_0 < r < r_s, 360° fix): a
+phase-by-phase transcription on end points (ρ, ψ) from the body origin — the summed wrapped
+heading changes reset after |Σ| ≥ 2π, flipping the side and starting the preference when the
+goal distance did not shrink by goal_tolerance since the last check; the corridor toward the
+goal; the obstacle's run of hits around the beam nearest the goal; the tangent ψ + s(π/2 −
+clamp(2(ρ − r_f)/r_f, ±π/4)) at the nearest echo. Rating 1 − exp(−D/r_s), 0 at the goal;
+activity ι. The closed-loop case drives the unicycle with the outputs through a scene of
+walls, ray-cast here.
 """
 
 from __future__ import annotations
@@ -583,6 +592,185 @@ def cone_cases():
     ]
 
 
+WANDER_DEFAULTS = {"first_angle": -math.pi / 2, "angle_increment": math.pi / 180.0,
+                   "mount_x": 0.0, "mount_y": 0.0, "mount_yaw": 0.0, "sensor_range": 3.0,
+                   "follow_distance": 0.6, "width": 0.4, "speed": 0.3, "turn_gain": 2.0,
+                   "goal_tolerance": 0.1, "gap": 0.3, "preference_time": 20.0}
+
+
+def wrap(angle):
+    """angle in (−π, π] (math.remainder gives [−π, π]; −π becomes π)."""
+    value = math.remainder(angle, 2.0 * math.pi)
+    return math.pi if value == -math.pi else value
+
+
+class Wanderer:
+    """An independent transcription of the wandering standpoint algorithm."""
+
+    def __init__(self, params):
+        self.p = {**WANDER_DEFAULTS, **params}
+        self.phase, self.side, self.turned, self.check = "goal", 1.0, 0.0, None
+        self.prefer, self.previous = 0.0, None
+
+    def _points(self, ranges):
+        p = self.p
+        start, step = p["mount_yaw"] + p["first_angle"], p["angle_increment"]
+        points = []
+        for i, r in enumerate(ranges):
+            angle = start + i * step
+            if r >= 0.0 and r < INF:
+                e = (p["mount_x"] + r * math.cos(angle), p["mount_y"] + r * math.sin(angle))
+                points.append((math.hypot(*e), math.atan2(e[1], e[0])))
+            else:
+                points.append((INF, angle))
+        return points
+
+    def cycle(self, ranges, pose, goal, dt):
+        """(v, ω, rating); the memory moves on."""
+        p = self.p
+        distance = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
+        bearing = wrap(math.atan2(goal[1] - pose[1], goal[0] - pose[0]) - pose[2])
+        if self.previous is None:
+            self.previous, self.check = pose[2], distance
+        self.turned += wrap(pose[2] - self.previous)
+        self.previous = pose[2]
+        clear_of(abs(self.turned), 2.0 * math.pi, "turning against a full turn")
+        if abs(self.turned) >= 2.0 * math.pi:
+            self.turned = 0.0
+            clear_of(distance, self.check - p["goal_tolerance"], "progress at the check")
+            if distance >= self.check - p["goal_tolerance"]:
+                self.prefer, self.side = p["preference_time"], -self.side
+            self.check = distance
+        self.prefer = max(0.0, self.prefer - dt)
+        clear_of(distance, p["goal_tolerance"], "goal distance")
+        rating = 0.0 if distance <= p["goal_tolerance"] else \
+            1.0 - math.exp(-distance / p["sensor_range"])
+        if distance <= p["goal_tolerance"]:
+            self.phase = "arrived"
+            return 0.0, 0.0, rating
+        points = self._points(ranges)
+        reach = min(p["sensor_range"], distance)
+        blocking = INF
+        for rho, psi in points:
+            if rho == INF:
+                continue
+            along, lateral = rho * math.cos(psi - bearing), rho * math.sin(psi - bearing)
+            clear_of(along, reach, "corridor reach")
+            clear_of(abs(lateral), p["width"] / 2, "corridor width")
+            if 0.0 < along < reach and abs(lateral) < p["width"] / 2:
+                blocking = min(blocking, along)
+        if self.phase == "follow":
+            if blocking == INF:
+                self.phase = "goal"
+        else:
+            clear_of(blocking, p["follow_distance"], "block against the following distance")
+            if blocking <= p["follow_distance"]:
+                self._choose(points, bearing)
+                self.phase = "follow"
+            else:
+                self.phase = "goal"
+        direction = bearing
+        if self.phase == "follow":
+            finite = [(rho, k) for k, (rho, _) in enumerate(points) if rho < INF]
+            if finite:
+                finite.sort()
+                if len(finite) > 1:
+                    clear_of(finite[1][0], finite[0][0], "nearest echo")
+                rho, k = finite[0]
+                r_f = p["follow_distance"]
+                correction = min(max(2.0 * (rho - r_f) / r_f, -math.pi / 4), math.pi / 4)
+                direction = wrap(points[k][1] + self.side * (math.pi / 2 - correction))
+        return (p["speed"] * max(0.0, math.cos(direction)), p["turn_gain"] * direction,
+                rating)
+
+    def _choose(self, points, bearing):
+        p = self.p
+        offsets = sorted((abs(wrap(psi - bearing)), k) for k, (_, psi) in enumerate(points))
+        clear_of(offsets[1][0], offsets[0][0], "beam nearest the goal")
+        centre = offsets[0][1]
+
+        def hit(k):
+            clear_of(points[k][0], p["sensor_range"], "echo against r_s")
+            return points[k][0] < p["sensor_range"]
+
+        if not hit(centre):
+            return
+        ends = []
+        for direction in (1, -1):
+            k = centre
+            while 0 <= k + direction < len(points) and hit(k + direction):
+                jump = abs(points[k + direction][0] - points[k][0])
+                clear_of(jump, p["gap"], "range jump")
+                if jump >= p["gap"]:
+                    break
+                k += direction
+            ends.append(k)
+        left = wrap(points[ends[0]][1] - bearing)
+        right = wrap(bearing - points[ends[1]][1])
+        clear_of(left, right, "edge angles")
+        self.side = 1.0 if (left <= right) != (self.prefer > 0.0) else -1.0
+
+
+def wander_steps(wanderer, scans_poses, goal, dt, iotas):
+    """Steps for given (ranges, pose) pairs."""
+    steps = []
+    for (ranges, pose), iota in zip(scans_poses, iotas, strict=True):
+        v, omega, rating = wanderer.cycle(ranges, pose, goal, dt)
+        steps.append({"inputs": {"ranges": [_json_range(r) for r in ranges], "x": pose[0],
+                                 "y": pose[1], "heading": pose[2], "goal_x": goal[0],
+                                 "goal_y": goal[1], "stimulation": iota},
+                      "outputs": {"v": v, "omega": omega, "activity": iota,
+                                  "target_rating": rating}})
+    return steps
+
+
+def wander_closed_loop(name, params, walls, pose, goal, count, dt=0.05):
+    """A case driving the unicycle through `walls` with the outputs (a full-circle scan)."""
+    wanderer = Wanderer(params)
+    p = wanderer.p
+    beams = round(2.0 * math.pi / p["angle_increment"])
+    steps = []
+    for _ in range(count):
+        ranges = wall_scan(beams, p["first_angle"], p["angle_increment"], walls, pose)
+        ranges = [r if r < p["sensor_range"] else INF for r in ranges]
+        (step,) = wander_steps(wanderer, [(ranges, pose)], goal, dt, [1.0])
+        steps.append(step)
+        pose = unicycle(pose, step["outputs"]["v"], step["outputs"]["omega"], dt)
+    return {"name": name, "params": params, "dt": dt, "tolerance": 1e-9, "steps": steps}
+
+
+def wander_cases():
+    """Cases of navigation.wandering_standpoint."""
+    degree = math.pi / 180.0
+    five = {"first_angle": -90 * degree, "angle_increment": 5 * degree}
+    free = [INF] * 37
+    # a wall across the goal line, its left end nearer the line than its right end
+    block = wall_scan(37, -90 * degree, 5 * degree, [((0.5, -0.9), (0.5, 0.35))])
+    spin = Wanderer(five)
+    spin_poses = [((0.0, 0.0, 0.52 * k)) for k in range(14)]
+    spin_steps = wander_steps(spin, [(free, q) for q in spin_poses] + [(block, spin_poses[-1])],
+                              (5.0, 0.2), 0.1, [1.0] * 15)
+    near = Wanderer(five)
+    near_steps = wander_steps(near, [(block, (0.0, 0.0, 0.0)), (free, (0.0, 0.0, 0.0)),
+                                     (block, (0.0, 0.0, 0.0))], (5.0, 0.2), 0.1, [1.0, 0.3, 1.0])
+    return [
+        wander_closed_loop("around a box to the goal, closed loop",
+                           {"first_angle": -177.5 * degree, "angle_increment": 5 * degree,
+                            "speed": 0.4},
+                           [((2.0, -1.0), (3.0, -1.0)), ((3.0, -1.0), (3.0, 0.7)),
+                            ((3.0, 0.7), (2.0, 0.7)), ((2.0, 0.7), (2.0, -1.0))],
+                           (0.007, 0.0, 0.0), (5.0, 0.1), 420),
+        {"name": "blocked: follow on the nearer edge's side, free again: to the goal",
+         "params": five, "dt": 0.1, "tolerance": 1e-9, "steps": near_steps},
+        {"name": "a full turn without progress flips the side and prefers the larger angle",
+         "params": five, "dt": 0.1, "tolerance": 1e-9, "steps": spin_steps},
+        {"name": "at the goal: standstill and rating 0",
+         "params": five, "dt": 0.1, "tolerance": 1e-9,
+         "steps": wander_steps(Wanderer(five), [(block, (1.0, 1.0, 0.3))], (1.05, 0.97), 0.1,
+                               [0.7])},
+    ]
+
+
 def files() -> dict[str, str]:
     """File name → text of every navigation behaviour skill's vector file."""
     tracker = {"skill": "navigation.path_tracker",
@@ -606,7 +794,12 @@ def files() -> dict[str, str]:
             "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.2.6 and "
                       "§4.4.1, the safety cone and the vehicle's corridor",
             "cases": cone_cases()}
+    wander = {"skill": "navigation.wandering_standpoint",
+              "source": "tests/vectors/make_navigation_skill_vectors.py: book §7.2.6, "
+                        "Algorithm 7.12 with the corrected band and the 360° fix",
+              "cases": wander_cases()}
     return {"navigation.path_tracker.json": json.dumps(tracker, indent=1) + "\n",
+            "navigation.wandering_standpoint.json": json.dumps(wander, indent=1) + "\n",
             "navigation.safety_cone.json": json.dumps(cone, indent=1) + "\n",
             "navigation.wall_following.json": json.dumps(wall, indent=1) + "\n",
             "navigation.potential_field.json": json.dumps(potential, indent=1) + "\n",

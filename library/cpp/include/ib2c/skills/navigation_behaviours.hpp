@@ -434,5 +434,187 @@ struct SafetyCone {
   }
 };
 
+/// The wandering standpoint algorithm (book 7.2.6, Algorithm 7.12, corrected band and the
+/// 360-degree fix): (ranges[Beams], x, y, heading, goal_x, goal_y) -> (v, omega).
+template <class T, std::size_t Beams>
+struct WanderingStandpoint {
+  static constexpr std::size_t kInputs = Beams + 5;
+  static constexpr std::size_t kOutputs = 2;  // v [m/s], omega [rad/s]
+  static constexpr std::size_t kDerived = 0;
+  using Inputs = std::array<T, kInputs>;
+  using Outputs = std::array<T, kOutputs>;
+  enum Phase : int { kToGoal = 0, kFollow = 1, kArrived = 2 };
+  struct Params : scan::ScanGeometry<T> {
+    T sensor_range = T(3.0);      // [m]
+    T follow_distance = T(0.6);   // [m]
+    T width = T(0.4);             // [m]
+    T speed = T(0.3);             // [m/s]
+    T turn_gain = T(2.0);         // [1/s]
+    T goal_tolerance = T(0.1);    // [m]
+    T gap = T(0.3);               // [m]
+    T preference_time = T(20.0);  // [s]
+  };
+  struct Memory {
+    int state;
+    T side;          // +1: obstacle kept on the right
+    T turning;       // [rad] since the last check
+    T checkpoint;    // goal distance at the last check [m]
+    T larger_for;    // [s]
+    T last_heading;  // [rad], NaN before the first cycle
+  };
+  Params params{};
+  Memory memory{};
+
+  void reset() noexcept {
+    memory = {kToGoal, T(1), T(0), ScanConstants<T>::kNaN, T(0), ScanConstants<T>::kNaN};
+  }
+  void transfer(const Inputs& in, T /*iota*/, T dt, Outputs& out) const noexcept {
+    Memory next{};
+    cycle(in, dt, next, out);
+  }
+  T target_rating(const Inputs& in) const noexcept {
+    const T distance = std::hypot(in[Beams + 3] - in[Beams], in[Beams + 4] - in[Beams + 1]);
+    if (distance <= params.goal_tolerance) return T(0);
+    return T(1) - std::exp(-distance / params.sensor_range);
+  }
+  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+  void commit(const Inputs& in, T /*iota*/, T dt) noexcept {
+    Memory next{};
+    Outputs out{};
+    cycle(in, dt, next, out);
+    memory = next;
+  }
+
+ private:
+  struct Polar {
+    std::array<T, Beams> radius;
+    std::array<T, Beams> bearing;
+  };
+  void polar(const Inputs& in, Polar& points) const noexcept {
+    const T start = params.mount_yaw + params.first_angle;
+    for (std::size_t i = 0; i < Beams; ++i) {
+      const T angle = start + T(i) * params.angle_increment;
+      const T range = in[i];
+      if (range >= T(0) && range < ScanConstants<T>::kInfinity) {
+        scan::body_polar(range, std::cos(angle), std::sin(angle), params.mount_x,
+                         params.mount_y, points.radius[i], points.bearing[i]);
+      } else {
+        points.radius[i] = ScanConstants<T>::kInfinity;
+        points.bearing[i] = angle;
+      }
+    }
+  }
+  T corridor(const Polar& points, T goal_bearing, T goal_distance) const noexcept {
+    const T reach = std::min(params.sensor_range, goal_distance);
+    T nearest = ScanConstants<T>::kInfinity;
+    for (std::size_t i = 0; i < Beams; ++i) {
+      if (points.radius[i] == ScanConstants<T>::kInfinity) continue;
+      const T along = points.radius[i] * std::cos(points.bearing[i] - goal_bearing);
+      const T lateral = points.radius[i] * std::sin(points.bearing[i] - goal_bearing);
+      if (along > T(0) && along < reach && math::absolute(lateral) < T(0.5) * params.width &&
+          along < nearest)
+        nearest = along;
+    }
+    return nearest;
+  }
+  bool hit(const Polar& points, std::size_t i) const noexcept {
+    return points.radius[i] < params.sensor_range;
+  }
+  // (alpha_l, alpha_r) of the obstacle around the beam nearest the goal; NaN: none.
+  void edges(const Polar& points, T goal_bearing, T& left_angle, T& right_angle) const noexcept {
+    std::size_t centre = 0;
+    T best = ScanConstants<T>::kInfinity;
+    for (std::size_t i = 0; i < Beams; ++i) {
+      const T offset = math::absolute(math::wrap_angle(points.bearing[i] - goal_bearing));
+      if (offset < best) {
+        centre = i;
+        best = offset;
+      }
+    }
+    if (!hit(points, centre)) {
+      left_angle = right_angle = ScanConstants<T>::kNaN;
+      return;
+    }
+    std::size_t left = centre;
+    while (left + 1 < Beams && hit(points, left + 1) &&
+           math::absolute(points.radius[left + 1] - points.radius[left]) < params.gap)
+      ++left;
+    std::size_t right = centre;
+    while (right > 0 && hit(points, right - 1) &&
+           math::absolute(points.radius[right - 1] - points.radius[right]) < params.gap)
+      --right;
+    left_angle = math::wrap_angle(points.bearing[left] - goal_bearing);
+    right_angle = math::wrap_angle(goal_bearing - points.bearing[right]);
+  }
+  T boundary(const Polar& points, T side, T goal_bearing) const noexcept {
+    constexpr T kPi = ScanConstants<T>::kPi;
+    std::size_t index = Beams;
+    T nearest = ScanConstants<T>::kInfinity;
+    for (std::size_t i = 0; i < Beams; ++i) {
+      if (points.radius[i] < nearest) {
+        index = i;
+        nearest = points.radius[i];
+      }
+    }
+    if (index == Beams) return goal_bearing;
+    const T follow = params.follow_distance;
+    const T correction =
+        math::clamp(T(2) * (nearest - follow) / follow, T(-0.25) * kPi, T(0.25) * kPi);
+    return math::wrap_angle(points.bearing[index] + side * (T(0.5) * kPi - correction));
+  }
+  void cycle(const Inputs& in, T dt, Memory& next, Outputs& out) const noexcept {
+    constexpr T kFullTurn = T(2) * ScanConstants<T>::kPi;
+    next = memory;
+    const T x = in[Beams];
+    const T y = in[Beams + 1];
+    const T heading = in[Beams + 2];
+    const T goal_distance = std::hypot(in[Beams + 3] - x, in[Beams + 4] - y);
+    const T goal_bearing =
+        math::wrap_angle(std::atan2(in[Beams + 4] - y, in[Beams + 3] - x) - heading);
+    if (next.last_heading != next.last_heading) {
+      next.last_heading = heading;
+      next.checkpoint = goal_distance;
+    }
+    const T change = math::wrap_angle(heading - next.last_heading);
+    if (change == change) next.turning += change;
+    if (math::absolute(next.turning) >= kFullTurn) {
+      next.turning = T(0);
+      if (!(goal_distance < next.checkpoint - params.goal_tolerance)) {
+        next.larger_for = params.preference_time;
+        next.side = -next.side;
+      }
+      next.checkpoint = goal_distance;
+    }
+    next.larger_for = math::maximum(T(0), next.larger_for - dt);
+    next.last_heading = heading;
+    if (goal_distance <= params.goal_tolerance) {
+      next.state = kArrived;
+      out[0] = out[1] = T(0);
+      return;
+    }
+    Polar points;
+    polar(in, points);
+    const T blocking = corridor(points, goal_bearing, goal_distance);
+    if (next.state == kFollow) {
+      if (blocking == ScanConstants<T>::kInfinity) next.state = kToGoal;
+    } else if (blocking <= params.follow_distance) {
+      T left;
+      T right;
+      edges(points, goal_bearing, left, right);
+      if (left == left) {
+        const bool turn_left = (left <= right) != (next.larger_for > T(0));
+        next.side = turn_left ? T(1) : T(-1);
+      }
+      next.state = kFollow;
+    } else {
+      next.state = kToGoal;
+    }
+    const T direction =
+        next.state == kFollow ? boundary(points, next.side, goal_bearing) : goal_bearing;
+    out[0] = params.speed * math::maximum(T(0), std::cos(direction));
+    out[1] = params.turn_gain * direction;
+  }
+};
+
 }  // namespace skills
 }  // namespace ib2c
