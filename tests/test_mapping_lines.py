@@ -188,3 +188,12 @@ def test_room_is_clockwise_obstacle_counter_clockwise():
     room = [(0, 0), (0, 3), (4, 3), (4, 0)]
     assert signed_area(room) == -12.0 and is_room(room)
     assert not is_room(room[::-1])
+
+
+def test_regression_line_with_a_subnormal_correlation_is_the_axis_line():
+    # points almost on the x axis: Σ(x−x̄)(y−ȳ) is subnormal, 4a² underflows to 0
+    points = [(0.0, 0.0), (1.0, 1e-160), (2.0, 0.0), (3.0, -1e-160)]
+    line = regression_line(points)
+    assert abs(line.direction) < 1e-150 and line.residual < 1e-300
+    vertical = regression_line([(y, x) for x, y in points])
+    assert abs(abs(vertical.direction) - math.pi / 2) < 1e-12

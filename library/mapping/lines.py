@@ -164,7 +164,9 @@ def regression_line(points: ArrayLike) -> RegressionLine:
     """Line minimising Σhᵢ² through the centre of gravity, via the roots of (5.14)–(5.16).
 
     With z = tan γ, a z² + b' z − a = 0 has the roots z = −b'/(2a) ± √(1 + b'²/(4a²)),
-    whose product is −1; the root of smaller Σh² is taken. For a = 0 the line is horizontal
+    whose product is −1; the root of smaller Σh² is taken. They are computed in the stable
+    form q/a, −a/q (q = −(b' + sign(b')√(b'² + 4a²))/2), so a subnormal a gives the
+    near-axis line rather than a division by an underflowed 4a². For a = 0 the line is horizontal
     if b' ≥ 0 and vertical otherwise.
 
     Args:
@@ -192,14 +194,24 @@ def regression_line(points: ArrayLike) -> RegressionLine:
     if a == 0.0:
         candidates = [0.0 if b_prime >= 0.0 else math.pi / 2]
     else:
-        root = math.sqrt(1.0 + b_prime * b_prime / (4.0 * a * a))
-        candidates = [math.atan(-b_prime / (2.0 * a) + root),
-                      math.atan(-b_prime / (2.0 * a) - root)]
+        # The roots as q/a and −a/q with q = −(b' + sign(b')·√(b'² + 4a²))/2, the form that
+        # neither cancels nor divides by 4a² (which underflows for a subnormal a).
+        q = -0.5 * (b_prime + math.copysign(math.hypot(b_prime, 2.0 * a), b_prime))
+        candidates = [_fold(math.atan2(q, a)), _fold(math.atan2(-a, q))]
     direction = min(candidates, key=lambda angle: _squared_distances(dx, dy, angle))
     if direction <= -math.pi / 2:
         direction += math.pi
     return RegressionLine((float(centroid[0]), float(centroid[1])), direction, a, b_prime,
                           _squared_distances(dx, dy, direction))
+
+
+def _fold(angle: float) -> float:
+    """A line direction into (−π/2, π/2] (a line is the same turned by π) [rad]."""
+    if angle > math.pi / 2:
+        return angle - math.pi
+    if angle <= -math.pi / 2:
+        return angle + math.pi
+    return angle
 
 
 def shift_end_points(points: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
