@@ -31,7 +31,7 @@ SIGNATURE = registry.signature("navigation.grid_planner")
 
 
 def outputs(capacity: int) -> list:
-    return [0.0] * 6 + [np.zeros(capacity), np.zeros(capacity)]
+    return [0.0] * 6 + [np.zeros(capacity), np.zeros(capacity)] + [0.0] * 4
 
 
 def test_vectors_are_up_to_date():

@@ -1,11 +1,12 @@
 # expect: clean
 # The mapping explorer (06) that plans its way: the occupancy grid it builds from its laser scan
 # feeds a global planner (book §7.1.1: A* on the grid, 8-connected, octile heuristic, obstacles
-# grown by the robot's radius, cells never observed taken as free), and the goal-seeking
-# behaviours steer to the plan's next waypoint instead of straight at the goal. A wall the robot
-# has not seen yet does not stop the plan; once the laser has seen it, the next plan, a second
-# later, goes round it — through the doorway, if the robot has looked through it. Obstacle
-# avoidance and safety stay reactive, on the sector clearances, as in the flagship.
+# grown by the robot's radius, cells never observed taken as free), and the Ljapunov-stable path
+# tracker (book §7.3) follows the plan's current segment instead of the flagship's goal seeking
+# and wall following. A wall the robot has not seen yet does not stop the plan; once the laser
+# has seen it, the next plan, a second later, goes round it — through the doorway, if the robot
+# has looked through it. Obstacle avoidance and safety stay reactive, on the sector clearances,
+# as in the flagship, and inhibit the tracker where they act.
 #
 # `ib2c sim` draws the first and the last plan on the trajectory plot and reports the distance
 # driven against the first plan and against the shortest path the world allows the body.
@@ -35,13 +36,11 @@ inputs:
 params:
   v_max: 0.35        # cruising speed [m/s]
   w_max: 1.4         # turning rate [rad/s]
-  w_follow: 0.6      # largest correction while following a wall [rad/s]
   d_halt: 0.07       # clearance of the emergency stop [m]
   d_stop: 0.12       # clearance where forward motion has stopped [m]
   d_slow: 0.65       # clearance where slowing down starts [m]
   d_turn: 0.40       # clearance where turning away starts [m]
-  d_side: 0.30       # wall distance kept while following [m]
-  d_follow: 0.55     # a wall nearer than this is followed [m]
+  d_side: 0.30       # side clearance where turning away starts [m]
 
 sensing:
   # ---- perception: clearances of named sectors ---------------------------------------------
@@ -123,70 +122,15 @@ sensing:
              goal_tolerance: 0.45}
 
 behaviours:
-  # ---- layer 1: goal seeking -------------------------------------------------------------
-  approach_goal:               # v > 0
+  # ---- layer 1: following the plan ------------------------------------------------------
+  track:                       # (v, omega) onto the plan's current segment (book §7.3)
+    skill: navigation.path_tracker
     stimulation: go
-    inhibition: [slow_down, emergency_stop, face_goal]
-    inputs: {d: plan.distance}
-    outputs: {v: v_max}
-    rating: ramp(d, 0, 1)
-    activity: iota
-
-  seek_left:                   # omega > 0 when the goal lies to the left
-    stimulation: go
-    inhibition: [avoid_right, follow_left_out, follow_right_in]
-    inputs: {b: plan.bearing}
-    outputs: {omega: clamp(2 * b, 0, w_max)}
-    rating: ramp(b, 0, 0.5)
-    activity: iota * ramp(b, 0.02, 0.2)
-
-  seek_right:                  # omega < 0 when the goal lies to the right
-    stimulation: go
-    inhibition: [avoid_left, follow_right_out, follow_left_in]
-    inputs: {b: plan.bearing}
-    outputs: {omega: -clamp(-2 * b, 0, w_max)}
-    rating: ramp(b, 0, -0.5)
-    activity: iota * ramp(b, -0.02, -0.2)
-
-  face_goal:                   # v = 0: turn on the spot towards a goal far off the heading
-    stimulation: go
-    inhibition: [avoid_left, avoid_right, follow_left_in, follow_left_out, follow_right_in,
-                 follow_right_out]
-    inputs: {b: plan.bearing}
-    outputs: {v: 0}
-    rating: ramp(abs(b), 0.6, 1.4)
-    activity: iota * rating
-
-  # ---- layer 2: wall following, while the goal lies behind the wall -------------------------
-  follow_left_in:              # omega > 0: back towards a wall on the left that falls behind
-    stimulation: go
-    inhibition: [avoid_right]
-    inputs: {l: clearance.left, b: plan.bearing}
-    outputs: {omega: clamp(2 * (l - d_side), 0, w_follow)}
-    rating: ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side + 0.1)
-    activity: iota * rating
-
-  follow_left_out:             # omega < 0: away from a wall on the left that comes too close
-    stimulation: go
-    inputs: {l: clearance.left, b: plan.bearing}
-    outputs: {omega: -clamp(2 * (d_side - l), 0, w_follow)}
-    rating: ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side - 0.1)
-    activity: iota * rating
-
-  follow_right_in:             # omega < 0: back towards a wall on the right
-    stimulation: go
-    inhibition: [avoid_left]
-    inputs: {r: clearance.right, b: plan.bearing}
-    outputs: {omega: -clamp(2 * (r - d_side), 0, w_follow)}
-    rating: ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side + 0.1)
-    activity: iota * rating
-
-  follow_right_out:            # omega > 0: away from a wall on the right
-    stimulation: go
-    inputs: {r: clearance.right, b: plan.bearing}
-    outputs: {omega: clamp(2 * (d_side - r), 0, w_follow)}
-    rating: ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side - 0.1)
-    activity: iota * rating
+    inhibition: [slow_down, emergency_stop, avoid_left, avoid_right]
+    inputs: {x: pose.x, y: pose.y, heading: pose.theta, from_x: plan.from_x,
+             from_y: plan.from_y, to_x: plan.to_x, to_y: plan.to_y}
+    params: {path_speed: 0.35, max_speed: 0.35, min_speed: 0.05, max_rate: 1.4, lead: 0.5,
+             q0: 1.0, q1: 2.0, error_tolerance: 0.5}
 
   # ---- layer 3: obstacle avoidance --------------------------------------------------------
   avoid_left:                  # omega > 0: turn away from obstacles on the right (or ahead)
@@ -244,14 +188,13 @@ behaviours:
   # ---- fusion: one per degree of freedom --------------------------------------------------
   fuse_v:
     fusion: weighted_average
-    channels: [approach_goal, face_goal, slow_down, emergency_stop, back_off, hold_speed]
+    channels: [track, slow_down, emergency_stop, back_off, hold_speed]
     fuse: [v]
     stimulation: 1
 
   fuse_omega:
     fusion: weighted_average
-    channels: [seek_left, seek_right, follow_left_in, follow_left_out, follow_right_in,
-               follow_right_out, avoid_left, avoid_right, hold_heading]
+    channels: [track, avoid_left, avoid_right, hold_heading]
     fuse: [omega]
     stimulation: 1
 

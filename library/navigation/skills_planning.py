@@ -125,6 +125,12 @@ class GridPlannerSkill(Module):
                  doc="x of the kept plan's waypoints in order, NaN after the last"),
             Port("path_y", unit="m", shape=("waypoints",),
                  doc="y of the kept plan's waypoints in order, NaN after the last"),
+            Port("from_x", unit="m", doc="x where the current segment starts: the waypoint "
+                 "before the next one, or where the plan started; NaN without a plan"),
+            Port("from_y", unit="m", doc="y where the current segment starts"),
+            Port("to_x", unit="m", doc="x of the next waypoint, where the segment ends (for "
+                 "navigation.path_tracker)"),
+            Port("to_y", unit="m", doc="y of the next waypoint"),
         ),
         params=GRID_PARAMS + (
             Param("method", 0.0, range=(0.0, 1.0), unit="1",
@@ -240,7 +246,14 @@ class GridPlannerSkill(Module):
         outputs[5] = 1.0 if self._count else 0.0
         if not self._count:
             outputs[0] = outputs[1] = outputs[2] = outputs[3] = math.nan
+            outputs[8] = outputs[9] = outputs[10] = outputs[11] = math.nan
             return
+        if self._next:
+            outputs[8] = float(self._xs[self._next - 1])
+            outputs[9] = float(self._ys[self._next - 1])
+        else:
+            outputs[8], outputs[9] = self._start
+        outputs[10], outputs[11] = float(self._xs[self._next]), float(self._ys[self._next])
         after = min(self._next + 1, self._count - 1)
         outputs[0], outputs[1] = waypoint_view(x, y, theta, float(self._xs[self._next]),
                                                float(self._ys[self._next]))

@@ -261,6 +261,7 @@ def run_case(name, params, grid, capacity, steps_in, grids=None):
     columns, rows = grid["columns"], grid["rows"]
     goal_seen, since = (NAN, NAN), 0
     kept, next_index = None, 0
+    planned_from = (NAN, NAN)
     steps = []
     for n, (pose, goal) in enumerate(steps_in):
         probability = grids[n] if grids else grid["probability"]
@@ -268,13 +269,15 @@ def run_case(name, params, grid, capacity, steps_in, grids=None):
         if since == 0 or moved:
             kept, next_index = plan(probability, pose, goal, params, columns, rows,
                                     capacity), 0
+            planned_from = (pose[0], pose[1])
             goal_seen, since = goal, 0
         since += 1
         if since >= params["replan_every"]:
             since = 0
         out = {"distance": NAN, "bearing": NAN, "distance_after": NAN, "bearing_after": NAN,
                "path_length": NAN, "found": 0.0, "path_x": [NAN] * capacity,
-               "path_y": [NAN] * capacity}
+               "path_y": [NAN] * capacity, "from_x": NAN, "from_y": NAN, "to_x": NAN,
+               "to_y": NAN}
         if kept is not None:
             points, length = kept
             while next_index < len(points) - 1:
@@ -289,6 +292,9 @@ def run_case(name, params, grid, capacity, steps_in, grids=None):
             out["distance"], out["bearing"] = view(pose, points[next_index])
             out["distance_after"], out["bearing_after"] = view(pose, points[after])
             out["path_length"], out["found"] = length, 1.0
+            start = points[next_index - 1] if next_index else planned_from
+            out["from_x"], out["from_y"] = start[0], start[1]
+            out["to_x"], out["to_y"] = points[next_index]
             for m, (x, y) in enumerate(points):
                 out["path_x"][m], out["path_y"][m] = x, y
         steps.append({"inputs": {"occupancy": probability, "x": pose[0], "y": pose[1],

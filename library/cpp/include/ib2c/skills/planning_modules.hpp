@@ -40,7 +40,7 @@ template <class T, std::size_t Columns, std::size_t Rows, std::size_t Cells,
 struct GridPlannerModule {
   static_assert(Cells == Columns * Rows, "cells must be columns * rows");
   static constexpr std::size_t kInputs = Cells + 5;
-  static constexpr std::size_t kOutputs = 6 + 2 * Waypoints;
+  static constexpr std::size_t kOutputs = 10 + 2 * Waypoints;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
   struct Params : mapping::GridPlacement<T> {
@@ -130,6 +130,8 @@ struct GridPlannerModule {
       length = astar_.path_length();
     }
     waypoints(cells, length, goal_x, goal_y);
+    start_x_ = x;
+    start_y_ = y;
   }
 
   /// Replace `cell` by the free cell nearest it within `reach` cell edges (centre to centre;
@@ -255,10 +257,17 @@ struct GridPlannerModule {
     }
     out[4] = length_;
     out[5] = count_ > 0 ? T(1) : T(0);
+    constexpr std::size_t kSegment = 6 + 2 * Waypoints;  // from_x, from_y, to_x, to_y
     if (count_ == 0) {
       out[0] = out[1] = out[2] = out[3] = std::numeric_limits<T>::quiet_NaN();
+      out[kSegment] = out[kSegment + 1] = out[kSegment + 2] = out[kSegment + 3] =
+          std::numeric_limits<T>::quiet_NaN();
       return;
     }
+    out[kSegment] = next_ > 0 ? xs_[next_ - 1] : start_x_;
+    out[kSegment + 1] = next_ > 0 ? ys_[next_ - 1] : start_y_;
+    out[kSegment + 2] = xs_[next_];
+    out[kSegment + 3] = ys_[next_];
     const std::size_t after = next_ + 1 < count_ ? next_ + 1 : count_ - 1;
     view(x, y, theta, xs_[next_], ys_[next_], out[0], out[1]);
     view(x, y, theta, xs_[after], ys_[after], out[2], out[3]);
@@ -273,6 +282,8 @@ struct GridPlannerModule {
   GridWavefront wavefront_{static_cast<int>(Rows), static_cast<int>(Columns)};
   std::size_t count_ = 0;
   std::size_t next_ = 0;
+  T start_x_ = std::numeric_limits<T>::quiet_NaN();  // where the kept plan started [m]
+  T start_y_ = std::numeric_limits<T>::quiet_NaN();
   std::size_t steps_since_plan_ = 0;
   T length_ = std::numeric_limits<T>::quiet_NaN();
   T goal_x_ = std::numeric_limits<T>::quiet_NaN();
