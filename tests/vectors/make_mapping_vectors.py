@@ -36,28 +36,9 @@ from pathlib import Path
 
 import numpy as np
 from freshness import is_fresh  # beside this script
+from vector_json import plain  # beside this script
 
 HERE = Path(__file__).resolve().parent / "mapping"
-
-
-def _json(value):
-    """NaN → null, numpy numbers → floats, recursively."""
-    if isinstance(value, dict):
-        return {k: _json(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_json(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _json(value.tolist())
-    if isinstance(value, bool | str) or value is None:
-        return value
-    if isinstance(value, int | np.integer):
-        return int(value)
-    value = float(value)
-    if math.isnan(value):
-        return None
-    if math.isinf(value):
-        return "inf" if value > 0 else "-inf"
-    return value
 
 
 # ---------------------------------------------------------------- occupancy grid (A13)
@@ -358,7 +339,7 @@ def render() -> dict[str, str]:
     files = {}
     for build in (occupancy_update, artos_update, sector_tiles, regression, segmentation):
         data = build()
-        files[f"{data['name']}.json"] = json.dumps(_json(data), indent=1) + "\n"
+        files[f"{data['name']}.json"] = json.dumps(plain(data), indent=1) + "\n"
     return files
 
 

@@ -36,29 +36,11 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from freshness import is_fresh  # beside this script
 from scipy.linalg import expm
+from vector_json import plain  # beside this script
 
 HERE = Path(__file__).resolve().parent / "navigation"
-
-
-def _json(value):
-    """NaN → null, numpy numbers → floats, recursively."""
-    if isinstance(value, dict):
-        return {k: _json(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_json(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _json(value.tolist())
-    if isinstance(value, bool | str) or value is None:
-        return value
-    if isinstance(value, int | np.integer):
-        return int(value)
-    value = float(value)
-    if math.isnan(value):
-        return None
-    if math.isinf(value):
-        return "inf" if value > 0 else "-inf"
-    return value
 
 
 def _simpson(f, a, b, n=2000):
@@ -350,7 +332,7 @@ def render() -> dict[str, str]:
     for build in (turn_profile, s_curve, curvature_turns, path_tracker, polar_histogram,
                   elastic_band, river_feet, vehicle_corners, detour_points, cone_intersections):
         data = build()
-        files[f"{data['name']}.json"] = json.dumps(_json(data), indent=1) + "\n"
+        files[f"{data['name']}.json"] = json.dumps(plain(data), indent=1) + "\n"
     return files
 
 
@@ -358,7 +340,7 @@ def main(argv: list[str]) -> int:
     files = render()
     if "--check" in argv:
         stale = [name for name, text in files.items()
-                 if not (HERE / name).exists() or (HERE / name).read_text() != text]
+                 if not is_fresh(HERE / name, text)]
         print("stale: " + ", ".join(stale) if stale else "up to date")
         return 1 if stale else 0
     HERE.mkdir(parents=True, exist_ok=True)
