@@ -18,7 +18,7 @@ grown grid); tracking the plan between plans does not.
 >>> grid = np.full(15, 0.1); grid[[2, 7]] = 0.9  # a wall at column 2, rows 0 and 1
 >>> module = GridPlannerSkill({"columns": 5, "rows": 3, "waypoints": 4, "resolution": 1.0,
 ...                            "robot_radius": 0.0, "waypoint_spacing": 2.5})
->>> out = [0.0] * 6 + [np.zeros(4), np.zeros(4)]
+>>> out = [0.0] * 6 + [np.zeros(4), np.zeros(4)] + [0.0] * 4
 >>> module.step([grid, 0.5, 0.5, 0.0, 4.5, 0.5], 0.1, out)
 >>> out[6].tolist(), out[7].tolist()
 ([2.5, 4.5, nan, nan], [2.5, 0.5, nan, nan])
@@ -77,7 +77,7 @@ class GridPlannerSkill(Module):
     >>> module = GridPlannerSkill({"columns": 4, "rows": 1, "waypoints": 2, "resolution": 1.0,
     ...                            "robot_radius": 0.0, "waypoint_spacing": 1.0,
     ...                            "waypoint_reach": 0.6})
-    >>> out = [0.0] * 6 + [np.zeros(2), np.zeros(2)]
+    >>> out = [0.0] * 6 + [np.zeros(2), np.zeros(2)] + [0.0] * 4
     >>> module.step([np.full(4, 0.2), 0.5, 0.5, 0.0, 3.5, 0.5], 0.1, out)
     >>> out[0], out[2], out[6].tolist(), module.plan_points().tolist()
     (1.0, 2.0, [1.5, 2.5], [[0.5, 0.5], [1.5, 0.5], [2.5, 0.5]])
