@@ -335,7 +335,7 @@ class AvoidWall(_TimedTurn):
     )
 
     def reach(self) -> float:
-        """r + margin, the distance ahead the turn needs [m]."""
+        """The distance ahead the turn needs, r + margin with r = speed/rate [m]."""
         p = self.params
         return p["speed"] / p["rate"] + p["margin"]
 
