@@ -34,11 +34,11 @@ import sys
 from pathlib import Path
 
 from freshness import is_fresh  # beside this script
+from make_navigation_skill_vectors import clear_of, unicycle
 
 OUT = Path(__file__).resolve().parent / "skills"
 INF = float("inf")
 NAN = float("nan")
-MARGIN = 1e-9
 
 DEFAULTS = {
     "navigation.change_direction": {"speed": 0.3, "max_acceleration": 1.0,
@@ -50,13 +50,6 @@ DEFAULTS = {
 }
 PORT = {"navigation.change_direction": "angle", "navigation.s_curve": "offset",
         "navigation.curvature_turn": "angle", "navigation.avoid_wall": "distance"}
-
-
-def clear_of(value, border, what):
-    """Fail when a decision's value lies within MARGIN of its border."""
-    if math.isfinite(value) and math.isfinite(border) \
-            and abs(value - border) <= MARGIN * max(1.0, abs(border)):
-        raise ValueError(f"fragile vector: {what} {value!r} is at its border {border!r}")
 
 
 class Timed:
@@ -180,17 +173,6 @@ def case(skill, name, params, commands, iotas, dt=0.05, tolerance=1e-10):
         steps.append({"inputs": {PORT[skill]: _json(command), "stimulation": iota},
                       "outputs": {k: _json(v) for k, v in outputs.items()}})
     return {"name": name, "params": params, "dt": dt, "tolerance": tolerance, "steps": steps}
-
-
-def unicycle(pose, v, omega, dt):
-    """The exact arc of a unicycle driving (v, ω) for dt."""
-    x, y, heading = pose
-    if abs(omega) < 1e-12:
-        return (x + v * dt * math.cos(heading), y + v * dt * math.sin(heading), heading)
-    turned = heading + omega * dt
-    radius = v / omega
-    return (x + radius * (math.sin(turned) - math.sin(heading)),
-            y - radius * (math.cos(turned) - math.cos(heading)), turned)
 
 
 def wall_loop(name, params, wall, count, dt=0.05):
