@@ -25,7 +25,7 @@ def _read(paths: list[Path]) -> tuple[bytes, ...]:
 @functools.cache
 def seeds(target: str) -> tuple[bytes, ...]:
     """The seed files a target's mutations start from."""
-    if target == "check":
+    if target in ("check", "generate"):
         return _read([*FIXTURES.glob("*.yaml"), *FIXTURES.glob("groups/*.yaml"),
                       *EXAMPLES.glob("*/network.yaml")])
     if target == "robot":
@@ -39,6 +39,7 @@ def seeds(target: str) -> tuple[bytes, ...]:
 
 CHECK_FLAGS = ((), (), (), ("--format", "json"), ("--format", "sarif"), ("--no-warnings",),
                ("--allow-outside",), ("--proofs",))
+GENERATE_FLAGS = ((), (), ("--lang", "cpp"), ("--lang", "cpp", "--serial"))
 
 
 def _mutated(target: str) -> Callable[[random.Random], Case]:
@@ -70,6 +71,8 @@ def _sim_flags(rng: random.Random) -> tuple[str, ...]:
 def _flags(rng: random.Random, target: str) -> tuple[str, ...]:
     if target == "check":
         return rng.choice(CHECK_FLAGS)
+    if target == "generate":
+        return rng.choice(GENERATE_FLAGS)
     if target in ("robot", "world") and rng.random() < 0.15:
         return _sim_flags(rng)
     return ()
@@ -98,10 +101,12 @@ GENERATORS: tuple[tuple[float, Callable[[random.Random], Case]], ...] = (
     (6, _mutated("robot")),
     (6, _mutated("world")),
     (4, _mutated("trace")),
+    (8, _mutated("generate")),
     (20, _structured("check", structured.network)),
     (5, _structured("robot", structured.robot)),
     (5, _structured("world", structured.world)),
     (5, _structured("trace", structured.inputs_csv)),
+    (6, _structured("generate", structured.network)),
     (7, _noise("check", noise.random_bytes, "noise.bytes")),
     (5, _noise("check", noise.random_text, "noise.text")),
     (5, _noise("check", noise.token_soup, "noise.tokens")),

@@ -31,7 +31,14 @@ from pathlib import Path
 
 from tests.fuzz import corpus
 from tests.fuzz.case import Case, Outcome, judge
-from tests.fuzz.targets import TARGETS, clean_case, prepare_workspace, warm_up, write_case
+from tests.fuzz.targets import (
+    GENERATED,
+    TARGETS,
+    clean_case,
+    prepare_workspace,
+    warm_up,
+    write_case,
+)
 
 TAIL_LINES = 60
 WALL_FACTOR = 6  # a starved worker may take this many times the time limit in wall time
@@ -89,10 +96,18 @@ class Summary:
 
 
 def invoke(case: Case) -> int:
-    """Run one input's `ib2c` command line in this process; return its exit code."""
+    """Run one input's `ib2c` command line in this process; return its exit code.
+
+    After a successful `generate`, every Python file written must compile: a hostile name or
+    text that broke out of its literal raises here, which the judge sees as a traceback.
+    """
     from ib2c.cli.main import main
 
-    return main(TARGETS[case.target].argv(case.flags))
+    code = main(TARGETS[case.target].argv(case.flags))
+    if case.target == "generate" and code == 0:
+        for path in sorted(Path(GENERATED).rglob("*.py")):
+            compile(path.read_text(encoding="utf-8"), str(path), "exec")
+    return code
 
 
 def run_one(case: Case) -> int:

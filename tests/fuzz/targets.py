@@ -48,6 +48,9 @@ outputs:
   rot: {from: drive.rot}
 """
 SIM_FLAGS = ("--seconds", "0.1", "--no-plots", "-o", "sim_out")
+GENERATED = "generated"
+"""Where the generate target writes (relative to `case/`); every Python file it holds must
+compile, which `runner.invoke` checks after a successful run."""
 
 
 @dataclass(frozen=True)
@@ -80,6 +83,8 @@ TARGETS = {
                 "fuzz_world.yaml", *SIM_FLAGS)),
         Target("trace", "fuzz_inputs.csv",
                ("trace", "base/network.yaml", "--inputs", "fuzz_inputs.csv", "-o", "trace.csv")),
+        Target("generate", "network.yaml",
+               ("generate", "network.yaml", "--lang", "python", "-o", GENERATED)),
     )
 }
 
@@ -126,7 +131,8 @@ def warm_up(case_dir: Path) -> None:
 
     from ib2c.cli.main import main
 
-    samples = {"robot": "base/robot.yaml", "world": "base/world.yaml", "check": "robot.yaml"}
+    samples = {"robot": "base/robot.yaml", "world": "base/world.yaml", "check": "robot.yaml",
+               "generate": "robot.yaml"}
     previous = Path.cwd()
     os.chdir(case_dir)
     try:
@@ -157,7 +163,7 @@ def clean_case(case_dir: Path, written: list[Path]) -> None:
     """Remove an input's files and whatever its command wrote, restoring the workspace."""
     for path in written:
         path.unlink(missing_ok=True)
-    for output in ("sim_out", "trace.csv"):
+    for output in ("sim_out", "trace.csv", GENERATED):
         path = case_dir / output
         if path.is_dir():
             shutil.rmtree(path, ignore_errors=True)
