@@ -70,8 +70,12 @@ demo: setup
 bench: setup
 	$(BIN)/python -m bench.bench_cycle
 	$(BIN)/python -m bench.bench_check
+	$(BIN)/python -m bench.bench_occupancy
+	$(BIN)/python -m bench.bench_icp
+	$(BIN)/python -m bench.bench_fastslam
 	$(BIN)/python -m bench.bench_astar
 	$(BIN)/python -m bench.bench_wavefront
+	$(BIN)/python -m bench.bench_polar_histogram
 
 clean:
 	rm -rf .build out .pytest_cache .hypothesis
