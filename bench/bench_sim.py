@@ -1,0 +1,138 @@
+"""Time the simulator: bare physics, the control loop and the whole `ib2c sim` command.
+
+`python -m bench.bench_sim` (from the project root) runs the flagship
+(`examples/05_flagship_explorer`) in `examples/worlds/two_rooms.yaml` until its goals are
+reached (at most `--seconds`, 120 s by default) and prints, side by side, how many times faster
+than real time each of these is:
+
+- **bare pymunk** — only the physics of the same world: the body commands the control loop
+  recorded, replayed tick by tick (240 Hz) through the backend's velocity servo, without sensors,
+  readings or controller;
+- **loop pymunk**, **loop pybullet** — `Simulation.run` with the reference interpreter, as
+  `ib2c sim` calls it (sensors, readings, controller, recording), without loading the network or
+  writing anything;
+- **command**, **command, no plots** — the whole `ib2c sim` process (start-up, check, run, MCAP
+  and CSV, plots) in a fresh interpreter, wall time of the process.
+
+Every figure is the best of `--passes` (default 3). Options: `--seconds S`, `--passes N`,
+`--backends pymunk` (default: both).
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from ib2c.cli.sim_command import _estimate, pose_modules
+from ib2c.designer.resolve import build
+from ib2c.designer.robot_description import RobotSpec, load_robot
+from ib2c.runtime.backends.base import make_backend
+from ib2c.runtime.interpreter import Interpreter
+from ib2c.runtime.monitors import Monitor
+from ib2c.runtime.simulation import Simulation, SimulationResult
+from ib2c.runtime.world_description import load_world
+
+ROOT = Path(__file__).resolve().parent.parent
+NETWORK = ROOT / "examples" / "05_flagship_explorer" / "network.yaml"
+WORLD = ROOT / "examples" / "worlds" / "two_rooms.yaml"
+
+
+def _flagship() -> tuple[Any, RobotSpec]:
+    """The flagship's IR and its robot (the network names it relative to the project root)."""
+    ir = build(NETWORK).ir
+    assert ir is not None and ir.robot is not None
+    return ir, load_robot(str(ROOT / ir.robot))
+
+
+def control_loop(backend_name: str, seconds: float) -> tuple[float, SimulationResult]:
+    """Wall time [s] of one `Simulation.run` of the flagship, and its result."""
+    ir, robot = _flagship()
+    world = load_world(WORLD)
+    estimate, _ = _estimate(ir, None)
+    assert estimate is not None
+    compared = [name for name in pose_modules(ir)
+                if estimate and name != estimate[0].rsplit(".", 1)[0]]
+    backend = make_backend(backend_name, robot, world, ir.dt)
+    try:
+        simulation = Simulation(Interpreter(ir, Monitor()), backend,
+                                trace_columns=ir.trace_columns(), network=ir.name,
+                                estimate=estimate, compared=compared)
+        start = time.perf_counter()
+        result = simulation.run(seconds, stop_when_done=True)
+        elapsed = time.perf_counter() - start
+    finally:
+        backend.close()
+    return elapsed, result
+
+
+def bare_pymunk(result: SimulationResult) -> float:
+    """Wall time [s] of replaying the run's body commands on the physics alone."""
+    ir, robot = _flagship()
+    backend = make_backend("pymunk", robot, load_world(WORLD), ir.dt)
+    backend.reset(0)
+    ticks_per_cycle = backend.physics_rate * backend.control_period
+    tick = backend._tick
+    start = time.perf_counter()
+    done = 0
+    for cycle, (vx, vy, omega) in enumerate(result.commands):
+        end = int(round((cycle + 1) * ticks_per_cycle))
+        while done < end:
+            tick(vx, vy, omega)
+            done += 1
+    return time.perf_counter() - start
+
+
+def whole_command(seconds: float, plots: bool) -> float:
+    """Wall time [s] of one `ib2c sim` process of the flagship."""
+    with tempfile.TemporaryDirectory() as folder:
+        command = [sys.executable, "-m", "ib2c", "sim", str(NETWORK), "--world", str(WORLD),
+                   "--seconds", f"{seconds:g}", "--until-goals", "-o", folder]
+        if not plots:
+            command.append("--no-plots")
+        start = time.perf_counter()
+        subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
+        return time.perf_counter() - start
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run every contender `--passes` times and print × real time of the best pass."""
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--seconds", type=float, default=120.0)
+    parser.add_argument("--passes", type=int, default=3)
+    parser.add_argument("--backends", nargs="+", default=["pymunk", "pybullet"])
+    args = parser.parse_args(argv)
+    best: dict[str, float] = {}
+    simulated: dict[str, float] = {}
+
+    def keep(name: str, elapsed: float, seconds: float) -> None:
+        best[name] = min(best.get(name, float("inf")), elapsed)
+        simulated[name] = seconds
+
+    for _ in range(args.passes):
+        for backend in args.backends:
+            elapsed, result = control_loop(backend, args.seconds)
+            run_seconds = len(result.pose) * result.dt
+            keep(f"loop {backend}", elapsed, run_seconds)
+            if backend == "pymunk":
+                keep("bare pymunk", bare_pymunk(result), run_seconds)
+        for plots in (True, False):
+            name = "command" if plots else "command, no plots"
+            keep(name, whole_command(args.seconds, plots), simulated.get("loop pymunk",
+                                                                         args.seconds))
+    print("| contender | simulated s | wall s | × real time |")
+    print("|---|---:|---:|---:|")
+    for name in ("bare pymunk", *(f"loop {b}" for b in args.backends), "command",
+                 "command, no plots"):
+        if name in best:
+            print(f"| {name} | {simulated[name]:.2f} | {best[name]:.3f} | "
+                  f"{simulated[name] / best[name]:.1f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
