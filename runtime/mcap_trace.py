@@ -65,14 +65,27 @@ def behaviour_names(columns: tuple[str, ...]) -> list[str]:
 
 
 class _Layout:
-    """Which trace columns are outputs and which belong to behaviours."""
+    """Where outputs, behaviour values and grouped inputs sit in a result's rows.
 
-    def __init__(self, trace_columns: tuple[str, ...]) -> None:
+    Computed once per run, so writing a cycle indexes its rows instead of scanning names.
+
+    Args:
+        trace_columns: the output trace columns, `cycle` first.
+        input_columns: the columns of the input rows (`laser[0]`, …).
+    """
+
+    def __init__(self, trace_columns: tuple[str, ...], input_columns: tuple[str, ...]) -> None:
         self.columns = trace_columns[1:]
         self.behaviours = behaviour_names(trace_columns)
-        self.outputs = [c for c in self.columns
-                        if not any(c.startswith(b + ".") for b in self.behaviours)]
-
+        position = {c: k for k, c in enumerate(self.columns)}
+        self.meta = [(b, position[f"{b}.iota"], position[f"{b}.activity"],
+                      position[f"{b}.target_rating"],
+                      [(c[len(b) + 9:], k) for k, c in enumerate(self.columns)
+                       if c.startswith(f"{b}.derived.")]) for b in self.behaviours]
+        outputs = [c for c in self.columns
+                   if not any(c.startswith(b + ".") for b in self.behaviours)]
+        self.outputs = _grouping([(c, position[c]) for c in outputs])
+        self.inputs = _grouping(list(zip(input_columns, range(len(input_columns)))))
 
 def _register(writer: Writer) -> tuple[dict[str, int], dict[str, int]]:
     """The record channels and the schemas of laser scans (`scan`) and maps (`map`)."""
@@ -126,18 +139,16 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
     """The messages of the cycle stored at `index` of the result's lists."""
     time, x, y, heading = result.pose[index]
     stamp = _nanoseconds(time)
-    row = dict(zip(layout.columns, result.trace[index], strict=True))
-    meta: dict[str, dict] = {}
-    for b in layout.behaviours:
-        entry: dict = {m: _number(row[f"{b}.{m}"]) for m in ("iota", "activity",
-                                                             "target_rating")}
-        entry["derived"] = {c[len(b) + 9:]: _number(row[c]) for c in layout.columns
-                            if c.startswith(f"{b}.derived.")}
-        meta[b] = entry
+    row = result.trace[index]
+    meta: dict[str, dict] = {
+        b: {"iota": _number(row[iota]), "activity": _number(row[activity]),
+            "target_rating": _number(row[rating]),
+            "derived": {name: _number(row[k]) for name, k in derived}}
+        for b, iota, activity, rating, derived in layout.meta}
     vx, vy, omega = result.commands[index]
     messages: dict[str, dict] = {
-        "/ib2c/inputs": _grouped(result, result.inputs[index]),
-        "/ib2c/outputs": _grouped_columns(layout.outputs, [row[n] for n in layout.outputs]),
+        "/ib2c/inputs": _grouped(layout.inputs, result.inputs[index]),
+        "/ib2c/outputs": _grouped(layout.outputs, row),
         "/ib2c/behaviours": meta,
         "/ib2c/readings": {n: _number(v) for n, v in zip(
             result.readings, result.reading_rows[index], strict=True)},
@@ -158,25 +169,32 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
                            sequence=cycle)
 
 
-def _grouped(result: SimulationResult, row: list[float]) -> dict:
-    """One cycle's inputs by name: a number, or an array for a vector input."""
-    return _grouped_columns(result.input_columns or result.input_names, row)
+def _grouping(columns: list[tuple[str, int]]) -> list[tuple[str, list[int] | int]]:
+    """Names and row indices of columns, the columns `V[0]` … `V[N-1]` of a vector as `V`.
 
-
-def _grouped_columns(columns, row) -> dict:
-    """Values by column name, the columns `V[0]` … `V[N-1]` of a vector as the array `V`.
-
-    >>> _grouped_columns(("a", "v[0]", "v[1]"), [1.0, 2.0, float("nan")])
-    {'a': 1.0, 'v': [2.0, None]}
+    >>> _grouping([("a", 0), ("v[0]", 1), ("v[1]", 2)])
+    [('a', 0), ('v', [1, 2])]
     """
-    message: dict = {}
-    for column, value in zip(columns, row, strict=True):
+    groups: dict[str, list[int] | int] = {}
+    for column, index in columns:
         name, bracket, _ = column.partition("[")
         if bracket:
-            message.setdefault(name, []).append(_number(value))
+            elements = groups.setdefault(name, [])
+            assert isinstance(elements, list)
+            elements.append(index)
         else:
-            message[name] = _number(value)
-    return message
+            groups[name] = index
+    return list(groups.items())
+
+
+def _grouped(grouping: list[tuple[str, list[int] | int]], row: list[float]) -> dict:
+    """One cycle's values by name: a number, or an array for a vector.
+
+    >>> _grouped(_grouping([("a", 0), ("v[0]", 1), ("v[1]", 2)]), [1.0, 2.0, float("nan")])
+    {'a': 1.0, 'v': [2.0, None]}
+    """
+    return {name: [_number(row[k]) for k in index] if isinstance(index, list)
+            else _number(row[index]) for name, index in grouping}
 
 
 def _write_scan(writer: Writer, channel: int, result: SimulationResult, time: float,
@@ -195,7 +213,7 @@ def _write_scan(writer: Writer, channel: int, result: SimulationResult, time: fl
 
 def write_mcap(result: SimulationResult, path: Path) -> None:
     """The run as an MCAP file (see the module docstring)."""
-    layout = _Layout(result.trace_columns)
+    layout = _Layout(result.trace_columns, result.input_columns or result.input_names)
     with open(path, "wb") as stream:
         writer = Writer(stream, compression=CompressionType.ZSTD)
         writer.start(profile="", library="ib2c")
@@ -266,7 +284,7 @@ class LiveRunWriter:
         self.writer.start(profile="", library="ib2c")
         self.channel, schemas = _register(self.writer)
         self.topics = _Topics(self.writer, schemas)
-        self.layout = _Layout(result.trace_columns)
+        self.layout = _Layout(result.trace_columns, result.input_columns or result.input_names)
 
     def __call__(self, result: SimulationResult) -> None:
         """Write and forget every cycle recorded in `result`; flush."""

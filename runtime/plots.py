@@ -116,6 +116,25 @@ def plot_trajectory(result: SimulationResult, robot: RobotSpec, world: WorldSpec
     plt.close(figure)
 
 
+# Margins and gaps of the behaviour panels [inch]: what `tight_layout` finds for their fixed
+# fonts and the fixed range of ι, a, r, without measuring every label of every run again.
+_PANEL_MARGINS = {"left": 0.40, "right": 0.15, "bottom": 0.51, "top": 0.66}
+_PANEL_GAPS = (0.40, 0.39)  # between columns, between rows
+
+
+def _fixed_layout(figure, rows: int, cols: int) -> None:
+    """Place a grid of `rows` × `cols` panels with the margins and gaps above."""
+    width, height = figure.get_size_inches()
+    margins = _PANEL_MARGINS
+    panel_width = (width - margins["left"] - margins["right"] - (cols - 1) * _PANEL_GAPS[0]) / cols
+    panel_height = (height - margins["bottom"] - margins["top"]
+                    - (rows - 1) * _PANEL_GAPS[1]) / rows
+    figure.subplots_adjust(left=margins["left"] / width, right=1 - margins["right"] / width,
+                           bottom=margins["bottom"] / height, top=1 - margins["top"] / height,
+                           wspace=_PANEL_GAPS[0] / panel_width,
+                           hspace=_PANEL_GAPS[1] / panel_height)
+
+
 def plot_behaviours(result: SimulationResult, path: Path) -> None:
     """ι, a and r of every behaviour over time, written to `path`."""
     names = behaviour_names(result.trace_columns)
@@ -143,7 +162,7 @@ def plot_behaviours(result: SimulationResult, path: Path) -> None:
     for axes in grid[-1]:
         axes.set_xlabel("time [s]", fontsize=8)
     figure.suptitle(f"{result.network}: activation ι, activity a, target rating r")
-    figure.tight_layout()
+    _fixed_layout(figure, rows, cols)
     figure.savefig(path)
     plt.close(figure)
 
