@@ -85,7 +85,8 @@ class _Layout:
         outputs = [c for c in self.columns
                    if not any(c.startswith(b + ".") for b in self.behaviours)]
         self.outputs = _grouping([(c, position[c]) for c in outputs])
-        self.inputs = _grouping(list(zip(input_columns, range(len(input_columns)))))
+        self.inputs = _grouping([(c, k) for k, c in enumerate(input_columns)])
+
 
 def _register(writer: Writer) -> tuple[dict[str, int], dict[str, int]]:
     """The record channels and the schemas of laser scans (`scan`) and maps (`map`)."""
