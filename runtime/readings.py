@@ -84,6 +84,7 @@ class Readings:
     def reset(self, start: tuple[float, float, float] | None = None) -> None:
         """Back to the first goal; `start` is the pose the run starts from (default: world's)."""
         self.goal_index = 0
+        self.clearances: dict[str, float] | None = None
         self.start = tuple(float(v) for v in (start if start is not None else
                                               self.world.start))
 
@@ -101,14 +102,21 @@ class Readings:
         """The shape of every vector reading, by name (scalars are not listed)."""
         return {name: (len(vector),) for name, vector in self.suite.vectors.items()}
 
-    def compute(self, truth: Truth) -> dict:
-        """Raw and derived readings after `suite.read(truth)`; a vector reading is an array."""
+    def compute(self, truth: Truth, ranges_changed: bool = True) -> dict:
+        """Raw and derived readings after `suite.read(truth)`; a vector reading is an array.
+
+        Args:
+            truth: the robot's true state at this time.
+            ranges_changed: False when no range reading changed since the last call, so the
+                sector clearances of that call still hold (sensors slower than the cycle).
+        """
         values: dict = dict(self.suite.values)
         values.update(self.suite.vectors)
-        points, _ = self.suite.points()
-        clearance = np.maximum(np.hypot(points[:, 0], points[:, 1]) - self.extent, 0.0)
-        for name, mask in self.sectors:
-            values[name] = float(clearance[mask].min())
+        if ranges_changed or self.clearances is None:
+            points, _ = self.suite.points()
+            clearance = np.maximum(np.hypot(points[:, 0], points[:, 1]) - self.extent, 0.0)
+            self.clearances = {name: float(clearance[mask].min()) for name, mask in self.sectors}
+        values.update(self.clearances)
         values["bump"] = max((values[n] for n in self.bumpers), default=0.0)
         if self.compass:
             values["heading"] = values[self.compass]

@@ -133,6 +133,11 @@ class SensorSuite:
                     spec.declination, spec.field_strength, spec.hard_iron, spec.field_noise)))
             elif isinstance(spec, CliffSpec | WheelDropSpec):
                 self.floor.append((name, spec))
+        # A reading's beam axis, mount and direction are fixed by the robot: computed once.
+        self.beams = [_beam_layout(sensor) for sensor in self.range_sensors]
+        self.bearings = (np.concatenate([axis for axis, _, _ in self.beams]) if self.beams
+                         else np.zeros(0))
+        self.ranges_updated = True
         self.reset(0)
 
     def reset(self, seed: int) -> None:
@@ -192,10 +197,12 @@ class SensorSuite:
         """Update the sensors due at `truth.time` and return every raw reading."""
         x, y, heading = truth.pose
         c, s = math.cos(heading), math.sin(heading)
+        self.ranges_updated = False
         for sensor in self.range_sensors:
             spec = self.robot.sensors[sensor.name]
             if self._due(sensor.name, spec.rate, truth.time) is None:
                 continue
+            self.ranges_updated = True
             origins = np.column_stack([x + c * sensor.origins[:, 0] - s * sensor.origins[:, 1],
                                        y + s * sensor.origins[:, 0] + c * sensor.origins[:, 1]])
             world = sensor.angles + heading
@@ -247,16 +254,19 @@ class SensorSuite:
         """Body-frame end points of every current range reading and their beam axes [m, rad]."""
         if not self.range_sensors:
             return np.zeros((0, 2)), np.zeros(0)
-        chunks, axes = [], []
-        for sensor in self.range_sensors:
-            count = len(sensor.readings)
-            # A sonar casts several rays per reading; its reading lies on the cone's axis.
-            axis = sensor.angles.reshape(count, -1).mean(axis=1)
-            origin = sensor.origins.reshape(count, -1, 2).mean(axis=1)
-            chunks.append(origin + sensor.readings[:, None]
-                          * np.column_stack([np.cos(axis), np.sin(axis)]))
-            axes.append(axis)
-        return np.concatenate(chunks), np.concatenate(axes)
+        chunks = [origin + sensor.readings[:, None] * direction
+                  for sensor, (_, origin, direction) in zip(self.range_sensors, self.beams,
+                                                            strict=True)]
+        return np.concatenate(chunks), self.bearings
+
+
+def _beam_layout(sensor: _RangeSensor) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Axis [rad], origin (n, 2) [m] and unit direction (n, 2) of each reading of a sensor."""
+    count = len(sensor.angles) // sensor.rays_per_reading
+    # A sonar casts several rays per reading; its reading lies on the cone's axis.
+    axis = sensor.angles.reshape(count, -1).mean(axis=1)
+    origin = sensor.origins.reshape(count, -1, 2).mean(axis=1)
+    return axis, origin, np.column_stack([np.cos(axis), np.sin(axis)])
 
 
 def _in_sector(bearing: float, low: float, high: float) -> bool:

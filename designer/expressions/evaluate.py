@@ -79,17 +79,62 @@ def compile_expression(expr: Expr, slot_of: Callable[[Symbol], int]) -> Evaluato
     raise TypeError(f"not an expression node: {expr!r}")
 
 
+class _Leaf:
+    """A slot read or a constant: callers that know which read it directly (no call)."""
+
+    __slots__ = ("index", "value")
+
+    def __init__(self, index: int | None = None, value: float = 0.0) -> None:
+        self.index = index
+        self.value = value
+
+    def __call__(self, values: list[float]) -> float:
+        return self.value if self.index is None else values[self.index]
+
+
 def _constant(value: float) -> Evaluator:
-    return lambda values: value
+    return _Leaf(value=value)
 
 
 def _slot(index: int) -> Evaluator:
-    return lambda values: values[index]
+    return _Leaf(index=index)
 
 
 def _binary(function: Callable[[float, float], float], left: Evaluator, right: Evaluator
             ) -> Evaluator:
+    # Leaves are read in place: the same operations in the same order, fewer calls a cycle.
+    if isinstance(left, _Leaf) and isinstance(right, _Leaf):
+        i, j, a, b = left.index, right.index, left.value, right.value
+        if i is not None and j is not None:
+            return lambda values: function(values[i], values[j])
+        if i is not None:
+            return lambda values: function(values[i], b)
+        if j is not None:
+            return lambda values: function(a, values[j])
+    elif isinstance(left, _Leaf):
+        i, a = left.index, left.value
+        if i is not None:
+            return lambda values: function(values[i], right(values))
+        return lambda values: function(a, right(values))
+    elif isinstance(right, _Leaf):
+        j, b = right.index, right.value
+        if j is not None:
+            return lambda values: function(left(values), values[j])
+        return lambda values: function(left(values), b)
     return lambda values: function(left(values), right(values))
+
+
+def _ternary(function: Callable[[float, float, float], float], first: Evaluator,
+             second: Evaluator, third: Evaluator) -> Evaluator:
+    if isinstance(first, _Leaf) and first.index is not None and isinstance(second, _Leaf) \
+            and isinstance(third, _Leaf):
+        i, j, k = first.index, second.index, third.index
+        b, c = second.value, third.value
+        if j is not None and k is not None:
+            return lambda values: function(values[i], values[j], values[k])
+        if j is None and k is None:
+            return lambda values: function(values[i], b, c)
+    return lambda values: function(first(values), second(values), third(values))
 
 
 def _logic(op: str, left: Evaluator, right: Evaluator) -> Evaluator:
@@ -112,8 +157,10 @@ def _call(expr: Call, args: list[Evaluator]) -> Evaluator:
         return result
     if len(args) == 1:
         (only,) = args
+        if isinstance(only, _Leaf) and only.index is not None:
+            index = only.index
+            return lambda values: function(values[index])
         return lambda values: function(only(values))
     if len(args) == 2:
         return _binary(function, args[0], args[1])
-    first, second, third = args
-    return lambda values: function(first(values), second(values), third(values))
+    return _ternary(function, *args)

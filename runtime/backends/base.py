@@ -93,7 +93,7 @@ class Backend(abc.ABC):
     def _sense(self) -> dict[str, float]:
         truth = Truth(self.time, self.pose(), self.velocity(), self.contacts(), self.cast)
         self.suite.read(truth)
-        return self.readings.compute(truth)
+        return self.readings.compute(truth, self.suite.ranges_updated)
 
     @abc.abstractmethod
     def _place(self, pose: tuple[float, float, float]) -> None:
