@@ -184,9 +184,9 @@ class PybulletBackend(Backend):
         count = len(origins)
         if count == 0:
             return np.zeros(0), np.zeros(0)
-        starts = [[float(o[0]), float(o[1]), self.ray_height] for o in origins]
-        ends = [[float(o[0] + max_range * d[0]), float(o[1] + max_range * d[1]),
-                 self.ray_height] for o, d in zip(origins, directions, strict=True)]
+        height = np.full((count, 1), self.ray_height)
+        starts = np.hstack([origins, height]).tolist()
+        ends = np.hstack([origins + max_range * directions, height]).tolist()
         ranges = np.full(count, np.inf)
         incidence = np.zeros(count)
         hits = self._call(pybullet.rayTestBatch, starts, ends, numThreads=1,
