@@ -11,6 +11,8 @@ than real time each of these is:
 - **loop pymunk**, **loop pybullet** — `Simulation.run` with the reference interpreter, as
   `ib2c sim` calls it (sensors, readings, controller, recording), without loading the network or
   writing anything;
+- **loop pymunk, generated Python** — the same with the generated Python controller
+  (`ib2c sim --controller python`; the same trace);
 - **command**, **command, no plots** — the whole `ib2c sim` process (start-up, check, run, MCAP
   and CSV, plots) in a fresh interpreter, wall time of the process.
 
@@ -32,6 +34,7 @@ from ib2c.cli.sim_command import _estimate, pose_modules
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import RobotSpec, load_robot
 from ib2c.runtime.backends.base import make_backend
+from ib2c.runtime.generated_controller import GeneratedController
 from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.monitors import Monitor
 from ib2c.runtime.simulation import Simulation, SimulationResult
@@ -49,8 +52,15 @@ def _flagship() -> tuple[Any, RobotSpec]:
     return ir, load_robot(str(ROOT / ir.robot))
 
 
-def control_loop(backend_name: str, seconds: float) -> tuple[float, SimulationResult]:
-    """Wall time [s] of one `Simulation.run` of the flagship, and its result."""
+def control_loop(backend_name: str, seconds: float, controller: str = "interpreter"
+                 ) -> tuple[float, SimulationResult]:
+    """Wall time [s] of one `Simulation.run` of the flagship, and its result.
+
+    Args:
+        backend_name: `pymunk` or `pybullet`.
+        seconds: at most this much simulated time [s] (the run ends at the last goal).
+        controller: `interpreter` or `python` (the generated controller).
+    """
     ir, robot = _flagship()
     world = load_world(WORLD)
     estimate, _ = _estimate(ir, None)
@@ -59,7 +69,9 @@ def control_loop(backend_name: str, seconds: float) -> tuple[float, SimulationRe
                 if estimate and name != estimate[0].rsplit(".", 1)[0]]
     backend = make_backend(backend_name, robot, world, ir.dt)
     try:
-        simulation = Simulation(Interpreter(ir, Monitor()), backend,
+        network = Interpreter(ir, Monitor()) if controller == "interpreter" \
+            else GeneratedController(ir)
+        simulation = Simulation(network, backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 estimate=estimate, compared=compared)
         start = time.perf_counter()
@@ -120,16 +132,18 @@ def main(argv: list[str] | None = None) -> int:
             keep(f"loop {backend}", elapsed, run_seconds)
             if backend == "pymunk":
                 keep("bare pymunk", bare_pymunk(result), run_seconds)
+                elapsed, _ = control_loop(backend, args.seconds, "python")
+                keep("loop pymunk, generated Python", elapsed, run_seconds)
         for plots in (True, False):
             name = "command" if plots else "command, no plots"
             keep(name, whole_command(args.seconds, plots), simulated.get("loop pymunk",
                                                                          args.seconds))
     print("| contender | simulated s | wall s | × real time |")
     print("|---|---:|---:|---:|")
-    for name in ("bare pymunk", *(f"loop {b}" for b in args.backends), "command",
-                 "command, no plots"):
+    for name in ("bare pymunk", *(f"loop {b}" for b in args.backends),
+                 "loop pymunk, generated Python", "command", "command, no plots"):
         if name in best:
-            print(f"| {name} | {simulated[name]:.2f} | {best[name]:.3f} | "
+            print(f"| {name} | {simulated[name]:.2f} | {best[name]:.4g} | "
                   f"{simulated[name] / best[name]:.1f} |")
     return 0
 

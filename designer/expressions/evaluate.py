@@ -80,16 +80,16 @@ def compile_expression(expr: Expr, slot_of: Callable[[Symbol], int]) -> Evaluato
 
 
 class _Leaf:
-    """A slot read or a constant: callers that know which read it directly (no call)."""
+    """A slot read (`index` ≥ 0) or a constant (`index` −1): callers read it in place."""
 
     __slots__ = ("index", "value")
 
-    def __init__(self, index: int | None = None, value: float = 0.0) -> None:
+    def __init__(self, index: int = -1, value: float = 0.0) -> None:
         self.index = index
         self.value = value
 
     def __call__(self, values: list[float]) -> float:
-        return self.value if self.index is None else values[self.index]
+        return self.value if self.index < 0 else values[self.index]
 
 
 def _constant(value: float) -> Evaluator:
@@ -105,20 +105,20 @@ def _binary(function: Callable[[float, float], float], left: Evaluator, right: E
     # Leaves are read in place: the same operations in the same order, fewer calls a cycle.
     if isinstance(left, _Leaf) and isinstance(right, _Leaf):
         i, j, a, b = left.index, right.index, left.value, right.value
-        if i is not None and j is not None:
+        if i >= 0 and j >= 0:
             return lambda values: function(values[i], values[j])
-        if i is not None:
+        if i >= 0:
             return lambda values: function(values[i], b)
-        if j is not None:
+        if j >= 0:
             return lambda values: function(a, values[j])
     elif isinstance(left, _Leaf):
         i, a = left.index, left.value
-        if i is not None:
+        if i >= 0:
             return lambda values: function(values[i], right(values))
         return lambda values: function(a, right(values))
     elif isinstance(right, _Leaf):
         j, b = right.index, right.value
-        if j is not None:
+        if j >= 0:
             return lambda values: function(left(values), values[j])
         return lambda values: function(left(values), b)
     return lambda values: function(left(values), right(values))
@@ -126,13 +126,13 @@ def _binary(function: Callable[[float, float], float], left: Evaluator, right: E
 
 def _ternary(function: Callable[[float, float, float], float], first: Evaluator,
              second: Evaluator, third: Evaluator) -> Evaluator:
-    if isinstance(first, _Leaf) and first.index is not None and isinstance(second, _Leaf) \
+    if isinstance(first, _Leaf) and first.index >= 0 and isinstance(second, _Leaf) \
             and isinstance(third, _Leaf):
         i, j, k = first.index, second.index, third.index
         b, c = second.value, third.value
-        if j is not None and k is not None:
+        if j >= 0 and k >= 0:
             return lambda values: function(values[i], values[j], values[k])
-        if j is None and k is None:
+        if j < 0 and k < 0:
             return lambda values: function(values[i], b, c)
     return lambda values: function(first(values), second(values), third(values))
 
@@ -157,7 +157,7 @@ def _call(expr: Call, args: list[Evaluator]) -> Evaluator:
         return result
     if len(args) == 1:
         (only,) = args
-        if isinstance(only, _Leaf) and only.index is not None:
+        if isinstance(only, _Leaf) and only.index >= 0:
             index = only.index
             return lambda values: function(values[index])
         return lambda values: function(only(values))

@@ -1,7 +1,7 @@
 """Run a network in simulation and write its trace and plots.
 
 `ib2c sim NET.yaml --robot ROBOT.yaml --world WORLD.yaml [--backend pymunk|pybullet]
-[--seconds T] [--seed S] [--bind NAME=SOURCE ...] [-o DIR]`
+[--controller interpreter|python] [--seconds T] [--seed S] [--bind NAME=SOURCE ...] [-o DIR]`
 
 The network's inputs read the robot's readings by name and its outputs drive the robot's
 body velocity (see `ib2c.runtime.binding` and `ib2c.runtime.readings`); the robot defaults to the
@@ -103,6 +103,9 @@ def configure(parser) -> None:
     parser.add_argument("--world", metavar="WORLD.yaml", help="world description (default: "
                         "an empty plane)")
     parser.add_argument("--backend", choices=BACKENDS, default="pymunk")
+    parser.add_argument("--controller", choices=("interpreter", "python"), default="interpreter",
+                        help="run the reference interpreter or the generated Python controller "
+                        "(the same trace, faster; run-time monitors only with the interpreter)")
     parser.add_argument("--seconds", type=duration, default=30.0, help="simulated time [s]")
     parser.add_argument("--seed", type=seed, default=0, help="seed of every sensor's noise "
                         "(a whole number in [0, 2**63))")
@@ -193,6 +196,7 @@ def run(args) -> int:
     from ib2c.designer.robot_description import load_robot
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.binding import BindingError, parse_bind_options
+    from ib2c.runtime.generated_controller import GeneratedController
     from ib2c.runtime.interpreter import CycleError, Interpreter
     from ib2c.runtime.mcap_trace import write_run
     from ib2c.runtime.monitors import Monitor
@@ -238,7 +242,9 @@ def run(args) -> int:
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
         inputs, outputs = parse_bind_options(args.bind)
-        simulation = Simulation(Interpreter(ir, monitor), backend,
+        controller = Interpreter(ir, monitor) if args.controller == "interpreter" \
+            else GeneratedController(ir)
+        simulation = Simulation(controller, backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 input_bindings=inputs, output_bindings=outputs,
                                 estimate=estimate, compared=compared,

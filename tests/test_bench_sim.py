@@ -1,0 +1,25 @@
+"""The simulator benchmark runs end to end and reports every contender."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_bench_sim_reports_every_contender() -> None:
+    result = subprocess.run([sys.executable, "-m", "bench.bench_sim", "--seconds", "2",
+                             "--passes", "1", "--backends", "pymunk"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    rows = {fields[0]: fields[1:] for fields in (
+        [f.strip() for f in line.strip("|").split("|")] for line in result.stdout.splitlines()
+        if line.startswith("| ") and not line.startswith("| contender"))}
+    assert set(rows) == {"bare pymunk", "loop pymunk", "loop pymunk, generated Python",
+                         "command", "command, no plots"}
+    for name, (simulated, wall, speed) in rows.items():
+        assert float(simulated) == 2.0, name
+        assert float(wall) > 0 and abs(float(speed) - 2.0 / float(wall)) < 1e-3 * float(speed) \
+            + 0.1, name
