@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.util
 import sys
 from collections.abc import Sequence
 
@@ -26,30 +27,47 @@ COMMANDS: tuple[tuple[str, str], ...] = (
 )
 
 
-def parser() -> tuple[argparse.ArgumentParser, dict]:
-    """The argument parser with every available subcommand."""
+def parser(argv: Sequence[str] | None = None) -> tuple[argparse.ArgumentParser, dict]:
+    """The argument parser, with the arguments of the subcommand `argv` names.
+
+    Only that subcommand's module is imported (the others are listed by name and help text),
+    so `ib2c --help` does not pay for the designer, the code generators and the simulators.
+    Without `argv` every subcommand is configured.
+    """
     top = argparse.ArgumentParser(prog="ib2c", description="Design tool for iB2C behaviour "
                                   "networks.")
     top.add_argument("--version", action="version", version=f"ib2c {__version__}")
     sub = top.add_subparsers(dest="command", metavar="COMMAND")
+    chosen = _chosen(argv)
     handlers = {}
     for name, help_text in COMMANDS:
-        try:
-            module = importlib.import_module(f"ib2c.cli.{name}_command")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"ib2c.cli.{name}_command":
-                raise
+        module_name = f"ib2c.cli.{name}_command"
+        if importlib.util.find_spec(module_name) is None:
             continue
+        if chosen is not None and name != chosen:
+            sub.add_parser(name, help=help_text)
+            continue
+        module = importlib.import_module(module_name)
         command = sub.add_parser(name, help=help_text, description=module.__doc__)
         module.configure(command)
         handlers[name] = module.run
     return top, handlers
 
 
+def _chosen(argv: Sequence[str] | None) -> str | None:
+    """The subcommand `argv` names ("" for none), or None to configure them all."""
+    if argv is None:
+        return None
+    # Top-level options take no values, so the first other word is the subcommand.
+    words = [word for word in argv if not word.startswith("-")]
+    return words[0] if words else ""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script."""
-    top, handlers = parser()
-    args = top.parse_args(argv)
+    words = list(sys.argv[1:] if argv is None else argv)
+    top, handlers = parser(words)
+    args = top.parse_args(words)
     if args.command is None:
         top.print_help()
         return 2
