@@ -1,4 +1,4 @@
-"""Principle 4, fusion neutrality, decided for the fusion modes (book §8.3.2, spec §2.1).
+"""Principle 4, fusion neutrality, proved once per fusion mode for every channel count.
 
 `fused(mode, iota, activities, ratings)` gives the fused activity and target rating of a mode as
 z3 terms, formula for formula as `ib2c.library.fusion` computes them (including the all-zero
@@ -7,12 +7,22 @@ cases and the lowest-index tie rule of `maximum`); the tests check the two agree
 
     min_c a_c · ι ≤ a ≤ min(1, Σ a_c) · ι   and   min_c r_c ≤ r ≤ max_c r_c
 
-or returns a counterexample. Results are cached by (mode, p): a network pays once per
-channel count. A mode without formulas here (a fusion the language does not know) is
-undecided rather than assumed neutral.
+or returns a counterexample. The proof is about the mode, not about p (`mode_lemma`): the
+weighted modes read the channels only through the sums p, S1 = Σa_c, S2 = Σa_c², W = Σa_c·r_c,
+R = Σr_c and the extremes; `maximum` returns one channel's activity and one channel's rating.
+Facts about those quantities that hold for every p come from one channel at a time (a
+per-channel inequality whose coefficients do not depend on the channel sums to the same
+inequality of the sums), and z3 proves each such channel fact, and then the claim over the
+quantities with p symbolic, once per mode. For a given p it remains to see that the terms of
+`fused` are an instance of the lemma, a walk over the terms with no solver. A formula that is
+no instance (or a lemma that fails) falls back to direct queries over all channels, which also
+give the counterexample of a refutation. A mode without formulas here (a fusion the language
+does not know) is undecided rather than assumed neutral.
 
->>> neutrality("weighted_average", 3).status.value
+>>> neutrality("weighted_average", 300).status.value
 'proved'
+>>> mode_lemma("maximum")
+True
 """
 
 from __future__ import annotations
@@ -39,28 +49,64 @@ def fused(mode: str, iota: z3.ArithRef, activities: Sequence[z3.ArithRef],
         >>> z3.simplify(a), z3.simplify(r)
         (4/5, 1/2)
     """
-    p = len(activities)
-    zero = z3.RealVal(0)
     if mode == "maximum":
         best, rating = activities[0], ratings[0]
-        for c in range(1, p):
+        for c in range(1, len(activities)):
             better = activities[c] > best  # strict: ties keep the lowest index
             best = z3.If(better, activities[c], best)
             rating = z3.If(better, ratings[c], rating)
         return iota * best, rating
+    return weighted(mode, iota, Sums.of(activities, ratings))
+
+
+@dataclass(frozen=True)
+class Sums:
+    """What the weighted modes read of their channels.
+
+    Attributes:
+        count: p, the number of channels (a number, or a symbol in the lemma).
+        total: S1 = Σ a_c.
+        squares: S2 = Σ a_c².
+        weighted: W = Σ a_c · r_c.
+        largest: M = max a_c.
+        ratings: R = Σ r_c.
+    """
+
+    count: z3.ArithRef | int
+    total: z3.ArithRef
+    squares: z3.ArithRef
+    weighted: z3.ArithRef
+    largest: z3.ArithRef
+    ratings: z3.ArithRef
+
+    @staticmethod
+    def of(activities: Sequence[z3.ArithRef], ratings: Sequence[z3.ArithRef]) -> Sums:
+        """The sums of concrete channels."""
+        return Sums(len(activities), _sum(activities), _sum([a * a for a in activities]),
+                    _sum([a * r for a, r in zip(activities, ratings, strict=True)]),
+                    _fold(activities, max), _sum(ratings))
+
+
+def weighted(mode: str, iota: z3.ArithRef, sums: Sums) -> tuple[z3.ArithRef, z3.ArithRef]:
+    """The fused activity and rating of a weighted mode from its sums (KeyError otherwise).
+
+    Examples:
+        >>> s = Sums(2, z3.RealVal(1), z3.RealVal("0.68"), z3.RealVal("0.42"), z3.RealVal("0.8"),
+        ...          z3.RealVal("0.6"))
+        >>> [z3.simplify(t) for t in weighted("weighted_average", z3.RealVal(1), s)]
+        [17/25, 21/50]
+    """
     if mode not in ("weighted_average", "weighted_sum"):
         raise KeyError(mode)
-    total = _sum(activities)
-    squares = _sum([a * a for a in activities])
-    mean = _sum(ratings) / p
-    weighted = _sum([a * r for a, r in zip(activities, ratings, strict=True)])
+    zero = z3.RealVal(0)
+    mean = sums.ratings / sums.count
     if mode == "weighted_average":
-        return (z3.If(total == 0, zero, iota * (squares / total)),
-                z3.If(total == 0, mean, weighted / total))
-    largest = _fold(activities, max)
-    ratio = squares / largest
-    return (z3.If(largest == 0, zero, iota * z3.If(ratio < 1, ratio, z3.RealVal(1))),
-            z3.If(largest == 0, mean, weighted / total))
+        return (z3.If(sums.total == 0, zero, iota * (sums.squares / sums.total)),
+                z3.If(sums.total == 0, mean, sums.weighted / sums.total))
+    ratio = sums.squares / sums.largest
+    return (z3.If(sums.largest == 0, zero,
+                  iota * z3.If(ratio < 1, ratio, z3.RealVal(1))),
+            z3.If(sums.largest == 0, mean, sums.weighted / sums.total))
 
 
 @dataclass(frozen=True)
@@ -83,11 +129,10 @@ def neutrality(mode: str, p: int, timeout_ms: int = TIMEOUT_MS) -> FusionOutcome
     """Decide principle 4 for `mode` with `p` channels.
 
     ι is factored out first: every mode computes a = ι·A with A free of ι, and for ι ≥ 0 the
-    bounds hold for a exactly when they hold for A (or ι = 0). For the weighted modes a direct
-    query is nonlinear in all channels at once, so the proof goes in two steps: elementary
-    lemmas over the sums S1 = Σa_c, S2 = Σa_c², W = Σa_c·r_c, M = max a_c, m = min a_c (each
-    checked by the solver on the channel variables, where it is linear in the monomials), then
-    the claim over those few quantities alone. A refutation always comes from the direct query.
+    bounds hold for a exactly when they hold for A (or ι = 0). When the terms of `fused` are an
+    instance of the mode's lemma and the lemma holds, that is the proof, whatever p is;
+    otherwise each way to fail is a direct query over the channels, and a refutation always
+    comes from one.
 
     Args:
         mode: fusion mode name.
@@ -103,10 +148,11 @@ def neutrality(mode: str, p: int, timeout_ms: int = TIMEOUT_MS) -> FusionOutcome
         activity, rating = fused(mode, z3.RealVal(1), activities, ratings)
     except KeyError:
         return FusionOutcome(Status.UNDECIDED, reason=f"no formulas for fusion mode `{mode}`")
-    claims = _claims(activities, ratings, activity, rating)
-    unit = [z3.And(v >= 0, v <= 1) for v in (*activities, *ratings)]
-    if mode != "maximum" and _by_lemmas(activities, ratings, claims, unit, timeout_ms):
+    if _instance(mode, activities, ratings, activity, rating) and mode_lemma(mode, timeout_ms):
         return FusionOutcome(Status.PROVED)
+    claims = _violations(activity, rating, _sum(activities), _fold(activities, min),
+                         _fold(ratings, min), _fold(ratings, max))
+    unit = [z3.And(v >= 0, v <= 1) for v in (*activities, *ratings)]
     reasons = []
     for claim in claims:
         answer, solver = _check([*unit, claim], timeout_ms)
@@ -124,62 +170,128 @@ def neutrality(mode: str, p: int, timeout_ms: int = TIMEOUT_MS) -> FusionOutcome
     return FusionOutcome(Status.PROVED)
 
 
-def _claims(activities, ratings, activity, rating) -> list[z3.BoolRef]:
+def _violations(activity, rating, total, smallest, r_lo, r_hi) -> list[z3.BoolRef]:
     """The four ways principle 4 can fail, for the ι-free activity A."""
-    total = _sum(activities)
     cap = z3.If(total < 1, total, z3.RealVal(1))
-    return [activity < _fold(activities, min) - SLACK, activity > cap + SLACK,
-            rating < _fold(ratings, min) - SLACK, rating > _fold(ratings, max) + SLACK]
+    return [activity < smallest - SLACK, activity > cap + SLACK,
+            rating < r_lo - SLACK, rating > r_hi + SLACK]
 
 
-def _by_lemmas(activities, ratings, claims, unit, timeout_ms: int) -> bool:
-    p = len(activities)
-    s1, s2, w, big, small, r_lo, r_hi, r_sum = z3.Reals("S1 S2 W M m Rlo Rhi Rsum")
-    atoms = [(_sum(activities), s1), (_sum([a * a for a in activities]), s2),
-             (_sum([a * r for a, r in zip(activities, ratings, strict=True)]), w),
-             (_fold(activities, max), big), (_fold(activities, min), small),
-             (_fold(ratings, min), r_lo), (_fold(ratings, max), r_hi), (_sum(ratings), r_sum)]
-    # Each lemma over the few quantities, and the same lemma with every product of a channel
-    # value written as its own variable (P = a², Q = a·M, N = a·m, U = a·r, L = a·Rlo,
-    # H = a·Rhi, BB = M²): then the lemma follows linearly from per-channel facts that are
-    # instances of x·y ≥ 0 for x, y ≥ 0.
-    mono = {name: [z3.Real(f"{name}{c}") for c in range(p)] for name in "PQNULH"}
-    squared = z3.Real("BB")
-    total, ratings_sum = _sum(activities), _sum(ratings)
-    lemmas = [
-        (small >= 0, small >= 0), (small <= big, small <= big), (big <= 1, big <= 1),
-        (big <= s1, big <= total), (r_lo >= 0, r_lo >= 0), (r_hi <= 1, r_hi <= 1),
-        (r_lo <= r_hi, r_lo <= r_hi), ((s1 == 0) == (big == 0), (total == 0) == (big == 0)),
-        (p * r_lo <= r_sum, p * r_lo <= ratings_sum), (r_sum <= p * r_hi, ratings_sum <= p * r_hi),
-        (small * s1 <= s2, _sum(mono["N"]) <= _sum(mono["P"])),
-        (s2 <= big * s1, _sum(mono["P"]) <= _sum(mono["Q"])),
-        (s2 >= big * big, _sum(mono["P"]) >= squared),
-        (r_lo * s1 <= w, _sum(mono["L"]) <= _sum(mono["U"])),
-        (w <= r_hi * s1, _sum(mono["U"]) <= _sum(mono["H"])),
-    ]
-    facts = []
-    for extreme, terms, above in ((big, activities, True), (small, activities, False),
-                                  (r_hi, ratings, True), (r_lo, ratings, False)):
-        facts += [extreme >= t if above else extreme <= t for t in terms]
-        facts.append(z3.Or(*[extreme == t for t in terms]))
-    for c in range(p):
-        P, Q, N, U, L, H = (mono[name][c] for name in "PQNULH")
-        facts += [P <= Q, P >= N, U >= L, U <= H, P >= 0]
-    facts.append(z3.Or(*[z3.And(big == a, mono["P"][c] == squared)
-                         for c, a in enumerate(activities)]))
-    for _, concrete in lemmas:
-        answer, _ = _check([*unit, *facts, z3.Not(concrete)], timeout_ms)
-        if answer != z3.unsat:
+@dataclass(frozen=True)
+class _Extremes:
+    """The smallest and largest activity and rating over the channels."""
+
+    small: z3.ArithRef
+    big: z3.ArithRef
+    r_lo: z3.ArithRef
+    r_hi: z3.ArithRef
+
+
+def _symbols() -> tuple[Sums, _Extremes]:
+    """The lemma's symbols: p and the sums, and the extremes."""
+    sums = Sums(*z3.Reals("p S1 S2 W M R"))
+    return sums, _Extremes(z3.Real("m"), sums.largest, *z3.Reals("Rlo Rhi"))
+
+
+def _channel(a: z3.ArithRef, r: z3.ArithRef, e: _Extremes) -> list[z3.BoolRef]:
+    """What every channel satisfies: values in [0, 1], between the extremes."""
+    return [a >= 0, a <= 1, r >= 0, r <= 1, a >= e.small, a <= e.big, r >= e.r_lo,
+            r <= e.r_hi]
+
+
+def _monomials(a: z3.ArithRef, r: z3.ArithRef) -> dict[str, z3.ArithRef]:
+    return {"1": z3.RealVal(1), "a": a, "aa": a * a, "r": r, "ar": a * r}
+
+
+def _summable(e: _Extremes) -> list[dict[str, z3.ArithRef | int]]:
+    """Per-channel inequalities Σ k·monomial ≥ 0 whose coefficients k are the extremes'."""
+    return [{"aa": 1, "a": -e.small},   # a·(a − m) ≥ 0
+            {"a": e.big, "aa": -1},     # a·(M − a) ≥ 0
+            {"ar": 1, "a": -e.r_lo},    # a·(r − Rlo) ≥ 0
+            {"a": e.r_hi, "ar": -1},    # a·(Rhi − r) ≥ 0
+            {"r": 1, "1": -e.r_lo},     # r − Rlo ≥ 0
+            {"1": e.r_hi, "r": -1},     # Rhi − r ≥ 0
+            {"1": e.big, "a": -1}]      # M − a ≥ 0
+
+
+def _combine(terms: dict[str, z3.ArithRef | int], values: dict[str, z3.ArithRef]):
+    return z3.Sum(*[k * values[name] for name, k in terms.items()])
+
+
+@functools.lru_cache(maxsize=8)
+def mode_lemma(mode: str, timeout_ms: int = TIMEOUT_MS) -> bool:
+    """Whether principle 4 holds for `mode` with any number of channels (z3, once per mode).
+
+    The argument, step by step, each step a solver query over a handful of symbols:
+
+    1. every channel (a, r) satisfies `_channel`; from that alone each inequality of
+       `_summable` holds for it, and a ≥ 0 and a² ≥ 0;
+    2. summing step 1 over the p channels replaces each monomial by its sum (1 → p, a → S1,
+       a² → S2, r → R, a·r → W): the coefficients are the same for every channel, so the summed
+       inequality holds for every p; a sum of nonnegative terms is at least any one of them,
+       so S1 ≥ x and S2 ≥ x² for the activity x of any channel;
+    3. each extreme is the value of some channel, which satisfies `_channel` too;
+    4. from steps 2 and 3, with p ≥ 1 a symbol, no way to fail (`_violations`) is possible: for
+       the weighted modes with their formulas over the sums, for `maximum` for any one
+       channel's activity and any one channel's rating (`_instance` checks that its terms
+       pick channels).
+
+    Args:
+        mode: fusion mode name.
+        timeout_ms: time box of each solver query [ms].
+
+    Returns:
+        True when every step is proved; False when one fails or the mode is unknown.
+    """
+    if mode not in MODES:
+        return False
+    sums, e = _symbols()
+    a, r = z3.Reals("a r")
+    one = _channel(a, r, e)
+    per_channel = [_combine(terms, _monomials(a, r)) for terms in _summable(e)] + [a, a * a]
+    if any(_check([*one, term < 0], timeout_ms)[0] != z3.unsat for term in per_channel):
+        return False
+    totals = {"1": sums.count, "a": sums.total, "aa": sums.squares, "r": sums.ratings,
+              "ar": sums.weighted}
+    facts = [sums.count >= 1] + [_combine(terms, totals) >= 0 for terms in _summable(e)]
+    witnesses = [(e.small, z3.Real("r_small")), (e.big, z3.Real("r_big")),
+                 (z3.Real("a_lo"), e.r_lo), (z3.Real("a_hi"), e.r_hi), (a, r)]
+    for x, y in witnesses:
+        facts += [*_channel(x, y, e), sums.total >= x, sums.squares >= x * x]
+    activity, rating = (a, r) if mode == "maximum" else weighted(mode, z3.RealVal(1), sums)
+    claims = _violations(activity, rating, sums.total, e.small, e.r_lo, e.r_hi)
+    return all(_check([*facts, claim], timeout_ms)[0] == z3.unsat for claim in claims)
+
+
+def _instance(mode: str, activities, ratings, activity, rating) -> bool:
+    """Whether `fused`'s terms for these channels are what `mode_lemma` is about."""
+    if mode == "maximum":
+        return (z3.is_mul(activity) and activity.num_args() == 2
+                and z3.eq(activity.arg(0), z3.RealVal(1))
+                and _picks(activity.arg(1), activities) and _picks(rating, ratings))
+    if mode not in MODES:
+        return False
+    sums, _ = _symbols()
+    concrete = Sums.of(activities, ratings)
+    pairs = [(sums.count, z3.RealVal(concrete.count)),
+             *((getattr(sums, f), getattr(concrete, f))
+               for f in ("total", "squares", "weighted", "largest", "ratings"))]
+    expected = [z3.substitute(t, *pairs) for t in weighted(mode, z3.RealVal(1), sums)]
+    return all(z3.eq(x, y) for x, y in zip(expected, (activity, rating), strict=True))
+
+
+def _picks(term: z3.ExprRef, leaves: Sequence[z3.ExprRef]) -> bool:
+    """Whether every value `term` can take is one of `leaves` (a tree of `If` over them)."""
+    allowed = {leaf.get_id() for leaf in leaves}
+    pending, seen = [term], set()
+    while pending:  # a loop, not recursion: a chain of p choices is p deep
+        node = pending.pop()
+        if node.get_id() in seen or node.get_id() in allowed:
+            continue
+        seen.add(node.get_id())
+        if not z3.is_app_of(node, z3.Z3_OP_ITE):
             return False
-    channels = set(map(str, (*activities, *ratings)))
-    abstract_lemmas = [lemma for lemma, _ in lemmas]
-    for claim in claims:
-        abstract = z3.substitute(claim, *atoms)
-        if _mentions(abstract, channels):
-            return False
-        answer, _ = _check([*abstract_lemmas, abstract], timeout_ms)
-        if answer != z3.unsat:
-            return False
+        pending += [node.arg(1), node.arg(2)]
     return True
 
 
@@ -188,12 +300,6 @@ def _check(facts: list, timeout_ms: int):
     solver.set("timeout", timeout_ms)
     solver.add(*facts)
     return solver.check(), solver
-
-
-def _mentions(term: z3.ExprRef, names: set[str]) -> bool:
-    if z3.is_const(term) and term.decl().kind() == z3.Z3_OP_UNINTERPRETED:
-        return str(term) in names
-    return any(_mentions(child, names) for child in term.children())
 
 
 def _sum(terms: Sequence[z3.ArithRef]) -> z3.ArithRef:
