@@ -3,7 +3,8 @@
 `python -m bench.bench_check` (from the project root, so `tests` imports) generates networks
 of 100 and 500 behaviours with
 `tests/network_generator.py` (seed 1) and reports, per size, the time to build the IR and the
-time of each check rule, then the total. Target: a 500-behaviour network checks in seconds.
+time of each check rule, then the total. Each size is measured in a fresh process, so no
+size profits from the proofs another one cached. Targets: 2000 behaviours in 5 s, 10000 in 25 s.
 Options: `--sizes 100 500 1000`, `--seed N`.
 """
 
@@ -11,9 +12,11 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import multiprocessing
 import sys
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from ib2c.designer.checks import RULES, CheckContext
@@ -46,8 +49,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sizes", type=int, nargs="+", default=[100, 500])
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args(argv)
+    spawn = multiprocessing.get_context("spawn")
     for size in args.sizes:
-        times = measure(size, args.seed)
+        with ProcessPoolExecutor(1, mp_context=spawn) as fresh:
+            times = fresh.submit(measure, size, args.seed).result()
         print(f"{size} behaviours")
         for name, seconds in times.items():
             print(f"  {name:<22} {seconds:8.3f} s")

@@ -135,14 +135,16 @@ def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
     # Wide vector inputs make each run costly: fewer samples keep the check's time bounded.
     samples = min(_SAMPLES, max(1, _SAMPLE_BUDGET // elements))
     plans = ["lo", "hi"] + ["random"] * samples
+    # Once seen, a behaviour stays seen: each run reads only the signals still unseen.
+    unseen = {f"{name}.activity": (name, active) for name in names}
+    unseen.update({f"{name}.iota": (name, activated) for name in names})
     try:
         for plan in plans:
             interpreter.step_values(draw(plan))
-            for name in names:
-                if interpreter.signal(f"{name}.activity") > 0:
-                    active.add(name)
-                if interpreter.signal(f"{name}.iota") > 0:
-                    activated.add(name)
+            for signal, (name, seen) in list(unseen.items()):
+                if interpreter.signal(signal) > 0:
+                    seen.add(name)
+                    del unseen[signal]
     except Exception:  # noqa: BLE001 - a crashing run proves nothing; the solver decides
         pass
     return active, activated
