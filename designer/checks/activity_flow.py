@@ -42,6 +42,8 @@ FLOW_BUDGET_S = 2.0
 """Wall-clock budget of the solver queries of one rule group; later queries are skipped."""
 _SAMPLES = 160
 _SAMPLE_BUDGET = 2_000_000  # input elements drawn over all samples
+_RUN_BUDGET = 80_000  # behaviour evaluations over all samples: 160 runs up to 500 behaviours
+_MIN_SAMPLES = 8
 
 
 def check(context) -> Iterator[Diagnostic]:
@@ -132,8 +134,11 @@ def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
             row.extend([lo if kind == "lo" else hi] * count)
         return row
 
-    # Wide vector inputs make each run costly: fewer samples keep the check's time bounded.
-    samples = min(_SAMPLES, max(1, _SAMPLE_BUDGET // elements))
+    # Wide vector inputs and many behaviours make each run costly: fewer samples keep the
+    # check's time bounded. Samples only spare solver queries; what they leave unseen the
+    # solver decides (within its budget).
+    samples = min(_SAMPLES, max(1, _SAMPLE_BUDGET // elements),
+                  max(_MIN_SAMPLES, _RUN_BUDGET // max(1, len(names))))
     plans = ["lo", "hi"] + ["random"] * samples
     # Once seen, a behaviour stays seen: each run reads only the signals still unseen.
     unseen = {f"{name}.activity": (name, active) for name in names}
