@@ -15,6 +15,7 @@ be one of the reserved meta names). Element k of a vector signal `KEY` is the sc
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import TYPE_CHECKING
@@ -413,10 +414,12 @@ class NetworkIR:
 
     def node(self, name: str) -> Node:
         """The node called `name` (KeyError if none)."""
-        for n in self.nodes:
-            if n.name == name:
-                return n
-        raise KeyError(name)
+        return self._by_name[name]
+
+    @functools.cached_property
+    def _by_name(self) -> dict[str, Node]:
+        # Lookups come once per reference: a scan each time made a check quadratic.
+        return {n.name: n for n in reversed(self.nodes)}  # reversed: the first one wins
 
     @property
     def behaviours(self) -> tuple[Behaviour, ...]:
@@ -430,10 +433,11 @@ class NetworkIR:
 
     def param(self, key: str) -> ParamIR:
         """The param with qualified key `key` (KeyError if none)."""
-        for p in self.params:
-            if p.key == key:
-                return p
-        raise KeyError(key)
+        return self._param_by_key[key]
+
+    @functools.cached_property
+    def _param_by_key(self) -> dict[str, ParamIR]:
+        return {p.key: p for p in reversed(self.params)}  # reversed: the first one wins
 
     def input(self, name: str) -> InputIR:
         """The network input called `name` (KeyError if none)."""
