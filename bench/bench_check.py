@@ -20,13 +20,14 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from ib2c.designer.checks import RULES, CheckContext
+from ib2c.designer.collection import fewer_collections
 from ib2c.designer.resolve import build
 from tests.network_generator import generate_network
 
 
 def measure(behaviours: int, seed: int) -> dict[str, float]:
-    """Seconds spent building and in each rule for one generated network."""
-    with tempfile.TemporaryDirectory() as folder:
+    """Seconds spent building and in each rule for one generated network (as `ib2c check`)."""
+    with tempfile.TemporaryDirectory() as folder, fewer_collections():
         path = Path(folder) / f"bench_{behaviours}.yaml"
         path.write_text(generate_network(behaviours, seed), encoding="utf-8")
         start = time.perf_counter()

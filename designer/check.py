@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ib2c.designer.checks import CheckContext, run_checks
+from ib2c.designer.collection import fewer_collections
 from ib2c.designer.diagnostics import Diagnostic
 from ib2c.designer.ir import NetworkIR
 from ib2c.designer.resolve import build
@@ -51,9 +52,10 @@ def check_network(path: Path | str, shown: str | None = None,
     `robot` names the robot file whose values `robot.PATH` reads, instead of the network's;
     `allow_outside` lets group files lie outside the network's folder.
     """
-    built = build(path, shown, robot, allow_outside)
-    diagnostics = list(built.diagnostics)
-    if built.ir is not None:
-        diagnostics += run_checks(CheckContext(built.ir, options))
+    with fewer_collections():
+        built = build(path, shown, robot, allow_outside)
+        diagnostics = list(built.diagnostics)
+        if built.ir is not None:
+            diagnostics += run_checks(CheckContext(built.ir, options))
     diagnostics.sort(key=Diagnostic.sort_key)
     return CheckResult(built.ir, diagnostics, built.documents)
