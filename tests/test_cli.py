@@ -217,3 +217,23 @@ outputs: {v: fuse_v.v}
     lines = violations.read_text().splitlines()
     assert lines and all(": crawl: output crawl.probe is nan" in line for line in lines)
     assert "monitors: non_finite:" in capsys.readouterr().out
+
+
+def test_help_imports_no_subcommand_module():
+    probe = ("import sys\nfrom ib2c.cli.main import main\n"
+             "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+             "print(sorted(m for m in sys.modules if m.startswith('ib2c.cli.')\n"
+             "             and m.endswith('_command') or m.startswith('ib2c.designer')))")
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                            check=True)
+    assert "check" in result.stdout and "generate" in result.stdout  # the commands are listed
+    assert result.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_only_the_chosen_subcommand_is_configured():
+    from ib2c.cli.main import parser
+
+    _, handlers = parser(["skills", "--format", "json"])
+    assert list(handlers) == ["skills"]
+    _, everything = parser()
+    assert "check" in everything and "generate" in everything
