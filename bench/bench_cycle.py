@@ -27,8 +27,8 @@ from pathlib import Path
 
 from ib2c.codegen.cpp_target import cpp_model
 from ib2c.codegen.writer import generate
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.resolve import build
-from ib2c.runtime.interpreter import Interpreter
 from tests.network_generator import write_network
 
 ROOT = Path(__file__).resolve().parent.parent

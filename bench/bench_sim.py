@@ -31,12 +31,12 @@ from pathlib import Path
 from typing import Any
 
 from ib2c.cli.sim_command import _estimate, pose_modules
+from ib2c.designer.execution.interpreter import Interpreter
+from ib2c.designer.execution.monitors import Monitor
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import RobotSpec, load_robot
 from ib2c.runtime.backends.base import make_backend
 from ib2c.runtime.generated_controller import GeneratedController
-from ib2c.runtime.interpreter import Interpreter
-from ib2c.runtime.monitors import Monitor
 from ib2c.runtime.simulation import Simulation, SimulationResult
 from ib2c.runtime.world_description import load_world
 

@@ -1,7 +1,7 @@
 """The C++ view-model: structs, skill members and every statement of `step`, rendered in order.
 
 Values live in plain structs (`Inputs`, `Outputs`, `Params`, `Signals`, `State`) templated on
-the scalar type. `step` runs the nodes in the interpreter's order (`ib2c.runtime.nodes`),
+the scalar type. `step` runs the nodes in the interpreter's order (`ib2c.designer.execution.nodes`),
 split into member functions of at most `PART_SIZE` nodes, `UNIT_SIZE` of them to a
 translation unit (`NETWORK_part0.cpp`, ...): the compiler then optimises many small functions
 instead of one huge one, compile time grows linearly with the network, and a parallel build

@@ -1,7 +1,8 @@
 """The storage plan shared by every target: where each value of a cycle lives and its name.
 
-The reference interpreter keeps every value in one slot list (`ib2c.runtime.slots`); generated
-code keeps the same values in named variables instead. The plan decides, once for all targets,
+The reference interpreter keeps every value in one slot list
+(`ib2c.designer.execution.slots`); generated code keeps the same values in named variables
+instead. The plan decides, once for all targets,
 which values exist, which persist between cycles (state, delayed copies, module outputs, which
 hold between the cycles a module runs), their identifiers and initial values, and what a
 reference reads. Walking the IR in declaration order keeps the names deterministic.

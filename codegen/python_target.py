@@ -2,8 +2,8 @@
 
 The generated controller runs its cycles in a generator (`_run`), one loop pass per
 `step_values`: straight-line code in the interpreter's evaluation order
-(`ib2c.runtime.nodes`) in which every value is a local of the generator's frame. Persistent
-values (state, delayed copies, module outputs) simply stay in that frame between cycles,
+(`ib2c.designer.execution.nodes`) in which every value is a local of the generator's frame.
+Persistent values (state, delayed copies, module outputs) simply stay in that frame between cycles,
 params are unpacked again only after `set_param`; each pass yields the network outputs, and
 builds the trace row only once a caller has asked for one. Expressions are rendered by
 `ib2c.codegen.python_expr`, which inlines the cheap `ib2c.library.mathfn` functions and

@@ -51,7 +51,7 @@ def test_fallback_channels_keep_outputs_active() -> None:
 
 
 def test_stale_command_witness_replays_in_the_interpreter() -> None:
-    from ib2c.runtime.interpreter import Interpreter
+    from ib2c.designer.execution.interpreter import Interpreter
 
     result = check_network(PRINCIPLES / "stale_command.yaml")
     (warning,) = [d for d in result.diagnostics if d.code == "W405"]

@@ -18,8 +18,8 @@ import pytest
 from ib2c.cli.main import main as cli_main
 from ib2c.codegen.naming import Namer, sanitise
 from ib2c.codegen.writer import CodegenError, render
-from ib2c.runtime.interpreter import Interpreter
-from ib2c.runtime.monitors import Monitor
+from ib2c.designer.execution.interpreter import Interpreter
+from ib2c.designer.execution.monitors import Monitor
 from tests.cpp_support import have_compiler
 from tests.test_codegen_support import (
     FIXTURES,

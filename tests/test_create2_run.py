@@ -160,7 +160,7 @@ def test_a_lifted_robot_refuses_safe_mode_but_runs_on_the_bench_in_full(emulator
 
 def test_a_fault_in_the_controller_ends_with_the_stop_sequence(emulator, tmp_path, capsys,
                                                                monkeypatch):
-    from ib2c.runtime.interpreter import Interpreter
+    from ib2c.designer.execution.interpreter import Interpreter
 
     pty = emulator()
     original = Interpreter.step_values

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.ir import NetworkIR
-from ib2c.runtime.interpreter import Interpreter
 from tests.cpp_support import have_compiler
 from tests.network_generator import write_network
 from tests.test_codegen_support import (

@@ -9,10 +9,10 @@ import numpy as np
 from mcap.reader import make_reader
 
 from ib2c.cli.main import main
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import load_robot
 from ib2c.runtime.backends.base import make_backend
-from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.maps import map_agreement
 from ib2c.runtime.simulation import Simulation
 from ib2c.runtime.world_description import load_world

@@ -4,10 +4,10 @@ import pytest
 
 from ib2c.cli.main import main
 from ib2c.designer.check import check_network
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import load_robot
 from ib2c.runtime.backends.base import make_backend
-from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.simulation import Simulation
 from ib2c.runtime.world_description import load_world
 

@@ -14,10 +14,10 @@ import subprocess
 import sys
 
 from ib2c.cli.main import main
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import load_robot
 from ib2c.runtime.backends.pymunk_backend import PymunkBackend
-from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.simulation import Simulation
 from ib2c.runtime.world_description import load_world
 

@@ -8,8 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ib2c.runtime.interpreter import Interpreter
-from ib2c.runtime.monitors import Monitor
+from ib2c.designer.execution.interpreter import Interpreter
+from ib2c.designer.execution.monitors import Monitor
 from tests.helpers import FIXTURES, HEADER, build_text
 
 
@@ -306,10 +306,10 @@ def test_language_tour_numbers_by_hand():
 
 
 def test_a_failing_skill_is_reported_with_cycle_and_node(tmp_path, monkeypatch):
+    from ib2c.designer.execution.interpreter import CycleError
     from ib2c.library import registry
     from ib2c.library.signature import Port, Signature, SkillKind
     from ib2c.library.skill import Module
-    from ib2c.runtime.interpreter import CycleError
 
     class Fragile(Module):
         signature = Signature("test.fragile", SkillKind.SENSING, "Fails above 1.",

@@ -6,6 +6,7 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -100,7 +101,8 @@ def test_principles_over_runs(cls, data):
         assert 0.0 <= a[-2] <= iota  # P1
         if a[-1] == 0.0:
             assert a[-2] == iota  # P2: a = ι in the goal state
-        assert a[-1] == b[-1] and a[:2] == b[:2]  # P3
+        assert np.array_equal(a[-1:], b[-1:], equal_nan=True)  # P3: the same rating
+        assert np.array_equal(a[:2], b[:2], equal_nan=True)  # and the same commands
 
 
 def _run(skill, command, dt, cycles, pose=(0.0, 0.0, 0.0), iota=1.0):

@@ -12,6 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.resolve import build
 from ib2c.library import registry
 from ib2c.library.navigation.skills_cone import SafetyCone
@@ -21,7 +22,6 @@ from ib2c.library.navigation.skills_tracking import PathTrackerBehaviour
 from ib2c.library.navigation.skills_wall import WallFollowing, moment_direction
 from ib2c.library.navigation.skills_wandering import WanderingStandpoint
 from ib2c.library.signature import SkillKind
-from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.world_description import load_world
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 from tests.navigation_world import box, clearance, move, scan

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ib2c.runtime.interpreter import Interpreter
+from ib2c.designer.execution.interpreter import Interpreter
 from tests.helpers import HEADER, build_text
 
 BEAMS = 180

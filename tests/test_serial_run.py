@@ -309,7 +309,7 @@ def test_watchdog_sends_the_stop_command_when_the_robot_goes_silent(link, tmp_pa
 ])
 def test_a_fault_in_the_controller_leaves_the_stop_command_last(link, tmp_path, capsys,
                                                                 monkeypatch, fault, code, text):
-    from ib2c.runtime.interpreter import Interpreter
+    from ib2c.designer.execution.interpreter import Interpreter
 
     port, start = link
     robot = start()

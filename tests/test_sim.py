@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from ib2c.cli.main import main
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import RobotSpec, load_robot
 from ib2c.runtime.backends.base import make_backend
 from ib2c.runtime.binding import Actuation, BindingError
-from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.simulation import Simulation
 from ib2c.runtime.world_description import WorldSpec, load_world
 
@@ -70,7 +70,7 @@ def test_sim_refuses_a_duration_that_is_not_positive_and_finite(tmp_path, capsys
 
 
 def test_sim_reports_a_failing_node_in_one_line(tmp_path, capsys, monkeypatch):
-    from ib2c.runtime.interpreter import CycleError
+    from ib2c.designer.execution.interpreter import CycleError
 
     def fail(self, inputs):
         raise CycleError(self.cycle, "stop", ZeroDivisionError("division by zero"))

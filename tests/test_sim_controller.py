@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from ib2c.cli.main import main
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import load_robot
 from ib2c.runtime.backends.base import make_backend
 from ib2c.runtime.generated_controller import GeneratedController
-from ib2c.runtime.interpreter import Interpreter
 from ib2c.runtime.readings import Readings
 from ib2c.runtime.sensor_suite import Truth
 from ib2c.runtime.world_description import load_world

@@ -17,10 +17,10 @@ from pathlib import Path
 
 import pytest
 
+from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.resolve import build
 from ib2c.library import registry
 from ib2c.library.signature import SkillKind
-from ib2c.runtime.interpreter import Interpreter
 from tests.cpp_support import have_compiler
 from tests.skill_vectors import agree, case_sizes, load, number, vector_files
 from tests.test_codegen_support import CppController, load_python, same_bits

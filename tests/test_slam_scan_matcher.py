@@ -123,8 +123,8 @@ outputs:
 
 
 def test_in_a_network_every_five_cycles(tmp_path):
+    from ib2c.designer.execution.interpreter import Interpreter
     from ib2c.designer.resolve import build
-    from ib2c.runtime.interpreter import Interpreter
 
     path = tmp_path / "scan_matching.yaml"
     path.write_text(NETWORK, encoding="utf-8")

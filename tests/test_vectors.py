@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from ib2c.runtime.interpreter import Interpreter
+from ib2c.designer.execution.interpreter import Interpreter
 from tests.cpp_support import have_compiler
 from tests.helpers import HEADER, build_text, write
 from tests.test_codegen_support import CppController, generated_dir, load_ir, load_python

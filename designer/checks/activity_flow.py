@@ -106,7 +106,7 @@ def _unused(ir: NetworkIR) -> Iterator[Diagnostic]:
 
 def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
     """Behaviours seen active, and seen activated, in interpreter runs over sampled inputs."""
-    from ib2c.runtime.interpreter import Interpreter
+    from ib2c.designer.execution.interpreter import Interpreter
 
     try:
         interpreter = Interpreter(ir)

@@ -193,13 +193,13 @@ def _report_plans(result, robot, world, start, travelled: float) -> None:
 
 def run(args) -> int:
     """Simulate the network."""
+    from ib2c.designer.execution.interpreter import CycleError, Interpreter
+    from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import load_robot
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.generated_controller import GeneratedController
-    from ib2c.runtime.interpreter import CycleError, Interpreter
     from ib2c.runtime.mcap_trace import write_run
-    from ib2c.runtime.monitors import Monitor
     from ib2c.runtime.simulation import Simulation
     from ib2c.runtime.world_description import WorldSpec, load_world
 

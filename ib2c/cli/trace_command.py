@@ -24,9 +24,9 @@ from ib2c.cli.common import (
     load_checked,
     refuse_file,
 )
+from ib2c.designer.execution.interpreter import CycleError, Interpreter
+from ib2c.designer.execution.monitors import Monitor
 from ib2c.designer.report import visible
-from ib2c.runtime.interpreter import CycleError, Interpreter
-from ib2c.runtime.monitors import Monitor
 from ib2c.runtime.trace_compare import compare
 from ib2c.runtime.trace_csv import TraceError, read_inputs
 

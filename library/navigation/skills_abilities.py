@@ -53,6 +53,9 @@ _PRINCIPLES = frozenset({"P1", "P2", "P3"})
 _ACTIVITY = "iota"
 MAX_HALF_ANGLE = 1.4
 """Largest α of a curvature-steady turn [rad]; tan α grows without bound toward π/2."""
+SMALLEST_TURN = 1e-9
+"""A commanded turn this small or smaller is none [rad]: below it the manoeuvre's duration or
+its curve's amplitude would underflow and its rates divide by zero or overflow."""
 
 _OUTPUTS = (
     Port("v", unit="m/s", doc="commanded speed, `speed` throughout"),
@@ -177,7 +180,7 @@ class ChangeDirection(_TimedTurn):
 
     def _start(self, inputs: Sequence[float], dt: float) -> float:
         angle = inputs[0]
-        if not (absolute(angle) > 0.0 and absolute(angle) < math.inf):
+        if not (absolute(angle) > SMALLEST_TURN and absolute(angle) < math.inf):
             return 0.0
         duration = sqrt(2.0 * math.pi * absolute(angle) / self.params["max_acceleration"])
         self.amplitude = angle / duration
@@ -274,7 +277,7 @@ class CurvatureTurn(_Manoeuvre):
 
     def _start(self, inputs: Sequence[float], dt: float) -> float:
         half_angle = minimum(0.5 * absolute(inputs[0]), MAX_HALF_ANGLE)
-        if not half_angle > 0.0:
+        if not half_angle > 0.5 * SMALLEST_TURN:
             return 0.0
         self.sign = _sign(inputs[0])
         radius, tangent = self.params["radius"], tan(half_angle)

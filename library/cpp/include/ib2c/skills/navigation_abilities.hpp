@@ -105,7 +105,10 @@ struct ChangeDirection : abilities::Manoeuvre<T, ChangeDirection<T>> {
   }
   T start(const Inputs& in, T /*dt*/) noexcept {
     const T angle = in[0];
-    if (!(math::absolute(angle) > T(0) && math::absolute(angle) < std::numeric_limits<T>::infinity()))
+    // a turn of at most 1e-9 rad is none (SMALLEST_TURN in skills_abilities.py): its duration
+    // would underflow
+    if (!(math::absolute(angle) > T(1e-9) &&
+          math::absolute(angle) < std::numeric_limits<T>::infinity()))
       return T(0);
     const T duration = math::sqrt(T(2) * abilities::Constants<T>::kPi * math::absolute(angle) /
                                   params.max_acceleration);
@@ -172,7 +175,7 @@ struct CurvatureTurn : abilities::Manoeuvre<T, CurvatureTurn<T>> {
   T start(const Inputs& in, T /*dt*/) noexcept {
     using C = abilities::Constants<T>;
     const T half_angle = math::minimum(T(0.5) * math::absolute(in[0]), C::kMaxHalfAngle);
-    if (!(half_angle > T(0))) return T(0);
+    if (!(half_angle > T(0.5e-9))) return T(0);  // half of SMALLEST_TURN: none
     this->sign = abilities::sign_of(in[0]);
     const T tangent = math::tan(half_angle);
     const T half_width = T(0.5) * C::kPi * params.radius * tangent;

@@ -11,6 +11,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ib2c.designer.execution.monitors import Monitor
+from ib2c.designer.execution.slots import Slots
 from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.designer.ir import (
     BehaviourBase,
@@ -22,8 +24,6 @@ from ib2c.designer.ir import (
 )
 from ib2c.library import registry
 from ib2c.library.fusion import FUSION_MODES, meta_value
-from ib2c.runtime.monitors import Monitor
-from ib2c.runtime.slots import Slots
 
 Evaluator = Callable[[list[float]], float]
 

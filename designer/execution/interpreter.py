@@ -17,10 +17,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+from ib2c.designer.execution.monitors import Monitor
+from ib2c.designer.execution.nodes import ModuleNode, executable
+from ib2c.designer.execution.slots import Slots
 from ib2c.designer.ir import NetworkIR
-from ib2c.runtime.monitors import Monitor
-from ib2c.runtime.nodes import ModuleNode, executable
-from ib2c.runtime.slots import Slots
 
 
 class CycleError(RuntimeError):
