@@ -27,9 +27,10 @@ Sensor types and their model parameters (ib2c.library.sensing.models): `laser`
 (LaserScannerModel), `sonar` and `sonar_ring` (SonarModel, cast with `rays` rays across the
 beam cone), `infrared` (InfraredModel), `bumper` (BumperModel; `sector` limits the contact
 directions), `encoders` (EncoderModel on every driven wheel), `gyro` (GyroModel), `accelerometer`
-(AccelerometerModel) and `compass` (CompassModel); `cliff` (a floor sensor) and `wheel_drop`
-(a switch on every driven wheel) read 0 on the simulator's flat floor. Every sensor has a `rate`
-[Hz] (default: every control cycle) and is sampled and held between updates.
+(AccelerometerModel) and `compass` (CompassModel); `landmarks` measures range and bearing to
+the world's cylinders in sight (`ib2c.runtime.landmark_sensor`); `cliff` (a floor sensor) and
+`wheel_drop` (a switch on every driven wheel) read 0 on the simulator's flat floor. Every sensor
+has a `rate` [Hz] (default: every control cycle) and is sampled and held between updates.
 
 An optional `create2:` section describes an iRobot Create 2 behind its Open Interface: the mode
 a run drives in, the sensor packets it streams and what stops it (`Create2Spec`). `ib2c run
@@ -202,6 +203,25 @@ class LaserSpec(SensorBase):
     bias: Finite = 0.0
 
 
+class LandmarksSpec(SensorBase):
+    """A range–bearing landmark sensor: it recognises the world's cylinders (id = file index).
+
+    Attributes:
+        count: landmark slots of each reading; the nearest `count` visible ones fill them.
+        max_range: farthest centre distance it recognises [m].
+        field_of_view: full opening angle about the mount's x axis [rad].
+        range_sigma: standard deviation of the measured range [m].
+        bearing_sigma: standard deviation of the measured bearing [rad].
+    """
+
+    type: Literal["landmarks"]
+    count: Annotated[int, Field(ge=1, le=256)] = 5
+    max_range: Length = 4.0
+    field_of_view: Annotated[float, Field(gt=0.0, le=2.0 * math.pi)] = 2.0 * math.pi
+    range_sigma: NonNegative = 0.0
+    bearing_sigma: Annotated[float, Field(ge=0.0, le=math.pi)] = 0.0
+
+
 class SonarSpec(SensorBase):
     """One ultrasonic sensor; `rays` rays are cast across its cone."""
 
@@ -312,7 +332,7 @@ class WheelDropSpec(SensorBase):
 
 SensorSpec = Annotated[
     LaserSpec | SonarRingSpec | SonarSpec | InfraredSpec | BumperSpec | EncodersSpec | GyroSpec
-    | AccelerometerSpec | CompassSpec | CliffSpec | WheelDropSpec,
+    | AccelerometerSpec | CompassSpec | CliffSpec | WheelDropSpec | LandmarksSpec,
     Field(discriminator="type"),
 ]
 

@@ -19,6 +19,9 @@ updates its readings are held. Raw readings, by sensor name `S` — scalars in `
 - cliff: `S`; wheel_drop: the vector `S` and the scalars `S.PORT`, one per wheel-spin port —
   0 on the simulator's flat floor, where no wheel ever hangs (a real robot's backend reports
   its own, `ib2c.runtime.create2_backend`).
+- landmarks: the vectors `S.ranges` [m], `S.bearings` [rad] and `S.ids` of the world's
+  cylinders in sight, nearest first, NaN (id -1) in the slots left
+  (`ib2c.runtime.landmark_sensor`).
 
 Every range beam also lands in the `points` list used by the derived readings layer
 (`ib2c.runtime.readings`). All randomness comes from one generator seeded by the run's seed,
@@ -41,6 +44,7 @@ from ib2c.designer.robot_description import (
     EncodersSpec,
     GyroSpec,
     InfraredSpec,
+    LandmarksSpec,
     LaserSpec,
     RobotSpec,
     SonarRingSpec,
@@ -57,6 +61,7 @@ from ib2c.library.sensing.models import (
     LaserScannerModel,
     SonarModel,
 )
+from ib2c.runtime.landmark_sensor import LandmarkSensor
 
 CastRays = Callable[[np.ndarray, np.ndarray, float], tuple[np.ndarray, np.ndarray]]
 
@@ -100,16 +105,20 @@ class SensorSuite:
         spin_ports: indices of the drive's wheel-spin commands (for the encoders).
         port_names: names of those commands.
         control_period: the control cycle [s] (the default sensor period).
+        landmarks: (k, 3) the world's cylinders, centre x, y and radius [m], for landmark
+            sensors (none: they see nothing).
     """
 
     def __init__(self, robot: RobotSpec, spin_ports: list[int], port_names: list[str],
-                 control_period: float) -> None:
+                 control_period: float, landmarks: np.ndarray | None = None) -> None:
         self.robot = robot
         self.control_period = control_period
         self.spin_ports = spin_ports
         self.range_sensors: list[_RangeSensor] = []
         self.others: list[tuple[str, object, object]] = []
         self.floor: list[tuple[str, CliffSpec | WheelDropSpec]] = []
+        self.landmark_sensors: list[tuple[str, LandmarksSpec, LandmarkSensor]] = []
+        cylinders = np.zeros((0, 3)) if landmarks is None else landmarks
         self.port_names = list(port_names)
         for name, spec in robot.sensors.items():
             if isinstance(spec, LaserSpec | SonarSpec | InfraredSpec):
@@ -133,6 +142,10 @@ class SensorSuite:
                     spec.declination, spec.field_strength, spec.hard_iron, spec.field_noise)))
             elif isinstance(spec, CliffSpec | WheelDropSpec):
                 self.floor.append((name, spec))
+            elif isinstance(spec, LandmarksSpec):
+                self.landmark_sensors.append((name, spec, LandmarkSensor(
+                    cylinders, spec.count, spec.max_range, spec.field_of_view, spec.range_sigma,
+                    spec.bearing_sigma, spec.pose)))
         # A reading's beam axis, mount and direction are fixed by the robot: computed once.
         self.beams = [_beam_layout(sensor) for sensor in self.range_sensors]
         self.bearings = (np.concatenate([axis for axis, _, _ in self.beams]) if self.beams
@@ -170,6 +183,8 @@ class SensorSuite:
                     self.values[key] = 0.0
                 if isinstance(spec, AccelerometerSpec):
                     self.vectors[name] = np.zeros(2)
+        for name, _, sensor in self.landmark_sensors:
+            self._store_landmarks(name, sensor.empty())
         # The floor is flat: no cliff, no hanging wheel, so these hold 0 for the whole run.
         for name, spec in self.floor:
             if isinstance(spec, WheelDropSpec):
@@ -217,6 +232,9 @@ class SensorSuite:
             else:
                 for key, value in zip(sensor.keys, sensor.readings, strict=True):
                     self.values[key] = float(value)
+        for name, spec, sensor in self.landmark_sensors:
+            if self._due(name, spec.rate, truth.time) is not None:
+                self._store_landmarks(name, sensor.measure(truth.pose, truth.cast, self.rng))
         world_vx, world_vy, omega = truth.velocity
         for name, spec, model in self.others:
             elapsed = self._due(name, spec.rate, truth.time)  # type: ignore[attr-defined]
@@ -249,6 +267,11 @@ class SensorSuite:
                 self.values[name] = float(model.heading(field_x, field_y))
                 self.values[f"{name}.field_x"], self.values[f"{name}.field_y"] = field_x, field_y
         return self.values
+
+    def _store_landmarks(self, name: str,
+                         reading: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
+        for part, vector in zip(("ranges", "bearings", "ids"), reading, strict=True):
+            self.vectors[f"{name}.{part}"] = vector
 
     def points(self) -> tuple[np.ndarray, np.ndarray]:
         """Body-frame end points of every current range reading and their beam axes [m, rad]."""
