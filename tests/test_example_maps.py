@@ -1,4 +1,5 @@
-"""Rungs 06–08: maps built while the flagship's tour runs, scan-matched odometry, planning."""
+"""Rungs 06–09: maps built while the flagship's tour runs, scan-matched odometry, planning,
+FastSLAM on landmarks."""
 
 from __future__ import annotations
 
@@ -20,18 +21,20 @@ from ib2c.runtime.world_description import load_world
 MAPPING = "examples/06_mapping_explorer/network.yaml"
 SCAN_MATCHING = "examples/07_scan_matching/network.yaml"
 PLANNED = "examples/08_planned_explorer/network.yaml"
+FASTSLAM = "examples/09_fastslam/network.yaml"
 WORLD = "examples/worlds/two_rooms.yaml"
 
 
-def _tour(network: str, estimate: str, compared: tuple[str, ...] = ()):
+def _tour(network: str, estimate: str, compared: tuple[str, ...] = (), *, world_path: str = WORLD,
+          robot: str = "examples/robots/diff_explorer.yaml", seconds: float = 120.0):
     ir = build(network).ir
-    world = load_world(WORLD)
+    world = load_world(world_path)
     simulation = Simulation(Interpreter(ir), make_backend(
-        "pymunk", load_robot("examples/robots/diff_explorer.yaml"), world, ir.dt),
+        "pymunk", load_robot(robot), world, ir.dt),
         trace_columns=ir.trace_columns(), network=ir.name,
         estimate=(f"{estimate}.x", f"{estimate}.y", f"{estimate}.theta"), compared=compared,
         map_period=5.0)
-    return simulation.run(120.0, seed=0, stop_when_done=True), world
+    return simulation.run(seconds, seed=0, stop_when_done=True), world
 
 
 def test_the_mapping_tour_maps_the_house(tmp_path, capsys):
@@ -80,6 +83,18 @@ def test_scan_matching_corrects_the_drifting_odometry():
     raw = map_agreement(result.maps["map_odometry"][-1][1], geometry)
     better = map_agreement(result.maps["map_corrected"][-1][1], geometry)
     assert better.right_percent > raw.right_percent + 3.0
+
+
+def test_fastslam_on_landmarks_corrects_the_drifting_odometry():
+    result, _ = _tour(FASTSLAM, "pose", ("odometry",),
+                      world_path="examples/worlds/two_rooms_pillars.yaml",
+                      robot="examples/09_fastslam/robot.yaml", seconds=150.0)
+    assert result.collisions == 0 and result.goals_reached == 13
+    corrected, corrected_heading = result.localization_errors()
+    odometry, odometry_heading = result.localization_errors("odometry")
+    # seed 0: mean 0.096 m against 0.348 m, max 0.154 m against 1.144 m
+    assert corrected.mean() < 0.5 * odometry.mean() and corrected.max() < 0.4 * odometry.max()
+    assert corrected_heading.mean() < 0.5 * odometry_heading.mean()
 
 
 def test_the_planned_tour_follows_plans_nearly_as_short_as_the_world_allows():

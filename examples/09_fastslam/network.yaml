@@ -1,0 +1,275 @@
+# expect: clean
+# The flagship's tour (05) on badly calibrated wheel odometry (as in 07: the network believes a
+# track width 5 % wider than the robot's, the encoders miss ticks), corrected by FastSLAM
+# (book §6.3.2-6.3.5) with a range-bearing landmark sensor: the world's cylinders, known
+# association by their ids. `slam.fastslam` runs 100 particles with 10 landmark slots at 10 Hz,
+# predicting with the wheel odometry's speed and turn rate; the goals are sought from its pose.
+# `ib2c sim` reports the pose error of both `pose` and the uncorrected `odometry`. Run it in
+# examples/worlds/two_rooms_pillars.yaml (ten cylinders); the start pose is that world's.
+ib2c: 1
+network: fastslam_explorer
+doc: The flagship tour on badly calibrated wheel odometry, corrected by FastSLAM on range-bearing landmark observations.
+dt: 0.02
+robot: robot.yaml
+
+inputs:
+  laser:       {unit: m, range: [0, 6], shape: [robot.sensors.laser.beams],
+                doc: "range of every laser beam, right to left"}
+  sonar:       {unit: m, range: [0, 10.5], shape: [robot.sensors.sonar.count],
+                doc: "range of every sonar of the ring, counter-clockwise from ahead"}
+  wheels:      {unit: "1", shape: [2], doc: cumulative encoder counts of the left and right wheel}
+  bumper:      {unit: "1", range: [0, 1]}
+  landmark_ranges:   {unit: m, shape: [robot.sensors.landmarks.count],
+                      doc: "range of every landmark seen, nearest first (NaN: empty slot)"}
+  landmark_bearings: {unit: rad, shape: [robot.sensors.landmarks.count]}
+  landmark_ids:      {unit: "1", shape: [robot.sensors.landmarks.count],
+                      doc: "index of every landmark seen in the world file (-1: empty slot)"}
+  goal_x:      {unit: m, doc: the mission's current goal in the world frame}
+  goal_y:      {unit: m}
+  start_x:     {unit: m, doc: "the pose the robot starts from, as the operator gives it"}
+  start_y:     {unit: m}
+  start_theta: {unit: rad}
+  go:          {kind: activity}
+
+params:
+  v_max: 0.35        # cruising speed [m/s]
+  w_max: 1.4         # turning rate [rad/s]
+  w_follow: 0.6      # largest correction while following a wall [rad/s]
+  d_halt: 0.07       # clearance of the emergency stop [m]
+  d_stop: 0.12       # clearance where forward motion has stopped [m]
+  d_slow: 0.65       # clearance where slowing down starts [m]
+  d_turn: 0.40       # clearance where turning away starts [m]
+  d_side: 0.30       # wall distance kept while following [m]
+  d_follow: 0.55     # a wall nearer than this is followed [m]
+
+sensing:
+  # ---- perception: clearances of named sectors ---------------------------------------------
+  laser_sectors:
+    skill: sensing.scan_clearances
+    inputs: {ranges: laser}
+    params:
+      first_angle: -robot.sensors.laser.field_of_view / 2
+      angle_increment: robot.sensors.laser.field_of_view / (robot.sensors.laser.beams - 1)
+      mount_x: robot.sensors.laser.pose[0]
+      mount_y: robot.sensors.laser.pose[1]
+      mount_yaw: robot.sensors.laser.pose[2]
+      body_radius: robot.body.radius
+  sonar_sectors:
+    skill: sensing.ring_clearances
+    inputs: {ranges: sonar}
+    params:
+      first_angle: robot.sensors.sonar.first_angle
+      ring_radius: robot.sensors.sonar.radius
+      body_radius: robot.body.radius
+  clearance:                   # the nearer of laser and sonar in every sector
+    skill: sensing.clearance_fusion
+    inputs: {first: laser_sectors.sectors, second: sonar_sectors.sectors}
+
+  # ---- localization: wheel odometry, corrected by FastSLAM --------------------------------
+  left_wheel:
+    skill: sensing.encoder_speed
+    inputs:
+      ticks: wheels[0]
+    params: {ticks_per_revolution: robot.sensors.wheels.ticks_per_revolution,
+             wheel_radius: robot.drive.wheel_radius}
+  right_wheel:
+    skill: sensing.encoder_speed
+    inputs:
+      ticks: wheels[1]
+    params: {ticks_per_revolution: robot.sensors.wheels.ticks_per_revolution,
+             wheel_radius: robot.drive.wheel_radius}
+  wheel_odometry:              # speed and turn rate from the wheels, with a track width 5 %
+    skill: kinematics.differential.forward   # wider than the robot's 0.30 m
+    inputs: {left: left_wheel.wheel_speed, right: right_wheel.wheel_speed}
+    params: {track_width: 1.05 * robot.drive.track_width, wheel_radius: robot.drive.wheel_radius}
+  odometry:                    # dead reckoning from the start pose: a filter with no fix
+    skill: localization.ekf
+    inputs: {v: wheel_odometry.v, omega: wheel_odometry.omega,
+             start_x: start_x, start_y: start_y, start_theta: start_theta}
+    params: {speed_sigma: 0.02, turn_rate_sigma: 0.05, initial_position_sigma: 0.05,
+             initial_heading_sigma: 0.05}
+  # FastSLAM predicts with the wheels' speed over its own 0.1 s cycle: one 20 ms sample out
+  # of five would alias with the physics ticks (1.2 per cycle) and be biased.
+  left_wheel_10hz:
+    skill: sensing.encoder_speed
+    every: 5
+    inputs:
+      ticks: wheels[0]
+    params: {ticks_per_revolution: robot.sensors.wheels.ticks_per_revolution,
+             wheel_radius: robot.drive.wheel_radius}
+  right_wheel_10hz:
+    skill: sensing.encoder_speed
+    every: 5
+    inputs:
+      ticks: wheels[1]
+    params: {ticks_per_revolution: robot.sensors.wheels.ticks_per_revolution,
+             wheel_radius: robot.drive.wheel_radius}
+  wheel_odometry_10hz:         # as miscalibrated as `wheel_odometry`
+    skill: kinematics.differential.forward
+    every: 5
+    inputs: {left: left_wheel_10hz.wheel_speed, right: right_wheel_10hz.wheel_speed}
+    params: {track_width: 1.05 * robot.drive.track_width, wheel_radius: robot.drive.wheel_radius}
+  pose:                        # FastSLAM on the wheel odometry and the landmarks, at 10 Hz
+    skill: slam.fastslam
+    every: 5
+    inputs: {v: wheel_odometry_10hz.v, omega: wheel_odometry_10hz.omega, ranges: landmark_ranges,
+             bearings: landmark_bearings, ids: landmark_ids}
+    params:
+      observations: robot.sensors.landmarks.count
+      particles: 100
+      landmarks: 10            # one slot per cylinder of the world
+      range_sigma: robot.sensors.landmarks.range_sigma
+      bearing_sigma: robot.sensors.landmarks.bearing_sigma
+      speed_sigma: 0.05
+      turn_rate_sigma: 0.15
+      start_x: 1.0             # two_rooms_pillars' start pose (a parameter of the filter)
+      start_y: 1.0
+      start_theta: 0.0
+
+  goal:                        # the goal as the estimate sees it
+    skill: kinematics.relative_target
+    inputs: {target_x: goal_x, target_y: goal_y, x: pose.x, y: pose.y, theta: pose.theta}
+
+behaviours:
+  # ---- layer 1: goal seeking -------------------------------------------------------------
+  approach_goal:               # v > 0
+    stimulation: go
+    inhibition: [slow_down, emergency_stop, face_goal]
+    inputs: {d: goal.distance}
+    outputs: {v: v_max}
+    rating: ramp(d, 0, 1)
+    activity: iota
+
+  seek_left:                   # omega > 0 when the goal lies to the left
+    stimulation: go
+    inhibition: [avoid_right, follow_left_out, follow_right_in]
+    inputs: {b: goal.bearing}
+    outputs: {omega: clamp(2 * b, 0, w_max)}
+    rating: ramp(b, 0, 0.5)
+    activity: iota * ramp(b, 0.02, 0.2)
+
+  seek_right:                  # omega < 0 when the goal lies to the right
+    stimulation: go
+    inhibition: [avoid_left, follow_right_out, follow_left_in]
+    inputs: {b: goal.bearing}
+    outputs: {omega: -clamp(-2 * b, 0, w_max)}
+    rating: ramp(b, 0, -0.5)
+    activity: iota * ramp(b, -0.02, -0.2)
+
+  face_goal:                   # v = 0: turn on the spot towards a goal far off the heading
+    stimulation: go
+    inhibition: [avoid_left, avoid_right, follow_left_in, follow_left_out, follow_right_in,
+                 follow_right_out]
+    inputs: {b: goal.bearing}
+    outputs: {v: 0}
+    rating: ramp(abs(b), 0.6, 1.4)
+    activity: iota * rating
+
+  # ---- layer 2: wall following, while the goal lies behind the wall -------------------------
+  follow_left_in:              # omega > 0: back towards a wall on the left that falls behind
+    stimulation: go
+    inhibition: [avoid_right]
+    inputs: {l: clearance.left, b: goal.bearing}
+    outputs: {omega: clamp(2 * (l - d_side), 0, w_follow)}
+    rating: ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side + 0.1)
+    activity: iota * rating
+
+  follow_left_out:             # omega < 0: away from a wall on the left that comes too close
+    stimulation: go
+    inputs: {l: clearance.left, b: goal.bearing}
+    outputs: {omega: -clamp(2 * (d_side - l), 0, w_follow)}
+    rating: ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side - 0.1)
+    activity: iota * rating
+
+  follow_right_in:             # omega < 0: back towards a wall on the right
+    stimulation: go
+    inhibition: [avoid_left]
+    inputs: {r: clearance.right, b: goal.bearing}
+    outputs: {omega: -clamp(2 * (r - d_side), 0, w_follow)}
+    rating: ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side + 0.1)
+    activity: iota * rating
+
+  follow_right_out:            # omega > 0: away from a wall on the right
+    stimulation: go
+    inputs: {r: clearance.right, b: goal.bearing}
+    outputs: {omega: clamp(2 * (d_side - r), 0, w_follow)}
+    rating: ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side - 0.1)
+    activity: iota * rating
+
+  # ---- layer 3: obstacle avoidance --------------------------------------------------------
+  avoid_left:                  # omega > 0: turn away from obstacles on the right (or ahead)
+    stimulation: 1
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
+             r: clearance.right}
+    outputs: {omega: w_max}
+    rating: max(ramp(fr, d_turn, d_stop), 0.5 * ramp(r, d_side, d_halt), select(fr <= fl + 0.05, ramp(f, d_turn, d_stop), 0))
+    activity: iota * rating
+
+  avoid_right:                 # omega < 0: turn away from obstacles on the left (or ahead)
+    stimulation: 1
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
+             l: clearance.left}
+    outputs: {omega: -w_max}
+    rating: max(ramp(fl, d_turn, d_stop), 0.5 * ramp(l, d_side, d_halt), select(fr <= fl + 0.05, 0, ramp(f, d_turn, d_stop)))
+    activity: iota * rating
+
+  # ---- layer 4: safety ------------------------------------------------------------------
+  slow_down:                   # v = 0 near obstacles ahead; inhibits approaching
+    stimulation: 1
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right}
+    outputs: {v: 0}
+    rating: ramp(min(f, 2 * min(fl, fr)), d_slow, d_stop)
+    activity: iota * rating
+
+  emergency_stop:              # v = 0 at once on contact or almost-contact
+    stimulation: 1
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
+             b: bumper}
+    outputs: {v: 0}
+    rating: max(b, ramp(min(f, min(fl, fr)), d_halt + 0.03, d_halt))
+    activity: iota * rating
+
+  back_off:                    # v < 0 after a contact, if there is room behind
+    stimulation: 1
+    inputs: {f: clearance.front, b: bumper, rear: clearance.rear}
+    outputs: {v: -0.08}
+    rating: max(b, ramp(f, d_halt, 0.03))
+    activity: iota * rating * ramp(rear, 0.05, 0.3)
+
+  # ---- fallbacks: no stale command when nothing is active -----------------------------------
+  hold_speed:
+    stimulation: 1
+    outputs: {v: 0}
+    rating: 0
+    activity: 0.02 * iota
+
+  hold_heading:
+    stimulation: 1
+    outputs: {omega: 0}
+    rating: 0
+    activity: 0.05 * iota
+
+  # ---- fusion: one per degree of freedom --------------------------------------------------
+  fuse_v:
+    fusion: weighted_average
+    channels: [approach_goal, face_goal, slow_down, emergency_stop, back_off, hold_speed]
+    fuse: [v]
+    stimulation: 1
+
+  fuse_omega:
+    fusion: weighted_average
+    channels: [seek_left, seek_right, follow_left_in, follow_left_out, follow_right_in,
+               follow_right_out, avoid_left, avoid_right, hold_heading]
+    fuse: [omega]
+    stimulation: 1
+
+actuation:
+  drive:                       # body command → wheel spin rates, within the motors' limit
+    skill: kinematics.differential.inverse
+    inputs: {v: fuse_v.v, omega: fuse_omega.omega}
+    params: {track_width: robot.drive.track_width, wheel_radius: robot.drive.wheel_radius,
+             max_wheel_rate: robot.limits.max_wheel_rate}
+
+outputs:
+  left:  {from: drive.left, unit: rad/s}
+  right: {from: drive.right, unit: rad/s}
