@@ -50,3 +50,23 @@ def is_fresh(path: Path, text: str, tolerance: float = TOLERANCE) -> bool:
     except ValueError:
         return False
     return same_data(old, json.loads(text), tolerance)
+
+
+def write_or_check(files: dict[Path, str], argv: list[str]) -> int:
+    """A generator's `main`: write every file, or with `--check` in `argv` only compare them.
+
+    Args:
+        files: path → text of every vector file the generator writes.
+        argv: the command line after the script's name.
+
+    Returns:
+        The exit code: 1 when `--check` found a file stale (they are listed on stdout), else 0.
+    """
+    if "--check" in argv:
+        stale = [path.name for path, text in files.items() if not is_fresh(path, text)]
+        print("stale: " + ", ".join(stale) if stale else "up to date")
+        return 1 if stale else 0
+    for path, text in files.items():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+    return 0

@@ -33,8 +33,8 @@ import math
 import sys
 from pathlib import Path
 
-from freshness import is_fresh  # beside this script
-from make_navigation_skill_vectors import clear_of, unicycle
+from freshness import write_or_check  # beside this script
+from navigation_vector_helpers import clear_of, unicycle  # beside this script
 
 OUT = Path(__file__).resolve().parent / "skills"
 INF = float("inf")
@@ -273,19 +273,7 @@ def files() -> dict[str, str]:
 
 def main(argv: list[str]) -> int:
     """Write (or with `--check` compare) the files under `skills/`."""
-    stale = []
-    for name, text in files().items():
-        path = OUT / name
-        if "--check" in argv:
-            if not is_fresh(path, text):
-                stale.append(name)
-        else:
-            path.write_text(text, encoding="utf-8")
-    if stale:
-        print("out of date: " + ", ".join(stale), file=sys.stderr)
-        return 1
-    return 0
-
+    return write_or_check({OUT / name: text for name, text in files().items()}, argv)
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

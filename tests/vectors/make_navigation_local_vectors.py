@@ -36,7 +36,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from freshness import is_fresh  # beside this script
+from freshness import write_or_check  # beside this script
 from scipy.linalg import expm
 from vector_json import plain  # beside this script
 
@@ -337,17 +337,7 @@ def render() -> dict[str, str]:
 
 
 def main(argv: list[str]) -> int:
-    files = render()
-    if "--check" in argv:
-        stale = [name for name, text in files.items()
-                 if not is_fresh(HERE / name, text)]
-        print("stale: " + ", ".join(stale) if stale else "up to date")
-        return 1 if stale else 0
-    HERE.mkdir(parents=True, exist_ok=True)
-    for name, text in files.items():
-        (HERE / name).write_text(text)
-    return 0
-
+    return write_or_check({HERE / name: text for name, text in render().items()}, argv)
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

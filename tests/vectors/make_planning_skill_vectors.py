@@ -41,7 +41,7 @@ import sys
 from collections import deque
 from pathlib import Path
 
-from freshness import is_fresh  # beside this script
+from freshness import write_or_check  # beside this script
 
 HERE = Path(__file__).resolve().parent
 NAN = float("nan")
@@ -426,20 +426,8 @@ def outputs():
 
 
 def main(argv):
-    stale = []
-    for path, data in outputs().items():
-        text = json.dumps(data, indent=1, ensure_ascii=False) + "\n"
-        if "--check" in argv:
-            if not is_fresh(path, text):
-                stale.append(path.name)
-            continue
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(text, encoding="utf-8")
-    if stale:
-        print("stale vectors:", ", ".join(stale))
-        return 1
-    return 0
-
+    return write_or_check({path: json.dumps(data, indent=1, ensure_ascii=False) + "\n"
+                           for path, data in outputs().items()}, argv)
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

@@ -44,7 +44,7 @@ import random
 import sys
 from pathlib import Path
 
-from freshness import is_fresh  # beside this script
+from freshness import write_or_check  # beside this script
 
 OUT = Path(__file__).resolve().parent / "skills"
 NAN = float("nan")
@@ -476,15 +476,8 @@ def render() -> dict[str, str]:
     return texts
 
 
-def main() -> None:
-    for name, text in render().items():
-        path = OUT / name
-        if "--check" in sys.argv[1:]:
-            if not is_fresh(path, text):
-                raise SystemExit(f"{name} is out of date: run {Path(__file__).name}")
-        else:
-            path.write_text(text, encoding="utf-8")
-
+def main(argv: list[str]) -> int:
+    return write_or_check({OUT / name: text for name, text in render().items()}, argv)
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main(sys.argv[1:]))

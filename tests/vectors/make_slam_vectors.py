@@ -31,7 +31,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from freshness import is_fresh  # beside this script
+from freshness import write_or_check  # beside this script
 
 HERE = Path(__file__).resolve().parent / "slam"
 
@@ -291,20 +291,9 @@ def render() -> dict[str, str]:
             for name, cases in files.items()}
 
 
-def main() -> None:
-    check = "--check" in sys.argv[1:]
-    HERE.mkdir(parents=True, exist_ok=True)
-    stale = []
-    for name, text in render().items():
-        path = HERE / f"{name}.json"
-        if check:
-            if not is_fresh(path, text):
-                stale.append(path.name)
-        else:
-            path.write_text(text, encoding="utf-8")
-    if stale:
-        raise SystemExit(f"out of date: {stale}; run {Path(__file__).name}")
-
+def main(argv: list[str]) -> int:
+    return write_or_check({HERE / f"{name}.json": text for name, text in render().items()},
+                          argv)
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main(sys.argv[1:]))
