@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ib2c.library.mapping.grid import GridImage
+from ib2c.runtime.foxglove_messages import IDENTITY, timestamp
 from ib2c.runtime.world_geometry import WorldGeometry
 
 SAMPLES = 4
@@ -39,24 +40,6 @@ SAMPLES = 4
 
 FLOAT32 = 7
 """`foxglove.NumericType.FLOAT32`."""
-
-GRID_SCHEMA = {
-    "type": "object", "title": "foxglove.Grid",
-    "properties": {
-        "timestamp": {"type": "object", "properties": {"sec": {"type": "integer"},
-                                                       "nsec": {"type": "integer"}}},
-        "frame_id": {"type": "string"},
-        "pose": {"type": "object"},
-        "column_count": {"type": "integer"},
-        "cell_size": {"type": "object", "properties": {"x": {"type": "number"},
-                                                       "y": {"type": "number"}}},
-        "row_stride": {"type": "integer"},
-        "cell_stride": {"type": "integer"},
-        "fields": {"type": "array", "items": {"type": "object"}},
-        "data": {"type": "string", "contentEncoding": "base64"},
-    },
-}
-"""The JSON schema of `foxglove.Grid` messages (data base64, as the JSON encoding has it)."""
 
 
 @dataclass(frozen=True)
@@ -159,8 +142,14 @@ def map_agreement(image: GridImage, world: WorldGeometry) -> MapAgreement:
         free=int(free.sum()), free_right=int((free & ~truth).sum()))
 
 
-def grid_message(image: GridImage, time: float, frame: str = "world") -> dict:
+def grid_message(image: GridImage, time: float, frame: str = "world", epoch: int = 0) -> dict:
     """A `foxglove.Grid` message of a map: one FLOAT32 field `occupancy`, NaN unknown.
+
+    Args:
+        image: the map.
+        time: the run's time of the snapshot [s].
+        frame: the frame the map's origin is given in.
+        epoch: log time of the run's time 0 [ns].
 
     >>> from ib2c.library.mapping.grid import GridImage
     >>> message = grid_message(GridImage(np.array([[0.25, np.nan]]), 0.1, 1.0, 2.0), 1.5)
@@ -170,13 +159,12 @@ def grid_message(image: GridImage, time: float, frame: str = "world") -> dict:
     [0.25, nan]
     """
     rows, columns = image.values.shape
-    stamp = int(round(time * 1e9))
     data = np.ascontiguousarray(image.values, dtype="<f4").tobytes()
     return {
-        "timestamp": {"sec": stamp // 10**9, "nsec": stamp % 10**9},
+        "timestamp": timestamp(epoch + int(round(time * 1e9))),
         "frame_id": frame,
         "pose": {"position": {"x": image.origin_x, "y": image.origin_y, "z": 0.0},
-                 "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+                 "orientation": IDENTITY["orientation"]},
         "column_count": columns,
         "cell_size": {"x": image.resolution, "y": image.resolution},
         "row_stride": 4 * columns,

@@ -1,23 +1,31 @@
 """Writing a simulation run: MCAP for Foxglove, CSV exports in the format of spec §5.1.
 
-`write_run(result, directory)` writes
+`write_run(result, directory, description)` writes
 
-- `trace.mcap`: JSON-encoded channels, log times from the simulated clock —
+- `trace.mcap`: JSON-encoded channels, every one under a schema with named fields
+  (`ib2c.runtime.trace_schemas`, `ib2c.runtime.foxglove_messages`), log times the run's time
+  after the description's epoch (`ib2c.runtime.run_description`) —
   `/ib2c/inputs` (every network input), `/ib2c/outputs` (every network output),
   `/ib2c/behaviours` (per behaviour `iota`, `activity`, `target_rating`, `derived`),
-  `/ib2c/readings` (every reading), `/ib2c/pose` (x, y, theta, commanded vx, vy, omega) and
-  `/ib2c/scan/SENSOR` (`foxglove.LaserScan`) for every laser, `/ib2c/map/MODULE`
+  `/ib2c/readings` (every reading), `/ib2c/pose` (x, y, theta, commanded vx, vy, omega; the
+  controller's estimate and the others it is compared with, `compared`), `/ib2c/robot`
+  (`foxglove.PoseInFrame` of the true pose in `world`), `/ib2c/estimate` and
+  `/ib2c/compared/MODULE` (the same of the controller's estimates), `/ib2c/tf`
+  (`foxglove.FrameTransform` world → base every cycle), `/ib2c/tf_static`
+  (`foxglove.FrameTransforms` base → SENSOR, once), `/ib2c/world` (`foxglove.SceneUpdate` of
+  the world's obstacles and goals, once, `ib2c.runtime.world_scene`), `/ib2c/scan/SENSOR`
+  (`foxglove.LaserScan` in the sensor's frame) for every laser, `/ib2c/map/MODULE`
   (`foxglove.Grid`, `ib2c.runtime.maps`) for every map the controller builds, `/ib2c/plan/MODULE`
-  (the waypoints and length of every plan, `ib2c.runtime.plans`) for every planner; the pose
-  carries the controller's estimate and the others it is compared with (`compared`);
+  (the waypoints and length of every plan, `ib2c.runtime.plans`) for every planner; a metadata
+  record `ib2c` (network sha256, seed, robot, world, versions) and the network file attached;
 - `trace.csv`: the output trace of spec §5.1 (`cycle`, outputs, ι, a, r, derived activities);
 - `inputs.csv`: the input trace (spec §5.1), so `ib2c trace NET --inputs inputs.csv` replays
   the run's controller exactly;
 - `trajectory.csv`: cycle, time, pose and body command.
 
-Nothing written depends on wall time, so the same run gives the same bytes. `LiveRunWriter`
-writes the same files cycle by cycle while a run goes on (`ib2c run` on hardware), flushed
-every cycle.
+Nothing `write_run` writes depends on wall time, so the same run gives the same bytes.
+`LiveRunWriter` writes the same files cycle by cycle while a run goes on (`ib2c run` on
+hardware), flushed every cycle.
 """
 
 from __future__ import annotations
@@ -28,23 +36,13 @@ from pathlib import Path
 
 from mcap.writer import CompressionType, Writer
 
-from ib2c.runtime.maps import GRID_SCHEMA, grid_message
+from ib2c.runtime import foxglove_messages as foxglove
+from ib2c.runtime import trace_schemas
+from ib2c.runtime.maps import grid_message
 from ib2c.runtime.plans import plan_length
+from ib2c.runtime.run_description import RunDescription
 from ib2c.runtime.simulation import SimulationResult
-
-_OBJECT = {"type": "object"}
-_LASER_SCAN = {
-    "type": "object", "title": "foxglove.LaserScan",
-    "properties": {
-        "timestamp": {"type": "object", "properties": {"sec": {"type": "integer"},
-                                                       "nsec": {"type": "integer"}}},
-        "frame_id": {"type": "string"},
-        "pose": {"type": "object"},
-        "start_angle": {"type": "number"}, "end_angle": {"type": "number"},
-        "ranges": {"type": "array", "items": {"type": "number"}},
-        "intensities": {"type": "array", "items": {"type": "number"}},
-    },
-}
+from ib2c.runtime.world_scene import scene_update
 
 
 def _number(value: float) -> float | None:
@@ -88,58 +86,104 @@ class _Layout:
         self.inputs = _grouping([(c, k) for k, c in enumerate(input_columns)])
 
 
-def _register(writer: Writer) -> tuple[dict[str, int], dict[str, int]]:
-    """The record channels and the schemas of laser scans (`scan`) and maps (`map`)."""
-    schema = writer.register_schema("ib2c.Record", "jsonschema", json.dumps(_OBJECT).encode())
-    schemas = {"record": schema, "scan": writer.register_schema("foxglove.LaserScan", "jsonschema",
-                                              json.dumps(_LASER_SCAN).encode()),
-               "map": writer.register_schema("foxglove.Grid", "jsonschema",
-                                             json.dumps(GRID_SCHEMA).encode())}
-    channel = {topic: writer.register_channel(topic, "json", schema) for topic in (
-        "/ib2c/inputs", "/ib2c/outputs", "/ib2c/behaviours", "/ib2c/readings", "/ib2c/pose")}
-    return channel, schemas
 
+class _Channels:
+    """The trace's channels and the writing of everything but the per-cycle records.
 
-class _Topics:
-    """Channels registered on first use: one per laser and one per map."""
+    The per-cycle channels are registered at once, those of lasers, maps and plans on first
+    use; every schema once.
 
-    def __init__(self, writer: Writer, schemas: dict[str, int]) -> None:
+    Args:
+        writer: the started MCAP writer.
+        layout: where the values sit in the result's rows.
+        result: the run (its first cycle at least: the names of its readings and estimates).
+        description: the run's clock, provenance, robot and world.
+    """
+
+    def __init__(self, writer: Writer, layout: _Layout, result: SimulationResult,
+                 description: RunDescription) -> None:
         self.writer = writer
-        self.schemas = schemas
+        self.epoch = description.epoch
+        self.schemas: dict[str, int] = {}
         self.channels: dict[str, int] = {}
+        records = {
+            "/ib2c/inputs": trace_schemas.signals_schema("ib2c.Inputs", layout.inputs),
+            "/ib2c/outputs": trace_schemas.signals_schema("ib2c.Outputs", layout.outputs),
+            "/ib2c/behaviours": trace_schemas.behaviours_schema(
+                [(b, [name for name, _ in derived]) for b, _, _, _, derived in layout.meta]),
+            "/ib2c/readings": trace_schemas.readings_schema(result.readings),
+            "/ib2c/pose": trace_schemas.pose_schema(bool(result.estimate),
+                                                    tuple(result.compared)),
+        }
+        self.record = {topic: self.channel(topic, schema) for topic, schema in records.items()}
+        self.robot = self.channel("/ib2c/robot", foxglove.POSE_IN_FRAME)
+        self.transform = self.channel("/ib2c/tf", foxglove.FRAME_TRANSFORM)
+        self.estimate = self.channel("/ib2c/estimate", foxglove.POSE_IN_FRAME) \
+            if result.estimate else None
+        self.compared = {name: self.channel(f"/ib2c/compared/{name}", foxglove.POSE_IN_FRAME)
+                         for name in result.compared}
 
-    def channel(self, topic: str, kind: str) -> int:
-        """The channel of `topic`, registered with the schema of `kind` the first time."""
+    def channel(self, topic: str, schema: dict) -> int:
+        """The channel of `topic`, registered with `schema` (named by its title) the first time."""
         if topic not in self.channels:
+            title = schema["title"]
+            if title not in self.schemas:
+                self.schemas[title] = self.writer.register_schema(
+                    title, "jsonschema", json.dumps(schema).encode())
             self.channels[topic] = self.writer.register_channel(topic, "json",
-                                                                self.schemas[kind])
+                                                                self.schemas[title])
         return self.channels[topic]
 
+    def stamp(self, time: float) -> int:
+        """The log time of the run's time `time` [s] (see the module docstring) [ns]."""
+        return self.epoch + _nanoseconds(time)
+
+    def write(self, channel: int, stamp: int, message: dict, sequence: int = 0) -> None:
+        """One JSON message at log time `stamp` [ns]."""
+        self.writer.add_message(channel, stamp, json.dumps(message).encode(), stamp,
+                                sequence=sequence)
+
+    def write_start(self, description: RunDescription) -> None:
+        """What holds for the whole run: metadata, the network file, the frames, the world."""
+        self.writer.add_metadata("ib2c", description.metadata())
+        if description.network is not None:
+            self.writer.add_attachment(self.epoch, self.epoch, description.network.name,
+                                       "application/yaml", description.network_bytes())
+        transforms = description.sensor_transforms(self.epoch)
+        if transforms:
+            self.write(self.channel("/ib2c/tf_static", foxglove.FRAME_TRANSFORMS), self.epoch,
+                       {"transforms": transforms})
+        if description.world is not None:
+            self.write(self.channel("/ib2c/world", foxglove.SCENE_UPDATE), self.epoch,
+                       scene_update(description.world, self.epoch))
+
     def write_extras(self, result: SimulationResult) -> None:
-        """Every laser scan and map snapshot held in `result`."""
+        """Every laser scan, map and plan snapshot held in `result`."""
         for time, sensor, ranges in result.scans:
-            _write_scan(self.writer, self.channel(f"/ib2c/scan/{sensor}", "scan"), result, time,
-                        sensor, ranges)
+            first, last = result.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
+            middle = 0.5 * (first + last)  # the sensor's heading on the robot: its frame's x
+            stamp = self.stamp(time)
+            self.write(self.channel(f"/ib2c/scan/{sensor}", foxglove.LASER_SCAN), stamp,
+                       foxglove.laser_scan(stamp, sensor, first - middle, last - middle,
+                                           [float(r) for r in ranges]))
         for name, snapshots in result.maps.items():
-            channel = self.channel(f"/ib2c/map/{name}", "map")
+            channel = self.channel(f"/ib2c/map/{name}", foxglove.GRID)
             for time, image in snapshots:
-                stamp = _nanoseconds(time)
-                self.writer.add_message(channel, stamp,
-                                        json.dumps(grid_message(image, time)).encode(), stamp)
+                self.write(channel, self.stamp(time), grid_message(image, time,
+                                                                   epoch=self.epoch))
         for name, plans in result.plans.items():
-            channel = self.channel(f"/ib2c/plan/{name}", "record")
+            channel = self.channel(f"/ib2c/plan/{name}", trace_schemas.PLAN_SCHEMA)
             for time, points in plans:
-                stamp = _nanoseconds(time)
-                message = {"time": time, "length": plan_length(points),
-                           "points": [[_number(x), _number(y)] for x, y in points]}
-                self.writer.add_message(channel, stamp, json.dumps(message).encode(), stamp)
+                self.write(channel, self.stamp(time),
+                           {"time": time, "length": plan_length(points),
+                            "points": [[_number(x), _number(y)] for x, y in points]})
 
 
-def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
-                 result: SimulationResult, index: int, cycle: int) -> None:
+def _write_cycle(channels: _Channels, layout: _Layout, result: SimulationResult, index: int,
+                 cycle: int) -> None:
     """The messages of the cycle stored at `index` of the result's lists."""
     time, x, y, heading = result.pose[index]
-    stamp = _nanoseconds(time)
+    stamp = channels.stamp(time)
     row = result.trace[index]
     meta: dict[str, dict] = {
         b: {"iota": _number(row[iota]), "activity": _number(row[activity]),
@@ -155,20 +199,29 @@ def _write_cycle(writer: Writer, channel: dict[str, int], layout: _Layout,
             result.readings, result.reading_rows[index], strict=True)},
         "/ib2c/pose": {"x": x, "y": y, "theta": heading, "vx": vx, "vy": vy, "omega": omega},
     }
-    if index < len(result.estimates):  # the controller's own belief of the pose
-        ex, ey, etheta = result.estimates[index]
+    if index < len(result.estimates) and channels.estimate is not None:
+        ex, ey, etheta = result.estimates[index]  # the controller's own belief of the pose
         messages["/ib2c/pose"]["estimate"] = {"x": _number(ex), "y": _number(ey),
                                               "theta": _number(etheta)}
+        if math.isfinite(ex + ey + etheta):
+            channels.write(channels.estimate, stamp,
+                           foxglove.pose_in_frame(stamp, "world", ex, ey, etheta), cycle)
     if result.compared:
         messages["/ib2c/pose"]["compared"] = {
             name: {"x": _number(cx), "y": _number(cy), "theta": _number(ctheta)}
             for name, rows in result.compared.items() if index < len(rows)
             for cx, cy, ctheta in (rows[index],)}
+        for name, rows in result.compared.items():
+            if index < len(rows) and math.isfinite(sum(rows[index])):
+                channels.write(channels.compared[name], stamp,
+                               foxglove.pose_in_frame(stamp, "world", *rows[index]), cycle)
     for topic, message in messages.items():
-        message = {"cycle": cycle, "time": time, **message}
-        writer.add_message(channel[topic], stamp, json.dumps(message).encode(), stamp,
-                           sequence=cycle)
-
+        channels.write(channels.record[topic], stamp, {"cycle": cycle, "time": time, **message},
+                       cycle)
+    channels.write(channels.robot, stamp, foxglove.pose_in_frame(stamp, "world", x, y, heading),
+                   cycle)
+    channels.write(channels.transform, stamp,
+                   foxglove.frame_transform(stamp, "world", "base", x, y, heading), cycle)
 
 def _grouping(columns: list[tuple[str, int]]) -> list[tuple[str, list[int] | int]]:
     """Names and row indices of columns, the columns `V[0]` … `V[N-1]` of a vector as `V`.
@@ -198,30 +251,27 @@ def _grouped(grouping: list[tuple[str, list[int] | int]], row: list[float]) -> d
             else _number(row[index]) for name, index in grouping}
 
 
-def _write_scan(writer: Writer, channel: int, result: SimulationResult, time: float,
-                sensor: str, ranges: object) -> None:
-    stamp = _nanoseconds(time)
-    values = [float(r) for r in ranges]  # type: ignore[attr-defined]
-    first, last = result.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
-    message = {"timestamp": {"sec": stamp // 10**9, "nsec": stamp % 10**9},
-               "frame_id": sensor,
-               "pose": {"position": {"x": 0.0, "y": 0.0, "z": 0.0},
-                        "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
-               "start_angle": first, "end_angle": last,
-               "ranges": values, "intensities": [0.0] * len(values)}
-    writer.add_message(channel, stamp, json.dumps(message).encode(), stamp)
 
+def write_mcap(result: SimulationResult, path: Path,
+               description: RunDescription | None = None) -> None:
+    """The run as an MCAP file (see the module docstring).
 
-def write_mcap(result: SimulationResult, path: Path) -> None:
-    """The run as an MCAP file (see the module docstring)."""
+    Args:
+        result: the run.
+        path: the file to write.
+        description: the run's clock, provenance, robot and world (default: simulated time
+            after the fixed epoch, nothing else known).
+    """
+    description = description if description is not None else RunDescription()
     layout = _Layout(result.trace_columns, result.input_columns or result.input_names)
     with open(path, "wb") as stream:
         writer = Writer(stream, compression=CompressionType.ZSTD)
         writer.start(profile="", library="ib2c")
-        channel, schemas = _register(writer)
+        channels = _Channels(writer, layout, result, description)
+        channels.write_start(description)
         for cycle in range(len(result.pose)):
-            _write_cycle(writer, channel, layout, result, cycle, cycle)
-        _Topics(writer, schemas).write_extras(result)
+            _write_cycle(channels, layout, result, cycle, cycle)
+        channels.write_extras(result)
         writer.finish()
 
 
@@ -258,9 +308,13 @@ class LiveRunWriter:
 
     Args:
         directory: where to write (created).
+        description: the run's clock, provenance, robot and world; `ib2c run` gives the wall
+            clock at the start of the run as its epoch.
     """
 
-    def __init__(self, directory: Path | str) -> None:
+    def __init__(self, directory: Path | str,
+                 description: RunDescription | None = None) -> None:
+        self.description = description if description is not None else RunDescription()
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
         self.cycles = 0
@@ -283,9 +337,9 @@ class LiveRunWriter:
         self.streams[3].write(TRAJECTORY_HEADER)
         self.writer = Writer(binary, use_chunking=False)
         self.writer.start(profile="", library="ib2c")
-        self.channel, schemas = _register(self.writer)
-        self.topics = _Topics(self.writer, schemas)
         self.layout = _Layout(result.trace_columns, result.input_columns or result.input_names)
+        self.channels = _Channels(self.writer, self.layout, result, self.description)
+        self.channels.write_start(self.description)
 
     def __call__(self, result: SimulationResult) -> None:
         """Write and forget every cycle recorded in `result`; flush."""
@@ -295,12 +349,12 @@ class LiveRunWriter:
         _, trace, inputs, trajectory = self.streams
         for index in range(len(result.pose)):
             cycle = self.cycles + index
-            _write_cycle(self.writer, self.channel, self.layout, result, index, cycle)
+            _write_cycle(self.channels, self.layout, result, index, cycle)
             trace.write(f"{cycle},{_numbers(result.trace[index])}\n")
             inputs.write(_numbers(result.inputs[index]) + "\n")
             trajectory.write(f"{cycle},{_numbers((*result.pose[index], *result.commands[index]))}"
                              "\n")
-        self.topics.write_extras(result)
+        self.channels.write_extras(result)
         self.cycles += len(result.pose)
         for rows in (result.pose, result.trace, result.inputs, result.commands,
                      result.reading_rows, result.scans, result.estimates,
@@ -320,11 +374,18 @@ class LiveRunWriter:
         self.streams = []
 
 
-def write_run(result: SimulationResult, directory: Path | str) -> list[Path]:
-    """Write the MCAP file and the CSV exports into `directory`; return the paths."""
+def write_run(result: SimulationResult, directory: Path | str,
+              description: RunDescription | None = None) -> list[Path]:
+    """Write the MCAP file and the CSV exports into `directory`; return the paths.
+
+    Args:
+        result: the run.
+        directory: where to write (created).
+        description: what the MCAP file says of the run besides its cycles (`write_mcap`).
+    """
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    write_mcap(result, directory / "trace.mcap")
+    write_mcap(result, directory / "trace.mcap", description)
     write_csv(result, directory)
     return [directory / name for name in ("trace.mcap", "trace.csv", "inputs.csv",
                                           "trajectory.csv")]

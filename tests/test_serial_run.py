@@ -239,7 +239,9 @@ def test_run_drives_the_robot_stops_before_the_wall_and_writes_the_trace(link, t
                                                                           capsys):
     port, start = link
     robot = start(wall=1.0)
+    before = time.time_ns()
     assert run(port, tmp_path, "--seconds", "3") == 0
+    after = time.time_ns()
     assert wait_until(lambda: robot.received[-1][1] == {"left": 0.0, "right": 0.0})
     robot.done.set()
     robot.join(5)
@@ -265,8 +267,11 @@ def test_run_drives_the_robot_stops_before_the_wall_and_writes_the_trace(link, t
         assert abs(float(reading[front]) - (robot.wall - BODY_RADIUS - float(pose[2]))) < 0.03
     assert abs(float(trajectory[-1][2]) - robot.x) < 0.01
     with open(tmp_path / "trace.mcap", "rb") as stream:
-        topics = [channel.topic for _, channel, _ in make_reader(stream).iter_messages()]
-    assert topics.count("/ib2c/pose") == 150
+        logged = [(channel.topic, message.log_time)
+                  for _, channel, message in make_reader(stream).iter_messages()]
+    assert [topic for topic, _ in logged].count("/ib2c/pose") == 150
+    # a run on hardware is stamped with the wall clock
+    assert all(before <= stamp <= after for _, stamp in logged)
     summary = capsys.readouterr().out
     assert "150 cycles" in summary and "0 bad CRCs" in summary
 

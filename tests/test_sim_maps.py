@@ -9,6 +9,7 @@ import numpy as np
 from mcap.reader import make_reader
 
 from ib2c.library.mapping.grid import GridImage
+from ib2c.runtime.foxglove_messages import SIM_EPOCH_NS
 from ib2c.runtime.maps import grid_message, map_agreement, world_raster
 from ib2c.runtime.mcap_trace import write_mcap
 from ib2c.runtime.simulation import SimulationResult
@@ -83,6 +84,8 @@ def test_mcap_carries_every_snapshot_on_the_map_channel(tmp_path):
     grids = [m for schema, topic, m in messages if topic == "/ib2c/map/grid"]
     assert [schema for schema, topic, _ in messages if topic == "/ib2c/map/grid"] == \
         ["foxglove.Grid"] * 2
-    assert [g["timestamp"]["sec"] for g in grids] == [1, 2]
+    # simulated seconds after the fixed epoch of simulated traces
+    assert [g["timestamp"]["sec"] for g in grids] == [SIM_EPOCH_NS // 10**9 + 1,
+                                                      SIM_EPOCH_NS // 10**9 + 2]
     last = np.frombuffer(base64.b64decode(grids[-1]["data"]), dtype="<f4")
     assert np.allclose(last[:2], [0.1, 0.9]) and np.isnan(last[2])

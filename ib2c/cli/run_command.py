@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import time
 from pathlib import Path
 
 from ib2c.cli.common import (
@@ -137,6 +138,7 @@ def run(args) -> int:
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.create2.create2_backend import Create2Backend
     from ib2c.runtime.mcap_trace import LiveRunWriter
+    from ib2c.runtime.run_description import RunDescription
     from ib2c.runtime.serial_backend import SerialBackend, SerialFault
     from ib2c.runtime.serial_link import open_port
     from ib2c.runtime.serial_messages import Reason
@@ -194,7 +196,12 @@ def run(args) -> int:
                 print("\n".join(_bindings(simulation)))
             else:
                 directory = Path(args.output) if args.output else Path("out") / ir.name
-                writer = LiveRunWriter(directory)
+                # The trace's clock is the wall clock: cycle k is stamped with its schedule,
+                # the start plus k·dt.
+                writer = LiveRunWriter(directory, RunDescription(
+                    network=Path(args.network), robot=robot, world=world,
+                    epoch=time.time_ns(), settings={"protocol": args.protocol,
+                                                    "port": args.port, "network_name": ir.name}))
                 simulation.run(math.inf if args.seconds is None else args.seconds,
                                on_cycle=writer, stop_when_done=args.until_goals)
         except Stopped as stop:

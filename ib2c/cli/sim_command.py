@@ -200,6 +200,7 @@ def run(args) -> int:
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.generated_controller import GeneratedController
     from ib2c.runtime.mcap_trace import write_run
+    from ib2c.runtime.run_description import RunDescription
     from ib2c.runtime.simulation import Simulation
     from ib2c.runtime.world_description import WorldSpec, load_world
 
@@ -259,7 +260,11 @@ def run(args) -> int:
         backend.close()
     directory = Path(args.output) if args.output else Path("out") / ir.name
     try:
-        written = write_run(run_result, directory)
+        description = RunDescription(
+            network=Path(args.network), seed=args.seed, robot=robot, world=world,
+            settings={"backend": args.backend, "controller": args.controller,
+                      "network_name": ir.name})
+        written = write_run(run_result, directory, description)
         if not args.no_plots:
             from ib2c.runtime.plots import write_plots
 
