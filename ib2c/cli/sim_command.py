@@ -262,8 +262,8 @@ def run(args) -> int:
     try:
         description = RunDescription(
             network=Path(args.network), seed=args.seed, robot=robot, world=world,
-            settings={"backend": args.backend, "controller": args.controller,
-                      "network_name": ir.name})
+            # not the controller: the interpreter and generated Python write the same bytes
+            settings={"backend": args.backend, "network_name": ir.name})
         written = write_run(run_result, directory, description)
         if not args.no_plots:
             from ib2c.runtime.plots import write_plots
