@@ -66,6 +66,7 @@ class Interpreter:
         self.column_slots = tuple(output_columns[c] if c in output_columns else slots.slot(c)
                                   for c in self.columns)
         self.slots = slots
+        self.wired_stimulation: dict[str, int] = {}  # slots of forced behaviours' sources
         self.values: list[float] = []
         self.cycle = 0
         self.reset()
@@ -105,6 +106,26 @@ class Interpreter:
                 target.params[param.name] = float(value)
             else:
                 target.params[param.name][param.element] = float(value)
+
+    def force_stimulation(self, behaviour: str, value: float | None) -> None:
+        """From the next cycle on, stimulate a behaviour with `value` instead of its source.
+
+        finstruct's stimulation modes: enabled (1.0), disabled (0.0) and auto (None: the
+        wired source again). KeyError if there is no behaviour called `behaviour`.
+        """
+        step = next((s for s in self.steps if s.name == behaviour and hasattr(s, "stimulation")),
+                    None)
+        if step is None:
+            raise KeyError(behaviour)
+        wired = self.wired_stimulation.setdefault(behaviour, step.stimulation)
+        if value is None:
+            step.stimulation = wired
+            return
+        # a constant's slot is never written, so a new one only needs its value
+        slot = self.slots.slot(f"const:{float(value)!r}", float(value))
+        if slot == len(self.values):
+            self.values.append(float(value))
+        step.stimulation = slot
 
     def map_images(self) -> dict:
         """The current map of every module that builds one (`map_image()`), by module name."""

@@ -33,6 +33,7 @@ from ib2c.cli.common import (
     refuse_file,
     robot_file,
 )
+from ib2c.cli.monitor_option import add_monitor_arguments, linger, open_monitor
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.report import visible
 from ib2c.runtime.backends.base import BACKENDS
@@ -129,6 +130,7 @@ def configure(parser) -> None:
                         help="simulated time between two snapshots of the controller's maps "
                         "in the MCAP trace [s] (default 1)")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    add_monitor_arguments(parser)
     parser.add_argument("-o", "--output", metavar="DIR", help="output directory "
                         "(default: out/NETWORK/)")
 
@@ -250,12 +252,16 @@ def run(args) -> int:
                                 input_bindings=inputs, output_bindings=outputs,
                                 estimate=estimate, compared=compared,
                                 map_period=args.map_period)
+        session, server = open_monitor(args, ir, controller, world, body_reach(robot.body))
         run_result = simulation.run(args.seconds, seed=args.seed, start=start,
                                     progress=ProgressBar(f"{ir.name} ({args.backend})"),
-                                    stop_when_done=args.until_goals)
+                                    stop_when_done=args.until_goals, on_cycle=session)
     except (BindingError, CycleError) as error:
         print(visible(f"ib2c: {error}"), file=sys.stderr)
         return EXIT_ERRORS
+    except OSError as error:  # the monitor's address
+        print(visible(f"ib2c: --monitor: {error.strerror or error}"), file=sys.stderr)
+        return EXIT_USAGE
     finally:
         backend.close()
     directory = Path(args.output) if args.output else Path("out") / ir.name
@@ -306,6 +312,7 @@ def run(args) -> int:
                 print(visible(f"ib2c: {args.violations}: {exc.strerror}"), file=sys.stderr)
                 return EXIT_USAGE
     print("wrote " + ", ".join(str(p) for p in written))
+    linger(server)
     if args.max_collisions is not None and run_result.collisions > args.max_collisions:
         print(visible(f"ib2c: {run_result.collisions} collisions (allowed: {args.max_collisions})"),
               file=sys.stderr)
