@@ -16,6 +16,7 @@ frames' `meta` lists (`ib2c.runtime.monitor_session`), each with where it is wri
 
 from __future__ import annotations
 
+import math
 import tempfile
 from pathlib import Path
 
@@ -36,6 +37,11 @@ def graph_svg(ir: NetworkIR) -> str:
     return text[text.index("<svg"):]  # no XML prologue inside the page
 
 
+def _finite(value: float) -> float | None:
+    """A number JSON can hold: None for an infinite or NaN one (a param may be `inf`)."""
+    return float(value) if math.isfinite(value) else None
+
+
 def world_description(world: WorldSpec | None) -> dict:
     """The world's obstacles (polygons, circles [m]), goals [m] and goal tolerance [m]."""
     if world is None:
@@ -47,17 +53,18 @@ def world_description(world: WorldSpec | None) -> dict:
             "tolerance": float(world.goal_tolerance)}
 
 
-def network_description(ir: NetworkIR, world: WorldSpec | None = None,
-                        reach: float = 0.2, mode: str = "live") -> dict:
+def network_description(ir: NetworkIR, world: dict | None = None, reach: float = 0.2,
+                        mode: str = "live") -> dict:
     """The `/network` document of the monitor's server.
 
     Args:
         ir: the network.
-        world: the world drawn under the robot (None: none).
+        world: the world drawn under the robot (`world_description`; None: none).
         reach: how far the robot's body reaches from its origin, drawn as a circle [m].
         mode: `live` (controls shown) or `replay` (a recorded trace: only the timeline).
     """
-    params = [{"key": p.key, "value": p.value, "range": list(p.range) if p.range else None,
+    params = [{"key": p.key, "value": _finite(p.value),
+               "range": [_finite(v) for v in p.range] if p.range else None,
                "unit": p.unit, "where": f"{p.pos.file}:{p.pos.line}"} for p in ir.params]
     behaviours = [{"name": b.name, "where": f"{b.pos.file}:{b.pos.line}",
                    "doc": b.doc, "derived": list(b.derived_names),
@@ -65,5 +72,6 @@ def network_description(ir: NetworkIR, world: WorldSpec | None = None,
                   for b in ir.behaviours]
     return {"network": ir.name, "dt": ir.dt, "mode": mode, "svg": graph_svg(ir),
             "behaviours": behaviours, "params": params,
-            "outputs": list(ir.output_columns()), "world": world_description(world),
+            "outputs": list(ir.output_columns()),
+            "world": world if world is not None else world_description(None),
             "robot": {"radius": reach}}

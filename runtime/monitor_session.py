@@ -54,14 +54,16 @@ class MonitorSession:
             (`force_stimulation`, `set_param`).
         publish: called with every frame (from the loop's thread).
         display_rate: frames per second at most [Hz].
-        paused: start paused (the loop waits before its first cycle's commands are applied).
+        paused: start paused (the loop waits after its first cycle).
+        pausable: whether the loop may wait at all; a robot on hardware may not (its link's
+            watchdog would stop it), so pause, step and breakpoints are refused.
         clock: the wall clock [s].
     """
 
     def __init__(self, ir: NetworkIR, controller: Any,
                  publish: Callable[[dict], None] = lambda frame: None,
                  display_rate: float = DISPLAY_RATE, paused: bool = False,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+                 pausable: bool = True, clock: Callable[[], float] = time.monotonic) -> None:
         self.ir = ir
         self.controller = controller
         self.publish = publish
@@ -69,7 +71,8 @@ class MonitorSession:
         self.clock = clock
         self.commands: queue.Queue[dict] = queue.Queue()
         self.wake = threading.Event()
-        self.paused = paused
+        self.pausable = pausable
+        self.paused = paused and pausable
         self.steps = 0  # cycles to run before pausing again
         self.cycle = -1
         self.last_frame = -math.inf
@@ -89,6 +92,11 @@ class MonitorSession:
         self.active = [False] * len(self.behaviours)
         self.params = {p.key: p for p in ir.params}
         self.closed = False
+        self.finished = False
+        self.latest: Any = None
+        self.latest_row: list[float] = []
+        self.latest_pose: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+        self.latest_scan: tuple | None = None
 
     # --- the page's thread -------------------------------------------------------------
 
@@ -100,6 +108,8 @@ class MonitorSession:
 
     def _validate(self, command: dict) -> None:
         kind = command.get("command")
+        if kind in ("pause", "step", "breakpoint") and not self.pausable:
+            raise CommandRefused(f"{kind}: a robot on hardware runs on; it is not paused")
         if kind in ("pause", "resume", "step"):
             return
         if kind == "stimulation":
@@ -159,10 +169,13 @@ class MonitorSession:
             self.active[k] = active
         if hit is not None:
             self.paused, self.stopped_at = True, hit
+        self.latest = result  # lists a live recorder may clear: the last cycle's row is kept
+        self.latest_row, self.latest_pose = row, result.pose[-1]
+        self.latest_scan = result.scans[-1] if result.scans else self.latest_scan
         now = self.clock()
         if now - self.last_frame >= self.period or self.paused or self.steps:
             self.last_frame = now
-            self._frame(result, row)
+            self._frame()
         self._apply()
         while self.paused and not self.closed:
             self.wake.wait(0.1)
@@ -200,12 +213,21 @@ class MonitorSession:
         """What the controls show: paused, stimulation modes, breakpoints, param values."""
         params = getattr(self.controller, "params", {})
         return {"type": "status", "paused": self.paused, "cycle": self.cycle,
+                "finished": self.finished, "pausable": self.pausable,
                 "stopped_at": self.stopped_at, "modes": dict(self.modes),
                 "breakpoints": sorted(self.breakpoints),
                 "params": {k: _value(v) for k, v in params.items()}}
 
-    def _frame(self, result: Any, row: list[float]) -> None:
-        time_, x, y, heading = result.pose[-1]
+    def finish(self) -> None:
+        """After the last cycle: its frame, if the display rate skipped it, and the status."""
+        if self.cycle >= 0 and (not self.history or self.history[-1]["cycle"] != self.cycle):
+            self._frame()
+        self.finished = True
+        self.publish(self.status())
+
+    def _frame(self) -> None:
+        row = self.latest_row
+        time_, x, y, heading = self.latest_pose
         frame = {"type": "frame", "cycle": self.cycle, "time": time_,
                  "pose": [x, y, heading],
                  "meta": [[_value(row[i]), _value(row[a]), _value(row[r])]
@@ -213,9 +235,9 @@ class MonitorSession:
                  "derived": [[_value(row[k]) for k in slots] for slots in self.derived],
                  "outputs": {name: _value(row[k]) for name, k in self.outputs},
                  "paused": self.paused}
-        if result.scans:
-            _, sensor, ranges = result.scans[-1]
-            first, last = result.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
+        if self.latest_scan is not None:
+            _, sensor, ranges = self.latest_scan
+            first, last = self.latest.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
             frame["scan"] = {"sensor": sensor, "first": first, "last": last,
                              "ranges": [_value(r) for r in ranges]}
         with self.lock:

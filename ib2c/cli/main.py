@@ -21,6 +21,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("generate", "generate a Python or C++ controller"),
     ("sim", "run a network in simulation"),
     ("run", "run a network on a robot over a serial link"),
+    ("replay", "show a recorded MCAP trace on the monitor page"),
     ("emulate", "run the reference firmware as a simulated robot on a pty"),
     ("skills", "list the library's skills and their signatures"),
     ("schema", "print the JSON Schema of network files"),

@@ -17,7 +17,7 @@ from typing import Any
 DEFAULT_PORT = 8765
 
 
-def _port(text: str) -> int:
+def port_number(text: str) -> int:
     """An argparse type: a TCP port, 0 for any free one."""
     if not text.isdigit() or int(text) > 65535:
         raise argparse.ArgumentTypeError(f"{text!r} is not a port number in [0, 65535]")
@@ -26,19 +26,28 @@ def _port(text: str) -> int:
 
 def add_monitor_arguments(parser) -> None:
     """The monitor's options."""
-    parser.add_argument("--monitor", nargs="?", const=DEFAULT_PORT, type=_port, metavar="PORT",
-                        help="serve the live monitor page on PORT (default "
+    parser.add_argument("--monitor", nargs="?", const=DEFAULT_PORT, type=port_number,
+                        metavar="PORT", help="serve the live monitor page on PORT (default "
                         f"{DEFAULT_PORT}; 0 picks a free one) and print its URL")
     parser.add_argument("--host", default="127.0.0.1",
                         help="with --monitor: the address to serve on (default 127.0.0.1, "
                         "this machine only)")
     parser.add_argument("--start-paused", action="store_true",
-                        help="with --monitor: pause after the first cycle until the page "
-                        "resumes or steps")
+                        help="with --monitor in a simulation: pause after the first cycle "
+                        "until the page resumes or steps")
 
 
-def open_monitor(args, ir, controller: Any, world=None, reach: float = 0.2):
+def open_monitor(args, ir, controller: Any, world=None, reach: float = 0.2,
+                 pausable: bool = True):
     """Start the session and its server when `--monitor` is given; print the URL.
+
+    Args:
+        args: the command's arguments.
+        ir: the network.
+        controller: the running controller.
+        world: the world drawn under the robot.
+        reach: how far the robot's body reaches [m].
+        pausable: whether the loop may be paused (not on hardware).
 
     Returns:
         (session, server), or (None, None) without `--monitor`.
@@ -48,13 +57,13 @@ def open_monitor(args, ir, controller: Any, world=None, reach: float = 0.2):
     """
     if args.monitor is None:
         return None, None
-    from ib2c.runtime.monitor_description import network_description
+    from ib2c.runtime.monitor_description import network_description, world_description
     from ib2c.runtime.monitor_server import MonitorServer
     from ib2c.runtime.monitor_session import MonitorSession
 
-    session = MonitorSession(ir, controller, paused=args.start_paused)
-    server = MonitorServer(session, network_description(ir, world, reach), args.host,
-                           args.monitor)
+    session = MonitorSession(ir, controller, paused=args.start_paused, pausable=pausable)
+    description = network_description(ir, world_description(world), reach)
+    server = MonitorServer(session, description, args.host, args.monitor)
     session.publish = server.publish
     url = server.start()
     print(f"monitor: {url}", flush=True)
@@ -65,7 +74,7 @@ def linger(server) -> None:
     """Serve the finished run's history until Ctrl-C (or SIGTERM), then stop the server."""
     if server is None:
         return
-    print(f"monitor: the run is over; {server.url} still shows it (Ctrl-C ends)", flush=True)
+    print(f"monitor: {server.url} shows the run until Ctrl-C", flush=True)
     done = threading.Event()
     previous = signal.signal(signal.SIGTERM, lambda *_: done.set())
     try:

@@ -43,6 +43,7 @@ from ib2c.cli.common import (
     print_error,
     robot_file,
 )
+from ib2c.cli.monitor_option import add_monitor_arguments, linger, open_monitor
 from ib2c.designer.diagnostics import DiagnosticError
 
 MAX_WATCHDOG = 2.0
@@ -103,6 +104,7 @@ def configure(parser) -> None:
                         help="only shake hands and print the bindings")
     parser.add_argument("-o", "--output", metavar="DIR", help="output directory "
                         "(default: out/NETWORK/)")
+    add_monitor_arguments(parser)
 
 
 def _fail(message: str, code: int = EXIT_ERRORS) -> int:
@@ -131,6 +133,7 @@ def _bindings(simulation) -> list[str]:
 
 def run(args) -> int:
     """Run the network on the robot."""
+    from ib2c.cli.sim_command import body_reach
     from ib2c.cli.stop_signals import Stopped, StopSignals
     from ib2c.designer.execution.interpreter import Interpreter
     from ib2c.designer.execution.monitors import Monitor
@@ -170,6 +173,7 @@ def run(args) -> int:
             return _fail(str(error), EXIT_USAGE)
         backend = None
         writer = None
+        server = None
         monitor = Monitor()
         outcome = (EXIT_OK, "")
         reason = Reason.END_OF_RUN
@@ -184,7 +188,8 @@ def run(args) -> int:
                                         handshake_timeout=args.handshake_timeout,
                                         max_invalid=args.max_invalid, interrupt=signals.check)
             inputs, outputs = parse_bind_options(args.bind)
-            simulation = Simulation(Interpreter(ir, monitor), backend,
+            controller = Interpreter(ir, monitor)
+            simulation = Simulation(controller, backend,
                                     trace_columns=ir.trace_columns(), network=ir.name,
                                     input_bindings=inputs, output_bindings=outputs)
             identity = backend.handshake()
@@ -196,14 +201,21 @@ def run(args) -> int:
                 print("\n".join(_bindings(simulation)))
             else:
                 directory = Path(args.output) if args.output else Path("out") / ir.name
-                # The trace's clock is the wall clock: cycle k is stamped with its schedule,
-                # the start plus k·dt.
+                reach = body_reach(robot.body)
+                # The trace's clock is the wall clock: the start of the run plus each cycle's
+                # time on the backend's monotonic clock.
                 writer = LiveRunWriter(directory, RunDescription(
                     network=Path(args.network), robot=robot, world=world,
-                    epoch=time.time_ns(), settings={"protocol": args.protocol,
-                                                    "port": args.port, "network_name": ir.name}))
+                    epoch=time.time_ns(), settings={
+                        "protocol": args.protocol, "port": args.port, "network_name": ir.name,
+                        "body_reach": f"{reach:g}"}))
+                session, server = open_monitor(args, ir, controller, world, reach,
+                                               pausable=False)
                 simulation.run(math.inf if args.seconds is None else args.seconds,
-                               on_cycle=writer, stop_when_done=args.until_goals)
+                               on_cycle=writer if session is None else _both(session, writer),
+                               stop_when_done=args.until_goals)
+                if session is not None:
+                    session.finish()
         except Stopped as stop:
             outcome, reason = (128 + stop.signal_number, str(stop)), Reason.OPERATOR
         except KeyboardInterrupt:
@@ -241,7 +253,16 @@ def run(args) -> int:
         print("wrote " + ", ".join(str(p) for p in writer.paths))
     if not stopped:
         return _fail(f"{ir.name}: {stop_note}")
+    linger(server)
     return EXIT_OK
+
+
+def _both(session, writer):
+    """One cycle observer: the monitor first, as the writer clears the cycle's lists."""
+    def observe(result) -> None:
+        session(result)
+        writer(result)
+    return observe
 
 
 def _close_unused(port) -> bool:

@@ -256,6 +256,8 @@ def run(args) -> int:
         run_result = simulation.run(args.seconds, seed=args.seed, start=start,
                                     progress=ProgressBar(f"{ir.name} ({args.backend})"),
                                     stop_when_done=args.until_goals, on_cycle=session)
+        if session is not None:
+            session.finish()
     except (BindingError, CycleError) as error:
         print(visible(f"ib2c: {error}"), file=sys.stderr)
         return EXIT_ERRORS
@@ -269,7 +271,8 @@ def run(args) -> int:
         description = RunDescription(
             network=Path(args.network), seed=args.seed, robot=robot, world=world,
             # not the controller: the interpreter and generated Python write the same bytes
-            settings={"backend": args.backend, "network_name": ir.name})
+            settings={"backend": args.backend, "network_name": ir.name,
+                      "body_reach": f"{body_reach(robot.body):g}"})
         written = write_run(run_result, directory, description)
         if not args.no_plots:
             from ib2c.runtime.plots import write_plots

@@ -38,12 +38,13 @@ function decorateGraph() {
     const shape = node.querySelector("polygon, ellipse, path");
     if (!shape) continue;
     const box = shape.getBBox();
-    const height = Math.max(2, box.height * 0.11);
-    const width = box.width * 0.7;
-    const left = box.x + (box.width - width) / 2;
+    // Finroc's iB2C (Classic) idiom: ι, a and r as three bars on the box, here just under it
+    const height = 3;
+    const width = box.width;
+    const left = box.x;
     const bars = {};
     META.forEach((meta, row) => {
-      const y = box.y + box.height - (3 - row) * (height + 1) - 2;
+      const y = box.y + box.height + 1 + row * (height + 0.5);
       node.appendChild(svgElement("rect", {x: left, y, width, height, class: "bar-back"}));
       const bar = svgElement("rect", {x: left, y, width: 0, height, class: `bar-${meta}`,
                                       id: `bar-${safeId(name)}-${meta}`, "data-value": ""});
@@ -279,10 +280,11 @@ function send(command) {
 function showStatus() {
   const status = state.status;
   if (!status) return;
-  el("state").textContent = status.paused
+  el("state").textContent = status.finished ? `run over after cycle ${status.cycle}` : status.paused
     ? `paused at cycle ${status.cycle}` + (status.stopped_at ? ` (breakpoint: ${status.stopped_at} became active)` : "")
     : "running";
   el("state").dataset.paused = String(status.paused);
+  el("controls").hidden = !status.pausable;
   for (const [name, box] of Object.entries(state.boxes)) {
     box.node.classList.toggle("forced-disabled", status.modes[name] === "disabled");
   }
