@@ -11,13 +11,17 @@ passes alternate:
 - **monitor, one page** — the same with one websocket client connected, reading every frame
   (what a browser tab does), in a process of its own.
 
-It prints the best pass of each, the ratio to **loop** and the frames the page received.
+It prints the best pass of each: wall time, CPU time of this process (loop and server threads),
+their ratios to **loop**, the monitor's own share of the run's wall time (time in the session's
+calls plus the server thread's CPU time: what the monitor adds, whatever the machine's load)
+and the frames the page received.
 Options: `--seconds S`, `--passes N`.
 """
 
 from __future__ import annotations
 
 import argparse
+import asyncio
 import subprocess
 import sys
 import time
@@ -69,8 +73,29 @@ class Page:
         return frames
 
 
-def run(seconds: float, mode: str) -> tuple[float, int, int]:
-    """Wall time [s] of one run, its cycles and the frames a page read (`mode`: see above)."""
+class Timed:
+    """An observer that adds up the wall time [s] spent in the observer it wraps."""
+
+    def __init__(self, observer) -> None:
+        self.observer = observer
+        self.spent = 0.0
+
+    def __call__(self, result) -> None:
+        start = time.perf_counter()
+        self.observer(result)
+        self.spent += time.perf_counter() - start
+
+
+async def _thread_time() -> float:
+    return time.thread_time()
+
+
+def run(seconds: float, mode: str) -> tuple[float, float, float, int, int]:
+    """One run: wall time [s], the monitor's own time [s], CPU time [s], cycles, frames read.
+
+    The monitor's own time is the time spent in the session's calls plus the CPU time of the
+    server's thread; the CPU time is that of every thread of this process, not the page's.
+    """
     ir, robot = _flagship()
     world = load_world(WORLD)
     estimate, _ = _estimate(ir, None)
@@ -89,15 +114,20 @@ def run(seconds: float, mode: str) -> tuple[float, int, int]:
     try:
         simulation = Simulation(controller, backend, trace_columns=ir.trace_columns(),
                                 network=ir.name, estimate=estimate, compared=compared)
-        start = time.perf_counter()
-        result = simulation.run(seconds, stop_when_done=True, on_cycle=session)
-        elapsed = time.perf_counter() - start
+        observer = Timed(session) if session is not None else None
+        start, cpu = time.perf_counter(), time.process_time()
+        result = simulation.run(seconds, stop_when_done=True, on_cycle=observer)
+        elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
+        own = 0.0
+        if observer is not None and server is not None and server.loop is not None:
+            own = observer.spent + asyncio.run_coroutine_threadsafe(
+                _thread_time(), server.loop).result(10)
     finally:
         backend.close()
         if server is not None:
             server.stop()
         frames = page.close() if page is not None else 0
-    return elapsed, len(result.pose), frames
+    return elapsed, own, cpu, len(result.pose), frames
 
 
 MODES = ("loop", "monitor, no page", "monitor, one page")
@@ -109,19 +139,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=120.0)
     parser.add_argument("--passes", type=int, default=3)
     args = parser.parse_args(argv)
-    best = {mode: float("inf") for mode in MODES}
+    wall = {mode: float("inf") for mode in MODES}
+    cpu, own = dict(wall), dict(wall)
     cycles = frames = 0
     for _ in range(args.passes):
         for mode in MODES:
-            elapsed, cycles, read = run(args.seconds, mode)
-            best[mode] = min(best[mode], elapsed)
+            elapsed, spent, used, cycles, read = run(args.seconds, mode)
+            wall[mode], cpu[mode] = min(wall[mode], elapsed), min(cpu[mode], used)
+            own[mode] = min(own[mode], spent / elapsed)
             frames = max(frames, read)
     print(f"flagship, {cycles} cycles; the page read {frames} frames")
-    print("| contender | wall s | µs per cycle | × loop |")
-    print("|---|---:|---:|---:|")
+    print("| contender | wall s | × loop | CPU s | × loop | monitor's own share |")
+    print("|---|---:|---:|---:|---:|---:|")
     for mode in MODES:
-        print(f"| {mode} | {best[mode]:.3f} | {best[mode] / cycles * 1e6:.0f} | "
-              f"{best[mode] / best['loop']:.3f} |")
+        share = "—" if mode == "loop" else f"{100 * own[mode]:.1f} %"
+        print(f"| {mode} | {wall[mode]:.3f} | {wall[mode] / wall['loop']:.3f} | "
+              f"{cpu[mode]:.3f} | {cpu[mode] / cpu['loop']:.3f} | {share} |")
     return 0
 
 

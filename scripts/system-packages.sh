@@ -3,6 +3,7 @@
 #   dot (graphviz)  activity-graph drawings
 #   clang++         second compiler for the generated C++ (tests skip it when absent)
 #   cmake, g++      building generated C++ controllers
+#   chromium        the browser the monitor page's tests drive through Playwright
 set -euo pipefail
 
 need=()
@@ -11,6 +12,7 @@ command -v g++ >/dev/null 2>&1 || need+=(g++)
 command -v cmake >/dev/null 2>&1 || need+=(cmake)
 command -v clang++ >/dev/null 2>&1 || need+=(clang)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
+command -v chromium >/dev/null 2>&1 || need+=(chromium)
 
 if [ ${#need[@]} -eq 0 ]; then
   exit 0
