@@ -77,7 +77,7 @@ class MonitorSession:
         self.cycle = -1
         self.last_frame = -math.inf
         self.history: list[dict] = []
-        self.lock = threading.Lock()  # guards history against the page's thread
+        self.lock = threading.Lock()  # guards history, modes, breakpoints, params
         self.modes = {b.name: "auto" for b in ir.behaviours}
         self.breakpoints: set[str] = set()
         self.stopped_at: str | None = None
@@ -191,31 +191,36 @@ class MonitorSession:
                 command = self.commands.get_nowait()
             except queue.Empty:
                 return
-            kind = command["command"]
-            if kind == "pause":
-                self.paused = True
-            elif kind == "resume":
-                self.paused, self.stopped_at = False, None
-            elif kind == "step":
-                self.paused, self.steps = False, 1
-            elif kind == "stimulation":
-                self.modes[command["behaviour"]] = command["mode"]
-                self.controller.force_stimulation(command["behaviour"],
-                                                  STIMULATION_MODES[command["mode"]])
-            elif kind == "breakpoint":
-                (self.breakpoints.add if command.get("on", True) else
-                 self.breakpoints.discard)(command["behaviour"])
-            elif kind == "param":
-                self.controller.set_param(command["key"], float(command["value"]))
+            with self.lock:
+                self._carry_out(command)
             self.publish(self.status())
+
+    def _carry_out(self, command: dict) -> None:
+        kind = command["command"]
+        if kind == "pause":
+            self.paused = True
+        elif kind == "resume":
+            self.paused, self.stopped_at = False, None
+        elif kind == "step":
+            self.paused, self.steps = False, 1
+        elif kind == "stimulation":
+            self.modes[command["behaviour"]] = command["mode"]
+            self.controller.force_stimulation(command["behaviour"],
+                                              STIMULATION_MODES[command["mode"]])
+        elif kind == "breakpoint":
+            (self.breakpoints.add if command.get("on", True) else
+             self.breakpoints.discard)(command["behaviour"])
+        elif kind == "param":
+            self.controller.set_param(command["key"], float(command["value"]))
 
     def status(self) -> dict:
         """What the controls show: paused, stimulation modes, breakpoints, param values."""
-        params = getattr(self.controller, "params", {})
+        with self.lock:  # the page's thread asks while the loop's changes them
+            params = dict(getattr(self.controller, "params", {}))
+            modes, breakpoints = dict(self.modes), sorted(self.breakpoints)
         return {"type": "status", "paused": self.paused, "cycle": self.cycle,
                 "finished": self.finished, "pausable": self.pausable,
-                "stopped_at": self.stopped_at, "modes": dict(self.modes),
-                "breakpoints": sorted(self.breakpoints),
+                "stopped_at": self.stopped_at, "modes": modes, "breakpoints": breakpoints,
                 "params": {k: _value(v) for k, v in params.items()}}
 
     def finish(self) -> None:

@@ -128,7 +128,7 @@ def expected_bars(run, name, cycle):
 
 
 def test_bars_follow_the_trace_and_the_timeline_scrubs_back(browser, page, tmp_path):
-    run = LiveRun(FLAGSHIP, 6.0)
+    run = LiveRun(FLAGSHIP, 4.0)
     try:
         open_page(page, run)
         for _ in range(3):
@@ -170,7 +170,7 @@ def test_bars_follow_the_trace_and_the_timeline_scrubs_back(browser, page, tmp_p
 
 
 def test_a_disabled_behaviour_goes_to_zero_and_the_path_changes(page, tmp_path):
-    seconds = 6.0
+    seconds = 4.0
     run = LiveRun(FLAGSHIP, seconds)
     try:
         open_page(page, run)
