@@ -130,3 +130,14 @@ def _wait(condition, timeout=30.0):
             return
         done.wait(0.01)
     raise AssertionError("condition not met in time")
+
+
+def test_a_robot_on_hardware_is_not_paused():
+    ir = build(NETWORK).ir
+    session = MonitorSession(ir, Interpreter(ir), paused=True, pausable=False)
+    assert not session.paused and session.status()["pausable"] is False
+    for command in ({"command": "pause"}, {"command": "step"},
+                    {"command": "breakpoint", "behaviour": "stop", "on": True}):
+        with pytest.raises(CommandRefused, match="not paused"):
+            session.submit(command)
+    session.submit({"command": "stimulation", "behaviour": "cruise", "mode": "enabled"})

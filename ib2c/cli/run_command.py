@@ -16,7 +16,8 @@ link watchdog (no valid reading for `--watchdog` seconds, default 3.5 cycles), m
 `--max-invalid` non-finite readings in a row, an e-stop from the robot or an exception in the
 controller; in every case the stop command (every wheel-spin command 0) and an e-stop frame
 are sent and the trace files closed readable. `--dry-run` only performs the handshake and
-prints what would be bound.
+prints what would be bound. `--monitor [PORT]` also serves the live monitor page
+(`docs/monitor.md`; no pausing on hardware).
 
 `--protocol create2` drives an iRobot Create 2 through its Open Interface instead
 (`ib2c.runtime.create2`, `docs/create2.md`).

@@ -10,8 +10,9 @@ Foxglove), `trace.csv`, `inputs.csv` and `trajectory.csv` (`ib2c.runtime.mcap_tr
 `trajectory.png`, `behaviours.png` and, for every map the controller builds, `map_MODULE.png`
 into DIR (default `out/NETWORK/`). The report compares every pose estimate of the controller
 with the true pose and every map with the world (`ib2c.runtime.maps`). The same files and seed
-give the same bytes. Exit codes: 0 done, 1 network, robot, world or binding errors (or more
-collisions than `--max-collisions`), 2 usage or I/O problems.
+give the same bytes. `--monitor [PORT]` also serves the live monitor page (`docs/monitor.md`).
+Exit codes: 0 done, 1 network, robot, world or binding errors (or more collisions than
+`--max-collisions`), 2 usage or I/O problems.
 """
 
 from __future__ import annotations
