@@ -10,6 +10,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def consistent(ratio: str, top: str, bottom: str) -> bool:
+    """Whether a printed ratio fits the printed times, all three rounded to 3 decimals."""
+    low = (float(top) - 5e-4) / (float(bottom) + 5e-4)
+    high = (float(top) + 5e-4) / (float(bottom) - 5e-4)
+    return low - 5e-4 <= float(ratio) <= high + 5e-4
+
+
 def test_bench_monitor_reports_every_contender() -> None:
     result = subprocess.run([sys.executable, "-m", "bench.bench_monitor", "--seconds", "2",
                              "--passes", "1"],
@@ -25,7 +32,6 @@ def test_bench_monitor_reports_every_contender() -> None:
     assert set(rows) == {"loop", "monitor, no page", "monitor, one page"}
     for name, (wall, wall_ratio, cpu, cpu_ratio, share) in rows.items():
         assert float(wall) > 0 and float(cpu) > 0, name
-        # the printed times are rounded to ms: the ratios agree with them to about 1 %
-        assert abs(float(wall_ratio) - float(wall) / float(rows["loop"][0])) < 1e-2, name
-        assert abs(float(cpu_ratio) - float(cpu) / float(rows["loop"][2])) < 1e-2, name
+        assert consistent(wall_ratio, wall, rows["loop"][0]), name
+        assert consistent(cpu_ratio, cpu, rows["loop"][2]), name
         assert (share == "—") == (name == "loop"), name
