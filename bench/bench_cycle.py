@@ -180,6 +180,36 @@ def _py_trees(nodes: int, rows: list[list[float]]):
     return tick
 
 
+def _py_trees_leaf(nodes: int):
+    """A step function ticking one bare py_trees leaf `nodes` times, or None without py_trees.
+
+    The leaf's `update()` only returns SUCCESS: `tick_once` is then the least a py_trees node
+    costs per tick (no blackboard, no composite, no tree), the cheapest peer per node. Ticking
+    it once per behaviour of the network makes its cycle as long as the others' (the loop
+    adds about 0.5 % to a tick).
+    """
+    try:
+        import py_trees
+        from py_trees.common import Status
+    except ImportError:
+        return None
+
+    class Leaf(py_trees.behaviour.Behaviour):
+        def update(self) -> Status:
+            return Status.SUCCESS
+
+    leaf = Leaf("leaf")
+    leaf.setup()
+    tick_once = leaf.tick_once
+    ticks = range(nodes)
+
+    def tick(row: list[float]) -> None:
+        for _ in ticks:
+            tick_once()
+
+    return tick
+
+
 def _seconds(command: list[str], **options) -> float:
     start = time.perf_counter()
     subprocess.run(command, check=True, capture_output=True, **options)
@@ -260,10 +290,11 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
                 for k, trace in enumerate(traces):
                     rows = INPUT_TRACES[trace](ir, ROWS, seed=size)
                     result = {"profile": profile, "size": size, "nodes": nodes,
-                              "inputs": trace, "py_trees": None}
+                              "inputs": trace, "py_trees": None, "leaf": None}
                     result |= _time_python({"interpreter": Interpreter(ir).step_values,
                                             "python": module.Controller().step_values,
-                                            "py_trees": _py_trees(nodes, rows)},
+                                            "py_trees": _py_trees(nodes, rows),
+                                            "leaf": _py_trees_leaf(nodes)},
                                            rows, python_cycles)
                     result |= _cpp(ir, folder / "cpp", rows,
                                    max(4000, cycles * 400 // max(1, size // 10)),
@@ -281,30 +312,32 @@ def report(results: list[dict]) -> str:
     """The table: µs per cycle, ns per node, ratios per node, compile seconds."""
     lines = [f"{'profile':>7} {'size':>5} {'inputs':>6} | {'interpreter':>11} "
              f"{'gen. Py':>9} {'gen. C++':>9} "
-             f"{'py_trees':>9} | {'C++':>7} {'floor':>6} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
-             f"{'g++ -O2':>8} {'cmake':>6}",
+             f"{'py_trees':>9} {'leaf':>7} | {'C++':>7} {'floor':>6} {'C++:':>6} {'Py:':>5} "
+             f"{'Py:':>5} {'Py:':>6} | {'g++ -O2':>8} {'cmake':>6}",
              f"{'':>7} {'':>5} {'':>6} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
-             f"{'us/cycle':>9} | {'ns/node':>7} {'ns':>6} {'pytree':>6} {'pytr':>5} "
-             f"{'interp':>6} | {'1 proc.':>8} {'-j2':>6}"]
+             f"{'us/cycle':>9} {'us/cycle':>7} | {'ns/node':>7} {'ns':>6} {'pytree':>6} "
+             f"{'pytr':>5} {'leaf':>5} {'interp':>6} | {'1 proc.':>8} {'-j2':>6}"]
     for r in results:
         nodes = r["nodes"]
         cpp = r.get("cpp")
         us = {k: "n/a" if r.get(k) is None else f"{r[k] * 1e6:.3f}"
-              for k in ("interpreter", "python", "cpp", "py_trees")}
+              for k in ("interpreter", "python", "cpp", "py_trees", "leaf")}
         compile_text = f"{r['compile']:.2f}s" if "compile" in r else "-"
         cmake_text = f"{r['cmake']:.2f}s" if "cmake" in r else "-"
         lines.append(
             f"{r['profile']:>7} {r['size']:>5} {r['inputs']:>6} | {us['interpreter']:>11} "
             f"{us['python']:>9} "
-            f"{us['cpp']:>9} {us['py_trees']:>9} | "
+            f"{us['cpp']:>9} {us['py_trees']:>9} {us['leaf']:>7} | "
             f"{'n/a' if cpp is None else format(cpp / nodes * 1e9, '.2f'):>7} "
             f"{'n/a' if r.get('floor') is None else format(r['floor'] * 1e9, '.2f'):>6} "
             f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r['python'], 1):>5} "
+            f"{_ratio(r['leaf'], r['python'], 1):>5} "
             f"{_ratio(r['interpreter'], r['python'], 1):>6} | {compile_text:>8} "
             f"{cmake_text:>6}")
     lines.append("targets (typical profile, smooth inputs): C++ <= 5 ns/node and >= 500x "
-                 "py_trees; generated Python >= 20x py_trees and faster than the interpreter; "
-                 "C++ compile of 1000 behaviours < 10 s")
+                 "py_trees; generated Python >= 20x py_trees, >= 40x a bare py_trees leaf "
+                 "(tick_once, once per behaviour) and faster than the interpreter; C++ compile "
+                 "of 1000 behaviours < 10 s")
     lines.append("floor: bench/floor_behaviour.cpp, the least a behaviour does hand-written in a "
                  "tight loop, run right after the row's C++ (the same load phase)")
     return "\n".join(lines)
