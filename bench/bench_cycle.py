@@ -104,6 +104,9 @@ def _smooth_inputs(ir, count: int, seed: int) -> list[list[float]]:
 INPUT_TRACES = {"smooth": _smooth_inputs, "random": _random_inputs}
 
 
+VECTORISE_FROM = 200
+"""Networks of at least this many behaviours also run generated with `vectorise`."""
+
 PASSES = 11
 """Timed passes per contender; the contenders' passes alternate, the best counts."""
 
@@ -287,14 +290,20 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
                 nodes = len(ir.behaviours)
                 python_cycles = max(30, cycles // max(1, size // 10))
                 module = _load(generate(ir, "python", folder / "python")[0])
+                vectorised = (_load(generate(ir, "python", folder / "vectorised",
+                                             vectorise=True)[0])
+                              if size >= VECTORISE_FROM else None)
                 for k, trace in enumerate(traces):
                     rows = INPUT_TRACES[trace](ir, ROWS, seed=size)
                     result = {"profile": profile, "size": size, "nodes": nodes,
-                              "inputs": trace, "py_trees": None, "leaf": None}
+                              "inputs": trace, "py_trees": None, "leaf": None,
+                              "vectorised": None}
                     result |= _time_python({"interpreter": Interpreter(ir).step_values,
                                             "python": module.Controller().step_values,
                                             "py_trees": _py_trees(nodes, rows),
-                                            "leaf": _py_trees_leaf(nodes)},
+                                            "leaf": _py_trees_leaf(nodes),
+                                            "vectorised": vectorised
+                                            and vectorised.Controller().step_values},
                                            rows, python_cycles)
                     result |= _cpp(ir, folder / "cpp", rows,
                                    max(4000, cycles * 400 // max(1, size // 10)),
@@ -313,15 +322,17 @@ def report(results: list[dict]) -> str:
     lines = [f"{'profile':>7} {'size':>5} {'inputs':>6} | {'interpreter':>11} "
              f"{'gen. Py':>9} {'gen. C++':>9} "
              f"{'py_trees':>9} {'leaf':>7} | {'C++':>7} {'floor':>6} {'C++:':>6} {'Py:':>5} "
-             f"{'Py:':>5} {'Py:':>6} | {'g++ -O2':>8} {'cmake':>6}",
+             f"{'Py:':>5} {'Py:':>6} | {'g++ -O2':>8} {'cmake':>6} | {'vect. Py':>9} "
+             f"{'Py:':>5}",
              f"{'':>7} {'':>5} {'':>6} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
              f"{'us/cycle':>9} {'us/cycle':>7} | {'ns/node':>7} {'ns':>6} {'pytree':>6} "
-             f"{'pytr':>5} {'leaf':>5} {'interp':>6} | {'1 proc.':>8} {'-j2':>6}"]
+             f"{'pytr':>5} {'leaf':>5} {'interp':>6} | {'1 proc.':>8} {'-j2':>6} | "
+             f"{'us/cycle':>9} {'vect':>5}"]
     for r in results:
         nodes = r["nodes"]
         cpp = r.get("cpp")
         us = {k: "n/a" if r.get(k) is None else f"{r[k] * 1e6:.3f}"
-              for k in ("interpreter", "python", "cpp", "py_trees", "leaf")}
+              for k in ("interpreter", "python", "cpp", "py_trees", "leaf", "vectorised")}
         compile_text = f"{r['compile']:.2f}s" if "compile" in r else "-"
         cmake_text = f"{r['cmake']:.2f}s" if "cmake" in r else "-"
         lines.append(
@@ -333,11 +344,14 @@ def report(results: list[dict]) -> str:
             f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r['python'], 1):>5} "
             f"{_ratio(r['leaf'], r['python'], 1):>5} "
             f"{_ratio(r['interpreter'], r['python'], 1):>6} | {compile_text:>8} "
-            f"{cmake_text:>6}")
+            f"{cmake_text:>6} | {us['vectorised']:>9} "
+            f"{_ratio(r['vectorised'], r['python'], 2):>5}")
     lines.append("targets (typical profile, smooth inputs): C++ <= 5 ns/node and >= 500x "
                  "py_trees; generated Python >= 20x py_trees, >= 40x a bare py_trees leaf "
                  "(tick_once, once per behaviour) and faster than the interpreter; C++ compile "
                  "of 1000 behaviours < 10 s")
+    lines.append(f"vect. Py: generated with vectorise (numpy per schedule level), from "
+                 f"{VECTORISE_FROM} behaviours; Py:vect above 1 means the scalar code is faster")
     lines.append("floor: bench/floor_behaviour.cpp, the least a behaviour does hand-written in a "
                  "tight loop, run right after the row's C++ (the same load phase)")
     return "\n".join(lines)

@@ -101,6 +101,10 @@ class PythonExpressions:
         self.temporaries = 0
         return self._real(expr).code
 
+    def fold(self, expr: Expr) -> float | bool | None:
+        """The value of `expr` when every leaf is known (computed by `mathfn`), else None."""
+        return self._fold(expr)
+
     # -- helpers -------------------------------------------------------------------------
 
     def _temporary(self) -> str:

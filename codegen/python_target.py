@@ -21,11 +21,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ib2c.codegen.closed_form import closed_form
+from ib2c.codegen.errors import CodegenError
 from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import Namer
 from ib2c.codegen.plan import Plan, Read, build_plan
 from ib2c.codegen.python_expr import ALIASES, PythonExpressions, literal
 from ib2c.codegen.python_fusion import fusion_lines
+from ib2c.codegen.python_vector import Part, level_lines
 from ib2c.codegen.text import comment_safe, python_docstring, python_string
 from ib2c.designer.ir import (
     BehaviourBase,
@@ -197,7 +199,8 @@ class _Builder:
             return None
         return float(node.stimulation.constant)
 
-    def expression(self, node: ExpressionBehaviour) -> list[str]:
+    def renderer(self, node: ExpressionBehaviour) -> PythonExpressions:
+        """Renders the expressions of `node`, whose names read its locals, params and state."""
         locals_ = {local.symbol: local.ref for local in node.inputs}
         iota_symbol = dict(node.symbols).get("iota")
         iota_value = self.constant_iota(node)
@@ -216,35 +219,60 @@ class _Builder:
                 where = self.plan.symbol(symbol)
             return where.value if where.place == "constant" else None
 
-        renderer = PythonExpressions(name_of, constant_of)
+        return PythonExpressions(name_of, constant_of)
 
-        def render(field) -> str:
-            return renderer.render(field.expr)
+    def leaf(self, ref: Ref) -> tuple[str, float | None]:
+        """What a reference reads as Python text, and its value when it is a constant."""
+        where = self.plan.read(ref)
+        return self.read(where), where.value if where.place == "constant" else None
 
+    def expression(self, node: ExpressionBehaviour) -> list[str]:
+        return [line for part in self.expression_parts(node) for line in part.lines]
+
+    def expression_parts(self, node: ExpressionBehaviour, phased: bool = False) -> list[Part]:
+        """The statements of an expression behaviour, one part per value it computes.
+
+        `phased`: the parts of a level's behaviours are laid out phase by phase
+        (`ib2c.codegen.python_vector`), so each next state gets a temporary of its own.
+        """
+        renderer = self.renderer(node)
         iota, rating, activity = self.names(node)
         guards = GuardPlan(node, self.ir.dt)
-        lines = self.activation(node)
-        for name, field in node.outputs:
+        leaves = ((self.leaf(node.stimulation), *(self.leaf(r) for r in node.inhibition))
+                  if node.inhibition else ())
+        parts = [Part((0, 0), tuple(self.activation(node)), iota, activation=leaves)]
+        for j, (name, field) in enumerate(node.outputs):
             ident = self.plan.by_key[f"{node.name}.{name}"].ident
-            lines.append(f"{ident} = {render(field)}")
-            lines += self.finite(node.name, name, ident)
-        lines += self.meta(node.name, "target rating", rating, render(node.rating),
-                           guards.needed(node.rating.expr))
-        lines += self.meta(node.name, "activity", activity, render(node.activity),
-                           guards.needed(node.activity.expr))
-        lines += self.finish(node)
-        for name, field in node.derived:
+            parts.append(Part((1, j), (f"{ident} = {renderer.render(field.expr)}",
+                                       *self.finite(node.name, name, ident)),
+                              ident, field.expr, renderer=renderer))
+        parts.append(Part((2, 0), tuple(self.meta(
+            node.name, "target rating", rating, renderer.render(node.rating.expr),
+            guards.needed(node.rating.expr))), rating, node.rating.expr, True, renderer))
+        parts.append(Part((3, 0), tuple(self.meta(
+            node.name, "activity", activity, renderer.render(node.activity.expr),
+            guards.needed(node.activity.expr)) + self.finish(node)),
+            activity, node.activity.expr, True, renderer))
+        for j, (name, field) in enumerate(node.derived):
             ident = self.plan.by_key[f"{node.name}.derived.{name}"].ident
-            lines += self.meta(node.name, f"derived activity {name}", ident, render(field),
-                               guards.needed(field.expr))
+            lines = self.meta(node.name, f"derived activity {name}", ident,
+                              renderer.render(field.expr), guards.needed(field.expr))
             if self.monitors:
                 lines.append(f"_mon.derived(cycle, {python_string(node.name)}, "
                              f"{python_string(name)}, {ident}, {activity})")
+            parts.append(Part((4, j), tuple(lines), ident, field.expr, True, renderer))
+        states = [self.plan.by_key[f"state:{state.symbol.key}"].ident for state in node.state]
+        nexts = [f"_n_{ident}" if phased else f"_n{k}" for k, ident in enumerate(states)]
         for k, state in enumerate(node.state):
-            lines.append(f"_n{k} = {render(state.next)}")
-        for k, state in enumerate(node.state):
-            lines.append(f"{self.plan.by_key[f'state:{state.symbol.key}'].ident} = _n{k}")
-        return lines
+            parts.append(Part((5, k), (f"{nexts[k]} = {renderer.render(state.next.expr)}",),
+                              nexts[k], state.next.expr, renderer=renderer))
+        for k, ident in enumerate(states):
+            parts.append(Part((6, k), (f"{ident} = {nexts[k]}",)))
+        return parts
+
+    def constant(self, code: str) -> str:
+        """A local bound once to `code` (an array of literals), for the cycle loop."""
+        return self.bind(f"_c{len(self.bound)}", code)
 
     def skill_object(self, node: SkillBehaviour | ModuleIR) -> str:
         cls = registry.lookup(node.skill)
@@ -377,6 +405,25 @@ class _Builder:
         assert isinstance(node, ModuleIR)
         return Block(f"{name}: {node.section} module {node.skill}", tuple(self.module(node)))
 
+    def level_blocks(self, level: int, names: tuple[str, ...]) -> list[Block]:
+        """The blocks of one schedule level, its expression behaviours phase by phase."""
+        blocks, parts, count = [], [], 0
+        for name in names:
+            node = self.ir.node(name)
+            inline = closed_form(node) if isinstance(node, SkillBehaviour) else None
+            expression = node if isinstance(node, ExpressionBehaviour) else inline
+            if expression is None:
+                blocks.append(self.block(name))
+                continue
+            parts += self.expression_parts(expression, phased=True)
+            count += 1
+        if parts:
+            lines, vectorised = level_lines(parts, self.constant)
+            blocks.append(Block(f"schedule level {level}: {count} expression behaviours, "
+                                f"{vectorised} of their statements as array operations",
+                                tuple(lines)))
+        return blocks
+
 
 def _buffers(lengths: list[int]) -> str:
     """A list display of port buffers: 0.0 for a scalar, a numpy array for a vector."""
@@ -414,12 +461,26 @@ def _unpack(idents: list[str], source: str) -> str:
     return ", ".join(idents) + ("," if len(idents) == 1 else "") + f" = {source}"
 
 
-def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
-                 ) -> PythonModel:
-    """The view-model of the Python controller of `ir`."""
+def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False,
+                 vectorise: bool = False) -> PythonModel:
+    """The view-model of the Python controller of `ir`.
+
+    `vectorise`: same-shaped statements of each schedule level run as numpy array
+    operations (`ib2c.codegen.python_vector`).
+
+    Raises:
+        CodegenError: `vectorise` with `monitors` (the monitors check behaviour by behaviour).
+    """
+    if vectorise and monitors:
+        raise CodegenError("--vectorise cannot be combined with --monitors: the monitors "
+                           "check each behaviour's values one by one")
     builder = _Builder(ir, monitors)
     plan = builder.plan
-    blocks = tuple(builder.block(name) for name in ir.order)
+    if vectorise:
+        blocks = tuple(block for level, names in enumerate(ir.schedule)
+                       for block in builder.level_blocks(level, names))
+    else:
+        blocks = tuple(builder.block(name) for name in ir.order)
     modules_outputs = [(plan.by_key[f"{m.name}.{o}"].ident, m.output_shape(o))
                        for m in ir.modules for o in m.outputs]
     persistent = ([v.ident for v in plan.states] + [d.variable.ident for d in plan.delays]
@@ -474,8 +535,8 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         outputs_tuple=_tuple([builder.vector(o.ref) if o.ref.shape else builder.ref(o.ref)
                               for o in ir.outputs]),
         monitors=monitors,
-        numpy_import="\nimport numpy as _np\n" if any("_np." in s.inputs + s.outputs
-                                                     for s in builder.skills) else "",
+        numpy_import="\nimport numpy as _np\n" if vectorise or any(
+            "_np." in s.inputs + s.outputs for s in builder.skills) else "",
         bound_names=", ".join(local for local, _ in builder.bound),
         bound_values=_tuple([value for _, value in builder.bound]))
 

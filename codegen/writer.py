@@ -43,21 +43,26 @@ def provenance(ir: NetworkIR, language: str, monitors: bool) -> tuple[str, ...]:
 
 
 def render(ir: NetworkIR, language: str, *, monitors: bool = False,
-           serial: bool = False) -> dict[str, str]:
+           serial: bool = False, vectorise: bool = False) -> dict[str, str]:
     """The generated files as relative path → text.
 
     `serial` (C++ only) adds the serial main that runs the controller on a robot's firmware.
+    `vectorise` (Python only) runs same-shaped statements of a schedule level as numpy array
+    operations (`ib2c.codegen.python_vector`).
 
     Raises:
-        CodegenError: unknown language, a skill without a counterpart in the target, or
-            `serial` for another language than C++ or a dt the link cannot announce.
+        CodegenError: unknown language, a skill without a counterpart in the target,
+            `serial` for another language than C++ or a dt the link cannot announce, or
+            `vectorise` for another language than Python or with `monitors`.
     """
     if serial and language != "cpp":
         raise CodegenError("--serial needs --lang cpp")
+    if vectorise and language != "python":
+        raise CodegenError("--vectorise needs --lang python")
     if language == "python":
         from ib2c.codegen.python_target import python_model
 
-        model = python_model(ir, provenance(ir, language, monitors), monitors)
+        model = python_model(ir, provenance(ir, language, monitors), monitors, vectorise)
         text = environment().get_template("python_module.py.j2").render(model=model)
         return {f"{python_file_base(ir.name)}.py": text}
     if language == "cpp":
@@ -84,6 +89,6 @@ def write(files: dict[str, str], directory: Path | str) -> list[Path]:
 
 
 def generate(ir: NetworkIR, language: str, directory: Path | str, *,
-             monitors: bool = False) -> list[Path]:
+             monitors: bool = False, vectorise: bool = False) -> list[Path]:
     """Render and write the controller of `ir` for `language` into `directory`."""
-    return write(render(ir, language, monitors=monitors), directory)
+    return write(render(ir, language, monitors=monitors, vectorise=vectorise), directory)

@@ -1,7 +1,8 @@
 """Generate a Python or C++ controller from a checked network (spec §6).
 
 Python: one module `DIR/NETWORK.py` with a `Controller` class; run as a script it turns an
-input trace on stdin into an output trace on stdout. C++: a header, a source, a `main`, a
+input trace on stdin into an output trace on stdout (`--vectorise`: same-shaped statements
+of a schedule level as numpy array operations). C++: a header, a source, a `main`, a
 `CMakeLists.txt` and the runtime and skill headers they use, so `cmake -S DIR -B DIR/build &&
 cmake --build DIR/build` builds the library and an executable named after the network;
 with `--serial` also `NETWORK_serial PORT`, the controller on a robot's firmware over the
@@ -28,6 +29,11 @@ def configure(parser) -> None:
     parser.add_argument("--serial", action="store_true",
                         help="C++: also build NETWORK_serial, the controller on a robot's "
                         "firmware over the serial link")
+    parser.add_argument("--vectorise", action="store_true",
+                        help="Python: run the same-shaped statements of each schedule level as "
+                        "one numpy operation over all of them (for networks of hundreds of "
+                        "behaviours; bit-identical results, not combinable with --monitors; "
+                        "docs/generated-code.md says when it pays)")
 
 
 def run(args) -> int:
@@ -37,7 +43,8 @@ def run(args) -> int:
         return code
     assert result.ir is not None
     try:
-        files = render(result.ir, args.lang, monitors=args.monitors, serial=args.serial)
+        files = render(result.ir, args.lang, monitors=args.monitors, serial=args.serial,
+                       vectorise=args.vectorise)
     except CodegenError as exc:
         print(visible(f"ib2c: {args.network}: {exc}"), file=sys.stderr)
         return EXIT_ERRORS
