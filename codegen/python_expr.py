@@ -22,6 +22,10 @@ conditional expressions and leaves the rare cases (ties, NaN, zero divisors) to 
 - `wrap_angle(x)` is `(x + pi) - pi` when `0 < x + pi < 2 pi`, where `fmod` is exact.
 - `abs(x)` is the builtin: for floats it is C's `fabs` like `mathfn.absolute` (the sign bit
   cleared, NaN kept).
+- `sqrt`, `exp`, `log`, `sin`, `cos` and `tan` call `math`'s function directly where it
+  cannot raise (a non-negative radicand, an exponent below 709, a positive logarithm's
+  argument, a finite angle), else the `mathfn` function; `atan2` is `math.atan2`, which
+  `mathfn.atan2` calls.
 - `1.0 * x` and `x * 1.0` are `x` (IEEE multiplication by one is exact, NaN stays NaN), and
   an expression of literals only is evaluated once, here, with the same `mathfn` functions.
 
@@ -54,6 +58,15 @@ ALIASES = tuple(sorted({spec.python_name for spec in FUNCTIONS.values()
                         if spec.python_name is not None} | {"div", "power"}))
 """The `mathfn` functions the generated module binds as `_name = _m.name`."""
 
+# Where `mathfn`'s function is `math`'s for sure: `math.sqrt` raises only below zero (NaN
+# fails the test too), `math.exp` overflows only above 709.78, `math.log` raises only at or
+# below zero, `math.sin`, `cos` and `tan` only for ±inf (`x - x` is 0 for finite x);
+# `mathfn.atan2` is `math.atan2`. Elsewhere the `mathfn` function answers, as before.
+_LIBM_TESTS = {"sqrt": "{0} >= 0.0", "exp": "{0} < 709.0", "log": "{0} > 0.0",
+               "sin": "{0} - {1} == 0.0", "cos": "{0} - {1} == 0.0", "tan": "{0} - {1} == 0.0"}
+LIBM = ("atan2", *sorted(_LIBM_TESTS))
+"""The `math` functions the generated module binds as `_libm_name = _math.name`."""
+
 _COMPARE = {"<": float.__lt__, "<=": float.__le__, ">": float.__gt__, ">=": float.__ge__,
             "==": float.__eq__, "!=": float.__ne__}
 
@@ -80,6 +93,7 @@ class _Text:
     code: str
     simple: bool = False
     value: float | None = None  # the literal's value
+    invariant: bool = False  # a literal, a param or a value of params only
 
 
 class PythonExpressions:
@@ -88,12 +102,20 @@ class PythonExpressions:
     Args:
         name_of: Python text that reads a symbol (an identifier or a literal).
         constant_of: the value of a symbol known at generation time, or None.
+        invariant_of: whether a symbol keeps its value from cycle to cycle until a param
+            changes (a param); None: no symbol does.
+        hoist: binds code of params and literals only to a name that is computed again
+            only after a param changed, and returns the name; None: nothing is hoisted.
     """
 
     def __init__(self, name_of: Callable[[Symbol], str],
-                 constant_of: Callable[[Symbol], float | None]) -> None:
+                 constant_of: Callable[[Symbol], float | None],
+                 invariant_of: Callable[[Symbol], bool] | None = None,
+                 hoist: Callable[[str], str] | None = None) -> None:
         self.name_of = name_of
         self.constant_of = constant_of
+        self.invariant_of = invariant_of
+        self.hoist = hoist
         self.temporaries = 0
 
     def render(self, expr: Expr) -> str:
@@ -122,7 +144,7 @@ class PythonExpressions:
     def _constant(self, value: float) -> _Text | None:
         if isinstance(value, bool) or not math.isfinite(value):
             return None
-        return _Text(literal(value), True, float(value))
+        return _Text(literal(value), True, float(value), True)
 
     # -- the tree ------------------------------------------------------------------------
 
@@ -133,13 +155,22 @@ class PythonExpressions:
             if constant is not None:
                 return constant
         if isinstance(node, Number):
-            return _Text(literal(node.value), True, node.value)
+            return _Text(literal(node.value), True, node.value, True)
         if isinstance(node, Name):
             assert node.symbol is not None, f"unresolved name {node.id}"
             value = self.constant_of(node.symbol)
             if value is not None and self._constant(value) is not None:
                 return self._constant(value)  # type: ignore[return-value]
-            return _Text(self.name_of(node.symbol), True)
+            return _Text(self.name_of(node.symbol), True,
+                         invariant=self._invariant_name(node))
+        if self.hoist is not None and self._invariant(node):
+            # Params only: the same value every cycle until a param changes.
+            hoist, self.hoist = self.hoist, None
+            try:
+                code = self._real(node).code
+            finally:
+                self.hoist = hoist
+            return _Text(hoist(code), True, invariant=True)
         if isinstance(node, Unary):
             operand = self._real(node.operand)
             return operand if node.op == "+" else _Text(f"(-{operand.code})")
@@ -148,6 +179,25 @@ class PythonExpressions:
         if isinstance(node, Call):
             return self._call(node)
         raise TypeError(f"not a real-valued expression node: {node!r}")
+
+    def _invariant_name(self, node: Name) -> bool:
+        return (self.invariant_of is not None and node.symbol is not None
+                and self.invariant_of(node.symbol))
+
+    def _invariant(self, node: Expr) -> bool:
+        """Whether every leaf of `node` is a literal or a param."""
+        if isinstance(node, Number):
+            return True
+        if isinstance(node, Name):
+            return (node.symbol is not None and self.constant_of(node.symbol) is not None) \
+                or self._invariant_name(node)
+        if isinstance(node, Unary):
+            return self._invariant(node.operand)
+        if isinstance(node, Binary | Compare | Logic):
+            return self._invariant(node.left) and self._invariant(node.right)
+        if isinstance(node, Call):
+            return all(self._invariant(arg) for arg in node.args)
+        return False
 
     def _condition(self, node: Expr) -> str:
         folded = self._fold(node)
@@ -212,6 +262,13 @@ class PythonExpressions:
                          f"+ 3.141592653589793)) < 6.283185307179586 else "
                          f"_wrap_angle({later}))")
         name = FUNCTIONS[node.func].python_name
+        if node.func == "atan2":
+            return _Text(f"_libm_atan2({args[0].code}, {args[1].code})")
+        if node.func in _LIBM_TESTS:
+            # A call of `math` instead of a call of the `mathfn` function that calls it.
+            first, later = self._bind(args[0])
+            test = _LIBM_TESTS[node.func].format(first, later)
+            return _Text(f"(_libm_{node.func}({later}) if {test} else _{name}({later}))")
         return _Text(f"_{name}({', '.join(arg.code for arg in args)})")
 
     def _extreme(self, func: str, a: _Text, b: _Text) -> _Text:
@@ -271,7 +328,10 @@ class PythonExpressions:
                 return self._clamp(quotient, zero, one)
         x0_first, x0_later = self._bind(x0)
         x1_first, x1_later = self._bind(x1)
-        quotient = _Text(f"(({x.code} - {x0_later}) / ({x1_later} - {x0_later}))")
+        width = f"({x1_later} - {x0_later})"
+        if x0.invariant and x1.invariant and x0.simple and x1.simple and self.hoist:
+            width = self.hoist(width)  # bounds of params: the same subtraction, once
+        quotient = _Text(f"(({x.code} - {x0_later}) / {width})")
         inline = self._clamp(quotient, zero, one)
         return _Text(f"({inline.code} if {x0_first} != {x1_first} else "
                      f"_ramp({x.code}, {x0_later}, {x1_later}))")

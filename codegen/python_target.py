@@ -25,7 +25,7 @@ from ib2c.codegen.errors import CodegenError
 from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import Namer
 from ib2c.codegen.plan import Plan, Read, build_plan
-from ib2c.codegen.python_expr import ALIASES, PythonExpressions, literal
+from ib2c.codegen.python_expr import ALIASES, LIBM, PythonExpressions, literal
 from ib2c.codegen.python_fusion import fusion_lines
 from ib2c.codegen.python_vector import Part, level_lines
 from ib2c.codegen.text import comment_safe, python_docstring, python_string
@@ -75,6 +75,7 @@ class PythonModel:
     sources: str  # ((file name, sha256), ...), a tuple display
     imports: tuple[tuple[str, str, str], ...]  # (module, class, alias)
     aliases: tuple[str, ...]  # mathfn functions bound as `_name`
+    libm: tuple[str, ...]  # math functions bound as `_libm_name`
     behaviour_skills: tuple[str, ...]  # class aliases whose `commit` may be overridden
     input_names: str
     input_columns: str
@@ -91,6 +92,7 @@ class PythonModel:
     persistent_initial: str
     has_persistent: bool
     param_unpack: str
+    invariants: tuple[str, ...]  # locals of params only, assigned after the params' unpacking
     input_unpack: str
     guards: tuple[str, ...]
     blocks: tuple[Block, ...]
@@ -117,6 +119,8 @@ class _Builder:
         # or method lookup on `self` and on the skill several, per call.
         self.bound: list[tuple[str, str]] = []
         self.lengths = {v.key: v.length for v in (*self.plan.inputs, *self.plan.signals)}
+        # Values of params only (code → local), computed when the params are unpacked.
+        self.invariants: dict[str, str] = {}
 
     def bind(self, local: str, value: str) -> str:
         self.bound.append((local, value))
@@ -210,16 +214,28 @@ class _Builder:
                 return self.ref(locals_[symbol])
             return self.read(self.plan.symbol(symbol))
 
-        def constant_of(symbol) -> float | None:
+        def where_of(symbol) -> Read | None:
             if symbol in locals_:
-                where = self.plan.read(locals_[symbol])
-            elif symbol == iota_symbol:
-                return iota_value
-            else:
-                where = self.plan.symbol(symbol)
-            return where.value if where.place == "constant" else None
+                return self.plan.read(locals_[symbol])
+            return None if symbol == iota_symbol else self.plan.symbol(symbol)
 
-        return PythonExpressions(name_of, constant_of)
+        def constant_of(symbol) -> float | None:
+            if symbol == iota_symbol and symbol not in locals_:
+                return iota_value
+            where = where_of(symbol)
+            return where.value if where is not None and where.place == "constant" else None
+
+        def invariant_of(symbol) -> bool:
+            where = where_of(symbol)
+            return where is not None and where.place == "param"
+
+        return PythonExpressions(name_of, constant_of, invariant_of, self.hoist)
+
+    def hoist(self, code: str) -> str:
+        """A local computed from params and literals only, again only after `set_param`."""
+        if code not in self.invariants:
+            self.invariants[code] = f"_h{len(self.invariants)}"
+        return self.invariants[code]
 
     def leaf(self, ref: Ref) -> tuple[str, float | None]:
         """What a reference reads as Python text, and its value when it is a constant."""
@@ -511,7 +527,7 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         provenance=provenance, network=ir.name, docstring=_docstring(ir),
         sources=_tuple([f"({python_string(Path(path).name)}, {python_string(digest)})"
                         for path, digest in ir.sources]),
-        imports=tuple(builder.imports.values()), aliases=ALIASES,
+        imports=tuple(builder.imports.values()), aliases=ALIASES, libm=LIBM,
         behaviour_skills=tuple(builder.committing),
         input_names=_tuple([python_string(v.key) for v in plan.inputs]),
         input_columns=_tuple([python_string(c) for c in ir.input_columns()]),
@@ -527,6 +543,7 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         persistent_idents=", ".join(persistent), persistent_initial=", ".join(initial),
         has_persistent=bool(persistent),
         param_unpack=_unpack([v.ident for v in plan.params], "self._params"),
+        invariants=tuple(f"{name} = {code}" for code, name in builder.invariants.items()),
         input_unpack=_input_unpack(plan),
         guards=tuple(guards), blocks=blocks,
         refresh=refresh,

@@ -15,7 +15,7 @@ import math
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ib2c.codegen.python_expr import ALIASES, PythonExpressions
+from ib2c.codegen.python_expr import ALIASES, LIBM, PythonExpressions
 from ib2c.codegen.python_fusion import fusion_lines
 from ib2c.designer.expressions import (
     FUNCTIONS,
@@ -37,7 +37,8 @@ NAMES = ("x", "y", "z", "c")  # c is known at generation time (a constant refere
 SYMBOLS = {name: Symbol("input", name) for name in NAMES}
 SLOT = {name: k for k, name in enumerate(NAMES)}
 SPECIAL = [0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 0.3, math.nan, math.inf, -math.inf, 1e308, 5e-324,
-           math.pi, -math.pi, 3.1415926535897936, -3.1415926535897927]
+           math.pi, -math.pi, 3.1415926535897936, -3.1415926535897927,
+           709.0, 709.7, 709.79, 710.0, -745.2]  # where math.exp starts to overflow
 values = st.sampled_from(SPECIAL) | st.floats(allow_nan=True, allow_infinity=True)
 literals = st.sampled_from([0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 0.3, 1e308]).map(Number)
 INLINED = ("min", "max", "clamp", "ramp", "sigmoid", "abs", "wrap_angle")
@@ -80,22 +81,43 @@ def reals(depth: int) -> st.SearchStrategy[Expr]:
 
 
 def _namespace() -> dict:
-    return {f"_{name}": getattr(mathfn, name) for name in ALIASES}
+    return ({f"_{name}": getattr(mathfn, name) for name in ALIASES}
+            | {f"_libm_{name}": getattr(math, name) for name in LIBM})
 
 
 @settings(max_examples=600, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(reals(5), st.lists(values, min_size=4, max_size=4))
 def test_inlined_expressions_match_the_interpreter(tree: Expr, numbers: list[float]) -> None:
+    """z is a param: what reads only z and literals is hoisted, and evaluated first."""
     expected = compile_expression(tree, lambda symbol: SLOT[symbol.key])(numbers)
     constant = numbers[SLOT["c"]]
+    hoisted: dict[str, str] = {}
     renderer = PythonExpressions(
         lambda symbol: symbol.key,
-        lambda symbol: constant if symbol.key == "c" and math.isfinite(constant) else None)
+        lambda symbol: constant if symbol.key == "c" and math.isfinite(constant) else None,
+        lambda symbol: symbol.key == "z",
+        lambda code: hoisted.setdefault(code, f"_h{len(hoisted)}"))
     code = renderer.render(tree)
     namespace = _namespace() | dict(zip(NAMES, numbers, strict=True))
+    for invariant, name in hoisted.items():
+        namespace[name] = eval(invariant, namespace)  # noqa: S307 - the renderer's own output
     got = eval(code, namespace)  # noqa: S307 - the renderer's own output
     assert type(got) is float, code
-    assert same_bits(expected, got), (code, numbers, expected, got)
+    assert same_bits(expected, got), (code, hoisted, numbers, expected, got)
+
+
+def test_values_of_params_only_are_hoisted() -> None:
+    z = Name("z", SYMBOLS["z"])
+    hoisted: dict[str, str] = {}
+    renderer = PythonExpressions(lambda symbol: symbol.key, lambda symbol: None,
+                                 lambda symbol: symbol.key == "z",
+                                 lambda code: hoisted.setdefault(code, f"_h{len(hoisted)}"))
+    code = renderer.render(Binary("+", Name("x", SYMBOLS["x"]),
+                                  _call("exp", [Binary("*", Number(2.0), z)])))
+    assert code == "(x + _h0)" and list(hoisted) == ["(_libm_exp(_t0) if (_t0 := (2.0 * z)) "
+                                                     "< 709.0 else _exp(_t0))"]
+    ramp = renderer.render(_call("ramp", [Name("x", SYMBOLS["x"]), z, Number(3.0)]))
+    assert "_h1" in ramp and hoisted["(3.0 - z)"] == "_h1"  # the width, once
 
 
 def test_literal_expressions_are_folded_and_ones_dropped() -> None:
@@ -130,3 +152,19 @@ def test_unrolled_fusion_matches_the_library(mode: str, p: int, n: int, data) ->
     exec("\n".join(lines), names)  # noqa: S102 - the generator's own output
     got = [names["_fa"], names["_fr"]] + [names[f"u{j}"] for j in range(n)]
     assert all(same_bits(a, b) for a, b in zip(expected, got, strict=True)), (lines, got)
+
+
+def test_math_calls_answer_as_mathfn_at_their_edges() -> None:
+    """Each function of `math` called directly, at every value where it could raise."""
+    x = Name("x", SYMBOLS["x"])
+    renderer = PythonExpressions(lambda symbol: symbol.key, lambda symbol: None)
+    edges = SPECIAL + [-1e-310, 709.782712893384, 709.7827128933841, math.nextafter(0.0, -1.0)]
+    for name in LIBM:
+        args = [x, Name("y", SYMBOLS["y"])] if name == "atan2" else [x]
+        code = renderer.render(_call(name, args))
+        assert "_libm_" in code, code
+        for value in edges:
+            namespace = _namespace() | {"x": value, "y": -value}
+            expected = getattr(mathfn, name)(*([value, -value] if name == "atan2" else [value]))
+            got = eval(code, namespace)  # noqa: S307 - the renderer's own output
+            assert same_bits(expected, got), (name, value, expected, got)

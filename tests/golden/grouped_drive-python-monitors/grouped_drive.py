@@ -8,6 +8,7 @@ trace (CSV on stdin) into an output trace (CSV on stdout).
 """
 
 import io as _io
+import math as _math
 import re as _re
 import sys
 
@@ -33,6 +34,13 @@ _sin = _m.sin
 _sqrt = _m.sqrt
 _tan = _m.tan
 _wrap_angle = _m.wrap_angle
+_libm_atan2 = _math.atan2
+_libm_cos = _math.cos
+_libm_exp = _math.exp
+_libm_log = _math.log
+_libm_sin = _math.sin
+_libm_sqrt = _math.sqrt
+_libm_tan = _math.tan
 
 # (file name, sha256) of every source, in the order of the header comment
 SOURCES = (("grouped_drive.yaml", "180f2f78c79062c7d3624e31eb828df44d8b58a0266a893cec71f2f39e27a6d1"), ("safety.yaml", "6257ca029d85d103574163574b1977b0f75f51bf64453cc7d9501fba087ec1f0"))
@@ -233,12 +241,14 @@ class Controller:
             if self._version != version:
                 version = self._version
                 safety_d_stop, = self._params
+                _h0 = (2.0 * safety_d_stop)
+                _h1 = (safety_d_stop - _h0)
             front, bump = inputs
             # safety.halt_on_range: expression behaviour
             safety_halt_on_range_iota = 1.0
             safety_halt_on_range_v = 0.0
             _mon.finite(cycle, "safety.halt_on_range", "v", safety_halt_on_range_v)
-            _v = ((0.0 if (_t1 := ((front - _t0) / (safety_d_stop - _t0))) <= 0.0 else (_t1 if _t1 < 1.0 else (1.0 if _t1 >= 1.0 else _clamp(_t1, 0.0, 1.0)))) if (_t0 := (2.0 * safety_d_stop)) != safety_d_stop else _ramp(front, _t0, safety_d_stop))
+            _v = ((0.0 if (_t0 := ((front - _h0) / _h1)) <= 0.0 else (_t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, 0.0, 1.0)))) if _h0 != safety_d_stop else _ramp(front, _h0, safety_d_stop))
             safety_halt_on_range_target_rating = _mon.meta(cycle, "safety.halt_on_range", "target rating", _v)
             _v = safety_halt_on_range_target_rating
             safety_halt_on_range_activity = _mon.meta(cycle, "safety.halt_on_range", "activity", _v)

@@ -7,6 +7,7 @@ trace (CSV on stdin) into an output trace (CSV on stdout).
 """
 
 import io as _io
+import math as _math
 import re as _re
 import sys
 
@@ -32,6 +33,13 @@ _sin = _m.sin
 _sqrt = _m.sqrt
 _tan = _m.tan
 _wrap_angle = _m.wrap_angle
+_libm_atan2 = _math.atan2
+_libm_cos = _math.cos
+_libm_exp = _math.exp
+_libm_log = _math.log
+_libm_sin = _math.sin
+_libm_sqrt = _math.sqrt
+_libm_tan = _math.tan
 
 # (file name, sha256) of every source, in the order of the header comment
 SOURCES = (("turn_and_stop.yaml", "4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d"),)
@@ -158,12 +166,13 @@ class Controller:
             if self._version != version:
                 version = self._version
                 beta_max, stop_d_stop, stop_d_slow = self._params
+                _h0 = (stop_d_stop - stop_d_slow)
             bearing, distance, go = inputs
             if not (go >= 0.0 and go <= 1.0): go = 0.0
             # stop: expression behaviour
             stop_iota = 1.0
             stop_v = 0.0
-            stop_target_rating = ((0.0 if (_t0 := ((distance - stop_d_slow) / (stop_d_stop - stop_d_slow))) <= 0.0 else (_t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, 0.0, 1.0)))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
+            stop_target_rating = ((0.0 if (_t0 := ((distance - stop_d_slow) / _h0)) <= 0.0 else (_t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, 0.0, 1.0)))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
             if stop_target_rating != stop_target_rating: stop_target_rating = 0.0
             stop_activity = stop_target_rating
             # turn_to_target: expression behaviour
