@@ -237,10 +237,12 @@ class _Builder:
             self.invariants[code] = f"_h{len(self.invariants)}"
         return self.invariants[code]
 
-    def leaf(self, ref: Ref) -> tuple[str, float | None]:
-        """What a reference reads as Python text, and its value when it is a constant."""
+    def leaf(self, ref: Ref) -> tuple[str, float | None, bool]:
+        """What a reference reads: its text, its value if a constant, whether params only."""
         where = self.plan.read(ref)
-        return self.read(where), where.value if where.place == "constant" else None
+        constant = where.place == "constant"
+        return (self.read(where), where.value if constant else None,
+                constant or where.place == "param")
 
     def expression(self, node: ExpressionBehaviour) -> list[str]:
         return [line for part in self.expression_parts(node) for line in part.lines]
@@ -262,21 +264,22 @@ class _Builder:
             parts.append(Part((1, j), (f"{ident} = {renderer.render(field.expr)}",
                                        *self.finite(node.name, name, ident)),
                               ident, field.expr, renderer=renderer))
-        parts.append(Part((2, 0), tuple(self.meta(
-            node.name, "target rating", rating, renderer.render(node.rating.expr),
-            guards.needed(node.rating.expr))), rating, node.rating.expr, True, renderer))
-        parts.append(Part((3, 0), tuple(self.meta(
-            node.name, "activity", activity, renderer.render(node.activity.expr),
-            guards.needed(node.activity.expr)) + self.finish(node)),
-            activity, node.activity.expr, True, renderer))
+        for stage, label, target, expr in (((2, 0), "target rating", rating, node.rating.expr),
+                                           ((3, 0), "activity", activity, node.activity.expr)):
+            guard = guards.needed(expr)
+            lines = self.meta(node.name, label, target, renderer.render(expr), guard)
+            parts.append(Part(stage, tuple(lines + (self.finish(node) if stage == (3, 0)
+                                                    else [])),
+                              target, expr, guard, renderer))
         for j, (name, field) in enumerate(node.derived):
             ident = self.plan.by_key[f"{node.name}.derived.{name}"].ident
+            guard = guards.needed(field.expr)
             lines = self.meta(node.name, f"derived activity {name}", ident,
-                              renderer.render(field.expr), guards.needed(field.expr))
+                              renderer.render(field.expr), guard)
             if self.monitors:
                 lines.append(f"_mon.derived(cycle, {python_string(node.name)}, "
                              f"{python_string(name)}, {ident}, {activity})")
-            parts.append(Part((4, j), tuple(lines), ident, field.expr, True, renderer))
+            parts.append(Part((4, j), tuple(lines), ident, field.expr, guard, renderer))
         states = [self.plan.by_key[f"state:{state.symbol.key}"].ident for state in node.state]
         nexts = [f"_n_{ident}" if phased else f"_n{k}" for k, ident in enumerate(states)]
         for k, state in enumerate(node.state):
@@ -285,10 +288,6 @@ class _Builder:
         for k, ident in enumerate(states):
             parts.append(Part((6, k), (f"{ident} = {nexts[k]}",)))
         return parts
-
-    def constant(self, code: str) -> str:
-        """A local bound once to `code` (an array of literals), for the cycle loop."""
-        return self.bind(f"_c{len(self.bound)}", code)
 
     def skill_object(self, node: SkillBehaviour | ModuleIR) -> str:
         cls = registry.lookup(node.skill)
@@ -434,7 +433,7 @@ class _Builder:
             parts += self.expression_parts(expression, phased=True)
             count += 1
         if parts:
-            lines, vectorised = level_lines(parts, self.constant)
+            lines, vectorised = level_lines(parts, self.hoist)
             blocks.append(Block(f"schedule level {level}: {count} expression behaviours, "
                                 f"{vectorised} of their statements as array operations",
                                 tuple(lines)))
@@ -543,7 +542,7 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         persistent_idents=", ".join(persistent), persistent_initial=", ".join(initial),
         has_persistent=bool(persistent),
         param_unpack=_unpack([v.ident for v in plan.params], "self._params"),
-        invariants=tuple(f"{name} = {code}" for code, name in builder.invariants.items()),
+        invariants=_invariants(builder.invariants),
         input_unpack=_input_unpack(plan),
         guards=tuple(guards), blocks=blocks,
         refresh=refresh,
@@ -556,6 +555,14 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
             "_np." in s.inputs + s.outputs for s in builder.skills) else "",
         bound_names=", ".join(local for local, _ in builder.bound),
         bound_values=_tuple([value for _, value in builder.bound]))
+
+
+def _invariants(hoisted: dict[str, str]) -> tuple[str, ...]:
+    """The statements of the hoisted values; numpy's (`vectorise`) without its warnings."""
+    lines = tuple(f"{name} = {code}" for code, name in hoisted.items())
+    if not any("_np." in code for code in hoisted):
+        return lines
+    return ('with _np.errstate(all="ignore"):', *(f"    {line}" for line in lines))
 
 
 def _docstring(ir: NetworkIR) -> str:

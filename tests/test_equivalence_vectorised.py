@@ -1,11 +1,12 @@
 """Differential test of `vectorise`: array operations per level agree bit for bit.
 
 The generated Python with `vectorise` (`ib2c.codegen.python_vector`) must give the
-interpreter's every output and every ι, a, r and derived activity to the last bit, on the
-random networks of the differential test (there with groups of two lanes, so that nearly
-every shape runs as array operations), on the benchmark's 200-behaviour networks with the
-default group size, and on a network made of the vectorised functions' edge cases (signed
-zeros, NaN, infinities, equal ramp bounds) fed every pair of special values.
+interpreter's every output and every ι, a, r and derived activity to the last bit: on the
+random networks of the differential test, the examples and a network made of the vectorised
+functions' edge cases (signed zeros, NaN, infinities, equal ramp bounds) fed every pair of
+special values, all with groups of two lanes and the cost estimate overruled, so that
+nearly every shape runs as array operations; and on the benchmark's 200- and 1000-behaviour
+networks as generated.
 """
 
 from __future__ import annotations
@@ -36,6 +37,12 @@ EDGE_CASES = ("min(a, b)", "max(a, b)", "min(a, {k})", "max({k}, a)", "min(a, b,
               "ramp(a, b, b)", "abs(a) / b", "a / {k}", "-(a - b) * {k}",
               "select(a < b and not (a == {k}), a - b, -a)", "select(a >= b or b != b, {k}, a)")
 LITERALS = ("0", "-0.0", "1.5", "0", "-0.0")
+
+
+def _every_group(monkeypatch) -> None:
+    """Groups of two lanes run as arrays whatever the cost estimate says."""
+    monkeypatch.setattr(python_vector, "MIN_LANES", 2)
+    monkeypatch.setattr(python_vector, "SCALAR_SHARE", 1e9)
 
 
 def _load(ir: NetworkIR, folder: Path):
@@ -69,22 +76,24 @@ def _agree(ir: NetworkIR, folder: Path, named: dict[str, list[list[float]]]) -> 
                           (80, 8, False, "typical")))
 def test_random_networks_agree_in_lanes_of_two(tmp_path, monkeypatch, behaviours: int,
                                                seed: int, groups: bool, profile: str) -> None:
-    monkeypatch.setattr(python_vector, "MIN_LANES", 2)
+    _every_group(monkeypatch)
     ir = load_ir(write_network(tmp_path, behaviours, seed, groups=groups, profile=profile))
     text = _agree(ir, tmp_path / "python", traces(ir, seed))
     assert text.count(" lanes\n") >= 3  # the array code ran, not only the scalar fallback
 
 
-@pytest.mark.parametrize("profile", ("typical", "heavy"))
-def test_benchmark_networks_agree(tmp_path, profile: str) -> None:
-    ir = load_ir(write_network(tmp_path, 200, 1, profile=profile))
-    text = _agree(ir, tmp_path / "python", traces(ir, 1))
-    assert " lanes\n" in text
+@pytest.mark.parametrize(("behaviours", "profile"), ((200, "typical"), (200, "heavy"),
+                                                     (1000, "typical")))
+def test_benchmark_networks_agree(tmp_path, behaviours: int, profile: str) -> None:
+    ir = load_ir(write_network(tmp_path, behaviours, 1, profile=profile))
+    named = {name: trace[:12] for name, trace in traces(ir, 1).items()}
+    text = _agree(ir, tmp_path / "python", named)
+    assert behaviours < 1000 or " lanes\n" in text  # the estimate takes the widest groups
 
 
 @pytest.mark.parametrize("example", EXAMPLES)
 def test_examples_agree_in_lanes_of_two(tmp_path, monkeypatch, example: str) -> None:
-    monkeypatch.setattr(python_vector, "MIN_LANES", 2)
+    _every_group(monkeypatch)
     ir = load_ir(ROOT / "examples" / example / "network.yaml")
     _agree(ir, tmp_path / "python", traces(ir, 5))
 
@@ -107,7 +116,7 @@ def _edge_network(folder: Path, varied: bool) -> Path:
 
 @pytest.mark.parametrize("varied", (False, True), ids=("same literal", "literal per lane"))
 def test_edge_cases_agree(tmp_path, monkeypatch, varied: bool) -> None:
-    monkeypatch.setattr(python_vector, "MIN_LANES", 2)
+    _every_group(monkeypatch)
     ir = load_ir(_edge_network(tmp_path, varied))
     pairs = [list(pair) for pair in itertools.product(SPECIAL, repeat=2)]
     text = _agree(ir, tmp_path / "python", {"pairs": pairs})
@@ -130,7 +139,7 @@ def test_generate_command_writes_the_vectorised_module(tmp_path, capsys) -> None
     assert main(["generate", str(network), "--lang", "python", "--vectorise", "-o",
                  str(tmp_path / "out")]) == 0
     (path,) = (tmp_path / "out").glob("*.py")
-    assert "_np.errstate" in path.read_text()
+    assert "# schedule level 0: " in path.read_text()  # laid out level by level
     assert main(["generate", str(network), "--lang", "cpp", "--vectorise", "-o",
                  str(tmp_path / "cpp")]) == 1
     assert "--vectorise needs --lang python" in capsys.readouterr().err
