@@ -117,7 +117,10 @@ def _time_python(steps: dict[str, object], rows: list[list[float]], cycles: int
 
     On a shared machine the load comes and goes; alternating the contenders pass by pass
     exposes them to the same phases, and the best pass of each is its least disturbed one.
-    The garbage collector is off while timing, as `timeit` does.
+    Passes are timed in this process's CPU time, so that the slices the other jobs of a
+    shared machine take are not counted (wall time moved by up to 2.5 times between runs
+    under a load of 7 on 2 cores, CPU time by a few per cent). The garbage collector is off
+    while timing, as `timeit` does.
     """
     best = {name: float("inf") for name in steps}
     schedule = [rows[k % len(rows)] for k in range(cycles)]
@@ -128,10 +131,10 @@ def _time_python(steps: dict[str, object], rows: list[list[float]], cycles: int
             for name, step in steps.items():
                 if step is None:
                     continue
-                start = time.perf_counter()
+                start = time.process_time()
                 for row in schedule:
                     step(row)  # type: ignore[operator]
-                best[name] = min(best[name], (time.perf_counter() - start) / cycles)
+                best[name] = min(best[name], (time.process_time() - start) / cycles)
     finally:
         if enabled:
             gc.enable()

@@ -328,10 +328,10 @@ class PythonExpressions:
                 return self._clamp(quotient, zero, one)
         x0_first, x0_later = self._bind(x0)
         x1_first, x1_later = self._bind(x1)
-        width = f"({x1_later} - {x0_later})"
+        span = f"({x1_later} - {x0_later})"
         if x0.invariant and x1.invariant and x0.simple and x1.simple and self.hoist:
-            width = self.hoist(width)  # bounds of params: the same subtraction, once
-        quotient = _Text(f"(({x.code} - {x0_later}) / {width})")
+            span = self.hoist(span)  # bounds of params: the same subtraction, once
+        quotient = _Text(f"(({x.code} - {x0_later}) / {span})")
         inline = self._clamp(quotient, zero, one)
         return _Text(f"({inline.code} if {x0_first} != {x1_first} else "
                      f"_ramp({x.code}, {x0_later}, {x1_later}))")

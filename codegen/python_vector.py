@@ -410,14 +410,13 @@ def level_lines(parts: Sequence[Part], hoist: Callable[[str], str]) -> tuple[lis
                   else None for shape, group in groups.items()}
         emitted: set[Shape] = set()
         for part, found in members:
-            shape = None if found is None else found[0]
-            code = None if shape is None else arrays[shape]
-            if code is None:
+            code = None if found is None else arrays[found[0]]
+            if found is None or code is None:
                 lines += part.lines
-            elif shape not in emitted:
-                emitted.add(shape)
+            elif found[0] not in emitted:
+                emitted.add(found[0])
                 lines += code
-                vectorised += len(groups[shape])  # type: ignore[index]
+                vectorised += len(groups[found[0]])
     if not vectorised:
         return lines, 0
     # Every lane is computed: IEEE results (x / 0, inf - inf) without numpy's warnings. Only
