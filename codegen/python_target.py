@@ -11,7 +11,10 @@ calls the others; fusion is unrolled by
 `ib2c.codegen.python_fusion` with the additions of `ib2c.library.fusion` in the same order;
 skills are the library's classes, or their formulas inline where a stateless skill declares
 them (`ib2c.codegen.closed_form`). So results agree bit for bit with the interpreter. Meta
-values are sanitised inline with exactly `meta_value`'s test.
+values are sanitised inline with exactly `meta_value`'s test. Values of params and literals
+only are computed with the params' unpacking, once per `set_param` (`hoist`). With
+`vectorise` the expression behaviours of each schedule level are laid out phase by phase
+and same-shaped statements may run as numpy arrays (`ib2c.codegen.python_vector`).
 """
 
 from __future__ import annotations

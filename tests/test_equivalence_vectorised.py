@@ -143,3 +143,24 @@ def test_generate_command_writes_the_vectorised_module(tmp_path, capsys) -> None
     assert main(["generate", str(network), "--lang", "cpp", "--vectorise", "-o",
                  str(tmp_path / "cpp")]) == 1
     assert "--vectorise needs --lang python" in capsys.readouterr().err
+
+
+def test_tuned_params_reach_the_hoisted_arrays(tmp_path, monkeypatch) -> None:
+    """Columns of params are arrays built after each set_param: tuning must reach them."""
+    _every_group(monkeypatch)
+    ir = load_ir(write_network(tmp_path, 200, 1, profile="typical"))
+    module, text = _load(ir, tmp_path / "python")
+    tuned = [p.key for p in ir.params if p.key.endswith(".d_slow")][:3]
+    hoisted = [line for line in text.splitlines() if line.strip().startswith("_h")]
+    assert tuned and any("_np.array((" in line and "d_slow" in line for line in hoisted)
+    interpreter, python = Interpreter(ir), module.Controller()
+    trace = traces(ir, 2)["random"]
+    for cycle, values in enumerate(trace[:30]):
+        if cycle == 10:
+            for k, key in enumerate(tuned):
+                interpreter.set_param(key, 0.25 * k)
+                python.set_param(key, 0.25 * k)
+        interpreter.step_values(values)
+        python.step_values(values)
+        assert all(same_bits(a, b) for a, b in zip(interpreter.row(), python.row(),
+                                                   strict=True)), cycle
