@@ -4,7 +4,9 @@ Run `python -m bench.bench_cycle [--sizes 10 100 1000] [--profiles typical heavy
 expression mix (`tests/network_expressions.py`) and size a random network
 (`tests/network_generator.py`, seed 1) is built, interpreted, generated as Python and as C++
 (compiled with -O2 -ffp-contract=off, compile time measured), and a py_trees tree of the same
-node count is ticked as the peer. All four run on the same input rows, twice: a bounded
+node count is ticked as the peer, beside a bare py_trees leaf ticked once per behaviour (the
+cheapest py_trees node); from `VECTORISE_FROM` behaviours the Python generated with
+`vectorise` runs too. All four run on the same input rows, twice: a bounded
 random walk over each input's declared range (`smooth`, how sensor values move at 50 Hz; the
 targets are judged on it) and independent uniform draws every cycle (`random`, which mostly
 measures branch misprediction). Prints one table with per-cycle and per-node times and the
