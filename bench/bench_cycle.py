@@ -4,7 +4,9 @@ Run `python -m bench.bench_cycle [--sizes 10 100 1000] [--profiles typical heavy
 expression mix (`tests/network_expressions.py`) and size a random network
 (`tests/network_generator.py`, seed 1) is built, interpreted, generated as Python and as C++
 (compiled with -O2 -ffp-contract=off, compile time measured), and a py_trees tree of the same
-node count is ticked as the peer. All four run on the same input rows, twice: a bounded
+node count is ticked as the peer, beside a bare py_trees leaf ticked once per behaviour (the
+cheapest py_trees node); from `VECTORISE_FROM` behaviours the Python generated with
+`vectorise` runs too. All four run on the same input rows, twice: a bounded
 random walk over each input's declared range (`smooth`, how sensor values move at 50 Hz; the
 targets are judged on it) and independent uniform draws every cycle (`random`, which mostly
 measures branch misprediction). Prints one table with per-cycle and per-node times and the
@@ -104,6 +106,9 @@ def _smooth_inputs(ir, count: int, seed: int) -> list[list[float]]:
 INPUT_TRACES = {"smooth": _smooth_inputs, "random": _random_inputs}
 
 
+VECTORISE_FROM = 200
+"""Networks of at least this many behaviours also run generated with `vectorise`."""
+
 PASSES = 11
 """Timed passes per contender; the contenders' passes alternate, the best counts."""
 
@@ -114,7 +119,10 @@ def _time_python(steps: dict[str, object], rows: list[list[float]], cycles: int
 
     On a shared machine the load comes and goes; alternating the contenders pass by pass
     exposes them to the same phases, and the best pass of each is its least disturbed one.
-    The garbage collector is off while timing, as `timeit` does.
+    Passes are timed in this process's CPU time, so that the slices the other jobs of a
+    shared machine take are not counted (wall time moved by up to 2.5 times between runs
+    under a load of 7 on 2 cores, CPU time by a few per cent). The garbage collector is off
+    while timing, as `timeit` does.
     """
     best = {name: float("inf") for name in steps}
     schedule = [rows[k % len(rows)] for k in range(cycles)]
@@ -125,10 +133,10 @@ def _time_python(steps: dict[str, object], rows: list[list[float]], cycles: int
             for name, step in steps.items():
                 if step is None:
                     continue
-                start = time.perf_counter()
+                start = time.process_time()
                 for row in schedule:
                     step(row)  # type: ignore[operator]
-                best[name] = min(best[name], (time.perf_counter() - start) / cycles)
+                best[name] = min(best[name], (time.process_time() - start) / cycles)
     finally:
         if enabled:
             gc.enable()
@@ -176,6 +184,36 @@ def _py_trees(nodes: int, rows: list[list[float]]):
         for key, value in zip(keys, row, strict=True):
             writer.set(key, value)
         tree.tick()
+
+    return tick
+
+
+def _py_trees_leaf(nodes: int):
+    """A step function ticking one bare py_trees leaf `nodes` times, or None without py_trees.
+
+    The leaf's `update()` only returns SUCCESS: `tick_once` is then the least a py_trees node
+    costs per tick (no blackboard, no composite, no tree), the cheapest peer per node. Ticking
+    it once per behaviour of the network makes its cycle as long as the others' (the loop
+    adds about 0.5 % to a tick).
+    """
+    try:
+        import py_trees
+        from py_trees.common import Status
+    except ImportError:
+        return None
+
+    class Leaf(py_trees.behaviour.Behaviour):
+        def update(self) -> Status:
+            return Status.SUCCESS
+
+    leaf = Leaf("leaf")
+    leaf.setup()
+    tick_once = leaf.tick_once
+    ticks = range(nodes)
+
+    def tick(row: list[float]) -> None:
+        for _ in ticks:
+            tick_once()
 
     return tick
 
@@ -257,13 +295,20 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
                 nodes = len(ir.behaviours)
                 python_cycles = max(30, cycles // max(1, size // 10))
                 module = _load(generate(ir, "python", folder / "python")[0])
+                vectorised = (_load(generate(ir, "python", folder / "vectorised",
+                                             vectorise=True)[0])
+                              if size >= VECTORISE_FROM else None)
                 for k, trace in enumerate(traces):
                     rows = INPUT_TRACES[trace](ir, ROWS, seed=size)
                     result = {"profile": profile, "size": size, "nodes": nodes,
-                              "inputs": trace, "py_trees": None}
+                              "inputs": trace, "py_trees": None, "leaf": None,
+                              "vectorised": None}
                     result |= _time_python({"interpreter": Interpreter(ir).step_values,
                                             "python": module.Controller().step_values,
-                                            "py_trees": _py_trees(nodes, rows)},
+                                            "py_trees": _py_trees(nodes, rows),
+                                            "leaf": _py_trees_leaf(nodes),
+                                            "vectorised": vectorised
+                                            and vectorised.Controller().step_values},
                                            rows, python_cycles)
                     result |= _cpp(ir, folder / "cpp", rows,
                                    max(4000, cycles * 400 // max(1, size // 10)),
@@ -281,30 +326,37 @@ def report(results: list[dict]) -> str:
     """The table: µs per cycle, ns per node, ratios per node, compile seconds."""
     lines = [f"{'profile':>7} {'size':>5} {'inputs':>6} | {'interpreter':>11} "
              f"{'gen. Py':>9} {'gen. C++':>9} "
-             f"{'py_trees':>9} | {'C++':>7} {'floor':>6} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
-             f"{'g++ -O2':>8} {'cmake':>6}",
+             f"{'py_trees':>9} {'leaf':>7} | {'C++':>7} {'floor':>6} {'C++:':>6} {'Py:':>5} "
+             f"{'Py:':>5} {'Py:':>6} | {'g++ -O2':>8} {'cmake':>6} | {'vect. Py':>9} "
+             f"{'Py:':>5}",
              f"{'':>7} {'':>5} {'':>6} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
-             f"{'us/cycle':>9} | {'ns/node':>7} {'ns':>6} {'pytree':>6} {'pytr':>5} "
-             f"{'interp':>6} | {'1 proc.':>8} {'-j2':>6}"]
+             f"{'us/cycle':>9} {'us/cycle':>7} | {'ns/node':>7} {'ns':>6} {'pytree':>6} "
+             f"{'pytr':>5} {'leaf':>5} {'interp':>6} | {'1 proc.':>8} {'-j2':>6} | "
+             f"{'us/cycle':>9} {'vect':>5}"]
     for r in results:
         nodes = r["nodes"]
         cpp = r.get("cpp")
         us = {k: "n/a" if r.get(k) is None else f"{r[k] * 1e6:.3f}"
-              for k in ("interpreter", "python", "cpp", "py_trees")}
+              for k in ("interpreter", "python", "cpp", "py_trees", "leaf", "vectorised")}
         compile_text = f"{r['compile']:.2f}s" if "compile" in r else "-"
         cmake_text = f"{r['cmake']:.2f}s" if "cmake" in r else "-"
         lines.append(
             f"{r['profile']:>7} {r['size']:>5} {r['inputs']:>6} | {us['interpreter']:>11} "
             f"{us['python']:>9} "
-            f"{us['cpp']:>9} {us['py_trees']:>9} | "
+            f"{us['cpp']:>9} {us['py_trees']:>9} {us['leaf']:>7} | "
             f"{'n/a' if cpp is None else format(cpp / nodes * 1e9, '.2f'):>7} "
             f"{'n/a' if r.get('floor') is None else format(r['floor'] * 1e9, '.2f'):>6} "
             f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r['python'], 1):>5} "
+            f"{_ratio(r['leaf'], r['python'], 1):>5} "
             f"{_ratio(r['interpreter'], r['python'], 1):>6} | {compile_text:>8} "
-            f"{cmake_text:>6}")
+            f"{cmake_text:>6} | {us['vectorised']:>9} "
+            f"{_ratio(r['vectorised'], r['python'], 2):>5}")
     lines.append("targets (typical profile, smooth inputs): C++ <= 5 ns/node and >= 500x "
-                 "py_trees; generated Python >= 20x py_trees and faster than the interpreter; "
-                 "C++ compile of 1000 behaviours < 10 s")
+                 "py_trees; generated Python >= 20x py_trees, >= 40x a bare py_trees leaf "
+                 "(tick_once, once per behaviour) and faster than the interpreter; C++ compile "
+                 "of 1000 behaviours < 10 s")
+    lines.append(f"vect. Py: generated with vectorise (numpy per schedule level), from "
+                 f"{VECTORISE_FROM} behaviours; Py:vect above 1 means the scalar code is faster")
     lines.append("floor: bench/floor_behaviour.cpp, the least a behaviour does hand-written in a "
                  "tight loop, run right after the row's C++ (the same load phase)")
     return "\n".join(lines)

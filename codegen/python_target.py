@@ -11,7 +11,10 @@ calls the others; fusion is unrolled by
 `ib2c.codegen.python_fusion` with the additions of `ib2c.library.fusion` in the same order;
 skills are the library's classes, or their formulas inline where a stateless skill declares
 them (`ib2c.codegen.closed_form`). So results agree bit for bit with the interpreter. Meta
-values are sanitised inline with exactly `meta_value`'s test.
+values are sanitised inline with exactly `meta_value`'s test. Values of params and literals
+only are computed with the params' unpacking, once per `set_param` (`hoist`). With
+`vectorise` the expression behaviours of each schedule level are laid out phase by phase
+and same-shaped statements may run as numpy arrays (`ib2c.codegen.python_vector`).
 """
 
 from __future__ import annotations
@@ -21,11 +24,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ib2c.codegen.closed_form import closed_form
+from ib2c.codegen.errors import CodegenError
 from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import Namer
 from ib2c.codegen.plan import Plan, Read, build_plan
-from ib2c.codegen.python_expr import ALIASES, PythonExpressions, literal
+from ib2c.codegen.python_expr import ALIASES, LIBM, PythonExpressions, literal
 from ib2c.codegen.python_fusion import fusion_lines
+from ib2c.codegen.python_vector import Part, level_lines
 from ib2c.codegen.text import comment_safe, python_docstring, python_string
 from ib2c.designer.ir import (
     BehaviourBase,
@@ -73,6 +78,7 @@ class PythonModel:
     sources: str  # ((file name, sha256), ...), a tuple display
     imports: tuple[tuple[str, str, str], ...]  # (module, class, alias)
     aliases: tuple[str, ...]  # mathfn functions bound as `_name`
+    libm: tuple[str, ...]  # math functions bound as `_libm_name`
     behaviour_skills: tuple[str, ...]  # class aliases whose `commit` may be overridden
     input_names: str
     input_columns: str
@@ -89,6 +95,7 @@ class PythonModel:
     persistent_initial: str
     has_persistent: bool
     param_unpack: str
+    invariants: tuple[str, ...]  # locals of params only, assigned after the params' unpacking
     input_unpack: str
     guards: tuple[str, ...]
     blocks: tuple[Block, ...]
@@ -115,6 +122,8 @@ class _Builder:
         # or method lookup on `self` and on the skill several, per call.
         self.bound: list[tuple[str, str]] = []
         self.lengths = {v.key: v.length for v in (*self.plan.inputs, *self.plan.signals)}
+        # Values of params only (code → local), computed when the params are unpacked.
+        self.invariants: dict[str, str] = {}
 
     def bind(self, local: str, value: str) -> str:
         self.bound.append((local, value))
@@ -197,7 +206,8 @@ class _Builder:
             return None
         return float(node.stimulation.constant)
 
-    def expression(self, node: ExpressionBehaviour) -> list[str]:
+    def renderer(self, node: ExpressionBehaviour) -> PythonExpressions:
+        """Renders the expressions of `node`, whose names read its locals, params and state."""
         locals_ = {local.symbol: local.ref for local in node.inputs}
         iota_symbol = dict(node.symbols).get("iota")
         iota_value = self.constant_iota(node)
@@ -207,44 +217,80 @@ class _Builder:
                 return self.ref(locals_[symbol])
             return self.read(self.plan.symbol(symbol))
 
-        def constant_of(symbol) -> float | None:
+        def where_of(symbol) -> Read | None:
             if symbol in locals_:
-                where = self.plan.read(locals_[symbol])
-            elif symbol == iota_symbol:
+                return self.plan.read(locals_[symbol])
+            return None if symbol == iota_symbol else self.plan.symbol(symbol)
+
+        def constant_of(symbol) -> float | None:
+            if symbol == iota_symbol and symbol not in locals_:
                 return iota_value
-            else:
-                where = self.plan.symbol(symbol)
-            return where.value if where.place == "constant" else None
+            where = where_of(symbol)
+            return where.value if where is not None and where.place == "constant" else None
 
-        renderer = PythonExpressions(name_of, constant_of)
+        def invariant_of(symbol) -> bool:
+            where = where_of(symbol)
+            return where is not None and where.place == "param"
 
-        def render(field) -> str:
-            return renderer.render(field.expr)
+        return PythonExpressions(name_of, constant_of, invariant_of, self.hoist)
 
+    def hoist(self, code: str) -> str:
+        """A local computed from params and literals only, again only after `set_param`."""
+        if code not in self.invariants:
+            self.invariants[code] = f"_h{len(self.invariants)}"
+        return self.invariants[code]
+
+    def leaf(self, ref: Ref) -> tuple[str, float | None, bool]:
+        """What a reference reads: its text, its value if a constant, whether params only."""
+        where = self.plan.read(ref)
+        constant = where.place == "constant"
+        return (self.read(where), where.value if constant else None,
+                constant or where.place == "param")
+
+    def expression(self, node: ExpressionBehaviour) -> list[str]:
+        return [line for part in self.expression_parts(node) for line in part.lines]
+
+    def expression_parts(self, node: ExpressionBehaviour, phased: bool = False) -> list[Part]:
+        """The statements of an expression behaviour, one part per value it computes.
+
+        `phased`: the parts of a level's behaviours are laid out phase by phase
+        (`ib2c.codegen.python_vector`), so each next state gets a temporary of its own.
+        """
+        renderer = self.renderer(node)
         iota, rating, activity = self.names(node)
         guards = GuardPlan(node, self.ir.dt)
-        lines = self.activation(node)
-        for name, field in node.outputs:
+        leaves = ((self.leaf(node.stimulation), *(self.leaf(r) for r in node.inhibition))
+                  if node.inhibition else ())
+        parts = [Part((0, 0), tuple(self.activation(node)), iota, activation=leaves)]
+        for j, (name, field) in enumerate(node.outputs):
             ident = self.plan.by_key[f"{node.name}.{name}"].ident
-            lines.append(f"{ident} = {render(field)}")
-            lines += self.finite(node.name, name, ident)
-        lines += self.meta(node.name, "target rating", rating, render(node.rating),
-                           guards.needed(node.rating.expr))
-        lines += self.meta(node.name, "activity", activity, render(node.activity),
-                           guards.needed(node.activity.expr))
-        lines += self.finish(node)
-        for name, field in node.derived:
+            parts.append(Part((1, j), (f"{ident} = {renderer.render(field.expr)}",
+                                       *self.finite(node.name, name, ident)),
+                              ident, field.expr, renderer=renderer))
+        for stage, label, target, expr in (((2, 0), "target rating", rating, node.rating.expr),
+                                           ((3, 0), "activity", activity, node.activity.expr)):
+            guard = guards.needed(expr)
+            lines = self.meta(node.name, label, target, renderer.render(expr), guard)
+            parts.append(Part(stage, tuple(lines + (self.finish(node) if stage == (3, 0)
+                                                    else [])),
+                              target, expr, guard, renderer))
+        for j, (name, field) in enumerate(node.derived):
             ident = self.plan.by_key[f"{node.name}.derived.{name}"].ident
-            lines += self.meta(node.name, f"derived activity {name}", ident, render(field),
-                               guards.needed(field.expr))
+            guard = guards.needed(field.expr)
+            lines = self.meta(node.name, f"derived activity {name}", ident,
+                              renderer.render(field.expr), guard)
             if self.monitors:
                 lines.append(f"_mon.derived(cycle, {python_string(node.name)}, "
                              f"{python_string(name)}, {ident}, {activity})")
+            parts.append(Part((4, j), tuple(lines), ident, field.expr, guard, renderer))
+        states = [self.plan.by_key[f"state:{state.symbol.key}"].ident for state in node.state]
+        nexts = [f"_n_{ident}" if phased else f"_n{k}" for k, ident in enumerate(states)]
         for k, state in enumerate(node.state):
-            lines.append(f"_n{k} = {render(state.next)}")
-        for k, state in enumerate(node.state):
-            lines.append(f"{self.plan.by_key[f'state:{state.symbol.key}'].ident} = _n{k}")
-        return lines
+            parts.append(Part((5, k), (f"{nexts[k]} = {renderer.render(state.next.expr)}",),
+                              nexts[k], state.next.expr, renderer=renderer))
+        for k, ident in enumerate(states):
+            parts.append(Part((6, k), (f"{ident} = {nexts[k]}",)))
+        return parts
 
     def skill_object(self, node: SkillBehaviour | ModuleIR) -> str:
         cls = registry.lookup(node.skill)
@@ -377,6 +423,25 @@ class _Builder:
         assert isinstance(node, ModuleIR)
         return Block(f"{name}: {node.section} module {node.skill}", tuple(self.module(node)))
 
+    def level_blocks(self, level: int, names: tuple[str, ...]) -> list[Block]:
+        """The blocks of one schedule level, its expression behaviours phase by phase."""
+        blocks, parts, count = [], [], 0
+        for name in names:
+            node = self.ir.node(name)
+            inline = closed_form(node) if isinstance(node, SkillBehaviour) else None
+            expression = node if isinstance(node, ExpressionBehaviour) else inline
+            if expression is None:
+                blocks.append(self.block(name))
+                continue
+            parts += self.expression_parts(expression, phased=True)
+            count += 1
+        if parts:
+            lines, vectorised = level_lines(parts, self.hoist)
+            blocks.append(Block(f"schedule level {level}: {count} expression behaviours, "
+                                f"{vectorised} of their statements as array operations",
+                                tuple(lines)))
+        return blocks
+
 
 def _buffers(lengths: list[int]) -> str:
     """A list display of port buffers: 0.0 for a scalar, a numpy array for a vector."""
@@ -414,12 +479,26 @@ def _unpack(idents: list[str], source: str) -> str:
     return ", ".join(idents) + ("," if len(idents) == 1 else "") + f" = {source}"
 
 
-def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
-                 ) -> PythonModel:
-    """The view-model of the Python controller of `ir`."""
+def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False,
+                 vectorise: bool = False) -> PythonModel:
+    """The view-model of the Python controller of `ir`.
+
+    `vectorise`: same-shaped statements of each schedule level run as numpy array
+    operations (`ib2c.codegen.python_vector`).
+
+    Raises:
+        CodegenError: `vectorise` with `monitors` (the monitors check behaviour by behaviour).
+    """
+    if vectorise and monitors:
+        raise CodegenError("--vectorise cannot be combined with --monitors: the monitors "
+                           "check each behaviour's values one by one")
     builder = _Builder(ir, monitors)
     plan = builder.plan
-    blocks = tuple(builder.block(name) for name in ir.order)
+    if vectorise:
+        blocks = tuple(block for level, names in enumerate(ir.schedule)
+                       for block in builder.level_blocks(level, names))
+    else:
+        blocks = tuple(builder.block(name) for name in ir.order)
     modules_outputs = [(plan.by_key[f"{m.name}.{o}"].ident, m.output_shape(o))
                        for m in ir.modules for o in m.outputs]
     persistent = ([v.ident for v in plan.states] + [d.variable.ident for d in plan.delays]
@@ -450,7 +529,7 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         provenance=provenance, network=ir.name, docstring=_docstring(ir),
         sources=_tuple([f"({python_string(Path(path).name)}, {python_string(digest)})"
                         for path, digest in ir.sources]),
-        imports=tuple(builder.imports.values()), aliases=ALIASES,
+        imports=tuple(builder.imports.values()), aliases=ALIASES, libm=LIBM,
         behaviour_skills=tuple(builder.committing),
         input_names=_tuple([python_string(v.key) for v in plan.inputs]),
         input_columns=_tuple([python_string(c) for c in ir.input_columns()]),
@@ -466,6 +545,7 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         persistent_idents=", ".join(persistent), persistent_initial=", ".join(initial),
         has_persistent=bool(persistent),
         param_unpack=_unpack([v.ident for v in plan.params], "self._params"),
+        invariants=_invariants(builder.invariants),
         input_unpack=_input_unpack(plan),
         guards=tuple(guards), blocks=blocks,
         refresh=refresh,
@@ -474,10 +554,18 @@ def python_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = Fa
         outputs_tuple=_tuple([builder.vector(o.ref) if o.ref.shape else builder.ref(o.ref)
                               for o in ir.outputs]),
         monitors=monitors,
-        numpy_import="\nimport numpy as _np\n" if any("_np." in s.inputs + s.outputs
-                                                     for s in builder.skills) else "",
+        numpy_import="\nimport numpy as _np\n" if vectorise or any(
+            "_np." in s.inputs + s.outputs for s in builder.skills) else "",
         bound_names=", ".join(local for local, _ in builder.bound),
         bound_values=_tuple([value for _, value in builder.bound]))
+
+
+def _invariants(hoisted: dict[str, str]) -> tuple[str, ...]:
+    """The statements of the hoisted values; numpy's (`vectorise`) without its warnings."""
+    lines = tuple(f"{name} = {code}" for code, name in hoisted.items())
+    if not any("_np." in code for code in hoisted):
+        return lines
+    return ('with _np.errstate(all="ignore"):', *(f"    {line}" for line in lines))
 
 
 def _docstring(ir: NetworkIR) -> str:
