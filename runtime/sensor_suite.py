@@ -63,7 +63,8 @@ from ib2c.library.sensing.models import (
 )
 from ib2c.runtime.landmark_sensor import LandmarkSensor
 
-CastRays = Callable[[np.ndarray, np.ndarray, float], tuple[np.ndarray, np.ndarray]]
+CastRays = Callable[[np.ndarray, np.ndarray, float | np.ndarray],
+                    tuple[np.ndarray, np.ndarray]]
 
 
 @dataclass
@@ -75,7 +76,8 @@ class Truth:
         pose: (x [m], y [m], heading [rad]) of the kinematic centre in the world.
         velocity: (vx [m/s], vy [m/s], omega [rad/s]) of the kinematic centre, world frame.
         contacts: bearings of current contact points in the body frame [rad].
-        cast: the backend's ray caster (world origins, unit directions, max range).
+        cast: the backend's ray caster (world origins, unit directions, max range, one or
+            one per ray).
     """
 
     time: float
@@ -95,6 +97,7 @@ class _RangeSensor:
     keys: list[str]
     rays_per_reading: int = 1
     readings: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    laser: bool = False
 
 
 class SensorSuite:
@@ -151,6 +154,7 @@ class SensorSuite:
         self.bearings = (np.concatenate([axis for axis, _, _ in self.beams]) if self.beams
                          else np.zeros(0))
         self.ranges_updated = True
+        self._batches: dict[tuple[int, ...], tuple] = {}
         self.reset(0)
 
     def reset(self, seed: int) -> None:
@@ -213,25 +217,12 @@ class SensorSuite:
         x, y, heading = truth.pose
         c, s = math.cos(heading), math.sin(heading)
         self.ranges_updated = False
-        for sensor in self.range_sensors:
-            spec = self.robot.sensors[sensor.name]
-            if self._due(sensor.name, spec.rate, truth.time) is None:
-                continue
+        due = tuple(k for k, sensor in enumerate(self.range_sensors)
+                    if self._due(sensor.name, self.robot.sensors[sensor.name].rate,
+                                 truth.time) is not None)
+        if due:
             self.ranges_updated = True
-            origins = np.column_stack([x + c * sensor.origins[:, 0] - s * sensor.origins[:, 1],
-                                       y + s * sensor.origins[:, 0] + c * sensor.origins[:, 1]])
-            world = sensor.angles + heading
-            directions = np.column_stack([np.cos(world), np.sin(world)])
-            ranges, incidence = truth.cast(origins, directions, sensor.max_range)
-            sensor.readings = sensor.measure(ranges, incidence, self.rng)
-            if sensor.name in self.vectors:
-                self.vectors[sensor.name] = sensor.readings
-            if isinstance(spec, LaserSpec):
-                self.scans[sensor.name] = sensor.readings
-                self.values[sensor.keys[0]] = float(sensor.readings.min())
-            else:
-                for key, value in zip(sensor.keys, sensor.readings, strict=True):
-                    self.values[key] = float(value)
+            self._read_ranges(due, x, y, c, s, heading, truth.cast)
         for name, spec, sensor in self.landmark_sensors:
             if self._due(name, spec.rate, truth.time) is not None:
                 self._store_landmarks(name, sensor.measure(truth.pose, truth.cast, self.rng))
@@ -267,6 +258,39 @@ class SensorSuite:
                 self.values[name] = float(model.heading(field_x, field_y))
                 self.values[f"{name}.field_x"], self.values[f"{name}.field_y"] = field_x, field_y
         return self.values
+
+    def _read_ranges(self, due: tuple[int, ...], x: float, y: float, c: float, s: float,
+                     heading: float, cast: CastRays) -> None:
+        """Cast the rays of the range sensors `due` in one batch, then measure each in order."""
+        rays = self._batches.get(due)
+        if rays is None:
+            # The batch's ray layout is fixed by the robot: built once per set of due sensors.
+            chosen = [self.range_sensors[k] for k in due]
+            bounds = np.cumsum([0] + [len(sensor.angles) for sensor in chosen])
+            rays = (np.concatenate([sensor.origins for sensor in chosen]),
+                    np.concatenate([sensor.angles for sensor in chosen]),
+                    np.concatenate([np.full(len(sensor.angles), sensor.max_range)
+                                    for sensor in chosen]),
+                    list(zip(chosen, bounds[:-1], bounds[1:], strict=True)))
+            self._batches[due] = rays
+        mounts, angles, max_range, spans = rays
+        origins = np.column_stack([x + c * mounts[:, 0] - s * mounts[:, 1],
+                                   y + s * mounts[:, 0] + c * mounts[:, 1]])
+        world = angles + heading
+        directions = np.column_stack([np.cos(world), np.sin(world)])
+        ranges, incidence = cast(origins, directions,
+                                 max_range if len(spans) > 1 else spans[0][0].max_range)
+        # Measured in the sensors' order, so the noise is drawn as when each cast alone.
+        for sensor, first, last in spans:
+            sensor.readings = sensor.measure(ranges[first:last], incidence[first:last], self.rng)
+            if sensor.name in self.vectors:
+                self.vectors[sensor.name] = sensor.readings
+            if sensor.laser:
+                self.scans[sensor.name] = sensor.readings
+                self.values[sensor.keys[0]] = float(sensor.readings.min())
+            else:
+                for key, value in zip(sensor.keys, sensor.readings.tolist(), strict=True):
+                    self.values[key] = value
 
     def _store_landmarks(self, name: str,
                          reading: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
@@ -321,7 +345,8 @@ def _range_sensor(name: str, spec: LaserSpec | SonarSpec | InfraredSpec) -> _Ran
                   ) -> np.ndarray:
             return model.measure(ranges, rng).copy()
 
-        return _RangeSensor(name, origins, angles, spec.max_range, laser, [f"{name}.min"])
+        return _RangeSensor(name, origins, angles, spec.max_range, laser, [f"{name}.min"],
+                            laser=True)
     if isinstance(spec, InfraredSpec):
         infrared = InfraredModel(spec.min_range, spec.max_range, spec.focal_length,
                                  spec.baseline, spec.spot_sigma)

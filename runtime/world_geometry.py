@@ -76,8 +76,14 @@ class WorldGeometry:
         self.segment_end = np.concatenate(ends) if ends else np.zeros((0, 2))
         edge = self.segment_end - self.segment_start
         length = np.hypot(edge[:, 0], edge[:, 1])
-        self._edge = edge
         self._unit_edge = edge / np.where(length > 0.0, length, 1.0)[:, None]
+        # Row vectors, so that a cast broadcasts them against its column of rays.
+        self._edge_x, self._edge_y = edge[:, 0][None, :], edge[:, 1][None, :]
+        self._start_x = self.segment_start[:, 0][None, :]
+        self._start_y = self.segment_start[:, 1][None, :]
+        self._circle_x = self.circles[:, 0][None, :]
+        self._circle_y = self.circles[:, 1][None, :]
+        self._circle_r2 = (self.circles[:, 2] * self.circles[:, 2])[None, :]
 
     def bounds(self) -> tuple[float, float, float, float]:
         """(x_min, y_min, x_max, y_max) over every obstacle [m]; zeros for an empty world."""
@@ -132,67 +138,80 @@ class WorldGeometry:
         return [p for p in self.polygons
                 if np.hypot(*(p - point).T).min() <= reach + _diameter(p)]
 
-    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float
+    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float | np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
         """First hit of every ray.
 
         Args:
             origins: (n, 2) ray start points [m].
             directions: (n, 2) unit directions.
-            max_range: rays longer than this report inf [m].
+            max_range: rays longer than this report inf [m]; one for all rays or one per ray,
+                so the rays of several sensors are cast in one call.
 
         Returns:
             (ranges [m], inf where nothing is hit; incidence angles [rad] between the ray and
             the hit surface's normal, 0 where nothing is hit).
         """
         count = len(origins)
+        rows = np.arange(count)
         best = np.full(count, np.inf)
         incidence_cos = np.ones(count)
+        ox, oy = origins[:, 0:1], origins[:, 1:2]
+        dx, dy = directions[:, 0:1], directions[:, 1:2]
         if len(self.segment_start):
-            ox, oy = origins[:, 0:1], origins[:, 1:2]
-            dx, dy = directions[:, 0:1], directions[:, 1:2]
-            ex, ey = self._edge[:, 0][None, :], self._edge[:, 1][None, :]
-            ax = self.segment_start[:, 0][None, :] - ox
-            ay = self.segment_start[:, 1][None, :] - oy
-            denominator = dx * ey - dy * ex
+            ex, ey = self._edge_x, self._edge_y
+            ax = self._start_x - ox
+            ay = self._start_y - oy
+            denominator = dx * ey
+            denominator -= dy * ex
             with np.errstate(divide="ignore", invalid="ignore"):
-                t = (ax * ey - ay * ex) / denominator
-                u = (ax * dy - ay * dx) / denominator
-            valid = (denominator != 0.0) & (t >= 0.0) & (u >= 0.0) & (u <= 1.0)
+                t = ax * ey
+                t -= ay * ex
+                t /= denominator
+                u = ax * dy
+                u -= ay * dx
+                u /= denominator
+            # A parallel ray (denominator 0) has u = ±inf or NaN, which the tests of u refuse.
+            valid = t >= 0.0
+            valid &= u >= 0.0
+            valid &= u <= 1.0
             t = np.where(valid, t, np.inf)
             index = np.argmin(t, axis=1)
-            hit = t[np.arange(count), index]
-            closer = hit < best
-            best = np.where(closer, hit, best)
+            best = t[rows, index]
             unit = self._unit_edge[index]
             along = np.abs(directions[:, 0] * unit[:, 0] + directions[:, 1] * unit[:, 1])
             # The normal is perpendicular to the edge, so cos(incidence) = sin(ray, edge).
-            incidence_cos = np.where(closer, np.sqrt(np.clip(1.0 - along * along, 0.0, 1.0)),
-                                     incidence_cos)
+            hit = best < np.inf
+            incidence_cos[hit] = np.sqrt(np.clip(1.0 - along[hit] * along[hit], 0.0, 1.0))
         if len(self.circles):
-            cx = self.circles[:, 0][None, :] - origins[:, 0:1]
-            cy = self.circles[:, 1][None, :] - origins[:, 1:2]
-            radius = self.circles[:, 2][None, :]
-            b = cx * directions[:, 0:1] + cy * directions[:, 1:2]
-            c = cx * cx + cy * cy - radius * radius
-            disc = b * b - c
+            cx = self._circle_x - ox
+            cy = self._circle_y - oy
+            b = cx * dx
+            b += cy * dy
+            c = cx * cx
+            c += cy * cy
+            c -= self._circle_r2
+            disc = b * b
+            disc -= c
             with np.errstate(invalid="ignore"):
-                root = np.sqrt(disc)
-            t = np.where(c <= 0.0, 0.0, b - root)
+                t = b - np.sqrt(disc)
+            t = np.where(c <= 0.0, 0.0, t)
             t = np.where((disc >= 0.0) & (t >= 0.0), t, np.inf)
             index = np.argmin(t, axis=1)
-            hit = t[np.arange(count), index]
+            hit = t[rows, index]
             closer = hit < best
-            best = np.where(closer, hit, best)
-            finite = np.where(np.isfinite(hit), hit, 0.0)
-            px = origins[:, 0] + finite * directions[:, 0] - self.circles[index, 0]
-            py = origins[:, 1] + finite * directions[:, 1] - self.circles[index, 1]
-            with np.errstate(invalid="ignore"):
-                cosine = np.abs(px * directions[:, 0] + py * directions[:, 1]) \
-                    / self.circles[index, 2]
-            incidence_cos = np.where(closer, np.clip(np.nan_to_num(cosine, nan=1.0), 0.0, 1.0),
-                                     incidence_cos)
+            if closer.any():
+                best = np.where(closer, hit, best)
+                circle = self.circles[index[closer]]
+                near = hit[closer]
+                ray_x, ray_y = directions[closer, 0], directions[closer, 1]
+                px = origins[closer, 0] + near * ray_x - circle[:, 0]
+                py = origins[closer, 1] + near * ray_y - circle[:, 1]
+                with np.errstate(invalid="ignore"):
+                    cosine = np.abs(px * ray_x + py * ray_y) / circle[:, 2]
+                incidence_cos[closer] = np.clip(np.nan_to_num(cosine, nan=1.0), 0.0, 1.0)
         best[best > max_range] = np.inf
+        # arccos of the whole array, as a subset could take another of numpy's code paths.
         incidence = np.where(np.isfinite(best), np.arccos(incidence_cos), 0.0)
         return best, incidence
 

@@ -117,9 +117,13 @@ class Backend(abc.ABC):
         """Body-frame bearings of the chassis' current contact points [rad]."""
 
     @abc.abstractmethod
-    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float
+    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float | np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
-        """Ranges [m] (inf on a miss) and incidence angles [rad] of world-frame rays."""
+        """Ranges [m] (inf on a miss) and incidence angles [rad] of world-frame rays.
+
+        `max_range` [m] is one for all rays or one per ray (the rays of several sensors in
+        one batch).
+        """
 
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release the physics engine (no-op unless a backend holds one)."""

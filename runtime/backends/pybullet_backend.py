@@ -106,12 +106,16 @@ class PybulletBackend(Backend):
         self._in_contact = False
 
     def _com_state(self) -> tuple[list[float], float, list[float], list[float]]:
-        position, orientation = self._call(pybullet.getBasePositionAndOrientation, self.body)
-        linear, angular = self._call(pybullet.getBaseVelocity, self.body)
+        client = self.client
+        position, orientation = pybullet.getBasePositionAndOrientation(
+            self.body, physicsClientId=client)
+        linear, angular = pybullet.getBaseVelocity(self.body, physicsClientId=client)
         heading = pybullet.getEulerFromQuaternion(orientation)[2]
         return list(position), heading, list(linear), list(angular)
 
     def _tick(self, vx: float, vy: float, omega: float) -> None:
+        # Called 240 times a simulated second: pybullet is called directly, not via `_call`.
+        client = self.client
         position, heading, linear, angular = self._com_state()
         c, s = math.cos(heading), math.sin(heading)
         cx, cy = self.com_offset
@@ -127,11 +131,11 @@ class PybulletBackend(Backend):
         torque = self.inertia_z * (omega - angular[2]) / self.tick_period
         cap = self.robot.limits.max_torque
         torque = min(max(torque, -cap), cap)
-        self._call(pybullet.applyExternalForce, self.body, -1, [force_x, force_y, 0.0],
-                   position, pybullet.WORLD_FRAME)
-        self._call(pybullet.applyExternalTorque, self.body, -1, [0.0, 0.0, torque],
-                   pybullet.WORLD_FRAME)
-        self._call(pybullet.stepSimulation)
+        pybullet.applyExternalForce(self.body, -1, [force_x, force_y, 0.0], position,
+                                    pybullet.WORLD_FRAME, physicsClientId=client)
+        pybullet.applyExternalTorque(self.body, -1, [0.0, 0.0, torque], pybullet.WORLD_FRAME,
+                                     physicsClientId=client)
+        pybullet.stepSimulation(physicsClientId=client)
         touching = bool(self._obstacle_contacts())
         if touching and not self._in_contact:
             self.collisions += 1
@@ -151,8 +155,9 @@ class PybulletBackend(Backend):
         return readings
 
     def _obstacle_contacts(self) -> list:
-        points = self._call(pybullet.getContactPoints, bodyA=self.body)
-        return [p for p in points if p[2] != self.ground]
+        points = pybullet.getContactPoints(bodyA=self.body, physicsClientId=self.client)
+        ground = self.ground
+        return [p for p in points if p[2] != ground]
 
     def pose(self) -> tuple[float, float, float]:
         """(x [m], y [m], heading [rad]) of the kinematic centre."""
@@ -178,24 +183,25 @@ class PybulletBackend(Backend):
             bearings.append(math.remainder(math.atan2(py, px) - heading, 2.0 * math.pi))
         return bearings
 
-    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float
+    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float | np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
-        """Ranges [m] (inf on a miss) and incidence angles [rad] via `rayTestBatch`."""
+        """Ranges [m] (inf on a miss) and incidence angles [rad] via one `rayTestBatch`."""
         count = len(origins)
         if count == 0:
             return np.zeros(0), np.zeros(0)
+        reach = np.broadcast_to(np.asarray(max_range, dtype=float), (count,))
         height = np.full((count, 1), self.ray_height)
         starts = np.hstack([origins, height]).tolist()
-        ends = np.hstack([origins + max_range * directions, height]).tolist()
+        ends = np.hstack([origins + reach[:, None] * directions, height]).tolist()
         ranges = np.full(count, np.inf)
         incidence = np.zeros(count)
-        hits = self._call(pybullet.rayTestBatch, starts, ends, numThreads=1,
-                          collisionFilterMask=WORLD_GROUP)
-        for k, hit in enumerate(hits):
-            if hit[0] < 0 or hit[0] == self.body:
+        hits = pybullet.rayTestBatch(starts, ends, numThreads=1,
+                                     collisionFilterMask=WORLD_GROUP, physicsClientId=self.client)
+        body = self.body
+        for k, (uid, _, fraction, _, normal) in enumerate(hits):
+            if uid < 0 or uid == body:
                 continue
-            ranges[k] = hit[2] * max_range
-            normal = hit[4]
+            ranges[k] = fraction * reach[k]
             cosine = abs(normal[0] * directions[k, 0] + normal[1] * directions[k, 1])
             incidence[k] = math.acos(min(cosine / max(math.hypot(normal[0], normal[1]), 1e-12),
                                          1.0))

@@ -135,7 +135,7 @@ class PymunkBackend(Backend):
         chassis.each_arbiter(collect)
         return bearings
 
-    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float
+    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float | np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
         """Ranges [m] (inf on a miss) and incidence angles [rad] of world-frame rays."""
         return self.geometry.cast(origins, directions, max_range)
