@@ -1,7 +1,7 @@
 """Run a network in simulation and write its trace and plots.
 
 `ib2c sim NET.yaml --robot ROBOT.yaml --world WORLD.yaml [--backend pymunk|pybullet]
-[--controller interpreter|python] [--seconds T] [--seed S] [--bind NAME=SOURCE ...] [-o DIR]`
+[--controller interpreter|python|cpp] [--seconds T] [--seed S] [--bind NAME=SOURCE ...] [-o DIR]`
 
 The network's inputs read the robot's readings by name and its outputs drive the robot's
 body velocity (see `ib2c.runtime.binding` and `ib2c.runtime.readings`); the robot defaults to the
@@ -103,9 +103,13 @@ def configure(parser) -> None:
     parser.add_argument("--world", metavar="WORLD.yaml", help="world description (default: "
                         "an empty plane)")
     parser.add_argument("--backend", choices=BACKENDS, default="pymunk")
-    parser.add_argument("--controller", choices=("interpreter", "python"), default="interpreter",
-                        help="run the reference interpreter or the generated Python controller "
-                        "(the same trace, faster; run-time monitors only with the interpreter)")
+    parser.add_argument("--controller", choices=("interpreter", "python", "cpp"),
+                        help="run the reference interpreter, the generated Python controller "
+                        "or the generated C++ controller, compiled once into a cache folder "
+                        "(the same trace, each faster than the one before; run-time monitors "
+                        "only with the interpreter). Default: the interpreter with "
+                        "--violations, else cpp when a C++ compiler is on PATH and the network "
+                        "shows no maps or plans, else python")
     parser.add_argument("--seconds", type=duration, default=30.0, help="simulated time [s]")
     parser.add_argument("--seed", type=seed, default=0, help="seed of every sensor's noise "
                         "(a whole number in [0, 2**63))")
@@ -193,12 +197,13 @@ def _report_plans(result, robot, world, start, travelled: float) -> None:
 
 def run(args) -> int:
     """Simulate the network."""
-    from ib2c.designer.execution.interpreter import CycleError, Interpreter
+    from ib2c.designer.execution.interpreter import CycleError
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import load_robot
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.binding import BindingError, parse_bind_options
-    from ib2c.runtime.generated_controller import GeneratedController
+    from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
+    from ib2c.runtime.controllers import make_controller
     from ib2c.runtime.mcap_trace import write_run
     from ib2c.runtime.simulation import Simulation
     from ib2c.runtime.world_description import WorldSpec, load_world
@@ -242,8 +247,10 @@ def run(args) -> int:
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
         inputs, outputs = parse_bind_options(args.bind)
-        controller = Interpreter(ir, monitor) if args.controller == "interpreter" \
-            else GeneratedController(ir)
+        # Only the interpreter watches the monitors: asking for violations chooses it.
+        watched = args.controller == "interpreter" or (args.controller is None
+                                                       and args.violations is not None)
+        _, controller = make_controller(args.controller, ir, monitor if watched else None)
         simulation = Simulation(controller, backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 input_bindings=inputs, output_bindings=outputs,
@@ -252,7 +259,7 @@ def run(args) -> int:
         run_result = simulation.run(args.seconds, seed=args.seed, start=start,
                                     progress=ProgressBar(f"{ir.name} ({args.backend})"),
                                     stop_when_done=args.until_goals)
-    except (BindingError, CycleError) as error:
+    except (BindingError, CycleError, CompilerMissing, NotCompilable) as error:
         print(visible(f"ib2c: {error}"), file=sys.stderr)
         return EXIT_ERRORS
     finally:
