@@ -43,10 +43,9 @@ from dataclasses import dataclass, field
 import networkx as nx
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import ndimage
 
 _EIGHT = np.ones((3, 3), dtype=bool)
-_FOUR = ndimage.generate_binary_structure(2, 1)
+_FOUR = np.array([[False, True, False], [True, True, True], [False, True, False]])
 
 
 def voronoi_cells(occupied: ArrayLike, separation: float = 2.0
@@ -69,6 +68,8 @@ def voronoi_cells(occupied: ArrayLike, separation: float = 2.0
     >>> np.flatnonzero(voronoi_cells(g)[0].any(axis=1)).tolist()
     [2]
     """
+    from scipy import ndimage
+
     blocked = np.asarray(occupied, dtype=bool)
     if not blocked.any():
         raise ValueError("a grid without occupied cells has no Voronoi diagram")
@@ -121,6 +122,8 @@ def abstract_grid(occupied: ArrayLike, separation: float = 2.0) -> GridAbstracti
     Returns:
         the abstraction.
     """
+    from scipy import ndimage
+
     blocked = np.asarray(occupied, dtype=bool)
     voronoi, distance, base = voronoi_cells(blocked, separation)
     clearance = np.where(voronoi, distance, np.inf)

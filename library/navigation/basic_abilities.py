@@ -20,8 +20,6 @@ from __future__ import annotations
 import math
 from collections.abc import MutableSequence
 
-from scipy.integrate import quad
-
 from ib2c.library.navigation.turn_profile import SmoothTurn
 
 
@@ -165,6 +163,8 @@ def turn_displacement(speed: float, turn: SmoothTurn) -> tuple[float, float]:
     >>> [round(d, 6) for d in turn_displacement(1.0, SmoothTurn(math.pi / 2, 2.0))]
     [1.168818, 1.168818]
     """
+    from scipy.integrate import quad
+
     advance = quad(lambda t: speed * math.cos(turn.heading(t)), 0.0, turn.duration,
                    epsabs=1e-12, epsrel=1e-12)[0]
     lateral = quad(lambda t: speed * math.sin(turn.heading(t)), 0.0, turn.duration,

@@ -44,7 +44,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import ndimage
 
 from ib2c.library.localization.angle_histogram import wall_direction
 from ib2c.library.navigation.astar import grid_astar
@@ -93,6 +92,8 @@ def main_direction(occupied: ArrayLike, bin_width: float = math.radians(1.0),
     >>> round(math.degrees(main_direction(room)))
     30
     """
+    from scipy import ndimage
+
     # a frame wider than the smoothing kernel makes the border a wall, not a mirror
     frame = math.ceil(4.0 * smoothing) + 1
     blocked = np.pad(np.asarray(occupied).astype(float), frame, constant_values=1.0)

@@ -25,8 +25,6 @@ from __future__ import annotations
 import math
 from collections.abc import MutableSequence
 
-from scipy.integrate import quad
-
 
 def curvature(slope: float, second: float) -> float:
     """K = y''/(1 + y'²)^{3/2} (7.22 corrected) [1/m].
@@ -85,6 +83,8 @@ class _Turn:
 
     def half_length(self) -> float:
         """Half length s = ∫_{−x0}^{0} √(1 + y'²) dx, evaluated numerically (7.30) [m]."""
+        from scipy.integrate import quad
+
         return quad(lambda x: math.sqrt(1.0 + self.slope(x) ** 2), -self.half_width, 0.0,
                     epsabs=1e-12, epsrel=1e-12)[0]
 

@@ -39,7 +39,6 @@ from enum import StrEnum
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import ndimage
 
 from ib2c.library.navigation.astar import grid_astar
 from ib2c.library.navigation.wavefront import flood
@@ -119,6 +118,8 @@ def sense(world: ArrayLike, known: np.ndarray, cell: tuple[int, int],
 def _aim_cell(known: np.ndarray, cell: tuple[int, int], aim: np.ndarray,
               keep_away: float) -> tuple[int, int] | None:
     """The reachable known free cell with clearance nearest to the aim point."""
+    from scipy import ndimage
+
     reachable = flood(known != FREE, cell) > 0
     clearance = ndimage.distance_transform_edt(known != OBSTACLE)
     candidates = np.argwhere(reachable & (clearance >= keep_away))
@@ -149,6 +150,8 @@ def place_points(known: np.ndarray, cell: tuple[int, int], vehicle_radius: float
     """
     rows, cols = np.indices(known.shape)
     near = np.hypot(rows - cell[0], cols - cell[1]) <= sensor_range
+    from scipy import ndimage
+
     unknown = known == UNKNOWN
     bordering = ndimage.binary_dilation(unknown, structure=ndimage.generate_binary_structure(2, 1))
     frontier = (known == FREE) & bordering & near

@@ -21,8 +21,6 @@ from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.ndimage import binary_dilation
-from scipy.spatial import ConvexHull
 
 from ib2c.library.navigation.polygons import Point, Vector, cross, inside_polygon
 
@@ -47,6 +45,8 @@ def grow_polygon(polygon: ArrayLike, radius: float, sides: int = 16) -> NDArray[
     angles = (np.arange(sides) + 0.5) * 2.0 * math.pi / sides
     disc = outer * np.column_stack([np.cos(angles), np.sin(angles)])
     cloud = (points[:, None, :] + disc[None, :, :]).reshape(-1, 2)
+    from scipy.spatial import ConvexHull
+
     hull = ConvexHull(cloud)
     return cloud[hull.vertices]
 
@@ -160,4 +160,6 @@ def dilate_grid(occupied: ArrayLike, radius: float, resolution: float) -> NDArra
     reach = int(math.floor(radius / resolution))
     offsets = np.arange(-reach, reach + 1)
     disc = np.hypot(*np.meshgrid(offsets, offsets, indexing="ij")) * resolution <= radius
+    from scipy.ndimage import binary_dilation
+
     return binary_dilation(np.asarray(occupied, dtype=bool), structure=disc)

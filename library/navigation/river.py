@@ -29,7 +29,6 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import brentq
 
 from ib2c.library.navigation.polygons import Point, Vector, cross
 
@@ -140,6 +139,8 @@ def _cuts(curve: Callable[[float], float], centre: Point, radius: float,
         if values[k] == 0.0:
             crossings.append(float(xs[k]))
         elif values[k] * values[k + 1] < 0.0:
+            from scipy.optimize import brentq
+
             crossings.append(float(brentq(excess, xs[k], xs[k + 1], xtol=1e-13)))
     if values[-1] == 0.0:
         crossings.append(float(xs[-1]))

@@ -8,7 +8,6 @@ candidate disparity d are compared with the left window; the disparity with the 
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import uniform_filter
 
 
 def matching_costs(left: np.ndarray, right: np.ndarray, max_disparity: int,
@@ -39,6 +38,8 @@ def matching_costs(left: np.ndarray, right: np.ndarray, max_disparity: int,
     rows, columns = left.shape
     size = (2 * half_height + 1, 2 * half_width + 1)
     area = size[0] * size[1]
+    from scipy.ndimage import uniform_filter
+
     costs = np.full((max_disparity + 1, rows, columns), np.inf)
     difference = np.zeros_like(left)
     for d in range(max_disparity + 1):

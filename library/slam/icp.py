@@ -31,10 +31,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import cKDTree
+
+if TYPE_CHECKING:
+    from scipy.spatial import cKDTree
 
 
 def rigid_alignment(model: ArrayLike, data: ArrayLike
@@ -153,6 +156,7 @@ def nearest_pairs(tree: cKDTree, points: NDArray[np.float64], max_distance: floa
         (kept mask (n,), model index (n,), squared distance (n,) [m²]); the indices and
         distances of dropped points are meaningless.
 
+    >>> from scipy.spatial import cKDTree
     >>> kept, index, squared = nearest_pairs(cKDTree([[0.0, 0.0], [1.0, 0.0]]),
     ...                                      np.array([[0.9, 0.0], [5.0, 0.0]]), 1.0)
     >>> kept.tolist(), int(index[0]), round(float(squared[0]), 12)
@@ -194,6 +198,8 @@ def icp(model: ArrayLike, data: ArrayLike, *, initial: tuple[ArrayLike, ArrayLik
     else:
         rotation = np.array(initial[0], dtype=float)
         translation = np.array(initial[1], dtype=float)
+    from scipy.spatial import cKDTree
+
     tree = cKDTree(m)
     moved = d @ rotation.T + translation
     kept, index, squared = nearest_pairs(tree, moved, max_distance)

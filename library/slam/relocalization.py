@@ -26,7 +26,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import cKDTree
 
 from ib2c.library.slam.icp import planar_alignment
 from ib2c.library.slam.poses import Pose, transform_points
@@ -111,6 +110,8 @@ class FeatureMap:
         seen = np.asarray(observed, dtype=float).reshape(-1, 2)
         matched = np.full(len(seen), -1)
         if len(self.landmarks) and len(seen):
+            from scipy.spatial import cKDTree
+
             distance, index = cKDTree(self.landmarks).query(
                 transform_points(predicted, seen), distance_upper_bound=self.association_radius)
             found = np.isfinite(distance)

@@ -49,9 +49,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from ib2c.library.localization.skills_features import FEATURE_SCAN_PARAMS, ScanPoints, _whole
 from ib2c.library.registry import register
@@ -59,6 +59,9 @@ from ib2c.library.sensing.skills_scan import BEAMS, RANGES_DOC
 from ib2c.library.signature import Param, Port, Signature, SkillKind
 from ib2c.library.skill import Module
 from ib2c.library.slam.icp import planar_alignment
+
+if TYPE_CHECKING:
+    from scipy.spatial import cKDTree
 
 _MODULE = "ib2c.library.slam.skills_scan_matching"
 _HEADER = "ib2c/skills/scan_matching.hpp"
@@ -250,4 +253,6 @@ class ScanMatcher(Module):
         self._key[:count, 1] = s * bx + c * by + y
         self.keyframe_size = count
         self._key_pose = self._pose
+        from scipy.spatial import cKDTree
+
         self._tree = cKDTree(self._key[:count]) if count else None
