@@ -11,12 +11,17 @@ than real time each of these is:
 - **loop pymunk**, **loop pybullet** — `Simulation.run` with the reference interpreter, as
   `ib2c sim` calls it (sensors, readings, controller, recording), without loading the network or
   writing anything;
-- **loop pymunk, generated Python** — the same with the generated Python controller
-  (`ib2c sim --controller python`; the same trace);
+- **… generated Python**, **… compiled C++** — the same with the generated Python controller
+  (`ib2c sim --controller python`) and with the generated C++ controller through its C ABI
+  (`--controller cpp`, compiled into the cache before the timing); the same trace;
 - **command**, **command, no plots** — the whole `ib2c sim` process (start-up, check, run, MCAP
-  and CSV, plots) in a fresh interpreter, wall time of the process.
+  and CSV, plots) in a fresh interpreter with its default controller (the compiled C++ one,
+  already in the cache), wall time of the process;
+- **start-up and check** — `ib2c check` of the flagship in a fresh interpreter: the imports and
+  the proofs every `ib2c sim` pays before its first cycle.
 
-Every figure is the best of `--passes` (default 3). Options: `--seconds S`, `--passes N`,
+The contenders take turns in every pass, so a load phase of the shared machine hits all of them;
+every figure is the best of `--passes` (default 3). Options: `--seconds S`, `--passes N`,
 `--backends pymunk` (default: both).
 """
 
@@ -31,12 +36,12 @@ from pathlib import Path
 from typing import Any
 
 from ib2c.cli.sim_command import _estimate, pose_modules
-from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.execution.monitors import Monitor
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import RobotSpec, load_robot
 from ib2c.runtime.backends.base import make_backend
-from ib2c.runtime.generated_controller import GeneratedController
+from ib2c.runtime.compiled_controller import ControllerBuild, compiler
+from ib2c.runtime.controllers import make_controller
 from ib2c.runtime.simulation import Simulation, SimulationResult
 from ib2c.runtime.world_description import load_world
 
@@ -59,7 +64,7 @@ def control_loop(backend_name: str, seconds: float, controller: str = "interpret
     Args:
         backend_name: `pymunk` or `pybullet`.
         seconds: at most this much simulated time [s] (the run ends at the last goal).
-        controller: `interpreter` or `python` (the generated controller).
+        controller: `interpreter`, `python` or `cpp` (`ib2c.runtime.controllers`).
     """
     ir, robot = _flagship()
     world = load_world(WORLD)
@@ -69,8 +74,8 @@ def control_loop(backend_name: str, seconds: float, controller: str = "interpret
                 if estimate and name != estimate[0].rsplit(".", 1)[0]]
     backend = make_backend(backend_name, robot, world, ir.dt)
     try:
-        network = Interpreter(ir, Monitor()) if controller == "interpreter" \
-            else GeneratedController(ir)
+        _, network = make_controller(controller, ir,
+                                     Monitor() if controller == "interpreter" else None)
         simulation = Simulation(network, backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 estimate=estimate, compared=compared)
@@ -111,6 +116,14 @@ def whole_command(seconds: float, plots: bool) -> float:
         return time.perf_counter() - start
 
 
+def check_command() -> float:
+    """Wall time [s] of one `ib2c check` process of the flagship (start-up and proofs)."""
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "ib2c", "check", str(NETWORK)], cwd=ROOT, check=True,
+                   capture_output=True)
+    return time.perf_counter() - start
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run every contender `--passes` times and print × real time of the best pass."""
     parser = argparse.ArgumentParser(description=__doc__)
@@ -120,6 +133,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     best: dict[str, float] = {}
     simulated: dict[str, float] = {}
+    controllers = ["interpreter", "python"] + (["cpp"] if compiler() is not None else [])
+    if "cpp" in controllers:
+        ControllerBuild(_flagship()[0]).build()  # compiled once, before any timing
+    labels = {"interpreter": "", "python": ", generated Python", "cpp": ", compiled C++"}
 
     def keep(name: str, elapsed: float, seconds: float) -> None:
         best[name] = min(best.get(name, float("inf")), elapsed)
@@ -127,21 +144,22 @@ def main(argv: list[str] | None = None) -> int:
 
     for _ in range(args.passes):
         for backend in args.backends:
-            elapsed, result = control_loop(backend, args.seconds)
-            run_seconds = len(result.pose) * result.dt
-            keep(f"loop {backend}", elapsed, run_seconds)
-            if backend == "pymunk":
-                keep("bare pymunk", bare_pymunk(result), run_seconds)
-                elapsed, _ = control_loop(backend, args.seconds, "python")
-                keep("loop pymunk, generated Python", elapsed, run_seconds)
+            for controller in controllers:
+                elapsed, result = control_loop(backend, args.seconds, controller)
+                run_seconds = len(result.pose) * result.dt
+                keep(f"loop {backend}{labels[controller]}", elapsed, run_seconds)
+                if backend == "pymunk" and controller == "interpreter":
+                    keep("bare pymunk", bare_pymunk(result), run_seconds)
+        seconds = simulated.get("loop pymunk", args.seconds)
         for plots in (True, False):
-            name = "command" if plots else "command, no plots"
-            keep(name, whole_command(args.seconds, plots), simulated.get("loop pymunk",
-                                                                         args.seconds))
+            keep("command" if plots else "command, no plots",
+                 whole_command(args.seconds, plots), seconds)
+        keep("start-up and check", check_command(), seconds)
+    order = ["bare pymunk", *(f"loop {b}{labels[c]}" for b in args.backends for c in controllers),
+             "command", "command, no plots", "start-up and check"]
     print("| contender | simulated s | wall s | × real time |")
     print("|---|---:|---:|---:|")
-    for name in ("bare pymunk", *(f"loop {b}" for b in args.backends),
-                 "loop pymunk, generated Python", "command", "command, no plots"):
+    for name in order:
         if name in best:
             print(f"| {name} | {simulated[name]:.2f} | {best[name]:.4g} | "
                   f"{simulated[name] / best[name]:.1f} |")

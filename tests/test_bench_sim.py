@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from ib2c.runtime.compiled_controller import compiler
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -17,8 +19,11 @@ def test_bench_sim_reports_every_contender() -> None:
     rows = {fields[0]: fields[1:] for fields in (
         [f.strip() for f in line.strip("|").split("|")] for line in result.stdout.splitlines()
         if line.startswith("| ") and not line.startswith("| contender"))}
-    assert set(rows) == {"bare pymunk", "loop pymunk", "loop pymunk, generated Python",
-                         "command", "command, no plots"}
+    expected = {"bare pymunk", "loop pymunk", "loop pymunk, generated Python", "command",
+                "command, no plots", "start-up and check"}
+    if compiler() is not None:
+        expected.add("loop pymunk, compiled C++")
+    assert set(rows) == expected
     for name, (simulated, wall, speed) in rows.items():
         assert float(simulated) == 2.0, name
         assert float(wall) > 0 and abs(float(speed) - 2.0 / float(wall)) < 1e-3 * float(speed) \

@@ -78,7 +78,7 @@ def test_sim_reports_a_failing_node_in_one_line(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(Interpreter, "step_values", fail)
     assert main(["sim", "examples/01_turn_and_stop/network.yaml", "--robot",
                  "examples/01_turn_and_stop/robot.yaml", "--seconds", "1", "--no-plots",
-                 "-o", str(tmp_path)]) == 1
+                 "--controller", "interpreter", "-o", str(tmp_path)]) == 1
     assert capsys.readouterr().err.strip() == (
         "ib2c: cycle 0: node `stop` failed: ZeroDivisionError: division by zero")
 

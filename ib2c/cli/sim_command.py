@@ -201,6 +201,7 @@ def run(args) -> int:
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import load_robot
     from ib2c.runtime.backends.base import make_backend
+    from ib2c.runtime.background_plots import BackgroundPlots
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
     from ib2c.runtime.controllers import make_controller
@@ -265,13 +266,18 @@ def run(args) -> int:
     finally:
         backend.close()
     directory = Path(args.output) if args.output else Path("out") / ir.name
+    plots = None
     try:
+        directory.mkdir(parents=True, exist_ok=True)
+        # The plots are drawn in a child process while this one writes the trace files.
+        plots = None if args.no_plots else BackgroundPlots(run_result, robot, world,
+                                                           directory).start()
         written = write_run(run_result, directory)
-        if not args.no_plots:
-            from ib2c.runtime.plots import write_plots
-
-            written += write_plots(run_result, robot, world, directory)
+        if plots is not None:
+            written += plots.wait()
     except OSError as error:
+        if plots is not None and plots.child is not None:
+            plots.wait_quietly()
         print(visible(f"ib2c: {directory}: {error.strerror}"), file=sys.stderr)
         return EXIT_USAGE
     trajectory = run_result.trajectory
