@@ -193,15 +193,19 @@ class Simulation:
         plans = getattr(controller, "plans", None)
         every = max(1, int(round(self.map_period / backend.control_period)))
         result.compared = {name: [] for name in self.compared}
+        # Per input, once: a constant, a vector reading (1) or a scalar reading (0).
+        gather = [(source, 2 if isinstance(source, float) else int(is_vector))
+                  for source, is_vector in zip(self.sources, vector, strict=True)]
+        suite = backend.suite
         for cycle in itertools.count() if endless else range(total):
             values: list[float] = []
-            for source, is_vector in zip(self.sources, vector, strict=True):
-                if isinstance(source, float):
-                    values.append(source)
-                elif is_vector:
+            for source, kind in gather:
+                if kind == 0:
+                    values.append(readings[source])
+                elif kind == 1:
                     values += readings[source].tolist()
                 else:
-                    values.append(readings[source])
+                    values.append(source)
             if flat:
                 controller.step_values(values)
                 outputs = controller.outputs
@@ -220,15 +224,16 @@ class Simulation:
             if cycle % every == 0 and cycle:
                 _take_snapshots(result, maps, plans, backend.time)
             x, y, heading = backend.pose()
+            now = backend.time
             result.inputs.append(values)
             result.trace.append(list(controller.row()) if has_row else
                                 [outputs[n] for n in controller.output_names])
-            result.pose.append((backend.time, x, y, heading))
+            result.pose.append((now, x, y, heading))
             result.commands.append(body)
             result.reading_rows.append([readings[n] for n in names])  # vectors as arrays
-            for sensor, scan in backend.suite.scans.items():
-                if backend.suite.last_update.get(sensor) == backend.time:
-                    result.scans.append((backend.time, sensor, scan.copy()))
+            for sensor, scan in suite.scans.items():
+                if suite.last_update.get(sensor) == now:
+                    result.scans.append((now, sensor, scan.copy()))
             if on_cycle is not None:
                 on_cycle(result)
             readings = backend.step(commands)

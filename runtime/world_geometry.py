@@ -160,29 +160,35 @@ class WorldGeometry:
         dx, dy = directions[:, 0:1], directions[:, 1:2]
         if len(self.segment_start):
             ex, ey = self._edge_x, self._edge_y
+            # Every (ray, edge) pair in four arrays reused in place: a scan of 241 rays
+            # against 40 edges is ten thousand pairs, and the arrays' traffic is the cost.
             ax = self._start_x - ox
             ay = self._start_y - oy
+            product = dy * ex
             denominator = dx * ey
-            denominator -= dy * ex
+            denominator -= product
             with np.errstate(divide="ignore", invalid="ignore"):
                 t = ax * ey
-                t -= ay * ex
+                np.multiply(ay, ex, out=product)
+                t -= product
                 t /= denominator
-                u = ax * dy
-                u -= ay * dx
+                u = np.multiply(ax, dy, out=ax)
+                np.multiply(ay, dx, out=product)
+                u -= product
                 u /= denominator
             # A parallel ray (denominator 0) has u = ±inf or NaN, which the tests of u refuse.
             valid = t >= 0.0
             valid &= u >= 0.0
             valid &= u <= 1.0
-            t = np.where(valid, t, np.inf)
+            np.copyto(t, np.inf, where=~valid)
             index = np.argmin(t, axis=1)
             best = t[rows, index]
             unit = self._unit_edge[index]
             along = np.abs(directions[:, 0] * unit[:, 0] + directions[:, 1] * unit[:, 1])
-            # The normal is perpendicular to the edge, so cos(incidence) = sin(ray, edge).
-            hit = best < np.inf
-            incidence_cos[hit] = np.sqrt(np.clip(1.0 - along[hit] * along[hit], 0.0, 1.0))
+            # The normal is perpendicular to the edge, so cos(incidence) = sin(ray, edge);
+            # 1 − along² is at most 1, so only its lower bound is clipped.
+            incidence_cos = np.where(best < np.inf, np.sqrt(np.maximum(1.0 - along * along, 0.0)),
+                                     incidence_cos)
         if len(self.circles):
             cx = self._circle_x - ox
             cy = self._circle_y - oy
@@ -209,10 +215,11 @@ class WorldGeometry:
                 py = origins[closer, 1] + near * ray_y - circle[:, 1]
                 with np.errstate(invalid="ignore"):
                     cosine = np.abs(px * ray_x + py * ray_y) / circle[:, 2]
-                incidence_cos[closer] = np.clip(np.nan_to_num(cosine, nan=1.0), 0.0, 1.0)
-        best[best > max_range] = np.inf
+                # The cosine is ≥ 0 or NaN: fmin makes NaN and anything above 1 one.
+                incidence_cos[closer] = np.fmin(cosine, 1.0)
+        best = np.where(best > max_range, np.inf, best)
         # arccos of the whole array, as a subset could take another of numpy's code paths.
-        incidence = np.where(np.isfinite(best), np.arccos(incidence_cos), 0.0)
+        incidence = np.where(best < np.inf, np.arccos(incidence_cos), 0.0)
         return best, incidence
 
 

@@ -34,6 +34,9 @@ from ib2c.runtime.world_description import WorldSpec
 
 ROBOT, OBSTACLE = 1, 2
 FRICTION = 0.5
+# The Chipmunk functions behind pymunk's body properties, called directly 240 times a simulated
+# second (the properties' Python layers cost more than the calls); None: use the properties.
+_CHIPMUNK = getattr(pymunk.body, "lib", None)
 
 
 class PymunkBackend(Backend):
@@ -106,10 +109,17 @@ class PymunkBackend(Backend):
         self._contact_points = []
 
     def _tick(self, vx: float, vy: float, omega: float) -> None:
-        angle = self.chassis.angle
-        c, s = math.cos(angle), math.sin(angle)
-        self.control.velocity = (c * vx - s * vy, s * vx + c * vy)
-        self.control.angular_velocity = omega
+        if _CHIPMUNK is None:
+            angle = self.chassis.angle
+            c, s = math.cos(angle), math.sin(angle)
+            self.control.velocity = (c * vx - s * vy, s * vx + c * vy)
+            self.control.angular_velocity = omega
+        else:
+            angle = _CHIPMUNK.cpBodyGetAngle(self.chassis._body)
+            c, s = math.cos(angle), math.sin(angle)
+            control = self.control._body
+            _CHIPMUNK.cpBodySetVelocity(control, (c * vx - s * vy, s * vx + c * vy))
+            _CHIPMUNK.cpBodySetAngularVelocity(control, omega)
         self.space.step(self.tick_period)
 
     def pose(self) -> tuple[float, float, float]:
