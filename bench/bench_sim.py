@@ -21,13 +21,18 @@ than real time each of these is:
   the proofs every `ib2c sim` pays before its first cycle.
 
 The contenders take turns in every pass, so a load phase of the shared machine hits all of them;
-every figure is the best of `--passes` (default 3). Options: `--seconds S`, `--passes N`,
-`--backends pymunk` (default: both).
+every figure is the best of `--passes` (default 3). Besides the wall time each row gives the CPU
+time the contender used (its own process's, or the child process's user and system time for the
+commands): on a machine shared with other jobs the wall time grows with their load, the CPU time
+much less, so × real time by CPU time is what the same code does on an idle core (the plots'
+child process counts into the command's CPU time, although it runs beside the parent).
+Options: `--seconds S`, `--passes N`, `--backends pymunk` (default: both).
 """
 
 from __future__ import annotations
 
 import argparse
+import resource
 import subprocess
 import sys
 import tempfile
@@ -58,8 +63,8 @@ def _flagship() -> tuple[Any, RobotSpec]:
 
 
 def control_loop(backend_name: str, seconds: float, controller: str = "interpreter"
-                 ) -> tuple[float, SimulationResult]:
-    """Wall time [s] of one `Simulation.run` of the flagship, and its result.
+                 ) -> tuple[float, SimulationResult, float]:
+    """Wall time [s] of one `Simulation.run` of the flagship, its result and its CPU time [s].
 
     Args:
         backend_name: `pymunk` or `pybullet`.
@@ -79,49 +84,54 @@ def control_loop(backend_name: str, seconds: float, controller: str = "interpret
         simulation = Simulation(network, backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 estimate=estimate, compared=compared)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         result = simulation.run(seconds, stop_when_done=True)
-        elapsed = time.perf_counter() - start
+        elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
     finally:
         backend.close()
-    return elapsed, result
+    return elapsed, result, cpu
 
 
-def bare_pymunk(result: SimulationResult) -> float:
-    """Wall time [s] of replaying the run's body commands on the physics alone."""
+def bare_pymunk(result: SimulationResult) -> tuple[float, float]:
+    """Wall and CPU time [s] of replaying the run's body commands on the physics alone."""
     ir, robot = _flagship()
     backend = make_backend("pymunk", robot, load_world(WORLD), ir.dt)
     backend.reset(0)
     ticks_per_cycle = backend.physics_rate * backend.control_period
     tick = backend._tick
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     done = 0
     for cycle, (vx, vy, omega) in enumerate(result.commands):
         end = int(round((cycle + 1) * ticks_per_cycle))
         while done < end:
             tick(vx, vy, omega)
             done += 1
-    return time.perf_counter() - start
+    return time.perf_counter() - start, time.process_time() - cpu
 
 
-def whole_command(seconds: float, plots: bool) -> float:
-    """Wall time [s] of one `ib2c sim` process of the flagship."""
+def whole_command(seconds: float, plots: bool) -> tuple[float, float]:
+    """Wall and CPU time [s] of one `ib2c sim` process of the flagship."""
     with tempfile.TemporaryDirectory() as folder:
         command = [sys.executable, "-m", "ib2c", "sim", str(NETWORK), "--world", str(WORLD),
                    "--seconds", f"{seconds:g}", "--until-goals", "-o", folder]
         if not plots:
             command.append("--no-plots")
-        start = time.perf_counter()
-        subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
-        return time.perf_counter() - start
+        return _process(command)
 
 
-def check_command() -> float:
-    """Wall time [s] of one `ib2c check` process of the flagship (start-up and proofs)."""
+def check_command() -> tuple[float, float]:
+    """Wall and CPU time [s] of one `ib2c check` process of the flagship (start-up, proofs)."""
+    return _process([sys.executable, "-m", "ib2c", "check", str(NETWORK)])
+
+
+def _process(command: list[str]) -> tuple[float, float]:
+    """Wall time [s] of a process and the CPU time [s] it and its children used."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "ib2c", "check", str(NETWORK)], cwd=ROOT, check=True,
-                   capture_output=True)
-    return time.perf_counter() - start
+    subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
+    elapsed = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return elapsed, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -132,22 +142,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--backends", nargs="+", default=["pymunk", "pybullet"])
     args = parser.parse_args(argv)
     best: dict[str, float] = {}
+    best_cpu: dict[str, float] = {}
     simulated: dict[str, float] = {}
     controllers = ["interpreter", "python"] + (["cpp"] if compiler() is not None else [])
     if "cpp" in controllers:
         ControllerBuild(_flagship()[0]).build()  # compiled once, before any timing
     labels = {"interpreter": "", "python": ", generated Python", "cpp": ", compiled C++"}
 
-    def keep(name: str, elapsed: float, seconds: float) -> None:
-        best[name] = min(best.get(name, float("inf")), elapsed)
+    def keep(name: str, times: tuple[float, float], seconds: float) -> None:
+        best[name] = min(best.get(name, float("inf")), times[0])
+        best_cpu[name] = min(best_cpu.get(name, float("inf")), times[1])
         simulated[name] = seconds
 
     for _ in range(args.passes):
         for backend in args.backends:
             for controller in controllers:
-                elapsed, result = control_loop(backend, args.seconds, controller)
+                elapsed, result, cpu = control_loop(backend, args.seconds, controller)
                 run_seconds = len(result.pose) * result.dt
-                keep(f"loop {backend}{labels[controller]}", elapsed, run_seconds)
+                keep(f"loop {backend}{labels[controller]}", (elapsed, cpu), run_seconds)
                 if backend == "pymunk" and controller == "interpreter":
                     keep("bare pymunk", bare_pymunk(result), run_seconds)
         seconds = simulated.get("loop pymunk", args.seconds)
@@ -157,12 +169,13 @@ def main(argv: list[str] | None = None) -> int:
         keep("start-up and check", check_command(), seconds)
     order = ["bare pymunk", *(f"loop {b}{labels[c]}" for b in args.backends for c in controllers),
              "command", "command, no plots", "start-up and check"]
-    print("| contender | simulated s | wall s | × real time |")
-    print("|---|---:|---:|---:|")
+    print("| contender | simulated s | wall s | × real time | CPU s | × real time by CPU |")
+    print("|---|---:|---:|---:|---:|---:|")
     for name in order:
         if name in best:
             print(f"| {name} | {simulated[name]:.2f} | {best[name]:.4g} | "
-                  f"{simulated[name] / best[name]:.1f} |")
+                  f"{simulated[name] / best[name]:.1f} | {best_cpu[name]:.4g} | "
+                  f"{simulated[name] / best_cpu[name]:.1f} |")
     return 0
 
 

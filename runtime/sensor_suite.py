@@ -2,7 +2,9 @@
 
 Each sensor of the robot description is paired with its library model
 (`ib2c.library.sensing.models`) and updated at its own `rate` on the simulated clock; between
-updates its readings are held. Raw readings, by sensor name `S` — scalars in `values`, vectors
+updates its readings are held. The range sensors due at the same time cast their rays in one
+batch (one backend call), then each measures its share in the robot file's order, so the noise
+is drawn as if each had cast alone. Raw readings, by sensor name `S` — scalars in `values`, vectors
 (numpy arrays, the same array object between updates) in `vectors`:
 
 - laser: the vector `S` of every beam's range [m], first beam first (at the mount's yaw minus

@@ -11,8 +11,9 @@ Each control cycle k (period dt of the network) at simulated time t_k = k·dt:
 The controller is anything with `input_names`, `output_names` and `step(dict) -> dict`; one
 with `input_shapes`, `step_values(flat)` and `outputs` (the interpreter, generated Python
 controllers) takes vector inputs, fed element by element. Its `row()` (trace row in
-`ir.trace_columns()[1:]` order) is recorded when it has one, so the reference interpreter and
-generated Python controllers plug in the same way. No wall time is read anywhere: a run is a
+`ir.trace_columns()[1:]` order) is recorded when it has one, so the reference interpreter, the
+generated Python controller and the compiled C++ one (`ib2c.runtime.controllers`) plug in the
+same way. No wall time is read anywhere: a run is a
 pure function of its files and its seed.
 """
 

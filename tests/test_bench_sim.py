@@ -24,7 +24,8 @@ def test_bench_sim_reports_every_contender() -> None:
     if compiler() is not None:
         expected.add("loop pymunk, compiled C++")
     assert set(rows) == expected
-    for name, (simulated, wall, speed) in rows.items():
+    for name, (simulated, wall, speed, cpu, cpu_speed) in rows.items():
         assert float(simulated) == 2.0, name
-        assert float(wall) > 0 and abs(float(speed) - 2.0 / float(wall)) < 1e-3 * float(speed) \
-            + 0.1, name
+        for time, factor in ((wall, speed), (cpu, cpu_speed)):
+            assert float(time) > 0 and abs(float(factor) - 2.0 / float(time)) < \
+                1e-3 * float(factor) + 0.1, name
