@@ -157,6 +157,8 @@ class SensorSuite:
                          else np.zeros(0))
         self.ranges_updated = True
         self._batches: dict[tuple[int, ...], tuple] = {}
+        self._range_rates = [(sensor.name, robot.sensors[sensor.name].rate)
+                             for sensor in self.range_sensors]
         self.reset(0)
 
     def reset(self, seed: int) -> None:
@@ -219,9 +221,8 @@ class SensorSuite:
         x, y, heading = truth.pose
         c, s = math.cos(heading), math.sin(heading)
         self.ranges_updated = False
-        due = tuple(k for k, sensor in enumerate(self.range_sensors)
-                    if self._due(sensor.name, self.robot.sensors[sensor.name].rate,
-                                 truth.time) is not None)
+        due = tuple(k for k, (name, rate) in enumerate(self._range_rates)
+                    if self._due(name, rate, truth.time) is not None)
         if due:
             self.ranges_updated = True
             self._read_ranges(due, x, y, c, s, heading, truth.cast)

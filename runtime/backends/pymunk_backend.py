@@ -48,6 +48,8 @@ class PymunkBackend(Backend):
                  physics_rate: float = PHYSICS_RATE) -> None:
         super().__init__(robot, world, control_period, physics_rate)
         self._contact_points: list[tuple[float, float]] = []
+        self._pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        self._pose_tick = -1
 
     def _build(self) -> None:
         space = pymunk.Space()
@@ -107,6 +109,7 @@ class PymunkBackend(Backend):
             body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.chassis)
         self._contact_points = []
+        self._pose_tick = -1
 
     def _tick(self, vx: float, vy: float, omega: float) -> None:
         if _CHIPMUNK is None:
@@ -124,8 +127,13 @@ class PymunkBackend(Backend):
 
     def pose(self) -> tuple[float, float, float]:
         """(x [m], y [m], heading [rad]) of the kinematic centre."""
-        x, y = self.chassis.position
-        return float(x), float(y), float(math.remainder(self.chassis.angle, 2.0 * math.pi))
+        # The readings and the loop both ask after a control period: the physics has not moved.
+        if self._pose_tick != self.ticks:
+            x, y = self.chassis.position
+            self._pose = (float(x), float(y),
+                          float(math.remainder(self.chassis.angle, 2.0 * math.pi)))
+            self._pose_tick = self.ticks
+        return self._pose
 
     def velocity(self) -> tuple[float, float, float]:
         """World-frame (vx [m/s], vy [m/s], omega [rad/s]) of the kinematic centre."""
