@@ -22,11 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ib2c.codegen.cpp_target import cpp_model
 from ib2c.codegen.errors import CodegenError
-from ib2c.codegen.naming import Namer
+from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
 from ib2c.codegen.plan import build_plan
-from ib2c.codegen.writer import provenance, render, write
+from ib2c.codegen.writer import render, write
 from ib2c.designer.ir import ModuleIR, NetworkIR, SkillBehaviour
 
 FLAGS = ("-std=c++17", "-O2", "-ffp-contract=off", "-fPIC")
@@ -84,7 +83,13 @@ class ControllerBuild:
             self.files = render(ir, "cpp")
         except CodegenError as error:
             raise NotCompilable(f"--controller cpp: {error}") from error
-        self.model = cpp_model(ir, provenance(ir, "cpp", False))
+        # The names `ib2c.codegen.cpp_target` gives, without building its model a second time.
+        base = sanitise(ir.name)
+        self.prefix = f"ib2c_{base}"
+        self.namespace = base + "_" if base in RESERVED else base
+        self.file_base = cpp_file_base(ir.name)
+        self.sources = tuple(sorted(path for path in self.files if path.endswith(".cpp")
+                                    and "/" not in path and path != "main.cpp"))
         plan = build_plan(ir, Namer())
         # Every element of every signal, in plan order: what `PREFIX_sil_signals` copies out.
         self.elements: list[tuple[str, int | None]] = [
@@ -122,7 +127,7 @@ class ControllerBuild:
         own = self.folder.with_name(f"{self.folder.name}.{os.getpid()}.tmp")
         shutil.rmtree(own, ignore_errors=True)
         write(self.files, own)
-        units = [*self.model.sources, SHIM]
+        units = [*self.sources, SHIM]
         # One compiler per unit, all at once: the units are independent.
         jobs = [subprocess.Popen([self.compiler, *FLAGS, f"-I{own}", f"-I{own / 'include'}",
                                   "-c", unit, "-o", f"{unit}.o"], cwd=own,
@@ -146,14 +151,13 @@ class ControllerBuild:
         return self.library
 
     def _shim(self) -> str:
-        model = self.model
         copies = "\n".join(
             f"  out[{k}] = s.{ident}{'' if index is None else f'[{index}]'};"
             for k, (ident, index) in enumerate(self.elements))
-        return (f'#include <cstddef>\n#include "{model.file_base}.hpp"\n\n'
-                f'extern "C" std::size_t {model.prefix}_sil_signals(const void* handle, '
+        return (f'#include <cstddef>\n#include "{self.file_base}.hpp"\n\n'
+                f'extern "C" std::size_t {self.prefix}_sil_signals(const void* handle, '
                 "double* out) {\n"
-                f"  const auto& s = static_cast<const {model.namespace}::Controller<double>*>"
+                f"  const auto& s = static_cast<const {self.namespace}::Controller<double>*>"
                 "(handle)->signals();\n"
                 f"{copies}\n  (void)s;\n  (void)out;\n  return {len(self.elements)}u;\n}}\n")
 
@@ -179,7 +183,7 @@ class CompiledController:
                                 "python or interpreter")
         build = build or ControllerBuild(ir)
         library = ctypes.CDLL(str(build.build()))
-        prefix = build.model.prefix
+        prefix = build.prefix
         self.input_names = tuple(i.name for i in ir.inputs)
         self.input_shapes = tuple(tuple(i.shape) for i in ir.inputs)
         self.output_names = tuple(o.name for o in ir.outputs)

@@ -109,3 +109,16 @@ def test_maps_are_refused_compiled(cache):
     assert mapping is not None
     with pytest.raises(RuntimeError, match="cannot show the maps"):
         CompiledController(mapping)
+
+
+@pytest.mark.parametrize("network", [FLAGSHIP, "examples/01_turn_and_stop/network.yaml"])
+def test_build_names_are_the_cpp_targets(network):
+    from ib2c.codegen.cpp_target import cpp_model
+    from ib2c.codegen.writer import provenance
+
+    ir = build(network).ir
+    assert ir is not None
+    names, model = ControllerBuild(ir), cpp_model(ir, provenance(ir, "cpp", False))
+    assert (names.prefix, names.namespace, names.file_base) == (model.prefix, model.namespace,
+                                                               model.file_base)
+    assert names.sources == tuple(sorted(model.sources))
