@@ -198,13 +198,20 @@ class PybulletBackend(Backend):
         hits = pybullet.rayTestBatch(starts, ends, numThreads=1,
                                      collisionFilterMask=WORLD_GROUP, physicsClientId=self.client)
         body = self.body
-        for k, (uid, _, fraction, _, normal) in enumerate(hits):
-            if uid < 0 or uid == body:
-                continue
-            ranges[k] = fraction * reach[k]
-            cosine = abs(normal[0] * directions[k, 0] + normal[1] * directions[k, 1])
-            incidence[k] = math.acos(min(cosine / max(math.hypot(normal[0], normal[1]), 1e-12),
-                                         1.0))
+        index = [k for k, hit in enumerate(hits) if hit[0] >= 0 and hit[0] != body]
+        if not index:
+            return ranges, incidence
+        # The arithmetic in arrays; hypot and acos stay the math module's, whose last bits
+        # numpy's need not share.
+        found = [hits[k] for k in index]
+        ranges[index] = np.array([hit[2] for hit in found]) * reach[index]
+        normal_x = [hit[4][0] for hit in found]
+        normal_y = [hit[4][1] for hit in found]
+        cosine = np.abs(np.array(normal_x) * directions[index, 0]
+                        + np.array(normal_y) * directions[index, 1])
+        length = np.array([math.hypot(x, y) for x, y in zip(normal_x, normal_y, strict=True)])
+        length = np.where(1e-12 > length, 1e-12, length)  # max(length, 1e-12), NaN kept
+        incidence[index] = [math.acos(v) for v in np.minimum(cosine / length, 1.0).tolist()]
         return ranges, incidence
 
     def close(self) -> None:
