@@ -1,0 +1,48 @@
+"""The plots drawn in a forked child are the ones drawn in the process, and errors come back."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+from ib2c.designer.resolve import build
+from ib2c.designer.robot_description import load_robot
+from ib2c.runtime.backends.base import make_backend
+from ib2c.runtime.background_plots import BackgroundPlots
+from ib2c.runtime.generated_controller import GeneratedController
+from ib2c.runtime.plots import write_plots
+from ib2c.runtime.simulation import Simulation
+from ib2c.runtime.world_description import load_world
+
+NETWORK = "examples/01_turn_and_stop/network.yaml"
+
+
+@pytest.fixture(scope="module")
+def run():
+    ir = build(NETWORK).ir
+    assert ir is not None
+    robot = load_robot("examples/01_turn_and_stop/robot.yaml")
+    world = load_world("examples/worlds/corridor.yaml")
+    backend = make_backend("pymunk", robot, world, ir.dt)
+    result = Simulation(GeneratedController(ir), backend, trace_columns=ir.trace_columns(),
+                        network=ir.name).run(2.0)
+    return result, robot, world
+
+
+def test_the_child_draws_the_same_pngs(tmp_path, run):
+    inline = write_plots(*run, tmp_path / "inline")
+    (tmp_path / "child").mkdir()
+    plots = BackgroundPlots(*run, tmp_path / "child").start()
+    assert plots.child is not None or not hasattr(os, "fork")
+    drawn = plots.wait()
+    assert [p.name for p in drawn] == [p.name for p in inline]
+    for a, b in zip(inline, drawn, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+
+
+def test_an_unwritable_folder_comes_back_as_os_error(tmp_path, run):
+    blocked = tmp_path / "file"
+    blocked.write_text("not a folder")
+    with pytest.raises(OSError):
+        BackgroundPlots(*run, blocked / "plots").start().wait()
