@@ -9,9 +9,12 @@ network's `robot:` file, the world to an empty plane. The run writes `trace.mcap
 Foxglove), `trace.csv`, `inputs.csv` and `trajectory.csv` (`ib2c.runtime.mcap_trace`) and
 `trajectory.png`, `behaviours.png` and, for every map the controller builds, `map_MODULE.png`
 into DIR (default `out/NETWORK/`). The report compares every pose estimate of the controller
-with the true pose and every map with the world (`ib2c.runtime.maps`). The same files and seed
-give the same bytes. Exit codes: 0 done, 1 network, robot, world or binding errors (or more
-collisions than `--max-collisions`), 2 usage or I/O problems.
+with the true pose and every map with the world (`ib2c.runtime.maps`); the plots are drawn in
+a child process while the trace files are written (`ib2c.runtime.background_plots`). The
+controller and how the default is chosen: `ib2c.runtime.controllers`. The same files and seed
+give the same bytes. Exit codes: 0 done, 1 network, robot, world or binding errors, no C++
+compiler for `--controller cpp` (or more collisions than `--max-collisions`), 2 usage or I/O
+problems.
 """
 
 from __future__ import annotations
