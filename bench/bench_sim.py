@@ -11,18 +11,28 @@ than real time each of these is:
 - **loop pymunk**, **loop pybullet** — `Simulation.run` with the reference interpreter, as
   `ib2c sim` calls it (sensors, readings, controller, recording), without loading the network or
   writing anything;
-- **loop pymunk, generated Python** — the same with the generated Python controller
-  (`ib2c sim --controller python`; the same trace);
+- **… generated Python**, **… compiled C++** — the same with the generated Python controller
+  (`ib2c sim --controller python`) and with the generated C++ controller through its C ABI
+  (`--controller cpp`, compiled into the cache before the timing); the same trace;
 - **command**, **command, no plots** — the whole `ib2c sim` process (start-up, check, run, MCAP
-  and CSV, plots) in a fresh interpreter, wall time of the process.
+  and CSV, plots) in a fresh interpreter with its default controller (the compiled C++ one,
+  already in the cache), wall time of the process;
+- **start-up and check** — `ib2c check` of the flagship in a fresh interpreter: the imports and
+  the proofs every `ib2c sim` pays before its first cycle.
 
-Every figure is the best of `--passes` (default 3). Options: `--seconds S`, `--passes N`,
-`--backends pymunk` (default: both).
+The contenders take turns in every pass, so a load phase of the shared machine hits all of them;
+every figure is the best of `--passes` (default 3). Besides the wall time each row gives the CPU
+time the contender used (its own process's, or the child process's user and system time for the
+commands): on a machine shared with other jobs the wall time grows with their load, the CPU time
+much less, so × real time by CPU time is what the same code does on an idle core (the plots'
+child process counts into the command's CPU time, although it runs beside the parent).
+Options: `--seconds S`, `--passes N`, `--backends pymunk` (default: both).
 """
 
 from __future__ import annotations
 
 import argparse
+import resource
 import subprocess
 import sys
 import tempfile
@@ -31,12 +41,12 @@ from pathlib import Path
 from typing import Any
 
 from ib2c.cli.sim_command import _estimate, pose_modules
-from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.execution.monitors import Monitor
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import RobotSpec, load_robot
 from ib2c.runtime.backends.base import make_backend
-from ib2c.runtime.generated_controller import GeneratedController
+from ib2c.runtime.compiled_controller import ControllerBuild, compiler
+from ib2c.runtime.controllers import make_controller
 from ib2c.runtime.simulation import Simulation, SimulationResult
 from ib2c.runtime.world_description import load_world
 
@@ -53,13 +63,13 @@ def _flagship() -> tuple[Any, RobotSpec]:
 
 
 def control_loop(backend_name: str, seconds: float, controller: str = "interpreter"
-                 ) -> tuple[float, SimulationResult]:
-    """Wall time [s] of one `Simulation.run` of the flagship, and its result.
+                 ) -> tuple[float, SimulationResult, float]:
+    """Wall time [s] of one `Simulation.run` of the flagship, its result and its CPU time [s].
 
     Args:
         backend_name: `pymunk` or `pybullet`.
         seconds: at most this much simulated time [s] (the run ends at the last goal).
-        controller: `interpreter` or `python` (the generated controller).
+        controller: `interpreter`, `python` or `cpp` (`ib2c.runtime.controllers`).
     """
     ir, robot = _flagship()
     world = load_world(WORLD)
@@ -69,46 +79,59 @@ def control_loop(backend_name: str, seconds: float, controller: str = "interpret
                 if estimate and name != estimate[0].rsplit(".", 1)[0]]
     backend = make_backend(backend_name, robot, world, ir.dt)
     try:
-        network = Interpreter(ir, Monitor()) if controller == "interpreter" \
-            else GeneratedController(ir)
+        _, network = make_controller(controller, ir,
+                                     Monitor() if controller == "interpreter" else None)
         simulation = Simulation(network, backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 estimate=estimate, compared=compared)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         result = simulation.run(seconds, stop_when_done=True)
-        elapsed = time.perf_counter() - start
+        elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
     finally:
         backend.close()
-    return elapsed, result
+    return elapsed, result, cpu
 
 
-def bare_pymunk(result: SimulationResult) -> float:
-    """Wall time [s] of replaying the run's body commands on the physics alone."""
+def bare_pymunk(result: SimulationResult) -> tuple[float, float]:
+    """Wall and CPU time [s] of replaying the run's body commands on the physics alone."""
     ir, robot = _flagship()
     backend = make_backend("pymunk", robot, load_world(WORLD), ir.dt)
     backend.reset(0)
     ticks_per_cycle = backend.physics_rate * backend.control_period
     tick = backend._tick
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     done = 0
     for cycle, (vx, vy, omega) in enumerate(result.commands):
         end = int(round((cycle + 1) * ticks_per_cycle))
         while done < end:
             tick(vx, vy, omega)
             done += 1
-    return time.perf_counter() - start
+    return time.perf_counter() - start, time.process_time() - cpu
 
 
-def whole_command(seconds: float, plots: bool) -> float:
-    """Wall time [s] of one `ib2c sim` process of the flagship."""
+def whole_command(seconds: float, plots: bool) -> tuple[float, float]:
+    """Wall and CPU time [s] of one `ib2c sim` process of the flagship."""
     with tempfile.TemporaryDirectory() as folder:
         command = [sys.executable, "-m", "ib2c", "sim", str(NETWORK), "--world", str(WORLD),
                    "--seconds", f"{seconds:g}", "--until-goals", "-o", folder]
         if not plots:
             command.append("--no-plots")
-        start = time.perf_counter()
-        subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
-        return time.perf_counter() - start
+        return _process(command)
+
+
+def check_command() -> tuple[float, float]:
+    """Wall and CPU time [s] of one `ib2c check` process of the flagship (start-up, proofs)."""
+    return _process([sys.executable, "-m", "ib2c", "check", str(NETWORK)])
+
+
+def _process(command: list[str]) -> tuple[float, float]:
+    """Wall time [s] of a process and the CPU time [s] it and its children used."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
+    elapsed = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return elapsed, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -119,32 +142,40 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--backends", nargs="+", default=["pymunk", "pybullet"])
     args = parser.parse_args(argv)
     best: dict[str, float] = {}
+    best_cpu: dict[str, float] = {}
     simulated: dict[str, float] = {}
+    controllers = ["interpreter", "python"] + (["cpp"] if compiler() is not None else [])
+    if "cpp" in controllers:
+        ControllerBuild(_flagship()[0]).build()  # compiled once, before any timing
+    labels = {"interpreter": "", "python": ", generated Python", "cpp": ", compiled C++"}
 
-    def keep(name: str, elapsed: float, seconds: float) -> None:
-        best[name] = min(best.get(name, float("inf")), elapsed)
+    def keep(name: str, times: tuple[float, float], seconds: float) -> None:
+        best[name] = min(best.get(name, float("inf")), times[0])
+        best_cpu[name] = min(best_cpu.get(name, float("inf")), times[1])
         simulated[name] = seconds
 
     for _ in range(args.passes):
         for backend in args.backends:
-            elapsed, result = control_loop(backend, args.seconds)
-            run_seconds = len(result.pose) * result.dt
-            keep(f"loop {backend}", elapsed, run_seconds)
-            if backend == "pymunk":
-                keep("bare pymunk", bare_pymunk(result), run_seconds)
-                elapsed, _ = control_loop(backend, args.seconds, "python")
-                keep("loop pymunk, generated Python", elapsed, run_seconds)
+            for controller in controllers:
+                elapsed, result, cpu = control_loop(backend, args.seconds, controller)
+                run_seconds = len(result.pose) * result.dt
+                keep(f"loop {backend}{labels[controller]}", (elapsed, cpu), run_seconds)
+                if backend == "pymunk" and controller == "interpreter":
+                    keep("bare pymunk", bare_pymunk(result), run_seconds)
+        seconds = simulated.get("loop pymunk", args.seconds)
         for plots in (True, False):
-            name = "command" if plots else "command, no plots"
-            keep(name, whole_command(args.seconds, plots), simulated.get("loop pymunk",
-                                                                         args.seconds))
-    print("| contender | simulated s | wall s | × real time |")
-    print("|---|---:|---:|---:|")
-    for name in ("bare pymunk", *(f"loop {b}" for b in args.backends),
-                 "loop pymunk, generated Python", "command", "command, no plots"):
+            keep("command" if plots else "command, no plots",
+                 whole_command(args.seconds, plots), seconds)
+        keep("start-up and check", check_command(), seconds)
+    order = ["bare pymunk", *(f"loop {b}{labels[c]}" for b in args.backends for c in controllers),
+             "command", "command, no plots", "start-up and check"]
+    print("| contender | simulated s | wall s | × real time | CPU s | × real time by CPU |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for name in order:
         if name in best:
             print(f"| {name} | {simulated[name]:.2f} | {best[name]:.4g} | "
-                  f"{simulated[name] / best[name]:.1f} |")
+                  f"{simulated[name] / best[name]:.1f} | {best_cpu[name]:.4g} | "
+                  f"{simulated[name] / best_cpu[name]:.1f} |")
     return 0
 
 

@@ -11,8 +11,9 @@ Each control cycle k (period dt of the network) at simulated time t_k = k·dt:
 The controller is anything with `input_names`, `output_names` and `step(dict) -> dict`; one
 with `input_shapes`, `step_values(flat)` and `outputs` (the interpreter, generated Python
 controllers) takes vector inputs, fed element by element. Its `row()` (trace row in
-`ir.trace_columns()[1:]` order) is recorded when it has one, so the reference interpreter and
-generated Python controllers plug in the same way. No wall time is read anywhere: a run is a
+`ir.trace_columns()[1:]` order) is recorded when it has one, so the reference interpreter, the
+generated Python controller and the compiled C++ one (`ib2c.runtime.controllers`) plug in the
+same way. No wall time is read anywhere: a run is a
 pure function of its files and its seed.
 """
 
@@ -193,15 +194,19 @@ class Simulation:
         plans = getattr(controller, "plans", None)
         every = max(1, int(round(self.map_period / backend.control_period)))
         result.compared = {name: [] for name in self.compared}
+        # Per input, once: a constant, a vector reading (1) or a scalar reading (0).
+        gather = [(source, 2 if isinstance(source, float) else int(is_vector))
+                  for source, is_vector in zip(self.sources, vector, strict=True)]
+        suite = backend.suite
         for cycle in itertools.count() if endless else range(total):
             values: list[float] = []
-            for source, is_vector in zip(self.sources, vector, strict=True):
-                if isinstance(source, float):
-                    values.append(source)
-                elif is_vector:
+            for source, kind in gather:
+                if kind == 0:
+                    values.append(readings[source])
+                elif kind == 1:
                     values += readings[source].tolist()
                 else:
-                    values.append(readings[source])
+                    values.append(source)
             if flat:
                 controller.step_values(values)
                 outputs = controller.outputs
@@ -220,15 +225,16 @@ class Simulation:
             if cycle % every == 0 and cycle:
                 _take_snapshots(result, maps, plans, backend.time)
             x, y, heading = backend.pose()
+            now = backend.time
             result.inputs.append(values)
             result.trace.append(list(controller.row()) if has_row else
                                 [outputs[n] for n in controller.output_names])
-            result.pose.append((backend.time, x, y, heading))
+            result.pose.append((now, x, y, heading))
             result.commands.append(body)
             result.reading_rows.append([readings[n] for n in names])  # vectors as arrays
-            for sensor, scan in backend.suite.scans.items():
-                if backend.suite.last_update.get(sensor) == backend.time:
-                    result.scans.append((backend.time, sensor, scan.copy()))
+            for sensor, scan in suite.scans.items():
+                if suite.last_update.get(sensor) == now:
+                    result.scans.append((now, sensor, scan.copy()))
             if on_cycle is not None:
                 on_cycle(result)
             readings = backend.step(commands)

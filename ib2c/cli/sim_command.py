@@ -1,7 +1,7 @@
 """Run a network in simulation and write its trace and plots.
 
 `ib2c sim NET.yaml --robot ROBOT.yaml --world WORLD.yaml [--backend pymunk|pybullet]
-[--controller interpreter|python] [--seconds T] [--seed S] [--bind NAME=SOURCE ...] [-o DIR]`
+[--controller interpreter|python|cpp] [--seconds T] [--seed S] [--bind NAME=SOURCE ...] [-o DIR]`
 
 The network's inputs read the robot's readings by name and its outputs drive the robot's
 body velocity (see `ib2c.runtime.binding` and `ib2c.runtime.readings`); the robot defaults to the
@@ -9,10 +9,12 @@ network's `robot:` file, the world to an empty plane. The run writes `trace.mcap
 Foxglove), `trace.csv`, `inputs.csv` and `trajectory.csv` (`ib2c.runtime.mcap_trace`) and
 `trajectory.png`, `behaviours.png` and, for every map the controller builds, `map_MODULE.png`
 into DIR (default `out/NETWORK/`). The report compares every pose estimate of the controller
-with the true pose and every map with the world (`ib2c.runtime.maps`). The same files and seed
+with the true pose and every map with the world (`ib2c.runtime.maps`); the plots are drawn in
+a child process while the trace files are written (`ib2c.runtime.background_plots`). The
+controller and how the default is chosen: `ib2c.runtime.controllers`. The same files and seed
 give the same bytes. `--monitor [PORT]` also serves the live monitor page (`docs/monitor.md`).
-Exit codes: 0 done, 1 network, robot, world or binding errors (or more collisions than
-`--max-collisions`), 2 usage or I/O problems.
+Exit codes: 0 done, 1 network, robot, world or binding errors, no C++ compiler for
+`--controller cpp` (or more collisions than `--max-collisions`), 2 usage or I/O problems.
 """
 
 from __future__ import annotations
@@ -105,9 +107,13 @@ def configure(parser) -> None:
     parser.add_argument("--world", metavar="WORLD.yaml", help="world description (default: "
                         "an empty plane)")
     parser.add_argument("--backend", choices=BACKENDS, default="pymunk")
-    parser.add_argument("--controller", choices=("interpreter", "python"), default="interpreter",
-                        help="run the reference interpreter or the generated Python controller "
-                        "(the same trace, faster; run-time monitors only with the interpreter)")
+    parser.add_argument("--controller", choices=("interpreter", "python", "cpp"),
+                        help="run the reference interpreter, the generated Python controller "
+                        "or the generated C++ controller, compiled once into a cache folder "
+                        "(the same trace, each faster than the one before; run-time monitors "
+                        "only with the interpreter). Default: the interpreter with "
+                        "--violations or --monitor, else cpp when a C++ compiler is on PATH and the network "
+                        "shows no maps or plans, else python")
     parser.add_argument("--seconds", type=duration, default=30.0, help="simulated time [s]")
     parser.add_argument("--seed", type=seed, default=0, help="seed of every sensor's noise "
                         "(a whole number in [0, 2**63))")
@@ -196,12 +202,14 @@ def _report_plans(result, robot, world, start, travelled: float) -> None:
 
 def run(args) -> int:
     """Simulate the network."""
-    from ib2c.designer.execution.interpreter import CycleError, Interpreter
+    from ib2c.designer.execution.interpreter import CycleError
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import load_robot
     from ib2c.runtime.backends.base import make_backend
+    from ib2c.runtime.background_plots import BackgroundPlots
     from ib2c.runtime.binding import BindingError, parse_bind_options
-    from ib2c.runtime.generated_controller import GeneratedController
+    from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
+    from ib2c.runtime.controllers import make_controller
     from ib2c.runtime.mcap_trace import write_run
     from ib2c.runtime.run_description import RunDescription
     from ib2c.runtime.simulation import Simulation
@@ -246,8 +254,12 @@ def run(args) -> int:
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
         inputs, outputs = parse_bind_options(args.bind)
-        controller = Interpreter(ir, monitor) if args.controller == "interpreter" \
-            else GeneratedController(ir)
+        # Only the interpreter watches the run-time monitors and takes the live page's
+        # stimulation modes and params: asking for violations or the page chooses it.
+        watched = args.controller == "interpreter" or (
+            args.controller is None and (args.violations is not None
+                                         or args.monitor is not None))
+        kind, controller = make_controller(args.controller, ir, monitor if watched else None)
         simulation = Simulation(controller, backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 input_bindings=inputs, output_bindings=outputs,
@@ -259,7 +271,7 @@ def run(args) -> int:
                                     stop_when_done=args.until_goals, on_cycle=session)
         if session is not None:
             session.finish()
-    except (BindingError, CycleError) as error:
+    except (BindingError, CycleError, CompilerMissing, NotCompilable) as error:
         print(visible(f"ib2c: {error}"), file=sys.stderr)
         return EXIT_ERRORS
     except OSError as error:  # the monitor's address
@@ -268,18 +280,23 @@ def run(args) -> int:
     finally:
         backend.close()
     directory = Path(args.output) if args.output else Path("out") / ir.name
+    plots = None
     try:
+        directory.mkdir(parents=True, exist_ok=True)
+        # The plots are drawn in a child process while this one writes the trace files.
+        plots = None if args.no_plots else BackgroundPlots(run_result, robot, world,
+                                                           directory).start()
         description = RunDescription(
             network=Path(args.network), seed=args.seed, robot=robot, world=world,
-            # not the controller: the interpreter and generated Python write the same bytes
+            # not the controller: every controller writes the same bytes
             settings={"backend": args.backend, "network_name": ir.name,
                       "body_reach": f"{body_reach(robot.body):g}"})
         written = write_run(run_result, directory, description)
-        if not args.no_plots:
-            from ib2c.runtime.plots import write_plots
-
-            written += write_plots(run_result, robot, world, directory)
+        if plots is not None:
+            written += plots.wait()
     except OSError as error:
+        if plots is not None and plots.child is not None:
+            plots.wait_quietly()
         print(visible(f"ib2c: {directory}: {error.strerror}"), file=sys.stderr)
         return EXIT_USAGE
     trajectory = run_result.trajectory
@@ -305,7 +322,10 @@ def run(args) -> int:
         for module, snapshots in run_result.maps.items():
             print(f"map (`{module}` against the world): "
                   f"{map_agreement(snapshots[-1][1], geometry).describe()}")
-    if monitor.violations:
+    if kind != "interpreter":
+        print(f"monitors: not watched by the {kind} controller (`--violations FILE` or "
+              "`--controller interpreter` watches them)")
+    elif monitor.violations:
         print(f"monitors: {monitor.summary()}"
               + ("" if args.violations else " (--violations FILE lists each)"))
         if args.violations:

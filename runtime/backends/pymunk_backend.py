@@ -34,6 +34,9 @@ from ib2c.runtime.world_description import WorldSpec
 
 ROBOT, OBSTACLE = 1, 2
 FRICTION = 0.5
+# The Chipmunk functions behind pymunk's body properties, called directly 240 times a simulated
+# second (the properties' Python layers cost more than the calls); None: use the properties.
+_CHIPMUNK = getattr(pymunk.body, "lib", None)
 
 
 class PymunkBackend(Backend):
@@ -45,6 +48,8 @@ class PymunkBackend(Backend):
                  physics_rate: float = PHYSICS_RATE) -> None:
         super().__init__(robot, world, control_period, physics_rate)
         self._contact_points: list[tuple[float, float]] = []
+        self._pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        self._pose_tick = -1
 
     def _build(self) -> None:
         space = pymunk.Space()
@@ -104,18 +109,31 @@ class PymunkBackend(Backend):
             body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.chassis)
         self._contact_points = []
+        self._pose_tick = -1
 
     def _tick(self, vx: float, vy: float, omega: float) -> None:
-        angle = self.chassis.angle
-        c, s = math.cos(angle), math.sin(angle)
-        self.control.velocity = (c * vx - s * vy, s * vx + c * vy)
-        self.control.angular_velocity = omega
+        if _CHIPMUNK is None:
+            angle = self.chassis.angle
+            c, s = math.cos(angle), math.sin(angle)
+            self.control.velocity = (c * vx - s * vy, s * vx + c * vy)
+            self.control.angular_velocity = omega
+        else:
+            angle = _CHIPMUNK.cpBodyGetAngle(self.chassis._body)
+            c, s = math.cos(angle), math.sin(angle)
+            control = self.control._body
+            _CHIPMUNK.cpBodySetVelocity(control, (c * vx - s * vy, s * vx + c * vy))
+            _CHIPMUNK.cpBodySetAngularVelocity(control, omega)
         self.space.step(self.tick_period)
 
     def pose(self) -> tuple[float, float, float]:
         """(x [m], y [m], heading [rad]) of the kinematic centre."""
-        x, y = self.chassis.position
-        return float(x), float(y), float(math.remainder(self.chassis.angle, 2.0 * math.pi))
+        # The readings and the loop both ask after a control period: the physics has not moved.
+        if self._pose_tick != self.ticks:
+            x, y = self.chassis.position
+            self._pose = (float(x), float(y),
+                          float(math.remainder(self.chassis.angle, 2.0 * math.pi)))
+            self._pose_tick = self.ticks
+        return self._pose
 
     def velocity(self) -> tuple[float, float, float]:
         """World-frame (vx [m/s], vy [m/s], omega [rad/s]) of the kinematic centre."""
@@ -135,7 +153,7 @@ class PymunkBackend(Backend):
         chassis.each_arbiter(collect)
         return bearings
 
-    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float
+    def cast(self, origins: np.ndarray, directions: np.ndarray, max_range: float | np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
         """Ranges [m] (inf on a miss) and incidence angles [rad] of world-frame rays."""
         return self.geometry.cast(origins, directions, max_range)
