@@ -3,8 +3,9 @@
 Run `python -m bench.bench_cycle [--sizes 10 100 1000] [--profiles typical heavy]`. For each
 expression mix (`tests/network_expressions.py`) and size a random network
 (`tests/network_generator.py`, seed 1) is built, interpreted, generated as Python and as C++
-(compiled with -O2 -ffp-contract=off, compile time measured), and a py_trees tree of the same
-node count is ticked as the peer. All four run on the same input rows, twice: a bounded
+(compiled with -O2 -ffp-contract=off, compile time measured), written as a hand-written C++
+cycle by `bench.hand_written` (the reference of the generated C++), and a py_trees tree of the
+same node count is ticked as the peer. All four run on the same input rows, twice: a bounded
 random walk over each input's declared range (`smooth`, how sensor values move at 50 Hz; the
 targets are judged on it) and independent uniform draws every cycle (`random`, which mostly
 measures branch misprediction). Prints one table with per-cycle and per-node times and the
@@ -25,6 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench.hand_written import hand_written_program
 from ib2c.codegen.cpp_target import cpp_model
 from ib2c.codegen.writer import generate
 from ib2c.designer.execution.interpreter import Interpreter
@@ -188,11 +190,16 @@ def _seconds(command: list[str], **options) -> float:
 
 def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
          compile_again: bool = True) -> dict:
-    """Per-cycle seconds of the -O2 build, its compile seconds and the CMake -j2 build time."""
+    """Per-cycle seconds of the generated and the hand-written -O2 builds, compile seconds.
+
+    The two programs run alternately, twice each, so that both meet the same load phases of
+    the machine; the best run of each counts. With `cmake`, also the time of `cmake --build
+    -j2` of the generated folder.
+    """
     compiler = shutil.which("g++")
     if compiler is None:
         return {}
-    exe = folder / "bench"
+    exe, hand = folder / "bench", folder / "hand_written"
     result = {}
     if compile_again or not exe.exists():
         generate(ir, "cpp", folder)
@@ -204,10 +211,17 @@ def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
         result["compile"] = _seconds([compiler, *CXXFLAGS, f"-I{folder}",
                                       f"-I{folder / 'include'}", *sources,
                                       str(folder / "bench_main.cpp"), "-o", str(exe)])
+        program, _ = hand_written_program(ir)
+        (folder / "hand_written.cpp").write_text(program)
+        result["hand_compile"] = _seconds([compiler, *CXXFLAGS, f"-I{folder / 'include'}",
+                                           str(folder / "hand_written.cpp"), "-o", str(hand)])
     text = "\n".join(" ".join(repr(v) for v in row) for row in rows) + "\n"
-    output = subprocess.run([str(exe), str(cycles)], input=text, capture_output=True,
-                            text=True, check=True)
-    result["cpp"] = float(output.stdout.split()[0]) * 1e-9
+    result["cpp"] = result["hand"] = float("inf")
+    for _ in range(2):
+        for key, program in (("cpp", exe), ("hand", hand)):
+            output = subprocess.run([str(program), str(cycles)], input=text,
+                                    capture_output=True, text=True, check=True)
+            result[key] = min(result[key], float(output.stdout.split()[0]) * 1e-9)
     if cmake and shutil.which("cmake"):
         build_dir = folder / "build"
         subprocess.run(["cmake", "-S", str(folder), "-B", str(build_dir),
@@ -244,8 +258,13 @@ def _load(path: Path):
     return module
 
 
-def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -> list[dict]:
-    """Measure every contender for every profile, size and input trace."""
+def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str],
+        cpp_only: bool = False, cmake_sizes: tuple[int, ...] | None = None) -> list[dict]:
+    """Measure every contender for every profile, size and input trace.
+
+    `cpp_only` leaves out the Python contenders and py_trees; `cmake_sizes` are the sizes
+    whose generated folder is also built with `cmake --build -j2` (default: 1000 and up).
+    """
     results = []
     with tempfile.TemporaryDirectory() as scratch:
         floor = _floor_program(Path(scratch))
@@ -256,18 +275,21 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str]) -
                 assert ir is not None
                 nodes = len(ir.behaviours)
                 python_cycles = max(30, cycles // max(1, size // 10))
-                module = _load(generate(ir, "python", folder / "python")[0])
+                module = None if cpp_only else _load(generate(ir, "python",
+                                                              folder / "python")[0])
+                cmake = size >= 1000 if cmake_sizes is None else size in cmake_sizes
                 for k, trace in enumerate(traces):
                     rows = INPUT_TRACES[trace](ir, ROWS, seed=size)
                     result = {"profile": profile, "size": size, "nodes": nodes,
                               "inputs": trace, "py_trees": None}
-                    result |= _time_python({"interpreter": Interpreter(ir).step_values,
-                                            "python": module.Controller().step_values,
-                                            "py_trees": _py_trees(nodes, rows)},
-                                           rows, python_cycles)
+                    if module is not None:
+                        result |= _time_python({"interpreter": Interpreter(ir).step_values,
+                                                "python": module.Controller().step_values,
+                                                "py_trees": _py_trees(nodes, rows)},
+                                               rows, python_cycles)
                     result |= _cpp(ir, folder / "cpp", rows,
                                    max(4000, cycles * 400 // max(1, size // 10)),
-                                   size >= 1000 and k == 0, compile_again=k == 0)
+                                   cmake and k == 0, compile_again=k == 0)
                     result["floor"] = _floor(floor)  # in the same load phase as the C++ run
                     results.append(result)
     return results
@@ -277,15 +299,19 @@ def _ratio(a: float | None, b: float | None, digits: int) -> str:
     return "n/a" if not a or not b else f"{a / b:.{digits}f}"
 
 
+def _per_node(seconds: float | None, nodes: int) -> str:
+    return "n/a" if seconds is None else format(seconds / nodes * 1e9, ".2f")
+
+
 def report(results: list[dict]) -> str:
     """The table: µs per cycle, ns per node, ratios per node, compile seconds."""
     lines = [f"{'profile':>7} {'size':>5} {'inputs':>6} | {'interpreter':>11} "
-             f"{'gen. Py':>9} {'gen. C++':>9} "
-             f"{'py_trees':>9} | {'C++':>7} {'floor':>6} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
+             f"{'gen. Py':>9} {'gen. C++':>9} {'py_trees':>9} | {'C++':>7} {'hand':>7} "
+             f"{'floor':>6} {'C++:':>5} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
              f"{'g++ -O2':>8} {'cmake':>6}",
              f"{'':>7} {'':>5} {'':>6} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
-             f"{'us/cycle':>9} | {'ns/node':>7} {'ns':>6} {'pytree':>6} {'pytr':>5} "
-             f"{'interp':>6} | {'1 proc.':>8} {'-j2':>6}"]
+             f"{'us/cycle':>9} | {'ns/node':>7} {'ns/node':>7} {'ns':>6} {'hand':>5} "
+             f"{'pytree':>6} {'pytr':>5} {'interp':>6} | {'1 proc.':>8} {'-j2':>6}"]
     for r in results:
         nodes = r["nodes"]
         cpp = r.get("cpp")
@@ -295,18 +321,21 @@ def report(results: list[dict]) -> str:
         cmake_text = f"{r['cmake']:.2f}s" if "cmake" in r else "-"
         lines.append(
             f"{r['profile']:>7} {r['size']:>5} {r['inputs']:>6} | {us['interpreter']:>11} "
-            f"{us['python']:>9} "
-            f"{us['cpp']:>9} {us['py_trees']:>9} | "
-            f"{'n/a' if cpp is None else format(cpp / nodes * 1e9, '.2f'):>7} "
+            f"{us['python']:>9} {us['cpp']:>9} {us['py_trees']:>9} | "
+            f"{_per_node(cpp, nodes):>7} {_per_node(r.get('hand'), nodes):>7} "
             f"{'n/a' if r.get('floor') is None else format(r['floor'] * 1e9, '.2f'):>6} "
-            f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r['python'], 1):>5} "
-            f"{_ratio(r['interpreter'], r['python'], 1):>6} | {compile_text:>8} "
+            f"{_ratio(cpp, r.get('hand'), 2):>5} "
+            f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r.get('python'), 1):>5} "
+            f"{_ratio(r.get('interpreter'), r.get('python'), 1):>6} | {compile_text:>8} "
             f"{cmake_text:>6}")
-    lines.append("targets (typical profile, smooth inputs): C++ <= 5 ns/node and >= 500x "
-                 "py_trees; generated Python >= 20x py_trees and faster than the interpreter; "
-                 "C++ compile of 1000 behaviours < 10 s")
-    lines.append("floor: bench/floor_behaviour.cpp, the least a behaviour does hand-written in a "
-                 "tight loop, run right after the row's C++ (the same load phase)")
+    lines.append("targets (typical profile): generated C++ <= 1.25x the hand-written cycle "
+                 "(smooth and random inputs) and >= 500x py_trees; generated Python >= 20x "
+                 "py_trees and faster than the interpreter; C++ compile of 2000 behaviours "
+                 "<= 10 s with cmake -j2")
+    lines.append("hand: bench/hand_written.py, the same network as one straight C++ function of "
+                 "plain doubles (no NaN guards), same flags, run alternately with the generated "
+                 "C++; floor: bench/floor_behaviour.cpp, the least a behaviour does in a tight "
+                 "loop")
     return "\n".join(lines)
 
 
@@ -322,8 +351,14 @@ def main(argv: list[str] | None = None) -> int:
                         choices=sorted(INPUT_TRACES),
                         help="input traces: a bounded random walk (smooth, the targets are "
                              "judged on it) and independent uniform draws (random)")
+    parser.add_argument("--cpp-only", action="store_true",
+                        help="time only the generated and the hand-written C++")
+    parser.add_argument("--cmake-sizes", type=int, nargs="*", default=None,
+                        help="sizes also built with cmake --build -j2 (default: 1000 and up), "
+                             "e.g. --sizes 500 1000 2000 --cmake-sizes 500 1000 2000")
     args = parser.parse_args(argv)
-    print(report(run(args.sizes, args.cycles, args.profiles, args.inputs)))
+    print(report(run(args.sizes, args.cycles, args.profiles, args.inputs, args.cpp_only,
+                     None if args.cmake_sizes is None else tuple(args.cmake_sizes))))
     return 0
 
 

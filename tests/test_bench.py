@@ -22,10 +22,11 @@ def test_bench_cycle_reports_a_row_per_size() -> None:
     rows = [line for line in result.stdout.splitlines() if line.startswith("typical")]
     assert len(rows) == 1
     fields = rows[0].replace("|", " ").split()
-    # profile size inputs, four cycle times, C++ ns/node, floor ns, three ratios, compile time
-    numbers = [float(f) for f in fields[3:12]]
+    # profile size inputs, four cycle times, C++ and hand-written ns/node, floor ns, four
+    # ratios, compile time
+    numbers = [float(f) for f in fields[3:14]]
     assert all(value > 0 for value in numbers), rows[0]
-    assert fields[12].endswith("s")
+    assert fields[14].endswith("s")
 
 
 @pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")

@@ -8,21 +8,31 @@
 // Bit agreement needs plain IEEE-754 evaluation: compile with -ffp-contract=off on targets
 // with fused multiply-add (aarch64, -march=native on x86-64), and never with -ffast-math.
 //
-// Generated controllers call these thousands of times per cycle, so every function is
-// declared inline with its common case first. Ties and NaN in minimum and maximum stay in
-// line too: they are a few instructions, while a call would make the compiler save every
-// live floating-point register around it (larger code, slower compiles). The rare step ramp
-// (x0 == x1) is an out-of-line cold function with the same tests.
+// Generated controllers call these thousands of times per cycle, so the small functions are
+// forced in line (`IB2C_ALWAYS_INLINE`: at 1000 behaviours GCC's inliner gives up on some of
+// them otherwise) with their common case first. On SSE2 targets minimum, maximum, clamp and
+// the ramp's limits are branchless selects (`minsd`/`maxsd` with the operands in the order
+// that gives the IEEE-754 answer, the bits of both orders combined for ties of signed zeros
+// and for NaN): random inputs would mispredict a chain of compares and branches, and fewer
+// branches also compile faster. Other targets get the same answers from compares. The rare
+// step ramp (x0 == x1) is an out-of-line cold function with the same tests.
 #ifndef IB2C_MATH_HPP
 #define IB2C_MATH_HPP
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #if defined(__GNUC__) || defined(__clang__)
 #define IB2C_COLD __attribute__((cold, noinline))
+#define IB2C_ALWAYS_INLINE [[gnu::always_inline]]
 #else
 #define IB2C_COLD
+#define IB2C_ALWAYS_INLINE
 #endif
 
 namespace ib2c {
@@ -48,6 +58,65 @@ template <class T>
 IB2C_COLD T ramp_step(T x, T x0) noexcept {
   if (x != x) return std::numeric_limits<T>::quiet_NaN();
   return x < x0 ? T(0) : T(1);
+}
+
+#if defined(__SSE2__)
+// Branchless exact forms in one SSE lane; _mm_min_sd(a, b) is `a < b ? a : b`, which gives b
+// when the two are equal or unordered. Or-ing both orders gives -0 for a tie of signed zeros
+// and NaN when either is NaN (a NaN's bits or-ed with anything stay a NaN).
+template <class T>
+inline constexpr bool kLane = std::is_same_v<T, double> || std::is_same_v<T, float>;
+
+IB2C_ALWAYS_INLINE inline __m128d lane(double x) noexcept { return _mm_set_sd(x); }
+IB2C_ALWAYS_INLINE inline __m128 lane(float x) noexcept { return _mm_set_ss(x); }
+IB2C_ALWAYS_INLINE inline double scalar(__m128d x) noexcept { return _mm_cvtsd_f64(x); }
+IB2C_ALWAYS_INLINE inline float scalar(__m128 x) noexcept { return _mm_cvtss_f32(x); }
+IB2C_ALWAYS_INLINE inline __m128d lower(__m128d a, __m128d b) noexcept { return _mm_min_sd(a, b); }
+IB2C_ALWAYS_INLINE inline __m128 lower(__m128 a, __m128 b) noexcept { return _mm_min_ss(a, b); }
+IB2C_ALWAYS_INLINE inline __m128d upper(__m128d a, __m128d b) noexcept { return _mm_max_sd(a, b); }
+IB2C_ALWAYS_INLINE inline __m128 upper(__m128 a, __m128 b) noexcept { return _mm_max_ss(a, b); }
+IB2C_ALWAYS_INLINE inline __m128d either(__m128d a, __m128d b) noexcept { return _mm_or_pd(a, b); }
+IB2C_ALWAYS_INLINE inline __m128 either(__m128 a, __m128 b) noexcept { return _mm_or_ps(a, b); }
+IB2C_ALWAYS_INLINE inline __m128d both(__m128d a, __m128d b) noexcept { return _mm_and_pd(a, b); }
+IB2C_ALWAYS_INLINE inline __m128 both(__m128 a, __m128 b) noexcept { return _mm_and_ps(a, b); }
+// All ones (a NaN) where a or b is NaN, else zero.
+IB2C_ALWAYS_INLINE inline __m128d unordered(__m128d a, __m128d b) noexcept {
+  return _mm_cmpunord_sd(a, b);
+}
+IB2C_ALWAYS_INLINE inline __m128 unordered(__m128 a, __m128 b) noexcept {
+  return _mm_cmpunord_ss(a, b);
+}
+// All ones where neither a nor b is NaN, else zero.
+IB2C_ALWAYS_INLINE inline __m128d ordered(__m128d a, __m128d b) noexcept {
+  return _mm_cmpord_sd(a, b);
+}
+IB2C_ALWAYS_INLINE inline __m128 ordered(__m128 a, __m128 b) noexcept {
+  return _mm_cmpord_ss(a, b);
+}
+// All ones where lo <= x <= hi (false for NaN), else zero.
+IB2C_ALWAYS_INLINE inline __m128d within(__m128d x, __m128d lo, __m128d hi) noexcept {
+  return _mm_and_pd(_mm_cmple_sd(lo, x), _mm_cmple_sd(x, hi));
+}
+IB2C_ALWAYS_INLINE inline __m128 within(__m128 x, __m128 lo, __m128 hi) noexcept {
+  return _mm_and_ps(_mm_cmple_ss(lo, x), _mm_cmple_ss(x, hi));
+}
+IB2C_ALWAYS_INLINE inline __m128d add(__m128d a, __m128d b) noexcept { return _mm_add_sd(a, b); }
+IB2C_ALWAYS_INLINE inline __m128 add(__m128 a, __m128 b) noexcept { return _mm_add_ss(a, b); }
+#endif
+
+// clamp(q, 0, 1) of a ramp: NaN stays NaN, -0 becomes +0.
+template <class T>
+IB2C_ALWAYS_INLINE inline T unit_interval(T q) noexcept {
+#if defined(__SSE2__)
+  if constexpr (kLane<T>) {
+    // 1 < q ? 1 : q keeps NaN, 0 > u ? 0 : u keeps it too, and + 0 turns -0 into +0 only.
+    const auto zero = lane(T(0));
+    return scalar(add(upper(zero, lower(lane(T(1)), lane(q))), zero));
+  }
+#endif
+  if (q > T(0)) return q < T(1) ? q : T(1);
+  if (q != q) return q;
+  return T(0);
 }
 
 // Exact power of two as T; constexpr so the hypot scale factors cost nothing per call.
@@ -80,7 +149,7 @@ constexpr T pi() noexcept {
 
 /// IEEE-754 division: nonzero / +-0 is +-inf, 0/0 is NaN.
 template <class T>
-inline T div(T a, T b) noexcept {
+IB2C_ALWAYS_INLINE inline T div(T a, T b) noexcept {
   return a / b;
 }
 
@@ -173,8 +242,14 @@ inline T ceil(T x) noexcept {
 
 /// Smaller of two values; NaN if either is NaN (unlike fmin), -0 below +0.
 template <class T>
-inline T minimum(T a, T b) noexcept {
-  // Equal or unordered is rare; otherwise a select (minsd), so no data-dependent branch.
+IB2C_ALWAYS_INLINE inline T minimum(T a, T b) noexcept {
+#if defined(__SSE2__)
+  if constexpr (detail::kLane<T>) {
+    const auto x = detail::lane(a);
+    const auto y = detail::lane(b);
+    return detail::scalar(detail::either(detail::lower(x, y), detail::lower(y, x)));
+  }
+#endif
   if (a < b) return a;
   if (b < a) return b;
   return detail::minimum_unordered(a, b);
@@ -182,7 +257,16 @@ inline T minimum(T a, T b) noexcept {
 
 /// Larger of two values; NaN if either is NaN (unlike fmax), +0 above -0.
 template <class T>
-inline T maximum(T a, T b) noexcept {
+IB2C_ALWAYS_INLINE inline T maximum(T a, T b) noexcept {
+#if defined(__SSE2__)
+  if constexpr (detail::kLane<T>) {
+    // And-ing both orders gives +0 for a tie of signed zeros; NaN is or-ed in afterwards.
+    const auto x = detail::lane(a);
+    const auto y = detail::lane(b);
+    return detail::scalar(detail::either(detail::both(detail::upper(x, y), detail::upper(y, x)),
+                                         detail::unordered(x, y)));
+  }
+#endif
   if (a > b) return a;
   if (b > a) return b;
   return detail::maximum_unordered(a, b);
@@ -190,26 +274,26 @@ inline T maximum(T a, T b) noexcept {
 
 /// Magnitude.
 template <class T>
-inline T absolute(T x) noexcept {
+IB2C_ALWAYS_INLINE inline T absolute(T x) noexcept {
   return std::fabs(x);
 }
 
 /// minimum(maximum(x, lo), hi); NaN in any argument gives NaN, lo > hi gives hi.
 template <class T>
-inline T clamp(T x, T lo, T hi) noexcept {
+IB2C_ALWAYS_INLINE inline T clamp(T x, T lo, T hi) noexcept {
   return minimum(maximum(x, lo), hi);
 }
 
 /// clamp((x - x0) / (x1 - x0), 0, 1); a step (0 below x0, 1 from x0 on) when x0 == x1.
 template <class T>
-inline T ramp(T x, T x0, T x1) noexcept {
+IB2C_ALWAYS_INLINE inline T ramp(T x, T x0, T x1) noexcept {
   if (x0 == x1) return detail::ramp_step(x, x0);
-  return clamp(div(x - x0, x1 - x0), T(0), T(1));
+  return detail::unit_interval(div(x - x0, x1 - x0));
 }
 
 /// 0.5 - 0.5 cos(pi ramp(x, x0, x1)): the smooth ramp.
 template <class T>
-inline T sigmoid(T x, T x0, T x1) noexcept {
+IB2C_ALWAYS_INLINE inline T sigmoid(T x, T x0, T x1) noexcept {
   const T r = ramp(x, x0, x1);
   // cos(+0) is exactly 1 (C Annex F), so below x0 the cosine need not be evaluated.
   const T c = r == T(0) ? T(1) : std::cos(pi<T>() * r);
@@ -218,7 +302,7 @@ inline T sigmoid(T x, T x0, T x1) noexcept {
 
 /// Angle wrapped into (-pi, pi] [rad]; both +-pi map to pi, +-inf and NaN give NaN.
 template <class T>
-inline T wrap_angle(T x) noexcept {
+IB2C_ALWAYS_INLINE inline T wrap_angle(T x) noexcept {
   const T two_pi = T(2) * pi<T>();
   const T shifted = x + pi<T>();
   // fmod(y, 2 pi) is y itself for 0 < y < 2 pi (fmod is exact), the common case.
