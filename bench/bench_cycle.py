@@ -19,6 +19,7 @@ import argparse
 import gc
 import importlib.util
 import random
+import resource
 import shutil
 import subprocess
 import sys
@@ -183,9 +184,21 @@ def _py_trees(nodes: int, rows: list[list[float]]):
 
 
 def _seconds(command: list[str], **options) -> float:
+    return _timed(command, **options)[0]
+
+
+def _timed(command: list[str], **options) -> tuple[float, float]:
+    """Wall-clock seconds of `command` and the CPU seconds it and its children used.
+
+    On a shared machine the wall-clock time of a parallel build depends on what else runs;
+    the CPU time says how much work the build is.
+    """
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(command, check=True, capture_output=True, **options)
-    return time.perf_counter() - start
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
@@ -227,7 +240,8 @@ def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
         subprocess.run(["cmake", "-S", str(folder), "-B", str(build_dir),
                         "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"],
                        check=True, capture_output=True)
-        result["cmake"] = _seconds(["cmake", "--build", str(build_dir), "-j2"])
+        result["cmake"], result["cmake_cpu"] = _timed(["cmake", "--build", str(build_dir),
+                                                       "-j2"])
     return result
 
 
@@ -308,10 +322,10 @@ def report(results: list[dict]) -> str:
     lines = [f"{'profile':>7} {'size':>5} {'inputs':>6} | {'interpreter':>11} "
              f"{'gen. Py':>9} {'gen. C++':>9} {'py_trees':>9} | {'C++':>7} {'hand':>7} "
              f"{'floor':>6} {'C++:':>5} {'C++:':>6} {'Py:':>5} {'Py:':>6} | "
-             f"{'g++ -O2':>8} {'cmake':>6}",
+             f"{'g++ -O2':>8} {'cmake':>6} {'cmake':>6}",
              f"{'':>7} {'':>5} {'':>6} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
              f"{'us/cycle':>9} | {'ns/node':>7} {'ns/node':>7} {'ns':>6} {'hand':>5} "
-             f"{'pytree':>6} {'pytr':>5} {'interp':>6} | {'1 proc.':>8} {'-j2':>6}"]
+             f"{'pytree':>6} {'pytr':>5} {'interp':>6} | {'1 proc.':>8} {'-j2':>6} {'CPU':>6}"]
     for r in results:
         nodes = r["nodes"]
         cpp = r.get("cpp")
@@ -319,6 +333,7 @@ def report(results: list[dict]) -> str:
               for k in ("interpreter", "python", "cpp", "py_trees")}
         compile_text = f"{r['compile']:.2f}s" if "compile" in r else "-"
         cmake_text = f"{r['cmake']:.2f}s" if "cmake" in r else "-"
+        cmake_cpu = f"{r['cmake_cpu']:.2f}s" if "cmake_cpu" in r else "-"
         lines.append(
             f"{r['profile']:>7} {r['size']:>5} {r['inputs']:>6} | {us['interpreter']:>11} "
             f"{us['python']:>9} {us['cpp']:>9} {us['py_trees']:>9} | "
@@ -327,7 +342,7 @@ def report(results: list[dict]) -> str:
             f"{_ratio(cpp, r.get('hand'), 2):>5} "
             f"{_ratio(r['py_trees'], cpp, 0):>6} {_ratio(r['py_trees'], r.get('python'), 1):>5} "
             f"{_ratio(r.get('interpreter'), r.get('python'), 1):>6} | {compile_text:>8} "
-            f"{cmake_text:>6}")
+            f"{cmake_text:>6} {cmake_cpu:>6}")
     lines.append("targets (typical profile): generated C++ <= 1.25x the hand-written cycle "
                  "(smooth and random inputs) and >= 500x py_trees; generated Python >= 20x "
                  "py_trees and faster than the interpreter; C++ compile of 2000 behaviours "

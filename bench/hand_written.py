@@ -222,31 +222,25 @@ class _Writer:
                     choice = f"c == {c} ? {values[c]} : {choice}"
                 lines.append(f"  {target} = {choice};")
             return lines + ["}"]
-        total = " + ".join(a)
+        columns = list(zip(out, zip(*v, strict=True), strict=True))
+        # With no active channel both weighted modes rate the mean; weighted_sum outputs 0.
+        idle = [f"    {activity} = 0.0; {rating} = ({' + '.join(r)}) / {p}.0;"]
         if node.mode == "weighted_average":
-            lines += [f"{{ const double t = {total};", "  if (t == 0.0) {",
-                      f"    {activity} = 0.0; {rating} = ({' + '.join(r)}) / {p}.0;"]
-            lines += [f"    {o} = ({' + '.join(col)}) / {p}.0;"
-                      for o, col in zip(out, zip(*v, strict=True), strict=True)]
-            lines += ["  } else {",
-                      f"    {activity} = {iota} * ({' + '.join(f'{x} * {x}' for x in a)}) / t;",
-                      f"    {rating} = ({' + '.join(f'{x} * {y}' for x, y in zip(a, r))}) / t;"]
-            lines += [f"    {o} = ({' + '.join(f'{x} * {y}' for x, y in zip(a, col))}) / t;"
-                      for o, col in zip(out, zip(*v, strict=True), strict=True)]
+            idle += [f"    {o} = ({' + '.join(col)}) / {p}.0;" for o, col in columns]
+            lines += [f"{{ const double t = {' + '.join(a)};", "  if (t == 0.0) {", *idle,
+                      "  } else {", f"    {activity} = {iota} * ({_dot(a, a)}) / t;",
+                      f"    {rating} = ({_dot(a, r)}) / t;"]
+            lines += [f"    {o} = ({_dot(a, col)}) / t;" for o, col in columns]
             return lines + ["  }", "}"]
         assert node.mode == "weighted_sum", node.mode
         best = "0.0"
         for x in a:
             best = f"std::max({best}, {x})"
-        lines += [f"{{ const double b = {best};", "  if (b == 0.0) {",
-                  f"    {activity} = 0.0; {rating} = ({' + '.join(r)}) / {p}.0;"]
-        lines += [f"    {o} = 0.0;" for o in out]
-        lines += ["  } else {", f"    const double t = {total};",
-                  f"    {activity} = {iota} * std::min(({' + '.join(f'{x} * {x}' for x in a)})"
-                  " / b, 1.0);",
-                  f"    {rating} = ({' + '.join(f'{x} * {y}' for x, y in zip(a, r))}) / t;"]
-        lines += [f"    {o} = ({' + '.join(f'{x} * {y}' for x, y in zip(a, col))}) / b;"
-                  for o, col in zip(out, zip(*v, strict=True), strict=True)]
+        idle += [f"    {o} = 0.0;" for o in out]
+        lines += [f"{{ const double b = {best};", "  if (b == 0.0) {", *idle, "  } else {",
+                  f"    {activity} = {iota} * std::min(({_dot(a, a)}) / b, 1.0);",
+                  f"    {rating} = ({_dot(a, r)}) / ({' + '.join(a)});"]
+        lines += [f"    {o} = ({_dot(a, col)}) / b;" for o, col in columns]
         return lines + ["  }", "}"]
 
     def module(self, node: ModuleIR) -> list[str]:
@@ -285,6 +279,10 @@ class _Writer:
             assert isinstance(node, ModuleIR), f"no hand-written form of {name}"
             body = self.module(node)
         return ["{"] + ["  " + line for line in body] + ["}"]
+
+
+def _dot(xs, ys) -> str:
+    return " + ".join(f"{x} * {y}" for x, y in zip(xs, ys, strict=True))
 
 
 def _number(value: float) -> str:

@@ -76,7 +76,7 @@ def cpp_fusion_lines(mode: str, iota: str, activities: Sequence[str], ratings: S
     quotients = [f"_w{c}" for c in range(p)]
     shares = [f"({a} / _fs)" for a in activities]
     lines = ["T _fa;", "T _fr;", f"T _fb = {activities[0]};"]
-    lines += [f"if ({a} > _fb) _fb = {a};" for a in activities[1:]]
+    lines += [f"_fb = ib2c::math::maximum_with_number<T>(_fb, {a});" for a in activities[1:]]
     return (lines + ["if (_fb == T(0)) {", f"  _fa = {iota} * T(0);",
                      f"  _fr = {_sum(ratings)} / {count};"]
             + [f"  {t} = T(0);" for t in targets]

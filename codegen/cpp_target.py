@@ -20,6 +20,7 @@ from pathlib import Path
 
 from ib2c.codegen.closed_form import closed_form
 from ib2c.codegen.cpp_fusion import cpp_fusion_lines
+from ib2c.codegen.cpp_selects import call_form
 from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
 from ib2c.codegen.plan import Plan, Read, build_plan
@@ -203,8 +204,8 @@ class _Builder:
             return [f"{iota} = {stimulation};"]
         lines = ["T _i = T(0);"]
         for ref in node.inhibition:
-            value = self.ref(ref)
-            lines.append(f"if ({value} > _i) _i = {value};")
+            # `value > _i ? value : _i`, the interpreter's test, as one select.
+            lines.append(f"_i = ib2c::math::maximum_with_number<T>(_i, {self.ref(ref)});")
         return lines + [f"{iota} = {stimulation} * (T(1) - _i);"]
 
     def names(self, node: BehaviourBase) -> tuple[str, str, str]:
@@ -240,11 +241,15 @@ class _Builder:
                 return locals_[symbol]
             return self.read(self.plan.symbol(symbol))
 
+        guards = GuardPlan(node, self.ir.dt)
+
+        def form(call):
+            return call_form(call, guards.ranges.get)
+
         def render(field) -> str:
-            return to_cpp(field.expr, name_of)
+            return to_cpp(field.expr, name_of, form=form)
 
         iota, rating, activity = self.names(node)
-        guards = GuardPlan(node, self.ir.dt)
         lines = self.activation(node)
         for name, field in node.outputs:
             target = self.signal(f"{node.name}.{name}")

@@ -178,7 +178,13 @@ def to_python(expr: Expr, name_of: Callable[[Symbol], str], module: str = "_m") 
 _CPP_OPERATORS = {"and": "&&", "or": "||"}
 
 
-def to_cpp(expr: Expr, name_of: Callable[[Symbol], str], scalar: str = "T") -> str:
+CallForm = Callable[[Call], tuple[str, tuple[int, ...]] | None]
+"""For a call, another `ib2c::math` function computing the same value and the arguments it
+takes (their indices, in order), or None for the call's own function."""
+
+
+def to_cpp(expr: Expr, name_of: Callable[[Symbol], str], scalar: str = "T",
+           form: CallForm | None = None) -> str:
     """C++ source for a resolved, well-typed tree, for any floating type `scalar`.
 
     Literals are written `T(0.5)` with round-trip precision and library calls name the
@@ -188,6 +194,8 @@ def to_cpp(expr: Expr, name_of: Callable[[Symbol], str], scalar: str = "T") -> s
         expr: resolved tree.
         name_of: C++ text that reads a symbol's value.
         scalar: the C++ floating type or template parameter.
+        form: chooses, per call, a cheaper function that gives the same value for the
+            arguments the caller knows of (ranges, literals); None keeps every call's own.
 
     Returns:
         A C++ expression of type `scalar` (or bool for conditions).
@@ -230,6 +238,8 @@ def to_cpp(expr: Expr, name_of: Callable[[Symbol], str], scalar: str = "T") -> s
             args = [render(arg) for arg in node.args]
             if node.func == "select":
                 return f"({args[0]} ? {args[1]} : {args[2]})"
+            if form is not None and (chosen := form(node)) is not None:
+                return call(chosen[0], [args[k] for k in chosen[1]])
             spec = FUNCTIONS[node.func]
             name = spec.python_name
             assert name is not None

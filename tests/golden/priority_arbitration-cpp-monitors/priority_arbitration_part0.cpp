@@ -24,7 +24,7 @@ void Controller<T>::part_0() noexcept {
   // avoid: expression behaviour
   {
     T _i = T(0);
-    if (s.escape_activity > _i) _i = s.escape_activity;
+    _i = ib2c::math::maximum_with_number<T>(_i, s.escape_activity);
     s.avoid_iota = T(1.0) * (T(1) - _i);
     s.avoid_omega = (-T(1.0));
     monitor_.finite(cycle_, "avoid", "omega", s.avoid_omega);
@@ -35,13 +35,13 @@ void Controller<T>::part_0() noexcept {
   // seek: expression behaviour
   {
     T _i = T(0);
-    if (s.escape_activity > _i) _i = s.escape_activity;
-    if (s.avoid_activity > _i) _i = s.avoid_activity;
+    _i = ib2c::math::maximum_with_number<T>(_i, s.escape_activity);
+    _i = ib2c::math::maximum_with_number<T>(_i, s.avoid_activity);
     s.seek_iota = T(1.0) * (T(1) - _i);
-    s.seek_omega = ib2c::math::clamp<T>((T(2.0) * in.goal_turn), (-T(1.5)), T(1.5));
+    s.seek_omega = ib2c::math::clamp_with_numbers<T>((T(2.0) * in.goal_turn), (-T(1.5)), T(1.5));
     monitor_.finite(cycle_, "seek", "omega", s.seek_omega);
-    s.seek_target_rating = monitor_.meta(cycle_, "seek", "target rating", ib2c::math::minimum<T>(ib2c::math::absolute<T>(in.goal_turn), T(1.0)));
-    s.seek_activity = monitor_.meta(cycle_, "seek", "activity", (s.seek_iota * ib2c::math::maximum<T>(T(0.2), s.seek_target_rating)));
+    s.seek_target_rating = monitor_.meta(cycle_, "seek", "target rating", ib2c::math::minimum_with_number<T>(ib2c::math::absolute<T>(in.goal_turn), T(1.0)));
+    s.seek_activity = monitor_.meta(cycle_, "seek", "activity", (s.seek_iota * ib2c::math::maximum_with_number<T>(s.seek_target_rating, T(0.2))));
     monitor_.activity(cycle_, "seek", s.seek_iota, s.seek_activity, s.seek_target_rating, history_[2], seen_[2]);
   }
   // arbiter: maximum fusion

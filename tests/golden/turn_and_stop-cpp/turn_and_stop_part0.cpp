@@ -22,16 +22,16 @@ void Controller<T>::part_0() noexcept {
   // turn_to_target: expression behaviour
   {
     T _i = T(0);
-    if (s.stop_activity > _i) _i = s.stop_activity;
+    _i = ib2c::math::maximum_with_number<T>(_i, s.stop_activity);
     s.turn_to_target_iota = in.go * (T(1) - _i);
-    s.turn_to_target_rot = ib2c::math::clamp<T>(ib2c::math::div<T>(in.bearing, p.beta_max), (-T(1.0)), T(1.0));
-    s.turn_to_target_target_rating = ib2c::meta_value<T>(ib2c::math::minimum<T>(ib2c::math::div<T>(ib2c::math::absolute<T>(in.bearing), p.beta_max), T(1.0)));
+    s.turn_to_target_rot = ib2c::math::clamp_with_numbers<T>(ib2c::math::div<T>(in.bearing, p.beta_max), (-T(1.0)), T(1.0));
+    s.turn_to_target_target_rating = ib2c::meta_value<T>(ib2c::math::minimum_with_number<T>(ib2c::math::div<T>(ib2c::math::absolute<T>(in.bearing), p.beta_max), T(1.0)));
     s.turn_to_target_activity = (s.turn_to_target_iota * s.turn_to_target_target_rating);
   }
   // cruise: expression behaviour
   {
     T _i = T(0);
-    if (s.stop_activity > _i) _i = s.stop_activity;
+    _i = ib2c::math::maximum_with_number<T>(_i, s.stop_activity);
     s.cruise_iota = T(1.0) * (T(1) - _i);
     s.cruise_v = T(0.4);
     s.cruise_target_rating = T(0.0);
@@ -50,7 +50,7 @@ void Controller<T>::part_0() noexcept {
   // hold_heading: expression behaviour
   {
     T _i = T(0);
-    if (s.turn_to_target_activity > _i) _i = s.turn_to_target_activity;
+    _i = ib2c::math::maximum_with_number<T>(_i, s.turn_to_target_activity);
     s.hold_heading_iota = T(1.0) * (T(1) - _i);
     s.hold_heading_rot = T(0.0);
     s.hold_heading_target_rating = T(0.0);

@@ -23,10 +23,6 @@
 #include <limits>
 #include <type_traits>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #if defined(__GNUC__) || defined(__clang__)
 #define IB2C_COLD __attribute__((cold, noinline))
 #define IB2C_ALWAYS_INLINE [[gnu::always_inline]]
@@ -60,64 +56,51 @@ IB2C_COLD T ramp_step(T x, T x0) noexcept {
   return x < x0 ? T(0) : T(1);
 }
 
-#if defined(__SSE2__)
-// Branchless exact forms in one SSE lane; _mm_min_sd(a, b) is `a < b ? a : b`, which gives b
-// when the two are equal or unordered. Or-ing both orders gives -0 for a tie of signed zeros
-// and NaN when either is NaN (a NaN's bits or-ed with anything stay a NaN).
+#if defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
+#define IB2C_SSE_SELECTS 1
+// Branchless exact forms, one SSE instruction each on the scalar registers. `lower(a, b)` is
+// minsd, `a < b ? a : b`, which gives b when the two are equal or unordered (`upper` is maxsd,
+// `a > b ? a : b`). Or-ing both orders gives -0 for a tie of signed zeros and NaN when either
+// is NaN (a NaN's bits or-ed with anything stay a NaN). Written as instructions rather than
+// intrinsics: an intrinsic's vector clears the upper half of the register before every use
+// (a `movq` per operand), and <emmintrin.h> takes every translation unit 0.06 s to read.
 template <class T>
-inline constexpr bool kLane = std::is_same_v<T, double> || std::is_same_v<T, float>;
+inline constexpr bool kSelects = std::is_same_v<T, double> || std::is_same_v<T, float>;
 
-IB2C_ALWAYS_INLINE inline __m128d lane(double x) noexcept { return _mm_set_sd(x); }
-IB2C_ALWAYS_INLINE inline __m128 lane(float x) noexcept { return _mm_set_ss(x); }
-IB2C_ALWAYS_INLINE inline double scalar(__m128d x) noexcept { return _mm_cvtsd_f64(x); }
-IB2C_ALWAYS_INLINE inline float scalar(__m128 x) noexcept { return _mm_cvtss_f32(x); }
-IB2C_ALWAYS_INLINE inline __m128d lower(__m128d a, __m128d b) noexcept { return _mm_min_sd(a, b); }
-IB2C_ALWAYS_INLINE inline __m128 lower(__m128 a, __m128 b) noexcept { return _mm_min_ss(a, b); }
-IB2C_ALWAYS_INLINE inline __m128d upper(__m128d a, __m128d b) noexcept { return _mm_max_sd(a, b); }
-IB2C_ALWAYS_INLINE inline __m128 upper(__m128 a, __m128 b) noexcept { return _mm_max_ss(a, b); }
-IB2C_ALWAYS_INLINE inline __m128d either(__m128d a, __m128d b) noexcept { return _mm_or_pd(a, b); }
-IB2C_ALWAYS_INLINE inline __m128 either(__m128 a, __m128 b) noexcept { return _mm_or_ps(a, b); }
-IB2C_ALWAYS_INLINE inline __m128d both(__m128d a, __m128d b) noexcept { return _mm_and_pd(a, b); }
-IB2C_ALWAYS_INLINE inline __m128 both(__m128 a, __m128 b) noexcept { return _mm_and_ps(a, b); }
-// All ones (a NaN) where a or b is NaN, else zero.
-IB2C_ALWAYS_INLINE inline __m128d unordered(__m128d a, __m128d b) noexcept {
-  return _mm_cmpunord_sd(a, b);
-}
-IB2C_ALWAYS_INLINE inline __m128 unordered(__m128 a, __m128 b) noexcept {
-  return _mm_cmpunord_ss(a, b);
-}
-// All ones where neither a nor b is NaN, else zero.
-IB2C_ALWAYS_INLINE inline __m128d ordered(__m128d a, __m128d b) noexcept {
-  return _mm_cmpord_sd(a, b);
-}
-IB2C_ALWAYS_INLINE inline __m128 ordered(__m128 a, __m128 b) noexcept {
-  return _mm_cmpord_ss(a, b);
-}
-// All ones where lo <= x <= hi (false for NaN), else zero.
-IB2C_ALWAYS_INLINE inline __m128d within(__m128d x, __m128d lo, __m128d hi) noexcept {
-  return _mm_and_pd(_mm_cmple_sd(lo, x), _mm_cmple_sd(x, hi));
-}
-IB2C_ALWAYS_INLINE inline __m128 within(__m128 x, __m128 lo, __m128 hi) noexcept {
-  return _mm_and_ps(_mm_cmple_ss(lo, x), _mm_cmple_ss(x, hi));
-}
-IB2C_ALWAYS_INLINE inline __m128d add(__m128d a, __m128d b) noexcept { return _mm_add_sd(a, b); }
-IB2C_ALWAYS_INLINE inline __m128 add(__m128 a, __m128 b) noexcept { return _mm_add_ss(a, b); }
-#endif
-
-// clamp(q, 0, 1) of a ramp: NaN stays NaN, -0 becomes +0.
-template <class T>
-IB2C_ALWAYS_INLINE inline T unit_interval(T q) noexcept {
-#if defined(__SSE2__)
-  if constexpr (kLane<T>) {
-    // 1 < q ? 1 : q keeps NaN, 0 > u ? 0 : u keeps it too, and + 0 turns -0 into +0 only.
-    const auto zero = lane(T(0));
-    return scalar(add(upper(zero, lower(lane(T(1)), lane(q))), zero));
+#define IB2C_SSE_OP(name, instruction)                                                 \
+  template <class T>                                                                   \
+  IB2C_ALWAYS_INLINE inline T name(T a, T b) noexcept {                                \
+    if constexpr (std::is_same_v<T, double>) {                                         \
+      __asm__(instruction "sd {%1, %0|%0, %1}" : "+x"(a) : "x"(b));                    \
+    } else {                                                                           \
+      __asm__(instruction "ss {%1, %0|%0, %1}" : "+x"(a) : "x"(b));                    \
+    }                                                                                  \
+    return a;                                                                          \
   }
-#endif
-  if (q > T(0)) return q < T(1) ? q : T(1);
-  if (q != q) return q;
-  return T(0);
+
+IB2C_SSE_OP(lower, "min")
+IB2C_SSE_OP(upper, "max")
+// All ones (a NaN) where a or b is NaN, else zero.
+IB2C_SSE_OP(unordered, "cmpunord")
+// All ones where neither a nor b is NaN, else zero.
+IB2C_SSE_OP(ordered, "cmpord")
+// All ones where a <= b (false for NaN), else zero.
+IB2C_SSE_OP(at_most, "cmple")
+#undef IB2C_SSE_OP
+
+// The bits of a or b, and of a and b (packed instructions; the upper halves do not matter).
+template <class T>
+IB2C_ALWAYS_INLINE inline T either(T a, T b) noexcept {
+  __asm__("orps {%1, %0|%0, %1}" : "+x"(a) : "x"(b));
+  return a;
 }
+
+template <class T>
+IB2C_ALWAYS_INLINE inline T both(T a, T b) noexcept {
+  __asm__("andps {%1, %0|%0, %1}" : "+x"(a) : "x"(b));
+  return a;
+}
+#endif
 
 // Exact power of two as T; constexpr so the hypot scale factors cost nothing per call.
 template <class T>
@@ -243,11 +226,9 @@ inline T ceil(T x) noexcept {
 /// Smaller of two values; NaN if either is NaN (unlike fmin), -0 below +0.
 template <class T>
 IB2C_ALWAYS_INLINE inline T minimum(T a, T b) noexcept {
-#if defined(__SSE2__)
-  if constexpr (detail::kLane<T>) {
-    const auto x = detail::lane(a);
-    const auto y = detail::lane(b);
-    return detail::scalar(detail::either(detail::lower(x, y), detail::lower(y, x)));
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) {
+    return detail::either(detail::lower(a, b), detail::lower(b, a));
   }
 #endif
   if (a < b) return a;
@@ -258,18 +239,55 @@ IB2C_ALWAYS_INLINE inline T minimum(T a, T b) noexcept {
 /// Larger of two values; NaN if either is NaN (unlike fmax), +0 above -0.
 template <class T>
 IB2C_ALWAYS_INLINE inline T maximum(T a, T b) noexcept {
-#if defined(__SSE2__)
-  if constexpr (detail::kLane<T>) {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) {
     // And-ing both orders gives +0 for a tie of signed zeros; NaN is or-ed in afterwards.
-    const auto x = detail::lane(a);
-    const auto y = detail::lane(b);
-    return detail::scalar(detail::either(detail::both(detail::upper(x, y), detail::upper(y, x)),
-                                         detail::unordered(x, y)));
+    return detail::either(detail::both(detail::upper(a, b), detail::upper(b, a)),
+                          detail::unordered(a, b));
   }
 #endif
   if (a > b) return a;
   if (b > a) return b;
   return detail::maximum_unordered(a, b);
+}
+
+/// clamp(q, 0, 1), the limits of a ramp: NaN stays NaN, -0 becomes +0.
+template <class T>
+IB2C_ALWAYS_INLINE inline T unit_interval(T q) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) {
+    // 1 < q ? 1 : q keeps NaN, 0 > u ? 0 : u keeps it too, and + 0 turns -0 into +0 only.
+    return detail::upper(T(0), detail::lower(T(1), q)) + T(0);
+  }
+#endif
+  if (q > T(0)) return q < T(1) ? q : T(1);
+  if (q != q) return q;
+  return T(0);
+}
+
+/// minimum(a, b) for a b that is never NaN and never -0 (a literal, say): `b < a ? b : a`,
+/// one select, since a tie then has equal bits or is +0 against a zero that is the answer.
+template <class T>
+IB2C_ALWAYS_INLINE inline T minimum_with_number(T a, T b) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) return detail::lower(b, a);
+#endif
+  return b < a ? b : a;
+}
+
+/// maximum(a, b) for a b that is never NaN and never +0: `b > a ? b : a`, one select.
+template <class T>
+IB2C_ALWAYS_INLINE inline T maximum_with_number(T a, T b) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) return detail::upper(b, a);
+#endif
+  return b > a ? b : a;
+}
+
+/// clamp(x, lo, hi) for an lo that is never NaN or +0 and an hi that is never NaN or -0.
+template <class T>
+IB2C_ALWAYS_INLINE inline T clamp_with_numbers(T x, T lo, T hi) noexcept {
+  return minimum_with_number(maximum_with_number(x, lo), hi);
 }
 
 /// Magnitude.
@@ -288,7 +306,7 @@ IB2C_ALWAYS_INLINE inline T clamp(T x, T lo, T hi) noexcept {
 template <class T>
 IB2C_ALWAYS_INLINE inline T ramp(T x, T x0, T x1) noexcept {
   if (x0 == x1) return detail::ramp_step(x, x0);
-  return detail::unit_interval(div(x - x0, x1 - x0));
+  return unit_interval(div(x - x0, x1 - x0));
 }
 
 /// 0.5 - 0.5 cos(pi ramp(x, x0, x1)): the smooth ramp.

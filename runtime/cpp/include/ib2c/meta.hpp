@@ -13,12 +13,12 @@ namespace ib2c {
 /// A meta signal as the framework uses it: NaN or a value outside [0, 1] becomes 0.
 template <class T>
 IB2C_ALWAYS_INLINE inline T meta_value(T value) noexcept {
-#if defined(__SSE2__)
-  if constexpr (math::detail::kLane<T>) {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (math::detail::kSelects<T>) {
     // The value and-ed with the mask of 0 <= value <= 1: a select without a branch.
-    const auto x = math::detail::lane(value);
-    return math::detail::scalar(math::detail::both(
-        x, math::detail::within(x, math::detail::lane(T(0)), math::detail::lane(T(1)))));
+    using math::detail::at_most;
+    using math::detail::both;
+    return both(value, both(at_most(T(0), value), at_most(value, T(1))));
   }
 #endif
   return (value >= T(0) && value <= T(1)) ? value : T(0);
@@ -27,10 +27,9 @@ IB2C_ALWAYS_INLINE inline T meta_value(T value) noexcept {
 /// `meta_value` of a value known to lie in [0, 1] unless it is NaN: only NaN becomes 0.
 template <class T>
 IB2C_ALWAYS_INLINE inline T meta_nan(T value) noexcept {
-#if defined(__SSE2__)
-  if constexpr (math::detail::kLane<T>) {
-    const auto x = math::detail::lane(value);
-    return math::detail::scalar(math::detail::both(x, math::detail::ordered(x, x)));
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (math::detail::kSelects<T>) {
+    return math::detail::both(value, math::detail::ordered(value, value));
   }
 #endif
   return value == value ? value : T(0);
