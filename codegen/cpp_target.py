@@ -42,8 +42,10 @@ from ib2c.library import registry
 PART_SIZE = 10
 """Nodes per generated member function."""
 
-UNIT_SIZE = 25
-"""Member functions per translation unit."""
+UNIT_SIZE = 50
+"""Member functions per translation unit (500 nodes: every unit reads the whole header first,
+about 0.25 s; at 2000 behaviours units of 500 instead of 250 nodes took the build from 9.5 to
+8.3 s of CPU, and four of them still keep two cores busy)."""
 
 BLOCK_SIZE = 400
 """Members per base struct of `Signals` (GCC's time for a class template grows with the square
