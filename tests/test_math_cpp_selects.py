@@ -12,6 +12,7 @@ from __future__ import annotations
 import itertools
 import math
 import random
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -104,9 +105,21 @@ def _values() -> list[float]:
     return SPECIAL + [rng.uniform(-3.0, 3.0) for _ in range(60)] + [0.0, -0.0] * 5
 
 
-@pytest.mark.parametrize("scalar", ["double", "float"])
-def test_selects_match_the_general_functions(scalar: str) -> None:
-    exe = compile_cpp(PROGRAM, (f"-DSCALAR={scalar}",))
+def _has_avx() -> bool:
+    try:
+        return "avx" in Path("/proc/cpuinfo").read_text(encoding="ascii").split()
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize("scalar, flags", [
+    ("double", ()), ("float", ()),
+    pytest.param("double", ("-mavx",), marks=pytest.mark.skipif(not _has_avx(),
+                                                                 reason="no AVX here")),
+])
+def test_selects_match_the_general_functions(scalar: str, flags: tuple[str, ...]) -> None:
+    """Also with -mavx, where the selects are the VEX instructions."""
+    exe = compile_cpp(PROGRAM, (f"-DSCALAR={scalar}", *flags))
     values, ternary = _values(), TERNARY_SPECIAL
     if scalar == "float":  # arguments representable in float, so the selects pick exactly
         values, ternary = [_float32(v) for v in values], [_float32(v) for v in ternary]

@@ -67,15 +67,23 @@ IB2C_COLD T ramp_step(T x, T x0) noexcept {
 template <class T>
 inline constexpr bool kSelects = std::is_same_v<T, double> || std::is_same_v<T, float>;
 
-#define IB2C_SSE_OP(name, instruction)                                                 \
-  template <class T>                                                                   \
-  IB2C_ALWAYS_INLINE inline T name(T a, T b) noexcept {                                \
-    if constexpr (std::is_same_v<T, double>) {                                         \
-      __asm__(instruction "sd {%1, %0|%0, %1}" : "+x"(a) : "x"(b));                    \
-    } else {                                                                           \
-      __asm__(instruction "ss {%1, %0|%0, %1}" : "+x"(a) : "x"(b));                    \
-    }                                                                                  \
-    return a;                                                                          \
+#if defined(__AVX__)
+// The VEX forms: legacy SSE instructions amid AVX code would cost state transitions.
+#define IB2C_SSE_ASM(operation, a, b) \
+  __asm__("v" operation " {%2, %1, %0|%0, %1, %2}" : "=x"(a) : "x"(a), "x"(b))
+#else
+#define IB2C_SSE_ASM(operation, a, b) __asm__(operation " {%1, %0|%0, %1}" : "+x"(a) : "x"(b))
+#endif
+
+#define IB2C_SSE_OP(name, instruction)                  \
+  template <class T>                                    \
+  IB2C_ALWAYS_INLINE inline T name(T a, T b) noexcept { \
+    if constexpr (std::is_same_v<T, double>) {          \
+      IB2C_SSE_ASM(instruction "sd", a, b);             \
+    } else {                                            \
+      IB2C_SSE_ASM(instruction "ss", a, b);             \
+    }                                                   \
+    return a;                                           \
   }
 
 IB2C_SSE_OP(lower, "min")
@@ -91,15 +99,16 @@ IB2C_SSE_OP(at_most, "cmple")
 // The bits of a or b, and of a and b (packed instructions; the upper halves do not matter).
 template <class T>
 IB2C_ALWAYS_INLINE inline T either(T a, T b) noexcept {
-  __asm__("orps {%1, %0|%0, %1}" : "+x"(a) : "x"(b));
+  IB2C_SSE_ASM("orps", a, b);
   return a;
 }
 
 template <class T>
 IB2C_ALWAYS_INLINE inline T both(T a, T b) noexcept {
-  __asm__("andps {%1, %0|%0, %1}" : "+x"(a) : "x"(b));
+  IB2C_SSE_ASM("andps", a, b);
   return a;
 }
+#undef IB2C_SSE_ASM
 #endif
 
 // Exact power of two as T; constexpr so the hypot scale factors cost nothing per call.
