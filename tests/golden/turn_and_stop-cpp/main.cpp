@@ -4,6 +4,7 @@
 // Reads an input trace (CSV, spec 5.1) on stdin and writes the output trace on stdout, with
 // numbers printed as %.17g so every double reads back exactly. Uses only the C ABI, so it
 // compiles without the controller's C++ header and links against the library.
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -163,7 +164,11 @@ int main() {
     ib2c_turn_and_stop_step(controller, values.data(), n_inputs, outputs.data(), n_outputs);
     ib2c_turn_and_stop_row(controller, row.data(), n_columns);
     std::printf("%llu", static_cast<unsigned long long>(cycle));
-    for (std::size_t k = 0; k < n_columns; ++k) std::printf(",%.17g", row[k]);
+    // A NaN prints as `nan` whatever its sign bit (branchless selects may set it).
+    for (std::size_t k = 0; k < n_columns; ++k) {
+      if (std::isnan(row[k])) std::fputs(",nan", stdout);
+      else std::printf(",%.17g", row[k]);
+    }
     std::fputs("\n", stdout);
     ++cycle;
   }

@@ -8,21 +8,27 @@
 // Bit agreement needs plain IEEE-754 evaluation: compile with -ffp-contract=off on targets
 // with fused multiply-add (aarch64, -march=native on x86-64), and never with -ffast-math.
 //
-// Generated controllers call these thousands of times per cycle, so every function is
-// declared inline with its common case first. Ties and NaN in minimum and maximum stay in
-// line too: they are a few instructions, while a call would make the compiler save every
-// live floating-point register around it (larger code, slower compiles). The rare step ramp
-// (x0 == x1) is an out-of-line cold function with the same tests.
+// Generated controllers call these thousands of times per cycle, so the small functions are
+// forced in line (`IB2C_ALWAYS_INLINE`: at 1000 behaviours GCC's inliner gives up on some of
+// them otherwise) with their common case first. On SSE2 targets minimum, maximum, clamp and
+// the ramp's limits are branchless selects (`minsd`/`maxsd` with the operands in the order
+// that gives the IEEE-754 answer, the bits of both orders combined for ties of signed zeros
+// and for NaN): random inputs would mispredict a chain of compares and branches, and fewer
+// branches also compile faster. Other targets get the same answers from compares. The rare
+// step ramp (x0 == x1) is an out-of-line cold function with the same tests.
 #ifndef IB2C_MATH_HPP
 #define IB2C_MATH_HPP
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #if defined(__GNUC__) || defined(__clang__)
 #define IB2C_COLD __attribute__((cold, noinline))
+#define IB2C_ALWAYS_INLINE [[gnu::always_inline]]
 #else
 #define IB2C_COLD
+#define IB2C_ALWAYS_INLINE
 #endif
 
 namespace ib2c {
@@ -49,6 +55,61 @@ IB2C_COLD T ramp_step(T x, T x0) noexcept {
   if (x != x) return std::numeric_limits<T>::quiet_NaN();
   return x < x0 ? T(0) : T(1);
 }
+
+#if defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
+#define IB2C_SSE_SELECTS 1
+// Branchless exact forms, one SSE instruction each on the scalar registers. `lower(a, b)` is
+// minsd, `a < b ? a : b`, which gives b when the two are equal or unordered (`upper` is maxsd,
+// `a > b ? a : b`). Or-ing both orders gives -0 for a tie of signed zeros and NaN when either
+// is NaN (a NaN's bits or-ed with anything stay a NaN). Written as instructions rather than
+// intrinsics: an intrinsic's vector clears the upper half of the register before every use
+// (a `movq` per operand), and <emmintrin.h> takes every translation unit 0.06 s to read.
+template <class T>
+inline constexpr bool kSelects = std::is_same_v<T, double> || std::is_same_v<T, float>;
+
+#if defined(__AVX__)
+// The VEX forms: legacy SSE instructions amid AVX code would cost state transitions.
+#define IB2C_SSE_ASM(operation, a, b) \
+  __asm__("v" operation " {%2, %1, %0|%0, %1, %2}" : "=x"(a) : "x"(a), "x"(b))
+#else
+#define IB2C_SSE_ASM(operation, a, b) __asm__(operation " {%1, %0|%0, %1}" : "+x"(a) : "x"(b))
+#endif
+
+#define IB2C_SSE_OP(name, instruction)                  \
+  template <class T>                                    \
+  IB2C_ALWAYS_INLINE inline T name(T a, T b) noexcept { \
+    if constexpr (std::is_same_v<T, double>) {          \
+      IB2C_SSE_ASM(instruction "sd", a, b);             \
+    } else {                                            \
+      IB2C_SSE_ASM(instruction "ss", a, b);             \
+    }                                                   \
+    return a;                                           \
+  }
+
+IB2C_SSE_OP(lower, "min")
+IB2C_SSE_OP(upper, "max")
+// All ones (a NaN) where a or b is NaN, else zero.
+IB2C_SSE_OP(unordered, "cmpunord")
+// All ones where neither a nor b is NaN, else zero.
+IB2C_SSE_OP(ordered, "cmpord")
+// All ones where a <= b (false for NaN), else zero.
+IB2C_SSE_OP(at_most, "cmple")
+#undef IB2C_SSE_OP
+
+// The bits of a or b, and of a and b (packed instructions; the upper halves do not matter).
+template <class T>
+IB2C_ALWAYS_INLINE inline T either(T a, T b) noexcept {
+  IB2C_SSE_ASM("orps", a, b);
+  return a;
+}
+
+template <class T>
+IB2C_ALWAYS_INLINE inline T both(T a, T b) noexcept {
+  IB2C_SSE_ASM("andps", a, b);
+  return a;
+}
+#undef IB2C_SSE_ASM
+#endif
 
 // Exact power of two as T; constexpr so the hypot scale factors cost nothing per call.
 template <class T>
@@ -80,7 +141,7 @@ constexpr T pi() noexcept {
 
 /// IEEE-754 division: nonzero / +-0 is +-inf, 0/0 is NaN.
 template <class T>
-inline T div(T a, T b) noexcept {
+IB2C_ALWAYS_INLINE inline T div(T a, T b) noexcept {
   return a / b;
 }
 
@@ -173,8 +234,12 @@ inline T ceil(T x) noexcept {
 
 /// Smaller of two values; NaN if either is NaN (unlike fmin), -0 below +0.
 template <class T>
-inline T minimum(T a, T b) noexcept {
-  // Equal or unordered is rare; otherwise a select (minsd), so no data-dependent branch.
+IB2C_ALWAYS_INLINE inline T minimum(T a, T b) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) {
+    return detail::either(detail::lower(a, b), detail::lower(b, a));
+  }
+#endif
   if (a < b) return a;
   if (b < a) return b;
   return detail::minimum_unordered(a, b);
@@ -182,34 +247,80 @@ inline T minimum(T a, T b) noexcept {
 
 /// Larger of two values; NaN if either is NaN (unlike fmax), +0 above -0.
 template <class T>
-inline T maximum(T a, T b) noexcept {
+IB2C_ALWAYS_INLINE inline T maximum(T a, T b) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) {
+    // And-ing both orders gives +0 for a tie of signed zeros; NaN is or-ed in afterwards.
+    return detail::either(detail::both(detail::upper(a, b), detail::upper(b, a)),
+                          detail::unordered(a, b));
+  }
+#endif
   if (a > b) return a;
   if (b > a) return b;
   return detail::maximum_unordered(a, b);
 }
 
+/// clamp(q, 0, 1), the limits of a ramp: NaN stays NaN, -0 becomes +0.
+template <class T>
+IB2C_ALWAYS_INLINE inline T unit_interval(T q) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) {
+    // 1 < q ? 1 : q keeps NaN, 0 > u ? 0 : u keeps it too, and + 0 turns -0 into +0 only.
+    return detail::upper(T(0), detail::lower(T(1), q)) + T(0);
+  }
+#endif
+  if (q > T(0)) return q < T(1) ? q : T(1);
+  if (q != q) return q;
+  return T(0);
+}
+
+/// minimum(a, b) for a b that is never NaN and never -0 (a literal, say): `b < a ? b : a`,
+/// one select, since a tie then has equal bits or is +0 against a zero that is the answer.
+template <class T>
+IB2C_ALWAYS_INLINE inline T minimum_with_number(T a, T b) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) return detail::lower(b, a);
+#endif
+  return b < a ? b : a;
+}
+
+/// maximum(a, b) for a b that is never NaN and never +0: `b > a ? b : a`, one select.
+template <class T>
+IB2C_ALWAYS_INLINE inline T maximum_with_number(T a, T b) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) return detail::upper(b, a);
+#endif
+  return b > a ? b : a;
+}
+
+/// clamp(x, lo, hi) for an lo that is never NaN or +0 and an hi that is never NaN or -0.
+template <class T>
+IB2C_ALWAYS_INLINE inline T clamp_with_numbers(T x, T lo, T hi) noexcept {
+  return minimum_with_number(maximum_with_number(x, lo), hi);
+}
+
 /// Magnitude.
 template <class T>
-inline T absolute(T x) noexcept {
+IB2C_ALWAYS_INLINE inline T absolute(T x) noexcept {
   return std::fabs(x);
 }
 
 /// minimum(maximum(x, lo), hi); NaN in any argument gives NaN, lo > hi gives hi.
 template <class T>
-inline T clamp(T x, T lo, T hi) noexcept {
+IB2C_ALWAYS_INLINE inline T clamp(T x, T lo, T hi) noexcept {
   return minimum(maximum(x, lo), hi);
 }
 
 /// clamp((x - x0) / (x1 - x0), 0, 1); a step (0 below x0, 1 from x0 on) when x0 == x1.
 template <class T>
-inline T ramp(T x, T x0, T x1) noexcept {
+IB2C_ALWAYS_INLINE inline T ramp(T x, T x0, T x1) noexcept {
   if (x0 == x1) return detail::ramp_step(x, x0);
-  return clamp(div(x - x0, x1 - x0), T(0), T(1));
+  return unit_interval(div(x - x0, x1 - x0));
 }
 
 /// 0.5 - 0.5 cos(pi ramp(x, x0, x1)): the smooth ramp.
 template <class T>
-inline T sigmoid(T x, T x0, T x1) noexcept {
+IB2C_ALWAYS_INLINE inline T sigmoid(T x, T x0, T x1) noexcept {
   const T r = ramp(x, x0, x1);
   // cos(+0) is exactly 1 (C Annex F), so below x0 the cosine need not be evaluated.
   const T c = r == T(0) ? T(1) : std::cos(pi<T>() * r);
@@ -218,7 +329,7 @@ inline T sigmoid(T x, T x0, T x1) noexcept {
 
 /// Angle wrapped into (-pi, pi] [rad]; both +-pi map to pi, +-inf and NaN give NaN.
 template <class T>
-inline T wrap_angle(T x) noexcept {
+IB2C_ALWAYS_INLINE inline T wrap_angle(T x) noexcept {
   const T two_pi = T(2) * pi<T>();
   const T shifted = x + pi<T>();
   // fmod(y, 2 pi) is y itself for 0 < y < 2 pi (fmod is exact), the common case.

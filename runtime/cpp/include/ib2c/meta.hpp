@@ -6,17 +6,32 @@
 #include <type_traits>
 #include <utility>
 
+#include "ib2c/math.hpp"
+
 namespace ib2c {
 
 /// A meta signal as the framework uses it: NaN or a value outside [0, 1] becomes 0.
 template <class T>
-constexpr T meta_value(T value) noexcept {
+IB2C_ALWAYS_INLINE inline T meta_value(T value) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (math::detail::kSelects<T>) {
+    // The value and-ed with the mask of 0 <= value <= 1: a select without a branch.
+    using math::detail::at_most;
+    using math::detail::both;
+    return both(value, both(at_most(T(0), value), at_most(value, T(1))));
+  }
+#endif
   return (value >= T(0) && value <= T(1)) ? value : T(0);
 }
 
 /// `meta_value` of a value known to lie in [0, 1] unless it is NaN: only NaN becomes 0.
 template <class T>
-constexpr T meta_nan(T value) noexcept {
+IB2C_ALWAYS_INLINE inline T meta_nan(T value) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (math::detail::kSelects<T>) {
+    return math::detail::both(value, math::detail::ordered(value, value));
+  }
+#endif
   return value == value ? value : T(0);
 }
 
