@@ -144,5 +144,8 @@ def render(dot_text: str, output: Path) -> None:
         raise GraphvizMissing("the `dot` program of Graphviz is needed for "
                               f".{suffix} output (Debian package `graphviz`); .dot works "
                               "without it")
-    subprocess.run([program, f"-T{suffix}", "-o", str(output)], input=dot_text.encode(),
-                   check=True, capture_output=True, timeout=60)
+    # dot writes to a pipe and the file is written here, so a file that cannot be written is an
+    # OSError like any other, not Graphviz's own wording.
+    drawn = subprocess.run([program, f"-T{suffix}"], input=dot_text.encode(), check=True,
+                           capture_output=True, timeout=60)
+    output.write_bytes(drawn.stdout)

@@ -8,6 +8,7 @@ produced when there is no error.
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 from dataclasses import dataclass, field
@@ -15,7 +16,8 @@ from pathlib import Path
 
 from ib2c.designer import schedule
 from ib2c.designer.constants import evaluate
-from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, SourcePosition
+from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePosition
+from ib2c.designer.inclusion import Inclusion, with_inclusion
 from ib2c.designer.ir import (
     Channel,
     FusionBehaviour,
@@ -34,6 +36,7 @@ from ib2c.designer.resolve_expressions import ExpressionBuilding
 from ib2c.designer.resolve_skills import SkillBinding
 from ib2c.designer.robot_values import RobotValues
 from ib2c.designer.scope import Declared, Scope, suggest
+from ib2c.designer.unit_names import unit_diagnostics
 from ib2c.designer.yaml_source import YamlDocument, read_file
 from ib2c.library import registry
 
@@ -94,6 +97,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
         self.documents: dict[str, YamlDocument] = {}
         self.sources: dict[str, str] = {}
         self.loaded: dict[Path, tuple[NetworkSpec, YamlDocument] | None] = {}
+        self.included: dict[str, Inclusion] = {}
 
     # -- loading -------------------------------------------------------------------------
     def load(self, path: Path, shown: str) -> tuple[NetworkSpec, YamlDocument] | None:
@@ -109,6 +113,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
             self.loaded[key] = None
             return None
         self.sources.setdefault(shown, document.sha256)
+        self.diagnostics.extend(unit_diagnostics(spec, document))
         self.loaded[key] = (spec, document)
         return self.loaded[key]
 
@@ -126,6 +131,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
         elif spec.robot is not None:
             self.robot_values = RobotValues(path.parent / spec.robot,
                                             _relative(shown, spec.robot))
+            self.check_robot_file(path.parent / spec.robot, spec.robot, document)
         use = _Use(spec, document, path, (path.resolve(),))
         inputs = [self._input(name, s, spec, document) for name, s in spec.inputs.items()]
         elements = sum(math.prod(i.shape) for i in inputs)
@@ -165,7 +171,8 @@ class _Builder(SkillBinding, ExpressionBuilding):
         self.diagnostics.extend(self.robot_values.diagnostics)
         graph = schedule.dependency_graph(self.nodes)
         self.diagnostics.extend(schedule.algebraic_loops(self.nodes, graph))
-        diagnostics = sorted(self.diagnostics, key=Diagnostic.sort_key)
+        diagnostics = sorted(with_inclusion(self.diagnostics, self.included),
+                             key=Diagnostic.sort_key)
         if any(d.is_error for d in diagnostics):
             return BuildResult(None, diagnostics, self.documents)
         ir = NetworkIR(
@@ -175,6 +182,21 @@ class _Builder(SkillBinding, ExpressionBuilding):
             schedule=schedule.generations(self.nodes, graph), doc=spec.doc,
             robot=_relative(shown, spec.robot) if spec.robot else None)
         return BuildResult(ir, diagnostics, self.documents)
+
+    def check_robot_file(self, path: Path, written: str, document: YamlDocument) -> None:
+        """An E216 at `robot:` when the robot file it names cannot be read."""
+        if path.is_file():
+            return
+        pos = locate(document.root, ("robot",))
+        try:
+            near = sorted(p.name for p in path.parent.glob("*.yaml"))
+        except OSError:
+            near = []
+        close = difflib.get_close_matches(path.name, near, n=1, cutoff=0.8)
+        hint = (f"did you mean `{os.path.join(os.path.dirname(written), close[0])}`?" if close
+                else "the path is relative to the network file's folder")
+        self.diagnostics.append(pos.diagnostic(
+            "E216", f"robot file `{written}` not found (looked for {path})", hint=hint))
 
     def _input(self, name: str, spec, network: NetworkSpec, document: YamlDocument) -> InputIR:
         pos = locate(document.root, ("inputs", name), key=True)
@@ -351,6 +373,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
             return None
         if path.resolve() in self.loaded and self.loaded[path.resolve()] is None:
             return None
+        self.included.setdefault(shown, (pos.file, pos.line, pos.column))
         loaded = self.load(path, shown)
         if loaded is None:
             if report:
@@ -442,6 +465,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
         root = use.document.root
         channels: list[Channel] = []
         seen: set[str] = set()
+        resolved: list[tuple[SourcePosition, Ref, str, Declared]] = []
         fuse = tuple(behaviour.fuse or ())
         if not behaviour.channels:
             scope.error(locate(root, ("behaviours", name, "channels")), "E306",
@@ -461,13 +485,23 @@ class _Builder(SkillBinding, ExpressionBuilding):
                 continue
             seen.add(ref.text)
             local = ref.node[len(scope.prefix):]
-            declared = scope.declared[local]
-            missing = [f for f in fuse if f not in declared.outputs]
+            resolved.append((pos, ref, local, scope.declared[local]))
+        absent = self.absent_fused(root, scope, name, fuse, resolved)
+        if len(resolved) == 1 and len(behaviour.channels or ()) == 1:
+            scope.diagnostics.append(locate(root, ("behaviours", name, "channels")).diagnostic(
+                "W407", f"fusion behaviour `{name}` has one channel, `{resolved[0][2]}`: it "
+                "passes that channel through and fuses nothing", severity=Severity.WARNING,
+                hint=f"add the other behaviours that provide {', '.join(fuse) or 'the values'} "
+                f"as channels, or read `{resolved[0][2]}` directly"))
+        for pos, ref, local, declared in resolved:
+            missing = [f for f in fuse if f not in declared.outputs and f not in absent]
             if missing:
                 scope.error(pos, "E302", f"channel `{local}` has no output "
                             f"{', '.join(f'`{m}`' for m in missing)} to fuse",
                             hint=f"every channel of `{name}` must provide "
                                  f"{', '.join(fuse)}")
+                continue
+            if absent:
                 continue
             rating = Ref(ref.node, "target_rating", SignalKind.TARGET_RATING, pos, ref.text,
                          ref.delay, ref.init)
@@ -478,6 +512,25 @@ class _Builder(SkillBinding, ExpressionBuilding):
             return None
         return FusionBehaviour(**common, mode=behaviour.fusion or "maximum",
                                channels=tuple(channels), fuse=fuse)
+
+    @staticmethod
+    def absent_fused(root, scope: Scope, name: str, fuse: tuple[str, ...],
+                     resolved: list[tuple[SourcePosition, Ref, str, Declared]]) -> set[str]:
+        """The fused names no channel provides, each an E302 at its `fuse:` entry."""
+        if not resolved:
+            return set()
+        provided = sorted({o for *_, declared in resolved for o in declared.outputs})
+        absent = set()
+        for k, fused in enumerate(fuse):
+            if any(fused in declared.outputs for *_, declared in resolved):
+                continue
+            absent.add(fused)
+            scope.error(locate(root, ("behaviours", name, "fuse", k)), "E302",
+                        f"no channel of `{name}` has an output `{fused}` to fuse",
+                        hint=suggest(fused, provided) or (
+                            f"the channels provide {', '.join(f'`{o}`' for o in provided)}"
+                            if provided else "the channels provide no outputs"))
+        return absent
 
     def group(self, use, scope, name, behaviour: BehaviourSpec, meta, pos) -> None:
         root = use.document.root

@@ -234,8 +234,14 @@ class SkillBinding:
         source = scope.unit_of(ref)
         if unit is None or source is None or same_unit(unit, source):
             return
+        declared = scope.declared_at(ref)
+        related = () if declared is None else (
+            (declared.file, declared.line, declared.column,
+             f"`{ref.text}` is declared in [{source}] here"),)
         scope.error(pos, "E208", f"unit mismatch: `{ref.text}` is in [{source}] but {what} "
-                    f"expects [{unit}]")
+                    f"expects [{unit}]", related=related,
+                    hint=f"declare `{ref.text}` in [{unit}] if that is what it carries, or "
+                    f"convert it into [{unit}] before {what}")
 
 
 def _shape_hint(signature) -> str | None:

@@ -51,9 +51,17 @@ class Scope:
         """The qualified node name of a behaviour or module declared here."""
         return self.prefix + name
 
-    def error(self, pos: SourcePosition, code: str, message: str, hint: str | None = None) -> None:
-        """Record an error."""
-        self.diagnostics.append(pos.diagnostic(code, message, hint=hint))
+    def error(self, pos: SourcePosition, code: str, message: str, hint: str | None = None,
+              related: tuple[tuple[str, int, int, str], ...] = ()) -> None:
+        """Record an error (`related`: further positions as (file, line, column, text))."""
+        self.diagnostics.append(pos.diagnostic(code, message, hint=hint, related=related))
+
+    def declared_at(self, ref: Ref) -> SourcePosition | None:
+        """Where the value `ref` reads is declared: a network input's entry, else None."""
+        if ref.node is not None or ref.kind is SignalKind.CONSTANT:
+            return None
+        bound = self.inputs.get(ref.port)
+        return bound.pos if bound is not None else None
 
     def unit_of(self, ref: Ref) -> str | None:
         """The unit of the referenced value when it is known."""

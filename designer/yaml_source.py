@@ -25,6 +25,7 @@ from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePosition
+from ib2c.designer.yaml_hints import indentation_hint
 
 MAX_FILE_BYTES = 8 * 1024 * 1024
 MAX_NODES = 200_000
@@ -172,7 +173,8 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         problem = exc.problem or exc.context or "invalid YAML"
         raise _error(file, line, column, "E101", f"YAML syntax error: {problem}",
-                     _subscript_hint(text, line)) from None
+                     _subscript_hint(text, line) or indentation_hint(text, line)
+                     ) from None
     except RecursionError:
         raise _error(file, 1, 1, "E108", "the document is nested too deeply") from None
     except (YAMLError, ValueError, TypeError) as exc:

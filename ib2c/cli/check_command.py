@@ -41,7 +41,10 @@ def run(args) -> int:
         if result.errors:
             code = max(code, EXIT_ERRORS)
     if args.format == "json":
-        print(json.dumps({"diagnostics": [d.to_json() for d in everything]}, indent=2))
+        # The files checked are named too, so a clean run says what it found clean.
+        print(json.dumps({"diagnostics": [d.to_json() for d in everything],
+                          "files": [_file_summary(path, diagnostics)
+                                    for path, _, diagnostics in results]}, indent=2))
     elif args.format == "sarif":
         from ib2c.designer.sarif import sarif
 
@@ -51,3 +54,10 @@ def run(args) -> int:
             text = human(diagnostics, result.sources, color=sys.stdout.isatty())
             print(text if diagnostics else f"{path}: {text}")
     return code
+
+
+def _file_summary(path: str, diagnostics) -> dict:
+    """`{"file", "errors", "warnings"}` of one checked file, for `--format json`."""
+    errors = sum(1 for d in diagnostics if d.is_error)
+    return {"file": path, "errors": errors,
+            "warnings": sum(1 for d in diagnostics if d.severity.value == "warning")}

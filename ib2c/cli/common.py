@@ -44,6 +44,25 @@ def file_problem(path: str) -> str | None:
     return None
 
 
+def output_folder_problem(path: str) -> str | None:
+    """Why a file cannot be written at `path` because of its folder, with the fix, or None.
+
+    >>> output_folder_problem("/dev/null/g.svg")
+    '`/dev/null` is a file, not a folder: write into a folder that exists'
+    >>> output_folder_problem("/no/such/folder/g.svg")
+    'the folder `/no/such/folder` does not exist: create it first (mkdir -p /no/such/folder)'
+    """
+    folder = Path(path).parent
+    if folder.is_dir():
+        return None
+    for above in (folder, *folder.parents):
+        if above.exists():
+            if above.is_dir():
+                break
+            return f"`{above}` is a file, not a folder: write into a folder that exists"
+    return f"the folder `{folder}` does not exist: create it first (mkdir -p {folder})"
+
+
 def refuse_file(path: str) -> bool:
     """Print why `path` cannot be read, if it cannot; tell whether it was refused."""
     problem = file_problem(path)

@@ -10,7 +10,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-from ib2c.cli.common import EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.cli.common import (
+    EXIT_OK,
+    EXIT_USAGE,
+    add_network_argument,
+    load_checked,
+    output_folder_problem,
+)
 from ib2c.designer.graph import GraphvizMissing, render, to_dot
 from ib2c.designer.report import visible
 
@@ -31,9 +37,9 @@ def run(args) -> int:
     if result is None:
         return code
     assert result.ir is not None
-    folder = Path(args.output).parent
-    if not folder.is_dir():
-        print(visible(f"ib2c: {folder}: no such directory"), file=sys.stderr)
+    problem = output_folder_problem(args.output)
+    if problem is not None:
+        print(visible(f"ib2c: -o {args.output}: {problem}"), file=sys.stderr)
         return EXIT_USAGE
     text = to_dot(result.ir, collapse_groups=args.collapse_groups, data_edges=args.data)
     try:
@@ -43,7 +49,10 @@ def run(args) -> int:
         print(visible(f"ib2c: graphviz could not write {args.output}"
               + (f": {detail[-1]}" if detail else "")), file=sys.stderr)
         return EXIT_USAGE
-    except (ValueError, GraphvizMissing, OSError, subprocess.SubprocessError) as exc:
+    except OSError as exc:
+        print(visible(f"ib2c: -o {args.output}: {exc.strerror or exc}"), file=sys.stderr)
+        return EXIT_USAGE
+    except (ValueError, GraphvizMissing, subprocess.SubprocessError) as exc:
         print(visible(f"ib2c: {exc}"), file=sys.stderr)
         return EXIT_USAGE
     return EXIT_OK

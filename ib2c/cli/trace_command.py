@@ -50,7 +50,7 @@ def run(args) -> int:
     """Interpret the network over the input trace."""
     if args.expect and args.output == "-":
         # Refused before running, so no trace floods standard output first.
-        print("ib2c: --expect needs -o FILE", file=sys.stderr)
+        print("ib2c: --expect needs -o FILE (-o /dev/null keeps no copy)", file=sys.stderr)
         return EXIT_USAGE
     if args.expect and refuse_file(args.expect):
         return EXIT_USAGE
@@ -85,11 +85,15 @@ def run(args) -> int:
         return EXIT_ERRORS
     monitor = Monitor()
     interpreter = Interpreter(ir, monitor)
+    # --expect compares what was computed, kept here, not what the output file reads back: a
+    # device (/dev/null) or a pipe keeps nothing to read.
+    kept = io.StringIO() if args.expect else None
     try:
         with ExitStack() as stack:
             out = sys.stdout if args.output == "-" else stack.enter_context(
                 open(args.output, "w", encoding="utf-8", newline=""))
-            out.write(",".join(ir.trace_columns()) + "\n")
+            write = out.write if kept is None else _tee(out.write, kept.write)
+            write(",".join(ir.trace_columns()) + "\n")
             for cycle, row in enumerate(rows):
                 try:
                     interpreter.step_values(row)
@@ -97,13 +101,14 @@ def run(args) -> int:
                     print(visible(f"ib2c: {exc}; the trace up to the previous cycle is "
                                   "written"), file=sys.stderr)
                     return EXIT_ERRORS
-                out.write(f"{cycle}," + ",".join(map(repr, interpreter.row())) + "\n")
+                write(f"{cycle}," + ",".join(map(repr, interpreter.row())) + "\n")
     except OSError as exc:  # cannot open, a full disk, a closed pipe
         print(visible(f"ib2c: {args.output}: {exc.strerror or exc}"), file=sys.stderr)
         return EXIT_USAGE
     code = EXIT_OK
-    if args.expect:
-        code = _compare(args)
+    if kept is not None:
+        kept.seek(0)
+        code = _compare(args, kept)
     if monitor.violations:
         print(visible(f"ib2c: monitors: {monitor.summary()}"
               + ("" if args.violations else " (--violations FILE lists each)")), file=sys.stderr)
@@ -117,10 +122,18 @@ def run(args) -> int:
     return code
 
 
-def _compare(args) -> int:
+def _tee(first, second):
+    """One write function that writes to both."""
+    def write(text: str) -> None:
+        first(text)
+        second(text)
+
+    return write
+
+
+def _compare(args, ours: io.StringIO) -> int:
     try:
-        with open(args.output, encoding="utf-8") as ours, \
-                open(args.expect, encoding="utf-8") as theirs:
+        with open(args.expect, encoding="utf-8") as theirs:
             comparison = compare(ours, theirs, args.tolerance)
     except OSError as exc:
         print(visible(f"ib2c: {exc.filename}: {exc.strerror}"), file=sys.stderr)
