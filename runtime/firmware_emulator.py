@@ -137,11 +137,13 @@ class Emulator:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The emulator's arguments (for `python -m` and `ib2c emulate`)."""
-    parser.add_argument("robot", metavar="ROBOT.yaml")
-    parser.add_argument("--world", metavar="WORLD.yaml")
+    parser.add_argument("robot", metavar="ROBOT.yaml", help="the robot the firmware drives")
+    parser.add_argument("--world", metavar="WORLD.yaml",
+                        help="world description (default: an empty plane)")
     parser.add_argument("--period", type=float, default=0.02, help="simulation step [s]")
-    parser.add_argument("--seconds", type=float, default=math.inf)
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seconds", type=float, default=math.inf,
+                        help="stop after this simulated time [s] (default: until a signal)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of every sensor's noise")
     parser.add_argument("--report", metavar="FILE", help="write the JSON report here")
     parser.add_argument("--build", metavar="DIR", default=str(Path(".build") / "firmware"),
                         help="where the firmware is compiled (default .build/firmware)")

@@ -145,3 +145,16 @@ def test_check_json_names_the_files_checked(capsys):
     files = json.loads(capsys.readouterr().out)["files"]
     assert [(f["file"], f["errors"] > 0) for f in files] == [(str(TURN_AND_STOP), False),
                                                             (str(bad), True)]
+
+
+def test_every_flag_has_help():
+    import argparse
+
+    from ib2c.cli.main import parser
+
+    top, _ = parser(None)
+    (commands,) = [a for a in top._actions if isinstance(a, argparse._SubParsersAction)]
+    missing = [(name, action.dest) for name, sub in commands.choices.items()
+               for action in sub._actions
+               if not action.help and not isinstance(action, argparse._HelpAction)]
+    assert missing == []

@@ -12,6 +12,11 @@ import sys
 from collections.abc import Sequence
 
 from ib2c import __version__
+from ib2c.cli.console import configure
+
+# Modules of the extras (pyproject.toml): a command that needs one names the extra to install.
+EXTRAS = {"pymunk": "sim", "pybullet": "sim", "matplotlib": "sim", "mcap": "sim", "PIL": "sim",
+          "aiohttp": "sim", "tqdm": "sim", "serial": "hardware", "cobs": "hardware"}
 
 COMMANDS: tuple[tuple[str, str], ...] = (
     ("check", "validate and analyse a network"),
@@ -38,6 +43,7 @@ def parser(argv: Sequence[str] | None = None) -> tuple[argparse.ArgumentParser, 
     top = argparse.ArgumentParser(prog="ib2c", description="Design tool for iB2C behaviour "
                                   "networks.")
     top.add_argument("--version", action="version", version=f"ib2c {__version__}")
+    _add_verbosity(top, 0)
     sub = top.add_subparsers(dest="command", metavar="COMMAND")
     chosen = _chosen(argv)
     handlers = {}
@@ -51,8 +57,17 @@ def parser(argv: Sequence[str] | None = None) -> tuple[argparse.ArgumentParser, 
         module = importlib.import_module(module_name)
         command = sub.add_parser(name, help=help_text, description=module.__doc__)
         module.configure(command)
+        _add_verbosity(command, argparse.SUPPRESS)
         handlers[name] = module.run
     return top, handlers
+
+
+def _add_verbosity(parser: argparse.ArgumentParser, default) -> None:
+    """-v and -q, before or after the subcommand (SUPPRESS there keeps the top level's count)."""
+    parser.add_argument("-v", "--verbose", action="count", default=default,
+                        help="also print details (timings, the choices a command made)")
+    parser.add_argument("-q", "--quiet", action="count", default=default,
+                        help="print errors and warnings only (no summary, no progress bar)")
 
 
 def _chosen(argv: Sequence[str] | None) -> str | None:
@@ -67,18 +82,35 @@ def _chosen(argv: Sequence[str] | None) -> str | None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script."""
     words = list(sys.argv[1:] if argv is None else argv)
-    top, handlers = parser(words)
+    try:
+        top, handlers = parser(words)
+    except ModuleNotFoundError as error:
+        return _missing_extra(error, _chosen(words) or "ib2c")
     args = top.parse_args(words)
     if args.command is None:
         top.print_help()
         return 2
+    configure(args.verbose - args.quiet)
     try:
         return int(handlers[args.command](args))
     except KeyboardInterrupt:
         print("ib2c: interrupted", file=sys.stderr)
         return 130
+    except ModuleNotFoundError as error:
+        return _missing_extra(error, args.command)
     except BrokenPipeError:
         return 0
+
+
+def _missing_extra(error: ModuleNotFoundError, command: str) -> int:
+    """Name the extra that installs a missing module; re-raise for any other module."""
+    root = (error.name or "").split(".")[0]
+    extra = EXTRAS.get(root)
+    if extra is None:
+        raise error
+    print(f"ib2c: `ib2c {command}` needs the {extra} extra (module {root} is not installed): "
+          f"pip install 'ib2c[{extra}]'", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":

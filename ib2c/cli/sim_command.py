@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -34,41 +35,12 @@ from ib2c.cli.common import (
     refuse_file,
     robot_file,
 )
+from ib2c.cli.console import detail, quiet, report
 from ib2c.cli.monitor_option import add_monitor_arguments, linger, open_monitor
+from ib2c.cli.progress import ProgressBar
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.report import visible
 from ib2c.runtime.backends.base import BACKENDS
-
-
-class ProgressBar:
-    """A one-line progress bar on stderr, silent when stderr is not a terminal.
-
-    Args:
-        label: text before the bar.
-        stream: where to draw (default stderr).
-        enabled: force on or off; None decides by `stream.isatty()`.
-    """
-
-    def __init__(self, label: str, stream=None, enabled: bool | None = None) -> None:
-        self.stream = stream if stream is not None else sys.stderr
-        self.enabled = self.stream.isatty() if enabled is None else enabled
-        self.label = label
-        self.shown = -1
-
-    def __call__(self, done: int, total: int) -> None:
-        """Redraw when the shown percentage changes."""
-        if not self.enabled or total <= 0:
-            return
-        percent = 100 * done // total
-        if percent == self.shown:
-            return
-        self.shown = percent
-        filled = 30 * done // total
-        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (30 - filled)}] {percent:3d}%")
-        if done >= total:
-            self.stream.write("\n")
-        self.stream.flush()
-
 
 # The run keeps every cycle's inputs, trace row, pose and readings in memory for the files and
 # plots written at its end, about 32 bytes a value: this bounds the run to about 640 MB.
@@ -104,7 +76,9 @@ def configure(parser) -> None:
                         help="robot description (default: the network's `robot:`)")
     parser.add_argument("--world", metavar="WORLD.yaml", help="world description (default: "
                         "an empty plane)")
-    parser.add_argument("--backend", choices=BACKENDS, default="pymunk")
+    parser.add_argument("--backend", choices=BACKENDS, default="pymunk",
+                        help="physics engine: pymunk (2-D, fast) or pybullet (3-D bodies and "
+                        "contacts); the same robot and world files (default pymunk)")
     parser.add_argument("--controller", choices=("interpreter", "python"), default="interpreter",
                         help="run the reference interpreter or the generated Python controller "
                         "(the same trace, faster; run-time monitors only with the interpreter)")
@@ -191,7 +165,33 @@ def _report_plans(result, robot, world, start, travelled: float) -> None:
                      f"the {len(goals)} goals reached "
                      f"{shortest:.2f} m (on {SHORTEST_RESOLUTION * 100:g} cm cells), travelled/"
                      f"shortest {travelled / shortest:.2f}")
-        print(line)
+        report(line)
+
+
+def turned(pose) -> float:
+    """The heading's total change over a run, unwrapped [rad]; pose rows (t, x, y, theta)."""
+    if len(pose) < 2:
+        return 0.0
+    heading = np.unwrap(np.array([row[3] for row in pose], dtype=float))
+    return float(np.abs(np.diff(heading)).sum())
+
+
+def run_summary(network: str, seconds: float, backend: str, travelled: float, rotation: float,
+                collisions: int, reached: int, goals: int) -> str:
+    """The run's summary line; what does not apply (goals in a world without any) is left out.
+
+    >>> run_summary("spin", 2.0, "pymunk", 0.0, 6.3, 0, 0, 0)[34:]
+    '0.00 m travelled, turned 6.30 rad (1.00 turns), 0 collisions'
+    >>> run_summary("tour", 9.5, "pymunk", 4.25, 0.0, 2, 1, 3)
+    'tour: 9.50 s simulated on pymunk, 4.25 m travelled, 2 collisions, 1/3 goals reached'
+    """
+    parts = [f"{network}: {seconds:.2f} s simulated on {backend}", f"{travelled:.2f} m travelled"]
+    if rotation >= 0.005:
+        parts.append(f"turned {rotation:.2f} rad ({rotation / (2 * math.pi):.2f} turns)")
+    parts.append(f"{collisions} collision{'s' if collisions != 1 else ''}")
+    if goals:
+        parts.append(f"{reached}/{goals} goals reached")
+    return ", ".join(parts)
 
 
 def run(args) -> int:
@@ -254,9 +254,13 @@ def run(args) -> int:
                                 estimate=estimate, compared=compared,
                                 map_period=args.map_period)
         session, server = open_monitor(args, ir, controller, world, body_reach(robot.body))
-        run_result = simulation.run(args.seconds, seed=args.seed, start=start,
-                                    progress=ProgressBar(f"{ir.name} ({args.backend})"),
+        bar = ProgressBar(f"{ir.name} ({args.backend})", enabled=False if quiet() else None)
+        began = time.perf_counter()
+        run_result = simulation.run(args.seconds, seed=args.seed, start=start, progress=bar,
                                     stop_when_done=args.until_goals, on_cycle=session)
+        bar.finish()
+        detail(f"{len(run_result.pose)} cycles in {time.perf_counter() - began:.2f} s of wall "
+               f"time on {args.backend} with the {args.controller}")
         if session is not None:
             session.finish()
     except (BindingError, CycleError) as error:
@@ -285,14 +289,14 @@ def run(args) -> int:
     trajectory = run_result.trajectory
     travelled = float(sum(((trajectory[1:, :2] - trajectory[:-1, :2]) ** 2).sum(axis=1) ** 0.5)) \
         if len(trajectory) > 1 else 0.0
-    print(f"{ir.name}: {len(run_result.pose) * ir.dt:.2f} s simulated on {args.backend}, "
-          f"{travelled:.2f} m travelled, {run_result.collisions} collisions, "
-          f"{run_result.goals_reached}/{len(world.goals)} goals reached")
+    report(run_summary(ir.name, len(run_result.pose) * ir.dt, args.backend, travelled,
+                       turned(run_result.pose), run_result.collisions,
+                       run_result.goals_reached, len(world.goals)))
     for module in ([estimate[0].rsplit(".", 1)[0]] if estimate else []) + compared:
         position, heading = run_result.localization_errors(
             None if module == estimate[0].rsplit(".", 1)[0] else module)
         if len(position):
-            print(f"localization (`{module}` against the true pose): position error mean "
+            report(f"localization (`{module}` against the true pose): position error mean "
                   f"{np.nanmean(position):.3f} m, max {np.nanmax(position):.3f} m; heading "
                   f"error mean {math.degrees(np.nanmean(heading)):.2f}°, max "
                   f"{math.degrees(np.nanmax(heading)):.2f}°")
@@ -303,10 +307,10 @@ def run(args) -> int:
 
         geometry = world.geometry()
         for module, snapshots in run_result.maps.items():
-            print(f"map (`{module}` against the world): "
+            report(f"map (`{module}` against the world): "
                   f"{map_agreement(snapshots[-1][1], geometry).describe()}")
     if monitor.violations:
-        print(f"monitors: {monitor.summary()}"
+        report(f"monitors: {monitor.summary()}"
               + ("" if args.violations else " (--violations FILE lists each)"))
         if args.violations:
             try:
@@ -315,7 +319,7 @@ def run(args) -> int:
             except OSError as exc:
                 print(visible(f"ib2c: {args.violations}: {exc.strerror}"), file=sys.stderr)
                 return EXIT_USAGE
-    print("wrote " + ", ".join(str(p) for p in written))
+    report("wrote " + ", ".join(str(p) for p in written))
     linger(server)
     if args.max_collisions is not None and run_result.collisions > args.max_collisions:
         print(visible(f"ib2c: {run_result.collisions} collisions (allowed: {args.max_collisions})"),

@@ -17,7 +17,8 @@ from ib2c.library import registry
 def configure(parser) -> None:
     """Arguments of `ib2c skills`."""
     parser.add_argument("name", nargs="?", help="one skill, e.g. behaviour.turn_to_bearing")
-    parser.add_argument("--format", choices=("text", "json"), default="text")
+    parser.add_argument("--format", choices=("text", "json"), default="text",
+                        help="output format (default text)")
 
 
 def run(args) -> int:

@@ -19,12 +19,15 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-import pybullet
 
 from ib2c.designer.robot_description import RobotSpec
 from ib2c.runtime.backends.base import PHYSICS_RATE, Backend
+from ib2c.runtime.backends.muted_output import muted_native_output
 from ib2c.runtime.backends.urdf import robot_urdf, wheel_layout
 from ib2c.runtime.world_description import WorldSpec
+
+with muted_native_output():  # pybullet prints its build time on import: not the run's output
+    import pybullet
 
 OBSTACLE_HEIGHT = 0.5
 ROBOT_GROUP, WORLD_GROUP = 4, 1
