@@ -7,9 +7,12 @@ sin. The same rule integrates a gyro into a heading (eq. 3.1).
 
 from __future__ import annotations
 
-import numpy as np
+from typing import TYPE_CHECKING
 
 from ib2c.library import mathfn
+
+if TYPE_CHECKING:  # numpy only for the batch forms: a controller's per-cycle form needs none
+    import numpy as np
 
 
 def integrate_trapezoid(rates: np.ndarray, dt: float, initial: float = 0.0) -> np.ndarray:
@@ -23,9 +26,12 @@ def integrate_trapezoid(rates: np.ndarray, dt: float, initial: float = 0.0) -> n
     Returns:
         Integral at every sample, starting with `initial` [unit].
 
+    >>> import numpy as np
     >>> integrate_trapezoid(np.array([0.0, 1.0, 2.0]), 1.0).tolist()
     [0.0, 0.5, 2.0]
     """
+    import numpy as np
+
     rates = np.asarray(rates, dtype=float)
     out = np.empty(rates.shape)
     out[0] = initial
@@ -49,9 +55,12 @@ def dead_reckon(speeds: np.ndarray, yaw_rates: np.ndarray, dt: float, x: float =
     Returns:
         Array of shape (n, 3) with rows (x_i, y_i, ψ_i) [m, m, rad].
 
+    >>> import numpy as np
     >>> dead_reckon(np.array([1.0, 1.0]), np.zeros(2), 0.5).tolist()
     [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0]]
     """
+    import numpy as np
+
     speeds = np.asarray(speeds, dtype=float)
     headings = integrate_trapezoid(yaw_rates, dt, heading)
     poses = np.empty((speeds.shape[0], 3))
