@@ -17,6 +17,7 @@ from ib2c.cli.console import configure
 # Modules of the extras (pyproject.toml): a command that needs one names the extra to install.
 EXTRAS = {"pymunk": "sim", "pybullet": "sim", "matplotlib": "sim", "mcap": "sim", "PIL": "sim",
           "aiohttp": "sim", "tqdm": "sim", "serial": "hardware", "cobs": "hardware"}
+NEEDS_BOTH = frozenset({"run"})  # a robot run records its trace like a simulated one
 
 COMMANDS: tuple[tuple[str, str], ...] = (
     ("check", "validate and analyse a network"),
@@ -108,8 +109,10 @@ def _missing_extra(error: ModuleNotFoundError, command: str) -> int:
     extra = EXTRAS.get(root)
     if extra is None:
         raise error
-    print(f"ib2c: `ib2c {command}` needs the {extra} extra (module {root} is not installed): "
-          f"pip install 'ib2c[{extra}]'", file=sys.stderr)
+    extra = "sim,hardware" if command in NEEDS_BOTH else extra
+    plural = "s" if "," in extra else ""
+    print(f"ib2c: `ib2c {command}` needs the {extra} extra{plural} (module {root} is not "
+          f"installed): pip install 'ib2c[{extra}]'", file=sys.stderr)
     return 2
 
 
