@@ -1,4 +1,9 @@
-"""Print the JSON Schema of network files, so editors can validate and autocomplete them."""
+"""Print the JSON Schema of network, robot or world files, so editors validate and complete them.
+
+Each has an `$id`; `schemas/` holds the published copies. A first line
+`# yaml-language-server: $schema=PATH/network.schema.json` lets VS Code's YAML extension use
+one (docs/language.md).
+"""
 
 from __future__ import annotations
 
@@ -6,17 +11,19 @@ import json
 import sys
 
 from ib2c.cli.common import EXIT_OK, EXIT_USAGE
-from ib2c.designer.language import json_schema
+from ib2c.designer.schemas import SCHEMA_IDS, schema
 
 
 def configure(parser) -> None:
     """Arguments of `ib2c schema`."""
+    parser.add_argument("--kind", choices=tuple(SCHEMA_IDS), default="network",
+                        help="which files the schema describes (default network)")
     parser.add_argument("-o", "--output", metavar="FILE", help="write to FILE")
 
 
 def run(args) -> int:
     """Print or write the schema."""
-    text = json.dumps(json_schema(), indent=2, sort_keys=True)
+    text = json.dumps(schema(args.kind), indent=2, sort_keys=True)
     if not args.output:
         print(text)
         return EXIT_OK
