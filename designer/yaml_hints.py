@@ -30,11 +30,9 @@ def indentation_hint(text: str, line: int) -> str | None:
     for number, indent in reversed(written):
         if not line - LOOK_BACK <= number <= line:
             continue
-        if counts[indent] == 1:
-            # Its siblings are most likely the lines after it, which the parser could not place.
-            after = [other for k, other in written if k > number]
-            near = after[0] if after else None
+        # Its siblings are most likely the lines after it, which the parser could not place.
+        after = [other for k, other in written if k > number]
+        if counts[indent] == 1 and after:
             return (f"line {number} is indented {indent} spaces, which no other line is: "
-                    "keys of one mapping line up"
-                    + (f" ({near} spaces?)" if near is not None else ""))
+                    f"keys of one mapping line up ({after[0]} spaces?)")
     return None

@@ -171,6 +171,8 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        if line > max(1, len(text.splitlines())):  # the end of the file: its last line
+            line, column = max(1, len(text.splitlines())), 1
         problem = exc.problem or exc.context or "invalid YAML"
         raise _error(file, line, column, "E101", f"YAML syntax error: {problem}",
                      _subscript_hint(text, line) or indentation_hint(text, line)
