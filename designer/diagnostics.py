@@ -33,6 +33,7 @@ CODES: dict[str, str] = {
     "E106": "invalid value",
     "E107": "duplicate key",
     "E108": "document too complex (alias expansion or nesting)",
+    "E109": "expression with commas inside a flow collection (not plain YAML)",
     "E110": "expression syntax error",
     "E201": "unknown behaviour",
     "E202": "unknown network input",

@@ -32,6 +32,7 @@ from ib2c.designer.ir import (
 )
 from ib2c.designer.language import BehaviourSpec, NetworkSpec, ParamSpec
 from ib2c.designer.loader import locate, validate
+from ib2c.designer.plain_yaml import dialect_diagnostics
 from ib2c.designer.resolve_expressions import ExpressionBuilding
 from ib2c.designer.resolve_skills import SkillBinding
 from ib2c.designer.robot_values import RobotValues
@@ -114,6 +115,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
             return None
         self.sources.setdefault(shown, document.sha256)
         self.diagnostics.extend(unit_diagnostics(spec, document))
+        self.diagnostics.extend(dialect_diagnostics(document))
         self.loaded[key] = (spec, document)
         return self.loaded[key]
 
@@ -187,6 +189,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
         """An E216 at `robot:` when the robot file it names cannot be read."""
         if path.is_file():
             return
+        self.robot_values = RobotValues(path, written, missing_reported=True)
         pos = locate(document.root, ("robot",))
         try:
             near = sorted(p.name for p in path.parent.glob("*.yaml"))

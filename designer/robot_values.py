@@ -32,14 +32,17 @@ class RobotValues:
     Args:
         path: the robot file, or None when the network names none.
         shown: how diagnostics name the file (default: `path`).
+        missing_reported: the file is known to be missing and this was reported.
     """
 
-    def __init__(self, path: Path | str | None, shown: str | None = None) -> None:
+    def __init__(self, path: Path | str | None, shown: str | None = None,
+                 missing_reported: bool = False) -> None:
         self.path = None if path is None else Path(path)
         self.shown = shown if shown is not None else (str(path) if path is not None else None)
         self.diagnostics: list[Diagnostic] = []
         self._tree: dict | None = None
-        self._failed = False
+        # A robot file already reported missing (E216) gives no values and no more diagnostics.
+        self._failed = missing_reported
 
     def _load(self, pos: SourcePosition) -> dict | None:
         if self._tree is not None or self._failed:

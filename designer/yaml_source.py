@@ -96,6 +96,9 @@ class YamlDocument:
     text: str
     sha256: str
     root: YNode
+    # Expressions whose commas YAML itself would split (`{v: clamp(x, -1, 1)}`), joined back:
+    # (start, end) character offsets into `text`, for the warning and `ib2c fmt`.
+    rejoined: tuple[tuple[int, int], ...] = ()
 
     def lines(self) -> list[str]:
         """The source lines (for printing carets)."""
@@ -185,7 +188,7 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
         raise _error(file, 1, 1, "E100", "empty document")
     builder = _Builder(file, text)
     root = builder.build(composed, 0)
-    return YamlDocument(file, text, sha256, root)
+    return YamlDocument(file, text, sha256, root, tuple(builder.rejoined))
 
 
 _COLLECTION_STARTS = frozenset({"SequenceStartEvent", "MappingStartEvent"})
@@ -249,6 +252,7 @@ class _Builder:
         self.text = text
         self.count = 0
         self.stack: set[int] = set()
+        self.rejoined: list[tuple[int, int]] = []
 
     def position(self, node: Node) -> SourcePosition:
         start, end = node.start_mark, node.end_mark
@@ -341,6 +345,7 @@ class _Builder:
         if first is last:
             return first
         text = self.text[first.start_mark.index:last.end_mark.index]
+        self.rejoined.append((first.start_mark.index, last.end_mark.index))
         return ScalarNode("tag:yaml.org,2002:str", text, first.start_mark, last.end_mark)
 
     def scalar(self, node: ScalarNode) -> YScalar:

@@ -126,6 +126,12 @@ behaviours:
     expressions = dict(result.ir.node("b").outputs)
     assert expressions["w"].text == "clamp(2 * e, -1.5, 1.5)"
     assert expressions["u"].text == "max(e, 0)"
+    # Read as before, but not plain YAML: a warning at each, with the fix.
+    warnings = [(d.code, d.severity.value, d.line, d.column) for d in result.diagnostics
+                if d.code == "E109"]
+    line = next(k for k, text in enumerate(result.sources[str(tmp_path / "net.yaml")], 1)
+                if "outputs: {w:" in text)
+    assert warnings == [("E109", "warning", line, 18), ("E109", "warning", line, 46)]
 
 
 def test_expression_error_column_inside_text(tmp_path):

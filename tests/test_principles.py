@@ -135,7 +135,7 @@ def test_nonlinear_functions_use_sound_enclosures(tmp_path: Path) -> None:
 def test_derived_limit_and_goal_state_codes(tmp_path: Path) -> None:
     path = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n"
                     "    rating: ramp(d, 2, 0.5)\n    activity: iota * rating\n"
-                    "    derived: {fine: activity * 0.5, bad: min(1, activity + 0.1)}")
+                    "    derived: {fine: activity * 0.5, bad: \"min(1, activity + 0.1)\"}")
     result = check_network(path)
     bad = [d for d in result.diagnostics if d.code == "P102"]
     assert len(bad) == 1 and "bad" in bad[0].message

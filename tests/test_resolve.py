@@ -294,14 +294,14 @@ behaviours:
   b:
     stimulation: 1
     inputs: {d: d, t: t, e: e}
-    outputs: {sum: d + t, near: select(d < t, 1, 0), fine: d - 0.3 + gain, angle: e + 1}
+    outputs: {sum: d + t, near: "select(d < t, 1, 0)", fine: d - 0.3 + gain, angle: e + 1}
     rating: ramp(d, 0, t)
     activity: iota
 outputs: {y: {from: b.fine, unit: rad}, z: {from: b.angle, unit: rad}}
 """)
     got = {(d.code, d.line, d.column): d.message for d in result.diagnostics}
     assert got[("E208", 10, 20)] == "unit mismatch: `d + t` adds [m] and [s]"
-    assert got[("E208", 10, 40)] == "unit mismatch: `d < t` compares [m] and [s]"
+    assert got[("E208", 10, 41)] == "unit mismatch: `d < t` compares [m] and [s]"  # after the quote
     assert got[("E208", 11, 13)] == "unit mismatch: `ramp(d, 0, t)` mixes [m] and [s]"
     # the inferred [m] of `fine` meets the declared [rad] of the network output
     assert got[("E208", 13, 21)] == ("unit mismatch: `b.fine` is in [m] but network output `y` "
@@ -316,7 +316,7 @@ behaviours:
   b:
     stimulation: 1
     inputs: {d: d, v: v}
-    outputs: {u: min(d / 5, 1) + max(v * 0.5, 0.1), w: exp(-2 * d) + sin(d)}
+    outputs: {u: "min(d / 5, 1) + max(v * 0.5, 0.1)", w: exp(-2 * d) + sin(d)}
     rating: clamp(d / 5, 0, 1)
     activity: iota * rating
 """)

@@ -121,7 +121,7 @@ behaviours:
     stimulation: go
     inhibition: [avoid_right, follow_left_out, follow_right_in]
     inputs: {b: goal.bearing}
-    outputs: {omega: clamp(2 * b, 0, w_max)}
+    outputs: {omega: "clamp(2 * b, 0, w_max)"}
     rating: ramp(b, 0, 0.5)
     activity: iota * ramp(b, 0.02, 0.2)
 
@@ -129,7 +129,7 @@ behaviours:
     stimulation: go
     inhibition: [avoid_left, follow_right_out, follow_left_in]
     inputs: {b: goal.bearing}
-    outputs: {omega: -clamp(-2 * b, 0, w_max)}
+    outputs: {omega: "-clamp(-2 * b, 0, w_max)"}
     rating: ramp(b, 0, -0.5)
     activity: iota * ramp(b, -0.02, -0.2)
 
@@ -147,14 +147,14 @@ behaviours:
     stimulation: go
     inhibition: [avoid_right]
     inputs: {l: clearance.left, b: goal.bearing}
-    outputs: {omega: clamp(2 * (l - d_side), 0, w_follow)}
+    outputs: {omega: "clamp(2 * (l - d_side), 0, w_follow)"}
     rating: ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side + 0.1)
     activity: iota * rating
 
   follow_left_out:             # omega < 0: away from a wall on the left that comes too close
     stimulation: go
     inputs: {l: clearance.left, b: goal.bearing}
-    outputs: {omega: -clamp(2 * (d_side - l), 0, w_follow)}
+    outputs: {omega: "-clamp(2 * (d_side - l), 0, w_follow)"}
     rating: ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side - 0.1)
     activity: iota * rating
 
@@ -162,14 +162,14 @@ behaviours:
     stimulation: go
     inhibition: [avoid_left]
     inputs: {r: clearance.right, b: goal.bearing}
-    outputs: {omega: -clamp(2 * (r - d_side), 0, w_follow)}
+    outputs: {omega: "-clamp(2 * (r - d_side), 0, w_follow)"}
     rating: ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side + 0.1)
     activity: iota * rating
 
   follow_right_out:            # omega > 0: away from a wall on the right
     stimulation: go
     inputs: {r: clearance.right, b: goal.bearing}
-    outputs: {omega: clamp(2 * (d_side - r), 0, w_follow)}
+    outputs: {omega: "clamp(2 * (d_side - r), 0, w_follow)"}
     rating: ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side - 0.1)
     activity: iota * rating
 

@@ -30,6 +30,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("replay", "show a recorded MCAP trace on the monitor page"),
     ("emulate", "run the reference firmware as a simulated robot on a pty"),
     ("skills", "list the library's skills and their signatures"),
+    ("fmt", "rewrite network files as plain YAML (quoted expressions)"),
     ("schema", "print the JSON Schema of network, robot or world files"),
 )
 

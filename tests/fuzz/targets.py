@@ -40,7 +40,7 @@ behaviours:
   drive:
     stimulation: go
     inputs: {beta: bearing, d: distance}
-    outputs: {v: 0.2 * clamp(d, 0, 1), rot: clamp(beta, -1, 1)}
+    outputs: {v: "0.2 * clamp(d, 0, 1)", rot: "clamp(beta, -1, 1)"}
     rating: 0
     activity: iota
 outputs:

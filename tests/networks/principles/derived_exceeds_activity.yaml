@@ -11,6 +11,6 @@ behaviours:
     outputs: {v: 0.2}
     rating: ramp(d, 2.0, 0.5)
     activity: iota * rating
-    derived: {half: min(1, 2 * activity)}
+    derived: {half: "min(1, 2 * activity)"}
 outputs:
   v: {from: lead.v}

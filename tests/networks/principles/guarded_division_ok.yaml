@@ -9,7 +9,7 @@ behaviours:
   near:
     stimulation: 1
     inputs: {d: d}
-    outputs: {v: select(d > 0.1, 0.5 / d, 5)}
+    outputs: {v: "select(d > 0.1, 0.5 / d, 5)"}
     rating: ramp(d, 1.0, 0.2)
     activity: iota * rating
 outputs:
