@@ -29,6 +29,7 @@ curvature), and car-like steering angles are clipped to ±max_steer.
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping, Sequence
 
@@ -120,9 +121,11 @@ def input_sources(input_names: Sequence[str], available: Sequence[str],
         if source not in available:
             how = f"is bound to `{source}`, which is" if source != name else "is"
             offered = [n for n in available if vectors.get(n, ()) == shape]
+            close = difflib.get_close_matches(source, offered, n=1, cutoff=0.7)
             raise BindingError(
                 f"network input `{name}` {how} not a reading of robot `{robot.robot}`; "
-                f"bind it with `--bind {name}=READING` ("
+                + (f"did you mean `--bind {name}={close[0]}`? " if close else "")
+                + f"bind it with `--bind {name}=READING` ("
                 + (f"readings of shape [{shape[0]}]" if shape else "scalar readings")
                 + f": {', '.join(offered) or 'none'})")
         found = vectors.get(source, ())

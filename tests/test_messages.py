@@ -158,3 +158,20 @@ def test_every_flag_has_help():
                for action in sub._actions
                if not action.help and not isinstance(action, argparse._HelpAction)]
     assert missing == []
+
+
+def test_generate_through_a_file_says_so(tmp_path, capsys):
+    (tmp_path / "afile").write_text("")
+    assert main(["generate", str(TURN_AND_STOP), "--lang", "python",
+                 "-o", str(tmp_path / "afile" / "out")]) == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
+    assert main(["generate", str(TURN_AND_STOP), "--lang", "python",
+                 "-o", str(tmp_path / "new" / "out")]) == 0
+
+
+def test_a_misspelt_reading_gets_did_you_mean(tmp_path, capsys):
+    robot = EXAMPLES / "robots" / "diff_small.yaml"
+    assert main(["sim", str(TURN_AND_STOP), "--robot", str(robot), "--bind", "go=1",
+                 "--bind", "bearing=0.5", "--bind", "distance=frnt", "--seconds", "0.1",
+                 "-o", str(tmp_path)]) == 1
+    assert "did you mean `--bind distance=front`?" in capsys.readouterr().err

@@ -55,12 +55,19 @@ def output_folder_problem(path: str) -> str | None:
     folder = Path(path).parent
     if folder.is_dir():
         return None
+    blocking = file_in_the_way(folder)
+    if blocking is not None:
+        return f"`{blocking}` is a file, not a folder: write into a folder that exists"
+    return f"the folder `{folder}` does not exist: create it first (mkdir -p {folder})"
+
+
+def file_in_the_way(folder: str | Path) -> Path | None:
+    """The nearest existing path at or above `folder` when it is not a folder, else None."""
+    folder = Path(folder)
     for above in (folder, *folder.parents):
         if above.exists():
-            if above.is_dir():
-                break
-            return f"`{above}` is a file, not a folder: write into a folder that exists"
-    return f"the folder `{folder}` does not exist: create it first (mkdir -p {folder})"
+            return None if above.is_dir() else above
+    return None
 
 
 def refuse_file(path: str) -> bool:

@@ -13,7 +13,14 @@ from __future__ import annotations
 
 import sys
 
-from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.cli.common import (
+    EXIT_ERRORS,
+    EXIT_OK,
+    EXIT_USAGE,
+    add_network_argument,
+    file_in_the_way,
+    load_checked,
+)
 from ib2c.codegen.writer import LANGUAGES, CodegenError, render, write
 from ib2c.designer.report import visible
 
@@ -48,6 +55,11 @@ def run(args) -> int:
     except CodegenError as exc:
         print(visible(f"ib2c: {args.network}: {exc}"), file=sys.stderr)
         return EXIT_ERRORS
+    blocking = file_in_the_way(args.output)
+    if blocking is not None:
+        print(visible(f"ib2c: -o {args.output}: `{blocking}` is a file, not a folder: write "
+                      "into a folder, or a new one (created)"), file=sys.stderr)
+        return EXIT_USAGE
     try:
         paths = write(files, args.output)
     except OSError as exc:
