@@ -21,6 +21,7 @@ from ib2c.cli.common import (
     file_in_the_way,
     load_checked,
 )
+from ib2c.cli.console import report
 from ib2c.codegen.writer import LANGUAGES, CodegenError, render, write
 from ib2c.designer.report import visible
 
@@ -66,5 +67,5 @@ def run(args) -> int:
         print(visible(f"ib2c: {args.output}: {exc.strerror or exc}"), file=sys.stderr)
         return EXIT_USAGE
     for path in paths:
-        print(path)
+        report(str(path))
     return EXIT_OK
