@@ -332,6 +332,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
                 pos = locate(use.document.root, ("behaviours", name), key=True)
                 scope.error(pos, "E210", f"`{name}` names both a module and a behaviour")
             form = behaviour.form
+            known = True
             if form == "expression":
                 outputs = {o: None for o in (behaviour.outputs or {})}
                 derived = tuple(behaviour.derived)
@@ -339,14 +340,16 @@ class _Builder(SkillBinding, ExpressionBuilding):
                 signature = registry.signature(behaviour.skill or "")
                 outputs = {p.name: p.unit for p in signature.outputs} if signature else {}
                 derived = signature.derived if signature else ()
+                known = signature is not None
             elif form == "fusion":
                 outputs, derived = {o: None for o in (behaviour.fuse or [])}, ()
             else:
                 child = self.child(use, name, behaviour, report=False)
                 outputs = {o: s.unit for o, s in child.spec.outputs.items()} if child else {}
                 derived = ()
+                known = child is not None
             scope.declared[name] = Declared(name, "group" if form == "group" else "behaviour",
-                                            outputs, derived)
+                                            outputs, derived, known=known)
 
     def child(self, use: _Use, name: str, behaviour: BehaviourSpec,
               report: bool = True) -> _Use | None:
@@ -488,6 +491,8 @@ class _Builder(SkillBinding, ExpressionBuilding):
                 continue
             seen.add(ref.text)
             local = ref.node[len(scope.prefix):]
+            if not scope.declared[local].known:
+                continue  # its group file or skill is in error, reported there
             resolved.append((pos, ref, local, scope.declared[local]))
         absent = self.absent_fused(root, scope, name, fuse, resolved)
         if len(resolved) == 1 and len(behaviour.channels or ()) == 1:

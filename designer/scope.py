@@ -27,6 +27,9 @@ class Declared:
     # Shapes of module outputs; None while a vector's length is not known yet (its module
     # is resolved later in the file).
     shapes: dict[str, tuple[int, ...] | None] = field(default_factory=dict)
+    # False when its outputs are unknown because its group file or skill is itself in error
+    # (reported there): what it lacks then is no error of its own.
+    known: bool = True
 
 
 _SUBSCRIPT = re.compile(r"^(?P<base>[^\[]+)\[\s*(?P<first>[A-Za-z0-9_]*)\s*"
@@ -227,6 +230,8 @@ class Scope:
             return Ref(node, port, meta[port], pos, text)
         if port in declared.outputs:
             return Ref(node, port, SignalKind.CONTROL, pos, text)
+        if not declared.known:
+            return None
         self.error(pos, "E203", f"behaviour `{head}` has no output `{port}`",
                    hint=suggest(port, list(declared.outputs) + sorted(meta)))
         return None

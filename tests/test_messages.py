@@ -175,3 +175,18 @@ def test_a_misspelt_reading_gets_did_you_mean(tmp_path, capsys):
                  "--bind", "bearing=0.5", "--bind", "distance=frnt", "--seconds", "0.1",
                  "-o", str(tmp_path)]) == 1
     assert "did you mean `--bind distance=front`?" in capsys.readouterr().err
+
+
+def test_a_group_file_in_error_is_reported_once_not_through_its_users(tmp_path):
+    shutil.copytree(EXAMPLES / "03_grouped_drive", tmp_path / "g")
+    group = tmp_path / "g" / "groups" / "safety.yaml"
+    group.write_text(group.read_text() + "  broken: [\n")
+    errors = check_network(tmp_path / "g" / "network.yaml").errors
+    assert [(d.code, d.file) for d in errors] == [("E101", str(group))]
+
+
+def test_an_unknown_skill_is_reported_once_not_through_its_fusion(tmp_path):
+    shutil.copytree(EXAMPLES / "04_skills_wall_follower", tmp_path / "example")  # its robot
+    path = _mistake(tmp_path / "example", "skill: behaviour.stop_at_distance",
+                    "skill: behaviour.stop_at_distanc", tmp_path / "example" / "network.yaml")
+    assert [d.code for d in check_network(path).errors] == ["E204"]
