@@ -27,6 +27,9 @@ class Declared:
     # Shapes of module outputs; None while a vector's length is not known yet (its module
     # is resolved later in the file).
     shapes: dict[str, tuple[int, ...] | None] = field(default_factory=dict)
+    # False when its outputs are unknown because its group file or skill is itself in error
+    # (reported there): what it lacks then is no error of its own.
+    known: bool = True
 
 
 _SUBSCRIPT = re.compile(r"^(?P<base>[^\[]+)\[\s*(?P<first>[A-Za-z0-9_]*)\s*"
@@ -51,9 +54,17 @@ class Scope:
         """The qualified node name of a behaviour or module declared here."""
         return self.prefix + name
 
-    def error(self, pos: SourcePosition, code: str, message: str, hint: str | None = None) -> None:
-        """Record an error."""
-        self.diagnostics.append(pos.diagnostic(code, message, hint=hint))
+    def error(self, pos: SourcePosition, code: str, message: str, hint: str | None = None,
+              related: tuple[tuple[str, int, int, str], ...] = ()) -> None:
+        """Record an error (`related`: further positions as (file, line, column, text))."""
+        self.diagnostics.append(pos.diagnostic(code, message, hint=hint, related=related))
+
+    def declared_at(self, ref: Ref) -> SourcePosition | None:
+        """Where the value `ref` reads is declared: a network input's entry, else None."""
+        if ref.node is not None or ref.kind is SignalKind.CONSTANT:
+            return None
+        bound = self.inputs.get(ref.port)
+        return bound.pos if bound is not None else None
 
     def unit_of(self, ref: Ref) -> str | None:
         """The unit of the referenced value when it is known."""
@@ -219,6 +230,8 @@ class Scope:
             return Ref(node, port, meta[port], pos, text)
         if port in declared.outputs:
             return Ref(node, port, SignalKind.CONTROL, pos, text)
+        if not declared.known:
+            return None
         self.error(pos, "E203", f"behaviour `{head}` has no output `{port}`",
                    hint=suggest(port, list(declared.outputs) + sorted(meta)))
         return None

@@ -25,6 +25,7 @@ from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePosition
+from ib2c.designer.yaml_hints import indentation_hint
 
 MAX_FILE_BYTES = 8 * 1024 * 1024
 MAX_NODES = 200_000
@@ -95,6 +96,9 @@ class YamlDocument:
     text: str
     sha256: str
     root: YNode
+    # Expressions whose commas YAML itself would split (`{v: clamp(x, -1, 1)}`), joined back:
+    # (start, end) character offsets into `text`, for the warning and `ib2c fmt`.
+    rejoined: tuple[tuple[int, int], ...] = ()
 
     def lines(self) -> list[str]:
         """The source lines (for printing carets)."""
@@ -170,9 +174,12 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        if line > max(1, len(text.splitlines())):  # the end of the file: its last line
+            line, column = max(1, len(text.splitlines())), 1
         problem = exc.problem or exc.context or "invalid YAML"
         raise _error(file, line, column, "E101", f"YAML syntax error: {problem}",
-                     _subscript_hint(text, line)) from None
+                     _subscript_hint(text, line) or indentation_hint(text, line)
+                     ) from None
     except RecursionError:
         raise _error(file, 1, 1, "E108", "the document is nested too deeply") from None
     except (YAMLError, ValueError, TypeError) as exc:
@@ -181,7 +188,7 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
         raise _error(file, 1, 1, "E100", "empty document")
     builder = _Builder(file, text)
     root = builder.build(composed, 0)
-    return YamlDocument(file, text, sha256, root)
+    return YamlDocument(file, text, sha256, root, tuple(builder.rejoined))
 
 
 _COLLECTION_STARTS = frozenset({"SequenceStartEvent", "MappingStartEvent"})
@@ -245,6 +252,7 @@ class _Builder:
         self.text = text
         self.count = 0
         self.stack: set[int] = set()
+        self.rejoined: list[tuple[int, int]] = []
 
     def position(self, node: Node) -> SourcePosition:
         start, end = node.start_mark, node.end_mark
@@ -337,6 +345,7 @@ class _Builder:
         if first is last:
             return first
         text = self.text[first.start_mark.index:last.end_mark.index]
+        self.rejoined.append((first.start_mark.index, last.end_mark.index))
         return ScalarNode("tag:yaml.org,2002:str", text, first.start_mark, last.end_mark)
 
     def scalar(self, node: ScalarNode) -> YScalar:

@@ -54,6 +54,10 @@ def test_replay_serves_a_recorded_trace(tmp_path):
                  "-o", str(tmp_path)]) == 0
     process, url = serve(["replay", str(tmp_path / "trace.mcap"), "--monitor", "0"])
     try:
+        # Ctrl-C before the command waits for it would interrupt the command instead.
+        for line in process.stdout:
+            if "until Ctrl-C" in line:
+                break
         with urllib.request.urlopen(url + "network", timeout=10) as response:
             description = json.load(response)
         assert description["mode"] == "replay"

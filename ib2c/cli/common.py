@@ -44,6 +44,32 @@ def file_problem(path: str) -> str | None:
     return None
 
 
+def output_folder_problem(path: str) -> str | None:
+    """Why a file cannot be written at `path` because of its folder, with the fix, or None.
+
+    >>> output_folder_problem("/dev/null/g.svg")
+    '`/dev/null` is a file, not a folder: write into a folder that exists'
+    >>> output_folder_problem("/no/such/folder/g.svg")
+    'the folder `/no/such/folder` does not exist: create it first (mkdir -p /no/such/folder)'
+    """
+    folder = Path(path).parent
+    if folder.is_dir():
+        return None
+    blocking = file_in_the_way(folder)
+    if blocking is not None:
+        return f"`{blocking}` is a file, not a folder: write into a folder that exists"
+    return f"the folder `{folder}` does not exist: create it first (mkdir -p {folder})"
+
+
+def file_in_the_way(folder: str | Path) -> Path | None:
+    """The nearest existing path at or above `folder` when it is not a folder, else None."""
+    folder = Path(folder)
+    for above in (folder, *folder.parents):
+        if above.exists():
+            return None if above.is_dir() else above
+    return None
+
+
 def refuse_file(path: str) -> bool:
     """Print why `path` cannot be read, if it cannot; tell whether it was refused."""
     problem = file_problem(path)

@@ -13,7 +13,15 @@ from __future__ import annotations
 
 import sys
 
-from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, load_checked
+from ib2c.cli.common import (
+    EXIT_ERRORS,
+    EXIT_OK,
+    EXIT_USAGE,
+    add_network_argument,
+    file_in_the_way,
+    load_checked,
+)
+from ib2c.cli.console import report
 from ib2c.codegen.writer import LANGUAGES, CodegenError, render, write
 from ib2c.designer.report import visible
 
@@ -48,11 +56,16 @@ def run(args) -> int:
     except CodegenError as exc:
         print(visible(f"ib2c: {args.network}: {exc}"), file=sys.stderr)
         return EXIT_ERRORS
+    blocking = file_in_the_way(args.output)
+    if blocking is not None:
+        print(visible(f"ib2c: -o {args.output}: `{blocking}` is a file, not a folder: write "
+                      "into a folder, or a new one (created)"), file=sys.stderr)
+        return EXIT_USAGE
     try:
         paths = write(files, args.output)
     except OSError as exc:
         print(visible(f"ib2c: {args.output}: {exc.strerror or exc}"), file=sys.stderr)
         return EXIT_USAGE
     for path in paths:
-        print(path)
+        report(str(path))
     return EXIT_OK
