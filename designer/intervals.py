@@ -37,6 +37,7 @@ from ib2c.designer.expressions import (
 )
 
 INF = math.inf
+_UNITS = (0.0, 1.0, -1.0)
 PI_UP = math.nextafter(math.pi, INF)
 """An upper bound of the real π (the double `math.pi` lies just below it)."""
 
@@ -77,7 +78,9 @@ class Interval:
         return Interval(min(self.lo, other.lo), max(self.hi, other.hi))
 
     def __add__(self, other: Interval) -> Interval:
-        return _outward(self.lo + other.lo, self.hi + other.hi)
+        # An endpoint whose float sum is exact (1 - 1, 1 + 0) is not widened, so that an
+        # activation of 1 · (1 - 1) is provably 0.
+        return Interval(_sum(self.lo, other.lo, -INF), _sum(self.hi, other.hi, INF))
 
     def __neg__(self) -> Interval:
         return Interval(-self.hi, -self.lo)
@@ -86,8 +89,15 @@ class Interval:
         return self + (-other)
 
     def __mul__(self, other: Interval) -> Interval:
-        products = [_times(a, b) for a in (self.lo, self.hi) for b in (other.lo, other.hi)]
-        return _outward(min(products), max(products))
+        if self.lo == self.hi == 0 or other.lo == other.hi == 0:
+            return Interval.point(0.0)  # exactly 0 times any real
+        products = [(_times(a, b), a in _UNITS or b in _UNITS)
+                    for a in (self.lo, self.hi) for b in (other.lo, other.hi)]
+        lo, lo_exact = min(products)
+        hi, hi_exact = max(products, key=lambda p: (p[0], not p[1]))
+        widened = _outward(lo, hi)
+        # A product with a factor 0 or ±1 is exact and is not widened.
+        return Interval(lo if lo_exact else widened.lo, hi if hi_exact else widened.hi)
 
     def reciprocal(self) -> Interval:
         """1/x over the interval, leaving out x = 0 (the whole line if 0 is inside)."""
@@ -111,6 +121,20 @@ def _times(a: float, b: float) -> float:
     if a == 0 or b == 0:
         return 0.0
     return a * b
+
+
+def _sum(a: float, b: float, toward: float) -> float:
+    """a + b, moved one ulp toward `toward` unless the float sum is exact (TwoSum error 0)."""
+    total = a + b
+    if math.isnan(total):
+        return toward
+    if math.isinf(total):
+        return total if math.isinf(a) or math.isinf(b) or total == toward \
+            else math.nextafter(total, toward)
+    back = total - a
+    if (a - (total - back)) + (b - back) == 0:
+        return total
+    return math.nextafter(total, toward)
 
 
 def _outward(lo: float, hi: float) -> Interval:

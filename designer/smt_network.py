@@ -9,6 +9,10 @@ behaviour's activity (in [0, ι] when the skill declares principle 1) and rating
 module output (its port range). So a query that is unsatisfiable here is impossible in the
 network; a model is a candidate the caller replays in the interpreter.
 
+One model serves many queries: each term is composed once, and `cone(build)` returns with the
+term `build` composes the facts of just the terms it reads, transitively, so a query stays the
+size of its cone however many others the model has composed before.
+
 >>> import z3
 >>> from ib2c.designer.check import check_network
 >>> model = NetworkModel(check_network("tests/fixtures/turn_and_stop.yaml").ir)
@@ -22,6 +26,9 @@ unsat
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Generic, TypeVar
 
 import z3
 
@@ -38,6 +45,23 @@ from ib2c.designer.proofs_fusion import fused
 from ib2c.designer.proofs_model import World, describe, ref_bounds
 from ib2c.designer.smt import meta, number
 from ib2c.library import registry
+
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class Cone(Generic[T]):
+    """A composed term and what a query on it needs.
+
+    Attributes:
+        term: what the caller composed.
+        facts: the facts of every term it reads, transitively, in a fixed order.
+        inputs: the variables of the network inputs among them, by name.
+    """
+
+    term: T
+    facts: list[z3.BoolRef]
+    inputs: dict[str, z3.ArithRef]
 
 
 class NetworkModel:
@@ -57,6 +81,46 @@ class NetworkModel:
         self._meta: dict[str, tuple[z3.ArithRef, z3.ArithRef, z3.ArithRef]] = {}
         self._busy: set[str] = set()
         self._fresh = 0
+        # Who composed what: every fact belongs to the term being composed (a behaviour's
+        # meta signals, or a variable), which records the terms it read.
+        self._owners: list[object] = [None]
+        self._own: dict[object, list[z3.BoolRef]] = {}
+        self._reads: dict[object, list[object]] = {}
+        self._signal_owner: dict[tuple[str, int], object] = {}
+
+    def _fact(self, *facts: z3.BoolRef) -> None:
+        self.facts.extend(facts)
+        self._own.setdefault(self._owners[-1], []).extend(facts)
+
+    def _read(self, owner: object) -> None:
+        if owner != self._owners[-1]:
+            self._reads.setdefault(self._owners[-1], []).append(owner)
+
+    def cone(self, build: Callable[[NetworkModel], T]) -> Cone[T]:
+        """What `build(model)` composes, with the facts and inputs of every term it reads.
+
+        Args:
+            build: composes a term (or anything) from the model.
+        """
+        query = object()
+        self._owners.append(query)
+        try:
+            term = build(self)
+        finally:
+            self._owners.pop()
+        facts: list[z3.BoolRef] = []
+        seen = {query}
+        pending = [query]
+        while pending:
+            owner = pending.pop()
+            facts += self._own.get(owner, ())
+            for read in self._reads.get(owner, ()):
+                if read not in seen:
+                    seen.add(read)
+                    pending.append(read)
+        self._reads.pop(query, None)
+        inputs = {name: term for name, term in self.inputs.items() if (name, 0) in seen}
+        return Cone(term, facts, inputs)
 
     def _variable(self, prefix: str, bounds: tuple[float, float] | None) -> z3.ArithRef:
         self._fresh += 1
@@ -68,9 +132,9 @@ class NetworkModel:
         if bounds is None:
             return
         if bounds[0] > -math.inf:
-            self.facts.append(term >= number(bounds[0]))
+            self._fact(term >= number(bounds[0]))
         if bounds[1] < math.inf:
-            self.facts.append(term <= number(bounds[1]))
+            self._fact(term <= number(bounds[1]))
 
     def signal(self, ref: Ref) -> z3.ArithRef:
         """The term of a referenced value."""
@@ -78,7 +142,18 @@ class NetworkModel:
             return number(ref.constant or 0.0)
         key = (ref.key, ref.delay)
         if key in self._signals:
+            self._read(self._signal_owner[key])
             return self._signals[key]
+        self._owners.append(key)
+        try:
+            term = self._compose(ref)
+        finally:
+            self._owners.pop()
+        self._read(self._signal_owner.setdefault(key, key))
+        self._signals[key] = term
+        return term
+
+    def _compose(self, ref: Ref) -> z3.ArithRef:
         if ref.delay or ref.node is None and ref.port not in {i.name for i in self.ir.inputs}:
             term = self._variable(ref.key, ref_bounds(ref, self.ir))
         elif ref.node is None:
@@ -88,7 +163,6 @@ class NetworkModel:
             self.inputs[ref.key] = term
         else:
             term = self._port(ref)
-        self._signals[key] = term
         return term
 
     def _port(self, ref: Ref) -> z3.ArithRef:
@@ -122,8 +196,16 @@ class NetworkModel:
 
     def meta(self, name: str) -> tuple[z3.ArithRef, z3.ArithRef, z3.ArithRef]:
         """(ι, r, a) of a behaviour."""
+        self._read(name)
         if name in self._meta:
             return self._meta[name]
+        self._owners.append(name)
+        try:
+            return self._compose_meta(name)
+        finally:
+            self._owners.pop()
+
+    def _compose_meta(self, name: str) -> tuple[z3.ArithRef, z3.ArithRef, z3.ArithRef]:
         self._busy.add(name)
         node = self.ir.node(name)
         inhibition: z3.ArithRef = number(0.0)
@@ -160,15 +242,17 @@ class NetworkModel:
             else:
                 shared[k] = self._variable(f"{node.name}.{names[k]}", bounds)
         world = World(problem, f"@{node.name}", shared, iota)
-        self.facts += [*world.encoder.side, *world.encoder.domain]
+        self._fact(*world.encoder.side, *world.encoder.domain)
         for name, expr in zip(node.derived_names, world.raw_derived, strict=True):
             self._signals[(f"{node.name}.derived.{name}", 0)] = meta(expr)
+            self._signal_owner[(f"{node.name}.derived.{name}", 0)] = node.name
         from ib2c.designer.smt import Encoder
 
         encoder = Encoder(world._variable, world._bounds)
         for (name, _), expr in zip(node.outputs, problem.outputs, strict=True):
             self._signals[(f"{node.name}.{name}", 0)] = encoder.real(expr)
-        self.facts += encoder.side
+            self._signal_owner[(f"{node.name}.{name}", 0)] = node.name
+        self._fact(*encoder.side)
         return iota, world.rating, world.activity
 
     def _skill(self, node: SkillBehaviour, iota: z3.ArithRef):
@@ -177,7 +261,7 @@ class NetworkModel:
         rating = self._variable(f"{node.name}.target_rating", (0.0, 1.0))
         activity = self._variable(f"{node.name}.activity", (0.0, 1.0))
         if "P1" in declared:
-            self.facts.append(activity <= iota)
+            self._fact(activity <= iota)
         if "P2" in declared and signature is not None and signature.activity == "iota * rating":
-            self.facts.append(activity == iota * rating)
+            self._fact(activity == iota * rating)
         return iota, rating, activity

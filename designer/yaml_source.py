@@ -23,6 +23,7 @@ from typing import Any
 from ruamel.yaml import YAML
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from ruamel.yaml.resolver import VersionedResolver
 
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePosition
 
@@ -164,6 +165,7 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
     # The safe loader composes through libyaml (ruamel.yaml.clib) when it is installed, seven
     # times faster than the pure parser; positions and tags are the same.
     yaml = YAML(typ="safe", pure=False)
+    yaml.Resolver = _Yaml12Resolver
     try:
         _bound_nesting(yaml, text, file)
         composed = yaml.compose(io.StringIO(text))
@@ -182,6 +184,19 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
     builder = _Builder(file, text)
     root = builder.build(composed, 0)
     return YamlDocument(file, text, sha256, root)
+
+
+class _Yaml12Resolver(VersionedResolver):
+    """ruamel's resolver with the YAML version fixed at 1.2, the one it used here anyway.
+
+    The libyaml parser keeps no scanner, so ruamel looked the version up through a raised and
+    caught AttributeError for every scalar, then fell back to 1.2: a third of composing.
+    """
+
+    @property
+    def processing_version(self) -> tuple[int, int]:
+        """The YAML version of every document: 1.2."""
+        return (1, 2)
 
 
 _COLLECTION_STARTS = frozenset({"SequenceStartEvent", "MappingStartEvent"})

@@ -9,20 +9,25 @@
   whose behaviour can be inactive): the robot keeps a stale command;
 - `W406` a network output that does not pass through a fusion behaviour.
 
-Impossibility (W402, W403) is proved with z3 on the composed network (`NetworkModel`); before
-that, a few interpreter runs over random and corner inputs show most behaviours active, which
-settles them without a solver. Possibility (W405) is a z3 model, replayed in the interpreter.
+- `W409` (a note) one of these that the solver could not decide within its resource limit.
+
+Impossibility (W402, W403) is proved on the composed network. Most behaviours need no solver:
+a few interpreter runs over random and corner inputs show most of them active, and interval
+enclosures propagated through the schedule (`MetaRanges`) prove many of the rest always 0.
+What remains is a z3 query on one shared `NetworkModel`, each query asserting the facts of its
+own cone, with a resource limit (`FLOW_RLIMIT`) instead of a time-out. Possibility (W405) is a
+z3 model, replayed in the interpreter.
 """
 
 from __future__ import annotations
 
 import random
-import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import z3
 
 from ib2c.designer.activity_flow import activity_graph, cycles
+from ib2c.designer.activity_ranges import MetaRanges, local_activity
 from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
 from ib2c.designer.ir import (
     ExpressionBehaviour,
@@ -37,9 +42,9 @@ from ib2c.designer.proofs_model import World, describe
 from ib2c.designer.smt import value_of
 from ib2c.designer.smt_network import NetworkModel
 
-FLOW_TIMEOUT_MS = 100
-FLOW_BUDGET_S = 2.0
-"""Wall-clock budget of the solver queries of one rule group; later queries are skipped."""
+FLOW_RLIMIT = 100_000
+"""z3 resource units one solver query may spend: a count of its steps, not time, so the same
+network gets the same verdicts on any machine; a query that runs out is reported undecided."""
 _SAMPLES = 160
 _SAMPLE_BUDGET = 2_000_000  # input elements drawn over all samples
 _RUN_BUDGET = 80_000  # behaviour evaluations over all samples: 160 runs up to 500 behaviours
@@ -49,14 +54,13 @@ _MIN_SAMPLES = 8
 def check(context) -> Iterator[Diagnostic]:
     """Yield the activity-flow warnings."""
     ir: NetworkIR = context.ir
-    timeout = int(context.options.get("flow_timeout_ms", FLOW_TIMEOUT_MS))
     graph = activity_graph(ir)
     yield from _cycles(ir, graph)
     yield from _unused(ir)
-    budget = float(context.options.get("flow_budget_s", FLOW_BUDGET_S))
+    prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)))
     active, activated = _observed(ir)
-    yield from _dead(ir, active, activated, timeout, time.monotonic() + budget)
-    yield from _outputs(ir, timeout, time.monotonic() + budget)
+    yield from _dead(ir, active, activated, prover)
+    yield from _outputs(ir, prover)
 
 
 def _warning(ref_pos, code: str, message: str, **extra) -> Diagnostic:
@@ -155,58 +159,95 @@ def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
     return active, activated
 
 
-def _impossible(ir: NetworkIR, condition, timeout: int) -> bool:
-    """Tell whether z3 proves `condition(model)` unsatisfiable on the composed network.
+class _Prover:
+    """The solver queries of the rule, on one model whose terms all queries share."""
 
-    Each query composes only the terms it needs, so its facts stay those of its cone.
-    """
-    model = NetworkModel(ir)
-    term = condition(model)
-    solver = z3.Solver()
-    solver.set("timeout", timeout)
-    solver.add(term)
-    solver.add(*model.facts)
-    return solver.check() == z3.unsat
+    def __init__(self, ir: NetworkIR, rlimit: int) -> None:
+        self.ir = ir
+        self.rlimit = rlimit
+        self.model = NetworkModel(ir)
+        self.ranges = MetaRanges(ir)
 
+    def solve(self, condition: Callable[[NetworkModel], z3.BoolRef]):
+        """z3's verdict on `condition(model)` with the facts of its cone, the solver, the cone."""
+        cone = self.model.cone(condition)
+        solver = z3.Solver()
+        solver.set("rlimit", self.rlimit)
+        solver.add(cone.term, *cone.facts)
+        return solver.check(), solver, cone
 
-def _locally_idle(ir: NetworkIR, node) -> bool:
-    """The behaviour's own activity is 0 over its own ranges (sound: they enclose the network)."""
-    if not isinstance(node, ExpressionBehaviour):
-        return False
-    problem, _ = describe(node, ir)
-    world = World(problem, "")
-    solver = z3.Solver()
-    solver.set("timeout", FLOW_TIMEOUT_MS)
-    solver.add(*world.constraints(), world.activity > 0)
-    return solver.check() == z3.unsat
+    def impossible(self, condition: Callable[[NetworkModel], z3.BoolRef]) -> bool | None:
+        """True when `condition(model)` is unsatisfiable, False when it is not, None: undecided."""
+        result = self.solve(condition)[0]
+        return None if result == z3.unknown else result == z3.unsat
+
+    def locally_idle(self, node) -> bool | None:
+        """Whether the activity is 0 over the behaviour's own ranges (None: undecided).
+
+        Sound for the network: its own ranges enclose what the network feeds it.
+        """
+        if not isinstance(node, ExpressionBehaviour):
+            return False
+        problem, _ = describe(node, self.ir)
+        if local_activity(problem).hi <= 0:
+            return True
+        world = World(problem, "")
+        solver = z3.Solver()
+        solver.set("rlimit", self.rlimit)
+        solver.add(*world.constraints(), world.activity > 0)
+        result = solver.check()
+        return None if result == z3.unknown else result == z3.unsat
 
 
 def _dead(ir: NetworkIR, active: set[str], activated: set[str],
-          timeout: int, deadline: float) -> Iterator[Diagnostic]:
+          prover: _Prover) -> Iterator[Diagnostic]:
+    ranges = prover.ranges
     for node in ir.behaviours:
-        if node.name in active or time.monotonic() > deadline:
+        if node.name in active:
             continue
-        if _locally_idle(ir, node):
+        undecided = []
+        idle = prover.locally_idle(node)
+        if idle:
             yield _warning(node.activity.pos, "W402", f"`{node.name}` can never be active: its "
                            "activity is 0 over every input in range",
                            hint="check its activity and rating expressions")
             continue
-        if node.name not in activated and _impossible(
-                ir, lambda m, n=node: m.signal(n.stimulation) > 0, timeout):
-            yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never stimulated "
-                           f"(`{node.stimulation.text}` is always 0), so it is never active")
-            continue
-        if node.name not in activated and _impossible(
-                ir, lambda m, n=node: m.iota(n.name) > 0, timeout):
-            blockers = [r.text for r in node.inhibition
-                        if _impossible(ir, lambda m, r=r: m.signal(r) < 1, timeout)]
-            by = f" by `{blockers[0]}`, which is always fully active" if blockers else ""
-            yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
-                           "it can never act", hint="check the inhibition sources")
-            continue
-        if _impossible(ir, lambda m, n=node: m.activity(n.name) > 0, timeout):
+        if idle is None:
+            undecided.append("whether its activity is 0 over every input in range")
+        if node.name not in activated:
+            never = ranges.signal(node.stimulation).hi <= 0 or prover.impossible(
+                lambda m, n=node: m.signal(n.stimulation) > 0)
+            if never:
+                yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never "
+                               f"stimulated (`{node.stimulation.text}` is always 0), so it is "
+                               "never active")
+                continue
+            if never is None:
+                undecided.append("whether it is ever stimulated")
+            blocked = ranges.iota(node.name).hi <= 0 or prover.impossible(
+                lambda m, n=node: m.iota(n.name) > 0)
+            if blocked:
+                blockers = [r.text for r in node.inhibition
+                            if ranges.signal(r).lo >= 1
+                            or prover.impossible(lambda m, r=r: m.signal(r) < 1)]
+                by = f" by `{blockers[0]}`, which is always fully active" if blockers else ""
+                yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
+                               "it can never act", hint="check the inhibition sources")
+                continue
+            if blocked is None:
+                undecided.append("whether it is always fully inhibited")
+        dead = ranges.activity(node.name).hi <= 0 or prover.impossible(
+            lambda m, n=node: m.activity(n.name) > 0)
+        if dead:
             yield _warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
                            "is 0 over every reachable input", hint="check its activity expression")
+        elif dead is None:
+            undecided.append("whether its activity is 0 over every reachable input")
+        if undecided and not dead:
+            yield node.pos.diagnostic(
+                "W409", f"`{node.name}` was never seen active, and the solver could not decide "
+                f"{', nor '.join(undecided)} within its resource limit", severity=Severity.NOTE,
+                hint="tighten the ranges of what it reads, or raise `flow_rlimit`")
 
 
 def _final(ir: NetworkIR, ref: Ref) -> tuple[list, str | None]:
@@ -231,7 +272,7 @@ def _final(ir: NetworkIR, ref: Ref) -> tuple[list, str | None]:
     return [node], "behaviour"
 
 
-def _outputs(ir: NetworkIR, timeout: int, deadline: float) -> Iterator[Diagnostic]:
+def _outputs(ir: NetworkIR, prover: _Prover) -> Iterator[Diagnostic]:
     for output in ir.outputs:
         nodes, kind = _final(ir, output.ref)
         if not nodes:
@@ -246,19 +287,19 @@ def _outputs(ir: NetworkIR, timeout: int, deadline: float) -> Iterator[Diagnosti
         for n in nodes:
             channels += [c.activity for c in n.channels] if isinstance(n, FusionBehaviour) \
                 else [Ref(n.name, "activity", SignalKind.ACTIVITY, n.pos, n.name)]
-        if time.monotonic() > deadline:
+        who = ", ".join(sorted({r.text for r in channels}))
+        result, solver, cone = prover.solve(
+            lambda m, c=channels: z3.And(*[m.signal(r) == 0 for r in c]))
+        if result == z3.unknown:
+            yield output.ref.pos.diagnostic(
+                "W409", f"whether network output `{output.name}` can be left with no active "
+                f"behaviour ({who} all at activity 0) was not decided within the solver's "
+                "resource limit", severity=Severity.NOTE, hint="raise `flow_rlimit`")
             continue
-        model = NetworkModel(ir)
-        idle = z3.And(*[model.signal(r) == 0 for r in channels])
-        solver = z3.Solver()
-        solver.set("timeout", timeout)
-        solver.add(idle)
-        solver.add(*model.facts)
-        if solver.check() != z3.sat:
+        if result != z3.sat:
             continue
         found = solver.model()
-        values = tuple((name, value_of(found, term)) for name, term in model.inputs.items())
-        who = ", ".join(sorted({r.text for r in channels}))
+        values = tuple((name, value_of(found, term)) for name, term in cone.inputs.items())
         yield _warning(output.ref.pos, "W405", f"network output `{output.name}` can be left "
                        f"with no active behaviour ({who} all at activity 0): the robot keeps "
                        "a stale command", counterexample=Counterexample(values),
