@@ -124,7 +124,7 @@ def _times(a: float, b: float) -> float:
 
 
 def _sum(a: float, b: float, toward: float) -> float:
-    """a + b, moved one ulp toward `toward` unless the float sum is exact (TwoSum error 0)."""
+    """The float a + b, one ulp toward `toward` unless it is exact (TwoSum error 0)."""
     total = a + b
     if math.isnan(total):
         return toward

@@ -93,6 +93,56 @@ outputs:
     assert ("W405", "v") in found
 
 
+def test_an_exhausted_resource_limit_is_an_undecided_note(tmp_path: Path) -> None:
+    path = tmp_path / "dead.yaml"
+    test_never_stimulated_and_never_active(tmp_path)  # writes the network
+    starved = check_network(path, flow_rlimit=1).diagnostics
+    assert not [d for d in starved if d.code == "W405"]
+    (note,) = [d for d in starved if d.code == "W409"]
+    assert note.severity == "note" and "`v`" in note.message
+    # The limit counts solver steps, not time: the same network, the same verdicts.
+    again = check_network(path, flow_rlimit=1).diagnostics
+    assert [d.message for d in again] == [d.message for d in starved]
+
+
+def test_intervals_prove_a_shadowed_behaviour_without_the_solver(tmp_path: Path) -> None:
+    from ib2c.designer.activity_ranges import MetaRanges
+
+    path = tmp_path / "shadow.yaml"
+    path.write_text("""ib2c: 1
+network: shadow
+inputs:
+  d: {unit: m, range: [0, 5]}
+behaviours:
+  boss:
+    stimulation: 1
+    inputs: {d: d}
+    outputs: {v: 1}
+    rating: ramp(d, 8, 9)
+    activity: select(rating < 0.5, iota, iota * rating)
+  minion:
+    stimulation: 1
+    inhibition: [boss]
+    inputs: {d: d}
+    outputs: {v: 0}
+    rating: ramp(d, 0, 5)
+    activity: iota * rating
+  fuse:
+    fusion: maximum
+    channels: [boss, minion]
+    fuse: [v]
+    stimulation: 1
+outputs:
+  v: {from: fuse.v}
+""")
+    result = check_network(path, flow_rlimit=1)  # no solver query could decide anything
+    ranges = MetaRanges(result.ir)
+    assert ranges.activity("boss").lo == 1 and ranges.iota("minion").hi == 0
+    assert ranges.activity("minion").hi == 0 < ranges.activity("boss").hi
+    (warning,) = [d for d in result.diagnostics if d.code == "W403"]
+    assert "`minion` is always fully inhibited by `boss`" in warning.message
+
+
 def test_unused_output_and_missing_fusion() -> None:
     result = check_network(ROOT / "fixtures" / "stimulation_bad_rating.yaml")
     codes = {(d.code, d.line) for d in result.diagnostics}

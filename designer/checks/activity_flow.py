@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable, Iterator
+from functools import partial
 
 import z3
 
@@ -199,6 +200,26 @@ class _Prover:
         return None if result == z3.unknown else result == z3.unsat
 
 
+def _stimulated(node, model: NetworkModel) -> z3.BoolRef:
+    return model.signal(node.stimulation) > 0
+
+
+def _activated(node, model: NetworkModel) -> z3.BoolRef:
+    return model.iota(node.name) > 0
+
+
+def _active(node, model: NetworkModel) -> z3.BoolRef:
+    return model.activity(node.name) > 0
+
+
+def _below_full(ref: Ref, model: NetworkModel) -> z3.BoolRef:
+    return model.signal(ref) < 1
+
+
+def _all_idle(channels: list[Ref], model: NetworkModel) -> z3.BoolRef:
+    return z3.And(*[model.signal(r) == 0 for r in channels])
+
+
 def _dead(ir: NetworkIR, active: set[str], activated: set[str],
           prover: _Prover) -> Iterator[Diagnostic]:
     ranges = prover.ranges
@@ -216,7 +237,7 @@ def _dead(ir: NetworkIR, active: set[str], activated: set[str],
             undecided.append("whether its activity is 0 over every input in range")
         if node.name not in activated:
             never = ranges.signal(node.stimulation).hi <= 0 or prover.impossible(
-                lambda m, n=node: m.signal(n.stimulation) > 0)
+                partial(_stimulated, node))
             if never:
                 yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never "
                                f"stimulated (`{node.stimulation.text}` is always 0), so it is "
@@ -225,11 +246,11 @@ def _dead(ir: NetworkIR, active: set[str], activated: set[str],
             if never is None:
                 undecided.append("whether it is ever stimulated")
             blocked = ranges.iota(node.name).hi <= 0 or prover.impossible(
-                lambda m, n=node: m.iota(n.name) > 0)
+                partial(_activated, node))
             if blocked:
                 blockers = [r.text for r in node.inhibition
                             if ranges.signal(r).lo >= 1
-                            or prover.impossible(lambda m, r=r: m.signal(r) < 1)]
+                            or prover.impossible(partial(_below_full, r))]
                 by = f" by `{blockers[0]}`, which is always fully active" if blockers else ""
                 yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
                                "it can never act", hint="check the inhibition sources")
@@ -237,7 +258,7 @@ def _dead(ir: NetworkIR, active: set[str], activated: set[str],
             if blocked is None:
                 undecided.append("whether it is always fully inhibited")
         dead = ranges.activity(node.name).hi <= 0 or prover.impossible(
-            lambda m, n=node: m.activity(n.name) > 0)
+            partial(_active, node))
         if dead:
             yield _warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
                            "is 0 over every reachable input", hint="check its activity expression")
@@ -288,8 +309,7 @@ def _outputs(ir: NetworkIR, prover: _Prover) -> Iterator[Diagnostic]:
             channels += [c.activity for c in n.channels] if isinstance(n, FusionBehaviour) \
                 else [Ref(n.name, "activity", SignalKind.ACTIVITY, n.pos, n.name)]
         who = ", ".join(sorted({r.text for r in channels}))
-        result, solver, cone = prover.solve(
-            lambda m, c=channels: z3.And(*[m.signal(r) == 0 for r in c]))
+        result, solver, cone = prover.solve(partial(_all_idle, channels))
         if result == z3.unknown:
             yield output.ref.pos.diagnostic(
                 "W409", f"whether network output `{output.name}` can be left with no active "
