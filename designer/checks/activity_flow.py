@@ -21,14 +21,15 @@ z3 model, replayed in the interpreter.
 
 from __future__ import annotations
 
-import random
 from collections.abc import Callable, Iterator
 from functools import partial
 
 import z3
+from z3.z3core import Z3_solver_assert
 
 from ib2c.designer.activity_flow import activity_graph, cycles
 from ib2c.designer.activity_ranges import MetaRanges, local_activity
+from ib2c.designer.activity_samples import Observer
 from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
 from ib2c.designer.ir import (
     ExpressionBehaviour,
@@ -43,14 +44,12 @@ from ib2c.designer.proofs_model import World, describe
 from ib2c.designer.smt import value_of
 from ib2c.designer.smt_network import NetworkModel
 
-FLOW_RLIMIT = 100_000
+FLOW_RLIMIT = 30_000
 """z3 resource units one solver query may spend: a count of its steps, not time, so the same
 network gets the same verdicts on any machine; a query that runs out is reported undecided."""
-_SAMPLES = 160
-_SAMPLE_BUDGET = 2_000_000  # input elements drawn over all samples
-_RUN_BUDGET = 80_000  # behaviour evaluations over all samples: 160 runs up to 500 behaviours
-_MIN_SAMPLES = 8
-
+OUTPUT_RLIMITS = 10
+"""A network output's W405 query may spend this many times `FLOW_RLIMIT`: there are few of
+them, and each asks about the whole cone of a final fusion."""
 
 def check(context) -> Iterator[Diagnostic]:
     """Yield the activity-flow warnings."""
@@ -58,9 +57,10 @@ def check(context) -> Iterator[Diagnostic]:
     graph = activity_graph(ir)
     yield from _cycles(ir, graph)
     yield from _unused(ir)
+    observer = Observer(ir)
+    observer.sample()
     prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)))
-    active, activated = _observed(ir)
-    yield from _dead(ir, active, activated, prover)
+    yield from _dead(ir, observer, prover)
     yield from _outputs(ir, prover)
 
 
@@ -109,57 +109,6 @@ def _unused(ir: NetworkIR) -> Iterator[Diagnostic]:
                            hint="connect it, or remove it")
 
 
-def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
-    """Behaviours seen active, and seen activated, in interpreter runs over sampled inputs."""
-    from ib2c.designer.execution.interpreter import Interpreter
-
-    try:
-        interpreter = Interpreter(ir)
-    except Exception:  # noqa: BLE001 - a network the interpreter cannot run is simply not sampled
-        return set(), set()
-    rng = random.Random(0)
-    names = [b.name for b in ir.behaviours]
-    active: set[str] = set()
-    activated: set[str] = set()
-
-    spans = []
-    for i in ir.inputs:
-        lo, hi = i.bounds if i.bounds is not None else (-10.0, 10.0)
-        spans.append((max(lo, -1e6), min(hi, 1e6), len(i.columns)))
-    elements = max(1, sum(count for _, _, count in spans))
-
-    def draw(kind: str) -> list[float]:
-        row: list[float] = []
-        for lo, hi, count in spans:
-            if kind == "random":
-                row.extend(rng.uniform(lo, hi) for _ in range(count))
-                continue
-            for _ in range(count):  # every plan advances the generator alike
-                rng.random()
-            row.extend([lo if kind == "lo" else hi] * count)
-        return row
-
-    # Wide vector inputs and many behaviours make each run costly: fewer samples keep the
-    # check's time bounded. Samples only spare solver queries; what they leave unseen the
-    # solver decides (within its budget).
-    samples = min(_SAMPLES, max(1, _SAMPLE_BUDGET // elements),
-                  max(_MIN_SAMPLES, _RUN_BUDGET // max(1, len(names))))
-    plans = ["lo", "hi"] + ["random"] * samples
-    # Once seen, a behaviour stays seen: each run reads only the signals still unseen.
-    unseen = {f"{name}.activity": (name, active) for name in names}
-    unseen.update({f"{name}.iota": (name, activated) for name in names})
-    try:
-        for plan in plans:
-            interpreter.step_values(draw(plan))
-            for signal, (name, seen) in list(unseen.items()):
-                if interpreter.signal(signal) > 0:
-                    seen.add(name)
-                    del unseen[signal]
-    except Exception:  # noqa: BLE001 - a crashing run proves nothing; the solver decides
-        pass
-    return active, activated
-
-
 class _Prover:
     """The solver queries of the rule, on one model whose terms all queries share."""
 
@@ -169,12 +118,19 @@ class _Prover:
         self.model = NetworkModel(ir)
         self.ranges = MetaRanges(ir)
 
-    def solve(self, condition: Callable[[NetworkModel], z3.BoolRef]):
-        """z3's verdict on `condition(model)` with the facts of its cone, the solver, the cone."""
+    def solve(self, condition: Callable[[NetworkModel], z3.BoolRef], share: int = 1):
+        """z3's verdict on `condition(model)` with the facts of its cone, the solver, the cone.
+
+        The query may spend `share` times the resource limit.
+        """
         cone = self.model.cone(condition)
         solver = z3.Solver()
-        solver.set("rlimit", self.rlimit)
-        solver.add(cone.term, *cone.facts)
+        solver.set("rlimit", self.rlimit * share)
+        # The facts are z3 booleans already: asserting them through the C API spares
+        # `Solver.add` its conversion of each, a third of a query's time on large cones.
+        context, handle = solver.ctx.ref(), solver.solver
+        for fact in (cone.term, *cone.facts):
+            Z3_solver_assert(context, handle, fact.as_ast())
         return solver.check(), solver, cone
 
     def impossible(self, condition: Callable[[NetworkModel], z3.BoolRef]) -> bool | None:
@@ -220,11 +176,10 @@ def _all_idle(channels: list[Ref], model: NetworkModel) -> z3.BoolRef:
     return z3.And(*[model.signal(r) == 0 for r in channels])
 
 
-def _dead(ir: NetworkIR, active: set[str], activated: set[str],
-          prover: _Prover) -> Iterator[Diagnostic]:
+def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagnostic]:
     ranges = prover.ranges
     for node in ir.behaviours:
-        if node.name in active:
+        if node.name in observer.active:
             continue
         undecided = []
         idle = prover.locally_idle(node)
@@ -235,7 +190,7 @@ def _dead(ir: NetworkIR, active: set[str], activated: set[str],
             continue
         if idle is None:
             undecided.append("whether its activity is 0 over every input in range")
-        if node.name not in activated:
+        if node.name not in observer.activated:
             never = ranges.signal(node.stimulation).hi <= 0 or prover.impossible(
                 partial(_stimulated, node))
             if never:
@@ -309,7 +264,7 @@ def _outputs(ir: NetworkIR, prover: _Prover) -> Iterator[Diagnostic]:
             channels += [c.activity for c in n.channels] if isinstance(n, FusionBehaviour) \
                 else [Ref(n.name, "activity", SignalKind.ACTIVITY, n.pos, n.name)]
         who = ", ".join(sorted({r.text for r in channels}))
-        result, solver, cone = prover.solve(partial(_all_idle, channels))
+        result, solver, cone = prover.solve(partial(_all_idle, channels), OUTPUT_RLIMITS)
         if result == z3.unknown:
             yield output.ref.pos.diagnostic(
                 "W409", f"whether network output `{output.name}` can be left with no active "
