@@ -142,6 +142,12 @@ class MetaRanges:
         """The enclosure of a behaviour's activity."""
         return self.meta(name)[2]
 
+    def port(self, name: str, port: str) -> Interval:
+        """The enclosure of a behaviour's value by port (`activity`, `derived.x`, an output)."""
+        iota, rating, activity = self.meta(name)
+        known = {"iota": iota, "target_rating": rating, "activity": activity}
+        return known[port] if port in known else self._values[f"{name}.{port}"]
+
     def signal(self, ref: Ref) -> Interval:
         """The enclosure of a referenced value."""
         if ref.kind is SignalKind.CONSTANT:

@@ -300,6 +300,20 @@ def number(value: float) -> z3.ArithRef:
     return z3.RealVal(repr(float(value)))
 
 
+def within(term: z3.ArithRef, lo: float, hi: float) -> list[z3.BoolRef]:
+    """Facts `lo ≤ term ≤ hi` with the ends' exact rationals (an infinite end: no fact).
+
+    >>> within(z3.Real("x"), -0.5, 2.0)
+    [-1/2 <= x, 2 >= x]
+    """
+    facts = []
+    if lo > -math.inf:
+        facts.append(term >= z3.Q(*lo.as_integer_ratio()))
+    if hi < math.inf:
+        facts.append(term <= z3.Q(*hi.as_integer_ratio()))
+    return facts
+
+
 def clamp(x: z3.ArithRef, lo: z3.ArithRef, hi: z3.ArithRef) -> z3.ArithRef:
     """min(max(x, lo), hi), as `ib2c.library.mathfn.clamp`.
 

@@ -57,11 +57,14 @@ class Cone(Generic[T]):
         term: what the caller composed.
         facts: the facts of every term it reads, transitively, in a fixed order.
         inputs: the variables of the network inputs among them, by name.
+        cut: the behaviours cut off, their terms bounded by enclosures only (empty: the
+            whole cone).
     """
 
     term: T
     facts: list[z3.BoolRef]
     inputs: dict[str, z3.ArithRef]
+    cut: tuple[str, ...] = ()
 
 
 class NetworkModel:
@@ -87,6 +90,7 @@ class NetworkModel:
         self._own: dict[object, list[z3.BoolRef]] = {}
         self._reads: dict[object, list[object]] = {}
         self._signal_owner: dict[tuple[str, int], object] = {}
+        self._ports: dict[str, list[str]] = {}
 
     def _fact(self, *facts: z3.BoolRef) -> None:
         self.facts.extend(facts)
@@ -96,11 +100,21 @@ class NetworkModel:
         if owner != self._owners[-1]:
             self._reads.setdefault(self._owners[-1], []).append(owner)
 
-    def cone(self, build: Callable[[NetworkModel], T]) -> Cone[T]:
+    def cone(self, build: Callable[[NetworkModel], T], limit: int | None = None,
+             enclosure: Callable[[str], list[z3.BoolRef]] | None = None) -> Cone[T]:
         """What `build(model)` composes, with the facts and inputs of every term it reads.
+
+        With a `limit`, the behaviours nearest the term (breadth first) bring their facts
+        until about `limit` facts are taken; each behaviour read past that is cut off: its
+        facts and everything behind it are left out, and its terms are bounded by
+        `enclosure(name)` instead. Fewer facts admit more models, and facts that hold of the
+        terms in every model lose none: unsatisfiable on the cut cone is unsatisfiable on the
+        whole one.
 
         Args:
             build: composes a term (or anything) from the model.
+            limit: the number of facts past which behaviours are cut off (None: never).
+            enclosure: facts that hold of a cut-off behaviour's terms (required with `limit`).
         """
         query = object()
         self._owners.append(query)
@@ -108,11 +122,16 @@ class NetworkModel:
             term = build(self)
         finally:
             self._owners.pop()
+        cut = self._cut(query, limit) if limit is not None else set()
         facts: list[z3.BoolRef] = []
         seen = {query}
         pending = [query]
         while pending:
             owner = pending.pop()
+            if owner in cut:
+                assert enclosure is not None and isinstance(owner, str)
+                facts += enclosure(owner)
+                continue
             facts += self._own.get(owner, ())
             for read in self._reads.get(owner, ()):
                 if read not in seen:
@@ -120,7 +139,35 @@ class NetworkModel:
                     pending.append(read)
         self._reads.pop(query, None)
         inputs = {name: term for name, term in self.inputs.items() if (name, 0) in seen}
-        return Cone(term, facts, inputs)
+        return Cone(term, facts, inputs, tuple(sorted(str(name) for name in cut)))
+
+    def _cut(self, query: object, limit: int) -> set[object]:
+        """The behaviours first read after `limit` facts, nearest first (none: the whole cone)."""
+        taken = 0
+        seen = {query}
+        level = [query]
+        cut: set[object] = set()
+        while level:
+            following = []
+            for owner in level:
+                if isinstance(owner, str) and taken >= limit:
+                    cut.add(owner)
+                    continue
+                taken += len(self._own.get(owner, ()))
+                for read in self._reads.get(owner, ()):
+                    if read not in seen:
+                        seen.add(read)
+                        following.append(read)
+            level = following
+        return cut
+
+    def terms(self, name: str) -> dict[str, z3.ArithRef]:
+        """Every composed term of a behaviour, by port (`activity`, `derived.x`, an output)."""
+        iota, rating, activity = self._meta[name]
+        found = {"iota": iota, "target_rating": rating, "activity": activity}
+        for port in self._ports.get(name, ()):
+            found[port] = self._signals[(f"{name}.{port}", 0)]
+        return found
 
     def _variable(self, prefix: str, bounds: tuple[float, float] | None) -> z3.ArithRef:
         self._fresh += 1
@@ -246,12 +293,14 @@ class NetworkModel:
         for name, expr in zip(node.derived_names, world.raw_derived, strict=True):
             self._signals[(f"{node.name}.derived.{name}", 0)] = meta(expr)
             self._signal_owner[(f"{node.name}.derived.{name}", 0)] = node.name
+            self._ports.setdefault(node.name, []).append(f"derived.{name}")
         from ib2c.designer.smt import Encoder
 
         encoder = Encoder(world._variable, world._bounds)
         for (name, _), expr in zip(node.outputs, problem.outputs, strict=True):
             self._signals[(f"{node.name}.{name}", 0)] = encoder.real(expr)
             self._signal_owner[(f"{node.name}.{name}", 0)] = node.name
+            self._ports.setdefault(node.name, []).append(name)
         self._fact(*encoder.side)
         return iota, world.rating, world.activity
 

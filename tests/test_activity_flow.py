@@ -156,3 +156,70 @@ def test_relations_sources_and_sinks() -> None:
     assert seek.transfers_to == ("arbiter",)
     assert ("escape", "constantly stimulated") in seek.sources
     assert any(b == "arbiter" and "fusion" in why for b, why in seek.sinks)
+
+
+_TWINS = """ib2c: 1
+network: twins
+inputs:
+  d: {unit: m, range: [0, 1]}
+behaviours:
+  copy:
+    stimulation: 1
+    inputs: {d: d}
+    outputs: {y: sqrt(d), w: d, v: 0}
+    rating: 0
+    activity: iota
+  gap:
+    stimulation: 1
+    inputs: {y: copy.y, w: copy.w}
+    outputs: {v: 1}
+    rating: sqrt(w)
+    activity: iota * select(y * y - w > 0.5, 1, 0)
+  fuse:
+    fusion: maximum
+    channels: [copy, gap]
+    fuse: [v]
+    stimulation: 1
+outputs:
+  v: {from: fuse.v}
+"""
+
+
+def test_a_cut_cone_leaves_out_the_facts_past_it_and_bounds_their_terms(tmp_path: Path) -> None:
+    import z3
+
+    from ib2c.designer.smt_network import NetworkModel
+
+    path = tmp_path / "twins.yaml"
+    path.write_text(_TWINS)
+    result = check_network(path)
+    model = NetworkModel(result.ir)
+    whole = model.cone(lambda m: m.activity("gap") > 0)
+    marker = z3.Bool("enclosed")
+    cut = model.cone(lambda m: m.activity("gap") > 0, 1, lambda name: [marker])
+    # gap brings its own facts (sqrt(w)); copy, read past the first fact, is cut off.
+    assert whole.cut == () and cut.cut == ("copy",)
+    # d's range [0, 1] is a fact of the input copy reads: left out, the enclosure in.
+    assert {str(f) for f in whole.facts} - {str(f) for f in cut.facts} == {"0 <= d", "1 >= d"}
+    assert marker in cut.facts and cut.inputs == {}
+    # Unsatisfiable on the cut cone (y² = w composed in the terms, w ≥ 0 from the
+    # enclosure): the verdict stands with any cut.
+    verdicts = [{d.code for d in check_network(path, flow_cone=cone).diagnostics
+                 if "`gap`" in d.message and d.code.startswith("W4")} for cone in (0, 1, 100)]
+    assert verdicts == [{"W402"}] * 3
+
+
+def test_the_same_network_gets_the_same_verdicts_twice_in_one_process(tmp_path: Path) -> None:
+    from tests.network_generator import generate_network
+
+    def flow(seed: int) -> list[str]:
+        path = tmp_path / f"random_{seed}.yaml"
+        path.write_text(generate_network(300, seed), encoding="utf-8")
+        return [f"{d.code} {d.line} {d.message}" for d in check_network(path).diagnostics
+                if d.code in ("W402", "W403", "W405", "W409")]
+
+    first = flow(2)
+    flow(102)  # z3 terms made in between renumber what z3 makes next in its default context
+    # With the rule's queries in the default context, 3 verdicts came out differently here.
+    assert flow(2) == first
+    assert any(line.startswith("W409") for line in first)  # queries at the edge of the limit

@@ -25,7 +25,7 @@ from collections.abc import Callable, Iterator
 from functools import partial
 
 import z3
-from z3.z3core import Z3_solver_assert
+from z3.z3core import Z3_ast_vector_get, Z3_ast_vector_push, Z3_solver_assert
 
 from ib2c.designer.activity_flow import activity_graph, cycles
 from ib2c.designer.activity_ranges import MetaRanges, local_activity
@@ -41,7 +41,7 @@ from ib2c.designer.ir import (
     SignalKind,
 )
 from ib2c.designer.proofs_model import World, describe
-from ib2c.designer.smt import value_of
+from ib2c.designer.smt import value_of, within
 from ib2c.designer.smt_network import NetworkModel
 
 FLOW_RLIMIT = 30_000
@@ -50,6 +50,12 @@ network gets the same verdicts on any machine; a query that runs out is reported
 OUTPUT_RLIMITS = 10
 """A network output's W405 query may spend this many times `FLOW_RLIMIT`: there are few of
 them, and each asks about the whole cone of a final fusion."""
+CONE_FACTS = 100
+"""An impossibility query asserts the facts of the behaviours nearest its term (breadth first)
+until about this many (option `flow_cone`, 0: the whole cone); the behaviours past that enter
+only through the interval enclosures of their terms (`MetaRanges`), so a query's cost does not
+grow with the network. What the cut cone does not prove impossible is undecided (a W409 note)."""
+
 
 def check(context) -> Iterator[Diagnostic]:
     """Yield the activity-flow warnings."""
@@ -59,7 +65,8 @@ def check(context) -> Iterator[Diagnostic]:
     yield from _unused(ir)
     observer = Observer(ir)
     observer.sample()
-    prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)))
+    prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
+                     int(context.options.get("flow_cone", CONE_FACTS)))
     yield from _dead(ir, observer, prover)
     yield from _outputs(ir, prover)
 
@@ -110,33 +117,71 @@ def _unused(ir: NetworkIR) -> Iterator[Diagnostic]:
 
 
 class _Prover:
-    """The solver queries of the rule, on one model whose terms all queries share."""
+    """The solver queries of the rule, on one model whose terms all queries share.
 
-    def __init__(self, ir: NetworkIR, rlimit: int) -> None:
+    The queries go to a z3 context of their own, each fact translated into it: z3 numbers
+    its terms in creation order and breaks ties by those numbers, so a query in the default
+    context could come out differently after other work in the same process.
+    """
+
+    def __init__(self, ir: NetworkIR, rlimit: int, cone_facts: int) -> None:
         self.ir = ir
         self.rlimit = rlimit
+        self.cone_facts = cone_facts
         self.model = NetworkModel(ir)
         self.ranges = MetaRanges(ir)
+        self.context = z3.Context()
+        self._enclosures: dict[str, list[z3.BoolRef]] = {}
 
-    def solve(self, condition: Callable[[NetworkModel], z3.BoolRef], share: int = 1):
-        """z3's verdict on `condition(model)` with the facts of its cone, the solver, the cone.
+    def check(self, facts: list[z3.BoolRef], share: int = 1) -> tuple[z3.CheckSatResult,
+                                                                         z3.Solver]:
+        """z3's verdict on `facts` (terms of the default context), and the solver.
 
         The query may spend `share` times the resource limit.
         """
-        cone = self.model.cone(condition)
-        solver = z3.Solver()
+        solver = z3.Solver(ctx=self.context)
         solver.set("rlimit", self.rlimit * share)
-        # The facts are z3 booleans already: asserting them through the C API spares
-        # `Solver.add` its conversion of each, a third of a query's time on large cones.
-        context, handle = solver.ctx.ref(), solver.solver
-        for fact in (cone.term, *cone.facts):
-            Z3_solver_assert(context, handle, fact.as_ast())
-        return solver.check(), solver, cone
+        # The facts are z3 booleans already: translating and asserting them through the C
+        # API spares `Solver.add` its conversion of each, a third of a query's time.
+        source = z3.AstVector()
+        for fact in facts:
+            Z3_ast_vector_push(source.ctx.ref(), source.vector, fact.as_ast())
+        translated = source.translate(self.context)
+        target, handle = self.context.ref(), solver.solver
+        for k in range(len(facts)):
+            Z3_solver_assert(target, handle, Z3_ast_vector_get(target, translated.vector, k))
+        return solver.check(), solver
+
+    def solve(self, condition: Callable[[NetworkModel], z3.BoolRef], share: int = 1,
+              limit: int | None = None):
+        """z3's verdict on `condition(model)` with the facts of its cone, the solver, the cone.
+
+        The query may spend `share` times the resource limit; with a `limit`, its cone is
+        cut off after about that many facts (`NetworkModel.cone`).
+        """
+        cone = self.model.cone(condition, limit, self._enclosure)
+        return (*self.check([cone.term, *cone.facts], share), cone)
+
+    def _enclosure(self, name: str) -> list[z3.BoolRef]:
+        """Facts bounding every term of a behaviour by its interval enclosure."""
+        if name not in self._enclosures:
+            facts = []
+            for port, term in self.model.terms(name).items():
+                box = self.ranges.port(name, port)
+                facts += within(term, box.lo, box.hi)
+            self._enclosures[name] = facts
+        return self._enclosures[name]
 
     def impossible(self, condition: Callable[[NetworkModel], z3.BoolRef]) -> bool | None:
-        """True when `condition(model)` is unsatisfiable, False when it is not, None: undecided."""
-        result = self.solve(condition)[0]
-        return None if result == z3.unknown else result == z3.unsat
+        """True when `condition(model)` is unsatisfiable, False when it is not, None: undecided.
+
+        The cone is cut at `cone_facts` facts (0: never): what a cut cone does not prove
+        impossible is undecided, as its models may not be the network's.
+        """
+        result, _, cone = self.solve(condition, limit=self.cone_facts or None)
+        if result == z3.unsat:
+            return True
+        return None if result == z3.unknown or cone.cut else False
 
     def locally_idle(self, node) -> bool | None:
         """Whether the activity is 0 over the behaviour's own ranges (None: undecided).
@@ -149,10 +194,7 @@ class _Prover:
         if local_activity(problem).hi <= 0:
             return True
         world = World(problem, "")
-        solver = z3.Solver()
-        solver.set("rlimit", self.rlimit)
-        solver.add(*world.constraints(), world.activity > 0)
-        result = solver.check()
+        result = self.check([*world.constraints(), world.activity > 0])[0]
         return None if result == z3.unknown else result == z3.unsat
 
 
@@ -274,7 +316,8 @@ def _outputs(ir: NetworkIR, prover: _Prover) -> Iterator[Diagnostic]:
         if result != z3.sat:
             continue
         found = solver.model()
-        values = tuple((name, value_of(found, term)) for name, term in cone.inputs.items())
+        values = tuple((name, value_of(found, term.translate(prover.context)))
+                       for name, term in cone.inputs.items())
         yield _warning(output.ref.pos, "W405", f"network output `{output.name}` can be left "
                        f"with no active behaviour ({who} all at activity 0): the robot keeps "
                        "a stale command", counterexample=Counterexample(values),
