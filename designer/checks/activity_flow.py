@@ -9,14 +9,16 @@
   whose behaviour can be inactive): the robot keeps a stale command;
 - `W406` a network output that does not pass through a fusion behaviour.
 
-- `W409` (a note) one of these that the solver could not decide within its resource limit.
+- `W409` (a note) one of these that the solver could not decide within its resource limit
+  (solver steps, and the facts of a cut cone).
 
 Impossibility (W402, W403) is proved on the composed network. Most behaviours need no solver:
 a few interpreter runs over random and corner inputs show most of them active, and interval
 enclosures propagated through the schedule (`MetaRanges`) prove many of the rest always 0.
-What remains is a z3 query on one shared `NetworkModel`, each query asserting the facts of its
-own cone, with a resource limit (`FLOW_RLIMIT`) instead of a time-out. Possibility (W405) is a
-z3 model, replayed in the interpreter.
+What remains is a z3 query on one shared `NetworkModel`, each query asserting the facts of the
+nearest part of its cone (`CONE_FACTS`, the rest bounded by its enclosures), with a resource
+limit (`FLOW_RLIMIT`) instead of a time-out. Possibility (W405) is a z3 model of the whole cone,
+replayed in the interpreter.
 """
 
 from __future__ import annotations
@@ -53,8 +55,9 @@ them, and each asks about the whole cone of a final fusion."""
 CONE_FACTS = 100
 """An impossibility query asserts the facts of the behaviours nearest its term (breadth first)
 until about this many (option `flow_cone`, 0: the whole cone); the behaviours past that enter
-only through the interval enclosures of their terms (`MetaRanges`), so a query's cost does not
-grow with the network. What the cut cone does not prove impossible is undecided (a W409 note)."""
+only through the interval enclosures of their terms (`MetaRanges`), so the facts a query
+asserts do not grow with the network (its composed term still reaches to the inputs). What the
+cut cone does not prove impossible is undecided (a W409 note)."""
 
 
 def check(context) -> Iterator[Diagnostic]:
@@ -265,7 +268,7 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
             yield node.pos.diagnostic(
                 "W409", f"`{node.name}` was never seen active, and the solver could not decide "
                 f"{', nor '.join(undecided)} within its resource limit", severity=Severity.NOTE,
-                hint="tighten the ranges of what it reads, or raise `flow_rlimit`")
+                hint="tighten the ranges of what it reads, or raise `flow_rlimit` or `flow_cone`")
 
 
 def _final(ir: NetworkIR, ref: Ref) -> tuple[list, str | None]:
