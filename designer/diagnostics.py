@@ -83,6 +83,7 @@ CODES: dict[str, str] = {
     "W405": "network output can be left with no active behaviour",
     "W406": "actuator output does not pass through a fusion behaviour",
     "W407": "fusion behaviour with one channel",
+    "W409": "activity-flow question left undecided by the solver's resource limit",
     "W410": "division by zero possible over the declared ranges",
     "W411": "square root of a negative possible over the declared ranges",
     "W412": "logarithm of a non-positive number possible over the declared ranges",

@@ -93,6 +93,56 @@ outputs:
     assert ("W405", "v") in found
 
 
+def test_an_exhausted_resource_limit_is_an_undecided_note(tmp_path: Path) -> None:
+    path = tmp_path / "dead.yaml"
+    test_never_stimulated_and_never_active(tmp_path)  # writes the network
+    starved = check_network(path, flow_rlimit=1).diagnostics
+    assert not [d for d in starved if d.code == "W405"]
+    (note,) = [d for d in starved if d.code == "W409"]
+    assert note.severity == "note" and "`v`" in note.message
+    # The limit counts solver steps, not time: the same network, the same verdicts.
+    again = check_network(path, flow_rlimit=1).diagnostics
+    assert [d.message for d in again] == [d.message for d in starved]
+
+
+def test_intervals_prove_a_shadowed_behaviour_without_the_solver(tmp_path: Path) -> None:
+    from ib2c.designer.activity_ranges import MetaRanges
+
+    path = tmp_path / "shadow.yaml"
+    path.write_text("""ib2c: 1
+network: shadow
+inputs:
+  d: {unit: m, range: [0, 5]}
+behaviours:
+  boss:
+    stimulation: 1
+    inputs: {d: d}
+    outputs: {v: 1}
+    rating: ramp(d, 8, 9)
+    activity: select(rating < 0.5, iota, iota * rating)
+  minion:
+    stimulation: 1
+    inhibition: [boss]
+    inputs: {d: d}
+    outputs: {v: 0}
+    rating: ramp(d, 0, 5)
+    activity: iota * rating
+  fuse:
+    fusion: maximum
+    channels: [boss, minion]
+    fuse: [v]
+    stimulation: 1
+outputs:
+  v: {from: fuse.v}
+""")
+    result = check_network(path, flow_rlimit=1)  # no solver query could decide anything
+    ranges = MetaRanges(result.ir)
+    assert ranges.activity("boss").lo == 1 and ranges.iota("minion").hi == 0
+    assert ranges.activity("minion").hi == 0 < ranges.activity("boss").hi
+    (warning,) = [d for d in result.diagnostics if d.code == "W403"]
+    assert "`minion` is always fully inhibited by `boss`" in warning.message
+
+
 def test_unused_output_and_missing_fusion() -> None:
     result = check_network(ROOT / "fixtures" / "stimulation_bad_rating.yaml")
     codes = {(d.code, d.line) for d in result.diagnostics}
@@ -106,3 +156,70 @@ def test_relations_sources_and_sinks() -> None:
     assert seek.transfers_to == ("arbiter",)
     assert ("escape", "constantly stimulated") in seek.sources
     assert any(b == "arbiter" and "fusion" in why for b, why in seek.sinks)
+
+
+_TWINS = """ib2c: 1
+network: twins
+inputs:
+  d: {unit: m, range: [0, 1]}
+behaviours:
+  copy:
+    stimulation: 1
+    inputs: {d: d}
+    outputs: {y: sqrt(d), w: d, v: 0}
+    rating: 0
+    activity: iota
+  gap:
+    stimulation: 1
+    inputs: {y: copy.y, w: copy.w}
+    outputs: {v: 1}
+    rating: sqrt(w)
+    activity: iota * select(y * y - w > 0.5, 1, 0)
+  fuse:
+    fusion: maximum
+    channels: [copy, gap]
+    fuse: [v]
+    stimulation: 1
+outputs:
+  v: {from: fuse.v}
+"""
+
+
+def test_a_cut_cone_leaves_out_the_facts_past_it_and_bounds_their_terms(tmp_path: Path) -> None:
+    import z3
+
+    from ib2c.designer.smt_network import NetworkModel
+
+    path = tmp_path / "twins.yaml"
+    path.write_text(_TWINS)
+    result = check_network(path)
+    model = NetworkModel(result.ir)
+    whole = model.cone(lambda m: m.activity("gap") > 0)
+    marker = z3.Bool("enclosed")
+    cut = model.cone(lambda m: m.activity("gap") > 0, 1, lambda name: [marker])
+    # gap brings its own facts (sqrt(w)); copy, read past the first fact, is cut off.
+    assert whole.cut == () and cut.cut == ("copy",)
+    # d's range [0, 1] is a fact of the input copy reads: left out, the enclosure in.
+    assert {str(f) for f in whole.facts} - {str(f) for f in cut.facts} == {"0 <= d", "1 >= d"}
+    assert marker in cut.facts and cut.inputs == {}
+    # Unsatisfiable on the cut cone (y² = w composed in the terms, w ≥ 0 from the
+    # enclosure): the verdict stands with any cut.
+    verdicts = [{d.code for d in check_network(path, flow_cone=cone).diagnostics
+                 if "`gap`" in d.message and d.code.startswith("W4")} for cone in (0, 1, 100)]
+    assert verdicts == [{"W402"}] * 3
+
+
+def test_the_same_network_gets_the_same_verdicts_twice_in_one_process(tmp_path: Path) -> None:
+    from tests.network_generator import generate_network
+
+    def flow(seed: int) -> list[str]:
+        path = tmp_path / f"random_{seed}.yaml"
+        path.write_text(generate_network(300, seed), encoding="utf-8")
+        return [f"{d.code} {d.line} {d.message}" for d in check_network(path).diagnostics
+                if d.code in ("W402", "W403", "W405", "W409")]
+
+    first = flow(2)
+    flow(102)  # z3 terms made in between renumber what z3 makes next in its default context
+    # With the rule's queries in the default context, 3 verdicts came out differently here.
+    assert flow(2) == first
+    assert any(line.startswith("W409") for line in first)  # queries at the edge of the limit

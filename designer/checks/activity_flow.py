@@ -9,20 +9,29 @@
   whose behaviour can be inactive): the robot keeps a stale command;
 - `W406` a network output that does not pass through a fusion behaviour.
 
-Impossibility (W402, W403) is proved with z3 on the composed network (`NetworkModel`); before
-that, a few interpreter runs over random and corner inputs show most behaviours active, which
-settles them without a solver. Possibility (W405) is a z3 model, replayed in the interpreter.
+- `W409` (a note) one of these that the solver could not decide within its resource limit
+  (solver steps, and the facts of a cut cone).
+
+Impossibility (W402, W403) is proved on the composed network. Most behaviours need no solver:
+a few interpreter runs over random and corner inputs show most of them active, and interval
+enclosures propagated through the schedule (`MetaRanges`) prove many of the rest always 0.
+What remains is a z3 query on one shared `NetworkModel`, each query asserting the facts of the
+nearest part of its cone (`CONE_FACTS`, the rest bounded by its enclosures), with a resource
+limit (`FLOW_RLIMIT`) instead of a time-out. Possibility (W405) is a z3 model of the whole cone,
+replayed in the interpreter.
 """
 
 from __future__ import annotations
 
-import random
-import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from functools import partial
 
 import z3
+from z3.z3core import Z3_ast_vector_get, Z3_ast_vector_push, Z3_solver_assert
 
 from ib2c.designer.activity_flow import activity_graph, cycles
+from ib2c.designer.activity_ranges import MetaRanges, local_activity
+from ib2c.designer.activity_samples import Observer
 from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
 from ib2c.designer.ir import (
     ExpressionBehaviour,
@@ -34,29 +43,35 @@ from ib2c.designer.ir import (
     SignalKind,
 )
 from ib2c.designer.proofs_model import World, describe
-from ib2c.designer.smt import value_of
+from ib2c.designer.smt import value_of, within
 from ib2c.designer.smt_network import NetworkModel
 
-FLOW_TIMEOUT_MS = 100
-FLOW_BUDGET_S = 2.0
-"""Wall-clock budget of the solver queries of one rule group; later queries are skipped."""
-_SAMPLES = 160
-_SAMPLE_BUDGET = 2_000_000  # input elements drawn over all samples
-_RUN_BUDGET = 80_000  # behaviour evaluations over all samples: 160 runs up to 500 behaviours
-_MIN_SAMPLES = 8
+FLOW_RLIMIT = 30_000
+"""z3 resource units one solver query may spend: a count of its steps, not time, so the same
+network gets the same verdicts on any machine; a query that runs out is reported undecided."""
+OUTPUT_RLIMITS = 10
+"""A network output's W405 query may spend this many times `FLOW_RLIMIT`: there are few of
+them, and each asks about the whole cone of a final fusion."""
+CONE_FACTS = 100
+"""An impossibility query asserts the facts of the behaviours nearest its term (breadth first)
+until about this many (option `flow_cone`, 0: the whole cone); the behaviours past that enter
+only through the interval enclosures of their terms (`MetaRanges`), so the facts a query
+asserts do not grow with the network (its composed term still reaches to the inputs). What the
+cut cone does not prove impossible is undecided (a W409 note)."""
 
 
 def check(context) -> Iterator[Diagnostic]:
     """Yield the activity-flow warnings."""
     ir: NetworkIR = context.ir
-    timeout = int(context.options.get("flow_timeout_ms", FLOW_TIMEOUT_MS))
     graph = activity_graph(ir)
     yield from _cycles(ir, graph)
     yield from _unused(ir)
-    budget = float(context.options.get("flow_budget_s", FLOW_BUDGET_S))
-    active, activated = _observed(ir)
-    yield from _dead(ir, active, activated, timeout, time.monotonic() + budget)
-    yield from _outputs(ir, timeout, time.monotonic() + budget)
+    observer = Observer(ir)
+    observer.sample()
+    prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
+                     int(context.options.get("flow_cone", CONE_FACTS)))
+    yield from _dead(ir, observer, prover)
+    yield from _outputs(ir, prover)
 
 
 def _warning(ref_pos, code: str, message: str, **extra) -> Diagnostic:
@@ -104,109 +119,156 @@ def _unused(ir: NetworkIR) -> Iterator[Diagnostic]:
                            hint="connect it, or remove it")
 
 
-def _observed(ir: NetworkIR) -> tuple[set[str], set[str]]:
-    """Behaviours seen active, and seen activated, in interpreter runs over sampled inputs."""
-    from ib2c.designer.execution.interpreter import Interpreter
+class _Prover:
+    """The solver queries of the rule, on one model whose terms all queries share.
 
-    try:
-        interpreter = Interpreter(ir)
-    except Exception:  # noqa: BLE001 - a network the interpreter cannot run is simply not sampled
-        return set(), set()
-    rng = random.Random(0)
-    names = [b.name for b in ir.behaviours]
-    active: set[str] = set()
-    activated: set[str] = set()
-
-    spans = []
-    for i in ir.inputs:
-        lo, hi = i.bounds if i.bounds is not None else (-10.0, 10.0)
-        spans.append((max(lo, -1e6), min(hi, 1e6), len(i.columns)))
-    elements = max(1, sum(count for _, _, count in spans))
-
-    def draw(kind: str) -> list[float]:
-        row: list[float] = []
-        for lo, hi, count in spans:
-            if kind == "random":
-                row.extend(rng.uniform(lo, hi) for _ in range(count))
-                continue
-            for _ in range(count):  # every plan advances the generator alike
-                rng.random()
-            row.extend([lo if kind == "lo" else hi] * count)
-        return row
-
-    # Wide vector inputs and many behaviours make each run costly: fewer samples keep the
-    # check's time bounded. Samples only spare solver queries; what they leave unseen the
-    # solver decides (within its budget).
-    samples = min(_SAMPLES, max(1, _SAMPLE_BUDGET // elements),
-                  max(_MIN_SAMPLES, _RUN_BUDGET // max(1, len(names))))
-    plans = ["lo", "hi"] + ["random"] * samples
-    # Once seen, a behaviour stays seen: each run reads only the signals still unseen.
-    unseen = {f"{name}.activity": (name, active) for name in names}
-    unseen.update({f"{name}.iota": (name, activated) for name in names})
-    try:
-        for plan in plans:
-            interpreter.step_values(draw(plan))
-            for signal, (name, seen) in list(unseen.items()):
-                if interpreter.signal(signal) > 0:
-                    seen.add(name)
-                    del unseen[signal]
-    except Exception:  # noqa: BLE001 - a crashing run proves nothing; the solver decides
-        pass
-    return active, activated
-
-
-def _impossible(ir: NetworkIR, condition, timeout: int) -> bool:
-    """Tell whether z3 proves `condition(model)` unsatisfiable on the composed network.
-
-    Each query composes only the terms it needs, so its facts stay those of its cone.
+    The queries go to a z3 context of their own, each fact translated into it: z3 numbers
+    its terms in creation order and breaks ties by those numbers, so a query in the default
+    context could come out differently after other work in the same process.
     """
-    model = NetworkModel(ir)
-    term = condition(model)
-    solver = z3.Solver()
-    solver.set("timeout", timeout)
-    solver.add(term)
-    solver.add(*model.facts)
-    return solver.check() == z3.unsat
+
+    def __init__(self, ir: NetworkIR, rlimit: int, cone_facts: int) -> None:
+        self.ir = ir
+        self.rlimit = rlimit
+        self.cone_facts = cone_facts
+        self.model = NetworkModel(ir)
+        self.ranges = MetaRanges(ir)
+        self.context = z3.Context()
+        self._enclosures: dict[str, list[z3.BoolRef]] = {}
+
+    def check(self, facts: list[z3.BoolRef], share: int = 1) -> tuple[z3.CheckSatResult,
+                                                                         z3.Solver]:
+        """z3's verdict on `facts` (terms of the default context), and the solver.
+
+        The query may spend `share` times the resource limit.
+        """
+        solver = z3.Solver(ctx=self.context)
+        solver.set("rlimit", self.rlimit * share)
+        # The facts are z3 booleans already: translating and asserting them through the C
+        # API spares `Solver.add` its conversion of each, a third of a query's time.
+        source = z3.AstVector()
+        for fact in facts:
+            Z3_ast_vector_push(source.ctx.ref(), source.vector, fact.as_ast())
+        translated = source.translate(self.context)
+        target, handle = self.context.ref(), solver.solver
+        for k in range(len(facts)):
+            Z3_solver_assert(target, handle, Z3_ast_vector_get(target, translated.vector, k))
+        return solver.check(), solver
+
+    def solve(self, condition: Callable[[NetworkModel], z3.BoolRef], share: int = 1,
+              limit: int | None = None):
+        """z3's verdict on `condition(model)` with the facts of its cone, the solver, the cone.
+
+        The query may spend `share` times the resource limit; with a `limit`, its cone is
+        cut off after about that many facts (`NetworkModel.cone`).
+        """
+        cone = self.model.cone(condition, limit, self._enclosure)
+        return (*self.check([cone.term, *cone.facts], share), cone)
+
+    def _enclosure(self, name: str) -> list[z3.BoolRef]:
+        """Facts bounding every term of a behaviour by its interval enclosure."""
+        if name not in self._enclosures:
+            facts = []
+            for port, term in self.model.terms(name).items():
+                box = self.ranges.port(name, port)
+                facts += within(term, box.lo, box.hi)
+            self._enclosures[name] = facts
+        return self._enclosures[name]
+
+    def impossible(self, condition: Callable[[NetworkModel], z3.BoolRef]) -> bool | None:
+        """True when `condition(model)` is unsatisfiable, False when it is not, None: undecided.
+
+        The cone is cut at `cone_facts` facts (0: never): what a cut cone does not prove
+        impossible is undecided, as its models may not be the network's.
+        """
+        result, _, cone = self.solve(condition, limit=self.cone_facts or None)
+        if result == z3.unsat:
+            return True
+        return None if result == z3.unknown or cone.cut else False
+
+    def locally_idle(self, node) -> bool | None:
+        """Whether the activity is 0 over the behaviour's own ranges (None: undecided).
+
+        Sound for the network: its own ranges enclose what the network feeds it.
+        """
+        if not isinstance(node, ExpressionBehaviour):
+            return False
+        problem, _ = describe(node, self.ir)
+        if local_activity(problem).hi <= 0:
+            return True
+        world = World(problem, "")
+        result = self.check([*world.constraints(), world.activity > 0])[0]
+        return None if result == z3.unknown else result == z3.unsat
 
 
-def _locally_idle(ir: NetworkIR, node) -> bool:
-    """The behaviour's own activity is 0 over its own ranges (sound: they enclose the network)."""
-    if not isinstance(node, ExpressionBehaviour):
-        return False
-    problem, _ = describe(node, ir)
-    world = World(problem, "")
-    solver = z3.Solver()
-    solver.set("timeout", FLOW_TIMEOUT_MS)
-    solver.add(*world.constraints(), world.activity > 0)
-    return solver.check() == z3.unsat
+def _stimulated(node, model: NetworkModel) -> z3.BoolRef:
+    return model.signal(node.stimulation) > 0
 
 
-def _dead(ir: NetworkIR, active: set[str], activated: set[str],
-          timeout: int, deadline: float) -> Iterator[Diagnostic]:
+def _activated(node, model: NetworkModel) -> z3.BoolRef:
+    return model.iota(node.name) > 0
+
+
+def _active(node, model: NetworkModel) -> z3.BoolRef:
+    return model.activity(node.name) > 0
+
+
+def _below_full(ref: Ref, model: NetworkModel) -> z3.BoolRef:
+    return model.signal(ref) < 1
+
+
+def _all_idle(channels: list[Ref], model: NetworkModel) -> z3.BoolRef:
+    return z3.And(*[model.signal(r) == 0 for r in channels])
+
+
+def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagnostic]:
+    ranges = prover.ranges
     for node in ir.behaviours:
-        if node.name in active or time.monotonic() > deadline:
+        if node.name in observer.active:
             continue
-        if _locally_idle(ir, node):
+        undecided = []
+        idle = prover.locally_idle(node)
+        if idle:
             yield _warning(node.activity.pos, "W402", f"`{node.name}` can never be active: its "
                            "activity is 0 over every input in range",
                            hint="check its activity and rating expressions")
             continue
-        if node.name not in activated and _impossible(
-                ir, lambda m, n=node: m.signal(n.stimulation) > 0, timeout):
-            yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never stimulated "
-                           f"(`{node.stimulation.text}` is always 0), so it is never active")
-            continue
-        if node.name not in activated and _impossible(
-                ir, lambda m, n=node: m.iota(n.name) > 0, timeout):
-            blockers = [r.text for r in node.inhibition
-                        if _impossible(ir, lambda m, r=r: m.signal(r) < 1, timeout)]
-            by = f" by `{blockers[0]}`, which is always fully active" if blockers else ""
-            yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
-                           "it can never act", hint="check the inhibition sources")
-            continue
-        if _impossible(ir, lambda m, n=node: m.activity(n.name) > 0, timeout):
+        if idle is None:
+            undecided.append("whether its activity is 0 over every input in range")
+        if node.name not in observer.activated:
+            never = ranges.signal(node.stimulation).hi <= 0 or prover.impossible(
+                partial(_stimulated, node))
+            if never:
+                yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never "
+                               f"stimulated (`{node.stimulation.text}` is always 0), so it is "
+                               "never active")
+                continue
+            if never is None:
+                undecided.append("whether it is ever stimulated")
+            blocked = ranges.iota(node.name).hi <= 0 or prover.impossible(
+                partial(_activated, node))
+            if blocked:
+                blockers = [r.text for r in node.inhibition
+                            if ranges.signal(r).lo >= 1
+                            or prover.impossible(partial(_below_full, r))]
+                by = f" by `{blockers[0]}`, which is always fully active" if blockers else ""
+                yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
+                               "it can never act", hint="check the inhibition sources")
+                continue
+            if blocked is None:
+                undecided.append("whether it is always fully inhibited")
+        dead = ranges.activity(node.name).hi <= 0 or prover.impossible(
+            partial(_active, node))
+        if dead:
             yield _warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
                            "is 0 over every reachable input", hint="check its activity expression")
+        elif dead is None:
+            undecided.append("whether its activity is 0 over every reachable input")
+        if undecided and not dead:
+            yield node.pos.diagnostic(
+                "W409", f"`{node.name}` was never seen active, and the solver could not decide "
+                f"{', nor '.join(undecided)} within its resource limit", severity=Severity.NOTE,
+                hint="tighten the ranges of what it reads, or raise `flow_rlimit` or `flow_cone`")
 
 
 def _final(ir: NetworkIR, ref: Ref) -> tuple[list, str | None]:
@@ -231,7 +293,7 @@ def _final(ir: NetworkIR, ref: Ref) -> tuple[list, str | None]:
     return [node], "behaviour"
 
 
-def _outputs(ir: NetworkIR, timeout: int, deadline: float) -> Iterator[Diagnostic]:
+def _outputs(ir: NetworkIR, prover: _Prover) -> Iterator[Diagnostic]:
     for output in ir.outputs:
         nodes, kind = _final(ir, output.ref)
         if not nodes:
@@ -246,19 +308,19 @@ def _outputs(ir: NetworkIR, timeout: int, deadline: float) -> Iterator[Diagnosti
         for n in nodes:
             channels += [c.activity for c in n.channels] if isinstance(n, FusionBehaviour) \
                 else [Ref(n.name, "activity", SignalKind.ACTIVITY, n.pos, n.name)]
-        if time.monotonic() > deadline:
+        who = ", ".join(sorted({r.text for r in channels}))
+        result, solver, cone = prover.solve(partial(_all_idle, channels), OUTPUT_RLIMITS)
+        if result == z3.unknown:
+            yield output.ref.pos.diagnostic(
+                "W409", f"whether network output `{output.name}` can be left with no active "
+                f"behaviour ({who} all at activity 0) was not decided within the solver's "
+                "resource limit", severity=Severity.NOTE, hint="raise `flow_rlimit`")
             continue
-        model = NetworkModel(ir)
-        idle = z3.And(*[model.signal(r) == 0 for r in channels])
-        solver = z3.Solver()
-        solver.set("timeout", timeout)
-        solver.add(idle)
-        solver.add(*model.facts)
-        if solver.check() != z3.sat:
+        if result != z3.sat:
             continue
         found = solver.model()
-        values = tuple((name, value_of(found, term)) for name, term in model.inputs.items())
-        who = ", ".join(sorted({r.text for r in channels}))
+        values = tuple((name, value_of(found, term.translate(prover.context)))
+                       for name, term in cone.inputs.items())
         yield _warning(output.ref.pos, "W405", f"network output `{output.name}` can be left "
                        f"with no active behaviour ({who} all at activity 0): the robot keeps "
                        "a stale command", counterexample=Counterexample(values),
