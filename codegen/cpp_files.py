@@ -71,8 +71,13 @@ def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
         f"{model.file_base}.hpp": env.get_template("cpp_header.hpp.j2").render(model=model),
         f"{model.file_base}_c.h": env.get_template("cpp_c_header.h.j2").render(model=model),
         f"{model.file_base}.cpp": env.get_template("cpp_source.cpp.j2").render(model=model),
+        f"{model.file_base}_c.cpp": env.get_template("cpp_c_source.cpp.j2").render(model=model),
+        f"{model.file_base}_float_c.cpp":
+            env.get_template("cpp_float_c_source.cpp.j2").render(model=model),
         "main.cpp": env.get_template("cpp_main.cpp.j2").render(model=model),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(model=model),
+        "cmake/arm-none-eabi.cmake":
+            env.get_template("cpp_toolchain_arm.cmake.j2").render(model=model),
         "README.md": env.get_template("cpp_readme.md.j2").render(model=model),
     }
     part_template = env.get_template("cpp_part.cpp.j2")

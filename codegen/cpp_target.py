@@ -147,7 +147,8 @@ class CppModel:
     signal_offset: int  # first behaviour column in the row
     behaviours: int
     monitors: bool
-    sources: tuple[str, ...]  # the controller's translation units (without main.cpp)
+    sources: tuple[str, ...]  # the controller's translation units with the double C ABI
+    dt: float  # the cycle period [s] the network was proven for
 
 
 def literal(value: float) -> str:
@@ -308,7 +309,7 @@ class _Builder:
     def skill(self, node: SkillBehaviour) -> list[str]:
         ident, cls = self.skill_member(node)
         iota, rating, activity = self.names(node)
-        dt = literal(self.ir.dt)
+        dt = "period"
         lines = self.activation(node) + self.skill_body(node, ident, cls)
         lines.append(f"_sk.transfer(_si, {iota}, {dt}, _so);")
         for k, name in enumerate(node.outputs):
@@ -353,7 +354,9 @@ class _Builder:
     def module(self, node: ModuleIR) -> list[str]:
         ident, cls = self.skill_member(node)
         lines = self.skill_body(node, ident, cls)
-        lines.append(f"_sk.step(_si, {literal(self.ir.dt * node.every)}, _so);")
+        # period * every is the interpreter's dt * every, the same double operation
+        dt = "period" if node.every == 1 else f"period * T({node.every})"
+        lines.append(f"_sk.step(_si, {dt}, _so);")
         offset = 0
         for o in node.outputs:
             target = self.signal(f"{node.name}.{o}")
@@ -476,7 +479,8 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         column_constants=tuple((k, literal(read.value)) for k, (_, read) in enumerate(plan.columns)
                                if read.place == "constant"),
         signal_offset=len(ir.output_columns()), behaviours=len(ir.behaviours), monitors=monitors,
-        sources=(f"{file_base}.cpp", *(unit.file for unit in units)))
+        sources=(f"{file_base}.cpp", f"{file_base}_c.cpp", *(unit.file for unit in units)),
+        dt=float(ir.dt))
 
 
 # row() copies the columns through a table of (struct, offset): as 3000 assignments it

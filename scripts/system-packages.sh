@@ -4,6 +4,10 @@
 #   clang++         second compiler for the generated C++ (tests skip it when absent)
 #   cmake, g++      building generated C++ controllers
 #   chromium        the browser the monitor page's tests drive through Playwright
+#   arm-none-eabi-* cross-building generated controllers for Cortex-M (newlib, its libstdc++)
+#   avr-gcc         cross-building them for AVR (avr-libc)
+#   simavr          running AVR builds on an emulated ATmega2560
+#   qemu-system-arm running Cortex-M builds on an emulated board
 set -euo pipefail
 
 need=()
@@ -13,6 +17,13 @@ command -v cmake >/dev/null 2>&1 || need+=(cmake)
 command -v clang++ >/dev/null 2>&1 || need+=(clang)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 command -v chromium >/dev/null 2>&1 || need+=(chromium)
+command -v arm-none-eabi-g++ >/dev/null 2>&1 || need+=(gcc-arm-none-eabi)
+[ -e /usr/lib/arm-none-eabi/newlib/libc.a ] || need+=(libnewlib-arm-none-eabi)
+[ -d /usr/include/newlib/c++ ] || need+=(libstdc++-arm-none-eabi-newlib)
+command -v avr-gcc >/dev/null 2>&1 || need+=(gcc-avr)
+[ -d /usr/lib/avr/include ] || need+=(avr-libc)
+command -v simavr >/dev/null 2>&1 || need+=(simavr)
+command -v qemu-system-arm >/dev/null 2>&1 || need+=(qemu-system-arm)
 
 if [ ${#need[@]} -eq 0 ]; then
   exit 0

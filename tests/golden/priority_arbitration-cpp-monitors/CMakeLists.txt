@@ -3,7 +3,19 @@
 cmake_minimum_required(VERSION 3.13)
 project(priority_arbitration_controller LANGUAGES CXX)
 
-option(IB2C_WITH_FLOAT "also instantiate the controller for float" OFF)
+# Natively: a shared library with the double C ABI and the CSV main. Cross-compiling (a
+# toolchain file, e.g. cmake/arm-none-eabi.cmake): a static library of the float controller
+# and its C ABI in caller-owned storage, without the heap, double arithmetic or the main.
+if(CMAKE_CROSSCOMPILING)
+  set(IB2C_NATIVE OFF)
+else()
+  set(IB2C_NATIVE ON)
+endif()
+option(IB2C_WITH_FLOAT "instantiate the controller for float, with the float C ABI"
+       ${CMAKE_CROSSCOMPILING})
+option(IB2C_WITH_DOUBLE "instantiate the controller for double, with the double C ABI"
+       ${IB2C_NATIVE})
+option(IB2C_BUILD_MAIN "build the executable that replays an input trace (CSV)" ${IB2C_NATIVE})
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -12,22 +24,40 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-add_library(priority_arbitration_controller SHARED
-            priority_arbitration.cpp
-            priority_arbitration_part0.cpp)
+set(IB2C_SOURCES
+    priority_arbitration.cpp
+    priority_arbitration_part0.cpp)
+if(IB2C_WITH_DOUBLE)
+  list(APPEND IB2C_SOURCES priority_arbitration_c.cpp)
+endif()
+if(IB2C_WITH_FLOAT)
+  list(APPEND IB2C_SOURCES priority_arbitration_float_c.cpp)
+endif()
+if(IB2C_NATIVE)
+  add_library(priority_arbitration_controller SHARED ${IB2C_SOURCES})
+else()
+  add_library(priority_arbitration_controller STATIC ${IB2C_SOURCES})
+endif()
 target_include_directories(priority_arbitration_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# Plain IEEE-754 evaluation, so results match the reference interpreter.
+# Plain IEEE-754 evaluation, so results match the reference interpreter (the sources also
+# turn contraction off themselves).
 target_compile_options(priority_arbitration_controller PUBLIC
                        $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 if(IB2C_WITH_FLOAT)
   target_compile_definitions(priority_arbitration_controller PUBLIC IB2C_WITH_FLOAT)
 endif()
+if(NOT IB2C_WITH_DOUBLE)
+  target_compile_definitions(priority_arbitration_controller PUBLIC IB2C_NO_DOUBLE)
+endif()
 
-# main.cpp needs only the C header: as an object library of its own it compiles while the
-# controller does, instead of after it.
-add_library(priority_arbitration_main_objects OBJECT main.cpp)
-target_include_directories(priority_arbitration_main_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_executable(priority_arbitration_main $<TARGET_OBJECTS:priority_arbitration_main_objects>)
-set_target_properties(priority_arbitration_main PROPERTIES OUTPUT_NAME priority_arbitration)
-target_link_libraries(priority_arbitration_main PRIVATE priority_arbitration_controller)
+if(IB2C_BUILD_MAIN AND IB2C_WITH_DOUBLE)
+  # main.cpp needs only the C header: as an object library of its own it compiles while the
+  # controller does, instead of after it.
+  add_library(priority_arbitration_main_objects OBJECT main.cpp)
+  target_include_directories(priority_arbitration_main_objects PRIVATE
+                             ${CMAKE_CURRENT_SOURCE_DIR})
+  add_executable(priority_arbitration_main $<TARGET_OBJECTS:priority_arbitration_main_objects>)
+  set_target_properties(priority_arbitration_main PROPERTIES OUTPUT_NAME priority_arbitration)
+  target_link_libraries(priority_arbitration_main PRIVATE priority_arbitration_controller)
+endif()

@@ -2,10 +2,18 @@
 // source 0 sha256 b6abed521df1fa7241075e6d8558b7340c4170eaca20253ab6db00b5a831f126
 //
 // Controller of the `priority_arbitration` network (its description: `kDescription` below).
-// Templated on the scalar type T; the library instantiates double (and float when compiled
-// with -DIB2C_WITH_FLOAT). step() never allocates and never throws.
+// Templated on the scalar type T; the sources instantiate double (unless compiled with
+// -DIB2C_NO_DOUBLE) and float (with -DIB2C_WITH_FLOAT). Construction is constexpr, so a global
+// controller has its param values in .data without a static constructor; step() never
+// allocates and never throws.
 #ifndef IB2C_GENERATED_PRIORITY_ARBITRATION_HPP
 #define IB2C_GENERATED_PRIORITY_ARBITRATION_HPP
+
+// Results follow the interpreter's IEEE-754 operations: -ffast-math would delete the NaN
+// tests, and fused multiply-adds change the last bits (the sources also turn them off).
+#if defined(__FAST_MATH__)
+#error "compile the generated controller without -ffast-math (it deletes the NaN guards)"
+#endif
 
 #include <array>
 #include <cstddef>
@@ -17,7 +25,7 @@
 #include "ib2c/meta.hpp"
 #include "ib2c/monitors.hpp"
 
-static_assert(IB2C_ABI_VERSION == 1, "generated for ib2c runtime ABI 1; regenerate the controller");
+static_assert(IB2C_ABI_VERSION == 2, "generated for ib2c runtime ABI 2; regenerate the controller");
 
 namespace priority_arbitration {
 
@@ -89,7 +97,12 @@ class Controller {
   Params<T> params{};
   ib2c::Monitor<T> monitor_{};
 
-  Controller() noexcept { reset(); }
+  /// The cycle period [s] handed to skills and modules; the network was proven for 0.05 s.
+  T period = T(0.05);
+
+  /// Every member starts from its initial value; the skills are configured on the first cycle
+  /// (from the params' initial values, like reset() from the current ones).
+  constexpr Controller() noexcept = default;
   /// Back to the state before the first cycle (params keep their values).
   void reset() noexcept;
   /// One cycle.
@@ -102,6 +115,7 @@ class Controller {
   std::uint64_t cycle() const noexcept { return cycle_; }
 
  private:
+  void start() noexcept;
   void part_0() noexcept;
 
   Inputs<T> inputs_{};
@@ -109,25 +123,32 @@ class Controller {
   Signals<T> signals_{};
   State<T> state_{};
   std::uint64_t cycle_ = 0;
+  bool started_ = false;  // reset() has configured the skills
   T history_[4][3] = {};
   bool seen_[4] = {};
 };
 
+#ifndef IB2C_NO_DOUBLE
 extern template class Controller<double>;
+#endif
 #ifdef IB2C_WITH_FLOAT
 extern template class Controller<float>;
 #endif
 
 }  // namespace priority_arbitration
 
-// C ABI for foreign-function use (double precision).
+// The C ABIs (double with a heap handle, float in caller-owned storage), defined in the
+// optional priority_arbitration_c.cpp and priority_arbitration_float_c.cpp.
 #include "priority_arbitration_c.h"
 
 extern "C" {
 /// Receive monitor violations; pass a null callback to stop.
-void ib2c_priority_arbitration_set_monitor(void* handle, ib2c::ViolationCallback callback,
+void ib2c_priority_arbitration_set_monitor(void* handle, ib2c::ViolationCallback<double> callback,
                                     void* context);
 std::uint64_t ib2c_priority_arbitration_violation_count(const void* handle);
+void ib2c_priority_arbitration_f_set_monitor(void* handle, ib2c::ViolationCallback<float> callback,
+                                      void* context);
+std::uint64_t ib2c_priority_arbitration_f_violation_count(const void* handle);
 }
 
 #endif  // IB2C_GENERATED_PRIORITY_ARBITRATION_HPP

@@ -2,6 +2,15 @@
 // source 0 sha256 b6abed521df1fa7241075e6d8558b7340c4170eaca20253ab6db00b5a831f126
 //
 // Part of Controller<T>::step() of the `priority_arbitration` network: 1 of its 1 member functions.
+// Multiply-adds stay two roundings, as in the interpreter, whatever -ffp-contract the build
+// passes: GCC contracts by default whenever the target has fused multiply-add (Cortex-M4F,
+// aarch64, x86-64 with -march=native).
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 #include "priority_arbitration.hpp"
 
 namespace priority_arbitration {
@@ -58,7 +67,9 @@ void Controller<T>::part_0() noexcept {
   }
 }
 
+#ifndef IB2C_NO_DOUBLE
 template void Controller<double>::part_0() noexcept;
+#endif
 #ifdef IB2C_WITH_FLOAT
 template void Controller<float>::part_0() noexcept;
 #endif

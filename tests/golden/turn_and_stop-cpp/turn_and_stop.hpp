@@ -2,10 +2,18 @@
 // source 0 sha256 4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d
 //
 // Controller of the `turn_and_stop` network (its description: `kDescription` below).
-// Templated on the scalar type T; the library instantiates double (and float when compiled
-// with -DIB2C_WITH_FLOAT). step() never allocates and never throws.
+// Templated on the scalar type T; the sources instantiate double (unless compiled with
+// -DIB2C_NO_DOUBLE) and float (with -DIB2C_WITH_FLOAT). Construction is constexpr, so a global
+// controller has its param values in .data without a static constructor; step() never
+// allocates and never throws.
 #ifndef IB2C_GENERATED_TURN_AND_STOP_HPP
 #define IB2C_GENERATED_TURN_AND_STOP_HPP
+
+// Results follow the interpreter's IEEE-754 operations: -ffast-math would delete the NaN
+// tests, and fused multiply-adds change the last bits (the sources also turn them off).
+#if defined(__FAST_MATH__)
+#error "compile the generated controller without -ffast-math (it deletes the NaN guards)"
+#endif
 
 #include <array>
 #include <cstddef>
@@ -16,7 +24,7 @@
 #include "ib2c/math.hpp"
 #include "ib2c/meta.hpp"
 
-static_assert(IB2C_ABI_VERSION == 1, "generated for ib2c runtime ABI 1; regenerate the controller");
+static_assert(IB2C_ABI_VERSION == 2, "generated for ib2c runtime ABI 2; regenerate the controller");
 
 namespace turn_and_stop {
 
@@ -97,7 +105,12 @@ class Controller {
 
   Params<T> params{};
 
-  Controller() noexcept { reset(); }
+  /// The cycle period [s] handed to skills and modules; the network was proven for 0.02 s.
+  T period = T(0.02);
+
+  /// Every member starts from its initial value; the skills are configured on the first cycle
+  /// (from the params' initial values, like reset() from the current ones).
+  constexpr Controller() noexcept = default;
   /// Back to the state before the first cycle (params keep their values).
   void reset() noexcept;
   /// One cycle.
@@ -110,6 +123,7 @@ class Controller {
   std::uint64_t cycle() const noexcept { return cycle_; }
 
  private:
+  void start() noexcept;
   void part_0() noexcept;
 
   Inputs<T> inputs_{};
@@ -117,16 +131,20 @@ class Controller {
   Signals<T> signals_{};
   State<T> state_{};
   std::uint64_t cycle_ = 0;
+  bool started_ = false;  // reset() has configured the skills
 };
 
+#ifndef IB2C_NO_DOUBLE
 extern template class Controller<double>;
+#endif
 #ifdef IB2C_WITH_FLOAT
 extern template class Controller<float>;
 #endif
 
 }  // namespace turn_and_stop
 
-// C ABI for foreign-function use (double precision).
+// The C ABIs (double with a heap handle, float in caller-owned storage), defined in the
+// optional turn_and_stop_c.cpp and turn_and_stop_float_c.cpp.
 #include "turn_and_stop_c.h"
 
 #endif  // IB2C_GENERATED_TURN_AND_STOP_HPP

@@ -2,6 +2,15 @@
 // source 0 sha256 4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d
 //
 // Part of Controller<T>::step() of the `turn_and_stop` network: 1 of its 1 member functions.
+// Multiply-adds stay two roundings, as in the interpreter, whatever -ffp-contract the build
+// passes: GCC contracts by default whenever the target has fused multiply-add (Cortex-M4F,
+// aarch64, x86-64 with -march=native).
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 #include "turn_and_stop.hpp"
 
 namespace turn_and_stop {
@@ -78,7 +87,9 @@ void Controller<T>::part_0() noexcept {
   }
 }
 
+#ifndef IB2C_NO_DOUBLE
 template void Controller<double>::part_0() noexcept;
+#endif
 #ifdef IB2C_WITH_FLOAT
 template void Controller<float>::part_0() noexcept;
 #endif

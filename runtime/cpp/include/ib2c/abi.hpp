@@ -4,6 +4,6 @@
 #ifndef IB2C_ABI_HPP
 #define IB2C_ABI_HPP
 
-#define IB2C_ABI_VERSION 1
+#define IB2C_ABI_VERSION 2
 
 #endif  // IB2C_ABI_HPP

@@ -6,7 +6,6 @@
 #ifndef IB2C_MONITORS_HPP
 #define IB2C_MONITORS_HPP
 
-#include <cmath>
 #include <cstdint>
 
 namespace ib2c {
@@ -14,18 +13,21 @@ namespace ib2c {
 /// What was violated.
 enum class ViolationKind : int { P1 = 1, P2 = 2, Derived = 3, MetaRange = 4, NonFinite = 5 };
 
-/// One violation; the strings are static and outlive the call.
+/// One violation in the controller's scalar type T (a float build pulls in no double
+/// arithmetic); the strings are static and outlive the call.
+template <class T>
 struct Violation {
   std::uint64_t cycle;
   const char* behaviour;
   ViolationKind kind;
   const char* what;  // "activity", "target rating", a derived or output name
-  double value;      // the offending value
-  double bound;      // the activation, previous activity or activity it was checked against
+  T value;           // the offending value
+  T bound;           // the activation, previous activity or activity it was checked against
 };
 
 /// Receives violations; `context` is passed back unchanged.
-using ViolationCallback = void (*)(const Violation& violation, void* context);
+template <class T>
+using ViolationCallback = void (*)(const Violation<T>& violation, void* context);
 
 /// Reports to an optional callback and counts what it reported.
 template <class T>
@@ -33,14 +35,14 @@ class Monitor {
  public:
   static constexpr T kTolerance = T(1e-6);
 
-  ViolationCallback callback = nullptr;
+  ViolationCallback<T> callback = nullptr;
   void* context = nullptr;
   std::uint64_t count = 0;
 
   /// NaN or a value outside [0, 1] is reported and replaced by 0.
   T meta(std::uint64_t cycle, const char* behaviour, const char* what, T value) noexcept {
     if (value >= T(0) && value <= T(1)) return value;
-    report({cycle, behaviour, ViolationKind::MetaRange, what, double(value), 0.0});
+    report({cycle, behaviour, ViolationKind::MetaRange, what, value, T(0)});
     return T(0);
   }
 
@@ -51,13 +53,12 @@ class Monitor {
   void activity(std::uint64_t cycle, const char* behaviour, T iota, T activity, T rating,
                 T* history, bool& seen, bool goal_state = true) noexcept {
     if (activity > iota + kTolerance) {
-      report({cycle, behaviour, ViolationKind::P1, "activity", double(activity), double(iota)});
+      report({cycle, behaviour, ViolationKind::P1, "activity", activity, iota});
     }
     if (goal_state && seen && rating == T(0) && history[2] == T(0) &&
-        std::fabs(iota - history[0]) <= kTolerance &&
-        std::fabs(activity - history[1]) > kTolerance) {
-      report({cycle, behaviour, ViolationKind::P2, "activity", double(activity),
-              double(history[1])});
+        distance(iota, history[0]) <= kTolerance &&
+        distance(activity, history[1]) > kTolerance) {
+      report({cycle, behaviour, ViolationKind::P2, "activity", activity, history[1]});
     }
     history[0] = iota;
     history[1] = activity;
@@ -69,19 +70,22 @@ class Monitor {
   void derived(std::uint64_t cycle, const char* behaviour, const char* name, T value,
                T activity) noexcept {
     if (value > activity + kTolerance) {
-      report({cycle, behaviour, ViolationKind::Derived, name, double(value), double(activity)});
+      report({cycle, behaviour, ViolationKind::Derived, name, value, activity});
     }
   }
 
   /// A control output that is NaN or infinite.
   void finite(std::uint64_t cycle, const char* behaviour, const char* name, T value) noexcept {
-    if (!std::isfinite(value)) {
-      report({cycle, behaviour, ViolationKind::NonFinite, name, double(value), 0.0});
+    // x - x is 0 for every finite x and NaN for NaN and the infinities; no <cmath> needed.
+    if (!(value - value == T(0))) {
+      report({cycle, behaviour, ViolationKind::NonFinite, name, value, T(0)});
     }
   }
 
  private:
-  void report(const Violation& violation) noexcept {
+  static T distance(T a, T b) noexcept { return a > b ? a - b : b - a; }
+
+  void report(const Violation<T>& violation) noexcept {
     ++count;
     if (callback != nullptr) callback(violation, context);
   }
