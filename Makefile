@@ -76,6 +76,7 @@ bench: setup
 	$(BIN)/python -m bench.bench_astar
 	$(BIN)/python -m bench.bench_wavefront
 	$(BIN)/python -m bench.bench_polar_histogram
+	$(BIN)/python -m bench.bench_embedded
 
 clean:
 	rm -rf .build out .pytest_cache .hypothesis

@@ -156,35 +156,77 @@ def _float_literal(value: float) -> str:
     return f"{single.hex()}f"
 
 
-def link_replay(ir: NetworkIR, directory: Path, rows: list[list[float]]) -> Path:
-    """The QEMU image replaying `rows` through the float controller of a generated folder."""
-    objects = cross_objects(ir, directory)
+def link_image(ir: NetworkIR, directory: Path, rows: list[list[float]], main: str,
+               name: str, defines: tuple[str, ...] = ()) -> Path:
+    """A QEMU image of the float controller of a generated folder with a main of HERE.
+
+    `rows` become kInputs of replay_inputs.h; `defines` are passed to the C files.
+    """
+    objects = [] if "-DBASELINE" in defines else cross_objects(ir, directory)
     (directory / "replay_inputs.h").write_text(replay_header(ir, rows,
                                                              storage_bytes(ir, directory)))
-    c_flags = (*ARM_FLAGS, "-std=c11", f"-I{directory}")
-    for name in ("cortex_m_startup.c", "replay_main.c"):
-        target = directory / name.replace(".c", ".o")
-        run(["arm-none-eabi-gcc", *c_flags, "-c", str(HERE / name), "-o", str(target)],
-            f"compiling {name}")
+    c_flags = (*ARM_FLAGS, "-std=c11", f"-I{directory}", *defines)
+    for source in ("cortex_m_startup.c", main):
+        target = directory / f"{name}_{source.replace('.c', '.o')}"
+        run(["arm-none-eabi-gcc", *c_flags, "-c", str(HERE / source), "-o", str(target)],
+            f"compiling {source}")
         objects.append(target)
-    image = directory / "replay.elf"
-    run([ARM_CXX, *ARM_CPU, "-nostartfiles", "--specs=nano.specs", "-Wl,--gc-sections",
+    image = directory / f"{name}.elf"
+    # nosys: stubs for the system calls of newlib's heap, which only 08's planner reaches
+    run([ARM_CXX, *ARM_CPU, "-nostartfiles", "--specs=nano.specs", "--specs=nosys.specs",
+         "-Wl,--gc-sections",
          f"-T{HERE / 'mps2_an386.ld'}", *map(str, objects), "-lm", "-o", str(image)],
-        "linking the replay image")
+        f"linking {image.name}")
     return image
 
 
-def run_qemu(image: Path, timeout: float = 60.0) -> list[list[float]]:
-    """Run an image on the emulated Cortex-M4F; the float outputs of every cycle.
+def link_replay(ir: NetworkIR, directory: Path, rows: list[list[float]]) -> Path:
+    """The QEMU image replaying `rows` through the float controller of a generated folder."""
+    return link_image(ir, directory, rows, "replay_main.c", "replay")
 
-    QEMU writes the semihosting console to its stderr.
+
+def controller_sizes(ir: NetworkIR, directory: Path) -> Sizes:
+    """Flash and RAM one cycle of the float controller adds to a bare image [bytes]."""
+    rows = [[0.0] * len(ir.input_columns())]
+    full = section_sizes(link_image(ir, directory, rows, "size_main.c", "size"))
+    bare = section_sizes(link_image(ir, directory, rows, "size_main.c", "baseline",
+                                    ("-DBASELINE",)))
+    # the one row of inputs is in both images' .rodata only when used: count it out
+    inputs = 4 * max(len(ir.input_columns()), 1)
+    return Sizes(flash=full[0] + full[1] - bare[0] - bare[1] - inputs,
+                 ram=full[1] + full[2] - bare[1] - bare[2])
+
+
+@dataclass(frozen=True)
+class Replay:
+    """What a replay image printed on the emulated chip."""
+
+    outputs: list[list[float]]  # per cycle
+    instructions: float  # per step, from SysTick under -icount against the calibration loop
+
+
+CALIBRATION_INSTRUCTIONS = 2 * 100000  # replay_main.c's loop: subs and bne per turn
+
+
+def run_qemu(image: Path, timeout: float = 60.0) -> Replay:
+    """Run an image on the emulated Cortex-M4F; its outputs and instructions per step.
+
+    QEMU writes the semihosting console to its stderr. With -icount every instruction takes
+    the same virtual time, so SysTick counts instructions (QEMU models no pipeline: these
+    are not a Cortex-M4's cycles).
     """
     result = subprocess.run([QEMU, "-machine", "mps2-an386", "-nographic", "-monitor", "none",
-                             "-semihosting-config", "enable=on,target=native", "-kernel",
-                             str(image)], capture_output=True, text=True, timeout=timeout,
+                             "-icount", "shift=0", "-semihosting-config",
+                             "enable=on,target=native", "-kernel", str(image)],
+                            capture_output=True, text=True, timeout=timeout,
                             stdin=subprocess.DEVNULL)
     if result.returncode != 0:
         raise AssertionError(f"{image.name} on QEMU exited with {result.returncode}:\n"
                              f"{result.stdout[-2000:]}{result.stderr[-2000:]}")
-    return [[struct.unpack(">f", bytes.fromhex(word))[0] for word in line.split()]
-            for line in result.stderr.splitlines() if line.strip()]
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert lines and lines[-1].startswith("ticks "), lines[-1:]
+    step_ticks, loop_ticks = (int(v) for v in lines[-1].split()[1:])
+    outputs = [[struct.unpack(">f", bytes.fromhex(word))[0] for word in line.split()]
+               for line in lines[:-1]]
+    per_tick = CALIBRATION_INSTRUCTIONS / max(loop_ticks, 1)
+    return Replay(outputs, step_ticks * per_tick / max(len(outputs), 1))

@@ -170,7 +170,9 @@ def test_the_flagship_float_controller_on_an_emulated_cortex_m4(recorded_inputs,
     ir = load_ir(FLAGSHIP)
     image = link_replay(ir, generate(ir, tmp_path), recorded_inputs)
     assert forbidden_symbols(defined_symbols(image)) == []
-    got = run_qemu(image)
+    replay = run_qemu(image)
+    got = replay.outputs
+    assert replay.instructions > 0
     _assert_close(ir, recorded_inputs, got)
     # single precision indeed: some output differs from the double result
     interpreter = Interpreter(ir)

@@ -26,5 +26,6 @@ SECTIONS
     *(.bss .bss.* COMMON)
     __bss_end = .;
   } > RAM
+  end = .;  /* newlib's sbrk grows the heap from here (only a planner's std::vector uses it) */
   __stack_top = ORIGIN(RAM) + LENGTH(RAM);
 }
