@@ -43,27 +43,37 @@ def provenance(ir: NetworkIR, language: str, monitors: bool) -> tuple[str, ...]:
 
 
 def render(ir: NetworkIR, language: str, *, monitors: bool = False,
-           serial: bool = False, vectorise: bool = False) -> dict[str, str]:
+           serial: bool = False, vectorise: bool = False,
+           standalone: bool = False) -> dict[str, str]:
     """The generated files as relative path → text.
 
     `serial` (C++ only) adds the serial main that runs the controller on a robot's firmware.
     `vectorise` (Python only) runs same-shaped statements of a schedule level as numpy array
-    operations (`ib2c.codegen.python_vector`).
+    operations (`ib2c.codegen.python_vector`). `standalone` (Python only) copies the
+    `mathfn` functions the module calls into it, so it runs without ib2c
+    (`ib2c.codegen.python_standalone`).
 
     Raises:
         CodegenError: unknown language, a skill without a counterpart in the target,
             `serial` for another language than C++ or a dt the link cannot announce, or
-            `vectorise` for another language than Python or with `monitors`.
+            `vectorise` for another language than Python or with `monitors`, `standalone`
+            for another language than Python or a network with library skills or numpy.
     """
     if serial and language != "cpp":
         raise CodegenError("--serial needs --lang cpp")
     if vectorise and language != "python":
         raise CodegenError("--vectorise needs --lang python")
+    if standalone and language != "python":
+        raise CodegenError("--standalone needs --lang python")
     if language == "python":
         from ib2c.codegen.python_target import python_model
 
         model = python_model(ir, provenance(ir, language, monitors), monitors, vectorise)
         text = environment().get_template("python_module.py.j2").render(model=model)
+        if standalone:
+            from ib2c.codegen.python_standalone import standalone as vendor
+
+            text = vendor(text, ir.name)
         return {f"{python_file_base(ir.name)}.py": text}
     if language == "cpp":
         from ib2c.codegen.cpp_files import cpp_files

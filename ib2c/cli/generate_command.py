@@ -34,6 +34,10 @@ def configure(parser) -> None:
                         "one numpy operation over all of them (for networks of hundreds of "
                         "behaviours; bit-identical results, not combinable with --monitors; "
                         "docs/generated-code.md says when it pays)")
+    parser.add_argument("--standalone", action="store_true",
+                        help="Python: copy the few math functions the module calls into it, so "
+                        "it runs on plain CPython without ib2c (networks without library "
+                        "skills)")
 
 
 def run(args) -> int:
@@ -44,7 +48,7 @@ def run(args) -> int:
     assert result.ir is not None
     try:
         files = render(result.ir, args.lang, monitors=args.monitors, serial=args.serial,
-                       vectorise=args.vectorise)
+                       vectorise=args.vectorise, standalone=args.standalone)
     except CodegenError as exc:
         print(visible(f"ib2c: {args.network}: {exc}"), file=sys.stderr)
         return EXIT_ERRORS
