@@ -12,6 +12,7 @@ from pathlib import Path
 
 import jinja2
 
+from ib2c.codegen.cpp_notes import annotate
 from ib2c.codegen.cpp_target import cpp_model
 from ib2c.codegen.errors import CodegenError
 
@@ -66,7 +67,7 @@ def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
         CodegenError: with `serial`, when the network's dt is not a whole number of
             milliseconds from 1 to 65 535 (the HELLO's period field).
     """
-    model = cpp_model(ir, provenance, monitors)
+    model = annotate(cpp_model(ir, provenance, monitors), ir)
     files = {
         f"{model.file_base}.hpp": env.get_template("cpp_header.hpp.j2").render(model=model),
         f"{model.file_base}_c.h": env.get_template("cpp_c_header.h.j2").render(model=model),

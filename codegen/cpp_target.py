@@ -62,6 +62,7 @@ class Field:
     initial: str
     key: str
     length: int = 0
+    note: tuple[str, ...] = ()  # comment lines: unit, range, doc, source line
 
     @property
     def declaration(self) -> str:

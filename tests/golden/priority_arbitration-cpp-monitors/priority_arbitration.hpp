@@ -37,21 +37,27 @@ inline constexpr const char* const kSources[][2] = {{"priority_arbitration.yaml"
 /// Network inputs.
 template <class T>
 struct Inputs {
+  /// [1], in [0, 1] (priority_arbitration.yaml:9)
   T bump = T(0.0);  // bump
+  /// [m], in [0, 5] (priority_arbitration.yaml:10)
   T front = T(0.0);  // front
+  /// [rad], in [-3.1416, 3.1416] (priority_arbitration.yaml:11)
   T goal_turn = T(0.0);  // goal_turn
 };
 
 /// Network outputs.
 template <class T>
 struct Outputs {
+  /// [rad/s] (priority_arbitration.yaml:45)
   T out_omega = T(0.0);  // omega
 };
 
 /// Params, live-tunable between cycles.
 template <class T>
 struct Params {
+  /// proven at this value (priority_arbitration.yaml:25)
   T avoid_near = T(0.4);  // avoid.near
+  /// proven at this value (priority_arbitration.yaml:25)
   T avoid_far = T(1.2);  // avoid.far
 };
 

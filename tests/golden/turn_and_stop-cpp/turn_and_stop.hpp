@@ -36,23 +36,31 @@ inline constexpr const char* const kSources[][2] = {{"turn_and_stop.yaml", "4dc3
 /// Network inputs.
 template <class T>
 struct Inputs {
+  /// [rad], in [-3.1416, 3.1416] (turn_and_stop.yaml:8)
   T bearing = T(0.0);  // bearing
+  /// [m], in [0, 4] (turn_and_stop.yaml:9)
   T distance = T(0.0);  // distance
+  /// in [0, 1] (turn_and_stop.yaml:10)
   T go = T(0.0);  // go
 };
 
 /// Network outputs.
 template <class T>
 struct Outputs {
+  /// [m/s] (turn_and_stop.yaml:60)
   T out_v = T(0.0);  // v
+  /// turn_and_stop.yaml:61
   T out_rot = T(0.0);  // rot
 };
 
 /// Params, live-tunable between cycles.
 template <class T>
 struct Params {
+  /// proven at this value (turn_and_stop.yaml:13)
   T beta_max = T(0.8);  // beta_max
+  /// proven at this value (turn_and_stop.yaml:28)
   T stop_d_stop = T(0.3);  // stop.d_stop
+  /// proven at this value (turn_and_stop.yaml:28)
   T stop_d_slow = T(1.0);  // stop.d_slow
 };
 
