@@ -16,12 +16,39 @@
 namespace priority_arbitration {
 namespace {
 
-const char* const kInputNames[] = {"bump", "front", "goal_turn", nullptr};
-const char* const kOutputNames[] = {"omega", nullptr};
-const char* const kColumnNames[] = {"omega", "escape.iota", "escape.activity", "escape.target_rating", "avoid.iota", "avoid.activity", "avoid.target_rating", "seek.iota", "seek.activity", "seek.target_rating", "arbiter.iota", "arbiter.activity", "arbiter.target_rating", nullptr};
-const char* const kParamKeys[] = {"avoid.near", "avoid.far", nullptr};
-// Param k of the C ABI's numbering (ib2c_priority_arbitration_param_*) is the member kParamMembers[k].
-double Params<double>::* const kParamMembers[] = {&Params<double>::avoid_near, &Params<double>::avoid_far, nullptr};
+const char* const kInputNames[] = {
+    "bump",
+    "front",
+    "goal_turn",
+    nullptr};
+const char* const kOutputNames[] = {
+    "omega",
+    nullptr};
+const char* const kColumnNames[] = {
+    "omega",
+    "escape.iota",
+    "escape.activity",
+    "escape.target_rating",
+    "avoid.iota",
+    "avoid.activity",
+    "avoid.target_rating",
+    "seek.iota",
+    "seek.activity",
+    "seek.target_rating",
+    "arbiter.iota",
+    "arbiter.activity",
+    "arbiter.target_rating",
+    nullptr};
+const char* const kParamKeys[] = {
+    "avoid.near",
+    "avoid.far",
+    nullptr};
+// Param k of the C ABI (numbered by the ib2c_priority_arbitration_param_* constants) is
+// the member kParamMembers[k].
+double Params<double>::* const kParamMembers[] = {
+    &Params<double>::avoid_near,
+    &Params<double>::avoid_far,
+    nullptr};
 
 long find_param(const char* key) noexcept {
   if (key == nullptr) return -1;
@@ -94,11 +121,13 @@ int ib2c_priority_arbitration_get_signals(const void* handle, double* out, std::
 }
 
 int ib2c_priority_arbitration_set_param(void* handle, const char* key, double value) {
-  return ib2c_priority_arbitration_set_param_at(handle, priority_arbitration::find_param(key), value);
+  const long k = priority_arbitration::find_param(key);
+  return ib2c_priority_arbitration_set_param_at(handle, k, value);
 }
 
 int ib2c_priority_arbitration_get_param(const void* handle, const char* key, double* value) {
-  return ib2c_priority_arbitration_get_param_at(handle, priority_arbitration::find_param(key), value);
+  const long k = priority_arbitration::find_param(key);
+  return ib2c_priority_arbitration_get_param_at(handle, k, value);
 }
 
 int ib2c_priority_arbitration_set_param_at(void* handle, long k, double value) {
@@ -108,13 +137,28 @@ int ib2c_priority_arbitration_set_param_at(void* handle, long k, double value) {
 }
 
 int ib2c_priority_arbitration_get_param_at(const void* handle, long k, double* value) {
-  if (handle == nullptr || value == nullptr || k < 0 || k >= ib2c_priority_arbitration_params) return -1;
+  if (handle == nullptr || value == nullptr || k < 0 || k >= ib2c_priority_arbitration_params) {
+    return -1;
+  }
   *value = static_cast<const Handle*>(handle)->params.*priority_arbitration::kParamMembers[k];
   return 0;
 }
 
+void ib2c_priority_arbitration_set_monitor(void* handle, ib2c::ViolationCallback<double> callback,
+                                           void* context) {
+  if (handle == nullptr) return;
+  auto* controller = static_cast<Handle*>(handle);
+  controller->monitor_.callback = callback;
+  controller->monitor_.context = context;
+}
+
+std::uint64_t ib2c_priority_arbitration_violation_count(const void* handle) {
+  return handle == nullptr ? 0 : static_cast<const Handle*>(handle)->monitor_.count;
+}
+
 const char* ib2c_priority_arbitration_param_key(long k) {
-  return k >= 0 && k < ib2c_priority_arbitration_params ? priority_arbitration::kParamKeys[k] : nullptr;
+  if (k < 0 || k >= ib2c_priority_arbitration_params) return nullptr;
+  return priority_arbitration::kParamKeys[k];
 }
 
 std::size_t ib2c_priority_arbitration_input_count(void) { return Handle::kInputs; }
@@ -134,19 +178,6 @@ const char* ib2c_priority_arbitration_column_name(std::size_t k) {
   return k < Handle::kColumns ? priority_arbitration::kColumnNames[k] : nullptr;
 }
 int ib2c_priority_arbitration_abi_version(void) { return IB2C_ABI_VERSION; }
-
-void ib2c_priority_arbitration_set_monitor(void* handle, ib2c::ViolationCallback<double> callback,
-                                    void* context) {
-  if (handle == nullptr) return;
-  auto* controller = static_cast<Handle*>(handle);
-  controller->monitor_.callback = callback;
-  controller->monitor_.context = context;
-}
-
-std::uint64_t ib2c_priority_arbitration_violation_count(const void* handle) {
-  return handle == nullptr ? 0 : static_cast<const Handle*>(handle)->monitor_.count;
-}
-
 }  // extern "C"
 
 #endif  // IB2C_NO_DOUBLE

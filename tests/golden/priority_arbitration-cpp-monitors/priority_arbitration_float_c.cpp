@@ -2,8 +2,9 @@
 // source 0 sha256 b6abed521df1fa7241075e6d8558b7340c4170eaca20253ab6db00b5a831f126
 //
 // C ABI of the controller in single precision for firmware: the controller lives in storage
-// the caller owns (a static buffer of ib2c_priority_arbitration_f_storage_size() bytes aligned to 8),
-// params are set by index, and nothing here allocates, throws or computes in double.
+// the caller owns (a static buffer of at least ib2c_priority_arbitration_f_storage_size()
+// bytes, aligned to 8), params are set by index, and nothing here allocates, throws or
+// computes in double.
 #include "priority_arbitration.hpp"
 
 #include <new>
@@ -15,8 +16,12 @@
 namespace priority_arbitration {
 namespace {
 
-// Param k of the C ABI's numbering (ib2c_priority_arbitration_param_*) is the member kParamMembers[k].
-float Params<float>::* const kParamMembers[] = {&Params<float>::avoid_near, &Params<float>::avoid_far, nullptr};
+// Param k of the C ABI (numbered by the ib2c_priority_arbitration_param_* constants) is
+// the member kParamMembers[k].
+float Params<float>::* const kParamMembers[] = {
+    &Params<float>::avoid_near,
+    &Params<float>::avoid_far,
+    nullptr};
 
 }  // namespace
 }  // namespace priority_arbitration
@@ -63,24 +68,15 @@ int ib2c_priority_arbitration_f_set_param_at(void* handle, long k, float value) 
 }
 
 int ib2c_priority_arbitration_f_get_param_at(const void* handle, long k, float* value) {
-  if (handle == nullptr || value == nullptr || k < 0 || k >= ib2c_priority_arbitration_params) return -1;
+  if (handle == nullptr || value == nullptr || k < 0 || k >= ib2c_priority_arbitration_params) {
+    return -1;
+  }
   *value = static_cast<const Handle*>(handle)->params.*priority_arbitration::kParamMembers[k];
   return 0;
 }
 
-int ib2c_priority_arbitration_f_set_period(void* handle, float seconds) {
-  if (handle == nullptr || !(seconds > 0.0f)) return -1;
-  static_cast<Handle*>(handle)->period = seconds;
-  return 0;
-}
-
-unsigned long ib2c_priority_arbitration_f_cycle(const void* handle) {
-  return handle == nullptr ? 0ul
-                           : static_cast<unsigned long>(static_cast<const Handle*>(handle)->cycle());
-}
-
 void ib2c_priority_arbitration_f_set_monitor(void* handle, ib2c::ViolationCallback<float> callback,
-                                      void* context) {
+                                             void* context) {
   if (handle == nullptr) return;
   auto* controller = static_cast<Handle*>(handle);
   controller->monitor_.callback = callback;
@@ -91,6 +87,16 @@ std::uint64_t ib2c_priority_arbitration_f_violation_count(const void* handle) {
   return handle == nullptr ? 0 : static_cast<const Handle*>(handle)->monitor_.count;
 }
 
+int ib2c_priority_arbitration_f_set_period(void* handle, float seconds) {
+  if (handle == nullptr || !(seconds > 0.0f)) return -1;
+  static_cast<Handle*>(handle)->period = seconds;
+  return 0;
+}
+
+unsigned long ib2c_priority_arbitration_f_cycle(const void* handle) {
+  if (handle == nullptr) return 0ul;
+  return static_cast<unsigned long>(static_cast<const Handle*>(handle)->cycle());
+}
 }  // extern "C"
 
 #endif  // IB2C_WITH_FLOAT

@@ -16,12 +16,49 @@
 namespace turn_and_stop {
 namespace {
 
-const char* const kInputNames[] = {"bearing", "distance", "go", nullptr};
-const char* const kOutputNames[] = {"v", "rot", nullptr};
-const char* const kColumnNames[] = {"v", "rot", "turn_to_target.iota", "turn_to_target.activity", "turn_to_target.target_rating", "stop.iota", "stop.activity", "stop.target_rating", "cruise.iota", "cruise.activity", "cruise.target_rating", "fuse_v.iota", "fuse_v.activity", "fuse_v.target_rating", "hold_heading.iota", "hold_heading.activity", "hold_heading.target_rating", "fuse_rot.iota", "fuse_rot.activity", "fuse_rot.target_rating", nullptr};
-const char* const kParamKeys[] = {"beta_max", "stop.d_stop", "stop.d_slow", nullptr};
-// Param k of the C ABI's numbering (ib2c_turn_and_stop_param_*) is the member kParamMembers[k].
-double Params<double>::* const kParamMembers[] = {&Params<double>::beta_max, &Params<double>::stop_d_stop, &Params<double>::stop_d_slow, nullptr};
+const char* const kInputNames[] = {
+    "bearing",
+    "distance",
+    "go",
+    nullptr};
+const char* const kOutputNames[] = {
+    "v",
+    "rot",
+    nullptr};
+const char* const kColumnNames[] = {
+    "v",
+    "rot",
+    "turn_to_target.iota",
+    "turn_to_target.activity",
+    "turn_to_target.target_rating",
+    "stop.iota",
+    "stop.activity",
+    "stop.target_rating",
+    "cruise.iota",
+    "cruise.activity",
+    "cruise.target_rating",
+    "fuse_v.iota",
+    "fuse_v.activity",
+    "fuse_v.target_rating",
+    "hold_heading.iota",
+    "hold_heading.activity",
+    "hold_heading.target_rating",
+    "fuse_rot.iota",
+    "fuse_rot.activity",
+    "fuse_rot.target_rating",
+    nullptr};
+const char* const kParamKeys[] = {
+    "beta_max",
+    "stop.d_stop",
+    "stop.d_slow",
+    nullptr};
+// Param k of the C ABI (numbered by the ib2c_turn_and_stop_param_* constants) is
+// the member kParamMembers[k].
+double Params<double>::* const kParamMembers[] = {
+    &Params<double>::beta_max,
+    &Params<double>::stop_d_stop,
+    &Params<double>::stop_d_slow,
+    nullptr};
 
 long find_param(const char* key) noexcept {
   if (key == nullptr) return -1;
@@ -96,11 +133,13 @@ int ib2c_turn_and_stop_get_signals(const void* handle, double* out, std::size_t 
 }
 
 int ib2c_turn_and_stop_set_param(void* handle, const char* key, double value) {
-  return ib2c_turn_and_stop_set_param_at(handle, turn_and_stop::find_param(key), value);
+  const long k = turn_and_stop::find_param(key);
+  return ib2c_turn_and_stop_set_param_at(handle, k, value);
 }
 
 int ib2c_turn_and_stop_get_param(const void* handle, const char* key, double* value) {
-  return ib2c_turn_and_stop_get_param_at(handle, turn_and_stop::find_param(key), value);
+  const long k = turn_and_stop::find_param(key);
+  return ib2c_turn_and_stop_get_param_at(handle, k, value);
 }
 
 int ib2c_turn_and_stop_set_param_at(void* handle, long k, double value) {
@@ -110,13 +149,16 @@ int ib2c_turn_and_stop_set_param_at(void* handle, long k, double value) {
 }
 
 int ib2c_turn_and_stop_get_param_at(const void* handle, long k, double* value) {
-  if (handle == nullptr || value == nullptr || k < 0 || k >= ib2c_turn_and_stop_params) return -1;
+  if (handle == nullptr || value == nullptr || k < 0 || k >= ib2c_turn_and_stop_params) {
+    return -1;
+  }
   *value = static_cast<const Handle*>(handle)->params.*turn_and_stop::kParamMembers[k];
   return 0;
 }
 
 const char* ib2c_turn_and_stop_param_key(long k) {
-  return k >= 0 && k < ib2c_turn_and_stop_params ? turn_and_stop::kParamKeys[k] : nullptr;
+  if (k < 0 || k >= ib2c_turn_and_stop_params) return nullptr;
+  return turn_and_stop::kParamKeys[k];
 }
 
 std::size_t ib2c_turn_and_stop_input_count(void) { return Handle::kInputs; }
@@ -136,7 +178,6 @@ const char* ib2c_turn_and_stop_column_name(std::size_t k) {
   return k < Handle::kColumns ? turn_and_stop::kColumnNames[k] : nullptr;
 }
 int ib2c_turn_and_stop_abi_version(void) { return IB2C_ABI_VERSION; }
-
 }  // extern "C"
 
 #endif  // IB2C_NO_DOUBLE

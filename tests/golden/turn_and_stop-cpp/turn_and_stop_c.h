@@ -3,9 +3,10 @@
 /*
  * C ABIs of the `turn_and_stop` controller, for foreign-function use and for programs
  * that need not compile the C++ header `turn_and_stop.hpp`:
- *   ib2c_turn_and_stop_*    double precision, a handle from the heap (turn_and_stop_c.cpp);
- *   ib2c_turn_and_stop_f_*  single precision in caller-owned storage, no heap, no double
- *                  arithmetic (turn_and_stop_float_c.cpp, built with -DIB2C_WITH_FLOAT).
+ *   ib2c_turn_and_stop_*: double precision, a handle from the heap
+ *     (turn_and_stop_c.cpp);
+ *   ib2c_turn_and_stop_f_*: single precision in caller-owned storage, no heap, no double
+ *     arithmetic (turn_and_stop_float_c.cpp, built with -DIB2C_WITH_FLOAT).
  * Every function refuses a null handle or pointer (-1, a null result or nothing done).
  */
 #ifndef IB2C_GENERATED_TURN_AND_STOP_HPP_C
@@ -41,8 +42,8 @@ void* ib2c_turn_and_stop_create(void);
 void ib2c_turn_and_stop_destroy(void* handle);
 void ib2c_turn_and_stop_reset(void* handle);
 /* One cycle; returns 0, or -1 when a count does not match the network. */
-int ib2c_turn_and_stop_step(void* handle, const double* inputs, size_t n_inputs, double* outputs,
-                            size_t n_outputs);
+int ib2c_turn_and_stop_step(void* handle, const double* inputs, size_t n_inputs,
+                            double* outputs, size_t n_outputs);
 /* One cycle with the structs; returns 0. */
 int ib2c_turn_and_stop_step_io(void* handle, const ib2c_turn_and_stop_inputs* inputs,
                                ib2c_turn_and_stop_outputs* outputs);
@@ -71,7 +72,8 @@ size_t ib2c_turn_and_stop_f_storage_size(void);
 void* ib2c_turn_and_stop_f_init(void* storage, size_t size);
 void ib2c_turn_and_stop_f_reset(void* handle);
 /* One cycle over flat arrays in the order of ib2c_turn_and_stop_input_name(k) and
- * ib2c_turn_and_stop_output_name(k); returns 0, or -1 for a null pointer or a wrong count. */
+ * ib2c_turn_and_stop_output_name(k); returns 0, or -1 for a null pointer or a wrong
+ * count. */
 int ib2c_turn_and_stop_f_step(void* handle, const float* inputs, size_t n_inputs,
                               float* outputs, size_t n_outputs);
 int ib2c_turn_and_stop_f_set_param_at(void* handle, long k, float value);

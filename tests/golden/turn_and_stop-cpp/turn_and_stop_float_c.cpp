@@ -2,8 +2,9 @@
 // source 0 sha256 4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d
 //
 // C ABI of the controller in single precision for firmware: the controller lives in storage
-// the caller owns (a static buffer of ib2c_turn_and_stop_f_storage_size() bytes aligned to 8),
-// params are set by index, and nothing here allocates, throws or computes in double.
+// the caller owns (a static buffer of at least ib2c_turn_and_stop_f_storage_size()
+// bytes, aligned to 8), params are set by index, and nothing here allocates, throws or
+// computes in double.
 #include "turn_and_stop.hpp"
 
 #include <new>
@@ -15,8 +16,13 @@
 namespace turn_and_stop {
 namespace {
 
-// Param k of the C ABI's numbering (ib2c_turn_and_stop_param_*) is the member kParamMembers[k].
-float Params<float>::* const kParamMembers[] = {&Params<float>::beta_max, &Params<float>::stop_d_stop, &Params<float>::stop_d_slow, nullptr};
+// Param k of the C ABI (numbered by the ib2c_turn_and_stop_param_* constants) is
+// the member kParamMembers[k].
+float Params<float>::* const kParamMembers[] = {
+    &Params<float>::beta_max,
+    &Params<float>::stop_d_stop,
+    &Params<float>::stop_d_slow,
+    nullptr};
 
 }  // namespace
 }  // namespace turn_and_stop
@@ -64,7 +70,9 @@ int ib2c_turn_and_stop_f_set_param_at(void* handle, long k, float value) {
 }
 
 int ib2c_turn_and_stop_f_get_param_at(const void* handle, long k, float* value) {
-  if (handle == nullptr || value == nullptr || k < 0 || k >= ib2c_turn_and_stop_params) return -1;
+  if (handle == nullptr || value == nullptr || k < 0 || k >= ib2c_turn_and_stop_params) {
+    return -1;
+  }
   *value = static_cast<const Handle*>(handle)->params.*turn_and_stop::kParamMembers[k];
   return 0;
 }
@@ -76,10 +84,9 @@ int ib2c_turn_and_stop_f_set_period(void* handle, float seconds) {
 }
 
 unsigned long ib2c_turn_and_stop_f_cycle(const void* handle) {
-  return handle == nullptr ? 0ul
-                           : static_cast<unsigned long>(static_cast<const Handle*>(handle)->cycle());
+  if (handle == nullptr) return 0ul;
+  return static_cast<unsigned long>(static_cast<const Handle*>(handle)->cycle());
 }
-
 }  // extern "C"
 
 #endif  // IB2C_WITH_FLOAT
