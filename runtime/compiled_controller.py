@@ -88,8 +88,10 @@ class ControllerBuild:
         self.prefix = f"ib2c_{base}"
         self.namespace = base + "_" if base in RESERVED else base
         self.file_base = cpp_file_base(ir.name)
-        self.sources = tuple(sorted(path for path in self.files if path.endswith(".cpp")
-                                    and "/" not in path and path != "main.cpp"))
+        # The double build: the float C ABI (a firmware's) and the CSV main stay out.
+        self.sources = tuple(sorted(
+            path for path in self.files if path.endswith(".cpp") and "/" not in path
+            and path not in ("main.cpp", f"{self.file_base}_float_c.cpp")))
         plan = build_plan(ir, Namer())
         # Every element of every signal, in plan order: what `PREFIX_sil_signals` copies out.
         self.elements: list[tuple[str, int | None]] = [
