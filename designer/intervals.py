@@ -254,7 +254,12 @@ def abs_interval(x: Interval) -> Interval:
 
 
 def _safe_exp(x: float) -> float:
-    return math.exp(x) if x < 709.0 else INF
+    # Overflow, not a cut-off below it: exp(709.78) is still a double, and a lower end of +inf
+    # would leave the true value out.
+    try:
+        return math.exp(x)
+    except OverflowError:
+        return INF
 
 
 def enclose(expr: Expr, bounds: Callable[[Symbol], Interval | None]) -> Interval | None:
