@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 JOBS   ?= 2
 
-.PHONY: setup test test-fast demo bench lint fuzz clean
+.PHONY: setup test test-fast demo bench lint fuzz mutation clean
 
 setup: $(STAMP)
 
@@ -27,6 +27,14 @@ FUZZ_SEED   ?=
 fuzz: setup
 	nice -n 10 $(BIN)/python -m tests.fuzz --inputs $(FUZZ_INPUTS) --jobs $(JOBS) \
 	    $(if $(FUZZ_SEED),--seed $(FUZZ_SEED)) --out out/fuzz
+
+# Mutation testing (tests/README.md): mutmut over the proof engine, the reference semantics and
+# fusion ([tool.mutmut] in pyproject.toml), one module at a time, at low priority. MODULE is a
+# mutant-name glob such as `designer.intervals*`; empty runs every configured module.
+MODULE ?=
+
+mutation: setup
+	@bash scripts/mutation.sh $(MODULE)
 
 lint: setup
 	$(BIN)/ruff check ib2c designer runtime codegen library

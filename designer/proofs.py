@@ -238,7 +238,8 @@ def _bounded_by(expr: Expr, symbol: Symbol, bounds) -> bool:
     """Tell whether `expr` ≤ the (non-negative) value of `symbol` by its form alone.
 
     The forms: the symbol itself, its product with a factor at most 1, a minimum with it
-    among the arguments, a select whose branches are such, or an expression at most 0.
+    among the arguments, a select whose branches are such, or an expression at most 0 (within
+    `SLACK`, like the other bounds: an enclosure of an exact 0 is rounded outward).
     """
     if isinstance(expr, Name) and expr.symbol == symbol:
         return True
@@ -253,7 +254,7 @@ def _bounded_by(expr: Expr, symbol: Symbol, bounds) -> bool:
     if isinstance(expr, Call) and expr.func == "select":
         return all(_bounded_by(a, symbol, bounds) for a in expr.args[1:])
     found = enclose(expr, bounds)
-    return found is not None and found.hi <= 0
+    return found is not None and found.hi <= SLACK
 
 
 def _outside(term: z3.ArithRef, margin: float) -> z3.BoolRef:

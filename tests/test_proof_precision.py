@@ -1,0 +1,192 @@
+"""Tight cases that must be proved and near misses that must be refuted, path by path.
+
+A loosened interval or bound check turns a tight proof into "undecided" or a refutation; a
+tightened one turns a near miss into "proved". Each case is decided by the whole engine, by
+the solver alone (interval shortcut disabled) and, where the shortcut is meant to answer, by
+the shortcut alone, so that a weakened path cannot hide behind the other.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+import ib2c.designer.proofs as proofs
+from ib2c.designer.expressions import Symbol, parse, resolve
+from ib2c.designer.intervals import Interval, enclose
+from ib2c.designer.proofs import Status, decide
+from ib2c.designer.proofs_model import ACTIVITY, IOTA, RATING, Problem
+
+_SPECIAL = {"iota": IOTA, "rating": RATING, "activity": ACTIVITY}
+
+
+def _tree(text: str):
+    tree, errors = resolve(parse(text), lambda n: _SPECIAL.get(n, Symbol("input", n)))
+    assert not errors
+    return tree
+
+
+def _problem(ranges, rating="0", activity="iota * rating", derived=()) -> Problem:
+    return Problem(tuple(("input", r) for r in ranges), (0.0, 1.0), None, _tree(rating),
+                   _tree(activity), tuple(_tree(d) for d in derived))
+
+
+# (ranges of v0, v1, …; rating; activity; derived; query; verdict; the shortcut proves it)
+CASES = [
+    # a bound met exactly at a corner
+    ([(0, 5)], "v0 / 5", "iota * rating", (), "rating_range", Status.PROVED, True),
+    ([(0, 5)], "v0 / 4.999", "iota * rating", (), "rating_range", Status.REFUTED, False),
+    ([(0, 5)], "0", "iota * v0 / 5", (), "limitation", Status.PROVED, False),
+    ([(0, 5.001)], "0", "iota * v0 / 5", (), "limitation", Status.REFUTED, False),
+    ([(0, 5)], "1 - v0 / 5", "iota * rating", (), "rating_range", Status.PROVED, True),
+    ([(-0.001, 5)], "1 - v0 / 5", "iota * rating", (), "rating_range", Status.REFUTED, False),
+    # products of ramps
+    ([(0, 5), (0, 5)], "ramp(v0, 0, 5) * ramp(v1, 5, 1)", "iota * rating", (), "rating_range",
+     Status.PROVED, True),
+    ([(0, 5), (0, 5)], "ramp(v0, 0, 5) * (ramp(v1, 5, 1) + 0.001)", "iota * rating", (),
+     "rating_range", Status.REFUTED, False),
+    ([(0, 5), (0, 5)], "0", "iota * ramp(v0, 0, 5) * ramp(v1, 1, 2)", (), "limitation",
+     Status.PROVED, False),
+    # clamps of sums
+    ([(0, 3), (-1, 1)], "clamp(v0 + v1, 0, 1)", "iota * rating", (), "rating_range",
+     Status.PROVED, True),
+    ([(0, 3), (-1, 1)], "clamp(v0 + v1, 0, 1.001)", "iota * rating", (), "rating_range",
+     Status.REFUTED, False),
+    ([(0, 0.5), (0, 0.5)], "v0 + v1", "iota * rating", (), "rating_range", Status.PROVED, True),
+    ([(0, 0.5), (0, 0.5001)], "v0 + v1", "iota * rating", (), "rating_range", Status.REFUTED,
+     False),
+    ([(1, 2)], "v0 ** 2 / 4", "iota * rating", (), "rating_range", Status.PROVED, True),
+    ([(1, 2.001)], "v0 ** 2 / 4", "iota * rating", (), "rating_range", Status.REFUTED, False),
+    ([(0.1, 1.5)], "sin(v0)", "iota * rating", (), "rating_range", Status.PROVED, True),
+    ([(-0.1, 1.5)], "sin(v0)", "iota * rating", (), "rating_range", Status.REFUTED, False),
+    ([(1.2, 1.9)], "sin(v0) - 0.9", "iota * rating", (), "activity_range", Status.PROVED, True),
+    ([(2.0, 4.0)], "0.5 + 0.5 * cos(v0)", "iota * rating", (), "rating_range", Status.PROVED,
+     True),
+    ([(-2.0, -1.0)], "abs(v0) - 1", "iota * rating", (), "rating_range", Status.PROVED, True),
+    ([(-2.0, 0.0)], "abs(v0) / 2", "iota * rating", (), "rating_range", Status.PROVED, True),
+    ([(0.5, 1.0)], "1 / v0 - 1", "iota * rating", (), "rating_range", Status.PROVED, True),
+    # the forms of activity limitation
+    ([(0, 1)], "0", "iota * clamp(v0, 0, 1)", (), "limitation", Status.PROVED, True),
+    ([(0, 1)], "0", "clamp(v0, 0, 1) * iota", (), "limitation", Status.PROVED, True),
+    ([(0, 2)], "0", "iota * clamp(v0, 0, 1.001)", (), "limitation", Status.REFUTED, False),
+    ([(-1, 3)], "0", "min(v0, iota)", (), "limitation", Status.PROVED, True),
+    ([(-1, 3)], "0", "min(v0, iota)", (), "activity_range", Status.REFUTED, False),
+    ([(0, 1)], "0", "select(v0 > 0.5, iota, min(iota, v0))", (), "limitation",
+     Status.PROVED, True),
+    ([(0, 1)], "0", "select(v0 > 0.5, iota, v0)", (), "limitation", Status.REFUTED, False),
+    ([(0, 1)], "0", "v0 - 1", (), "limitation", Status.PROVED, True),
+    ([(0, 1.001)], "0", "v0 - 1", (), "limitation", Status.REFUTED, False),
+    ([(0, 1)], "0", "iota + 1e-9", (), "limitation", Status.PROVED, False),  # the slack
+    ([(0, 1)], "0", "iota + 2e-9", (), "limitation", Status.REFUTED, False),
+    # derived activities
+    ([(0, 1)], "v0", "iota * rating", ("activity * 0.5",), "derived_limit", Status.PROVED,
+     True),
+    ([(0, 1)], "v0", "iota * rating", ("min(1, activity + 0.1)",), "derived_limit",
+     Status.REFUTED, False),
+    ([(0, 1)], "v0", "iota * rating", ("activity * 0.5",), "derived_range", Status.PROVED, True),
+    ([(0, 1)], "v0", "iota * rating", ("activity + 0.001",), "derived_range", Status.REFUTED,
+     False),
+    # principles 2 and 3
+    ([(0, 1)], "v0", "iota * max(rating, 0.2)", (), "goal_state", Status.PROVED, True),
+    ([(0, 1)], "ramp(v0, 0, 1)", "iota * max(rating, 0 * v0)", (), "goal_state",
+     Status.PROVED, False),
+    ([(0, 1)], "ramp(v0, 0.5, 1)", "iota * max(rating, v0)", (), "goal_state",
+     Status.REFUTED, False),
+    ([(0, 1)], "clamp(v0, 0, 1)", "iota * rating", (), "independence", Status.PROVED, True),
+    ([(0, 1)], "clamp(v0 + 0 * iota, 0, 1)", "iota * rating", (), "independence",
+     Status.PROVED, False),
+    ([(0, 1)], "clamp(v0 * iota, 0, 1)", "iota * rating", (), "independence",
+     Status.REFUTED, False),
+]
+# a limit met exactly at the slack: a number's enclosure is the number itself
+EDGES = [([(0, 1)], "-1e-9", "rating_range"), ([(0, 1)], "1.000000001", "rating_range")]
+
+
+def _case_id(case) -> str:
+    return f"{case[4]}:{case[1] if case[4] in ('rating_range', 'independence') else case[2]}" \
+        f"{':' + case[3][0] if case[3] else ''}"
+
+
+@pytest.fixture
+def fresh_cache():
+    proofs._decide_cached.cache_clear()
+    yield
+    proofs._decide_cached.cache_clear()
+
+
+@pytest.mark.parametrize("case", CASES, ids=[_case_id(c) for c in CASES])
+def test_engine_verdict(case, fresh_cache) -> None:
+    ranges, rating, activity, derived, query, verdict, _ = case
+    assert decide(_problem(ranges, rating, activity, derived), query).status is verdict
+
+
+@pytest.mark.parametrize("case", CASES, ids=[_case_id(c) for c in CASES])
+def test_solver_verdict(case, fresh_cache, monkeypatch) -> None:
+    ranges, rating, activity, derived, query, verdict, _ = case
+    monkeypatch.setattr(proofs, "_shortcut", lambda problem, q: None)
+    assert decide(_problem(ranges, rating, activity, derived), query).status is verdict
+
+
+@pytest.mark.parametrize("case", CASES, ids=[_case_id(c) for c in CASES])
+def test_shortcut_verdict(case) -> None:
+    ranges, rating, activity, derived, query, verdict, shortcut = case
+    found = proofs._shortcut(_problem(ranges, rating, activity, derived), query)
+    assert (found is not None and found.status is Status.PROVED) is shortcut
+    assert found is None or verdict is Status.PROVED
+
+
+@pytest.mark.parametrize("ranges, rating, query", EDGES)
+def test_a_bound_met_at_the_slack_is_proved_without_the_solver(ranges, rating, query) -> None:
+    found = proofs._shortcut(_problem(ranges, rating), query)
+    assert found is not None and found.status is Status.PROVED
+
+
+def test_the_shortcut_reads_the_declared_ranges() -> None:
+    # iota, rating, activity and the variables each have their range in the shortcut.
+    bounds = proofs._bounds_of(_problem([(0.5, 2.0), None]))
+    assert bounds(IOTA) == Interval(0.0, 1.0)
+    assert bounds(RATING) == Interval(0.0, 1.0) == bounds(ACTIVITY)
+    assert bounds(Symbol("input", "v0")) == Interval(0.5, 2.0)
+    assert bounds(Symbol("input", "v1")) is None
+
+
+def test_only_a_single_derived_activity_is_shortcut() -> None:
+    problem = _problem([(0, 1)], "v0", "iota * rating", ("activity * 0.5", "activity * 0.2"))
+    assert proofs._shortcut(problem, "derived_range") is None
+    assert proofs._shortcut(problem, "derived_limit") is None
+
+
+def test_refutations_carry_their_worlds(fresh_cache) -> None:
+    outcome = decide(_problem([(0, 5)], "v0 / 4.999"), "rating_range")
+    ((values, iota),) = outcome.worlds
+    assert values[0] / 4.999 > 1.0 and 0.0 <= iota <= 1.0 and not outcome.reason
+    goal = decide(_problem([(0, 1)], "ramp(v0, 0.5, 1)", "iota * max(rating, v0)"),
+                  "goal_state")
+    (first, iota), (second, other) = goal.worlds
+    assert iota == other and first != second
+    assert max(first[0], second[0]) <= 0.5  # both at rest: r = 0
+
+
+def test_tight_enclosures() -> None:
+    def box(*ranges):
+        return {Symbol("input", f"v{k}"): Interval(*r) for k, r in enumerate(ranges)}.get
+
+    def near(found: Interval, lo: float, hi: float) -> bool:
+        return lo - 1e-15 <= found.lo <= lo and hi <= found.hi <= hi + 1e-15
+
+    assert near(enclose(_tree("ramp(v0, 0, 5) * ramp(v1, 5, 1)"), box((0, 5), (0, 5))), 0, 1)
+    assert near(enclose(_tree("clamp(v0 + v1, 0, 1)"), box((0, 3), (-1, 1))), 0, 1)
+    assert near(enclose(_tree("v0 ** 2"), box((1, 2))), 1, 4)
+    assert near(enclose(_tree("v0 ** 2"), box((-3, 2))), 0, 9)
+    assert near(enclose(_tree("v0 ** -2"), box((1, 2))), 0.25, 1)
+    assert near(enclose(_tree("sin(v0)"), box((0.1, 0.2))), math.sin(0.1), math.sin(0.2))
+    assert near(enclose(_tree("sin(v0)"), box((1.5, 1.6))), math.sin(1.5), 1)
+    assert near(enclose(_tree("sin(v0)"), box((-1.6, -1.5))), -1, math.sin(-1.5))
+    assert near(enclose(_tree("cos(v0)"), box((3, 3.3))), -1, max(math.cos(3), math.cos(3.3)))
+    assert near(enclose(_tree("cos(v0)"), box((6.2, 6.4))), min(math.cos(6.2), math.cos(6.4)), 1)
+    assert near(enclose(_tree("abs(v0)"), box((-3, -1))), 1, 3)
+    assert near(enclose(_tree("1 / v0"), box((-2, -0.5))), -2, -0.5)
+    assert near(enclose(_tree("1 / v0"), box((0, 2))), 0.5, math.inf)
+    assert near(enclose(_tree("1 / v0"), box((-2, 0))), -math.inf, -0.5)
+    assert enclose(_tree("1 / v0"), box((-2, 2))) == Interval.everything()
