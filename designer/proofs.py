@@ -139,7 +139,6 @@ def _decide_cached(problem: Problem, query: str, index: int, timeout_ms: int) ->
     if shortcut is not None:
         return shortcut
     build, replay = _QUERIES[query]
-    exact = True
     for margin in (SLACK, _RETRY_MARGIN):
         worlds = _worlds(problem, query)
         solver = z3.Solver()
@@ -163,9 +162,7 @@ def _decide_cached(problem: Problem, query: str, index: int, timeout_ms: int) ->
         if exact and margin == _RETRY_MARGIN:
             return Outcome(Status.REFUTED, values, "holds over the reals; float replay differs "
                            "by rounding")
-    if exact:
-        return Outcome(Status.REFUTED, values, "holds over the reals; float replay differs "
-                       "by rounding")
+    # Only an approximated function's model that does not replay at either margin gets here.
     return _unconfirmed(worlds)
 
 

@@ -190,3 +190,19 @@ def test_tight_enclosures() -> None:
     assert near(enclose(_tree("1 / v0"), box((0, 2))), 0.5, math.inf)
     assert near(enclose(_tree("1 / v0"), box((-2, 0))), -math.inf, -0.5)
     assert enclose(_tree("1 / v0"), box((-2, 2))) == Interval.everything()
+
+
+def test_a_real_violation_hidden_by_float_rounding(fresh_cache) -> None:
+    # Over the reals 1 + ((v0 + δ) − v0) = 1 + δ leaves [0, 1]; in doubles v0 + δ rounds to v0.
+    wide = decide(_problem([(1e20, 1e20)], "1 + ((v0 + 0.001) - v0)"), "rating_range")
+    assert wide.status is Status.REFUTED and "rounding" in wide.reason
+    # Above the slack but below the retry margin: neither confirmed nor excluded.
+    narrow = decide(_problem([(1e8, 1e8)], "1 + ((v0 + 2e-9) - v0)"), "rating_range")
+    assert narrow.status is Status.UNDECIDED
+
+
+def test_an_approximated_model_that_does_not_replay_is_undecided(fresh_cache) -> None:
+    # sin is a set of facts for z3: its models may lie where the real sine does not go.
+    found = decide(_problem([(0, 3)], "sin(v0) * sin(v0) + cos(v0) * cos(v0) - 0.5"),
+                   "rating_range")
+    assert found.status is Status.UNDECIDED and "sin" in found.reason
