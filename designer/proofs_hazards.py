@@ -36,7 +36,8 @@ class HazardSite:
         kind: e.g. `division by zero`.
         start: offset of the sub-expression in the expression text.
         end: end offset of the sub-expression.
-        values: (variable index or -1 for ι, value) reaching it.
+        values: (variable index or -1 for ι, value) reaching it; none when the solver could
+            neither find such values nor rule them out.
     """
 
     kind: str
@@ -98,8 +99,14 @@ def hazards(problem: Problem, expr: Expr, timeout_ms: int = TIMEOUT_MS
             continue
         solver = z3.Solver()
         solver.set("timeout", timeout_ms)
-        solver.add(*world.constraints(), *encoder.side, hazard.condition)
-        if solver.check() != z3.sat:
+        # The world's r and a may hold this very site: their absence of hazards is not assumed.
+        solver.add(*world.constraints(hazard_free=False), *encoder.side, hazard.condition)
+        answer = solver.check()
+        if answer == z3.unsat:
+            continue
+        if answer == z3.unknown:
+            # Not ruled out is not excluded: the site is reported, without values that reach it.
+            found.append(HazardSite(hazard.kind, hazard.node.start, hazard.node.end, ()))
             continue
         values, iota = world.values(solver.model())
         found.append(HazardSite(hazard.kind, hazard.node.start, hazard.node.end,

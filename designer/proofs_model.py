@@ -308,10 +308,15 @@ class World:
         bounds = self.problem.variables[int(symbol.key[1:])][1]
         return Interval(*bounds) if bounds is not None else None
 
-    def constraints(self) -> list[z3.BoolRef]:
-        """Ranges, the facts about approximated functions, and the absence of hazards."""
-        return [*self.facts, *self.encoder.side, *self.encoder.domain,
-                *self.encoder.monotonicity()]
+    def constraints(self, hazard_free: bool = True) -> list[z3.BoolRef]:
+        """Ranges, the facts about approximated functions, and the absence of hazards.
+
+        Args:
+            hazard_free: assume that no hazard of r and a occurs (the principle queries);
+                False for the hazard queries themselves, which ask whether one can.
+        """
+        domain = self.encoder.domain if hazard_free else []
+        return [*self.facts, *self.encoder.side, *domain, *self.encoder.monotonicity()]
 
     def values(self, model: z3.ModelRef) -> tuple[list[float], float]:
         """The float values of the variables and of ι in a model."""

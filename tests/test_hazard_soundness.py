@@ -1,0 +1,117 @@
+"""IEEE hazard sites: a reported site is reached by its values, an unreported one never is.
+
+An evaluator here walks the expression as the runtime does (a select evaluates one branch, `and`
+and `or` short-circuit) and records every division by zero, root of a negative, logarithm of a
+non-positive number and power without a real value it meets. Random behaviours with divisions,
+roots and logarithms over their declared ranges are asked for their hazards; each reported
+site's values must reach it, and sampling the ranges (corners, zeros of every variable,
+random points) must never reach a site that was not reported.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from ib2c.designer.expressions import FUNCTIONS, Binary, Call, Compare, Logic, Name, Number, Unary
+from ib2c.designer.proofs_hazards import hazards
+from ib2c.library import mathfn
+from tests.test_proof_precision import _problem
+from tests.test_proof_soundness import RANGES, real
+
+_ARITHMETIC = {"+": float.__add__, "-": float.__sub__, "*": float.__mul__, "/": mathfn.div,
+               "**": mathfn.power}
+_COMPARE = {"<": float.__lt__, "<=": float.__le__, ">": float.__gt__, ">=": float.__ge__,
+            "==": float.__eq__, "!=": float.__ne__}
+
+
+def evaluate(expr, env: dict, hits: set) -> float:
+    """The runtime's value of `expr`, adding the (start, end) of every hazard met to `hits`."""
+    if isinstance(expr, Number):
+        return float(expr.value)
+    if isinstance(expr, Name):
+        return env[expr.symbol.key]
+    if isinstance(expr, Unary):
+        inner = evaluate(expr.operand, env, hits)
+        return not inner if expr.op == "not" else (-inner if expr.op == "-" else inner)
+    if isinstance(expr, Compare):
+        return _COMPARE[expr.op](evaluate(expr.left, env, hits), evaluate(expr.right, env, hits))
+    if isinstance(expr, Logic):
+        left = evaluate(expr.left, env, hits)
+        if left == (expr.op == "or"):
+            return left
+        return evaluate(expr.right, env, hits)
+    if isinstance(expr, Binary):
+        a, b = evaluate(expr.left, env, hits), evaluate(expr.right, env, hits)
+        if expr.op == "/" and b == 0 or expr.op == "**" and (
+                a < 0 and not b.is_integer() or a == 0 and b < 0):
+            hits.add((expr.start, expr.end))
+        return _ARITHMETIC[expr.op](a, b)
+    assert isinstance(expr, Call)
+    if expr.func == "select":
+        chosen = 1 if evaluate(expr.args[0], env, hits) else 2
+        return evaluate(expr.args[chosen], env, hits)
+    args = [evaluate(a, env, hits) for a in expr.args]
+    if expr.func == "sqrt" and args[0] < 0 or expr.func == "log" and args[0] <= 0:
+        hits.add((expr.start, expr.end))
+    function = getattr(mathfn, FUNCTIONS[expr.func].python_name)
+    result = args[0]
+    for more in args[1:] if FUNCTIONS[expr.func].variadic else ():
+        result = function(result, more)
+    return result if FUNCTIONS[expr.func].variadic else function(*args)
+
+
+@st.composite
+def hazardous(draw) -> tuple:
+    count = draw(st.integers(1, 2))
+    names = [f"v{k}" for k in range(count)]
+    ranges = [draw(st.sampled_from(RANGES)) for _ in names]
+    value = real(names)
+    text = draw(st.one_of(
+        st.tuples(value, value).map(lambda t: f"{t[0]} / ({t[1]})"),
+        st.tuples(value, value).map(lambda t: f"sqrt({t[0]}) + {t[1]}"),
+        value.map(lambda x: f"log({x})"),
+        st.tuples(value, value, value).map(lambda t: f"select({t[0]} > 0, 1 / ({t[0]}), {t[2]})"),
+        st.tuples(value, value).map(lambda t: f"({t[0]}) ** -1 + ({t[1]}) ** 0.5")))
+    return ranges, text
+
+
+def _points(ranges, rng: random.Random):
+    axes = [sorted({lo, hi, min(max(0.0, lo), hi), (lo + hi) / 2}) for lo, hi in ranges]
+    found = [[rng.choice(axis) for axis in axes] for _ in range(40)]
+    found += [[rng.uniform(lo, hi) for lo, hi in ranges] for _ in range(60)]
+    return found
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(hazardous(), st.integers(0, 2**32))
+def test_hazard_sites_are_reached_and_no_other(case, seed) -> None:
+    ranges, text = case
+    problem = _problem(ranges, text)
+    sites = hazards(problem, problem.rating, 500)
+    reported = {(s.start, s.end) for s in sites}
+    for site in sites:
+        if not site.values:
+            continue  # not decided: reported without values
+        env = {f"v{k}": v for k, v in site.values if k >= 0}
+        hits: set = set()
+        evaluate(problem.rating, env, hits)
+        assert (site.start, site.end) in hits, (text, site)
+    for point in _points(ranges, random.Random(seed)):
+        hits = set()
+        evaluate(problem.rating, {f"v{k}": v for k, v in enumerate(point)}, hits)
+        assert hits <= reported, (text, point, hits, reported)
+
+
+def test_a_site_the_solver_cannot_decide_is_reported() -> None:
+    # The divisor has a real zero near v0 = 0.9047, v1 = 1, which z3 cannot settle with sin;
+    # before, an unknown answer counted as "no hazard".
+    problem = _problem([(-3, 3), (-3, 3)],
+                       "v0 / (v0 * v0 * v1 - v1 * v1 * v0 + sin(v0) * v1 - 0.7)")
+    (site,) = hazards(problem, problem.rating, 500)
+    assert site.kind == "division by zero"
+    denominator = lambda a, b: a * a * b - b * b * a + math.sin(a) * b - 0.7  # noqa: E731
+    assert denominator(0.5, 1.0) < 0 < denominator(1.0, 1.0)  # so a real zero lies between
