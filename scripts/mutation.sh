@@ -6,10 +6,30 @@
 # in a staged tree, .build/mutation/, where they sit inside `ib2c/` as their import names say:
 # in the project's own layout mutmut would find no mutant its tests reach.
 #
-# Usage: scripts/mutation.sh [MUTANT-NAME-GLOB ...], e.g. 'ib2c.designer.intervals*'.
+# Usage: scripts/mutation.sh [MUTANT-NAME-GLOB], e.g. 'ib2c.designer.intervals*'. A glob of one
+# module family runs only that family's tests (the list below) in .build/mutation/FAMILY/; none
+# runs every module against the whole selection of pyproject.toml in .build/mutation/all/.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-stage="$root/.build/mutation"
+proofs="tests/test_proof_precision.py tests/test_proof_soundness.py tests/test_proof_state.py
+    tests/test_proof_counterexamples.py tests/test_hazard_soundness.py tests/test_principles.py
+    tests/test_principles_intervals.py"
+# Each family has its own folder: mutmut keeps which tests reach which function there.
+case "${1:-}" in
+    ib2c.designer.intervals*)
+        family=intervals tests="tests/test_interval_soundness.py tests/test_principles_intervals.py
+            tests/test_proof_precision.py";;
+    ib2c.designer.proofs_fusion*) family=fusion_proofs tests="tests/test_principles_fusion.py";;
+    ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
+    ib2c.designer.checks*)
+        family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
+    ib2c.designer.execution*)
+        family=execution tests="tests/test_interpreter.py tests/test_equivalence.py";;
+    ib2c.library.fusion* | ib2c.codegen*)
+        family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py";;
+    *) family=all tests="";;
+esac
+stage="$root/.build/mutation/$family"
 mkdir -p "$stage/ib2c"
 cp -a "$root/ib2c/." "$stage/ib2c/"
 for part in designer runtime codegen library firmware; do
@@ -18,8 +38,20 @@ for part in designer runtime codegen library firmware; do
 done
 rm -rf "${stage:?}/tests" "${stage:?}/examples"
 cp -a "$root/tests" "$root/examples" "$root/pyproject.toml" "$stage/"
+if [ -n "$tests" ]; then
+    "$root/.venv/bin/python" - "$stage/pyproject.toml" $tests <<'PY'
+import re, sys
+path, tests = sys.argv[1], sys.argv[2:]
+text = open(path).read()
+listed = ", ".join(f'"{t}"' for t in tests)
+text = re.sub(r"pytest_add_cli_args_test_selection = \[[^\]]*\]",
+              f"pytest_add_cli_args_test_selection = [{listed}]", text)
+open(path, "w").write(text)
+PY
+fi
 cd "$stage"
 # Derandomized hypothesis: a mutant is killed or not, never by an unlucky draw.
 export CI=1
 nice -n 15 "$root/.venv/bin/mutmut" run --max-children "${JOBS:-2}" "$@" || true
-"$root/.venv/bin/python" -m tests.mutation_score mutants
+cd "$root"
+.venv/bin/python -m tests.mutation_score "$stage/mutants"
