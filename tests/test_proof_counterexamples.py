@@ -21,6 +21,7 @@ network: cx
 inputs:
   go: {{kind: activity}}
   h: {{kind: activity}}
+  h2: {{kind: activity}}
   d: {{range: [0, 5]}}
 params:
   k: {{value: 0.5, range: [0, 1]}}
@@ -43,6 +44,9 @@ CASES = [
     ("go", "h", "x: d", "ramp(x, 0.2, 1)", "max(0.5 * rating, min(iota, 0.5))", "P101"),
     ("go", "", "x: d, g: go", "ramp(x, 0.2, 1)", "max(0.5 * rating, min(g, 0.5))", "P101"),
     ("go", "h", "x: d, i: h", "ramp(x, 0.2, 1)", "min(1, iota + 0.5 * i)", "P101"),
+    ("1", "h", "x: d, i: h", "ramp(x, 0.2, 1)", "min(1, iota + 0.5 * i)", "P101"),
+    ("go", "h, h2", "x: d", "ramp(x, 0.2, 1)", "max(0.5 * rating, min(iota, 0.5))", "P101"),
+    ("1", "h, h2", "x: d", "ramp(x, 0.2, 1)", "max(0.5 * rating, min(iota, 0.5))", "P101"),
     ("go", "", "x: d", "ramp(x, 0.5, 1)", "iota * max(rating, k * x / 5)", "P201"),
     ("go", "", "x: d", "x / 5 + k - 0.5", "iota * rating", "P103"),
 ]
@@ -61,7 +65,7 @@ def _replay(ir, values: dict[str, float], suffix: str = "") -> dict[str, float]:
     if "k" + suffix in values:
         run.set_param("k", values["k" + suffix])
     run.step({"go": values.get("go" + suffix, 1.0), "h": values.get("h" + suffix, 0.0),
-              "d": values["x" + suffix]})
+              "h2": values.get("h2" + suffix, 0.0), "d": values["x" + suffix]})
     return {"iota": run.signal("b.iota"), "rating": run.signal("b.target_rating"),
             "activity": run.signal("b.activity")}
 
@@ -74,6 +78,9 @@ def test_counterexample_replays_through_the_network(case, tmp_path: Path) -> Non
     example = refuted.counterexample
     values, reported = dict(example.assignment), dict(example.results)
     assert len(values) == len(example.assignment)  # each name once
+    suffix = "[1]" if case[5] == "P201" else ""
+    sources = [n.strip() for n in (case[0], *case[1].split(",")) if n.strip() not in ("", "1")]
+    assert all(name + suffix in values for name in sources), (sources, values)
     if case[5] == "P201":
         first, second = _replay(ir, values, "[1]"), _replay(ir, values, "[2]")
         assert values["k[1]"] == values["k[2]"]  # a param is shared by both situations

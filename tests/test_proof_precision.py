@@ -27,9 +27,15 @@ def _tree(text: str):
     return tree
 
 
-def _problem(ranges, rating="0", activity="iota * rating", derived=()) -> Problem:
-    return Problem(tuple(("input", r) for r in ranges), (0.0, 1.0), None, _tree(rating),
-                   _tree(activity), tuple(_tree(d) for d in derived))
+def _problem(ranges, rating="0", activity="iota * rating", derived=(), sources=None
+             ) -> Problem:
+    """Inputs over `ranges`; with `sources` (stimulation, inhibitions) the variables they
+    index are the activation's sources and ι is formed from them."""
+    used = set() if sources is None else {i for i in (sources[0], *sources[1])
+                                          if isinstance(i, int)}
+    return Problem(tuple(("source" if k in used else "input", r) for k, r in enumerate(ranges)),
+                   (0.0, 1.0), sources, _tree(rating), _tree(activity),
+                   tuple(_tree(d) for d in derived))
 
 
 # (ranges of v0, v1, …; rating; activity; derived; query; verdict; the shortcut proves it)
@@ -75,6 +81,7 @@ CASES = [
     ([(0, 1)], "0", "select(v0 > 0.5, iota, min(iota, v0))", (), "limitation",
      Status.PROVED, True),
     ([(0, 1)], "0", "select(v0 > 0.5, iota, v0)", (), "limitation", Status.REFUTED, False),
+    ([(0, 1)], "0", "select(v0 > 0.5, v0, iota)", (), "limitation", Status.REFUTED, False),
     ([(0, 1)], "0", "v0 - 1", (), "limitation", Status.PROVED, True),
     ([(0, 1.001)], "0", "v0 - 1", (), "limitation", Status.REFUTED, False),
     ([(0, 1)], "0", "iota + 1e-9", (), "limitation", Status.PROVED, False),  # the slack
@@ -93,11 +100,42 @@ CASES = [
      Status.PROVED, False),
     ([(0, 1)], "ramp(v0, 0.5, 1)", "iota * max(rating, v0)", (), "goal_state",
      Status.REFUTED, False),
+    ([(0, 1), (0, 1)], "ramp(v0, 0, 1)", "select(iota <= 0, v1, iota * rating)", (), "goal_state",
+     Status.REFUTED, False),  # only at the lower end of ι
+    ([(0, 1), (0, 1)], "ramp(v0, 0, 1)", "select(iota >= 1, v1, iota * rating)", (), "goal_state",
+     Status.REFUTED, False),  # only at the upper end of ι
     ([(0, 1)], "clamp(v0, 0, 1)", "iota * rating", (), "independence", Status.PROVED, True),
     ([(0, 1)], "clamp(v0 + 0 * iota, 0, 1)", "iota * rating", (), "independence",
      Status.PROVED, False),
     ([(0, 1)], "clamp(v0 * iota, 0, 1)", "iota * rating", (), "independence",
      Status.REFUTED, False),
+]
+# ι formed from sources that the behaviour also reads: (ranges, rating, activity, sources, query,
+# verdict); the relation between ι and the sources is kept, so these hold
+SOURCED = [
+    ([(0, 5), (0, 1)], "ramp(v0, 1, 0)", "iota * max(rating, 0.5 * v1)", (1, ()), "goal_state",
+     Status.PROVED),
+    ([(0, 5), (0, 1)], "ramp(v0, 1, 0)", "iota * max(rating, 0.5 * v1)", (1.0, (1,)),
+     "goal_state", Status.PROVED),
+    ([(0, 5), (0, 1), (0, 1)], "ramp(v0, 1, 0)", "iota * max(rating, 0.5 * v2)", (1, (2,)),
+     "goal_state", Status.REFUTED),
+    ([(0, 5), (0, 1)], "0", "iota", (1.0, (1,)), "activity_range", Status.PROVED),
+    ([(0, 5), (0, 1)], "0", "1 - v1", (1.0, (1,)), "limitation", Status.PROVED),
+    ([(0, 5), (0, 1), (0, 1)], "0", "1 - max(v1, v2)", (1.0, (1, 2)), "limitation",
+     Status.PROVED),
+    ([(0, 5), (0, 1), (0, 1)], "0", "1 - v1", (1.0, (1, 2)), "limitation", Status.REFUTED),
+    ([(0, 5), (0.2, 1)], "0", "iota", (1, (0.5,)), "activity_range", Status.PROVED),
+    ([(0, 5), (0.2, 1)], "0", "0.5 * v1", (1, (0.5,)), "limitation", Status.PROVED),
+    ([(0, 5), (0.2, 1)], "0", "0.6 * v1", (1, (0.5,)), "limitation", Status.REFUTED),
+]
+# float rounding hides a real violation just above the slack: neither confirmed nor excluded
+HIDDEN = [
+    ([(1e8, 1e8)], "v0 - (v0 + 2e-9)", "iota * rating", (), "rating_range"),
+    ([(1e8, 1e8)], "1 + ((v0 + 2e-9) - v0)", "iota * rating", (), "rating_range"),
+    ([(1e8, 1e8)], "0", "iota + ((v0 + 2e-9) - v0)", (), "limitation"),
+    ([(1e8, 1e8)], "0", "iota - ((v0 + 2e-9) - v0)", (), "activity_range"),
+    ([(1e8, 1e8)], "0", "iota * 0.5", ("activity + ((v0 + 2e-9) - v0)",), "derived_limit"),
+    ([(1e8, 1e8)], "0", "iota * 0.5", ("-((v0 + 2e-9) - v0)",), "derived_range"),
 ]
 # a limit met exactly at the slack: a number's enclosure is the number itself
 EDGES = [([(0, 1)], "-1e-9", "rating_range"), ([(0, 1)], "1.000000001", "rating_range")]
@@ -118,7 +156,27 @@ def fresh_cache():
 @pytest.mark.parametrize("case", CASES, ids=[_case_id(c) for c in CASES])
 def test_engine_verdict(case, fresh_cache) -> None:
     ranges, rating, activity, derived, query, verdict, _ = case
-    assert decide(_problem(ranges, rating, activity, derived), query).status is verdict
+    found = decide(_problem(ranges, rating, activity, derived), query)
+    assert found.status is verdict
+    assert not found.reason or verdict is Status.UNDECIDED  # a refutation replays as it is
+
+
+@pytest.mark.parametrize("case", SOURCED, ids=[f"{c[4]}:{c[2]}:{c[3]}" for c in SOURCED])
+def test_sourced_activation_verdict(case, fresh_cache, monkeypatch) -> None:
+    ranges, rating, activity, sources, query, verdict = case
+    problem = _problem(ranges, rating, activity, sources=sources)
+    assert decide(problem, query).status is verdict
+    monkeypatch.setattr(proofs, "_shortcut", lambda p, q: None)
+    proofs._decide_cached.cache_clear()
+    found = decide(problem, query)
+    assert found.status is verdict and not found.reason
+
+
+@pytest.mark.parametrize("case", HIDDEN, ids=[f"{c[4]}:{c[1]}:{c[2]}" for c in HIDDEN])
+def test_a_violation_float_rounding_hides_is_undecided(case, fresh_cache) -> None:
+    ranges, rating, activity, derived, query = case
+    assert decide(_problem(ranges, rating, activity, derived), query).status \
+        is Status.UNDECIDED
 
 
 @pytest.mark.parametrize("case", CASES, ids=[_case_id(c) for c in CASES])
