@@ -21,10 +21,11 @@ from dataclasses import dataclass
 
 import z3
 
-from ib2c.designer.expressions import Binary, Call, Expr, Number, children
+from ib2c.designer.expressions import Binary, Call, Expr, Number, Symbol, children
+from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.designer.intervals import enclose
 from ib2c.designer.proofs import TIMEOUT_MS
-from ib2c.designer.proofs_model import Problem, World
+from ib2c.designer.proofs_model import Problem, World, evaluate
 from ib2c.designer.smt import Encoder
 
 
@@ -37,7 +38,8 @@ class HazardSite:
         start: offset of the sub-expression in the expression text.
         end: end offset of the sub-expression.
         values: (variable index or -1 for ι, value) reaching it; none when the solver could
-            neither find such values nor rule them out.
+            neither find such values nor rule them out, or found values only through an
+            over-approximated function (sin, exp, …) at which the runtime's does not reach it.
     """
 
     kind: str
@@ -109,6 +111,29 @@ def hazards(problem: Problem, expr: Expr, timeout_ms: int = TIMEOUT_MS
             found.append(HazardSite(hazard.kind, hazard.node.start, hazard.node.end, ()))
             continue
         values, iota = world.values(solver.model())
-        found.append(HazardSite(hazard.kind, hazard.node.start, hazard.node.end,
-                                (*enumerate(values), (-1, iota))))
+        reached = (*enumerate(values), (-1, iota))
+        if (encoder.approximated or world.encoder.approximated) \
+                and not _reaches(problem, hazard.node, values, iota):
+            reached = ()  # the model's values rest on an over-approximated function
+        found.append(HazardSite(hazard.kind, hazard.node.start, hazard.node.end, reached))
     return tuple(found)
+
+
+def _reaches(problem: Problem, node: Expr, values: list[float], iota: float) -> bool:
+    """Whether the hazard of `node` happens at these values with the runtime's functions."""
+    count = len(values)
+    offsets = {"iota": 0, "rating": 1, "activity": 2}
+
+    def slot(symbol: Symbol) -> int:
+        offset = offsets.get(symbol.kind)
+        return count + offset if offset is not None else int(symbol.key[1:])
+
+    e = evaluate(problem, values, iota)
+    slots = [*values, iota, e.rating, e.activity]
+    x = compile_expression(_operand(node), slot)(slots)
+    if isinstance(node, Binary) and node.op == "/":
+        return x == 0
+    if isinstance(node, Call):
+        return x < 0 if node.func == "sqrt" else x <= 0
+    exponent = compile_expression(node.right, slot)(slots)
+    return x < 0 and not float(exponent).is_integer() or x == 0 and exponent < 0

@@ -115,3 +115,13 @@ def test_a_site_the_solver_cannot_decide_is_reported() -> None:
     assert site.kind == "division by zero"
     denominator = lambda a, b: a * a * b - b * b * a + math.sin(a) * b - 0.7  # noqa: E731
     assert denominator(0.5, 1.0) < 0 < denominator(1.0, 1.0)  # so a real zero lies between
+
+
+def test_values_that_only_the_approximation_reaches_are_not_reported() -> None:
+    # z3 may put sin(1) = 0; the site is real (sin(0) = 0) but such values would not reach it.
+    problem = _problem([(0, 1)], "exp(-abs(sin(v0))) / (sin(v0) / 2)")
+    (site,) = hazards(problem, problem.rating, 500)
+    hits: set = set()
+    if site.values:
+        evaluate(problem.rating, {f"v{k}": v for k, v in site.values if k >= 0}, hits)
+        assert (site.start, site.end) in hits

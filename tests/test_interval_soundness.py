@@ -129,6 +129,9 @@ def _exact_image(text: str, boxes: list[Interval]) -> Interval | None:
         return None
     if text == "a / b" and b.contains(0.0):
         return None  # unbounded near the pole; the enclosure is the whole line or a half
+    if text.endswith(("/ b", "** -1", "** -2")) and min(abs(b.lo), abs(b.hi), abs(a.lo),
+                                                         abs(a.hi)) < 1e-290:
+        return None  # a · (1 / b): the reciprocal of a tiny number overflows, a / b need not
     if "**" in text and "-" in text and a.contains(0.0):
         return None
     if text == "a ** 3" and a.lo < 0 < a.hi:
@@ -151,8 +154,8 @@ def _exact_image(text: str, boxes: list[Interval]) -> Interval | None:
         return Interval(-1.0, 1.0)
     corners = [Interval(box.lo, box.hi) for box in boxes]
     values = [v for _, v in _values(text, corners, 0.5) if not math.isnan(v)]
-    if not values:
-        return None
+    if not values or not all(math.isfinite(v) for v in values):
+        return None  # an overflow to ±inf: sound, and no finite end to be tight against
     return Interval(min(values), max(values))
 
 

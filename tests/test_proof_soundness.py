@@ -102,7 +102,9 @@ class Claims:
         self.derived = [compile_expression(d, slot) for d in problem.derived]
         sites = [n for e in (problem.rating, problem.activity, *problem.derived)
                  for n in _walk(e) if _hazard_operand(n) is not None]
-        self.hazards = [(n, compile_expression(_hazard_operand(n), slot)) for n in sites]
+        self.hazards = [(n, compile_expression(_hazard_operand(n), slot),
+                         compile_expression(n.right, slot) if isinstance(n, Binary) else None)
+                        for n in sites]
 
     def values(self, point: list[float], iota: float):
         """(raw rating, raw activity, meta activity, derived), or None at a hazard."""
@@ -112,9 +114,8 @@ class Claims:
         raw_activity = self.activity(slots)
         slots[-1] = raw_activity if 0.0 <= raw_activity <= 1.0 else 0.0
         derived = [d(slots) for d in self.derived]
-        for node, operand in self.hazards:
-            x = operand(slots)
-            if x == 0 or (not isinstance(node, Binary) or node.op == "**") and x < 0:
+        for node, operand, exponent in self.hazards:
+            if _hazard(node, operand(slots), exponent(slots) if exponent else None):
                 return None
         found = (raw_rating, raw_activity, slots[-1], *derived)
         return found if all(math.isfinite(v) for v in found) else None
@@ -146,6 +147,15 @@ def _hazard_operand(node):
     if isinstance(node, Call) and node.func in ("sqrt", "log"):
         return node.args[0]
     return None
+
+
+def _hazard(node, x: float, exponent: float | None) -> bool:
+    """Whether the runtime meets the site's hazard, given its operand (and exponent)."""
+    if isinstance(node, Call):
+        return x < 0 if node.func == "sqrt" else x <= 0
+    if node.op == "/":
+        return x == 0
+    return x < 0 and not float(exponent).is_integer() or x == 0 and exponent < 0
 
 
 def _walk(expr):
