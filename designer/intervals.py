@@ -178,7 +178,7 @@ def _power(base: Interval, exponent: Interval) -> Interval:
             if base.contains(0.0):
                 result = Interval(0.0, result.hi)
         return result if n > 0 else result.reciprocal()
-    if base.lo > 0:
+    if base.lo >= 0:  # 0 ** y is 0 or 1 (or a hazard, for y < 0)
         return Interval(0.0, INF)
     return Interval.everything()
 

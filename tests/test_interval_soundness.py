@@ -207,6 +207,8 @@ def test_the_documented_loose_bounds() -> None:
     assert enclose(_tree("a ** 0.5"), whole) == Interval.everything()
     positive = {Symbol("input", n): Interval(0.5, 10.0) for n in _NAMES}.get
     assert enclose(_tree("a ** b"), positive) == Interval(0.0, math.inf)
+    from_zero = {Symbol("input", n): Interval(0.0, 10.0) for n in _NAMES}.get
+    assert enclose(_tree("a ** b"), from_zero) == Interval(0.0, math.inf)
     assert enclose(_tree("a ** 65"), positive) == Interval(0.0, math.inf)
     assert enclose(_tree("a > b"), whole) is None
     assert enclose(_tree("not (a > b)"), whole) is None

@@ -241,6 +241,8 @@ def test_tight_enclosures() -> None:
     assert near(enclose(_tree("sin(v0)"), box((0.1, 0.2))), math.sin(0.1), math.sin(0.2))
     assert near(enclose(_tree("sin(v0)"), box((1.5, 1.6))), math.sin(1.5), 1)
     assert near(enclose(_tree("sin(v0)"), box((-1.6, -1.5))), -1, math.sin(-1.5))
+    assert enclose(_tree("sin(v0)"), box((1.5, 1.6))).hi == 1.0  # a peak: no ulp beyond
+    assert enclose(_tree("sin(v0)"), box((-1.6, -1.5))).lo == -1.0
     assert near(enclose(_tree("cos(v0)"), box((3, 3.3))), -1, max(math.cos(3), math.cos(3.3)))
     assert near(enclose(_tree("cos(v0)"), box((6.2, 6.4))), min(math.cos(6.2), math.cos(6.4)), 1)
     assert near(enclose(_tree("abs(v0)"), box((-3, -1))), 1, 3)
