@@ -15,6 +15,7 @@ from __future__ import annotations
 import itertools
 import math
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -78,8 +79,9 @@ def _defined(text: str, point: tuple[float, ...]) -> bool:
         return False
     if text.startswith("log") and a <= 0:
         return False
-    if "**" in text and a == 0 and "-" in text.split("**")[1]:
-        return False
+    if "**" in text:
+        exponent = point[1] if text == "a ** b" else float(text.split("**")[1])
+        return not (a == 0 and exponent < 0)
     return True
 
 
@@ -125,14 +127,21 @@ def _values(text: str, boxes: list[Interval], fraction: float):
 def _exact_image(text: str, boxes: list[Interval]) -> Interval | None:
     """The hull of the values at corners and critical points, when that is the exact image."""
     a, b, c = boxes
-    if not OPERATIONS[text] or not all(math.isfinite(v) for box in boxes for v in (box.lo, box.hi)):
+    if not OPERATIONS[text]:
         return None
     if text == "a / b" and b.contains(0.0):
         return None  # unbounded near the pole; the enclosure is the whole line or a half
-    if text.endswith(("/ b", "** -1", "** -2")) and min(abs(b.lo), abs(b.hi), abs(a.lo),
-                                                         abs(a.hi)) < 1e-290:
+    divisor = b if text == "a / b" else a
+    if text.endswith(("/ b", "** -1", "** -2")) and 0 < min(abs(divisor.lo), abs(divisor.hi)) \
+            < 1e-290:
         return None  # a · (1 / b): the reciprocal of a tiny number overflows, a / b need not
+    if text == "a ** -1" and a.lo == 0 < a.hi:  # the pole at an end: a half line
+        return Interval(1 / a.hi, math.inf)
+    if text == "a ** -1" and a.lo < 0 == a.hi:
+        return Interval(-math.inf, 1 / a.lo)
     if "**" in text and "-" in text and a.contains(0.0):
+        return None
+    if not all(math.isfinite(v) for box in boxes for v in (box.lo, box.hi)):
         return None
     if text == "a ** 3" and a.lo < 0 < a.hi:
         return None  # x·x·x: the lower end is −max|x|³, not lo³ (the repeated product)
@@ -159,11 +168,7 @@ def _exact_image(text: str, boxes: list[Interval]) -> Interval | None:
     return Interval(min(values), max(values))
 
 
-@settings(max_examples=2500, deadline=None)
-@given(st.sampled_from(sorted(OPERATIONS)), intervals(), intervals(), intervals(),
-       st.floats(0, 1))
-def test_every_point_lands_inside_and_the_image_is_tight(text, a, b, c, fraction) -> None:
-    boxes = [a, b, c]
+def _check(text: str, boxes: list[Interval], fraction: float) -> None:
     found = enclose(_tree(text), dict(zip((Symbol("input", n) for n in _NAMES), boxes,
                                           strict=True)).get)
     assert found is not None and found.lo <= found.hi, (text, boxes, found)
@@ -181,6 +186,32 @@ def test_every_point_lands_inside_and_the_image_is_tight(text, a, b, c, fraction
             image = Interval(image.lo - 1e-160, image.hi + 1e-160)
         loose = _widened(Interval(image.lo - 1e-300, image.hi + 1e-300), ulps)
         assert loose.lo <= found.lo and found.hi <= loose.hi, (text, boxes, found, image)
+
+
+@settings(max_examples=2500, deadline=None)
+@given(st.sampled_from(sorted(OPERATIONS)), intervals(), intervals(), intervals(),
+       st.floats(0, 1))
+def test_every_point_lands_inside_and_the_image_is_tight(text, a, b, c, fraction) -> None:
+    _check(text, [a, b, c], fraction)
+
+
+_GRID = (-math.inf, -3.0, -1.0, -0.5, -0.0, 0.0, 0.5, 1.0, 1.5, 2.0, 4.0, math.inf)
+
+
+def _grid(ends: tuple[float, ...]) -> list[Interval]:
+    return [Interval(lo, hi) for lo, hi in itertools.combinations_with_replacement(ends, 2)
+            if lo < math.inf and hi > -math.inf]
+
+
+@pytest.mark.parametrize("text", sorted(OPERATIONS))
+def test_every_operation_on_a_grid_of_intervals(text) -> None:
+    # Every interval of the grid for the first argument (ends at 0, ±1, both signs, ±inf), a
+    # smaller grid for the others: the boundary cases a random draw may miss.
+    arity = sum(name in text for name in _NAMES)
+    small = _grid((-1.0, 0.0, 0.5, 2.0))
+    others = [small] * (arity - 1) + [[Interval(0.0, 0.0)]] * (3 - arity)
+    for boxes in itertools.product(_grid(_GRID), *others):
+        _check(text, list(boxes), 0.5)
 
 
 @settings(max_examples=300, deadline=None)
