@@ -195,7 +195,7 @@ def test_every_point_lands_inside_and_the_image_is_tight(text, a, b, c, fraction
     _check(text, [a, b, c], fraction)
 
 
-_GRID = (-math.inf, -3.0, -1.0, -0.5, -0.0, 0.0, 0.5, 1.0, 1.5, 2.0, 4.0, math.inf)
+_GRID = (-math.inf, -3.0, -2.0, -1.0, -0.5, -0.0, 0.0, 0.5, 1.0, 1.5, 2.0, 4.0, math.inf)
 
 
 def _grid(ends: tuple[float, ...]) -> list[Interval]:
