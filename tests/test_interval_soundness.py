@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import random
 
 import pytest
 from hypothesis import given, settings
@@ -22,6 +23,7 @@ from hypothesis import strategies as st
 from ib2c.designer.expressions import Symbol, parse, resolve
 from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.designer.intervals import PI_UP, Interval, enclose
+from ib2c.library import mathfn
 
 TINY = 5e-324
 NORMAL = 2.2250738585072014e-308
@@ -262,3 +264,13 @@ def test_exp_near_overflow_keeps_its_finite_value() -> None:
     found = enclose(_tree("exp(a)"), near)
     assert found.contains(math.exp(709.0)) and found.contains(math.exp(709.5))
     assert found.hi < math.inf
+
+
+def test_wrap_angle_of_single_points_inside_its_slack() -> None:
+    # The identity on (−π, π] up to the rounding of x + π: at small x that loses up to
+    # ulp(π), more than one ulp of x — a slack too small shows at single points.
+    rng = random.Random(1)
+    for _ in range(3000):
+        x = rng.uniform(-3.14159265, 3.14159265) * rng.choice((1.0, 1e-3, 1e-8, 1e-15))
+        found = enclose(_tree("wrap_angle(a)"), {Symbol("input", "a"): Interval(x, x)}.get)
+        assert found.contains(mathfn.wrap_angle(x)), x
