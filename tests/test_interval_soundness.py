@@ -246,7 +246,20 @@ def test_the_documented_loose_bounds() -> None:
     assert enclose(_tree("a > b"), whole) is None
     assert enclose(_tree("not (a > b)"), whole) is None
     assert enclose(_tree("a"), lambda s: None) == Interval.everything()
-    assert enclose(_tree("+a"), whole) == Interval(-10.0, 10.0)
+    assert enclose(_tree("+a"), positive) == Interval(0.5, 10.0)
+
+
+def test_products_with_an_infinite_end_stay_tight() -> None:
+    # 0 · inf is 0 for a bound (approached, never reached): the finite end survives.
+    def box(a, b):
+        return {Symbol("input", "a"): Interval(*a), Symbol("input", "b"): Interval(*b)}.get
+
+    found = enclose(_tree("a * b"), box((0.0, 1.0), (-math.inf, 2.0)))
+    assert found.lo == -math.inf and 2.0 <= found.hi < 2.0 + 1e-15
+    found = enclose(_tree("a * b"), box((-1.0, 0.0), (-math.inf, 2.0)))
+    assert -2.0 - 1e-15 < found.lo <= -2.0 and found.hi == math.inf
+    found = enclose(_tree("a * b"), box((0.0, 0.0), (-math.inf, math.inf)))
+    assert -1e-300 < found.lo <= 0.0 <= found.hi < 1e-300
 
 
 def test_never_defined_functions_give_the_point_zero() -> None:
