@@ -47,6 +47,11 @@ CASES = [
     ("1", "h", "x: d, i: h", "ramp(x, 0.2, 1)", "min(1, iota + 0.5 * i)", "P101"),
     ("go", "h, h2", "x: d", "ramp(x, 0.2, 1)", "max(0.5 * rating, min(iota, 0.5))", "P101"),
     ("1", "h, h2", "x: d", "ramp(x, 0.2, 1)", "max(0.5 * rating, min(iota, 0.5))", "P101"),
+    # violated only for ι > 0: the sources given must form that ι
+    ("go", "", "x: d", "ramp(x, 0.2, 1)", "min(1, 1.5 * iota)", "P101"),
+    ("go", "h, h2", "x: d", "ramp(x, 0.2, 1)", "min(1, 1.5 * iota)", "P101"),
+    ("1", "h", "x: d", "ramp(x, 0.2, 1)", "min(1, 1.5 * iota)", "P101"),
+    ("1", "h, h2", "x: d", "ramp(x, 0.2, 1)", "min(1, 1.5 * iota)", "P101"),
     ("go", "", "x: d", "ramp(x, 0.5, 1)", "iota * max(rating, k * x / 5)", "P201"),
     ("go", "", "x: d", "x / 5 + k - 0.5", "iota * rating", "P103"),
 ]
@@ -74,6 +79,7 @@ def _replay(ir, values: dict[str, float], suffix: str = "") -> dict[str, float]:
 def test_counterexample_replays_through_the_network(case, tmp_path: Path) -> None:
     ir = _ir(tmp_path, case)
     results = prove_behaviour(ir.node("b"), ir)
+    assert all((r.counterexample is None) is (r.status is not Status.REFUTED) for r in results)
     (refuted,) = [r for r in results if r.code == case[5] and r.status is Status.REFUTED]
     example = refuted.counterexample
     values, reported = dict(example.assignment), dict(example.results)
@@ -92,6 +98,7 @@ def test_counterexample_replays_through_the_network(case, tmp_path: Path) -> Non
         return
     replayed = _replay(ir, values)
     assert replayed["iota"] == pytest.approx(values["iota"], abs=1e-12)
+    assert "1.5 * iota" not in case[4] or values["iota"] > 0.0
     assert replayed["activity"] == pytest.approx(reported["activity"], abs=1e-12)
     if case[5] == "P101":
         assert replayed["activity"] > replayed["iota"]

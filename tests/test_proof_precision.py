@@ -85,6 +85,10 @@ CASES = [
     ([(0, 1)], "0", "v0 - 1", (), "limitation", Status.PROVED, True),
     ([(0, 1.001)], "0", "v0 - 1", (), "limitation", Status.REFUTED, False),
     ([(0, 1)], "0", "iota + 1e-9", (), "limitation", Status.PROVED, False),  # the slack
+    ([(0, 1)], "0", "iota * 1.000000001", (), "limitation", Status.PROVED, True),
+    ([(0, 1)], "0", "1e-9", (), "limitation", Status.PROVED, True),
+    ([(0, 1)], "-1e-9", "iota * rating", (), "rating_range", Status.PROVED, True),
+    ([(0, 1)], "1.000000001", "iota * rating", (), "rating_range", Status.PROVED, True),
     ([(0, 1)], "0", "iota + 2e-9", (), "limitation", Status.REFUTED, False),
     # derived activities
     ([(0, 1)], "v0", "iota * rating", ("activity * 0.5",), "derived_limit", Status.PROVED,

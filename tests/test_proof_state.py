@@ -43,6 +43,9 @@ CASES = [
     ("clamp(n, 0, 1)", "iota * max(rating, 0.2)", {"m": "0.5 * m + 0.5 * activity", "n": "m"},
      True),
     ("clamp(n, 0, 1)", "iota * rating", {"n": "m", "m": "0.5 * iota"}, True),
+    # fed in a later pass, behind a state fed in the first
+    ("clamp(c, 0, 1)", "iota * max(rating, 0.2)", {"a": "0.5 * activity", "c": "b", "b": "a"},
+     True),
     ("clamp(k, 0, 1)", "iota * rating", {"k": "ramp(x, 0, 5)", "m": "activity"}, False),
     ("m", "iota * max(rating, 0.2)", {"m": "0.5 * m + 0.5 * iota"}, True),
     ("clamp(x / 5, 0, 1)", "iota * rating", {"m": "activity"}, False),
