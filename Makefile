@@ -34,7 +34,7 @@ fuzz: setup
 MODULE ?=
 
 mutation: setup
-	@bash scripts/mutation.sh $(MODULE)
+	@bash scripts/mutation.sh $(if $(MODULE),'$(MODULE)')
 
 lint: setup
 	$(BIN)/ruff check ib2c designer runtime codegen library
