@@ -202,7 +202,7 @@ def _power(base: Interval, exponent: Interval) -> Interval:
             if base.contains(0.0):
                 result = Interval(0.0, result.hi)
         return result if n > 0 else result.reciprocal()
-    if base.lo > 0:
+    if base.lo >= 0:  # 0 ** y is 0 or 1 (or a hazard, for y < 0)
         return Interval(0.0, INF)
     return Interval.everything()
 
@@ -278,7 +278,12 @@ def abs_interval(x: Interval) -> Interval:
 
 
 def _safe_exp(x: float) -> float:
-    return math.exp(x) if x < 709.0 else INF
+    # Overflow, not a cut-off below it: exp(709.78) is still a double, and a lower end of +inf
+    # would leave the true value out.
+    try:
+        return math.exp(x)
+    except OverflowError:
+        return INF
 
 
 def enclose(expr: Expr, bounds: Callable[[Symbol], Interval | None]) -> Interval | None:

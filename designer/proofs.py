@@ -139,7 +139,6 @@ def _decide_cached(problem: Problem, query: str, index: int, timeout_ms: int) ->
     if shortcut is not None:
         return shortcut
     build, replay = _QUERIES[query]
-    exact = True
     for margin in (SLACK, _RETRY_MARGIN):
         worlds = _worlds(problem, query)
         solver = z3.Solver()
@@ -163,9 +162,7 @@ def _decide_cached(problem: Problem, query: str, index: int, timeout_ms: int) ->
         if exact and margin == _RETRY_MARGIN:
             return Outcome(Status.REFUTED, values, "holds over the reals; float replay differs "
                            "by rounding")
-    if exact:
-        return Outcome(Status.REFUTED, values, "holds over the reals; float replay differs "
-                       "by rounding")
+    # Only an approximated function's model that does not replay at either margin gets here.
     return _unconfirmed(worlds)
 
 
@@ -238,7 +235,8 @@ def _bounded_by(expr: Expr, symbol: Symbol, bounds) -> bool:
     """Tell whether `expr` ≤ the (non-negative) value of `symbol` by its form alone.
 
     The forms: the symbol itself, its product with a factor at most 1, a minimum with it
-    among the arguments, a select whose branches are such, or an expression at most 0.
+    among the arguments, a select whose branches are such, or an expression at most 0 (within
+    `SLACK`, like the other bounds: an enclosure of an exact 0 is rounded outward).
     """
     if isinstance(expr, Name) and expr.symbol == symbol:
         return True
@@ -253,7 +251,7 @@ def _bounded_by(expr: Expr, symbol: Symbol, bounds) -> bool:
     if isinstance(expr, Call) and expr.func == "select":
         return all(_bounded_by(a, symbol, bounds) for a in expr.args[1:])
     found = enclose(expr, bounds)
-    return found is not None and found.hi <= 0
+    return found is not None and found.hi <= SLACK
 
 
 def _outside(term: z3.ArithRef, margin: float) -> z3.BoolRef:
