@@ -35,7 +35,8 @@ unsat
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import z3
@@ -56,16 +57,37 @@ from ib2c.designer.intervals import PI_UP, Interval, enclose
 SLACK = 1e-9
 """Violations smaller than this are ignored: they are within float rounding of the real model."""
 
-_R = z3.RealSort()
-_FUNCTIONS = {
-    name: z3.Function(f"ib2c_{name}", *([_R] * arity), _R)
-    for name, arity in (("sqrt", 1), ("exp", 1), ("log", 1), ("sin", 1), ("cos", 1), ("tan", 1),
-                        ("atan2", 2), ("hypot", 2), ("sigmoid", 1), ("wrap_angle", 1),
-                        ("pow", 2))
-}
+_ARITIES = (("sqrt", 1), ("exp", 1), ("log", 1), ("sin", 1), ("cos", 1), ("tan", 1),
+            ("atan2", 2), ("hypot", 2), ("sigmoid", 1), ("wrap_angle", 1), ("pow", 2))
 _MONOTONE = frozenset({"sqrt", "exp", "log", "sigmoid"})
-_PI_DOWN = z3.RealVal("3.14159265358979")  # strictly below π, to stay sound
-_PI_BOUND = z3.RealVal(repr(PI_UP))
+
+
+@dataclass(frozen=True)
+class _Symbols:
+    """The uninterpreted functions and constants of one z3 context."""
+
+    context: z3.Context
+    functions: dict[str, z3.FuncDeclRef]
+    pi_down: z3.ArithRef  # strictly below π, to stay sound
+    pi_bound: z3.ArithRef
+
+
+_SYMBOLS: dict[int, _Symbols] = {}
+
+
+def _symbols() -> _Symbols:
+    """The symbols of z3's current default context (`own_default_context` may replace it)."""
+    context = z3.main_ctx()
+    found = _SYMBOLS.get(id(context))
+    if found is None or found.context is not context:
+        real = z3.RealSort(context)
+        found = _Symbols(
+            context,
+            {name: z3.Function(f"ib2c_{name}", *([real] * arity), real)
+             for name, arity in _ARITIES},
+            z3.RealVal("3.14159265358979", context), z3.RealVal(repr(PI_UP), context))
+        _SYMBOLS[id(context)] = found
+    return found
 
 
 @dataclass(frozen=True)
@@ -146,7 +168,7 @@ class Encoder:
         for name, applications in self._applications.items():
             if name not in _MONOTONE:
                 continue
-            function = _FUNCTIONS[name]
+            function = _symbols().functions[name]
             for k, a in enumerate(applications):
                 for b in applications[k + 1:]:
                     facts.append(z3.Implies(a <= b, function(a) <= function(b)))
@@ -188,7 +210,7 @@ class Encoder:
         self.approximated.add("**")
         self._hazard("power without a real value", expr, z3.Or(
             z3.And(base < 0, z3.Not(z3.IsInt(exponent))), z3.And(base == 0, exponent < 0)))
-        value = _FUNCTIONS["pow"](base, exponent)
+        value = _symbols().functions["pow"](base, exponent)
         self.side.append(z3.Implies(base > 0, value > 0))
         self.side.append(z3.Implies(exponent == 0, value == 1))
         self.side.append(z3.Implies(exponent == 1, value == base))
@@ -204,7 +226,7 @@ class Encoder:
     def _apply(self, name: str, *args: z3.ArithRef) -> z3.ArithRef:
         if len(args) == 1:
             self._applications.setdefault(name, []).append(args[0])
-        return _FUNCTIONS[name](*args)
+        return _symbols().functions[name](*args)
 
     def _enclosure(self, value: z3.ArithRef, expr: Expr) -> None:
         found = enclose(expr, self.bounds)
@@ -268,9 +290,10 @@ class Encoder:
         elif name == "tan":
             self.side.append(z3.Implies(x == 0, value == 0))
         elif name in ("atan2", "wrap_angle"):
-            self.side += [value >= -_PI_BOUND, value <= _PI_BOUND]
+            pi = _symbols()
+            self.side += [value >= -pi.pi_bound, value <= pi.pi_bound]
             if name == "wrap_angle":
-                self.side.append(z3.Implies(z3.And(x > -_PI_DOWN, x <= _PI_DOWN), value == x))
+                self.side.append(z3.Implies(z3.And(x > -pi.pi_down, x <= pi.pi_down), value == x))
         elif name == "hypot":
             y = args[1]
             self.side += [value >= 0, value * value == x * x + y * y]
@@ -361,3 +384,23 @@ def value_of(model: z3.ModelRef, term: z3.ArithRef) -> float:
         return float(value.as_decimal(20).rstrip("?"))
     except (AttributeError, ValueError):
         return math.nan
+
+
+@contextmanager
+def own_default_context() -> Iterator[z3.Context]:
+    """Make z3's default context a fresh one for the duration (terms made inside live there).
+
+    z3 numbers terms in creation order and orders the arguments of simplified terms, and breaks
+    ties in a search, by those numbers; queries with a resource limit can therefore decide
+    differently after unrelated work in the same process. A rule whose verdicts must not
+    depend on what ran before builds its terms inside this block. Terms made inside must not
+    be used after it, nor terms from outside inside it.
+    """
+    saved = z3.z3._main_ctx
+    fresh = z3.Context()
+    z3.z3._main_ctx = fresh
+    try:
+        yield fresh
+    finally:
+        z3.z3._main_ctx = saved
+        _SYMBOLS.pop(id(fresh), None)

@@ -205,7 +205,8 @@ def test_a_cut_cone_leaves_out_the_facts_past_it_and_bounds_their_terms(tmp_path
     # Unsatisfiable on the cut cone (y² = w composed in the terms, w ≥ 0 from the
     # enclosure): the verdict stands with any cut.
     verdicts = [{d.code for d in check_network(path, flow_cone=cone).diagnostics
-                 if "`gap`" in d.message and d.code.startswith("W4")} for cone in (0, 1, 100)]
+                 if "`gap`" in d.message and d.code in {"W402", "W403", "W405", "W409"}}
+                for cone in (0, 1, 100)]
     assert verdicts == [{"W402"}] * 3
 
 

@@ -43,7 +43,7 @@ from ib2c.designer.ir import (
     SignalKind,
 )
 from ib2c.designer.proofs_model import World, describe
-from ib2c.designer.smt import value_of, within
+from ib2c.designer.smt import own_default_context, value_of, within
 from ib2c.designer.smt_network import NetworkModel
 
 FLOW_RLIMIT = 30_000
@@ -68,10 +68,13 @@ def check(context) -> Iterator[Diagnostic]:
     yield from _unused(ir)
     observer = Observer(ir)
     observer.sample()
-    prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
-                     int(context.options.get("flow_cone", CONE_FACTS)))
-    yield from _dead(ir, observer, prover)
-    yield from _outputs(ir, prover)
+    # The queries' terms in a default context of their own: the verdicts at the edge of the
+    # resource limit then do not depend on z3 work done before in the process.
+    with own_default_context():
+        prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
+                         int(context.options.get("flow_cone", CONE_FACTS)))
+        found = [*_dead(ir, observer, prover), *_outputs(ir, prover)]
+    yield from found
 
 
 def _warning(ref_pos, code: str, message: str, **extra) -> Diagnostic:

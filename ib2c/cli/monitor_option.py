@@ -74,10 +74,11 @@ def linger(server) -> None:
     """Serve the finished run's history until Ctrl-C (or SIGTERM), then stop the server."""
     if server is None:
         return
-    print(f"monitor: {server.url} shows the run until Ctrl-C", flush=True)
     done = threading.Event()
     previous = signal.signal(signal.SIGTERM, lambda *_: done.set())
     try:
+        # Printed inside the `try`: a Ctrl-C right after the line is the awaited one.
+        print(f"monitor: {server.url} shows the run until Ctrl-C", flush=True)
         while not done.wait(0.2):
             pass
     except KeyboardInterrupt:
