@@ -29,6 +29,8 @@ ARM_FLAGS = (*ARM_CPU, "-Os", "-ffunction-sections", "-fdata-sections", "-Wall",
              "-Wpedantic", "-Werror", "-Wdouble-promotion")
 ARM_CXX_FLAGS = ("-std=c++17", "-fno-exceptions", "-fno-rtti", "-DIB2C_NO_DOUBLE",
                  "-DIB2C_WITH_FLOAT")
+ARM_COMPILE = (ARM_CXX, *ARM_FLAGS, *ARM_CXX_FLAGS)
+ARM_NM = "arm-none-eabi-nm"
 QEMU = "qemu-system-arm"
 
 # The C library's double functions a controller could call (their float versions end in f).
@@ -64,16 +66,19 @@ def run(command: list[str], what: str) -> str:
     return result.stdout
 
 
-def cross_objects(ir: NetworkIR, directory: Path, extra: tuple[str, ...] = ()) -> list[Path]:
-    """Compile the float controller and its C ABI of a generated folder; the object files."""
+def cross_objects(ir: NetworkIR, directory: Path, extra: tuple[str, ...] = (),
+                  command: tuple[str, ...] = ARM_COMPILE) -> list[Path]:
+    """Compile the float controller and its C ABI of a generated folder; the object files.
+
+    `command` is the compiler and its flags (the Cortex-M4F's unless given), `extra` more flags.
+    """
     base = cpp_file_base(ir.name)
     sources = sorted(p for p in directory.glob(f"{base}*.cpp") if p.name != f"{base}_c.cpp")
     objects = []
     for source in sources:
         target = source.with_suffix(".o")
-        run([ARM_CXX, *ARM_FLAGS, *ARM_CXX_FLAGS, *extra, f"-I{directory}",
-             f"-I{directory / 'include'}", "-c", str(source), "-o", str(target)],
-            f"cross-compiling {source.name}")
+        run([*command, *extra, f"-I{directory}", f"-I{directory / 'include'}", "-c",
+             str(source), "-o", str(target)], f"cross-compiling {source.name}")
         objects.append(target)
     return objects
 
@@ -110,16 +115,20 @@ def section_sizes(image: Path) -> tuple[int, int, int]:
     return text, data, bss
 
 
-def storage_bytes(ir: NetworkIR, directory: Path) -> int:
-    """sizeof(Controller<float>) on the target [bytes], read from a probe's symbol size."""
+def storage_bytes(ir: NetworkIR, directory: Path, extra: tuple[str, ...] = (),
+                  command: tuple[str, ...] = ARM_COMPILE, nm: str = ARM_NM) -> int:
+    """sizeof(Controller<float>) on the target [bytes], read from a probe's symbol size.
+
+    `command` and `extra` as for `cross_objects`; `nm` is the target's nm.
+    """
     probe = directory / "storage_probe.cpp"
     probe.write_text(f'#include "{cpp_file_base(ir.name)}.hpp"\n'
                      f"extern char ib2c_probe[sizeof({_namespace(ir)}::Controller<float>)];\n"
                      f"char ib2c_probe[sizeof({_namespace(ir)}::Controller<float>)];\n")
     target = probe.with_suffix(".o")
-    run([ARM_CXX, *ARM_FLAGS, *ARM_CXX_FLAGS, f"-I{directory}", f"-I{directory / 'include'}",
-         "-c", str(probe), "-o", str(target)], "the storage probe")
-    text = run(["arm-none-eabi-nm", "-S", str(target)], "nm")
+    run([*command, *extra, f"-I{directory}", f"-I{directory / 'include'}", "-c", str(probe),
+         "-o", str(target)], "the storage probe")
+    text = run([nm, "-S", str(target)], "nm")
     for line in text.splitlines():
         if line.endswith(" ib2c_probe"):
             return int(line.split()[1], 16)
@@ -133,8 +142,12 @@ def _namespace(ir: NetworkIR) -> str:
     return base + "_" if base in RESERVED else base
 
 
-def replay_header(ir: NetworkIR, rows: list[list[float]], storage: int) -> str:
-    """replay_inputs.h: the controller's C header, F(name), the sizes and the inputs."""
+def replay_header(ir: NetworkIR, rows: list[list[float]], storage: int,
+                  table: bool = True) -> str:
+    """replay_inputs.h: the controller's C header, F(name), the sizes and the inputs.
+
+    Without `table` the inputs are left out (an AVR image keeps them in an assembly file).
+    """
     prefix = f"ib2c_{sanitise(ir.name)}"
     cells = ",\n".join("{" + ", ".join(_float_literal(v) for v in row) + "}" for row in rows)
     return (f'#include "{cpp_file_base(ir.name)}_c.h"\n'
@@ -142,8 +155,8 @@ def replay_header(ir: NetworkIR, rows: list[list[float]], storage: int) -> str:
             f"#define N_CYCLES {len(rows)}u\n#define N_INPUTS {len(ir.input_columns())}u\n"
             f"#define N_OUTPUTS {len(ir.output_columns())}u\n"
             f"#define STORAGE_WORDS {(storage + 7) // 8}u\n"
-            f"static const float kInputs[N_CYCLES][N_INPUTS > 0 ? N_INPUTS : 1] = {{\n"
-            f"{cells}}};\n")
+            + (f"static const float kInputs[N_CYCLES][N_INPUTS > 0 ? N_INPUTS : 1] = {{\n"
+               f"{cells}}};\n" if table else ""))
 
 
 def _float_literal(value: float) -> str:

@@ -18,8 +18,13 @@ from ib2c.codegen.errors import CodegenError
 
 RUNTIME_INCLUDE = Path(__file__).resolve().parent.parent / "runtime" / "cpp" / "include"
 LIBRARY_INCLUDE = Path(__file__).resolve().parent.parent / "library" / "cpp" / "include"
-RUNTIME_HEADERS = ("ib2c/abi.hpp", "ib2c/fusion.hpp", "ib2c/math.hpp", "ib2c/meta.hpp",
-                   "ib2c/monitors.hpp")
+RUNTIME_HEADERS = ("ib2c/abi.hpp", "ib2c/fusion.hpp", "ib2c/language.hpp", "ib2c/math.hpp",
+                   "ib2c/meta.hpp", "ib2c/monitors.hpp")
+# Stand-ins for the standard headers on toolchains without libstdc++ (avr-gcc), put on the
+# include path by such builds only (-I include/ib2c/freestanding).
+FREESTANDING_HEADERS = tuple(f"ib2c/freestanding/{name}" for name in (
+    "algorithm", "array", "cmath", "cstddef", "cstdint", "cstring", "limits", "new",
+    "type_traits", "utility"))
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"(ib2c/[^"]+)"', re.MULTILINE)
 
 
@@ -89,6 +94,8 @@ def cpp_files(ir, env: jinja2.Environment, provenance: tuple[str, ...],
         headers += _serial_files(ir, env, model, files)
     for name, text in headers_closure(headers).items():
         files[f"include/{name}"] = text
+    for name in FREESTANDING_HEADERS:
+        files[f"include/{name}"] = header_text(name)
     return files
 
 

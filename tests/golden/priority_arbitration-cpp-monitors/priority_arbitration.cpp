@@ -39,9 +39,9 @@ const Outputs<T>& Controller<T>::step(const Inputs<T>& inputs) noexcept {
   if (!started_) start();
   inputs_ = inputs;
   part_0();
-  [[maybe_unused]] const Signals<T>& s = signals_;
-  [[maybe_unused]] const Inputs<T>& in = inputs_;
-  [[maybe_unused]] State<T>& x = state_;
+  IB2C_UNUSED const Signals<T>& s = signals_;
+  IB2C_UNUSED const Inputs<T>& in = inputs_;
+  IB2C_UNUSED State<T>& x = state_;
   outputs_.out_omega = s.arbiter_omega;
   ++cycle_;
   return outputs_;

@@ -84,7 +84,7 @@ int ib2c_priority_arbitration_step(void* handle, const double* inputs, std::size
   in.bump = inputs[0];
   in.front = inputs[1];
   in.goal_turn = inputs[2];
-  [[maybe_unused]] const priority_arbitration::Outputs<double>& out =
+  IB2C_UNUSED const priority_arbitration::Outputs<double>& out =
       static_cast<Handle*>(handle)->step(in);
   outputs[0] = out.out_omega;
   return 0;
@@ -97,7 +97,7 @@ int ib2c_priority_arbitration_step_io(void* handle, const ib2c_priority_arbitrat
   in.bump = inputs->bump;
   in.front = inputs->front;
   in.goal_turn = inputs->goal_turn;
-  [[maybe_unused]] const priority_arbitration::Outputs<double>& out =
+  IB2C_UNUSED const priority_arbitration::Outputs<double>& out =
       static_cast<Handle*>(handle)->step(in);
   outputs->out_omega = out.out_omega;
   return 0;

@@ -55,7 +55,7 @@ int ib2c_priority_arbitration_f_step(void* handle, const float* inputs, std::siz
   in.bump = inputs[0];
   in.front = inputs[1];
   in.goal_turn = inputs[2];
-  [[maybe_unused]] const priority_arbitration::Outputs<float>& out =
+  IB2C_UNUSED const priority_arbitration::Outputs<float>& out =
       static_cast<Handle*>(handle)->step(in);
   outputs[0] = out.out_omega;
   return 0;

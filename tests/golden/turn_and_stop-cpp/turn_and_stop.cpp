@@ -39,9 +39,9 @@ const Outputs<T>& Controller<T>::step(const Inputs<T>& inputs) noexcept {
   inputs_ = inputs;
   if (!(inputs_.go >= T(0) && inputs_.go <= T(1))) inputs_.go = T(0);
   part_0();
-  [[maybe_unused]] const Signals<T>& s = signals_;
-  [[maybe_unused]] const Inputs<T>& in = inputs_;
-  [[maybe_unused]] State<T>& x = state_;
+  IB2C_UNUSED const Signals<T>& s = signals_;
+  IB2C_UNUSED const Inputs<T>& in = inputs_;
+  IB2C_UNUSED State<T>& x = state_;
   outputs_.out_v = s.fuse_v_v;
   outputs_.out_rot = s.fuse_rot_rot;
   ++cycle_;

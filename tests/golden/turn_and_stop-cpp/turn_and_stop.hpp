@@ -21,6 +21,7 @@
 
 #include "ib2c/abi.hpp"
 #include "ib2c/fusion.hpp"
+#include "ib2c/language.hpp"
 #include "ib2c/math.hpp"
 #include "ib2c/meta.hpp"
 
@@ -29,9 +30,9 @@ static_assert(IB2C_ABI_VERSION == 2, "generated for ib2c runtime ABI 2; regenera
 namespace turn_and_stop {
 
 /// What the network's `doc` says.
-inline constexpr const char kDescription[] = "Turns toward a target and stops before obstacles.";
+IB2C_INLINE_VARIABLE constexpr const char kDescription[] = "Turns toward a target and stops before obstacles.";
 /// (file name, sha256) of every source, in the order of the header comment.
-inline constexpr const char* const kSources[][2] = {{"turn_and_stop.yaml", "4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d"}, {nullptr, nullptr}};
+IB2C_INLINE_VARIABLE constexpr const char* const kSources[][2] = {{"turn_and_stop.yaml", "4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d"}, {nullptr, nullptr}};
 
 /// Network inputs.
 template <class T>
@@ -118,7 +119,14 @@ class Controller {
 
   /// Every member starts from its initial value; the skills are configured on the first cycle
   /// (from the params' initial values, like reset() from the current ones).
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 7
+  // avr-gcc 5.4 emits no defaulted constructor for the explicit instantiation, and the float
+  // C ABI's placement new calls it out of line (GCC 6 untried); a body costs 96 bytes of flash
+  // in the flagship on a Cortex-M4F, so newer compilers keep the default.
+  constexpr Controller() noexcept {}
+#else
   constexpr Controller() noexcept = default;
+#endif
   /// Back to the state before the first cycle (params keep their values).
   void reset() noexcept;
   /// One cycle.

@@ -94,7 +94,7 @@ int ib2c_turn_and_stop_step(void* handle, const double* inputs, std::size_t n_in
   in.bearing = inputs[0];
   in.distance = inputs[1];
   in.go = inputs[2];
-  [[maybe_unused]] const turn_and_stop::Outputs<double>& out =
+  IB2C_UNUSED const turn_and_stop::Outputs<double>& out =
       static_cast<Handle*>(handle)->step(in);
   outputs[0] = out.out_v;
   outputs[1] = out.out_rot;
@@ -108,7 +108,7 @@ int ib2c_turn_and_stop_step_io(void* handle, const ib2c_turn_and_stop_inputs* in
   in.bearing = inputs->bearing;
   in.distance = inputs->distance;
   in.go = inputs->go;
-  [[maybe_unused]] const turn_and_stop::Outputs<double>& out =
+  IB2C_UNUSED const turn_and_stop::Outputs<double>& out =
       static_cast<Handle*>(handle)->step(in);
   outputs->out_v = out.out_v;
   outputs->out_rot = out.out_rot;

@@ -56,7 +56,7 @@ int ib2c_turn_and_stop_f_step(void* handle, const float* inputs, std::size_t n_i
   in.bearing = inputs[0];
   in.distance = inputs[1];
   in.go = inputs[2];
-  [[maybe_unused]] const turn_and_stop::Outputs<float>& out =
+  IB2C_UNUSED const turn_and_stop::Outputs<float>& out =
       static_cast<Handle*>(handle)->step(in);
   outputs[0] = out.out_v;
   outputs[1] = out.out_rot;

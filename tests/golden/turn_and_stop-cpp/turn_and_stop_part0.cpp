@@ -17,10 +17,10 @@ namespace turn_and_stop {
 
 template <class T>
 void Controller<T>::part_0() noexcept {
-  [[maybe_unused]] Signals<T>& s = signals_;
-  [[maybe_unused]] const Inputs<T>& in = inputs_;
-  [[maybe_unused]] State<T>& x = state_;
-  [[maybe_unused]] const Params<T>& p = params;
+  IB2C_UNUSED Signals<T>& s = signals_;
+  IB2C_UNUSED const Inputs<T>& in = inputs_;
+  IB2C_UNUSED State<T>& x = state_;
+  IB2C_UNUSED const Params<T>& p = params;
   // stop: expression behaviour
   {
     s.stop_iota = T(1.0);

@@ -121,14 +121,15 @@ constexpr T pow2(int exponent) noexcept {
 }
 
 // Scale thresholds for hypot: 2^500 and 2^600 for double, proportionally less for float.
+// The products are long: 128 * 500 overflows the 16-bit int of AVR.
 template <class T>
 constexpr int hypot_threshold_exponent() noexcept {
-  return std::numeric_limits<T>::max_exponent * 500 / 1024;
+  return static_cast<int>(std::numeric_limits<T>::max_exponent * 500L / 1024);
 }
 
 template <class T>
 constexpr int hypot_scale_exponent() noexcept {
-  return std::numeric_limits<T>::max_exponent * 600 / 1024;
+  return static_cast<int>(std::numeric_limits<T>::max_exponent * 600L / 1024);
 }
 
 }  // namespace detail

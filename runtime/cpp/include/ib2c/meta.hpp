@@ -46,19 +46,22 @@ struct has_commit<Skill, Inputs, T,
                                                          std::declval<T>(), std::declval<T>()),
                            void())> : std::true_type {};
 
+// The skill's commit, chosen by overload on has_commit (no `if constexpr`: C++14 compilers
+// such as avr-gcc 5 take this header too).
+template <class Skill, class Inputs, class T>
+void commit(Skill& skill, const Inputs& inputs, T iota, T dt, std::true_type) noexcept {
+  skill.commit(inputs, iota, dt);
+}
+
+template <class Skill, class Inputs, class T>
+void commit(Skill&, const Inputs&, T, T, std::false_type) noexcept {}
+
 }  // namespace detail
 
 /// Advance a behaviour skill's internal state after the cycle, when the skill has any.
 template <class Skill, class Inputs, class T>
 void commit_skill(Skill& skill, const Inputs& inputs, T iota, T dt) noexcept {
-  if constexpr (detail::has_commit<Skill, Inputs, T>::value) {
-    skill.commit(inputs, iota, dt);
-  } else {
-    (void)skill;
-    (void)inputs;
-    (void)iota;
-    (void)dt;
-  }
+  detail::commit(skill, inputs, iota, dt, detail::has_commit<Skill, Inputs, T>{});
 }
 
 }  // namespace ib2c

@@ -1,4 +1,4 @@
-// Linear Kalman filter of fixed dimensions, header-only C++17, no allocation.
+// Linear Kalman filter of fixed dimensions, header-only C++14, no allocation.
 //
 // Mirrors ib2c.library.localization.kalman: predict P = A P A^T + Q; update with
 // K = P H^T (H P H^T + R)^-1 and the Joseph covariance form. N states, M measurements.
@@ -54,48 +54,53 @@ void multiply(const Matrix<T, R, C>& a, const Vector<T, C>& x, Vector<T, R>& out
   }
 }
 
-// Closed form for sizes 1 and 2, Gauss-Jordan with partial pivoting beyond; returns false
-// for a singular matrix (zero determinant or pivot).
+// Closed form for sizes 1 and 2 (overloads rather than `if constexpr`, so that C++14 compilers
+// such as avr-gcc 5 take the header), Gauss-Jordan with partial pivoting beyond; false for a
+// singular matrix (zero determinant or pivot).
+template <class T>
+bool invert(const Matrix<T, 1, 1>& a, Matrix<T, 1, 1>& out) noexcept {
+  if (a[0][0] == T(0)) return false;
+  out[0][0] = T(1) / a[0][0];
+  return true;
+}
+
+template <class T>
+bool invert(const Matrix<T, 2, 2>& a, Matrix<T, 2, 2>& out) noexcept {
+  const T det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+  if (det == T(0)) return false;
+  out[0][0] = a[1][1] / det;
+  out[0][1] = -a[0][1] / det;
+  out[1][0] = -a[1][0] / det;
+  out[1][1] = a[0][0] / det;
+  return true;
+}
+
 template <class T, std::size_t M>
 bool invert(Matrix<T, M, M> a, Matrix<T, M, M>& out) noexcept {
-  if constexpr (M == 1) {
-    if (a[0][0] == T(0)) return false;
-    out[0][0] = T(1) / a[0][0];
-    return true;
-  } else if constexpr (M == 2) {
-    const T det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    if (det == T(0)) return false;
-    out[0][0] = a[1][1] / det;
-    out[0][1] = -a[0][1] / det;
-    out[1][0] = -a[1][0] / det;
-    out[1][1] = a[0][0] / det;
-    return true;
-  } else {
-    for (std::size_t i = 0; i < M; ++i)
-      for (std::size_t j = 0; j < M; ++j) out[i][j] = i == j ? T(1) : T(0);
-    for (std::size_t col = 0; col < M; ++col) {
-      std::size_t pivot = col;
-      for (std::size_t row = col + 1; row < M; ++row)
-        if (std::fabs(a[row][col]) > std::fabs(a[pivot][col])) pivot = row;
-      if (a[pivot][col] == T(0)) return false;
-      std::swap(a[pivot], a[col]);
-      std::swap(out[pivot], out[col]);
-      const T scale = T(1) / a[col][col];
+  for (std::size_t i = 0; i < M; ++i)
+    for (std::size_t j = 0; j < M; ++j) out[i][j] = i == j ? T(1) : T(0);
+  for (std::size_t col = 0; col < M; ++col) {
+    std::size_t pivot = col;
+    for (std::size_t row = col + 1; row < M; ++row)
+      if (std::fabs(a[row][col]) > std::fabs(a[pivot][col])) pivot = row;
+    if (a[pivot][col] == T(0)) return false;
+    std::swap(a[pivot], a[col]);
+    std::swap(out[pivot], out[col]);
+    const T scale = T(1) / a[col][col];
+    for (std::size_t j = 0; j < M; ++j) {
+      a[col][j] *= scale;
+      out[col][j] *= scale;
+    }
+    for (std::size_t row = 0; row < M; ++row) {
+      if (row == col) continue;
+      const T factor = a[row][col];
       for (std::size_t j = 0; j < M; ++j) {
-        a[col][j] *= scale;
-        out[col][j] *= scale;
-      }
-      for (std::size_t row = 0; row < M; ++row) {
-        if (row == col) continue;
-        const T factor = a[row][col];
-        for (std::size_t j = 0; j < M; ++j) {
-          a[row][j] -= factor * a[col][j];
-          out[row][j] -= factor * out[col][j];
-        }
+        a[row][j] -= factor * a[col][j];
+        out[row][j] -= factor * out[col][j];
       }
     }
-    return true;
   }
+  return true;
 }
 
 }  // namespace detail

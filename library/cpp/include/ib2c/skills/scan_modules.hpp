@@ -121,6 +121,14 @@ struct NamedSectors {
       ScanConstants<T>::kPi};
 };
 
+#ifndef __cpp_inline_variables
+// Before C++17 a static constexpr member that is odr-used (indexed) needs a definition.
+template <class T>
+constexpr std::array<T, NamedSectors<T>::kCount> NamedSectors<T>::kLow;
+template <class T>
+constexpr std::array<T, NamedSectors<T>::kCount> NamedSectors<T>::kHigh;
+#endif
+
 /// The geometry params every laser-scan module has: beam i points along
 /// mount_yaw + first_angle + i * angle_increment from (mount_x, mount_y) in the body frame.
 template <class T>
