@@ -111,6 +111,20 @@ def _bits(value: float) -> int:
     return struct.unpack("<I", struct.pack("<f", value))[0]
 
 
+def link_avr_program(directory: Path, source: Path) -> Path:
+    """An ATmega2560 image of one C++ source against the stand-ins of a generated folder.
+
+    The source may include `avr_usart.h` (bench/embedded) to print its results.
+    """
+    target = source.with_suffix(".o")
+    run([*AVR_COMPILE, *freestanding(directory), f"-I{directory / 'include'}", f"-I{HERE}",
+         "-c", str(source), "-o", str(target)], f"compiling {source.name}")
+    image = source.with_suffix(".elf")
+    run([AVR_CXX, f"-mmcu={AVR_MCU}", "-Wl,--gc-sections", str(target), "-lm", "-o",
+         str(image)], f"linking {image.name}")
+    return image
+
+
 @dataclass(frozen=True)
 class AvrReplay:
     """What a replay image printed on the simulated ATmega2560."""
@@ -119,21 +133,37 @@ class AvrReplay:
     cycles: float  # CPU cycles per step
 
 
-def run_simavr(image: Path, timeout: float = 120.0) -> AvrReplay:
-    """Run an image on simavr's ATmega2560 at AVR_CLOCK; its outputs and cycles per step.
+def simavr_lines(image: Path, timeout: float = 120.0) -> list[str]:
+    """Run an image on simavr's ATmega2560 at AVR_CLOCK; the lines it wrote on USART0.
 
-    simavr prints USART0's text to its stderr a line at a time in colour, with a '.' for the
-    newline.
+    simavr prints USART0's text to its stderr in colour, a line at a time with a '.' for the
+    newline, and a line longer than its buffer in pieces of 256 characters without one.
     """
     result = subprocess.run([SIMAVR, "-m", AVR_MCU, "-f", str(AVR_CLOCK), str(image)],
                             capture_output=True, text=True, timeout=timeout,
                             stdin=subprocess.DEVNULL)
-    lines = [_COLOUR.sub("", line).rstrip().removesuffix(".").strip()
-             for line in result.stderr.splitlines()]
-    lines = [line for line in lines if line]
-    if result.returncode != 0 or not lines or not lines[-1].startswith("cycles "):
+    if result.returncode != 0:
         raise AssertionError(f"{image.name} on simavr exited with {result.returncode}:\n"
                              f"{result.stdout[-2000:]}{result.stderr[-2000:]}")
-    outputs = [[struct.unpack(">f", bytes.fromhex(word))[0] for word in line.split()]
-               for line in lines[:-1]]
+    lines, pending = [], ""
+    for piece in result.stderr.splitlines():
+        pending += _COLOUR.sub("", piece)
+        if pending.endswith("."):
+            lines.append(pending[:-1].strip())
+            pending = ""
+    return [line for line in lines if line]
+
+
+def float_words(line: str) -> list[float]:
+    """The floats of a line of hexadecimal float bits."""
+    return [struct.unpack(">f", bytes.fromhex(word))[0] for word in line.split()]
+
+
+def run_simavr(image: Path, timeout: float = 120.0) -> AvrReplay:
+    """Run a replay image on simavr; its outputs and CPU cycles per step."""
+    lines = simavr_lines(image, timeout)
+    if not lines or not lines[-1].startswith("cycles "):
+        raise AssertionError(f"{image.name} on simavr ended without its cycles:\n"
+                             + "\n".join(lines[-20:]))
+    outputs = [float_words(line) for line in lines[:-1]]
     return AvrReplay(outputs, int(lines[-1].split()[1]) / max(len(outputs), 1))

@@ -149,7 +149,7 @@ def replay_header(ir: NetworkIR, rows: list[list[float]], storage: int,
     Without `table` the inputs are left out (an AVR image keeps them in an assembly file).
     """
     prefix = f"ib2c_{sanitise(ir.name)}"
-    cells = ",\n".join("{" + ", ".join(_float_literal(v) for v in row) + "}" for row in rows)
+    cells = ",\n".join("{" + ", ".join(float_literal(v) for v in row) + "}" for row in rows)
     return (f'#include "{cpp_file_base(ir.name)}_c.h"\n'
             f"#define F(name) {prefix}_f_##name\n"
             f"#define N_CYCLES {len(rows)}u\n#define N_INPUTS {len(ir.input_columns())}u\n"
@@ -159,7 +159,7 @@ def replay_header(ir: NetworkIR, rows: list[list[float]], storage: int,
                f"{cells}}};\n" if table else ""))
 
 
-def _float_literal(value: float) -> str:
+def float_literal(value: float) -> str:
     """A C float literal of the float nearest `value` (exact: hexadecimal)."""
     if value != value:
         return "__builtin_nanf(\"\")"

@@ -13,6 +13,7 @@
 
 /* the controller's C header, F(name) for its float C ABI and the sizes */
 #include "replay_inputs.h"
+#include "avr_usart.h"
 
 /* N_CYCLES rows of N_INPUTS floats in flash: far more than the 8 KB of RAM, and maybe beyond
  * the 64 KB that near program-memory reads reach. */
@@ -33,43 +34,12 @@ static uint32_t now(void) {
   return (high << 16) | low;
 }
 
-static void put(char c) {
-  while (!(UCSR0A & (1 << UDRE0))) {
-  }
-  UDR0 = c;
-}
-
-static void put_text(const char* text) {
-  while (*text) put(*text++);
-}
-
-static void put_hex(uint32_t bits) {
-  static const char digits[] = "0123456789abcdef";
-  for (int8_t k = 7; k >= 0; --k) put(digits[(bits >> (4 * k)) & 0xFu]);
-}
-
-static void put_decimal(uint32_t value) {
-  char digits[11];
-  uint8_t n = 0;
-  do {
-    digits[n++] = (char)('0' + value % 10u);
-    value /= 10u;
-  } while (value != 0u);
-  while (n > 0) put(digits[--n]);
-}
-
 static uint64_t storage[STORAGE_WORDS];
 static float inputs[N_INPUTS > 0 ? N_INPUTS : 1];
 static float outputs[N_OUTPUTS];
 
-static void halt(void) {
-  cli();
-  sleep_cpu(); /* simavr ends the run: sleeping with interrupts off */
-}
-
 int main(void) {
-  UBRR0 = 0;
-  UCSR0B = (1 << TXEN0);
+  usart_start();
   void* controller = F(init)(storage, sizeof storage);
   if (controller == NULL) {
     put_text("storage too small\n");
