@@ -24,6 +24,7 @@ from ib2c.codegen.cpp_selects import call_form
 from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
 from ib2c.codegen.plan import Plan, Read, build_plan
+from ib2c.codegen.source_notes import source_notes
 from ib2c.codegen.text import c_string
 from ib2c.codegen.writer import CodegenError
 from ib2c.designer.expressions import to_cpp
@@ -46,6 +47,8 @@ UNIT_SIZE = 50
 """Member functions per translation unit (500 nodes: every unit reads the whole header first,
 about 0.25 s; at 2000 behaviours units of 500 instead of 250 nodes took the build from 9.5 to
 8.3 s of CPU, and four of them still keep two cores busy)."""
+NOTE_WIDTH = 100 - len("  // ")
+"""Columns of a source note after a block's indentation in a part function and `// `."""
 
 BLOCK_SIZE = 400
 """Members per base struct of `Signals` (GCC's time for a class template grows with the square
@@ -395,7 +398,8 @@ class _Builder:
         else:
             assert isinstance(node, ModuleIR)
             body, what = self.module(node), f"{node.section} module {node.skill}"
-        return [f"// {name}: {what}", "{"] + ["  " + line for line in body] + ["}"]
+        notes = [f"// {line}" for line in source_notes(node, NOTE_WIDTH)]
+        return [f"// {name}: {what}", *notes, "{"] + ["  " + line for line in body] + ["}"]
 
 
 def _fields(variables, initial=None) -> tuple[Field, ...]:

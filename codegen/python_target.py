@@ -26,11 +26,13 @@ from pathlib import Path
 from ib2c.codegen.closed_form import closed_form
 from ib2c.codegen.errors import CodegenError
 from ib2c.codegen.guards import GuardPlan
+from ib2c.codegen.line_wrap import LIMIT
 from ib2c.codegen.naming import Namer
 from ib2c.codegen.plan import Plan, Read, build_plan
 from ib2c.codegen.python_expr import ALIASES, LIBM, PythonExpressions, literal
 from ib2c.codegen.python_fusion import fusion_lines
 from ib2c.codegen.python_vector import Part, level_lines
+from ib2c.codegen.source_notes import source_notes
 from ib2c.codegen.text import comment_safe, python_docstring, python_string
 from ib2c.designer.ir import (
     BehaviourBase,
@@ -44,6 +46,9 @@ from ib2c.designer.ir import (
 )
 from ib2c.library import registry
 
+NOTE_WIDTH = 100 - len(" " * 12 + "# ")
+"""Columns of a source note after a block's indentation in the step loop and `# `."""
+
 
 @dataclass(frozen=True)
 class Block:
@@ -51,6 +56,7 @@ class Block:
 
     comment: str
     lines: tuple[str, ...]
+    notes: tuple[str, ...] = ()  # source_notes: comment_text already, wrapped
 
     def __post_init__(self) -> None:
         comment_safe(self.comment)
@@ -407,6 +413,10 @@ class _Builder:
         return [f"if cycle % {node.every} == 0:"] + ["    " + line for line in body]
 
     def block(self, name: str) -> Block:
+        block = self._block(name)
+        return dataclasses.replace(block, notes=source_notes(self.ir.node(name), NOTE_WIDTH))
+
+    def _block(self, name: str) -> Block:
         node = self.ir.node(name)
         if isinstance(node, ExpressionBehaviour):
             return Block(f"{name}: expression behaviour", tuple(self.expression(node)))
@@ -426,6 +436,7 @@ class _Builder:
     def level_blocks(self, level: int, names: tuple[str, ...]) -> list[Block]:
         """The blocks of one schedule level, its expression behaviours phase by phase."""
         blocks, parts, count = [], [], 0
+        notes: list[str] = []
         for name in names:
             node = self.ir.node(name)
             inline = closed_form(node) if isinstance(node, SkillBehaviour) else None
@@ -434,12 +445,14 @@ class _Builder:
                 blocks.append(self.block(name))
                 continue
             parts += self.expression_parts(expression, phased=True)
+            notes += (f"{name}: {line}" if k == 0 else line
+                      for k, line in enumerate(source_notes(node, NOTE_WIDTH)))
             count += 1
         if parts:
             lines, vectorised = level_lines(parts, self.hoist)
             blocks.append(Block(f"schedule level {level}: {count} expression behaviours, "
                                 f"{vectorised} of their statements as array operations",
-                                tuple(lines)))
+                                tuple(lines), tuple(notes)))
         return blocks
 
 
@@ -571,10 +584,26 @@ def _invariants(hoisted: dict[str, str]) -> tuple[str, ...]:
 def _docstring(ir: NetworkIR) -> str:
     """The module docstring: the network's doc is free text, so it is escaped as a literal."""
     doc = ir.doc or f"The {ir.name} network."
-    return python_docstring(
+    text = python_docstring(
         f"Controller of the `{ir.name}` network: {doc}\n\nUse `Controller().step({{input: value, "
         "...})`, or run this file as a script to turn an input\ntrace (CSV on stdin) into an "
         "output trace (CSV on stdout).\n")
+    return "\n".join(_continued(line) for line in text.split("\n"))
+
+
+def _continued(line: str) -> str:
+    r"""A docstring line longer than LIMIT as lines joined by `\` (the value stays one line).
+
+    It is broken after a space once escaped: an escape holds no space, so none is cut.
+    """
+    pieces = []
+    while len(line) > LIMIT:
+        space = line.rfind(" ", 0, LIMIT - 1)
+        if space <= 0:
+            break
+        pieces.append(line[:space + 1] + "\\")
+        line = line[space + 1:]
+    return "\n".join([*pieces, line])
 
 
 def _frame_read(builder: _Builder, read: Read) -> str:

@@ -14,6 +14,7 @@ import jinja2
 
 from ib2c import __version__
 from ib2c.codegen.errors import CodegenError
+from ib2c.codegen.line_wrap import wrap_code
 from ib2c.codegen.naming import python_file_base
 from ib2c.codegen.text import comment_safe
 from ib2c.designer.ir import NetworkIR
@@ -74,12 +75,15 @@ def render(ir: NetworkIR, language: str, *, monitors: bool = False,
             from ib2c.codegen.python_standalone import standalone as vendor
 
             text = vendor(text, ir.name)
-        return {f"{python_file_base(ir.name)}.py": text}
+        return {f"{python_file_base(ir.name)}.py": wrap_code(text, "python")}
     if language == "cpp":
         from ib2c.codegen.cpp_files import cpp_files
 
-        return cpp_files(ir, environment(), provenance(ir, language, monitors), monitors,
-                         serial)
+        files = cpp_files(ir, environment(), provenance(ir, language, monitors), monitors,
+                          serial)
+        # the copied headers are the library's own text, kept within LIMIT where written
+        return {name: wrap_code(text, "cpp") if name.endswith((".cpp", ".hpp", ".h"))
+                and not name.startswith("include/") else text for name, text in files.items()}
     raise CodegenError(f"unknown target language `{language}` (choose from "
                        f"{', '.join(LANGUAGES)})")
 

@@ -43,14 +43,26 @@ _libm_sqrt = _math.sqrt
 _libm_tan = _math.tan
 
 # (file name, sha256) of every source, in the order of the header comment
-SOURCES = (("grouped_drive.yaml", "180f2f78c79062c7d3624e31eb828df44d8b58a0266a893cec71f2f39e27a6d1"), ("safety.yaml", "6257ca029d85d103574163574b1977b0f75f51bf64453cc7d9501fba087ec1f0"))
+SOURCES = (("grouped_drive.yaml",
+    "180f2f78c79062c7d3624e31eb828df44d8b58a0266a893cec71f2f39e27a6d1"), ("safety.yaml",
+    "6257ca029d85d103574163574b1977b0f75f51bf64453cc7d9501fba087ec1f0"))
 INPUT_NAMES = ("front", "bump")
 INPUT_SHAPES = ((), ())
 INPUT_COLUMNS = ("front", "bump")
 OUTPUT_NAMES = ("v",)
 OUTPUT_SHAPES = ((),)
-COLUMNS = ("v", "safety.iota", "safety.activity", "safety.target_rating", "safety.halt_on_range.iota", "safety.halt_on_range.activity", "safety.halt_on_range.target_rating", "safety.halt_on_bump.iota", "safety.halt_on_bump.activity", "safety.halt_on_bump.target_rating", "safety.halt.iota", "safety.halt.activity", "safety.halt.target_rating", "cruise.iota", "cruise.activity", "cruise.target_rating", "fuse_v.iota", "fuse_v.activity", "fuse_v.target_rating")
-BEHAVIOUR_COLUMNS = (("safety", (("iota", 1), ("activity", 2), ("target_rating", 3))), ("safety.halt_on_range", (("iota", 4), ("activity", 5), ("target_rating", 6))), ("safety.halt_on_bump", (("iota", 7), ("activity", 8), ("target_rating", 9))), ("safety.halt", (("iota", 10), ("activity", 11), ("target_rating", 12))), ("cruise", (("iota", 13), ("activity", 14), ("target_rating", 15))), ("fuse_v", (("iota", 16), ("activity", 17), ("target_rating", 18))))
+COLUMNS = ("v", "safety.iota", "safety.activity", "safety.target_rating",
+    "safety.halt_on_range.iota", "safety.halt_on_range.activity",
+    "safety.halt_on_range.target_rating", "safety.halt_on_bump.iota",
+    "safety.halt_on_bump.activity", "safety.halt_on_bump.target_rating", "safety.halt.iota",
+    "safety.halt.activity", "safety.halt.target_rating", "cruise.iota", "cruise.activity",
+    "cruise.target_rating", "fuse_v.iota", "fuse_v.activity", "fuse_v.target_rating")
+BEHAVIOUR_COLUMNS = (("safety", (("iota", 1), ("activity", 2), ("target_rating", 3))), (
+    "safety.halt_on_range", (("iota", 4), ("activity", 5), ("target_rating", 6))), (
+    "safety.halt_on_bump", (("iota", 7), ("activity", 8), ("target_rating", 9))), ("safety.halt", ((
+    "iota", 10), ("activity", 11), ("target_rating", 12))), ("cruise", (("iota", 13), ("activity",
+    14), ("target_rating", 15))), ("fuse_v", (("iota", 16), ("activity", 17), ("target_rating",
+    18))))
 PARAM_KEYS = ("safety.d_stop",)
 _SKILL_PARAMS = {}
 
@@ -210,7 +222,13 @@ class Controller:
         if frame is None:
             raise RuntimeError("the controller stopped at an earlier error; reset() it")
         L = frame.f_locals
-        return [L["fuse_v_v"], L["safety_iota"], L["safety_activity"], L["safety_target_rating"], L["safety_halt_on_range_iota"], L["safety_halt_on_range_activity"], L["safety_halt_on_range_target_rating"], L["safety_halt_on_bump_iota"], L["safety_halt_on_bump_activity"], L["safety_halt_on_bump_target_rating"], L["safety_halt_iota"], L["safety_halt_activity"], L["safety_halt_target_rating"], L["cruise_iota"], L["cruise_activity"], L["cruise_target_rating"], L["fuse_v_iota"], L["fuse_v_activity"], L["fuse_v_target_rating"]]
+        return [L["fuse_v_v"], L["safety_iota"], L["safety_activity"], L["safety_target_rating"], L[
+            "safety_halt_on_range_iota"], L["safety_halt_on_range_activity"], L[
+            "safety_halt_on_range_target_rating"], L["safety_halt_on_bump_iota"], L[
+            "safety_halt_on_bump_activity"], L["safety_halt_on_bump_target_rating"], L[
+            "safety_halt_iota"], L["safety_halt_activity"], L["safety_halt_target_rating"], L[
+            "cruise_iota"], L["cruise_activity"], L["cruise_target_rating"], L["fuse_v_iota"], L[
+            "fuse_v_activity"], L["fuse_v_target_rating"]]
 
     @property
     def signals(self):
@@ -245,40 +263,67 @@ class Controller:
                 _h1 = (safety_d_stop - _h0)
             front, bump = inputs
             # safety.halt_on_range: expression behaviour
+            # safety.yaml:16
+            # v = 0
+            # rating = ramp(d, 2 * d_stop, d_stop)
+            # activity = iota * rating
             safety_halt_on_range_iota = 1.0
             safety_halt_on_range_v = 0.0
             _mon.finite(cycle, "safety.halt_on_range", "v", safety_halt_on_range_v)
-            _v = ((0.0 if (_t0 := ((front - _h0) / _h1)) <= 0.0 else (_t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, 0.0, 1.0)))) if _h0 != safety_d_stop else _ramp(front, _h0, safety_d_stop))
-            safety_halt_on_range_target_rating = _mon.meta(cycle, "safety.halt_on_range", "target rating", _v)
+            _v = ((0.0 if (_t0 := ((front - _h0) / _h1)) <= 0.0 else (_t0 if _t0 < 1.0 else (1.0
+                if _t0 >= 1.0 else _clamp(_t0, 0.0, 1.0)))) if _h0 != safety_d_stop else _ramp(
+                front, _h0, safety_d_stop))
+            safety_halt_on_range_target_rating = _mon.meta(cycle, "safety.halt_on_range",
+                "target rating", _v)
             _v = safety_halt_on_range_target_rating
             safety_halt_on_range_activity = _mon.meta(cycle, "safety.halt_on_range", "activity", _v)
-            _mon.activity(cycle, "safety.halt_on_range", safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating)
+            _mon.activity(cycle, "safety.halt_on_range", safety_halt_on_range_iota,
+                safety_halt_on_range_activity, safety_halt_on_range_target_rating)
             # safety.halt_on_bump: expression behaviour
+            # safety.yaml:23
+            # v = -0.05
+            # rating = b
+            # activity = iota * b
             safety_halt_on_bump_iota = 1.0
             safety_halt_on_bump_v = (-0.05)
             _mon.finite(cycle, "safety.halt_on_bump", "v", safety_halt_on_bump_v)
             _v = bump
-            safety_halt_on_bump_target_rating = _mon.meta(cycle, "safety.halt_on_bump", "target rating", _v)
+            safety_halt_on_bump_target_rating = _mon.meta(cycle, "safety.halt_on_bump",
+                "target rating", _v)
             _v = bump
             safety_halt_on_bump_activity = _mon.meta(cycle, "safety.halt_on_bump", "activity", _v)
-            _mon.activity(cycle, "safety.halt_on_bump", safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating)
+            _mon.activity(cycle, "safety.halt_on_bump", safety_halt_on_bump_iota,
+                safety_halt_on_bump_activity, safety_halt_on_bump_target_rating)
             # safety.halt: maximum fusion
+            # safety.yaml:30
             safety_halt_iota = 1.0
-            _fb = safety_halt_on_bump_activity; _fr = safety_halt_on_bump_target_rating; safety_halt_v = safety_halt_on_bump_v
-            if safety_halt_on_range_activity > _fb: _fb = safety_halt_on_range_activity; _fr = safety_halt_on_range_target_rating; safety_halt_v = safety_halt_on_range_v
+            _fb = safety_halt_on_bump_activity
+            _fr = safety_halt_on_bump_target_rating
+            safety_halt_v = safety_halt_on_bump_v
+            if safety_halt_on_range_activity > _fb:
+                _fb = safety_halt_on_range_activity
+                _fr = safety_halt_on_range_target_rating
+                safety_halt_v = safety_halt_on_range_v
             _fa = safety_halt_iota * _fb
             _v = _fr
             safety_halt_target_rating = _mon.meta(cycle, "safety.halt", "target rating", _v)
             _v = _fa
             safety_halt_activity = _mon.meta(cycle, "safety.halt", "activity", _v)
-            _mon.activity(cycle, "safety.halt", safety_halt_iota, safety_halt_activity, safety_halt_target_rating, False)
+            _mon.activity(cycle, "safety.halt", safety_halt_iota, safety_halt_activity,
+                safety_halt_target_rating, False)
             # safety: group
+            # grouped_drive.yaml:13
             safety_iota = 1.0
             safety_v = safety_halt_v
             safety_target_rating = safety_halt_target_rating
             safety_activity = safety_halt_activity
-            _mon.activity(cycle, "safety", safety_iota, safety_activity, safety_target_rating, False)
+            _mon.activity(cycle, "safety", safety_iota, safety_activity, safety_target_rating,
+                False)
             # cruise: expression behaviour
+            # grouped_drive.yaml:19
+            # v = 0.3
+            # rating = 0
+            # activity = iota
             cruise_iota = (1.0 - (safety_activity if safety_activity > 0.0 else 0.0))
             cruise_v = 0.3
             _mon.finite(cycle, "cruise", "v", cruise_v)
@@ -288,18 +333,29 @@ class Controller:
             cruise_activity = _mon.meta(cycle, "cruise", "activity", _v)
             _mon.activity(cycle, "cruise", cruise_iota, cruise_activity, cruise_target_rating)
             # fuse_v: maximum fusion
+            # grouped_drive.yaml:26
             fuse_v_iota = 1.0
             _fb = safety_activity; _fr = safety_target_rating; fuse_v_v = safety_v
-            if cruise_activity > _fb: _fb = cruise_activity; _fr = cruise_target_rating; fuse_v_v = cruise_v
+            if cruise_activity > _fb:
+                _fb = cruise_activity
+                _fr = cruise_target_rating
+                fuse_v_v = cruise_v
             _fa = fuse_v_iota * _fb
             _v = _fr
             fuse_v_target_rating = _mon.meta(cycle, "fuse_v", "target rating", _v)
             _v = _fa
             fuse_v_activity = _mon.meta(cycle, "fuse_v", "activity", _v)
-            _mon.activity(cycle, "fuse_v", fuse_v_iota, fuse_v_activity, fuse_v_target_rating, False)
+            _mon.activity(cycle, "fuse_v", fuse_v_iota, fuse_v_activity, fuse_v_target_rating,
+                False)
             self.cycle = cycle = cycle + 1
             if self._record:
-                self._last = (fuse_v_v, safety_iota, safety_activity, safety_target_rating, safety_halt_on_range_iota, safety_halt_on_range_activity, safety_halt_on_range_target_rating, safety_halt_on_bump_iota, safety_halt_on_bump_activity, safety_halt_on_bump_target_rating, safety_halt_iota, safety_halt_activity, safety_halt_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating)
+                self._last = (fuse_v_v, safety_iota, safety_activity, safety_target_rating,
+                    safety_halt_on_range_iota, safety_halt_on_range_activity,
+                    safety_halt_on_range_target_rating, safety_halt_on_bump_iota,
+                    safety_halt_on_bump_activity, safety_halt_on_bump_target_rating,
+                    safety_halt_iota, safety_halt_activity, safety_halt_target_rating, cruise_iota,
+                    cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity,
+                    fuse_v_target_rating)
                 self._last_cycle = cycle
             inputs = yield (fuse_v_v,)
 

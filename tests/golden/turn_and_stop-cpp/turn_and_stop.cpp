@@ -52,8 +52,20 @@ template <class T>
 void Controller<T>::row(T* out) const noexcept {
   // Column k is the member at kOffset[k] of the struct kStruct[k] (the signal blocks, inputs,
   // state, params; 255 for a constant, written below).
-  static constexpr unsigned char kStruct[] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  static constexpr std::size_t kOffset[] = {offsetof(SignalBlock0<T>, fuse_v_v), offsetof(SignalBlock0<T>, fuse_rot_rot), offsetof(SignalBlock0<T>, turn_to_target_iota), offsetof(SignalBlock0<T>, turn_to_target_activity), offsetof(SignalBlock0<T>, turn_to_target_target_rating), offsetof(SignalBlock0<T>, stop_iota), offsetof(SignalBlock0<T>, stop_activity), offsetof(SignalBlock0<T>, stop_target_rating), offsetof(SignalBlock0<T>, cruise_iota), offsetof(SignalBlock0<T>, cruise_activity), offsetof(SignalBlock0<T>, cruise_target_rating), offsetof(SignalBlock0<T>, fuse_v_iota), offsetof(SignalBlock0<T>, fuse_v_activity), offsetof(SignalBlock0<T>, fuse_v_target_rating), offsetof(SignalBlock0<T>, hold_heading_iota), offsetof(SignalBlock0<T>, hold_heading_activity), offsetof(SignalBlock0<T>, hold_heading_target_rating), offsetof(SignalBlock0<T>, fuse_rot_iota), offsetof(SignalBlock0<T>, fuse_rot_activity), offsetof(SignalBlock0<T>, fuse_rot_target_rating), 0};
+  static constexpr unsigned char kStruct[] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+      0, 0, 0};
+  static constexpr std::size_t kOffset[] = {offsetof(SignalBlock0<T>, fuse_v_v), offsetof(
+      SignalBlock0<T>, fuse_rot_rot), offsetof(SignalBlock0<T>, turn_to_target_iota), offsetof(
+      SignalBlock0<T>, turn_to_target_activity), offsetof(SignalBlock0<T>,
+      turn_to_target_target_rating), offsetof(SignalBlock0<T>, stop_iota), offsetof(
+      SignalBlock0<T>, stop_activity), offsetof(SignalBlock0<T>, stop_target_rating), offsetof(
+      SignalBlock0<T>, cruise_iota), offsetof(SignalBlock0<T>, cruise_activity), offsetof(
+      SignalBlock0<T>, cruise_target_rating), offsetof(SignalBlock0<T>, fuse_v_iota), offsetof(
+      SignalBlock0<T>, fuse_v_activity), offsetof(SignalBlock0<T>, fuse_v_target_rating), offsetof(
+      SignalBlock0<T>, hold_heading_iota), offsetof(SignalBlock0<T>, hold_heading_activity),
+      offsetof(SignalBlock0<T>, hold_heading_target_rating), offsetof(SignalBlock0<T>,
+      fuse_rot_iota), offsetof(SignalBlock0<T>, fuse_rot_activity), offsetof(SignalBlock0<T>,
+      fuse_rot_target_rating), 0};
   const char* const bases[] = {
       reinterpret_cast<const char*>(static_cast<const SignalBlock0<T>*>(&signals_)),
       reinterpret_cast<const char*>(&inputs_), reinterpret_cast<const char*>(&state_),

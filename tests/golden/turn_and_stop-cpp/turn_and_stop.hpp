@@ -30,9 +30,11 @@ static_assert(IB2C_ABI_VERSION == 2, "generated for ib2c runtime ABI 2; regenera
 namespace turn_and_stop {
 
 /// What the network's `doc` says.
-IB2C_INLINE_VARIABLE constexpr const char kDescription[] = "Turns toward a target and stops before obstacles.";
+IB2C_INLINE_VARIABLE constexpr const char kDescription[] = "Turns toward a target and stops before"
+    " obstacles.";
 /// (file name, sha256) of every source, in the order of the header comment.
-IB2C_INLINE_VARIABLE constexpr const char* const kSources[][2] = {{"turn_and_stop.yaml", "4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d"}, {nullptr, nullptr}};
+IB2C_INLINE_VARIABLE constexpr const char* const kSources[][2] = {{"turn_and_stop.yaml",
+    "4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d"}, {nullptr, nullptr}};
 
 /// Network inputs.
 template <class T>

@@ -22,22 +22,37 @@ void Controller<T>::part_0() noexcept {
   IB2C_UNUSED State<T>& x = state_;
   IB2C_UNUSED const Params<T>& p = params;
   // stop: expression behaviour
+  // turn_and_stop.yaml:25
+  // v = 0
+  // rating = ramp(d, d_slow, d_stop)
+  // activity = iota * rating
   {
     s.stop_iota = T(1.0);
     s.stop_v = T(0.0);
-    s.stop_target_rating = ib2c::meta_nan<T>(ib2c::math::ramp<T>(in.distance, p.stop_d_slow, p.stop_d_stop));
+    s.stop_target_rating = ib2c::meta_nan<T>(ib2c::math::ramp<T>(in.distance, p.stop_d_slow,
+        p.stop_d_stop));
     s.stop_activity = (s.stop_iota * s.stop_target_rating);
   }
   // turn_to_target: expression behaviour
+  // turn_and_stop.yaml:16
+  // rot = clamp(beta / beta_max, -1, 1)
+  // rating = min(abs(beta) / beta_max, 1)
+  // activity = iota * rating
   {
     T _i = T(0);
     _i = ib2c::math::maximum_with_number<T>(_i, s.stop_activity);
     s.turn_to_target_iota = in.go * (T(1) - _i);
-    s.turn_to_target_rot = ib2c::math::clamp_with_numbers<T>(ib2c::math::div<T>(in.bearing, p.beta_max), (-T(1.0)), T(1.0));
-    s.turn_to_target_target_rating = ib2c::meta_value<T>(ib2c::math::minimum_with_number<T>(ib2c::math::div<T>(ib2c::math::absolute<T>(in.bearing), p.beta_max), T(1.0)));
+    s.turn_to_target_rot = ib2c::math::clamp_with_numbers<T>(ib2c::math::div<T>(in.bearing,
+        p.beta_max), (-T(1.0)), T(1.0));
+    s.turn_to_target_target_rating = ib2c::meta_value<T>(ib2c::math::minimum_with_number<T>(
+        ib2c::math::div<T>(ib2c::math::absolute<T>(in.bearing), p.beta_max), T(1.0)));
     s.turn_to_target_activity = (s.turn_to_target_iota * s.turn_to_target_target_rating);
   }
   // cruise: expression behaviour
+  // turn_and_stop.yaml:33
+  // v = 0.4
+  // rating = 0
+  // activity = iota
   {
     T _i = T(0);
     _i = ib2c::math::maximum_with_number<T>(_i, s.stop_activity);
@@ -47,16 +62,22 @@ void Controller<T>::part_0() noexcept {
     s.cruise_activity = s.cruise_iota;
   }
   // fuse_v: maximum fusion
+  // turn_and_stop.yaml:40
   {
     s.fuse_v_iota = T(1.0);
     T _fb = s.stop_activity; T _fr = s.stop_target_rating; T _fu0 = s.stop_v;
-    if (s.cruise_activity > _fb) { _fb = s.cruise_activity; _fr = s.cruise_target_rating; _fu0 = s.cruise_v; }
+    if (s.cruise_activity > _fb) { _fb = s.cruise_activity; _fr = s.cruise_target_rating;
+        _fu0 = s.cruise_v; }
     const T _fa = s.fuse_v_iota * _fb;
     s.fuse_v_v = _fu0;
     s.fuse_v_target_rating = ib2c::meta_value<T>(_fr);
     s.fuse_v_activity = ib2c::meta_value<T>(_fa);
   }
   // hold_heading: expression behaviour
+  // turn_and_stop.yaml:46
+  // rot = 0
+  // rating = 0
+  // activity = iota
   {
     T _i = T(0);
     _i = ib2c::math::maximum_with_number<T>(_i, s.turn_to_target_activity);
@@ -66,6 +87,7 @@ void Controller<T>::part_0() noexcept {
     s.hold_heading_activity = s.hold_heading_iota;
   }
   // fuse_rot: weighted_average fusion
+  // turn_and_stop.yaml:53
   {
     s.fuse_rot_iota = T(1.0);
     T _fa;
@@ -78,7 +100,8 @@ void Controller<T>::part_0() noexcept {
     } else {
       const T _w0 = s.turn_to_target_activity / _ft;
       const T _w1 = s.hold_heading_activity / _ft;
-      _fa = s.fuse_rot_iota * (T(0) + _w0 * s.turn_to_target_activity + _w1 * s.hold_heading_activity);
+      _fa = s.fuse_rot_iota * (T(0) + _w0 * s.turn_to_target_activity + _w1
+          * s.hold_heading_activity);
       _fr = (T(0) + _w0 * s.turn_to_target_target_rating + _w1 * s.hold_heading_target_rating);
       s.fuse_rot_rot = (T(0) + _w0 * s.turn_to_target_rot + _w1 * s.hold_heading_rot);
     }

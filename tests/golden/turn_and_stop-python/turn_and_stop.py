@@ -42,14 +42,23 @@ _libm_sqrt = _math.sqrt
 _libm_tan = _math.tan
 
 # (file name, sha256) of every source, in the order of the header comment
-SOURCES = (("turn_and_stop.yaml", "4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d"),)
+SOURCES = (("turn_and_stop.yaml",
+    "4dc3f545bd52501e396de98b8621f000da4cb70a5c64e932a142b8e6c49c1c0d"),)
 INPUT_NAMES = ("bearing", "distance", "go")
 INPUT_SHAPES = ((), (), ())
 INPUT_COLUMNS = ("bearing", "distance", "go")
 OUTPUT_NAMES = ("v", "rot")
 OUTPUT_SHAPES = ((), ())
-COLUMNS = ("v", "rot", "turn_to_target.iota", "turn_to_target.activity", "turn_to_target.target_rating", "stop.iota", "stop.activity", "stop.target_rating", "cruise.iota", "cruise.activity", "cruise.target_rating", "fuse_v.iota", "fuse_v.activity", "fuse_v.target_rating", "hold_heading.iota", "hold_heading.activity", "hold_heading.target_rating", "fuse_rot.iota", "fuse_rot.activity", "fuse_rot.target_rating")
-BEHAVIOUR_COLUMNS = (("turn_to_target", (("iota", 2), ("activity", 3), ("target_rating", 4))), ("stop", (("iota", 5), ("activity", 6), ("target_rating", 7))), ("cruise", (("iota", 8), ("activity", 9), ("target_rating", 10))), ("fuse_v", (("iota", 11), ("activity", 12), ("target_rating", 13))), ("hold_heading", (("iota", 14), ("activity", 15), ("target_rating", 16))), ("fuse_rot", (("iota", 17), ("activity", 18), ("target_rating", 19))))
+COLUMNS = ("v", "rot", "turn_to_target.iota", "turn_to_target.activity",
+    "turn_to_target.target_rating", "stop.iota", "stop.activity", "stop.target_rating",
+    "cruise.iota", "cruise.activity", "cruise.target_rating", "fuse_v.iota", "fuse_v.activity",
+    "fuse_v.target_rating", "hold_heading.iota", "hold_heading.activity",
+    "hold_heading.target_rating", "fuse_rot.iota", "fuse_rot.activity", "fuse_rot.target_rating")
+BEHAVIOUR_COLUMNS = (("turn_to_target", (("iota", 2), ("activity", 3), ("target_rating", 4))), (
+    "stop", (("iota", 5), ("activity", 6), ("target_rating", 7))), ("cruise", (("iota", 8), (
+    "activity", 9), ("target_rating", 10))), ("fuse_v", (("iota", 11), ("activity", 12), (
+    "target_rating", 13))), ("hold_heading", (("iota", 14), ("activity", 15), ("target_rating",
+    16))), ("fuse_rot", (("iota", 17), ("activity", 18), ("target_rating", 19))))
 PARAM_KEYS = ("beta_max", "stop.d_stop", "stop.d_slow")
 _SKILL_PARAMS = {}
 
@@ -136,7 +145,13 @@ class Controller:
         if frame is None:
             raise RuntimeError("the controller stopped at an earlier error; reset() it")
         L = frame.f_locals
-        return [L["fuse_v_v"], L["fuse_rot_rot"], L["turn_to_target_iota"], L["turn_to_target_activity"], L["turn_to_target_target_rating"], L["stop_iota"], L["stop_activity"], L["stop_target_rating"], L["cruise_iota"], L["cruise_activity"], L["cruise_target_rating"], L["fuse_v_iota"], L["fuse_v_activity"], L["fuse_v_target_rating"], L["hold_heading_iota"], L["hold_heading_activity"], L["hold_heading_target_rating"], L["fuse_rot_iota"], L["fuse_rot_activity"], L["fuse_rot_target_rating"]]
+        return [L["fuse_v_v"], L["fuse_rot_rot"], L["turn_to_target_iota"], L[
+            "turn_to_target_activity"], L["turn_to_target_target_rating"], L["stop_iota"], L[
+            "stop_activity"], L["stop_target_rating"], L["cruise_iota"], L["cruise_activity"], L[
+            "cruise_target_rating"], L["fuse_v_iota"], L["fuse_v_activity"], L[
+            "fuse_v_target_rating"], L["hold_heading_iota"], L["hold_heading_activity"], L[
+            "hold_heading_target_rating"], L["fuse_rot_iota"], L["fuse_rot_activity"], L[
+            "fuse_rot_target_rating"]]
 
     @property
     def signals(self):
@@ -170,37 +185,67 @@ class Controller:
             bearing, distance, go = inputs
             if not (go >= 0.0 and go <= 1.0): go = 0.0
             # stop: expression behaviour
+            # turn_and_stop.yaml:25
+            # v = 0
+            # rating = ramp(d, d_slow, d_stop)
+            # activity = iota * rating
             stop_iota = 1.0
             stop_v = 0.0
-            stop_target_rating = ((0.0 if (_t0 := ((distance - stop_d_slow) / _h0)) <= 0.0 else (_t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, 0.0, 1.0)))) if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
+            stop_target_rating = ((0.0 if (_t0 := ((distance - stop_d_slow) / _h0)) <= 0.0 else (
+                _t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, 0.0, 1.0))))
+                if stop_d_slow != stop_d_stop else _ramp(distance, stop_d_slow, stop_d_stop))
             if stop_target_rating != stop_target_rating: stop_target_rating = 0.0
             stop_activity = stop_target_rating
             # turn_to_target: expression behaviour
+            # turn_and_stop.yaml:16
+            # rot = clamp(beta / beta_max, -1, 1)
+            # rating = min(abs(beta) / beta_max, 1)
+            # activity = iota * rating
             turn_to_target_iota = go * (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
-            turn_to_target_rot = ((-1.0) if (_t0 := (bearing / beta_max if beta_max != 0.0 else _div(bearing, beta_max))) <= (-1.0) else (_t0 if _t0 < 1.0 else (1.0 if _t0 >= 1.0 else _clamp(_t0, (-1.0), 1.0))))
-            turn_to_target_target_rating = (_t0 if (_t0 := (abs(bearing) / beta_max if beta_max != 0.0 else _div(abs(bearing), beta_max))) < 1.0 else (1.0 if 1.0 < _t0 else ((_t0 if _t0 != 0.0 else -((-_t0) - 1.0)) if _t0 == 1.0 else _minimum(_t0, 1.0))))
-            if not (turn_to_target_target_rating >= 0.0 and turn_to_target_target_rating <= 1.0): turn_to_target_target_rating = 0.0
+            turn_to_target_rot = ((-1.0) if (_t0 := (bearing / beta_max if beta_max != 0.0
+                else _div(bearing, beta_max))) <= (-1.0) else (_t0 if _t0 < 1.0 else (1.0 if _t0
+                >= 1.0 else _clamp(_t0, (-1.0), 1.0))))
+            turn_to_target_target_rating = (_t0 if (_t0 := (abs(bearing) / beta_max if beta_max
+                != 0.0 else _div(abs(bearing), beta_max))) < 1.0 else (1.0 if 1.0 < _t0 else ((_t0
+                if _t0 != 0.0 else -((-_t0) - 1.0)) if _t0 == 1.0 else _minimum(_t0, 1.0))))
+            if not (turn_to_target_target_rating >= 0.0 and turn_to_target_target_rating <= 1.0):
+                turn_to_target_target_rating = 0.0
             turn_to_target_activity = (turn_to_target_iota * turn_to_target_target_rating)
             # cruise: expression behaviour
+            # turn_and_stop.yaml:33
+            # v = 0.4
+            # rating = 0
+            # activity = iota
             cruise_iota = (1.0 - (stop_activity if stop_activity > 0.0 else 0.0))
             cruise_v = 0.4
             cruise_target_rating = 0.0
             cruise_activity = cruise_iota
             # fuse_v: maximum fusion
+            # turn_and_stop.yaml:40
             fuse_v_iota = 1.0
             _fb = stop_activity; _fr = stop_target_rating; fuse_v_v = stop_v
-            if cruise_activity > _fb: _fb = cruise_activity; _fr = cruise_target_rating; fuse_v_v = cruise_v
+            if cruise_activity > _fb:
+                _fb = cruise_activity
+                _fr = cruise_target_rating
+                fuse_v_v = cruise_v
             _fa = fuse_v_iota * _fb
             fuse_v_target_rating = _fr
-            if not (fuse_v_target_rating >= 0.0 and fuse_v_target_rating <= 1.0): fuse_v_target_rating = 0.0
+            if not (fuse_v_target_rating >= 0.0 and fuse_v_target_rating <= 1.0):
+                fuse_v_target_rating = 0.0
             fuse_v_activity = _fa
             if not (fuse_v_activity >= 0.0 and fuse_v_activity <= 1.0): fuse_v_activity = 0.0
             # hold_heading: expression behaviour
-            hold_heading_iota = (1.0 - (turn_to_target_activity if turn_to_target_activity > 0.0 else 0.0))
+            # turn_and_stop.yaml:46
+            # rot = 0
+            # rating = 0
+            # activity = iota
+            hold_heading_iota = (1.0 - (turn_to_target_activity if turn_to_target_activity > 0.0
+                else 0.0))
             hold_heading_rot = 0.0
             hold_heading_target_rating = 0.0
             hold_heading_activity = hold_heading_iota
             # fuse_rot: weighted_average fusion
+            # turn_and_stop.yaml:53
             fuse_rot_iota = 1.0
             _ft = (0.0 + turn_to_target_activity + hold_heading_activity)
             if _ft == 0.0:
@@ -210,16 +255,23 @@ class Controller:
             else:
                 _w0 = turn_to_target_activity / _ft
                 _w1 = hold_heading_activity / _ft
-                _fa = fuse_rot_iota * (0.0 + _w0 * turn_to_target_activity + _w1 * hold_heading_activity)
+                _fa = fuse_rot_iota * (0.0 + _w0 * turn_to_target_activity + _w1
+                    * hold_heading_activity)
                 _fr = (0.0 + _w0 * turn_to_target_target_rating + _w1 * hold_heading_target_rating)
                 fuse_rot_rot = (0.0 + _w0 * turn_to_target_rot + _w1 * hold_heading_rot)
             fuse_rot_target_rating = _fr
-            if not (fuse_rot_target_rating >= 0.0 and fuse_rot_target_rating <= 1.0): fuse_rot_target_rating = 0.0
+            if not (fuse_rot_target_rating >= 0.0 and fuse_rot_target_rating <= 1.0):
+                fuse_rot_target_rating = 0.0
             fuse_rot_activity = _fa
             if not (fuse_rot_activity >= 0.0 and fuse_rot_activity <= 1.0): fuse_rot_activity = 0.0
             self.cycle = cycle = cycle + 1
             if self._record:
-                self._last = (fuse_v_v, fuse_rot_rot, turn_to_target_iota, turn_to_target_activity, turn_to_target_target_rating, stop_iota, stop_activity, stop_target_rating, cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota, fuse_v_activity, fuse_v_target_rating, hold_heading_iota, hold_heading_activity, hold_heading_target_rating, fuse_rot_iota, fuse_rot_activity, fuse_rot_target_rating)
+                self._last = (fuse_v_v, fuse_rot_rot, turn_to_target_iota, turn_to_target_activity,
+                    turn_to_target_target_rating, stop_iota, stop_activity, stop_target_rating,
+                    cruise_iota, cruise_activity, cruise_target_rating, fuse_v_iota,
+                    fuse_v_activity, fuse_v_target_rating, hold_heading_iota,
+                    hold_heading_activity, hold_heading_target_rating, fuse_rot_iota,
+                    fuse_rot_activity, fuse_rot_target_rating)
                 self._last_cycle = cycle
             inputs = yield (fuse_v_v, fuse_rot_rot)
 

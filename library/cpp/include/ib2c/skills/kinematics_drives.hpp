@@ -30,7 +30,8 @@ struct Differential {
     return {(vx - half_track * omega) / wheel_radius, (vx + half_track * omega) / wheel_radius};
   }
   BodyVelocity<T> forward(const Commands& c) const noexcept {
-    return {T(0.5) * wheel_radius * (c[0] + c[1]), T(0), wheel_radius * (c[1] - c[0]) / track_width};
+    return {T(0.5) * wheel_radius * (c[0] + c[1]), T(0),
+            wheel_radius * (c[1] - c[0]) / track_width};
   }
   static constexpr int dof() noexcept { return 2; }
 };
