@@ -39,9 +39,9 @@ const Outputs<T>& Controller<T>::step(const Inputs<T>& inputs) noexcept {
   inputs_ = inputs;
   if (!(inputs_.go >= T(0) && inputs_.go <= T(1))) inputs_.go = T(0);
   part_0();
-  [[maybe_unused]] const Signals<T>& s = signals_;
-  [[maybe_unused]] const Inputs<T>& in = inputs_;
-  [[maybe_unused]] State<T>& x = state_;
+  IB2C_UNUSED const Signals<T>& s = signals_;
+  IB2C_UNUSED const Inputs<T>& in = inputs_;
+  IB2C_UNUSED State<T>& x = state_;
   outputs_.out_v = s.fuse_v_v;
   outputs_.out_rot = s.fuse_rot_rot;
   ++cycle_;
@@ -52,8 +52,20 @@ template <class T>
 void Controller<T>::row(T* out) const noexcept {
   // Column k is the member at kOffset[k] of the struct kStruct[k] (the signal blocks, inputs,
   // state, params; 255 for a constant, written below).
-  static constexpr unsigned char kStruct[] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  static constexpr std::size_t kOffset[] = {offsetof(SignalBlock0<T>, fuse_v_v), offsetof(SignalBlock0<T>, fuse_rot_rot), offsetof(SignalBlock0<T>, turn_to_target_iota), offsetof(SignalBlock0<T>, turn_to_target_activity), offsetof(SignalBlock0<T>, turn_to_target_target_rating), offsetof(SignalBlock0<T>, stop_iota), offsetof(SignalBlock0<T>, stop_activity), offsetof(SignalBlock0<T>, stop_target_rating), offsetof(SignalBlock0<T>, cruise_iota), offsetof(SignalBlock0<T>, cruise_activity), offsetof(SignalBlock0<T>, cruise_target_rating), offsetof(SignalBlock0<T>, fuse_v_iota), offsetof(SignalBlock0<T>, fuse_v_activity), offsetof(SignalBlock0<T>, fuse_v_target_rating), offsetof(SignalBlock0<T>, hold_heading_iota), offsetof(SignalBlock0<T>, hold_heading_activity), offsetof(SignalBlock0<T>, hold_heading_target_rating), offsetof(SignalBlock0<T>, fuse_rot_iota), offsetof(SignalBlock0<T>, fuse_rot_activity), offsetof(SignalBlock0<T>, fuse_rot_target_rating), 0};
+  static constexpr unsigned char kStruct[] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+      0, 0, 0};
+  static constexpr std::size_t kOffset[] = {offsetof(SignalBlock0<T>, fuse_v_v), offsetof(
+      SignalBlock0<T>, fuse_rot_rot), offsetof(SignalBlock0<T>, turn_to_target_iota), offsetof(
+      SignalBlock0<T>, turn_to_target_activity), offsetof(SignalBlock0<T>,
+      turn_to_target_target_rating), offsetof(SignalBlock0<T>, stop_iota), offsetof(
+      SignalBlock0<T>, stop_activity), offsetof(SignalBlock0<T>, stop_target_rating), offsetof(
+      SignalBlock0<T>, cruise_iota), offsetof(SignalBlock0<T>, cruise_activity), offsetof(
+      SignalBlock0<T>, cruise_target_rating), offsetof(SignalBlock0<T>, fuse_v_iota), offsetof(
+      SignalBlock0<T>, fuse_v_activity), offsetof(SignalBlock0<T>, fuse_v_target_rating), offsetof(
+      SignalBlock0<T>, hold_heading_iota), offsetof(SignalBlock0<T>, hold_heading_activity),
+      offsetof(SignalBlock0<T>, hold_heading_target_rating), offsetof(SignalBlock0<T>,
+      fuse_rot_iota), offsetof(SignalBlock0<T>, fuse_rot_activity), offsetof(SignalBlock0<T>,
+      fuse_rot_target_rating), 0};
   const char* const bases[] = {
       reinterpret_cast<const char*>(static_cast<const SignalBlock0<T>*>(&signals_)),
       reinterpret_cast<const char*>(&inputs_), reinterpret_cast<const char*>(&state_),
