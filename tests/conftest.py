@@ -5,7 +5,9 @@ examples, so a red build always means a change broke something, never an unlucky
 runs keep exploring new examples (and remember failures in `.hypothesis/`).
 """
 
+import functools
 import os
+import sys
 
 import pytest
 from hypothesis import settings
@@ -13,6 +15,20 @@ from hypothesis import settings
 settings.register_profile("ci", derandomize=True, database=None)
 if os.environ.get("CI"):
     settings.load_profile("ci")
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """Start with the engine's result caches empty.
+
+    mutmut runs each mutant's tests in a process forked from one that has run them on the
+    original code; with derandomized examples every cached proof would be the original's
+    answer, and no mutant of what it calls could fail a test.
+    """
+    for name, module in list(sys.modules.items()):
+        if name.startswith("ib2c.") and module is not None:
+            for value in list(vars(module).values()):
+                if isinstance(value, functools._lru_cache_wrapper):
+                    value.cache_clear()
 
 
 def pytest_configure(config: pytest.Config) -> None:

@@ -72,7 +72,8 @@ def test_unknown_mode_is_undecided() -> None:
 @pytest.mark.parametrize("mode", MODES)
 def test_many_channels_are_proved_by_the_mode_lemma_without_a_solver_query(
         mode: str, monkeypatch) -> None:
-    assert proofs_fusion.mode_lemma(mode)
+    # Called as neutrality calls it: lru_cache keys mode_lemma(m) and mode_lemma(m, t) apart.
+    assert proofs_fusion.mode_lemma(mode, proofs_fusion.TIMEOUT_MS)
     calls = []
     monkeypatch.setattr(proofs_fusion, "_check", lambda *args: calls.append(args))
     outcome = neutrality.__wrapped__(mode, 600)
@@ -128,3 +129,92 @@ def test_weighted_terms_of_other_sums_are_no_instance(mode: str) -> None:
     assert proofs_fusion._instance(mode, a, r, activity, rating)
     assert not proofs_fusion._instance(mode, a, r, activity, rating * 2)
     assert not proofs_fusion._instance(mode, a, r, activity, z3.Sum(*r))
+
+
+def _guarded(condition, injected):
+    """`weighted` with its activity replaced by `injected` wherever `condition(sums)` holds."""
+    weighted = proofs_fusion.weighted
+
+    def formula(mode, iota, sums):
+        activity, rating = weighted(mode, iota, sums)
+        return z3.If(condition(sums), injected(sums), activity), rating
+    return formula
+
+
+# Each injects activity only in one corner that channels in [0, 1] reach: the lemma must not
+# prove it, however narrow the corner (a channel fact stronger than the declared ranges would).
+REACHABLE_CORNERS = {
+    "every channel off": (lambda s: s.total == 0, lambda s: z3.RealVal(2)),
+    "a channel fully active": (lambda s: s.largest == 1, lambda s: z3.RealVal(2)),
+    "the activity between 1 and 2": (lambda s: s.total < 2, lambda s: s.total),
+}
+
+
+@pytest.mark.parametrize("corner", sorted(REACHABLE_CORNERS))
+def test_the_lemma_refutes_an_injection_in_a_reachable_corner(corner: str, monkeypatch) -> None:
+    monkeypatch.setattr(proofs_fusion, "weighted", _guarded(*REACHABLE_CORNERS[corner]))
+    assert not proofs_fusion.mode_lemma.__wrapped__("weighted_average")
+
+
+def _rating_guarded(condition, injected):
+    """`weighted` with its rating replaced by `injected` wherever `condition(extremes)` holds."""
+    weighted = proofs_fusion.weighted
+    extremes = proofs_fusion._symbols()[1]
+
+    def formula(mode, iota, sums):
+        activity, rating = weighted(mode, iota, sums)
+        return activity, z3.If(condition(extremes), injected, rating)
+    return formula
+
+
+@pytest.mark.parametrize("condition, injected", [
+    (lambda e: e.r_lo == 0, -1),  # every rating may be 0
+    (lambda e: e.r_hi == 1, 2),   # and every rating 1
+], ids=["rating 0", "rating 1"])
+def test_the_lemma_refutes_a_rating_off_range_at_a_reachable_end(
+        condition, injected, monkeypatch) -> None:
+    monkeypatch.setattr(proofs_fusion, "weighted", _rating_guarded(condition, injected))
+    assert not proofs_fusion.mode_lemma.__wrapped__("weighted_average")
+
+
+def test_the_lemma_proves_a_formula_that_errs_only_where_no_channel_can_be(monkeypatch) -> None:
+    # Neutral all the same: no rating exceeds 1, and Σa ≤ p·max a.
+    monkeypatch.setattr(proofs_fusion, "weighted", _rating_guarded(lambda e: e.r_hi > 1, 2))
+    assert proofs_fusion.mode_lemma.__wrapped__("weighted_average")
+    monkeypatch.setattr(proofs_fusion, "weighted", _guarded(
+        lambda s: s.total > s.count * s.largest, lambda s: z3.RealVal(2)))
+    assert proofs_fusion.mode_lemma.__wrapped__("weighted_average")
+
+
+@pytest.mark.parametrize("off", [1, 2])
+def test_a_value_off_by_the_slack_is_no_violation_and_beyond_it_is(off: int) -> None:
+    slack = off * z3.RealVal(proofs_fusion.SLACK)  # exact: the claims' own rational
+    beyond = off == 2
+    quarter, half, three_quarters = (z3.RealVal(q) for q in ("0.25", "0.5", "0.75"))
+
+    def broken(activity, rating, total):
+        claims = proofs_fusion._violations(activity, rating, z3.RealVal(total), quarter,
+                                           quarter, three_quarters)
+        return [z3.is_true(z3.simplify(c)) for c in claims]
+
+    assert broken(quarter - slack, half, 1.5) == [beyond, False, False, False]
+    assert broken(half + slack, half, 0.5) == [False, beyond, False, False]
+    assert broken(1 + slack, half, 1.5) == [False, beyond, False, False]  # capped at 1
+    assert broken(half, quarter - slack, 1.5) == [False, False, beyond, False]
+    assert broken(half, three_quarters + slack, 1.5) == [False, False, False, beyond]
+
+
+def test_a_selection_is_checked_in_both_branches_of_every_choice() -> None:
+    a = z3.Reals("a0 a1 a2")
+    mean = (a[0] + a[1]) / 2
+    assert proofs_fusion._picks(z3.If(a[0] > a[1], a[0], z3.If(a[1] > a[2], a[1], a[2])), a)
+    assert not proofs_fusion._picks(z3.If(a[0] > a[1], mean, a[2]), a)
+    assert not proofs_fusion._picks(z3.If(a[0] > a[1], mean, z3.If(a[1] > a[2], a[1], a[2])), a)
+
+
+def test_an_unknown_mode_is_no_instance_and_channels_pair_up() -> None:
+    a, r = z3.Reals("a0 a1"), z3.Reals("r0 r1")
+    activity, rating = fused("weighted_sum", z3.RealVal(1), a, r)
+    assert not proofs_fusion._instance("voting", a, r, activity, rating)
+    with pytest.raises(ValueError):
+        proofs_fusion.Sums.of(a, r[:1])
