@@ -13,6 +13,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 proofs="tests/test_proof_precision.py tests/test_proof_soundness.py tests/test_proof_state.py
     tests/test_proof_counterexamples.py tests/test_hazard_soundness.py tests/test_principles.py
+    tests/test_proof_model.py
     tests/test_principles_intervals.py"
 # Each family has its own folder: mutmut keeps which tests reach which function there.
 case "${1:-}" in
@@ -20,8 +21,9 @@ case "${1:-}" in
         family=intervals tests="tests/test_interval_soundness.py tests/test_principles_intervals.py
             tests/test_proof_precision.py";;
     ib2c.designer.proofs_fusion*) family=fusion_proofs tests="tests/test_principles_fusion.py";;
-    ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
-    ib2c.designer.checks*)
+    ib2c.designer.proofs* | ib2c.designer.smt.*) family=proofs tests="$proofs";;
+    # The network model serves the activity flow check only.
+    ib2c.designer.checks* | ib2c.designer.smt_network*)
         family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
     ib2c.designer.execution*)
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py";;

@@ -13,9 +13,12 @@ from __future__ import annotations
 import math
 import random
 
+import pytest
+import z3
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import ib2c.designer.proofs_hazards as proofs_hazards
 from ib2c.designer.expressions import FUNCTIONS, Binary, Call, Compare, Logic, Name, Number, Unary
 from ib2c.designer.proofs_hazards import hazards
 from ib2c.library import mathfn
@@ -125,3 +128,48 @@ def test_values_that_only_the_approximation_reaches_are_not_reported() -> None:
     if site.values:
         evaluate(problem.rating, {f"v{k}": v for k, v in site.values if k >= 0}, hits)
         assert (site.start, site.end) in hits
+
+
+@pytest.mark.parametrize("text", ["1 / (v0 + 2)", "1 / (v0 - 2)", "sqrt(v0 + 1)",
+                                  "log(v0 + 1.5)", "v0 ** 2", "v0 ** 0", "(v0 + 2) ** 0.5"])
+def test_a_site_interval_arithmetic_rules_out_asks_no_solver(text: str, monkeypatch) -> None:
+    problem = _problem([(-0.5, 0.5)], text)
+
+    def no_solver():
+        raise AssertionError("the enclosure of the operand excludes the hazard")
+
+    monkeypatch.setattr(z3, "Solver", no_solver)
+    assert hazards.__wrapped__(problem, problem.rating, 500) == ()
+
+
+def _hazard_node(problem):
+    return next(n for n in proofs_hazards._walk(problem.activity)
+                if proofs_hazards._operand(n) is not None)
+
+
+# (activity, variable values, ι, reached) with r = v1: the operand's value at those values is
+# computed by hand, and the hazard happens exactly at its zero or on its negative side.
+REACHED = [
+    ("1 / (v0 - 0.5)", [0.5, 0.0], 0.3, True),
+    ("1 / (v0 - 0.5)", [0.25, 0.0], 0.3, False),
+    ("1 / (iota - 0.5)", [0.0, 0.0], 0.5, True),
+    ("1 / (iota - 0.5)", [0.5, 0.0], 0.25, False),
+    ("1 / (rating - 0.5)", [0.0, 0.5], 0.25, True),
+    ("1 / (rating - 0.5)", [0.5, 0.25], 0.5, False),
+    ("sqrt(v0 - 0.5)", [0.25, 0.0], 1.0, True),
+    ("sqrt(v0 - 0.5)", [0.5, 0.0], 1.0, False),
+    ("log(v0 - 0.5)", [0.5, 0.0], 1.0, True),
+    ("log(v0 - 0.5)", [1.0, 0.0], 1.0, False),
+    ("(v0 - 0.5) ** 0.5", [0.25, 0.0], 1.0, True),
+    ("(v0 - 0.5) ** 0.5", [0.75, 0.0], 1.0, False),
+    ("(v0 - 0.5) ** 0.5", [0.5, 0.0], 1.0, False),
+    ("(v0 - 0.5) ** -1", [0.5, 0.0], 1.0, True),
+    ("(v0 - 0.5) ** -2", [0.25, 0.0], 1.0, False),
+]
+
+
+@pytest.mark.parametrize("activity, values, iota, reached", REACHED)
+def test_a_model_reaches_a_site_exactly_where_the_runtime_meets_it(
+        activity: str, values, iota: float, reached: bool) -> None:
+    problem = _problem([(0, 1), (0, 1)], "v1", activity)
+    assert proofs_hazards._reaches(problem, _hazard_node(problem), values, iota) is reached

@@ -1,0 +1,110 @@
+"""The canonical problem of a behaviour: what each value it reads is renamed to, with its range."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+
+from ib2c.designer.check import check_network
+from ib2c.designer.ir import ExpressionBehaviour, ModuleIR, SkillBehaviour
+from ib2c.designer.proofs_model import describe, evaluate, ref_bounds
+from ib2c.library import registry
+
+# s stimulates and is read, so the activation keeps its sources; h1 and h2 are sources only.
+NETWORK = """\
+ib2c: 1
+network: constants
+dt: 0.02
+
+inputs:
+  s: {kind: activity}
+  h1: {range: [-0.5, 0.75]}
+  h2: {range: [1.5, 3]}
+  d: {unit: m, range: [0, 5]}
+
+behaviours:
+  b:
+    stimulation: s
+    inhibition: [0.25, h1, h2]
+    inputs: {k: 0.5, z: 0, d: d, s: s}
+    outputs: {v: 0.2}
+    rating: "min(1, k * d / 5 + z + dt + 0 * s)"
+    activity: iota * rating
+
+outputs:
+  v: {from: b.v}
+"""
+
+
+@pytest.fixture(scope="module")
+def network(tmp_path_factory):
+    path = tmp_path_factory.mktemp("model") / "network.yaml"
+    path.write_text(NETWORK)
+    return check_network(path).ir
+
+
+def test_constant_inputs_and_dt_become_their_numbers(network) -> None:
+    problem, names = describe(network.node("b"), network)
+    values = {name: 2.5 if name == "d" else 0.5 for name in names.variables}
+    evaluation = evaluate(problem, [values[n] for n in names.variables], 1.0)
+    assert evaluation.raw_rating == pytest.approx(min(1, 0.5 * 2.5 / 5 + 0 + 0.02))
+
+
+def test_a_source_read_nowhere_else_ranges_over_its_range_within_zero_and_one(network) -> None:
+    problem, names = describe(network.node("b"), network)
+    sources = {name: bounds for name, (kind, bounds) in zip(names.variables, problem.variables,
+                                                             strict=True) if kind == "source"}
+    assert sources == {"h1": (0.0, 0.75), "h2": (1.0, 1.0)}
+    assert names.stimulation == "s"
+    assert names.inhibitions == (None, "h1", "h2")  # a constant has no name
+
+
+def test_a_constant_without_its_number_reads_as_zero(network) -> None:
+    constant = next(i.ref for i in network.node("b").inputs if i.name == "k")
+    assert ref_bounds(constant, network) == (0.5, 0.5)
+    assert ref_bounds(dataclasses.replace(constant, constant=None), network) == (0.0, 0.0)
+
+
+def _expressions(ir):
+    return [n for n in ir.nodes if isinstance(n, ExpressionBehaviour)]
+
+
+@pytest.fixture(scope="module")
+def explorer():
+    return check_network("examples/05_flagship_explorer/network.yaml").ir
+
+
+def test_a_skill_output_has_the_range_its_signature_declares_for_that_port(explorer) -> None:
+    seen = set()
+    for node in _expressions(explorer):
+        for local in node.inputs:
+            ref = local.ref
+            skill = explorer.node(ref.node) if ref.node else None
+            if isinstance(skill, SkillBehaviour | ModuleIR):
+                declared = {p.name: p.range for p in registry.signature(skill.skill).outputs}
+                assert ref_bounds(ref, explorer) == declared[ref.port], (node.name, ref.text)
+                seen.add(declared[ref.port])
+    assert (0.0, math.inf) in seen and (-math.pi, math.pi) in seen  # distance and bearing
+
+
+class _Only:
+    """A network of the one node `node`."""
+
+    def __init__(self, node) -> None:
+        self._node = node
+
+    def node(self, name: str):
+        return self._node
+
+
+def test_a_port_or_skill_that_is_not_declared_has_no_range(explorer) -> None:
+    skill = next(n for n in explorer.nodes if isinstance(n, SkillBehaviour | ModuleIR)
+                 and n.skill == "kinematics.relative_target")
+    ref = next(i.ref for n in _expressions(explorer) for i in n.inputs
+               if i.ref.node == skill.name and i.ref.port == "bearing")
+    assert ref_bounds(dataclasses.replace(ref, port="no_such_port"), explorer) is None
+    assert ref_bounds(dataclasses.replace(ref, node="no_such_node"), explorer) is None
+    unknown = _Only(dataclasses.replace(skill, skill="no.such_skill"))
+    assert ref_bounds(ref, unknown) is None
