@@ -28,7 +28,8 @@ case "${1:-}" in
     ib2c.designer.execution*)
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py";;
     ib2c.library.fusion* | ib2c.codegen*)
-        family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py";;
+        family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py
+            tests/test_codegen_python_inline.py tests/test_equivalence.py";;
     *) family=all tests="";;
 esac
 stage="$root/.build/mutation/$family"
@@ -37,6 +38,13 @@ cp -a "$root/ib2c/." "$stage/ib2c/"
 for part in designer runtime codegen library firmware; do
     rm -rf "${stage:?}/ib2c/$part"
     cp -a "$root/$part" "$stage/ib2c/$part"
+done
+# The C++ tests compile against the headers at library/ and runtime/ of the tree they run in
+# (`also_copy` of pyproject.toml brings them into mutants/).
+for part in library runtime; do
+    rm -rf "${stage:?}/$part"
+    mkdir -p "$stage/$part"
+    cp -a "$root/$part/cpp" "$stage/$part/cpp"
 done
 rm -rf "${stage:?}/tests" "${stage:?}/examples"
 cp -a "$root/tests" "$root/examples" "$root/pyproject.toml" "$stage/"

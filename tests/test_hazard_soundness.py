@@ -130,8 +130,9 @@ def test_values_that_only_the_approximation_reaches_are_not_reported() -> None:
         assert (site.start, site.end) in hits
 
 
-@pytest.mark.parametrize("text", ["1 / (v0 + 2)", "1 / (v0 - 2)", "sqrt(v0 + 1)",
-                                  "log(v0 + 1.5)", "v0 ** 2", "v0 ** 0", "(v0 + 2) ** 0.5"])
+@pytest.mark.parametrize("text", [
+    "1 / (v0 + 1)", "1 / (v0 - 2)", "sqrt(v0 + 1)", "sqrt(v0 ** 2)", "log(v0 + 1.5)", "v0 ** 2",
+    "v0 ** 0", "(v0 + 2) ** 0.5"])
 def test_a_site_interval_arithmetic_rules_out_asks_no_solver(text: str, monkeypatch) -> None:
     problem = _problem([(-0.5, 0.5)], text)
 

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 import ib2c.designer.proofs_fusion as proofs_fusion
 from ib2c.designer.proofs import Status
 from ib2c.designer.proofs_fusion import MODES, fused, neutrality
-from ib2c.library.fusion import FUSION_MODES
+from ib2c.library.fusion import FUSION_MODES, meta_value
 
 unit = st.floats(0.0, 1.0, allow_nan=False)
 channels = st.integers(1, 5).flatmap(
@@ -218,3 +218,10 @@ def test_an_unknown_mode_is_no_instance_and_channels_pair_up() -> None:
     assert not proofs_fusion._instance("voting", a, r, activity, rating)
     with pytest.raises(ValueError):
         proofs_fusion.Sums.of(a, r[:1])
+
+
+@pytest.mark.parametrize("value, meta", [
+    (0.0, 0.0), (1.0, 1.0), (0.5, 0.5), (5e-324, 5e-324), (-5e-324, 0.0),
+    (math.nextafter(1.0, 2.0), 0.0), (math.nan, 0.0), (math.inf, 0.0), (-math.inf, 0.0)])
+def test_a_meta_signal_outside_zero_and_one_reads_as_zero(value: float, meta: float) -> None:
+    assert meta_value(value) == meta

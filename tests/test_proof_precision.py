@@ -11,12 +11,16 @@ from __future__ import annotations
 import math
 
 import pytest
+import z3
 
 import ib2c.designer.proofs as proofs
+from ib2c.designer import smt
 from ib2c.designer.expressions import Symbol, parse, resolve
 from ib2c.designer.intervals import Interval, enclose
 from ib2c.designer.proofs import Status, decide
+from ib2c.designer.proofs_hazards import hazards
 from ib2c.designer.proofs_model import ACTIVITY, IOTA, RATING, Problem
+from ib2c.library import mathfn
 
 _SPECIAL = {"iota": IOTA, "rating": RATING, "activity": ACTIVITY}
 
@@ -270,3 +274,15 @@ def test_an_approximated_model_that_does_not_replay_is_undecided(fresh_cache) ->
     found = decide(_problem([(0, 3)], "sin(v0) * sin(v0) + cos(v0) * cos(v0) - 0.5"),
                    "rating_range")
     assert found.status is Status.UNDECIDED and "sin" in found.reason
+
+
+@pytest.mark.parametrize("x", [0.25, 0.5, 0.75])
+def test_the_step_of_a_ramp_with_equal_ends_is_the_runtime_step(x: float) -> None:
+    step = smt.ramp(z3.RealVal(x), z3.RealVal("0.5"), z3.RealVal("0.5"))
+    assert z3.simplify(step) == z3.RealVal(mathfn.ramp(x, 0.5, 0.5))
+
+
+def test_the_root_of_zero_is_no_hazard() -> None:
+    # v0·v0 encloses to [−1, 1], so the solver decides; its least value 0 is a valid argument.
+    problem = _problem([(-1, 1)], "sqrt(v0 * v0)")
+    assert hazards.__wrapped__(problem, problem.rating, 2000) == ()
