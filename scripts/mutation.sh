@@ -29,7 +29,8 @@ case "${1:-}" in
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py";;
     ib2c.library.fusion* | ib2c.codegen*)
         family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py
-            tests/test_codegen_python_inline.py tests/test_equivalence.py";;
+            tests/test_codegen_python_inline.py tests/test_codegen_fusion_lines.py
+            tests/test_equivalence.py";;
     *) family=all tests="";;
 esac
 stage="$root/.build/mutation/$family"
