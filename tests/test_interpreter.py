@@ -386,3 +386,60 @@ def test_principle_2_is_not_applied_to_fusion_behaviours(tmp_path):
     kinds = [(v.behaviour, v.kind) for v in net.monitor.violations]
     assert ("f", "P2") not in kinds
     assert ("c0", "P2") in kinds  # the channel whose activity changed in its goal state
+
+
+def test_forced_stimulation_enabled_disabled_and_auto(tmp_path):
+    result = build_text(tmp_path, HEADER + """
+inputs: {go: {kind: activity}, d: {range: [0, 1]}}
+behaviours:
+  b:
+    stimulation: go
+    inputs: {d: d}
+    outputs: {v: d}
+    rating: d
+    activity: iota
+outputs: {v: b.v}
+""")
+    assert result.ok, result.diagnostics
+    net = Interpreter(result.ir, Monitor())
+
+    def activity() -> float:
+        net.step({"go": 0.25, "d": 0.5})
+        return net.signal("b.activity")
+
+    assert activity() == 0.25
+    net.force_stimulation("b", 1.0)
+    assert activity() == 1.0
+    net.force_stimulation("b", 0.0)
+    assert activity() == 0.0
+    net.force_stimulation("b", 0.75)  # a constant no slot holds yet
+    assert activity() == 0.75
+    net.force_stimulation("b", None)
+    assert activity() == 0.25  # the wired source, not the last forced value
+    with pytest.raises(KeyError):
+        net.force_stimulation("nobody", 1.0)
+
+
+@pytest.mark.parametrize("beta_max", [0.25, 1.0])
+def test_a_skill_param_set_live_acts_as_if_declared(tmp_path, beta_max: float):
+    network = HEADER + """
+inputs: {b: {unit: rad, range: [-3, 3]}}
+behaviours:
+  turn:
+    skill: behaviour.turn_to_bearing
+    stimulation: 1
+    inputs: {bearing: b}
+    params: {beta_max: BETA}
+outputs: {omega: turn.omega}
+"""
+    nets = []
+    for declared in (0.5, beta_max):
+        result = build_text(tmp_path / str(declared), network.replace("BETA", str(declared)))
+        assert result.ok, result.diagnostics
+        nets.append(Interpreter(result.ir, Monitor()))
+    live, fresh = nets
+    live.set_param("turn.beta_max", beta_max)
+    for net in nets:
+        net.step({"b": 0.2})
+    for signal in ("turn.target_rating", "turn.activity", "turn.omega"):
+        assert live.signal(signal) == fresh.signal(signal), signal
