@@ -26,7 +26,8 @@ case "${1:-}" in
     ib2c.designer.checks* | ib2c.designer.smt_network*)
         family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
     ib2c.designer.execution*)
-        family=execution tests="tests/test_interpreter.py tests/test_equivalence.py";;
+        family=execution tests="tests/test_interpreter.py tests/test_equivalence.py
+            tests/test_vectors.py";;
     ib2c.library.fusion* | ib2c.codegen*)
         family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py
             tests/test_codegen_python_inline.py tests/test_codegen_fusion_lines.py

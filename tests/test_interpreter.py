@@ -433,10 +433,10 @@ behaviours:
 outputs: {omega: turn.omega}
 """
     nets = []
-    for declared in (0.5, beta_max):
+    for declared, monitor in ((0.5, None), (beta_max, Monitor())):  # a skill runs unmonitored
         result = build_text(tmp_path / str(declared), network.replace("BETA", str(declared)))
         assert result.ok, result.diagnostics
-        nets.append(Interpreter(result.ir, Monitor()))
+        nets.append(Interpreter(result.ir, monitor))
     live, fresh = nets
     live.set_param("turn.beta_max", beta_max)
     for net in nets:
