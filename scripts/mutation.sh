@@ -21,10 +21,10 @@ case "${1:-}" in
         family=intervals tests="tests/test_interval_soundness.py tests/test_principles_intervals.py
             tests/test_proof_precision.py";;
     ib2c.designer.proofs_fusion*) family=fusion_proofs tests="tests/test_principles_fusion.py";;
-    ib2c.designer.proofs* | ib2c.designer.smt.*) family=proofs tests="$proofs";;
-    # The network model serves the activity flow check only.
+    # The network model serves the activity flow check only (so it comes before smt*).
     ib2c.designer.checks* | ib2c.designer.smt_network*)
         family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
+    ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
     ib2c.designer.execution*)
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py
             tests/test_vectors.py";;
