@@ -418,6 +418,9 @@ outputs: {v: b.v}
     assert activity() == 0.25  # the wired source, not the last forced value
     with pytest.raises(KeyError):
         net.force_stimulation("nobody", 1.0)
+    assert net.map_images() == {} and net.plans() == {}  # no module maps or plans
+    with pytest.raises(ValueError):
+        net.step_values([0.25])  # d is missing
 
 
 @pytest.mark.parametrize("beta_max", [0.25, 1.0])
