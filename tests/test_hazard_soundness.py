@@ -132,7 +132,7 @@ def test_values_that_only_the_approximation_reaches_are_not_reported() -> None:
 
 @pytest.mark.parametrize("text", [
     "1 / (v0 + 1)", "1 / (v0 - 2)", "sqrt(v0 + 1)", "sqrt(v0 ** 2)", "log(v0 + 1.5)", "v0 ** 2",
-    "v0 ** 0", "(v0 + 2) ** 0.5"])
+    "v0 ** 0", "v0 ** 20", "(v0 + 2) ** 0.5"])
 def test_a_site_interval_arithmetic_rules_out_asks_no_solver(text: str, monkeypatch) -> None:
     problem = _problem([(-0.5, 0.5)], text)
 
@@ -143,20 +143,26 @@ def test_a_site_interval_arithmetic_rules_out_asks_no_solver(text: str, monkeypa
     assert hazards.__wrapped__(problem, problem.rating, 500) == ()
 
 
-def _hazard_node(problem):
-    return next(n for n in proofs_hazards._walk(problem.activity)
+def _hazard_node(expr):
+    return next(n for n in proofs_hazards._walk(expr)
                 if proofs_hazards._operand(n) is not None)
 
 
-# (activity, variable values, ι, reached) with r = v1: the operand's value at those values is
+def test_a_division_by_the_number_zero_is_reported() -> None:
+    problem = _problem([(-0.5, 0.5)], "v0 / 0")
+    (site,) = hazards.__wrapped__(problem, problem.rating, 500)
+    assert site.kind == "division by zero"
+
+
+# (activity, variable values, ι, reached) with r = v1 / 2: the operand's value at those values is
 # computed by hand, and the hazard happens exactly at its zero or on its negative side.
 REACHED = [
     ("1 / (v0 - 0.5)", [0.5, 0.0], 0.3, True),
     ("1 / (v0 - 0.5)", [0.25, 0.0], 0.3, False),
     ("1 / (iota - 0.5)", [0.0, 0.0], 0.5, True),
     ("1 / (iota - 0.5)", [0.5, 0.0], 0.25, False),
-    ("1 / (rating - 0.5)", [0.0, 0.5], 0.25, True),
-    ("1 / (rating - 0.5)", [0.5, 0.25], 0.5, False),
+    ("1 / (rating - 0.5)", [0.0, 1.0], 0.25, True),
+    ("1 / (rating - 0.5)", [0.5, 0.5], 0.5, False),
     ("sqrt(v0 - 0.5)", [0.25, 0.0], 1.0, True),
     ("sqrt(v0 - 0.5)", [0.5, 0.0], 1.0, False),
     ("log(v0 - 0.5)", [0.5, 0.0], 1.0, True),
@@ -166,11 +172,21 @@ REACHED = [
     ("(v0 - 0.5) ** 0.5", [0.5, 0.0], 1.0, False),
     ("(v0 - 0.5) ** -1", [0.5, 0.0], 1.0, True),
     ("(v0 - 0.5) ** -2", [0.25, 0.0], 1.0, False),
+    ("(v0 - 0.5) ** 0", [0.5, 0.0], 1.0, False),  # 0 ** 0 is 1
 ]
 
 
 @pytest.mark.parametrize("activity, values, iota, reached", REACHED)
 def test_a_model_reaches_a_site_exactly_where_the_runtime_meets_it(
         activity: str, values, iota: float, reached: bool) -> None:
-    problem = _problem([(0, 1), (0, 1)], "v1", activity)
-    assert proofs_hazards._reaches(problem, _hazard_node(problem), values, iota) is reached
+    problem = _problem([(0, 1), (0, 1)], "v1 / 2", activity)
+    assert proofs_hazards._reaches(problem, _hazard_node(problem.activity), values, iota) \
+        is reached
+
+
+@pytest.mark.parametrize("rating, reached", [(1.0, True), (0.5, False)])
+def test_a_derived_activity_reaches_a_site_through_the_activity(rating: float,
+                                                                reached: bool) -> None:
+    problem = _problem([(0, 1)], "v0", "iota * rating", derived=("1 / (activity - 0.5)",))
+    node = _hazard_node(problem.derived[0])
+    assert proofs_hazards._reaches(problem, node, [rating], 0.5) is reached  # a = ι·r
