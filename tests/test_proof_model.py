@@ -108,3 +108,15 @@ def test_a_port_or_skill_that_is_not_declared_has_no_range(explorer) -> None:
     assert ref_bounds(dataclasses.replace(ref, node="no_such_node"), explorer) is None
     unknown = _Only(dataclasses.replace(skill, skill="no.such_skill"))
     assert ref_bounds(ref, unknown) is None
+
+
+@pytest.mark.parametrize("raw", [-0.5, 1.5, math.nan])
+def test_a_rating_or_activity_outside_zero_and_one_is_evaluated_as_zero(raw: float) -> None:
+    from tests.test_proof_precision import _problem
+
+    problem = _problem([(-1, 2)], "v0", "v0 * iota")
+    evaluation = evaluate(problem, [raw], 1.0)
+    assert evaluation.rating == 0.0 and evaluation.activity == 0.0
+    assert math.isnan(evaluation.raw_rating) if math.isnan(raw) else evaluation.raw_rating == raw
+    inside = evaluate(problem, [0.5], 1.0)
+    assert (inside.rating, inside.activity) == (0.5, 0.5)
