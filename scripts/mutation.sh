@@ -13,6 +13,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 proofs="tests/test_proof_precision.py tests/test_proof_soundness.py tests/test_proof_state.py
     tests/test_proof_counterexamples.py tests/test_hazard_soundness.py tests/test_principles.py
+    tests/test_proof_model.py
     tests/test_principles_intervals.py"
 # Each family has its own folder: mutmut keeps which tests reach which function there.
 case "${1:-}" in
@@ -20,13 +21,17 @@ case "${1:-}" in
         family=intervals tests="tests/test_interval_soundness.py tests/test_principles_intervals.py
             tests/test_proof_precision.py";;
     ib2c.designer.proofs_fusion*) family=fusion_proofs tests="tests/test_principles_fusion.py";;
-    ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
-    ib2c.designer.checks*)
+    # The network model serves the activity flow check only (so it comes before smt*).
+    ib2c.designer.checks* | ib2c.designer.smt_network*)
         family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
+    ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
     ib2c.designer.execution*)
-        family=execution tests="tests/test_interpreter.py tests/test_equivalence.py";;
+        family=execution tests="tests/test_interpreter.py tests/test_equivalence.py
+            tests/test_vectors.py";;
     ib2c.library.fusion* | ib2c.codegen*)
-        family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py";;
+        family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py
+            tests/test_codegen_python_inline.py tests/test_codegen_fusion_lines.py
+            tests/test_equivalence.py";;
     *) family=all tests="";;
 esac
 stage="$root/.build/mutation/$family"
@@ -35,6 +40,13 @@ cp -a "$root/ib2c/." "$stage/ib2c/"
 for part in designer runtime codegen library firmware; do
     rm -rf "${stage:?}/ib2c/$part"
     cp -a "$root/$part" "$stage/ib2c/$part"
+done
+# The C++ tests compile against the headers at library/ and runtime/ of the tree they run in
+# (`also_copy` of pyproject.toml brings them into mutants/).
+for part in library runtime; do
+    rm -rf "${stage:?}/$part"
+    mkdir -p "$stage/$part"
+    cp -a "$root/$part/cpp" "$stage/$part/cpp"
 done
 rm -rf "${stage:?}/tests" "${stage:?}/examples"
 cp -a "$root/tests" "$root/examples" "$root/pyproject.toml" "$stage/"
