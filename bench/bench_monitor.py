@@ -117,6 +117,11 @@ def run(seconds: float, mode: str) -> tuple[float, float, float, int, int]:
         observer = Timed(session) if session is not None else None
         start, cpu = time.perf_counter(), time.process_time()
         result = simulation.run(seconds, stop_when_done=True, on_cycle=observer)
+        if observer is not None and session is not None:
+            # The last frame and the status, as `ib2c sim` sends them: the monitor's time too.
+            began = time.perf_counter()
+            session.finish()
+            observer.spent += time.perf_counter() - began
         elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
         own = 0.0
         if observer is not None and server is not None and server.loop is not None:

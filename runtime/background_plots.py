@@ -4,7 +4,9 @@ Drawing the PNGs (`ib2c.runtime.plots`, importing matplotlib among it) takes abo
 the simulation itself; nothing the trace files hold depends on it. `BackgroundPlots.start`
 forks a child that inherits the run's result, so nothing is copied or pickled, draws the plots
 and reports the files it wrote (or the error it met) through a pipe; `wait()` collects them.
-Where `os.fork` is missing the plots are drawn in `wait()` instead.
+Where `os.fork` is missing, or another thread runs (the live monitor's server: a child forked
+from a threaded process may inherit a lock that thread holds and hang), the plots are drawn in
+`wait()` instead.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -32,8 +35,8 @@ class BackgroundPlots:
         self.reader = -1
 
     def start(self) -> BackgroundPlots:
-        """Fork the child that draws the plots (nothing happens where fork is missing)."""
-        if not hasattr(os, "fork"):
+        """Fork the child that draws the plots (nothing happens without fork or with threads)."""
+        if not hasattr(os, "fork") or threading.active_count() > 1:
             return self
         # Anything buffered would be written by both processes.
         sys.stdout.flush()

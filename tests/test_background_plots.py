@@ -46,3 +46,21 @@ def test_an_unwritable_folder_comes_back_as_os_error(tmp_path, run):
     blocked.write_text("not a folder")
     with pytest.raises(OSError):
         BackgroundPlots(*run, blocked / "plots").start().wait()
+
+
+def test_with_another_thread_running_the_plots_are_drawn_in_place(tmp_path, run):
+    import threading
+
+    inline = write_plots(*run, tmp_path / "inline")
+    (tmp_path / "threaded").mkdir()
+    stop = threading.Event()
+    server = threading.Thread(target=stop.wait)  # as the live monitor's server runs
+    server.start()
+    try:
+        plots = BackgroundPlots(*run, tmp_path / "threaded").start()
+        assert plots.child is None  # a fork would inherit the thread's locks
+    finally:
+        stop.set()
+        server.join()
+    drawn = plots.wait()
+    assert [a.read_bytes() for a in inline] == [b.read_bytes() for b in drawn]
