@@ -31,6 +31,7 @@ from ib2c.designer.ir import (
     ExpressionBehaviour,
     FusionBehaviour,
     GroupNode,
+    ModuleIR,
     NetworkIR,
     Ref,
     SignalKind,
@@ -89,7 +90,7 @@ def activity_graph(ir: NetworkIR) -> nx.MultiDiGraph:
             for _, ref in b.outputs:
                 if ref.node is not None and ref.node != b.characteristic:
                     edge(ref, b.name, "data")
-        for ref in _input_refs(b):
+        for ref in input_refs(b):
             if ref.kind in _ACTIVITY:
                 edge(ref, b.name, "transfer")
             elif ref.kind in (SignalKind.CONTROL, SignalKind.TARGET_RATING):
@@ -97,10 +98,11 @@ def activity_graph(ir: NetworkIR) -> nx.MultiDiGraph:
     return graph
 
 
-def _input_refs(node) -> Iterable[Ref]:
+def input_refs(node) -> Iterable[Ref]:
+    """The values a behaviour or module reads through its inputs."""
     if isinstance(node, ExpressionBehaviour):
         return [local.ref for local in node.inputs]
-    if isinstance(node, SkillBehaviour):
+    if isinstance(node, SkillBehaviour | ModuleIR):
         return [ref for _, ref in node.inputs]
     return []
 

@@ -16,10 +16,10 @@ FIXTURES = Path(__file__).parent / "fixtures"
 
 def test_edges_styled_by_kind_and_legend() -> None:
     text = to_dot(check_network(FIXTURES / "turn_and_stop.yaml").ir)
-    assert f'"stop" -> "cruise" [{EDGE_STYLES["inhibition"]}]' in text
-    assert f'"input:go" -> "turn_to_target" [{EDGE_STYLES["stimulation"]}]' in text
-    assert f'"stop" -> "fuse_v" [{EDGE_STYLES["transfer"]}]' in text
-    assert "cluster_legend" in text and "hexagon" in text
+    assert f'"stop" -> "cruise" [{EDGE_STYLES["inhibition"]},' in text
+    assert f'"input:go" -> "turn_to_target" [{EDGE_STYLES["stimulation"]},' in text
+    assert f'"stop" -> "fuse_v" [{EDGE_STYLES["transfer"]},' in text
+    assert "  legend [" in text and "shape=hexagon" in text
 
 
 def test_groups_are_clusters_or_collapsed() -> None:

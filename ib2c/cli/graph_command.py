@@ -1,7 +1,10 @@
 """Draw the activity graph (book fig. 8.15) as SVG, PNG, PDF or DOT.
 
-Stimulation, inhibition and activity-transfer edges are styled apart; groups are clusters
-(`--collapse-groups` draws each as one node); `--data` adds the data edges.
+Layered by degree of freedom and level, the network's inputs on top and its outputs at the
+bottom; stimulation, inhibition and activity-transfer edges are styled apart and explained in a
+legend; groups are clusters (`--collapse-groups` draws each as one node); `--data` adds the
+sensing and actuation modules and every value passed. In SVG each node's tooltip is its
+FILE:LINE.
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ def configure(parser) -> None:
                         help="output file: .svg, .png, .pdf or .dot")
     parser.add_argument("--collapse-groups", action="store_true",
                         help="draw each group as one node")
-    parser.add_argument("--data", action="store_true", help="also draw data edges")
+    parser.add_argument("--data", action="store_true", help="also draw the modules and data edges")
 
 
 def run(args) -> int:
