@@ -1,0 +1,187 @@
+"""`behaviours.png`: the network's outputs, its inputs and every behaviour's ι, a, r over time.
+
+One panel per signal that changes during the run, in this order: the network outputs, up to
+`MOST_INPUTS` scalar inputs, then the behaviours (activation ι dotted, activity a a broad pale
+line, target rating r dashed with crosses, so a and r stay apart where they are equal). A
+signal constant over the whole run gets no panel but a line of the note at the bottom, with its
+value. One legend serves every panel; the time marks of `ib2c.runtime.plot_time` are lines in
+every panel, coloured like the dots at the same seconds on `trajectory.png`.
+"""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+from ib2c.runtime import plot_time  # noqa: E402
+from ib2c.runtime.mcap_trace import behaviour_names  # noqa: E402
+from ib2c.runtime.simulation import SimulationResult  # noqa: E402
+
+MOST_INPUTS = 6
+# (signal, style, label) of a behaviour panel's lines, drawn in this order.
+# The broad pale activity lies under the others, so ι and r stay visible where they equal it.
+SIGNALS: tuple[tuple[str, dict[str, Any], str], ...] = (
+    ("iota", {"ls": ":", "lw": 1.0, "color": "tab:blue", "zorder": 3}, "ι activation"),
+    ("activity", {"ls": "-", "lw": 2.6, "color": "tab:orange", "alpha": 0.55, "zorder": 2},
+     "a activity"),
+    ("target_rating", {"ls": "--", "lw": 1.0, "color": "tab:green", "marker": "x", "ms": 4,
+                       "zorder": 4}, "r target rating"))
+# Margins and gaps of the panels [inch], fixed for their fixed fonts: no layout pass per run.
+_MARGINS = {"left": 0.45, "right": 0.15, "bottom": 0.51, "top": 0.95}
+_GAPS = (0.45, 0.39)  # between columns, between rows
+_NOTE_LINE = 0.17  # height of a line of the note [inch]
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One plotted signal: its title, kind (`output`, `input`, `behaviour`) and columns."""
+
+    title: str
+    kind: str
+    columns: tuple[str, ...]
+
+
+def _flat(values: np.ndarray) -> bool:
+    return bool(np.all(values == values[0])) if len(values) else True
+
+
+def panels(result: SimulationResult) -> tuple[list[Panel], list[str]]:
+    """The panels drawn and the note's lines for the signals left out (constant or too many)."""
+    columns = list(result.trace_columns[1:])
+    trace = np.array(result.trace, dtype=float).reshape(len(result.trace), len(columns))
+    names = behaviour_names(result.trace_columns)
+    first = columns.index(f"{names[0]}.iota") if names else len(columns)
+    drawn: list[Panel] = []
+    constant: list[str] = []
+    for k, column in enumerate(columns[:first]):
+        values = trace[:, k]
+        if _flat(values):
+            constant.append(f"output {column} = {values[0]:g}" if len(values) else column)
+        else:
+            drawn.append(Panel(f"output {column}", "output", (column,)))
+    inputs = np.array(result.inputs, dtype=float).reshape(len(result.inputs),
+                                                          len(result.input_columns))
+    vectors: dict[str, int] = {}
+    shown = 0
+    skipped: list[str] = []
+    for k, column in enumerate(result.input_columns):
+        if "[" in column:
+            base = column.split("[", 1)[0]
+            vectors[base] = vectors.get(base, 0) + 1
+        elif _flat(inputs[:, k]):
+            constant.append(f"input {column} = {inputs[0, k]:g}" if len(inputs) else column)
+        elif shown < MOST_INPUTS:
+            drawn.append(Panel(f"input {column}", "input", (column,)))
+            shown += 1
+        else:
+            skipped.append(column)
+    for name in names:
+        keys = tuple(f"{name}.{signal}" for signal, _, _ in SIGNALS)
+        signals = [trace[:, columns.index(key)] for key in keys]
+        if all(_flat(v) for v in signals):
+            constant.append(f"{name}: " + ", ".join(
+                f"{symbol} = {v[0]:g}" for symbol, v in zip("ιar", signals, strict=True))
+                if len(signals[0]) else name)
+        else:
+            drawn.append(Panel(name, "behaviour", keys))
+    notes = []
+    if constant:
+        notes.append("constant over the run (no panel): " + "; ".join(constant))
+    if vectors or skipped:
+        notes.append("inputs not drawn: " + "; ".join(
+            [f"{base} ({count} elements)" for base, count in vectors.items()] + skipped))
+    return drawn, notes
+
+
+def _layout(figure, rows: int, cols: int, note_lines: int) -> None:
+    """Place a grid of `rows` × `cols` panels with the fixed margins and gaps."""
+    width, height = figure.get_size_inches()
+    bottom = _MARGINS["bottom"] + note_lines * _NOTE_LINE
+    panel_width = (width - _MARGINS["left"] - _MARGINS["right"] - (cols - 1) * _GAPS[0]) / cols
+    panel_height = (height - bottom - _MARGINS["top"] - (rows - 1) * _GAPS[1]) / rows
+    figure.subplots_adjust(left=_MARGINS["left"] / width, right=1 - _MARGINS["right"] / width,
+                           bottom=bottom / height, top=1 - _MARGINS["top"] / height,
+                           wspace=_GAPS[0] / panel_width, hspace=_GAPS[1] / panel_height)
+
+
+def plot_behaviours(result: SimulationResult, path: Path) -> None:
+    """The panels of `panels(result)` over time, written to `path`."""
+    figure = behaviours_figure(result)
+    figure.savefig(path)
+    plt.close(figure)
+
+
+def behaviours_figure(result: SimulationResult) -> Figure:
+    """The figure of `plot_behaviours` (the caller closes it)."""
+    drawn, notes = panels(result)
+    columns = list(result.trace_columns[1:])
+    trace = np.array(result.trace, dtype=float).reshape(len(result.trace), len(columns))
+    inputs = np.array(result.inputs, dtype=float).reshape(len(result.inputs),
+                                                          len(result.input_columns))
+    times = np.array([p[0] for p in result.pose])
+    duration = float(times[-1]) if len(times) else 0.0
+    marks = plot_time.marks(duration)
+    colours = plt.get_cmap(plot_time.COLOURS)(marks / duration if duration else marks)
+    count = max(len(drawn), 1)
+    cols = 3 if count > 4 else 1 if count == 1 else 2
+    rows = math.ceil(count / cols)
+    width = 4.2 * cols
+    wrapped = [line for note in notes
+               for line in textwrap.wrap(note, int(width * 15), subsequent_indent="    ")]
+    figure, grid = plt.subplots(rows, cols, figsize=(width, 1.9 * rows + 0.95
+                                                     + len(wrapped) * _NOTE_LINE),
+                                dpi=100, sharex=True, squeeze=False)
+    every = max(len(times) // 10, 1)
+    for k, panel in enumerate(drawn):
+        axes = grid[k // cols][k % cols]
+        axes.vlines(marks, 0, 1, transform=axes.get_xaxis_transform(), colors=colours,
+                    lw=0.8, alpha=0.6, zorder=0)
+        if panel.kind == "behaviour":
+            for (_, style, _), key, offset in zip(SIGNALS, panel.columns, (0, 0, every // 2),
+                                                  strict=True):
+                extra = {"markevery": (offset, every)} if "marker" in style else {}
+                axes.plot(times, trace[:, columns.index(key)], **style, **extra)
+            axes.set_ylim(-0.05, 1.05)
+            axes.set_yticks((0.0, 0.5, 1.0))  # few ticks: each costs its own artists
+        else:
+            values = (trace[:, columns.index(panel.columns[0])] if panel.kind == "output"
+                      else inputs[:, result.input_columns.index(panel.columns[0])])
+            axes.plot(times, values, color="black", lw=1.0)
+            axes.yaxis.set_major_locator(MaxNLocator(4))
+        # A fixed title height spares matplotlib measuring every tick label to place it.
+        axes.set_title(panel.title, fontsize=9, y=1.0, pad=3)
+        axes.tick_params(labelsize=7)
+    for k in range(len(drawn), rows * cols):
+        grid[k // cols][k % cols].axis("off")
+    for k in range(max(len(drawn) - cols, 0), len(drawn)):  # the lowest panel of each column
+        grid[k // cols][k % cols].tick_params(labelbottom=True)
+        grid[k // cols][k % cols].set_xlabel("time [s]", fontsize=8)
+    if len(marks):
+        grid[0][0].set_xticks([0.0, *marks])
+    handles = [Line2D([], [], **style, label=label) for _, style, label in SIGNALS]
+    handles.append(Line2D([], [], color=colours[len(colours) // 2] if len(marks) else "0.5",
+                          lw=0.8, label=f"every {plot_time.step(duration):g} s, coloured as "
+                                        "the dots on trajectory.png"))
+    height = figure.get_size_inches()[1]
+    figure.legend(handles=handles, loc="upper center", ncol=4, fontsize=8, frameon=False,
+                  bbox_to_anchor=(0.5, 1 - 0.4 / height))
+    figure.suptitle(f"{result.network}: outputs, inputs and behaviour signals", y=1 - 0.08 / height,
+                    va="top")
+    for k, line in enumerate(wrapped):
+        figure.text(_MARGINS["left"] / width, (len(wrapped) - k - 0.2) * _NOTE_LINE / height,
+                    line, fontsize=8)
+    _layout(figure, rows, cols, len(wrapped))
+    return figure

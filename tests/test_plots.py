@@ -1,0 +1,128 @@
+"""`behaviours.png` and `trajectory.png`, inspected as figures.
+
+The runs are made up here, so which signal is constant, where the robot stands and how long
+the run lasts are known without the plotting code: the panels, the note, the shared legend,
+the time marks, the key, the colour bar's height against the map's and the heading panel
+follow from them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from ib2c.designer.robot_description import load_robot
+from ib2c.runtime.plot_behaviours import behaviours_figure, panels
+from ib2c.runtime.plot_trajectory import trajectory_figure, turns_in_place
+from ib2c.runtime.simulation import SimulationResult
+from ib2c.runtime.world_description import load_world
+
+DT = 0.1
+CYCLES = 300  # 30 s
+
+
+def _run(*, stands_from: int | None = None) -> SimulationResult:
+    """Behaviour `moving` varies, `idle` is constant, `equal` has a == r; the robot drives
+    along x at 0.1 m/s (standing and turning from cycle `stands_from` on)."""
+    t = np.arange(CYCLES) * DT
+    wave = 0.5 + 0.4 * np.sin(t)
+    trace, pose, inputs = [], [], []
+    x = heading = 0.0
+    for k in range(CYCLES):
+        trace.append([wave[k], 1.0, wave[k], 1 - wave[k], 1.0, 0.0, 0.3, 1.0, wave[k],
+                      wave[k]])
+        inputs.append([1.0, t[k], 2.0, 3.0, 4.0])
+        pose.append((t[k], x, 0.0, heading))
+        if stands_from is not None and k >= stands_from:
+            heading += 0.05
+        else:
+            x += 0.1 * DT
+    return SimulationResult(
+        network="made_up", dt=DT, input_names=("go", "clock", "laser"),
+        trace_columns=("cycle", "v", "moving.iota", "moving.activity", "moving.target_rating",
+                       "idle.iota", "idle.activity", "idle.target_rating", "equal.iota",
+                       "equal.activity", "equal.target_rating"),
+        inputs=inputs, input_columns=("go", "clock", "laser[0]", "laser[1]", "laser[2]"),
+        trace=trace, pose=pose)
+
+
+def test_panels_leave_constant_signals_to_the_note() -> None:
+    drawn, notes = panels(_run())
+    assert [p.title for p in drawn] == ["output v", "input clock", "moving", "equal"]
+    constant = notes[0]
+    assert "input go = 1" in constant and "idle: ι = 1, a = 0, r = 0.3" in constant
+    assert "moving" not in constant
+    assert notes[1] == "inputs not drawn: laser (3 elements)"
+
+
+@pytest.fixture()
+def behaviours():
+    figure = behaviours_figure(_run())
+    yield figure
+    plt.close(figure)
+
+
+def test_one_legend_for_every_panel_and_a_and_r_apart(behaviours) -> None:
+    assert len(behaviours.legends) == 1
+    assert all(axes.get_legend() is None for axes in behaviours.axes)
+    labels = [text.get_text() for text in behaviours.legends[0].get_texts()]
+    assert labels[:3] == ["ι activation", "a activity", "r target rating"]
+    assert "every 5 s" in labels[3]  # 30 s of run: a mark every 5 s
+    equal = next(axes for axes in behaviours.axes if axes.get_title() == "equal")
+    lines = {line.get_label(): line for line in equal.get_lines()}
+    activity, rating = equal.get_lines()[1], equal.get_lines()[2]
+    assert np.array_equal(activity.get_ydata(), rating.get_ydata())  # equal values ...
+    assert (activity.get_linestyle(), activity.get_marker()) != (rating.get_linestyle(),
+                                                                  rating.get_marker())
+    assert activity.get_linewidth() > 2 * rating.get_linewidth()  # ... drawn apart
+    assert lines
+
+
+def test_time_marks_in_every_panel(behaviours) -> None:
+    visible = [axes for axes in behaviours.axes if axes.get_visible() and axes.axison]
+    assert len(visible) == 4
+    for axes in visible:
+        marks = axes.collections[0].get_segments()
+        assert [segment[0][0] for segment in marks] == [5.0, 10.0, 15.0, 20.0, 25.0]
+
+
+ROBOT = "examples/01_turn_and_stop/robot.yaml"
+WORLD = "examples/worlds/corridor.yaml"
+
+
+def test_colour_bar_as_tall_as_the_map_and_a_key() -> None:
+    figure = trajectory_figure(_run(), load_robot(ROBOT), load_world(WORLD))
+    try:
+        figure.canvas.draw()
+        world_map = figure.axes[0]
+        bar = world_map.child_axes[0]
+        assert bar.get_ylabel() == "time [s]"
+        a, b = world_map.get_position(), bar.get_position()
+        assert b.height == pytest.approx(a.height, rel=1e-3)
+        assert b.y0 == pytest.approx(a.y0, abs=1e-3)
+        labels = [t.get_text() for t in figure.legends[0].get_texts()]
+        assert any(label.startswith("start") for label in labels)
+        assert "end" in labels and any(label.startswith("goal") for label in labels)
+        assert any(label.startswith("every 5 s") for label in labels)
+        assert len(figure.axes) == 1  # no heading panel: the robot never stood
+    finally:
+        plt.close(figure)
+
+
+def test_turning_on_the_spot_adds_the_heading_over_time() -> None:
+    result = _run(stands_from=200)
+    assert turns_in_place(result) and not turns_in_place(_run())
+    figure = trajectory_figure(result, load_robot(ROBOT), load_world(WORLD))
+    try:
+        heading = next(axes for axes in figure.axes if axes.get_ylabel() == "heading [°]")
+        drawn = heading.collections[0].get_segments()
+        assert drawn[-1][-1][1] == pytest.approx(math.degrees(0.05 * (CYCLES - 1 - 200)),
+                                                 rel=1e-6)
+        # the marks from 20 s on lie at one place and share one label
+        texts = [t.get_text() for t in figure.axes[0].texts]
+        assert "20–25 s" in texts and "25 s" not in texts
+    finally:
+        plt.close(figure)
