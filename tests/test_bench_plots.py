@@ -10,14 +10,12 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_bench_plots_times_both_contenders() -> None:
-    for revision in ("HEAD",):
-        result = subprocess.run([sys.executable, "-m", "bench.bench_plots", "--seconds", "1",
-                                 "--passes", "1", "--baseline", revision],
-                                cwd=ROOT, capture_output=True, text=True, timeout=600)
-        assert result.returncode == 0, result.stderr
-        rows = {fields[0]: fields[1:] for fields in (
-            [f.strip() for f in line.strip("|").split("|")]
-            for line in result.stdout.splitlines()
-            if line.startswith("| ") and not line.startswith("| plots of"))}
-        assert set(rows) == {"current", f"baseline {revision}"}
-        assert all(float(wall) > 0 and float(cpu) > 0 for wall, cpu in rows.values())
+    result = subprocess.run([sys.executable, "-m", "bench.bench_plots", "--seconds", "1",
+                             "--passes", "1", "--baseline", "HEAD"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    rows = {fields[0]: fields[1:] for fields in (
+        [f.strip() for f in line.strip("|").split("|")] for line in result.stdout.splitlines()
+        if line.startswith("| ") and not line.startswith("| plots of"))}
+    assert set(rows) == {"current", "baseline HEAD"}
+    assert all(float(wall) > 0 and float(cpu) > 0 for wall, cpu in rows.values())
