@@ -129,6 +129,7 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
         constant = data.get("constant")
         if constant is not None and constant > 0:
             label = f"▲ {label}"  # the book's filled triangle: constantly stimulated
+            kinds.add("mark:constant")
         rows = [label]
         if isinstance(node, SkillBehaviour):
             rows.append(f"skill: {node.skill}")
@@ -140,7 +141,7 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
         return _node(name, _label(*rows), tooltip, NODE_STYLES[kind], indent)
 
     placed: dict[str, str] = {}
-    rows: dict[str | None, list[tuple[str, list[str]]]] = {}
+    rows: dict[str | None, list[tuple[str, str, int, list[str]]]] = {}
     for layer in layers(ir):
         members = [m for m in layer.members if shown(m) == m]
         by_frame: dict[str | None, list[str]] = {}
@@ -148,11 +149,12 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
             by_frame.setdefault(frame(member), []).append(member)
             placed[member] = layer.fusion
         for where, row in by_frame.items():
-            rows.setdefault(where, []).append((layer.fusion, row))
+            rows.setdefault(where, []).append((layer.fusion, layer.degree, layer.level, row))
 
     def rank_lines(where: str | None, indent: str) -> None:
         previous: tuple[str, list[str]] | None = None
-        for fusion, row in rows.get(where, []):
+        for fusion, degree, level, row in rows.get(where, []):
+            lines.append(f"{indent}/* degree of freedom {degree}, level {level} */")
             lines.append(f"{indent}{{ rank=same; {'; '.join(map(_quote, row))}; }}")
             # Keeps a DOF's levels in order: its inhibitions, pointing up, do not constrain.
             if previous is not None and previous[0] == fusion:
@@ -200,8 +202,10 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
         lines.append(f"  {_at(a, a_port)} -> {_at(b, b_port)} [{', '.join(attributes)}];")
     edge_kinds = [k for k in EDGE_STYLES if f"edge:{k}" in kinds]
     node_kinds = [k for k in NODE_STYLES if k in kinds]
-    delayed = any(first[key]["delay"] for key in counts)
-    lines += legend(edge_kinds, node_kinds, delayed=delayed)
+    marks = {mark for mark, drawn in (("delayed", any(first[k]["delay"] for k in counts)),
+                                      ("layered", bool(placed)),
+                                      ("constant", "mark:constant" in kinds)) if drawn}
+    lines += legend(edge_kinds, node_kinds, marks)
     lines.append("}")
     return "\n".join(lines) + "\n"
 

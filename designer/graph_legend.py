@@ -25,15 +25,16 @@ NODE_MARKS = {
     "interface": ("#eceff1", "a | b", "the network's inputs (top), outputs (bottom)"),
     "module": ("#f5f5f5", "name<br/>S", "sensing or actuation module: library skill S"),
 }
-NOTES = ("▲ constantly stimulated (stimulation: 1)",
-         "a row holds one degree of freedom's behaviours of one level;",
-         "an inhibition points up to the level it suppresses",
-         "delay 1: reads the value of the previous cycle",
-         "in the SVG, hover a node for the file and line it is written at")
+# Each note with the mark it explains: `constant`, `layered`, `delayed` are shown only when drawn.
+NOTES = (("constant", "▲ constantly stimulated (stimulation: 1)"),
+         ("layered", "a row holds one degree of freedom's behaviours of one level;"),
+         ("layered", "an inhibition points up to the level it suppresses"),
+         ("delayed", "delay 1: reads the value of the previous cycle"),
+         ("", "in the SVG, hover a node for the file and line it is written at"))
 
 
-def legend(edges: list[str], nodes: list[str], *, delayed: bool) -> list[str]:
-    """DOT lines of the legend node for the edge and node kinds drawn."""
+def legend(edges: list[str], nodes: list[str], marks: set[str]) -> list[str]:
+    """DOT lines of the legend node for the edge and node kinds and the `NOTES` marks drawn."""
     rows = ['<tr><td colspan="2"><b>legend</b></td></tr>']
     for kind in edges:
         colour, line, meaning = EDGE_MARKS[kind]
@@ -43,8 +44,8 @@ def legend(edges: list[str], nodes: list[str], *, delayed: bool) -> list[str]:
         fill, sample, meaning = NODE_MARKS[kind]
         rows.append(f'<tr><td bgcolor="{fill}" border="1">{sample}</td>'
                     f'<td align="left">{meaning}</td></tr>')
-    for note in NOTES:
-        if delayed or not note.startswith("delay"):
+    for mark, note in NOTES:
+        if not mark or mark in marks:
             rows.append(f'<tr><td colspan="2" align="left">{note}</td></tr>')
     table = ('<table border="0" cellborder="0" cellspacing="2" cellpadding="2" '
              'color="#bdbdbd">' + "".join(rows) + "</table>")

@@ -144,3 +144,15 @@ def _refs(node):
         return [ref for _, ref in node.inputs]
     inputs = getattr(node, "inputs", ())
     return [getattr(i, "ref", None) or i[1] for i in inputs]
+
+
+def test_legend_notes_only_what_is_drawn(tmp_path: Path) -> None:
+    layered = _legend(to_dot(check_network(ROOT / "examples/01_turn_and_stop/network.yaml").ir))
+    assert "constantly stimulated" in layered and "a row holds" in layered
+    lone = tmp_path / "lone.yaml"
+    lone.write_text("ib2c: 1\nnetwork: lone\ndt: 0.02\ninputs:\n  go: {kind: activity}\n"
+                    "behaviours:\n  push:\n    stimulation: go\n    outputs: {v: 0.2}\n"
+                    "    rating: 0\n    activity: iota\noutputs:\n  v: {from: push.v}\n")
+    plain = _legend(to_dot(check_network(lone).ir))
+    assert "constantly stimulated" not in plain and "a row holds" not in plain
+    assert "delay 1" not in plain and "hover a node" in plain
