@@ -251,14 +251,14 @@ def _interface(ir: NetworkIR, data_edges: bool, kinds: set[str]) -> list[str]:
     top = [f'"input:{i.name}"' for i in ir.inputs if i.kind == "activity"]
     if names:
         kinds.add("interface")
-        label = _quote(record(INPUTS, "network inputs", names, title_first=True))
+        label = _quote(record("network inputs", names, title_first=True))
         lines.append(_node(INPUTS, label, _where(ir.inputs[0].pos), NODE_STYLES["interface"]))
         top.insert(0, _quote(INPUTS))
     if top:
         lines.append(f"  {{ rank=source; {'; '.join(top)}; }}")
     if ir.outputs:
         kinds.add("interface")
-        label = _quote(record(OUTPUTS, "network outputs", [o.name for o in ir.outputs],
+        label = _quote(record("network outputs", [o.name for o in ir.outputs],
                               title_first=False))
         lines.append(_node(OUTPUTS, label, _where(ir.outputs[0].pos), NODE_STYLES["interface"]))
         lines.append(f"  {{ rank=sink; {_quote(OUTPUTS)}; legend; }}")

@@ -39,7 +39,7 @@ def endpoint(ref: Ref) -> tuple[str, str | None] | None:
     return None
 
 
-def record(name: str, title: str, ports: list[str], *, title_first: bool) -> str:
+def record(title: str, ports: list[str], *, title_first: bool) -> str:
     """The label of an interface row: a title over (or under) one field per port."""
     fields = "|".join(f"<{port(p)}> {p}" for p in ports)
     return "{" + (f"{title}|{{{fields}}}" if title_first else f"{{{fields}}}|{title}") + "}"
