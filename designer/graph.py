@@ -204,6 +204,7 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
     node_kinds = [k for k in NODE_STYLES if k in kinds]
     marks = {mark for mark, drawn in (("delayed", any(first[k]["delay"] for k in counts)),
                                       ("layered", bool(placed)),
+                                      ("merged", any(n > 1 for n in counts.values())),
                                       ("constant", "mark:constant" in kinds)) if drawn}
     lines += legend(edge_kinds, node_kinds, marks)
     lines.append("}")

@@ -25,11 +25,12 @@ NODE_MARKS = {
     "interface": ("#eceff1", "a | b", "the network's inputs (top), outputs (bottom)"),
     "module": ("#f5f5f5", "name<br/>S", "sensing or actuation module: library skill S"),
 }
-# Each note with the mark it explains: `constant`, `layered`, `delayed` are shown only when drawn.
+# Each note with the mark it explains; a note with a mark is shown only when the mark is drawn.
 NOTES = (("constant", "▲ constantly stimulated (stimulation: 1)"),
          ("layered", "a row holds one degree of freedom's behaviours of one level;"),
          ("layered", "an inhibition points up to the level it suppresses"),
          ("delayed", "delay 1: reads the value of the previous cycle"),
+         ("merged", "×n: n values (or group members' edges) drawn as one arrow"),
          ("", "in the SVG, hover a node for the file and line it is written at"))
 
 

@@ -155,4 +155,5 @@ def test_legend_notes_only_what_is_drawn(tmp_path: Path) -> None:
                     "    rating: 0\n    activity: iota\noutputs:\n  v: {from: push.v}\n")
     plain = _legend(to_dot(check_network(lone).ir))
     assert "constantly stimulated" not in plain and "a row holds" not in plain
-    assert "delay 1" not in plain and "hover a node" in plain
+    assert "delay 1" not in plain and "×n" not in plain and "hover a node" in plain
+    assert "×n" in _legend(to_dot(check_network(FLAGSHIP).ir, data_edges=True))
