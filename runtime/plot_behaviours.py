@@ -58,10 +58,18 @@ def _flat(values: np.ndarray) -> bool:
     return bool(np.all(values == values[0])) if len(values) else True
 
 
-def panels(result: SimulationResult) -> tuple[list[Panel], list[str]]:
-    """The panels drawn and the note's lines for the signals left out (constant or too many)."""
+def _arrays(result: SimulationResult) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """The trace's columns (without `cycle`), the trace and the inputs as arrays, cycle by row."""
     columns = list(result.trace_columns[1:])
     trace = np.array(result.trace, dtype=float).reshape(len(result.trace), len(columns))
+    inputs = np.array(result.inputs, dtype=float).reshape(len(result.inputs),
+                                                          len(result.input_columns))
+    return columns, trace, inputs
+
+
+def panels(result: SimulationResult) -> tuple[list[Panel], list[str]]:
+    """The panels drawn and the note's lines for the signals left out (constant or too many)."""
+    columns, trace, inputs = _arrays(result)
     names = behaviour_names(result.trace_columns)
     first = columns.index(f"{names[0]}.iota") if names else len(columns)
     drawn: list[Panel] = []
@@ -72,8 +80,6 @@ def panels(result: SimulationResult) -> tuple[list[Panel], list[str]]:
             constant.append(f"output {column} = {values[0]:g}" if len(values) else column)
         else:
             drawn.append(Panel(f"output {column}", "output", (column,)))
-    inputs = np.array(result.inputs, dtype=float).reshape(len(result.inputs),
-                                                          len(result.input_columns))
     vectors: dict[str, int] = {}
     shown = 0
     skipped: list[str] = []
@@ -117,6 +123,17 @@ def _layout(figure, rows: int, cols: int, note_lines: int) -> None:
                            wspace=_GAPS[0] / panel_width, hspace=_GAPS[1] / panel_height)
 
 
+def _behaviour(axes, times: np.ndarray, signals: list[np.ndarray]) -> None:
+    """ι, a and r in the styles of `SIGNALS`, r's crosses ten to the run."""
+    every = max(len(times) // 10, 1)
+    for (_, style, _), values, offset in zip(SIGNALS, signals, (0, 0, every // 2),
+                                             strict=True):
+        extra = {"markevery": (offset, every)} if "marker" in style else {}
+        axes.plot(times, values, **style, **extra)
+    axes.set_ylim(-0.05, 1.05)
+    axes.set_yticks((0.0, 0.5, 1.0))  # few ticks: each costs its own artists
+
+
 def plot_behaviours(result: SimulationResult, path: Path) -> None:
     """The panels of `panels(result)` over time, written to `path`."""
     figure = behaviours_figure(result)
@@ -127,10 +144,7 @@ def plot_behaviours(result: SimulationResult, path: Path) -> None:
 def behaviours_figure(result: SimulationResult) -> Figure:
     """The figure of `plot_behaviours` (the caller closes it)."""
     drawn, notes = panels(result)
-    columns = list(result.trace_columns[1:])
-    trace = np.array(result.trace, dtype=float).reshape(len(result.trace), len(columns))
-    inputs = np.array(result.inputs, dtype=float).reshape(len(result.inputs),
-                                                          len(result.input_columns))
+    columns, trace, inputs = _arrays(result)
     times = np.array([p[0] for p in result.pose])
     duration = float(times[-1]) if len(times) else 0.0
     marks = plot_time.marks(duration)
@@ -144,22 +158,16 @@ def behaviours_figure(result: SimulationResult) -> Figure:
     figure, grid = plt.subplots(rows, cols, figsize=(width, 1.9 * rows + 0.95
                                                      + len(wrapped) * _NOTE_LINE),
                                 dpi=100, sharex=True, squeeze=False)
-    every = max(len(times) // 10, 1)
     for k, panel in enumerate(drawn):
         axes = grid[k // cols][k % cols]
         axes.vlines(marks, 0, 1, transform=axes.get_xaxis_transform(), colors=colours,
                     lw=0.8, alpha=0.6, zorder=0)
         if panel.kind == "behaviour":
-            for (_, style, _), key, offset in zip(SIGNALS, panel.columns, (0, 0, every // 2),
-                                                  strict=True):
-                extra = {"markevery": (offset, every)} if "marker" in style else {}
-                axes.plot(times, trace[:, columns.index(key)], **style, **extra)
-            axes.set_ylim(-0.05, 1.05)
-            axes.set_yticks((0.0, 0.5, 1.0))  # few ticks: each costs its own artists
+            _behaviour(axes, times, [trace[:, columns.index(key)] for key in panel.columns])
         else:
-            values = (trace[:, columns.index(panel.columns[0])] if panel.kind == "output"
-                      else inputs[:, result.input_columns.index(panel.columns[0])])
-            axes.plot(times, values, color="black", lw=1.0)
+            axes.plot(times, trace[:, columns.index(panel.columns[0])] if panel.kind == "output"
+                      else inputs[:, result.input_columns.index(panel.columns[0])],
+                      color="black", lw=1.0)
             axes.yaxis.set_major_locator(MaxNLocator(4))
         # A fixed title height spares matplotlib measuring every tick label to place it.
         axes.set_title(panel.title, fontsize=9, y=1.0, pad=3)
