@@ -44,11 +44,6 @@ FLOAT_TOLERANCE = 1e-4
 single precision carries 24 bits (6e-8 relative a rounding); 300 cycles of the flagship's
 odometry and filters stay below 2e-6 relative (measured), the bound leaves a factor of 50."""
 
-# The grid planner of ib2c/skills/astar.hpp (08's planning module) keeps its nodes in
-# std::vector and its path costs in double, for bit agreement with the Python planner.
-PLANNER = ("_Znwj", "__aeabi_dadd", "__aeabi_dcmpgt", "__aeabi_dmul", "__aeabi_i2d")
-ALLOWED = {"08_planned_explorer": PLANNER}
-
 needs_arm = pytest.mark.skipif(not have_arm(), reason="arm-none-eabi-g++ with newlib's C++ "
                                "headers not installed (make setup installs them)")
 
@@ -59,7 +54,7 @@ def test_every_example_cross_compiles_warning_free_without_heap_or_double(exampl
     ir = load_ir(ROOT / "examples" / example / "network.yaml")
     objects = cross_objects(ir, generate(ir, tmp_path))
     assert objects
-    assert forbidden_symbols(undefined_symbols(objects)) == sorted(ALLOWED.get(example, ()))
+    assert forbidden_symbols(undefined_symbols(objects)) == []
 
 
 @needs_arm

@@ -1,4 +1,9 @@
-"""ib2c/skills/astar.hpp finds the same paths as ib2c.library.navigation.astar.grid_astar."""
+"""The C++ grid A* finds the same paths as ib2c.library.navigation.astar.grid_astar.
+
+GridAstar (astar.hpp, heap storage sized at run time) and FixedGridAstar (grid_astar.hpp,
+storage in the object, as controllers use it) with double costs agree bit for bit; with the
+float costs of a float controller the paths agree on the shared vectors.
+"""
 
 from __future__ import annotations
 
@@ -18,8 +23,11 @@ VECTORS = Path(__file__).parent / "vectors" / "navigation" / "astar.grid.json"
 
 PROGRAM = r"""
 #include <cstdio>
+#include <memory>
 #include <vector>
 #include <ib2c/skills/astar.hpp>
+
+// PLANNER: the planner type under test
 
 int main() {
   int rows = 0, cols = 0, sr = 0, sc = 0, gr = 0, gc = 0;
@@ -30,16 +38,18 @@ int main() {
       if (std::scanf("%d", &value) != 1) return 1;
       cell = static_cast<unsigned char>(value);
     }
-    ib2c::skills::GridAstar planner(rows, cols);
+    // on the heap: a fixed planner's buffers are too large for the stack
+    std::unique_ptr<PLANNER> planner(new PLANNER(rows, cols));
     // plan twice: the second run must not depend on the first one's state
-    planner.plan(grid.data(), {0, 0}, {rows - 1, cols - 1});
-    if (!planner.plan(grid.data(), {sr, sc}, {gr, gc})) {
+    planner->plan(grid.data(), {0, 0}, {rows - 1, cols - 1});
+    if (!planner->plan(grid.data(), {sr, sc}, {gr, gc})) {
       std::printf("0\n");
       continue;
     }
-    std::printf("1 %.17g %zu %zu", planner.cost(), planner.expanded(), planner.path_length());
-    for (std::size_t i = 0; i < planner.path_length(); ++i)
-      std::printf(" %d %d", planner.path()[i].row, planner.path()[i].col);
+    std::printf("1 %.17g %zu %zu", static_cast<double>(planner->cost()), planner->expanded(),
+                planner->path_length());
+    for (std::size_t i = 0; i < planner->path_length(); ++i)
+      std::printf(" %d %d", planner->path()[i].row, planner->path()[i].col);
     std::printf("\n");
   }
   return 0;
@@ -74,9 +84,20 @@ def run(program: Path, selected: list[dict]) -> list[list[float]]:
     return [[float(v) for v in line.split()] for line in result.stdout.splitlines()]
 
 
-def test_cpp_paths_equal_python_paths():
-    program = compile_cpp(PROGRAM)
+def _program(planner: str) -> Path:
+    return compile_cpp(PROGRAM.replace("PLANNER", planner))
+
+
+# The largest grid of cases(), plus one row and column: capacity need not equal the grid.
+FIXED = "ib2c::skills::FixedGridAstar<121, 128>"
+
+
+@pytest.mark.parametrize("planner", ["ib2c::skills::GridAstar", FIXED])
+def test_cpp_paths_equal_python_paths(planner):
+    program = _program(planner)
     selected = cases()
+    assert max(len(c["grid"]) for c in selected) < 121
+    assert max(len(c["grid"][0]) for c in selected) < 128
     outputs = run(program, selected)
     assert len(outputs) == len(selected)
     for case, output in zip(selected, outputs, strict=True):
@@ -92,3 +113,42 @@ def test_cpp_paths_equal_python_paths():
         assert int(output[3]) == len(cells) and cells == found.cells
         if case.get("cost") is not None:
             assert found.cost == pytest.approx(case["cost"], abs=1e-9)
+
+
+def _step_costs(grid: np.ndarray, cells: list[tuple[int, int]]) -> float:
+    """The length of an 8-connected path over free cells [cell edges]; AssertionError if not."""
+    total = 0.0
+    for (r0, c0), (r1, c1) in zip(cells, cells[1:], strict=False):
+        dr, dc = r1 - r0, c1 - c0
+        assert max(abs(dr), abs(dc)) == 1 and not grid[r1, c1]
+        assert not (dr and dc and grid[r0, c1] and grid[r1, c0]), "a diagonal between walls"
+        total += np.sqrt(2.0) if dr and dc else 1.0
+    return total
+
+
+def test_float_costs_find_paths_as_short_as_the_python_ones():
+    # float costs round differently from the Python's double ones, so ties between equally
+    # short paths can fall the other way: the path is another, never a longer one
+    selected = cases()
+    outputs = run(_program("ib2c::skills::FixedGridAstar<121, 128, float>"), selected)
+    same = found_some = 0
+    for case, output in zip(selected, outputs, strict=True):
+        grid = np.array([[c == "1" for c in row] for row in case["grid"]])
+        found = grid_astar(grid, tuple(case["start"]), tuple(case["goal"]))
+        if found is None:
+            assert output == [0.0]
+            continue
+        found_some += 1
+        cells = [(int(output[i]), int(output[i + 1])) for i in range(4, len(output), 2)]
+        assert cells[0] == tuple(case["start"]) and cells[-1] == tuple(case["goal"])
+        assert _step_costs(grid, cells) == pytest.approx(found.cost, rel=1e-5)
+        assert output[1] == pytest.approx(found.cost, rel=1e-5)
+        same += cells == found.cells
+    assert found_some >= 20 and same >= found_some // 2
+
+
+def test_a_grid_beyond_the_fixed_capacity_is_not_planned():
+    # the capacity counts cells, whatever the grid's shape: 125 x 130 is more than 121 x 128
+    case = {"grid": ["0" * 130] * 125, "start": [0, 0], "goal": [124, 129]}
+    assert grid_astar(np.zeros((125, 130), bool), (0, 0), (124, 129)) is not None
+    assert run(_program(FIXED), [case]) == [[0.0]]

@@ -10,12 +10,13 @@
 //     unknown_blocked when it is neither below nor above 0.5 (never observed, or NaN); blocked
 //     cells grow by every offset (di, dk) with hypot(di, dk) * d <= robot_radius (the disc of
 //     grown_obstacles.dilate_grid); the robot's cell is free;
-//   - method < 0.5: GridAstar (astar.hpp); otherwise GridWavefront (wavefront.hpp), 8 neighbours;
+//   - method < 0.5: A* (grid_astar.hpp, costs in T); otherwise the wavefront
+//     (grid_wavefront.hpp), 8 neighbours;
 //   - waypoints: the centre of the first path cell at least waypoint_spacing of path length
 //     past the last waypoint, the goal itself last, at most Waypoints of them.
 // Plans on the first step, every replan_every-th step after and when the goal moves; every
 // step advances to the first waypoint farther than waypoint_reach. Storage is fixed by the
-// template sizes and sized at construction; step() allocates nothing and throws nothing.
+// template sizes, the planners' too (no heap); step() allocates nothing and throws nothing.
 #pragma once
 
 #include <algorithm>
@@ -25,9 +26,9 @@
 #include <limits>
 
 #include "ib2c/math.hpp"
-#include "ib2c/skills/astar.hpp"
+#include "ib2c/skills/grid_astar.hpp"
+#include "ib2c/skills/grid_wavefront.hpp"
 #include "ib2c/skills/mapping_modules.hpp"
-#include "ib2c/skills/wavefront.hpp"
 
 namespace ib2c {
 namespace skills {
@@ -81,6 +82,7 @@ struct GridPlannerModule {
 
  private:
   static constexpr std::size_t kSpan = Columns > Rows ? Columns : Rows;
+  using Astar = FixedGridAstar<Rows, Columns, T>;
 
   void drop() noexcept {
     xs_.fill(std::numeric_limits<T>::quiet_NaN());
@@ -216,7 +218,7 @@ struct GridPlannerModule {
     T last = T(0);
     for (std::size_t j = 1; j <= final; ++j) {
       const bool diagonal = cells[j].row != cells[j - 1].row && cells[j].col != cells[j - 1].col;
-      steps = steps + (diagonal ? T(GridAstar::kDiagonal) : T(1));
+      steps = steps + (diagonal ? Astar::kDiagonal : T(1));
       if (count_ < Waypoints && j < final && steps - last >= spacing) {
         xs_[count_] = p.origin_x + (T(cells[j].col) + T(0.5)) * p.resolution;
         ys_[count_] = p.origin_y + (T(cells[j].row) + T(0.5)) * p.resolution;
@@ -278,8 +280,8 @@ struct GridPlannerModule {
   std::array<long, kSpan> span_{};
   std::array<T, Waypoints> xs_{};
   std::array<T, Waypoints> ys_{};
-  GridAstar astar_{static_cast<int>(Rows), static_cast<int>(Columns)};
-  GridWavefront wavefront_{static_cast<int>(Rows), static_cast<int>(Columns)};
+  Astar astar_{static_cast<int>(Rows), static_cast<int>(Columns)};
+  FixedGridWavefront<Rows, Columns> wavefront_{static_cast<int>(Rows), static_cast<int>(Columns)};
   std::size_t count_ = 0;
   std::size_t next_ = 0;
   T start_x_ = std::numeric_limits<T>::quiet_NaN();  // where the kept plan started [m]
