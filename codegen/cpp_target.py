@@ -40,6 +40,11 @@ from ib2c.designer.ir import (
 )
 from ib2c.library import registry
 
+ABI_VERSION = 3
+"""The runtime ABI generated code is written for: `IB2C_ABI_VERSION` of `ib2c/abi.hpp`, which
+the header static_asserts and `PREFIX_abi_version()` returns (3: output members named as the
+YAML outputs, before `out_NAME`)."""
+
 PART_SIZE = 10
 """Nodes per generated member function."""
 
@@ -156,6 +161,7 @@ class CppModel:
     monitors: bool
     sources: tuple[str, ...]  # the controller's translation units with the double C ABI
     dt: float  # the cycle period [s] the network was proven for
+    abi_version: int = ABI_VERSION  # of the runtime headers the code is generated for
 
 
 def literal(value: float) -> str:

@@ -38,6 +38,8 @@ CPP_RESERVED = frozenset({
     "throw", "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using",
     "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq", "final", "override",
     "import", "module",
+    # C's only keyword without a leading underscore that C++ lacks (the C ABI header is C).
+    "restrict",
     # Names of the generated code and its runtime, and common macros.
     "std", "ib2c", "T", "Inputs", "Outputs", "Params", "Signals", "State", "Controller",
     "size_t", "uint64_t", "main", "NULL", "EOF", "assert", "errno", "stdin", "stdout",

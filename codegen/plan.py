@@ -184,7 +184,11 @@ def build_plan(ir: NetworkIR, namer: Namer) -> Plan:
         variable = Variable(key, namer.name(key), float(ref.init))
         delays.append(Delay(variable, ref))
         by_key[key] = Read("delayed", variable.ident)
-    outputs = tuple((Variable(out.name, namer.name(f"out.{out.name}"), 0.0,
+    # Outputs are members of a struct of their own (C++ `Outputs`, the C ABI's outputs), so
+    # they keep their YAML names, escaped only where a target reserves the word or two names
+    # sanitise alike.
+    output_namer = Namer(namer.reserved)
+    outputs = tuple((Variable(out.name, output_namer.name(out.name), 0.0,
                               length=out.ref.length if out.ref.shape else 0), out.ref)
                     for out in ir.outputs)
     plan = Plan(ir, tuple(inputs), activity_inputs, tuple(params), tuple(signals),

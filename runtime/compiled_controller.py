@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ib2c.codegen.cpp_target import ABI_VERSION
 from ib2c.codegen.errors import CodegenError
 from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
 from ib2c.codegen.plan import build_plan
@@ -186,6 +187,10 @@ class CompiledController:
         build = build or ControllerBuild(ir)
         library = ctypes.CDLL(str(build.build()))
         prefix = build.prefix
+        version = library[f"{prefix}_abi_version"]()
+        if version != ABI_VERSION:
+            raise NotCompilable(f"the compiled controller has runtime ABI {version}, this "
+                                f"ib2c expects {ABI_VERSION}; remove {build.folder}")
         self.input_names = tuple(i.name for i in ir.inputs)
         self.input_shapes = tuple(tuple(i.shape) for i in ir.inputs)
         self.output_names = tuple(o.name for o in ir.outputs)

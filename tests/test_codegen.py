@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -16,11 +17,12 @@ from pathlib import Path
 import pytest
 
 from ib2c.cli.main import main as cli_main
+from ib2c.codegen.cpp_target import ABI_VERSION
 from ib2c.codegen.naming import Namer, sanitise
 from ib2c.codegen.writer import CodegenError, render
 from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.execution.monitors import Monitor
-from tests.cpp_support import have_compiler
+from tests.cpp_support import compiler, have_compiler
 from tests.test_codegen_support import (
     FIXTURES,
     ROOT,
@@ -144,6 +146,80 @@ def test_hostile_names_compile_warning_free_and_agree(tmp_path) -> None:
         cpp.step_values(values)
         assert all(close(a, b) for a, b in zip(interpreter.row(), cpp.row(), strict=True))
     cpp.close()
+
+
+_NAMED_OUTPUTS = """ib2c: 1
+network: named_outputs
+dt: 0.02
+inputs:
+  x: {range: [-1, 1]}
+behaviours:
+  pass:
+    stimulation: 1
+    inputs: {u: x}
+    outputs: {y: u}
+    rating: 0
+    activity: iota
+outputs:
+  restrict: {from: pass.y}
+  a__b: {from: pass.y}
+  a_b: {from: pass.y}
+  speed: {from: pass.y}
+  x: {from: pass.y}
+"""
+
+
+def _output_members(directory: Path, ir) -> tuple[list[str], list[str]]:
+    """The members of the C++ `Outputs` struct and of the C ABI's outputs struct, in order."""
+    header = (directory / f"{ir.name}.hpp").read_text()
+    cpp = header.split("struct Outputs {", 1)[1].split("};", 1)[0]
+    c = (directory / f"{ir.name}_c.h").read_text()
+    c = c.split(f"typedef struct ib2c_{ir.name}_outputs {{", 1)[1].split("}", 1)[0]
+    return (re.findall(r"^\s*T (\w+)", cpp, re.M), re.findall(r"^\s*double (\w+)", c, re.M))
+
+
+def test_output_members_keep_the_yaml_names(tmp_path) -> None:
+    # an output is named as in the YAML: escaped only where a target reserves the word
+    # (C's restrict too, for the C header) or two names sanitise alike; an input's name does
+    # not clash with an output's (they are members of different structs)
+    path = tmp_path / "named_outputs.yaml"
+    path.write_text(_NAMED_OUTPUTS)
+    ir = load_ir(path)
+    directory = generated_dir(ir, "cpp")
+    expected = ["restrict_", "a_b", "a_b_2", "speed", "x"]
+    assert _output_members(directory, ir) == (expected, expected)
+    assert _output_members(generated_dir(_hostile(tmp_path), "cpp"), _hostile(tmp_path)) == (
+        ["int_", "Signals_", "self_"], ["int_", "Signals_", "self_"])
+    if shutil.which("gcc") is not None:
+        program = tmp_path / "use.c"
+        program.write_text('#include "named_outputs_c.h"\n'
+                           "int main(void) { ib2c_named_outputs_outputs out;\n"
+                           "  out.restrict_ = out.a_b_2 = out.x = 1.0;\n"
+                           f"  return ib2c_named_outputs_abi_version() == {ABI_VERSION}; }}\n")
+        result = subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
+                                 "-fsyntax-only", f"-I{directory}", str(program)],
+                                capture_output=True, text=True)
+        assert result.returncode == 0, result.stderr
+
+
+def test_the_header_refuses_a_runtime_of_another_abi(tmp_path) -> None:
+    ir = load_ir(FIXTURES / "turn_and_stop.yaml")
+    directory = generated_dir(ir, "cpp")
+    abi = (directory / "include" / "ib2c" / "abi.hpp").read_text()
+    version = int(re.search(r"#define IB2C_ABI_VERSION (\d+)", abi).group(1))
+    assert version == ABI_VERSION
+    if not have_compiler():
+        return
+    older = tmp_path / "older" / "ib2c"
+    older.mkdir(parents=True)
+    (older / "abi.hpp").write_text(abi.replace(f"VERSION {version}", f"VERSION {version - 1}"))
+    for include, refused in ((directory / "include", False), (older.parent, True)):
+        result = subprocess.run([compiler(), "-std=c++17", "-fsyntax-only", f"-I{include}",
+                                 f"-I{directory / 'include'}", f"-I{directory}",
+                                 str(directory / f"{ir.name}.cpp")], capture_output=True,
+                                text=True)
+        assert (result.returncode != 0) == refused, result.stderr
+        assert (f"runtime ABI {ABI_VERSION}" in result.stderr) == refused
 
 
 _RENDER = """

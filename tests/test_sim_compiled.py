@@ -104,6 +104,19 @@ def test_default_controller_is_the_compiled_one_with_a_compiler(cache):
     assert kind == "cpp" and isinstance(controller, CompiledController)
 
 
+@needs_compiler
+def test_a_library_of_another_abi_is_refused(cache, monkeypatch):
+    # the library says which runtime ABI it was built for; this ib2c expecting another one
+    # (a library left from an older ib2c) is refused before any cycle runs
+    import ib2c.runtime.compiled_controller as compiled
+
+    ir = flagship()
+    CompiledController(ir)
+    monkeypatch.setattr(compiled, "ABI_VERSION", compiled.ABI_VERSION + 1)
+    with pytest.raises(RuntimeError, match="runtime ABI"):
+        CompiledController(ir)
+
+
 def test_maps_are_refused_compiled(cache):
     mapping = build(MAPPING).ir
     assert mapping is not None

@@ -355,10 +355,10 @@ int main(void) {
   for (k = 0; k < 9; ++k) in.laser[k] = 0.5 + 0.25 * k;
   for (k = 0; k < 4; ++k) in.ring[k] = 1.0 + k;
   if (ib2c_t_step_io(controller, &in, &out) != 0) return 1;
-  for (k = 0; k < 3; ++k) printf("%.17g ", out.out_steer[k]);
-  for (k = 0; k < 3; ++k) printf("%.17g ", out.out_speed[k]);
-  printf("%.17g ", out.out_front);
-  for (k = 0; k < 3; ++k) printf("%.17g ", out.out_xs[k]);
+  for (k = 0; k < 3; ++k) printf("%.17g ", out.steer[k]);
+  for (k = 0; k < 3; ++k) printf("%.17g ", out.speed[k]);
+  printf("%.17g ", out.front);
+  for (k = 0; k < 3; ++k) printf("%.17g ", out.xs[k]);
   printf("\n");
   ib2c_t_destroy(controller);
   return 0;

@@ -43,7 +43,7 @@ const Outputs<T>& Controller<T>::step(const Inputs<T>& inputs) noexcept {
   IB2C_UNUSED const Signals<T>& s = signals_;
   IB2C_UNUSED const Inputs<T>& in = inputs_;
   IB2C_UNUSED State<T>& x = state_;
-  outputs_.out_omega = s.arbiter_omega;
+  outputs_.omega = s.arbiter_omega;
   ++cycle_;
   return outputs_;
 }

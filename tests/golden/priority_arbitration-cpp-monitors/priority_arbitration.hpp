@@ -27,7 +27,8 @@
 #include "ib2c/meta.hpp"
 #include "ib2c/monitors.hpp"
 
-static_assert(IB2C_ABI_VERSION == 2, "generated for ib2c runtime ABI 2; regenerate the controller");
+static_assert(IB2C_ABI_VERSION == 3,
+              "generated for ib2c runtime ABI 3; regenerate the controller");
 
 namespace priority_arbitration {
 
@@ -52,7 +53,7 @@ struct Inputs {
 template <class T>
 struct Outputs {
   /// [rad/s] (priority_arbitration.yaml:45)
-  T out_omega = T(0.0);  // omega
+  T omega = T(0.0);  // omega
 };
 
 /// Params, live-tunable between cycles.

@@ -87,7 +87,7 @@ int ib2c_priority_arbitration_step(void* handle, const double* inputs, std::size
   in.goal_turn = inputs[2];
   IB2C_UNUSED const priority_arbitration::Outputs<double>& out =
       static_cast<Handle*>(handle)->step(in);
-  outputs[0] = out.out_omega;
+  outputs[0] = out.omega;
   return 0;
 }
 
@@ -100,7 +100,7 @@ int ib2c_priority_arbitration_step_io(void* handle, const ib2c_priority_arbitrat
   in.goal_turn = inputs->goal_turn;
   IB2C_UNUSED const priority_arbitration::Outputs<double>& out =
       static_cast<Handle*>(handle)->step(in);
-  outputs->out_omega = out.out_omega;
+  outputs->omega = out.omega;
   return 0;
 }
 

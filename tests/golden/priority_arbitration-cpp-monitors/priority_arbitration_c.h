@@ -27,7 +27,7 @@ typedef struct ib2c_priority_arbitration_inputs {
 } ib2c_priority_arbitration_inputs;
 
 typedef struct ib2c_priority_arbitration_outputs {
-  double out_omega;
+  double omega;
 } ib2c_priority_arbitration_outputs;
 
 /* Params by index, in the order of ib2c_priority_arbitration_param_key(k). */

@@ -58,7 +58,7 @@ int ib2c_priority_arbitration_f_step(void* handle, const float* inputs, std::siz
   in.goal_turn = inputs[2];
   IB2C_UNUSED const priority_arbitration::Outputs<float>& out =
       static_cast<Handle*>(handle)->step(in);
-  outputs[0] = out.out_omega;
+  outputs[0] = out.omega;
   return 0;
 }
 

@@ -42,8 +42,8 @@ const Outputs<T>& Controller<T>::step(const Inputs<T>& inputs) noexcept {
   IB2C_UNUSED const Signals<T>& s = signals_;
   IB2C_UNUSED const Inputs<T>& in = inputs_;
   IB2C_UNUSED State<T>& x = state_;
-  outputs_.out_v = s.fuse_v_v;
-  outputs_.out_rot = s.fuse_rot_rot;
+  outputs_.v = s.fuse_v_v;
+  outputs_.rot = s.fuse_rot_rot;
   ++cycle_;
   return outputs_;
 }

@@ -25,7 +25,8 @@
 #include "ib2c/math.hpp"
 #include "ib2c/meta.hpp"
 
-static_assert(IB2C_ABI_VERSION == 2, "generated for ib2c runtime ABI 2; regenerate the controller");
+static_assert(IB2C_ABI_VERSION == 3,
+              "generated for ib2c runtime ABI 3; regenerate the controller");
 
 namespace turn_and_stop {
 
@@ -51,9 +52,9 @@ struct Inputs {
 template <class T>
 struct Outputs {
   /// [m/s] (turn_and_stop.yaml:60)
-  T out_v = T(0.0);  // v
+  T v = T(0.0);  // v
   /// turn_and_stop.yaml:61
-  T out_rot = T(0.0);  // rot
+  T rot = T(0.0);  // rot
 };
 
 /// Params, live-tunable between cycles.

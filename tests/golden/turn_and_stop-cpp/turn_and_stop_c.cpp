@@ -96,8 +96,8 @@ int ib2c_turn_and_stop_step(void* handle, const double* inputs, std::size_t n_in
   in.go = inputs[2];
   IB2C_UNUSED const turn_and_stop::Outputs<double>& out =
       static_cast<Handle*>(handle)->step(in);
-  outputs[0] = out.out_v;
-  outputs[1] = out.out_rot;
+  outputs[0] = out.v;
+  outputs[1] = out.rot;
   return 0;
 }
 
@@ -110,8 +110,8 @@ int ib2c_turn_and_stop_step_io(void* handle, const ib2c_turn_and_stop_inputs* in
   in.go = inputs->go;
   IB2C_UNUSED const turn_and_stop::Outputs<double>& out =
       static_cast<Handle*>(handle)->step(in);
-  outputs->out_v = out.out_v;
-  outputs->out_rot = out.out_rot;
+  outputs->v = out.v;
+  outputs->rot = out.rot;
   return 0;
 }
 

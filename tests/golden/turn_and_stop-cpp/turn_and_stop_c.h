@@ -26,8 +26,8 @@ typedef struct ib2c_turn_and_stop_inputs {
 } ib2c_turn_and_stop_inputs;
 
 typedef struct ib2c_turn_and_stop_outputs {
-  double out_v;
-  double out_rot;
+  double v;
+  double rot;
 } ib2c_turn_and_stop_outputs;
 
 /* Params by index, in the order of ib2c_turn_and_stop_param_key(k). */

@@ -58,8 +58,8 @@ int ib2c_turn_and_stop_f_step(void* handle, const float* inputs, std::size_t n_i
   in.go = inputs[2];
   IB2C_UNUSED const turn_and_stop::Outputs<float>& out =
       static_cast<Handle*>(handle)->step(in);
-  outputs[0] = out.out_v;
-  outputs[1] = out.out_rot;
+  outputs[0] = out.v;
+  outputs[1] = out.rot;
   return 0;
 }
 
