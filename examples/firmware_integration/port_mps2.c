@@ -1,7 +1,8 @@
 /* The port to QEMU's mps2-an386 board (Cortex-M4F): its startup code, the FPGA's prescaled
  * counter as the millisecond clock, UART0 (CMSDK APB UART at 0x40004000) as the serial link
- * and the simulated robot of plant.h as sensors and motors. On a real board only this file changes: the HAL callbacks below
- * would drive its pins, timers and UART, as examples/hardware/firmware.ino does. */
+ * and the simulated robot of plant.h as sensors and motors. On a real board only this file
+ * changes: the HAL callbacks below would drive its pins, timers and UART, as
+ * examples/hardware/firmware.ino does. */
 #include <stddef.h>
 #include <stdint.h>
 
