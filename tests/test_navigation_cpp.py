@@ -92,13 +92,9 @@ def _program(planner: str) -> Path:
 FIXED = "ib2c::skills::FixedGridAstar<121, 128>"
 
 
-@pytest.mark.parametrize("planner", ["ib2c::skills::GridAstar", FIXED])
-def test_cpp_paths_equal_python_paths(planner):
-    program = _program(planner)
-    selected = cases()
-    assert max(len(c["grid"]) for c in selected) < 121
-    assert max(len(c["grid"][0]) for c in selected) < 128
-    outputs = run(program, selected)
+def _solved(selected: list[dict], outputs: list[list[float]]):
+    """(case, grid, Python's plan, C++ output, C++ cells) of every case with a path; the C++
+    program must have found no path where the Python found none."""
     assert len(outputs) == len(selected)
     for case, output in zip(selected, outputs, strict=True):
         grid = np.array([[c == "1" for c in row] for row in case["grid"]])
@@ -106,10 +102,20 @@ def test_cpp_paths_equal_python_paths(planner):
         if found is None:
             assert output == [0.0]
             continue
+        cells = [(int(output[i]), int(output[i + 1])) for i in range(4, len(output), 2)]
+        yield case, grid, found, output, cells
+
+
+@pytest.mark.parametrize("planner", ["ib2c::skills::GridAstar", FIXED])
+def test_cpp_paths_equal_python_paths(planner):
+    program = _program(planner)
+    selected = cases()
+    assert max(len(c["grid"]) for c in selected) < 121
+    assert max(len(c["grid"][0]) for c in selected) < 128
+    for case, _, found, output, cells in _solved(selected, run(program, selected)):
         assert output[0] == 1.0
         assert output[1] == found.cost  # bit for bit: same sums in the same order
         assert int(output[2]) == found.expanded
-        cells = [(int(output[i]), int(output[i + 1])) for i in range(4, len(output), 2)]
         assert int(output[3]) == len(cells) and cells == found.cells
         if case.get("cost") is not None:
             assert found.cost == pytest.approx(case["cost"], abs=1e-9)
@@ -132,14 +138,8 @@ def test_float_costs_find_paths_as_short_as_the_python_ones():
     selected = cases()
     outputs = run(_program("ib2c::skills::FixedGridAstar<121, 128, float>"), selected)
     same = found_some = 0
-    for case, output in zip(selected, outputs, strict=True):
-        grid = np.array([[c == "1" for c in row] for row in case["grid"]])
-        found = grid_astar(grid, tuple(case["start"]), tuple(case["goal"]))
-        if found is None:
-            assert output == [0.0]
-            continue
+    for case, grid, found, output, cells in _solved(selected, outputs):
         found_some += 1
-        cells = [(int(output[i]), int(output[i + 1])) for i in range(4, len(output), 2)]
         assert cells[0] == tuple(case["start"]) and cells[-1] == tuple(case["goal"])
         assert _step_costs(grid, cells) == pytest.approx(found.cost, rel=1e-5)
         assert output[1] == pytest.approx(found.cost, rel=1e-5)

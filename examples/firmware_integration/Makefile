@@ -10,7 +10,9 @@
 CONTROLLER ?= build/controller
 BUILD ?= build
 FIRMWARE ?= ../../firmware
+# the board's memory map and bare startup code, shared with the emulated benchmarks
 LINKER_SCRIPT ?= ../../bench/embedded/mps2_an386.ld
+STARTUP ?= ../../bench/embedded/cortex_m_startup.c
 IB2C ?= ib2c
 
 ARM_CPU = -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
@@ -35,11 +37,11 @@ controller:
 $(BUILD)/arm $(BUILD)/native:
 	mkdir -p $@
 
-$(BUILD)/onboard.elf: $(C_SOURCES) port_mps2.c $(CONTROLLER_SOURCES) | $(BUILD)/arm
+$(BUILD)/onboard.elf: $(C_SOURCES) port_mps2.c $(STARTUP) $(CONTROLLER_SOURCES) | $(BUILD)/arm
 	for source in $(CONTROLLER_SOURCES); do \
 	  arm-none-eabi-g++ $(ARM_CPU) $(ARM_FLAGS) $(CONTROLLER_FLAGS) -c $$source \
 	    -o $(BUILD)/arm/$$(basename $$source).o || exit 1; done
-	for source in $(C_SOURCES) port_mps2.c; do \
+	for source in $(C_SOURCES) port_mps2.c $(STARTUP); do \
 	  arm-none-eabi-gcc $(ARM_CPU) $(ARM_FLAGS) $(C_FLAGS) -c $$source \
 	    -o $(BUILD)/arm/$$(basename $$source).o || exit 1; done
 	arm-none-eabi-g++ $(ARM_CPU) -nostartfiles --specs=nano.specs --specs=nosys.specs \

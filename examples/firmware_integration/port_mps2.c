@@ -1,8 +1,10 @@
-/* The port to QEMU's mps2-an386 board (Cortex-M4F): its startup code, the FPGA's prescaled
- * counter as the millisecond clock, UART0 (CMSDK APB UART at 0x40004000) as the serial link
+/* The port to QEMU's mps2-an386 board (Cortex-M4F): the FPGA's prescaled counter as the
+ * millisecond clock, UART0 (CMSDK APB UART at 0x40004000) as the serial link
  * and the simulated robot of plant.h as sensors and motors. On a real board only this file
  * changes: the HAL callbacks below would drive its pins, timers and UART, as
- * examples/hardware/firmware.ino does. */
+ * examples/hardware/firmware.ino does. The startup code (vector table, .data and .bss, the
+ * FPU on, no C library start-up or static constructors) and the memory map are those of the
+ * emulated benchmarks, bench/embedded/cortex_m_startup.c and mps2_an386.ld. */
 #include <stddef.h>
 #include <stdint.h>
 
@@ -79,32 +81,3 @@ int main(void) {
   }
   for (;;) onboard_poll(&board);
 }
-
-/* ---- startup: no C library start-up and no static constructors ---- */
-
-extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[];
-extern uint32_t __stack_top[];
-
-_Noreturn void reset_handler(void) {
-  for (uint32_t *from = __data_load, *to = __data_start; to < __data_end;) *to++ = *from++;
-  for (uint32_t *to = __bss_start; to < __bss_end;) *to++ = 0u;
-  *(volatile uint32_t *)0xE000ED88u |= 0xFu << 20; /* CP10 and CP11: the FPU */
-  __asm__ volatile("dsb\n\tisb");
-  main();
-  for (;;) {
-  }
-}
-
-/* a CPU fault halts here (a real port cuts its motor drivers first); the host sees the
- * telemetry and heartbeats stop */
-static void fault_handler(void) {
-  for (;;) {
-  }
-}
-
-#define HANDLER(function) ((uintptr_t)(function))
-__attribute__((section(".vectors"), used)) static const uintptr_t vectors[16] = {
-    (uintptr_t)__stack_top,  HANDLER(reset_handler), HANDLER(fault_handler),
-    HANDLER(fault_handler),  HANDLER(fault_handler), HANDLER(fault_handler),
-    HANDLER(fault_handler),  0, 0, 0, 0, HANDLER(fault_handler), HANDLER(fault_handler), 0,
-    HANDLER(fault_handler),  HANDLER(fault_handler)};
