@@ -31,21 +31,17 @@
 #include <type_traits>
 
 #include "ib2c/skills/fixed_buffer.hpp"
+#include "ib2c/skills/framed_grid.hpp"
 
 namespace ib2c {
 namespace skills {
-
-struct GridCell {
-  int row;
-  int col;
-};
 
 /// A* in `Cost` (double or float [cell edges]) over buffers `Buffer<Element, capacity>` with the
 /// capacities of a Rows x Columns grid (ignored by HeapBuffer): every grid of at most Rows
 /// rows and Columns columns fits, others only if their cells (framed) are no more.
 template <class Cost, template <class, std::size_t> class Buffer, std::size_t Rows = 0,
           std::size_t Columns = 0>
-class BasicGridAstar {
+class BasicGridAstar : private FramedGrid {
  public:
   static constexpr Cost kDiagonal = Cost(1.4142135623730951);  // sqrt(2) [cell edges]
 
@@ -53,9 +49,7 @@ class BasicGridAstar {
   /// and the insertion counter, at most 8 pushes per cell, is 32 bits). A grid larger than
   /// the buffers' capacity is never planned on (plan() gives false).
   BasicGridAstar(int rows, int cols)
-      : rows_(rows),
-        cols_(cols),
-        width_(cols + 2),
+      : FramedGrid(rows, cols),
         size_(static_cast<std::size_t>(rows + 2) * static_cast<std::size_t>(cols + 2)) {
     fits_ = cell_.assign(size_, kBlocked) && nodes_.assign(size_, Node{}) &&
             heap_.assign(size_, Entry{}) &&
@@ -127,14 +121,10 @@ class BasicGridAstar {
     cost_value_ = nodes_[target].cost;
     std::size_t count = 0;
     for (std::int32_t c = target;; c = nodes_[c].parent) {
-      path_[count++] = GridCell{c / w - 1, c % w - 1};
+      path_[count++] = cell_of(c);
       if (c == origin) break;
     }
-    for (std::size_t i = 0; i < count / 2; ++i) {
-      const GridCell swap = path_[i];
-      path_[i] = path_[count - 1 - i];
-      path_[count - 1 - i] = swap;
-    }
+    reverse(path_.data(), count);
     path_length_ = count;
     return true;
   }
@@ -170,12 +160,6 @@ class BasicGridAstar {
     std::int32_t cell;
   };
 
-  bool inside(GridCell cell) const noexcept {
-    return cell.row >= 0 && cell.row < rows_ && cell.col >= 0 && cell.col < cols_;
-  }
-  std::int32_t index(int row, int col) const noexcept {
-    return static_cast<std::int32_t>((row + 1) * width_ + col + 1);
-  }
   Node& touch(std::int32_t cell) noexcept {
     Node& node = nodes_[cell];
     if (node.stamp != stamp_) {
@@ -299,9 +283,6 @@ class BasicGridAstar {
     sift_up(at, entry);
   }
 
-  int rows_;
-  int cols_;
-  int width_;
   std::size_t size_;
   static constexpr std::size_t kFramed = (Rows + 2) * (Columns + 2);
   // kOpen, kBlocked (also the frame around the grid) or kClosed, rewritten by every plan

@@ -21,7 +21,7 @@
 #include <cstdint>
 
 #include "ib2c/skills/fixed_buffer.hpp"
-#include "ib2c/skills/grid_astar.hpp"
+#include "ib2c/skills/framed_grid.hpp"
 
 namespace ib2c {
 namespace skills {
@@ -31,14 +31,14 @@ namespace skills {
 /// rows and Columns columns fits, others only if their cells (framed) are no more.
 template <template <class, std::size_t> class Buffer, std::size_t Rows = 0,
           std::size_t Columns = 0>
-class BasicGridWavefront {
+class BasicGridWavefront : private FramedGrid {
  public:
   static constexpr std::int32_t kObstacle = -1;
   static constexpr std::int32_t kUnreached = 0;
 
   /// Storage for rows x cols grids (at most 2^31 cells and numbers). A grid larger than the
   /// buffers' capacity is never flooded (plan() gives false).
-  BasicGridWavefront(int rows, int cols) : rows_(rows), cols_(cols), width_(cols + 2) {
+  BasicGridWavefront(int rows, int cols) : FramedGrid(rows, cols) {
     const std::size_t cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
     fits_ = numbers_.assign(static_cast<std::size_t>(rows + 2) *
                                 static_cast<std::size_t>(cols + 2), kObstacle) &&
@@ -127,11 +127,7 @@ class BasicGridWavefront {
       }
       path_[count++] = cell_of(cell);
     }
-    for (std::size_t i = 0; i < count / 2; ++i) {
-      const GridCell swap = path_[i];
-      path_[i] = path_[count - 1 - i];
-      path_[count - 1 - i] = swap;
-    }
+    reverse(path_.data(), count);
     path_length_ = count;
     return true;
   }
@@ -145,19 +141,6 @@ class BasicGridWavefront {
   std::size_t path_length() const noexcept { return path_length_; }
 
  private:
-  bool inside(GridCell cell) const noexcept {
-    return cell.row >= 0 && cell.row < rows_ && cell.col >= 0 && cell.col < cols_;
-  }
-  std::int32_t index(int row, int col) const noexcept {
-    return static_cast<std::int32_t>((row + 1) * width_ + col + 1);
-  }
-  GridCell cell_of(std::int32_t cell) const noexcept {
-    return GridCell{cell / width_ - 1, cell % width_ - 1};
-  }
-
-  int rows_;
-  int cols_;
-  int width_;
   static constexpr std::size_t kFramed = (Rows + 2) * (Columns + 2);
   // -1 obstacle (also the frame around the grid), 0 unreached, n >= 1 numbered
   Buffer<std::int32_t, kFramed> numbers_;
