@@ -23,8 +23,8 @@ CONTROLLER_FLAGS = -std=c++17 -fno-exceptions -fno-rtti -ffp-contract=off -DIB2C
   -DIB2C_NO_DOUBLE -I$(CONTROLLER) -I$(CONTROLLER)/include
 C_FLAGS = -std=c99 -I. -I$(FIRMWARE) -I$(CONTROLLER)
 C_SOURCES = onboard.c plant.c sonar_cruise_binding.c $(FIRMWARE)/ib2c_firmware.c
-# every generated source but the CSV main (the double C ABI compiles to nothing in a float build)
-CONTROLLER_SOURCES = $(filter-out %/main.cpp,$(wildcard $(CONTROLLER)/*.cpp))
+# every generated source: the double C ABI and the CSV main compile to nothing in a float build
+CONTROLLER_SOURCES = $(wildcard $(CONTROLLER)/*.cpp)
 
 .PHONY: all cortex-m host controller clean
 all: cortex-m host

@@ -4,7 +4,9 @@
 //
 // Reads an input trace (CSV, spec 5.1) on stdin and writes the output trace on stdout, with
 // numbers printed as %.17g so every double reads back exactly. Uses only the C ABI, so it
-// compiles without the controller's C++ header and links against the library.
+// compiles without the controller's C++ header and links against the library. Empty without
+// the double C ABI (-DIB2C_NO_DOUBLE), so that a firmware build of every *.cpp links.
+#ifndef IB2C_NO_DOUBLE
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -176,3 +178,5 @@ int main() {
   ib2c_priority_arbitration_destroy(controller);
   return status;
 }
+
+#endif  // IB2C_NO_DOUBLE
