@@ -43,6 +43,7 @@ SIGNALS: tuple[tuple[str, dict[str, Any], str], ...] = (
 _MARGINS = {"left": 0.45, "right": 0.15, "bottom": 0.51, "top": 0.95}
 _GAPS = (0.45, 0.39)  # between columns, between rows
 _NOTE_LINE = 0.17  # height of a line of the note [inch]
+_MIN_WIDTH = 8.4  # [inch]
 
 
 @dataclass(frozen=True)
@@ -134,6 +135,24 @@ def _behaviour(axes, times: np.ndarray, signals: list[np.ndarray]) -> None:
     axes.set_yticks((0.0, 0.5, 1.0))  # few ticks: each costs its own artists
 
 
+def _write_notes(figure: Figure, wrapped: list[str]) -> None:
+    """The note's lines at the bottom left of `figure`, one `_NOTE_LINE` each."""
+    width, height = figure.get_size_inches()
+    for k, line in enumerate(wrapped):
+        figure.text(_MARGINS["left"] / width, (len(wrapped) - k - 0.2) * _NOTE_LINE / height,
+                    line, fontsize=8)
+
+
+def _notes_only(network: str, wrapped: list[str], width: float) -> Figure:
+    """A figure of the title and the notes alone, for a run in which no signal changed."""
+    height = 0.6 + len(wrapped) * _NOTE_LINE
+    figure = plt.figure(figsize=(width, height), dpi=100)
+    figure.suptitle(f"{network}: every signal constant over the run", y=1 - 0.08 / height,
+                    va="top")
+    _write_notes(figure, wrapped)
+    return figure
+
+
 def plot_behaviours(result: SimulationResult, path: Path) -> None:
     """The panels of `panels(result)` over time, written to `path`."""
     figure = behaviours_figure(result)
@@ -152,9 +171,11 @@ def behaviours_figure(result: SimulationResult) -> Figure:
     count = max(len(drawn), 1)
     cols = 3 if count > 4 else 1 if count == 1 else 2
     rows = math.ceil(count / cols)
-    width = 4.2 * cols
+    width = max(4.2 * cols, _MIN_WIDTH)  # the title and the legend's four keys need that much
     wrapped = [line for note in notes
                for line in textwrap.wrap(note, int(width * 15), subsequent_indent="    ")]
+    if not drawn:
+        return _notes_only(result.network, wrapped, width)
     figure, grid = plt.subplots(rows, cols, figsize=(width, 1.9 * rows + 0.95
                                                      + len(wrapped) * _NOTE_LINE),
                                 dpi=100, sharex=True, squeeze=False)
@@ -188,8 +209,6 @@ def behaviours_figure(result: SimulationResult) -> Figure:
                   bbox_to_anchor=(0.5, 1 - 0.4 / height))
     figure.suptitle(f"{result.network}: outputs, inputs and behaviour signals", y=1 - 0.08 / height,
                     va="top")
-    for k, line in enumerate(wrapped):
-        figure.text(_MARGINS["left"] / width, (len(wrapped) - k - 0.2) * _NOTE_LINE / height,
-                    line, fontsize=8)
+    _write_notes(figure, wrapped)
     _layout(figure, rows, cols, len(wrapped))
     return figure

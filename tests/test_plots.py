@@ -89,6 +89,33 @@ def test_time_marks_in_every_panel(behaviours) -> None:
         assert [segment[0][0] for segment in marks] == [5.0, 10.0, 15.0, 20.0, 25.0]
 
 
+def _constant_run() -> SimulationResult:
+    """Every signal of `_run`'s network held at its first value (a robot in an empty world)."""
+    run = _run()
+    return SimulationResult(
+        network=run.network, dt=DT, input_names=run.input_names,
+        trace_columns=run.trace_columns, inputs=[run.inputs[0]] * CYCLES,
+        input_columns=run.input_columns, trace=[run.trace[0]] * CYCLES,
+        pose=[(k * DT, 0.0, 0.0, 0.0) for k in range(CYCLES)])
+
+
+def test_a_run_without_change_is_a_readable_note() -> None:
+    figure = behaviours_figure(_constant_run())
+    try:
+        assert figure.axes == [] and figure.legends == []
+        figure.canvas.draw()
+        frame = figure.bbox
+        texts = figure.texts
+        assert "every signal constant" in figure._suptitle.get_text()
+        assert any("moving: ι = 1, a = 0.5, r = 0.5" in text.get_text() for text in texts)
+        for text in texts:  # nothing cut off at the edges
+            extent = text.get_window_extent()
+            assert frame.x0 <= extent.x0 and extent.x1 <= frame.x1, text.get_text()
+            assert frame.y0 <= extent.y0 and extent.y1 <= frame.y1, text.get_text()
+    finally:
+        plt.close(figure)
+
+
 ROBOT = "examples/01_turn_and_stop/robot.yaml"
 WORLD = "examples/worlds/corridor.yaml"
 
