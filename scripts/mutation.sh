@@ -21,10 +21,14 @@ case "${1:-}" in
         family=intervals tests="tests/test_interval_soundness.py tests/test_principles_intervals.py
             tests/test_proof_precision.py";;
     ib2c.designer.proofs_fusion*) family=fusion_proofs tests="tests/test_principles_fusion.py";;
-    # The network model serves the activity flow check only (so it comes before smt*).
-    ib2c.designer.checks* | ib2c.designer.smt_network*)
+    # The encoder's and the network model's own tests: every proof test reaches the encoder,
+    # and at about ten mutants a minute they would take most of an hour.
+    ib2c.designer.smt.*) family=smt tests="tests/test_smt_encoding.py";;
+    ib2c.designer.smt_network*)
+        family=smt_network tests="tests/test_smt_network.py tests/test_activity_flow.py";;
+    ib2c.designer.checks*)
         family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
-    ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
+    ib2c.designer.proofs*) family=proofs tests="$proofs";;
     ib2c.designer.execution*)
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py
             tests/test_vectors.py";;
