@@ -378,7 +378,9 @@ def value_of(model: z3.ModelRef, term: z3.ArithRef) -> float:
     if z3.is_rational_value(value):
         return value.numerator_as_long() / value.denominator_as_long()
     if z3.is_algebraic_value(value):
-        approx = value.approx(20)
+        # `approx(n)` is within 10**-n of the value: 340 digits reach the nearest double
+        # however small the value (20 gave 1.41448e-21 for √(2·10⁻⁴²) = 1.41421e-21).
+        approx = value.approx(340)
         return approx.numerator_as_long() / approx.denominator_as_long()
     try:
         return float(value.as_decimal(20).rstrip("?"))
