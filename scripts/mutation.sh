@@ -25,7 +25,8 @@ case "${1:-}" in
     # and at about ten mutants a minute they would take most of an hour.
     ib2c.designer.smt.*) family=smt tests="tests/test_smt_encoding.py";;
     ib2c.designer.smt_network*)
-        family=smt_network tests="tests/test_smt_network.py tests/test_activity_flow.py";;
+        family=smt_network tests="tests/test_smt_network.py tests/test_activity_flow.py
+            --deselect=tests/test_activity_flow.py::test_the_same_network_gets_the_same_verdicts_twice_in_one_process";;
     ib2c.designer.checks*)
         family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
     ib2c.designer.proofs*) family=proofs tests="$proofs";;

@@ -9,6 +9,7 @@ point meets a hazard exactly when the runtime's value there is NaN or infinite.
 
 from __future__ import annotations
 
+import decimal
 import itertools
 import math
 from fractions import Fraction
@@ -258,6 +259,32 @@ def test_value_of_reads_rationals_and_algebraic_numbers() -> None:
     assert smt.value_of(solver.model(), y) == -2 / 3
     assert abs(smt.value_of(solver.model(), x) - math.sqrt(2)) <= 1e-15
     assert smt.value_of(solver.model(), x * 0 + 7) == 7.0
+    # A variable the model leaves free has a value all the same.
+    assert smt.value_of(solver.model(), z3.Real("free") + 1) == 1.0
+
+
+def test_value_of_is_the_nearest_double_of_a_small_algebraic_number() -> None:
+    x = z3.Real("x")
+    solver = z3.Solver()
+    solver.add(x * x == z3.Q(2, 10**42), x > 0)
+    assert solver.check() == z3.sat
+    with decimal.localcontext() as context:
+        context.prec = 60
+        root = decimal.Decimal(2).sqrt().scaleb(-21)
+    assert smt.value_of(solver.model(), x) == float(root)
+
+
+def test_the_enclosure_over_the_bounds_bounds_what_the_facts_leave_free() -> None:
+    # tan has no range fact, exp no upper one, log a lower one of −3 here: only the interval
+    # image bounds them as tightly.
+    for text, function in [("tan(x)", math.tan), ("exp(x)", math.exp), ("log(x)", math.log)]:
+        variable = z3.Real("x")
+        encoder = smt.Encoder(lambda s, v=variable: v, lambda s: Interval(0.25, 0.5))
+        term = encoder.real(_tree(text))
+        facts = [*_facts(encoder), variable >= 0.25, variable <= 0.5]
+        low, high = function(0.25) - 1e-9, function(0.5) + 1e-9
+        assert not _satisfiable(*facts, term < low), text
+        assert not _satisfiable(*facts, term > high), text
 
 
 def test_own_default_context_is_the_default_inside_and_restores_the_outer_one() -> None:
