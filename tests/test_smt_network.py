@@ -53,6 +53,11 @@ behaviours:
     outputs: {rot: clamp(b * w, -1, 1)}
     rating: min(abs(b) / 2, 1)
     activity: iota * rating
+  asleep:
+    stimulation: 0
+    outputs: {v: 0.3}
+    rating: 0
+    activity: iota
   follow:
     stimulation: near.derived.half
     inhibition: [turn, near.derived.over]
@@ -62,7 +67,7 @@ behaviours:
     activity: iota
   fuse_v:
     fusion: maximum
-    channels: [near, far, follow, near.derived.half]
+    channels: [near, far, follow, near.derived.half, asleep]
     fuse: [v]
     stimulation: 1
 outputs:
@@ -77,7 +82,22 @@ dt: 0.02
 inputs:
   d: {unit: m, range: [0, 4]}
   go: {kind: activity}
+  rate: {unit: rad/s, range: [-1, 1]}
+  flight: {unit: s, range: [0, 1e-7]}
+sensing:
+  gyro:
+    skill: sensing.gyro_heading
+    inputs: {rate: rate}
+  laser:
+    skill: sensing.laser_range
+    inputs: {time_of_flight: flight}
 behaviours:
+  steer:
+    stimulation: 1
+    inputs: {h: gyro.heading, r: laser.range, v: stop.v}
+    outputs: {w: 0}
+    rating: select(h > 3.2 or h < -3.2 or r < 0, 0, 1) * clamp(v, 0, 1)
+    activity: iota
   stop:
     skill: behaviour.stop_at_distance
     stimulation: go
@@ -137,7 +157,8 @@ def _terms(model: NetworkModel, name: str) -> dict[str, z3.ArithRef]:
 def test_composed_terms_are_the_interpreters_values(tmp_path: Path) -> None:
     ir = _ir(tmp_path, COMPOSED)
     model = NetworkModel(ir)
-    terms = {name: _terms(model, name) for name in ("near", "far", "turn", "follow", "fuse_v")}
+    terms = {name: _terms(model, name)
+             for name in ("near", "far", "turn", "follow", "asleep", "fuse_v")}
     assert set(terms["near"]) == {"iota", "target_rating", "activity", "derived.half",
                                   "derived.over", "v", "w"}
     interpreter = Interpreter(ir)
@@ -159,11 +180,11 @@ def test_terms_read_past_a_delay_state_or_skill_admit_what_the_interpreter_reach
         tmp_path: Path) -> None:
     ir = _ir(tmp_path, CUT)
     model = NetworkModel(ir)
-    names = ("stop", "avoid", "late", "fuse_v")
+    names = ("stop", "avoid", "late", "steer", "fuse_v")
     terms = {name: _terms(model, name) for name in names}
     interpreter = Interpreter(ir)
     for d, go in [(0.1, 1.0), (3.0, 0.5), (0.5, 0.0), (2.0, 1.0), (0.2, 1.0), (1.0, 1.0)]:
-        point = {"d": d, "go": go}
+        point = {"d": d, "go": go, "rate": 0.5, "flight": 1e-8}
         interpreter.step(point)
         reached = [_near(term, interpreter.signal(f"{name}.{port}"))
                    for name in names for port, term in terms[name].items()]
@@ -200,6 +221,19 @@ def test_a_state_variable_keeps_its_declared_range(tmp_path: Path) -> None:
     # count in [0, 3]: both of its branches are reachable, the one past 3 is not.
     for value, possible in [(0.5, z3.sat), (0.25, z3.sat), (0, z3.unsat)]:
         assert _check(*model.facts, d == 2, rating == value) == possible, value
+
+
+def test_a_module_output_keeps_its_declared_range_and_a_skill_output_is_free(
+        tmp_path: Path) -> None:
+    ir = _ir(tmp_path, CUT)
+    model = NetworkModel(ir)
+    rating = model.rating("steer")
+    v = model.signal({local.name: local.ref for local in ir.node("steer").inputs}["v"])
+    # heading in [−π, π] and range ≥ 0: the select is 1, so the rating is v clamped.
+    assert _check(*model.facts, rating != z3.If(v < 0, 0, z3.If(v > 1, 1, v))) == z3.unsat
+    # v of the skill has no declared range.
+    for value in (-5, 5):
+        assert _check(*model.facts, v == value) == z3.sat
 
 
 def test_a_group_has_its_characteristic_members_rating_and_activity() -> None:
@@ -282,3 +316,18 @@ def test_the_fixtures_fused_terms_are_the_interpreters(fixture: str) -> None:
                 value = interpreter.signal(f"{name}.{port}")
                 assert _check(*model.facts, *_pinned(model, point),
                               z3.Not(_near(term, value))) == z3.unsat, (name, port, point)
+
+
+def test_a_cone_of_a_derived_activity_or_an_output_brings_its_behaviours_facts(
+        tmp_path: Path) -> None:
+    ir = _ir(tmp_path, COMPOSED)
+    model = NetworkModel(ir)
+    model.activity("fuse_v")  # everything composed: the ports below are read from the cache
+    half = ir.node("follow").stimulation
+    width = {local.name: local.ref for local in ir.node("turn").inputs}["w"]
+    # half = a/2 ≤ 0.5 and w = 0.5·d ≤ 2 need near's facts and d's range.
+    for ref, most in ((half, 0.5), (width, 2.0)):
+        cone = model.cone(lambda m, r=ref, x=most: m.signal(r) > x)
+        assert set(cone.inputs) == {"d", "go"}, ref.key
+        assert _check(cone.term, *cone.facts) == z3.unsat, ref.key
+        assert _check(model.signal(ref) > most - 0.01, *cone.facts) == z3.sat, ref.key
