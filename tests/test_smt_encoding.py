@@ -175,6 +175,11 @@ TRUTHS = [
     ("x ** y", lambda t, v: t > 0, lambda v: v["x"] > 0),
     ("x ** y", lambda t, v: t == 1, lambda v: v["y"] == 0),
     ("x ** y", lambda t, v: t == v["x"], lambda v: v["y"] == 1),
+    # A function's facts come on top of those of what was encoded before it.
+    ("exp(z) + sigmoid(x, 0, 1)", lambda t, v: t > 0),
+    ("exp(z) + log(x)", lambda t, v: t > 0, lambda v: v["x"] == 1),
+    ("exp(z) + sin(x)", lambda t, v: t > -1),
+    ("exp(z) + atan2(x, y)", lambda t, v: t > -3.1416),
     # Monotone functions keep the order of their arguments, whatever comes between.
     ("sin(z) + exp(x) - exp(y)", lambda t, v: t <= 1, lambda v: v["x"] <= v["y"]),
     ("sin(z) + exp(y) - exp(x)", lambda t, v: t <= 1, lambda v: v["x"] >= v["y"]),
@@ -188,6 +193,17 @@ TRUTHS = [
 def test_the_facts_prove_what_the_function_satisfies(truth) -> None:
     text, claim, *assumptions = truth
     assert _proved(text, claim, *assumptions)
+
+
+@pytest.mark.parametrize(("text", "values"), [
+    ("sin(x)", (-1, 1)), ("cos(x)", (-1, 1)), ("atan2(x, y)", (-3.14159, 3.14159)),
+    ("wrap_angle(x)", (-3.14159, 3.14159)), ("sigmoid(x, y, z)", (0, 1)),
+])
+def test_the_facts_admit_the_ends_of_a_functions_range(text: str, values) -> None:
+    # The real function reaches these (or comes within 3e-6 of ±π): no fact may exclude them.
+    term, encoder, _ = _encode(text)
+    for value in values:
+        assert _satisfiable(*_facts(encoder), term == value), (text, value)
 
 
 def test_facts_of_a_monotone_function_admit_equal_arguments_and_no_other_function_is_ordered(
@@ -218,8 +234,9 @@ def test_only_real_expressions_are_terms_and_only_conditions_are_conditions() ->
     encoder = smt.Encoder(lambda s: z3.Real(s.key))
     with pytest.raises(TypeError):
         encoder.real(_tree("x > 1"))
-    with pytest.raises(TypeError):
-        encoder.boolean(_tree("x + 1"))
+    for text in ("x + 1", "x", "abs(x)"):
+        with pytest.raises(TypeError):
+            encoder.boolean(_tree(text))
 
 
 def test_within_states_the_exact_ends_and_nothing_for_an_infinite_one() -> None:
