@@ -180,12 +180,19 @@ TRUTHS = [
     ("exp(z) + log(x)", lambda t, v: t > 0, lambda v: v["x"] == 1),
     ("exp(z) + sin(x)", lambda t, v: t > -1),
     ("exp(z) + atan2(x, y)", lambda t, v: t > -3.1416),
+    ("exp(z) + hypot(x, y)", lambda t, v: t > 0),
     # Monotone functions keep the order of their arguments, whatever comes between.
     ("sin(z) + exp(x) - exp(y)", lambda t, v: t <= 1, lambda v: v["x"] <= v["y"]),
     ("sin(z) + exp(y) - exp(x)", lambda t, v: t <= 1, lambda v: v["x"] >= v["y"]),
     ("sqrt(x) - sqrt(y) + log(z) - log(z)", lambda t, v: t <= 0, lambda v: v["x"] <= v["y"],
      lambda v: v["x"] >= 0, lambda v: v["z"] > 0),
     ("sigmoid(x, 0, 2) - sigmoid(y, 0, 2)", lambda t, v: t >= 0, lambda v: v["x"] >= v["y"]),
+    # Every two applications are ordered, not only neighbours (here the first and the third).
+    ("exp(x) + 0 * exp(y) - exp(z) + 0 * exp(y + 1)", lambda t, v: t <= 0,
+     lambda v: v["x"] <= v["z"]),
+    # wrap_angle's range (−π, π] is closed above: the identity holds up to the encoder's
+    # rational just below π, inclusive.
+    ("wrap_angle(x)", lambda t, v: t == v["x"], lambda v: v["x"] == smt._symbols().pi_down),
 ]
 
 
