@@ -331,3 +331,46 @@ def test_a_cone_of_a_derived_activity_or_an_output_brings_its_behaviours_facts(
         assert set(cone.inputs) == {"d", "go"}, ref.key
         assert _check(cone.term, *cone.facts) == z3.unsat, ref.key
         assert _check(model.signal(ref) > most - 0.01, *cone.facts) == z3.sat, ref.key
+
+
+PAIR = """ib2c: 1
+network: pair
+inputs:
+  d: {unit: m, range: [0, 4]}
+  e: {unit: m, range: [0, 4]}
+behaviours:
+  a:
+    stimulation: 1
+    inputs: {d: d}
+    outputs: {v: 0}
+    rating: min(sqrt(d) / 2, 1)
+    activity: iota * rating
+  b:
+    stimulation: 1
+    inputs: {e: e}
+    outputs: {v: 0}
+    rating: min(sqrt(e) / 2, 1)
+    activity: iota * rating
+  top:
+    stimulation: 1
+    inhibition: [a, b]
+    outputs: {v: 1}
+    rating: 0
+    activity: iota
+outputs:
+  v: {from: top.v}
+"""
+
+
+def test_a_behaviour_left_whole_by_a_cut_brings_all_its_facts(tmp_path: Path) -> None:
+    model = NetworkModel(_ir(tmp_path, PAIR))
+    own = {name: set(model.cone(lambda m, n=name: m.activity(n) > 0).facts) for name in "ab"}
+    partial = 0
+    for limit in range(12):
+        cut = model.cone(lambda m: m.activity("top") > 0, limit, lambda name: [])
+        if "top" in cut.cut:
+            continue  # a and b lie behind it
+        for name in set("ab") - set(cut.cut):
+            assert own[name] <= set(cut.facts), (limit, name)
+        partial += len(cut.cut) == 1
+    assert partial  # some limit keeps one of the two and cuts the other
