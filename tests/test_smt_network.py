@@ -8,6 +8,7 @@ the declarations promise (a range, principle 1, a = ι·r).
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from pathlib import Path
 
@@ -18,6 +19,7 @@ from ib2c.designer.check import check_network
 from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.smt import number
 from ib2c.designer.smt_network import NetworkModel
+from ib2c.library import registry
 
 TOLERANCE = 1e-9
 
@@ -214,6 +216,25 @@ def test_what_the_declarations_promise_is_proved(tmp_path: Path) -> None:
     assert _check(*model.facts, z3.Or(late["iota"] < 0, late["iota"] > 1)) == z3.unsat
 
 
+@pytest.mark.parametrize("declared", ["nothing", "no signature"])
+def test_a_skill_that_declares_no_principle_is_a_meta_signal_and_no_more(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, declared: str) -> None:
+    ir = _ir(tmp_path, CUT)
+    signature = registry.signature("behaviour.stop_at_distance")
+    monkeypatch.setattr(registry, "signature", lambda name: None if declared == "no signature"
+                        else dataclasses.replace(signature, properties=frozenset()))
+    model = NetworkModel(ir)
+    stop = _terms(model, "stop")
+    for name in ("activity", "target_rating"):
+        # Meta signals are in [0, 1]: both ends are possible, nothing past them.
+        for value, possible in [(0, z3.sat), (1, z3.sat), (-0.01, z3.unsat), (1.01, z3.unsat)]:
+            assert _check(*model.facts, stop[name] == value) == possible, (name, value)
+    # Neither a ≤ ι nor a = ι·r is claimed.
+    assert _check(*model.facts, stop["activity"] > stop["iota"]) == z3.sat
+    assert _check(*model.facts, stop["activity"] < stop["iota"] * stop["target_rating"]) \
+        == z3.sat
+
+
 def test_a_state_variable_keeps_its_declared_range(tmp_path: Path) -> None:
     model = NetworkModel(_ir(tmp_path, CUT))
     rating = model.rating("late")
@@ -351,9 +372,15 @@ behaviours:
     outputs: {v: 0}
     rating: min(sqrt(e) / 2, 1)
     activity: iota * rating
+  c:
+    stimulation: 1
+    inputs: {e: e}
+    outputs: {v: 0}
+    rating: min(sqrt(e) / 3, 1)
+    activity: iota * rating
   top:
     stimulation: 1
-    inhibition: [a, b]
+    inhibition: [a, b, c]
     outputs: {v: 1}
     rating: 0
     activity: iota
@@ -362,15 +389,17 @@ outputs:
 """
 
 
-def test_a_behaviour_left_whole_by_a_cut_brings_all_its_facts(tmp_path: Path) -> None:
+def test_a_cut_takes_the_nearest_behaviours_whole_until_the_limit(tmp_path: Path) -> None:
+    # a, b and c are read side by side; each brings a few facts of its own (sqrt's).
     model = NetworkModel(_ir(tmp_path, PAIR))
-    own = {name: set(model.cone(lambda m, n=name: m.activity(n) > 0).facts) for name in "ab"}
-    partial = 0
-    for limit in range(12):
+    own = {name: set(model.cone(lambda m, n=name: m.activity(n) > 0).facts) for name in "abc"}
+    counts = set()
+    for limit in range(16):
         cut = model.cone(lambda m: m.activity("top") > 0, limit, lambda name: [])
         if "top" in cut.cut:
-            continue  # a and b lie behind it
-        for name in set("ab") - set(cut.cut):
+            continue  # a, b and c lie behind it
+        for name in set("abc") - set(cut.cut):
             assert own[name] <= set(cut.facts), (limit, name)
-        partial += len(cut.cut) == 1
-    assert partial  # some limit keeps one of the two and cuts the other
+        counts.add(len(cut.cut))
+    # Past the limit every further behaviour is cut: each of none, one and two of the three.
+    assert counts == {0, 1, 2}
