@@ -216,6 +216,29 @@ def test_what_the_declarations_promise_is_proved(tmp_path: Path) -> None:
     assert _check(*model.facts, z3.Or(late["iota"] < 0, late["iota"] > 1)) == z3.unsat
 
 
+def test_an_input_unbounded_at_one_end_is_bounded_at_the_other(tmp_path: Path) -> None:
+    model = NetworkModel(_ir(tmp_path, """ib2c: 1
+network: half
+inputs:
+  low: {unit: m, range: [-.inf, 2]}
+  high: {unit: m, range: [-1, .inf]}
+behaviours:
+  a:
+    stimulation: 1
+    inputs: {low: low, high: high}
+    outputs: {v: 0}
+    rating: ramp(low + high, 1, 3)
+    activity: iota * rating
+outputs:
+  v: {from: a.v}
+"""))
+    model.activity("a")
+    low, high = model.inputs["low"], model.inputs["high"]
+    for fact, possible in [(low == -1e9, z3.sat), (low == 2, z3.sat), (low > 2, z3.unsat),
+                           (high == 1e9, z3.sat), (high == -1, z3.sat), (high < -1, z3.unsat)]:
+        assert _check(*model.facts, fact) == possible, fact
+
+
 @pytest.mark.parametrize("declared", ["nothing", "no signature"])
 def test_a_skill_that_declares_no_principle_is_a_meta_signal_and_no_more(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, declared: str) -> None:
