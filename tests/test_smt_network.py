@@ -55,6 +55,11 @@ behaviours:
     outputs: {rot: clamp(b * w, -1, 1)}
     rating: min(abs(b) / 2, 1)
     activity: iota * rating
+  echo:
+    stimulation: near.derived.half
+    outputs: {v: 0.2}
+    rating: 0
+    activity: iota
   asleep:
     stimulation: 0
     outputs: {v: 0.3}
@@ -69,7 +74,7 @@ behaviours:
     activity: iota
   fuse_v:
     fusion: maximum
-    channels: [near, far, follow, near.derived.half, asleep]
+    channels: [near, far, follow, near.derived.half, asleep, echo]
     fuse: [v]
     stimulation: 1
 outputs:
@@ -159,8 +164,9 @@ def _terms(model: NetworkModel, name: str) -> dict[str, z3.ArithRef]:
 def test_composed_terms_are_the_interpreters_values(tmp_path: Path) -> None:
     ir = _ir(tmp_path, COMPOSED)
     model = NetworkModel(ir)
+    # Readers first: each reads what it needs before that is composed on its own.
     terms = {name: _terms(model, name)
-             for name in ("near", "far", "turn", "follow", "asleep", "fuse_v")}
+             for name in ("echo", "fuse_v", "follow", "turn", "far", "near", "asleep")}
     assert set(terms["near"]) == {"iota", "target_rating", "activity", "derived.half",
                                   "derived.over", "v", "w"}
     interpreter = Interpreter(ir)
