@@ -55,6 +55,13 @@ behaviours:
     outputs: {rot: clamp(b * w, -1, 1)}
     rating: min(abs(b) / 2, 1)
     activity: iota * rating
+  tied:
+    stimulation: near
+    inhibition: [far]
+    inputs: {a: near, far: d}
+    outputs: {v: 0}
+    rating: clamp(a + far / 8, 0, 1)
+    activity: iota * rating
   echo:
     stimulation: near.derived.half
     outputs: {v: 0.2}
@@ -74,7 +81,7 @@ behaviours:
     activity: iota
   fuse_v:
     fusion: maximum
-    channels: [near, far, follow, near.derived.half, asleep, echo]
+    channels: [near, far, follow, near.derived.half, asleep, echo, tied]
     fuse: [v]
     stimulation: 1
 outputs:
@@ -166,7 +173,8 @@ def test_composed_terms_are_the_interpreters_values(tmp_path: Path) -> None:
     model = NetworkModel(ir)
     # Readers first: each reads what it needs before that is composed on its own.
     terms = {name: _terms(model, name)
-             for name in ("echo", "fuse_v", "follow", "turn", "far", "near", "asleep")}
+             for name in ("echo", "fuse_v", "follow", "turn", "far", "near", "asleep",
+                          "tied")}
     assert set(terms["near"]) == {"iota", "target_rating", "activity", "derived.half",
                                   "derived.over", "v", "w"}
     interpreter = Interpreter(ir)
