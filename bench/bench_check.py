@@ -25,22 +25,22 @@ from ib2c.designer.resolve import build
 from tests.network_generator import generate_network
 
 
-def measure(behaviours: int, seed: int) -> dict[str, float]:
-    """Seconds spent building and in each rule for one generated network (as `ib2c check`)."""
+def measure(behaviours: int, seed: int) -> dict[str, tuple[float, float]]:
+    """(wall, CPU) seconds of building and of each rule for one generated network."""
     with tempfile.TemporaryDirectory() as folder, fewer_collections():
         path = Path(folder) / f"bench_{behaviours}.yaml"
         path.write_text(generate_network(behaviours, seed), encoding="utf-8")
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         built = build(path)
-        times = {"build": time.perf_counter() - start}
+        times = {"build": (time.perf_counter() - start, time.process_time() - cpu)}
         if built.ir is None:
             raise SystemExit(f"generated network does not build: {built.diagnostics[:3]}")
         context = CheckContext(built.ir, {})
         for name in RULES:
             module = importlib.import_module(f"ib2c.designer.checks.{name}")
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             list(module.check(context))
-            times[name] = time.perf_counter() - start
+            times[name] = (time.perf_counter() - start, time.process_time() - cpu)
     return times
 
 
@@ -54,10 +54,11 @@ def main(argv: list[str] | None = None) -> int:
     for size in args.sizes:
         with ProcessPoolExecutor(1, mp_context=spawn) as fresh:
             times = fresh.submit(measure, size, args.seed).result()
-        print(f"{size} behaviours")
-        for name, seconds in times.items():
-            print(f"  {name:<22} {seconds:8.3f} s")
-        print(f"  {'total':<22} {sum(times.values()):8.3f} s")
+        print(f"{size} behaviours (wall, CPU)")
+        for name, (wall, cpu) in times.items():
+            print(f"  {name:<22} {wall:8.3f} s {cpu:8.3f} s")
+        print(f"  {'total':<22} {sum(w for w, _ in times.values()):8.3f} s "
+              f"{sum(c for _, c in times.values()):8.3f} s")
     return 0
 
 

@@ -232,7 +232,28 @@ def local_activity(problem: Problem) -> Interval:
     boxes: dict[Symbol, Interval] = {
         Symbol("input", f"v{k}"): Interval(*bounds) if bounds is not None
         else Interval.everything() for k, (_, bounds) in enumerate(problem.variables)}
-    iota = Interval(*problem.iota)
+    return local_meta(problem, boxes, Interval(*problem.iota))[ACTIVITY]
+
+
+def local_meta(problem: Problem, boxes: dict[Symbol, Interval], iota: Interval
+               ) -> dict[Symbol, Interval]:
+    """`boxes` (the enclosures of v0, v1, …) with the enclosures of ι, r and a added.
+
+    Args:
+        problem: the behaviour's problem.
+        boxes: an enclosure of each variable, by its canonical symbol.
+        iota: the enclosure of ι when the problem has no sources (else ι is computed).
+
+    Examples:
+        >>> from ib2c.designer.check import check_network
+        >>> ir = check_network("tests/fixtures/turn_and_stop.yaml").ir
+        >>> problem = describe(ir.node("stop"), ir)[0]
+        >>> found = local_meta(problem, {Symbol("input", "v0"): Interval.point(0.2)},
+        ...                    Interval.point(1.0))
+        >>> found[ACTIVITY].lo > 0
+        True
+    """
+    boxes = dict(boxes)
     if problem.sources is not None:
         stimulation, inhibitions = problem.sources
         inhibition = _ZERO
@@ -242,7 +263,8 @@ def local_activity(problem: Problem) -> Interval:
         iota = _item(boxes, stimulation) * (Interval.point(1.0) - inhibition)
     boxes[IOTA] = iota
     boxes[RATING] = meta_interval(enclose(problem.rating, boxes.get) or _UNIT)
-    return meta_interval(enclose(problem.activity, boxes.get) or _UNIT)
+    boxes[ACTIVITY] = meta_interval(enclose(problem.activity, boxes.get) or _UNIT)
+    return boxes
 
 
 def _item(boxes: dict[Symbol, Interval], item: int | float) -> Interval:

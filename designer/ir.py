@@ -417,6 +417,15 @@ class NetworkIR:
         return self._by_name[name]
 
     @functools.cached_property
+    def memo(self) -> dict[tuple, object]:
+        """What analyses derive from the network alone, kept for the next one that asks.
+
+        The IR does not change, so a result derived from it holds for the whole check; each
+        analysis keys its entries with a tuple that starts with its own name.
+        """
+        return {}
+
+    @functools.cached_property
     def _by_name(self) -> dict[str, Node]:
         # Lookups come once per reference: a scan each time made a check quadratic.
         return {n.name: n for n in reversed(self.nodes)}  # reversed: the first one wins

@@ -80,6 +80,19 @@ def _excluded(node: Expr, bounds) -> bool:
     return found.lo > 0
 
 
+def hazard_free(expr: Expr, bounds) -> bool:
+    """Interval arithmetic shows that no hazard site of `expr` is reached within `bounds`.
+
+    Examples:
+        >>> from ib2c.designer.expressions import parse, resolve
+        >>> from ib2c.designer.intervals import Interval
+        >>> tree, _ = resolve(parse("1 / x"), lambda n: Symbol("input", n))
+        >>> hazard_free(tree, lambda s: Interval(1, 2)), hazard_free(tree, lambda s: Interval(0, 1))
+        (True, False)
+    """
+    return all(_excluded(n, bounds) for n in _walk(expr) if _operand(n) is not None)
+
+
 @functools.lru_cache(maxsize=16384)
 def hazards(problem: Problem, expr: Expr, timeout_ms: int = TIMEOUT_MS
             ) -> tuple[HazardSite, ...]:

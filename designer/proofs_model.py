@@ -128,7 +128,18 @@ def ref_bounds(ref: Ref, ir: NetworkIR) -> Bounds:
 
 
 def describe(node: ExpressionBehaviour, ir: NetworkIR) -> tuple[Problem, Names]:
-    """The canonical problem of an expression behaviour and the names of its variables."""
+    """The canonical problem of an expression behaviour and the names of its variables.
+
+    Kept in `ir.memo`: every rule describes every behaviour, some several times.
+    """
+    key = ("describe", node.name)
+    found = ir.memo.get(key)
+    if found is None or found[0] is not node:
+        found = ir.memo[key] = (node, _describe(node, ir))
+    return found[1]
+
+
+def _describe(node: ExpressionBehaviour, ir: NetworkIR) -> tuple[Problem, Names]:
     variables: list[tuple[str, Bounds]] = []
     names: list[str] = []
     by_signal: dict[tuple, int] = {}

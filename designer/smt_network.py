@@ -277,10 +277,10 @@ class NetworkModel:
         return result
 
     def _expression(self, node: ExpressionBehaviour, iota: z3.ArithRef):
-        problem, _ = describe(node, self.ir)
+        problem, labels = describe(node, self.ir)
         shared: dict[int, z3.ArithRef] = {}
         by_name = {local.name: local.ref for local in node.inputs}
-        names = describe(node, self.ir)[1].variables
+        names = labels.variables
         for k, (kind, bounds) in enumerate(problem.variables):
             if kind == "input" and names[k] in by_name:
                 shared[k] = self.signal(by_name[names[k]])

@@ -32,6 +32,7 @@ from z3.z3core import Z3_ast_vector_get, Z3_ast_vector_push, Z3_solver_assert
 from ib2c.designer.activity_flow import activity_graph, cycles
 from ib2c.designer.activity_ranges import MetaRanges, local_activity
 from ib2c.designer.activity_samples import Observer
+from ib2c.designer.activity_witness import active_point
 from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
 from ib2c.designer.ir import (
     ExpressionBehaviour,
@@ -138,6 +139,7 @@ class _Prover:
         self.ranges = MetaRanges(ir)
         self.context = z3.Context()
         self._enclosures: dict[str, list[z3.BoolRef]] = {}
+        self._answers: dict[tuple, bool | None] = {}
 
     def check(self, facts: list[z3.BoolRef], share: int = 1) -> tuple[z3.CheckSatResult,
                                                                          z3.Solver]:
@@ -178,16 +180,23 @@ class _Prover:
             self._enclosures[name] = facts
         return self._enclosures[name]
 
-    def impossible(self, condition: Callable[[NetworkModel], z3.BoolRef]) -> bool | None:
+    def impossible(self, condition: Callable[[NetworkModel], z3.BoolRef],
+                   question: tuple | None = None) -> bool | None:
         """True when `condition(model)` is unsatisfiable, False when it is not, None: undecided.
 
         The cone is cut at `cone_facts` facts (0: never): what a cut cone does not prove
-        impossible is undecided, as its models may not be the network's.
+        impossible is undecided, as its models may not be the network's. A `question` names
+        a condition other behaviours ask too (a stimulation source shared by many): its
+        answer is kept for them, the same query on the same cone.
         """
+        if question in self._answers:
+            return self._answers[question]
         result, _, cone = self.solve(condition, limit=self.cone_facts or None)
-        if result == z3.unsat:
-            return True
-        return None if result == z3.unknown or cone.cut else False
+        answer = True if result == z3.unsat else \
+            None if result == z3.unknown or cone.cut else False
+        if question is not None:
+            self._answers[question] = answer
+        return answer
 
     def locally_idle(self, node) -> bool | None:
         """Whether the activity is 0 over the behaviour's own ranges (None: undecided).
@@ -199,13 +208,15 @@ class _Prover:
         problem, _ = describe(node, self.ir)
         if local_activity(problem).hi <= 0:
             return True
+        if active_point(problem) is not None:
+            return False
         world = World(problem, "")
         result = self.check([*world.constraints(), world.activity > 0])[0]
         return None if result == z3.unknown else result == z3.unsat
 
 
-def _stimulated(node, model: NetworkModel) -> z3.BoolRef:
-    return model.signal(node.stimulation) > 0
+def _positive(ref: Ref, model: NetworkModel) -> z3.BoolRef:
+    return model.signal(ref) > 0
 
 
 def _activated(node, model: NetworkModel) -> z3.BoolRef:
@@ -239,8 +250,9 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
         if idle is None:
             undecided.append("whether its activity is 0 over every input in range")
         if node.name not in observer.activated:
-            never = ranges.signal(node.stimulation).hi <= 0 or prover.impossible(
-                partial(_stimulated, node))
+            source = node.stimulation
+            never = ranges.signal(source).hi <= 0 or prover.impossible(
+                partial(_positive, source), ("positive", source.key, source.delay))
             if never:
                 yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never "
                                f"stimulated (`{node.stimulation.text}` is always 0), so it is "
@@ -251,10 +263,13 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
             blocked = ranges.iota(node.name).hi <= 0 or prover.impossible(
                 partial(_activated, node))
             if blocked:
-                blockers = [r.text for r in node.inhibition
-                            if ranges.signal(r).lo >= 1
-                            or prover.impossible(partial(_below_full, r))]
-                by = f" by `{blockers[0]}`, which is always fully active" if blockers else ""
+                # Only the first source always fully active is named: asking of the others
+                # would only cost queries.
+                blocker = next((r.text for r in node.inhibition
+                                if ranges.signal(r).lo >= 1
+                                or prover.impossible(partial(_below_full, r),
+                                                     ("below full", r.key, r.delay))), None)
+                by = f" by `{blocker}`, which is always fully active" if blocker else ""
                 yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
                                "it can never act", hint="check the inhibition sources")
                 continue
