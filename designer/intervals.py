@@ -186,7 +186,25 @@ def _ramp(x: Interval, x0: Interval, x1: Interval) -> Interval:
         ends = [e if not math.isnan(e) else 0.0 for e in ends]
         widened = _outward(min(ends), max(ends))
         return _clip(widened, 0.0, 1.0)
+    if x0.lo == x0.hi == x1.lo == x1.hi:  # a step: 0 below x0, 1 from x0 on
+        if x.hi < x0.lo:
+            return Interval.point(0.0)
+        if x.lo >= x0.lo:
+            return Interval.point(1.0)
     return Interval(0.0, 1.0)
+
+
+_SIGMOID_SLACK = 1e-15
+"""Bounds the float error of 0.5 − 0.5 · cos(π · s) against the real value (the slope is at
+most π/2, and π, the product and the cosine are each within an ulp or two)."""
+
+
+def _sigmoid(step: Interval) -> Interval:
+    """0.5 − 0.5 · cos(π · s) over an enclosure of the step s in [0, 1]: increasing in s."""
+    if step == Interval(0.0, 0.0):
+        return step
+    lo, hi = (0.5 - 0.5 * math.cos(math.pi * s) for s in (step.lo, step.hi))
+    return Interval(max(0.0, lo - _SIGMOID_SLACK), min(1.0, hi + _SIGMOID_SLACK))
 
 
 def _power(base: Interval, exponent: Interval) -> Interval:
@@ -225,7 +243,7 @@ def _call(name: str, args: list[Interval | None]) -> Interval:
     if name == "ramp":
         return _ramp(*reals)
     if name == "sigmoid":
-        return Interval(0.0, 1.0) if _ramp(*reals) != Interval(0.0, 0.0) else Interval(0, 0)
+        return _sigmoid(_ramp(*reals))
     if name == "sqrt":
         (x,) = reals
         if x.hi < 0:

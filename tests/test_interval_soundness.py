@@ -287,3 +287,22 @@ def test_wrap_angle_of_single_points_inside_its_slack() -> None:
         x = rng.uniform(-3.14159265, 3.14159265) * rng.choice((1.0, 1e-3, 1e-8, 1e-15))
         found = enclose(_tree("wrap_angle(a)"), {Symbol("input", "a"): Interval(x, x)}.get)
         assert found.contains(mathfn.wrap_angle(x)), x
+
+
+@pytest.mark.parametrize("lo, hi", [(-1.0, 0.1), (0.0, 0.0), (0.3, 0.7), (1.9, 2.5), (-3.0, 3.0),
+                                    (0.5, 0.5), (2.0, 2.0)])
+def test_the_sigmoid_of_a_fixed_ramp_is_bounded_by_its_values_at_the_ends(lo, hi) -> None:
+    # 0.5 − 0.5 cos(π s) rises with the step s: the image is spanned by the ends' values.
+    found = enclose(_tree("sigmoid(a, 0, 2)"), lambda s: Interval(lo, hi))
+    inside = [lo + (hi - lo) * k / 64 for k in range(65)]
+    values = [mathfn.sigmoid(x, 0.0, 2.0) for x in inside]
+    assert all(found.contains(v) for v in values)
+    assert min(values) - 2e-15 <= found.lo and found.hi <= max(values) + 2e-15
+
+
+@pytest.mark.parametrize("lo, hi", [(2.0, 3.0), (-1.0, 0.5), (0.0, 2.0), (1.0, 1.0),
+                                    (math.nextafter(1.0, 0.0), math.nextafter(1.0, 0.0))])
+def test_a_ramp_with_equal_ends_is_the_step_over_an_interval(lo, hi) -> None:
+    found = enclose(_tree("ramp(a, 1, 1)"), lambda s: Interval(lo, hi))
+    values = {mathfn.ramp(x, 1.0, 1.0) for x in (lo, hi, (lo + hi) / 2)}
+    assert found == Interval(min(values), max(values))  # 0 below 1, 1 from 1 on

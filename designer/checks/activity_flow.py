@@ -198,6 +198,10 @@ class _Prover:
             self._answers[question] = answer
         return answer
 
+    def proved(self, question: tuple) -> bool:
+        """Whether the condition named `question` was already proved impossible."""
+        return self._answers.get(question) is True
+
     def locally_idle(self, node) -> bool | None:
         """Whether the activity is 0 over the behaviour's own ranges (None: undecided).
 
@@ -260,8 +264,11 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
                 continue
             if never is None:
                 undecided.append("whether it is ever stimulated")
-            blocked = ranges.iota(node.name).hi <= 0 or prover.impossible(
-                partial(_activated, node))
+            # A source already proved always fully active blocks ι = s · (1 − max inhibition)
+            # with no query.
+            blocked = ranges.iota(node.name).hi <= 0 or any(
+                prover.proved(("below full", r.key, r.delay)) for r in node.inhibition) \
+                or prover.impossible(partial(_activated, node))
             if blocked:
                 # Only the first source always fully active is named: asking of the others
                 # would only cost queries.
