@@ -224,3 +224,53 @@ def test_the_same_network_gets_the_same_verdicts_twice_in_one_process(tmp_path: 
     # With the rule's queries in the default context, 3 verdicts came out differently here.
     assert flow(2) == first
     assert any(line.startswith("W409") for line in first)  # queries at the edge of the limit
+
+
+def test_a_source_proved_always_fully_active_blocks_each_behaviour_it_inhibits(
+        tmp_path: Path, monkeypatch) -> None:
+    from ib2c.designer.checks import activity_flow
+
+    path = tmp_path / "blocked.yaml"
+    # x·x − x·x + 1 is 1, which the intervals cannot see (they read x twice): the solver
+    # proves `full` always fully active, once; `first` and `second` are blocked by it.
+    behaviour = """
+  {name}:
+    stimulation: 1
+    inhibition: [full]
+    inputs: {{x: x}}
+    outputs: {{v: x}}
+    rating: 1
+    activity: iota"""
+    path.write_text(f"""ib2c: 1
+network: blocked
+inputs:
+  x: {{range: [0, 5]}}
+behaviours:
+  full:
+    stimulation: 1
+    inputs: {{x: x}}
+    outputs: {{v: 0}}
+    rating: 1
+    activity: iota * (x * x - x * x + 1)
+{behaviour.format(name="first")}
+{behaviour.format(name="second")}
+  fuse:
+    fusion: maximum
+    channels: [full, first, second]
+    fuse: [v]
+    stimulation: 1
+outputs:
+  v: {{from: fuse.v}}
+""")
+    asked = []
+    real = activity_flow._activated
+
+    def counted(node, model):
+        asked.append(node.name)
+        return real(node, model)
+
+    monkeypatch.setattr(activity_flow, "_activated", counted)
+    found = [d.message for d in check_network(path).diagnostics if d.code == "W403"]
+    assert found == [f"`{name}` is always fully inhibited by `full`, which is always fully "
+                     "active; it can never act" for name in ("first", "second")]
+    assert asked == ["first"]  # `second` is blocked by what was proved for `first`

@@ -265,8 +265,8 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
             if never is None:
                 undecided.append("whether it is ever stimulated")
             # A source already proved always fully active blocks ι = s · (1 − max inhibition)
-            # with no query.
-            blocked = ranges.iota(node.name).hi <= 0 or any(
+            # with no query, when s is never negative.
+            blocked = ranges.iota(node.name).hi <= 0 or ranges.signal(source).lo >= 0 and any(
                 prover.proved(("below full", r.key, r.delay)) for r in node.inhibition) \
                 or prover.impossible(partial(_activated, node))
             if blocked:
