@@ -1,15 +1,18 @@
 """Units through expressions: the unit each expression has, and where two units collide.
 
 Units of network inputs, declared params, skill ports and `dt` [s] are known; meta signals are
-dimensionless, and so are angles in rad (as in SI). A literal takes the unit its context needs:
-`d - 0.3` with `d` in m reads 0.3 m, and `d / 5` reads 5 m, so a product with a literal has
-whatever unit its context needs. An unknown unit makes everything it touches unknown, so only
-expressions whose units are all declared are checked: sums, differences, comparisons and the
-arguments of `min`, `max`, `clamp`, `select`, `ramp`, `sigmoid`, `hypot` and `atan2` must agree.
-Transcendental functions are not asked for pure numbers: `exp(-d)` reads `-d` as scaled.
+dimensionless. An angle in rad is a pure number, as in SI, so [rad] and [1] agree wherever they
+meet, but the factor is carried along: `beta / dt` is in [rad/s], and an angle handed to a value
+declared in [m] is caught. A literal takes the unit its context needs: `d - 0.3` with `d` in m
+reads 0.3 m, and `d / 5` reads 5 m, so a product with a literal has whatever unit its context
+needs. An unknown unit makes everything it touches unknown, so only expressions whose units are
+all declared are checked: sums, differences, comparisons and the arguments of `min`, `max`,
+`clamp`, `select`, `ramp`, `sigmoid`, `hypot` and `atan2` must agree; `sin`, `cos`, `tan` and
+`wrap_angle` take an angle; `atan2` and `wrap_angle` give one. `exp` and `log` are not asked
+for pure numbers: `exp(-d)` reads `-d` as scaled.
 
 >>> from ib2c.designer.expressions import parse, resolve
->>> units = {"d": "m", "t": "s", "w": "rad"}
+>>> units = {"d": "m", "t": "s", "w": "rad", "r": "1"}
 >>> def infer_text(text):
 ...     tree, _ = resolve(parse(text), lambda n: Symbol("input", n))
 ...     unit, problems = infer(tree, lambda s: units.get(s.key))
@@ -23,7 +26,11 @@ Transcendental functions are not asked for pure numbers: `exp(-d)` reads `-d` as
 >>> infer_text("max(d / 5, t)")
 ('s', [])
 >>> infer_text("min(d, w)")
-(None, ['`min(d, w)` mixes [m] and [1]'])
+(None, ['`min(d, w)` mixes [m] and [rad]'])
+>>> infer_text("w / t"), infer_text("atan2(d, 2 * d)"), infer_text("min(w, r)")
+(('rad/s', []), ('rad', []), ('rad', []))
+>>> infer_text("cos(d)")
+(None, ['`cos(d)` takes an angle, not [m]'])
 """
 
 from __future__ import annotations
@@ -50,14 +57,20 @@ Unit = Factors | str | None  # factors, ANY, or None for unknown
 Problem = tuple[object, str]  # (node, message)
 
 DIMENSIONLESS: Factors = ()
+RADIAN: Factors = (("rad", 1),)
 _SAME = ("min", "max", "clamp", "abs", "floor", "ceil", "hypot")
 
 
 def parse_unit(text: str | None) -> Unit:
-    """Factors of a unit string (rad dropped: angles are pure numbers), or None."""
+    """Factors of a unit string (rad kept, though it is a pure number), or None."""
     if text is None:
         return None
-    return tuple(sorted((b, p) for b, p in _factors(text).items() if b != "rad"))
+    return tuple(sorted(_factors(text).items()))
+
+
+def _pure(unit: Factors) -> Factors:
+    """The factors without rad: what decides whether two units agree."""
+    return tuple((b, p) for b, p in unit if b != "rad")
 
 
 def format_unit(unit: Unit) -> str | None:
@@ -109,16 +122,16 @@ class _Inference:
 
     def same(self, node, operands, verb: str) -> Unit:
         units = [self.unit(o) for o in operands]
-        known = [u for u in units if u is not None and u != ANY]
+        known = [u for u in units if isinstance(u, tuple)]
         if any(u is None for u in units):
             return None
         if not known:
             return ANY
-        if any(u != known[0] for u in known[1:]):
+        if any(_pure(u) != _pure(known[0]) for u in known[1:]):
             shown = " and ".join(f"[{format_unit(u)}]" for u in dict.fromkeys(known))
             self.problems.append((node, f"`{to_source(node)}` {verb} {shown}"))
             return None
-        return known[0]
+        return max(known, key=len)  # [rad] rather than [1]: the angle is what is carried
 
     def binary(self, node: Binary) -> Unit:
         if node.op in ("+", "-"):
@@ -158,12 +171,19 @@ class _Inference:
             if all(p % 2 == 0 for _, p in unit):
                 return tuple((b, p // 2) for b, p in unit)
             return None
-        if name in ("exp", "log", "sin", "cos", "tan", "wrap_angle"):
+        if name in ("sin", "cos", "tan", "wrap_angle"):
+            unit = self.unit(args[0])
+            if isinstance(unit, tuple) and _pure(unit):
+                self.problems.append((node, f"`{to_source(node)}` takes an angle, not "
+                                            f"[{format_unit(unit)}]"))
+                return None
+            return DIMENSIONLESS if name != "wrap_angle" else RADIAN
+        if name in ("exp", "log"):
             self.unit(args[0])
             return DIMENSIONLESS
         if name == "atan2":
             self.same(node, list(args), "mixes")
-            return DIMENSIONLESS
+            return RADIAN
         for argument in args:
             self.unit(argument)
         return None

@@ -17,6 +17,7 @@ from pathlib import Path
 from ib2c.designer import schedule
 from ib2c.designer.constants import evaluate
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePosition
+from ib2c.designer.fused_units import fused_units
 from ib2c.designer.inclusion import Inclusion, with_inclusion
 from ib2c.designer.ir import (
     Channel,
@@ -313,6 +314,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
             self.module(use, scope, "sensing", name, module)
         for name, behaviour in spec.behaviours.items():
             self.behaviour(use, scope, name, behaviour)
+        fused_units(spec, document, scope)
         for name, module in spec.actuation.items():
             self.module(use, scope, "actuation", name, module)
         return scope

@@ -23,6 +23,7 @@ from ib2c.designer.expressions import (
     resolve,
     typecheck,
 )
+from ib2c.designer.expressions.ast import children
 from ib2c.designer.expressions.balance import balance
 from ib2c.designer.ir import ExpressionBehaviour, ExprField, LocalInput, ParamIR, Ref, StateIR
 from ib2c.designer.language import BehaviourSpec
@@ -30,6 +31,8 @@ from ib2c.designer.loader import locate
 from ib2c.designer.scope import Scope, reserved_output
 from ib2c.designer.yaml_source import YamlDocument, YScalar
 
+ANGLE_HINT = ("pass an angle in [rad]: scale the argument into one (`d / radius` with "
+              "`radius` in [m]), or correct the unit declared")
 RESERVED_NAMES = frozenset({"iota", "rating", "activity", "dt", "pi", "group"})
 
 
@@ -113,6 +116,21 @@ class ExpressionBuilding:
         units.update({symbol: scope.unit_of(ref) for symbol, ref in vectors.values()})
         units.update({Symbol("param", p.key): p.unit for p in (*params,
                                                                *scope.params.values())})
+        # Where each name's unit is declared, for the note of a unit mismatch.
+        origins: dict[Symbol, tuple[SourcePosition, str]] = {}
+        for local, ref, symbol in [(i.name, i.ref, i.symbol) for i in inputs] + [
+                (local, ref, symbol) for local, (symbol, ref) in vectors.items()]:
+            unit = units.get(symbol)
+            declared_at = scope.declared_at(ref)
+            if unit is not None and declared_at is not None:
+                origins[symbol] = (declared_at, scope.origin_note(ref, unit))
+            elif unit is not None:
+                origins[symbol] = (locate(root, (*where, "inputs", local)),
+                                   f"`{local}` reads `{ref.text}`, in [{unit}]")
+        for p in (*scope.params.values(), *params):
+            if p.unit is not None:
+                origins[Symbol("param", p.key)] = (p.pos, f"`{p.name}` is declared in "
+                                                          f"[{p.unit}] here")
         fixed = {p.name: p for p in scope.params.values()}
         fixed.update({p.name: p for p in params})
         elements: dict[str, LocalInput] = {}
@@ -142,7 +160,7 @@ class ExpressionBuilding:
 
         def field(loc: tuple, names: dict[str, Symbol]) -> ExprField | None:
             return self.expression(use, scope, loc, names, later, units,
-                                   (vector_table, index_of, element))
+                                   (vector_table, index_of, element), origins)
 
         outputs = []
         for oname in behaviour.outputs or {}:
@@ -160,6 +178,8 @@ class ExpressionBuilding:
                 unit = format_unit(infer(f.expr, units.get)[0])
                 if unit not in (None, "1") and name in scope.declared:
                     scope.declared[name].outputs[oname] = unit
+                    scope.declared[name].origins[oname] = (
+                        locate(root, (*where, "outputs", oname)), f"{name}.{oname}")
         rating = field((*where, "rating"), base)
         activity = field((*where, "activity"), with_rating)
         derived = []
@@ -189,11 +209,14 @@ class ExpressionBuilding:
     def expression(self, use, scope: Scope, loc: tuple, names: dict[str, Symbol],
                    later: dict[str, str],
                    units: dict[Symbol, str | None] | None = None,
-                   vectors: tuple | None = None) -> ExprField | None:
+                   vectors: tuple | None = None,
+                   origins: dict[Symbol, tuple[SourcePosition, str]] | None = None
+                   ) -> ExprField | None:
         """Parse, resolve and type-check the expression at `loc` of the document.
 
         `vectors` is (vector inputs, index evaluation, element naming) of the behaviour
         (`ib2c.designer.vectors`); the field's tree has its vector uses expanded to scalars.
+        `origins` says where the unit of a name is declared, for a unit mismatch's notes.
         """
         root = use.document.root
         node = _node_at(use.document, loc)
@@ -242,13 +265,26 @@ class ExpressionBuilding:
             _, collisions = infer(resolved, units.get)
             for part, message in collisions:
                 span = ExpressionError(message, part.start, part.end, "E208")  # type: ignore[attr-defined]
-                scope.error(at(span), "E208", f"unit mismatch: {message}",
-                            hint="convert one side, or declare the units of inputs and params")
+                notes = tuple(dict.fromkeys(
+                    (where.file, where.line, where.column, text)
+                    for symbol in _names_in(part) if symbol in (origins or {})
+                    for where, text in [(origins or {})[symbol]]))
+                scope.error(at(span), "E208", f"unit mismatch: {message}", related=notes,
+                            hint=ANGLE_HINT if "takes an angle" in message else
+                            "convert one side (a gain param with a unit, such as "
+                            "`{value: 0.5, unit: m/rad}`), or correct the unit declared")
             if collisions:
                 return None
         if vectors is not None:
             resolved = vector_uses.expand(resolved, vectors[2])
         return ExprField(resolved, text, pos)
+
+
+def _names_in(expr) -> list[Symbol]:
+    """The symbols `expr` reads, in the order they are written."""
+    if isinstance(expr, Name):
+        return [expr.symbol] if expr.symbol is not None else []
+    return [symbol for child in children(expr) for symbol in _names_in(child)]
 
 
 def _node_at(document: YamlDocument, loc: tuple) -> YScalar | None:

@@ -237,11 +237,13 @@ class SkillBinding:
         declared = scope.declared_at(ref)
         related = () if declared is None else (
             (declared.file, declared.line, declared.column,
-             f"`{ref.text}` is declared in [{source}] here"),)
+             scope.origin_note(ref, source)),)
+        computed = ref.node is not None and declared is not None
+        hint = (f"convert `{scope.origin_name(ref)}` into [{unit}] in its expression" if computed
+                else f"declare `{ref.text}` in [{unit}] if that is what it carries, or "
+                f"convert it into [{unit}] before {what}")
         scope.error(pos, "E208", f"unit mismatch: `{ref.text}` is in [{source}] but {what} "
-                    f"expects [{unit}]", related=related,
-                    hint=f"declare `{ref.text}` in [{unit}] if that is what it carries, or "
-                    f"convert it into [{unit}] before {what}")
+                    f"expects [{unit}]", related=related, hint=hint)
 
 
 def _shape_hint(signature) -> str | None:

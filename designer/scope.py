@@ -27,6 +27,9 @@ class Declared:
     # Shapes of module outputs; None while a vector's length is not known yet (its module
     # is resolved later in the file).
     shapes: dict[str, tuple[int, ...] | None] = field(default_factory=dict)
+    # Where an output's unit comes from: the expression that computes it, and the value it
+    # computes (another behaviour's for a fused output).
+    origins: dict[str, tuple[SourcePosition, str]] = field(default_factory=dict)
     # False when its outputs are unknown because its group file or skill is itself in error
     # (reported there): what it lacks then is no error of its own.
     known: bool = True
@@ -60,11 +63,33 @@ class Scope:
         self.diagnostics.append(pos.diagnostic(code, message, hint=hint, related=related))
 
     def declared_at(self, ref: Ref) -> SourcePosition | None:
-        """Where the value `ref` reads is declared: a network input's entry, else None."""
-        if ref.node is not None or ref.kind is SignalKind.CONSTANT:
+        """Where the value `ref` reads gets its unit, else None.
+
+        That is a network input's entry, or the expression of a behaviour output (for a fused
+        value, a channel's).
+        """
+        if ref.kind is SignalKind.CONSTANT:
             return None
+        if ref.node is not None:
+            local = ref.node[len(self.prefix):] if ref.node.startswith(self.prefix) else None
+            declared = self.declared.get(local) if local is not None else None
+            origin = declared.origins.get(ref.port) if declared is not None else None
+            return origin[0] if origin is not None else None
         bound = self.inputs.get(ref.port)
         return bound.pos if bound is not None else None
+
+    def origin_name(self, ref: Ref) -> str:
+        """The value computed at `declared_at(ref)`: `ref` itself, or a fused channel's."""
+        local = ref.node[len(self.prefix):] if ref.node and ref.node.startswith(self.prefix) \
+            else None
+        declared = self.declared.get(local) if local is not None else None
+        origin = declared.origins.get(ref.port) if declared is not None else None
+        return origin[1] if origin is not None else ref.text
+
+    def origin_note(self, ref: Ref, unit: str) -> str:
+        """The note at `declared_at(ref)`: what is in [unit] there."""
+        verb = "computed" if ref.node else "declared"
+        return f"`{self.origin_name(ref)}` is {verb} in [{unit}] here"
 
     def unit_of(self, ref: Ref) -> str | None:
         """The unit of the referenced value when it is known."""

@@ -2,6 +2,8 @@
 
 >>> same_unit("m/s", "m s^-1"), same_unit("rad", "m"), same_unit("1", ""), same_unit("rad", "1")
 (True, False, True, True)
+>>> same_unit("1/s", "s^-1"), same_unit("rad/s", "1/s")
+(True, True)
 """
 
 from __future__ import annotations
@@ -22,6 +24,8 @@ def _factors(unit: str) -> dict[str, int]:
             continue
         if token == "/":
             sign = -1
+            continue
+        if token == "1":  # `1/s`
             continue
         match = _POWER.match(token)
         if match is None:

@@ -316,7 +316,7 @@ behaviours:
   b:
     stimulation: 1
     inputs: {d: d, v: v}
-    outputs: {u: "min(d / 5, 1) + max(v * 0.5, 0.1)", w: exp(-2 * d) + sin(d)}
+    outputs: {u: "min(d / 5, 1) + max(v * 0.5, 0.1)", w: exp(-2 * d) + sin(d / 2)}
     rating: clamp(d / 5, 0, 1)
     activity: iota * rating
 """)
