@@ -8,7 +8,8 @@ reads 0.3 m, and `d / 5` reads 5 m, so a product with a literal has whatever uni
 needs. An unknown unit makes everything it touches unknown, so only expressions whose units are
 all declared are checked: sums, differences, comparisons and the arguments of `min`, `max`,
 `clamp`, `select`, `ramp`, `sigmoid`, `hypot` and `atan2` must agree; `sin`, `cos`, `tan` and
-`wrap_angle` take an angle; `atan2` and `wrap_angle` give one. `exp` and `log` are not asked
+`wrap_angle` take an angle (or a pure number); `atan2` gives one, `wrap_angle` keeps its
+argument's unit. `exp` and `log` are not asked
 for pure numbers: `exp(-d)` reads `-d` as scaled.
 
 >>> from ib2c.designer.expressions import parse, resolve
@@ -82,6 +83,20 @@ def format_unit(unit: Unit) -> str | None:
     down = [f"{b}^{-p}" if p != -1 else b for b, p in unit if p < 0]
     text = " ".join(up) or "1"
     return text + ("/" + " ".join(down) if down else "")
+
+
+def handed_on(unit: Unit) -> Unit:
+    """The unit a behaviour output carries to its readers: physical, or an angle; else None.
+
+    A pure number (`ramp(...)`, `1 / (1 + abs(atan2(y, x)))`) is mostly a normalisation that
+    a gain downstream makes physical, so it is left unchecked.
+
+    >>> [format_unit(handed_on(parse_unit(u))) for u in ("m/s", "rad", "rad/s", "1", "1/rad")]
+    ['m/s', 'rad', 'rad/s', None, None]
+    """
+    if not isinstance(unit, tuple) or not (_pure(unit) or unit == RADIAN):
+        return None
+    return unit
 
 
 def infer(expr, unit_of: Callable[[Symbol], str | None]) -> tuple[Unit, list[Problem]]:
@@ -177,7 +192,7 @@ class _Inference:
                 self.problems.append((node, f"`{to_source(node)}` takes an angle, not "
                                             f"[{format_unit(unit)}]"))
                 return None
-            return DIMENSIONLESS if name != "wrap_angle" else RADIAN
+            return DIMENSIONLESS if name != "wrap_angle" else unit
         if name in ("exp", "log"):
             self.unit(args[0])
             return DIMENSIONLESS

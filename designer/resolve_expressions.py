@@ -12,7 +12,7 @@ from collections.abc import Callable
 
 from ib2c.designer import vectors as vector_uses
 from ib2c.designer.diagnostics import SourcePosition
-from ib2c.designer.dimensions import format_unit, infer
+from ib2c.designer.dimensions import format_unit, handed_on, infer
 from ib2c.designer.expressions import (
     ExpressionError,
     Name,
@@ -174,9 +174,9 @@ class ExpressionBuilding:
             if f is not None:
                 outputs.append((oname, f))
                 # A dimensionless result is mostly a normalisation (`ramp(...)`) that a gain
-                # downstream makes physical; only physical units are handed on to be checked.
-                unit = format_unit(infer(f.expr, units.get)[0])
-                if unit not in (None, "1") and name in scope.declared:
+                # downstream makes physical; only physical units and angles are handed on.
+                unit = format_unit(handed_on(infer(f.expr, units.get)[0]))
+                if unit is not None and name in scope.declared:
                     scope.declared[name].outputs[oname] = unit
                     scope.declared[name].origins[oname] = (
                         locate(root, (*where, "outputs", oname)), f"{name}.{oname}")

@@ -105,7 +105,8 @@ class HeavyExpressions:
         if form == 10:
             return f"log(1 + abs({a}))"
         if form == 11:
-            return f"atan2({a}, {self.value(depth - 1)})"
+            # times a literal 1: the angle read as whatever unit the expression around needs
+            return f"(atan2({a}, {self.value(depth - 1)}) * 1)"
         if form == 12:
             return f"hypot({a}, {self.value(depth - 1)})"
         if form == 13:
@@ -205,8 +206,10 @@ class TypicalExpressions(HeavyExpressions):
         if form == "ratio":
             return f"{a} / {self.rng.choice(self.params)}" if self.params else f"0.5 * {a}"
         function = self.rng.choice(("sin", "cos", "atan2", "hypot", "sqrt"))
-        if function in ("atan2", "hypot"):
-            return f"{function}({a}, {self.leaf()})"
+        if function == "atan2":  # times a literal 1, as above
+            return f"(atan2({a}, {self.leaf()}) * 1)"
+        if function == "hypot":
+            return f"hypot({a}, {self.leaf()})"
         return f"sqrt(abs({a}))" if function == "sqrt" else f"{function}({a})"
 
     def unit(self) -> str:

@@ -138,8 +138,11 @@ def _expression_behaviour(network: _Network, name: str, chain: list[str]) -> lis
                  for _ in locals_[1:]]
     else:
         refs = [_ref(network, rng) for _ in locals_]
-    # Integrated module values are unbounded: read them through wrap_angle.
-    leaves = [f"wrap_angle({x})" if "." in ref and ref.split(".")[0] in ("dr",) else x
+    # Integrated module values are unbounded: the heading is read through wrap_angle, the
+    # position (in m, which wrap_angle does not take) through clamp; times a literal 1, so the
+    # value has whatever unit the random expression around it needs.
+    leaves = [(f"(wrap_angle({x}) * 1)" if ref == "dr.theta" else f"(clamp({x}, -10, 10) * 1)")
+              if "." in ref and ref.split(".")[0] in ("dr",) else x
               for x, ref in zip(locals_, refs, strict=True)]
     own_params = ["gain"] if rng.random() < 0.3 else []
     state = ["s0"] if rng.random() < 0.3 else []
