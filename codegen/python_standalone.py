@@ -38,11 +38,14 @@ def standalone(text: str, network: str) -> str:
     body = _BINDING.sub("", text)
     used = sorted(name for alias, name in bindings.items()
                   if re.search(rf"\b_{alias}\b", body.replace(_IMPORT, "")))
-    imports = re.findall(r"^from (ib2c[\w.]*) import", body, re.MULTILINE)
-    if len(imports) > 1:
-        raise CodegenError(f"--standalone: `{network}` uses library skills ("
-                           f"{', '.join(sorted(set(imports) - {'ib2c.library'}))}) that need "
-                           "the ib2c package")
+    skills = re.findall(r"^from ib2c\.library\.([\w.]+) import (\w+)", body, re.MULTILINE)
+    if skills:
+        raise CodegenError(
+            f"--standalone: `{network}` uses library skills ("
+            f"{', '.join(f'{cls} of ib2c.library.{module}' for module, cls in skills)}), which "
+            "cannot be vendored: they are classes built on the library's Module, Signature and "
+            "registry, not small functions like mathfn's; run the module where ib2c is "
+            "installed (`pip install ib2c`, no extras needed)")
     lines = ["\n# ib2c.library.mathfn: the functions this module calls, with what they use",
              "# (--standalone), so that it runs without ib2c",
              vendored_source(used)]

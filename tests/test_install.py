@@ -2,13 +2,15 @@
 
 A subprocess blocks every module of the `sim` and `hardware` extras (as if they were not
 installed) and runs the commands that must not need them; the command that does need them
-names the extra to install. The generated Python controller of a network without
-array-based skills imports none of numpy, scipy, z3 or pybullet.
+names the extra to install. The generated Python controller of every example imports none
+of scipy, z3, pybullet, pymunk or matplotlib, and numpy only through skills that compute on
+arrays (scans, filters' matrices, maps).
 """
 
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 import tomllib
@@ -72,18 +74,28 @@ def test_sim_without_the_extra_names_it():
     assert "Traceback" not in result.stderr
 
 
-@pytest.mark.parametrize("example", ["01_turn_and_stop", "02_priority_arbitration",
-                                     "03_grouped_drive"])
+# Library modules whose per-cycle path computes on numpy arrays: the scan skills vectorised
+# over the beams, the filters' matrices, grids, maps and particle sets. Every other skill module
+# a controller imports must leave numpy unloaded.
+ARRAY_SKILL_MODULES = ("sensing.skills_scan", "localization.skills_filters", "mapping.",
+                       "slam.", "navigation.skills_planning", "navigation.skills_tracking")
+EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("*/network.yaml"))
+
+
+@pytest.mark.parametrize("example", EXAMPLES)
 def test_generated_python_controller_imports_nothing_heavy(tmp_path, example):
     from ib2c.cli.main import main
 
     assert main(["generate", str(ROOT / "examples" / example / "network.yaml"), "--lang",
                  "python", "-o", str(tmp_path)]) == 0
-    (module,) = [p.stem for p in tmp_path.glob("*.py")]
+    (path,) = tmp_path.glob("*.py")
     result = subprocess.run(
-        [sys.executable, "-c", f"import json, sys; import {module}; "
+        [sys.executable, "-c", f"import json, sys; import {path.stem}; "
          "print(json.dumps(sorted({m.split('.')[0] for m in sys.modules})))"],
         cwd=tmp_path, capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     loaded = set(json.loads(result.stdout))
-    assert loaded & set(HEAVY) == set() and module in loaded
+    assert path.stem in loaded
+    skills = re.findall(r"^from ib2c\.library\.([\w.]+) import", path.read_text(), re.MULTILINE)
+    arrays = [m for m in skills if m.startswith(ARRAY_SKILL_MODULES)]
+    assert loaded & set(HEAVY) == ({"numpy"} if arrays else set()), (arrays, skills)

@@ -12,9 +12,10 @@ y-axis. The drive cannot move sideways, so `inverse` projects any vy away.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
-import numpy as np
+if TYPE_CHECKING:  # numpy only for callers' arrays: a controller's per-cycle form needs none
+    import numpy as np
 
 from ib2c.library.kinematics.drive_base import DriveKinematics, require_positive
 from ib2c.library.signature import Port
@@ -27,7 +28,7 @@ class DifferentialDrive(DriveKinematics):
         track_width: wheel separation [m] (the book's d is half of it).
         wheel_radius: radius of both wheels [m].
 
-    >>> DifferentialDrive(0.4, 0.05).forward(np.array([10.0, 10.0]))
+    >>> DifferentialDrive(0.4, 0.05).forward([10.0, 10.0])
     (0.5, 0.0, 0.0)
     """
 
@@ -56,7 +57,7 @@ class DifferentialDrive(DriveKinematics):
     def forward(self, commands: np.ndarray) -> tuple[float, float, float]:
         """Body velocity from eq. 2.24: vx = r(ψ_l + ψ_r)/2, ω = r(ψ_r − ψ_l)/track_width.
 
-        >>> DifferentialDrive(0.5, 0.1).forward(np.array([-2.5, 2.5]))
+        >>> DifferentialDrive(0.5, 0.1).forward([-2.5, 2.5])
         (0.0, 0.0, 1.0)
         """
         left = float(commands[0])

@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import abc
 import math
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
-import numpy as np
+if TYPE_CHECKING:  # numpy only for callers' arrays: a controller's per-cycle form needs none
+    import numpy as np
 
 from ib2c.library.signature import Port
 
@@ -63,8 +64,10 @@ class DriveKinematics(abc.ABC):
     def _output(self, out: np.ndarray | None) -> np.ndarray:
         """The array to fill: `out`, or a fresh one when the caller passed none."""
         if out is None:
+            import numpy as np  # a fresh array for batch callers; a controller passes its own
+
             return np.zeros(len(self.commands))
-        if out.shape != (len(self.commands),):
+        if getattr(out, "shape", (len(out),)) != (len(self.commands),):
             raise ValueError(f"{self.kind}: out must have shape ({len(self.commands)},)")
         return out
 

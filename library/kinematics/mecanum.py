@@ -17,9 +17,10 @@ The forward map is the pseudo-inverse; the book's printed eqs. 2.32–2.33 have 
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
-import numpy as np
+if TYPE_CHECKING:  # numpy only for callers' arrays: a controller's per-cycle form needs none
+    import numpy as np
 
 from ib2c.library.kinematics.drive_base import DriveKinematics, require_positive
 from ib2c.library.signature import Port
@@ -33,7 +34,7 @@ class MecanumDrive(DriveKinematics):
         half_width: centre → left (and right) wheel plane [m].
         wheel_radius: radius of all wheels [m].
 
-    >>> MecanumDrive(0.3, 0.2, 0.05).forward(np.array([-10.0, 10.0, 10.0, -10.0]))
+    >>> MecanumDrive(0.3, 0.2, 0.05).forward([-10.0, 10.0, 10.0, -10.0])
     (0.0, 0.5, 0.0)
     """
 
@@ -67,7 +68,7 @@ class MecanumDrive(DriveKinematics):
         """Least-squares body velocity (pseudo-inverse of the inverse map).
 
         >>> [round(v, 12) for v in MecanumDrive(0.3, 0.2, 0.05).forward(
-        ...     np.array([-10.0, 10.0, -10.0, 10.0]))]
+        ...     [-10.0, 10.0, -10.0, 10.0])]
         [0.0, 0.0, 1.0]
         """
         front_left, front_right = float(commands[0]), float(commands[1])

@@ -22,8 +22,6 @@ import math
 from collections.abc import Mapping, MutableSequence, Sequence
 from typing import ClassVar
 
-import numpy as np
-
 from ib2c.library.kinematics.drive_base import DriveKinematics
 from ib2c.library.kinematics.limits import finite_or_zero, limit_commands
 from ib2c.library.kinematics.steered_drives import SteeredWheelDrive
@@ -128,7 +126,7 @@ class _DriveModule(Module):
     def reset(self) -> None:
         """Start again with a fresh drive: remembered steering angles back to 0."""
         self.drive = self.make_drive()
-        self.commands = np.zeros(len(self.drive.commands))
+        self.commands = [0.0] * len(self.drive.commands)
 
 
 class DriveInverseModule(_DriveModule):

@@ -19,9 +19,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
-import numpy as np
+if TYPE_CHECKING:  # numpy only for callers' arrays: a controller's per-cycle form needs none
+    import numpy as np
 
 from ib2c.library.kinematics.drive_base import DriveKinematics, require_positive
 from ib2c.library.signature import Port
@@ -46,17 +47,19 @@ class SteeredWheelDrive(DriveKinematics):
     def __init__(self, wheel_positions: Sequence[tuple[float, float]],
                  wheel_radius: float) -> None:
         require_positive(self.kind, wheel_radius=wheel_radius)
-        positions = np.array(wheel_positions, dtype=float).reshape(-1, 2)
-        if len(positions) < 2 or not np.all(np.isfinite(positions)):
+        positions = [(float(x), float(y)) for x, y in wheel_positions]
+        if len(positions) < 2 or not all(map(math.isfinite, (c for p in positions for c in p))):
             raise ValueError(f"{self.kind}: need at least two finite wheel positions")
-        centroid = positions.mean(axis=0)
-        spread = float(np.sum((positions - centroid) ** 2))
+        centroid = (math.fsum(x for x, _ in positions) / len(positions),
+                    math.fsum(y for _, y in positions) / len(positions))
+        spread = math.fsum((x - centroid[0]) ** 2 + (y - centroid[1]) ** 2
+                           for x, y in positions)
         if spread <= 0.0:
             raise ValueError(f"{self.kind}: wheel positions must not all coincide")
         self.wheel_radius = float(wheel_radius)
-        self.wheel_x = tuple(float(x) for x in positions[:, 0])
-        self.wheel_y = tuple(float(y) for y in positions[:, 1])
-        self._centroid = (float(centroid[0]), float(centroid[1]))
+        self.wheel_x = tuple(x for x, _ in positions)
+        self.wheel_y = tuple(y for _, y in positions)
+        self._centroid = centroid
         self._spread = spread
         self._steer = [0.0] * len(positions)
         count = len(positions)
@@ -92,7 +95,7 @@ class SteeredWheelDrive(DriveKinematics):
         ω = Σ (p_i − c) × u_i / Σ |p_i − c|², v = ū − ω ẑ × c.
 
         >>> SteeredWheelDrive([(0.0, 0.5), (0.0, -0.5)], 0.1).forward(
-        ...     np.array([0.0, 0.0, 10.0, 10.0]))
+        ...     [0.0, 0.0, 10.0, 10.0])
         (1.0, 0.0, 0.0)
         """
         count = len(self.wheel_x)
@@ -212,7 +215,7 @@ class SynchroDrive(DriveKinematics):
     def forward(self, commands: np.ndarray) -> tuple[float, float, float]:
         """Body velocity r ψ̇ (cos φ, sin φ) and ω = 0.
 
-        >>> SynchroDrive(0.5).forward(np.array([0.0, 2.0]))
+        >>> SynchroDrive(0.5).forward([0.0, 2.0])
         (1.0, 0.0, 0.0)
         """
         speed = self.wheel_radius * float(commands[1])

@@ -10,8 +10,10 @@ in the world frame; the vehicle's own iron adds a constant field in the body fra
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:  # the random source of a simulation; a controller needs none
+    import numpy as np
 
 
 def wrap_angle(angle: float) -> float:

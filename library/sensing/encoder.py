@@ -8,8 +8,10 @@ from two grids offset by (k + ¼) grid constants (quadrature; the book misprints
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:  # the random source of a simulation; a controller needs none
+    import numpy as np
 
 TWO_PI = 2.0 * math.pi
 
@@ -180,6 +182,7 @@ class EncoderModel:
             The counter value [1].
 
         >>> enc = EncoderModel(100, missed_tick_probability=1.0)
+        >>> import numpy as np
         >>> enc.measure(1.0, np.random.default_rng(0))
         0
         """

@@ -8,8 +8,10 @@ attitude matrix D = R_z(ψ)R_y(θ)R_x(φ) of §4.2.1.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:  # the random source of a simulation; a controller needs none
+    import numpy as np
 
 STANDARD_GRAVITY = 9.80665
 
