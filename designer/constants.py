@@ -54,7 +54,8 @@ def evaluate(text: str, pos: SourcePosition, robot: RobotValues
     for problem in errors + type_errors:
         hint = problem.hint
         if problem.code == "E206":
-            hint = "a param value computed at build time reads numbers and `robot.PATH` values"
+            hint = ("a param value computed at build time reads numbers and `robot.PATH` "
+                    "values, not other params or inputs: write the number")
         robot.diagnostics.append(pos.diagnostic(problem.code, f"`{text}`: {problem.message}",
                                                 hint=hint))
     if errors or type_errors or kind is not Type.REAL:

@@ -53,6 +53,17 @@ def _expression_text(value: Any) -> Any:
     return value
 
 
+def _unit_text(value: Any) -> Any:
+    # `unit: 1` is what a pure number is naturally written as; YAML reads it as an integer.
+    if value == 1 and not isinstance(value, bool):
+        return "1"
+    return value
+
+
+UnitText = Annotated[str, BeforeValidator(_unit_text), WithJsonSchema(
+    {"anyOf": [{"type": "string"}, {"const": 1}],
+     "description": "an SI unit such as `m/s`, or 1 for a pure number"})]
+
 ExpressionText = Annotated[
     str, BeforeValidator(_expression_text), StringConstraints(min_length=1, max_length=4096),
     WithJsonSchema({"anyOf": [{"type": "string", "minLength": 1}, {"type": "number"}],
@@ -163,7 +174,7 @@ class ParamSpec(Strict):
 
     value: Number | list[Number] | Computed
     range: RangeValue | None = None
-    unit: str | None = None
+    unit: UnitText | None = None
     doc: str = ""
 
     @model_validator(mode="after")
@@ -225,7 +236,7 @@ class InputSpec(Strict):
     """
 
     kind: Literal["value", "activity"] = "value"
-    unit: str | None = None
+    unit: UnitText | None = None
     range: RangeValue | None = None
     shape: Annotated[list[Extent], Field(min_length=1, max_length=1)] | None = None
     doc: str = ""
@@ -241,7 +252,7 @@ class OutputSpec(Strict):
     """A network output: `{from: REF, unit: U}` or just `REF`."""
 
     source: RefLike = Field(alias="from")
-    unit: str | None = None
+    unit: UnitText | None = None
     doc: str = ""
 
 

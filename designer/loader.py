@@ -21,6 +21,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePosition
+from ib2c.designer.file_kinds import wrong_kind
 from ib2c.designer.language import COMMON_KEYS, FORM_KEYS, BehaviourSpec, NetworkSpec
 from ib2c.designer.yaml_source import YamlDocument, YMap, YNode, YSeq, read_file
 
@@ -43,6 +44,9 @@ def validate(document: YamlDocument) -> NetworkSpec:
     if not isinstance(root, YMap):
         raise DiagnosticError([root.position.diagnostic(
             "E103", "a network file is a mapping of keys (`ib2c:`, `network:`, …)")])
+    kind = wrong_kind(document, "network")
+    if kind is not None:
+        raise DiagnosticError([kind])
     if root.get("ib2c") is None:
         raise DiagnosticError([root.position.diagnostic(
             "E104", "missing format version", hint="start the file with `ib2c: 1`")])

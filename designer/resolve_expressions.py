@@ -8,12 +8,14 @@ in derived and state expressions.
 
 from __future__ import annotations
 
+import keyword
 from collections.abc import Callable
 
 from ib2c.designer import vectors as vector_uses
 from ib2c.designer.diagnostics import SourcePosition
 from ib2c.designer.dimensions import format_unit, handed_on, infer
 from ib2c.designer.expressions import (
+    FUNCTIONS,
     ExpressionError,
     Name,
     Number,
@@ -59,6 +61,11 @@ class ExpressionBuilding:
                 scope.error(key_pos, "E210", f"`{local}` is reserved and cannot name an input")
                 failed = True
                 continue
+            if unusable_name(local):
+                scope.error(key_pos, "E210", f"`{local}` {unusable_name(local)} and cannot name "
+                            "an input", hint=f"rename it, e.g. `{local}_value`")
+                failed = True
+                continue
             ref = scope.resolve(spec, pos)
             symbol = Symbol("input", f"{q}.input.{local}")
             if ref is not None and ref.shape:
@@ -74,15 +81,22 @@ class ExpressionBuilding:
         params: list[ParamIR] = []
         for pname, pspec in behaviour.params.items():
             key_pos = locate(root, (*where, "params", pname), key=True)
-            if pname in locals_ or pname in RESERVED_NAMES:
-                scope.error(key_pos, "E210", f"param `{pname}` clashes with "
-                            f"{'a reserved name' if pname in RESERVED_NAMES else 'an input'}")
+            if pname in locals_ or pname in RESERVED_NAMES or unusable_name(pname):
+                if pname in locals_:
+                    message, hint = f"param `{pname}` clashes with an input", None
+                else:
+                    why = "is reserved" if pname in RESERVED_NAMES else unusable_name(pname)
+                    message = f"`{pname}` {why} and cannot name a param"
+                    hint = f"rename it, e.g. `{pname}_value`"
+                scope.error(key_pos, "E210", message, hint=hint)
                 failed = True
                 continue
             value = self.scalar_param(scope, pspec, locate(root, (*where, "params", pname)),
                                       pname)
             if value is None:
                 failed = True
+                # declared anyway, so its uses raise no second error
+                locals_[pname] = Symbol("param", f"{q}.{pname}")
                 continue
             ir = ParamIR(f"{q}.{pname}", pname, value, pspec.range,
                          locate(root, (*where, "params", pname)), pspec.unit)
@@ -92,7 +106,7 @@ class ExpressionBuilding:
         state_symbols: dict[str, Symbol] = {}
         for sname in behaviour.state:
             key_pos = locate(root, (*where, "state", sname), key=True)
-            if sname in locals_ or sname in RESERVED_NAMES:
+            if sname in locals_ or sname in RESERVED_NAMES or unusable_name(sname):
                 scope.error(key_pos, "E210", f"state `{sname}` clashes with another name")
                 failed = True
                 continue
@@ -278,6 +292,19 @@ class ExpressionBuilding:
         if vectors is not None:
             resolved = vector_uses.expand(resolved, vectors[2])
         return ExprField(resolved, text, pos)
+
+
+def unusable_name(name: str) -> str | None:
+    """Why `name` cannot appear in an expression (`is a keyword`, `names a function`), or None.
+
+    >>> unusable_name("and"), unusable_name("min"), unusable_name("d_stop")
+    ('is a keyword', 'names a function', None)
+    """
+    if keyword.iskeyword(name) or name in ("and", "or", "not"):
+        return "is a keyword"
+    if name in FUNCTIONS:
+        return "names a function"
+    return None
 
 
 def _names_in(expr) -> list[Symbol]:

@@ -56,6 +56,7 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import BaseModel, Field, create_model, model_validator
 
 from ib2c.designer.diagnostics import DiagnosticError
+from ib2c.designer.file_kinds import wrong_kind
 from ib2c.designer.language import Identifier, Strict
 from ib2c.designer.loader import locate, validate_model
 from ib2c.designer.quantities import (
@@ -437,6 +438,9 @@ def validate(document: YamlDocument) -> RobotSpec:
     if not isinstance(root, YMap):
         raise DiagnosticError([root.position.diagnostic(
             "E103", "a robot file is a mapping of keys (`robot:`, `drive:`, `body:`, …)")])
+    kind = wrong_kind(document, "robot")
+    if kind is not None:
+        raise DiagnosticError([kind])
     spec = validate_model(document, RobotSpec)
     try:
         spec.kinematics()

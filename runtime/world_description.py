@@ -40,6 +40,7 @@ import numpy as np
 from pydantic import Field
 
 from ib2c.designer.diagnostics import DiagnosticError
+from ib2c.designer.file_kinds import wrong_kind
 from ib2c.designer.language import Identifier, Strict
 from ib2c.designer.loader import locate, validate_model
 from ib2c.designer.quantities import Angle, Coordinate, Length
@@ -212,6 +213,9 @@ def validate(document: YamlDocument, base: str = ".", *, allow_outside: bool = F
     if not isinstance(root, YMap):
         raise DiagnosticError([root.position.diagnostic(
             "E103", "a world file is a mapping of keys (`world:`, `walls:`, …)")])
+    kind = wrong_kind(document, "world")
+    if kind is not None:
+        raise DiagnosticError([kind])
     spec = validate_model(document, WorldSpec).model_copy(update={"base": base})
     for index, wall in enumerate(spec.walls + spec.doors):
         if wall.start == wall.end:

@@ -83,7 +83,16 @@ def _chosen(argv: Sequence[str] | None) -> str | None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script."""
-    words = list(sys.argv[1:] if argv is None else argv)
+    # Ctrl-C while the command's modules are still being imported (a second or more for
+    # `check`) is an interruption like any other, not a traceback through importlib.
+    try:
+        return _main(list(sys.argv[1:] if argv is None else argv))
+    except KeyboardInterrupt:
+        print("ib2c: interrupted", file=sys.stderr)
+        return 130
+
+
+def _main(words: list[str]) -> int:
     try:
         top, handlers = parser(words)
     except ModuleNotFoundError as error:
@@ -95,9 +104,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     configure(args.verbose - args.quiet)
     try:
         return int(handlers[args.command](args))
-    except KeyboardInterrupt:
-        print("ib2c: interrupted", file=sys.stderr)
-        return 130
     except ModuleNotFoundError as error:
         return _missing_extra(error, args.command)
     except BrokenPipeError:
