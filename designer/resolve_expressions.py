@@ -8,12 +8,14 @@ in derived and state expressions.
 
 from __future__ import annotations
 
+import keyword
 from collections.abc import Callable
 
 from ib2c.designer import vectors as vector_uses
 from ib2c.designer.diagnostics import SourcePosition
-from ib2c.designer.dimensions import format_unit, infer
+from ib2c.designer.dimensions import format_unit, handed_on, infer
 from ib2c.designer.expressions import (
+    FUNCTIONS,
     ExpressionError,
     Name,
     Number,
@@ -23,6 +25,7 @@ from ib2c.designer.expressions import (
     resolve,
     typecheck,
 )
+from ib2c.designer.expressions.ast import children
 from ib2c.designer.expressions.balance import balance
 from ib2c.designer.ir import ExpressionBehaviour, ExprField, LocalInput, ParamIR, Ref, StateIR
 from ib2c.designer.language import BehaviourSpec
@@ -30,6 +33,8 @@ from ib2c.designer.loader import locate
 from ib2c.designer.scope import Scope, reserved_output
 from ib2c.designer.yaml_source import YamlDocument, YScalar
 
+ANGLE_HINT = ("pass an angle in [rad]: scale the argument into one (`d / radius` with "
+              "`radius` in [m]), or correct the unit declared")
 RESERVED_NAMES = frozenset({"iota", "rating", "activity", "dt", "pi", "group"})
 
 
@@ -56,6 +61,11 @@ class ExpressionBuilding:
                 scope.error(key_pos, "E210", f"`{local}` is reserved and cannot name an input")
                 failed = True
                 continue
+            if unusable_name(local):
+                scope.error(key_pos, "E210", f"`{local}` {unusable_name(local)} and cannot name "
+                            "an input", hint=f"rename it, e.g. `{local}_value`")
+                failed = True
+                continue
             ref = scope.resolve(spec, pos)
             symbol = Symbol("input", f"{q}.input.{local}")
             if ref is not None and ref.shape:
@@ -71,15 +81,22 @@ class ExpressionBuilding:
         params: list[ParamIR] = []
         for pname, pspec in behaviour.params.items():
             key_pos = locate(root, (*where, "params", pname), key=True)
-            if pname in locals_ or pname in RESERVED_NAMES:
-                scope.error(key_pos, "E210", f"param `{pname}` clashes with "
-                            f"{'a reserved name' if pname in RESERVED_NAMES else 'an input'}")
+            if pname in locals_ or pname in RESERVED_NAMES or unusable_name(pname):
+                if pname in locals_:
+                    message, hint = f"param `{pname}` clashes with an input", None
+                else:
+                    why = "is reserved" if pname in RESERVED_NAMES else unusable_name(pname)
+                    message = f"`{pname}` {why} and cannot name a param"
+                    hint = f"rename it, e.g. `{pname}_value`"
+                scope.error(key_pos, "E210", message, hint=hint)
                 failed = True
                 continue
             value = self.scalar_param(scope, pspec, locate(root, (*where, "params", pname)),
                                       pname)
             if value is None:
                 failed = True
+                # declared anyway, so its uses raise no second error
+                locals_[pname] = Symbol("param", f"{q}.{pname}")
                 continue
             ir = ParamIR(f"{q}.{pname}", pname, value, pspec.range,
                          locate(root, (*where, "params", pname)), pspec.unit)
@@ -89,7 +106,7 @@ class ExpressionBuilding:
         state_symbols: dict[str, Symbol] = {}
         for sname in behaviour.state:
             key_pos = locate(root, (*where, "state", sname), key=True)
-            if sname in locals_ or sname in RESERVED_NAMES:
+            if sname in locals_ or sname in RESERVED_NAMES or unusable_name(sname):
                 scope.error(key_pos, "E210", f"state `{sname}` clashes with another name")
                 failed = True
                 continue
@@ -113,6 +130,21 @@ class ExpressionBuilding:
         units.update({symbol: scope.unit_of(ref) for symbol, ref in vectors.values()})
         units.update({Symbol("param", p.key): p.unit for p in (*params,
                                                                *scope.params.values())})
+        # Where each name's unit is declared, for the note of a unit mismatch.
+        origins: dict[Symbol, tuple[SourcePosition, str]] = {}
+        for local, ref, symbol in [(i.name, i.ref, i.symbol) for i in inputs] + [
+                (local, ref, symbol) for local, (symbol, ref) in vectors.items()]:
+            unit = units.get(symbol)
+            declared_at = scope.declared_at(ref)
+            if unit is not None and declared_at is not None:
+                origins[symbol] = (declared_at, scope.origin_note(ref, unit))
+            elif unit is not None:
+                origins[symbol] = (locate(root, (*where, "inputs", local)),
+                                   f"`{local}` reads `{ref.text}`, in [{unit}]")
+        for p in (*scope.params.values(), *params):
+            if p.unit is not None:
+                origins[Symbol("param", p.key)] = (p.pos, f"`{p.name}` is declared in "
+                                                          f"[{p.unit}] here")
         fixed = {p.name: p for p in scope.params.values()}
         fixed.update({p.name: p for p in params})
         elements: dict[str, LocalInput] = {}
@@ -142,7 +174,7 @@ class ExpressionBuilding:
 
         def field(loc: tuple, names: dict[str, Symbol]) -> ExprField | None:
             return self.expression(use, scope, loc, names, later, units,
-                                   (vector_table, index_of, element))
+                                   (vector_table, index_of, element), origins)
 
         outputs = []
         for oname in behaviour.outputs or {}:
@@ -156,10 +188,12 @@ class ExpressionBuilding:
             if f is not None:
                 outputs.append((oname, f))
                 # A dimensionless result is mostly a normalisation (`ramp(...)`) that a gain
-                # downstream makes physical; only physical units are handed on to be checked.
-                unit = format_unit(infer(f.expr, units.get)[0])
-                if unit not in (None, "1") and name in scope.declared:
+                # downstream makes physical; only physical units and angles are handed on.
+                unit = format_unit(handed_on(infer(f.expr, units.get)[0]))
+                if unit is not None and name in scope.declared:
                     scope.declared[name].outputs[oname] = unit
+                    scope.declared[name].origins[oname] = (
+                        locate(root, (*where, "outputs", oname)), f"{name}.{oname}")
         rating = field((*where, "rating"), base)
         activity = field((*where, "activity"), with_rating)
         derived = []
@@ -189,11 +223,14 @@ class ExpressionBuilding:
     def expression(self, use, scope: Scope, loc: tuple, names: dict[str, Symbol],
                    later: dict[str, str],
                    units: dict[Symbol, str | None] | None = None,
-                   vectors: tuple | None = None) -> ExprField | None:
+                   vectors: tuple | None = None,
+                   origins: dict[Symbol, tuple[SourcePosition, str]] | None = None
+                   ) -> ExprField | None:
         """Parse, resolve and type-check the expression at `loc` of the document.
 
         `vectors` is (vector inputs, index evaluation, element naming) of the behaviour
         (`ib2c.designer.vectors`); the field's tree has its vector uses expanded to scalars.
+        `origins` says where the unit of a name is declared, for a unit mismatch's notes.
         """
         root = use.document.root
         node = _node_at(use.document, loc)
@@ -242,13 +279,39 @@ class ExpressionBuilding:
             _, collisions = infer(resolved, units.get)
             for part, message in collisions:
                 span = ExpressionError(message, part.start, part.end, "E208")  # type: ignore[attr-defined]
-                scope.error(at(span), "E208", f"unit mismatch: {message}",
-                            hint="convert one side, or declare the units of inputs and params")
+                notes = tuple(dict.fromkeys(
+                    (where.file, where.line, where.column, text)
+                    for symbol in _names_in(part) if symbol in (origins or {})
+                    for where, text in [(origins or {})[symbol]]))
+                scope.error(at(span), "E208", f"unit mismatch: {message}", related=notes,
+                            hint=ANGLE_HINT if "takes an angle" in message else
+                            "convert one side (a gain param with a unit, such as "
+                            "`{value: 0.5, unit: m/rad}`), or correct the unit declared")
             if collisions:
                 return None
         if vectors is not None:
             resolved = vector_uses.expand(resolved, vectors[2])
         return ExprField(resolved, text, pos)
+
+
+def unusable_name(name: str) -> str | None:
+    """Why `name` cannot appear in an expression (`is a keyword`, `names a function`), or None.
+
+    >>> unusable_name("and"), unusable_name("min"), unusable_name("d_stop")
+    ('is a keyword', 'names a function', None)
+    """
+    if keyword.iskeyword(name) or name in ("and", "or", "not"):
+        return "is a keyword"
+    if name in FUNCTIONS:
+        return "names a function"
+    return None
+
+
+def _names_in(expr) -> list[Symbol]:
+    """The symbols `expr` reads, in the order they are written."""
+    if isinstance(expr, Name):
+        return [expr.symbol] if expr.symbol is not None else []
+    return [symbol for child in children(expr) for symbol in _names_in(child)]
 
 
 def _node_at(document: YamlDocument, loc: tuple) -> YScalar | None:
