@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml scripts/system-packages.sh
 	@bash scripts/system-packages.sh
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	@$(BIN)/python -m pip install --quiet --upgrade pip
-	@$(BIN)/python -m pip install --quiet -e '.[sim,hardware,test]'
+	@$(BIN)/python -m pip install --quiet -e '.[sim,sweep,hardware,test]'
 	@touch $(STAMP)
 
 test: setup

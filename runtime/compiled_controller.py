@@ -4,7 +4,7 @@
 once into a shared library in a cache folder named by the hash of its sources, flags and
 compiler (`controller_cache()`), loads it with ctypes and offers what
 `ib2c.runtime.simulation.Simulation` asks of a controller, as the generated Python controller
-does: `input_names`, `input_shapes`, `output_names`, `reset`, `step_values`, `outputs`, `row`
+does: `input_names`, `input_shapes`, `output_names`, `reset`, `set_param`, `step_values`, `outputs`, `row`
 and `signal` — software in the loop. Besides the generated C ABI (`BASE_c.h`) the library holds
 one more function, `PREFIX_sil_signals`, compiled from the generated C++ header: every signal
 of the last cycle (`Controller::signals()`), which the pose estimates read. A network that
@@ -206,6 +206,9 @@ class CompiledController:
         self._signals = library[f"{prefix}_sil_signals"]
         self._signals.argtypes = [handle, double_p]
         self._signals.restype = size
+        self._set_param = library[f"{prefix}_set_param"]
+        self._set_param.argtypes = [handle, ctypes.c_char_p, ctypes.c_double]
+        self._set_param.restype = ctypes.c_int
         counts = [library[f"{prefix}_{what}_count"] for what in ("input", "output", "column")]
         for function in counts:
             function.restype = size
@@ -238,6 +241,11 @@ class CompiledController:
         self._reset(self.handle)
         self.cycle = 0
         self.signal_cycle = -1
+
+    def set_param(self, key: str, value: float) -> None:
+        """Change a param between cycles (`reset` keeps it); KeyError if there is none."""
+        if self._set_param(self.handle, key.encode(), float(value)):
+            raise KeyError(key)
 
     def step_values(self, inputs: list[float]) -> None:
         """Run one cycle with inputs in input-column order (vectors element by element)."""

@@ -3,7 +3,7 @@
 `GeneratedController(ir)` renders the network's Python controller (`ib2c.codegen`), loads it
 as a module without writing a file, and offers what `ib2c.runtime.simulation.Simulation` asks
 of a controller, as the reference interpreter does: `input_names`, `input_shapes`,
-`output_names`, `reset`, `step_values`, `outputs`, `row`, `signal` (any signal of the last
+`output_names`, `reset`, `set_param`, `step_values`, `outputs`, `row`, `signal` (any signal of the last
 cycle, for the pose estimates), `map_images` and `plans`. Its trace equals the interpreter's
 (the generated code evaluates the same formulas in the same order), only faster.
 """
@@ -48,6 +48,10 @@ class GeneratedController:
         """Back to the state before the first cycle."""
         self.controller.reset()
         self.frame_cycle = -1
+
+    def set_param(self, key: str, value: float) -> None:
+        """Change a param between cycles; KeyError if there is none called `key`."""
+        self.controller.set_param(key, value)
 
     def step_values(self, inputs: list[float]) -> None:
         """Run one cycle with inputs in input-column order (vectors element by element)."""

@@ -26,6 +26,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ib2c.designer.ir import NetworkIR
+from ib2c.runtime.param_values import value_problem
 
 DISPLAY_RATE = 25.0
 """Frames per second the page gets at most [Hz]."""
@@ -130,15 +131,11 @@ class MonitorSession:
             if param is None:
                 raise CommandRefused(f"no param `{command.get('key')}`")
             value = command.get("value")
-            if not isinstance(value, int | float) or not math.isfinite(value):
+            if not isinstance(value, int | float):
                 raise CommandRefused(f"`{param.key}`: {value!r} is not a finite number")
-            if param.range is None:
-                raise CommandRefused(f"`{param.key}` declares no range: it is fixed at "
-                                     f"{param.value:g}, the value the proofs hold for")
-            low, high = param.range
-            if not low <= value <= high:
-                raise CommandRefused(f"`{param.key}` = {value:g} is outside its declared range "
-                                     f"[{low:g}, {high:g}], where the proofs hold")
+            problem = value_problem(self.ir, param.key, float(value))
+            if problem is not None:
+                raise CommandRefused(problem)
             if not hasattr(self.controller, "set_param"):
                 raise CommandRefused("tuning params needs the interpreter")
             return

@@ -156,7 +156,8 @@ class Simulation:
             start: tuple[float, float, float] | None = None,
             progress: Callable[[int, int], None] | None = None,
             stop_when_done: bool = False,
-            on_cycle: Callable[[SimulationResult], None] | None = None) -> SimulationResult:
+            on_cycle: Callable[[SimulationResult], None] | None = None,
+            max_collisions: int | None = None) -> SimulationResult:
         """Simulate `seconds` of simulated time from `start` (default: the world's).
 
         Args:
@@ -168,6 +169,7 @@ class Simulation:
             stop_when_done: end early once every goal of the world is reached.
             on_cycle: called with the result once a cycle is recorded, before its commands are
                 applied; a live recorder may write out and clear the per-cycle lists.
+            max_collisions: end early once the run has more collisions than this.
         """
         backend = self.backend
         controller = self.controller
@@ -241,6 +243,8 @@ class Simulation:
             if progress is not None and not endless:
                 progress(cycle + 1, total)
             if stop_when_done and backend.world.goals and readings["goals_left"] == 0.0:
+                break
+            if max_collisions is not None and backend.collisions > max_collisions:
                 break
         _take_snapshots(result, maps, plans, backend.time)
         result.collisions = backend.collisions

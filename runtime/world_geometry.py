@@ -133,6 +133,34 @@ class WorldGeometry:
                     return True
         return any(_convex_overlap(outline, polygon) for polygon in self._near(middle, reach))
 
+    def clearances(self, points: np.ndarray, chunk: int = 256) -> np.ndarray:
+        """Distance from every point (n, 2) to the nearest obstacle edge or circle [m].
+
+        inf in a world without obstacles; a point inside a polygon measures to its edge.
+
+        >>> world = WorldGeometry([box_polygon((2.0, 0.0), (0.2, 2.0), 0.0)], [(0, 3, 0.5)])
+        >>> world.clearances(np.array([[0.0, 0.0], [0.0, 2.0]])).round(9).tolist()
+        [1.9, 0.5]
+        """
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        nearest = np.full(len(points), np.inf)
+        start, edge = self.segment_start, self.segment_end - self.segment_start
+        length2 = np.maximum((edge * edge).sum(axis=1), 1e-300)
+        # Points in chunks, so a long run against a map's many edges stays small in memory.
+        for first in range(0, len(points), chunk):
+            block = points[first:first + chunk]
+            if len(start):
+                to_point = block[:, None, :] - start[None, :, :]
+                t = np.clip((to_point * edge[None]).sum(axis=2) / length2, 0.0, 1.0)
+                offset = to_point - t[:, :, None] * edge[None]
+                nearest[first:first + chunk] = np.hypot(offset[..., 0], offset[..., 1]).min(axis=1)
+            if len(self.circles):
+                gap = np.hypot(block[:, None, 0] - self.circles[None, :, 0],
+                               block[:, None, 1] - self.circles[None, :, 1]) - self.circles[:, 2]
+                nearest[first:first + chunk] = np.minimum(nearest[first:first + chunk],
+                                                          gap.min(axis=1))
+        return nearest
+
     def _near(self, point: np.ndarray, reach: float) -> list[np.ndarray]:
         """The polygons whose bounding circle comes within `reach` of `point`."""
         return [p for p in self.polygons

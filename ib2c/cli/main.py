@@ -16,7 +16,8 @@ from ib2c.cli.console import configure
 
 # Modules of the extras (pyproject.toml): a command that needs one names the extra to install.
 EXTRAS = {"pymunk": "sim", "pybullet": "sim", "matplotlib": "sim", "mcap": "sim", "PIL": "sim",
-          "aiohttp": "sim", "tqdm": "sim", "serial": "hardware", "cobs": "hardware"}
+          "aiohttp": "sim", "tqdm": "sim", "serial": "hardware", "cobs": "hardware",
+          "dask": "sweep", "distributed": "sweep"}
 NEEDS_BOTH = frozenset({"run"})  # a robot run records its trace like a simulated one
 
 COMMANDS: tuple[tuple[str, str], ...] = (
@@ -26,12 +27,13 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("trace", "run the reference interpreter over an input trace"),
     ("generate", "generate a Python or C++ controller"),
     ("sim", "run a network in simulation"),
+    ("sweep", "many simulation runs over seeds, worlds and params, on Dask"),
     ("run", "run a network on a robot over a serial link"),
     ("replay", "show a recorded MCAP trace on the monitor page"),
     ("emulate", "run the reference firmware as a simulated robot on a pty"),
     ("skills", "list the library's skills and their signatures"),
     ("fmt", "rewrite network files as plain YAML (quoted expressions)"),
-    ("schema", "print the JSON Schema of network, robot or world files"),
+    ("schema", "print the JSON Schema of network, robot, world or sweep files"),
 )
 
 

@@ -1,7 +1,8 @@
 """Run a network in simulation and write its trace and plots.
 
 `ib2c sim NET.yaml --robot ROBOT.yaml --world WORLD.yaml [--backend pymunk|pybullet]
-[--controller interpreter|python|cpp] [--seconds T] [--seed S] [--bind NAME=SOURCE ...] [-o DIR]`
+[--controller interpreter|python|cpp] [--seconds T] [--seed S] [--bind NAME=SOURCE ...]
+[--param NAME=VALUE ...] [--start X,Y,THETA | --random-start] [-o DIR]`
 
 The network's inputs read the robot's readings by name and its outputs drive the robot's
 body velocity (see `ib2c.runtime.binding` and `ib2c.runtime.readings`); the robot defaults to the
@@ -71,6 +72,17 @@ def _start_problem(robot, world, start) -> str | None:
     return None
 
 
+def _random_start(robot, world, seed_value: int) -> tuple[tuple[float, float, float] | None,
+                                                          str | None]:
+    """The free start `--random-start` draws from the seed, or why there is none."""
+    from ib2c.runtime.free_starts import NoFreeStart, random_start
+
+    try:
+        return random_start(world.geometry(), body_reach(robot.body), seed_value), None
+    except NoFreeStart as error:
+        return None, f"--random-start: {error}"
+
+
 def configure(parser) -> None:
     """Arguments of `ib2c sim`."""
     add_network_argument(parser)
@@ -96,8 +108,15 @@ def configure(parser) -> None:
     parser.add_argument("--bind", action="append", default=[], metavar="NAME=SOURCE",
                         help="network input ← reading (`distance=front`, `go=1`) or body "
                         "command ← output (`omega=rot*1.5`); repeatable")
-    parser.add_argument("--start", type=pose, metavar="X,Y,THETA", help="start pose [m, m, rad] "
+    starts = parser.add_mutually_exclusive_group()
+    starts.add_argument("--start", type=pose, metavar="X,Y,THETA", help="start pose [m, m, rad] "
                         "(default: the world's)")
+    starts.add_argument("--random-start", action="store_true", help="start from a free pose "
+                        "of the world drawn from --seed (clear of every obstacle by the body's "
+                        "reach plus 0.1 m)")
+    parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                        help="run with a param's value (`v_cruise=0.3`, `stop.d_stop=0.25`, by "
+                        "its qualified name) inside its declared range; repeatable")
     parser.add_argument("--max-collisions", type=count, metavar="N",
                         help="exit 1 when the run has more than N collisions")
     parser.add_argument("--until-goals", action="store_true",
@@ -114,6 +133,22 @@ def configure(parser) -> None:
     add_monitor_arguments(parser)
     parser.add_argument("-o", "--output", metavar="DIR", help="output directory "
                         "(default: out/NETWORK/)")
+
+
+def run_settings(start, params: dict[str, float]) -> dict[str, str]:
+    """The start pose and the params a run was given, for the trace's metadata.
+
+    >>> run_settings((1.0, 2.0, 0.5), {"v_cruise": 0.3})
+    {'start': '1.0,2.0,0.5', 'params': 'v_cruise=0.3'}
+    >>> run_settings(None, {})
+    {}
+    """
+    settings = {}
+    if start is not None:
+        settings["start"] = ",".join(repr(float(v)) for v in start)
+    if params:
+        settings["params"] = ",".join(f"{key}={value!r}" for key, value in params.items())
+    return settings
 
 
 def pose_modules(ir) -> list[str]:
@@ -211,6 +246,7 @@ def run(args) -> int:
     from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
     from ib2c.runtime.controllers import make_controller
     from ib2c.runtime.mcap_trace import write_run
+    from ib2c.runtime.param_values import ParamValueError, apply_params, parse_param_options
     from ib2c.runtime.run_description import RunDescription
     from ib2c.runtime.simulation import Simulation
     from ib2c.runtime.world_description import WorldSpec, load_world
@@ -234,7 +270,10 @@ def run(args) -> int:
     except DiagnosticError as error:
         print_error(error)
         return EXIT_ERRORS
-    problem = _start_problem(robot, world, start)
+    if args.random_start:
+        start, problem = _random_start(robot, world, args.seed)
+    else:
+        problem = _start_problem(robot, world, start)
     if problem:
         print(visible(f"ib2c: {problem}"), file=sys.stderr)
         return EXIT_ERRORS
@@ -248,6 +287,11 @@ def run(args) -> int:
     estimate, code = _estimate(ir, args.estimate)
     if estimate is None:
         return code
+    try:
+        params = parse_param_options(ir, args.param)
+    except ParamValueError as error:
+        print(visible(f"ib2c: {error}"), file=sys.stderr)
+        return EXIT_USAGE
     compared = [name for name in pose_modules(ir)
                 if estimate and name != estimate[0].rsplit(".", 1)[0]]
     monitor = Monitor()
@@ -260,6 +304,7 @@ def run(args) -> int:
             args.controller is None and (args.violations is not None
                                          or args.monitor is not None))
         kind, controller = make_controller(args.controller, ir, monitor if watched else None)
+        apply_params(controller, params)
         simulation = Simulation(controller, backend,
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 input_bindings=inputs, output_bindings=outputs,
@@ -294,7 +339,8 @@ def run(args) -> int:
             network=Path(args.network), seed=args.seed, robot=robot, world=world,
             # not the controller: every controller writes the same bytes
             settings={"backend": args.backend, "network_name": ir.name,
-                      "body_reach": f"{body_reach(robot.body):g}"})
+                      "body_reach": f"{body_reach(robot.body):g}",
+                      **run_settings(start, params)})
         written = write_run(run_result, directory, description)
         if plots is not None:
             written += plots.wait()

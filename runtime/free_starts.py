@@ -1,0 +1,64 @@
+"""Random free start poses (`ib2c sim --random-start`, a sweep's `start: random`).
+
+A pose is drawn uniformly over the bounding box of the world's obstacles, its heading uniformly
+in [-π, π), and kept when the robot stands clear: no obstacle within the body's reach plus
+`START_MARGIN` of its origin, and enclosed, every one of `ENCLOSING_RAYS` rays from it hitting an
+obstacle (a pose in the box's corner outside an L-shaped house is not inside the world). The
+draws come from a generator seeded by the run's seed alone, so a seed names one start.
+
+>>> from ib2c.runtime.world_description import WorldSpec
+>>> from ib2c.runtime.world_geometry import segment_polygon, WorldGeometry
+>>> walls = [((-2, -2), (2, -2)), ((2, -2), (2, 2)), ((2, 2), (-2, 2)), ((-2, 2), (-2, -2))]
+>>> geometry = WorldGeometry([segment_polygon(a, b, 0.1) for a, b in walls], [])
+>>> x, y, theta = random_start(geometry, 0.2, 7)
+>>> max(abs(x), abs(y)) <= 2 - 0.05 - 0.2 - START_MARGIN, random_start(geometry, 0.2, 7) == (x, y, theta)
+(True, True)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ib2c.runtime.world_geometry import WorldGeometry
+
+START_MARGIN = 0.1  # clearance beyond the body's reach [m]
+ENCLOSING_RAYS = 8
+ATTEMPTS = 10_000
+STREAM = 0x5_7A27  # mixed into the seed, so the start's draws are not the sensor noise's
+
+
+class NoFreeStart(ValueError):
+    """The world leaves no free pose for the body (or has no obstacles to bound it)."""
+
+
+def random_start(geometry: WorldGeometry, reach: float, seed: int) -> tuple[float, float, float]:
+    """A free, enclosed pose (x [m], y [m], heading [rad]) drawn from `seed`.
+
+    Args:
+        geometry: the world's obstacles.
+        reach: how far the body reaches from the robot's origin [m].
+        seed: the run's seed.
+
+    Raises:
+        NoFreeStart: an empty world, or no free pose within `ATTEMPTS` draws.
+    """
+    x_min, y_min, x_max, y_max = geometry.bounds()
+    if not (x_max > x_min and y_max > y_min):
+        raise NoFreeStart("a random start needs a world whose obstacles enclose an area; this "
+                          "world has none")
+    generator = np.random.default_rng([seed, STREAM])
+    angles = np.linspace(0.0, 2.0 * math.pi, ENCLOSING_RAYS, endpoint=False)
+    directions = np.column_stack([np.cos(angles), np.sin(angles)])
+    reach_limit = math.hypot(x_max - x_min, y_max - y_min)
+    for _ in range(ATTEMPTS):
+        x, y = generator.uniform((x_min, y_min), (x_max, y_max))
+        theta = generator.uniform(-math.pi, math.pi)
+        if geometry.overlaps_circle((x, y), reach + START_MARGIN):
+            continue
+        ranges, _ = geometry.cast(np.tile((x, y), (ENCLOSING_RAYS, 1)), directions, reach_limit)
+        if np.isfinite(ranges).all():
+            return (float(x), float(y), float(theta))
+    raise NoFreeStart(f"no pose with {reach + START_MARGIN:g} m of clearance (the body's reach "
+                      f"{reach:g} m plus {START_MARGIN:g} m) found in {ATTEMPTS} draws")
