@@ -23,6 +23,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import os
 import shlex
 from dataclasses import asdict, dataclass
 
@@ -74,10 +75,10 @@ class RunTask:
 
     def replay_command(self) -> str:
         """The `ib2c sim` command that runs this run again, alone."""
-        words = ["ib2c", "sim", self.network]
+        words = ["ib2c", "sim", _shown(self.network)]
         if self.robot is not None:
-            words += ["--robot", self.robot]
-        words += ["--world", self.world, "--backend", self.backend, "--controller",
+            words += ["--robot", _shown(self.robot)]
+        words += ["--world", _shown(self.world), "--backend", self.backend, "--controller",
                   self.controller, "--seconds", f"{self.seconds:g}", "--seed",
                   str(self.noise_seed)]
         if self.random_start:
@@ -87,6 +88,12 @@ class RunTask:
         for key, value in self.params:
             words += ["--param", f"{key}={value!r}"]
         return shlex.join(words)
+
+
+def _shown(path: str) -> str:
+    """`path` relative to the working folder when it lies inside it."""
+    relative = os.path.relpath(path)
+    return path if relative.startswith("..") else relative
 
 
 def noise_seed(seed: int, world_index: int) -> int:
@@ -100,7 +107,12 @@ def noise_seed(seed: int, world_index: int) -> int:
 
 
 def plan(spec: SweepSpec, network: str, robot: str | None) -> list[RunTask]:
-    """Every run of the sweep in table order; `network`, `robot` are the resolved paths."""
+    """Every run of the sweep in table order; `network`, `robot` are the resolved paths.
+
+    The tasks name every file by its absolute path: a worker may run in another folder.
+    """
+    network = os.path.abspath(network)
+    robot = os.path.abspath(robot) if robot is not None else None
     keys = tuple(spec.params)
     combinations = list(itertools.product(*(spec.params[key] for key in keys)))
     tasks = []
@@ -109,7 +121,7 @@ def plan(spec: SweepSpec, network: str, robot: str | None) -> list[RunTask]:
         for values in combinations:
             for seed, derived in seeds:
                 tasks.append(RunTask(
-                    index=len(tasks), network=network, robot=robot, world=spec.path(world),
+                    index=len(tasks), network=network, robot=robot, world=os.path.abspath(spec.path(world)),
                     world_index=world_index, backend=spec.backend,
                     controller=spec.controller, seconds=float(spec.seconds),
                     until_goals=spec.stop.goals, max_collisions=spec.stop.collisions,

@@ -124,6 +124,9 @@ def _goal_times(table: Table) -> str | None:
         axes[0].hist([t[0] for t in mine], bins=20, alpha=0.6, label=world)
         if last:
             axes[1].hist(last, bins=20, alpha=0.6, label=world)
+    if not axes[1].patches:
+        axes[1].text(0.5, 0.5, "no run reached every goal", ha="center", va="center",
+                     transform=axes[1].transAxes)
     for axis, title in zip(axes, ("time to the first goal [s]", "time to every goal [s] "
                                   "(runs that reached all)"), strict=True):
         axis.set_title(title, fontsize="medium")
@@ -208,7 +211,7 @@ def write_report(path, title: str, table: Table, replay: dict[int, str],
                       html.escape(row["exit"]) + (f": {html.escape(row['error'])}"
                                                   if row["error"] else ""),
                       f"{row['goals_reached']}/{row['goals']}", row["collisions"],
-                      row["min_clearance"],
+                      f"{float(row['min_clearance']):.3f}" if row["min_clearance"] else "",
                       f"<code>{html.escape(replay.get(run, ''))}</code>"])
     parts += ["<h2>Worst runs</h2>", _html_table(header, lines)]
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'>"

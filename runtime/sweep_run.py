@@ -88,6 +88,11 @@ def _number(value: float) -> str:
     return repr(float(value))
 
 
+def _time(value: float) -> str:
+    """A simulated time [s], rid of the ticks' rounding (1.8499999999999999 → 1.85)."""
+    return repr(round(float(value), 9))
+
+
 def _goal_times(result, goals: int, dt: float) -> list[float]:
     """When each goal reached was reached [s]: the first recorded cycle with fewer left."""
     reached = result.goals_reached
@@ -164,18 +169,19 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     else:
         reason = "time"
     success = reached == goals if goals else result.collisions == 0
-    row = (*head, *map(_number, start), *params, reason, str(int(success)), _number(simulated),
+    row = (*head, *map(_number, start), *params, reason, str(int(success)), _time(simulated),
            str(goals), str(reached),
-           ";".join(_number(t) for t in _goal_times(result, goals, ir.dt)), _number(distance),
+           ";".join(_time(t) for t in _goal_times(result, goals, ir.dt)), _number(distance),
            str(result.collisions), _number(clearance),
            str(len(monitor.violations)) if monitor is not None else "", "")
     kept = ""
     if keep == "all" or (keep == "failures" and not success):
-        kept = _keep_trace(result, task, robot, world, Path(traces) / f"run-{task.index:05d}")
+        kept = _keep_trace(result, task, robot, world, start,
+                           Path(traces) / f"run-{task.index:05d}")
     return RunOutcome(row, time.perf_counter() - began, time.process_time() - began_cpu, kept)
 
 
-def _keep_trace(result, task: RunTask, robot, world, folder: Path) -> str:
+def _keep_trace(result, task: RunTask, robot, world, start, folder: Path) -> str:
     """Write the run's trace files (`ib2c sim`'s, without plots) into `folder`."""
     from ib2c.cli.sim_command import run_settings
     from ib2c.runtime.mcap_trace import write_run
@@ -184,7 +190,6 @@ def _keep_trace(result, task: RunTask, robot, world, folder: Path) -> str:
     description = RunDescription(
         network=Path(task.network), seed=task.noise_seed, robot=robot, world=world,
         settings={"backend": task.backend, "network_name": result.network,
-                  **run_settings(tuple(result.pose[0][1:]) if task.random_start else None,
-                                 dict(task.params))})
+                  **run_settings(start if task.random_start else None, dict(task.params))})
     write_run(result, folder, description)
     return str(folder)

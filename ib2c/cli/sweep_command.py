@@ -136,7 +136,7 @@ def run(args) -> int:
     try:
         if remaining:
             client = open_cluster(args.workers, args.scheduler, args.dashboard)
-            run_tasks(client, remaining, digest, str(folder / "traces"), args.keep_traces,
+            run_tasks(client, remaining, digest, str(folder.resolve() / "traces"), args.keep_traces,
                       finished, failed)
     except KeyboardInterrupt:
         interrupted = True
