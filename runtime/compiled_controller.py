@@ -4,11 +4,12 @@
 once into a shared library in a cache folder named by the hash of its sources, flags and
 compiler (`controller_cache()`), loads it with ctypes and offers what
 `ib2c.runtime.simulation.Simulation` asks of a controller, as the generated Python controller
-does: `input_names`, `input_shapes`, `output_names`, `reset`, `set_param`, `step_values`, `outputs`, `row`
-and `signal` — software in the loop. Besides the generated C ABI (`BASE_c.h`) the library holds
-one more function, `PREFIX_sil_signals`, compiled from the generated C++ header: every signal
-of the last cycle (`Controller::signals()`), which the pose estimates read. A network that
-builds maps or plans (whose images the Python skills give) cannot run compiled in the loop.
+does: `input_names`, `input_shapes`, `output_names`, `reset`, `set_param`, `step_values`,
+`outputs`, `row` and `signal` — software in the loop. Besides the generated C ABI (`BASE_c.h`)
+the library holds one more function, `PREFIX_sil_signals`, compiled from the generated C++
+header: every signal of the last cycle (`Controller::signals()`), which the pose estimates
+read. A network that builds maps or plans (whose images the Python skills give) cannot run
+compiled in the loop.
 """
 
 from __future__ import annotations

@@ -11,8 +11,10 @@ draws come from a generator seeded by the run's seed alone, so a seed names one 
 >>> walls = [((-2, -2), (2, -2)), ((2, -2), (2, 2)), ((2, 2), (-2, 2)), ((-2, 2), (-2, -2))]
 >>> geometry = WorldGeometry([segment_polygon(a, b, 0.1) for a, b in walls], [])
 >>> x, y, theta = random_start(geometry, 0.2, 7)
->>> max(abs(x), abs(y)) <= 2 - 0.05 - 0.2 - START_MARGIN, random_start(geometry, 0.2, 7) == (x, y, theta)
-(True, True)
+>>> max(abs(x), abs(y)) <= 2 - 0.05 - 0.2 - START_MARGIN
+True
+>>> random_start(geometry, 0.2, 7) == (x, y, theta)
+True
 """
 
 from __future__ import annotations

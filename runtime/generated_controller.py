@@ -3,9 +3,9 @@
 `GeneratedController(ir)` renders the network's Python controller (`ib2c.codegen`), loads it
 as a module without writing a file, and offers what `ib2c.runtime.simulation.Simulation` asks
 of a controller, as the reference interpreter does: `input_names`, `input_shapes`,
-`output_names`, `reset`, `set_param`, `step_values`, `outputs`, `row`, `signal` (any signal of the last
-cycle, for the pose estimates), `map_images` and `plans`. Its trace equals the interpreter's
-(the generated code evaluates the same formulas in the same order), only faster.
+`output_names`, `reset`, `set_param`, `step_values`, `outputs`, `row`, `signal` (any signal of
+the last cycle, for the pose estimates), `map_images` and `plans`. Its trace equals the
+interpreter's (the generated code evaluates the same formulas in the same order), only faster.
 """
 
 from __future__ import annotations

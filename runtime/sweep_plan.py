@@ -115,13 +115,14 @@ def plan(spec: SweepSpec, network: str, robot: str | None) -> list[RunTask]:
     robot = os.path.abspath(robot) if robot is not None else None
     keys = tuple(spec.params)
     combinations = list(itertools.product(*(spec.params[key] for key in keys)))
-    tasks = []
+    tasks: list[RunTask] = []
     for world_index, world in enumerate(spec.worlds):
         seeds = [(seed, noise_seed(seed, world_index)) for seed in spec.seeds]
         for values in combinations:
             for seed, derived in seeds:
                 tasks.append(RunTask(
-                    index=len(tasks), network=network, robot=robot, world=os.path.abspath(spec.path(world)),
+                    index=len(tasks), network=network, robot=robot,
+                    world=os.path.abspath(spec.path(world)),
                     world_index=world_index, backend=spec.backend,
                     controller=spec.controller, seconds=float(spec.seconds),
                     until_goals=spec.stop.goals, max_collisions=spec.stop.collisions,

@@ -131,16 +131,16 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
             else tuple(world.start)
         if body_overlaps(world.geometry(), robot.body, start):
             raise NoFreeStart("the world's start overlaps an obstacle")
-    except NoFreeStart as error:
+    except NoFreeStart as refused:
         row = (*head, "", "", "", *params, "start", "0", "0.0", str(goals), "0", "", "0.0", "0",
-               "", "", str(error))
+               "", "", str(refused))
         return RunOutcome(row, time.perf_counter() - began, time.process_time() - began_cpu, "")
     monitor = Monitor() if task.controller == "interpreter" else None
     _, controller = make_controller(task.controller, ir, monitor)
     for key, value in task.params:
         controller.set_param(key, value)
     backend = make_backend(task.backend, robot, world, ir.dt)
-    error = ""
+    message = ""
     try:
         simulation = Simulation(controller, backend, trace_columns=ir.trace_columns(),
                                 network=ir.name)
@@ -148,12 +148,12 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
                                 stop_when_done=task.until_goals,
                                 max_collisions=task.max_collisions)
     except CycleError as failure:
-        error, result = str(failure), None
+        message, result = str(failure), None
     finally:
         backend.close()
     if result is None:
         row = (*head, *map(_number, start), *params, "error", "0", "0.0", str(goals), "0", "",
-               "0.0", "0", "", "", error)
+               "0.0", "0", "", "", message)
         return RunOutcome(row, time.perf_counter() - began, time.process_time() - began_cpu, "")
     simulated = len(result.pose) * ir.dt
     trajectory = result.trajectory

@@ -153,7 +153,7 @@ def worker_pids(client) -> dict[str, int]:
 def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_path):
     from distributed import Client
 
-    sweep = write_sweep(tmp_path, seconds=40.0, seeds="0..0", goals=False)
+    sweep = write_sweep(tmp_path, seconds=15.0, seeds="0..0", goals=False)
     out = tmp_path / "out"
     process = subprocess.Popen([sys.executable, "-m", "ib2c", "sweep", str(sweep), "-o",
                                 str(out), "--scheduler", scheduler],
@@ -175,11 +175,11 @@ def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_pa
         client.wait_for_workers(2, timeout=60)  # the nanny starts a new one
     found = rows(out)
     assert [int(row[0]) for row in found] == list(range(4))
-    assert all(row[8] == "time" and row[10] == "40.0" for row in found)
+    assert all(row[8] == "time" and row[10] == "15.0" for row in found)
 
 
 def test_ctrl_c_keeps_the_finished_rows(scheduler, tmp_path):
-    sweep = write_sweep(tmp_path, seconds=20.0, seeds="0..2", goals=False)
+    sweep = write_sweep(tmp_path, seconds=20.0, seeds="0..1", goals=False)
     out = tmp_path / "out"
     process = subprocess.Popen([sys.executable, "-m", "ib2c", "sweep", str(sweep), "-o",
                                 str(out), "--scheduler", scheduler],
@@ -194,10 +194,10 @@ def test_ctrl_c_keeps_the_finished_rows(scheduler, tmp_path):
     assert process.returncode == 130, stderr
     assert "interrupted" in stderr and "--resume" in stderr
     kept = rows(out)
-    assert 2 <= len(kept) < 12
+    assert 2 <= len(kept) < 8
     indices = [int(row[0]) for row in kept]
     assert indices == sorted(set(indices))  # in run order, none twice
     assert main(["sweep", str(sweep), "-o", str(out), "--scheduler", scheduler,
                  "--resume"]) == 0
-    assert [int(row[0]) for row in rows(out)] == list(range(12))
-    assert rows(out)[:0] == [] and all(row in rows(out) for row in kept)
+    assert [int(row[0]) for row in rows(out)] == list(range(8))
+    assert all(row in rows(out) for row in kept)

@@ -1,4 +1,4 @@
-"""Sweep files and the run options they build on, without Dask: diagnostics, plan, params, starts."""
+"""Sweep files and the run options they build on, without Dask: diagnostics, params, starts."""
 
 from __future__ import annotations
 
