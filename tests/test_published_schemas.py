@@ -15,7 +15,8 @@ ROOT = Path(__file__).resolve().parent.parent
 FILES = {"network": sorted(ROOT.glob("examples/*/network.yaml")),
          "robot": sorted(ROOT.glob("examples/robots/*.yaml")) + [ROOT / "examples" / "hardware"
                                                                   / "robot.yaml"],
-         "world": sorted(ROOT.glob("examples/worlds/*.yaml"))}
+         "world": sorted(ROOT.glob("examples/worlds/*.yaml")),
+         "sweep": sorted(ROOT.glob("examples/sweeps/*.yaml"))}
 
 
 @pytest.mark.parametrize("kind", sorted(SCHEMA_IDS))

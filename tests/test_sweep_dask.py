@@ -25,6 +25,7 @@ pytest.importorskip("distributed")
 from ib2c.cli.main import main  # noqa: E402
 
 FOLDER = Path("tests/fixtures/sweep").resolve()
+WORLDS = Path("tests/worlds").resolve()
 
 
 def write_sweep(folder: Path, *, seconds: float = 2.0, seeds: str = "0..1",
@@ -32,7 +33,7 @@ def write_sweep(folder: Path, *, seconds: float = 2.0, seeds: str = "0..1",
     """A sweep of 2 worlds × 2 cruise speeds × the seeds, random starts."""
     path = folder / "sweep.yaml"
     path.write_text(f"ib2c: 1\nsweep: t\nnetwork: {FOLDER / 'turn_and_stop_ranged.yaml'}\n"
-                    f"worlds: [{FOLDER / 'box.yaml'}, {FOLDER / 'corner.yaml'}]\n"
+                    f"worlds: [{WORLDS / 'box.yaml'}, {WORLDS / 'corner.yaml'}]\n"
                     f"seconds: {seconds}\nstop: {{goals: {str(goals).lower()}}}\n"
                     f"seeds: {seeds}\nparams: {{v_cruise: [0.3, 0.5]}}\nstart: random\n")
     return path

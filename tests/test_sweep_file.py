@@ -15,7 +15,7 @@ from ib2c.runtime.sweep_description import validate
 
 FOLDER = "tests/fixtures/sweep"
 NETWORK = f"{FOLDER}/turn_and_stop_ranged.yaml"
-BOX = f"{FOLDER}/box.yaml"
+BOX = "tests/worlds/box.yaml"
 
 
 def diagnostics(text: str):
