@@ -83,6 +83,20 @@ def validate_model(document: YamlDocument, model: type[ModelT]) -> ModelT:
         raise DiagnosticError(_diagnostics(exc, root, document.file, model)) from None
 
 
+def validate_mapping(document: YamlDocument, model: type[ModelT], keys: str) -> ModelT:
+    """`validate_model` of a description file whose root must be a mapping of `keys`.
+
+    Raises:
+        DiagnosticError: `E103` at the root when it is no mapping, else `validate_model`'s.
+    """
+    root = document.root
+    if not isinstance(root, YMap):
+        raise DiagnosticError([root.position.diagnostic(
+            "E103", f"a {model.__name__.removesuffix('Spec').lower()} file is a mapping of keys "
+            f"({keys})")])
+    return validate_model(document, model)
+
+
 def locate(root: YNode, loc: tuple, *, key: bool = False) -> SourcePosition:
     """The position of the node at pydantic location `loc` (the key's when `key`)."""
     node = root

@@ -57,7 +57,7 @@ from pydantic import BaseModel, Field, create_model, model_validator
 
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.language import Identifier, Strict
-from ib2c.designer.loader import locate, validate_model
+from ib2c.designer.loader import locate, validate_mapping
 from ib2c.designer.quantities import (
     MAX_COUNT,
     Angle,
@@ -433,11 +433,8 @@ def validate(document: YamlDocument) -> RobotSpec:
     Raises:
         DiagnosticError: with every problem, positioned.
     """
+    spec = validate_mapping(document, RobotSpec, "`robot:`, `drive:`, `body:`, …")
     root = document.root
-    if not isinstance(root, YMap):
-        raise DiagnosticError([root.position.diagnostic(
-            "E103", "a robot file is a mapping of keys (`robot:`, `drive:`, `body:`, …)")])
-    spec = validate_model(document, RobotSpec)
     try:
         spec.kinematics()
     except ValueError as error:

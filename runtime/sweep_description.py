@@ -40,9 +40,9 @@ from pydantic import BeforeValidator, Field, WithJsonSchema
 
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.language import Identifier, Strict
-from ib2c.designer.loader import validate_model
+from ib2c.designer.loader import validate_mapping
 from ib2c.designer.quantities import MAX_COUNT
-from ib2c.designer.yaml_source import YamlDocument, YMap, read_file
+from ib2c.designer.yaml_source import YamlDocument, read_file
 
 MAX_RUNS = 100_000
 MAX_SEED = 2**63 - 1
@@ -160,11 +160,8 @@ def validate(document: YamlDocument, base: str = ".") -> SweepSpec:
     Raises:
         DiagnosticError: with every problem, positioned.
     """
+    spec = validate_mapping(document, SweepSpec, "`sweep:`, `network:`, …")
     root = document.root
-    if not isinstance(root, YMap):
-        raise DiagnosticError([root.position.diagnostic(
-            "E103", "a sweep file is a mapping of keys (`sweep:`, `network:`, …)")])
-    spec = validate_model(document, SweepSpec)
     runs = len(spec.worlds) * len(spec.seeds) * math.prod(len(v) for v in spec.params.values())
     if runs > MAX_RUNS:
         raise DiagnosticError([root.position.diagnostic(

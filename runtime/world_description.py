@@ -41,7 +41,7 @@ from pydantic import Field
 
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.language import Identifier, Strict
-from ib2c.designer.loader import locate, validate_model
+from ib2c.designer.loader import locate, validate_mapping
 from ib2c.designer.quantities import Angle, Coordinate, Length
 from ib2c.designer.yaml_source import YamlDocument, YMap, read_file
 from ib2c.runtime.world_geometry import WorldGeometry, box_polygon, segment_polygon
@@ -208,11 +208,9 @@ def validate(document: YamlDocument, base: str = ".", *, allow_outside: bool = F
     Raises:
         DiagnosticError: with every problem, positioned.
     """
+    spec = validate_mapping(document, WorldSpec, "`world:`, `walls:`, …").model_copy(
+        update={"base": base})
     root = document.root
-    if not isinstance(root, YMap):
-        raise DiagnosticError([root.position.diagnostic(
-            "E103", "a world file is a mapping of keys (`world:`, `walls:`, …)")])
-    spec = validate_model(document, WorldSpec).model_copy(update={"base": base})
     for index, wall in enumerate(spec.walls + spec.doors):
         if wall.start == wall.end:
             where = ("walls", index) if index < len(spec.walls) else \

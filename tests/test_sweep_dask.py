@@ -147,8 +147,11 @@ def test_resume_runs_only_what_the_table_lacks(reference, scheduler, tmp_path):
                  "--resume"]) == 2
 
 
-def worker_pids(client) -> dict[str, int]:
-    return client.run(os.getpid)
+def start_sweep(sweep: Path, out: Path, scheduler: str) -> subprocess.Popen:
+    """`ib2c sweep` as a process on the scheduler's workers."""
+    return subprocess.Popen([sys.executable, "-m", "ib2c", "sweep", str(sweep), "-o", str(out),
+                             "--scheduler", scheduler],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_path):
@@ -156,9 +159,7 @@ def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_pa
 
     sweep = write_sweep(tmp_path, seconds=15.0, seeds="0..0", goals=False)
     out = tmp_path / "out"
-    process = subprocess.Popen([sys.executable, "-m", "ib2c", "sweep", str(sweep), "-o",
-                                str(out), "--scheduler", scheduler],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = start_sweep(sweep, out, scheduler)
     killed = None
     with Client(scheduler, timeout="30s") as client:
         deadline = time.monotonic() + 60
@@ -166,7 +167,7 @@ def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_pa
             busy = [worker for worker, keys in client.processing().items()
                     if any(str(key).startswith("ib2c-run-") for key in keys)]
             if busy:
-                killed = worker_pids(client)[busy[0]]
+                killed = client.run(os.getpid)[busy[0]]
                 os.kill(killed, signal.SIGKILL)
             else:
                 time.sleep(0.05)
@@ -182,9 +183,7 @@ def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_pa
 def test_ctrl_c_keeps_the_finished_rows(scheduler, tmp_path):
     sweep = write_sweep(tmp_path, seconds=20.0, seeds="0..1", goals=False)
     out = tmp_path / "out"
-    process = subprocess.Popen([sys.executable, "-m", "ib2c", "sweep", str(sweep), "-o",
-                                str(out), "--scheduler", scheduler],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = start_sweep(sweep, out, scheduler)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (
             (out / "runs.csv").is_file() and len((out / "runs.csv").read_text().splitlines())
