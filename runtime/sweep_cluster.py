@@ -37,11 +37,14 @@ def open_cluster(workers: int | None, scheduler: str | None, dashboard: int | No
 
     if scheduler is not None:
         return Client(scheduler, timeout="20s")
+    # Without the dashboard the scheduler still serves its health routes: on a free port of
+    # 127.0.0.1, not on 8787, which another cluster of the machine may hold.
     cluster = LocalCluster(
         n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-        host="127.0.0.1", scheduler_port=0,
+        host="127.0.0.1", scheduler_port=0, silence_logs=logging.ERROR,
         dashboard_address=f"127.0.0.1:{dashboard}" if dashboard is not None else None,
-        silence_logs=logging.ERROR)
+        scheduler_kwargs=None if dashboard is not None else {
+            "dashboard": False, "dashboard_address": "127.0.0.1:0"})
     return Client(cluster)
 
 
