@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
+import threading
 from collections.abc import Callable, Iterable
 
 from ib2c.runtime.sweep_plan import RunTask
@@ -44,8 +46,20 @@ def open_cluster(workers: int | None, scheduler: str | None, dashboard: int | No
         host="127.0.0.1", scheduler_port=0, silence_logs=logging.ERROR,
         dashboard_address=f"127.0.0.1:{dashboard}" if dashboard is not None else None,
         scheduler_kwargs=None if dashboard is not None else {
-            "dashboard": False, "dashboard_address": "127.0.0.1:0"})
+            "dashboard": False, "dashboard_address": "127.0.0.1:0"},
+        preload=[__name__])
     return Client(cluster)
+
+
+def dask_setup(worker) -> None:
+    """In every local worker process: leave Ctrl-C to the sweep's own process.
+
+    The terminal sends SIGINT to the whole process group, the local workers included; the
+    sweep's process cancels the runs and closes the cluster, so a worker need not die of it
+    (with a traceback on the terminal) before its nanny closes it.
+    """
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def close_cluster(client) -> None:

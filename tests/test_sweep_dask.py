@@ -183,16 +183,20 @@ def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_pa
 def test_ctrl_c_keeps_the_finished_rows(scheduler, tmp_path):
     sweep = write_sweep(tmp_path, seconds=20.0, seeds="0..1", goals=False)
     out = tmp_path / "out"
-    process = start_sweep(sweep, out, scheduler)
+    # on its local cluster, in a process group of its own as in a terminal
+    process = subprocess.Popen([sys.executable, "-m", "ib2c", "sweep", str(sweep), "-o",
+                                str(out), "--workers", "2"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (
             (out / "runs.csv").is_file() and len((out / "runs.csv").read_text().splitlines())
             >= 3):
         time.sleep(0.05)
-    process.send_signal(signal.SIGINT)
+    os.killpg(process.pid, signal.SIGINT)  # Ctrl-C reaches the workers too
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr
     assert "interrupted" in stderr and "--resume" in stderr
+    assert "Traceback" not in stderr  # the workers leave the stop to the sweep's process
     kept = rows(out)
     assert 2 <= len(kept) < 8
     indices = [int(row[0]) for row in kept]
