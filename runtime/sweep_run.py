@@ -108,6 +108,15 @@ def _goal_times(result, goals: int, dt: float) -> list[float]:
     return found
 
 
+def _not_run(reason: str, goals: int, message: str) -> tuple[str, ...]:
+    """The metrics of a run that did not start (`start`) or stopped in a failure (`error`).
+
+    >>> len(_not_run("start", 2, "no free pose")) == len(METRICS)
+    True
+    """
+    return (reason, "0", "0.0", str(goals), "0", "", "0.0", "0", "", "", message)
+
+
 def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     """Run `task`; keep its trace in `traces/run-NNNNN/` when `keep` asks (all, failures)."""
     began, began_cpu = time.perf_counter(), time.process_time()
@@ -132,8 +141,7 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
         if body_overlaps(world.geometry(), robot.body, start):
             raise NoFreeStart("the world's start overlaps an obstacle")
     except NoFreeStart as refused:
-        row = (*head, "", "", "", *params, "start", "0", "0.0", str(goals), "0", "", "0.0", "0",
-               "", "", str(refused))
+        row = (*head, "", "", "", *params, *_not_run("start", goals, str(refused)))
         return RunOutcome(row, time.perf_counter() - began, time.process_time() - began_cpu, "")
     monitor = Monitor() if task.controller == "interpreter" else None
     _, controller = make_controller(task.controller, ir, monitor)
@@ -152,8 +160,7 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     finally:
         backend.close()
     if result is None:
-        row = (*head, *map(_number, start), *params, "error", "0", "0.0", str(goals), "0", "",
-               "0.0", "0", "", "", message)
+        row = (*head, *map(_number, start), *params, *_not_run("error", goals, message))
         return RunOutcome(row, time.perf_counter() - began, time.process_time() - began_cpu, "")
     simulated = len(result.pose) * ir.dt
     trajectory = result.trajectory

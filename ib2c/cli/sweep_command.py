@@ -169,6 +169,7 @@ def _bar(total: int, done: int, label: str):
     """The sweep's progress bar: runs done of all, failures, ETA (tqdm's)."""
     from tqdm import tqdm
 
-    return tqdm(total=total, initial=done, desc=label, unit=" runs", file=sys.stderr,
-                dynamic_ncols=True, disable=quiet() or not sys.stderr.isatty(),
-                mininterval=0.2)
+    bar = tqdm(total=total, initial=done, desc=label, unit=" runs", file=sys.stderr,
+               dynamic_ncols=True, disable=quiet() or not sys.stderr.isatty(), mininterval=0.2)
+    bar.set_postfix_str("failed 0")
+    return bar
