@@ -85,6 +85,7 @@ bench: setup
 	$(BIN)/python -m bench.bench_wavefront
 	$(BIN)/python -m bench.bench_polar_histogram
 	$(BIN)/python -m bench.bench_embedded
+	$(BIN)/python -m bench.bench_sweep
 
 clean:
 	rm -rf .build out .pytest_cache .hypothesis
