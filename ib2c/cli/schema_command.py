@@ -1,4 +1,4 @@
-"""Print the JSON Schema of network, robot or world files, so editors validate and complete them.
+"""Print the JSON Schema of network, robot, world or sweep files, so editors validate them.
 
 Each has an `$id`; `schemas/` holds the published copies. A first line
 `# yaml-language-server: $schema=PATH/network.schema.json` lets VS Code's YAML extension use
