@@ -1,8 +1,8 @@
 """The sweep's report: `report.html`, one self-contained page with its plots embedded as PNG.
 
-It shows, from the table (`runs.csv`): per world the runs, success and collision rates, mean
-distance and monitor violations; the success and collision rate over every param's values
-(a line per world) and, for every pair of params, the success rate as a heatmap; the
+It shows, from the table (`runs.csv`): per world the runs, success rate, mean goals reached,
+collision rate, mean distance and monitor violations; the success and collision rate over every
+param's values (a line per world) and, for every pair of params, the success rate as a heatmap; the
 distributions of the time to the first goal and to the last; and the worst runs — no success
 first, then fewer goals, more collisions, less clearance — each with the `ib2c sim` command
 that runs it again alone. Rates are shares of the runs at a value (all seeds, all other
@@ -150,11 +150,13 @@ def _summary(table: Table) -> list[list[str]]:
     worlds = table.text("world")
     success, collisions = table.number("success"), table.number("collisions")
     distance, violations = table.number("distance"), table.number("violations")
+    reached, goals = table.number("goals_reached"), table.number("goals")
     lines = []
     for world in dict.fromkeys(worlds):
         mine = np.array([w == world for w in worlds])
         watched = violations[mine]
         lines.append([world, str(int(mine.sum())), f"{success[mine].mean():.0%}",
+                      f"{reached[mine].mean():.1f} of {goals[mine][0]:g}",
                       f"{(collisions[mine] > 0).mean():.0%}",
                       f"{np.nanmean(distance[mine]):.2f}",
                       f"{int(np.nansum(watched))}" if np.isfinite(watched).any() else "—"])
@@ -184,8 +186,8 @@ def write_report(path, title: str, table: Table, replay: dict[int, str],
              f"<p>{len(table.rows)} runs in the table"
              + (f", {failed} failed without a row" if failed else "") + ".</p>",
              "<h2>Per world</h2>",
-             _html_table(("world", "runs", "success", "collided", "mean distance [m]",
-                          "monitor violations"), _summary(table))]
+             _html_table(("world", "runs", "success", "mean goals reached", "collided",
+                          "mean distance [m]", "monitor violations"), _summary(table))]
     varied = [key for key in table.params if len(set(table.text(f"param.{key}"))) > 1]
     if table.rows and varied:
         parts.append("<h2>Rates over the param values</h2>")
