@@ -2,7 +2,7 @@
 
 It shows, from the table (`runs.csv`): per world the runs, success rate, mean goals reached,
 collision rate, mean distance and monitor violations; the success and collision rate over every
-param's values (a line per world) and, for every pair of params, the success rate as a heatmap; the
+param's values (a line per world) and, for every pair of params, both rates as heatmaps; the
 distributions of the time to the first goal and to the last; and the worst runs — no success
 first, then fewer goals, more collisions, less clearance — each with the `ib2c sim` command
 that runs it again alone. Rates are shares of the runs at a value (all seeds, all other
@@ -86,24 +86,26 @@ def _rate_plots(table: Table, key: str) -> str:
 
 
 def _heatmap(table: Table, first: str, second: str) -> str:
-    """The success rate over every pair of values of two params (all worlds and seeds)."""
+    """Success and collision rate over every pair of values of two params (all worlds, seeds)."""
     import matplotlib.pyplot as plt
 
     a, b = table.number(f"param.{first}"), table.number(f"param.{second}")
-    success = table.number("success")
     rows, cols = np.unique(a), np.unique(b)
-    rate = np.array([[success[(a == x) & (b == y)].mean() for y in cols] for x in rows])
-    figure, axis = plt.subplots(figsize=(4.8, 3.8))
-    image = axis.imshow(rate, origin="lower", vmin=0.0, vmax=1.0, cmap="viridis",
-                        aspect="auto")
-    axis.set_xticks(range(len(cols)), [f"{v:g}" for v in cols])
-    axis.set_yticks(range(len(rows)), [f"{v:g}" for v in rows])
-    axis.set_xlabel(second)
-    axis.set_ylabel(first)
-    for (i, j), value in np.ndenumerate(rate):
-        axis.text(j, i, f"{value:.2f}", ha="center", va="center",
-                  color="white" if value < 0.6 else "black", fontsize="small")
-    figure.colorbar(image, ax=axis, label="success rate")
+    figure, axes = plt.subplots(1, 2, figsize=(10.0, 3.8))
+    for axis, title, measure in zip(axes, ("success rate", "collision rate"), (
+            table.number("success"), table.number("collisions") > 0), strict=True):
+        rate = np.array([[measure[(a == x) & (b == y)].mean() for y in cols] for x in rows])
+        image = axis.imshow(rate, origin="lower", vmin=0.0, vmax=1.0, cmap="viridis",
+                            aspect="auto")
+        axis.set_xticks(range(len(cols)), [f"{v:g}" for v in cols])
+        axis.set_yticks(range(len(rows)), [f"{v:g}" for v in rows])
+        axis.set_xlabel(second)
+        axis.set_ylabel(first)
+        axis.set_title(title)
+        for (i, j), value in np.ndenumerate(rate):
+            axis.text(j, i, f"{value:.2f}", ha="center", va="center",
+                      color="white" if value < 0.6 else "black", fontsize="small")
+        figure.colorbar(image, ax=axis)
     return _png(figure)
 
 
@@ -195,7 +197,7 @@ def write_report(path, title: str, table: Table, replay: dict[int, str],
                   f"src='data:image/png;base64,{_rate_plots(table, key)}'>" for key in varied]
     pairs = list(itertools.combinations(varied, 2))[:PAIRS_SHOWN]
     if table.rows and pairs:
-        parts.append("<h2>Success rate over pairs of params</h2>")
+        parts.append("<h2>Rates over pairs of params</h2>")
         parts += [f"<img alt='{html.escape(a)} × {html.escape(b)}' "
                   f"src='data:image/png;base64,{_heatmap(table, a, b)}'>" for a, b in pairs]
     times = _goal_times(table) if table.rows else None

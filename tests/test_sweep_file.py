@@ -162,3 +162,26 @@ def test_random_start_follows_the_seed_into_the_trace(tmp_path, capsys):
     trajectory = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)
     x, y, _ = random_start(load_world(BOX).geometry(), 0.18, 11)
     assert math.hypot(trajectory[0, 2] - x, trajectory[0, 3] - y) < 1e-6
+
+
+def test_the_report_draws_every_param_and_pair_and_lists_the_worst_first(tmp_path):
+    from ib2c.runtime.sweep_report import Table, write_report
+    from ib2c.runtime.sweep_run import columns
+
+    table_columns = columns(("a", "b"))
+    rows = []
+    for k, (a, b) in enumerate([(1.0, 5.0), (1.0, 6.0), (2.0, 5.0), (2.0, 6.0)]):
+        success = int(k != 2)
+        rows.append((str(k), "w", "0", "9", "0.0", "0.0", "0.0", repr(a), repr(b),
+                     "goals" if success else "time", str(success), "9.0", "2",
+                     "2" if success else "1", "1.5;3.0" if success else "1.5", "4.0",
+                     str(3 if k == 2 else 0), "0.25", "0", ""))
+    page = tmp_path / "report.html"
+    write_report(page, "s", Table(table_columns, rows), {2: "ib2c sim REPLAY-OF-2"})
+    text = page.read_text()
+    # a line plot per param, one heatmap pair, the time-to-goal histograms
+    assert text.count("data:image/png;base64,") == 4
+    worst = text[text.index("Worst runs"):]
+    assert worst.index("<td>2</td>") < worst.index("<td>0</td>")
+    assert "ib2c sim REPLAY-OF-2" in worst
+    assert "<td>75%</td>" in text  # 3 of the 4 runs succeeded
