@@ -1,9 +1,10 @@
-r"""Which of the three description files a document is: network, robot or world.
+r"""Which of the description files a document is: network, robot, world or sweep.
 
 Each kind names itself with its top-level key (`network: NAME`, `robot: NAME`,
-`world: NAME`); a network's `robot:` is a path, not a name. A file of one kind handed where
-another belongs (a world file given as `--robot`) would otherwise fail with one unknown-key
-error per line; it gets one error at the key that tells what it is instead.
+`world: NAME`, `sweep: NAME`); a network's `robot:` and a sweep's `network:` are paths, not
+names. A file of one kind handed where another belongs (a world file given as `--robot`)
+would otherwise fail with one unknown-key error per line; it gets one error at the key that
+tells what it is instead.
 
 >>> from ib2c.designer.yaml_source import parse_text
 >>> d = wrong_kind(parse_text("ib2c: 1\nworld: corridor\nwalls: []\n", "w.yaml"), "robot")
@@ -13,6 +14,8 @@ error per line; it gets one error at the key that tells what it is instead.
 True
 >>> wrong_kind(parse_text("ib2c: 1\nrobot: robots/r.yaml\n", "n.yaml"), "network") is None
 True
+>>> wrong_kind(parse_text("ib2c: 1\nsweep: s\nnetwork: n.yaml\n", "s.yaml"), "network").message
+'this is a sweep file, not a network file'
 """
 
 from __future__ import annotations
@@ -25,16 +28,17 @@ from ib2c.designer.yaml_source import YamlDocument, YMap
 
 IDENTIFIER_TEXT = re.compile(IDENTIFIER)
 
-KINDS = ("network", "robot", "world")
+KINDS = ("network", "robot", "world", "sweep")
 _WHERE = {"network": "a network file goes to `ib2c check`, `generate` or `sim NET.yaml`",
           "robot": "a robot file goes to `--robot` or a network's `robot:`",
-          "world": "a world file goes to `--world`"}
+          "world": "a world file goes to `--world`",
+          "sweep": "a sweep file goes to `ib2c sweep`"}
 
 
 def wrong_kind(document: YamlDocument, expected: str) -> Diagnostic | None:
     """An E103 when `document` names itself another kind than `expected`, else None."""
     root = document.root
-    if not isinstance(root, YMap) or root.get(expected) is not None:
+    if not isinstance(root, YMap) or _names(root, expected):
         return None
     found = next((kind for kind in KINDS if kind != expected and _names(root, kind)), None)
     if found is None:
