@@ -491,3 +491,11 @@ def load_robot(path: Path | str) -> RobotSpec:
 
 
 __all__ = ["Create2Spec", "RobotSpec", "SensorSpec", "load_robot", "validate"]
+
+
+def body_reach(body) -> float:
+    """How far the body reaches from the robot's origin, its outline's farthest point [m]."""
+    cx, cy = (float(v) for v in body.center)
+    if body.shape == "circle":
+        return float(body.radius) + math.hypot(cx, cy)
+    return math.hypot(0.5 * float(body.length) + abs(cx), 0.5 * float(body.width) + abs(cy))

@@ -80,3 +80,19 @@ class RunDescription:
             return []
         return [frame_transform(stamp, "base", name, *map(float, sensor.pose))
                 for name, sensor in self.robot.sensors.items()]
+
+
+def run_settings(start, params: dict[str, float]) -> dict[str, str]:
+    """The start pose and the params a run was given, for the trace's metadata.
+
+    >>> run_settings((1.0, 2.0, 0.5), {"v_cruise": 0.3})
+    {'start': '1.0,2.0,0.5', 'params': 'v_cruise=0.3'}
+    >>> run_settings(None, {})
+    {}
+    """
+    settings = {}
+    if start is not None:
+        settings["start"] = ",".join(repr(float(v)) for v in start)
+    if params:
+        settings["params"] = ",".join(f"{key}={value!r}" for key, value in params.items())
+    return settings

@@ -120,9 +120,9 @@ def _not_run(reason: str, goals: int, message: str) -> tuple[str, ...]:
 def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     """Run `task`; keep its trace in `traces/run-NNNNN/` when `keep` asks (all, failures)."""
     began, began_cpu = time.perf_counter(), time.process_time()
-    from ib2c.cli.sim_command import body_reach
     from ib2c.designer.execution.interpreter import CycleError
     from ib2c.designer.execution.monitors import Monitor
+    from ib2c.designer.robot_description import body_reach
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.controllers import make_controller
     from ib2c.runtime.free_starts import NoFreeStart, random_start
@@ -190,9 +190,8 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
 
 def _keep_trace(result, task: RunTask, robot, world, start, folder: Path) -> str:
     """Write the run's trace files (`ib2c sim`'s, without plots) into `folder`."""
-    from ib2c.cli.sim_command import run_settings
     from ib2c.runtime.mcap_trace import write_run
-    from ib2c.runtime.run_description import RunDescription
+    from ib2c.runtime.run_description import RunDescription, run_settings
 
     description = RunDescription(
         network=Path(task.network), seed=task.noise_seed, robot=robot, world=world,

@@ -98,7 +98,7 @@ def test_fastslam_on_landmarks_corrects_the_drifting_odometry():
 
 
 def test_the_planned_tour_follows_plans_nearly_as_short_as_the_world_allows():
-    from ib2c.cli.sim_command import body_reach
+    from ib2c.designer.robot_description import body_reach
     from ib2c.runtime.plans import plan_length, shortest_path_length
 
     result, world = _tour(PLANNED, "pose")

@@ -13,8 +13,8 @@ import jsonschema
 
 from ib2c.cli import main as cli
 from ib2c.designer.check import check_network
-from ib2c.designer.schemas import schema
 from ib2c.designer.yaml_source import read_file
+from ib2c.schemas import schema
 from tests.test_messages import EXAMPLES, TURN_AND_STOP, _line_of, _mistake
 
 ROBOT = EXAMPLES / "robots" / "diff_small.yaml"

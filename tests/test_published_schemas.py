@@ -8,8 +8,8 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from ib2c.designer.schemas import SCHEMA_IDS, schema
 from ib2c.designer.yaml_source import read_file
+from ib2c.schemas import SCHEMA_IDS, schema
 
 ROOT = Path(__file__).resolve().parent.parent
 FILES = {"network": sorted(ROOT.glob("examples/*/network.yaml")),

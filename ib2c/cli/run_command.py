@@ -134,11 +134,10 @@ def _bindings(simulation) -> list[str]:
 
 def run(args) -> int:
     """Run the network on the robot."""
-    from ib2c.cli.sim_command import body_reach
     from ib2c.cli.stop_signals import Stopped, StopSignals
     from ib2c.designer.execution.interpreter import Interpreter
     from ib2c.designer.execution.monitors import Monitor
-    from ib2c.designer.robot_description import load_robot
+    from ib2c.designer.robot_description import body_reach, load_robot
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.create2.create2_backend import Create2Backend
     from ib2c.runtime.mcap_trace import LiveRunWriter

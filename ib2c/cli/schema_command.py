@@ -11,7 +11,7 @@ import json
 import sys
 
 from ib2c.cli.common import EXIT_OK, EXIT_USAGE
-from ib2c.designer.schemas import SCHEMA_IDS, schema
+from ib2c.schemas import SCHEMA_IDS, schema
 
 
 def configure(parser) -> None:

@@ -75,6 +75,7 @@ def _start_problem(robot, world, start) -> str | None:
 def _random_start(robot, world, seed_value: int) -> tuple[tuple[float, float, float] | None,
                                                           str | None]:
     """The free start `--random-start` draws from the seed, or why there is none."""
+    from ib2c.designer.robot_description import body_reach
     from ib2c.runtime.free_starts import NoFreeStart, random_start
 
     try:
@@ -135,22 +136,6 @@ def configure(parser) -> None:
                         "(default: out/NETWORK/)")
 
 
-def run_settings(start, params: dict[str, float]) -> dict[str, str]:
-    """The start pose and the params a run was given, for the trace's metadata.
-
-    >>> run_settings((1.0, 2.0, 0.5), {"v_cruise": 0.3})
-    {'start': '1.0,2.0,0.5', 'params': 'v_cruise=0.3'}
-    >>> run_settings(None, {})
-    {}
-    """
-    settings = {}
-    if start is not None:
-        settings["start"] = ",".join(repr(float(v)) for v in start)
-    if params:
-        settings["params"] = ",".join(f"{key}={value!r}" for key, value in params.items())
-    return settings
-
-
 def pose_modules(ir) -> list[str]:
     """The sensing modules with outputs x, y and theta, in schedule order."""
     from ib2c.designer.ir import ModuleIR
@@ -180,16 +165,9 @@ def _estimate(ir, choice: str | None) -> tuple[tuple[str, ...] | None, int]:
     return (f"{choice}.x", f"{choice}.y", f"{choice}.theta"), EXIT_OK
 
 
-def body_reach(body) -> float:
-    """How far the body reaches from the robot's origin, its outline's farthest point [m]."""
-    cx, cy = (float(v) for v in body.center)
-    if body.shape == "circle":
-        return float(body.radius) + math.hypot(cx, cy)
-    return math.hypot(0.5 * float(body.length) + abs(cx), 0.5 * float(body.width) + abs(cy))
-
-
 def _report_plans(result, robot, world, start, travelled: float) -> None:
     """Distance travelled against every planner's first plan and the world's shortest path."""
+    from ib2c.designer.robot_description import body_reach
     from ib2c.runtime.plans import SHORTEST_RESOLUTION, plan_length, shortest_path_length
 
     origin = start if start is not None else world.start
@@ -239,7 +217,7 @@ def run(args) -> int:
     """Simulate the network."""
     from ib2c.designer.execution.interpreter import CycleError
     from ib2c.designer.execution.monitors import Monitor
-    from ib2c.designer.robot_description import load_robot
+    from ib2c.designer.robot_description import body_reach, load_robot
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.background_plots import BackgroundPlots
     from ib2c.runtime.binding import BindingError, parse_bind_options
@@ -247,7 +225,7 @@ def run(args) -> int:
     from ib2c.runtime.controllers import make_controller
     from ib2c.runtime.mcap_trace import write_run
     from ib2c.runtime.param_values import ParamValueError, apply_params, parse_param_options
-    from ib2c.runtime.run_description import RunDescription
+    from ib2c.runtime.run_description import RunDescription, run_settings
     from ib2c.runtime.simulation import Simulation
     from ib2c.runtime.world_description import WorldSpec, load_world
 

@@ -1,5 +1,8 @@
 """The JSON Schemas of the description files, each with an `$id`, for editors and validators.
 
+Above the designer and the runtime: network and robot files are the designer's, world and
+sweep files the runtime's.
+
 `ib2c schema --kind KIND` prints them; `schemas/` in the source tree holds the published copies
 that a `# yaml-language-server: $schema=…` line in a file points at (docs/language.md).
 
