@@ -30,7 +30,12 @@ with muted_native_output():  # pybullet prints its build time on import: not the
     import pybullet
 
 OBSTACLE_HEIGHT = 0.5
-ROBOT_GROUP, WORLD_GROUP = 4, 1
+# Collision groups: two bodies collide when each one's group is in the other's mask. The
+# ground and the obstacles collide with the robot only, not with each other: such a pair of
+# fixed bodies (walls touching at a corner, every obstacle standing on the ground) moves
+# nothing and cost a GJK penetration test every tick, three quarters of a step. A ray test's
+# own group is Bullet's default filter, RAY_GROUP, which the obstacles' mask keeps.
+RAY_GROUP, OBSTACLE_GROUP, ROBOT_GROUP, GROUND_GROUP = 1, 2, 4, 8
 
 
 class PybulletBackend(Backend):
@@ -61,6 +66,7 @@ class PybulletBackend(Backend):
         plane = call(pybullet.createCollisionShape, pybullet.GEOM_PLANE)
         self.ground = call(pybullet.createMultiBody, 0.0, plane)
         call(pybullet.changeDynamics, self.ground, -1, lateralFriction=0.0)
+        call(pybullet.setCollisionFilterGroupMask, self.ground, -1, GROUND_GROUP, ROBOT_GROUP)
         half = 0.5 * OBSTACLE_HEIGHT
         for polygon in self.geometry.polygons:
             vertices = [[float(x), float(y), z] for x, y in polygon for z in (-half, half)]
@@ -76,7 +82,8 @@ class PybulletBackend(Backend):
                          flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
         call(pybullet.changeDynamics, self.body, -1, linearDamping=0.0, angularDamping=0.0,
              lateralFriction=0.5)
-        call(pybullet.setCollisionFilterGroupMask, self.body, -1, ROBOT_GROUP, WORLD_GROUP)
+        call(pybullet.setCollisionFilterGroupMask, self.body, -1, ROBOT_GROUP,
+             GROUND_GROUP | OBSTACLE_GROUP)
         names = {call(pybullet.getJointInfo, self.body, j)[1].decode(): j
                  for j in range(call(pybullet.getNumJoints, self.body))}
         for j in names.values():
@@ -92,7 +99,8 @@ class PybulletBackend(Backend):
 
     def _obstacle(self, body: int) -> None:
         self._call(pybullet.changeDynamics, body, -1, lateralFriction=0.5)
-        self._call(pybullet.setCollisionFilterGroupMask, body, -1, WORLD_GROUP, -1)
+        self._call(pybullet.setCollisionFilterGroupMask, body, -1, OBSTACLE_GROUP,
+                   ROBOT_GROUP | RAY_GROUP)
 
     def _place(self, pose: tuple[float, float, float]) -> None:
         self._build()
@@ -199,7 +207,8 @@ class PybulletBackend(Backend):
         ranges = np.full(count, np.inf)
         incidence = np.zeros(count)
         hits = pybullet.rayTestBatch(starts, ends, numThreads=1,
-                                     collisionFilterMask=WORLD_GROUP, physicsClientId=self.client)
+                                     collisionFilterMask=OBSTACLE_GROUP,
+                                     physicsClientId=self.client)
         body = self.body
         index = [k for k, hit in enumerate(hits) if hit[0] >= 0 and hit[0] != body]
         if not index:
