@@ -14,6 +14,7 @@ import pytest
 
 from ib2c.designer.robot_description import RobotSpec
 from ib2c.runtime.backends.base import make_backend
+from ib2c.runtime.backends.pybullet_backend import prism_mesh
 from ib2c.runtime.world_description import WorldSpec
 
 # Two walls meeting at (3, 2): their thick segments overlap at the corner.
@@ -48,7 +49,7 @@ def test_fixed_bodies_make_no_contacts_with_each_other(backend):
     for _ in range(10):
         backend.step(np.zeros(len(backend.drive.commands)))
     bodies = fixed_bodies(backend)
-    assert len(bodies) == 1 + 4  # the ground, two walls, a box, a cylinder
+    assert len(bodies) == 1 + 1 + 1  # the ground, walls and box in one mesh, a cylinder
     for body in bodies:
         partners = {point[2] for point in pybullet.getContactPoints(
             bodyA=body, physicsClientId=backend.client)}
@@ -70,7 +71,30 @@ def test_rays_hit_every_kind_of_obstacle(backend):
     origins = np.zeros((4, 2))
     bearings = np.array([0.0, 0.5 * math.pi, -math.atan2(1.0, 1.5), math.pi])
     directions = np.stack([np.cos(bearings), np.sin(bearings)], axis=1)
-    ranges, _ = backend.cast(origins, directions, 6.0)
-    expected, _ = backend.geometry.cast(origins, directions, 6.0)
+    ranges, incidence = backend.cast(origins, directions, 6.0)
+    expected, expected_incidence = backend.geometry.cast(origins, directions, 6.0)
     assert np.all(np.isfinite(expected))
-    assert ranges == pytest.approx(expected, abs=0.01)
+    # The prisms' faces are triangles, met exactly; the cylinder through Bullet's GJK cast.
+    assert ranges[:3] == pytest.approx(expected[:3], abs=1e-9)
+    assert incidence[:3] == pytest.approx(expected_incidence[:3], abs=1e-9)
+    assert ranges[3] == pytest.approx(expected[3], abs=0.01)
+
+
+def test_the_prism_mesh_is_closed_and_covers_each_polygon():
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    triangle = np.array([[2.0, 0.0], [3.0, 0.0], [2.0, 1.0]])
+    vertices, indices = prism_mesh([square, triangle], 0.25)
+    assert len(vertices) == 2 * (4 + 3)
+    faces = np.array(indices).reshape(-1, 3)
+    assert len(faces) == 2 * 4 + 2 * 2 + 2 * 3 + 2 * 1  # two per side, n - 2 per cap
+    edges: dict[tuple[int, int], int] = {}
+    for face in faces.tolist():
+        for a, b in zip(face, face[1:] + face[:1], strict=True):
+            edges[(min(a, b), max(a, b))] = edges.get((min(a, b), max(a, b)), 0) + 1
+    assert set(edges.values()) == {2}  # every edge between two triangles: a closed surface
+    points = np.array(vertices)
+    area = 0.0  # the caps' area, summed over the triangles, is the polygons' area twice
+    for a, b, c in points[faces]:
+        if a[2] == b[2] == c[2]:
+            area += 0.5 * abs(np.cross(b - a, c - a)[2])
+    assert area == pytest.approx(2 * (1.0 + 0.5))

@@ -1,9 +1,9 @@
 """The 3-D backend on pybullet: `DIRECT` mode, fixed 240 Hz physics, manual stepping.
 
 The robot is loaded from a URDF generated from its description (`urdf.robot_urdf`), the world's
-obstacles become 0.5 m high static boxes, polygon prisms and cylinders on a ground plane. The
-chassis glides on the frictionless ground under gravity and is driven by the kinematic
-constraint: each tick a force- and torque-limited velocity servo (`max_force` [N],
+obstacles become 0.5 m high static prisms (every polygon in one triangle mesh) and cylinders
+on a ground plane. The chassis glides on the frictionless ground under gravity and is driven
+by the kinematic constraint: each tick a force- and torque-limited velocity servo (`max_force` [N],
 `max_torque` [N m]) pushes the chassis towards the body velocity the drive's forward
 kinematics gives for the commands — the 3-D counterpart of the pymunk backend's pivot and gear
 joints. Wheels are not in contact with the ground; their joints are set to the commanded
@@ -68,9 +68,10 @@ class PybulletBackend(Backend):
         call(pybullet.changeDynamics, self.ground, -1, lateralFriction=0.0)
         call(pybullet.setCollisionFilterGroupMask, self.ground, -1, GROUND_GROUP, ROBOT_GROUP)
         half = 0.5 * OBSTACLE_HEIGHT
-        for polygon in self.geometry.polygons:
-            vertices = [[float(x), float(y), z] for x, y in polygon for z in (-half, half)]
-            shape = call(pybullet.createCollisionShape, pybullet.GEOM_MESH, vertices=vertices)
+        if self.geometry.polygons:
+            vertices, indices = prism_mesh(self.geometry.polygons, half)
+            shape = call(pybullet.createCollisionShape, pybullet.GEOM_MESH, vertices=vertices,
+                         indices=indices)
             body = call(pybullet.createMultiBody, 0.0, shape, -1, [0.0, 0.0, half])
             self._obstacle(body)
         for x, y, radius in self.geometry.circles:
@@ -232,3 +233,33 @@ class PybulletBackend(Backend):
             pybullet.disconnect(physicsClientId=self.client)
             self.client = -1
         self._directory.cleanup()
+
+
+def prism_mesh(polygons: list[np.ndarray], half: float) -> tuple[list[list[float]], list[int]]:
+    """One static triangle mesh of every polygon extruded from -`half` to `half` [m].
+
+    A ray meets a triangle mesh exactly (Bullet's triangle ray test), where a convex hull per
+    polygon is met by an iterative GJK cast that stops about a millimetre short and took
+    twice the time.
+
+    Args:
+        polygons: convex polygons, each an (n, 2) array of corners in order [m].
+        half: half the prisms' height [m].
+
+    Returns:
+        The vertices [m] and, three per triangle, their indices: the side faces and the caps.
+    """
+    vertices: list[list[float]] = []
+    indices: list[int] = []
+    for polygon in polygons:
+        first = len(vertices)
+        count = len(polygon)
+        vertices += [[float(x), float(y), z] for x, y in polygon for z in (-half, half)]
+        for k in range(count):  # corner k is vertex first + 2 k below, the next one above
+            low, next_low = first + 2 * k, first + 2 * ((k + 1) % count)
+            indices += [low, next_low, next_low + 1, low, next_low + 1, low + 1]
+        for k in range(1, count - 1):  # the caps as fans from the first corner
+            indices += [first, first + 2 * (k + 1), first + 2 * k,
+                        first + 1, first + 2 * k + 1, first + 2 * (k + 1) + 1]
+    return vertices, indices
+
