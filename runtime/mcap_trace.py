@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
 from mcap.writer import CompressionType, Writer
@@ -47,6 +48,25 @@ from ib2c.runtime.world_scene import scene_update
 
 def _number(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
+
+
+def _numbers_or_none(values: Sequence[float]) -> list[float | None]:
+    """The values as floats, None for each one not finite (JSON has no NaN or infinity).
+
+    >>> _numbers_or_none([1, 2.5, float("nan"), -math.inf])
+    [1.0, 2.5, None, None]
+    >>> _numbers_or_none([1e308, 1e308])  # finite values whose sum overflows
+    [1e+308, 1e+308]
+    """
+    numbers = list(map(float, values))
+    if math.isfinite(sum(numbers)):  # a NaN or an infinity among them makes the sum one
+        return numbers
+    return [v if math.isfinite(v) else None for v in numbers]
+
+
+# One encoder for every message: `json.dumps`'s output, without its per-call setup and
+# its search for reference cycles, which the trace's fresh dicts and lists never have.
+_encode = json.JSONEncoder(check_circular=False).encode
 
 
 def _nanoseconds(time: float) -> int:
@@ -140,7 +160,7 @@ class _Channels:
 
     def write(self, channel: int, stamp: int, message: dict, sequence: int = 0) -> None:
         """One JSON message at log time `stamp` [ns]."""
-        self.writer.add_message(channel, stamp, json.dumps(message).encode(), stamp,
+        self.writer.add_message(channel, stamp, _encode(message).encode(), stamp,
                                 sequence=sequence)
 
     def write_start(self, description: RunDescription) -> None:
@@ -184,19 +204,18 @@ def _write_cycle(channels: _Channels, layout: _Layout, result: SimulationResult,
     """The messages of the cycle stored at `index` of the result's lists."""
     time, x, y, heading = result.pose[index]
     stamp = channels.stamp(time)
-    row = result.trace[index]
+    row = _numbers_or_none(result.trace[index])
     meta: dict[str, dict] = {
-        b: {"iota": _number(row[iota]), "activity": _number(row[activity]),
-            "target_rating": _number(row[rating]),
-            "derived": {name: _number(row[k]) for name, k in derived}}
+        b: {"iota": row[iota], "activity": row[activity], "target_rating": row[rating],
+            "derived": {name: row[k] for name, k in derived}}
         for b, iota, activity, rating, derived in layout.meta}
     vx, vy, omega = result.commands[index]
     messages: dict[str, dict] = {
-        "/ib2c/inputs": _grouped(layout.inputs, result.inputs[index]),
+        "/ib2c/inputs": _grouped(layout.inputs, _numbers_or_none(result.inputs[index])),
         "/ib2c/outputs": _grouped(layout.outputs, row),
         "/ib2c/behaviours": meta,
-        "/ib2c/readings": {n: _number(v) for n, v in zip(
-            result.readings, result.reading_rows[index], strict=True)},
+        "/ib2c/readings": dict(zip(result.readings,
+                                   _numbers_or_none(result.reading_rows[index]), strict=True)),
         "/ib2c/pose": {"x": x, "y": y, "theta": heading, "vx": vx, "vy": vy, "omega": omega},
     }
     if index < len(result.estimates) and channels.estimate is not None:
@@ -241,14 +260,14 @@ def _grouping(columns: list[tuple[str, int]]) -> list[tuple[str, list[int] | int
     return list(groups.items())
 
 
-def _grouped(grouping: list[tuple[str, list[int] | int]], row: list[float]) -> dict:
-    """One cycle's values by name: a number, or an array for a vector.
+def _grouped(grouping: list[tuple[str, list[int] | int]], row: list[float | None]) -> dict:
+    """One cycle's values by name (`_numbers_or_none` of a row): a number, or an array.
 
-    >>> _grouped(_grouping([("a", 0), ("v[0]", 1), ("v[1]", 2)]), [1.0, 2.0, float("nan")])
+    >>> _grouped(_grouping([("a", 0), ("v[0]", 1), ("v[1]", 2)]), [1.0, 2.0, None])
     {'a': 1.0, 'v': [2.0, None]}
     """
-    return {name: [_number(row[k]) for k in index] if isinstance(index, list)
-            else _number(row[index]) for name, index in grouping}
+    return {name: [row[k] for k in index] if isinstance(index, list) else row[index]
+            for name, index in grouping}
 
 
 
