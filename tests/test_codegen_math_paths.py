@@ -8,6 +8,7 @@ values here sit on and next to those edges, where a wrong comparison would show.
 from __future__ import annotations
 
 import math
+import random
 import struct
 
 import pytest
@@ -50,3 +51,35 @@ def test_fast_path_edges_match_python() -> None:
         expected = [mathfn.wrap_angle(x), mathfn.sigmoid(x, y, 1.0), mathfn.minimum(x, y),
                     mathfn.maximum(x, y), mathfn.clamp(x, y, 1.0)]
         assert [_bits(v) for v in values] == [_bits(v) for v in expected], (x, y)
+
+
+WRAP_PROGRAM = r"""
+#include <cstdio>
+#include <ib2c/math.hpp>
+int main() {
+  double x;
+  while (std::scanf("%lf", &x) == 1) {
+    std::printf("%.17g %.17g\n", ib2c::math::wrap_angle(x), ib2c::math::detail::fmod_two_pi(x));
+  }
+}
+"""
+
+
+def test_wrap_angle_out_of_range_matches_python_bit_for_bit() -> None:
+    # wrap_angle's own remainder by 2 pi (exact for |x| below 2^20 turns, libm's fmod beyond)
+    # against Python's math.fmod, on and next to multiples of 2 pi where a quotient one off
+    # would show, at every magnitude up to the limit and past it.
+    two_pi = 2.0 * math.pi
+    rng = random.Random(7)
+    turns = [1, 2, 3, 7, 1000, 12345, 2**19, 2**20 - 1, 2**20, 2**20 + 1, 2**30, 2**52]
+    turns += [rng.randrange(1, 2**20) for _ in range(300)]
+    xs = [v for n in turns for edge in (n * two_pi, n * two_pi - math.pi)
+          for v in _around(edge)]
+    xs += [rng.uniform(-1.0, 1.0) * 2.0 ** rng.randrange(-40, 40) for _ in range(3000)]
+    xs += [-x for x in xs] + [0.0, -0.0, 5e-324, 1e300, math.inf, -math.inf, math.nan]
+    got = run_numbers(compile_cpp(WRAP_PROGRAM, ("-O2", "-ffp-contract=off")),
+                      [[x] for x in xs])
+    for x, (wrapped, remainder) in zip(xs, got, strict=True):
+        expected = math.nan if not math.isfinite(x) else math.fmod(x, two_pi)
+        assert _bits(remainder) == _bits(expected), x
+        assert _bits(wrapped) == _bits(mathfn.wrap_angle(x)), x

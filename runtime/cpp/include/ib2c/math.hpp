@@ -75,6 +75,11 @@ inline constexpr bool kSelects = std::is_same_v<T, double> || std::is_same_v<T, 
 #define IB2C_SSE_ASM(operation, a, b) __asm__(operation " {%1, %0|%0, %1}" : "+x"(a) : "x"(b))
 #endif
 
+// Whether the compiler knows both operands: an instruction written out is opaque to constant
+// folding, so the selects of literals (`clamp(0.25, -1, 1)`, and the libm call around it) are
+// left to the compiler's own forms, which fold to the same answer.
+#define IB2C_CONSTANTS(a, b) (__builtin_constant_p(a) && __builtin_constant_p(b))
+
 #define IB2C_SSE_OP(name, instruction)                  \
   template <class T>                                    \
   IB2C_ALWAYS_INLINE inline T name(T a, T b) noexcept { \
@@ -130,6 +135,39 @@ constexpr int hypot_threshold_exponent() noexcept {
 template <class T>
 constexpr int hypot_scale_exponent() noexcept {
   return static_cast<int>(std::numeric_limits<T>::max_exponent * 600L / 1024);
+}
+
+// fmod(y, 2 pi) exactly as libm's (fmod is exact) for a 53-bit double |y| below 2^20 turns;
+// libm's fmod beyond, for NaN and infinities, and for other types. glibc's fmod takes about
+// 100 instructions; here the quotient n = trunc(|y| / c), c = 2 pi, is off by at most one,
+// n c is the exact sum n c_high + n c_low (c split into 26 and 27 bits, so both products are
+// exact for n < 2^20), and |y| - n c_high, then minus n c_low (at most 2^20 2^-24), is exact
+// whenever the remainder lies in [0, c): both differences stay below 8 and are multiples of
+// ulp(|y|) >= 2^-50. A result outside [0, c) shows a quotient off by one, which is corrected.
+template <class T>
+inline T fmod_two_pi(T y) noexcept {
+  if constexpr (std::numeric_limits<T>::digits == 53 && std::numeric_limits<T>::radix == 2) {
+    constexpr T c = T(2) * T(3.141592653589793);
+    constexpr T split = T(134217729);  // 2^27 + 1: Veltkamp's split of c
+    constexpr T scaled = split * c;
+    constexpr T high = scaled - (scaled - c);
+    constexpr T low = c - high;
+    constexpr T limit = T(1048576) * c;  // 2^20 c
+    const T a = std::fabs(y);
+    if (a < limit) {
+      T n = static_cast<T>(static_cast<long long>(a / c));
+      T r = (a - n * high) - n * low;
+      if (r < T(0)) {
+        n = n - T(1);
+        r = (a - n * high) - n * low;
+      } else if (r >= c) {
+        n = n + T(1);
+        r = (a - n * high) - n * low;
+      }
+      return std::copysign(r, y);
+    }
+  }
+  return std::fmod(y, T(2) * static_cast<T>(3.141592653589793));
 }
 
 }  // namespace detail
@@ -238,7 +276,7 @@ template <class T>
 IB2C_ALWAYS_INLINE inline T minimum(T a, T b) noexcept {
 #ifdef IB2C_SSE_SELECTS
   if constexpr (detail::kSelects<T>) {
-    return detail::either(detail::lower(a, b), detail::lower(b, a));
+    if (!IB2C_CONSTANTS(a, b)) return detail::either(detail::lower(a, b), detail::lower(b, a));
   }
 #endif
   if (a < b) return a;
@@ -252,8 +290,10 @@ IB2C_ALWAYS_INLINE inline T maximum(T a, T b) noexcept {
 #ifdef IB2C_SSE_SELECTS
   if constexpr (detail::kSelects<T>) {
     // And-ing both orders gives +0 for a tie of signed zeros; NaN is or-ed in afterwards.
-    return detail::either(detail::both(detail::upper(a, b), detail::upper(b, a)),
-                          detail::unordered(a, b));
+    if (!IB2C_CONSTANTS(a, b)) {
+      return detail::either(detail::both(detail::upper(a, b), detail::upper(b, a)),
+                            detail::unordered(a, b));
+    }
   }
 #endif
   if (a > b) return a;
@@ -267,7 +307,7 @@ IB2C_ALWAYS_INLINE inline T unit_interval(T q) noexcept {
 #ifdef IB2C_SSE_SELECTS
   if constexpr (detail::kSelects<T>) {
     // 1 < q ? 1 : q keeps NaN, 0 > u ? 0 : u keeps it too, and + 0 turns -0 into +0 only.
-    return detail::upper(T(0), detail::lower(T(1), q)) + T(0);
+    if (!__builtin_constant_p(q)) return detail::upper(T(0), detail::lower(T(1), q)) + T(0);
   }
 #endif
   if (q > T(0)) return q < T(1) ? q : T(1);
@@ -280,7 +320,9 @@ IB2C_ALWAYS_INLINE inline T unit_interval(T q) noexcept {
 template <class T>
 IB2C_ALWAYS_INLINE inline T minimum_with_number(T a, T b) noexcept {
 #ifdef IB2C_SSE_SELECTS
-  if constexpr (detail::kSelects<T>) return detail::lower(b, a);
+  if constexpr (detail::kSelects<T>) {
+    if (!IB2C_CONSTANTS(a, b)) return detail::lower(b, a);
+  }
 #endif
   return b < a ? b : a;
 }
@@ -289,7 +331,9 @@ IB2C_ALWAYS_INLINE inline T minimum_with_number(T a, T b) noexcept {
 template <class T>
 IB2C_ALWAYS_INLINE inline T maximum_with_number(T a, T b) noexcept {
 #ifdef IB2C_SSE_SELECTS
-  if constexpr (detail::kSelects<T>) return detail::upper(b, a);
+  if constexpr (detail::kSelects<T>) {
+    if (!IB2C_CONSTANTS(a, b)) return detail::upper(b, a);
+  }
 #endif
   return b > a ? b : a;
 }
@@ -335,7 +379,7 @@ IB2C_ALWAYS_INLINE inline T wrap_angle(T x) noexcept {
   const T shifted = x + pi<T>();
   // fmod(y, 2 pi) is y itself for 0 < y < 2 pi (fmod is exact), the common case.
   if (shifted > T(0) && shifted < two_pi) return shifted - pi<T>();
-  T r = std::fmod(shifted, two_pi);
+  T r = detail::fmod_two_pi(shifted);
   if (r <= T(0)) r = r + two_pi;
   return r - pi<T>();
 }
