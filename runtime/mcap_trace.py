@@ -50,7 +50,7 @@ def _number(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
 
 
-def _numbers_or_none(values: Sequence[float]) -> list[float | None]:
+def _numbers_or_none(values: Sequence[float]) -> Sequence[float | None]:
     """The values as floats, None for each one not finite (JSON has no NaN or infinity).
 
     >>> _numbers_or_none([1, 2.5, float("nan"), -math.inf])
@@ -260,7 +260,8 @@ def _grouping(columns: list[tuple[str, int]]) -> list[tuple[str, list[int] | int
     return list(groups.items())
 
 
-def _grouped(grouping: list[tuple[str, list[int] | int]], row: list[float | None]) -> dict:
+def _grouped(grouping: list[tuple[str, list[int] | int]], row: Sequence[float | None]
+             ) -> dict:
     """One cycle's values by name (`_numbers_or_none` of a row): a number, or an array.
 
     >>> _grouped(_grouping([("a", 0), ("v[0]", 1), ("v[1]", 2)]), [1.0, 2.0, None])
