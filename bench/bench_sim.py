@@ -162,7 +162,10 @@ def main(argv: list[str] | None = None) -> int:
                 keep(f"loop {backend}{labels[controller]}", (elapsed, cpu), run_seconds)
                 if backend == "pymunk" and controller == "interpreter":
                     keep("bare pymunk", bare_pymunk(result), run_seconds)
-        seconds = simulated.get("loop pymunk", args.seconds)
+        if "loop pymunk" not in simulated:  # the command runs on pymunk: its simulated time
+            _, result, _ = control_loop("pymunk", args.seconds, controllers[-1])
+            simulated["loop pymunk"] = len(result.pose) * result.dt
+        seconds = simulated["loop pymunk"]
         for plots in (True, False):
             keep("command" if plots else "command, no plots",
                  whole_command(args.seconds, plots), seconds)

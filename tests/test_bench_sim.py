@@ -29,3 +29,27 @@ def test_bench_sim_reports_every_contender() -> None:
         for time, factor in ((wall, speed), (cpu, cpu_speed)):
             assert float(time) > 0 and abs(float(factor) - 2.0 / float(time)) < \
                 1e-3 * float(factor) + 0.1, name
+
+
+def test_the_command_rows_count_the_pymunk_run_without_its_loop_row(monkeypatch, capsys) -> None:
+    # `ib2c sim` runs on pymunk: with only pybullet's loop timed, the commands' simulated time
+    # is still the pymunk run's (which ends at its last goal), not `--seconds`.
+    import bench.bench_sim as bench_sim
+    from ib2c.runtime.simulation import SimulationResult
+
+    def loop(backend: str, seconds: float, controller: str = "interpreter"):
+        cycles = {"pymunk": 75, "pybullet": 80}[backend]  # goals reached before 2 s
+        result = SimulationResult("n", 0.02, (), ("cycle",))
+        result.pose = [(k * 0.02, 0.0, 0.0, 0.0) for k in range(cycles)]
+        return 1.0, result, 1.0
+
+    monkeypatch.setattr(bench_sim, "control_loop", loop)
+    monkeypatch.setattr(bench_sim, "whole_command", lambda seconds, plots: (0.5, 0.25))
+    monkeypatch.setattr(bench_sim, "check_command", lambda: (0.5, 0.25))
+    monkeypatch.setattr(bench_sim, "compiler", lambda: None)
+    assert bench_sim.main(["--seconds", "2", "--passes", "1", "--backends", "pybullet"]) == 0
+    rows = {fields[0]: fields[1] for fields in (
+        [f.strip() for f in line.strip("|").split("|")] for line in capsys.readouterr().out
+        .splitlines() if line.startswith("| ") and not line.startswith("| contender"))}
+    assert float(rows["loop pybullet"]) == 80 * 0.02
+    assert float(rows["command"]) == float(rows["command, no plots"]) == 75 * 0.02
