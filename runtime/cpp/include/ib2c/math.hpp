@@ -146,7 +146,8 @@ constexpr int hypot_scale_exponent() noexcept {
 // ulp(|y|) >= 2^-50. A result outside [0, c) shows a quotient off by one, which is corrected.
 template <class T>
 inline T fmod_two_pi(T y) noexcept {
-  if constexpr (std::numeric_limits<T>::digits == 53 && std::numeric_limits<T>::radix == 2) {
+  // A plain `if` (the header is C++14 for avr-g++), decided when the template is compiled.
+  if (std::numeric_limits<T>::digits == 53) {
     constexpr T c = T(2) * T(3.141592653589793);
     constexpr T split = T(134217729);  // 2^27 + 1: Veltkamp's split of c
     constexpr T scaled = split * c;
@@ -234,8 +235,10 @@ inline T atan2(T y, T x) noexcept {
 
 /// sqrt(x^2 + y^2) with power-of-two scaling; the fixed order of ib2c.library.mathfn.hypot
 /// (not libm's hypot, whose rounding differs between implementations).
+// Forced in line although not small: GCC kept it out of line, and a call costs the caller
+// every xmm register it holds (the heavy mix at 100 behaviours: 7 % of the cycle).
 template <class T>
-inline T hypot(T x, T y) noexcept {
+IB2C_ALWAYS_INLINE inline T hypot(T x, T y) noexcept {
   constexpr T infinity = std::numeric_limits<T>::infinity();
   constexpr T big_threshold = detail::pow2<T>(detail::hypot_threshold_exponent<T>());
   constexpr T small_threshold = detail::pow2<T>(-detail::hypot_threshold_exponent<T>());
