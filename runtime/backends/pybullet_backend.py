@@ -1,9 +1,9 @@
 """The 3-D backend on pybullet: `DIRECT` mode, fixed 240 Hz physics, manual stepping.
 
 The robot is loaded from a URDF generated from its description (`urdf.robot_urdf`), the world's
-obstacles become 0.5 m high static boxes, polygon prisms and cylinders on a ground plane. The
-chassis glides on the frictionless ground under gravity and is driven by the kinematic
-constraint: each tick a force- and torque-limited velocity servo (`max_force` [N],
+obstacles become 0.5 m high static prisms (every polygon in one triangle mesh) and cylinders
+on a ground plane. The chassis glides on the frictionless ground under gravity and is driven
+by the kinematic constraint: each tick a force- and torque-limited velocity servo (`max_force` [N],
 `max_torque` [N m]) pushes the chassis towards the body velocity the drive's forward
 kinematics gives for the commands — the 3-D counterpart of the pymunk backend's pivot and gear
 joints. Wheels are not in contact with the ground; their joints are set to the commanded
@@ -30,7 +30,12 @@ with muted_native_output():  # pybullet prints its build time on import: not the
     import pybullet
 
 OBSTACLE_HEIGHT = 0.5
-ROBOT_GROUP, WORLD_GROUP = 4, 1
+# Collision groups: two bodies collide when each one's group is in the other's mask. The
+# ground and the obstacles collide with the robot only, not with each other: such a pair of
+# fixed bodies (walls touching at a corner, every obstacle standing on the ground) moves
+# nothing and cost a GJK penetration test every tick, three quarters of a step. A ray test's
+# own group is Bullet's default filter, RAY_GROUP, which the obstacles' mask keeps.
+RAY_GROUP, OBSTACLE_GROUP, ROBOT_GROUP, GROUND_GROUP = 1, 2, 4, 8
 
 
 class PybulletBackend(Backend):
@@ -61,10 +66,12 @@ class PybulletBackend(Backend):
         plane = call(pybullet.createCollisionShape, pybullet.GEOM_PLANE)
         self.ground = call(pybullet.createMultiBody, 0.0, plane)
         call(pybullet.changeDynamics, self.ground, -1, lateralFriction=0.0)
+        call(pybullet.setCollisionFilterGroupMask, self.ground, -1, GROUND_GROUP, ROBOT_GROUP)
         half = 0.5 * OBSTACLE_HEIGHT
-        for polygon in self.geometry.polygons:
-            vertices = [[float(x), float(y), z] for x, y in polygon for z in (-half, half)]
-            shape = call(pybullet.createCollisionShape, pybullet.GEOM_MESH, vertices=vertices)
+        if self.geometry.polygons:
+            vertices, indices = prism_mesh(self.geometry.polygons, half)
+            shape = call(pybullet.createCollisionShape, pybullet.GEOM_MESH, vertices=vertices,
+                         indices=indices)
             body = call(pybullet.createMultiBody, 0.0, shape, -1, [0.0, 0.0, half])
             self._obstacle(body)
         for x, y, radius in self.geometry.circles:
@@ -76,7 +83,8 @@ class PybulletBackend(Backend):
                          flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
         call(pybullet.changeDynamics, self.body, -1, linearDamping=0.0, angularDamping=0.0,
              lateralFriction=0.5)
-        call(pybullet.setCollisionFilterGroupMask, self.body, -1, ROBOT_GROUP, WORLD_GROUP)
+        call(pybullet.setCollisionFilterGroupMask, self.body, -1, ROBOT_GROUP,
+             GROUND_GROUP | OBSTACLE_GROUP)
         names = {call(pybullet.getJointInfo, self.body, j)[1].decode(): j
                  for j in range(call(pybullet.getNumJoints, self.body))}
         for j in names.values():
@@ -92,7 +100,8 @@ class PybulletBackend(Backend):
 
     def _obstacle(self, body: int) -> None:
         self._call(pybullet.changeDynamics, body, -1, lateralFriction=0.5)
-        self._call(pybullet.setCollisionFilterGroupMask, body, -1, WORLD_GROUP, -1)
+        self._call(pybullet.setCollisionFilterGroupMask, body, -1, OBSTACLE_GROUP,
+                   ROBOT_GROUP | RAY_GROUP)
 
     def _place(self, pose: tuple[float, float, float]) -> None:
         self._build()
@@ -199,7 +208,8 @@ class PybulletBackend(Backend):
         ranges = np.full(count, np.inf)
         incidence = np.zeros(count)
         hits = pybullet.rayTestBatch(starts, ends, numThreads=1,
-                                     collisionFilterMask=WORLD_GROUP, physicsClientId=self.client)
+                                     collisionFilterMask=OBSTACLE_GROUP,
+                                     physicsClientId=self.client)
         body = self.body
         index = [k for k, hit in enumerate(hits) if hit[0] >= 0 and hit[0] != body]
         if not index:
@@ -223,3 +233,33 @@ class PybulletBackend(Backend):
             pybullet.disconnect(physicsClientId=self.client)
             self.client = -1
         self._directory.cleanup()
+
+
+def prism_mesh(polygons: list[np.ndarray], half: float) -> tuple[list[list[float]], list[int]]:
+    """One static triangle mesh of every polygon extruded from -`half` to `half` [m].
+
+    A ray meets a triangle mesh exactly (Bullet's triangle ray test), where a convex hull per
+    polygon is met by an iterative GJK cast that stops about a millimetre short and took
+    twice the time.
+
+    Args:
+        polygons: convex polygons, each an (n, 2) array of corners in order [m].
+        half: half the prisms' height [m].
+
+    Returns:
+        The vertices [m] and, three per triangle, their indices: the side faces and the caps.
+    """
+    vertices: list[list[float]] = []
+    indices: list[int] = []
+    for polygon in polygons:
+        first = len(vertices)
+        count = len(polygon)
+        vertices += [[float(x), float(y), z] for x, y in polygon for z in (-half, half)]
+        for k in range(count):  # corner k is vertex first + 2 k below, the next one above
+            low, next_low = first + 2 * k, first + 2 * ((k + 1) % count)
+            indices += [low, next_low, next_low + 1, low, next_low + 1, low + 1]
+        for k in range(1, count - 1):  # the caps as fans from the first corner
+            indices += [first, first + 2 * (k + 1), first + 2 * k,
+                        first + 1, first + 2 * k + 1, first + 2 * (k + 1) + 1]
+    return vertices, indices
+
