@@ -21,9 +21,17 @@ case "${1:-}" in
         family=intervals tests="tests/test_interval_soundness.py tests/test_principles_intervals.py
             tests/test_proof_precision.py";;
     ib2c.designer.proofs_fusion*) family=fusion_proofs tests="tests/test_principles_fusion.py";;
+    # The rules' own tests: each runs one rule on a small network, so a mutant of a rule costs
+    # seconds, not the proofs' suites. Left out: checking two 300-behaviour networks three
+    # times (verdicts independent of earlier z3 work), minutes per mutant under load.
+    ib2c.designer.checks*)
+        family=checks tests="tests/test_check_rules.py tests/test_activity_flow.py
+            tests/test_principles.py --deselect
+            tests/test_activity_flow.py::test_the_same_network_gets_the_same_verdicts_twice_in_one_process";;
     # The network model serves the activity flow check only (so it comes before smt*).
-    ib2c.designer.checks* | ib2c.designer.smt_network*)
-        family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
+    ib2c.designer.smt_network*)
+        family=network_model tests="$proofs tests/test_principles_fusion.py
+            tests/test_activity_flow.py";;
     ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
     ib2c.designer.execution*)
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py

@@ -51,10 +51,29 @@ def _balanced(text: str, start: int, end: int) -> str:
     """`text[start:end]` widened over the parentheses that the parser leaves out of spans.
 
     A parenthesised operand's span excludes its own parentheses, so `a / (b - c)` would be
-    quoted as `a / (b - c`.
+    quoted as `a / (b - c`. Counting the parentheses is not enough: `x - 1) / (y + 1` has as
+    many of each and still needs both ends widened.
+
+    >>> _balanced("(x - 1) / (y + 1)", 1, 16)
+    '(x - 1) / (y + 1)'
+    >>> _balanced("a / (b - c)", 0, 10)
+    'a / (b - c)'
     """
-    while start > 0 and text[start:end].count(")") > text[start:end].count("("):
+    closing, _ = _unmatched(text[start:end])
+    while start > 0 and closing:
         start -= 1
-    while end < len(text) and text[start:end].count("(") > text[start:end].count(")"):
+        closing, _ = _unmatched(text[start:end])
+    _, opening = _unmatched(text[start:end])
+    while end < len(text) and opening:
         end += 1
+        _, opening = _unmatched(text[start:end])
     return text[start:end]
+
+
+def _unmatched(text: str) -> tuple[int, int]:
+    """How many `)` in `text` close no `(` of it, and how many `(` stay open."""
+    depth = lowest = 0
+    for char in text:
+        depth += (char == "(") - (char == ")")
+        lowest = min(lowest, depth)
+    return -lowest, depth - lowest

@@ -1,0 +1,112 @@
+"""The interpreter's executable nodes on their own: slots wired by hand, values from the formulas.
+
+The interpreter hands a vector port the slots of its elements as one slice when they are
+consecutive and one by one otherwise; here the slots are allocated out of order on purpose,
+so both ways of copying run, and what the nodes compute is checked against the skills'
+formulas worked out by hand.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from ib2c.designer.execution.nodes import _span, executable
+from ib2c.designer.execution.slots import Slots
+from tests.helpers import HEADER, build_text
+
+
+def test_span_is_a_slice_exactly_for_consecutive_slots():
+    assert _span((3, 4, 5)) == slice(3, 6)
+    assert _span((7,)) == slice(7, 8)
+    assert _span((3, 5, 6)) == (3, 5, 6)
+    assert _span((4, 3)) == (4, 3)
+    assert _span(()) == ()
+
+
+def _wired(tmp_path: Path, text: str, name: str, taken: tuple[str, ...] = ()):
+    """The node `name` of `text` with the slots of `taken` allocated first, and its values."""
+    ir = build_text(tmp_path, text).ir
+    assert ir is not None
+    slots = Slots()
+    slots.slot("dt", ir.dt)
+    for key in taken:
+        slots.slot(key)
+    node = executable(ir.node(name), slots, None)
+    return node, slots.index, list(slots.initial)
+
+
+POINTS = HEADER + """inputs:
+  scan: {unit: m, shape: [3]}
+sensing:
+  points:
+    skill: sensing.scan_points
+    inputs: {ranges: scan}
+    params: {first_angle: 0, angle_increment: 1.5707963267948966, mount_x: 0.5}
+    every: 2
+"""
+
+# Scattered slots: scan[2] before scan[0] and scan[1], an output element between the others.
+SCATTERED = ("scan[2]", "points.y[1]", "scan[0]", "points.x[1]", "scan[1]", "points.x[0]")
+
+
+@pytest.mark.parametrize("taken", [(), SCATTERED], ids=["consecutive", "scattered"])
+def test_a_module_reads_and_writes_vector_ports_element_by_element(tmp_path, taken):
+    node, index, values = _wired(tmp_path, POINTS, "points", taken)
+    ranges = (1.0, 2.0, 3.0)
+    for k, r in enumerate(ranges):
+        values[index[f"scan[{k}]"]] = r
+
+    def points() -> list[tuple[float, float]]:
+        return [(round(values[index[f"points.x[{k}]"]], 12),
+                 round(values[index[f"points.y[{k}]"]], 12)) for k in range(3)]
+
+    node.run(values, 0)
+    # beam k at φ = k·π/2: (0.5 + r cos φ, r sin φ), the mount 0.5 m ahead along body x
+    expected = [(0.5 + r * round(math.cos(k * math.pi / 2), 12),
+                 r * round(math.sin(k * math.pi / 2), 12)) for k, r in enumerate(ranges)]
+    assert points() == expected == [(1.5, 0.0), (0.5, 2.0), (-2.5, 0.0)]
+    # `every: 2`: cycle 1 keeps the outputs, cycle 2 reads the new ranges
+    for k in range(3):
+        values[index[f"scan[{k}]"]] = 1.0
+    node.run(values, 1)
+    assert points() == expected
+    node.run(values, 2)
+    assert points() == [(1.5, 0.0), (0.5, 1.0), (-0.5, 0.0)]
+
+
+CONE = HEADER + """inputs:
+  scan: {unit: m, shape: [3]}
+  go: {kind: activity}
+  v: {unit: m/s}
+behaviours:
+  cone:
+    skill: navigation.safety_cone
+    stimulation: go
+    inputs: {ranges: scan, v_planned: v, omega_planned: 0}
+    params: {first_angle: -1.5707963267948966, angle_increment: 1.5707963267948966}
+"""
+
+
+@pytest.mark.parametrize("taken", [(), ("scan[1]", "go", "scan[0]", "v", "scan[2]")],
+                         ids=["consecutive", "scattered"])
+def test_a_behaviour_skill_reads_its_vector_port_in_beam_order(tmp_path, taken):
+    node, index, values = _wired(tmp_path, CONE, "cone", taken)
+    values[index["go"]] = 0.8
+    values[index["v"]] = 0.5
+    for k, r in enumerate((5.0, 0.8, 5.0)):
+        values[index[f"scan[{k}]"]] = r
+    node.run(values, 0)
+    # Only the middle beam (straight ahead, 0.8 m) lies in the 0.6 m wide corridor, nearer
+    # than evade_distance 1.2 and farther than emergency_distance 0.4: the rating is
+    # ramp(0.8, 1.2, 0.4) = (0.8 - 1.2) / (0.4 - 1.2) = 0.5 and the activity ι·r = 0.4.
+    assert values[index["cone.iota"]] == 0.8
+    assert values[index["cone.target_rating"]] == pytest.approx(0.5, abs=1e-12)
+    assert values[index["cone.activity"]] == pytest.approx(0.4, abs=1e-12)
+    # a free corridor: the near echo moves to the first beam, at −90°, outside it
+    for k, r in enumerate((0.8, 5.0, 5.0)):
+        values[index[f"scan[{k}]"]] = r
+    node.run(values, 1)
+    assert values[index["cone.target_rating"]] == 0.0 == values[index["cone.activity"]]
