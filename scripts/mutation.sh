@@ -35,7 +35,7 @@ case "${1:-}" in
     ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
     ib2c.designer.execution*)
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py
-            tests/test_vectors.py";;
+            tests/test_vectors.py tests/test_execution_nodes.py";;
     ib2c.library.fusion* | ib2c.codegen*)
         family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py
             tests/test_codegen_python_inline.py tests/test_codegen_fusion_lines.py

@@ -279,8 +279,9 @@ behaviours:
   risky:
     stimulation: lead
     inputs: {x: d, y: e}
-    outputs: {v: 0.5 / x, w: "sqrt(y)", fine: "x / (1 + x)", q: "(x - 1) / (y + 1)", p: "y ** 0.3"}
-    rating: "clamp(2 / ((x - 1)), 0, 1)"
+    outputs: {v: 0.5 / x, w: "sqrt(y)", fine: "x / (1 + x)", q: "2 * ((x - 1) / (y + 1))",
+              p: "y ** 0.3", r: "(x - 1) / (y + 1)"}
+    rating: "clamp(2 / (x - 1), 0, 1)"
     activity: "min(iota, rating / iota)"
     derived: {part: "activity * clamp(log(x), 0, 1)"}
     state: {s: {init: 0, next: "y ** 0.5"}}
@@ -294,9 +295,10 @@ def test_ieee_hazards_name_the_field_the_subexpression_and_a_value_reaching_it(t
     expected = [
         ("W410", "0.5 / x", "output `v`", "0.5 / x", "x", 0.0),
         ("W411", '"sqrt(y)"', "output `w`", "sqrt(y)", "y", -1.0),
-        ("W410", '"(x - 1)', "output `q`", "(x - 1) / (y + 1)", "y", -1.0),
+        ("W410", '"2 * ((x', "output `q`", "(x - 1) / (y + 1)", "y", -1.0),
         ("W413", '"y ** 0.3"', "output `p`", "y ** 0.3", "y", None),
-        ("W410", '"clamp(2', "rating", "2 / ((x - 1))", "x", 1.0),
+        ("W410", '"(x - 1)', "output `r`", "(x - 1) / (y + 1)", "y", -1.0),
+        ("W410", '"clamp(2', "rating", "2 / (x - 1)", "x", 1.0),
         ("W410", '"min(iota', "activity", "rating / iota", "iota", 0.0),
         ("W412", '"activity * clamp', "derived activity `part`", "log(x)", "x", 0.0),
         ("W411", '"y ** 0.5', "next value of state `s`", "y ** 0.5", "y", None),
@@ -317,6 +319,7 @@ def test_ieee_hazards_name_the_field_the_subexpression_and_a_value_reaching_it(t
     kinds = [d.message.split(" possible")[0] for d in found]
     assert kinds == ["division by zero", "square root of a negative", "division by zero",
                      "power without a real value", "division by zero", "division by zero",
+                     "division by zero",
                      "logarithm of a non-positive number", "square root of a negative"]
 
 
@@ -583,9 +586,15 @@ behaviours:
     outputs: {v: 0}
     rating: 0
     activity: iota
+  asleep:
+    stimulation: 1
+    inputs: {x: d}
+    outputs: {v: 0}
+    rating: 0
+    activity: iota * ramp(x, 6, 7)
   fuse:
     fusion: maximum
-    channels: [rare, flat, follower, blocker, victim, unstimulated]
+    channels: [rare, flat, follower, blocker, victim, unstimulated, asleep]
     fuse: [v]
     stimulation: 1
 outputs:
@@ -597,11 +606,14 @@ def test_the_solver_proves_what_samples_and_intervals_leave_open(tmp_path):
     found = run_rule(tmp_path, FLOW, "activity_flow")
     # max(1, x) - x + 1 >= 1 for every x, so `blocker` is always 1 and `victim` always fully
     # inhibited; x - x = 0, so `flat` is always 0 and `unstimulated` never stimulated; the
-    # intervals of both expressions are wider. `rare` is active at x = 1.2345 only, which no
-    # sample hits: neither it nor `follower`, which it stimulates, is reported.
+    # intervals of both expressions are wider (those of ramp(x, 6, 7) on [0, 5] prove
+    # `asleep` idle). `rare` is active at x = 1.2345 only, which no sample hits: neither it
+    # nor `follower`, which it stimulates, is reported.
     assert where(found) == [("W402", *at(FLOW, "iota * max(0")), ("W403", *at(FLOW, "victim:")),
-                            ("W402", *at(FLOW, "flat\n    outputs"))]
-    flat, victim, unstimulated = found
+                            ("W402", *at(FLOW, "flat\n    outputs")),
+                            ("W402", *at(FLOW, "iota * ramp(x, 6"))]
+    flat, victim, unstimulated, asleep = found
+    assert asleep.message == flat.message.replace("flat", "asleep")
     assert flat.message == ("`flat` can never be active: its activity is 0 over every input in "
                             "range")
     assert flat.hint == "check its activity and rating expressions"
@@ -614,11 +626,12 @@ def test_the_solver_proves_what_samples_and_intervals_leave_open(tmp_path):
 
 def test_what_the_solver_cannot_decide_within_its_limit_is_one_note_per_behaviour(tmp_path):
     found = run_rule(tmp_path, FLOW, "activity_flow", flow_rlimit=1)
-    notes = {d.message.split("`")[1]: d for d in found if d.message.startswith("`")}
+    notes = {d.message.split("`")[1]: d for d in found
+             if d.code == "W409" and d.message.startswith("`")}
     # no solver query gets anywhere with one resource unit: every behaviour never seen
-    # active is undecided, and the output's query too
+    # active is undecided, and the output's query too; the intervals still prove `asleep`
     assert sorted(notes) == ["flat", "follower", "rare", "unstimulated", "victim"]
-    assert [d.code for d in found] == ["W409"] * 6
+    assert sorted(d.code for d in found) == ["W402"] + ["W409"] * 6
     assert (notes["flat"].line, notes["flat"].column) == at(FLOW, "flat:")
     assert notes["flat"].message == (
         "`flat` was never seen active, and the solver could not decide whether its activity is "

@@ -110,3 +110,57 @@ def test_a_behaviour_skill_reads_its_vector_port_in_beam_order(tmp_path, taken):
         values[index[f"scan[{k}]"]] = r
     node.run(values, 1)
     assert values[index["cone.target_rating"]] == 0.0 == values[index["cone.activity"]]
+
+
+MEMBERS = HEADER + """inputs:
+  s0: {kind: activity}
+behaviours:
+  c0:
+    stimulation: s0
+    outputs: {v: 1}
+    rating: 0
+    activity: iota
+  c1:
+    stimulation: group
+    outputs: {v: 3}
+    rating: 0
+    activity: iota
+  f:
+    fusion: weighted_average
+    channels: [c0, c1]
+    fuse: [v]
+    stimulation: group
+interface:
+  characteristic: f
+outputs:
+  v: {from: f.v}
+"""
+
+
+def test_a_group_hands_on_its_characteristic_member_without_a_goal_state_check(tmp_path):
+    from ib2c.designer.execution.interpreter import Interpreter
+    from ib2c.designer.execution.monitors import Monitor
+    from tests.helpers import write
+
+    write(tmp_path, "members.yaml", MEMBERS)
+    ir = build_text(tmp_path, HEADER + """inputs:
+  go: {kind: activity}
+behaviours:
+  pair:
+    group: members.yaml
+    stimulation: 1
+    inputs: {s0: go}
+outputs:
+  v: {from: pair.v}
+""").ir
+    monitor = Monitor()
+    net = Interpreter(ir, monitor)
+    for a0 in (0.2, 0.5):
+        out = net.step({"go": a0})
+        # weighted_average (spec §2.1): a = ι·Σa_c²/Σa_c, u = Σa_c·u_c/Σa_c, here ι = 1, a1 = 1
+        assert net.signal("pair.activity") == pytest.approx((a0 * a0 + 1) / (a0 + 1), abs=1e-12)
+        assert out["v"] == pytest.approx((a0 * 1 + 3) / (a0 + 1), abs=1e-12)
+        assert net.signal("pair.target_rating") == 0.0 and net.signal("pair.iota") == 1.0
+    # The group's activity changed with r = 0 and ι = 1: its fusion's channels moved, as
+    # principle 4 lets them; principle 2 is for a behaviour's own activity function.
+    assert not [v for v in monitor.violations if v.behaviour == "pair"]
