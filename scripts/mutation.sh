@@ -33,6 +33,10 @@ case "${1:-}" in
         family=network_model tests="$proofs tests/test_principles_fusion.py
             tests/test_activity_flow.py";;
     ib2c.designer.proofs* | ib2c.designer.smt*) family=proofs tests="$proofs";;
+    # The nodes without the generated-code comparisons (a C++ compile per test): their own
+    # tests wire vector ports by hand, the interpreter's check the formulas of every kind.
+    ib2c.designer.execution.nodes*)
+        family=nodes tests="tests/test_execution_nodes.py tests/test_interpreter.py";;
     ib2c.designer.execution*)
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py
             tests/test_vectors.py tests/test_execution_nodes.py";;

@@ -173,9 +173,14 @@ behaviours:
     rating: ramp(x, 1, 0.2)
     activity: iota * rating
     derived: {half: activity / 2}
+  mix:
+    fusion: maximum
+    channels: [lead, inhibited]
+    fuse: [v]
+    stimulation: 1
   follow:
     stimulation: 1
-    inputs: {a: lead.v, b: lead.w, c: encoder.speed}
+    inputs: {c: encoder.speed, a: lead.v, b: lead.w}
     outputs: {v: a + b + c}
     rating: 0
     activity: iota
@@ -196,6 +201,19 @@ behaviours:
     stimulation: 1
     inputs: {a: lead.v, s: lead.activity}
     outputs: {v: a * s}
+    rating: 0
+    activity: iota
+  mixed:
+    stimulation: 1
+    inhibition: [lead]
+    inputs: {a: lead.v, b: stimulated.v}
+    outputs: {v: a + b}
+    rating: 0
+    activity: iota
+  rated:
+    stimulation: 1
+    inputs: {r: lead.target_rating}
+    outputs: {v: r}
     rating: 0
     activity: iota
   turn:
@@ -229,10 +247,14 @@ def test_principle_6_warns_of_values_read_without_their_activity(tmp_path):
     # Spec §4: a behaviour output read without that behaviour's activity (as stimulation,
     # inhibition or input) is a P6 warning at the reference; sensor data (encoder.speed)
     # needs no meta signals (§1). `turn` is a skill reading follow's output the same way.
+    # `mixed` receives lead's activity but not that of `stimulated`; a target rating
+    # (`rated`) is a meta signal, not a control value.
     readers = [(d.line, d.column) for d in found if d.code == "P601"]
     assert readers == [at(AVAILABILITY, "lead.v"), at(AVAILABILITY, "lead.w"),
-                       at(AVAILABILITY, "follow.v")]
-    first, _, skill = [d for d in found if d.code == "P601"]
+                       at(AVAILABILITY, "stimulated.v"), at(AVAILABILITY, "follow.v")]
+    first, _, mixed, skill = [d for d in found if d.code == "P601"]
+    assert mixed.message.startswith("`mixed` reads the control value `stimulated.v` without "
+                                    "the activity of `stimulated`")
     assert first.severity is Severity.WARNING
     assert first.message == ("`follow` reads the control value `lead.v` without the activity "
                              "of `lead`; its own activity and rating stand for it")
@@ -276,6 +298,11 @@ behaviours:
     outputs: {v: 0}
     rating: 0
     activity: iota
+  mix:
+    fusion: maximum
+    channels: [lead, risky]
+    fuse: [v]
+    stimulation: 1
   risky:
     stimulation: lead
     inputs: {x: d, y: e}
@@ -285,11 +312,23 @@ behaviours:
     activity: "min(iota, rating / iota)"
     derived: {part: "activity * clamp(log(x), 0, 1)"}
     state: {s: {init: 0, next: "y ** 0.5"}}
+  echo:
+    stimulation: lead
+    inhibition: [mix]
+    inputs: {l: lead.activity}
+    outputs: {w: 1 / iota}
+    rating: 0
+    activity: iota
 """
 
 
 def test_ieee_hazards_name_the_field_the_subexpression_and_a_value_reaching_it(tmp_path):
     found = run_rule(tmp_path, HAZARDS, "ieee_hazards")
+    # `echo` reads its stimulation's source as an input, so the sources are variables of its
+    # problem; the inhibition's is not a name of the behaviour and is left out.
+    echo = found.pop()
+    assert (echo.code, echo.line, echo.column) == ("W410", *at(HAZARDS, "1 / iota"))
+    assert echo.counterexample.assignment == (("l", 0.0), ("iota", 0.0))
     # Spec §3.1: over x ∈ [0, 5], y ∈ [-1, 1] (and ι ∈ [0, 1]) each of these reaches its
     # hazard at the value given; x / (1 + x) and `lead` (no expression) reach none.
     expected = [
@@ -424,13 +463,19 @@ def test_an_undecided_proof_is_a_note_and_the_time_box_is_the_option(tmp_path, m
 
     def undecided(node, ir, timeout):
         asked.append(timeout)
-        return [replace(result, status=Status.UNDECIDED, reason="too hard")
-                for result in prove_behaviour(node, ir, timeout)
-                if result.principle == "P2"]
+        results = []
+        for result in prove_behaviour(node, ir, timeout):
+            if result.principle == "P2":
+                results.append(replace(result, status=Status.UNDECIDED, reason="too hard"))
+            elif result.status is Status.REFUTED:  # as when only the reals refute it
+                results.append(replace(result, reason="over the reals"))
+        return results
 
     monkeypatch.setattr(principles, "prove_behaviour", undecided)
     text = PRINCIPLES[:PRINCIPLES.index("  derives:")]
-    (note,) = run_rule(tmp_path, text, "principles", proof_timeout_ms="1500")
+    refuted, note = run_rule(tmp_path, text, "principles", proof_timeout_ms="1500")
+    assert refuted.message == ("principle 1 refuted for `exceeds`: activity ≤ activation fails "
+                               "(over the reals)")
     assert (note.code, note.line, note.column) == ("P209", *at(text, "min(1, 2 * iota)"))
     assert note.severity is Severity.NOTE
     assert note.message == ("principle 2 not decided for `exceeds`: activity constant when "

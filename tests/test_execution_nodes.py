@@ -164,3 +164,45 @@ outputs:
     # The group's activity changed with r = 0 and ι = 1: its fusion's channels moved, as
     # principle 4 lets them; principle 2 is for a behaviour's own activity function.
     assert not [v for v in monitor.violations if v.behaviour == "pair"]
+
+
+def test_a_behaviour_skills_derived_activities_are_guarded_and_checked(tmp_path, monkeypatch):
+    from dataclasses import replace
+
+    from ib2c.designer.execution import nodes
+    from ib2c.designer.execution.monitors import Monitor
+    from ib2c.library.navigation.skills_cone import SafetyCone
+
+    class Shares(SafetyCone):
+        """The safety cone with two derived activities: half of it, and 1.5 times it."""
+
+        def derived(self, inputs, iota, rating, activity, out):
+            out[0] = 0.5 * activity
+            out[1] = 1.5 * activity
+
+    # No library skill declares derived activities yet: one is stood in for the cone.
+    ir = build_text(tmp_path, CONE).ir
+    node = replace(ir.node("cone"), derived=("half", "more"))
+    monkeypatch.setattr(nodes.registry, "lookup", lambda name: Shares)
+    for monitor in (None, Monitor()):
+        slots = Slots()
+        slots.slot("dt", ir.dt)
+        cone = nodes.executable(node, slots, monitor)
+        values = list(slots.initial)
+        values[slots.index["go"]] = 0.8
+        for k, r in enumerate((5.0, 0.8, 5.0)):
+            values[slots.index[f"scan[{k}]"]] = r
+        cone.run(values, 0)
+        # activity ι·r = 0.8 · 0.5 (as above): the half is 0.2, 1.5 times it 0.6 (in [0, 1])
+        assert values[slots.index["cone.derived.half"]] == pytest.approx(0.2, abs=1e-12)
+        assert values[slots.index["cone.derived.more"]] == pytest.approx(0.6, abs=1e-12)
+        values[slots.index["go"]] = 1.0
+        for k, r in enumerate((5.0, 0.4 + 0.8 * 0.25, 5.0)):  # ramp gives 0.75: a = 0.75
+            values[slots.index[f"scan[{k}]"]] = r
+        cone.run(values, 1)
+        # 1.5 · 0.75 = 1.125 leaves [0, 1]: replaced by 0 (spec §2), and reported when monitored
+        assert values[slots.index["cone.derived.half"]] == pytest.approx(0.375, abs=1e-12)
+        assert values[slots.index["cone.derived.more"]] == 0.0
+    assert [(v.cycle, v.behaviour, v.kind) for v in monitor.violations] == [
+        (0, "cone", "derived"), (1, "cone", "meta_range")]
+    assert "derived activity more" in monitor.violations[1].message
