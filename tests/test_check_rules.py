@@ -770,11 +770,12 @@ def test_a_cut_behaviour_is_bounded_by_the_enclosure_of_every_port(tmp_path):
 OUTPUTS = HEADER + """inputs:
   d: {unit: m, range: [0, 5]}
   manual: {unit: m/s}
+  bearing: {unit: rad, range: [-3, 3]}
 behaviours:
   lead:
     stimulation: 1
     inputs: {x: d}
-    outputs: {v: x / 5}
+    outputs: {v: x / 5, w: 0}
     rating: ramp(x, 1, 0.2)
     activity: iota * rating
   spare:
@@ -788,6 +789,10 @@ behaviours:
     channels: [lead, spare]
     fuse: [v]
     stimulation: 1
+  turn:
+    skill: behaviour.turn_to_bearing
+    stimulation: 1
+    inputs: {bearing: bearing}
   pair:
     group: pair.yaml
     stimulation: 1
@@ -833,3 +838,53 @@ def test_outputs_past_no_fusion_or_left_with_no_active_behaviour_are_warned(tmp_
     assert stale.message == ("network output `raw` can be left with no active behaviour (lead "
                              "all at activity 0): the robot keeps a stale command")
     assert dict(stale.counterexample.assignment)["d"] >= 1  # where ramp(d, 1, 0.2) is 0
+
+
+# -- activity flow: cycles and unused values ---------------------------------------------------
+
+CYCLE = HEADER + """behaviours:
+  left:
+    stimulation: 1
+    inhibition: [{from: right, delay: 1}]
+    outputs: {w: 0.5}
+    rating: 0
+    activity: iota
+  right:
+    stimulation: left
+    inhibition: [left]
+    outputs: {w: -0.5}
+    rating: 0
+    activity: iota
+  fuse:
+    fusion: maximum
+    channels: [left, right]
+    fuse: [w]
+    stimulation: 1
+outputs:
+  w: {from: fuse.w}
+"""
+
+
+def test_a_cycle_is_warned_at_its_first_behaviour_with_every_edge(tmp_path):
+    (cycle,) = [d for d in run_rule(tmp_path, CYCLE, "activity_flow") if d.code == "W401"]
+    assert (cycle.line, cycle.column) == at(CYCLE, "left:")
+    assert cycle.message == "activity flows in a cycle: left → right → left (oscillation risk)"
+    # left stimulates and inhibits right: the edge named is the inhibition (the first kind
+    # in alphabetical order); right inhibits left through last cycle's value
+    assert [text for *_, text in cycle.related] == ["left → right (inhibition)",
+                                                    "right → left (inhibition, delayed)"]
+    assert [(line, column) for _, line, column, _ in cycle.related] == [
+        at(CYCLE, "left]"), at(CYCLE, "{from: right")]
+
+
+def test_every_behaviour_output_nobody_reads_is_warned_where_it_is_declared(tmp_path):
+    write(tmp_path, "pair.yaml", GROUP)
+    found = [d for d in run_rule(tmp_path, OUTPUTS, "activity_flow") if d.code == "W404"]
+    # read: lead.v (by an output, a fusion channel and a module), spare.v (a channel),
+    # pair.first.v (the group's output), fuse.v; not read: lead.w, the skill's omega, and
+    # the output of the group member `second`
+    assert sorted((Path(d.file).name, d.line, d.column, d.message) for d in found) == [
+        ("net.yaml", *at(OUTPUTS, "0}"), "output `w` of `lead` is never used"),
+        ("net.yaml", *at(OUTPUTS, "turn:"), "output `omega` of `turn` is never used"),
+        ("pair.yaml", *at(GROUP, "0}", 2), "output `v` of `pair.second` is never used")]
+    assert {d.hint for d in found} == {"connect it, or remove it"}

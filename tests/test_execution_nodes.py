@@ -105,6 +105,10 @@ def test_a_behaviour_skill_reads_its_vector_port_in_beam_order(tmp_path, taken):
     assert values[index["cone.iota"]] == 0.8
     assert values[index["cone.target_rating"]] == pytest.approx(0.5, abs=1e-12)
     assert values[index["cone.activity"]] == pytest.approx(0.4, abs=1e-12)
+    # v = v_planned·(1 − r) = 0.5·0.5; the echo straight ahead (lateral offset 0) turns to
+    # the left by turn_gain·(1 − 0.8/1.2) = 1/3 rad/s
+    assert values[index["cone.v"]] == pytest.approx(0.25, abs=1e-12)
+    assert values[index["cone.omega"]] == pytest.approx(1 / 3, abs=1e-12)
     # a free corridor: the near echo moves to the first beam, at −90°, outside it
     for k, r in enumerate((0.8, 5.0, 5.0)):
         values[index[f"scan[{k}]"]] = r
@@ -206,3 +210,29 @@ def test_a_behaviour_skills_derived_activities_are_guarded_and_checked(tmp_path,
     assert [(v.cycle, v.behaviour, v.kind) for v in monitor.violations] == [
         (0, "cone", "derived"), (1, "cone", "meta_range")]
     assert "derived activity more" in monitor.violations[1].message
+
+
+ENCODER = HEADER + """dt: 0.02
+inputs:
+  ticks: {unit: "1"}
+sensing:
+  encoder:
+    skill: sensing.encoder_speed
+    inputs: {ticks: ticks}
+    params: {ticks_per_revolution: 4096, wheel_radius: 0.1}
+    every: 2
+"""
+
+
+def test_a_module_run_every_second_cycle_is_given_twice_the_period(tmp_path):
+    node, index, values = _wired(tmp_path, ENCODER, "encoder")
+    values[index["ticks"]] = 0.0
+    node.run(values, 0)  # the first count: no speed yet
+    values[index["ticks"]] = 1024.0
+    node.run(values, 1)  # not this module's cycle: nothing read, nothing written
+    assert values[index["encoder.wheel_speed"]] == 0.0
+    node.run(values, 2)
+    # a quarter turn in 2 · 0.02 s: 2π · 1024 / (4096 · 0.04 s), and the rim 0.1 m out
+    wheel_speed = 2 * math.pi * 1024 / (4096 * 0.04)
+    assert values[index["encoder.wheel_speed"]] == pytest.approx(wheel_speed, rel=1e-12)
+    assert values[index["encoder.speed"]] == pytest.approx(0.1 * wheel_speed, rel=1e-12)
