@@ -236,3 +236,74 @@ def test_a_module_run_every_second_cycle_is_given_twice_the_period(tmp_path):
     wheel_speed = 2 * math.pi * 1024 / (4096 * 0.04)
     assert values[index["encoder.wheel_speed"]] == pytest.approx(wheel_speed, rel=1e-12)
     assert values[index["encoder.speed"]] == pytest.approx(0.1 * wheel_speed, rel=1e-12)
+
+
+FUSED_PAIR = HEADER + """inputs:
+  a0: {kind: activity}
+  a1: {kind: activity}
+behaviours:
+  c0:
+    stimulation: a0
+    outputs: {v: 10, w: 1}
+    rating: 0.1
+    activity: iota
+  c1:
+    stimulation: a1
+    outputs: {v: 20, w: 3}
+    rating: 0.5
+    activity: iota
+  f:
+    fusion: weighted_average
+    channels: [c0, c1]
+    fuse: [v, w]
+    stimulation: 1
+outputs: {v: f.v, w: f.w}
+"""
+
+
+def test_a_fusion_writes_each_fused_value_to_its_own_output(tmp_path):
+    from ib2c.designer.execution.interpreter import Interpreter
+
+    net = Interpreter(build_text(tmp_path, FUSED_PAIR).ir)
+    out = net.step({"a0": 0.2, "a1": 0.8})
+    # spec §2.1's weighted_average example: u = 18, r = 0.42, a = 0.68; the second value
+    # (0.2·1 + 0.8·3) / (0.2 + 0.8) = 2.6
+    assert out["v"] == pytest.approx(18.0, abs=1e-12)
+    assert out["w"] == pytest.approx(2.6, abs=1e-12)
+    assert net.signal("f.target_rating") == pytest.approx(0.42, abs=1e-12)
+    assert net.signal("f.activity") == pytest.approx(0.68, abs=1e-12)
+
+
+DERIVED = HEADER + """inputs:
+  go: {kind: activity}
+behaviours:
+  lead:
+    stimulation: go
+    outputs: {v: 0}
+    rating: 0
+    activity: iota
+    derived: {half: activity / 2, more: 1.5 * activity}
+    state:
+      a: {init: 1, next: b}
+      b: {init: 2, next: a}
+outputs: {v: lead.v}
+"""
+
+
+def test_an_expression_behaviour_checks_its_derived_activities_and_swaps_state(tmp_path):
+    from ib2c.designer.execution.interpreter import Interpreter
+    from ib2c.designer.execution.monitors import Monitor
+
+    ir = build_text(tmp_path, DERIVED).ir
+    for monitor in (None, Monitor()):
+        net = Interpreter(ir, monitor)
+        net.step({"go": 0.4})
+        # a_k = a/2 and 1.5·a with a = ι = 0.4: 0.2 and 0.6, the second above a (a_k ≤ a)
+        assert net.signal("lead.derived.half") == pytest.approx(0.2, abs=1e-12)
+        assert net.signal("lead.derived.more") == pytest.approx(0.6, abs=1e-12)
+        # every next value is computed from the old state before any is stored: a swap
+        assert (net.signal("state:lead.state.a"), net.signal("state:lead.state.b")) == (2.0, 1.0)
+        net.step({"go": 0.4})
+        assert (net.signal("state:lead.state.a"), net.signal("state:lead.state.b")) == (1.0, 2.0)
+    assert [(v.cycle, v.kind) for v in monitor.violations] == [(0, "derived"), (1, "derived")]
+    assert "derived activity more" in monitor.violations[0].message
