@@ -637,9 +637,33 @@ behaviours:
     outputs: {v: 0}
     rating: 0
     activity: iota * ramp(x, 6, 7)
+  dormant:
+    stimulation: 0
+    outputs: {v: 0}
+    rating: 0
+    activity: iota
+  low:
+    stimulation: 1
+    inputs: {x: d}
+    outputs: {v: 0}
+    rating: 0
+    activity: iota * select(x < 2.5, 1, 0)
+  high:
+    stimulation: 1
+    inputs: {x: d}
+    outputs: {v: 0}
+    rating: 0
+    activity: iota * select(x >= 2.5, 1, 0)
+  between:
+    stimulation: 1
+    inhibition: [low, high]
+    outputs: {v: 0}
+    rating: 0
+    activity: iota
   fuse:
     fusion: maximum
-    channels: [rare, flat, follower, blocker, victim, unstimulated, asleep]
+    channels: [rare, flat, follower, blocker, victim, unstimulated, asleep, dormant, low, high,
+      between]
     fuse: [v]
     stimulation: 1
 outputs:
@@ -656,9 +680,14 @@ def test_the_solver_proves_what_samples_and_intervals_leave_open(tmp_path):
     # nor `follower`, which it stimulates, is reported.
     assert where(found) == [("W402", *at(FLOW, "iota * max(0")), ("W403", *at(FLOW, "victim:")),
                             ("W402", *at(FLOW, "flat\n    outputs")),
-                            ("W402", *at(FLOW, "iota * ramp(x, 6"))]
-    flat, victim, unstimulated, asleep = found
+                            ("W402", *at(FLOW, "iota * ramp(x, 6")),
+                            ("W402", at(FLOW, "dormant:")[0] + 1, len("    stimulation: ") + 1),
+                            ("W403", *at(FLOW, "between:"))]
+    flat, victim, unstimulated, asleep, dormant, between = found
     assert asleep.message == flat.message.replace("flat", "asleep")
+    assert dormant.message.startswith("`dormant` is never stimulated (`0")
+    # low and high take turns at 1: between is always fully inhibited, by neither alone
+    assert between.message == "`between` is always fully inhibited; it can never act"
     assert flat.message == ("`flat` can never be active: its activity is 0 over every input in "
                             "range")
     assert flat.hint == "check its activity and rating expressions"
@@ -675,8 +704,8 @@ def test_what_the_solver_cannot_decide_within_its_limit_is_one_note_per_behaviou
              if d.code == "W409" and d.message.startswith("`")}
     # no solver query gets anywhere with one resource unit: every behaviour never seen
     # active is undecided, and the output's query too; the intervals still prove `asleep`
-    assert sorted(notes) == ["flat", "follower", "rare", "unstimulated", "victim"]
-    assert sorted(d.code for d in found) == ["W402"] + ["W409"] * 6
+    assert sorted(notes) == ["between", "flat", "follower", "rare", "unstimulated", "victim"]
+    assert sorted(d.code for d in found) == ["W402"] * 2 + ["W409"] * 7  # asleep, dormant
     assert (notes["flat"].line, notes["flat"].column) == at(FLOW, "flat:")
     assert notes["flat"].message == (
         "`flat` was never seen active, and the solver could not decide whether its activity is "
@@ -687,6 +716,12 @@ def test_what_the_solver_cannot_decide_within_its_limit_is_one_note_per_behaviou
         "stimulated, nor whether it is always fully inhibited, nor whether its activity is 0 "
         "over every reachable input within its resource limit")
     assert notes["flat"].severity is Severity.NOTE
+    # The limit holds per query: 30 steps do not prove `flat` idle nor `unstimulated`
+    # unstimulated, 60 do.
+    for limit, verdict in ((30, "W409"), (60, "W402")):
+        found = run_rule(tmp_path, FLOW, "activity_flow", flow_rlimit=limit)
+        assert {d.code for d in found if d.message.startswith(("`flat`", "`unstimulated`"))} \
+            == {verdict}
     assert notes["flat"].hint == ("tighten the ranges of what it reads, or raise `flow_rlimit` "
                                   "or `flow_cone`")
 
@@ -797,6 +832,11 @@ behaviours:
     group: pair.yaml
     stimulation: 1
     inputs: {d: d}
+  pick:
+    fusion: maximum
+    channels: [lead, pair]
+    fuse: [v]
+    stimulation: 1
 actuation:
   direct:
     skill: kinematics.differential.inverse
@@ -804,7 +844,11 @@ actuation:
   smooth:
     skill: kinematics.differential.inverse
     inputs: {v: fuse.v, omega: 0}
+  both:
+    skill: kinematics.differential.inverse
+    inputs: {v: lead.v, omega: spare.v}
 outputs:
+  steady: fuse.v
   raw: lead.v
   lead_activity: lead.activity
   passed: manual
@@ -812,6 +856,8 @@ outputs:
   wheel: direct.left
   fused: fuse.v
   smooth_wheel: smooth.left
+  picked: pick.v
+  both_wheel: both.right
 """
 
 
@@ -823,10 +869,13 @@ def test_outputs_past_no_fusion_or_left_with_no_active_behaviour_are_warned(tmp_
     # (book §8.3.5) one that passes no fusion (W406). `lead` is idle for x ≥ 1 (rating 0);
     # `spare` takes over in `fuse` whenever `lead` is idle, so what passes `fuse` is never
     # left alone. A meta signal and a network input carry no behaviour's command.
+    # `pick` fuses `lead` and the group, both idle for x ≥ 1; `both` is driven by `lead` and
+    # `spare` unfused, and one of them is always active.
     assert sorted(where(found)) == sorted([
         ("W406", *after(OUTPUTS, "raw: ")), ("W405", *after(OUTPUTS, "raw: ")),
         ("W406", *after(OUTPUTS, "grouped: ")), ("W405", *after(OUTPUTS, "grouped: ")),
-        ("W406", *after(OUTPUTS, "wheel: ")), ("W405", *after(OUTPUTS, "wheel: "))])
+        ("W406", *after(OUTPUTS, "wheel: ")), ("W405", *after(OUTPUTS, "wheel: ")),
+        ("W405", *after(OUTPUTS, "picked: ")), ("W406", *after(OUTPUTS, "both_wheel: "))])
     by_output = {(d.code, d.message.split("`")[1]): d for d in found}
     assert by_output["W406", "raw"].message == ("network output `raw` comes from `lead` "
                                                 "without a fusion behaviour")
@@ -834,6 +883,9 @@ def test_outputs_past_no_fusion_or_left_with_no_active_behaviour_are_warned(tmp_
                                                     "`pair.first` without a fusion behaviour")
     assert by_output["W406", "wheel"].message.startswith("network output `wheel` comes from "
                                                          "`lead` without")
+    assert by_output["W406", "both_wheel"].message.startswith(
+        "network output `both_wheel` comes from `lead`, `spare` without")
+    assert "(lead, pair all at activity 0)" in by_output["W405", "picked"].message
     stale = by_output["W405", "raw"]
     assert stale.message == ("network output `raw` can be left with no active behaviour (lead "
                              "all at activity 0): the robot keeps a stale command")
@@ -888,3 +940,18 @@ def test_every_behaviour_output_nobody_reads_is_warned_where_it_is_declared(tmp_
         ("net.yaml", *at(OUTPUTS, "turn:"), "output `omega` of `turn` is never used"),
         ("pair.yaml", *at(GROUP, "0}", 2), "output `v` of `pair.second` is never used")]
     assert {d.hint for d in found} == {"connect it, or remove it"}
+
+
+def test_each_output_the_solver_cannot_decide_within_its_limit_is_a_note(tmp_path):
+    write(tmp_path, "pair.yaml", GROUP)
+    found = [d for d in run_rule(tmp_path, OUTPUTS, "activity_flow", flow_rlimit=1)
+             if d.code == "W409" and d.message.startswith("whether")]
+    # every output that comes from behaviours, in their order; not the meta signal and the
+    # network input
+    names = ["steady", "raw", "grouped", "wheel", "fused", "smooth_wheel", "picked",
+             "both_wheel"]
+    assert where(found) == [("W409", *after(OUTPUTS, f"  {name}: ")) for name in names]
+    assert found[0].message == (
+        "whether network output `steady` can be left with no active behaviour (lead, spare all "
+        "at activity 0) was not decided within the solver's resource limit")
+    assert found[0].hint == "raise `flow_rlimit`" and found[0].severity is Severity.NOTE
