@@ -706,6 +706,10 @@ def test_what_the_solver_cannot_decide_within_its_limit_is_one_note_per_behaviou
     # active is undecided, and the output's query too; the intervals still prove `asleep`
     assert sorted(notes) == ["between", "flat", "follower", "rare", "unstimulated", "victim"]
     assert sorted(d.code for d in found) == ["W402"] * 2 + ["W409"] * 7  # asleep, dormant
+    # the intervals, not the solver, put `asleep` at 0: no query is asked about it
+    (asleep,) = [d for d in found if d.message.startswith("`asleep`")]
+    assert (asleep.line, asleep.column) == at(FLOW, "iota * ramp(x, 6")
+    assert asleep.message.endswith("its activity is 0 over every input in range")
     assert (notes["flat"].line, notes["flat"].column) == at(FLOW, "flat:")
     assert notes["flat"].message == (
         "`flat` was never seen active, and the solver could not decide whether its activity is "
