@@ -6,11 +6,25 @@
 # in a staged tree, .build/mutation/, where they sit inside `ib2c/` as their import names say:
 # in the project's own layout mutmut would find no mutant its tests reach.
 #
-# Usage: scripts/mutation.sh [MUTANT-NAME-GLOB], e.g. 'ib2c.designer.intervals*'. A glob of one
-# module family runs only that family's tests (the list below) in .build/mutation/FAMILY/; none
-# runs every module against the whole selection of pyproject.toml in .build/mutation/all/.
+# Usage: scripts/mutation.sh [MUTANT-NAME-GLOB...], e.g. 'ib2c.designer.intervals*'. A glob of
+# one module family runs only that family's tests (the list below) in .build/mutation/FAMILY/;
+# none runs every family in turn, each with its own tests, and says how long each took.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+if [ $# -eq 0 ]; then
+    families=("ib2c.designer.intervals*" "ib2c.designer.proofs_fusion*"
+        "ib2c.designer.proofs.* ib2c.designer.proofs_hazards* ib2c.designer.proofs_model*"
+        "ib2c.designer.smt.*" "ib2c.designer.smt_network*" "ib2c.designer.checks*"
+        "ib2c.designer.execution.nodes*" "ib2c.designer.execution.interpreter*"
+        "ib2c.library.fusion* ib2c.codegen*")
+    for globs in "${families[@]}"; do
+        began=$SECONDS
+        # shellcheck disable=SC2086  # each entry is a list of globs, split on purpose
+        (set -f; bash "$0" $globs)
+        echo "mutation: $globs took $(( (SECONDS - began) / 60 )) min $(( (SECONDS - began) % 60 )) s"
+    done
+    exit 0
+fi
 proofs="tests/test_proof_precision.py tests/test_proof_soundness.py tests/test_proof_state.py
     tests/test_proof_counterexamples.py tests/test_hazard_soundness.py tests/test_principles.py
     tests/test_proof_model.py
@@ -27,12 +41,21 @@ case "${1:-}" in
     ib2c.designer.smt_network*)
         family=smt_network tests="tests/test_smt_network.py tests/test_activity_flow.py
             --deselect=tests/test_activity_flow.py::test_the_same_network_gets_the_same_verdicts_twice_in_one_process";;
+    # The rules' own tests: each runs one rule on a small network, so a mutant of a rule costs
+    # seconds, not the proofs' suites. Left out: checking two 300-behaviour networks three
+    # times (verdicts independent of earlier z3 work), minutes per mutant under load.
     ib2c.designer.checks*)
-        family=checks tests="$proofs tests/test_principles_fusion.py tests/test_activity_flow.py";;
+        family=checks tests="tests/test_check_rules.py tests/test_activity_flow.py
+            tests/test_principles.py --deselect
+            tests/test_activity_flow.py::test_the_same_network_gets_the_same_verdicts_twice_in_one_process";;
     ib2c.designer.proofs*) family=proofs tests="$proofs";;
+    # The nodes without the generated-code comparisons (a C++ compile per test): their own
+    # tests wire vector ports by hand, the interpreter's check the formulas of every kind.
+    ib2c.designer.execution.nodes*)
+        family=nodes tests="tests/test_execution_nodes.py tests/test_interpreter.py";;
     ib2c.designer.execution*)
         family=execution tests="tests/test_interpreter.py tests/test_equivalence.py
-            tests/test_vectors.py";;
+            tests/test_vectors.py tests/test_execution_nodes.py";;
     ib2c.library.fusion* | ib2c.codegen*)
         family=fusion tests="tests/test_principles_fusion.py tests/test_codegen_fusion_runtime.py
             tests/test_codegen_python_inline.py tests/test_codegen_fusion_lines.py
