@@ -21,7 +21,7 @@ def modules() -> list[str]:
         names.append(package)
         for info in pkgutil.walk_packages(module.__path__, package + "."):
             names.append(info.name)
-    names.append("ib2c.schemas")  # above the layers: it gathers every kind's schema
+    names += ["ib2c.schemas", "ib2c.cli.help_text"]  # above the layers
     return sorted(set(names))
 
 

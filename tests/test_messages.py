@@ -160,6 +160,23 @@ def test_every_flag_has_help():
     assert missing == []
 
 
+def test_every_command_help_speaks_to_the_user():
+    import argparse
+
+    from ib2c.cli.main import parser
+
+    top, _ = parser(None)
+    (commands,) = [a for a in top._actions if isinstance(a, argparse._SubParsersAction)]
+    for name, sub in commands.choices.items():
+        text = sub.format_help()
+        assert "`ib2c." not in text, name  # no module of the source named
+        usage, _, rest = text.partition("\n\n")
+        paragraphs = rest.split("\n\n")
+        # The synopsis only once, as the usage line, not again as a paragraph's opening.
+        assert not any(p.startswith(f"`ib2c {name}") for p in paragraphs), name
+        assert rest.strip(), name
+
+
 def test_generate_through_a_file_says_so(tmp_path, capsys):
     (tmp_path / "afile").write_text("")
     assert main(["generate", str(TURN_AND_STOP), "--lang", "python",

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 
 from ib2c import __version__
 from ib2c.cli.console import configure
+from ib2c.cli.help_text import description
 
 # Modules of the extras (pyproject.toml): a command that needs one names the extra to install.
 EXTRAS = {"pymunk": "sim", "pybullet": "sim", "matplotlib": "sim", "mcap": "sim", "PIL": "sim",
@@ -59,7 +60,8 @@ def parser(argv: Sequence[str] | None = None) -> tuple[argparse.ArgumentParser, 
             sub.add_parser(name, help=help_text)
             continue
         module = importlib.import_module(module_name)
-        command = sub.add_parser(name, help=help_text, description=module.__doc__)
+        command = sub.add_parser(name, help=help_text, description=description(module.__doc__),
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
         module.configure(command)
         _add_verbosity(command, argparse.SUPPRESS)
         handlers[name] = module.run
