@@ -127,6 +127,26 @@ class SweepTable:
         except ImportError:
             return
         ordered = [self.rows[k] for k in sorted(self.rows)]
-        table = arrow.table({name: [row[k] for row in ordered]
+        table = arrow.table({name: typed([row[k] for row in ordered])
                              for k, name in enumerate(self.columns)})
         parquet.write_table(table, self.folder / PARQUET)
+
+
+def typed(cells: list[str]) -> list:
+    """A column's CSV cells as the values a data frame wants: integers, numbers or text.
+
+    A column whose every cell is an integer becomes int, one whose every cell is a number (an
+    empty cell a missing one) float, any other stays text, so `runs.parquet` loads with numeric
+    columns where `runs.csv` has them.
+
+    >>> typed(["0", "12"]), typed(["0.5", "", "inf"]), typed(["time", "goals"])
+    ([0, 12], [0.5, None, inf], ['time', 'goals'])
+    """
+    for kind in (int, float):
+        try:
+            values = [kind(cell) if cell != "" else None for cell in cells]
+        except ValueError:
+            continue
+        if kind is float or None not in values:
+            return values
+    return list(cells)
