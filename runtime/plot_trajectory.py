@@ -27,6 +27,7 @@ from matplotlib.patches import Circle, Polygon  # noqa: E402
 
 from ib2c.designer.robot_description import RobotSpec  # noqa: E402
 from ib2c.runtime import plot_time  # noqa: E402
+from ib2c.runtime.plot_labels import MapLabels  # noqa: E402
 from ib2c.runtime.simulation import SimulationResult  # noqa: E402
 from ib2c.runtime.world_description import WorldSpec  # noqa: E402
 
@@ -106,25 +107,25 @@ def _world(axes, world: WorldSpec) -> None:
                       color="tab:brown", lw=1)
 
 
-def _goals(axes, world: WorldSpec) -> None:
+def _goals(axes, world: WorldSpec, labels: MapLabels) -> None:
     # A tour may visit a place twice: one marker per place, labelled with every visit.
     visits: dict[tuple[float, float], list[int]] = {}
     for k, (gx, gy) in enumerate(world.goals):
         visits.setdefault((float(gx), float(gy)), []).append(k + 1)
-    for place, ((gx, gy), numbers) in enumerate(visits.items()):
+    for (gx, gy), numbers in visits.items():
         axes.add_patch(Circle((gx, gy), world.goal_tolerance, fill=False, color="tab:orange",
                               ls=":"))
-        axes.plot(gx, gy, "*", color="tab:orange", ms=12)
+        axes.plot(gx, gy, "*", color="tab:orange", ms=12, zorder=3)
         label = (f"goal {numbers[0]}" if len(numbers) == 1
                  else "goals " + ", ".join(map(str, numbers)))
-        # Alternate above and below so labels of neighbouring goals do not run into each other.
         axes.annotate(label, (gx, gy), textcoords="offset points",
-                      xytext=(6, 6 if place % 2 == 0 else -14), fontsize=9,
+                      xytext=labels.place((gx, gy), label, 9), fontsize=9,
                       bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
                             "alpha": 0.8})
 
 
-def _time_marks(axes, times: np.ndarray, trajectory: np.ndarray, norm, near: float) -> None:
+def _time_marks(axes, times: np.ndarray, trajectory: np.ndarray, norm, near: float,
+                labels: MapLabels) -> None:
     """A dot every few seconds on the path, coloured by time and labelled with it.
 
     Marks within `near` [m] of the previous labelled one (the robot stood) share its label.
@@ -141,8 +142,9 @@ def _time_marks(axes, times: np.ndarray, trajectory: np.ndarray, norm, near: flo
             places.append((k, [second]))
     for k, seconds in places:
         label = f"{seconds[0]:g} s" if len(seconds) == 1 else f"{seconds[0]:g}–{seconds[-1]:g} s"
-        axes.annotate(label, (trajectory[k, 0], trajectory[k, 1]), textcoords="offset points",
-                      xytext=(4, -10), fontsize=7, zorder=5,
+        at = (float(trajectory[k, 0]), float(trajectory[k, 1]))
+        axes.annotate(label, at, textcoords="offset points",
+                      xytext=labels.place(at, label, 7), fontsize=7, zorder=5,
                       bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none",
                             "alpha": 0.7})
 
@@ -217,6 +219,9 @@ def trajectory_figure(result: SimulationResult, robot: RobotSpec, world: WorldSp
     axes = figure.add_axes((_LEFT / _WIDTH, lower / height, map_width / _WIDTH,
                             map_height / height))
     _world(axes, world)
+    # Goals first: their labels take the free places, the time dots' labels keep out of them.
+    labels = MapLabels(scale)
+    _goals(axes, world, labels)
     times = np.array([p[0] for p in result.pose])
     norm = plt.Normalize(0.0, float(times[-1]) if len(times) else 1.0)
     if len(trajectory):
@@ -224,7 +229,7 @@ def trajectory_figure(result: SimulationResult, robot: RobotSpec, world: WorldSp
         # In the map's own coordinates: as tall as the map, whatever its proportions.
         bar = axes.inset_axes((1.03, 0.0, 0.035, 1.0))
         figure.colorbar(points, cax=bar, label="time [s]")
-        _time_marks(axes, times, trajectory, norm, near=0.15 / scale)
+        _time_marks(axes, times, trajectory, norm, near=0.15 / scale, labels=labels)
         _footprint(axes, robot, tuple(trajectory[0]), "tab:green")
         _footprint(axes, robot, tuple(trajectory[-1]), "tab:red")
     if result.estimates:
@@ -235,7 +240,6 @@ def trajectory_figure(result: SimulationResult, robot: RobotSpec, world: WorldSp
         for (_, points), style in zip(drawn, (":", "-."), strict=False):
             if len(points):
                 axes.plot(points[:, 0], points[:, 1], style, color="tab:purple", lw=1.2)
-    _goals(axes, world)
     axes.set_xlim(x_min, x_max)
     axes.set_ylim(y_min, y_max)
     axes.set_aspect("equal")

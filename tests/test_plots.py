@@ -153,3 +153,22 @@ def test_turning_on_the_spot_adds_the_heading_over_time() -> None:
         assert "20–25 s" in texts and "25 s" not in texts
     finally:
         plt.close(figure)
+
+
+def test_labels_of_goals_and_time_dots_keep_apart(tmp_path) -> None:
+    crowded = tmp_path / "crowded.yaml"  # a goal beside every time dot of `_run`'s path
+    crowded.write_text("ib2c: 1\nworld: crowded\nwalls:\n  - {from: [-0.5, -1.0], to: [3.5, -1.0]}\n"
+                       "start: [0.0, 0.0, 0.0]\n"
+                       "goals: [[0.5, 0.02], [1.0, -0.03], [1.5, 0.0], [1.5, 0.0], [2.0, 0.05]]\n"
+                       "goal_tolerance: 0.1\n")
+    figure = trajectory_figure(_run(), load_robot(ROBOT), load_world(crowded))
+    try:
+        figure.canvas.draw()
+        texts = [t for t in figure.axes[0].texts if t.get_text()]
+        assert {t.get_text() for t in texts} >= {"goal 1", "goals 3, 4", "5 s", "10 s"}
+        boxes = [(t.get_text(), t.get_window_extent()) for t in texts]
+        for k, (a, box) in enumerate(boxes):
+            for b, other in boxes[k + 1:]:
+                assert not box.overlaps(other), (a, b)
+    finally:
+        plt.close(figure)
