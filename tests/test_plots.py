@@ -157,7 +157,8 @@ def test_turning_on_the_spot_adds_the_heading_over_time() -> None:
 
 def test_labels_of_goals_and_time_dots_keep_apart(tmp_path) -> None:
     crowded = tmp_path / "crowded.yaml"  # a goal beside every time dot of `_run`'s path
-    crowded.write_text("ib2c: 1\nworld: crowded\nwalls:\n  - {from: [-0.5, -1.0], to: [3.5, -1.0]}\n"
+    crowded.write_text("ib2c: 1\nworld: crowded\nwalls:\n"
+                       "  - {from: [-0.5, -1.0], to: [3.5, -1.0]}\n"
                        "start: [0.0, 0.0, 0.0]\n"
                        "goals: [[0.5, 0.02], [1.0, -0.03], [1.5, 0.0], [1.5, 0.0], [2.0, 0.05]]\n"
                        "goal_tolerance: 0.1\n")
