@@ -715,8 +715,10 @@ def test_what_the_solver_cannot_decide_within_its_limit_is_one_note_per_behaviou
         "`flat` was never seen active, and the solver could not decide whether its activity is "
         "0 over every input in range, nor whether its activity is 0 over every reachable input "
         "within its resource limit")
-    assert notes["follower"].message.endswith(
-        "whether its activity is 0 over every input in range, nor whether it is ever "
+    # `follower`'s activity is ι: a point of its own ranges shows it positive without the
+    # solver (activity_witness), so that question is not among the undecided ones
+    assert notes["follower"].message == (
+        "`follower` was never seen active, and the solver could not decide whether it is ever "
         "stimulated, nor whether it is always fully inhibited, nor whether its activity is 0 "
         "over every reachable input within its resource limit")
     assert notes["flat"].severity is Severity.NOTE
