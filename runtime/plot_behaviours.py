@@ -55,6 +55,14 @@ class Panel:
     columns: tuple[str, ...]
 
 
+def _unit(result: SimulationResult, name: str, *, bracket: bool = True) -> str:
+    """` [m/s]` after a title (` m/s` after a value) for a signal with a unit, else nothing."""
+    unit = result.units.get(name)
+    if not unit or unit == "1":
+        return ""
+    return f" [{unit}]" if bracket else f" {unit}"
+
+
 def _flat(values: np.ndarray) -> bool:
     return bool(np.all(values == values[0])) if len(values) else True
 
@@ -78,9 +86,10 @@ def panels(result: SimulationResult) -> tuple[list[Panel], list[str]]:
     for k, column in enumerate(columns[:first]):
         values = trace[:, k]
         if _flat(values):
-            constant.append(f"output {column} = {values[0]:g}" if len(values) else column)
+            unit = _unit(result, column, bracket=False)
+            constant.append(f"output {column} = {values[0]:g}{unit}" if len(values) else column)
         else:
-            drawn.append(Panel(f"output {column}", "output", (column,)))
+            drawn.append(Panel(f"output {column}{_unit(result, column)}", "output", (column,)))
     vectors: dict[str, int] = {}
     shown = 0
     skipped: list[str] = []
@@ -89,9 +98,10 @@ def panels(result: SimulationResult) -> tuple[list[Panel], list[str]]:
             base = column.split("[", 1)[0]
             vectors[base] = vectors.get(base, 0) + 1
         elif _flat(inputs[:, k]):
-            constant.append(f"input {column} = {inputs[0, k]:g}" if len(inputs) else column)
+            unit = _unit(result, column, bracket=False)
+            constant.append(f"input {column} = {inputs[0, k]:g}{unit}" if len(inputs) else column)
         elif shown < MOST_INPUTS:
-            drawn.append(Panel(f"input {column}", "input", (column,)))
+            drawn.append(Panel(f"input {column}{_unit(result, column)}", "input", (column,)))
             shown += 1
         else:
             skipped.append(column)

@@ -61,6 +61,7 @@ class SimulationResult:
             (`ib2c.runtime.maps`), the last one taken after the last cycle.
         plans: snapshots (time [s], waypoints (n, 2) [m]) of every path the controller plans,
             by module name (`ib2c.runtime.plans`), taken with the maps.
+        units: the declared unit of each network input and output that has one, by name.
     """
 
     network: str
@@ -83,6 +84,7 @@ class SimulationResult:
     compared: dict[str, list[tuple[float, float, float]]] = field(default_factory=dict)
     maps: dict[str, list[tuple[float, Any]]] = field(default_factory=dict)
     plans: dict[str, list[tuple[float, np.ndarray]]] = field(default_factory=dict)
+    units: dict[str, str] = field(default_factory=dict)
 
     def localization_errors(self, module: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Per cycle, an estimate's position [m] and heading [rad] errors against the truth.
@@ -108,6 +110,11 @@ class SimulationResult:
         return np.array([p[1:] for p in self.pose]).reshape(-1, 3)
 
 
+def network_units(ir) -> dict[str, str]:
+    """The declared unit of every network input and output that has one, by name."""
+    return {signal.name: signal.unit for signal in (*ir.inputs, *ir.outputs) if signal.unit}
+
+
 class Simulation:
     """Runs a controller on a backend.
 
@@ -122,6 +129,7 @@ class Simulation:
         estimate: the signals of the pose estimate (`MODULE.x`, `.y`, `.theta`).
         compared: names of further modules with outputs x, y, theta to record beside it.
         map_period: simulated time between two snapshots of the controller's maps [s].
+        units: the declared units of the network's inputs and outputs, by name, for the plots.
 
     Raises:
         BindingError: when an input has no reading or no output drives the robot.
@@ -131,8 +139,9 @@ class Simulation:
                  network: str, input_bindings: dict[str, str] | None = None,
                  output_bindings: dict[str, tuple[str, float]] | None = None,
                  estimate: Sequence[str] = (), compared: Sequence[str] = (),
-                 map_period: float = 1.0) -> None:
+                 map_period: float = 1.0, units: dict[str, str] | None = None) -> None:
         self.controller = controller
+        self.units = dict(units or {})
         self.backend = backend
         self.network = network
         self.estimate = tuple(estimate)
@@ -183,7 +192,7 @@ class Simulation:
         result = SimulationResult(self.network, backend.control_period,
                                   tuple(controller.input_names), self.trace_columns,
                                   readings=names, input_columns=self.columns,
-                                  estimate=self.estimate)
+                                  estimate=self.estimate, units=self.units)
         for name, spec in backend.robot.sensors.items():
             if isinstance(spec, LaserSpec):
                 result.scan_angles[name] = (spec.pose[2] - 0.5 * spec.field_of_view,

@@ -126,7 +126,7 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.controllers import make_controller
     from ib2c.runtime.free_starts import NoFreeStart, random_start
-    from ib2c.runtime.simulation import Simulation
+    from ib2c.runtime.simulation import Simulation, network_units
     from ib2c.runtime.world_geometry import body_overlaps
 
     ir, robot = _loaded(task.network, task.robot)
@@ -151,7 +151,7 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     message = ""
     try:
         simulation = Simulation(controller, backend, trace_columns=ir.trace_columns(),
-                                network=ir.name)
+                                network=ir.name, units=network_units(ir))
         result = simulation.run(task.seconds, seed=task.noise_seed, start=start,
                                 stop_when_done=task.until_goals,
                                 max_collisions=task.max_collisions)

@@ -8,6 +8,7 @@ follow from them.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import matplotlib.pyplot as plt
@@ -56,6 +57,15 @@ def test_panels_leave_constant_signals_to_the_note() -> None:
     assert "input go = 1" in constant and "idle: ι = 1, a = 0, r = 0.3" in constant
     assert "moving" not in constant
     assert notes[1] == "inputs not drawn: laser (3 elements)"
+
+
+def test_panels_and_the_note_carry_the_declared_units() -> None:
+    run = dataclasses.replace(_run(), units={"v": "m/s", "clock": "s", "go": "1", "laser": "m"})
+    drawn, notes = panels(run)
+    assert [p.title for p in drawn][:2] == ["output v [m/s]", "input clock [s]"]
+    assert "input go = 1;" in notes[0]  # a pure number gets no unit
+    constant = dataclasses.replace(_constant_run(), units={"v": "m/s"})
+    assert "output v = 0.5 m/s" in panels(constant)[1][0]
 
 
 @pytest.fixture()

@@ -226,7 +226,7 @@ def run(args) -> int:
     from ib2c.runtime.mcap_trace import write_run
     from ib2c.runtime.param_values import ParamValueError, apply_params, parse_param_options
     from ib2c.runtime.run_description import RunDescription, run_settings
-    from ib2c.runtime.simulation import Simulation
+    from ib2c.runtime.simulation import Simulation, network_units
     from ib2c.runtime.world_description import WorldSpec, load_world
 
     result, code = load_checked(args.network, robot=args.robot,
@@ -287,7 +287,7 @@ def run(args) -> int:
                                 trace_columns=ir.trace_columns(), network=ir.name,
                                 input_bindings=inputs, output_bindings=outputs,
                                 estimate=estimate, compared=compared,
-                                map_period=args.map_period)
+                                map_period=args.map_period, units=network_units(ir))
         session, server = open_monitor(args, ir, controller, world, body_reach(robot.body))
         bar = ProgressBar(f"{ir.name} ({args.backend})", enabled=False if quiet() else None)
         began = time.perf_counter()
