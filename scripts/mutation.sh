@@ -45,7 +45,7 @@ case "${1:-}" in
     # seconds, not the proofs' suites. Left out: checking two 300-behaviour networks three
     # times (verdicts independent of earlier z3 work), minutes per mutant under load.
     ib2c.designer.checks*)
-        family=checks tests="tests/test_check_rules.py tests/test_activity_flow.py
+        family=checks tests="tests/test_check_rules.py tests/test_check_rules_flow.py tests/test_activity_flow.py
             tests/test_principles.py --deselect
             tests/test_activity_flow.py::test_the_same_network_gets_the_same_verdicts_twice_in_one_process";;
     ib2c.designer.proofs*) family=proofs tests="$proofs";;
