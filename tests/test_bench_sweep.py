@@ -25,6 +25,9 @@ def test_bench_sweep_reports_both_worker_counts() -> None:
     assert [row[0] for row in rows] == ["1", "2"]
     for row in rows:
         startup, wall, cpu, rate = (float(v) for v in row[2:6])
-        assert startup > 0 and wall > 0 and cpu > 0 and abs(rate - cpu / wall) < 0.01
+        # Every figure is printed to 0.01: the rate recomputed from the rounded CPU and wall
+        # times may differ from the printed one by that rounding, carried through cpu / wall.
+        slack = 0.005 + 0.005 * (1 + cpu / wall) / (wall - 0.005)
+        assert startup > 0 and wall > 0 and cpu > 0 and abs(rate - cpu / wall) <= slack
         assert row[-1] == "same"
     assert "speed-up 2 workers / 1:" in result.stdout
