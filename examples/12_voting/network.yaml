@@ -42,12 +42,12 @@ behaviours:
     stimulation: 1
     inputs: {c0: right_60, c1: right_30, c2: ahead, c3: left_30, c4: left_60}
     params: {near: 0.3, far: 1.0}
-    outputs:
-      vote_0: ramp(c0, near, far)
-      vote_1: ramp(c1, near, far)
-      vote_2: ramp(c2, near, far)
-      vote_3: ramp(c3, near, far)
-      vote_4: ramp(c4, near, far)
+    outputs:                 # a direction is as free as its sector and the neighbouring ones
+      vote_0: ramp(min(c0, c1), near, far)
+      vote_1: ramp(min(c0, c1, c2), near, far)
+      vote_2: ramp(min(c1, c2, c3), near, far)
+      vote_3: ramp(min(c2, c3, c4), near, far)
+      vote_4: ramp(min(c3, c4), near, far)
     rating: ramp(min(c0, c1, c2, c3, c4), far, near)
     activity: iota * (0.2 + 0.8 * rating)
 
