@@ -8,6 +8,7 @@ trace leaves the interpreter's. Columns of a trace are found by name (spec §5.1
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import numpy as np
 
 from ib2c.designer.execution.interpreter import Interpreter
