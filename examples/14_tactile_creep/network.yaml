@@ -64,7 +64,7 @@ behaviours:
       v_back: {value: 0.15, unit: m/s}
       back_time: {value: 1.0, unit: s}
     state:
-      remaining:             # back-off time left [s]
+      remaining:             # back-off time left [s], at most back_time
         init: 0
         range: [0, 1]
         next: select(b > 0.5, back_time, max(remaining - dt, 0))
