@@ -38,9 +38,9 @@ _WHERE = {"network": "a network file goes to `ib2c check`, `generate` or `sim NE
 def wrong_kind(document: YamlDocument, expected: str) -> Diagnostic | None:
     """An E103 when `document` names itself another kind than `expected`, else None."""
     root = document.root
-    if not isinstance(root, YMap) or _names(root, expected):
+    if not isinstance(root, YMap) or names_kind(root, expected):
         return None
-    found = next((kind for kind in KINDS if kind != expected and _names(root, kind)), None)
+    found = next((kind for kind in KINDS if kind != expected and names_kind(root, kind)), None)
     if found is None:
         return None
     position = root.key_position(found) or root.position
@@ -48,7 +48,7 @@ def wrong_kind(document: YamlDocument, expected: str) -> Diagnostic | None:
         "E103", f"this is a {found} file, not a {expected} file", hint=_WHERE[found])
 
 
-def _names(root: YMap, kind: str) -> bool:
+def names_kind(root: YMap, kind: str) -> bool:
     """Whether `root` names itself a `kind` file: `kind: IDENTIFIER` at the top."""
     node = root.get(kind)
     value = getattr(node, "value", None)

@@ -509,7 +509,7 @@ class _Builder(SkillBinding, ExpressionBuilding):
                 scope.error(pos, "E302", f"channel `{local}` has no output "
                             f"{', '.join(f'`{m}`' for m in missing)} to fuse",
                             hint=f"every channel of `{name}` must provide "
-                                 f"{', '.join(fuse)}")
+                                 f"{', '.join(fuse)}; {_outputs_hint(local, declared, missing)}")
                 continue
             if absent:
                 continue
@@ -632,3 +632,13 @@ class _Builder(SkillBinding, ExpressionBuilding):
 def _relative(parent_shown: str, path: str) -> str:
     return os.path.normpath(os.path.join(os.path.dirname(parent_shown), path))
 
+
+def _outputs_hint(local: str, declared: Declared, missing: list[str]) -> str:
+    """What the channel `local` provides instead, and the typing mistake it most likely has."""
+    own = sorted(declared.outputs)
+    if not own:
+        return f"`{local}` has no outputs"
+    typos = [f"`{close[0]}` for `{m}`" for m in missing
+             if (close := difflib.get_close_matches(m, own, n=1))]
+    return f"`{local}` has {', '.join(f'`{o}`' for o in own)}" + (
+        f" (a typing mistake: {', '.join(typos)}?)" if typos else "")

@@ -29,6 +29,27 @@ START_MARGIN = 0.1  # clearance beyond the body's reach [m]
 ENCLOSING_RAYS = 8
 ATTEMPTS = 10_000
 STREAM = 0x5_7A27  # mixed into the seed, so the start's draws are not the sensor noise's
+_RAY_ANGLES = np.linspace(0.0, 2.0 * math.pi, ENCLOSING_RAYS, endpoint=False)
+_RAY_DIRECTIONS = np.column_stack([np.cos(_RAY_ANGLES), np.sin(_RAY_ANGLES)])
+
+
+def enclosed(geometry: WorldGeometry, point: tuple[float, float]) -> bool:
+    """Whether every one of `ENCLOSING_RAYS` rays from `point` [m] hits an obstacle.
+
+    >>> from ib2c.runtime.world_geometry import segment_polygon, WorldGeometry
+    >>> walls = [((-2, -2), (2, -2)), ((2, -2), (2, 2)), ((2, 2), (-2, 2)), ((-2, 2), (-2, -2))]
+    >>> box = WorldGeometry([segment_polygon(a, b, 0.1) for a, b in walls], [])
+    >>> enclosed(box, (0.5, 1.0)), enclosed(box, (5.0, 0.0))
+    (True, False)
+    """
+    x_min, y_min, x_max, y_max = geometry.bounds()
+    reach_limit = math.hypot(x_max - x_min, y_max - y_min) + math.hypot(
+        max(abs(point[0] - x_min), abs(point[0] - x_max)),
+        max(abs(point[1] - y_min), abs(point[1] - y_max)))
+    if reach_limit <= 0.0:
+        return False
+    ranges, _ = geometry.cast(np.tile(point, (ENCLOSING_RAYS, 1)), _RAY_DIRECTIONS, reach_limit)
+    return bool(np.isfinite(ranges).all())
 
 
 class NoFreeStart(ValueError):
@@ -51,16 +72,12 @@ def random_start(geometry: WorldGeometry, reach: float, seed: int) -> tuple[floa
         raise NoFreeStart("a random start needs a world whose obstacles enclose an area; this "
                           "world has none")
     generator = np.random.default_rng([seed, STREAM])
-    angles = np.linspace(0.0, 2.0 * math.pi, ENCLOSING_RAYS, endpoint=False)
-    directions = np.column_stack([np.cos(angles), np.sin(angles)])
-    reach_limit = math.hypot(x_max - x_min, y_max - y_min)
     for _ in range(ATTEMPTS):
         x, y = generator.uniform((x_min, y_min), (x_max, y_max))
         theta = generator.uniform(-math.pi, math.pi)
         if geometry.overlaps_circle((x, y), reach + START_MARGIN):
             continue
-        ranges, _ = geometry.cast(np.tile((x, y), (ENCLOSING_RAYS, 1)), directions, reach_limit)
-        if np.isfinite(ranges).all():
+        if enclosed(geometry, (x, y)):
             return (float(x), float(y), float(theta))
     raise NoFreeStart(f"no pose with {reach + START_MARGIN:g} m of clearance (the body's reach "
                       f"{reach:g} m plus {START_MARGIN:g} m) found in {ATTEMPTS} draws")

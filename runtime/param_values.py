@@ -13,6 +13,8 @@ True
 `beta_max` = 3 is outside its declared range [0.4, 1.2] (.../turn_and_stop_ranged.yaml:15)...
 >>> print(name_problem(ir, "beta_mx"))
 no param `beta_mx` in `turn_and_stop_ranged`; did you mean `beta_max`?
+>>> print(name_problem(ir, "d_slow"))
+no param `d_slow` in `turn_and_stop_ranged`; did you mean `stop.d_slow`?
 """
 
 from __future__ import annotations
@@ -37,8 +39,16 @@ def name_problem(ir: NetworkIR, key: str) -> str | None:
     keys = [p.key for p in ir.params]
     if key in keys:
         return None
-    close = difflib.get_close_matches(key, keys, n=1)
-    suggestion = f"; did you mean `{close[0]}`?" if close else (
+    # A behaviour's param is named with its behaviour (`avoid.near`); the bare name, or a
+    # typing mistake in it, is most often that one.
+    by_name = {k: k.rsplit(".", 1)[-1] for k in keys if "." in k}
+    close = [k for k, name in by_name.items() if name == key]
+    if not close:
+        close = difflib.get_close_matches(key, keys, n=1)
+    if not close:
+        names = difflib.get_close_matches(key.rsplit(".", 1)[-1], list(by_name.values()), n=1)
+        close = [k for k, name in by_name.items() if names and name == names[0]]
+    suggestion = f"; did you mean {' or '.join(f'`{k}`' for k in close[:4])}?" if close else (
         f"; its params: {', '.join(f'`{k}`' for k in keys[:12])}" if keys
         else "; it has no params")
     return f"no param `{key}` in `{ir.name}`{suggestion}"

@@ -59,10 +59,12 @@ def test_a_world_file_given_as_the_robot_is_one_error_naming_the_flag(tmp_path, 
     assert "this is a robot file, not a world file" in capsys.readouterr().err
 
 
-def test_a_robot_file_checked_as_a_network_says_what_it_is(capsys):
-    assert cli.main(["check", str(ROBOT)]) == 1
-    out = capsys.readouterr().out
-    assert "this is a robot file, not a network file" in out and out.count("error[") == 1
+def test_a_robot_file_is_checked_as_a_robot_and_refused_as_a_network(tmp_path, capsys):
+    assert cli.main(["check", str(ROBOT)]) == 0
+    assert capsys.readouterr().out.strip() == f"{ROBOT}: clean"
+    assert cli.main(["generate", str(ROBOT), "--lang", "python", "-o", str(tmp_path)]) == 1
+    err = capsys.readouterr().err
+    assert "this is a robot file, not a network file" in err and err.count("error[") == 1
 
 
 def test_unit_one_written_as_a_number_is_a_pure_number(tmp_path):
@@ -91,7 +93,68 @@ def test_ctrl_c_while_the_command_is_still_loading_is_one_line(monkeypatch, caps
     assert capsys.readouterr().err == "ib2c: interrupted\n"
 
 
-def test_check_json_of_a_world_file_keeps_its_format(capsys):
-    assert cli.main(["check", "--format", "json", str(WORLD)]) == 1
+def test_check_json_of_a_world_file_keeps_its_format(tmp_path, capsys):
+    assert cli.main(["check", "--format", "json", str(WORLD)]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report == {"diagnostics": [], "files": [{"file": str(WORLD), "errors": 0,
+                                                    "warnings": 0}]}
+    broken = tmp_path / "w.yaml"
+    broken.write_text(WORLD.read_text() + "colour: red\n")
+    assert cli.main(["check", "--format", "json", str(broken)]) == 1
     (diagnostic,) = json.loads(capsys.readouterr().out)["diagnostics"]
-    assert diagnostic["code"] == "E103" and diagnostic["line"] == _line_of(WORLD, "world:")
+    colour_line = len(WORLD.read_text().splitlines()) + 1
+    assert (diagnostic["code"], diagnostic["line"]) == ("E102", colour_line)
+
+
+PRIORITY = EXAMPLES / "02_priority_arbitration"
+
+
+def test_a_channel_output_with_a_typing_mistake_is_named_in_the_hint(tmp_path):
+    path = _mistake(tmp_path, "    outputs: {omega: -1.0}", "    outputs: {omgea: -1.0}",
+                    PRIORITY / "network.yaml")
+    (error,) = _errors(path)
+    assert (error.code, error.line) == ("E302", _line_of(path, "channels: [escape, avoid"))
+    assert error.message == "channel `avoid` has no output `omega` to fuse"
+    assert error.hint.endswith("`avoid` has `omgea` (a typing mistake: `omgea` for `omega`?)")
+
+
+def test_a_mistyped_choice_gets_a_suggestion(capsys):
+    for words, wrong, right in ((["chek", "n.yaml"], "chek", "check"),
+                                (["sim", "n.yaml", "--backend", "pybulet"], "pybulet",
+                                 "pybullet")):
+        try:
+            cli.main(words)
+        except SystemExit as ended:
+            assert ended.code == 2
+        err = capsys.readouterr().err
+        assert f"invalid choice: '{wrong}'; did you mean '{right}'?" in err, err
+
+
+def test_a_bare_behaviour_param_name_suggests_the_qualified_one(tmp_path, capsys):
+    network, robot = PRIORITY / "network.yaml", PRIORITY / "robot.yaml"
+    for given in ("near", "nera", "avoid.nera"):
+        code = cli.main(["sim", str(network), "--robot", str(robot), "--seconds", "0.1",
+                         "--param", f"{given}=0.5", "-o", str(tmp_path), "--no-plots"])
+        assert code == 2
+        assert f"no param `{given}` in `priority_arbitration`; did you mean `avoid.near`?" \
+            in capsys.readouterr().err
+
+
+def test_a_start_or_goal_outside_the_house_is_warned_of(tmp_path, capsys):
+    network, robot = PRIORITY / "network.yaml", PRIORITY / "robot.yaml"
+    world = EXAMPLES / "worlds" / "open_box.yaml"  # walls from -3 to 3 around the start
+    base = ["sim", str(network), "--robot", str(robot), "--seconds", "0.1", "-o",
+            str(tmp_path), "--no-plots", "--controller", "interpreter"]
+    assert cli.main([*base, "--world", str(world), "--start", "100,100,0"]) == 0
+    assert "warning: --start (100, 100) lies outside the walls around the world's start " \
+           "(0, 0)" in capsys.readouterr().err
+    assert cli.main([*base, "--world", str(world), "--start", "2.5,-2.5,0"]) == 0
+    assert "warning" not in capsys.readouterr().err
+    text = world.read_text()
+    moved = tmp_path / "box.yaml"
+    moved.write_text(text.replace("goals: [[-2.0, 1.0]]", "goals: [[-2.0, 1.0], [-20.0, 1.0]]"))
+    assert moved.read_text() != text
+    assert cli.main([*base, "--world", str(moved)]) == 0
+    err = capsys.readouterr().err
+    assert "goal 2 (-20, 1) of world `open_box` lies outside the walls" in err
+    assert "goal 1" not in err

@@ -1,5 +1,8 @@
 """Validate and analyse networks: schema, references, structure, principles, design warnings.
 
+A robot, world or sweep file is validated as its command would read it
+(`ib2c/cli/check_descriptions.py`).
+
 Exit code 0 when there is no error (warnings may be printed), 1 when there are errors, 2 for a
 usage or I/O problem (a file that cannot be read).
 """
@@ -9,6 +12,7 @@ from __future__ import annotations
 import json
 import sys
 
+from ib2c.cli.check_descriptions import check_description, description_kind
 from ib2c.cli.common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, add_network_argument, refuse_file
 from ib2c.designer.check import check_network
 from ib2c.designer.report import human
@@ -34,7 +38,9 @@ def run(args) -> int:
         if refuse_file(path):
             code = max(code, EXIT_USAGE)
             continue
-        result = check_network(path, proofs=args.proofs, allow_outside=args.allow_outside)
+        kind = description_kind(path)
+        result = check_description(path, kind, args.allow_outside) if kind else \
+            check_network(path, proofs=args.proofs, allow_outside=args.allow_outside)
         diagnostics = [d for d in result.diagnostics if d.is_error or not args.no_warnings]
         everything.extend(diagnostics)
         results.append((path, result, diagnostics))

@@ -17,7 +17,8 @@ EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 def add_network_argument(parser, *, many: bool = False) -> None:
     """The positional NET.yaml argument (several with `many`) and `--allow-outside`."""
     if many:
-        parser.add_argument("networks", nargs="+", metavar="NET.yaml", help="network files")
+        parser.add_argument("networks", nargs="+", metavar="NET.yaml",
+                            help="network files (robot, world and sweep files are validated too)")
     else:
         parser.add_argument("network", metavar="NET.yaml", help="the network file")
     parser.add_argument("--allow-outside", action="store_true",

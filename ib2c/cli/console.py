@@ -47,6 +47,11 @@ def report(message: str) -> None:
     LOGGER.info(message)
 
 
+def warn(message: str) -> None:
+    """Something the user should look at before trusting the result: standard error."""
+    LOGGER.warning(f"warning: {message}")
+
+
 def detail(message: str) -> None:
     """What only -v shows (timings, choices made): standard error."""
     LOGGER.debug(message)

@@ -6,6 +6,7 @@ Exit codes: 0 success (a clean network), 1 errors found, 2 usage or I/O problem.
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
 import importlib.util
 import sys
@@ -38,6 +39,21 @@ COMMANDS: tuple[tuple[str, str], ...] = (
 )
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a suggestion for a mistyped choice (`--backend pybulet`, `ib2c chek`)."""
+
+    def _check_value(self, action, value):  # argparse's hook for every value with choices
+        choices = action.choices
+        if choices is not None and value not in choices:
+            names = [str(choice) for choice in choices]
+            close = difflib.get_close_matches(str(value), names, n=1)
+            if close:
+                raise argparse.ArgumentError(
+                    action, f"invalid choice: {value!r}; did you mean {close[0]!r}? (choose "
+                    f"from {', '.join(map(repr, names))})")
+        super()._check_value(action, value)
+
+
 def parser(argv: Sequence[str] | None = None) -> tuple[argparse.ArgumentParser, dict]:
     """The argument parser, with the arguments of the subcommand `argv` names.
 
@@ -45,7 +61,7 @@ def parser(argv: Sequence[str] | None = None) -> tuple[argparse.ArgumentParser, 
     so `ib2c --help` does not pay for the designer, the code generators and the simulators.
     Without `argv` every subcommand is configured.
     """
-    top = argparse.ArgumentParser(prog="ib2c", description="Design tool for iB2C behaviour "
+    top = _Parser(prog="ib2c", description="Design tool for iB2C behaviour "
                                   "networks.")
     top.add_argument("--version", action="version", version=f"ib2c {__version__}")
     _add_verbosity(top, 0)

@@ -38,7 +38,7 @@ from ib2c.cli.common import (
     refuse_file,
     robot_file,
 )
-from ib2c.cli.console import detail, quiet, report
+from ib2c.cli.console import detail, quiet, report, warn
 from ib2c.cli.monitor_option import add_monitor_arguments, linger, open_monitor
 from ib2c.cli.progress import ProgressBar
 from ib2c.designer.diagnostics import DiagnosticError
@@ -70,6 +70,32 @@ def _start_problem(robot, world, start) -> str | None:
         return (f"{where}: the robot's body at ({pose[0]:g}, {pose[1]:g}, {pose[2]:g}) "
                 "overlaps an obstacle of the world; choose a free start")
     return None
+
+
+def _outside_walls(world, start) -> list[str]:
+    """Warnings for a start or goal outside the walls that enclose the world's own start.
+
+    A house whose start its walls enclose has its inside; a `--start` or a goal no ray from
+    which meets a wall in every direction is outside it, most likely a typing mistake. A world
+    whose start is not enclosed (a corridor open at its ends, a field of pillars) gets none.
+    """
+    from ib2c.runtime.free_starts import enclosed
+
+    geometry = world.geometry()
+    home = tuple(world.start[:2])
+    if not enclosed(geometry, home):
+        return []
+    warnings = []
+    if start is not None and not enclosed(geometry, tuple(start[:2])):
+        warnings.append(f"--start ({start[0]:g}, {start[1]:g}) lies outside the walls around "
+                        f"the world's start ({home[0]:g}, {home[1]:g}): the robot starts outside "
+                        "the world")
+    for number, goal in enumerate(world.goals, 1):
+        if not enclosed(geometry, tuple(goal)):
+            warnings.append(f"goal {number} ({goal[0]:g}, {goal[1]:g}) of world "
+                            f"`{world.world}` lies outside the walls around its start: it "
+                            "cannot be reached from inside")
+    return warnings
 
 
 def _random_start(robot, world, seed_value: int) -> tuple[tuple[float, float, float] | None,
@@ -255,6 +281,8 @@ def run(args) -> int:
     if problem:
         print(visible(f"ib2c: {problem}"), file=sys.stderr)
         return EXIT_ERRORS
+    for warning in _outside_walls(world, start):
+        warn(visible(warning))
     cycles_allowed = _cycle_limit(ir)
     if args.seconds / ir.dt > cycles_allowed:
         print(visible(f"ib2c: --seconds {args.seconds:g} is {args.seconds / ir.dt:.3g} cycles of "
