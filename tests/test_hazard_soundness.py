@@ -190,3 +190,21 @@ def test_a_derived_activity_reaches_a_site_through_the_activity(rating: float,
     problem = _problem([(0, 1)], "v0", "iota * rating", derived=("1 / (activity - 0.5)",))
     node = _hazard_node(problem.derived[0])
     assert proofs_hazards._reaches(problem, node, [rating], 0.5) is reached  # a = ι·r
+
+
+def test_hazard_free_holds_only_where_interval_arithmetic_excludes_every_site():
+    from ib2c.designer.expressions import Symbol, parse, resolve
+    from ib2c.designer.intervals import Interval
+    from ib2c.designer.proofs_hazards import hazard_free
+
+    tree, _ = resolve(parse("sqrt(x) + 1 / (y + 2) + log(x + 1) + 3"),
+                      lambda n: Symbol("input", n))
+
+    def ranges(x, y):
+        return lambda symbol: {"x": Interval(*x), "y": Interval(*y)}[symbol.key]
+
+    assert hazard_free(tree, ranges((0, 1), (0, 1)))
+    assert not hazard_free(tree, ranges((-1, 1), (0, 1)))  # the root of a negative
+    assert not hazard_free(tree, ranges((0, 1), (-3, 0)))  # y + 2 reaches zero
+    without_sites, _ = resolve(parse("x * y + 2"), lambda n: Symbol("input", n))
+    assert hazard_free(without_sites, ranges((-1, 1), (-3, 0)))

@@ -132,6 +132,63 @@ def test_nonlinear_functions_use_sound_enclosures(tmp_path: Path) -> None:
     assert "P103" in codes or "P109" in codes  # refuted when the replay confirms it
 
 
+def test_the_ends_of_the_activation_range_are_part_of_the_proof(tmp_path: Path) -> None:
+    # Each activity breaks principle 1 at one end of ι's range [0, 1] and nowhere else.
+    at_zero = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n    rating: 0\n"
+                       "    activity: select(iota <= 0, 0.5, iota)")
+    assert "P101" in _codes(at_zero)
+    at_one = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n    rating: 0\n"
+                      "    activity: select(iota >= 1, 1.5, iota)")
+    assert {"P101", "P103"} <= _codes(at_one)
+    inside = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n    rating: 0\n"
+                      "    activity: select(iota >= 1, 1, iota)")
+    assert not {c for c in _codes(inside) if c.startswith("P")}
+
+
+def test_a_counterexample_names_inhibition_sources_not_constants(tmp_path: Path) -> None:
+    path = tmp_path / "t.yaml"
+    path.write_text("""ib2c: 1
+network: t
+inputs:
+  h: {kind: activity}
+  d: {unit: m, range: [0, 5]}
+behaviours:
+  b:
+    stimulation: 1
+    inhibition: [0.25, h]
+    inputs: {d: d}
+    outputs: {v: 0}
+    rating: 0
+    activity: select(iota <= 0, 0.5, iota)
+outputs:
+  v: {from: b.v}
+""")
+    (refuted,) = [d for d in check_network(path).diagnostics if d.code == "P101"]
+    # ι = 0 with the constant stimulation is h fully active; the constant is no source value
+    assert dict(refuted.counterexample.assignment) == {"d": 0.0, "h": 1.0, "iota": 0.0}
+
+
+def test_principles_are_proved_where_no_hazard_occurs(tmp_path: Path) -> None:
+    # 0.5 / d divides by zero at d = 0 (W410); the principles hold wherever it does not, and
+    # at d = 0 the runtime's min(1, inf) is 1: proved, not left undecided. Written so that the
+    # solver, not the intervals, has to show a >= 0, over the values where no hazard occurs.
+    path = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n"
+                    "    rating: min(1, 0.5 / d)\n"
+                    "    activity: iota - iota * (1 - min(1, 0.5 / d))")
+    codes = _codes(path)
+    assert "W410" in codes
+    assert not {c for c in codes if c.startswith("P")}, codes
+
+
+def test_a_rating_read_by_the_activity_ranges_over_zero_and_one(tmp_path: Path) -> None:
+    # a <= iota needs exp(rating - 1) <= 1, so rating <= 1, which only the rating's own range
+    # says; written so that intervals, which lose the two iotas' relation, cannot show it.
+    path = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n"
+                    "    rating: ramp(d, 1, 0.2)\n"
+                    "    activity: iota - iota * (1 - exp(rating - 1))")
+    assert not {c for c in _codes(path) if c.startswith("P")}
+
+
 def test_derived_limit_and_goal_state_codes(tmp_path: Path) -> None:
     path = _network(tmp_path, "    inputs: {d: d}\n    outputs: {v: 0}\n"
                     "    rating: ramp(d, 2, 0.5)\n    activity: iota * rating\n"

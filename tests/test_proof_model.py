@@ -6,6 +6,7 @@ import dataclasses
 import math
 
 import pytest
+import z3
 
 from ib2c.designer.check import check_network
 from ib2c.designer.ir import ExpressionBehaviour, ModuleIR, SkillBehaviour
@@ -118,5 +119,23 @@ def test_a_rating_or_activity_outside_zero_and_one_is_evaluated_as_zero(raw: flo
     evaluation = evaluate(problem, [raw], 1.0)
     assert evaluation.rating == 0.0 and evaluation.activity == 0.0
     assert math.isnan(evaluation.raw_rating) if math.isnan(raw) else evaluation.raw_rating == raw
-    inside = evaluate(problem, [0.5], 1.0)
-    assert (inside.rating, inside.activity) == (0.5, 0.5)
+    for value in (0.0, 0.5, 1.0):  # the ends of [0, 1] are inside
+        inside = evaluate(problem, [value], 1.0)
+        assert (inside.rating, inside.activity) == (value, value)
+
+
+def test_a_variable_gets_a_fact_for_each_finite_end_of_its_range_only() -> None:
+    from ib2c.designer.expressions import Number
+    from ib2c.designer.proofs_model import Problem, World
+
+    problem = Problem((("input", (-math.inf, 2.0)), ("input", (0.0, math.inf)),
+                       ("input", None), ("input", (-1.0, 1.0))), (0.0, 1.0), None,
+                      Number(1.0), Number(0.0))
+    world = World(problem, "")
+    v0, v1, v3, iota = (z3.Real(name) for name in ("v0", "v1", "v3", "iota"))
+    expected = [v0 <= 2, v1 >= 0, v3 >= -1, v3 <= 1, iota >= 0, iota <= 1]
+    assert len(world.facts) == len(expected)
+    for fact, want in zip(world.facts, expected, strict=True):
+        solver = z3.Solver()
+        solver.add(fact != want)
+        assert solver.check() == z3.unsat, (fact, want)

@@ -56,7 +56,6 @@ class Interpreter:
                                      if i.kind == "activity")
         self.steps = [executable(ir.node(name), slots, monitor) for name in ir.order]
         self.output_names = tuple(o.name for o in ir.outputs)
-        self.output_shapes = tuple(o.ref.shape for o in ir.outputs)
         self.output_slots = tuple(tuple(slots.of(o.ref.element(k)) for k in range(o.ref.length))
                                   if o.ref.shape else slots.of(o.ref) for o in ir.outputs)
         output_columns = dict(zip(ir.output_columns(), (
