@@ -125,12 +125,8 @@ class DeadlockDetection(_Supervisor):
             Port("speed", unit="m/s", doc="forward speed, measured or commanded"),
             Port("turn_rate", unit="rad/s", doc="turn rate, measured or commanded"),
         ),
-        outputs=(
-            Port("stuck_time", unit="s", range=(0.0, math.inf),
-                 doc="how long the robot has been stuck before this cycle"),
-            Port("hold_remaining", unit="s", range=(0.0, math.inf),
-                 doc="how long the reaction is still held"),
-        ),
+        outputs=(Port("hold_remaining", unit="s", range=(0.0, math.inf),
+                      doc="how long the full rating is still held after this cycle"),),
         params=(
             Param("activity_threshold", 0.5, range=(0.0, 1.0), unit="1",
                   doc="second largest activity at and above which the behaviours conflict"),
@@ -166,9 +162,8 @@ class DeadlockDetection(_Supervisor):
 
     def transfer(self, inputs: Sequence[float], iota: float, dt: float,
                  outputs: MutableSequence[float]) -> None:
-        """Output (stuck_time [s], hold_remaining [s]) as the previous cycle left them."""
-        outputs[0] = self.stuck_time
-        outputs[1] = self.hold_remaining
+        """Output hold_remaining [s] as the previous cycle left it."""
+        outputs[0] = self.hold_remaining
 
     def target_rating(self, inputs: Sequence[float]) -> float:
         """Rating 1 while held, min(τ/detection_time, 1) while stuck, else 0."""

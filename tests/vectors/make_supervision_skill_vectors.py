@@ -11,7 +11,7 @@ Deadlock: the conflict is the second entry of the four activities sorted in desc
 stuck ⇔ conflict ≥ activity_threshold, |speed| ≤ speed_tolerance, |turn_rate| ≤
 turn_rate_tolerance (NaN is not stuck). The reference keeps τ, the stuck time before the
 cycle, and h, the hold remaining: r = 1 if h > 0, min(τ/detection_time, 1) if stuck, else 0;
-outputs (τ, h); then h > 0: h ← max(h − dt, 0), τ ← 0; not stuck: τ ← 0; τ ≥ detection_time:
+output h; then h > 0: h ← max(h − dt, 0), τ ← 0; not stuck: τ ← 0; τ ≥ detection_time:
 h ← hold_time, τ ← 0; else τ ← τ + dt.
 
 Oscillation: the side is +1 above level + band, −1 below level − band, else (NaN too) the
@@ -74,7 +74,7 @@ def deadlock_case(name: str, params: dict, dt: float, rows: list[tuple]) -> dict
         else:
             rating = 0.0
         steps.append(_step(dict(zip(DEADLOCK_PORTS, values, strict=True)), iota,
-                           {"stuck_time": stuck_time, "hold_remaining": hold}, rating))
+                           {"hold_remaining": hold}, rating))
         if hold > 0:
             hold, stuck_time = max(hold - dt, 0.0), 0.0
         elif not stuck:

@@ -30,7 +30,7 @@ T second_largest(T a, T b, T c, T d) noexcept {
 template <class T>
 struct DeadlockDetection {
   static constexpr std::size_t kInputs = 6;   // four activities, speed [m/s], turn_rate [rad/s]
-  static constexpr std::size_t kOutputs = 2;  // stuck_time [s], hold_remaining [s]
+  static constexpr std::size_t kOutputs = 1;  // hold_remaining [s]
   static constexpr std::size_t kDerived = 0;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
@@ -53,8 +53,7 @@ struct DeadlockDetection {
            math::absolute(in[5]) <= params.turn_rate_tolerance;
   }
   void transfer(const Inputs& /*in*/, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
-    out[0] = stuck_time;
-    out[1] = hold_remaining;
+    out[0] = hold_remaining;
   }
   T target_rating(const Inputs& in) const noexcept {
     if (hold_remaining > T(0)) return T(1);
