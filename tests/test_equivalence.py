@@ -36,7 +36,7 @@ RANDOM_NETWORKS = ((4, 1, False, "heavy"), (8, 2, True, "heavy"), (12, 3, False,
                    (30, 7, True, "typical"), (80, 8, False, "typical"))
 CYCLES = 60
 ROOT = Path(__file__).resolve().parent.parent
-EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("0*/network.yaml"))
+EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("[0-9]*/network.yaml"))
 
 
 def _bounds(ir: NetworkIR) -> list[tuple[float, float]]:

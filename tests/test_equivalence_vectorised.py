@@ -28,7 +28,7 @@ from tests.test_codegen_support import FIXTURES, load_ir, same_bits
 from tests.test_equivalence import traces
 
 ROOT = Path(__file__).resolve().parent.parent
-EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("0*/network.yaml"))
+EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("[0-9]*/network.yaml"))
 SPECIAL = (0.0, -0.0, math.nan, math.inf, -math.inf, 1.0, -1.0, 0.5, 1.5, 5e-324)
 # Output expressions over the local inputs a and b, each the same in every behaviour (its
 # literals the same in every lane) or, in the `varied` network, with the literal of `k`.
