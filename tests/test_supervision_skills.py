@@ -20,7 +20,8 @@ from ib2c.library.behaviours.skills_supervision import (
 from ib2c.library.behaviours.switch_history import SwitchHistory
 from ib2c.library.signature import SkillKind
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
-from tests.skill_vectors import VECTORS, agree, case_sizes, load, number
+from tests.skill_vectors import VECTORS, agree, case_sizes, load
+from tests.test_navigation_behaviours import _cpp_program, _cycle, _expected, _step_inputs
 
 SKILLS = {cls.signature.name: cls for cls in (DeadlockDetection, OscillationDetection,
                                               RiskSupervision, EffortSupervision)}
@@ -29,26 +30,6 @@ FILES = {name: VECTORS / f"{name}.json" for name in SKILLS}
 
 def _make(name: str, params: dict, sizes: dict[str, int] | None = None):
     return SKILLS[name]({**params, **(sizes or {})})
-
-
-def _step_inputs(signature, step: dict) -> tuple[list[float], float]:
-    return ([number(step["inputs"][p.name]) for p in signature.inputs],
-            number(step["inputs"]["stimulation"]))
-
-
-def _expected(signature, step: dict) -> list[float]:
-    return [number(step["outputs"][name]) for name in
-            (*signature.output_names, "activity", "target_rating")]
-
-
-def _cycle(skill, inputs, iota, dt) -> list[float]:
-    """One cycle in the framework's order: transfer, rating, activity, then commit."""
-    out = [math.nan] * len(skill.signature.outputs)
-    skill.transfer(inputs, iota, dt, out)
-    rating = skill.target_rating(inputs)
-    activity = skill.activity(inputs, iota, rating)
-    skill.commit(inputs, iota, dt)
-    return [*out, activity, rating]
 
 
 def _cases():
@@ -83,36 +64,6 @@ def test_python_matches_vectors(item):
         got = _cycle(skill, inputs, iota, case["dt"])
         for want, value in zip(_expected(skill.signature, step), got, strict=True):
             assert agree(want, value, case.get("tolerance", 1e-12)), (case["name"], index, got)
-
-
-def _cpp_program(name: str, case: dict) -> str:
-    signature = registry.signature(name)
-    params = {**signature.param_defaults(), **case["params"]}
-    sizes = "".join(f", {value}" for value in case_sizes(signature, case).values())
-    lines = [f'#include "{signature.cpp_header}"', "#include <cstdio>", "#include <cstdlib>",
-             '#include "ib2c/meta.hpp"',
-             "int main() {", f"  {signature.cpp_class}<double{sizes}> s;"]
-    lines += [f"  s.params.{p.name} = {params[p.name]!r};" for p in signature.params]
-    lines += ["  s.reset();",
-              "  typename decltype(s)::Inputs in{};",
-              "  typename decltype(s)::Outputs out{};",
-              "  double iota;",
-              "  for (;;) {",
-              "    char word[64];",
-              "    for (auto& value : in) {",
-              "      if (std::scanf(\"%63s\", word) != 1) return 0;",
-              "      value = std::strtod(word, nullptr);",
-              "    }",
-              "    if (std::scanf(\"%lf\", &iota) != 1) return 2;",
-              f"    s.transfer(in, iota, {case['dt']!r}, out);",
-              "    const double r = s.target_rating(in);",
-              "    const double a = s.activity(in, iota, r);",
-              f"    ib2c::commit_skill(s, in, iota, {case['dt']!r});",
-              "    for (double value : out) std::printf(\"%.17g \", value);",
-              "    std::printf(\"%.17g %.17g\\n\", a, r);",
-              "  }",
-              "}"]
-    return "\n".join(lines) + "\n"
 
 
 @pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
