@@ -13,15 +13,15 @@ robot: robot.yaml
 inputs:
   front:   {unit: m, range: [0, 8], doc: clearance ahead (±25°) to a corridor wall}
   rear:    {unit: m, range: [0, 8], doc: clearance behind to the other corridor wall}
-  left:    {unit: m, range: [0, 8], doc: clearance in the direction of travel}
+  travel:  {unit: m, range: [0, 8], doc: clearance in the direction of travel (left)}
   heading: {unit: rad, range: [-3.1416, 3.1416], doc: compass heading}
   go:      {kind: activity}
 
 params:
   v_slide: 0.35          # sideways cruising speed [m/s]
-  d_slow: 1.2            # left clearance at which slowing down starts [m]
-  d_stop: 0.25           # left clearance at which the platform stands [m]
-  d_close: 0.12          # left clearance at which backing off is at full strength [m]
+  d_slow: 0.7            # clearance ahead at which slowing down starts [m]
+  d_stop: 0.25           # clearance ahead at which the platform stands [m]
+  d_close: 0.12          # clearance ahead at which backing off is at full strength [m]
   k_centre: 1.5          # forward speed per metre of off-centre [1/s]
   centre_band: 0.10      # off-centre at which centring is at full strength [m]
   corridor_heading: 0.0  # heading that keeps the body across the corridor [rad]
@@ -39,14 +39,14 @@ behaviours:
 
   stop_at_end:                 # vy = 0, growing as the end wall comes near
     stimulation: 1
-    inputs: {d: left}
+    inputs: {d: travel}
     outputs: {vy: 0}
     rating: ramp(d, d_slow, d_stop)
     activity: iota * rating
 
   back_off_right:              # vy < 0: away from an end wall that came too close
     stimulation: 1
-    inputs: {d: left}
+    inputs: {d: travel}
     outputs: {vy: -0.08}
     rating: ramp(d, d_stop, d_close)
     activity: iota * rating

@@ -1,6 +1,7 @@
 # A Mecanum platform (PRIAMOS-like, book §2.2.3) bound to mecanum_corridor: the four wheel
 # commands are the network's outputs, its heading comes from the compass and its clearances
-# from a 360° laser (one beam a degree) on the centre of the body.
+# from a 360° laser (one beam a degree) on the centre of the body; `travel` is the clearance
+# within ±5.7° of the direction of travel (+y).
 ib2c: 1
 robot: mecanum_corridor
 doc: 0.50 m × 0.40 m Mecanum base (X rollers), 360° laser, compass, four wheel encoders.
@@ -12,5 +13,7 @@ sensors:
             max_range: 8.0, sigma: 0.005, resolution: 0.01, rate: 10}
   compass: {type: compass, field_noise: 2.0e-7}
   wheels:  {type: encoders, ticks_per_revolution: 2048}
+readings:                 # the built-in `left` (70°…110°) sees the corridor's walls, not its end
+  travel: {sector: [1.4708, 1.6708]}
 bind:
   inputs: {go: "1"}
