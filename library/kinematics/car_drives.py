@@ -19,6 +19,7 @@ from typing import ClassVar
 import numpy as np
 
 from ib2c.library.kinematics.drive_base import DriveKinematics, require_positive
+from ib2c.library.mathfn import hypot
 from ib2c.library.signature import Port
 
 
@@ -33,7 +34,7 @@ def _centre_steering(forward_speed: float, lateral_speed: float) -> tuple[float,
     Folding the angle keeps a car-like wheel from flipping by π when it reverses.
     """
     steer = math.atan2(lateral_speed, forward_speed)
-    speed = math.hypot(forward_speed, lateral_speed)
+    speed = hypot(forward_speed, lateral_speed)
     if steer > 0.5 * math.pi:
         return steer - math.pi, -speed
     if steer < -0.5 * math.pi:

@@ -6,7 +6,9 @@ it at |v_i| / r (the atan2 branch: speed ≥ 0); this is the rigid-body form of 
 generalized omnidrive (eqs. 2.53–2.54, corrected) and equals eqs. 2.26–2.27 for the
 three-wheel drive. The forward map is the least-squares rigid-body fit to all wheel
 velocities (both rolling and no-sliding rows of eq. 2.19), in closed form so no cycle
-allocates. A wheel whose velocity vanishes keeps its previous steering angle.
+allocates. A wheel whose velocity vanishes keeps its previous steering angle. Spin rates use
+the library's `hypot` (`ib2c.library.mathfn`), whose fixed order the C++ drives repeat: Python's
+and libm's `hypot` round differently in the last bit.
 
 Every `steer*` command is the angle of the wheel's rolling direction from the body x-axis.
 
@@ -25,6 +27,7 @@ if TYPE_CHECKING:  # numpy only for callers' arrays: a controller's per-cycle fo
     import numpy as np
 
 from ib2c.library.kinematics.drive_base import DriveKinematics, require_positive
+from ib2c.library.mathfn import hypot
 from ib2c.library.signature import Port
 
 
@@ -85,7 +88,7 @@ class SteeredWheelDrive(DriveKinematics):
             if wheel_vx != 0.0 or wheel_vy != 0.0:
                 self._steer[i] = math.atan2(wheel_vy, wheel_vx)
             result[i] = self._steer[i]
-            result[count + i] = math.hypot(wheel_vx, wheel_vy) / self.wheel_radius
+            result[count + i] = hypot(wheel_vx, wheel_vy) / self.wheel_radius
         return result
 
     def forward(self, commands: np.ndarray) -> tuple[float, float, float]:
@@ -209,7 +212,7 @@ class SynchroDrive(DriveKinematics):
         result = self._output(out)
         if vx != 0.0 or vy != 0.0:
             self._steer = math.atan2(vy, vx)
-        result[0], result[1] = self._steer, math.hypot(vx, vy) / self.wheel_radius
+        result[0], result[1] = self._steer, hypot(vx, vy) / self.wheel_radius
         return result
 
     def forward(self, commands: np.ndarray) -> tuple[float, float, float]:

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "ib2c/math.hpp"
 #include "ib2c/skills/kinematics_frames.hpp"
 #include "ib2c/skills/kinematics_pose.hpp"
 
@@ -41,7 +42,7 @@ namespace detail {
 template <class T>
 void centre_steering(T forward, T lateral, T& steer, T& speed) noexcept {
   steer = std::atan2(lateral, forward);
-  speed = std::hypot(forward, lateral);
+  speed = ::ib2c::math::hypot(forward, lateral);
   if (steer > T(0.5) * kPi<T>) {
     steer -= kPi<T>;
     speed = -speed;
@@ -119,7 +120,7 @@ struct Synchro {
 
   Commands inverse(T vx, T vy, T /*omega*/) noexcept {
     if (vx != T(0) || vy != T(0)) previous_steer = std::atan2(vy, vx);
-    return {previous_steer, std::hypot(vx, vy) / wheel_radius};
+    return {previous_steer, ::ib2c::math::hypot(vx, vy) / wheel_radius};
   }
   BodyVelocity<T> forward(const Commands& c) const noexcept {
     const T speed = wheel_radius * c[1];
@@ -169,7 +170,7 @@ struct SteeredWheels {
       const T wheel_vy = vy + omega * wheel_x[i];
       if (wheel_vx != T(0) || wheel_vy != T(0)) previous_steer[i] = std::atan2(wheel_vy, wheel_vx);
       result[i] = previous_steer[i];
-      result[N + i] = std::hypot(wheel_vx, wheel_vy) / wheel_radius;
+      result[N + i] = ::ib2c::math::hypot(wheel_vx, wheel_vy) / wheel_radius;
     }
     return result;
   }
