@@ -21,9 +21,9 @@ inputs:
 params:
   lane_y: 0.0              # the street's lane, the first leg [m]
   bay_heading: -1.5708     # heading of the second leg, into the bay: a right turn [rad]
-  speed: 0.3               # along the legs and the turn [m/s]
   heading_band: 0.15       # heading error to the bay's leg at which its tracking starts [rad]
   d_slow: 0.25             # distance before the parking point at which slowing down starts [m]
+  d_stop: 0.005            # distance before it from which the car stands [m]
 
 behaviours:
   # ---- the plan: two legs meeting at the corner (goal_x, lane_y), a turn between them ------
@@ -78,8 +78,9 @@ behaviours:
     stimulation: plan.derived.bay
     inputs: {px: x, py: y, gx: goal_x, gy: goal_y}
     outputs: {v: 0, omega: 0}
-    # the distance still to go along the bay's leg: negative past the parking point
-    rating: ramp((gx - px) * cos(bay_heading) + (gy - py) * sin(bay_heading), d_slow, 0)
+    # the distance still to go along the bay's leg, negative past the parking point; the
+    # slowing down alone would only approach it, so the car stands within d_stop of it
+    rating: select((gx - px) * cos(bay_heading) + (gy - py) * sin(bay_heading) <= d_stop, 1, ramp((gx - px) * cos(bay_heading) + (gy - py) * sin(bay_heading), d_slow, 0))
     activity: iota * rating
 
   # ---- fallbacks: no stale command when nothing is active -----------------------------------

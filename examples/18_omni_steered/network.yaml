@@ -24,7 +24,7 @@ params:
   axis_band: 0.05       # share of the speed at which an axis is driven at full strength [1]
   pillar_x: 0.0         # the pillar the base keeps facing [m]
   pillar_y: 0.0
-  k_face: 2.5           # yaw rate per radian of the pillar's bearing [1/s]
+  k_face: 6.0           # yaw rate per radian of the pillar's bearing [1/s]
   omega_max: 1.2        # largest yaw rate [rad/s]
   face_band: 0.05       # pillar bearing at which turning is at full strength [rad]
 
