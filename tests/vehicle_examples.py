@@ -20,7 +20,7 @@ from ib2c.runtime.simulation import Simulation, SimulationResult
 from ib2c.runtime.world_description import load_world
 
 ROOT = Path(__file__).resolve().parent.parent
-CONTROLLER_CACHE = ROOT / ".build" / "controller-cache"  # kept between runs, as in test_sim_compiled
+CONTROLLER_CACHE = ROOT / ".build" / "controller-cache"  # kept between runs (test_sim_compiled)
 TRACE_FILES = ("trace.mcap", "trace.csv", "inputs.csv", "trajectory.csv")
 OUTLINE_STEP = 0.01  # spacing of the sampled obstacle outlines [m]
 
