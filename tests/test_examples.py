@@ -16,8 +16,9 @@ EXAMPLES = sorted(str(p) for p in Path("examples").glob("[0-9]*/network.yaml"))
 
 
 def test_the_ladder_has_every_rung():
-    assert [Path(p).parent.name[:2] for p in EXAMPLES] == ["01", "02", "03", "04", "05", "06",
-                                                          "07", "08", "09"]
+    numbers = [Path(p).parent.name[:2] for p in EXAMPLES]
+    assert len(set(numbers)) == len(numbers)  # one rung per number
+    assert {"01", "02", "03", "04", "05", "06", "07", "08", "09", "16", "17", "18"} <= set(numbers)
 
 
 @pytest.mark.parametrize("path", EXAMPLES)
