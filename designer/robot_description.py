@@ -27,7 +27,9 @@ Sensor types and their model parameters (ib2c.library.sensing.models): `laser`
 (LaserScannerModel), `sonar` and `sonar_ring` (SonarModel, cast with `rays` rays across the
 beam cone), `infrared` (InfraredModel), `bumper` (BumperModel; `sector` limits the contact
 directions), `encoders` (EncoderModel on every driven wheel), `gyro` (GyroModel), `accelerometer`
-(AccelerometerModel) and `compass` (CompassModel); `landmarks` measures range and bearing to
+(AccelerometerModel) and `compass` (CompassModel); `steering` measures the angle of every
+steering command of the drive (a potentiometer or absolute encoder on each steering axis, the
+counterpart of `encoders` for steered drives); `landmarks` measures range and bearing to
 the world's cylinders in sight (`ib2c.runtime.landmark_sensor`); `cliff` (a floor sensor) and
 `wheel_drop` (a switch on every driven wheel) read 0 on the simulator's flat floor. Every sensor
 has a `rate` [Hz] (default: every control cycle) and is sampled and held between updates.
@@ -277,6 +279,23 @@ class EncodersSpec(SensorBase):
     missed_tick_probability: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
 
 
+class SteeringSpec(SensorBase):
+    """An angle sensor on every steering command of the drive (`steer`, `steer1`, …).
+
+    The simulated wheels turn to their commanded (limited) angle within the control period,
+    so the sensor reads that angle, with `sigma` noise and in steps of `resolution` (an
+    absolute encoder's; 0: continuous).
+
+    Attributes:
+        sigma: standard deviation of the measured angle [rad].
+        resolution: the smallest step of the measured angle [rad].
+    """
+
+    type: Literal["steering"]
+    sigma: Annotated[float, Field(ge=0.0, le=math.pi)] = 0.0
+    resolution: Annotated[float, Field(ge=0.0, le=math.pi)] = 0.0
+
+
 class InertialSpec(SensorBase):
     """What gyros and accelerometers share: bias and its random-walk drift, noise, scale."""
 
@@ -332,7 +351,7 @@ class WheelDropSpec(SensorBase):
 
 SensorSpec = Annotated[
     LaserSpec | SonarRingSpec | SonarSpec | InfraredSpec | BumperSpec | EncodersSpec | GyroSpec
-    | AccelerometerSpec | CompassSpec | CliffSpec | WheelDropSpec | LandmarksSpec,
+    | AccelerometerSpec | CompassSpec | CliffSpec | WheelDropSpec | LandmarksSpec | SteeringSpec,
     Field(discriminator="type"),
 ]
 
@@ -436,9 +455,18 @@ def validate(document: YamlDocument) -> RobotSpec:
     spec = validate_mapping(document, RobotSpec, "`robot:`, `drive:`, `body:`, …")
     root = document.root
     try:
-        spec.kinematics()
+        drive = spec.kinematics()
     except ValueError as error:
         raise DiagnosticError([locate(root, ("drive",)).diagnostic("E106", str(error))]) from None
+    if not any(port.unit == "rad" for port in drive.commands):
+        steering = [name for name, sensor in spec.sensors.items()
+                    if isinstance(sensor, SteeringSpec)]
+        if steering:
+            raise DiagnosticError([locate(root, ("sensors", name, "type")).diagnostic(
+                "E106", f"sensor `{name}`: a {drive.kind} drive steers no wheel",
+                hint="a steering sensor reads a drive's steering commands, such as "
+                     "ackermann's `steer` or omni_steered's `steer1`..`steer3`")
+                for name in steering])
     if spec.create2 is not None:
         problems = _create2_problems(spec, root)
         if problems:

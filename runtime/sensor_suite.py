@@ -18,6 +18,9 @@ is drawn as if each had cast alone. Raw readings, by sensor name `S` — scalars
 - encoders: the vector `S` and the scalars `S.PORT`: tick counts, one per wheel-spin command
   port of the drive (`S.left`, …); the wheels turn with the commanded (limited) spin rates, so
   they slip when the body is held.
+- steering: the vector `S` and the scalars `S.PORT`, one per steering command port of the
+  drive (`S.steer`, `S.steer1`, …) [rad]: the commanded (limited) angle, which the simulated
+  wheels take within the period, with the sensor's noise and resolution.
 - cliff: `S`; wheel_drop: the vector `S` and the scalars `S.PORT`, one per wheel-spin port —
   0 on the simulator's flat floor, where no wheel ever hangs (a real robot's backend reports
   its own, `ib2c.runtime.create2_backend`).
@@ -33,7 +36,7 @@ drawn in a fixed order, so a run is reproducible bit for bit.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,6 +54,7 @@ from ib2c.designer.robot_description import (
     RobotSpec,
     SonarRingSpec,
     SonarSpec,
+    SteeringSpec,
     WheelDropSpec,
 )
 from ib2c.library.sensing.models import (
@@ -112,13 +116,19 @@ class SensorSuite:
         control_period: the control cycle [s] (the default sensor period).
         landmarks: (k, 3) the world's cylinders, centre x, y and radius [m], for landmark
             sensors (none: they see nothing).
+        steer_ports: indices of the drive's steering commands (for the steering sensors).
+        steer_names: names of those commands.
     """
 
     def __init__(self, robot: RobotSpec, spin_ports: list[int], port_names: list[str],
-                 control_period: float, landmarks: np.ndarray | None = None) -> None:
+                 control_period: float, landmarks: np.ndarray | None = None,
+                 steer_ports: Sequence[int] = (), steer_names: Sequence[str] = ()) -> None:
         self.robot = robot
         self.control_period = control_period
         self.spin_ports = spin_ports
+        self.steer_ports = list(steer_ports)
+        self.steer_names = list(steer_names)
+        self.steering: list[tuple[str, SteeringSpec]] = []
         self.range_sensors: list[_RangeSensor] = []
         self.others: list[tuple[str, object, object]] = []
         self.floor: list[tuple[str, CliffSpec | WheelDropSpec]] = []
@@ -147,6 +157,8 @@ class SensorSuite:
                     spec.declination, spec.field_strength, spec.hard_iron, spec.field_noise)))
             elif isinstance(spec, CliffSpec | WheelDropSpec):
                 self.floor.append((name, spec))
+            elif isinstance(spec, SteeringSpec):
+                self.steering.append((name, spec))
             elif isinstance(spec, LandmarksSpec):
                 self.landmark_sensors.append((name, spec, LandmarkSensor(
                     cylinders, spec.count, spec.max_range, spec.field_of_view, spec.range_sigma,
@@ -169,6 +181,7 @@ class SensorSuite:
         self.scans: dict[str, np.ndarray] = {}
         self.last_update: dict[str, float] = {}
         self.wheel_angles = np.zeros(len(self.spin_ports))
+        self.steer_angles = np.zeros(len(self.steer_ports))
         self.previous_velocity: tuple[float, float] | None = None
         for sensor in self.range_sensors:
             sensor.readings = np.full(len(sensor.angles) // sensor.rays_per_reading,
@@ -193,6 +206,10 @@ class SensorSuite:
                     self.vectors[name] = np.zeros(2)
         for name, _, sensor in self.landmark_sensors:
             self._store_landmarks(name, sensor.empty())
+        for name, _ in self.steering:
+            for port in self.steer_names:
+                self.values[f"{name}.{port}"] = 0.0
+            self.vectors[name] = np.zeros(len(self.steer_names))
         # The floor is flat: no cliff, no hanging wheel, so these hold 0 for the whole run.
         for name, spec in self.floor:
             if isinstance(spec, WheelDropSpec):
@@ -203,9 +220,11 @@ class SensorSuite:
                 self.values[name] = 0.0
 
     def advance_wheels(self, commands: np.ndarray, duration: float) -> None:
-        """Turn the wheels at the commanded spin rates for `duration` [s]."""
+        """Turn the wheels at the commanded spin rates for `duration` [s] and steer them."""
         for k, port in enumerate(self.spin_ports):
             self.wheel_angles[k] += float(commands[port]) * duration
+        for k, port in enumerate(self.steer_ports):
+            self.steer_angles[k] = float(commands[port])
 
     def _due(self, name: str, rate: float | None, time: float) -> float | None:
         """Seconds since the sensor's last update if it is due now, else None."""
@@ -229,6 +248,9 @@ class SensorSuite:
         for name, spec, sensor in self.landmark_sensors:
             if self._due(name, spec.rate, truth.time) is not None:
                 self._store_landmarks(name, sensor.measure(truth.pose, truth.cast, self.rng))
+        for name, spec in self.steering:
+            if self._due(name, spec.rate, truth.time) is not None:
+                self._measure_steering(name, spec)
         world_vx, world_vy, omega = truth.velocity
         for name, spec, model in self.others:
             elapsed = self._due(name, spec.rate, truth.time)  # type: ignore[attr-defined]
@@ -294,6 +316,17 @@ class SensorSuite:
             else:
                 for key, value in zip(sensor.keys, sensor.readings.tolist(), strict=True):
                     self.values[key] = value
+
+    def _measure_steering(self, name: str, spec: SteeringSpec) -> None:
+        """The steering angles with the sensor's noise, in steps of its resolution [rad]."""
+        angles = self.steer_angles.copy()  # a new array per update, as every vector reading
+        if spec.sigma > 0.0:
+            angles += self.rng.normal(0.0, spec.sigma, len(angles))
+        if spec.resolution > 0.0:
+            angles = np.round(angles / spec.resolution) * spec.resolution
+        for port, angle in zip(self.steer_names, angles.tolist(), strict=True):
+            self.values[f"{name}.{port}"] = angle
+        self.vectors[name] = angles
 
     def _store_landmarks(self, name: str,
                          reading: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:

@@ -51,9 +51,11 @@ class Backend(abc.ABC):
         self.tick_period = 1.0 / self.physics_rate
         self.drive = robot.kinematics()
         spin = [k for k, p in enumerate(self.drive.commands) if p.unit == "rad/s"]
+        steer = [k for k, p in enumerate(self.drive.commands) if p.unit == "rad"]
         cylinders = np.array([(c.center[0], c.center[1], c.radius) for c in world.cylinders])
         self.suite = SensorSuite(robot, spin, [self.drive.commands[k].name for k in spin],
-                                 self.control_period, cylinders.reshape(-1, 3))
+                                 self.control_period, cylinders.reshape(-1, 3), steer,
+                                 [self.drive.commands[k].name for k in steer])
         self.readings = Readings(robot, world, self.suite)
         self.ticks = 0
         self.cycle = 0
