@@ -8,8 +8,10 @@ by the kinematic constraint: each tick a force- and torque-limited velocity serv
 kinematics gives for the commands — the 3-D counterpart of the pymunk backend's pivot and gear
 joints. Wheels are not in contact with the ground; their joints are set to the commanded
 angles, so Mecanum rollers and tyre slip are approximated by the drive's kinematic constraint
-rather than modelled. Range sensors use `rayTestBatch` (single-threaded, deterministic) at
-half the chassis height.
+rather than modelled. A car's or a synchro drive's wheels outnumber its commands: each one
+steers and spins as it would rolling with the body (`urdf.wheel_motion`), so an Ackermann car's
+front wheels take their own angles φ_L, φ_R and its rear wheels their own speeds. Range
+sensors use `rayTestBatch` (single-threaded, deterministic) at half the chassis height.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import numpy as np
 from ib2c.designer.robot_description import RobotSpec
 from ib2c.runtime.backends.base import PHYSICS_RATE, Backend
 from ib2c.runtime.backends.muted_output import muted_native_output
-from ib2c.runtime.backends.urdf import robot_urdf, wheel_layout
+from ib2c.runtime.backends.urdf import RIGID_WHEEL_KINDS, robot_urdf, wheel_layout, wheel_motion
 from ib2c.runtime.world_description import WorldSpec
 
 with muted_native_output():  # pybullet prints its build time on import: not the run's output
@@ -52,6 +54,13 @@ class PybulletBackend(Backend):
         self._urdf.write_text(robot_urdf(robot), encoding="utf-8")
         self.ray_height = self.robot.body.height * 0.5
         self._joints: list[tuple[int, int | None]] = []
+        self._layout = wheel_layout(robot)
+        # A car's or synchro drive's wheels outnumber its commands: they follow the body.
+        self._rigid = robot.drive.kind in RIGID_WHEEL_KINDS
+        self._wheel_radius = robot.drive_params().get("wheel_radius", 0.05)
+        self._wheel_steer = [0.0] * len(self._layout)
+        self._wheel_speed = [0.0] * len(self._layout)
+        self._wheel_spin = [0.0] * len(self._layout)
         self._in_contact = False
 
     def _call(self, function, *args, **kwargs):
@@ -92,7 +101,7 @@ class PybulletBackend(Backend):
                  force=0.0)
             call(pybullet.setCollisionFilterGroupMask, self.body, j, 0, 0)
         self._joints = [(names[f"{name}_wheel"], names.get(f"{name}_steer"))
-                        for name, _, _ in wheel_layout(self.robot)]
+                        for name, _, _ in self._layout]
         dynamics = call(pybullet.getDynamicsInfo, self.body, -1)
         self.mass = float(dynamics[0])
         self.inertia_z = float(dynamics[2][2])
@@ -105,6 +114,8 @@ class PybulletBackend(Backend):
 
     def _place(self, pose: tuple[float, float, float]) -> None:
         self._build()
+        for k in range(len(self._layout)):
+            self._wheel_steer[k] = self._wheel_spin[k] = 0.0
         x, y, heading = pose
         c, s = math.cos(heading), math.sin(heading)
         cx, cy = self.com_offset
@@ -156,6 +167,9 @@ class PybulletBackend(Backend):
     def step(self, commands: np.ndarray) -> dict[str, float]:
         """Apply commands for one control period; pose the wheel joints as commanded."""
         readings = super().step(commands)
+        if self._rigid:
+            self._roll_wheels(commands)
+            return readings
         angles = self.suite.wheel_angles
         steer = [k for k, p in enumerate(self.drive.commands) if p.unit == "rad"]
         for k, (wheel, steering) in enumerate(self._joints):
@@ -165,6 +179,28 @@ class PybulletBackend(Backend):
                 value = float(commands[steer[min(k, len(steer) - 1)]])
                 self._call(pybullet.resetJointState, self.body, steering, value)
         return readings
+
+    def _roll_wheels(self, commands: np.ndarray) -> None:
+        """Steer and spin every wheel with the body velocity the commands ask for."""
+        vx, vy, omega = self.drive.forward(commands)
+        wheel_motion(self._layout, vx, vy, omega, self._wheel_steer, self._wheel_speed)
+        for k, (wheel, steering) in enumerate(self._joints):
+            self._wheel_spin[k] += self._wheel_speed[k] / self._wheel_radius \
+                * self.control_period
+            self._call(pybullet.resetJointState, self.body, wheel, self._wheel_spin[k])
+            if steering is not None:
+                self._call(pybullet.resetJointState, self.body, steering,
+                           self._wheel_steer[k])
+
+    def wheel_joints(self) -> list[tuple[str, float, float | None]]:
+        """(wheel, spin angle [rad], steering angle [rad] or None) of every URDF wheel joint."""
+        joints = []
+        for (name, _, _), (wheel, steering) in zip(self._layout, self._joints, strict=True):
+            spin = self._call(pybullet.getJointState, self.body, wheel)[0]
+            turn = None if steering is None else \
+                self._call(pybullet.getJointState, self.body, steering)[0]
+            joints.append((name, float(spin), turn))
+        return joints
 
     def _obstacle_contacts(self) -> list:
         points = pybullet.getContactPoints(bodyA=self.body, physicsClientId=self.client)

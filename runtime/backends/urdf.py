@@ -63,6 +63,48 @@ def wheel_layout(robot: RobotSpec) -> list[tuple[str, tuple[float, float], bool]
     raise ValueError(f"no wheel layout for drive kind {kind!r}")
 
 
+RIGID_WHEEL_KINDS = ("tricycle", "ackermann", "double_ackermann", "synchro")
+"""Drives with more wheels than commands: their wheels' joints follow the body's motion."""
+
+
+def wheel_motion(layout: list[tuple[str, tuple[float, float], bool]], vx: float, vy: float,
+                 omega: float, steer: list[float], rates: list[float]) -> None:
+    """Steering angle and spin rate of every wheel rolling with the body velocity, in place.
+
+    A wheel at (x, y) moves with the rigid body, (vx − ω y, vy + ω x); a steered wheel turns
+    along that velocity, folded into [−π/2, π/2] with a signed spin (a steering stop keeps a
+    car's wheel from flipping by π when it reverses), a fixed one rolls with its x part. So an
+    Ackermann car's front wheels take φ_L and φ_R and its rear wheels the speeds of eq. 2.46
+    rather than the virtual centre wheel's command. A wheel at rest keeps its angle.
+
+    Args:
+        layout: `wheel_layout` of the robot.
+        vx: forward velocity of the kinematic centre [m/s].
+        vy: leftward velocity [m/s].
+        omega: yaw rate [rad/s].
+        steer: every wheel's steering angle [rad], updated.
+        rates: every wheel's ground speed [m/s], filled.
+
+    >>> steer, rates = [0.0, 0.0], [0.0, 0.0]
+    >>> wheel_motion([("front", (1.0, 0.0), True), ("rear", (0.0, 0.0), False)], -1.0, 0.0,
+    ...              -1.0, steer, rates)
+    >>> [round(a, 12) for a in steer], [round(v, 12) for v in rates]
+    ([0.785398163397, 0.0], [-1.414213562373, -1.0])
+    """
+    for k, (_, (x, y), steered) in enumerate(layout):
+        wheel_vx, wheel_vy = vx - omega * y, vy + omega * x
+        if not steered:
+            rates[k] = wheel_vx
+            continue
+        if wheel_vx != 0.0 or wheel_vy != 0.0:
+            angle = math.atan2(wheel_vy, wheel_vx)
+            steer[k] = angle - math.copysign(math.pi, angle) if abs(angle) > 0.5 * math.pi \
+                else angle
+        sign = -1.0 if math.cos(steer[k]) * wheel_vx + math.sin(steer[k]) * wheel_vy < 0.0 \
+            else 1.0
+        rates[k] = sign * math.hypot(wheel_vx, wheel_vy)
+
+
 def _inertial(mass: float, ixx: float, iyy: float, izz: float, x: float = 0.0, y: float = 0.0,
               z: float = 0.0) -> str:
     return (f'<inertial><origin xyz="{x!r} {y!r} {z!r}"/><mass value="{mass!r}"/>'
