@@ -284,7 +284,8 @@ class SteeringSpec(SensorBase):
 
     The simulated wheels turn to their commanded (limited) angle within the control period,
     so the sensor reads that angle, with `sigma` noise and in steps of `resolution` (an
-    absolute encoder's; 0: continuous).
+    absolute encoder's; 0: continuous). The simulators measure it; `ib2c run` over the serial
+    protocol does not yet expect a robot to announce it.
 
     Attributes:
         sigma: standard deviation of the measured angle [rad].
