@@ -1,7 +1,8 @@
 """Example 18: an omnidirectional base with three steered wheels tours the goals facing a pillar.
 
-The goals, the start and the pillar come from the world file: the path is judged against the
-straight lines between them, the heading against the pillar's direction from the true pose.
+The goals, their tolerance and the pillar come from the world file: the path is judged against
+the straight line from where a goal counted as reached to the next one, the heading against
+the pillar's direction from the true pose.
 """
 
 import math
@@ -20,7 +21,7 @@ ROBOT = "examples/18_omni_steered/robot.yaml"
 WORLD = "examples/worlds/pillar_square.yaml"
 SECONDS = 36.0
 SETTLED = 2.0  # [s] after which the base faces the pillar
-LINE_TOLERANCE = 0.06  # [m] off the straight line from goal to goal
+LINE_TOLERANCE = 0.01  # [m] off the straight line to the goal
 FACING_TOLERANCE = 0.06  # [rad] between the heading and the pillar's direction
 
 
@@ -49,10 +50,16 @@ def test_tours_the_goals_on_straight_lines_facing_the_pillar(pymunk_run):
     world = load_world(WORLD)
     pose = poses(pymunk_run)
     assert pymunk_run.collisions == 0 and pymunk_run.goals_reached == len(world.goals)
-    corners = np.array([world.start[:2], *world.goals])
-    off_line = np.min([segment_distance(pose[:, 1:3], a, b)
-                       for a, b in zip(corners[:-1], corners[1:], strict=True)], axis=0)
-    assert float(off_line.max()) <= LINE_TOLERANCE
+    # each leg runs from where the last goal counted as reached straight to the next goal
+    start = 0
+    for goal in np.array(world.goals):
+        reached = np.hypot(pose[start:, 1] - goal[0], pose[start:, 2] - goal[1]) \
+            <= world.goal_tolerance
+        assert reached.any()
+        end = start + int(np.argmax(reached))
+        off_line = segment_distance(pose[start:end + 1, 1:3], pose[start, 1:3], goal)
+        assert float(off_line.max()) <= LINE_TOLERANCE
+        start = end
     pillar = np.array(world.cylinders[0].center)
     facing = np.arctan2(pillar[1] - pose[:, 2], pillar[0] - pose[:, 1])
     error = np.abs((pose[:, 3] - facing + math.pi) % (2.0 * math.pi) - math.pi)
