@@ -17,6 +17,7 @@ inputs:
   theta:   {unit: rad, range: [-3.1416, 3.1416], doc: heading}
   goal_x:  {unit: m, range: [-1, 6], doc: the parking point in the bay from the mission}
   goal_y:  {unit: m, range: [-3, 1]}
+  start_x: {unit: m, range: [-1, 6], doc: where the car started from (the street leg begins there)}
 
 params:
   lane_y: 0.0              # the street's lane, the first leg [m]
@@ -40,12 +41,12 @@ behaviours:
 
   plan:                        # the leg to track, and which part of the path the car is on
     stimulation: turn_plan
-    inputs: {px: x, h: theta, gx: goal_x, gy: goal_y, sx: turn_plan.start_x}
+    inputs: {px: x, h: theta, gx: goal_x, gy: goal_y, sx: turn_plan.start_x, x0: start_x}
     state:                     # latched, so a heading corrected in the bay never restarts the turn
       turning: {init: 0, range: [0, 1], next: "select(px >= sx, 1, turning)"}
       in_bay: {init: 0, range: [0, 1], next: "select(turning > 0.5 and abs(wrap_angle(h - bay_heading)) <= heading_band, 1, in_bay)"}
     outputs:
-      from_x: select(in_bay > 0.5, gx, -1)
+      from_x: select(in_bay > 0.5, gx, x0)
       from_y: lane_y
       to_x: gx
       to_y: select(in_bay > 0.5, gy, lane_y)

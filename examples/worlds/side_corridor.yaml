@@ -1,6 +1,6 @@
-# A 1.0 m deep corridor running 5 m to the left (+y) of a robot that starts facing its front
-# wall: a base that can only drive forward and turn would have to turn by 90° first, which the
-# corridor's depth does not allow for a 0.5 m long body. Closed at both ends.
+# A corridor 1.0 m deep between the wall a robot starts facing and the one behind it, running
+# 6 m to its left (+y) and closed at both ends: a platform that works on the wall it faces (a
+# shelf, a machine) slides along it without turning away.
 ib2c: 1
 world: side_corridor
 walls:
