@@ -316,13 +316,13 @@ class _Builder:
             f"{python_string(name)}: {'[' + ', '.join(v) + ']' if isinstance(v, list) else v}"
             for name, v in entries.items()) + "}"
         derived = len(node.derived) if isinstance(node, SkillBehaviour) else 0
+        arrays = cls.numpy_ports
+        inputs = _buffers([ref.length if ref.shape else 0 for _, ref in node.inputs], arrays)
         if isinstance(node, ModuleIR):
-            inputs = _buffers([ref.length if ref.shape else 0 for _, ref in node.inputs])
             outputs = _buffers([node.output_shape(o)[0] if node.output_shape(o) else 0
-                                for o in node.outputs])
+                                for o in node.outputs], arrays)
         else:
-            inputs = _buffers([ref.length if ref.shape else 0 for _, ref in node.inputs])
-            outputs = _buffers([0] * len(node.outputs))
+            outputs = _buffers([0] * len(node.outputs), arrays)
         self.skills.append(Skill(attribute, alias, params, inputs, outputs, derived))
         for p in node.params:
             element = "" if p.element is None else f", {p.element}"
@@ -392,6 +392,7 @@ class _Builder:
 
     def module(self, node: ModuleIR) -> list[str]:
         attribute = self.skill_object(node)
+        arrays = registry.lookup(node.skill).numpy_ports  # type: ignore[union-attr]
         mi = self.bind(f"{attribute}_in", f"self.{attribute}_in")
         mo = self.bind(f"{attribute}_out", f"self.{attribute}_out")
         step = self.bind(f"{attribute}_step", f"self.{attribute}.step")
@@ -405,7 +406,9 @@ class _Builder:
         for k, o in enumerate(node.outputs):
             ident = self.plan.by_key[f'{node.name}.{o}'].ident
             if node.output_shape(o):
-                body.append(f"{ident} = {mo}[{k}].tolist()")
+                # a copy either way: the buffer is overwritten by the module's next step
+                copy = ".tolist()" if arrays else "[:]"
+                body.append(f"{ident} = {mo}[{k}]{copy}")
             else:
                 body.append(f"{ident} = float({mo}[{k}])")
         if node.every == 1:
@@ -456,9 +459,15 @@ class _Builder:
         return blocks
 
 
-def _buffers(lengths: list[int]) -> str:
-    """A list display of port buffers: 0.0 for a scalar, a numpy array for a vector."""
-    return "[" + ", ".join(f"_np.zeros({n})" if n else "0.0" for n in lengths) + "]"
+def _buffers(lengths: list[int], arrays: bool) -> str:
+    """A list display of port buffers: 0.0 for a scalar, a numpy array or a list for a vector.
+
+    Args:
+        lengths: the length of every port, 0 for a scalar.
+        arrays: numpy arrays for the vectors (the skill's `numpy_ports`), else lists.
+    """
+    vector = "_np.zeros({})" if arrays else "[0.0] * {}"
+    return "[" + ", ".join(vector.format(n) if n else "0.0" for n in lengths) + "]"
 
 
 def _input_unpack(plan: Plan) -> str:

@@ -30,6 +30,11 @@ class Module:
 
     signature: ClassVar[Signature | None]
 
+    numpy_ports: ClassVar[bool] = True
+    """Whether the vector ports are numpy arrays. False: the class reads its vector inputs and
+    fills its vector outputs by index only and its module imports no numpy, so a generated
+    controller gives those ports plain lists and loads no numpy for it."""
+
     def __init__(self, params: Mapping[str, float]) -> None:
         self.params = dict(params)
         self.reset()
@@ -52,6 +57,11 @@ class BehaviourSkill:
     """A behaviour module from the library; the framework computes its activation."""
 
     signature: ClassVar[Signature | None]
+
+    numpy_ports: ClassVar[bool] = True
+    """Whether the vector ports are numpy arrays. False: the class reads its vector inputs and
+    fills its vector outputs by index only and its module imports no numpy, so a generated
+    controller gives those ports plain lists and loads no numpy for it."""
 
     def __init__(self, params: Mapping[str, float]) -> None:
         self.params = dict(params)

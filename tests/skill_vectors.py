@@ -199,3 +199,67 @@ def compare(signature: Signature, case: dict, rows: list[list[float]], engine: s
             assert agree(want, got, tolerance), (
                 f"{engine}: {signature.name} case {case['name']!r} step {index} output "
                 f"{name}: expected {want!r}, got {got!r}")
+
+
+# Run in a fresh interpreter in which numpy cannot be imported: the skill class is built
+# from its params and stepped with plain lists as vector buffers, as a generated controller
+# steps it; the flat output rows come back as JSON (NaN and inf as strings).
+_WITHOUT_NUMPY = """
+import importlib, json, math, sys
+sys.modules["numpy"] = None
+job = json.loads(sys.stdin.read())
+module_name, class_name = job["python"].split(":")
+cls = getattr(importlib.import_module(module_name), class_name)
+decode = lambda v: float(v) if isinstance(v, str) else v
+result = []
+for case in job["cases"]:
+    params = {k: [decode(x) for x in v] if isinstance(v, list) else decode(v)
+              for k, v in case["params"].items()}
+    module = cls(params)
+    module.reset()
+    inputs = [[0.0] * n if n else 0.0 for n in case["inputs"]]
+    outputs = [[0.0] * n if n else 0.0 for n in case["outputs"]]
+    rows = []
+    for step in case["steps"]:
+        for k, value in enumerate(step):
+            if isinstance(value, list):
+                inputs[k][:] = [decode(x) for x in value]
+            else:
+                inputs[k] = decode(value)
+        module.step(inputs, case["dt"], outputs)
+        row = []
+        for value in outputs:
+            row += list(value) if isinstance(value, list) else [value]
+        rows.append([repr(float(v)) for v in row])
+    result.append(rows)
+print(json.dumps(result))
+"""
+
+
+def _encode(value: float) -> float | str:
+    return value if math.isfinite(value) else repr(value)
+
+
+def run_python_without_numpy(signature: Signature, cases: list[dict]) -> list[list[list[float]]]:
+    """Run cases through the skill's Python class on lists, numpy unimportable; rows per case."""
+    import subprocess
+    import sys
+
+    jobs = []
+    for case in cases:
+        sizes = case_sizes(signature, case)
+        params = {k: [_encode(x) for x in v] if isinstance(v, list) else _encode(v)
+                  for k, v in python_params(signature, case, sizes).items()}
+        steps = [[[_encode(number(x)) for x in step["inputs"][p.name]] if p.shape
+                  else _encode(number(step["inputs"][p.name])) for p in signature.inputs]
+                 for step in case["steps"]]
+        jobs.append({"params": params, "steps": steps, "dt": float(case.get("dt", 0.02)),
+                     "inputs": [port_length(p.shape, sizes) if p.shape else 0
+                                for p in signature.inputs],
+                     "outputs": [port_length(p.shape, sizes) if p.shape else 0
+                                 for p in signature.outputs]})
+    job = {"python": signature.python, "cases": jobs}
+    done = subprocess.run([sys.executable, "-c", _WITHOUT_NUMPY], input=json.dumps(job),
+                          capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    return [[[float(v) for v in row] for row in rows] for rows in json.loads(done.stdout)]

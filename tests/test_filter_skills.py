@@ -21,7 +21,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ib2c.library import registry
-from ib2c.library.localization.skills_filters import CorridorFilter, LinearKalman, PoseEkf
+from ib2c.library.localization.skills_filters import CorridorFilter, LinearKalman
+from ib2c.library.localization.skills_pose import PoseEkf
 from tests.cpp_support import compile_cpp, have_compiler, run_numbers
 
 NAN = math.nan

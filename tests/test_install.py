@@ -74,10 +74,11 @@ def test_sim_without_the_extra_names_it():
     assert "Traceback" not in result.stderr
 
 
-# Library modules whose per-cycle path computes on numpy arrays: the scan skills vectorised
-# over the beams, the filters' matrices, grids, maps and particle sets. Every other skill module
-# a controller imports must leave numpy unloaded.
-ARRAY_SKILL_MODULES = ("sensing.skills_scan", "localization.skills_filters", "mapping.",
+# Library modules whose per-cycle path computes on numpy arrays: the general filters' matrices,
+# grids, maps, scan matching, planning and particle sets. Every other skill module a controller
+# imports (the scan clearances, the pose EKF, kinematics, scalar sensing) must leave numpy
+# unloaded.
+ARRAY_SKILL_MODULES = ("localization.skills_filters", "mapping.",
                        "slam.", "navigation.skills_planning", "navigation.skills_tracking")
 EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("*/network.yaml"))
 

@@ -246,3 +246,34 @@ def test_cpp_kalman_and_ekf_match_vectors():
     for g, step in zip(got, data["steps"], strict=True):
         assert g[:3] == pytest.approx(step["state"], abs=1e-10)
         assert g[3:] == pytest.approx(np.ravel(step["covariance"]), abs=1e-10)
+
+
+def test_pose_filter_on_lists_equals_the_numpy_filter_bit_for_bit():
+    """PoseFilter (the pose EKF module's lists) against OdometryEkf over random cycles."""
+    from ib2c.library.localization.pose_filter import PoseFilter
+
+    rng = np.random.default_rng(7)
+    reference = OdometryEkf(0.05, 0.03, process_noise=np.diag([1e-4, 1e-4, 4e-4]))
+    reference.reset(0.5, -0.2, 3.0, 0.25, 0.04)
+    lists = PoseFilter()
+    lists.reset(0.5, -0.2, 3.0, 0.25, 0.04)
+    for cycle in range(400):
+        v, w = float(rng.normal(0.4, 0.2)), float(rng.normal(0.0, 0.8))
+        reference.predict(v, w, 0.05)
+        lists.predict(v, w, 0.05, 0.05 * 0.05, 0.03 * 0.03, 1e-4, 4e-4)
+        got, want = [], []
+        if cycle % 3 == 0:
+            heading = float(rng.uniform(-math.pi, math.pi))
+            want.append(reference.update_heading(heading, 0.1, 6.63))
+            got.append(lists.update_heading(heading, 0.1, 6.63))
+        if cycle % 5 == 0:
+            x, y = (float(value) for value in rng.normal(0.0, 2.0, 2))
+            want.append(reference.update_position(x, y, np.eye(2) * 0.3 * 0.3, 9.21))
+            got.append(lists.update_position(x, y, 0.3 * 0.3, 9.21))
+        if cycle % 7 == 0:
+            lx, ly, r, b = (float(value) for value in rng.uniform(-3.0, 3.0, 4))
+            want.append(reference.update_landmark(lx, ly, abs(r), b, 0.1, 0.05, 9.21))
+            got.append(lists.update_landmark(lx, ly, abs(r), b, 0.1, 0.05, 9.21))
+        assert got == want or all(math.isnan(a) and math.isnan(b) for a, b in zip(got, want))
+        assert lists.state == reference.state.tolist(), cycle
+        assert lists.covariance == reference.covariance.tolist(), cycle

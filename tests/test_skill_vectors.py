@@ -7,7 +7,14 @@ import pytest
 from ib2c.library import registry
 from ib2c.library.signature import SkillKind
 from tests.cpp_support import have_compiler
-from tests.skill_vectors import compare, load, run_cpp, run_python, vector_files
+from tests.skill_vectors import (
+    compare,
+    load,
+    run_cpp,
+    run_python,
+    run_python_without_numpy,
+    vector_files,
+)
 
 # Behaviour skills are run directly by tests/test_behaviour_skills.py; here the modules.
 MODULE_FILES = [path for path in vector_files()
@@ -37,6 +44,29 @@ def test_cpp_matches_vectors(path) -> None:
     assert signature.cpp_class and signature.cpp_header, f"{signature.name} has no C++ class"
     for case in data["cases"]:
         compare(signature, case, run_cpp(signature, case), "c++")
+
+
+# Skills whose vector ports are lists in a generated controller (numpy_ports False), and the
+# pose EKF, which a controller runs without numpy: their vectors once more in an interpreter
+# where numpy cannot be imported, on plain lists.
+PURE_FILES = [path for path in MODULE_FILES
+              if not registry.lookup(load(path)["skill"]).numpy_ports
+              or load(path)["skill"] == "localization.ekf"]
+
+
+def test_the_in_loop_skills_of_the_examples_are_pure() -> None:
+    pure = {load(path)["skill"] for path in PURE_FILES}
+    assert {"sensing.scan_clearances", "sensing.ring_clearances", "sensing.clearance_fusion",
+            "sensing.safety_fence", "sensing.sector_clearance", "localization.ekf"} <= pure
+
+
+@pytest.mark.parametrize("path", PURE_FILES, ids=[p.stem for p in PURE_FILES])
+def test_pure_python_matches_vectors_without_numpy(path) -> None:
+    data = load(path)
+    signature = registry.signature(data["skill"])
+    for case, rows in zip(data["cases"], run_python_without_numpy(signature, data["cases"]),
+                          strict=True):
+        compare(signature, case, rows, "python without numpy")
 
 
 def test_every_module_skill_has_vectors() -> None:

@@ -31,14 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ib2c.library import mathfn
 from ib2c.library.localization.kalman import GainWorkspace, multiply, multiply_transposed
-
-
-def _wrap(angle: float) -> float:
-    """The angle [rad] in (−π, π] (exact IEEE remainder); NaN for ±inf and NaN."""
-    if not math.isfinite(angle):
-        return math.nan
-    wrapped = math.remainder(angle, 2.0 * math.pi)
-    return math.pi if wrapped == -math.pi else wrapped
+from ib2c.library.localization.pose_filter import wrap as _wrap
 
 
 class OdometryEkf:

@@ -18,6 +18,8 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ib2c.library.localization.cones import cone_half_angle
+
 
 class FenceState(IntEnum):
     """Danger level reported by the safety fence, ordered by severity."""
@@ -25,22 +27,6 @@ class FenceState(IntEnum):
     FREE = 0
     EVADE = 1
     EMERGENCY_STOP = 2
-
-
-def cone_half_angle(width: float, reach: float) -> float:
-    """Half the opening angle α/2 = arctan(b / (2 r₀)) of the obstacle cone [rad].
-
-    Args:
-        width: vehicle width b [m].
-        reach: cone length r₀ [m], > 0.
-
-    Returns:
-        the half opening angle [rad].
-
-    >>> round(float(np.degrees(cone_half_angle(1.0, 0.5))), 6)
-    45.0
-    """
-    return float(np.arctan2(width, 2.0 * reach))
 
 
 class SafetyFence:

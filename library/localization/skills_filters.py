@@ -1,21 +1,12 @@
-"""Filter modules for networks: the pose EKF, a general linear Kalman filter, the corridor.
+"""Filter modules for networks: a general linear Kalman filter and the corridor.
 
-`localization.ekf` runs the library's `OdometryEkf` in a control loop: a prediction from the
-odometric speed and turn rate every cycle, then whichever absolute fixes arrived (heading,
-position, landmark range and bearing), each gated by its squared Mahalanobis distance.
+The pose EKF (`localization.ekf`) is in `skills_pose`, on plain lists.
 `localization.kalman` runs `KalmanFilter` with matrices given as row-major vector params;
 `localization.corridor_filter` is the book's corridor robot (§4.7, eqs. 4.72–4.76) with the
 time step of the module. Params are read every cycle (live tuning takes effect at once),
 except the initial values, which the filters take on the first cycle after a reset. The
 per-cycle path uses the library's explicit product loops, never numpy's matmul, so it
 agrees with the C++ classes of `ib2c/skills/localization_modules.hpp` to the last bits.
-
->>> ekf = PoseEkf({"initial_position_sigma": 1.0})
->>> out = [0.0] * 6
->>> nan = math.nan
->>> ekf.step([0.0, 0.0, nan, 2.0, 0.0, nan, nan, nan, nan, 0.0, 0.0, 0.0], 0.1, out)
->>> round(out[0], 12), round(out[3], 12)      # half way to the fix, both have σ = 1 m
-(1.0, 0.707106781187)
 """
 
 from __future__ import annotations
@@ -26,7 +17,6 @@ from collections.abc import Mapping, MutableSequence, Sequence
 import numpy as np
 
 from ib2c.library import mathfn
-from ib2c.library.localization.ekf import OdometryEkf
 from ib2c.library.localization.kalman import KalmanFilter, corridor_filter
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
@@ -44,151 +34,6 @@ def _all_finite(values: Sequence[float]) -> bool:
         if not math.isfinite(value):
             return False
     return True
-
-
-@register
-class PoseEkf(Module):
-    """The pose EKF of a differential robot: odometry prediction, gated absolute fixes.
-
-    Each cycle, in this order: on the first cycle after a reset the filter takes the start
-    pose (start_x, start_y, start_theta) with the initial sigmas and does not predict (it
-    waits, writing NaN, while a start input is not finite); on later cycles it predicts with
-    (v, ω) over the module's dt, or holds the pose and covariance when v or ω is not finite.
-    Then the heading fix, the position fix and the landmark fix are applied, each only when
-    all its inputs are finite and its squared Mahalanobis distance is at most `gate`.
-
-    >>> ekf = PoseEkf({"gate": 9.0, "position_sigma": 0.1})
-    >>> out = [0.0] * 6
-    >>> nan = math.nan
-    >>> ekf.step([0.5, 0.0] + [nan] * 7 + [1.0, 2.0, 0.0], 0.1, out)   # start pose
-    >>> ekf.step([0.5, 0.0, nan, 9.0, 9.0] + [nan] * 4 + [0.0] * 3, 0.1, out)   # outlier
-    >>> [round(v, 12) for v in out[:3]]
-    [1.05, 2.0, 0.0]
-    """
-
-    signature = Signature(
-        name="localization.ekf",
-        kind=SkillKind.SENSING,
-        doc="Extended Kalman filter of a differential robot's pose (x, y, θ): prediction from "
-            "odometric speed and turn rate along the mid-step heading, corrections by a "
-            "compass heading, a position fix (GPS, triangulation) and range/bearing to a known "
-            "landmark, each gated by its squared Mahalanobis distance (book §4.7 applied to "
-            "§4.1 odometry and the fixes of §4.5–4.6).",
-        inputs=(
-            Port("v", unit="m/s", doc="odometric forward speed over the last period; not finite: "
-                                      "no prediction this cycle"),
-            Port("omega", unit="rad/s", doc="turn rate over the last period (odometry or gyro), "
-                                            "CCW positive"),
-            Port("heading", unit="rad", default=_NAN,
-                 doc="heading fix in the world frame, CCW from its x axis (a compass when x "
-                     "points to true north); NaN: none this cycle"),
-            Port("fix_x", unit="m", default=_NAN, doc="position fix x (GPS in local "
-                                                      "coordinates, triangulation); NaN: none"),
-            Port("fix_y", unit="m", default=_NAN, doc="position fix y; NaN: none"),
-            Port("landmark_x", unit="m", default=_NAN, doc="x of the sighted landmark"),
-            Port("landmark_y", unit="m", default=_NAN, doc="y of the sighted landmark"),
-            Port("landmark_range", unit="m", default=_NAN, doc="measured distance to it"),
-            Port("landmark_bearing", unit="rad", default=_NAN,
-                 doc="measured bearing to it relative to the heading, CCW positive"),
-            Port("start_x", unit="m", default=0.0, doc="initial x, taken on the first cycle "
-                                                       "after a reset"),
-            Port("start_y", unit="m", default=0.0, doc="initial y, taken with start_x"),
-            Port("start_theta", unit="rad", default=0.0, doc="initial heading, taken with "
-                                                             "start_x"),
-        ),
-        outputs=(
-            Port("x", unit="m", doc="estimated position x"),
-            Port("y", unit="m", doc="estimated position y"),
-            Port("theta", unit="rad", range=(-math.pi, math.pi),
-                 doc="estimated heading in (−π, π]"),
-            Port("sigma_x", unit="m", range=(0.0, math.inf), doc="standard deviation of x"),
-            Port("sigma_y", unit="m", range=(0.0, math.inf), doc="standard deviation of y"),
-            Port("sigma_theta", unit="rad", range=(0.0, math.inf),
-                 doc="standard deviation of theta"),
-        ),
-        params=(
-            Param("speed_sigma", 0.05, range=(0.0, 1e3), unit="m/s",
-                  doc="standard deviation of the odometric speed"),
-            Param("turn_rate_sigma", 0.05, range=(0.0, 1e3), unit="rad/s",
-                  doc="standard deviation of the turn rate"),
-            Param("heading_sigma", 0.05, range=_SIGMA, unit="rad",
-                  doc="standard deviation of a heading fix"),
-            Param("position_sigma", 1.0, range=_SIGMA, unit="m",
-                  doc="standard deviation of a position fix, per axis"),
-            Param("range_sigma", 0.1, range=_SIGMA, unit="m",
-                  doc="standard deviation of a landmark range"),
-            Param("bearing_sigma", 0.05, range=_SIGMA, unit="rad",
-                  doc="standard deviation of a landmark bearing"),
-            Param("initial_position_sigma", 0.5, range=(0.0, 1e6), unit="m",
-                  doc="standard deviation of the start position, per axis"),
-            Param("initial_heading_sigma", 0.2, range=(0.0, 1e3), unit="rad",
-                  doc="standard deviation of the start heading"),
-            Param("position_process_sigma", 0.0, range=(0.0, 1e3), unit="m",
-                  doc="extra standard deviation of x and y added per prediction (slip)"),
-            Param("heading_process_sigma", 0.0, range=(0.0, 1e3), unit="rad",
-                  doc="extra standard deviation of theta added per prediction"),
-            Param("gate", math.inf, range=(0.0, math.inf), unit="1",
-                  doc="largest squared Mahalanobis distance of a fix that is applied (a χ² "
-                      "quantile: 1 degree of freedom for heading, 2 for position and "
-                      "landmark); inf: no gate"),
-        ),
-        python=f"{_MODULE}:PoseEkf",
-        cpp_header=_HEADER,
-        cpp_class="ib2c::skills::PoseEkfModule",
-    )
-
-    def __init__(self, params: Mapping[str, float]) -> None:
-        assert self.signature is not None
-        self._filter = OdometryEkf(0.0, 0.0)
-        self._fix = np.zeros((2, 2))
-        super().__init__({**self.signature.param_defaults(), **params})
-
-    def reset(self) -> None:
-        """Forget the pose; the next cycle takes the start pose again."""
-        self._started = False
-
-    def step(self, inputs: Sequence[float], dt: float, outputs: MutableSequence[float]) -> None:
-        """Write (x [m], y [m], theta [rad], sigma_x [m], sigma_y [m], sigma_theta [rad])."""
-        params = self.params
-        ekf = self._filter
-        if not self._started:
-            if not (math.isfinite(inputs[9]) and math.isfinite(inputs[10])
-                    and math.isfinite(inputs[11])):
-                for k in range(6):
-                    outputs[k] = _NAN
-                return
-            position = params["initial_position_sigma"]
-            heading = params["initial_heading_sigma"]
-            ekf.reset(inputs[9], inputs[10], inputs[11], position * position, heading * heading)
-            self._started = True
-        elif math.isfinite(inputs[0]) and math.isfinite(inputs[1]):
-            speed, turn = params["speed_sigma"], params["turn_rate_sigma"]
-            ekf.control_noise[0, 0] = speed * speed
-            ekf.control_noise[1, 1] = turn * turn
-            slip, drift = params["position_process_sigma"], params["heading_process_sigma"]
-            ekf.process_noise[0, 0] = slip * slip
-            ekf.process_noise[1, 1] = slip * slip
-            ekf.process_noise[2, 2] = drift * drift
-            ekf.predict(inputs[0], inputs[1], dt)
-        gate = params["gate"]
-        if math.isfinite(inputs[2]):
-            ekf.update_heading(inputs[2], params["heading_sigma"], gate)
-        if math.isfinite(inputs[3]) and math.isfinite(inputs[4]):
-            sigma = params["position_sigma"]
-            self._fix[0, 0] = sigma * sigma
-            self._fix[1, 1] = sigma * sigma
-            ekf.update_position(inputs[3], inputs[4], self._fix, gate)
-        if (math.isfinite(inputs[5]) and math.isfinite(inputs[6]) and math.isfinite(inputs[7])
-                and math.isfinite(inputs[8])):
-            ekf.update_landmark(inputs[5], inputs[6], inputs[7], inputs[8],
-                                params["range_sigma"], params["bearing_sigma"], gate)
-        state, covariance = ekf.state, ekf.covariance
-        outputs[0] = float(state[0])
-        outputs[1] = float(state[1])
-        outputs[2] = float(state[2])
-        outputs[3] = mathfn.sqrt(float(covariance[0, 0]))
-        outputs[4] = mathfn.sqrt(float(covariance[1, 1]))
-        outputs[5] = mathfn.sqrt(float(covariance[2, 2]))
 
 
 @register

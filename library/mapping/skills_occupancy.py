@@ -71,6 +71,8 @@ class WorldBeams:
 
     def __init__(self, count: int) -> None:
         self.directions = BeamDirections(count)
+        self._cos = np.zeros(count)  # the directions' cos and sin as arrays, for the products
+        self._sin = np.zeros(count)
         self.cos = np.zeros(count)
         self.sin = np.zeros(count)
         self.x = np.zeros(count)
@@ -92,17 +94,19 @@ class WorldBeams:
             the scanner's position in the map frame (x [m], y [m]).
         """
         beams = self.directions
-        beams.update(params["mount_yaw"] + params["first_angle"], params["angle_increment"])
+        if beams.update(params["mount_yaw"] + params["first_angle"], params["angle_increment"]):
+            self._cos[:] = beams.cos
+            self._sin[:] = beams.sin
         c, s = math.cos(theta), math.sin(theta)
         mount_x, mount_y = params["mount_x"], params["mount_y"]
         start_x = x + (c * mount_x - s * mount_y)
         start_y = y + (s * mount_x + c * mount_y)
         product = self._product
-        np.multiply(beams.cos_array, c, out=self.cos)
-        np.multiply(beams.sin_array, s, out=product)
+        np.multiply(self._cos, c, out=self.cos)
+        np.multiply(self._sin, s, out=product)
         np.subtract(self.cos, product, out=self.cos)
-        np.multiply(beams.cos_array, s, out=self.sin)
-        np.multiply(beams.sin_array, c, out=product)
+        np.multiply(self._cos, s, out=self.sin)
+        np.multiply(self._sin, c, out=product)
         np.add(self.sin, product, out=self.sin)
         np.multiply(self.cos, reach, out=self.x)
         np.add(self.x, start_x, out=self.x)

@@ -35,7 +35,7 @@ Python's own floats.
 >>> module = ScanClearances({"beams": 5, "first_angle": -math.pi / 2,
 ...                          "angle_increment": math.pi / 4, "body_radius": 0.2})
 >>> out = [0.0] * 7
->>> module.step([np.array([1.0, 2.0, 0.7, 2.0, 1.0])], 0.02, out)
+>>> module.step([[1.0, 2.0, 0.7, 2.0, 1.0]], 0.02, out)
 >>> [round(v, 12) for v in out]
 [0.5, 1.8, 0.8, 1.8, 0.8, nan, 0.5]
 """
@@ -45,10 +45,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
 
-import numpy as np
-from numpy.typing import NDArray
-
-from ib2c.library.localization.safety_fence import cone_half_angle
+from ib2c.library.localization.cones import cone_half_angle
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
 from ib2c.library.skill import Module
@@ -228,8 +225,6 @@ class BeamDirections:
         self.angles: list[float] = [0.0] * count
         self.cos: list[float] = [0.0] * count
         self.sin: list[float] = [0.0] * count
-        self.cos_array = np.zeros(count)
-        self.sin_array = np.zeros(count)
         self._key: tuple[float, float] | None = None
 
     def update(self, start: float, increment: float) -> bool:
@@ -242,15 +237,40 @@ class BeamDirections:
             self.angles[index] = angle
             self.cos[index] = math.cos(angle)
             self.sin[index] = math.sin(angle)
-        self.cos_array[:] = self.cos
-        self.sin_array[:] = self.sin
         self._key = key
         return True
 
 
-class _ClearanceModule(Module):
-    """Clearances of sectors of a scan, vectorised over the beams; subclasses say the geometry."""
+def nearest_of(clearances: Sequence[float], members: Sequence[int]) -> float:
+    """The smallest of the clearances at `members` that is not NaN; NaN when none is.
 
+    Args:
+        clearances: the clearance of every beam, NaN for no measurement [m].
+        members: the indices of the beams of one sector.
+
+    Returns:
+        the sector's clearance [m].
+
+    >>> nearest_of([2.0, math.nan, 0.5, 1.0], (0, 1, 3)), nearest_of([math.nan], (0,)) != 0.0
+    (1.0, True)
+    """
+    best = math.nan
+    for index in members:
+        value = clearances[index]
+        # `not best <= value` also takes the first measurement while best is still NaN
+        if not best <= value and value == value:
+            best = value
+    return best
+
+
+class _ClearanceModule(Module):
+    """Clearances of sectors of a scan, one loop over the beams; subclasses say the geometry.
+
+    Pure Python on preallocated lists: its vector ports may be lists or numpy arrays, read
+    and written by index, so a generated controller needs no numpy for it.
+    """
+
+    numpy_ports = False
     _size = "beams"
 
     def __init__(self, params: Mapping[str, float]) -> None:
@@ -259,19 +279,11 @@ class _ClearanceModule(Module):
         count = int(self.params[self._size])
         self._beams = BeamDirections(count)
         sectors = sum(1 for port in self.signature.outputs if not port.shape)
-        self._mount_x = np.zeros(count)
-        self._mount_y = np.zeros(count)
-        self._extent = np.zeros(count)
-        self._masks = np.zeros((sectors, count), dtype=bool)
-        self._table = np.zeros((sectors, count))
-        self._result = np.zeros(sectors)
-        self._valid = np.zeros(count, dtype=bool)
-        self._finite = np.zeros(count, dtype=bool)
-        self._flag = np.zeros(count, dtype=bool)
-        self._range = np.zeros(count)
-        self._x = np.zeros(count)
-        self._y = np.zeros(count)
-        self._clearance = np.zeros(count)
+        self._mount_x = [0.0] * count
+        self._mount_y = [0.0] * count
+        self._extent = [0.0] * count
+        self._members: list[tuple[int, ...]] = [()] * sectors
+        self._clearance = [0.0] * count
         self._mask_key: tuple | None = None
         self._mount_key: tuple | None = None
         self._extent_key: tuple | None = None
@@ -293,9 +305,10 @@ class _ClearanceModule(Module):
         changed = self._beams.update(*self._directions())
         bounds = self._sector_bounds()
         if changed or bounds != self._mask_key:
+            angles = self._beams.angles
             for row, (low, high) in enumerate(bounds):
-                for index, angle in enumerate(self._beams.angles):
-                    self._masks[row, index] = in_sector(angle, low, high)
+                self._members[row] = tuple(index for index, angle in enumerate(angles)
+                                           if in_sector(angle, low, high))
             self._mask_key = bounds
         self._mounts()
         body = (p["body_radius"], p["body_half_length"], p["body_half_width"])
@@ -307,43 +320,23 @@ class _ClearanceModule(Module):
 
     def step(self, inputs: Sequence, dt: float, outputs: MutableSequence) -> None:
         """Write the sector clearances [m] for input (ranges [m]), in output order."""
-        # Huge ranges overflow to inf as in C++; that is the answer, not a warning.
-        with np.errstate(over="ignore", invalid="ignore"):
-            self._clearances(inputs, outputs)
-
-    def _clearances(self, inputs: Sequence, outputs: MutableSequence) -> None:
         self._refresh()
         ranges = inputs[0]
-        valid, finite, flag, work = self._valid, self._finite, self._flag, self._range
-        x, y, clearance = self._x, self._y, self._clearance
-        np.greater_equal(ranges, 0.0, out=valid)
-        np.less(ranges, math.inf, out=finite)
-        np.logical_and(valid, finite, out=finite)
-        np.copyto(work, ranges)
-        np.logical_not(finite, out=flag)
-        np.copyto(work, 0.0, where=flag)
-        # x = mount_x + r·cos, y = mount_y + r·sin, |p| = sqrt(x² + y²), as in the C++ loop
-        np.multiply(work, self._beams.cos_array, out=x)
-        np.add(x, self._mount_x, out=x)
-        np.multiply(work, self._beams.sin_array, out=y)
-        np.add(y, self._mount_y, out=y)
-        np.multiply(x, x, out=x)
-        np.multiply(y, y, out=y)
-        np.add(x, y, out=clearance)
-        np.sqrt(clearance, out=clearance)
-        np.subtract(clearance, self._extent, out=clearance)
-        np.maximum(clearance, 0.0, out=clearance)
-        np.equal(ranges, math.inf, out=flag)
-        np.copyto(clearance, math.inf, where=flag)
-        np.logical_not(valid, out=flag)
-        np.copyto(clearance, math.nan, where=flag)
-        self._table.fill(math.nan)
-        np.copyto(self._table, clearance, where=self._masks)
-        np.fmin.reduce(self._table, axis=1, out=self._result)
-        for k in range(len(self._result)):
-            outputs[k] = float(self._result[k])
-        if len(outputs) > len(self._result):  # the `sectors` vector
-            outputs[len(self._result)][:] = self._result
+        beams, clearance = self._beams, self._clearance
+        cos, sin, mount_x, mount_y, extent = (beams.cos, beams.sin, self._mount_x,
+                                              self._mount_y, self._extent)
+        for index in range(beams.count):
+            distance = float(ranges[index])
+            # NaN and negative ranges carry no measurement; huge ones overflow to inf as in C++
+            clearance[index] = (beam_clearance(distance, cos[index], sin[index], mount_x[index],
+                                               mount_y[index], extent[index])
+                                if distance >= 0.0 else math.nan)
+        sectors = outputs[len(self._members)] if len(outputs) > len(self._members) else None
+        for k, members in enumerate(self._members):
+            value = nearest_of(clearance, members)
+            outputs[k] = value
+            if sectors is not None:  # the `sectors` vector
+                sectors[k] = value
 
 
 class _LaserClearanceModule(_ClearanceModule):
@@ -354,8 +347,8 @@ class _LaserClearanceModule(_ClearanceModule):
     def _mounts(self) -> tuple:
         key = (self.params["mount_x"], self.params["mount_y"])
         if key != self._mount_key:
-            self._mount_x.fill(key[0])
-            self._mount_y.fill(key[1])
+            self._mount_x[:] = [key[0]] * self._beams.count
+            self._mount_y[:] = [key[1]] * self._beams.count
             self._mount_key = key
         return key
 
@@ -365,8 +358,8 @@ class ScanClearances(_LaserClearanceModule):
     """The simulator's named sector clearances from a laser scan (see the module doc).
 
     >>> module = ScanClearances({"beams": 3, "first_angle": -0.1, "angle_increment": 0.1})
-    >>> out = [0.0] * 7 + [np.zeros(7)]
-    >>> module.step([np.array([math.nan, 2.0, math.inf])], 0.02, out)
+    >>> out = [0.0] * 7 + [[0.0] * 7]
+    >>> module.step([[math.nan, 2.0, math.inf]], 0.02, out)
     >>> out[0], out[1], out[6]
     (2.0, nan, 2.0)
     """
@@ -400,7 +393,7 @@ class SectorClearance(_LaserClearanceModule):
     >>> module = SectorClearance({"beams": 4, "first_angle": 0.0, "angle_increment": 0.5,
     ...                           "from_angle": 0.4, "to_angle": 1.1})
     >>> out = [0.0]
-    >>> module.step([np.array([1.0, 3.0, 2.0, 0.5])], 0.02, out); out
+    >>> module.step([[1.0, 3.0, 2.0, 0.5]], 0.02, out); out
     [2.0]
     """
 
@@ -436,8 +429,8 @@ class RingClearances(_ClearanceModule):
     """The named sector clearances from a ring of radial sonars (see the module doc).
 
     >>> module = RingClearances({"count": 4, "ring_radius": 0.2, "body_radius": 0.25})
-    >>> out = [0.0] * 7 + [np.zeros(7)]
-    >>> module.step([np.array([1.0, 2.0, 3.0, math.nan])], 0.02, out)
+    >>> out = [0.0] * 7 + [[0.0] * 7]
+    >>> module.step([[1.0, 2.0, 3.0, math.nan]], 0.02, out)
     >>> [round(v, 12) for v in out[:7]]
     [0.95, nan, 1.95, nan, nan, 2.95, 0.95]
     """
@@ -515,11 +508,13 @@ class ScanSafetyFence(Module):
 
     >>> fence = ScanSafetyFence({"beams": 3, "first_angle": -0.5, "angle_increment": 0.5})
     >>> out = [0.0] * 3
-    >>> fence.step([np.array([3.0, 1.0, 3.0])], 0.02, out); out
+    >>> fence.step([[3.0, 1.0, 3.0]], 0.02, out); out
     [1.0, 1.0, 1.0]
-    >>> fence.step([np.array([3.0, 0.4, 3.0])], 0.02, out); out
+    >>> fence.step([[3.0, 0.4, 3.0]], 0.02, out); out
     [2.0, 0.4, 0.4]
     """
+
+    numpy_ports = False
 
     signature = Signature(
         name="sensing.safety_fence",
@@ -558,7 +553,7 @@ class ScanSafetyFence(Module):
         super().__init__({**self.signature.param_defaults(), **params})
         self._beams = BeamDirections(int(self.params["beams"]))
 
-    def step(self, inputs: Sequence[NDArray[np.float64]], dt: float,
+    def step(self, inputs: Sequence[Sequence[float]], dt: float,
              outputs: MutableSequence[float]) -> None:
         """Write (state [1], nearest_in_emergency_cone [m], nearest_in_evade_cone [m])."""
         p = self.params
@@ -621,13 +616,15 @@ class ClearanceFusion(Module):
     one sensor does not see (NaN) takes the other's clearance.
 
     >>> fusion = ClearanceFusion({})
-    >>> out = [0.0] * 7 + [np.zeros(7)]
-    >>> laser = np.array([1.0, 2.0, 3.0, 2.5, 0.8, math.nan, 0.8])
-    >>> sonar = np.array([1.2, 1.5, math.nan, 2.0, 1.0, 0.6, 0.6])
+    >>> out = [0.0] * 7 + [[0.0] * 7]
+    >>> laser = [1.0, 2.0, 3.0, 2.5, 0.8, math.nan, 0.8]
+    >>> sonar = [1.2, 1.5, math.nan, 2.0, 1.0, 0.6, 0.6]
     >>> fusion.step([laser, sonar], 0.02, out)
     >>> out[:7]
     [1.0, 1.5, 3.0, 2.0, 0.8, 0.6, 0.6]
     """
+
+    numpy_ports = False
 
     signature = Signature(
         name="sensing.clearance_fusion",
@@ -649,7 +646,7 @@ class ClearanceFusion(Module):
     def __init__(self, params: Mapping[str, float]) -> None:
         super().__init__(params)
 
-    def step(self, inputs: Sequence[NDArray[np.float64]], dt: float,
+    def step(self, inputs: Sequence[Sequence[float]], dt: float,
              outputs: MutableSequence) -> None:
         """Write the fused clearances [m] and their `sectors` vector for (first, second)."""
         first, second, sectors = inputs[0], inputs[1], outputs[len(NAMED_SECTORS)]
