@@ -2,7 +2,10 @@
 
 Layered by degree of freedom (`ib2c.designer.graph_layers`): the behaviours of one DOF and
 level share a row, inhibitions point up to the level they suppress, the DOF's fusion below
-them; the network's inputs are a row of ports on top, its outputs one at the bottom
+them, every DOF in a dotted frame of its own, the frames side by side with the fusions on
+one row; an edge between two DOFs neither ranks nor orders them (constraint=false), so it
+runs between the frames instead of pulling one DOF's rows into the other's. The network's
+inputs are a row of ports on top, its outputs one at the bottom
 (`ib2c.designer.graph_interface`). Behaviours are boxes, skill behaviours green boxes naming
 their skill, fusion behaviours double-bordered hexagons counting their channels (whose arrows
 meet in one point), activity inputs ovals; constantly stimulated behaviours carry a filled
@@ -151,9 +154,11 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
         for where, row in by_frame.items():
             rows.setdefault(where, []).append((layer.fusion, layer.degree, layer.level, row))
 
-    def rank_lines(where: str | None, indent: str) -> None:
+    def rank_lines(where: str | None, indent: str, only: str | None = None) -> None:
         previous: tuple[str, list[str]] | None = None
         for fusion, degree, level, row in rows.get(where, []):
+            if only is not None and fusion != only:
+                continue
             lines.append(f"{indent}/* degree of freedom {degree}, level {level} */")
             lines.append(f"{indent}{{ rank=same; {'; '.join(map(_quote, row))}; }}")
             # Keeps a DOF's levels in order: its inhibitions, pointing up, do not constrain.
@@ -165,6 +170,8 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
     inside: dict[str | None, list[str]] = {}
     for name in graph.nodes:
         inside.setdefault(graph.nodes[name]["group"], []).append(name)
+    dof = _degrees(rows.get(None, []))
+    counts, first = _edges(ir, graph, shown, data_edges)
 
     def cluster(group: str, indent: str) -> None:
         lines.append(f"{indent}subgraph {_quote('cluster_' + group)} {{")
@@ -178,23 +185,45 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
         rank_lines(group, indent + "  ")
         lines.append(f"{indent}}}")
 
+    # Each DOF's top-level rows and its fusion in a frame of their own, side by side: dot then
+    # keeps a DOF's behaviours together and the edges between DOFs run between the frames
+    # instead of weaving through the other DOF's rows.
+    for fusion, degree in dict.fromkeys((f, d) for f, d, _, _ in rows.get(None, [])):
+        lines.append(f"  subgraph {_quote('cluster_dof_' + fusion)} {{")
+        lines.append(f"    label={_quote('degree of freedom ' + degree)}; labeljust=l;"
+                     ' style="rounded,dotted"; color="#90a4ae"; fontsize=10;')
+        for name in [*dof[fusion], fusion]:
+            if name in graph and frame(name) is None and shown(name) == name:
+                lines.append(node_line(name, "    "))
+        rank_lines(None, "    ", fusion)
+        lines.append("  }")
+    # The fusions on one row below every DOF's levels (book fig. 8.15), so the frames stand
+    # side by side.
+    bottom = [f for f in dof if f in graph and frame(f) is None and shown(f) == f]
+    if len(bottom) > 1:
+        lines.append(f"  {{ rank=same; {'; '.join(map(_quote, bottom))}; }}")
+    framed = {name for names in dof.values() for name in names} | set(dof)
     for name in inside.get(None, []):
+        if name in framed and frame(name) is None and shown(name) == name:
+            continue
         if name in groups and not collapse_groups:
             cluster(name, "  ")
         else:
             lines.append(node_line(name, "  "))
-    rank_lines(None, "  ")
     lines += _interface(ir, data_edges, kinds)
-    counts, first = _edges(ir, graph, shown, data_edges)
     for key, count in counts.items():
         (a, a_port), (b, b_port), kind = key
         kinds.add(f"edge:{kind}")
         data = first[key]
         attributes = [EDGE_STYLES[kind],
                       f"tooltip={_quote(_where(data['pos']) + ': ' + data['text'])}"]
-        if kind == "transfer" and isinstance(nodes.get(b), FusionBehaviour):
+        channel = kind == "transfer" and isinstance(nodes.get(b), FusionBehaviour)
+        if channel:
             attributes.append("headport=n, samehead=channels, arrowsize=0.7")
-        if kind == "inhibition" and a in placed and b in placed:
+        # An edge between two DOFs must not pull their frames together or set their order:
+        # dot then keeps each DOF's rows in one block and routes such edges between blocks.
+        if (not channel and _across(a, b, placed)) or (kind == "inhibition" and a in placed
+                                                        and b in placed):
             attributes.append("constraint=false")
         label = ("delay 1" if data["delay"] else "") + (f" ×{count}" if count > 1 else "")
         if label:
@@ -209,6 +238,20 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
     lines += legend(edge_kinds, node_kinds, marks)
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+def _degrees(top: list[tuple[str, str, int, list[str]]]) -> dict[str, list[str]]:
+    """The top-level behaviours of every DOF (its rows outside groups), fusions in order."""
+    members: dict[str, list[str]] = {}
+    for fusion, _, _, row in top:
+        members.setdefault(fusion, []).extend(row)
+    return members
+
+
+def _across(tail: str, head: str, placed: dict[str, str]) -> bool:
+    """Whether an edge runs between two DOFs' frames (a fusion is in its own DOF's frame)."""
+    here, there = placed.get(tail, tail), placed.get(head, head)
+    return here != there and here in placed.values() and there in placed.values()
 
 
 Endpoint = tuple[str, str | None]  # a node and its port (None: the node itself)

@@ -157,3 +157,54 @@ def test_legend_notes_only_what_is_drawn(tmp_path: Path) -> None:
     assert "constantly stimulated" not in plain and "a row holds" not in plain
     assert "delay 1" not in plain and "×n" not in plain and "hover a node" in plain
     assert "×n" in _legend(to_dot(check_network(FLAGSHIP).ir, data_edges=True))
+
+
+def _degrees_of_freedom(ir) -> dict[str, set[str]]:
+    """Every fusion's channels, a channel of several fusions counted with the first (the IR)."""
+    claimed: set[str] = set()
+    result: dict[str, set[str]] = {}
+    for fusion in ir.behaviours:
+        if isinstance(fusion, FusionBehaviour):
+            channels = {c.behaviour for c in fusion.channels} - claimed
+            claimed |= channels
+            result[fusion.name] = channels | {fusion.name}
+    return result
+
+
+@needs_dot
+@pytest.mark.parametrize("data", [False, True], ids=["activity", "data"])
+@pytest.mark.parametrize("example", ["05_flagship_explorer", "08_planned_explorer"])
+def test_each_degree_of_freedom_is_one_block_and_edges_between_them_are_free(
+        example: str, data: bool) -> None:
+    ir = check_network(ROOT / "examples" / example / "network.yaml").ir
+    text = to_dot(ir, data_edges=data)
+    drawn = subprocess.run(["dot", "-Tjson"], input=text.encode(), check=True,
+                           capture_output=True, timeout=60)
+    layout = json.loads(drawn.stdout)
+    boxes = {o["name"]: tuple(map(float, o["bb"].split(","))) for o in layout["objects"]
+             if o["name"].startswith("cluster_dof_")}
+    centres = {o["name"]: tuple(map(float, o["pos"].split(","))) for o in layout["objects"]
+               if "pos" in o}
+    degrees = _degrees_of_freedom(ir)
+    assert set(boxes) == {f"cluster_dof_{fusion}" for fusion in degrees}
+    owner = {name: fusion for fusion, names in degrees.items() for name in names}
+    for fusion, (left, bottom, right, top) in boxes.items():
+        inside = {name for name, (x, y) in centres.items()
+                  if left <= x <= right and bottom <= y <= top}
+        # the frame holds its DOF's behaviours and fusion, and nothing else
+        assert inside == degrees[fusion.removeprefix("cluster_dof_")], (fusion, inside)
+    spans = sorted((box[0], box[2]) for box in boxes.values())
+    for (_, right), (left, _) in zip(spans, spans[1:], strict=False):
+        assert right < left, spans  # side by side, never overlapping
+    fusions = [centres[f][1] for f in degrees]
+    assert len(set(fusions)) == 1  # the fusions on one row below every DOF's levels
+    across = 0
+    for line in text.splitlines():
+        found = re.match(r'\s*"([^"]+)"(?::\S+)? -> "([^"]+)"(?::\S+)? \[(.*)\];$', line)
+        if not found or "style=invis" in found.group(3) or "samehead" in found.group(3):
+            continue
+        tail, head = found.group(1), found.group(2)
+        if tail in owner and head in owner and owner[tail] != owner[head]:
+            assert "constraint=false" in found.group(3), line
+            across += 1
+    assert across >= 1, "the example's DOFs inhibit one another"

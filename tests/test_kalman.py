@@ -274,6 +274,6 @@ def test_pose_filter_on_lists_equals_the_numpy_filter_bit_for_bit():
             lx, ly, r, b = (float(value) for value in rng.uniform(-3.0, 3.0, 4))
             want.append(reference.update_landmark(lx, ly, abs(r), b, 0.1, 0.05, 9.21))
             got.append(lists.update_landmark(lx, ly, abs(r), b, 0.1, 0.05, 9.21))
-        assert got == want or all(math.isnan(a) and math.isnan(b) for a, b in zip(got, want))
+        assert [repr(d) for d in got] == [repr(float(d)) for d in want], cycle  # NaN as NaN
         assert lists.state == reference.state.tolist(), cycle
         assert lists.covariance == reference.covariance.tolist(), cycle
