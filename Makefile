@@ -86,6 +86,9 @@ bench: setup
 	$(BIN)/python -m bench.bench_polar_histogram
 	$(BIN)/python -m bench.bench_embedded
 	$(BIN)/python -m bench.bench_sweep
+	$(BIN)/python -m bench.bench_imports
+	$(BIN)/python -m bench.bench_skill_cycles
+	$(BIN)/python -m bench.bench_pure_bounds
 
 clean:
 	rm -rf .build out .pytest_cache .hypothesis
