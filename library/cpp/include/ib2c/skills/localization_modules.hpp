@@ -1,4 +1,4 @@
-// Filter modules of ib2c.library.localization.skills_filters, header-only C++17.
+// Filter modules of ib2c.library.localization.skills_pose and .skills_filters, header-only C++17.
 //
 // localization.ekf (PoseEkfModule), localization.kalman (LinearKalmanModule) and
 // localization.corridor_filter (CorridorFilterModule), with the same operations in the same
