@@ -27,7 +27,7 @@ NODE_MARKS = {
 }
 # Each note with the mark it explains; a note with a mark is shown only when the mark is drawn.
 NOTES = (("constant", "▲ constantly stimulated (stimulation: 1)"),
-         ("layered", "a dotted frame holds one degree of freedom and its fusion;"),
+         ("layered", "a dotted frame: one degree of freedom, its fusion and ungrouped behaviours;"),
          ("layered", "a row holds one degree of freedom's behaviours of one level;"),
          ("layered", "an inhibition points up to the level it suppresses"),
          ("delayed", "delay 1: reads the value of the previous cycle"),
