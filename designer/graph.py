@@ -188,18 +188,32 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
     # Each DOF's top-level rows and its fusion in a frame of their own, side by side: dot then
     # keeps a DOF's behaviours together and the edges between DOFs run between the frames
     # instead of weaving through the other DOF's rows.
-    for fusion, degree in dict.fromkeys((f, d) for f, d, _, _ in rows.get(None, [])):
-        lines.append(f"  subgraph {_quote('cluster_dof_' + fusion)} {{")
-        lines.append(f"    label={_quote('degree of freedom ' + degree)}; labeljust=l;"
+    # A fusion that is a channel of another (a DOF split into a positive and a negative path,
+    # book fig. 8.17) has its frame inside that fusion's: every node is drawn in one frame.
+    degrees = dict.fromkeys((f, d) for f, d, _, _ in rows.get(None, []))
+    outer = {inner: owner for owner, names in dof.items() for inner in names
+             if inner in dof and inner != owner}
+
+    def dof_frame(fusion: str, degree: str, indent: str) -> None:
+        title = f"degree of freedom {degree}" if fusion not in outer else fusion
+        lines.append(f"{indent}subgraph {_quote('cluster_dof_' + fusion)} {{")
+        lines.append(f"{indent}  label={_quote(title)}; labeljust=l;"
                      ' style="rounded,dotted"; color="#90a4ae"; fontsize=10;')
         for name in [*dof[fusion], fusion]:
-            if name in graph and frame(name) is None and shown(name) == name:
-                lines.append(node_line(name, "    "))
-        rank_lines(None, "    ", fusion)
-        lines.append("  }")
-    # The fusions on one row below every DOF's levels (book fig. 8.15), so the frames stand
-    # side by side.
-    bottom = [f for f in dof if f in graph and frame(f) is None and shown(f) == f]
+            if outer.get(name) == fusion:
+                dof_frame(name, degree, indent + "  ")
+            elif name in graph and frame(name) is None and shown(name) == name:
+                lines.append(node_line(name, indent + "  "))
+        rank_lines(None, indent + "  ", fusion)
+        lines.append(f"{indent}}}")
+
+    for fusion, degree in degrees:
+        if fusion not in outer:
+            dof_frame(fusion, degree, "  ")
+    # The outermost fusions on one row below every DOF's levels (book fig. 8.15), so the
+    # frames stand side by side.
+    bottom = [f for f in dof if f not in outer and f in graph and frame(f) is None
+              and shown(f) == f]
     if len(bottom) > 1:
         lines.append(f"  {{ rank=same; {'; '.join(map(_quote, bottom))}; }}")
     framed = {name for names in dof.values() for name in names} | set(dof)

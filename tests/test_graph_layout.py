@@ -208,3 +208,25 @@ def test_each_degree_of_freedom_is_one_block_and_edges_between_them_are_free(
             assert "constraint=false" in found.group(3), line
             across += 1
     assert across >= 1, "the example's DOFs inhibit one another"
+
+
+@needs_dot
+@pytest.mark.parametrize("data", [False, True], ids=["activity", "data"])
+def test_a_fusion_feeding_another_has_its_frame_inside_the_other(data: bool) -> None:
+    # rung 14: the forward path's fusion is a channel of the speed's maximum fusion (fig. 8.17)
+    ir = check_network(ROOT / "examples" / "14_tactile_creep" / "network.yaml").ir
+    text = to_dot(ir, data_edges=data)
+    drawn = subprocess.run(["dot", "-Tjson"], input=text.encode(), check=True,
+                           capture_output=True, timeout=60)
+    assert not drawn.stderr, drawn.stderr.decode()
+    for name in ir.order:  # every behaviour drawn once
+        assert len(re.findall(rf'^\s*"{re.escape(name)}" \[label=', text, re.M)) == 1, name
+    layout = json.loads(drawn.stdout)
+    boxes = {o["name"]: tuple(map(float, o["bb"].split(","))) for o in layout["objects"]
+             if o["name"].startswith("cluster_dof_")}
+    inner, outer = boxes["cluster_dof_fw_fusion"], boxes["cluster_dof_v_fusion"]
+    assert outer[0] <= inner[0] and inner[2] <= outer[2]
+    assert outer[1] <= inner[1] and inner[3] <= outer[3]
+    centres = {o["name"]: tuple(map(float, o["pos"].split(","))) for o in layout["objects"]
+               if "pos" in o}
+    assert centres["fw_fusion"][1] > centres["v_fusion"][1]  # the inner fusion above the outer
