@@ -22,10 +22,10 @@ True
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 
 from ib2c.designer.expressions import Call, Compare, Expr, Logic, Symbol, Unary, children
+from ib2c.designer.expressions.ast import rebuilt
 from ib2c.designer.intervals import Interval
 from ib2c.designer.intervals import enclose as enclose_any
 from ib2c.designer.ir import (
@@ -67,10 +67,10 @@ def _decided(expr: Expr, bounds: Callable[[Symbol], Interval | None]) -> Expr:
             return _decided(expr.args[1] if verdict else expr.args[2], bounds)
     replaced = tuple(_decided(p, bounds) for p in parts)
     if hasattr(expr, "args"):
-        return dataclasses.replace(expr, args=replaced)
+        return rebuilt(expr, args=replaced)
     if hasattr(expr, "operand"):
-        return dataclasses.replace(expr, operand=replaced[0])
-    return dataclasses.replace(expr, left=replaced[0], right=replaced[1])
+        return rebuilt(expr, operand=replaced[0])
+    return rebuilt(expr, left=replaced[0], right=replaced[1])
 
 
 def _condition(expr: Expr, bounds: Callable[[Symbol], Interval | None]) -> bool | None:

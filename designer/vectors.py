@@ -41,7 +41,7 @@ from ib2c.designer.expressions import (
     Symbol,
     Unary,
 )
-from ib2c.designer.expressions.ast import Reduce, Subscript
+from ib2c.designer.expressions.ast import Reduce, Subscript, rebuilt
 
 SHAPE = "E213"
 INDEX = "E214"
@@ -145,11 +145,11 @@ def bind(expr: Expr, vectors: Vectors, index_of: IndexOf) -> tuple[Expr, list[Ex
                 return node
             return dataclasses.replace(node, operand=checked) if checked else node
         if isinstance(node, Unary):
-            return dataclasses.replace(node, operand=visit(node.operand))
+            return rebuilt(node, operand=visit(node.operand))
         if isinstance(node, Binary | Compare | Logic):
-            return dataclasses.replace(node, left=visit(node.left), right=visit(node.right))
+            return rebuilt(node, left=visit(node.left), right=visit(node.right))
         if isinstance(node, Call):
-            return dataclasses.replace(node, args=tuple(visit(a) for a in node.args))
+            return rebuilt(node, args=tuple(visit(a) for a in node.args))
         return node
 
     result = visit(expr)
@@ -183,11 +183,11 @@ def expand(expr: Expr, element: Callable[[Symbol, int], Name]) -> Expr:
                               start=node.start, end=node.end)
             return _pairwise(items, "min" if node.func == "min_of" else "max", node)
         if isinstance(node, Unary):
-            return dataclasses.replace(node, operand=visit(node.operand))
+            return rebuilt(node, operand=visit(node.operand))
         if isinstance(node, Binary | Compare | Logic):
-            return dataclasses.replace(node, left=visit(node.left), right=visit(node.right))
+            return rebuilt(node, left=visit(node.left), right=visit(node.right))
         if isinstance(node, Call):
-            return dataclasses.replace(node, args=tuple(visit(a) for a in node.args))
+            return rebuilt(node, args=tuple(visit(a) for a in node.args))
         return node
 
     return visit(expr)

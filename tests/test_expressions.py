@@ -378,3 +378,13 @@ def test_trees_hash_and_compare_without_offsets() -> None:
     first, second = parse("x+1"), parse("  x   +   1")
     assert first == second and hash(first) == hash(second)
     assert first.end != second.end
+
+
+def test_a_text_parsed_again_is_the_same_tree_and_an_error_is_raised_again() -> None:
+    text = "clamp(x / 2, 0, 1) + y"
+    first = parse(text)
+    assert parse(text) is first  # immutable trees: one per text is shared, not copied
+    assert (first.left.start, first.left.end) == (0, 18)  # offsets count from the text
+    for _ in range(2):
+        with pytest.raises(ExpressionError, match="comparisons do not chain"):
+            parse("a < b < c")

@@ -6,6 +6,7 @@ they mean the same expression, wherever it was written; this makes trees usable 
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 import math
 from dataclasses import dataclass, field
@@ -185,3 +186,32 @@ def children(expr: Expr) -> tuple[Expr, ...]:
     if isinstance(expr, Reduce):
         return (expr.operand,)
     return ()
+
+
+def rebuilt(node: Expr, **parts: Expr | tuple[Expr, ...]) -> Expr:
+    """`node` with the given operands or arguments, itself when each is already its own.
+
+    The trees are immutable, so a pass that changes nothing below a node can hand the node on
+    instead of copying it (a copy per node was a tenth of building a 2000-behaviour network).
+
+    Args:
+        node: any node.
+        parts: new values of its fields (`operand`, `left`, `right`, `args`).
+
+    Returns:
+        The node, or a copy with the new parts.
+
+    Examples:
+        >>> x = Name("x")
+        >>> tree = Binary("+", x, Number(1.0))
+        >>> rebuilt(tree, left=x) is tree, rebuilt(tree, left=Name("y")) == tree
+        (True, False)
+    """
+    for name, part in parts.items():
+        current = getattr(node, name)
+        if part is current:
+            continue
+        if not isinstance(part, tuple) or len(part) != len(current) \
+                or any(a is not b for a, b in zip(part, current, strict=True)):
+            return dataclasses.replace(node, **parts)
+    return node

@@ -15,23 +15,32 @@ from __future__ import annotations
 
 import dataclasses
 
-from ib2c.designer.expressions.ast import Binary, Call, Compare, Expr, Logic, Reduce, Unary
+from ib2c.designer.expressions.ast import (
+    Binary,
+    Call,
+    Compare,
+    Expr,
+    Logic,
+    Reduce,
+    Unary,
+    rebuilt,
+)
 from ib2c.designer.expressions.functions import FUNCTIONS
 
 
 def balance(expr: Expr) -> Expr:
     """The tree with every variadic call of more than two arguments split in halves."""
     if isinstance(expr, Unary):
-        return dataclasses.replace(expr, operand=balance(expr.operand))
+        return rebuilt(expr, operand=balance(expr.operand))
     if isinstance(expr, Binary | Compare | Logic):
-        return dataclasses.replace(expr, left=balance(expr.left), right=balance(expr.right))
+        return rebuilt(expr, left=balance(expr.left), right=balance(expr.right))
     if isinstance(expr, Reduce):
         return expr
     if isinstance(expr, Call):
         args = tuple(balance(arg) for arg in expr.args)
         spec = FUNCTIONS.get(expr.func)
         if spec is None or not spec.variadic or len(args) <= 2:
-            return dataclasses.replace(expr, args=args)
+            return rebuilt(expr, args=args)
         return _halves(expr, args)
     return expr
 

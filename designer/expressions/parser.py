@@ -10,6 +10,7 @@ interpreter's stack.
 from __future__ import annotations
 
 import difflib
+import functools
 
 from ib2c.designer.expressions.ast import (
     COMPARISON_OPERATORS,
@@ -59,6 +60,14 @@ def parse(text: str) -> Expr:
         ...
         ib2c.designer.expressions.errors.ExpressionError: comparisons do not chain
     """
+    return _parsed(text)
+
+
+@functools.lru_cache(maxsize=8192)
+def _parsed(text: str) -> Expr:
+    # Trees are immutable and their offsets count from the start of the text, so one tree
+    # serves every field of that text: a generated network of 2000 behaviours writes 4916
+    # expressions in 2307 texts. An error is raised again each time (errors are not kept).
     return _Parser(text).parse_all()
 
 
