@@ -5,7 +5,8 @@ of 100 and 500 behaviours with
 `tests/network_generator.py` (seed 1) and reports, per size, the time to build the IR and the
 time of each check rule, then the total. Each size is measured in a fresh process, so no
 size profits from the proofs another one cached. Targets: 2000 behaviours in 5 s, 10000 in 25 s.
-Options: `--sizes 100 500 1000`, `--seed N`.
+Options: `--sizes 100 500 1000`, `--seed N`, `--option flow_contexts=query` (a check option,
+as `check_network` takes them; repeatable).
 """
 
 from __future__ import annotations
@@ -25,7 +26,8 @@ from ib2c.designer.resolve import build
 from tests.network_generator import generate_network
 
 
-def measure(behaviours: int, seed: int) -> dict[str, tuple[float, float]]:
+def measure(behaviours: int, seed: int, options: dict[str, str] | None = None
+            ) -> dict[str, tuple[float, float]]:
     """(wall, CPU) seconds of building and of each rule for one generated network."""
     with tempfile.TemporaryDirectory() as folder, fewer_collections():
         path = Path(folder) / f"bench_{behaviours}.yaml"
@@ -35,7 +37,7 @@ def measure(behaviours: int, seed: int) -> dict[str, tuple[float, float]]:
         times = {"build": (time.perf_counter() - start, time.process_time() - cpu)}
         if built.ir is None:
             raise SystemExit(f"generated network does not build: {built.diagnostics[:3]}")
-        context = CheckContext(built.ir, {})
+        context = CheckContext(built.ir, dict(options or {}))
         for name in RULES:
             module = importlib.import_module(f"ib2c.designer.checks.{name}")
             start, cpu = time.perf_counter(), time.process_time()
@@ -49,11 +51,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sizes", type=int, nargs="+", default=[100, 500])
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE")
     args = parser.parse_args(argv)
+    options = dict(item.split("=", 1) for item in args.option)
     spawn = multiprocessing.get_context("spawn")
     for size in args.sizes:
         with ProcessPoolExecutor(1, mp_context=spawn) as fresh:
-            times = fresh.submit(measure, size, args.seed).result()
+            times = fresh.submit(measure, size, args.seed, options).result()
         print(f"{size} behaviours (wall, CPU)")
         for name, (wall, cpu) in times.items():
             print(f"  {name:<22} {wall:8.3f} s {cpu:8.3f} s")

@@ -274,3 +274,32 @@ outputs:
     assert found == [f"`{name}` is always fully inhibited by `full`, which is always fully "
                      "active; it can never act" for name in ("first", "second")]
     assert asked == ["first"]  # `second` is blocked by what was proved for `first`
+
+
+def test_a_query_spends_the_same_solver_steps_whatever_was_asked_before(tmp_path: Path) -> None:
+    from functools import partial
+
+    from ib2c.designer.checks.activity_flow import CONE_FACTS, FLOW_RLIMIT, _active, _Prover
+    from ib2c.designer.smt import own_default_context
+    from tests.network_generator import generate_network
+
+    path = tmp_path / "random.yaml"
+    path.write_text(generate_network(300, 2), encoding="utf-8")
+    ir = check_network(path).ir
+    nodes = [n for n in ir.behaviours if hasattr(n, "activity")][-12:]
+
+    def steps(prover: _Prover, node) -> tuple[str, int]:
+        result, solver, _ = prover.solve(partial(_active, node), limit=CONE_FACTS)
+        return str(result), solver.statistics().get_key_value("rlimit count")
+
+    found = []
+    for order in (nodes, nodes[::-1]):
+        with own_default_context():
+            prover = _Prover(ir, FLOW_RLIMIT, CONE_FACTS, fresh_contexts=True)
+            for node in nodes:  # the same terms, made in the same order, in both rounds
+                prover.model.cone(partial(_active, node))
+            found.append({node.name: steps(prover, node) for node in order})
+    # z3 counts steps per context: alone in its context, a query spends the same steps in
+    # either order. In the check's one context (the default) the count runs on over the
+    # queries, and the terms of earlier queries stay there and renumber the next ones.
+    assert found[0] == found[1]

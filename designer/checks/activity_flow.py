@@ -59,6 +59,12 @@ until about this many (option `flow_cone`, 0: the whole cone); the behaviours pa
 only through the interval enclosures of their terms (`MetaRanges`), so the facts a query
 asserts do not grow with the network (its composed term still reaches to the inputs). What the
 cut cone does not prove impossible is undecided (a W409 note)."""
+FLOW_CONTEXTS = "check"
+"""Where the queries run (option `flow_contexts`): `check`, one z3 context for all queries of
+the check; `query`, a fresh context per query, so that a query's verdict does not depend on
+the queries asked before it (z3 numbers terms in creation order, and the terms of earlier
+queries stay in a shared context). A context per query costs about 0.7 ms each, and at the
+edge of the resource limit it decides other queries (bench/README.md, "Check time")."""
 
 
 def check(context) -> Iterator[Diagnostic]:
@@ -73,7 +79,8 @@ def check(context) -> Iterator[Diagnostic]:
     # resource limit then do not depend on z3 work done before in the process.
     with own_default_context():
         prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
-                         int(context.options.get("flow_cone", CONE_FACTS)))
+                         int(context.options.get("flow_cone", CONE_FACTS)),
+                         context.options.get("flow_contexts", FLOW_CONTEXTS) == "query")
         found = [*_dead(ir, observer, prover), *_outputs(ir, prover)]
     yield from found
 
@@ -126,15 +133,19 @@ def _unused(ir: NetworkIR) -> Iterator[Diagnostic]:
 class _Prover:
     """The solver queries of the rule, on one model whose terms all queries share.
 
-    The queries go to a z3 context of their own, each fact translated into it: z3 numbers
-    its terms in creation order and breaks ties by those numbers, so a query in the default
-    context could come out differently after other work in the same process.
+    The queries go to a z3 context of the check's own, each fact translated into it: z3
+    numbers its terms in creation order and breaks ties by those numbers, so a query in the
+    default context could come out differently after other work in the same process. With
+    `fresh_contexts`, each query gets a context of its own: then it does not depend on the
+    queries asked before it either (asking one question fewer cannot change the next).
     """
 
-    def __init__(self, ir: NetworkIR, rlimit: int, cone_facts: int) -> None:
+    def __init__(self, ir: NetworkIR, rlimit: int, cone_facts: int,
+                 fresh_contexts: bool = False) -> None:
         self.ir = ir
         self.rlimit = rlimit
         self.cone_facts = cone_facts
+        self.fresh_contexts = fresh_contexts
         self.model = NetworkModel(ir)
         self.ranges = MetaRanges(ir)
         self.context = z3.Context()
@@ -145,17 +156,18 @@ class _Prover:
                                                                          z3.Solver]:
         """z3's verdict on `facts` (terms of the default context), and the solver.
 
-        The query may spend `share` times the resource limit.
+        The query may spend `share` times the resource limit; it runs in `solver.ctx`.
         """
-        solver = z3.Solver(ctx=self.context)
+        context = z3.Context() if self.fresh_contexts else self.context
+        solver = z3.Solver(ctx=context)
         solver.set("rlimit", self.rlimit * share)
         # The facts are z3 booleans already: translating and asserting them through the C
         # API spares `Solver.add` its conversion of each, a third of a query's time.
         source = z3.AstVector()
         for fact in facts:
             Z3_ast_vector_push(source.ctx.ref(), source.vector, fact.as_ast())
-        translated = source.translate(self.context)
-        target, handle = self.context.ref(), solver.solver
+        translated = source.translate(context)
+        target, handle = context.ref(), solver.solver
         for k in range(len(facts)):
             Z3_solver_assert(target, handle, Z3_ast_vector_get(target, translated.vector, k))
         return solver.check(), solver
@@ -344,7 +356,7 @@ def _outputs(ir: NetworkIR, prover: _Prover) -> Iterator[Diagnostic]:
         if result != z3.sat:
             continue
         found = solver.model()
-        values = tuple((name, value_of(found, term.translate(prover.context)))
+        values = tuple((name, value_of(found, term.translate(solver.ctx)))
                        for name, term in cone.inputs.items())
         yield _warning(output.ref.pos, "W405", f"network output `{output.name}` can be left "
                        f"with no active behaviour ({who} all at activity 0): the robot keeps "
