@@ -10,7 +10,7 @@ import dataclasses
 import enum
 import math
 from dataclasses import dataclass, field
-from typing import Union
+from typing import Any, Union
 
 
 class Type(enum.Enum):
@@ -213,5 +213,6 @@ def rebuilt(node: Expr, **parts: Expr | tuple[Expr, ...]) -> Expr:
             continue
         if not isinstance(part, tuple) or len(part) != len(current) \
                 or any(a is not b for a, b in zip(part, current, strict=True)):
-            return dataclasses.replace(node, **parts)
+            copy: Any = dataclasses.replace  # the parts are fields of the node's own class
+            return copy(node, **parts)
     return node
