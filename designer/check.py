@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from ib2c.designer.check_cache import CheckCache
 from ib2c.designer.checks import CheckContext, run_checks
 from ib2c.designer.collection import fewer_collections
 from ib2c.designer.diagnostics import Diagnostic
@@ -46,16 +47,24 @@ class CheckResult:
 
 def check_network(path: Path | str, shown: str | None = None,
                   robot: Path | str | None = None, allow_outside: bool = False,
-                  **options) -> CheckResult:
+                  cache: CheckCache | None = None, **options) -> CheckResult:
     """Build the network at `path` and, when it resolves, run every design rule on it.
 
     `robot` names the robot file whose values `robot.PATH` reads, instead of the network's;
-    `allow_outside` lets group files lie outside the network's folder.
+    `allow_outside` lets group files lie outside the network's folder. With a `cache`, a
+    network it holds as proved skips the rules (its result has the build's diagnostics only,
+    none of the rules' warnings; `ib2c.designer.check_cache`), and one the rules find free of
+    errors is kept there.
     """
     with fewer_collections():
         built = build(path, shown, robot, allow_outside)
         diagnostics = list(built.diagnostics)
         if built.ir is not None:
-            diagnostics += run_checks(CheckContext(built.ir, options))
+            key = CheckCache.key(built.ir, built.documents, robot, options) if cache else ""
+            if not (cache and cache.proved(key)):
+                found = run_checks(CheckContext(built.ir, options))
+                diagnostics += found
+                if cache and not any(d.is_error for d in found):
+                    cache.remember(key)
     diagnostics.sort(key=Diagnostic.sort_key)
     return CheckResult(built.ir, diagnostics, built.documents)

@@ -89,6 +89,9 @@ def _drive_model(kind: str) -> type[Strict]:
 
 
 DRIVE_MODELS = tuple(_drive_model(kind) for kind in DRIVE_KINDS if kind != "generalized_omni")
+# Under their names in this module, where pickle looks a class up: a robot description goes
+# through a pipe to the process drawing the plots (`ib2c.runtime.background_plots`).
+globals().update({model.__name__: model for model in DRIVE_MODELS})
 DriveSpec = Annotated[Union[DRIVE_MODELS], Field(discriminator="kind")]  # type: ignore  # noqa: UP007
 
 

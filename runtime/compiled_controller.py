@@ -28,6 +28,7 @@ from ib2c.codegen.errors import CodegenError
 from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
 from ib2c.codegen.plan import build_plan
 from ib2c.codegen.writer import render, write
+from ib2c.designer.check_cache import cache_folder
 from ib2c.designer.ir import ModuleIR, NetworkIR, SkillBehaviour
 
 FLAGS = ("-std=c++17", "-O2", "-ffp-contract=off", "-fPIC")
@@ -52,13 +53,9 @@ def compiler() -> str | None:
 def controller_cache() -> Path:
     """The folder of compiled controllers (each in `controllers/NETWORK-HASH/` there).
 
-    `IB2C_CACHE`, else `XDG_CACHE_HOME/ib2c`, else `~/.cache/ib2c`.
+    `IB2C_CACHE`, else `XDG_CACHE_HOME/ib2c`, else `~/.cache/ib2c` (`cache_folder()`).
     """
-    root = os.environ.get("IB2C_CACHE")
-    if root:
-        return Path(root)
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    return (Path(xdg) if xdg else Path.home() / ".cache") / "ib2c"
+    return cache_folder()
 
 
 def map_skills(ir: NetworkIR) -> list[str]:

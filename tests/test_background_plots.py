@@ -33,9 +33,9 @@ def run():
 def test_the_child_draws_the_same_pngs(tmp_path, run):
     inline = write_plots(*run, tmp_path / "inline")
     (tmp_path / "child").mkdir()
-    plots = BackgroundPlots(*run, tmp_path / "child").start()
+    plots = BackgroundPlots().start()  # before the run, as `ib2c sim` starts it
     assert plots.child is not None or not hasattr(os, "fork")
-    drawn = plots.wait()
+    drawn = plots.draw(*run, tmp_path / "child").wait()
     assert [p.name for p in drawn] == [p.name for p in inline]
     for a, b in zip(inline, drawn, strict=True):
         assert a.read_bytes() == b.read_bytes(), a.name
@@ -45,7 +45,7 @@ def test_an_unwritable_folder_comes_back_as_os_error(tmp_path, run):
     blocked = tmp_path / "file"
     blocked.write_text("not a folder")
     with pytest.raises(OSError):
-        BackgroundPlots(*run, blocked / "plots").start().wait()
+        BackgroundPlots().start().draw(*run, blocked / "plots").wait()
 
 
 def test_with_another_thread_running_the_plots_are_drawn_in_place(tmp_path, run):
@@ -57,10 +57,29 @@ def test_with_another_thread_running_the_plots_are_drawn_in_place(tmp_path, run)
     server = threading.Thread(target=stop.wait)  # as the live monitor's server runs
     server.start()
     try:
-        plots = BackgroundPlots(*run, tmp_path / "threaded").start()
+        plots = BackgroundPlots().start()
         assert plots.child is None  # a fork would inherit the thread's locks
     finally:
         stop.set()
         server.join()
-    drawn = plots.wait()
+    drawn = plots.draw(*run, tmp_path / "threaded").wait()
     assert [a.read_bytes() for a in inline] == [b.read_bytes() for b in drawn]
+
+
+def test_a_cancelled_child_ends_without_drawing():
+    plots = BackgroundPlots().start()
+    if plots.child is None:
+        pytest.skip("no fork")
+    child = plots.child
+    plots.cancel()
+    assert plots.child is None
+    with pytest.raises(ChildProcessError):  # reaped: no such child any more
+        os.waitpid(child, os.WNOHANG)
+
+
+def test_the_robot_and_world_go_through_the_pipe(run):
+    import pickle
+
+    _, robot, world = run
+    assert pickle.loads(pickle.dumps(robot)) == robot
+    assert pickle.loads(pickle.dumps(world)) == world

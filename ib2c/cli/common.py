@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from ib2c.designer.check import CheckResult, check_network
+from ib2c.designer.check_cache import CheckCache
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.report import as_json, human, visible
 
@@ -79,15 +80,20 @@ def refuse_file(path: str) -> bool:
 
 
 def load_checked(path: str, *, quiet_warnings: bool = True, robot: str | None = None,
-                 allow_outside: bool = False) -> tuple[CheckResult | None, int]:
+                 allow_outside: bool = False, cached: bool = False
+                 ) -> tuple[CheckResult | None, int]:
     """Check the network; print errors to stderr; return the result and an exit code.
 
     The result is None (with exit code 1 or 2) when the network has errors. `robot` is the
     robot file a command was given (`--robot`), whose values the network's `robot.PATH` read.
+    `cached` skips the proofs of a network proved free of errors before (the user's check
+    cache, `ib2c.designer.check_cache`); only with `quiet_warnings`, as the rules' warnings
+    are not kept.
     """
     if refuse_file(path) or (robot is not None and refuse_file(robot)):
         return None, EXIT_USAGE
-    result = check_network(path, robot=robot, allow_outside=allow_outside)
+    cache = CheckCache() if cached and quiet_warnings else None
+    result = check_network(path, robot=robot, allow_outside=allow_outside, cache=cache)
     shown = result.diagnostics if not quiet_warnings else result.errors
     if result.errors or result.ir is None:
         print(human(shown, result.sources, color=sys.stderr.isatty()), file=sys.stderr)

@@ -11,7 +11,9 @@ Foxglove), `trace.csv`, `inputs.csv` and `trajectory.csv` (`ib2c.runtime.mcap_tr
 `trajectory.png`, `behaviours.png` and, for every map the controller builds, `map_MODULE.png`
 into DIR (default `out/NETWORK/`). The report compares every pose estimate of the controller
 with the true pose and every map with the world (`ib2c.runtime.maps`); the plots are drawn in
-a child process while the trace files are written (`ib2c.runtime.background_plots`). The
+a child process started before the check, while the trace files are written
+(`ib2c.runtime.background_plots`); a network proved before skips its proofs
+(`ib2c.designer.check_cache`). The
 controller and how the default is chosen: `ib2c.runtime.controllers`. The same files and seed
 give the same bytes. `--monitor [PORT]` also serves the live monitor page (`docs/monitor.md`).
 Exit codes: 0 done, 1 network, robot, world or binding errors, no C++ compiler for
@@ -24,6 +26,7 @@ import math
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -44,6 +47,9 @@ from ib2c.cli.progress import ProgressBar
 from ib2c.designer.diagnostics import DiagnosticError
 from ib2c.designer.report import visible
 from ib2c.runtime.backends.base import BACKENDS
+
+if TYPE_CHECKING:
+    from ib2c.runtime.background_plots import BackgroundPlots
 
 # The run keeps every cycle's inputs, trace row, pose and readings in memory for the files and
 # plots written at its end, about 32 bytes a value: this bounds the run to about 640 MB.
@@ -215,11 +221,23 @@ def run_summary(network: str, seconds: float, backend: str, travelled: float, ro
 
 def run(args) -> int:
     """Simulate the network."""
+    from ib2c.runtime.background_plots import BackgroundPlots
+
+    # Started before the check, so that the child's imports overlap the check and the run.
+    plots = None if args.no_plots else BackgroundPlots().start()
+    try:
+        return _simulate(args, plots)
+    finally:
+        if plots is not None:
+            plots.cancel()
+
+
+def _simulate(args, plots: BackgroundPlots | None) -> int:
+    """Simulate the network; `plots` (None for none) draws the PNGs."""
     from ib2c.designer.execution.interpreter import CycleError
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import body_reach, load_robot
     from ib2c.runtime.backends.base import make_backend
-    from ib2c.runtime.background_plots import BackgroundPlots
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
     from ib2c.runtime.controllers import make_controller
@@ -229,8 +247,9 @@ def run(args) -> int:
     from ib2c.runtime.simulation import Simulation, network_units
     from ib2c.runtime.world_description import WorldSpec, load_world
 
+    # A network proved before skips its proofs (`ib2c check` always proves).
     result, code = load_checked(args.network, robot=args.robot,
-                                allow_outside=args.allow_outside)
+                                allow_outside=args.allow_outside, cached=True)
     if result is None:
         return code
     ir = result.ir
@@ -307,12 +326,13 @@ def run(args) -> int:
     finally:
         backend.close()
     directory = Path(args.output) if args.output else Path("out") / ir.name
-    plots = None
+    drawing = False
     try:
         directory.mkdir(parents=True, exist_ok=True)
         # The plots are drawn in a child process while this one writes the trace files.
-        plots = None if args.no_plots else BackgroundPlots(run_result, robot, world,
-                                                           directory).start()
+        if plots is not None:
+            plots.draw(run_result, robot, world, directory)
+            drawing = True
         description = RunDescription(
             network=Path(args.network), seed=args.seed, robot=robot, world=world,
             # not the controller: every controller writes the same bytes
@@ -320,10 +340,10 @@ def run(args) -> int:
                       "body_reach": f"{body_reach(robot.body):g}",
                       **run_settings(start, params)})
         written = write_run(run_result, directory, description)
-        if plots is not None:
+        if drawing:
             written += plots.wait()
     except OSError as error:
-        if plots is not None and plots.child is not None:
+        if drawing:
             plots.wait_quietly()
         print(visible(f"ib2c: {directory}: {error.strerror}"), file=sys.stderr)
         return EXIT_USAGE
