@@ -18,7 +18,13 @@ than real time each of these is:
   and CSV, plots) in a fresh interpreter with its default controller (the compiled C++ one,
   already in the cache), wall time of the process;
 - **start-up and check** — `ib2c check` of the flagship in a fresh interpreter: the imports and
-  the proofs every `ib2c sim` pays before its first cycle.
+  the proofs every `ib2c sim` pays before its first cycle (`ib2c sim` itself skips the proofs
+  of a network proved before, `ib2c.designer.check_cache`: the commands here run with the
+  check cache filled, as every run after the first does).
+
+`--baseline REV` also runs the command contenders with git revision `REV` of the package (laid
+out from `git archive` as the installed package is, and put first on `PYTHONPATH`), in turn
+with the current code in every pass: before and after, interleaved.
 
 The contenders take turns in every pass, so a load phase of the shared machine hits all of them;
 every figure is the best of `--passes` (default 3). Besides the wall time each row gives the CPU
@@ -26,15 +32,19 @@ time the contender used (its own process's, or the child process's user and syst
 commands): on a machine shared with other jobs the wall time grows with their load, the CPU time
 much less, so × real time by CPU time is what the same code does on an idle core (the plots'
 child process counts into the command's CPU time, although it runs beside the parent).
-Options: `--seconds S`, `--passes N`, `--backends pymunk` (default: both).
+Options: `--seconds S`, `--passes N`, `--backends pymunk` (default: both), `--baseline REV`,
+`--commands-only` (only the commands and the check).
 """
 
 from __future__ import annotations
 
 import argparse
+import io
+import os
 import resource
 import subprocess
 import sys
+import tarfile
 import tempfile
 import time
 from pathlib import Path
@@ -109,26 +119,58 @@ def bare_pymunk(result: SimulationResult) -> tuple[float, float]:
     return time.perf_counter() - start, time.process_time() - cpu
 
 
-def whole_command(seconds: float, plots: bool) -> tuple[float, float]:
-    """Wall and CPU time [s] of one `ib2c sim` process of the flagship."""
+# Where each folder of the source tree sits in the installed package (pyproject.toml).
+PACKAGE_FOLDERS = {"ib2c": "ib2c", "designer": "ib2c/designer", "runtime": "ib2c/runtime",
+                   "codegen": "ib2c/codegen", "library": "ib2c/library",
+                   "firmware": "ib2c/firmware"}
+
+
+def baseline_package(revision: str, folder: Path) -> Path:
+    """Git revision `revision` of the package laid out in `folder` as installed; the path entry."""
+    archive = subprocess.run(["git", "archive", revision, *PACKAGE_FOLDERS], cwd=ROOT,
+                             check=True, capture_output=True).stdout
+    with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
+        for member in tar.getmembers():
+            top, _, rest = member.name.partition("/")
+            if top in PACKAGE_FOLDERS and (rest or member.isdir()):
+                member.name = f"{PACKAGE_FOLDERS[top]}/{rest}".rstrip("/")
+                tar.extract(member, folder, filter="data")
+    # Compiled once here, so that no timed run pays the byte-compilation.
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(folder)], check=True)
+    return folder
+
+
+def whole_command(seconds: float, plots: bool, package: Path | None = None
+                  ) -> tuple[float, float]:
+    """Wall and CPU time [s] of one `ib2c sim` process of the flagship (`package`: the code's)."""
     with tempfile.TemporaryDirectory() as folder:
         command = [sys.executable, "-m", "ib2c", "sim", str(NETWORK), "--world", str(WORLD),
                    "--seconds", f"{seconds:g}", "--until-goals", "-o", folder]
         if not plots:
             command.append("--no-plots")
-        return _process(command)
+        return _process(command, package)
 
 
-def check_command() -> tuple[float, float]:
+def check_command(package: Path | None = None) -> tuple[float, float]:
     """Wall and CPU time [s] of one `ib2c check` process of the flagship (start-up, proofs)."""
-    return _process([sys.executable, "-m", "ib2c", "check", str(NETWORK)])
+    return _process([sys.executable, "-m", "ib2c", "check", str(NETWORK)], package)
 
 
-def _process(command: list[str]) -> tuple[float, float]:
-    """Wall time [s] of a process and the CPU time [s] it and its children used."""
+def _process(command: list[str], package: Path | None = None) -> tuple[float, float]:
+    """Wall time [s] of a process and the CPU time [s] it and its children used.
+
+    Args:
+        command: the process.
+        package: a folder holding another `ib2c` package to run (first on `PYTHONPATH`).
+    """
+    environment = dict(os.environ)
+    if package is not None:  # run from its folder: `-m ib2c` imports from the working folder
+        environment["PYTHONPATH"] = os.pathsep.join(
+            [str(package), *filter(None, [environment.get("PYTHONPATH")])])
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
+    subprocess.run(command, cwd=package or ROOT, check=True, capture_output=True,
+                   env=environment)
     elapsed = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return elapsed, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -140,7 +182,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=120.0)
     parser.add_argument("--passes", type=int, default=3)
     parser.add_argument("--backends", nargs="+", default=["pymunk", "pybullet"])
+    parser.add_argument("--baseline", metavar="REV", help="git revision to compare the "
+                        "commands with")
+    parser.add_argument("--commands-only", action="store_true")
     args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory() as folder:
+        baseline = baseline_package(args.baseline, Path(folder)) if args.baseline else None
+        return _measure(args, baseline)
+
+
+def _measure(args, baseline: Path | None) -> int:
+    """Time every contender (`main`), the commands also with the `baseline` package."""
     best: dict[str, float] = {}
     best_cpu: dict[str, float] = {}
     simulated: dict[str, float] = {}
@@ -154,6 +206,8 @@ def main(argv: list[str] | None = None) -> int:
         best_cpu[name] = min(best_cpu.get(name, float("inf")), times[1])
         simulated[name] = seconds
 
+    if args.commands_only:
+        args.backends = []
     for _ in range(args.passes):
         for backend in args.backends:
             for controller in controllers:
@@ -166,12 +220,15 @@ def main(argv: list[str] | None = None) -> int:
             _, result, _ = control_loop("pymunk", args.seconds, controllers[-1])
             simulated["loop pymunk"] = len(result.pose) * result.dt
         seconds = simulated["loop pymunk"]
-        for plots in (True, False):
-            keep("command" if plots else "command, no plots",
-                 whole_command(args.seconds, plots), seconds)
-        keep("start-up and check", check_command(), seconds)
+        for package, label in ([(baseline, f" ({args.baseline})")] if baseline else []) + [
+                (None, "")]:
+            for plots in (True, False):
+                keep(("command" if plots else "command, no plots") + label,
+                     whole_command(args.seconds, plots, package), seconds)
+            keep("start-up and check" + label, check_command(package), seconds)
+    commands = ["command", "command, no plots", "start-up and check"]
     order = ["bare pymunk", *(f"loop {b}{labels[c]}" for b in args.backends for c in controllers),
-             "command", "command, no plots", "start-up and check"]
+             *(f"{name} ({args.baseline})" for name in commands if args.baseline), *commands]
     print("| contender | simulated s | wall s | × real time | CPU s | × real time by CPU |")
     print("|---|---:|---:|---:|---:|---:|")
     for name in order:

@@ -32,13 +32,16 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
+from contextlib import ExitStack
 from pathlib import Path
+from typing import BinaryIO
 
 from mcap.writer import CompressionType, Writer
 
 from ib2c.runtime import foxglove_messages as foxglove
 from ib2c.runtime import trace_schemas
+from ib2c.runtime.json_templates import Template, mark, value_texts
 from ib2c.runtime.maps import grid_message
 from ib2c.runtime.plans import plan_length
 from ib2c.runtime.run_description import RunDescription
@@ -48,20 +51,6 @@ from ib2c.runtime.world_scene import scene_update
 
 def _number(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
-
-
-def _numbers_or_none(values: Sequence[float]) -> Sequence[float | None]:
-    """The values as floats, None for each one not finite (JSON has no NaN or infinity).
-
-    >>> _numbers_or_none([1, 2.5, float("nan"), -math.inf])
-    [1.0, 2.5, None, None]
-    >>> _numbers_or_none([1e308, 1e308])  # finite values whose sum overflows
-    [1e+308, 1e+308]
-    """
-    numbers = list(map(float, values))
-    if math.isfinite(sum(numbers)):  # a NaN or an infinity among them makes the sum one
-        return numbers
-    return [v if math.isfinite(v) else None for v in numbers]
 
 
 # One encoder for every message: `json.dumps`'s output, without its per-call setup and
@@ -103,6 +92,7 @@ class _Layout:
         outputs = [c for c in self.columns
                    if not any(c.startswith(b + ".") for b in self.behaviours)]
         self.outputs = _grouping([(c, position[c]) for c in outputs])
+        self.input_columns = input_columns
         self.inputs = _grouping([(c, k) for k, c in enumerate(input_columns)])
 
 
@@ -136,6 +126,15 @@ class _Channels:
                                                     tuple(result.compared)),
         }
         self.record = {topic: self.channel(topic, schema) for topic, schema in records.items()}
+        # Values 0 and 1 are the cycle and its time, then the row's: inputs, trace, readings.
+        row = [mark(2 + k) for k in range(len(layout.columns))]
+        head = {"cycle": mark(0), "time": mark(1)}
+        self.inputs = Template({**head, **_grouped(layout.inputs, [
+            mark(2 + k) for k in range(len(layout.input_columns))])}, _encode)
+        self.outputs = Template({**head, **_grouped(layout.outputs, row)}, _encode)
+        self.behaviours = Template({**head, **_behaviours(layout, row)}, _encode)
+        self.readings = Template({**head, **{name: mark(2 + k) for k, name in
+                                             enumerate(result.readings)}}, _encode)
         self.robot = self.channel("/ib2c/robot", foxglove.POSE_IN_FRAME)
         self.transform = self.channel("/ib2c/tf", foxglove.FRAME_TRANSFORM)
         self.estimate = self.channel("/ib2c/estimate", foxglove.POSE_IN_FRAME) \
@@ -162,6 +161,10 @@ class _Channels:
         """One JSON message at log time `stamp` [ns]."""
         self.writer.add_message(channel, stamp, _encode(message).encode(), stamp,
                                 sequence=sequence)
+
+    def write_text(self, channel: int, stamp: int, text: str, sequence: int) -> None:
+        """One message of JSON text at log time `stamp` [ns]."""
+        self.writer.add_message(channel, stamp, text.encode(), stamp, sequence=sequence)
 
     def write_start(self, description: RunDescription) -> None:
         """What holds for the whole run: metadata, the network file, the frames, the world."""
@@ -199,34 +202,47 @@ class _Channels:
                             "points": [[_number(x), _number(y)] for x, y in points]})
 
 
-def _write_cycle(channels: _Channels, layout: _Layout, result: SimulationResult, index: int,
-                 cycle: int) -> None:
-    """The messages of the cycle stored at `index` of the result's lists."""
+def _behaviours(layout: _Layout, row: Sequence) -> dict[str, dict]:
+    """Every behaviour's values of a trace row (numbers, or a template's marks)."""
+    return {b: {"iota": row[iota], "activity": row[activity], "target_rating": row[rating],
+                "derived": {name: row[k] for name, k in derived}}
+            for b, iota, activity, rating, derived in layout.meta}
+
+
+def _write_cycle(channels: _Channels, result: SimulationResult, index: int, cycle: int,
+                 csv: Sequence | None = None) -> None:
+    """The messages of the cycle stored at `index` of the result's lists, and its CSV lines.
+
+    Args:
+        channels: the trace's channels.
+        result: the run.
+        index: where the cycle sits in the result's lists.
+        cycle: its number.
+        csv: the streams of `trace.csv`, `inputs.csv` and `trajectory.csv`, or None.
+    """
     time, x, y, heading = result.pose[index]
     stamp = channels.stamp(time)
-    row = _numbers_or_none(result.trace[index])
-    meta: dict[str, dict] = {
-        b: {"iota": row[iota], "activity": row[activity], "target_rating": row[rating],
-            "derived": {name: row[k] for name, k in derived}}
-        for b, iota, activity, rating, derived in layout.meta}
+    trace_text, trace_json = value_texts(result.trace[index])
+    inputs_text, inputs_json = value_texts(result.inputs[index])
+    head = [str(cycle), repr(time)]
+    if csv is not None:
+        # The same text of every number in the CSV lines and in the JSON (`json_templates`).
+        trace_csv, inputs_csv, trajectory_csv = csv
+        trace_csv.write(f"{cycle},{','.join(trace_text)}\n")
+        inputs_csv.write(",".join(inputs_text) + "\n")
+        trajectory_csv.write(f"{cycle},{_numbers((*result.pose[index], *result.commands[index]))}"
+                             "\n")
     vx, vy, omega = result.commands[index]
-    messages: dict[str, dict] = {
-        "/ib2c/inputs": _grouped(layout.inputs, _numbers_or_none(result.inputs[index])),
-        "/ib2c/outputs": _grouped(layout.outputs, row),
-        "/ib2c/behaviours": meta,
-        "/ib2c/readings": dict(zip(result.readings,
-                                   _numbers_or_none(result.reading_rows[index]), strict=True)),
-        "/ib2c/pose": {"x": x, "y": y, "theta": heading, "vx": vx, "vy": vy, "omega": omega},
-    }
+    pose: dict = {"cycle": cycle, "time": time, "x": x, "y": y, "theta": heading, "vx": vx,
+                  "vy": vy, "omega": omega}
     if index < len(result.estimates) and channels.estimate is not None:
         ex, ey, etheta = result.estimates[index]  # the controller's own belief of the pose
-        messages["/ib2c/pose"]["estimate"] = {"x": _number(ex), "y": _number(ey),
-                                              "theta": _number(etheta)}
+        pose["estimate"] = {"x": _number(ex), "y": _number(ey), "theta": _number(etheta)}
         if math.isfinite(ex + ey + etheta):
             channels.write(channels.estimate, stamp,
                            foxglove.pose_in_frame(stamp, "world", ex, ey, etheta), cycle)
     if result.compared:
-        messages["/ib2c/pose"]["compared"] = {
+        pose["compared"] = {
             name: {"x": _number(cx), "y": _number(cy), "theta": _number(ctheta)}
             for name, rows in result.compared.items() if index < len(rows)
             for cx, cy, ctheta in (rows[index],)}
@@ -234,13 +250,21 @@ def _write_cycle(channels: _Channels, layout: _Layout, result: SimulationResult,
             if index < len(rows) and math.isfinite(sum(rows[index])):
                 channels.write(channels.compared[name], stamp,
                                foxglove.pose_in_frame(stamp, "world", *rows[index]), cycle)
-    for topic, message in messages.items():
-        channels.write(channels.record[topic], stamp, {"cycle": cycle, "time": time, **message},
-                       cycle)
+    record = channels.record
+    channels.write_text(record["/ib2c/inputs"], stamp, channels.inputs.fill(head + inputs_json),
+                        cycle)
+    trace = head + trace_json
+    channels.write_text(record["/ib2c/outputs"], stamp, channels.outputs.fill(trace), cycle)
+    channels.write_text(record["/ib2c/behaviours"], stamp, channels.behaviours.fill(trace),
+                        cycle)
+    channels.write_text(record["/ib2c/readings"], stamp, channels.readings.fill(
+        head + value_texts(result.reading_rows[index])[1]), cycle)
+    channels.write(record["/ib2c/pose"], stamp, pose, cycle)
     channels.write(channels.robot, stamp, foxglove.pose_in_frame(stamp, "world", x, y, heading),
                    cycle)
     channels.write(channels.transform, stamp,
                    foxglove.frame_transform(stamp, "world", "base", x, y, heading), cycle)
+
 
 def _grouping(columns: list[tuple[str, int]]) -> list[tuple[str, list[int] | int]]:
     """Names and row indices of columns, the columns `V[0]` … `V[N-1]` of a vector as `V`.
@@ -262,7 +286,7 @@ def _grouping(columns: list[tuple[str, int]]) -> list[tuple[str, list[int] | int
 
 def _grouped(grouping: list[tuple[str, list[int] | int]], row: Sequence[float | None]
              ) -> dict:
-    """One cycle's values by name (`_numbers_or_none` of a row): a number, or an array.
+    """One cycle's values by name (a row of numbers or marks): a number, or an array.
 
     >>> _grouped(_grouping([("a", 0), ("v[0]", 1), ("v[1]", 2)]), [1.0, 2.0, None])
     {'a': 1.0, 'v': [2.0, None]}
@@ -282,40 +306,55 @@ def write_mcap(result: SimulationResult, path: Path,
         description: the run's clock, provenance, robot and world (default: simulated time
             after the fixed epoch, nothing else known).
     """
+    with open(path, "wb") as stream:
+        _write_files(result, stream, None, description)
+
+
+def _write_files(result: SimulationResult, mcap: BinaryIO, csv: Sequence | None,
+                 description: RunDescription | None) -> None:
+    """The MCAP file into `mcap` and, unless None, the CSV lines into the streams `csv`."""
     description = description if description is not None else RunDescription()
     layout = _Layout(result.trace_columns, result.input_columns or result.input_names)
-    with open(path, "wb") as stream:
-        writer = Writer(stream, compression=CompressionType.ZSTD)
-        writer.start(profile="", library="ib2c")
-        channels = _Channels(writer, layout, result, description)
-        channels.write_start(description)
-        for cycle in range(len(result.pose)):
-            _write_cycle(channels, layout, result, cycle, cycle)
-        channels.write_extras(result)
-        writer.finish()
+    writer = Writer(mcap, compression=CompressionType.ZSTD)
+    writer.start(profile="", library="ib2c")
+    channels = _Channels(writer, layout, result, description)
+    channels.write_start(description)
+    if csv is not None:
+        _write_headers(result, csv)
+    for cycle in range(len(result.pose)):
+        _write_cycle(channels, result, cycle, cycle, csv)
+    channels.write_extras(result)
+    writer.finish()
 
 
-def _numbers(values: object) -> str:
-    return ",".join(repr(float(v)) for v in values)  # type: ignore[attr-defined]
+def _numbers(values: Iterable[float]) -> str:
+    return ",".join(map(repr, map(float, values)))
 
 
 TRAJECTORY_HEADER = "cycle,time,x,y,theta,vx,vy,omega\n"
+CSV_FILES = ("trace.csv", "inputs.csv", "trajectory.csv")
+
+
+def _write_headers(result: SimulationResult, csv: Sequence) -> None:
+    """The header lines of `trace.csv`, `inputs.csv` and `trajectory.csv`."""
+    trace, inputs, trajectory = csv
+    trace.write(",".join(result.trace_columns) + "\n")
+    inputs.write(",".join(result.input_columns or result.input_names) + "\n")
+    trajectory.write(TRAJECTORY_HEADER)
 
 
 def write_csv(result: SimulationResult, directory: Path) -> None:
     """`trace.csv`, `inputs.csv` and `trajectory.csv` (see the module docstring)."""
-    with open(directory / "trace.csv", "w", encoding="utf-8", newline="") as stream:
-        stream.write(",".join(result.trace_columns) + "\n")
+    with ExitStack() as files:
+        csv = [files.enter_context(open(directory / name, "w", encoding="utf-8", newline=""))
+               for name in CSV_FILES]
+        _write_headers(result, csv)
         for cycle, row in enumerate(result.trace):
-            stream.write(f"{cycle},{_numbers(row)}\n")
-    with open(directory / "inputs.csv", "w", encoding="utf-8", newline="") as stream:
-        stream.write(",".join(result.input_columns or result.input_names) + "\n")
+            csv[0].write(f"{cycle},{_numbers(row)}\n")
         for row in result.inputs:
-            stream.write(_numbers(row) + "\n")
-    with open(directory / "trajectory.csv", "w", encoding="utf-8", newline="") as stream:
-        stream.write(TRAJECTORY_HEADER)
+            csv[1].write(_numbers(row) + "\n")
         for cycle, (pose, command) in enumerate(zip(result.pose, result.commands, strict=True)):
-            stream.write(f"{cycle},{_numbers((*pose, *command))}\n")
+            csv[2].write(f"{cycle},{_numbers((*pose, *command))}\n")
 
 
 class LiveRunWriter:
@@ -352,9 +391,7 @@ class LiveRunWriter:
         binary = open(mcap_path, "wb")  # noqa: SIM115 - closed in close()
         self.streams = [binary] + [open(p, "w", encoding="utf-8", newline="")  # noqa: SIM115
                                    for p in (trace, inputs, trajectory)]
-        self.streams[1].write(",".join(result.trace_columns) + "\n")
-        self.streams[2].write(",".join(result.input_columns or result.input_names) + "\n")
-        self.streams[3].write(TRAJECTORY_HEADER)
+        _write_headers(result, self.streams[1:])
         self.writer = Writer(binary, use_chunking=False)
         self.writer.start(profile="", library="ib2c")
         self.layout = _Layout(result.trace_columns, result.input_columns or result.input_names)
@@ -366,14 +403,8 @@ class LiveRunWriter:
         if self.writer is None:
             self._open(result)
         assert self.writer is not None
-        _, trace, inputs, trajectory = self.streams
         for index in range(len(result.pose)):
-            cycle = self.cycles + index
-            _write_cycle(self.channels, self.layout, result, index, cycle)
-            trace.write(f"{cycle},{_numbers(result.trace[index])}\n")
-            inputs.write(_numbers(result.inputs[index]) + "\n")
-            trajectory.write(f"{cycle},{_numbers((*result.pose[index], *result.commands[index]))}"
-                             "\n")
+            _write_cycle(self.channels, result, index, self.cycles + index, self.streams[1:])
         self.channels.write_extras(result)
         self.cycles += len(result.pose)
         for rows in (result.pose, result.trace, result.inputs, result.commands,
@@ -398,6 +429,9 @@ def write_run(result: SimulationResult, directory: Path | str,
               description: RunDescription | None = None) -> list[Path]:
     """Write the MCAP file and the CSV exports into `directory`; return the paths.
 
+    One pass over the cycles writes all four files, every number's text made once for its CSV
+    line and its JSON (`ib2c.runtime.json_templates`).
+
     Args:
         result: the run.
         directory: where to write (created).
@@ -405,7 +439,9 @@ def write_run(result: SimulationResult, directory: Path | str,
     """
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    write_mcap(result, directory / "trace.mcap", description)
-    write_csv(result, directory)
-    return [directory / name for name in ("trace.mcap", "trace.csv", "inputs.csv",
-                                          "trajectory.csv")]
+    with ExitStack() as files:
+        mcap = files.enter_context(open(directory / "trace.mcap", "wb"))
+        csv = [files.enter_context(open(directory / name, "w", encoding="utf-8", newline=""))
+               for name in CSV_FILES]
+        _write_files(result, mcap, csv, description)
+    return [directory / name for name in ("trace.mcap", *CSV_FILES)]
