@@ -44,8 +44,9 @@ def test_the_command_rows_count_the_pymunk_run_without_its_loop_row(monkeypatch,
         return 1.0, result, 1.0
 
     monkeypatch.setattr(bench_sim, "control_loop", loop)
-    monkeypatch.setattr(bench_sim, "whole_command", lambda seconds, plots: (0.5, 0.25))
-    monkeypatch.setattr(bench_sim, "check_command", lambda: (0.5, 0.25))
+    monkeypatch.setattr(bench_sim, "whole_command",
+                        lambda seconds, plots, package=None: (0.5, 0.25))
+    monkeypatch.setattr(bench_sim, "check_command", lambda package=None: (0.5, 0.25))
     monkeypatch.setattr(bench_sim, "compiler", lambda: None)
     assert bench_sim.main(["--seconds", "2", "--passes", "1", "--backends", "pybullet"]) == 0
     rows = {fields[0]: fields[1] for fields in (
