@@ -2,14 +2,15 @@
 
 A node depends on every node whose value it reads through a reference without `delay: 1`.
 A cycle of such dependencies is an algebraic loop (`E301`), never broken silently; otherwise
-the schedule is networkx's topological generations, each in declaration order.
+the schedule is the topological generations, each in declaration order. The graph is a plain
+mapping: every build needs it, and networkx (whose import takes longer than the whole build of
+a network) is imported only to describe the loops of a network that has some.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-
-import networkx as nx
+from typing import TYPE_CHECKING
 
 from ib2c.designer.diagnostics import Diagnostic
 from ib2c.designer.ir import (
@@ -22,6 +23,13 @@ from ib2c.designer.ir import (
     Ref,
     SkillBehaviour,
 )
+
+if TYPE_CHECKING:
+    import networkx as nx
+
+# (source, consumer) → the references the consumer reads of the source (none for a group's
+# characteristic), the edges in the order they were found.
+Graph = dict[tuple[str, str], list[Ref]]
 
 
 def node_refs(node: Node) -> Iterator[Ref]:
@@ -42,27 +50,64 @@ def node_refs(node: Node) -> Iterator[Ref]:
         yield from (ref for _, ref in node.outputs)
 
 
-def dependency_graph(nodes: Sequence[Node]) -> nx.DiGraph:
-    """Edges source → consumer for every non-delayed reference; edge attribute `refs`."""
-    graph = nx.DiGraph()
-    graph.add_nodes_from(n.name for n in nodes)
+def dependency_graph(nodes: Sequence[Node]) -> Graph:
+    """Edges source → consumer for every non-delayed reference, with the references read."""
+    names = {n.name for n in nodes}
+    graph: Graph = {}
     for node in nodes:
         sources = [(ref.node, ref) for ref in node_refs(node) if ref.node and not ref.delay]
         if isinstance(node, GroupNode):
             sources.append((node.characteristic, None))
         for source, ref in sources:
-            if source not in graph:
+            if source not in names:
                 continue
-            if graph.has_edge(source, node.name):
-                if ref is not None:
-                    graph.edges[source, node.name]["refs"].append(ref)
-            else:
-                graph.add_edge(source, node.name, refs=[ref] if ref is not None else [])
+            refs = graph.setdefault((source, node.name), [])
+            if ref is not None:
+                refs.append(ref)
     return graph
 
 
-def algebraic_loops(nodes: Sequence[Node], graph: nx.DiGraph) -> list[Diagnostic]:
+def _layers(nodes: Sequence[Node], graph: Graph) -> list[list[str]]:
+    """Kahn's generations: the nodes nothing feeds, then those only they feed, and so on.
+
+    Nodes on a cycle (or fed by one) are in none of them.
+    """
+    feeding = {n.name: 0 for n in nodes}
+    consumers: dict[str, list[str]] = {n.name: [] for n in nodes}
+    for source, consumer in graph:
+        feeding[consumer] += 1
+        consumers[source].append(consumer)
+    layer = [name for name, count in feeding.items() if count == 0]
+    layers = []
+    while layer:
+        layers.append(layer)
+        following = []
+        for name in layer:
+            for consumer in consumers[name]:
+                feeding[consumer] -= 1
+                if feeding[consumer] == 0:
+                    following.append(consumer)
+        layer = following
+    return layers
+
+
+def algebraic_loops(nodes: Sequence[Node], graph: Graph) -> list[Diagnostic]:
     """One `E301` per strongly connected set of nodes that feed each other in the same cycle."""
+    if sum(map(len, _layers(nodes, graph))) == len(nodes):
+        return []  # every node scheduled: no cycle, and no need of networkx
+    import networkx as nx
+
+    loops = nx.DiGraph()  # nodes and edges in the order found, as its searches visit them
+    loops.add_nodes_from(n.name for n in nodes)
+    loops.add_edges_from((source, consumer, {"refs": refs})
+                         for (source, consumer), refs in graph.items())
+    return _loop_diagnostics(nodes, loops)
+
+
+def _loop_diagnostics(nodes: Sequence[Node], graph: nx.DiGraph) -> list[Diagnostic]:
+    """The `E301`s of `algebraic_loops`, on the graph as networkx's (edge attribute `refs`)."""
+    import networkx as nx
+
     order = {n.name: i for i, n in enumerate(nodes)}
     diagnostics = []
     components = [c for c in nx.strongly_connected_components(graph)
@@ -93,6 +138,8 @@ def algebraic_loops(nodes: Sequence[Node], graph: nx.DiGraph) -> list[Diagnostic
 
 def _cycle_through(graph: nx.DiGraph, start: str) -> list[str]:
     """A simple cycle through `start` as a node list that ends where it begins."""
+    import networkx as nx
+
     if graph.has_edge(start, start):
         return [start, start]
     # Shortest path from each successor back to start closes the shortest cycle through start.
@@ -107,8 +154,7 @@ def _cycle_through(graph: nx.DiGraph, start: str) -> list[str]:
     return best if best is not None else [start, start]
 
 
-def generations(nodes: Sequence[Node], graph: nx.DiGraph) -> tuple[tuple[str, ...], ...]:
-    """Topological generations, each sorted by declaration order."""
+def generations(nodes: Sequence[Node], graph: Graph) -> tuple[tuple[str, ...], ...]:
+    """Topological generations, each sorted by declaration order (the graph has no cycle)."""
     order = {n.name: i for i, n in enumerate(nodes)}
-    return tuple(tuple(sorted(g, key=order.__getitem__))
-                 for g in nx.topological_generations(graph))
+    return tuple(tuple(sorted(g, key=order.__getitem__)) for g in _layers(nodes, graph))
