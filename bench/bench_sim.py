@@ -24,7 +24,9 @@ than real time each of these is:
 
 `--baseline REV` also runs the command contenders with git revision `REV` of the package (laid
 out from `git archive` as the installed package is, and put first on `PYTHONPATH`), in turn
-with the current code in every pass: before and after, interleaved.
+with the current code in every pass: before and after, interleaved, and prints their ratios
+pass by pass. The current code then runs from a copy laid out the same way, not through the
+editable install, whose import hook costs every start-up about 0.15 s.
 
 The contenders take turns in every pass, so a load phase of the shared machine hits all of them;
 every figure is the best of `--passes` (default 3). Besides the wall time each row gives the CPU
@@ -42,6 +44,7 @@ import argparse
 import io
 import os
 import resource
+import shutil
 import subprocess
 import sys
 import tarfile
@@ -125,16 +128,27 @@ PACKAGE_FOLDERS = {"ib2c": "ib2c", "designer": "ib2c/designer", "runtime": "ib2c
                    "firmware": "ib2c/firmware"}
 
 
-def baseline_package(revision: str, folder: Path) -> Path:
-    """Git revision `revision` of the package laid out in `folder` as installed; the path entry."""
-    archive = subprocess.run(["git", "archive", revision, *PACKAGE_FOLDERS], cwd=ROOT,
-                             check=True, capture_output=True).stdout
-    with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
-        for member in tar.getmembers():
-            top, _, rest = member.name.partition("/")
-            if top in PACKAGE_FOLDERS and (rest or member.isdir()):
-                member.name = f"{PACKAGE_FOLDERS[top]}/{rest}".rstrip("/")
-                tar.extract(member, folder, filter="data")
+def baseline_package(revision: str | None, folder: Path) -> Path:
+    """The package laid out in `folder` as installed; the path entry.
+
+    Args:
+        revision: a git revision, or None for the working tree as it is.
+        folder: where (empty).
+    """
+    if revision is None:
+        for top, inside in PACKAGE_FOLDERS.items():
+            shutil.copytree(ROOT / top, folder / inside, dirs_exist_ok=True,
+                            ignore=shutil.ignore_patterns("__pycache__", *PACKAGE_FOLDERS)
+                            if top == "ib2c" else shutil.ignore_patterns("__pycache__"))
+    else:
+        archive = subprocess.run(["git", "archive", revision, *PACKAGE_FOLDERS], cwd=ROOT,
+                                 check=True, capture_output=True).stdout
+        with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
+            for member in tar.getmembers():
+                top, _, rest = member.name.partition("/")
+                if top in PACKAGE_FOLDERS and (rest or member.isdir()):
+                    member.name = f"{PACKAGE_FOLDERS[top]}/{rest}".rstrip("/")
+                    tar.extract(member, folder, filter="data")
     # Compiled once here, so that no timed run pays the byte-compilation.
     subprocess.run([sys.executable, "-m", "compileall", "-q", str(folder)], check=True)
     return folder
@@ -186,13 +200,18 @@ def main(argv: list[str] | None = None) -> int:
                         "commands with")
     parser.add_argument("--commands-only", action="store_true")
     args = parser.parse_args(argv)
-    with tempfile.TemporaryDirectory() as folder:
-        baseline = baseline_package(args.baseline, Path(folder)) if args.baseline else None
-        return _measure(args, baseline)
+    if not args.baseline:
+        return _measure(args, None, None)
+    # Both laid out alike: the editable install's import hook alone costs the current code
+    # about 0.15 s of every start-up on this machine.
+    with tempfile.TemporaryDirectory() as before, tempfile.TemporaryDirectory() as after:
+        return _measure(args, baseline_package(args.baseline, Path(before)),
+                        baseline_package(None, Path(after)))
 
 
-def _measure(args, baseline: Path | None) -> int:
-    """Time every contender (`main`), the commands also with the `baseline` package."""
+def _measure(args, baseline: Path | None, current: Path | None) -> int:
+    """Time every contender (`main`); the commands with the `baseline` and `current` packages
+    (None: the installed one)."""
     best: dict[str, float] = {}
     best_cpu: dict[str, float] = {}
     simulated: dict[str, float] = {}
@@ -201,10 +220,13 @@ def _measure(args, baseline: Path | None) -> int:
         ControllerBuild(_flagship()[0]).build()  # compiled once, before any timing
     labels = {"interpreter": "", "python": ", generated Python", "cpp": ", compiled C++"}
 
+    passes: dict[str, list[tuple[float, float]]] = {}
+
     def keep(name: str, times: tuple[float, float], seconds: float) -> None:
         best[name] = min(best.get(name, float("inf")), times[0])
         best_cpu[name] = min(best_cpu.get(name, float("inf")), times[1])
         simulated[name] = seconds
+        passes.setdefault(name, []).append(times)
 
     if args.commands_only:
         args.backends = []
@@ -221,7 +243,7 @@ def _measure(args, baseline: Path | None) -> int:
             simulated["loop pymunk"] = len(result.pose) * result.dt
         seconds = simulated["loop pymunk"]
         for package, label in ([(baseline, f" ({args.baseline})")] if baseline else []) + [
-                (None, "")]:
+                (current, "")]:
             for plots in (True, False):
                 keep(("command" if plots else "command, no plots") + label,
                      whole_command(args.seconds, plots, package), seconds)
@@ -236,6 +258,14 @@ def _measure(args, baseline: Path | None) -> int:
             print(f"| {name} | {simulated[name]:.2f} | {best[name]:.4g} | "
                   f"{simulated[name] / best[name]:.1f} | {best_cpu[name]:.4g} | "
                   f"{simulated[name] / best_cpu[name]:.1f} |")
+    if baseline is not None:  # the passes ran the two in turn: their ratios pass by pass
+        print()
+        for name in commands:
+            pairs = zip(passes[f"{name} ({args.baseline})"], passes[name], strict=True)
+            ratios = [(after[0] / before[0], after[1] / before[1]) for before, after in pairs]
+            print(f"{name}, current : {args.baseline} per pass: wall "
+                  + ", ".join(f"{w:.2f}" for w, _ in ratios) + "; CPU "
+                  + ", ".join(f"{c:.2f}" for _, c in ratios))
     return 0
 
 
