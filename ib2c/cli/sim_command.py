@@ -326,13 +326,12 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
     finally:
         backend.close()
     directory = Path(args.output) if args.output else Path("out") / ir.name
-    drawing = False
+    drawing: BackgroundPlots | None = None
     try:
         directory.mkdir(parents=True, exist_ok=True)
         # The plots are drawn in a child process while this one writes the trace files.
         if plots is not None:
-            plots.draw(run_result, robot, world, directory)
-            drawing = True
+            drawing = plots.draw(run_result, robot, world, directory)
         description = RunDescription(
             network=Path(args.network), seed=args.seed, robot=robot, world=world,
             # not the controller: every controller writes the same bytes
@@ -340,11 +339,11 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
                       "body_reach": f"{body_reach(robot.body):g}",
                       **run_settings(start, params)})
         written = write_run(run_result, directory, description)
-        if drawing:
-            written += plots.wait()
+        if drawing is not None:
+            written += drawing.wait()
     except OSError as error:
-        if drawing:
-            plots.wait_quietly()
+        if drawing is not None:
+            drawing.wait_quietly()
         print(visible(f"ib2c: {directory}: {error.strerror}"), file=sys.stderr)
         return EXIT_USAGE
     trajectory = run_result.trajectory
