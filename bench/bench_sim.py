@@ -26,7 +26,8 @@ than real time each of these is:
 out from `git archive` as the installed package is, and put first on `PYTHONPATH`), in turn
 with the current code in every pass: before and after, interleaved, and prints their ratios
 pass by pass. The current code then runs from a copy laid out the same way, not through the
-editable install, whose import hook costs every start-up about 0.15 s.
+editable install, whose import hook costs every start-up more (`ib2c check` of the flagship,
+five alternations at load 16–18: 0.99–1.39 s CPU from a copy, 1.17–1.66 s through the hook).
 
 The contenders take turns in every pass, so a load phase of the shared machine hits all of them;
 every figure is the best of `--passes` (default 3). Besides the wall time each row gives the CPU
@@ -202,8 +203,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if not args.baseline:
         return _measure(args, None, None)
-    # Both laid out alike: the editable install's import hook alone costs the current code
-    # about 0.15 s of every start-up on this machine.
+    # Both laid out alike: the editable install's import hook costs every start-up more.
     with tempfile.TemporaryDirectory() as before, tempfile.TemporaryDirectory() as after:
         return _measure(args, baseline_package(args.baseline, Path(before)),
                         baseline_package(None, Path(after)))
