@@ -37,12 +37,13 @@ from contextlib import ExitStack
 from pathlib import Path
 from typing import BinaryIO
 
-from mcap.writer import CompressionType, Writer
+from mcap.writer import CompressionType
 
 from ib2c.runtime import foxglove_messages as foxglove
 from ib2c.runtime import trace_schemas
 from ib2c.runtime.json_templates import Template, mark, value_texts
 from ib2c.runtime.maps import grid_message
+from ib2c.runtime.mcap_writer import Writer
 from ib2c.runtime.plans import plan_length
 from ib2c.runtime.run_description import RunDescription
 from ib2c.runtime.simulation import SimulationResult
