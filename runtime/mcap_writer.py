@@ -13,6 +13,7 @@ a writer without chunks, takes the library's own path.
 from __future__ import annotations
 
 import struct
+from typing import Any
 
 from mcap.opcode import Opcode
 from mcap.records import MessageIndex
@@ -29,9 +30,9 @@ class Writer(LibraryWriter):
 
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
-        self._statistics = getattr(self, "_Writer__statistics", None)
-        self._chunks = getattr(self, "_Writer__chunk_builder", None)
-        self._finish_chunk = getattr(self, "_Writer__maybe_finalize_chunk", None)
+        self._statistics: Any = getattr(self, "_Writer__statistics", None)
+        self._chunks: Any = getattr(self, "_Writer__chunk_builder", None)
+        self._finish_chunk: Any = getattr(self, "_Writer__maybe_finalize_chunk", None)
         self._lean = (self._chunks is not None and self._statistics is not None
                       and self._finish_chunk is not None
                       and hasattr(self._chunks, "record_writer")
