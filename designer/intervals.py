@@ -246,8 +246,9 @@ def _call(name: str, args: list[Interval | None]) -> Interval:
         return _sigmoid(_ramp(*reals))
     if name == "sqrt":
         (x,) = reals
-        if x.hi < 0:
-            return Interval.point(0.0)  # never defined: the hazard is reported elsewhere
+        if x.hi <= 0:
+            # Defined at 0 alone, where it is exactly 0; the hazard is reported elsewhere.
+            return Interval.point(0.0)
         return _monotone(math.sqrt, Interval(max(x.lo, 0.0), x.hi), 0.0, INF).at_least(0.0)
     if name == "exp":
         (x,) = reals
@@ -265,7 +266,7 @@ def _call(name: str, args: list[Interval | None]) -> Interval:
         return _periodic(reals[0], math.cos, (0.0, math.pi))
     if name == "tan":
         (x,) = reals
-        if -1.5707963 < x.lo and x.hi < 1.5707963:
+        if -1.5707963 <= x.lo and x.hi <= 1.5707963:  # inside (-π/2, π/2), ends included
             return _monotone(math.tan, x, -INF, INF)
         return Interval.everything()
     if name in ("atan2", "wrap_angle"):

@@ -15,6 +15,8 @@ from __future__ import annotations
 import itertools
 import math
 import random
+import sys
+from fractions import Fraction
 
 import pytest
 from hypothesis import given, settings
@@ -306,3 +308,49 @@ def test_a_ramp_with_equal_ends_is_the_step_over_an_interval(lo, hi) -> None:
     found = enclose(_tree("ramp(a, 1, 1)"), lambda s: Interval(lo, hi))
     values = {mathfn.ramp(x, 1.0, 1.0) for x in (lo, hi, (lo + hi) / 2)}
     assert found == Interval(min(values), max(values))  # 0 below 1, 1 from 1 on
+
+
+def test_exact_ends_stay_exact_and_inexact_ones_are_widened() -> None:
+    # A factor 0 or ±1 makes a product end exact, and an exact float sum is its own bound.
+    product = Interval(1.0, 2.0) * Interval(0.3, 0.7)
+    assert product.lo == 0.3 and product.hi == math.nextafter(2.0 * 0.7, math.inf)
+    product = Interval(1.0, 2.0) * Interval(-0.7, -0.3)
+    assert product.hi == -0.3 and product.lo == math.nextafter(-1.4, -math.inf)
+    assert Interval(1.0, 1.5) + Interval(2.0, 2.25) == Interval(3.0, 3.75)
+    total = Interval(0.1, 0.1) + Interval(0.2, 0.2)  # 0.1 + 0.2 rounds up
+    assert total.lo < 0.1 + 0.2 < total.hi  # inexact: one ulp each way
+    assert Fraction(total.lo) <= Fraction(0.1) + Fraction(0.2) <= Fraction(total.hi)
+
+
+def test_a_product_end_that_rounds_down_is_widened_even_where_an_exact_one_ties() -> None:
+    # x·y rounds down to p, and 1·p = p exactly: the upper end must be above p, not p.
+    x, y = 0.7598342360329905, 0.40756368999564874
+    p = x * y
+    assert Fraction(x) * Fraction(y) > Fraction(p)
+    found = Interval(-x, 1.0) * Interval(-y, p)
+    assert Fraction(found.hi) >= Fraction(x) * Fraction(y)
+
+
+def test_infinite_and_overflowing_sums() -> None:
+    # An infinite end of an operand stays infinite; a finite sum that overflows keeps the
+    # largest double as its lower end (the real sum is finite).
+    assert (Interval(math.inf, math.inf) + Interval(1.0, 2.0)).lo == math.inf
+    assert (Interval(1.0, 2.0) + Interval(math.inf, math.inf)).lo == math.inf
+    assert (Interval(-math.inf, -math.inf) + Interval(1.0, 2.0)).hi == -math.inf
+    big = Interval(1e308, 1e308) + Interval(1e308, 1e308)
+    assert big.lo == sys.float_info.max and big.hi == math.inf
+
+
+def test_functions_at_the_ends_of_their_exact_branches() -> None:
+    def at(text: str, lo: float, hi: float) -> Interval:
+        return enclose(_tree(text), {Symbol("input", "a"): Interval(lo, hi)}.get)
+
+    assert at("sqrt(a)", -1.0, 0.0) == Interval.point(0.0)  # defined at 0 alone
+    assert at("sqrt(a)", 0.0, 0.0) == Interval.point(0.0)
+    edge = 1.5707963  # just inside π/2
+    found = at("tan(a)", -edge, edge)
+    assert math.isfinite(found.lo) and math.isfinite(found.hi)
+    assert found.contains(math.tan(edge)) and found.contains(math.tan(-edge))
+    wrapped = at("wrap_angle(a)", 0.0, 3.14159265)  # the identity up to its upper end
+    assert -1e-12 < wrapped.lo and wrapped.hi < 3.141592651
+    assert wrapped.contains(mathfn.wrap_angle(3.14159265))
