@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from ib2c.designer.activity_flow import activity_graph, cycles, relations
 from ib2c.designer.check import check_network
 
@@ -226,16 +228,18 @@ def test_the_same_network_gets_the_same_verdicts_twice_in_one_process(tmp_path: 
     assert any(line.startswith("W409") for line in first)  # queries at the edge of the limit
 
 
+@pytest.mark.parametrize("stimulation", ["1", "s"])  # s: an activity input, from 0
 def test_a_source_proved_always_fully_active_blocks_each_behaviour_it_inhibits(
-        tmp_path: Path, monkeypatch) -> None:
+        tmp_path: Path, monkeypatch, stimulation: str) -> None:
     from ib2c.designer.checks import activity_flow
 
     path = tmp_path / "blocked.yaml"
     # x·x − x·x + 1 is 1, which the intervals cannot see (they read x twice): the solver
-    # proves `full` always fully active, once; `first` and `second` are blocked by it.
+    # proves `full` always fully active, once; `first` and `second` are blocked by it (a
+    # stimulation that is never negative, 0 included, times 1 − 1).
     behaviour = """
   {name}:
-    stimulation: 1
+    stimulation: STIMULATION
     inhibition: [full]
     inputs: {{x: x}}
     outputs: {{v: x}}
@@ -245,6 +249,7 @@ def test_a_source_proved_always_fully_active_blocks_each_behaviour_it_inhibits(
 network: blocked
 inputs:
   x: {{range: [0, 5]}}
+  s: {{kind: activity}}
 behaviours:
   full:
     stimulation: 1
@@ -252,8 +257,8 @@ behaviours:
     outputs: {{v: 0}}
     rating: 1
     activity: iota * (x * x - x * x + 1)
-{behaviour.format(name="first")}
-{behaviour.format(name="second")}
+{behaviour.format(name="first").replace("STIMULATION", stimulation)}
+{behaviour.format(name="second").replace("STIMULATION", stimulation)}
   fuse:
     fusion: maximum
     channels: [full, first, second]
