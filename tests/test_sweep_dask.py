@@ -181,7 +181,9 @@ def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_pa
 
 
 def test_ctrl_c_keeps_the_finished_rows(scheduler, tmp_path):
-    sweep = write_sweep(tmp_path, seconds=20.0, seeds="0..1", goals=False)
+    # 20 runs: under load the test may see its two rows late, and 6 more runs (the last
+    # version) could all end before the Ctrl-C came
+    sweep = write_sweep(tmp_path, seconds=20.0, seeds="0..4", goals=False)
     out = tmp_path / "out"
     # on its local cluster, in a process group of its own as in a terminal
     process = subprocess.Popen([sys.executable, "-m", "ib2c", "sweep", str(sweep), "-o",
@@ -198,10 +200,10 @@ def test_ctrl_c_keeps_the_finished_rows(scheduler, tmp_path):
     assert "interrupted" in stderr and "--resume" in stderr
     assert "Traceback" not in stderr  # the workers leave the stop to the sweep's process
     kept = rows(out)
-    assert 2 <= len(kept) < 8
+    assert 2 <= len(kept) < 20
     indices = [int(row[0]) for row in kept]
     assert indices == sorted(set(indices))  # in run order, none twice
     assert main(["sweep", str(sweep), "-o", str(out), "--scheduler", scheduler,
                  "--resume"]) == 0
-    assert [int(row[0]) for row in rows(out)] == list(range(8))
+    assert [int(row[0]) for row in rows(out)] == list(range(20))
     assert all(row in rows(out) for row in kept)
