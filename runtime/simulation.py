@@ -62,6 +62,7 @@ class SimulationResult:
         plans: snapshots (time [s], waypoints (n, 2) [m]) of every path the controller plans,
             by module name (`ib2c.runtime.plans`), taken with the maps.
         units: the declared unit of each network input and output that has one, by name.
+        output_reached: whether the run ended on its `until_output`.
     """
 
     network: str
@@ -85,6 +86,7 @@ class SimulationResult:
     maps: dict[str, list[tuple[float, Any]]] = field(default_factory=dict)
     plans: dict[str, list[tuple[float, np.ndarray]]] = field(default_factory=dict)
     units: dict[str, str] = field(default_factory=dict)
+    output_reached: bool = False
 
     def localization_errors(self, module: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Per cycle, an estimate's position [m] and heading [rad] errors against the truth.
@@ -108,6 +110,15 @@ class SimulationResult:
     def trajectory(self) -> np.ndarray:
         """(n, 3) array of x [m], y [m], heading [rad]."""
         return np.array([p[1:] for p in self.pose]).reshape(-1, 3)
+
+
+def pose_modules(ir) -> list[str]:
+    """The sensing modules with outputs x, y and theta, in schedule order: pose estimates."""
+    from ib2c.designer.ir import ModuleIR
+
+    modules = {n.name for n in ir.nodes if isinstance(n, ModuleIR) and n.section == "sensing"
+               and {"x", "y", "theta"} <= set(n.outputs)}
+    return [name for name in ir.order if name in modules]
 
 
 def network_units(ir) -> dict[str, str]:
@@ -166,7 +177,8 @@ class Simulation:
             progress: Callable[[int, int], None] | None = None,
             stop_when_done: bool = False,
             on_cycle: Callable[[SimulationResult], None] | None = None,
-            max_collisions: int | None = None) -> SimulationResult:
+            max_collisions: int | None = None,
+            until_output: str | None = None) -> SimulationResult:
         """Simulate `seconds` of simulated time from `start` (default: the world's).
 
         Args:
@@ -179,6 +191,9 @@ class Simulation:
             on_cycle: called with the result once a cycle is recorded, before its commands are
                 applied; a live recorder may write out and clear the per-cycle lists.
             max_collisions: end early once the run has more collisions than this.
+            until_output: end early once this network output reads 0.5 or more (a mission
+                that reports its own end, such as an explorer's `explored`); the cycle that
+                reads it is the last one recorded.
         """
         backend = self.backend
         controller = self.controller
@@ -254,6 +269,9 @@ class Simulation:
             if stop_when_done and backend.world.goals and readings["goals_left"] == 0.0:
                 break
             if max_collisions is not None and backend.collisions > max_collisions:
+                break
+            if until_output is not None and outputs[until_output] >= 0.5:
+                result.output_reached = True
                 break
         _take_snapshots(result, maps, plans, backend.time)
         result.collisions = backend.collisions

@@ -12,6 +12,7 @@ relative to the sweep file's folder::
     controller: interpreter                   # or python, cpp (no monitors watched)
     seconds: 60                               # simulated time per run [s]
     stop: {goals: true, collisions: 5}        # end a run early: every goal, > 5 collisions
+                                              # (output: explored — once it reads >= 0.5)
     seeds: 0..9                               # inclusive, or a list [1, 5, 7]
     params:                                   # by qualified name, within the declared range
       v_max: 0.2:0.5:4                        # a grid lo:hi:n (n values, ends included)
@@ -121,10 +122,15 @@ ParamKey = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_.\[\]]*$", max_le
 
 
 class StopSpec(Strict):
-    """When a run ends before its `seconds`: every goal reached, more than N collisions."""
+    """When a run ends before its `seconds`.
+
+    Every goal reached, more than N collisions, or a network output at 0.5 or more (the
+    mission's own end, `explored` of an explorer).
+    """
 
     goals: bool = True
     collisions: Annotated[int, Field(ge=0, le=MAX_COUNT)] | None = None
+    output: Identifier | None = None
 
 
 class SweepSpec(Strict):

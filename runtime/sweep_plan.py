@@ -56,6 +56,7 @@ class RunTask:
         noise_seed: the seed of the run's sensor noise and random start.
         random_start: start from a free pose drawn from `noise_seed`.
         params: (qualified key, value) of every param the sweep varies.
+        until_output: end once this network output reads 0.5 or more, or None.
     """
 
     index: int
@@ -72,6 +73,7 @@ class RunTask:
     noise_seed: int
     random_start: bool
     params: tuple[tuple[str, float], ...]
+    until_output: str | None = None
 
     def replay_command(self) -> str:
         """The `ib2c sim` command that runs this run again, alone."""
@@ -85,6 +87,8 @@ class RunTask:
             words.append("--random-start")
         if self.until_goals:
             words.append("--until-goals")
+        if self.until_output is not None:
+            words += ["--until", self.until_output]
         for key, value in self.params:
             words += ["--param", f"{key}={value!r}"]
         return shlex.join(words)
@@ -127,7 +131,8 @@ def plan(spec: SweepSpec, network: str, robot: str | None) -> list[RunTask]:
                     controller=spec.controller, seconds=float(spec.seconds),
                     until_goals=spec.stop.goals, max_collisions=spec.stop.collisions,
                     seed=seed, noise_seed=derived, random_start=spec.start == "random",
-                    params=tuple(zip(keys, values, strict=True))))
+                    params=tuple(zip(keys, values, strict=True)),
+                    until_output=spec.stop.output))
     return tasks
 
 

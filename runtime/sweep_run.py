@@ -19,7 +19,12 @@ The metrics, per run:
   between the body's outline (its reach around the robot's origin) and an obstacle over the
   run [m], 0 in contact;
 - `violations`: run-time monitor violations (spec §7), with the interpreter; empty with a
-  generated controller, which watches none.
+  generated controller, which watches none;
+- in a world without goals, for a network with a pose estimate (`ib2c.runtime.coverage`):
+  `seen_free`, the world's free space its lasers have seen [%]; `map_right`, the observed cells
+  of its first map that agree with the world [%] (empty with the C++ controller, which shows no
+  maps); `final_position_error` [m] and `final_heading_error` [rad] of the estimate at the end;
+  empty otherwise. `exit` is `output` when the network's `stop: {output: NAME}` ended the run.
 """
 
 from __future__ import annotations
@@ -35,7 +40,8 @@ import numpy as np
 from ib2c.runtime.sweep_plan import RunTask
 
 METRICS = ("exit", "success", "simulated", "goals", "goals_reached", "goal_times", "distance",
-           "collisions", "min_clearance", "violations", "error")
+           "collisions", "min_clearance", "violations", "seen_free", "map_right",
+           "final_position_error", "final_heading_error", "error")
 
 
 def columns(keys: tuple[str, ...]) -> tuple[str, ...]:
@@ -114,7 +120,8 @@ def _not_run(reason: str, goals: int, message: str) -> tuple[str, ...]:
     >>> len(_not_run("start", 2, "no free pose")) == len(METRICS)
     True
     """
-    return (reason, "0", "0.0", str(goals), "0", "", "0.0", "0", "", "", message)
+    return (reason, "0", "0.0", str(goals), "0", "", "0.0", "0", "", "", "", "", "", "",
+            message)
 
 
 def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
@@ -126,7 +133,7 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.controllers import make_controller
     from ib2c.runtime.free_starts import NoFreeStart, random_start
-    from ib2c.runtime.simulation import Simulation, network_units
+    from ib2c.runtime.simulation import Simulation, network_units, pose_modules
     from ib2c.runtime.world_geometry import body_overlaps
 
     ir, robot = _loaded(task.network, task.robot)
@@ -150,11 +157,15 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     backend = make_backend(task.backend, robot, world, ir.dt)
     message = ""
     try:
+        estimates = pose_modules(ir)
+        estimate = tuple(f"{estimates[-1]}.{axis}" for axis in ("x", "y", "theta")) \
+            if estimates and not goals else ()
         simulation = Simulation(controller, backend, trace_columns=ir.trace_columns(),
-                                network=ir.name, units=network_units(ir))
+                                network=ir.name, units=network_units(ir), estimate=estimate)
         result = simulation.run(task.seconds, seed=task.noise_seed, start=start,
                                 stop_when_done=task.until_goals,
-                                max_collisions=task.max_collisions)
+                                max_collisions=task.max_collisions,
+                                until_output=task.until_output)
     except CycleError as failure:
         message, result = str(failure), None
     finally:
@@ -171,6 +182,8 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     reached = result.goals_reached
     if goals and reached == goals and task.until_goals:
         reason = "goals"
+    elif result.output_reached:
+        reason = "output"
     elif task.max_collisions is not None and result.collisions > task.max_collisions:
         reason = "collisions"
     else:
@@ -180,12 +193,25 @@ def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
            str(goals), str(reached),
            ";".join(_time(t) for t in _goal_times(result, goals, ir.dt)), _number(distance),
            str(result.collisions), _number(clearance),
-           str(len(monitor.violations)) if monitor is not None else "", "")
+           str(len(monitor.violations)) if monitor is not None else "",
+           *_exploration(result, robot, world, start), "")
     kept = ""
     if keep == "all" or (keep == "failures" and not success):
         kept = _keep_trace(result, task, robot, world, start,
                            Path(traces) / f"run-{task.index:05d}")
     return RunOutcome(row, time.perf_counter() - began, time.process_time() - began_cpu, kept)
+
+
+def _exploration(result, robot, world, start) -> tuple[str, str, str, str]:
+    """The cells `seen_free`, `map_right`, `final_position_error`, `final_heading_error`."""
+    if world.goals or not result.estimate:
+        return "", "", "", ""
+    from ib2c.runtime.coverage import exploration_figures
+
+    figures = exploration_figures(result, robot, world, tuple(start[:2]))
+    return tuple("" if math.isnan(value) else _number(value) for value in (
+        figures.seen_percent, figures.map_right_percent, figures.final_position_error,
+        figures.final_heading_error))
 
 
 def _keep_trace(result, task: RunTask, robot, world, start, folder: Path) -> str:

@@ -122,6 +122,9 @@ def configure(parser) -> None:
                         help="exit 1 when the run has more than N collisions")
     parser.add_argument("--until-goals", action="store_true",
                         help="stop once every goal of the world is reached")
+    parser.add_argument("--until", metavar="OUTPUT",
+                        help="stop once the network's output OUTPUT reads 0.5 or more: a "
+                        "mission that reports its own end (`explored` of an explorer)")
     parser.add_argument("--estimate", metavar="MODULE",
                         help="the sensing module whose x, y, theta the plots and the MCAP pose "
                         "show as the estimate (default: the last in schedule order that has "
@@ -138,11 +141,9 @@ def configure(parser) -> None:
 
 def pose_modules(ir) -> list[str]:
     """The sensing modules with outputs x, y and theta, in schedule order."""
-    from ib2c.designer.ir import ModuleIR
+    from ib2c.runtime.simulation import pose_modules as estimates
 
-    modules = {n.name for n in ir.nodes if isinstance(n, ModuleIR) and n.section == "sensing"
-               and {"x", "y", "theta"} <= set(n.outputs)}
-    return [name for name in ir.order if name in modules]
+    return estimates(ir)
 
 
 def _estimate(ir, choice: str | None) -> tuple[tuple[str, ...] | None, int]:
@@ -265,6 +266,11 @@ def run(args) -> int:
     estimate, code = _estimate(ir, args.estimate)
     if estimate is None:
         return code
+    if args.until is not None and args.until not in {o.name for o in ir.outputs}:
+        names = ", ".join(f"`{o.name}`" for o in ir.outputs)
+        print(visible(f"ib2c: --until {args.until}: not an output of `{ir.name}` (its outputs: "
+                      f"{names})"), file=sys.stderr)
+        return EXIT_USAGE
     try:
         params = parse_param_options(ir, args.param)
     except ParamValueError as error:
@@ -292,7 +298,8 @@ def run(args) -> int:
         bar = ProgressBar(f"{ir.name} ({args.backend})", enabled=False if quiet() else None)
         began = time.perf_counter()
         run_result = simulation.run(args.seconds, seed=args.seed, start=start, progress=bar,
-                                    stop_when_done=args.until_goals, on_cycle=session)
+                                    stop_when_done=args.until_goals, on_cycle=session,
+                                    until_output=args.until)
         bar.finish()
         detail(f"{len(run_result.pose)} cycles in {time.perf_counter() - began:.2f} s of wall "
                f"time on {args.backend} with the {kind} controller")
@@ -343,6 +350,12 @@ def run(args) -> int:
                   f"{math.degrees(np.nanmax(heading)):.2f}°")
     if run_result.plans:
         _report_plans(run_result, robot, world, start, travelled)
+    if run_result.maps and not world.goals and estimate:
+        from ib2c.runtime.coverage import exploration_figures
+
+        origin = start if start is not None else world.start
+        report(exploration_figures(run_result, robot, world, origin[:2]).describe(
+            estimate[0].rsplit(".", 1)[0]))
     if run_result.maps:
         from ib2c.runtime.maps import map_agreement
 

@@ -27,6 +27,7 @@
 
 #include "ib2c/math.hpp"
 #include "ib2c/skills/grid_astar.hpp"
+#include "ib2c/skills/grid_growth.hpp"
 #include "ib2c/skills/grid_wavefront.hpp"
 #include "ib2c/skills/mapping_modules.hpp"
 
@@ -173,41 +174,9 @@ struct GridPlannerModule {
     }
   }
 
-  // Grows the obstacles by the disc of robot_radius; offsets of kSpan or more never land on
-  // the grid, so the disc is cut there.
   void grow() noexcept {
-    const T radius = params.robot_radius;
-    const T d = params.resolution;
-    if (!(radius > T(0))) {
-      blocked_ = obstacles_;
-      return;
-    }
-    const T whole = std::floor(radius / d);
-    const long reach = whole < T(kSpan - 1) ? static_cast<long>(whole)
-                                               : static_cast<long>(kSpan - 1);
-    // span_[|dk|]: the largest |di| inside the disc on that row of offsets, -1 for none
-    for (long dk = 0; dk <= reach; ++dk) {
-      long span = -1;
-      while (span < reach && std::hypot(T(span + 1), T(dk)) * d <= radius) ++span;
-      span_[static_cast<std::size_t>(dk)] = span;
-    }
-    blocked_.fill(0);
-    for (std::size_t k = 0; k < Rows; ++k) {
-      for (std::size_t i = 0; i < Columns; ++i) {
-        if (obstacles_[k * Columns + i] == 0) continue;
-        for (long dk = -reach; dk <= reach; ++dk) {
-          const long span = span_[static_cast<std::size_t>(dk < 0 ? -dk : dk)];
-          const long r = static_cast<long>(k) + dk;
-          if (span < 0 || r < 0 || r >= static_cast<long>(Rows)) continue;
-          const long first = static_cast<long>(i) - span < 0 ? 0 : static_cast<long>(i) - span;
-          const long last = static_cast<long>(i) + span >= static_cast<long>(Columns)
-                                ? static_cast<long>(Columns) - 1
-                                : static_cast<long>(i) + span;
-          unsigned char* line = &blocked_[static_cast<std::size_t>(r) * Columns];
-          for (long c = first; c <= last; ++c) line[c] = 1;
-        }
-      }
-    }
+    grow_obstacles<T, Columns, Rows>(obstacles_.data(), params.robot_radius, params.resolution,
+                                     span_.data(), blocked_.data());
   }
 
   void waypoints(const GridCell* cells, std::size_t length, T goal_x, T goal_y) noexcept {

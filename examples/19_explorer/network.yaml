@@ -1,0 +1,284 @@
+# expect: clean
+# The explorer: a robot put into a building it has no map of, with no goals and no access to its
+# true pose. It localizes by scan matching (book §6.2.2: ICP against keyframe scans) on top of an
+# EKF of wheel odometry, gyro and compass, maps the building as an occupancy grid (book §5.2)
+# from the corrected pose, chooses where to go by points of interest on that grid (book §7.2.5,
+# Algorithm 7.11: the nearest frontier between explored and unexplored cells, found by flooding
+# the explored free cells, §7.2.2), plans its way there by A* (§7.1.1) and follows the plan with
+# the Ljapunov-stable path tracker (§7.3). Side clearance keeping, obstacle avoidance and safety
+# stay reactive and fuse with the tracker per degree of freedom. When no reachable frontier is
+# left the output `explored` turns 1 and the robot stops: `ib2c sim --until explored` ends
+# there and reports how much of the building the laser has seen.
+ib2c: 1
+network: explorer
+doc: Explores an unknown building - scan-matched pose, occupancy grid, frontier points of interest, A* plans, reactive safety.
+dt: 0.02
+robot: ../robots/diff_explorer.yaml
+
+inputs:
+  laser:       {unit: m, range: [0, 6], shape: [robot.sensors.laser.beams],
+                doc: "range of every laser beam, right to left"}
+  sonar:       {unit: m, range: [0, 10.5], shape: [robot.sensors.sonar.count],
+                doc: "range of every sonar of the ring, counter-clockwise from ahead"}
+  wheels:      {unit: "1", shape: [2], doc: cumulative encoder counts of the left and right wheel}
+  gyro:        {unit: rad/s, range: [-5.3, 5.3], doc: yaw rate}
+  field_x:     {unit: T, doc: magnetic field along the body x axis (compass)}
+  field_y:     {unit: T, doc: magnetic field along the body y axis (compass)}
+  bumper:      {unit: "1", range: [0, 1]}
+  start_x:     {unit: m, doc: "the pose the robot starts from, as the operator gives it"}
+  start_y:     {unit: m}
+  start_theta: {unit: rad}
+  go:          {kind: activity}
+
+params:
+  v_max: 0.35        # cruising speed [m/s]
+  w_max: 1.4         # turning rate [rad/s]
+  w_look: 0.6        # turning rate while looking round without a plan [rad/s]
+  w_follow: 0.6      # largest correction away from a wall alongside [rad/s]
+  d_halt: 0.07       # clearance of the emergency stop [m]
+  d_stop: 0.12       # clearance where forward motion has stopped [m]
+  d_slow: 0.65       # clearance where slowing down starts [m]
+  d_turn: 0.40       # clearance where turning away starts [m]
+  d_side: 0.30       # side clearance where turning away starts [m]
+  d_keep: 0.22       # side clearance kept while driving along a wall [m]
+
+sensing:
+  # ---- perception: clearances of named sectors ---------------------------------------------
+  laser_sectors:
+    skill: sensing.scan_clearances
+    inputs: {ranges: laser}
+    params:
+      first_angle: -robot.sensors.laser.field_of_view / 2
+      angle_increment: robot.sensors.laser.field_of_view / (robot.sensors.laser.beams - 1)
+      mount_x: robot.sensors.laser.pose[0]
+      mount_y: robot.sensors.laser.pose[1]
+      mount_yaw: robot.sensors.laser.pose[2]
+      body_radius: robot.body.radius
+  sonar_sectors:
+    skill: sensing.ring_clearances
+    inputs: {ranges: sonar}
+    params:
+      first_angle: robot.sensors.sonar.first_angle
+      ring_radius: robot.sensors.sonar.radius
+      body_radius: robot.body.radius
+  clearance:                   # the nearer of laser and sonar in every sector
+    skill: sensing.clearance_fusion
+    inputs: {first: laser_sectors.sectors, second: sonar_sectors.sectors}
+
+  # ---- localization: an EKF of odometry, gyro and compass, corrected by scan matching -----
+  left_wheel:
+    skill: sensing.encoder_speed
+    inputs:
+      ticks: wheels[0]
+    params: {ticks_per_revolution: robot.sensors.wheels.ticks_per_revolution,
+             wheel_radius: robot.drive.wheel_radius}
+  right_wheel:
+    skill: sensing.encoder_speed
+    inputs:
+      ticks: wheels[1]
+    params: {ticks_per_revolution: robot.sensors.wheels.ticks_per_revolution,
+             wheel_radius: robot.drive.wheel_radius}
+  wheel_odometry:
+    skill: kinematics.differential.forward
+    inputs: {left: left_wheel.wheel_speed, right: right_wheel.wheel_speed}
+    params: {track_width: robot.drive.track_width, wheel_radius: robot.drive.wheel_radius}
+  heading_fix:
+    skill: sensing.compass_heading
+    inputs: {field_x: field_x, field_y: field_y}
+    params: {declination: robot.sensors.compass.declination,
+             hard_iron_x: "robot.sensors.compass.hard_iron[0]",
+             hard_iron_y: "robot.sensors.compass.hard_iron[1]"}
+  odometry:                    # dead reckoning with gyro and compass: the prediction of ICP
+    skill: localization.ekf
+    inputs: {v: wheel_odometry.v, omega: gyro, heading: heading_fix.heading,
+             start_x: start_x, start_y: start_y, start_theta: start_theta}
+    params: {speed_sigma: 0.02, turn_rate_sigma: 0.01, heading_sigma: 0.02,
+             initial_position_sigma: 0.05, initial_heading_sigma: 0.05}
+  pose:                        # the odometry corrected by ICP against keyframe scans, at 10 Hz
+    skill: slam.scan_matcher
+    every: 5
+    inputs: {ranges: laser, x: odometry.x, y: odometry.y, theta: odometry.theta}
+    params:
+      first_angle: -robot.sensors.laser.field_of_view / 2
+      angle_increment: robot.sensors.laser.field_of_view / (robot.sensors.laser.beams - 1)
+      mount_x: robot.sensors.laser.pose[0]
+      mount_y: robot.sensors.laser.pose[1]
+      mount_yaw: robot.sensors.laser.pose[2]
+      max_range: robot.sensors.laser.max_range
+      # The EKF predicts to about a centimetre from one scan to the next: pairs farther apart
+      # than 5 cm are wrong ones, and only a tight match (5 cm RMS, 80 % of the points) is
+      # taken; keyframes every 0.25 m or 0.15 rad keep the overlap large in corridors and
+      # doorways, where a match on the last keyframe slides along the walls.
+      max_pair_distance: {value: 0.05, range: [0.02, 0.3]}
+      accept_mse: {value: 0.0025, range: [0.0001, 0.01]}
+      accept_fraction: {value: 0.8, range: [0.5, 1.0]}
+      keyframe_distance: {value: 0.25, range: [0.1, 1.0]}
+      keyframe_angle: {value: 0.15, range: [0.05, 1.0]}
+
+  # ---- mapping: the building as an occupancy grid, from the corrected pose ----------------
+  occupancy:                   # 200 × 150 cells of 5 cm: buildings up to 9.75 m × 7.25 m
+    skill: mapping.occupancy_grid
+    every: 5
+    inputs: {ranges: laser, x: pose.x, y: pose.y, theta: pose.theta}
+    params:
+      columns: 200
+      rows: 150
+      resolution: 0.05
+      origin_x: -0.25
+      origin_y: -0.25
+      max_range: robot.sensors.laser.max_range
+      first_angle: -robot.sensors.laser.field_of_view / 2
+      angle_increment: robot.sensors.laser.field_of_view / (robot.sensors.laser.beams - 1)
+      mount_x: robot.sensors.laser.pose[0]
+      mount_y: robot.sensors.laser.pose[1]
+      mount_yaw: robot.sensors.laser.pose[2]
+
+  # ---- exploration: the next point of interest, once a second ---------------------------
+  explore:
+    skill: navigation.frontier_explorer
+    every: 50
+    inputs: {occupancy: occupancy.occupancy, x: pose.x, y: pose.y}
+    params: {columns: 200, rows: 150, resolution: 0.05, origin_x: -0.25, origin_y: -0.25,
+             points: 64, clearance: 0.3, min_unknown: 3, visited_radius: 0.5, reach: 0.35,
+             choose_every: 1, patience: 3}
+  plan:                        # A* to the point of interest, waypoints 0.4 m apart
+    skill: navigation.grid_planner
+    every: 5
+    inputs: {occupancy: occupancy.occupancy, x: pose.x, y: pose.y, theta: pose.theta,
+             goal_x: explore.goal_x, goal_y: explore.goal_y}
+    params: {columns: 200, rows: 150, resolution: 0.05, origin_x: -0.25, origin_y: -0.25,
+             waypoints: 64, method: 0, robot_radius: 0.24, occupied_threshold: 0.65,
+             unknown_blocked: 0, waypoint_spacing: 0.4, waypoint_reach: 0.3, replan_every: 10,
+             goal_tolerance: 0.3}
+
+behaviours:
+  # ---- layer 1: following the plan to the point of interest --------------------------------
+  track:                       # (v, omega) onto the plan's current segment (book §7.3)
+    skill: navigation.path_tracker
+    stimulation: go
+    inhibition: [look_round, finished, slow_down, emergency_stop, avoid_left, avoid_right]
+    inputs: {x: pose.x, y: pose.y, heading: pose.theta, from_x: plan.from_x,
+             from_y: plan.from_y, to_x: plan.to_x, to_y: plan.to_y}
+    params: {path_speed: 0.3, max_speed: 0.3, min_speed: 0.05, max_rate: 1.4, lead: 0.5,
+             q0: 1.0, q1: 2.0, error_tolerance: 0.5}
+
+  look_round:                  # no plan yet (or none to this point): turn on the spot and look
+    stimulation: go
+    inhibition: [finished]
+    inputs: {found: plan.found}
+    outputs: {v: 0, omega: w_look}
+    rating: 1 - found
+    activity: iota * (1 - found)
+
+  finished:                    # nothing reachable is left to explore: stand still
+    stimulation: go
+    inputs: {done: explore.explored}
+    outputs: {v: 0, omega: 0, explored: done}
+    rating: done
+    activity: iota * done
+
+  # ---- layer 2: keeping off a wall alongside ------------------------------------------------
+  keep_left:                   # omega < 0: away from a wall on the left that comes too close
+    stimulation: go
+    inputs: {l: clearance.left}
+    outputs: {omega: "-clamp(3 * (d_keep - l), 0, w_follow)"}
+    rating: ramp(l, d_keep, d_keep - 0.1)
+    activity: iota * rating
+
+  keep_right:                  # omega > 0: away from a wall on the right
+    stimulation: go
+    inputs: {r: clearance.right}
+    outputs: {omega: "clamp(3 * (d_keep - r), 0, w_follow)"}
+    rating: ramp(r, d_keep, d_keep - 0.1)
+    activity: iota * rating
+
+  # ---- layer 3: obstacle avoidance --------------------------------------------------------
+  avoid_left:                  # omega > 0: turn away from obstacles on the right (or ahead)
+    stimulation: 1
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
+             r: clearance.right}
+    outputs: {omega: w_max}
+    rating: max(ramp(fr, d_turn, d_stop), 0.5 * ramp(r, d_side, d_halt), select(fr <= fl + 0.05, ramp(f, d_turn, d_stop), 0))
+    activity: iota * rating
+
+  avoid_right:                 # omega < 0: turn away from obstacles on the left (or ahead)
+    stimulation: 1
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
+             l: clearance.left}
+    outputs: {omega: -w_max}
+    rating: max(ramp(fl, d_turn, d_stop), 0.5 * ramp(l, d_side, d_halt), select(fr <= fl + 0.05, 0, ramp(f, d_turn, d_stop)))
+    activity: iota * rating
+
+  # ---- layer 4: safety ------------------------------------------------------------------
+  slow_down:                   # v = 0 near obstacles ahead; inhibits approaching
+    stimulation: 1
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right}
+    outputs: {v: 0}
+    rating: ramp(min(f, 2 * min(fl, fr)), d_slow, d_stop)
+    activity: iota * rating
+
+  emergency_stop:              # v = 0 at once on contact or almost-contact
+    stimulation: 1
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
+             b: bumper}
+    outputs: {v: 0}
+    rating: max(b, ramp(min(f, min(fl, fr)), d_halt + 0.03, d_halt))
+    activity: iota * rating
+
+  back_off:                    # v < 0 after a contact, if there is room behind
+    stimulation: 1
+    inputs: {f: clearance.front, b: bumper, rear: clearance.rear}
+    outputs: {v: -0.08}
+    rating: max(b, ramp(f, d_halt, 0.03))
+    activity: iota * rating * ramp(rear, 0.05, 0.3)
+
+  # ---- fallbacks: no stale command when nothing is active -----------------------------------
+  hold_speed:
+    stimulation: 1
+    outputs: {v: 0}
+    rating: 0
+    activity: 0.02 * iota
+
+  hold_heading:
+    stimulation: 1
+    outputs: {omega: 0}
+    rating: 0
+    activity: 0.05 * iota
+
+  hold_explored:               # the mission is not over until `finished` says so
+    stimulation: 1
+    outputs: {explored: 0}
+    rating: 0
+    activity: 0.02 * iota
+
+  # ---- fusion: one per degree of freedom, and the mission's end -------------------------- --------------------------------------------------
+  fuse_v:
+    fusion: weighted_average
+    channels: [track, look_round, finished, slow_down, emergency_stop, back_off, hold_speed]
+    fuse: [v]
+    stimulation: 1
+
+  fuse_omega:
+    fusion: weighted_average
+    channels: [track, look_round, finished, keep_left, keep_right, avoid_left, avoid_right,
+               hold_heading]
+    fuse: [omega]
+    stimulation: 1
+
+  fuse_explored:
+    fusion: maximum
+    channels: [finished, hold_explored]
+    fuse: [explored]
+    stimulation: 1
+
+actuation:
+  drive:                       # body command → wheel spin rates, within the motors' limit
+    skill: kinematics.differential.inverse
+    inputs: {v: fuse_v.v, omega: fuse_omega.omega}
+    params: {track_width: robot.drive.track_width, wheel_radius: robot.drive.wheel_radius,
+             max_wheel_rate: robot.limits.max_wheel_rate}
+
+outputs:
+  left:     {from: drive.left, unit: rad/s}
+  right:    {from: drive.right, unit: rad/s}
+  explored: {from: fuse_explored.explored, unit: "1", doc: 1 once no reachable frontier is left}

@@ -1,0 +1,179 @@
+"""Sensing module choosing where to explore on the occupancy grid built in the loop (§7.2.5).
+
+`navigation.frontier_explorer` reads the flat grid of `mapping.occupancy_grid` (row-major,
+element k·columns + i, probability of occupied) and the robot's position in the map frame, and
+writes the point of interest (POI) to drive to next: the nearest frontier cell the flood from
+the robot reaches through explored clear cells (see `frontiers`), away from every POI visited.
+Fed to `navigation.grid_planner` as its goal it makes a goal-free explorer: Algorithm 7.11's
+loop of checking the map, choosing a POI and driving there, run on the map the robot builds.
+
+When it chooses: on the first step, every `choose_every`-th step after, and at once when the
+robot comes within `reach` of the POI, which is then marked visited (at most `points` marks are
+kept; a new one replaces the oldest). A choice that finds no frontier writes NaN as the POI and
+`found` 0; `explored` turns 1 after `patience` such choices in a row — no reachable frontier is
+left, the mission's end — and back to 0 should a frontier appear again. A position off the grid
+or not finite keeps the last outputs and chooses nothing. Choosing allocates (the flood's
+order and the grown obstacles); the steps between choices do not.
+
+>>> grid = np.full(12, 0.2); grid[[3, 7, 11]] = 0.5   # 4 × 3 cells, the last column unknown
+>>> module = FrontierExplorerSkill({"columns": 4, "rows": 3, "points": 2, "resolution": 1.0,
+...                                 "clearance": 0.0, "visited_radius": 0.5, "reach": 0.3,
+...                                 "min_unknown": 2})
+>>> out = [0.0] * 5
+>>> module.step([grid, 0.5, 1.5], 1.0, out)
+>>> out
+[2.5, 1.5, 1.0, 0.0, 0.0]
+>>> module.step([grid, 2.4, 1.6], 1.0, out)             # reached: marked, the next one
+>>> out
+[2.5, 2.5, 1.0, 0.0, 1.0]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, MutableSequence, Sequence
+
+import numpy as np
+
+from ib2c.library import mathfn
+from ib2c.library.mapping.grid_signature import GRID_PARAMS, GRID_SIZES, GridFrame
+from ib2c.library.navigation.frontiers import (
+    classify,
+    first_frontier,
+    flood_order,
+    unknown_cells,
+)
+from ib2c.library.registry import register
+from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
+from ib2c.library.skill import Module
+
+EXPLORATION_HEADER = "ib2c/skills/exploration_modules.hpp"
+"""The C++ counterpart of the exploration skill."""
+
+POINTS = Size("points", doc="capacity of the visited marks, in POIs", range=(1, 4096))
+"""The visited marks' capacity, a template argument after the grid's sizes."""
+
+
+@register
+class FrontierExplorerSkill(Module):
+    """The next point of interest to explore, on the occupancy grid (see the module doc)."""
+
+    signature = Signature(
+        name="navigation.frontier_explorer",
+        kind=SkillKind.SENSING,
+        doc="Exploration by points of interest on the flat occupancy grid of "
+            "mapping.occupancy_grid (book §7.2.5, Algorithm 7.11, flooding §7.2.2): cells below "
+            "free_threshold are free, above occupied_threshold obstacles, unknown between; "
+            "a free cell farther than clearance from every obstacle cell is clear. A flood from "
+            "the robot's cell (8 neighbours, into clear cells, into free cells only while not "
+            "yet out in the clear) finds the nearest clear cell with at least min_unknown "
+            "unknown neighbours that lies farther than visited_radius from every POI visited: "
+            "the POI. Chooses on the first step, every choose_every-th step and when the robot "
+            "comes within reach of the POI (marked visited then). No frontier: found 0 and the "
+            "POI NaN; explored 1 after patience such choices in a row.",
+        inputs=(
+            Port("occupancy", unit="1", range=(0.0, 1.0), shape=("cells",),
+                 doc="probability that each cell is occupied, row-major (element "
+                     "k·columns + i), 0.5 never observed"),
+            Port("x", unit="m", doc="robot x in the map frame"),
+            Port("y", unit="m", doc="robot y in the map frame"),
+        ),
+        outputs=(
+            Port("goal_x", unit="m", doc="x of the POI to drive to, NaN without one"),
+            Port("goal_y", unit="m", doc="y of the POI to drive to, NaN without one"),
+            Port("found", unit="1", range=(0.0, 1.0), doc="1 while a POI is chosen, else 0"),
+            Port("explored", unit="1", range=(0.0, 1.0),
+                 doc="1 once patience choices in a row found no frontier: nothing reachable "
+                     "is left to explore"),
+            Port("visited", unit="1", range=(0.0, math.inf), doc="POIs visited so far"),
+        ),
+        params=GRID_PARAMS + (
+            Param("free_threshold", 0.45, range=(0.0, 0.5), unit="1",
+                  doc="probability of occupied below which a cell is free"),
+            Param("occupied_threshold", 0.65, range=(0.5, 1.0), unit="1",
+                  doc="probability of occupied above which a cell is an obstacle"),
+            Param("clearance", 0.3, range=(0.0, 10.0), unit="m",
+                  doc="a free cell whose centre lies within it of an obstacle cell's centre "
+                      "is not clear: no POI, and the flood keeps out once in the clear"),
+            Param("min_unknown", 3.0, range=(1.0, 8.0), unit="1",
+                  doc="unknown cells among the 8 neighbours that make a clear cell a frontier"),
+            Param("visited_radius", 0.5, range=(0.0, 100.0), unit="m",
+                  doc="no POI within it of a POI visited before"),
+            Param("reach", 0.3, range=(0.0, 100.0), unit="m",
+                  doc="the POI counts as visited once the robot is this near it"),
+            Param("choose_every", 1.0, range=(1.0, 1e6), unit="1",
+                  doc="steps from one choice to the next (reaching the POI chooses at once)"),
+            Param("patience", 3.0, range=(1.0, 1e6), unit="1",
+                  doc="choices in a row without a frontier before explored turns 1"),
+        ),
+        sizes=GRID_SIZES + (POINTS,),
+        python="ib2c.library.navigation.skills_exploration:FrontierExplorerSkill",
+        cpp_header=EXPLORATION_HEADER,
+        cpp_class="ib2c::skills::FrontierExplorerModule",
+    )
+
+    def __init__(self, params: Mapping[str, float]) -> None:
+        assert self.signature is not None
+        merged = {**self.signature.param_defaults(), **params}
+        columns, rows, capacity = (int(merged[name]) for name in ("columns", "rows", "points"))
+        self._frame = GridFrame(columns, rows)
+        self._shape = (rows, columns)
+        self._marks = np.full((capacity, 2), math.nan)
+        super().__init__(merged)
+
+    def reset(self) -> None:
+        """Forget the POI and the visited marks; the next step chooses."""
+        self._marks.fill(math.nan)
+        self._visited = 0
+        self._goal = (math.nan, math.nan)
+        self._misses = 0
+        self._steps_since_choice = 0
+
+    def step(self, inputs: Sequence, dt: float, outputs: MutableSequence) -> None:
+        """Read (occupancy, x, y); write (goal_x, goal_y, found, explored, visited)."""
+        x, y = float(inputs[1]), float(inputs[2])
+        cell = self._cell(x, y)
+        if cell is not None:
+            reached = mathfn.hypot(self._goal[0] - x, self._goal[1] - y) <= self.params["reach"]
+            if reached:
+                self._marks[self._visited % len(self._marks)] = self._goal
+                self._visited += 1
+            if self._steps_since_choice == 0 or reached:
+                self._choose(np.asarray(inputs[0], dtype=float).reshape(self._shape), cell)
+                self._steps_since_choice = 0
+            self._steps_since_choice += 1
+            if self._steps_since_choice >= self.params["choose_every"]:
+                self._steps_since_choice = 0
+        outputs[0], outputs[1] = self._goal
+        outputs[2] = 0.0 if math.isnan(self._goal[0]) else 1.0
+        outputs[3] = 1.0 if self._misses >= self.params["patience"] else 0.0
+        outputs[4] = float(self._visited)
+
+    def _cell(self, x: float, y: float) -> tuple[int, int] | None:
+        """(row, column) of a position, None off the grid or beyond 1e6 [m]."""
+        p = self.params
+        if not (abs(x) <= 1e6 and abs(y) <= 1e6):
+            return None
+        column = math.floor((x - p["origin_x"]) / p["resolution"])
+        row = math.floor((y - p["origin_y"]) / p["resolution"])
+        rows, columns = self._shape
+        return (row, column) if 0 <= row < rows and 0 <= column < columns else None
+
+    def _choose(self, probability: np.ndarray, cell: tuple[int, int]) -> None:
+        p = self.params
+        geometry = self._frame.update(p)
+        resolution = geometry.resolution
+        free, clear = classify(probability, p["free_threshold"], p["occupied_threshold"],
+                               p["clearance"], resolution)
+        marks = [(float(mx), float(my)) for mx, my in self._marks if not math.isnan(mx)]
+        unknown = unknown_cells(probability, p["free_threshold"], p["occupied_threshold"])
+        found = first_frontier(unknown, clear, flood_order(free, clear, cell),
+                               p["min_unknown"], marks, p["visited_radius"], resolution,
+                               (geometry.origin[0], geometry.origin[1]))
+        if found is None:
+            self._goal = (math.nan, math.nan)
+            self._misses += 1
+            return
+        self._misses = 0
+        self._goal = (geometry.origin[0] + (found[1] + 0.5) * resolution,
+                      geometry.origin[1] + (found[0] + 0.5) * resolution)
