@@ -175,7 +175,7 @@ def test_the_report_draws_every_param_and_pair_and_lists_the_worst_first(tmp_pat
         rows.append((str(k), "w", "0", "9", "0.0", "0.0", "0.0", repr(a), repr(b),
                      "goals" if success else "time", str(success), "9.0", "2",
                      "2" if success else "1", "1.5;3.0" if success else "1.5", "4.0",
-                     str(3 if k == 2 else 0), "0.25", "0", ""))
+                     str(3 if k == 2 else 0), "0.25", "0", "", "", "", "", ""))
     page = tmp_path / "report.html"
     write_report(page, "s", Table(table_columns, rows), {2: "ib2c sim REPLAY-OF-2"})
     text = page.read_text()

@@ -139,7 +139,8 @@ sensing:
     every: 50
     inputs: {occupancy: occupancy.occupancy, x: pose.x, y: pose.y}
     params: {columns: 200, rows: 150, resolution: 0.05, origin_x: -0.25, origin_y: -0.25,
-             points: 64, clearance: 0.3, min_unknown: 3, visited_radius: 0.5, reach: 0.35,
+             points: 64, robot_radius: 0.24, clearance: 0.3, min_unknown: 3,
+             visited_radius: 0.5, reach: 0.35,
              choose_every: 1, patience: 3}
   plan:                        # A* to the point of interest, waypoints 0.4 m apart
     skill: navigation.grid_planner

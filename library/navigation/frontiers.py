@@ -10,12 +10,17 @@ the robot through the explored free cells:
 - a cell is *free* below `free_threshold`, an *obstacle* above `occupied_threshold` and
   *unknown* otherwise: never observed (exactly ½, or NaN) or observed too little to tell — the
   ragged rim of what the laser has swept, where beams fan out, holds cells a little under ½;
-- a free cell is *clear* when no obstacle cell's centre lies within `clearance` of its centre
-  (the obstacles grown by the body's radius and a margin, §7.2.1; `grown_obstacles.dilate_grid`);
+- the robot stands on free ground: the cells of its footprint (centres within `robot_radius`
+  of its cell's centre) count as free and not unknown, whatever the map says, unless they are
+  obstacles;
+- a free cell is *passable* when no obstacle cell's centre lies within `robot_radius` of its
+  centre, and *clear* when none lies within `clearance` (the obstacles grown by the body's
+  radius, and by a margin more, §7.2.1; `grown_obstacles.dilate_grid`);
 - the flood starts at the robot's cell and steps to the 8 neighbours in the wavefront's order
-  E, S, W, N, SE, SW, NW, NE (rows growing): into a clear cell from any cell, into a free cell
-  that is not clear only from a cell that is not clear either — so a robot standing near a wall
-  gets out into the open, and once out the flood keeps its distance from the walls;
+  E, S, W, N, SE, SW, NW, NE (rows growing): into a passable cell from any cell, into a free
+  cell that is not passable only from a cell that is not passable either — so a robot standing
+  near a wall gets out into the open, and once out the flood keeps its distance from walls, as
+  the planner's grown obstacles do;
 - a *frontier* cell is a clear cell the flood reaches with at least `min_unknown` unknown cells
   among its 8 neighbours (a single cell between two laser beams far away is not a through-way);
 - the POI is the first frontier cell the flood reaches, the nearest in flood steps, that lies
@@ -23,7 +28,7 @@ the robot through the explored free cells:
   driven to whose surroundings still hold unknown cells is not chosen again).
 
 >>> grid = np.full((3, 6), 0.2); grid[:, 4:] = 0.5; grid[0, 0] = 0.9
->>> free, clear = classify(grid, 0.45, 0.65, 0.0, 1.0)
+>>> free, clear = classify(grid, 0.45, 0.65, 0.0, 1.0)     # passable and clear alike here
 >>> order = flood_order(free, clear, (1, 1))
 >>> unknown = unknown_cells(grid, 0.45, 0.65)
 >>> first_frontier(unknown, clear, order, 3, [], 1.0, 1.0, (0.0, 0.0))
@@ -61,17 +66,20 @@ def unknown_cells(probability: NDArray[np.float64], free_threshold: float,
 def classify(probability: NDArray[np.float64], free_threshold: float,
              occupied_threshold: float, clearance: float,
              resolution: float) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-    """The free cells and, of those, the clear ones (see the module doc).
+    """The free cells and, of those, the ones `clearance` away from every obstacle.
+
+    With the robot's radius for `clearance` the second are the passable cells of the module
+    doc, with the clearance of a point of interest the clear ones.
 
     Args:
         probability: (rows, columns) probability of occupied [1].
         free_threshold: a cell below it is free [1].
         occupied_threshold: a cell above it is an obstacle [1].
-        clearance: a free cell is clear when no obstacle cell's centre lies within it [m].
+        clearance: no obstacle cell's centre lies within it of a cell of the second [m].
         resolution: cell edge [m].
 
     Returns:
-        (free, clear), each (rows, columns).
+        (free, away), each (rows, columns).
 
     >>> free, clear = classify(np.array([[0.2, 0.9, 0.2, 0.2]]), 0.45, 0.65, 1.0, 1.0)
     >>> free.tolist(), clear.tolist()
@@ -84,12 +92,25 @@ def classify(probability: NDArray[np.float64], free_threshold: float,
     return free, free & ~grown
 
 
-def flood_order(free: NDArray[np.bool_], clear: NDArray[np.bool_], robot: Cell) -> list[Cell]:
+def footprint(shape: tuple[int, int], robot: Cell, radius: float,
+              resolution: float) -> NDArray[np.bool_]:
+    """The cells whose centres lie within `radius` [m] of the robot's cell's centre.
+
+    >>> footprint((3, 4), (1, 1), 1.0, 1.0).astype(int).tolist()
+    [[0, 1, 0, 0], [1, 1, 1, 0], [0, 1, 0, 0]]
+    """
+    rows, columns = np.indices(shape)
+    squared = ((rows - robot[0]) ** 2 + (columns - robot[1]) ** 2).astype(float)
+    return squared * (resolution * resolution) <= radius * radius
+
+
+def flood_order(free: NDArray[np.bool_], passable: NDArray[np.bool_],
+                robot: Cell) -> list[Cell]:
     """The cells the flood reaches from the robot's cell, in the order it reaches them.
 
     Args:
         free: (rows, columns) free cells.
-        clear: (rows, columns) clear cells (`classify`).
+        passable: (rows, columns) passable cells (`classify` with the robot's radius).
         robot: (row, column) of the robot, always reached first.
 
     Returns:
@@ -106,12 +127,12 @@ def flood_order(free: NDArray[np.bool_], clear: NDArray[np.bool_], robot: Cell) 
     queue = deque([robot])
     while queue:
         row, column = queue.popleft()
-        from_clear = bool(clear[row, column])
+        from_open = bool(passable[row, column])
         for step_row, step_column in STEPS:
             r, c = row + step_row, column + step_column
             if not (0 <= r < rows and 0 <= c < columns) or reached[r, c] or not free[r, c]:
                 continue
-            if clear[r, c] or not from_clear:
+            if passable[r, c] or not from_open:
                 reached[r, c] = True
                 order.append((r, c))
                 queue.append((r, c))

@@ -17,7 +17,8 @@ order and the grown obstacles); the steps between choices do not.
 
 >>> grid = np.full(12, 0.2); grid[[3, 7, 11]] = 0.5   # 4 × 3 cells, the last column unknown
 >>> module = FrontierExplorerSkill({"columns": 4, "rows": 3, "points": 2, "resolution": 1.0,
-...                                 "clearance": 0.0, "visited_radius": 0.5, "reach": 0.3,
+...                                 "clearance": 0.0, "robot_radius": 0.0,
+...                                 "visited_radius": 0.5, "reach": 0.3,
 ...                                 "min_unknown": 2})
 >>> out = [0.0] * 5
 >>> module.step([grid, 0.5, 1.5], 1.0, out)
@@ -41,6 +42,7 @@ from ib2c.library.navigation.frontiers import (
     classify,
     first_frontier,
     flood_order,
+    footprint,
     unknown_cells,
 )
 from ib2c.library.registry import register
@@ -63,10 +65,11 @@ class FrontierExplorerSkill(Module):
         kind=SkillKind.SENSING,
         doc="Exploration by points of interest on the flat occupancy grid of "
             "mapping.occupancy_grid (book §7.2.5, Algorithm 7.11, flooding §7.2.2): cells below "
-            "free_threshold are free, above occupied_threshold obstacles, unknown between; "
-            "a free cell farther than clearance from every obstacle cell is clear. A flood from "
-            "the robot's cell (8 neighbours, into clear cells, into free cells only while not "
-            "yet out in the clear) finds the nearest clear cell with at least min_unknown "
+            "free_threshold are free, above occupied_threshold obstacles, unknown between; the "
+            "robot's footprint (robot_radius) is free. A free cell farther than robot_radius "
+            "from every obstacle cell is passable, farther than clearance clear. A flood from "
+            "the robot's cell (8 neighbours, into passable cells, into free ones only while not "
+            "yet out in the open) finds the nearest clear cell with at least min_unknown "
             "unknown neighbours that lies farther than visited_radius from every POI visited: "
             "the POI. Chooses on the first step, every choose_every-th step and when the robot "
             "comes within reach of the POI (marked visited then). No frontier: found 0 and the "
@@ -92,9 +95,13 @@ class FrontierExplorerSkill(Module):
                   doc="probability of occupied below which a cell is free"),
             Param("occupied_threshold", 0.65, range=(0.5, 1.0), unit="1",
                   doc="probability of occupied above which a cell is an obstacle"),
+            Param("robot_radius", 0.24, range=(0.0, 10.0), unit="m",
+                  doc="the footprint counted free, and a free cell whose centre lies within it "
+                      "of an obstacle cell's centre is not passable: the flood keeps out of it "
+                      "once in the open (the planner's robot_radius)"),
             Param("clearance", 0.3, range=(0.0, 10.0), unit="m",
                   doc="a free cell whose centre lies within it of an obstacle cell's centre "
-                      "is not clear: no POI, and the flood keeps out once in the clear"),
+                      "is not clear: no POI there"),
             Param("min_unknown", 3.0, range=(1.0, 8.0), unit="1",
                   doc="unknown cells among the 8 neighbours that make a clear cell a frontier"),
             Param("visited_radius", 0.5, range=(0.0, 100.0), unit="m",
@@ -163,11 +170,17 @@ class FrontierExplorerSkill(Module):
         p = self.params
         geometry = self._frame.update(p)
         resolution = geometry.resolution
-        free, clear = classify(probability, p["free_threshold"], p["occupied_threshold"],
-                               p["clearance"], resolution)
+        thresholds = (p["free_threshold"], p["occupied_threshold"])
+        free, passable = classify(probability, *thresholds, p["robot_radius"], resolution)
+        clear = classify(probability, *thresholds, p["clearance"], resolution)[1]
+        unknown = unknown_cells(probability, *thresholds)
+        # the robot stands on free ground, whatever the laser has not yet swept under it
+        body = footprint(self._shape, cell, p["robot_radius"], resolution) & (
+            ~(probability > p["occupied_threshold"]))
+        free |= body
+        unknown &= ~body
         marks = [(float(mx), float(my)) for mx, my in self._marks if not math.isnan(mx)]
-        unknown = unknown_cells(probability, p["free_threshold"], p["occupied_threshold"])
-        found = first_frontier(unknown, clear, flood_order(free, clear, cell),
+        found = first_frontier(unknown, clear, flood_order(free, passable, cell),
                                p["min_unknown"], marks, p["visited_radius"], resolution,
                                (geometry.origin[0], geometry.origin[1]))
         if found is None:

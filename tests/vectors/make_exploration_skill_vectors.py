@@ -10,12 +10,14 @@ the frontier test counts the neighbours one by one.
 Definitions (book sections in brackets):
 - grid: columns × rows cells of edge d, element k·columns + i covering x ∈ [x₀ + i·d, …),
   y likewise with k; a cell is (row k, column i).
-- free: P < free_threshold; obstacle: P > occupied_threshold; unknown: neither.
-- clear (§7.2.1): a free cell whose centre lies farther than `clearance` from the centre of
-  every obstacle cell.
+- free: P < free_threshold; obstacle: P > occupied_threshold; unknown: neither; then every
+  cell that is no obstacle and whose centre lies within robot_radius of the robot's cell's
+  centre is free and not unknown (the robot's footprint).
+- passable, clear (§7.2.1): a cell free before the footprint was added whose centre lies
+  farther than robot_radius (clear: `clearance`) from the centre of every obstacle cell.
 - flood (§7.2.2): from the robot's cell to the 8 neighbours, over free cells; a step into a
-  cell that is not clear only from a cell that is not clear (the robot's cell counts by its
-  own kind). The flood's order: wave by wave, each wave in the order of the cells of the wave
+  cell that is not passable only from a cell that is not passable (the robot's cell counts by
+  its own kind). The flood's order: wave by wave, each wave in the order of the cells of the wave
   before it that reach it first, then of the neighbour order E, S, W, N, SE, SW, NW, NE.
 - frontier (§7.2.5): a clear cell the flood reaches with at least min_unknown unknown cells
   among its 8 neighbours, whose centre lies farther than visited_radius from every mark.
@@ -68,8 +70,25 @@ def grid_from_text(lines, free, wall):
     return probability
 
 
-def kinds(probability, columns, rows, params):
-    """(free, clear, unknown) sets of (k, i) cells by the definitions above."""
+def away_from(cells, obstacles, radius, d):
+    """The cells whose centres lie farther than `radius` from every obstacle cell's centre."""
+    kept = set()
+    for cell in cells:
+        near = False
+        for obstacle in obstacles:
+            distance = math.hypot(cell[0] - obstacle[0], cell[1] - obstacle[1]) * d
+            if radius > 0.0:
+                clear_of(distance, radius, "cell centre at a radius")
+            if distance <= radius if radius > 0.0 else obstacle == cell:
+                near = True
+                break
+        if not near:
+            kept.add(cell)
+    return kept
+
+
+def kinds(probability, columns, rows, params, robot):
+    """(free, passable, clear, unknown) sets of (k, i) cells by the definitions above."""
     free, obstacles, unknown = set(), set(), set()
     for k in range(rows):
         for i in range(columns):
@@ -82,23 +101,21 @@ def kinds(probability, columns, rows, params):
                 obstacles.add((k, i))
             if not p < params["free_threshold"] and not p > params["occupied_threshold"]:
                 unknown.add((k, i))
-    d, radius = params["resolution"], params["clearance"]
-    clear = set()
-    for cell in free:
-        near = False
-        for obstacle in obstacles:
-            distance = math.hypot(cell[0] - obstacle[0], cell[1] - obstacle[1]) * d
-            if radius > 0.0:
-                clear_of(distance, radius, "cell centre at the clearance")
-            if distance <= radius if radius > 0.0 else obstacle == cell:
-                near = True
-                break
-        if not near:
-            clear.add(cell)
-    return free, clear, unknown
+    d = params["resolution"]
+    passable = away_from(free, obstacles, params["robot_radius"], d)
+    clear = away_from(free, obstacles, params["clearance"], d)
+    for k in range(rows):
+        for i in range(columns):
+            distance = math.hypot(k - robot[0], i - robot[1]) * d
+            if params["robot_radius"] > 0.0:  # 0 ≤ 0 of the robot's own cell is exact
+                clear_of(distance, params["robot_radius"], "cell centre at the footprint's rim")
+            if distance <= params["robot_radius"] and (k, i) not in obstacles:
+                free.add((k, i))
+                unknown.discard((k, i))
+    return free, passable, clear, unknown
 
 
-def flood_order(robot, free, clear, columns, rows):
+def flood_order(robot, free, passable, columns, rows):
     """The cells in the order the flood reaches them, wave by wave: each wave in the order of
     the cells of the wave before it that reach it first, then of the neighbour order."""
     order = [robot]
@@ -113,7 +130,7 @@ def flood_order(robot, free, clear, columns, rows):
                     continue
                 if not (0 <= cell[0] < rows and 0 <= cell[1] < columns):
                     continue
-                if cell in clear or (k, i) not in clear:
+                if cell in passable or (k, i) not in passable:
                     reached.add(cell)
                     new.append(cell)
         order += new
@@ -128,8 +145,8 @@ def choose(probability, position, marks, params, columns, rows):
     clear_of(u, float(round(u)), "x on a cell border")
     clear_of(v, float(round(v)), "y on a cell border")
     robot = (math.floor(v), math.floor(u))
-    free, clear, unknown = kinds(probability, columns, rows, params)
-    for cell in flood_order(robot, free, clear, columns, rows):
+    free, passable, clear, unknown = kinds(probability, columns, rows, params, robot)
+    for cell in flood_order(robot, free, passable, columns, rows):
         if cell not in clear:
             continue
         if sum((cell[0] + dk, cell[1] + di) in unknown for dk, di in AROUND) < \
@@ -191,7 +208,7 @@ def run_case(name, params, grid, capacity, positions, grids=None):
 def explorer_params(grid, **changes):
     params = {"origin_x": grid["origin_x"], "origin_y": grid["origin_y"],
               "resolution": grid["resolution"], "free_threshold": 0.45,
-              "occupied_threshold": 0.65, "clearance": 0.0, "min_unknown": 3.0,
+              "occupied_threshold": 0.65, "robot_radius": 0.0, "clearance": 0.0, "min_unknown": 3.0,
               "visited_radius": 0.3, "reach": 0.2, "choose_every": 2.0, "patience": 2.0}
     params.update(changes)
     return params
@@ -224,8 +241,8 @@ def make_cases():
     cases.append(run_case("nearest frontier in the open, chosen every second step",
                           explorer_params(house), house, 4, walk))
     cases.append(run_case("clearance 0.25 m: the flood leaves the wall and keeps away from it",
-                          explorer_params(house, clearance=0.25, choose_every=1.0,
-                                          min_unknown=2.0),
+                          explorer_params(house, clearance=0.25, robot_radius=0.25,
+                                          choose_every=1.0, min_unknown=2.0),
                           house, 4, [at(6.5, 3.4), at(5.6, 1.5), at(9.5, 4.4), at(1.5, 6.5)]))
     # the robot reaches each point of interest in turn; one mark kept, so the first point's
     # surroundings come back once the second is marked; then the map is explored
@@ -236,6 +253,16 @@ def make_cases():
                           house, 1, [at(10.5, 2.5), at(11.55, 3.55), at(9.4, 5.4),
                                      at(9.4, 5.4), at(9.4, 5.4), at(9.4, 5.4)],
                           grids=[house["probability"]] * 3 + [explored] * 3))
+    # the laser has not swept the ground under the robot: without its footprint the flood
+    # would stop at its own cell
+    unswept = list(house["probability"])
+    for k in (1, 2, 3):
+        for i in (1, 2, 3):
+            unswept[k * 16 + i] = 0.5
+    cases.append(run_case("unswept ground under the robot: the footprint counts free",
+                          explorer_params(house, robot_radius=0.25, clearance=0.25,
+                                          choose_every=1.0),
+                          house, 4, [at(2.3, 2.6), at(2.4, 2.5)], grids=[unswept] * 2))
     cases.append(run_case("off the grid or unknown: nothing chosen, the last outputs kept",
                           explorer_params(house, choose_every=1.0),
                           house, 4, [at(2.3, 2.6), (NAN, 0.4), (-3.0, 0.4), at(7.3, 3.6)]))

@@ -7,12 +7,14 @@
 //   - the grid is Columns x Rows cells of edge `resolution`, row-major: element k*Columns + i
 //     covers x in [origin_x + i d, origin_x + (i+1) d), y likewise with k;
 //   - a cell is free below free_threshold, an obstacle above occupied_threshold, unknown
-//     otherwise (NaN included); a free cell is clear when no obstacle cell's centre lies
-//     within `clearance` of its centre (grid_growth.hpp);
+//     otherwise (NaN included); the cells whose centres lie within robot_radius of the robot's
+//     cell's centre are free and not unknown unless they are obstacles; a free cell is
+//     passable when no obstacle cell's centre lies within robot_radius of its centre, clear
+//     when none lies within `clearance` (grid_growth.hpp);
 //   - the flood runs breadth first from the robot's cell over free cells, neighbours in the
 //     order E, S, W, N, SE, SW, NW, NE along (row, column) = (0,1), (1,0), (0,-1), (-1,0),
-//     (1,1), (1,-1), (-1,-1), (-1,1); into a clear cell from any cell, into a cell that is not
-//     clear only from one that is not clear either;
+//     (1,1), (1,-1), (-1,-1), (-1,1); into a passable cell from any cell, into a cell that is
+//     not passable only from one that is not passable either;
 //   - the point of interest is the first cell the flood reaches that is clear, has at least
 //     min_unknown unknown cells among its 8 neighbours and lies farther than visited_radius
 //     from every visited mark.
@@ -45,7 +47,8 @@ struct FrontierExplorerModule {
   struct Params : mapping::GridPlacement<T> {
     T free_threshold = T(0.45);     // [1]
     T occupied_threshold = T(0.65); // [1]
-    T clearance = T(0.3);           // [m]
+    T robot_radius = T(0.24);       // footprint and passable cells [m]
+    T clearance = T(0.3);           // clear cells [m]
     T min_unknown = T(3);           // unknown neighbours of a frontier cell [1]
     T visited_radius = T(0.5);      // no POI this near a visited one [m]
     T reach = T(0.3);               // the POI is visited this near [m]
@@ -102,19 +105,38 @@ struct FrontierExplorerModule {
     return index >= T(0) && index < T(extent) ? static_cast<long>(index) : -1L;
   }
 
-  bool unknown(T probability) const noexcept {
+  /// Whether a cell's centre lies within robot_radius of the robot's cell's centre.
+  bool on_body(long row, long column) const noexcept {
+    const long dr = row - robot_row_;
+    const long dc = column - robot_column_;
+    return T(dr * dr + dc * dc) * (params.resolution * params.resolution) <=
+           params.robot_radius * params.robot_radius;
+  }
+
+  bool unknown(const Inputs& in, long row, long column) const noexcept {
+    const T probability = in[static_cast<std::size_t>(row) * Columns +
+                             static_cast<std::size_t>(column)];
+    if (!(probability > params.occupied_threshold) && on_body(row, column)) return false;
     return !(probability < params.free_threshold || probability > params.occupied_threshold);
   }
 
+  // free_, then passable_ and clear_ (each first the grown obstacles), the body made free last
   void classify(const Inputs& in) noexcept {
     for (std::size_t cell = 0; cell < Cells; ++cell) {
       free_[cell] = in[cell] < params.free_threshold ? 1 : 0;
       obstacles_[cell] = in[cell] > params.occupied_threshold ? 1 : 0;
     }
+    grow_obstacles<T, Columns, Rows>(obstacles_.data(), params.robot_radius, params.resolution,
+                                     span_.data(), passable_.data());
     grow_obstacles<T, Columns, Rows>(obstacles_.data(), params.clearance, params.resolution,
                                      span_.data(), clear_.data());
-    for (std::size_t cell = 0; cell < Cells; ++cell)
+    for (std::size_t cell = 0; cell < Cells; ++cell) {
+      passable_[cell] = free_[cell] && !passable_[cell] ? 1 : 0;
       clear_[cell] = free_[cell] && !clear_[cell] ? 1 : 0;
+      if (!obstacles_[cell] && on_body(static_cast<long>(cell / Columns),
+                                       static_cast<long>(cell % Columns)))
+        free_[cell] = 1;
+    }
   }
 
   /// Whether a cell reached by the flood is the point of interest.
@@ -128,8 +150,7 @@ struct FrontierExplorerModule {
       const long c = column + step[1];
       if (r < 0 || r >= static_cast<long>(Rows) || c < 0 || c >= static_cast<long>(Columns))
         continue;
-      if (unknown(in[static_cast<std::size_t>(r) * Columns + static_cast<std::size_t>(c)]))
-        ++around;
+      if (unknown(in, r, c)) ++around;
     }
     if (T(around) < params.min_unknown) return false;
     const T x = params.origin_x + (T(column) + T(0.5)) * params.resolution;
@@ -145,6 +166,8 @@ struct FrontierExplorerModule {
   }
 
   void choose(const Inputs& in, std::size_t robot) noexcept {
+    robot_row_ = static_cast<long>(robot / Columns);
+    robot_column_ = static_cast<long>(robot % Columns);
     classify(in);
     reached_.fill(0);
     std::size_t head = 0;
@@ -156,7 +179,7 @@ struct FrontierExplorerModule {
       const std::size_t cell = queue_[head++];
       const long row = static_cast<long>(cell / Columns);
       const long column = static_cast<long>(cell % Columns);
-      const bool from_clear = clear_[cell] != 0;
+      const bool from_open = passable_[cell] != 0;
       for (const auto& step : kSteps) {
         const long r = row + step[0];
         const long c = column + step[1];
@@ -164,7 +187,7 @@ struct FrontierExplorerModule {
           continue;
         const std::size_t next = static_cast<std::size_t>(r) * Columns +
                                  static_cast<std::size_t>(c);
-        if (reached_[next] || !free_[next] || !(clear_[next] || !from_clear)) continue;
+        if (reached_[next] || !free_[next] || !(passable_[next] || !from_open)) continue;
         reached_[next] = 1;
         queue_[tail++] = static_cast<std::uint32_t>(next);
         if (chosen(in, next)) {
@@ -187,12 +210,15 @@ struct FrontierExplorerModule {
 
   std::array<unsigned char, Cells> free_{};
   std::array<unsigned char, Cells> obstacles_{};
-  std::array<unsigned char, Cells> clear_{};  // grown obstacles first, then the clear cells
+  std::array<unsigned char, Cells> passable_{};
+  std::array<unsigned char, Cells> clear_{};
   std::array<unsigned char, Cells> reached_{};
   std::array<std::uint32_t, Cells> queue_{};
   std::array<long, kSpan> span_{};
   std::array<T, Points> marks_x_{};
   std::array<T, Points> marks_y_{};
+  long robot_row_ = 0;
+  long robot_column_ = 0;
   std::size_t visited_ = 0;
   std::size_t misses_ = 0;
   std::size_t steps_since_choice_ = 0;
