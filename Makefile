@@ -41,14 +41,15 @@ lint: setup
 
 # The flagship: check it, draw it, generate Python and C++ controllers, simulate it headless on
 # pymunk (trace, MCAP and plots in out/flagship/), then replay the simulated inputs through the
-# compiled C++ controller and require it to reproduce the interpreter's trace. Then the same tour
-# on badly calibrated wheel odometry corrected by scan matching, with an occupancy grid on each
-# pose (maps as PNG and foxglove.Grid in out/scan_matching/), replayed through its C++ controller
-# too: ICP's nearest neighbours and sums agree between the languages to 1e-9, not to the bit.
+# compiled C++ controller and require it to reproduce the interpreter's trace. Then the explorer:
+# put into an office it has no map of, it localizes by scan matching, maps, chooses frontiers and
+# plans until no reachable frontier is left (map, trajectory and trace in out/explorer/); its run
+# is replayed through its C++ controller too: ICP's nearest neighbours and sums agree between the
+# languages to 1e-9, not to the bit.
 FLAGSHIP := examples/05_flagship_explorer/network.yaml
 DEMO_OUT := out/flagship
-SLAM := examples/07_scan_matching/network.yaml
-SLAM_OUT := out/scan_matching
+EXPLORER := examples/19_explorer/network.yaml
+EXPLORER_OUT := out/explorer
 
 demo: setup
 	$(BIN)/ib2c check $(FLAGSHIP)
@@ -63,17 +64,17 @@ demo: setup
 	$(DEMO_OUT)/cpp/build/flagship_explorer < $(DEMO_OUT)/inputs.csv > $(DEMO_OUT)/cpp_trace.csv
 	$(BIN)/ib2c trace $(FLAGSHIP) --inputs $(DEMO_OUT)/inputs.csv -o $(DEMO_OUT)/replay.csv \
 	    --expect $(DEMO_OUT)/cpp_trace.csv --tolerance 1e-12
-	$(BIN)/ib2c check $(SLAM)
-	$(BIN)/ib2c generate $(SLAM) --lang cpp -o $(SLAM_OUT)/cpp
-	cmake -S $(SLAM_OUT)/cpp -B $(SLAM_OUT)/cpp/build -DCMAKE_BUILD_TYPE=Release > /dev/null
-	cmake --build $(SLAM_OUT)/cpp/build -j $(JOBS) > /dev/null
-	$(BIN)/ib2c sim $(SLAM) --world examples/worlds/two_rooms.yaml --seconds 120 \
-	    --until-goals --max-collisions 0 -o $(SLAM_OUT)
-	$(SLAM_OUT)/cpp/build/scan_matching_explorer < $(SLAM_OUT)/inputs.csv > $(SLAM_OUT)/cpp_trace.csv
-	$(BIN)/ib2c trace $(SLAM) --inputs $(SLAM_OUT)/inputs.csv -o $(SLAM_OUT)/replay.csv \
-	    --expect $(SLAM_OUT)/cpp_trace.csv --tolerance 1e-9
+	$(BIN)/ib2c check $(EXPLORER)
+	$(BIN)/ib2c generate $(EXPLORER) --lang cpp -o $(EXPLORER_OUT)/cpp
+	cmake -S $(EXPLORER_OUT)/cpp -B $(EXPLORER_OUT)/cpp/build -DCMAKE_BUILD_TYPE=Release > /dev/null
+	cmake --build $(EXPLORER_OUT)/cpp/build -j $(JOBS) > /dev/null
+	$(BIN)/ib2c sim $(EXPLORER) --world examples/worlds/office.yaml --seconds 500 \
+	    --until explored --max-collisions 0 -o $(EXPLORER_OUT)
+	$(EXPLORER_OUT)/cpp/build/explorer < $(EXPLORER_OUT)/inputs.csv > $(EXPLORER_OUT)/cpp_trace.csv
+	$(BIN)/ib2c trace $(EXPLORER) --inputs $(EXPLORER_OUT)/inputs.csv \
+	    -o $(EXPLORER_OUT)/replay.csv --expect $(EXPLORER_OUT)/cpp_trace.csv --tolerance 1e-9
 	@echo "demo: results in $(DEMO_OUT)/ (trajectory.png, behaviours.png, graph.svg, trace.mcap)"
-	@echo "      and $(SLAM_OUT)/ (map_map_odometry.png, map_map_corrected.png, trace.mcap)"
+	@echo "      and $(EXPLORER_OUT)/ (map_occupancy.png, trajectory.png, trace.mcap)"
 
 bench: setup
 	$(BIN)/python -m bench.bench_cycle

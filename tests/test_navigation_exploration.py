@@ -68,8 +68,9 @@ def test_the_flood_leaves_a_walls_clearance_but_does_not_enter_it():
     grid[2, 4] = 0.3
     free, clear = classify(grid, 0.45, 0.65, 1.0, 1.0)
     assert not clear[2, 4] and clear[0, 4] and clear[4, 4]
-    assert (0, 4) not in flood_order(free, clear, (4, 4))
-    from_gap = flood_order(free, clear, (2, 4))  # standing in the gap it gets out either way
+    assert (0, 4) not in {tuple(cell) for cell in flood_order(free, clear, (4, 4)).tolist()}
+    from_gap = {tuple(cell) for cell in flood_order(free, clear, (2, 4)).tolist()}
+    # standing in the gap it gets out either way
     assert (0, 4) in from_gap and (4, 4) in from_gap
 
 

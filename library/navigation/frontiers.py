@@ -39,8 +39,6 @@ the robot through the explored free cells:
 
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -105,8 +103,12 @@ def footprint(shape: tuple[int, int], robot: Cell, radius: float,
 
 
 def flood_order(free: NDArray[np.bool_], passable: NDArray[np.bool_],
-                robot: Cell) -> list[Cell]:
+                robot: Cell) -> NDArray[np.int64]:
     """The cells the flood reaches from the robot's cell, in the order it reaches them.
+
+    Breadth first, a whole wave per numpy step: the candidates of a wave are its cells' 8
+    neighbours, cell by cell in the wave's order and per cell in the neighbour order, and each
+    cell reached is kept where it occurs first — the order of a first-in first-out queue.
 
     Args:
         free: (rows, columns) free cells.
@@ -114,41 +116,47 @@ def flood_order(free: NDArray[np.bool_], passable: NDArray[np.bool_],
         robot: (row, column) of the robot, always reached first.
 
     Returns:
-        (row, column) cells, the robot's first.
+        (n, 2) (row, column) cells, the robot's first.
 
     >>> free = np.array([[True, False, True], [True, True, True]])
-    >>> flood_order(free, free, (0, 0))
-    [(0, 0), (1, 0), (1, 1), (1, 2), (0, 2)]
+    >>> flood_order(free, free, (0, 0)).tolist()
+    [[0, 0], [1, 0], [1, 1], [1, 2], [0, 2]]
     """
     rows, columns = free.shape
-    reached = np.zeros((rows, columns), dtype=bool)
-    reached[robot] = True
-    order = [robot]
-    queue = deque([robot])
-    while queue:
-        row, column = queue.popleft()
-        from_open = bool(passable[row, column])
-        for step_row, step_column in STEPS:
-            r, c = row + step_row, column + step_column
-            if not (0 <= r < rows and 0 <= c < columns) or reached[r, c] or not free[r, c]:
-                continue
-            if passable[r, c] or not from_open:
-                reached[r, c] = True
-                order.append((r, c))
-                queue.append((r, c))
-    return order
+    # a frame of blocked cells spares the bounds tests
+    framed_free = np.pad(free, 1).ravel()
+    framed_open = np.pad(passable, 1).ravel()
+    width = columns + 2
+    offsets = np.array([dr * width + dc for dr, dc in STEPS], dtype=np.int64)
+    reached = np.zeros(framed_free.size, dtype=bool)
+    start = (robot[0] + 1) * width + robot[1] + 1
+    reached[start] = True
+    wave = np.array([start], dtype=np.int64)
+    waves = [wave]
+    while len(wave):
+        candidates = (wave[:, None] + offsets[None, :]).ravel()
+        from_open = np.repeat(framed_open[wave], len(offsets))
+        allowed = framed_free[candidates] & ~reached[candidates] & (
+            framed_open[candidates] | ~from_open)
+        candidates = candidates[allowed]
+        _, first = np.unique(candidates, return_index=True)
+        wave = candidates[np.sort(first)]
+        reached[wave] = True
+        waves.append(wave)
+    order = np.concatenate(waves)
+    return np.column_stack((order // width - 1, order % width - 1))
 
 
 def first_frontier(unknown: NDArray[np.bool_], clear: NDArray[np.bool_],
-                   order: list[Cell], min_unknown: float, visited: list[tuple[float, float]],
-                   visited_radius: float, resolution: float,
-                   origin: tuple[float, float]) -> Cell | None:
+                   order: NDArray[np.int64], min_unknown: float,
+                   visited: list[tuple[float, float]], visited_radius: float,
+                   resolution: float, origin: tuple[float, float]) -> Cell | None:
     """The first frontier cell of the flood away from every visited POI, or None.
 
     Args:
         unknown: (rows, columns) unknown cells (`unknown_cells`).
         clear: (rows, columns) clear cells (`classify`).
-        order: the flood's cells (`flood_order`).
+        order: the flood's (row, column) cells (`flood_order`).
         min_unknown: unknown cells among the 8 neighbours that make a frontier cell.
         visited: (x [m], y [m]) of the POIs visited.
         visited_radius: a cell whose centre lies within it of a visited POI is not chosen [m].
@@ -162,13 +170,12 @@ def first_frontier(unknown: NDArray[np.bool_], clear: NDArray[np.bool_],
     rows, columns = unknown.shape
     around = sum(padded[1 + dr:1 + dr + rows, 1 + dc:1 + dc + columns].astype(np.int64)
                  for dr, dc in STEPS)
+    row, column = order[:, 0], order[:, 1]
+    chosen = clear[row, column] & (around[row, column] >= min_unknown)
+    x = origin[0] + (column + 0.5) * resolution
+    y = origin[1] + (row + 0.5) * resolution
     limit = visited_radius * visited_radius
-    for row, column in order:
-        if not clear[row, column] or around[row, column] < min_unknown:
-            continue
-        x = origin[0] + (column + 0.5) * resolution
-        y = origin[1] + (row + 0.5) * resolution
-        if any((x - vx) * (x - vx) + (y - vy) * (y - vy) <= limit for vx, vy in visited):
-            continue
-        return row, column
-    return None
+    for vx, vy in visited:
+        chosen &= ~((x - vx) * (x - vx) + (y - vy) * (y - vy) <= limit)
+    found = np.flatnonzero(chosen)
+    return (int(row[found[0]]), int(column[found[0]])) if len(found) else None
