@@ -208,10 +208,11 @@ def _exploration(result, robot, world, start) -> tuple[str, str, str, str]:
         return "", "", "", ""
     from ib2c.runtime.coverage import exploration_figures
 
-    figures = exploration_figures(result, robot, world, tuple(start[:2]))
-    return tuple("" if math.isnan(value) else _number(value) for value in (
+    figures = exploration_figures(result, robot, world, (start[0], start[1]))
+    seen, right, position, heading = ("" if math.isnan(value) else _number(value) for value in (
         figures.seen_percent, figures.map_right_percent, figures.final_position_error,
         figures.final_heading_error))
+    return seen, right, position, heading
 
 
 def _keep_trace(result, task: RunTask, robot, world, start, folder: Path) -> str:

@@ -17,7 +17,7 @@ EXAMPLES = sorted(str(p) for p in Path("examples").glob("[0-9]*/network.yaml"))
 
 def test_the_ladder_has_every_rung():
     assert [Path(p).parent.name[:2] for p in EXAMPLES] == ["01", "02", "03", "04", "05", "06",
-                                                          "07", "08", "09"]
+                                                          "07", "08", "09", "19"]
 
 
 @pytest.mark.parametrize("path", EXAMPLES)

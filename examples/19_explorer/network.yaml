@@ -1,17 +1,17 @@
 # expect: clean
 # The explorer: a robot put into a building it has no map of, with no goals and no access to its
-# true pose. It localizes by scan matching (book §6.2.2: ICP against keyframe scans) on top of an
-# EKF of wheel odometry, gyro and compass, maps the building as an occupancy grid (book §5.2)
-# from the corrected pose, chooses where to go by points of interest on that grid (book §7.2.5,
-# Algorithm 7.11: the nearest frontier between explored and unexplored cells, found by flooding
-# the explored free cells, §7.2.2), plans its way there by A* (§7.1.1) and follows the plan with
-# the Ljapunov-stable path tracker (§7.3). Side clearance keeping, obstacle avoidance and safety
-# stay reactive and fuse with the tracker per degree of freedom. When no reachable frontier is
+# true pose. It localizes by an EKF of wheel odometry, gyro and compass, maps the building as an
+# occupancy grid (book §5.2) from that estimate, chooses where to go by points of interest on
+# the grid (book §7.2.5, Algorithm 7.11: the nearest frontier between explored and unexplored
+# cells, found by flooding the explored free cells, §7.2.2), plans its way there by A* (§7.1.1)
+# and follows the plan with the Ljapunov-stable path tracker (§7.3). Turning towards the plan,
+# side clearance keeping, obstacle avoidance and safety stay reactive and fuse with the tracker
+# per degree of freedom. When no reachable frontier is
 # left the output `explored` turns 1 and the robot stops: `ib2c sim --until explored` ends
 # there and reports how much of the building the laser has seen.
 ib2c: 1
 network: explorer
-doc: Explores an unknown building - scan-matched pose, occupancy grid, frontier points of interest, A* plans, reactive safety.
+doc: Explores an unknown building - EKF pose, occupancy grid, frontier points of interest, A* plans, reactive safety.
 dt: 0.02
 robot: ../robots/diff_explorer.yaml
 
@@ -65,7 +65,9 @@ sensing:
     skill: sensing.clearance_fusion
     inputs: {first: laser_sectors.sectors, second: sonar_sectors.sectors}
 
-  # ---- localization: an EKF of odometry, gyro and compass, corrected by scan matching -----
+  # ---- localization: an EKF of wheel odometry, gyro and compass --------------------------
+  # (`slam.scan_matcher` on top of it, as in 07, made the pose worse in these buildings: see
+  # the README)
   left_wheel:
     skill: sensing.encoder_speed
     inputs:
@@ -88,34 +90,13 @@ sensing:
     params: {declination: robot.sensors.compass.declination,
              hard_iron_x: "robot.sensors.compass.hard_iron[0]",
              hard_iron_y: "robot.sensors.compass.hard_iron[1]"}
-  odometry:                    # dead reckoning with gyro and compass: the prediction of ICP
+  pose:                        # odometry, gyro and compass in an EKF (book §4.3, §6.1)
     skill: localization.ekf
     inputs: {v: wheel_odometry.v, omega: gyro, heading: heading_fix.heading,
              start_x: start_x, start_y: start_y, start_theta: start_theta}
     params: {speed_sigma: 0.02, turn_rate_sigma: 0.01, heading_sigma: 0.02,
              initial_position_sigma: 0.05, initial_heading_sigma: 0.05}
-  pose:                        # the odometry corrected by ICP against keyframe scans, at 10 Hz
-    skill: slam.scan_matcher
-    every: 5
-    inputs: {ranges: laser, x: odometry.x, y: odometry.y, theta: odometry.theta}
-    params:
-      first_angle: -robot.sensors.laser.field_of_view / 2
-      angle_increment: robot.sensors.laser.field_of_view / (robot.sensors.laser.beams - 1)
-      mount_x: robot.sensors.laser.pose[0]
-      mount_y: robot.sensors.laser.pose[1]
-      mount_yaw: robot.sensors.laser.pose[2]
-      max_range: robot.sensors.laser.max_range
-      # The EKF predicts to about a centimetre from one scan to the next: pairs farther apart
-      # than 5 cm are wrong ones, and only a tight match (5 cm RMS, 80 % of the points) is
-      # taken; keyframes every 0.25 m or 0.15 rad keep the overlap large in corridors and
-      # doorways, where a match on the last keyframe slides along the walls.
-      max_pair_distance: {value: 0.05, range: [0.02, 0.3]}
-      accept_mse: {value: 0.0025, range: [0.0001, 0.01]}
-      accept_fraction: {value: 0.8, range: [0.5, 1.0]}
-      keyframe_distance: {value: 0.25, range: [0.1, 1.0]}
-      keyframe_angle: {value: 0.15, range: [0.05, 1.0]}
-
-  # ---- mapping: the building as an occupancy grid, from the corrected pose ----------------
+  # ---- mapping: the building as an occupancy grid, from the estimated pose ----------------
   occupancy:                   # 200 × 150 cells of 5 cm: buildings up to 9.75 m × 7.25 m
     skill: mapping.occupancy_grid
     every: 5
@@ -157,11 +138,20 @@ behaviours:
   track:                       # (v, omega) onto the plan's current segment (book §7.3)
     skill: navigation.path_tracker
     stimulation: go
-    inhibition: [look_round, finished, slow_down, emergency_stop, avoid_left, avoid_right]
+    inhibition: [face_plan, look_round, finished, slow_down, emergency_stop, avoid_left,
+                 avoid_right]
     inputs: {x: pose.x, y: pose.y, heading: pose.theta, from_x: plan.from_x,
              from_y: plan.from_y, to_x: plan.to_x, to_y: plan.to_y}
     params: {path_speed: 0.3, max_speed: 0.3, min_speed: 0.05, max_rate: 1.4, lead: 0.5,
              q0: 1.0, q1: 2.0, error_tolerance: 0.5}
+
+  face_plan:                   # v = 0: turn on the spot towards a waypoint far off the heading
+    stimulation: go
+    inhibition: [finished, avoid_left, avoid_right, keep_left, keep_right]
+    inputs: {b: plan.bearing, found: plan.found}
+    outputs: {v: 0, omega: "clamp(2 * b, -w_max, w_max)"}
+    rating: ramp(abs(b), 0.6, 1.4)
+    activity: iota * rating * found
 
   look_round:                  # no plan yet (or none to this point): turn on the spot and look
     stimulation: go
@@ -252,17 +242,18 @@ behaviours:
     rating: 0
     activity: 0.02 * iota
 
-  # ---- fusion: one per degree of freedom, and the mission's end -------------------------- --------------------------------------------------
+  # ---- fusion: one per degree of freedom, and the mission's end ---------------------------
   fuse_v:
     fusion: weighted_average
-    channels: [track, look_round, finished, slow_down, emergency_stop, back_off, hold_speed]
+    channels: [track, face_plan, look_round, finished, slow_down, emergency_stop, back_off,
+               hold_speed]
     fuse: [v]
     stimulation: 1
 
   fuse_omega:
     fusion: weighted_average
-    channels: [track, look_round, finished, keep_left, keep_right, avoid_left, avoid_right,
-               hold_heading]
+    channels: [track, face_plan, look_round, finished, keep_left, keep_right, avoid_left,
+               avoid_right, hold_heading]
     fuse: [omega]
     stimulation: 1
 

@@ -168,8 +168,9 @@ def first_frontier(unknown: NDArray[np.bool_], clear: NDArray[np.bool_],
     """
     padded = np.pad(unknown, 1)
     rows, columns = unknown.shape
-    around = sum(padded[1 + dr:1 + dr + rows, 1 + dc:1 + dc + columns].astype(np.int64)
-                 for dr, dc in STEPS)
+    around = np.zeros((rows, columns), dtype=np.int64)
+    for dr, dc in STEPS:
+        around += padded[1 + dr:1 + dr + rows, 1 + dc:1 + dc + columns]
     row, column = order[:, 0], order[:, 1]
     chosen = clear[row, column] & (around[row, column] >= min_unknown)
     x = origin[0] + (column + 0.5) * resolution
