@@ -148,10 +148,10 @@ behaviours:
   face_plan:                   # v = 0: turn on the spot towards a waypoint far off the heading
     stimulation: go
     inhibition: [finished, avoid_left, avoid_right, keep_left, keep_right]
-    inputs: {b: plan.bearing, found: plan.found}
-    outputs: {v: 0, omega: "clamp(2 * b, -w_max, w_max)"}
-    rating: ramp(abs(b), 0.6, 1.4)
-    activity: iota * rating * found
+    inputs: {b: plan.bearing, found: plan.found}   # b is NaN without a plan
+    outputs: {v: 0, omega: "clamp(2 * select(found > 0.5, b, 0), -w_max, w_max)"}
+    rating: ramp(abs(select(found > 0.5, b, 0)), 0.6, 1.4)
+    activity: iota * rating
 
   look_round:                  # no plan yet (or none to this point): turn on the spot and look
     stimulation: go
