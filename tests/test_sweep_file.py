@@ -185,3 +185,13 @@ def test_the_report_draws_every_param_and_pair_and_lists_the_worst_first(tmp_pat
     assert worst.index("<td>2</td>") < worst.index("<td>0</td>")
     assert "ib2c sim REPLAY-OF-2" in worst
     assert "<td>75%</td>" in text  # 3 of the 4 runs succeeded
+
+
+def test_a_stop_output_reaches_the_task_and_its_replay_command():
+    from ib2c.runtime.sweep_plan import plan
+
+    spec = validate(parse_text("sweep: s\nnetwork: n.yaml\nworlds: [w.yaml]\nseconds: 5\n"
+                               "stop: {goals: false, output: explored}\nseeds: [3]\n", "s.yaml"))
+    task = plan(spec, "n.yaml", None)[0]
+    assert task.until_output == "explored" and not task.until_goals
+    assert task.replay_command().endswith("--until explored")

@@ -2,7 +2,7 @@
 
 `ib2c sim NET.yaml --robot ROBOT.yaml --world WORLD.yaml [--backend pymunk|pybullet]
 [--controller interpreter|python|cpp] [--seconds T] [--seed S] [--bind NAME=SOURCE ...]
-[--param NAME=VALUE ...] [--start X,Y,THETA | --random-start] [-o DIR]`
+[--param NAME=VALUE ...] [--start X,Y,THETA | --random-start] [--until OUTPUT] [-o DIR]`
 
 The network's inputs read the robot's readings by name and its outputs drive the robot's
 body velocity (see `ib2c.runtime.binding` and `ib2c.runtime.readings`); the robot defaults to the
