@@ -44,8 +44,7 @@ lint: setup
 # compiled C++ controller and require it to reproduce the interpreter's trace. Then the explorer:
 # put into an office it has no map of, it localizes by scan matching, maps, chooses frontiers and
 # plans until no reachable frontier is left (map, trajectory and trace in out/explorer/); its run
-# is replayed through its C++ controller too: ICP's nearest neighbours and sums agree between the
-# languages to 1e-9, not to the bit.
+# is replayed through its C++ controller too, which reproduces the trace to the bit.
 FLAGSHIP := examples/05_flagship_explorer/network.yaml
 DEMO_OUT := out/flagship
 EXPLORER := examples/19_explorer/network.yaml
@@ -72,7 +71,7 @@ demo: setup
 	    --until explored --max-collisions 0 -o $(EXPLORER_OUT)
 	$(EXPLORER_OUT)/cpp/build/explorer < $(EXPLORER_OUT)/inputs.csv > $(EXPLORER_OUT)/cpp_trace.csv
 	$(BIN)/ib2c trace $(EXPLORER) --inputs $(EXPLORER_OUT)/inputs.csv \
-	    -o $(EXPLORER_OUT)/replay.csv --expect $(EXPLORER_OUT)/cpp_trace.csv --tolerance 1e-9
+	    -o $(EXPLORER_OUT)/replay.csv --expect $(EXPLORER_OUT)/cpp_trace.csv --tolerance 1e-12
 	@echo "demo: results in $(DEMO_OUT)/ (trajectory.png, behaviours.png, graph.svg, trace.mcap)"
 	@echo "      and $(EXPLORER_OUT)/ (map_occupancy.png, trajectory.png, trace.mcap)"
 
