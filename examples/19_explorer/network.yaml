@@ -90,7 +90,7 @@ sensing:
     params: {declination: robot.sensors.compass.declination,
              hard_iron_x: "robot.sensors.compass.hard_iron[0]",
              hard_iron_y: "robot.sensors.compass.hard_iron[1]"}
-  pose:                        # odometry, gyro and compass in an EKF (book §4.3, §6.1)
+  pose:                        # odometry, gyro and compass in an EKF (book §4.7)
     skill: localization.ekf
     inputs: {v: wheel_odometry.v, omega: gyro, heading: heading_fix.heading,
              start_x: start_x, start_y: start_y, start_theta: start_theta}
