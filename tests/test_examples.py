@@ -17,9 +17,9 @@ EXAMPLES = sorted(str(p) for p in Path("examples").glob("[0-9]*/network.yaml"))
 
 def test_the_ladder_has_every_rung():
     numbers = [Path(p).parent.name[:2] for p in EXAMPLES]
-    # one rung per number, none missing from 01 on, at least the eighteen of the ladder so far
+    # one rung per number, none missing from 01 on, at least the nineteen of the ladder so far
     assert numbers == [f"{k:02d}" for k in range(1, len(numbers) + 1)]
-    assert len(numbers) >= 18
+    assert len(numbers) >= 19
 
 
 @pytest.mark.parametrize("path", EXAMPLES)
