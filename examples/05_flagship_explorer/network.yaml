@@ -133,49 +133,55 @@ behaviours:
     rating: ramp(b, 0, -0.5)
     activity: iota * ramp(b, -0.02, -0.2)
 
-  face_goal:                   # v = 0: turn on the spot towards a goal far off the heading
+  face_goal:                   # v = 0: turn on the spot towards a goal behind, until it is ahead
     stimulation: go
-    inhibition: [avoid_left, avoid_right, follow_left_in, follow_left_out, follow_right_in,
-                 follow_right_out]
     inputs: {b: goal.bearing}
     outputs: {v: 0}
-    rating: ramp(abs(b), 0.6, 1.4)
+    rating: max(ramp(abs(b), 1.6, 1.9), turning * ramp(abs(b), 0.1, 0.3))
     activity: iota * rating
+    state:
+      turning:                 # 1 from a goal behind until it is ahead: the turn is finished
+        init: 0
+        next: select(abs(b) >= 1.9, 1, select(abs(b) <= 0.1, 0, turning))
+        range: [0, 1]
 
   # ---- layer 2: wall following, while the goal lies behind the wall -------------------------
   follow_left_in:              # omega > 0: back towards a wall on the left that falls behind
     stimulation: go
-    inhibition: [avoid_right]
+    inhibition: [avoid_right, face_goal]
     inputs: {l: clearance.left, b: goal.bearing}
     outputs: {omega: "clamp(2 * (l - d_side), 0, w_follow)"}
-    rating: ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side + 0.1)
+    rating: ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8) * ramp(b, 1.6, 1.3) * ramp(l, d_side, d_side + 0.1)
     activity: iota * rating
 
   follow_left_out:             # omega < 0: away from a wall on the left that comes too close
     stimulation: go
+    inhibition: [face_goal]
     inputs: {l: clearance.left, b: goal.bearing}
     outputs: {omega: "-clamp(2 * (d_side - l), 0, w_follow)"}
-    rating: ramp(b, 0.3, 0.8) * ramp(l, d_side, d_side - 0.1)
+    rating: ramp(b, 0.3, 0.8) * ramp(b, 1.6, 1.3) * ramp(l, d_side, d_side - 0.1)
     activity: iota * rating
 
   follow_right_in:             # omega < 0: back towards a wall on the right
     stimulation: go
-    inhibition: [avoid_left]
+    inhibition: [avoid_left, face_goal]
     inputs: {r: clearance.right, b: goal.bearing}
     outputs: {omega: "-clamp(2 * (r - d_side), 0, w_follow)"}
-    rating: ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side + 0.1)
+    rating: ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8) * ramp(b, -1.6, -1.3) * ramp(r, d_side, d_side + 0.1)
     activity: iota * rating
 
   follow_right_out:            # omega > 0: away from a wall on the right
     stimulation: go
+    inhibition: [face_goal]
     inputs: {r: clearance.right, b: goal.bearing}
     outputs: {omega: "clamp(2 * (d_side - r), 0, w_follow)"}
-    rating: ramp(b, -0.3, -0.8) * ramp(r, d_side, d_side - 0.1)
+    rating: ramp(b, -0.3, -0.8) * ramp(b, -1.6, -1.3) * ramp(r, d_side, d_side - 0.1)
     activity: iota * rating
 
   # ---- layer 3: obstacle avoidance --------------------------------------------------------
   avoid_left:                  # omega > 0: turn away from obstacles on the right (or ahead)
     stimulation: 1
+    inhibition: [face_goal]
     inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
              r: clearance.right}
     outputs: {omega: w_max}
@@ -184,6 +190,7 @@ behaviours:
 
   avoid_right:                 # omega < 0: turn away from obstacles on the left (or ahead)
     stimulation: 1
+    inhibition: [face_goal]
     inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
              l: clearance.left}
     outputs: {omega: -w_max}
