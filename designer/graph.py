@@ -194,7 +194,10 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
                       f"tooltip={_quote(_where(data['pos']) + ': ' + data['text'])}"]
         if kind == "transfer" and isinstance(nodes.get(b), FusionBehaviour):
             attributes.append("headport=n, samehead=channels, arrowsize=0.7")
-        if kind == "inhibition" and a in placed and b in placed:
+        # Between two placed channels neither an inhibition nor an activity read as an input
+        # moves the rows: each channel keeps the level of its DOF.
+        if kind in ("inhibition", "transfer") and a in placed and b in placed \
+                and not isinstance(nodes.get(b), FusionBehaviour):
             attributes.append("constraint=false")
         label = ("delay 1" if data["delay"] else "") + (f" ×{count}" if count > 1 else "")
         if label:

@@ -44,6 +44,19 @@ def test_flagship_never_collides(seed, start):
     assert float(abs(path[1:] - path[:-1]).sum()) > 2.0  # it explored rather than froze
 
 
+@pytest.mark.parametrize("start", [
+    (3.7, 2.75, 3.0),   # at goal 1, come from the right rooms: goal 2 lies behind, past a jamb
+    (4.96, 3.79, 1.3),  # upper right room: goal 1 lies beyond the corner of two walls
+])
+def test_flagship_leaves_the_reactive_traps_of_two_rooms(start):
+    """Each start once ended in a standstill the avoidance and the goal seeking balanced: at the
+    jamb, or after following the middle wall north into the corner (3.6, 5.7), or boxed in the
+    corner the goal lies beyond; in 40 s the robot now gets past goal 2 either way."""
+    result = flagship_run(40.0, 1, start)
+    assert result.collisions == 0
+    assert result.goals_reached >= 3
+
+
 def test_flagship_tour_completes_without_collision(tmp_path, capsys):
     """The whole controller runs in the network: no reading comes from the simulator's truth."""
     ir = build(FLAGSHIP).ir

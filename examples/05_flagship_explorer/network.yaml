@@ -13,7 +13,11 @@
 # (forward speed v, yaw rate omega) is split into a positive and a negative path, each a
 # behaviour of its own, fused by weighted average; each layer's behaviours inhibit the ones of
 # the layer above that would drive the other way. From the top: goal seeking, wall following,
-# obstacle avoidance, safety (slow down, emergency stop, back off).
+# obstacle avoidance, safety (slow down, emergency stop, back off). Two behaviours remember
+# (book §8.3.5, behaviour signals over time): face_goal, once the goal lies behind, turns on the
+# spot until it is ahead, inhibiting the avoidance and wall following that would balance the
+# turn at a jamb; detour, once the front and both sides of it have been boxed in for t_stuck,
+# follows the wall on the goal's side until the goal is nearer than where the detour began.
 #
 # Actuation: the differential drive's inverse kinematics turns the fused (v, omega) into
 # wheel spin rates within the motors' limit.
@@ -50,6 +54,8 @@ params:
   d_turn: 0.40       # clearance where turning away starts [m]
   d_side: 0.30       # wall distance kept while following [m]
   d_follow: 0.55     # a wall nearer than this is followed [m]
+  t_stuck: 2.0       # boxed in ahead this long: a deadlock [s]
+  t_detour: 40.0     # longest detour along a wall [s]
 
 sensing:
   # ---- perception: clearances of named sectors ---------------------------------------------
@@ -119,7 +125,7 @@ behaviours:
 
   seek_left:                   # omega > 0 when the goal lies to the left
     stimulation: go
-    inhibition: [avoid_right, follow_left_out, follow_right_in]
+    inhibition: [avoid_right, follow_left_out, follow_right_in, detour]
     inputs: {b: goal.bearing}
     outputs: {omega: "clamp(2 * b, 0, w_max)"}
     rating: ramp(b, 0, 0.5)
@@ -127,7 +133,7 @@ behaviours:
 
   seek_right:                  # omega < 0 when the goal lies to the right
     stimulation: go
-    inhibition: [avoid_left, follow_right_out, follow_left_in]
+    inhibition: [avoid_left, follow_right_out, follow_left_in, detour]
     inputs: {b: goal.bearing}
     outputs: {omega: "-clamp(-2 * b, 0, w_max)"}
     rating: ramp(b, 0, -0.5)
@@ -135,47 +141,80 @@ behaviours:
 
   face_goal:                   # v = 0: turn on the spot towards a goal behind, until it is ahead
     stimulation: go
+    inhibition: [detour]
     inputs: {b: goal.bearing}
     outputs: {v: 0}
-    rating: max(ramp(abs(b), 1.6, 1.9), turning * ramp(abs(b), 0.1, 0.3))
+    rating: max(ramp(abs(b), 1.6, 1.9), turning)
     activity: iota * rating
     state:
       turning:                 # 1 from a goal behind until it is ahead: the turn is finished
         init: 0
-        next: select(abs(b) >= 1.9, 1, select(abs(b) <= 0.1, 0, turning))
+        next: select(abs(b) >= 1.6, 1, select(abs(b) <= 0.3, 0, turning))
         range: [0, 1]
+
+  detour:                      # boxed in: follow the wall on the goal's side until nearer the goal
+    stimulation: go
+    inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
+             d: goal.distance, b: goal.bearing}
+    outputs: {omega: "select(side > 0, 2 * w_max, -2 * w_max)"}
+    rating: on
+    activity: iota * on
+    derived:
+      wall_right: activity * select(side > 0, 1, 0)   # the goal was to the right
+      wall_left: activity * select(side > 0, 0, 1)
+      turn: activity * ramp(max(f, max(fl, fr)), d_turn, d_stop)   # boxed in: turn away
+    state:
+      stuck:                   # how long the front and both sides of it have been boxed in [s]
+        init: 0
+        next: "select(on > 0.5, 0, select(max(f, max(fl, fr)) < d_turn, min(stuck + dt, t_stuck), 0))"
+        range: [0, 10]
+      on:                      # 1 while detouring
+        init: 0
+        next: "select(on > 0.5, select(d < reach - 0.3 or age >= t_detour, 0, 1), select(stuck >= t_stuck, 1, 0))"
+        range: [0, 1]
+      reach:                   # the goal's distance when the detour began [m]
+        init: 0
+        next: select(on > 0.5, reach, d)
+      side:                    # 1: the goal was to the right, the wall is kept on the right
+        init: 0
+        next: "select(on > 0.5, side, select(b < 0, 1, -1))"
+        range: [-1, 1]
+      age:                     # time detouring [s]
+        init: 0
+        next: "select(on > 0.5, min(age + dt, t_detour), 0)"
+        range: [0, 100]
 
   # ---- layer 2: wall following, while the goal lies behind the wall -------------------------
   follow_left_in:              # omega > 0: back towards a wall on the left that falls behind
     stimulation: go
     inhibition: [avoid_right, face_goal]
-    inputs: {l: clearance.left, b: goal.bearing}
+    inputs: {l: clearance.left, b: goal.bearing, detouring: detour.derived.wall_left}
     outputs: {omega: "clamp(2 * (l - d_side), 0, w_follow)"}
-    rating: ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8) * ramp(b, 1.6, 1.3) * ramp(l, d_side, d_side + 0.1)
+    rating: ramp(l, d_side, d_side + 0.1) * max(detouring, ramp(l, d_follow, d_side) * ramp(b, 0.3, 0.8) * ramp(b, 1.6, 1.3))
     activity: iota * rating
 
   follow_left_out:             # omega < 0: away from a wall on the left that comes too close
     stimulation: go
     inhibition: [face_goal]
-    inputs: {l: clearance.left, b: goal.bearing}
+    inputs: {l: clearance.left, b: goal.bearing, detouring: detour.derived.wall_left}
     outputs: {omega: "-clamp(2 * (d_side - l), 0, w_follow)"}
-    rating: ramp(b, 0.3, 0.8) * ramp(b, 1.6, 1.3) * ramp(l, d_side, d_side - 0.1)
+    rating: max(ramp(b, 0.3, 0.8) * ramp(b, 1.6, 1.3), detouring) * ramp(l, d_side, d_side - 0.1)
     activity: iota * rating
 
   follow_right_in:             # omega < 0: back towards a wall on the right
     stimulation: go
     inhibition: [avoid_left, face_goal]
-    inputs: {r: clearance.right, b: goal.bearing}
+    inputs: {r: clearance.right, b: goal.bearing, detouring: detour.derived.wall_right}
     outputs: {omega: "-clamp(2 * (r - d_side), 0, w_follow)"}
-    rating: ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8) * ramp(b, -1.6, -1.3) * ramp(r, d_side, d_side + 0.1)
+    rating: ramp(r, d_side, d_side + 0.1) * max(detouring, ramp(r, d_follow, d_side) * ramp(b, -0.3, -0.8) * ramp(b, -1.6, -1.3))
     activity: iota * rating
 
   follow_right_out:            # omega > 0: away from a wall on the right
     stimulation: go
     inhibition: [face_goal]
-    inputs: {r: clearance.right, b: goal.bearing}
+    inputs: {r: clearance.right, b: goal.bearing, detouring: detour.derived.wall_right}
     outputs: {omega: "clamp(2 * (d_side - r), 0, w_follow)"}
-    rating: ramp(b, -0.3, -0.8) * ramp(b, -1.6, -1.3) * ramp(r, d_side, d_side - 0.1)
+    rating: max(ramp(b, -0.3, -0.8) * ramp(b, -1.6, -1.3), detouring) * ramp(r, d_side, d_side - 0.1)
     activity: iota * rating
 
   # ---- layer 3: obstacle avoidance --------------------------------------------------------
@@ -242,8 +281,8 @@ behaviours:
 
   fuse_omega:
     fusion: weighted_average
-    channels: [seek_left, seek_right, follow_left_in, follow_left_out, follow_right_in,
-               follow_right_out, avoid_left, avoid_right, hold_heading]
+    channels: [seek_left, seek_right, detour.derived.turn, follow_left_in, follow_left_out,
+               follow_right_in, follow_right_out, avoid_left, avoid_right, hold_heading]
     fuse: [omega]
     stimulation: 1
 
