@@ -156,6 +156,8 @@ behaviours:
     stimulation: go
     inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
              d: goal.distance, b: goal.bearing}
+    # twice an avoidance turn: in the corner both avoidance turns are at 1 and cancel, and the
+    # turn away from the goal's side has to outweigh the one that remains
     outputs: {omega: "select(side > 0, 2 * w_max, -2 * w_max)"}
     rating: on
     activity: iota * on
