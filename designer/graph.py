@@ -236,8 +236,11 @@ def to_dot(ir: NetworkIR, *, collapse_groups: bool = False, data_edges: bool = F
             attributes.append("headport=n, samehead=channels, arrowsize=0.7")
         # An edge between two DOFs must not pull their frames together or set their order:
         # dot then keeps each DOF's rows in one block and routes such edges between blocks.
-        if (not channel and _across(a, b, placed)) or (kind == "inhibition" and a in placed
-                                                        and b in placed):
+        # Between two placed channels neither an inhibition nor an activity read as an input
+        # moves the rows either: each channel keeps the level of its DOF.
+        both_placed = a in placed and b in placed
+        if (not channel and _across(a, b, placed)) or (kind == "inhibition" and both_placed) \
+                or (kind == "transfer" and both_placed and not channel):
             attributes.append("constraint=false")
         label = ("delay 1" if data["delay"] else "") + (f" ×{count}" if count > 1 else "")
         if label:
