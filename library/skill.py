@@ -89,3 +89,15 @@ class BehaviourSkill:
 
     def commit(self, inputs: Sequence[float], iota: float, dt: float) -> None:
         """Advance internal state after the cycle's values are computed; none by default."""
+
+
+class RatedBehaviourSkill(BehaviourSkill):
+    """A behaviour skill whose params default to its signature's and whose activity is ι·r."""
+
+    def __init__(self, params: Mapping[str, float]) -> None:
+        assert self.signature is not None
+        super().__init__({**self.signature.param_defaults(), **params})
+
+    def activity(self, inputs: Sequence[float], iota: float, rating: float) -> float:
+        """The activity a = ι·r, in [0, ι] for r ∈ [0, 1]."""
+        return iota * rating

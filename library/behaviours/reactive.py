@@ -15,12 +15,12 @@ True
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, MutableSequence, Sequence
+from collections.abc import MutableSequence, Sequence
 
 from ib2c.library.mathfn import absolute, clamp, div, maximum, minimum, ramp, wrap_angle
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, SkillKind
-from ib2c.library.skill import BehaviourSkill
+from ib2c.library.skill import RatedBehaviourSkill
 
 _MODULE = "ib2c.library.behaviours.reactive"
 _HEADER = "ib2c/skills/behaviours.hpp"
@@ -32,20 +32,8 @@ def _line_angle(angle: float) -> float:
     return wrap_angle(2.0 * angle) / 2.0
 
 
-class _RatedBehaviour(BehaviourSkill):
-    """A behaviour whose activity is its activation scaled by its target rating."""
-
-    def __init__(self, params: Mapping[str, float]) -> None:
-        assert self.signature is not None
-        super().__init__({**self.signature.param_defaults(), **params})
-
-    def activity(self, inputs: Sequence[float], iota: float, rating: float) -> float:
-        """The activity a = ι·r, in [0, ι] for r ∈ [0, 1]."""
-        return iota * rating
-
-
 @register
-class TurnToBearing(_RatedBehaviour):
+class TurnToBearing(RatedBehaviourSkill):
     """Turn toward an object seen at a bearing (the book's "turn to object", §8.3.1).
 
     omega = omega_max·clamp(β/β_max, −1, 1), r = min(|β|/β_max, 1), a = ι·r, with β the
@@ -93,7 +81,7 @@ class TurnToBearing(_RatedBehaviour):
 
 
 @register
-class StopAtDistance(_RatedBehaviour):
+class StopAtDistance(RatedBehaviourSkill):
     """Command standstill, with a rating that rises as an obstacle comes near.
 
     v = 0, r = ramp(d, d_slow, d_stop) (0 at d ≥ d_slow, 1 at d ≤ d_stop), a = ι·r; fused
@@ -137,7 +125,7 @@ class StopAtDistance(_RatedBehaviour):
 
 
 @register
-class KeepWallDistance(_RatedBehaviour):
+class KeepWallDistance(RatedBehaviourSkill):
     """Hold a lateral distance to a wall on one side by steering.
 
     With e = d − d_target and ψ the wall's direction relative to the heading wrapped into
@@ -209,7 +197,7 @@ class KeepWallDistance(_RatedBehaviour):
 
 
 @register
-class EmergencyStop(_RatedBehaviour):
+class EmergencyStop(RatedBehaviourSkill):
     """Halt when the safety fence reports an obstacle in any sector (L8, emergency level).
 
     v = 0, r = ramp(min(d_left, d_front, d_right), stop_distance + margin, stop_distance),

@@ -54,7 +54,7 @@ from ib2c.library.behaviours.switch_history import UNKNOWN, SwitchHistory, side_
 from ib2c.library.mathfn import absolute, clamp, div, maximum, minimum, ramp
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
-from ib2c.library.skill import BehaviourSkill
+from ib2c.library.skill import RatedBehaviourSkill
 
 _MODULE = "ib2c.library.behaviours.skills_supervision"
 _HEADER = "ib2c/skills/supervision.hpp"
@@ -91,20 +91,8 @@ def second_largest(a: float, b: float, c: float, d: float) -> float:
                    maximum(minimum(a, b), minimum(c, d)))
 
 
-class _Supervisor(BehaviourSkill):
-    """A supervisor whose activity is its activation scaled by its rating."""
-
-    def __init__(self, params: Mapping[str, float]) -> None:
-        assert self.signature is not None
-        super().__init__({**self.signature.param_defaults(), **params})
-
-    def activity(self, inputs: Sequence[float], iota: float, rating: float) -> float:
-        """The activity a = ι·r, in [0, ι] for r ∈ [0, 1]."""
-        return iota * rating
-
-
 @register
-class DeadlockDetection(_Supervisor):
+class DeadlockDetection(RatedBehaviourSkill):
     """Detect two behaviours highly active while the robot stands still (see the module doc).
 
     >>> detector = DeadlockDetection({})
@@ -194,7 +182,7 @@ SWITCHES = Size("switches", doc="switches within the window that are an oscillat
 
 
 @register
-class OscillationDetection(_Supervisor):
+class OscillationDetection(RatedBehaviourSkill):
     """Detect a signal switching side repeatedly within a window (see the module doc).
 
     >>> detector = OscillationDetection({"switches": 2, "window": 1.0, "band": 0.1})
@@ -270,7 +258,7 @@ class OscillationDetection(_Supervisor):
 
 
 @register
-class RiskSupervision(_Supervisor):
+class RiskSupervision(RatedBehaviourSkill):
     """Determine the risk from hazard-detecting behaviours' signals (see the module doc).
 
     >>> risk = RiskSupervision({"time_constant": 1.0})
@@ -334,7 +322,7 @@ class RiskSupervision(_Supervisor):
 
 
 @register
-class EffortSupervision(_Supervisor):
+class EffortSupervision(RatedBehaviourSkill):
     """Keep the budget of the drive's effort from current supervision (see the module doc).
 
     >>> effort = EffortSupervision({"sustainable_load": 1.0, "endurance": 10.0})
