@@ -245,10 +245,11 @@ def trajectory_figure(result: SimulationResult, robot: RobotSpec, world: WorldSp
     axes.set_aspect("equal")
     axes.set_xlabel("x [m]")
     axes.set_ylabel("y [m]")
+    # A world without goals (an explorer's) has nothing to count: "0/0 goals" read as a fault.
+    goals = f", {result.goals_reached}/{len(world.goals)} goals" if world.goals else ""
     figure.suptitle(f"{result.network} on {robot.robot} in {world.world}\n"
-                    f"{len(result.pose) * result.dt:.1f} s, {result.collisions} collisions, "
-                    f"{result.goals_reached}/{len(world.goals)} goals", fontsize=10,
-                    y=1 - 0.05 / height, va="top")
+                    f"{len(result.pose) * result.dt:.1f} s, {result.collisions} collisions"
+                    f"{goals}", fontsize=10, y=1 - 0.05 / height, va="top")
     if with_heading and len(trajectory):
         _heading(figure.add_axes((_LEFT / _WIDTH, (_KEY + 0.45) / height, _MAP_WIDTH / _WIDTH,
                                   (_HEADING - 0.55) / height)), result, times, norm)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -183,3 +184,22 @@ def test_labels_of_goals_and_time_dots_keep_apart(tmp_path) -> None:
                 assert not box.overlaps(other), (a, b)
     finally:
         plt.close(figure)
+
+
+def test_the_title_counts_goals_only_where_the_world_has_some(tmp_path) -> None:
+    with_goals = load_world(WORLD)
+    assert with_goals.goals
+    text = Path(WORLD).read_text()
+    bare = tmp_path / "bare.yaml"
+    bare.write_text("\n".join(line for line in text.splitlines()
+                              if not line.startswith(("goals:", "goal_tolerance:"))) + "\n")
+    without = load_world(bare)
+    assert not without.goals
+    for world, counted in ((with_goals, True), (without, False)):
+        figure = trajectory_figure(_run(), load_robot(ROBOT), world)
+        try:
+            title = figure._suptitle.get_text()
+            assert "0 collisions" in title
+            assert (f"/{len(world.goals)} goals" in title) is counted, title
+        finally:
+            plt.close(figure)
