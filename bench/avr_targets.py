@@ -32,7 +32,8 @@ SIMAVR = "simavr"
 AVR_RAM = 8192  # [bytes] of the ATmega2560
 # The examples whose controllers hold maps, scans or particles far beyond AVR_RAM (and whose
 # types pass the 32 KB avr-gcc allows an object; 08's planner also allocates).
-AVR_LEFT_OUT = ("06_mapping_explorer", "07_scan_matching", "08_planned_explorer", "09_fastslam")
+AVR_LEFT_OUT = ("06_mapping_explorer", "07_scan_matching", "08_planned_explorer", "09_fastslam",
+                "19_explorer")
 
 # What a controller must not pull in on an AVR: the heap, operator new and exception support.
 # (Double arithmetic is float arithmetic there, so the Cortex-M's double check has no meaning.)

@@ -12,10 +12,17 @@ FLAGSHIP = "examples/05_flagship_explorer/network.yaml"
 WORLD = "examples/worlds/two_rooms.yaml"
 
 
+def _sigint_by_default() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def serve(arguments):
     """Start `ib2c ARGUMENTS`; the process and the page's URL it printed first."""
+    # Ctrl-C as from a terminal: a test run started in the background of a shell has SIGINT
+    # ignored, which the command would inherit and keep (as every program does)
     process = subprocess.Popen([sys.executable, "-m", "ib2c", *arguments],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=_sigint_by_default)
     line = process.stdout.readline()
     assert line.startswith("monitor: http://127.0.0.1:"), line + process.stderr.read()
     return process, line.split()[1]

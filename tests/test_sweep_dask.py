@@ -180,6 +180,12 @@ def test_a_worker_killed_mid_run_loses_no_row_and_doubles_none(scheduler, tmp_pa
     assert all(row[8] == "time" and row[10] == "15.0" for row in found)
 
 
+def _sigint_by_default() -> None:
+    # as in a terminal: a test run started in the background of a shell has SIGINT ignored,
+    # which the sweep would inherit and keep (as every program does)
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_keeps_the_finished_rows(scheduler, tmp_path):
     # 20 runs: under load the test may see its two rows late, and 6 more runs (the last
     # version) could all end before the Ctrl-C came
@@ -188,7 +194,8 @@ def test_ctrl_c_keeps_the_finished_rows(scheduler, tmp_path):
     # on its local cluster, in a process group of its own as in a terminal
     process = subprocess.Popen([sys.executable, "-m", "ib2c", "sweep", str(sweep), "-o",
                                 str(out), "--workers", "2"], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+                               stderr=subprocess.PIPE, text=True, start_new_session=True,
+                               preexec_fn=_sigint_by_default)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (
             (out / "runs.csv").is_file() and len((out / "runs.csv").read_text().splitlines())
