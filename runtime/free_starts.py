@@ -43,9 +43,9 @@ def enclosed(geometry: WorldGeometry, point: tuple[float, float]) -> bool:
     (True, False)
     """
     x_min, y_min, x_max, y_max = geometry.bounds()
-    reach_limit = math.hypot(x_max - x_min, y_max - y_min) + math.hypot(
-        max(abs(point[0] - x_min), abs(point[0] - x_max)),
-        max(abs(point[1] - y_min), abs(point[1] - y_max)))
+    # No obstacle lies farther than the bounding box's farthest corner.
+    reach_limit = math.hypot(max(abs(point[0] - x_min), abs(point[0] - x_max)),
+                             max(abs(point[1] - y_min), abs(point[1] - y_max)))
     if reach_limit <= 0.0:
         return False
     ranges, _ = geometry.cast(np.tile(point, (ENCLOSING_RAYS, 1)), _RAY_DIRECTIONS, reach_limit)

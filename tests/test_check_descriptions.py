@@ -10,6 +10,7 @@ import pytest
 
 from ib2c.cli.check_descriptions import description_kind
 from ib2c.cli.main import main
+from ib2c.designer.check import check_network
 
 ROBOT = "examples/robots/diff_explorer.yaml"
 WORLD = "examples/worlds/two_rooms.yaml"
@@ -27,13 +28,13 @@ def check(capsys, *paths: str) -> tuple[int, str, str]:
                                         ("examples/sweeps/flagship.yaml", "sweep"),
                                         ("examples/02_priority_arbitration/network.yaml", None)])
 def test_the_kind_is_read_from_the_top_level_key(path, kind):
-    assert description_kind(path) == kind
+    assert description_kind(check_network(path), path) == kind
 
 
 def test_a_file_that_does_not_parse_goes_the_network_way(tmp_path, capsys):
     bad = tmp_path / "w.yaml"
     bad.write_text("world: w\nwalls: [\n")
-    assert description_kind(str(bad)) is None
+    assert description_kind(check_network(bad), str(bad)) is None
     code, out, _ = check(capsys, str(bad))
     assert code == 1 and "E101" in out
 

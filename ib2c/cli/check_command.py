@@ -38,9 +38,10 @@ def run(args) -> int:
         if refuse_file(path):
             code = max(code, EXIT_USAGE)
             continue
-        kind = description_kind(path)
-        result = check_description(path, kind, args.allow_outside) if kind else \
-            check_network(path, proofs=args.proofs, allow_outside=args.allow_outside)
+        result = check_network(path, proofs=args.proofs, allow_outside=args.allow_outside)
+        kind = description_kind(result, path)
+        if kind:
+            result = check_description(path, kind, args.allow_outside)
         diagnostics = [d for d in result.diagnostics if d.is_error or not args.no_warnings]
         everything.extend(diagnostics)
         results.append((path, result, diagnostics))

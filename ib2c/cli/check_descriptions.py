@@ -9,28 +9,24 @@ diagnostics come along), its params against the network's, and every world it na
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ib2c.designer.check import CheckResult, check_network
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError
 from ib2c.designer.file_kinds import KINDS, names_kind
-from ib2c.designer.yaml_source import YMap, read_file
+from ib2c.designer.yaml_source import YMap
 
 DESCRIPTION_KINDS = tuple(kind for kind in KINDS if kind != "network")
 
 
-def description_kind(path: str) -> str | None:
-    """`robot`, `world` or `sweep` when the file at `path` names itself one, else None.
+def description_kind(result: CheckResult, path: str) -> str | None:
+    """`robot`, `world` or `sweep` when the file checked as a network names itself one.
 
-    A file that cannot be read or parsed is None too: the network's way reports why.
+    Read from the document the network's check parsed (it refused the file as a network), so
+    a network file is parsed once; a file that did not parse is None: its error stands.
     """
-    try:
-        root = read_file(Path(path), path).root
-    except DiagnosticError:
+    document = result.documents.get(path)
+    if result.ir is not None or document is None or not isinstance(document.root, YMap):
         return None
-    if not isinstance(root, YMap):
-        return None
-    return next((kind for kind in DESCRIPTION_KINDS if names_kind(root, kind)), None)
+    return next((kind for kind in DESCRIPTION_KINDS if names_kind(document.root, kind)), None)
 
 
 def check_description(path: str, kind: str, allow_outside: bool = False) -> CheckResult:
