@@ -138,6 +138,8 @@ def _ref(value: Any) -> Any:
         return {"constant": float(value)}
     if isinstance(value, str):
         return {"from": value.strip()}
+    if isinstance(value, list):
+        raise ValueError("a list where one reference (NAME, B.OUTPUT) or a number belongs")
     return value
 
 

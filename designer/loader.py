@@ -15,6 +15,7 @@ import difflib
 import re
 import types
 import typing
+import unicodedata
 from pathlib import Path
 from typing import Any
 
@@ -131,7 +132,8 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str,
     for error in exc.errors():
         loc = tuple(error["loc"])
         kind = error["type"]
-        path = ".".join(str(p) for p in loc if p != "[key]")
+        path = _path(loc, model)
+        length = _tuple_length(loc if kind == "too_long" else loc[:-1], model)
         if kind == "extra_forbidden":
             pos = locate(root, loc, key=True)
             name = str(loc[-1])
@@ -141,6 +143,11 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str,
             hint = (f"did you mean `{close[0]}`?" if close
                     else f"allowed here: {listed}" if allowed else None)
             diag = pos.diagnostic("E102", f"unknown key `{name}`", hint=hint)
+        elif length is not None and (kind == "missing" or kind == "too_long"):
+            pos = locate(root, loc[:-1] if kind == "missing" else loc)
+            given = _length_at(root, loc[:-1] if kind == "missing" else loc)
+            where = _path(loc[:-1], model) if kind == "missing" else path
+            diag = pos.diagnostic("E106", f"`{where}` takes {length} numbers, not {given}")
         elif kind == "missing":
             pos = locate(root, loc[:-1], key=True)
             where = ".".join(str(p) for p in loc[:-1]) or "the file"
@@ -150,7 +157,8 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str,
             diag = pos.diagnostic("E105", _message(error), hint="write `ib2c: 1`")
         elif kind in _WRONG_TYPE:
             pos = locate(root, loc)
-            diag = pos.diagnostic("E103", f"wrong type for `{path}`: {_message(error)}")
+            diag = pos.diagnostic("E103", f"wrong type for `{path}`: {_message(error)}",
+                                  hint=_number_hint(error))
         else:
             pos = locate(root, loc)
             subject = f"name `{loc[-2]}`" if loc and loc[-1] == "[key]" else f"`{path}`"
@@ -162,20 +170,85 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str,
     return sorted(result, key=Diagnostic.sort_key)
 
 
+def _path(loc: tuple, model: type[BaseModel]) -> str:
+    """`loc` as the keys written in the file: without the tags pydantic adds for unions."""
+    shown = []
+    current: Any = model
+    for element in loc:
+        if element == "[key]":
+            continue
+        if current is not None and _tagged_member(current, element) is not None:
+            current = _step(current, element)  # the sensor's `type`, not a key of the file
+            continue
+        shown.append(str(element))
+        current = _step(current, element) if current is not None else None
+    return ".".join(shown)
+
+
+def _tuple_length(loc: tuple, model: type[BaseModel]) -> int | None:
+    """The fixed length of the tuple at `loc` (a world's `start`), or None for no tuple."""
+    current: Any = model
+    for element in loc:
+        current = _step(current, element)
+        if current is None:
+            return None
+    current = _unwrap(current)
+    args = typing.get_args(current)
+    if typing.get_origin(current) is tuple and args and Ellipsis not in args:
+        return len(args)
+    return None
+
+
+def _length_at(root: YNode, loc: tuple) -> int:
+    node = root
+    for element in loc:
+        if isinstance(node, YMap) and isinstance(element, str) and element in node.entries:
+            node = node.get(element)
+        elif isinstance(node, YSeq) and isinstance(element, int) and 0 <= element < len(node.items):
+            node = node.items[element]
+    return len(node.items) if isinstance(node, YSeq) else 1
+
+
 def _message(error: Any) -> str:
     msg = str(error["msg"])
     for prefix in ("Value error, ", "Assertion failed, "):
         if msg.startswith(prefix):
             msg = msg[len(prefix):]
     if error["type"] == "string_pattern_mismatch":
-        return "must be an identifier (letters, digits, underscore; not starting with a digit)"
+        return ("must be an identifier (ASCII letters, digits, underscore; not starting with "
+                "a digit)")
     # Model class names mean nothing to the author of a YAML file.
     msg = re.sub(r" or instance of \w+", "", msg)
     return msg[0].lower() + msg[1:] if msg else msg
 
 
+def identifier(text: str) -> str:
+    """The identifier nearest `text`: accents dropped, other characters `_`.
+
+    >>> identifier("my wänder-bot"), identifier("2nd")
+    ('my_wander_bot', 'n_2nd')
+    """
+    plain = unicodedata.normalize("NFKD", text).encode("ascii", "ignore").decode()
+    name = re.sub(r"[^A-Za-z0-9_]+", "_", plain.strip()).strip("_") or "name"
+    return f"n_{name}" if name[0].isdigit() else name
+
+
+def _number_hint(error: Any) -> str | None:
+    """For `rate: 10 Hz`: the number without its unit, which the key fixes."""
+    given = error.get("input")
+    number = re.match(r"\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)\s*[A-Za-z°µ/]", str(given))
+    if error["type"] == "float_parsing" and number:
+        return f"write the number alone, `{number.group(1)}`: the unit is the one the key is in"
+    return None
+
+
 def _hint(error: Any) -> str | None:
     context = error.get("ctx", {})
+    if error["type"] == "string_pattern_mismatch" and isinstance(error.get("input"), str):
+        return f"write `{identifier(error['input'])}`"
+    if error["loc"][-1:] == ("stimulation",) and isinstance(error.get("input"), list):
+        return ("a behaviour has one stimulation source: stimulate it from a fusion "
+                "behaviour (`fusion: maximum`) of the activities, or from one of them")
     if error["type"] == "literal_error":
         given, listed = str(error.get("input")), str(context.get("expected", ""))
     elif error["type"] == "union_tag_invalid":

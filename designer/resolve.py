@@ -37,7 +37,7 @@ from ib2c.designer.plain_yaml import dialect_diagnostics
 from ib2c.designer.resolve_expressions import ExpressionBuilding
 from ib2c.designer.resolve_skills import SkillBinding
 from ib2c.designer.robot_values import RobotValues
-from ib2c.designer.scope import Declared, Scope, suggest
+from ib2c.designer.scope import Declared, Scope, listed, suggest
 from ib2c.designer.unit_names import unit_diagnostics
 from ib2c.designer.yaml_source import YamlDocument, read_file
 from ib2c.library import registry
@@ -556,7 +556,9 @@ class _Builder(SkillBinding, ExpressionBuilding):
             if input_name not in child.spec.inputs:
                 scope.error(locate(root, ("behaviours", name, "inputs", input_name), key=True),
                             "E202", f"group `{name}` has no input `{input_name}`",
-                            hint=suggest(input_name, list(child.spec.inputs)))
+                            hint=suggest(input_name, list(child.spec.inputs))
+                            or f"its inputs: {listed(child.spec.inputs)}; a value the group "
+                               "reads is declared in its file's `inputs:`")
                 continue
             ref = scope.resolve(spec, at)
             if ref is not None:

@@ -14,7 +14,7 @@ from ib2c.designer.diagnostics import SourcePosition
 from ib2c.designer.ir import ModuleIR, ParamIR, Ref, SignalKind, SkillBehaviour
 from ib2c.designer.language import ModuleSpec, ParamSpec, RefSpec
 from ib2c.designer.loader import locate
-from ib2c.designer.scope import Scope, suggest
+from ib2c.designer.scope import Scope, listed, suggest
 from ib2c.designer.units import same_unit
 from ib2c.library import registry
 from ib2c.library.signature import ShapeError, SkillKind, infer_sizes, port_length
@@ -41,7 +41,8 @@ class SkillBinding:
             if port_name not in ports:
                 scope.error(locate(root, (*where, "inputs", port_name), key=True), "E203",
                             f"skill `{signature.name}` has no input `{port_name}`",
-                            hint=suggest(port_name, list(ports)))
+                            hint=suggest(port_name, list(ports))
+                            or f"its inputs: {listed(ports)}")
                 ok = False
         for port in signature.inputs:
             if port.name not in given:

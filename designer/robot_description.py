@@ -450,6 +450,31 @@ class RobotSpec(Strict):
         return make_drive(str(getattr(self.drive, "kind")), **self.drive_params())  # noqa: B009
 
 
+# Readings the simulator derives beside the sensors' own (`ib2c.runtime.readings`); a sensor
+# of one of these names would be hidden by it.
+DERIVED_READINGS = {
+    "front": "the front sector clearance", "front_left": "a sector clearance",
+    "left": "a sector clearance", "front_right": "a sector clearance",
+    "right": "a sector clearance", "rear": "the rear sector clearance",
+    "clearance": "the least clearance", "bump": "the maximum of every bumper",
+    "heading": "the first compass' heading", "yaw_rate": "the first gyro's rate",
+    "goal_distance": "the goal's distance", "goal_bearing": "the goal's bearing",
+    "bearing": "the goal's bearing", "goals_left": "the goals left", "go": "the mission's go",
+    "goal_x": "the goal's x", "goal_y": "the goal's y", "start_x": "the start's x",
+    "start_y": "the start's y", "start_theta": "the start's heading", "x": "the true x",
+    "y": "the true y", "theta": "the true heading", "time": "the simulated time"}
+
+
+def _hidden_sensors(spec: RobotSpec, root: YMap) -> list:
+    """Sensors named like a derived reading or one of the file's own `readings:` sectors."""
+    derived = {**DERIVED_READINGS, **{name: "a sector of `readings:`" for name in spec.readings}}
+    return [locate(root, ("sensors", name), key=True).diagnostic(
+        "E210", f"sensor `{name}` is named like the reading `{name}` the simulator derives "
+                f"({derived[name]}), which would hide it",
+        hint=f"rename the sensor, e.g. `{name}_{spec.sensors[name].type}`")
+        for name in spec.sensors if name in derived]
+
+
 def validate(document: YamlDocument) -> RobotSpec:
     """Validate a parsed robot document.
 
@@ -458,6 +483,9 @@ def validate(document: YamlDocument) -> RobotSpec:
     """
     spec = validate_mapping(document, RobotSpec, "`robot:`, `drive:`, `body:`, …")
     root = document.root
+    hidden = _hidden_sensors(spec, root)
+    if hidden:
+        raise DiagnosticError(hidden)
     try:
         drive = spec.kinematics()
     except ValueError as error:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
 from ib2c.designer.diagnostics import Diagnostic, SourcePosition
@@ -266,6 +267,11 @@ def suggest(name: str, known: list[str]) -> str | None:
     """`did you mean `x`?` for the closest known name, or None."""
     close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
     return f"did you mean `{close[0]}`?" if close else None
+
+
+def listed(names: Iterable[str]) -> str:
+    """Names for a hint, each in backticks: `a`, `b` (none: `none`)."""
+    return ", ".join(f"`{name}`" for name in names) or "none"
 
 
 def reserved_output(name: str) -> bool:

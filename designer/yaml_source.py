@@ -26,7 +26,7 @@ from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from ruamel.yaml.resolver import VersionedResolver
 
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePosition
-from ib2c.designer.yaml_hints import indentation_hint
+from ib2c.designer.yaml_hints import alias_hint, indentation_hint
 
 MAX_FILE_BYTES = 8 * 1024 * 1024
 MAX_NODES = 200_000
@@ -179,6 +179,9 @@ def parse_text(text: str, file: str, sha256: str = "") -> YamlDocument:
         if line > max(1, len(text.splitlines())):  # the end of the file: its last line
             line, column = max(1, len(text.splitlines())), 1
         problem = exc.problem or exc.context or "invalid YAML"
+        if problem == "found undefined alias":
+            raise _error(file, line, column, "E101", "YAML syntax error: undefined alias",
+                         alias_hint(text, line, column)) from None
         raise _error(file, line, column, "E101", f"YAML syntax error: {problem}",
                      _subscript_hint(text, line) or indentation_hint(text, line)
                      ) from None

@@ -40,7 +40,7 @@ from ib2c.library.kinematics.limits import CAR_LIKE_KINDS, limit_commands
 
 BODY_COMMANDS = ("vx", "vy", "omega")
 MAX_CONSTANT = 1e6  # largest constant input or command scale a binding may give
-_DEFAULT_SOURCES = {"vx": ("vx", "v"), "vy": ("vy",), "omega": ("omega",)}
+DEFAULT_SOURCES = {"vx": ("vx", "v"), "vy": ("vy",), "omega": ("omega",)}
 
 
 class BindingError(ValueError):
@@ -60,6 +60,10 @@ def parse_bind_options(options: Sequence[str]) -> tuple[dict[str, str], dict[str
         name, source = name.strip(), source.strip()
         if not sep or not name or not source:
             raise BindingError(f"--bind {option!r}: write NAME=SOURCE")
+        name = "vx" if name == "v" else name  # the forward body command, as outputs name it
+        if name in inputs or name in outputs:
+            raise BindingError(f"--bind {option!r}: `{name}` is bound twice; give one --bind "
+                               f"for `{name}`")
         if name in BODY_COMMANDS:
             output, star, scale = source.partition("*")
             try:
@@ -172,7 +176,7 @@ class Actuation:
                                        f"is not a network output ({', '.join(output_names)})")
                 self.sources.append((source, scale))
             else:
-                found = next((n for n in _DEFAULT_SOURCES[command] if n in output_names), None)
+                found = next((n for n in DEFAULT_SOURCES[command] if n in output_names), None)
                 self.sources.append(None if found is None else (found, 1.0))
         if not self.direct and all(s is None for s in self.sources):
             raise BindingError(

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 
 from ib2c.designer.ir import NetworkIR, ParamIR
 
@@ -85,7 +86,16 @@ def parse_param_options(ir: NetworkIR, options: list[str]) -> dict[str, float]:
         try:
             value = float(text.strip())
         except ValueError:
-            raise ParamValueError(f"--param {option}: `{text.strip()}` is not a number") from None
+            number = re.match(r"\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)\s*\S", text)
+            unit = f"; write the number alone (`{number.group(1)}`), in the param's unit" \
+                if number else ""
+            raise ParamValueError(f"--param {option}: `{text.strip()}` is not a number"
+                                  + unit) from None
+        if math.isinf(value) and "inf" not in text.lower():
+            raise ParamValueError(f"--param {option}: `{text.strip()}` is beyond the largest "
+                                  "number a double holds (about 1.8e308)")
+        if key in values:
+            raise ParamValueError(f"--param {option}: `{key}` is given twice; give it once")
         problem = name_problem(ir, key) or value_problem(ir, key, value)
         if problem is not None:
             raise ParamValueError(f"--param {option}: {problem}")

@@ -44,6 +44,7 @@ _MARGINS = {"left": 0.45, "right": 0.15, "bottom": 0.51, "top": 0.95}
 _GAPS = (0.45, 0.39)  # between columns, between rows
 _NOTE_LINE = 0.17  # height of a line of the note [inch]
 _MIN_WIDTH = 8.4  # [inch]
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 
 @dataclass(frozen=True)
@@ -163,6 +164,34 @@ def _notes_only(network: str, wrapped: list[str], width: float) -> Figure:
     return figure
 
 
+def _power(values: np.ndarray) -> int:
+    """The power of ten a panel's values are drawn in: 0 unless they are tiny or huge.
+
+    >>> _power(np.array([2e-5, -1.5e-5])), _power(np.array([0.5, 40000.0])), _power(np.zeros(2))
+    (-5, 0, 0)
+    """
+    finite = np.abs(values[np.isfinite(values)])
+    largest = float(finite.max()) if len(finite) else 0.0
+    if largest == 0.0:
+        return 0
+    power = math.floor(math.log10(largest))
+    return power if power <= -3 or power >= 6 else 0
+
+
+def _titled(title: str, power: int) -> str:
+    """The panel's title with the power of ten its values are drawn in before the unit.
+
+    >>> _titled("input field_x [T]", -5), _titled("input go", 6), _titled("input d [m]", 0)
+    ('input field_x [10⁻⁵ T]', 'input go [10⁶]', 'input d [m]')
+    """
+    if power == 0:
+        return title
+    factor = "10" + str(power).translate(_SUPERSCRIPTS)
+    if title.endswith("]") and " [" in title:
+        return title.replace(" [", f" [{factor} ", 1)
+    return f"{title} [{factor}]"
+
+
 def plot_behaviours(result: SimulationResult, path: Path) -> None:
     """The panels of `panels(result)` over time, written to `path`."""
     figure = behaviours_figure(result)
@@ -193,15 +222,20 @@ def behaviours_figure(result: SimulationResult) -> Figure:
         axes = grid[k // cols][k % cols]
         axes.vlines(marks, 0, 1, transform=axes.get_xaxis_transform(), colors=colours,
                     lw=0.8, alpha=0.6, zorder=0)
+        title = panel.title
         if panel.kind == "behaviour":
             _behaviour(axes, times, [trace[:, columns.index(key)] for key in panel.columns])
         else:
-            axes.plot(times, trace[:, columns.index(panel.columns[0])] if panel.kind == "output"
-                      else inputs[:, result.input_columns.index(panel.columns[0])],
-                      color="black", lw=1.0)
+            values = trace[:, columns.index(panel.columns[0])] if panel.kind == "output" \
+                else inputs[:, result.input_columns.index(panel.columns[0])]
+            power = _power(values)
+            title = _titled(title, power)
+            axes.plot(times, values / 10.0 ** power, color="black", lw=1.0)
             axes.yaxis.set_major_locator(MaxNLocator(4))
+            # matplotlib would print a factor or an offset over the axes, into the title
+            axes.ticklabel_format(axis="y", style="plain", useOffset=False)
         # A fixed title height spares matplotlib measuring every tick label to place it.
-        axes.set_title(panel.title, fontsize=9, y=1.0, pad=3)
+        axes.set_title(title, fontsize=9, y=1.0, pad=3)
         axes.tick_params(labelsize=7)
     for k in range(len(drawn), rows * cols):
         grid[k // cols][k % cols].axis("off")

@@ -35,9 +35,12 @@ STANDING_SPEED = 0.01  # below this the robot stands [m/s]
 # A run shows its heading when it stands this share of the time, or turns this much standing.
 STANDING_SHARE = 0.15
 STANDING_TURN = math.pi / 4  # [rad]
-_WIDTH = 7.0  # [inch]
+_WIDTH = 7.0  # the widest figure [inch]
 _LEFT, _MAP_WIDTH, _MAP_HEIGHT = 0.75, 5.2, 5.2  # the map's margin and largest size [inch]
-_TITLE, _X_LABEL, _KEY, _HEADING = 0.55, 0.5, 0.75, 1.35  # heights [inch]
+_TITLE, _X_LABEL, _HEADING = 0.55, 0.5, 1.35  # heights [inch]
+_KEY_ROW, _KEY_AIR = 0.17, 0.12  # a row of the key and the air under it [inch]
+_BAR = 1.0  # the colour bar and its label right of the map [inch]
+_NARROWEST, _THREE_COLUMNS = 5.0, 6.5  # [inch]: two, three columns of the key fit
 _MOST_SEGMENTS = 1000
 
 
@@ -149,18 +152,22 @@ def _time_marks(axes, times: np.ndarray, trajectory: np.ndarray, norm, near: flo
                             "alpha": 0.7})
 
 
-def _key(figure, result: SimulationResult, step: float) -> None:
-    """The names of the marks, under the map."""
+def _key_handles(result: SimulationResult, world: WorldSpec, step: float) -> list[Line2D]:
+    """The key's entries: only the marks the map draws (no goal in a world without goals)."""
     handles = [Line2D([], [], color="tab:green", marker="o", mfc="none", ls="none", ms=9,
                       label="start (footprint, heading)"),
                Line2D([], [], color="tab:red", marker="o", mfc="none", ls="none", ms=9,
-                      label="end"),
-               Line2D([], [], color="tab:orange", marker="*", ls="none", ms=10,
-                      label="goal (dotted: reached within)"),
-               Line2D([], [], color=plt.get_cmap(plot_time.COLOURS)(0.6), lw=2,
-                      label="path, coloured by time"),
-               Line2D([], [], color="black", marker="o", mfc=plt.get_cmap(plot_time.COLOURS)(0.6),
-                      ls="none", ms=5, label=f"every {step:g} s (as in behaviours.png)")]
+                      label="end")]
+    if world.goals:
+        handles.append(Line2D([], [], color="tab:orange", marker="*", ls="none", ms=10,
+                              label="goal (dotted: reached within)"))
+    if any(door.open for door in world.doors):
+        handles.append(Line2D([], [], color="tab:brown", ls="--", lw=1, label="open door"))
+    handles += [Line2D([], [], color=plt.get_cmap(plot_time.COLOURS)(0.6), lw=2,
+                       label="path, coloured by time"),
+                Line2D([], [], color="black", marker="o",
+                       mfc=plt.get_cmap(plot_time.COLOURS)(0.6), ls="none", ms=5,
+                       label=f"every {step:g} s (as in behaviours.png)")]
     if result.estimates:
         position, _ = result.localization_errors()
         module = result.estimate[0].rsplit(".", 1)[0]
@@ -172,9 +179,17 @@ def _key(figure, result: SimulationResult, step: float) -> None:
         for (time, _), style in zip(drawn, (":", "-."), strict=False):
             handles.append(Line2D([], [], color="tab:purple", ls=style, lw=1.2,
                                   label=f"plan `{module}` at {time:.1f} s"))
-    figure.legend(handles=handles, loc="lower center", ncol=3 if len(handles) <= 6 else 2,
-                  fontsize=7.5, frameon=False,
-                  bbox_to_anchor=(0.5, 0.0))
+    return handles
+
+
+def _key_columns(handles: list[Line2D], width: float) -> int:
+    """Three columns of the key where the figure [inch] is wide enough, else two."""
+    return 3 if len(handles) <= 6 and width >= _THREE_COLUMNS else 2
+
+
+def _key_height(handles: list[Line2D], width: float) -> float:
+    """The height [inch] the key takes under the map: its rows and a little air."""
+    return _KEY_AIR + _KEY_ROW * math.ceil(len(handles) / _key_columns(handles, width))
 
 
 def _heading(axes, result: SimulationResult, times: np.ndarray, norm) -> None:
@@ -213,16 +228,20 @@ def trajectory_figure(result: SimulationResult, robot: RobotSpec, world: WorldSp
     # The map's axes get the world's own proportions, so no aspect shrinks them afterwards.
     scale = min(_MAP_WIDTH / (x_max - x_min), _MAP_HEIGHT / (y_max - y_min))  # [inch/m]
     map_width, map_height = scale * (x_max - x_min), scale * (y_max - y_min)
-    lower = _KEY + (_HEADING if with_heading else 0.0) + _X_LABEL
+    # A tall narrow world gets a narrow figure, not a map beside an empty half.
+    width = min(_WIDTH, max(_NARROWEST, _LEFT + map_width + _BAR))
+    times = np.array([p[0] for p in result.pose])
+    handles = _key_handles(result, world, plot_time.step(float(times[-1]) if len(times) else 0.0))
+    key = _key_height(handles, width)
+    lower = key + (_HEADING if with_heading else 0.0) + _X_LABEL
     height = lower + map_height + _TITLE
-    figure = plt.figure(figsize=(_WIDTH, height), dpi=110)
-    axes = figure.add_axes((_LEFT / _WIDTH, lower / height, map_width / _WIDTH,
+    figure = plt.figure(figsize=(width, height), dpi=110)
+    axes = figure.add_axes((_LEFT / width, lower / height, map_width / width,
                             map_height / height))
     _world(axes, world)
     # Goals first: their labels take the free places, the time dots' labels keep out of them.
     labels = MapLabels(scale)
     _goals(axes, world, labels)
-    times = np.array([p[0] for p in result.pose])
     norm = plt.Normalize(0.0, float(times[-1]) if len(times) else 1.0)
     if len(trajectory):
         points = _coloured(axes, trajectory[:, 0], trajectory[:, 1], times, norm)
@@ -251,7 +270,9 @@ def trajectory_figure(result: SimulationResult, robot: RobotSpec, world: WorldSp
                     f"{len(result.pose) * result.dt:.1f} s, {result.collisions} collisions"
                     f"{goals}", fontsize=10, y=1 - 0.05 / height, va="top")
     if with_heading and len(trajectory):
-        _heading(figure.add_axes((_LEFT / _WIDTH, (_KEY + 0.45) / height, _MAP_WIDTH / _WIDTH,
+        panel = max(map_width, width - _LEFT - _BAR)
+        _heading(figure.add_axes((_LEFT / width, (key + 0.45) / height, panel / width,
                                   (_HEADING - 0.55) / height)), result, times, norm)
-    _key(figure, result, plot_time.step(float(times[-1]) if len(times) else 0.0))
+    figure.legend(handles=handles, loc="lower center", ncol=_key_columns(handles, width),
+                  fontsize=7.5, frameon=False, bbox_to_anchor=(0.5, 0.0))
     return figure

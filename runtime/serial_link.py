@@ -8,7 +8,10 @@ reordered and lost one in `LinkStatistics`. Serial I/O failures raise `LinkError
 
 from __future__ import annotations
 
+import errno
+import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from ib2c.runtime import serial_protocol as protocol
@@ -78,7 +81,21 @@ def open_port(url: str, baud: int) -> Any:
     try:
         return serial.serial_for_url(url, baudrate=baud, timeout=0.004, write_timeout=0.1)
     except (serial.SerialException, OSError, ValueError) as error:
+        if "://" not in url and not Path(url).exists():
+            raise LinkError(f"cannot open {url}: no such port; {port_hint()}") from None
+        # pyserial words ENOTTY (a file or /dev/null as the port) in its own message
+        if getattr(error, "errno", None) == errno.ENOTTY or os.strerror(errno.ENOTTY) in str(error):
+            raise LinkError(f"cannot open {url}: not a serial port; {port_hint()}") from None
         raise LinkError(f"cannot open {url}: {error}") from None
+
+
+def port_hint() -> str:
+    """Where a robot's port may be: the serial ports this machine has, or an emulated robot."""
+    from serial.tools.list_ports import comports
+
+    found = sorted(port.device for port in comports())
+    return (f"serial ports here: {', '.join(found) if found else 'none'} (`ib2c emulate "
+            "ROBOT.yaml` prints the port of a simulated robot)")
 
 
 class SerialLink:

@@ -23,7 +23,7 @@ sign. Hexadecimal floats, `nan(...)`, digit separators and non-ASCII digits are 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from typing import TextIO
 
 NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
@@ -112,7 +112,8 @@ def read_inputs(stream: TextIO, names: Sequence[str], file: str) -> list[list[fl
         row = []
         for name, index in zip(names, columns, strict=True):
             if index >= len(record):
-                raise TraceError(f"{file}:{line}:1: row has {len(record)} values, no `{name}`")
+                raise TraceError(f"{file}:{line}:1: row has {len(record)} values, no `{name}`"
+                                 + _cut_short(lines))
             cell = record[index]
             if not NUMBER.match(cell):
                 raise TraceError(f"{file}:{line}:{index + 1}: {shown(cell)} is not a number "
@@ -120,6 +121,13 @@ def read_inputs(stream: TextIO, names: Sequence[str], file: str) -> list[list[fl
             row.append(float(cell))
         rows.append(row)
     return rows
+
+
+def _cut_short(lines: Iterator[str]) -> str:
+    """What to add to a row's error when it is the file's last line: a run stopped mid-write."""
+    if next(lines, None) is None:
+        return "; it is the last line: is the file cut short? (drop the line, or write it anew)"
+    return ""
 
 
 def format_number(value: float) -> str:

@@ -12,11 +12,13 @@ them like a live session's history and refuses every command.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import math
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import BinaryIO
 
 from mcap.reader import make_reader
 
@@ -93,6 +95,21 @@ class Replay:
     frames: list[dict]
 
 
+MAGIC = b"\x89MCAP0\r\n"  # an MCAP file begins and ends with it
+
+
+def _refuse_cut_short(stream: BinaryIO) -> None:
+    """An MCAP file that begins but does not end like one was cut off while it was written."""
+    head = stream.read(len(MAGIC))
+    size = stream.seek(0, io.SEEK_END)
+    stream.seek(max(0, size - len(MAGIC)))
+    tail = stream.read()
+    stream.seek(0)
+    if head == MAGIC and tail != MAGIC:
+        raise ReplayError(f"the trace is cut short ({size} bytes, without the end an MCAP file "
+                          "has): the run that wrote it did not finish; run it again")
+
+
 def load_replay(path: Path | str, display_rate: float = DISPLAY_RATE) -> Replay:
     """Read a trace (see the module docstring).
 
@@ -101,6 +118,7 @@ def load_replay(path: Path | str, display_rate: float = DISPLAY_RATE) -> Replay:
         OSError: when it cannot be read.
     """
     with open(path, "rb") as stream:
+        _refuse_cut_short(stream)
         try:
             metadata = next((m.metadata for m in make_reader(stream).iter_metadata()
                              if m.name == "ib2c"), {})

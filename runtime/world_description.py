@@ -49,6 +49,7 @@ from ib2c.runtime.world_geometry import WorldGeometry, box_polygon, segment_poly
 Point = tuple[Coordinate, Coordinate]
 MAX_MAP_PIXELS = 4096 * 4096
 MAX_OBSTACLES = 10_000  # every ray is cast against every obstacle edge
+POINT = 0.0  # the radius [m] a start or goal is tested with: inside or on an obstacle's edge
 
 
 class WallSpec(Strict):
@@ -224,7 +225,45 @@ def validate(document: YamlDocument, base: str = ".", *, allow_outside: bool = F
         raise DiagnosticError([root.position.diagnostic(
             "E106", f"the world has {obstacles} obstacles (map rectangles included); at most "
             f"{MAX_OBSTACLES} are allowed", hint="merge walls, or use a coarser map resolution")])
+    buried = _buried_points(spec, root)
+    if buried:
+        raise DiagnosticError(buried)
     return spec
+
+
+def _buried_points(spec: WorldSpec, root: YMap) -> list:
+    """The start and goals that lie inside an obstacle, whatever robot drives there."""
+    points: list[tuple[tuple[str, ...] | tuple[str, int], str, tuple]] = [
+        (("start",), "the start", spec.start[:2])]
+    points += [(("goals", k), f"goal {k + 1}", goal) for k, goal in enumerate(spec.goals)]
+    whole = spec.model_copy(update={"map": None}).geometry()
+    problems = []
+    for where, what, (x, y) in points:
+        if not whole.overlaps_circle((x, y), POINT):
+            continue
+        culprit = next(loc for loc, shape in _obstacles(spec)
+                       if WorldGeometry(*shape).overlaps_circle((x, y), POINT))
+        at = locate(root, culprit)
+        kind = culprit[0].removesuffix("s").replace("boxe", "box")
+        problems.append(locate(root, where).diagnostic(
+            "E106", f"{what} ({x:g}, {y:g}) lies inside {kind} {culprit[1] + 1}, where no "
+                    "robot can be", hint=f"move {what}, or the {kind}",
+            related=((at.file, at.line, at.column, f"the {kind} it lies in"),)))
+    return problems
+
+
+def _obstacles(spec: WorldSpec) -> list[tuple[tuple[str, int], tuple[list, list]]]:
+    """Every obstacle but the map's as (location in the file, (polygons, circles))."""
+    found: list[tuple[tuple[str, int], tuple[list, list]]] = []
+    found += [(("walls", k), ([segment_polygon(w.start, w.end, w.thickness)], []))
+              for k, w in enumerate(spec.walls)]
+    found += [(("boxes", k), ([box_polygon(b.center, b.size, b.angle)], []))
+              for k, b in enumerate(spec.boxes)]
+    found += [(("cylinders", k), ([], [(c.center[0], c.center[1], c.radius)]))
+              for k, c in enumerate(spec.cylinders)]
+    found += [(("doors", k), ([segment_polygon(d.start, d.end, d.thickness)], []))
+              for k, d in enumerate(spec.doors) if not d.open]
+    return found
 
 
 def _map_rectangles(root: YMap, spec: MapSpec, base: Path, allow_outside: bool) -> int:

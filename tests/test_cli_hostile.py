@@ -106,7 +106,8 @@ def test_trace_refuses_devices_and_survives_a_full_disk(tmp_path, capsys):
 
 @pytest.mark.parametrize("flags, code, message", [
     (["--start", "1e300,0,0"], 2, "within 100000 m"),
-    (["--bind", "v=zzz"], 1, "neither a network input"),
+    (["--bind", "v=zzz"], 1, "bound to `zzz`, which is not a network output"),
+    (["--bind", "zzz=front"], 1, "neither a network input"),
     (["--bind", "distance=nan"], 1, "a constant input is finite"),
     (["--bind", "distance=1e300"], 1, "a constant input is finite"),
     (["--bind", "omega=rot*nan"], 1, "scale must be finite"),

@@ -203,3 +203,62 @@ def test_the_title_counts_goals_only_where_the_world_has_some(tmp_path) -> None:
             assert (f"/{len(world.goals)} goals" in title) is counted, title
         finally:
             plt.close(figure)
+
+
+def _key_labels(figure) -> list[str]:
+    return [t.get_text() for t in figure.legends[0].get_texts()]
+
+
+def test_the_key_names_goals_and_open_doors_only_where_the_map_draws_them(tmp_path) -> None:
+    text = Path(WORLD).read_text()
+    bare = tmp_path / "bare.yaml"
+    bare.write_text("\n".join(line for line in text.splitlines()
+                              if not line.startswith(("goals:", "goal_tolerance:")))
+                    + "\ndoors:\n  - {from: [1.0, -1.0], to: [1.0, 1.0], open: true}\n")
+    for world, goal, door in ((load_world(WORLD), True, False), (load_world(bare), False, True)):
+        figure = trajectory_figure(_run(), load_robot(ROBOT), world)
+        try:
+            labels = _key_labels(figure)
+            assert any(label.startswith("goal") for label in labels) is goal, labels
+            assert ("open door" in labels) is door, labels
+            dashed = [line for line in figure.axes[0].lines if line.get_linestyle() == "--"]
+            assert bool(dashed) is door
+        finally:
+            plt.close(figure)
+
+
+def test_a_tall_narrow_world_gets_a_narrow_figure(tmp_path) -> None:
+    tall = tmp_path / "tall.yaml"  # 4 m wide (the run drives 3 m along x), 31 m long
+    tall.write_text("ib2c: 1\nworld: tall\nwalls:\n  - {from: [-0.5, -1.0], to: [-0.5, 30.0]}\n"
+                    "  - {from: [3.5, -1.0], to: [3.5, 30.0]}\nstart: [0.0, 0.0, 0.0]\n")
+    figure = trajectory_figure(_run(), load_robot(ROBOT), load_world(tall))
+    wide = trajectory_figure(_run(), load_robot(ROBOT), load_world(WORLD))
+    try:
+        figure.canvas.draw()
+        width = figure.get_size_inches()[0]
+        world_map = figure.axes[0].get_position()
+        assert world_map.width * width < 1.0
+        # the figure narrows with the map instead of leaving an empty half beside it
+        assert width < wide.get_size_inches()[0]
+        key = figure.legends[0].get_window_extent().transformed(
+            figure.dpi_scale_trans.inverted())
+        assert key.x0 >= 0 and key.x1 <= width  # the key fits the narrower figure
+    finally:
+        plt.close(figure)
+        plt.close(wide)
+
+
+def test_tiny_values_are_drawn_in_a_power_of_ten_named_in_the_title() -> None:
+    result = _run()
+    tesla = [[row[0], row[1] * 1e-6, *row[2:]] for row in result.inputs]  # clock in µT
+    figure = behaviours_figure(dataclasses.replace(result, inputs=tesla,
+                                                   units={"clock": "T"}))
+    try:
+        figure.canvas.draw()
+        panel = next(a for a in figure.axes if a.get_title().startswith("input clock"))
+        assert panel.get_title() == "input clock [10⁻⁵ T]"
+        assert panel.yaxis.get_offset_text().get_text() == ""  # nothing over the title
+        drawn = panel.lines[-1].get_ydata()
+        assert drawn.max() == pytest.approx(max(row[1] for row in tesla) * 1e5)
+    finally:
+        plt.close(figure)

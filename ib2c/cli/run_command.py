@@ -75,8 +75,8 @@ def _positive_count(text: str) -> int:
 def configure(parser) -> None:
     """Arguments of `ib2c run`."""
     add_network_argument(parser)
-    parser.add_argument("--port", required=True, metavar="PORT",
-                        help="serial device (`/dev/ttyUSB0`, `COM3`) or pyserial URL")
+    parser.add_argument("--port", metavar="PORT",
+                        help="serial device (`/dev/ttyUSB0`, `COM3`) or pyserial URL; required")
     parser.add_argument("--protocol", choices=("ib2c", "create2"), default="ib2c",
                         help="what the robot speaks: the ib2c serial protocol (default) or the "
                         "iRobot Create 2 Open Interface (docs/create2.md)")
@@ -148,6 +148,10 @@ def run(args) -> int:
     from ib2c.runtime.simulation import Simulation
     from ib2c.runtime.world_description import WorldSpec, load_world
 
+    if args.port is None:
+        from ib2c.runtime.serial_link import port_hint
+
+        return _fail(f"run needs --port, the robot's serial port; {port_hint()}", EXIT_USAGE)
     result, code = load_checked(args.network, robot=args.robot)
     if result is None:
         return code

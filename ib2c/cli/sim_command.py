@@ -266,6 +266,7 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
     from ib2c.designer.robot_description import body_reach, load_robot
     from ib2c.runtime.backends.base import make_backend
     from ib2c.runtime.binding import BindingError, parse_bind_options
+    from ib2c.runtime.binding_warnings import binding_warnings
     from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
     from ib2c.runtime.controllers import make_controller
     from ib2c.runtime.mcap_trace import write_run
@@ -329,6 +330,8 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
         inputs, outputs = parse_bind_options(args.bind)
+        for warning in binding_warnings(ir, robot, inputs, outputs):
+            warn(visible(warning))
         # Only the interpreter watches the run-time monitors and takes the live page's
         # stimulation modes and params: asking for violations or the page chooses it.
         watched = args.controller == "interpreter" or (
