@@ -233,8 +233,9 @@ def validate(document: YamlDocument, base: str = ".", *, allow_outside: bool = F
 
 def _buried_points(spec: WorldSpec, root: YMap) -> list:
     """The start and goals that lie inside an obstacle, whatever robot drives there."""
+    given = isinstance(root, YMap) and "start" in root.entries
     points: list[tuple[tuple[str, ...] | tuple[str, int], str, tuple]] = [
-        (("start",), "the start", spec.start[:2])]
+        (("start",), "the start" if given else "the default start", spec.start[:2])]
     points += [(("goals", k), f"goal {k + 1}", goal) for k, goal in enumerate(spec.goals)]
     whole = spec.model_copy(update={"map": None}).geometry()
     problems = []
@@ -244,10 +245,13 @@ def _buried_points(spec: WorldSpec, root: YMap) -> list:
         culprit = next(loc for loc, shape in _obstacles(spec)
                        if WorldGeometry(*shape).overlaps_circle((x, y), POINT))
         at = locate(root, culprit)
-        kind = culprit[0].removesuffix("s").replace("boxe", "box")
+        kind = {"walls": "wall", "boxes": "box", "cylinders": "cylinder", "doors": "door"}[
+            culprit[0]]
+        fix = f"move {what}, or the {kind}" if what != "the default start" \
+            else f"give a free `start: [X, Y, THETA]`, or move the {kind}"
         problems.append(locate(root, where).diagnostic(
             "E106", f"{what} ({x:g}, {y:g}) lies inside {kind} {culprit[1] + 1}, where no "
-                    "robot can be", hint=f"move {what}, or the {kind}",
+                    "robot can be", hint=fix,
             related=((at.file, at.line, at.column, f"the {kind} it lies in"),)))
     return problems
 

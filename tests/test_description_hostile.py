@@ -110,7 +110,8 @@ def test_a_world_has_a_bounded_number_of_obstacles(tmp_path):
     assert str(MAX_OBSTACLES) in _world_error(tmp_path, "map: {image: checker.png}\n")
     walls = "".join(f"  - {{from: [{i}, 0], to: [{i}, 1]}}\n" for i in range(MAX_OBSTACLES + 1))
     assert "obstacles" in _world_error(tmp_path, "walls:\n" + walls)
-    assert len(_world(tmp_path, "walls:\n" + walls[: walls.index("\n") + 1]).walls) == 1
+    # the second wall: the first runs through the default start (0, 0), which is an error
+    assert len(_world(tmp_path, "walls:\n" + walls.splitlines(keepends=True)[1]).walls) == 1
 
 
 def test_a_tiny_footprint_far_from_the_body_origin_is_refused():
