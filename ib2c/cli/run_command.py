@@ -44,8 +44,10 @@ from ib2c.cli.common import (
     print_error,
     robot_file,
 )
+from ib2c.cli.console import warn
 from ib2c.cli.monitor_option import add_monitor_arguments, linger, open_monitor
 from ib2c.designer.diagnostics import DiagnosticError
+from ib2c.designer.report import visible
 
 MAX_WATCHDOG = 2.0
 MAX_HANDSHAKE = 600.0
@@ -139,6 +141,7 @@ def run(args) -> int:
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import body_reach, load_robot
     from ib2c.runtime.binding import BindingError, parse_bind_options
+    from ib2c.runtime.binding_warnings import binding_warnings
     from ib2c.runtime.create2.create2_backend import Create2Backend
     from ib2c.runtime.mcap_trace import LiveRunWriter
     from ib2c.runtime.run_description import RunDescription
@@ -192,6 +195,8 @@ def run(args) -> int:
                                         handshake_timeout=args.handshake_timeout,
                                         max_invalid=args.max_invalid, interrupt=signals.check)
             inputs, outputs = parse_bind_options(args.bind)
+            for warning in binding_warnings(ir, robot, inputs, outputs):
+                warn(visible(warning))
             controller = Interpreter(ir, monitor)
             simulation = Simulation(controller, backend,
                                     trace_columns=ir.trace_columns(), network=ir.name,
