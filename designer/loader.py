@@ -158,7 +158,7 @@ def _diagnostics(exc: ValidationError, root: YNode, file: str,
         elif kind in _WRONG_TYPE:
             pos = locate(root, loc)
             diag = pos.diagnostic("E103", f"wrong type for `{path}`: {_message(error)}",
-                                  hint=_number_hint(error))
+                                  hint=_type_hint(error))
         else:
             pos = locate(root, loc)
             subject = f"name `{loc[-2]}`" if loc and loc[-1] == "[key]" else f"`{path}`"
@@ -233,9 +233,11 @@ def identifier(text: str) -> str:
     return f"n_{name}" if name[0].isdigit() else name
 
 
-def _number_hint(error: Any) -> str | None:
-    """For `rate: 10 Hz`: the number without its unit, which the key fixes."""
+def _type_hint(error: Any) -> str | None:
+    """For `rate: 10 Hz` the number alone (the key fixes the unit), for `worlds: w.yaml` a list."""
     given = error.get("input")
+    if error["type"] == "list_type" and isinstance(given, str | int | float):
+        return f"write a list, even of one: `[{given}]`"
     number = re.match(r"\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)\s*[A-Za-z°µ/]", str(given))
     if error["type"] == "float_parsing" and number:
         return f"write the number alone, `{number.group(1)}`: the unit is the one the key is in"

@@ -33,6 +33,7 @@ from ib2c.designer.ir import (
 )
 from ib2c.designer.language import BehaviourSpec, NetworkSpec, ParamSpec
 from ib2c.designer.loader import locate, validate
+from ib2c.designer.missing_files import missing_file_hint
 from ib2c.designer.plain_yaml import dialect_diagnostics
 from ib2c.designer.resolve_expressions import ExpressionBuilding
 from ib2c.designer.resolve_skills import SkillBinding
@@ -192,15 +193,9 @@ class _Builder(SkillBinding, ExpressionBuilding):
             return
         self.robot_values = RobotValues(path, written, missing_reported=True)
         pos = locate(document.root, ("robot",))
-        try:
-            near = sorted(p.name for p in path.parent.glob("*.yaml"))
-        except OSError:
-            near = []
-        close = difflib.get_close_matches(path.name, near, n=1, cutoff=0.8)
-        hint = (f"did you mean `{os.path.join(os.path.dirname(written), close[0])}`?" if close
-                else "the path is relative to the network file's folder")
         self.diagnostics.append(pos.diagnostic(
-            "E216", f"robot file `{written}` not found (looked for {path})", hint=hint))
+            "E216", f"robot file `{written}` not found (looked for {path})",
+            hint=missing_file_hint(path, written, "the network file")))
 
     def _input(self, name: str, spec, network: NetworkSpec, document: YamlDocument) -> InputIR:
         pos = locate(document.root, ("inputs", name), key=True)

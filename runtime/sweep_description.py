@@ -39,11 +39,12 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Field, WithJsonSchema
 
-from ib2c.designer.diagnostics import DiagnosticError
+from ib2c.designer.diagnostics import Diagnostic, DiagnosticError
 from ib2c.designer.language import Identifier, Strict
-from ib2c.designer.loader import validate_mapping
+from ib2c.designer.loader import locate, validate_mapping
+from ib2c.designer.missing_files import missing_file_hint
 from ib2c.designer.quantities import MAX_COUNT
-from ib2c.designer.yaml_source import YamlDocument, read_file
+from ib2c.designer.yaml_source import YamlDocument, YNode, read_file
 
 MAX_RUNS = 100_000
 MAX_SEED = 2**63 - 1
@@ -174,6 +175,22 @@ def validate(document: YamlDocument, base: str = ".") -> SweepSpec:
             "E106", f"the sweep has {runs} runs; at most {MAX_RUNS} are allowed",
             hint="fewer seeds or coarser grids")])
     return spec.model_copy(update={"base": base})
+
+
+def missing_files(spec: SweepSpec, root: YNode) -> list[Diagnostic]:
+    """An E100 at every `network:`, `robot:` or world the sweep names that does not exist."""
+    named: list[tuple[tuple[str, ...] | tuple[str, int], str, str]] = [
+        (("network",), "network", spec.network)]
+    named += [(("robot",), "robot", spec.robot)] if spec.robot else []
+    named += [(("worlds", k), "world", world) for k, world in enumerate(spec.worlds)]
+    problems = []
+    for where, kind, written in named:
+        path = Path(spec.path(written))
+        if not path.is_file():
+            problems.append(locate(root, where).diagnostic(
+                "E100", f"{kind} file `{written}` not found (looked for {path})",
+                hint=missing_file_hint(path, written, "the sweep file")))
+    return problems
 
 
 def load_sweep(path: Path | str) -> tuple[SweepSpec, YamlDocument]:

@@ -113,3 +113,37 @@ def test_a_wall_across_the_start_or_a_goal_in_a_box_is_an_error_in_the_world(tmp
     out = _checked(boxed, capsys)
     assert "error[E106]: goal 1 (3.5, 0.6) lies inside box 1" in out
     assert cli.main(["check", str(WORLD)]) == 0
+
+
+SWEEP = EXAMPLES / "sweeps" / "flagship.yaml"
+
+
+def test_a_sweep_naming_a_missing_network_or_world_is_an_error_at_its_name(tmp_path,
+                                                                          capsys):
+    text = SWEEP.read_text()
+    network = "network: ../05_flagship_explorer/network.yaml"
+    worlds = "worlds: [../worlds/two_rooms.yaml, ../worlds/two_rooms_pillars.yaml]"
+    assert network in text and worlds in text
+    base = str(SWEEP.parent.resolve())
+    for old, new, at, said in (
+            (network, network.replace("network.yaml", "netwrok.yaml"), "network:",
+             "network file `../05_flagship_explorer/netwrok.yaml` not found"),
+            (worlds, worlds.replace("two_rooms.yaml", "two_room.yaml"), "worlds:",
+             "world file `../worlds/two_room.yaml` not found")):
+        sweep = tmp_path / "sweep.yaml"
+        sweep.write_text(text.replace(old, new).replace("../", f"{base}/../"))
+        out = _checked(sweep, capsys)
+        assert f"{sweep}:{_line_of(sweep, at)}:" in out and said.replace("../", f"{base}/../") \
+            in out, out
+        assert f"{_line_of(sweep, at)} | {at}" in out  # the sweep file's line is shown
+        assert "did you mean" in out and out.count("error[") == 1
+
+
+def test_one_world_written_without_a_list_is_told_to_write_one(tmp_path, capsys):
+    text = SWEEP.read_text()
+    worlds = "worlds: [../worlds/two_rooms.yaml, ../worlds/two_rooms_pillars.yaml]"
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(text.replace(worlds, "worlds: ../worlds/two_rooms.yaml"))
+    out = _checked(sweep, capsys)
+    assert "wrong type for `worlds`" in out
+    assert "hint: write a list, even of one: `[../worlds/two_rooms.yaml]`" in out

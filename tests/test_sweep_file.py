@@ -97,7 +97,7 @@ def test_a_missing_world_is_refused_before_any_run(tmp_path, capsys):
 
     code, err = run(tmp_path, f"sweep: s\nnetwork: {os.path.abspath(NETWORK)}\n"
                     "worlds: [nowhere.yaml]\nseconds: 1\n", capsys)
-    assert code == 2 and "nowhere.yaml: no such file" in err
+    assert code == 2 and "world file `nowhere.yaml` not found" in err
 
 
 def test_sim_param_messages_name_the_range_and_the_declaration(tmp_path, capsys):

@@ -9,6 +9,8 @@ diagnostics come along), its params against the network's, and every world it na
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from ib2c.designer.check import CheckResult, check_network
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError
 from ib2c.designer.file_kinds import KINDS, names_kind
@@ -61,13 +63,21 @@ def _problems(load, *arguments) -> list[Diagnostic]:
 
 def _check_sweep(path: str) -> CheckResult:
     """The sweep file's diagnostics, then its network's, its params' and its worlds'."""
-    from ib2c.runtime.sweep_description import load_sweep
+    from ib2c.designer.yaml_source import read_file
+    from ib2c.runtime.sweep_description import missing_files, validate
     from ib2c.runtime.sweep_plan import param_diagnostics
 
     try:
-        spec, document = load_sweep(path)
+        document = read_file(Path(path), path)
     except DiagnosticError as error:
         return CheckResult(None, list(error.diagnostics), {})
+    try:
+        spec = validate(document, str(Path(path).parent))
+    except DiagnosticError as error:  # shown with the sweep file's lines
+        return CheckResult(None, list(error.diagnostics), {path: document})
+    missing = missing_files(spec, document.root)
+    if missing:
+        return CheckResult(None, missing, {path: document})
     robot = spec.path(spec.robot) if spec.robot else None
     network = check_network(spec.path(spec.network), robot=robot)
     diagnostics = list(network.diagnostics)

@@ -59,7 +59,7 @@ def configure(parser) -> None:
 
 def _load(args):
     """The sweep, its document and the checked network; None and an exit code on errors."""
-    from ib2c.runtime.sweep_description import load_sweep
+    from ib2c.runtime.sweep_description import load_sweep, missing_files
     from ib2c.runtime.sweep_plan import param_diagnostics
     from ib2c.runtime.world_description import load_world
 
@@ -70,6 +70,10 @@ def _load(args):
     except DiagnosticError as error:
         print_error(error)
         return None, EXIT_ERRORS
+    missing = missing_files(spec, document.root)
+    if missing:
+        print_error(DiagnosticError(missing))
+        return None, EXIT_USAGE
     robot = spec.path(spec.robot) if spec.robot else None
     result, code = load_checked(spec.path(spec.network), robot=robot)
     if result is None:
