@@ -128,3 +128,13 @@ def test_param_values_written_with_a_unit_beyond_doubles_or_twice(tmp_path, caps
     assert cli.main(_sim(tmp_path, "--param", "react=0", "--param", "react=1")) == 2
     assert "`react` is given twice; give it once" in capsys.readouterr().err
     assert cli.main(_sim(tmp_path, "--param", "react=0")) == 0
+
+
+def test_a_world_given_without_its_flag_is_told_which_flag(capsys):
+    try:
+        cli.main(["sim", str(NETWORK), str(WORLD)])
+    except SystemExit as ended:
+        assert ended.code == 2
+    err = capsys.readouterr().err
+    assert f"unrecognized arguments: {WORLD}; `{WORLD}` is a world file: give it as " \
+           f"`--world {WORLD}`" in err

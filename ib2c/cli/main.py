@@ -9,6 +9,7 @@ import argparse
 import difflib
 import importlib
 import importlib.util
+import re
 import sys
 from collections.abc import Sequence
 
@@ -52,6 +53,33 @@ class _Parser(argparse.ArgumentParser):
                     action, f"invalid choice: {value!r}; did you mean {close[0]!r}? (choose "
                     f"from {', '.join(map(repr, names))})")
         super()._check_value(action, value)
+
+    def error(self, message: str):  # noqa: D102 - argparse's hook for every usage error
+        if message.startswith("unrecognized arguments: "):
+            flags = [f for f in map(_flag_for, message.split(": ", 1)[1].split()) if f]
+            message += "".join(f"; {flag}" for flag in flags)
+        super().error(message)
+
+
+_KIND_LINE = re.compile(r"^(network|robot|world|sweep):\s*[A-Za-z_][A-Za-z0-9_]*\s*$",
+                        re.MULTILINE)
+_FLAGS = {"world": "a world file: give it as `--world {}`",
+          "robot": "a robot file: give it as `--robot {}`",
+          "sweep": "a sweep file: run it with `ib2c sweep {}`",
+          "network": "a network file: a command takes one network"}
+
+
+def _flag_for(word: str) -> str | None:
+    """For a description file given without its flag: which flag it goes to."""
+    if not word.endswith((".yaml", ".yml")):
+        return None
+    try:
+        with open(word, encoding="utf-8", errors="replace") as stream:
+            head = stream.read(64 * 1024)
+    except OSError:
+        return None
+    kind = _KIND_LINE.search(head)
+    return f"`{word}` is {_FLAGS[kind.group(1)].format(word)}" if kind else None
 
 
 def parser(argv: Sequence[str] | None = None) -> tuple[argparse.ArgumentParser, dict]:
