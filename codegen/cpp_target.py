@@ -18,6 +18,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from ib2c.codegen.abi import ABI_VERSION
 from ib2c.codegen.closed_form import closed_form
 from ib2c.codegen.cpp_fusion import cpp_fusion_lines
 from ib2c.codegen.cpp_selects import call_form
@@ -39,11 +40,6 @@ from ib2c.designer.ir import (
     SkillBehaviour,
 )
 from ib2c.library import registry
-
-ABI_VERSION = 3
-"""The runtime ABI generated code is written for: `IB2C_ABI_VERSION` of `ib2c/abi.hpp`, which
-the header static_asserts and `PREFIX_abi_version()` returns (3: output members named as the
-YAML outputs, before `out_NAME`)."""
 
 PART_SIZE = 10
 """Nodes per generated member function."""

@@ -1,8 +1,8 @@
 """The compiled C++ controller of a network, run in the simulation loop through its C ABI.
 
 `CompiledController(ir)` renders the network's C++ controller (`ib2c.codegen`), compiles it
-once into a shared library in a cache folder named by the hash of its sources, flags and
-compiler (`controller_cache()`), loads it with ctypes and offers what
+once into a shared library in a cache folder (`controller_cache()`), loads it with ctypes and
+offers what
 `ib2c.runtime.simulation.Simulation` asks of a controller, as the generated Python controller
 does: `input_names`, `input_shapes`, `output_names`, `reset`, `set_param`, `step_values`,
 `outputs`, `row` and `signal` — software in the loop. Besides the generated C ABI (`BASE_c.h`)
@@ -10,30 +10,38 @@ the library holds one more function, `PREFIX_sil_signals`, compiled from the gen
 header: every signal of the last cycle (`Controller::signals()`), which the pose estimates
 read. A network that builds maps or plans (whose images the Python skills give) cannot run
 compiled in the loop.
+
+The folder is named by a hash of what the generated files are a function of — the IR (its
+`repr`, which names every source file's sha256), ib2c's version and the size and modification
+time of every source of the code generator, its templates, the C++ headers, the designer and
+the skill library — with the flags and the compiler, so a cached library is found without
+rendering the C++ (a third of a second for the flagship) or importing the code generator;
+only a miss renders. The build keeps beside the library where each signal sits in
+`PREFIX_sil_signals`'s copy (`LAYOUT`), which a hit reads instead of planning the code again.
 """
 
 from __future__ import annotations
 
 import ctypes
 import hashlib
+import json
 import os
 import shutil
 import subprocess
+from importlib.util import find_spec
 from pathlib import Path
 
 import numpy as np
 
-from ib2c.codegen.cpp_target import ABI_VERSION
-from ib2c.codegen.errors import CodegenError
-from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
-from ib2c.codegen.plan import build_plan
-from ib2c.codegen.writer import render, write
-from ib2c.designer.check_cache import cache_folder
+from ib2c.codegen.abi import ABI_VERSION
+from ib2c.codegen.naming import RESERVED, cpp_file_base, sanitise
+from ib2c.designer.check_cache import cache_folder, code_fingerprint
 from ib2c.designer.ir import ModuleIR, NetworkIR, SkillBehaviour
 
 FLAGS = ("-std=c++17", "-O2", "-ffp-contract=off", "-fPIC")
 SHIM = "sil_signals.cpp"
 LIBRARY = "controller.so"
+LAYOUT = "signals.json"
 
 
 class CompilerMissing(RuntimeError):
@@ -68,6 +76,29 @@ def map_skills(ir: NetworkIR) -> list[str]:
             if hasattr(cls, "map_image") or hasattr(cls, "plan_points")]
 
 
+def generator_fingerprint() -> str:
+    """What the generated C++ depends on besides the IR, as text (the module docstring).
+
+    The designer and the library (`code_fingerprint()`), then every file of the code generator
+    and its templates, of the C++ headers it copies, this module (the shim) and jinja2's.
+    """
+    import ib2c.codegen
+    import ib2c.library
+    import ib2c.runtime
+
+    parts = [code_fingerprint()]
+    roots = [Path(ib2c.codegen.__file__).parent, Path(ib2c.runtime.__file__).parent / "cpp",
+             Path(ib2c.library.__file__).parent / "cpp"]
+    files = [path for root in roots for path in sorted(root.rglob("*"))
+             if path.is_file() and "__pycache__" not in path.parts]
+    jinja = find_spec("jinja2")
+    files += [Path(__file__)] + ([Path(jinja.origin)] if jinja and jinja.origin else [])
+    for path in files:
+        status = path.stat()
+        parts.append(f"{path.name}:{status.st_size}:{status.st_mtime_ns}")
+    return "\n".join(parts)
+
+
 class ControllerBuild:
     """Where the compiled controller of `ir` lives, and whether it is built already.
 
@@ -78,34 +109,76 @@ class ControllerBuild:
 
     def __init__(self, ir: NetworkIR, cache: Path | None = None) -> None:
         self.ir = ir
-        try:
-            self.files = render(ir, "cpp")
-        except CodegenError as error:
-            raise NotCompilable(f"--controller cpp: {error}") from error
         # The names `ib2c.codegen.cpp_target` gives, without building its model a second time.
         base = sanitise(ir.name)
         self.prefix = f"ib2c_{base}"
         self.namespace = base + "_" if base in RESERVED else base
         self.file_base = cpp_file_base(ir.name)
-        # The double build: the float C ABI (a firmware's) and the CSV main stay out.
-        self.sources = tuple(sorted(
-            path for path in self.files if path.endswith(".cpp") and "/" not in path
-            and path not in ("main.cpp", f"{self.file_base}_float_c.cpp")))
-        plan = build_plan(ir, Namer())
-        # Every element of every signal, in plan order: what `PREFIX_sil_signals` copies out.
-        self.elements: list[tuple[str, int | None]] = [
-            (v.ident, None) if not v.length else (v.ident, k)
-            for v in plan.signals for k in range(max(v.length, 1))]
-        position = {element: k for k, element in enumerate(self.elements)}
-        self.signals = {key: position[(read.ident, read.index)]
-                        for key, read in plan.by_key.items()
-                        if read.place == "signal" and (read.ident, read.index) in position}
-        self.files[SHIM] = self._shim()
         self.compiler = compiler()
-        digest = hashlib.sha256(repr((sorted(self.files.items()), FLAGS, self.compiler))
+        digest = hashlib.sha256(repr((repr(ir), generator_fingerprint(), FLAGS, self.compiler))
                                 .encode()).hexdigest()[:16]
         self.folder = (cache or controller_cache()) / "controllers" / f"{ir.name}-{digest}"
         self.library = self.folder / LIBRARY
+        self._files: dict[str, str] | None = None
+        layout = self._cached_layout()
+        if layout is None:
+            # A miss renders now: a network the generator refuses is refused before any build.
+            layout = self._layout()
+        self.elements, self.signals = layout
+
+    def generated_files(self) -> dict[str, str]:
+        """The generated files, relative path → text (rendered on first use).
+
+        Raises:
+            NotCompilable: the network has a skill without a C++ counterpart.
+        """
+        if self._files is None:
+            from ib2c.codegen.errors import CodegenError
+            from ib2c.codegen.writer import render
+
+            try:
+                self._files = render(self.ir, "cpp")
+            except CodegenError as error:
+                raise NotCompilable(f"--controller cpp: {error}") from error
+        return self._files
+
+    @property
+    def sources(self) -> tuple[str, ...]:
+        """The translation units of the double build (the float C ABI and the CSV main out)."""
+        return tuple(sorted(
+            path for path in self.generated_files() if path.endswith(".cpp") and "/" not in path
+            and path not in ("main.cpp", f"{self.file_base}_float_c.cpp")))
+
+    def _layout(self) -> tuple[list[tuple[str, int | None]], dict[str, int]]:
+        """Where the signals sit in `PREFIX_sil_signals`'s copy: its elements, by key.
+
+        Returns:
+            Every element of every signal in plan order (identifier, index or None), and the
+            position of every scalar signal's key among them.
+        """
+        from ib2c.codegen.naming import Namer
+        from ib2c.codegen.plan import build_plan
+
+        self.generated_files()  # first: what the generator refuses is refused before planning
+        plan = build_plan(self.ir, Namer())
+        elements: list[tuple[str, int | None]] = [
+            (v.ident, None) if not v.length else (v.ident, k)
+            for v in plan.signals for k in range(max(v.length, 1))]
+        position = {element: k for k, element in enumerate(elements)}
+        signals = {key: position[(read.ident, read.index)]
+                   for key, read in plan.by_key.items()
+                   if read.place == "signal" and (read.ident, read.index) in position}
+        return elements, signals
+
+    def _cached_layout(self) -> tuple[list[tuple[str, int | None]], dict[str, int]] | None:
+        """The layout kept beside a built library, or None (not built, or unreadable)."""
+        if not self.built():
+            return None
+        try:
+            kept = json.loads((self.folder / LAYOUT).read_text(encoding="utf-8"))
+            return [(ident, index) for ident, index in kept["elements"]], kept["signals"]
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
 
     def built(self) -> bool:
         """Tell whether the library is in the cache."""
@@ -124,10 +197,15 @@ class ControllerBuild:
             raise CompilerMissing("--controller cpp needs a C++ compiler (g++, c++ or the one "
                                   "CXX names) on PATH, and none was found; use --controller "
                                   "python or interpreter")
+        from ib2c.codegen.writer import write
+
         # Parallel runs may build the same controller: each builds aside, then renames.
         own = self.folder.with_name(f"{self.folder.name}.{os.getpid()}.tmp")
         shutil.rmtree(own, ignore_errors=True)
-        write(self.files, own)
+        files = {**self.generated_files(), SHIM: self._shim()}
+        write(files, own)
+        (own / LAYOUT).write_text(json.dumps({"elements": self.elements,
+                                              "signals": self.signals}), encoding="utf-8")
         units = [*self.sources, SHIM]
         # One compiler per unit, all at once: the units are independent.
         jobs = [subprocess.Popen([self.compiler, *FLAGS, f"-I{own}", f"-I{own / 'include'}",

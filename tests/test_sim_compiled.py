@@ -78,6 +78,44 @@ def test_the_library_is_built_once_per_network(cache):
     assert ControllerBuild(ir).build() == library and library.stat().st_mtime_ns == stamp
 
 
+@needs_compiler
+def test_a_cached_library_is_found_without_rendering(cache, monkeypatch):
+    import ib2c.codegen.writer as writer
+
+    ir = flagship()
+    first = ControllerBuild(ir)
+    first.build()
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("rendered on a hit")
+
+    monkeypatch.setattr(writer, "render", refuse)
+    again = ControllerBuild(ir)
+    assert again.folder == first.folder and again.built()
+    assert again.elements == first.elements and again.signals == first.signals
+    assert CompiledController(ir, again).signal("pose.x") == 0.0
+
+
+def test_the_cache_key_follows_the_ir_and_the_generators_files(tmp_path):
+    import dataclasses
+    import os
+
+    from ib2c.codegen.writer import TEMPLATES
+
+    ir = flagship()
+    folder = ControllerBuild(ir, tmp_path).folder
+    assert ControllerBuild(ir, tmp_path).folder == folder
+    assert ControllerBuild(dataclasses.replace(ir, dt=ir.dt / 2), tmp_path).folder != folder
+    template = TEMPLATES / "cpp_source.cpp.j2"
+    status = template.stat()
+    try:
+        os.utime(template, ns=(status.st_atime_ns, status.st_mtime_ns + 1))
+        assert ControllerBuild(ir, tmp_path).folder != folder
+    finally:
+        os.utime(template, ns=(status.st_atime_ns, status.st_mtime_ns))
+    assert ControllerBuild(ir, tmp_path).folder == folder
+
+
 def test_no_compiler_is_a_clear_error(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("IB2C_CACHE", str(tmp_path / "empty"))
     monkeypatch.setenv("CXX", str(tmp_path / "no-such-compiler"))
