@@ -314,18 +314,52 @@ def write_mcap(result: SimulationResult, path: Path,
 def _write_files(result: SimulationResult, mcap: BinaryIO, csv: Sequence | None,
                  description: RunDescription | None) -> None:
     """The MCAP file into `mcap` and, unless None, the CSV lines into the streams `csv`."""
-    description = description if description is not None else RunDescription()
-    layout = _Layout(result.trace_columns, result.input_columns or result.input_names)
-    writer = Writer(mcap, compression=CompressionType.ZSTD)
-    writer.start(profile="", library="ib2c")
-    channels = _Channels(writer, layout, result, description)
-    channels.write_start(description)
-    if csv is not None:
-        _write_headers(result, csv)
-    for cycle in range(len(result.pose)):
-        _write_cycle(channels, result, cycle, cycle, csv)
-    channels.write_extras(result)
-    writer.finish()
+    _RunWriter(mcap, csv, description).finish(result)
+
+
+class _RunWriter:
+    """The MCAP file and, unless None, the CSV lines of a run, written as its cycles come.
+
+    Whether the cycles come at once or in pieces, the calls on the MCAP writer are the same,
+    so are the bytes.
+
+    Args:
+        mcap: the MCAP file's stream.
+        csv: the streams of `trace.csv`, `inputs.csv` and `trajectory.csv`, or None.
+        description: the run's clock, provenance, robot and world (default: simulated time
+            after the fixed epoch, nothing else known).
+    """
+
+    def __init__(self, mcap: BinaryIO, csv: Sequence | None,
+                 description: RunDescription | None) -> None:
+        self.description = description if description is not None else RunDescription()
+        self.csv = csv
+        self.writer = Writer(mcap, compression=CompressionType.ZSTD)
+        self.channels: _Channels | None = None
+        self.cycles = 0
+
+    def write(self, result: SimulationResult, first: int = 0) -> None:
+        """The cycles of `result` not written yet; its lists hold the cycles from `first` on.
+
+        The first call also writes what holds for the whole run and the CSV headers.
+        """
+        if self.channels is None:
+            layout = _Layout(result.trace_columns, result.input_columns or result.input_names)
+            self.writer.start(profile="", library="ib2c")
+            self.channels = _Channels(self.writer, layout, result, self.description)
+            self.channels.write_start(self.description)
+            if self.csv is not None:
+                _write_headers(result, self.csv)
+        for index in range(self.cycles - first, len(result.pose)):
+            _write_cycle(self.channels, result, index, first + index, self.csv)
+        self.cycles = first + len(result.pose)
+
+    def finish(self, result: SimulationResult, first: int = 0) -> None:
+        """The cycles not written yet, then every scan, map and plan, and the MCAP index."""
+        self.write(result, first)
+        assert self.channels is not None
+        self.channels.write_extras(result)
+        self.writer.finish()
 
 
 def _numbers(values: Iterable[float]) -> str:
@@ -426,23 +460,65 @@ class LiveRunWriter:
         self.streams = []
 
 
+class RunFiles:
+    """The files of `write_run` in `directory`, written as the run's cycles come.
+
+    `write(result)` writes the cycles recorded since the last call, `finish(result)` the rest
+    and closes the files: the same bytes as `write_run` of the whole run.
+
+    Args:
+        directory: where to write (created).
+        description: what the MCAP file says of the run besides its cycles (`write_mcap`).
+
+    Raises:
+        OSError: the folder or a file cannot be made.
+    """
+
+    def __init__(self, directory: Path | str, description: RunDescription | None = None) -> None:
+        self.directory = Path(directory)
+        self.directory.mkdir(parents=True, exist_ok=True)
+        self.files = ExitStack()
+        with self.files:
+            mcap = self.files.enter_context(open(self.directory / "trace.mcap", "wb"))
+            csv = [self.files.enter_context(open(self.directory / name, "w", encoding="utf-8",
+                                                 newline="")) for name in CSV_FILES]
+            self.files = self.files.pop_all()
+        self.writer = _RunWriter(mcap, csv, description)
+
+    @property
+    def cycles(self) -> int:
+        """How many cycles are written."""
+        return self.writer.cycles
+
+    def write(self, result: SimulationResult, first: int = 0) -> None:
+        """The cycles of `result` not written yet; its lists hold the cycles from `first` on."""
+        self.writer.write(result, first)
+
+    def finish(self, result: SimulationResult, first: int = 0) -> list[Path]:
+        """The cycles not written yet, every scan, map and plan; close; return the paths."""
+        with self.files:
+            self.writer.finish(result, first)
+        return [self.directory / name for name in ("trace.mcap", *CSV_FILES)]
+
+    def close(self) -> None:
+        """Close the files, finished or not."""
+        self.files.close()
+
+
 def write_run(result: SimulationResult, directory: Path | str,
               description: RunDescription | None = None) -> list[Path]:
     """Write the MCAP file and the CSV exports into `directory`; return the paths.
 
     One pass over the cycles writes all four files, every number's text made once for its CSV
-    line and its JSON (`ib2c.runtime.json_templates`).
+    line and its JSON (`ib2c.runtime.json_templates`); `RunFiles` writes them piece by piece.
 
     Args:
         result: the run.
         directory: where to write (created).
         description: what the MCAP file says of the run besides its cycles (`write_mcap`).
     """
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    with ExitStack() as files:
-        mcap = files.enter_context(open(directory / "trace.mcap", "wb"))
-        csv = [files.enter_context(open(directory / name, "w", encoding="utf-8", newline=""))
-               for name in CSV_FILES]
-        _write_files(result, mcap, csv, description)
-    return [directory / name for name in ("trace.mcap", *CSV_FILES)]
+    files = RunFiles(directory, description)
+    try:
+        return files.finish(result)
+    finally:
+        files.close()

@@ -246,6 +246,15 @@ def run_summary(network: str, seconds: float, backend: str, travelled: float, ro
     return ", ".join(parts)
 
 
+def _both(session, writer):
+    """One `on_cycle` calling the monitor's session, then the trace files' writer."""
+    def on_cycle(result) -> None:
+        session(result)
+        writer(result)
+
+    return on_cycle
+
+
 def run(args) -> int:
     """Simulate the network."""
     from ib2c.runtime.background_plots import BackgroundPlots
@@ -265,10 +274,10 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import body_reach, load_robot
     from ib2c.runtime.backends.base import make_backend
+    from ib2c.runtime.background_writer import BackgroundWriter
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
     from ib2c.runtime.controllers import make_controller
-    from ib2c.runtime.mcap_trace import write_run
     from ib2c.runtime.param_values import ParamValueError, apply_params, parse_param_options
     from ib2c.runtime.run_description import RunDescription, run_settings
     from ib2c.runtime.simulation import Simulation, network_units
@@ -326,6 +335,13 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
     compared = [name for name in pose_modules(ir)
                 if estimate and name != estimate[0].rsplit(".", 1)[0]]
     monitor = Monitor()
+    directory = Path(args.output) if args.output else Path("out") / ir.name
+    description = RunDescription(
+        network=Path(args.network), seed=args.seed, robot=robot, world=world,
+        # not the controller: every controller writes the same bytes
+        settings={"backend": args.backend, "network_name": ir.name,
+                  "body_reach": f"{body_reach(robot.body):g}", **run_settings(start, params)})
+    writer: BackgroundWriter | None = None
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
         inputs, outputs = parse_bind_options(args.bind)
@@ -343,9 +359,12 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
                                 map_period=args.map_period, units=network_units(ir))
         session, server = open_monitor(args, ir, controller, world, body_reach(robot.body))
         bar = ProgressBar(f"{ir.name} ({args.backend})", enabled=False if quiet() else None)
+        # The trace files are written by a child fed during the loop, on the other core.
+        writer = BackgroundWriter(directory, description).start()
         began = time.perf_counter()
         run_result = simulation.run(args.seconds, seed=args.seed, start=start, progress=bar,
-                                    stop_when_done=args.until_goals, on_cycle=session,
+                                    stop_when_done=args.until_goals,
+                                    on_cycle=writer if session is None else _both(session, writer),
                                     until_output=args.until)
         bar.finish()
         detail(f"{len(run_result.pose)} cycles in {time.perf_counter() - began:.2f} s of wall "
@@ -353,27 +372,29 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
         if session is not None:
             session.finish()
     except (BindingError, CycleError, CompilerMissing, NotCompilable) as error:
+        if writer is not None:  # the cycles before the fault are kept
+            writer.abort()
         print(visible(f"ib2c: {error}"), file=sys.stderr)
         return EXIT_ERRORS
     except OSError as error:  # the monitor's address
+        if writer is not None:
+            writer.abort()
         print(visible(f"ib2c: --monitor: {error.strerror or error}"), file=sys.stderr)
         return EXIT_USAGE
+    except BaseException:  # Ctrl-C: the cycles before it are kept
+        if writer is not None:
+            writer.abort()
+        raise
     finally:
         backend.close()
-    directory = Path(args.output) if args.output else Path("out") / ir.name
     drawing: BackgroundPlots | None = None
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        # The plots are drawn in a child process while this one writes the trace files.
+        # The plots are drawn in a child process while the trace files are finished.
         if plots is not None:
             drawing = plots.draw(run_result, robot, world, directory)
-        description = RunDescription(
-            network=Path(args.network), seed=args.seed, robot=robot, world=world,
-            # not the controller: every controller writes the same bytes
-            settings={"backend": args.backend, "network_name": ir.name,
-                      "body_reach": f"{body_reach(robot.body):g}",
-                      **run_settings(start, params)})
-        written = write_run(run_result, directory, description)
+        assert writer is not None
+        written = writer.finish(run_result)
         if drawing is not None:
             written += drawing.wait()
     except OSError as error:
