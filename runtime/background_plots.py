@@ -3,17 +3,18 @@
 Drawing the PNGs (`ib2c.runtime.plots`, importing matplotlib among it) takes about as long as
 the simulation itself; nothing the trace files hold depends on it. `BackgroundPlots.start`
 forks the child before the run, so it imports the plotting modules while the parent checks
-and simulates; `draw` sends it the run's result through a pipe (pickled; the scans, readings
-and commands, which no plot reads, stay out) and the parent goes on with the trace files;
-`wait()` collects the files it wrote (or the error it met) through a second pipe. `cancel()`
-ends a child that has nothing to draw (the run failed). Where `os.fork` is missing, or another
-thread runs at the start (a child forked from a threaded process may inherit a lock that
-thread holds and hang), the plots are drawn in `wait()` instead.
+and simulates; `follow` sends it the robot, the world and the folder, and the child then reads
+the cycles from the run's feed (`ib2c.runtime.run_feed`; the scans, readings and commands,
+which no plot reads, left out) while they are recorded, so at the end of the run it has the
+whole result and draws at once; `wait()` collects the files it wrote (or the error it met)
+through a second pipe. `cancel()` ends a child that has nothing to draw (the run failed; an
+aborted feed ends it too). Where `os.fork` is missing, or another thread runs at the start (a
+child forked from a threaded process may inherit a lock that thread holds and hang), the plots
+are drawn in `wait()` instead.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import os
 import pickle
@@ -23,11 +24,21 @@ import threading
 from pathlib import Path
 from typing import Any
 
+from ib2c.runtime.run_feed import RunFeed, whole_run
+
+DRAWN_ROWS = ("pose", "trace", "inputs", "estimates")
+"""The per-cycle lists of a result the plots read (and `compared`)."""
+
 
 class BackgroundPlots:
-    """The plots of one run, drawn beside the caller's other work."""
+    """The plots of one run, drawn beside the caller's other work.
 
-    def __init__(self) -> None:
+    Args:
+        feed: the run's feed (also its `on_cycle`), which the child follows.
+    """
+
+    def __init__(self, feed: RunFeed) -> None:
+        self.feed = feed
         self.child: int | None = None
         self.to_child = -1
         self.from_child = -1
@@ -42,45 +53,46 @@ class BackgroundPlots:
         sys.stderr.flush()
         requests, self.to_child = os.pipe()
         self.from_child, answers = os.pipe()
+        parent = os.getpid()
         child = os.fork()
         if child == 0:
             os.close(self.to_child)
             os.close(self.from_child)
-            _serve(requests, answers)
+            _serve(requests, answers, self.feed.fileno(), parent)
         os.close(requests)
         os.close(answers)
         self.child = child
+        self.feed.readers += 1
         return self
 
-    def draw(self, result: Any, robot: Any, world: Any, directory: Path) -> BackgroundPlots:
-        """Have the plots of `result` drawn into `directory` (created by the caller).
+    def follow(self, robot: Any, world: Any, directory: Path) -> BackgroundPlots:
+        """Have the plots of the run the feed brings drawn into `directory`.
+
+        The caller makes the folder before it ends the feed.
 
         Args:
-            result: the run (`ib2c.runtime.simulation.SimulationResult`).
-            robot: its robot description.
+            robot: the run's robot description.
             world: its world description.
             directory: where the PNGs go.
         """
-        self.arguments = (result, robot, world, directory)
+        self.arguments = (robot, world, directory)
         if self.child is not None:
-            unread = dataclasses.replace(result, scans=[], reading_rows=[], commands=[])
             stream = os.fdopen(self.to_child, "wb")
             self.to_child = -1  # the stream closes it, also when pickling fails
             with stream:
-                pickle.dump((unread, robot, world, directory), stream,
-                            protocol=pickle.HIGHEST_PROTOCOL)
+                pickle.dump(self.arguments, stream, protocol=pickle.HIGHEST_PROTOCOL)
         return self
 
-    def wait(self) -> list[Path]:
-        """The PNGs written, once the child is done.
+    def wait(self, result: Any) -> list[Path]:
+        """The PNGs of `result` (the run the feed brought, ended) written, once they are.
 
         Raises:
             OSError: the plots could not be written.
             RuntimeError: drawing failed otherwise.
         """
-        assert self.arguments is not None, "draw() first"
+        assert self.arguments is not None, "follow() first"
         if self.child is None:
-            return _draw(*self.arguments)
+            return _draw(result, *self.arguments)
         with os.fdopen(self.from_child, encoding="utf-8") as stream:
             text = stream.read()
         self.from_child = -1
@@ -92,13 +104,6 @@ class BackgroundPlots:
         if "failure" in report:
             raise RuntimeError(f"plots: {report['failure']}")
         return [Path(p) for p in report["written"]]
-
-    def wait_quietly(self) -> None:
-        """Wait for the child, whatever it reports (the caller has met an error already)."""
-        try:
-            self.wait()
-        except (OSError, RuntimeError):
-            pass
 
     def cancel(self) -> None:
         """End the child if it is still there, drawing or not (the caller has nothing for it)."""
@@ -113,15 +118,17 @@ class BackgroundPlots:
         self.to_child = self.from_child = -1
 
 
-def _serve(requests: int, answers: int) -> None:
-    """The child: import the plotting modules, draw what comes through `requests`, report."""
+def _serve(requests: int, answers: int, feed: int, parent: int) -> None:
+    """The child: import the plotting modules, follow the feed, draw, report."""
     status = 0
     try:
         import ib2c.runtime.plots  # noqa: F401 - matplotlib's import, while the parent runs
 
         with os.fdopen(requests, "rb") as stream:
             arguments = pickle.load(stream)
-        report: dict = {"written": [str(p) for p in _draw(*arguments)]}
+        result = whole_run(feed, parent, DRAWN_ROWS)
+        report: dict = {"written": [str(p) for p in _draw(result, *arguments)]
+                        if result is not None else []}
     except OSError as error:
         report = {"error": error.strerror or str(error)}
     except BaseException as error:  # noqa: BLE001 - reported to the parent

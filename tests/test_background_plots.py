@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
 import pytest
@@ -12,6 +13,7 @@ from ib2c.runtime.backends.base import make_backend
 from ib2c.runtime.background_plots import BackgroundPlots
 from ib2c.runtime.generated_controller import GeneratedController
 from ib2c.runtime.plots import write_plots
+from ib2c.runtime.run_feed import RunFeed
 from ib2c.runtime.simulation import Simulation
 from ib2c.runtime.world_description import load_world
 
@@ -33,9 +35,17 @@ def run():
 def test_the_child_draws_the_same_pngs(tmp_path, run):
     inline = write_plots(*run, tmp_path / "inline")
     (tmp_path / "child").mkdir()
-    plots = BackgroundPlots().start()  # before the run, as `ib2c sim` starts it
+    feed = RunFeed(batch=7)
+    plots = BackgroundPlots(feed).start()  # before the run, as `ib2c sim` starts it
     assert plots.child is not None or not hasattr(os, "fork")
-    drawn = plots.draw(*run, tmp_path / "child").wait()
+    result, robot, world = run
+    plots.follow(robot, world, tmp_path / "child")
+    for cycles in range(1, len(result.pose) + 1):  # the cycles as the run records them
+        feed(dataclasses.replace(result, **{name: getattr(result, name)[:cycles]
+                                            for name in ("pose", "trace", "inputs",
+                                                         "commands", "reading_rows")}))
+    feed.end(result)
+    drawn = plots.wait(result)
     assert [p.name for p in drawn] == [p.name for p in inline]
     for a, b in zip(inline, drawn, strict=True):
         assert a.read_bytes() == b.read_bytes(), a.name
@@ -44,8 +54,11 @@ def test_the_child_draws_the_same_pngs(tmp_path, run):
 def test_an_unwritable_folder_comes_back_as_os_error(tmp_path, run):
     blocked = tmp_path / "file"
     blocked.write_text("not a folder")
+    feed = RunFeed()
+    plots = BackgroundPlots(feed).start().follow(*run[1:], blocked / "plots")
+    feed.end(run[0])
     with pytest.raises(OSError):
-        BackgroundPlots().start().draw(*run, blocked / "plots").wait()
+        plots.wait(run[0])
 
 
 def test_with_another_thread_running_the_plots_are_drawn_in_place(tmp_path, run):
@@ -57,17 +70,17 @@ def test_with_another_thread_running_the_plots_are_drawn_in_place(tmp_path, run)
     server = threading.Thread(target=stop.wait)  # as the live monitor's server runs
     server.start()
     try:
-        plots = BackgroundPlots().start()
+        plots = BackgroundPlots(RunFeed()).start()
         assert plots.child is None  # a fork would inherit the thread's locks
     finally:
         stop.set()
         server.join()
-    drawn = plots.draw(*run, tmp_path / "threaded").wait()
+    drawn = plots.follow(*run[1:], tmp_path / "threaded").wait(run[0])
     assert [a.read_bytes() for a in inline] == [b.read_bytes() for b in drawn]
 
 
 def test_a_cancelled_child_ends_without_drawing():
-    plots = BackgroundPlots().start()
+    plots = BackgroundPlots(RunFeed()).start()
     if plots.child is None:
         pytest.skip("no fork")
     child = plots.child
@@ -75,6 +88,17 @@ def test_a_cancelled_child_ends_without_drawing():
     assert plots.child is None
     with pytest.raises(ChildProcessError):  # reaped: no such child any more
         os.waitpid(child, os.WNOHANG)
+
+
+def test_an_aborted_feed_ends_the_child_without_drawing(tmp_path, run):
+    feed = RunFeed()
+    plots = BackgroundPlots(feed).start()
+    if plots.child is None:
+        pytest.skip("no fork")
+    plots.follow(*run[1:], tmp_path)
+    feed(run[0])
+    feed.abort()
+    assert plots.wait(run[0]) == [] and list(tmp_path.iterdir()) == []
 
 
 def test_the_robot_and_world_go_through_the_pipe(run):

@@ -16,12 +16,12 @@ from mcap.reader import make_reader
 
 from ib2c.designer.resolve import build
 from ib2c.designer.robot_description import load_robot
-from ib2c.runtime import background_writer
 from ib2c.runtime.backends.base import make_backend
-from ib2c.runtime.background_writer import BackgroundWriter
+from ib2c.runtime.background_writer import BackgroundWriter, write_following
 from ib2c.runtime.generated_controller import GeneratedController
 from ib2c.runtime.mcap_trace import CSV_FILES, write_run
 from ib2c.runtime.run_description import RunDescription
+from ib2c.runtime.run_feed import RunFeed
 from ib2c.runtime.simulation import Simulation
 from ib2c.runtime.world_description import load_world
 
@@ -49,9 +49,10 @@ def _bytes(folder):
 @pytest.mark.parametrize("batch", [1, 7, 10_000])
 def test_the_child_writes_the_bytes_of_write_run(tmp_path, batch):
     simulation, description = _simulation()
-    writer = BackgroundWriter(tmp_path / "child", description, batch=batch).start()
-    assert writer.child is not None
-    result = simulation.run(2.0, seed=3, on_cycle=writer)
+    feed = RunFeed(batch)
+    writer = BackgroundWriter(feed, tmp_path / "child", description).start()
+    assert writer.child is not None and feed.readers == 1
+    result = simulation.run(2.0, seed=3, on_cycle=feed)
     written = writer.finish(result)
     assert [p.name for p in written] == list(FILES)
     expected = write_run(result, tmp_path / "whole", description)
@@ -67,9 +68,10 @@ def test_with_another_thread_running_the_files_are_written_in_place(tmp_path):
     server = threading.Thread(target=stop.wait)  # as the live monitor's server runs
     server.start()
     try:
-        writer = BackgroundWriter(tmp_path / "threaded", description).start()
-        assert writer.child is None
-        result = simulation.run(1.0, on_cycle=writer)
+        feed = RunFeed()
+        writer = BackgroundWriter(feed, tmp_path / "threaded", description).start()
+        assert writer.child is None and feed.readers == 0
+        result = simulation.run(1.0, on_cycle=feed)
         writer.finish(result)
     finally:
         stop.set()
@@ -85,11 +87,12 @@ class _Fault(Exception):
 @needs_fork
 def test_a_fault_in_the_loop_keeps_every_cycle_before_it(tmp_path):
     simulation, description = _simulation()
-    writer = BackgroundWriter(tmp_path / "child", description, batch=8).start()
+    feed = RunFeed(8)
+    writer = BackgroundWriter(feed, tmp_path / "child", description).start()
     kept = []
 
     def on_cycle(result):
-        writer(result)
+        feed(result)
         if len(result.pose) == 37:
             kept.append(dataclasses.replace(result))
             raise _Fault
@@ -104,26 +107,16 @@ def test_a_fault_in_the_loop_keeps_every_cycle_before_it(tmp_path):
         assert len(list(csv.reader(stream))) == 1 + 37
 
 
-def test_a_child_whose_parent_died_finishes_the_files(tmp_path, monkeypatch):
+def test_a_child_whose_parent_died_finishes_the_files(tmp_path):
     simulation, description = _simulation()
     result = simulation.run(0.5)
-    feed = tmp_path / "feed"
-    writer = BackgroundWriter(tmp_path / "unused", description)
-
-    class File:  # what the parent appends the frames to
-        def __init__(self) -> None:
-            self.descriptor = os.open(feed, os.O_RDWR | os.O_CREAT)
-
-        def fileno(self) -> int:
-            return self.descriptor
-
-    writer.feed = File()
-    writer.child = -1  # frames go out as to a forked child
-    writer._send("rows", result)
+    feed = RunFeed(batch=10)
+    feed.readers = 1  # as if a child followed it
+    feed(result)
     # No end frame, and `parent` is not this process's parent: the parent died.
-    written = background_writer._write(writer.feed.fileno(), os.getppid() + 1,
-                                       tmp_path / "orphan", description)
-    os.close(writer.feed.descriptor)
+    written = write_following(feed.fileno(), os.getppid() + 1, tmp_path / "orphan",
+                              description)
+    feed.close()
     write_run(result, tmp_path / "whole", description)
     assert [p.name for p in written] == list(FILES)
     assert _bytes(tmp_path / "orphan") == _bytes(tmp_path / "whole")

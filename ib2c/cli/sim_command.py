@@ -50,6 +50,7 @@ from ib2c.runtime.backends.base import BACKENDS
 
 if TYPE_CHECKING:
     from ib2c.runtime.background_plots import BackgroundPlots
+    from ib2c.runtime.run_feed import RunFeed
 
 # The run keeps every cycle's inputs, trace row, pose and readings in memory for the files and
 # plots written at its end, about 32 bytes a value: this bounds the run to about 640 MB.
@@ -246,11 +247,11 @@ def run_summary(network: str, seconds: float, backend: str, travelled: float, ro
     return ", ".join(parts)
 
 
-def _both(session, writer):
-    """One `on_cycle` calling the monitor's session, then the trace files' writer."""
+def _both(session, feed):
+    """One `on_cycle` calling the monitor's session, then the run's feed."""
     def on_cycle(result) -> None:
         session(result)
-        writer(result)
+        feed(result)
 
     return on_cycle
 
@@ -258,18 +259,22 @@ def _both(session, writer):
 def run(args) -> int:
     """Simulate the network."""
     from ib2c.runtime.background_plots import BackgroundPlots
+    from ib2c.runtime.run_feed import RunFeed
 
+    feed = RunFeed()
     # Started before the check, so that the child's imports overlap the check and the run.
-    plots = None if args.no_plots else BackgroundPlots().start()
+    plots = None if args.no_plots else BackgroundPlots(feed).start()
     try:
-        return _simulate(args, plots)
+        return _simulate(args, feed, plots)
     finally:
+        feed.abort()  # nothing when the run ended
         if plots is not None:
             plots.cancel()
+        feed.close()
 
 
-def _simulate(args, plots: BackgroundPlots | None) -> int:
-    """Simulate the network; `plots` (None for none) draws the PNGs."""
+def _simulate(args, feed: RunFeed, plots: BackgroundPlots | None) -> int:
+    """Simulate the network, its cycles into `feed`; `plots` (None for none) draws the PNGs."""
     from ib2c.designer.execution.interpreter import CycleError
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import body_reach, load_robot
@@ -359,12 +364,14 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
                                 map_period=args.map_period, units=network_units(ir))
         session, server = open_monitor(args, ir, controller, world, body_reach(robot.body))
         bar = ProgressBar(f"{ir.name} ({args.backend})", enabled=False if quiet() else None)
-        # The trace files are written by a child fed during the loop, on the other core.
-        writer = BackgroundWriter(directory, description).start()
+        # The trace files are written and the plots drawn by children that follow the loop.
+        writer = BackgroundWriter(feed, directory, description).start()
+        if plots is not None:
+            plots.follow(robot, world, directory)
         began = time.perf_counter()
         run_result = simulation.run(args.seconds, seed=args.seed, start=start, progress=bar,
                                     stop_when_done=args.until_goals,
-                                    on_cycle=writer if session is None else _both(session, writer),
+                                    on_cycle=feed if session is None else _both(session, feed),
                                     until_output=args.until)
         bar.finish()
         detail(f"{len(run_result.pose)} cycles in {time.perf_counter() - began:.2f} s of wall "
@@ -387,19 +394,15 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
         raise
     finally:
         backend.close()
-    drawing: BackgroundPlots | None = None
+    assert writer is not None
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        # The plots are drawn in a child process while the trace files are finished.
-        if plots is not None:
-            drawing = plots.draw(run_result, robot, world, directory)
-        assert writer is not None
+        feed.end(run_result)
         written = writer.finish(run_result)
-        if drawing is not None:
-            written += drawing.wait()
+        if plots is not None:
+            written += plots.wait(run_result)
     except OSError as error:
-        if drawing is not None:
-            drawing.wait_quietly()
+        writer.abort()
         print(visible(f"ib2c: {directory}: {error.strerror}"), file=sys.stderr)
         return EXIT_USAGE
     trajectory = run_result.trajectory
