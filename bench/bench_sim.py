@@ -221,12 +221,14 @@ def _measure(args, baseline: Path | None, current: Path | None) -> int:
     labels = {"interpreter": "", "python": ", generated Python", "cpp": ", compiled C++"}
 
     passes: dict[str, list[tuple[float, float]]] = {}
+    loads: list[float] = []  # the 1-minute load average after every contender
 
     def keep(name: str, times: tuple[float, float], seconds: float) -> None:
         best[name] = min(best.get(name, float("inf")), times[0])
         best_cpu[name] = min(best_cpu.get(name, float("inf")), times[1])
         simulated[name] = seconds
         passes.setdefault(name, []).append(times)
+        loads.append(os.getloadavg()[0])
 
     if args.commands_only:
         args.backends = []
@@ -258,6 +260,7 @@ def _measure(args, baseline: Path | None, current: Path | None) -> int:
             print(f"| {name} | {simulated[name]:.2f} | {best[name]:.4g} | "
                   f"{simulated[name] / best[name]:.1f} | {best_cpu[name]:.4g} | "
                   f"{simulated[name] / best_cpu[name]:.1f} |")
+    print(f"\nload average during the passes: {min(loads):.1f}–{max(loads):.1f}")
     if baseline is not None:  # the passes ran the two in turn: their ratios pass by pass
         print()
         for name in commands:

@@ -127,7 +127,7 @@ def _serve(requests: int, answers: int, feed: int, parent: int) -> None:
         with os.fdopen(requests, "rb") as stream:
             arguments = pickle.load(stream)
         result = whole_run(feed, parent, DRAWN_ROWS)
-        report: dict = {"written": [str(p) for p in _draw(result, *arguments)]
+        report: dict = {"written": [str(p) for p in _draw_in_two(result, *arguments)]
                         if result is not None else []}
     except OSError as error:
         report = {"error": error.strerror or str(error)}
@@ -145,3 +145,48 @@ def _draw(result: Any, robot: Any, world: Any, directory: Path) -> list[Path]:
     from ib2c.runtime.plots import write_plots
 
     return write_plots(result, robot, world, directory)
+
+
+def _draw_in_two(result: Any, robot: Any, world: Any, directory: Path) -> list[Path]:
+    """`write_plots`, with `behaviours.png` drawn by a process forked beside the others.
+
+    Forked once the run is in memory and matplotlib imported, the second process costs no
+    import and no copy of the run, and the two figures are drawn on two cores at once.
+
+    Raises:
+        OSError: a plot could not be written.
+        RuntimeError: drawing failed otherwise.
+    """
+    from ib2c.runtime.plots import plot_behaviours, write_plots
+
+    directory.mkdir(parents=True, exist_ok=True)
+    behaviours = directory / "behaviours.png"
+    reading, writing = os.pipe()
+    child = os.fork()
+    if child == 0:
+        os.close(reading)
+        report = {}
+        try:
+            plot_behaviours(result, behaviours)
+        except OSError as error:
+            report = {"error": error.strerror or str(error)}
+        except BaseException as error:  # noqa: BLE001 - reported to the parent
+            report = {"failure": f"{type(error).__name__}: {error}"}
+        try:
+            with os.fdopen(writing, "w", encoding="utf-8") as stream:
+                json.dump(report, stream)
+        finally:
+            os._exit(0)
+    os.close(writing)
+    try:
+        written = write_plots(result, robot, world, directory, behaviours=False)
+    finally:
+        with os.fdopen(reading, encoding="utf-8") as stream:
+            text = stream.read()
+        os.waitpid(child, 0)
+    report = json.loads(text) if text else {"failure": "the process drawing behaviours.png died"}
+    if "error" in report:
+        raise OSError(0, report["error"])
+    if "failure" in report:
+        raise RuntimeError(report["failure"])
+    return [written[0], behaviours, *written[1:]]

@@ -79,14 +79,16 @@ def plot_map(result: SimulationResult, module: str, world: WorldSpec, path: Path
 
 
 def write_plots(result: SimulationResult, robot: RobotSpec, world: WorldSpec,
-                directory: Path | str) -> list[Path]:
-    """Every plot into `directory`; return their paths."""
+                directory: Path | str, behaviours: bool = True) -> list[Path]:
+    """Every plot into `directory` (`behaviours.png` only with `behaviours`); their paths."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    trajectory, behaviours = directory / "trajectory.png", directory / "behaviours.png"
+    trajectory = directory / "trajectory.png"
     plot_trajectory(result, robot, world, trajectory)
-    plot_behaviours(result, behaviours)
-    written = [trajectory, behaviours]
+    written = [trajectory]
+    if behaviours:
+        plot_behaviours(result, directory / "behaviours.png")
+        written.append(directory / "behaviours.png")
     for module in result.maps:
         path = directory / f"map_{module}.png"
         plot_map(result, module, world, path)
