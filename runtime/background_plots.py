@@ -15,7 +15,6 @@ are drawn in `wait()` instead.
 
 from __future__ import annotations
 
-import json
 import os
 import pickle
 import signal
@@ -24,6 +23,7 @@ import threading
 from pathlib import Path
 from typing import Any
 
+from ib2c.runtime.child_report import collect, serve
 from ib2c.runtime.run_feed import RunFeed, whole_run
 
 DRAWN_ROWS = ("pose", "trace", "inputs", "estimates")
@@ -93,17 +93,9 @@ class BackgroundPlots:
         assert self.arguments is not None, "follow() first"
         if self.child is None:
             return _draw(result, *self.arguments)
-        with os.fdopen(self.from_child, encoding="utf-8") as stream:
-            text = stream.read()
-        self.from_child = -1
-        os.waitpid(self.child, 0)
-        self.child = None
-        report = json.loads(text) if text else {"failure": "the plotting process died"}
-        if "error" in report:
-            raise OSError(0, report["error"])
-        if "failure" in report:
-            raise RuntimeError(f"plots: {report['failure']}")
-        return [Path(p) for p in report["written"]]
+        child, self.child = self.child, None
+        answers, self.from_child = self.from_child, -1
+        return collect(answers, child, "plots")
 
     def cancel(self) -> None:
         """End the child if it is still there, drawing or not (the caller has nothing for it)."""
@@ -120,25 +112,15 @@ class BackgroundPlots:
 
 def _serve(requests: int, answers: int, feed: int, parent: int) -> None:
     """The child: import the plotting modules, follow the feed, draw, report."""
-    status = 0
-    try:
+    def draw() -> list[Path]:
         import ib2c.runtime.plots  # noqa: F401 - matplotlib's import, while the parent runs
 
         with os.fdopen(requests, "rb") as stream:
             arguments = pickle.load(stream)
         result = whole_run(feed, parent, DRAWN_ROWS)
-        report: dict = {"written": [str(p) for p in _draw_in_two(result, *arguments)]
-                        if result is not None else []}
-    except OSError as error:
-        report = {"error": error.strerror or str(error)}
-    except BaseException as error:  # noqa: BLE001 - reported to the parent
-        report = {"failure": f"{type(error).__name__}: {error}"}
-        status = 1
-    try:
-        with os.fdopen(answers, "w", encoding="utf-8") as stream:
-            json.dump(report, stream)
-    finally:  # leave without the parent's exit hooks
-        os._exit(status)
+        return _draw_in_two(result, *arguments) if result is not None else []
+
+    serve(draw, answers)
 
 
 def _draw(result: Any, robot: Any, world: Any, directory: Path) -> list[Path]:
@@ -165,28 +147,15 @@ def _draw_in_two(result: Any, robot: Any, world: Any, directory: Path) -> list[P
     child = os.fork()
     if child == 0:
         os.close(reading)
-        report = {}
-        try:
+
+        def draw_behaviours() -> list[Path]:
             plot_behaviours(result, behaviours)
-        except OSError as error:
-            report = {"error": error.strerror or str(error)}
-        except BaseException as error:  # noqa: BLE001 - reported to the parent
-            report = {"failure": f"{type(error).__name__}: {error}"}
-        try:
-            with os.fdopen(writing, "w", encoding="utf-8") as stream:
-                json.dump(report, stream)
-        finally:
-            os._exit(0)
+            return [behaviours]
+
+        serve(draw_behaviours, writing)
     os.close(writing)
     try:
         written = write_plots(result, robot, world, directory, behaviours=False)
-    finally:
-        with os.fdopen(reading, encoding="utf-8") as stream:
-            text = stream.read()
-        os.waitpid(child, 0)
-    report = json.loads(text) if text else {"failure": "the process drawing behaviours.png died"}
-    if "error" in report:
-        raise OSError(0, report["error"])
-    if "failure" in report:
-        raise RuntimeError(report["failure"])
-    return [written[0], behaviours, *written[1:]]
+    finally:  # the second process is reaped whatever happened here
+        drawn = collect(reading, child, "behaviours.png")
+    return [written[0], *drawn, *written[1:]]

@@ -17,7 +17,6 @@ hang), the parent writes the files itself.
 
 from __future__ import annotations
 
-import json
 import os
 import signal
 import sys
@@ -25,6 +24,7 @@ import threading
 from pathlib import Path
 from typing import Any
 
+from ib2c.runtime.child_report import collect, serve
 from ib2c.runtime.run_feed import RunFeed, frames, take
 
 
@@ -96,36 +96,15 @@ class BackgroundWriter:
     def _collect(self) -> list[Path]:
         """The paths the child wrote (or the error it met), once it is done."""
         assert self.child is not None
-        with os.fdopen(self.from_child, encoding="utf-8") as stream:
-            text = stream.read()
-        self.from_child = -1
-        os.waitpid(self.child, 0)
-        self.child = None
-        report = json.loads(text) if text else {"failure": "the writing process died"}
-        if "error" in report:
-            raise OSError(0, report["error"])
-        if "failure" in report:
-            raise RuntimeError(f"trace files: {report['failure']}")
-        return [Path(p) for p in report["written"]]
+        child, self.child = self.child, None
+        answers, self.from_child = self.from_child, -1
+        return collect(answers, child, "trace files")
 
 
 def _serve(feed: int, answers: int, parent: int, directory: Path, description: Any) -> None:
     """The child: write the cycles coming through `feed` into `directory`, report, leave."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    status = 0
-    try:
-        report: dict = {"written": [str(p) for p in write_following(feed, parent, directory,
-                                                                    description)]}
-    except OSError as error:
-        report = {"error": error.strerror or str(error)}
-    except BaseException as error:  # noqa: BLE001 - reported to the parent
-        report = {"failure": f"{type(error).__name__}: {error}"}
-        status = 1
-    try:
-        with os.fdopen(answers, "w", encoding="utf-8") as stream:
-            json.dump(report, stream)
-    finally:  # leave without the parent's exit hooks
-        os._exit(status)
+    serve(lambda: write_following(feed, parent, directory, description), answers)
 
 
 def write_following(feed: int, parent: int, directory: Path, description: Any) -> list[Path]:
