@@ -84,7 +84,7 @@ class RunFeed:
                                    for name, rows in result.compared.items()},
                       "scans": result.scans[self.scans_sent:]}
         if not self.opened or kind == "end":  # the run's names, or its final state
-            final = {} if kind == "end" else {"maps": {}, "plans": {}}
+            final: dict = {} if kind == "end" else {"maps": {}, "plans": {}}
             body["shell"] = dataclasses.replace(
                 result, **{name: [] for name in ROWS}, scans=[],
                 compared={name: [] for name in result.compared}, **final)
