@@ -2,17 +2,19 @@
 
 Writing `trace.mcap` and the CSV files (`ib2c.runtime.mcap_trace`) takes about as long as the
 run itself and needs nothing but the recorded cycles: `BackgroundWriter.start` forks a child
-before the first cycle, which reads the cycles from the run's feed (`ib2c.runtime.run_feed`)
-as they are recorded and writes them on the other core while the loop runs (`RunFiles`: the
-same bytes as `write_run` of the whole run, and only the latest frame's cycles in memory).
+before the check (it imports the MCAP writer meanwhile), which takes the output folder and the
+run's description from the run's feed (`ib2c.runtime.run_feed`, `begin`), then the cycles as
+they are recorded, and writes them on the other core while the loop runs (`RunFiles`: the same
+bytes as `write_run` of the whole run, and only the latest frame's cycles in memory).
 `finish(result)` ends the feed and waits for the paths written.
 
 A fault of the run (an error, Ctrl-C) loses nothing recorded: `abort()` has the child finish
 the files with the cycles sent so far (so does a child whose parent died), a readable trace of
 the run up to its last cycle; the child ignores SIGINT, which the terminal sends to the whole
-process group, and hears of the stop from the parent. Where `os.fork` is missing, or another
-thread runs (a child forked from a threaded process may inherit a lock that thread holds and
-hang), the parent writes the files itself.
+process group, and hears of the stop from the parent. A run that fails before its first cycle
+writes nothing. Where `os.fork` is missing, or another thread runs (a child forked from a
+threaded process may inherit a lock that thread holds and hang), the parent writes the files
+itself.
 """
 
 from __future__ import annotations
@@ -32,16 +34,13 @@ class BackgroundWriter:
     """The trace files of one run, written beside the run.
 
     Args:
-        feed: the run's feed (also its `on_cycle`).
-        directory: where the files go (created).
-        description: the run's clock, provenance, robot and world
+        feed: the run's feed (also its `on_cycle`); its `begin` gives the `directory` the
+            files go into (created) and the run's `description`
             (`ib2c.runtime.run_description.RunDescription`).
     """
 
-    def __init__(self, feed: RunFeed, directory: Path, description: Any) -> None:
+    def __init__(self, feed: RunFeed) -> None:
         self.feed = feed
-        self.directory = directory
-        self.description = description
         self.child: int | None = None
         self.from_child = -1
         self.done = False  # finished or aborted
@@ -58,7 +57,7 @@ class BackgroundWriter:
         child = os.fork()
         if child == 0:
             os.close(self.from_child)
-            _serve(self.feed.fileno(), answers, parent, self.directory, self.description)
+            _serve(self.feed.fileno(), answers, parent)
         os.close(answers)
         self.child = child
         self.feed.readers += 1
@@ -73,9 +72,7 @@ class BackgroundWriter:
         """
         self.done = True
         if self.child is None:
-            from ib2c.runtime.mcap_trace import write_run
-
-            return write_run(result, self.directory, self.description)
+            return self._write_here(result)
         self.feed.end(result)
         return self._collect()
 
@@ -86,12 +83,26 @@ class BackgroundWriter:
                 self.feed.abort()
                 self._collect()
             elif not self.done and self.feed.result is not None:
-                from ib2c.runtime.mcap_trace import write_run
-
-                write_run(self.feed.result, self.directory, self.description)
+                self._write_here(self.feed.result)
         except (OSError, RuntimeError):
             pass
         self.done = True
+
+    def cancel(self) -> None:
+        """End the child if it is still there (the caller has nothing for it)."""
+        if self.child is None:
+            return
+        os.kill(self.child, signal.SIGTERM)
+        os.waitpid(self.child, 0)
+        self.child = None
+        os.close(self.from_child)
+        self.from_child = -1
+
+    def _write_here(self, result: Any) -> list[Path]:
+        from ib2c.runtime.mcap_trace import write_run
+
+        settings = self.feed.settings
+        return write_run(result, settings["directory"], settings["description"])
 
     def _collect(self) -> list[Path]:
         """The paths the child wrote (or the error it met), once it is done."""
@@ -101,23 +112,23 @@ class BackgroundWriter:
         return collect(answers, child, "trace files")
 
 
-def _serve(feed: int, answers: int, parent: int, directory: Path, description: Any) -> None:
-    """The child: write the cycles coming through `feed` into `directory`, report, leave."""
+def _serve(feed: int, answers: int, parent: int) -> None:
+    """The child: write the cycles coming through `feed`, report, leave."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    serve(lambda: write_following(feed, parent, directory, description), answers)
+    serve(lambda: write_following(feed, parent), answers)
 
 
-def write_following(feed: int, parent: int, directory: Path, description: Any) -> list[Path]:
-    """Write the cycles of the feed at descriptor `feed` as they come; the paths written.
+def write_following(feed: int, parent: int) -> list[Path]:
+    """Write the run of the feed at descriptor `feed` as its cycles come; the paths written.
 
     Args:
-        feed: the descriptor of the run's feed.
+        feed: the descriptor of the run's feed (its `begin` names the folder and the run's
+            description).
         parent: the process that feeds it.
-        directory: where the files go (created).
-        description: what the MCAP file says of the run besides its cycles.
     """
     from ib2c.runtime.mcap_trace import RunFiles
 
+    settings: dict = {}
     files: RunFiles | None = None
     result: Any = None
     first = 0  # the cycle the result's lists start with
@@ -125,9 +136,12 @@ def write_following(feed: int, parent: int, directory: Path, description: Any) -
         for kind, body in frames(feed, parent):
             if body is None:
                 break
+            if kind == "begin":
+                settings = body
+                continue
             if result is None:
                 result = body["shell"]
-                files = RunFiles(directory, description)
+                files = RunFiles(settings["directory"], settings["description"])
             assert files is not None
             first = files.cycles
             # Only the cycles not written yet are kept: a long run is not held twice.

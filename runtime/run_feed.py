@@ -5,10 +5,14 @@ children that do them (`ib2c.runtime.background_writer`, `ib2c.runtime.backgroun
 forked before the run. `RunFeed`, passed as the run's `on_cycle`, appends every `batch` new
 cycles to an unlinked temporary file as a frame (a length, then a pickle); each child reads
 the file at its own offset (`frames`) while the loop goes on, so the parent never waits for a
-child that lags behind, and at the end of the run nothing large is left to send. The first
-frame holds the run's names (a result without cycles), the last one (`end`) the run's final
-state besides its cycles (collisions, goals, maps, plans); `abort` tells the children the run
-failed, and a child whose parent died takes that for an abort.
+child that lags behind, and at the end of the run nothing large is left to send. The children
+are forked before the check, while the parent is small: a child forked later makes the parent's
+loop pay a copy-on-write fault for every page it touches again (about 15 000 for the flagship,
+0.1–0.3 s of system time measured). So they wait in the feed for what they need besides the
+cycles: `begin` sends it (the output folder, the run's description, robot and world). The first
+frame of cycles holds the run's names (a result without cycles), the last one (`end`) the run's
+final state besides its cycles (collisions, goals, maps, plans); `abort` tells the children the
+run failed, and a child whose parent died takes that for an abort.
 """
 
 from __future__ import annotations
@@ -48,10 +52,22 @@ class RunFeed:
         self.scans_sent = 0
         self.opened = False
         self.ended = False
+        self.settings: dict = {}
 
     def fileno(self) -> int:
         """The descriptor a child reads the frames from."""
         return self.file.fileno()
+
+    def begin(self, **settings: Any) -> None:
+        """What the children need besides the cycles, sent before the first one (once).
+
+        Args:
+            settings: by name; `ib2c sim` gives `directory`, `description`, `robot` and
+                `world`, also kept in `settings` for the caller's own use.
+        """
+        self.settings = settings
+        if self.readers:
+            self._frame(("begin", settings))
 
     def __call__(self, result: Any) -> None:
         """The run's `on_cycle`: a frame of every `batch` new cycles."""
@@ -141,16 +157,24 @@ def take(result: Any, body: dict, names: tuple[str, ...] = ROWS, replace: bool =
         result.scans += body["scans"]
 
 
-def whole_run(feed: int, parent: int, names: tuple[str, ...] = ROWS) -> Any:
-    """The run the feed brings, with the lists `names` and `compared`; None if it aborted."""
+def whole_run(feed: int, parent: int, names: tuple[str, ...] = ROWS) -> tuple[dict, Any] | None:
+    """The `begin` settings and the run the feed brings; None if it was aborted.
+
+    The run holds the lists `names` and `compared`, no scans.
+    """
+    settings: dict = {}
     result = None
     for kind, body in frames(feed, parent):
         if body is None:
             return None
+        if kind == "begin":
+            settings = body
+            continue
         if result is None:
             result = body["shell"]
         take(result, body, names, scans=False)
         if kind == "end":
-            return dataclasses.replace(body["shell"], compared=result.compared,
-                                       **{name: getattr(result, name) for name in names})
+            return settings, dataclasses.replace(
+                body["shell"], compared=result.compared,
+                **{name: getattr(result, name) for name in names})
     return None

@@ -39,7 +39,7 @@ def test_the_child_draws_the_same_pngs(tmp_path, run):
     plots = BackgroundPlots(feed).start()  # before the run, as `ib2c sim` starts it
     assert plots.child is not None or not hasattr(os, "fork")
     result, robot, world = run
-    plots.follow(robot, world, tmp_path / "child")
+    feed.begin(robot=robot, world=world, directory=tmp_path / "child")
     for cycles in range(1, len(result.pose) + 1):  # the cycles as the run records them
         feed(dataclasses.replace(result, **{name: getattr(result, name)[:cycles]
                                             for name in ("pose", "trace", "inputs",
@@ -55,7 +55,8 @@ def test_an_unwritable_folder_comes_back_as_os_error(tmp_path, run):
     blocked = tmp_path / "file"
     blocked.write_text("not a folder")
     feed = RunFeed()
-    plots = BackgroundPlots(feed).start().follow(*run[1:], blocked / "plots")
+    plots = BackgroundPlots(feed).start()
+    feed.begin(robot=run[1], world=run[2], directory=blocked / "plots")
     feed.end(run[0])
     with pytest.raises(OSError):
         plots.wait(run[0])
@@ -70,12 +71,14 @@ def test_with_another_thread_running_the_plots_are_drawn_in_place(tmp_path, run)
     server = threading.Thread(target=stop.wait)  # as the live monitor's server runs
     server.start()
     try:
-        plots = BackgroundPlots(RunFeed()).start()
+        feed = RunFeed()
+        plots = BackgroundPlots(feed).start()
         assert plots.child is None  # a fork would inherit the thread's locks
     finally:
         stop.set()
         server.join()
-    drawn = plots.follow(*run[1:], tmp_path / "threaded").wait(run[0])
+    feed.begin(robot=run[1], world=run[2], directory=tmp_path / "threaded")
+    drawn = plots.wait(run[0])
     assert [a.read_bytes() for a in inline] == [b.read_bytes() for b in drawn]
 
 
@@ -95,13 +98,13 @@ def test_an_aborted_feed_ends_the_child_without_drawing(tmp_path, run):
     plots = BackgroundPlots(feed).start()
     if plots.child is None:
         pytest.skip("no fork")
-    plots.follow(*run[1:], tmp_path)
+    feed.begin(robot=run[1], world=run[2], directory=tmp_path)
     feed(run[0])
     feed.abort()
     assert plots.wait(run[0]) == [] and list(tmp_path.iterdir()) == []
 
 
-def test_the_robot_and_world_go_through_the_pipe(run):
+def test_the_robot_and_world_go_through_the_feed(run):
     import pickle
 
     _, robot, world = run

@@ -50,8 +50,9 @@ def _bytes(folder):
 def test_the_child_writes_the_bytes_of_write_run(tmp_path, batch):
     simulation, description = _simulation()
     feed = RunFeed(batch)
-    writer = BackgroundWriter(feed, tmp_path / "child", description).start()
+    writer = BackgroundWriter(feed).start()  # before the check, as `ib2c sim` starts it
     assert writer.child is not None and feed.readers == 1
+    feed.begin(directory=tmp_path / "child", description=description)
     result = simulation.run(2.0, seed=3, on_cycle=feed)
     written = writer.finish(result)
     assert [p.name for p in written] == list(FILES)
@@ -69,8 +70,9 @@ def test_with_another_thread_running_the_files_are_written_in_place(tmp_path):
     server.start()
     try:
         feed = RunFeed()
-        writer = BackgroundWriter(feed, tmp_path / "threaded", description).start()
+        writer = BackgroundWriter(feed).start()
         assert writer.child is None and feed.readers == 0
+        feed.begin(directory=tmp_path / "threaded", description=description)
         result = simulation.run(1.0, on_cycle=feed)
         writer.finish(result)
     finally:
@@ -88,7 +90,8 @@ class _Fault(Exception):
 def test_a_fault_in_the_loop_keeps_every_cycle_before_it(tmp_path):
     simulation, description = _simulation()
     feed = RunFeed(8)
-    writer = BackgroundWriter(feed, tmp_path / "child", description).start()
+    writer = BackgroundWriter(feed).start()
+    feed.begin(directory=tmp_path / "child", description=description)
     kept = []
 
     def on_cycle(result):
@@ -112,14 +115,27 @@ def test_a_child_whose_parent_died_finishes_the_files(tmp_path):
     result = simulation.run(0.5)
     feed = RunFeed(batch=10)
     feed.readers = 1  # as if a child followed it
+    feed.begin(directory=tmp_path / "orphan", description=description)
     feed(result)
     # No end frame, and `parent` is not this process's parent: the parent died.
-    written = write_following(feed.fileno(), os.getppid() + 1, tmp_path / "orphan",
-                              description)
+    written = write_following(feed.fileno(), os.getppid() + 1)
     feed.close()
     write_run(result, tmp_path / "whole", description)
     assert [p.name for p in written] == list(FILES)
     assert _bytes(tmp_path / "orphan") == _bytes(tmp_path / "whole")
+
+
+@needs_fork
+def test_a_run_that_fails_before_its_first_cycle_writes_nothing(tmp_path):
+    _, description = _simulation()
+    feed = RunFeed()
+    writer = BackgroundWriter(feed).start()
+    feed.begin(directory=tmp_path / "out", description=description)
+    writer.abort()
+    assert writer.child is None and not (tmp_path / "out").exists()
+    unused = BackgroundWriter(RunFeed()).start()  # the check failed: no begin at all
+    unused.cancel()
+    assert unused.child is None
 
 
 def _sigint_by_default() -> None:

@@ -10,10 +10,10 @@ network's `robot:` file, the world to an empty plane. The run writes `trace.mcap
 Foxglove), `trace.csv`, `inputs.csv` and `trajectory.csv` (`ib2c.runtime.mcap_trace`) and
 `trajectory.png`, `behaviours.png` and, for every map the controller builds, `map_MODULE.png`
 into DIR (default `out/NETWORK/`). The report compares every pose estimate of the controller
-with the true pose and every map with the world (`ib2c.runtime.maps`); the plots are drawn in
-a child process started before the check, while the trace files are written
-(`ib2c.runtime.background_plots`); a network proved before skips its proofs
-(`ib2c.designer.check_cache`). The
+with the true pose and every map with the world (`ib2c.runtime.maps`); the trace files are
+written and the plots drawn by child processes started before the check, which read the cycles
+while the loop records them (`ib2c.runtime.run_feed`), so a fault or Ctrl-C during the run keeps
+the trace up to it; a network proved before skips its proofs (`ib2c.designer.check_cache`). The
 controller and how the default is chosen: `ib2c.runtime.controllers`. The same files and seed
 give the same bytes. `--monitor [PORT]` also serves the live monitor page (`docs/monitor.md`).
 Exit codes: 0 done, 1 network, robot, world or binding errors, no C++ compiler for
@@ -50,6 +50,7 @@ from ib2c.runtime.backends.base import BACKENDS
 
 if TYPE_CHECKING:
     from ib2c.runtime.background_plots import BackgroundPlots
+    from ib2c.runtime.background_writer import BackgroundWriter
     from ib2c.runtime.run_feed import RunFeed
 
 # The run keeps every cycle's inputs, trace row, pose and readings in memory for the files and
@@ -259,27 +260,31 @@ def _both(session, feed):
 def run(args) -> int:
     """Simulate the network."""
     from ib2c.runtime.background_plots import BackgroundPlots
+    from ib2c.runtime.background_writer import BackgroundWriter
     from ib2c.runtime.run_feed import RunFeed
 
     feed = RunFeed()
-    # Started before the check, so that the child's imports overlap the check and the run.
+    # Started before the check, so that the children's imports overlap the check and the run
+    # and the loop pays no copy-on-write of a large parent (`ib2c.runtime.run_feed`).
     plots = None if args.no_plots else BackgroundPlots(feed).start()
+    writer = BackgroundWriter(feed).start()
     try:
-        return _simulate(args, feed, plots)
+        return _simulate(args, feed, writer, plots)
     finally:
         feed.abort()  # nothing when the run ended
+        writer.cancel()
         if plots is not None:
             plots.cancel()
         feed.close()
 
 
-def _simulate(args, feed: RunFeed, plots: BackgroundPlots | None) -> int:
-    """Simulate the network, its cycles into `feed`; `plots` (None for none) draws the PNGs."""
+def _simulate(args, feed: RunFeed, writer: BackgroundWriter, plots: BackgroundPlots | None
+              ) -> int:
+    """Simulate the network, its cycles into `feed`; `writer` writes them, `plots` draws them."""
     from ib2c.designer.execution.interpreter import CycleError
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import body_reach, load_robot
     from ib2c.runtime.backends.base import make_backend
-    from ib2c.runtime.background_writer import BackgroundWriter
     from ib2c.runtime.binding import BindingError, parse_bind_options
     from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
     from ib2c.runtime.controllers import make_controller
@@ -346,7 +351,7 @@ def _simulate(args, feed: RunFeed, plots: BackgroundPlots | None) -> int:
         # not the controller: every controller writes the same bytes
         settings={"backend": args.backend, "network_name": ir.name,
                   "body_reach": f"{body_reach(robot.body):g}", **run_settings(start, params)})
-    writer: BackgroundWriter | None = None
+    started = False  # the feed has begun: from then on a fault keeps the cycles before it
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
         inputs, outputs = parse_bind_options(args.bind)
@@ -365,9 +370,8 @@ def _simulate(args, feed: RunFeed, plots: BackgroundPlots | None) -> int:
         session, server = open_monitor(args, ir, controller, world, body_reach(robot.body))
         bar = ProgressBar(f"{ir.name} ({args.backend})", enabled=False if quiet() else None)
         # The trace files are written and the plots drawn by children that follow the loop.
-        writer = BackgroundWriter(feed, directory, description).start()
-        if plots is not None:
-            plots.follow(robot, world, directory)
+        feed.begin(directory=directory, description=description, robot=robot, world=world)
+        started = True
         began = time.perf_counter()
         run_result = simulation.run(args.seconds, seed=args.seed, start=start, progress=bar,
                                     stop_when_done=args.until_goals,
@@ -379,22 +383,21 @@ def _simulate(args, feed: RunFeed, plots: BackgroundPlots | None) -> int:
         if session is not None:
             session.finish()
     except (BindingError, CycleError, CompilerMissing, NotCompilable) as error:
-        if writer is not None:  # the cycles before the fault are kept
+        if started:  # the cycles before the fault are kept
             writer.abort()
         print(visible(f"ib2c: {error}"), file=sys.stderr)
         return EXIT_ERRORS
     except OSError as error:  # the monitor's address
-        if writer is not None:
+        if started:
             writer.abort()
         print(visible(f"ib2c: --monitor: {error.strerror or error}"), file=sys.stderr)
         return EXIT_USAGE
     except BaseException:  # Ctrl-C: the cycles before it are kept
-        if writer is not None:
+        if started:
             writer.abort()
         raise
     finally:
         backend.close()
-    assert writer is not None
     try:
         directory.mkdir(parents=True, exist_ok=True)
         feed.end(run_result)
