@@ -16,47 +16,26 @@ that thread holds and hang), the plots are drawn in `wait()` instead.
 from __future__ import annotations
 
 import os
-import signal
-import sys
-import threading
 from pathlib import Path
 from typing import Any
 
-from ib2c.runtime.child_report import collect, serve
-from ib2c.runtime.run_feed import RunFeed, whole_run
+from ib2c.runtime.child_report import FeedChild, collect, serve
+from ib2c.runtime.run_feed import whole_run
 
 DRAWN_ROWS = ("pose", "trace", "inputs", "estimates")
 """The per-cycle lists of a result the plots read (and `compared`)."""
 
 
-class BackgroundPlots:
+class BackgroundPlots(FeedChild):
     """The plots of one run, drawn beside the caller's other work.
 
     Args:
         feed: the run's feed (also its `on_cycle`), which the child follows.
     """
 
-    def __init__(self, feed: RunFeed) -> None:
-        self.feed = feed
-        self.child: int | None = None
-        self.from_child = -1
-
     def start(self) -> BackgroundPlots:
         """Fork the child that will draw the plots (none without fork or with threads)."""
-        if not hasattr(os, "fork") or threading.active_count() > 1:
-            return self
-        # Anything buffered would be written by both processes.
-        sys.stdout.flush()
-        sys.stderr.flush()
-        self.from_child, answers = os.pipe()
-        parent = os.getpid()
-        child = os.fork()
-        if child == 0:
-            os.close(self.from_child)
-            _serve(answers, self.feed.fileno(), parent)
-        os.close(answers)
-        self.child = child
-        self.feed.readers += 1
+        self.fork(_serve)
         return self
 
     def wait(self, result: Any) -> list[Path]:
@@ -69,22 +48,10 @@ class BackgroundPlots:
         if self.child is None:
             settings = self.feed.settings
             return _draw(result, settings["robot"], settings["world"], settings["directory"])
-        child, self.child = self.child, None
-        answers, self.from_child = self.from_child, -1
-        return collect(answers, child, "plots")
-
-    def cancel(self) -> None:
-        """End the child if it is still there, drawing or not (the caller has nothing for it)."""
-        if self.child is None:
-            return
-        os.kill(self.child, signal.SIGTERM)
-        os.waitpid(self.child, 0)
-        self.child = None
-        os.close(self.from_child)
-        self.from_child = -1
+        return self.collect("plots")
 
 
-def _serve(answers: int, feed: int, parent: int) -> None:
+def _serve(feed: int, answers: int, parent: int) -> None:
     """The child: import the plotting modules, follow the feed, draw, report."""
     def draw() -> list[Path]:
         import ib2c.runtime.plots  # noqa: F401 - matplotlib's import, while the parent runs

@@ -19,18 +19,15 @@ itself.
 
 from __future__ import annotations
 
-import os
 import signal
-import sys
-import threading
 from pathlib import Path
 from typing import Any
 
-from ib2c.runtime.child_report import collect, serve
+from ib2c.runtime.child_report import FeedChild, serve
 from ib2c.runtime.run_feed import RunFeed, frames, take
 
 
-class BackgroundWriter:
+class BackgroundWriter(FeedChild):
     """The trace files of one run, written beside the run.
 
     Args:
@@ -40,27 +37,12 @@ class BackgroundWriter:
     """
 
     def __init__(self, feed: RunFeed) -> None:
-        self.feed = feed
-        self.child: int | None = None
-        self.from_child = -1
+        super().__init__(feed)
         self.done = False  # finished or aborted
 
     def start(self) -> BackgroundWriter:
         """Fork the child that writes the files (none without fork or with threads)."""
-        if not hasattr(os, "fork") or threading.active_count() > 1:
-            return self
-        # Anything buffered would be written by both processes.
-        sys.stdout.flush()
-        sys.stderr.flush()
-        self.from_child, answers = os.pipe()
-        parent = os.getpid()
-        child = os.fork()
-        if child == 0:
-            os.close(self.from_child)
-            _serve(self.feed.fileno(), answers, parent)
-        os.close(answers)
-        self.child = child
-        self.feed.readers += 1
+        self.fork(_serve)
         return self
 
     def finish(self, result: Any) -> list[Path]:
@@ -74,42 +56,25 @@ class BackgroundWriter:
         if self.child is None:
             return self._write_here(result)
         self.feed.end(result)
-        return self._collect()
+        return self.collect("trace files")
 
     def abort(self) -> None:
         """After a fault of the run: finish the files with the cycles recorded, quietly."""
         try:
             if self.child is not None:
                 self.feed.abort()
-                self._collect()
+                self.collect("trace files")
             elif not self.done and self.feed.result is not None:
                 self._write_here(self.feed.result)
         except (OSError, RuntimeError):
             pass
         self.done = True
 
-    def cancel(self) -> None:
-        """End the child if it is still there (the caller has nothing for it)."""
-        if self.child is None:
-            return
-        os.kill(self.child, signal.SIGTERM)
-        os.waitpid(self.child, 0)
-        self.child = None
-        os.close(self.from_child)
-        self.from_child = -1
-
     def _write_here(self, result: Any) -> list[Path]:
         from ib2c.runtime.mcap_trace import write_run
 
         settings = self.feed.settings
         return write_run(result, settings["directory"], settings["description"])
-
-    def _collect(self) -> list[Path]:
-        """The paths the child wrote (or the error it met), once it is done."""
-        assert self.child is not None
-        child, self.child = self.child, None
-        answers, self.from_child = self.from_child, -1
-        return collect(answers, child, "trace files")
 
 
 def _serve(feed: int, answers: int, parent: int) -> None:

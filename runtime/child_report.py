@@ -3,16 +3,20 @@
 The children of `ib2c sim` (`ib2c.runtime.background_plots`, `background_writer`) write files
 and report them as JSON once: `serve` in the child runs the work and leaves without the
 parent's exit hooks, `collect` in the parent reads the report, reaps the child and raises the
-error it met.
+error it met. `FeedChild` is the parent's side of such a child that follows a run's feed
+(`ib2c.runtime.run_feed`): forking it, collecting it, ending it.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import signal
+import sys
+import threading
 from collections.abc import Callable
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 
 def serve(work: Callable[[], list[Path]], answers: int) -> NoReturn:
@@ -53,3 +57,54 @@ def collect(answers: int, child: int, what: str) -> list[Path]:
     if "failure" in report:
         raise RuntimeError(f"{what}: {report['failure']}")
     return [Path(p) for p in report["written"]]
+
+
+class FeedChild:
+    """A forked child that follows a run's feed and reports the files it writes.
+
+    Args:
+        feed: the run's feed (`ib2c.runtime.run_feed.RunFeed`).
+    """
+
+    def __init__(self, feed: Any) -> None:
+        self.feed = feed
+        self.child: int | None = None
+        self.from_child = -1
+
+    def fork(self, work: Callable[[int, int, int], None]) -> None:
+        """Fork the child running `work(feed, answers, parent)`.
+
+        None is forked without `os.fork` or while another thread runs: a child forked from a
+        threaded process may inherit a lock that thread holds and hang.
+        """
+        if not hasattr(os, "fork") or threading.active_count() > 1:
+            return
+        # Anything buffered would be written by both processes.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        self.from_child, answers = os.pipe()
+        parent = os.getpid()
+        child = os.fork()
+        if child == 0:
+            os.close(self.from_child)
+            work(self.feed.fileno(), answers, parent)
+        os.close(answers)
+        self.child = child
+        self.feed.readers += 1
+
+    def collect(self, what: str) -> list[Path]:
+        """The paths the child wrote (`collect`), once it is done; `what` names its files."""
+        assert self.child is not None
+        child, self.child = self.child, None
+        answers, self.from_child = self.from_child, -1
+        return collect(answers, child, what)
+
+    def cancel(self) -> None:
+        """End the child if it is still there (the caller has nothing for it)."""
+        if self.child is None:
+            return
+        os.kill(self.child, signal.SIGTERM)
+        os.waitpid(self.child, 0)
+        self.child = None
+        os.close(self.from_child)
+        self.from_child = -1
