@@ -10,10 +10,10 @@ network's `robot:` file, the world to an empty plane. The run writes `trace.mcap
 Foxglove), `trace.csv`, `inputs.csv` and `trajectory.csv` (`ib2c.runtime.mcap_trace`) and
 `trajectory.png`, `behaviours.png` and, for every map the controller builds, `map_MODULE.png`
 into DIR (default `out/NETWORK/`). The report compares every pose estimate of the controller
-with the true pose and every map with the world (`ib2c.runtime.maps`); the plots are drawn in
-a child process started before the check, while the trace files are written
-(`ib2c.runtime.background_plots`); a network proved before skips its proofs
-(`ib2c.designer.check_cache`). The
+with the true pose and every map with the world (`ib2c.runtime.maps`); the trace files are
+written and the plots drawn by child processes started before the check, which read the cycles
+while the loop records them (`ib2c.runtime.run_feed`), so a fault or Ctrl-C during the run keeps
+the trace up to it; a network proved before skips its proofs (`ib2c.designer.check_cache`). The
 controller and how the default is chosen: `ib2c.runtime.controllers`. The same files and seed
 give the same bytes. `--monitor [PORT]` also serves the live monitor page (`docs/monitor.md`).
 Exit codes: 0 done, 1 network, robot, world or binding errors, no C++ compiler for
@@ -50,6 +50,8 @@ from ib2c.runtime.backends.base import BACKENDS
 
 if TYPE_CHECKING:
     from ib2c.runtime.background_plots import BackgroundPlots
+    from ib2c.runtime.background_writer import BackgroundWriter
+    from ib2c.runtime.run_feed import RunFeed
 
 # The run keeps every cycle's inputs, trace row, pose and readings in memory for the files and
 # plots written at its end, about 32 bytes a value: this bounds the run to about 640 MB.
@@ -246,21 +248,39 @@ def run_summary(network: str, seconds: float, backend: str, travelled: float, ro
     return ", ".join(parts)
 
 
+def _both(session, feed):
+    """One `on_cycle` calling the monitor's session, then the run's feed."""
+    def on_cycle(result) -> None:
+        session(result)
+        feed(result)
+
+    return on_cycle
+
+
 def run(args) -> int:
     """Simulate the network."""
     from ib2c.runtime.background_plots import BackgroundPlots
+    from ib2c.runtime.background_writer import BackgroundWriter
+    from ib2c.runtime.run_feed import RunFeed
 
-    # Started before the check, so that the child's imports overlap the check and the run.
-    plots = None if args.no_plots else BackgroundPlots().start()
+    feed = RunFeed()
+    # Started before the check, so that the children's imports overlap the check and the run
+    # and the loop pays no copy-on-write of a large parent (`ib2c.runtime.run_feed`).
+    plots = None if args.no_plots else BackgroundPlots(feed).start()
+    writer = BackgroundWriter(feed).start()
     try:
-        return _simulate(args, plots)
+        return _simulate(args, feed, writer, plots)
     finally:
+        feed.abort()  # nothing when the run ended
+        writer.cancel()
         if plots is not None:
             plots.cancel()
+        feed.close()
 
 
-def _simulate(args, plots: BackgroundPlots | None) -> int:
-    """Simulate the network; `plots` (None for none) draws the PNGs."""
+def _simulate(args, feed: RunFeed, writer: BackgroundWriter, plots: BackgroundPlots | None
+              ) -> int:
+    """Simulate the network, its cycles into `feed`; `writer` writes them, `plots` draws them."""
     from ib2c.designer.execution.interpreter import CycleError
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import body_reach, load_robot
@@ -269,7 +289,6 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
     from ib2c.runtime.binding_warnings import binding_warnings
     from ib2c.runtime.compiled_controller import CompilerMissing, NotCompilable
     from ib2c.runtime.controllers import make_controller
-    from ib2c.runtime.mcap_trace import write_run
     from ib2c.runtime.param_values import ParamValueError, apply_params, parse_param_options
     from ib2c.runtime.run_description import RunDescription, run_settings
     from ib2c.runtime.simulation import Simulation, network_units
@@ -327,6 +346,13 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
     compared = [name for name in pose_modules(ir)
                 if estimate and name != estimate[0].rsplit(".", 1)[0]]
     monitor = Monitor()
+    directory = Path(args.output) if args.output else Path("out") / ir.name
+    description = RunDescription(
+        network=Path(args.network), seed=args.seed, robot=robot, world=world,
+        # not the controller: every controller writes the same bytes
+        settings={"backend": args.backend, "network_name": ir.name,
+                  "body_reach": f"{body_reach(robot.body):g}", **run_settings(start, params)})
+    started = False  # the feed has begun: from then on a fault keeps the cycles before it
     backend = make_backend(args.backend, robot, world, ir.dt)
     try:
         inputs, outputs = parse_bind_options(args.bind)
@@ -346,9 +372,13 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
                                 map_period=args.map_period, units=network_units(ir))
         session, server = open_monitor(args, ir, controller, world, body_reach(robot.body))
         bar = ProgressBar(f"{ir.name} ({args.backend})", enabled=False if quiet() else None)
+        # The trace files are written and the plots drawn by children that follow the loop.
+        feed.begin(directory=directory, description=description, robot=robot, world=world)
+        started = True
         began = time.perf_counter()
         run_result = simulation.run(args.seconds, seed=args.seed, start=start, progress=bar,
-                                    stop_when_done=args.until_goals, on_cycle=session,
+                                    stop_when_done=args.until_goals,
+                                    on_cycle=feed if session is None else _both(session, feed),
                                     until_output=args.until)
         bar.finish()
         detail(f"{len(run_result.pose)} cycles in {time.perf_counter() - began:.2f} s of wall "
@@ -356,32 +386,29 @@ def _simulate(args, plots: BackgroundPlots | None) -> int:
         if session is not None:
             session.finish()
     except (BindingError, CycleError, CompilerMissing, NotCompilable) as error:
+        if started:  # the cycles before the fault are kept
+            writer.abort()
         print(visible(f"ib2c: {error}"), file=sys.stderr)
         return EXIT_ERRORS
     except OSError as error:  # the monitor's address
+        if started:
+            writer.abort()
         print(visible(f"ib2c: --monitor: {error.strerror or error}"), file=sys.stderr)
         return EXIT_USAGE
+    except BaseException:  # Ctrl-C: the cycles before it are kept
+        if started:
+            writer.abort()
+        raise
     finally:
         backend.close()
-    directory = Path(args.output) if args.output else Path("out") / ir.name
-    drawing: BackgroundPlots | None = None
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        # The plots are drawn in a child process while this one writes the trace files.
+        feed.end(run_result)
+        written = writer.finish(run_result)
         if plots is not None:
-            drawing = plots.draw(run_result, robot, world, directory)
-        description = RunDescription(
-            network=Path(args.network), seed=args.seed, robot=robot, world=world,
-            # not the controller: every controller writes the same bytes
-            settings={"backend": args.backend, "network_name": ir.name,
-                      "body_reach": f"{body_reach(robot.body):g}",
-                      **run_settings(start, params)})
-        written = write_run(run_result, directory, description)
-        if drawing is not None:
-            written += drawing.wait()
+            written += plots.wait(run_result)
     except OSError as error:
-        if drawing is not None:
-            drawing.wait_quietly()
+        writer.abort()
         print(visible(f"ib2c: {directory}: {error.strerror}"), file=sys.stderr)
         return EXIT_USAGE
     trajectory = run_result.trajectory
