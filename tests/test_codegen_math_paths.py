@@ -83,3 +83,44 @@ def test_wrap_angle_out_of_range_matches_python_bit_for_bit() -> None:
         expected = math.nan if not math.isfinite(x) else math.fmod(x, two_pi)
         assert _bits(remainder) == _bits(expected), x
         assert _bits(wrapped) == _bits(mathfn.wrap_angle(x)), x
+
+
+NEAR_PROGRAM = r"""
+#include <cstdio>
+#include <ib2c/math.hpp>
+namespace m = ib2c::math;
+int main() {
+  double x;
+  while (std::scanf("%lf", &x) == 1) {
+    std::printf("%.17g %.17g %.17g %.17g %.17g\n", m::wrap_angle(x), m::ramp(x, 0.7, 0.7),
+                m::sigmoid(x, -0.25, -0.25), m::sqrt(x), m::hypot(x, 0.375));
+  }
+}
+"""
+
+
+@pytest.mark.parametrize("flags", [("-O2", "-ffp-contract=off"),
+                                   ("-O2", "-ffp-contract=off", "-mavx")])
+def test_in_line_forms_match_python_bit_for_bit(flags: tuple[str, ...]) -> None:
+    # wrap_angle's remainder within two turns (y, y - 2 pi, y + 2 pi for y = x + pi), a step
+    # ramp and sigmoid between literals (in line, not the cold call), and the square root as
+    # one instruction (also in its VEX form), on and next to the edges of each path.
+    two_pi = 2.0 * math.pi
+    edges = [k * two_pi - math.pi for k in (-3, -2, -1, 0, 1, 2, 3)]
+    edges += [0.7, -0.25, 0.0, -0.0, 1.0, 5e-324, 2.0**-1074 * 3, 1e-310, 1e300, -1e300]
+    xs = [v for edge in edges for v in _around(edge)] + [-v for v in edges]
+    rng = random.Random(11)
+    xs += [rng.uniform(-5.0 * two_pi, 5.0 * two_pi) for _ in range(3000)]
+    xs += [math.nan, math.inf, -math.inf]
+    got = run_numbers(compile_cpp(NEAR_PROGRAM, flags), [[x] for x in xs])
+    for x, values in zip(xs, got, strict=True):
+        expected = [mathfn.wrap_angle(x), mathfn.ramp(x, 0.7, 0.7),
+                    mathfn.sigmoid(x, -0.25, -0.25), mathfn.sqrt(x), mathfn.hypot(x, 0.375)]
+        assert [_bits(v) for v in values] == [_bits(v) for v in expected], x
+
+
+def test_sigmoid_end_needs_no_cosine() -> None:
+    # sigmoid's shortcut from x1 on rests on cos(pi) being -1 exactly in the libm the
+    # interpreter calls, as it is in glibc's (the shortcut's comment gives the bound).
+    assert math.cos(math.pi) == -1.0
+    assert mathfn.sigmoid(1.0, 0.0, 1.0) == 1.0

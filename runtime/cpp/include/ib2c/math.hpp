@@ -26,9 +26,12 @@
 #if defined(__GNUC__) || defined(__clang__)
 #define IB2C_COLD __attribute__((cold, noinline))
 #define IB2C_ALWAYS_INLINE [[gnu::always_inline]]
+// Whether the compiler knows a value when it compiles the call (a literal, say).
+#define IB2C_KNOWN(value) __builtin_constant_p(value)
 #else
 #define IB2C_COLD
 #define IB2C_ALWAYS_INLINE
+#define IB2C_KNOWN(value) false
 #endif
 
 namespace ib2c {
@@ -78,7 +81,7 @@ inline constexpr bool kSelects = std::is_same_v<T, double> || std::is_same_v<T, 
 // Whether the compiler knows both operands: an instruction written out is opaque to constant
 // folding, so the selects of literals (`clamp(0.25, -1, 1)`, and the libm call around it) are
 // left to the compiler's own forms, which fold to the same answer.
-#define IB2C_CONSTANTS(a, b) (__builtin_constant_p(a) && __builtin_constant_p(b))
+#define IB2C_CONSTANTS(a, b) (IB2C_KNOWN(a) && IB2C_KNOWN(b))
 
 #define IB2C_SSE_OP(name, instruction)                  \
   template <class T>                                    \
@@ -112,6 +115,28 @@ template <class T>
 IB2C_ALWAYS_INLINE inline T both(T a, T b) noexcept {
   IB2C_SSE_ASM("andps", a, b);
   return a;
+}
+// The correctly rounded square root (IEEE-754 requires it, so it is libm's value too):
+// std::sqrt must also set errno below 0, and GCC emits a plain call to libm for it wherever
+// it lays a block out for size, which in the long part functions of a network it often
+// did (33 calls a cycle in the heavy mix at 100 behaviours).
+template <class T>
+IB2C_ALWAYS_INLINE inline T root(T x) noexcept {
+  T r;
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<T, double>) {
+    __asm__("vsqrtsd {%1, %1, %0|%0, %1, %1}" : "=x"(r) : "x"(x));
+  } else {
+    __asm__("vsqrtss {%1, %1, %0|%0, %1, %1}" : "=x"(r) : "x"(x));
+  }
+#else
+  if constexpr (std::is_same_v<T, double>) {
+    __asm__("sqrtsd {%1, %0|%0, %1}" : "=x"(r) : "x"(x));
+  } else {
+    __asm__("sqrtss {%1, %0|%0, %1}" : "=x"(r) : "x"(x));
+  }
+#endif
+  return r;
 }
 #undef IB2C_SSE_ASM
 #endif
@@ -193,7 +218,12 @@ inline T power(T a, T b) noexcept {
 
 /// Square root; NaN for negative arguments.
 template <class T>
-inline T sqrt(T x) noexcept {
+IB2C_ALWAYS_INLINE inline T sqrt(T x) noexcept {
+#ifdef IB2C_SSE_SELECTS
+  if constexpr (detail::kSelects<T>) {
+    if (!IB2C_KNOWN(x)) return detail::root(x);
+  }
+#endif
   return std::sqrt(x);
 }
 
@@ -252,14 +282,14 @@ IB2C_ALWAYS_INLINE inline T hypot(T x, T y) noexcept {
   if (big > big_threshold) {
     a = a * scale_down;
     b = b * scale_down;
-    return std::sqrt(a * a + b * b) * scale_up;
+    return math::sqrt(a * a + b * b) * scale_up;
   }
   if (big < small_threshold) {
     a = a * scale_up;
     b = b * scale_up;
-    return std::sqrt(a * a + b * b) * scale_down;
+    return math::sqrt(a * a + b * b) * scale_down;
   }
-  return std::sqrt(a * a + b * b);
+  return math::sqrt(a * a + b * b);
 }
 
 /// Largest integral value not above x.
@@ -362,7 +392,15 @@ IB2C_ALWAYS_INLINE inline T clamp(T x, T lo, T hi) noexcept {
 /// clamp((x - x0) / (x1 - x0), 0, 1); a step (0 below x0, 1 from x0 on) when x0 == x1.
 template <class T>
 IB2C_ALWAYS_INLINE inline T ramp(T x, T x0, T x1) noexcept {
-  if (x0 == x1) return detail::ramp_step(x, x0);
+  if (x0 == x1) {
+    // A step between literals is known when compiled: in line, since the cold call would
+    // make the caller save every register it holds, every cycle.
+    if (IB2C_KNOWN(x0) && IB2C_KNOWN(x1)) {
+      if (x != x) return std::numeric_limits<T>::quiet_NaN();
+      return x < x0 ? T(0) : T(1);
+    }
+    return detail::ramp_step(x, x0);
+  }
   return unit_interval(div(x - x0, x1 - x0));
 }
 
@@ -370,9 +408,14 @@ IB2C_ALWAYS_INLINE inline T ramp(T x, T x0, T x1) noexcept {
 template <class T>
 IB2C_ALWAYS_INLINE inline T sigmoid(T x, T x0, T x1) noexcept {
   const T r = ramp(x, x0, x1);
-  // cos(+0) is exactly 1 (C Annex F), so below x0 the cosine need not be evaluated.
-  const T c = r == T(0) ? T(1) : std::cos(pi<T>() * r);
-  return T(0.5) - T(0.5) * c;
+  // cos(+0) is exactly 1 (C Annex F), so below x0 the cosine need not be evaluated, nor from
+  // x1 on: pi rounded to T is pi -+ d (d < 2^-52 for double, 2^-23 for float), and
+  // cos(pi -+ d) = -1 + d^2 / 2 - ... lies within 2^-104 (2^-46) of -1, far inside half the
+  // ulp below it (2^-54, 2^-25), so a libm correct to half an ulp there gives -1 (glibc's
+  // does, which Python's math.cos calls too; tests/test_codegen_math_paths.py checks both).
+  if (r == T(0)) return T(0.5) - T(0.5) * T(1);
+  if (r == T(1)) return T(0.5) - T(0.5) * T(-1);
+  return T(0.5) - T(0.5) * std::cos(pi<T>() * r);
 }
 
 /// Angle wrapped into (-pi, pi] [rad]; both +-pi map to pi, +-inf and NaN give NaN.
@@ -382,7 +425,20 @@ IB2C_ALWAYS_INLINE inline T wrap_angle(T x) noexcept {
   const T shifted = x + pi<T>();
   // fmod(y, 2 pi) is y itself for 0 < y < 2 pi (fmod is exact), the common case.
   if (shifted > T(0) && shifted < two_pi) return shifted - pi<T>();
-  T r = detail::fmod_two_pi(shifted);
+  // Within two turns the remainder is one compare and at most one subtraction, no division:
+  // fmod(y, c) is y for |y| < c (quotient 0), and y - c for c <= y < 2c, y + c for
+  // -2c < y <= -c (quotient +-1), both exact by Sterbenz's lemma (|y| within [c, 2c]). The
+  // one sign that can differ, fmod(-c, c) = -0 against -c + c = +0, is added to c below.
+  T r;
+  if (shifted > -two_pi && shifted < two_pi) {
+    r = shifted;
+  } else if (shifted >= two_pi && shifted < T(2) * two_pi) {
+    r = shifted - two_pi;
+  } else if (shifted <= -two_pi && shifted > T(-2) * two_pi) {
+    r = shifted + two_pi;
+  } else {
+    r = detail::fmod_two_pi(shifted);
+  }
   if (r <= T(0)) r = r + two_pi;
   return r - pi<T>();
 }
