@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     const double ns = std::chrono::duration<double, std::nano>(stop - start).count();
     if (ns / double(cycles) < best) best = ns / double(cycles);
   }
-  std::printf("%.3f %g\\n", best, sink);
+  std::printf("%.3f %.17g\\n", best, sink);
 }
 """
 
@@ -272,7 +272,9 @@ def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
         for key, program in (("cpp", exe), ("hand", hand)):
             output = subprocess.run([str(program), str(cycles)], input=text,
                                     capture_output=True, text=True, check=True)
-            result[key] = min(result[key], float(output.stdout.split()[0]) * 1e-9)
+            nanoseconds, total = output.stdout.split()
+            result[key] = min(result[key], float(nanoseconds) * 1e-9)
+            result[f"{key}_sum"] = float(total)  # the first output summed over all cycles
     if cmake and shutil.which("cmake"):
         build_dir = folder / "build"
         subprocess.run(["cmake", "-S", str(folder), "-B", str(build_dir),
@@ -358,6 +360,14 @@ def _ratio(a: float | None, b: float | None, digits: int) -> str:
     return "n/a" if not a or not b else f"{a / b:.{digits}f}"
 
 
+def _difference(result: dict) -> str:
+    """How far the hand-written cycle's sum of the first output is from the generated one's."""
+    cpp, hand = result.get("cpp_sum"), result.get("hand_sum")
+    if cpp is None or hand is None:
+        return "n/a"
+    return "0" if cpp == hand else f"{abs(cpp - hand) / max(abs(cpp), abs(hand)):.0e}"
+
+
 def _per_node(seconds: float | None, nodes: int) -> str:
     return "n/a" if seconds is None else format(seconds / nodes * 1e9, ".2f")
 
@@ -367,11 +377,12 @@ def report(results: list[dict]) -> str:
     lines = [f"{'profile':>7} {'size':>5} {'inputs':>6} | {'interpreter':>11} "
              f"{'gen. Py':>9} {'gen. C++':>9} {'py_trees':>9} {'leaf':>7} | {'C++':>7} "
              f"{'hand':>7} {'floor':>6} {'C++:':>5} {'C++:':>6} {'Py:':>5} {'Py:':>5} {'Py:':>6} | "
-             f"{'g++ -O2':>8} {'cmake':>6} {'cmake':>6} | {'vect. Py':>9} {'Py:':>5}",
+             f"{'g++ -O2':>8} {'cmake':>6} {'cmake':>6} | {'vect. Py':>9} {'Py:':>5} | "
+             f"{'sum':>7}",
              f"{'':>7} {'':>5} {'':>6} | {'us/cycle':>11} {'us/cycle':>9} {'us/cycle':>9} "
              f"{'us/cycle':>9} {'us/cycle':>7} | {'ns/node':>7} {'ns/node':>7} {'ns':>6} "
              f"{'hand':>5} {'pytree':>6} {'pytr':>5} {'leaf':>5} {'interp':>6} | {'1 proc.':>8} "
-             f"{'-j2':>6} {'CPU':>6} | {'us/cycle':>9} {'vect':>5}"]
+             f"{'-j2':>6} {'CPU':>6} | {'us/cycle':>9} {'vect':>5} | {'C++:hand':>7}"]
     for r in results:
         nodes = r["nodes"]
         cpp = r.get("cpp")
@@ -390,7 +401,7 @@ def report(results: list[dict]) -> str:
             f"{_ratio(r.get('leaf'), r.get('python'), 1):>5} "
             f"{_ratio(r.get('interpreter'), r.get('python'), 1):>6} | {compile_text:>8} "
             f"{cmake_text:>6} {cmake_cpu:>6} | {us['vectorised']:>9} "
-            f"{_ratio(r.get('vectorised'), r.get('python'), 2):>5}")
+            f"{_ratio(r.get('vectorised'), r.get('python'), 2):>5} | {_difference(r):>7}")
     lines.append("targets (typical profile): generated C++ <= 1.25x the hand-written cycle "
                  "(smooth and random inputs) and >= 500x py_trees; generated Python >= 20x "
                  "py_trees, >= 40x a bare py_trees leaf (tick_once, once per behaviour) and "
@@ -401,7 +412,9 @@ def report(results: list[dict]) -> str:
     lines.append("hand: bench/hand_written.py, the same network as one straight C++ function of "
                  "plain doubles (no NaN guards), same flags, run alternately with the generated "
                  "C++; floor: bench/floor_behaviour.cpp, the least a behaviour does in a tight "
-                 "loop")
+                 "loop; sum C++:hand: relative difference of the first output summed over every "
+                 "cycle (not 0 where wrap_angle's floor formula of the hand-written cycle rounds "
+                 "otherwise than fmod)")
     return "\n".join(lines)
 
 

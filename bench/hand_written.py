@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     const double ns = std::chrono::duration<double, std::nano>(stop - start).count();
     if (ns / double(cycles) < best) best = ns / double(cycles);
   }
-  std::printf("%.3f %g\\n", best, sink);
+  std::printf("%.3f %.17g\\n", best, sink);
 }
 """
 

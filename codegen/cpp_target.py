@@ -20,6 +20,7 @@ from pathlib import Path
 
 from ib2c.codegen.closed_form import closed_form
 from ib2c.codegen.cpp_fusion import cpp_fusion_lines
+from ib2c.codegen.cpp_hoist import CppHoist, params_only
 from ib2c.codegen.cpp_selects import call_form
 from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
@@ -157,6 +158,8 @@ class CppModel:
     column_table: tuple[tuple[int, str], ...]  # per column: (struct index, offsetof(...))
     column_constants: tuple[tuple[int, str], ...]  # (column index, literal)
     signal_offset: int  # first behaviour column in the row
+    hoisted: tuple[str, ...]  # members of Hoisted<T>: values of params only (cpp_hoist)
+    hoist: tuple[str, ...]  # the statements of hoist() that compute them
     behaviours: int
     monitors: bool
     sources: tuple[str, ...]  # the controller's translation units with the double C ABI
@@ -187,6 +190,7 @@ class _Builder:
         self.skills: list[SkillMember] = []
         self.headers: list[str] = []
         self.history: dict[str, int] = {b.name: k for k, b in enumerate(ir.behaviours)}
+        self.hoisted = CppHoist()
 
     def read(self, where: Read) -> str:
         if where.place == "constant":
@@ -247,20 +251,26 @@ class _Builder:
                 f"{activity});"]
 
     def expression(self, node: ExpressionBehaviour) -> list[str]:
-        locals_ = {local.symbol: self.ref(local.ref) for local in node.inputs}
+        reads = {local.symbol: self.plan.read(local.ref) for local in node.inputs}
+
+        def where_of(symbol) -> Read:
+            return reads[symbol] if symbol in reads else self.plan.symbol(symbol)
 
         def name_of(symbol) -> str:
-            if symbol in locals_:
-                return locals_[symbol]
-            return self.read(self.plan.symbol(symbol))
+            return self.read(where_of(symbol))
 
         guards = GuardPlan(node, self.ir.dt)
 
         def form(call):
             return call_form(call, guards.ranges.get)
 
+        def hoist(subtree) -> str | None:
+            if not params_only(subtree, lambda symbol: where_of(symbol).place):
+                return None
+            return self.hoisted.member(to_cpp(subtree, name_of, form=form))
+
         def render(field) -> str:
-            return to_cpp(field.expr, name_of, form=form)
+            return to_cpp(field.expr, name_of, form=form, hoist=hoist)
 
         iota, rating, activity = self.names(node)
         lines = self.activation(node)
@@ -497,6 +507,7 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         column_constants=tuple((k, literal(read.value)) for k, (_, read) in enumerate(plan.columns)
                                if read.place == "constant"),
         signal_offset=len(ir.output_columns()), behaviours=len(ir.behaviours), monitors=monitors,
+        hoisted=builder.hoisted.idents(), hoist=builder.hoisted.statements(),
         sources=(f"{file_base}.cpp", f"{file_base}_c.cpp", *(unit.file for unit in units)),
         dt=float(ir.dt))
 

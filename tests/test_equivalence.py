@@ -173,3 +173,30 @@ def test_params_and_reset_agree(network: Path, tuned) -> None:
         python.set_param("no_such_param", 1.0)
     if cpp is not None:
         cpp.close()
+
+
+def test_params_tuned_between_cycles_agree(tmp_path) -> None:
+    """Values of params only (hoisted in C++) follow a param written between cycles."""
+    if not have_compiler():
+        pytest.skip("no C++ compiler")
+    from ib2c.codegen.cpp_target import cpp_model
+
+    # a size and seed of its own: two networks of one name in a process share template statics
+    ir = load_ir(write_network(tmp_path, 33, 21, profile="heavy"))
+    assert cpp_model(ir, ()).hoisted, "the network should have values of params only"
+    keys = [spec.key for spec in ir.params]
+    interpreter, cpp = Interpreter(ir), CppController(ir)
+    try:
+        rng = random.Random(9)
+        for cycle, values in enumerate(traces(ir, 4)["random"]):
+            if cycle % 10 == 5:  # every param once in a while, several at a time
+                for key in rng.sample(keys, min(3, len(keys))):
+                    value = rng.uniform(-2.0, 2.0)
+                    interpreter.set_param(key, value)
+                    assert cpp.fn["set_param"](cpp.handle, key.encode(), value) == 0
+            interpreter.step_values(values)
+            cpp.step_values(values)
+            for a, b in zip(interpreter.row(), cpp.row(), strict=True):
+                assert close(a, b), (cycle, a, b)
+    finally:
+        cpp.close()

@@ -184,7 +184,8 @@ takes (their indices, in order), or None for the call's own function."""
 
 
 def to_cpp(expr: Expr, name_of: Callable[[Symbol], str], scalar: str = "T",
-           form: CallForm | None = None) -> str:
+           form: CallForm | None = None,
+           hoist: Callable[[Expr], str | None] | None = None) -> str:
     """C++ source for a resolved, well-typed tree, for any floating type `scalar`.
 
     Literals are written `T(0.5)` with round-trip precision and library calls name the
@@ -196,6 +197,9 @@ def to_cpp(expr: Expr, name_of: Callable[[Symbol], str], scalar: str = "T",
         scalar: the C++ floating type or template parameter.
         form: chooses, per call, a cheaper function that gives the same value for the
             arguments the caller knows of (ranges, literals); None keeps every call's own.
+        hoist: the C++ text that reads a subtree's value computed elsewhere (a value of
+            params only, say), or None to render the subtree in place; asked from the root
+            down, so the largest such subtree is the one taken.
 
     Returns:
         A C++ expression of type `scalar` (or bool for conditions).
@@ -219,6 +223,8 @@ def to_cpp(expr: Expr, name_of: Callable[[Symbol], str], scalar: str = "T",
             return f"{scalar}({node.value!r})"
         if isinstance(node, Name):
             return name_of(_symbol(node))
+        if hoist is not None and (elsewhere := hoist(node)) is not None:
+            return elsewhere
         if isinstance(node, Unary):
             operand = render(node.operand)
             if node.op == "+":
