@@ -41,9 +41,9 @@ CPP_RESERVED = frozenset({
     # C's only keyword without a leading underscore that C++ lacks (the C ABI header is C).
     "restrict",
     # Names of the generated code and its runtime, and common macros.
-    "std", "ib2c", "T", "Inputs", "Outputs", "Params", "Signals", "State", "Controller",
-    "size_t", "uint64_t", "main", "NULL", "EOF", "assert", "errno", "stdin", "stdout",
-    "stderr", "NAN", "INFINITY", "isnan", "isinf",
+    "std", "ib2c", "T", "Inputs", "Outputs", "Params", "Signals", "State", "Hoisted",
+    "Controller", "size_t", "uint64_t", "main", "NULL", "EOF", "assert", "errno", "stdin",
+    "stdout", "stderr", "NAN", "INFINITY", "isnan", "isinf",
 })
 RESERVED = PYTHON_RESERVED | CPP_RESERVED
 """Words no generated identifier may be."""
