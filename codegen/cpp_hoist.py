@@ -7,16 +7,20 @@ member of `Hoisted<T>` (`hoist()`), and `step()` computes them again when the by
 `params` differ from those they were computed from (one `memcmp` a cycle, since `params` is
 written directly between cycles). The statements are the expressions' own text, rendered
 exactly as they would be in place, so every value has the same bits; subexpressions of
-literals only are left in place, where the compiler folds them, and so are the ones that
-would be no cheaper as a member (`-k0`).
+literals only are left in place, where the compiler folds them. A network whose values of
+params only are all sums, differences and products hoists none: they cost an instruction or
+two in place, less than the check of the params and the members' storage (RAM on a
+microcontroller). Where some value is dearer (a call, a division, a power), the cheap ones
+are hoisted too: with only the dear ones hoisted the typical mix at 100 behaviours ran 611–627
+ns a cycle against 488–498 with all of them, at the same instruction count within 1 %.
 
 >>> from ib2c.designer.expressions import Symbol, parse, resolve
 >>> def typed(text):
 ...     return resolve(parse(text), lambda name: Symbol("param" if name.startswith("k")
 ...                                                     else "input", name), known_names=[])[0]
 >>> place = lambda symbol: symbol.kind
->>> [params_only(typed(text), place) for text in ("k0 * 2", "-k0", "x * k0", "1.5 * 2")]
-[True, False, False, False]
+>>> [hoisting(typed(text), place) for text in ("cos(k0)", "k0 * 2 + k1", "-k0", "x / k0", "2 / 3")]
+['dear', 'cheap', None, None, None]
 """
 
 from __future__ import annotations
@@ -39,37 +43,50 @@ PlaceOf = Callable[[Symbol], str]
 """Where a symbol's value lives: "param", "constant" (known when generated), or elsewhere."""
 
 
-def _leaves(node: Expr, place_of: PlaceOf) -> tuple[bool, bool]:
-    """(every leaf is a literal or a param, some leaf is a param)."""
+def _leaves(node: Expr, place_of: PlaceOf) -> tuple[bool, bool, bool]:
+    """What the leaves and operations of `node` are.
+
+    Returns:
+        (every leaf is a literal or a param, some leaf is a param, some operation costs
+        more than a load: a call, a division or a power).
+    """
     if isinstance(node, Number):
-        return True, False
+        return True, False, False
     if isinstance(node, Name):
         place = place_of(node.symbol) if node.symbol is not None else ""
-        return place in ("param", "constant"), place == "param"
+        return place in ("param", "constant"), place == "param", False
     if isinstance(node, Unary):
         return _leaves(node.operand, place_of)
     if isinstance(node, Binary | Compare | Logic):
         children = (node.left, node.right)
+        dear = isinstance(node, Binary) and node.op in ("/", "**")
     elif isinstance(node, Call):
-        children = tuple(node.args)
+        children, dear = tuple(node.args), True
     else:
-        return False, False  # vector forms are gone by now; nothing else is hoisted
+        return False, False, False  # vector forms are gone by now; nothing else is hoisted
     results = [_leaves(child, place_of) for child in children]
-    return all(only for only, _ in results), any(param for _, param in results)
+    return (all(only for only, _, _ in results), any(param for _, param, _ in results),
+            dear or any(costly for _, _, costly in results))
 
 
-def params_only(node: Expr, place_of: PlaceOf) -> bool:
-    """Whether `node` is a real value worth a member: params and literals, some param."""
-    if isinstance(node, Unary):
-        if node.op != "-" or isinstance(node.operand, Name | Number):
-            return False  # a negated name costs one instruction in place, as a load does
-    elif isinstance(node, Call):
-        if node.func == "select":
-            return False  # its branches may be conditions; the branches themselves qualify
-    elif not isinstance(node, Binary):
-        return False
-    only, param = _leaves(node, place_of)
-    return only and param
+def hoisting(node: Expr, place_of: PlaceOf) -> str | None:
+    """Whether `node` is a value to hoist: None, "cheap" or "dear".
+
+    It is one when its leaves are params and literals, some of them a param (not a bare
+    `-k0`, nor a `select`, whose branches may be conditions; the branches themselves may
+    be). It is "dear" when a call, a division or a power is among its operations, "cheap"
+    when it is a sum or product only.
+    """
+    if isinstance(node, Call) and node.func == "select":
+        return None
+    if isinstance(node, Unary) and (node.op != "-" or isinstance(node.operand, Name | Number)):
+        return None  # a negated name costs one instruction in place, as a load does
+    if not isinstance(node, Unary | Binary | Call):
+        return None
+    only, param, dear = _leaves(node, place_of)
+    if not (only and param):
+        return None
+    return "dear" if dear else "cheap"
 
 
 class CppHoist:
@@ -77,9 +94,11 @@ class CppHoist:
 
     def __init__(self) -> None:
         self.members: dict[str, str] = {}
+        self.dear = False  # some value has a call, a division or a power
 
-    def member(self, code: str) -> str:
+    def member(self, code: str, kind: str) -> str:
         """The member holding the value of `code` (one per distinct text), as `h.NAME`."""
+        self.dear = self.dear or kind == "dear"
         if code not in self.members:
             self.members[code] = f"h{len(self.members)}"
         return f"h.{self.members[code]}"

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from ib2c.codegen.closed_form import closed_form
 from ib2c.codegen.cpp_fusion import cpp_fusion_lines
-from ib2c.codegen.cpp_hoist import CppHoist, params_only
+from ib2c.codegen.cpp_hoist import CppHoist, hoisting
 from ib2c.codegen.cpp_selects import call_form
 from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
@@ -182,7 +182,7 @@ def literal(value: float) -> str:
 
 
 class _Builder:
-    def __init__(self, ir: NetworkIR, monitors: bool) -> None:
+    def __init__(self, ir: NetworkIR, monitors: bool, hoist: bool = True) -> None:
         self.ir = ir
         self.monitors = monitors
         self.namer = Namer()
@@ -191,6 +191,7 @@ class _Builder:
         self.headers: list[str] = []
         self.history: dict[str, int] = {b.name: k for k, b in enumerate(ir.behaviours)}
         self.hoisted = CppHoist()
+        self.hoist = hoist
 
     def read(self, where: Read) -> str:
         if where.place == "constant":
@@ -265,9 +266,10 @@ class _Builder:
             return call_form(call, guards.ranges.get)
 
         def hoist(subtree) -> str | None:
-            if not params_only(subtree, lambda symbol: where_of(symbol).place):
+            kind = self.hoist and hoisting(subtree, lambda symbol: where_of(symbol).place)
+            if not kind:
                 return None
-            return self.hoisted.member(to_cpp(subtree, name_of, form=form))
+            return self.hoisted.member(to_cpp(subtree, name_of, form=form), kind)
 
         def render(field) -> str:
             return to_cpp(field.expr, name_of, form=form, hoist=hoist)
@@ -418,6 +420,18 @@ class _Builder:
         return [f"// {name}: {what}", *notes, "{"] + ["  " + line for line in body] + ["}"]
 
 
+def _parts(builder: _Builder) -> list[Part]:
+    """The member functions of `step`, `PART_SIZE` nodes each, in the interpreter's order."""
+    order = builder.ir.order
+    parts = []
+    for start in range(0, len(order), PART_SIZE):
+        lines = []
+        for name in order[start:start + PART_SIZE]:
+            lines += builder.block(name)
+        parts.append(Part(f"part_{start // PART_SIZE}", tuple(lines)))
+    return parts
+
+
 def _fields(variables, initial=None) -> tuple[Field, ...]:
     return tuple(Field(v.ident, literal(v.initial if initial is None else initial), v.key,
                        v.length) for v in variables)
@@ -443,14 +457,12 @@ def _abi_copies(fields: tuple[Field, ...], struct: str, array: str, inward: bool
 def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False) -> CppModel:
     """The view-model of the C++ controller of `ir`."""
     builder = _Builder(ir, monitors)
+    parts = _parts(builder)
+    if builder.hoisted.members and not builder.hoisted.dear:
+        # sums and products of params only: cheaper in place than checked and stored
+        builder = _Builder(ir, monitors, hoist=False)
+        parts = _parts(builder)
     plan = builder.plan
-    order = ir.order
-    parts = []
-    for start in range(0, len(order), PART_SIZE):
-        lines = []
-        for name in order[start:start + PART_SIZE]:
-            lines += builder.block(name)
-        parts.append(Part(f"part_{start // PART_SIZE}", tuple(lines)))
     file_base = cpp_file_base(ir.name)
     units = tuple(Unit(f"{file_base}_part{k // UNIT_SIZE}.cpp", tuple(parts[k:k + UNIT_SIZE]))
                   for k in range(0, len(parts), UNIT_SIZE))
