@@ -21,6 +21,7 @@ from pathlib import Path
 from ib2c.codegen.abi import ABI_VERSION
 from ib2c.codegen.closed_form import closed_form
 from ib2c.codegen.cpp_fusion import cpp_fusion_lines
+from ib2c.codegen.cpp_hoist import CppHoist, hoisting
 from ib2c.codegen.cpp_selects import call_form
 from ib2c.codegen.guards import GuardPlan
 from ib2c.codegen.naming import RESERVED, Namer, cpp_file_base, sanitise
@@ -153,6 +154,8 @@ class CppModel:
     column_table: tuple[tuple[int, str], ...]  # per column: (struct index, offsetof(...))
     column_constants: tuple[tuple[int, str], ...]  # (column index, literal)
     signal_offset: int  # first behaviour column in the row
+    hoisted: tuple[str, ...]  # members of Hoisted<T>: values of params only (cpp_hoist)
+    hoist: tuple[str, ...]  # the statements of hoist() that compute them
     behaviours: int
     monitors: bool
     sources: tuple[str, ...]  # the controller's translation units with the double C ABI
@@ -175,7 +178,7 @@ def literal(value: float) -> str:
 
 
 class _Builder:
-    def __init__(self, ir: NetworkIR, monitors: bool) -> None:
+    def __init__(self, ir: NetworkIR, monitors: bool, hoist: bool = True) -> None:
         self.ir = ir
         self.monitors = monitors
         self.namer = Namer()
@@ -183,6 +186,8 @@ class _Builder:
         self.skills: list[SkillMember] = []
         self.headers: list[str] = []
         self.history: dict[str, int] = {b.name: k for k, b in enumerate(ir.behaviours)}
+        self.hoisted = CppHoist()
+        self.hoist = hoist
 
     def read(self, where: Read) -> str:
         if where.place == "constant":
@@ -243,20 +248,27 @@ class _Builder:
                 f"{activity});"]
 
     def expression(self, node: ExpressionBehaviour) -> list[str]:
-        locals_ = {local.symbol: self.ref(local.ref) for local in node.inputs}
+        reads = {local.symbol: self.plan.read(local.ref) for local in node.inputs}
+
+        def where_of(symbol) -> Read:
+            return reads[symbol] if symbol in reads else self.plan.symbol(symbol)
 
         def name_of(symbol) -> str:
-            if symbol in locals_:
-                return locals_[symbol]
-            return self.read(self.plan.symbol(symbol))
+            return self.read(where_of(symbol))
 
         guards = GuardPlan(node, self.ir.dt)
 
         def form(call):
             return call_form(call, guards.ranges.get)
 
+        def hoist(subtree) -> str | None:
+            kind = self.hoist and hoisting(subtree, lambda symbol: where_of(symbol).place)
+            if not kind:
+                return None
+            return self.hoisted.member(to_cpp(subtree, name_of, form=form), kind)
+
         def render(field) -> str:
-            return to_cpp(field.expr, name_of, form=form)
+            return to_cpp(field.expr, name_of, form=form, hoist=hoist)
 
         iota, rating, activity = self.names(node)
         lines = self.activation(node)
@@ -404,6 +416,18 @@ class _Builder:
         return [f"// {name}: {what}", *notes, "{"] + ["  " + line for line in body] + ["}"]
 
 
+def _parts(builder: _Builder) -> list[Part]:
+    """The member functions of `step`, `PART_SIZE` nodes each, in the interpreter's order."""
+    order = builder.ir.order
+    parts = []
+    for start in range(0, len(order), PART_SIZE):
+        lines = []
+        for name in order[start:start + PART_SIZE]:
+            lines += builder.block(name)
+        parts.append(Part(f"part_{start // PART_SIZE}", tuple(lines)))
+    return parts
+
+
 def _fields(variables, initial=None) -> tuple[Field, ...]:
     return tuple(Field(v.ident, literal(v.initial if initial is None else initial), v.key,
                        v.length) for v in variables)
@@ -429,14 +453,12 @@ def _abi_copies(fields: tuple[Field, ...], struct: str, array: str, inward: bool
 def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False) -> CppModel:
     """The view-model of the C++ controller of `ir`."""
     builder = _Builder(ir, monitors)
+    parts = _parts(builder)
+    if builder.hoisted.members and not builder.hoisted.dear:
+        # sums and products of params only: cheaper in place than checked and stored
+        builder = _Builder(ir, monitors, hoist=False)
+        parts = _parts(builder)
     plan = builder.plan
-    order = ir.order
-    parts = []
-    for start in range(0, len(order), PART_SIZE):
-        lines = []
-        for name in order[start:start + PART_SIZE]:
-            lines += builder.block(name)
-        parts.append(Part(f"part_{start // PART_SIZE}", tuple(lines)))
     file_base = cpp_file_base(ir.name)
     units = tuple(Unit(f"{file_base}_part{k // UNIT_SIZE}.cpp", tuple(parts[k:k + UNIT_SIZE]))
                   for k in range(0, len(parts), UNIT_SIZE))
@@ -493,6 +515,7 @@ def cpp_model(ir: NetworkIR, provenance: tuple[str, ...], monitors: bool = False
         column_constants=tuple((k, literal(read.value)) for k, (_, read) in enumerate(plan.columns)
                                if read.place == "constant"),
         signal_offset=len(ir.output_columns()), behaviours=len(ir.behaviours), monitors=monitors,
+        hoisted=builder.hoisted.idents(), hoist=builder.hoisted.statements(),
         sources=(f"{file_base}.cpp", f"{file_base}_c.cpp", *(unit.file for unit in units)),
         dt=float(ir.dt))
 
