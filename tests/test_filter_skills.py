@@ -33,8 +33,9 @@ NO_FIX = [NAN] * 7
 def ekf_inputs(v: float = 0.0, omega: float = 0.0, heading: float = NAN,
                fix: tuple[float, float] = (NAN, NAN),
                landmark: tuple[float, float, float, float] = (NAN, NAN, NAN, NAN),
-               start: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> list[float]:
-    return [v, omega, heading, *fix, *landmark, *start]
+               start: tuple[float, float, float] = (0.0, 0.0, 0.0),
+               fix_sigma: float = NAN) -> list[float]:
+    return [v, omega, heading, *fix, *landmark, *start, fix_sigma]
 
 
 def step(module, inputs, dt: float = 0.1) -> list[float]:
@@ -48,12 +49,13 @@ def test_signatures_declare_the_ports_params_and_optional_inputs() -> None:
     ekf = registry.signature("localization.ekf")
     assert ekf.input_names == ("v", "omega", "heading", "fix_x", "fix_y", "landmark_x",
                                "landmark_y", "landmark_range", "landmark_bearing", "start_x",
-                               "start_y", "start_theta")
+                               "start_y", "start_theta", "fix_sigma")
     assert ekf.output_names == ("x", "y", "theta", "sigma_x", "sigma_y", "sigma_theta")
     defaults = {p.name: p.default for p in ekf.inputs}
     assert defaults["v"] is None and defaults["omega"] is None
     assert all(math.isnan(defaults[name]) for name in ekf.input_names[2:9])
-    assert [defaults[name] for name in ekf.input_names[9:]] == [0.0, 0.0, 0.0]
+    assert [defaults[name] for name in ekf.input_names[9:12]] == [0.0, 0.0, 0.0]
+    assert math.isnan(defaults["fix_sigma"])
     assert ekf.param("gate").default == math.inf
     kalman = registry.signature("localization.kalman")
     assert [z.name for z in kalman.sizes] == ["states", "controls", "measurements",
@@ -290,7 +292,7 @@ FLOATS = st.one_of(st.floats(-50.0, 50.0), st.sampled_from([NAN, math.inf, -math
 
 
 @settings(max_examples=150, deadline=None)
-@given(st.lists(st.lists(FLOATS, min_size=12, max_size=12), min_size=1, max_size=8))
+@given(st.lists(st.lists(FLOATS, min_size=13, max_size=13), min_size=1, max_size=8))
 def test_ekf_never_raises_and_keeps_theta_wrapped(rows) -> None:
     ekf = PoseEkf({"gate": 20.0})
     for row in rows:
@@ -360,7 +362,7 @@ CPP_LIVE = r"""
 #include "ib2c/skills/localization_modules.hpp"
 #include <cstdio>
 #include <cstdlib>
-// rows: reset flag, position_sigma, speed_sigma, gate, then the 12 inputs
+// rows: reset flag, position_sigma, speed_sigma, gate, then the 13 inputs
 int main() {
   using Module = ib2c::skills::PoseEkfModule<double>;
   Module module{};

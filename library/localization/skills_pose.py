@@ -43,7 +43,9 @@ class PoseEkf(Module):
     waits, writing NaN, while a start input is not finite); on later cycles it predicts with
     (v, ω) over the module's dt, or holds the pose and covariance when v or ω is not finite.
     Then the heading fix, the position fix and the landmark fix are applied, each only when
-    all its inputs are finite and its squared Mahalanobis distance is at most `gate`.
+    all its inputs are finite and its squared Mahalanobis distance is at most `gate`. The
+    position fix has the standard deviation `fix_sigma` per axis when that is a positive
+    finite number (a fix that knows its own quality, `slam.map_matcher`), else position_sigma.
 
     >>> ekf = PoseEkf({"gate": 9.0, "position_sigma": 0.1})
     >>> out = [0.0] * 6
@@ -83,6 +85,9 @@ class PoseEkf(Module):
             Port("start_y", unit="m", default=0.0, doc="initial y, taken with start_x"),
             Port("start_theta", unit="rad", default=0.0, doc="initial heading, taken with "
                                                              "start_x"),
+            Port("fix_sigma", unit="m", default=_NAN,
+                 doc="standard deviation of this cycle's position fix per axis (a scan "
+                     "match's); not a positive finite number: position_sigma"),
         ),
         outputs=(
             Port("x", unit="m", doc="estimated position x"),
@@ -157,7 +162,9 @@ class PoseEkf(Module):
         if math.isfinite(inputs[2]):
             ekf.update_heading(inputs[2], params["heading_sigma"], gate)
         if math.isfinite(inputs[3]) and math.isfinite(inputs[4]):
-            sigma = params["position_sigma"]
+            sigma = inputs[12]
+            if not (math.isfinite(sigma) and sigma > 0.0):
+                sigma = params["position_sigma"]
             ekf.update_position(inputs[3], inputs[4], sigma * sigma, gate)
         if (math.isfinite(inputs[5]) and math.isfinite(inputs[6]) and math.isfinite(inputs[7])
                 and math.isfinite(inputs[8])):

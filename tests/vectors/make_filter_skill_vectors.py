@@ -233,7 +233,8 @@ EKF_DEFAULTS = {"speed_sigma": 0.05, "turn_rate_sigma": 0.05, "heading_sigma": 0
                 "initial_position_sigma": 0.5, "initial_heading_sigma": 0.2,
                 "position_process_sigma": 0.0, "heading_process_sigma": 0.0, "gate": INF}
 EKF_INPUTS = ("v", "omega", "heading", "fix_x", "fix_y", "landmark_x", "landmark_y",
-              "landmark_range", "landmark_bearing", "start_x", "start_y", "start_theta")
+              "landmark_range", "landmark_bearing", "start_x", "start_y", "start_theta",
+              "fix_sigma")
 
 
 class PoseFilter:
@@ -285,9 +286,11 @@ class PoseFilter:
             self._fix([[0.0, 0.0, 1.0]], [wrap(inputs["heading"] - self.state[2])],
                       [[p["heading_sigma"] ** 2]])
         if finite(inputs["fix_x"]) and finite(inputs["fix_y"]):
+            own = inputs["fix_sigma"]
+            sigma = own if finite(own) and own > 0.0 else p["position_sigma"]
             self._fix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
                       [inputs["fix_x"] - self.state[0], inputs["fix_y"] - self.state[1]],
-                      diagonal([p["position_sigma"] ** 2] * 2))
+                      diagonal([sigma ** 2] * 2))
         names = ("landmark_x", "landmark_y", "landmark_range", "landmark_bearing")
         if all(finite(inputs[k]) for k in names):
             dx = inputs["landmark_x"] - self.state[0]
@@ -310,7 +313,7 @@ def ekf_case(name: str, params: dict, dt: float, steps_inputs: list[dict],
     steps = []
     for inputs in steps_inputs:
         full = {**dict.fromkeys(EKF_INPUTS[2:9], NAN), "start_x": 0.0, "start_y": 0.0,
-                "start_theta": 0.0, **inputs}
+                "start_theta": 0.0, "fix_sigma": NAN, **inputs}
         steps.append({"inputs": {k: full[k] for k in EKF_INPUTS},
                       "outputs": ekf.step(full, dt)})
     assert ekf.rejected == expect_rejected, (name, ekf.rejected)
@@ -421,6 +424,23 @@ def ekf_cases() -> list[dict]:
             step["v"], step["omega"] = NAN, NAN
         inputs.append(step)
     cases.append(ekf_case("start pose late, default params", {}, 0.2, inputs))
+
+    # 5: position fixes that bring their own sigma (a scan match's), some without one
+    rng = random.Random(19)
+    inputs = []
+    for k, (tx, ty, tt), (v, w) in drive(rng, 60, 0.1, (0.5, -1.0, 2.0), lambda k: 0.4,
+                                         lambda k: 0.15):
+        step = {"v": v, "omega": w, "start_x": 0.5, "start_y": -1.0, "start_theta": 2.0}
+        if k % 3 == 1:
+            sigma = (0.01, 0.05, NAN, 0.0, -1.0, INF)[(k // 3) % 6]
+            step["fix_x"] = tx + rng.gauss(0.0, 0.02)
+            step["fix_y"] = ty + rng.gauss(0.0, 0.02)
+            step["fix_sigma"] = sigma
+        if k % 4 == 2:
+            step["heading"] = wrap(tt + rng.gauss(0.0, 0.02))
+        inputs.append(step)
+    cases.append(ekf_case("position fixes with their own sigma", {"position_sigma": 0.3},
+                          0.1, inputs))
     return cases
 
 
@@ -630,7 +650,8 @@ def main() -> None:
     write("localization.ekf",
           "Pose EKF from the formulas: prediction x += vΔt·cos(θ + ωΔt/2), y likewise, θ += ωΔt, "
           "P = FPFᵀ + VMVᵀ + Q with F = ∂f/∂(x, y, θ), V = ∂f/∂(v, ω), M = diag(σ_v², σ_ω²), "
-          "Q = diag(σ_p², σ_p², σ_θ²); then heading (h = θ), position (h = (x, y)) and "
+          "Q = diag(σ_p², σ_p², σ_θ²); then heading (h = θ), position (h = (x, y), σ = "
+          "fix_sigma when positive and finite, else position_sigma) and "
           "landmark (h = (ρ, atan2(Δy, Δx) − θ)) fixes with K = PHᵀS⁻¹ and the Joseph update, "
           "each applied when all its inputs are finite and νᵀS⁻¹ν ≤ gate; innovations and θ "
           "wrapped into (−π, π]. First cycle: the start pose with diagonal P, no prediction; "

@@ -31,18 +31,19 @@ constexpr std::array<T, N> filled(T value) noexcept {
 
 /// Network module localization.ekf:
 /// (v, omega, heading, fix_x, fix_y, landmark_x, landmark_y, landmark_range,
-///  landmark_bearing, start_x, start_y, start_theta) -> (x, y, theta, sigma_x, sigma_y,
-///  sigma_theta). Fixes apply only when all their inputs are finite and d2 <= gate; a
+///  landmark_bearing, start_x, start_y, start_theta, fix_sigma) -> (x, y, theta, sigma_x,
+///  sigma_y, sigma_theta). Fixes apply only when all their inputs are finite and d2 <= gate
+/// (the position fix with sigma fix_sigma when positive and finite, else position_sigma); a
 /// non-finite v or omega holds the pose; the start pose is taken on the first step after
 /// reset (NaN outputs while it is not finite).
 template <class T>
 struct PoseEkfModule {
-  static constexpr std::size_t kInputs = 12;
+  static constexpr std::size_t kInputs = 13;
   static constexpr std::size_t kOutputs = 6;
   static constexpr std::size_t kSpeed = 0, kTurnRate = 1, kHeading = 2, kFixX = 3, kFixY = 4,
                                kLandmarkX = 5, kLandmarkY = 6, kLandmarkRange = 7,
                                kLandmarkBearing = 8, kStartX = 9, kStartY = 10,
-                               kStartTheta = 11;
+                               kStartTheta = 11, kFixSigma = 12;
   using Inputs = std::array<T, kInputs>;
   using Outputs = std::array<T, kOutputs>;
   struct Params {
@@ -89,7 +90,8 @@ struct PoseEkfModule {
     if (std::isfinite(in[kHeading]))
       filter_.update_heading(in[kHeading], params.heading_sigma, gate);
     if (std::isfinite(in[kFixX]) && std::isfinite(in[kFixY])) {
-      const T sigma = params.position_sigma;
+      T sigma = in[kFixSigma];
+      if (!(std::isfinite(sigma) && sigma > T(0))) sigma = params.position_sigma;
       const Matrix<T, 2, 2> fix{{{sigma * sigma, T(0)}, {T(0), sigma * sigma}}};
       filter_.update_position(in[kFixX], in[kFixY], fix, gate);
     }
