@@ -38,8 +38,11 @@ def _step(matcher: MapMatcher, truth, estimate, v=0.0, omega=0.0) -> list[float]
 
 def _mapped(matcher: MapMatcher) -> MapMatcher:
     """The matcher after mapping the room from a few true poses (estimate = truth)."""
-    for pose in [(-1.0, -0.5, 0.3), (-0.6, -0.3, 0.5), (0.0, 0.1, 1.2), (0.8, 0.4, 2.0)]:
-        _step(matcher, pose, pose)
+    poses = [(-1.0, -0.5, 0.3), (-0.6, -0.3, 0.5), (0.0, 0.1, 1.2), (0.8, 0.4, 2.0)]
+    for scanned, estimate in zip(poses, [poses[0]] + poses[:-1], strict=True):
+        _step(matcher, scanned, estimate)     # the estimate also places the last scan
+    _step(matcher, poses[-1], poses[-1])      # the last scan mapped, this one is pending
+    _step(matcher, poses[-1], (NAN, NAN, NAN))   # ... and dropped
     return matcher
 
 
@@ -58,14 +61,14 @@ def test_a_known_offset_of_the_estimate_is_recovered(offset) -> None:
 
 
 def test_the_prediction_moves_the_last_estimate_by_this_cycles_motion() -> None:
-    matcher = _mapped(_matcher())
+    matcher = _mapped(_matcher(iterations=0.0))     # no alignment: the fix is the prediction
     v, omega, dt = 0.5, 1.0, 0.02
     last = (0.3, 0.2, 1.6)
     heading = last[2] + 0.5 * omega * dt
     truth = (last[0] + v * dt * math.cos(heading), last[1] + v * dt * math.sin(heading),
              last[2] + omega * dt)
     x, y, theta, *_ = _step(matcher, truth, last, v, omega)
-    assert math.hypot(x - truth[0], y - truth[1]) < 0.002 and abs(theta - truth[2]) < 0.002
+    assert (x, y, theta) == pytest.approx(truth, abs=1e-12)
 
 
 def test_the_gate_refuses_a_match_that_moves_the_estimate_too_far() -> None:
@@ -83,25 +86,37 @@ def test_an_empty_map_or_an_unknown_estimate_gives_no_fix() -> None:
     matcher = _matcher()
     out = _step(matcher, (0.0, 0.0, 0.0), (NAN, 0.0, 0.0))
     assert all(math.isnan(v) for v in out)
-    assert not any(matcher._grid.hits)
+    _step(matcher, (0.0, 0.0, 0.0), (NAN, 0.0, 0.0))
+    assert not matcher._grid.hits.any()
 
 
-def test_it_matches_every_period_th_call_and_only_then_maps() -> None:
+def test_it_matches_every_period_th_call_and_maps_the_scan_on_the_next() -> None:
     matcher = _matcher(period=3.0, min_hits=1.0)
     pose = (0.3, 0.2, 1.6)
     fixes = []
     for _ in range(7):
-        before = sum(matcher._grid.hits)
+        before = int(matcher._grid.hits.sum())
         out = _step(matcher, pose, pose)
         fixes.append(not math.isnan(out[0]))
-        assert (sum(matcher._grid.hits) > before) == (len(fixes) % 3 == 1)
+        assert (int(matcher._grid.hits.sum()) > before) == (len(fixes) % 3 == 2)
     assert fixes == [False, False, False, True, False, False, True]
+
+
+def test_the_scan_is_mapped_by_the_next_estimate() -> None:
+    matcher = _matcher(min_hits=1.0)
+    _step(matcher, (0.0, 0.0, 0.0), (5.0, 5.0, 0.0))     # matched from a wrong estimate
+    _step(matcher, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))     # the filter's estimate after it
+    grid = matcher._grid
+    mapped = grid.hits > 0
+    # the room's walls, seen from the origin, land on them: no mean beyond the box
+    assert mapped.any()
+    assert grid.mean_x[mapped].max() <= BOX[2] + 1e-9 and grid.mean_y[mapped].max() <= BOX[3] + 1e-9
 
 
 def test_a_reset_forgets_the_map() -> None:
     matcher = _mapped(_matcher())
     matcher.reset()
-    assert not any(matcher._grid.hits)
+    assert not matcher._grid.hits.any()
     assert math.isnan(_step(matcher, (0.3, 0.2, 1.6), (0.3, 0.2, 1.6))[0])
 
 

@@ -12,7 +12,7 @@ summed left to right, so the module agrees with the C++ class of
 >>> ekf = PoseEkf({"initial_position_sigma": 1.0})
 >>> out = [0.0] * 6
 >>> nan = math.nan
->>> ekf.step([0.0, 0.0, nan, 2.0, 0.0, nan, nan, nan, nan, 0.0, 0.0, 0.0], 0.1, out)
+>>> ekf.step([0.0, 0.0, nan, 2.0, 0.0, nan, nan, nan, nan, 0.0, 0.0, 0.0, nan], 0.1, out)
 >>> round(out[0], 12), round(out[3], 12)      # half way to the fix, both have σ = 1 m
 (1.0, 0.707106781187)
 """
@@ -50,8 +50,8 @@ class PoseEkf(Module):
     >>> ekf = PoseEkf({"gate": 9.0, "position_sigma": 0.1})
     >>> out = [0.0] * 6
     >>> nan = math.nan
-    >>> ekf.step([0.5, 0.0] + [nan] * 7 + [1.0, 2.0, 0.0], 0.1, out)   # start pose
-    >>> ekf.step([0.5, 0.0, nan, 9.0, 9.0] + [nan] * 4 + [0.0] * 3, 0.1, out)   # outlier
+    >>> ekf.step([0.5, 0.0] + [nan] * 7 + [1.0, 2.0, 0.0, nan], 0.1, out)   # start pose
+    >>> ekf.step([0.5, 0.0, nan, 9.0, 9.0] + [nan] * 4 + [0.0] * 3 + [nan], 0.1, out)  # outlier
     >>> [round(v, 12) for v in out[:3]]
     [1.05, 2.0, 0.0]
     """

@@ -14,7 +14,7 @@ not finite), so the fix is one of this cycle and the estimator takes it at once.
 module runs every cycle (no `every:`); it matches on every `period`-th call (the first call and
 every period-th after it), which should be the laser's period in cycles, so that every scan is
 matched once and a fix never reaches the estimator twice. On the other calls, and when the
-estimate is not finite, all outputs are NaN and the map is left as it is.
+estimate is not finite, all outputs are NaN and no scan is matched.
 
 A match (scan conventions of `ib2c.library.sensing.skills_scan`: points of the beams with
 0 ≤ r < max_range, mount applied):
@@ -30,8 +30,11 @@ A match (scan conventions of `ib2c.library.sensing.skills_scan`: points of the b
    its position per axis: the standard error of the alignment's shift, rms/√pairs, but at
    least min_sigma, the error of the map itself, which no number of pairs averages out;
    otherwise all NaN; rms and matched_fraction say how good the match was in both cases;
-4. **map**: the scan's points, placed by the matched pose when it was taken and by the
-   prediction otherwise, are added to the map, so the map grows into unmapped space.
+4. **map**: the scan's points join the map on the next call, placed by the estimate given
+   then, which is the filter's estimate of the cycle of the scan, made with this fix (with
+   none when the match was refused); so the map is built from the best estimate, as an
+   occupancy grid from the same filter would be, and grows into unmapped space. A next call
+   without a finite estimate drops the scan.
 
 The C++ counterpart allocates nothing; this class's per-match work is plain Python loops
 (about 2 000 cell look-ups per alignment at 181 beams).
@@ -155,6 +158,7 @@ class MapMatcher(Module):
         """Forget the map; the next call matches (against nothing) and starts it again."""
         self._grid.reset()
         self._calls = 0
+        self._pending = 0
 
     def step(self, inputs: Sequence, dt: float, outputs: MutableSequence[float]) -> None:
         """Write (x [m], y [m], theta [rad], sigma [m], rms [m], matched_fraction [1])."""
@@ -164,8 +168,17 @@ class MapMatcher(Module):
         for k in range(6):
             outputs[k] = _NAN
         x, y, theta = float(inputs[1]), float(inputs[2]), float(inputs[3])
-        if call % _whole(p["period"], 1, MAX_PERIOD) or not (
-                math.isfinite(x) and math.isfinite(y) and math.isfinite(theta)):
+        known = math.isfinite(x) and math.isfinite(y) and math.isfinite(theta)
+        grid = self._grid
+        grid.origin_x, grid.origin_y, grid.resolution = (p["origin_x"], p["origin_y"],
+                                                         p["resolution"])
+        if self._pending and known:
+            # the last call's scan, placed by the estimate the filter made with its fix
+            c, s = math.cos(theta), math.sin(theta)
+            bx, by = self._body[0, :self._pending], self._body[1, :self._pending]
+            grid.insert(c * bx - s * by + x, s * bx + c * by + y)
+        self._pending = 0
+        if call % _whole(p["period"], 1, MAX_PERIOD) or not known:
             return
         speed, turn = float(inputs[4]), float(inputs[5])
         if math.isfinite(speed) and math.isfinite(turn):
@@ -182,9 +195,6 @@ class MapMatcher(Module):
                 self._body[0, count] = points.x[index]
                 self._body[1, count] = points.y[index]
                 count += 1
-        grid = self._grid
-        grid.origin_x, grid.origin_y, grid.resolution = (p["origin_x"], p["origin_y"],
-                                                         p["resolution"])
         match = self._match
         pairs = match.match(grid, self._body[0], self._body[1], count, (x, y, theta),
                             _whole(p["iterations"], 0, MAX_ITERATIONS),
@@ -193,14 +203,10 @@ class MapMatcher(Module):
         mx, my, mtheta = match.pose
         dx, dy = mx - x, my - y
         limit = p["max_correction"]
-        taken = (pairs >= p["min_pairs"] and fraction >= p["accept_fraction"]
-                 and match.rms <= p["accept_rms"] and dx * dx + dy * dy <= limit * limit
-                 and abs(mtheta - theta) <= p["max_turn"])
-        if taken:
-            x, y, theta = mx, my, mtheta
+        if (pairs >= p["min_pairs"] and fraction >= p["accept_fraction"]
+                and match.rms <= p["accept_rms"] and dx * dx + dy * dy <= limit * limit
+                and abs(mtheta - theta) <= p["max_turn"]):
             outputs[0], outputs[1], outputs[2] = mx, my, mtheta
             outputs[3] = max(match.rms / math.sqrt(pairs), p["min_sigma"])
         outputs[4], outputs[5] = match.rms, fraction
-        c, s = math.cos(theta), math.sin(theta)
-        bx, by = self._body[0, :count], self._body[1, :count]
-        grid.insert(c * bx - s * by + x, s * bx + c * by + y)
+        self._pending = count

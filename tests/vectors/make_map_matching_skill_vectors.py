@@ -5,7 +5,8 @@
 writes `tests/vectors/skills/slam.map_matcher.json`. Nothing here imports ib2c; the room and
 its ray casting are those of `make_slam_skill_vectors.py`. A robot drives through the room; the
 estimate the matcher is given (last cycle's, as over a delayed edge) is the true pose of the
-last step plus an error that grows, v and ω are the true motion of the step. The expected
+last step plus an error that grows, v and ω are the true motion of the step; every scan
+is mapped on the next call by that estimate, as a filter's estimate after the fix. The expected
 outputs are those of the algorithm below, with the map as a dictionary of cells:
 
 - every period-th call (the first included), when the estimate is finite: the prediction
@@ -23,7 +24,8 @@ outputs are those of the algorithm below, with the map as a dictionary of cells:
   ≤ max_correction and the turn ≤ max_turn: outputs the pose and max(rms/√pairs, min_sigma),
   else NaN;
   rms and matched_fraction always;
-- the points placed by the matched pose (taken) or the prediction (not) join their cells.
+- the scan's points join their cells on the next call, placed by the estimate given then
+  (the filter's estimate made with this fix); dropped when that estimate is not finite.
 
 Every discrete decision (cell borders, nearest against second nearest, pair limit, gates)
 must be clear by MARGIN, so rounding in other implementations cannot flip it. Tolerance 1e-9.
@@ -146,11 +148,18 @@ def matcher(p, steps, dt):
     """Expected outputs of every step {ranges, x, y, theta, v, omega}."""
     grid = Map(p)
     rows = []
+    pending = []
     for call, step in enumerate(steps):
         out = dict.fromkeys(("x", "y", "theta", "sigma", "rms", "matched_fraction"), NAN)
         rows.append(out)
         x, y, theta = step["x"], step["y"], step["theta"]
-        if call % int(p["period"]) or not all(math.isfinite(v) for v in (x, y, theta)):
+        known = all(math.isfinite(v) for v in (x, y, theta))
+        if known:
+            for bx, by in pending:
+                grid.add(math.cos(theta) * bx - math.sin(theta) * by + x,
+                         math.sin(theta) * bx + math.cos(theta) * by + y)
+        pending = []
+        if call % int(p["period"]) or not known:
             continue
         v, w = step["v"], step["omega"]
         if math.isfinite(v) and math.isfinite(w):
@@ -181,17 +190,13 @@ def matcher(p, steps, dt):
                                     (rms / math.sqrt(max(len(pairs), 1)), p["min_sigma"],
                                      "sigma floor")):
             clear_of(value, border, what)
-        taken = (len(pairs) >= p["min_pairs"] and fraction >= p["accept_fraction"]
-                 and rms <= p["accept_rms"] and shift <= p["max_correction"]
-                 and abs(a) <= p["max_turn"])
-        if taken:
-            x, y, theta = mx, my, mtheta
+        if (len(pairs) >= p["min_pairs"] and fraction >= p["accept_fraction"]
+                and rms <= p["accept_rms"] and shift <= p["max_correction"]
+                and abs(a) <= p["max_turn"]):
             out.update(x=mx, y=my, theta=mtheta,
                        sigma=max(rms / math.sqrt(len(pairs)), p["min_sigma"]))
         out.update(rms=rms, matched_fraction=fraction)
-        for bx, by in points:
-            grid.add(math.cos(theta) * bx - math.sin(theta) * by + x,
-                     math.sin(theta) * bx + math.cos(theta) * by + y)
+        pending = points
     return rows
 
 

@@ -224,6 +224,7 @@ struct MapMatcherModule {
   void reset() noexcept {
     grid_.reset();
     calls_ = 0;
+    pending_ = 0;
   }
 
   void step(const Inputs& in, T dt, Outputs& out) noexcept {
@@ -231,9 +232,18 @@ struct MapMatcherModule {
     const std::size_t call = calls_++;
     for (std::size_t k = 0; k < kOutputs; ++k) out[k] = ScanConstants<T>::kNaN;
     T x = in[Beams], y = in[Beams + 1], theta = in[Beams + 2];
-    if (call % scan::whole(p.period, 1, kMaxPeriod) != 0 ||
-        !(std::isfinite(x) && std::isfinite(y) && std::isfinite(theta)))
-      return;
+    const bool known = std::isfinite(x) && std::isfinite(y) && std::isfinite(theta);
+    grid_.origin_x = p.origin_x;
+    grid_.origin_y = p.origin_y;
+    grid_.resolution = p.resolution;
+    if (pending_ > 0 && known) {
+      // the last call's scan, placed by the estimate the filter made with its fix
+      const T c = std::cos(theta), s = std::sin(theta);
+      for (std::size_t i = 0; i < pending_; ++i)
+        grid_.insert(c * body_x_[i] - s * body_y_[i] + x, s * body_x_[i] + c * body_y_[i] + y);
+    }
+    pending_ = 0;
+    if (call % scan::whole(p.period, 1, kMaxPeriod) != 0 || !known) return;
     const T speed = in[Beams + 3], turn = in[Beams + 4];
     if (std::isfinite(speed) && std::isfinite(turn)) {
       const T heading = theta + T(0.5) * turn * dt;
@@ -252,37 +262,29 @@ struct MapMatcherModule {
       body_y_[count] = points_.y[i];
       ++count;
     }
-    grid_.origin_x = p.origin_x;
-    grid_.origin_y = p.origin_y;
-    grid_.resolution = p.resolution;
     const std::size_t pairs = match_.match(
         grid_, body_x_, body_y_, count, x, y, theta, scan::whole(p.iterations, 0, kMaxIterations),
         static_cast<long>(scan::whole(p.min_hits, 1, kMaxHits)), p.max_pair_distance);
     const T fraction = count > 0 ? T(pairs) / T(count) : ScanConstants<T>::kNaN;
     const T dx = match_.pose_x - x, dy = match_.pose_y - y;
     const T limit = p.max_correction;
-    const bool taken = T(pairs) >= p.min_pairs && fraction >= p.accept_fraction &&
-                       match_.rms <= p.accept_rms && dx * dx + dy * dy <= limit * limit &&
-                       std::fabs(match_.pose_theta - theta) <= p.max_turn;
-    if (taken) {
-      x = match_.pose_x;
-      y = match_.pose_y;
-      theta = match_.pose_theta;
-      out[0] = x;
-      out[1] = y;
-      out[2] = theta;
+    if (T(pairs) >= p.min_pairs && fraction >= p.accept_fraction &&
+        match_.rms <= p.accept_rms && dx * dx + dy * dy <= limit * limit &&
+        std::fabs(match_.pose_theta - theta) <= p.max_turn) {
+      out[0] = match_.pose_x;
+      out[1] = match_.pose_y;
+      out[2] = match_.pose_theta;
       const T error = match_.rms / std::sqrt(T(pairs));
       out[3] = error < p.min_sigma ? p.min_sigma : error;
     }
     out[4] = match_.rms;
     out[5] = fraction;
-    const T c = std::cos(theta), s = std::sin(theta);
-    for (std::size_t i = 0; i < count; ++i)
-      grid_.insert(c * body_x_[i] - s * body_y_[i] + x, s * body_x_[i] + c * body_y_[i] + y);
+    pending_ = count;
   }
 
  private:
   std::size_t calls_ = 0;
+  std::size_t pending_ = 0;  // points of the last call's scan, inserted on this call
   std::array<T, Beams> ranges_{};
   scan::ScanPoints<T, Beams> points_{};
   std::array<T, Beams> body_x_{};
