@@ -5,10 +5,13 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ib2c.library.localization.skills_pose import PoseEkf
 from ib2c.library.slam.map_matching import PointMap, ScanMatch
@@ -152,3 +155,21 @@ def test_the_vectors_are_fresh() -> None:
     result = subprocess.run([sys.executable, str(VECTORS / "make_map_matching_skill_vectors.py"),
                              "--check"], capture_output=True, text=True, cwd=VECTORS)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+EXTREMES = st.one_of(st.floats(-50.0, 50.0), st.sampled_from([NAN, math.inf, -math.inf, 1e300]))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(EXTREMES, EXTREMES, EXTREMES, EXTREMES, EXTREMES, EXTREMES),
+                min_size=1, max_size=6))
+def test_it_never_raises_nor_warns(rows) -> None:
+    matcher = _matcher(min_hits=1.0, min_pairs=3.0)
+    out = [0.0] * 6
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for scale, x, y, theta, v, omega in rows:
+            ranges, _ = room_scan((0.0, 0.0, 0.0), BEAMS, BOX)
+            matcher.step([ranges * scale, x, y, theta, v, omega], 0.02, out)
+            assert all(isinstance(value, float) for value in out)
+            assert math.isnan(out[3]) or out[3] >= 0.01

@@ -86,7 +86,7 @@ class PointMap:
 
     def insert(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> None:
         """Add the points (x, y) [m] to their cells in index order; points off the grid drop."""
-        with np.errstate(invalid="ignore"):
+        with np.errstate(invalid="ignore", over="ignore"):
             column = np.floor((x - self.origin_x) / self.resolution)
             row = np.floor((y - self.origin_y) / self.resolution)
             inside = (column >= 0.0) & (column < self.columns) & (row >= 0.0) \
@@ -142,7 +142,8 @@ class ScanMatch:
         count = len(x)
         column, row = self._column[:count], self._row[:count]
         inside = self._inside[:count]
-        with np.errstate(invalid="ignore"):
+        # points far out overflow to inf and NaN as in C++: no neighbourhood, no partner
+        with np.errstate(invalid="ignore", over="ignore"):
             np.subtract(x, grid.origin_x, out=column)
             np.divide(column, grid.resolution, out=column)
             np.floor(column, out=column)
@@ -175,13 +176,13 @@ class ScanMatch:
             candidate += cell
             np.copyto(candidate, 0, where=~near)
             near &= grid.hits[candidate] >= min_hits
-            np.subtract(grid.mean_x[candidate], x, out=dx)
-            np.subtract(grid.mean_y[candidate], y, out=dy)
-            np.multiply(dx, dx, out=dx)
-            np.multiply(dy, dy, out=dy)
-            np.add(dx, dy, out=distance)
-            near &= distance <= limit
-            with np.errstate(invalid="ignore"):
+            with np.errstate(invalid="ignore", over="ignore"):
+                np.subtract(grid.mean_x[candidate], x, out=dx)
+                np.subtract(grid.mean_y[candidate], y, out=dy)
+                np.multiply(dx, dx, out=dx)
+                np.multiply(dy, dy, out=dy)
+                np.add(dx, dy, out=distance)
+                near &= distance <= limit
                 np.less(distance, squared, out=better)
             better |= partner < 0
             near &= better
@@ -195,14 +196,15 @@ class ScanMatch:
         px, py = self.placed_x[:count], self.placed_y[:count]
         x, y = self._moved_x[:count], self._moved_y[:count]
         work = self._dx[:count]
-        np.multiply(px, c, out=x)
-        np.multiply(py, s, out=work)
-        np.subtract(x, work, out=x)
-        np.add(x, shift_x, out=x)
-        np.multiply(px, s, out=y)
-        np.multiply(py, c, out=work)
-        np.add(y, work, out=y)
-        np.add(y, shift_y, out=y)
+        with np.errstate(invalid="ignore", over="ignore"):
+            np.multiply(px, c, out=x)
+            np.multiply(py, s, out=work)
+            np.subtract(x, work, out=x)
+            np.add(x, shift_x, out=x)
+            np.multiply(px, s, out=y)
+            np.multiply(py, c, out=work)
+            np.add(y, work, out=y)
+            np.add(y, shift_y, out=y)
         self.nearest(grid, x, y, min_hits, limit)
         pairs, total = 0, 0.0
         for value in self.squared[:count].tolist():
@@ -260,8 +262,9 @@ class ScanMatch:
         x, y, theta = predicted
         c, s = math.cos(theta), math.sin(theta)
         bx, by = body_x[:count], body_y[:count]
-        self.placed_x[:count] = c * bx - s * by + x
-        self.placed_y[:count] = s * bx + c * by + y
+        with np.errstate(invalid="ignore", over="ignore"):
+            self.placed_x[:count] = c * bx - s * by + x
+            self.placed_y[:count] = s * bx + c * by + y
         limit = max_pair_distance * max_pair_distance
         angle = shift_x = shift_y = 0.0
         pairs, total = self._pair(grid, count, angle, shift_x, shift_y, min_hits, limit)

@@ -176,7 +176,8 @@ class MapMatcher(Module):
             # the last call's scan, placed by the estimate the filter made with its fix
             c, s = math.cos(theta), math.sin(theta)
             bx, by = self._body[0, :self._pending], self._body[1, :self._pending]
-            grid.insert(c * bx - s * by + x, s * bx + c * by + y)
+            with np.errstate(invalid="ignore", over="ignore"):
+                grid.insert(c * bx - s * by + x, s * bx + c * by + y)
         self._pending = 0
         if call % _whole(p["period"], 1, MAX_PERIOD) or not known:
             return
