@@ -114,8 +114,11 @@ sensing:
     inputs: {v: wheel_odometry.v, omega: gyro, heading: heading_fix.heading,
              fix_x: scan_fix.x, fix_y: scan_fix.y, fix_sigma: scan_fix.sigma,
              start_x: start_x, start_y: start_y, start_theta: start_theta}
-    params: {speed_sigma: 0.02, turn_rate_sigma: 0.01, heading_sigma: 0.02,
-             initial_position_sigma: 0.05, initial_heading_sigma: 0.05}
+    params: {turn_rate_sigma: 0.01, heading_sigma: 0.02,
+             initial_position_sigma: 0.05, initial_heading_sigma: 0.05,
+             # the odometry's own error [m/s]: 2 cm/s, or the share of ticks the encoders
+             # lose times 1 m/s when that is more (a robot file with a worn drive says so)
+             speed_sigma: "max(0.02, robot.sensors.wheels.missed_tick_probability * 1.0)"}
   # ---- mapping: the building as an occupancy grid, from the estimated pose ----------------
   occupancy:                   # 200 × 150 cells of 5 cm: buildings up to 9.75 m × 7.25 m
     skill: mapping.occupancy_grid
