@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import z3
 
 from ib2c.designer.expressions import Expr, Name, Number, Symbol, children
+from ib2c.designer.expressions.ast import rebuilt
 from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.designer.intervals import Interval
 from ib2c.designer.ir import (
@@ -40,6 +41,15 @@ from ib2c.designer.ir import (
     SkillBehaviour,
 )
 from ib2c.designer.smt import Encoder, meta, number
+from ib2c.designer.smt_terms import (
+    equal,
+    greater,
+    greater_equal,
+    if_then_else,
+    less_equal,
+    multiply,
+    subtract,
+)
 from ib2c.library import registry
 
 Bounds = tuple[float, float] | None
@@ -246,11 +256,12 @@ def substitute(expr: Expr, lookup: Callable[[Symbol], Expr]) -> Expr:
     if not parts:
         return expr
     replaced = tuple(substitute(p, lookup) for p in parts)
+    # A part without names (numbers only) comes back as itself: its node is handed on.
     if hasattr(expr, "args"):
-        return dataclasses.replace(expr, args=replaced)
+        return rebuilt(expr, args=replaced)
     if hasattr(expr, "operand"):
-        return dataclasses.replace(expr, operand=replaced[0])
-    return dataclasses.replace(expr, left=replaced[0], right=replaced[1])
+        return rebuilt(expr, operand=replaced[0])
+    return rebuilt(expr, left=replaced[0], right=replaced[1])
 
 
 class World:
@@ -274,16 +285,16 @@ class World:
         for term, (_, bounds) in zip(self.terms, problem.variables, strict=True):
             if bounds is not None:
                 if bounds[0] > -math.inf:
-                    self.facts.append(term >= number(bounds[0]))
+                    self.facts.append(greater_equal(term, number(bounds[0])))
                 if bounds[1] < math.inf:
-                    self.facts.append(term <= number(bounds[1]))
+                    self.facts.append(less_equal(term, number(bounds[1])))
         self.iota = iota if iota is not None else z3.Real(f"iota{tag}")
         if iota is None:
             if problem.sources is None:
-                self.facts += [self.iota >= number(problem.iota[0]),
-                               self.iota <= number(problem.iota[1])]
+                self.facts += [greater_equal(self.iota, number(problem.iota[0])),
+                               less_equal(self.iota, number(problem.iota[1]))]
             else:
-                self.facts.append(self.iota == self._activation())
+                self.facts.append(equal(self.iota, self._activation()))
         self.encoder = Encoder(self._variable, self._bounds)
         self.raw_rating = self.encoder.real(problem.rating)
         self.rating = meta(self.raw_rating)
@@ -296,8 +307,8 @@ class World:
         inhibition: z3.ArithRef = number(0.0)
         for item in inhibitions:
             term = self._item(item)
-            inhibition = z3.If(term > inhibition, term, inhibition)
-        return self._item(stimulation) * (1 - inhibition)
+            inhibition = if_then_else(greater(term, inhibition), term, inhibition)
+        return multiply(self._item(stimulation), subtract(number(1.0), inhibition))
 
     def _item(self, item: int | float) -> z3.ArithRef:
         return self.terms[item] if isinstance(item, int) else number(item)

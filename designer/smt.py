@@ -53,6 +53,24 @@ from ib2c.designer.expressions import (
     Unary,
 )
 from ib2c.designer.intervals import PI_UP, Interval, enclose
+from ib2c.designer.smt_terms import (
+    add,
+    applied,
+    conjunction,
+    divide,
+    equal,
+    greater,
+    greater_equal,
+    if_then_else,
+    implies,
+    less,
+    less_equal,
+    multiply,
+    negation,
+    negative,
+    subtract,
+    unequal,
+)
 
 SLACK = 1e-9
 """Violations smaller than this are ignored: they are within float rounding of the real model."""
@@ -139,7 +157,7 @@ class Encoder:
             return self.variable(expr.symbol)
         if isinstance(expr, Unary):
             inner = self.real(expr.operand)
-            return -inner if expr.op == "-" else inner
+            return negative(inner) if expr.op == "-" else inner
         if isinstance(expr, Binary):
             return self._binary(expr)
         if isinstance(expr, Call):
@@ -150,8 +168,7 @@ class Encoder:
         """The z3 term of a condition."""
         if isinstance(expr, Compare):
             left, right = self.real(expr.left), self.real(expr.right)
-            return {"<": left < right, "<=": left <= right, ">": left > right,
-                    ">=": left >= right, "==": left == right, "!=": left != right}[expr.op]
+            return _COMPARISONS[expr.op](left, right)
         if isinstance(expr, Logic):
             left = self.boolean(expr.left)
             # The right operand is only evaluated when the left does not decide.
@@ -177,21 +194,21 @@ class Encoder:
 
     # -- pieces ----------------------------------------------------------------------------
     def _hazard(self, kind: str, node: Expr, condition: z3.BoolRef) -> None:
-        guarded = z3.And(*self._path, condition) if self._path else condition
+        guarded = conjunction(*self._path, condition) if self._path else condition
         self.hazards.append(Hazard(kind, node, guarded))
-        self.domain.append(z3.Not(guarded))
+        self.domain.append(negation(guarded))
 
     def _binary(self, expr: Binary) -> z3.ArithRef:
         left, right = self.real(expr.left), self.real(expr.right)
         if expr.op == "+":
-            return left + right
+            return add(left, right)
         if expr.op == "-":
-            return left - right
+            return subtract(left, right)
         if expr.op == "*":
-            return left * right
+            return multiply(left, right)
         if expr.op == "/":
-            self._hazard("division by zero", expr, right == 0)
-            return left / right
+            self._hazard("division by zero", expr, equal(right, number(0.0), literal=True))
+            return divide(left, right)
         return self._power(expr, left, right)
 
     def _power(self, expr: Binary, base: z3.ArithRef, exponent: z3.ArithRef) -> z3.ArithRef:
@@ -200,11 +217,11 @@ class Encoder:
             n = int(expr.right.value)
             product: z3.ArithRef = number(1.0)
             for _ in range(abs(n)):
-                product = product * base
+                product = multiply(product, base)
             if n >= 0:
                 return product
-            self._hazard("division by zero", expr, base == 0)
-            return 1 / product
+            self._hazard("division by zero", expr, equal(base, number(0.0), literal=True))
+            return divide(number(1.0), product)
         if isinstance(expr.right, Number) and expr.right.value == 0.5:
             return self._root(expr, base)
         self.approximated.add("**")
@@ -217,25 +234,27 @@ class Encoder:
         return value
 
     def _root(self, node: Expr, x: z3.ArithRef) -> z3.ArithRef:
-        self._hazard("square root of a negative", node, x < 0)
+        zero = number(0.0)
+        self._hazard("square root of a negative", node, less(x, zero, literal=True))
         value = self._apply("sqrt", x)
-        self.side.append(value >= 0)
-        self.side.append(z3.Implies(x >= 0, value * value == x))
+        self.side.append(greater_equal(value, zero, literal=True))
+        self.side.append(implies(greater_equal(x, zero, literal=True),
+                                 equal(multiply(value, value), x)))
         return value
 
     def _apply(self, name: str, *args: z3.ArithRef) -> z3.ArithRef:
         if len(args) == 1:
             self._applications.setdefault(name, []).append(args[0])
-        return _symbols().functions[name](*args)
+        return applied(_symbols().functions[name], *args)
 
     def _enclosure(self, value: z3.ArithRef, expr: Expr) -> None:
         found = enclose(expr, self.bounds)
         if found is None:
             return
         if found.lo > -math.inf:
-            self.side.append(value >= number(found.lo))
+            self.side.append(greater_equal(value, number(found.lo)))
         if found.hi < math.inf:
-            self.side.append(value <= number(found.hi))
+            self.side.append(less_equal(value, number(found.hi)))
 
     def _call(self, expr: Call) -> z3.ArithRef:
         name = expr.func
@@ -243,18 +262,19 @@ class Encoder:
             condition = self.boolean(expr.args[0])
             with _Guard(self, condition):
                 chosen = self.real(expr.args[1])
-            with _Guard(self, z3.Not(condition)):
+            with _Guard(self, negation(condition)):
                 otherwise = self.real(expr.args[2])
-            return z3.If(condition, chosen, otherwise)
+            return if_then_else(condition, chosen, otherwise)
         args = [self.real(a) for a in expr.args]
         if name in ("min", "max"):
             result = args[0]
+            beyond = less if name == "min" else greater
             for a in args[1:]:
-                result = z3.If(a < result, a, result) if name == "min" else \
-                    z3.If(a > result, a, result)
+                result = if_then_else(beyond(a, result), a, result)
             return result
         if name == "abs":
-            return z3.If(args[0] < 0, -args[0], args[0])
+            zero = number(0.0)
+            return if_then_else(less(args[0], zero, literal=True), negative(args[0]), args[0])
         if name == "clamp":
             return clamp(*args)
         if name == "ramp":
@@ -266,29 +286,43 @@ class Encoder:
         if name == "sqrt":
             return self._root(expr, args[0])
         self.approximated.add(name)
+        # The facts below are the terms the Python operators made with these numbers
+        # written in place (`value >= 0`), hence `literal=True` wherever a number stands.
+        zero, one = number(0.0), number(1.0)
         if name == "sigmoid":
             step = ramp(*args)
             value = self._apply("sigmoid", step)
-            self.side += [value >= 0, value <= 1, z3.Implies(step == 0, value == 0),
-                          z3.Implies(step == 1, value == 1)]
+            self.side += [greater_equal(value, zero, literal=True),
+                          less_equal(value, one, literal=True),
+                          implies(equal(step, zero, literal=True),
+                                  equal(value, zero, literal=True)),
+                          implies(equal(step, one, literal=True),
+                                  equal(value, one, literal=True))]
             return value
         value = self._apply(name, *args)
         self._enclosure(value, expr)
         x = args[0]
         if name == "exp":
-            self.side += [value > 0, value >= 1 + x]
+            self.side += [greater(value, zero, literal=True), greater_equal(value, add(one, x))]
         elif name == "log":
-            self._hazard("logarithm of a non-positive number", expr, x <= 0)
-            self.side += [z3.Implies(x > 0, value <= x - 1), z3.Implies(x == 1, value == 0),
-                          z3.Implies(x > 0, value * x >= x - 1)]
+            self._hazard("logarithm of a non-positive number", expr,
+                         less_equal(x, zero, literal=True))
+            positive, below = greater(x, zero, literal=True), subtract(x, one)
+            self.side += [implies(positive, less_equal(value, below)),
+                          implies(equal(x, one, literal=True), equal(value, zero, literal=True)),
+                          implies(positive, greater_equal(multiply(value, x), below))]
         elif name in ("sin", "cos"):
-            self.side += [value >= -1, value <= 1]
+            self.side += [greater_equal(value, number(-1.0), literal=True),
+                          less_equal(value, one, literal=True)]
             if name == "sin":
-                self.side += [z3.Implies(x >= 0, value <= x), z3.Implies(x <= 0, value >= x)]
+                self.side += [implies(greater_equal(x, zero, literal=True), less_equal(value, x)),
+                              implies(less_equal(x, zero, literal=True), greater_equal(value, x))]
             else:
-                self.side.append(value >= 1 - x * x / 2)
+                self.side.append(greater_equal(
+                    value, subtract(one, divide(multiply(x, x), number(2.0)))))
         elif name == "tan":
-            self.side.append(z3.Implies(x == 0, value == 0))
+            self.side.append(implies(equal(x, zero, literal=True),
+                                     equal(value, zero, literal=True)))
         elif name in ("atan2", "wrap_angle"):
             pi = _symbols()
             self.side += [value >= -pi.pi_bound, value <= pi.pi_bound]
@@ -296,7 +330,8 @@ class Encoder:
                 self.side.append(z3.Implies(z3.And(x > -pi.pi_down, x <= pi.pi_down), value == x))
         elif name == "hypot":
             y = args[1]
-            self.side += [value >= 0, value * value == x * x + y * y]
+            self.side += [greater_equal(value, zero, literal=True),
+                          equal(multiply(value, value), add(multiply(x, x), multiply(y, y)))]
         return value
 
 
@@ -314,13 +349,50 @@ class _Guard:
         self.encoder._path.pop()
 
 
+_NUMBERS: dict[int, tuple[z3.Context, dict[float, z3.ArithRef]]] = {}
+_NUMBERS_KEPT = 65_536
+"""Numerals kept per context: the composed networks write a few hundred distinct numbers
+thousands of times each (168 000 numerals for the activity flow of 10000 behaviours)."""
+
+
+_COMPARISONS = {"<": less, "<=": less_equal, ">": greater, ">=": greater_equal, "==": equal,
+                "!=": unequal}
+
+
 def number(value: float) -> z3.ArithRef:
     """The rational a float literal denotes, written as its shortest decimal.
+
+    The numeral of each value is made once per z3 context and kept: z3 makes one term per
+    value anyway, and `RealVal` parses the decimal each time.
 
     >>> number(0.1)
     1/10
     """
-    return z3.RealVal(repr(float(value)))
+    value = float(value)
+    context = z3.main_ctx()
+    kept = _NUMBERS.get(id(context))
+    if kept is None or kept[0] is not context:
+        kept = _NUMBERS[id(context)] = (context, {})
+    numbers = kept[1]
+    found = numbers.get(value)
+    if found is None:
+        if len(numbers) >= _NUMBERS_KEPT:
+            numbers.clear()
+        found = numbers[value] = z3.RealVal(repr(value))
+    return found
+
+
+def rational(value: float) -> z3.ArithRef:
+    """The exact rational of a float (not its shortest decimal, as `number`), as one numeral.
+
+    `z3.Q` makes the same numeral through a division and two calls of `simplify`, about ten
+    times slower.
+
+    >>> rational(0.1)
+    3602879701896397/36028797018963968
+    """
+    numerator, denominator = float(value).as_integer_ratio()
+    return z3.RealVal(f"{numerator}/{denominator}")
 
 
 def within(term: z3.ArithRef, lo: float, hi: float) -> list[z3.BoolRef]:
@@ -331,9 +403,9 @@ def within(term: z3.ArithRef, lo: float, hi: float) -> list[z3.BoolRef]:
     """
     facts = []
     if lo > -math.inf:
-        facts.append(term >= z3.Q(*lo.as_integer_ratio()))
+        facts.append(greater_equal(term, rational(lo)))
     if hi < math.inf:
-        facts.append(term <= z3.Q(*hi.as_integer_ratio()))
+        facts.append(less_equal(term, rational(hi)))
     return facts
 
 
@@ -343,8 +415,8 @@ def clamp(x: z3.ArithRef, lo: z3.ArithRef, hi: z3.ArithRef) -> z3.ArithRef:
     >>> z3.simplify(clamp(z3.RealVal(3), z3.RealVal(0), z3.RealVal(1)))
     1
     """
-    low = z3.If(x > lo, x, lo)
-    return z3.If(low < hi, low, hi)
+    low = if_then_else(greater(x, lo), x, lo)
+    return if_then_else(less(low, hi), low, hi)
 
 
 def ramp(x: z3.ArithRef, x0: z3.ArithRef, x1: z3.ArithRef) -> z3.ArithRef:
@@ -353,9 +425,9 @@ def ramp(x: z3.ArithRef, x0: z3.ArithRef, x1: z3.ArithRef) -> z3.ArithRef:
     >>> z3.simplify(ramp(z3.RealVal("0.65"), z3.RealVal(1), z3.RealVal("0.3")))
     1/2
     """
-    zero, one = z3.RealVal(0), z3.RealVal(1)
-    sloped = clamp((x - x0) / (x1 - x0), zero, one)
-    return z3.If(x0 == x1, z3.If(x < x0, zero, one), sloped)
+    zero, one = number(0.0), number(1.0)
+    sloped = clamp(divide(subtract(x, x0), subtract(x1, x0)), zero, one)
+    return if_then_else(equal(x0, x1), if_then_else(less(x, x0), zero, one), sloped)
 
 
 def meta(raw: z3.ArithRef) -> z3.ArithRef:
@@ -364,7 +436,10 @@ def meta(raw: z3.ArithRef) -> z3.ArithRef:
     >>> z3.simplify(meta(z3.RealVal(2)))
     0
     """
-    return z3.If(z3.And(raw >= 0, raw <= 1), raw, z3.RealVal(0))
+    zero = number(0.0)
+    within_unit = conjunction(greater_equal(raw, zero, literal=True),
+                              less_equal(raw, number(1.0), literal=True))
+    return if_then_else(within_unit, raw, zero)
 
 
 def value_of(model: z3.ModelRef, term: z3.ArithRef) -> float:
@@ -406,3 +481,4 @@ def own_default_context() -> Iterator[z3.Context]:
     finally:
         z3.z3._main_ctx = saved
         _SYMBOLS.pop(id(fresh), None)
+        _NUMBERS.pop(id(fresh), None)

@@ -44,6 +44,14 @@ from ib2c.designer.ir import (
 from ib2c.designer.proofs_fusion import fused
 from ib2c.designer.proofs_model import World, describe, ref_bounds
 from ib2c.designer.smt import meta, number
+from ib2c.designer.smt_terms import (
+    greater,
+    greater_equal,
+    if_then_else,
+    less_equal,
+    multiply,
+    subtract,
+)
 from ib2c.library import registry
 
 T = TypeVar("T")
@@ -179,9 +187,9 @@ class NetworkModel:
         if bounds is None:
             return
         if bounds[0] > -math.inf:
-            self._fact(term >= number(bounds[0]))
+            self._fact(greater_equal(term, number(bounds[0])))
         if bounds[1] < math.inf:
-            self._fact(term <= number(bounds[1]))
+            self._fact(less_equal(term, number(bounds[1])))
 
     def signal(self, ref: Ref) -> z3.ArithRef:
         """The term of a referenced value."""
@@ -258,8 +266,8 @@ class NetworkModel:
         inhibition: z3.ArithRef = number(0.0)
         for ref in node.inhibition:
             term = self.signal(ref)
-            inhibition = z3.If(term > inhibition, term, inhibition)
-        iota = self.signal(node.stimulation) * (1 - inhibition)
+            inhibition = if_then_else(greater(term, inhibition), term, inhibition)
+        iota = multiply(self.signal(node.stimulation), subtract(number(1.0), inhibition))
         if isinstance(node, ExpressionBehaviour):
             result = self._expression(node, iota)
         elif isinstance(node, FusionBehaviour):

@@ -164,12 +164,13 @@ class _Prover:
         # The facts are z3 booleans already: translating and asserting them through the C
         # API spares `Solver.add` its conversion of each, a third of a query's time.
         source = z3.AstVector()
+        origin, vector = source.ctx.ref(), source.vector
         for fact in facts:
-            Z3_ast_vector_push(source.ctx.ref(), source.vector, fact.as_ast())
+            Z3_ast_vector_push(origin, vector, fact.as_ast())
         translated = source.translate(context)
-        target, handle = context.ref(), solver.solver
+        target, handle, vector = context.ref(), solver.solver, translated.vector
         for k in range(len(facts)):
-            Z3_solver_assert(target, handle, Z3_ast_vector_get(target, translated.vector, k))
+            Z3_solver_assert(target, handle, Z3_ast_vector_get(target, vector, k))
         return solver.check(), solver
 
     def solve(self, condition: Callable[[NetworkModel], z3.BoolRef], share: int = 1,
