@@ -93,23 +93,17 @@ def hazard_free(expr: Expr, bounds) -> bool:
     return all(_excluded(n, bounds) for n in _walk(expr) if _operand(n) is not None)
 
 
+@functools.lru_cache(maxsize=16384)
 def hazards(problem: Problem, expr: Expr, timeout_ms: int = TIMEOUT_MS
             ) -> tuple[HazardSite, ...]:
     """The hazard sites of `expr` (one of the problem's expressions) that can be reached."""
     from ib2c.designer.proofs import _bounds_of
 
     bounds = _bounds_of(problem)
-    suspects = frozenset((n.start, n.end) for n in _walk(expr)
-                         if _operand(n) is not None and not _excluded(n, bounds))
-    # Most expressions have no site the intervals leave open: they are answered before the
-    # cache, whose key hashes the whole problem (a walk over all its trees, per call).
-    return _solved(problem, expr, suspects, timeout_ms) if suspects else ()
-
-
-@functools.lru_cache(maxsize=16384)
-def _solved(problem: Problem, expr: Expr, suspects: frozenset[tuple[int, int]],
-            timeout_ms: int) -> tuple[HazardSite, ...]:
-    """The sites of `suspects` (offsets in `expr`) that the solver does not rule out."""
+    suspects = {(n.start, n.end) for n in _walk(expr)
+                if _operand(n) is not None and not _excluded(n, bounds)}
+    if not suspects:
+        return ()
     world = World(Problem(problem.variables, problem.iota, problem.sources, problem.rating,
                           problem.activity), "")
     encoder = Encoder(world._variable, world._bounds)

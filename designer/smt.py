@@ -286,43 +286,48 @@ class Encoder:
         if name == "sqrt":
             return self._root(expr, args[0])
         self.approximated.add(name)
-        # The facts below are the terms the Python operators made with these numbers
-        # written in place (`value >= 0`), hence `literal=True` wherever a number stands.
-        zero, one = number(0.0), number(1.0)
+        # The facts below are the terms the Python operators made with these numbers written
+        # in place (`value >= 0`), hence `literal=True` wherever a number stands; each numeral
+        # is made where the operator made it, so the terms are numbered in the same order.
         if name == "sigmoid":
             step = ramp(*args)
             value = self._apply("sigmoid", step)
-            self.side += [greater_equal(value, zero, literal=True),
-                          less_equal(value, one, literal=True),
-                          implies(equal(step, zero, literal=True),
-                                  equal(value, zero, literal=True)),
-                          implies(equal(step, one, literal=True),
-                                  equal(value, one, literal=True))]
+            self.side += [greater_equal(value, number(0.0), literal=True),
+                          less_equal(value, number(1.0), literal=True),
+                          implies(equal(step, number(0.0), literal=True),
+                                  equal(value, number(0.0), literal=True)),
+                          implies(equal(step, number(1.0), literal=True),
+                                  equal(value, number(1.0), literal=True))]
             return value
         value = self._apply(name, *args)
         self._enclosure(value, expr)
         x = args[0]
         if name == "exp":
-            self.side += [greater(value, zero, literal=True), greater_equal(value, add(one, x))]
+            self.side += [greater(value, number(0.0), literal=True),
+                          greater_equal(value, add(number(1.0), x))]
         elif name == "log":
             self._hazard("logarithm of a non-positive number", expr,
-                         less_equal(x, zero, literal=True))
-            positive, below = greater(x, zero, literal=True), subtract(x, one)
+                         less_equal(x, number(0.0), literal=True))
+            positive = greater(x, number(0.0), literal=True)
+            below = subtract(x, number(1.0))
             self.side += [implies(positive, less_equal(value, below)),
-                          implies(equal(x, one, literal=True), equal(value, zero, literal=True)),
+                          implies(equal(x, number(1.0), literal=True),
+                                  equal(value, number(0.0), literal=True)),
                           implies(positive, greater_equal(multiply(value, x), below))]
         elif name in ("sin", "cos"):
             self.side += [greater_equal(value, number(-1.0), literal=True),
-                          less_equal(value, one, literal=True)]
+                          less_equal(value, number(1.0), literal=True)]
             if name == "sin":
-                self.side += [implies(greater_equal(x, zero, literal=True), less_equal(value, x)),
-                              implies(less_equal(x, zero, literal=True), greater_equal(value, x))]
+                self.side += [implies(greater_equal(x, number(0.0), literal=True),
+                                      less_equal(value, x)),
+                              implies(less_equal(x, number(0.0), literal=True),
+                                      greater_equal(value, x))]
             else:
-                self.side.append(greater_equal(
-                    value, subtract(one, divide(multiply(x, x), number(2.0)))))
+                half_square = divide(multiply(x, x), number(2.0))
+                self.side.append(greater_equal(value, subtract(number(1.0), half_square)))
         elif name == "tan":
-            self.side.append(implies(equal(x, zero, literal=True),
-                                     equal(value, zero, literal=True)))
+            self.side.append(implies(equal(x, number(0.0), literal=True),
+                                     equal(value, number(0.0), literal=True)))
         elif name in ("atan2", "wrap_angle"):
             pi = _symbols()
             self.side += [value >= -pi.pi_bound, value <= pi.pi_bound]
@@ -330,7 +335,7 @@ class Encoder:
                 self.side.append(z3.Implies(z3.And(x > -pi.pi_down, x <= pi.pi_down), value == x))
         elif name == "hypot":
             y = args[1]
-            self.side += [greater_equal(value, zero, literal=True),
+            self.side += [greater_equal(value, number(0.0), literal=True),
                           equal(multiply(value, value), add(multiply(x, x), multiply(y, y)))]
         return value
 
@@ -362,8 +367,10 @@ _COMPARISONS = {"<": less, "<=": less_equal, ">": greater, ">=": greater_equal, 
 def number(value: float) -> z3.ArithRef:
     """The rational a float literal denotes, written as its shortest decimal.
 
-    The numeral of each value is made once per z3 context and kept: z3 makes one term per
-    value anyway, and `RealVal` parses the decimal each time.
+    Inside `own_default_context` the numeral of each value is made once and kept: z3 makes
+    one term per value anyway, and `RealVal` parses the decimal each time. Terms made there
+    reach a solver only translated into another context, which numbers them by their
+    structure alone.
 
     >>> number(0.1)
     1/10
@@ -372,7 +379,9 @@ def number(value: float) -> z3.ArithRef:
     context = z3.main_ctx()
     kept = _NUMBERS.get(id(context))
     if kept is None or kept[0] is not context:
-        kept = _NUMBERS[id(context)] = (context, {})
+        # z3's own default context is numbered as it always was: its queries (proofs,
+        # hazards) are solved in it directly, and kept numerals would shift the numbering.
+        return z3.RealVal(repr(value))
     numbers = kept[1]
     found = numbers.get(value)
     if found is None:
@@ -476,6 +485,7 @@ def own_default_context() -> Iterator[z3.Context]:
     saved = z3.z3._main_ctx
     fresh = z3.Context()
     z3.z3._main_ctx = fresh
+    _NUMBERS[id(fresh)] = (fresh, {})
     try:
         yield fresh
     finally:
