@@ -17,6 +17,7 @@ with values that reach it.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import z3
@@ -124,12 +125,40 @@ def hazards(problem: Problem, expr: Expr, timeout_ms: int = TIMEOUT_MS
             found.append(HazardSite(hazard.kind, hazard.node.start, hazard.node.end, ()))
             continue
         values, iota = world.values(solver.model())
-        reached = (*enumerate(values), (-1, iota))
-        if (encoder.approximated or world.encoder.approximated) \
-                and not _reaches(problem, hazard.node, values, iota):
-            reached = ()  # the model's values rest on an over-approximated function
+        # The model is exact over the reals; rounding (or an over-approximated function) may keep
+        # the runtime's doubles off the site at its values, though doubles a few ulps away reach it.
+        witness = _double_witness(problem, hazard.node, values, iota)
+        reached = (*enumerate(witness), (-1, iota)) if witness is not None else ()
         found.append(HazardSite(hazard.kind, hazard.node.start, hazard.node.end, reached))
     return tuple(found)
+
+
+_WITNESS_ULPS = 8  # how far from the model's value a double witness is looked for [ulp]
+
+
+def _double_witness(problem: Problem, node: Expr, values: list[float], iota: float
+                    ) -> list[float] | None:
+    """Values at which the runtime's doubles reach the hazard of `node`, near the model's.
+
+    The model's values themselves if they reach it; otherwise each variable moved alone by up to
+    `_WITNESS_ULPS` steps between neighbouring doubles either way (a literal such as 0.2 is
+    exact over the reals but not as a double); None when none of these reaches it (the site is
+    then reported without values).
+    """
+    if _reaches(problem, node, values, iota):
+        return values
+    for index, value in enumerate(values):
+        lo, hi = problem.variables[index][1] or (-math.inf, math.inf)
+        for direction in (math.inf, -math.inf):
+            moved = value
+            for _ in range(_WITNESS_ULPS):
+                moved = math.nextafter(moved, direction)
+                if not lo <= moved <= hi:
+                    break  # a witness stays within the variable's declared range
+                candidate = [*values[:index], moved, *values[index + 1:]]
+                if _reaches(problem, node, candidate, iota):
+                    return candidate
+    return None
 
 
 def _reaches(problem: Problem, node: Expr, values: list[float], iota: float) -> bool:

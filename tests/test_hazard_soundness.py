@@ -208,3 +208,15 @@ def test_hazard_free_holds_only_where_interval_arithmetic_excludes_every_site():
     assert not hazard_free(tree, ranges((0, 1), (-3, 0)))  # y + 2 reaches zero
     without_sites, _ = resolve(parse("x * y + 2"), lambda n: Symbol("input", n))
     assert hazard_free(without_sites, ranges((-1, 1), (-3, 0)))
+
+
+def test_a_witness_exact_over_the_reals_is_moved_to_doubles_that_reach_the_site() -> None:
+    # Over the reals v0 = -0.04 zeroes v0 + 0.2 ** 2; as doubles 0.2 ** 2 is 0.04000000000000001,
+    # so the site's values must be that double's negative, which the runtime divides by zero at.
+    problem = _problem([(-1, 1)], "v0 / sqrt(abs(v0 + 0.2 ** 2))")
+    (site,) = hazards(problem, problem.rating, 500)
+    env = {f"v{k}": v for k, v in site.values if k >= 0}
+    hits: set = set()
+    evaluate(problem.rating, env, hits)
+    assert (site.start, site.end) in hits
+    assert env["v0"] != -0.04
