@@ -8,7 +8,6 @@ import sys
 import warnings
 from pathlib import Path
 
-import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -90,7 +89,7 @@ def test_an_empty_map_or_an_unknown_estimate_gives_no_fix() -> None:
     out = _step(matcher, (0.0, 0.0, 0.0), (NAN, 0.0, 0.0))
     assert all(math.isnan(v) for v in out)
     _step(matcher, (0.0, 0.0, 0.0), (NAN, 0.0, 0.0))
-    assert not matcher._grid.hits.any()
+    assert not any(matcher._grid.hits)
 
 
 def test_it_matches_every_period_th_call_and_maps_the_scan_on_the_next() -> None:
@@ -98,10 +97,10 @@ def test_it_matches_every_period_th_call_and_maps_the_scan_on_the_next() -> None
     pose = (0.3, 0.2, 1.6)
     fixes = []
     for _ in range(7):
-        before = int(matcher._grid.hits.sum())
+        before = sum(matcher._grid.hits)
         out = _step(matcher, pose, pose)
         fixes.append(not math.isnan(out[0]))
-        assert (int(matcher._grid.hits.sum()) > before) == (len(fixes) % 3 == 2)
+        assert (sum(matcher._grid.hits) > before) == (len(fixes) % 3 == 2)
     assert fixes == [False, False, False, True, False, False, True]
 
 
@@ -110,29 +109,30 @@ def test_the_scan_is_mapped_by_the_next_estimate() -> None:
     _step(matcher, (0.0, 0.0, 0.0), (5.0, 5.0, 0.0))     # matched from a wrong estimate
     _step(matcher, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))     # the filter's estimate after it
     grid = matcher._grid
-    mapped = grid.hits > 0
+    mapped = [cell for cell, hits in enumerate(grid.hits) if hits > 0]
     # the room's walls, seen from the origin, land on them: no mean beyond the box
-    assert mapped.any()
-    assert grid.mean_x[mapped].max() <= BOX[2] + 1e-9 and grid.mean_y[mapped].max() <= BOX[3] + 1e-9
+    assert mapped
+    assert max(grid.mean_x[cell] for cell in mapped) <= BOX[2] + 1e-9
+    assert max(grid.mean_y[cell] for cell in mapped) <= BOX[3] + 1e-9
 
 
 def test_a_reset_forgets_the_map() -> None:
     matcher = _mapped(_matcher())
     matcher.reset()
-    assert not matcher._grid.hits.any()
+    assert not any(matcher._grid.hits)
     assert math.isnan(_step(matcher, (0.3, 0.2, 1.6), (0.3, 0.2, 1.6))[0])
 
 
 def test_a_cell_mean_lies_on_the_wall_not_at_the_cell_centre() -> None:
     grid = PointMap(4, 4, 0.0, 0.0, 0.05)
-    grid.insert(np.full(5, 0.061), 0.051 + 0.009 * np.arange(5))   # a wall through cell (1, 1)
+    grid.insert([0.061] * 5, [0.051 + 0.009 * k for k in range(5)], 5)   # a wall in cell (1, 1)
     match = ScanMatch(3)     # the second point lies beyond the grid's neighbourhood
-    match.nearest(grid, np.array([0.07, 0.3, NAN]), np.array([0.07, 0.3, 0.0]), 2, 1.0)
+    match.nearest(grid, [0.07, 0.3, NAN], [0.07, 0.3, 0.0], 3, 2, 1.0)
     cell = int(match.partner[0])
     assert cell == 1 * 4 + 1
     assert grid.mean_x[cell] == pytest.approx(0.061, abs=1e-12)
     assert match.squared[0] == pytest.approx(0.009 ** 2 + (0.069 - 0.07) ** 2, abs=1e-12)
-    assert match.partner[1:].tolist() == [-1, -1] and np.isnan(match.squared[1:]).all()
+    assert match.partner[1:] == [-1, -1] and all(math.isnan(v) for v in match.squared[1:])
 
 
 def test_the_ekf_weighs_a_fix_by_its_own_sigma() -> None:

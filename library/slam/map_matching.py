@@ -17,15 +17,15 @@ closed-form 2-D alignment of the points placed by the prediction on their partne
 index order), gives the motion (θ, T) that moves the predicted pose; `iterations` times, then
 the pairs of the final pose give the count and the RMS distance.
 
-The look-ups run on preallocated numpy arrays, element by element the operations of the C++
-header `ib2c/skills/map_matching.hpp` (the 3 × 3 candidates in the same order, a nearer one
-replacing the best only when strictly nearer); the sums are plain loops in index order, so both
-agree to the last bits.
+Plain Python on preallocated lists (no numpy: a generated Python controller imports nothing
+heavier), operation by operation those of the C++ header `ib2c/skills/map_matching.hpp` (the
+3 × 3 candidates in the same order, a nearer one replacing the best only when strictly nearer,
+the sums in index order), so both agree to the last bits.
 
 >>> grid = PointMap(4, 4, -1.0, -1.0, 0.5)     # 16 cells of 0.5 m round the origin
->>> body_x = np.array([0.9] * 4 + [-0.75, -0.25, 0.25])   # walls along x = 0.9, y = 0.9
->>> body_y = np.array([-0.75, -0.25, 0.25, 0.75] + [0.9] * 3)
->>> grid.insert(body_x, body_y)
+>>> body_x = [0.9] * 4 + [-0.75, -0.25, 0.25]   # walls along x = 0.9, y = 0.9
+>>> body_y = [-0.75, -0.25, 0.25, 0.75] + [0.9] * 3
+>>> grid.insert(body_x, body_y, 7)
 >>> matcher = ScanMatch(7)
 >>> matcher.match(grid, body_x, body_y, 7, (0.02, -0.01, 0.01), 5, 1, 0.3)   # pairs
 7
@@ -36,9 +36,7 @@ agree to the last bits.
 from __future__ import annotations
 
 import math
-
-import numpy as np
-from numpy.typing import NDArray
+from collections.abc import Sequence
 
 _NAN = math.nan
 _OFFSETS = tuple((dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1))
@@ -60,8 +58,8 @@ class PointMap:
         resolution: cell edge [m].
 
     >>> grid = PointMap(2, 1, 0.0, 0.0, 1.0)
-    >>> grid.insert(np.array([1.2, 1.4, 5.0]), np.array([0.5, 0.3, 0.0]))
-    >>> grid.hits.tolist(), grid.mean_x.round(12).tolist()
+    >>> grid.insert([1.2, 1.4, 5.0], [0.5, 0.3, 0.0], 3)
+    >>> grid.hits, [round(v, 12) for v in grid.mean_x]
     ([0, 2], [0.0, 1.3])
     """
 
@@ -73,30 +71,45 @@ class PointMap:
         self.origin_y = origin_y
         self.resolution = resolution
         cells = columns * rows
-        self.hits = np.zeros(cells, dtype=np.int64)
-        self.sum_x = np.zeros(cells)
-        self.sum_y = np.zeros(cells)
-        self.mean_x = np.zeros(cells)
-        self.mean_y = np.zeros(cells)
+        self.hits = [0] * cells
+        self.sum_x = [0.0] * cells
+        self.sum_y = [0.0] * cells
+        self.mean_x = [0.0] * cells
+        self.mean_y = [0.0] * cells
 
     def reset(self) -> None:
         """Empty every cell."""
-        for array in (self.hits, self.sum_x, self.sum_y, self.mean_x, self.mean_y):
-            array.fill(0)
+        cells = self.columns * self.rows
+        self.hits[:] = [0] * cells
+        for values in (self.sum_x, self.sum_y, self.mean_x, self.mean_y):
+            values[:] = [0.0] * cells
 
-    def insert(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> None:
-        """Add the points (x, y) [m] to their cells in index order; points off the grid drop."""
-        with np.errstate(invalid="ignore", over="ignore"):
-            column = np.floor((x - self.origin_x) / self.resolution)
-            row = np.floor((y - self.origin_y) / self.resolution)
-            inside = (column >= 0.0) & (column < self.columns) & (row >= 0.0) \
-                & (row < self.rows)
-        cells = row[inside].astype(np.int64) * self.columns + column[inside].astype(np.int64)
-        np.add.at(self.hits, cells, 1)
-        np.add.at(self.sum_x, cells, x[inside])   # unbuffered: in index order, as in C++
-        np.add.at(self.sum_y, cells, y[inside])
-        self.mean_x[cells] = self.sum_x[cells] / self.hits[cells]
-        self.mean_y[cells] = self.sum_y[cells] / self.hits[cells]
+    def insert(self, x: Sequence[float], y: Sequence[float], count: int) -> None:
+        """Add the first `count` points (x, y) [m] to their cells in index order.
+
+        Points off the grid, or not finite, drop.
+        """
+        origin_x, origin_y, resolution = self.origin_x, self.origin_y, self.resolution
+        columns, rows = self.columns, self.rows
+        hits, sum_x, sum_y = self.hits, self.sum_x, self.sum_y
+        for index in range(count):
+            px, py = x[index], y[index]
+            column = _floor((px - origin_x) / resolution)
+            row = _floor((py - origin_y) / resolution)
+            # NaN compares false: a point that is not finite joins no cell
+            if not (0.0 <= column < columns and 0.0 <= row < rows):
+                continue
+            cell = int(row) * columns + int(column)
+            hits[cell] += 1
+            sum_x[cell] += px
+            sum_y[cell] += py
+            self.mean_x[cell] = sum_x[cell] / hits[cell]
+            self.mean_y[cell] = sum_y[cell] / hits[cell]
+
+
+def _floor(value: float) -> float:
+    """The floor of `value` as a double, NaN and ±inf kept (math.floor raises on them)."""
+    return float(math.floor(value)) if math.isfinite(value) else value
 
 
 class ScanMatch:
@@ -113,101 +126,64 @@ class ScanMatch:
     """
 
     def __init__(self, capacity: int) -> None:
-        self.placed_x = np.zeros(capacity)
-        self.placed_y = np.zeros(capacity)
-        self.partner = np.full(capacity, -1, dtype=np.int64)
-        self.squared = np.zeros(capacity)
-        self._moved_x = np.zeros(capacity)
-        self._moved_y = np.zeros(capacity)
-        self._column = np.zeros(capacity)
-        self._row = np.zeros(capacity)
-        self._near = np.zeros(capacity, dtype=bool)
-        self._candidate = np.zeros(capacity, dtype=np.int64)
-        self._cell = np.zeros(capacity, dtype=np.int64)
-        self._dx = np.zeros(capacity)
-        self._dy = np.zeros(capacity)
-        self._distance = np.zeros(capacity)
-        self._inside = np.zeros(capacity, dtype=bool)
-        self._better = np.zeros(capacity, dtype=bool)
+        self.placed_x = [0.0] * capacity
+        self.placed_y = [0.0] * capacity
+        self.partner = [-1] * capacity
+        self.squared = [_NAN] * capacity
+        self._moved_x = [0.0] * capacity
+        self._moved_y = [0.0] * capacity
         self.pose = (_NAN, _NAN, _NAN)
         self.rms = _NAN
 
-    def nearest(self, grid: PointMap, x: NDArray[np.float64], y: NDArray[np.float64],
+    def nearest(self, grid: PointMap, x: Sequence[float], y: Sequence[float], count: int,
                 min_hits: int, limit: float) -> None:
-        """Set `partner` and `squared` of the points (x, y) [m]: the nearest mean point.
+        """Set `partner` and `squared` of the first `count` points (x, y) [m]: the nearest mean.
 
         Among the 3 × 3 cells around a point's cell with at least `min_hits` points, within
         the squared distance `limit` [m²]; the first of equally near ones.
         """
-        count = len(x)
-        column, row = self._column[:count], self._row[:count]
-        inside = self._inside[:count]
-        # points far out overflow to inf and NaN as in C++: no neighbourhood, no partner
-        with np.errstate(invalid="ignore", over="ignore"):
-            np.subtract(x, grid.origin_x, out=column)
-            np.divide(column, grid.resolution, out=column)
-            np.floor(column, out=column)
-            np.subtract(y, grid.origin_y, out=row)
-            np.divide(row, grid.resolution, out=row)
-            np.floor(row, out=row)
+        origin_x, origin_y, resolution = grid.origin_x, grid.origin_y, grid.resolution
+        columns, rows = grid.columns, grid.rows
+        hits, mean_x, mean_y = grid.hits, grid.mean_x, grid.mean_y
+        partner, squared = self.partner, self.squared
+        for index in range(count):
+            px, py = x[index], y[index]
+            best, best_squared = -1, _NAN
+            column = _floor((px - origin_x) / resolution)
+            row = _floor((py - origin_y) / resolution)
             # NaN compares false: a point that is not finite has no neighbourhood
-            np.greater_equal(column, -1.0, out=inside)
-            inside &= column <= grid.columns
-            inside &= row >= -1.0
-            inside &= row <= grid.rows
-        np.copyto(column, -3.0, where=~inside)   # every neighbour off the grid
-        np.copyto(row, -3.0, where=~inside)
-        partner, squared = self.partner[:count], self.squared[:count]
-        partner.fill(-1)
-        squared.fill(_NAN)
-        near, candidate, cell = self._near[:count], self._candidate[:count], self._cell[:count]
-        dx, dy, distance = self._dx[:count], self._dy[:count], self._distance[:count]
-        better = self._better[:count]
-        for dr, dc in _OFFSETS:
-            candidate[:] = row
-            candidate += dr
-            np.greater_equal(candidate, 0, out=near)
-            near &= candidate < grid.rows
-            cell[:] = column
-            cell += dc
-            near &= cell >= 0
-            near &= cell < grid.columns
-            candidate *= grid.columns
-            candidate += cell
-            np.copyto(candidate, 0, where=~near)
-            near &= grid.hits[candidate] >= min_hits
-            with np.errstate(invalid="ignore", over="ignore"):
-                np.subtract(grid.mean_x[candidate], x, out=dx)
-                np.subtract(grid.mean_y[candidate], y, out=dy)
-                np.multiply(dx, dx, out=dx)
-                np.multiply(dy, dy, out=dy)
-                np.add(dx, dy, out=distance)
-                near &= distance <= limit
-                np.less(distance, squared, out=better)
-            better |= partner < 0
-            near &= better
-            np.copyto(partner, candidate, where=near)
-            np.copyto(squared, distance, where=near)
+            if -1.0 <= column <= columns and -1.0 <= row <= rows:
+                centre_row, centre_column = int(row), int(column)
+                for dr, dc in _OFFSETS:
+                    r, c = centre_row + dr, centre_column + dc
+                    if not (0 <= r < rows and 0 <= c < columns):
+                        continue
+                    cell = r * columns + c
+                    if hits[cell] < min_hits:
+                        continue
+                    dx = mean_x[cell] - px
+                    dy = mean_y[cell] - py
+                    distance = dx * dx + dy * dy
+                    if distance <= limit and (best < 0 or distance < best_squared):
+                        best, best_squared = cell, distance
+            partner[index] = best
+            squared[index] = best_squared
 
     def _pair(self, grid: PointMap, count: int, angle: float, shift_x: float,
               shift_y: float, min_hits: int, limit: float) -> tuple[int, float]:
         """Pair the placed points moved by (angle, shift); (pairs, sum of squared distances)."""
         c, s = math.cos(angle), math.sin(angle)
-        px, py = self.placed_x[:count], self.placed_y[:count]
-        x, y = self._moved_x[:count], self._moved_y[:count]
-        work = self._dx[:count]
-        with np.errstate(invalid="ignore", over="ignore"):
-            np.multiply(px, c, out=x)
-            np.multiply(py, s, out=work)
-            np.subtract(x, work, out=x)
-            np.add(x, shift_x, out=x)
-            np.multiply(px, s, out=y)
-            np.multiply(py, c, out=work)
-            np.add(y, work, out=y)
-            np.add(y, shift_y, out=y)
-        self.nearest(grid, x, y, min_hits, limit)
+        px, py = self.placed_x, self.placed_y
+        x, y = self._moved_x, self._moved_y
+        for index in range(count):
+            ax, ay = px[index], py[index]
+            x[index] = ax * c - ay * s + shift_x
+            y[index] = ax * s + ay * c + shift_y
+        self.nearest(grid, x, y, count, min_hits, limit)
         pairs, total = 0, 0.0
-        for value in self.squared[:count].tolist():
+        squared = self.squared
+        for index in range(count):
+            value = squared[index]
             if value == value:
                 pairs += 1
                 total += value
@@ -215,32 +191,31 @@ class ScanMatch:
 
     def _align(self, grid: PointMap, count: int, pairs: int) -> tuple[float, float, float]:
         """The closed-form motion (θ [rad], Tx [m], Ty [m]) of the placed points on partners."""
-        partner = self.partner[:count]
-        paired = (partner >= 0).tolist()
-        placed_x, placed_y = self.placed_x[:count].tolist(), self.placed_y[:count].tolist()
-        np.take(grid.mean_x, partner, out=self._dx[:count], mode="clip")
-        np.take(grid.mean_y, partner, out=self._dy[:count], mode="clip")
-        mean_x, mean_y = self._dx[:count].tolist(), self._dy[:count].tolist()
+        partner = self.partner
+        placed_x, placed_y = self.placed_x, self.placed_y
+        mean_x, mean_y = grid.mean_x, grid.mean_y
         dx = dy = mx = my = 0.0
         for index in range(count):
-            if paired[index]:
+            cell = partner[index]
+            if cell >= 0:
                 dx += placed_x[index]
                 dy += placed_y[index]
-                mx += mean_x[index]
-                my += mean_y[index]
+                mx += mean_x[cell]
+                my += mean_y[cell]
         dx, dy, mx, my = dx / pairs, dy / pairs, mx / pairs, my / pairs
         cross = dot = 0.0
         for index in range(count):
-            if paired[index]:
+            cell = partner[index]
+            if cell >= 0:
                 ax, ay = placed_x[index] - dx, placed_y[index] - dy
-                bx, by = mean_x[index] - mx, mean_y[index] - my
+                bx, by = mean_x[cell] - mx, mean_y[cell] - my
                 cross += ax * by - ay * bx
                 dot += ax * bx + ay * by
         angle = math.atan2(cross, dot)
         c, s = math.cos(angle), math.sin(angle)
         return angle, mx - (c * dx - s * dy), my - (s * dx + c * dy)
 
-    def match(self, grid: PointMap, body_x: NDArray[np.float64], body_y: NDArray[np.float64],
+    def match(self, grid: PointMap, body_x: Sequence[float], body_y: Sequence[float],
               count: int, predicted: tuple[float, float, float], iterations: int,
               min_hits: int, max_pair_distance: float) -> int:
         """Register the first `count` body points on `grid` from `predicted`; the pair count.
@@ -261,10 +236,11 @@ class ScanMatch:
         """
         x, y, theta = predicted
         c, s = math.cos(theta), math.sin(theta)
-        bx, by = body_x[:count], body_y[:count]
-        with np.errstate(invalid="ignore", over="ignore"):
-            self.placed_x[:count] = c * bx - s * by + x
-            self.placed_y[:count] = s * bx + c * by + y
+        placed_x, placed_y = self.placed_x, self.placed_y
+        for index in range(count):
+            bx, by = body_x[index], body_y[index]
+            placed_x[index] = c * bx - s * by + x
+            placed_y[index] = s * bx + c * by + y
         limit = max_pair_distance * max_pair_distance
         angle = shift_x = shift_y = 0.0
         pairs, total = self._pair(grid, count, angle, shift_x, shift_y, min_hits, limit)

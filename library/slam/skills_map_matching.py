@@ -60,8 +60,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
 
-import numpy as np
-
 from ib2c.library.localization.skills_features import FEATURE_SCAN_PARAMS, ScanPoints, _whole
 from ib2c.library.mapping.grid_signature import GRID_PARAMS, GRID_SIZES
 from ib2c.library.registry import register
@@ -148,7 +146,10 @@ class MapMatcher(Module):
         merged = {**self.signature.param_defaults(), **params}
         count = int(merged["beams"])
         self._points = ScanPoints(count)
-        self._body = np.zeros((2, count))
+        self._body_x = [0.0] * count
+        self._body_y = [0.0] * count
+        self._placed_x = [0.0] * count
+        self._placed_y = [0.0] * count
         self._grid = PointMap(int(merged["columns"]), int(merged["rows"]), merged["origin_x"],
                               merged["origin_y"], merged["resolution"])
         self._match = ScanMatch(count)
@@ -175,9 +176,13 @@ class MapMatcher(Module):
         if self._pending and known:
             # the last call's scan, placed by the estimate the filter made with its fix
             c, s = math.cos(theta), math.sin(theta)
-            bx, by = self._body[0, :self._pending], self._body[1, :self._pending]
-            with np.errstate(invalid="ignore", over="ignore"):
-                grid.insert(c * bx - s * by + x, s * bx + c * by + y)
+            body_x, body_y = self._body_x, self._body_y
+            placed_x, placed_y = self._placed_x, self._placed_y
+            for index in range(self._pending):
+                bx, by = body_x[index], body_y[index]
+                placed_x[index] = c * bx - s * by + x
+                placed_y[index] = s * bx + c * by + y
+            grid.insert(placed_x, placed_y, self._pending)
         self._pending = 0
         if call % _whole(p["period"], 1, MAX_PERIOD) or not known:
             return
@@ -193,11 +198,11 @@ class MapMatcher(Module):
         count = 0
         for index in range(points.count):
             if points.valid[index]:
-                self._body[0, count] = points.x[index]
-                self._body[1, count] = points.y[index]
+                self._body_x[count] = points.x[index]
+                self._body_y[count] = points.y[index]
                 count += 1
         match = self._match
-        pairs = match.match(grid, self._body[0], self._body[1], count, (x, y, theta),
+        pairs = match.match(grid, self._body_x, self._body_y, count, (x, y, theta),
                             _whole(p["iterations"], 0, MAX_ITERATIONS),
                             _whole(p["min_hits"], 1, MAX_HITS), p["max_pair_distance"])
         fraction = pairs / count if count else _NAN
