@@ -155,9 +155,12 @@ iotas = st.floats(0.0, 1.0)
 
 def _tracker_inputs(data) -> list[float]:
     inputs = [data.draw(coordinates), data.draw(coordinates), data.draw(headings)]
-    if data.draw(st.booleans()):  # a planner often repeats a segment for many cycles
+    kind = data.draw(st.sampled_from(("drawn", "repeated", "none")))
+    if kind == "drawn":
         return inputs + [data.draw(coordinates) for _ in range(4)]
-    return inputs + [0.0, 0.0, 5.0, 0.0]
+    if kind == "none":  # a planner without a plan
+        return inputs + [math.nan] * 4
+    return inputs + [0.0, 0.0, 5.0, 0.0]  # a planner often repeats a segment for many cycles
 
 
 @settings(max_examples=150, deadline=None)
@@ -281,6 +284,42 @@ def test_tracker_drives_a_square_in_a_network(tmp_path: Path):
             worst = max(worst, _distance_to_segment(pose, (ax, ay), (bx, by)))
     assert leg == len(corners) - 1, f"stopped on leg {leg} at {pose}"
     assert worst < 0.35
+
+
+FUSED_NETWORK = SQUARE_NETWORK.split("outputs:")[0].replace(
+    "network: square_tour", "network: track_or_look") + """
+  look_round:
+    stimulation: 1
+    outputs: {v: 0, omega: 0.6}
+    rating: 0
+    activity: 0.1 * iota
+  fuse:
+    fusion: weighted_average
+    channels: [track, look_round]
+    fuse: [v, omega]
+    stimulation: 1
+outputs:
+  v: {from: fuse.v, unit: m/s}
+  omega: {from: fuse.omega, unit: rad/s}
+"""
+
+
+def test_tracker_without_a_segment_stands_aside_in_a_fusion(tmp_path: Path):
+    """No plan (a NaN segment): a command of 0 with activity 0, so the weighted average turns
+    with the other channel, where 0 · NaN made the fused command NaN and the robot stand."""
+    path = tmp_path / "fused.yaml"
+    path.write_text(FUSED_NETWORK, encoding="utf-8")
+    result = build(path)
+    assert result.ir is not None, [d.message for d in result.diagnostics if d.is_error]
+    network = Interpreter(result.ir)
+    pose = {"x": 0.0, "y": 0.1, "heading": 0.0}
+    segment = {"from_x": 0.0, "from_y": 0.0, "to_x": 3.0, "to_y": 0.0}
+    planned = network.step({**pose, **segment})
+    lost = network.step({**pose, **{name: math.nan for name in segment}})
+    again = network.step({**pose, **segment})
+    assert planned["v"] > 0.0 and planned["omega"] < 0.6
+    assert lost == {"v": 0.0, "omega": pytest.approx(0.6)}
+    assert again == planned
 
 
 def _distance_to_segment(pose, a, b) -> float:

@@ -25,6 +25,12 @@ goal state (r = 0) a = ι depends on ι alone (principle 2), a ≤ ι (principle
 rating reads the inputs and the state, which `commit` advances from the inputs alone, never
 from ι (principle 3).
 
+Without a segment — a planner without a plan hands over NaN, and so does a pose not yet
+known: any input not finite — there is nothing to track: (v, ω) = (0, 0), r = 1, a = 0, and
+the next segment starts afresh from min_speed. A fusion downstream then weighs a command of 0
+by 0 instead of NaN by 0, which is NaN and would stop every other channel's command with it;
+r = 1 keeps principle 2, as the goal state r = 0 has a segment and a = ι.
+
 >>> tracker = PathTrackerBehaviour({"path_speed": 0.5, "min_speed": 0.1, "max_speed": 1.0})
 >>> pose_and_segment = [0.0, 0.0, 0.0, 0.0, 0.0, 4.0, 0.0]
 >>> out = [0.0, 0.0]
@@ -34,6 +40,10 @@ from ι (principle 3).
 >>> tracker.commit(pose_and_segment, 1.0, 0.1)
 >>> round(tracker.speed, 12), round(tracker.progress, 12)
 (0.18, 0.05)
+>>> no_plan = [0.0, 0.0, 0.0, math.nan, math.nan, math.nan, math.nan]
+>>> tracker.transfer(no_plan, 1.0, 0.1, out)
+>>> out, tracker.target_rating(no_plan), tracker.activity(no_plan, 1.0, 1.0)
+([0.0, 0.0], 1.0, 0.0)
 """
 
 from __future__ import annotations
@@ -99,9 +109,9 @@ class PathTrackerBehaviour(BehaviourSkill):
             Param("error_tolerance", 0.5, range=(1e-6, 100.0), unit="m",
                   doc="tracking error at which the rating saturates"),
         ),
-        activity="iota",
+        activity="iota, 0 without a segment (an input not finite)",
         rating="min(hypot(x_r - x, y_r - y) / error_tolerance, 1), with (x_r, y_r) the "
-               "reference point on the segment",
+               "reference point on the segment; 1 without a segment",
         properties=_PRINCIPLES,
         python=f"{_MODULE}:PathTrackerBehaviour",
         cpp_header=_HEADER,
@@ -120,6 +130,14 @@ class PathTrackerBehaviour(BehaviourSkill):
         self.segment = _NO_SEGMENT
 
     # the reference point and the errors ---------------------------------------------------
+    @staticmethod
+    def _tracking(inputs: Sequence[float]) -> bool:
+        """Whether there is a segment to track: the pose and the segment are finite."""
+        for value in inputs:  # a loop, not all(...): the cycle allocates nothing
+            if not math.isfinite(value):
+                return False
+        return True
+
     def _geometry(self, inputs: Sequence[float]) -> tuple[float, float, float, float, float]:
         """(u_x, u_y, length [m], s_robot [m], s [m]) of this cycle's segment and reference."""
         from_x, from_y, to_x, to_y = inputs[3], inputs[4], inputs[5], inputs[6]
@@ -155,21 +173,29 @@ class PathTrackerBehaviour(BehaviourSkill):
     def transfer(self, inputs: Sequence[float], iota: float, dt: float,
                  outputs: MutableSequence[float]) -> None:
         """Output (v [m/s], omega [rad/s]): the speed command and the limited turn rate."""
+        if not self._tracking(inputs):
+            outputs[0] = outputs[1] = 0.0
+            return
         limit = self.params["max_rate"]
         outputs[0] = self.speed
         outputs[1] = clamp(self._acceleration(inputs)[1], -limit, limit)
 
     def target_rating(self, inputs: Sequence[float]) -> float:
         """Rating r = min(|z_e|/error_tolerance, 1) for the error z_e to the reference."""
+        if not self._tracking(inputs):
+            return 1.0
         error_x, error_y, _, _ = self._errors(inputs)
         return minimum(div(hypot(error_x, error_y), self.params["error_tolerance"]), 1.0)
 
     def activity(self, inputs: Sequence[float], iota: float, rating: float) -> float:
-        """The activity a = ι: the tracker drives whenever it is stimulated."""
-        return iota
+        """The activity a = ι: the tracker drives whenever it is stimulated and has a segment."""
+        return iota if self._tracking(inputs) else 0.0
 
     def commit(self, inputs: Sequence[float], iota: float, dt: float) -> None:
         """Integrate the speed command (7.37) and advance the reference along the segment."""
+        if not self._tracking(inputs):
+            self.reset()
+            return
         p = self.params
         acceleration = self._acceleration(inputs)[0]
         _, _, length, robot, progress = self._geometry(inputs)

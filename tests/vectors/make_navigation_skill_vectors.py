@@ -11,7 +11,9 @@ clamp((p − a)·û, 0, |b − a|), and after each cycle s ← clamp(s + path_sp
 min(foot + lead, |b − a|)). The wanted acceleration q1·(ṙ − v·h) + q0·(r − p), h the heading's
 unit vector, splits into its component along h (v̇, integrated into v within [min_speed,
 max_speed] after the cycle) and across h divided by v (ω, limited to ±max_rate). Rating
-min(|r − p|/error_tolerance, 1), activity ι. Closed-loop cases move the robot by the exact
+min(|r − p|/error_tolerance, 1), activity ι. Without a segment (a pose or segment value NaN
+or infinite, a planner without a plan): v = ω = 0, rating 1, activity 0, and the tracker
+starts over (v = min_speed, the next segment new). Closed-loop cases move the robot by the exact
 unicycle arc of the commanded (v, ω) over dt, so the inputs of a step follow from the outputs
 of the one before, as on a robot.
 
@@ -99,6 +101,10 @@ class Tracker:
     def cycle(self, pose, a, b, iota, dt):
         """(v, ω, activity, rating) of this cycle; then the state moves on."""
         p = self.p
+        if not all(math.isfinite(value) for value in (*pose, *a, *b)):
+            self.v = _limit(p["min_speed"], p["min_speed"], p["max_speed"])
+            self.s, self.last = 0.0, None
+            return 0.0, 0.0, 0.0, 1.0
         point, velocity, s, foot, length = self._reference(pose, a, b)
         h = (math.cos(pose[2]), math.sin(pose[2]))
         error = (point[0] - pose[0], point[1] - pose[1])
@@ -137,6 +143,7 @@ def tracker_cases():
     north = ((4.0, 0.0), (4.0, 3.0))
     slanted = ((-1.0, 2.0), (2.0, -2.0))
     point = ((1.0, 1.0), (1.0, 1.0))
+    none = ((NAN, NAN), (NAN, NAN))
     return [
         tracker_case("on the path, speeding up to the reference", {}, (0.0, 0.0, 0.0),
                      [east] * 8, [1.0] * 8),
@@ -157,6 +164,10 @@ def tracker_cases():
         tracker_case("open loop: the pose stays while the reference runs to its lead",
                      {"lead": 0.25, "path_speed": 1.0, "max_speed": 2.0}, (0.0, 0.1, 0.3),
                      [east] * 6, [1.0] * 6, closed_loop=False),
+        tracker_case("no plan: standing still with activity 0, then the same segment anew",
+                     {"min_speed": 0.1}, (0.0, 0.2, 0.1),
+                     [east] * 5 + [none] * 3 + [east] * 4 + [((0.0, 0.0), (INF, 0.0))],
+                     [1.0, 1.0, 0.5, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]),
     ]
 
 

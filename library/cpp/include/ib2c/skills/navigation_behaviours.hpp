@@ -48,15 +48,26 @@ struct PathTracker {
     segment.fill(std::numeric_limits<T>::quiet_NaN());
   }
   void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
+    if (!tracking(in)) {
+      out[0] = out[1] = T(0);
+      return;
+    }
     out[0] = speed;
     out[1] = math::clamp(acceleration(in)[1], -params.max_rate, params.max_rate);
   }
   T target_rating(const Inputs& in) const noexcept {
+    if (!tracking(in)) return T(1);
     const auto e = errors(in);
     return math::minimum(math::div(math::hypot(e[0], e[1]), params.error_tolerance), T(1));
   }
-  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+  T activity(const Inputs& in, T iota, T /*rating*/) const noexcept {
+    return tracking(in) ? iota : T(0);
+  }
   void commit(const Inputs& in, T /*iota*/, T dt) noexcept {
+    if (!tracking(in)) {  // nothing to track: the next segment starts afresh
+      reset();
+      return;
+    }
     const T dv = acceleration(in)[0];
     const auto g = geometry(in);
     const T ahead = math::minimum(g[3] + params.lead, g[2]);
@@ -66,6 +77,13 @@ struct PathTracker {
   }
 
  private:
+  // A pose and a segment, all finite: a planner without a plan hands over NaN, and a fusion
+  // would weigh a NaN command by the activity 0 into NaN.
+  static bool tracking(const Inputs& in) noexcept {
+    for (const T value : in)
+      if (!std::isfinite(value)) return false;
+    return true;
+  }
   // (u_x, u_y, length, s_robot, s): the segment's direction and the reference's arc length.
   std::array<T, 5> geometry(const Inputs& in) const noexcept {
     const T length = math::hypot(in[5] - in[3], in[6] - in[4]);
