@@ -36,6 +36,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("skills", "list the library's skills and their signatures"),
     ("fmt", "rewrite network files as plain YAML (quoted expressions)"),
     ("schema", "print the JSON Schema of network, robot, world or sweep files"),
+    ("world", "write a seeded building (rooms, doorways, furniture) as a world file"),
 )
 
 
