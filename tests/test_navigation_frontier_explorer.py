@@ -89,6 +89,42 @@ def test_reaching_the_point_marks_it_and_the_end_is_reported():
     assert math.isnan(out[0]) and out[2:] == [0.0, 1.0, 1.0]
 
 
+@pytest.mark.parametrize("give_up", [0, 4])
+def test_a_point_the_robot_gets_no_nearer_to_is_given_up(give_up):
+    """A robot held back (it stands) pursues one point; give_up choices after the first it is
+    marked, and the next one lies beyond visited_radius; give_up 0 keeps the first for ever."""
+    grid = corridor(20, 8)
+    module = FrontierExplorerSkill({"columns": 20, "rows": 7, "points": 8, "resolution": 1.0,
+                                    "clearance": 0.0, "robot_radius": 0.0, "reach": 0.5,
+                                    "visited_radius": 1.5, "give_up": give_up})
+    out = [0.0] * 5
+    goals = []
+    for _ in range(12):
+        module.step([grid.ravel(), 1.5, 3.5], 1.0, out)
+        goals.append((out[0], out[1]))
+    first = goals[0]
+    if not give_up:
+        assert set(goals) == {first}
+        return
+    assert goals[:give_up] == [first] * give_up
+    moved = goals[give_up]
+    assert math.hypot(moved[0] - first[0], moved[1] - first[1]) > 1.5
+    assert out[4] == 0.0         # given up, not visited
+
+
+def test_getting_nearer_keeps_the_point():
+    grid = corridor(20, 8)
+    module = FrontierExplorerSkill({"columns": 20, "rows": 7, "points": 8, "resolution": 1.0,
+                                    "clearance": 0.0, "robot_radius": 0.0, "reach": 0.5,
+                                    "visited_radius": 1.5, "give_up": 2})
+    out = [0.0] * 5
+    goals = set()
+    for step in range(6):       # 1.2 cells nearer every choice
+        module.step([grid.ravel(), 0.5 + 1.2 * step, 3.5], 1.0, out)
+        goals.add((out[0], out[1]))
+    assert len(goals) == 1
+
+
 def random_map(rows: int, columns: int, seed: int) -> np.ndarray:
     """Rooms of random boxes, a random unknown part and noise in the probabilities."""
     generator = np.random.default_rng(seed)

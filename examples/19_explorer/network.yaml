@@ -122,7 +122,7 @@ sensing:
     params: {columns: 200, rows: 150, resolution: 0.05, origin_x: -0.25, origin_y: -0.25,
              points: 64, robot_radius: 0.24, clearance: 0.3, min_unknown: 3,
              visited_radius: 0.5, reach: 0.35,
-             choose_every: 1, patience: 3}
+             choose_every: 1, patience: 3, give_up: 30}   # 30 s no nearer: abandoned
   plan:                        # A* to the point of interest, waypoints 0.4 m apart
     skill: navigation.grid_planner
     every: 5
@@ -146,8 +146,8 @@ behaviours:
              q0: 1.0, q1: 2.0, error_tolerance: 0.5}
 
   face_plan:                   # v = 0: turn on the spot towards a waypoint far off the heading
-    stimulation: go
-    inhibition: [finished, avoid_left, avoid_right, keep_left, keep_right]
+    stimulation: go             # the round body turns on the spot safely: avoidance gives way
+    inhibition: [finished]
     inputs: {b: plan.bearing, found: plan.found}   # b is NaN without a plan
     outputs: {v: 0, omega: "clamp(2 * select(found > 0.5, b, 0), -w_max, w_max)"}
     rating: ramp(abs(select(found > 0.5, b, 0)), 0.6, 1.4)
@@ -171,6 +171,7 @@ behaviours:
   # ---- layer 2: keeping off a wall alongside ------------------------------------------------
   keep_left:                   # omega < 0: away from a wall on the left that comes too close
     stimulation: go
+    inhibition: [face_plan]
     inputs: {l: clearance.left}
     outputs: {omega: "-clamp(3 * (d_keep - l), 0, w_follow)"}
     rating: ramp(l, d_keep, d_keep - 0.1)
@@ -178,6 +179,7 @@ behaviours:
 
   keep_right:                  # omega > 0: away from a wall on the right
     stimulation: go
+    inhibition: [face_plan]
     inputs: {r: clearance.right}
     outputs: {omega: "clamp(3 * (d_keep - r), 0, w_follow)"}
     rating: ramp(r, d_keep, d_keep - 0.1)
@@ -186,6 +188,7 @@ behaviours:
   # ---- layer 3: obstacle avoidance --------------------------------------------------------
   avoid_left:                  # omega > 0: turn away from obstacles on the right (or ahead)
     stimulation: 1
+    inhibition: [face_plan]     # else both sides blocked cancel it, and face_plan, for good
     inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
              r: clearance.right}
     outputs: {omega: w_max}
@@ -194,6 +197,7 @@ behaviours:
 
   avoid_right:                 # omega < 0: turn away from obstacles on the left (or ahead)
     stimulation: 1
+    inhibition: [face_plan]
     inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
              l: clearance.left}
     outputs: {omega: -w_max}

@@ -9,7 +9,13 @@ loop of checking the map, choosing a POI and driving there, run on the map the r
 
 When it chooses: on the first step, every `choose_every`-th step after, and at once when the
 robot comes within `reach` of the POI, which is then marked visited (at most `points` marks are
-kept; a new one replaces the oldest). A choice that finds no frontier writes NaN as the POI and
+kept; a new one replaces the oldest). With `give_up` > 0 a POI the robot does not get nearer
+to is abandoned: every choice whose POI lies within `visited_radius` of the one before pursues
+the same POI, and when give_up such choices in a row have not brought the robot one cell edge
+nearer to it than it has been since the pursuit began, the POI is marked like a visited one
+(not counted in `visited`) and the choice is made again at once — a frontier behind furniture
+or in a corner the reactive layers keep the robot out of would otherwise be chosen for ever,
+and the mission never end. A choice that finds no frontier writes NaN as the POI and
 `found` 0; `explored` turns 1 after `patience` such choices in a row — no reachable frontier is
 left, the mission's end — and back to 0 should a frontier appear again. A position off the grid
 or not finite keeps the last outputs and chooses nothing. Choosing allocates (the flood's
@@ -72,8 +78,9 @@ class FrontierExplorerSkill(Module):
             "yet out in the open) finds the nearest clear cell with at least min_unknown "
             "unknown neighbours that lies farther than visited_radius from every POI visited: "
             "the POI. Chooses on the first step, every choose_every-th step and when the robot "
-            "comes within reach of the POI (marked visited then). No frontier: found 0 and the "
-            "POI NaN; explored 1 after patience such choices in a row.",
+            "comes within reach of the POI (marked visited then). A POI pursued for give_up "
+            "choices without getting nearer is marked too, and another chosen. No frontier: "
+            "found 0 and the POI NaN; explored 1 after patience such choices in a row.",
         inputs=(
             Port("occupancy", unit="1", range=(0.0, 1.0), shape=("cells",),
                  doc="probability that each cell is occupied, row-major (element "
@@ -112,6 +119,9 @@ class FrontierExplorerSkill(Module):
                   doc="steps from one choice to the next (reaching the POI chooses at once)"),
             Param("patience", 3.0, range=(1.0, 1e6), unit="1",
                   doc="choices in a row without a frontier before explored turns 1"),
+            Param("give_up", 0.0, range=(0.0, 1e6), unit="1",
+                  doc="choices in a row of one POI without getting a cell edge nearer to it "
+                      "before it is abandoned (marked); 0: never"),
         ),
         sizes=GRID_SIZES + (POINTS,),
         python="ib2c.library.navigation.skills_exploration:FrontierExplorerSkill",
@@ -132,7 +142,10 @@ class FrontierExplorerSkill(Module):
         """Forget the POI and the visited marks; the next step chooses."""
         self._marks.fill(math.nan)
         self._visited = 0
+        self._marked = 0
         self._goal = (math.nan, math.nan)
+        self._nearest = math.inf
+        self._stalled = 0
         self._misses = 0
         self._steps_since_choice = 0
 
@@ -143,10 +156,15 @@ class FrontierExplorerSkill(Module):
         if cell is not None:
             reached = mathfn.hypot(self._goal[0] - x, self._goal[1] - y) <= self.params["reach"]
             if reached:
-                self._marks[self._visited % len(self._marks)] = self._goal
+                self._mark(self._goal)
                 self._visited += 1
             if self._steps_since_choice == 0 or reached:
-                self._choose(np.asarray(inputs[0], dtype=float).reshape(self._shape), cell)
+                probability = np.asarray(inputs[0], dtype=float).reshape(self._shape)
+                pursued = self._goal
+                self._choose(probability, cell)
+                if self._stalls(pursued, x, y):
+                    self._mark(self._goal)
+                    self._choose(probability, cell)
                 self._steps_since_choice = 0
             self._steps_since_choice += 1
             if self._steps_since_choice >= self.params["choose_every"]:
@@ -155,6 +173,26 @@ class FrontierExplorerSkill(Module):
         outputs[2] = 0.0 if math.isnan(self._goal[0]) else 1.0
         outputs[3] = 1.0 if self._misses >= self.params["patience"] else 0.0
         outputs[4] = float(self._visited)
+
+    def _mark(self, point: tuple[float, float]) -> None:
+        """Keep `point` among the marks, in place of the oldest once they are full."""
+        self._marks[self._marked % len(self._marks)] = point
+        self._marked += 1
+
+    def _stalls(self, pursued: tuple[float, float], x: float, y: float) -> bool:
+        """Whether the POI just chosen, after `pursued`, is to be abandoned (see the module doc)."""
+        p = self.params
+        goal_x, goal_y = self._goal
+        same = mathfn.hypot(goal_x - pursued[0], goal_y - pursued[1]) <= p["visited_radius"]
+        distance = mathfn.hypot(goal_x - x, goal_y - y)
+        if not same or distance < self._nearest - p["resolution"]:
+            self._nearest, self._stalled = distance, 0   # another POI, or nearer to this one
+            return False
+        self._stalled += 1
+        if p["give_up"] <= 0.0 or self._stalled < p["give_up"]:
+            return False
+        self._nearest, self._stalled = math.inf, 0
+        return True
 
     def _cell(self, x: float, y: float) -> tuple[int, int] | None:
         """(row, column) of a position, None off the grid or beyond 1e6 [m]."""

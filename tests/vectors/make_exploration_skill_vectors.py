@@ -26,6 +26,11 @@ Definitions (book sections in brackets):
   the point of interest is the centre of the first frontier cell in the flood's order; none:
   NaN, found 0, and explored 1 once `patience` choices in a row found none. A position off the
   grid chooses nothing.
+- giving up (give_up > 0): a choice's point within visited_radius of the point before it goes
+  on pursuing; the pursuit's nearest distance starts at the robot's distance from the point
+  when a pursuit begins and drops whenever a choice finds the robot more than one cell edge
+  nearer than it; give_up choices in a row that do not are the end: the point is marked (not
+  counted as visited) and the choice made again at once, the pursuit starting afresh.
 Discrete decisions (a threshold, a disc border, a reach, a mark's radius) must be clear by
 MARGIN, so rounding cannot flip them.
 """
@@ -175,6 +180,7 @@ def run_case(name, params, grid, capacity, positions, grids=None):
     """Simulate the module over the positions; `grids` may give a grid per step."""
     columns, rows = grid["columns"], grid["rows"]
     goal, marks, visited, misses, since = None, [], 0, 0, 0
+    nearest, stalled = math.inf, 0
     steps = []
     for n, position in enumerate(positions):
         probability = grids[n] if grids else grid["probability"]
@@ -188,8 +194,24 @@ def run_case(name, params, grid, capacity, positions, grids=None):
                 marks = (marks + [goal])[-capacity:]
                 visited += 1
             if since == 0 or reached:
+                pursued = goal
                 goal = choose(probability, position, marks, params, columns, rows)
                 misses = 0 if goal is not None else misses + 1
+                if goal is None:
+                    nearest, stalled = NAN, 0
+                else:
+                    distance = math.hypot(goal[0] - position[0], goal[1] - position[1])
+                    same = pursued is not None and math.hypot(
+                        goal[0] - pursued[0], goal[1] - pursued[1]) <= params["visited_radius"]
+                    if not same or distance < nearest - params["resolution"]:
+                        nearest, stalled = distance, 0
+                    else:
+                        stalled += 1
+                        if params.get("give_up", 0.0) > 0.0 and stalled >= params["give_up"]:
+                            marks = (marks + [goal])[-capacity:]
+                            nearest, stalled = math.inf, 0
+                            goal = choose(probability, position, marks, params, columns, rows)
+                            misses = 0 if goal is not None else misses + 1
                 since = 0
             since += 1
             if since >= params["choose_every"]:
@@ -263,6 +285,13 @@ def make_cases():
                           explorer_params(house, robot_radius=0.25, clearance=0.25,
                                           choose_every=1.0),
                           house, 4, [at(2.3, 2.6), at(2.4, 2.5)], grids=[unswept] * 2))
+    # the robot stands where it does not get nearer: each point is given up after two choices
+    # more and the next one chosen at once; walking nearer keeps a point, standing again not
+    cases.append(run_case("give up: a point not got nearer to in 2 choices is marked",
+                          explorer_params(house, choose_every=1.0, visited_radius=0.5,
+                                          reach=0.25, give_up=2.0),
+                          house, 8, [at(7.3, 3.6)] * 2 + [at(8.1, 3.5), at(9.4, 3.4)]
+                          + [at(9.4, 3.4)] * 6))
     cases.append(run_case("off the grid or unknown: nothing chosen, the last outputs kept",
                           explorer_params(house, choose_every=1.0),
                           house, 4, [at(2.3, 2.6), (NAN, 0.4), (-3.0, 0.4), at(7.3, 3.6)]))

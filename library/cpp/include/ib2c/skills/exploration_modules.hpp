@@ -17,7 +17,11 @@
 //     not passable only from one that is not passable either;
 //   - the point of interest is the first cell the flood reaches that is clear, has at least
 //     min_unknown unknown cells among its 8 neighbours and lies farther than visited_radius
-//     from every visited mark.
+//     from every visited mark;
+//   - with give_up > 0, a choice whose point lies within visited_radius of the one before
+//     pursues the same point; give_up such choices in a row without the robot getting one
+//     cell edge nearer to it than since the pursuit began mark it like a visited one (not
+//     counted in `visited`) and choose again at once.
 // Storage is fixed by the template sizes (no heap); step() allocates nothing and throws
 // nothing.
 #pragma once
@@ -54,6 +58,7 @@ struct FrontierExplorerModule {
     T reach = T(0.3);               // the POI is visited this near [m]
     T choose_every = T(1);          // [steps]
     T patience = T(3);              // choices without a frontier before explored [1]
+    T give_up = T(0);               // choices without getting nearer to a POI; 0 never [1]
   };
   Params params{};
 
@@ -61,6 +66,9 @@ struct FrontierExplorerModule {
     marks_x_.fill(std::numeric_limits<T>::quiet_NaN());
     marks_y_.fill(std::numeric_limits<T>::quiet_NaN());
     visited_ = 0;
+    marked_ = 0;
+    nearest_ = std::numeric_limits<T>::infinity();
+    stalled_ = 0;
     goal_x_ = std::numeric_limits<T>::quiet_NaN();
     goal_y_ = std::numeric_limits<T>::quiet_NaN();
     misses_ = 0;
@@ -75,12 +83,19 @@ struct FrontierExplorerModule {
     if (column >= 0 && row >= 0) {
       const bool reached = ib2c::math::hypot(goal_x_ - x, goal_y_ - y) <= params.reach;
       if (reached) {
-        marks_x_[visited_ % Points] = goal_x_;
-        marks_y_[visited_ % Points] = goal_y_;
+        mark();
         ++visited_;
       }
       if (steps_since_choice_ == 0 || reached) {
-        choose(in, static_cast<std::size_t>(row) * Columns + static_cast<std::size_t>(column));
+        const std::size_t robot =
+            static_cast<std::size_t>(row) * Columns + static_cast<std::size_t>(column);
+        const T pursued_x = goal_x_;
+        const T pursued_y = goal_y_;
+        choose(in, robot);
+        if (stalls(pursued_x, pursued_y, x, y)) {
+          mark();
+          choose(in, robot);
+        }
         steps_since_choice_ = 0;
       }
       ++steps_since_choice_;
@@ -94,6 +109,30 @@ struct FrontierExplorerModule {
   }
 
  private:
+  /// Keep the point of interest among the marks, in place of the oldest once they are full.
+  void mark() noexcept {
+    marks_x_[marked_ % Points] = goal_x_;
+    marks_y_[marked_ % Points] = goal_y_;
+    ++marked_;
+  }
+
+  /// Whether the point just chosen, after (pursued_x, pursued_y), is to be abandoned.
+  bool stalls(T pursued_x, T pursued_y, T x, T y) noexcept {
+    const bool same =
+        ib2c::math::hypot(goal_x_ - pursued_x, goal_y_ - pursued_y) <= params.visited_radius;
+    const T distance = ib2c::math::hypot(goal_x_ - x, goal_y_ - y);
+    if (!same || distance < nearest_ - params.resolution) {  // another point, or nearer
+      nearest_ = distance;
+      stalled_ = 0;
+      return false;
+    }
+    ++stalled_;
+    if (params.give_up <= T(0) || T(stalled_) < params.give_up) return false;
+    nearest_ = std::numeric_limits<T>::infinity();
+    stalled_ = 0;
+    return true;
+  }
+
   static constexpr std::size_t kSpan = Columns > Rows ? Columns : Rows;
   static constexpr int kSteps[8][2] = {{0, 1}, {1, 0}, {0, -1}, {-1, 0},
                                        {1, 1}, {1, -1}, {-1, -1}, {-1, 1}};
@@ -156,7 +195,7 @@ struct FrontierExplorerModule {
     const T x = params.origin_x + (T(column) + T(0.5)) * params.resolution;
     const T y = params.origin_y + (T(row) + T(0.5)) * params.resolution;
     const T limit = params.visited_radius * params.visited_radius;
-    const std::size_t marks = visited_ < Points ? visited_ : Points;
+    const std::size_t marks = marked_ < Points ? marked_ : Points;
     for (std::size_t m = 0; m < marks; ++m) {
       const T dx = x - marks_x_[m];
       const T dy = y - marks_y_[m];
@@ -220,6 +259,9 @@ struct FrontierExplorerModule {
   long robot_row_ = 0;
   long robot_column_ = 0;
   std::size_t visited_ = 0;
+  std::size_t marked_ = 0;  // marks made, reached or abandoned
+  T nearest_ = std::numeric_limits<T>::infinity();  // least distance to the pursued POI [m]
+  std::size_t stalled_ = 0;  // choices in a row without getting nearer
   std::size_t misses_ = 0;
   std::size_t steps_since_choice_ = 0;
   T goal_x_ = std::numeric_limits<T>::quiet_NaN();
