@@ -17,8 +17,10 @@ The target rating is the library's stall measure r = max(0, 1 − |F_g|/goal_gai
 local minimum, so that a network can hand over to wall following or the wandering standpoint
 algorithm; the activity is a = ι, the field being the behaviour that drives toward the goal
 whenever it is stimulated. In the goal state (r = 0) a = ι depends on ι alone (principle 2),
-a ≤ ι (principle 1), and r never sees ι (principle 3). Stateless; the per-beam distances and
-bearings live in preallocated arrays.
+a ≤ ι (principle 1), and r never sees ι (principle 3). Without a goal — a goal bearing that
+is not finite, as a planner without a plan hands over — there is no field to follow:
+v = omega = 0, r = 1 and a = 0, so a fusion downstream weighs 0, not NaN, by the activity 0.
+Stateless; the per-beam distances and bearings live in preallocated arrays.
 
 >>> import numpy as np
 >>> field = PotentialField({"beams": 3, "first_angle": -0.5, "angle_increment": 0.5,
@@ -93,8 +95,9 @@ class PotentialField(BehaviourSkill):
                   doc="field strength below which the field has no direction"),
         ),
         sizes=(BEAMS,),
-        activity="iota",
-        rating="max(0, 1 - |F_g| / goal_gain) for the field F_g; 1 when |F_g| < stall_force",
+        activity="iota, 0 without a goal (goal_bearing not finite)",
+        rating="max(0, 1 - |F_g| / goal_gain) for the field F_g; 1 when |F_g| < stall_force "
+               "and without a goal",
         properties=_PRINCIPLES,
         python=f"{_MODULE}:PotentialField",
         cpp_header=_HEADER,
@@ -138,12 +141,17 @@ class PotentialField(BehaviourSkill):
     def transfer(self, inputs: Sequence, iota: float, dt: float,
                  outputs: MutableSequence[float]) -> None:
         """Output (v [m/s], omega [rad/s]) along the field; standstill at a local minimum."""
+        if not math.isfinite(inputs[1]):
+            outputs[0] = outputs[1] = 0.0
+            return
         self._field(inputs, outputs)
 
     def target_rating(self, inputs: Sequence) -> float:
-        """Rating r = max(0, 1 − |F_g|/goal_gain), 1 at a local minimum."""
+        """Rating r = max(0, 1 − |F_g|/goal_gain), 1 at a local minimum and without a goal."""
+        if not math.isfinite(inputs[1]):
+            return 1.0
         return self._field(inputs, self._scratch)
 
     def activity(self, inputs: Sequence, iota: float, rating: float) -> float:
-        """The activity a = ι: the field drives whenever it is stimulated."""
-        return iota
+        """The activity a = ι: the field drives whenever it is stimulated and has a goal."""
+        return iota if math.isfinite(inputs[1]) else 0.0

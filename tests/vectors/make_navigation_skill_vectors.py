@@ -33,7 +33,8 @@ the body origin, |e| raised to at least 1 mm, pushes by −obstacle_gain·(ê_x/
 |e| < influence and ê_x > 0 (ê = e/|e|; no echo and no measurement do not push); the goal
 pulls by goal_gain·(cos β, sin β); the sum F (math.fsum per axis) gives θ = atan2(F),
 v = speed·max(0, cos θ), ω = turn_gain·θ, rating max(0, 1 − |F|/goal_gain), activity ι;
-|F| < stall_force: v = ω = 0, rating 1.
+|F| < stall_force: v = ω = 0, rating 1. A goal bearing NaN or infinite (no goal): v = ω = 0,
+rating 1, activity 0.
 
 Wall following (book §7.2.8, Fig. 7.56): end points e (beams with a finite range ≥ 0) at
 bearing ψ = atan2(e); one with |ψ| < window/2 and |e| < front_distance is an inside corner
@@ -328,10 +329,12 @@ def field_case(name, params, scans, iotas):
     p = {**FIELD_DEFAULTS, **params}
     steps = []
     for (ranges, goal), iota in zip(scans, iotas, strict=True):
-        v, omega, rating = field(ranges, goal, p)
+        goal_given = math.isfinite(goal)
+        v, omega, rating = field(ranges, goal, p) if goal_given else (0.0, 0.0, 1.0)
         steps.append({"inputs": {"ranges": [json_range(r) for r in ranges],
-                                 "goal_bearing": goal, "stimulation": iota},
-                      "outputs": {"v": v, "omega": omega, "activity": iota,
+                                 "goal_bearing": json_range(goal), "stimulation": iota},
+                      "outputs": {"v": v, "omega": omega,
+                                  "activity": iota if goal_given else 0.0,
                                   "target_rating": rating}})
     return {"name": name, "params": params, "dt": 0.02, "steps": steps}
 
@@ -359,6 +362,9 @@ def field_cases():
                    {**ten, "mount_x": 0.2, "mount_y": 0.05, "mount_yaw": 0.1,
                     "obstacle_gain": 0.1, "influence": 2.0, "turn_gain": 2.0, "speed": 0.5},
                    [([NAN, -1.0] + [1.2] * 5 + [0.0] + [INF] * 11, 0.5)], [1.0]),
+        field_case("no goal (NaN, infinite bearing): standstill with activity 0",
+                   {**ten, "obstacle_gain": 0.2},
+                   [(pillar, NAN), (pillar, INF), (pillar, 0.2)], [1.0, 0.5, 1.0]),
         field_case("no push: zero gain and everything beyond the influence",
                    {**ten, "obstacle_gain": 0.0, "influence": 0.5},
                    [([0.4] * 19, 0.7), ([0.6] * 19, 0.7)], [1.0, 1.0]),

@@ -224,14 +224,23 @@ struct PotentialField {
   Params params{};
 
   void reset() noexcept {}
+  // A goal bearing that is not finite (a planner without a plan): no field, standstill with
+  // activity 0, so a fusion weighs 0, not NaN, by it.
   void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
+    if (!std::isfinite(in[Beams])) {
+      out[0] = out[1] = T(0);
+      return;
+    }
     field(in, out);
   }
   T target_rating(const Inputs& in) const noexcept {
+    if (!std::isfinite(in[Beams])) return T(1);
     Outputs scratch{};
     return field(in, scratch);
   }
-  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+  T activity(const Inputs& in, T iota, T /*rating*/) const noexcept {
+    return std::isfinite(in[Beams]) ? iota : T(0);
+  }
 
   /// Fills (v, omega) and returns the rating, as the library's PotentialFieldSteering.
   T field(const Inputs& in, Outputs& out) const noexcept {
