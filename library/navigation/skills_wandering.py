@@ -25,7 +25,9 @@ arrays. Each cycle, with the goal at distance D and bearing β from the pose:
 decided. The target rating is 1 − exp(−D/r_s), 0 once arrived: it reads the inputs only and
 never sees ι (principle 3). The activity is a = ι, the algorithm driving toward the goal
 whenever it is stimulated: a ≤ ι (principle 1), and at the goal (r = 0) a = ι depends on ι
-alone (principle 2).
+alone (principle 2). Without a pose or a goal (x, y, heading, goal_x or goal_y not finite, as
+a planner without a plan hands over) there is nowhere to go: v = ω = 0, r = 1, a = 0, and the
+memory stays as it was, so a fusion downstream weighs 0, not NaN, by the activity 0.
 
 >>> import numpy as np
 >>> wsa = WanderingStandpoint({"beams": 3, "first_angle": -0.2, "angle_increment": 0.2,
@@ -119,7 +121,8 @@ class WanderingStandpoint(BehaviourSkill):
         ),
         sizes=(BEAMS,),
         activity="iota",
-        rating="1 - exp(-D / sensor_range) for the goal distance D; 0 once D ≤ goal_tolerance",
+        rating="1 - exp(-D / sensor_range) for the goal distance D; 0 once D ≤ goal_tolerance; "
+               "1 without a pose or goal",
         properties=_PRINCIPLES,
         python=f"{_MODULE}:WanderingStandpoint",
         cpp_header=_HEADER,
@@ -243,22 +246,36 @@ class WanderingStandpoint(BehaviourSkill):
         return memory, p["speed"] * maximum(0.0, math.cos(direction)), p["turn_gain"] * direction
 
     # the behaviour interface ----------------------------------------------------------------
+    @staticmethod
+    def _heading_for_goal(inputs: Sequence) -> bool:
+        """Whether the pose and the goal (inputs 1–5) are all finite."""
+        for index in range(1, 6):  # a loop, not all(...): the cycle allocates nothing
+            if not math.isfinite(inputs[index]):
+                return False
+        return True
+
     def transfer(self, inputs: Sequence, iota: float, dt: float,
                  outputs: MutableSequence[float]) -> None:
         """Output (v [m/s], omega [rad/s]) toward the goal or along the boundary."""
+        if not self._heading_for_goal(inputs):
+            outputs[0] = outputs[1] = 0.0
+            return
         _, outputs[0], outputs[1] = self._cycle(inputs, dt)
 
     def target_rating(self, inputs: Sequence) -> float:
         """Rating r = 1 − exp(−D/sensor_range), 0 within goal_tolerance of the goal."""
+        if not self._heading_for_goal(inputs):
+            return 1.0
         distance = math.hypot(inputs[4] - inputs[1], inputs[5] - inputs[2])
         if distance <= self.params["goal_tolerance"]:
             return 0.0
         return 1.0 - math.exp(-distance / self.params["sensor_range"])
 
     def activity(self, inputs: Sequence, iota: float, rating: float) -> float:
-        """The activity a = ι: the algorithm drives whenever it is stimulated."""
-        return iota
+        """The activity a = ι: the algorithm drives whenever it is stimulated and has a goal."""
+        return iota if self._heading_for_goal(inputs) else 0.0
 
     def commit(self, inputs: Sequence, iota: float, dt: float) -> None:
         """Store this cycle's decisions: phase, side, turning and preference."""
-        self.memory = self._cycle(inputs, dt)[0]
+        if self._heading_for_goal(inputs):
+            self.memory = self._cycle(inputs, dt)[0]

@@ -157,6 +157,8 @@ class Wanderer:
     def cycle(self, ranges, pose, goal, dt):
         """(v, ω, rating); the memory moves on."""
         p = self.p
+        if not all(math.isfinite(value) for value in (*pose, *goal)):
+            return 0.0, 0.0, 1.0  # no pose or no goal: standstill, the memory as it was
         distance = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
         bearing = wrap(math.atan2(goal[1] - pose[1], goal[0] - pose[0]) - pose[2])
         if self.previous is None:
@@ -240,15 +242,19 @@ class Wanderer:
         self.side = 1.0 if (left <= right) != (self.prefer > 0.0) else -1.0
 
 
-def wander_steps(wanderer, scans_poses, goal, dt, iotas):
-    """Steps for given (ranges, pose) pairs."""
+def wander_steps(wanderer, scans_poses, goal, dt, iotas, goals=None):
+    """Steps for given (ranges, pose) pairs; `goals` gives a goal per step instead of `goal`."""
     steps = []
-    for (ranges, pose), iota in zip(scans_poses, iotas, strict=True):
-        v, omega, rating = wanderer.cycle(ranges, pose, goal, dt)
-        steps.append({"inputs": {"ranges": [json_range(r) for r in ranges], "x": pose[0],
-                                 "y": pose[1], "heading": pose[2], "goal_x": goal[0],
-                                 "goal_y": goal[1], "stimulation": iota},
-                      "outputs": {"v": v, "omega": omega, "activity": iota,
+    for n, ((ranges, pose), iota) in enumerate(zip(scans_poses, iotas, strict=True)):
+        target = goals[n] if goals else goal
+        v, omega, rating = wanderer.cycle(ranges, pose, target, dt)
+        given = all(math.isfinite(value) for value in (*pose, *target))
+        steps.append({"inputs": {"ranges": [json_range(r) for r in ranges],
+                                 "x": json_range(pose[0]), "y": json_range(pose[1]),
+                                 "heading": json_range(pose[2]),
+                                 "goal_x": json_range(target[0]),
+                                 "goal_y": json_range(target[1]), "stimulation": iota},
+                      "outputs": {"v": v, "omega": omega, "activity": iota if given else 0.0,
                                   "target_rating": rating}})
     return steps
 
@@ -293,6 +299,12 @@ def wander_cases():
          "params": five, "dt": 0.1, "tolerance": 1e-9, "steps": near_steps},
         {"name": "a full turn without progress flips the side and prefers the larger angle",
          "params": five, "dt": 0.1, "tolerance": 1e-9, "steps": spin_steps},
+        {"name": "no goal or no pose (NaN): standstill with activity 0, the memory kept",
+         "params": five, "dt": 0.1, "tolerance": 1e-9,
+         "steps": wander_steps(Wanderer(five), [(block, (0.0, 0.0, 0.0))] * 2
+                               + [(block, (0.0, 0.0, NAN)), (block, (0.0, 0.0, 0.0))],
+                               None, 0.1, [1.0] * 4,
+                               goals=[(5.0, 0.2), (NAN, NAN), (5.0, 0.2), (5.0, 0.2)])},
         {"name": "at the goal: standstill and rating 0",
          "params": five, "dt": 0.1, "tolerance": 1e-9,
          "steps": wander_steps(Wanderer(five), [(block, (1.0, 1.0, 0.3))], (1.05, 0.97), 0.1,

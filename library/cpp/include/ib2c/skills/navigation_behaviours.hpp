@@ -496,16 +496,24 @@ struct WanderingStandpoint {
     memory = {kToGoal, T(1), T(0), ScanConstants<T>::kNaN, T(0), ScanConstants<T>::kNaN};
   }
   void transfer(const Inputs& in, T /*iota*/, T dt, Outputs& out) const noexcept {
+    if (!heading_for_goal(in)) {
+      out[0] = out[1] = T(0);
+      return;
+    }
     Memory next{};
     cycle(in, dt, next, out);
   }
   T target_rating(const Inputs& in) const noexcept {
+    if (!heading_for_goal(in)) return T(1);
     const T distance = std::hypot(in[Beams + 3] - in[Beams], in[Beams + 4] - in[Beams + 1]);
     if (distance <= params.goal_tolerance) return T(0);
     return T(1) - std::exp(-distance / params.sensor_range);
   }
-  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+  T activity(const Inputs& in, T iota, T /*rating*/) const noexcept {
+    return heading_for_goal(in) ? iota : T(0);
+  }
   void commit(const Inputs& in, T /*iota*/, T dt) noexcept {
+    if (!heading_for_goal(in)) return;  // no pose or goal: the memory as it was
     Memory next{};
     Outputs out{};
     cycle(in, dt, next, out);
@@ -513,6 +521,13 @@ struct WanderingStandpoint {
   }
 
  private:
+  // The pose and the goal all finite; a planner without a plan hands over NaN, and a fusion
+  // would weigh a NaN command by the activity 0 into NaN.
+  static bool heading_for_goal(const Inputs& in) noexcept {
+    for (std::size_t i = Beams; i < Beams + 5; ++i)
+      if (!std::isfinite(in[i])) return false;
+    return true;
+  }
   struct Polar {
     std::array<T, Beams> radius;
     std::array<T, Beams> bearing;
