@@ -11,7 +11,9 @@ clamp((p − a)·û, 0, |b − a|), and after each cycle s ← clamp(s + path_sp
 min(foot + lead, |b − a|)). The wanted acceleration q1·(ṙ − v·h) + q0·(r − p), h the heading's
 unit vector, splits into its component along h (v̇, integrated into v within [min_speed,
 max_speed] after the cycle) and across h divided by v (ω, limited to ±max_rate). Rating
-min(|r − p|/error_tolerance, 1), activity ι. Closed-loop cases move the robot by the exact
+min(|r − p|/error_tolerance, 1), activity ι. Without a segment (a pose or segment value NaN
+or infinite, a planner without a plan): v = ω = 0, rating 1, activity 0, and the tracker
+starts over (v = min_speed, the next segment new). Closed-loop cases move the robot by the exact
 unicycle arc of the commanded (v, ω) over dt, so the inputs of a step follow from the outputs
 of the one before, as on a robot.
 
@@ -31,7 +33,8 @@ the body origin, |e| raised to at least 1 mm, pushes by −obstacle_gain·(ê_x/
 |e| < influence and ê_x > 0 (ê = e/|e|; no echo and no measurement do not push); the goal
 pulls by goal_gain·(cos β, sin β); the sum F (math.fsum per axis) gives θ = atan2(F),
 v = speed·max(0, cos θ), ω = turn_gain·θ, rating max(0, 1 − |F|/goal_gain), activity ι;
-|F| < stall_force: v = ω = 0, rating 1.
+|F| < stall_force: v = ω = 0, rating 1. A goal bearing NaN or infinite (no goal): v = ω = 0,
+rating 1, activity 0.
 
 Wall following (book §7.2.8, Fig. 7.56): end points e (beams with a finite range ≥ 0) at
 bearing ψ = atan2(e); one with |ψ| < window/2 and |e| < front_distance is an inside corner
@@ -99,6 +102,10 @@ class Tracker:
     def cycle(self, pose, a, b, iota, dt):
         """(v, ω, activity, rating) of this cycle; then the state moves on."""
         p = self.p
+        if not all(math.isfinite(value) for value in (*pose, *a, *b)):
+            self.v = _limit(p["min_speed"], p["min_speed"], p["max_speed"])
+            self.s, self.last = 0.0, None
+            return 0.0, 0.0, 0.0, 1.0
         point, velocity, s, foot, length = self._reference(pose, a, b)
         h = (math.cos(pose[2]), math.sin(pose[2]))
         error = (point[0] - pose[0], point[1] - pose[1])
@@ -137,6 +144,7 @@ def tracker_cases():
     north = ((4.0, 0.0), (4.0, 3.0))
     slanted = ((-1.0, 2.0), (2.0, -2.0))
     point = ((1.0, 1.0), (1.0, 1.0))
+    none = ((NAN, NAN), (NAN, NAN))
     return [
         tracker_case("on the path, speeding up to the reference", {}, (0.0, 0.0, 0.0),
                      [east] * 8, [1.0] * 8),
@@ -157,6 +165,10 @@ def tracker_cases():
         tracker_case("open loop: the pose stays while the reference runs to its lead",
                      {"lead": 0.25, "path_speed": 1.0, "max_speed": 2.0}, (0.0, 0.1, 0.3),
                      [east] * 6, [1.0] * 6, closed_loop=False),
+        tracker_case("no plan: standing still with activity 0, then the same segment anew",
+                     {"min_speed": 0.1}, (0.0, 0.2, 0.1),
+                     [east] * 5 + [none] * 3 + [east] * 4 + [((0.0, 0.0), (INF, 0.0))],
+                     [1.0, 1.0, 0.5, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]),
     ]
 
 
@@ -317,10 +329,12 @@ def field_case(name, params, scans, iotas):
     p = {**FIELD_DEFAULTS, **params}
     steps = []
     for (ranges, goal), iota in zip(scans, iotas, strict=True):
-        v, omega, rating = field(ranges, goal, p)
+        goal_given = math.isfinite(goal)
+        v, omega, rating = field(ranges, goal, p) if goal_given else (0.0, 0.0, 1.0)
         steps.append({"inputs": {"ranges": [json_range(r) for r in ranges],
-                                 "goal_bearing": goal, "stimulation": iota},
-                      "outputs": {"v": v, "omega": omega, "activity": iota,
+                                 "goal_bearing": json_range(goal), "stimulation": iota},
+                      "outputs": {"v": v, "omega": omega,
+                                  "activity": iota if goal_given else 0.0,
                                   "target_rating": rating}})
     return {"name": name, "params": params, "dt": 0.02, "steps": steps}
 
@@ -348,6 +362,9 @@ def field_cases():
                    {**ten, "mount_x": 0.2, "mount_y": 0.05, "mount_yaw": 0.1,
                     "obstacle_gain": 0.1, "influence": 2.0, "turn_gain": 2.0, "speed": 0.5},
                    [([NAN, -1.0] + [1.2] * 5 + [0.0] + [INF] * 11, 0.5)], [1.0]),
+        field_case("no goal (NaN, infinite bearing): standstill with activity 0",
+                   {**ten, "obstacle_gain": 0.2},
+                   [(pillar, NAN), (pillar, INF), (pillar, 0.2)], [1.0, 0.5, 1.0]),
         field_case("no push: zero gain and everything beyond the influence",
                    {**ten, "obstacle_gain": 0.0, "influence": 0.5},
                    [([0.4] * 19, 0.7), ([0.6] * 19, 0.7)], [1.0, 1.0]),

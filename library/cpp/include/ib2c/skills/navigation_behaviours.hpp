@@ -48,15 +48,26 @@ struct PathTracker {
     segment.fill(std::numeric_limits<T>::quiet_NaN());
   }
   void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
+    if (!tracking(in)) {
+      out[0] = out[1] = T(0);
+      return;
+    }
     out[0] = speed;
     out[1] = math::clamp(acceleration(in)[1], -params.max_rate, params.max_rate);
   }
   T target_rating(const Inputs& in) const noexcept {
+    if (!tracking(in)) return T(1);
     const auto e = errors(in);
     return math::minimum(math::div(math::hypot(e[0], e[1]), params.error_tolerance), T(1));
   }
-  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+  T activity(const Inputs& in, T iota, T /*rating*/) const noexcept {
+    return tracking(in) ? iota : T(0);
+  }
   void commit(const Inputs& in, T /*iota*/, T dt) noexcept {
+    if (!tracking(in)) {  // nothing to track: the next segment starts afresh
+      reset();
+      return;
+    }
     const T dv = acceleration(in)[0];
     const auto g = geometry(in);
     const T ahead = math::minimum(g[3] + params.lead, g[2]);
@@ -66,6 +77,13 @@ struct PathTracker {
   }
 
  private:
+  // A pose and a segment, all finite: a planner without a plan hands over NaN, and a fusion
+  // would weigh a NaN command by the activity 0 into NaN.
+  static bool tracking(const Inputs& in) noexcept {
+    for (const T value : in)
+      if (!std::isfinite(value)) return false;
+    return true;
+  }
   // (u_x, u_y, length, s_robot, s): the segment's direction and the reference's arc length.
   std::array<T, 5> geometry(const Inputs& in) const noexcept {
     const T length = math::hypot(in[5] - in[3], in[6] - in[4]);
@@ -206,14 +224,23 @@ struct PotentialField {
   Params params{};
 
   void reset() noexcept {}
+  // A goal bearing that is not finite (a planner without a plan): no field, standstill with
+  // activity 0, so a fusion weighs 0, not NaN, by it.
   void transfer(const Inputs& in, T /*iota*/, T /*dt*/, Outputs& out) const noexcept {
+    if (!std::isfinite(in[Beams])) {
+      out[0] = out[1] = T(0);
+      return;
+    }
     field(in, out);
   }
   T target_rating(const Inputs& in) const noexcept {
+    if (!std::isfinite(in[Beams])) return T(1);
     Outputs scratch{};
     return field(in, scratch);
   }
-  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+  T activity(const Inputs& in, T iota, T /*rating*/) const noexcept {
+    return std::isfinite(in[Beams]) ? iota : T(0);
+  }
 
   /// Fills (v, omega) and returns the rating, as the library's PotentialFieldSteering.
   T field(const Inputs& in, Outputs& out) const noexcept {
@@ -469,16 +496,24 @@ struct WanderingStandpoint {
     memory = {kToGoal, T(1), T(0), ScanConstants<T>::kNaN, T(0), ScanConstants<T>::kNaN};
   }
   void transfer(const Inputs& in, T /*iota*/, T dt, Outputs& out) const noexcept {
+    if (!heading_for_goal(in)) {
+      out[0] = out[1] = T(0);
+      return;
+    }
     Memory next{};
     cycle(in, dt, next, out);
   }
   T target_rating(const Inputs& in) const noexcept {
+    if (!heading_for_goal(in)) return T(1);
     const T distance = std::hypot(in[Beams + 3] - in[Beams], in[Beams + 4] - in[Beams + 1]);
     if (distance <= params.goal_tolerance) return T(0);
     return T(1) - std::exp(-distance / params.sensor_range);
   }
-  T activity(const Inputs& /*in*/, T iota, T /*rating*/) const noexcept { return iota; }
+  T activity(const Inputs& in, T iota, T /*rating*/) const noexcept {
+    return heading_for_goal(in) ? iota : T(0);
+  }
   void commit(const Inputs& in, T /*iota*/, T dt) noexcept {
+    if (!heading_for_goal(in)) return;  // no pose or goal: the memory as it was
     Memory next{};
     Outputs out{};
     cycle(in, dt, next, out);
@@ -486,6 +521,13 @@ struct WanderingStandpoint {
   }
 
  private:
+  // The pose and the goal all finite; a planner without a plan hands over NaN, and a fusion
+  // would weigh a NaN command by the activity 0 into NaN.
+  static bool heading_for_goal(const Inputs& in) noexcept {
+    for (std::size_t i = Beams; i < Beams + 5; ++i)
+      if (!std::isfinite(in[i])) return false;
+    return true;
+  }
   struct Polar {
     std::array<T, Beams> radius;
     std::array<T, Beams> bearing;
