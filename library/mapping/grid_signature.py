@@ -12,11 +12,15 @@ x ∈ [origin_x + i·resolution, origin_x + (i+1)·resolution), y likewise with 
 
 from __future__ import annotations
 
-import numpy as np
-from numpy.typing import NDArray
+from typing import TYPE_CHECKING, NamedTuple
 
-from ib2c.library.mapping.grid import GridGeometry, GridImage
 from ib2c.library.signature import Param, Port, Size
+
+if TYPE_CHECKING:  # the grid module computes on numpy arrays; a map skill's cycle does not
+    import numpy as np
+    from numpy.typing import NDArray
+
+    from ib2c.library.mapping.grid import GridImage
 
 COLUMNS = Size("columns", doc="number of cells along x", range=(1, 4096))
 ROWS = Size("rows", doc="number of cells along y", range=(1, 4096))
@@ -58,33 +62,55 @@ def pose_is_known(x: float, y: float, theta: float) -> bool:
     return abs(x) <= MAX_POSE and abs(y) <= MAX_POSE and abs(theta) <= MAX_POSE
 
 
+class GridPlacement(NamedTuple):
+    """Where a grid lies and how large its cells are, from the params.
+
+    >>> GridPlacement(-1.0, 0.5, 0.25).origin
+    (-1.0, 0.5)
+    """
+
+    origin_x: float
+    """x of the lower-left corner of cell 0 [m]."""
+    origin_y: float
+    """y of that corner [m]."""
+    resolution: float
+    """cell edge [m]."""
+
+    @property
+    def origin(self) -> tuple[float, float]:
+        """(origin_x, origin_y) [m]."""
+        return self.origin_x, self.origin_y
+
+
 class GridFrame:
-    """The grid's geometry from the params, rebuilt only when origin or resolution change.
+    """The grid's placement from the params, rebuilt only when origin or resolution change.
 
     Args:
         columns: cells along x.
         rows: cells along y.
 
     >>> frame = GridFrame(4, 3)
-    >>> frame.update({"origin_x": -1.0, "origin_y": 0.0, "resolution": 0.5}).shape
-    (4, 3)
+    >>> frame.update({"origin_x": -1.0, "origin_y": 0.0, "resolution": 0.5})
+    GridPlacement(origin_x=-1.0, origin_y=0.0, resolution=0.5)
     """
 
     def __init__(self, columns: int, rows: int) -> None:
         self.columns = columns
         self.rows = rows
-        self.geometry = GridGeometry((columns, rows), 1.0)
-        self._key: tuple[float, float, float] | None = None
+        self.geometry = GridPlacement(0.0, 0.0, 1.0)
 
-    def update(self, params: dict[str, float]) -> GridGeometry:
-        """The geometry for the current params (origin_x, origin_y [m], resolution [m])."""
-        key = (params["origin_x"], params["origin_y"], params["resolution"])
-        if key != self._key:
-            self.geometry = GridGeometry((self.columns, self.rows), key[2], (key[0], key[1]))
-            self._key = key
+    def update(self, params: dict[str, float]) -> GridPlacement:
+        """The placement for the current params (origin_x, origin_y [m], resolution [m])."""
+        geometry = self.geometry
+        if (params["origin_x"] != geometry.origin_x or params["origin_y"] != geometry.origin_y
+                or params["resolution"] != geometry.resolution):
+            self.geometry = GridPlacement(params["origin_x"], params["origin_y"],
+                                          params["resolution"])
         return self.geometry
 
     def image(self, values: NDArray[np.float64]) -> GridImage:
-        """A `GridImage` of (rows, columns) values in the current geometry."""
-        origin = self.geometry.origin
-        return GridImage(values, self.geometry.resolution, origin[0], origin[1])
+        """A `GridImage` of (rows, columns) values in the current placement (for display)."""
+        from ib2c.library.mapping.grid import GridImage
+
+        geometry = self.geometry
+        return GridImage(values, geometry.resolution, geometry.origin_x, geometry.origin_y)

@@ -1,6 +1,7 @@
 """Sensing module building an occupancy grid from a laser scan and the robot pose (book §5.2).
 
-Every update traces each measured beam exactly through the grid (`grid.trace_rays`): the cell
+Every update traces each measured beam exactly through the grid (`beam_walk`, the cells of
+`grid.trace_rays` in plain Python, so a controller running it loads no numpy): the cell
 holding the end point of a beam with an echo is a hit, every other cell it crosses a miss. A
 beam of +inf (no echo) or of a range at or beyond max_range clears the cells up to max_range;
 a NaN or negative range carries no measurement and is skipped. A cell's log-odds move once per
@@ -15,9 +16,9 @@ mark the same cells. Meant to run with `every: N`: an update costs a traversal o
 
 >>> module = OccupancyGridSkill({"beams": 2, "columns": 4, "rows": 1, "resolution": 1.0,
 ...                              "first_angle": 0.0, "angle_increment": 0.1})
->>> out = [np.zeros(4), 0.0]
->>> module.step([np.array([2.2, math.nan]), 0.5, 0.5, 0.0], 0.1, out)
->>> out[0].round(4).tolist(), out[1]
+>>> out = [[0.0] * 4, 0.0]
+>>> module.step([[2.2, math.nan], 0.5, 0.5, 0.0], 0.1, out)
+>>> [round(v, 4) for v in out[0]], out[1]
 ([0.4013, 0.4013, 0.7006, 0.5], 0.75)
 """
 
@@ -25,11 +26,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
+from typing import TYPE_CHECKING
 
-import numpy as np
-from numpy.typing import NDArray
-
-from ib2c.library.mapping.grid import GridImage
+from ib2c.library.mapping.beam_walk import ScanCounts
 from ib2c.library.mapping.grid_signature import (
     GRID_PARAMS,
     GRID_SIZES,
@@ -37,11 +36,16 @@ from ib2c.library.mapping.grid_signature import (
     GridFrame,
     pose_is_known,
 )
-from ib2c.library.mapping.occupancy import OccupancyGrid, ray_cells
 from ib2c.library.registry import register
 from ib2c.library.sensing.skills_scan import BEAMS, RANGES_DOC, SCAN_PARAMS, BeamDirections
 from ib2c.library.signature import Param, Port, Signature, SkillKind
 from ib2c.library.skill import Module
+
+if TYPE_CHECKING:  # for the display methods, which import numpy when called
+    import numpy as np
+    from numpy.typing import NDArray
+
+    from ib2c.library.mapping.grid import GridImage
 
 MAPPING_HEADER = "ib2c/skills/mapping_modules.hpp"
 """The C++ counterparts of the mapping skills."""
@@ -54,89 +58,15 @@ SCAN_INPUT = Port("ranges", unit="m", range=(0.0, math.inf), shape=("beams",), d
 """The laser scan input of the mapping skills."""
 
 
-class WorldBeams:
-    """End points of a laser scan's beams in the map frame, from the robot pose.
-
-    Args:
-        count: number of beams.
-
-    >>> beams = WorldBeams(2)
-    >>> params = {"first_angle": 0.0, "angle_increment": math.pi / 2, "mount_x": 0.5,
-    ...           "mount_y": 0.0, "mount_yaw": 0.0}
-    >>> beams.update(params, 1.0, 2.0, math.pi / 2, 8.0)
-    (1.0, 2.5)
-    >>> beams.x.round(12).tolist(), beams.y.round(12).tolist()
-    ([1.0, -7.0], [10.5, 2.5])
-    """
-
-    def __init__(self, count: int) -> None:
-        self.directions = BeamDirections(count)
-        self._cos = np.zeros(count)  # the directions' cos and sin as arrays, for the products
-        self._sin = np.zeros(count)
-        self.cos = np.zeros(count)
-        self.sin = np.zeros(count)
-        self.x = np.zeros(count)
-        self.y = np.zeros(count)
-        self._product = np.zeros(count)
-
-    def update(self, params: Mapping[str, float], x: float, y: float, theta: float,
-               reach: NDArray[np.float64] | float) -> tuple[float, float]:
-        """Fill `x`, `y` with the end points at `reach` along every beam.
-
-        Args:
-            params: the scan geometry (`SCAN_PARAMS`).
-            x: robot x in the map frame [m].
-            y: robot y [m].
-            theta: robot heading [rad].
-            reach: distance along each beam [m].
-
-        Returns:
-            the scanner's position in the map frame (x [m], y [m]).
-        """
-        beams = self.directions
-        if beams.update(params["mount_yaw"] + params["first_angle"], params["angle_increment"]):
-            self._cos[:] = beams.cos
-            self._sin[:] = beams.sin
-        c, s = math.cos(theta), math.sin(theta)
-        mount_x, mount_y = params["mount_x"], params["mount_y"]
-        start_x = x + (c * mount_x - s * mount_y)
-        start_y = y + (s * mount_x + c * mount_y)
-        product = self._product
-        np.multiply(self._cos, c, out=self.cos)
-        np.multiply(self._sin, s, out=product)
-        np.subtract(self.cos, product, out=self.cos)
-        np.multiply(self._cos, s, out=self.sin)
-        np.multiply(self._sin, c, out=product)
-        np.add(self.sin, product, out=self.sin)
-        np.multiply(self.cos, reach, out=self.x)
-        np.add(self.x, start_x, out=self.x)
-        np.multiply(self.sin, reach, out=self.y)
-        np.add(self.y, start_y, out=self.y)
-        return start_x, start_y
-
-
-def log_odds_probability(log_odds: NDArray[np.float64], out: NDArray[np.float64]) -> None:
-    """P = 1 − 1/(1 + eᴸ) element by element, into `out` (the C++ order of operations).
-
-    >>> out = np.zeros(2)
-    >>> log_odds_probability(np.array([0.0, math.log(3.0)]), out); out.round(12).tolist()
-    [0.5, 0.75]
-    """
-    np.exp(log_odds, out=out)
-    np.add(out, 1.0, out=out)
-    np.divide(1.0, out, out=out)
-    np.subtract(1.0, out, out=out)
-
-
 @register
 class OccupancyGridSkill(Module):
     """Occupancy grid of log-odds updated from every scan (see the module doc).
 
     >>> module = OccupancyGridSkill({"beams": 2, "columns": 3, "rows": 2, "resolution": 1.0,
     ...                              "first_angle": 0.0, "angle_increment": math.pi / 2})
-    >>> out = [np.zeros(6), 0.0]
-    >>> module.step([np.array([1.7, 1.2]), 0.5, 0.5, 0.0], 0.1, out)
-    >>> (out[0] > 0.5).astype(int).tolist(), round(out[1], 4)
+    >>> out = [[0.0] * 6, 0.0]
+    >>> module.step([[1.7, 1.2], 0.5, 0.5, 0.0], 0.1, out)
+    >>> [int(v > 0.5) for v in out[0]], round(out[1], 4)
     ([0, 0, 1, 1, 0, 0], 0.6667)
     >>> module.map_image().values.shape
     (2, 3)
@@ -176,66 +106,98 @@ class OccupancyGridSkill(Module):
         cpp_class="ib2c::skills::OccupancyGridModule",
     )
 
+    numpy_ports = False
+
     def __init__(self, params: Mapping[str, float]) -> None:
         assert self.signature is not None
         merged = {**self.signature.param_defaults(), **params}
         beams, columns, rows = (int(merged[name]) for name in ("beams", "columns", "rows"))
         self._frame = GridFrame(columns, rows)
-        self._grid = OccupancyGrid(self._frame.update(merged), merged["hit_log_odds"],
-                                   merged["miss_log_odds"],
-                                   (merged["lowest_log_odds"], merged["highest_log_odds"]))
-        self._beams = WorldBeams(beams)
-        self._measured = np.zeros(beams, dtype=bool)
-        self._echo = np.zeros(beams, dtype=bool)
-        self._reach = np.zeros(beams)
-        self._start = np.zeros(2)
-        self._seen = np.zeros((columns, rows), dtype=np.int64)
-        self._probability = np.zeros((columns, rows))
-        self._known = 0.0
+        self._beams = BeamDirections(beams)
+        self._scan = ScanCounts(columns * rows)
+        self._log_odds = [0.0] * (columns * rows)
+        self._probability = [0.5] * (columns * rows)
+        self._observed = [False] * (columns * rows)
+        self._observed_count = 0
         super().__init__(merged)
 
     def reset(self) -> None:
         """Forget the map: every cell unknown (probability 0.5)."""
-        self._grid.reset()
-        self._seen.fill(0)
-        self._probability.fill(0.5)
-        self._known = 0.0
+        cells = len(self._log_odds)
+        self._log_odds[:] = [0.0] * cells
+        self._probability[:] = [0.5] * cells
+        self._observed[:] = [False] * cells
+        self._observed_count = 0
 
     def step(self, inputs: Sequence, dt: float, outputs: MutableSequence) -> None:
         """Update from (ranges [m], x [m], y [m], theta [rad]); write (occupancy, known)."""
         x, y, theta = (float(v) for v in inputs[1:4])
         if pose_is_known(x, y, theta):
             self._update(inputs[0], x, y, theta)
-        columns = self._frame.columns
-        np.copyto(outputs[0].reshape(self._frame.rows, columns), self._probability.T)
-        outputs[1] = self._known
+        outputs[0][:] = self._probability
+        outputs[1] = self._observed_count / len(self._probability)
 
-    def _update(self, ranges: NDArray[np.float64], x: float, y: float, theta: float) -> None:
+    def _update(self, ranges: Sequence[float], x: float, y: float, theta: float) -> None:
+        # the operations of the C++ OccupancyGridModule::update, one by one
         p = self.params
-        grid = self._grid
-        grid.geometry = self._frame.update(p)
-        grid.hit_log_odds, grid.miss_log_odds = p["hit_log_odds"], p["miss_log_odds"]
-        grid.clamp = (p["lowest_log_odds"], p["highest_log_odds"])
+        geometry = self._frame.update(p)
+        columns, rows = self._frame.columns, self._frame.rows
+        d, origin_x, origin_y = geometry.resolution, geometry.origin_x, geometry.origin_y
+        beams = self._beams
+        beams.update(p["mount_yaw"] + p["first_angle"], p["angle_increment"])
+        c, s = math.cos(theta), math.sin(theta)
+        mount_x, mount_y = p["mount_x"], p["mount_y"]
+        start_x = x + (c * mount_x - s * mount_y)
+        start_y = y + (s * mount_x + c * mount_y)
+        u0x = (start_x - origin_x) / d
+        u0y = (start_y - origin_y) / d
         max_range = p["max_range"]
-        measured, echo, reach = self._measured, self._echo, self._reach
-        with np.errstate(invalid="ignore"):
-            np.greater_equal(ranges, 0.0, out=measured)
-            np.less(ranges, max_range, out=echo)
-        np.logical_and(echo, measured, out=echo)
-        np.copyto(reach, max_range)
-        np.copyto(reach, ranges, where=echo)
-        self._start[:] = self._beams.update(p, x, y, theta, reach)
-        ends = np.stack((self._beams.x[measured], self._beams.y[measured]), axis=1)
-        grid.add_cells(*ray_cells(grid.geometry, self._start, ends, echo[measured]))
-        log_odds_probability(grid.log_odds, self._probability)
-        np.add(grid.hits, grid.misses, out=self._seen)
-        self._known = int(np.count_nonzero(self._seen)) / self._seen.size
+        scan = self._scan
+        add_ray = scan.add_ray
+        cosines, sines = beams.cos, beams.sin
+        ray = 0
+        for j in range(beams.count):
+            distance = float(ranges[j])
+            if not distance >= 0.0:
+                continue
+            echo = distance < max_range
+            reach = distance if echo else max_range
+            cos_phi, sin_phi = cosines[j], sines[j]
+            end_x = (cos_phi * c - sin_phi * s) * reach + start_x
+            end_y = (cos_phi * s + sin_phi * c) * reach + start_y
+            add_ray(ray, u0x, u0y, (end_x - origin_x) / d - u0x, (end_y - origin_y) / d - u0y,
+                    columns, rows, echo)
+            ray += 1
+        hit_log_odds, miss_log_odds = p["hit_log_odds"], p["miss_log_odds"]
+        lowest, highest = p["lowest_log_odds"], p["highest_log_odds"]
+        log_odds, probability, observed = self._log_odds, self._probability, self._observed
+        hits, misses, touched = scan.hits, scan.misses, scan.touched
+        exp = math.exp
+        for n in range(scan.touched_count):
+            cell = touched[n]
+            # L + h·l_occ + m·l_free in this order, then clamped
+            value = log_odds[cell] + hits[cell] * hit_log_odds
+            value = value + misses[cell] * miss_log_odds
+            if value < lowest:
+                value = lowest
+            if value > highest:
+                value = highest
+            log_odds[cell] = value
+            probability[cell] = 1.0 - 1.0 / (1.0 + exp(value))
+            if not observed[cell]:
+                observed[cell] = True
+                self._observed_count += 1
+        scan.clear()
 
     def log_odds(self) -> NDArray[np.float64]:
-        """The clamped log-odds of every cell, (rows, columns) [1] (a view, not a copy)."""
-        return self._grid.log_odds.T
+        """The clamped log-odds of every cell, (rows, columns) [1] (a copy)."""
+        import numpy as np
+
+        return np.array(self._log_odds).reshape(self._frame.rows, self._frame.columns)
 
     def map_image(self) -> GridImage:
         """The map for display: probability of occupied, NaN where never observed."""
-        values = np.where(self._seen > 0, self._probability, math.nan).T
-        return self._frame.image(np.ascontiguousarray(values))
+        import numpy as np
+
+        values = np.where(self._observed, self._probability, math.nan)
+        return self._frame.image(values.reshape(self._frame.rows, self._frame.columns))

@@ -20,9 +20,9 @@ of sectors without a measurement are untouched. The `counters` output is hits �
 >>> module = SectorMapSkill({"beams": 3, "sectors": 3, "span": math.radians(90.0),
 ...                          "first_angle": -math.radians(30.0),
 ...                          "angle_increment": math.radians(30.0), "columns": 2, "rows": 1})
->>> out = [np.zeros(3), np.zeros(3), 0.0, 0.0, np.zeros(2)]
->>> module.step([np.array([2.0, math.inf, math.nan]), math.nan, 0.0, 0.0], 0.1, out)
->>> out[0].tolist(), out[2], round(math.degrees(out[3]), 6)
+>>> out = [[0.0] * 3, [0.0] * 3, 0.0, 0.0, [0.0] * 2]
+>>> module.step([[2.0, math.inf, math.nan], math.nan, 0.0, 0.0], 0.1, out)
+>>> out[0], out[2], round(math.degrees(out[3]), 6)
 ([2.0, inf, nan], 2.0, -30.0)
 """
 
@@ -30,10 +30,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from ib2c.library.mapping.grid import GridImage
 from ib2c.library.mapping.grid_signature import (
     GRID_PARAMS,
     GRID_SIZES,
@@ -55,6 +53,9 @@ from ib2c.library.sensing.skills_scan import (
 )
 from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
 from ib2c.library.skill import Module
+
+if TYPE_CHECKING:  # for the display method, which imports numpy when called
+    from ib2c.library.mapping.grid import GridImage
 
 SECTORS = Size("sectors", doc="number of polar sectors", range=(1, 720))
 
@@ -85,9 +86,9 @@ class SectorMapSkill(Module):
     >>> module = SectorMapSkill({"beams": 1, "sectors": 1, "span": 0.2, "first_angle": 0.0,
     ...                          "columns": 3, "rows": 1, "resolution": 0.5, "origin_y": -0.25,
     ...                          "window_x": 5.0, "window_y": 5.0})
-    >>> out = [np.zeros(1), np.zeros(1), 0.0, 0.0, np.zeros(3)]
-    >>> module.step([np.array([1.2]), 0.0, 0.0, 0.0], 0.1, out)
-    >>> out[4].tolist(), module.map_image().values.tolist()
+    >>> out = [[0.0], [0.0], 0.0, 0.0, [0.0] * 3]
+    >>> module.step([[1.2], 0.0, 0.0, 0.0], 0.1, out)
+    >>> out[4], module.map_image().values.tolist()
     ([-1.0, -1.0, 1.0], [[0.0, 0.0, 1.0]])
     """
 
@@ -132,6 +133,8 @@ class SectorMapSkill(Module):
         cpp_class="ib2c::skills::SectorMapModule",
     )
 
+    numpy_ports = False
+
     def __init__(self, params: Mapping[str, float]) -> None:
         assert self.signature is not None
         merged = {**self.signature.param_defaults(), **params}
@@ -140,30 +143,21 @@ class SectorMapSkill(Module):
         self._beams = BeamDirections(beams)
         self._frame = GridFrame(columns, rows)
         self._count = sectors
-        self._nearest = np.zeros(sectors)
-        self._bearing = np.zeros(sectors)
-        self._measured = np.zeros(sectors, dtype=bool)
-        self._squared_limit = np.zeros(sectors + 1)  # the last entry: outside every sector
-        self._hits = np.zeros((rows, columns), dtype=np.int64)
-        self._misses = np.zeros((rows, columns), dtype=np.int64)
-        self._net = np.zeros((rows, columns), dtype=np.int64)
-        self._centre_x = np.zeros((1, columns))
-        self._centre_y = np.zeros((rows, 1))
-        self._centre_key: tuple | None = None
-        self._dx = np.zeros((rows, columns))
-        self._dy = np.zeros((rows, columns))
-        self._angle = np.zeros((rows, columns))
-        self._distance = np.zeros((rows, columns))
-        self._inside = np.zeros((rows, columns), dtype=bool)
-        self._sector = np.zeros((rows, columns), dtype=np.int64)
-        self._flag = np.zeros((rows, columns), dtype=bool)
+        self._nearest = [0.0] * sectors
+        self._bearing = [0.0] * sectors
+        self._measured = [False] * sectors
+        self._squared_limit = [0.0] * sectors
+        self._hits = [0] * (columns * rows)
+        self._misses = [0] * (columns * rows)
+        self._net = [0.0] * (columns * rows)  # hits − misses, kept as the counters change
         super().__init__(merged)
 
     def reset(self) -> None:
         """Forget the grid: every counter 0."""
-        self._hits.fill(0)
-        self._misses.fill(0)
-        self._net.fill(0)
+        cells = len(self._net)
+        self._hits[:] = [0] * cells
+        self._misses[:] = [0] * cells
+        self._net[:] = [0.0] * cells
 
     def step(self, inputs: Sequence, dt: float, outputs: MutableSequence) -> None:
         """Update from (ranges [m], x [m], y [m], theta [rad]); write the outputs in order."""
@@ -178,9 +172,9 @@ class SectorMapSkill(Module):
             elif self._nearest[s] == math.inf:
                 clearance, bearing = math.inf, start + width * (s + 0.5)
             else:
-                bearing = float(self._bearing[s])
-                gap = float(self._nearest[s]) - body_extent(math.cos(bearing),
-                                                             math.sin(bearing), *body)
+                bearing = self._bearing[s]
+                gap = self._nearest[s] - body_extent(math.cos(bearing), math.sin(bearing),
+                                                     *body)
                 clearance = gap if gap > 0.0 else 0.0
             clearances[s], bearings[s] = clearance, bearing
             if not nearest <= clearance and clearance == clearance:
@@ -190,10 +184,9 @@ class SectorMapSkill(Module):
         if pose_is_known(x, y, theta):
             self._mark_echoes(x, y, theta)
             self._clear_window(x, y, theta, start, width)
-            np.subtract(self._hits, self._misses, out=self._net)
-        outputs[4][:] = self._net.reshape(-1)
+        outputs[4][:] = self._net
 
-    def _sectors(self, ranges) -> tuple[float, float]:
+    def _sectors(self, ranges: Sequence[float]) -> tuple[float, float]:
         """Fill the nearest echo, its bearing and the measured flag of every sector."""
         p = self.params
         beams = self._beams
@@ -202,8 +195,10 @@ class SectorMapSkill(Module):
         width = p["span"] / self._count
         max_range = p["max_range"]
         mount_x, mount_y = p["mount_x"], p["mount_y"]
-        self._nearest.fill(math.inf)
-        self._measured.fill(False)
+        nearest, bearings, measured = self._nearest, self._bearing, self._measured
+        for s in range(self._count):
+            nearest[s] = math.inf
+            measured[s] = False
         for j in range(beams.count):
             distance = float(ranges[j])
             if not distance >= 0.0:
@@ -212,71 +207,65 @@ class SectorMapSkill(Module):
             s = sector_index(bearing, start, width, self._count)
             if s < 0:
                 continue
-            self._measured[s] = True
-            if distance < max_range and radius < self._nearest[s]:
-                self._nearest[s] = radius
-                self._bearing[s] = bearing
+            measured[s] = True
+            if distance < max_range and radius < nearest[s]:
+                nearest[s] = radius
+                bearings[s] = bearing
         return start, width
 
     def _mark_echoes(self, x: float, y: float, theta: float) -> None:
         """Step 1: a hit in the cell of every sector's echo."""
         geometry = self._frame.update(self.params)
-        d = geometry.resolution
-        origin_x, origin_y = geometry.origin
+        d, origin_x, origin_y = geometry.resolution, geometry.origin_x, geometry.origin_y
+        columns, rows = self._frame.columns, self._frame.rows
         for s in range(self._count):
-            radius = float(self._nearest[s])
+            radius = self._nearest[s]
             if radius == math.inf:
                 continue
-            world = float(self._bearing[s]) + theta
+            world = self._bearing[s] + theta
             i = math.floor((x + radius * math.cos(world) - origin_x) / d)
             k = math.floor((y + radius * math.sin(world) - origin_y) / d)
-            if 0 <= i < self._frame.columns and 0 <= k < self._frame.rows:
-                self._hits[k, i] += 1
+            if 0 <= i < columns and 0 <= k < rows:
+                self._hits[k * columns + i] += 1
+                self._net[k * columns + i] += 1.0
 
     def _clear_window(self, x: float, y: float, theta: float, start: float,
                       width: float) -> None:
         """Step 2: a miss in every window cell nearer than its measured sector's limit."""
         p = self.params
         geometry = self._frame.update(p)
-        if geometry != self._centre_key:
-            d = geometry.resolution
-            self._centre_x[0, :] = geometry.origin[0] + (np.arange(self._frame.columns) + 0.5) * d
-            self._centre_y[:, 0] = geometry.origin[1] + (np.arange(self._frame.rows) + 0.5) * d
-            self._centre_key = geometry
+        d, origin_x, origin_y = geometry.resolution, geometry.origin_x, geometry.origin_y
+        columns, rows, count = self._frame.columns, self._frame.rows, self._count
         limit = self._squared_limit
-        for s in range(self._count):
-            reach = float(self._nearest[s])
+        for s in range(count):
+            reach = self._nearest[s]
             reach = reach if reach != math.inf else p["max_range"]
             limit[s] = reach * reach if self._measured[s] else math.nan
-        limit[-1] = math.nan
-        dx, dy, angle, distance = self._dx, self._dy, self._angle, self._distance
-        inside, flag = self._inside, self._flag
-        np.subtract(self._centre_x, x, out=dx)
-        np.subtract(self._centre_y, y, out=dy)
-        np.less_equal(np.abs(dx, out=distance), p["window_x"], out=inside)
-        np.less_equal(np.abs(dy, out=distance), p["window_y"], out=flag)
-        np.logical_and(inside, flag, out=inside)
-        # sector of the centre: ⌊(((atan2 − θ) − start) mod 2π)/Δφ⌋, as sector_index
-        np.arctan2(dy, dx, out=angle)
-        np.subtract(angle, theta, out=angle)
-        np.subtract(angle, start, out=angle)
-        np.mod(angle, TWO_PI, out=angle)
-        np.divide(angle, width, out=angle)
-        np.floor(angle, out=angle)
-        np.minimum(angle, self._count, out=angle)
-        np.copyto(self._sector, angle, casting="unsafe")
-        np.take(limit, self._sector, out=angle)  # each centre's squared limit
-        np.multiply(dx, dx, out=distance)
-        np.multiply(dy, dy, out=dx)
-        np.add(distance, dx, out=distance)
-        with np.errstate(invalid="ignore"):
-            np.less(distance, angle, out=flag)
-        np.logical_and(inside, flag, out=inside)
-        self._misses += inside
+        window_x, window_y = p["window_x"], p["window_y"]
+        misses, net = self._misses, self._net
+        atan2, floor = math.atan2, math.floor
+        # the C++ clear_window's loops and comparisons; sector_index written out in line
+        for k in range(rows):
+            dy = (origin_y + (k + 0.5) * d) - y
+            if not abs(dy) <= window_y:
+                continue
+            row = k * columns
+            for i in range(columns):
+                dx = (origin_x + (i + 0.5) * d) - x
+                if not abs(dx) <= window_x:
+                    continue
+                s = floor(((atan2(dy, dx) - theta) - start) % TWO_PI / width)
+                if s < count and dx * dx + dy * dy < limit[s]:
+                    misses[row + i] += 1
+                    net[row + i] -= 1.0
 
     def map_image(self) -> GridImage:
         """The grid for display: hits/(hits + misses) (5.46), NaN where never touched."""
-        seen = self._hits + self._misses
+        import numpy as np
+
+        shape = (self._frame.rows, self._frame.columns)
+        hits = np.array(self._hits, dtype=float).reshape(shape)
+        seen = hits + np.array(self._misses, dtype=float).reshape(shape)
         with np.errstate(invalid="ignore", divide="ignore"):
-            values = np.where(seen > 0, self._hits / np.maximum(seen, 1), math.nan)
+            values = np.where(seen > 0, hits / np.maximum(seen, 1), math.nan)
         return self._frame.image(values)

@@ -22,9 +22,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import MutableSequence, Sequence
+from typing import TYPE_CHECKING
 
-import numpy as np
-from numpy.typing import ArrayLike
+if TYPE_CHECKING:  # the Ljapunov functions take arrays; the tracker skill's cycle does not
+    from numpy.typing import ArrayLike
 
 
 def tracker_gains(max_speed: float, max_acceleration: float,
@@ -60,6 +61,8 @@ def lyapunov(error: ArrayLike, error_rate: ArrayLike, q0: ArrayLike) -> float:
     >>> lyapunov([1.0, 0.0], [0.0, 2.0], [4.0, 4.0])
     4.0
     """
+    import numpy as np
+
     e, de, q = (np.asarray(a, dtype=float) for a in (error, error_rate, q0))
     return 0.5 * float(e @ (q * e) + de @ de)
 
@@ -77,6 +80,8 @@ def lyapunov_rate(error_rate: ArrayLike, q1: ArrayLike) -> float:
     >>> lyapunov_rate([1.0, 2.0], [1.0, 0.5])
     -3.0
     """
+    import numpy as np
+
     de, q = np.asarray(error_rate, dtype=float), np.asarray(q1, dtype=float)
     return -float(de @ (q * de))
 
