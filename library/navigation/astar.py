@@ -38,10 +38,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-DIAGONAL = math.sqrt(2.0)
-"""Price of a diagonal grid step [cell edges]."""
-
-_DIAGONAL_EXCESS = DIAGONAL - 1.0
+from ib2c.library.navigation.grid_search import DIAGONAL as DIAGONAL  # the price, re-exported
+from ib2c.library.navigation.grid_search import DIAGONAL_EXCESS as _DIAGONAL_EXCESS
+from ib2c.library.navigation.grid_search import framed_astar
 
 GRID_MOVES = ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, -1), (-1, 1))
 """Grid steps (row, column) in the order they are tried: E, S, W, N, SE, SW, NW, NE."""
@@ -253,64 +252,8 @@ def grid_astar(occupied: ArrayLike, start: tuple[int, int],
     width = cols + 2
     framed = np.ones((rows + 2, width), dtype=bool)
     framed[1:-1, 1:-1] = blocked
-    wall = framed.ravel().tolist()
-    closed_cells = np.zeros(framed.size, dtype=bool)
-    closed = closed_cells.data  # the array's own buffer: element access at list speed
-    cost = [math.inf] * framed.size
-    parent = [-1] * framed.size
-    origin = (start[0] + 1) * width + start[1] + 1
-    target = (goal[0] + 1) * width + goal[1] + 1
-    goal_row, goal_col = goal[0] + 1, goal[1] + 1
-    orthogonal = (1, width, -1, -width)
-    # diagonal step and the two orthogonal steps it passes between
-    diagonal = ((width + 1, 1, width), (width - 1, -1, width),
-                (-width - 1, -1, -width), (-width + 1, 1, -width))
-    excess = _DIAGONAL_EXCESS
-    cost[origin] = 0.0
-    h = octile_distance(start, goal)
-    frontier = [(h, h, 0, origin)]
-    pushes = 1
-    expanded = 0
-    pop, push = heapq.heappop, heapq.heappush
-    while frontier:
-        cell = pop(frontier)[3]
-        if closed[cell]:
-            continue
-        closed[cell] = True
-        expanded += 1
-        if cell == target:
-            break
-        base = cost[cell]
-        for step in orthogonal:
-            nxt = cell + step
-            if wall[nxt] or closed[nxt]:
-                continue
-            candidate = base + 1.0
-            if candidate < cost[nxt]:
-                cost[nxt] = candidate
-                parent[nxt] = cell
-                row, col = divmod(nxt, width)
-                dr, dc = abs(row - goal_row), abs(col - goal_col)
-                h = dr + excess * dc if dr > dc else dc + excess * dr
-                push(frontier, (candidate + h, h, pushes, nxt))
-                pushes += 1
-        for step, side, other in diagonal:
-            nxt = cell + step
-            if wall[nxt] or closed[nxt] or (wall[cell + side] and wall[cell + other]):
-                continue
-            candidate = base + DIAGONAL
-            if candidate < cost[nxt]:
-                cost[nxt] = candidate
-                parent[nxt] = cell
-                row, col = divmod(nxt, width)
-                dr, dc = abs(row - goal_row), abs(col - goal_col)
-                h = dr + excess * dc if dr > dc else dc + excess * dr
-                push(frontier, (candidate + h, h, pushes, nxt))
-                pushes += 1
-    else:
+    found = framed_astar(framed.ravel().tolist(), width, start, goal)
+    if found is None:
         return None
-    cells = [target]
-    while cells[-1] != origin:
-        cells.append(parent[cells[-1]])
-    return GridPath([(c // width - 1, c % width - 1) for c in reversed(cells)], cost[target],
-                    expanded)
+    cells, cost, expanded = found
+    return GridPath([(c // width - 1, c % width - 1) for c in cells], cost, expanded)

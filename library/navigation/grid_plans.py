@@ -30,7 +30,10 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ib2c.library.navigation.astar import DIAGONAL, grid_astar
+from ib2c.library.navigation.astar import grid_astar
+from ib2c.library.navigation.cell_plans import UNKNOWN, Cell, nearest_free_cell
+from ib2c.library.navigation.cell_plans import grid_cell as grid_cell  # re-exported
+from ib2c.library.navigation.cell_plans import path_waypoints as path_waypoints
 from ib2c.library.navigation.grown_obstacles import dilate_grid
 from ib2c.library.navigation.wavefront import wavefront_path
 
@@ -39,11 +42,6 @@ METHOD_ASTAR = 0
 
 METHOD_WAVEFRONT = 1
 """`method` param of the wavefront: the path of fewest 8-connected steps."""
-
-UNKNOWN = 0.5
-"""Probability of occupied of a cell never observed."""
-
-Cell = tuple[int, int]
 
 
 def blocked_cells(probability: NDArray[np.float64], threshold: float, unknown_blocked: bool,
@@ -104,71 +102,6 @@ def plan_cells(blocked: NDArray[np.bool_], start: Cell, goal: Cell,
     return None if found is None else found.cells
 
 
-def path_waypoints(cells: list[Cell], placement: tuple[float, float, float], spacing: float,
-                   goal: tuple[float, float], xs: NDArray[np.float64],
-                   ys: NDArray[np.float64]) -> tuple[int, float]:
-    """Waypoints along a cell path into `xs`, `ys`, and the path's length in cell edges.
-
-    Args:
-        cells: (row, column) cells from the start to the goal.
-        placement: origin_x [m], origin_y [m] and cell edge [m] of the grid.
-        spacing: path length between waypoints [m].
-        goal: the goal (x [m], y [m]), the last waypoint.
-        xs: capacity-long buffer for the waypoints' x [m].
-        ys: capacity-long buffer for their y [m].
-
-    Returns:
-        the number of waypoints written (at most the capacity; the goal is left out when the
-        capacity ends before it) and the path length [cell edges]: 1 per orthogonal step, √2
-        per diagonal step, summed from the start.
-
-    >>> xs, ys = np.zeros(2), np.zeros(2)
-    >>> path_waypoints([(0, 0)], (0.0, 0.0, 0.5), 1.0, (0.2, 0.1), xs, ys)
-    (1, 0.0)
-    """
-    origin_x, origin_y, resolution = placement
-    spacing_cells = spacing / resolution
-    capacity = len(xs)
-    count = 0
-    steps = 0.0
-    last = 0.0
-    final = len(cells) - 1
-    for j in range(1, final + 1):
-        (row, column), (before_row, before_column) = cells[j], cells[j - 1]
-        diagonal = row != before_row and column != before_column
-        steps = steps + (DIAGONAL if diagonal else 1.0)
-        if count < capacity and j < final and steps - last >= spacing_cells:
-            xs[count] = origin_x + (column + 0.5) * resolution
-            ys[count] = origin_y + (row + 0.5) * resolution
-            count += 1
-            last = steps
-    if count < capacity:
-        xs[count], ys[count] = goal
-        count += 1
-    return count, steps
-
-
-def grid_cell(x: float, y: float, placement: tuple[float, float, float],
-              shape: tuple[int, int]) -> Cell | None:
-    """The (row, column) cell holding a point, None outside the grid or for a non-finite point.
-
-    Args:
-        x: x in the map frame [m].
-        y: y [m].
-        placement: origin_x [m], origin_y [m] and cell edge [m] of the grid.
-        shape: (rows, columns) of the grid.
-
-    >>> grid_cell(1.2, 0.3, (0.0, 0.0, 0.5), (2, 4)), grid_cell(-0.1, 0.3, (0.0, 0.0, 0.5), (2, 4))
-    ((0, 2), None)
-    """
-    origin_x, origin_y, resolution = placement
-    column = math.floor((x - origin_x) / resolution) if abs(x) <= 1e6 else -1
-    row = math.floor((y - origin_y) / resolution) if abs(y) <= 1e6 else -1
-    if 0 <= row < shape[0] and 0 <= column < shape[1]:
-        return row, column
-    return None
-
-
 def nearest_free(blocked: NDArray[np.bool_], cell: Cell, reach: float) -> Cell | None:
     """The free cell nearest `cell` within `reach` cell edges, centre to centre, or None.
 
@@ -180,15 +113,4 @@ def nearest_free(blocked: NDArray[np.bool_], cell: Cell, reach: float) -> Cell |
     ((0, 1), None)
     """
     rows, columns = blocked.shape
-    span = math.floor(reach)
-    low_row, high_row = max(cell[0] - span, 0), min(cell[0] + span, rows - 1)
-    low_column, high_column = max(cell[1] - span, 0), min(cell[1] + span, columns - 1)
-    best: tuple[int, Cell] | None = None
-    for row in range(low_row, high_row + 1):
-        for column in range(low_column, high_column + 1):
-            if blocked[row, column]:
-                continue
-            squared = (row - cell[0]) ** 2 + (column - cell[1]) ** 2
-            if squared <= reach * reach and (best is None or squared < best[0]):
-                best = (squared, (row, column))
-    return None if best is None else best[1]
+    return nearest_free_cell(blocked.ravel().tolist(), columns, rows, cell, reach)

@@ -13,14 +13,15 @@ stays the next one once reached. So run it on every cycle with `replan_every: N`
 plan at the cycle rate and plan at a tenth of it, or with `every: N` to do both less often. A
 plan that fails (goal blocked or unreachable, pose or goal off the grid or not finite) drops the
 kept plan: `found` 0 and every output NaN. Planning allocates (the search's open list and the
-grown grid); tracking the plan between plans does not.
+framed grid); tracking the plan between plans does not. The grid, the growth, A* and the
+wavefront run on lists (`cell_plans`, `grid_search`), so a controller loads no numpy for it.
 
->>> grid = np.full(15, 0.1); grid[[2, 7]] = 0.9  # a wall at column 2, rows 0 and 1
+>>> grid = [0.1] * 15; grid[2] = grid[7] = 0.9  # a wall at column 2, rows 0 and 1
 >>> module = GridPlannerSkill({"columns": 5, "rows": 3, "waypoints": 4, "resolution": 1.0,
 ...                            "robot_radius": 0.0, "waypoint_spacing": 2.5})
->>> out = [0.0] * 6 + [np.zeros(4), np.zeros(4)] + [0.0] * 4
+>>> out = [0.0] * 6 + [[0.0] * 4, [0.0] * 4] + [0.0] * 4
 >>> module.step([grid, 0.5, 0.5, 0.0, 4.5, 0.5], 0.1, out)
->>> out[6].tolist(), out[7].tolist()
+>>> out[6], out[7]
 ([2.5, 4.5, nan, nan], [2.5, 0.5, nan, nan])
 >>> round(out[0], 6), round(out[1], 6), round(out[4], 6), out[5]
 (2.828427, 0.785398, 5.656854, 1.0)
@@ -30,23 +31,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
-
-import numpy as np
-from numpy.typing import NDArray
+from typing import TYPE_CHECKING
 
 from ib2c.library import mathfn
 from ib2c.library.mapping.grid_signature import GRID_PARAMS, GRID_SIZES, GridFrame
-from ib2c.library.navigation.grid_plans import (
-    METHOD_WAVEFRONT,
-    blocked_cells,
+from ib2c.library.navigation.cell_plans import (
+    block_cells,
     grid_cell,
-    nearest_free,
+    grow_cells,
+    nearest_free_cell,
     path_waypoints,
-    plan_cells,
 )
+from ib2c.library.navigation.grid_search import framed_astar, framed_wall, framed_wavefront
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
 from ib2c.library.skill import Module
+
+if TYPE_CHECKING:  # for the display method, which imports numpy when called
+    import numpy as np
+    from numpy.typing import NDArray
 
 PLANNING_HEADER = "ib2c/skills/planning_modules.hpp"
 """The C++ counterparts of the planning skills."""
@@ -77,11 +80,11 @@ class GridPlannerSkill(Module):
     >>> module = GridPlannerSkill({"columns": 4, "rows": 1, "waypoints": 2, "resolution": 1.0,
     ...                            "robot_radius": 0.0, "waypoint_spacing": 1.0,
     ...                            "waypoint_reach": 0.6})
-    >>> out = [0.0] * 6 + [np.zeros(2), np.zeros(2)] + [0.0] * 4
-    >>> module.step([np.full(4, 0.2), 0.5, 0.5, 0.0, 3.5, 0.5], 0.1, out)
-    >>> out[0], out[2], out[6].tolist(), module.plan_points().tolist()
+    >>> out = [0.0] * 6 + [[0.0] * 2, [0.0] * 2] + [0.0] * 4
+    >>> module.step([[0.2] * 4, 0.5, 0.5, 0.0, 3.5, 0.5], 0.1, out)
+    >>> out[0], out[2], out[6], module.plan_points().tolist()
     (1.0, 2.0, [1.5, 2.5], [[0.5, 0.5], [1.5, 0.5], [2.5, 0.5]])
-    >>> module.step([np.full(4, 0.2), 1.1, 0.5, 0.0, 3.5, 0.5], 0.1, out)  # no plan: advance
+    >>> module.step([[0.2] * 4, 1.1, 0.5, 0.0, 3.5, 0.5], 0.1, out)  # no plan: advance
     >>> round(out[0], 6), round(out[2], 6)
     (1.4, 1.4)
     """
@@ -158,15 +161,18 @@ class GridPlannerSkill(Module):
         cpp_class="ib2c::skills::GridPlannerModule",
     )
 
+    numpy_ports = False
+
     def __init__(self, params: Mapping[str, float]) -> None:
         assert self.signature is not None
         merged = {**self.signature.param_defaults(), **params}
         columns, rows, capacity = (int(merged[name]) for name in ("columns", "rows",
                                                                    "waypoints"))
         self._frame = GridFrame(columns, rows)
-        self._obstacles = np.zeros((rows, columns), dtype=bool)
-        self._xs = np.full(capacity, math.nan)
-        self._ys = np.full(capacity, math.nan)
+        self._obstacles = bytearray(columns * rows)
+        self._blocked = bytearray(columns * rows)
+        self._xs = [math.nan] * capacity
+        self._ys = [math.nan] * capacity
         self._start = (math.nan, math.nan)
         self._goal = (math.nan, math.nan)
         self._count = 0
@@ -182,8 +188,8 @@ class GridPlannerSkill(Module):
         self._steps_since_plan = 0
 
     def _drop(self) -> None:
-        self._xs.fill(math.nan)
-        self._ys.fill(math.nan)
+        for index in range(len(self._xs)):
+            self._xs[index] = self._ys[index] = math.nan
         self._count = 0
         self._next = 0
         self._length = math.nan
@@ -201,37 +207,51 @@ class GridPlannerSkill(Module):
         self._advance(x, y)
         self._write(outputs, x, y, theta)
 
-    def _plan(self, occupancy: NDArray[np.float64], x: float, y: float, goal_x: float,
+    def _plan(self, occupancy: Sequence[float], x: float, y: float, goal_x: float,
               goal_y: float) -> None:
         p = self.params
         self._drop()
         self._goal = (goal_x, goal_y)
-        geometry = self._frame.update(p)
-        placement = (geometry.origin[0], geometry.origin[1], geometry.resolution)
-        shape = self._obstacles.shape
-        start, goal = grid_cell(x, y, placement, shape), grid_cell(goal_x, goal_y, placement,
-                                                                     shape)
+        placement = tuple(self._frame.update(p))
+        columns, rows = self._frame.columns, self._frame.rows
+        start = grid_cell(x, y, placement, (rows, columns))
+        goal = grid_cell(goal_x, goal_y, placement, (rows, columns))
         if start is None or goal is None:
             return
-        blocked = blocked_cells(occupancy.reshape(shape), p["occupied_threshold"],
-                                p["unknown_blocked"] >= 0.5, p["robot_radius"],
-                                placement[2], start, self._obstacles)
+        blocked = self._blocked
+        block_cells(occupancy, p["occupied_threshold"], p["unknown_blocked"] >= 0.5,
+                    self._obstacles)
+        grow_cells(self._obstacles, columns, rows, p["robot_radius"], placement[2], blocked)
+        blocked[start[0] * columns + start[1]] = 0  # the robot stands there
         target = (goal_x, goal_y)
-        if blocked[goal]:
-            near = nearest_free(blocked, goal, p["goal_tolerance"] / placement[2])
+        if blocked[goal[0] * columns + goal[1]]:
+            near = nearest_free_cell(blocked, columns, rows, goal,
+                                     p["goal_tolerance"] / placement[2])
             if near is None:
                 return
             goal = near
             target = (placement[0] + (goal[1] + 0.5) * placement[2],
                       placement[1] + (goal[0] + 0.5) * placement[2])
-        method = METHOD_WAVEFRONT if p["method"] >= 0.5 else 0
-        cells = plan_cells(blocked, start, goal, method)
+        cells = self._cells(start, goal)
         if cells is None:
             return
         self._count, steps = path_waypoints(cells, placement, p["waypoint_spacing"],
                                             target, self._xs, self._ys)
         self._length = steps * placement[2]
         self._start = (x, y)
+
+    def _cells(self, start: tuple[int, int], goal: tuple[int, int]) -> list | None:
+        """The cell path by the method param: the wavefront (1) or A* (0)."""
+        columns, rows = self._frame.columns, self._frame.rows
+        wall, width = framed_wall(self._blocked, columns, rows), columns + 2
+        if self.params["method"] >= 0.5:
+            found = framed_wavefront(wall, width, start, goal)
+        else:
+            searched = framed_astar(wall, width, start, goal)
+            found = None if searched is None else searched[0]
+        if found is None:
+            return None
+        return [(cell // width - 1, cell % width - 1) for cell in found]
 
     def _advance(self, x: float, y: float) -> None:
         reach = self.params["waypoint_reach"]
@@ -240,8 +260,8 @@ class GridPlannerSkill(Module):
             self._next += 1
 
     def _write(self, outputs: MutableSequence, x: float, y: float, theta: float) -> None:
-        np.copyto(outputs[6], self._xs)
-        np.copyto(outputs[7], self._ys)
+        outputs[6][:] = self._xs
+        outputs[7][:] = self._ys
         outputs[4] = self._length
         outputs[5] = 1.0 if self._count else 0.0
         if not self._count:
@@ -249,16 +269,15 @@ class GridPlannerSkill(Module):
             outputs[8] = outputs[9] = outputs[10] = outputs[11] = math.nan
             return
         if self._next:
-            outputs[8] = float(self._xs[self._next - 1])
-            outputs[9] = float(self._ys[self._next - 1])
+            outputs[8] = self._xs[self._next - 1]
+            outputs[9] = self._ys[self._next - 1]
         else:
             outputs[8], outputs[9] = self._start
-        outputs[10], outputs[11] = float(self._xs[self._next]), float(self._ys[self._next])
+        outputs[10], outputs[11] = self._xs[self._next], self._ys[self._next]
         after = min(self._next + 1, self._count - 1)
-        outputs[0], outputs[1] = waypoint_view(x, y, theta, float(self._xs[self._next]),
-                                               float(self._ys[self._next]))
-        outputs[2], outputs[3] = waypoint_view(x, y, theta, float(self._xs[after]),
-                                               float(self._ys[after]))
+        outputs[0], outputs[1] = waypoint_view(x, y, theta, self._xs[self._next],
+                                               self._ys[self._next])
+        outputs[2], outputs[3] = waypoint_view(x, y, theta, self._xs[after], self._ys[after])
 
     def plan_points(self) -> NDArray[np.float64]:
         """The kept plan for display: the pose it was planned from, then its waypoints.
@@ -266,8 +285,9 @@ class GridPlannerSkill(Module):
         Returns:
             (n, 2) points (x [m], y [m]) in the map frame; (0, 2) without a plan.
         """
+        import numpy as np
+
         if not self._count:
             return np.zeros((0, 2))
-        xs = np.concatenate(([self._start[0]], self._xs[:self._count]))
-        ys = np.concatenate(([self._start[1]], self._ys[:self._count]))
-        return np.column_stack((xs, ys))
+        return np.array([self._start] + list(zip(self._xs[:self._count],
+                                                 self._ys[:self._count], strict=True)))
