@@ -3,7 +3,8 @@
 `navigation.frontier_explorer` reads the flat grid of `mapping.occupancy_grid` (row-major,
 element k·columns + i, probability of occupied) and the robot's position in the map frame, and
 writes the point of interest (POI) to drive to next: the nearest frontier cell the flood from
-the robot reaches through explored clear cells (see `frontiers`), away from every POI visited.
+the robot reaches through explored clear cells (see `frontiers`; `frontier_cells` computes it
+on lists), away from every POI visited.
 Fed to `navigation.grid_planner` as its goal it makes a goal-free explorer: Algorithm 7.11's
 loop of checking the map, choosing a POI and driving there, run on the map the robot builds.
 
@@ -15,7 +16,7 @@ left, the mission's end — and back to 0 should a frontier appear again. A posi
 or not finite keeps the last outputs and chooses nothing. Choosing allocates (the flood's
 order and the grown obstacles); the steps between choices do not.
 
->>> grid = np.full(12, 0.2); grid[[3, 7, 11]] = 0.5   # 4 × 3 cells, the last column unknown
+>>> grid = [0.2, 0.2, 0.2, 0.5] * 3                    # 4 × 3 cells, the last column unknown
 >>> module = FrontierExplorerSkill({"columns": 4, "rows": 3, "points": 2, "resolution": 1.0,
 ...                                 "clearance": 0.0, "robot_radius": 0.0,
 ...                                 "visited_radius": 0.5, "reach": 0.3,
@@ -34,17 +35,9 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
 
-import numpy as np
-
 from ib2c.library import mathfn
 from ib2c.library.mapping.grid_signature import GRID_PARAMS, GRID_SIZES, GridFrame
-from ib2c.library.navigation.frontiers import (
-    classify,
-    first_frontier,
-    flood_order,
-    footprint,
-    unknown_cells,
-)
+from ib2c.library.navigation.frontier_cells import FrontierChoice
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
 from ib2c.library.skill import Module
@@ -119,18 +112,21 @@ class FrontierExplorerSkill(Module):
         cpp_class="ib2c::skills::FrontierExplorerModule",
     )
 
+    numpy_ports = False
+
     def __init__(self, params: Mapping[str, float]) -> None:
         assert self.signature is not None
         merged = {**self.signature.param_defaults(), **params}
         columns, rows, capacity = (int(merged[name]) for name in ("columns", "rows", "points"))
         self._frame = GridFrame(columns, rows)
         self._shape = (rows, columns)
-        self._marks = np.full((capacity, 2), math.nan)
+        self._choice = FrontierChoice(columns, rows)
+        self._marks = [(math.nan, math.nan)] * capacity
         super().__init__(merged)
 
     def reset(self) -> None:
-        """Forget the POI and the visited marks; the next step chooses."""
-        self._marks.fill(math.nan)
+        """Forget the marks and the POI; the next step chooses."""
+        self._marks[:] = [(math.nan, math.nan)] * len(self._marks)
         self._visited = 0
         self._goal = (math.nan, math.nan)
         self._misses = 0
@@ -146,7 +142,7 @@ class FrontierExplorerSkill(Module):
                 self._marks[self._visited % len(self._marks)] = self._goal
                 self._visited += 1
             if self._steps_since_choice == 0 or reached:
-                self._choose(np.asarray(inputs[0], dtype=float).reshape(self._shape), cell)
+                self._choose(inputs[0], cell)
                 self._steps_since_choice = 0
             self._steps_since_choice += 1
             if self._steps_since_choice >= self.params["choose_every"]:
@@ -157,7 +153,6 @@ class FrontierExplorerSkill(Module):
         outputs[4] = float(self._visited)
 
     def _cell(self, x: float, y: float) -> tuple[int, int] | None:
-        """(row, column) of a position, None off the grid or beyond 1e6 [m]."""
         p = self.params
         if not (abs(x) <= 1e6 and abs(y) <= 1e6):
             return None
@@ -166,27 +161,14 @@ class FrontierExplorerSkill(Module):
         rows, columns = self._shape
         return (row, column) if 0 <= row < rows and 0 <= column < columns else None
 
-    def _choose(self, probability: np.ndarray, cell: tuple[int, int]) -> None:
-        p = self.params
-        geometry = self._frame.update(p)
-        resolution = geometry.resolution
-        thresholds = (p["free_threshold"], p["occupied_threshold"])
-        free, passable = classify(probability, *thresholds, p["robot_radius"], resolution)
-        clear = classify(probability, *thresholds, p["clearance"], resolution)[1]
-        unknown = unknown_cells(probability, *thresholds)
-        # the robot stands on free ground, whatever the laser has not yet swept under it
-        body = footprint(self._shape, cell, p["robot_radius"], resolution) & (
-            ~(probability > p["occupied_threshold"]))
-        free |= body
-        unknown &= ~body
-        marks = [(float(mx), float(my)) for mx, my in self._marks if not math.isnan(mx)]
-        found = first_frontier(unknown, clear, flood_order(free, passable, cell),
-                               p["min_unknown"], marks, p["visited_radius"], resolution,
-                               (geometry.origin[0], geometry.origin[1]))
+    def _choose(self, probability: Sequence[float], cell: tuple[int, int]) -> None:
+        placement = tuple(self._frame.update(self.params))
+        marks = [mark for mark in self._marks if not math.isnan(mark[0])]
+        found = self._choice.choose(probability, cell, self.params, placement, marks)
         if found is None:
             self._goal = (math.nan, math.nan)
             self._misses += 1
             return
         self._misses = 0
-        self._goal = (geometry.origin[0] + (found[1] + 0.5) * resolution,
-                      geometry.origin[1] + (found[0] + 0.5) * resolution)
+        self._goal = (placement[0] + (found[1] + 0.5) * placement[2],
+                      placement[1] + (found[0] + 0.5) * placement[2])
