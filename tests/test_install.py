@@ -75,12 +75,13 @@ def test_sim_without_the_extra_names_it():
 
 
 # Library modules whose per-cycle path computes on numpy arrays: the general filters' matrices,
-# scan matching, planning, exploration and particle sets, and the car drives' module (example
-# 16), which imports numpy. Every other skill module a controller imports (the scan
-# clearances, the pose EKF, the occupancy grid and sector map, the other kinematics, scalar
-# sensing, the path tracker) must leave numpy unloaded.
-ARRAY_SKILL_MODULES = ("localization.skills_filters", "slam.", "navigation.skills_planning",
-                       "navigation.skills_exploration", "navigation.skills_field",
+# FastSLAM's particle sets, scan correlation, the potential field, and the car drives' module
+# (example 16), which imports numpy. Every other skill module a controller imports (the scan
+# clearances, the pose EKF, the occupancy grid and sector map, the grid planner, the frontier
+# explorer, the scan matcher, the other kinematics, scalar sensing, the path tracker) must
+# leave numpy unloaded.
+ARRAY_SKILL_MODULES = ("localization.skills_filters", "slam.skills_fastslam",
+                       "slam.skills_scan_correlation", "navigation.skills_field",
                        "kinematics.skills_car")
 EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("*/network.yaml"))
 

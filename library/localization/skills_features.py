@@ -32,12 +32,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ib2c.library.localization.angle_histogram import heading_in_room
+from ib2c.library.localization.scan_points import FEATURE_SCAN_PARAMS as FEATURE_SCAN_PARAMS
+from ib2c.library.localization.scan_points import ScanPoints as ScanPoints
+from ib2c.library.localization.scan_points import _whole
 from ib2c.library.registry import register
 from ib2c.library.sensing.skills_scan import (
     BEAMS,
     RANGES_DOC,
-    SCAN_PARAMS,
-    BeamDirections,
     floor_mod,
 )
 from ib2c.library.signature import Param, Port, Signature, SkillKind
@@ -51,12 +52,6 @@ MAX_BINS = 720
 """Capacity of the angle histogram: bins of at least π/720 (0.25°)."""
 
 _RANGES = Port("ranges", unit="m", range=(0.0, math.inf), shape=("beams",), doc=RANGES_DOC)
-FEATURE_SCAN_PARAMS: tuple[Param, ...] = SCAN_PARAMS + (
-    Param("max_range", math.inf, range=(0.0, math.inf), unit="m",
-          doc="ranges at or beyond it are no echo, not points (+inf: none)"),
-)
-"""The scan geometry of the feature skills: that of every scan skill plus max_range."""
-
 HISTOGRAM_PARAMS: tuple[Param, ...] = (
     Param("step", 3.0, range=(1.0, 64.0), unit="1",
           doc="k: the beams paired are k apart (3…5 smooths range noise)"),
@@ -65,58 +60,6 @@ HISTOGRAM_PARAMS: tuple[Param, ...] = (
     Param("half_window", 2.0, range=(0.0, 32.0), unit="1",
           doc="bins on each side of the peak that the direction averages over"),
 )
-
-
-def _whole(value: float, low: int, high: int) -> int:
-    """A whole-number param: the fractional part dropped, clamped to [low, high], NaN → low."""
-    if not value >= low:
-        return low
-    if value > high:
-        return high
-    return int(value)
-
-
-class ScanPoints:
-    """Body-frame end points of a scan's measured beams nearer than max_range, preallocated.
-
-    Args:
-        count: number of beams.
-
-    >>> points = ScanPoints(4)
-    >>> points.update(np.array([1.0, math.nan, math.inf, 8.0]), 0.0, 0.0, 0.5, 0.0, 0.0, 8.0)
-    >>> points.valid, points.x[0]
-    ([True, False, False, False], 1.5)
-    """
-
-    def __init__(self, count: int) -> None:
-        self.count = count
-        self.beams = BeamDirections(count)
-        self.range: list[float] = [_NAN] * count
-        self.x: list[float] = [_NAN] * count
-        self.y: list[float] = [_NAN] * count
-        self.valid: list[bool] = [False] * count
-
-    def update(self, ranges: NDArray[np.float64], first_angle: float, angle_increment: float,
-               mount_x: float, mount_y: float, mount_yaw: float,
-               max_range: float = math.inf) -> None:
-        """Compute the points of `ranges` [m] for the scan geometry [rad, rad, m, m, rad, m]."""
-        beams = self.beams
-        beams.update(mount_yaw + first_angle, angle_increment)
-        for index in range(self.count):
-            distance = float(ranges[index])
-            self.range[index] = distance
-            if distance >= 0.0 and distance < max_range:
-                self.x[index] = mount_x + distance * beams.cos[index]
-                self.y[index] = mount_y + distance * beams.sin[index]
-                self.valid[index] = True
-            else:
-                self.x[index] = self.y[index] = _NAN
-                self.valid[index] = False
-
-    def update_from(self, ranges: NDArray[np.float64], params: Mapping[str, float]) -> None:
-        """`update` with the scan geometry taken from a module's params."""
-        self.update(ranges, params["first_angle"], params["angle_increment"], params["mount_x"],
-                    params["mount_y"], params["mount_yaw"], params["max_range"])
 
 
 class WallHistogram:

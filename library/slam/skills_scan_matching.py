@@ -28,13 +28,14 @@ and takes the next update as a first one.
 The first update after a reset takes the odometry pose as it is and the scan as the keyframe;
 its mse and matched_fraction are NaN (no match). mse is NaN without pairs, matched_fraction
 NaN without scan points. Meant to run at a fraction of the network rate (`every: N`): the
-odometry increment covers however long the module slept. Buffers are preallocated to the
-beam count; the k-d tree (`scipy.spatial.cKDTree`) is rebuilt only with the keyframe. Its
-query results and the gathering of paired points are the per-cycle temporaries left (scipy has
-no `out=`); the C++ counterpart allocates nothing.
+odometry increment covers however long the module slept. It computes on preallocated lists
+(no numpy): the nearest keyframe point of a scan point is looked up in a hash of cells as wide
+as max_pair_distance (`point_hash`, rebuilt only with the keyframe; a nearest point beyond
+that reach is dropped whichever it is), the alignment sums left to right as the C++ counterpart
+does (`paired_alignment`). The C++ counterpart searches a k-d tree and allocates nothing.
 
->>> angles = np.radians(np.arange(2.5, 360.0, 5.0))
->>> room = np.minimum(2.0 / np.abs(np.cos(angles)), 1.5 / np.abs(np.sin(angles)))
+>>> angles = [math.radians(2.5 + 5.0 * j) for j in range(72)]
+>>> room = [min(2.0 / abs(math.cos(a)), 1.5 / abs(math.sin(a))) for a in angles]
 >>> matcher = ScanMatcher({"beams": 72, "first_angle": angles[0],
 ...                        "angle_increment": math.radians(5.0)})
 >>> out = [0.0] * 5
@@ -49,19 +50,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
-from typing import TYPE_CHECKING
 
-import numpy as np
-
-from ib2c.library.localization.skills_features import FEATURE_SCAN_PARAMS, ScanPoints, _whole
+from ib2c.library.localization.scan_points import FEATURE_SCAN_PARAMS, ScanPoints, _whole
 from ib2c.library.registry import register
 from ib2c.library.sensing.skills_scan import BEAMS, RANGES_DOC
 from ib2c.library.signature import Param, Port, Signature, SkillKind
 from ib2c.library.skill import Module
-from ib2c.library.slam.icp import planar_alignment
-
-if TYPE_CHECKING:
-    from scipy.spatial import cKDTree
+from ib2c.library.slam.paired_alignment import paired_alignment
+from ib2c.library.slam.point_hash import PointHash
 
 _MODULE = "ib2c.library.slam.skills_scan_matching"
 _HEADER = "ib2c/skills/scan_matching.hpp"
@@ -119,19 +115,18 @@ class ScanMatcher(Module):
         cpp_class="ib2c::skills::ScanMatcherModule",
     )
 
+    numpy_ports = False
+
     def __init__(self, params: Mapping[str, float]) -> None:
         assert self.signature is not None
         count = int(params["beams"])
         self._points = ScanPoints(count)
-        self._body = np.zeros((2, count))
-        self._placed = np.zeros((2, count))
-        self._moved = np.zeros((count, 2))
-        self._key = np.zeros((count, 2))
-        self._model = np.zeros((2, count))
-        self._squared = np.zeros(count)
-        self._paired = np.zeros(count, dtype=bool)
-        self._nearest = np.zeros(count, dtype=np.intp)
-        self._tree: cKDTree | None = None
+        self._body_x, self._body_y = [0.0] * count, [0.0] * count
+        self._placed_x, self._placed_y = [0.0] * count, [0.0] * count
+        self._key_x, self._key_y = [0.0] * count, [0.0] * count
+        self._nearest = [0] * count
+        self._paired = [False] * count
+        self._hash = PointHash()
         super().__init__({**self.signature.param_defaults(), **params})
 
     def reset(self) -> None:
@@ -141,7 +136,6 @@ class ScanMatcher(Module):
         self._odometry = (0.0, 0.0, 0.0)
         self._key_pose = (0.0, 0.0, 0.0)
         self.keyframe_size = 0
-        self._tree = None
 
     def step(self, inputs: Sequence, dt: float, outputs: MutableSequence[float]) -> None:
         """Write (x [m], y [m], theta [rad], mse [m²], matched_fraction [1])."""
@@ -151,8 +145,8 @@ class ScanMatcher(Module):
         count = 0
         for index in range(points.count):
             if points.valid[index]:
-                self._body[0, count] = points.x[index]
-                self._body[1, count] = points.y[index]
+                self._body_x[count] = points.x[index]
+                self._body_y[count] = points.y[index]
                 count += 1
         odometry = (float(inputs[1]), float(inputs[2]), float(inputs[3]))
         mse = fraction = math.nan
@@ -189,51 +183,52 @@ class ScanMatcher(Module):
 
     def _pair(self, count: int, angle: float, shift_x: float, shift_y: float) -> tuple[int, float]:
         """Pair the placed points moved by (angle, shift) with the keyframe; (pairs, MSE)."""
-        assert self._tree is not None
         c, s = math.cos(angle), math.sin(angle)
-        px, py = self._placed[0, :count], self._placed[1, :count]
-        moved = self._moved[:count]
-        moved[:, 0] = c * px - s * py + shift_x
-        moved[:, 1] = s * px + c * py + shift_y
-        neighbours = min(2, self.keyframe_size)
-        distance, index = self._tree.query(moved, k=neighbours)
-        nearest = self._nearest[:count]
-        if neighbours == 1:
-            nearest[:] = index
-        else:
-            nearest[:] = index[:, 0]
-            # of two equally near keyframe points the lower index, as in C++
-            tie = (distance[:, 1] == distance[:, 0]) & (index[:, 1] < index[:, 0])
-            np.copyto(nearest, index[:, 1], where=tie)
-        squared, paired = self._squared[:count], self._paired[:count]
-        np.subtract(self._key[nearest, 0], moved[:, 0], out=moved[:, 0])
-        np.subtract(self._key[nearest, 1], moved[:, 1], out=moved[:, 1])
-        np.einsum("ij,ij->i", moved, moved, out=squared)
+        placed_x, placed_y = self._placed_x, self._placed_y
+        key_x, key_y = self._key_x, self._key_y
+        nearest_of, nearest, paired = self._hash.nearest, self._nearest, self._paired
         limit = self.params["max_pair_distance"]
-        np.less_equal(squared, limit * limit, out=paired)
-        pairs = int(paired.sum())
-        return pairs, float(squared[paired].sum()) / pairs if pairs else math.nan
+        limit = limit * limit
+        pairs, total = 0, 0.0
+        for i in range(count):
+            px, py = placed_x[i], placed_y[i]
+            mx = c * px - s * py + shift_x
+            my = s * px + c * py + shift_y
+            k = nearest_of(mx, my)
+            nearest[i] = k
+            if k < 0:
+                paired[i] = False
+                continue
+            ex, ey = key_x[k] - mx, key_y[k] - my
+            squared = ex * ex + ey * ey
+            paired[i] = squared <= limit
+            if paired[i]:
+                total += squared
+                pairs += 1
+        return pairs, total / pairs if pairs else math.nan
 
     def _align(self, predicted: tuple[float, float, float], count: int
                ) -> tuple[tuple[float, float, float], int, float]:
         """ICP of the scan placed by `predicted` on the keyframe; (pose, pairs, MSE)."""
         if count == 0 or self.keyframe_size == 0:
             return predicted, 0, math.nan
+        if self._hash.reach != self.params["max_pair_distance"]:
+            self._hash.build(self._key_x, self._key_y, self.keyframe_size,
+                             self.params["max_pair_distance"])
         x, y, theta = predicted
         c, s = math.cos(theta), math.sin(theta)
-        bx, by = self._body[0, :count], self._body[1, :count]
-        self._placed[0, :count] = c * bx - s * by + x
-        self._placed[1, :count] = s * bx + c * by + y
+        for i in range(count):
+            bx, by = self._body_x[i], self._body_y[i]
+            self._placed_x[i] = c * bx - s * by + x
+            self._placed_y[i] = s * bx + c * by + y
         angle = shift_x = shift_y = 0.0
         pairs, mse = self._pair(count, angle, shift_x, shift_y)
         cap = _whole(self.params["iterations"], 0, MAX_ITERATIONS)
         done = 0
         while pairs >= MIN_PAIRS and not mse <= self.params["mse_threshold"] and done < cap:
-            paired = self._paired[:count]
-            chosen = self._nearest[:count][paired]
-            angle, shift_x, shift_y = planar_alignment(
-                self._key[chosen, 0], self._key[chosen, 1],
-                self._placed[0, :count][paired], self._placed[1, :count][paired])
+            angle, shift_x, shift_y = paired_alignment(
+                self._key_x, self._key_y, self._placed_x, self._placed_y, self._nearest,
+                self._paired, count)
             done += 1
             pairs, mse = self._pair(count, angle, shift_x, shift_y)
         c, s = math.cos(angle), math.sin(angle)
@@ -248,11 +243,10 @@ class ScanMatcher(Module):
                 and not abs(theta - key_theta) > p["keyframe_angle"]):
             return
         c, s = math.cos(theta), math.sin(theta)
-        bx, by = self._body[0, :count], self._body[1, :count]
-        self._key[:count, 0] = c * bx - s * by + x
-        self._key[:count, 1] = s * bx + c * by + y
+        for i in range(count):
+            bx, by = self._body_x[i], self._body_y[i]
+            self._key_x[i] = c * bx - s * by + x
+            self._key_y[i] = s * bx + c * by + y
         self.keyframe_size = count
         self._key_pose = self._pose
-        from scipy.spatial import cKDTree
-
-        self._tree = cKDTree(self._key[:count]) if count else None
+        self._hash.build(self._key_x, self._key_y, count, p["max_pair_distance"])
