@@ -103,3 +103,37 @@ def test_generated_python_controller_imports_nothing_heavy(tmp_path, example):
     skills = re.findall(r"^from ib2c\.library\.([\w.]+) import", path.read_text(), re.MULTILINE)
     arrays = [m for m in skills if m.startswith(ARRAY_SKILL_MODULES)]
     assert loaded & set(HEAVY) == ({"numpy"} if arrays else set()), (arrays, skills)
+
+
+# The examples whose controllers compute on lists only, run with numpy unimportable: a skill
+# that imported it when first stepped, planning or choosing (not at the module's import) fails.
+LIST_ONLY = ("05_flagship_explorer", "06_mapping_explorer", "07_scan_matching",
+             "08_planned_explorer", "19_explorer")
+_RUN_WITHOUT_NUMPY = """
+import random, sys
+for name in {heavy!r}:
+    sys.modules[name] = None
+import {module} as controller
+rng = random.Random(5)
+machine = controller.Controller()
+for cycle in range(120):
+    # ranges of a room 1-3 m around, some without echo; odometry-like scalars near 0
+    machine.step_values([rng.choice([rng.uniform(0.3, 3.0), float("inf")])
+                         if name.startswith("laser") else rng.uniform(-0.05, 0.05)
+                         for name in controller.INPUT_COLUMNS])
+print(len(machine.row()))
+"""
+
+
+@pytest.mark.parametrize("example", LIST_ONLY)
+def test_list_only_controllers_run_without_numpy(tmp_path, example):
+    from ib2c.cli.main import main
+
+    assert main(["generate", str(ROOT / "examples" / example / "network.yaml"), "--lang",
+                 "python", "-o", str(tmp_path), "-q"]) == 0
+    (path,) = tmp_path.glob("*.py")
+    result = subprocess.run(
+        [sys.executable, "-c", _RUN_WITHOUT_NUMPY.format(heavy=HEAVY, module=path.stem)],
+        cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert int(result.stdout) > 0

@@ -37,20 +37,22 @@ class ScanCounts:
         hits: beams ending in each cell with an echo, in this scan.
         misses: beams crossing each cell without ending there with an echo.
         touched: the cells counted in this scan, first-touch order; `touched_count` are valid.
+        marked: 1 for every cell in `touched`.
     """
 
     def __init__(self, cells: int) -> None:
         self.hits = [0] * cells
         self.misses = [0] * cells
         self.touched = [0] * cells
+        self.marked = bytearray(cells)
         self.touched_count = 0
 
     def clear(self) -> None:
         """Zero the counts of the touched cells and forget them (the next scan starts)."""
-        hits, misses, touched = self.hits, self.misses, self.touched
+        hits, misses, touched, marked = self.hits, self.misses, self.touched, self.marked
         for n in range(self.touched_count):
             cell = touched[n]
-            hits[cell] = misses[cell] = 0
+            hits[cell] = misses[cell] = marked[cell] = 0
         self.touched_count = 0
 
     def add_ray(self, ray: int, u0x: float, u0y: float, dx: float, dy: float, columns: int,
@@ -67,7 +69,8 @@ class ScanCounts:
             rows: cells along y.
             echo: whether the ray ends on an obstacle (its last cell a hit) or is open.
         """
-        hits, misses, touched = self.hits, self.misses, self.touched
+        misses, touched, marked = self.misses, self.touched, self.marked
+        count = self.touched_count
         floor = math.floor
         first_x, first_y = floor(u0x), floor(u0y)
         count_x = abs(floor(u0x + dx) - first_x)
@@ -81,36 +84,46 @@ class ScanCounts:
         next_y = (line_y - u0y) / dy if count_y else 0.0
         key_x, key_y = base + next_x, base + next_y
         t = 0.0
+        # every piece but the last ends at a crossing: a miss, if it is not degenerate
         while True:
-            more_x, more_y = mx < count_x, my < count_y
-            if more_x and (not more_y or key_x <= key_y):
+            if mx < count_x and (my >= count_y or key_x <= key_y):
                 following = next_x
                 mx += 1
                 if mx < count_x:
                     next_x = (line_x + step_x * mx - u0x) / dx
                     key_x = base + next_x
-            elif more_y:
+            elif my < count_y:
                 following = next_y
                 my += 1
                 if my < count_y:
                     next_y = (line_y + step_y * my - u0y) / dy
                     key_y = base + next_y
             else:
-                following = 1.0
-            last = not (more_x or more_y)
-            if following - t > DEGENERATE or last:
+                break
+            if following - t > DEGENERATE:
                 middle = 0.5 * (t + following)
                 i = floor(u0x + middle * dx)
                 k = floor(u0y + middle * dy)
                 if 0 <= i < columns and 0 <= k < rows:
                     cell = k * columns + i
-                    if not (hits[cell] or misses[cell]):
-                        touched[self.touched_count] = cell
-                        self.touched_count += 1
-                    if last and echo:
-                        hits[cell] += 1
-                    else:
-                        misses[cell] += 1
-            if last:
-                return
+                    if not marked[cell]:
+                        marked[cell] = 1
+                        touched[count] = cell
+                        count += 1
+                    misses[cell] += 1
             t = following
+        # the last piece, up to t = 1, is kept however short it is
+        middle = 0.5 * (t + 1.0)
+        i = floor(u0x + middle * dx)
+        k = floor(u0y + middle * dy)
+        if 0 <= i < columns and 0 <= k < rows:
+            cell = k * columns + i
+            if not marked[cell]:
+                marked[cell] = 1
+                touched[count] = cell
+                count += 1
+            if echo:
+                self.hits[cell] += 1
+            else:
+                misses[cell] += 1
+        self.touched_count = count

@@ -171,23 +171,27 @@ class OccupancyGridSkill(Module):
         hit_log_odds, miss_log_odds = p["hit_log_odds"], p["miss_log_odds"]
         lowest, highest = p["lowest_log_odds"], p["highest_log_odds"]
         log_odds, probability, observed = self._log_odds, self._probability, self._observed
-        hits, misses, touched = scan.hits, scan.misses, scan.touched
+        hits, misses, touched, marked = scan.hits, scan.misses, scan.touched, scan.marked
         exp = math.exp
         for n in range(scan.touched_count):
             cell = touched[n]
             # L + h·l_occ + m·l_free in this order, then clamped
-            value = log_odds[cell] + hits[cell] * hit_log_odds
+            before = log_odds[cell]
+            value = before + hits[cell] * hit_log_odds
             value = value + misses[cell] * miss_log_odds
+            hits[cell] = misses[cell] = marked[cell] = 0
             if value < lowest:
                 value = lowest
             if value > highest:
                 value = highest
-            log_odds[cell] = value
-            probability[cell] = 1.0 - 1.0 / (1.0 + exp(value))
+            if value != before or not observed[cell]:
+                # a cell held at a clamp keeps its probability: no exponential for it
+                log_odds[cell] = value
+                probability[cell] = 1.0 - 1.0 / (1.0 + exp(value))
             if not observed[cell]:
                 observed[cell] = True
                 self._observed_count += 1
-        scan.clear()
+        scan.touched_count = 0
 
     def log_odds(self) -> NDArray[np.float64]:
         """The clamped log-odds of every cell, (rows, columns) [1] (a copy)."""

@@ -41,9 +41,15 @@ def block_cells(probability: Sequence[float], threshold: float, unknown_blocked:
         unknown_blocked: whether a cell never observed (0.5 or NaN) is an obstacle too.
         out: one flag per cell.
     """
-    for cell, value in enumerate(probability):
-        unknown = not (value < UNKNOWN or value > UNKNOWN)
-        out[cell] = 1 if value > threshold or (unknown_blocked and unknown) else 0
+    # the comparisons run over the whole grid in C: value > threshold as threshold < value
+    out[:] = bytes(map(threshold.__lt__, probability))
+    if unknown_blocked:
+        # neither below nor above 0.5 (exactly unknown, or NaN); a byte per cell as integers
+        cells = len(out)
+        below = int.from_bytes(bytes(map(UNKNOWN.__gt__, probability)), "little")
+        above = int.from_bytes(bytes(map(UNKNOWN.__lt__, probability)), "little")
+        unknown = (below | above) ^ int.from_bytes(b"\x01" * cells, "little")
+        out[:] = (int.from_bytes(out, "little") | unknown).to_bytes(cells, "little")
 
 
 def grow_cells(obstacles: bytearray, columns: int, rows: int, radius: float,

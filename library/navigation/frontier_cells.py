@@ -99,18 +99,25 @@ class FrontierChoice:
 
     def _classify(self, probability: Sequence[float], params: Mapping[str, float],
                   resolution: float) -> None:
-        free, obstacles = self._free, self._obstacles
-        passable, clear = self._passable, self._clear
+        cells = len(self._free)
         low, high = params["free_threshold"], params["occupied_threshold"]
-        for cell, value in enumerate(probability):
-            free[cell] = 1 if value < low else 0
-            obstacles[cell] = 1 if value > high else 0
+        # the comparisons run over the whole grid in C: value < low as low > value (False for
+        # NaN, as the C++ comparison), value > high as high < value
+        free = self._free
+        free[:] = bytes(map(low.__gt__, probability))
+        obstacles = self._obstacles
+        obstacles[:] = bytes(map(high.__lt__, probability))
         columns, rows = self.columns, self.rows
+        passable, clear = self._passable, self._clear
         grow_cells(obstacles, columns, rows, params["robot_radius"], resolution, passable)
         grow_cells(obstacles, columns, rows, params["clearance"], resolution, clear)
-        for cell in range(len(free)):
-            passable[cell] = 1 if free[cell] and not passable[cell] else 0
-            clear[cell] = 1 if free[cell] and not clear[cell] else 0
+        # free and not grown, a byte per cell: the grids as integers, one AND-NOT each
+        ones = int.from_bytes(b"\x01" * cells, "little")
+        free_bits = int.from_bytes(free, "little")
+        passable[:] = (free_bits & (int.from_bytes(passable, "little") ^ ones)).to_bytes(
+            cells, "little")
+        clear[:] = (free_bits & (int.from_bytes(clear, "little") ^ ones)).to_bytes(
+            cells, "little")
         radius = params["robot_radius"]
         self._resolution_squared = resolution * resolution
         self._radius_squared = radius * radius
