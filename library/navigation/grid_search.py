@@ -184,7 +184,7 @@ def framed_wavefront(wall: list[bool], width: int, start: tuple[int, int],
         for step, (side, other) in zip(steps, sides, strict=True):
             if numbers[cell + step] != below:
                 continue
-            if side and (numbers[cell + side] < 0 or numbers[cell + other] < 0):
+            if side and numbers[cell + side] < 0 and numbers[cell + other] < 0:
                 continue
             cell += step
             break
