@@ -15,8 +15,8 @@ flood stops there: a frontier near the robot costs only the cells nearer than it
 ...           "clearance": 0.0, "min_unknown": 2, "visited_radius": 0.5}
 >>> choice.choose(grid, (1, 0), params, (0.0, 0.0, 1.0), [])
 (1, 2)
->>> choice.choose(grid, (1, 0), params, (0.0, 0.0, 1.0), [(2.5, 1.5)])
-(0, 2)
+>>> choice.choose(grid, (1, 0), params, (0.0, 0.0, 1.0), [(2.5, 1.5)])  # SE before NE
+(2, 2)
 """
 
 from __future__ import annotations
