@@ -8,13 +8,13 @@ from bench import bench_imports, bench_pure_bounds, bench_skill_cycles
 
 
 def test_import_rows_name_what_loads_numpy(capsys) -> None:
-    assert bench_imports.main(["--runs", "1", "--examples", "01", "05", "06"]) == 0
+    assert bench_imports.main(["--runs", "1", "--examples", "01", "05", "06", "09"]) == 0
     rows = {line.split()[0]: line for line in capsys.readouterr().out.splitlines()
             if line.split()[1:2] == ["now"]}
     assert rows["01_turn_and_stop"].split()[-2:] == ["-", "-"]
     assert rows["05_flagship_explorer"].split()[-2:] == ["-", "-"]  # no numpy, no importer
-    assert "numpy" in rows["06_mapping_explorer"] and "mapping.skills_occupancy" in rows[
-        "06_mapping_explorer"]
+    assert rows["06_mapping_explorer"].split()[-2:] == ["-", "-"]  # the grid skills on lists
+    assert "numpy" in rows["09_fastslam"] and "slam.skills_fastslam" in rows["09_fastslam"]
 
 
 def test_a_ray_along_x_visits_the_cells_up_to_its_reach() -> None:
