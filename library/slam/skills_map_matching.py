@@ -60,7 +60,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
 
-from ib2c.library.localization.skills_features import FEATURE_SCAN_PARAMS, ScanPoints, _whole
+from ib2c.library.localization.scan_points import FEATURE_SCAN_PARAMS, ScanPoints, _whole
 from ib2c.library.mapping.grid_signature import GRID_PARAMS, GRID_SIZES
 from ib2c.library.registry import register
 from ib2c.library.sensing.skills_scan import BEAMS, RANGES_DOC
@@ -140,6 +140,8 @@ class MapMatcher(Module):
         cpp_header=_HEADER,
         cpp_class="ib2c::skills::MapMatcherModule",
     )
+
+    numpy_ports = False
 
     def __init__(self, params: Mapping[str, float]) -> None:
         assert self.signature is not None
