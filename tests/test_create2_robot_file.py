@@ -30,9 +30,9 @@ def test_the_example_is_the_create2_of_the_spec():
 
 
 def test_sensors_the_create2_does_not_have_are_named():
-    found = problems("sensors:\n  front: {type: sonar}\n  hit: {type: bumper}\n"
+    found = problems("sensors:\n  ranger: {type: sonar}\n  hit: {type: bumper}\n"
                      "create2: {}\n")
-    assert found[0] == (5, "sensor `front`: a Create 2 has no sonar on its Open Interface")
+    assert found[0] == (5, "sensor `ranger`: a Create 2 has no sonar on its Open Interface")
     assert found[1] == (6, "bumper `hit` reads no Create 2 signal")
     assert len(found) == 2
 
