@@ -1,10 +1,11 @@
 # expect: clean
 # The explorer: a robot put into a building it has no map of, with no goals and no access to its
-# true pose. It localizes by an EKF of wheel odometry, gyro and compass with a position fix from
-# matching each scan against a map of the scans before it (book §6.2.2), maps the building as an
-# occupancy grid (book §5.2) from that estimate, chooses where to go by points of interest on
-# the grid (book §7.2.5, Algorithm 7.11: the nearest frontier between explored and unexplored
-# cells, found by flooding the explored free cells, §7.2.2), plans its way there by A* (§7.1.1)
+# true pose. It localizes by an EKF of wheel odometry, gyro and compass (a scan-to-map position
+# fix, `slam.map_matcher`, is measured in the README: it helps worn odometry only), maps the
+# building as an occupancy grid (book §5.2) from that estimate, chooses where to go by points
+# of interest on the grid (book §7.2.5, Algorithm 7.11: the nearest frontier between explored
+# and unexplored cells, found by flooding the explored free cells, §7.2.2), plans its way there
+# by A* (§7.1.1)
 # and follows the plan with the Ljapunov-stable path tracker (§7.3). Turning towards the plan,
 # side clearance keeping, obstacle avoidance and safety stay reactive and fuse with the tracker
 # per degree of freedom. When no reachable frontier is
@@ -66,8 +67,9 @@ sensing:
     skill: sensing.clearance_fusion
     inputs: {first: laser_sectors.sectors, second: sonar_sectors.sectors}
 
-  # ---- localization: an EKF of wheel odometry, gyro and compass, corrected by scan-to-map
-  # matching (see the README: ICP against keyframe scans, as in 07, made the pose worse)
+  # ---- localization: an EKF of wheel odometry, gyro and compass --------------------------
+  # (scan-to-map fixes from `slam.map_matcher` help only worn odometry, ICP against keyframe
+  # scans as in 07 made the pose worse: see the README)
   left_wheel:
     skill: sensing.encoder_speed
     inputs:
@@ -90,29 +92,9 @@ sensing:
     params: {declination: robot.sensors.compass.declination,
              hard_iron_x: "robot.sensors.compass.hard_iron[0]",
              hard_iron_y: "robot.sensors.compass.hard_iron[1]"}
-  scan_fix:                    # each scan matched against the map of the scans before it, from
-    skill: slam.map_matcher    # the EKF's last estimate (NaN before its first: no match yet)
-    inputs: {ranges: laser, x: {from: pose.x, delay: 1, init: .nan},
-             y: {from: pose.y, delay: 1, init: .nan},
-             theta: {from: pose.theta, delay: 1, init: .nan},
-             v: wheel_odometry.v, omega: gyro}
-    params:
-      first_angle: -robot.sensors.laser.field_of_view / 2
-      angle_increment: robot.sensors.laser.field_of_view / (robot.sensors.laser.beams - 1)
-      mount_x: robot.sensors.laser.pose[0]
-      mount_y: robot.sensors.laser.pose[1]
-      mount_yaw: robot.sensors.laser.pose[2]
-      max_range: robot.sensors.laser.max_range
-      period: 5                # cycles: the laser scans at 10 Hz, the network runs at 50 Hz
-      columns: 200
-      rows: 150
-      resolution: 0.05
-      origin_x: -0.25
-      origin_y: -0.25
-  pose:                        # odometry, gyro, compass and the scan fix in an EKF (book §4.7)
+  pose:                        # odometry, gyro and compass in an EKF (book §4.7)
     skill: localization.ekf
     inputs: {v: wheel_odometry.v, omega: gyro, heading: heading_fix.heading,
-             fix_x: scan_fix.x, fix_y: scan_fix.y, fix_sigma: scan_fix.sigma,
              start_x: start_x, start_y: start_y, start_theta: start_theta}
     params: {turn_rate_sigma: 0.01, heading_sigma: 0.02,
              initial_position_sigma: 0.05, initial_heading_sigma: 0.05,
