@@ -14,7 +14,7 @@ def test_import_rows_name_what_loads_numpy(capsys) -> None:
     assert rows["01_turn_and_stop"].split()[-2:] == ["-", "-"]
     assert rows["05_flagship_explorer"].split()[-2:] == ["-", "-"]  # no numpy, no importer
     assert rows["06_mapping_explorer"].split()[-2:] == ["-", "-"]  # the grid skills on lists
-    assert "numpy" in rows["09_fastslam"] and "slam.skills_fastslam" in rows["09_fastslam"]
+    assert rows["09_fastslam"].split()[-2:] == ["-", "-"]  # FastSLAM on lists
 
 
 def test_a_ray_along_x_visits_the_cells_up_to_its_reach() -> None:

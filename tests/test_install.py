@@ -75,14 +75,13 @@ def test_sim_without_the_extra_names_it():
 
 
 # Library modules whose per-cycle path computes on numpy arrays: the general filters' matrices,
-# FastSLAM's particle sets, scan correlation, the potential field, and the car drives' module
-# (example 16), which imports numpy. Every other skill module a controller imports (the scan
-# clearances, the pose EKF, the occupancy grid and sector map, the grid planner, the frontier
-# explorer, the scan matcher, the other kinematics, scalar sensing, the path tracker) must
-# leave numpy unloaded.
-ARRAY_SKILL_MODULES = ("localization.skills_filters", "slam.skills_fastslam",
-                       "slam.skills_scan_correlation", "navigation.skills_field",
-                       "kinematics.skills_car")
+# scan correlation, the potential field, and the car drives' module (example 16), which
+# imports numpy. Every other skill module a controller imports (the scan clearances, the pose
+# EKF, the occupancy grid and sector map, the grid planner, the frontier explorer, the scan
+# matcher, FastSLAM, the other kinematics, scalar sensing, the path tracker) must leave numpy
+# unloaded.
+ARRAY_SKILL_MODULES = ("localization.skills_filters", "slam.skills_scan_correlation",
+                       "navigation.skills_field", "kinematics.skills_car")
 EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("*/network.yaml"))
 
 
@@ -108,7 +107,7 @@ def test_generated_python_controller_imports_nothing_heavy(tmp_path, example):
 # The examples whose controllers compute on lists only, run with numpy unimportable: a skill
 # that imported it when first stepped, planning or choosing (not at the module's import) fails.
 LIST_ONLY = ("05_flagship_explorer", "06_mapping_explorer", "07_scan_matching",
-             "08_planned_explorer", "19_explorer")
+             "08_planned_explorer", "09_fastslam", "19_explorer")
 _RUN_WITHOUT_NUMPY = """
 import random, sys
 for name in {heavy!r}:

@@ -14,6 +14,12 @@ True
 >>> u = counter_uniform(7, 3, np.arange(4, dtype=np.uint64), 0)
 >>> bool(np.all((u > 0.0) & (u < 1.0)))
 True
+
+The integer forms of one particle's draws (`splitmix64_int`, `counter_uniform_of`) live in
+the numpy-free `counter_draws` and are re-exported here; they give the arrays' numbers:
+
+>>> counter_uniform_of(7, 3, 2, 0) == float(u[2])
+True
 """
 
 from __future__ import annotations
@@ -24,14 +30,17 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from ib2c.library.slam.counter_draws import MASK as MASK
+from ib2c.library.slam.counter_draws import UNIT as UNIT
+from ib2c.library.slam.counter_draws import counter_uniform_of as counter_uniform_of
+from ib2c.library.slam.counter_draws import splitmix64_int as splitmix64_int
+from ib2c.library.slam.counter_draws import stream_key_int
+
 GOLDEN_GAMMA = np.uint64(0x9E3779B97F4A7C15)
 """The splitmix64 increment, 2⁶⁴/φ rounded to odd [1]."""
 _MIX_1 = np.uint64(0xBF58476D1CE4E5B9)
 _MIX_2 = np.uint64(0x94D049BB133111EB)
 _SHIFTS = (np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11))
-UNIT = 2.0 ** -53
-"""The spacing of the uniform draws [1]."""
-MASK = (1 << 64) - 1
 # 0-d arrays: numpy converts a scalar operand on every call, a 0-d array it takes as is
 _GAMMA, _MIX = np.array(GOLDEN_GAMMA), (np.array(_MIX_1), np.array(_MIX_2))
 _SHIFT = tuple(np.array(shift) for shift in _SHIFTS)
@@ -71,37 +80,15 @@ def splitmix64(values: NDArray[np.uint64], out: NDArray[np.uint64] | None = None
     return out
 
 
-def splitmix64_int(value: int) -> int:
-    """The splitmix64 finaliser of one integer, on Python ints (for scalar counters).
-
-    >>> splitmix64_int(0) == 0xE220A8397B1DCDAF
-    True
-    """
-    z = (value + 0x9E3779B97F4A7C15) & MASK
-    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
-    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
-    return z ^ (z >> 31)
-
-
 def stream_key(seed: int, step: int) -> np.uint64:
     """s(s(seed) ⊕ step), the part of the hash shared by every particle of one step."""
-    return np.uint64(_stream_key_int(seed, step))
-
-
-@functools.lru_cache(maxsize=1024)
-def _stream_key_int(seed: int, step: int) -> int:
-    """stream_key as a Python int, remembered.
-
-    The motion and the resampling of one filter step, and the next motion, hash the same
-    (seed, step).
-    """
-    return splitmix64_int(splitmix64_int(seed & MASK) ^ (step & MASK))
+    return np.uint64(stream_key_int(seed, step))
 
 
 @functools.lru_cache(maxsize=8)
 def _stream_key_array(seed: int, step: int) -> NDArray[np.uint64]:
     """stream_key as a read-only 0-d array, remembered."""
-    key = np.array(_stream_key_int(seed, step), dtype=np.uint64)
+    key = np.array(stream_key_int(seed, step), dtype=np.uint64)
     key.flags.writeable = False
     return key
 
@@ -113,21 +100,6 @@ def _pair_counters(j: int) -> tuple[NDArray[np.uint64], NDArray[np.uint64]]:
     for counter in counters:
         counter.flags.writeable = False
     return counters
-
-
-def counter_uniform_of(seed: int, step: int, particle: int, k: int) -> float:
-    """The uniform draw u ∈ (0, 1) of one particle's counters, on Python ints.
-
-    The same number as `counter_uniform` gives for that particle, without the numpy calls
-    of an array of one.
-
-    >>> draws = counter_uniform(7, 3, np.arange(4, dtype=np.uint64), 0)
-    >>> counter_uniform_of(7, 3, 2, 0) == float(draws[2])
-    True
-    """
-    h = splitmix64_int(splitmix64_int(_stream_key_int(seed, step) ^ (particle & MASK))
-                       ^ (k & MASK))
-    return (float(h >> 11) + 0.5) * UNIT
 
 
 def counter_uniform(seed: int, step: int, particles: NDArray[np.uint64], k: int,
@@ -239,7 +211,7 @@ def counter_normals_of_steps(seed: int, first_step: int, particles: NDArray[np.u
     True
     """
     for offset in range(len(keys)):
-        keys[offset, 0] = _stream_key_int(seed, first_step + offset)
+        keys[offset, 0] = stream_key_int(seed, first_step + offset)
     return _box_muller(keys, particles, j, out, scratch, work, spare)
 
 

@@ -5,7 +5,7 @@ Each cycle of `slam.fastslam`:
 1. on the first cycle after a reset every particle is put at (start_x, start_y, start_theta)
    without landmarks;
 2. the particles are moved by the velocity motion model with (v, omega) over the module's dt,
-   the noise drawn from the counter-based generator of `counter_noise` at the current step
+   the noise drawn from the counter-based generator of `counter_draws` at the current step
    (a non-finite v or omega holds the poses; the step counter advances either way);
 3. every observation j with a finite range ≥ 0 and a finite bearing is fused in order: with
    `association` 0 the landmark is ids[j] (a finite whole number in [0, landmarks), others
@@ -16,17 +16,20 @@ Each cycle of `slam.fastslam`:
    while none has); under unknown association the landmarks of the heaviest particle (the
    first of equal weights) in slot order;
 5. resampling: with `resampling` 0 low-variance resampling when N_eff < particles/2, with 1
-   the rule of the book's example every cycle (`FastSlam.resample_book`).
+   the rule of the book's example every cycle (`ListFastSlam.resample_book`).
 
 Params are read every cycle (live tuning), the start pose on the first cycle after a reset.
-The C++ class `ib2c::skills::FastSlamModule` in `ib2c/skills/fastslam.hpp` repeats these
-operations and draws the same noise, so both give the same particles.
+The filter is `fastslam_lists.ListFastSlam`, plain Python lists with the operations of the
+C++ class `ib2c::skills::FastSlamModule` (`ib2c/skills/fastslam.hpp`) in their order, so both
+give the same particles and outputs to the last bit; the vector ports are lists in a
+generated controller (`numpy_ports` False) and the module imports no numpy. The numpy filter
+`fastslam.FastSlam` computes the same step to rounding.
 
 >>> slam = FastSlamSkill({"observations": 1, "particles": 4, "landmarks": 2,
 ...                       "speed_sigma": 0.0, "turn_rate_sigma": 0.0})
->>> out = [0.0, 0.0, 0.0, np.zeros(2), np.zeros(2), 0.0]
->>> slam.step([1.0, 0.0, np.array([5.0]), np.array([0.0]), np.array([1.0])], 1.0, out)
->>> out[0], out[3].tolist(), out[4].tolist(), out[5]
+>>> out = [0.0, 0.0, 0.0, [0.0, 0.0], [0.0, 0.0], 0.0]
+>>> slam.step([1.0, 0.0, [5.0], [0.0], [1.0]], 1.0, out)
+>>> out[0], out[3], out[4], out[5]
 (1.0, [nan, 6.0], [nan, 0.0], 4.0)
 """
 
@@ -35,12 +38,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, MutableSequence, Sequence
 
-import numpy as np
-
 from ib2c.library.registry import register
 from ib2c.library.signature import Param, Port, Signature, Size, SkillKind
 from ib2c.library.skill import Module
-from ib2c.library.slam.fastslam import FastSlam
+from ib2c.library.slam.fastslam_lists import LANDMARK_FIELDS, ListFastSlam
 
 _MODULE = "ib2c.library.slam.skills_fastslam"
 _HEADER = "ib2c/skills/fastslam.hpp"
@@ -62,6 +63,8 @@ def _landmark_index(value: float, slots: int) -> int:
 @register
 class FastSlamSkill(Module):
     """FastSLAM 1.0 with known or unknown association (see the module doc)."""
+
+    numpy_ports = False
 
     signature = Signature(
         name="slam.fastslam",
@@ -135,17 +138,13 @@ class FastSlamSkill(Module):
         missing = [z.name for z in self.signature.sizes if z.name not in merged]
         if missing:
             raise ValueError(f"slam.fastslam needs the sizes {missing}")
-        self._filter = FastSlam(int(merged["particles"]), int(merged["landmarks"]))
-        slots = self._filter.landmarks
-        self._seen_weight = np.zeros(slots)
-        self._unseen = np.zeros(slots, dtype=bool)
+        self._filter = ListFastSlam(int(merged["particles"]), int(merged["landmarks"]))
         count = int(merged["observations"])
-        self._distances = np.zeros(count)
-        self._bearings = np.zeros(count)
-        self._slots = np.zeros(count, dtype=np.intp)
-        self._taken = np.zeros(slots, dtype=bool)
-        self._masked = np.zeros((int(merged["particles"]), slots))
-        self._product = np.zeros_like(self._masked)
+        self._distances = [0.0] * count
+        self._bearings = [0.0] * count
+        self._slots = [0] * count
+        self._taken = bytearray(self._filter.landmarks)
+        self._none_taken = bytes(self._filter.landmarks)
         super().__init__(merged)
 
     def reset(self) -> None:
@@ -164,7 +163,7 @@ class FastSlamSkill(Module):
         if not self._started:
             slam.reset(params["start_x"], params["start_y"], params["start_theta"])
             self._started = True
-        v, omega = inputs[0], inputs[1]
+        v, omega = float(inputs[0]), float(inputs[1])
         if math.isfinite(v) and math.isfinite(omega):
             slam.predict(v, omega, dt)
         else:
@@ -199,7 +198,8 @@ class FastSlamSkill(Module):
         of one landmark are fused in their order.
         """
         slam, taken = self._filter, self._taken
-        taken.fill(False)
+        distances, bearing_list, slots = self._distances, self._bearings, self._slots
+        taken[:] = self._none_taken
         size = 0
         for j in range(len(ranges)):
             distance, bearing = float(ranges[j]), float(bearings[j])
@@ -207,41 +207,42 @@ class FastSlamSkill(Module):
             if not (0.0 <= distance < math.inf and math.isfinite(bearing)) or landmark < 0:
                 continue
             if taken[landmark]:
-                self._flush(size)
-                taken.fill(False)
+                slam.observe_many(distances, bearing_list, slots, size)
+                taken[:] = self._none_taken
                 size = 0
-            self._distances[size] = distance
-            self._bearings[size] = bearing
-            self._slots[size] = landmark
-            taken[landmark] = True
+            distances[size] = distance
+            bearing_list[size] = bearing
+            slots[size] = landmark
+            taken[landmark] = 1
             size += 1
-        self._flush(size)
-
-    def _flush(self, size: int) -> None:
-        """Fuse the first `size` collected observations as one batch."""
         if size:
-            self._filter.observe_many(self._distances[:size], self._bearings[:size],
-                                      self._slots[:size])
+            slam.observe_many(distances, bearing_list, slots, size)
 
-    def _write_map(self, unknown: bool, weights: np.ndarray, landmark_x: np.ndarray,
-                   landmark_y: np.ndarray) -> None:
+    def _write_map(self, unknown: bool, weights: Sequence[float],
+                   landmark_x: MutableSequence[float],
+                   landmark_y: MutableSequence[float]) -> None:
         """Fill the landmark outputs [m] from the normalised weights [1] (see the module doc)."""
         slam = self._filter
+        maps, seen = slam.maps, slam.seen
         if unknown:
-            heaviest = int(np.argmax(weights))
-            np.logical_not(slam.seen[heaviest], out=self._unseen)
-            landmark_x[:] = slam.means[heaviest, :, 0]
-            landmark_y[:] = slam.means[heaviest, :, 1]
-            np.copyto(landmark_x, math.nan, where=self._unseen)
-            np.copyto(landmark_y, math.nan, where=self._unseen)
+            heaviest = 0
+            for m in range(1, slam.particles):
+                if weights[m] > weights[heaviest]:
+                    heaviest = m
+            landmarks, known = maps[heaviest], seen[heaviest]
+            for k in range(slam.landmarks):
+                base = LANDMARK_FIELDS * k
+                landmark_x[k] = landmarks[base] if known[k] else math.nan
+                landmark_y[k] = landmarks[base + 1] if known[k] else math.nan
             return
-        masked, product = self._masked, self._product
-        np.multiply(slam.seen, weights[:, None], out=masked)
-        np.sum(masked, axis=0, out=self._seen_weight)
-        np.equal(self._seen_weight, 0.0, out=self._unseen)
-        for axis, target in ((0, landmark_x), (1, landmark_y)):
-            np.multiply(masked, slam.means[:, :, axis], out=product)
-            np.sum(product, axis=0, out=target)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                np.divide(target, self._seen_weight, out=target)
-            np.copyto(target, math.nan, where=self._unseen)
+        for k in range(slam.landmarks):
+            base = LANDMARK_FIELDS * k
+            weight = sx = sy = 0.0
+            for m in range(slam.particles):
+                if not seen[m][k]:
+                    continue
+                weight += weights[m]
+                sx += weights[m] * maps[m][base]
+                sy += weights[m] * maps[m][base + 1]
+            landmark_x[k] = math.nan if weight == 0.0 else sx / weight
+            landmark_y[k] = math.nan if weight == 0.0 else sy / weight
