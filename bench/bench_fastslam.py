@@ -1,4 +1,4 @@
-"""Time of one FastSLAM step: vectorised Python, a per-particle Python loop and the C++ header.
+"""Time of one FastSLAM step: vectorised Python, Python loops and the C++ header.
 
 Run `python -m bench.bench_fastslam [--particles 100 500] [--steps 40]`. One step is what the
 `slam.fastslam` skill does per cycle with known association: sample the motion of every
@@ -10,12 +10,15 @@ scripted drive (an arc through 20 landmarks, the 5 nearest observed with noise e
   the step's observations (`observe_many`, as the skill does for distinct landmarks);
 - **loop** — `LoopFastSlam` below, the same maths written particle by particle in plain
   Python (what FastSLAM looks like without vectorisation);
+- **lists** — `ib2c.library.slam.fastslam_lists.ListFastSlam`, the filter the `slam.fastslam`
+  skill runs: plain Python lists, the C++ header's operations in their order, so its final
+  estimate must equal the C++ one to the bit (printed in the second table);
 - **C++** — `ib2c/skills/fastslam.hpp`'s `FastSlam<double, M, 20>` in a g++ -O2 driver that
   times the same drive in a loop (no foreign-call overhead), the step's observations also as
   one batch (`observe_many`).
 
-Each contender gets the drive in its own form before the timing: lists for the loop, arrays
-for the vectorised code (the skill's input), text for the C++ driver. All three draw the same
+Each contender gets the drive in its own form before the timing: lists for the loops, arrays
+for the vectorised code, text for the C++ driver. All three draw the same
 counter-based noise, so their final estimates agree; the bench prints them as a check. The
 Python contenders are timed in five alternating passes with the garbage collector off, C++ in
 fifteen; the best pass counts. Exit status 0 always (a report, not a test).
@@ -37,6 +40,7 @@ import numpy as np
 
 from ib2c.library.slam.counter_noise import splitmix64_int
 from ib2c.library.slam.fastslam import FastSlam
+from ib2c.library.slam.fastslam_lists import ListFastSlam
 
 ROOT = Path(__file__).resolve().parent.parent
 LANDMARKS, OBSERVATIONS = 20, 5
@@ -218,6 +222,22 @@ def run_loop(particles: int, script: list[Step]) -> tuple[float, float, float]:
     return estimate
 
 
+# --- contender: lists (the skill's filter) ------------------------------------------------
+
+def run_lists(particles: int, script: list[Step]) -> tuple[float, float, float]:
+    """Run the drive through the library's ListFastSlam; the final estimate."""
+    slam = ListFastSlam(particles, LANDMARKS, **SIGMAS)
+    slam.reset()
+    for v, omega, ranges, bearings, ids in script:
+        slam.predict(v, omega, DT)
+        slam.observe_many(ranges, bearings, ids, OBSERVATIONS)
+        weights = slam.normalise()
+        estimate = slam.estimate(weights)
+        if slam.effective_particles(weights) < 0.5 * particles:
+            slam.resample_low_variance(weights)
+    return estimate
+
+
 # --- contender: C++ ----------------------------------------------------------------------
 
 _DRIVER = """
@@ -339,10 +359,12 @@ def main(argv: list[str] | None = None) -> int:
     print("| particles | loop ms | vectorised ms | C++ µs | loop : vectorised | "
           "vectorised : C++ | final x, y (vectorised; loop, C++ differences) |")
     print("|---:|---:|---:|---:|---:|---:|---|")
+    lists_rows = []
     for particles in args.particles:
-        (loop_time, loop), (vector_time, vector) = best_times(
+        (loop_time, loop), (vector_time, vector), (lists_time, lists) = best_times(
             [lambda p=particles: run_loop(p, script),
-             lambda p=particles: run_vectorised(p, rows)], args.passes)
+             lambda p=particles: run_vectorised(p, rows),
+             lambda p=particles: run_lists(p, script)], args.passes)
         cpp_ns, cpp_estimate = cpp[particles]
         loop_ms = 1e3 * loop_time / args.steps
         vector_ms = 1e3 * vector_time / args.steps
@@ -351,6 +373,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"| {particles} | {loop_ms:.2f} | {vector_ms:.3f} | {cpp_ns / 1e3:.1f} | "
               f"{loop_ms / vector_ms:.1f} | {vector_ms * 1e6 / cpp_ns:.1f} | "
               f"{vector[0]:.4f}, {vector[1]:.4f} ({gap_loop:.1e}; {gap_cpp:.1e}) |")
+        lists_ms = 1e3 * lists_time / args.steps
+        same = "yes" if lists == cpp_estimate else "no"
+        lists_rows.append(f"| {particles} | {lists_ms:.3f} | {vector_ms:.3f} | "
+                          f"{lists_ms / vector_ms:.1f} | {same} |")
+    print()
+    print("| particles | lists ms | vectorised ms | lists : vectorised | "
+          "lists' final estimate = C++'s to the bit |")
+    print("|---:|---:|---:|---:|---|")
+    print("\n".join(lists_rows))
     return 0
 
 

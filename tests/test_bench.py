@@ -36,12 +36,16 @@ def test_bench_fastslam_contenders_agree() -> None:
                             cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     rows = [line for line in result.stdout.splitlines() if line.startswith("| 20 |")]
-    assert len(rows) == 1
+    assert len(rows) == 2  # the contenders' table, then the list filter's
     fields = [f.strip() for f in rows[0].strip("|").split("|")]
     assert all(float(f) > 0 for f in fields[1:6]), rows[0]
     # the last column: "x, y (loop difference; C++ difference)"
     loop_gap, cpp_gap = fields[6].split("(")[1].rstrip(")").split(";")
     assert float(loop_gap) < 1e-9 and float(cpp_gap) < 1e-9, rows[0]
+    # the second table: the skill's list filter, its estimate the C++ one's to the bit
+    (lists,) = [line for line in result.stdout.splitlines()
+                if line.startswith("| 20 |") and line.endswith("| yes |")]
+    assert float(lists.split("|")[2]) > 0, lists
 
 def test_bench_occupancy_agrees_on_a_tiny_grid() -> None:
     result = subprocess.run([sys.executable, "-m", "bench.bench_occupancy", "--columns", "60",

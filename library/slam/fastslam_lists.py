@@ -188,7 +188,7 @@ class ListFastSlam:
                 ratio = speed / turn
                 xs[m] = xs[m] + (new_sin - old_sin) * ratio
                 ys[m] = ys[m] + (old_cos - new_cos) * ratio
-            theta = wrap(new_angle)
+            theta = new_angle if -PI < new_angle <= PI else wrap(new_angle)  # no call inside
             thetas[m] = theta
             # the wrap moves the angle by whole turns: its cos and sin stay those of new_angle
             heading_of[m], heading_cos[m], heading_sin[m] = theta, new_cos, new_sin
@@ -250,7 +250,9 @@ class ListFastSlam:
                 s22 = (t21 * h21 + t22 * h22) + bearing_variance
                 det = s11 * s22 - s12 * s12
                 e1 = distance - dist
-                e2 = wrap((bearings[j] + theta) - direction)
+                e2 = (bearings[j] + theta) - direction
+                if not -PI < e2 <= PI:
+                    e2 = wrap(e2)
                 # S⁻¹ (erratum 6.53: the inverse) and K = (HΣ)ᵀ S⁻¹
                 inverse = 1.0 / det if det else _reciprocal(det)
                 i11, i12, i22 = s22 * inverse, s12 * inverse, s11 * inverse
@@ -338,7 +340,9 @@ class ListFastSlam:
                 s22 = (t21 * h21 + t22 * h22) + bearing_variance
                 det = s11 * s22 - s12 * s12
                 e1 = distance - dist
-                e2 = wrap((bearing + theta) - direction)
+                e2 = (bearing + theta) - direction
+                if not -PI < e2 <= PI:
+                    e2 = wrap(e2)
                 inverse = 1.0 / det if det else _reciprocal(det)
                 i11, i12, i22 = s22 * inverse, s12 * inverse, s11 * inverse
                 w1 = i11 * e1 - i12 * e2

@@ -68,33 +68,6 @@ def sin_cos(x: float) -> tuple[float, float]:
     return -c, s
 
 
-def _atan_positive(x: float) -> float:
-    """The arctangent [rad] of a finite x ≥ 0, by fdlibm's reduction to |x| < 7/16."""
-    point = -1
-    if x >= 0.4375:
-        if x < 1.1875:
-            if x < 0.6875:
-                point = 0
-                x = (2.0 * x - 1.0) / (2.0 + x)
-            else:
-                point = 1
-                x = (x - 1.0) / (x + 1.0)
-        elif x < 2.4375:
-            point = 2
-            x = (x - 1.5) / (1.0 + 1.5 * x)
-        else:
-            point = 3
-            x = -1.0 / x
-    z = x * x
-    w = z * z
-    # odd and even terms of the polynomial in z = x², as fdlibm sums them
-    odd = z * (_A0 + w * (_A2 + w * (_A4 + w * (_A6 + w * (_A8 + w * _A10)))))
-    even = w * (_A1 + w * (_A3 + w * (_A5 + w * (_A7 + w * _A9))))
-    if point < 0:
-        return x - x * (odd + even)
-    return _ATAN_HIGH[point] - ((x * (odd + even) - _ATAN_LOW[point]) - x)
-
-
 def atan2(y: float, x: float) -> float:
     """The angle [rad] in [−π, π] of the point (x, y), as the header's `atan2` computes it.
 
@@ -104,6 +77,32 @@ def atan2(y: float, x: float) -> float:
     ax, ay = abs(x), abs(y)
     if not (ax > 0.0 and ay > 0.0 and ax < _INFINITY and ay < _INFINITY):
         return math.atan2(y, x)
-    z = _atan_positive(ay / ax)
-    angle = z if x > 0.0 else PI - (z - PI_LOW)
+    # atan(ay/ax) by fdlibm's reduction to |t| < 7/16 around atan(0.5), atan(1), atan(1.5), ∞
+    t = ay / ax
+    point = -1
+    if t >= 0.4375:
+        if t < 1.1875:
+            if t < 0.6875:
+                point = 0
+                t = (2.0 * t - 1.0) / (2.0 + t)
+            else:
+                point = 1
+                t = (t - 1.0) / (t + 1.0)
+        elif t < 2.4375:
+            point = 2
+            t = (t - 1.5) / (1.0 + 1.5 * t)
+        else:
+            point = 3
+            t = -1.0 / t
+    z = t * t
+    w = z * z
+    # odd and even terms of the polynomial in z = t², as fdlibm sums them
+    odd = z * (_A0 + w * (_A2 + w * (_A4 + w * (_A6 + w * (_A8 + w * _A10)))))
+    even = w * (_A1 + w * (_A3 + w * (_A5 + w * (_A7 + w * _A9))))
+    if point < 0:
+        angle = t - t * (odd + even)
+    else:
+        angle = _ATAN_HIGH[point] - ((t * (odd + even) - _ATAN_LOW[point]) - t)
+    if not x > 0.0:
+        angle = PI - (angle - PI_LOW)
     return angle if y > 0.0 else -angle
