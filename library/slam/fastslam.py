@@ -21,6 +21,11 @@ Corrected forms (catalogue ERRATA): the range row of the Jacobian is d/|d|, not 
 symmetric: a correction computes one off-diagonal term and stores it in both places.
 Weights are kept as logarithms, so a long run of unlikely observations cannot underflow.
 
+The skill `slam.fastslam` runs the list form `fastslam_lists.ListFastSlam`, which computes the
+C++ header's operations in their order (its particles are the C++ ones to the bit); this
+vectorised form sums, takes logarithms and divides in numpy's ways and agrees with both to
+rounding. It stays for batch use and the benchmark.
+
 Unknown association chooses, per particle, the seen landmark of largest likelihood; when that
 likelihood is below `new_landmark_likelihood` p₀ (or the particle has seen none) the
 observation starts a new landmark in the particle's first free slot and the weight is

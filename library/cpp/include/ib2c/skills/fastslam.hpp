@@ -1,9 +1,11 @@
 // FastSLAM 1.0 for a range-bearing sensor (book 6.3.2-6.3.5), header-only C++17.
 //
-// Mirrors ib2c.library.slam.fastslam (the filter) and ib2c.library.slam.skills_fastslam (the
-// network module slam.fastslam) operation for operation, particle by particle:
+// Mirrors ib2c.library.slam.fastslam_lists (the filter the Python skill runs: the same
+// operations in the same order, so the same bits) and ib2c.library.slam.skills_fastslam (the
+// network module slam.fastslam), particle by particle; the vectorised numpy filter
+// ib2c.library.slam.fastslam agrees to rounding:
 //   - noise: splitmix64 of (seed, step, particle, k) -> uniform (0, 1) -> Box-Muller, so the
-//     same seed gives the same particles as the vectorised Python filter;
+//     same seed gives the same particles in Python;
 //   - motion: velocity model, speed v + speed_sigma n and turn rate omega + turn_rate_sigma n',
 //     along the arc (a straight line below 1e-9 rad/s), heading wrapped into (-pi, pi];
 //   - first sighting: mu = s + r (cos, sin)(theta + b), Sigma = G R G^T (6.46-6.47), weight
