@@ -81,6 +81,80 @@ def _reciprocal(value: float) -> float:
     return 1.0 / value if value else math.copysign(_INFINITY, value)
 
 
+Innovation = tuple[float, float, float, float, float, float, float, float, float, float, float]
+"""HΣ (t11, t12, t21, t22), S⁻¹ (i11, i12, i22; its off-diagonal entries are −i12), ε (e1,
+e2), det S and εᵀS⁻¹ε of one observation against one landmark."""
+
+
+def innovation(landmarks: list[float], base: int, px: float, py: float, theta: float,
+               distance: float, bearing: float, along: float,
+               bearing_variance: float) -> Innovation:
+    """The innovation (6.48–6.53) of one observation against one landmark.
+
+    The header's `innovation` and `gain` in their order, but for the gain K itself, which
+    `correct` computes.
+
+    Args:
+        landmarks: a particle's map.
+        base: where the landmark's μx, μy, Σ₀₀, Σ₀₁, Σ₁₁ start in it.
+        px: x of the particle [m].
+        py: y of the particle [m].
+        theta: heading of the particle [rad].
+        distance: r, the measured range [m].
+        bearing: b, the measured bearing in the vehicle frame [rad].
+        along: σ₁², the range variance [m²].
+        bearing_variance: σ₂², the bearing variance [rad²].
+    """
+    a, b, c = landmarks[base + 2], landmarks[base + 3], landmarks[base + 4]
+    d1 = landmarks[base] - px
+    d2 = landmarks[base + 1] - py
+    direction = atan2(d2, d1)
+    # corrected Jacobian (erratum 6.50–6.51): range row d/|d|, bearing row (−d2, d1)/|d|²,
+    # through one division: 1/|d| = |d|/|d|²
+    q = d1 * d1 + d2 * d2
+    dist = math.sqrt(q)
+    inverse_q = 1.0 / q if q else _INFINITY  # q ≥ 0: a landmark at the pose
+    inverse_dist = dist * inverse_q
+    h11, h12 = d1 * inverse_dist, d2 * inverse_dist
+    h21, h22 = -(d2 * inverse_q), d1 * inverse_q
+    # T = HΣ, S = HΣHᵀ + R (6.52), Σ = [[a, b], [b, c]]
+    t11 = h11 * a + h12 * b
+    t12 = h11 * b + h12 * c
+    t21 = h21 * a + h22 * b
+    t22 = h21 * b + h22 * c
+    s11 = (t11 * h11 + t12 * h12) + along
+    s12 = t11 * h21 + t12 * h22
+    s22 = (t21 * h21 + t22 * h22) + bearing_variance
+    det = s11 * s22 - s12 * s12
+    e1 = distance - dist
+    e2 = (bearing + theta) - direction
+    if not -PI < e2 <= PI:
+        e2 = wrap(e2)
+    # S⁻¹ (erratum 6.53: the inverse)
+    inverse = 1.0 / det if det else _reciprocal(det)
+    i11, i12, i22 = s22 * inverse, s12 * inverse, s11 * inverse
+    w1 = i11 * e1 - i12 * e2
+    w2 = i22 * e2 - i12 * e1
+    return t11, t12, t21, t22, i11, i12, i22, e1, e2, det, e1 * w1 + e2 * w2
+
+
+def correct(landmarks: list[float], base: int, innovation: Innovation) -> None:
+    """μ + Kε and Σ − K(HΣ) of the landmark at landmarks[base:], K = (HΣ)ᵀ S⁻¹.
+
+    K(HΣ) = ΣHᵀS⁻¹HΣ is symmetric: one off-diagonal term is computed, for both places.
+    """
+    t11, t12, t21, t22, i11, i12, i22, e1, e2, _, _ = innovation
+    k11 = t11 * i11 - t21 * i12
+    k12 = t21 * i22 - t11 * i12
+    k21 = t12 * i11 - t22 * i12
+    k22 = t22 * i22 - t12 * i12
+    landmarks[base] = (k11 * e1 + k12 * e2) + landmarks[base]
+    landmarks[base + 1] = (k21 * e1 + k22 * e2) + landmarks[base + 1]
+    landmarks[base + 2] = landmarks[base + 2] - (k11 * t11 + k12 * t21)
+    landmarks[base + 3] = landmarks[base + 3] - (k11 * t12 + k12 * t22)
+    landmarks[base + 4] = landmarks[base + 4] - (k21 * t12 + k22 * t22)
+
+
 class ListFastSlam:
     """The particle set of FastSLAM 1.0 on preallocated lists (see the module doc).
 
@@ -227,48 +301,10 @@ class ListFastSlam:
                     self._initialise(landmarks, base, px, py, theta, distance, bearings[j])
                     seen[slot] = 1
                     continue
-                lx, ly = landmarks[base], landmarks[base + 1]
-                a, b, c = landmarks[base + 2], landmarks[base + 3], landmarks[base + 4]
-                d1 = lx - px
-                d2 = ly - py
-                direction = atan2(d2, d1)
-                # corrected Jacobian (erratum 6.50–6.51): range row d/|d|, bearing row
-                # (−d2, d1)/|d|², through one division: 1/|d| = |d|/|d|²
-                q = d1 * d1 + d2 * d2
-                dist = math.sqrt(q)
-                inverse_q = 1.0 / q if q else _INFINITY  # q ≥ 0: a landmark at the pose
-                inverse_dist = dist * inverse_q
-                h11, h12 = d1 * inverse_dist, d2 * inverse_dist
-                h21, h22 = -(d2 * inverse_q), d1 * inverse_q
-                # T = HΣ, S = HΣHᵀ + R (6.52), Σ = [[a, b], [b, c]]
-                t11 = h11 * a + h12 * b
-                t12 = h11 * b + h12 * c
-                t21 = h21 * a + h22 * b
-                t22 = h21 * b + h22 * c
-                s11 = (t11 * h11 + t12 * h12) + along
-                s12 = t11 * h21 + t12 * h22
-                s22 = (t21 * h21 + t22 * h22) + bearing_variance
-                det = s11 * s22 - s12 * s12
-                e1 = distance - dist
-                e2 = (bearings[j] + theta) - direction
-                if not -PI < e2 <= PI:
-                    e2 = wrap(e2)
-                # S⁻¹ (erratum 6.53: the inverse) and K = (HΣ)ᵀ S⁻¹
-                inverse = 1.0 / det if det else _reciprocal(det)
-                i11, i12, i22 = s22 * inverse, s12 * inverse, s11 * inverse
-                k11 = t11 * i11 - t21 * i12
-                k12 = t21 * i22 - t11 * i12
-                k21 = t12 * i11 - t22 * i12
-                k22 = t22 * i22 - t12 * i12
-                w1 = i11 * e1 - i12 * e2
-                w2 = i22 * e2 - i12 * e1
-                maha = e1 * w1 + e2 * w2
-                # μ + Kε, Σ − K(HΣ); K(HΣ) is symmetric: one off-diagonal term for both
-                landmarks[base] = (k11 * e1 + k12 * e2) + lx
-                landmarks[base + 1] = (k21 * e1 + k22 * e2) + ly
-                landmarks[base + 2] = a - (k11 * t11 + k12 * t21)
-                landmarks[base + 3] = b - (k11 * t12 + k12 * t22)
-                landmarks[base + 4] = c - (k21 * t12 + k22 * t22)
+                update = innovation(landmarks, base, px, py, theta, distance, bearings[j], along,
+                                    bearing_variance)
+                correct(landmarks, base, update)
+                det, maha = update[9], update[10]
                 total += maha * -0.5 - LOG_TWO_PI
                 multiplied = True
                 if not (_FACTOR_LOW < det < _FACTOR_HIGH):  # far out (or NaN): its own log
@@ -314,56 +350,20 @@ class ListFastSlam:
             px, py, theta = self.x[m], self.y[m], self.theta[m]
             landmarks, seen = self.maps[m], self.seen[m]
             best_log, best, count = -_INFINITY, 0, 0
-            # the chosen slot's HΣ, S⁻¹ and ε
-            c11 = c12 = c21 = c22 = j11 = j12 = j22 = f1 = f2 = 0.0
+            chosen: Innovation | None = None
             for k in range(slots):
                 if not seen[k]:
                     continue
                 count += 1
-                base = LANDMARK_FIELDS * k
-                a, b, c = landmarks[base + 2], landmarks[base + 3], landmarks[base + 4]
-                d1 = landmarks[base] - px
-                d2 = landmarks[base + 1] - py
-                direction = atan2(d2, d1)
-                q = d1 * d1 + d2 * d2
-                dist = math.sqrt(q)
-                inverse_q = 1.0 / q if q else _INFINITY
-                inverse_dist = dist * inverse_q
-                h11, h12 = d1 * inverse_dist, d2 * inverse_dist
-                h21, h22 = -(d2 * inverse_q), d1 * inverse_q
-                t11 = h11 * a + h12 * b
-                t12 = h11 * b + h12 * c
-                t21 = h21 * a + h22 * b
-                t22 = h21 * b + h22 * c
-                s11 = (t11 * h11 + t12 * h12) + along
-                s12 = t11 * h21 + t12 * h22
-                s22 = (t21 * h21 + t22 * h22) + bearing_variance
-                det = s11 * s22 - s12 * s12
-                e1 = distance - dist
-                e2 = (bearing + theta) - direction
-                if not -PI < e2 <= PI:
-                    e2 = wrap(e2)
-                inverse = 1.0 / det if det else _reciprocal(det)
-                i11, i12, i22 = s22 * inverse, s12 * inverse, s11 * inverse
-                w1 = i11 * e1 - i12 * e2
-                w2 = i22 * e2 - i12 * e1
-                maha = e1 * w1 + e2 * w2
-                log_w = ((math.log(det) if det > 0.0 else _log(det)) + maha) * -0.5 - LOG_TWO_PI
+                candidate = innovation(landmarks, LANDMARK_FIELDS * k, px, py, theta, distance,
+                                       bearing, along, bearing_variance)
+                det = candidate[9]
+                log_w = ((math.log(det) if det > 0.0 else _log(det)) + candidate[10]) * -0.5
+                log_w -= LOG_TWO_PI
                 if log_w > best_log:
-                    best_log, best = log_w, k
-                    c11, c12, c21, c22, j11, j12, j22, f1, f2 = (t11, t12, t21, t22, i11,
-                                                                 i12, i22, e1, e2)
-            if not best_log < threshold:
-                k11 = c11 * j11 - c21 * j12
-                k12 = c21 * j22 - c11 * j12
-                k21 = c12 * j11 - c22 * j12
-                k22 = c22 * j22 - c12 * j12
-                base = LANDMARK_FIELDS * best
-                landmarks[base] = (k11 * f1 + k12 * f2) + landmarks[base]
-                landmarks[base + 1] = (k21 * f1 + k22 * f2) + landmarks[base + 1]
-                landmarks[base + 2] = landmarks[base + 2] - (k11 * c11 + k12 * c21)
-                landmarks[base + 3] = landmarks[base + 3] - (k11 * c12 + k12 * c22)
-                landmarks[base + 4] = landmarks[base + 4] - (k21 * c12 + k22 * c22)
+                    best_log, best, chosen = log_w, k, candidate
+            if not best_log < threshold and chosen is not None:
+                correct(landmarks, LANDMARK_FIELDS * best, chosen)
                 change = best_log
             else:
                 change = threshold
