@@ -17,9 +17,9 @@ a 2-core machine), which costs more than the compiled controller saves on a run 
 a few simulated minutes; every later run of the same network reuses the library.
 
 The three give the same trace where the generated C++ computes what Python computes bit for
-bit (the flagship: every file byte-identical). Where a skill's C++ sums in another order
-(FastSLAM of `examples/09_fastslam`: rows within 5e-13 of the interpreter's over 30 s) the
-default run writes other last digits on a machine with a compiler than on one without.
+bit (the flagship and `examples/09_fastslam`, whose FastSLAM computes on lists in the C++
+order: every file byte-identical). Where a skill's C++ sums in another order the default run
+writes other last digits on a machine with a compiler than on one without.
 """
 
 from __future__ import annotations
