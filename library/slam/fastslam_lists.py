@@ -12,8 +12,8 @@ exp, log and atan2) and agrees with both to rounding, not to the bit.
 
 Storage is preallocated: per particle the pose, log weight and heading memo in lists of
 floats, the landmark EKFs as one list of 5·L floats (μx, μy, Σ₀₀, Σ₀₁, Σ₁₁ per slot) and the
-slots seen as a bytearray. A step allocates nothing beyond Python's floats and the pairs
-that the trigonometric and noise functions return.
+slots seen as a bytearray. A step allocates no list: only Python's floats and the short-lived
+tuples that the trigonometric and noise functions and `innovation` return.
 
 The book's first sighting (Table 6.2, z₁ = (29.34 m, 0.38 rad)) from its first particle,
 as in `fastslam`:
