@@ -75,13 +75,12 @@ def test_sim_without_the_extra_names_it():
 
 
 # Library modules whose per-cycle path computes on numpy arrays: the general filters' matrices,
-# scan correlation, the potential field, and the car drives' module (example 16), which
-# imports numpy. Every other skill module a controller imports (the scan clearances, the pose
-# EKF, the occupancy grid and sector map, the grid planner, the frontier explorer, the scan
-# matcher, FastSLAM, the other kinematics, scalar sensing, the path tracker) must leave numpy
-# unloaded.
+# scan correlation and the potential field. Every other skill module a controller imports (the
+# scan clearances, the pose EKF, the occupancy grid and sector map, the grid planner, the
+# frontier explorer, the scan matcher, FastSLAM, every drive's kinematics, scalar sensing, the
+# path tracker) must leave numpy unloaded.
 ARRAY_SKILL_MODULES = ("localization.skills_filters", "slam.skills_scan_correlation",
-                       "navigation.skills_field", "kinematics.skills_car")
+                       "navigation.skills_field")
 EXAMPLES = sorted(p.parent.name for p in (ROOT / "examples").glob("*/network.yaml"))
 
 
@@ -107,7 +106,7 @@ def test_generated_python_controller_imports_nothing_heavy(tmp_path, example):
 # The examples whose controllers compute on lists only, run with numpy unimportable: a skill
 # that imported it when first stepped, planning or choosing (not at the module's import) fails.
 LIST_ONLY = ("05_flagship_explorer", "06_mapping_explorer", "07_scan_matching",
-             "08_planned_explorer", "09_fastslam", "19_explorer")
+             "08_planned_explorer", "09_fastslam", "16_ackermann_parking", "19_explorer")
 _RUN_WITHOUT_NUMPY = """
 import random, sys
 for name in {heavy!r}:

@@ -14,9 +14,10 @@ velocity the steering angle is undefined and the previous command is kept.
 from __future__ import annotations
 
 import math
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
-import numpy as np
+if TYPE_CHECKING:  # numpy only for callers' arrays: a controller's per-cycle form needs none
+    import numpy as np
 
 from ib2c.library.kinematics.drive_base import DriveKinematics, require_positive
 from ib2c.library.mathfn import hypot
@@ -86,7 +87,7 @@ class TricycleDrive(DriveKinematics):
     def forward(self, commands: np.ndarray) -> tuple[float, float, float]:
         """Body velocity vx = r ψ̇ cos φ, ω = r ψ̇ sin φ / l (no singularity at φ = ±90°).
 
-        >>> TricycleDrive(1.0, 0.5).forward(np.array([0.0, 2.0]))
+        >>> TricycleDrive(1.0, 0.5).forward([0.0, 2.0])
         (1.0, 0.0, 0.0)
         """
         steer = float(commands[0])
@@ -140,7 +141,7 @@ class AckermannDrive(DriveKinematics):
         track_width: wheel separation, twice the book's d [m].
         wheel_radius: wheel radius [m].
 
-    >>> AckermannDrive(2.0, 1.2, 0.5).forward(np.array([0.0, 4.0]))
+    >>> AckermannDrive(2.0, 1.2, 0.5).forward([0.0, 4.0])
     (2.0, 0.0, 0.0)
     """
 
@@ -181,7 +182,7 @@ class AckermannDrive(DriveKinematics):
     def forward(self, commands: np.ndarray) -> tuple[float, float, float]:
         """Body velocity vx = r ψ̇, ω = vx tan(φ) / l.
 
-        >>> [round(v, 12) for v in AckermannDrive(2.0, 1.2, 0.5).forward(np.array([0.5, 2.0]))]
+        >>> [round(v, 12) for v in AckermannDrive(2.0, 1.2, 0.5).forward([0.5, 2.0])]
         [1.0, 0.0, 0.273151244922]
         """
         speed = self.wheel_radius * float(commands[1])
