@@ -125,7 +125,7 @@ sensing:
     every: 50
     inputs: {occupancy: occupancy.occupancy, x: pose.x, y: pose.y}
     params: {columns: 200, rows: 150, resolution: 0.05, origin_x: -0.25, origin_y: -0.25,
-             points: 64, robot_radius: 0.24, clearance: 0.3, min_unknown: 3,
+             points: 64, robot_radius: 0.30, clearance: 0.35, min_unknown: 3,
              visited_radius: 0.5, reach: 0.35,
              choose_every: 1, patience: 3, give_up: 30}   # 30 s no nearer: abandoned
   plan:                        # A* to the point of interest, waypoints 0.4 m apart
@@ -133,8 +133,11 @@ sensing:
     every: 5
     inputs: {occupancy: occupancy.occupancy, x: pose.x, y: pose.y, theta: pose.theta,
              goal_x: explore.goal_x, goal_y: explore.goal_y}
+    # obstacles grown by 0.30 m: the body (0.18 m) keeps d_stop (0.12 m) on the plan, where
+    # the avoidance lets the robot drive; grown by 0.24 m, the plan ran 0.05 m past a table's
+    # edge and the avoidance held the robot against turning onto it (see the README)
     params: {columns: 200, rows: 150, resolution: 0.05, origin_x: -0.25, origin_y: -0.25,
-             waypoints: 64, method: 0, robot_radius: 0.24, occupied_threshold: 0.65,
+             waypoints: 64, method: 0, robot_radius: 0.30, occupied_threshold: 0.65,
              unknown_blocked: 0, waypoint_spacing: 0.4, waypoint_reach: 0.3, replan_every: 10,
              goal_tolerance: 0.3}
 
