@@ -75,13 +75,15 @@ def _draw_in_two(result: Any, robot: Any, world: Any, directory: Path) -> list[P
     """`write_plots`, with `behaviours.png` drawn by a process forked beside the others.
 
     Forked once the run is in memory and matplotlib imported, the second process costs no
-    import and no copy of the run, and the two figures are drawn on two cores at once.
+    import and no copy of the run, and the two figures are drawn on two cores at once; it
+    draws the lower half of `behaviours.png`'s panels in a third one (`plot_behaviours_in_two`).
 
     Raises:
         OSError: a plot could not be written.
         RuntimeError: drawing failed otherwise.
     """
-    from ib2c.runtime.plots import plot_behaviours, write_plots
+    from ib2c.runtime.plot_behaviours import plot_behaviours_in_two
+    from ib2c.runtime.plots import write_plots
 
     directory.mkdir(parents=True, exist_ok=True)
     behaviours = directory / "behaviours.png"
@@ -91,7 +93,7 @@ def _draw_in_two(result: Any, robot: Any, world: Any, directory: Path) -> list[P
         os.close(reading)
 
         def draw_behaviours() -> list[Path]:
-            plot_behaviours(result, behaviours)
+            plot_behaviours_in_two(result, behaviours)
             return [behaviours]
 
         serve(draw_behaviours, writing)

@@ -28,6 +28,8 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from ib2c.runtime import plot_time  # noqa: E402
 from ib2c.runtime.mcap_trace import behaviour_names  # noqa: E402
+from ib2c.runtime.png_options import PNG  # noqa: E402
+from ib2c.runtime.split_figure import draw_in_two  # noqa: E402
 from ib2c.runtime.simulation import SimulationResult  # noqa: E402
 
 MOST_INPUTS = 6
@@ -192,15 +194,40 @@ def _titled(title: str, power: int) -> str:
     return f"{title} [{factor}]"
 
 
+def grid(count: int) -> tuple[int, int]:
+    """The rows and columns of the panels' grid for `count` panels."""
+    cols = 3 if count > 4 else 1 if count == 1 else 2
+    return math.ceil(count / cols), cols
+
+
 def plot_behaviours(result: SimulationResult, path: Path) -> None:
     """The panels of `panels(result)` over time, written to `path`."""
     figure = behaviours_figure(result)
-    figure.savefig(path)
+    figure.savefig(path, pil_kwargs=PNG)
     plt.close(figure)
 
 
-def behaviours_figure(result: SimulationResult) -> Figure:
-    """The figure of `plot_behaviours` (the caller closes it)."""
+def plot_behaviours_in_two(result: SimulationResult, path: Path) -> None:
+    """`plot_behaviours`, the lower rows of panels drawn by a forked process meanwhile.
+
+    The same file (`ib2c.runtime.split_figure.draw_in_two`), in about half the time on two
+    free cores.
+    """
+    drawn, _ = panels(result)
+    draw_in_two(lambda rows: behaviours_figure(result, rows),
+                grid(len(drawn))[0] if drawn else 0, path)
+
+
+def behaviours_figure(result: SimulationResult, rows: tuple[int, int] | None = None) -> Figure:
+    """The figure of `plot_behaviours` (the caller closes it).
+
+    Args:
+        result: the run.
+        rows: only the panels of the grid's rows `first` up to `last` (not included), the title
+            and the legend with the first row, the note with the last one; each where the
+            whole figure has it, so the parts' pictures put together are the whole figure's
+            (`ib2c.runtime.split_figure`).
+    """
     drawn, notes = panels(result)
     columns, trace, inputs = _arrays(result)
     times = np.array([p[0] for p in result.pose])
@@ -208,18 +235,24 @@ def behaviours_figure(result: SimulationResult) -> Figure:
     marks = plot_time.marks(duration)
     colours = plt.get_cmap(plot_time.COLOURS)(marks / duration if duration else marks)
     count = max(len(drawn), 1)
-    cols = 3 if count > 4 else 1 if count == 1 else 2
-    rows = math.ceil(count / cols)
+    rows_all, cols = grid(count)
+    first, last = rows if rows is not None else (0, rows_all)
     width = max(4.2 * cols, _MIN_WIDTH)  # the title and the legend's four keys need that much
     wrapped = [line for note in notes
                for line in textwrap.wrap(note, int(width * 15), subsequent_indent="    ")]
     if not drawn:
         return _notes_only(result.network, wrapped, width)
-    figure, grid = plt.subplots(rows, cols, figsize=(width, 1.9 * rows + 0.95
-                                                     + len(wrapped) * _NOTE_LINE),
-                                dpi=100, sharex=True, squeeze=False)
-    for k, panel in enumerate(drawn):
-        axes = grid[k // cols][k % cols]
+    figure = plt.figure(figsize=(width, 1.9 * rows_all + 0.95 + len(wrapped) * _NOTE_LINE),
+                        dpi=100)
+    spec = figure.add_gridspec(rows_all, cols)
+    shared = None  # every panel shares the first one's time axis
+    for k in range(first * cols, min(last * cols, len(drawn))):
+        panel = drawn[k]
+        axes = figure.add_subplot(spec[k // cols, k % cols], sharex=shared)
+        shared = shared or axes
+        if k // cols < rows_all - 1:  # inner rows: the time's labels only under the lowest
+            axes.xaxis.set_tick_params(which="both", labelbottom=False)
+            axes.xaxis.offsetText.set_visible(False)
         axes.vlines(marks, 0, 1, transform=axes.get_xaxis_transform(), colors=colours,
                     lw=0.8, alpha=0.6, zorder=0)
         title = panel.title
@@ -237,22 +270,22 @@ def behaviours_figure(result: SimulationResult) -> Figure:
         # A fixed title height spares matplotlib measuring every tick label to place it.
         axes.set_title(title, fontsize=9, y=1.0, pad=3)
         axes.tick_params(labelsize=7)
-    for k in range(len(drawn), rows * cols):
-        grid[k // cols][k % cols].axis("off")
-    for k in range(max(len(drawn) - cols, 0), len(drawn)):  # the lowest panel of each column
-        grid[k // cols][k % cols].tick_params(labelbottom=True)
-        grid[k // cols][k % cols].set_xlabel("time [s]", fontsize=8)
-    if len(marks):
-        grid[0][0].set_xticks([0.0, *marks])
-    handles = [Line2D([], [], **style, label=label) for _, style, label in SIGNALS]
-    handles.append(Line2D([], [], color=colours[len(colours) // 2] if len(marks) else "0.5",
-                          lw=0.8, label=f"every {plot_time.step(duration):g} s, coloured as "
-                                        "the dots on trajectory.png"))
+        if k >= len(drawn) - cols:  # the lowest panel of its column
+            axes.tick_params(labelbottom=True)
+            axes.set_xlabel("time [s]", fontsize=8)
+    if len(marks) and shared is not None:
+        shared.set_xticks([0.0, *marks])
     height = figure.get_size_inches()[1]
-    figure.legend(handles=handles, loc="upper center", ncol=4, fontsize=8, frameon=False,
-                  bbox_to_anchor=(0.5, 1 - 0.4 / height))
-    figure.suptitle(f"{result.network}: outputs, inputs and behaviour signals", y=1 - 0.08 / height,
-                    va="top")
-    _write_notes(figure, wrapped)
-    _layout(figure, rows, cols, len(wrapped))
+    if first == 0:
+        handles = [Line2D([], [], **style, label=label) for _, style, label in SIGNALS]
+        handles.append(Line2D([], [], color=colours[len(colours) // 2] if len(marks) else "0.5",
+                              lw=0.8, label=f"every {plot_time.step(duration):g} s, coloured "
+                                            "as the dots on trajectory.png"))
+        figure.legend(handles=handles, loc="upper center", ncol=4, fontsize=8, frameon=False,
+                      bbox_to_anchor=(0.5, 1 - 0.4 / height))
+        figure.suptitle(f"{result.network}: outputs, inputs and behaviour signals",
+                        y=1 - 0.08 / height, va="top")
+    if last == rows_all:
+        _write_notes(figure, wrapped)
+    _layout(figure, rows_all, cols, len(wrapped))
     return figure

@@ -28,6 +28,7 @@ from matplotlib.patches import Circle, Polygon  # noqa: E402
 from ib2c.designer.robot_description import RobotSpec  # noqa: E402
 from ib2c.runtime import plot_time  # noqa: E402
 from ib2c.runtime.plot_labels import MapLabels  # noqa: E402
+from ib2c.runtime.png_options import PNG  # noqa: E402
 from ib2c.runtime.simulation import SimulationResult  # noqa: E402
 from ib2c.runtime.world_description import WorldSpec  # noqa: E402
 
@@ -211,7 +212,7 @@ def plot_trajectory(result: SimulationResult, robot: RobotSpec, world: WorldSpec
                     path: Path) -> None:
     """The path over the world map (and the heading over time if it turns in place)."""
     figure = trajectory_figure(result, robot, world)
-    figure.savefig(path)
+    figure.savefig(path, pil_kwargs=PNG)
     plt.close(figure)
 
 

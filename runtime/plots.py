@@ -25,6 +25,7 @@ from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 
 from ib2c.designer.robot_description import RobotSpec  # noqa: E402
 from ib2c.runtime.plot_behaviours import plot_behaviours  # noqa: E402
+from ib2c.runtime.png_options import PNG  # noqa: E402
 from ib2c.runtime.plot_trajectory import plot_trajectory  # noqa: E402
 from ib2c.runtime.simulation import SimulationResult  # noqa: E402
 from ib2c.runtime.world_description import WorldSpec  # noqa: E402
@@ -74,7 +75,7 @@ def plot_map(result: SimulationResult, module: str, world: WorldSpec, path: Path
                    f"{agreement.observed_percent:.1f} % observed; world outlined in red",
                    fontsize=9)
     figure.subplots_adjust(left=0.1, right=0.97, bottom=0.08, top=0.9)  # no layout pass per run
-    figure.savefig(path)
+    figure.savefig(path, pil_kwargs=PNG)
     plt.close(figure)
 
 
