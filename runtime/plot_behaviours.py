@@ -29,8 +29,8 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 from ib2c.runtime import plot_time  # noqa: E402
 from ib2c.runtime.mcap_trace import behaviour_names  # noqa: E402
 from ib2c.runtime.png_options import PNG  # noqa: E402
-from ib2c.runtime.split_figure import draw_in_two  # noqa: E402
 from ib2c.runtime.simulation import SimulationResult  # noqa: E402
+from ib2c.runtime.split_figure import draw_in_two  # noqa: E402
 
 MOST_INPUTS = 6
 # (signal, style, label) of a behaviour panel's lines, drawn in this order.

@@ -25,8 +25,8 @@ from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 
 from ib2c.designer.robot_description import RobotSpec  # noqa: E402
 from ib2c.runtime.plot_behaviours import plot_behaviours  # noqa: E402
-from ib2c.runtime.png_options import PNG  # noqa: E402
 from ib2c.runtime.plot_trajectory import plot_trajectory  # noqa: E402
+from ib2c.runtime.png_options import PNG  # noqa: E402
 from ib2c.runtime.simulation import SimulationResult  # noqa: E402
 from ib2c.runtime.world_description import WorldSpec  # noqa: E402
 

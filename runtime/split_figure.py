@@ -99,8 +99,10 @@ def _receive(reading: int, shape: tuple[int, ...]) -> np.ndarray | None:
 
 
 def _join(upper: np.ndarray, lower: np.ndarray) -> bool:
-    """Put the pixels `lower` painted into `upper`; False (`upper` unchanged) if both painted
-    some pixel, whose colour then depends on the order of drawing."""
+    """Put the pixels `lower` painted into `upper`; False if both painted one, `upper` unchanged.
+
+    Such a pixel's colour would depend on the order of drawing.
+    """
     background = upper[0, 0]  # the figure's face: the corner lies outside every panel
     painted = (lower != background).any(axis=2)
     if ((upper != background).any(axis=2) & painted).any():
