@@ -15,6 +15,7 @@ that thread holds and hang), the plots are drawn in `wait()` instead.
 
 from __future__ import annotations
 
+import gc
 import os
 from pathlib import Path
 from typing import Any
@@ -82,18 +83,22 @@ def _draw_in_two(result: Any, robot: Any, world: Any, directory: Path) -> list[P
         OSError: a plot could not be written.
         RuntimeError: drawing failed otherwise.
     """
-    from ib2c.runtime.plot_behaviours import plot_behaviours_in_two
+    from ib2c.runtime.plot_behaviours import plot_behaviours_in_two, signal_arrays
     from ib2c.runtime.plots import write_plots
 
     directory.mkdir(parents=True, exist_ok=True)
     behaviours = directory / "behaviours.png"
+    # The arrays before the forks, and no collection to walk the run's objects after them:
+    # what a forked process writes to, it copies page by page.
+    arrays = signal_arrays(result)
+    gc.freeze()
     reading, writing = os.pipe()
     child = os.fork()
     if child == 0:
         os.close(reading)
 
         def draw_behaviours() -> list[Path]:
-            plot_behaviours_in_two(result, behaviours)
+            plot_behaviours_in_two(result, behaviours, arrays)
             return [behaviours]
 
         serve(draw_behaviours, writing)

@@ -70,18 +70,38 @@ def _flat(values: np.ndarray) -> bool:
     return bool(np.all(values == values[0])) if len(values) else True
 
 
-def _arrays(result: SimulationResult) -> tuple[list[str], np.ndarray, np.ndarray]:
-    """The trace's columns (without `cycle`), the trace and the inputs as arrays, cycle by row."""
+@dataclass(frozen=True)
+class Signals:
+    """A run's trace (without `cycle`) and inputs as arrays, cycle by row, and its times [s].
+
+    Converted once from the run's lists: a process forked afterwards reads the arrays and
+    leaves the lists' millions of number objects alone, whose reference counts it would
+    otherwise write, copying every page of them.
+    """
+
+    columns: list[str]
+    trace: np.ndarray
+    inputs: np.ndarray
+    times: np.ndarray
+
+
+def signal_arrays(result: SimulationResult) -> Signals:
+    """The arrays of `result` the panels are drawn from."""
     columns = list(result.trace_columns[1:])
     trace = np.array(result.trace, dtype=float).reshape(len(result.trace), len(columns))
     inputs = np.array(result.inputs, dtype=float).reshape(len(result.inputs),
                                                           len(result.input_columns))
-    return columns, trace, inputs
+    return Signals(columns, trace, inputs, np.array([p[0] for p in result.pose]))
 
 
-def panels(result: SimulationResult) -> tuple[list[Panel], list[str]]:
-    """The panels drawn and the note's lines for the signals left out (constant or too many)."""
-    columns, trace, inputs = _arrays(result)
+def panels(result: SimulationResult, arrays: Signals | None = None
+           ) -> tuple[list[Panel], list[str]]:
+    """The panels drawn and the note's lines for the signals left out (constant or too many).
+
+    `arrays`: `signal_arrays(result)`, if the caller has them.
+    """
+    arrays = arrays or signal_arrays(result)
+    columns, trace, inputs = arrays.columns, arrays.trace, arrays.inputs
     names = behaviour_names(result.trace_columns)
     first = columns.index(f"{names[0]}.iota") if names else len(columns)
     drawn: list[Panel] = []
@@ -207,18 +227,21 @@ def plot_behaviours(result: SimulationResult, path: Path) -> None:
     plt.close(figure)
 
 
-def plot_behaviours_in_two(result: SimulationResult, path: Path) -> None:
+def plot_behaviours_in_two(result: SimulationResult, path: Path,
+                           arrays: Signals | None = None) -> None:
     """`plot_behaviours`, the lower rows of panels drawn by a forked process meanwhile.
 
-    The same file (`ib2c.runtime.split_figure.draw_in_two`), in about half the time on two
-    free cores.
+    The same file (`ib2c.runtime.split_figure.draw_in_two`); `arrays`:
+    `signal_arrays(result)`, if the caller has them.
     """
-    drawn, _ = panels(result)
-    draw_in_two(lambda rows: behaviours_figure(result, rows),
+    arrays = arrays or signal_arrays(result)  # before the fork
+    drawn, _ = panels(result, arrays)
+    draw_in_two(lambda rows: behaviours_figure(result, rows, arrays),
                 grid(len(drawn))[0] if drawn else 0, path)
 
 
-def behaviours_figure(result: SimulationResult, rows: tuple[int, int] | None = None) -> Figure:
+def behaviours_figure(result: SimulationResult, rows: tuple[int, int] | None = None,
+                      arrays: Signals | None = None) -> Figure:
     """The figure of `plot_behaviours` (the caller closes it).
 
     Args:
@@ -227,10 +250,11 @@ def behaviours_figure(result: SimulationResult, rows: tuple[int, int] | None = N
             and the legend with the first row, the note with the last one; each where the
             whole figure has it, so the parts' pictures put together are the whole figure's
             (`ib2c.runtime.split_figure`).
+        arrays: `signal_arrays(result)`, if the caller has them.
     """
-    drawn, notes = panels(result)
-    columns, trace, inputs = _arrays(result)
-    times = np.array([p[0] for p in result.pose])
+    arrays = arrays or signal_arrays(result)
+    drawn, notes = panels(result, arrays)
+    columns, trace, inputs, times = arrays.columns, arrays.trace, arrays.inputs, arrays.times
     duration = float(times[-1]) if len(times) else 0.0
     marks = plot_time.marks(duration)
     colours = plt.get_cmap(plot_time.COLOURS)(marks / duration if duration else marks)

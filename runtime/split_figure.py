@@ -3,12 +3,14 @@
 `behaviours.png` of a large network (the flagship's 20 panels) is the last plot to be done
 after a run, and matplotlib draws it on one core. `draw_in_two` forks a process that draws the
 lower rows (`figure(rows)` with the rows it gets) while the caller draws the upper ones, each
-at the place it has in the whole figure; the lower part's pixels come back through a pipe, and
-every pixel the lower part painted (not the background) replaces the upper part's. That is the
-whole figure's picture when no pixel was painted by both parts (the panels' rows keep a gap
-between them), which is checked: where both painted, and wherever the process fails, the
-whole figure is drawn in place instead. The file is written as `savefig` writes it
-(`matplotlib.image.imsave` of the canvas), so it has the bytes of the whole figure's.
+at the place it has in the whole figure. The lower part sends its pixels from its first row
+that is not all background, and they replace the upper part's from there on. That is the whole
+figure's picture when the upper part painted nothing from that row on (the panels' rows keep a
+gap between them), which is checked: where it did, and wherever the process fails, the whole
+figure is drawn in place instead. The pixels go straight from one canvas into the other, no
+image is copied (on this 2-core VM every fresh page costs a fault of 10–20 µs), and the file is
+written as `savefig` writes it (`matplotlib.image.imsave` of the canvas), so it has the bytes of
+the whole figure's.
 """
 
 from __future__ import annotations
@@ -25,7 +27,8 @@ from matplotlib.figure import Figure
 
 from ib2c.runtime.png_options import PNG
 
-_SIZE = struct.Struct("<QQ")  # the lower part's height and width [pixel]
+_HEAD = struct.Struct("<QQQ")  # the lower part's height and width, its first row sent [pixel]
+_BAND = 16  # rows compared at a time: small temporaries, taken from the heap again and again
 
 
 def draw_in_two(figure: Callable[[tuple[int, int] | None], Figure], rows: int,
@@ -48,26 +51,39 @@ def draw_in_two(figure: Callable[[tuple[int, int] | None], Figure], rows: int,
         os.close(reading)
         _send_lower(figure, (middle, rows), writing)
     os.close(writing)
+    upper, joined = None, False
     try:
         upper = figure((0, middle))
         upper.canvas.draw()
-        pixels = np.array(upper.canvas.buffer_rgba())  # a copy the lower part is put into
-        lower = _receive(reading, pixels.shape)
+        joined = _receive(reading, np.asarray(upper.canvas.buffer_rgba()))
     finally:
         os.close(reading)
         os.waitpid(child, 0)
-    if lower is None or not _join(pixels, lower):
-        plt.close(upper)
+        if upper is not None and not joined:
+            plt.close(upper)
+    if not joined:
         _save(figure(None), path)
         return
-    image.imsave(path, pixels, format="png", origin="upper", dpi=upper.dpi,
-                            pil_kwargs=PNG)
+    image.imsave(path, np.asarray(upper.canvas.buffer_rgba()), format="png", origin="upper",
+                 dpi=upper.dpi, pil_kwargs=PNG)
     plt.close(upper)
 
 
 def _save(figure: Figure, path: Path) -> None:
     figure.savefig(path, pil_kwargs=PNG)
     plt.close(figure)
+
+
+def _first_painted(pixels: np.ndarray, start: int = 0) -> int:
+    """The first row from `start` on with a pixel not of the background (the top left
+    corner's colour, outside every panel); the height if there is none.
+    """
+    background = pixels[0, 0]
+    for row in range(start, len(pixels), _BAND):
+        band = (pixels[row:row + _BAND] != background).any(axis=(1, 2))
+        if band.any():
+            return row + int(band.argmax())
+    return len(pixels)
 
 
 def _send_lower(figure: Callable[[tuple[int, int] | None], Figure], rows: tuple[int, int],
@@ -78,34 +94,33 @@ def _send_lower(figure: Callable[[tuple[int, int] | None], Figure], rows: tuple[
         lower = figure(rows)
         lower.canvas.draw()
         pixels = np.asarray(lower.canvas.buffer_rgba())
-        with os.fdopen(writing, "wb") as stream:
-            stream.write(_SIZE.pack(*pixels.shape[:2]))
-            stream.write(pixels.tobytes())
+        top = _first_painted(pixels)
+        with os.fdopen(writing, "wb", buffering=0) as stream:
+            stream.write(_HEAD.pack(*pixels.shape[:2], top))
+            stream.write(memoryview(pixels[top:]).cast("B"))
         status = 0
     finally:  # leave without the parent's exit hooks; a failure sends nothing whole
         os._exit(status)
 
 
-def _receive(reading: int, shape: tuple[int, ...]) -> np.ndarray | None:
-    """The lower part's pixels from `reading`, None unless they came whole in `shape`."""
-    with os.fdopen(reading, "rb", closefd=False) as stream:
-        head = stream.read(_SIZE.size)
-        if len(head) != _SIZE.size or _SIZE.unpack(head) != shape[:2]:
-            return None
-        body = stream.read()
-    if len(body) != int(np.prod(shape)):
-        return None
-    return np.frombuffer(body, dtype=np.uint8).reshape(shape)
+def _receive(reading: int, pixels: np.ndarray) -> bool:
+    """Read the lower part's pixels from `reading` into the upper part's `pixels`.
 
-
-def _join(upper: np.ndarray, lower: np.ndarray) -> bool:
-    """Put the pixels `lower` painted into `upper`; False if both painted one, `upper` unchanged.
-
-    Such a pixel's colour would depend on the order of drawing.
+    False if they did not come whole (`pixels` then partly overwritten) or the upper part
+    painted a row they cover (unchanged).
     """
-    background = upper[0, 0]  # the figure's face: the corner lies outside every panel
-    painted = (lower != background).any(axis=2)
-    if ((upper != background).any(axis=2) & painted).any():
-        return False
-    upper[painted] = lower[painted]
-    return True
+    with os.fdopen(reading, "rb", buffering=0, closefd=False) as stream:
+        head = stream.read(_HEAD.size)
+        if len(head) != _HEAD.size:
+            return False
+        height, width, top = _HEAD.unpack(head)
+        if (height, width) != pixels.shape[:2] or _first_painted(pixels, top) < height:
+            return False
+        target = memoryview(pixels[top:]).cast("B")
+        got = 0
+        while got < len(target):
+            count = stream.readinto(target[got:])
+            if not count:
+                break
+            got += count
+    return got == len(target)  # else torn: the whole figure is drawn again anyway

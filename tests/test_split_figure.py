@@ -50,13 +50,13 @@ def _run(behaviours: int) -> SimulationResult:
 def joined(monkeypatch):
     """The outcomes of putting the two parts together, in order."""
     outcomes: list[bool] = []
-    join = split_figure._join
+    receive = split_figure._receive
 
-    def recorded(upper, lower):
-        outcomes.append(join(upper, lower))
+    def recorded(reading, pixels):
+        outcomes.append(receive(reading, pixels))
         return outcomes[-1]
 
-    monkeypatch.setattr(split_figure, "_join", recorded)
+    monkeypatch.setattr(split_figure, "_receive", recorded)
     return outcomes
 
 
@@ -123,5 +123,5 @@ def test_a_failing_lower_part_has_the_figure_drawn_whole(tmp_path, joined):
     whole = _crossing(None)
     whole.savefig(tmp_path / "whole.png", pil_kwargs=split_figure.PNG)
     plt.close(whole)
-    assert joined == []  # nothing came to put together
+    assert joined == [False]  # nothing came to put together
     assert (tmp_path / "two.png").read_bytes() == (tmp_path / "whole.png").read_bytes()
