@@ -56,6 +56,7 @@ def main() -> int:
     import ib2c.runtime.background_plots as plots_child
     import ib2c.runtime.controllers as controllers
     import ib2c.runtime.mcap_trace as mcap_trace
+    import ib2c.runtime.plot_behaviours as behaviours
     import ib2c.runtime.plots as plots
     import ib2c.runtime.simulation as simulation
 
@@ -67,6 +68,8 @@ def main() -> int:
     _wrap(pickle, "load", "unpickle")
     _wrap(plots, "plot_trajectory", "trajectory.png")
     _wrap(plots, "plot_behaviours", "behaviours.png", dump=True)
+    # how the plotting child draws it now, in two processes (the lower half's is not stamped)
+    _wrap(behaviours, "plot_behaviours_in_two", "behaviours.png", dump=True)
     _wrap(plots_child, "_draw", "plots", dump=True)
     _wrap(plots_child, "_draw_in_two", "plots", dump=True)
     try:

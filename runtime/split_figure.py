@@ -23,6 +23,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import image
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ib2c.runtime.png_options import PNG
@@ -54,8 +55,7 @@ def draw_in_two(figure: Callable[[tuple[int, int] | None], Figure], rows: int,
     upper, joined = None, False
     try:
         upper = figure((0, middle))
-        upper.canvas.draw()
-        joined = _receive(reading, np.asarray(upper.canvas.buffer_rgba()))
+        joined = _receive(reading, _drawn(upper))
     finally:
         os.close(reading)
         os.waitpid(child, 0)
@@ -64,9 +64,22 @@ def draw_in_two(figure: Callable[[tuple[int, int] | None], Figure], rows: int,
     if not joined:
         _save(figure(None), path)
         return
-    image.imsave(path, np.asarray(upper.canvas.buffer_rgba()), format="png", origin="upper",
-                 dpi=upper.dpi, pil_kwargs=PNG)
+    image.imsave(path, _pixels(upper), format="png", origin="upper", dpi=upper.dpi,
+                 pil_kwargs=PNG)
     plt.close(upper)
+
+
+def _pixels(figure: Figure) -> np.ndarray:
+    """The canvas of `figure` as drawn last, rows × columns × RGBA (no copy)."""
+    canvas = figure.canvas
+    assert isinstance(canvas, FigureCanvasAgg)  # plt.figure's under the Agg backend
+    return np.asarray(canvas.buffer_rgba())
+
+
+def _drawn(figure: Figure) -> np.ndarray:
+    """`figure` drawn, its canvas (`_pixels`)."""
+    figure.canvas.draw()
+    return _pixels(figure)
 
 
 def _save(figure: Figure, path: Path) -> None:
@@ -75,8 +88,9 @@ def _save(figure: Figure, path: Path) -> None:
 
 
 def _first_painted(pixels: np.ndarray, start: int = 0) -> int:
-    """The first row from `start` on with a pixel not of the background (the top left
-    corner's colour, outside every panel); the height if there is none.
+    """The first row from `start` on with a pixel not of the background; else the height.
+
+    The background is the top left corner's colour, which lies outside every panel.
     """
     background = pixels[0, 0]
     for row in range(start, len(pixels), _BAND):
@@ -91,13 +105,11 @@ def _send_lower(figure: Callable[[tuple[int, int] | None], Figure], rows: tuple[
     """The forked process: draw the rows `rows`, write their pixels into `writing`, leave."""
     status = 1
     try:
-        lower = figure(rows)
-        lower.canvas.draw()
-        pixels = np.asarray(lower.canvas.buffer_rgba())
+        pixels = _drawn(figure(rows))
         top = _first_painted(pixels)
         with os.fdopen(writing, "wb", buffering=0) as stream:
             stream.write(_HEAD.pack(*pixels.shape[:2], top))
-            stream.write(memoryview(pixels[top:]).cast("B"))
+            stream.write(pixels[top:].data.cast("B"))
         status = 0
     finally:  # leave without the parent's exit hooks; a failure sends nothing whole
         os._exit(status)
@@ -116,7 +128,7 @@ def _receive(reading: int, pixels: np.ndarray) -> bool:
         height, width, top = _HEAD.unpack(head)
         if (height, width) != pixels.shape[:2] or _first_painted(pixels, top) < height:
             return False
-        target = memoryview(pixels[top:]).cast("B")
+        target = pixels[top:].data.cast("B")
         got = 0
         while got < len(target):
             count = stream.readinto(target[got:])
