@@ -7,10 +7,11 @@ and simulates; it takes the robot, the world and the folder from the run's feed
 (`ib2c.runtime.run_feed`, `begin`) and then the cycles as they are recorded (the scans,
 readings and commands, which no plot reads, left out), so at the end of the run it has the
 whole result and draws at once, `behaviours.png` in a process it forks then (which draws the
-lower half of its panels in one more, `ib2c.runtime.split_figure`); `wait()` collects the files written (or the error met) through a pipe. `cancel()` ends a child that has
-nothing to draw (the run failed; an aborted feed ends it too). Where `os.fork` is missing, or
-another thread runs at the start (a child forked from a threaded process may inherit a lock
-that thread holds and hang), the plots are drawn in `wait()` instead.
+lower half of its panels in one more, `ib2c.runtime.split_figure`); `wait()` collects the
+files written (or the error met) through a pipe. `cancel()` ends a child that has nothing to
+draw (the run failed; an aborted feed ends it too). Where `os.fork` is missing, or another
+thread runs at the start (a child forked from a threaded process may inherit a lock that
+thread holds and hang), the plots are drawn in `wait()` instead.
 """
 
 from __future__ import annotations
