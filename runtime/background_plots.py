@@ -6,15 +6,17 @@ forks the child before the check, so it imports the plotting modules while the p
 and simulates; it takes the robot, the world and the folder from the run's feed
 (`ib2c.runtime.run_feed`, `begin`) and then the cycles as they are recorded (the scans,
 readings and commands, which no plot reads, left out), so at the end of the run it has the
-whole result and draws at once, `behaviours.png` in a process it forks then; `wait()`
-collects the files written (or the error met) through a pipe. `cancel()` ends a child that has
-nothing to draw (the run failed; an aborted feed ends it too). Where `os.fork` is missing, or
-another thread runs at the start (a child forked from a threaded process may inherit a lock
-that thread holds and hang), the plots are drawn in `wait()` instead.
+whole result and draws at once, `behaviours.png` in a process it forks then (which draws the
+lower half of its panels in one more, `ib2c.runtime.split_figure`); `wait()` collects the
+files written (or the error met) through a pipe. `cancel()` ends a child that has nothing to
+draw (the run failed; an aborted feed ends it too). Where `os.fork` is missing, or another
+thread runs at the start (a child forked from a threaded process may inherit a lock that
+thread holds and hang), the plots are drawn in `wait()` instead.
 """
 
 from __future__ import annotations
 
+import gc
 import os
 from pathlib import Path
 from typing import Any
@@ -75,23 +77,29 @@ def _draw_in_two(result: Any, robot: Any, world: Any, directory: Path) -> list[P
     """`write_plots`, with `behaviours.png` drawn by a process forked beside the others.
 
     Forked once the run is in memory and matplotlib imported, the second process costs no
-    import and no copy of the run, and the two figures are drawn on two cores at once.
+    import and no copy of the run, and the two figures are drawn on two cores at once; it
+    draws the lower half of `behaviours.png`'s panels in a third one (`plot_behaviours_in_two`).
 
     Raises:
         OSError: a plot could not be written.
         RuntimeError: drawing failed otherwise.
     """
-    from ib2c.runtime.plots import plot_behaviours, write_plots
+    from ib2c.runtime.plot_behaviours import plot_behaviours_in_two, signal_arrays
+    from ib2c.runtime.plots import write_plots
 
     directory.mkdir(parents=True, exist_ok=True)
     behaviours = directory / "behaviours.png"
+    # The arrays before the forks, and no collection to walk the run's objects after them:
+    # what a forked process writes to, it copies page by page.
+    arrays = signal_arrays(result)
+    gc.freeze()
     reading, writing = os.pipe()
     child = os.fork()
     if child == 0:
         os.close(reading)
 
         def draw_behaviours() -> list[Path]:
-            plot_behaviours(result, behaviours)
+            plot_behaviours_in_two(result, behaviours, arrays)
             return [behaviours]
 
         serve(draw_behaviours, writing)
