@@ -235,6 +235,26 @@ def local_activity(problem: Problem) -> Interval:
     return local_meta(problem, boxes, Interval(*problem.iota))[ACTIVITY]
 
 
+def resting_activity(problem: Problem) -> Interval:
+    """The enclosure of a behaviour's activity when ι is 0, over its own declared ranges.
+
+    An upper end of 0 shows that the activity follows ι to 0, so a behaviour proved never
+    stimulated or always fully inhibited is proved silent too.
+
+    Examples:
+        >>> from ib2c.designer.check import check_network
+        >>> ir = check_network("tests/fixtures/turn_and_stop.yaml").ir
+        >>> resting_activity(describe(ir.node("cruise"), ir)[0])
+        Interval(lo=0.0, hi=0.0)
+    """
+    boxes: dict[Symbol, Interval] = {
+        Symbol("input", f"v{k}"): Interval(*bounds) if bounds is not None
+        else Interval.everything() for k, (_, bounds) in enumerate(problem.variables)}
+    boxes[IOTA] = _ZERO
+    boxes[RATING] = meta_interval(enclose(problem.rating, boxes.get) or _UNIT)
+    return meta_interval(enclose(problem.activity, boxes.get) or _UNIT)
+
+
 def local_meta(problem: Problem, boxes: dict[Symbol, Interval], iota: Interval
                ) -> dict[Symbol, Interval]:
     """`boxes` (the enclosures of v0, v1, …) with the enclosures of ι, r and a added.

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from fractions import Fraction
 
 from ib2c.designer.expressions import (
     Binary,
@@ -113,7 +114,15 @@ class Interval:
     def __truediv__(self, other: Interval) -> Interval:
         if self.lo == self.hi == 0:
             return Interval.point(0.0)
-        return self * other.reciprocal()
+        quotient = self * other.reciprocal()
+        if not ((other.lo > 0 or other.hi < 0) and other.lo > -INF and other.hi < INF):
+            return quotient
+        # An end whose float quotient is exact (1.5 / 1.5) is not widened, as in a product.
+        ends = [(a / b, math.isfinite(a / b) and Fraction(a) == Fraction(a / b) * Fraction(b))
+                for a in (self.lo, self.hi) for b in (other.lo, other.hi)]
+        lo, lo_exact = min(ends)
+        hi, hi_exact = max(ends, key=lambda e: (e[0], not e[1]))
+        return Interval(lo if lo_exact else quotient.lo, hi if hi_exact else quotient.hi)
 
 
 def _times(a: float, b: float) -> float:
@@ -182,6 +191,12 @@ def _contains_phase(x: Interval, phase: float) -> bool:
 def _ramp(x: Interval, x0: Interval, x1: Interval) -> Interval:
     if x0.lo == x0.hi and x1.lo == x1.hi and x0.lo != x1.lo:
         a, b = x0.lo, x1.lo
+        # Wholly at or past one end, the ramp is exactly 0 or 1: the rounded quotient would
+        # leave an ulp of doubt (sigmoid(0, 0, 1) is then provably 0).
+        if (x.hi <= a) if a < b else (x.lo >= a):
+            return Interval.point(0.0)
+        if (x.lo >= b) if a < b else (x.hi <= b):
+            return Interval.point(1.0)
         ends = [(x.lo - a) / (b - a), (x.hi - a) / (b - a)]
         ends = [e if not math.isnan(e) else 0.0 for e in ends]
         widened = _outward(min(ends), max(ends))
@@ -201,8 +216,8 @@ most π/2, and π, the product and the cosine are each within an ulp or two)."""
 
 def _sigmoid(step: Interval) -> Interval:
     """0.5 − 0.5 · cos(π · s) over an enclosure of the step s in [0, 1]: increasing in s."""
-    if step == Interval(0.0, 0.0):
-        return step
+    if step in (Interval(0.0, 0.0), Interval(1.0, 1.0)):
+        return step  # 0.5 − 0.5 cos(π s) is exactly s there
     lo, hi = (0.5 - 0.5 * math.cos(math.pi * s) for s in (step.lo, step.hi))
     return Interval(max(0.0, lo - _SIGMOID_SLACK), min(1.0, hi + _SIGMOID_SLACK))
 
@@ -220,6 +235,14 @@ def _power(base: Interval, exponent: Interval) -> Interval:
             if base.contains(0.0):
                 result = Interval(0.0, result.hi)
         return result if n > 0 else result.reciprocal()
+    if exponent.lo == exponent.hi and base.lo >= 0 and (exponent.lo > 0 or base.lo > 0):
+        # x ** y for one y is monotone in x ≥ 0 (rising for y > 0, falling for y < 0).
+        y = exponent.lo
+        rising = _monotone(lambda x: _safe_power(x, y), base, 0.0, INF)
+        if y > 0:
+            return rising.at_least(0.0)
+        falling = _monotone(lambda x: _safe_power(x, y), Interval(base.hi, base.lo), 0.0, INF)
+        return Interval(falling.lo, falling.hi).at_least(0.0)
     if base.lo >= 0:  # 0 ** y is 0 or 1 (or a hazard, for y < 0)
         return Interval(0.0, INF)
     return Interval.everything()
@@ -252,10 +275,14 @@ def _call(name: str, args: list[Interval | None]) -> Interval:
         return _monotone(math.sqrt, Interval(max(x.lo, 0.0), x.hi), 0.0, INF).at_least(0.0)
     if name == "exp":
         (x,) = reals
+        if x == Interval.point(0.0):
+            return Interval.point(1.0)  # exactly, where the float exp would get an ulp of doubt
         return _monotone(_safe_exp, x, 0.0, INF).at_least(0.0)
     if name == "log":
         (x,) = reals
         if x.hi <= 0:
+            return Interval.point(0.0)
+        if x == Interval.point(1.0):
             return Interval.point(0.0)
         if x.lo > 0:
             return _monotone(math.log, x, -INF, INF)
@@ -287,6 +314,15 @@ def _call(name: str, args: list[Interval | None]) -> Interval:
     return Interval.everything()
 
 
+def apply(name: str, args: list[Interval]) -> Interval:
+    """The enclosure of the function `name` over enclosures of its arguments.
+
+    >>> apply("max", [Interval(0, 1), Interval(2, 3)])
+    Interval(lo=2, hi=3)
+    """
+    return _call(name, list(args))
+
+
 def abs_interval(x: Interval) -> Interval:
     """|x| over the interval.
 
@@ -294,6 +330,13 @@ def abs_interval(x: Interval) -> Interval:
     Interval(lo=0.0, hi=3)
     """
     return _call("abs", [x])
+
+
+def _safe_power(x: float, y: float) -> float:
+    try:
+        return math.pow(x, y)
+    except OverflowError:
+        return INF
 
 
 def _safe_exp(x: float) -> float:

@@ -244,7 +244,9 @@ def test_the_documented_loose_bounds() -> None:
     assert enclose(_tree("a ** b"), positive) == Interval(0.0, math.inf)
     from_zero = {Symbol("input", n): Interval(0.0, 10.0) for n in _NAMES}.get
     assert enclose(_tree("a ** b"), from_zero) == Interval(0.0, math.inf)
-    assert enclose(_tree("a ** 65"), positive) == Interval(0.0, math.inf)
+    # One exponent: monotone in a positive base, the end values rounded outward.
+    assert enclose(_tree("a ** 65"), positive) == Interval(
+        math.nextafter(0.5 ** 65, -math.inf), math.nextafter(math.pow(10.0, 65), math.inf))
     assert enclose(_tree("a > b"), whole) is None
     assert enclose(_tree("not (a > b)"), whole) is None
     assert enclose(_tree("a"), lambda s: None) == Interval.everything()
@@ -354,3 +356,27 @@ def test_functions_at_the_ends_of_their_exact_branches() -> None:
     wrapped = at("wrap_angle(a)", 0.0, 3.14159265)  # the identity up to its upper end
     assert -1e-12 < wrapped.lo and wrapped.hi < 3.141592651
     assert wrapped.contains(mathfn.wrap_angle(3.14159265))
+
+
+def test_ends_that_are_exact_stay_exact() -> None:
+    # Where the real value is exactly 0 or 1, an ulp of outward rounding would leave a
+    # behaviour's activity above 0 and the question to the solver.
+    def over(text: str, a: Interval, b: Interval | None = None) -> Interval:
+        b = b if b is not None else Interval(0.5, 1.5)
+        return enclose(_tree(text), {Symbol("input", "a"): a, Symbol("input", "b"): b}.get)
+
+    assert over("ramp(a, 0, 1)", Interval(-1.0, 0.0)) == Interval.point(0.0)
+    assert over("ramp(a, 0, 1)", Interval(1.0, 2.0)) == Interval.point(1.0)
+    assert over("ramp(a, 1, 0)", Interval(1.0, 2.0)) == Interval.point(0.0)
+    assert over("ramp(a, 1, 0)", Interval(-1.0, 0.0)) == Interval.point(1.0)
+    assert over("sigmoid(a, 0, 1)", Interval(-1.0, 0.0)) == Interval.point(0.0)
+    assert over("sigmoid(a, 0, 1)", Interval(1.0, 2.0)) == Interval.point(1.0)
+    assert over("ramp(a, 0, 1)", Interval(-1.0, 0.5)).hi > 0.5  # not past an end: the slope
+    assert over("a / b", Interval(1.5, math.inf)).lo == 1.0  # 1.5 / 1.5, exact
+    assert over("a / b", Interval(1.0, 1.0), Interval(3.0, 3.0)).lo < 1 / 3  # inexact
+    assert over("exp(a)", Interval.point(0.0)) == Interval.point(1.0)
+    assert over("log(a)", Interval.point(1.0)) == Interval.point(0.0)
+    root = over("a ** 0.5", Interval.point(1.5))
+    assert root.lo <= math.sqrt(1.5) <= root.hi and root.hi - root.lo < 1e-15
+    falling = over("a ** b", Interval(1.0, 4.0), Interval.point(-0.5))
+    assert falling.lo <= 0.5 and falling.hi >= 1.0 and falling.hi - falling.lo < 0.5 + 1e-15

@@ -14,7 +14,10 @@
 
 Impossibility (W402, W403) is proved on the composed network. Most behaviours need no solver:
 a few interpreter runs over random and corner inputs show most of them active, and interval
-enclosures propagated through the schedule (`MetaRanges`) prove many of the rest always 0.
+enclosures propagated through the schedule (`MetaRanges`) prove many of the rest always 0;
+affine forms (`activity_affine`) prove a behaviour idle over its own ranges where the rating
+and the activity read the same inputs; and what reads the activity of a behaviour already
+proved always 0 (a stimulation, every channel of a fusion) is 0 without a query.
 What remains is a z3 query on one shared `NetworkModel`, each query asserting the facts of the
 nearest part of its cone (`CONE_FACTS`, the rest bounded by its enclosures), with a resource
 limit (`FLOW_RLIMIT`) instead of a time-out. Possibility (W405) is a z3 model of the whole cone,
@@ -29,8 +32,9 @@ from functools import partial
 import z3
 from z3.z3core import Z3_ast_vector_get, Z3_ast_vector_push, Z3_solver_assert
 
+from ib2c.designer.activity_affine import affine_activity
 from ib2c.designer.activity_flow import activity_graph, cycles
-from ib2c.designer.activity_ranges import MetaRanges, local_activity
+from ib2c.designer.activity_ranges import MetaRanges, local_activity, resting_activity
 from ib2c.designer.activity_samples import Observer
 from ib2c.designer.activity_witness import active_point
 from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
@@ -227,6 +231,8 @@ class _Prover:
             return True
         if active_point(problem) is not None:
             return False
+        if affine_activity(problem).hi <= 0:
+            return True
         world = World(problem, "")
         result = self.check([*world.constraints(), world.activity > 0])[0]
         return None if result == z3.unknown else result == z3.unsat
@@ -252,14 +258,31 @@ def _all_idle(channels: list[Ref], model: NetworkModel) -> z3.BoolRef:
     return z3.And(*[model.signal(r) == 0 for r in channels])
 
 
+def _follows_iota(node, ir: NetworkIR) -> bool:
+    """Whether the activity is 0 whenever ι is (a fusion's is ι times its channels' bound)."""
+    if isinstance(node, FusionBehaviour):
+        return True
+    if isinstance(node, ExpressionBehaviour):
+        return resting_activity(describe(node, ir)[0]).hi <= 0
+    return False
+
+
+def _silent(ref: Ref, silent: set[str]) -> bool:
+    """Whether `ref` is the undelayed activity of a behaviour already proved always 0."""
+    return ref.port == "activity" and not ref.delay and ref.node in silent
+
+
 def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagnostic]:
     ranges = prover.ranges
+    # Behaviours whose activity is proved always 0: what reads it needs no query to see 0.
+    silent: set[str] = set()
     for node in ir.behaviours:
         if node.name in observer.active:
             continue
         undecided = []
         idle = prover.locally_idle(node)
         if idle:
+            silent.add(node.name)
             yield _warning(node.activity.pos, "W402", f"`{node.name}` can never be active: its "
                            "activity is 0 over every input in range",
                            hint="check its activity and rating expressions")
@@ -268,9 +291,12 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
             undecided.append("whether its activity is 0 over every input in range")
         if node.name not in observer.activated:
             source = node.stimulation
-            never = ranges.signal(source).hi <= 0 or prover.impossible(
-                partial(_positive, source), ("positive", source.key, source.delay))
+            never = ranges.signal(source).hi <= 0 or _silent(source, silent) or \
+                prover.impossible(partial(_positive, source), ("positive", source.key,
+                                                               source.delay))
             if never:
+                if _follows_iota(node, ir):
+                    silent.add(node.name)
                 yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never "
                                f"stimulated (`{node.stimulation.text}` is always 0), so it is "
                                "never active")
@@ -283,6 +309,8 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
                 prover.proved(("below full", r.key, r.delay)) for r in node.inhibition) \
                 or prover.impossible(partial(_activated, node))
             if blocked:
+                if _follows_iota(node, ir):
+                    silent.add(node.name)
                 # Only the first source always fully active is named: asking of the others
                 # would only cost queries.
                 blocker = next((r.text for r in node.inhibition
@@ -295,9 +323,12 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
                 continue
             if blocked is None:
                 undecided.append("whether it is always fully inhibited")
-        dead = ranges.activity(node.name).hi <= 0 or prover.impossible(
+        # A fusion's activity is at most ι · min(1, Σ a_c) in every mode (`MetaRanges`).
+        dead = ranges.activity(node.name).hi <= 0 or isinstance(node, FusionBehaviour) and all(
+            _silent(c.activity, silent) for c in node.channels) or prover.impossible(
             partial(_active, node))
         if dead:
+            silent.add(node.name)
             yield _warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
                            "is 0 over every reachable input", hint="check its activity expression")
         elif dead is None:
