@@ -78,6 +78,9 @@ def _excluded(node: Expr, bounds) -> bool:
         return found.lo > 0 or found.hi < 0
     if isinstance(node, Call) and node.func == "sqrt":
         return found.lo >= 0
+    if isinstance(node, Binary) and node.op == "**" and isinstance(node.right, Number) \
+            and node.right.value > 0:
+        return found.lo >= 0  # 0 ** y is 0 for y > 0: only a negative base has no value
     return found.lo > 0
 
 

@@ -220,3 +220,16 @@ def test_a_witness_exact_over_the_reals_is_moved_to_doubles_that_reach_the_site(
     evaluate(problem.rating, env, hits)
     assert (site.start, site.end) in hits
     assert env["v0"] != -0.04
+
+
+@pytest.mark.parametrize("text, free", [
+    ("abs(v0) ** 0.5", True), ("abs(v0) ** 1.5", True), ("abs(v0) ** -0.5", False),
+    ("v0 ** 0.5", False), ("(v0 + 2) ** 0.3", True)])
+def test_a_positive_power_of_a_base_never_negative_needs_no_solver(text, free) -> None:
+    # 0 ** y is 0 for y > 0: the intervals exclude the site once the base cannot be negative.
+    from ib2c.designer.expressions import Symbol, parse, resolve
+    from ib2c.designer.intervals import Interval
+    from ib2c.designer.proofs_hazards import hazard_free
+
+    tree, _ = resolve(parse(text), lambda n: Symbol("input", n))
+    assert hazard_free(tree, lambda s: Interval(-1.0, 1.0)) is free
