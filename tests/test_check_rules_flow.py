@@ -124,16 +124,19 @@ def test_what_the_solver_cannot_decide_within_its_limit_is_one_note_per_behaviou
     notes = {d.message.split("`")[1]: d for d in found
              if d.code == "W409" and d.message.startswith("`")}
     # no solver query gets anywhere with one resource unit: every behaviour never seen
-    # active is undecided, and the output's query too; the intervals still prove `asleep`
-    assert sorted(notes) == ["between", "flat", "follower", "rare", "unstimulated", "victim"]
-    assert sorted(d.code for d in found) == ["W402"] * 2 + ["W409"] * 7  # asleep, dormant
+    # active is undecided, and the output's query too; the intervals still prove `asleep`,
+    # the affine forms `flat` (x - x is 0), and so `unstimulated`, which `flat` stimulates
+    assert sorted(notes) == ["between", "follower", "rare", "victim"]
+    assert sorted(d.code for d in found) == ["W402"] * 4 + ["W409"] * 5
     # the intervals, not the solver, put `asleep` at 0: no query is asked about it
     (asleep,) = [d for d in found if d.message.startswith("`asleep`")]
     assert (asleep.line, asleep.column) == at(FLOW, "iota * ramp(x, 6")
     assert asleep.message.endswith("its activity is 0 over every input in range")
-    assert (notes["flat"].line, notes["flat"].column) == at(FLOW, "flat:")
-    assert notes["flat"].message == (
-        "`flat` was never seen active, and the solver could not decide whether its activity is "
+    (flat,) = [d for d in found if d.message.startswith("`flat`")]
+    assert flat.message.endswith("its activity is 0 over every input in range")
+    assert (notes["rare"].line, notes["rare"].column) == at(FLOW, "rare:")
+    assert notes["rare"].message == (
+        "`rare` was never seen active, and the solver could not decide whether its activity is "
         "0 over every input in range, nor whether its activity is 0 over every reachable input "
         "within its resource limit")
     # `follower`'s activity is ι: a point of its own ranges shows it positive without the
@@ -142,14 +145,13 @@ def test_what_the_solver_cannot_decide_within_its_limit_is_one_note_per_behaviou
         "`follower` was never seen active, and the solver could not decide whether it is ever "
         "stimulated, nor whether it is always fully inhibited, nor whether its activity is 0 "
         "over every reachable input within its resource limit")
-    assert notes["flat"].severity is Severity.NOTE
-    # The limit holds per query: 30 steps do not prove `flat` idle nor `unstimulated`
-    # unstimulated, 60 do.
-    for limit, verdict in ((30, "W409"), (60, "W402")):
+    assert notes["rare"].severity is Severity.NOTE
+    # The limit holds per query: 400 steps do not prove `victim` always fully inhibited,
+    # 1000 do.
+    for limit, verdict in ((400, "W409"), (1000, "W403")):
         found = run_rule(tmp_path, FLOW, "activity_flow", flow_rlimit=limit)
-        assert {d.code for d in found if d.message.startswith(("`flat`", "`unstimulated`"))} \
-            == {verdict}
-    assert notes["flat"].hint == ("tighten the ranges of what it reads, or raise `flow_rlimit` "
+        assert {d.code for d in found if d.message.startswith("`victim`")} == {verdict}
+    assert notes["rare"].hint == ("tighten the ranges of what it reads, or raise `flow_rlimit` "
                                   "or `flow_cone`")
 
 
@@ -167,8 +169,9 @@ behaviours:
     outputs: {v: 0}
     rating: 0
     activity: min(iota, sqrt(iota))
+    derived: {d0: activity}
   downstream:
-    stimulation: mid
+    stimulation: mid.derived.d0
     outputs: {v: 0}
     rating: 0
     activity: iota
@@ -185,8 +188,10 @@ outputs:
 def test_a_cut_cone_leaves_undecided_what_needs_the_facts_past_it(tmp_path):
     # `downstream` is never stimulated because x·x − 5x ≤ 0 on d's range [0, 5]; `mid`'s
     # square root is the one fact a cone of 1 takes, so `bowl` and the range are cut off.
+    # (It reads a derived activity: a behaviour's own activity, proved always 0, would
+    # settle the question without a query.)
     whole = run_rule(tmp_path, CHAIN, "activity_flow")
-    assert ("W402", *at(CHAIN, "mid\n    outputs")) in where(whole)
+    assert ("W402", *at(CHAIN, "mid.derived.d0\n")) in where(whole)
     cut = [d for d in run_rule(tmp_path, CHAIN, "activity_flow", flow_cone=1)
            if "`downstream`" in d.message]
     assert where(cut) == [("W409", *at(CHAIN, "downstream:"))]
