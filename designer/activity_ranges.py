@@ -229,10 +229,7 @@ def local_activity(problem: Problem) -> Interval:
         >>> local_activity(describe(ir.node("cruise"), ir)[0])
         Interval(lo=0.0, hi=1.0)
     """
-    boxes: dict[Symbol, Interval] = {
-        Symbol("input", f"v{k}"): Interval(*bounds) if bounds is not None
-        else Interval.everything() for k, (_, bounds) in enumerate(problem.variables)}
-    return local_meta(problem, boxes, Interval(*problem.iota))[ACTIVITY]
+    return local_meta(problem, _own_ranges(problem), Interval(*problem.iota))[ACTIVITY]
 
 
 def resting_activity(problem: Problem) -> Interval:
@@ -247,12 +244,16 @@ def resting_activity(problem: Problem) -> Interval:
         >>> resting_activity(describe(ir.node("cruise"), ir)[0])
         Interval(lo=0.0, hi=0.0)
     """
-    boxes: dict[Symbol, Interval] = {
-        Symbol("input", f"v{k}"): Interval(*bounds) if bounds is not None
-        else Interval.everything() for k, (_, bounds) in enumerate(problem.variables)}
+    boxes = _own_ranges(problem)
     boxes[IOTA] = _ZERO
     boxes[RATING] = meta_interval(enclose(problem.rating, boxes.get) or _UNIT)
     return meta_interval(enclose(problem.activity, boxes.get) or _UNIT)
+
+
+def _own_ranges(problem: Problem) -> dict[Symbol, Interval]:
+    """The declared range of each of v0, v1, … (the whole line where none is declared)."""
+    return {Symbol("input", f"v{k}"): Interval(*bounds) if bounds is not None
+            else Interval.everything() for k, (_, bounds) in enumerate(problem.variables)}
 
 
 def local_meta(problem: Problem, boxes: dict[Symbol, Interval], iota: Interval

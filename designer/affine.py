@@ -217,8 +217,9 @@ def evaluate(expr: Expr, forms: Callable[[Symbol], Affine | None], noise: Noise
                 return found
         if expr.func == "select" and args[1] is not None and args[2] is not None:
             return noise.of(args[1].range().hull(args[2].range()))
-        if expr.func != "select" and all(a is not None for a in args):
-            return noise.of(apply(expr.func, [a.range() for a in args]))
+        known = [a for a in args if a is not None]
+        if expr.func != "select" and len(known) == len(args):
+            return noise.of(apply(expr.func, [a.range() for a in known]))
     return _fresh(expr, forms, noise)
 
 
@@ -235,11 +236,12 @@ def decide(condition: Expr, forms: Callable[[Symbol], Affine | None], noise: Noi
         return True if True in (left, right) else (False if left is right is False else None)
     if not isinstance(condition, Compare):
         return None
-    left, right = evaluate(condition.left, forms, noise), evaluate(condition.right, forms, noise)
-    if left is None or right is None:
+    first = evaluate(condition.left, forms, noise)
+    second = evaluate(condition.right, forms, noise)
+    if first is None or second is None:
         return None
     # The sign of the difference, whose shared symbols cancel.
-    difference = (left - right).range()
+    difference = (first - second).range()
     below, above = difference.hi < 0, difference.lo > 0
     at_most, at_least = difference.hi <= 0, difference.lo >= 0
     verdicts = {"<": (below, at_least), "<=": (at_most, above), ">": (above, at_most),
