@@ -23,7 +23,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from fractions import Fraction
 
 from ib2c.designer.expressions import (
     Binary,
@@ -114,15 +113,10 @@ class Interval:
     def __truediv__(self, other: Interval) -> Interval:
         if self.lo == self.hi == 0:
             return Interval.point(0.0)
-        quotient = self * other.reciprocal()
-        if not ((other.lo > 0 or other.hi < 0) and other.lo > -INF and other.hi < INF):
-            return quotient
-        # An end whose float quotient is exact (1.5 / 1.5) is not widened, as in a product.
-        ends = [(a / b, math.isfinite(a / b) and Fraction(a) == Fraction(a / b) * Fraction(b))
-                for a in (self.lo, self.hi) for b in (other.lo, other.hi)]
-        lo, lo_exact = min(ends)
-        hi, hi_exact = max(ends, key=lambda e: (e[0], not e[1]))
-        return Interval(lo if lo_exact else quotient.lo, hi if hi_exact else quotient.hi)
+        # Widened even where the float quotient is exact: z3 reads the decimal literals
+        # exactly, and 0.11 / 1.5, exact in doubles, is not the real 11/150 (an exact end
+        # made a cut cone's facts contradictory at 10000 behaviours).
+        return self * other.reciprocal()
 
 
 def _times(a: float, b: float) -> float:

@@ -372,8 +372,8 @@ def test_ends_that_are_exact_stay_exact() -> None:
     assert over("sigmoid(a, 0, 1)", Interval(-1.0, 0.0)) == Interval.point(0.0)
     assert over("sigmoid(a, 0, 1)", Interval(1.0, 2.0)) == Interval.point(1.0)
     assert over("ramp(a, 0, 1)", Interval(-1.0, 0.5)).hi > 0.5  # not past an end: the slope
-    assert over("a / b", Interval(1.5, math.inf)).lo == 1.0  # 1.5 / 1.5, exact
-    assert over("a / b", Interval(1.0, 1.0), Interval(3.0, 3.0)).lo < 1 / 3  # inexact
+    # A quotient is widened even where its double is exact: the solver reads 0.11 as 11/100.
+    assert over("a / b", Interval(0.11, 0.11), Interval(1.5, 1.5)).lo < 0.11 / 1.5
     assert over("exp(a)", Interval.point(0.0)) == Interval.point(1.0)
     assert over("log(a)", Interval.point(1.0)) == Interval.point(0.0)
     root = over("a ** 0.5", Interval.point(1.5))
