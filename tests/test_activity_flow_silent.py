@@ -72,3 +72,40 @@ def test_a_channel_that_can_act_keeps_the_fusion_undecided_or_alive(tmp_path: Pa
     found = _verdicts(tmp_path, "min(d / 2, 1)")  # twin is active wherever d < 2
     assert ("W402", "still") in found and ("W402", "follower") in found
     assert ("W402", "twin") not in found and ("W402", "fuse") not in found
+
+
+_LITERAL = """ib2c: 1
+network: literal
+inputs:
+  d: {unit: m, range: [0, 5]}
+behaviours:
+  lit:
+    stimulation: 1
+    outputs: {v: 1}
+    rating: 0.07
+    activity: iota * rating
+  rare:
+    stimulation: lit
+    inputs: {x: d}
+    outputs: {v: 2}
+    rating: 0
+    activity: iota * select(abs(x - 1.2345) < 0.000001, 1, 0)
+  fuse:
+    fusion: maximum
+    channels: [lit, rare]
+    fuse: [v]
+    stimulation: 1
+outputs:
+  v: {from: fuse.v}
+"""
+
+
+def test_a_cut_behaviour_bounded_by_a_literal_keeps_its_own_value(tmp_path: Path) -> None:
+    # `rare` is active at d = 1.2345, which no sample hits. With the cone cut at one fact,
+    # `lit` enters through its enclosure, whose ends are the double 0.07 (a little above
+    # 7/100) while its terms read the literal as 7/100: unwidened, the facts contradict and
+    # every question through `lit` comes out "impossible".
+    path = tmp_path / "literal.yaml"
+    path.write_text(_LITERAL, encoding="utf-8")
+    found = check_network(path, flow_cone=1).diagnostics
+    assert not [d for d in found if d.code in ("W402", "W403") and "`rare`" in d.message]

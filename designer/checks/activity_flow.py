@@ -26,6 +26,7 @@ replayed in the interpreter.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterator
 from functools import partial
 
@@ -193,7 +194,11 @@ class _Prover:
             facts = []
             for port, term in self.model.terms(name).items():
                 box = self.ranges.port(name, port)
-                facts += within(term, box.lo, box.hi)
+                # An ulp wider: the terms read literals as their decimals (0.07 is 7/100),
+                # the enclosures as doubles (0.07000000000000000666…), so an end taken from
+                # a literal could exclude the terms' own value and make the facts contradict.
+                facts += within(term, math.nextafter(box.lo, -math.inf),
+                                math.nextafter(box.hi, math.inf))
             self._enclosures[name] = facts
         return self._enclosures[name]
 
