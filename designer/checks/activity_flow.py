@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator
+from fractions import Fraction
 from functools import partial
 
 import z3
@@ -194,11 +195,8 @@ class _Prover:
             facts = []
             for port, term in self.model.terms(name).items():
                 box = self.ranges.port(name, port)
-                # An ulp wider: the terms read literals as their decimals (0.07 is 7/100),
-                # the enclosures as doubles (0.07000000000000000666…), so an end taken from
-                # a literal could exclude the terms' own value and make the facts contradict.
-                facts += within(term, math.nextafter(box.lo, -math.inf),
-                                math.nextafter(box.hi, math.inf))
+                facts += within(term, _decimal_safe(box.lo, -math.inf),
+                                _decimal_safe(box.hi, math.inf))
             self._enclosures[name] = facts
         return self._enclosures[name]
 
@@ -241,6 +239,19 @@ class _Prover:
         world = World(problem, "")
         result = self.check([*world.constraints(), world.activity > 0])[0]
         return None if result == z3.unknown else result == z3.unsat
+
+
+def _decimal_safe(end: float, toward: float) -> float:
+    """An enclosure's end, an ulp wider where the double is not its shortest decimal.
+
+    The terms read literals as their decimals (0.07 is 7/100), the enclosures as doubles
+    (0.07000000000000000666…): an end taken from a literal could exclude the terms' own value
+    and make the facts contradict. Ends such as 0, 1 or 0.5 are the same number either way
+    and stay, so that a value proved 0 stays 0.
+    """
+    if not math.isfinite(end) or Fraction(repr(end)) == Fraction(end):
+        return end
+    return math.nextafter(end, toward)
 
 
 def _positive(ref: Ref, model: NetworkModel) -> z3.BoolRef:
