@@ -478,7 +478,7 @@ int main() {
   const double ekf[] = {e.speed_sigma, e.turn_rate_sigma, e.heading_sigma, e.position_sigma,
                         e.range_sigma, e.bearing_sigma, e.initial_position_sigma,
                         e.initial_heading_sigma, e.position_process_sigma,
-                        e.heading_process_sigma, e.gate};
+                        e.heading_process_sigma, e.considered_heading, e.gate};
   for (double v : ekf) std::printf("%.17g ", v);
   std::printf("\n");
   const LinearKalmanModule<double, 2, 1, 1, 4, 2, 2>::Params k{};

@@ -186,14 +186,27 @@ class OdometryEkf:
         return result
 
     def update_position(self, x: float, y: float, covariance: NDArray[np.float64],
-                        gate: float = math.inf) -> float:
+                        gate: float = math.inf, considered_heading: bool = False) -> float:
         """Correct with a planar position fix (GPS in local coordinates, triangulation).
+
+        h = (x, y), H = [I 0]. The full EKF update also moves θ, by the gain's heading row
+        P_θa·S⁻¹ (a = (x, y), S = P_aa + R): a fix that is off along the track turns the
+        heading. With `considered_heading` θ is a considered state (the Schmidt–Kalman
+        filter): K = [P_aa·S⁻¹; 0], the optimal gain among those whose heading row is zero.
+        The Joseph form P⁺ = (I − KH)P(I − KH)ᵀ + KRKᵀ holds for any gain; with
+        I − KH = [[I − K_a, 0], [0, 1]] it gives
+        P_aa⁺ = (I − K_a)P_aa(I − K_a)ᵀ + K_a·R·K_aᵀ = P_aa − P_aa·S⁻¹·P_aa (as the full
+        update), P_aθ⁺ = (I − K_a)P_aθ and P_θθ⁺ = P_θθ: θ and its variance stay what the
+        heading fixes and the turn rate made them, while the x–θ covariance shrinks with
+        the position error it belongs to (keeping it would leave P indefinite once P_aa
+        shrinks far enough). d² and its gate are the full update's (the same S).
 
         Args:
             x: measured x [m].
             y: measured y [m].
             covariance: (2, 2) covariance of the fix [m²].
             gate: largest squared Mahalanobis distance applied (χ² of 2 degrees of freedom).
+            considered_heading: correct x and y alone (Schmidt); False: the full update.
 
         Returns:
             the squared Mahalanobis distance of the innovation.
@@ -201,11 +214,20 @@ class OdometryEkf:
         >>> ekf = OdometryEkf(0.1, 0.1, covariance=np.eye(3))
         >>> ekf.update_position(2.0, 0.0, np.eye(2)), ekf.state.tolist()
         (2.0, [1.0, 0.0, 0.0])
+        >>> p = [[1.0, 0.0, 0.5], [0.0, 1.0, 0.0], [0.5, 0.0, 1.0]]
+        >>> full = OdometryEkf(0.1, 0.1, covariance=p)
+        >>> _ = full.update_position(2.0, 0.0, np.eye(2)); full.state.tolist()
+        [1.0, 0.0, 0.5]
+        >>> schmidt = OdometryEkf(0.1, 0.1, covariance=p)
+        >>> _ = schmidt.update_position(2.0, 0.0, np.eye(2), considered_heading=True)
+        >>> schmidt.state.tolist(), schmidt.covariance[2].tolist()
+        ([1.0, 0.0, 0.0], [0.25, 0.0, 1.0])
         """
         self.innovation[0] = x - self.state[0]
         self.innovation[1] = y - self.state[1]
         result = self._work.correct(self.state, self.covariance, self._h_position,
-                                    self.innovation, covariance, gate)
+                                    self.innovation, covariance, gate,
+                                    2 if considered_heading else None)
         self.state[2] = _wrap(self.state[2])
         return result
 

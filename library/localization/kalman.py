@@ -221,13 +221,20 @@ class GainWorkspace:
 
     def correct(self, state: NDArray[np.float64], covariance: NDArray[np.float64],
                 observation: NDArray[np.float64], innovation: NDArray[np.float64],
-                noise: NDArray[np.float64], gate: float = math.inf) -> float:
+                noise: NDArray[np.float64], gate: float = math.inf,
+                considered: int | None = None) -> float:
         """Apply x += K·ν and the Joseph covariance update in place, unless gated out.
 
         The squared Mahalanobis distance d² = νᵀS⁻¹ν (S = HPHᵀ + R) is computed first; the
         correction is applied only when d² ≤ `gate`, so an outlier (d² above a χ² quantile
         of m degrees of freedom) leaves x and P unchanged. A singular S gives NaN and no
         correction; `gain` then keeps the last applied gain.
+
+        A considered state (the Schmidt–Kalman filter) has its row of K set to zero before
+        the updates: the state is not corrected, yet its covariance with the corrected
+        states is kept right. The Joseph form holds for any gain, so it stays the update;
+        for a measurement that does not observe the considered state (its column of H zero)
+        its variance keeps its bits, since its rows of I − KH are those of I.
 
         Args:
             state: x (n,), updated in place.
@@ -236,6 +243,7 @@ class GainWorkspace:
             innovation: ν = y − h(x) (m,).
             noise: R (m, m).
             gate: largest d² accepted; inf accepts every finite distance.
+            considered: index of a considered state, whose gain row is zero; None: none.
 
         Returns:
             d², also when the correction was rejected (NaN for a singular S).
@@ -262,6 +270,8 @@ class GainWorkspace:
         if not distance <= gate:
             return distance
         multiply(self._pht, self._inverse, self.gain)
+        if considered is not None:
+            self.gain[considered] = 0.0
         multiply_vector(self.gain, innovation, self._dx)
         state += self._dx
         multiply(self.gain, observation, self._ikh)

@@ -122,7 +122,8 @@ class Correction:
     """Preallocated buffers of one gated Kalman correction of the 3-state pose, m measurements.
 
     `kalman.GainWorkspace.correct` on lists: d² = νᵀS⁻¹ν with S = HPHᵀ + R; when d² ≤ gate,
-    x += K·ν and P ← (I − KH)P(I − KH)ᵀ + KRKᵀ.
+    x += K·ν and P ← (I − KH)P(I − KH)ᵀ + KRKᵀ. A considered state (Schmidt) has its row
+    of K set to zero first, as `kalman.GainWorkspace.correct` describes.
 
     Args:
         measurements: m, 1 or 2.
@@ -141,8 +142,12 @@ class Correction:
         self._weighted = [0.0] * m
 
     def correct(self, state: list[float], covariance: Matrix, observation: Matrix,
-                innovation: list[float], noise: Matrix, gate: float) -> float:
-        """Apply the correction in place unless gated out; d² (NaN for a singular S)."""
+                innovation: list[float], noise: Matrix, gate: float,
+                considered: int | None = None) -> float:
+        """Apply the correction in place unless gated out; d² (NaN for a singular S).
+
+        `considered`: the index of a state the correction leaves alone (its gain row zero).
+        """
         s = self.innovation_covariance
         multiply_transposed(covariance, observation, self._pht)
         multiply(observation, self._pht, s)
@@ -156,6 +161,10 @@ class Correction:
         if not distance <= gate:
             return distance
         multiply(self._pht, self._inverse, self.gain)
+        if considered is not None:
+            row = self.gain[considered]
+            for j in range(len(row)):
+                row[j] = 0.0
         multiply_vector(self.gain, innovation, self._dx)
         for i in range(3):
             state[i] += self._dx[i]
@@ -285,14 +294,20 @@ class PoseFilter:
         self.state[2] = wrap(self.state[2])
         return result
 
-    def update_position(self, x: float, y: float, variance: float, gate: float) -> float:
-        """Correct with a position fix (x, y) [m] of `variance` per axis [m²]; d²."""
+    def update_position(self, x: float, y: float, variance: float, gate: float,
+                        considered_heading: bool = False) -> float:
+        """Correct with a position fix (x, y) [m] of `variance` per axis [m²]; d².
+
+        With `considered_heading` θ is a considered state (the Schmidt update of
+        `ekf.OdometryEkf.update_position`): x and y are corrected, θ and its variance not.
+        """
         self._innovation[0] = x - self.state[0]
         self._innovation[1] = y - self.state[1]
         self._r_position[0][0] = variance
         self._r_position[1][1] = variance
         result = self._pair.correct(self.state, self.covariance, self._h_position,
-                                    self._innovation, self._r_position, gate)
+                                    self._innovation, self._r_position, gate,
+                                    2 if considered_heading else None)
         self.state[2] = wrap(self.state[2])
         return result
 

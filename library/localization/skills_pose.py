@@ -46,6 +46,10 @@ class PoseEkf(Module):
     all its inputs are finite and its squared Mahalanobis distance is at most `gate`. The
     position fix has the standard deviation `fix_sigma` per axis when that is a positive
     finite number (a fix that knows its own quality, `slam.map_matcher`), else position_sigma.
+    With `considered_heading` 1 the position fix corrects x and y alone and leaves θ and its
+    variance as the heading fix and the turn rate made them (θ a considered state, the
+    Schmidt update of `ekf.OdometryEkf.update_position`): a fix from a map that came out
+    slightly turned cannot turn the estimate away from the compass.
 
     >>> ekf = PoseEkf({"gate": 9.0, "position_sigma": 0.1})
     >>> out = [0.0] * 6
@@ -120,6 +124,10 @@ class PoseEkf(Module):
                   doc="extra standard deviation of x and y added per prediction (slip)"),
             Param("heading_process_sigma", 0.0, range=(0.0, 1e3), unit="rad",
                   doc="extra standard deviation of theta added per prediction"),
+            Param("considered_heading", 1.0, range=(0.0, 1.0), unit="1",
+                  doc="1: a position fix corrects x and y and leaves θ and its variance alone "
+                      "(Schmidt update, θ a considered state); 0: the full EKF update, which "
+                      "also turns θ through the x–θ covariance"),
             Param("gate", math.inf, range=(0.0, math.inf), unit="1",
                   doc="largest squared Mahalanobis distance of a fix that is applied (a χ² "
                       "quantile: 1 degree of freedom for heading, 2 for position and "
@@ -165,7 +173,8 @@ class PoseEkf(Module):
             sigma = inputs[12]
             if not (math.isfinite(sigma) and sigma > 0.0):
                 sigma = params["position_sigma"]
-            ekf.update_position(inputs[3], inputs[4], sigma * sigma, gate)
+            ekf.update_position(inputs[3], inputs[4], sigma * sigma, gate,
+                                params["considered_heading"] >= 0.5)
         if (math.isfinite(inputs[5]) and math.isfinite(inputs[6]) and math.isfinite(inputs[7])
                 and math.isfinite(inputs[8])):
             ekf.update_landmark(inputs[5], inputs[6], inputs[7], inputs[8],

@@ -114,6 +114,32 @@ def correct(x: list[float], p: Matrix, h: Matrix, innovation: list[float], r: Ma
     return x, p, d2, True
 
 
+def schmidt_position(x: list[float], p: Matrix, innovation: list[float], r: Matrix,
+                     gate: float) -> tuple[list[float], Matrix, float, bool]:
+    """Position fix with θ a considered state, by the Schmidt formulas rather than Joseph's.
+
+    a = (x, y), S = P_aa + R, K_a = P_aa·S⁻¹: x_a += K_a·ν, P_aa ← P_aa − K_a·P_aa,
+    P_aθ ← (I − K_a)·P_aθ, P_θθ and θ unchanged. Returns as `correct`.
+    """
+    p_aa = [row[:2] for row in p[:2]]
+    s_inv = inverse(add(p_aa, r))
+    if s_inv is None:
+        return x, p, NAN, False
+    d2 = sum(innovation[i] * s_inv[i][j] * innovation[j] for i in range(2) for j in range(2))
+    if math.isfinite(gate):
+        assert abs(d2 - gate) > 1e-6 * gate, f"d² {d2} too close to the gate {gate}"
+    if not d2 <= gate:
+        return x, p, d2, False
+    k = mul(p_aa, s_inv)
+    dx = mul(k, column(innovation))
+    p_aa = sub(p_aa, mul(k, p_aa))
+    p_at = mul(sub(identity(2), k), [[p[0][2]], [p[1][2]]])
+    x = [x[0] + dx[0][0], x[1] + dx[1][0], x[2]]
+    p = [[p_aa[0][0], p_aa[0][1], p_at[0][0]], [p_aa[1][0], p_aa[1][1], p_at[1][0]],
+         [p_at[0][0], p_at[1][0], p[2][2]]]
+    return x, p, d2, True
+
+
 def wrap(angle: float) -> float:
     """(−π, π] by whole turns; refuses angles within 1e-9 of the seam."""
     turn = 2.0 * math.pi
@@ -231,7 +257,8 @@ def dead_reckoning_cases() -> list[dict]:
 EKF_DEFAULTS = {"speed_sigma": 0.05, "turn_rate_sigma": 0.05, "heading_sigma": 0.05,
                 "position_sigma": 1.0, "range_sigma": 0.1, "bearing_sigma": 0.05,
                 "initial_position_sigma": 0.5, "initial_heading_sigma": 0.2,
-                "position_process_sigma": 0.0, "heading_process_sigma": 0.0, "gate": INF}
+                "position_process_sigma": 0.0, "heading_process_sigma": 0.0,
+                "considered_heading": 1.0, "gate": INF}
 EKF_INPUTS = ("v", "omega", "heading", "fix_x", "fix_y", "landmark_x", "landmark_y",
               "landmark_range", "landmark_bearing", "start_x", "start_y", "start_theta",
               "fix_sigma")
@@ -248,9 +275,14 @@ class PoseFilter:
         self.rejected = 0
         self.applied = 0
 
-    def _fix(self, h: Matrix, innovation: list[float], r: Matrix) -> None:
-        self.state, self.cov, _, accepted = correct(self.state, self.cov, h, innovation, r,
-                                                    self.p["gate"])
+    def _fix(self, h: Matrix | None, innovation: list[float], r: Matrix) -> None:
+        """Correct with h; None: the position fix with θ considered (Schmidt)."""
+        if h is None:
+            self.state, self.cov, _, accepted = schmidt_position(self.state, self.cov,
+                                                                 innovation, r, self.p["gate"])
+        else:
+            self.state, self.cov, _, accepted = correct(self.state, self.cov, h, innovation,
+                                                        r, self.p["gate"])
         self.applied += accepted
         self.rejected += not accepted
         self.state[2] = wrap(self.state[2])
@@ -288,7 +320,8 @@ class PoseFilter:
         if finite(inputs["fix_x"]) and finite(inputs["fix_y"]):
             own = inputs["fix_sigma"]
             sigma = own if finite(own) and own > 0.0 else p["position_sigma"]
-            self._fix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            schmidt = p["considered_heading"] >= 0.5
+            self._fix(None if schmidt else [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
                       [inputs["fix_x"] - self.state[0], inputs["fix_y"] - self.state[1]],
                       diagonal([sigma ** 2] * 2))
         names = ("landmark_x", "landmark_y", "landmark_range", "landmark_bearing")
@@ -375,7 +408,8 @@ def ekf_cases() -> list[dict]:
     cases.append(ekf_case("compass, GPS and landmark fixes, heading across the seam",
                           {"position_sigma": 0.5, "heading_sigma": 0.03, "range_sigma": 0.05,
                            "bearing_sigma": 0.02, "initial_position_sigma": 0.3,
-                           "initial_heading_sigma": 0.1, "position_process_sigma": 0.002},
+                           "initial_heading_sigma": 0.1, "position_process_sigma": 0.002,
+                           "considered_heading": 0.0},
                           0.1, inputs))
 
     # 3: gated (χ²₂ 99 % = 9.21): GPS, compass and landmark outliers are rejected
@@ -651,7 +685,9 @@ def main() -> None:
           "Pose EKF from the formulas: prediction x += vΔt·cos(θ + ωΔt/2), y likewise, θ += ωΔt, "
           "P = FPFᵀ + VMVᵀ + Q with F = ∂f/∂(x, y, θ), V = ∂f/∂(v, ω), M = diag(σ_v², σ_ω²), "
           "Q = diag(σ_p², σ_p², σ_θ²); then heading (h = θ), position (h = (x, y), σ = "
-          "fix_sigma when positive and finite, else position_sigma) and "
+          "fix_sigma when positive and finite, else position_sigma; with considered_heading "
+          "1 θ a considered state: the Schmidt formulas K_a = P_aa S⁻¹, P_aa −= K_a P_aa, "
+          "P_aθ = (I − K_a) P_aθ, θ and P_θθ unchanged; case 2 the full update) and "
           "landmark (h = (ρ, atan2(Δy, Δx) − θ)) fixes with K = PHᵀS⁻¹ and the Joseph update, "
           "each applied when all its inputs are finite and νᵀS⁻¹ν ≤ gate; innovations and θ "
           "wrapped into (−π, π]. First cycle: the start pose with diagonal P, no prediction; "

@@ -89,12 +89,17 @@ struct OdometryEkf {
     return result;
   }
 
+  /// Planar position fix. With considered_heading theta is a considered state (Schmidt):
+  /// the gain's heading row is zero, so x and y are corrected, theta and P[2][2] keep their
+  /// bits and the x-theta covariance becomes (I - K_a) P_a,theta (see the Python docstring).
   T update_position(T x, T y, const Matrix<T, 2, 2>& fix_covariance,
-                    T gate = std::numeric_limits<T>::infinity()) noexcept {
+                    T gate = std::numeric_limits<T>::infinity(),
+                    bool considered_heading = false) noexcept {
     static constexpr Matrix<T, 2, 3> h{{{T(1), T(0), T(0)}, {T(0), T(1), T(0)}}};
     innovation[0] = x - state[0];
     innovation[1] = y - state[1];
-    const T result = work_.correct(state, covariance, h, innovation, fix_covariance, gate);
+    const T result = work_.correct(state, covariance, h, innovation, fix_covariance, gate,
+                                   considered_heading ? 2 : -1);
     state[2] = wrap(state[2]);
     return result;
   }

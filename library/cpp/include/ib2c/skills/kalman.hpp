@@ -106,7 +106,8 @@ bool invert(Matrix<T, M, M> a, Matrix<T, M, M>& out) noexcept {
 }  // namespace detail
 
 /// Kalman correction workspace: d2 = nu^T S^-1 nu first; when d2 <= gate, x += K nu and the
-/// Joseph update of P. Returns d2 (NaN and no correction for a singular S).
+/// Joseph update of P. Returns d2 (NaN and no correction for a singular S). A considered
+/// state (Schmidt; index `considered`, -1 for none) has its gain row zeroed first.
 template <class T, int N, int M>
 struct GainWorkspace {
   Matrix<T, N, M> gain{};
@@ -114,7 +115,7 @@ struct GainWorkspace {
 
   T correct(Vector<T, N>& x, Matrix<T, N, N>& p, const Matrix<T, M, N>& h,
             const Vector<T, M>& innovation, const Matrix<T, M, M>& noise,
-            T gate = std::numeric_limits<T>::infinity()) noexcept {
+            T gate = std::numeric_limits<T>::infinity(), int considered = -1) noexcept {
     detail::multiply_transposed(p, h, pht_);
     detail::multiply(h, pht_, innovation_covariance);
     for (int i = 0; i < M; ++i)
@@ -126,6 +127,8 @@ struct GainWorkspace {
     for (int i = 0; i < M; ++i) distance += innovation[i] * weighted_[i];
     if (!(distance <= gate)) return distance;
     detail::multiply(pht_, inverse_, gain);
+    if (considered >= 0 && considered < N)
+      for (int j = 0; j < M; ++j) gain[considered][j] = T(0);
     detail::multiply(gain, innovation, dx_);
     for (int i = 0; i < N; ++i) x[i] += dx_[i];
     detail::multiply(gain, h, ikh_);

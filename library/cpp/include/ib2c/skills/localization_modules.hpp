@@ -33,7 +33,8 @@ constexpr std::array<T, N> filled(T value) noexcept {
 /// (v, omega, heading, fix_x, fix_y, landmark_x, landmark_y, landmark_range,
 ///  landmark_bearing, start_x, start_y, start_theta, fix_sigma) -> (x, y, theta, sigma_x,
 ///  sigma_y, sigma_theta). Fixes apply only when all their inputs are finite and d2 <= gate
-/// (the position fix with sigma fix_sigma when positive and finite, else position_sigma); a
+/// (the position fix with sigma fix_sigma when positive and finite, else position_sigma, and
+/// with considered_heading >= 0.5 correcting x and y alone, the Schmidt update); a
 /// non-finite v or omega holds the pose; the start pose is taken on the first step after
 /// reset (NaN outputs while it is not finite).
 template <class T>
@@ -57,6 +58,7 @@ struct PoseEkfModule {
     T initial_heading_sigma = T(0.2);    // [rad]
     T position_process_sigma = T(0);     // [m] per prediction
     T heading_process_sigma = T(0);      // [rad] per prediction
+    T considered_heading = T(1);         // 1: a position fix leaves theta alone [1]
     T gate = std::numeric_limits<T>::infinity();
   };
   Params params{};
@@ -93,7 +95,8 @@ struct PoseEkfModule {
       T sigma = in[kFixSigma];
       if (!(std::isfinite(sigma) && sigma > T(0))) sigma = params.position_sigma;
       const Matrix<T, 2, 2> fix{{{sigma * sigma, T(0)}, {T(0), sigma * sigma}}};
-      filter_.update_position(in[kFixX], in[kFixY], fix, gate);
+      filter_.update_position(in[kFixX], in[kFixY], fix, gate,
+                              params.considered_heading >= T(0.5));
     }
     if (std::isfinite(in[kLandmarkX]) && std::isfinite(in[kLandmarkY]) &&
         std::isfinite(in[kLandmarkRange]) && std::isfinite(in[kLandmarkBearing]))
