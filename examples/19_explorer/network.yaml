@@ -92,10 +92,29 @@ sensing:
     params: {declination: robot.sensors.compass.declination,
              hard_iron_x: "robot.sensors.compass.hard_iron[0]",
              hard_iron_y: "robot.sensors.compass.hard_iron[1]"}
-  pose:                        # odometry, gyro and compass in an EKF (book §4.7)
-    skill: localization.ekf
+  scan_fix:                    # the scan registered on the map: a position fix (§6.2.2)
+    skill: slam.map_matcher
+    inputs: {ranges: laser, x: {from: pose.x, delay: 1, init: .nan},
+             y: {from: pose.y, delay: 1, init: .nan},
+             theta: {from: pose.theta, delay: 1, init: .nan},
+             v: wheel_odometry.v, omega: gyro}
+    params:
+      columns: 200               # the occupancy grid's cells, origin and resolution
+      rows: 150
+      resolution: 0.05
+      origin_x: -0.25
+      origin_y: -0.25
+      max_range: robot.sensors.laser.max_range
+      first_angle: -robot.sensors.laser.field_of_view / 2
+      angle_increment: robot.sensors.laser.field_of_view / (robot.sensors.laser.beams - 1)
+      mount_x: robot.sensors.laser.pose[0]
+      mount_y: robot.sensors.laser.pose[1]
+      mount_yaw: robot.sensors.laser.pose[2]
+  pose:                        # odometry, gyro and compass in an EKF (book §4.7), corrected
+    skill: localization.ekf    # by the map's position fixes (x and y only: Schmidt update)
     inputs: {v: wheel_odometry.v, omega: gyro, heading: heading_fix.heading,
-             start_x: start_x, start_y: start_y, start_theta: start_theta}
+             start_x: start_x, start_y: start_y, start_theta: start_theta,
+             fix_x: scan_fix.x, fix_y: scan_fix.y, fix_sigma: scan_fix.sigma}
     params: {turn_rate_sigma: 0.01, heading_sigma: 0.02,
              initial_position_sigma: 0.05, initial_heading_sigma: 0.05,
              # the odometry's own error [m/s]: 2 cm/s, or the share of ticks the encoders
