@@ -7,9 +7,12 @@ and, with DOOR_CHANCE, between further neighbours. Every room gets up to FURNITU
 pieces from four kinds: a table (only its four legs, 3–4 cm thick, stand in a plane world), a
 shelf against a wall, a pillar and a cabinet turned in the room. A piece keeps PASSAGE from
 every other piece and from the walls it does not stand against, and DOORWAY_KEEP from every
-doorway's middle, so a gap the robot (0.24 m grown, the explorer's planner) cannot pass never
-forms; `reachable_rooms` checks it on the raster anyway, and a building failing it is drawn
-again. The start is a room's point with START_CLEARANCE to everything, its heading random.
+doorway's middle, so a gap the robot (grown by EXPLORER_GROWTH, as the explorer's planner
+grows the obstacles) cannot pass seldom forms; `unreached_rooms` and `unreached_floor` check
+it on a 5 cm lattice of exact clearances anyway — every room entered and every spot of open
+floor (OPEN_FLOOR from everything) reached from the start — and a building failing either is
+drawn again. The start is a room's point with START_CLEARANCE to everything, its heading
+random.
 
 The same seed gives the same building; the whole of it lies within `extent` (the explorer's
 map, 9.75 m × 7.25 m from −0.25 m, holds the default 9.4 m × 6.9 m).
@@ -17,8 +20,10 @@ map, 9.75 m × 7.25 m from −0.25 m, holds the default 9.4 m × 6.9 m).
 >>> world = building(3)
 >>> world == building(3) != building(4)
 True
->>> unreached_rooms(validate_world(world), 0.24)
+>>> unreached_rooms(validate_world(world), EXPLORER_GROWTH)
 []
+>>> unreached_floor(validate_world(world), EXPLORER_GROWTH)
+0
 """
 
 from __future__ import annotations
@@ -38,6 +43,8 @@ PASSAGE = 0.7             # free gap kept between furniture, and to walls not le
 DOORWAY_KEEP = 0.9        # furniture keeps this from a doorway's middle [m]
 START_CLEARANCE = 0.5     # the start's distance to every obstacle [m]
 ATTEMPTS = 50             # buildings drawn before giving up
+EXPLORER_GROWTH = 0.30    # the explorer's `plan` and `explore` grow the obstacles by it [m]
+OPEN_FLOOR = 0.45         # a spot this far from everything is floor the robot must reach [m]
 
 
 @dataclass(frozen=True)
@@ -235,7 +242,9 @@ def building(seed: int, extent: tuple[float, float] = (9.4, 6.9)) -> dict:
         if start is None:
             continue
         world["start"] = start
-        if not unreached_rooms(validate_world(world), 0.24):
+        spec = validate_world(world)
+        if not unreached_rooms(spec, EXPLORER_GROWTH) and not unreached_floor(spec,
+                                                                              EXPLORER_GROWTH):
             return world
     raise ValueError(f"no building for seed {seed} in {ATTEMPTS} draws")
 
@@ -264,39 +273,67 @@ def unreached_rooms(spec, radius: float,
                     resolution: float = 0.05) -> list[tuple[float, float, float, float]]:
     """The rooms of a generated building a disc of `radius` [m] cannot reach from the start.
 
-    The rooms are the rectangles between the walls' grid lines; the obstacles are rastered at
-    `resolution` [m] and grown by `radius`, and a room is reached when the flood of the grown
-    raster's free cells from the start's cell enters it.
+    The rooms are the rectangles between the walls' grid lines; a room is reached when the
+    flood from the start's cell (of `resolution` [m]) through the cells whose centre lies more
+    than `radius` from every obstacle enters it.
 
     Returns:
         (low x, low y, high x, high y) [m] of every room not reached, all of them when the
         start itself is blocked.
     """
-    from scipy import ndimage
-
-    from ib2c.library.navigation.grown_obstacles import dilate_grid
-    from ib2c.runtime.maps import GridImage, world_raster
-
-    geometry = spec.geometry()
-    low_x, low_y, high_x, high_y = geometry.bounds()
-    columns = int(math.ceil((high_x - low_x) / resolution))
-    rows = int(math.ceil((high_y - low_y) / resolution))
-    image = GridImage(np.zeros((rows, columns)), resolution, low_x, low_y)
-    blocked = dilate_grid(world_raster(image, geometry), radius, resolution)
-    labels, _ = ndimage.label(~blocked)
-    column = int((spec.start[0] - low_x) / resolution)
-    row = int((spec.start[1] - low_y) / resolution)
-    label = labels[row, column]
-    centres_y = low_y + (np.arange(rows) + 0.5) * resolution
-    centres_x = low_x + (np.arange(columns) + 0.5) * resolution
-    cells_x, cells_y = np.meshgrid(centres_x, centres_y)
+    flood = _Flood(spec, radius, resolution)
     unreached = []
     for room in _room_rectangles(spec):
-        inside = (cells_x > room[0]) & (cells_x < room[2]) & (cells_y > room[1]) & (
-            cells_y < room[3])
-        if not label or not (labels[inside] == label).any():
+        inside = (flood.cells_x > room[0]) & (flood.cells_x < room[2]) & (
+            flood.cells_y > room[1]) & (flood.cells_y < room[3])
+        if not flood.start_label or not (flood.labels[inside] == flood.start_label).any():
             unreached.append(room)
     return unreached
+
+
+def unreached_floor(spec, radius: float, open_floor: float = OPEN_FLOOR,
+                    resolution: float = 0.05) -> int:
+    """Cells of open floor a disc of `radius` [m] cannot reach from the start.
+
+    Open floor is a cell inside the outer wall whose centre lies `open_floor` [m] or more from
+    every obstacle; a turned cabinet can leave such a pocket behind it whose way out is
+    narrower than the disc.
+
+    Returns:
+        how many such cells the flood of `unreached_rooms` does not enter (every one when the
+        start is blocked).
+    """
+    flood = _Flood(spec, radius, resolution)
+    open_cells = (flood.clearance >= open_floor) & flood.inside
+    if not flood.start_label:
+        return int(open_cells.sum())
+    return int((open_cells & (flood.labels != flood.start_label)).sum())
+
+
+class _Flood:
+    """A building's cell centres flooded from the start through those a disc of a radius fits.
+
+    The clearances are the exact distances of the centres to the obstacles, not a raster's:
+    a raster grown by the radius passes some gaps a little narrower than the disc.
+    """
+
+    def __init__(self, spec, radius: float, resolution: float):
+        from scipy import ndimage
+
+        geometry = spec.geometry()
+        low_x, low_y, high_x, high_y = geometry.bounds()
+        columns = int(math.ceil((high_x - low_x) / resolution))
+        rows = int(math.ceil((high_y - low_y) / resolution))
+        self.cells_x, self.cells_y = np.meshgrid(low_x + (np.arange(columns) + 0.5) * resolution,
+                                                 low_y + (np.arange(rows) + 0.5) * resolution)
+        self.clearance = geometry.clearances(
+            np.column_stack((self.cells_x.ravel(), self.cells_y.ravel()))).reshape(rows, columns)
+        self.inside = np.zeros((rows, columns), dtype=bool)
+        self.inside[1:-1, 1:-1] = True   # the outer wall's own band holds no floor
+        self.labels, _ = ndimage.label((self.clearance > radius) & self.inside)
+        column = int((spec.start[0] - low_x) / resolution)
+        row = int((spec.start[1] - low_y) / resolution)
+        self.start_label = int(self.labels[row, column])
 
 
 def _room_rectangles(spec) -> list[tuple[float, float, float, float]]:

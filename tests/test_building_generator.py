@@ -17,7 +17,7 @@ from ib2c.runtime.free_starts import enclosed
 from ib2c.runtime.world_description import load_world
 
 SEEDS = range(12)
-GROWN = 0.24   # the explorer's planner grows obstacles by it [m]
+GROWN = 0.30   # the explorer's planner grows obstacles by it [m]
 OPEN = 0.45    # a point this far from everything is open floor the robot must reach [m]
 STEP = 0.05
 
