@@ -2,7 +2,8 @@
 
 One run of about a minute of simulated time (some 15 s of CPU time): the free space the laser
 has seen and the collisions are measured by the simulator from the true poses, which the network
-never reads. And 15 s out of a corner of the office that once held the robot for good, and
+never reads; the same with encoders that slip, which only the map's position fixes keep
+near the true pose. And 15 s out of a corner of the office that once held the robot for good, and
 a plan round the apartment's kitchen island on the network's own planner, which once ran so
 near the island that the reactive layers held the robot beside it.
 """
@@ -19,6 +20,7 @@ from ib2c.library.navigation.skills_planning import GridPlannerSkill
 
 EXPLORER = "examples/19_explorer/network.yaml"
 FLAT = "tests/worlds/flat.yaml"
+SLIPPING = "examples/robots/diff_explorer_slipping.yaml"
 
 
 def test_the_explorer_sees_the_flat_and_stops_by_itself(tmp_path, capsys):
@@ -34,6 +36,19 @@ def test_the_explorer_sees_the_flat_and_stops_by_itself(tmp_path, capsys):
     error = float(line.split("(`pose`) ")[1].split(" m")[0])
     assert seen >= 90.0, line
     assert error < 0.1, line
+
+
+def test_the_explorers_slam_keeps_the_pose_of_slipping_wheels(tmp_path, capsys):
+    """Encoders that lose 5 % of their ticks: the EKF of odometry, gyro and compass alone ended
+    this run 0.103 m off (max 0.103 m); with the map's position fixes 0.03 m or less."""
+    assert main(["sim", EXPLORER, "--world", FLAT, "--robot", SLIPPING, "--seconds", "150",
+                 "--until", "explored", "--max-collisions", "0", "--no-plots",
+                 "-o", str(tmp_path)]) == 0
+    report = capsys.readouterr().out
+    pose = next(line for line in report.splitlines() if line.startswith("localization (`pose`"))
+    largest = float(pose.split("max ")[1].split(" m")[0])
+    assert largest < 0.05, pose
+    assert any(line.startswith("localization (`scan_fix`") for line in report.splitlines())
 
 
 def test_the_explorer_turns_out_of_a_corner_with_its_plan_behind_it(tmp_path, capsys):

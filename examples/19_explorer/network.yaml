@@ -1,19 +1,19 @@
 # expect: clean
 # The explorer: a robot put into a building it has no map of, with no goals and no access to its
-# true pose. It localizes by an EKF of wheel odometry, gyro and compass (a scan-to-map position
-# fix, `slam.map_matcher`, is measured in the README: it helps worn odometry only), maps the
-# building as an occupancy grid (book §5.2) from that estimate, chooses where to go by points
-# of interest on the grid (book §7.2.5, Algorithm 7.11: the nearest frontier between explored
-# and unexplored cells, found by flooding the explored free cells, §7.2.2), plans its way there
-# by A* (§7.1.1)
-# and follows the plan with the Ljapunov-stable path tracker (§7.3). Turning towards the plan,
-# side clearance keeping, obstacle avoidance and safety stay reactive and fuse with the tracker
-# per degree of freedom. When no reachable frontier is
-# left the output `explored` turns 1 and the robot stops: `ib2c sim --until explored` ends
-# there and reports how much of the building the laser has seen.
+# true pose. It localizes and maps at once (SLAM): an EKF of wheel odometry, gyro and compass
+# corrected by scan-to-map position fixes (`slam.map_matcher`: each scan registered by ICP on
+# the map of the scans before, §6.2.2), and an occupancy grid (book §5.2) built from that
+# estimate. It chooses where to go by points of interest on the grid (book §7.2.5, Algorithm
+# 7.11: the nearest frontier between explored and unexplored cells, found by flooding the
+# explored free cells, §7.2.2), plans its way there by A* (§7.1.1) and follows the plan with
+# the Ljapunov-stable path tracker (§7.3). Turning towards the plan, side clearance keeping,
+# obstacle avoidance and safety stay reactive and fuse with the tracker per degree of freedom.
+# When no reachable frontier is left the output `explored` turns 1 and the robot stops:
+# `ib2c sim --until explored` ends there and reports how much of the building the laser has
+# seen.
 ib2c: 1
 network: explorer
-doc: Explores an unknown building - EKF pose, occupancy grid, frontier points of interest, A* plans, reactive safety.
+doc: Explores an unknown building - EKF pose with scan-to-map fixes, occupancy grid, frontier points of interest, A* plans, reactive safety.
 dt: 0.02
 robot: ../robots/diff_explorer.yaml
 
@@ -67,8 +67,8 @@ sensing:
     skill: sensing.clearance_fusion
     inputs: {first: laser_sectors.sectors, second: sonar_sectors.sectors}
 
-  # ---- localization: an EKF of wheel odometry, gyro and compass --------------------------
-  # (scan-to-map fixes from `slam.map_matcher` help only worn odometry, ICP against keyframe
+  # ---- localization: an EKF of wheel odometry, gyro and compass, with the map's fixes ------
+  # (the fixes correct x and y only, the compass keeps the heading; ICP against keyframe
   # scans as in 07 made the pose worse: see the README)
   left_wheel:
     skill: sensing.encoder_speed
