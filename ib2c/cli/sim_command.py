@@ -323,6 +323,10 @@ def _simulate(args, feed: RunFeed, writer: BackgroundWriter, plots: BackgroundPl
         return EXIT_ERRORS
     for warning in _outside_walls(world, start):
         warn(visible(warning))
+    from ib2c.runtime.map_extent import map_extent_warnings
+
+    for warning in map_extent_warnings(ir, world, tuple((start or world.start)[:2])):
+        warn(visible(warning))
     cycles_allowed = _cycle_limit(ir)
     if args.seconds / ir.dt > cycles_allowed:
         print(visible(f"ib2c: --seconds {args.seconds:g} is {args.seconds / ir.dt:.3g} cycles of "
@@ -420,7 +424,10 @@ def _simulate(args, feed: RunFeed, writer: BackgroundWriter, plots: BackgroundPl
     for module in ([estimate[0].rsplit(".", 1)[0]] if estimate else []) + compared:
         position, heading = run_result.localization_errors(
             None if module == estimate[0].rsplit(".", 1)[0] else module)
-        if len(position):
+        if len(position) and np.isnan(position).all():
+            report(f"localization (`{module}` against the true pose): no estimate in "
+                   f"{len(position)} cycles (every one NaN)")
+        elif len(position):
             report(f"localization (`{module}` against the true pose): position error mean "
                   f"{np.nanmean(position):.3f} m, max {np.nanmax(position):.3f} m; heading "
                   f"error mean {math.degrees(np.nanmean(heading)):.2f}°, max "
