@@ -65,7 +65,8 @@ def network_grids(ir: NetworkIR) -> list[Grid]:
         low_x, low_y = float(values["origin_x"]), float(values["origin_y"])
         extent = (low_x, low_y, low_x + float(values["columns"]) * resolution,
                   low_y + float(values["rows"]) * resolution)
-        grids.setdefault(tuple(round(v, 9) for v in extent), []).append(module.name)
+        key = (round(extent[0], 9), round(extent[1], 9), round(extent[2], 9), round(extent[3], 9))
+        grids.setdefault(key, []).append(module.name)
     return [Grid(tuple(names), *extent) for extent, names in grids.items()]
 
 

@@ -48,7 +48,7 @@ def test_unknown_cells_are_free_or_blocked_by_the_param():
     assert blocked.tolist() == [[True, True, False, True, False]]
 
 
-def test_obstacles_grow_by_the_radius_and_the_robot_cell_stays_free():
+def test_obstacles_grow_by_the_radius_and_the_robots_footprint_stays_free():
     rng = np.random.default_rng(3)
     grid = np.where(rng.uniform(size=(9, 13)) < 0.1, 0.9, 0.2)
     robot = (4, 6)
@@ -56,7 +56,10 @@ def test_obstacles_grow_by_the_radius_and_the_robot_cell_stays_free():
     grown = blocked_cells(grid, 0.65, False, 0.23, 0.1, robot, np.zeros((9, 13), bool))
     expected = dilate_grid(grid > 0.65, 0.23, 0.1)
     assert expected[robot] and not grown[robot]
-    expected[robot] = False
+    rows, columns = np.indices(grid.shape)
+    body = np.hypot(rows - robot[0], columns - robot[1]) * 0.1 <= 0.23
+    expected[body & (grid <= 0.65)] = False  # the cells it stands on, but not the obstacle
+    assert grown[4, 7] and expected[4, 7]
     assert np.array_equal(grown, expected)
 
 
@@ -234,8 +237,10 @@ def test_cpp_wavefront_numbers_every_reachable_cell(neighbourhood):
     assert np.array_equal(cpp, flood(blocked, (8, 11), neighbourhood))
 
 
-def test_a_radius_beyond_the_grid_blocks_all_but_the_robot_and_stays_cheap():
+def test_a_radius_beyond_the_grid_stays_cheap_and_its_footprint_covers_the_grid():
     grid = np.full((6, 8), 0.2)
     grid[5, 7] = 0.9
     grown = blocked_cells(grid, 0.65, False, 10.0, 0.001, (0, 0), np.zeros((6, 8), bool))
-    assert grown.sum() == grown.size - 1 and not grown[0, 0]
+    # the dilation alone blocks every cell; the robot stands on all but the obstacle
+    assert dilate_grid(grid > 0.65, min(10.0, math.hypot(6, 8) * 0.001), 0.001).all()
+    assert grown.sum() == 1 and grown[5, 7]

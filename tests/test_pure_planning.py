@@ -14,7 +14,7 @@ import random
 import numpy as np
 import pytest
 
-from ib2c.library.navigation.cell_plans import block_cells, grow_cells
+from ib2c.library.navigation.cell_plans import block_cells, free_footprint, grow_cells
 from ib2c.library.navigation.grid_plans import (
     METHOD_ASTAR,
     METHOD_WAVEFRONT,
@@ -42,7 +42,9 @@ def test_blocked_and_grown_cells_equal_the_numpy_dilation(seed) -> None:
             obstacles, grown = bytearray(columns * rows), bytearray(columns * rows)
             block_cells(probability, 0.65, unknown_blocked, obstacles)
             grow_cells(obstacles, columns, rows, radius, 0.1, grown)
-            grown[0] = 0  # the robot's cell, as blocked_cells frees it
+            # the robot's footprint and its cell, as blocked_cells frees them
+            free_footprint(grown, obstacles, columns, rows, (0, 0), radius, 0.1)
+            grown[0] = 0
             want = blocked_cells(np.array(probability).reshape(rows, columns), 0.65,
                                  unknown_blocked, radius, 0.1, (0, 0),
                                  np.zeros((rows, columns), dtype=bool))

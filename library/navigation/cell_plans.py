@@ -7,6 +7,9 @@ k·columns + i, row k along y), so that a controller planning with A* loads no n
   0.5; then grown by the disc of the robot radius as the C++ `grow_obstacles` does (every
   offset with hypot(di, dk)·resolution ≤ radius, rows of offsets filled as spans), the same
   cells as `grown_obstacles.dilate_grid`'s binary dilation;
+- the robot's footprint free again: the cells whose centres lie within the robot radius of
+  the robot's cell's centre, unless they are obstacles themselves, as
+  `navigation.frontier_explorer` counts the body's cells (`free_footprint`);
 - the nearest free cell of a blocked goal, the cell of a point, the waypoints along a cell
   path (`grid_plans` re-exports the last two).
 
@@ -16,6 +19,8 @@ k·columns + i, row k along y), so that a controller planning with A* loads no n
 [0, 1, 1, 0, 0]
 >>> grow_cells(obstacles, 5, 1, 1.0, 1.0, grown); list(grown)
 [1, 1, 1, 1, 0]
+>>> free_footprint(grown, obstacles, 5, 1, (0, 3), 1.0, 1.0); list(grown)
+[1, 1, 1, 0, 0]
 """
 
 from __future__ import annotations
@@ -50,6 +55,38 @@ def block_cells(probability: Sequence[float], threshold: float, unknown_blocked:
         above = int.from_bytes(bytes(map(UNKNOWN.__lt__, probability)), "little")
         unknown = (below | above) ^ int.from_bytes(b"\x01" * cells, "little")
         out[:] = (int.from_bytes(out, "little") | unknown).to_bytes(cells, "little")
+
+
+def free_footprint(blocked: MutableSequence[int], obstacles: Sequence[int], columns: int,
+                   rows: int, robot: Cell, radius: float, resolution: float) -> None:
+    """Unblock the cells the robot stands on that are not obstacles themselves.
+
+    The grown obstacles reach up to `radius` from a wall; a robot that stands nearer than that
+    (beside furniture, in a corner) would otherwise find every way out blocked, where the
+    frontier explorer, which counts the same cells free, sends it a point of interest.
+
+    Args:
+        blocked: row-major grown obstacles, changed in place.
+        obstacles: row-major obstacles before growing (non-zero: an obstacle).
+        columns: cells per row.
+        rows: rows.
+        robot: (row, column) of the robot's cell.
+        radius: the footprint's radius [m]: cells whose centres lie within it of the robot's
+            cell's centre, (Δrow² + Δcolumn²) · resolution² ≤ radius².
+        resolution: cell edge [m].
+    """
+    if not radius >= 0.0:
+        return
+    reach = min(math.floor(radius / resolution) + 1, max(columns, rows))
+    limit, area = radius * radius, resolution * resolution
+    row, column = robot
+    for r in range(max(row - reach, 0), min(row + reach, rows - 1) + 1):
+        for c in range(max(column - reach, 0), min(column + reach, columns - 1) + 1):
+            squared = (r - row) * (r - row) + (c - column) * (c - column)
+            if float(squared) * area <= limit:
+                cell = r * columns + c
+                if not obstacles[cell]:
+                    blocked[cell] = 0
 
 
 def grow_cells(obstacles: bytearray, columns: int, rows: int, radius: float,

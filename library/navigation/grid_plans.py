@@ -7,7 +7,9 @@ order (E, S, W, N, SE, SW, NW, NE with the row index growing) runs along +x, +y,
 
 - blocked: probability of occupied above the threshold; a cell never observed (exactly 0.5, or
   NaN) blocked only when asked; then grown by the robot radius (configuration space, §7.2.1,
-  `grown_obstacles.dilate_grid`); the robot's own cell is always free — it stands there.
+  `grown_obstacles.dilate_grid`); the robot's footprint (cells whose centres lie within the
+  radius of its cell's centre) is free again unless obstacles themselves, and the robot's own
+  cell is always free — it stands there.
 - cell path: A* (`METHOD_ASTAR`, shortest octile length) or the wavefront of Algorithm 7.7 with
   the 8-neighbourhood (`METHOD_WAVEFRONT`, fewest steps), the same corner rule in both.
 - waypoints: walking the path from the start, the centre of the first cell at least `spacing`
@@ -55,7 +57,7 @@ def blocked_cells(probability: NDArray[np.float64], threshold: float, unknown_bl
         unknown_blocked: whether a cell never observed (0.5 or NaN) is an obstacle too.
         radius: growth of the obstacles [m]; 0 plans for a point.
         resolution: cell edge [m].
-        robot: (row, column) of the robot, kept free.
+        robot: (row, column) of the robot, kept free with the free cells of its footprint.
         out: (rows, columns) buffer for the obstacles before growing.
 
     Returns:
@@ -65,7 +67,7 @@ def blocked_cells(probability: NDArray[np.float64], threshold: float, unknown_bl
     >>> blocked_cells(grid, 0.65, True, 0.0, 1.0, (0, 2), np.zeros((1, 3), bool)).tolist()
     [[True, True, False]]
     >>> blocked_cells(grid, 0.65, False, 1.0, 1.0, (0, 2), np.zeros((1, 3), bool)).tolist()
-    [[True, True, False]]
+    [[True, False, False]]
     """
     with np.errstate(invalid="ignore"):
         np.greater(probability, threshold, out=out)
@@ -74,8 +76,12 @@ def blocked_cells(probability: NDArray[np.float64], threshold: float, unknown_bl
             out |= ~((probability < UNKNOWN) | (probability > UNKNOWN))
     # beyond the grid's diagonal a larger disc blocks no other cell: the cap bounds the work
     rows, columns = out.shape
-    radius = min(radius, math.hypot(rows, columns) * resolution)
-    grown = dilate_grid(out, radius, resolution) if radius > 0.0 else out
+    capped = min(radius, math.hypot(rows, columns) * resolution)
+    grown = dilate_grid(out, capped, resolution) if capped > 0.0 else out
+    if radius >= 0.0:
+        row_offsets, column_offsets = np.indices(out.shape)
+        squared = ((row_offsets - robot[0]) ** 2 + (column_offsets - robot[1]) ** 2)
+        grown[(squared.astype(float) * (resolution * resolution) <= radius * radius) & ~out] = False
     grown[robot] = False
     return grown
 

@@ -37,6 +37,7 @@ from ib2c.library import mathfn
 from ib2c.library.mapping.grid_signature import GRID_PARAMS, GRID_SIZES, GridFrame
 from ib2c.library.navigation.cell_plans import (
     block_cells,
+    free_footprint,
     grid_cell,
     grow_cells,
     nearest_free_cell,
@@ -95,8 +96,10 @@ class GridPlannerSkill(Module):
         doc="Global path planner on the flat occupancy grid of mapping.occupancy_grid (book "
             "§7.1.1 A*, §7.2.2 wavefront, §7.2.1 grown obstacles): cells above "
             "occupied_threshold (with unknown_blocked also those never observed, 0.5) are "
-            "obstacles, grown by robot_radius; the robot's cell is free. method 0 plans by A* "
-            "(shortest 8-connected path), 1 by the wavefront (fewest 8-connected steps). "
+            "obstacles, grown by robot_radius; the robot's footprint (the cells whose centres "
+            "lie within robot_radius of its cell's centre) is free unless they are obstacles, "
+            "and its cell is free. method 0 plans by A* (shortest 8-connected path), 1 by the "
+            "wavefront (fewest 8-connected steps). "
             "Waypoints lie waypoint_spacing apart along the path, the goal last. Plans on the "
             "first step, every replan_every-th step and when the goal moves; every step "
             "advances to the first waypoint farther than waypoint_reach. A goal in a blocked "
@@ -222,6 +225,8 @@ class GridPlannerSkill(Module):
         block_cells(occupancy, p["occupied_threshold"], p["unknown_blocked"] >= 0.5,
                     self._obstacles)
         grow_cells(self._obstacles, columns, rows, p["robot_radius"], placement[2], blocked)
+        free_footprint(blocked, self._obstacles, columns, rows, start, p["robot_radius"],
+                       placement[2])
         blocked[start[0] * columns + start[1]] = 0  # the robot stands there
         target = (goal_x, goal_y)
         if blocked[goal[0] * columns + goal[1]]:

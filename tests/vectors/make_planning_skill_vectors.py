@@ -11,7 +11,9 @@ Definitions (book sections in brackets):
   y likewise with k; a planner's cell is (row k, column i).
 - blocked: P > occupied_threshold, or with unknown_blocked P = 0.5 (never observed); then
   (§7.2.1, configuration space) every cell whose centre lies within robot_radius of a blocked
-  cell's centre; the robot's own cell is free.
+  cell's centre; the robot's footprint (the cells whose centres lie within robot_radius of
+  the robot's cell's centre) is free again unless blocked before growing, and the robot's own
+  cell is free.
 - moves: the 8 neighbours, orthogonal price 1 and diagonal √2 [cell edges]; a diagonal move
   between two blocked orthogonal cells is refused.
 - A* (§7.1.1): the shortest path. Dijkstra from the start and the goal finds it; a case is
@@ -103,6 +105,7 @@ def blocked_cells(probability, columns, rows, params, robot):
                     disc.append((dk, di))
         grown = {(k, i) for k in range(rows) for i in range(columns)
                  if any((k + dk, i + di) in base for dk, di in disc)}
+        grown -= {(robot[0] + dk, robot[1] + di) for dk, di in disc} - base
     grown.discard(robot)
     return grown
 
@@ -393,6 +396,18 @@ def make_cases():
     params = planner_params(room, method=1.0, robot_radius=0.25, waypoint_spacing=0.33)
     cases.append(run_case("wavefront, radius 0.25 m closes every passage: no path",
                           params, room, 16, [(start, target)]))
+    # standing in the grown band by the wall, in the corner of the left room: out through the
+    # footprint's cells (0.25 m round the robot), not only its own cell
+    corner = [spot(1.4, 1.6, 0.3), spot(2.3, 1.5, 0.6)]
+    params = planner_params(room, method=1.0, robot_radius=0.25, waypoint_spacing=0.23,
+                            replan_every=1.0)
+    cases.append(run_case("wavefront, radius 0.25 m, the robot in the grown band of a corner: "
+                          "out through its footprint", params, room, 16,
+                          [(pose, spot(6.5, 3.5)) for pose in corner]))
+    params = planner_params(room, robot_radius=0.25, waypoint_spacing=0.23, replan_every=1.0)
+    cases.append(run_case("A*, radius 0.25 m, the robot in the grown band by a wall: out "
+                          "through its footprint", params, room, 16,
+                          [(spot(4.5, 1.4, 0.2), spot(7.5, 4.5))]))
     # the map changes between plans: a wall appears across the door
     closed = list(room["probability"])
     for i in (6, 7, 8):

@@ -9,7 +9,9 @@
 //   - a cell is blocked when its probability exceeds occupied_threshold, or with
 //     unknown_blocked when it is neither below nor above 0.5 (never observed, or NaN); blocked
 //     cells grow by every offset (di, dk) with hypot(di, dk) * d <= robot_radius (the disc of
-//     grown_obstacles.dilate_grid); the robot's cell is free;
+//     grown_obstacles.dilate_grid); the robot's footprint (cells whose centres lie within
+//     robot_radius of its cell's centre: (dr^2 + dc^2) * d^2 <= robot_radius^2) is free
+//     unless they are obstacles themselves, and the robot's cell is free;
 //   - method < 0.5: A* (grid_astar.hpp, costs in T); otherwise the wavefront
 //     (grid_wavefront.hpp), 8 neighbours;
 //   - waypoints: the centre of the first path cell at least waypoint_spacing of path length
@@ -112,6 +114,7 @@ struct GridPlannerModule {
     if (column < 0 || row < 0 || goal_column < 0 || goal_row < 0) return;
     block(in);
     grow();
+    free_footprint(row, column);
     blocked_[static_cast<std::size_t>(row) * Columns + static_cast<std::size_t>(column)] = 0;
     const GridCell start{static_cast<int>(row), static_cast<int>(column)};
     GridCell goal{static_cast<int>(goal_row), static_cast<int>(goal_column)};
@@ -171,6 +174,29 @@ struct GridPlannerModule {
       const T probability = in[cell];
       const bool unknown = !(probability < T(0.5) || probability > T(0.5));
       obstacles_[cell] = probability > threshold || (unknown_blocked && unknown) ? 1 : 0;
+    }
+  }
+
+  /// Unblock the cells the robot stands on that are not obstacles (cell_plans.free_footprint).
+  void free_footprint(long row, long column) noexcept {
+    const T radius = params.robot_radius;
+    if (!(radius >= T(0))) return;
+    const long span = static_cast<long>(Columns > Rows ? Columns : Rows);
+    const T whole = std::floor(radius / params.resolution) + T(1);
+    const long reach = whole < T(span) ? static_cast<long>(whole) : span;
+    const T limit = radius * radius;
+    const T area = params.resolution * params.resolution;
+    const long low_row = std::max(row - reach, 0L);
+    const long high_row = std::min(row + reach, long(Rows) - 1);
+    const long low_column = std::max(column - reach, 0L);
+    const long high_column = std::min(column + reach, long(Columns) - 1);
+    for (long r = low_row; r <= high_row; ++r) {
+      for (long c = low_column; c <= high_column; ++c) {
+        const long squared = (r - row) * (r - row) + (c - column) * (c - column);
+        if (!(T(squared) * area <= limit)) continue;
+        const std::size_t cell = static_cast<std::size_t>(r) * Columns + static_cast<std::size_t>(c);
+        if (!obstacles_[cell]) blocked_[cell] = 0;
+      }
     }
   }
 
