@@ -166,7 +166,7 @@ behaviours:
     skill: navigation.path_tracker
     stimulation: go
     inhibition: [face_plan, look_round, finished, slow_down, emergency_stop, avoid_left,
-                 avoid_right]
+                 avoid_right, unwedge]
     inputs: {x: pose.x, y: pose.y, heading: pose.theta, from_x: plan.from_x,
              from_y: plan.from_y, to_x: plan.to_x, to_y: plan.to_y}
     params: {path_speed: 0.3, max_speed: 0.3, min_speed: 0.05, max_rate: 1.4, lead: 0.5,
@@ -254,6 +254,22 @@ behaviours:
     rating: max(b, ramp(f, d_halt, 0.03))
     activity: iota * rating * ramp(rear, 0.05, 0.3)
 
+  # ---- supervision: a balance of the turns that holds the robot (book §8.3.5) ---------------
+  deadlock:                    # two of face_plan, avoid_left, avoid_right active at once
+    skill: behaviour.deadlock_detection   # while the robot neither drives nor turns
+    stimulation: go
+    inputs: {first_activity: face_plan.activity, second_activity: avoid_left.activity,
+             third_activity: avoid_right.activity, speed: wheel_odometry.v, turn_rate: gyro}
+    params: {activity_threshold: 0.3, speed_tolerance: 0.02, turn_rate_tolerance: 0.1,
+             detection_time: 3.0, hold_time: 3.0}
+
+  unwedge:                     # the reaction: back away from what holds the robot, if there
+    stimulation: deadlock      # is room behind; the turns that cancel go on, the tracker waits
+    inputs: {held: deadlock.hold_remaining, rear: clearance.rear}
+    outputs: {v: -0.08, omega: 0}
+    rating: min(held / 0.5, 1) * ramp(rear, 0.05, 0.3)
+    activity: iota * rating
+
   # ---- fallbacks: no stale command when nothing is active -----------------------------------
   hold_speed:
     stimulation: 1
@@ -277,14 +293,14 @@ behaviours:
   fuse_v:
     fusion: weighted_average
     channels: [track, face_plan, look_round, finished, slow_down, emergency_stop, back_off,
-               hold_speed]
+               unwedge, hold_speed]
     fuse: [v]
     stimulation: 1
 
   fuse_omega:
     fusion: weighted_average
     channels: [track, face_plan, look_round, finished, keep_left, keep_right, avoid_left,
-               avoid_right, hold_heading]
+               avoid_right, unwedge, hold_heading]
     fuse: [omega]
     stimulation: 1
 
