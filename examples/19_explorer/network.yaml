@@ -7,7 +7,8 @@
 # 7.11: the nearest frontier between explored and unexplored cells, found by flooding the
 # explored free cells, §7.2.2), plans its way there by A* (§7.1.1) and follows the plan with
 # the Ljapunov-stable path tracker (§7.3). Turning towards the plan, side clearance keeping,
-# obstacle avoidance and safety stay reactive and fuse with the tracker per degree of freedom.
+# obstacle avoidance and safety stay reactive and fuse with the tracker per degree of freedom;
+# a deadlock supervisor (book §8.3.5) backs the robot away when the turns hold it in balance.
 # When no reachable frontier is left the output `explored` turns 1 and the robot stops:
 # `ib2c sim --until explored` ends there and reports how much of the building the laser has
 # seen.
