@@ -194,7 +194,8 @@ struct GridPlannerModule {
       for (long c = low_column; c <= high_column; ++c) {
         const long squared = (r - row) * (r - row) + (c - column) * (c - column);
         if (!(T(squared) * area <= limit)) continue;
-        const std::size_t cell = static_cast<std::size_t>(r) * Columns + static_cast<std::size_t>(c);
+        const std::size_t cell =
+            static_cast<std::size_t>(r) * Columns + static_cast<std::size_t>(c);
         if (!obstacles_[cell]) blocked_[cell] = 0;
       }
     }
