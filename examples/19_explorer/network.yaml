@@ -147,7 +147,8 @@ sensing:
     params: {columns: 200, rows: 150, resolution: 0.05, origin_x: -0.25, origin_y: -0.25,
              points: 64, robot_radius: 0.30, clearance: 0.35, min_unknown: 3,
              visited_radius: 0.5, reach: 0.35,
-             choose_every: 1, patience: 3, give_up: 30}   # 30 s no nearer: abandoned
+             choose_every: 1, patience: 6, give_up: 30}   # 30 s no nearer: abandoned;
+             # 6 s without a frontier (look_round turns 3.6 rad meanwhile): explored
   plan:                        # A* to the point of interest, waypoints 0.4 m apart
     skill: navigation.grid_planner
     every: 5
@@ -182,7 +183,7 @@ behaviours:
     activity: iota * rating
 
   look_round:                  # no plan yet (or none to this point): turn on the spot and look
-    stimulation: go
+    stimulation: go             # round (the side keeping and the avoidance give way, as to face_plan)
     inhibition: [finished]
     inputs: {found: plan.found}
     outputs: {v: 0, omega: w_look}
@@ -199,7 +200,7 @@ behaviours:
   # ---- layer 2: keeping off a wall alongside ------------------------------------------------
   keep_left:                   # omega < 0: away from a wall on the left that comes too close
     stimulation: go
-    inhibition: [face_plan]
+    inhibition: [face_plan, look_round]
     inputs: {l: clearance.left}
     outputs: {omega: "-clamp(3 * (d_keep - l), 0, w_follow)"}
     rating: ramp(l, d_keep, d_keep - 0.1)
@@ -207,7 +208,7 @@ behaviours:
 
   keep_right:                  # omega > 0: away from a wall on the right
     stimulation: go
-    inhibition: [face_plan]
+    inhibition: [face_plan, look_round]
     inputs: {r: clearance.right}
     outputs: {omega: "clamp(3 * (d_keep - r), 0, w_follow)"}
     rating: ramp(r, d_keep, d_keep - 0.1)
@@ -216,7 +217,7 @@ behaviours:
   # ---- layer 3: obstacle avoidance --------------------------------------------------------
   avoid_left:                  # omega > 0: turn away from obstacles on the right (or ahead)
     stimulation: 1
-    inhibition: [face_plan]     # else both sides blocked cancel it, and face_plan, for good
+    inhibition: [face_plan, look_round]     # else both sides blocked cancel it, and face_plan, for good
     inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
              r: clearance.right}
     outputs: {omega: w_max}
@@ -225,7 +226,7 @@ behaviours:
 
   avoid_right:                 # omega < 0: turn away from obstacles on the left (or ahead)
     stimulation: 1
-    inhibition: [face_plan]
+    inhibition: [face_plan, look_round]
     inputs: {f: clearance.front, fl: clearance.front_left, fr: clearance.front_right,
              l: clearance.left}
     outputs: {omega: -w_max}
