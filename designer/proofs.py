@@ -48,7 +48,7 @@ from ib2c.designer.proofs_model import (
     describe,
     evaluate,
 )
-from ib2c.designer.smt import SLACK
+from ib2c.designer.smt import SLACK, one_shot_solver
 
 TIMEOUT_MS = 2000
 """Default time box of one solver query [ms]."""
@@ -141,7 +141,7 @@ def _decide_cached(problem: Problem, query: str, index: int, timeout_ms: int) ->
     build, replay = _QUERIES[query]
     for margin in (SLACK, _RETRY_MARGIN):
         worlds = _worlds(problem, query)
-        solver = z3.Solver()
+        solver = one_shot_solver()
         solver.set("timeout", timeout_ms)
         for world in worlds:
             solver.add(*world.constraints())

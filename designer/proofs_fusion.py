@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import z3
 
 from ib2c.designer.proofs import TIMEOUT_MS, Status
-from ib2c.designer.smt import SLACK, value_of
+from ib2c.designer.smt import SLACK, one_shot_solver, value_of
 
 MODES = ("maximum", "weighted_average", "weighted_sum")
 
@@ -296,7 +296,7 @@ def _picks(term: z3.ExprRef, leaves: Sequence[z3.ExprRef]) -> bool:
 
 
 def _check(facts: list, timeout_ms: int):
-    solver = z3.Solver()
+    solver = one_shot_solver()
     solver.set("timeout", timeout_ms)
     solver.add(*facts)
     return solver.check(), solver

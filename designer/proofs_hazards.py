@@ -27,7 +27,7 @@ from ib2c.designer.expressions.evaluate import compile_expression
 from ib2c.designer.intervals import enclose
 from ib2c.designer.proofs import TIMEOUT_MS
 from ib2c.designer.proofs_model import Problem, World, evaluate
-from ib2c.designer.smt import Encoder
+from ib2c.designer.smt import Encoder, one_shot_solver
 
 
 @dataclass(frozen=True)
@@ -116,7 +116,7 @@ def hazards(problem: Problem, expr: Expr, timeout_ms: int = TIMEOUT_MS
     for hazard in encoder.hazards:
         if (hazard.node.start, hazard.node.end) not in suspects:
             continue
-        solver = z3.Solver()
+        solver = one_shot_solver()
         solver.set("timeout", timeout_ms)
         # The world's r and a may hold this very site: their absence of hazards is not assumed.
         solver.add(*world.constraints(hazard_free=False), *encoder.side, hazard.condition)

@@ -472,6 +472,23 @@ def value_of(model: z3.ModelRef, term: z3.ArithRef) -> float:
         return math.nan
 
 
+def one_shot_solver(context: z3.Context | None = None) -> z3.Solver:
+    """A solver for a single `check()`: z3's default strategy alone, without its SMT core.
+
+    `z3.Solver()` is a combined solver: every assertion goes to its strategy (the tactics
+    chosen for the logic, nlsat for nonlinear reals) and to an incremental SMT core, which
+    rewrites it at once. A first `check()` without push or assumptions answers with the
+    strategy alone, so the core's work is wasted there: a third of the activity-flow rule's
+    time at 10 000 behaviours went to those rewrites and to freeing the core
+    (bench/README.md, "Check time"). This solver runs the same strategy (the `default`
+    tactic) and keeps nothing else.
+
+    >>> x = z3.Real("x"); s = one_shot_solver(); s.add(x * x == 2, x > 1); s.check()
+    sat
+    """
+    return z3.Tactic("default", context or z3.main_ctx()).solver()
+
+
 @contextmanager
 def own_default_context() -> Iterator[z3.Context]:
     """Make z3's default context a fresh one for the duration (terms made inside live there).

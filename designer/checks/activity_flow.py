@@ -50,7 +50,7 @@ from ib2c.designer.ir import (
     SignalKind,
 )
 from ib2c.designer.proofs_model import World, describe
-from ib2c.designer.smt import own_default_context, value_of, within
+from ib2c.designer.smt import one_shot_solver, own_default_context, value_of, within
 from ib2c.designer.smt_network import NetworkModel
 
 FLOW_RLIMIT = 30_000
@@ -165,7 +165,7 @@ class _Prover:
         The query may spend `share` times the resource limit; it runs in `solver.ctx`.
         """
         context = z3.Context() if self.fresh_contexts else self.context
-        solver = z3.Solver(ctx=context)
+        solver = one_shot_solver(context)
         solver.set("rlimit", self.rlimit * share)
         # The facts are z3 booleans already: translating and asserting them through the C
         # API spares `Solver.add` its conversion of each, a third of a query's time.
