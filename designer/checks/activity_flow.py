@@ -139,11 +139,12 @@ def _unused(ir: NetworkIR) -> Iterator[Diagnostic]:
 class _Prover:
     """The solver queries of the rule, on one model whose terms all queries share.
 
-    The queries go to a z3 context of the check's own, each fact translated into it: z3
-    numbers its terms in creation order and breaks ties by those numbers, so a query in the
-    default context could come out differently after other work in the same process. With
-    `fresh_contexts`, each query gets a context of its own: then it does not depend on the
-    queries asked before it either (asking one question fewer cannot change the next).
+    The queries run in the context their terms were made in, which `check` makes a fresh
+    default context for the rule: z3 numbers its terms in creation order and breaks ties by
+    those numbers, so a query could come out differently after other work in the same
+    process. With `fresh_contexts`, each query gets a context of its own, its facts translated
+    into it: then it does not depend on the queries asked before it either (asking one
+    question fewer cannot change the next).
     """
 
     def __init__(self, ir: NetworkIR, rlimit: int, cone_facts: int,
@@ -154,7 +155,7 @@ class _Prover:
         self.fresh_contexts = fresh_contexts
         self.model = NetworkModel(ir)
         self.ranges = MetaRanges(ir)
-        self.context = z3.Context()
+        self._strategy: tuple[z3.Context, z3.Tactic] | None = None
         self._enclosures: dict[str, list[z3.BoolRef]] = {}
         self._answers: dict[tuple, bool | None] = {}
 
@@ -164,17 +165,27 @@ class _Prover:
 
         The query may spend `share` times the resource limit; it runs in `solver.ctx`.
         """
-        context = z3.Context() if self.fresh_contexts else self.context
-        solver = one_shot_solver(context)
+        if self.fresh_contexts:
+            context = z3.Context()
+            solver = one_shot_solver(context)
+        else:
+            context = facts[0].ctx
+            if self._strategy is None or self._strategy[0] is not context:
+                self._strategy = (context, z3.Tactic("default", context))
+            solver = self._strategy[1].solver()
         solver.set("rlimit", self.rlimit * share)
-        # The facts are z3 booleans already: translating and asserting them through the C
-        # API spares `Solver.add` its conversion of each, a third of a query's time.
-        source = z3.AstVector()
+        # The facts are z3 booleans already: asserting them through the C API spares
+        # `Solver.add` its conversion of each, a third of a query's time.
+        target, handle = context.ref(), solver.solver
+        if context is facts[0].ctx:
+            for fact in facts:
+                Z3_solver_assert(target, handle, fact.as_ast())
+            return solver.check(), solver
+        source = z3.AstVector(ctx=facts[0].ctx)
         origin, vector = source.ctx.ref(), source.vector
         for fact in facts:
             Z3_ast_vector_push(origin, vector, fact.as_ast())
-        translated = source.translate(context)
-        target, handle, vector = context.ref(), solver.solver, translated.vector
+        vector = source.translate(context).vector
         for k in range(len(facts)):
             Z3_solver_assert(target, handle, Z3_ast_vector_get(target, vector, k))
         return solver.check(), solver
@@ -404,7 +415,8 @@ def _outputs(ir: NetworkIR, prover: _Prover) -> Iterator[Diagnostic]:
         if result != z3.sat:
             continue
         found = solver.model()
-        values = tuple((name, value_of(found, term.translate(solver.ctx)))
+        values = tuple((name, value_of(found, term if term.ctx is solver.ctx
+                                       else term.translate(solver.ctx)))
                        for name, term in cone.inputs.items())
         yield _warning(output.ref.pos, "W405", f"network output `{output.name}` can be left "
                        f"with no active behaviour ({who} all at activity 0): the robot keeps "
