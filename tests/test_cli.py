@@ -237,3 +237,20 @@ def test_only_the_chosen_subcommand_is_configured():
     assert list(handlers) == ["skills"]
     _, everything = parser()
     assert "check" in everything and "generate" in everything
+
+
+def test_a_fault_of_ib2c_itself_is_one_line_and_exit_70(monkeypatch, capsys):
+    """An exception no handler expected: no traceback, exit 70; -v shows the traceback."""
+    import ib2c.cli.check_command as check_command
+
+    def broken(args):
+        raise ValueError("a bug in a rule")
+
+    monkeypatch.setattr(check_command, "run", broken)
+    assert main(["check", str(FIXTURES / "turn_and_stop.yaml")]) == 70
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "ib2c check: internal error: ValueError: a bug in a rule" in err
+    assert main(["-v", "check", str(FIXTURES / "turn_and_stop.yaml")]) == 70
+    err = capsys.readouterr().err
+    assert "Traceback" in err and 'raise ValueError("a bug in a rule")' in err

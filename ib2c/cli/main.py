@@ -157,6 +157,26 @@ def _main(words: list[str]) -> int:
         return _missing_extra(error, args.command)
     except BrokenPipeError:
         return 0
+    except Exception as error:  # noqa: BLE001 - a bug of ours is a report, not a traceback
+        return _internal_error(error, args.command, args.verbose > 0)
+
+
+INTERNAL_ERROR = 70
+"""The exit code of a fault in ib2c itself (`EX_SOFTWARE` of sysexits.h): not 1 (errors in
+the input) nor 2 (usage), so scripts and the fuzz harness tell it from both."""
+
+
+def _internal_error(error: Exception, command: str, verbose: bool) -> int:
+    """Report an exception nothing else handled: one line, the traceback with -v."""
+    if verbose:
+        import traceback
+
+        traceback.print_exception(error, file=sys.stderr)
+    what = "out of memory" if isinstance(error, MemoryError) else \
+        f"internal error: {type(error).__name__}: {error}"
+    print(f"ib2c {command}: {what}" + ("" if verbose else " (-v prints the traceback)")
+          + "; please report it with the command and its input files", file=sys.stderr)
+    return INTERNAL_ERROR
 
 
 def _missing_extra(error: ModuleNotFoundError, command: str) -> int:
