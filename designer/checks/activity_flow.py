@@ -65,6 +65,13 @@ until about this many (option `flow_cone`, 0: the whole cone); the behaviours pa
 only through the interval enclosures of their terms (`MetaRanges`), so the facts a query
 asserts do not grow with the network (its composed term still reaches to the inputs). What the
 cut cone does not prove impossible is undecided (a W409 note)."""
+AFTER_UNDECIDED = 0.1
+"""The share of `FLOW_RLIMIT` the activity question of a behaviour spends on a cut cone when
+the question whether it is ever activated came out undecided. The activity's cone holds the
+activation's, and on a cut cone only a refutation counts: on the generated networks of 300
+to 10 000 behaviours the solver never refuted the one after the other (514 behaviours), and
+those queries took a third of the rule's solver time at 10 000 behaviours. A whole cone,
+where a model decides too, gets the whole limit."""
 FLOW_CONTEXTS = "check"
 """Where the queries run (option `flow_contexts`): `check`, one z3 context for all queries of
 the check; `query`, a fresh context per query, so that a query's verdict does not depend on
@@ -159,7 +166,7 @@ class _Prover:
         self._enclosures: dict[str, list[z3.BoolRef]] = {}
         self._answers: dict[tuple, bool | None] = {}
 
-    def check(self, facts: list[z3.BoolRef], share: int = 1) -> tuple[z3.CheckSatResult,
+    def check(self, facts: list[z3.BoolRef], share: float = 1) -> tuple[z3.CheckSatResult,
                                                                          z3.Solver]:
         """z3's verdict on `facts` (terms of the default context), and the solver.
 
@@ -173,7 +180,7 @@ class _Prover:
             if self._strategy is None or self._strategy[0] is not context:
                 self._strategy = (context, z3.Tactic("default", context))
             solver = self._strategy[1].solver()
-        solver.set("rlimit", self.rlimit * share)
+        solver.set("rlimit", max(1, int(self.rlimit * share)))
         # The facts are z3 booleans already: asserting them through the C API spares
         # `Solver.add` its conversion of each, a third of a query's time.
         target, handle = context.ref(), solver.solver
@@ -190,7 +197,7 @@ class _Prover:
             Z3_solver_assert(target, handle, Z3_ast_vector_get(target, vector, k))
         return solver.check(), solver
 
-    def solve(self, condition: Callable[[NetworkModel], z3.BoolRef], share: int = 1,
+    def solve(self, condition: Callable[[NetworkModel], z3.BoolRef], share: float = 1,
               limit: int | None = None):
         """z3's verdict on `condition(model)` with the facts of its cone, the solver, the cone.
 
@@ -212,17 +219,19 @@ class _Prover:
         return self._enclosures[name]
 
     def impossible(self, condition: Callable[[NetworkModel], z3.BoolRef],
-                   question: tuple | None = None) -> bool | None:
+                   question: tuple | None = None, cut_share: float = 1) -> bool | None:
         """True when `condition(model)` is unsatisfiable, False when it is not, None: undecided.
 
         The cone is cut at `cone_facts` facts (0: never): what a cut cone does not prove
         impossible is undecided, as its models may not be the network's. A `question` names
         a condition other behaviours ask too (a stimulation source shared by many): its
-        answer is kept for them, the same query on the same cone.
+        answer is kept for them, the same query on the same cone. On a cut cone, where only
+        a refutation counts, the query may spend `cut_share` times the resource limit.
         """
         if question in self._answers:
             return self._answers[question]
-        result, _, cone = self.solve(condition, limit=self.cone_facts or None)
+        cone = self.model.cone(condition, self.cone_facts or None, self._enclosure)
+        result = self.check([cone.term, *cone.facts], cut_share if cone.cut else 1)[0]
         answer = True if result == z3.unsat else \
             None if result == z3.unknown or cone.cut else False
         if question is not None:
@@ -307,6 +316,7 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
         if node.name in observer.active:
             continue
         undecided = []
+        activation_undecided = False
         idle = prover.locally_idle(node)
         if idle:
             silent.add(node.name)
@@ -350,10 +360,13 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
                 continue
             if blocked is None:
                 undecided.append("whether it is always fully inhibited")
+                activation_undecided = True
         # A fusion's activity is at most ι · min(1, Σ a_c) in every mode (`MetaRanges`).
+        # After an undecided activation question the activity question, whose cone holds
+        # the activation's, gets a share of the limit when cut (`AFTER_UNDECIDED`).
         dead = ranges.activity(node.name).hi <= 0 or isinstance(node, FusionBehaviour) and all(
             _silent(c.activity, silent) for c in node.channels) or prover.impossible(
-            partial(_active, node))
+            partial(_active, node), cut_share=AFTER_UNDECIDED if activation_undecided else 1)
         if dead:
             silent.add(node.name)
             yield _warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
