@@ -16,6 +16,7 @@ from __future__ import annotations
 import random
 
 from ib2c.designer.ir import NetworkIR
+from ib2c.designer.schedule import read_closure
 
 SAMPLES = 160
 SAMPLE_BUDGET = 2_000_000  # input elements drawn over all samples
@@ -83,8 +84,15 @@ class Observer:
             self._interpreter = None
             return False
         signal = self._interpreter.signal
+        found = False
         for key, (name, seen) in list(self._unseen.items()):
             if signal(key) > 0:
                 seen.add(name)
                 del self._unseen[key]
+                found = True
+        if found:
+            # The next runs need only the nodes the unseen behaviours read (about 70 % of
+            # them after a few runs of the generated networks), which compute the same values.
+            self._interpreter.run_only(read_closure(
+                self.ir.nodes, {name for name, _ in self._unseen.values()}))
         return True

@@ -9,7 +9,7 @@ a network) is imported only to describe the loops of a network that has some.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from typing import TYPE_CHECKING
 
 from ib2c.designer.diagnostics import Diagnostic
@@ -48,6 +48,34 @@ def node_refs(node: Node) -> Iterator[Ref]:
             yield from channel.values
     elif isinstance(node, GroupNode):
         yield from (ref for _, ref in node.outputs)
+
+
+def read_closure(nodes: Sequence[Node], names: Iterable[str]) -> set[str]:
+    """`names` and every node they read, transitively: the nodes that decide their values.
+
+    Delayed references and a group's characteristic member count as reads, so the closure
+    decides the values of `names` in every cycle, not only in the first.
+
+    Examples:
+        >>> from ib2c.designer.resolve import build
+        >>> ir = build("tests/fixtures/turn_and_stop.yaml").ir
+        >>> sorted(read_closure(ir.nodes, ["stop"])), len(read_closure(ir.nodes, []))
+        (['stop'], 0)
+    """
+    reads: dict[str, set[str]] = {}
+    for node in nodes:
+        sources = {ref.node for ref in node_refs(node) if ref.node}
+        if isinstance(node, GroupNode):
+            sources.add(node.characteristic)
+        reads[node.name] = sources
+    found: set[str] = set()
+    pending = list(names)
+    while pending:
+        name = pending.pop()
+        if name not in found:
+            found.add(name)
+            pending.extend(reads.get(name, ()))
+    return found
 
 
 def dependency_graph(nodes: Sequence[Node]) -> Graph:

@@ -139,6 +139,15 @@ class Interpreter:
     def _skills(self) -> list:
         return [t for t in (_skill_of(step) for step in self.steps) if t is not None]
 
+    def run_only(self, names: set[str]) -> None:
+        """From the next cycle on, run only the nodes named, in schedule order.
+
+        For callers that read only some signals (the design checks' sampling): when `names`
+        holds every node any of them reads, delayed or not (`schedule.read_closure`), their
+        values are those of a run of the whole network; the others' values go stale.
+        """
+        self.steps = [step for step in self.steps if step.name in names]
+
     def step_values(self, inputs: Sequence[float]) -> None:
         """Run one cycle with inputs in `input_names` order (the fast path)."""
         values = self.values
