@@ -13,6 +13,11 @@ collected, and the thresholds are restored afterwards.
 100000
 >>> gc.get_threshold() == before
 True
+>>> with no_collections():
+...     gc.isenabled()
+False
+>>> gc.isenabled()
+True
 """
 
 from __future__ import annotations
@@ -33,3 +38,22 @@ def fewer_collections() -> Iterator[None]:
         yield
     finally:
         gc.set_threshold(*thresholds)
+
+
+@contextlib.contextmanager
+def no_collections() -> Iterator[None]:
+    """No collection inside the block (the collector's state is restored after it).
+
+    For work whose results must not depend on when the collector runs: z3 reuses the ids
+    of freed terms and breaks ties by ids, so a solver query at the edge of its resource
+    limit decided differently depending on whether a collection had freed (cyclic) garbage
+    holding terms just before it — at 2000 behaviours the flow rule's W409 notes came out
+    97, 98 or 99 with the first threshold at 50, 700 or 100 000.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()

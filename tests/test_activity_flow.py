@@ -308,3 +308,29 @@ def test_a_query_spends_the_same_solver_steps_whatever_was_asked_before(tmp_path
     # either order. In the check's one context (the default) the count runs on over the
     # queries, and the terms of earlier queries stay there and renumber the next ones.
     assert found[0] == found[1]
+
+
+def test_the_verdicts_do_not_depend_on_when_the_garbage_collector_runs(tmp_path: Path) -> None:
+    import gc
+
+    from ib2c.designer.checks import CheckContext, activity_flow
+    from ib2c.designer.resolve import build
+    from tests.network_generator import generate_network
+
+    path = tmp_path / "random.yaml"
+    path.write_text(generate_network(400, 1), encoding="utf-8")
+    ir = build(path).ir
+    thresholds = gc.get_threshold()
+    verdicts = []
+    try:
+        for first in (10, 100_000):
+            # z3 hands the ids of freed terms to new ones: with collections inside the rule
+            # the verdicts here came out differently at these two thresholds.
+            gc.set_threshold(first, *thresholds[1:])
+            verdicts.append(sorted(f"{d.code} {d.line} {d.message}"
+                                   for d in activity_flow.check(CheckContext(ir, {}))
+                                   if d.code in ("W402", "W403", "W405", "W409")))
+    finally:
+        gc.set_threshold(*thresholds)
+    assert verdicts[0] == verdicts[1]
+    assert any(line.startswith("W409") for line in verdicts[0])

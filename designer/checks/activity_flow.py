@@ -39,6 +39,7 @@ from ib2c.designer.activity_flow import activity_graph, cycles
 from ib2c.designer.activity_ranges import MetaRanges, local_activity, resting_activity
 from ib2c.designer.activity_samples import Observer
 from ib2c.designer.activity_witness import active_point
+from ib2c.designer.collection import no_collections
 from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
 from ib2c.designer.ir import (
     ExpressionBehaviour,
@@ -89,8 +90,9 @@ def check(context) -> Iterator[Diagnostic]:
     observer = Observer(ir)
     observer.sample()
     # The queries' terms in a default context of their own: the verdicts at the edge of the
-    # resource limit then do not depend on z3 work done before in the process.
-    with own_default_context():
+    # resource limit then do not depend on z3 work done before in the process, nor (with
+    # the collector paused) on when freed terms give their ids back.
+    with own_default_context(), no_collections():
         prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
                          int(context.options.get("flow_cone", CONE_FACTS)),
                          context.options.get("flow_contexts", FLOW_CONTEXTS) == "query")
