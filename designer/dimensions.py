@@ -36,6 +36,7 @@ for pure numbers: `exp(-d)` reads `-d` as scaled.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 
 from ib2c.designer.expressions import (
@@ -62,8 +63,11 @@ RADIAN: Factors = (("rad", 1),)
 _SAME = ("min", "max", "clamp", "abs", "floor", "ceil", "hypot")
 
 
+@functools.lru_cache(maxsize=4096)
 def parse_unit(text: str | None) -> Unit:
     """Factors of a unit string (rad kept, though it is a pure number), or None."""
+    # Cached: every name of every expression asks for the unit of its symbol, and a network
+    # writes a few dozen distinct units; the factors are an immutable tuple.
     if text is None:
         return None
     return tuple(sorted(_factors(text).items()))

@@ -110,15 +110,13 @@ def locate(root: YNode, loc: tuple, *, key: bool = False) -> SourcePosition:
     """The position of the node at pydantic location `loc` (the key's when `key`)."""
     node = root
     position = root.position
-    items = list(loc)
-    while items:
-        element = items.pop(0)
+    last = len(loc) - 1
+    for index, element in enumerate(loc):
         if isinstance(node, YMap) and isinstance(element, str) and element in node.entries:
-            key_pos = node.key_position(element)
-            child = node.get(element)
-            if (key and not items) or (items and items[0] == "[key]"):
-                return key_pos or position
-            node, position = child, child.position  # type: ignore[union-attr]
+            key_node, child = node.entries[element]
+            if (key and index == last) or (index < last and loc[index + 1] == "[key]"):
+                return key_node.position or position
+            node, position = child, child.position
         elif isinstance(node, YSeq) and isinstance(element, int) and 0 <= element < len(node.items):
             node = node.items[element]
             position = node.position

@@ -27,6 +27,7 @@ from ib2c.designer.expressions import (
 )
 from ib2c.designer.expressions.ast import children
 from ib2c.designer.expressions.balance import balance
+from ib2c.designer.expressions.functions import REDUCTIONS
 from ib2c.designer.ir import ExpressionBehaviour, ExprField, LocalInput, ParamIR, Ref, StateIR
 from ib2c.designer.language import BehaviourSpec
 from ib2c.designer.loader import locate
@@ -251,6 +252,8 @@ class ExpressionBuilding:
         except ExpressionError as error:
             scope.error(at(error), error.code, error.message, error.hint)
             return None
+        if vectors is not None and not vectors[0] and not _may_use_vectors(text):
+            vectors = None  # nothing to bind or expand: both would hand the tree on as it is
         if vectors is not None:
             tree, vector_errors = vector_uses.bind(tree, vectors[0], vectors[1])
             for problem in vector_errors:
@@ -292,6 +295,19 @@ class ExpressionBuilding:
         if vectors is not None:
             resolved = vector_uses.expand(resolved, vectors[2])
         return ExprField(resolved, text, pos)
+
+
+def _may_use_vectors(text: str) -> bool:
+    """Whether a tree parsed from `text` can hold a subscript or a reduction.
+
+    The parser makes a subscript only at a '[' and a reduction only at a reduction's name, so
+    a text without either has none; with no vector inputs either, `vectors.bind` reports
+    nothing in such a tree and, like `vectors.expand`, returns it unchanged.
+
+    >>> _may_use_vectors("min(a, b) + c"), _may_use_vectors("v[3]"), _may_use_vectors("max_of(v)")
+    (False, True, True)
+    """
+    return "[" in text or any(name in text for name in REDUCTIONS)
 
 
 def unusable_name(name: str) -> str | None:

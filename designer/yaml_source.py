@@ -203,10 +203,27 @@ class _Yaml12Resolver(VersionedResolver):
     caught AttributeError for every scalar, then fell back to 1.2: a third of composing.
     """
 
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._plain_tags: dict[str, Any] = {}
+
     @property
     def processing_version(self) -> tuple[int, int]:
         """The YAML version of every document: 1.2."""
         return (1, 2)
+
+    def resolve(self, kind: Any, value: Any, implicit: Any) -> Any:
+        """The tag of a node; a plain scalar's, which depends on its text alone, remembered.
+
+        A network repeats the same keys and names thousands of times, and ruamel tries its
+        implicit patterns afresh for each.
+        """
+        if kind is not ScalarNode or not implicit[0] or self.yaml_path_resolvers:
+            return super().resolve(kind, value, implicit)
+        tag = self._plain_tags.get(value)
+        if tag is None:
+            tag = self._plain_tags[value] = super().resolve(kind, value, implicit)
+        return tag
 
 
 _COLLECTION_STARTS = frozenset({"SequenceStartEvent", "MappingStartEvent"})
@@ -275,7 +292,8 @@ class _Builder:
     def position(self, node: Node) -> SourcePosition:
         start, end = node.start_mark, node.end_mark
         length = end.column - start.column if end is not None and end.line == start.line else 1
-        return SourcePosition(self.file, start.line + 1, start.column + 1, max(1, length))
+        return SourcePosition(self.file, start.line + 1, start.column + 1,
+                              length if length > 1 else 1)
 
     def fail(self, node: Node, code: str, message: str, hint: str | None = None) -> None:
         pos = self.position(node)
@@ -289,7 +307,7 @@ class _Builder:
         if depth > MAX_DEPTH:
             self.fail(node, "E108", f"the document is nested more than {MAX_DEPTH} levels deep")
         if isinstance(node, ScalarNode):
-            return self.scalar(node)
+            return self.scalar(node, str(node.tag))
         if id(node) in self.stack:
             self.fail(node, "E108", "an alias refers to a node that contains it")
         self.stack.add(id(node))
@@ -308,12 +326,15 @@ class _Builder:
         result = YMap(self.position(node))
         pairs = self.rejoin_mapping(node.value) if node.flow_style else node.value
         for key_node, value_node in pairs:
-            if str(key_node.tag) == "tag:yaml.org,2002:merge":
+            # A node's tag is a property that formats ruamel's Tag anew on every access: read
+            # once per key, it was the largest single cost of converting a large document.
+            tag = str(key_node.tag)
+            if tag == "tag:yaml.org,2002:merge":
                 self.fail(key_node, "E101", "merge keys (`<<`) are not supported",
                           "write the keys out, or use a group")
             if not isinstance(key_node, ScalarNode):
                 self.fail(key_node, "E103", "a key must be a plain name, not a collection")
-            key = self.scalar(key_node)
+            key = self.scalar(key_node, tag)
             name = key.text if not isinstance(key.value, str) else key.value
             if name in result.entries:
                 first = result.entries[name][0].position
@@ -366,9 +387,9 @@ class _Builder:
         self.rejoined.append((first.start_mark.index, last.end_mark.index))
         return ScalarNode("tag:yaml.org,2002:str", text, first.start_mark, last.end_mark)
 
-    def scalar(self, node: ScalarNode) -> YScalar:
+    def scalar(self, node: ScalarNode, tag: str) -> YScalar:
+        """The scalar `node`, whose tag (as text) is `tag`."""
         text = node.value
-        tag = str(node.tag)
         quoted = node.style in ("'", '"')
         value: Any = text
         if not quoted and node.style not in ("|", ">"):

@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import math
 from dataclasses import dataclass, field
-from typing import Any, Union
+from typing import Union
 
 
 class Type(enum.Enum):
@@ -213,6 +214,15 @@ def rebuilt(node: Expr, **parts: Expr | tuple[Expr, ...]) -> Expr:
             continue
         if not isinstance(part, tuple) or len(part) != len(current) \
                 or any(a is not b for a, b in zip(part, current, strict=True)):
-            copy: Any = dataclasses.replace  # the parts are fields of the node's own class
-            return copy(node, **parts)
+            # What dataclasses.replace does, without looking the fields up for every copy.
+            kind: type = type(node)
+            arguments = {name: getattr(node, name) for name in _init_fields(kind)}
+            arguments.update(parts)
+            return kind(**arguments)
     return node
+
+
+@functools.cache
+def _init_fields(kind: type) -> tuple[str, ...]:
+    """The names of the fields a node class's constructor takes."""
+    return tuple(item.name for item in dataclasses.fields(kind) if item.init)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import keyword
 import re
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from ib2c.designer.expressions.errors import SYNTAX
 
@@ -23,6 +23,15 @@ _OPERATORS = ("**", "<=", ">=", "==", "!=", "+", "-", "*", "/", "<", ">", "(", "
               "]", ":")
 _WORD_OPERATORS = frozenset({"and", "or", "not"})
 _WHITESPACE = " \t\r\n"
+# The common tokens in one match after any whitespace: a number, a name or an operator (the
+# two-character ones first, as in _OPERATORS). Its first characters decide the kind as
+# `_lex_at` does; a match that needs a closer look (a number running into a word character,
+# `inf`, a reserved word, a name before a '.') goes to `_lex_at`, which alone makes errors.
+_TOKEN = re.compile(
+    r"[" + re.escape(_WHITESPACE) + r"]*(?:(?P<number>" + _NUMBER.pattern + r")"
+    r"|(?P<name>" + _NAME.pattern + r")"
+    r"|(?P<op>" + "|".join(re.escape(operator) for operator in _OPERATORS) + r"))?")
+_NUMBER_FOLLOWERS = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.")
 
 # Characters and digraphs people write from other languages, with what to write instead.
 _FOREIGN = {
@@ -41,8 +50,7 @@ _FOREIGN = {
 }
 
 
-@dataclass(frozen=True)
-class Token:
+class Token(NamedTuple):
     """One token.
 
     Attributes:
@@ -53,6 +61,9 @@ class Token:
         value: the literal's value for "number" tokens.
         hint: how to fix it, for "error" tokens.
         code: diagnostic code for "error" tokens.
+
+    A named tuple rather than a frozen dataclass: tokens are made by the ten thousand, and a
+    frozen dataclass's constructor costs three times as much.
     """
 
     kind: str
@@ -127,24 +138,50 @@ def tokenize(text: str) -> list[Token]:
     tokens: list[Token] = []
     position = 0
     length = len(text)
+    match_token = _TOKEN.match
     while True:
-        while position < length and text[position] in _WHITESPACE:
-            position += 1
-        if position >= length:
+        match = match_token(text, position)
+        assert match is not None  # every part of the pattern may be empty
+        kind = match.lastgroup
+        start = match.start(kind) if kind is not None else match.end()
+        end = match.end()
+        token: Token | None = None
+        if kind == "name":
+            word = match.group(kind)
+            if word in _WORD_OPERATORS:
+                token = Token("op", word, start, end)
+            elif not (keyword.iskeyword(word) or word.startswith("__")
+                      or end < length and text[end] == "."):
+                token = Token("name", word, start, end)
+        elif kind == "number":
+            if end >= length or text[end] not in _NUMBER_FOLLOWERS:
+                literal = match.group(kind)
+                value = float(literal)
+                if value != float("inf"):
+                    token = Token("number", literal, start, end, value=value)
+        elif kind == "op":
+            token = Token("op", match.group(kind), start, end)
+        elif start >= length:
             tokens.append(Token("end", "", length, length))
             return tokens
-        character = text[position]
-        if character.isascii() and (character.isdigit() or character == "."
-                                    and _NUMBER.match(text, position)):
-            token = _lex_number(text, position)
-        elif character.isascii() and (character.isalpha() or character == "_"):
-            token = _lex_name(text, position)
-        else:
-            token = _lex_symbol(text, position)
+        if token is None:
+            token = _lex_at(text, start)
+            if token.kind == "error":
+                tokens.append(token)
+                return tokens
         tokens.append(token)
-        if token.kind == "error":
-            return tokens
         position = token.end
+
+
+def _lex_at(text: str, position: int) -> Token:
+    """The token or error at `position`, a character that is not whitespace."""
+    character = text[position]
+    if character.isascii() and (character.isdigit() or character == "."
+                                and _NUMBER.match(text, position)):
+        return _lex_number(text, position)
+    if character.isascii() and (character.isalpha() or character == "_"):
+        return _lex_name(text, position)
+    return _lex_symbol(text, position)
 
 
 def _lex_symbol(text: str, position: int) -> Token:

@@ -87,7 +87,9 @@ class _Parser:
         return token
 
     def advance(self) -> Token:
-        token = self.peek()
+        token = self.tokens[self.index]  # peek's check, inlined: the parser's busiest call
+        if token.kind == "error":
+            raise ExpressionError(token.text, token.start, token.end, token.code, token.hint)
         self.index += 1
         return token
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import difflib
 from collections.abc import Callable, Iterable
 
@@ -15,6 +14,7 @@ from ib2c.designer.expressions.ast import (
     Name,
     Symbol,
     Unary,
+    rebuilt,
 )
 from ib2c.designer.expressions.errors import UNKNOWN_NAME, ExpressionError
 
@@ -22,7 +22,7 @@ from ib2c.designer.expressions.errors import UNKNOWN_NAME, ExpressionError
 def resolve(
     expr: Expr, lookup: Callable[[str], Symbol | None], known_names: Iterable[str] = ()
 ) -> tuple[Expr, list[ExpressionError]]:
-    """Return a copy of the tree whose names carry the symbols `lookup` gives them.
+    """Return the tree with its names carrying the symbols `lookup` gives them.
 
     Names that already have a symbol are kept. A name `lookup` does not know stays
     unresolved and gives an E206 error with a "did you mean" hint drawn from `known_names`.
@@ -56,14 +56,16 @@ def resolve(
                 errors.append(ExpressionError(f"unknown name '{node.id}'", node.start,
                                               node.end, UNKNOWN_NAME, hint))
                 return node
-            return dataclasses.replace(node, symbol=symbol)
+            return Name(node.id, symbol, start=node.start, end=node.end)
+        # A subtree without names to resolve is handed on, not copied (the trees are
+        # immutable, and one parsed tree serves every field of the same text).
         if isinstance(node, Unary):
-            return dataclasses.replace(node, operand=visit(node.operand))
+            return rebuilt(node, operand=visit(node.operand))
         if isinstance(node, Binary | Compare | Logic):
             left = visit(node.left)
-            return dataclasses.replace(node, left=left, right=visit(node.right))
+            return rebuilt(node, left=left, right=visit(node.right))
         if isinstance(node, Call):
-            return dataclasses.replace(node, args=tuple(visit(arg) for arg in node.args))
+            return rebuilt(node, args=tuple(visit(arg) for arg in node.args))
         return node  # numbers; vector subscripts and reductions are typecheck's to report
 
     return visit(expr), errors

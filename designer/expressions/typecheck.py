@@ -56,13 +56,17 @@ def typecheck(expr: Expr, expected: Type | None = None) -> tuple[Type, list[Expr
     return result, errors
 
 
-def _require(expr: Expr, wanted: Type, what: str, errors: list[ExpressionError]) -> None:
+def _require(expr: Expr, wanted: Type, errors: list[ExpressionError], what: str,
+             *parts: object) -> None:
+    # `what` is a str.format template of `parts`, filled in only for an error: nearly every
+    # operand has the type wanted, and formatting each one's description cost more than the
+    # check.
     found = _check(expr, errors)
     if found is not wanted:
         hint = _MAKE_NUMBER if wanted is Type.REAL else _MAKE_CONDITION
         errors.append(ExpressionError(
-            f"{what} must be {_WORD[wanted]}, got {_WORD[found]}", expr.start, expr.end,
-            TYPE_ERROR, hint))
+            f"{what.format(*parts)} must be {_WORD[wanted]}, got {_WORD[found]}", expr.start,
+            expr.end, TYPE_ERROR, hint))
 
 
 def _check(expr: Expr, errors: list[ExpressionError]) -> Type:
@@ -70,21 +74,21 @@ def _check(expr: Expr, errors: list[ExpressionError]) -> Type:
         return Type.REAL
     if isinstance(expr, Unary):
         if expr.op == "not":
-            _require(expr.operand, Type.BOOL, "the operand of 'not'", errors)
+            _require(expr.operand, Type.BOOL, errors, "the operand of 'not'")
             return Type.BOOL
-        _require(expr.operand, Type.REAL, f"the operand of unary '{expr.op}'", errors)
+        _require(expr.operand, Type.REAL, errors, "the operand of unary '{}'", expr.op)
         return Type.REAL
     if isinstance(expr, Binary):
-        _require(expr.left, Type.REAL, f"the left operand of '{expr.op}'", errors)
-        _require(expr.right, Type.REAL, f"the right operand of '{expr.op}'", errors)
+        _require(expr.left, Type.REAL, errors, "the left operand of '{}'", expr.op)
+        _require(expr.right, Type.REAL, errors, "the right operand of '{}'", expr.op)
         return Type.REAL
     if isinstance(expr, Compare):
-        _require(expr.left, Type.REAL, f"the left side of '{expr.op}'", errors)
-        _require(expr.right, Type.REAL, f"the right side of '{expr.op}'", errors)
+        _require(expr.left, Type.REAL, errors, "the left side of '{}'", expr.op)
+        _require(expr.right, Type.REAL, errors, "the right side of '{}'", expr.op)
         return Type.BOOL
     if isinstance(expr, Logic):
-        _require(expr.left, Type.BOOL, f"the left operand of '{expr.op}'", errors)
-        _require(expr.right, Type.BOOL, f"the right operand of '{expr.op}'", errors)
+        _require(expr.left, Type.BOOL, errors, "the left operand of '{}'", expr.op)
+        _require(expr.right, Type.BOOL, errors, "the right operand of '{}'", expr.op)
         return Type.BOOL
     if isinstance(expr, Call):
         return _check_call(expr, errors)
@@ -117,6 +121,6 @@ def _check_call(expr: Call, errors: list[ExpressionError]) -> Type:
             expr.end, UNKNOWN_FUNCTION, f"write {spec.signature()}"))
     for index, arg in enumerate(expr.args):
         parameter = spec.parameters[index] if index < len(spec.parameters) else "..."
-        _require(arg, spec.argument_type(index),
-                 f"argument {index + 1} ({parameter}) of {expr.func}", errors)
+        _require(arg, spec.argument_type(index), errors, "argument {} ({}) of {}", index + 1,
+                 parameter, expr.func)
     return spec.result
