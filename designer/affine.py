@@ -8,7 +8,10 @@ intervals (`intervals.py`) forget that both ends come from the same input.
 
 Soundness: every float operation on a coefficient adds a bound of its own rounding error to
 e (the exact error of a sum by TwoSum, an ulp of a product or quotient), and e itself is
-rounded upward, so the real value of the expression always lies in `range()`. Steps the
+rounded upward, so the real value of the expression always lies in `range()`. `evaluate`
+also adds a bound of the runtime's own rounding at each step (`Affine.rounded`), so the
+double the runtime computes lies there too: `(a - b) * c + b * c - a * c` is 0 over the
+reals, but 5e-324 in doubles at a = 5e-324, b = 1, c = −1. Steps the
 forms do not follow (a function, a division by a non-constant, a `select` the forms do not
 decide) fall back to `intervals.enclose` over the ranges of their arguments and start a fresh
 symbol. Unbounded inputs have no form; the evaluation then gives None and the caller keeps its
@@ -44,6 +47,8 @@ from ib2c.designer.intervals import enclose as enclose_interval
 
 _UNITS = (0.0, 1.0, -1.0)
 _NORMAL = 2.2250738585072014e-308
+_SMALLEST = 5e-324
+_HALF_ULP = 2.0 ** -53  # the unit roundoff of a double
 
 
 def _up(value: float) -> float:
@@ -109,6 +114,26 @@ class Affine:
         """The interval of every value the form can take, rounded outward where inexact."""
         r = self.radius()
         return Interval(_sum(self.center, -r, -INF), _sum(self.center, r, INF))
+
+    def rounded(self, product: bool) -> Affine:
+        """The form widened by the rounding of the runtime step that computed it.
+
+        The double the runtime makes of a sum or product of its doubles is within u·|x| of the
+        real result x (u = 2⁻⁵³), which lies in `range()`; a product or quotient below the
+        normal range may be off by up to 2⁻¹⁰⁷⁵ more (a sum there is exact). A constant's
+        centre is the runtime's own double of the same operation, and 0 is exact.
+        """
+        if not self.terms:
+            return self
+        box = self.range()
+        magnitude = max(abs(box.lo), abs(box.hi))
+        if magnitude == 0:
+            return self
+        widened = _up(_up(_HALF_ULP * magnitude) + self.error)
+        near_zero = box.lo <= 0 <= box.hi or min(abs(box.lo), abs(box.hi)) < _NORMAL
+        if product and near_zero:
+            widened = _up(widened + _SMALLEST)
+        return Affine(self.center, self.terms, widened)
 
     def __add__(self, other: Affine) -> Affine:
         center, error = _sum_error(self.center, other.center)
@@ -200,11 +225,17 @@ def evaluate(expr: Expr, forms: Callable[[Symbol], Affine | None], noise: Noise
             if expr.op == "/":
                 if left == right and not left.error:
                     return Affine(1.0)  # x / x where defined, whatever x is
-                found = left.divided(right.center) if not right.terms and not right.error \
-                    and right.center != 0 else noise.of(left.range() / right.range())
-            else:
-                found = left + right if expr.op == "+" else left - right if expr.op == "-" \
+                found = left.divided(right.center).rounded(True) if not right.terms \
+                    and not right.error and right.center != 0 \
+                    else noise.of(left.range() / right.range())
+            elif expr.op == "*":
+                found = (left * right).rounded(True) if not _exact_factor(left, right) \
                     else left * right
+            else:
+                subtrahend = -right if expr.op == "+" else right
+                found = left + right if expr.op == "+" else left - right
+                if not _exact_difference(left, subtrahend):
+                    found = found.rounded(False)
             found = _finite(found) if found is not None else None
             if found is not None:
                 return found
@@ -221,6 +252,41 @@ def evaluate(expr: Expr, forms: Callable[[Symbol], Affine | None], noise: Noise
         if expr.func != "select" and len(known) == len(args):
             return noise.of(apply(expr.func, [a.range() for a in known]))
     return _fresh(expr, forms, noise)
+
+
+def _constant(form: Affine) -> float | None:
+    return form.center if not form.terms and not form.error else None
+
+
+def _exact_difference(x: Affine, z: Affine) -> bool:
+    """Whether the runtime's x − z is exact: one of them 0, or Sterbenz's lemma.
+
+    Of two doubles of one sign with z/2 ≤ x ≤ 2z the difference is a double; the forms
+    tell it where the values move together (2a − a is exact, a of [0.5, 1.5]).
+    """
+    if _constant(x) == 0 or _constant(z) == 0:
+        return True
+    if x.range().hi <= 0 and z.range().hi <= 0:
+        x, z = -x, -z
+    if x.range().lo < 0 or z.range().lo < 0:
+        return False
+    return (x - z.scaled(0.5)).range().lo >= 0 and (z.scaled(2.0) - x).range().lo >= 0
+
+
+def _exact_factor(a: Affine, b: Affine) -> bool:
+    """Whether the runtime's product is exact: a factor of 0 or ±1, or a power of two.
+
+    A power of two at least 1 scales exactly (short of overflow, which makes the form
+    unbounded); a smaller one exactly unless the product falls below the normal range.
+    """
+    for factor, other in ((_constant(a), b), (_constant(b), a)):
+        if factor is None:
+            continue
+        if factor in _UNITS or _power_of_two(factor) and (abs(factor) >= 1 or min(
+                abs(other.range().lo), abs(other.range().hi)) * abs(factor) >= _NORMAL
+                and not other.range().lo <= 0 <= other.range().hi):
+            return True
+    return False
 
 
 def decide(condition: Expr, forms: Callable[[Symbol], Affine | None], noise: Noise

@@ -120,3 +120,23 @@ def test_an_activity_the_intervals_leave_open_is_proved_idle() -> None:
     # An activity that is not idle keeps a positive upper end.
     awake = _problem("min(abs(x) / 2, 1)", "iota * (1 - rating)", (0.5, 1.5))
     assert affine_activity(awake).hi > 0
+
+
+def test_the_runtimes_own_rounding_lies_in_the_range() -> None:
+    """0 over the reals, 5e-324 in doubles: the runtime's rounding of `a - b` at a = 5e-324."""
+    noise = Noise()
+    boxes = (Interval(0.0, 5e-324), Interval(0.0, 1.0), Interval(-1.0, -1.0))
+    forms = {Symbol("input", n): noise.of(box) for n, box in zip(_NAMES, boxes, strict=True)}
+    text = "(a - b) * c + b * c - a * c"
+    found = evaluate(_tree(text), forms.get, noise).range()
+    value = compile_expression(_tree(text), lambda s: _SLOTS[s.key])([5e-324, 1.0, -1.0])
+    assert value == 5e-324 and found.contains(value), found
+
+
+def test_exact_runtime_steps_stay_exact() -> None:
+    """Doubling, Sterbenz differences and x − x add no rounding: `2a − a − a` stays 0."""
+    noise = Noise()
+    forms = {Symbol("input", "a"): noise.of(Interval(0.5, 1.5))}
+    assert evaluate(_tree("a * 2 - a - a"), forms.get, noise).range() == Interval(0.0, 0.0)
+    widened = evaluate(_tree("a * 3 - a - a - a"), forms.get, noise).range()
+    assert widened.lo < 0 < widened.hi  # 3a rounds: the difference is not exact
