@@ -16,7 +16,7 @@ from __future__ import annotations
 import random
 
 from ib2c.designer.ir import NetworkIR
-from ib2c.designer.schedule import read_closure
+from ib2c.designer.schedule import node_reads, read_closure
 
 SAMPLES = 160
 SAMPLE_BUDGET = 2_000_000  # input elements drawn over all samples
@@ -51,6 +51,7 @@ class Observer:
         # Once seen, a behaviour stays seen: each run reads only the signals still unseen.
         self._unseen = {f"{name}.activity": (name, self.active) for name in names}
         self._unseen.update({f"{name}.iota": (name, self.activated) for name in names})
+        self._reads: dict[str, frozenset[str]] | None = None  # made at the first restriction
 
     def sample(self) -> None:
         """Run the corners of the input ranges and random points of them."""
@@ -93,6 +94,8 @@ class Observer:
         if found:
             # The next runs need only the nodes the unseen behaviours read (about 70 % of
             # them after a few runs of the generated networks), which compute the same values.
+            if self._reads is None:
+                self._reads = node_reads(self.ir.nodes)
             self._interpreter.run_only(read_closure(
-                self.ir.nodes, {name for name, _ in self._unseen.values()}))
+                self._reads, {name for name, _ in self._unseen.values()}))
         return True

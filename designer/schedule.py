@@ -50,24 +50,29 @@ def node_refs(node: Node) -> Iterator[Ref]:
         yield from (ref for _, ref in node.outputs)
 
 
-def read_closure(nodes: Sequence[Node], names: Iterable[str]) -> set[str]:
-    """`names` and every node they read, transitively: the nodes that decide their values.
+def node_reads(nodes: Sequence[Node]) -> dict[str, frozenset[str]]:
+    """The nodes each node reads, delayed references and a group's characteristic included."""
+    reads: dict[str, frozenset[str]] = {}
+    for node in nodes:
+        sources = {ref.node for ref in node_refs(node) if ref.node}
+        if isinstance(node, GroupNode):
+            sources.add(node.characteristic)
+        reads[node.name] = frozenset(sources)
+    return reads
+
+
+def read_closure(reads: dict[str, frozenset[str]], names: Iterable[str]) -> set[str]:
+    """`names` and every node they read, transitively (`reads` from `node_reads`).
 
     Delayed references and a group's characteristic member count as reads, so the closure
     decides the values of `names` in every cycle, not only in the first.
 
     Examples:
         >>> from ib2c.designer.resolve import build
-        >>> ir = build("tests/fixtures/turn_and_stop.yaml").ir
-        >>> sorted(read_closure(ir.nodes, ["stop"])), len(read_closure(ir.nodes, []))
+        >>> reads = node_reads(build("tests/fixtures/turn_and_stop.yaml").ir.nodes)
+        >>> sorted(read_closure(reads, ["stop"])), len(read_closure(reads, []))
         (['stop'], 0)
     """
-    reads: dict[str, set[str]] = {}
-    for node in nodes:
-        sources = {ref.node for ref in node_refs(node) if ref.node}
-        if isinstance(node, GroupNode):
-            sources.add(node.characteristic)
-        reads[node.name] = sources
     found: set[str] = set()
     pending = list(names)
     while pending:

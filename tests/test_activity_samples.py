@@ -10,7 +10,7 @@ from ib2c.designer.activity_samples import Observer
 from ib2c.designer.execution.interpreter import Interpreter
 from ib2c.designer.ir import GroupNode
 from ib2c.designer.resolve import build
-from ib2c.designer.schedule import node_refs, read_closure
+from ib2c.designer.schedule import node_reads, node_refs, read_closure
 from tests.network_generator import write_network
 
 
@@ -35,11 +35,12 @@ def test_the_read_closure_follows_delayed_references_and_group_members(tmp_path:
     ir = build(write_network(tmp_path, 300, 3, groups=True)).ir
     assert ir is not None
     nodes = {node.name: node for node in ir.nodes}
+    reads = node_reads(ir.nodes)
     delayed = next(node for node in ir.nodes if any(r.delay and r.node for r in node_refs(node)))
     source = next(r.node for r in node_refs(delayed) if r.delay and r.node)
-    assert source in read_closure(ir.nodes, [delayed.name])
+    assert source in read_closure(reads, [delayed.name])
     group = next(node for node in ir.nodes if isinstance(node, GroupNode))
-    assert group.characteristic in read_closure(ir.nodes, [group.name])
-    closure = read_closure(ir.nodes, [group.name])
+    assert group.characteristic in read_closure(reads, [group.name])
+    closure = read_closure(reads, [group.name])
     for name in closure:  # closed: whatever a member reads is in it
         assert {r.node for r in node_refs(nodes[name]) if r.node} <= closure

@@ -174,29 +174,28 @@ class _Prover:
 
         The query may spend `share` times the resource limit; it runs in `solver.ctx`.
         """
-        if self.fresh_contexts:
-            context = z3.Context()
-            solver = one_shot_solver(context)
-        else:
+        if not self.fresh_contexts:
+            # In the context the facts were made in, one `default` tactic for every query.
             context = facts[0].ctx
             if self._strategy is None or self._strategy[0] is not context:
                 self._strategy = (context, z3.Tactic("default", context))
             solver = self._strategy[1].solver()
-        solver.set("rlimit", max(1, int(self.rlimit * share)))
-        # The facts are z3 booleans already: asserting them through the C API spares
-        # `Solver.add` its conversion of each, a third of a query's time.
-        target, handle = context.ref(), solver.solver
-        if context is facts[0].ctx:
+            solver.set("rlimit", max(1, int(self.rlimit * share)))
+            # The facts are z3 booleans already: asserting them through the C API spares
+            # `Solver.add` its conversion of each, a third of a query's time.
             for fact in facts:
-                Z3_solver_assert(target, handle, fact.as_ast())
+                Z3_solver_assert(context.ref(), solver.solver, fact.as_ast())
             return solver.check(), solver
+        context = z3.Context()
+        solver = one_shot_solver(context)
+        solver.set("rlimit", max(1, int(self.rlimit * share)))
         source = z3.AstVector(ctx=facts[0].ctx)
-        origin, vector = source.ctx.ref(), source.vector
         for fact in facts:
-            Z3_ast_vector_push(origin, vector, fact.as_ast())
+            Z3_ast_vector_push(source.ctx.ref(), source.vector, fact.as_ast())
         vector = source.translate(context).vector
         for k in range(len(facts)):
-            Z3_solver_assert(target, handle, Z3_ast_vector_get(target, vector, k))
+            Z3_solver_assert(context.ref(), solver.solver,
+                             Z3_ast_vector_get(context.ref(), vector, k))
         return solver.check(), solver
 
     def solve(self, condition: Callable[[NetworkModel], z3.BoolRef], share: float = 1,
