@@ -3,7 +3,9 @@
 `python -m bench.bench_check` (from the project root, so `tests` imports) generates networks
 of 100 and 500 behaviours with
 `tests/network_generator.py` (seed 1) and reports, per size, the time to build the IR and the
-time of each check rule, then the total. Each size is measured in a fresh process, so no
+time of each check rule, then the total (a large network's activity samples run in a child
+process beside the rules, `ib2c.designer.sample_process`: its CPU time has a row, its wall
+time is inside the rules'). Each size is measured in a fresh process, so no
 size profits from the proofs another one cached. Targets: 2000 behaviours in 5 s, 10000 in 25 s.
 Options: `--sizes 100 500 1000`, `--seed N`, `--option flow_contexts=query` (a check option,
 as `check_network` takes them; repeatable).
@@ -14,21 +16,23 @@ from __future__ import annotations
 import argparse
 import importlib
 import multiprocessing
+import resource
 import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from ib2c.designer.checks import RULES, CheckContext
+from ib2c.designer.checks import RULES, CheckContext, start_samples
 from ib2c.designer.collection import fewer_collections
 from ib2c.designer.resolve import build
 from tests.network_generator import generate_network
 
 
 def measure(behaviours: int, seed: int, options: dict[str, str] | None = None
-            ) -> dict[str, tuple[float, float]]:
-    """(wall, CPU) seconds of building and of each rule for one generated network."""
+            ) -> tuple[dict[str, tuple[float, float]], float]:
+    """(wall, CPU) seconds of building and of each rule for one generated network, and the
+    wall time [s] the flow rule waited for the samples' child."""
     with tempfile.TemporaryDirectory() as folder, fewer_collections():
         path = Path(folder) / f"bench_{behaviours}.yaml"
         path.write_text(generate_network(behaviours, seed), encoding="utf-8")
@@ -38,12 +42,27 @@ def measure(behaviours: int, seed: int, options: dict[str, str] | None = None
         if built.ir is None:
             raise SystemExit(f"generated network does not build: {built.diagnostics[:3]}")
         context = CheckContext(built.ir, dict(options or {}))
-        for name in RULES:
-            module = importlib.import_module(f"ib2c.designer.checks.{name}")
-            start, cpu = time.perf_counter(), time.process_time()
-            list(module.check(context))
-            times[name] = (time.perf_counter() - start, time.process_time() - cpu)
-    return times
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        child_cpu = before.ru_utime + before.ru_stime
+        # As `run_checks` does: a large network's samples begin in a child beside the rules.
+        start, cpu = time.perf_counter(), time.process_time()
+        start_samples(context)
+        times["starting the samples"] = (time.perf_counter() - start, time.process_time() - cpu)
+        try:
+            for name in RULES:
+                module = importlib.import_module(f"ib2c.designer.checks.{name}")
+                start, cpu = time.perf_counter(), time.process_time()
+                list(module.check(context))
+                times[name] = (time.perf_counter() - start, time.process_time() - cpu)
+        finally:
+            assert context.samples is not None
+            context.samples.close()
+        # The child's CPU time beside the rules (its wall time is inside theirs), and how
+        # long the flow rule waited for it (inside the flow rule's row).
+        children = resource.getrusage(resource.RUSAGE_CHILDREN)
+        times["samples in a child"] = (0.0, children.ru_utime + children.ru_stime - child_cpu)
+        waited = context.samples.waited
+    return times, waited
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -57,10 +76,12 @@ def main(argv: list[str] | None = None) -> int:
     spawn = multiprocessing.get_context("spawn")
     for size in args.sizes:
         with ProcessPoolExecutor(1, mp_context=spawn) as fresh:
-            times = fresh.submit(measure, size, args.seed, options).result()
+            times, waited = fresh.submit(measure, size, args.seed, options).result()
         print(f"{size} behaviours (wall, CPU)")
         for name, (wall, cpu) in times.items():
             print(f"  {name:<22} {wall:8.3f} s {cpu:8.3f} s")
+            if name == "activity_flow" and waited:
+                print(f"    of it waiting for the samples {waited:.3f} s")
         print(f"  {'total':<22} {sum(w for w, _ in times.values()):8.3f} s "
               f"{sum(c for _, c in times.values()):8.3f} s")
     return 0

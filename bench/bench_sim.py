@@ -28,6 +28,8 @@ with the current code in every pass: before and after, interleaved, and prints t
 pass by pass. The current code then runs from a copy laid out the same way, not through the
 editable install, whose import hook costs every start-up more (`ib2c check` of the flagship,
 five alternations at load 16–18: 0.99–1.39 s CPU from a copy, 1.17–1.66 s through the hook).
+Without `--baseline` the commands run through the editable install, the source tree
+byte-compiled first (`compile_tree`), as an installed package is.
 
 The contenders take turns in every pass, so a load phase of the shared machine hits all of them;
 every figure is the best of `--passes` (default 3). Besides the wall time each row gives the CPU
@@ -129,6 +131,19 @@ PACKAGE_FOLDERS = {"ib2c": "ib2c", "designer": "ib2c/designer", "runtime": "ib2c
                    "firmware": "ib2c/firmware"}
 
 
+def compile_tree() -> None:
+    """Byte-compile the source tree, as installing the package does.
+
+    The commands run through the editable install from the source folders; where the
+    environment sets `PYTHONDONTWRITEBYTECODE`, no process writes `__pycache__`, and every
+    fresh `ib2c` process compiled its 170-odd modules from source again (0.37 s of the
+    flagship's `ib2c sim` under cProfile), which no installed copy pays.
+    """
+    subprocess.run([sys.executable, "-m", "compileall", "-q",
+                    *(str(ROOT / top) for top in PACKAGE_FOLDERS)], check=True,
+                   capture_output=True)
+
+
 def baseline_package(revision: str | None, folder: Path) -> Path:
     """The package laid out in `folder` as installed; the path entry.
 
@@ -202,6 +217,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--commands-only", action="store_true")
     args = parser.parse_args(argv)
     if not args.baseline:
+        compile_tree()
         return _measure(args, None, None)
     # Both laid out alike: the editable install's import hook costs every start-up more.
     with tempfile.TemporaryDirectory() as before, tempfile.TemporaryDirectory() as after:

@@ -23,7 +23,7 @@ import tempfile
 from collections import defaultdict
 from pathlib import Path
 
-from bench.bench_sim import NETWORK, ROOT, WORLD, baseline_package
+from bench.bench_sim import NETWORK, ROOT, WORLD, baseline_package, compile_tree
 
 PROBE = Path(__file__).resolve().parent / "sim_phase_probe.py"
 
@@ -81,7 +81,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as before, tempfile.TemporaryDirectory() as after:
         contenders: list[tuple[str, Path | None]] = [("current", None)]
-        if args.baseline:
+        if not args.baseline:
+            compile_tree()
+        else:
             contenders = [(args.baseline, baseline_package(args.baseline, Path(before))),
                           ("current", baseline_package(None, Path(after)))]
         best: dict[str, dict[str, float]] = {name: {} for name, _ in contenders}

@@ -37,7 +37,6 @@ from z3.z3core import Z3_ast_vector_get, Z3_ast_vector_push, Z3_solver_assert
 from ib2c.designer.activity_affine import affine_activity
 from ib2c.designer.activity_flow import activity_graph, cycles
 from ib2c.designer.activity_ranges import MetaRanges, local_activity, resting_activity
-from ib2c.designer.activity_samples import Observer
 from ib2c.designer.activity_witness import active_point
 from ib2c.designer.collection import no_collections
 from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
@@ -51,6 +50,7 @@ from ib2c.designer.ir import (
     SignalKind,
 )
 from ib2c.designer.proofs_model import World, describe
+from ib2c.designer.sample_process import Samples, Seen
 from ib2c.designer.smt import one_shot_solver, own_default_context, value_of, within
 from ib2c.designer.smt_network import NetworkModel
 
@@ -87,8 +87,10 @@ def check(context) -> Iterator[Diagnostic]:
     graph = activity_graph(ir)
     yield from _cycles(ir, graph)
     yield from _unused(ir)
-    observer = Observer(ir)
-    observer.sample()
+    samples = context.samples if context.samples is not None else Samples(ir, separate=False)
+    # Samples taken here are taken before the solver's context exists, as they always were;
+    # a child's are waited for once the prover is ready (they need no z3 either way).
+    seen = None if samples.separate else samples.seen()
     # The queries' terms in a default context of their own: the verdicts at the edge of the
     # resource limit then do not depend on z3 work done before in the process, nor (with
     # the collector paused) on when freed terms give their ids back.
@@ -96,7 +98,7 @@ def check(context) -> Iterator[Diagnostic]:
         prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
                          int(context.options.get("flow_cone", CONE_FACTS)),
                          context.options.get("flow_contexts", FLOW_CONTEXTS) == "query")
-        found = [*_dead(ir, observer, prover), *_outputs(ir, prover)]
+        found = [*_dead(ir, seen or samples.seen(), prover), *_outputs(ir, prover)]
     yield from found
 
 
@@ -309,12 +311,12 @@ def _silent(ref: Ref, silent: set[str]) -> bool:
     return ref.port == "activity" and not ref.delay and ref.node in silent
 
 
-def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagnostic]:
+def _dead(ir: NetworkIR, seen: Seen, prover: _Prover) -> Iterator[Diagnostic]:
     ranges = prover.ranges
     # Behaviours whose activity is proved always 0: what reads it needs no query to see 0.
     silent: set[str] = set()
     for node in ir.behaviours:
-        if node.name in observer.active:
+        if node.name in seen.active:
             continue
         undecided = []
         activation_undecided = False
@@ -327,7 +329,7 @@ def _dead(ir: NetworkIR, observer: Observer, prover: _Prover) -> Iterator[Diagno
             continue
         if idle is None:
             undecided.append("whether its activity is 0 over every input in range")
-        if node.name not in observer.activated:
+        if node.name not in seen.activated:
             source = node.stimulation
             never = ranges.signal(source).hi <= 0 or _silent(source, silent) or \
                 prover.impossible(partial(_positive, source), ("positive", source.key,

@@ -1,0 +1,161 @@
+"""The activity samples of a large network, taken in a forked process beside the other checks.
+
+The flow rule starts from the behaviours interpreter runs saw active (`Observer`); on large
+networks those runs take a fifth to a third of the rule (about 1 s at 2000 behaviours, 3 s at
+10 000), and they need nothing the other rules compute. `Samples` forks a process that runs
+them while this one goes on with the principles, fusion and hazard rules and the flow rule's
+own preparation, and reads what the child saw when the flow rule needs it. The runs are
+deterministic (`Observer` draws from its own seeded generator), so the child sees what this
+process would: the warnings are the same bytes either way.
+
+The child is forked only where that is safe and pays: where `os.fork` exists, in a process
+with no other thread (a fork copies only the calling thread, and a lock another thread held
+stays locked in the child), for networks of at least `SEPARATE_BEHAVIOURS` behaviours. The
+child writes the names it saw as JSON to a pipe and leaves by `os._exit`, so it runs none of
+the parent's exit handlers and flushes none of its buffers. A child that fails, is killed or
+writes something else is no error: the samples are taken again here.
+
+>>> from ib2c.designer.check import check_network
+>>> samples = Samples(check_network("tests/fixtures/turn_and_stop.yaml").ir)
+>>> samples.separate  # a small network: sampled here, when asked
+False
+>>> seen = samples.seen()
+>>> {"cruise", "stop"} <= seen.active <= seen.activated
+True
+"""
+
+from __future__ import annotations
+
+import contextlib
+import gc
+import json
+import os
+import signal
+import threading
+import time
+from typing import NamedTuple
+
+from ib2c.designer.activity_samples import Observer
+from ib2c.designer.ir import NetworkIR
+
+SEPARATE_BEHAVIOURS = 300
+"""From this many behaviours on the samples run in a child: below, they take less time (about
+0.1 s at 300 behaviours) than the fork and the child's copies of the pages it writes."""
+
+
+class Seen(NamedTuple):
+    """What the samples showed.
+
+    Attributes:
+        active: behaviours seen with a positive activity.
+        activated: behaviours seen with a positive activation.
+    """
+
+    active: frozenset[str]
+    activated: frozenset[str]
+
+
+class Samples:
+    """The samples of `ir`: begun in a child process now where that pays, else taken on request.
+
+    Args:
+        ir: the network.
+        separate: allow a child process (the check option `flow_samples: inline` forbids it).
+    """
+
+    def __init__(self, ir: NetworkIR, separate: bool = True) -> None:
+        self.ir = ir
+        self.waited = 0.0  # wall time [s] `seen` waited for the child
+        self._seen: Seen | None = None
+        self._child: tuple[int, int] | None = None  # (pid, read end of the pipe)
+        if separate and hasattr(os, "fork") and threading.active_count() == 1 \
+                and len(ir.behaviours) >= SEPARATE_BEHAVIOURS:
+            self._child = _fork(ir)
+
+    @property
+    def separate(self) -> bool:
+        """Whether a child process takes the samples (until `seen` has its answer)."""
+        return self._child is not None
+
+    def seen(self) -> Seen:
+        """What the samples showed: the child's answer (waited for), else sampled here."""
+        if self._seen is None:
+            if self._child is not None:
+                began = time.perf_counter()
+                self._seen = _collect(*self._child)
+                self.waited = time.perf_counter() - began
+                self._child = None
+            if self._seen is None:
+                self._seen = _sample(self.ir)
+        return self._seen
+
+    def close(self) -> None:
+        """End a child whose answer was not asked for (an error or Ctrl-C in another rule)."""
+        if self._child is None:
+            return
+        pid, read = self._child
+        self._child = None
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGKILL)
+        with contextlib.suppress(OSError):
+            os.close(read)
+        with contextlib.suppress(ChildProcessError):
+            os.waitpid(pid, 0)
+
+
+def _sample(ir: NetworkIR) -> Seen:
+    observer = Observer(ir)
+    observer.sample()
+    return Seen(frozenset(observer.active), frozenset(observer.activated))
+
+
+def _fork(ir: NetworkIR) -> tuple[int, int] | None:
+    """Start the child; its pid and the pipe's read end (None if no process could start)."""
+    import ib2c.designer.execution.interpreter  # noqa: F401 - imported before the fork
+
+    read, write = os.pipe()
+    try:
+        pid = os.fork()
+    except OSError:
+        os.close(read)
+        os.close(write)
+        return None
+    if pid:
+        os.close(write)
+        return pid, read
+    code = 1
+    try:  # the child: whatever happens, it leaves through os._exit
+        os.close(read)
+        # The inherited heap stays out of the collections, which would otherwise write the
+        # header of every object in it and so copy every page.
+        gc.freeze()
+        seen = _sample(ir)
+        data = json.dumps([sorted(seen.active), sorted(seen.activated)]).encode()
+        with os.fdopen(write, "wb") as stream:
+            stream.write(data)
+        code = 0
+    except BaseException:  # noqa: BLE001, S110 - the parent samples again
+        pass
+    finally:
+        os._exit(code)
+
+
+def _collect(pid: int, read: int) -> Seen | None:
+    """The child's answer; None when it did not give one whole."""
+    chunks = []
+    with contextlib.suppress(OSError), os.fdopen(read, "rb") as stream:
+        chunks.append(stream.read())
+    try:
+        _, status = os.waitpid(pid, 0)
+    except ChildProcessError:
+        return None
+    if not os.WIFEXITED(status) or os.WEXITSTATUS(status) != 0:
+        return None
+    try:
+        active, activated = json.loads(b"".join(chunks))
+    except (ValueError, TypeError):
+        return None
+    if not all(isinstance(names, list) and all(isinstance(n, str) for n in names)
+               for names in (active, activated)):
+        return None
+    return Seen(frozenset(active), frozenset(activated))
