@@ -25,11 +25,14 @@ than real time each of these is:
 `--baseline REV` also runs the command contenders with git revision `REV` of the package (laid
 out from `git archive` as the installed package is, and put first on `PYTHONPATH`), in turn
 with the current code in every pass: before and after, interleaved, and prints their ratios
-pass by pass. The current code then runs from a copy laid out the same way, not through the
-editable install, whose import hook costs every start-up more (`ib2c check` of the flagship,
-five alternations at load 16–18: 0.99–1.39 s CPU from a copy, 1.17–1.66 s through the hook).
-Without `--baseline` the commands run through the editable install, the source tree
-byte-compiled first (`compile_tree`), as an installed package is.
+pass by pass. The current code then runs from a copy laid out the same way. Without
+`--baseline` the commands run through the editable install, the source tree byte-compiled
+first (`compile_tree`), as an installed package is: where `PYTHONDONTWRITEBYTECODE` is set
+the tree had no bytecode, and every process compiled it again; that, not the editable
+install's import hook, made `ib2c check` of the flagship cost more through the install than
+from a copy (0.99–1.39 against 1.17–1.66 s CPU in five alternations at load 16–18; both
+compiled, five alternations at load about 1: 1.02–1.78 s through the install, 1.00–1.56 s
+from a copy).
 
 The contenders take turns in every pass, so a load phase of the shared machine hits all of them;
 every figure is the best of `--passes` (default 3). Besides the wall time each row gives the CPU

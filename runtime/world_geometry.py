@@ -84,6 +84,12 @@ class WorldGeometry:
         self._circle_x = self.circles[:, 0][None, :]
         self._circle_y = self.circles[:, 1][None, :]
         self._circle_r2 = (self.circles[:, 2] * self.circles[:, 2])[None, :]
+        # The same, flat, for the compiled kernel (`ib2c.runtime.native_cast`).
+        self._flat = tuple(np.ascontiguousarray(a, dtype=float).reshape(-1) for a in (
+            self._start_x, self._start_y, self._edge_x, self._edge_y, self._unit_edge[:, 0],
+            self._unit_edge[:, 1], self._circle_x, self._circle_y, self.circles[:, 2],
+            self._circle_r2))
+        self.native = True  # cast with the compiled kernel where there is one
 
     def bounds(self) -> tuple[float, float, float, float]:
         """(x_min, y_min, x_max, y_max) over every obstacle [m]; zeros for an empty world."""
@@ -180,6 +186,33 @@ class WorldGeometry:
             (ranges [m], inf where nothing is hit; incidence angles [rad] between the ray and
             the hit surface's normal, 0 where nothing is hit).
         """
+        kernel = None
+        if self.native:
+            from ib2c.runtime.native_cast import native_cast
+
+            kernel = native_cast()
+        if kernel is not None:
+            count = len(origins)
+            best, incidence_cos = np.empty(count), np.empty(count)
+            start_x, start_y, edge_x, edge_y, unit_x, unit_y, circle_x, circle_y, radius, \
+                radius2 = self._flat
+            kernel(count, np.ascontiguousarray(origins, dtype=float),
+                   np.ascontiguousarray(directions, dtype=float), len(start_x), start_x,
+                   start_y, edge_x, edge_y, unit_x, unit_y, len(circle_x), circle_x, circle_y,
+                   radius, radius2, best, incidence_cos)
+        else:
+            best, incidence_cos = self._nearest(origins, directions)
+        best = np.where(best > max_range, np.inf, best)
+        # arccos of the whole array, as a subset could take another of numpy's code paths.
+        incidence = np.where(best < np.inf, np.arccos(incidence_cos), 0.0)
+        return best, incidence
+
+    def _nearest(self, origins: np.ndarray, directions: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """Nearest hit [m] of every ray (inf: none) and the cosine of its incidence (1: none).
+
+        In numpy; `runtime/cpp/ray_cast.cpp` computes the same doubles.
+        """
         count = len(origins)
         rows = np.arange(count)
         best = np.full(count, np.inf)
@@ -245,10 +278,7 @@ class WorldGeometry:
                     cosine = np.abs(px * ray_x + py * ray_y) / circle[:, 2]
                 # The cosine is ≥ 0 or NaN: fmin makes NaN and anything above 1 one.
                 incidence_cos[closer] = np.fmin(cosine, 1.0)
-        best = np.where(best > max_range, np.inf, best)
-        # arccos of the whole array, as a subset could take another of numpy's code paths.
-        incidence = np.where(best < np.inf, np.arccos(incidence_cos), 0.0)
-        return best, incidence
+        return best, incidence_cos
 
 
 def _diameter(polygon: np.ndarray) -> float:

@@ -1,0 +1,78 @@
+"""The ray cast of `WorldGeometry` compiled: the same doubles as the numpy code, sooner.
+
+A scan of the flagship's 241 rays against the 40 edges and 3 circles of its world took about
+0.3 ms in numpy, most of it the passes over ten thousand (ray, edge) pairs, and the cast was
+a third of its control loop on pymunk. `runtime/cpp/ray_cast.cpp` does the same operations
+in the same order for every pair (no fused multiply-adds, no fast-math), so both give the
+same doubles; the final masking and `arccos` stay numpy's. It is compiled on first use with
+the C++ compiler the compiled controllers use (`compiler()`), into
+`CACHE/native/ray_cast-HASH.so` (the hash of the source, the flags and the compiler's path;
+built aside and renamed into place, so parallel runs never load half a file). Without a
+compiler, when the build fails, or with `IB2C_NATIVE_CAST=0`, `native_cast()` is None and
+the numpy code casts.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import hashlib
+import os
+import subprocess
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ib2c.designer.check_cache import cache_folder
+from ib2c.runtime.compiled_controller import compiler
+
+SOURCE = Path(__file__).resolve().parent / "cpp" / "ray_cast.cpp"
+FLAGS = ("-std=c++17", "-O2", "-ffp-contract=off", "-fPIC", "-shared")
+
+_DOUBLES = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
+CastKernel = Callable[..., None]
+
+
+@functools.cache
+def native_cast() -> CastKernel | None:
+    """The compiled kernel `ib2c_ray_cast`, or None (see the module docstring)."""
+    if os.environ.get("IB2C_NATIVE_CAST", "1") == "0":
+        return None
+    cxx = compiler()
+    if cxx is None:
+        return None
+    try:
+        source = SOURCE.read_bytes()
+    except OSError:
+        return None
+    digest = hashlib.sha256(b"\0".join([source, cxx.encode(), *map(str.encode, FLAGS)]))
+    library = cache_folder() / "native" / f"ray_cast-{digest.hexdigest()[:16]}.so"
+    if not library.exists() and not _build(cxx, library):
+        return None
+    try:
+        kernel = ctypes.CDLL(str(library)).ib2c_ray_cast
+    except (OSError, AttributeError):
+        return None
+    count = ctypes.c_int64
+    kernel.argtypes = [count, _DOUBLES, _DOUBLES, count, *[_DOUBLES] * 6, count,
+                       *[_DOUBLES] * 4, _DOUBLES, _DOUBLES]
+    kernel.restype = None
+    return kernel
+
+
+def _build(cxx: str, library: Path) -> bool:
+    """Compile the kernel into `library`; False when that cannot be done."""
+    aside = library.with_name(f"{library.name}.{os.getpid()}.tmp")
+    try:
+        library.parent.mkdir(parents=True, exist_ok=True)
+        done = subprocess.run([cxx, *FLAGS, str(SOURCE), "-o", str(aside)],
+                              capture_output=True, timeout=120)
+        if done.returncode != 0:
+            return False
+        os.replace(aside, library)
+        return True
+    except (OSError, subprocess.SubprocessError):
+        return False
+    finally:
+        aside.unlink(missing_ok=True)
