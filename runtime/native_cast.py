@@ -22,15 +22,12 @@ import subprocess
 from collections.abc import Callable
 from pathlib import Path
 
-import numpy as np
-
 from ib2c.designer.check_cache import cache_folder
 from ib2c.runtime.compiled_controller import compiler
 
 SOURCE = Path(__file__).resolve().parent / "cpp" / "ray_cast.cpp"
 FLAGS = ("-std=c++17", "-O2", "-ffp-contract=off", "-fPIC", "-shared")
 
-_DOUBLES = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 CastKernel = Callable[..., None]
 
 
@@ -54,9 +51,10 @@ def native_cast() -> CastKernel | None:
         kernel = ctypes.CDLL(str(library)).ib2c_ray_cast
     except (OSError, AttributeError):
         return None
-    count = ctypes.c_int64
-    kernel.argtypes = [count, _DOUBLES, _DOUBLES, count, *[_DOUBLES] * 6, count,
-                       *[_DOUBLES] * 4, _DOUBLES, _DOUBLES]
+    # Counts and the addresses of C-contiguous float64 arrays (the caller keeps them alive).
+    count, address = ctypes.c_int64, ctypes.c_void_p
+    kernel.argtypes = [count, address, address, count, *[address] * 6, count, *[address] * 4,
+                       address, address]
     kernel.restype = None
     return kernel
 

@@ -84,11 +84,17 @@ class WorldGeometry:
         self._circle_x = self.circles[:, 0][None, :]
         self._circle_y = self.circles[:, 1][None, :]
         self._circle_r2 = (self.circles[:, 2] * self.circles[:, 2])[None, :]
-        # The same, flat, for the compiled kernel (`ib2c.runtime.native_cast`).
+        # The same, flat, for the compiled kernel (`ib2c.runtime.native_cast`), which takes
+        # their addresses: converting arrays argument by argument cost more than its work.
         self._flat = tuple(np.ascontiguousarray(a, dtype=float).reshape(-1) for a in (
             self._start_x, self._start_y, self._edge_x, self._edge_y, self._unit_edge[:, 0],
             self._unit_edge[:, 1], self._circle_x, self._circle_y, self.circles[:, 2],
             self._circle_r2))
+        world = [a.ctypes.data for a in self._flat]
+        self._world_arguments = (len(self.segment_start), *world[:6], len(self.circles),
+                                 *world[6:])
+        # Per ray count: buffers for the rays and the kernel's results, and their addresses.
+        self._buffers: dict[int, tuple[tuple[np.ndarray, ...], tuple[int, ...]]] = {}
         self.native = True  # cast with the compiled kernel where there is one
 
     def bounds(self) -> tuple[float, float, float, float]:
@@ -193,13 +199,16 @@ class WorldGeometry:
             kernel = native_cast()
         if kernel is not None:
             count = len(origins)
-            best, incidence_cos = np.empty(count), np.empty(count)
-            start_x, start_y, edge_x, edge_y, unit_x, unit_y, circle_x, circle_y, radius, \
-                radius2 = self._flat
-            kernel(count, np.ascontiguousarray(origins, dtype=float),
-                   np.ascontiguousarray(directions, dtype=float), len(start_x), start_x,
-                   start_y, edge_x, edge_y, unit_x, unit_y, len(circle_x), circle_x, circle_y,
-                   radius, radius2, best, incidence_cos)
+            if count not in self._buffers:
+                made = (np.empty((count, 2)), np.empty((count, 2)), np.empty(count),
+                        np.empty(count))
+                self._buffers[count] = (made, tuple(b.ctypes.data for b in made))
+            (rays, ways, best, incidence_cos), addresses = self._buffers[count]
+            np.copyto(rays, origins)
+            np.copyto(ways, directions)
+            # best and incidence_cos are the kernel's buffers: new arrays are made of them
+            kernel(count, addresses[0], addresses[1], *self._world_arguments, addresses[2],
+                   addresses[3])
         else:
             best, incidence_cos = self._nearest(origins, directions)
         best = np.where(best > max_range, np.inf, best)
