@@ -1,7 +1,5 @@
 """`python -m ib2c`."""
 
-import sys
+from ib2c.cli.main import script
 
-from ib2c.cli.main import main
-
-sys.exit(main())
+script()

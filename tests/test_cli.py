@@ -254,3 +254,48 @@ def test_a_fault_of_ib2c_itself_is_one_line_and_exit_70(monkeypatch, capsys):
     assert main(["-v", "check", str(FIXTURES / "turn_and_stop.yaml")]) == 70
     err = capsys.readouterr().err
     assert "Traceback" in err and 'raise ValueError("a bug in a rule")' in err
+
+
+def _script(snippet: str) -> subprocess.CompletedProcess:
+    """`snippet`, then the console script's `script()` checking a network, in a process."""
+    network = str(FIXTURES / "turn_and_stop.yaml")
+    code = ("import sys\nfrom ib2c.cli.main import script\n" + snippet
+            + f"\nsys.argv = ['ib2c', 'check', {network!r}, '-q']\nscript()\n")
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_the_script_flushes_its_output_and_runs_the_exit_handlers(tmp_path) -> None:
+    # The whole report of a piped `ib2c check`, as `main` in this process writes it.
+    network = FIXTURES / "turn_and_stop.yaml"
+    done = subprocess.run([sys.executable, "-m", "ib2c", "check", str(network), "--format",
+                           "json"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0
+    assert json.loads(done.stdout) == json.loads(_run_main_json(network))
+    marker = tmp_path / "handler ran"
+    done = _script(f"import atexit, pathlib\n"
+                   f"atexit.register(pathlib.Path({str(marker)!r}).write_text, 'yes')\n"
+                   "print('buffered', end='')")
+    assert done.returncode == 0 and done.stdout.startswith("buffered")
+    assert marker.read_text() == "yes"
+
+
+def test_the_script_waits_for_a_thread_still_running() -> None:
+    # The thread ends only once the interpreter's exit has begun, which waits for it.
+    done = _script("import threading, time\n"
+                   "def last():\n"
+                   "    while threading.main_thread().is_alive():\n"
+                   "        time.sleep(0.01)\n"
+                   "    print('thread done')\n"
+                   "threading.Thread(target=last).start()")
+    assert done.returncode == 0 and done.stdout.rstrip().endswith("thread done")
+
+
+def _run_main_json(path) -> str:
+    import contextlib
+    import io
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["check", str(path), "--format", "json"]) == 0
+    return out.getvalue()

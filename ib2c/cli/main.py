@@ -6,12 +6,16 @@ Exit codes: 0 success (a clean network), 1 errors found, 2 usage or I/O problem.
 from __future__ import annotations
 
 import argparse
+import atexit
 import difflib
 import importlib
 import importlib.util
+import os
 import re
 import sys
+import threading
 from collections.abc import Sequence
+from typing import NoReturn
 
 from ib2c import __version__
 from ib2c.cli.console import configure
@@ -161,6 +165,28 @@ def _main(words: list[str]) -> int:
         return _internal_error(error, args.command, args.verbose > 0)
 
 
+def script() -> NoReturn:
+    """The `ib2c` console script and `python -m ib2c`: `main`, then end the process at once.
+
+    Freeing a large command's objects one by one at the interpreter's end took long: 0.74 s
+    after `ib2c check` of 2000 behaviours (the IR, the z3 terms), 0.17–0.26 s after `ib2c sim`
+    of the flagship (its run in memory). Once the command is done the exit handlers run
+    (temporary folders, a sweep's cluster) and the output is flushed, and the process ends
+    without that teardown; while a thread that is not a daemon runs, the interpreter exits as
+    usual, which waits for it.
+    """
+    code = main()
+    if any(not t.daemon for t in threading.enumerate() if t is not threading.main_thread()):
+        sys.exit(code)
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe or stream: nothing more to say
+            pass
+    os._exit(code)
+
+
 INTERNAL_ERROR = 70
 """The exit code of a fault in ib2c itself (`EX_SOFTWARE` of sysexits.h): not 1 (errors in
 the input) nor 2 (usage), so scripts and the fuzz harness tell it from both."""
@@ -193,4 +219,4 @@ def _missing_extra(error: ModuleNotFoundError, command: str) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    script()
