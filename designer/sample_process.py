@@ -113,7 +113,10 @@ def _fork(ir: NetworkIR) -> tuple[int, int] | None:
     """Start the child; its pid and the pipe's read end (None if no process could start)."""
     import ib2c.designer.execution.interpreter  # noqa: F401 - imported before the fork
 
-    read, write = os.pipe()
+    try:
+        read, write = os.pipe()
+    except OSError:  # no descriptors left: sampled here
+        return None
     try:
         pid = os.fork()
     except OSError:

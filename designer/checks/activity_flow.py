@@ -98,7 +98,8 @@ def check(context) -> Iterator[Diagnostic]:
         prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
                          int(context.options.get("flow_cone", CONE_FACTS)),
                          context.options.get("flow_contexts", FLOW_CONTEXTS) == "query")
-        found = [*_dead(ir, seen or samples.seen(), prover), *_outputs(ir, prover)]
+        found = [*_dead(ir, seen if seen is not None else samples.seen(), prover),
+                 *_outputs(ir, prover)]
     yield from found
 
 
