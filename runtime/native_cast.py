@@ -1,8 +1,9 @@
 """The ray cast of `WorldGeometry` compiled: the same doubles as the numpy code, sooner.
 
-A scan of the flagship's 241 rays against the 40 edges and 3 circles of its world took about
-0.3 ms in numpy, most of it the passes over ten thousand (ray, edge) pairs, and the cast was
-a third of its control loop on pymunk. `runtime/cpp/ray_cast.cpp` does the same operations
+A scan of the flagship's 241 rays against the 40 edges and 3 circles of its world took
+about 137 µs in numpy, most of it passes over ten thousand (ray, edge) pairs (30 µs compiled),
+and about 500 µs in the office's 88 edges (53 µs compiled); the flagship's control loop on
+pymunk spent a sixth of its time in it. `runtime/cpp/ray_cast.cpp` does the same operations
 in the same order for every pair (no fused multiply-adds, no fast-math), so both give the
 same doubles; the final masking and `arccos` stay numpy's. It is compiled on first use with
 the C++ compiler the compiled controllers use (`compiler()`), into
