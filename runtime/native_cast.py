@@ -41,16 +41,12 @@ def native_cast() -> CastKernel | None:
     if cxx is None:
         return None
     try:
-        source = SOURCE.read_bytes()
+        library = library_path(cxx)
     except OSError:
         return None
-    digest = hashlib.sha256(b"\0".join([source, cxx.encode(), *map(str.encode, FLAGS)]))
-    library = cache_folder() / "native" / f"ray_cast-{digest.hexdigest()[:16]}.so"
-    if not library.exists() and not _build(cxx, library):
-        return None
-    try:
-        kernel = ctypes.CDLL(str(library)).ib2c_ray_cast
-    except (OSError, AttributeError):
+    kernel = _load(library) if library.exists() else None
+    # Not built yet, or a damaged file in the cache: built (again).
+    if kernel is None and (not _build(cxx, library) or (kernel := _load(library)) is None):
         return None
     # Counts and the addresses of C-contiguous float64 arrays (the caller keeps them alive).
     count, address = ctypes.c_int64, ctypes.c_void_p
@@ -58,6 +54,21 @@ def native_cast() -> CastKernel | None:
                        address, address]
     kernel.restype = None
     return kernel
+
+
+def library_path(cxx: str) -> Path:
+    """Where the kernel built by the compiler `cxx` lives in the cache (OSError: no source)."""
+    digest = hashlib.sha256(b"\0".join([SOURCE.read_bytes(), cxx.encode(),
+                                        *map(str.encode, FLAGS)]))
+    return cache_folder() / "native" / f"ray_cast-{digest.hexdigest()[:16]}.so"
+
+
+def _load(library: Path):
+    """The kernel of a built library, or None when it does not load."""
+    try:
+        return ctypes.CDLL(str(library)).ib2c_ray_cast
+    except (OSError, AttributeError):
+        return None
 
 
 def _build(cxx: str, library: Path) -> bool:

@@ -127,3 +127,16 @@ def test_built_once_into_the_cache(tmp_path: Path) -> None:
     native.native_cast.cache_clear()
     assert native.native_cast() is not None
     assert built[0].stat().st_mtime_ns == stamp
+
+
+@needs_compiler
+@pytest.mark.usefixtures("fresh")
+def test_a_damaged_library_in_the_cache_is_built_again() -> None:
+    cxx = compiler()
+    assert cxx is not None
+    # Damaged before this process loads it (a loaded library is mapped: not to be touched).
+    library = native.library_path(cxx)
+    library.parent.mkdir(parents=True)
+    library.write_bytes(b"not a shared library")
+    kernel = native.native_cast()
+    assert kernel is not None and library.read_bytes().startswith(b"\x7fELF")
