@@ -8,9 +8,9 @@ own preparation, and reads what the child saw when the flow rule needs it. The r
 deterministic (`Observer` draws from its own seeded generator), so the child sees what this
 process would: the warnings are the same bytes either way.
 
-The child is forked only where that is safe and pays: where `os.fork` exists, in a process
-with no other thread (a fork copies only the calling thread, and a lock another thread held
-stays locked in the child), for networks of at least `SEPARATE_BEHAVIOURS` behaviours. The
+The child is forked only where that is safe (`ib2c.designer.forking.fork_allowed`: `os.fork`
+exists and no other thread runs) and pays: for networks of at least `SEPARATE_BEHAVIOURS`
+behaviours. The
 child writes the names it saw as JSON to a pipe and leaves by `os._exit`, so it runs none of
 the parent's exit handlers and flushes none of its buffers. A child that fails, is killed or
 writes something else is no error: the samples are taken again here.
@@ -31,11 +31,11 @@ import gc
 import json
 import os
 import signal
-import threading
 import time
 from typing import NamedTuple
 
 from ib2c.designer.activity_samples import Observer
+from ib2c.designer.forking import fork_allowed
 from ib2c.designer.ir import NetworkIR
 
 SEPARATE_BEHAVIOURS = 300
@@ -68,8 +68,7 @@ class Samples:
         self.waited = 0.0  # wall time [s] `seen` waited for the child
         self._seen: Seen | None = None
         self._child: tuple[int, int] | None = None  # (pid, read end of the pipe)
-        if separate and hasattr(os, "fork") and threading.active_count() == 1 \
-                and len(ir.behaviours) >= SEPARATE_BEHAVIOURS:
+        if separate and fork_allowed() and len(ir.behaviours) >= SEPARATE_BEHAVIOURS:
             self._child = _fork(ir)
 
     @property

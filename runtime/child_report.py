@@ -13,10 +13,11 @@ import json
 import os
 import signal
 import sys
-import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, NoReturn
+
+from ib2c.designer.forking import fork_allowed
 
 
 def serve(work: Callable[[], list[Path]], answers: int) -> NoReturn:
@@ -74,10 +75,10 @@ class FeedChild:
     def fork(self, work: Callable[[int, int, int], None]) -> None:
         """Fork the child running `work(feed, answers, parent)`.
 
-        None is forked without `os.fork` or while another thread runs: a child forked from a
-        threaded process may inherit a lock that thread holds and hang.
+        None is forked without `os.fork` or while another thread runs
+        (`ib2c.designer.forking.fork_allowed`).
         """
-        if not hasattr(os, "fork") or threading.active_count() > 1:
+        if not fork_allowed():
             return
         # Anything buffered would be written by both processes.
         sys.stdout.flush()

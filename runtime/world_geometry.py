@@ -200,6 +200,10 @@ class WorldGeometry:
         if kernel is not None:
             count = len(origins)
             if count not in self._buffers:
+                # Bounded: the sensors' batches come in a few sizes, other casts (landmark
+                # sight lines, coverage) in many.
+                if len(self._buffers) >= 8:
+                    self._buffers.clear()
                 made = (np.empty((count, 2)), np.empty((count, 2)), np.empty(count),
                         np.empty(count))
                 self._buffers[count] = (made, tuple(b.ctypes.data for b in made))

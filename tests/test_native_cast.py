@@ -140,3 +140,16 @@ def test_a_damaged_library_in_the_cache_is_built_again() -> None:
     library.write_bytes(b"not a shared library")
     kernel = native.native_cast()
     assert kernel is not None and library.read_bytes().startswith(b"\x7fELF")
+
+
+@needs_compiler
+@pytest.mark.usefixtures("fresh")
+def test_casts_of_many_sizes_keep_few_buffers() -> None:
+    world = WorldGeometry([box_polygon((2.0, 0.0), (1.0, 1.0), 0.0)], [(0.0, 2.0, 0.3)])
+    rng = np.random.default_rng(5)
+    for count in range(1, 30):
+        origins = rng.uniform(-1, 1, (count, 2))
+        angles = rng.uniform(-math.pi, math.pi, count)
+        directions = np.column_stack([np.cos(angles), np.sin(angles)])
+        _same(*_both(world, origins, directions, 6.0))
+    assert 0 < len(world._buffers) <= 8

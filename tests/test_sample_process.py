@@ -5,11 +5,11 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import pytest
 
-from ib2c.designer import sample_process
 from ib2c.designer.activity_samples import Observer
 from ib2c.designer.resolve import build
 from ib2c.designer.sample_process import SEPARATE_BEHAVIOURS, Samples
@@ -35,16 +35,22 @@ def test_a_child_process_takes_the_samples(network: Path, case: str) -> None:
     assert done.returncode == 0, done.stderr[-3000:]
 
 
-def test_small_networks_and_other_threads_sample_here(tmp_path: Path, monkeypatch) -> None:
+def test_small_networks_and_other_threads_sample_here(tmp_path: Path) -> None:
     small = build(write_network(tmp_path, SEPARATE_BEHAVIOURS - 1, 1)).ir
     assert small is not None
     assert not Samples(small).separate
     large = build(write_network(tmp_path, SEPARATE_BEHAVIOURS, 2)).ir
     assert large is not None
     assert not Samples(large, separate=False).separate
-    monkeypatch.setattr(sample_process.threading, "active_count", lambda: 2)
-    samples = Samples(large)
-    assert not samples.separate
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait)  # as the live monitor's server runs
+    other.start()
+    try:
+        samples = Samples(large)
+        assert not samples.separate
+    finally:
+        stop.set()
+        other.join()
     observer = Observer(large)
     observer.sample()
     seen = samples.seen()
