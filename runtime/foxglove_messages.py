@@ -96,17 +96,42 @@ LINE_STRIP = 0
 
 def timestamp(nanoseconds: int) -> dict[str, int]:
     """A `foxglove` time of a log time [ns]."""
-    return {"sec": nanoseconds // 10**9, "nsec": nanoseconds % 10**9}
+    return time_of(*seconds(nanoseconds))
+
+
+def seconds(nanoseconds: int) -> tuple[int, int]:
+    """The whole seconds of a log time [ns] and the nanoseconds beyond them."""
+    return nanoseconds // 10**9, nanoseconds % 10**9
+
+
+def time_of(sec: object, nsec: object) -> dict:
+    """A `foxglove` time of its parts (integers, or a template's marks)."""
+    return {"sec": sec, "nsec": nsec}
+
+
+def half_turn(heading: float) -> tuple[float, float]:
+    """The z and w parts of the unit quaternion of a rotation by `heading` about z [rad]."""
+    return math.sin(0.5 * heading), math.cos(0.5 * heading)
 
 
 def rotation(heading: float) -> dict[str, float]:
     """The unit quaternion of a rotation by `heading` about z [rad]."""
-    return {"x": 0.0, "y": 0.0, "z": math.sin(0.5 * heading), "w": math.cos(0.5 * heading)}
+    return quaternion(*half_turn(heading))
+
+
+def quaternion(z: object, w: object) -> dict:
+    """A unit quaternion about z of its z and w parts (numbers, or a template's marks)."""
+    return {"x": 0.0, "y": 0.0, "z": z, "w": w}
 
 
 def pose(x: float, y: float, heading: float, z: float = 0.0) -> dict[str, dict[str, float]]:
     """A `foxglove.Pose` of a planar pose (x [m], y [m], heading [rad]) at height `z` [m]."""
-    return {"position": {"x": x, "y": y, "z": z}, "orientation": rotation(heading)}
+    return pose_of(x, y, rotation(heading), z)
+
+
+def pose_of(x: object, y: object, turn: dict, z: float = 0.0) -> dict:
+    """`pose` of its parts: the position, a `quaternion` (numbers, or a template's marks)."""
+    return {"position": {"x": x, "y": y, "z": z}, "orientation": turn}
 
 
 IDENTITY = pose(0.0, 0.0, 0.0)
@@ -114,14 +139,25 @@ IDENTITY = pose(0.0, 0.0, 0.0)
 
 def pose_in_frame(stamp: int, frame: str, x: float, y: float, heading: float) -> dict:
     """A `foxglove.PoseInFrame` message at log time `stamp` [ns]."""
-    return {"timestamp": timestamp(stamp), "frame_id": frame, "pose": pose(x, y, heading)}
+    return placed_in_frame(timestamp(stamp), frame, x, y, rotation(heading))
+
+
+def placed_in_frame(time: dict, frame: str, x: object, y: object, turn: dict) -> dict:
+    """`pose_in_frame` of its parts: a `time_of`, the position, a `quaternion` (or marks)."""
+    return {"timestamp": time, "frame_id": frame, "pose": pose_of(x, y, turn)}
 
 
 def frame_transform(stamp: int, parent: str, child: str, x: float, y: float,
                     heading: float) -> dict:
     """A `foxglove.FrameTransform`: where frame `child` sits in frame `parent`."""
-    return {"timestamp": timestamp(stamp), "parent_frame_id": parent, "child_frame_id": child,
-            "translation": {"x": x, "y": y, "z": 0.0}, "rotation": rotation(heading)}
+    return transform_of(timestamp(stamp), parent, child, x, y, rotation(heading))
+
+
+def transform_of(time: dict, parent: str, child: str, x: object, y: object, turn: dict
+                 ) -> dict:
+    """`frame_transform` of its parts: a `time_of`, the translation, a `quaternion` (or marks)."""
+    return {"timestamp": time, "parent_frame_id": parent, "child_frame_id": child,
+            "translation": {"x": x, "y": y, "z": 0.0}, "rotation": turn}
 
 
 def laser_scan(stamp: int, frame: str, first: float, last: float,

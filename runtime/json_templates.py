@@ -55,9 +55,10 @@ class Template:
     """
 
     def __init__(self, record: dict, encode: Callable[[dict], str]) -> None:
-        text = encode(record).replace("%", "%%")
-        order = [int(k) for k in _MARKED.findall(text)]
-        self.text = _MARKED.sub("%s", text)
+        parts = _MARKED.split(encode(record))
+        self.pieces: list[str] = parts[::2]  # the text between the holes
+        self.order = order = [int(k) for k in parts[1::2]]  # the value of each hole
+        self.text = "%s".join(piece.replace("%", "%%") for piece in self.pieces)
         self.pick: Callable[[Sequence[str]], tuple] = (
             itemgetter(*order) if len(order) > 1 else lambda values: tuple(values[k]
                                                                            for k in order))
@@ -65,3 +66,43 @@ class Template:
     def fill(self, texts: Sequence[str]) -> str:
         """The record's JSON with value k's text `texts[k]`."""
         return self.text % self.pick(texts)
+
+    def fill_row(self, row: RowTexts) -> bytes:
+        """The record's JSON of a row's values (a cycle, its time, the row's), encoded."""
+        return (self.text % self.pick(row.json)).encode()
+
+
+class RowTexts:
+    """A few leading values (a cycle, its time) and a row of values as text, for CSV and JSON.
+
+    `take(head, row)` makes the texts, the first `integers` values of `head` written as
+    integers; `csv()` joins the row's for its CSV line, and a `Template` whose value k is the
+    k-th of `head` followed by `row` fills itself in with them (`Template.fill_row`).
+    `ib2c.runtime.native_text.NativeRow` does the same with compiled code.
+
+    >>> import json
+    >>> row = RowTexts()
+    >>> row.take((3, 0.06), [1, float("inf")])
+    >>> row.csv()
+    '1.0,inf'
+    >>> Template({"c": mark(0), "t": mark(1), "v": [mark(2), mark(3)]}, json.dumps).fill_row(row)
+    b'{"c": 3, "t": 0.06, "v": [1.0, null]}'
+
+    Args:
+        integers: how many leading values of a head are integers.
+    """
+
+    def __init__(self, integers: int = 1) -> None:
+        self.integers = integers
+        self.texts: list[str] = []
+        self.json: list[str] = []
+
+    def take(self, head: Sequence[float], row: Sequence[float]) -> None:
+        """The texts of the values `head` followed by `row`."""
+        self.texts, json_texts = value_texts(row)
+        self.json = [*map(str, map(int, head[:self.integers])),
+                     *value_texts(head[self.integers:])[1], *json_texts]
+
+    def csv(self) -> str:
+        """The row's texts joined by commas."""
+        return ",".join(self.texts)

@@ -35,15 +35,16 @@ import math
 from collections.abc import Iterable, Sequence
 from contextlib import ExitStack
 from pathlib import Path
-from typing import BinaryIO
+from typing import Any, BinaryIO
 
 from mcap.writer import CompressionType
 
 from ib2c.runtime import foxglove_messages as foxglove
 from ib2c.runtime import trace_schemas
-from ib2c.runtime.json_templates import Template, mark, value_texts
+from ib2c.runtime.json_templates import RowTexts, Template, mark
 from ib2c.runtime.maps import grid_message
 from ib2c.runtime.mcap_writer import Writer
+from ib2c.runtime.native_text import NativeRow, NativeTemplate, native_text
 from ib2c.runtime.plans import plan_length
 from ib2c.runtime.run_description import RunDescription
 from ib2c.runtime.simulation import SimulationResult
@@ -98,6 +99,59 @@ class _Layout:
 
 
 
+class _PoseTemplates:
+    """The pose record and the poses' messages of a cycle, filled in from one row of values.
+
+    The row: the cycle, the log time's seconds and nanoseconds (integers), the
+    time [s], the true pose and its rotation's quaternion parts, the body command, then per
+    estimate (the controller's, when it has one, then each compared) its pose and quaternion.
+
+    Args:
+        estimated: whether the controller estimates its pose.
+        compared: the names of the estimators compared with it.
+        library: `native_text()`, or None.
+    """
+
+    def __init__(self, estimated: bool, compared: tuple[str, ...], library: Any) -> None:
+        def template(record: dict) -> Any:
+            made = Template(record, _encode)
+            return made if library is None else NativeTemplate(library, made)
+
+        time = foxglove.time_of(mark(1), mark(2))
+        self.row: Any = RowTexts(3) if library is None else NativeRow(library, 3)
+        self.robot = template(foxglove.placed_in_frame(
+            time, "world", mark(4), mark(5), foxglove.quaternion(mark(10), mark(11))))
+        self.transform = template(foxglove.transform_of(
+            time, "world", "base", mark(4), mark(5), foxglove.quaternion(mark(10), mark(11))))
+        # Each estimate's x, y, theta, z and w from value 12 on (the controller's first).
+        slots = [12 + 5 * k for k in range(estimated + len(compared))]
+        self.estimates = [template(foxglove.placed_in_frame(
+            time, "world", mark(k), mark(k + 1), foxglove.quaternion(mark(k + 3), mark(k + 4))))
+            for k in slots]
+
+        def pose(with_estimate: bool) -> Any:
+            record = {"cycle": mark(0), "time": mark(3), "x": mark(4), "y": mark(5),
+                      "theta": mark(6), "vx": mark(7), "vy": mark(8), "omega": mark(9)}
+            if with_estimate:
+                record["estimate"] = _xy_theta(slots[0])
+            if compared:
+                record["compared"] = {name: _xy_theta(k)
+                                      for name, k in zip(compared, slots[estimated:],
+                                                         strict=True)}
+            return template(record)
+
+        # The pose record with the controller's estimate and without (cycles it has none).
+        self.pose = {False: pose(False), True: pose(True) if estimated else None}
+
+
+def _xy_theta(first: int) -> dict:
+    """A pose's record of the marks from `first` on."""
+    return {"x": mark(first), "y": mark(first + 1), "theta": mark(first + 2)}
+
+
+_MISSING = (math.nan, math.nan, math.nan)  # an estimate this cycle has none of
+
+
 class _Channels:
     """The trace's channels and the writing of everything but the per-cycle records.
 
@@ -130,18 +184,26 @@ class _Channels:
         # Values 0 and 1 are the cycle and its time, then the row's: inputs, trace, readings.
         row = [mark(2 + k) for k in range(len(layout.columns))]
         head = {"cycle": mark(0), "time": mark(1)}
-        self.inputs = Template({**head, **_grouped(layout.inputs, [
-            mark(2 + k) for k in range(len(layout.input_columns))])}, _encode)
-        self.outputs = Template({**head, **_grouped(layout.outputs, row)}, _encode)
-        self.behaviours = Template({**head, **_behaviours(layout, row)}, _encode)
-        self.readings = Template({**head, **{name: mark(2 + k) for k, name in
-                                             enumerate(result.readings)}}, _encode)
+        templates = [
+            Template({**head, **_grouped(layout.inputs, [
+                mark(2 + k) for k in range(len(layout.input_columns))])}, _encode),
+            Template({**head, **_grouped(layout.outputs, row)}, _encode),
+            Template({**head, **_behaviours(layout, row)}, _encode),
+            Template({**head, **{name: mark(2 + k) for k, name in enumerate(result.readings)}},
+                     _encode)]
+        # The numbers' text made by compiled code where it can be built (`native_text`).
+        library = native_text()
+        self.inputs, self.outputs, self.behaviours, self.readings = templates if library is None \
+            else [NativeTemplate(library, template) for template in templates]
+        # The texts of the cycle being written: its trace row, input row, readings.
+        self.rows = [RowTexts() if library is None else NativeRow(library) for _ in range(3)]
         self.robot = self.channel("/ib2c/robot", foxglove.POSE_IN_FRAME)
         self.transform = self.channel("/ib2c/tf", foxglove.FRAME_TRANSFORM)
         self.estimate = self.channel("/ib2c/estimate", foxglove.POSE_IN_FRAME) \
             if result.estimate else None
         self.compared = {name: self.channel(f"/ib2c/compared/{name}", foxglove.POSE_IN_FRAME)
                          for name in result.compared}
+        self.poses = _PoseTemplates(self.estimate is not None, tuple(result.compared), library)
 
     def channel(self, topic: str, schema: dict) -> int:
         """The channel of `topic`, registered with `schema` (named by its title) the first time."""
@@ -163,9 +225,9 @@ class _Channels:
         self.writer.add_message(channel, stamp, _encode(message).encode(), stamp,
                                 sequence=sequence)
 
-    def write_text(self, channel: int, stamp: int, text: str, sequence: int) -> None:
-        """One message of JSON text at log time `stamp` [ns]."""
-        self.writer.add_message(channel, stamp, text.encode(), stamp, sequence=sequence)
+    def write_encoded(self, channel: int, stamp: int, data: bytes, sequence: int) -> None:
+        """One message of encoded JSON text at log time `stamp` [ns]."""
+        self.writer.add_message(channel, stamp, data, stamp, sequence=sequence)
 
     def write_start(self, description: RunDescription) -> None:
         """What holds for the whole run: metadata, the network file, the frames, the world."""
@@ -223,48 +285,77 @@ def _write_cycle(channels: _Channels, result: SimulationResult, index: int, cycl
     """
     time, x, y, heading = result.pose[index]
     stamp = channels.stamp(time)
-    trace_text, trace_json = value_texts(result.trace[index])
-    inputs_text, inputs_json = value_texts(result.inputs[index])
-    head = [str(cycle), repr(time)]
+    trace, inputs, readings = channels.rows
+    trace.take((cycle, time), result.trace[index])
+    inputs.take((cycle, time), result.inputs[index])
+    readings.take((cycle, time), result.reading_rows[index])
     if csv is not None:
         # The same text of every number in the CSV lines and in the JSON (`json_templates`).
         trace_csv, inputs_csv, trajectory_csv = csv
-        trace_csv.write(f"{cycle},{','.join(trace_text)}\n")
-        inputs_csv.write(",".join(inputs_text) + "\n")
+        trace_csv.write(f"{cycle},{trace.csv()}\n")
+        inputs_csv.write(inputs.csv() + "\n")
         trajectory_csv.write(f"{cycle},{_numbers((*result.pose[index], *result.commands[index]))}"
                              "\n")
     vx, vy, omega = result.commands[index]
-    pose: dict = {"cycle": cycle, "time": time, "x": x, "y": y, "theta": heading, "vx": vx,
-                  "vy": vy, "omega": omega}
-    if index < len(result.estimates) and channels.estimate is not None:
+    poses = channels.poses
+    estimate = channels.estimate
+    estimated = index < len(result.estimates) and estimate is not None
+    estimates = [] if estimate is None else [result.estimates[index] if estimated else _MISSING]
+    compared = [rows[index] if index < len(rows) else _MISSING
+                for rows in result.compared.values()]
+    values = [time, x, y, heading, vx, vy, omega, *foxglove.half_turn(heading)]
+    for pose_x, pose_y, pose_theta in (*estimates, *compared):
+        values += (pose_x, pose_y, pose_theta, *foxglove.half_turn(pose_theta))
+    poses.row.take((cycle, *foxglove.seconds(stamp)), values)
+    if estimate is not None and estimated:
         ex, ey, etheta = result.estimates[index]  # the controller's own belief of the pose
-        pose["estimate"] = {"x": _number(ex), "y": _number(ey), "theta": _number(etheta)}
         if math.isfinite(ex + ey + etheta):
-            channels.write(channels.estimate, stamp,
-                           foxglove.pose_in_frame(stamp, "world", ex, ey, etheta), cycle)
+            channels.write_encoded(estimate, stamp,
+                                   poses.estimates[0].fill_row(poses.row), cycle)
+    for k, (name, rows) in enumerate(result.compared.items(), start=len(estimates)):
+        if index < len(rows) and math.isfinite(sum(rows[index])):
+            channels.write_encoded(channels.compared[name], stamp,
+                                   poses.estimates[k].fill_row(poses.row), cycle)
+    record = channels.record
+    channels.write_encoded(record["/ib2c/inputs"], stamp, channels.inputs.fill_row(inputs),
+                           cycle)
+    channels.write_encoded(record["/ib2c/outputs"], stamp, channels.outputs.fill_row(trace),
+                           cycle)
+    channels.write_encoded(record["/ib2c/behaviours"], stamp,
+                           channels.behaviours.fill_row(trace), cycle)
+    channels.write_encoded(record["/ib2c/readings"], stamp,
+                           channels.readings.fill_row(readings), cycle)
+    if all(index < len(rows) for rows in result.compared.values()):
+        channels.write_encoded(record["/ib2c/pose"], stamp,
+                               poses.pose[estimated].fill_row(poses.row), cycle)
+    else:  # an estimator compared that has no pose this cycle: a record without it
+        channels.write(record["/ib2c/pose"], stamp, _pose_record(result, index, cycle, estimated),
+                       cycle)
+    channels.write_encoded(channels.robot, stamp, poses.robot.fill_row(poses.row), cycle)
+    channels.write_encoded(channels.transform, stamp, poses.transform.fill_row(poses.row),
+                           cycle)
+
+
+def _pose_record(result: SimulationResult, index: int, cycle: int, estimated: bool) -> dict:
+    """The pose record of the cycle at `index` (`_PoseTemplates` fills in the same).
+
+    A number that is not finite is null, as in every record of the trace.
+    """
+    time, x, y, heading = result.pose[index]
+    vx, vy, omega = result.commands[index]
+    pose: dict = {"cycle": cycle, "time": time,
+                  **{name: _number(value) for name, value in zip(
+                      ("x", "y", "theta", "vx", "vy", "omega"), (x, y, heading, vx, vy, omega),
+                      strict=True)}}
+    if estimated:
+        ex, ey, etheta = result.estimates[index]
+        pose["estimate"] = {"x": _number(ex), "y": _number(ey), "theta": _number(etheta)}
     if result.compared:
         pose["compared"] = {
             name: {"x": _number(cx), "y": _number(cy), "theta": _number(ctheta)}
             for name, rows in result.compared.items() if index < len(rows)
             for cx, cy, ctheta in (rows[index],)}
-        for name, rows in result.compared.items():
-            if index < len(rows) and math.isfinite(sum(rows[index])):
-                channels.write(channels.compared[name], stamp,
-                               foxglove.pose_in_frame(stamp, "world", *rows[index]), cycle)
-    record = channels.record
-    channels.write_text(record["/ib2c/inputs"], stamp, channels.inputs.fill(head + inputs_json),
-                        cycle)
-    trace = head + trace_json
-    channels.write_text(record["/ib2c/outputs"], stamp, channels.outputs.fill(trace), cycle)
-    channels.write_text(record["/ib2c/behaviours"], stamp, channels.behaviours.fill(trace),
-                        cycle)
-    channels.write_text(record["/ib2c/readings"], stamp, channels.readings.fill(
-        head + value_texts(result.reading_rows[index])[1]), cycle)
-    channels.write(record["/ib2c/pose"], stamp, pose, cycle)
-    channels.write(channels.robot, stamp, foxglove.pose_in_frame(stamp, "world", x, y, heading),
-                   cycle)
-    channels.write(channels.transform, stamp,
-                   foxglove.frame_transform(stamp, "world", "base", x, y, heading), cycle)
+    return pose
 
 
 def _grouping(columns: list[tuple[str, int]]) -> list[tuple[str, list[int] | int]]:

@@ -33,8 +33,10 @@ class Writer(LibraryWriter):
         self._statistics: Any = getattr(self, "_Writer__statistics", None)
         self._chunks: Any = getattr(self, "_Writer__chunk_builder", None)
         self._finish_chunk: Any = getattr(self, "_Writer__maybe_finalize_chunk", None)
+        self._chunk_size: Any = getattr(self, "_Writer__chunk_size", None)
         self._lean = (self._chunks is not None and self._statistics is not None
                       and self._finish_chunk is not None
+                      and isinstance(self._chunk_size, int)
                       and hasattr(self._chunks, "record_writer")
                       and hasattr(self._chunks.record_writer, "_buffer"))
 
@@ -68,4 +70,5 @@ class Writer(LibraryWriter):
         buffer.write(_MESSAGE_HEADER.pack(_MESSAGE_OPCODE, _MESSAGE_FIELDS + len(data),
                                           channel_id, sequence, log_time, publish_time))
         buffer.write(data)
-        self._finish_chunk()
+        if buffer.tell() > self._chunk_size:  # the library's test, without its calls
+            self._finish_chunk()
