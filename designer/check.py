@@ -9,14 +9,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ib2c.designer.check_cache import CheckCache
 from ib2c.designer.checks import CheckContext, run_checks
 from ib2c.designer.collection import fewer_collections
 from ib2c.designer.diagnostics import Diagnostic
-from ib2c.designer.ir import NetworkIR
-from ib2c.designer.resolve import build
-from ib2c.designer.yaml_source import YamlDocument
+
+if TYPE_CHECKING:
+    from ib2c.designer.ir import NetworkIR
+    from ib2c.designer.yaml_source import YamlDocument
 
 
 @dataclass
@@ -54,17 +56,32 @@ def check_network(path: Path | str, shown: str | None = None,
     `allow_outside` lets group files lie outside the network's folder. With a `cache`, a
     network it holds as proved skips the rules (its result has the build's diagnostics only,
     none of the rules' warnings; `ib2c.designer.check_cache`), and one the rules find free of
-    errors is kept there.
+    errors is kept there; so is its build, and a network whose files are unchanged since is
+    not built again either (its result holds no documents: it has no error to show).
     """
+    build_key = cache.build_key(path, shown, robot, allow_outside, options) if cache else ""
+    kept = cache.built(build_key) if cache else None
+    if kept is not None:
+        ir, diagnostics = kept
+        return CheckResult(ir, sorted(diagnostics, key=Diagnostic.sort_key), {})
+    from ib2c.designer.resolve import build  # the language and the resolver, when needed
+
     with fewer_collections():
         built = build(path, shown, robot, allow_outside)
         diagnostics = list(built.diagnostics)
-        if built.ir is not None:
-            key = CheckCache.key(built.ir, built.documents, robot, options) if cache else ""
-            if not (cache and cache.proved(key)):
+        if built.ir is not None and cache:
+            key = cache.key(built.ir, {name: document.sha256 for name, document
+                                       in built.documents.items()}, robot, options)
+            proved = cache.proved(key)
+            if not proved:
                 found = run_checks(CheckContext(built.ir, options))
                 diagnostics += found
-                if cache and not any(d.is_error for d in found):
+                proved = not any(d.is_error for d in found)
+                if proved:
                     cache.remember(key)
+            if proved:
+                cache.keep_build(build_key, built, key)
+        elif built.ir is not None:
+            diagnostics += run_checks(CheckContext(built.ir, options))
     diagnostics.sort(key=Diagnostic.sort_key)
     return CheckResult(built.ir, diagnostics, built.documents)

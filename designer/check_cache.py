@@ -18,17 +18,30 @@ renames it over the name, which is atomic, so concurrent runs never read half a 
 that cannot be written (read-only, full) is no error: the network is proved every run. Only
 a result without errors is kept, and keeping it drops the checks' warnings, so only callers
 that show errors alone (`ib2c sim`) read the cache; `ib2c check` always proves.
+
+Beside each proved network the cache keeps its build (`keep_build`, in `FOLDER.builds`): the
+IR and the build's diagnostics pickled with the sha256 of every network and group file the
+build read and of the robot file, keyed by the build's arguments, the working folder and the
+code's fingerprint. `built` hands it back while every one of those files holds the same
+bytes and the network is still proved, so a run of an unchanged network neither parses its
+YAML nor imports the language's models and the resolver (a fifth of `ib2c sim`'s start-up).
+An entry that does not unpickle or does not match is a miss.
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
+import pickle
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from ib2c.designer.ir import NetworkIR
-from ib2c.designer.yaml_source import YamlDocument
+if TYPE_CHECKING:
+    from ib2c.designer.diagnostics import Diagnostic
+    from ib2c.designer.ir import NetworkIR
+    from ib2c.designer.resolve import BuildResult
 
 
 def cache_folder() -> Path:
@@ -65,15 +78,15 @@ class CheckCache:
 
     def __init__(self, folder: Path | None = None) -> None:
         self.folder = folder if folder is not None else cache_folder() / "checks"
+        self.builds = self.folder.with_name(f"{self.folder.name}.builds")
 
-    @staticmethod
-    def key(ir: NetworkIR, documents: dict[str, YamlDocument], robot: Path | str | None,
+    def key(self, ir: NetworkIR, digests: Mapping[str, str], robot: Path | str | None,
             options: dict) -> str:
         """What the checks of `ir` depend on, as text (see the module docstring).
 
         Args:
-            ir: the network built from `documents`.
-            documents: every file the build read, by name.
+            ir: the network built from the files `digests` names.
+            digests: the sha256 of every file the build read, by name.
             robot: the robot file `robot.PATH` values were read from (the network's `robot:`
                 when None).
             options: the options the checks run with.
@@ -84,13 +97,46 @@ class CheckCache:
                          if robot_path is not None else "none")
         except OSError:
             robot_sha = "unreadable"
-        files = "\n".join(f"{name}:{document.sha256}" for name, document in
-                          sorted(documents.items()))
+        files = "\n".join(f"{name}:{digest}" for name, digest in sorted(digests.items()))
         return (f"{files}\nrobot:{robot_sha}\noptions:{sorted(options.items())!r}\n"
                 f"{code_fingerprint()}\n")
 
-    def _path(self, key: str) -> Path:
-        return self.folder / hashlib.sha256(key.encode()).hexdigest()
+    def build_key(self, path: Path | str, shown: str | None, robot: Path | str | None,
+                  allow_outside: bool, options: dict) -> str:
+        """What a build with these arguments depends on besides the files it reads, as text."""
+        return (f"build\nnetwork:{path}\nshown:{shown}\nfolder:{os.getcwd()}\nrobot:{robot}\n"
+                f"outside:{allow_outside}\noptions:{sorted(options.items())!r}\n"
+                f"{code_fingerprint()}\n")
+
+    def built(self, key: str) -> tuple[NetworkIR, list[Diagnostic]] | None:
+        """The IR and diagnostics kept for the build `key`, while nothing it read changed."""
+        try:
+            with open(self._path(key, self.builds), "rb") as stream:
+                entry: Any = pickle.load(stream)
+            if entry["key"] != key or any(_digest(file) != digest
+                                          for file, digest in entry["read"].items()):
+                return None
+            if not self.proved(entry["check"]):
+                return None
+            return entry["ir"], entry["diagnostics"]
+        except Exception:  # noqa: BLE001 - missing, damaged, of other code: built again
+            return None
+
+    def keep_build(self, key: str, built: BuildResult, check: str) -> None:
+        """Keep the build `key` of a network proved under the check key `check` (quietly)."""
+        read = dict(built.read)
+        if built.robot_file is not None:
+            read[str(built.robot_file)] = _digest(str(built.robot_file))
+        entry = {"key": key, "read": read, "check": check, "ir": built.ir,
+                 "diagnostics": built.diagnostics}
+        try:
+            data = pickle.dumps(entry, protocol=pickle.HIGHEST_PROTOCOL)
+        except Exception:  # noqa: BLE001 - an IR that does not pickle is not kept
+            return
+        self._write(self._path(key, self.builds), data)
+
+    def _path(self, key: str, folder: Path | None = None) -> Path:
+        return (folder or self.folder) / hashlib.sha256(key.encode()).hexdigest()
 
     def proved(self, key: str) -> bool:
         """Tell whether the checks found no error for `key` before."""
@@ -101,15 +147,28 @@ class CheckCache:
 
     def remember(self, key: str) -> None:
         """Keep that the checks found no error for `key` (quietly nothing when it cannot)."""
+        self._write(self._path(key), key.encode())
+
+    @staticmethod
+    def _write(path: Path, data: bytes) -> None:
+        """`data` into `path`, written aside and renamed (quietly nothing when it cannot)."""
         try:
-            self.folder.mkdir(parents=True, exist_ok=True)
-            handle, temporary = tempfile.mkstemp(dir=self.folder, prefix=".proving-")
+            path.parent.mkdir(parents=True, exist_ok=True)
+            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=".proving-")
             try:
-                with os.fdopen(handle, "w", encoding="utf-8") as stream:
-                    stream.write(key)
-                os.replace(temporary, self._path(key))
+                with os.fdopen(handle, "wb") as stream:
+                    stream.write(data)
+                os.replace(temporary, path)
             except BaseException:
                 os.unlink(temporary)
                 raise
         except OSError:
             pass
+
+
+def _digest(path: str) -> str:
+    """The sha256 of the file at `path`, or `missing` when it cannot be read."""
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return "missing"

@@ -23,7 +23,7 @@ from __future__ import annotations
 import re
 
 from ib2c.designer.diagnostics import Diagnostic
-from ib2c.designer.language import IDENTIFIER
+from ib2c.designer.model_base import IDENTIFIER
 from ib2c.designer.yaml_source import YamlDocument, YMap
 
 IDENTIFIER_TEXT = re.compile(IDENTIFIER)

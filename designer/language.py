@@ -17,9 +17,7 @@ import re
 from typing import Annotated, Any, Literal
 
 from pydantic import (
-    BaseModel,
     BeforeValidator,
-    ConfigDict,
     Field,
     StringConstraints,
     WithJsonSchema,
@@ -27,20 +25,13 @@ from pydantic import (
     model_validator,
 )
 
+from ib2c.designer.model_base import IDENTIFIER, Identifier, Strict  # noqa: F401 - re-exported
+
 FORMAT_VERSION = 1
-IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
 _INDEX = r"[A-Za-z0-9_]*"
 REFERENCE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*"
                        rf"(\[\s*{_INDEX}\s*(:\s*{_INDEX}\s*)?\])?$")
 MAX_COMPUTED_LENGTH = 1024
-
-Identifier = Annotated[str, StringConstraints(pattern=IDENTIFIER, max_length=128)]
-
-
-class Strict(BaseModel):
-    """Base: unknown keys are errors, values are not coerced between kinds."""
-
-    model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
 
 
 def _expression_text(value: Any) -> Any:

@@ -56,6 +56,10 @@ class BuildResult:
     ir: NetworkIR | None
     diagnostics: list[Diagnostic]
     documents: dict[str, YamlDocument] = field(default_factory=dict)
+    read: dict[str, str] = field(default_factory=dict)
+    """Every network and group file read, by resolved path: its bytes' sha256."""
+    robot_file: Path | None = None
+    """The robot file whose values `robot.PATH` reads, when the network has one."""
 
     @property
     def ok(self) -> bool:
@@ -185,7 +189,10 @@ class _Builder(SkillBinding, ExpressionBuilding):
             params=tuple(self.params), nodes=tuple(self.nodes), outputs=tuple(outputs),
             schedule=schedule.generations(self.nodes, graph), doc=spec.doc,
             robot=_relative(shown, spec.robot) if spec.robot else None)
-        return BuildResult(ir, diagnostics, self.documents)
+        read = {str(file): loaded[1].sha256 for file, loaded in self.loaded.items() if loaded}
+        robot_file = self.robot_override if self.robot_override is not None else \
+            path.parent / spec.robot if spec.robot is not None else None
+        return BuildResult(ir, diagnostics, self.documents, read, robot_file)
 
     def check_robot_file(self, path: Path, written: str, document: YamlDocument) -> None:
         """An E216 at `robot:` when the robot file it names cannot be read."""

@@ -58,8 +58,8 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import BaseModel, Field, create_model, model_validator
 
 from ib2c.designer.diagnostics import DiagnosticError
-from ib2c.designer.language import Identifier, Strict
-from ib2c.designer.loader import locate, validate_mapping
+from ib2c.designer.model_base import Identifier, Strict
+from ib2c.designer.model_validation import locate, validate_mapping
 from ib2c.designer.quantities import (
     MAX_COUNT,
     Angle,

@@ -40,9 +40,9 @@ from typing import Annotated, Any, Literal
 from pydantic import BeforeValidator, Field, WithJsonSchema
 
 from ib2c.designer.diagnostics import Diagnostic, DiagnosticError
-from ib2c.designer.language import Identifier, Strict
-from ib2c.designer.loader import locate, validate_mapping
 from ib2c.designer.missing_files import missing_file_hint
+from ib2c.designer.model_base import Identifier, Strict
+from ib2c.designer.model_validation import locate, validate_mapping
 from ib2c.designer.quantities import MAX_COUNT
 from ib2c.designer.yaml_source import YamlDocument, YNode, read_file
 

@@ -40,8 +40,8 @@ import numpy as np
 from pydantic import Field
 
 from ib2c.designer.diagnostics import DiagnosticError
-from ib2c.designer.language import Identifier, Strict
-from ib2c.designer.loader import locate, validate_mapping
+from ib2c.designer.model_base import Identifier, Strict
+from ib2c.designer.model_validation import locate, validate_mapping
 from ib2c.designer.quantities import Angle, Coordinate, Length
 from ib2c.designer.yaml_source import YamlDocument, YMap, read_file
 from ib2c.runtime.world_geometry import WorldGeometry, box_polygon, segment_polygon

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -115,3 +117,108 @@ def test_no_temporary_file_is_left_behind(tmp_path, network):
     check_network(network, cache=cache)
     names = [p.name for p in (tmp_path / "cache").iterdir()]
     assert len(names) == 1 and not names[0].startswith(".")
+
+
+@pytest.fixture
+def builds(monkeypatch) -> list[str]:
+    """The networks built, one entry per build."""
+    import ib2c.designer.resolve as resolve
+
+    built: list[str] = []
+    original = resolve.build
+
+    def counted(path, *args, **kwargs):
+        built.append(Path(path).name)
+        return original(path, *args, **kwargs)
+
+    monkeypatch.setattr(resolve, "build", counted)
+    return built
+
+
+def test_an_unchanged_network_is_not_built_again(tmp_path, network, proofs, builds):
+    cache = CheckCache(tmp_path / "cache")
+    first = check_network(network, cache=cache)
+    second = check_network(network, cache=cache)
+    assert builds == ["net.yaml"] and proofs == ["turn_and_stop"]
+    assert second.ir is not None and first.ir is not None
+    assert repr(second.ir) == repr(first.ir) and second.diagnostics == first.diagnostics
+
+
+def test_an_edited_group_file_is_built_and_proved_again(tmp_path, proofs, builds):
+    folder = tmp_path / "net"
+    shutil.copytree("examples/03_grouped_drive", folder)
+    cache = CheckCache(tmp_path / "cache")
+    for _ in range(2):
+        check_network(folder / "network.yaml", cache=cache)
+    group = folder / "groups" / "safety.yaml"
+    group.write_text(group.read_text() + "\n# edited\n")
+    check_network(folder / "network.yaml", cache=cache)
+    check_network(folder / "network.yaml", cache=cache)
+    assert len(builds) == 2 and len(proofs) == 2
+
+
+def test_an_edited_robot_file_is_built_again(tmp_path, proofs, builds):
+    folder = tmp_path / "net"
+    shutil.copytree("examples/05_flagship_explorer", folder)
+    robot = tmp_path / "robot.yaml"
+    shutil.copy("examples/robots/diff_explorer.yaml", robot)
+    cache = CheckCache(tmp_path / "cache")
+    for _ in range(2):
+        check_network(folder / "network.yaml", robot=robot, cache=cache)
+    robot.write_text(robot.read_text() + "\n# edited\n")
+    check_network(folder / "network.yaml", robot=robot, cache=cache)
+    assert len(builds) == 2
+
+
+def test_another_working_folder_or_option_is_another_build(tmp_path, network, builds,
+                                                           monkeypatch):
+    cache = CheckCache(tmp_path / "cache")
+    check_network(network, cache=cache)
+    check_network(network, cache=cache, allow_outside=True)
+    monkeypatch.chdir(tmp_path)
+    check_network(network, cache=cache)
+    assert len(builds) == 3
+
+
+@pytest.mark.parametrize("damage", [b"", b"garbage", b"\x80\x05K\x01.",  # a pickled 1
+                                    b"\x80\x05\x95\x10\x00\x00\x00\x00\x00\x00\x00\x8c\x06nosuch"])
+def test_a_damaged_build_is_built_again(tmp_path, network, builds, damage):
+    cache = CheckCache(tmp_path / "cache")
+    check_network(network, cache=cache)
+    (entry,) = (tmp_path / "cache.builds").iterdir()
+    entry.write_bytes(damage)
+    assert not check_network(network, cache=cache).errors
+    assert not check_network(network, cache=cache).errors
+    assert len(builds) == 2
+
+
+def test_a_build_is_used_only_while_its_network_is_proved(tmp_path, network, proofs, builds):
+    cache = CheckCache(tmp_path / "cache")
+    check_network(network, cache=cache)
+    (entry,) = (tmp_path / "cache").iterdir()
+    entry.unlink()  # the proof forgotten: built and proved again
+    check_network(network, cache=cache)
+    assert len(builds) == 2 and len(proofs) == 2
+
+
+def test_a_network_with_errors_keeps_no_build(tmp_path, builds):
+    cache = CheckCache(tmp_path / "cache")
+    for _ in range(2):
+        check_network(FIXTURES / "stimulation_bad_rating.yaml", cache=cache)
+    assert len(builds) == 2 and not (tmp_path / "cache.builds").exists()
+
+
+def test_a_kept_build_reads_neither_the_language_nor_the_resolver(tmp_path):
+    program = (
+        "import sys\n"
+        "from ib2c.designer.check import check_network\n"
+        "from ib2c.designer.check_cache import CheckCache\n"
+        "cache = CheckCache(__import__('pathlib').Path(sys.argv[1]))\n"
+        "result = check_network('examples/05_flagship_explorer/network.yaml', cache=cache)\n"
+        "assert result.ir is not None and not result.errors\n"
+        "print(sorted(m for m in ('ib2c.designer.language', 'ib2c.designer.resolve',\n"
+        "                         'ruamel.yaml') if m in sys.modules))\n")
+    runs = [subprocess.run([sys.executable, "-c", program, str(tmp_path / "cache")],
+                           capture_output=True, text=True, check=True).stdout.strip()
+            for _ in range(2)]
+    assert runs == ["['ib2c.designer.language', 'ib2c.designer.resolve', 'ruamel.yaml']", "[]"]
