@@ -225,10 +225,6 @@ class _Channels:
         self.writer.add_message(channel, stamp, _encode(message).encode(), stamp,
                                 sequence=sequence)
 
-    def write_encoded(self, channel: int, stamp: int, data: bytes, sequence: int) -> None:
-        """One message of encoded JSON text at log time `stamp` [ns]."""
-        self.writer.add_message(channel, stamp, data, stamp, sequence=sequence)
-
     def write_start(self, description: RunDescription) -> None:
         """What holds for the whole run: metadata, the network file, the frames, the world."""
         self.writer.add_metadata("ib2c", description.metadata())
@@ -307,33 +303,30 @@ def _write_cycle(channels: _Channels, result: SimulationResult, index: int, cycl
     for pose_x, pose_y, pose_theta in (*estimates, *compared):
         values += (pose_x, pose_y, pose_theta, *foxglove.half_turn(pose_theta))
     poses.row.take((cycle, *foxglove.seconds(stamp)), values)
+    # The cycle's messages in their order, handed to the writer at once (one log time).
+    channel_ids: list[int] = []
+    messages: list[bytes] = []
     if estimate is not None and estimated:
         ex, ey, etheta = result.estimates[index]  # the controller's own belief of the pose
         if math.isfinite(ex + ey + etheta):
-            channels.write_encoded(estimate, stamp,
-                                   poses.estimates[0].fill_row(poses.row), cycle)
+            channel_ids.append(estimate)
+            messages.append(poses.estimates[0].fill_row(poses.row))
     for k, (name, rows) in enumerate(result.compared.items(), start=len(estimates)):
         if index < len(rows) and math.isfinite(sum(rows[index])):
-            channels.write_encoded(channels.compared[name], stamp,
-                                   poses.estimates[k].fill_row(poses.row), cycle)
+            channel_ids.append(channels.compared[name])
+            messages.append(poses.estimates[k].fill_row(poses.row))
     record = channels.record
-    channels.write_encoded(record["/ib2c/inputs"], stamp, channels.inputs.fill_row(inputs),
-                           cycle)
-    channels.write_encoded(record["/ib2c/outputs"], stamp, channels.outputs.fill_row(trace),
-                           cycle)
-    channels.write_encoded(record["/ib2c/behaviours"], stamp,
-                           channels.behaviours.fill_row(trace), cycle)
-    channels.write_encoded(record["/ib2c/readings"], stamp,
-                           channels.readings.fill_row(readings), cycle)
-    if all(index < len(rows) for rows in result.compared.values()):
-        channels.write_encoded(record["/ib2c/pose"], stamp,
-                               poses.pose[estimated].fill_row(poses.row), cycle)
-    else:  # an estimator compared that has no pose this cycle: a record without it
-        channels.write(record["/ib2c/pose"], stamp, _pose_record(result, index, cycle, estimated),
-                       cycle)
-    channels.write_encoded(channels.robot, stamp, poses.robot.fill_row(poses.row), cycle)
-    channels.write_encoded(channels.transform, stamp, poses.transform.fill_row(poses.row),
-                           cycle)
+    channel_ids += (record["/ib2c/inputs"], record["/ib2c/outputs"], record["/ib2c/behaviours"],
+                    record["/ib2c/readings"], record["/ib2c/pose"], channels.robot,
+                    channels.transform)
+    messages += (channels.inputs.fill_row(inputs), channels.outputs.fill_row(trace),
+                 channels.behaviours.fill_row(trace), channels.readings.fill_row(readings),
+                 poses.pose[estimated].fill_row(poses.row)
+                 if all(index < len(rows) for rows in result.compared.values())
+                 # an estimator compared that has no pose this cycle: a record without it
+                 else _encode(_pose_record(result, index, cycle, estimated)).encode(),
+                 poses.robot.fill_row(poses.row), poses.transform.fill_row(poses.row))
+    channels.writer.add_messages(channel_ids, stamp, messages, cycle)
 
 
 def _pose_record(result: SimulationResult, index: int, cycle: int, estimated: bool) -> dict:

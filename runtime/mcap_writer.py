@@ -13,6 +13,7 @@ a writer without chunks, takes the library's own path.
 from __future__ import annotations
 
 import struct
+from collections.abc import Sequence
 from typing import Any
 
 from mcap.opcode import Opcode
@@ -72,3 +73,48 @@ class Writer(LibraryWriter):
         buffer.write(data)
         if buffer.tell() > self._chunk_size:  # the library's test, without its calls
             self._finish_chunk()
+
+    def add_messages(self, channel_ids: Sequence[int], log_time: int, data: Sequence[bytes],
+                     sequence: int = 0) -> None:
+        """`add_message` of each channel's data in turn, all at `log_time` (also published).
+
+        The same bytes as one `add_message` after another, with the statistics and the chunk's
+        times updated once for all of them (a cycle's records share their time).
+        """
+        if not self._lean:
+            for channel_id, message in zip(channel_ids, data, strict=True):
+                super().add_message(channel_id, log_time, message, log_time, sequence)
+            return
+        if not channel_ids:
+            return
+        statistics = self._statistics
+        if statistics.message_count == 0:
+            statistics.message_start_time = log_time
+        else:
+            statistics.message_start_time = min(log_time, statistics.message_start_time)
+        statistics.message_end_time = max(log_time, statistics.message_end_time)
+        statistics.message_count += len(channel_ids)
+        counts = statistics.channel_message_counts
+        chunks = self._chunks
+        indices = chunks.message_indices
+        pack = _MESSAGE_HEADER.pack
+        for channel_id, message in zip(channel_ids, data, strict=True):
+            counts[channel_id] += 1
+            # As `add_message`: the chunk's times, with a new chunk after a finished one.
+            if chunks.num_messages == 0:
+                chunks.message_start_time = log_time
+            else:
+                chunks.message_start_time = min(chunks.message_start_time, log_time)
+            chunks.message_end_time = max(chunks.message_end_time, log_time)
+            index = indices.get(channel_id)
+            if index is None:
+                index = indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
+            buffer = chunks.record_writer._buffer
+            index.records.append((log_time, buffer.tell()))
+            chunks.num_messages += 1
+            buffer.write(pack(_MESSAGE_OPCODE, _MESSAGE_FIELDS + len(message), channel_id,
+                              sequence, log_time, log_time))
+            buffer.write(message)
+            if buffer.tell() > self._chunk_size:
+                self._finish_chunk()
+                indices = chunks.message_indices  # the finished chunk's were reset

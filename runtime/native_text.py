@@ -4,8 +4,10 @@ Writing the flagship's trace files formats some 1.3 million doubles (every cycle
 behaviour values, inputs and readings), each once for its CSV line and its JSON, and Python's
 `repr` of a float took about 0.3 s of the writer's 0.8 s. `runtime/cpp/float_text.cpp`
 writes the same text (the shortest digits that read back as the double, laid out as `repr`
-lays them out) about four times sooner, a row at a time, and fills the message templates
-from it without a Python string per number. It is compiled on first use into the cache
+lays them out) about four times sooner, a row at a time, copies the text of every value that
+repeats the row before's (81-88 % of the flagship's inputs, outputs and behaviour values do)
+instead of writing it again, and fills the message templates from it without a Python
+string per number. It is compiled on first use into the cache
 (`ib2c.runtime.native_library`); without a compiler, when the build fails, or with
 `IB2C_NATIVE_TEXT=0`, `native_text()` is None and `json_templates.RowTexts` does it in Python,
 byte for byte the same.
@@ -31,7 +33,8 @@ def native_text() -> ctypes.CDLL | None:
     address, count = ctypes.c_void_p, ctypes.c_int64
     library.ib2c_longest_value.restype = count
     library.ib2c_longest_value.argtypes = []
-    library.ib2c_texts.argtypes = [address, count, count, address, address]
+    library.ib2c_texts.argtypes = [address, count, count, address, address, address,
+                                   address, address]
     library.ib2c_texts.restype = count
     library.ib2c_fill.argtypes = [address, address, count, address, address, address, address]
     library.ib2c_fill.restype = count
@@ -55,24 +58,35 @@ class NativeRow:
         self.skip = 0  # the head's values, which the CSV line leaves out
 
     def _size(self, count: int) -> None:
-        """Buffers for `count` values."""
+        """Buffers for `count` values, two sets: this row's and the row's before."""
         self.count = count
-        self.values = (ctypes.c_double * count)()
         self.pack = struct.Struct(f"<{count}d").pack_into
-        self.text = ctypes.create_string_buffer(count * self.longest)
-        self.starts = (ctypes.c_int64 * (count + 1))()
+        self.buffers = [((ctypes.c_double * count)(), ctypes.create_string_buffer(
+            count * self.longest), (ctypes.c_int64 * (count + 1))()) for _ in range(2)]
+        self.taken = 0  # rows taken at this size: the first has none before it
+        self._point(0)
+
+    def _point(self, which: int) -> None:
+        """Make buffer set `which` this row's, the other the row's before."""
+        self.values, self.text, self.starts = self.buffers[which]
+        before = self.buffers[1 - which]
         self.text_address = ctypes.addressof(self.text)
         self.starts_address = ctypes.addressof(self.starts)
-        self.arguments = (ctypes.addressof(self.values), count, self.integers,
-                          self.text_address, self.starts_address)
+        self.arguments = (ctypes.addressof(self.values), self.count, self.integers,
+                          self.text_address, self.starts_address,
+                          ctypes.addressof(before[0]) if self.taken else None,
+                          ctypes.addressof(before[1]), ctypes.addressof(before[2]))
 
     def take(self, head: Sequence[float], row: Sequence[float]) -> None:
         """The texts of the values `head` followed by `row`."""
         if len(head) + len(row) != self.count:
             self._size(len(head) + len(row))
+        elif self.taken:
+            self._point(self.taken % 2)
         self.skip = len(head)
         self.pack(self.values, 0, *head, *row)
         self.length = self.library.ib2c_texts(*self.arguments)
+        self.taken += 1
 
     def csv(self) -> str:
         """The row's texts joined by commas."""

@@ -91,6 +91,25 @@ def test_a_row_reads_what_python_rows_read(library) -> None:
 
 
 @needs_compiler
+def test_a_row_after_another_reads_its_own_values(library) -> None:
+    # Texts of values equal to the row before's are copied: never a stale one.
+    rng = random.Random(9)
+    python, compiled = RowTexts(), native.NativeRow(library)
+    template = Template({"v": [mark(k) for k in range(12)]}, json.dumps)
+    compiled_template = native.NativeTemplate(library, template)
+    row = [0.5] * 10
+    for cycle in range(300):
+        for k in rng.sample(range(10), rng.randint(0, 4)):
+            row[k] = rng.choice([*AWKWARD, 0.0, -0.0, row[k] * 10, 1e16 * rng.random()])
+        python.take((cycle, cycle * 0.02), row)
+        compiled.take((cycle, cycle * 0.02), row)
+        assert compiled.csv() == python.csv() == ",".join(map(repr, row))
+        assert compiled_template.fill_row(compiled) == template.fill_row(python)
+        if cycle % 50 == 49:  # a row of another size starts afresh
+            row = row + [1.0] if cycle % 100 == 49 else row[:-1]
+
+
+@needs_compiler
 def test_rows_change_size_and_a_template_taking_more_values_is_refused(library) -> None:
     row = native.NativeRow(library)
     template = native.NativeTemplate(library, Template({"v": mark(4)}, json.dumps))

@@ -100,15 +100,25 @@ std::int64_t ib2c_longest_value() { return kLongest; }
 // The texts of `values[0..count)` joined by commas at `out` (room for
 // count * ib2c_longest_value() bytes): the first `integers` values as integers, the others
 // as repr. Text k starts at out[starts[k]]; starts[count] is the length plus one, as if a
-// comma followed the last. Returns the length written.
+// comma followed the last. Where `previous` is not null it holds the values of the row
+// before, whose texts `ib2c_texts` wrote at `previous_text` and `previous_starts`: a value
+// with the same bits has its text copied from there (most of a trace's values repeat from
+// one cycle to the next). Returns the length written.
 std::int64_t ib2c_texts(const double* values, std::int64_t count, std::int64_t integers,
-                        char* out, std::int64_t* starts) {
+                        char* out, std::int64_t* starts, const double* previous,
+                        const char* previous_text, const std::int64_t* previous_starts) {
     char* end = out;
     for (std::int64_t k = 0; k < count; ++k) {
         starts[k] = end - out;
-        end = k < integers
-                  ? std::to_chars(end, end + kLongest, static_cast<std::int64_t>(values[k])).ptr
-                  : write_repr(end, values[k]);
+        if (previous != nullptr && std::memcmp(values + k, previous + k, sizeof(double)) == 0) {
+            const std::int64_t length = previous_starts[k + 1] - previous_starts[k] - 1;
+            std::memcpy(end, previous_text + previous_starts[k], length);
+            end += length;
+        } else if (k < integers) {
+            end = std::to_chars(end, end + kLongest, static_cast<std::int64_t>(values[k])).ptr;
+        } else {
+            end = write_repr(end, values[k]);
+        }
         *end++ = ',';
     }
     starts[count] = end - out;
