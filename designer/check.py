@@ -72,6 +72,8 @@ def check_network(path: Path | str, shown: str | None = None,
         if built.ir is not None and cache:
             key = cache.key(built.ir, {name: document.sha256 for name, document
                                        in built.documents.items()}, robot, options)
+            # Taken before the rules run: they keep what they derive on the IR's objects.
+            kept_build = cache.pack_build(build_key, built, key)
             proved = cache.proved(key)
             if not proved:
                 found = run_checks(CheckContext(built.ir, options))
@@ -79,8 +81,8 @@ def check_network(path: Path | str, shown: str | None = None,
                 proved = not any(d.is_error for d in found)
                 if proved:
                     cache.remember(key)
-            if proved:
-                cache.keep_build(build_key, built, key)
+            if proved and kept_build is not None:
+                cache.keep_build(build_key, kept_build)
         elif built.ir is not None:
             diagnostics += run_checks(CheckContext(built.ir, options))
     diagnostics.sort(key=Diagnostic.sort_key)

@@ -20,7 +20,8 @@ a result without errors is kept, and keeping it drops the checks' warnings, so o
 that show errors alone (`ib2c sim`) read the cache; `ib2c check` always proves.
 
 Beside each proved network the cache keeps its build (`keep_build`, in `FOLDER.builds`): the
-IR and the build's diagnostics pickled with the sha256 of every network and group file the
+IR as the build made it (before the rules derive anything on it) and the build's diagnostics
+pickled with the sha256 of every network and group file the
 build read and of the robot file, keyed by the build's arguments, the working folder and the
 code's fingerprint. `built` hands it back while every one of those files holds the same
 bytes and the network is still proved, so a run of an unchanged network neither parses its
@@ -122,18 +123,25 @@ class CheckCache:
         except Exception:  # noqa: BLE001 - missing, damaged, of other code: built again
             return None
 
-    def keep_build(self, key: str, built: BuildResult, check: str) -> None:
-        """Keep the build `key` of a network proved under the check key `check` (quietly)."""
+    @staticmethod
+    def pack_build(key: str, built: BuildResult, check: str) -> bytes | None:
+        """The entry of the build `key` of a network whose check key is `check`, pickled.
+
+        None when the build does not pickle (it is not kept).
+        """
         read = dict(built.read)
         if built.robot_file is not None:
             read[str(built.robot_file)] = _digest(str(built.robot_file))
         entry = {"key": key, "read": read, "check": check, "ir": built.ir,
                  "diagnostics": built.diagnostics}
         try:
-            data = pickle.dumps(entry, protocol=pickle.HIGHEST_PROTOCOL)
+            return pickle.dumps(entry, protocol=pickle.HIGHEST_PROTOCOL)
         except Exception:  # noqa: BLE001 - an IR that does not pickle is not kept
-            return
-        self._write(self._path(key, self.builds), data)
+            return None
+
+    def keep_build(self, key: str, entry: bytes) -> None:
+        """Keep the build `key` (`pack_build`) of a network proved (quietly)."""
+        self._write(self._path(key, self.builds), entry)
 
     def _path(self, key: str, folder: Path | None = None) -> Path:
         return (folder or self.folder) / hashlib.sha256(key.encode()).hexdigest()

@@ -127,7 +127,7 @@ def _not_run(reason: str, goals: int, message: str) -> tuple[str, ...]:
 def simulate(task: RunTask, traces: str, keep: str) -> RunOutcome:
     """Run `task`; keep its trace in `traces/run-NNNNN/` when `keep` asks (all, failures)."""
     began, began_cpu = time.perf_counter(), time.process_time()
-    from ib2c.designer.execution.interpreter import CycleError
+    from ib2c.designer.execution.errors import CycleError
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import body_reach
     from ib2c.runtime.backends.base import make_backend

@@ -208,7 +208,7 @@ def test_a_network_with_errors_keeps_no_build(tmp_path, builds):
     assert len(builds) == 2 and not (tmp_path / "cache.builds").exists()
 
 
-def test_a_kept_build_reads_neither_the_language_nor_the_resolver(tmp_path):
+def test_a_kept_build_reads_neither_the_language_nor_the_resolver_nor_z3(tmp_path):
     program = (
         "import sys\n"
         "from ib2c.designer.check import check_network\n"
@@ -217,8 +217,10 @@ def test_a_kept_build_reads_neither_the_language_nor_the_resolver(tmp_path):
         "result = check_network('examples/05_flagship_explorer/network.yaml', cache=cache)\n"
         "assert result.ir is not None and not result.errors\n"
         "print(sorted(m for m in ('ib2c.designer.language', 'ib2c.designer.resolve',\n"
-        "                         'ruamel.yaml') if m in sys.modules))\n")
+        "                         'ruamel.yaml', 'z3') if m in sys.modules))\n")
     runs = [subprocess.run([sys.executable, "-c", program, str(tmp_path / "cache")],
                            capture_output=True, text=True, check=True).stdout.strip()
             for _ in range(2)]
-    assert runs == ["['ib2c.designer.language', 'ib2c.designer.resolve', 'ruamel.yaml']", "[]"]
+    # Nor z3: the IR is kept as built, without what the proofs derived on it.
+    assert runs == ["['ib2c.designer.language', 'ib2c.designer.resolve', 'ruamel.yaml', 'z3']",
+                    "[]"]

@@ -17,19 +17,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+from ib2c.designer.execution.errors import CycleError
 from ib2c.designer.execution.monitors import Monitor
 from ib2c.designer.execution.nodes import ModuleNode, executable
 from ib2c.designer.execution.slots import Slots
 from ib2c.designer.ir import NetworkIR
 
-
-class CycleError(RuntimeError):
-    """A node failed while running a cycle (a library skill raised, say)."""
-
-    def __init__(self, cycle: int, node: str, cause: BaseException) -> None:
-        super().__init__(f"cycle {cycle}: node `{node}` failed: {type(cause).__name__}: {cause}")
-        self.cycle = cycle
-        self.node = node
+__all__ = ["CycleError", "Interpreter"]
 
 
 class Interpreter:

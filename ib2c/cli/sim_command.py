@@ -281,7 +281,7 @@ def run(args) -> int:
 def _simulate(args, feed: RunFeed, writer: BackgroundWriter, plots: BackgroundPlots | None
               ) -> int:
     """Simulate the network, its cycles into `feed`; `writer` writes them, `plots` draws them."""
-    from ib2c.designer.execution.interpreter import CycleError
+    from ib2c.designer.execution.errors import CycleError
     from ib2c.designer.execution.monitors import Monitor
     from ib2c.designer.robot_description import body_reach, load_robot
     from ib2c.runtime.backends.base import make_backend
