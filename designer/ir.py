@@ -392,6 +392,9 @@ class NetworkIR:
             each generation in declaration order; concatenated it is the evaluation order.
         doc: the network's description.
         robot: the robot file named by the network, if any.
+        snapshots: the modules and skill behaviours, in node order, whose skills build maps
+            or plan paths (`ib2c.library.registry.takes_snapshots`); None when not known (an
+            IR made without the library at hand).
     """
 
     name: str
@@ -406,6 +409,7 @@ class NetworkIR:
     schedule: tuple[tuple[str, ...], ...]
     doc: str = ""
     robot: str | None = None
+    snapshots: tuple[str, ...] | None = None
 
     @property
     def order(self) -> tuple[str, ...]:

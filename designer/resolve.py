@@ -24,12 +24,14 @@ from ib2c.designer.ir import (
     FusionBehaviour,
     GroupNode,
     InputIR,
+    ModuleIR,
     NetworkIR,
     Node,
     OutputIR,
     ParamIR,
     Ref,
     SignalKind,
+    SkillBehaviour,
 )
 from ib2c.designer.language import BehaviourSpec, NetworkSpec, ParamSpec
 from ib2c.designer.loader import locate, validate
@@ -188,7 +190,9 @@ class _Builder(SkillBinding, ExpressionBuilding):
             sources=tuple(self.sources.items()), dt=spec.dt, inputs=tuple(inputs),
             params=tuple(self.params), nodes=tuple(self.nodes), outputs=tuple(outputs),
             schedule=schedule.generations(self.nodes, graph), doc=spec.doc,
-            robot=_relative(shown, spec.robot) if spec.robot else None)
+            robot=_relative(shown, spec.robot) if spec.robot else None,
+            snapshots=tuple(n.name for n in self.nodes if isinstance(n, ModuleIR | SkillBehaviour)
+                            and registry.takes_snapshots(n.skill)))
         read = {str(file): loaded[1].sha256 for file, loaded in self.loaded.items() if loaded}
         robot_file = self.robot_override if self.robot_override is not None else \
             path.parent / spec.robot if spec.robot is not None else None

@@ -66,6 +66,12 @@ def lookup(name: str) -> type | None:
     return _skills.get(name)
 
 
+def takes_snapshots(name: str) -> bool:
+    """Whether skill `name` builds a map (`map_image()`) or plans a path (`plan_points()`)."""
+    cls = lookup(name)
+    return hasattr(cls, "map_image") or hasattr(cls, "plan_points")
+
+
 def signature(name: str) -> Signature | None:
     """The signature of skill `name`, or None."""
     cls = lookup(name)

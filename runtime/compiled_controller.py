@@ -67,13 +67,17 @@ def controller_cache() -> Path:
 
 
 def map_skills(ir: NetworkIR) -> list[str]:
-    """The nodes of `ir` whose skills build maps or plan paths (not offered compiled)."""
+    """The nodes of `ir` whose skills build maps or plan paths (not offered compiled).
+
+    From the IR when the build noted them (`NetworkIR.snapshots`): the library's skill
+    modules are not imported for it.
+    """
+    if ir.snapshots is not None:
+        return list(ir.snapshots)
     from ib2c.library import registry
 
-    skills = {n.name: registry.lookup(n.skill) for n in ir.nodes
-              if isinstance(n, ModuleIR | SkillBehaviour)}
-    return [name for name, cls in skills.items()
-            if hasattr(cls, "map_image") or hasattr(cls, "plan_points")]
+    return [n.name for n in ir.nodes if isinstance(n, ModuleIR | SkillBehaviour)
+            and registry.takes_snapshots(n.skill)]
 
 
 def generator_fingerprint() -> str:

@@ -162,6 +162,26 @@ def test_maps_are_refused_compiled(cache):
         CompiledController(mapping)
 
 
+def test_the_build_names_the_nodes_that_take_snapshots():
+    # What the registry says of each node's skill, noted in the IR by the build.
+    import dataclasses
+
+    from ib2c.library import registry
+    from ib2c.runtime.compiled_controller import map_skills
+
+    noted = 0
+    for path in sorted(ROOT.glob("examples/*/network.yaml")):
+        ir = build(path).ir
+        assert ir is not None and ir.snapshots is not None
+        unknown = dataclasses.replace(ir, snapshots=None)  # as an IR made by hand
+        assert map_skills(ir) == map_skills(unknown) == [
+            n.name for n in ir.nodes if hasattr(n, "skill") and
+            (hasattr(registry.lookup(n.skill), "map_image")
+             or hasattr(registry.lookup(n.skill), "plan_points"))]
+        noted += bool(ir.snapshots)
+    assert noted >= 4  # 06, 07, 08 and 19 build maps
+
+
 @pytest.mark.parametrize("network", [FLAGSHIP, "examples/01_turn_and_stop/network.yaml"])
 def test_build_names_are_the_cpp_targets(network):
     from ib2c.codegen.cpp_target import cpp_model
