@@ -163,7 +163,12 @@ def transform_of(time: dict, parent: str, child: str, x: object, y: object, turn
 def laser_scan(stamp: int, frame: str, first: float, last: float,
                ranges: list[float]) -> dict:
     """A `foxglove.LaserScan` in the sensor's own frame, beams from `first` to `last` [rad]."""
-    return {"timestamp": timestamp(stamp), "frame_id": frame, "pose": IDENTITY,
+    return scan_of(timestamp(stamp), frame, first, last, ranges)
+
+
+def scan_of(time: dict, frame: str, first: object, last: object, ranges: list) -> dict:
+    """`laser_scan` of its parts: a `time_of`, the angles, the ranges (numbers or marks)."""
+    return {"timestamp": time, "frame_id": frame, "pose": IDENTITY,
             "start_angle": first, "end_angle": last,
             "ranges": ranges, "intensities": [0.0] * len(ranges)}
 

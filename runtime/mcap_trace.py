@@ -152,6 +152,11 @@ def _xy_theta(first: int) -> dict:
 _MISSING = (math.nan, math.nan, math.nan)  # an estimate this cycle has none of
 
 
+def _half_turn(heading: float) -> tuple[float, float]:
+    """`foxglove.half_turn`, NaN for a heading that is not finite (an estimate gone astray)."""
+    return foxglove.half_turn(heading) if math.isfinite(heading) else (math.nan, math.nan)
+
+
 class _Channels:
     """The trace's channels and the writing of everything but the per-cycle records.
 
@@ -204,6 +209,8 @@ class _Channels:
         self.compared = {name: self.channel(f"/ib2c/compared/{name}", foxglove.POSE_IN_FRAME)
                          for name in result.compared}
         self.poses = _PoseTemplates(self.estimate is not None, tuple(result.compared), library)
+        self.scan_templates: dict[tuple[str, int], Any] = {}  # by sensor and beam count
+        self.scan_row: Any = RowTexts(2) if library is None else NativeRow(library, 2)
 
     def channel(self, topic: str, schema: dict) -> int:
         """The channel of `topic`, registered with `schema` (named by its title) the first time."""
@@ -239,15 +246,34 @@ class _Channels:
             self.write(self.channel("/ib2c/world", foxglove.SCENE_UPDATE), self.epoch,
                        scene_update(description.world, self.epoch))
 
-    def write_extras(self, result: SimulationResult) -> None:
-        """Every laser scan, map and plan snapshot held in `result`."""
-        for time, sensor, ranges in result.scans:
-            first, last = result.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
-            middle = 0.5 * (first + last)  # the sensor's heading on the robot: its frame's x
-            stamp = self.stamp(time)
-            self.write(self.channel(f"/ib2c/scan/{sensor}", foxglove.LASER_SCAN), stamp,
-                       foxglove.laser_scan(stamp, sensor, first - middle, last - middle,
-                                           [float(r) for r in ranges]))
+    def write_scan(self, scan: tuple[float, str, Any], angles: dict) -> None:
+        """One laser scan (time [s], sensor, ranges [m]) as a `foxglove.LaserScan`.
+
+        Args:
+            scan: the scan.
+            angles: the first and last beam's angles on the robot of every laser [rad].
+        """
+        time, sensor, ranges = scan
+        first, last = angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
+        middle = 0.5 * (first + last)  # the sensor's heading on the robot: its frame's x
+        stamp = self.stamp(time)
+        key = (sensor, len(ranges))
+        template = self.scan_templates.get(key)
+        if template is None:
+            made = Template(foxglove.scan_of(foxglove.time_of(mark(0), mark(1)), sensor,
+                                             mark(2), mark(3),
+                                             [mark(4 + k) for k in range(len(ranges))]),
+                            _encode)
+            library = native_text()
+            template = self.scan_templates[key] = made if library is None \
+                else NativeTemplate(library, made)
+        self.scan_row.take((*foxglove.seconds(stamp), first - middle, last - middle),
+                           ranges.tolist() if hasattr(ranges, "tolist") else ranges)
+        self.writer.add_message(self.channel(f"/ib2c/scan/{sensor}", foxglove.LASER_SCAN),
+                                stamp, template.fill_row(self.scan_row), stamp)
+
+    def write_snapshots(self, result: SimulationResult) -> None:
+        """Every map and plan snapshot held in `result`."""
         for name, snapshots in result.maps.items():
             channel = self.channel(f"/ib2c/map/{name}", foxglove.GRID)
             for time, image in snapshots:
@@ -299,9 +325,9 @@ def _write_cycle(channels: _Channels, result: SimulationResult, index: int, cycl
     estimates = [] if estimate is None else [result.estimates[index] if estimated else _MISSING]
     compared = [rows[index] if index < len(rows) else _MISSING
                 for rows in result.compared.values()]
-    values = [time, x, y, heading, vx, vy, omega, *foxglove.half_turn(heading)]
+    values = [time, x, y, heading, vx, vy, omega, *_half_turn(heading)]
     for pose_x, pose_y, pose_theta in (*estimates, *compared):
-        values += (pose_x, pose_y, pose_theta, *foxglove.half_turn(pose_theta))
+        values += (pose_x, pose_y, pose_theta, *_half_turn(pose_theta))
     poses.row.take((cycle, *foxglove.seconds(stamp)), values)
     # The cycle's messages in their order, handed to the writer at once (one log time).
     channel_ids: list[int] = []
@@ -421,6 +447,7 @@ class _RunWriter:
         self.writer = Writer(mcap, compression=CompressionType.ZSTD)
         self.channels: _Channels | None = None
         self.cycles = 0
+        self.scans = 0  # of `result.scans` written (they are never dropped)
 
     def write(self, result: SimulationResult, first: int = 0) -> None:
         """The cycles of `result` not written yet; its lists hold the cycles from `first` on.
@@ -434,15 +461,24 @@ class _RunWriter:
             self.channels.write_start(self.description)
             if self.csv is not None:
                 _write_headers(result, self.csv)
+        scans = result.scans
         for index in range(self.cycles - first, len(result.pose)):
             _write_cycle(self.channels, result, index, first + index, self.csv)
+            # The laser scans taken in the cycle follow its messages.
+            time = result.pose[index][0]
+            while self.scans < len(scans) and scans[self.scans][0] <= time:
+                self.channels.write_scan(scans[self.scans], result.scan_angles)
+                self.scans += 1
         self.cycles = first + len(result.pose)
 
     def finish(self, result: SimulationResult, first: int = 0) -> None:
-        """The cycles not written yet, then every scan, map and plan, and the MCAP index."""
+        """The cycles not written yet, then every map and plan, and the MCAP index."""
         self.write(result, first)
         assert self.channels is not None
-        self.channels.write_extras(result)
+        for scan in result.scans[self.scans:]:  # none of a run: each has its cycle
+            self.channels.write_scan(scan, result.scan_angles)
+        self.scans = len(result.scans)
+        self.channels.write_snapshots(result)
         self.writer.finish()
 
 
@@ -524,7 +560,9 @@ class LiveRunWriter:
         assert self.writer is not None
         for index in range(len(result.pose)):
             _write_cycle(self.channels, result, index, self.cycles + index, self.streams[1:])
-        self.channels.write_extras(result)
+        for scan in result.scans:
+            self.channels.write_scan(scan, result.scan_angles)
+        self.channels.write_snapshots(result)
         self.cycles += len(result.pose)
         for rows in (result.pose, result.trace, result.inputs, result.commands,
                      result.reading_rows, result.scans, result.estimates,

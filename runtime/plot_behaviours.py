@@ -24,7 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+from matplotlib.ticker import MaxNLocator, NullLocator  # noqa: E402
 
 from ib2c.runtime import plot_time  # noqa: E402
 from ib2c.runtime.mcap_trace import behaviour_names  # noqa: E402
@@ -269,14 +269,20 @@ def behaviours_figure(result: SimulationResult, rows: tuple[int, int] | None = N
     figure = plt.figure(figsize=(width, 1.9 * rows_all + 0.95 + len(wrapped) * _NOTE_LINE),
                         dpi=100)
     spec = figure.add_gridspec(rows_all, cols)
-    shared = None  # every panel shares the first one's time axis
+    # Every panel spans the run's time as autoscaling spans it; only the lowest panel of each
+    # column has the time's ticks and labels: above it the time marks' lines stand for them,
+    # and no panel pays for tick artists nobody reads.
+    span = duration if duration > 0 else 1.0
+    margin = plt.rcParams["axes.xmargin"] * span
+    limits = (float(times[0]) - margin, float(times[-1]) + margin) if len(times) else None
     for k in range(first * cols, min(last * cols, len(drawn))):
         panel = drawn[k]
-        axes = figure.add_subplot(spec[k // cols, k % cols], sharex=shared)
-        shared = shared or axes
-        if k // cols < rows_all - 1:  # inner rows: the time's labels only under the lowest
-            axes.xaxis.set_tick_params(which="both", labelbottom=False)
-            axes.xaxis.offsetText.set_visible(False)
+        axes = figure.add_subplot(spec[k // cols, k % cols])
+        lowest = k >= len(drawn) - cols  # the lowest panel of its column
+        if not lowest:
+            axes.xaxis.set_major_locator(NullLocator())
+        elif len(marks):
+            axes.set_xticks([0.0, *marks])
         axes.vlines(marks, 0, 1, transform=axes.get_xaxis_transform(), colors=colours,
                     lw=0.8, alpha=0.6, zorder=0)
         title = panel.title
@@ -294,11 +300,10 @@ def behaviours_figure(result: SimulationResult, rows: tuple[int, int] | None = N
         # A fixed title height spares matplotlib measuring every tick label to place it.
         axes.set_title(title, fontsize=9, y=1.0, pad=3)
         axes.tick_params(labelsize=7)
-        if k >= len(drawn) - cols:  # the lowest panel of its column
-            axes.tick_params(labelbottom=True)
+        if limits is not None:
+            axes.set_xlim(limits)
+        if lowest:
             axes.set_xlabel("time [s]", fontsize=8)
-    if len(marks) and shared is not None:
-        shared.set_xticks([0.0, *marks])
     height = figure.get_size_inches()[1]
     if first == 0:
         handles = [Line2D([], [], **style, label=label) for _, style, label in SIGNALS]

@@ -155,6 +155,8 @@ def _run(rng: random.Random, cycles: int) -> SimulationResult:
         result.compared["odometry"].append((value(), 1.0, -2.5))
         if cycle % 2 == 0 or cycle < 10:
             result.compared["slam"].append((value(), value(), 0.0))
+    result.estimates[5] = (1.0, 2.0, math.inf)  # estimates gone astray
+    result.compared["slam"][3] = (math.nan, 0.0, -math.inf)
     return result
 
 
@@ -204,3 +206,39 @@ def test_compiled_and_python_text_write_the_same_files(monkeypatch, tmp_path) ->
     for name in ("trace.mcap", *mcap_trace.CSV_FILES):
         assert (tmp_path / "compiled" / name).read_bytes() == \
             (tmp_path / "python" / name).read_bytes()
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_laser_scans_follow_their_cycle_encoded(compiled, monkeypatch, tmp_path) -> None:
+    if compiled and compiler() is None:
+        pytest.skip("no C++ compiler")
+    if not compiled:
+        monkeypatch.setattr(mcap_trace, "native_text", lambda: None)
+    result = _run(random.Random(4), 30)
+    result.scan_angles = {"front": (-1.0, 2.0)}
+    rng = np.random.default_rng(1)
+    for cycle in range(0, 30, 3):
+        ranges = rng.uniform(0.1, 5.0, 7)
+        ranges[cycle % 7] = math.inf if cycle % 2 else math.nan
+        result.scans.append((result.pose[cycle][0], "front", ranges))
+        result.scans.append((result.pose[cycle][0], "rear", rng.uniform(0, 1, 3)))
+    description = RunDescription()
+    mcap_trace.write_run(result, tmp_path, description)
+    encode = json.JSONEncoder(check_circular=False).encode
+    expected = {"front": [], "rear": []}
+    for time, sensor, ranges in result.scans:
+        first, last = result.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
+        middle = 0.5 * (first + last)
+        expected[sensor].append(encode(foxglove.laser_scan(
+            description.epoch + round(time * 1e9), sensor, first - middle, last - middle,
+            [float(r) if math.isfinite(r) else None for r in ranges])))
+    messages = _messages(tmp_path / "trace.mcap")
+    assert messages["/ib2c/scan/front"] == expected["front"]
+    assert messages["/ib2c/scan/rear"] == expected["rear"]
+    # In the file, each scan right after the messages of its cycle.
+    with open(tmp_path / "trace.mcap", "rb") as stream:
+        order = [(channel.topic, message.log_time) for _, channel, message
+                 in make_reader(stream).iter_messages(log_time_order=False)]
+    for k, (topic, stamp) in enumerate(order):
+        if topic.startswith("/ib2c/scan/"):
+            assert order[k - 1][1] == stamp and order[k - 1][0] in ("/ib2c/tf", "/ib2c/scan/front")
