@@ -47,44 +47,24 @@ class Writer(LibraryWriter):
         if not self._lean:
             super().add_message(channel_id, log_time, data, publish_time, sequence)
             return
-        statistics = self._statistics
-        if statistics.message_count == 0:
-            statistics.message_start_time = log_time
-        else:
-            statistics.message_start_time = min(log_time, statistics.message_start_time)
-        statistics.message_end_time = max(log_time, statistics.message_end_time)
-        statistics.channel_message_counts[channel_id] += 1
-        statistics.message_count += 1
-        chunks = self._chunks
-        if chunks.num_messages == 0:
-            chunks.message_start_time = log_time
-        else:
-            chunks.message_start_time = min(chunks.message_start_time, log_time)
-        chunks.message_end_time = max(chunks.message_end_time, log_time)
-        index = chunks.message_indices.get(channel_id)
-        if index is None:
-            index = chunks.message_indices[channel_id] = MessageIndex(channel_id=channel_id,
-                                                                      records=[])
-        buffer = chunks.record_writer._buffer  # a new one after every finished chunk
-        index.records.append((log_time, buffer.tell()))
-        chunks.num_messages += 1
-        buffer.write(_MESSAGE_HEADER.pack(_MESSAGE_OPCODE, _MESSAGE_FIELDS + len(data),
-                                          channel_id, sequence, log_time, publish_time))
-        buffer.write(data)
-        if buffer.tell() > self._chunk_size:  # the library's test, without its calls
-            self._finish_chunk()
+        self._add((channel_id,), log_time, (data,), publish_time, sequence)
 
     def add_messages(self, channel_ids: Sequence[int], log_time: int, data: Sequence[bytes],
                      sequence: int = 0) -> None:
         """`add_message` of each channel's data in turn, all at `log_time` (also published).
 
-        The same bytes as one `add_message` after another, with the statistics and the chunk's
-        times updated once for all of them (a cycle's records share their time).
+        The same bytes as one `add_message` after another, with the statistics' times
+        updated once for all of them (a cycle's records share their time).
         """
         if not self._lean:
             for channel_id, message in zip(channel_ids, data, strict=True):
                 super().add_message(channel_id, log_time, message, log_time, sequence)
             return
+        self._add(channel_ids, log_time, data, log_time, sequence)
+
+    def _add(self, channel_ids: Sequence[int], log_time: int, data: Sequence[bytes],
+             publish_time: int, sequence: int) -> None:
+        """The lean path of `add_message` for messages that share their times."""
         if not channel_ids:
             return
         statistics = self._statistics
@@ -96,25 +76,24 @@ class Writer(LibraryWriter):
         statistics.message_count += len(channel_ids)
         counts = statistics.channel_message_counts
         chunks = self._chunks
-        indices = chunks.message_indices
         pack = _MESSAGE_HEADER.pack
         for channel_id, message in zip(channel_ids, data, strict=True):
             counts[channel_id] += 1
-            # As `add_message`: the chunk's times, with a new chunk after a finished one.
+            # The chunk's times, a new chunk's after a finished one, as the library keeps them.
             if chunks.num_messages == 0:
                 chunks.message_start_time = log_time
             else:
                 chunks.message_start_time = min(chunks.message_start_time, log_time)
             chunks.message_end_time = max(chunks.message_end_time, log_time)
+            indices = chunks.message_indices
             index = indices.get(channel_id)
             if index is None:
                 index = indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
-            buffer = chunks.record_writer._buffer
+            buffer = chunks.record_writer._buffer  # a new one after every finished chunk
             index.records.append((log_time, buffer.tell()))
             chunks.num_messages += 1
             buffer.write(pack(_MESSAGE_OPCODE, _MESSAGE_FIELDS + len(message), channel_id,
-                              sequence, log_time, log_time))
+                              sequence, log_time, publish_time))
             buffer.write(message)
-            if buffer.tell() > self._chunk_size:
+            if buffer.tell() > self._chunk_size:  # the library's test, without its calls
                 self._finish_chunk()
-                indices = chunks.message_indices  # the finished chunk's were reset

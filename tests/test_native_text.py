@@ -168,12 +168,18 @@ def _messages(path: Path) -> dict[str, list[str]]:
     return by_topic
 
 
-@pytest.mark.parametrize("compiled", [True, False])
-def test_the_pose_messages_are_the_records_encoded(compiled, monkeypatch, tmp_path) -> None:
-    if compiled and compiler() is None:
+@pytest.fixture(params=["compiled", "python"])
+def text(request, monkeypatch) -> str:
+    """The trace's text made by the compiled kernels, or in Python."""
+    if request.param == "compiled" and compiler() is None:
         pytest.skip("no C++ compiler")
-    if not compiled:
+    if request.param == "python":
         monkeypatch.setattr(mcap_trace, "native_text", lambda: None)
+    return request.param
+
+
+@pytest.mark.usefixtures("text")
+def test_the_pose_messages_are_the_records_encoded(tmp_path) -> None:
     result = _run(random.Random(11), 40)
     description = RunDescription()
     mcap_trace.write_run(result, tmp_path, description)
@@ -208,12 +214,8 @@ def test_compiled_and_python_text_write_the_same_files(monkeypatch, tmp_path) ->
             (tmp_path / "python" / name).read_bytes()
 
 
-@pytest.mark.parametrize("compiled", [True, False])
-def test_laser_scans_follow_their_cycle_encoded(compiled, monkeypatch, tmp_path) -> None:
-    if compiled and compiler() is None:
-        pytest.skip("no C++ compiler")
-    if not compiled:
-        monkeypatch.setattr(mcap_trace, "native_text", lambda: None)
+@pytest.mark.usefixtures("text")
+def test_laser_scans_follow_their_cycle_encoded(tmp_path) -> None:
     result = _run(random.Random(4), 30)
     result.scan_angles = {"front": (-1.0, 2.0)}
     rng = np.random.default_rng(1)
@@ -225,7 +227,7 @@ def test_laser_scans_follow_their_cycle_encoded(compiled, monkeypatch, tmp_path)
     description = RunDescription()
     mcap_trace.write_run(result, tmp_path, description)
     encode = json.JSONEncoder(check_circular=False).encode
-    expected = {"front": [], "rear": []}
+    expected: dict[str, list[str]] = {"front": [], "rear": []}
     for time, sensor, ranges in result.scans:
         first, last = result.scan_angles.get(sensor, (-0.5 * math.pi, 0.5 * math.pi))
         middle = 0.5 * (first + last)
