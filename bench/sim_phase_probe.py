@@ -3,14 +3,16 @@ and end; the stamps go to `$IB2C_PHASES/PID.txt` (one file per process).
 
 Run by path, not as a module, so that `ib2c` comes from `PYTHONPATH` (another revision's
 package, `bench.bench_sim.baseline_package`). Functions are wrapped by name where the code
-has them, so the same probe times the code before and after the trace files and plots moved
-into children that follow the run: the check, the controller, the loop, `write_run`, the
-pickled result the plotting child reads, each plot, the writing child.
+has them, once their module is imported and in the process that imports it (no module is
+imported for the probe's sake), so the same probe times the code before and after the trace
+files and plots moved into children that follow the run: the check, the controller, the loop,
+`write_run`, the pickled result the plotting child reads, each plot, the writing child.
 """
 
 from __future__ import annotations
 
 import atexit
+import importlib.abc
 import os
 import pickle
 import sys
@@ -48,36 +50,58 @@ def _wrap(owner: object, name: str, label: str, dump: bool = False) -> None:
     setattr(owner, name, wrapped)
 
 
+# (module, function, label, dump): what is stamped, in whichever process imports the module.
+_WRAPS = {
+    "ib2c.cli.sim_command": [("load_checked", "check", False)],
+    "ib2c.runtime.controllers": [("make_controller", "controller", False)],
+    "ib2c.runtime.mcap_trace": [("write_run", "write_run", False)],
+    "ib2c.runtime.background_plots": [("_draw", "plots", True),
+                                      ("_draw_in_two", "plots", True)],
+    "ib2c.runtime.plots": [("plot_trajectory", "trajectory.png", False),
+                           ("plot_behaviours", "behaviours.png", True)],
+    # how the plotting child draws it now, in two processes (the lower half's is not stamped)
+    "ib2c.runtime.plot_behaviours": [("plot_behaviours_in_two", "behaviours.png", True)],
+    "ib2c.runtime.background_writer": [("write_following", "writer", True)],
+}
+
+
+class _Stamping(importlib.abc.MetaPathFinder):
+    """Wraps the functions of `_WRAPS` once their module has run, where it is imported.
+
+    Importing the modules up front would import matplotlib and the MCAP writer into the
+    parent, which `ib2c sim` leaves to its children, and time a start-up it does not have.
+    """
+
+    def find_spec(self, name, path, target=None):  # noqa: ANN001, ANN201 - the protocol's
+        if name not in _WRAPS:
+            return None
+        for finder in sys.meta_path:
+            if finder is self or not hasattr(finder, "find_spec"):
+                continue
+            spec = finder.find_spec(name, path, target)
+            if spec is not None and spec.loader is not None:
+                loader = spec.loader
+                run = loader.exec_module
+
+                def exec_module(module, run=run, name=name):  # noqa: ANN001, ANN202
+                    run(module)
+                    for function, label, dump in _WRAPS[name]:
+                        _wrap(module, function, label, dump)
+
+                loader.exec_module = exec_module  # type: ignore[method-assign]
+                return spec
+        return None
+
+
 def main() -> int:
-    """Wrap the phases, then run the command line."""
+    """Wrap the phases as their modules load, then run the command line."""
     _stamp("start")
+    sys.meta_path.insert(0, _Stamping())
     import ib2c.cli.main as cli
-    import ib2c.cli.sim_command as sim
-    import ib2c.runtime.background_plots as plots_child
-    import ib2c.runtime.controllers as controllers
-    import ib2c.runtime.mcap_trace as mcap_trace
-    import ib2c.runtime.plot_behaviours as behaviours
-    import ib2c.runtime.plots as plots
     import ib2c.runtime.simulation as simulation
 
-    _wrap(sim, "load_checked", "check")
-    _wrap(controllers, "make_controller", "controller")
     _wrap(simulation.Simulation, "run", "loop")
-    _wrap(mcap_trace, "write_run", "write_run")
-    _wrap(plots_child.BackgroundPlots, "draw", "send to plots")
     _wrap(pickle, "load", "unpickle")
-    _wrap(plots, "plot_trajectory", "trajectory.png")
-    _wrap(plots, "plot_behaviours", "behaviours.png", dump=True)
-    # how the plotting child draws it now, in two processes (the lower half's is not stamped)
-    _wrap(behaviours, "plot_behaviours_in_two", "behaviours.png", dump=True)
-    _wrap(plots_child, "_draw", "plots", dump=True)
-    _wrap(plots_child, "_draw_in_two", "plots", dump=True)
-    try:
-        import ib2c.runtime.background_writer as writer
-    except ImportError:  # before the writing child
-        pass
-    else:
-        _wrap(writer, "write_following", "writer", dump=True)
     atexit.register(_dump)
     return cli.main(sys.argv[1:])
 
