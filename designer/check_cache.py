@@ -45,6 +45,10 @@ if TYPE_CHECKING:
     from ib2c.designer.resolve import BuildResult
 
 
+MOST_BUILDS = 200
+"""How many kept builds the cache holds at the most (the oldest go first)."""
+
+
 def cache_folder() -> Path:
     """The user's ib2c cache: `IB2C_CACHE`, else `XDG_CACHE_HOME/ib2c`, else `~/.cache/ib2c`."""
     root = os.environ.get("IB2C_CACHE")
@@ -140,8 +144,18 @@ class CheckCache:
             return None
 
     def keep_build(self, key: str, entry: bytes) -> None:
-        """Keep the build `key` (`pack_build`) of a network proved (quietly)."""
+        """Keep the build `key` (`pack_build`) of a network proved (quietly).
+
+        The folder keeps the `MOST_BUILDS` builds written last: every edit of the code or of
+        a network makes a new key, and an entry holds a whole IR.
+        """
         self._write(self._path(key, self.builds), entry)
+        try:
+            kept = sorted(self.builds.iterdir(), key=lambda path: path.stat().st_mtime_ns)
+            for stale in kept[:-MOST_BUILDS]:
+                stale.unlink(missing_ok=True)
+        except OSError:  # another run removed one meanwhile, or the folder cannot be read
+            pass
 
     def _path(self, key: str, folder: Path | None = None) -> Path:
         return (folder or self.folder) / hashlib.sha256(key.encode()).hexdigest()

@@ -224,3 +224,18 @@ def test_a_kept_build_reads_neither_the_language_nor_the_resolver_nor_z3(tmp_pat
     # Nor z3: the IR is kept as built, without what the proofs derived on it.
     assert runs == ["['ib2c.designer.language', 'ib2c.designer.resolve', 'ruamel.yaml', 'z3']",
                     "[]"]
+
+
+def test_the_cache_keeps_the_latest_builds_only(tmp_path, network, monkeypatch):
+    import ib2c.designer.check_cache as check_cache
+
+    monkeypatch.setattr(check_cache, "MOST_BUILDS", 3)
+    cache = CheckCache(tmp_path / "cache")
+    for k in range(5):  # five working folders: five builds
+        folder = tmp_path / f"w{k}"
+        folder.mkdir()
+        monkeypatch.chdir(folder)
+        check_network(network, cache=cache)
+    assert len(list((tmp_path / "cache.builds").iterdir())) == 3
+    entry = CheckCache(tmp_path / "cache").build_key(network, None, None, False, {})
+    assert CheckCache(tmp_path / "cache").built(entry) is not None  # the latest is kept
