@@ -26,7 +26,8 @@ build read and of the robot file, keyed by the build's arguments, the working fo
 code's fingerprint. `built` hands it back while every one of those files holds the same
 bytes and the network is still proved, so a run of an unchanged network neither parses its
 YAML nor imports the language's models and the resolver (a fifth of `ib2c sim`'s start-up).
-An entry that does not unpickle or does not match is a miss.
+An entry that does not unpickle or does not match is a miss. The cache is the user's own
+folder, trusted as the compiled controllers kept there are.
 """
 
 from __future__ import annotations
