@@ -238,3 +238,29 @@ def test_a_vector_input_needs_a_vector_reading_of_its_length(tmp_path):
     with pytest.raises(BindingError, match="`gyro` is a vector of 3, but reading `gyro`.* is "
                                            "a scalar"):
         Simulation(Interpreter(ir), backend, trace_columns=ir.trace_columns(), network=ir.name)
+
+
+def test_the_command_runs_its_loop_with_the_start_ups_objects_frozen(tmp_path):
+    # The collector's full passes in the loop skip what the start-up made (`gc.freeze`).
+    import subprocess
+    import sys
+
+    program = (
+        "import gc, sys\n"
+        "import ib2c.runtime.simulation as simulation\n"
+        "run = simulation.Simulation.run\n"
+        "def counted(self, *args, **kwargs):\n"
+        "    print(gc.get_freeze_count() > 1000)\n"
+        "    return run(self, *args, **kwargs)\n"
+        "import atexit\n"
+        "atexit.register(lambda: print(gc.get_freeze_count()))\n"
+        "simulation.Simulation.run = counted\n"
+        "from ib2c.cli.main import main\n"
+        "sys.exit(main(sys.argv[1:]))\n")
+    done = subprocess.run(
+        [sys.executable, "-c", program, "sim", "examples/05_flagship_explorer/network.yaml",
+         "--world", "examples/worlds/two_rooms.yaml", "--seconds", "0.5", "--no-plots",
+         "-o", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    # frozen in the loop, and collected as before once it is over
+    assert done.stdout.splitlines()[0] == "True" and done.stdout.splitlines()[-1] == "0"

@@ -22,6 +22,7 @@ Exit codes: 0 done, 1 network, robot, world or binding errors, no C++ compiler f
 
 from __future__ import annotations
 
+import gc
 import math
 import sys
 import time
@@ -379,11 +380,18 @@ def _simulate(args, feed: RunFeed, writer: BackgroundWriter, plots: BackgroundPl
         # The trace files are written and the plots drawn by children that follow the loop.
         feed.begin(directory=directory, description=description, robot=robot, world=world)
         started = True
+        # What the start-up made outlives the loop: the collector's full passes in the loop
+        # need not walk it (the loop's CPU 0.60-0.86 -> 0.55-0.82 s, four pairs); after it,
+        # collected as before (a caller that runs many commands in one process keeps none).
+        gc.freeze()
         began = time.perf_counter()
-        run_result = simulation.run(args.seconds, seed=args.seed, start=start, progress=bar,
-                                    stop_when_done=args.until_goals,
-                                    on_cycle=feed if session is None else _both(session, feed),
-                                    until_output=args.until)
+        try:
+            run_result = simulation.run(args.seconds, seed=args.seed, start=start,
+                                        progress=bar, stop_when_done=args.until_goals,
+                                        on_cycle=feed if session is None
+                                        else _both(session, feed), until_output=args.until)
+        finally:
+            gc.unfreeze()
         bar.finish()
         detail(f"{len(run_result.pose)} cycles in {time.perf_counter() - began:.2f} s of wall "
                f"time on {args.backend} with the {kind} controller")
