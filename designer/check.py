@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ib2c.designer.check_cache import CheckCache
+from ib2c.designer.check_cache import CheckCache, code_fingerprint
 from ib2c.designer.checks import CheckContext, run_checks
 from ib2c.designer.collection import fewer_collections
 from ib2c.designer.diagnostics import Diagnostic
@@ -59,7 +59,10 @@ def check_network(path: Path | str, shown: str | None = None,
     errors is kept there; so is its build, and a network whose files are unchanged since is
     not built again either (its result holds no documents: it has no error to show).
     """
-    build_key = cache.build_key(path, shown, robot, allow_outside, options) if cache else ""
+    # The code's fingerprint (a stat of every designer and library source) taken once.
+    fingerprint = code_fingerprint() if cache else ""
+    build_key = cache.build_key(path, shown, robot, allow_outside, options, fingerprint) \
+        if cache else ""
     kept = cache.built(build_key) if cache else None
     if kept is not None:
         ir, diagnostics = kept
@@ -71,7 +74,7 @@ def check_network(path: Path | str, shown: str | None = None,
         diagnostics = list(built.diagnostics)
         if built.ir is not None and cache:
             key = cache.key(built.ir, {name: document.sha256 for name, document
-                                       in built.documents.items()}, robot, options)
+                                       in built.documents.items()}, robot, options, fingerprint)
             # Taken before the rules run: they keep what they derive on the IR's objects.
             kept_build = cache.pack_build(build_key, built, key)
             proved = cache.proved(key)

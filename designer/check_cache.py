@@ -87,7 +87,7 @@ class CheckCache:
         self.builds = self.folder.with_name(f"{self.folder.name}.builds")
 
     def key(self, ir: NetworkIR, digests: Mapping[str, str], robot: Path | str | None,
-            options: dict) -> str:
+            options: dict, fingerprint: str | None = None) -> str:
         """What the checks of `ir` depend on, as text (see the module docstring).
 
         Args:
@@ -96,23 +96,23 @@ class CheckCache:
             robot: the robot file `robot.PATH` values were read from (the network's `robot:`
                 when None).
             options: the options the checks run with.
+            fingerprint: `code_fingerprint()`, if the caller took it already.
         """
         robot_path = robot if robot is not None else ir.robot
-        try:
-            robot_sha = (hashlib.sha256(Path(robot_path).read_bytes()).hexdigest()
-                         if robot_path is not None else "none")
-        except OSError:
-            robot_sha = "unreadable"
+        robot_sha = _digest(str(robot_path)) if robot_path is not None else "none"
         files = "\n".join(f"{name}:{digest}" for name, digest in sorted(digests.items()))
         return (f"{files}\nrobot:{robot_sha}\noptions:{sorted(options.items())!r}\n"
-                f"{code_fingerprint()}\n")
+                f"{fingerprint or code_fingerprint()}\n")
 
     def build_key(self, path: Path | str, shown: str | None, robot: Path | str | None,
-                  allow_outside: bool, options: dict) -> str:
-        """What a build with these arguments depends on besides the files it reads, as text."""
+                  allow_outside: bool, options: dict, fingerprint: str | None = None) -> str:
+        """What a build with these arguments depends on besides the files it reads, as text.
+
+        `fingerprint`: `code_fingerprint()`, if the caller took it already.
+        """
         return (f"build\nnetwork:{path}\nshown:{shown}\nfolder:{os.getcwd()}\nrobot:{robot}\n"
                 f"outside:{allow_outside}\noptions:{sorted(options.items())!r}\n"
-                f"{code_fingerprint()}\n")
+                f"{fingerprint or code_fingerprint()}\n")
 
     def built(self, key: str) -> tuple[NetworkIR, list[Diagnostic]] | None:
         """The IR and diagnostics kept for the build `key`, while nothing it read changed."""

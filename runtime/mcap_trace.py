@@ -41,10 +41,11 @@ from mcap.writer import CompressionType
 
 from ib2c.runtime import foxglove_messages as foxglove
 from ib2c.runtime import trace_schemas
-from ib2c.runtime.json_templates import RowTexts, Template, mark
+from ib2c.runtime.json_templates import mark
 from ib2c.runtime.maps import grid_message
 from ib2c.runtime.mcap_writer import Writer
-from ib2c.runtime.native_text import NativeRow, NativeTemplate, native_text
+from ib2c.runtime.native_text import native_text, row_texts
+from ib2c.runtime.native_text import template as native_text_template
 from ib2c.runtime.plans import plan_length
 from ib2c.runtime.run_description import RunDescription
 from ib2c.runtime.simulation import SimulationResult
@@ -114,11 +115,10 @@ class _PoseTemplates:
 
     def __init__(self, estimated: bool, compared: tuple[str, ...], library: Any) -> None:
         def template(record: dict) -> Any:
-            made = Template(record, _encode)
-            return made if library is None else NativeTemplate(library, made)
+            return native_text_template(record, _encode, library)
 
         time = foxglove.time_of(mark(1), mark(2))
-        self.row: Any = RowTexts(3) if library is None else NativeRow(library, 3)
+        self.row: Any = row_texts(library, 3)
         self.robot = template(foxglove.placed_in_frame(
             time, "world", mark(4), mark(5), foxglove.quaternion(mark(10), mark(11))))
         self.transform = template(foxglove.transform_of(
@@ -189,19 +189,17 @@ class _Channels:
         # Values 0 and 1 are the cycle and its time, then the row's: inputs, trace, readings.
         row = [mark(2 + k) for k in range(len(layout.columns))]
         head = {"cycle": mark(0), "time": mark(1)}
-        templates = [
-            Template({**head, **_grouped(layout.inputs, [
-                mark(2 + k) for k in range(len(layout.input_columns))])}, _encode),
-            Template({**head, **_grouped(layout.outputs, row)}, _encode),
-            Template({**head, **_behaviours(layout, row)}, _encode),
-            Template({**head, **{name: mark(2 + k) for k, name in enumerate(result.readings)}},
-                     _encode)]
         # The numbers' text made by compiled code where it can be built (`native_text`).
-        library = native_text()
-        self.inputs, self.outputs, self.behaviours, self.readings = templates if library is None \
-            else [NativeTemplate(library, template) for template in templates]
+        self.library = library = native_text()
+        self.inputs, self.outputs, self.behaviours, self.readings = [
+            native_text_template(record, _encode, library) for record in (
+                {**head, **_grouped(layout.inputs, [
+                    mark(2 + k) for k in range(len(layout.input_columns))])},
+                {**head, **_grouped(layout.outputs, row)},
+                {**head, **_behaviours(layout, row)},
+                {**head, **{name: mark(2 + k) for k, name in enumerate(result.readings)}})]
         # The texts of the cycle being written: its trace row, input row, readings.
-        self.rows = [RowTexts() if library is None else NativeRow(library) for _ in range(3)]
+        self.rows = [row_texts(library) for _ in range(3)]
         self.robot = self.channel("/ib2c/robot", foxglove.POSE_IN_FRAME)
         self.transform = self.channel("/ib2c/tf", foxglove.FRAME_TRANSFORM)
         self.estimate = self.channel("/ib2c/estimate", foxglove.POSE_IN_FRAME) \
@@ -210,7 +208,7 @@ class _Channels:
                          for name in result.compared}
         self.poses = _PoseTemplates(self.estimate is not None, tuple(result.compared), library)
         self.scan_templates: dict[tuple[str, int], Any] = {}  # by sensor and beam count
-        self.scan_row: Any = RowTexts(2) if library is None else NativeRow(library, 2)
+        self.scan_row: Any = row_texts(library, 2)
 
     def channel(self, topic: str, schema: dict) -> int:
         """The channel of `topic`, registered with `schema` (named by its title) the first time."""
@@ -260,13 +258,10 @@ class _Channels:
         key = (sensor, len(ranges))
         template = self.scan_templates.get(key)
         if template is None:
-            made = Template(foxglove.scan_of(foxglove.time_of(mark(0), mark(1)), sensor,
-                                             mark(2), mark(3),
-                                             [mark(4 + k) for k in range(len(ranges))]),
-                            _encode)
-            library = native_text()
-            template = self.scan_templates[key] = made if library is None \
-                else NativeTemplate(library, made)
+            template = self.scan_templates[key] = native_text_template(
+                foxglove.scan_of(foxglove.time_of(mark(0), mark(1)), sensor, mark(2), mark(3),
+                                 [mark(4 + k) for k in range(len(ranges))]),
+                _encode, self.library)
         self.scan_row.take((*foxglove.seconds(stamp), first - middle, last - middle),
                            ranges.tolist() if hasattr(ranges, "tolist") else ranges)
         self.writer.add_message(self.channel(f"/ib2c/scan/{sensor}", foxglove.LASER_SCAN),
@@ -325,6 +320,7 @@ def _write_cycle(channels: _Channels, result: SimulationResult, index: int, cycl
     estimates = [] if estimate is None else [result.estimates[index] if estimated else _MISSING]
     compared = [rows[index] if index < len(rows) else _MISSING
                 for rows in result.compared.values()]
+    complete = all(pose is not _MISSING for pose in compared)  # every estimator compared has one
     values = [time, x, y, heading, vx, vy, omega, *_half_turn(heading)]
     for pose_x, pose_y, pose_theta in (*estimates, *compared):
         values += (pose_x, pose_y, pose_theta, *_half_turn(pose_theta))
@@ -347,8 +343,7 @@ def _write_cycle(channels: _Channels, result: SimulationResult, index: int, cycl
                     channels.transform)
     messages += (channels.inputs.fill_row(inputs), channels.outputs.fill_row(trace),
                  channels.behaviours.fill_row(trace), channels.readings.fill_row(readings),
-                 poses.pose[estimated].fill_row(poses.row)
-                 if all(index < len(rows) for rows in result.compared.values())
+                 poses.pose[estimated].fill_row(poses.row) if complete
                  # an estimator compared that has no pose this cycle: a record without it
                  else _encode(_pose_record(result, index, cycle, estimated)).encode(),
                  poses.robot.fill_row(poses.row), poses.transform.fill_row(poses.row))

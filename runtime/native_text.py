@@ -18,10 +18,10 @@ from __future__ import annotations
 import ctypes
 import functools
 import struct
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from ib2c.runtime import native_library
-from ib2c.runtime.json_templates import Template
+from ib2c.runtime.json_templates import RowTexts, Template
 
 
 @functools.cache
@@ -131,3 +131,15 @@ class NativeTemplate:
         length = self.fill_kernel(*self.arguments, row.text_address,
                                   row.starts_address, self.out_address)
         return ctypes.string_at(self.out_address, length)
+
+
+def row_texts(library: ctypes.CDLL | None, integers: int = 1) -> RowTexts | NativeRow:
+    """A row's texts made by `library` (`native_text()`), or in Python when it is None."""
+    return RowTexts(integers) if library is None else NativeRow(library, integers)
+
+
+def template(record: dict, encode: Callable[[dict], str], library: ctypes.CDLL | None
+             ) -> Template | NativeTemplate:
+    """The `Template` of `record`, filled in by `library` (`native_text()`) unless None."""
+    made = Template(record, encode)
+    return made if library is None else NativeTemplate(library, made)

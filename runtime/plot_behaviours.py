@@ -272,9 +272,10 @@ def behaviours_figure(result: SimulationResult, rows: tuple[int, int] | None = N
     # Every panel spans the run's time as autoscaling spans it; only the lowest panel of each
     # column has the time's ticks and labels: above it the time marks' lines stand for them,
     # and no panel pays for tick artists nobody reads.
-    span = duration if duration > 0 else 1.0
+    span = float(times[-1] - times[0]) if len(times) else 0.0
     margin = plt.rcParams["axes.xmargin"] * span
-    limits = (float(times[0]) - margin, float(times[-1]) + margin) if len(times) else None
+    # A run of one cycle has no span: each panel autoscales it alike.
+    limits = (float(times[0]) - margin, float(times[-1]) + margin) if span > 0 else None
     for k in range(first * cols, min(last * cols, len(drawn))):
         panel = drawn[k]
         axes = figure.add_subplot(spec[k // cols, k % cols])

@@ -381,7 +381,7 @@ def _simulate(args, feed: RunFeed, writer: BackgroundWriter, plots: BackgroundPl
         feed.begin(directory=directory, description=description, robot=robot, world=world)
         started = True
         # What the start-up made outlives the loop: the collector's full passes in the loop
-        # need not walk it (the loop's CPU 0.60-0.86 -> 0.55-0.82 s, four pairs); after it,
+        # need not walk it (the loop's CPU 0.60-0.91 -> 0.55-0.82 s, nine pairs); after it,
         # collected as before (a caller that runs many commands in one process keeps none).
         gc.freeze()
         began = time.perf_counter()
