@@ -75,9 +75,11 @@ demo: setup
 	@echo "demo: results in $(DEMO_OUT)/ (trajectory.png, behaviours.png, graph.svg, trace.mcap)"
 	@echo "      and $(EXPLORER_OUT)/ (map_occupancy.png, trajectory.png, trace.mcap)"
 
+# Every benchmark; those with speed targets end with a table of them, met or not in this run.
 bench: setup
-	$(BIN)/python -m bench.bench_cycle
+	$(BIN)/python -m bench.bench_cycle --sizes 10 100 200 1000 2000
 	$(BIN)/python -m bench.bench_check
+	$(BIN)/python -m bench.bench_sim
 	$(BIN)/python -m bench.bench_occupancy
 	$(BIN)/python -m bench.bench_icp
 	$(BIN)/python -m bench.bench_fastslam

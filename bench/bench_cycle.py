@@ -30,6 +30,7 @@ import time
 from pathlib import Path
 
 from bench.hand_written import hand_written_program
+from bench.targets import Target, table
 from ib2c.codegen.cpp_target import cpp_model
 from ib2c.codegen.writer import generate
 from ib2c.designer.execution.interpreter import Interpreter
@@ -436,9 +437,43 @@ def main(argv: list[str] | None = None) -> int:
                         help="sizes also built with cmake --build -j2 (default: 1000 and up), "
                              "e.g. --sizes 500 1000 2000 --cmake-sizes 500 1000 2000")
     args = parser.parse_args(argv)
-    print(report(run(args.sizes, args.cycles, args.profiles, args.inputs, args.cpp_only,
-                     None if args.cmake_sizes is None else tuple(args.cmake_sizes))))
+    results = run(args.sizes, args.cycles, args.profiles, args.inputs, args.cpp_only,
+                  None if args.cmake_sizes is None else tuple(args.cmake_sizes))
+    print(report(results))
+    print("\n" + table(targets(results)))
     return 0
+
+
+HAND_WRITTEN_TARGET = 1.25
+"""The most times the hand-written cycle's time the generated C++ may take (100 and 1000
+behaviours, every profile and input trace)."""
+LEAF_TARGET = 40.0
+"""The least times faster than a bare py_trees leaf per node the generated Python must be."""
+COMPILE_TARGET = 10.0
+"""The most seconds `cmake --build -j2` of 2000 behaviours may take."""
+
+
+def targets(results: list[dict]) -> list[Target]:
+    """The targets the rows of `results` measure, in the order of the rows."""
+    found = []
+    for r in results:
+        where = f"{r['profile']} {r['size']}, {r['inputs']}"
+        if r["size"] in (100, 1000) and r.get("cpp") and r.get("hand"):
+            found.append(Target(f"generated C++ : hand-written cycle, {where}",
+                                r["cpp"] / r["hand"], HAND_WRITTEN_TARGET, "×"))
+        if r["inputs"] != "smooth":
+            continue
+        if r.get("leaf") and r.get("python"):
+            found.append(Target(f"generated Python : bare py_trees leaf per node, {where}",
+                                r["leaf"] / r["python"], LEAF_TARGET, "× faster",
+                                at_least=True))
+        if r.get("vectorised") and r.get("python"):
+            found.append(Target(f"vectorise : scalar generated Python, {where}",
+                                r["vectorised"] / r["python"], 1.0, "×"))
+        if r["size"] == 2000 and "cmake" in r:
+            found.append(Target(f"`cmake --build -j2`, {r['profile']} 2000 (wall)",
+                                r["cmake"], COMPILE_TARGET, "s"))
+    return found
 
 
 if __name__ == "__main__":

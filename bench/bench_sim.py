@@ -59,6 +59,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from bench.targets import Target, table
 from ib2c.cli.sim_command import _estimate, pose_modules
 from ib2c.designer.execution.monitors import Monitor
 from ib2c.designer.resolve import build
@@ -70,6 +71,11 @@ from ib2c.runtime.simulation import Simulation, SimulationResult
 from ib2c.runtime.world_description import load_world
 
 ROOT = Path(__file__).resolve().parent.parent
+LOOP_TARGETS = {"pymunk": 150.0, "pybullet": 40.0}
+"""Backend → the least × real time the flagship's control loop must run at, with the default
+controller (the fastest available: compiled C++ where a compiler is)."""
+COMMAND_TARGET = 60.0
+"""The least × real time the whole `ib2c sim` command with plots must run at."""
 NETWORK = ROOT / "examples" / "05_flagship_explorer" / "network.yaml"
 WORLD = ROOT / "examples" / "worlds" / "two_rooms.yaml"
 
@@ -280,6 +286,16 @@ def _measure(args, baseline: Path | None, current: Path | None) -> int:
                   f"{simulated[name] / best[name]:.1f} | {best_cpu[name]:.4g} | "
                   f"{simulated[name] / best_cpu[name]:.1f} |")
     print(f"\nload average during the passes: {min(loads):.1f}–{max(loads):.1f}")
+    default = controllers[-1]  # what `ib2c sim` runs without --controller
+    targets = [Target(f"control loop on {backend} ({labels[default].strip(', ') or default}, "
+                      "wall)", simulated[name] / best[name], LOOP_TARGETS[backend],
+                      "× real time", at_least=True)
+               for backend in args.backends if backend in LOOP_TARGETS
+               for name in [f"loop {backend}{labels[default]}"] if name in best]
+    targets.append(Target("whole `ib2c sim` with plots (wall)",
+                          simulated["command"] / best["command"], COMMAND_TARGET,
+                          "× real time", at_least=True))
+    print("\n" + table(targets))
     if baseline is not None:  # the passes ran the two in turn: their ratios pass by pass
         print()
         for name in commands:
