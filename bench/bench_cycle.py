@@ -276,14 +276,21 @@ def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
             nanoseconds, total = output.stdout.split()
             result[key] = min(result[key], float(nanoseconds) * 1e-9)
             result[f"{key}_sum"] = float(total)  # the first output summed over all cycles
-    if cmake and shutil.which("cmake"):
-        build_dir = folder / "build"
-        subprocess.run(["cmake", "-S", str(folder), "-B", str(build_dir),
-                        "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"],
-                       check=True, capture_output=True)
-        result["cmake"], result["cmake_cpu"] = _timed(["cmake", "--build", str(build_dir),
-                                                       "-j2"])
+    if cmake:
+        result |= _cmake_build(folder)
     return result
+
+
+def _cmake_build(folder: Path) -> dict:
+    """Wall and CPU seconds of `cmake --build -j2` of the generated folder (none without cmake)."""
+    if not shutil.which("cmake"):
+        return {}
+    build_dir = folder / "build"
+    subprocess.run(["cmake", "-S", str(folder), "-B", str(build_dir),
+                    "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"],
+                   check=True, capture_output=True)
+    wall, cpu = _timed(["cmake", "--build", str(build_dir), "-j2"])
+    return {"cmake": wall, "cmake_cpu": cpu}
 
 
 def _floor_program(folder: Path) -> Path | None:
@@ -314,10 +321,12 @@ def _load(path: Path):
 
 
 def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str],
-        cpp_only: bool = False, cmake_sizes: tuple[int, ...] | None = None) -> list[dict]:
+        cpp_only: bool = False, cmake_sizes: tuple[int, ...] | None = None,
+        compile_only: bool = False) -> list[dict]:
     """Measure every contender for every profile, size and input trace.
 
-    `cpp_only` leaves out the Python contenders and py_trees; `cmake_sizes` are the sizes
+    `cpp_only` leaves out the Python contenders and py_trees; `compile_only` only builds the
+    generated C++ with `cmake --build -j2` (no contender runs); `cmake_sizes` are the sizes
     whose generated folder is also built with `cmake --build -j2` (default: 1000 and up).
     """
     results = []
@@ -329,6 +338,13 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str],
                 ir = build(write_network(folder, size, seed=1, profile=profile)).ir
                 assert ir is not None
                 nodes = len(ir.behaviours)
+                if compile_only:  # the compile target alone: generated, built with cmake
+                    generate(ir, "cpp", folder / "cpp")
+                    results.append({"profile": profile, "size": size, "nodes": nodes,
+                                    "inputs": "-", "py_trees": None, "leaf": None,
+                                    "vectorised": None, "floor": None}
+                                   | _cmake_build(folder / "cpp"))
+                    continue
                 python_cycles = max(30, cycles // max(1, size // 10))
                 module = None if cpp_only else _load(generate(ir, "python",
                                                               folder / "python")[0])
@@ -433,12 +449,15 @@ def main(argv: list[str] | None = None) -> int:
                              "judged on it) and independent uniform draws (random)")
     parser.add_argument("--cpp-only", action="store_true",
                         help="time only the generated and the hand-written C++")
+    parser.add_argument("--compile-only", action="store_true",
+                        help="only build the generated C++ with cmake --build -j2 and time it")
     parser.add_argument("--cmake-sizes", type=int, nargs="*", default=None,
                         help="sizes also built with cmake --build -j2 (default: 1000 and up), "
                              "e.g. --sizes 500 1000 2000 --cmake-sizes 500 1000 2000")
     args = parser.parse_args(argv)
     results = run(args.sizes, args.cycles, args.profiles, args.inputs, args.cpp_only,
-                  None if args.cmake_sizes is None else tuple(args.cmake_sizes))
+                  None if args.cmake_sizes is None else tuple(args.cmake_sizes),
+                  args.compile_only)
     print(report(results))
     print("\n" + table(targets(results)))
     return 0
@@ -461,6 +480,9 @@ def targets(results: list[dict]) -> list[Target]:
         if r["size"] in (100, 1000) and r.get("cpp") and r.get("hand"):
             found.append(Target(f"generated C++ : hand-written cycle, {where}",
                                 r["cpp"] / r["hand"], HAND_WRITTEN_TARGET, "×"))
+        if r["size"] == 2000 and "cmake" in r:
+            found.append(Target(f"`cmake --build -j2`, {r['profile']} 2000 (wall)",
+                                r["cmake"], COMPILE_TARGET, "s"))
         if r["inputs"] != "smooth":
             continue
         if r.get("leaf") and r.get("python"):
@@ -470,9 +492,6 @@ def targets(results: list[dict]) -> list[Target]:
         if r.get("vectorised") and r.get("python"):
             found.append(Target(f"vectorise : scalar generated Python, {where}",
                                 r["vectorised"] / r["python"], 1.0, "×"))
-        if r["size"] == 2000 and "cmake" in r:
-            found.append(Target(f"`cmake --build -j2`, {r['profile']} 2000 (wall)",
-                                r["cmake"], COMPILE_TARGET, "s"))
     return found
 
 

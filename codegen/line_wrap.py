@@ -13,6 +13,7 @@ is wrapped where it is made).
 
 from __future__ import annotations
 
+import re
 import textwrap
 
 LIMIT = 100
@@ -20,6 +21,15 @@ LIMIT = 100
 
 _OPERATORS = (" + ", " - ", " * ", " / ", " && ", " || ", " and ", " or ", " if ", " else ",
               " ? ", " : ", " < ", " > ", " <= ", " >= ", " == ", " != ")
+_WORD = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
+_WORDS = re.compile(r"[A-Za-z0-9_.]+")
+_LITERAL = {'"': re.compile(r'[^"\\]+'), "'": re.compile(r"[^'\\]+")}
+"""The characters of a literal up to its closing quote or next escape."""
+_SCANNED = {"cpp": ('"', "'", "//"), "python": ('"', "'", "#")}
+"""What makes a bracket on a line not count (inside a literal or a comment)."""
+_WINDOW = LIMIT + 2 + max(map(len, _OPERATORS))
+"""Columns `_scan` reads for the break places of one piece: every place lies within LIMIT,
+and the longest token it tests there (an operator) reaches this far."""
 
 
 def wrap_code(text: str, language: str) -> str:
@@ -47,8 +57,19 @@ def wrap_code(text: str, language: str) -> str:
             lines += _broken(line, language, depth)
         else:
             lines.append(line)
-        depth = _scan(line, language, depth).depth
+        depth = _depth_after(line, language, depth)
     return "\n".join(lines)
+
+
+def _depth_after(line: str, language: str, depth: int) -> int:
+    """The bracket depth after `line`, from `depth` before it.
+
+    Without quotes and comment markers every bracket counts, which `str.count` tells without
+    `_scan`'s walk through the characters (most generated lines).
+    """
+    if any(mark in line for mark in _SCANNED[language]):
+        return _scan(line, language, depth).depth
+    return depth + sum(map(line.count, "([{")) - sum(map(line.count, ")]}"))
 
 
 def _triple_quote(line: str) -> str:
@@ -83,6 +104,7 @@ class _Scan:
 def _scan(line: str, language: str, depth: int, indent: int = 0) -> _Scan:
     found = _Scan()
     quote, k, escaped = "", 0, 0
+    splitting = language == "cpp"
     while k < len(line):
         c = line[k]
         if quote:
@@ -92,10 +114,17 @@ def _scan(line: str, language: str, depth: int, indent: int = 0) -> _Scan:
                 continue
             if c == quote:
                 quote = ""
-            elif (quote == '"' and language == "cpp" and k >= escaped
-                  and indent + 8 < k < LIMIT - 1):
-                found.splits.append((k, depth))
-            k += 1
+                k += 1
+                continue
+            # The literal's plain characters at once; in a C++ string each is a split place.
+            end = _LITERAL[quote].match(line, k).end()  # type: ignore[union-attr]
+            if quote == '"' and splitting:
+                found.splits += [(place, depth) for place in
+                                 range(max(k, escaped, indent + 9), min(end, LIMIT - 1))]
+            k = end
+            continue
+        if c in _WORD:  # a name or a number: nothing breaks inside it
+            k = _WORDS.match(line, k).end()  # type: ignore[union-attr]
             continue
         if c in "\"'":
             quote = c
@@ -138,21 +167,29 @@ def _broken(line: str, language: str, depth: int) -> list[str]:
         at = scan.assignment
         line = f"{margin}({line[len(margin):at]}) = ({line[at + 3:]})"
     indent = margin + "    "
-    pieces, rest = [], line
-    while len(rest) > LIMIT:
-        scan = _scan(rest, language, depth, len(indent))
+    # What is left to break is `prefix + line[start:]`, never built: a line of a million
+    # characters (a table of thousands of entries) was copied, and scanned from its start,
+    # once per piece. A piece ends within LIMIT columns, so only that many are scanned.
+    pieces, prefix, start = [], "", 0
+    while len(prefix) + len(line) - start > LIMIT:
+        head = prefix + line[start:start + _WINDOW - len(prefix)]
+        scan = _scan(head, language, depth, len(indent))
         good = [(place, at) for place, at in scan.places if place > len(indent) + 8]
         if good:
             place, depth = good[-1]
-            pieces.append(rest[:place].rstrip())
-            rest = indent + rest[place:].lstrip()
+            pieces.append(head[:place].rstrip())
+            start += place - len(prefix)
+            while start < len(line) and line[start].isspace():
+                start += 1
+            prefix = indent
         elif scan.splits:  # the head closes the literal, the tail opens the next one
             place, depth = scan.splits[-1]
-            pieces.append(rest[:place] + '"')
-            rest = indent + '"' + rest[place:]
+            pieces.append(head[:place] + '"')
+            start += place - len(prefix)
+            prefix = indent + '"'
         else:
             break
-    return [*pieces, rest]
+    return [*pieces, prefix + line[start:]]
 
 
 def _statements(line: str, language: str, margin: str, ends: list[int], colon: int
