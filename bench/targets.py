@@ -46,7 +46,7 @@ class Target:
 
 
 def _figure(value: float, unit: str) -> str:
-    return "n/a" if math.isnan(value) else f"{value:.3g} {unit}"
+    return "n/a" if math.isnan(value) else f"{value:.4g} {unit}"
 
 
 def table(targets: Iterable[Target]) -> str:

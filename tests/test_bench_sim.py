@@ -16,14 +16,23 @@ def test_bench_sim_reports_every_contender() -> None:
                              "--passes", "1", "--backends", "pymunk"],
                             cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
+    contenders, targets = result.stdout.split("| target |")
     rows = {fields[0]: fields[1:] for fields in (
-        [f.strip() for f in line.strip("|").split("|")] for line in result.stdout.splitlines()
+        [f.strip() for f in line.strip("|").split("|")] for line in contenders.splitlines()
         if line.startswith("| ") and not line.startswith("| contender"))}
     expected = {"bare pymunk", "loop pymunk", "loop pymunk, generated Python", "command",
                 "command, no plots", "start-up and check"}
     if compiler() is not None:
         expected.add("loop pymunk, compiled C++")
     assert set(rows) == expected
+    # The targets judged: the loop with the default controller, the whole command.
+    judged = {fields[0]: fields[1:] for fields in (
+        [f.strip() for f in line.strip("|").split("|")] for line in targets.splitlines()[2:]
+        if line.startswith("| "))}
+    default = "compiled C++" if compiler() is not None else "generated Python"
+    assert set(judged) == {f"control loop on pymunk ({default}, wall)",
+                           "whole `ib2c sim` with plots (wall)"}
+    assert all(verdict in ("met", "not met") for *_, verdict in judged.values())
     for name, (simulated, wall, speed, cpu, cpu_speed) in rows.items():
         assert float(simulated) == 2.0, name
         for time, factor in ((wall, speed), (cpu, cpu_speed)):
