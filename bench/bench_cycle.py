@@ -254,7 +254,9 @@ def _cpp(ir, folder: Path, rows: list[list[float]], cycles: int, cmake: bool,
     exe, hand = folder / "bench", folder / "hand_written"
     result = {}
     if compile_again or not exe.exists():
+        start = time.perf_counter()
         generate(ir, "cpp", folder)
+        result["generate_cpp"] = time.perf_counter() - start
         model = cpp_model(ir, ())
         main = (_BENCH_MAIN.replace("NETWORK", ir.name).replace("NS", model.namespace)
                 .replace("OUTPUT", model.outputs[0].ident))
@@ -339,15 +341,19 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str],
                 assert ir is not None
                 nodes = len(ir.behaviours)
                 if compile_only:  # the compile target alone: generated, built with cmake
+                    start = time.perf_counter()
                     generate(ir, "cpp", folder / "cpp")
                     results.append({"profile": profile, "size": size, "nodes": nodes,
                                     "inputs": "-", "py_trees": None, "leaf": None,
-                                    "vectorised": None, "floor": None}
+                                    "vectorised": None, "floor": None,
+                                    "generate_cpp": time.perf_counter() - start}
                                    | _cmake_build(folder / "cpp"))
                     continue
                 python_cycles = max(30, cycles // max(1, size // 10))
-                module = None if cpp_only else _load(generate(ir, "python",
-                                                              folder / "python")[0])
+                start = time.perf_counter()
+                written = None if cpp_only else generate(ir, "python", folder / "python")[0]
+                generated_python = time.perf_counter() - start
+                module = None if written is None else _load(written)
                 vectorised = (_load(generate(ir, "python", folder / "vectorised",
                                              vectorise=True)[0])
                               if size >= VECTORISE_FROM and not cpp_only else None)
@@ -357,6 +363,8 @@ def run(sizes: list[int], cycles: int, profiles: list[str], traces: list[str],
                     result = {"profile": profile, "size": size, "nodes": nodes,
                               "inputs": trace, "py_trees": None, "leaf": None,
                               "vectorised": None}
+                    if k == 0 and module is not None:
+                        result["generate_python"] = generated_python
                     if module is not None:
                         result |= _time_python({"interpreter": Interpreter(ir).step_values,
                                                 "python": module.Controller().step_values,
@@ -459,8 +467,23 @@ def main(argv: list[str] | None = None) -> int:
                   None if args.cmake_sizes is None else tuple(args.cmake_sizes),
                   args.compile_only)
     print(report(results))
+    print("\n" + generation(results))
     print("\n" + table(targets(results)))
     return 0
+
+
+def generation(results: list[dict]) -> str:
+    """A table of `ib2c generate`'s wall seconds per network, and per 1000 behaviours."""
+    lines = ["| profile | behaviours | generate C++ s | per 1000 | generate Python s | per 1000 |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for r in results:
+        if "generate_cpp" not in r:
+            continue
+        thousands = r["nodes"] / 1000
+        cells = [f"{r[key]:.3f} | {r[key] / thousands:.3f}" if key in r else "n/a | n/a"
+                 for key in ("generate_cpp", "generate_python")]
+        lines.append(f"| {r['profile']} | {r['nodes']} | {cells[0]} | {cells[1]} |")
+    return "\n".join(lines)
 
 
 HAND_WRITTEN_TARGET = 1.25

@@ -27,6 +27,10 @@ def test_bench_cycle_reports_a_row_per_size() -> None:
     numbers = [float(f) for f in fields[3:16]]
     assert all(value > 0 for value in numbers), rows[0]
     assert fields[16].endswith("s")
+    # ib2c generate's seconds for the network, both languages, and per 1000 behaviours.
+    generated = [line for line in result.stdout.splitlines() if line.startswith("| typical |")]
+    assert len(generated) == 1
+    assert all(float(f) > 0 for f in generated[0].strip("|").split("|")[2:])
 
 
 @pytest.mark.skipif(not have_compiler(), reason="no C++ compiler")
