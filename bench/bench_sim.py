@@ -287,11 +287,14 @@ def _measure(args, baseline: Path | None, current: Path | None) -> int:
                   f"{simulated[name] / best_cpu[name]:.1f} |")
     print(f"\nload average during the passes: {min(loads):.1f}–{max(loads):.1f}")
     default = controllers[-1]  # what `ib2c sim` runs without --controller
-    targets = [Target(f"control loop on {backend} ({labels[default].strip(', ') or default}, "
-                      "wall)", simulated[name] / best[name], LOOP_TARGETS[backend],
-                      "× real time", at_least=True)
-               for backend in args.backends if backend in LOOP_TARGETS
-               for name in [f"loop {backend}{labels[default]}"] if name in best]
+    shown = labels[default].removeprefix(", ") or default
+    targets = []
+    for backend in args.backends:
+        name = f"loop {backend}{labels[default]}"
+        if backend in LOOP_TARGETS and name in best:
+            targets.append(Target(f"control loop on {backend} ({shown}, wall)",
+                                  simulated[name] / best[name], LOOP_TARGETS[backend],
+                                  "× real time", at_least=True))
     targets.append(Target("whole `ib2c sim` with plots (wall)",
                           simulated["command"] / best["command"], COMMAND_TARGET,
                           "× real time", at_least=True))
