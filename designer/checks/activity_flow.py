@@ -40,6 +40,7 @@ from ib2c.designer.activity_ranges import MetaRanges, local_activity, resting_ac
 from ib2c.designer.activity_witness import active_point
 from ib2c.designer.collection import no_collections
 from ib2c.designer.diagnostics import Counterexample, Diagnostic, Severity
+from ib2c.designer.forking import ForkedCall
 from ib2c.designer.ir import (
     ExpressionBehaviour,
     FusionBehaviour,
@@ -79,6 +80,12 @@ the check; `query`, a fresh context per query, so that a query's verdict does no
 the queries asked before it (z3 numbers terms in creation order, and the terms of earlier
 queries stay in a shared context). A context per query costs about 0.7 ms each, and at the
 edge of the resource limit it decides other queries (bench/README.md, "Check time")."""
+FLOW_SHARDS = 2
+"""How many parts the impossibility questions are decided in (option `flow_shards`; 1: one
+pass): the second part in a forked child on the second core (`_dead`)."""
+SHARD_BEHAVIOURS = 1000
+"""Networks of fewer behaviours are decided in one pass: their questions take a second or
+less, about what the second part's own preparation costs."""
 
 
 def check(context) -> Iterator[Diagnostic]:
@@ -98,7 +105,8 @@ def check(context) -> Iterator[Diagnostic]:
         prover = _Prover(ir, int(context.options.get("flow_rlimit", FLOW_RLIMIT)),
                          int(context.options.get("flow_cone", CONE_FACTS)),
                          context.options.get("flow_contexts", FLOW_CONTEXTS) == "query")
-        found = [*_dead(ir, seen if seen is not None else samples.seen(), prover),
+        found = [*_dead(ir, seen if seen is not None else samples.seen(), prover,
+                        int(context.options.get("flow_shards", FLOW_SHARDS))),
                  *_outputs(ir, prover)]
     yield from found
 
@@ -160,16 +168,23 @@ class _Prover:
     """
 
     def __init__(self, ir: NetworkIR, rlimit: int, cone_facts: int,
-                 fresh_contexts: bool = False) -> None:
+                 fresh_contexts: bool = False, ranges: MetaRanges | None = None) -> None:
         self.ir = ir
         self.rlimit = rlimit
         self.cone_facts = cone_facts
         self.fresh_contexts = fresh_contexts
         self.model = NetworkModel(ir)
-        self.ranges = MetaRanges(ir)
+        self.ranges = ranges if ranges is not None else MetaRanges(ir)
         self._strategy: tuple[z3.Context, z3.Tactic] | None = None
         self._enclosures: dict[str, list[z3.BoolRef]] = {}
         self._answers: dict[tuple, bool | None] = {}
+
+    def alike(self) -> _Prover:
+        """A prover with the same limits and enclosures and no terms, answers or history.
+
+        Its terms are made in the default context of the moment.
+        """
+        return _Prover(self.ir, self.rlimit, self.cone_facts, self.fresh_contexts, self.ranges)
 
     def check(self, facts: list[z3.BoolRef], share: float = 1) -> tuple[z3.CheckSatResult,
                                                                          z3.Solver]:
@@ -312,76 +327,163 @@ def _silent(ref: Ref, silent: set[str]) -> bool:
     return ref.port == "activity" and not ref.delay and ref.node in silent
 
 
-def _dead(ir: NetworkIR, seen: Seen, prover: _Prover) -> Iterator[Diagnostic]:
-    ranges = prover.ranges
-    # Behaviours whose activity is proved always 0: what reads it needs no query to see 0.
+def _dead(ir: NetworkIR, seen: Seen, prover: _Prover, shards: int) -> list[Diagnostic]:
+    """W402, W403 and W409 of every behaviour never seen active, in the network's order.
+
+    With `shards` of 2 on a network of `SHARD_BEHAVIOURS` or more, the later part of the
+    behaviours asked about (`_halves`) is decided in a prover of its own, in a fresh context,
+    by a forked child while this process decides the earlier part (both in this process where
+    no child may be forked: the same verdicts). That part does not see the earlier part's
+    proofs; where one of them gives a verdict without a query (`_shortcut`), the behaviour is
+    decided again here, after the earlier part, as a single pass would have.
+    """
+    asked = [node for node in ir.behaviours if node.name not in seen.active]
     silent: set[str] = set()
-    for node in ir.behaviours:
-        if node.name in seen.active:
-            continue
-        undecided = []
-        activation_undecided = False
-        idle = prover.locally_idle(node)
-        if idle:
+    if shards < 2 or len(ir.behaviours) < SHARD_BEHAVIOURS or len(asked) < 2:
+        return [d for node in asked for d in _verdict(node, ir, seen, prover, silent)]
+    first, second = _halves(asked)
+    child = ForkedCall.start(partial(_shard, ir, second, seen, prover))
+    # Without a child the second part runs first, from the state a child would start from.
+    answer = _shard(ir, second, seen, prover) if child is None else None
+    try:
+        found = {node.name: _verdict(node, ir, seen, prover, silent) for node in first}
+        if child is not None:
+            answer = child.answer()
+    finally:
+        if child is not None:
+            child.close()
+    if not _answers_for(answer, second):
+        answer = _shard(ir, second, seen, prover)
+    assert isinstance(answer, dict)
+    for node in second:
+        diagnostics, proved_silent = answer[node.name]
+        if not proved_silent and _shortcut(node, seen, prover, silent):
+            diagnostics = _verdict(node, ir, seen, prover, silent)
+        elif proved_silent:
             silent.add(node.name)
-            yield _warning(node.activity.pos, "W402", f"`{node.name}` can never be active: its "
-                           "activity is 0 over every input in range",
-                           hint="check its activity and rating expressions")
-            continue
-        if idle is None:
-            undecided.append("whether its activity is 0 over every input in range")
-        if node.name not in seen.activated:
-            source = node.stimulation
-            never = ranges.signal(source).hi <= 0 or _silent(source, silent) or \
-                prover.impossible(partial(_positive, source), ("positive", source.key,
-                                                               source.delay))
-            if never:
-                if _follows_iota(node, ir):
-                    silent.add(node.name)
-                yield _warning(node.stimulation.pos, "W402", f"`{node.name}` is never "
-                               f"stimulated (`{node.stimulation.text}` is always 0), so it is "
-                               "never active")
-                continue
-            if never is None:
-                undecided.append("whether it is ever stimulated")
-            # A source already proved always fully active blocks ι = s · (1 − max inhibition)
-            # with no query, when s is never negative.
-            blocked = ranges.iota(node.name).hi <= 0 or ranges.signal(source).lo >= 0 and any(
-                prover.proved(("below full", r.key, r.delay)) for r in node.inhibition) \
-                or prover.impossible(partial(_activated, node))
-            if blocked:
-                if _follows_iota(node, ir):
-                    silent.add(node.name)
-                # Only the first source always fully active is named: asking of the others
-                # would only cost queries.
-                blocker = next((r.text for r in node.inhibition
-                                if ranges.signal(r).lo >= 1
-                                or prover.impossible(partial(_below_full, r),
-                                                     ("below full", r.key, r.delay))), None)
-                by = f" by `{blocker}`, which is always fully active" if blocker else ""
-                yield _warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
-                               "it can never act", hint="check the inhibition sources")
-                continue
-            if blocked is None:
-                undecided.append("whether it is always fully inhibited")
-                activation_undecided = True
-        # A fusion's activity is at most ι · min(1, Σ a_c) in every mode (`MetaRanges`).
-        # After an undecided activation question the activity question, whose cone holds
-        # the activation's, gets a share of the limit when cut (`AFTER_UNDECIDED`).
-        dead = ranges.activity(node.name).hi <= 0 or isinstance(node, FusionBehaviour) and all(
-            _silent(c.activity, silent) for c in node.channels) or prover.impossible(
-            partial(_active, node), cut_share=AFTER_UNDECIDED if activation_undecided else 1)
-        if dead:
-            silent.add(node.name)
-            yield _warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
-                           "is 0 over every reachable input", hint="check its activity expression")
-        elif dead is None:
-            undecided.append("whether its activity is 0 over every reachable input")
-        if undecided and not dead:
-            yield node.pos.diagnostic(
-                "W409", f"`{node.name}` was never seen active, and the solver could not decide "
-                f"{', nor '.join(undecided)} within its resource limit", severity=Severity.NOTE,
-                hint="tighten the ranges of what it reads, or raise `flow_rlimit` or `flow_cone`")
+        found[node.name] = diagnostics
+    return [d for node in asked for d in found[node.name]]
+
+
+def _halves(asked: list) -> tuple[list, list]:
+    """The behaviours asked about, cut where the estimated work of both parts is equal.
+
+    Later behaviours have larger cones: timed on generated networks of 2000 and 10 000
+    behaviours, a behaviour's questions in the last third took 1.2 to 1.7 times as long as
+    in the first two thirds. The estimate lets the cost grow from 1 to 2 along the list,
+    which cuts it at 58 %. Deterministic: the same network is cut alike anywhere.
+    """
+    count = len(asked)
+    total = count + (count - 1) / 2
+    cut, done = 0, 0.0
+    while cut < count - 1 and done + 1 + cut / count <= total / 2:
+        done += 1 + cut / count
+        cut += 1
+    cut = max(1, cut)
+    return asked[:cut], asked[cut:]
+
+
+def _shard(ir: NetworkIR, nodes: list, seen: Seen, prover: _Prover
+           ) -> dict[str, tuple[list[Diagnostic], bool]]:
+    """Each behaviour's diagnostics, and whether it was proved always 0.
+
+    They are decided in a prover of their own, whose terms live in a fresh default context.
+    """
+    with own_default_context():
+        own = prover.alike()
+        silent: set[str] = set()
+        return {node.name: (_verdict(node, ir, seen, own, silent), node.name in silent)
+                for node in nodes}
+
+
+def _answers_for(answer: object, nodes: list) -> bool:
+    """Whether a child's answer holds a verdict for every behaviour of its part."""
+    return isinstance(answer, dict) and all(
+        isinstance(answer.get(node.name), tuple) and len(answer[node.name]) == 2
+        and isinstance(answer[node.name][0], list) for node in nodes)
+
+
+def _shortcut(node, seen: Seen, prover: _Prover, silent: set[str]) -> bool:
+    """Whether a proof of an earlier behaviour decides `node` without a query (`_verdict`)."""
+    source = node.stimulation
+    if node.name not in seen.activated and (
+            _silent(source, silent) or prover.proved(("positive", source.key, source.delay))
+            or prover.ranges.signal(source).lo >= 0
+            and any(prover.proved(("below full", r.key, r.delay)) for r in node.inhibition)):
+        return True
+    return isinstance(node, FusionBehaviour) and all(_silent(c.activity, silent)
+                                                     for c in node.channels)
+
+
+def _verdict(node, ir: NetworkIR, seen: Seen, prover: _Prover, silent: set[str]
+             ) -> list[Diagnostic]:
+    """The W402, W403 or W409 of one behaviour never seen active.
+
+    Adds it to `silent` when its activity is proved always 0: what reads it then needs no
+    query to see 0.
+    """
+    ranges = prover.ranges
+    undecided = []
+    activation_undecided = False
+    idle = prover.locally_idle(node)
+    if idle:
+        silent.add(node.name)
+        return [_warning(node.activity.pos, "W402", f"`{node.name}` can never be active: its "
+                         "activity is 0 over every input in range",
+                         hint="check its activity and rating expressions")]
+    if idle is None:
+        undecided.append("whether its activity is 0 over every input in range")
+    if node.name not in seen.activated:
+        source = node.stimulation
+        never = ranges.signal(source).hi <= 0 or _silent(source, silent) or \
+            prover.impossible(partial(_positive, source), ("positive", source.key,
+                                                           source.delay))
+        if never:
+            if _follows_iota(node, ir):
+                silent.add(node.name)
+            return [_warning(node.stimulation.pos, "W402", f"`{node.name}` is never "
+                             f"stimulated (`{node.stimulation.text}` is always 0), so it is "
+                             "never active")]
+        if never is None:
+            undecided.append("whether it is ever stimulated")
+        # A source already proved always fully active blocks ι = s · (1 − max inhibition)
+        # with no query, when s is never negative.
+        blocked = ranges.iota(node.name).hi <= 0 or ranges.signal(source).lo >= 0 and any(
+            prover.proved(("below full", r.key, r.delay)) for r in node.inhibition) \
+            or prover.impossible(partial(_activated, node))
+        if blocked:
+            if _follows_iota(node, ir):
+                silent.add(node.name)
+            # Only the first source always fully active is named: asking of the others
+            # would only cost queries.
+            blocker = next((r.text for r in node.inhibition
+                            if ranges.signal(r).lo >= 1
+                            or prover.impossible(partial(_below_full, r),
+                                                 ("below full", r.key, r.delay))), None)
+            by = f" by `{blocker}`, which is always fully active" if blocker else ""
+            return [_warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
+                             "it can never act", hint="check the inhibition sources")]
+        if blocked is None:
+            undecided.append("whether it is always fully inhibited")
+            activation_undecided = True
+    # A fusion's activity is at most ι · min(1, Σ a_c) in every mode (`MetaRanges`).
+    # After an undecided activation question the activity question, whose cone holds
+    # the activation's, gets a share of the limit when cut (`AFTER_UNDECIDED`).
+    dead = ranges.activity(node.name).hi <= 0 or isinstance(node, FusionBehaviour) and all(
+        _silent(c.activity, silent) for c in node.channels) or prover.impossible(
+        partial(_active, node), cut_share=AFTER_UNDECIDED if activation_undecided else 1)
+    if dead:
+        silent.add(node.name)
+        return [_warning(node.pos, "W402", f"`{node.name}` can never be active: its activity "
+                         "is 0 over every reachable input", hint="check its activity expression")]
+    if dead is None:
+        undecided.append("whether its activity is 0 over every reachable input")
+    if not undecided:
+        return []
+    return [node.pos.diagnostic(
+        "W409", f"`{node.name}` was never seen active, and the solver could not decide "
+        f"{', nor '.join(undecided)} within its resource limit", severity=Severity.NOTE,
+        hint="tighten the ranges of what it reads, or raise `flow_rlimit` or `flow_cone`")]
 
 
 def _final(ir: NetworkIR, ref: Ref) -> tuple[list, str | None]:
