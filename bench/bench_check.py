@@ -4,7 +4,8 @@
 of 500, 1000, 2000 and 10 000 behaviours with `tests/network_generator.py` (seed 1) and
 reports, per size, the time to build the IR and the time of each check rule, then the total
 (a large network's activity samples run in a child process beside the rules,
-`ib2c.designer.sample_process`: its CPU time has a row, its wall time is inside the rules').
+`ib2c.designer.sample_process`, and from 1000 behaviours the flow rule decides a second part
+of its questions in another: their CPU time has a row, their wall time is inside the rules').
 Each size is measured in a fresh process, so no size profits from the proofs another one
 cached. Then `ib2c --help` runs in fresh interpreters (the best of `HELP_RUNS`). Targets,
 judged in a table at the end: 2000 behaviours in 5 s, 10000 in 25 s, `ib2c --help` in 0.3 s.
@@ -67,10 +68,12 @@ def measure(behaviours: int, seed: int, options: dict[str, str] | None = None
         finally:
             assert context.samples is not None
             context.samples.close()
-        # The child's CPU time beside the rules (its wall time is inside theirs), and how
-        # long the flow rule waited for it (inside the flow rule's row).
+        # The children's CPU time beside the rules (their wall time is inside theirs): the
+        # samples' and the flow rule's second part's; and how long the flow rule waited for
+        # the samples (inside the flow rule's row).
         children = resource.getrusage(resource.RUSAGE_CHILDREN)
-        times["samples in a child"] = (0.0, children.ru_utime + children.ru_stime - child_cpu)
+        times["children (samples, flow)"] = (0.0, children.ru_utime + children.ru_stime
+                                             - child_cpu)
         waited = context.samples.waited
     return times, waited
 

@@ -8,12 +8,11 @@ own preparation, and reads what the child saw when the flow rule needs it. The r
 deterministic (`Observer` draws from its own seeded generator), so the child sees what this
 process would: the warnings are the same bytes either way.
 
-The child is forked only where that is safe (`ib2c.designer.forking.fork_allowed`: `os.fork`
+The child is forked only where that is safe (`ib2c.designer.forking.ForkedCall`: `os.fork`
 exists and no other thread runs) and pays: for networks of at least `SEPARATE_BEHAVIOURS`
-behaviours. The
-child writes the names it saw as JSON to a pipe and leaves by `os._exit`, so it runs none of
-the parent's exit handlers and flushes none of its buffers. A child that fails, is killed or
-writes something else is no error: the samples are taken again here.
+behaviours. The child sends what it saw back pickled through a pipe and leaves by `os._exit`,
+so it runs none of the parent's exit handlers and flushes none of its buffers. A child that
+fails, is killed or answers something else is no error: the samples are taken again here.
 
 >>> from ib2c.designer.check import check_network
 >>> samples = Samples(check_network("tests/fixtures/turn_and_stop.yaml").ir)
@@ -26,16 +25,12 @@ True
 
 from __future__ import annotations
 
-import contextlib
-import gc
-import json
-import os
-import signal
 import time
+from functools import partial
 from typing import NamedTuple
 
 from ib2c.designer.activity_samples import Observer
-from ib2c.designer.forking import fork_allowed
+from ib2c.designer.forking import ForkedCall
 from ib2c.designer.ir import NetworkIR
 
 SEPARATE_BEHAVIOURS = 300
@@ -67,8 +62,8 @@ class Samples:
         self.ir = ir
         self.waited = 0.0  # wall time [s] `seen` waited for the child
         self._seen: Seen | None = None
-        self._child: tuple[int, int] | None = None  # (pid, read end of the pipe)
-        if separate and fork_allowed() and len(ir.behaviours) >= SEPARATE_BEHAVIOURS:
+        self._child: ForkedCall | None = None
+        if separate and len(ir.behaviours) >= SEPARATE_BEHAVIOURS:
             self._child = _fork(ir)
 
     @property
@@ -81,7 +76,7 @@ class Samples:
         if self._seen is None:
             if self._child is not None:
                 began = time.perf_counter()
-                self._seen = _collect(*self._child)
+                self._seen = _collect(self._child)
                 self.waited = time.perf_counter() - began
                 self._child = None
             if self._seen is None:
@@ -90,16 +85,9 @@ class Samples:
 
     def close(self) -> None:
         """End a child whose answer was not asked for (an error or Ctrl-C in another rule)."""
-        if self._child is None:
-            return
-        pid, read = self._child
-        self._child = None
-        with contextlib.suppress(OSError):
-            os.kill(pid, signal.SIGKILL)
-        with contextlib.suppress(OSError):
-            os.close(read)
-        with contextlib.suppress(ChildProcessError):
-            os.waitpid(pid, 0)
+        if self._child is not None:
+            self._child.close()
+            self._child = None
 
 
 def _sample(ir: NetworkIR) -> Seen:
@@ -108,56 +96,18 @@ def _sample(ir: NetworkIR) -> Seen:
     return Seen(frozenset(observer.active), frozenset(observer.activated))
 
 
-def _fork(ir: NetworkIR) -> tuple[int, int] | None:
-    """Start the child; its pid and the pipe's read end (None if no process could start)."""
+def _fork(ir: NetworkIR) -> ForkedCall | None:
+    """Start the child (None if no process could start)."""
     import ib2c.designer.execution.interpreter  # noqa: F401 - imported before the fork
 
-    try:
-        read, write = os.pipe()
-    except OSError:  # no descriptors left: sampled here
-        return None
-    try:
-        pid = os.fork()
-    except OSError:
-        os.close(read)
-        os.close(write)
-        return None
-    if pid:
-        os.close(write)
-        return pid, read
-    code = 1
-    try:  # the child: whatever happens, it leaves through os._exit
-        os.close(read)
-        # The inherited heap stays out of the collections, which would otherwise write the
-        # header of every object in it and so copy every page.
-        gc.freeze()
-        seen = _sample(ir)
-        data = json.dumps([sorted(seen.active), sorted(seen.activated)]).encode()
-        with os.fdopen(write, "wb") as stream:
-            stream.write(data)
-        code = 0
-    except BaseException:  # noqa: BLE001, S110 - the parent samples again
-        pass
-    finally:
-        os._exit(code)
+    return ForkedCall.start(partial(_sample, ir))
 
 
-def _collect(pid: int, read: int) -> Seen | None:
+def _collect(child: ForkedCall) -> Seen | None:
     """The child's answer; None when it did not give one whole."""
-    chunks = []
-    with contextlib.suppress(OSError), os.fdopen(read, "rb") as stream:
-        chunks.append(stream.read())
-    try:
-        _, status = os.waitpid(pid, 0)
-    except ChildProcessError:
+    seen = child.answer()
+    if not isinstance(seen, Seen) or not all(
+            isinstance(names, frozenset) and all(isinstance(n, str) for n in names)
+            for names in seen):
         return None
-    if not os.WIFEXITED(status) or os.WEXITSTATUS(status) != 0:
-        return None
-    try:
-        active, activated = json.loads(b"".join(chunks))
-    except (ValueError, TypeError):
-        return None
-    if not all(isinstance(names, list) and all(isinstance(n, str) for n in names)
-               for names in (active, activated)):
-        return None
-    return Seen(frozenset(active), frozenset(activated))
+    return seen

@@ -40,7 +40,8 @@ def same_verdicts(network: str) -> None:
 
     def counted(cls, work):
         call = _REAL_START.__func__(cls, work)
-        forked.append(call is not None)
+        if getattr(work, "func", None) is activity_flow._shard:  # not the samples' child
+            forked.append(call is not None)
         return call
 
     forking.ForkedCall.start = classmethod(counted)  # type: ignore[assignment]

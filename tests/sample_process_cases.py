@@ -66,7 +66,15 @@ def nonsense(network: str) -> None:
     """A child that writes something else: sampled again here."""
     ir = build(network).ir
     assert ir is not None
-    sample_process.json.dumps = lambda value: '{"not": "a pair"}'  # type: ignore[assignment]
+    parent = os.getpid()
+    real = sample_process._sample
+
+    def answers_nonsense(ir):
+        if os.getpid() != parent:
+            return {"not": "a pair"}
+        return real(ir)
+
+    sample_process._sample = answers_nonsense  # type: ignore[assignment]
     samples = Samples(ir)
     assert samples.separate
     seen = samples.seen()

@@ -8,6 +8,7 @@ import pytest
 
 from ib2c.designer.activity_flow import activity_graph, cycles, relations
 from ib2c.designer.check import check_network
+from tests.blocked_network import count_activation_questions, write_blocked_network
 
 ROOT = Path(__file__).parent
 PRINCIPLES = ROOT / "networks" / "principles"
@@ -231,50 +232,8 @@ def test_the_same_network_gets_the_same_verdicts_twice_in_one_process(tmp_path: 
 @pytest.mark.parametrize("stimulation", ["1", "s"])  # s: an activity input, from 0
 def test_a_source_proved_always_fully_active_blocks_each_behaviour_it_inhibits(
         tmp_path: Path, monkeypatch, stimulation: str) -> None:
-    from ib2c.designer.checks import activity_flow
-
-    path = tmp_path / "blocked.yaml"
-    # x·x − x·x + 1 is 1, which the intervals cannot see (they read x twice): the solver
-    # proves `full` always fully active, once; `first` and `second` are blocked by it (a
-    # stimulation that is never negative, 0 included, times 1 − 1).
-    behaviour = """
-  {name}:
-    stimulation: STIMULATION
-    inhibition: [full]
-    inputs: {{x: x}}
-    outputs: {{v: x}}
-    rating: 1
-    activity: iota"""
-    path.write_text(f"""ib2c: 1
-network: blocked
-inputs:
-  x: {{range: [0, 5]}}
-  s: {{kind: activity}}
-behaviours:
-  full:
-    stimulation: 1
-    inputs: {{x: x}}
-    outputs: {{v: 0}}
-    rating: 1
-    activity: iota * (x * x - x * x + 1)
-{behaviour.format(name="first").replace("STIMULATION", stimulation)}
-{behaviour.format(name="second").replace("STIMULATION", stimulation)}
-  fuse:
-    fusion: maximum
-    channels: [full, first, second]
-    fuse: [v]
-    stimulation: 1
-outputs:
-  v: {{from: fuse.v}}
-""")
-    asked = []
-    real = activity_flow._activated
-
-    def counted(node, model):
-        asked.append(node.name)
-        return real(node, model)
-
-    monkeypatch.setattr(activity_flow, "_activated", counted)
+    path = write_blocked_network(tmp_path / "blocked.yaml", stimulation)
+    asked = count_activation_questions(monkeypatch)
     found = [d.message for d in check_network(path).diagnostics if d.code == "W403"]
     assert found == [f"`{name}` is always fully inhibited by `full`, which is always fully "
                      "active; it can never act" for name in ("first", "second")]

@@ -13,6 +13,7 @@ from ib2c.designer import forking
 from ib2c.designer.check import check_network
 from ib2c.designer.checks import activity_flow
 from ib2c.designer.checks.activity_flow import SHARD_BEHAVIOURS, _halves
+from tests.blocked_network import count_activation_questions, write_blocked_network
 from tests.flow_shard_cases import CASES
 from tests.network_generator import write_network
 
@@ -26,15 +27,15 @@ def network(tmp_path_factory) -> Path:
 
 
 @pytest.mark.parametrize("count", [2, 3, 10, 100, 2674])
-def test_the_halves_cover_the_list_in_order_and_cut_it_at_58_percent(count: int) -> None:
+def test_the_halves_cover_the_list_in_order_and_cut_it_at_55_percent(count: int) -> None:
     first, second = _halves(list(range(count)))
     assert first and second and first + second == list(range(count))
-    # The cost estimate grows from 1 to 2 along the list: the first part's share of it.
-    weight = [1 + k / count for k in range(count)]
+    # The cost estimate grows from 1 to 1.5 along the list: the first part's share of it.
+    weight = [1 + k / (2 * count) for k in range(count)]
     share = sum(weight[:len(first)]) / sum(weight)
     assert abs(share - 0.5) <= max(weight) / sum(weight)
     if count >= 100:
-        assert 0.57 <= len(first) / count <= 0.59
+        assert 0.54 <= len(first) / count <= 0.56
 
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="no os.fork here")
@@ -50,8 +51,8 @@ def test_two_parts_decide_what_one_pass_decides_but_at_the_edge(network: Path) -
     """Two parts and one pass never disagree; a question at the edge may stay open.
 
     The second part's queries run in another context, where a query at the edge of its
-    resource limit can come out otherwise: here (1000 behaviours, seed 1) one W402 of the
-    single pass is a W409 note in two parts.
+    resource limit can come out otherwise (with the parts cut at 58 %, one W402 of the
+    single pass here was a W409 note in two parts).
     """
     def verdicts(shards: int) -> dict[str, str]:
         found: dict[str, str] = {}
@@ -73,38 +74,9 @@ def test_a_proof_of_the_first_part_decides_the_second_again(tmp_path: Path,
                                                              monkeypatch) -> None:
     """The second part cannot see what the first proved; the behaviour it then leaves open is
     decided again after the first part, as one pass decides it."""
-    path = tmp_path / "blocked.yaml"
-    # `full` is always fully active (x·x − x·x + 1, which the intervals cannot see), proved
-    # for `first`; `second`, in the second part, is blocked by that proof without a query.
-    behaviour = """
-  {name}:
-    stimulation: 1
-    inhibition: [full]
-    inputs: {{x: x}}
-    outputs: {{v: x}}
-    rating: 1
-    activity: iota"""
-    path.write_text(f"""ib2c: 1
-network: blocked
-inputs:
-  x: {{range: [0, 5]}}
-behaviours:
-  full:
-    stimulation: 1
-    inputs: {{x: x}}
-    outputs: {{v: 0}}
-    rating: 1
-    activity: iota * (x * x - x * x + 1)
-{behaviour.format(name="first")}
-{behaviour.format(name="second")}
-  fuse:
-    fusion: maximum
-    channels: [full, first, second]
-    fuse: [v]
-    stimulation: 1
-outputs:
-  v: {{from: fuse.v}}
-""")
+    # `full` is always fully active (`tests/blocked_network.py`), proved for `first`;
+    # `second`, in the second part, is blocked by that proof without a query.
+    path = write_blocked_network(tmp_path / "blocked.yaml")
     monkeypatch.setattr(activity_flow, "SHARD_BEHAVIOURS", 1)
     monkeypatch.setattr(forking.ForkedCall, "start", classmethod(lambda cls, work: None))
     # The second part's prover runs out of solver steps at once: its `second` is undecided.
@@ -116,14 +88,7 @@ outputs:
         return prover
 
     monkeypatch.setattr(activity_flow._Prover, "alike", starved)
-    asked = []
-    real = activity_flow._activated
-
-    def counted(node, model):
-        asked.append(node.name)
-        return real(node, model)
-
-    monkeypatch.setattr(activity_flow, "_activated", counted)
+    asked = count_activation_questions(monkeypatch)
     found = [(d.code, d.message) for d in check_network(path, flow_shards="2").diagnostics
              if d.code in ("W403", "W409")]
     assert found == [("W403", f"`{name}` is always fully inhibited by `full`, which is always "

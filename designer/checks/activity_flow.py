@@ -370,14 +370,16 @@ def _halves(asked: list) -> tuple[list, list]:
 
     Later behaviours have larger cones: timed on generated networks of 2000 and 10 000
     behaviours, a behaviour's questions in the last third took 1.2 to 1.7 times as long as
-    in the first two thirds. The estimate lets the cost grow from 1 to 2 along the list,
-    which cuts it at 58 %. Deterministic: the same network is cut alike anywhere.
+    in the first two thirds. The estimate lets the cost grow from 1 to 1.5 along the list
+    (1.2 times), and this process also decides the network outputs and what the first part's
+    proofs decide again, which cuts it at 55 %. Deterministic: the same network is cut alike
+    anywhere.
     """
     count = len(asked)
-    total = count + (count - 1) / 2
+    total = count + (count - 1) / 4
     cut, done = 0, 0.0
-    while cut < count - 1 and done + 1 + cut / count <= total / 2:
-        done += 1 + cut / count
+    while cut < count - 1 and done + 1 + cut / (2 * count) <= total / 2:
+        done += 1 + cut / (2 * count)
         cut += 1
     cut = max(1, cut)
     return asked[:cut], asked[cut:]
