@@ -27,15 +27,15 @@ def network(tmp_path_factory) -> Path:
 
 
 @pytest.mark.parametrize("count", [2, 3, 10, 100, 2674])
-def test_the_halves_cover_the_list_in_order_and_cut_it_at_55_percent(count: int) -> None:
+def test_the_halves_cover_the_list_in_order_and_cut_it_at_58_percent(count: int) -> None:
     first, second = _halves(list(range(count)))
     assert first and second and first + second == list(range(count))
-    # The cost estimate grows from 1 to 1.5 along the list: the first part's share of it.
-    weight = [1 + k / (2 * count) for k in range(count)]
+    # The cost estimate grows from 1 to 2 along the list: the first part's share of it.
+    weight = [1 + k / count for k in range(count)]
     share = sum(weight[:len(first)]) / sum(weight)
     assert abs(share - 0.5) <= max(weight) / sum(weight)
     if count >= 100:
-        assert 0.54 <= len(first) / count <= 0.56
+        assert 0.57 <= len(first) / count <= 0.59
 
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="no os.fork here")
@@ -51,8 +51,8 @@ def test_two_parts_decide_what_one_pass_decides_but_at_the_edge(network: Path) -
     """Two parts and one pass never disagree; a question at the edge may stay open.
 
     The second part's queries run in another context, where a query at the edge of its
-    resource limit can come out otherwise (with the parts cut at 58 %, one W402 of the
-    single pass here was a W409 note in two parts).
+    resource limit can come out otherwise: here one W402 of the single pass is a W409 note
+    in two parts.
     """
     def verdicts(shards: int) -> dict[str, str]:
         found: dict[str, str] = {}

@@ -332,8 +332,9 @@ def _dead(ir: NetworkIR, seen: Seen, prover: _Prover, shards: int) -> list[Diagn
 
     With `shards` of 2 on a network of `SHARD_BEHAVIOURS` or more, the later part of the
     behaviours asked about (`_halves`) is decided in a prover of its own, in a fresh context,
-    by a forked child while this process decides the earlier part (both in this process where
-    no child may be forked: the same verdicts). That part does not see the earlier part's
+    by a forked child while this process decides the earlier part (where no child may be
+    forked, this process decides the later part first, from the state a child starts from:
+    the same verdicts). That part does not see the earlier part's
     proofs; where one of them gives a verdict without a query (`_shortcut`), the behaviour is
     decided again here, after the earlier part, as a single pass would have.
     """
@@ -368,18 +369,17 @@ def _dead(ir: NetworkIR, seen: Seen, prover: _Prover, shards: int) -> list[Diagn
 def _halves(asked: list) -> tuple[list, list]:
     """The behaviours asked about, cut where the estimated work of both parts is equal.
 
-    Later behaviours have larger cones: timed on generated networks of 2000 and 10 000
-    behaviours, a behaviour's questions in the last third took 1.2 to 1.7 times as long as
-    in the first two thirds. The estimate lets the cost grow from 1 to 1.5 along the list
-    (1.2 times), and this process also decides the network outputs and what the first part's
-    proofs decide again, which cuts it at 55 %. Deterministic: the same network is cut alike
-    anywhere.
+    Later behaviours have larger cones: with the cut at 55 %, a behaviour's questions took
+    1.45 to 1.5 times as long in the second part as in the first (process time of each part,
+    generated networks of 2000 and 10 000 behaviours). The estimate lets the cost grow from
+    1 to 2 along the list (1.47 times between those parts), which cuts it at 58 %.
+    Deterministic: the same network is cut alike anywhere.
     """
     count = len(asked)
-    total = count + (count - 1) / 4
+    total = count + (count - 1) / 2
     cut, done = 0, 0.0
-    while cut < count - 1 and done + 1 + cut / (2 * count) <= total / 2:
-        done += 1 + cut / (2 * count)
+    while cut < count - 1 and done + 1 + cut / count <= total / 2:
+        done += 1 + cut / count
         cut += 1
     cut = max(1, cut)
     return asked[:cut], asked[cut:]
