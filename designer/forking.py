@@ -2,7 +2,8 @@
 
 `os.fork` copies only the calling thread: a lock another thread held at the fork (the
 import lock, a logging handler's, an allocator's) stays locked in the child forever, and the
-child can hang on it. The children of ib2c (the check's samples, `ib2c.designer.sample_process`;
+child can hang on it. The children of ib2c (the check's samples, `ib2c.designer.sample_process`,
+and the flow rule's second part, `ib2c.designer.checks.activity_flow`, through `ForkedCall`;
 `ib2c sim`'s writer and plots, `ib2c.runtime.child_report`) are therefore forked only where
 `os.fork` exists and no other thread runs; elsewhere their work runs in the process itself.
 
