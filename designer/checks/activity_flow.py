@@ -409,10 +409,36 @@ def _shortcut(node, seen: Seen, prover: _Prover, silent: set[str]) -> bool:
     """Whether a proof of an earlier behaviour decides `node` without a query (`_verdict`)."""
     source = node.stimulation
     if node.name not in seen.activated and (
-            _silent(source, silent) or prover.proved(("positive", source.key, source.delay))
-            or prover.ranges.signal(source).lo >= 0
-            and any(prover.proved(("below full", r.key, r.delay)) for r in node.inhibition)):
+            _silent(source, silent) or prover.proved(_positive_question(source))
+            or _blocked_by_proof(node, prover)):
         return True
+    return _fusion_of_silent(node, silent)
+
+
+def _positive_question(source: Ref) -> tuple:
+    """The name of the question whether `source` is ever positive (shared by its readers)."""
+    return ("positive", source.key, source.delay)
+
+
+def _below_full_question(source: Ref) -> tuple:
+    """The name of the question whether `source` is ever below 1 (shared by its readers)."""
+    return ("below full", source.key, source.delay)
+
+
+def _blocked_by_proof(node, prover: _Prover) -> bool:
+    """Whether a source proved always fully active blocks ι = s · (1 − max inhibition).
+
+    That needs no query when s is never negative.
+    """
+    return prover.ranges.signal(node.stimulation).lo >= 0 and any(
+        prover.proved(_below_full_question(r)) for r in node.inhibition)
+
+
+def _fusion_of_silent(node, silent: set[str]) -> bool:
+    """Whether `node` is a fusion whose channels are all proved always 0.
+
+    A fusion's activity is at most ι · min(1, Σ a_c) in every mode (`MetaRanges`).
+    """
     return isinstance(node, FusionBehaviour) and all(_silent(c.activity, silent)
                                                      for c in node.channels)
 
@@ -438,8 +464,7 @@ def _verdict(node, ir: NetworkIR, seen: Seen, prover: _Prover, silent: set[str]
     if node.name not in seen.activated:
         source = node.stimulation
         never = ranges.signal(source).hi <= 0 or _silent(source, silent) or \
-            prover.impossible(partial(_positive, source), ("positive", source.key,
-                                                           source.delay))
+            prover.impossible(partial(_positive, source), _positive_question(source))
         if never:
             if _follows_iota(node, ir):
                 silent.add(node.name)
@@ -448,10 +473,7 @@ def _verdict(node, ir: NetworkIR, seen: Seen, prover: _Prover, silent: set[str]
                              "never active")]
         if never is None:
             undecided.append("whether it is ever stimulated")
-        # A source already proved always fully active blocks ι = s · (1 − max inhibition)
-        # with no query, when s is never negative.
-        blocked = ranges.iota(node.name).hi <= 0 or ranges.signal(source).lo >= 0 and any(
-            prover.proved(("below full", r.key, r.delay)) for r in node.inhibition) \
+        blocked = ranges.iota(node.name).hi <= 0 or _blocked_by_proof(node, prover) \
             or prover.impossible(partial(_activated, node))
         if blocked:
             if _follows_iota(node, ir):
@@ -461,18 +483,17 @@ def _verdict(node, ir: NetworkIR, seen: Seen, prover: _Prover, silent: set[str]
             blocker = next((r.text for r in node.inhibition
                             if ranges.signal(r).lo >= 1
                             or prover.impossible(partial(_below_full, r),
-                                                 ("below full", r.key, r.delay))), None)
+                                                 _below_full_question(r))), None)
             by = f" by `{blocker}`, which is always fully active" if blocker else ""
             return [_warning(node.pos, "W403", f"`{node.name}` is always fully inhibited{by}; "
                              "it can never act", hint="check the inhibition sources")]
         if blocked is None:
             undecided.append("whether it is always fully inhibited")
             activation_undecided = True
-    # A fusion's activity is at most ι · min(1, Σ a_c) in every mode (`MetaRanges`).
     # After an undecided activation question the activity question, whose cone holds
     # the activation's, gets a share of the limit when cut (`AFTER_UNDECIDED`).
-    dead = ranges.activity(node.name).hi <= 0 or isinstance(node, FusionBehaviour) and all(
-        _silent(c.activity, silent) for c in node.channels) or prover.impossible(
+    dead = ranges.activity(node.name).hi <= 0 or _fusion_of_silent(node, silent) \
+        or prover.impossible(
         partial(_active, node), cut_share=AFTER_UNDECIDED if activation_undecided else 1)
     if dead:
         silent.add(node.name)
