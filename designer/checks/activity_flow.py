@@ -334,9 +334,11 @@ def _dead(ir: NetworkIR, seen: Seen, prover: _Prover, shards: int) -> list[Diagn
     behaviours asked about (`_halves`) is decided in a prover of its own, in a fresh context,
     by a forked child while this process decides the earlier part (where no child may be
     forked, this process decides the later part first, from the state a child starts from:
-    the same verdicts). That part does not see the earlier part's
-    proofs; where one of them gives a verdict without a query (`_shortcut`), the behaviour is
-    decided again here, after the earlier part, as a single pass would have.
+    the same verdicts; a child that fails has its part decided here after the earlier one,
+    where a question at the edge of the resource limit can come out otherwise). That part
+    does not see the earlier part's proofs; where one of them gives a verdict without a query
+    (`_shortcut`), the behaviour is decided again here, after the earlier part, as a single
+    pass would have.
     """
     asked = [node for node in ir.behaviours if node.name not in seen.active]
     silent: set[str] = set()
